@@ -1,0 +1,8 @@
+add_library(sspc_engine_geometry STATIC
+  kd_tree.cpp
+)
+add_library(sspc::engine_geometry ALIAS sspc_engine_geometry)
+target_include_directories(sspc_engine_geometry PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(sspc_engine_geometry
+  PUBLIC sspc::error Eigen3::Eigen nanoflann::nanoflann
+  PRIVATE sspc_warnings)

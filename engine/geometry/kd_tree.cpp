@@ -1,0 +1,55 @@
+#include "engine/geometry/kd_tree.hpp"
+
+namespace sspc::engine {
+
+namespace {
+
+// Counts without storing: the neighbourhood sizes used for outlier rejection
+// and density estimation need no indices.
+struct CountingResultSet {
+  double radius_sq;
+  std::size_t count = 0;
+  bool full() const { return true; }
+  double worstDist() const { return radius_sq; }
+  bool addPoint(double dist, std::uint32_t) {
+    if (dist <= radius_sq) ++count;
+    return true;
+  }
+  std::size_t size() const { return count; }
+};
+
+}  // namespace
+
+PointKdTree::PointKdTree(std::span<const double> xyz) : xyz_(xyz) {
+  index_ = std::make_unique<Index>(3, *this,
+                                   nanoflann::KDTreeSingleIndexAdaptorParams(16));
+  if (size() > 0) index_->buildIndex();
+}
+
+void PointKdTree::radius_search(
+    const double* query, double radius,
+    std::vector<std::pair<std::uint32_t, double>>& out) const {
+  out.clear();
+  if (size() == 0) return;
+  nanoflann::RadiusResultSet<double, std::uint32_t> results(radius * radius, out);
+  index_->findNeighbors(results, query, nanoflann::SearchParams(32, 0, false));
+}
+
+std::size_t PointKdTree::count_within(const double* query, double radius) const {
+  if (size() == 0) return 0;
+  CountingResultSet results{radius * radius};
+  index_->findNeighbors(results, query, nanoflann::SearchParams(32, 0, false));
+  return results.count;
+}
+
+std::size_t PointKdTree::knn_search(const double* query, std::size_t k,
+                                    std::uint32_t* indices,
+                                    double* squared_distances) const {
+  if (size() == 0 || k == 0) return 0;
+  nanoflann::KNNResultSet<double, std::uint32_t> results(k);
+  results.init(indices, squared_distances);
+  index_->findNeighbors(results, query, nanoflann::SearchParams());
+  return results.size();
+}
+
+}  // namespace sspc::engine
