@@ -1,5 +1,10 @@
 add_library(sspc_engine_geometry STATIC
   kd_tree.cpp
+  spacing_estimator.cpp
+  seed_selector.cpp
+  local_frame.cpp
+  radial_grid.cpp
+  height_map_builder.cpp
 )
 add_library(sspc::engine_geometry ALIAS sspc_engine_geometry)
 target_include_directories(sspc_engine_geometry PUBLIC ${PROJECT_SOURCE_DIR})

@@ -1,0 +1,16 @@
+add_library(sspc_engine STATIC
+  codec_parameters.cpp
+  analytic_atoms.cpp
+  patch_extractor.cpp
+  coefficient_quantizer.cpp
+  dictionary_codec.cpp
+  tile_streams.cpp
+  tile_encoder.cpp
+  tile_decoder.cpp
+  surface_sampler.cpp
+)
+add_library(sspc::engine ALIAS sspc_engine)
+target_include_directories(sspc_engine PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(sspc_engine
+  PUBLIC sspc::engine_geometry sspc::engine_coding sspc::engine_dictionary
+  PRIVATE sspc_warnings)

@@ -1,0 +1,126 @@
+#include "engine/codec/codec_parameters.hpp"
+
+#include <cmath>
+#include <string>
+
+#include "engine/coding/byte_stream.hpp"
+#include "error/error.hpp"
+
+namespace sspc::engine {
+
+namespace {
+
+// Quantization and sparse-coding targets as fractions of the accuracy E.
+// A surface-fitting codec cannot beat the scanner noise, so E is spent on
+// approximation and quantization error that adds to it in quadrature.
+constexpr double kOmpErrorShare = 0.5;
+constexpr double kCoefficientStepShare = 0.5;
+constexpr double kSeedStepPerRadius = 1.0 / 8;
+
+void require(bool ok, const std::string& what) {
+  if (!ok) throw Error(ErrorCode::InvalidArgument, "invalid codec parameter: " + what);
+}
+
+}  // namespace
+
+CodecParameters derive_parameters(const SpacingEstimate& spacing,
+                                  const CodecOptions& options) {
+  CodecParameters p;
+  p.bins = options.bins;
+  require(p.bins >= 4 && p.bins <= 64, "--bins must be within 4..64");
+  const double samples = static_cast<double>(p.bins) * p.bins;
+  p.radius = options.radius ? *options.radius : spacing.radius_holding(samples);
+  if (!(p.radius > 0) || !std::isfinite(p.radius))
+    throw Error(ErrorCode::InvalidArgument,
+                "cannot derive a patch radius: the cloud has no measurable spacing "
+                "(too few distinct points); give --radius");
+  // Outliers: a real surface point sees ~B^2 neighbours within R, an isolated
+  // one a handful. A sixteenth keeps borders and sparse scan lines.
+  p.min_neighbors = options.min_neighbors ? *options.min_neighbors
+                                          : std::max(4, static_cast<int>(samples / 16));
+  p.seed_step = p.radius * kSeedStepPerRadius;
+  p.atoms = options.atoms ? *options.atoms : 32;
+  p.sparsity = options.sparsity ? *options.sparsity : 8;
+  p.target_error = options.error ? *options.error
+                                 : std::max(spacing.plane_fit_residual, p.radius * 1e-3);
+  p.omp_error = kOmpErrorShare * p.target_error;
+  p.coefficient_step = kCoefficientStepShare * p.target_error * std::sqrt(samples);
+  validate_parameters(p);
+  return p;
+}
+
+void validate_parameters(const CodecParameters& p) {
+  auto finite_positive = [](double v) { return std::isfinite(v) && v > 0; };
+  require(p.bins >= 4 && p.bins <= 64, "bins must be within 4..64");
+  require(finite_positive(p.radius), "radius must be positive");
+  require(p.min_neighbors >= 1 && p.min_neighbors <= 1 << 20, "min_neighbors must be within 1..2^20");
+  require(finite_positive(p.seed_step) && p.seed_step <= p.radius, "seed step must be within (0, R]");
+  require(p.normal_bits >= 1 && p.normal_bits <= 12, "normal_bits must be within 1..12");
+  require(p.angle_bits >= 0 && p.angle_bits <= 12, "angle_bits must be within 0..12");
+  require(p.atoms >= 1 && p.atoms <= 1024, "--atoms must be within 1..1024");
+  require(p.sparsity >= 1 && p.sparsity <= p.atoms, "--sparsity must be within 1..atoms");
+  require(finite_positive(p.target_error), "--error must be positive");
+  require(std::isfinite(p.omp_error) && p.omp_error >= 0, "omp error must be >= 0");
+  require(finite_positive(p.coefficient_step), "coefficient step must be positive");
+  require(p.dead_zone >= 0 && p.dead_zone < 0.5, "dead zone must be within [0, 0.5)");
+  require(p.dictionary_bits >= 2 && p.dictionary_bits <= 16, "dictionary bits must be within 2..16");
+}
+
+}  // namespace sspc::engine
+
+namespace sspc::engine {
+
+namespace {
+constexpr std::uint32_t kParametersTag = 0x31505053;  // "SPP1"
+}
+
+std::vector<std::uint8_t> serialize_parameters(const CodecParameters& p) {
+  ByteWriter w;
+  w.write_u32(kParametersTag);
+  w.write_f64(p.radius);
+  w.write_varint(static_cast<std::uint64_t>(p.bins));
+  w.write_varint(static_cast<std::uint64_t>(p.min_neighbors));
+  w.write_f64(p.seed_step);
+  w.write_varint(static_cast<std::uint64_t>(p.normal_bits));
+  w.write_varint(static_cast<std::uint64_t>(p.angle_bits));
+  w.write_varint(static_cast<std::uint64_t>(p.atoms));
+  w.write_varint(static_cast<std::uint64_t>(p.sparsity));
+  w.write_f64(p.target_error);
+  w.write_f64(p.omp_error);
+  w.write_f64(p.coefficient_step);
+  w.write_f64(p.dead_zone);
+  w.write_varint(static_cast<std::uint64_t>(p.dictionary_bits));
+  return w.take();
+}
+
+CodecParameters parse_parameters(const std::vector<std::uint8_t>& bytes) {
+  ByteReader r(bytes, "parameters blob");
+  if (r.read_u32() != kParametersTag)
+    throw Error(ErrorCode::Corrupted, "parameters blob: unknown tag");
+  CodecParameters p;
+  auto small = [&](const char* what) {
+    return static_cast<int>(r.read_count(1u << 20, what));
+  };
+  p.radius = r.read_f64();
+  p.bins = small("bins");
+  p.min_neighbors = small("min_neighbors");
+  p.seed_step = r.read_f64();
+  p.normal_bits = small("normal_bits");
+  p.angle_bits = small("angle_bits");
+  p.atoms = small("atoms");
+  p.sparsity = small("sparsity");
+  p.target_error = r.read_f64();
+  p.omp_error = r.read_f64();
+  p.coefficient_step = r.read_f64();
+  p.dead_zone = r.read_f64();
+  p.dictionary_bits = small("dictionary_bits");
+  r.expect_end();
+  try {
+    validate_parameters(p);
+  } catch (const Error& e) {
+    throw Error(ErrorCode::Corrupted, std::string("parameters blob: ") + e.what());
+  }
+  return p;
+}
+
+}  // namespace sspc::engine

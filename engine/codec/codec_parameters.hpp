@@ -1,0 +1,51 @@
+#pragma once
+// Every parameter the decoder needs, stored once per container (parameters
+// blob, docs/format.md), plus how defaults follow from the data.
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+#include "engine/geometry/spacing_estimator.hpp"
+
+namespace sspc::engine {
+
+class ByteWriter;
+class ByteReader;
+
+struct CodecParameters {
+  double radius = 0;            // R, file units
+  int bins = 16;                // Nbins: B x B samples per patch
+  int min_neighbors = 16;       // fewer points within R: never a seed
+  double seed_step = 0;         // quantization step of seed positions
+  int normal_bits = 4;          // per hemi-octahedral axis
+  int angle_bits = 3;           // in-plane angle of t1 over [0, pi)
+  int atoms = 32;               // dictionary size
+  int sparsity = 8;             // most atoms per patch
+  double target_error = 0;      // E: accuracy asked for, file units
+  double omp_error = 0;         // RMS residual where OMP stops
+  double coefficient_step = 0;  // scalar quantizer step of coefficients
+  double dead_zone = 0.2;       // rounding offset taken off |c| / step
+  int dictionary_bits = 7;      // atom sample precision
+};
+
+// What the user may set; unset values follow from the data.
+struct CodecOptions {
+  std::optional<double> radius;
+  int bins = 16;
+  std::optional<int> atoms;
+  std::optional<int> sparsity;
+  std::optional<double> error;
+  std::optional<int> min_neighbors;
+};
+
+CodecParameters derive_parameters(const SpacingEstimate& spacing,
+                                  const CodecOptions& options);
+
+// Checks ranges; throws sspc::Error(InvalidArgument) naming the parameter.
+void validate_parameters(const CodecParameters& p);
+
+std::vector<std::uint8_t> serialize_parameters(const CodecParameters& p);
+// Throws Corrupted / LimitExceeded for bytes that are not a valid set.
+CodecParameters parse_parameters(const std::vector<std::uint8_t>& bytes);
+
+}  // namespace sspc::engine

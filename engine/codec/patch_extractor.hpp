@@ -1,0 +1,67 @@
+#pragma once
+// Compression side of one tile up to the height maps: seeds (§4.1), their
+// quantized positions and frames, and the resampled patches (§4.2), each in
+// the frame the decoder will reconstruct. Thread-free; build() is const and
+// may be called for different seeds concurrently.
+#include <array>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "engine/codec/codec_parameters.hpp"
+#include "engine/geometry/height_map_builder.hpp"
+#include "engine/geometry/kd_tree.hpp"
+#include "engine/geometry/local_frame.hpp"
+#include "engine/geometry/radial_grid.hpp"
+
+namespace sspc::engine {
+
+using SeedCell = std::array<std::int32_t, 3>;  // seed position / seed_step
+
+struct SeedPatch {
+  SeedCell cell{};
+  FrameCode frame_code;
+  LocalFrame frame;      // decoded frame, origin = decoded seed position
+  PatchSamples samples;  // heights in that frame and the support
+};
+
+class PatchExtractor {
+ public:
+  // tree: over the tile's points; normals: empty or 3*N; both must outlive
+  // this. origin: the tile's quantization origin (seed cells are relative to it).
+  PatchExtractor(const PointKdTree& tree, std::span<const float> normals,
+                 const CodecParameters& params, const std::array<double, 3>& origin);
+
+  // Dart-throwing seeds, returned as cells sorted in Morton order (the order
+  // of every per-seed stream).
+  std::vector<SeedCell> select_seeds();
+  std::size_t uncovered_points() const { return uncovered_; }
+
+  SeedPatch build(const SeedCell& cell) const;
+
+  const PointKdTree& tree() const { return tree_; }
+  const RadialGrid& grid() const { return grid_; }
+
+ private:
+  LocalFrame frame_for(const Eigen::Vector3d& centre,
+                       std::span<const std::uint32_t> neighbors,
+                       FrameCode& code) const;
+
+  std::span<const double> xyz_;
+  std::span<const float> normals_;
+  const CodecParameters& params_;
+  Eigen::Vector3d origin_;
+  const PointKdTree& tree_;
+  RadialGrid grid_;
+  FrameQuantizer quantizer_;
+  HeightMapBuilder builder_;
+  std::size_t uncovered_ = 0;
+};
+
+// Decoded seed position of a cell.
+Eigen::Vector3d seed_position(const SeedCell& cell, double step,
+                              const Eigen::Vector3d& origin);
+
+std::uint64_t morton_code(const SeedCell& cell);
+
+}  // namespace sspc::engine

@@ -1,0 +1,103 @@
+#include "engine/codec/surface_sampler.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace sspc::engine {
+
+SurfaceSampler::SurfaceSampler(std::span<const DecodedPatch> patches,
+                               const RadialGrid& grid, double sheet_tolerance)
+    : patches_(patches),
+      grid_(grid),
+      radius_(grid.radius()),
+      tolerance_(sheet_tolerance) {
+  origins_.resize(3 * patches.size());
+  for (std::size_t s = 0; s < patches.size(); ++s)
+    for (int a = 0; a < 3; ++a) origins_[3 * s + a] = patches[s].frame.origin[a];
+  const PointKdTree tree(origins_);
+  std::vector<std::pair<std::uint32_t, double>> found;
+  candidate_offsets_.assign(1, 0);
+  for (std::size_t s = 0; s < patches.size(); ++s) {
+    tree.radius_search(&origins_[3 * s], 2 * radius_, found);
+    std::sort(found.begin(), found.end());
+    for (const auto& [c, d] : found)
+      if (c != s) candidates_.push_back(c);
+    candidate_offsets_.push_back(static_cast<std::uint32_t>(candidates_.size()));
+  }
+}
+
+bool SurfaceSampler::project(std::size_t c, const Eigen::Vector3d& q,
+                             Projection& out) const {
+  const DecodedPatch& patch = patches_[c];
+  const Eigen::Vector3d d = q - patch.frame.origin;
+  const double dist_sq = d.squaredNorm();
+  if (dist_sq > radius_ * radius_) return false;
+  const double u = d.dot(patch.frame.t1), v = d.dot(patch.frame.t2);
+  if (!patch.support.contains(u, v, radius_)) return false;
+  const double h = grid_.interpolate(patch.heights, u, v);
+  if (std::abs(h - d.dot(patch.frame.n)) > tolerance_) return false;
+  const double t = 1 - (u * u + v * v) / (radius_ * radius_);
+  out.position = patch.frame.to_global(u, v, h);
+  out.weight = t * t;
+  return true;
+}
+
+bool SurfaceSampler::owns(std::size_t s, const Eigen::Vector3d& q,
+                          std::vector<Projection>* blend) const {
+  const double own_sq = (q - patches_[s].frame.origin).squaredNorm();
+  Projection p;
+  for (std::uint32_t k = candidate_offsets_[s]; k < candidate_offsets_[s + 1]; ++k) {
+    const std::uint32_t c = candidates_[k];
+    const double dc = (q - patches_[c].frame.origin).squaredNorm();
+    const bool nearer = dc < own_sq || (dc == own_sq && c < s);
+    if (!nearer && !blend) continue;
+    if (!project(c, q, p)) continue;
+    if (nearer) return false;
+    blend->push_back(p);
+  }
+  return true;
+}
+
+template <class Emit>
+void SurfaceSampler::walk(std::size_t s, double spacing, Emit&& emit) const {
+  const DecodedPatch& patch = patches_[s];
+  const int m = static_cast<int>(radius_ / spacing);
+  const double r_sq = radius_ * radius_;
+  for (int j = -m; j <= m; ++j) {
+    const double v = j * spacing;
+    for (int i = -m; i <= m; ++i) {
+      const double u = i * spacing;
+      if (u * u + v * v > r_sq || !patch.support.contains(u, v, radius_)) continue;
+      const double h = grid_.interpolate(patch.heights, u, v);
+      emit(u, v, patch.frame.to_global(u, v, h));
+    }
+  }
+}
+
+void SurfaceSampler::sample(std::size_t s, double spacing,
+                            std::vector<double>& xyz) const {
+  std::vector<Projection> blend;
+  walk(s, spacing, [&](double u, double v, const Eigen::Vector3d& q) {
+    blend.clear();
+    if (!owns(s, q, &blend)) return;
+    const double t = 1 - (u * u + v * v) / (radius_ * radius_);
+    double wsum = t * t;
+    Eigen::Vector3d sum = wsum * q;
+    for (const Projection& p : blend) {
+      sum += p.weight * p.position;
+      wsum += p.weight;
+    }
+    const Eigen::Vector3d out = wsum > 0 ? Eigen::Vector3d(sum / wsum) : q;
+    xyz.insert(xyz.end(), {out.x(), out.y(), out.z()});
+  });
+}
+
+double SurfaceSampler::owned_area(std::size_t s, double lattice_step) const {
+  std::size_t count = 0;
+  walk(s, lattice_step, [&](double, double, const Eigen::Vector3d& q) {
+    count += owns(s, q, nullptr);
+  });
+  return static_cast<double>(count) * lattice_step * lattice_step;
+}
+
+}  // namespace sspc::engine

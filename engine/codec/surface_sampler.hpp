@@ -1,0 +1,63 @@
+#pragma once
+// Decompression geometry (paper §5): turns decoded patches into points.
+// Each patch emits samples of a square lattice in its tangent plane, but only
+// where it is the nearest seed among the patches whose surface passes there
+// (so overlaps are not doubled), and every emitted point is moved to the
+// weighted mean of the positions predicted by all patches covering it, with
+// weights falling to zero at each patch's rim (so overlaps are not seamed).
+// The encoder runs the same predicate to measure each patch's owned area.
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "engine/geometry/kd_tree.hpp"
+#include "engine/geometry/local_frame.hpp"
+#include "engine/geometry/patch_support.hpp"
+#include "engine/geometry/radial_grid.hpp"
+
+namespace sspc::engine {
+
+struct DecodedPatch {
+  LocalFrame frame;
+  std::vector<float> heights;  // grid.samples() unweighted heights
+  PatchSupport support;
+};
+
+class SurfaceSampler {
+ public:
+  // patches must outlive the sampler. sheet_tolerance: how far (along a
+  // patch's normal) a point may be from that patch's surface and still count
+  // as on it; points farther away belong to another sheet (a thin part's
+  // other side) and that patch neither competes for them nor blends them.
+  SurfaceSampler(std::span<const DecodedPatch> patches, const RadialGrid& grid,
+                 double sheet_tolerance);
+
+  std::size_t patch_count() const { return patches_.size(); }
+
+  // Appends to xyz the consolidated points owned by patch s on a lattice of
+  // the given spacing.
+  void sample(std::size_t s, double spacing, std::vector<double>& xyz) const;
+  // Area of the tangent-plane region patch s owns, counted on a lattice.
+  double owned_area(std::size_t s, double lattice_step) const;
+
+ private:
+  struct Projection {
+    Eigen::Vector3d position;  // predicted surface point
+    double weight;
+  };
+  // Walks the lattice of patch s; for each owned point calls emit(q, s-local).
+  template <class Emit>
+  void walk(std::size_t s, double spacing, Emit&& emit) const;
+  bool owns(std::size_t s, const Eigen::Vector3d& q, std::vector<Projection>* blend) const;
+  bool project(std::size_t c, const Eigen::Vector3d& q, Projection& out) const;
+
+  std::span<const DecodedPatch> patches_;
+  const RadialGrid& grid_;
+  double radius_;
+  double tolerance_;
+  std::vector<double> origins_;
+  std::vector<std::uint32_t> candidate_offsets_;  // CSR over candidates_
+  std::vector<std::uint32_t> candidates_;         // patches within 2R
+};
+
+}  // namespace sspc::engine

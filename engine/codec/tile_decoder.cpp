@@ -1,0 +1,62 @@
+#include "engine/codec/tile_decoder.hpp"
+
+#include <cmath>
+
+#include "engine/codec/patch_extractor.hpp"
+#include "engine/codec/tile_streams.hpp"
+#include "engine/geometry/local_frame.hpp"
+#include "error/error.hpp"
+
+namespace sspc::engine {
+
+double sheet_tolerance(const CodecParameters& params) {
+  return std::max(params.radius / 8, 4 * params.target_error);
+}
+
+void heights_from_code(const Eigen::MatrixXd& dictionary, const RadialGrid& grid,
+                       const QuantizedCode& code, double step, std::vector<float>& heights) {
+  Eigen::VectorXd y = Eigen::VectorXd::Zero(dictionary.rows());
+  for (std::size_t k = 0; k < code.atoms.size(); ++k)
+    y.noalias() += (code.levels[k] * step) * dictionary.col(code.atoms[k]);
+  heights.resize(static_cast<std::size_t>(grid.samples()));
+  for (int s = 0; s < grid.samples(); ++s)
+    heights[s] = static_cast<float>(y(s) / grid.weight(s));
+}
+
+TileDecoder::TileDecoder(const CodecParameters& params, const Eigen::MatrixXd& dictionary,
+                         std::span<const std::uint8_t> payload,
+                         const std::array<double, 3>& origin, std::string context)
+    : params_(params),
+      dictionary_(dictionary),
+      origin_(origin[0], origin[1], origin[2]),
+      grid_(params.bins, params.radius) {
+  if (dictionary.rows() != grid_.samples() || dictionary.cols() != params.atoms)
+    throw Error(ErrorCode::Corrupted, context + ": dictionary does not match the parameters");
+  records_ = decode_tile_streams(payload, params, context);
+  patches_.resize(records_.size());
+}
+
+void TileDecoder::rebuild_patches(std::size_t begin, std::size_t end) {
+  const FrameQuantizer quantizer(params_.normal_bits, params_.angle_bits);
+  for (std::size_t i = begin; i < end; ++i) {
+    const SeedRecord& r = records_[i];
+    DecodedPatch& p = patches_[i];
+    p.frame = quantizer.decode(r.frame);
+    p.frame.origin = seed_position(r.cell, params_.seed_step, origin_);
+    p.support = r.support;
+    heights_from_code(dictionary_, grid_, r.code, params_.coefficient_step, p.heights);
+  }
+}
+
+void TileDecoder::prepare_sampling() {
+  sampler_ = std::make_unique<SurfaceSampler>(patches_, grid_, sheet_tolerance(params_));
+}
+
+void TileDecoder::sample(std::size_t i, std::vector<double>& xyz) const {
+  const SeedRecord& r = records_[i];
+  if (r.empty) return;
+  const double spacing = params_.radius * std::exp2(static_cast<double>(r.density_level) / kDensitySteps);
+  sampler_->sample(i, spacing, xyz);
+}
+
+}  // namespace sspc::engine

@@ -1,0 +1,317 @@
+#include "engine/codec/tile_streams.hpp"
+
+#include <algorithm>
+#include <bit>
+
+#include "engine/coding/byte_stream.hpp"
+#include "engine/coding/integer_models.hpp"
+#include "engine/coding/range_coder.hpp"
+#include "error/error.hpp"
+
+namespace sspc::engine {
+
+namespace {
+
+constexpr std::int64_t kMaxLevelMagnitude = std::int64_t{1} << 24;
+
+// Strictly increasing 63-bit Morton codes, coded as gaps: bit length of the
+// gap (adaptive), its two leading mantissa bits (adaptive per length), the
+// rest raw.
+class GapModel {
+ public:
+  void encode(RangeEncoder& enc, std::uint64_t gap) {
+    const int len = std::bit_width(gap);
+    length_.encode(enc, static_cast<std::uint32_t>(len));
+    if (len <= 1) return;
+    int rest = len - 1;
+    int node = 1;
+    for (int k = 0; k < 2 && rest > 0; ++k) {
+      const bool bit = (gap >> (rest - 1)) & 1;
+      enc.encode(bit, mantissa_[len][node]);
+      node = 2 * node + bit;
+      --rest;
+    }
+    if (rest > 0) enc.encode_raw_bits(gap & ((std::uint64_t{1} << rest) - 1), rest);
+  }
+  std::uint64_t decode(RangeDecoder& dec) {
+    const int len = static_cast<int>(length_.decode(dec));
+    if (len > 63) dec.fail("seed gap longer than 63 bits");
+    if (len <= 1) return static_cast<std::uint64_t>(len);
+    std::uint64_t gap = 1;
+    int rest = len - 1;
+    int node = 1;
+    for (int k = 0; k < 2 && rest > 0; ++k) {
+      const bool bit = dec.decode(mantissa_[len][node]);
+      gap = gap << 1 | bit;
+      node = 2 * node + bit;
+      --rest;
+    }
+    if (rest > 0) gap = gap << rest | dec.decode_raw_bits(rest);
+    return gap;
+  }
+
+ private:
+  BitTreeModel length_{7};
+  std::array<std::array<BitModel, 4>, 65> mantissa_{};
+};
+
+std::uint32_t compact_bits(std::uint64_t v) {
+  v &= 0x1249249249249249ull;
+  v = (v ^ (v >> 2)) & 0x10C30C30C30C30C3ull;
+  v = (v ^ (v >> 4)) & 0x100F00F00F00F00Full;
+  v = (v ^ (v >> 8)) & 0x1F0000FF0000FFull;
+  v = (v ^ (v >> 16)) & 0x1F00000000FFFFull;
+  v = (v ^ (v >> 32)) & 0x1FFFFFull;
+  return static_cast<std::uint32_t>(v);
+}
+
+SeedCell cell_of(std::uint64_t morton) {
+  return {static_cast<std::int32_t>(compact_bits(morton)),
+          static_cast<std::int32_t>(compact_bits(morton >> 1)),
+          static_cast<std::int32_t>(compact_bits(morton >> 2))};
+}
+
+// Each stream's models live in one struct; code() runs for both directions,
+// so encoder and decoder cannot drift apart.
+struct Coder {
+  RangeEncoder* enc = nullptr;
+  RangeDecoder* dec = nullptr;
+  bool bit(bool b, BitModel& m) { return enc ? (enc->encode(b, m), b) : dec->decode(m); }
+  std::int64_t sint(std::int64_t v, SignedIntModel& m) {
+    return enc ? (m.encode(*enc, v), v) : m.decode(*dec);
+  }
+  std::uint32_t symbol(std::uint32_t v, SymbolModel& m) {
+    return enc ? (m.encode(*enc, v), v) : m.decode(*dec);
+  }
+  [[noreturn]] void fail(const std::string& what) { dec->fail(what); }
+};
+
+struct FrameModels {
+  SignedIntModel du, dv;
+  SymbolModel angle;
+  int cells;
+  explicit FrameModels(const CodecParameters& p)
+      : angle(1u << p.angle_bits), cells(1 << p.normal_bits) {}
+  FrameCode prev;
+  void code(Coder& c, FrameCode& f) {
+    const std::int64_t u = prev.normal_u + c.sint(std::int64_t{f.normal_u} - prev.normal_u, du);
+    const std::int64_t v = prev.normal_v + c.sint(std::int64_t{f.normal_v} - prev.normal_v, dv);
+    if (u < 0 || u >= cells || v < 0 || v >= cells) c.fail("normal code out of range");
+    f.normal_u = static_cast<std::uint16_t>(u);
+    f.normal_v = static_cast<std::uint16_t>(v);
+    f.angle = static_cast<std::uint16_t>(c.symbol(f.angle, angle));
+    prev = f;
+  }
+};
+
+struct SupportModels {
+  std::array<BitModel, 2> full;
+  std::vector<SymbolModel> extent;
+  bool prev_full = true;
+  SupportModels() : extent(PatchSupport::kLevels + 1, SymbolModel(PatchSupport::kLevels + 1)) {}
+  void code(Coder& c, PatchSupport& s) {
+    const bool is_full = c.bit(s.full(), full[prev_full]);
+    prev_full = is_full;
+    if (is_full) {
+      s.extent.fill(PatchSupport::kLevels);
+      return;
+    }
+    int prev = PatchSupport::kLevels;
+    for (auto& e : s.extent) {
+      e = static_cast<std::uint8_t>(c.symbol(e, extent[prev]));
+      prev = e;
+    }
+  }
+};
+
+struct CoefficientModels {
+  std::vector<std::array<BitModel, 2>> used;
+  std::vector<SignedIntModel> level;
+  std::vector<std::uint8_t> prev_used;
+  explicit CoefficientModels(int atoms) : used(atoms), level(atoms), prev_used(atoms, 0) {}
+  void code(Coder& c, QuantizedCode& q) {
+    const int atoms = static_cast<int>(used.size());
+    std::size_t next = 0;
+    QuantizedCode out;
+    for (int a = 0; a < atoms; ++a) {
+      const bool is_used = next < q.atoms.size() && q.atoms[next] == a;
+      if (!c.bit(is_used, used[a][prev_used[a]])) {
+        prev_used[a] = 0;
+        continue;
+      }
+      prev_used[a] = 1;
+      const std::int64_t v = c.sint(is_used ? q.levels[next] : 0, level[a]);
+      if (v == 0 || v > kMaxLevelMagnitude || v < -kMaxLevelMagnitude)
+        c.fail("coefficient level out of range");
+      out.atoms.push_back(static_cast<std::uint16_t>(a));
+      out.levels.push_back(static_cast<std::int32_t>(v));
+      if (is_used) ++next;
+    }
+    q = std::move(out);
+  }
+};
+
+struct DensityModels {
+  std::array<BitModel, 2> empty;
+  SignedIntModel delta;
+  std::int32_t prev = -3 * kDensitySteps;
+  bool prev_empty = false;
+  void code(Coder& c, SeedRecord& r) {
+    r.empty = c.bit(r.empty, empty[prev_empty]);
+    prev_empty = r.empty;
+    if (r.empty) return;
+    const std::int64_t level = prev + c.sint(std::int64_t{r.density_level} - prev, delta);
+    if (level < -kMaxDensityLevel || level > kMaxDensityLevel) c.fail("density level out of range");
+    r.density_level = static_cast<std::int32_t>(level);
+    prev = r.density_level;
+  }
+};
+
+// Runs one stream over all records in either direction.
+template <class Step>
+void run_stream(Coder& c, std::span<SeedRecord> records, Step&& step) {
+  for (std::size_t i = 0; i < records.size(); ++i) {
+    step(c, records[i]);
+    if (c.dec && (i & 1023) == 0 && c.dec->overrun()) c.fail("stream ends early");
+  }
+  if (c.dec && c.dec->overrun()) c.fail("stream ends early");
+}
+
+template <class Step>
+void code_stream(std::span<SeedRecord> records, Step&& step, RangeEncoder* enc,
+                 RangeDecoder* dec) {
+  Coder c{enc, dec};
+  run_stream(c, records, step);
+}
+
+void code_all(std::span<SeedRecord> records, const CodecParameters& params,
+              std::array<RangeEncoder*, kTileStreamCount> enc,
+              std::array<RangeDecoder*, kTileStreamCount> dec) {
+  auto e = [&](TileStream s) { return enc[static_cast<int>(s)]; };
+  auto d = [&](TileStream s) { return dec[static_cast<int>(s)]; };
+  {
+    GapModel gaps;
+    std::uint64_t prev = 0;
+    bool first = true;
+    code_stream(records, [&](Coder& c, SeedRecord& r) {
+      if (c.enc) {
+        const std::uint64_t m = morton_code(r.cell);
+        gaps.encode(*c.enc, first ? m : m - prev - 1);
+        prev = m;
+      } else {
+        const std::uint64_t gap = gaps.decode(*c.dec);
+        const std::uint64_t m = first ? gap : prev + 1 + gap;
+        if (!first && m <= prev) c.fail("seed order overflows");
+        r.cell = cell_of(m);
+        prev = m;
+      }
+      first = false;
+    }, e(TileStream::Seeds), d(TileStream::Seeds));
+  }
+  {
+    FrameModels frames(params);
+    code_stream(records,
+                [&](Coder& c, SeedRecord& r) { frames.code(c, r.frame); },
+                e(TileStream::Frames), d(TileStream::Frames));
+  }
+  {
+    SupportModels supports;
+    code_stream(records,
+                [&](Coder& c, SeedRecord& r) { supports.code(c, r.support); },
+                e(TileStream::Supports), d(TileStream::Supports));
+  }
+  {
+    CoefficientModels coefficients(params.atoms);
+    code_stream(records,
+                [&](Coder& c, SeedRecord& r) { coefficients.code(c, r.code); },
+                e(TileStream::Coefficients), d(TileStream::Coefficients));
+  }
+  {
+    DensityModels densities;
+    code_stream(records,
+                [&](Coder& c, SeedRecord& r) { densities.code(c, r); },
+                e(TileStream::Densities), d(TileStream::Densities));
+  }
+}
+
+}  // namespace
+
+const char* tile_stream_name(TileStream s) {
+  switch (s) {
+    case TileStream::Seeds: return "seeds";
+    case TileStream::Frames: return "frames";
+    case TileStream::Supports: return "supports";
+    case TileStream::Coefficients: return "coefficients";
+    case TileStream::Densities: return "densities";
+  }
+  return "unknown";
+}
+
+EncodedTile encode_tile_streams(std::span<const SeedRecord> records,
+                                const CodecParameters& params) {
+  std::array<RangeEncoder, kTileStreamCount> encoders;
+  std::array<RangeEncoder*, kTileStreamCount> enc{};
+  for (int s = 0; s < kTileStreamCount; ++s) enc[s] = &encoders[s];
+  // The coders take mutable records (decoding fills them); encoding only
+  // reads, so a private copy keeps the caller's span const.
+  std::vector<SeedRecord> copy(records.begin(), records.end());
+  code_all(copy, params, enc, {});
+  ByteWriter w;
+  w.write_varint(records.size());
+  EncodedTile tile;
+  std::array<std::vector<std::uint8_t>, kTileStreamCount> bytes;
+  for (int s = 0; s < kTileStreamCount; ++s) {
+    bytes[s] = encoders[s].finish();
+    w.write_varint(bytes[s].size());
+    tile.stream_bytes[s] = bytes[s].size();
+  }
+  for (const auto& b : bytes) w.write_bytes(b);
+  tile.payload = w.take();
+  return tile;
+}
+
+namespace {
+
+struct PayloadLayout {
+  std::uint64_t seed_count = 0;
+  std::array<std::span<const std::uint8_t>, kTileStreamCount> streams;
+};
+
+PayloadLayout parse_layout(std::span<const std::uint8_t> payload, const std::string& context) {
+  ByteReader r(payload, context);
+  PayloadLayout layout;
+  layout.seed_count = r.read_count(kMaxSeedsPerTile, "seed count");
+  std::array<std::uint64_t, kTileStreamCount> sizes{};
+  for (auto& s : sizes) s = r.read_count(payload.size(), "stream size");
+  for (int s = 0; s < kTileStreamCount; ++s) layout.streams[s] = r.read_bytes(sizes[s]);
+  r.expect_end();
+  return layout;
+}
+
+}  // namespace
+
+std::array<std::size_t, kTileStreamCount> tile_stream_sizes(
+    std::span<const std::uint8_t> payload, const std::string& context) {
+  const PayloadLayout layout = parse_layout(payload, context);
+  std::array<std::size_t, kTileStreamCount> sizes{};
+  for (int s = 0; s < kTileStreamCount; ++s) sizes[s] = layout.streams[s].size();
+  return sizes;
+}
+
+std::vector<SeedRecord> decode_tile_streams(std::span<const std::uint8_t> payload,
+                                            const CodecParameters& params,
+                                            const std::string& context) {
+  const PayloadLayout layout = parse_layout(payload, context);
+  std::vector<RangeDecoder> decoders;
+  decoders.reserve(kTileStreamCount);
+  for (int s = 0; s < kTileStreamCount; ++s)
+    decoders.emplace_back(layout.streams[s],
+                          context + ": " + tile_stream_name(static_cast<TileStream>(s)) + " stream");
+  std::array<RangeDecoder*, kTileStreamCount> dec{};
+  for (int s = 0; s < kTileStreamCount; ++s) dec[s] = &decoders[s];
+  std::vector<SeedRecord> records(layout.seed_count);
+  code_all(records, params, {}, dec);
+  return records;
+}
+
+}  // namespace sspc::engine

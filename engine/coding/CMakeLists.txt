@@ -1,0 +1,13 @@
+# sspc_engine_coding: byte streams, the adaptive binary range coder, integer
+# and symbol models on it, and zstd frames.
+add_library(sspc_engine_coding STATIC
+  byte_stream.cpp
+  range_coder.cpp
+  integer_models.cpp
+  zstd_stream.cpp
+)
+add_library(sspc::engine_coding ALIAS sspc_engine_coding)
+target_include_directories(sspc_engine_coding PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(sspc_engine_coding
+  PUBLIC sspc::error
+  PRIVATE zstd::libzstd_shared sspc_warnings)

@@ -1,0 +1,125 @@
+#include "engine/geometry/height_map_builder.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include <Eigen/Cholesky>
+
+namespace sspc::engine {
+
+namespace {
+
+using Quadric = Eigen::Matrix<double, 6, 1>;
+
+Quadric monomials(double u, double v) {
+  Quadric m;
+  m << 1, u, v, u * u, u * v, v * v;
+  return m;
+}
+
+// Weighted least squares h ~ quadric(u/R, v/R) over the points with keep[i].
+Quadric fit_quadric(std::span<const Eigen::Vector3d> local,
+                    const std::vector<double>& weight,
+                    const std::vector<char>& keep, double inv_r) {
+  Eigen::Matrix<double, 6, 6> a = Eigen::Matrix<double, 6, 6>::Zero();
+  Quadric b = Quadric::Zero();
+  int count = 0;
+  for (std::size_t i = 0; i < local.size(); ++i) {
+    if (!keep[i]) continue;
+    const Quadric m = monomials(local[i].x() * inv_r, local[i].y() * inv_r);
+    a.noalias() += weight[i] * m * m.transpose();
+    b.noalias() += weight[i] * local[i].z() * m;
+    ++count;
+  }
+  Quadric c = Quadric::Zero();
+  if (count == 0) return c;
+  // Too few points for curvature: fit a plane, or a constant.
+  const int terms = count >= 12 ? 6 : (count >= 4 ? 3 : 1);
+  a.diagonal().array() += 1e-9 * (a.trace() + 1e-30);
+  c.head(terms) = a.topLeftCorner(terms, terms).ldlt().solve(b.head(terms));
+  return c;
+}
+
+double evaluate(const Quadric& c, double u, double v) {
+  return c.dot(monomials(u, v));
+}
+
+}  // namespace
+
+void HeightMapBuilder::build(std::span<const Eigen::Vector3d> local,
+                             PatchSamples& out) const {
+  const int b = grid_.bins();
+  const double r = grid_.radius();
+  const double inv_r = 1.0 / r;
+  const std::size_t n = local.size();
+  std::vector<double> weight(n);
+  std::vector<char> keep(n, 1);
+  for (std::size_t i = 0; i < n; ++i) {
+    const double rho2 = (local[i].x() * local[i].x() + local[i].y() * local[i].y()) * inv_r * inv_r;
+    weight[i] = std::max(0.05, 1 - rho2);  // the seed's own sheet dominates
+  }
+  Quadric quad = fit_quadric(local, weight, keep, inv_r);
+  std::vector<double> residual(n);
+  for (int pass = 0; pass < 2 && n >= 8; ++pass) {
+    for (std::size_t i = 0; i < n; ++i)
+      residual[i] = std::abs(local[i].z() - evaluate(quad, local[i].x() * inv_r, local[i].y() * inv_r));
+    std::vector<double> sorted(residual);
+    auto mid = sorted.begin() + sorted.size() / 2;
+    std::nth_element(sorted.begin(), mid, sorted.end());
+    const double limit = std::max(4.5 * *mid, 1e-3 * r);
+    for (std::size_t i = 0; i < n; ++i) keep[i] = residual[i] <= limit;
+    quad = fit_quadric(local, weight, keep, inv_r);
+  }
+
+  // Residual detail on a (b+1) x (b+1) lattice over [-R, R]^2, tent splat.
+  const int g = b + 1;
+  const double step = 2 * r / b;
+  std::vector<double> sum(static_cast<std::size_t>(g) * g, 0.0);
+  std::vector<double> mass(sum.size(), 0.0);
+  int inliers = 0;
+  std::array<double, PatchSupport::kSectors> reach{};
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!keep[i]) continue;
+    ++inliers;
+    const double u = local[i].x(), v = local[i].y();
+    const int sector = PatchSupport::sector_of(u, v);
+    reach[sector] = std::max(reach[sector], std::sqrt(u * u + v * v));
+    const double res = local[i].z() - evaluate(quad, u * inv_r, v * inv_r);
+    const double x = (u + r) / step, y = (v + r) / step;
+    const int x0 = std::clamp(static_cast<int>(x), 0, g - 2);
+    const int y0 = std::clamp(static_cast<int>(y), 0, g - 2);
+    const double fx = std::clamp(x - x0, 0.0, 1.0), fy = std::clamp(y - y0, 0.0, 1.0);
+    const double w[4] = {(1 - fx) * (1 - fy), fx * (1 - fy), (1 - fx) * fy, fx * fy};
+    const int idx[4] = {y0 * g + x0, y0 * g + x0 + 1, (y0 + 1) * g + x0, (y0 + 1) * g + x0 + 1};
+    for (int k = 0; k < 4; ++k) {
+      sum[idx[k]] += w[k] * res;
+      mass[idx[k]] += w[k];
+    }
+  }
+  // Shrink sparse nodes toward the quadric instead of trusting one point.
+  constexpr double kPrior = 0.5;
+  for (std::size_t k = 0; k < sum.size(); ++k) sum[k] /= (mass[k] + kPrior);
+
+  out.heights.resize(static_cast<std::size_t>(b) * b);
+  for (int i = 0; i < b; ++i) {
+    const double rho = grid_.ring_radius(i);
+    for (int j = 0; j < b; ++j) {
+      const double th = grid_.angle(j);
+      const double u = rho * std::cos(th), v = rho * std::sin(th);
+      const double x = (u + r) / step, y = (v + r) / step;
+      const int x0 = std::clamp(static_cast<int>(x), 0, g - 2);
+      const int y0 = std::clamp(static_cast<int>(y), 0, g - 2);
+      const double fx = x - x0, fy = y - y0;
+      const double detail = (1 - fx) * (1 - fy) * sum[y0 * g + x0] + fx * (1 - fy) * sum[y0 * g + x0 + 1] +
+                            (1 - fx) * fy * sum[(y0 + 1) * g + x0] + fx * fy * sum[(y0 + 1) * g + x0 + 1];
+      out.heights[i * b + j] = static_cast<float>(evaluate(quad, u * inv_r, v * inv_r) + detail);
+    }
+  }
+  for (int s = 0; s < PatchSupport::kSectors; ++s) {
+    const int level = static_cast<int>(std::ceil(reach[s] / r * PatchSupport::kLevels));
+    out.support.extent[s] = static_cast<std::uint8_t>(std::clamp(level, 0, PatchSupport::kLevels));
+  }
+  out.inliers = inliers;
+}
+
+}  // namespace sspc::engine

@@ -1,0 +1,34 @@
+#pragma once
+// Resamples a neighbourhood, given in the patch's local frame, as heights on
+// the radial grid (paper §4.2). A weighted quadratic fit carries the bulk of
+// the shape and fills empty bins; the residual detail is averaged on a
+// Cartesian lattice of step 2R/B, which also takes out much of the scanner
+// noise. Points far off the fitted sheet (another layer of a thin part, an
+// outlier) are rejected before the final fit.
+#include <span>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "engine/geometry/patch_support.hpp"
+#include "engine/geometry/radial_grid.hpp"
+
+namespace sspc::engine {
+
+struct PatchSamples {
+  std::vector<float> heights;  // grid.samples(), sample s = ring * B + angle
+  PatchSupport support;
+  int inliers = 0;
+};
+
+class HeightMapBuilder {
+ public:
+  explicit HeightMapBuilder(const RadialGrid& grid) : grid_(grid) {}
+  // local: (u, v, h) of every neighbour within the patch radius.
+  void build(std::span<const Eigen::Vector3d> local, PatchSamples& out) const;
+
+ private:
+  const RadialGrid& grid_;
+};
+
+}  // namespace sspc::engine

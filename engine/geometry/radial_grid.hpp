@@ -1,0 +1,36 @@
+#pragma once
+// The radial sampling pattern of a patch (paper §4.2):
+//   r_i = (1/2 + i) R / B,  theta_j = j 2 pi / B,  i, j = 0 .. B-1,
+// sample s = i * B + j. The grid samples the disc unevenly (dense centre), so
+// each sample carries a weight sqrt(area share): sparse coding in the weighted
+// domain then minimises area-integrated squared height error.
+#include <span>
+#include <vector>
+
+namespace sspc::engine {
+
+class RadialGrid {
+ public:
+  RadialGrid(int bins, double radius);
+
+  int bins() const { return bins_; }
+  int samples() const { return bins_ * bins_; }
+  double radius() const { return radius_; }
+  double ring_radius(int i) const { return (0.5 + i) * radius_ / bins_; }
+  double angle(int j) const;
+  // sqrt of the sample's share of the disc area, normalised to mean square 1.
+  double weight(int sample) const { return weights_[sample]; }
+  std::span<const double> weights() const { return weights_; }
+
+  // Height at tangent coordinates (u, v) from the B*B samples: bilinear in
+  // (ring, angle), periodic in angle, blended to the mean of ring 0 at the
+  // centre, constant beyond the outer ring.
+  double interpolate(std::span<const float> heights, double u, double v) const;
+
+ private:
+  int bins_;
+  double radius_;
+  std::vector<double> weights_;
+};
+
+}  // namespace sspc::engine

@@ -1,0 +1,30 @@
+#pragma once
+// Seed selection (paper §4.1): a dart-throwing cover of the cloud by R-balls.
+// A point whose R-ball holds fewer than `min_neighbors` points never becomes
+// a seed, so isolated outliers create no patch; they stay uncovered unless a
+// real seed lies within R.
+#include <cstdint>
+#include <vector>
+
+#include "engine/geometry/kd_tree.hpp"
+
+namespace sspc::engine {
+
+struct SeedSelection {
+  std::vector<std::uint32_t> seeds;   // point indices, in selection order
+  std::vector<std::uint8_t> covered;  // per point: within R of some seed
+  std::size_t uncovered = 0;          // points left out (outliers)
+};
+
+class SeedSelector {
+ public:
+  SeedSelector(double radius, int min_neighbors)
+      : radius_(radius), min_neighbors_(min_neighbors) {}
+  SeedSelection select(const PointKdTree& tree) const;
+
+ private:
+  double radius_;
+  int min_neighbors_;
+};
+
+}  // namespace sspc::engine

@@ -1,0 +1,79 @@
+#include "engine/geometry/spacing_estimator.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <vector>
+
+#include <Eigen/Eigenvalues>
+
+namespace sspc::engine {
+
+namespace {
+constexpr std::size_t kDensityNeighbors = 16;
+
+double median_of(std::vector<double>& values) {
+  if (values.empty()) return 0;
+  auto mid = values.begin() + values.size() / 2;
+  std::nth_element(values.begin(), mid, values.end());
+  return *mid;
+}
+double plane_residual(std::span<const double> xyz, const std::uint32_t* idx,
+                      std::size_t count) {
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (std::size_t j = 0; j < count; ++j) mean += Eigen::Vector3d(&xyz[3 * std::size_t{idx[j]}]);
+  mean /= static_cast<double>(count);
+  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+  for (std::size_t j = 0; j < count; ++j) {
+    const Eigen::Vector3d d = Eigen::Vector3d(&xyz[3 * std::size_t{idx[j]}]) - mean;
+    cov.noalias() += d * d.transpose();
+  }
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver(cov, Eigen::EigenvaluesOnly);
+  return std::sqrt(std::max(0.0, solver.eigenvalues()(0)) / static_cast<double>(count));
+}
+
+}  // namespace
+
+double SpacingEstimate::radius_holding(double points) const {
+  if (surface_density <= 0) return 0;
+  return std::sqrt(points / (std::numbers::pi * surface_density));
+}
+
+SpacingEstimate estimate_spacing(const PointKdTree& tree,
+                                 std::size_t sample_count) {
+  SpacingEstimate estimate;
+  const std::size_t n = tree.size();
+  if (n < 2) return estimate;
+  const std::size_t k = std::min(kDensityNeighbors + 1, n);
+  const std::size_t samples = std::min(sample_count, n);
+  // A fixed stride keeps the estimate deterministic and spread over the
+  // whole file order (scan lines, scans of a merged set).
+  const double stride = static_cast<double>(n) / static_cast<double>(samples);
+  std::vector<std::uint32_t> indices(k);
+  std::vector<double> dist_sq(k);
+  std::vector<double> nn, kth, residual;
+  nn.reserve(samples);
+  kth.reserve(samples);
+  for (std::size_t s = 0; s < samples; ++s) {
+    const std::size_t i = static_cast<std::size_t>(s * stride);
+    const double* p = tree.points().data() + 3 * i;
+    const std::size_t found = tree.knn_search(p, k, indices.data(), dist_sq.data());
+    // Exact duplicates would give zero spacing: take the first distinct one.
+    for (std::size_t j = 1; j < found; ++j)
+      if (dist_sq[j] > 0) {
+        nn.push_back(std::sqrt(dist_sq[j]));
+        break;
+      }
+    if (found == k && dist_sq[k - 1] > 0) kth.push_back(std::sqrt(dist_sq[k - 1]));
+    if (found >= 4) residual.push_back(plane_residual(tree.points(), indices.data(), found));
+  }
+  estimate.median_nn_distance = median_of(nn);
+  estimate.plane_fit_residual = median_of(residual);
+  const double dk = median_of(kth);
+  if (dk > 0)
+    estimate.surface_density =
+        static_cast<double>(k) / (std::numbers::pi * dk * dk);
+  return estimate;
+}
+
+}  // namespace sspc::engine

@@ -1,0 +1,11 @@
+# sspc_streaming: composes io/ and engine/ into file-level jobs, with TBB.
+add_library(sspc_streaming STATIC
+  cloud_loader.cpp
+  compressor.cpp
+  decompressor.cpp
+)
+add_library(sspc::streaming ALIAS sspc_streaming)
+target_include_directories(sspc_streaming PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(sspc_streaming
+  PUBLIC sspc::io sspc::engine TBB::tbb
+  PRIVATE sspc_warnings)

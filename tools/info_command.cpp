@@ -1,0 +1,113 @@
+// sspc info FILE [--json]: what an .sspc file holds and where its bytes go.
+#include <cstdio>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "engine/codec/codec_parameters.hpp"
+#include "engine/codec/tile_streams.hpp"
+#include "io/container_format.hpp"
+#include "io/container_reader.hpp"
+#include "tools/command.hpp"
+#include "tools/json_writer.hpp"
+
+namespace sspc::tools {
+
+namespace {
+
+struct InfoArgs {
+  std::string path;
+  bool json = false;
+};
+
+struct ByteBudget {
+  std::uint64_t container = 0;  // header, frame headers, payload heads, index, footer
+  std::uint64_t parameters = 0;
+  std::uint64_t dictionary = 0;
+  std::array<std::uint64_t, engine::kTileStreamCount> streams{};
+  std::uint64_t seeds = 0;
+};
+
+ByteBudget measure(const io::ContainerReader& reader) {
+  ByteBudget b;
+  b.parameters = reader.parameters().size();
+  b.dictionary = reader.dictionary().size();
+  std::uint64_t in_streams = 0;
+  for (std::size_t t = 0; t < reader.tile_count(); ++t) {
+    const std::vector<std::uint8_t> payload = reader.read_tile_payload(t);
+    const auto sizes = engine::tile_stream_sizes(payload, reader.name() + ": tile " + std::to_string(t));
+    for (int s = 0; s < engine::kTileStreamCount; ++s) {
+      b.streams[s] += sizes[s];
+      in_streams += sizes[s];
+    }
+    b.seeds += reader.tile(t).seed_count;
+  }
+  b.container = reader.file_size() - b.parameters - b.dictionary - in_streams;
+  return b;
+}
+
+int run_info(const InfoArgs& a) {
+  const io::ContainerReader reader = io::ContainerReader::open_file(a.path);
+  const std::vector<std::uint8_t> pbytes(reader.parameters().begin(), reader.parameters().end());
+  const engine::CodecParameters p = engine::parse_parameters(pbytes);
+  const ByteBudget b = measure(reader);
+  const auto& h = reader.header();
+  const double bpp = h.input_point_count ? 8.0 * static_cast<double>(reader.file_size()) /
+                                               static_cast<double>(h.input_point_count) : 0;
+  if (a.json) {
+    JsonObjectWriter streams;
+    streams.add_unsigned("container", b.container)
+        .add_unsigned("parameters", b.parameters)
+        .add_unsigned("dictionary", b.dictionary);
+    for (int s = 0; s < engine::kTileStreamCount; ++s)
+      streams.add_unsigned(engine::tile_stream_name(static_cast<engine::TileStream>(s)), b.streams[s]);
+    JsonObjectWriter out;
+    out.add_string("file", a.path)
+        .add_unsigned("file_bytes", reader.file_size())
+        .add_unsigned("format_version", io::kContainerVersion)
+        .add_unsigned("points_in", h.input_point_count)
+        .add_number("bpp", bpp)
+        .add_unsigned("tiles", reader.tile_count())
+        .add_unsigned("seeds", b.seeds)
+        .add_number("radius", p.radius)
+        .add_integer("bins", p.bins)
+        .add_integer("atoms", p.atoms)
+        .add_integer("sparsity", p.sparsity)
+        .add_number("error", p.target_error)
+        .add_number("seed_step", p.seed_step)
+        .add_number("coefficient_step", p.coefficient_step)
+        .add_object("stream_bytes", streams);
+    std::printf("%s\n", out.str().c_str());
+    return 0;
+  }
+  std::printf("%s: sspc format %u, %llu bytes, %llu input points, %.4f bpp\n", a.path.c_str(),
+              io::kContainerVersion, static_cast<unsigned long long>(reader.file_size()),
+              static_cast<unsigned long long>(h.input_point_count), bpp);
+  std::printf("  bounds      (%.6g, %.6g, %.6g) .. (%.6g, %.6g, %.6g)\n", h.bbox_min[0], h.bbox_min[1],
+              h.bbox_min[2], h.bbox_max[0], h.bbox_max[1], h.bbox_max[2]);
+  std::printf("  tiles %zu, seeds %llu, R %.6g, bins %d, atoms %d, sparsity %d, error %.6g\n",
+              reader.tile_count(), static_cast<unsigned long long>(b.seeds), p.radius, p.bins, p.atoms,
+              p.sparsity, p.target_error);
+  auto line = [&](const char* name, std::uint64_t bytes) {
+    std::printf("  %-13s %10llu bytes  %6.2f %%\n", name, static_cast<unsigned long long>(bytes),
+                100.0 * static_cast<double>(bytes) / static_cast<double>(reader.file_size()));
+  };
+  line("container", b.container);
+  line("parameters", b.parameters);
+  line("dictionary", b.dictionary);
+  for (int s = 0; s < engine::kTileStreamCount; ++s)
+    line(engine::tile_stream_name(static_cast<engine::TileStream>(s)), b.streams[s]);
+  return 0;
+}
+
+}  // namespace
+
+CommandRunner add_info_command(CLI::App& app) {
+  CLI::App* sub = app.add_subcommand("info", "Show what an .sspc file holds and the bytes of each stream");
+  auto a = std::make_shared<InfoArgs>();
+  sub->add_option("FILE", a->path, "An .sspc file")->required();
+  sub->add_flag("--json", a->json, "Print one JSON object");
+  return [a] { return run_info(*a); };
+}
+
+}  // namespace sspc::tools
