@@ -33,13 +33,8 @@ class BitModel {
     const int warm_up = std::bit_width(std::uint32_t{seen_} + 1u);
     const int fast_shift = std::min(warm_up, kFastShift);
     const int slow_shift = std::min(warm_up, kSlowShift);
-    if (bit) {
-      fast_ = static_cast<std::uint16_t>(fast_ - (fast_ >> fast_shift));
-      slow_ = static_cast<std::uint16_t>(slow_ - (slow_ >> slow_shift));
-    } else {
-      fast_ = static_cast<std::uint16_t>(fast_ + ((kOne - fast_) >> fast_shift));
-      slow_ = static_cast<std::uint16_t>(slow_ + ((kOne - slow_) >> slow_shift));
-    }
+    fast_ = adapted(fast_, bit, fast_shift);
+    slow_ = adapted(slow_, bit, slow_shift);
     if (seen_ < kWarmUpEnd) ++seen_;
   }
 
@@ -47,6 +42,12 @@ class BitModel {
   static constexpr std::uint32_t kOne = 1u << kProbabilityBits;
   // bit_width(kWarmUpEnd + 1) == kSlowShift: past it the shifts are fixed.
   static constexpr std::uint8_t kWarmUpEnd = (1u << (kSlowShift - 1)) - 1;
+
+  static std::uint16_t adapted(std::uint32_t p, bool bit, int shift) {
+    const std::uint32_t after_one = p - (p >> shift);
+    const std::uint32_t after_zero = p + ((kOne - p) >> shift);
+    return static_cast<std::uint16_t>(bit ? after_one : after_zero);
+  }
 
   // Both stay within [1, 65535]: a shift of at least 1 never reaches 0 or 2^16.
   std::uint16_t fast_ = kOne / 2;

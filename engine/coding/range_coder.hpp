@@ -2,9 +2,10 @@
 // Adaptive binary range coder: 32-bit range, 64-bit low with carry
 // propagation (a pending 0xFF run absorbs a late carry), 16-bit probabilities.
 //
-// Stream layout: the big-endian digits of one number V inside the final
-// interval, without the always-zero leading byte, and without the trailing
-// zero bytes that the chosen V makes implicit (0 to 4). The decoder reads
+// Stream layout: the big-endian digits of the number V with the fewest
+// digits inside the final interval, without the always-zero leading byte
+// and without the trailing zero bytes that this choice of V makes implicit
+// (0 to 4). The decoder reads
 // zeros past the end, so an empty sequence codes to zero bytes. Because the
 // decoder can recompute how many zeros the encoder left implicit, it can tell
 // exactly whether it consumed the stream, no more and no less.
@@ -42,8 +43,8 @@ class RangeEncoder {
   // Ends the stream and returns it; the encoder is then ready for a new one.
   std::vector<std::uint8_t> finish();
 
-  // Bytes emitted so far (the finished stream adds at most 4 plus the
-  // pending carry run).
+  // Bytes settled so far; finish() adds the cached byte, any pending 0xFF
+  // run and at most 4 bytes of V. Enough to watch a stream's growth.
   std::size_t emitted_bytes() const { return out_.size(); }
 
  private:
@@ -79,15 +80,10 @@ class RangeDecoder {
 
   bool decode(BitModel& model) {
     const std::uint32_t bound = (range_ >> BitModel::kProbabilityBits) * model.p_zero();
-    bool bit;
-    if (code_ < bound) {
-      range_ = bound;
-      bit = false;
-    } else {
-      code_ -= bound;
-      range_ -= bound;
-      bit = true;
-    }
+    // Selects rather than branches: the decoded bit is unpredictable.
+    const bool bit = code_ >= bound;
+    code_ -= bound & (0u - static_cast<std::uint32_t>(bit));
+    range_ = bit ? range_ - bound : bound;
     model.update(bit);
     while (range_ < kTop) {
       range_ <<= 8;
@@ -100,8 +96,10 @@ class RangeDecoder {
 
   // True when decoding needed bytes beyond the end of the stream (past the
   // zeros the encoder left implicit): the stream is truncated or corrupted.
-  // Meaningful after the last symbol; a truncated stream may also decode
-  // to other symbols without overrunning, which only the caller can notice.
+  // It may be asked at any point, e.g. to stop a long loop early: on a
+  // stream the encoder produced it is false before the last symbol too. A
+  // truncated stream may instead decode to other symbols without
+  // overrunning, which at_exact_end() or the caller's own checks must catch.
   bool overrun() const;
   // True when the decoded symbols consumed exactly the stream's bytes and
   // the decoder state is one the encoder can produce: what a caller checks

@@ -11,6 +11,9 @@ namespace {
 
 using Quadric = Eigen::Matrix<double, 6, 1>;
 
+// Resolution of the residual detail, in cells per radius.
+constexpr int kLatticeCellsPerRadius = 8;
+
 Quadric monomials(double u, double v) {
   Quadric m;
   m << 1, u, v, u * u, u * v, v * v;
@@ -66,14 +69,14 @@ void HeightMapBuilder::build(std::span<const Eigen::Vector3d> local,
     std::vector<double> sorted(residual);
     auto mid = sorted.begin() + sorted.size() / 2;
     std::nth_element(sorted.begin(), mid, sorted.end());
-    const double limit = std::max(4.5 * *mid, 1e-3 * r);
+    const double limit = std::max(8.0 * *mid, 1e-3 * r);
     for (std::size_t i = 0; i < n; ++i) keep[i] = residual[i] <= limit;
     quad = fit_quadric(local, weight, keep, inv_r);
   }
 
   // Residual detail on a (b+1) x (b+1) lattice over [-R, R]^2, tent splat.
-  const int g = b + 1;
-  const double step = 2 * r / b;
+  const int g = kLatticeCellsPerRadius * 2 + 1;
+  const double step = r / kLatticeCellsPerRadius;
   std::vector<double> sum(static_cast<std::size_t>(g) * g, 0.0);
   std::vector<double> mass(sum.size(), 0.0);
   int inliers = 0;
@@ -97,7 +100,7 @@ void HeightMapBuilder::build(std::span<const Eigen::Vector3d> local,
     }
   }
   // Shrink sparse nodes toward the quadric instead of trusting one point.
-  constexpr double kPrior = 0.5;
+  constexpr double kPrior = 0.05;
   for (std::size_t k = 0; k < sum.size(); ++k) sum[k] /= (mass[k] + kPrior);
 
   out.heights.resize(static_cast<std::size_t>(b) * b);

@@ -1,5 +1,6 @@
 #include "engine/geometry/radial_grid.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -18,20 +19,37 @@ double RadialGrid::angle(int j) const {
   return j * 2 * std::numbers::pi / bins_;
 }
 
+namespace {
+
+// Catmull-Rom weights for the four samples around fraction t of the middle
+// interval: the outer rings' arcs are long (0.4 R), and linear interpolation
+// along them would cut through curved patches.
+void cubic_weights(double t, double w[4]) {
+  const double t2 = t * t, t3 = t2 * t;
+  w[0] = 0.5 * (-t3 + 2 * t2 - t);
+  w[1] = 0.5 * (3 * t3 - 5 * t2 + 2);
+  w[2] = 0.5 * (-3 * t3 + 4 * t2 + t);
+  w[3] = 0.5 * (t3 - t2);
+}
+
+}  // namespace
+
 double RadialGrid::interpolate(std::span<const float> heights, double u,
                                double v) const {
   const int b = bins_;
   const double rho = std::sqrt(u * u + v * v);
   double phi = std::atan2(v, u);
   if (phi < 0) phi += 2 * std::numbers::pi;
-  double y = phi * b / (2 * std::numbers::pi);
+  const double y = phi * b / (2 * std::numbers::pi);
   int j0 = static_cast<int>(y);
   if (j0 >= b) j0 = b - 1;
-  const double fy = y - j0;
-  const int j1 = (j0 + 1) % b;
+  double wa[4];
+  cubic_weights(y - j0, wa);
+  int cols[4];
+  for (int k = 0; k < 4; ++k) cols[k] = (j0 - 1 + k + b) % b;
   auto ring_value = [&](int i) {
     const float* ring = heights.data() + static_cast<std::size_t>(i) * b;
-    return (1 - fy) * ring[j0] + fy * ring[j1];
+    return wa[0] * ring[cols[0]] + wa[1] * ring[cols[1]] + wa[2] * ring[cols[2]] + wa[3] * ring[cols[3]];
   };
   const double x = rho * b / radius_ - 0.5;
   if (x <= 0) {
@@ -43,8 +61,15 @@ double RadialGrid::interpolate(std::span<const float> heights, double u,
   }
   if (x >= b - 1) return ring_value(b - 1);
   const int i0 = static_cast<int>(x);
-  const double fx = x - i0;
-  return (1 - fx) * ring_value(i0) + fx * ring_value(i0 + 1);
+  double wr[4];
+  cubic_weights(x - i0, wr);
+  double sum = 0;
+  for (int k = 0; k < 4; ++k) {
+    // Beyond the first and last rings the end rings repeat.
+    const int i = std::clamp(i0 - 1 + k, 0, b - 1);
+    sum += wr[k] * ring_value(i);
+  }
+  return sum;
 }
 
 }  // namespace sspc::engine
