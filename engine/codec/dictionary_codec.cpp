@@ -88,6 +88,7 @@ Eigen::MatrixXd decode_dictionary(std::span<const std::uint8_t> bytes, int bins,
       }
     if (dec.overrun()) dec.fail("dictionary ends early");
   }
+  if (!dec.at_exact_end()) dec.fail("dictionary length does not match its content");
   normalise_columns(atoms);
   return atoms;
 }

@@ -311,6 +311,10 @@ std::vector<SeedRecord> decode_tile_streams(std::span<const std::uint8_t> payloa
   for (int s = 0; s < kTileStreamCount; ++s) dec[s] = &decoders[s];
   std::vector<SeedRecord> records(layout.seed_count);
   code_all(records, params, {}, dec);
+  // A cut stream can still decode to plausible symbols from the zeros fed
+  // past its end; consuming it exactly is what proves it whole.
+  for (const RangeDecoder& d : decoders)
+    if (!d.at_exact_end()) d.fail("stream length does not match its content");
   return records;
 }
 

@@ -4,7 +4,6 @@ add_library(sspc_engine_dictionary STATIC
   atom_update.cpp
   batch_omp.cpp
   correlation.cpp
-  kernels.cpp
   ksvd.cpp
   sparse_code.cpp
 )

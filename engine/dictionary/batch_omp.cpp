@@ -179,12 +179,14 @@ void BatchOmp::encode_columns(const Eigen::Ref<const Eigen::MatrixXd>& signals,
 double BatchOmp::pursue(const double* alpha0, double y_norm_sq, const OmpOptions& options,
                         SparseCode& out, OmpWorkspace& workspace) const {
   const std::size_t limit = support_limit(options);
-  std::copy(alpha0, alpha0 + atom_count(), workspace.alpha_.begin());
+  // Correlations of the current residual with every atom: alpha0 until the
+  // first update writes alpha0 - G_I x into the workspace.
+  const double* alpha = alpha0;
   const double negligible_gain = kNegligibleGain * y_norm_sq;
   double residual = y_norm_sq;
   std::size_t size = 0;
   while (size < limit && residual > options.target_residual_sq) {
-    const int atom = best_atom(workspace, negligible_gain);
+    const int atom = best_atom(alpha, workspace.selected_.data(), negligible_gain);
     if (atom < 0) break;
     const auto chosen = static_cast<std::uint16_t>(atom);
     if (!extend_cholesky(chosen, size, workspace)) break;
@@ -202,6 +204,7 @@ double BatchOmp::pursue(const double* alpha0, double y_norm_sq, const OmpOptions
     solve_coefficients(size, workspace);
     if (size < limit && residual > options.target_residual_sq) {
       update_correlations(alpha0, size, workspace);
+      alpha = workspace.alpha_.data();
     }
   }
   out.atoms.assign(workspace.support_.begin(), workspace.support_.begin() + size);
@@ -210,12 +213,12 @@ double BatchOmp::pursue(const double* alpha0, double y_norm_sq, const OmpOptions
   return std::max(residual, 0.0);
 }
 
-int BatchOmp::best_atom(const OmpWorkspace& workspace, double negligible_gain) const {
+int BatchOmp::best_atom(const double* alpha, const unsigned char* selected,
+                        double negligible_gain) const {
   int best = -1;
   double best_gain = negligible_gain;
-  const double* alpha = workspace.alpha_.data();
   for (Eigen::Index j = 0; j < atom_count(); ++j) {
-    if (workspace.selected_[j]) continue;
+    if (selected[j]) continue;
     const double gain = alpha[j] * alpha[j] * inverse_norm_sq_[j];
     if (gain > best_gain) {
       best_gain = gain;
@@ -257,8 +260,11 @@ void BatchOmp::update_correlations(const double* alpha0, std::size_t size,
                                    OmpWorkspace& workspace) const {
   const auto d = static_cast<std::size_t>(atom_count());
   double* alpha = workspace.alpha_.data();
-  std::copy(alpha0, alpha0 + d, alpha);
-  for (std::size_t t = 0; t < size; ++t) {
+  // alpha = alpha0 - x_0 g_0 first, then the other terms in support order.
+  const double x0 = workspace.x_[0];
+  const double* g0 = gram_.col(workspace.support_[0]).data();
+  for (std::size_t j = 0; j < d; ++j) alpha[j] = alpha0[j] - x0 * g0[j];
+  for (std::size_t t = 1; t < size; ++t) {
     kernels::axpy(-workspace.x_[t], gram_.col(workspace.support_[t]).data(), alpha, d);
   }
 }

@@ -90,7 +90,8 @@ class BatchOmp {
   double signal_norm_sq(const double* y, Eigen::Index column) const;
   double pursue(const double* alpha0, double y_norm_sq, const OmpOptions& options,
                 SparseCode& out, OmpWorkspace& workspace) const;
-  int best_atom(const OmpWorkspace& workspace, double negligible_gain) const;
+  int best_atom(const double* alpha, const unsigned char* selected,
+                double negligible_gain) const;
   bool extend_cholesky(std::uint16_t atom, std::size_t size, OmpWorkspace& workspace) const;
   void solve_coefficients(std::size_t size, OmpWorkspace& workspace) const;
   void update_correlations(const double* alpha0, std::size_t size,

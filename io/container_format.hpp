@@ -1,0 +1,112 @@
+#pragma once
+// The byte layout of a .sspc container, version 1 (docs/format.md is the
+// normative text; these constants and codecs follow it field by field).
+//
+//   file = FileHeader | parameters | dictionary | TileFrame* | TileIndex | Footer
+//
+// All integers are little-endian, all reals IEEE-754 binary64. The
+// parameters and dictionary blobs and the tile payloads are opaque here.
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <span>
+#include <string>
+
+namespace sspc::io {
+
+// 0x89 and the CR LF / ^Z bytes catch 7-bit and text-mode transfers.
+inline constexpr std::array<std::uint8_t, 8> kContainerMagic{
+    0x89, 'S', 'S', 'P', 'C', 0x0D, 0x0A, 0x1A};
+inline constexpr std::array<std::uint8_t, 4> kTileFrameMagic{'S', 'T', 'I', 'L'};
+inline constexpr std::array<std::uint8_t, 4> kFooterMagic{'S', 'S', 'P', 'E'};
+inline constexpr std::uint32_t kContainerVersion = 1;
+
+inline constexpr std::size_t kFileHeaderSize = 120;
+inline constexpr std::size_t kHeaderChecksumOffset = 112;
+inline constexpr std::size_t kTileFrameHeaderSize = 8;
+inline constexpr std::size_t kTileIndexEntrySize = 88;
+inline constexpr std::size_t kFooterSize = 32;
+
+inline constexpr std::uint32_t kMaxParametersSize = std::uint32_t{1} << 20;
+inline constexpr std::uint32_t kMaxDictionarySize = std::uint32_t{64} << 20;
+inline constexpr std::uint64_t kMaxTileCount = std::uint64_t{1} << 24;
+inline constexpr std::uint64_t kMaxTilePointCount = std::uint64_t{1} << 32;
+
+// The meaning of the file header, without its framing fields.
+struct ContainerHeader {
+  std::array<double, 3> origin{};  // decoded = origin + scale * quantized
+  double scale = 1;                // file units per quantization step
+  std::array<double, 3> bbox_min{};  // of the input points
+  std::array<double, 3> bbox_max{};
+  std::uint64_t input_point_count = 0;
+
+  bool operator==(const ContainerHeader&) const = default;
+};
+
+struct TileIndexEntry {
+  std::array<double, 3> bbox_min{};  // the tile's own box
+  std::array<double, 3> bbox_max{};
+  std::uint64_t offset = 0;       // of the frame, from the start of the file
+  std::uint64_t size = 0;         // of the frame, its 8-byte header included
+  std::uint64_t point_count = 0;  // decoded points
+  std::uint32_t seed_count = 0;
+  std::uint64_t checksum = 0;     // XXH64 of the whole frame
+
+  bool operator==(const TileIndexEntry&) const = default;
+};
+
+// Every field of the 120-byte file header as stored, before validation.
+struct FileHeaderFields {
+  std::array<std::uint8_t, 8> magic{};
+  std::uint32_t version = 0;
+  std::uint32_t flags = 0;
+  ContainerHeader header;
+  std::uint32_t parameters_size = 0;
+  std::uint32_t dictionary_size = 0;
+  std::uint64_t checksum = 0;
+};
+
+struct FooterFields {
+  std::uint64_t index_offset = 0;
+  std::uint64_t tile_count = 0;
+  std::uint64_t index_checksum = 0;
+  std::uint32_t reserved = 0;
+  std::array<std::uint8_t, 4> magic{};
+};
+
+// Why the reader rejects a header (origin or box not finite, box inverted,
+// scale not finite and positive); empty when it is valid.
+std::string container_header_problem(const ContainerHeader& header);
+// Why the reader rejects a box (not finite, or min > max); empty if valid.
+std::string bbox_problem(const std::array<double, 3>& bbox_min,
+                         const std::array<double, 3>& bbox_max);
+
+// Writes the header with version 1, flags 0 and the given checksum.
+void encode_file_header(const ContainerHeader& header,
+                        std::uint32_t parameters_size,
+                        std::uint32_t dictionary_size, std::uint64_t checksum,
+                        std::span<std::uint8_t, kFileHeaderSize> out);
+FileHeaderFields decode_file_header(
+    std::span<const std::uint8_t, kFileHeaderSize> bytes);
+// XXH64 of header bytes [0, 112), then the parameters, then the dictionary.
+std::uint64_t file_header_checksum(
+    std::span<const std::uint8_t, kFileHeaderSize> header,
+    std::span<const std::uint8_t> parameters,
+    std::span<const std::uint8_t> dictionary);
+
+void encode_tile_frame_header(std::uint32_t tile_number,
+                              std::span<std::uint8_t, kTileFrameHeaderSize> out);
+
+// `reserved` is the u32 at byte 76, zero when written.
+void encode_tile_index_entry(const TileIndexEntry& entry,
+                             std::span<std::uint8_t, kTileIndexEntrySize> out);
+TileIndexEntry decode_tile_index_entry(
+    std::span<const std::uint8_t, kTileIndexEntrySize> bytes,
+    std::uint32_t& reserved);
+
+void encode_footer(std::uint64_t index_offset, std::uint64_t tile_count,
+                   std::uint64_t index_checksum,
+                   std::span<std::uint8_t, kFooterSize> out);
+FooterFields decode_footer(std::span<const std::uint8_t, kFooterSize> bytes);
+
+}  // namespace sspc::io

@@ -1,0 +1,60 @@
+#pragma once
+// Opens a .sspc container: reads and validates the header, the blobs, the
+// footer and the tile index, and nothing else; tile frames are read on
+// demand with positioned reads, so one reader may serve several threads.
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "error/error.hpp"
+#include "io/byte_source.hpp"
+#include "io/container_format.hpp"
+
+namespace sspc::io {
+
+class ContainerReader {
+ public:
+  // Throws sspc::Error naming the file and the byte offset or tile:
+  // Io (cannot open), Truncated, Corrupted, ChecksumMismatch,
+  // VersionUnsupported, LimitExceeded, as docs/format.md lists them.
+  static ContainerReader open_file(const std::string& path);
+  static ContainerReader from_bytes(std::vector<std::uint8_t> bytes,
+                                    std::string name = "<memory>");
+  static ContainerReader from_source(std::shared_ptr<const ByteSource> source);
+
+  const ContainerHeader& header() const { return header_; }
+  std::span<const std::uint8_t> parameters() const { return parameters_; }
+  std::span<const std::uint8_t> dictionary() const { return dictionary_; }
+  std::size_t tile_count() const { return tiles_.size(); }
+  // Throws InvalidArgument when i >= tile_count().
+  const TileIndexEntry& tile(std::size_t i) const;
+  // Reads frame i and returns its payload. Throws ChecksumMismatch when the
+  // frame disagrees with its index checksum, Corrupted for a wrong frame
+  // magic or tile number, Truncated when the file has shrunk.
+  std::vector<std::uint8_t> read_tile_payload(std::size_t i) const;
+
+  std::uint64_t file_size() const { return file_size_; }
+  const std::string& name() const { return source_->name(); }
+
+ private:
+  explicit ContainerReader(std::shared_ptr<const ByteSource> source);
+
+  void read_header();
+  void read_footer_and_index();
+  void check_frames(std::uint64_t index_offset) const;
+  [[noreturn]] void fail(ErrorCode code, std::uint64_t offset,
+                         const std::string& what) const;
+
+  std::shared_ptr<const ByteSource> source_;
+  std::uint64_t file_size_ = 0;
+  ContainerHeader header_;
+  std::vector<std::uint8_t> parameters_;
+  std::vector<std::uint8_t> dictionary_;
+  std::uint64_t data_offset_ = 0;  // first byte after the dictionary
+  std::vector<TileIndexEntry> tiles_;
+};
+
+}  // namespace sspc::io

@@ -1,0 +1,49 @@
+#pragma once
+// Streams a .sspc container: the header and the blobs at construction,
+// each tile frame as it is appended, the tile index and the footer at
+// commit(). The file is written under a temporary name and renamed onto
+// `path` by commit(); without it nothing is left behind.
+#include <array>
+#include <cstdint>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "io/atomic_file.hpp"
+#include "io/container_format.hpp"
+
+namespace sspc::io {
+
+class ContainerWriter {
+ public:
+  // Throws InvalidArgument for a header the reader would reject (scale not
+  // finite and > 0, a bounding box not finite or inverted), LimitExceeded
+  // for blobs over their limits, Io when the file cannot be written.
+  ContainerWriter(std::string path, const ContainerHeader& header,
+                  std::span<const std::uint8_t> parameters,
+                  std::span<const std::uint8_t> dictionary);
+  ~ContainerWriter();
+  ContainerWriter(const ContainerWriter&) = delete;
+  ContainerWriter& operator=(const ContainerWriter&) = delete;
+
+  // Writes one tile frame and returns its tile number (0, 1, ...). Throws
+  // InvalidArgument for a bad box, LimitExceeded past kMaxTilePointCount
+  // points or kMaxTileCount tiles, Io.
+  std::uint32_t append_tile(std::span<const std::uint8_t> payload,
+                            const std::array<double, 3>& bbox_min,
+                            const std::array<double, 3>& bbox_max,
+                            std::uint64_t point_count,
+                            std::uint32_t seed_count);
+  // Writes the index and the footer, flushes and renames. Throws Io.
+  void commit();
+
+  std::uint64_t bytes_written() const { return file_.bytes_written(); }
+  std::size_t tile_count() const { return index_.size(); }
+  const std::string& path() const { return file_.target(); }
+
+ private:
+  AtomicFile file_;
+  std::vector<TileIndexEntry> index_;
+};
+
+}  // namespace sspc::io

@@ -1,0 +1,196 @@
+// Ascii PLY records: one record per line, values separated by spaces or
+// tabs. Blank lines between records are tolerated.
+#include <charconv>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "error/error.hpp"
+#include "io/ply_vertex_decoder.hpp"
+
+namespace sspc::io {
+namespace {
+
+// A record line is at most this long; longer input is taken as garbage.
+constexpr std::size_t kMaxAsciiLine = std::size_t{1} << 24;
+
+class Tokens {
+ public:
+  explicit Tokens(std::string_view line) : line_(line) {}
+
+  bool next(std::string_view& token) {
+    while (pos_ < line_.size() && is_space(line_[pos_])) ++pos_;
+    if (pos_ == line_.size()) return false;
+    const std::size_t start = pos_;
+    while (pos_ < line_.size() && !is_space(line_[pos_])) ++pos_;
+    token = line_.substr(start, pos_ - start);
+    return true;
+  }
+  bool at_end() {
+    while (pos_ < line_.size() && is_space(line_[pos_])) ++pos_;
+    return pos_ == line_.size();
+  }
+
+ private:
+  static bool is_space(char c) { return c == ' ' || c == '\t'; }
+  std::string_view line_;
+  std::size_t pos_ = 0;
+};
+
+std::string quoted(std::string_view text) {
+  std::string out;
+  out.reserve(text.size() + 2);
+  out += '"';
+  out += text;
+  out += '"';
+  return out;
+}
+
+template <class T>
+bool parse_number(std::string_view token, T& value) {
+  // from_chars rejects a leading '+', which some writers emit.
+  if (token.size() > 1 && token[0] == '+') token.remove_prefix(1);
+  const auto [end, ec] =
+      std::from_chars(token.data(), token.data() + token.size(), value);
+  return ec == std::errc() && end == token.data() + token.size();
+}
+
+// Float properties are parsed as float so that a float printed with enough
+// digits reads back as exactly that float, not as the nearest double.
+bool parse_value(std::string_view token, PlyType type, double& value) {
+  if (type == PlyType::Float32) {
+    float f = 0;
+    if (!parse_number(token, f)) return false;
+    value = f;
+    return true;
+  }
+  return parse_number(token, value);
+}
+
+// Reads the next non-blank line; false at the end of the input.
+bool next_record_line(SequentialReader& in, std::string& line,
+                      std::uint64_t& line_number) {
+  for (;;) {
+    line_number = in.line_number();
+    if (!in.read_line(line, kMaxAsciiLine)) return false;
+    if (!Tokens(line).at_end()) return true;
+  }
+}
+
+class AsciiVertexDecoder final : public VertexDecoder {
+ public:
+  AsciiVertexDecoder(const PlyElement& vertex, const VertexFields& fields)
+      : vertex_(vertex), slot_(vertex.properties.size(), -1) {
+    const int wanted = fields.has_normals ? 6 : 3;
+    for (int k = 0; k < wanted; ++k) slot_[fields.property[k]] = k;
+  }
+
+  void decode(SequentialReader& in, std::uint64_t first, std::size_t n,
+              double* xyz, float* normals) override {
+    for (std::size_t i = 0; i < n; ++i) {
+      const std::uint64_t index = first + i;
+      if (!next_record_line(in, line_, line_number_)) {
+        throw Error(ErrorCode::Truncated,
+                    in.name() + ": line " + std::to_string(line_number_) +
+                        ": file ends after " + std::to_string(index) + " of " +
+                        std::to_string(vertex_.count) + " vertices");
+      }
+      decode_line(in, index, xyz + 3 * i, normals ? normals + 3 * i : nullptr);
+    }
+  }
+
+ private:
+  [[noreturn]] void fail(const SequentialReader& in, ErrorCode code,
+                         const std::string& what) const {
+    throw Error(code, in.name() + ": line " + std::to_string(line_number_) +
+                          ": " + what);
+  }
+
+  void decode_line(const SequentialReader& in, std::uint64_t index, double* xyz,
+                   float* normal) {
+    Tokens tokens(line_);
+    std::string_view token;
+    std::size_t values = 0;
+    for (std::size_t p = 0; p < vertex_.properties.size(); ++p) {
+      const PlyProperty& property = vertex_.properties[p];
+      if (!tokens.next(token)) {
+        fail(in, ErrorCode::Truncated,
+             "vertex " + std::to_string(index) + " of " +
+                 std::to_string(vertex_.count) + " is short: " +
+                 std::to_string(values) + " values read, property " +
+                 property.name + " missing");
+      }
+      ++values;
+      if (property.is_list) {
+        skip_list(in, tokens, token, index, values);
+        continue;
+      }
+      double value = 0;
+      if (!parse_value(token, property.type, value)) {
+        fail(in, ErrorCode::Corrupted,
+             quoted(token) + " is not a number (vertex " +
+                 std::to_string(index) + ", property " + property.name + ")");
+      }
+      const int slot = slot_[p];
+      if (slot >= 3) {
+        normal[slot - 3] = static_cast<float>(value);
+      } else if (slot >= 0) {
+        xyz[slot] = value;
+      }
+    }
+    if (!tokens.at_end()) {
+      fail(in, ErrorCode::Corrupted,
+           "vertex " + std::to_string(index) +
+               " has more values than its properties");
+    }
+  }
+
+  void skip_list(const SequentialReader& in, Tokens& tokens,
+                 std::string_view count_token, std::uint64_t index,
+                 std::size_t& values) {
+    std::int64_t count = 0;
+    if (!parse_number(count_token, count) || count < 0) {
+      fail(in, ErrorCode::Corrupted,
+           quoted(count_token) + " is not a list length (vertex " + std::to_string(index) + ")");
+    }
+    std::string_view token;
+    for (std::int64_t k = 0; k < count; ++k, ++values) {
+      if (!tokens.next(token)) {
+        fail(in, ErrorCode::Truncated,
+             "vertex " + std::to_string(index) + " is short: list of " +
+                 std::to_string(count) + " has " + std::to_string(k) +
+                 " values");
+      }
+    }
+  }
+
+  const PlyElement& vertex_;
+  std::vector<int> slot_;  // per property: 0..5 = x y z nx ny nz, -1 unused
+  std::string line_;
+  std::uint64_t line_number_ = 0;
+};
+
+}  // namespace
+
+std::unique_ptr<VertexDecoder> make_ascii_vertex_decoder(
+    const PlyHeader& header, const VertexFields& fields) {
+  return std::make_unique<AsciiVertexDecoder>(
+      header.elements[header.vertex_element], fields);
+}
+
+void skip_ascii_element(SequentialReader& in, const PlyElement& element) {
+  if (element.properties.empty()) return;  // such records have no text
+  std::string line;
+  std::uint64_t line_number = 0;
+  for (std::uint64_t i = 0; i < element.count; ++i) {
+    if (!next_record_line(in, line, line_number)) {
+      throw Error(ErrorCode::Truncated,
+                  in.name() + ": line " + std::to_string(line_number) +
+                      ": file ends after " + std::to_string(i) + " of " +
+                      std::to_string(element.count) + " records of element " +
+                      element.name);
+    }
+  }
+}
+
+}  // namespace sspc::io

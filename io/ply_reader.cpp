@@ -1,0 +1,140 @@
+#include "io/ply_reader.hpp"
+
+#include <optional>
+
+#include "error/error.hpp"
+#include "io/byte_source.hpp"
+#include "io/ply_header.hpp"
+#include "io/ply_vertex_decoder.hpp"
+#include "io/sequential_reader.hpp"
+
+namespace sspc::io {
+
+VertexFields find_vertex_fields(const PlyElement& vertex) {
+  const auto find = [&](const char* name) -> std::optional<std::size_t> {
+    for (std::size_t i = 0; i < vertex.properties.size(); ++i) {
+      const PlyProperty& p = vertex.properties[i];
+      if (p.name == name && !p.is_list) return i;
+    }
+    return std::nullopt;
+  };
+  VertexFields fields;
+  // parse_ply_header guarantees scalar x, y and z.
+  fields.property[0] = *find("x");
+  fields.property[1] = *find("y");
+  fields.property[2] = *find("z");
+  const auto nx = find("nx"), ny = find("ny"), nz = find("nz");
+  if (nx && ny && nz) {
+    fields.has_normals = true;
+    fields.property[3] = *nx;
+    fields.property[4] = *ny;
+    fields.property[5] = *nz;
+  }
+  return fields;
+}
+
+namespace {
+
+// Fewest bytes a record can take: binary, its fixed part; ascii, one digit
+// and one separator per property.
+std::uint64_t min_record_bytes(const PlyElement& element, PlyFormat format) {
+  if (format != PlyFormat::Ascii) return element.min_binary_record_size();
+  return 2 * static_cast<std::uint64_t>(element.properties.size());
+}
+
+// Rejects declared counts that cannot fit in the bytes after the header, so
+// that nothing is ever sized from an absurd count.
+void check_counts_fit(const PlyHeader& header, const std::string& name,
+                      std::uint64_t available) {
+  // The last ascii record may lack its final newline.
+  std::uint64_t budget =
+      header.format == PlyFormat::Ascii ? available + 1 : available;
+  for (std::size_t e = 0; e <= header.vertex_element; ++e) {
+    const PlyElement& element = header.elements[e];
+    const std::uint64_t size = min_record_bytes(element, header.format);
+    if (size == 0) continue;
+    if (element.count > budget / size) {
+      throw Error(ErrorCode::Truncated,
+                  name + ": byte offset " + std::to_string(header.data_offset) +
+                      ": element " + element.name + " declares " +
+                      std::to_string(element.count) +
+                      " records of at least " + std::to_string(size) +
+                      " bytes, but the file holds at most " +
+                      std::to_string(budget / size) + " of them");
+    }
+    budget -= element.count * size;
+  }
+}
+
+class PlyPointReader final : public PointReader {
+ public:
+  explicit PlyPointReader(std::shared_ptr<const ByteSource> source)
+      : in_(std::move(source)), header_(parse_ply_header(in_)) {
+    check_counts_fit(header_, in_.name(), in_.remaining());
+    const bool big = header_.format == PlyFormat::BinaryBigEndian;
+    for (std::size_t e = 0; e < header_.vertex_element; ++e) {
+      if (header_.format == PlyFormat::Ascii) {
+        skip_ascii_element(in_, header_.elements[e]);
+      } else {
+        skip_binary_element(in_, header_.elements[e], big);
+      }
+    }
+    const PlyElement& vertex = header_.elements[header_.vertex_element];
+    fields_ = find_vertex_fields(vertex);
+    count_ = vertex.count;
+    decoder_ = header_.format == PlyFormat::Ascii
+                   ? make_ascii_vertex_decoder(header_, fields_)
+                   : make_binary_vertex_decoder(header_, fields_);
+  }
+
+  const std::string& path() const override { return in_.name(); }
+  std::uint64_t point_count() const override { return count_; }
+  bool has_normals() const override { return fields_.has_normals; }
+
+  std::size_t read(PointBlock& block, std::size_t max_points) override {
+    if (failure_) throw *failure_;
+    if (max_points == 0) {
+      throw Error(ErrorCode::InvalidArgument,
+                  in_.name() + ": read of a block of 0 points");
+    }
+    const auto n = static_cast<std::size_t>(
+        std::min<std::uint64_t>(max_points, count_ - done_));
+    block.xyz.resize(3 * n);
+    block.normals.resize(fields_.has_normals ? 3 * n : 0);
+    if (n == 0) return 0;
+    try {
+      decoder_->decode(in_, done_, n, block.xyz.data(),
+                       fields_.has_normals ? block.normals.data() : nullptr);
+    } catch (const Error& e) {
+      // The position inside the file is lost; every later read fails alike.
+      failure_ = e;
+      block.clear();
+      throw;
+    }
+    done_ += n;
+    return n;
+  }
+
+ private:
+  SequentialReader in_;
+  PlyHeader header_;
+  VertexFields fields_;
+  std::uint64_t count_ = 0;
+  std::uint64_t done_ = 0;
+  std::unique_ptr<VertexDecoder> decoder_;
+  std::optional<Error> failure_;
+};
+
+}  // namespace
+
+std::unique_ptr<PointReader> open_ply_reader(const std::string& path) {
+  return std::make_unique<PlyPointReader>(open_file_source(path));
+}
+
+std::unique_ptr<PointReader> open_ply_reader_from_bytes(
+    std::vector<std::uint8_t> bytes, std::string name) {
+  return std::make_unique<PlyPointReader>(
+      memory_source(std::move(bytes), std::move(name)));
+}
+
+}  // namespace sspc::io

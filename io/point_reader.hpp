@@ -1,0 +1,30 @@
+#pragma once
+// Block reader interface: every point format is read through it, a block at
+// a time, so callers never need the whole file in memory.
+#include <cstddef>
+#include <cstdint>
+#include <string>
+
+#include "io/point_block.hpp"
+
+namespace sspc::io {
+
+class PointReader {
+ public:
+  virtual ~PointReader() = default;
+  virtual const std::string& path() const = 0;
+  // Number of points the file declares (all of them, before any filtering).
+  // Readers check it against the file size when opening, so it is safe to
+  // size buffers from it.
+  virtual std::uint64_t point_count() const = 0;
+  virtual bool has_normals() const = 0;
+  // Replaces the contents of `block` with up to `max_points` next points;
+  // returns how many were read, 0 at the end of the file. Throws sspc::Error
+  // naming the file and the position on malformed or truncated input.
+  virtual std::size_t read(PointBlock& block, std::size_t max_points) = 0;
+};
+
+// Reads every remaining point of `reader` into one block.
+PointBlock read_all(PointReader& reader);
+
+}  // namespace sspc::io

@@ -1,0 +1,32 @@
+# libFuzzer targets (SSPC_BUILD_FUZZERS=ON, clang). Each target feeds
+# arbitrary bytes to one decoder entry point; its only oracle is "no crash,
+# no sanitizer report, no exception other than sspc::Error".
+# Use a build directory of its own: sspc_io is built there without checksum
+# comparisons (see below), so the unit tests do not belong in it.
+#   cmake -S . -B build-fuzz -DSSPC_BUILD_FUZZERS=ON -DSSPC_BUILD_TESTS=OFF \
+#         -DCMAKE_CXX_COMPILER=clang++
+#   ./build-fuzz/tests/fuzz/fuzz_ply_reader tests/fuzz/corpus/fuzz_ply_reader
+if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  message(FATAL_ERROR "SSPC_BUILD_FUZZERS needs clang (-DCMAKE_CXX_COMPILER=clang++)")
+endif()
+
+set(SSPC_FUZZ_SANITIZERS address,undefined)
+# The library under test gets coverage instrumentation and sanitizers too,
+# and skips its checksum comparisons (FUZZING_BUILD_MODE_UNSAFE_FOR_PRODUCTION,
+# the libFuzzer convention) so that mutations reach the checks behind them.
+target_compile_options(sspc_io PRIVATE
+  -fsanitize=fuzzer-no-link,${SSPC_FUZZ_SANITIZERS} -fno-omit-frame-pointer
+  -fno-sanitize-recover=undefined)
+target_compile_definitions(sspc_io PRIVATE FUZZING_BUILD_MODE_UNSAFE_FOR_PRODUCTION)
+
+function(sspc_add_fuzzer name)
+  add_executable(${name} ${name}.cpp)
+  target_compile_options(${name} PRIVATE
+    -fsanitize=fuzzer,${SSPC_FUZZ_SANITIZERS} -fno-omit-frame-pointer
+    -fno-sanitize-recover=undefined)
+  target_link_options(${name} PRIVATE -fsanitize=fuzzer,${SSPC_FUZZ_SANITIZERS})
+  target_link_libraries(${name} PRIVATE sspc::io sspc_warnings)
+endfunction()
+
+sspc_add_fuzzer(fuzz_ply_reader)
+sspc_add_fuzzer(fuzz_container_reader)

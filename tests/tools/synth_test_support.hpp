@@ -1,0 +1,80 @@
+#pragma once
+// Shared by the synth tests: draining a generator, fitting planes, checking
+// thrown error codes.
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "error/error.hpp"
+#include "io/point_block.hpp"
+
+namespace sspc::tools::test {
+
+// All points of `source` (anything with next(PointBlock&, size_t)), read
+// `block_points` at a time, as x0 y0 z0 x1 ...
+template <class Source>
+std::vector<double> drain(Source& source, std::size_t block_points) {
+  std::vector<double> xyz;
+  io::PointBlock block;
+  while (source.next(block, block_points) > 0) {
+    REQUIRE(block.size() <= block_points);
+    REQUIRE_FALSE(block.has_normals());
+    xyz.insert(xyz.end(), block.xyz.begin(), block.xyz.end());
+  }
+  return xyz;
+}
+
+// Least-squares plane z = a + b x + c y through `xyz`; returns the RMS of the
+// residuals corrected for the three fitted parameters, an unbiased estimate
+// of the noise sigma.
+inline double plane_fit_sigma(const std::vector<double>& xyz) {
+  const std::size_t n = xyz.size() / 3;
+  REQUIRE(n > 10);
+  double mx = 0, my = 0, mz = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    mx += xyz[3 * i];
+    my += xyz[3 * i + 1];
+    mz += xyz[3 * i + 2];
+  }
+  mx /= n;
+  my /= n;
+  mz /= n;
+  // Centred normal equations: [sxx sxy; sxy syy] (b c) = (sxz syz).
+  double sxx = 0, sxy = 0, syy = 0, sxz = 0, syz = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double x = xyz[3 * i] - mx, y = xyz[3 * i + 1] - my, z = xyz[3 * i + 2] - mz;
+    sxx += x * x;
+    sxy += x * y;
+    syy += y * y;
+    sxz += x * z;
+    syz += y * z;
+  }
+  const double det = sxx * syy - sxy * sxy;
+  REQUIRE(det > 0);
+  const double b = (sxz * syy - syz * sxy) / det;
+  const double c = (sxx * syz - sxy * sxz) / det;
+  double sum = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double r = (xyz[3 * i + 2] - mz) - b * (xyz[3 * i] - mx) - c * (xyz[3 * i + 1] - my);
+    sum += r * r;
+  }
+  return std::sqrt(sum / static_cast<double>(n - 3));
+}
+
+template <class Call>
+void require_error(Call call, ErrorCode code, const std::string& needle = "") {
+  try {
+    call();
+  } catch (const Error& e) {
+    INFO(e.what());
+    REQUIRE(e.code() == code);
+    REQUIRE(std::string(e.what()).find(needle) != std::string::npos);
+    return;
+  }
+  FAIL("no sspc::Error thrown");
+}
+
+}  // namespace sspc::tools::test

@@ -1,0 +1,129 @@
+// `sspc synth`: writes a deterministic scan-like test cloud as PLY, streamed
+// in blocks so a 10 M point cloud needs no more memory than a 1 K one.
+#include <algorithm>
+#include <cinttypes>
+#include <cstdio>
+#include <filesystem>
+#include <limits>
+#include <memory>
+#include <string>
+#include <system_error>
+
+#include "error/error.hpp"
+#include "io/ply_writer.hpp"
+#include "io/point_block.hpp"
+#include "tools/command.hpp"
+#include "tools/synth/point_count.hpp"
+#include "tools/synth/range_scan.hpp"
+#include "tools/synth/relief_scan.hpp"
+
+namespace sspc::tools {
+namespace {
+
+constexpr std::size_t kBlockPoints = 65536;
+constexpr const char* kKinds = "relief";
+
+struct SynthArguments {
+  std::string output;
+  std::string points;
+  std::uint64_t seed = 1;
+  std::string kind = "relief";
+  double noise = -1;
+  bool noise_given = false;
+  bool ascii = false;
+  bool force = false;
+};
+
+class BoundingBox {
+ public:
+  void add(const io::PointBlock& block) {
+    for (std::size_t i = 0; i < block.xyz.size(); ++i) {
+      lo_[i % 3] = std::min(lo_[i % 3], block.xyz[i]);
+      hi_[i % 3] = std::max(hi_[i % 3], block.xyz[i]);
+    }
+  }
+  double lo(int axis) const { return lo_[axis]; }
+  double hi(int axis) const { return hi_[axis]; }
+
+ private:
+  double lo_[3] = {std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity(),
+                   std::numeric_limits<double>::infinity()};
+  double hi_[3] = {-std::numeric_limits<double>::infinity(),
+                   -std::numeric_limits<double>::infinity(),
+                   -std::numeric_limits<double>::infinity()};
+};
+
+void check_arguments(const SynthArguments& args) {
+  if (args.kind != "relief")
+    throw Error(ErrorCode::InvalidArgument,
+                "synth: unknown --kind '" + args.kind + "'; kinds: " + kKinds);
+  if (args.noise_given && !(args.noise >= 0.0))
+    throw Error(ErrorCode::InvalidArgument,
+                "synth: --noise " + std::to_string(args.noise) + " must be >= 0 (file units)");
+  std::error_code ignored;  // an unreadable path is left for the writer to report
+  if (!args.force && std::filesystem::exists(args.output, ignored))
+    throw Error(ErrorCode::InvalidArgument,
+                "synth: " + args.output + ": already exists (use -f to overwrite)");
+}
+
+void print_summary(const SynthArguments& args, const ReliefScanGenerator& generator,
+                   const BoundingBox& box) {
+  std::fprintf(stderr,
+               "synth: %s: %" PRIu64 " points (%s, seed %" PRIu64
+               "), bbox [%.6g, %.6g] x [%.6g, %.6g] x [%.6g, %.6g] m, spacing %.4g m, "
+               "noise %.4g m\n",
+               args.output.c_str(), generator.points(), args.kind.c_str(), args.seed, box.lo(0),
+               box.hi(0), box.lo(1), box.hi(1), box.lo(2), box.hi(2), generator.spacing(),
+               generator.noise());
+}
+
+int run_synth(const SynthArguments& args) {
+  check_arguments(args);
+  ReliefScanOptions options;
+  try {
+    options.points = parse_point_count(args.points, kMaxScanPoints);
+  } catch (const Error& e) {
+    throw Error(e.code(), std::string("synth: --points: ") + e.what());
+  }
+  options.seed = args.seed;
+  options.noise = args.noise_given ? args.noise : -1.0;
+  ReliefScanGenerator generator(options);
+
+  io::PlyWriterOptions format;
+  format.encoding = args.ascii ? io::PlyEncoding::Ascii : io::PlyEncoding::BinaryLittleEndian;
+  io::PlyWriter writer(args.output, generator.points(), format);
+  io::PointBlock block;
+  BoundingBox box;
+  while (generator.next(block, kBlockPoints) > 0) {
+    box.add(block);
+    writer.write(block);
+  }
+  writer.commit();
+  print_summary(args, generator, box);
+  return 0;
+}
+
+}  // namespace
+
+CommandRunner add_synth_command(CLI::App& app) {
+  CLI::App* sub = app.add_subcommand(
+      "synth", "Write a deterministic scan-like test cloud (a carved relief) as PLY");
+  auto args = std::make_shared<SynthArguments>();
+  sub->add_option("-o,--output", args->output, "Output PLY file")->required();
+  sub->add_option("--points", args->points, "Number of points; K, M, G suffixes (1M = 1000000)")
+      ->required();
+  sub->add_option("--seed", args->seed, "Seed of the scan's randomness (default 1)");
+  sub->add_option("--kind", args->kind, std::string("Scene to scan: ") + kKinds);
+  CLI::Option* noise =
+      sub->add_option("--noise", args->noise,
+                      "Noise sigma along the view direction, file units (default 0.2 x "
+                      "sample spacing)");
+  sub->add_flag("--ascii", args->ascii, "Write ASCII PLY instead of binary little-endian");
+  sub->add_flag("-f,--force", args->force, "Overwrite OUT if it exists");
+  return [args, noise] {
+    args->noise_given = noise->count() > 0;
+    return run_synth(*args);
+  };
+}
+
+}  // namespace sspc::tools
