@@ -4,29 +4,15 @@
 #include <cmath>
 #include <utility>
 
+#include "engine/geometry/morton.hpp"
 #include "engine/geometry/seed_selector.hpp"
 #include "error/error.hpp"
 
 namespace sspc::engine {
 
-namespace {
-
-std::uint64_t spread_bits(std::uint32_t x) {
-  std::uint64_t v = x & 0x1FFFFF;
-  v = (v | v << 32) & 0x1F00000000FFFFull;
-  v = (v | v << 16) & 0x1F0000FF0000FFull;
-  v = (v | v << 8) & 0x100F00F00F00F00Full;
-  v = (v | v << 4) & 0x10C30C30C30C30C3ull;
-  v = (v | v << 2) & 0x1249249249249249ull;
-  return v;
-}
-
-}  // namespace
-
 std::uint64_t morton_code(const SeedCell& c) {
-  return spread_bits(static_cast<std::uint32_t>(c[0])) |
-         spread_bits(static_cast<std::uint32_t>(c[1])) << 1 |
-         spread_bits(static_cast<std::uint32_t>(c[2])) << 2;
+  return morton_encode(static_cast<std::uint32_t>(c[0]), static_cast<std::uint32_t>(c[1]),
+                       static_cast<std::uint32_t>(c[2]));
 }
 
 Eigen::Vector3d seed_position(const SeedCell& cell, double step,
@@ -51,7 +37,7 @@ std::vector<SeedCell> PatchExtractor::select_seeds() {
   const SeedSelection selection =
       SeedSelector(params_.radius, params_.min_neighbors).select(tree_);
   uncovered_ = selection.uncovered;
-  constexpr double kMaxCell = (1 << 21) - 1;
+  constexpr double kMaxCell = kMortonMaxCell;
   std::vector<SeedCell> cells;
   cells.reserve(selection.seeds.size());
   for (std::uint32_t i : selection.seeds) {

@@ -6,6 +6,7 @@
 #include "engine/coding/byte_stream.hpp"
 #include "engine/coding/integer_models.hpp"
 #include "engine/coding/range_coder.hpp"
+#include "engine/geometry/morton.hpp"
 #include "error/error.hpp"
 
 namespace sspc::engine {
@@ -55,20 +56,10 @@ class GapModel {
   std::array<std::array<BitModel, 4>, 65> mantissa_{};
 };
 
-std::uint32_t compact_bits(std::uint64_t v) {
-  v &= 0x1249249249249249ull;
-  v = (v ^ (v >> 2)) & 0x10C30C30C30C30C3ull;
-  v = (v ^ (v >> 4)) & 0x100F00F00F00F00Full;
-  v = (v ^ (v >> 8)) & 0x1F0000FF0000FFull;
-  v = (v ^ (v >> 16)) & 0x1F00000000FFFFull;
-  v = (v ^ (v >> 32)) & 0x1FFFFFull;
-  return static_cast<std::uint32_t>(v);
-}
-
 SeedCell cell_of(std::uint64_t morton) {
-  return {static_cast<std::int32_t>(compact_bits(morton)),
-          static_cast<std::int32_t>(compact_bits(morton >> 1)),
-          static_cast<std::int32_t>(compact_bits(morton >> 2))};
+  return {static_cast<std::int32_t>(morton_compact(morton)),
+          static_cast<std::int32_t>(morton_compact(morton >> 1)),
+          static_cast<std::int32_t>(morton_compact(morton >> 2))};
 }
 
 // Each stream's models live in one struct; code() runs for both directions,

@@ -26,6 +26,7 @@ PrincipalAxes principal_axes(std::span<const double> xyz,
   if (solver.info() != Eigen::Success) return axes;
   const Eigen::Vector3d values = solver.eigenvalues();
   if (!(values(2) > 0)) return axes;
+  axes.variances = values.cwiseMax(0.0) / static_cast<double>(indices.size());
   axes.normal = solver.eigenvectors().col(0);
   axes.major = solver.eigenvectors().col(2);
   axes.valid = values(1) > 1e-12 * values(2);

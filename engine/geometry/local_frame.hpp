@@ -30,6 +30,7 @@ struct LocalFrame {
 struct PrincipalAxes {
   Eigen::Vector3d normal;  // smallest-variance direction
   Eigen::Vector3d major;   // largest-variance direction
+  Eigen::Vector3d variances = Eigen::Vector3d::Zero();  // ascending, per point
   bool valid = false;      // false for fewer than 3 points or a degenerate set
 };
 

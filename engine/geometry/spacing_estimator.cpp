@@ -1,11 +1,12 @@
 #include "engine/geometry/spacing_estimator.hpp"
 
+#include "engine/geometry/local_frame.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <vector>
 
-#include <Eigen/Eigenvalues>
 
 namespace sspc::engine {
 
@@ -18,20 +19,6 @@ double median_of(std::vector<double>& values) {
   std::nth_element(values.begin(), mid, values.end());
   return *mid;
 }
-double plane_residual(std::span<const double> xyz, const std::uint32_t* idx,
-                      std::size_t count) {
-  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-  for (std::size_t j = 0; j < count; ++j) mean += Eigen::Vector3d(&xyz[3 * std::size_t{idx[j]}]);
-  mean /= static_cast<double>(count);
-  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
-  for (std::size_t j = 0; j < count; ++j) {
-    const Eigen::Vector3d d = Eigen::Vector3d(&xyz[3 * std::size_t{idx[j]}]) - mean;
-    cov.noalias() += d * d.transpose();
-  }
-  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver(cov, Eigen::EigenvaluesOnly);
-  return std::sqrt(std::max(0.0, solver.eigenvalues()(0)) / static_cast<double>(count));
-}
-
 }  // namespace
 
 double SpacingEstimate::radius_holding(double points) const {
@@ -65,7 +52,8 @@ SpacingEstimate estimate_spacing(const PointKdTree& tree,
         break;
       }
     if (found == k && dist_sq[k - 1] > 0) kth.push_back(std::sqrt(dist_sq[k - 1]));
-    if (found >= 4) residual.push_back(plane_residual(tree.points(), indices.data(), found));
+    if (found >= 4)
+      residual.push_back(std::sqrt(principal_axes(tree.points(), {indices.data(), found}).variances(0)));
   }
   estimate.median_nn_distance = median_of(nn);
   estimate.plane_fit_residual = median_of(residual);

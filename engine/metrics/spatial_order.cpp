@@ -1,5 +1,7 @@
 #include "engine/metrics/spatial_order.hpp"
 
+#include "engine/geometry/morton.hpp"
+
 #include <algorithm>
 #include <utility>
 
@@ -7,19 +9,7 @@ namespace sspc::engine {
 
 namespace {
 
-constexpr int kMortonBits = 21;  // per axis: 3 * 21 = 63 bits
-constexpr double kMortonCells = double((1u << kMortonBits) - 1);
-
-// Spreads the low 21 bits of x so that two zero bits follow each one.
-std::uint64_t spread_bits(std::uint64_t x) {
-  x &= (1u << kMortonBits) - 1;
-  x = (x | x << 32) & 0x001f00000000ffffULL;
-  x = (x | x << 16) & 0x001f0000ff0000ffULL;
-  x = (x | x << 8) & 0x100f00f00f00f00fULL;
-  x = (x | x << 4) & 0x10c30c30c30c30c3ULL;
-  x = (x | x << 2) & 0x1249249249249249ULL;
-  return x;
-}
+constexpr double kMortonCells = double(kMortonMaxCell);
 
 template <class T>
 std::vector<T> gather(std::span<const T> values, const std::vector<std::uint32_t>& order) {
@@ -50,7 +40,7 @@ std::vector<std::uint32_t> morton_order(std::span<const double> xyz) {
     std::uint64_t key = 0;
     for (std::size_t c = 0; c < 3; ++c) {
       const double cell = std::min((xyz[3 * i + c] - lo[c]) * scale, kMortonCells);
-      key |= spread_bits(static_cast<std::uint64_t>(cell)) << c;
+      key |= morton_spread(static_cast<std::uint32_t>(cell)) << c;
     }
     keyed[i] = {key, static_cast<std::uint32_t>(i)};
   }
