@@ -12,3 +12,6 @@ target_include_directories(sspc_engine_dictionary PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(sspc_engine_dictionary
   PUBLIC sspc::error Eigen3::Eigen
   PRIVATE sspc_warnings)
+# Results must be bit-identical across machines: never fuse a*b+c into an FMA,
+# even when a build enables an instruction set that has one.
+target_compile_options(sspc_engine_dictionary PRIVATE -ffp-contract=off)

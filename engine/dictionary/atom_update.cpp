@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <string>
 
 #include "engine/dictionary/kernels.hpp"
@@ -163,6 +164,11 @@ void update_atoms(const Eigen::Ref<const Eigen::MatrixXd>& signals,
     throw Error(ErrorCode::InvalidArgument,
                 "K-SVD atom update: signals have " + std::to_string(signals.rows()) +
                     " samples, atoms have " + std::to_string(dictionary.rows()));
+  }
+  if (signals.cols() > std::numeric_limits<std::uint32_t>::max()) {
+    throw Error(ErrorCode::LimitExceeded, "K-SVD atom update: " +
+                                              std::to_string(signals.cols()) +
+                                              " signals exceed 2^32 - 1");
   }
   check_codes(codes, dictionary.cols(), signals.cols());
   AtomUpdater updater(signals, dictionary, codes);

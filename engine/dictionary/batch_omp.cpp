@@ -65,6 +65,7 @@ void OmpWorkspace::prepare(std::size_t atom_count, std::size_t padded_atoms,
     correlations_.resize(RowMajorAtoms::kSignalBlock * padded_atoms);
   }
   if (alpha_.size() < atom_count) alpha_.resize(atom_count);
+  if (weights_.size() < atom_count) weights_.resize(atom_count);
   if (selected_.size() < atom_count) selected_.resize(atom_count, 0);
   if (support_.size() < max_support) {
     support_.resize(max_support);
@@ -182,15 +183,19 @@ double BatchOmp::pursue(const double* alpha0, double y_norm_sq, const OmpOptions
   // Correlations of the current residual with every atom: alpha0 until the
   // first update writes alpha0 - G_I x into the workspace.
   const double* alpha = alpha0;
+  // 1 / ||d_j||^2, zeroed once atom j is in the support so it is never
+  // selected twice.
+  double* weights = workspace.weights_.data();
+  std::copy(inverse_norm_sq_.begin(), inverse_norm_sq_.end(), weights);
   const double negligible_gain = kNegligibleGain * y_norm_sq;
   double residual = y_norm_sq;
   std::size_t size = 0;
   while (size < limit && residual > options.target_residual_sq) {
-    const int atom = best_atom(alpha, workspace.selected_.data(), negligible_gain);
+    const int atom = best_atom(alpha, weights, negligible_gain);
     if (atom < 0) break;
     const auto chosen = static_cast<std::uint16_t>(atom);
     if (!extend_cholesky(chosen, size, workspace)) break;
-    workspace.selected_[chosen] = 1;
+    weights[chosen] = 0.0;
     workspace.support_[size] = chosen;
     // Forward substitution gains one entry per step; the LS residual drops by
     // exactly its square.
@@ -209,20 +214,18 @@ double BatchOmp::pursue(const double* alpha0, double y_norm_sq, const OmpOptions
   }
   out.atoms.assign(workspace.support_.begin(), workspace.support_.begin() + size);
   out.values.assign(workspace.x_.begin(), workspace.x_.begin() + size);
-  for (std::uint16_t atom : out.atoms) workspace.selected_[atom] = 0;
   return std::max(residual, 0.0);
 }
 
-int BatchOmp::best_atom(const double* alpha, const unsigned char* selected,
-                        double negligible_gain) const {
+int BatchOmp::best_atom(const double* alpha, const double* weights, double negligible_gain) const {
   int best = -1;
   double best_gain = negligible_gain;
-  for (Eigen::Index j = 0; j < atom_count(); ++j) {
-    if (selected[j]) continue;
-    const double gain = alpha[j] * alpha[j] * inverse_norm_sq_[j];
+  const auto d = static_cast<int>(atom_count());
+  for (int j = 0; j < d; ++j) {
+    const double gain = alpha[j] * alpha[j] * weights[j];
     if (gain > best_gain) {
       best_gain = gain;
-      best = static_cast<int>(j);
+      best = j;
     }
   }
   return best;
@@ -309,7 +312,8 @@ double BatchOmp::encode_with_support(const Eigen::Ref<const Eigen::VectorXd>& y,
     residual -= z * z;
   }
   solve_coefficients(size, workspace);
-  out.atoms.assign(atoms.begin(), atoms.end());
+  // From the workspace copy: `atoms` may view out.atoms itself (refit in place).
+  out.atoms.assign(workspace.support_.begin(), workspace.support_.begin() + size);
   out.values.assign(workspace.x_.begin(), workspace.x_.begin() + size);
   for (std::uint16_t atom : out.atoms) workspace.selected_[atom] = 0;
   return std::max(residual, 0.0);

@@ -35,6 +35,7 @@ class OmpWorkspace {
 
   std::vector<double> correlations_;     // RowMajorAtoms::kSignalBlock by padded atoms
   std::vector<double> alpha_;            // d: alpha0 - G_I x
+  std::vector<double> weights_;          // d: selection weights of one pursuit
   std::vector<unsigned char> selected_;  // d flags, all zero between calls
   std::vector<std::uint16_t> support_;   // T
   std::vector<double> cholesky_;         // T by T, row-major lower triangle L
@@ -43,6 +44,8 @@ class OmpWorkspace {
   std::size_t stride_ = 0;               // row stride of cholesky_
 };
 
+// Immutable once built: const methods may run concurrently, each thread with
+// its own OmpWorkspace.
 class BatchOmp {
  public:
   // Largest dictionary accepted: G alone is d by d doubles (128 MiB here).
@@ -90,8 +93,7 @@ class BatchOmp {
   double signal_norm_sq(const double* y, Eigen::Index column) const;
   double pursue(const double* alpha0, double y_norm_sq, const OmpOptions& options,
                 SparseCode& out, OmpWorkspace& workspace) const;
-  int best_atom(const double* alpha, const unsigned char* selected,
-                double negligible_gain) const;
+  int best_atom(const double* alpha, const double* weights, double negligible_gain) const;
   bool extend_cholesky(std::uint16_t atom, std::size_t size, OmpWorkspace& workspace) const;
   void solve_coefficients(std::size_t size, OmpWorkspace& workspace) const;
   void update_correlations(const double* alpha0, std::size_t size,

@@ -45,7 +45,7 @@ void RowMajorAtoms::correlate(const double* y, double* alpha) const {
 }
 
 void RowMajorAtoms::correlate_block(const double* const* ys, double* const* alphas) const {
-  constexpr std::size_t kWidth = 8;
+  constexpr std::size_t kWidth = 4;
   static_assert(kAtomPadding % kWidth == 0);
   for (std::size_t j = 0; j < padded_atoms_; j += kWidth) {
     correlate_tile<kSignalBlock, kWidth>(rows_.data(), signal_size_, padded_atoms_, j,

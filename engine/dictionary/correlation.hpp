@@ -14,7 +14,7 @@ namespace sspc::engine {
 class RowMajorAtoms {
  public:
   static constexpr std::size_t kAtomPadding = 16;
-  static constexpr std::size_t kSignalBlock = 4;
+  static constexpr std::size_t kSignalBlock = 6;
 
   RowMajorAtoms() = default;
   // dictionary: k by d.

@@ -30,7 +30,9 @@ struct KsvdOptions {
 };
 
 struct KsvdResult {
-  Eigen::MatrixXd dictionary;     // k by d, unit-norm, pairwise distinct columns
+  // k by d, unit-norm columns. No atom is ever placed parallel to another
+  // (|cos| > kParallelCosine); only k = 1 leaves no other choice.
+  Eigen::MatrixXd dictionary;
   std::vector<SparseCode> codes;  // n codes of the training signals over it
   // Per iteration: the per-sample RMS residual sqrt(||Y - DX||_F^2 / (k n))
   // after its atom update, and the number of atoms during it.
@@ -49,7 +51,7 @@ struct KsvdResult {
 //
 // grow: after each round of `iterations` sweeps, while the RMS exceeds
 // grow_target_rms and the dictionary has fewer than max_atoms atoms, add
-// max(1, d/4) atoms (capped at max_atoms) from the residuals of the
+// ceil(d/4) atoms (capped at max_atoms) from the residuals of the
 // worst-represented signals and run another round.
 //
 // Throws InvalidArgument for bad options or inputs, LimitExceeded for more

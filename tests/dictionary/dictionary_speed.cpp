@@ -4,6 +4,7 @@
 
 #include <chrono>
 #include <cstdio>
+#include <ctime>
 
 #include "engine/dictionary/batch_omp.hpp"
 #include "engine/dictionary/ksvd.hpp"
@@ -14,9 +15,16 @@ namespace {
 using Clock = std::chrono::steady_clock;
 namespace t = sspc::engine::testing;
 
-double seconds_since(Clock::time_point start) {
-  return std::chrono::duration<double>(Clock::now() - start).count();
-}
+// Wall and processor time: on a shared machine the second is the fairer one.
+struct Stopwatch {
+  Clock::time_point wall = Clock::now();
+  std::clock_t cpu = std::clock();
+  void print(const char* what) const {
+    const double wall_s = std::chrono::duration<double>(Clock::now() - wall).count();
+    const double cpu_s = static_cast<double>(std::clock() - cpu) / CLOCKS_PER_SEC;
+    std::printf("%s: %.3f s wall, %.3f s cpu\n", what, wall_s, cpu_s);
+  }
+};
 
 }  // namespace
 
@@ -29,13 +37,13 @@ TEST_CASE("speed: batch OMP of 1e5 signals, k = 256, d = 64, T = 8", "[.speed]")
   std::vector<double> residuals;
   sspc::engine::OmpWorkspace workspace;
   for (const double target : {0.0, 256 * 0.06 * 0.06}) {
-    const auto start = Clock::now();
+    const Stopwatch watch;
     omp.encode_columns(signals, sspc::engine::OmpOptions{8, target}, codes, residuals, workspace);
-    const double elapsed = seconds_since(start);
+    watch.print(target > 0.0 ? "batch OMP 1e5 x (256, 64), T = 8, error-driven"
+                             : "batch OMP 1e5 x (256, 64), T = 8");
     double atoms = 0.0;
     for (const auto& code : codes) atoms += static_cast<double>(code.atoms.size());
-    std::printf("batch OMP 1e5 x (256, 64), T = 8, target %.4f: %.3f s, %.2f atoms/signal\n",
-                target, elapsed, atoms / 1e5);
+    std::printf("  %.2f atoms per signal\n", atoms / 1e5);
     CHECK(codes.size() == 100000);
   }
 }
@@ -48,10 +56,9 @@ TEST_CASE("speed: K-SVD n = 4000, k = 256, d = 64, T = 8, 10 iterations", "[.spe
   options.atoms = 64;
   options.sparsity = 8;
   options.iterations = 10;
-  const auto start = Clock::now();
+  const Stopwatch watch;
   const sspc::engine::KsvdResult result = sspc::engine::learn_dictionary(signals, options);
-  const double elapsed = seconds_since(start);
-  std::printf("K-SVD 4000 x 256, d = 64, T = 8, 10 iterations: %.3f s, rms %.4f -> %.4f\n",
-              elapsed, result.rms_history.front(), result.rms_history.back());
+  watch.print("K-SVD 4000 x 256, d = 64, T = 8, 10 iterations");
+  std::printf("  rms %.4f -> %.4f\n", result.rms_history.front(), result.rms_history.back());
   CHECK(result.dictionary.cols() == 64);
 }

@@ -232,6 +232,13 @@ TEST_CASE("encode_with_support solves least squares on a given support", "[dicti
   }
   CHECK(residual == Approx(t::dense_residual_sq(dictionary, {8, 2, 5}, x, y)).epsilon(1e-9));
 
+  // In place: the support may be the output code's own atom list.
+  SparseCode perturbed = from_omp;
+  for (double& v : perturbed.values) v *= 1.5;
+  CHECK(omp.encode_with_support(y, perturbed.atoms, perturbed) == omp_residual);
+  CHECK(perturbed.atoms == from_omp.atoms);
+  CHECK(perturbed.values == from_omp.values);
+
   const std::vector<std::uint16_t> none;
   CHECK(omp.encode_with_support(y, none, refit) == Approx(y.squaredNorm()));
   CHECK(refit.atoms.empty());

@@ -1,0 +1,13 @@
+sspc_add_test(sspc_codec_tests
+  SOURCES
+    tile_streams_test.cpp
+    dictionary_codec_test.cpp
+    coefficient_quantizer_test.cpp
+    codec_parameters_test.cpp
+    analytic_atoms_test.cpp
+    round_trip_test.cpp
+    real_scan_test.cpp
+    bad_input_test.cpp
+    surface_sampler_test.cpp
+    tile_codec_test.cpp
+  LIBS sspc::engine sspc::io sspc::streaming sspc::engine_metrics)

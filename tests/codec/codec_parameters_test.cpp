@@ -1,0 +1,213 @@
+// Codec parameters: defaults derived from the spacing, range checks, and the
+// parameters blob (exact round trip; every damaged or invalid blob refused).
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <cstring>
+#include <functional>
+#include <limits>
+#include <vector>
+
+#include "engine/codec/codec_parameters.hpp"
+#include "engine/coding/byte_stream.hpp"
+#include "tests/codec/codec_test_support.hpp"
+
+namespace {
+
+using sspc::ErrorCode;
+using sspc::engine::CodecOptions;
+using sspc::engine::CodecParameters;
+using sspc::engine::derive_parameters;
+using sspc::engine::parse_parameters;
+using sspc::engine::serialize_parameters;
+using sspc::engine::SpacingEstimate;
+using sspc::engine::validate_parameters;
+
+bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+
+bool identical(const CodecParameters& a, const CodecParameters& b) {
+  return same_bits(a.radius, b.radius) && a.bins == b.bins && a.min_neighbors == b.min_neighbors &&
+         same_bits(a.seed_step, b.seed_step) && a.normal_bits == b.normal_bits &&
+         a.angle_bits == b.angle_bits && a.atoms == b.atoms && a.sparsity == b.sparsity &&
+         same_bits(a.target_error, b.target_error) && same_bits(a.omp_error, b.omp_error) &&
+         same_bits(a.coefficient_step, b.coefficient_step) && same_bits(a.dead_zone, b.dead_zone) &&
+         a.dictionary_bits == b.dictionary_bits;
+}
+
+SpacingEstimate grid_spacing() {
+  SpacingEstimate s;
+  s.median_nn_distance = 0.01;
+  s.surface_density = 1e4;
+  s.plane_fit_residual = 0.0007;
+  return s;
+}
+
+ErrorCode parse_code(const std::vector<std::uint8_t>& bytes) {
+  return sspc::test::error_code_of([&] { parse_parameters(bytes); });
+}
+
+}  // namespace
+
+TEST_CASE("defaults follow from the spacing", "[codec][parameters]") {
+  const SpacingEstimate s = grid_spacing();
+  const CodecParameters p = derive_parameters(s, CodecOptions{});
+  CHECK(p.bins == 16);
+  CHECK(p.radius == Approx(s.radius_holding(256)).epsilon(1e-15));
+  CHECK(p.min_neighbors == 16);
+  CHECK(p.seed_step == Approx(p.radius / 8).epsilon(1e-15));
+  CHECK(p.target_error == Approx(s.plane_fit_residual).epsilon(1e-15));
+  CHECK(p.omp_error == Approx(0.5 * p.target_error).epsilon(1e-15));
+  CHECK(p.coefficient_step == Approx(0.5 * p.target_error * 16).epsilon(1e-15));
+  CHECK(p.atoms == 32);
+  CHECK(p.sparsity == 8);
+  CHECK_NOTHROW(validate_parameters(p));
+}
+
+TEST_CASE("given options override the derived values", "[codec][parameters]") {
+  CodecOptions o;
+  o.radius = 0.3;
+  o.bins = 8;
+  o.atoms = 12;
+  o.sparsity = 3;
+  o.error = 0.002;
+  o.min_neighbors = 5;
+  const CodecParameters p = derive_parameters(grid_spacing(), o);
+  CHECK(p.radius == 0.3);
+  CHECK(p.bins == 8);
+  CHECK(p.atoms == 12);
+  CHECK(p.sparsity == 3);
+  CHECK(p.target_error == 0.002);
+  CHECK(p.min_neighbors == 5);
+  CHECK(p.coefficient_step == Approx(0.5 * 0.002 * 8).epsilon(1e-15));
+}
+
+TEST_CASE("a noise-free cloud still gets a positive error target", "[codec][parameters]") {
+  SpacingEstimate s = grid_spacing();
+  s.plane_fit_residual = 0;
+  const CodecParameters p = derive_parameters(s, CodecOptions{});
+  CHECK(p.target_error == Approx(p.radius * 1e-3).epsilon(1e-15));
+}
+
+TEST_CASE("unusable options are invalid arguments", "[codec][parameters]") {
+  auto code = [](const SpacingEstimate& s, const CodecOptions& o) {
+    return sspc::test::error_code_of([&] { derive_parameters(s, o); });
+  };
+  const SpacingEstimate s = grid_spacing();
+  CodecOptions o;
+  o.bins = 3;
+  CHECK(code(s, o) == ErrorCode::InvalidArgument);
+  o.bins = 65;
+  CHECK(code(s, o) == ErrorCode::InvalidArgument);
+  CHECK(code(SpacingEstimate{}, CodecOptions{}) == ErrorCode::InvalidArgument);
+  CodecOptions bad_radius;
+  bad_radius.radius = -1;
+  CHECK(code(s, bad_radius) == ErrorCode::InvalidArgument);
+  bad_radius.radius = std::numeric_limits<double>::infinity();
+  CHECK(code(s, bad_radius) == ErrorCode::InvalidArgument);
+  CodecOptions bad_sparsity;
+  bad_sparsity.atoms = 4;
+  bad_sparsity.sparsity = 5;
+  CHECK(code(s, bad_sparsity) == ErrorCode::InvalidArgument);
+  CodecOptions bad_error;
+  bad_error.error = 0;
+  CHECK(code(s, bad_error) == ErrorCode::InvalidArgument);
+  CodecOptions radius_only;
+  radius_only.radius = 1.0;
+  CHECK_NOTHROW(derive_parameters(SpacingEstimate{}, radius_only));
+}
+
+TEST_CASE("validate_parameters names each out-of-range field", "[codec][parameters]") {
+  const CodecParameters good = sspc::test::test_parameters();
+  REQUIRE_NOTHROW(validate_parameters(good));
+  const std::vector<std::function<void(CodecParameters&)>> breakers{
+      [](CodecParameters& p) { p.bins = 2; },
+      [](CodecParameters& p) { p.radius = 0; },
+      [](CodecParameters& p) { p.radius = std::nan(""); },
+      [](CodecParameters& p) { p.min_neighbors = 0; },
+      [](CodecParameters& p) { p.seed_step = 2 * p.radius; },
+      [](CodecParameters& p) { p.normal_bits = 13; },
+      [](CodecParameters& p) { p.angle_bits = -1; },
+      [](CodecParameters& p) { p.atoms = 1025; },
+      [](CodecParameters& p) { p.sparsity = p.atoms + 1; },
+      [](CodecParameters& p) { p.target_error = -0.1; },
+      [](CodecParameters& p) { p.omp_error = std::numeric_limits<double>::infinity(); },
+      [](CodecParameters& p) { p.coefficient_step = 0; },
+      [](CodecParameters& p) { p.dead_zone = 0.5; },
+      [](CodecParameters& p) { p.dictionary_bits = 17; },
+  };
+  for (std::size_t k = 0; k < breakers.size(); ++k) {
+    CodecParameters p = good;
+    breakers[k](p);
+    INFO("breaker " << k);
+    CHECK(sspc::test::error_code_of([&] { validate_parameters(p); }) == ErrorCode::InvalidArgument);
+  }
+}
+
+TEST_CASE("the parameters blob round-trips bit for bit", "[codec][parameters]") {
+  const CodecParameters derived = derive_parameters(grid_spacing(), CodecOptions{});
+  CHECK(identical(parse_parameters(serialize_parameters(derived)), derived));
+  CodecParameters edge = sspc::test::test_parameters(1024, 64);
+  edge.radius = 1e-300;
+  edge.seed_step = 1e-300;
+  edge.min_neighbors = 1 << 20;
+  edge.normal_bits = 12;
+  edge.angle_bits = 0;
+  edge.dead_zone = 0;
+  edge.dictionary_bits = 16;
+  edge.omp_error = 0;
+  CHECK(identical(parse_parameters(serialize_parameters(edge)), edge));
+}
+
+TEST_CASE("damaged parameters blobs are refused", "[codec][parameters]") {
+  const std::vector<std::uint8_t> blob =
+      serialize_parameters(derive_parameters(grid_spacing(), CodecOptions{}));
+  for (std::size_t n = 0; n < blob.size(); ++n) {
+    INFO("prefix of " << n << " bytes");
+    CHECK(parse_code({blob.begin(), blob.begin() + static_cast<std::ptrdiff_t>(n)}) == ErrorCode::Truncated);
+  }
+  auto padded = blob;
+  padded.push_back(0);
+  CHECK(parse_code(padded) == ErrorCode::Corrupted);
+  auto wrong_tag = blob;
+  wrong_tag[0] ^= 1;
+  CHECK(parse_code(wrong_tag) == ErrorCode::Corrupted);
+}
+
+TEST_CASE("blobs holding invalid values are refused as corrupted", "[codec][parameters]") {
+  const CodecParameters good = sspc::test::test_parameters();
+  CodecParameters p = good;
+  p.bins = 3;
+  CHECK(parse_code(serialize_parameters(p)) == ErrorCode::Corrupted);
+  p = good;
+  p.radius = std::nan("");
+  CHECK(parse_code(serialize_parameters(p)) == ErrorCode::Corrupted);
+  p = good;
+  p.dead_zone = -0.0001;
+  CHECK(parse_code(serialize_parameters(p)) == ErrorCode::Corrupted);
+  p = good;
+  p.sparsity = p.atoms + 1;
+  CHECK(parse_code(serialize_parameters(p)) == ErrorCode::Corrupted);
+  // A count over the blob's limit is refused before it is used.
+  p = good;
+  p.bins = 1 << 21;
+  CHECK(parse_code(serialize_parameters(p)) == ErrorCode::LimitExceeded);
+}
+
+TEST_CASE("every single bit flip of a blob parses to a valid set or throws",
+          "[codec][parameters]") {
+  const std::vector<std::uint8_t> blob = serialize_parameters(sspc::test::test_parameters());
+  int refused = 0;
+  for (std::size_t byte = 0; byte < blob.size(); ++byte)
+    for (int bit = 0; bit < 8; ++bit) {
+      auto damaged = blob;
+      damaged[byte] ^= static_cast<std::uint8_t>(1u << bit);
+      try {
+        const CodecParameters p = parse_parameters(damaged);
+        CHECK_NOTHROW(validate_parameters(p));
+      } catch (const sspc::Error& e) {
+        const ErrorCode c = e.code();
+        CHECK((c == ErrorCode::Truncated || c == ErrorCode::Corrupted || c == ErrorCode::LimitExceeded));
+        ++refused;
+      }
+    }
+  CHECK(refused > 0);
+}

@@ -1,0 +1,223 @@
+#pragma once
+// Shared by the codec tests: scratch directories, PLY files of generated
+// clouds, random seed records, and assertions on sspc::Error codes.
+#include <unistd.h>
+
+#include <algorithm>
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <cstdint>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <numbers>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "engine/codec/codec_parameters.hpp"
+#include "engine/codec/patch_extractor.hpp"
+#include "engine/codec/seed_record.hpp"
+#include "error/error.hpp"
+#include "io/ply_reader.hpp"
+#include "io/ply_writer.hpp"
+#include "tests/geometry/test_cloud.hpp"
+
+namespace Catch {
+template <>
+struct StringMaker<sspc::ErrorCode> {
+  static std::string convert(sspc::ErrorCode code) { return sspc::error_code_name(code); }
+};
+}  // namespace Catch
+
+namespace sspc::test {
+
+// A fresh directory, removed with everything in it at scope exit.
+class ScratchDir {
+ public:
+  explicit ScratchDir(const std::string& tag)
+      : path_(std::filesystem::temp_directory_path() /
+              ("sspc-codec-" + tag + "-" + std::to_string(::getpid()))) {
+    std::filesystem::remove_all(path_);
+    std::filesystem::create_directories(path_);
+  }
+  ~ScratchDir() {
+    std::error_code ignored;
+    std::filesystem::remove_all(path_, ignored);
+  }
+  ScratchDir(const ScratchDir&) = delete;
+  ScratchDir& operator=(const ScratchDir&) = delete;
+
+  std::string file(const std::string& name) const { return (path_ / name).string(); }
+  std::vector<std::string> entries() const {
+    std::vector<std::string> names;
+    for (const auto& e : std::filesystem::directory_iterator(path_))
+      names.push_back(e.path().filename().string());
+    std::sort(names.begin(), names.end());
+    return names;
+  }
+
+ private:
+  std::filesystem::path path_;
+};
+
+inline std::vector<std::uint8_t> file_bytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+// Whole-file comparison that keeps megabytes out of assertion messages.
+inline bool same_file_bytes(const std::string& a, const std::string& b) {
+  const auto x = file_bytes(a), y = file_bytes(b);
+  return !x.empty() && x == y;
+}
+
+inline void write_file(const std::string& path, const std::string& bytes) {
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+}
+
+inline void write_ply(const std::string& path, const std::vector<double>& xyz,
+                      bool double_precision = true) {
+  io::PlyWriterOptions options;
+  options.double_precision = double_precision;
+  io::PlyWriter writer(path, xyz.size() / 3, options);
+  io::PointBlock block;
+  block.xyz = xyz;
+  writer.write(block);
+  writer.commit();
+}
+
+inline std::vector<double> read_ply_points(const std::string& path) {
+  auto reader = io::open_ply_reader(path);
+  return io::read_all(*reader).xyz;
+}
+
+// Runs f; returns the code of the sspc::Error it throws, and fails the test
+// when it throws nothing or something else.
+template <class F>
+ErrorCode error_code_of(F&& f) {
+  try {
+    f();
+  } catch (const Error& e) {
+    UNSCOPED_INFO("message: " << e.what());
+    return e.code();
+  }
+  FAIL("no sspc::Error was thrown");
+  return ErrorCode::Internal;
+}
+
+// A carved relief z = A sin(2 pi x / L1) cos(2 pi y / L2) + bumps over a
+// square, sampled on a jittered lattice of `spacing` with Gaussian noise
+// `sigma` along z. Its radius of curvature stays far above the patch radius
+// the codec derives (~9 spacings).
+struct Relief {
+  std::vector<double> clean;  // points on the surface
+  std::vector<double> noisy;  // the same points with noise
+};
+
+inline double relief_height(double x, double y) {
+  const double waves = 4.0 * std::sin(2 * std::numbers::pi * x / 96) * std::cos(2 * std::numbers::pi * y / 80);
+  const double bump = 2.0 * std::exp(-((x - 120) * (x - 120) + (y - 90) * (y - 90)) / 800);
+  return waves + bump;
+}
+
+// n random points uniform on a sphere of `radius` about `centre`, moved
+// along the radius by Gaussian noise `sigma`.
+inline Relief make_sphere(std::size_t n, double radius, const Eigen::Vector3d& centre, double sigma,
+                          std::uint64_t seed) {
+  CloudRng rng(seed);
+  Relief r;
+  for (std::size_t i = 0; i < n; ++i) {
+    const Eigen::Vector3d d = rng.direction();
+    push_point(r.clean, centre + radius * d);
+    push_point(r.noisy, centre + (radius + sigma * rng.normal()) * d);
+  }
+  return r;
+}
+
+inline Relief make_relief(int side, double sigma, std::uint64_t seed) {
+  CloudRng rng(seed);
+  Relief r;
+  for (int j = 0; j < side; ++j)
+    for (int i = 0; i < side; ++i) {
+      const double x = i + rng.uniform(-0.35, 0.35);
+      const double y = j + rng.uniform(-0.35, 0.35);
+      const double z = relief_height(x, y);
+      r.clean.insert(r.clean.end(), {x, y, z});
+      r.noisy.insert(r.noisy.end(), {x, y, z + sigma * rng.normal()});
+    }
+  return r;
+}
+
+// Parameters shaped like derived ones, for tests that build records by hand.
+inline engine::CodecParameters test_parameters(int atoms = 32, int bins = 16) {
+  engine::CodecParameters p;
+  p.radius = 1.0;
+  p.bins = bins;
+  p.min_neighbors = 16;
+  p.seed_step = 1.0 / 8;
+  p.atoms = atoms;
+  p.sparsity = std::min(8, atoms);
+  p.target_error = 0.01;
+  p.omp_error = 0.005;
+  p.coefficient_step = 0.08;
+  return p;
+}
+
+// Distinct random cells sorted in Morton order, as select_seeds returns them.
+inline std::vector<engine::SeedCell> random_cells(std::size_t n, std::int32_t extent, CloudRng& rng) {
+  std::set<std::uint64_t> seen;
+  std::vector<engine::SeedCell> cells;
+  while (cells.size() < n) {
+    engine::SeedCell c;
+    for (auto& v : c) v = static_cast<std::int32_t>(rng.below(static_cast<std::uint64_t>(extent)));
+    if (seen.insert(engine::morton_code(c)).second) cells.push_back(c);
+  }
+  std::sort(cells.begin(), cells.end(), [](const auto& a, const auto& b) {
+    return engine::morton_code(a) < engine::morton_code(b);
+  });
+  return cells;
+}
+
+// Random records over every field's full range. Empty records carry no
+// density level (the stream stores none for them).
+inline std::vector<engine::SeedRecord> random_records(std::size_t n, const engine::CodecParameters& p,
+                                                      CloudRng& rng, std::int32_t extent = 1 << 21) {
+  std::vector<engine::SeedRecord> records(n);
+  const std::vector<engine::SeedCell> cells = random_cells(n, extent, rng);
+  for (std::size_t i = 0; i < n; ++i) {
+    engine::SeedRecord& r = records[i];
+    r.cell = cells[i];
+    r.frame.normal_u = static_cast<std::uint16_t>(rng.below(1u << p.normal_bits));
+    r.frame.normal_v = static_cast<std::uint16_t>(rng.below(1u << p.normal_bits));
+    r.frame.angle = static_cast<std::uint16_t>(rng.below(1u << p.angle_bits));
+    if (rng.coin(0.5)) {
+      r.support.extent.fill(engine::PatchSupport::kLevels);
+    } else {
+      for (auto& e : r.support.extent)
+        e = static_cast<std::uint8_t>(rng.below(engine::PatchSupport::kLevels + 1));
+    }
+    for (int a = 0; a < p.atoms; ++a) {
+      if (!rng.coin(0.2)) continue;
+      r.code.atoms.push_back(static_cast<std::uint16_t>(a));
+      const bool large = rng.coin(0.05);
+      const auto magnitude = static_cast<std::int32_t>(large ? 1 + rng.below(1 << 24) : 1 + rng.below(40));
+      r.code.levels.push_back(rng.coin(0.5) ? magnitude : -magnitude);
+    }
+    r.empty = rng.coin(0.1);
+    if (!r.empty)
+      r.density_level = static_cast<std::int32_t>(rng.below(2 * engine::kMaxDensityLevel + 1)) -
+                        engine::kMaxDensityLevel;
+  }
+  return records;
+}
+
+inline bool same_record(const engine::SeedRecord& a, const engine::SeedRecord& b) {
+  return a.cell == b.cell && a.frame.normal_u == b.frame.normal_u &&
+         a.frame.normal_v == b.frame.normal_v && a.frame.angle == b.frame.angle &&
+         a.support.extent == b.support.extent && a.code.atoms == b.code.atoms &&
+         a.code.levels == b.code.levels && a.empty == b.empty && a.density_level == b.density_level;
+}
+
+}  // namespace sspc::test

@@ -1,0 +1,142 @@
+// One tile through TileEncoder and TileDecoder in memory, with the analytic
+// atoms as dictionary: the decoder rebuilds exactly the seeds and frames the
+// encoder used, and its points lie on the coded surface.
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <vector>
+
+#include "engine/codec/analytic_atoms.hpp"
+#include "engine/codec/dictionary_codec.hpp"
+#include "engine/codec/patch_extractor.hpp"
+#include "engine/codec/tile_decoder.hpp"
+#include "engine/codec/tile_encoder.hpp"
+#include "engine/dictionary/batch_omp.hpp"
+#include "engine/geometry/spacing_estimator.hpp"
+#include "tests/codec/codec_test_support.hpp"
+
+namespace {
+
+using sspc::engine::CodecParameters;
+using sspc::engine::PointKdTree;
+using sspc::engine::TileDecoder;
+using sspc::engine::TileEncoder;
+
+// A gently curved noise-free sheet z = 0.002 (x^2 + y^2) on a jittered
+// lattice of step 1 over [0, 120)^2.
+std::vector<double> bowl() {
+  sspc::test::CloudRng rng(111);
+  std::vector<double> xyz;
+  for (int j = 0; j < 120; ++j)
+    for (int i = 0; i < 120; ++i) {
+      const double x = i + rng.uniform(-0.3, 0.3), y = j + rng.uniform(-0.3, 0.3);
+      xyz.insert(xyz.end(), {x, y, 0.002 * ((x - 60) * (x - 60) + (y - 60) * (y - 60))});
+    }
+  return xyz;
+}
+
+struct Encoded {
+  CodecParameters params;
+  Eigen::MatrixXd dictionary;
+  std::vector<std::uint8_t> payload;
+  std::vector<sspc::engine::SeedCell> cells;
+  std::array<double, 3> origin{};
+};
+
+Encoded encode(const std::vector<double>& xyz) {
+  Encoded e;
+  const PointKdTree tree(xyz);
+  sspc::engine::CodecOptions options;
+  options.error = 0.01;
+  e.params = sspc::engine::derive_parameters(sspc::engine::estimate_spacing(tree), options);
+  const sspc::engine::RadialGrid grid(e.params.bins, e.params.radius);
+  const auto dict = sspc::engine::encode_dictionary(sspc::engine::analytic_atoms(grid), e.params.bins,
+                                                    e.params.dictionary_bits);
+  e.dictionary = dict.atoms;
+  e.params.atoms = static_cast<int>(dict.atoms.cols());
+  e.params.sparsity = std::min(e.params.sparsity, e.params.atoms);
+  e.origin = {-0.5, -0.5, -1.0};
+  TileEncoder encoder(e.params, {tree, {}, e.origin});
+  const std::size_t n = encoder.select_seeds();
+  encoder.build_patches(0, n);
+  const sspc::engine::BatchOmp omp(e.dictionary);
+  encoder.code_patches(omp, 0, n);
+  e.payload = encoder.finish().payload;
+  sspc::engine::PatchExtractor extractor(tree, {}, e.params, e.origin);
+  e.cells = extractor.select_seeds();
+  return e;
+}
+
+}  // namespace
+
+TEST_CASE("the decoder rebuilds the encoder's seeds and frames exactly", "[codec][tile]") {
+  const std::vector<double> xyz = bowl();
+  const Encoded e = encode(xyz);
+  TileDecoder decoder(e.params, e.dictionary, e.payload, e.origin, "bowl tile");
+  REQUIRE(decoder.seed_count() == e.cells.size());
+  REQUIRE(decoder.seed_count() > 50);
+  decoder.rebuild_patches(0, decoder.seed_count());
+  const PointKdTree tree(xyz);
+  const sspc::engine::PatchExtractor extractor(tree, {}, e.params, e.origin);
+  for (std::size_t i = 0; i < e.cells.size(); ++i) {
+    const sspc::engine::SeedPatch built = extractor.build(e.cells[i]);
+    const auto& decoded = decoder.patches()[i].frame;
+    INFO("seed " << i);
+    // Bit for bit: the encoder resampled its patch in exactly this frame.
+    REQUIRE((decoded.origin.array() == built.frame.origin.array()).all());
+    REQUIRE((decoded.n.array() == built.frame.n.array()).all());
+    REQUIRE((decoded.t1.array() == built.frame.t1.array()).all());
+    REQUIRE(decoder.patches()[i].support.extent == built.samples.support.extent);
+  }
+}
+
+TEST_CASE("decoded tile points lie on the coded surface", "[codec][tile]") {
+  const std::vector<double> xyz = bowl();
+  const Encoded e = encode(xyz);
+  TileDecoder decoder(e.params, e.dictionary, e.payload, e.origin, "bowl tile");
+  decoder.rebuild_patches(0, decoder.seed_count());
+  decoder.prepare_sampling();
+  std::vector<double> out;
+  for (std::size_t i = 0; i < decoder.seed_count(); ++i) decoder.sample(i, out);
+  const double n = static_cast<double>(out.size() / 3);
+  CHECK(std::abs(n - 14400) < 0.1 * 14400);
+  double worst = 0, sum_sq = 0;
+  for (std::size_t i = 0; i < out.size(); i += 3) {
+    const double x = out[i], y = out[i + 1];
+    const double d = out[i + 2] - 0.002 * ((x - 60) * (x - 60) + (y - 60) * (y - 60));
+    worst = std::max(worst, std::abs(d));
+    sum_sq += d * d;
+  }
+  INFO("R " << e.params.radius << ", seeds " << decoder.seed_count() << ", points " << n
+            << ", worst " << worst << ", rms " << std::sqrt(sum_sq / n));
+  // A quadric sheet is spanned by the analytic atoms: only coefficient
+  // and frame quantization remain.
+  CHECK(std::sqrt(sum_sq / n) < e.params.target_error);
+  CHECK(worst < 0.1 * e.params.radius);
+}
+
+TEST_CASE("a dictionary of the wrong shape is refused", "[codec][tile]") {
+  const Encoded e = encode(bowl());
+  const Eigen::MatrixXd fewer = e.dictionary.leftCols(e.dictionary.cols() - 1);
+  CHECK(sspc::test::error_code_of([&] {
+          TileDecoder(e.params, fewer, e.payload, e.origin, "t");
+        }) == sspc::ErrorCode::Corrupted);
+  const Eigen::MatrixXd shorter = e.dictionary.topRows(e.dictionary.rows() - 1);
+  CHECK(sspc::test::error_code_of([&] {
+          TileDecoder(e.params, shorter, e.payload, e.origin, "t");
+        }) == sspc::ErrorCode::Corrupted);
+}
+
+TEST_CASE("heights_from_code sums the weighted atoms and unweights them", "[codec][tile]") {
+  const sspc::engine::RadialGrid grid(8, 2.0);
+  const Eigen::MatrixXd atoms = sspc::engine::analytic_atoms(grid);
+  sspc::engine::QuantizedCode code;
+  code.atoms = {0, 3};
+  code.levels = {5, -2};
+  std::vector<float> heights;
+  sspc::engine::heights_from_code(atoms, grid, code, 0.1, heights);
+  REQUIRE(heights.size() == 64);
+  for (int s = 0; s < 64; ++s) {
+    const double expected = (0.5 * atoms(s, 0) - 0.2 * atoms(s, 3)) / grid.weight(s);
+    REQUIRE(heights[s] == Approx(expected).margin(1e-6));
+  }
+}

@@ -1,0 +1,193 @@
+// Tile streams: exact round trips of random seed records, and payloads that
+// are cut, flipped, padded or declare impossible counts, which must raise
+// sspc::Error with a decoding code and nothing worse.
+#include <catch2/catch.hpp>
+#include <cstdint>
+#include <vector>
+
+#include "engine/codec/tile_streams.hpp"
+#include "engine/coding/byte_stream.hpp"
+#include "tests/codec/codec_test_support.hpp"
+
+namespace {
+
+using sspc::Error;
+using sspc::ErrorCode;
+using sspc::engine::CodecParameters;
+using sspc::engine::decode_tile_streams;
+using sspc::engine::encode_tile_streams;
+using sspc::engine::EncodedTile;
+using sspc::engine::SeedRecord;
+using sspc::test::CloudRng;
+
+void require_round_trip(const std::vector<SeedRecord>& records, const CodecParameters& p) {
+  const EncodedTile tile = encode_tile_streams(records, p);
+  const std::vector<SeedRecord> back = decode_tile_streams(tile.payload, p, "test tile");
+  REQUIRE(back.size() == records.size());
+  for (std::size_t i = 0; i < records.size(); ++i) {
+    INFO("record " << i);
+    REQUIRE(sspc::test::same_record(back[i], records[i]));
+  }
+  // The head lists the stream sizes the encoder reported.
+  const auto sizes = sspc::engine::tile_stream_sizes(tile.payload, "test tile");
+  std::size_t total = 0;
+  for (int s = 0; s < sspc::engine::kTileStreamCount; ++s) {
+    CHECK(sizes[s] == tile.stream_bytes[s]);
+    total += sizes[s];
+  }
+  CHECK(total < tile.payload.size());
+}
+
+bool decoding_code(ErrorCode c) {
+  return c == ErrorCode::Truncated || c == ErrorCode::Corrupted || c == ErrorCode::LimitExceeded;
+}
+
+// Decodes a damaged payload: returns true when it decoded, false when it
+// threw a decoding error; any other exception fails the test.
+bool decodes(const std::vector<std::uint8_t>& payload, const CodecParameters& p) {
+  try {
+    decode_tile_streams(payload, p, "damaged tile");
+    return true;
+  } catch (const Error& e) {
+    INFO("message: " << e.what());
+    REQUIRE(decoding_code(e.code()));
+    REQUIRE(std::string(e.what()).find("damaged tile") != std::string::npos);
+    return false;
+  }
+}
+
+std::vector<std::uint8_t> head(std::uint64_t seeds, std::vector<std::uint64_t> sizes) {
+  sspc::engine::ByteWriter w;
+  w.write_varint(seeds);
+  for (std::uint64_t s : sizes) w.write_varint(s);
+  return w.take();
+}
+
+}  // namespace
+
+TEST_CASE("random records round-trip exactly", "[codec][tile_streams]") {
+  CloudRng rng(71);
+  const CodecParameters p = sspc::test::test_parameters();
+  for (std::size_t n : {std::size_t{2}, std::size_t{17}, std::size_t{1000}, std::size_t{3000}})
+    require_round_trip(sspc::test::random_records(n, p, rng), p);
+}
+
+TEST_CASE("dense neighbouring cells round-trip exactly", "[codec][tile_streams]") {
+  // Small gaps between Morton codes, as on a real surface.
+  CloudRng rng(72);
+  const CodecParameters p = sspc::test::test_parameters();
+  require_round_trip(sspc::test::random_records(2000, p, rng, 16), p);
+}
+
+TEST_CASE("zero and one record round-trip", "[codec][tile_streams]") {
+  CloudRng rng(73);
+  const CodecParameters p = sspc::test::test_parameters();
+  require_round_trip({}, p);
+  for (int k = 0; k < 20; ++k) require_round_trip(sspc::test::random_records(1, p, rng), p);
+}
+
+TEST_CASE("extreme cells round-trip", "[codec][tile_streams]") {
+  const CodecParameters p = sspc::test::test_parameters();
+  constexpr std::int32_t kTop = (1 << 21) - 1;
+  std::vector<SeedRecord> records(3);
+  records[0].cell = {0, 0, 0};
+  records[1].cell = {kTop, 0, 0};
+  records[2].cell = {kTop, kTop, kTop};  // Morton code 2^63 - 1
+  require_round_trip(records, p);
+  std::vector<SeedRecord> last(1);
+  last[0].cell = {kTop, kTop, kTop};
+  require_round_trip(last, p);
+}
+
+TEST_CASE("records round-trip under every parameter shape", "[codec][tile_streams]") {
+  CloudRng rng(74);
+  for (auto [normal_bits, angle_bits, atoms] :
+       {std::tuple{1, 0, 1}, std::tuple{12, 12, 1024}, std::tuple{4, 3, 7}, std::tuple{8, 0, 256}}) {
+    CodecParameters p = sspc::test::test_parameters(atoms);
+    p.normal_bits = normal_bits;
+    p.angle_bits = angle_bits;
+    INFO("normal bits " << normal_bits << ", angle bits " << angle_bits << ", atoms " << atoms);
+    require_round_trip(sspc::test::random_records(300, p, rng), p);
+  }
+}
+
+TEST_CASE("encoding is deterministic", "[codec][tile_streams]") {
+  CloudRng rng(75);
+  const CodecParameters p = sspc::test::test_parameters();
+  const auto records = sspc::test::random_records(500, p, rng);
+  CHECK(encode_tile_streams(records, p).payload == encode_tile_streams(records, p).payload);
+}
+
+TEST_CASE("every truncation of a payload throws a decoding error", "[codec][tile_streams]") {
+  CloudRng rng(76);
+  const CodecParameters p = sspc::test::test_parameters();
+  const auto payload = encode_tile_streams(sspc::test::random_records(40, p, rng), p).payload;
+  REQUIRE(payload.size() > 100);
+  for (std::size_t n = 0; n < payload.size(); ++n) {
+    INFO("prefix of " << n << " bytes");
+    REQUIRE_FALSE(decodes({payload.begin(), payload.begin() + static_cast<std::ptrdiff_t>(n)}, p));
+  }
+}
+
+TEST_CASE("bit flips never crash and rarely decode", "[codec][tile_streams]") {
+  CloudRng rng(77);
+  const CodecParameters p = sspc::test::test_parameters();
+  const auto records = sspc::test::random_records(30, p, rng);
+  const auto payload = encode_tile_streams(records, p).payload;
+  std::size_t decoded = 0, trials = 0;
+  for (std::size_t byte = 0; byte < payload.size(); ++byte)
+    for (int bit = 0; bit < 8; ++bit) {
+      std::vector<std::uint8_t> damaged = payload;
+      damaged[byte] ^= static_cast<std::uint8_t>(1u << bit);
+      INFO("byte " << byte << " bit " << bit);
+      decoded += decodes(damaged, p);
+      ++trials;
+    }
+  // A flip inside a range-coded stream can land on another valid record set;
+  // the exact-end check must still catch the large majority.
+  INFO(decoded << " of " << trials << " flipped payloads decoded");
+  CHECK(decoded * 10 < trials);
+}
+
+TEST_CASE("a byte after the last stream is rejected as corrupted", "[codec][tile_streams]") {
+  CloudRng rng(78);
+  const CodecParameters p = sspc::test::test_parameters();
+  auto payload = encode_tile_streams(sspc::test::random_records(10, p, rng), p).payload;
+  payload.push_back(0);
+  CHECK(sspc::test::error_code_of([&] { decode_tile_streams(payload, p, "t"); }) ==
+        ErrorCode::Corrupted);
+}
+
+TEST_CASE("declared counts and sizes are checked before use", "[codec][tile_streams]") {
+  const CodecParameters p = sspc::test::test_parameters();
+  auto code = [&](const std::vector<std::uint8_t>& bytes) {
+    return sspc::test::error_code_of([&] { decode_tile_streams(bytes, p, "t"); });
+  };
+  CHECK(code({}) == ErrorCode::Truncated);
+  // More seeds than a tile may hold.
+  CHECK(code(head(sspc::engine::kMaxSeedsPerTile + 1, {0, 0, 0, 0, 0})) == ErrorCode::LimitExceeded);
+  // A stream larger than the whole payload.
+  CHECK(code(head(1, {1000, 0, 0, 0, 0})) == ErrorCode::LimitExceeded);
+  // A stream that fits the payload but not the bytes left after the head.
+  CHECK(code(head(1, {3, 0, 0, 0, 0})) == ErrorCode::Truncated);
+  // Seeds declared, streams empty.
+  const ErrorCode empty_streams = code(head(5, {0, 0, 0, 0, 0}));
+  CHECK(decoding_code(empty_streams));
+  // A head cut inside the stream sizes.
+  CHECK(code(head(5, {0, 0})) == ErrorCode::Truncated);
+}
+
+TEST_CASE("stream sizes are read from the head alone", "[codec][tile_streams]") {
+  CHECK(sspc::test::error_code_of([] { sspc::engine::tile_stream_sizes({}, "t"); }) ==
+        ErrorCode::Truncated);
+  const auto bytes = head(0, {0, 0, 0, 0, 0});
+  const auto sizes = sspc::engine::tile_stream_sizes(bytes, "t");
+  for (std::size_t s : sizes) CHECK(s == 0);
+}
+
+TEST_CASE("stream names are distinct", "[codec][tile_streams]") {
+  std::set<std::string> names;
+  for (int s = 0; s < sspc::engine::kTileStreamCount; ++s)
+    names.insert(sspc::engine::tile_stream_name(static_cast<sspc::engine::TileStream>(s)));
+  CHECK(names.size() == sspc::engine::kTileStreamCount);
+}

@@ -1,0 +1,9 @@
+sspc_add_test(sspc_geometry_tests
+  SOURCES
+    kd_tree_test.cpp
+    seed_selector_test.cpp
+    spacing_estimator_test.cpp
+    local_frame_test.cpp
+    radial_grid_test.cpp
+    height_map_builder_test.cpp
+  LIBS sspc::engine_geometry)

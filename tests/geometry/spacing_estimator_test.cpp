@@ -1,0 +1,88 @@
+// estimate_spacing on clouds whose spacing, density and noise are known.
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <numbers>
+#include <vector>
+
+#include "engine/geometry/kd_tree.hpp"
+#include "engine/geometry/spacing_estimator.hpp"
+#include "tests/geometry/test_cloud.hpp"
+
+namespace {
+using sspc::engine::estimate_spacing;
+using sspc::engine::PointKdTree;
+using sspc::engine::SpacingEstimate;
+using sspc::test::CloudRng;
+}  // namespace
+
+TEST_CASE("a regular grid has its step as spacing and 1/step^2 as density",
+          "[geometry][spacing]") {
+  const double step = 0.01;
+  const std::vector<double> xyz = sspc::test::grid_plane(120, 100, step);
+  const PointKdTree tree(xyz);
+  const SpacingEstimate e = estimate_spacing(tree);
+  CHECK(e.median_nn_distance == Approx(step).epsilon(1e-9));
+  const double density = 1.0 / (step * step);
+  CHECK(e.surface_density == Approx(density).epsilon(0.15));
+  CHECK(e.plane_fit_residual < 1e-12);
+  // radius_holding inverts the density: pi r^2 * density points.
+  const double r = e.radius_holding(256);
+  CHECK(std::numbers::pi * r * r * e.surface_density == Approx(256).epsilon(1e-12));
+  CHECK(r == Approx(std::sqrt(256 / std::numbers::pi) * step).epsilon(0.08));
+}
+
+TEST_CASE("spacing of a grid does not depend on where the grid lies", "[geometry][spacing]") {
+  const double step = 0.5;
+  std::vector<double> xyz = sspc::test::grid_plane(80, 80, step);
+  const SpacingEstimate flat = estimate_spacing(PointKdTree(xyz));
+  // The same grid in the tilted plane through (100, -50, 7).
+  const sspc::test::Basis b = sspc::test::basis_around({1, 2, 3});
+  std::vector<double> moved;
+  for (std::size_t i = 0; i < xyz.size(); i += 3)
+    sspc::test::push_point(moved, Eigen::Vector3d(100, -50, 7) + xyz[i] * b.t1 + xyz[i + 1] * b.t2);
+  const SpacingEstimate tilted = estimate_spacing(PointKdTree(moved));
+  CHECK(tilted.median_nn_distance == Approx(flat.median_nn_distance).epsilon(1e-9));
+  CHECK(tilted.surface_density == Approx(flat.surface_density).epsilon(1e-6));
+  CHECK(tilted.plane_fit_residual < 1e-9);
+}
+
+TEST_CASE("exact duplicates do not make the spacing zero", "[geometry][spacing]") {
+  const double step = 0.02;
+  std::vector<double> xyz = sspc::test::grid_plane(60, 60, step);
+  const std::vector<double> copy = xyz;
+  xyz.insert(xyz.end(), copy.begin(), copy.end());
+  const SpacingEstimate e = estimate_spacing(PointKdTree(xyz));
+  CHECK(e.median_nn_distance == Approx(step).epsilon(1e-9));
+}
+
+TEST_CASE("the plane fit residual of a noisy plane is its noise", "[geometry][spacing]") {
+  CloudRng rng(31);
+  const double sigma = 0.002;
+  // 40000 points on a disc of radius 1: spacing ~0.009, so 16 neighbours
+  // span ~0.04, far below any curvature, and sigma is a fifth of the spacing.
+  const std::vector<double> xyz =
+      sspc::test::noisy_disc(40000, {3, 4, 5}, {-1, 0.5, 2}, 1.0, sigma, rng);
+  const SpacingEstimate e = estimate_spacing(PointKdTree(xyz));
+  CHECK(e.plane_fit_residual == Approx(sigma).epsilon(0.2));
+  // Uniform random points: density n / (pi r^2) within the estimate's bias.
+  CHECK(e.surface_density == Approx(40000 / std::numbers::pi).epsilon(0.25));
+}
+
+TEST_CASE("fewer than two points give an empty estimate", "[geometry][spacing]") {
+  const std::vector<double> one{1, 2, 3};
+  const SpacingEstimate e = estimate_spacing(PointKdTree(one));
+  CHECK(e.median_nn_distance == 0);
+  CHECK(e.surface_density == 0);
+  CHECK(e.radius_holding(256) == 0);
+  const std::vector<double> none;
+  CHECK(estimate_spacing(PointKdTree(none)).surface_density == 0);
+}
+
+TEST_CASE("identical points give no spacing and no density", "[geometry][spacing]") {
+  std::vector<double> xyz;
+  for (int i = 0; i < 100; ++i) xyz.insert(xyz.end(), {1.5, 1.5, 1.5});
+  const SpacingEstimate e = estimate_spacing(PointKdTree(xyz));
+  CHECK(e.median_nn_distance == 0);
+  CHECK(e.surface_density == 0);
+  CHECK(e.radius_holding(256) == 0);
+}
