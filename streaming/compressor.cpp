@@ -9,6 +9,7 @@
 #include "engine/codec/analytic_atoms.hpp"
 #include "engine/codec/dictionary_codec.hpp"
 #include "engine/codec/tile_encoder.hpp"
+#include "error/error.hpp"
 #include "engine/dictionary/ksvd.hpp"
 #include "engine/geometry/spacing_estimator.hpp"
 #include "io/container_writer.hpp"
@@ -61,8 +62,12 @@ CompressionReport compress_file(const CompressOptions& options) {
   report.dropped_non_finite = cloud.dropped_non_finite;
 
   const engine::PointKdTree tree(cloud.points.xyz);
-  engine::CodecParameters params =
-      engine::derive_parameters(engine::estimate_spacing(tree), options.codec);
+  engine::CodecParameters params;
+  try {
+    params = engine::derive_parameters(engine::estimate_spacing(tree), options.codec);
+  } catch (const Error& e) {
+    throw Error(e.code(), options.input + ": " + e.what());
+  }
   engine::TileEncoder encoder(params, {tree, cloud.points.normals, cloud.bbox_min});
   report.seeds = encoder.select_seeds();
   report.uncovered = encoder.uncovered_points();

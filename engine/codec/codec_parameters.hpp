@@ -9,9 +9,6 @@
 
 namespace sspc::engine {
 
-class ByteWriter;
-class ByteReader;
-
 struct CodecParameters {
   double radius = 0;            // R, file units
   int bins = 16;                // Nbins: B x B samples per patch

@@ -27,6 +27,8 @@ struct SeedRecord {
 };
 
 constexpr int kDensitySteps = 8;  // levels per octave of spacing
-constexpr std::int32_t kMaxDensityLevel = 8 * 16;
+// Spacing between R/256 and 4R: finer would mean over 2e5 points per patch.
+constexpr std::int32_t kMinDensityLevel = -8 * 8;
+constexpr std::int32_t kMaxDensityLevel = 8 * 2;
 
 }  // namespace sspc::engine

@@ -9,6 +9,10 @@
 
 namespace sspc::engine {
 
+namespace {
+constexpr double kMaxTilePoints = 4294967296.0;  // the container's per-tile limit
+}  // namespace
+
 double sheet_tolerance(const CodecParameters& params) {
   return std::max(params.radius / 8, 4 * params.target_error);
 }
@@ -33,6 +37,15 @@ TileDecoder::TileDecoder(const CodecParameters& params, const Eigen::MatrixXd& d
   if (dictionary.rows() != grid_.samples() || dictionary.cols() != params.atoms)
     throw Error(ErrorCode::Corrupted, context + ": dictionary does not match the parameters");
   records_ = decode_tile_streams(payload, params, context);
+  // The lattice bounds what a patch can emit: refuse before sampling a
+  // payload that would exceed what a tile may hold.
+  double bound = 0;
+  for (const SeedRecord& r : records_)
+    if (!r.empty) bound += 4 * std::exp2(-2.0 * r.density_level / kDensitySteps) + 4;
+  if (bound > kMaxTilePoints)
+    throw Error(ErrorCode::LimitExceeded, context + ": densities ask for up to " +
+                                              std::to_string(static_cast<std::uint64_t>(bound)) +
+                                              " points, over the limit of a tile");
   patches_.resize(records_.size());
 }
 

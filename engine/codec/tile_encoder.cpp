@@ -31,7 +31,7 @@ bool density_level(const PatchSamples& samples, double radius, std::int32_t& lev
   if (samples.inliers < kMinPointsForSurface || !(area > 0)) return false;
   const double spacing = std::sqrt(area / samples.inliers);
   const double l = std::round(kDensitySteps * std::log2(spacing / radius));
-  level = static_cast<std::int32_t>(std::clamp(l, double(-kMaxDensityLevel), double(kMaxDensityLevel)));
+  level = static_cast<std::int32_t>(std::clamp(l, double(kMinDensityLevel), double(kMaxDensityLevel)));
   return true;
 }
 

@@ -152,7 +152,7 @@ struct DensityModels {
     prev_empty = r.empty;
     if (r.empty) return;
     const std::int64_t level = prev + c.sint(std::int64_t{r.density_level} - prev, delta);
-    if (level < -kMaxDensityLevel || level > kMaxDensityLevel) c.fail("density level out of range");
+    if (level < kMinDensityLevel || level > kMaxDensityLevel) c.fail("density level out of range");
     r.density_level = static_cast<std::int32_t>(level);
     prev = r.density_level;
   }

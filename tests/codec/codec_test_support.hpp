@@ -93,8 +93,9 @@ inline std::vector<double> read_ply_points(const std::string& path) {
   return io::read_all(*reader).xyz;
 }
 
-// Runs f; returns the code of the sspc::Error it throws, and fails the test
-// when it throws nothing or something else.
+// Runs f; returns the code of the sspc::Error it throws. When it throws
+// nothing the test fails and Internal is returned; other exceptions
+// propagate and fail the test too.
 template <class F>
 ErrorCode error_code_of(F&& f) {
   try {
@@ -103,7 +104,7 @@ ErrorCode error_code_of(F&& f) {
     UNSCOPED_INFO("message: " << e.what());
     return e.code();
   }
-  FAIL("no sspc::Error was thrown");
+  FAIL_CHECK("no sspc::Error was thrown");
   return ErrorCode::Internal;
 }
 

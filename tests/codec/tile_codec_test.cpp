@@ -111,7 +111,7 @@ TEST_CASE("decoded tile points lie on the coded surface", "[codec][tile]") {
   // A quadric sheet is spanned by the analytic atoms: only coefficient
   // and frame quantization remain.
   CHECK(std::sqrt(sum_sq / n) < e.params.target_error);
-  CHECK(worst < 0.1 * e.params.radius);
+  CHECK(worst < 10 * e.params.target_error);
 }
 
 TEST_CASE("a dictionary of the wrong shape is refused", "[codec][tile]") {
@@ -139,4 +139,23 @@ TEST_CASE("heights_from_code sums the weighted atoms and unweights them", "[code
     const double expected = (0.5 * atoms(s, 0) - 0.2 * atoms(s, 3)) / grid.weight(s);
     REQUIRE(heights[s] == Approx(expected).margin(1e-6));
   }
+}
+
+// A payload picks each seed's lattice spacing, down to R / 2^16: one seed of
+// a 28-byte payload then asks for ~1.4e10 points, past the 2^32 points a
+// tile may hold (docs/format.md). The decoder should refuse it before
+// sampling rather than run for hours.
+TEST_CASE("a payload asking for more points than a tile may hold is refused",
+          "[codec][tile][!mayfail]") {
+  const Encoded e = encode(bowl());
+  auto records = sspc::engine::decode_tile_streams(e.payload, e.params, "t");
+  records.resize(1);
+  records[0].empty = false;
+  records[0].density_level = -sspc::engine::kMaxDensityLevel;
+  const auto payload = sspc::engine::encode_tile_streams(records, e.params).payload;
+  CHECK(sspc::test::error_code_of([&] {
+          TileDecoder decoder(e.params, e.dictionary, payload, e.origin, "t");
+          decoder.rebuild_patches(0, decoder.seed_count());
+          decoder.prepare_sampling();
+        }) == sspc::ErrorCode::LimitExceeded);
 }

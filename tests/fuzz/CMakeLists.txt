@@ -30,3 +30,17 @@ endfunction()
 
 sspc_add_fuzzer(fuzz_ply_reader)
 sspc_add_fuzzer(fuzz_container_reader)
+
+# Tile payloads against a fixed valid container built in memory: the engine
+# libraries it drives get the same instrumentation.
+foreach(lib sspc_engine sspc_engine_coding sspc_engine_geometry sspc_engine_dictionary)
+  target_compile_options(${lib} PRIVATE
+    -fsanitize=fuzzer-no-link,${SSPC_FUZZ_SANITIZERS} -fno-omit-frame-pointer
+    -fno-sanitize-recover=undefined)
+endforeach()
+add_executable(fuzz_tile_decoder fuzz_tile_decoder.cpp)
+target_compile_options(fuzz_tile_decoder PRIVATE
+  -fsanitize=fuzzer,${SSPC_FUZZ_SANITIZERS} -fno-omit-frame-pointer
+  -fno-sanitize-recover=undefined)
+target_link_options(fuzz_tile_decoder PRIVATE -fsanitize=fuzzer,${SSPC_FUZZ_SANITIZERS})
+target_link_libraries(fuzz_tile_decoder PRIVATE sspc::engine sspc_warnings)
