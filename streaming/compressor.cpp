@@ -89,7 +89,7 @@ CompressionReport compress_file(const CompressOptions& options) {
   header.scale = params.seed_step;
   header.bbox_min = cloud.bbox_min;
   header.bbox_max = cloud.bbox_max;
-  header.input_point_count = report.points_in;
+  header.input_point_count = cloud.declared_points;
   const std::vector<std::uint8_t> parameter_bytes = engine::serialize_parameters(params);
   io::ContainerWriter writer(options.output, header, parameter_bytes, dictionary.bytes);
   writer.append_tile(tile.payload, cloud.bbox_min, cloud.bbox_max, report.points_in,

@@ -9,7 +9,8 @@
 
 namespace sspc::engine {
 
-// k by 6: 1, u, v, u^2, uv, v^2 (u, v in units of R), weighted, unit norm.
+// k by (at most) 6: 1, u, v, u^2, uv, v^2 (u, v in units of R), weighted,
+// unit norm; monomials that vanish on every sample of the grid are left out.
 Eigen::MatrixXd analytic_atoms(const RadialGrid& grid);
 
 }  // namespace sspc::engine

@@ -74,7 +74,12 @@ struct Coder {
   std::uint32_t symbol(std::uint32_t v, SymbolModel& m) {
     return enc ? (m.encode(*enc, v), v) : m.decode(*dec);
   }
-  [[noreturn]] void fail(const std::string& what) { dec->fail(what); }
+  // On the encoding side a value out of range is a bug of the caller, not
+  // corrupt input.
+  [[noreturn]] void fail(const std::string& what) {
+    if (dec) dec->fail(what);
+    throw Error(ErrorCode::Internal, "tile encoder: " + what);
+  }
 };
 
 struct FrameModels {
@@ -192,7 +197,7 @@ void code_all(std::span<SeedRecord> records, const CodecParameters& params,
       } else {
         const std::uint64_t gap = gaps.decode(*c.dec);
         const std::uint64_t m = first ? gap : prev + 1 + gap;
-        if (!first && m <= prev) c.fail("seed order overflows");
+        if ((!first && m <= prev) || (m >> 63) != 0) c.fail("seed order overflows");
         r.cell = cell_of(m);
         prev = m;
       }

@@ -18,7 +18,7 @@ constexpr int kTileStreamCount = 5;
 const char* tile_stream_name(TileStream s);
 
 // Bounds what a hostile payload can make the decoder allocate.
-constexpr std::uint64_t kMaxSeedsPerTile = 1u << 22;
+constexpr std::uint64_t kMaxSeedsPerTile = 1u << 20;
 
 struct EncodedTile {
   std::vector<std::uint8_t> payload;

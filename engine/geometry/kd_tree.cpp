@@ -1,21 +1,41 @@
 #include "engine/geometry/kd_tree.hpp"
 
+#include <cmath>
+#include <limits>
+
 namespace sspc::engine {
 
 namespace {
 
+// nanoflann keeps a point only when its distance is strictly below
+// worstDist(); reporting the next double up makes the radius inclusive, as
+// the cover property of the seeds (||p - s|| <= R) needs.
+struct InclusiveRadius {
+  double radius_sq;
+  bool full() const { return true; }
+  double worstDist() const {
+    return std::nextafter(radius_sq, std::numeric_limits<double>::infinity());
+  }
+};
+
 // Counts without storing: the neighbourhood sizes used for outlier rejection
 // and density estimation need no indices.
-struct CountingResultSet {
-  double radius_sq;
+struct CountingResultSet : InclusiveRadius {
   std::size_t count = 0;
-  bool full() const { return true; }
-  double worstDist() const { return radius_sq; }
   bool addPoint(double dist, std::uint32_t) {
     if (dist <= radius_sq) ++count;
     return true;
   }
   std::size_t size() const { return count; }
+};
+
+struct CollectingResultSet : InclusiveRadius {
+  std::vector<std::pair<std::uint32_t, double>>* out;
+  bool addPoint(double dist, std::uint32_t index) {
+    if (dist <= radius_sq) out->emplace_back(index, dist);
+    return true;
+  }
+  std::size_t size() const { return out->size(); }
 };
 
 }  // namespace
@@ -31,13 +51,13 @@ void PointKdTree::radius_search(
     std::vector<std::pair<std::uint32_t, double>>& out) const {
   out.clear();
   if (size() == 0) return;
-  nanoflann::RadiusResultSet<double, std::uint32_t> results(radius * radius, out);
+  CollectingResultSet results{{radius * radius}, &out};
   index_->findNeighbors(results, query, nanoflann::SearchParams(32, 0, false));
 }
 
 std::size_t PointKdTree::count_within(const double* query, double radius) const {
   if (size() == 0) return 0;
-  CountingResultSet results{radius * radius};
+  CountingResultSet results{{radius * radius}};
   index_->findNeighbors(results, query, nanoflann::SearchParams(32, 0, false));
   return results.count;
 }

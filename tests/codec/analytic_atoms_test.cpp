@@ -64,14 +64,14 @@ TEST_CASE("analytic atoms are orthogonal where symmetry says so", "[codec][analy
 }
 
 // At bins = 4 the angles are multiples of pi/2, where uv vanishes: the grid
-// cannot hold that atom, and normalising its rounding noise yields an
-// arbitrary unit vector instead of an independent shape.
+// cannot hold that atom, so it is left out rather than normalised rounding
+// noise.
 TEST_CASE("analytic atoms stay independent at the smallest grid",
-          "[codec][analytic_atoms][!mayfail]") {
+          "[codec][analytic_atoms]") {
   const RadialGrid grid(4, 1.0);
   const Eigen::MatrixXd atoms = analytic_atoms(grid);
+  REQUIRE(atoms.cols() == 5);
   const Eigen::MatrixXd gram = atoms.transpose() * atoms;
-  CHECK(std::abs(gram(0, 4)) < 1e-12);
   const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> solver(gram);
   CHECK(solver.eigenvalues().minCoeff() > 0.05);
 }

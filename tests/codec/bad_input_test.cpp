@@ -174,10 +174,10 @@ TEST_CASE("all-NaN input with a given radius gives a container without points",
   CHECK(decoded_points(dir) == 0);
 }
 
-// docs/format.md: the header's input point count is taken "before any
-// filtering"; compress_file stores the count left after dropping NaN.
+// docs/format.md: the header's input point count is taken before any
+// filtering, so dropped NaN points still count.
 TEST_CASE("the container counts the input points before filtering",
-          "[codec][bad_input][!mayfail]") {
+          "[codec][bad_input]") {
   sspc::test::ScratchDir dir("nan-count");
   const float nan = std::numeric_limits<float>::quiet_NaN();
   std::vector<float> xyz;
@@ -201,11 +201,9 @@ TEST_CASE("one point with a given radius gives a container without points",
   CHECK(decoded_points(dir) == 0);
 }
 
-// Every error names the file it is about. The radius derivation runs in
-// the engine, which knows no files, and compress_file passes its message on
-// without the input's name.
-TEST_CASE("errors about unusable clouds name the input file",
-          "[codec][bad_input][!mayfail]") {
+// The radius is derived in the engine, which knows no files; the message
+// must still name the input.
+TEST_CASE("errors about unusable clouds name the input file", "[codec][bad_input]") {
   sspc::test::ScratchDir dir("naming");
   sspc::test::write_ply(dir.file("in.ply"), {1.0, 2.0, 3.0});
   const Outcome one = compress_in(dir);

@@ -108,27 +108,27 @@ ErrorCode error_code_of(F&& f) {
   return ErrorCode::Internal;
 }
 
-// A carved relief z = A sin(2 pi x / L1) cos(2 pi y / L2) + bumps over a
-// square, sampled on a jittered lattice of `spacing` with Gaussian noise
-// `sigma` along z. Its radius of curvature stays far above the patch radius
-// the codec derives (~9 spacings).
-struct Relief {
+// A generated surface sample, with and without its noise.
+struct NoisyCloud {
   std::vector<double> clean;  // points on the surface
   std::vector<double> noisy;  // the same points with noise
 };
 
+// Waves and a bump whose radius of curvature (> 50) stays far above the
+// patch radius the codec derives at unit spacing (~9).
 inline double relief_height(double x, double y) {
-  const double waves = 4.0 * std::sin(2 * std::numbers::pi * x / 96) * std::cos(2 * std::numbers::pi * y / 80);
+  constexpr double kTau = 2 * std::numbers::pi;
+  const double waves = 4.0 * std::sin(kTau * x / 96) * std::cos(kTau * y / 80);
   const double bump = 2.0 * std::exp(-((x - 120) * (x - 120) + (y - 90) * (y - 90)) / 800);
   return waves + bump;
 }
 
 // n random points uniform on a sphere of `radius` about `centre`, moved
 // along the radius by Gaussian noise `sigma`.
-inline Relief make_sphere(std::size_t n, double radius, const Eigen::Vector3d& centre, double sigma,
-                          std::uint64_t seed) {
+inline NoisyCloud make_sphere(std::size_t n, double radius, const Eigen::Vector3d& centre,
+                              double sigma, std::uint64_t seed) {
   CloudRng rng(seed);
-  Relief r;
+  NoisyCloud r;
   for (std::size_t i = 0; i < n; ++i) {
     const Eigen::Vector3d d = rng.direction();
     push_point(r.clean, centre + radius * d);
@@ -137,9 +137,11 @@ inline Relief make_sphere(std::size_t n, double radius, const Eigen::Vector3d& c
   return r;
 }
 
-inline Relief make_relief(int side, double sigma, std::uint64_t seed) {
+// side x side points of the relief on a jittered unit lattice, with
+// Gaussian noise `sigma` along z.
+inline NoisyCloud make_relief(int side, double sigma, std::uint64_t seed) {
   CloudRng rng(seed);
-  Relief r;
+  NoisyCloud r;
   for (int j = 0; j < side; ++j)
     for (int i = 0; i < side; ++i) {
       const double x = i + rng.uniform(-0.35, 0.35);
@@ -207,9 +209,10 @@ inline std::vector<engine::SeedRecord> random_records(std::size_t n, const engin
       r.code.levels.push_back(rng.coin(0.5) ? magnitude : -magnitude);
     }
     r.empty = rng.coin(0.1);
+    constexpr auto kLevels =
+        static_cast<std::uint64_t>(engine::kMaxDensityLevel - engine::kMinDensityLevel + 1);
     if (!r.empty)
-      r.density_level = static_cast<std::int32_t>(rng.below(2 * engine::kMaxDensityLevel + 1)) -
-                        engine::kMaxDensityLevel;
+      r.density_level = engine::kMinDensityLevel + static_cast<std::int32_t>(rng.below(kLevels));
   }
   return records;
 }

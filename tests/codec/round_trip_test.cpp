@@ -37,7 +37,7 @@ DecompressionReport decompress(const std::string& in, const std::string& out, in
 }
 
 // Compresses at error = sigma, decompresses, and checks count and distance.
-void check_accuracy(const sspc::test::Relief& cloud, double sigma, const std::string& tag) {
+void check_accuracy(const sspc::test::NoisyCloud& cloud, double sigma, const std::string& tag) {
   sspc::test::ScratchDir dir(tag);
   const std::string input = dir.file("in.ply");
   sspc::test::write_ply(input, cloud.noisy);

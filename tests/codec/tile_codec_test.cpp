@@ -141,21 +141,26 @@ TEST_CASE("heights_from_code sums the weighted atoms and unweights them", "[code
   }
 }
 
-// A payload picks each seed's lattice spacing, down to R / 2^16: one seed of
-// a 28-byte payload then asks for ~1.4e10 points, past the 2^32 points a
-// tile may hold (docs/format.md). The decoder should refuse it before
-// sampling rather than run for hours.
-TEST_CASE("a payload asking for more points than a tile may hold is refused",
-          "[codec][tile][!mayfail]") {
-  const Encoded e = encode(bowl());
-  auto records = sspc::engine::decode_tile_streams(e.payload, e.params, "t");
-  records.resize(1);
-  records[0].empty = false;
-  records[0].density_level = -sspc::engine::kMaxDensityLevel;
-  const auto payload = sspc::engine::encode_tile_streams(records, e.params).payload;
+// A payload picks each seed's lattice spacing, down to R / 256 (about 2.6e5
+// lattice points per seed); enough such seeds would ask for more than the
+// 2^32 points a tile may hold, and the decoder refuses them before sampling.
+TEST_CASE("a payload asking for more points than a tile may hold is refused", "[codec][tile]") {
+  const CodecParameters p = sspc::test::test_parameters();
+  sspc::test::CloudRng rng(112);
+  auto records = sspc::test::random_records(17000, p, rng);
+  for (auto& r : records) {
+    r.empty = false;
+    r.density_level = sspc::engine::kMinDensityLevel;
+  }
+  const auto payload = sspc::engine::encode_tile_streams(records, p).payload;
+  const sspc::engine::RadialGrid grid(p.bins, p.radius);
+  Eigen::MatrixXd dictionary = Eigen::MatrixXd::Zero(grid.samples(), p.atoms);
+  dictionary.topRows(1).setOnes();
   CHECK(sspc::test::error_code_of([&] {
-          TileDecoder decoder(e.params, e.dictionary, payload, e.origin, "t");
-          decoder.rebuild_patches(0, decoder.seed_count());
-          decoder.prepare_sampling();
+          TileDecoder decoder(p, dictionary, payload, {0, 0, 0}, "dense tile");
         }) == sspc::ErrorCode::LimitExceeded);
+  // 4000 of them stay within the limit.
+  records.resize(4000);
+  const auto fewer = sspc::engine::encode_tile_streams(records, p).payload;
+  CHECK_NOTHROW(TileDecoder(p, dictionary, fewer, {0, 0, 0}, "dense tile"));
 }

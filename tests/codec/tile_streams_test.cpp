@@ -3,6 +3,9 @@
 // sspc::Error with a decoding code and nothing worse.
 #include <catch2/catch.hpp>
 #include <cstdint>
+#include <cstdlib>
+#include <set>
+#include <string>
 #include <vector>
 
 #include "engine/codec/tile_streams.hpp"
@@ -38,6 +41,34 @@ void require_round_trip(const std::vector<SeedRecord>& records, const CodecParam
   CHECK(total < tile.payload.size());
 }
 
+// Every field of a decoded record is within the range its stream codes.
+void require_in_range(const std::vector<SeedRecord>& records, const CodecParameters& p) {
+  for (const SeedRecord& r : records) {
+    REQUIRE(r.frame.normal_u < (1u << p.normal_bits));
+    REQUIRE(r.frame.normal_v < (1u << p.normal_bits));
+    REQUIRE(r.frame.angle < (1u << p.angle_bits));
+    for (auto e : r.support.extent) REQUIRE(e <= sspc::engine::PatchSupport::kLevels);
+    REQUIRE(r.code.atoms.size() == r.code.levels.size());
+    for (std::size_t k = 0; k < r.code.atoms.size(); ++k) {
+      REQUIRE(r.code.atoms[k] < p.atoms);
+      if (k > 0) REQUIRE(r.code.atoms[k - 1] < r.code.atoms[k]);
+      REQUIRE(r.code.levels[k] != 0);
+      REQUIRE(std::abs(r.code.levels[k]) <= (1 << 24));
+    }
+    if (!r.empty) {
+      REQUIRE(r.density_level >= sspc::engine::kMinDensityLevel);
+      REQUIRE(r.density_level <= sspc::engine::kMaxDensityLevel);
+    }
+  }
+}
+
+bool morton_ascending(const std::vector<SeedRecord>& records) {
+  for (std::size_t i = 1; i < records.size(); ++i)
+    if (sspc::engine::morton_code(records[i - 1].cell) >= sspc::engine::morton_code(records[i].cell))
+      return false;
+  return true;
+}
+
 bool decoding_code(ErrorCode c) {
   return c == ErrorCode::Truncated || c == ErrorCode::Corrupted || c == ErrorCode::LimitExceeded;
 }
@@ -46,7 +77,7 @@ bool decoding_code(ErrorCode c) {
 // threw a decoding error; any other exception fails the test.
 bool decodes(const std::vector<std::uint8_t>& payload, const CodecParameters& p) {
   try {
-    decode_tile_streams(payload, p, "damaged tile");
+    require_in_range(decode_tile_streams(payload, p, "damaged tile"), p);
     return true;
   } catch (const Error& e) {
     INFO("message: " << e.what());
@@ -149,6 +180,29 @@ TEST_CASE("bit flips never crash and rarely decode", "[codec][tile_streams]") {
   CHECK(decoded * 10 < trials);
 }
 
+// The seeds stream codes gaps between Morton codes; a gap that carried the
+// code past 2^63 - 1 would lose its top bit in the 63 bits a cell holds and
+// put the decoded cells out of order, so it must be refused.
+TEST_CASE("decoded seed cells ascend strictly in Morton order",
+          "[codec][tile_streams]") {
+  CloudRng rng(77);
+  const CodecParameters p = sspc::test::test_parameters();
+  const auto payload = encode_tile_streams(sspc::test::random_records(30, p, rng), p).payload;
+  for (std::size_t byte = 0; byte < payload.size(); ++byte)
+    for (int bit = 0; bit < 8; ++bit) {
+      std::vector<std::uint8_t> damaged = payload;
+      damaged[byte] ^= static_cast<std::uint8_t>(1u << bit);
+      std::vector<SeedRecord> records;
+      try {
+        records = decode_tile_streams(damaged, p, "damaged tile");
+      } catch (const Error&) {
+        continue;
+      }
+      INFO("byte " << byte << " bit " << bit);
+      CHECK(morton_ascending(records));
+    }
+}
+
 TEST_CASE("a byte after the last stream is rejected as corrupted", "[codec][tile_streams]") {
   CloudRng rng(78);
   const CodecParameters p = sspc::test::test_parameters();
@@ -190,4 +244,33 @@ TEST_CASE("stream names are distinct", "[codec][tile_streams]") {
   for (int s = 0; s < sspc::engine::kTileStreamCount; ++s)
     names.insert(sspc::engine::tile_stream_name(static_cast<sspc::engine::TileStream>(s)));
   CHECK(names.size() == sspc::engine::kTileStreamCount);
+}
+
+// The range checks inside the stream models run in both directions. On the
+// encoding side a record outside the coded ranges (a density level the
+// decoder would refuse, a normal cell past the grid, a zero coefficient
+// level) is a caller's bug: sspc::Error, never a crash.
+TEST_CASE("encoding an out-of-range density level throws instead of crashing",
+          "[codec][tile_streams]") {
+  const CodecParameters p = sspc::test::test_parameters();
+  std::vector<SeedRecord> records(1);
+  records[0].density_level = sspc::engine::kMinDensityLevel - 1;
+  CHECK_THROWS_AS(encode_tile_streams(records, p), Error);
+}
+
+TEST_CASE("encoding an out-of-range normal cell throws instead of crashing",
+          "[codec][tile_streams]") {
+  const CodecParameters p = sspc::test::test_parameters();
+  std::vector<SeedRecord> records(1);
+  records[0].frame.normal_u = static_cast<std::uint16_t>(1u << p.normal_bits);
+  CHECK_THROWS_AS(encode_tile_streams(records, p), Error);
+}
+
+TEST_CASE("encoding a zero coefficient level throws instead of crashing",
+          "[codec][tile_streams]") {
+  const CodecParameters p = sspc::test::test_parameters();
+  std::vector<SeedRecord> records(1);
+  records[0].code.atoms = {3};
+  records[0].code.levels = {0};
+  CHECK_THROWS_AS(encode_tile_streams(records, p), Error);
 }

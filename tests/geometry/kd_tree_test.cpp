@@ -163,11 +163,11 @@ TEST_CASE("a single point is found by itself", "[geometry][kd_tree]") {
   CHECK(dist == 0.0);
 }
 
-// The header promises an inclusive radius. nanoflann 1.4's result sets keep
-// only dist < radius^2, so points exactly on the radius (and, at radius 0,
-// the query point and its duplicates) are left out.
+// The header promises an inclusive radius, although nanoflann itself keeps
+// only dist < radius^2: points exactly on the radius (and, at radius 0, the
+// query point and its duplicates) must be found.
 TEST_CASE("radius 0 finds the query point and its exact duplicates",
-          "[geometry][kd_tree][!mayfail]") {
+          "[geometry][kd_tree]") {
   std::vector<double> xyz{0, 0, 0, 1, 1, 1, 0, 0, 0, 2, 0, 0, 0, 0, 0};
   const PointKdTree tree(xyz);
   Neighbors found;
@@ -177,7 +177,7 @@ TEST_CASE("radius 0 finds the query point and its exact duplicates",
 }
 
 TEST_CASE("neighbours exactly on the radius are included",
-          "[geometry][kd_tree][!mayfail]") {
+          "[geometry][kd_tree]") {
   // Integer lattice: the 6 axis neighbours of a node are at distance 1
   // exactly, and 1.0 * 1.0 is exact, so the inclusive answer is 7 points.
   const std::vector<double> xyz = sspc::test::grid_plane(5, 5, 1.0);

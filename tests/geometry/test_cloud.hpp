@@ -70,9 +70,9 @@ struct Basis {
 inline Basis basis_around(const Eigen::Vector3d& normal) {
   Basis b;
   b.n = normal.normalized();
-  const Eigen::Vector3d helper =
+  const Eigen::Vector3d away =
       std::abs(b.n.x()) < 0.9 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY();
-  b.t1 = helper.cross(b.n).normalized();
+  b.t1 = away.cross(b.n).normalized();
   b.t2 = b.n.cross(b.t1);
   return b;
 }
