@@ -17,7 +17,7 @@ struct CompressOptions {
   engine::CodecOptions codec;
   int threads = 0;                  // 0: all cores
   std::size_t training_patches = 4096;
-  int dictionary_iterations = 10;
+  int dictionary_iterations = 5;
   bool grow_dictionary = false;     // add atoms until the error target is met
 };
 

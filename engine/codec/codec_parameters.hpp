@@ -15,7 +15,7 @@ struct CodecParameters {
   int min_neighbors = 16;       // fewer points within R: never a seed
   double seed_step = 0;         // quantization step of seed positions
   int normal_bits = 4;          // per hemi-octahedral axis
-  int angle_bits = 3;           // in-plane angle of t1 over [0, pi)
+  int angle_bits = 0;           // in-plane angle of t1 over [0, pi)
   int atoms = 32;               // dictionary size
   int sparsity = 8;             // most atoms per patch
   double target_error = 0;      // E: accuracy asked for, file units

@@ -42,7 +42,7 @@ struct CollectingResultSet : InclusiveRadius {
 
 PointKdTree::PointKdTree(std::span<const double> xyz) : xyz_(xyz) {
   index_ = std::make_unique<Index>(3, *this,
-                                   nanoflann::KDTreeSingleIndexAdaptorParams(16));
+                                   nanoflann::KDTreeSingleIndexAdaptorParams(32));
   if (size() > 0) index_->buildIndex();
 }
 
