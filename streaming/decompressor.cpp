@@ -76,7 +76,8 @@ DecompressionReport decompress_file(const DecompressOptions& options) {
     report.seeds += decoder.seed_count();
     std::vector<double> points;
     arena.execute([&] { points = decode_tile_points(decoder); });
-    xyz.insert(xyz.end(), points.begin(), points.end());
+    if (xyz.empty()) xyz = std::move(points);
+    else xyz.insert(xyz.end(), points.begin(), points.end());
   }
   report.points_out = xyz.size() / 3;
   io::PlyWriterOptions ply;

@@ -2,8 +2,16 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 
 namespace sspc::engine {
+
+namespace {
+double polar_angle(double u, double v) {
+  const double phi = std::atan2(v, u);
+  return phi < 0 ? phi + 2 * std::numbers::pi : phi;
+}
+}  // namespace
 
 SurfaceSampler::SurfaceSampler(std::span<const DecodedPatch> patches,
                                const RadialGrid& grid, double sheet_tolerance)
@@ -33,8 +41,10 @@ bool SurfaceSampler::project(std::size_t c, const Eigen::Vector3d& q,
   const double dist_sq = d.squaredNorm();
   if (dist_sq > radius_ * radius_) return false;
   const double u = d.dot(patch.frame.t1), v = d.dot(patch.frame.t2);
-  if (!patch.support.contains(u, v, radius_)) return false;
-  const double h = grid_.interpolate(patch.heights, u, v);
+  const double rho = std::sqrt(u * u + v * v);
+  const double phi = polar_angle(u, v);
+  if (!patch.support.contains_polar(rho, phi, radius_)) return false;
+  const double h = grid_.interpolate_polar(patch.heights, rho, phi);
   if (std::abs(h - d.dot(patch.frame.n)) > tolerance_) return false;
   const double t = 1 - (u * u + v * v) / (radius_ * radius_);
   out.position = patch.frame.to_global(u, v, h);
@@ -67,8 +77,11 @@ void SurfaceSampler::walk(std::size_t s, double spacing, Emit&& emit) const {
     const double v = j * spacing;
     for (int i = -m; i <= m; ++i) {
       const double u = i * spacing;
-      if (u * u + v * v > r_sq || !patch.support.contains(u, v, radius_)) continue;
-      const double h = grid_.interpolate(patch.heights, u, v);
+      if (u * u + v * v > r_sq) continue;
+      const double rho = std::sqrt(u * u + v * v);
+      const double phi = polar_angle(u, v);
+      if (!patch.support.contains_polar(rho, phi, radius_)) continue;
+      const double h = grid_.interpolate_polar(patch.heights, rho, phi);
       emit(u, v, patch.frame.to_global(u, v, h));
     }
   }

@@ -32,12 +32,23 @@ struct PatchSupport {
   double extent_at(double u, double v) const {
     double phi = std::atan2(v, u);
     if (phi < 0) phi += 2 * std::numbers::pi;
+    return extent_at_angle(phi);
+  }
+
+  // The same for phi in [0, 2 pi).
+  double extent_at_angle(double phi) const {
     const double x = phi * kSectors / (2 * std::numbers::pi) - 0.5;
     const double fl = std::floor(x);
     const double f = x - fl;
     const int s0 = (static_cast<int>(fl) + kSectors) % kSectors;
     const int s1 = (s0 + 1) % kSectors;
     return ((1 - f) * extent[s0] + f * extent[s1]) / kLevels;
+  }
+
+  // rho, phi: polar coordinates of the point, phi in [0, 2 pi).
+  bool contains_polar(double rho, double phi, double radius) const {
+    if (rho > radius) return false;
+    return full() || rho <= extent_at_angle(phi) * radius;
   }
 
   bool contains(double u, double v, double radius) const {

@@ -36,10 +36,14 @@ void cubic_weights(double t, double w[4]) {
 
 double RadialGrid::interpolate(std::span<const float> heights, double u,
                                double v) const {
-  const int b = bins_;
-  const double rho = std::sqrt(u * u + v * v);
   double phi = std::atan2(v, u);
   if (phi < 0) phi += 2 * std::numbers::pi;
+  return interpolate_polar(heights, std::sqrt(u * u + v * v), phi);
+}
+
+double RadialGrid::interpolate_polar(std::span<const float> heights, double rho,
+                                     double phi) const {
+  const int b = bins_;
   const double y = phi * b / (2 * std::numbers::pi);
   int j0 = static_cast<int>(y);
   if (j0 >= b) j0 = b - 1;

@@ -26,6 +26,9 @@ class RadialGrid {
   // (ring, angle), periodic in angle, blended to the mean of ring 0 at the
   // centre, constant beyond the outer ring.
   double interpolate(std::span<const float> heights, double u, double v) const;
+  // The same at polar coordinates (rho >= 0, phi in [0, 2 pi)), for callers
+  // that already hold them.
+  double interpolate_polar(std::span<const float> heights, double rho, double phi) const;
 
  private:
   int bins_;
