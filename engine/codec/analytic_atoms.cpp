@@ -10,8 +10,7 @@ Eigen::MatrixXd analytic_atoms(const RadialGrid& grid) {
   for (int i = 0; i < b; ++i)
     for (int j = 0; j < b; ++j) {
       const int s = i * b + j;
-      const double r = grid.ring_radius(i) / grid.radius();
-      const double u = r * std::cos(grid.angle(j)), v = r * std::sin(grid.angle(j));
+      const double u = grid.sample_u(s) / grid.radius(), v = grid.sample_v(s) / grid.radius();
       const double w = grid.weight(s);
       atoms.row(s) << w, w * u, w * v, w * u * u, w * u * v, w * v * v;
     }

@@ -105,10 +105,8 @@ void HeightMapBuilder::build(std::span<const Eigen::Vector3d> local,
 
   out.heights.resize(static_cast<std::size_t>(b) * b);
   for (int i = 0; i < b; ++i) {
-    const double rho = grid_.ring_radius(i);
     for (int j = 0; j < b; ++j) {
-      const double th = grid_.angle(j);
-      const double u = rho * std::cos(th), v = rho * std::sin(th);
+      const double u = grid_.sample_u(i * b + j), v = grid_.sample_v(i * b + j);
       const double x = (u + r) / step, y = (v + r) / step;
       const int x0 = std::clamp(static_cast<int>(x), 0, g - 2);
       const int y0 = std::clamp(static_cast<int>(y), 0, g - 2);

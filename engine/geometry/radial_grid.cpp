@@ -13,6 +13,12 @@ RadialGrid::RadialGrid(int bins, double radius) : bins_(bins), radius_(radius) {
     const double w = std::sqrt((1.0 + 2.0 * i) / bins);
     for (int j = 0; j < bins; ++j) weights_[i * bins + j] = w;
   }
+  positions_.resize(2 * weights_.size());
+  for (int i = 0; i < bins; ++i)
+    for (int j = 0; j < bins; ++j) {
+      positions_[2 * (i * bins + j)] = ring_radius(i) * std::cos(angle(j));
+      positions_[2 * (i * bins + j) + 1] = ring_radius(i) * std::sin(angle(j));
+    }
 }
 
 double RadialGrid::angle(int j) const {

@@ -21,6 +21,9 @@ class RadialGrid {
   // sqrt of the sample's share of the disc area, normalised to mean square 1.
   double weight(int sample) const { return weights_[sample]; }
   std::span<const double> weights() const { return weights_; }
+  // Tangent-plane position of a sample.
+  double sample_u(int sample) const { return positions_[2 * sample]; }
+  double sample_v(int sample) const { return positions_[2 * sample + 1]; }
 
   // Height at tangent coordinates (u, v) from the B*B samples: bilinear in
   // (ring, angle), periodic in angle, blended to the mean of ring 0 at the
@@ -34,6 +37,7 @@ class RadialGrid {
   int bins_;
   double radius_;
   std::vector<double> weights_;
+  std::vector<double> positions_;  // u, v per sample
 };
 
 }  // namespace sspc::engine
