@@ -7,6 +7,14 @@
 namespace sspc::engine {
 
 namespace {
+// Blend weight of a patch at tangent distance rho: 1 at its seed, falling
+// to 0 at its rim so that nothing steps where a patch stops. Broad weights
+// averaging several overlapping patches measured better than peaked ones
+// (each patch carries its own fitting error).
+double rim_weight(double rho_sq, double radius) {
+  return std::sqrt(std::max(0.0, 1 - rho_sq / (radius * radius)));
+}
+
 double polar_angle(double u, double v) {
   const double phi = std::atan2(v, u);
   return phi < 0 ? phi + 2 * std::numbers::pi : phi;
@@ -46,9 +54,8 @@ bool SurfaceSampler::project(std::size_t c, const Eigen::Vector3d& q,
   if (!patch.support.contains_polar(rho, phi, radius_)) return false;
   const double h = grid_.interpolate_polar(patch.heights, rho, phi);
   if (std::abs(h - d.dot(patch.frame.n)) > tolerance_) return false;
-  const double t = 1 - (u * u + v * v) / (radius_ * radius_);
   out.position = patch.frame.to_global(u, v, h);
-  out.weight = t * t;
+  out.weight = rim_weight(u * u + v * v, radius_);
   return true;
 }
 
@@ -93,8 +100,7 @@ void SurfaceSampler::sample(std::size_t s, double spacing,
   walk(s, spacing, [&](double u, double v, const Eigen::Vector3d& q) {
     blend.clear();
     if (!owns(s, q, &blend)) return;
-    const double t = 1 - (u * u + v * v) / (radius_ * radius_);
-    double wsum = t * t;
+    double wsum = rim_weight(u * u + v * v, radius_);
     Eigen::Vector3d sum = wsum * q;
     for (const Projection& p : blend) {
       sum += p.weight * p.position;
