@@ -5,6 +5,7 @@ add_library(sspc_engine STATIC
   coefficient_quantizer.cpp
   dictionary_codec.cpp
   tile_streams.cpp
+  normal_predictor.cpp
   tile_encoder.cpp
   tile_decoder.cpp
   surface_sampler.cpp

@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <bit>
+#include <cmath>
 
+#include "engine/codec/normal_predictor.hpp"
 #include "engine/coding/byte_stream.hpp"
 #include "engine/coding/integer_models.hpp"
 #include "engine/coding/range_coder.hpp"
@@ -89,9 +91,13 @@ struct FrameModels {
   explicit FrameModels(const CodecParameters& p)
       : angle(1u << p.angle_bits), cells(1 << p.normal_bits) {}
   FrameCode prev;
-  void code(Coder& c, FrameCode& f) {
-    const std::int64_t u = prev.normal_u + c.sint(std::int64_t{f.normal_u} - prev.normal_u, du);
-    const std::int64_t v = prev.normal_v + c.sint(std::int64_t{f.normal_v} - prev.normal_v, dv);
+  // predicted: the normal cell the neighbouring seeds suggest, if any;
+  // otherwise the previous seed's normal is the reference.
+  void code(Coder& c, FrameCode& f, const std::optional<NormalCell>& predicted) {
+    const std::int64_t ru = predicted ? (*predicted)[0] : prev.normal_u;
+    const std::int64_t rv = predicted ? (*predicted)[1] : prev.normal_v;
+    const std::int64_t u = ru + c.sint(std::int64_t{f.normal_u} - ru, du);
+    const std::int64_t v = rv + c.sint(std::int64_t{f.normal_v} - rv, dv);
     if (u < 0 || u >= cells || v < 0 || v >= cells) c.fail("normal code out of range");
     f.normal_u = static_cast<std::uint16_t>(u);
     f.normal_v = static_cast<std::uint16_t>(v);
@@ -206,8 +212,10 @@ void code_all(std::span<SeedRecord> records, const CodecParameters& params,
   }
   {
     FrameModels frames(params);
+    const int reach = static_cast<int>(std::lround(2 * params.radius / params.seed_step));
+    const auto predicted = predict_normal_cells(records, reach, params.normal_bits);
     code_stream(records,
-                [&](Coder& c, SeedRecord& r) { frames.code(c, r.frame); },
+                [&](Coder& c, SeedRecord& r) { frames.code(c, r.frame, predicted[&r - records.data()]); },
                 e(TileStream::Frames), d(TileStream::Frames));
   }
   {

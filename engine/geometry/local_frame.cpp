@@ -49,7 +49,9 @@ FrameQuantizer::FrameQuantizer(int normal_bits, int angle_bits)
 FrameCode FrameQuantizer::quantize(const Eigen::Vector3d& normal,
                                    const Eigen::Vector3d& major) const {
   Eigen::Vector3d n = normal.normalized();
-  if (n.z() < 0) n = -n;
+  // One representative of +-n; on the equator the same rule as the
+  // integer normal predictor, so that exact predictions match.
+  if (n.z() < 0 || (n.z() == 0 && (n.y() < 0 || (n.y() == 0 && n.x() < 0)))) n = -n;
   const double l1 = std::abs(n.x()) + std::abs(n.y()) + n.z();
   const double px = n.x() / l1, py = n.y() / l1;
   // The rotated square maps the hemisphere's octahedron onto [-1,1]^2.

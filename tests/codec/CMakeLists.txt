@@ -11,6 +11,7 @@ sspc_add_test(sspc_codec_tests
     surface_sampler_test.cpp
     tile_codec_test.cpp
     corpus_replay_test.cpp
+    normal_predictor_test.cpp
   LIBS sspc::engine sspc::io sspc::streaming sspc::engine_metrics)
 target_compile_definitions(sspc_codec_tests PRIVATE
   SSPC_FUZZ_CORPUS="${PROJECT_SOURCE_DIR}/tests/fuzz/corpus")
