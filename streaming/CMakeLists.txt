@@ -3,6 +3,10 @@ add_library(sspc_streaming STATIC
   cloud_loader.cpp
   compressor.cpp
   decompressor.cpp
+  bucket_file.cpp
+  scratch_dir.cpp
+  tile_bucketer.cpp
+  tile_grid.cpp
 )
 add_library(sspc::streaming ALIAS sspc_streaming)
 target_include_directories(sspc_streaming PUBLIC ${PROJECT_SOURCE_DIR})

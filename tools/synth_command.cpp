@@ -13,6 +13,7 @@
 #include "io/ply_writer.hpp"
 #include "io/point_block.hpp"
 #include "tools/command.hpp"
+#include "tools/synth/city_scan.hpp"
 #include "tools/synth/point_count.hpp"
 #include "tools/synth/range_scan.hpp"
 #include "tools/synth/relief_scan.hpp"
@@ -21,7 +22,7 @@ namespace sspc::tools {
 namespace {
 
 constexpr std::size_t kBlockPoints = 65536;
-constexpr const char* kKinds = "relief";
+constexpr const char* kKinds = "relief, city";
 
 struct SynthArguments {
   std::string output;
@@ -54,7 +55,7 @@ class BoundingBox {
 };
 
 void check_arguments(const SynthArguments& args) {
-  if (args.kind != "relief")
+  if (args.kind != "relief" && args.kind != "city")
     throw Error(ErrorCode::InvalidArgument,
                 "synth: unknown --kind '" + args.kind + "'; kinds: " + kKinds);
   if (args.noise_given && !(args.noise >= 0.0))
@@ -77,18 +78,23 @@ void print_summary(const SynthArguments& args, const ReliefScanGenerator& genera
                generator.noise());
 }
 
-int run_synth(const SynthArguments& args) {
-  check_arguments(args);
-  ReliefScanOptions options;
-  try {
-    options.points = parse_point_count(args.points, kMaxScanPoints);
-  } catch (const Error& e) {
-    throw Error(e.code(), std::string("synth: --points: ") + e.what());
-  }
-  options.seed = args.seed;
-  options.noise = args.noise_given ? args.noise : -1.0;
-  ReliefScanGenerator generator(options);
+void print_summary(const SynthArguments& args, const CityScanGenerator& generator,
+                   const BoundingBox& box) {
+  const PlaneRect extent = generator.extent();
+  std::fprintf(stderr,
+               "synth: %s: %" PRIu64 " points (city, seed %" PRIu64 "), %" PRIu64 " x %" PRIu64
+               " lots, extent %.6g x %.6g m about a local origin at the city centre "
+               "(z = 0 on the roadway), bbox [%.6g, %.6g] x [%.6g, %.6g] x [%.6g, %.6g] m, "
+               "surface %.6g m2, spacing %.4g m, noise %.4g m\n",
+               args.output.c_str(), generator.points(), args.seed,
+               generator.scene().lots_per_side(), generator.scene().lots_per_side(),
+               extent.width(), extent.height(), box.lo(0), box.hi(0), box.lo(1), box.hi(1),
+               box.lo(2), box.hi(2), generator.surface_area(), generator.spacing(),
+               generator.noise());
+}
 
+template <class Generator>
+int write_cloud(const SynthArguments& args, Generator& generator) {
   io::PlyWriterOptions format;
   format.encoding = args.ascii ? io::PlyEncoding::Ascii : io::PlyEncoding::BinaryLittleEndian;
   io::PlyWriter writer(args.output, generator.points(), format);
@@ -103,11 +109,36 @@ int run_synth(const SynthArguments& args) {
   return 0;
 }
 
+int run_synth(const SynthArguments& args) {
+  check_arguments(args);
+  std::uint64_t points = 0;
+  try {
+    points = parse_point_count(args.points, kMaxScanPoints);
+  } catch (const Error& e) {
+    throw Error(e.code(), std::string("synth: --points: ") + e.what());
+  }
+  const double noise = args.noise_given ? args.noise : -1.0;
+  if (args.kind == "city") {
+    CityScanOptions options;
+    options.points = points;
+    options.seed = args.seed;
+    options.noise = noise;
+    CityScanGenerator generator(options);
+    return write_cloud(args, generator);
+  }
+  ReliefScanOptions options;
+  options.points = points;
+  options.seed = args.seed;
+  options.noise = noise;
+  ReliefScanGenerator generator(options);
+  return write_cloud(args, generator);
+}
+
 }  // namespace
 
 CommandRunner add_synth_command(CLI::App& app) {
   CLI::App* sub = app.add_subcommand(
-      "synth", "Write a deterministic scan-like test cloud (a carved relief) as PLY");
+      "synth", "Write a deterministic scan-like test cloud (a carved relief or a city) as PLY");
   auto args = std::make_shared<SynthArguments>();
   sub->add_option("-o,--output", args->output, "Output PLY file")->required();
   sub->add_option("--points", args->points, "Number of points; K, M, G suffixes (1M = 1000000)")

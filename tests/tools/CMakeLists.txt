@@ -14,3 +14,9 @@ sspc_add_test(sspc_synth_tests
     point_count_test.cpp
     synth_command_test.cpp
   LIBS sspc::synth sspc_tools_synth_command)
+
+sspc_add_test(sspc_city_tests
+  SOURCES
+    city_scan_test.cpp
+    city_synth_command_test.cpp
+  LIBS sspc::synth sspc_tools_synth_command)

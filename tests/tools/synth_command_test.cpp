@@ -145,7 +145,7 @@ TEST_CASE("synth refuses to overwrite unless forced", "[synth][cli]") {
 TEST_CASE("synth rejects unusable arguments before writing anything", "[synth][cli][errors]") {
   TempDir dir;
   const std::string out = dir.file("never.ply");
-  require_error([&] { run_synth("-o " + out + " --points 1000 --kind city"); },
+  require_error([&] { run_synth("-o " + out + " --points 1000 --kind castle"); },
                 ErrorCode::InvalidArgument, "kinds: relief");
   require_error([&] { run_synth("-o " + out + " --points 0"); }, ErrorCode::InvalidArgument, "'0'");
   require_error([&] { run_synth("-o " + out + " --points 20G"); }, ErrorCode::InvalidArgument,

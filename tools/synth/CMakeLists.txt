@@ -7,6 +7,10 @@ add_library(sspc_synth STATIC
   relief_strokes.cpp
   relief_scene.cpp
   relief_scan.cpp
+  city_lot.cpp
+  city_sheets.cpp
+  city_scene.cpp
+  city_scan.cpp
 )
 add_library(sspc::synth ALIAS sspc_synth)
 target_include_directories(sspc_synth PUBLIC ${PROJECT_SOURCE_DIR})

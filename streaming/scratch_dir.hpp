@@ -1,0 +1,28 @@
+#pragma once
+// A uniquely named directory created under a given parent and removed, with
+// everything in it, when its owner goes away, including during stack
+// unwinding, so an aborted run leaves no bucket files behind.
+#include <string>
+
+namespace sspc::streaming {
+
+class ScratchDir {
+ public:
+  // Creates "<parent>/<prefix>XXXXXX" with a fresh unique suffix. Throws Io
+  // naming the parent when it cannot.
+  ScratchDir(const std::string& parent, const std::string& prefix);
+  ~ScratchDir();
+  ScratchDir(ScratchDir&& other) noexcept;
+  ScratchDir& operator=(ScratchDir&& other) noexcept;
+  ScratchDir(const ScratchDir&) = delete;
+  ScratchDir& operator=(const ScratchDir&) = delete;
+
+  const std::string& path() const { return path_; }
+
+ private:
+  void remove() noexcept;
+
+  std::string path_;  // empty once moved from
+};
+
+}  // namespace sspc::streaming

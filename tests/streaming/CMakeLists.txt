@@ -1,0 +1,11 @@
+sspc_add_test(sspc_streaming_tests
+  SOURCES
+    tile_grid_test.cpp
+    bucket_file_test.cpp
+    tile_bucketer_test.cpp
+  LIBS sspc::streaming)
+
+# Not a test: buckets a synthetic cloud of a given size, for measuring the
+# peak memory of pass 1 with /usr/bin/time -v.
+add_executable(sspc_bucket_driver bucket_driver.cpp)
+target_link_libraries(sspc_bucket_driver PRIVATE sspc::streaming sspc_warnings)
