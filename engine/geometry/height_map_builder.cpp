@@ -63,7 +63,7 @@ void HeightMapBuilder::build(std::span<const Eigen::Vector3d> local,
   }
   Quadric quad = fit_quadric(local, weight, keep, inv_r);
   std::vector<double> residual(n);
-  for (int pass = 0; pass < 2 && n >= 8; ++pass) {
+  for (int pass = 0; pass < 1 && n >= 8; ++pass) {
     for (std::size_t i = 0; i < n; ++i)
       residual[i] = std::abs(local[i].z() - evaluate(quad, local[i].x() * inv_r, local[i].y() * inv_r));
     std::vector<double> sorted(residual);
