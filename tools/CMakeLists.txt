@@ -1,15 +1,10 @@
 add_subdirectory(synth)
 
-# The `sspc` command line: one file per subcommand.
-add_library(sspc_tools_common STATIC
+# The `sspc` subcommands, one file each, as a library the executable and the
+# command tests share.
+add_library(sspc_tools STATIC
   json_writer.cpp
   output_guard.cpp
-)
-target_include_directories(sspc_tools_common PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(sspc_tools_common PUBLIC sspc::error PRIVATE sspc_warnings)
-
-add_executable(sspc
-  main.cpp
   compress_command.cpp
   decompress_command.cpp
   compare_command.cpp
@@ -17,5 +12,12 @@ add_executable(sspc
   synth_command.cpp
   demo_command.cpp
 )
-target_link_libraries(sspc PRIVATE sspc::streaming sspc::io sspc::engine
-  sspc::engine_metrics sspc::synth sspc_tools_common CLI11::CLI11 sspc_warnings)
+add_library(sspc::tools ALIAS sspc_tools)
+target_include_directories(sspc_tools PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(sspc_tools
+  PUBLIC sspc::streaming sspc::io sspc::engine sspc::engine_metrics sspc::synth sspc::error
+         CLI11::CLI11
+  PRIVATE sspc_warnings)
+
+add_executable(sspc main.cpp)
+target_link_libraries(sspc PRIVATE sspc::tools sspc_warnings)

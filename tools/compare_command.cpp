@@ -7,8 +7,7 @@
 #include <string>
 
 #include "engine/metrics/cloud_metrics.hpp"
-#include "io/ply_reader.hpp"
-#include "io/point_reader.hpp"
+#include "streaming/cloud_loader.hpp"
 #include "tools/command.hpp"
 #include "tools/json_writer.hpp"
 
@@ -26,40 +25,12 @@ struct CompareOptions {
   CLI::Option* threshold_option = nullptr;
 };
 
-struct LoadedCloud {
-  io::PointBlock block;
-  std::uint64_t dropped = 0;  // points with a non-finite coordinate
-};
-
-bool finite_triple(const double* v) {
-  return std::isfinite(v[0]) && std::isfinite(v[1]) && std::isfinite(v[2]);
-}
-
-// Keeps the points whose coordinates are all finite, normals in lockstep.
-std::uint64_t drop_non_finite(io::PointBlock& block) {
-  const std::size_t n = block.size();
-  const bool normals = block.has_normals();
-  std::size_t kept = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    if (!finite_triple(&block.xyz[3 * i])) continue;
-    for (std::size_t c = 0; c < 3; ++c) {
-      block.xyz[3 * kept + c] = block.xyz[3 * i + c];
-      if (normals) block.normals[3 * kept + c] = block.normals[3 * i + c];
-    }
-    ++kept;
-  }
-  block.xyz.resize(3 * kept);
-  if (normals) block.normals.resize(3 * kept);
-  return n - kept;
-}
-
-LoadedCloud load_cloud(const std::string& path) {
-  const std::unique_ptr<io::PointReader> reader = io::open_ply_reader(path);
-  LoadedCloud cloud{io::read_all(*reader), 0};
-  cloud.dropped = drop_non_finite(cloud.block);
-  if (cloud.dropped > 0)
+// Loads a cloud without its non-finite points, saying how many were dropped.
+streaming::LoadedCloud load_finite(const std::string& path) {
+  streaming::LoadedCloud cloud = streaming::load_cloud(path);
+  if (cloud.dropped_non_finite > 0)
     std::fprintf(stderr, "sspc compare: warning: %s: dropped %llu point(s) with non-finite coordinates\n",
-                 path.c_str(), static_cast<unsigned long long>(cloud.dropped));
+                 path.c_str(), static_cast<unsigned long long>(cloud.dropped_non_finite));
   return cloud;
 }
 
@@ -120,20 +91,20 @@ void print_table(const engine::CloudMetrics& m) {
 }
 
 int run_compare(const CompareOptions& options) {
-  const LoadedCloud ref = load_cloud(options.ref_path);
-  const LoadedCloud test = load_cloud(options.test_path);
+  const streaming::LoadedCloud ref = load_finite(options.ref_path);
+  const streaming::LoadedCloud test = load_finite(options.test_path);
   engine::MetricsOptions metrics_options;
   if (options.peak_option->count() > 0) metrics_options.peak = options.peak;
   if (options.threshold_option->count() > 0) metrics_options.threshold = options.threshold;
-  const bool use_normals = normals_usable(ref.block);
-  if (ref.block.has_normals() && !use_normals)
+  const bool use_normals = normals_usable(ref.points);
+  if (ref.points.has_normals() && !use_normals)
     std::fprintf(stderr,
                  "sspc compare: warning: %s: some normals are zero or not finite; "
                  "estimating reference normals instead\n",
                  options.ref_path.c_str());
   const engine::CloudMetrics metrics = engine::compare_clouds(
-      ref.block.xyz, test.block.xyz, metrics_options,
-      use_normals ? std::span<const float>(ref.block.normals) : std::span<const float>());
+      ref.points.xyz, test.points.xyz, metrics_options,
+      use_normals ? std::span<const float>(ref.points.normals) : std::span<const float>());
   if (options.json)
     std::printf("%s\n", metrics_json(metrics).c_str());
   else
