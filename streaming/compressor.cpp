@@ -2,9 +2,6 @@
 
 #include <chrono>
 
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
-#include <tbb/task_arena.h>
 
 #include "engine/codec/analytic_atoms.hpp"
 #include "engine/codec/dictionary_codec.hpp"
@@ -14,18 +11,11 @@
 #include "engine/geometry/spacing_estimator.hpp"
 #include "io/container_writer.hpp"
 #include "streaming/cloud_loader.hpp"
+#include "streaming/seed_chunks.hpp"
 
 namespace sspc::streaming {
 
 namespace {
-
-constexpr std::size_t kSeedGrain = 64;
-
-template <class Body>
-void for_seed_ranges(std::size_t n, Body&& body) {
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, kSeedGrain),
-                    [&](const tbb::blocked_range<std::size_t>& r) { body(r.begin(), r.end()); });
-}
 
 engine::EncodedDictionary learn(const engine::TileEncoder& encoder,
                                 const engine::CodecParameters& params,
@@ -55,7 +45,7 @@ engine::EncodedDictionary learn(const engine::TileEncoder& encoder,
 
 CompressionReport compress_file(const CompressOptions& options) {
   const auto start = std::chrono::steady_clock::now();
-  tbb::task_arena arena(options.threads > 0 ? options.threads : tbb::task_arena::automatic);
+  tbb::task_arena arena = worker_arena(options.threads);
   CompressionReport report;
   LoadedCloud cloud = load_cloud(options.input);
   report.points_in = cloud.points.size();
@@ -72,7 +62,7 @@ CompressionReport compress_file(const CompressOptions& options) {
   report.seeds = encoder.select_seeds();
   report.uncovered = encoder.uncovered_points();
   arena.execute([&] {
-    for_seed_ranges(report.seeds, [&](std::size_t b, std::size_t e) { encoder.build_patches(b, e); });
+    for_seed_chunks(report.seeds, [&](std::size_t, std::size_t b, std::size_t e) { encoder.build_patches(b, e); });
   });
   engine::EncodedDictionary dictionary = learn(encoder, params, options, report.dictionary_rms);
   // The stored atom count is what the decoder checks the blob against.
@@ -80,7 +70,7 @@ CompressionReport compress_file(const CompressOptions& options) {
   params.sparsity = std::min(params.sparsity, params.atoms);
   const engine::BatchOmp omp(dictionary.atoms);
   arena.execute([&] {
-    for_seed_ranges(report.seeds, [&](std::size_t b, std::size_t e) { encoder.code_patches(omp, b, e); });
+    for_seed_chunks(report.seeds, [&](std::size_t, std::size_t b, std::size_t e) { encoder.code_patches(omp, b, e); });
   });
   const engine::EncodedTile tile = encoder.finish();
 

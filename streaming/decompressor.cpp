@@ -6,8 +6,6 @@
 #include <string>
 #include <vector>
 
-#include <tbb/parallel_for.h>
-#include <tbb/task_arena.h>
 
 #include "engine/codec/codec_parameters.hpp"
 #include "engine/codec/dictionary_codec.hpp"
@@ -15,25 +13,19 @@
 #include "io/container_reader.hpp"
 #include "error/error.hpp"
 #include "io/ply_writer.hpp"
+#include "streaming/seed_chunks.hpp"
 
 namespace sspc::streaming {
 
 namespace {
 
-constexpr std::size_t kSeedChunk = 64;
-
-// Chunks are fixed-size so that the order of the output is fixed too.
 std::vector<double> decode_tile_points(engine::TileDecoder& decoder) {
   const std::size_t n = decoder.seed_count();
-  const std::size_t chunks = (n + kSeedChunk - 1) / kSeedChunk;
-  tbb::parallel_for(std::size_t{0}, chunks, [&](std::size_t c) {
-    decoder.rebuild_patches(c * kSeedChunk, std::min(n, (c + 1) * kSeedChunk));
-  });
+  for_seed_chunks(n, [&](std::size_t, std::size_t b, std::size_t e) { decoder.rebuild_patches(b, e); });
   decoder.prepare_sampling();
-  std::vector<std::vector<double>> parts(chunks);
-  tbb::parallel_for(std::size_t{0}, chunks, [&](std::size_t c) {
-    for (std::size_t i = c * kSeedChunk; i < std::min(n, (c + 1) * kSeedChunk); ++i)
-      decoder.sample(i, parts[c]);
+  std::vector<std::vector<double>> parts(seed_chunk_count(n));
+  for_seed_chunks(n, [&](std::size_t c, std::size_t b, std::size_t e) {
+    for (std::size_t i = b; i < e; ++i) decoder.sample(i, parts[c]);
   });
   std::size_t total = 0;
   for (const auto& p : parts) total += p.size();
@@ -56,7 +48,7 @@ bool needs_double(const io::ContainerHeader& h, double accuracy) {
 
 DecompressionReport decompress_file(const DecompressOptions& options) {
   const auto start = std::chrono::steady_clock::now();
-  tbb::task_arena arena(options.threads > 0 ? options.threads : tbb::task_arena::automatic);
+  tbb::task_arena arena = worker_arena(options.threads);
   const io::ContainerReader reader = io::ContainerReader::open_file(options.input);
   const std::vector<std::uint8_t> parameter_bytes(reader.parameters().begin(), reader.parameters().end());
   const engine::CodecParameters params = engine::parse_parameters(parameter_bytes);

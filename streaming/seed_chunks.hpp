@@ -1,0 +1,32 @@
+#pragma once
+// The engine's per-seed stages run over seed ranges in parallel. Ranges are
+// fixed chunks of the seed order, independent of the thread count, so that
+// anything gathered per chunk comes out in the same order on every run.
+#include <algorithm>
+#include <cstddef>
+
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+namespace sspc::streaming {
+
+constexpr std::size_t kSeedChunk = 64;
+
+// The arena a job's parallel stages run in: `threads` workers, 0 for all cores.
+inline tbb::task_arena worker_arena(int threads) {
+  return tbb::task_arena(threads > 0 ? threads : tbb::task_arena::automatic);
+}
+
+inline std::size_t seed_chunk_count(std::size_t seeds) {
+  return (seeds + kSeedChunk - 1) / kSeedChunk;
+}
+
+// body(chunk, begin, end) for every chunk of [0, seeds), in parallel.
+template <class Body>
+void for_seed_chunks(std::size_t seeds, Body&& body) {
+  tbb::parallel_for(std::size_t{0}, seed_chunk_count(seeds), [&](std::size_t c) {
+    body(c, c * kSeedChunk, std::min(seeds, (c + 1) * kSeedChunk));
+  });
+}
+
+}  // namespace sspc::streaming
