@@ -1,5 +1,5 @@
 #pragma once
-// The byte layout of a .sspc container, version 1 (docs/format.md is the
+// The byte layout of a .sspc container, version 2 (docs/format.md is the
 // normative text; these constants and codecs follow it field by field).
 //
 //   file = FileHeader | parameters | dictionary | TileFrame* | TileIndex | Footer
@@ -19,7 +19,7 @@ inline constexpr std::array<std::uint8_t, 8> kContainerMagic{
     0x89, 'S', 'S', 'P', 'C', 0x0D, 0x0A, 0x1A};
 inline constexpr std::array<std::uint8_t, 4> kTileFrameMagic{'S', 'T', 'I', 'L'};
 inline constexpr std::array<std::uint8_t, 4> kFooterMagic{'S', 'S', 'P', 'E'};
-inline constexpr std::uint32_t kContainerVersion = 1;
+inline constexpr std::uint32_t kContainerVersion = 2;
 
 inline constexpr std::size_t kFileHeaderSize = 120;
 inline constexpr std::size_t kHeaderChecksumOffset = 112;
@@ -81,7 +81,7 @@ std::string container_header_problem(const ContainerHeader& header);
 std::string bbox_problem(const std::array<double, 3>& bbox_min,
                          const std::array<double, 3>& bbox_max);
 
-// Writes the header with version 1, flags 0 and the given checksum.
+// Writes the header with kContainerVersion, flags 0 and the given checksum.
 void encode_file_header(const ContainerHeader& header,
                         std::uint32_t parameters_size,
                         std::uint32_t dictionary_size, std::uint64_t checksum,

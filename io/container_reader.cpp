@@ -260,4 +260,13 @@ std::vector<std::uint8_t> ContainerReader::read_tile_payload(std::size_t i) cons
   return payload;
 }
 
+std::vector<std::uint8_t> ContainerReader::read_tile_payload_head(std::size_t i,
+                                                                  std::size_t max_bytes) const {
+  const TileIndexEntry& t = tile(i);
+  std::vector<std::uint8_t> head(
+      static_cast<std::size_t>(std::min<std::uint64_t>(max_bytes, t.size - kTileFrameHeaderSize)));
+  read_exact_at(*source_, t.offset + kTileFrameHeaderSize, head, "tile payload");
+  return head;
+}
+
 }  // namespace sspc::io

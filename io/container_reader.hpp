@@ -35,6 +35,9 @@ class ContainerReader {
   // frame disagrees with its index checksum, Corrupted for a wrong frame
   // magic or tile number, Truncated when the file has shrunk.
   std::vector<std::uint8_t> read_tile_payload(std::size_t i) const;
+  // Up to `max_bytes` first bytes of payload i, without the checksum check
+  // (a summary reads the head of a tile, not the whole frame).
+  std::vector<std::uint8_t> read_tile_payload_head(std::size_t i, std::size_t max_bytes) const;
 
   std::uint64_t file_size() const { return file_size_; }
   const std::string& name() const { return source_->name(); }

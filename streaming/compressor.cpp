@@ -58,7 +58,13 @@ CompressionReport compress_file(const CompressOptions& options) {
   } catch (const Error& e) {
     throw Error(e.code(), options.input + ": " + e.what());
   }
-  engine::TileEncoder encoder(params, {tree, cloud.points.normals, cloud.bbox_min});
+  engine::TileHeader tile;
+  tile.origin = cloud.bbox_min;
+  for (int a = 0; a < 3; ++a) {
+    tile.region_min[a] = cloud.bbox_min[a] - params.radius;
+    tile.region_max[a] = cloud.bbox_max[a] + params.radius;
+  }
+  engine::TileEncoder encoder(params, {tree, cloud.points.normals, tile});
   report.seeds = encoder.select_seeds();
   report.uncovered = encoder.uncovered_points();
   arena.execute([&] {
@@ -72,7 +78,7 @@ CompressionReport compress_file(const CompressOptions& options) {
   arena.execute([&] {
     for_seed_chunks(report.seeds, [&](std::size_t, std::size_t b, std::size_t e) { encoder.code_patches(omp, b, e); });
   });
-  const engine::EncodedTile tile = encoder.finish();
+  const engine::EncodedTile encoded = encoder.finish();
 
   io::ContainerHeader header;
   header.origin = cloud.bbox_min;
@@ -82,13 +88,13 @@ CompressionReport compress_file(const CompressOptions& options) {
   header.input_point_count = cloud.declared_points;
   const std::vector<std::uint8_t> parameter_bytes = engine::serialize_parameters(params);
   io::ContainerWriter writer(options.output, header, parameter_bytes, dictionary.bytes);
-  writer.append_tile(tile.payload, cloud.bbox_min, cloud.bbox_max, report.points_in,
+  writer.append_tile(encoded.payload, tile.region_min, tile.region_max, report.points_in,
                      static_cast<std::uint32_t>(report.seeds));
   writer.commit();
 
   report.bytes = writer.bytes_written();
   report.dictionary_bytes = dictionary.bytes.size();
-  report.stream_bytes = tile.stream_bytes;
+  report.stream_bytes = encoded.stream_bytes;
   report.params = params;
   report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return report;

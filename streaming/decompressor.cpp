@@ -63,8 +63,7 @@ DecompressionReport decompress_file(const DecompressOptions& options) {
   std::vector<double> xyz;
   for (std::size_t t = 0; t < reader.tile_count(); ++t) {
     const std::vector<std::uint8_t> payload = reader.read_tile_payload(t);
-    engine::TileDecoder decoder(params, dictionary, payload, reader.header().origin,
-                                options.input + ": tile " + std::to_string(t));
+    engine::TileDecoder decoder(params, dictionary, payload, options.input + ": tile " + std::to_string(t));
     report.seeds += decoder.seed_count();
     std::vector<double> points;
     arena.execute([&] { points = decode_tile_points(decoder); });

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "engine/codec/codec_parameters.hpp"
+#include "engine/codec/tile_header.hpp"
 #include "engine/codec/tile_streams.hpp"
 #include "io/container_format.hpp"
 #include "io/container_reader.hpp"
@@ -28,14 +29,19 @@ struct ByteBudget {
   std::uint64_t seeds = 0;
 };
 
+// Tile header, seed count and five stream sizes, each varint at most 10 bytes.
+constexpr std::size_t kPayloadHeadBytes = engine::kTileHeaderSize + 6 * 10;
+
+// Reads the index and the head of every tile, not the tiles.
 ByteBudget measure(const io::ContainerReader& reader) {
   ByteBudget b;
   b.parameters = reader.parameters().size();
   b.dictionary = reader.dictionary().size();
   std::uint64_t in_streams = 0;
   for (std::size_t t = 0; t < reader.tile_count(); ++t) {
-    const std::vector<std::uint8_t> payload = reader.read_tile_payload(t);
-    const auto sizes = engine::tile_stream_sizes(payload, reader.name() + ": tile " + std::to_string(t));
+    const std::string context = reader.name() + ": tile " + std::to_string(t);
+    const std::vector<std::uint8_t> head = reader.read_tile_payload_head(t, kPayloadHeadBytes);
+    const auto sizes = engine::tile_stream_sizes(engine::tile_streams_part(head, context), context);
     for (int s = 0; s < engine::kTileStreamCount; ++s) {
       b.streams[s] += sizes[s];
       in_streams += sizes[s];

@@ -5,6 +5,7 @@ add_library(sspc_engine STATIC
   coefficient_quantizer.cpp
   dictionary_codec.cpp
   tile_streams.cpp
+  tile_header.cpp
   normal_predictor.cpp
   tile_encoder.cpp
   tile_decoder.cpp

@@ -33,9 +33,9 @@ PatchExtractor::PatchExtractor(const PointKdTree& tree,
       quantizer_(params.normal_bits, params.angle_bits),
       builder_(grid_) {}
 
-std::vector<SeedCell> PatchExtractor::select_seeds() {
+std::vector<SeedCell> PatchExtractor::select_seeds(std::size_t candidates) {
   const SeedSelection selection =
-      SeedSelector(params_.radius, params_.min_neighbors).select(tree_);
+      SeedSelector(params_.radius, params_.min_neighbors).select(tree_, candidates);
   uncovered_ = selection.uncovered;
   constexpr double kMaxCell = kMortonMaxCell;
   std::vector<SeedCell> cells;

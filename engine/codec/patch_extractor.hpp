@@ -32,9 +32,9 @@ class PatchExtractor {
   PatchExtractor(const PointKdTree& tree, std::span<const float> normals,
                  const CodecParameters& params, const std::array<double, 3>& origin);
 
-  // Dart-throwing seeds, returned as cells sorted in Morton order (the order
-  // of every per-seed stream).
-  std::vector<SeedCell> select_seeds();
+  // Dart-throwing seeds among the first `candidates` points, returned as
+  // cells sorted in Morton order (the order of every per-seed stream).
+  std::vector<SeedCell> select_seeds(std::size_t candidates);
   std::size_t uncovered_points() const { return uncovered_; }
 
   SeedPatch build(const SeedCell& cell) const;

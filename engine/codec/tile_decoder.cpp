@@ -28,15 +28,15 @@ void heights_from_code(const Eigen::MatrixXd& dictionary, const RadialGrid& grid
 }
 
 TileDecoder::TileDecoder(const CodecParameters& params, const Eigen::MatrixXd& dictionary,
-                         std::span<const std::uint8_t> payload,
-                         const std::array<double, 3>& origin, std::string context)
-    : params_(params),
-      dictionary_(dictionary),
-      origin_(origin[0], origin[1], origin[2]),
-      grid_(params.bins, params.radius) {
+                         std::span<const std::uint8_t> payload, std::string context)
+    : params_(params), dictionary_(dictionary), grid_(params.bins, params.radius) {
   if (dictionary.rows() != grid_.samples() || dictionary.cols() != params.atoms)
     throw Error(ErrorCode::Corrupted, context + ": dictionary does not match the parameters");
-  records_ = decode_tile_streams(payload, params, context);
+  const std::span<const std::uint8_t> streams = tile_streams_part(payload, context);
+  ByteReader head(payload.first(kTileHeaderSize), context);
+  header_ = read_tile_header(head);
+  origin_ = Eigen::Vector3d(header_.origin[0], header_.origin[1], header_.origin[2]);
+  records_ = decode_tile_streams(streams, params, context);
   // The lattice bounds what a patch can emit: refuse before sampling a
   // payload that would exceed what a tile may hold.
   double bound = 0;
@@ -69,7 +69,16 @@ void TileDecoder::sample(std::size_t i, std::vector<double>& xyz) const {
   const SeedRecord& r = records_[i];
   if (r.empty) return;
   const double spacing = params_.radius * std::exp2(static_cast<double>(r.density_level) / kDensitySteps);
+  const std::size_t first = xyz.size();
   sampler_->sample(i, spacing, xyz);
+  // Keep only the region's points, compacting in place.
+  std::size_t kept = first;
+  for (std::size_t p = first; p < xyz.size(); p += 3) {
+    if (!header_.contains(&xyz[p])) continue;
+    for (int a = 0; a < 3; ++a) xyz[kept + a] = xyz[p + a];
+    kept += 3;
+  }
+  xyz.resize(kept);
 }
 
 }  // namespace sspc::engine

@@ -14,28 +14,32 @@
 #include "engine/codec/codec_parameters.hpp"
 #include "engine/codec/seed_record.hpp"
 #include "engine/codec/surface_sampler.hpp"
+#include "engine/codec/tile_header.hpp"
 #include "engine/geometry/radial_grid.hpp"
 
 namespace sspc::engine {
 
 class TileDecoder {
  public:
-  // dictionary: k by d decoded atoms; context names the tile in errors.
+  // dictionary: k by d decoded atoms; payload: tile header and streams;
+  // context names the tile in errors.
   TileDecoder(const CodecParameters& params, const Eigen::MatrixXd& dictionary,
-              std::span<const std::uint8_t> payload, const std::array<double, 3>& origin,
-              std::string context);
+              std::span<const std::uint8_t> payload, std::string context);
 
   std::size_t seed_count() const { return records_.size(); }
   void rebuild_patches(std::size_t begin, std::size_t end);
   void prepare_sampling();
-  // Appends the points of seed i (interleaved xyz).
+  // Appends the points of seed i (interleaved xyz) that lie in the tile's
+  // region.
   void sample(std::size_t i, std::vector<double>& xyz) const;
 
+  const TileHeader& header() const { return header_; }
   const std::vector<DecodedPatch>& patches() const { return patches_; }
 
  private:
   const CodecParameters& params_;
   const Eigen::MatrixXd& dictionary_;
+  TileHeader header_;
   Eigen::Vector3d origin_;
   RadialGrid grid_;
   std::vector<SeedRecord> records_;

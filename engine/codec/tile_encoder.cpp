@@ -36,10 +36,13 @@ bool density_level(const PatchSamples& samples, double radius, std::int32_t& lev
 }
 
 TileEncoder::TileEncoder(const CodecParameters& params, const TileInput& input)
-    : params_(params), extractor_(input.tree, input.normals, params, input.origin) {}
+    : params_(params),
+      header_(input.header),
+      own_points_(input.own_points),
+      extractor_(input.tree, input.normals, params, input.header.origin) {}
 
 std::size_t TileEncoder::select_seeds() {
-  cells_ = extractor_.select_seeds();
+  cells_ = extractor_.select_seeds(own_points_);
   patches_.assign(cells_.size(), SeedPatch{});
   records_.assign(cells_.size(), SeedRecord{});
   return cells_.size();
@@ -98,6 +101,13 @@ void TileEncoder::code_patches(const BatchOmp& omp, std::size_t begin, std::size
   }
 }
 
-EncodedTile TileEncoder::finish() const { return encode_tile_streams(records_, params_); }
+EncodedTile TileEncoder::finish() const {
+  EncodedTile tile = encode_tile_streams(records_, params_);
+  ByteWriter w;
+  write_tile_header(w, header_);
+  w.write_bytes(tile.payload);
+  tile.payload = w.take();
+  return tile;
+}
 
 }  // namespace sspc::engine

@@ -5,6 +5,7 @@
 //   select_seeds → build_patches(ranges) → [dictionary learned by the caller
 //   from training_signals()] → code_patches(ranges) → finish.
 #include <array>
+#include <limits>
 #include <span>
 #include <vector>
 
@@ -13,15 +14,20 @@
 #include "engine/codec/codec_parameters.hpp"
 #include "engine/codec/patch_extractor.hpp"
 #include "engine/codec/seed_record.hpp"
+#include "engine/codec/tile_header.hpp"
 #include "engine/codec/tile_streams.hpp"
 #include "engine/dictionary/batch_omp.hpp"
 
 namespace sspc::engine {
 
 struct TileInput {
-  const PointKdTree& tree;         // over the tile's points; must outlive the encoder
+  // Over the tile's own points first, then its halo; must outlive the encoder.
+  const PointKdTree& tree;
   std::span<const float> normals;  // empty or 3*N
-  std::array<double, 3> origin{};  // quantization origin of the tile
+  TileHeader header;               // seed cell origin and the region the tile owns
+  // Points [0, own_points) may become seeds and must be covered; the rest
+  // only lends patches near the border their whole neighbourhood.
+  std::size_t own_points = std::numeric_limits<std::size_t>::max();
 };
 
 class TileEncoder {
@@ -38,6 +44,7 @@ class TileEncoder {
   Eigen::MatrixXd training_signals(std::size_t max_count) const;
   // omp: over the decoded dictionary.
   void code_patches(const BatchOmp& omp, std::size_t begin, std::size_t end);
+  // The payload: tile header, then the streams.
   EncodedTile finish() const;
 
   // Heights of patch i in the weighted domain (what the dictionary codes).
@@ -45,6 +52,8 @@ class TileEncoder {
 
  private:
   const CodecParameters& params_;
+  TileHeader header_;
+  std::size_t own_points_;
   PatchExtractor extractor_;
   std::vector<SeedCell> cells_;
   std::vector<SeedPatch> patches_;

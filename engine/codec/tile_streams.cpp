@@ -296,9 +296,10 @@ PayloadLayout parse_layout(std::span<const std::uint8_t> payload, const std::str
 
 std::array<std::size_t, kTileStreamCount> tile_stream_sizes(
     std::span<const std::uint8_t> payload, const std::string& context) {
-  const PayloadLayout layout = parse_layout(payload, context);
+  ByteReader r(payload, context);
+  r.read_count(kMaxSeedsPerTile, "seed count");
   std::array<std::size_t, kTileStreamCount> sizes{};
-  for (int s = 0; s < kTileStreamCount; ++s) sizes[s] = layout.streams[s].size();
+  for (auto& size : sizes) size = r.read_count(std::uint64_t{1} << 40, "stream size");
   return sizes;
 }
 

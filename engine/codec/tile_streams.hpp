@@ -33,8 +33,9 @@ std::vector<SeedRecord> decode_tile_streams(std::span<const std::uint8_t> payloa
                                             const CodecParameters& params,
                                             const std::string& context);
 
-// Sizes of the streams of a payload, read from its head only.
+// Sizes of the streams as the head of `streams` declares them (the stream
+// bytes themselves need not be present).
 std::array<std::size_t, kTileStreamCount> tile_stream_sizes(
-    std::span<const std::uint8_t> payload, const std::string& context);
+    std::span<const std::uint8_t> streams, const std::string& context);
 
 }  // namespace sspc::engine

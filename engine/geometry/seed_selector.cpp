@@ -1,5 +1,6 @@
 #include "engine/geometry/seed_selector.hpp"
 
+#include <algorithm>
 #include <numeric>
 #include <utility>
 
@@ -26,14 +27,15 @@ std::vector<std::uint32_t> visiting_order(std::size_t n) {
 
 }  // namespace
 
-SeedSelection SeedSelector::select(const PointKdTree& tree) const {
+SeedSelection SeedSelector::select(const PointKdTree& tree, std::size_t candidates) const {
   const std::size_t n = tree.size();
+  candidates = std::min(candidates, n);
   SeedSelection result;
   result.covered.assign(n, 0);
   std::vector<std::uint8_t> rejected(n, 0);
   std::vector<std::pair<std::uint32_t, double>> neighbors;
   const double* xyz = tree.points().data();
-  for (std::uint32_t i : visiting_order(n)) {
+  for (std::uint32_t i : visiting_order(candidates)) {
     if (result.covered[i] || rejected[i]) continue;
     tree.radius_search(xyz + 3 * std::size_t{i}, radius_, neighbors);
     if (neighbors.size() < static_cast<std::size_t>(min_neighbors_)) {
@@ -43,7 +45,7 @@ SeedSelection SeedSelector::select(const PointKdTree& tree) const {
     result.seeds.push_back(i);
     for (const auto& [j, d] : neighbors) result.covered[j] = 1;
   }
-  for (std::size_t i = 0; i < n; ++i) result.uncovered += !result.covered[i];
+  for (std::size_t i = 0; i < candidates; ++i) result.uncovered += !result.covered[i];
   return result;
 }
 

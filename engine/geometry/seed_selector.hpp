@@ -13,14 +13,18 @@ namespace sspc::engine {
 struct SeedSelection {
   std::vector<std::uint32_t> seeds;   // point indices, in selection order
   std::vector<std::uint8_t> covered;  // per point: within R of some seed
-  std::size_t uncovered = 0;          // points left out (outliers)
+  std::size_t uncovered = 0;          // candidates left out (outliers)
 };
 
 class SeedSelector {
  public:
   SeedSelector(double radius, int min_neighbors)
       : radius_(radius), min_neighbors_(min_neighbors) {}
-  SeedSelection select(const PointKdTree& tree) const;
+  // Only the first `candidates` points of the tree may become seeds, and
+  // only they must be covered: the rest is a tile's halo, there so that
+  // seeds near the border count their whole neighbourhood.
+  SeedSelection select(const PointKdTree& tree, std::size_t candidates) const;
+  SeedSelection select(const PointKdTree& tree) const { return select(tree, tree.size()); }
 
  private:
   double radius_;

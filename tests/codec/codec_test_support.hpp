@@ -18,6 +18,7 @@
 #include "engine/codec/codec_parameters.hpp"
 #include "engine/codec/patch_extractor.hpp"
 #include "engine/codec/seed_record.hpp"
+#include "engine/codec/tile_header.hpp"
 #include "error/error.hpp"
 #include "io/ply_reader.hpp"
 #include "io/ply_writer.hpp"
@@ -31,6 +32,20 @@ struct StringMaker<sspc::ErrorCode> {
 }  // namespace Catch
 
 namespace sspc::test {
+
+// A tile header whose region holds every point a test cloud can produce.
+inline engine::TileHeader boundless_tile(const std::array<double, 3>& origin) {
+  constexpr double kFar = 1e300;
+  return {origin, {-kFar, -kFar, -kFar}, {kFar, kFar, kFar}};
+}
+
+// A whole tile payload around encoded streams: a boundless tile header first.
+inline std::vector<std::uint8_t> tile_payload(std::span<const std::uint8_t> streams) {
+  engine::ByteWriter w;
+  engine::write_tile_header(w, boundless_tile({0, 0, 0}));
+  w.write_bytes(streams);
+  return w.take();
+}
 
 // A fresh directory, removed with everything in it at scope exit.
 class ScratchDir {

@@ -55,14 +55,14 @@ Encoded encode(const std::vector<double>& xyz) {
   e.params.atoms = static_cast<int>(dict.atoms.cols());
   e.params.sparsity = std::min(e.params.sparsity, e.params.atoms);
   e.origin = {-0.5, -0.5, -1.0};
-  TileEncoder encoder(e.params, {tree, {}, e.origin});
+  TileEncoder encoder(e.params, {tree, {}, sspc::test::boundless_tile(e.origin)});
   const std::size_t n = encoder.select_seeds();
   encoder.build_patches(0, n);
   const sspc::engine::BatchOmp omp(e.dictionary);
   encoder.code_patches(omp, 0, n);
   e.payload = encoder.finish().payload;
   sspc::engine::PatchExtractor extractor(tree, {}, e.params, e.origin);
-  e.cells = extractor.select_seeds();
+  e.cells = extractor.select_seeds(tree.size());
   return e;
 }
 
@@ -71,7 +71,7 @@ Encoded encode(const std::vector<double>& xyz) {
 TEST_CASE("the decoder rebuilds the encoder's seeds and frames exactly", "[codec][tile]") {
   const std::vector<double> xyz = bowl();
   const Encoded e = encode(xyz);
-  TileDecoder decoder(e.params, e.dictionary, e.payload, e.origin, "bowl tile");
+  TileDecoder decoder(e.params, e.dictionary, e.payload, "bowl tile");
   REQUIRE(decoder.seed_count() == e.cells.size());
   REQUIRE(decoder.seed_count() > 50);
   decoder.rebuild_patches(0, decoder.seed_count());
@@ -92,7 +92,7 @@ TEST_CASE("the decoder rebuilds the encoder's seeds and frames exactly", "[codec
 TEST_CASE("decoded tile points lie on the coded surface", "[codec][tile]") {
   const std::vector<double> xyz = bowl();
   const Encoded e = encode(xyz);
-  TileDecoder decoder(e.params, e.dictionary, e.payload, e.origin, "bowl tile");
+  TileDecoder decoder(e.params, e.dictionary, e.payload, "bowl tile");
   decoder.rebuild_patches(0, decoder.seed_count());
   decoder.prepare_sampling();
   std::vector<double> out;
@@ -118,11 +118,11 @@ TEST_CASE("a dictionary of the wrong shape is refused", "[codec][tile]") {
   const Encoded e = encode(bowl());
   const Eigen::MatrixXd fewer = e.dictionary.leftCols(e.dictionary.cols() - 1);
   CHECK(sspc::test::error_code_of([&] {
-          TileDecoder(e.params, fewer, e.payload, e.origin, "t");
+          TileDecoder(e.params, fewer, e.payload, "t");
         }) == sspc::ErrorCode::Corrupted);
   const Eigen::MatrixXd shorter = e.dictionary.topRows(e.dictionary.rows() - 1);
   CHECK(sspc::test::error_code_of([&] {
-          TileDecoder(e.params, shorter, e.payload, e.origin, "t");
+          TileDecoder(e.params, shorter, e.payload, "t");
         }) == sspc::ErrorCode::Corrupted);
 }
 
@@ -152,15 +152,15 @@ TEST_CASE("a payload asking for more points than a tile may hold is refused", "[
     r.empty = false;
     r.density_level = sspc::engine::kMinDensityLevel;
   }
-  const auto payload = sspc::engine::encode_tile_streams(records, p).payload;
+  const auto payload = sspc::test::tile_payload(sspc::engine::encode_tile_streams(records, p).payload);
   const sspc::engine::RadialGrid grid(p.bins, p.radius);
   Eigen::MatrixXd dictionary = Eigen::MatrixXd::Zero(grid.samples(), p.atoms);
   dictionary.topRows(1).setOnes();
   CHECK(sspc::test::error_code_of([&] {
-          TileDecoder decoder(p, dictionary, payload, {0, 0, 0}, "dense tile");
+          TileDecoder decoder(p, dictionary, payload, "dense tile");
         }) == sspc::ErrorCode::LimitExceeded);
   // 4000 of them stay within the limit.
   records.resize(4000);
-  const auto fewer = sspc::engine::encode_tile_streams(records, p).payload;
-  CHECK_NOTHROW(TileDecoder(p, dictionary, fewer, {0, 0, 0}, "dense tile"));
+  const auto fewer = sspc::test::tile_payload(sspc::engine::encode_tile_streams(records, p).payload);
+  CHECK_NOTHROW(TileDecoder(p, dictionary, fewer, "dense tile"));
 }

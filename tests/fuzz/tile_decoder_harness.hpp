@@ -86,7 +86,9 @@ inline Container build_container() {
   c.dictionary = sspc::engine::decode_dictionary(encoded.bytes, c.params.bins, c.params.dictionary_bits,
                                                  c.params.atoms);
   c.origin = {-1.0, -1.0, -2.0};
-  sspc::engine::TileEncoder encoder(c.params, {tree, {}, c.origin});
+  constexpr double kFar = 1e300;
+  const sspc::engine::TileHeader header{c.origin, {-kFar, -kFar, -kFar}, {kFar, kFar, kFar}};
+  sspc::engine::TileEncoder encoder(c.params, {tree, {}, header});
   const std::size_t seeds = encoder.select_seeds();
   encoder.build_patches(0, seeds);
   encoder.code_patches(sspc::engine::BatchOmp(c.dictionary), 0, seeds);
@@ -98,7 +100,7 @@ inline const Container& container() {
   static const Container c = [] {
     Container built = build_container();
     // The sheet's own tile must decode, or the harness itself is broken.
-    sspc::engine::TileDecoder check(built.params, built.dictionary, built.payload, built.origin, "sheet");
+    sspc::engine::TileDecoder check(built.params, built.dictionary, built.payload, "sheet");
     if (check.seed_count() == 0) throw std::logic_error("the sheet tile decodes to no seeds");
     return built;
   }();
@@ -121,10 +123,11 @@ inline double lattice_points(const std::vector<sspc::engine::SeedRecord>& record
 // invariant (which the fuzzer turns into a crash).
 inline void decode_and_sample(std::span<const std::uint8_t> payload) {
   const Container& c = container();
-  sspc::engine::ByteReader head(payload, "fuzz");
+  const auto streams = sspc::engine::tile_streams_part(payload, "fuzz");
+  sspc::engine::ByteReader head(streams, "fuzz");
   if (head.read_varint() > kMaxFuzzSeeds) return;
-  const auto records = sspc::engine::decode_tile_streams(payload, c.params, "fuzz");
-  sspc::engine::TileDecoder decoder(c.params, c.dictionary, payload, c.origin, "fuzz");
+  const auto records = sspc::engine::decode_tile_streams(streams, c.params, "fuzz");
+  sspc::engine::TileDecoder decoder(c.params, c.dictionary, payload, "fuzz");
   if (decoder.seed_count() != records.size()) throw std::logic_error("seed counts disagree");
   const std::size_t n = decoder.seed_count();
   // Two ranges, as parallel callers split them.

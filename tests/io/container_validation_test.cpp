@@ -65,9 +65,14 @@ TEST_CASE("header identity checks", "[io][container][validation]") {
   require_open_error(bytes, ErrorCode::Corrupted, "bad magic");
 
   bytes = f.bytes();
-  patch<std::uint32_t>(bytes, 8, 2);
+  patch<std::uint32_t>(bytes, 8, 3);
   fix_header_checksum(bytes);
-  require_open_error(bytes, ErrorCode::VersionUnsupported, "byte offset 8: format version 2");
+  require_open_error(bytes, ErrorCode::VersionUnsupported, "byte offset 8: format version 3");
+
+  bytes = f.bytes();
+  patch<std::uint32_t>(bytes, 8, 1);  // tiles without their header and region
+  fix_header_checksum(bytes);
+  require_open_error(bytes, ErrorCode::VersionUnsupported, "byte offset 8: format version 1");
 }
 
 TEST_CASE("blob sizes over the limits are LimitExceeded", "[io][container][validation]") {

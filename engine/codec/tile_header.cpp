@@ -1,0 +1,62 @@
+#include "engine/codec/tile_header.hpp"
+
+#include <cmath>
+
+#include "error/error.hpp"
+
+namespace sspc::engine {
+
+namespace {
+
+bool finite(const std::array<double, 3>& v) {
+  return std::isfinite(v[0]) && std::isfinite(v[1]) && std::isfinite(v[2]);
+}
+
+void write_vector(ByteWriter& w, const std::array<double, 3>& v) {
+  for (double x : v) w.write_f64(x);
+}
+
+std::array<double, 3> read_vector(ByteReader& r) {
+  std::array<double, 3> v{};
+  for (double& x : v) x = r.read_f64();
+  return v;
+}
+
+}  // namespace
+
+std::string tile_header_problem(const TileHeader& h) {
+  if (!finite(h.origin)) return "origin is not finite";
+  if (!finite(h.region_min) || !finite(h.region_max)) return "region is not finite";
+  for (int a = 0; a < 3; ++a)
+    if (h.region_min[a] > h.region_max[a]) return "region is inverted";
+  return {};
+}
+
+void write_tile_header(ByteWriter& w, const TileHeader& header) {
+  const std::string problem = tile_header_problem(header);
+  if (!problem.empty()) throw Error(ErrorCode::InvalidArgument, "tile header: " + problem);
+  write_vector(w, header.origin);
+  write_vector(w, header.region_min);
+  write_vector(w, header.region_max);
+}
+
+TileHeader read_tile_header(ByteReader& r) {
+  TileHeader h;
+  h.origin = read_vector(r);
+  h.region_min = read_vector(r);
+  h.region_max = read_vector(r);
+  const std::string problem = tile_header_problem(h);
+  if (!problem.empty()) throw Error(ErrorCode::Corrupted, r.context() + ": tile header: " + problem);
+  return h;
+}
+
+std::span<const std::uint8_t> tile_streams_part(std::span<const std::uint8_t> payload,
+                                                const std::string& context) {
+  if (payload.size() < kTileHeaderSize)
+    throw Error(ErrorCode::Truncated, context + ": payload of " + std::to_string(payload.size()) +
+                                          " bytes is shorter than its " +
+                                          std::to_string(kTileHeaderSize) + "-byte tile header");
+  return payload.subspan(kTileHeaderSize);
+}
+
+}  // namespace sspc::engine
