@@ -42,6 +42,22 @@ void AtomicFile::write(const char* data, std::size_t size) {
   bytes_written_ += size;
 }
 
+void AtomicFile::overwrite(std::uint64_t offset, const char* data,
+                           std::size_t size) {
+  if (committed_ || offset > bytes_written_ || size > bytes_written_ - offset) {
+    throw Error(ErrorCode::Internal,
+                target_ + ": overwrite of " + std::to_string(size) +
+                    " bytes at byte offset " + std::to_string(offset) +
+                    " outside the " + std::to_string(bytes_written_) +
+                    " bytes written");
+  }
+  errno = 0;
+  out_.seekp(static_cast<std::streamoff>(offset));
+  out_.write(data, static_cast<std::streamsize>(size));
+  out_.seekp(0, std::ios::end);
+  if (!out_) fail("rewrite failed at byte offset " + std::to_string(offset));
+}
+
 void AtomicFile::write(std::span<const std::uint8_t> bytes) {
   write(reinterpret_cast<const char*>(bytes.data()), bytes.size());
 }

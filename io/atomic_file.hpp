@@ -23,6 +23,10 @@ class AtomicFile {
   // Throws Io when the stream refuses the bytes.
   void write(std::span<const std::uint8_t> bytes);
   void write(const char* data, std::size_t size);
+  // Replaces bytes already written at `offset` (a header field known only
+  // at the end) and goes on appending after them. Throws Io, or Internal
+  // when the range is not inside what was written.
+  void overwrite(std::uint64_t offset, const char* data, std::size_t size);
   // Flushes, closes, checks the stream state, renames. Throws Io.
   void commit();
 

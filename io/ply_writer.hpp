@@ -1,10 +1,15 @@
 #pragma once
-// PLY writer. The point count goes into the header, so it is given up
-// front; the file is written under a temporary name beside the target and
-// renamed onto it only by commit(), so a failure never leaves a partial file.
+// PLY writer. The point count goes into the header: either it is given up
+// front, or the header holds a fixed-width field of kPlyCountDigits zeros
+// ("element vertex 00000000000000000000") that commit() overwrites with the
+// count written, zero-padded. Leading zeros are plain decimal to every PLY
+// reader we know of (ours, sscanf "%ld", istream >>, Python's int()). The
+// file is written under a temporary name beside the target and renamed onto
+// it only by commit(), so a failure never leaves a partial file.
 // Ascii values are printed in the shortest form that reads back to the same
 // float or double.
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -15,6 +20,10 @@ namespace sspc::io {
 
 enum class PlyEncoding { Ascii, BinaryLittleEndian, BinaryBigEndian };
 
+// Digits of the count field when the count is not known up front: enough
+// for any 64-bit count.
+inline constexpr std::size_t kPlyCountDigits = 20;
+
 struct PlyWriterOptions {
   PlyEncoding encoding = PlyEncoding::BinaryLittleEndian;
   bool write_normals = false;     // blocks must then carry normals
@@ -23,8 +32,9 @@ struct PlyWriterOptions {
 
 class PlyWriter {
  public:
-  // Creates the temporary file and writes the header. Throws Io.
-  PlyWriter(std::string path, std::uint64_t point_count,
+  // Creates the temporary file and writes the header. Throws Io. Without a
+  // point_count (std::nullopt) any number of points may be written.
+  PlyWriter(std::string path, std::optional<std::uint64_t> point_count,
             PlyWriterOptions options = {});
   ~PlyWriter();  // removes the temporary file unless commit() succeeded
   PlyWriter(const PlyWriter&) = delete;
@@ -33,8 +43,9 @@ class PlyWriter {
   // Throws InvalidArgument when the block lacks the normals the options ask
   // for or would exceed point_count; Io when the bytes cannot be written.
   void write(const PointBlock& block);
-  // Checks that exactly point_count points were written (InvalidArgument),
-  // flushes, renames (Io).
+  // With a declared count, checks that exactly that many points were
+  // written (InvalidArgument); without one, writes the count into the
+  // header. Then flushes and renames (Io).
   void commit();
 
   const std::string& path() const { return file_.target(); }
@@ -47,7 +58,8 @@ class PlyWriter {
   void encode_binary(const PointBlock& block);
 
   AtomicFile file_;
-  std::uint64_t point_count_;
+  std::optional<std::uint64_t> point_count_;
+  std::uint64_t count_field_offset_ = 0;  // where the count digits start
   std::uint64_t written_ = 0;
   PlyWriterOptions options_;
   std::vector<char> buffer_;  // one block's encoded bytes
