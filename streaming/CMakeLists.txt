@@ -2,6 +2,10 @@
 add_library(sspc_streaming STATIC
   cloud_loader.cpp
   compressor.cpp
+  container_check.cpp
+  dictionary_pass.cpp
+  resource_plan.cpp
+  tile_encoding.cpp
   decompressor.cpp
   bucket_file.cpp
   scratch_dir.cpp

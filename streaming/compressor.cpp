@@ -1,100 +1,204 @@
 #include "streaming/compressor.hpp"
 
 #include <chrono>
+#include <filesystem>
+#include <memory>
 
+#include <tbb/parallel_pipeline.h>
 
-#include "engine/codec/analytic_atoms.hpp"
-#include "engine/codec/dictionary_codec.hpp"
 #include "engine/codec/tile_encoder.hpp"
-#include "error/error.hpp"
-#include "engine/dictionary/ksvd.hpp"
 #include "engine/geometry/spacing_estimator.hpp"
+#include "error/error.hpp"
 #include "io/container_writer.hpp"
-#include "streaming/cloud_loader.hpp"
+#include "streaming/dictionary_pass.hpp"
 #include "streaming/seed_chunks.hpp"
+#include "streaming/tile_bucketer.hpp"
 
 namespace sspc::streaming {
 
 namespace {
 
-engine::EncodedDictionary learn(const engine::TileEncoder& encoder,
-                                const engine::CodecParameters& params,
-                                const CompressOptions& options, double& rms) {
-  const Eigen::MatrixXd signals = encoder.training_signals(options.training_patches);
-  const Eigen::MatrixXd initial = engine::analytic_atoms(engine::RadialGrid(params.bins, params.radius));
-  engine::KsvdOptions ksvd;
-  ksvd.atoms = params.atoms;
-  ksvd.sparsity = params.sparsity;
-  ksvd.iterations = options.dictionary_iterations;
-  ksvd.target_rms = params.omp_error;
-  ksvd.grow = options.grow_dictionary;
-  ksvd.max_atoms = params.atoms;
-  ksvd.grow_target_rms = params.omp_error;
-  Eigen::MatrixXd atoms;
-  if (signals.cols() > 0) {
-    engine::KsvdResult result = engine::learn_dictionary(signals, ksvd, &initial);
-    atoms = std::move(result.dictionary);
-    rms = result.rms;
+// Halo margin over the radius the first points of the file suggest: the
+// sampled tiles may be a little sparser.
+constexpr double kHaloMargin = 1.5;
+
+std::string temp_parent(const CompressOptions& options) {
+  if (!options.temp_dir.empty()) return options.temp_dir;
+  const std::filesystem::path parent = std::filesystem::path(options.output).parent_path();
+  return parent.empty() ? std::string(".") : parent.string();
+}
+
+double halo_from_probe(const io::PointBlock& probe, const CompressOptions& options) {
+  if (options.codec.radius) return *options.codec.radius;
+  if (probe.size() == 0) return 0;
+  const engine::PointKdTree tree(probe.xyz);
+  try {
+    return kHaloMargin * engine::derive_parameters(engine::estimate_spacing(tree), options.codec).radius;
+  } catch (const Error& e) {
+    throw Error(e.code(), options.input + ": " + e.what());
   }
-  // Too few patches to learn from: the analytic atoms alone.
-  if (atoms.cols() == 0) atoms = initial;
-  return engine::encode_dictionary(atoms, params.bins, params.dictionary_bits);
+}
+
+TileBuckets bucket(const CompressOptions& options, const ResourcePlan& plan) {
+  BucketingOptions b;
+  b.input = options.input;
+  b.temp_dir = temp_parent(options);
+  b.target_points = options.tile_points ? options.tile_points : plan.tile_points;
+  b.halo_for = [&](const io::PointBlock& probe) { return halo_from_probe(probe, options); };
+  return bucket_points(b);
+}
+
+CloudFrame cloud_frame(const TileBuckets& buckets) {
+  CloudFrame f;
+  f.bbox_min = buckets.bbox_min();
+  f.bbox_max = buckets.bbox_max();
+  // Every region reaches at most R <= halo below the box.
+  for (int a = 0; a < 3; ++a) f.origin[a] = f.bbox_min[a] - buckets.halo();
+  return f;
+}
+
+struct CodedTile {
+  engine::EncodedTile encoded;
+  engine::TileHeader header;
+  std::uint64_t own_points = 0;
+  std::size_t seeds = 0;
+  std::size_t uncovered = 0;
+};
+
+class TileCoder {
+ public:
+  TileCoder(const TileBuckets& buckets, const CloudFrame& frame, DictionaryPass& sample,
+            const engine::CodecParameters& params, const engine::BatchOmp& omp)
+      : buckets_(buckets), frame_(frame), sample_(sample), params_(params), omp_(omp) {}
+
+  // Serial: the kept tile, or the tile's buckets read from disk.
+  std::unique_ptr<TileEncoding> open(std::size_t tile) {
+    if (auto kept = sample_.take(tile)) return kept;
+    return std::make_unique<TileEncoding>(load_tile(buckets_, tile), frame_);
+  }
+
+  // Parallel: everything else, the tile's own stages in parallel too.
+  CodedTile code(TileEncoding& t) const {
+    if (!t.prepared()) t.prepare(params_);
+    CodedTile c;
+    c.encoded = t.code(omp_);
+    c.header = t.header();
+    c.own_points = t.points().own;
+    c.seeds = t.seed_count();
+    c.uncovered = t.uncovered();
+    return c;
+  }
+
+ private:
+  const TileBuckets& buckets_;
+  const CloudFrame& frame_;
+  DictionaryPass& sample_;
+  const engine::CodecParameters& params_;
+  const engine::BatchOmp& omp_;
+};
+
+void report_progress(const CompressOptions& o, const char* stage, std::uint64_t tiles_done,
+                     std::uint64_t tiles_total, std::uint64_t points_done, std::uint64_t points_total) {
+  if (o.progress) o.progress({stage, tiles_done, tiles_total, points_done, points_total});
+}
+
+io::ContainerHeader container_header(const TileBuckets& buckets, const CloudFrame& frame,
+                                     const engine::CodecParameters& params) {
+  io::ContainerHeader h;
+  h.origin = frame.origin;
+  h.scale = params.seed_step;
+  h.bbox_min = frame.bbox_min;
+  h.bbox_max = frame.bbox_max;
+  h.input_point_count = buckets.point_count() + buckets.dropped_non_finite();
+  return h;
+}
+
+std::vector<std::size_t> occupied_tiles(const TileBuckets& buckets) {
+  std::vector<std::size_t> tiles;
+  for (std::size_t t = 0; t < buckets.tile_count(); ++t)
+    if (buckets.counts(t).own > 0) tiles.push_back(t);
+  return tiles;
 }
 
 }  // namespace
 
 CompressionReport compress_file(const CompressOptions& options) {
   const auto start = std::chrono::steady_clock::now();
-  tbb::task_arena arena = worker_arena(options.threads);
+  const ResourcePlan plan = plan_resources(options.memory_budget, options.threads);
+  tbb::task_arena arena = worker_arena(plan.threads);
   CompressionReport report;
-  LoadedCloud cloud = load_cloud(options.input);
-  report.points_in = cloud.points.size();
-  report.dropped_non_finite = cloud.dropped_non_finite;
+  report_progress(options, "bucketing", 0, 0, 0, 0);
+  const TileBuckets buckets = bucket(options, plan);
+  report.points_in = buckets.point_count();
+  report.dropped_non_finite = buckets.dropped_non_finite();
+  const CloudFrame frame = cloud_frame(buckets);
 
-  const engine::PointKdTree tree(cloud.points.xyz);
+  DictionaryPassOptions dp;
+  dp.codec = options.codec;
+  dp.training_patches = options.training_patches;
+  dp.iterations = options.dictionary_iterations;
+  dp.grow = options.grow_dictionary;
+  dp.cached_points = plan.cached_points;
+  DictionaryPass sample(buckets, frame, dp);
+  const std::vector<std::size_t> tiles = occupied_tiles(buckets);
+  report_progress(options, "dictionary", 0, tiles.size(), 0, report.points_in);
   engine::CodecParameters params;
-  try {
-    params = engine::derive_parameters(engine::estimate_spacing(tree), options.codec);
-  } catch (const Error& e) {
-    throw Error(e.code(), options.input + ": " + e.what());
-  }
-  engine::TileHeader tile;
-  tile.origin = cloud.bbox_min;
-  for (int a = 0; a < 3; ++a) {
-    tile.region_min[a] = cloud.bbox_min[a] - params.radius;
-    tile.region_max[a] = cloud.bbox_max[a] + params.radius;
-  }
-  engine::TileEncoder encoder(params, {tree, cloud.points.normals, tile});
-  report.seeds = encoder.select_seeds();
-  report.uncovered = encoder.uncovered_points();
+  engine::EncodedDictionary dictionary;
   arena.execute([&] {
-    for_seed_chunks(report.seeds, [&](std::size_t, std::size_t b, std::size_t e) { encoder.build_patches(b, e); });
+    try {
+      params = sample.derive_parameters();
+    } catch (const Error& e) {
+      throw Error(e.code(), options.input + ": " + e.what());
+    }
+    dictionary = sample.learn(params, report.dictionary_rms);
   });
-  engine::EncodedDictionary dictionary = learn(encoder, params, options, report.dictionary_rms);
   // The stored atom count is what the decoder checks the blob against.
   params.atoms = static_cast<int>(dictionary.atoms.cols());
   params.sparsity = std::min(params.sparsity, params.atoms);
   const engine::BatchOmp omp(dictionary.atoms);
-  arena.execute([&] {
-    for_seed_chunks(report.seeds, [&](std::size_t, std::size_t b, std::size_t e) { encoder.code_patches(omp, b, e); });
-  });
-  const engine::EncodedTile encoded = encoder.finish();
 
-  io::ContainerHeader header;
-  header.origin = cloud.bbox_min;
-  header.scale = params.seed_step;
-  header.bbox_min = cloud.bbox_min;
-  header.bbox_max = cloud.bbox_max;
-  header.input_point_count = cloud.declared_points;
   const std::vector<std::uint8_t> parameter_bytes = engine::serialize_parameters(params);
-  io::ContainerWriter writer(options.output, header, parameter_bytes, dictionary.bytes);
-  writer.append_tile(encoded.payload, tile.region_min, tile.region_max, report.points_in,
-                     static_cast<std::uint32_t>(report.seeds));
+  io::ContainerWriter writer(options.output, container_header(buckets, frame, params), parameter_bytes,
+                             dictionary.bytes);
+  TileCoder coder(buckets, frame, sample, params, omp);
+  std::size_t next = 0;
+  std::uint64_t points_done = 0;
+  arena.execute([&] {
+    tbb::parallel_pipeline(
+        plan.tokens,
+        tbb::make_filter<void, std::shared_ptr<TileEncoding>>(
+            tbb::filter_mode::serial_in_order,
+            [&](tbb::flow_control& fc) -> std::shared_ptr<TileEncoding> {
+              if (next == tiles.size()) {
+                fc.stop();
+                return nullptr;
+              }
+              return coder.open(tiles[next++]);
+            }) &
+            tbb::make_filter<std::shared_ptr<TileEncoding>, std::shared_ptr<CodedTile>>(
+                tbb::filter_mode::parallel,
+                [&](std::shared_ptr<TileEncoding> t) {
+                  auto coded = std::make_shared<CodedTile>(coder.code(*t));
+                  t.reset();  // the tile's points and patches go before the writer waits
+                  return coded;
+                }) &
+            tbb::make_filter<std::shared_ptr<CodedTile>, void>(
+                tbb::filter_mode::serial_in_order, [&](const std::shared_ptr<CodedTile>& c) {
+              writer.append_tile(c->encoded.payload, c->header.region_min, c->header.region_max,
+                                 c->own_points, static_cast<std::uint32_t>(c->seeds));
+              report.seeds += c->seeds;
+              report.uncovered += c->uncovered;
+              for (int s = 0; s < engine::kTileStreamCount; ++s) report.stream_bytes[s] += c->encoded.stream_bytes[s];
+              points_done += c->own_points;
+              report_progress(options, "coding", writer.tile_count(), tiles.size(), points_done,
+                              report.points_in);
+            }));
+  });
   writer.commit();
 
+  report.tiles = writer.tile_count();
   report.bytes = writer.bytes_written();
   report.dictionary_bytes = dictionary.bytes.size();
-  report.stream_bytes = encoded.stream_bytes;
   report.params = params;
   report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return report;

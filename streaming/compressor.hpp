@@ -1,24 +1,45 @@
 #pragma once
-// File → .sspc: loads the cloud, runs the engine's tile stages with TBB over
-// seed ranges, learns the dictionary on a sample of patches and writes the
-// container. Output bytes do not depend on the thread count.
+// File → .sspc, out of core:
+//   pass 1   buckets the input into tiles of bounded point count, each with
+//            a halo of width R from its neighbours (tile_bucketer);
+//   sample   derives the parameters and learns one dictionary from a
+//            spatially stratified sample of tiles (dictionary_pass);
+//   pass 2   a tbb::parallel_pipeline: serial bucket reader → parallel
+//            seeds, patches, sparse codes and coding per tile → serial
+//            in-order container writer. The token count bounds memory.
+// Output bytes do not depend on the thread count.
 #include <array>
 #include <cstdint>
+#include <functional>
 #include <string>
 
 #include "engine/codec/codec_parameters.hpp"
 #include "engine/codec/tile_streams.hpp"
+#include "streaming/resource_plan.hpp"
 
 namespace sspc::streaming {
+
+struct ProgressEvent {
+  const char* stage = "";  // "bucketing", "dictionary", "coding", "decoding"
+  std::uint64_t tiles_done = 0;
+  std::uint64_t tiles_total = 0;
+  std::uint64_t points_done = 0;
+  std::uint64_t points_total = 0;
+};
+using ProgressSink = std::function<void(const ProgressEvent&)>;
 
 struct CompressOptions {
   std::string input;
   std::string output;
+  std::string temp_dir;             // empty: the output's directory
   engine::CodecOptions codec;
   int threads = 0;                  // 0: all cores
+  std::uint64_t memory_budget = kDefaultMemoryBudget;
+  std::uint64_t tile_points = 0;    // 0: from the memory budget
   std::size_t training_patches = 4096;
   int dictionary_iterations = 5;
   bool grow_dictionary = false;     // add atoms until the error target is met
+  ProgressSink progress;            // called from one thread at a time; may be empty
 };
 
 struct CompressionReport {
@@ -26,6 +47,7 @@ struct CompressionReport {
   std::uint64_t dropped_non_finite = 0;
   std::uint64_t uncovered = 0;      // outliers: no seed within R
   std::uint64_t seeds = 0;
+  std::uint64_t tiles = 0;
   std::uint64_t bytes = 0;          // whole file
   std::size_t dictionary_bytes = 0;
   std::array<std::size_t, engine::kTileStreamCount> stream_bytes{};

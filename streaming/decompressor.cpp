@@ -3,15 +3,17 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <memory>
 #include <string>
 #include <vector>
 
+#include <tbb/parallel_pipeline.h>
 
 #include "engine/codec/codec_parameters.hpp"
 #include "engine/codec/dictionary_codec.hpp"
 #include "engine/codec/tile_decoder.hpp"
-#include "io/container_reader.hpp"
 #include "error/error.hpp"
+#include "io/container_reader.hpp"
 #include "io/ply_writer.hpp"
 #include "streaming/seed_chunks.hpp"
 
@@ -44,40 +46,158 @@ bool needs_double(const io::ContainerHeader& h, double accuracy) {
   return magnitude * 1.2e-7 > 0.01 * accuracy;
 }
 
+bool inside(const QueryBox& q, const double* p) {
+  for (int a = 0; a < 3; ++a)
+    if (!(p[a] >= q.min[a] && p[a] <= q.max[a])) return false;
+  return true;
+}
+
+void keep_inside(const QueryBox& q, std::vector<double>& xyz) {
+  std::size_t kept = 0;
+  for (std::size_t p = 0; p < xyz.size(); p += 3) {
+    if (!inside(q, &xyz[p])) continue;
+    for (int a = 0; a < 3; ++a) xyz[kept + a] = xyz[p + a];
+    kept += 3;
+  }
+  xyz.resize(kept);
+}
+
+// What the decoder needs besides a tile: parameters and atoms, read once.
+struct DecodingContext {
+  const io::ContainerReader& reader;
+  engine::CodecParameters params;
+  Eigen::MatrixXd dictionary;
+};
+
+DecodingContext decoding_context(const io::ContainerReader& reader) {
+  DecodingContext c{reader, {}, {}};
+  const std::vector<std::uint8_t> parameter_bytes(reader.parameters().begin(), reader.parameters().end());
+  c.params = engine::parse_parameters(parameter_bytes);
+  c.dictionary =
+      engine::decode_dictionary(reader.dictionary(), c.params.bins, c.params.dictionary_bits, c.params.atoms);
+  if (c.dictionary.cols() != c.params.atoms)
+    throw Error(ErrorCode::Corrupted, reader.name() + ": dictionary holds " +
+                                          std::to_string(c.dictionary.cols()) + " atoms, parameters say " +
+                                          std::to_string(c.params.atoms));
+  return c;
+}
+
+struct DecodedTile {
+  std::size_t tile = 0;
+  std::vector<double> xyz;
+  std::size_t seeds = 0;
+  std::uint64_t bytes = 0;
+  std::string failure;  // set when the tile was skipped
+};
+
+DecodedTile decode_tile(const DecodingContext& c, std::size_t t, const DecompressOptions& options) {
+  DecodedTile d;
+  d.tile = t;
+  const std::string context = c.reader.name() + ": tile " + std::to_string(t);
+  try {
+    const std::vector<std::uint8_t> payload = c.reader.read_tile_payload(t);
+    d.bytes = c.reader.tile(t).size;
+    engine::TileDecoder decoder(c.params, c.dictionary, payload, context);
+    const io::TileIndexEntry& entry = c.reader.tile(t);
+    if (decoder.header().region_min != entry.bbox_min || decoder.header().region_max != entry.bbox_max)
+      throw Error(ErrorCode::Corrupted, context + ": region in the tile differs from the index");
+    d.seeds = decoder.seed_count();
+    d.xyz = decode_tile_points(decoder);
+  } catch (const Error& e) {
+    if (!options.skip_corrupt || e.code() == ErrorCode::Io) throw;
+    d.xyz.clear();
+    d.failure = e.what();
+  }
+  if (options.box) keep_inside(*options.box, d.xyz);
+  return d;
+}
+
+std::vector<std::array<double, 6>> tile_regions(const io::ContainerReader& reader) {
+  std::vector<std::array<double, 6>> regions(reader.tile_count());
+  for (std::size_t t = 0; t < reader.tile_count(); ++t) {
+    const auto& e = reader.tile(t);
+    regions[t] = {e.bbox_min[0], e.bbox_min[1], e.bbox_min[2], e.bbox_max[0], e.bbox_max[1], e.bbox_max[2]};
+  }
+  return regions;
+}
+
 }  // namespace
+
+std::vector<std::size_t> select_tiles(const std::string& file, std::size_t tile_count,
+                                      const std::vector<std::array<double, 6>>& regions,
+                                      const DecompressOptions& options) {
+  std::vector<std::size_t> chosen;
+  if (options.tiles) {
+    for (std::size_t t : *options.tiles)
+      if (t >= tile_count)
+        throw Error(ErrorCode::InvalidArgument, file + ": tile " + std::to_string(t) + " does not exist (" +
+                                                    std::to_string(tile_count) + " tiles)");
+    chosen = *options.tiles;
+    std::sort(chosen.begin(), chosen.end());
+    chosen.erase(std::unique(chosen.begin(), chosen.end()), chosen.end());
+  } else {
+    for (std::size_t t = 0; t < tile_count; ++t) chosen.push_back(t);
+  }
+  if (!options.box) return chosen;
+  const QueryBox& q = *options.box;
+  for (int a = 0; a < 3; ++a)
+    if (!(q.min[a] <= q.max[a]))
+      throw Error(ErrorCode::InvalidArgument, file + ": query box is inverted or not finite on axis " +
+                                                  std::string(1, "xyz"[a]));
+  std::erase_if(chosen, [&](std::size_t t) {
+    const auto& r = regions[t];
+    for (int a = 0; a < 3; ++a)  // region [min, max) against the closed box
+      if (!(r[a] <= q.max[a] && r[3 + a] > q.min[a])) return true;
+    return false;
+  });
+  return chosen;
+}
 
 DecompressionReport decompress_file(const DecompressOptions& options) {
   const auto start = std::chrono::steady_clock::now();
   tbb::task_arena arena = worker_arena(options.threads);
   const io::ContainerReader reader = io::ContainerReader::open_file(options.input);
-  const std::vector<std::uint8_t> parameter_bytes(reader.parameters().begin(), reader.parameters().end());
-  const engine::CodecParameters params = engine::parse_parameters(parameter_bytes);
-  const Eigen::MatrixXd dictionary =
-      engine::decode_dictionary(reader.dictionary(), params.bins, params.dictionary_bits, params.atoms);
-  if (dictionary.cols() != params.atoms)
-    throw Error(ErrorCode::Corrupted, options.input + ": dictionary holds " +
-                                          std::to_string(dictionary.cols()) + " atoms, parameters say " +
-                                          std::to_string(params.atoms));
+  const DecodingContext context = decoding_context(reader);
+  const std::vector<std::size_t> tiles =
+      select_tiles(options.input, reader.tile_count(), tile_regions(reader), options);
   DecompressionReport report;
-  report.tiles = reader.tile_count();
-  std::vector<double> xyz;
-  for (std::size_t t = 0; t < reader.tile_count(); ++t) {
-    const std::vector<std::uint8_t> payload = reader.read_tile_payload(t);
-    engine::TileDecoder decoder(params, dictionary, payload, options.input + ": tile " + std::to_string(t));
-    report.seeds += decoder.seed_count();
-    std::vector<double> points;
-    arena.execute([&] { points = decode_tile_points(decoder); });
-    if (xyz.empty()) xyz = std::move(points);
-    else xyz.insert(xyz.end(), points.begin(), points.end());
-  }
-  report.points_out = xyz.size() / 3;
-  io::PlyWriterOptions ply;
-  ply.double_precision = needs_double(reader.header(), params.target_error);
-  io::PlyWriter writer(options.output, report.points_out, ply);
-  io::PointBlock block;
-  block.xyz = std::move(xyz);
-  writer.write(block);
-  writer.commit();
+  report.tiles_in_file = reader.tile_count();
+
+  io::PlyWriterOptions out;
+  out.double_precision = needs_double(reader.header(), context.params.target_error);
+  const auto writer = std::make_unique<io::PlyWriter>(options.output, std::nullopt, out);
+  const std::size_t tokens = static_cast<std::size_t>(arena.max_concurrency()) + 1;
+  std::size_t next = 0;
+  arena.execute([&] {
+    tbb::parallel_pipeline(
+        tokens,
+        tbb::make_filter<void, std::size_t>(tbb::filter_mode::serial_in_order,
+                                            [&](tbb::flow_control& fc) -> std::size_t {
+                                              if (next == tiles.size()) fc.stop();
+                                              return next < tiles.size() ? tiles[next++] : 0;
+                                            }) &
+            tbb::make_filter<std::size_t, std::shared_ptr<DecodedTile>>(
+                tbb::filter_mode::parallel,
+                [&](std::size_t t) { return std::make_shared<DecodedTile>(decode_tile(context, t, options)); }) &
+            tbb::make_filter<std::shared_ptr<DecodedTile>, void>(
+                tbb::filter_mode::serial_in_order, [&](const std::shared_ptr<DecodedTile>& d) {
+                  if (!d->failure.empty()) {
+                    report.skipped.push_back({d->tile, d->failure});
+                  } else {
+                    ++report.tiles;
+                  }
+                  io::PointBlock block;
+                  block.xyz = std::move(d->xyz);
+                  writer->write(block);
+                  report.points_out += block.size();
+                  report.seeds += d->seeds;
+                  report.bytes_read += d->bytes;
+                  if (options.progress)
+                    options.progress({"decoding", report.tiles + report.skipped.size(), tiles.size(),
+                                      report.points_out, 0});
+                }));
+  });
+  writer->commit();
   report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return report;
 }

@@ -1,25 +1,56 @@
 #pragma once
-// .sspc → point file: reads header, dictionary and index, then decodes the
-// tiles (seed ranges in parallel with TBB) and writes the points in tile and
-// seed order, so the output does not depend on the thread count.
+// .sspc → point file, tile by tile: a tbb::parallel_pipeline reads and
+// decodes the selected tiles in parallel (each tile's seeds in parallel
+// too) and writes their points in tile and seed order, so memory holds a
+// few tiles at a time and the output does not depend on the thread count.
+// A query (tiles or a box) reads only the header, the index and the tiles
+// it needs.
+#include <array>
 #include <cstdint>
+#include <optional>
 #include <string>
+#include <vector>
+
+#include "streaming/compressor.hpp"
 
 namespace sspc::streaming {
+
+struct QueryBox {
+  std::array<double, 3> min{};  // closed: min <= p <= max on each axis
+  std::array<double, 3> max{};
+};
 
 struct DecompressOptions {
   std::string input;
   std::string output;
-  int threads = 0;  // 0: all cores
+  int threads = 0;                         // 0: all cores
+  std::optional<std::vector<std::size_t>> tiles;  // only these tiles
+  std::optional<QueryBox> box;             // only the points inside
+  bool skip_corrupt = false;               // decode the other tiles when one fails
+  ProgressSink progress;
+};
+
+struct SkippedTile {
+  std::size_t tile = 0;
+  std::string reason;
 };
 
 struct DecompressionReport {
   std::uint64_t points_out = 0;
   std::uint64_t seeds = 0;
-  std::uint64_t tiles = 0;
+  std::uint64_t tiles = 0;         // decoded
+  std::uint64_t tiles_in_file = 0;
+  std::uint64_t bytes_read = 0;    // tile frames read
+  std::vector<SkippedTile> skipped;
   double seconds = 0;
 };
 
 DecompressionReport decompress_file(const DecompressOptions& options);
+
+// The tiles a query needs, ascending. Throws InvalidArgument naming the
+// file for a tile number out of range or an inverted box.
+std::vector<std::size_t> select_tiles(const std::string& file, std::size_t tile_count,
+                                      const std::vector<std::array<double, 6>>& regions,
+                                      const DecompressOptions& options);
 
 }  // namespace sspc::streaming

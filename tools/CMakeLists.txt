@@ -5,9 +5,13 @@ add_subdirectory(synth)
 add_library(sspc_tools STATIC
   json_writer.cpp
   output_guard.cpp
+  byte_size.cpp
+  progress_meter.cpp
   compress_command.cpp
   decompress_command.cpp
   compare_command.cpp
+  cloud_comparison.cpp
+  verify_command.cpp
   info_command.cpp
   synth_command.cpp
   demo_command.cpp

@@ -16,6 +16,7 @@ CommandRunner add_compress_command(CLI::App& app);
 CommandRunner add_decompress_command(CLI::App& app);
 CommandRunner add_compare_command(CLI::App& app);
 CommandRunner add_info_command(CLI::App& app);
+CommandRunner add_verify_command(CLI::App& app);
 CommandRunner add_synth_command(CLI::App& app);
 CommandRunner add_demo_command(CLI::App& app);
 

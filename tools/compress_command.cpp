@@ -4,17 +4,23 @@
 
 #include "streaming/compressor.hpp"
 #include "tools/command.hpp"
+#include "tools/byte_size.hpp"
 #include "tools/output_guard.hpp"
+#include "tools/progress_meter.hpp"
+#include "tools/synth/point_count.hpp"
 
 namespace sspc::tools {
 
 namespace {
 
+constexpr std::uint64_t kMaxTilePoints = std::uint64_t{1} << 26;
+
 struct CompressArgs {
   streaming::CompressOptions job;
   double error = 0, radius = 0;
   int atoms = 0, sparsity = 0, min_neighbors = 0;
-  bool force = false, quiet = false;
+  std::string memory, tile_points;
+  bool force = false, quiet = false, progress = false;
   CLI::Option *error_opt, *radius_opt, *atoms_opt, *sparsity_opt, *min_opt;
 };
 
@@ -25,16 +31,24 @@ int run_compress(CompressArgs& a) {
   if (*a.atoms_opt) a.job.codec.atoms = a.atoms;
   if (*a.sparsity_opt) a.job.codec.sparsity = a.sparsity;
   if (*a.min_opt) a.job.codec.min_neighbors = a.min_neighbors;
-  const streaming::CompressionReport r = streaming::compress_file(a.job);
+  if (!a.memory.empty()) a.job.memory_budget = parse_byte_size(a.memory);
+  if (!a.tile_points.empty()) a.job.tile_points = parse_point_count(a.tile_points, kMaxTilePoints);
+  streaming::CompressionReport r;
+  {
+    ProgressMeter meter(ProgressMeter::mode_for(a.progress, a.quiet));
+    a.job.progress = meter.sink();
+    r = streaming::compress_file(a.job);
+  }
   if (!a.quiet) {
     if (r.dropped_non_finite > 0)
       std::fprintf(stderr, "sspc: warning: %s: dropped %llu points with non-finite coordinates\n",
                    a.job.input.c_str(), static_cast<unsigned long long>(r.dropped_non_finite));
     const double bpp = r.points_in ? 8.0 * static_cast<double>(r.bytes) / static_cast<double>(r.points_in) : 0;
     std::fprintf(stderr,
-                 "sspc: %llu points, %llu seeds, %llu outliers, %llu bytes, %.4f bpp, %.2f s "
-                 "(R %.6g, error %.6g)\n",
-                 static_cast<unsigned long long>(r.points_in), static_cast<unsigned long long>(r.seeds),
+                 "sspc: %llu points, %llu tiles, %llu seeds, %llu outliers, %llu bytes, %.4f bpp, "
+                 "%.2f s (R %.6g, error %.6g)\n",
+                 static_cast<unsigned long long>(r.points_in), static_cast<unsigned long long>(r.tiles),
+                 static_cast<unsigned long long>(r.seeds),
                  static_cast<unsigned long long>(r.uncovered), static_cast<unsigned long long>(r.bytes),
                  bpp, r.seconds, r.params.radius, r.params.target_error);
   }
@@ -44,7 +58,7 @@ int run_compress(CompressArgs& a) {
 }  // namespace
 
 CommandRunner add_compress_command(CLI::App& app) {
-  CLI::App* sub = app.add_subcommand("compress", "Compress a point cloud (PLY) into an .sspc file");
+  CLI::App* sub = app.add_subcommand("compress", "Compress a point cloud into an .sspc file, out of core, tile by tile");
   auto a = std::make_shared<CompressArgs>();
   sub->add_option("IN", a->job.input, "Input cloud (PLY)")->required();
   sub->add_option("-o,--output", a->job.output, "Output .sspc file")->required();
@@ -60,8 +74,15 @@ CommandRunner add_compress_command(CLI::App& app) {
   sub->add_flag("--grow-dictionary", a->job.grow_dictionary,
       "Add atoms until the dictionary meets the error target (up to --atoms)");
   sub->add_option("-T,--threads", a->job.threads, "Worker threads (default 0: all cores)");
+  sub->add_option("--memory", a->memory,
+      "Memory budget, e.g. 1G or 512M (default 1G); sets tile size and tiles in flight");
+  sub->add_option("--tile-points", a->tile_points,
+      "Most points per tile, e.g. 500K (default: from --memory, at most 2M)");
+  sub->add_option("--tmp", a->job.temp_dir,
+      "Directory for the temporary tile buckets (default: beside the output)");
+  sub->add_flag("--progress", a->progress, "Report progress on stderr even when it is not a terminal");
   sub->add_flag("-f,--force", a->force, "Overwrite an existing output");
-  sub->add_flag("-q,--quiet", a->quiet, "No summary on stderr");
+  sub->add_flag("-q,--quiet", a->quiet, "No progress and no summary on stderr");
   return [a] { return run_compress(*a); };
 }
 

@@ -1,10 +1,15 @@
-// sspc decompress IN.sspc -o OUT.ply [-T N]
+// sspc decompress IN.sspc -o OUT [--bbox x0,y0,z0,x1,y1,z1 | --tiles i,j,...] [-T N]
+#include <cmath>
 #include <cstdio>
 #include <memory>
+#include <string>
+#include <vector>
 
+#include "error/error.hpp"
 #include "streaming/decompressor.hpp"
 #include "tools/command.hpp"
 #include "tools/output_guard.hpp"
+#include "tools/progress_meter.hpp"
 
 namespace sspc::tools {
 
@@ -12,29 +17,66 @@ namespace {
 
 struct DecompressArgs {
   streaming::DecompressOptions job;
-  bool force = false, quiet = false;
+  std::vector<double> bbox;
+  std::vector<std::size_t> tiles;
+  bool force = false, quiet = false, progress = false;
 };
+
+streaming::QueryBox query_box(const std::vector<double>& v) {
+  if (v.size() != 6)
+    throw Error(ErrorCode::InvalidArgument,
+                "--bbox takes six numbers x0,y0,z0,x1,y1,z1, got " + std::to_string(v.size()));
+  streaming::QueryBox q;
+  for (int a = 0; a < 3; ++a) {
+    q.min[a] = v[a];
+    q.max[a] = v[3 + a];
+    if (!std::isfinite(q.min[a]) || !std::isfinite(q.max[a]) || q.min[a] > q.max[a])
+      throw Error(ErrorCode::InvalidArgument, std::string("--bbox: ") + "xyz"[a] +
+                                                  " range must be finite with min <= max");
+  }
+  return q;
+}
 
 int run_decompress(DecompressArgs& a) {
   check_output_path(a.job.input, a.job.output, a.force);
-  const streaming::DecompressionReport r = streaming::decompress_file(a.job);
+  if (!a.bbox.empty()) a.job.box = query_box(a.bbox);
+  if (!a.tiles.empty()) a.job.tiles = a.tiles;
+  streaming::DecompressionReport r;
+  {
+    ProgressMeter meter(ProgressMeter::mode_for(a.progress, a.quiet));
+    a.job.progress = meter.sink();
+    r = streaming::decompress_file(a.job);
+  }
+  for (const auto& s : r.skipped)
+    std::fprintf(stderr, "sspc: warning: skipped corrupt tile %zu: %s\n", s.tile, s.reason.c_str());
   if (!a.quiet)
-    std::fprintf(stderr, "sspc: %llu points from %llu seeds in %llu tiles, %.2f s\n",
+    std::fprintf(stderr, "sspc: %llu points from %llu seeds in %llu of %llu tiles (read %llu tile bytes), %.2f s\n",
                  static_cast<unsigned long long>(r.points_out), static_cast<unsigned long long>(r.seeds),
-                 static_cast<unsigned long long>(r.tiles), r.seconds);
+                 static_cast<unsigned long long>(r.tiles), static_cast<unsigned long long>(r.tiles_in_file),
+                 static_cast<unsigned long long>(r.bytes_read), r.seconds);
   return 0;
 }
 
 }  // namespace
 
 CommandRunner add_decompress_command(CLI::App& app) {
-  CLI::App* sub = app.add_subcommand("decompress", "Decompress an .sspc file into a PLY cloud");
+  CLI::App* sub = app.add_subcommand("decompress", "Decompress an .sspc file, all of it or a region, into a point cloud");
   auto a = std::make_shared<DecompressArgs>();
   sub->add_option("IN", a->job.input, "Input .sspc file")->required();
   sub->add_option("-o,--output", a->job.output, "Output cloud (PLY)")->required();
+  auto* bbox = sub->add_option("--bbox", a->bbox,
+                               "Only the points in this box, x0,y0,z0,x1,y1,z1 (reads only the tiles it meets)")
+                   ->delimiter(',')
+                   ->expected(6);
+  sub->add_option("--tiles", a->tiles, "Only these tiles, i,j,... (numbers as `sspc info` lists them)")
+      ->delimiter(',')
+      ->excludes(bbox);
+  sub->add_flag("--skip-corrupt", a->job.skip_corrupt,
+                "Decode every tile that passes its checks and warn about the others");
   sub->add_option("-T,--threads", a->job.threads, "Worker threads (default 0: all cores)");
+  sub->add_flag("--progress", a->progress, "Report progress on stderr even when it is not a terminal");
   sub->add_flag("-f,--force", a->force, "Overwrite an existing output");
-  sub->add_flag("-q,--quiet", a->quiet, "No summary on stderr");
+  sub->add_flag("-q,--quiet", a->quiet, "No progress and no summary on stderr");
   return [a] { return run_decompress(*a); };
 }
 

@@ -19,7 +19,31 @@ namespace {
 struct InfoArgs {
   std::string path;
   bool json = false;
+  bool tiles = false;
 };
+
+JsonObjectWriter tile_json(std::size_t t, const io::TileIndexEntry& e) {
+  JsonObjectWriter j;
+  j.add_unsigned("tile", t)
+      .add_numbers("bbox_min", e.bbox_min)
+      .add_numbers("bbox_max", e.bbox_max)
+      .add_unsigned("points", e.point_count)
+      .add_unsigned("seeds", e.seed_count)
+      .add_unsigned("offset", e.offset)
+      .add_unsigned("bytes", e.size);
+  return j;
+}
+
+void print_tile_table(const io::ContainerReader& reader) {
+  std::printf("  %6s %10s %8s %10s  region\n", "tile", "points", "seeds", "bytes");
+  for (std::size_t t = 0; t < reader.tile_count(); ++t) {
+    const auto& e = reader.tile(t);
+    std::printf("  %6zu %10llu %8u %10llu  (%.6g, %.6g, %.6g) .. (%.6g, %.6g, %.6g)\n", t,
+                static_cast<unsigned long long>(e.point_count), e.seed_count,
+                static_cast<unsigned long long>(e.size), e.bbox_min[0], e.bbox_min[1], e.bbox_min[2],
+                e.bbox_max[0], e.bbox_max[1], e.bbox_max[2]);
+  }
+}
 
 struct ByteBudget {
   std::uint64_t container = 0;  // header, frame headers, payload heads, index, footer
@@ -83,6 +107,11 @@ int run_info(const InfoArgs& a) {
         .add_number("seed_step", p.seed_step)
         .add_number("coefficient_step", p.coefficient_step)
         .add_object("stream_bytes", streams);
+    if (a.tiles) {
+      std::vector<JsonObjectWriter> list;
+      for (std::size_t t = 0; t < reader.tile_count(); ++t) list.push_back(tile_json(t, reader.tile(t)));
+      out.add_objects("tile_list", list);
+    }
     std::printf("%s\n", out.str().c_str());
     return 0;
   }
@@ -103,6 +132,7 @@ int run_info(const InfoArgs& a) {
   line("dictionary", b.dictionary);
   for (int s = 0; s < engine::kTileStreamCount; ++s)
     line(engine::tile_stream_name(static_cast<engine::TileStream>(s)), b.streams[s]);
+  if (a.tiles) print_tile_table(reader);
   return 0;
 }
 
@@ -113,6 +143,7 @@ CommandRunner add_info_command(CLI::App& app) {
   auto a = std::make_shared<InfoArgs>();
   sub->add_option("FILE", a->path, "An .sspc file")->required();
   sub->add_flag("--json", a->json, "Print one JSON object");
+  sub->add_flag("--tiles", a->tiles, "Also list every tile: region, points, seeds, bytes");
   return [a] { return run_info(*a); };
 }
 

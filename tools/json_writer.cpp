@@ -98,4 +98,21 @@ JsonObjectWriter& JsonObjectWriter::add_object(std::string_view key, const JsonO
 
 std::string JsonObjectWriter::str() const { return "{" + body_ + "}"; }
 
+JsonObjectWriter& JsonObjectWriter::add_objects(std::string_view key,
+                                                std::span<const JsonObjectWriter> values) {
+  begin_field(key);
+  body_ += '[';
+  for (std::size_t i = 0; i < values.size(); ++i) body_ += (i ? "," : "") + values[i].str();
+  body_ += ']';
+  return *this;
+}
+
+JsonObjectWriter& JsonObjectWriter::add_numbers(std::string_view key, std::span<const double> values) {
+  begin_field(key);
+  body_ += '[';
+  for (std::size_t i = 0; i < values.size(); ++i) body_ += (i ? "," : "") + json_number(values[i]);
+  body_ += ']';
+  return *this;
+}
+
 }  // namespace sspc::tools

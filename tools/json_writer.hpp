@@ -4,6 +4,7 @@
 // to the same double; NaN and infinities, which JSON cannot express, become
 // null. Keys are written as given: the caller keeps them unique.
 #include <cstdint>
+#include <span>
 #include <string>
 #include <string_view>
 
@@ -19,6 +20,8 @@ class JsonObjectWriter {
   JsonObjectWriter& add_null(std::string_view key);
   // Nests a finished object as the value of `key`.
   JsonObjectWriter& add_object(std::string_view key, const JsonObjectWriter& value);
+  JsonObjectWriter& add_objects(std::string_view key, std::span<const JsonObjectWriter> values);
+  JsonObjectWriter& add_numbers(std::string_view key, std::span<const double> values);
 
   // The object as compact JSON text, without a trailing newline.
   std::string str() const;

@@ -29,6 +29,7 @@ int main(int argc, char** argv) {
   add(sspc::tools::add_decompress_command);
   add(sspc::tools::add_compare_command);
   add(sspc::tools::add_info_command);
+  add(sspc::tools::add_verify_command);
   add(sspc::tools::add_synth_command);
   add(sspc::tools::add_demo_command);
   try {

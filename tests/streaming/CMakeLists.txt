@@ -3,6 +3,7 @@ sspc_add_test(sspc_streaming_tests
     tile_grid_test.cpp
     bucket_file_test.cpp
     tile_bucketer_test.cpp
+    tiled_pipeline_test.cpp
   LIBS sspc::streaming)
 
 # Not a test: buckets a synthetic cloud of a given size, for measuring the

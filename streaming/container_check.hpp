@@ -1,0 +1,28 @@
+#pragma once
+// Checks a whole .sspc file without writing anything: the header and index
+// (as opening validates them), then every tile's checksum, frame and
+// streams, and that its region agrees with the index. Every failing tile is
+// listed, not just the first.
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "streaming/decompressor.hpp"
+
+namespace sspc::streaming {
+
+struct ContainerCheck {
+  std::string file_problem;          // header, blobs or index unusable: no tile was checked
+  std::size_t tiles = 0;
+  std::uint64_t seeds = 0;
+  std::vector<SkippedTile> bad_tiles;  // ascending tile order
+
+  bool passed() const { return file_problem.empty() && bad_tiles.empty(); }
+};
+
+// Throws only Io for a file that cannot be read at all; everything the
+// bytes get wrong is reported in the result.
+ContainerCheck check_container(const std::string& path, int threads = 0);
+
+}  // namespace sspc::streaming

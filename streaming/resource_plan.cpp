@@ -1,0 +1,37 @@
+#include "streaming/resource_plan.hpp"
+
+#include <algorithm>
+#include <string>
+
+#include <tbb/info.h>
+
+#include "error/error.hpp"
+
+namespace sspc::streaming {
+
+namespace {
+constexpr std::uint64_t kBytesPerTilePoint = 192;
+constexpr std::uint64_t kReserve = std::uint64_t{96} << 20;  // dictionary, buffers, code
+constexpr std::uint64_t kMinTilePoints = std::uint64_t{1} << 16;
+// Larger tiles save little (halo and border seeds are a few per cent at this
+// size) and would make peak memory depend on the input's size.
+constexpr std::uint64_t kMaxTilePoints = 2'000'000;
+}  // namespace
+
+ResourcePlan plan_resources(std::uint64_t memory_budget, int threads) {
+  ResourcePlan plan;
+  plan.threads = threads > 0 ? threads : std::max(1, tbb::info::default_concurrency());
+  plan.tokens = static_cast<std::size_t>(plan.threads);
+  const std::uint64_t need = kReserve + plan.tokens * kMinTilePoints * kBytesPerTilePoint;
+  if (memory_budget < need)
+    throw Error(ErrorCode::InvalidArgument,
+                "memory budget of " + std::to_string(memory_budget >> 20) + " MiB is below the " +
+                    std::to_string((need >> 20) + 1) + " MiB that " + std::to_string(plan.tokens) +
+                    " worker(s) need");
+  const std::uint64_t per_token = (memory_budget - kReserve) / plan.tokens / kBytesPerTilePoint;
+  plan.tile_points = std::clamp(per_token, kMinTilePoints, kMaxTilePoints);
+  plan.cached_points = plan.tile_points;
+  return plan;
+}
+
+}  // namespace sspc::streaming

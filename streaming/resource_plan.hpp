@@ -1,0 +1,23 @@
+#pragma once
+// How a memory budget becomes tile sizes and pipeline depth. The figures
+// per point are what a tile costs while it is coded (input points, the k-d
+// tree, seeds, patches and codes; measured at about 55 bytes per point on
+// city and object scans), with room for the allocator and the halo.
+#include <cstddef>
+#include <cstdint>
+
+namespace sspc::streaming {
+
+inline constexpr std::uint64_t kDefaultMemoryBudget = std::uint64_t{1} << 30;
+
+struct ResourcePlan {
+  int threads = 1;                 // workers, resolved from 0 = all cores
+  std::size_t tokens = 1;          // tiles in flight in the pipeline
+  std::uint64_t tile_points = 0;   // most own points per tile
+  std::uint64_t cached_points = 0; // tiles prepared for the dictionary kept for reuse, in points
+};
+
+// Throws InvalidArgument when the budget cannot hold one smallest tile.
+ResourcePlan plan_resources(std::uint64_t memory_budget, int threads);
+
+}  // namespace sspc::streaming

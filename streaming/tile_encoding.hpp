@@ -1,0 +1,77 @@
+#pragma once
+// One tile of the out-of-core pipeline from its bucket points to its
+// payload: the k-d tree over own and halo points, the engine's stages with
+// the per-seed ones in parallel over fixed seed chunks, and the tile header
+// that makes the tile decodable on its own.
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "engine/codec/codec_parameters.hpp"
+#include "engine/codec/tile_encoder.hpp"
+#include "engine/codec/tile_header.hpp"
+#include "engine/dictionary/batch_omp.hpp"
+#include "engine/geometry/kd_tree.hpp"
+#include "io/point_block.hpp"
+#include "streaming/tile_grid.hpp"
+
+namespace sspc::streaming {
+
+// What the whole input shares: its box and the quantization lattice.
+struct CloudFrame {
+  std::array<double, 3> bbox_min{};
+  std::array<double, 3> bbox_max{};
+  std::array<double, 3> origin{};  // of the seed lattice; at or below every region
+};
+
+// A tile's points as loaded from its buckets: own points first, then halo.
+struct TilePoints {
+  std::size_t tile = 0;  // in the tile layout
+  TileBox box;
+  io::PointBlock points;
+  std::size_t own = 0;
+};
+
+// The region a tile owns: its x-y box, half-open inside the layout; on the
+// outer sides and in z it reaches `margin` past the cloud's box, so points a
+// patch puts just outside the input's extent are still someone's.
+engine::TileHeader tile_header_for(const TileBox& box, const CloudFrame& frame, double seed_step,
+                                   double margin);
+
+// A tile in the making. Holds the tree and the engine's encoder, which
+// refer to the points and to `params`: both must stay put while it lives.
+class TileEncoding {
+ public:
+  TileEncoding(TilePoints points, const CloudFrame& frame);
+  TileEncoding(const TileEncoding&) = delete;
+  TileEncoding& operator=(const TileEncoding&) = delete;
+
+  const TilePoints& points() const { return points_; }
+  const engine::PointKdTree& tree() const { return tree_; }
+
+  // Seeds and every patch, per-seed stages in parallel.
+  void prepare(const engine::CodecParameters& params);
+  bool prepared() const { return encoder_ != nullptr; }
+  // Weighted height maps of up to `count` non-empty patches spread over the
+  // seed order (prepare() first).
+  Eigen::MatrixXd training_signals(std::size_t count) const;
+  // Sparse codes in parallel, then the payload.
+  engine::EncodedTile code(const engine::BatchOmp& omp);
+
+  std::size_t seed_count() const { return encoder_ ? encoder_->seed_count() : 0; }
+  std::size_t uncovered() const { return encoder_ ? encoder_->uncovered_points() : 0; }
+  const engine::TileHeader& header() const { return header_; }
+
+ private:
+  TilePoints points_;
+  CloudFrame frame_;
+  engine::PointKdTree tree_;
+  engine::TileHeader header_;
+  std::unique_ptr<engine::TileEncoder> encoder_;
+};
+
+}  // namespace sspc::streaming

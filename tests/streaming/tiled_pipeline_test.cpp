@@ -1,0 +1,179 @@
+// The out-of-core pipeline end to end on a cloud cut into many tiles: each
+// tile decodes alone to exactly its share of the full decode, box queries
+// give exactly the crop of the full decode, tiles neither overlap nor leave
+// seams, the bytes do not depend on the thread count, and no temporary file
+// outlives a run, whether it succeeds or fails.
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "engine/metrics/cloud_metrics.hpp"
+#include "io/container_reader.hpp"
+#include "streaming/compressor.hpp"
+#include "streaming/decompressor.hpp"
+#include "tests/codec/codec_test_support.hpp"
+
+namespace {
+
+using sspc::streaming::CompressionReport;
+using sspc::streaming::CompressOptions;
+using sspc::streaming::DecompressOptions;
+using sspc::streaming::QueryBox;
+
+constexpr double kSigma = 0.1;
+
+struct TiledFixture {
+  sspc::test::ScratchDir dir{"tiled"};
+  sspc::test::NoisyCloud cloud = sspc::test::make_relief(200, kSigma, 301);
+  std::string input = dir.file("in.ply");
+  std::string temp = dir.file("tmp");
+
+  TiledFixture() {
+    sspc::test::write_ply(input, cloud.noisy);
+    std::filesystem::create_directory(temp);
+  }
+
+  CompressionReport compress(const std::string& out, std::uint64_t tile_points, int threads = 2) const {
+    CompressOptions o;
+    o.input = input;
+    o.output = dir.file(out);
+    o.temp_dir = temp;
+    o.threads = threads;
+    o.tile_points = tile_points;
+    o.codec.error = kSigma;
+    return sspc::streaming::compress_file(o);
+  }
+
+  std::vector<double> decode(const std::string& in, DecompressOptions o = {}) const {
+    o.input = dir.file(in);
+    o.output = dir.file("decoded.ply");
+    std::filesystem::remove(o.output);
+    sspc::streaming::decompress_file(o);
+    return sspc::test::read_ply_points(o.output);
+  }
+
+  bool temp_is_empty() const { return std::filesystem::is_empty(temp); }
+};
+
+bool inside(const QueryBox& q, const double* p) {
+  for (int a = 0; a < 3; ++a)
+    if (p[a] < q.min[a] || p[a] > q.max[a]) return false;
+  return true;
+}
+
+}  // namespace
+
+TEST_CASE("every tile decodes alone to exactly its share of the full decode", "[streaming][tiled]") {
+  const TiledFixture f;
+  const CompressionReport r = f.compress("tiled.sspc", 6000);
+  REQUIRE(r.tiles >= 8);
+  const std::vector<double> full = f.decode("tiled.sspc");
+  const auto reader = sspc::io::ContainerReader::open_file(f.dir.file("tiled.sspc"));
+  REQUIRE(reader.tile_count() == r.tiles);
+  std::vector<double> joined;
+  for (std::size_t t = 0; t < reader.tile_count(); ++t) {
+    DecompressOptions o;
+    o.tiles = std::vector<std::size_t>{t};
+    const std::vector<double> part = f.decode("tiled.sspc", o);
+    const auto& e = reader.tile(t);
+    for (std::size_t p = 0; p < part.size(); p += 3)
+      for (int a = 0; a < 3; ++a) {
+        REQUIRE(part[p + a] >= e.bbox_min[a]);
+        REQUIRE(part[p + a] < e.bbox_max[a]);
+      }
+    joined.insert(joined.end(), part.begin(), part.end());
+  }
+  CHECK(joined == full);
+  CHECK(f.temp_is_empty());
+}
+
+TEST_CASE("tile regions are disjoint", "[streaming][tiled]") {
+  const TiledFixture f;
+  f.compress("tiled.sspc", 6000);
+  const auto reader = sspc::io::ContainerReader::open_file(f.dir.file("tiled.sspc"));
+  for (std::size_t i = 0; i < reader.tile_count(); ++i)
+    for (std::size_t j = i + 1; j < reader.tile_count(); ++j) {
+      const auto& a = reader.tile(i);
+      const auto& b = reader.tile(j);
+      bool overlap = true;
+      for (int k = 0; k < 3; ++k)
+        overlap = overlap && a.bbox_min[k] < b.bbox_max[k] && b.bbox_min[k] < a.bbox_max[k];
+      INFO("tiles " << i << " and " << j);
+      CHECK_FALSE(overlap);
+    }
+}
+
+TEST_CASE("a box query gives exactly the crop of the full decode", "[streaming][tiled]") {
+  const TiledFixture f;
+  f.compress("tiled.sspc", 6000);
+  const std::vector<double> full = f.decode("tiled.sspc");
+  const auto reader = sspc::io::ContainerReader::open_file(f.dir.file("tiled.sspc"));
+  // Across a tile corner, so several tiles contribute.
+  const auto& e = reader.tile(0);
+  QueryBox q;
+  for (int a = 0; a < 2; ++a) {
+    q.min[a] = e.bbox_max[a] - 20;
+    q.max[a] = e.bbox_max[a] + 15;
+  }
+  q.min[2] = -1e9;
+  q.max[2] = 1e9;
+  DecompressOptions o;
+  o.box = q;
+  const std::vector<double> got = f.decode("tiled.sspc", o);
+  std::vector<double> crop;
+  for (std::size_t p = 0; p < full.size(); p += 3)
+    if (inside(q, &full[p])) crop.insert(crop.end(), &full[p], &full[p] + 3);
+  REQUIRE(crop.size() > 300);
+  CHECK(got == crop);
+}
+
+TEST_CASE("tiled output is the same for one and two threads", "[streaming][tiled]") {
+  const TiledFixture f;
+  f.compress("one.sspc", 6000, 1);
+  f.compress("two.sspc", 6000, 2);
+  CHECK(sspc::test::same_file_bytes(f.dir.file("one.sspc"), f.dir.file("two.sspc")));
+}
+
+TEST_CASE("tiling costs little accuracy and rate and leaves no seams", "[streaming][tiled]") {
+  const TiledFixture f;
+  const CompressionReport whole = f.compress("whole.sspc", 1'000'000);
+  const CompressionReport tiled = f.compress("tiled.sspc", 6000);
+  REQUIRE(whole.tiles == 1);
+  REQUIRE(tiled.tiles >= 8);
+  const auto m_whole = sspc::engine::compare_clouds(f.cloud.noisy, f.decode("whole.sspc"));
+  const auto m_tiled = sspc::engine::compare_clouds(f.cloud.noisy, f.decode("tiled.sspc"));
+  INFO("bytes " << whole.bytes << " -> " << tiled.bytes << ", D2 " << m_whole.d2_rmse << " -> "
+                << m_tiled.d2_rmse << ", share " << m_whole.share_d1_above_threshold << " -> "
+                << m_tiled.share_d1_above_threshold << ", points " << m_whole.points_test << " -> "
+                << m_tiled.points_test);
+  CHECK(m_tiled.d2_rmse <= 1.05 * m_whole.d2_rmse);
+  // A gap or a doubled layer at the borders would show in the point count
+  // and in the share of input points far from the output.
+  CHECK(std::abs(double(m_tiled.points_test) - double(m_whole.points_test)) <= 0.03 * m_whole.points_test);
+  CHECK(m_tiled.share_d1_above_threshold <= m_whole.share_d1_above_threshold + 0.01);
+  CHECK(m_tiled.hausdorff_trimmed <= 1.5 * m_whole.hausdorff_trimmed);
+}
+
+TEST_CASE("a failure after bucketing leaves no temporary file and no output", "[streaming][tiled]") {
+  const TiledFixture f;
+  CompressOptions o;
+  o.input = f.input;
+  o.output = f.dir.file("missing-dir/out.sspc");  // fails when the container is opened
+  o.temp_dir = f.temp;
+  o.tile_points = 6000;
+  CHECK_THROWS_AS(sspc::streaming::compress_file(o), sspc::Error);
+  CHECK(f.temp_is_empty());
+  CHECK_FALSE(std::filesystem::exists(f.dir.file("missing-dir")));
+}
+
+TEST_CASE("queries name what is wrong with them", "[streaming][tiled]") {
+  const TiledFixture f;
+  f.compress("tiled.sspc", 6000);
+  DecompressOptions o;
+  o.tiles = std::vector<std::size_t>{9999};
+  CHECK(sspc::test::error_code_of([&] { f.decode("tiled.sspc", o); }) == sspc::ErrorCode::InvalidArgument);
+  CHECK_FALSE(std::filesystem::exists(f.dir.file("decoded.ply")));
+}
