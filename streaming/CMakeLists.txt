@@ -6,7 +6,8 @@ add_library(sspc_streaming STATIC
   bucket_file.cpp
   scratch_dir.cpp
   tile_bucketer.cpp
-  tile_grid.cpp
+  cell_grid.cpp
+  tile_layout.cpp
 )
 add_library(sspc::streaming ALIAS sspc_streaming)
 target_include_directories(sspc_streaming PUBLIC ${PROJECT_SOURCE_DIR})

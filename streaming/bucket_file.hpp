@@ -1,8 +1,12 @@
 #pragma once
-// Bucket files: one per tile, a headerless run of little-endian records
-//   f64 x, f64 y, f64 z, u8 flag (kOwnPoint or kHaloPoint)
-//   [f32 nx, f32 ny, f32 nz]   only when the input has normals
-// in the order the points were read from the input.
+// Bucket files: two per tile, one for the points the tile owns and one for
+// its halo points, each a headerless run of little-endian records
+//   f32 dx, f32 dy, f32 dz      the point minus the tile's base point
+//   [f32 nx, f32 ny, f32 nz]    only when the input has normals
+// in the order the points were read from the input. Offsets from a base
+// inside the tile keep float precision at the scale of a tile while the
+// file costs what a float PLY of the same points costs.
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <cstdio>
@@ -13,59 +17,66 @@
 
 namespace sspc::streaming {
 
-inline constexpr std::uint8_t kOwnPoint = 0;
-inline constexpr std::uint8_t kHaloPoint = 1;
+enum class BucketKind : std::uint8_t { Own = 0, Halo = 1 };
 
 constexpr std::size_t bucket_record_size(bool normals) {
-  return 3 * 8 + 1 + (normals ? 3 * 4 : 0);
+  return 3 * 4 + (normals ? 3 * 4 : 0);
 }
 
-// "<directory>/tile-<index>.bin"
-std::string bucket_path(const std::string& directory, std::size_t tile);
+// "<directory>/tile-<index>-own.bin" or "<directory>/tile-<index>-halo.bin"
+std::string bucket_path(const std::string& directory, std::size_t tile, BucketKind kind);
 
-// Appends records to many bucket files through per-tile buffers. Memory is
-// bounded by `buffer_budget` bytes in total (each tile gets an equal share,
-// capped at kMaxTileBuffer, at least one record) and by kMaxOpenFiles open
+// Appends records to many bucket files through per-bucket buffers. Memory is
+// bounded by `buffer_budget` bytes in total (each bucket gets an equal share,
+// capped at kMaxBucketBuffer, at least one record) and by kMaxOpenFiles open
 // handles: a full buffer is appended to its file, and the oldest open
 // handle is closed when another one is needed.
 class BucketWriterSet {
  public:
-  static constexpr std::size_t kMaxTileBuffer = 64 * 1024;
+  static constexpr std::size_t kMaxBucketBuffer = 64 * 1024;
   static constexpr std::size_t kMaxOpenFiles = 64;
 
-  BucketWriterSet(std::string directory, std::size_t tiles, bool normals,
+  // One base point per tile: records hold the point minus its tile's base.
+  BucketWriterSet(std::string directory, std::vector<std::array<double, 3>> bases, bool normals,
                   std::size_t buffer_budget);
   ~BucketWriterSet();  // closes handles without flushing: finish() did or failed
   BucketWriterSet(const BucketWriterSet&) = delete;
   BucketWriterSet& operator=(const BucketWriterSet&) = delete;
 
   // `normal` is read only when the set was made with normals. Throws Io.
-  void append(std::size_t tile, const double* xyz, const float* normal, std::uint8_t flag);
+  void append(std::size_t tile, BucketKind kind, const double* xyz, const float* normal);
   // Writes every buffer out and closes every file. Throws Io.
   void finish();
 
-  std::size_t tile_buffer_bytes() const { return capacity_; }
+  std::size_t bucket_buffer_bytes() const { return capacity_; }
 
  private:
-  void flush(std::size_t tile);
-  std::FILE* handle(std::size_t tile);
-  void close(std::size_t tile);
+  static std::size_t slot(std::size_t tile, BucketKind kind) {
+    return 2 * tile + static_cast<std::size_t>(kind);
+  }
+  std::string path(std::size_t slot) const;
+  void flush(std::size_t slot);
+  std::FILE* handle(std::size_t slot);
+  void close(std::size_t slot);
 
   std::string directory_;
+  std::vector<std::array<double, 3>> bases_;
   bool normals_;
   std::size_t record_size_;
   std::size_t capacity_;
-  std::vector<std::vector<std::uint8_t>> buffers_;
-  std::vector<std::FILE*> files_;
-  std::vector<std::size_t> open_ring_;  // tiles with an open handle
-  std::size_t ring_next_ = 0;           // slot to recycle next when full
+  std::vector<std::vector<std::uint8_t>> buffers_;  // per slot
+  std::vector<std::FILE*> files_;                   // per slot
+  std::vector<std::size_t> open_ring_;  // slots with an open handle
+  std::size_t ring_next_ = 0;           // ring position to recycle next when full
 };
 
-// Reads one bucket file holding exactly `records` records into `out` (xyz,
-// and normals when `normals`) and `flags`. A missing file stands for an
-// empty bucket. Throws Io when the file cannot be read, Corrupted naming the
-// file when its size or a flag byte disagrees with what was written.
-void read_bucket(const std::string& path, bool normals, std::uint64_t records,
-                 io::PointBlock& out, std::vector<std::uint8_t>& flags);
+// Appends the `records` points of one bucket file to `out`: base + offset in
+// double, and the normals when `normals` (then `out` must hold normals for
+// every point it already has, and none otherwise). A missing file is an
+// empty bucket. Throws InvalidArgument for such a layout mismatch, Io when
+// the file cannot be read, Corrupted naming the file when its size disagrees
+// with `records`, Truncated when it ends early while being read.
+void read_bucket(const std::string& path, const std::array<double, 3>& base, bool normals,
+                 std::uint64_t records, io::PointBlock& out);
 
 }  // namespace sspc::streaming

@@ -19,12 +19,17 @@ bool is_finite_point(const double* p) {
   return std::isfinite(p[0]) && std::isfinite(p[1]) && std::isfinite(p[2]);
 }
 
+std::unique_ptr<io::PointReader> open_input(const std::string& path) {
+  return io::open_ply_reader(path);
+}
+
 struct Survey {
   std::uint64_t finite = 0;
   std::uint64_t dropped = 0;
   bool normals = false;
   std::array<double, 3> lo{};
   std::array<double, 3> hi{};
+  io::PointBlock probe;
 };
 
 void validate(const BucketingOptions& options) {
@@ -33,13 +38,19 @@ void validate(const BucketingOptions& options) {
     throw Error(ErrorCode::InvalidArgument, "bucketing: no input file given");
   if (options.target_points == 0)
     throw Error(ErrorCode::InvalidArgument, where + ": target points per tile must be at least 1");
-  if (!std::isfinite(options.halo) || options.halo < 0)
-    throw Error(ErrorCode::InvalidArgument, where + ": halo must be finite and not negative");
+  if (!options.halo_for)
+    throw Error(ErrorCode::InvalidArgument, where + ": no function to choose the halo width");
 }
 
-// Read 1: bounding box and counts, one block at a time.
-Survey survey(const std::string& input) {
-  auto reader = io::open_ply_reader(input);
+void append_point(io::PointBlock& out, const io::PointBlock& block, std::size_t i) {
+  out.xyz.insert(out.xyz.end(), &block.xyz[3 * i], &block.xyz[3 * i] + 3);
+  if (block.has_normals())
+    out.normals.insert(out.normals.end(), &block.normals[3 * i], &block.normals[3 * i] + 3);
+}
+
+// Read 1: bounding box, counts and the probe, one block at a time.
+Survey survey(const std::string& input, std::size_t probe_points) {
+  auto reader = open_input(input);
   constexpr double kInf = std::numeric_limits<double>::infinity();
   Survey s;
   s.normals = reader->has_normals();
@@ -54,6 +65,7 @@ Survey survey(const std::string& input) {
         continue;
       }
       ++s.finite;
+      if (s.probe.size() < probe_points) append_point(s.probe, block, i);
       for (int a = 0; a < 3; ++a) {
         s.lo[a] = std::min(s.lo[a], p[a]);
         s.hi[a] = std::max(s.hi[a], p[a]);
@@ -64,8 +76,16 @@ Survey survey(const std::string& input) {
   return s;
 }
 
+double choose_halo(const BucketingOptions& options, const io::PointBlock& probe) {
+  const double halo = options.halo_for(probe);
+  if (!std::isfinite(halo) || halo < 0)
+    throw Error(ErrorCode::InvalidArgument, options.input + ": halo width " + std::to_string(halo) +
+                                                " chosen from the probe is not finite and non-negative");
+  return halo;
+}
+
 [[noreturn]] void changed(const std::string& input, const std::string& what) {
-  throw Error(ErrorCode::Corrupted, input + ": input changed between the two reads: " + what);
+  throw Error(ErrorCode::Corrupted, input + ": input changed between reads: " + what);
 }
 
 bool inside(const Survey& s, const double* p) {
@@ -74,14 +94,13 @@ bool inside(const Survey& s, const double* p) {
   return true;
 }
 
-// Read 2: every finite point to its own bucket and to its halo buckets.
-void distribute(const BucketingOptions& options, const Survey& s, const TileGrid& grid,
-                const std::string& directory, std::vector<TileCounts>& counts) {
-  auto reader = io::open_ply_reader(options.input);
-  if (reader->has_normals() != s.normals) changed(options.input, "normals appeared or vanished");
-  BucketWriterSet writers(directory, grid.tile_count(), s.normals, options.buffer_budget);
+// Reads 2 and 3: visits every finite point with its normal (or nullptr),
+// checking that they are the points the survey saw.
+template <class Visit>
+void reread(const std::string& input, const Survey& s, Visit&& visit) {
+  auto reader = open_input(input);
+  if (reader->has_normals() != s.normals) changed(input, "normals appeared or vanished");
   io::PointBlock block;
-  std::vector<std::size_t> halo_tiles;
   std::uint64_t seen = 0;
   std::uint64_t index = 0;  // position in the file, for messages
   while (reader->read(block, kBlockPoints) > 0) {
@@ -89,56 +108,75 @@ void distribute(const BucketingOptions& options, const Survey& s, const TileGrid
       const double* p = &block.xyz[3 * i];
       if (!is_finite_point(p)) continue;
       if (++seen > s.finite || !inside(s, p))
-        changed(options.input, "point " + std::to_string(index) + " is new or outside the first read's box");
-      const float* n = s.normals ? &block.normals[3 * i] : nullptr;
-      const std::size_t own = grid.tile_of(p[0], p[1]);
-      writers.append(own, p, n, kOwnPoint);
-      ++counts[own].own;
-      grid.halo_tiles(p[0], p[1], options.halo, halo_tiles);
-      for (std::size_t t : halo_tiles) {
-        writers.append(t, p, n, kHaloPoint);
-        ++counts[t].halo;
-      }
+        changed(input, "point " + std::to_string(index) + " is new or outside the first read's box");
+      visit(p, s.normals ? &block.normals[3 * i] : nullptr);
     }
   }
   if (seen != s.finite)
-    changed(options.input, std::to_string(seen) + " finite points, first read had " + std::to_string(s.finite));
+    changed(input, std::to_string(seen) + " finite points, first read had " + std::to_string(s.finite));
+}
+
+// Read 2: the population of every fine cell.
+std::vector<std::uint64_t> count_cells(const std::string& input, const Survey& s, const CellGrid& cells) {
+  std::vector<std::uint64_t> counts(cells.cell_count(), 0);
+  reread(input, s, [&](const double* p, const float*) { ++counts[cells.cell_of(p[0], p[1])]; });
+  return counts;
+}
+
+// Read 3: every finite point to its own bucket and to its halo buckets.
+std::vector<TileCounts> distribute(const BucketingOptions& options, const Survey& s,
+                                   const TileLayout& layout, double halo, const std::string& directory) {
+  std::vector<std::array<double, 3>> bases(layout.tile_count());
+  for (std::size_t t = 0; t < bases.size(); ++t) bases[t] = layout.box(t).min;
+  BucketWriterSet writers(directory, std::move(bases), s.normals, options.buffer_budget);
+  std::vector<TileCounts> counts(layout.tile_count());
+  std::vector<std::size_t> halo_tiles;
+  reread(options.input, s, [&](const double* p, const float* n) {
+    const std::size_t own = layout.tile_of(p[0], p[1]);
+    writers.append(own, BucketKind::Own, p, n);
+    ++counts[own].own;
+    layout.halo_tiles(p[0], p[1], halo, halo_tiles);
+    for (std::size_t t : halo_tiles) {
+      writers.append(t, BucketKind::Halo, p, n);
+      ++counts[t].halo;
+    }
+  });
   writers.finish();
+  return counts;
 }
 
 }  // namespace
 
-void TileBuckets::load(std::size_t tile, io::PointBlock& xyz_out,
-                       std::vector<std::uint8_t>& is_halo) const {
+void TileBuckets::load(std::size_t tile, io::PointBlock& out) const {
   if (tile >= tile_count())
     throw Error(ErrorCode::InvalidArgument, dir_.path() + ": tile " + std::to_string(tile) +
                                                 " out of range (" + std::to_string(tile_count()) + " tiles)");
   const TileCounts c = counts_[tile];
-  read_bucket(bucket_path(dir_.path(), tile), normals_, c.own + c.halo, xyz_out, is_halo);
+  const std::array<double, 3> base = layout_.box(tile).min;
+  out.clear();
+  read_bucket(bucket_path(dir_.path(), tile, BucketKind::Own), base, normals_, c.own, out);
+  read_bucket(bucket_path(dir_.path(), tile, BucketKind::Halo), base, normals_, c.halo, out);
 }
 
 TileBuckets bucket_points(const BucketingOptions& options) {
   validate(options);
   // Made first so an unusable temporary directory fails before the long
-  // read; removed by its destructor whatever throws below.
+  // reads; removed by its destructor whatever throws below.
   ScratchDir dir(options.temp_dir, "sspc-buckets-");
-  const Survey s = survey(options.input);
-  TileGrid grid = [&] {
-    try {
-      return TileGrid::covering(s.lo, s.hi, s.finite, options.target_points);
-    } catch (const Error& e) {
-      throw Error(e.code(), options.input + ": " + e.what());
-    }
-  }();
-  std::vector<TileCounts> counts(grid.tile_count());
-  distribute(options, s, grid, dir.path(), counts);
-  TileBuckets buckets(std::move(dir), grid);
+  Survey s = survey(options.input, options.probe_points);
+  const double halo = choose_halo(options, s.probe);
+  const CellGrid cells(s.lo, s.hi, halo);
+  TileLayout layout = TileLayout::balanced(cells, count_cells(options.input, s, cells), options.target_points);
+  std::vector<TileCounts> counts = distribute(options, s, layout, halo, dir.path());
+  TileBuckets buckets(std::move(dir), std::move(layout));
   buckets.counts_ = std::move(counts);
   buckets.finite_points_ = s.finite;
   buckets.dropped_ = s.dropped;
   buckets.bbox_min_ = s.lo;
   buckets.bbox_max_ = s.hi;
   buckets.normals_ = s.normals;
+  buckets.halo_ = halo;
+  buckets.probe_ = std::move(s.probe);
   return buckets;
 }
 

@@ -1,29 +1,38 @@
 #pragma once
 // Pass 1 of the out-of-core pipeline: spatial bucketing of a cloud that need
-// not fit in memory. Two streaming reads of the input: the first finds the
-// bounding box and the finite point count, which size a TileGrid; the second
-// appends each point to the bucket file of the tile owning it and, flagged as
-// halo, to the bucket of every other tile whose box grown by `halo` contains
-// it, so each tile can later be coded alone with full patches at its border.
+// not fit in memory. Three streaming reads of the input: the first finds the
+// bounding box, the finite point count and a probe of the first points,
+// from which the caller picks the halo width; the second counts points in
+// the cells of a fine grid, which a TileLayout splits into tiles of about
+// the target population; the third appends each point to its own tile's
+// bucket and to the halo bucket of every other tile whose box grown by the
+// halo contains it, so each tile can later be coded alone with full patches
+// at its border.
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <utility>
 #include <vector>
 
 #include "io/point_block.hpp"
 #include "streaming/scratch_dir.hpp"
-#include "streaming/tile_grid.hpp"
+#include "streaming/tile_layout.hpp"
 
 namespace sspc::streaming {
 
 struct BucketingOptions {
-  std::string input;             // PLY file
-  std::string temp_dir;          // parent of the bucket directory
-  std::uint64_t target_points = 0;  // average own points per tile wanted
-  double halo = 0;               // patch radius R, in x-y
-  std::size_t buffer_budget = std::size_t{16} << 20;  // bytes, all tiles together
+  std::string input;                 // point file
+  std::string temp_dir;              // parent of the bucket directory
+  std::uint64_t target_points = 0;   // own points per tile wanted, at most (unless one cell holds more)
+  // Called once, after the first read, with the first `probe_points` finite
+  // points of the input in file order (all of them when the input has fewer,
+  // none for a cloud without finite points); returns the halo width R. Must
+  // return a finite value >= 0.
+  std::function<double(const io::PointBlock& probe)> halo_for;
+  std::size_t probe_points = std::size_t{1} << 20;
+  std::size_t buffer_budget = std::size_t{16} << 20;  // bytes, all buckets together
 };
 
 struct TileCounts {
@@ -38,9 +47,9 @@ class TileBuckets {
   TileBuckets(TileBuckets&&) noexcept = default;
   TileBuckets& operator=(TileBuckets&&) noexcept = default;
 
-  std::size_t tile_count() const { return grid_.tile_count(); }
-  const TileGrid& grid() const { return grid_; }
-  TileBox tile_box(std::size_t tile) const { return grid_.box(tile); }
+  std::size_t tile_count() const { return layout_.tile_count(); }
+  const TileLayout& layout() const { return layout_; }
+  TileBox tile_box(std::size_t tile) const { return layout_.box(tile); }
   TileCounts counts(std::size_t tile) const { return counts_.at(tile); }
   std::uint64_t point_count() const { return finite_points_; }  // finite, each once
   std::uint64_t dropped_non_finite() const { return dropped_; }
@@ -48,31 +57,38 @@ class TileBuckets {
   const std::array<double, 3>& bbox_max() const { return bbox_max_; }
   bool has_normals() const { return normals_; }
   const std::string& directory() const { return dir_.path(); }
+  double halo() const { return halo_; }
+  const io::PointBlock& probe() const { return probe_; }
 
-  // Reads tile `tile`'s bucket back in input order: own and halo points
-  // interleaved, is_halo[i] telling which. Throws InvalidArgument for a tile
-  // out of range, Io/Corrupted/Truncated naming the bucket file otherwise.
-  void load(std::size_t tile, io::PointBlock& xyz_out, std::vector<std::uint8_t>& is_halo) const;
+  // Replaces `out` with tile `tile`'s own points in input order, then its
+  // halo points in input order: counts(tile).own tells where the halo
+  // starts. Points come back as the tile box minimum plus a float offset.
+  // Throws InvalidArgument for a tile out of range, Io/Corrupted/Truncated
+  // naming the bucket file otherwise.
+  void load(std::size_t tile, io::PointBlock& out) const;
 
  private:
   friend TileBuckets bucket_points(const BucketingOptions& options);
-  TileBuckets(ScratchDir dir, TileGrid grid) : dir_(std::move(dir)), grid_(grid) {}
+  TileBuckets(ScratchDir dir, TileLayout layout) : dir_(std::move(dir)), layout_(std::move(layout)) {}
 
   ScratchDir dir_;
-  TileGrid grid_;
+  TileLayout layout_;
   std::vector<TileCounts> counts_;
   std::uint64_t finite_points_ = 0;
   std::uint64_t dropped_ = 0;
   std::array<double, 3> bbox_min_{};
   std::array<double, 3> bbox_max_{};
   bool normals_ = false;
+  double halo_ = 0;
+  io::PointBlock probe_;
 };
 
-// Throws InvalidArgument for unusable options (target_points 0, negative or
-// non-finite halo, empty paths); Io when the temporary directory cannot be
-// made or a bucket file cannot be written; the reader's errors for a bad
-// input; Corrupted when the input changes between the two reads. Every
-// message names the file. The bucket directory is removed on any error.
+// Throws InvalidArgument for unusable options (target_points 0, no halo
+// function, empty paths) or a halo function returning a negative or
+// non-finite width; Io when the temporary directory cannot be made or a
+// bucket file cannot be written; the reader's errors for a bad input;
+// Corrupted when the input changes between the reads. Every message names
+// the file. The bucket directory is removed on any error.
 TileBuckets bucket_points(const BucketingOptions& options);
 
 }  // namespace sspc::streaming

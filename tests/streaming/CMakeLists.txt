@@ -1,6 +1,6 @@
 sspc_add_test(sspc_streaming_tests
   SOURCES
-    tile_grid_test.cpp
+    tile_layout_test.cpp
     bucket_file_test.cpp
     tile_bucketer_test.cpp
   LIBS sspc::streaming)

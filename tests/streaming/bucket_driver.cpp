@@ -1,11 +1,18 @@
-// Writes a synthetic cloud of N points and buckets it, printing the tile
-// statistics; run under /usr/bin/time -v to see pass 1's peak memory.
-//   sspc_bucket_driver <points> <work dir> [target_points] [halo]
+// Buckets a point file (or a synthetic cloud of N points it writes first)
+// and prints the tile statistics and the bucket bytes on disk next to the
+// input's size; run under /usr/bin/time -v to see pass 1's peak memory.
+//   sspc_bucket_driver <input.ply | points> <work dir> [target_points] [halo]
+// Without a halo, the radius whose disc holds 256 points at the density
+// measured on the probe is used, as the codec's default radius is.
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <span>
 #include <string>
 
+#include "engine/geometry/kd_tree.hpp"
+#include "engine/geometry/spacing_estimator.hpp"
 #include "error/error.hpp"
 #include "io/ply_writer.hpp"
 #include "streaming/tile_bucketer.hpp"
@@ -26,7 +33,6 @@ struct Rng {
 // Written in blocks so the driver itself never holds the cloud either.
 void write_cloud(const std::string& path, std::uint64_t n) {
   sspc::io::PlyWriterOptions options;
-  options.double_precision = true;
   sspc::io::PlyWriter writer(path, n, options);
   Rng rng{1};
   sspc::io::PointBlock block;
@@ -41,32 +47,58 @@ void write_cloud(const std::string& path, std::uint64_t n) {
   writer.commit();
 }
 
+double probe_radius(const sspc::io::PointBlock& probe) {
+  if (probe.size() < 2) return 0;
+  const sspc::engine::PointKdTree tree{std::span<const double>(probe.xyz)};
+  return sspc::engine::estimate_spacing(tree).radius_holding(256);
+}
+
+std::uintmax_t directory_bytes(const std::string& dir) {
+  std::uintmax_t bytes = 0;
+  for (const auto& e : std::filesystem::directory_iterator(dir)) bytes += e.file_size();
+  return bytes;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   if (argc < 3) {
-    std::fprintf(stderr, "usage: %s <points> <work dir> [target_points] [halo]\n", argv[0]);
+    std::fprintf(stderr, "usage: %s <input.ply | points> <work dir> [target_points] [halo]\n", argv[0]);
     return 2;
   }
   try {
-    const std::uint64_t n = std::strtoull(argv[1], nullptr, 10);
     const std::string dir = argv[2];
     std::filesystem::create_directories(dir);
-    const std::string input = dir + "/driver-cloud.ply";
-    write_cloud(input, n);
+    std::string input = argv[1];
+    const bool generated = !std::filesystem::is_regular_file(input);
+    if (generated) {
+      input = dir + "/driver-cloud.ply";
+      write_cloud(input, std::strtoull(argv[1], nullptr, 10));
+    }
     sspc::streaming::BucketingOptions options;
     options.input = input;
     options.temp_dir = dir;
-    options.target_points = argc > 3 ? std::strtoull(argv[3], nullptr, 10) : 100000;
-    options.halo = argc > 4 ? std::strtod(argv[4], nullptr) : 2.0;
+    options.target_points = argc > 3 ? std::strtoull(argv[3], nullptr, 10) : 1000000;
+    const double halo = argc > 4 ? std::strtod(argv[4], nullptr) : -1;
+    options.halo_for = [halo](const sspc::io::PointBlock& probe) {
+      return halo >= 0 ? halo : probe_radius(probe);
+    };
     const auto buckets = sspc::streaming::bucket_points(options);
-    std::uint64_t halo = 0;
-    for (std::size_t t = 0; t < buckets.tile_count(); ++t) halo += buckets.counts(t).halo;
-    std::printf("points %llu tiles %zu (%zu x %zu, side %.3f) halo records %llu\n",
+    std::uint64_t halo_records = 0, max_own = 0;
+    for (std::size_t t = 0; t < buckets.tile_count(); ++t) {
+      halo_records += buckets.counts(t).halo;
+      max_own = std::max(max_own, buckets.counts(t).own);
+    }
+    const std::uintmax_t bucket_bytes = directory_bytes(buckets.directory());
+    const std::uintmax_t input_bytes = std::filesystem::file_size(input);
+    std::printf("points %llu tiles %zu (cells %zu x %zu) halo %.4g max own %llu halo records %llu\n"
+                "bucket bytes %llu input bytes %llu ratio %.4f\n",
                 static_cast<unsigned long long>(buckets.point_count()), buckets.tile_count(),
-                buckets.grid().columns(), buckets.grid().rows(), buckets.grid().tile_size(),
-                static_cast<unsigned long long>(halo));
-    std::filesystem::remove(input);
+                buckets.layout().cells().columns(), buckets.layout().cells().rows(), buckets.halo(),
+                static_cast<unsigned long long>(max_own), static_cast<unsigned long long>(halo_records),
+                static_cast<unsigned long long>(bucket_bytes), static_cast<unsigned long long>(input_bytes),
+                static_cast<double>(bucket_bytes) / static_cast<double>(input_bytes));
+    if (generated) std::filesystem::remove(input);
   } catch (const sspc::Error& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
     return 1;

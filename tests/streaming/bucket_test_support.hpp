@@ -1,7 +1,8 @@
 #pragma once
 // Shared by the bucketing tests: synthetic clouds written as PLY, and a
 // brute-force oracle for which tile owns a point and which tiles see it as
-// halo, written independently of TileGrid's cell arithmetic.
+// halo, written from the tile boxes alone, independently of TileLayout's
+// cell lookups.
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -11,7 +12,7 @@
 #include "io/ply_reader.hpp"
 #include "io/ply_writer.hpp"
 #include "io/point_block.hpp"
-#include "streaming/tile_grid.hpp"
+#include "streaming/tile_layout.hpp"
 #include "tests/io/io_test_support.hpp"
 
 namespace sspc::streaming::test {
@@ -40,6 +41,16 @@ inline io::PointBlock make_cloud(std::size_t n, double w, double h, std::uint64_
   return b;
 }
 
+// Appends `n` points uniform in the x-y disc of radius `r` about (cx, cy).
+inline void add_dense_spot(io::PointBlock& cloud, std::size_t n, double cx, double cy, double r,
+                           std::uint64_t seed) {
+  Rng rng(seed);
+  for (std::size_t i = 0; i < n; ++i) {
+    const double rho = r * std::sqrt(rng.uniform(0, 1)), phi = rng.uniform(0, 6.283185307179586);
+    cloud.xyz.insert(cloud.xyz.end(), {cx + rho * std::cos(phi), cy + rho * std::sin(phi), rng.uniform(0, 1)});
+  }
+}
+
 inline void write_ply(const std::string& path, const io::PointBlock& block,
                       io::PlyEncoding encoding = io::PlyEncoding::BinaryLittleEndian) {
   io::PlyWriterOptions options;
@@ -60,46 +71,63 @@ inline bool finite_point(const double* p) {
   return std::isfinite(p[0]) && std::isfinite(p[1]) && std::isfinite(p[2]);
 }
 
-// Half-open on x and y, except that the grid's outermost upper edges are
+// Half-open on x and y, except that the layout's outermost upper edges are
 // closed.
-inline bool owns(const TileGrid& grid, std::size_t tile, double x, double y) {
-  const TileBox b = grid.box(tile);
-  const bool last_col = tile % grid.columns() == grid.columns() - 1;
-  const bool last_row = tile / grid.columns() == grid.rows() - 1;
+inline bool owns(const TileLayout& layout, std::size_t tile, double x, double y) {
+  const TileBox b = layout.box(tile);
+  const TileBox all = layout.extent();
+  const bool last_col = b.max[0] == all.max[0];
+  const bool last_row = b.max[1] == all.max[1];
   const bool in_x = x >= b.min[0] && (x < b.max[0] || (last_col && x <= b.max[0]));
   const bool in_y = y >= b.min[1] && (y < b.max[1] || (last_row && y <= b.max[1]));
   return in_x && in_y;
 }
 
-inline bool in_grown_box(const TileGrid& grid, std::size_t tile, double x, double y, double halo) {
-  const TileBox b = grid.box(tile);
+inline bool single_cell(const CellRect& q) {
+  return q.column_end - q.column_begin == 1 && q.row_end - q.row_begin == 1;
+}
+
+inline bool in_grown_box(const TileLayout& layout, std::size_t tile, double x, double y, double halo) {
+  const TileBox b = layout.box(tile);
   return x >= b.min[0] - halo && x <= b.max[0] + halo && y >= b.min[1] - halo &&
          y <= b.max[1] + halo;
 }
 
-// What one tile's bucket must hold, in input order.
-struct ExpectedBucket {
-  std::vector<double> xyz;
-  std::vector<float> normals;
-  std::vector<std::uint8_t> flags;
+// What a bucket stores for p: its offset from the base, as a float.
+inline void append_stored(std::vector<double>& out, const double* p, const std::array<double, 3>& base) {
+  for (int a = 0; a < 3; ++a) out.push_back(base[a] + static_cast<double>(static_cast<float>(p[a] - base[a])));
+}
+
+// What TileBuckets::load must give for one tile: own points, then halo
+// points, each in input order.
+struct ExpectedTile {
+  io::PointBlock points;
+  std::uint64_t own = 0;
 };
 
-inline std::vector<ExpectedBucket> expected_buckets(const TileGrid& grid, const io::PointBlock& cloud,
-                                                    double halo) {
-  std::vector<ExpectedBucket> out(grid.tile_count());
+inline std::vector<ExpectedTile> expected_tiles(const TileLayout& layout, const io::PointBlock& cloud,
+                                                double halo) {
+  std::vector<io::PointBlock> own(layout.tile_count()), seen(layout.tile_count());
   for (std::size_t i = 0; i < cloud.size(); ++i) {
     const double* p = &cloud.xyz[3 * i];
     if (!finite_point(p)) continue;
-    for (std::size_t t = 0; t < grid.tile_count(); ++t) {
-      std::uint8_t flag;
-      if (owns(grid, t, p[0], p[1])) flag = 0;
-      else if (in_grown_box(grid, t, p[0], p[1], halo)) flag = 1;
+    for (std::size_t t = 0; t < layout.tile_count(); ++t) {
+      io::PointBlock* to = nullptr;
+      if (owns(layout, t, p[0], p[1])) to = &own[t];
+      else if (in_grown_box(layout, t, p[0], p[1], halo)) to = &seen[t];
       else continue;
-      out[t].xyz.insert(out[t].xyz.end(), p, p + 3);
+      append_stored(to->xyz, p, layout.box(t).min);
       if (cloud.has_normals())
-        out[t].normals.insert(out[t].normals.end(), &cloud.normals[3 * i], &cloud.normals[3 * i] + 3);
-      out[t].flags.push_back(flag);
+        to->normals.insert(to->normals.end(), &cloud.normals[3 * i], &cloud.normals[3 * i] + 3);
     }
+  }
+  std::vector<ExpectedTile> out(layout.tile_count());
+  for (std::size_t t = 0; t < out.size(); ++t) {
+    out[t].own = own[t].size();
+    out[t].points = std::move(own[t]);
+    auto& p = out[t].points;
+    p.xyz.insert(p.xyz.end(), seen[t].xyz.begin(), seen[t].xyz.end());
+    p.normals.insert(p.normals.end(), seen[t].normals.begin(), seen[t].normals.end());
   }
   return out;
 }

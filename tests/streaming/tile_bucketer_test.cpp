@@ -3,6 +3,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -23,7 +24,7 @@ BucketingOptions options_for(const std::string& input, const TempDir& tmp, std::
   o.input = input;
   o.temp_dir = tmp.file("scratch");
   o.target_points = target;
-  o.halo = halo;
+  o.halo_for = [halo](const io::PointBlock&) { return halo; };
   std::filesystem::create_directories(o.temp_dir);
   return o;
 }
@@ -32,30 +33,21 @@ bool empty_dir(const std::string& path) {
   return std::filesystem::is_empty(path);
 }
 
-// Loads every bucket and compares it with the brute-force expectation.
+// Loads every tile and compares it with the brute-force expectation.
 void check_against_oracle(const TileBuckets& buckets, const io::PointBlock& cloud, double halo) {
-  const auto expected = test::expected_buckets(buckets.grid(), cloud, halo);
+  const auto expected = test::expected_tiles(buckets.layout(), cloud, halo);
   io::PointBlock got;
-  std::vector<std::uint8_t> flags;
+  std::uint64_t own = 0;
   for (std::size_t t = 0; t < buckets.tile_count(); ++t) {
     INFO("tile " << t);
-    buckets.load(t, got, flags);
-    REQUIRE(got.xyz == expected[t].xyz);
-    REQUIRE(got.normals == expected[t].normals);
-    REQUIRE(flags == expected[t].flags);
-    std::uint64_t own = 0;
-    const TileBox box = buckets.tile_box(t);
-    for (std::size_t i = 0; i < flags.size(); ++i) {
-      if (flags[i] != kOwnPoint) continue;
-      ++own;
-      for (int a = 0; a < 3; ++a) {
-        REQUIRE(got.xyz[3 * i + a] >= box.min[a]);
-        REQUIRE(got.xyz[3 * i + a] <= box.max[a]);
-      }
-    }
-    CHECK(buckets.counts(t).own == own);
-    CHECK(buckets.counts(t).halo == flags.size() - own);
+    buckets.load(t, got);
+    REQUIRE(got.xyz == expected[t].points.xyz);
+    REQUIRE(got.normals == expected[t].points.normals);
+    CHECK(buckets.counts(t).own == expected[t].own);
+    CHECK(buckets.counts(t).halo == got.size() - expected[t].own);
+    own += buckets.counts(t).own;
   }
+  CHECK(own == buckets.point_count());  // the oracle gave each point one owner
 }
 
 TEST_CASE("bucketing: own points once, halo exactly, NaN dropped, input order", "[streaming][bucketer]") {
@@ -69,16 +61,12 @@ TEST_CASE("bucketing: own points once, halo exactly, NaN dropped, input order", 
   const std::uint64_t nan_points = 100000 / 997;
   CHECK(buckets.dropped_non_finite() == nan_points);
   CHECK(buckets.point_count() == 100000 - nan_points);
-  CHECK(buckets.tile_count() >= 8);
-  CHECK(buckets.tile_count() <= 12);
+  CHECK(buckets.tile_count() >= 10);
+  CHECK(buckets.tile_count() <= 20);
   CHECK_FALSE(buckets.has_normals());
-
-  std::uint64_t own = 0, halo_total = 0;
-  for (std::size_t t = 0; t < buckets.tile_count(); ++t) {
-    own += buckets.counts(t).own;
-    halo_total += buckets.counts(t).halo;
-  }
-  CHECK(own == buckets.point_count());
+  CHECK(buckets.halo() == halo);
+  std::uint64_t halo_total = 0;
+  for (std::size_t t = 0; t < buckets.tile_count(); ++t) halo_total += buckets.counts(t).halo;
   CHECK(halo_total > 0);
   check_against_oracle(buckets, test::read_ply(input), halo);
 }
@@ -90,9 +78,22 @@ TEST_CASE("bucketing: normals travel with their points", "[streaming][bucketer]"
   test::write_ply(input, cloud);
   const TileBuckets buckets = bucket_points(options_for(input, tmp, 1000, 0.03));
   CHECK(buckets.has_normals());
-  CHECK(buckets.tile_count() >= 4);  // 6 wanted
-  CHECK(buckets.tile_count() <= 9);
+  CHECK(buckets.tile_count() >= 6);
   check_against_oracle(buckets, test::read_ply(input), 0.03);
+}
+
+TEST_CASE("bucketing: a dense spot gives tiles within the target", "[streaming][bucketer]") {
+  TempDir tmp("bucketer-spot");
+  io::PointBlock cloud = test::make_cloud(20000, 50, 50, 13);
+  test::add_dense_spot(cloud, 20000, 10, 40, 0.3, 14);
+  const std::string input = tmp.file("spot.ply");
+  test::write_ply(input, cloud);
+  const TileBuckets buckets = bucket_points(options_for(input, tmp, 2000, 0.1));
+  for (std::size_t t = 0; t < buckets.tile_count(); ++t) {
+    INFO("tile " << t << " holds " << buckets.counts(t).own);
+    CHECK((buckets.counts(t).own <= 2000 || test::single_cell(buckets.layout().cell_rect(t))));
+  }
+  check_against_oracle(buckets, cloud, 0.1);
 }
 
 TEST_CASE("bucketing: many tiles and a tiny buffer budget", "[streaming][bucketer]") {
@@ -100,11 +101,45 @@ TEST_CASE("bucketing: many tiles and a tiny buffer budget", "[streaming][buckete
   const io::PointBlock cloud = test::make_cloud(20000, 3.0, 3.0, 9, 101);
   const std::string input = tmp.file("many.ply");
   test::write_ply(input, cloud, io::PlyEncoding::Ascii);
-  BucketingOptions o = options_for(input, tmp, 50, 0.04);
+  BucketingOptions o = options_for(input, tmp, 50, 0.004);
   o.buffer_budget = 1000;
   const TileBuckets buckets = bucket_points(o);
   CHECK(buckets.tile_count() > BucketWriterSet::kMaxOpenFiles);
-  check_against_oracle(buckets, test::read_ply(input), 0.04);
+  check_against_oracle(buckets, test::read_ply(input), 0.004);
+}
+
+TEST_CASE("bucketing: the probe is the first finite points, the halo its function's", "[streaming][bucketer]") {
+  TempDir tmp("bucketer-probe");
+  const io::PointBlock cloud = test::make_cloud(5000, 2.0, 2.0, 31, 7, true);
+  const std::string input = tmp.file("probe.ply");
+  test::write_ply(input, cloud);
+  BucketingOptions o = options_for(input, tmp, 800, 0);
+  o.probe_points = 1000;
+  int calls = 0;
+  std::size_t probe_size = 0;
+  o.halo_for = [&](const io::PointBlock& probe) {
+    ++calls;
+    probe_size = probe.size();
+    return 0.04;
+  };
+  const TileBuckets buckets = bucket_points(o);
+  CHECK(calls == 1);
+  CHECK(probe_size == 1000);
+  CHECK(buckets.halo() == 0.04);
+
+  io::PointBlock first;
+  for (std::size_t i = 0; i < cloud.size() && first.size() < 1000; ++i)
+    if (test::finite_point(&cloud.xyz[3 * i])) {
+      first.xyz.insert(first.xyz.end(), &cloud.xyz[3 * i], &cloud.xyz[3 * i] + 3);
+      first.normals.insert(first.normals.end(), &cloud.normals[3 * i], &cloud.normals[3 * i] + 3);
+    }
+  CHECK(buckets.probe().xyz == first.xyz);
+  CHECK(buckets.probe().normals == first.normals);
+  check_against_oracle(buckets, cloud, 0.04);
+
+  o.probe_points = 100000;  // more than there are: all of them
+  const TileBuckets all = bucket_points(o);
+  CHECK(all.probe().size() == all.point_count());
 }
 
 TEST_CASE("bucketing: two runs write identical buckets", "[streaming][bucketer]") {
@@ -116,8 +151,9 @@ TEST_CASE("bucketing: two runs write identical buckets", "[streaming][bucketer]"
   REQUIRE(a.directory() != b.directory());
   REQUIRE(a.tile_count() == b.tile_count());
   for (std::size_t t = 0; t < a.tile_count(); ++t)
-    REQUIRE(io::test::read_bytes(bucket_path(a.directory(), t)) ==
-            io::test::read_bytes(bucket_path(b.directory(), t)));
+    for (BucketKind kind : {BucketKind::Own, BucketKind::Halo})
+      REQUIRE(io::test::read_bytes(bucket_path(a.directory(), t, kind)) ==
+              io::test::read_bytes(bucket_path(b.directory(), t, kind)));
 }
 
 TEST_CASE("bucketing: the bucket directory goes away with its owner", "[streaming][bucketer]") {
@@ -130,7 +166,7 @@ TEST_CASE("bucketing: the bucket directory goes away with its owner", "[streamin
     std::optional<TileBuckets> buckets(bucket_points(o));
     directory = buckets->directory();
     REQUIRE(std::filesystem::is_directory(directory));
-    REQUIRE(std::filesystem::exists(bucket_path(directory, 0)));
+    REQUIRE(std::filesystem::exists(bucket_path(directory, 0, BucketKind::Own)));
     TileBuckets moved = std::move(*buckets);
     buckets.reset();  // the moved-from owner must not remove it
     REQUIRE(std::filesystem::is_directory(directory));
@@ -142,7 +178,8 @@ TEST_CASE("bucketing: the bucket directory goes away with its owner", "[streamin
 TEST_CASE("bucketing: errors leave no bucket directory behind", "[streaming][bucketer]") {
   TempDir tmp("bucketer-errors");
   const std::string input = tmp.file("ok.ply");
-  test::write_ply(input, test::make_cloud(3000, 1.0, 1.0, 2));
+  const io::PointBlock cloud = test::make_cloud(3000, 1.0, 1.0, 2);
+  test::write_ply(input, cloud);
   const BucketingOptions good = options_for(input, tmp, 500, 0.01);
 
   SECTION("truncated binary input") {
@@ -156,7 +193,7 @@ TEST_CASE("bucketing: errors leave no bucket directory behind", "[streaming][buc
   }
   SECTION("malformed line in the middle of an ascii input") {
     const std::string ascii = tmp.file("bad.ply");
-    test::write_ply(ascii, test::make_cloud(3000, 1.0, 1.0, 2), io::PlyEncoding::Ascii);
+    test::write_ply(ascii, cloud, io::PlyEncoding::Ascii);
     std::ifstream in(ascii);
     std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
     const std::size_t at = text.find('\n', text.size() / 2);
@@ -172,22 +209,42 @@ TEST_CASE("bucketing: errors leave no bucket directory behind", "[streaming][buc
     o.input = tmp.file("absent.ply");
     require_error([&] { bucket_points(o); }, ErrorCode::Io, "absent.ply");
   }
+  SECTION("input changed after the first read") {
+    // The halo function runs between the first and the second read.
+    BucketingOptions o = good;
+    io::PointBlock moved = cloud;
+    moved.xyz[3 * 1500] += 5;  // leaves the first read's box
+    o.halo_for = [&](const io::PointBlock&) {
+      test::write_ply(input, moved);
+      return 0.01;
+    };
+    require_error([&] { bucket_points(o); }, ErrorCode::Corrupted, "ok.ply: input changed between reads");
+    o.halo_for = [&](const io::PointBlock&) {
+      test::write_ply(input, test::make_cloud(2999, 1.0, 1.0, 2));
+      return 0.01;
+    };
+    require_error([&] { bucket_points(o); }, ErrorCode::Corrupted, "2999 finite points");
+  }
   SECTION("bad options") {
     BucketingOptions o = good;
     o.target_points = 0;
     require_error([&] { bucket_points(o); }, ErrorCode::InvalidArgument, "ok.ply");
     o = good;
-    o.halo = -1;
-    require_error([&] { bucket_points(o); }, ErrorCode::InvalidArgument, "halo");
-    o.halo = std::nan("");
-    require_error([&] { bucket_points(o); }, ErrorCode::InvalidArgument, "halo");
+    o.halo_for = nullptr;
+    require_error([&] { bucket_points(o); }, ErrorCode::InvalidArgument, "ok.ply");
+    for (double bad : {-1.0, std::nan(""), std::numeric_limits<double>::infinity()}) {
+      o.halo_for = [bad](const io::PointBlock&) { return bad; };
+      require_error([&] { bucket_points(o); }, ErrorCode::InvalidArgument, "ok.ply: halo");
+    }
   }
   SECTION("one point per tile is still a valid target") {
     BucketingOptions o = good;
     o.target_points = 1;
     const TileBuckets b = bucket_points(o);
     CHECK(b.tile_count() >= 2000);
-    CHECK(b.tile_count() <= 4000);
+    for (std::size_t t = 0; t < b.tile_count(); ++t) {
+      REQUIRE((b.counts(t).own <= 1 || test::single_cell(b.layout().cell_rect(t))));
+    }
   }
   CHECK(empty_dir(good.temp_dir));
 
@@ -204,25 +261,30 @@ TEST_CASE("bucketing: load rejects a tile out of range and a damaged bucket", "[
   test::write_ply(input, test::make_cloud(4000, 1.0, 1.0, 8));
   const TileBuckets buckets = bucket_points(options_for(input, tmp, 1000, 0.02));
   io::PointBlock block;
-  std::vector<std::uint8_t> flags;
-  require_error([&] { buckets.load(buckets.tile_count(), block, flags); }, ErrorCode::InvalidArgument,
+  require_error([&] { buckets.load(buckets.tile_count(), block); }, ErrorCode::InvalidArgument,
                 "out of range");
-  const std::string path = bucket_path(buckets.directory(), 0);
+  const std::string path = bucket_path(buckets.directory(), 0, BucketKind::Halo);
   std::filesystem::resize_file(path, std::filesystem::file_size(path) - 1);
-  require_error([&] { buckets.load(0, block, flags); }, ErrorCode::Corrupted, "tile-0.bin");
+  require_error([&] { buckets.load(0, block); }, ErrorCode::Corrupted, "tile-0-halo.bin");
 }
 
 TEST_CASE("bucketing: a cloud of only NaN points gives one empty tile", "[streaming][bucketer]") {
   TempDir tmp("bucketer-nan");
   const std::string input = tmp.file("nan.ply");
   test::write_ply(input, test::make_cloud(10, 1.0, 1.0, 3, 1));
-  const TileBuckets buckets = bucket_points(options_for(input, tmp, 100, 0.1));
+  BucketingOptions o = options_for(input, tmp, 100, 0.1);
+  std::size_t probe_size = 99;
+  o.halo_for = [&](const io::PointBlock& probe) {
+    probe_size = probe.size();
+    return 0.1;
+  };
+  const TileBuckets buckets = bucket_points(o);
+  CHECK(probe_size == 0);
   CHECK(buckets.dropped_non_finite() == 10);
   CHECK(buckets.point_count() == 0);
   REQUIRE(buckets.tile_count() == 1);
   io::PointBlock block;
-  std::vector<std::uint8_t> flags;
-  buckets.load(0, block, flags);
+  buckets.load(0, block);
   CHECK(block.size() == 0);
 }
 
