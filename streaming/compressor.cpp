@@ -21,6 +21,9 @@ namespace {
 // Halo margin over the radius the first points of the file suggest: the
 // sampled tiles may be a little sparser.
 constexpr double kHaloMargin = 1.5;
+// Enough for a density estimate; few enough that its k-d tree is cheap
+// next to the tiles'.
+constexpr std::size_t kProbePoints = std::size_t{1} << 17;
 
 std::string temp_parent(const CompressOptions& options) {
   if (!options.temp_dir.empty()) return options.temp_dir;
@@ -45,6 +48,7 @@ TileBuckets bucket(const CompressOptions& options, const ResourcePlan& plan) {
   b.temp_dir = temp_parent(options);
   b.target_points = options.tile_points ? options.tile_points : plan.tile_points;
   b.halo_for = [&](const io::PointBlock& probe) { return halo_from_probe(probe, options); };
+  b.probe_points = kProbePoints;
   return bucket_points(b);
 }
 

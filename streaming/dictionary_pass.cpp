@@ -11,25 +11,9 @@ namespace sspc::streaming {
 
 namespace {
 
-double median(std::vector<double> v) {
-  std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
-  return v[v.size() / 2];
-}
-
-// Field by field, so one odd tile (a plaza, a tree) does not set the scale.
-engine::SpacingEstimate median_estimate(const std::vector<engine::SpacingEstimate>& all) {
-  std::vector<double> nn, density, residual;
-  for (const auto& e : all) {
-    nn.push_back(e.median_nn_distance);
-    density.push_back(e.surface_density);
-    residual.push_back(e.plane_fit_residual);
-  }
-  engine::SpacingEstimate m;
-  m.median_nn_distance = median(nn);
-  m.surface_density = median(density);
-  m.plane_fit_residual = median(residual);
-  return m;
-}
+// As many samples as a single tree over the whole sample would get, spread
+// over the tiles by their own points.
+constexpr std::size_t kSpacingSamples = 4096;
 
 }  // namespace
 
@@ -80,22 +64,26 @@ std::unique_ptr<TileEncoding> DictionaryPass::take(std::size_t tile) {
 }
 
 engine::CodecParameters DictionaryPass::derive_parameters() {
-  std::vector<engine::SpacingEstimate> estimates;
+  std::uint64_t own_total = 0;
+  for (std::size_t tile : sample_) own_total += buckets_.counts(tile).own;
+  engine::SpacingSamples pooled;
   for (std::size_t tile : sample_) {
     std::unique_ptr<TileEncoding> t = open(tile);
-    estimates.push_back(engine::estimate_spacing(t->tree()));
+    const std::uint64_t own = t->points().own;
+    const auto count = static_cast<std::size_t>(std::max<std::uint64_t>(1, kSpacingSamples * own / own_total));
+    pooled.append(engine::sample_spacing(t->tree(), count, t->points().own));
     keep_or_drop(std::move(t));
   }
   // No points at all: the spacing of nothing, which only a given radius
   // turns into parameters (derive_parameters says so otherwise).
-  if (estimates.empty()) estimates.push_back(engine::estimate_spacing(engine::PointKdTree({})));
+  const engine::SpacingEstimate estimate = pooled.estimate();
   engine::CodecOptions codec = options_.codec;
-  engine::CodecParameters params = engine::derive_parameters(median_estimate(estimates), codec);
+  engine::CodecParameters params = engine::derive_parameters(estimate, codec);
   if (!codec.radius && params.radius > buckets_.halo()) {
     // The halo was sized from the first points of the file; a sample that
     // asks for more would see clipped neighbourhoods at tile borders.
     codec.radius = buckets_.halo();
-    params = engine::derive_parameters(median_estimate(estimates), codec);
+    params = engine::derive_parameters(estimate, codec);
   }
   return params;
 }

@@ -17,7 +17,7 @@
 #include "engine/dictionary/batch_omp.hpp"
 #include "engine/geometry/kd_tree.hpp"
 #include "io/point_block.hpp"
-#include "streaming/tile_grid.hpp"
+#include "streaming/tile_layout.hpp"
 
 namespace sspc::streaming {
 

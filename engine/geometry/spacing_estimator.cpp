@@ -26,21 +26,21 @@ double SpacingEstimate::radius_holding(double points) const {
   return std::sqrt(points / (std::numbers::pi * surface_density));
 }
 
-SpacingEstimate estimate_spacing(const PointKdTree& tree,
-                                 std::size_t sample_count) {
-  SpacingEstimate estimate;
+SpacingSamples sample_spacing(const PointKdTree& tree, std::size_t sample_count,
+                              std::size_t candidates) {
+  SpacingSamples out;
   const std::size_t n = tree.size();
-  if (n < 2) return estimate;
+  candidates = std::min(candidates, n);
+  if (n < 2 || candidates == 0) return out;
   const std::size_t k = std::min(kDensityNeighbors + 1, n);
-  const std::size_t samples = std::min(sample_count, n);
+  const std::size_t samples = std::min(sample_count, candidates);
   // A fixed stride keeps the estimate deterministic and spread over the
   // whole file order (scan lines, scans of a merged set).
-  const double stride = static_cast<double>(n) / static_cast<double>(samples);
+  const double stride = static_cast<double>(candidates) / static_cast<double>(samples);
   std::vector<std::uint32_t> indices(k);
   std::vector<double> dist_sq(k);
-  std::vector<double> nn, kth, residual;
-  nn.reserve(samples);
-  kth.reserve(samples);
+  out.nn_distance.reserve(samples);
+  out.density.reserve(samples);
   for (std::size_t s = 0; s < samples; ++s) {
     const std::size_t i = static_cast<std::size_t>(s * stride);
     const double* p = tree.points().data() + 3 * i;
@@ -48,20 +48,36 @@ SpacingEstimate estimate_spacing(const PointKdTree& tree,
     // Exact duplicates would give zero spacing: take the first distinct one.
     for (std::size_t j = 1; j < found; ++j)
       if (dist_sq[j] > 0) {
-        nn.push_back(std::sqrt(dist_sq[j]));
+        out.nn_distance.push_back(std::sqrt(dist_sq[j]));
         break;
       }
-    if (found == k && dist_sq[k - 1] > 0) kth.push_back(std::sqrt(dist_sq[k - 1]));
+    if (found == k && dist_sq[k - 1] > 0)
+      out.density.push_back(static_cast<double>(k) / (std::numbers::pi * dist_sq[k - 1]));
     if (found >= 4)
-      residual.push_back(std::sqrt(principal_axes(tree.points(), {indices.data(), found}).variances(0)));
+      out.residual.push_back(std::sqrt(principal_axes(tree.points(), {indices.data(), found}).variances(0)));
   }
-  estimate.median_nn_distance = median_of(nn);
-  estimate.plane_fit_residual = median_of(residual);
-  const double dk = median_of(kth);
-  if (dk > 0)
-    estimate.surface_density =
-        static_cast<double>(k) / (std::numbers::pi * dk * dk);
-  return estimate;
+  return out;
+}
+
+void SpacingSamples::append(const SpacingSamples& other) {
+  nn_distance.insert(nn_distance.end(), other.nn_distance.begin(), other.nn_distance.end());
+  density.insert(density.end(), other.density.begin(), other.density.end());
+  residual.insert(residual.end(), other.residual.begin(), other.residual.end());
+}
+
+SpacingEstimate SpacingSamples::estimate() const {
+  SpacingEstimate e;
+  std::vector<double> v = nn_distance;
+  e.median_nn_distance = median_of(v);
+  v = residual;
+  e.plane_fit_residual = median_of(v);
+  v = density;
+  e.surface_density = median_of(v);
+  return e;
+}
+
+SpacingEstimate estimate_spacing(const PointKdTree& tree, std::size_t sample_count) {
+  return sample_spacing(tree, sample_count).estimate();
 }
 
 }  // namespace sspc::engine

@@ -4,7 +4,7 @@ sspc_add_test(sspc_streaming_tests
     bucket_file_test.cpp
     tile_bucketer_test.cpp
     tiled_pipeline_test.cpp
-  LIBS sspc::streaming)
+  LIBS sspc::streaming sspc::engine_metrics)
 
 # Not a test: buckets a synthetic cloud of a given size, for measuring the
 # peak memory of pass 1 with /usr/bin/time -v.
