@@ -22,6 +22,10 @@ CellGrid::CellGrid(const std::array<double, 3>& bbox_min, const std::array<doubl
     const double extent = max_[a] - min_[a];
     if (!(extent > 0)) continue;  // one cell; its width is never used
     width_[a] = std::max(extent / kMax, halo);
+    if (!(width_[a] > 0)) {  // an extent so small its share underflows
+      width_[a] = 1;
+      continue;
+    }
     auto n = static_cast<std::size_t>(std::clamp(std::ceil(extent / width_[a]), 1.0, kMax));
     // Rounding may leave the last regular edge at or past the maximum; the
     // last cell must keep a positive width.

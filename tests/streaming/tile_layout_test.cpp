@@ -64,6 +64,9 @@ TEST_CASE("cell grid: fine cells, never narrower than the halo", "[streaming][la
   const CellGrid point({3, 4, 5}, {3, 4, 5}, 0);
   CHECK(point.cell_count() == 1);
   CHECK(point.cell_of(3, 4) == 0);
+  const CellGrid speck({0, 0, 0}, {0x1p-1070, 1, 0}, 0);
+  CHECK(speck.columns() == 1);
+  CHECK(speck.cell(0, 0x1p-1070) == 0);
   const CellGrid line({0, 2, 0}, {10, 2, 0}, 0);
   CHECK(line.rows() == 1);
   CHECK(line.cell(0, 10) == line.columns() - 1);
