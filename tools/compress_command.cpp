@@ -71,6 +71,10 @@ CommandRunner add_compress_command(CLI::App& app) {
   a->sparsity_opt = sub->add_option("--sparsity", a->sparsity, "Most atoms per patch (default 8)");
   a->min_opt = sub->add_option("--min-neighbors", a->min_neighbors,
       "Fewest points within R for a seed (default bins^2/16)");
+  sub->add_option("--training-patches", a->job.training_patches,
+      "Patches the dictionary is learned from, drawn over a sample of tiles (default 4096)");
+  sub->add_option("--dictionary-iterations", a->job.dictionary_iterations,
+      "K-SVD iterations (default 5)");
   sub->add_flag("--grow-dictionary", a->job.grow_dictionary,
       "Add atoms until the dictionary meets the error target (up to --atoms)");
   sub->add_option("-T,--threads", a->job.threads, "Worker threads (default 0: all cores)");

@@ -4,7 +4,11 @@ sspc_add_test(sspc_streaming_tests
     bucket_file_test.cpp
     tile_bucketer_test.cpp
     tiled_pipeline_test.cpp
+    golden_container_test.cpp
+    container_check_test.cpp
   LIBS sspc::streaming sspc::engine_metrics)
+target_compile_definitions(sspc_streaming_tests PRIVATE
+  SSPC_GOLDEN_DIR="${PROJECT_SOURCE_DIR}/tests/data/golden")
 
 # Not a test: buckets a synthetic cloud of a given size, for measuring the
 # peak memory of pass 1 with /usr/bin/time -v.
