@@ -13,3 +13,8 @@ sspc_add_test(sspc_city_tests
     city_scan_test.cpp
     city_synth_command_test.cpp
   LIBS sspc::synth sspc::tools)
+
+# The executable's exit statuses and refusals, end to end.
+add_test(NAME sspc_cli_exit_codes
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_exit_codes.sh $<TARGET_FILE:sspc>)
+set_tests_properties(sspc_cli_exit_codes PROPERTIES TIMEOUT 300)

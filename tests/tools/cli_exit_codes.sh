@@ -1,0 +1,57 @@
+#!/usr/bin/env bash
+# The sspc executable as a user meets it: exit statuses (0 ok, 1 runtime or
+# corrupt, 2 usage, 3 verification failed), no output left behind by a
+# refused run, and queries on a tiled file.
+# Usage: cli_exit_codes.sh SSPC
+set -u
+sspc="$1"
+work="$(mktemp -d)"
+trap 'rm -rf "$work"' EXIT
+failures=0
+
+expect() {  # expect STATUS DESCRIPTION cmd...
+  local want="$1" what="$2"; shift 2
+  "$@" >"$work/out" 2>"$work/err"
+  local got=$?
+  if [ "$got" -ne "$want" ]; then
+    echo "FAIL: $what: exit $got, expected $want"; cat "$work/err"; failures=$((failures + 1))
+  else
+    echo "ok: $what"
+  fi
+}
+
+expect 0 "synth" "$sspc" synth --points 40K -o "$work/in.ply"
+expect 0 "compress into many tiles" "$sspc" compress "$work/in.ply" -o "$work/a.sspc" --tile-points 8K -q
+expect 0 "verify a good file" "$sspc" verify "$work/a.sspc"
+expect 0 "verify against the reference" "$sspc" verify "$work/a.sspc" --reference "$work/in.ply" --json
+grep -q '"d2_rmse"' "$work/out" || { echo "FAIL: verify --json printed no metrics"; failures=$((failures + 1)); }
+expect 0 "info lists the tiles" "$sspc" info "$work/a.sspc" --json --tiles
+grep -q '"tile_list"' "$work/out" || { echo "FAIL: info --tiles listed nothing"; failures=$((failures + 1)); }
+
+expect 2 "refuse to overwrite without -f" "$sspc" compress "$work/in.ply" -o "$work/a.sspc" -q
+expect 2 "a box of five numbers" "$sspc" decompress "$work/a.sspc" -o "$work/q.ply" --bbox 0,0,0,1,1
+expect 2 "an inverted box" "$sspc" decompress "$work/a.sspc" -o "$work/q.ply" --bbox 1,0,0,0,1,1
+expect 2 "a tile that does not exist" "$sspc" decompress "$work/a.sspc" -o "$work/q.ply" --tiles 0,999
+expect 2 "--bbox with --tiles" "$sspc" decompress "$work/a.sspc" -o "$work/q.ply" --tiles 0 --bbox 0,0,0,1,1,1
+expect 2 "a memory budget too small" "$sspc" compress "$work/in.ply" -o "$work/m.sspc" --memory 1M
+expect 2 "a memory budget that is not a size" "$sspc" compress "$work/in.ply" -o "$work/m.sspc" --memory lots
+[ -e "$work/q.ply" ] || [ -e "$work/m.sspc" ] && { echo "FAIL: a refused run left output"; failures=$((failures + 1)); }
+expect 0 "a box query" "$sspc" decompress "$work/a.sspc" -o "$work/q.ply" --bbox -1,-1,-1,0,0,1
+expect 0 "a tile query" "$sspc" decompress "$work/a.sspc" -o "$work/t.ply" --tiles 0,1
+
+# Damage one tile: verify names it and fails; decompress fails; skip-corrupt decodes the rest.
+cp "$work/a.sspc" "$work/bad.sspc"
+size=$(stat -c %s "$work/bad.sspc")
+printf '\xff' | dd of="$work/bad.sspc" bs=1 seek=$((size / 2)) conv=notrunc 2>/dev/null
+expect 3 "verify a damaged file" "$sspc" verify "$work/bad.sspc"
+grep -q "^tile [0-9]*: FAILED" "$work/out" || { echo "FAIL: verify did not name the bad tile"; failures=$((failures + 1)); }
+expect 1 "decompress a damaged file" "$sspc" decompress "$work/bad.sspc" -o "$work/bad.ply"
+[ -e "$work/bad.ply" ] && { echo "FAIL: a failed decompress left output"; failures=$((failures + 1)); }
+expect 0 "decompress --skip-corrupt" "$sspc" decompress "$work/bad.sspc" -o "$work/bad.ply" --skip-corrupt
+grep -q "skipped corrupt tile" "$work/err" || { echo "FAIL: no warning for the skipped tile"; failures=$((failures + 1)); }
+head -c 100 "$work/a.sspc" > "$work/short.sspc"
+expect 3 "verify a truncated file" "$sspc" verify "$work/short.sspc"
+expect 1 "decompress a truncated file" "$sspc" decompress "$work/short.sspc" -o "$work/short.ply"
+ls "$work" | grep -q "partial\|sspc-buckets" && { echo "FAIL: temporary files left: $(ls "$work")"; failures=$((failures + 1)); }
+
+[ "$failures" -eq 0 ] && echo "all passed" || { echo "$failures failure(s)"; exit 1; }
