@@ -52,28 +52,40 @@ int split_axis(const CellGrid& cells, const CellRect& q) {
   return width >= height ? 0 : 1;
 }
 
-// The cell line strictly inside `q` along `axis` whose two sides are the
-// most evenly filled; ties go to the lower line.
-std::size_t split_line(const CountTable& table, CellRect q, int axis) {
+// Products of a count and a tile count: past 64 bits for huge inputs.
+__extension__ using Wide = unsigned __int128;
+
+// The cell line strictly inside `q` along `axis` that leaves closest to
+// `parts_low` of `parts` equal shares below it; ties go to the lower line.
+// Cutting a rectangle that needs k tiles into floor(k/2) and ceil(k/2)
+// tiles' worth (rather than in halves) makes every tile hold close to
+// total / k: tiles come out near the target whatever the input's size,
+// which keeps peak memory flat in it.
+std::size_t split_line(const CountTable& table, CellRect q, int axis, std::uint64_t parts,
+                       std::uint64_t parts_low) {
   const std::uint64_t total = table.sum(q);
   const auto low_sum = [&](std::size_t k) {
     CellRect low = q;
     end_of(low, axis) = k;
     return table.sum(low);
   };
-  const auto imbalance = [&](std::size_t k) {
-    const std::uint64_t low = low_sum(k), high = total - low;
-    return low > high ? low - high : high - low;
+  // Distance from the wanted split, scaled by `parts` to stay in integers.
+  const auto miss = [&](std::size_t k) {
+    const Wide have = static_cast<Wide>(low_sum(k)) * parts;
+    const Wide want = static_cast<Wide>(total) * parts_low;
+    return have > want ? have - want : want - have;
   };
-  // First line with at least half of the count below it.
+  // First line with at least the wanted share below it.
   std::size_t lo = begin_of(q, axis) + 1, hi = end_of(q, axis) - 1;
   while (lo < hi) {
     const std::size_t mid = lo + (hi - lo) / 2;
-    const std::uint64_t low = low_sum(mid);
-    if (low >= total - low) hi = mid;
-    else lo = mid + 1;
+    if (static_cast<Wide>(low_sum(mid)) * parts >=
+        static_cast<Wide>(total) * parts_low)
+      hi = mid;
+    else
+      lo = mid + 1;
   }
-  if (lo > begin_of(q, axis) + 1 && imbalance(lo - 1) <= imbalance(lo)) return lo - 1;
+  if (lo > begin_of(q, axis) + 1 && miss(lo - 1) <= miss(lo)) return lo - 1;
   return lo;
 }
 
@@ -90,7 +102,9 @@ std::vector<CellRect> split_by_count(const CellGrid& cells, const CountTable& ta
       continue;
     }
     const int axis = split_axis(cells, q);
-    const std::size_t line = split_line(table, q, axis);
+    const std::uint64_t total = table.sum(q);
+    const std::uint64_t parts = (total + target_points - 1) / target_points;
+    const std::size_t line = split_line(table, q, axis, parts, parts / 2);
     CellRect low = q, high = q;
     end_of(low, axis) = line;
     begin_of(high, axis) = line;
