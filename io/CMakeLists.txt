@@ -1,18 +1,32 @@
 # sspc_io: point formats, container bytes, checksums. No Eigen.
 add_library(sspc_io STATIC
   atomic_file.cpp
+  byte_cursor.cpp
   byte_source.cpp
   checksum.cpp
   container_format.cpp
   container_reader.cpp
   container_writer.cpp
+  counted_point_reader.cpp
+  las_format.cpp
+  las_reader.cpp
+  las_writer.cpp
+  pcd_header.cpp
+  pcd_reader.cpp
+  pcd_writer.cpp
   ply_ascii_decoder.cpp
   ply_binary_decoder.cpp
   ply_header.cpp
   ply_reader.cpp
   ply_writer.cpp
+  point_encoding.cpp
+  point_format.cpp
   point_reader.cpp
+  point_writer.cpp
+  source_metadata.cpp
   sequential_reader.cpp
+  xyz_reader.cpp
+  xyz_writer.cpp
 )
 add_library(sspc::io ALIAS sspc_io)
 target_include_directories(sspc_io PUBLIC ${PROJECT_SOURCE_DIR})

@@ -1,12 +1,12 @@
 // Ascii PLY records: one record per line, values separated by spaces or
 // tabs. Blank lines between records are tolerated.
-#include <charconv>
 #include <string>
 #include <string_view>
 #include <vector>
 
 #include "error/error.hpp"
 #include "io/ply_vertex_decoder.hpp"
+#include "io/text_fields.hpp"
 
 namespace sspc::io {
 namespace {
@@ -14,57 +14,8 @@ namespace {
 // A record line is at most this long; longer input is taken as garbage.
 constexpr std::size_t kMaxAsciiLine = std::size_t{1} << 24;
 
-class Tokens {
- public:
-  explicit Tokens(std::string_view line) : line_(line) {}
-
-  bool next(std::string_view& token) {
-    while (pos_ < line_.size() && is_space(line_[pos_])) ++pos_;
-    if (pos_ == line_.size()) return false;
-    const std::size_t start = pos_;
-    while (pos_ < line_.size() && !is_space(line_[pos_])) ++pos_;
-    token = line_.substr(start, pos_ - start);
-    return true;
-  }
-  bool at_end() {
-    while (pos_ < line_.size() && is_space(line_[pos_])) ++pos_;
-    return pos_ == line_.size();
-  }
-
- private:
-  static bool is_space(char c) { return c == ' ' || c == '\t'; }
-  std::string_view line_;
-  std::size_t pos_ = 0;
-};
-
-std::string quoted(std::string_view text) {
-  std::string out;
-  out.reserve(text.size() + 2);
-  out += '"';
-  out += text;
-  out += '"';
-  return out;
-}
-
-template <class T>
-bool parse_number(std::string_view token, T& value) {
-  // from_chars rejects a leading '+', which some writers emit.
-  if (token.size() > 1 && token[0] == '+') token.remove_prefix(1);
-  const auto [end, ec] =
-      std::from_chars(token.data(), token.data() + token.size(), value);
-  return ec == std::errc() && end == token.data() + token.size();
-}
-
-// Float properties are parsed as float so that a float printed with enough
-// digits reads back as exactly that float, not as the nearest double.
 bool parse_value(std::string_view token, PlyType type, double& value) {
-  if (type == PlyType::Float32) {
-    float f = 0;
-    if (!parse_number(token, f)) return false;
-    value = f;
-    return true;
-  }
-  return parse_number(token, value);
+  return parse_real(token, type == PlyType::Float32, value);
 }
 
 // Reads the next non-blank line; false at the end of the input.
@@ -73,7 +24,7 @@ bool next_record_line(SequentialReader& in, std::string& line,
   for (;;) {
     line_number = in.line_number();
     if (!in.read_line(line, kMaxAsciiLine)) return false;
-    if (!Tokens(line).at_end()) return true;
+    if (!WordTokens(line).at_end()) return true;
   }
 }
 
@@ -108,7 +59,7 @@ class AsciiVertexDecoder final : public VertexDecoder {
 
   void decode_line(const SequentialReader& in, std::uint64_t index, double* xyz,
                    float* normal) {
-    Tokens tokens(line_);
+    WordTokens tokens(line_);
     std::string_view token;
     std::size_t values = 0;
     for (std::size_t p = 0; p < vertex_.properties.size(); ++p) {
@@ -128,7 +79,7 @@ class AsciiVertexDecoder final : public VertexDecoder {
       double value = 0;
       if (!parse_value(token, property.type, value)) {
         fail(in, ErrorCode::Corrupted,
-             quoted(token) + " is not a number (vertex " +
+             in_quotes(token) + " is not a number (vertex " +
                  std::to_string(index) + ", property " + property.name + ")");
       }
       const int slot = slot_[p];
@@ -145,13 +96,13 @@ class AsciiVertexDecoder final : public VertexDecoder {
     }
   }
 
-  void skip_list(const SequentialReader& in, Tokens& tokens,
+  void skip_list(const SequentialReader& in, WordTokens& tokens,
                  std::string_view count_token, std::uint64_t index,
                  std::size_t& values) {
     std::int64_t count = 0;
     if (!parse_number(count_token, count) || count < 0) {
       fail(in, ErrorCode::Corrupted,
-           quoted(count_token) + " is not a list length (vertex " + std::to_string(index) + ")");
+           in_quotes(count_token) + " is not a list length (vertex " + std::to_string(index) + ")");
     }
     std::string_view token;
     for (std::int64_t k = 0; k < count; ++k, ++values) {

@@ -4,6 +4,7 @@
 
 #include "error/error.hpp"
 #include "io/byte_source.hpp"
+#include "io/counted_point_reader.hpp"
 #include "io/ply_header.hpp"
 #include "io/ply_vertex_decoder.hpp"
 #include "io/sequential_reader.hpp"
@@ -66,10 +67,12 @@ void check_counts_fit(const PlyHeader& header, const std::string& name,
   }
 }
 
-class PlyPointReader final : public PointReader {
+class PlyPointReader final : public CountedPointReader {
  public:
   explicit PlyPointReader(std::shared_ptr<const ByteSource> source)
-      : in_(std::move(source)), header_(parse_ply_header(in_)) {
+      : CountedPointReader(PointFormat::Ply),
+        in_(std::move(source)),
+        header_(parse_ply_header(in_)) {
     check_counts_fit(header_, in_.name(), in_.remaining());
     const bool big = header_.format == PlyFormat::BinaryBigEndian;
     for (std::size_t e = 0; e < header_.vertex_element; ++e) {
@@ -81,48 +84,24 @@ class PlyPointReader final : public PointReader {
     }
     const PlyElement& vertex = header_.elements[header_.vertex_element];
     fields_ = find_vertex_fields(vertex);
-    count_ = vertex.count;
+    set_points(vertex.count, fields_.has_normals);
     decoder_ = header_.format == PlyFormat::Ascii
                    ? make_ascii_vertex_decoder(header_, fields_)
                    : make_binary_vertex_decoder(header_, fields_);
   }
 
   const std::string& path() const override { return in_.name(); }
-  std::uint64_t point_count() const override { return count_; }
-  bool has_normals() const override { return fields_.has_normals; }
-
-  std::size_t read(PointBlock& block, std::size_t max_points) override {
-    if (failure_) throw *failure_;
-    if (max_points == 0) {
-      throw Error(ErrorCode::InvalidArgument,
-                  in_.name() + ": read of a block of 0 points");
-    }
-    const auto n = static_cast<std::size_t>(
-        std::min<std::uint64_t>(max_points, count_ - done_));
-    block.xyz.resize(3 * n);
-    block.normals.resize(fields_.has_normals ? 3 * n : 0);
-    if (n == 0) return 0;
-    try {
-      decoder_->decode(in_, done_, n, block.xyz.data(),
-                       fields_.has_normals ? block.normals.data() : nullptr);
-    } catch (const Error& e) {
-      // The position inside the file is lost; every later read fails alike.
-      failure_ = e;
-      block.clear();
-      throw;
-    }
-    done_ += n;
-    return n;
-  }
 
  private:
+  void decode(std::uint64_t first, std::size_t n, double* xyz,
+              float* normals) override {
+    decoder_->decode(in_, first, n, xyz, normals);
+  }
+
   SequentialReader in_;
   PlyHeader header_;
   VertexFields fields_;
-  std::uint64_t count_ = 0;
-  std::uint64_t done_ = 0;
   std::unique_ptr<VertexDecoder> decoder_;
-  std::optional<Error> failure_;
 };
 
 }  // namespace

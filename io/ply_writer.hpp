@@ -15,14 +15,13 @@
 
 #include "io/atomic_file.hpp"
 #include "io/point_block.hpp"
+#include "io/point_writer.hpp"
 
 namespace sspc::io {
 
 enum class PlyEncoding { Ascii, BinaryLittleEndian, BinaryBigEndian };
 
-// Digits of the count field when the count is not known up front: enough
-// for any 64-bit count.
-inline constexpr std::size_t kPlyCountDigits = 20;
+inline constexpr std::size_t kPlyCountDigits = kCountFieldDigits;
 
 struct PlyWriterOptions {
   PlyEncoding encoding = PlyEncoding::BinaryLittleEndian;
@@ -30,35 +29,32 @@ struct PlyWriterOptions {
   bool double_precision = false;  // property double instead of float
 };
 
-class PlyWriter {
+class PlyWriter final : public PointWriter {
  public:
   // Creates the temporary file and writes the header. Throws Io. Without a
   // point_count (std::nullopt) any number of points may be written.
   PlyWriter(std::string path, std::optional<std::uint64_t> point_count,
             PlyWriterOptions options = {});
-  ~PlyWriter();  // removes the temporary file unless commit() succeeded
+  ~PlyWriter() override;  // removes the temporary file unless commit() succeeded
   PlyWriter(const PlyWriter&) = delete;
   PlyWriter& operator=(const PlyWriter&) = delete;
 
   // Throws InvalidArgument when the block lacks the normals the options ask
   // for or would exceed point_count; Io when the bytes cannot be written.
-  void write(const PointBlock& block);
+  void write(const PointBlock& block) override;
   // With a declared count, checks that exactly that many points were
   // written (InvalidArgument); without one, writes the count into the
   // header. Then flushes and renames (Io).
-  void commit();
+  void commit() override;
 
-  const std::string& path() const { return file_.target(); }
-  std::uint64_t points_written() const { return written_; }
+  const std::string& path() const override { return file_.target(); }
+  std::uint64_t points_written() const override { return written_; }
 
  private:
   void write_header();
-  void encode_ascii(const PointBlock& block);
-  template <bool kBig>
-  void encode_binary(const PointBlock& block);
 
   AtomicFile file_;
-  std::optional<std::uint64_t> point_count_;
+  DeclaredCount point_count_;
   std::uint64_t count_field_offset_ = 0;  // where the count digits start
   std::uint64_t written_ = 0;
   PlyWriterOptions options_;

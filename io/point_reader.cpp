@@ -1,6 +1,13 @@
 #include "io/point_reader.hpp"
 
+#include "io/source_metadata.hpp"
+
 namespace sspc::io {
+
+const SourceMetadata& PointReader::metadata() const {
+  static const SourceMetadata kFormatOnly{};
+  return kFormatOnly;
+}
 
 PointBlock read_all(PointReader& reader) {
   // Readers check declared counts against the file size, so reserving for

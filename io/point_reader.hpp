@@ -9,6 +9,8 @@
 
 namespace sspc::io {
 
+struct SourceMetadata;  // io/source_metadata.hpp
+
 class PointReader {
  public:
   virtual ~PointReader() = default;
@@ -22,6 +24,9 @@ class PointReader {
   // returns how many were read, 0 at the end of the file. Throws sspc::Error
   // naming the file and the position on malformed or truncated input.
   virtual std::size_t read(PointBlock& block, std::size_t max_points) = 0;
+  // What the file says about its frame, for a writer to give back. The
+  // default holds the format PLY and nothing else.
+  virtual const SourceMetadata& metadata() const;
 };
 
 // Reads every remaining point of `reader` into one block.

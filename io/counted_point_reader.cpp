@@ -1,0 +1,28 @@
+#include "io/counted_point_reader.hpp"
+
+#include <algorithm>
+
+namespace sspc::io {
+
+std::size_t CountedPointReader::read(PointBlock& block, std::size_t max_points) {
+  if (failure_) throw *failure_;
+  if (max_points == 0) {
+    throw Error(ErrorCode::InvalidArgument, path() + ": read of a block of 0 points");
+  }
+  const auto n = static_cast<std::size_t>(
+      std::min<std::uint64_t>(max_points, count_ - done_));
+  block.xyz.resize(3 * n);
+  block.normals.resize(normals_ ? 3 * n : 0);
+  if (n == 0) return 0;
+  try {
+    decode(done_, n, block.xyz.data(), normals_ ? block.normals.data() : nullptr);
+  } catch (const Error& e) {
+    failure_ = e;
+    block.clear();
+    throw;
+  }
+  done_ += n;
+  return n;
+}
+
+}  // namespace sspc::io

@@ -1,0 +1,46 @@
+#pragma once
+// What every reader of a format with a known point count shares: read()
+// bounds each block by the points left, sizes the block, and once decoding
+// has failed every later read fails alike (the position inside the file is
+// lost). A format supplies decode() and, when it has any, its metadata.
+#include <cstddef>
+#include <cstdint>
+#include <optional>
+
+#include "error/error.hpp"
+#include "io/point_reader.hpp"
+#include "io/source_metadata.hpp"
+
+namespace sspc::io {
+
+class CountedPointReader : public PointReader {
+ public:
+  std::uint64_t point_count() const final { return count_; }
+  bool has_normals() const final { return normals_; }
+  std::size_t read(PointBlock& block, std::size_t max_points) final;
+  const SourceMetadata& metadata() const final { return metadata_; }
+
+ protected:
+  explicit CountedPointReader(PointFormat format) { metadata_.format = format; }
+  // Called once by the format's constructor, after it checked `count`
+  // against the bytes of the file.
+  void set_points(std::uint64_t count, bool normals) {
+    count_ = count;
+    normals_ = normals;
+  }
+  // Decodes the next n >= 1 points into xyz (3n) and, when the file has
+  // normals, normals (3n); `first` is the index of the first, for messages.
+  // Throws Truncated or Corrupted.
+  virtual void decode(std::uint64_t first, std::size_t n, double* xyz,
+                      float* normals) = 0;
+
+  SourceMetadata metadata_;
+
+ private:
+  std::uint64_t count_ = 0;
+  std::uint64_t done_ = 0;
+  bool normals_ = false;
+  std::optional<Error> failure_;
+};
+
+}  // namespace sspc::io

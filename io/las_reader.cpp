@@ -1,0 +1,199 @@
+#include "io/las_reader.hpp"
+
+#include <algorithm>
+
+#include "error/error.hpp"
+#include "io/byte_cursor.hpp"
+#include "io/byte_source.hpp"
+#include "io/counted_point_reader.hpp"
+#include "io/las_format.hpp"
+#include "io/sequential_reader.hpp"
+
+namespace sspc::io {
+namespace {
+
+// Coordinate system records larger than this in total are refused: they
+// must fit the metadata blob with room to spare.
+constexpr std::uint64_t kMaxCrsBytes = kMaxSourceMetadataBytes / 2;
+
+[[noreturn]] void fail(ErrorCode code, const ByteSource& source, std::uint64_t offset,
+                       const std::string& what) {
+  throw Error(code, source.name() + ": byte offset " + std::to_string(offset) + ": " + what);
+}
+
+LasHeader read_header(const ByteSource& source) {
+  std::vector<std::uint8_t> head(
+      static_cast<std::size_t>(std::min<std::uint64_t>(source.size(), kLasMaxHeaderSize)));
+  read_exact_at(source, 0, head, "LAS header");
+  return decode_las_header(head, source.name());
+}
+
+// One record header, VLR or EVLR: the fields both have.
+struct RecordHeader {
+  std::string user_id;
+  std::uint16_t record_id = 0;
+  std::uint64_t length = 0;
+  std::string description;
+};
+
+RecordHeader read_record_header(const ByteSource& source, std::uint64_t offset,
+                                bool extended) {
+  const std::size_t size = extended ? kLasEvlrHeaderSize : kLasVlrHeaderSize;
+  std::vector<std::uint8_t> raw(size);
+  read_exact_at(source, offset, raw, extended ? "EVLR header" : "VLR header");
+  ByteCursor in(raw, source.name(), offset);
+  RecordHeader r;
+  in.take(2, "reserved");
+  r.user_id = in.fixed_string(16, "user id");
+  r.record_id = in.get<std::uint16_t>("record id");
+  r.length = extended ? in.get<std::uint64_t>("record length")
+                      : in.get<std::uint16_t>("record length");
+  r.description = in.fixed_string(32, "description");
+  return r;
+}
+
+// Reads the VLRs and EVLRs, keeping the coordinate system ones.
+class RecordScanner {
+ public:
+  RecordScanner(const ByteSource& source, const LasHeader& header, LasFrame& frame)
+      : source_(source), header_(header), frame_(frame) {}
+
+  void scan_vlrs() {
+    const std::uint64_t begin = header_.header_size;
+    const std::uint64_t end = header_.point_data_offset;
+    if (header_.vlr_count > (end - begin) / kLasVlrHeaderSize) {
+      fail(ErrorCode::Corrupted, source_, 100,
+           std::to_string(header_.vlr_count) + " VLRs cannot fit in the " +
+               std::to_string(end - begin) + " bytes before the point data");
+    }
+    std::uint64_t at = begin;
+    for (std::uint32_t i = 0; i < header_.vlr_count; ++i) {
+      const RecordHeader r = read_record_header(source_, at, false);
+      const std::uint64_t data = at + kLasVlrHeaderSize;
+      if (r.length > end - std::min(end, data)) {
+        fail(ErrorCode::Corrupted, source_, at,
+             "VLR " + std::to_string(i) + " of " + std::to_string(r.length) +
+                 " bytes runs into the point data at byte offset " + std::to_string(end));
+      }
+      keep_if_crs(r, data);
+      at = data + r.length;
+    }
+  }
+
+  void scan_evlrs(std::uint64_t points_end) {
+    if (header_.evlr_count == 0) return;
+    const std::uint64_t size = source_.size();
+    std::uint64_t at = header_.first_evlr_offset;
+    if (at < points_end || at > size) {
+      fail(ErrorCode::Corrupted, source_, 235,
+           "first EVLR at byte offset " + std::to_string(at) +
+               " is not between the end of the point data (" + std::to_string(points_end) +
+               ") and the end of the file (" + std::to_string(size) + ")");
+    }
+    if (header_.evlr_count > (size - at) / kLasEvlrHeaderSize) {
+      fail(ErrorCode::Truncated, source_, 243,
+           std::to_string(header_.evlr_count) + " EVLRs cannot fit in the " +
+               std::to_string(size - at) + " bytes after the point data");
+    }
+    for (std::uint32_t i = 0; i < header_.evlr_count; ++i) {
+      const RecordHeader r = read_record_header(source_, at, true);
+      const std::uint64_t data = at + kLasEvlrHeaderSize;
+      if (r.length > size - std::min(size, data)) {
+        fail(ErrorCode::Truncated, source_, at,
+             "EVLR " + std::to_string(i) + " of " + std::to_string(r.length) +
+                 " bytes runs past the end of the file");
+      }
+      keep_if_crs(r, data);
+      at = data + r.length;
+    }
+  }
+
+ private:
+  void keep_if_crs(const RecordHeader& r, std::uint64_t data_offset) {
+    if (!is_crs_record(r.user_id, r.record_id)) return;
+    kept_ += r.length;
+    if (kept_ > kMaxCrsBytes) {
+      fail(ErrorCode::LimitExceeded, source_, data_offset,
+           "coordinate system records exceed " + std::to_string(kMaxCrsBytes) + " bytes");
+    }
+    LasRecord record{r.user_id, r.record_id, r.description, {}};
+    record.data.resize(static_cast<std::size_t>(r.length));
+    read_exact_at(source_, data_offset, record.data, "coordinate system record");
+    frame_.crs_records.push_back(std::move(record));
+  }
+
+  const ByteSource& source_;
+  const LasHeader& header_;
+  LasFrame& frame_;
+  std::uint64_t kept_ = 0;
+};
+
+// Returns the byte offset just past the last point record.
+std::uint64_t check_points_fit(const ByteSource& source, const LasHeader& h) {
+  const std::uint64_t size = source.size();
+  const std::uint64_t available = size - std::min<std::uint64_t>(size, h.point_data_offset);
+  if (h.point_data_offset > size || h.point_count > available / h.record_length) {
+    fail(ErrorCode::Truncated, source, h.point_data_offset,
+         "the header declares " + std::to_string(h.point_count) + " points of " +
+             std::to_string(h.record_length) + " bytes, the file holds " +
+             std::to_string(available / h.record_length) + " of them");
+  }
+  return h.point_data_offset + h.point_count * h.record_length;
+}
+
+class LasPointReader final : public CountedPointReader {
+ public:
+  explicit LasPointReader(std::shared_ptr<const ByteSource> source)
+      : CountedPointReader(PointFormat::Las),
+        header_(read_header(*source)),
+        in_(source) {
+    LasFrame frame = header_.frame;
+    RecordScanner scanner(*source, header_, frame);
+    scanner.scan_vlrs();
+    const std::uint64_t points_end = check_points_fit(*source, header_);
+    if (frame.version_minor >= 4) scanner.scan_evlrs(points_end);
+    metadata_.las = std::move(frame);
+    set_points(header_.point_count, false);
+    in_.skip(header_.point_data_offset);
+  }
+
+  const std::string& path() const override { return in_.name(); }
+
+ private:
+  void decode(std::uint64_t first, std::size_t n, double* xyz, float*) override {
+    const std::size_t stride = header_.record_length;
+    buffer_.resize(n * stride);
+    if (in_.read(buffer_) != buffer_.size()) {
+      throw Error(ErrorCode::Truncated,
+                  in_.name() + ": byte offset " + std::to_string(in_.position()) +
+                      ": file ends within points " + std::to_string(first) + ".." +
+                      std::to_string(first + n - 1));
+    }
+    const auto& scale = header_.frame.scale;
+    const auto& offset = header_.frame.offset;
+    for (std::size_t i = 0; i < n; ++i) {
+      const std::uint8_t* record = buffer_.data() + i * stride;
+      for (int a = 0; a < 3; ++a) {
+        const auto q = load_le<std::int32_t>(record + 4 * a);
+        xyz[3 * i + a] = static_cast<double>(q) * scale[a] + offset[a];
+      }
+    }
+  }
+
+  LasHeader header_;
+  SequentialReader in_;
+  std::vector<std::uint8_t> buffer_;
+};
+
+}  // namespace
+
+std::unique_ptr<PointReader> open_las_reader(const std::string& path) {
+  return std::make_unique<LasPointReader>(open_file_source(path));
+}
+
+std::unique_ptr<PointReader> open_las_reader_from_bytes(std::vector<std::uint8_t> bytes,
+                                                        std::string name) {
+  return std::make_unique<LasPointReader>(memory_source(std::move(bytes), std::move(name)));
+}
+
+}  // namespace sspc::io

@@ -1,0 +1,66 @@
+#pragma once
+// LAS writer, uncompressed. Given a frame (from a LAS input's metadata) it
+// writes that version, point format, scale, offset, identification strings
+// and coordinate system records (as VLRs, or as EVLRs in LAS 1.4 when over
+// 65535 bytes); the version is raised when it does not define the point
+// format. Without one it writes LAS 1.2, point format 0, with a scale and
+// offset chosen from the first block: the scale is the power of ten near a
+// millionth of the block's extent, at most 0.001, and the offset its
+// minimum corner rounded down to a multiple of a million steps.
+//
+// Only x, y, z carry data: each record has return 1 of 1 (agreeing with the
+// header's counts by return) and every other field zero. Normals are not
+// stored. Coordinates are quantized as round((x - offset) / scale); one
+// that does not fit an int32 throws LimitExceeded. The bounding box and the
+// point counts are filled in at commit, so the count need not be known.
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "io/atomic_file.hpp"
+#include "io/las_format.hpp"
+#include "io/point_writer.hpp"
+
+namespace sspc::io {
+
+struct LasWriterOptions {
+  std::optional<std::uint64_t> point_count;  // empty: unknown
+  const LasFrame* frame = nullptr;           // not owned; null: chosen from the data
+};
+
+class LasWriter final : public PointWriter {
+ public:
+  // Throws InvalidArgument for an unusable frame, LimitExceeded for records
+  // that LAS cannot hold, Io when the temporary file cannot be created.
+  explicit LasWriter(std::string path, LasWriterOptions options = {});
+  ~LasWriter() override;
+  LasWriter(const LasWriter&) = delete;
+  LasWriter& operator=(const LasWriter&) = delete;
+
+  // Throws InvalidArgument for a non-finite coordinate, LimitExceeded for
+  // one outside int32 after quantization or a count the version cannot hold.
+  void write(const PointBlock& block) override;
+  void commit() override;
+
+  const std::string& path() const override { return file_.target(); }
+  std::uint64_t points_written() const override { return written_; }
+  const LasFrame& frame() const { return header_.frame; }
+
+ private:
+  void adopt_frame(const LasFrame& frame);
+  void choose_frame(const PointBlock& first);
+  void write_preamble();
+  void quantize(const PointBlock& block);
+
+  AtomicFile file_;
+  DeclaredCount point_count_;
+  LasHeader header_;
+  bool frame_fixed_ = false;  // false until the scale and offset are chosen
+  std::vector<std::size_t> evlrs_;  // crs_records written after the points
+  std::vector<std::uint8_t> buffer_;     // one block's records
+  std::uint64_t written_ = 0;
+};
+
+}  // namespace sspc::io

@@ -1,0 +1,59 @@
+#pragma once
+// The point file formats sspc reads and writes, how a file's format is told
+// from its first bytes, and the one entry point that opens any of them.
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "io/point_reader.hpp"
+
+namespace sspc::io {
+
+// Pinned values: SourceMetadata stores them in its serialized form.
+enum class PointFormat : std::uint8_t { Ply = 0, Las = 1, Pcd = 2, Xyz = 3 };
+
+const char* point_format_name(PointFormat format);
+
+// The extension of `path` in lower case with its dot (".las"), or "".
+std::string file_extension(const std::string& path);
+
+// Bytes detection looks at; PCD and XYZ are told from their first lines.
+inline constexpr std::size_t kDetectionBytes = 4096;
+
+// From the content: "ply\n" is PLY, "LASF" is LAS, a "# .PCD" comment or a
+// VERSION or FIELDS line is PCD, text with a numeric line is XYZ. Compressed
+// LAS (LAZ: the compression bit 0x80 of the point format, or a .laz name)
+// is refused with InvalidArgument. Throws Io when the file cannot be read,
+// Corrupted when the bytes are none of these, Truncated for an empty file
+// whose name does not say XYZ.
+PointFormat detect_point_format(const std::string& path);
+
+// The same over the first bytes of a file (at most kDetectionBytes are
+// looked at); `name` is used in messages and for the .laz and empty-file
+// rules.
+PointFormat detect_point_format(std::span<const std::uint8_t> head,
+                                const std::string& name);
+
+struct PointReaderOptions {
+  // XYZ only: zero-based columns of x y z, or of x y z nx ny nz. Empty:
+  // taken from a header line, else the first three numeric columns.
+  std::vector<std::size_t> xyz_columns;
+};
+
+// "0,1,2" or "3,4,5,0,1,2" to column indices. Throws InvalidArgument.
+std::vector<std::size_t> parse_column_list(const std::string& text);
+
+// Detects the format and opens the matching reader. Throws as
+// detect_point_format and as the reader of that format.
+std::unique_ptr<PointReader> open_point_reader(
+    const std::string& path, const PointReaderOptions& options = {});
+
+// The same over bytes in memory (for tests and fuzzing).
+std::unique_ptr<PointReader> open_point_reader_from_bytes(
+    std::vector<std::uint8_t> bytes, std::string name,
+    const PointReaderOptions& options = {});
+
+}  // namespace sspc::io

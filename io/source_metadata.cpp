@@ -1,0 +1,180 @@
+#include "io/source_metadata.hpp"
+
+#include <cmath>
+
+#include "error/error.hpp"
+#include "io/byte_cursor.hpp"
+
+namespace sspc::io {
+namespace {
+
+constexpr std::uint8_t kHasLasFrame = 1;
+constexpr std::size_t kUserIdBytes = 16;
+constexpr std::size_t kDescriptionBytes = 32;
+constexpr std::size_t kIdentifierBytes = 32;
+constexpr std::uint8_t kMaxLasMinor = 4;
+constexpr std::uint8_t kMaxLasPointFormat = 10;
+
+void put_string(ByteAppender& out, const std::string& text, std::size_t limit,
+                const char* what) {
+  if (text.size() > limit) {
+    throw Error(ErrorCode::LimitExceeded,
+                std::string("source metadata: ") + what + " of " +
+                    std::to_string(text.size()) + " bytes is over " +
+                    std::to_string(limit));
+  }
+  out.put<std::uint8_t>(static_cast<std::uint8_t>(text.size()));
+  const auto* p = reinterpret_cast<const std::uint8_t*>(text.data());
+  out.append({p, text.size()});
+}
+
+void put_frame(ByteAppender& out, const LasFrame& las) {
+  out.put<std::uint8_t>(las.version_minor);
+  out.put<std::uint8_t>(las.point_format);
+  out.put<std::uint16_t>(las.file_source_id);
+  out.put<std::uint16_t>(las.global_encoding);
+  for (double v : las.scale) out.put<double>(v);
+  for (double v : las.offset) out.put<double>(v);
+  put_string(out, las.system_identifier, kIdentifierBytes, "system identifier");
+  put_string(out, las.generating_software, kIdentifierBytes, "generating software");
+  if (las.crs_records.size() > 0xFFFF) {
+    throw Error(ErrorCode::LimitExceeded, "source metadata: more than 65535 records");
+  }
+  out.put<std::uint16_t>(static_cast<std::uint16_t>(las.crs_records.size()));
+  for (const LasRecord& r : las.crs_records) {
+    put_string(out, r.user_id, kUserIdBytes, "record user id");
+    out.put<std::uint16_t>(r.record_id);
+    put_string(out, r.description, kDescriptionBytes, "record description");
+    if (r.data.size() > kMaxSourceMetadataBytes) {
+      throw Error(ErrorCode::LimitExceeded, "source metadata: record over the size limit");
+    }
+    out.put<std::uint32_t>(static_cast<std::uint32_t>(r.data.size()));
+    out.append(r.data);
+  }
+}
+
+// Reads the blob field by field; every failure names the byte offset.
+class MetadataParser {
+ public:
+  MetadataParser(std::span<const std::uint8_t> bytes, const std::string& name)
+      : in_(bytes, name) {}
+
+  SourceMetadata run() {
+    const auto version = in_.get<std::uint8_t>("metadata version");
+    if (version != kSourceMetadataVersion) {
+      fail(ErrorCode::VersionUnsupported,
+           "source metadata version " + std::to_string(version) + " (this build reads " +
+               std::to_string(kSourceMetadataVersion) + ")", 0);
+    }
+    SourceMetadata metadata;
+    const auto format = in_.get<std::uint8_t>("point format");
+    if (format > static_cast<std::uint8_t>(PointFormat::Xyz)) {
+      fail(ErrorCode::Corrupted, "unknown point format " + std::to_string(format), 1);
+    }
+    metadata.format = static_cast<PointFormat>(format);
+    const auto flags = in_.get<std::uint8_t>("flags");
+    if ((flags & ~kHasLasFrame) != 0) {
+      fail(ErrorCode::Corrupted, "reserved flag bits set", 2);
+    }
+    if (flags & kHasLasFrame) metadata.las = frame();
+    if (in_.remaining() != 0) {
+      fail(ErrorCode::Corrupted,
+           std::to_string(in_.remaining()) + " bytes after the metadata", in_.position());
+    }
+    return metadata;
+  }
+
+ private:
+  [[noreturn]] void fail(ErrorCode code, const std::string& what, std::size_t at) {
+    in_.seek(at);
+    throw Error(code, in_.where() + what);
+  }
+
+  std::string string(std::size_t limit, const char* what) {
+    const std::size_t at = in_.position();
+    const auto length = in_.get<std::uint8_t>(what);
+    if (length > limit) {
+      fail(ErrorCode::Corrupted,
+           std::string(what) + " of " + std::to_string(length) + " bytes is over " +
+               std::to_string(limit), at);
+    }
+    const auto raw = in_.take(length, what);
+    return std::string(raw.begin(), raw.end());
+  }
+
+  LasFrame frame() {
+    LasFrame las;
+    const std::size_t at = in_.position();
+    las.version_minor = in_.get<std::uint8_t>("LAS minor version");
+    las.point_format = in_.get<std::uint8_t>("LAS point format");
+    if (las.version_minor > kMaxLasMinor || las.point_format > kMaxLasPointFormat) {
+      fail(ErrorCode::Corrupted,
+           "LAS 1." + std::to_string(las.version_minor) + " point format " +
+               std::to_string(las.point_format) + " does not exist", at);
+    }
+    las.file_source_id = in_.get<std::uint16_t>("file source id");
+    las.global_encoding = in_.get<std::uint16_t>("global encoding");
+    const std::size_t numbers = in_.position();
+    for (double& v : las.scale) v = in_.get<double>("scale");
+    for (double& v : las.offset) v = in_.get<double>("offset");
+    for (int a = 0; a < 3; ++a) {
+      if (!std::isfinite(las.scale[a]) || las.scale[a] == 0 || !std::isfinite(las.offset[a])) {
+        fail(ErrorCode::Corrupted, "scale and offset must be finite, scale non-zero", numbers);
+      }
+    }
+    las.system_identifier = string(kIdentifierBytes, "system identifier");
+    las.generating_software = string(kIdentifierBytes, "generating software");
+    const auto count = in_.get<std::uint16_t>("record count");
+    for (std::uint16_t i = 0; i < count; ++i) las.crs_records.push_back(record());
+    return las;
+  }
+
+  LasRecord record() {
+    LasRecord r;
+    r.user_id = string(kUserIdBytes, "record user id");
+    r.record_id = in_.get<std::uint16_t>("record id");
+    r.description = string(kDescriptionBytes, "record description");
+    // take() checks the length against the bytes present before any copy.
+    const auto length = in_.get<std::uint32_t>("record length");
+    const auto raw = in_.take(length, "record data");
+    r.data.assign(raw.begin(), raw.end());
+    return r;
+  }
+
+  ByteCursor in_;
+};
+
+}  // namespace
+
+bool is_crs_record(const std::string& user_id, std::uint16_t record_id) {
+  return user_id == "LASF_Projection" &&
+         (record_id == 34735 || record_id == 34736 || record_id == 34737 ||
+          record_id == 2112);
+}
+
+std::vector<std::uint8_t> serialize_source_metadata(const SourceMetadata& metadata) {
+  ByteAppender out;
+  out.put<std::uint8_t>(kSourceMetadataVersion);
+  out.put<std::uint8_t>(static_cast<std::uint8_t>(metadata.format));
+  out.put<std::uint8_t>(metadata.las ? kHasLasFrame : 0);
+  if (metadata.las) put_frame(out, *metadata.las);
+  if (out.bytes().size() > kMaxSourceMetadataBytes) {
+    throw Error(ErrorCode::LimitExceeded,
+                "source metadata: " + std::to_string(out.bytes().size()) +
+                    " bytes is over the limit of " +
+                    std::to_string(kMaxSourceMetadataBytes));
+  }
+  return std::move(out.bytes());
+}
+
+SourceMetadata parse_source_metadata(std::span<const std::uint8_t> bytes,
+                                     const std::string& name) {
+  if (bytes.size() > kMaxSourceMetadataBytes) {
+    throw Error(ErrorCode::LimitExceeded,
+                name + ": byte offset 0: source metadata of " + std::to_string(bytes.size()) +
+                    " bytes is over the limit of " + std::to_string(kMaxSourceMetadataBytes));
+  }
+  return MetadataParser(bytes, name).run();
+}
+
+}  // namespace sspc::io

@@ -1,0 +1,35 @@
+#pragma once
+// XYZ / CSV text reader: one point per line, values separated by
+// whitespace, commas or semicolons (the first content line decides: a
+// semicolon, else a comma, else whitespace). Blank lines and comment lines
+// (starting with # or //) are skipped. Columns: given as an option (3 or
+// 6 zero-based indices: x y z [nx ny nz]); else from a header line naming
+// x, y, z and optionally nx, ny, nz (or normal_x ...), case-insensitive -
+// the first content line when it has fewer than three numbers, or the
+// comment just before the first data line (CloudCompare writes
+// "//X,Y,Z,Nx,Ny,Nz"); else the first three numeric columns of the first
+// data line, without normals. Values are parsed as doubles; nan and inf
+// are passed through. The file is scanned once when opened to count its
+// points.
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "io/point_reader.hpp"
+
+namespace sspc::io {
+
+// Throws Io when the file cannot be opened; InvalidArgument for a column
+// list that is not 3 or 6 indices; Corrupted naming the line for a line
+// whose columns are missing or not numbers, or a file with no usable
+// columns.
+std::unique_ptr<PointReader> open_xyz_reader(const std::string& path,
+                                             const std::vector<std::size_t>& columns = {});
+
+std::unique_ptr<PointReader> open_xyz_reader_from_bytes(
+    std::vector<std::uint8_t> bytes, std::string name = "<memory>",
+    const std::vector<std::size_t>& columns = {});
+
+}  // namespace sspc::io
