@@ -15,9 +15,10 @@ constexpr std::uint64_t kMaxLegacyCount = std::numeric_limits<std::uint32_t>::ma
 // Global encoding bits that stay true of what sspc writes: GPS time type
 // and "coordinate system as WKT". Waveform and synthetic-return bits go.
 constexpr std::uint16_t kKeptGlobalEncoding = 0x0011;
-// The default scale resolves a millionth of the first block's extent, and
-// int32 then spans over two thousand such extents around the offset.
-constexpr double kStepsPerExtent = 1e6;
+// The default scale resolves a 100000th of the first block's extent (at
+// most 0.001 units), so int32 spans over two thousand such extents beyond
+// the offset: room for the blocks that follow.
+constexpr double kStepsPerExtent = 1e5;
 constexpr int kCoarsestScaleExponent = -3;
 constexpr int kFinestScaleExponent = -12;
 

@@ -4,9 +4,10 @@
 // and coordinate system records (as VLRs, or as EVLRs in LAS 1.4 when over
 // 65535 bytes); the version is raised when it does not define the point
 // format. Without one it writes LAS 1.2, point format 0, with a scale and
-// offset chosen from the first block: the scale is the power of ten near a
-// millionth of the block's extent, at most 0.001, and the offset its
-// minimum corner rounded down to a multiple of a million steps.
+// offset chosen from the first block: the scale is the power of ten at or
+// below a 100000th of the block's extent, at most 0.001 units, and the
+// offset its minimum corner rounded down to a multiple of a million steps
+// (so the whole file may span over 2000 times the first block's extent).
 //
 // Only x, y, z carry data: each record has return 1 of 1 (agreeing with the
 // header's counts by return) and every other field zero. Normals are not

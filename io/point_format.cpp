@@ -45,15 +45,17 @@ bool has_number(std::string_view line) {
 
 // PCD or XYZ from the text lines of `head`; Corrupted for anything else.
 PointFormat detect_text(std::string_view head, const std::string& name) {
-  if (head.find('\0') != std::string_view::npos) {
-    throw Error(ErrorCode::Corrupted,
-                name + ": byte offset 0: not a point file (not PLY, LAS, PCD or XYZ text)");
-  }
+  const auto not_points = [&] {
+    return Error(ErrorCode::Corrupted,
+                 name + ": byte offset 0: not a point file (not PLY, LAS, PCD or numeric text)");
+  };
   std::size_t content_lines = 0;
   while (!head.empty() && content_lines < 2) {
     const std::size_t end = std::min(head.find('\n'), head.size());
     std::string_view line = head.substr(0, end);
     head.remove_prefix(std::min(end + 1, head.size()));
+    // Binary data may follow a PCD header, never text lines before it.
+    if (line.find('\0') != std::string_view::npos) throw not_points();
     while (!line.empty() && (line.front() == ' ' || line.front() == '\t')) line.remove_prefix(1);
     if (line.empty() || line.front() == '\r') continue;
     if (line.front() == '#') {
@@ -66,8 +68,7 @@ PointFormat detect_text(std::string_view head, const std::string& name) {
     ++content_lines;  // a header line of names may come first
   }
   if (content_lines == 0) return PointFormat::Xyz;  // comments only: no points
-  throw Error(ErrorCode::Corrupted,
-              name + ": byte offset 0: not a point file (not PLY, LAS, PCD or numeric text)");
+  throw not_points();
 }
 
 }  // namespace

@@ -63,7 +63,7 @@ PointFormat point_format_for_path(const std::string& path) {
 
 std::unique_ptr<PointWriter> open_point_writer(const std::string& path,
                                                const PointWriterOptions& options) {
-  const PointFormat format = options.format.value_or(point_format_for_path(path));
+  const PointFormat format = options.format ? *options.format : point_format_for_path(path);
   switch (format) {
     case PointFormat::Ply: {
       PlyWriterOptions ply;

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <limits>
 
-#include "io/ply_reader.hpp"
+#include "io/point_format.hpp"
 
 namespace sspc::streaming {
 
@@ -29,7 +29,7 @@ std::uint64_t append_finite(const io::PointBlock& block, io::PointBlock& out) {
 }  // namespace
 
 LoadedCloud load_cloud(const std::string& path) {
-  auto reader = io::open_ply_reader(path);
+  auto reader = io::open_point_reader(path);
   LoadedCloud cloud;
   cloud.declared_points = reader->point_count();
   cloud.points.xyz.reserve(3 * cloud.declared_points);

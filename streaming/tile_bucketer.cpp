@@ -6,7 +6,7 @@
 #include <memory>
 
 #include "error/error.hpp"
-#include "io/ply_reader.hpp"
+#include "io/point_format.hpp"
 #include "streaming/bucket_file.hpp"
 
 namespace sspc::streaming {
@@ -39,7 +39,7 @@ void validate(const BucketingOptions& options) {
 
 // Read 1: bounding box and counts, one block at a time.
 Survey survey(const std::string& input) {
-  auto reader = io::open_ply_reader(input);
+  auto reader = io::open_point_reader(input);
   constexpr double kInf = std::numeric_limits<double>::infinity();
   Survey s;
   s.normals = reader->has_normals();
@@ -77,7 +77,7 @@ bool inside(const Survey& s, const double* p) {
 // Read 2: every finite point to its own bucket and to its halo buckets.
 void distribute(const BucketingOptions& options, const Survey& s, const TileGrid& grid,
                 const std::string& directory, std::vector<TileCounts>& counts) {
-  auto reader = io::open_ply_reader(options.input);
+  auto reader = io::open_point_reader(options.input);
   if (reader->has_normals() != s.normals) changed(options.input, "normals appeared or vanished");
   BucketWriterSet writers(directory, grid.tile_count(), s.normals, options.buffer_budget);
   io::PointBlock block;

@@ -5,10 +5,15 @@ sspc_add_test(sspc_io_tests
     container_round_trip_test.cpp
     container_validation_test.cpp
     corpus_replay_test.cpp
+    las_test.cpp
+    pcd_test.cpp
     ply_errors_test.cpp
     ply_reader_test.cpp
     ply_round_trip_test.cpp
     ply_writer_test.cpp
+    point_format_test.cpp
+    source_metadata_test.cpp
+    xyz_test.cpp
   LIBS sspc::io)
 target_compile_definitions(sspc_io_tests PRIVATE
   SSPC_FUZZ_CORPUS="${PROJECT_SOURCE_DIR}/tests/fuzz/corpus")
