@@ -4,6 +4,7 @@
 #include <cctype>
 #include <charconv>
 #include <filesystem>
+#include <optional>
 #include <string_view>
 
 #include "error/error.hpp"
@@ -24,9 +25,13 @@ bool starts_with(std::string_view text, std::string_view prefix) {
   return text.substr(0, prefix.size()) == prefix;
 }
 
-bool names_xyz(const std::string& name) {
+// The binary formats a name may claim; XYZ is the text fallback.
+std::optional<PointFormat> claimed_format(const std::string& name) {
   const std::string ext = file_extension(name);
-  return ext == ".xyz" || ext == ".txt" || ext == ".csv";
+  if (ext == ".ply") return PointFormat::Ply;
+  if (ext == ".las") return PointFormat::Las;
+  if (ext == ".pcd") return PointFormat::Pcd;
+  return std::nullopt;
 }
 
 // A word separated by whitespace, commas or semicolons parses as a number.
@@ -43,19 +48,15 @@ bool has_number(std::string_view line) {
   return false;
 }
 
-// PCD or XYZ from the text lines of `head`; Corrupted for anything else.
-PointFormat detect_text(std::string_view head, const std::string& name) {
-  const auto not_points = [&] {
-    return Error(ErrorCode::Corrupted,
-                 name + ": byte offset 0: not a point file (not PLY, LAS, PCD or numeric text)");
-  };
+// PCD or XYZ from the text lines of `head`; nothing for anything else.
+std::optional<PointFormat> detect_text(std::string_view head) {
   std::size_t content_lines = 0;
   while (!head.empty() && content_lines < 2) {
     const std::size_t end = std::min(head.find('\n'), head.size());
     std::string_view line = head.substr(0, end);
     head.remove_prefix(std::min(end + 1, head.size()));
     // Binary data may follow a PCD header, never text lines before it.
-    if (line.find('\0') != std::string_view::npos) throw not_points();
+    if (line.find('\0') != std::string_view::npos) return std::nullopt;
     while (!line.empty() && (line.front() == ' ' || line.front() == '\t')) line.remove_prefix(1);
     if (line.empty() || line.front() == '\r') continue;
     if (line.front() == '#') {
@@ -68,7 +69,7 @@ PointFormat detect_text(std::string_view head, const std::string& name) {
     ++content_lines;  // a header line of names may come first
   }
   if (content_lines == 0) return PointFormat::Xyz;  // comments only: no points
-  throw not_points();
+  return std::nullopt;
 }
 
 }  // namespace
@@ -93,10 +94,6 @@ PointFormat detect_point_format(std::span<const std::uint8_t> head, const std::s
   if (file_extension(name) == ".laz") refuse_laz(name);
   head = head.first(std::min(head.size(), kDetectionBytes));
   const std::string_view text(reinterpret_cast<const char*>(head.data()), head.size());
-  if (text.empty()) {
-    if (names_xyz(name)) return PointFormat::Xyz;
-    throw Error(ErrorCode::Truncated, name + ": empty file");
-  }
   if (starts_with(text, "ply\n") || starts_with(text, "ply\r\n")) return PointFormat::Ply;
   if (starts_with(text, "LASF")) {
     if (head.size() > kLasPointFormatByte && (head[kLasPointFormatByte] & kLasCompressedBit)) {
@@ -104,7 +101,17 @@ PointFormat detect_point_format(std::span<const std::uint8_t> head, const std::s
     }
     return PointFormat::Las;
   }
-  return detect_text(text, name);
+  // Content that is none of them under a name that says PLY, LAS or PCD:
+  // that format's reader says best what is wrong with it.
+  const auto from_text = text.empty() ? std::nullopt : detect_text(text);
+  if (from_text == PointFormat::Pcd) return PointFormat::Pcd;
+  if (const auto claimed = claimed_format(name)) return *claimed;
+  if (from_text) return *from_text;
+  const std::string ext = file_extension(name);
+  if (text.empty() && (ext == ".xyz" || ext == ".txt" || ext == ".csv")) return PointFormat::Xyz;
+  throw Error(ErrorCode::Corrupted,
+              name + ": byte offset 0: " + (text.empty() ? "empty file" : "not a point file") +
+                  " (not PLY, LAS, PCD or numeric text)");
 }
 
 PointFormat detect_point_format(const std::string& path) {

@@ -24,11 +24,13 @@ std::string file_extension(const std::string& path);
 inline constexpr std::size_t kDetectionBytes = 4096;
 
 // From the content: "ply\n" is PLY, "LASF" is LAS, a "# .PCD" comment or a
-// VERSION or FIELDS line is PCD, text with a numeric line is XYZ. Compressed
-// LAS (LAZ: the compression bit 0x80 of the point format, or a .laz name)
-// is refused with InvalidArgument. Throws Io when the file cannot be read,
-// Corrupted when the bytes are none of these, Truncated for an empty file
-// whose name does not say XYZ.
+// VERSION or FIELDS line is PCD, whatever the name says. Other content
+// under a .ply, .las or .pcd name is taken as that format, so that its
+// reader says what is wrong with it; otherwise text with a numeric line is
+// XYZ. Compressed LAS (LAZ: the compression bit 0x80 of the point format,
+// or a .laz name) is refused with InvalidArgument. Throws Io when the file
+// cannot be read, Corrupted when the bytes are none of these (an empty
+// file is XYZ only under an XYZ name).
 PointFormat detect_point_format(const std::string& path);
 
 // The same over the first bytes of a file (at most kDetectionBytes are

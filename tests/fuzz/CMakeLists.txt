@@ -29,6 +29,10 @@ function(sspc_add_fuzzer name)
 endfunction()
 
 sspc_add_fuzzer(fuzz_ply_reader)
+sspc_add_fuzzer(fuzz_las_reader)
+sspc_add_fuzzer(fuzz_pcd_reader)
+sspc_add_fuzzer(fuzz_xyz_reader)
+sspc_add_fuzzer(fuzz_source_metadata)
 sspc_add_fuzzer(fuzz_container_reader)
 
 # Tile payloads against a fixed valid container built in memory: the engine

@@ -59,7 +59,13 @@ TEST_CASE("detection goes by the content, not the name", "[io][format]") {
   CHECK(detect("x,y,z\n1,2,3\n") == PointFormat::Xyz);
   CHECK(detect("// CloudCompare\n1;2;3\n") == PointFormat::Xyz);
   CHECK(detect("", "empty.csv") == PointFormat::Xyz);
-  require_error([&] { detect(""); }, ErrorCode::Truncated, "f.bin: empty file");
+  require_error([&] { detect(""); }, ErrorCode::Corrupted, "f.bin: byte offset 0: empty file");
+  // A name saying a binary format is believed when the content says nothing
+  // else, so that the format's reader reports the problem.
+  CHECK(detect("OFF\n3 1 0\n0 0 0\n", "mesh.ply") == PointFormat::Ply);
+  CHECK(detect("OFF\n3 1 0\n0 0 0\n", "mesh.off") == PointFormat::Xyz);
+  CHECK(detect("", "empty.las") == PointFormat::Las);
+  CHECK(detect("FIELDS x y z\n", "cloud.ply") == PointFormat::Pcd);
   require_error([&] { detect("hello world\nfoo bar\n"); }, ErrorCode::Corrupted, "f.bin: byte offset 0");
   require_error([&] { detect(std::string("\x7f" "ELF\0\0", 6)); }, ErrorCode::Corrupted, "not a point file");
   require_error([] { detect_point_format("/nonexistent/dir/cloud.ply"); }, ErrorCode::Io,
