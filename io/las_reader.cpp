@@ -66,18 +66,8 @@ class RecordScanner {
            std::to_string(header_.vlr_count) + " VLRs cannot fit in the " +
                std::to_string(end - begin) + " bytes before the point data");
     }
-    std::uint64_t at = begin;
-    for (std::uint32_t i = 0; i < header_.vlr_count; ++i) {
-      const RecordHeader r = read_record_header(source_, at, false);
-      const std::uint64_t data = at + kLasVlrHeaderSize;
-      if (r.length > end - std::min(end, data)) {
-        fail(ErrorCode::Corrupted, source_, at,
-             "VLR " + std::to_string(i) + " of " + std::to_string(r.length) +
-                 " bytes runs into the point data at byte offset " + std::to_string(end));
-      }
-      keep_if_crs(r, data);
-      at = data + r.length;
-    }
+    walk(begin, header_.vlr_count, end, false, ErrorCode::Corrupted,
+         "the start of the point data at byte offset " + std::to_string(end));
   }
 
   void scan_evlrs(std::uint64_t points_end) {
@@ -95,20 +85,28 @@ class RecordScanner {
            std::to_string(header_.evlr_count) + " EVLRs cannot fit in the " +
                std::to_string(size - at) + " bytes after the point data");
     }
-    for (std::uint32_t i = 0; i < header_.evlr_count; ++i) {
-      const RecordHeader r = read_record_header(source_, at, true);
-      const std::uint64_t data = at + kLasEvlrHeaderSize;
-      if (r.length > size - std::min(size, data)) {
-        fail(ErrorCode::Truncated, source_, at,
-             "EVLR " + std::to_string(i) + " of " + std::to_string(r.length) +
-                 " bytes runs past the end of the file");
+    walk(at, header_.evlr_count, size, true, ErrorCode::Truncated, "the end of the file");
+  }
+
+ private:
+  // Reads `count` records from `at`, each of which must end by `end` (else
+  // `overrun`), keeping the coordinate system ones.
+  void walk(std::uint64_t at, std::uint32_t count, std::uint64_t end, bool extended,
+            ErrorCode overrun, const std::string& end_name) {
+    const std::uint64_t header = extended ? kLasEvlrHeaderSize : kLasVlrHeaderSize;
+    for (std::uint32_t i = 0; i < count; ++i) {
+      const RecordHeader r = read_record_header(source_, at, extended);
+      const std::uint64_t data = at + header;
+      if (r.length > end - std::min(end, data)) {
+        fail(overrun, source_, at,
+             std::string(extended ? "EVLR " : "VLR ") + std::to_string(i) + " of " +
+                 std::to_string(r.length) + " bytes runs past " + end_name);
       }
       keep_if_crs(r, data);
       at = data + r.length;
     }
   }
 
- private:
   void keep_if_crs(const RecordHeader& r, std::uint64_t data_offset) {
     if (!is_crs_record(r.user_id, r.record_id)) return;
     kept_ += r.length;

@@ -298,43 +298,36 @@ TEST_CASE("las reader errors name the file and the byte offset", "[io][las][erro
     require_error([&] { read_las(bytes); }, code, "test.las: ");
   };
   SECTION("a few bytes of LAS") { fails(bytes_of("LASF short"), ErrorCode::Truncated, "byte offset"); }
-  SECTION("bad signature") {
-    auto b = good;
-    b[3] = 'X';
-    fails(b, ErrorCode::Corrupted, "not a LAS file");
+  SECTION("one byte changed") {
+    struct Patch {
+      std::size_t offset;
+      std::uint8_t value;
+      ErrorCode code;
+      const char* fragment;
+    };
+    const Patch patches[] = {
+        {3, 'X', ErrorCode::Corrupted, "not a LAS file"},
+        {107, 2, ErrorCode::Truncated, "declares 2 points"},
+        {24, 2, ErrorCode::VersionUnsupported, "LAS version 2.2"},
+        {25, 5, ErrorCode::VersionUnsupported, "1.5"},
+        {104, 11, ErrorCode::Corrupted, "point data format 11"},
+        {104, 1, ErrorCode::Corrupted, "shorter than the 28 bytes"},
+        {104, 0x83, ErrorCode::InvalidArgument, "decompress it with laszip"},
+    };
+    for (const Patch& p : patches) {
+      CAPTURE(p.offset, int(p.value));
+      auto b = good;
+      b[p.offset] = p.value;
+      fails(b, p.code, p.fragment);
+    }
   }
   SECTION("header cut short") {
     fails(std::vector<std::uint8_t>(good.begin(), good.begin() + 150), ErrorCode::Truncated, "byte offset");
-  }
-  SECTION("more points declared than present") {
-    auto b = good;
-    b[107] = 2;
-    fails(b, ErrorCode::Truncated, "declares 2 points");
   }
   SECTION("a huge declared count is refused before any allocation") {
     auto b = good;
     test::put_le_at<std::uint32_t>(b, 107, 0xFFFFFFFFu);
     fails(b, ErrorCode::Truncated, "declares 4294967295 points");
-  }
-  SECTION("version 2.0") {
-    auto b = good;
-    b[24] = 2;
-    fails(b, ErrorCode::VersionUnsupported, "LAS version 2.2");
-  }
-  SECTION("LAS 1.5") {
-    auto b = good;
-    b[25] = 5;
-    fails(b, ErrorCode::VersionUnsupported, "1.5");
-  }
-  SECTION("point format 11") {
-    auto b = good;
-    b[104] = 11;
-    fails(b, ErrorCode::Corrupted, "point data format 11");
-  }
-  SECTION("record shorter than its format") {
-    auto b = good;
-    b[104] = 1;
-    fails(b, ErrorCode::Corrupted, "shorter than the 28 bytes");
   }
   SECTION("zero scale") {
     auto b = good;
@@ -356,12 +349,7 @@ TEST_CASE("las reader errors name the file and the byte offset", "[io][las][erro
     v.vlr_count = 1;
     auto record = las_record("LASF_Projection", 2112, bytes_of("WKT"));
     test::put_le_at<std::uint16_t>(record, 20, 500);
-    fails(las_file(v, record, points), ErrorCode::Corrupted, "runs into the point data");
-  }
-  SECTION("LAZ") {
-    auto b = good;
-    b[104] = 0x80 | 3;
-    fails(b, ErrorCode::InvalidArgument, "decompress it with laszip");
+    fails(las_file(v, record, points), ErrorCode::Corrupted, "runs past the start of the point data");
   }
 }
 
