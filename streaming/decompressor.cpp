@@ -14,7 +14,7 @@
 #include "engine/codec/tile_decoder.hpp"
 #include "error/error.hpp"
 #include "io/container_reader.hpp"
-#include "io/ply_writer.hpp"
+#include "io/point_writer.hpp"
 #include "streaming/seed_chunks.hpp"
 
 namespace sspc::streaming {
@@ -163,9 +163,9 @@ DecompressionReport decompress_file(const DecompressOptions& options) {
   DecompressionReport report;
   report.tiles_in_file = reader.tile_count();
 
-  io::PlyWriterOptions out;
+  io::PointWriterOptions out;
   out.double_precision = needs_double(reader.header(), context.params.target_error);
-  const auto writer = std::make_unique<io::PlyWriter>(options.output, std::nullopt, out);
+  const std::unique_ptr<io::PointWriter> writer = io::open_point_writer(options.output, out);
   const std::size_t tokens = static_cast<std::size_t>(arena.max_concurrency()) + 1;
   std::size_t next = 0;
   arena.execute([&] {

@@ -6,7 +6,7 @@
 #include <memory>
 
 #include "error/error.hpp"
-#include "io/ply_reader.hpp"
+#include "io/point_format.hpp"
 #include "streaming/bucket_file.hpp"
 
 namespace sspc::streaming {
@@ -20,7 +20,7 @@ bool is_finite_point(const double* p) {
 }
 
 std::unique_ptr<io::PointReader> open_input(const std::string& path) {
-  return io::open_ply_reader(path);
+  return io::open_point_reader(path);
 }
 
 struct Survey {
