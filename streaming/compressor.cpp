@@ -142,7 +142,6 @@ CompressionReport compress_file(const CompressOptions& options) {
   dp.training_patches = options.training_patches;
   dp.iterations = options.dictionary_iterations;
   dp.grow = options.grow_dictionary;
-  dp.cached_points = plan.cached_points;
   DictionaryPass sample(buckets, frame, dp);
   const std::vector<std::size_t> tiles = occupied_tiles(buckets);
   report_progress(options, "dictionary", 0, tiles.size(), 0, report.points_in);

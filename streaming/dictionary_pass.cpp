@@ -1,6 +1,7 @@
 #include "streaming/dictionary_pass.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 #include "engine/codec/analytic_atoms.hpp"
 #include "engine/dictionary/ksvd.hpp"
@@ -14,6 +15,54 @@ namespace {
 // As many samples as a single tree over the whole sample would get, spread
 // over the tiles by their own points.
 constexpr std::size_t kSpacingSamples = 4096;
+// Points a training patch stands for in a sample tile's subset: about the
+// own points per seed at the default radius, with room for empty patches.
+constexpr std::size_t kSubsetPointsPerPatch = 128;
+
+double median_coordinate(const TilePoints& t, int axis) {
+  std::vector<double> v(t.own);
+  for (std::size_t i = 0; i < t.own; ++i) v[i] = t.points.xyz[3 * i + axis];
+  std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+  return v[v.size() / 2];
+}
+
+void append_point(const TilePoints& from, std::size_t i, TilePoints& to) {
+  to.points.xyz.insert(to.points.xyz.end(), &from.points.xyz[3 * i], &from.points.xyz[3 * i] + 3);
+  if (from.points.has_normals())
+    to.points.normals.insert(to.points.normals.end(), &from.points.normals[3 * i],
+                             &from.points.normals[3 * i] + 3);
+}
+
+// A window of about `target` own points around the median of the tile's own
+// points, with its own halo of width `halo` from the rest of the tile: the
+// sample of a large tile costs as little as that, whatever the tile size.
+TilePoints training_subset(const TilePoints& t, std::size_t target, double halo) {
+  if (t.own <= target) return t;
+  const double f = std::sqrt(static_cast<double>(target) / static_cast<double>(t.own));
+  TilePoints sub;
+  sub.tile = t.tile;
+  double lo[2], hi[2];
+  for (int a = 0; a < 2; ++a) {
+    const double centre = median_coordinate(t, a);
+    const double half = 0.5 * f * (t.box.max[a] - t.box.min[a]);
+    lo[a] = centre - half;
+    hi[a] = centre + half;
+    sub.box.min[a] = lo[a];
+    sub.box.max[a] = hi[a];
+  }
+  sub.box.min[2] = t.box.min[2];
+  sub.box.max[2] = t.box.max[2];
+  const auto within = [&](std::size_t i, double grow) {
+    const double* p = &t.points.xyz[3 * i];
+    return p[0] >= lo[0] - grow && p[0] <= hi[0] + grow && p[1] >= lo[1] - grow && p[1] <= hi[1] + grow;
+  };
+  for (std::size_t i = 0; i < t.own; ++i)
+    if (within(i, 0)) append_point(t, i, sub);
+  sub.own = sub.points.size();
+  for (std::size_t i = 0; i < t.points.size(); ++i)
+    if (!(i < t.own && within(i, 0)) && within(i, halo)) append_point(t, i, sub);
+  return sub;
+}
 
 }  // namespace
 
@@ -40,39 +89,33 @@ TilePoints load_tile(const TileBuckets& buckets, std::size_t tile) {
 DictionaryPass::DictionaryPass(const TileBuckets& buckets, const CloudFrame& frame,
                                DictionaryPassOptions options)
     : buckets_(buckets), frame_(frame), options_(options),
-      sample_(sample_tiles(buckets, options.max_tiles)) {}
-
-std::unique_ptr<TileEncoding> DictionaryPass::open(std::size_t tile) {
-  if (auto kept = take(tile)) return kept;
-  return std::make_unique<TileEncoding>(load_tile(buckets_, tile), frame_);
-}
-
-void DictionaryPass::keep_or_drop(std::unique_ptr<TileEncoding> t) {
-  const std::uint64_t n = t->points().points.size();
-  if (kept_points_ + n > options_.cached_points) return;
-  kept_points_ += n;
-  kept_.emplace(t->points().tile, std::move(t));
+      sample_(sample_tiles(buckets, options.max_tiles)) {
+  // A single tile is the whole sample: prepared once, coded from the same
+  // state. Otherwise each sampled tile lends a window of its points.
+  const std::size_t window =
+      sample_.empty() ? 0 : options_.training_patches * kSubsetPointsPerPatch / sample_.size();
+  for (std::size_t tile : sample_) {
+    TilePoints points = load_tile(buckets_, tile);
+    if (buckets_.tile_count() > 1) points = training_subset(points, window, buckets_.halo());
+    windows_.push_back(std::make_unique<TileEncoding>(std::move(points), frame_));
+  }
 }
 
 std::unique_ptr<TileEncoding> DictionaryPass::take(std::size_t tile) {
-  auto it = kept_.find(tile);
-  if (it == kept_.end()) return nullptr;
-  std::unique_ptr<TileEncoding> t = std::move(it->second);
-  kept_.erase(it);
-  kept_points_ -= t->points().points.size();
-  return t;
+  if (buckets_.tile_count() != 1 || windows_.empty() || !windows_[0] || windows_[0]->points().tile != tile)
+    return nullptr;
+  return std::move(windows_[0]);
 }
 
 engine::CodecParameters DictionaryPass::derive_parameters() {
   std::uint64_t own_total = 0;
-  for (std::size_t tile : sample_) own_total += buckets_.counts(tile).own;
+  for (const auto& w : windows_) own_total += w->points().own;
   engine::SpacingSamples pooled;
-  for (std::size_t tile : sample_) {
-    std::unique_ptr<TileEncoding> t = open(tile);
-    const std::uint64_t own = t->points().own;
+  for (const auto& w : windows_) {
+    const std::uint64_t own = w->points().own;
+    if (own == 0) continue;
     const auto count = static_cast<std::size_t>(std::max<std::uint64_t>(1, kSpacingSamples * own / own_total));
-    pooled.append(engine::sample_spacing(t->tree(), count, t->points().own));
-    keep_or_drop(std::move(t));
+    pooled.append(engine::sample_spacing(w->tree(), count, own));
   }
   // No points at all: the spacing of nothing, which only a given radius
   // turns into parameters (derive_parameters says so otherwise).
@@ -93,13 +136,13 @@ engine::EncodedDictionary DictionaryPass::learn(const engine::CodecParameters& p
       sample_.empty() ? 0 : (options_.training_patches + sample_.size() - 1) / sample_.size();
   std::vector<Eigen::MatrixXd> parts;
   Eigen::Index columns = 0;
-  for (std::size_t tile : sample_) {
-    std::unique_ptr<TileEncoding> t = open(tile);
-    t->prepare(params);
-    parts.push_back(t->training_signals(quota));
+  for (auto& w : windows_) {
+    w->prepare(params);
+    parts.push_back(w->training_signals(quota));
     columns += parts.back().cols();
-    keep_or_drop(std::move(t));
   }
+  // Windows are done with; a single tile stays for coding.
+  if (buckets_.tile_count() > 1) windows_.clear();
   const engine::RadialGrid grid(params.bins, params.radius);
   Eigen::MatrixXd signals(grid.samples(), columns);
   Eigen::Index at = 0;

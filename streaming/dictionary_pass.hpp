@@ -1,11 +1,13 @@
 #pragma once
 // The sample stage of compression: a few tiles spread over the layout stand
-// for the whole input. Their density gives the parameters and their patches
-// train the one dictionary stored in the container. Tiles prepared here are
-// kept, within a point budget, so pass 2 does not build them again.
+// for the whole input. A window of each (the whole tile when there is only
+// one) gives the density behind the parameters and the patches that train
+// the one dictionary stored in the container. The windows together hold
+// about training_patches x 128 points, so the sample costs the same for 5 M
+// and for 500 M input points. A single tile prepared here is kept, so pass 2
+// does not build it again.
 #include <cstddef>
 #include <cstdint>
-#include <map>
 #include <memory>
 #include <vector>
 
@@ -22,7 +24,6 @@ struct DictionaryPassOptions {
   std::size_t training_patches = 4096;
   int iterations = 5;
   bool grow = false;
-  std::uint64_t cached_points = 0;   // prepared tiles kept up to this many points
 };
 
 // Tiles with own points, evenly spread over the layout order (which walks
@@ -43,19 +44,15 @@ class DictionaryPass {
   // tiles and may be updated afterwards) and learns the dictionary.
   engine::EncodedDictionary learn(const engine::CodecParameters& params, double& rms);
 
-  // A prepared tile kept for reuse, or nullptr.
+  // The prepared tile of a one-tile input, once; nullptr otherwise.
   std::unique_ptr<TileEncoding> take(std::size_t tile);
 
  private:
-  std::unique_ptr<TileEncoding> open(std::size_t tile);
-  void keep_or_drop(std::unique_ptr<TileEncoding> t);
-
   const TileBuckets& buckets_;
   CloudFrame frame_;
   DictionaryPassOptions options_;
   std::vector<std::size_t> sample_;
-  std::map<std::size_t, std::unique_ptr<TileEncoding>> kept_;
-  std::uint64_t kept_points_ = 0;
+  std::vector<std::unique_ptr<TileEncoding>> windows_;
 };
 
 }  // namespace sspc::streaming

@@ -30,7 +30,6 @@ ResourcePlan plan_resources(std::uint64_t memory_budget, int threads) {
                     " worker(s) need");
   const std::uint64_t per_token = (memory_budget - kReserve) / plan.tokens / kBytesPerTilePoint;
   plan.tile_points = std::clamp(per_token, kMinTilePoints, kMaxTilePoints);
-  plan.cached_points = plan.tile_points;
   return plan;
 }
 

@@ -14,7 +14,6 @@ struct ResourcePlan {
   int threads = 1;                 // workers, resolved from 0 = all cores
   std::size_t tokens = 1;          // tiles in flight in the pipeline
   std::uint64_t tile_points = 0;   // most own points per tile
-  std::uint64_t cached_points = 0; // tiles prepared for the dictionary kept for reuse, in points
 };
 
 // Throws InvalidArgument when the budget cannot hold one smallest tile.
