@@ -14,8 +14,8 @@ constexpr std::uint64_t kBytesPerTilePoint = 192;
 constexpr std::uint64_t kReserve = std::uint64_t{96} << 20;  // dictionary, buffers, code
 constexpr std::uint64_t kMinTilePoints = std::uint64_t{1} << 16;
 // Larger tiles save little (halo and border seeds are a few per cent at this
-// size) and would make peak memory depend on the input's size.
-constexpr std::uint64_t kMaxTilePoints = 2'000'000;
+// size), make peak memory larger, and make a query of one tile slower.
+constexpr std::uint64_t kMaxTilePoints = 1'000'000;
 }  // namespace
 
 ResourcePlan plan_resources(std::uint64_t memory_budget, int threads) {

@@ -42,8 +42,8 @@ CommandRunner add_compare_command(CLI::App& app) {
   CLI::App* sub = app.add_subcommand(
       "compare", "Distortion of TEST against the reference REF (MPEG D1/D2, PSNR, Hausdorff)");
   auto options = std::make_shared<CompareOptions>();
-  sub->add_option("REF", options->ref_path, "Reference cloud (PLY)")->required();
-  sub->add_option("TEST", options->test_path, "Cloud to measure (PLY)")->required();
+  sub->add_option("REF", options->ref_path, "Reference cloud (PLY, LAS, PCD or XYZ)")->required();
+  sub->add_option("TEST", options->test_path, "Cloud to measure (PLY, LAS, PCD or XYZ)")->required();
   sub->add_flag("--json", options->json, "Print one JSON object instead of the table");
   options->peak_option = sub->add_option(
       "--peak", options->peak, "PSNR peak (default: largest side of the reference bounding box)");

@@ -60,7 +60,7 @@ int run_compress(CompressArgs& a) {
 CommandRunner add_compress_command(CLI::App& app) {
   CLI::App* sub = app.add_subcommand("compress", "Compress a point cloud into an .sspc file, out of core, tile by tile");
   auto a = std::make_shared<CompressArgs>();
-  sub->add_option("IN", a->job.input, "Input cloud (PLY)")->required();
+  sub->add_option("IN", a->job.input, "Input cloud (PLY, LAS, PCD or XYZ, detected from the content)")->required();
   sub->add_option("-o,--output", a->job.output, "Output .sspc file")->required();
   a->error_opt = sub->add_option("--error", a->error,
       "Target accuracy in file units, e.g. the scanner precision (default: measured noise)");
@@ -81,7 +81,7 @@ CommandRunner add_compress_command(CLI::App& app) {
   sub->add_option("--memory", a->memory,
       "Memory budget, e.g. 1G or 512M (default 1G); sets tile size and tiles in flight");
   sub->add_option("--tile-points", a->tile_points,
-      "Most points per tile, e.g. 500K (default: from --memory, at most 2M)");
+      "Most points per tile, e.g. 500K (default: from --memory, at most 1M)");
   sub->add_option("--tmp", a->job.temp_dir,
       "Directory for the temporary tile buckets (default: beside the output)");
   sub->add_flag("--progress", a->progress, "Report progress on stderr even when it is not a terminal");

@@ -63,7 +63,7 @@ CommandRunner add_decompress_command(CLI::App& app) {
   CLI::App* sub = app.add_subcommand("decompress", "Decompress an .sspc file, all of it or a region, into a point cloud");
   auto a = std::make_shared<DecompressArgs>();
   sub->add_option("IN", a->job.input, "Input .sspc file")->required();
-  sub->add_option("-o,--output", a->job.output, "Output cloud (PLY)")->required();
+  sub->add_option("-o,--output", a->job.output, "Output cloud; the extension picks the format (.ply .las .pcd .xyz)")->required();
   auto* bbox = sub->add_option("--bbox", a->bbox,
                                "Only the points in this box, x0,y0,z0,x1,y1,z1 (reads only the tiles it meets)")
                    ->delimiter(',')

@@ -177,3 +177,48 @@ TEST_CASE("queries name what is wrong with them", "[streaming][tiled]") {
   CHECK(sspc::test::error_code_of([&] { f.decode("tiled.sspc", o); }) == sspc::ErrorCode::InvalidArgument);
   CHECK_FALSE(std::filesystem::exists(f.dir.file("decoded.ply")));
 }
+
+namespace {
+
+// Points within `width` of an x or y edge that one tile region shares with
+// another (the outer sides of the layout are not borders).
+std::vector<double> border_strip(const std::vector<double>& xyz, const sspc::io::ContainerReader& reader,
+                                 double width) {
+  std::vector<double> edges[2];
+  for (std::size_t t = 0; t < reader.tile_count(); ++t)
+    for (int a = 0; a < 2; ++a) {
+      const double lo = reader.tile(t).bbox_min[a];
+      if (lo > reader.header().bbox_min[a]) edges[a].push_back(lo);
+    }
+  std::vector<double> strip;
+  for (std::size_t p = 0; p < xyz.size(); p += 3) {
+    bool near = false;
+    for (int a = 0; a < 2 && !near; ++a)
+      for (double e : edges[a]) near = near || std::abs(xyz[p + a] - e) < width;
+    if (near) strip.insert(strip.end(), &xyz[p], &xyz[p] + 3);
+  }
+  return strip;
+}
+
+}  // namespace
+
+TEST_CASE("tile borders have no gap, doubled layer or seam", "[streaming][tiled]") {
+  const TiledFixture f;
+  REQUIRE(f.compress("whole.sspc", 1'000'000).tiles == 1);
+  const CompressionReport tiled = f.compress("tiled.sspc", 6000);
+  const auto reader = sspc::io::ContainerReader::open_file(f.dir.file("tiled.sspc"));
+  const double width = tiled.params.radius / 2;
+  const auto ref = border_strip(f.cloud.noisy, reader, width);
+  const auto out_whole = border_strip(f.decode("whole.sspc"), reader, width);
+  const auto out_tiled = border_strip(f.decode("tiled.sspc"), reader, width);
+  REQUIRE(ref.size() / 3 > 2000);
+  INFO("points near borders: input " << ref.size() / 3 << ", untiled " << out_whole.size() / 3
+                                     << ", tiled " << out_tiled.size() / 3);
+  // A doubled layer or a gap would change the count by far more.
+  CHECK(std::abs(double(out_tiled.size()) - double(out_whole.size())) <= 0.05 * out_whole.size());
+  const auto m_whole = sspc::engine::compare_clouds(ref, out_whole);
+  const auto m_tiled = sspc::engine::compare_clouds(ref, out_tiled);
+  INFO("D2 near borders: untiled " << m_whole.d2_rmse << ", tiled " << m_tiled.d2_rmse);
+  CHECK(m_tiled.d2_rmse <= 1.1 * m_whole.d2_rmse);
+  CHECK(m_tiled.ref_to_test.hausdorff_trimmed <= 1.5 * m_whole.ref_to_test.hausdorff_trimmed);
+}
