@@ -69,6 +69,13 @@ struct CodedTile {
   std::size_t uncovered = 0;
 };
 
+// What the reading stage hands to the coding stage: a tile's points, or a
+// tile the dictionary pass already prepared.
+struct TileWork {
+  TilePoints points;
+  std::unique_ptr<TileEncoding> ready;
+};
+
 class TileCoder {
  public:
   TileCoder(const TileBuckets& buckets, const CloudFrame& frame, DictionaryPass& sample,
@@ -76,20 +83,25 @@ class TileCoder {
       : buckets_(buckets), frame_(frame), sample_(sample), params_(params), omp_(omp) {}
 
   // Serial: the kept tile, or the tile's buckets read from disk.
-  std::unique_ptr<TileEncoding> open(std::size_t tile) {
-    if (auto kept = sample_.take(tile)) return kept;
-    return std::make_unique<TileEncoding>(load_tile(buckets_, tile), frame_);
+  std::shared_ptr<TileWork> open(std::size_t tile) {
+    auto work = std::make_shared<TileWork>();
+    work->ready = sample_.take(tile);
+    if (!work->ready) work->points = load_tile(buckets_, tile);
+    return work;
   }
 
-  // Parallel: everything else, the tile's own stages in parallel too.
-  CodedTile code(TileEncoding& t) const {
-    if (!t.prepared()) t.prepare(params_);
+  // Parallel: everything else (the k-d tree too), the tile's own stages in
+  // parallel as well.
+  CodedTile code(TileWork& work) const {
+    std::unique_ptr<TileEncoding> t = std::move(work.ready);
+    if (!t) t = std::make_unique<TileEncoding>(std::move(work.points), frame_);
+    if (!t->prepared()) t->prepare(params_);
     CodedTile c;
-    c.encoded = t.code(omp_);
-    c.header = t.header();
-    c.own_points = t.points().own;
-    c.seeds = t.seed_count();
-    c.uncovered = t.uncovered();
+    c.encoded = t->code(omp_);
+    c.header = t->header();
+    c.own_points = t->points().own;
+    c.seeds = t->seed_count();
+    c.uncovered = t->uncovered();
     return c;
   }
 
@@ -169,21 +181,20 @@ CompressionReport compress_file(const CompressOptions& options) {
   arena.execute([&] {
     tbb::parallel_pipeline(
         plan.tokens,
-        tbb::make_filter<void, std::shared_ptr<TileEncoding>>(
+        tbb::make_filter<void, std::shared_ptr<TileWork>>(
             tbb::filter_mode::serial_in_order,
-            [&](tbb::flow_control& fc) -> std::shared_ptr<TileEncoding> {
+            [&](tbb::flow_control& fc) -> std::shared_ptr<TileWork> {
               if (next == tiles.size()) {
                 fc.stop();
                 return nullptr;
               }
               return coder.open(tiles[next++]);
             }) &
-            tbb::make_filter<std::shared_ptr<TileEncoding>, std::shared_ptr<CodedTile>>(
+            tbb::make_filter<std::shared_ptr<TileWork>, std::shared_ptr<CodedTile>>(
                 tbb::filter_mode::parallel,
-                [&](std::shared_ptr<TileEncoding> t) {
-                  auto coded = std::make_shared<CodedTile>(coder.code(*t));
-                  t.reset();  // the tile's points and patches go before the writer waits
-                  return coded;
+                [&](std::shared_ptr<TileWork> work) {
+                  // The tile's points and patches are gone before the writer waits.
+                  return std::make_shared<CodedTile>(coder.code(*work));
                 }) &
             tbb::make_filter<std::shared_ptr<CodedTile>, void>(
                 tbb::filter_mode::serial_in_order, [&](const std::shared_ptr<CodedTile>& c) {
