@@ -44,9 +44,8 @@ std::string container_header_problem(const ContainerHeader& header) {
   return bbox_problem(header.bbox_min, header.bbox_max);
 }
 
-void encode_file_header(const ContainerHeader& header,
-                        std::uint32_t parameters_size,
-                        std::uint32_t dictionary_size, std::uint64_t checksum,
+void encode_file_header(const ContainerHeader& header, const BlobSizes& sizes,
+                        std::uint64_t checksum,
                         std::span<std::uint8_t, kFileHeaderSize> out) {
   std::uint8_t* p = out.data();
   std::copy(kContainerMagic.begin(), kContainerMagic.end(), p);
@@ -57,8 +56,10 @@ void encode_file_header(const ContainerHeader& header,
   put_doubles(p + 48, header.bbox_min);
   put_doubles(p + 72, header.bbox_max);
   store_le<std::uint64_t>(p + 96, header.input_point_count);
-  store_le<std::uint32_t>(p + 104, parameters_size);
-  store_le<std::uint32_t>(p + 108, dictionary_size);
+  store_le<std::uint32_t>(p + 104, sizes.parameters);
+  store_le<std::uint32_t>(p + 108, sizes.dictionary);
+  store_le<std::uint32_t>(p + 112, sizes.metadata);
+  store_le<std::uint32_t>(p + 116, 0);
   store_le<std::uint64_t>(p + kHeaderChecksumOffset, checksum);
 }
 
@@ -76,6 +77,8 @@ FileHeaderFields decode_file_header(
   f.header.input_point_count = load_le<std::uint64_t>(p + 96);
   f.parameters_size = load_le<std::uint32_t>(p + 104);
   f.dictionary_size = load_le<std::uint32_t>(p + 108);
+  f.metadata_size = load_le<std::uint32_t>(p + 112);
+  f.reserved = load_le<std::uint32_t>(p + 116);
   f.checksum = load_le<std::uint64_t>(p + kHeaderChecksumOffset);
   return f;
 }
@@ -83,11 +86,13 @@ FileHeaderFields decode_file_header(
 std::uint64_t file_header_checksum(
     std::span<const std::uint8_t, kFileHeaderSize> header,
     std::span<const std::uint8_t> parameters,
-    std::span<const std::uint8_t> dictionary) {
+    std::span<const std::uint8_t> dictionary,
+    std::span<const std::uint8_t> metadata) {
   Xxh64 hash;
   hash.update(header.first<kHeaderChecksumOffset>());
   hash.update(parameters);
   hash.update(dictionary);
+  hash.update(metadata);
   return hash.digest();
 }
 

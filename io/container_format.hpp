@@ -2,7 +2,7 @@
 // The byte layout of a .sspc container, version 2 (docs/format.md is the
 // normative text; these constants and codecs follow it field by field).
 //
-//   file = FileHeader | parameters | dictionary | TileFrame* | TileIndex | Footer
+//   file = FileHeader | parameters | dictionary | metadata | TileFrame* | TileIndex | Footer
 //
 // All integers are little-endian, all reals IEEE-754 binary64. The
 // parameters and dictionary blobs and the tile payloads are opaque here.
@@ -21,14 +21,15 @@ inline constexpr std::array<std::uint8_t, 4> kTileFrameMagic{'S', 'T', 'I', 'L'}
 inline constexpr std::array<std::uint8_t, 4> kFooterMagic{'S', 'S', 'P', 'E'};
 inline constexpr std::uint32_t kContainerVersion = 2;
 
-inline constexpr std::size_t kFileHeaderSize = 120;
-inline constexpr std::size_t kHeaderChecksumOffset = 112;
+inline constexpr std::size_t kFileHeaderSize = 128;
+inline constexpr std::size_t kHeaderChecksumOffset = 120;
 inline constexpr std::size_t kTileFrameHeaderSize = 8;
 inline constexpr std::size_t kTileIndexEntrySize = 88;
 inline constexpr std::size_t kFooterSize = 32;
 
 inline constexpr std::uint32_t kMaxParametersSize = std::uint32_t{1} << 20;
 inline constexpr std::uint32_t kMaxDictionarySize = std::uint32_t{64} << 20;
+inline constexpr std::uint32_t kMaxMetadataSize = std::uint32_t{1} << 20;
 inline constexpr std::uint64_t kMaxTileCount = std::uint64_t{1} << 24;
 inline constexpr std::uint64_t kMaxTilePointCount = std::uint64_t{1} << 32;
 
@@ -63,7 +64,16 @@ struct FileHeaderFields {
   ContainerHeader header;
   std::uint32_t parameters_size = 0;
   std::uint32_t dictionary_size = 0;
+  std::uint32_t metadata_size = 0;
+  std::uint32_t reserved = 0;
   std::uint64_t checksum = 0;
+};
+
+// The sizes of the three blobs that follow the header, in file order.
+struct BlobSizes {
+  std::uint32_t parameters = 0;
+  std::uint32_t dictionary = 0;
+  std::uint32_t metadata = 0;
 };
 
 struct FooterFields {
@@ -82,17 +92,18 @@ std::string bbox_problem(const std::array<double, 3>& bbox_min,
                          const std::array<double, 3>& bbox_max);
 
 // Writes the header with kContainerVersion, flags 0 and the given checksum.
-void encode_file_header(const ContainerHeader& header,
-                        std::uint32_t parameters_size,
-                        std::uint32_t dictionary_size, std::uint64_t checksum,
+void encode_file_header(const ContainerHeader& header, const BlobSizes& sizes,
+                        std::uint64_t checksum,
                         std::span<std::uint8_t, kFileHeaderSize> out);
 FileHeaderFields decode_file_header(
     std::span<const std::uint8_t, kFileHeaderSize> bytes);
-// XXH64 of header bytes [0, 112), then the parameters, then the dictionary.
+// XXH64 of header bytes [0, 120), then the parameters, the dictionary and
+// the metadata.
 std::uint64_t file_header_checksum(
     std::span<const std::uint8_t, kFileHeaderSize> header,
     std::span<const std::uint8_t> parameters,
-    std::span<const std::uint8_t> dictionary);
+    std::span<const std::uint8_t> dictionary,
+    std::span<const std::uint8_t> metadata);
 
 void encode_tile_frame_header(std::uint32_t tile_number,
                               std::span<std::uint8_t, kTileFrameHeaderSize> out);

@@ -80,25 +80,35 @@ void ContainerReader::read_header() {
          "dictionary blob of " + std::to_string(f.dictionary_size) +
              " bytes, over the limit of " + std::to_string(kMaxDictionarySize));
   }
-  data_offset_ = kFileHeaderSize + std::uint64_t{f.parameters_size} + f.dictionary_size;
+  if (f.metadata_size > kMaxMetadataSize) {
+    fail(ErrorCode::LimitExceeded, 112,
+         "metadata blob of " + std::to_string(f.metadata_size) +
+             " bytes, over the limit of " + std::to_string(kMaxMetadataSize));
+  }
+  data_offset_ = kFileHeaderSize + std::uint64_t{f.parameters_size} + f.dictionary_size + f.metadata_size;
   if (data_offset_ + kFooterSize > file_size_) {
     fail(ErrorCode::Truncated, kFileHeaderSize,
-         "header declares blobs of " + std::to_string(f.parameters_size) +
-             " + " + std::to_string(f.dictionary_size) + " bytes, the file has " +
-             std::to_string(file_size_) + " bytes in all");
+         "header declares blobs of " + std::to_string(f.parameters_size) + " + " +
+             std::to_string(f.dictionary_size) + " + " + std::to_string(f.metadata_size) +
+             " bytes, the file has " + std::to_string(file_size_) + " bytes in all");
   }
   parameters_.resize(f.parameters_size);
   dictionary_.resize(f.dictionary_size);
+  metadata_.resize(f.metadata_size);
   read_exact_at(*source_, kFileHeaderSize, parameters_, "parameters blob");
-  read_exact_at(*source_, kFileHeaderSize + f.parameters_size, dictionary_,
-                "dictionary blob");
-  const std::uint64_t actual = file_header_checksum(bytes, parameters_, dictionary_);
+  read_exact_at(*source_, kFileHeaderSize + f.parameters_size, dictionary_, "dictionary blob");
+  read_exact_at(*source_, kFileHeaderSize + f.parameters_size + f.dictionary_size, metadata_,
+                "metadata blob");
+  const std::uint64_t actual = file_header_checksum(bytes, parameters_, dictionary_, metadata_);
   if (kCompareChecksums && actual != f.checksum) {
     fail(ErrorCode::ChecksumMismatch, kHeaderChecksumOffset,
          "header checksum " + hex(f.checksum) + ", the bytes give " + hex(actual));
   }
   if (f.flags != 0) {
     fail(ErrorCode::Corrupted, 12, "reserved flag bits set: " + hex(f.flags));
+  }
+  if (f.reserved != 0) {
+    fail(ErrorCode::Corrupted, 116, "reserved header field set: " + hex(f.reserved));
   }
   const std::string problem = container_header_problem(f.header);
   if (!problem.empty()) fail(ErrorCode::Corrupted, 16, "header " + problem);

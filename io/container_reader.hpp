@@ -28,6 +28,8 @@ class ContainerReader {
   const ContainerHeader& header() const { return header_; }
   std::span<const std::uint8_t> parameters() const { return parameters_; }
   std::span<const std::uint8_t> dictionary() const { return dictionary_; }
+  // The input's source metadata blob (io/source_metadata.hpp); may be empty.
+  std::span<const std::uint8_t> metadata() const { return metadata_; }
   std::size_t tile_count() const { return tiles_.size(); }
   // Throws InvalidArgument when i >= tile_count().
   const TileIndexEntry& tile(std::size_t i) const;
@@ -56,7 +58,8 @@ class ContainerReader {
   ContainerHeader header_;
   std::vector<std::uint8_t> parameters_;
   std::vector<std::uint8_t> dictionary_;
-  std::uint64_t data_offset_ = 0;  // first byte after the dictionary
+  std::vector<std::uint8_t> metadata_;
+  std::uint64_t data_offset_ = 0;  // first byte after the blobs
   std::vector<TileIndexEntry> tiles_;
 };
 

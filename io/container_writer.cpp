@@ -7,31 +7,32 @@ namespace sspc::io {
 
 ContainerWriter::ContainerWriter(std::string path, const ContainerHeader& header,
                                  std::span<const std::uint8_t> parameters,
-                                 std::span<const std::uint8_t> dictionary)
+                                 std::span<const std::uint8_t> dictionary,
+                                 std::span<const std::uint8_t> metadata)
     : file_(std::move(path)) {
   const std::string problem = container_header_problem(header);
   if (!problem.empty()) {
     throw Error(ErrorCode::InvalidArgument, file_.target() + ": header " + problem);
   }
-  if (parameters.size() > kMaxParametersSize ||
-      dictionary.size() > kMaxDictionarySize) {
+  if (parameters.size() > kMaxParametersSize || dictionary.size() > kMaxDictionarySize ||
+      metadata.size() > kMaxMetadataSize) {
     throw Error(ErrorCode::LimitExceeded,
-                file_.target() + ": parameters (" +
-                    std::to_string(parameters.size()) + " bytes) or dictionary (" +
-                    std::to_string(dictionary.size()) +
-                    " bytes) over the limit of " +
-                    std::to_string(kMaxParametersSize) + " / " +
-                    std::to_string(kMaxDictionarySize));
+                file_.target() + ": parameters (" + std::to_string(parameters.size()) +
+                    " bytes), dictionary (" + std::to_string(dictionary.size()) +
+                    " bytes) or metadata (" + std::to_string(metadata.size()) +
+                    " bytes) over the limit of " + std::to_string(kMaxParametersSize) + " / " +
+                    std::to_string(kMaxDictionarySize) + " / " + std::to_string(kMaxMetadataSize));
   }
   std::array<std::uint8_t, kFileHeaderSize> bytes{};
-  const auto p_size = static_cast<std::uint32_t>(parameters.size());
-  const auto d_size = static_cast<std::uint32_t>(dictionary.size());
-  encode_file_header(header, p_size, d_size, 0, bytes);
-  encode_file_header(header, p_size, d_size,
-                     file_header_checksum(bytes, parameters, dictionary), bytes);
+  const BlobSizes sizes{static_cast<std::uint32_t>(parameters.size()),
+                        static_cast<std::uint32_t>(dictionary.size()),
+                        static_cast<std::uint32_t>(metadata.size())};
+  encode_file_header(header, sizes, 0, bytes);
+  encode_file_header(header, sizes, file_header_checksum(bytes, parameters, dictionary, metadata), bytes);
   file_.write(bytes);
   file_.write(parameters);
   file_.write(dictionary);
+  file_.write(metadata);
 }
 
 ContainerWriter::~ContainerWriter() = default;

@@ -19,9 +19,12 @@ class ContainerWriter {
   // Throws InvalidArgument for a header the reader would reject (scale not
   // finite and > 0, a bounding box not finite or inverted), LimitExceeded
   // for blobs over their limits, Io when the file cannot be written.
+  // metadata: what the input's format needs to be written back in its own
+  // frame (io/source_metadata.hpp); may be empty.
   ContainerWriter(std::string path, const ContainerHeader& header,
                   std::span<const std::uint8_t> parameters,
-                  std::span<const std::uint8_t> dictionary);
+                  std::span<const std::uint8_t> dictionary,
+                  std::span<const std::uint8_t> metadata = {});
   ~ContainerWriter();
   ContainerWriter(const ContainerWriter&) = delete;
   ContainerWriter& operator=(const ContainerWriter&) = delete;

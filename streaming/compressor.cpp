@@ -10,6 +10,7 @@
 #include "engine/geometry/spacing_estimator.hpp"
 #include "error/error.hpp"
 #include "io/container_writer.hpp"
+#include "io/source_metadata.hpp"
 #include "streaming/dictionary_pass.hpp"
 #include "streaming/seed_chunks.hpp"
 #include "streaming/tile_bucketer.hpp"
@@ -173,8 +174,9 @@ CompressionReport compress_file(const CompressOptions& options) {
   const engine::BatchOmp omp(dictionary.atoms);
 
   const std::vector<std::uint8_t> parameter_bytes = engine::serialize_parameters(params);
+  const std::vector<std::uint8_t> metadata = io::serialize_source_metadata(buckets.metadata());
   io::ContainerWriter writer(options.output, container_header(buckets, frame, params), parameter_bytes,
-                             dictionary.bytes);
+                             dictionary.bytes, metadata);
   TileCoder coder(buckets, frame, sample, params, omp);
   std::size_t next = 0;
   std::uint64_t points_done = 0;

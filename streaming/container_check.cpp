@@ -9,6 +9,7 @@
 #include "engine/codec/tile_decoder.hpp"
 #include "error/error.hpp"
 #include "io/container_reader.hpp"
+#include "io/source_metadata.hpp"
 #include "streaming/seed_chunks.hpp"
 
 namespace sspc::streaming {
@@ -53,6 +54,7 @@ ContainerCheck check_container(const std::string& path, int threads) {
     const std::vector<std::uint8_t> bytes(reader->parameters().begin(), reader->parameters().end());
     params = engine::parse_parameters(bytes);
     dictionary = engine::decode_dictionary(reader->dictionary(), params.bins, params.dictionary_bits, params.atoms);
+    if (!reader->metadata().empty()) io::parse_source_metadata(reader->metadata(), reader->name());
   } catch (const Error& e) {
     if (e.code() == ErrorCode::Io) throw;
     check.file_problem = e.what();

@@ -15,6 +15,7 @@
 #include "error/error.hpp"
 #include "io/container_reader.hpp"
 #include "io/point_writer.hpp"
+#include "io/source_metadata.hpp"
 #include "streaming/seed_chunks.hpp"
 
 namespace sspc::streaming {
@@ -163,8 +164,13 @@ DecompressionReport decompress_file(const DecompressOptions& options) {
   DecompressionReport report;
   report.tiles_in_file = reader.tile_count();
 
+  // The input's frame, so that a LAS comes back with its scale, offset and
+  // coordinate system.
+  std::optional<io::SourceMetadata> source;
+  if (!reader.metadata().empty()) source = io::parse_source_metadata(reader.metadata(), reader.name());
   io::PointWriterOptions out;
   out.double_precision = needs_double(reader.header(), context.params.target_error);
+  out.metadata = source ? &*source : nullptr;
   const std::unique_ptr<io::PointWriter> writer = io::open_point_writer(options.output, out);
   const std::size_t tokens = static_cast<std::size_t>(arena.max_concurrency()) + 1;
   std::size_t next = 0;

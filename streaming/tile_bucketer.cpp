@@ -7,6 +7,7 @@
 
 #include "error/error.hpp"
 #include "io/point_format.hpp"
+#include "io/source_metadata.hpp"
 #include "streaming/bucket_file.hpp"
 
 namespace sspc::streaming {
@@ -30,6 +31,7 @@ struct Survey {
   std::array<double, 3> lo{};
   std::array<double, 3> hi{};
   io::PointBlock probe;
+  io::SourceMetadata metadata;
 };
 
 void validate(const BucketingOptions& options) {
@@ -54,6 +56,7 @@ Survey survey(const std::string& input, std::size_t probe_points) {
   constexpr double kInf = std::numeric_limits<double>::infinity();
   Survey s;
   s.normals = reader->has_normals();
+  s.metadata = reader->metadata();
   s.lo = {kInf, kInf, kInf};
   s.hi = {-kInf, -kInf, -kInf};
   io::PointBlock block;
@@ -177,6 +180,7 @@ TileBuckets bucket_points(const BucketingOptions& options) {
   buckets.normals_ = s.normals;
   buckets.halo_ = halo;
   buckets.probe_ = std::move(s.probe);
+  buckets.metadata_ = std::move(s.metadata);
   return buckets;
 }
 

@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "io/point_block.hpp"
+#include "io/source_metadata.hpp"
 #include "streaming/scratch_dir.hpp"
 #include "streaming/tile_layout.hpp"
 
@@ -59,6 +60,8 @@ class TileBuckets {
   const std::string& directory() const { return dir_.path(); }
   double halo() const { return halo_; }
   const io::PointBlock& probe() const { return probe_; }
+  // What the input's reader learned of its format and frame.
+  const io::SourceMetadata& metadata() const { return metadata_; }
 
   // Replaces `out` with tile `tile`'s own points in input order, then its
   // halo points in input order: counts(tile).own tells where the halo
@@ -81,6 +84,7 @@ class TileBuckets {
   bool normals_ = false;
   double halo_ = 0;
   io::PointBlock probe_;
+  io::SourceMetadata metadata_;
 };
 
 // Throws InvalidArgument for unusable options (target_points 0, no halo

@@ -79,6 +79,16 @@ TEST_CASE("container with empty blobs and no tiles", "[io][container]") {
   require_error([&] { r.read_tile_payload(0); }, ErrorCode::InvalidArgument);
 }
 
+TEST_CASE("the metadata blob travels between the dictionary and the frames", "[io][container]") {
+  TempDir dir("container-metadata");
+  const std::vector<std::uint8_t> metadata{7, 8, 9, 10};
+  const auto bytes = build_container(dir, sample_header(), {1, 2, 3}, {0xD0, 0xD1}, sample_tiles(), metadata);
+  const ContainerReader r = ContainerReader::from_bytes(bytes, "m.sspc");
+  CHECK(std::vector<std::uint8_t>(r.metadata().begin(), r.metadata().end()) == metadata);
+  CHECK(r.tile(0).offset == kFileHeaderSize + 3 + 2 + metadata.size());
+  CHECK(r.read_tile_payload(0) == sample_tiles()[0].payload);
+}
+
 TEST_CASE("container writer refuses what the reader would reject", "[io][container]") {
   TempDir dir("container-writer-errors");
   const std::string path = dir.file("x.sspc");

@@ -39,10 +39,10 @@ inline std::vector<TileSpec> sample_tiles() {
 inline std::vector<std::uint8_t> build_container(
     const TempDir& dir, const ContainerHeader& header,
     const std::vector<std::uint8_t>& parameters, const std::vector<std::uint8_t>& dictionary,
-    const std::vector<TileSpec>& tiles) {
+    const std::vector<TileSpec>& tiles, const std::vector<std::uint8_t>& metadata = {}) {
   const std::string path = dir.file("built.sspc");
   {
-    ContainerWriter writer(path, header, parameters, dictionary);
+    ContainerWriter writer(path, header, parameters, dictionary, metadata);
     for (const TileSpec& t : tiles) {
       writer.append_tile(t.payload, t.bbox_min, t.bbox_max, t.point_count, t.seed_count);
     }
@@ -70,7 +70,7 @@ struct Layout {
 
   explicit Layout(const std::vector<std::uint8_t>& bytes)
       : data_offset(kFileHeaderSize + peek<std::uint32_t>(bytes, 104) +
-                    peek<std::uint32_t>(bytes, 108)),
+                    peek<std::uint32_t>(bytes, 108) + peek<std::uint32_t>(bytes, 112)),
         index_offset(peek<std::uint64_t>(bytes, bytes.size() - kFooterSize)),
         tile_count(peek<std::uint64_t>(bytes, bytes.size() - kFooterSize + 8)),
         footer_offset(bytes.size() - kFooterSize) {}
@@ -81,9 +81,10 @@ struct Layout {
 inline void fix_header_checksum(std::vector<std::uint8_t>& bytes) {
   const std::uint32_t p = peek<std::uint32_t>(bytes, 104);
   const std::uint32_t d = peek<std::uint32_t>(bytes, 108);
+  const std::uint32_t m = peek<std::uint32_t>(bytes, 112);
   Xxh64 hash;
   hash.update(std::span(bytes).first(kHeaderChecksumOffset));
-  hash.update(std::span(bytes).subspan(kFileHeaderSize, std::size_t{p} + d));
+  hash.update(std::span(bytes).subspan(kFileHeaderSize, std::size_t{p} + d + m));
   patch<std::uint64_t>(bytes, kHeaderChecksumOffset, hash.digest());
 }
 

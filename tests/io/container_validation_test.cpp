@@ -41,9 +41,9 @@ TEST_CASE("the unpatched fixture is valid", "[io][container][validation]") {
   const ContainerReader r = ContainerReader::from_bytes(f.bytes());
   CHECK(r.tile_count() == 3);
   const Layout l(f.bytes());
-  CHECK(l.data_offset == 125);
-  CHECK(l.index_offset == 160);
-  CHECK(f.bytes().size() == 456);
+  CHECK(l.data_offset == 133);
+  CHECK(l.index_offset == 168);
+  CHECK(f.bytes().size() == 464);
 }
 
 TEST_CASE("short files and blobs past the end are Truncated", "[io][container][validation]") {
@@ -55,7 +55,7 @@ TEST_CASE("short files and blobs past the end are Truncated", "[io][container][v
 
   bytes = f.bytes();
   patch<std::uint32_t>(bytes, 108, 400);  // dictionary runs past the end
-  require_open_error(bytes, ErrorCode::Truncated, "header declares blobs of 3 + 400 bytes");
+  require_open_error(bytes, ErrorCode::Truncated, "header declares blobs of 3 + 400 + 0 bytes");
 }
 
 TEST_CASE("header identity checks", "[io][container][validation]") {
@@ -85,14 +85,28 @@ TEST_CASE("blob sizes over the limits are LimitExceeded", "[io][container][valid
   require_open_error(bytes, ErrorCode::LimitExceeded, "byte offset 108: dictionary blob");
 }
 
+TEST_CASE("the metadata size and the reserved header field are checked", "[io][container][validation]") {
+  const Fixture f;
+  auto bytes = f.bytes();
+  patch<std::uint32_t>(bytes, 112, kMaxMetadataSize + 1);
+  require_open_error(bytes, ErrorCode::LimitExceeded, "byte offset 112: metadata blob");
+  bytes = f.bytes();
+  patch<std::uint32_t>(bytes, 112, 400);
+  require_open_error(bytes, ErrorCode::Truncated, "header declares blobs of 3 + 2 + 400 bytes");
+  bytes = f.bytes();
+  patch<std::uint32_t>(bytes, 116, 1);
+  fix_header_checksum(bytes);
+  require_open_error(bytes, ErrorCode::Corrupted, "byte offset 116: reserved header field");
+}
+
 TEST_CASE("a wrong header checksum is ChecksumMismatch", "[io][container][validation]") {
   const Fixture f;
-  for (std::size_t at : {std::size_t{20}, std::size_t{96}, std::size_t{112},
-                         std::size_t{121}, std::size_t{124}}) {
+  for (std::size_t at : {std::size_t{20}, std::size_t{96}, std::size_t{120},
+                         std::size_t{129}, std::size_t{132}}) {
     CAPTURE(at);
     auto bytes = f.bytes();
     bytes[at] ^= 0x01;
-    require_open_error(bytes, ErrorCode::ChecksumMismatch, "byte offset 112: header checksum");
+    require_open_error(bytes, ErrorCode::ChecksumMismatch, "byte offset 120: header checksum");
   }
 }
 
@@ -136,7 +150,7 @@ TEST_CASE("footer checks", "[io][container][validation]") {
   require_open_error(bytes, ErrorCode::LimitExceeded, "16777217 tiles");
 
   bytes = f.bytes();
-  patch<std::uint64_t>(bytes, l.footer_offset, 124);  // inside the dictionary
+  patch<std::uint64_t>(bytes, l.footer_offset, 132);  // inside the dictionary
   require_open_error(bytes, ErrorCode::Corrupted, "overlaps the header and blobs");
 
   bytes = f.bytes();
@@ -198,13 +212,13 @@ TEST_CASE("frame placement checks", "[io][container][validation]") {
   const std::size_t off = 48, size = 56;
   SECTION("past the end of the file") {
     require_open_error(with({{l.entry(2) + size, 1000}}), ErrorCode::Truncated,
-                       "tile 2: frame at 143 of 1000 bytes runs past the end");
+                       "tile 2: frame at 151 of 1000 bytes runs past the end");
     require_open_error(with({{l.entry(0) + off, ~std::uint64_t{0} - 3}}), ErrorCode::Truncated,
                        "tile 0: frame at");
   }
   SECTION("overlapping the header and blobs") {
-    require_open_error(with({{l.entry(0) + off, 124}, {l.entry(0) + size, 11}}),
-                       ErrorCode::Corrupted, "tile 0: frame at 124 overlaps the header and blobs");
+    require_open_error(with({{l.entry(0) + off, 132}, {l.entry(0) + size, 11}}),
+                       ErrorCode::Corrupted, "tile 0: frame at 132 overlaps the header and blobs");
   }
   SECTION("out of order") {
     auto bytes = f.bytes();
@@ -212,23 +226,23 @@ TEST_CASE("frame placement checks", "[io][container][validation]") {
     std::copy(bytes.begin() + l.entry(1), bytes.begin() + l.entry(2), bytes.begin() + l.entry(0));
     std::copy(first.begin(), first.end(), bytes.begin() + l.entry(1));
     fix_index_checksum(bytes);
-    require_open_error(bytes, ErrorCode::Corrupted, "tile 0: frame at 135 leaves a gap");
+    require_open_error(bytes, ErrorCode::Corrupted, "tile 0: frame at 143 leaves a gap");
   }
   SECTION("overlapping the previous frame") {
-    require_open_error(with({{l.entry(1) + off, 134}, {l.entry(1) + size, 9}}),
-                       ErrorCode::Corrupted, "tile 1: frame at 134 overlaps tile 0");
+    require_open_error(with({{l.entry(1) + off, 142}, {l.entry(1) + size, 9}}),
+                       ErrorCode::Corrupted, "tile 1: frame at 142 overlaps tile 0");
   }
   SECTION("a gap between frames") {
     require_open_error(with({{l.entry(0) + size, 9}}), ErrorCode::Corrupted,
-                       "tile 1: frame at 135 leaves a gap after 134");
+                       "tile 1: frame at 143 leaves a gap after 142");
   }
   SECTION("overlapping the index") {
     require_open_error(with({{l.entry(2) + size, 18}}), ErrorCode::Corrupted,
-                       "tile 2: frame ends at 161, inside the tile index at 160");
+                       "tile 2: frame ends at 169, inside the tile index at 168");
   }
   SECTION("a gap before the index") {
     require_open_error(with({{l.entry(2) + size, 16}}), ErrorCode::Corrupted,
-                       "the last frame ends at 159");
+                       "the last frame ends at 167");
   }
 }
 
@@ -237,28 +251,28 @@ TEST_CASE("tile reads check the frame", "[io][container][validation]") {
   const Layout l(f.bytes());
   SECTION("a damaged payload fails alone") {
     auto bytes = f.bytes();
-    bytes[143 + 8 + 4] ^= 0xFF;
+    bytes[151 + 8 + 4] ^= 0xFF;
     const ContainerReader r = ContainerReader::from_bytes(bytes, "bad.sspc");
     require_error([&] { r.read_tile_payload(2); }, ErrorCode::ChecksumMismatch,
-                  "bad.sspc: byte offset 143: tile 2: frame checksum");
+                  "bad.sspc: byte offset 151: tile 2: frame checksum");
     CHECK(r.read_tile_payload(0) == std::vector<std::uint8_t>{0xAA, 0xBB});
     CHECK(r.read_tile_payload(1).empty());
   }
   SECTION("a wrong frame magic") {
     auto bytes = f.bytes();
-    bytes[135] = 'X';
+    bytes[143] = 'X';
     fix_frame_checksum(bytes, 1);
     const ContainerReader r = ContainerReader::from_bytes(bytes, "bad.sspc");
     require_error([&] { r.read_tile_payload(1); }, ErrorCode::Corrupted,
-                  "byte offset 135: tile 1: frame magic");
+                  "byte offset 143: tile 1: frame magic");
   }
   SECTION("a wrong tile number") {
     auto bytes = f.bytes();
-    patch<std::uint32_t>(bytes, 125 + 4, 2);
+    patch<std::uint32_t>(bytes, 133 + 4, 2);
     fix_frame_checksum(bytes, 0);
     const ContainerReader r = ContainerReader::from_bytes(bytes, "bad.sspc");
     require_error([&] { r.read_tile_payload(0); }, ErrorCode::Corrupted,
-                  "byte offset 129: tile 0: frame carries tile number 2");
+                  "byte offset 137: tile 0: frame carries tile number 2");
   }
 }
 
