@@ -32,6 +32,10 @@ struct Survey {
   std::array<double, 3> hi{};
   io::PointBlock probe;
   io::SourceMetadata metadata;
+  // Every finite point, while they number at most one tile's worth: a cloud
+  // that fits one tile is then coded from memory, with no more reads.
+  io::PointBlock resident;
+  bool resident_complete = true;
 };
 
 void validate(const BucketingOptions& options) {
@@ -51,12 +55,21 @@ void append_point(io::PointBlock& out, const io::PointBlock& block, std::size_t 
 }
 
 // Read 1: bounding box, counts and the probe, one block at a time.
-Survey survey(const std::string& input, std::size_t probe_points) {
+Survey survey(const std::string& input, std::size_t probe_points, std::uint64_t resident_points) {
   auto reader = open_input(input);
   constexpr double kInf = std::numeric_limits<double>::infinity();
   Survey s;
   s.normals = reader->has_normals();
   s.metadata = reader->metadata();
+  // Readers check the declared count against the file size, so it is safe
+  // to size from; both blocks are prefixes of the input.
+  const auto expected = [&](std::uint64_t limit) { return static_cast<std::size_t>(std::min(reader->point_count(), limit)); };
+  s.probe.xyz.reserve(3 * expected(probe_points));
+  s.resident.xyz.reserve(3 * expected(resident_points));
+  if (s.normals) {
+    s.probe.normals.reserve(3 * expected(probe_points));
+    s.resident.normals.reserve(3 * expected(resident_points));
+  }
   s.lo = {kInf, kInf, kInf};
   s.hi = {-kInf, -kInf, -kInf};
   io::PointBlock block;
@@ -69,6 +82,13 @@ Survey survey(const std::string& input, std::size_t probe_points) {
       }
       ++s.finite;
       if (s.probe.size() < probe_points) append_point(s.probe, block, i);
+      if (s.resident_complete && s.resident.size() < resident_points) {
+        append_point(s.resident, block, i);
+      } else if (s.resident_complete) {
+        s.resident_complete = false;
+        io::PointBlock().xyz.swap(s.resident.xyz);
+        io::PointBlock().normals.swap(s.resident.normals);
+      }
       for (int a = 0; a < 3; ++a) {
         s.lo[a] = std::min(s.lo[a], p[a]);
         s.hi[a] = std::max(s.hi[a], p[a]);
@@ -154,6 +174,10 @@ void TileBuckets::load(std::size_t tile, io::PointBlock& out) const {
   if (tile >= tile_count())
     throw Error(ErrorCode::InvalidArgument, dir_.path() + ": tile " + std::to_string(tile) +
                                                 " out of range (" + std::to_string(tile_count()) + " tiles)");
+  if (in_memory_) {
+    out = resident_;
+    return;
+  }
   const TileCounts c = counts_[tile];
   const std::array<double, 3> base = layout_.box(tile).min;
   out.clear();
@@ -166,12 +190,19 @@ TileBuckets bucket_points(const BucketingOptions& options) {
   // Made first so an unusable temporary directory fails before the long
   // reads; removed by its destructor whatever throws below.
   ScratchDir dir(options.temp_dir, "sspc-buckets-");
-  Survey s = survey(options.input, options.probe_points);
-  const double halo = choose_halo(options, s.probe);
+  Survey s = survey(options.input, options.probe_points, options.target_points);
+  const bool one_tile = s.resident_complete;
+  // One tile has no neighbours to take a halo from.
+  const double halo = one_tile ? 0.0 : choose_halo(options, s.probe);
   const CellGrid cells(s.lo, s.hi, halo);
-  TileLayout layout = TileLayout::balanced(cells, count_cells(options.input, s, cells), options.target_points);
-  std::vector<TileCounts> counts = distribute(options, s, layout, halo, dir.path());
+  std::vector<std::uint64_t> cell_counts(cells.cell_count(), 0);
+  if (!one_tile) cell_counts = count_cells(options.input, s, cells);
+  TileLayout layout = TileLayout::balanced(cells, cell_counts, options.target_points);
+  std::vector<TileCounts> counts{TileCounts{s.finite, 0}};
+  if (!one_tile) counts = distribute(options, s, layout, halo, dir.path());
   TileBuckets buckets(std::move(dir), std::move(layout));
+  buckets.resident_ = std::move(s.resident);
+  buckets.in_memory_ = one_tile;
   buckets.counts_ = std::move(counts);
   buckets.finite_points_ = s.finite;
   buckets.dropped_ = s.dropped;

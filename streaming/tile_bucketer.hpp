@@ -1,6 +1,8 @@
 #pragma once
 // Pass 1 of the out-of-core pipeline: spatial bucketing of a cloud that need
-// not fit in memory. Three streaming reads of the input: the first finds the
+// not fit in memory. A cloud of at most target_points points is one tile,
+// kept in memory from the first read. Otherwise three streaming reads of the
+// input: the first finds the
 // bounding box, the finite point count and a probe of the first points,
 // from which the caller picks the halo width; the second counts points in
 // the cells of a fine grid, which a TileLayout splits into tiles of about
@@ -27,7 +29,8 @@ struct BucketingOptions {
   std::string input;                 // point file
   std::string temp_dir;              // parent of the bucket directory
   std::uint64_t target_points = 0;   // own points per tile wanted, at most (unless one cell holds more)
-  // Called once, after the first read, with the first `probe_points` finite
+  // Called once, after the first read, unless the input fits one tile (which
+  // has no halo), with the first `probe_points` finite
   // points of the input in file order (all of them when the input has fewer,
   // none for a cloud without finite points); returns the halo width R. Must
   // return a finite value >= 0.
@@ -85,6 +88,8 @@ class TileBuckets {
   double halo_ = 0;
   io::PointBlock probe_;
   io::SourceMetadata metadata_;
+  io::PointBlock resident_;  // the only tile's points, when the input fits one
+  bool in_memory_ = false;
 };
 
 // Throws InvalidArgument for unusable options (target_points 0, no halo

@@ -273,19 +273,42 @@ TEST_CASE("bucketing: a cloud of only NaN points gives one empty tile", "[stream
   const std::string input = tmp.file("nan.ply");
   test::write_ply(input, test::make_cloud(10, 1.0, 1.0, 3, 1));
   BucketingOptions o = options_for(input, tmp, 100, 0.1);
-  std::size_t probe_size = 99;
-  o.halo_for = [&](const io::PointBlock& probe) {
-    probe_size = probe.size();
+  bool asked = false;
+  o.halo_for = [&](const io::PointBlock&) {
+    asked = true;
     return 0.1;
   };
   const TileBuckets buckets = bucket_points(o);
-  CHECK(probe_size == 0);
+  CHECK_FALSE(asked);  // one tile, so no halo to choose
+  CHECK(buckets.halo() == 0);
   CHECK(buckets.dropped_non_finite() == 10);
   CHECK(buckets.point_count() == 0);
   REQUIRE(buckets.tile_count() == 1);
   io::PointBlock block;
   buckets.load(0, block);
   CHECK(block.size() == 0);
+}
+
+TEST_CASE("bucketing: a cloud that fits one tile stays in memory", "[streaming][bucketer]") {
+  TempDir tmp("bucketer-resident");
+  const std::string input = tmp.file("small.ply");
+  const io::PointBlock cloud = test::make_cloud(500, 4.0, 3.0, 9, 50, true);
+  test::write_ply(input, cloud);
+  const TileBuckets buckets = bucket_points(options_for(input, tmp, 1000, 0.5));
+  REQUIRE(buckets.tile_count() == 1);
+  CHECK(std::filesystem::is_empty(buckets.directory()));  // no bucket files
+  CHECK(buckets.counts(0).own == 490);
+  io::PointBlock block;
+  buckets.load(0, block);
+  std::vector<double> finite;
+  std::vector<float> normals;
+  for (std::size_t i = 0; i < cloud.size(); ++i)
+    if (test::finite_point(&cloud.xyz[3 * i])) {
+      finite.insert(finite.end(), &cloud.xyz[3 * i], &cloud.xyz[3 * i] + 3);
+      normals.insert(normals.end(), &cloud.normals[3 * i], &cloud.normals[3 * i] + 3);
+    }
+  CHECK(block.xyz == finite);
+  CHECK(block.normals == normals);
 }
 
 }  // namespace
