@@ -33,7 +33,8 @@ timed() {
 watch_du() {
   local dir="$1" peak=0 s
   while [ -e "$work/watching" ]; do
-    s=$(du -sb "$dir" 2>/dev/null | cut -f1); [ "${s:-0}" -gt "$peak" ] && peak=$s
+    s=$(du -sb "$dir" 2>/dev/null | cut -f1 || true)  # files vanish as the run ends
+    [ "${s:-0}" -gt "$peak" ] && peak=$s
     sleep 0.5
   done
   echo "$peak" > "$work/du_peak"

@@ -12,6 +12,7 @@
 #include "io/container_writer.hpp"
 #include "io/source_metadata.hpp"
 #include "streaming/dictionary_pass.hpp"
+#include "streaming/free_memory.hpp"
 #include "streaming/seed_chunks.hpp"
 #include "streaming/tile_bucketer.hpp"
 
@@ -206,6 +207,7 @@ CompressionReport compress_file(const CompressOptions& options) {
               report.uncovered += c->uncovered;
               for (int s = 0; s < engine::kTileStreamCount; ++s) report.stream_bytes[s] += c->encoded.stream_bytes[s];
               points_done += c->own_points;
+              return_free_memory(writer.tile_count());
               report_progress(options, "coding", writer.tile_count(), tiles.size(), points_done,
                               report.points_in);
             }));

@@ -16,13 +16,16 @@
 #include "io/container_reader.hpp"
 #include "io/point_writer.hpp"
 #include "io/source_metadata.hpp"
+#include "streaming/free_memory.hpp"
 #include "streaming/seed_chunks.hpp"
 
 namespace sspc::streaming {
 
 namespace {
 
-std::vector<double> decode_tile_points(engine::TileDecoder& decoder) {
+// The points of a tile, one part per fixed seed chunk (so the order does
+// not depend on threads); parts are written as they are, never joined.
+std::vector<std::vector<double>> decode_tile_points(engine::TileDecoder& decoder) {
   const std::size_t n = decoder.seed_count();
   for_seed_chunks(n, [&](std::size_t, std::size_t b, std::size_t e) { decoder.rebuild_patches(b, e); });
   decoder.prepare_sampling();
@@ -30,12 +33,7 @@ std::vector<double> decode_tile_points(engine::TileDecoder& decoder) {
   for_seed_chunks(n, [&](std::size_t c, std::size_t b, std::size_t e) {
     for (std::size_t i = b; i < e; ++i) decoder.sample(i, parts[c]);
   });
-  std::size_t total = 0;
-  for (const auto& p : parts) total += p.size();
-  std::vector<double> xyz;
-  xyz.reserve(total);
-  for (const auto& p : parts) xyz.insert(xyz.end(), p.begin(), p.end());
-  return xyz;
+  return parts;
 }
 
 // Float output keeps the codec's accuracy unless coordinates are large
@@ -53,7 +51,7 @@ bool inside(const QueryBox& q, const double* p) {
   return true;
 }
 
-void keep_inside(const QueryBox& q, std::vector<double>& xyz) {
+void keep_inside(const QueryBox& q, std::vector<double>& xyz) {  // in place
   std::size_t kept = 0;
   for (std::size_t p = 0; p < xyz.size(); p += 3) {
     if (!inside(q, &xyz[p])) continue;
@@ -85,7 +83,7 @@ DecodingContext decoding_context(const io::ContainerReader& reader) {
 
 struct DecodedTile {
   std::size_t tile = 0;
-  std::vector<double> xyz;
+  std::vector<std::vector<double>> parts;
   std::size_t seeds = 0;
   std::uint64_t bytes = 0;
   std::string failure;  // set when the tile was skipped
@@ -103,13 +101,14 @@ DecodedTile decode_tile(const DecodingContext& c, std::size_t t, const Decompres
     if (decoder.header().region_min != entry.bbox_min || decoder.header().region_max != entry.bbox_max)
       throw Error(ErrorCode::Corrupted, context + ": region in the tile differs from the index");
     d.seeds = decoder.seed_count();
-    d.xyz = decode_tile_points(decoder);
+    d.parts = decode_tile_points(decoder);
   } catch (const Error& e) {
     if (!options.skip_corrupt || e.code() == ErrorCode::Io) throw;
-    d.xyz.clear();
+    d.parts.clear();
     d.failure = e.what();
   }
-  if (options.box) keep_inside(*options.box, d.xyz);
+  if (options.box)
+    for (auto& part : d.parts) keep_inside(*options.box, part);
   return d;
 }
 
@@ -172,7 +171,8 @@ DecompressionReport decompress_file(const DecompressOptions& options) {
   out.double_precision = needs_double(reader.header(), context.params.target_error);
   out.metadata = source ? &*source : nullptr;
   const std::unique_ptr<io::PointWriter> writer = io::open_point_writer(options.output, out);
-  const std::size_t tokens = static_cast<std::size_t>(arena.max_concurrency()) + 1;
+  // One tile per worker in flight; each tile's seeds are parallel too.
+  const std::size_t tokens = static_cast<std::size_t>(arena.max_concurrency());
   std::size_t next = 0;
   arena.execute([&] {
     tbb::parallel_pipeline(
@@ -193,11 +193,16 @@ DecompressionReport decompress_file(const DecompressOptions& options) {
                     ++report.tiles;
                   }
                   io::PointBlock block;
-                  block.xyz = std::move(d->xyz);
-                  writer->write(block);
-                  report.points_out += block.size();
+                  for (auto& part : d->parts) {
+                    block.xyz = std::move(part);
+                    writer->write(block);
+                    report.points_out += block.size();
+                  }
                   report.seeds += d->seeds;
                   report.bytes_read += d->bytes;
+                  d->parts = {};
+                  block = {};
+                  return_free_memory(report.tiles + report.skipped.size());
                   if (options.progress)
                     options.progress({"decoding", report.tiles + report.skipped.size(), tiles.size(),
                                       report.points_out, 0});
