@@ -1,0 +1,124 @@
+"""The codecs a run compares, each as an encoder command and a decoder
+command over files, and the settings each is swept over.
+
+A sweep calls measure(codec, setting) for each setting, which runs the two
+commands, measures them and returns the row (see sweep.py)."""
+import json
+import os
+import shutil
+from dataclasses import dataclass, field
+
+from measure import run_checked
+
+# Draco's quantization bits, and PCL's octree on the same grids. Large clouds
+# get three steps: each setting costs a 10 M point `sspc compare` there.
+DRACO_QP = {"full": [8, 9, 10, 11, 12, 13, 14, 15, 16], "large": [10, 12, 14], "smoke": [8, 11]}
+# sspc: --error as multiples of the noise sspc measures itself (its default;
+# coarser steps trade D2 for rate), then smaller patch radii at that noise
+# (more seeds: the top of sspc's quality range).
+SSPC_ERROR_FACTORS = {"full": [0.25, 2.0, 4.0, 8.0], "large": [4.0], "smoke": [4.0]}
+SSPC_RADIUS_FACTORS = {"full": [0.7, 0.5], "large": [0.7], "smoke": []}
+
+
+@dataclass
+class Setting:
+    label: str
+    args: list = field(default_factory=list)
+
+
+class Codec:
+    name = ""
+    extension = ""
+
+    def missing(self):
+        """Why the codec cannot run here, or None."""
+        return None
+
+    def settings(self, cloud, plan):
+        return []
+
+    def sweep(self, cloud, plan, measure):
+        return [measure(self, s) for s in self.settings(cloud, plan)]
+
+
+class Sspc(Codec):
+    name, extension = "sspc", ".sspc"
+
+    def __init__(self, binary):
+        self.binary = binary
+
+    def missing(self):
+        return None if os.access(self.binary, os.X_OK) else f"no sspc executable at {self.binary}"
+
+    def encode_argv(self, setting, src, dst):
+        return [self.binary, "compress", src, "-o", dst, "-f", "-q", *setting.args]
+
+    def decode_argv(self, src, dst):
+        return [self.binary, "decompress", src, "-o", dst, "-f", "-q"]
+
+    def sweep(self, cloud, plan, measure):
+        """The default first; its file says which noise and radius sspc
+        measured, and the other settings are multiples of those."""
+        default = measure(self, Setting("default"))
+        info = json.loads(run_checked([self.binary, "info", default["encoded"], "--json"], "sspc info"))
+        noise, radius = info["error"], info["radius"]
+        default["setting"] = f"error={noise:.3g} radius={radius:.3g} (default)"
+        rows = [default]
+        for f in SSPC_ERROR_FACTORS[plan]:
+            rows.append(measure(self, Setting(f"error={f * noise:.3g} ({f:g}x noise)",
+                                              ["--error", repr(f * noise)])))
+        for f in SSPC_RADIUS_FACTORS[plan]:
+            rows.append(measure(self, Setting(f"radius={f * radius:.3g} ({f:g}x default)",
+                                              ["--error", repr(noise), "--radius", repr(f * radius)])))
+        return rows
+
+
+class Draco(Codec):
+    name, extension = "draco", ".drc"
+
+    def __init__(self):
+        self.encoder, self.decoder = shutil.which("draco_encoder"), shutil.which("draco_decoder")
+
+    def missing(self):
+        if self.encoder and self.decoder:
+            return None
+        return "draco_encoder / draco_decoder not on PATH (Debian package `draco`)"
+
+    def settings(self, cloud, plan):
+        return [Setting(f"qp{qp} cl10", ["-qp", str(qp), "-cl", "10"]) for qp in DRACO_QP[plan]]
+
+    def encode_argv(self, setting, src, dst):
+        return [self.encoder, "-point_cloud", "-i", src, "-o", dst, *setting.args]
+
+    def decode_argv(self, src, dst):
+        return [self.decoder, "-i", src, "-o", dst]
+
+
+class PclOctree(Codec):
+    """PCL's OctreePointCloudCompression through bench/pcl/pcl_codec.cpp."""
+    name, extension = "pcl_octree", ".pcloct"
+
+    def __init__(self, binary):
+        self.binary = binary
+
+    def missing(self):
+        if os.access(self.binary, os.X_OK):
+            return None
+        return f"no {self.binary}: built only when PCL is found (Debian package `libpcl-dev`)"
+
+    def settings(self, cloud, plan):
+        return [Setting(f"qp{qp} (step = side/2^{qp})", ["--qp", str(qp)]) for qp in DRACO_QP[plan]]
+
+    def encode_argv(self, setting, src, dst):
+        return [self.binary, "encode", src, dst, *setting.args]
+
+    def decode_argv(self, src, dst):
+        return [self.binary, "decode", src, dst]
+
+
+def make_codecs(names, sspc, pcl_codec):
+    known = {"sspc": lambda: Sspc(sspc), "draco": Draco, "pcl": lambda: PclOctree(pcl_codec)}
+    unknown = [n for n in names if n not in known]
+    if unknown:
+        raise ValueError(f"unknown codec(s) {', '.join(unknown)}; known: {', '.join(known)}")
+    return [known[n]() for n in names]

@@ -1,0 +1,130 @@
+"""Sentences about one cloud generated from its numbers: where sspc loses to
+a peer, where it wins, and what cannot be compared. Nothing here is written
+by hand about a particular cloud; every clause is a comparison of measured
+values with the threshold stated next to it."""
+import re
+import statistics
+
+SPEED_MARGIN = 1.10    # a peer counts as faster only beyond 10 %
+MEMORY_MARGIN = 1.10
+CEILING_MARGIN_DB = 1.0
+
+
+def label(codec):
+    return {"gpcc_octree": "G-PCC octree (peers.csv)", "gpcc_trisoup": "G-PCC trisoup (peers.csv)"}.get(codec, codec)
+
+
+def psnr_range(rows):
+    values = [r["d2_psnr"] for r in rows]
+    return min(values), max(values)
+
+
+def best_quality(rows):
+    return max(rows, key=lambda r: r["d2_psnr"])
+
+
+def nearest_in_quality(rows, psnr):
+    return min(rows, key=lambda r: abs(r["d2_psnr"] - psnr))
+
+
+def qp_of(setting):
+    found = re.match(r"qp(\d+)", setting)
+    return int(found.group(1)) if found else None
+
+
+class CloudFindings:
+    def __init__(self, cloud, sspc_rows, peer_rows, reference_rows, bd_rates):
+        """peer_rows: codec -> rows measured in this run; reference_rows:
+        codec -> rows of peers.csv; bd_rates: codec -> BdRate of sspc."""
+        self.cloud, self.sspc = cloud, sspc_rows
+        self.peers, self.references, self.bd = peer_rows, reference_rows, bd_rates
+        self.losses, self.wins, self.notes = [], [], []
+
+    def generate(self):
+        for codec, result in self.bd.items():
+            self._rate(codec, result)
+        self._ceiling()
+        for codec, rows in self.peers.items():
+            self._speed(codec, rows, "encode", "encodes")
+            self._speed(codec, rows, "decode", "decodes")
+            self._memory(codec, rows)
+            self._far_points(codec, rows)
+        return self
+
+    def _rate(self, codec, result):
+        name = label(codec)
+        if result.percent is None:
+            lo, hi = psnr_range(self.sspc)
+            others = self.peers.get(codec) or self.references.get(codec)
+            olo, ohi = psnr_range(others)
+            self.notes.append(f"No BD-rate against {name}: {result.reason} (sspc {lo:.1f}–{hi:.1f} dB, "
+                              f"{name} {olo:.1f}–{ohi:.1f} dB D2 PSNR).")
+            return
+        span = f"{result.lo:.1f}–{result.hi:.1f} dB D2 PSNR, the range both cover"
+        if result.percent > 0:
+            self.losses.append(f"sspc needs {result.percent:.0f} % more bits than {name} for the same "
+                               f"D2 PSNR ({span}).")
+        else:
+            self.wins.append(f"sspc needs {-result.percent:.0f} % fewer bits than {name} for the same "
+                             f"D2 PSNR ({span}).")
+
+    def _ceiling(self):
+        top = best_quality(self.sspc)
+        higher = []
+        for codec, rows in list(self.peers.items()) + list(self.references.items()):
+            best = best_quality(rows)
+            if best["d2_psnr"] > top["d2_psnr"] + CEILING_MARGIN_DB:
+                higher.append(f"{label(codec)} {best['d2_psnr']:.1f} dB at {best['bpp']:.2f} bpp")
+        if higher:
+            self.losses.append(f"sspc's best D2 PSNR in this sweep is {top['d2_psnr']:.1f} dB "
+                               f"({top['bpp']:.2f} bpp); the peers go higher: {'; '.join(higher)}. "
+                               f"Above {top['d2_psnr']:.1f} dB only they have operating points.")
+
+    def _speed(self, codec, rows, step, verb):
+        key = f"{step}_points_per_s"
+        ours = statistics.median(r[key] for r in self.sspc)
+        theirs = statistics.median(r[key] for r in rows)
+        detail = (f"median over each sweep: {ours / 1e6:.2f} vs {theirs / 1e6:.2f} M points/s, "
+                  f"whole process with file I/O")
+        if theirs > ours * SPEED_MARGIN:
+            self.losses.append(f"{codec} {verb} {theirs / ours:.1f}x faster than sspc ({detail}).")
+        elif ours > theirs * SPEED_MARGIN:
+            self.wins.append(f"sspc {verb} {ours / theirs:.1f}x faster than {codec} ({detail}).")
+
+    def _memory(self, codec, rows):
+        for step in ("encode", "decode"):
+            key = f"{step}_peak_rss_mib"
+            ours, theirs = max(r[key] for r in self.sspc), max(r[key] for r in rows)
+            if ours > theirs * MEMORY_MARGIN:
+                self.losses.append(f"sspc's {step}r peaks at {ours:.0f} MiB resident, {codec}'s at "
+                                   f"{theirs:.0f} MiB (largest over each sweep).")
+            elif theirs > ours * MEMORY_MARGIN:
+                self.wins.append(f"sspc's {step}r peaks at {ours:.0f} MiB resident, {codec}'s at "
+                                 f"{theirs:.0f} MiB (largest over each sweep).")
+
+    def _far_points(self, codec, rows):
+        """Points the output misses, at sspc's default against the peer
+        setting nearest to it in D2 PSNR: PSNR averages such points away."""
+        ours = next((r for r in self.sspc if r["setting"].endswith("(default)")), self.sspc[0])
+        theirs = nearest_in_quality(rows, ours["d2_psnr"])
+        a, b = ours["share_d1_above_spacing"], theirs["share_d1_above_spacing"]
+        text = (f"At sspc's default ({ours['bpp']:.2f} bpp, {ours['d2_psnr']:.1f} dB) {100 * a:.1f} % of the "
+                f"reference points are farther than the spacing from the output; {codec} at "
+                f"{theirs['setting']} ({theirs['bpp']:.2f} bpp, {theirs['d2_psnr']:.1f} dB, the nearest in "
+                f"D2 PSNR) leaves {100 * b:.1f} %.")
+        if a > b * 1.1 and a - b > 0.001:
+            self.losses.append(text)
+        elif b > a * 1.1 and b - a > 0.001:
+            self.wins.append(text)
+
+
+def agreement_note(codec, measured, reference):
+    """How closely this run's codec matches the peers file at equal qp."""
+    ref_by_qp = {qp_of(r["setting"]): r for r in reference}
+    pairs = [(r, ref_by_qp[qp_of(r["setting"])]) for r in measured if qp_of(r["setting"]) in ref_by_qp]
+    if not pairs:
+        return None
+    psnr = max(abs(a["d2_psnr"] - b["d2_psnr"]) for a, b in pairs)
+    size = max(abs(a["bytes"] - b["bytes"]) / b["bytes"] for a, b in pairs)
+    return (f"{codec} rerun here against its figures in peers.csv at the same {len(pairs)} qp: D2 PSNR "
+            f"within {psnr:.2f} dB, bytes within {100 * size:.1f} %.")
