@@ -36,10 +36,10 @@ if(SSPC_BUILD_TESTS)
              COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run.sh --smoke --no-build --codecs sspc
                      --python ${Python3_EXECUTABLE} --sspc $<TARGET_FILE:sspc>
                      --out ${CMAKE_CURRENT_BINARY_DIR}/smoke)
-    add_test(NAME bench_bdrate
+    add_test(NAME bench_harness_units
              COMMAND ${Python3_EXECUTABLE} -m unittest discover -s ${CMAKE_CURRENT_SOURCE_DIR}/py
                      -p "test_*.py")
-    set_tests_properties(bench_smoke bench_bdrate PROPERTIES LABELS bench TIMEOUT 120)
+    set_tests_properties(bench_smoke bench_harness_units PROPERTIES LABELS bench TIMEOUT 120)
   else()
     message(STATUS "sspc bench: no Python 3, the harness smoke test is not registered")
   endif()

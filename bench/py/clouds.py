@@ -6,7 +6,9 @@ from dataclasses import dataclass
 
 from measure import BenchError, run_checked
 
-# A cloud at least this large gets the short sweeps (see sweeps.py).
+# Clouds this large get shorter sweeps (codec_commands.py): the comparison
+# of each setting costs time in proportion to the points.
+MEDIUM_CLOUD_POINTS = 800_000
 LARGE_CLOUD_POINTS = 5_000_000
 
 
@@ -17,9 +19,10 @@ class Cloud:
     origin: str  # "scan" or "generated"
     points: int
 
-    @property
-    def large(self):
-        return self.points >= LARGE_CLOUD_POINTS
+    def sweep_plan(self):
+        if self.points >= LARGE_CLOUD_POINTS:
+            return "large"
+        return "medium" if self.points >= MEDIUM_CLOUD_POINTS else "full"
 
 
 def ply_vertex_count(path):

@@ -10,14 +10,20 @@ from dataclasses import dataclass, field
 
 from measure import run_checked
 
-# Draco's quantization bits, and PCL's octree on the same grids. Large clouds
-# get three steps: each setting costs a 10 M point `sspc compare` there.
-DRACO_QP = {"full": [8, 9, 10, 11, 12, 13, 14, 15, 16], "large": [10, 12, 14], "smoke": [8, 11]}
+# Settings per sweep plan (clouds.sweep_plan): every setting costs one
+# `sspc compare`, about 3 s per million points on one core, which is what the
+# plans for the large clouds are cut to.
+# Draco's quantization bits, and PCL's octree on the same grids. PCL stops at
+# 2^14 cells per side: its encoder slows down with the octree depth, and the
+# finer grids lie far above the D2 PSNR range sspc reaches.
+DRACO_QP = {"full": list(range(8, 17)), "medium": [8, 9, 10, 12, 14, 16], "large": [10, 12, 14],
+            "smoke": [8, 11]}
+PCL_QP = {"full": list(range(8, 15)), "medium": [8, 9, 10, 12, 14], "large": [10, 12], "smoke": [8, 11]}
 # sspc: --error as multiples of the noise sspc measures itself (its default;
 # coarser steps trade D2 for rate), then smaller patch radii at that noise
 # (more seeds: the top of sspc's quality range).
-SSPC_ERROR_FACTORS = {"full": [0.25, 2.0, 4.0, 8.0], "large": [4.0], "smoke": [4.0]}
-SSPC_RADIUS_FACTORS = {"full": [0.7, 0.5], "large": [0.7], "smoke": []}
+SSPC_ERROR_FACTORS = {"full": [4.0, 8.0], "medium": [4.0, 8.0], "large": [4.0], "smoke": [4.0]}
+SSPC_RADIUS_FACTORS = {"full": [0.7, 0.5], "medium": [0.7, 0.5], "large": [0.7], "smoke": []}
 
 
 @dataclass
@@ -107,7 +113,7 @@ class PclOctree(Codec):
         return f"no {self.binary}: built only when PCL is found (Debian package `libpcl-dev`)"
 
     def settings(self, cloud, plan):
-        return [Setting(f"qp{qp} (step = side/2^{qp})", ["--qp", str(qp)]) for qp in DRACO_QP[plan]]
+        return [Setting(f"qp{qp} (step = side/2^{qp})", ["--qp", str(qp)]) for qp in PCL_QP[plan]]
 
     def encode_argv(self, setting, src, dst):
         return [self.binary, "encode", src, dst, *setting.args]
@@ -122,3 +128,18 @@ def make_codecs(names, sspc, pcl_codec):
     if unknown:
         raise ValueError(f"unknown codec(s) {', '.join(unknown)}; known: {', '.join(known)}")
     return [known[n]() for n in names]
+
+
+def describe_plans(clouds_of_plan):
+    """The settings of each plan, in words, for the page; clouds_of_plan:
+    plan -> which clouds get it."""
+    def qps(values):
+        return ", ".join(str(v) for v in values)
+    lines = []
+    for plan, who in clouds_of_plan.items():
+        errors = ", ".join(f"{f:g}x" for f in SSPC_ERROR_FACTORS[plan])
+        radii = ", ".join(f"{f:g}x" for f in SSPC_RADIUS_FACTORS[plan])
+        lines.append(f"{who}: sspc default, --error {errors} the measured noise"
+                     + (f", --radius {radii} the default" if radii else "")
+                     + f"; Draco -qp {qps(DRACO_QP[plan])}; PCL qp {qps(PCL_QP[plan])}")
+    return lines

@@ -6,7 +6,8 @@ import re
 import statistics
 
 SPEED_MARGIN = 1.10    # a peer counts as faster only beyond 10 %
-MEMORY_MARGIN = 1.10
+MEMORY_MARGIN = 1.10   # and at least MEMORY_FLOOR_MIB apart: a few MiB is
+MEMORY_FLOOR_MIB = 16  # the size of the executable, not of the method
 CEILING_MARGIN_DB = 1.0
 
 
@@ -28,7 +29,8 @@ def nearest_in_quality(rows, psnr):
 
 
 def qp_of(setting):
-    found = re.match(r"qp(\d+)", setting)
+    """The grid exponent of a Draco or PCL setting: "qp10 cl10", "depth10"."""
+    found = re.match(r"(?:qp|depth)(\d+)(?![\d.])", setting)
     return int(found.group(1)) if found else None
 
 
@@ -84,7 +86,7 @@ class CloudFindings:
         key = f"{step}_points_per_s"
         ours = statistics.median(r[key] for r in self.sspc)
         theirs = statistics.median(r[key] for r in rows)
-        detail = (f"median over each sweep: {ours / 1e6:.2f} vs {theirs / 1e6:.2f} M points/s, "
+        detail = (f"median over each sweep: sspc {ours / 1e6:.2f}, {codec} {theirs / 1e6:.2f} M points/s, "
                   f"whole process with file I/O")
         if theirs > ours * SPEED_MARGIN:
             self.losses.append(f"{codec} {verb} {theirs / ours:.1f}x faster than sspc ({detail}).")
@@ -95,6 +97,8 @@ class CloudFindings:
         for step in ("encode", "decode"):
             key = f"{step}_peak_rss_mib"
             ours, theirs = max(r[key] for r in self.sspc), max(r[key] for r in rows)
+            if abs(ours - theirs) < MEMORY_FLOOR_MIB:
+                continue
             if ours > theirs * MEMORY_MARGIN:
                 self.losses.append(f"sspc's {step}r peaks at {ours:.0f} MiB resident, {codec}'s at "
                                    f"{theirs:.0f} MiB (largest over each sweep).")

@@ -23,7 +23,7 @@ def _series(rows, psnr_key):
     return [p[0] for p in points], [p[1] for p in points]
 
 
-def _draw(axes, measured, references, psnr_key, title):
+def _draw(axes, ticker, measured, references, psnr_key, title):
     for codec, rows in measured.items():
         colour, marker = STYLE.get(codec, ("black", "."))
         xs, ys = _series(rows, psnr_key)
@@ -34,6 +34,7 @@ def _draw(axes, measured, references, psnr_key, title):
         axes.plot(xs, ys, color=colour, marker=marker, linestyle="--", linewidth=1,
                   label=f"{codec.replace('gpcc_', 'G-PCC ')} (from peers.csv, not rerun)")
     axes.set_xscale("log")
+    axes.xaxis.set_major_formatter(ticker.FuncFormatter(lambda value, _: f"{value:g}"))
     axes.set_xlabel("bits per input point")
     axes.set_ylabel(f"{psnr_key[:2].upper()} PSNR (dB)")
     axes.set_title(title)
@@ -42,9 +43,10 @@ def _draw(axes, measured, references, psnr_key, title):
 
 def rate_distortion_png(pyplot, path, cloud, measured, references):
     """measured / references: codec -> rows (dicts with bpp, d1_psnr, d2_psnr)."""
+    from matplotlib import ticker
     figure, (left, right) = pyplot.subplots(1, 2, figsize=(11, 4.2))
-    _draw(left, measured, references, "d2_psnr", f"{cloud}: D2 (point to plane)")
-    _draw(right, measured, references, "d1_psnr", f"{cloud}: D1 (point to point)")
+    _draw(left, ticker, measured, references, "d2_psnr", f"{cloud}: D2 (point to plane)")
+    _draw(right, ticker, measured, references, "d1_psnr", f"{cloud}: D1 (point to point)")
     left.legend(fontsize=7, loc="lower right")
     figure.tight_layout()
     os.makedirs(os.path.dirname(path), exist_ok=True)

@@ -9,6 +9,7 @@ import json
 import os
 import re
 import shutil
+import signal
 import sys
 import tempfile
 import time
@@ -46,6 +47,8 @@ class CloudMeasurer:
         what = f"{self.cloud.name}: {codec.name} {setting.label}"
         enc = self.runner.run(codec.encode_argv(setting, self.cloud.path, encoded), what + ": encode")
         dec = self.runner.run(codec.decode_argv(encoded, decoded), what + ": decode")
+        log(f"  {codec.name:10} {setting.label:40} {os.path.getsize(encoded):>10} bytes  "
+            f"enc {enc.seconds:6.2f} s  dec {dec.seconds:6.2f} s")
         return {"cloud": self.cloud.name, "codec": codec.name, "setting": setting.label,
                 "bytes": os.path.getsize(encoded), "encoded": encoded, "decoded": decoded,
                 "costs": (enc, dec)}
@@ -58,11 +61,10 @@ class CloudMeasurer:
         return make_row(pending, metrics)
 
     def complete(self, pending_rows):
+        started = time.monotonic()
         with concurrent.futures.ThreadPoolExecutor(self.COMPARE_WORKERS) as pool:
             rows = list(pool.map(self._compare, pending_rows))
-        for row in rows:
-            log(f"  {row['codec']:10} {row['setting']:36} {row['bpp']:8.4f} bpp  D2 {row['d2_psnr']:6.2f} dB  "
-                f"enc {row['encode_s']:6.2f} s  dec {row['decode_s']:6.2f} s")
+        log(f"  compared {len(rows)} outputs with the reference in {time.monotonic() - started:.0f} s")
         return rows
 
 
@@ -118,7 +120,7 @@ def run(args):
         info["codecs"] = [c.name for c in codecs]
         rows = []
         for cloud in cloud_list(args, plan, scratch):
-            cloud_plan = "smoke" if plan == "smoke" else ("large" if cloud.large else "full")
+            cloud_plan = "smoke" if plan == "smoke" else cloud.sweep_plan()
             log(f"{cloud.name}: {cloud.points} points ({cloud.origin}), {cloud_plan} sweep")
             measure = CloudMeasurer(cloud, runner, args.sspc, scratch)
             pending = []
@@ -137,7 +139,13 @@ def run(args):
         shutil.rmtree(scratch, ignore_errors=True)
 
 
+def stop_on_sigterm():
+    """A terminated run still removes its scratch directory."""
+    signal.signal(signal.SIGTERM, lambda *_: sys.exit(143))
+
+
 def main():
+    stop_on_sigterm()
     here = os.path.dirname(os.path.abspath(__file__))
     source = os.path.dirname(os.path.dirname(here))
     parser = argparse.ArgumentParser(description=__doc__)
