@@ -15,8 +15,8 @@ def label(codec):
     return {"gpcc_octree": "G-PCC octree (peers.csv)", "gpcc_trisoup": "G-PCC trisoup (peers.csv)"}.get(codec, codec)
 
 
-def psnr_range(rows):
-    values = [r["d2_psnr"] for r in rows]
+def psnr_range(rows, metric):
+    values = [r[f"{metric}_psnr"] for r in rows]
     return min(values), max(values)
 
 
@@ -24,8 +24,10 @@ def best_quality(rows):
     return max(rows, key=lambda r: r["d2_psnr"])
 
 
-def nearest_in_quality(rows, psnr):
-    return min(rows, key=lambda r: abs(r["d2_psnr"] - psnr))
+def cheapest_at_least(rows, psnr):
+    """The lowest-rate row with D2 PSNR >= psnr, else the best one there is."""
+    good = [r for r in rows if r["d2_psnr"] >= psnr]
+    return min(good, key=lambda r: r["bpp"]) if good else best_quality(rows)
 
 
 def qp_of(setting):
@@ -37,14 +39,16 @@ def qp_of(setting):
 class CloudFindings:
     def __init__(self, cloud, sspc_rows, peer_rows, reference_rows, bd_rates):
         """peer_rows: codec -> rows measured in this run; reference_rows:
-        codec -> rows of peers.csv; bd_rates: codec -> BdRate of sspc."""
+        codec -> rows of peers.csv; bd_rates: codec -> {"d2", "d1"} -> BdRate
+        of sspc against it."""
         self.cloud, self.sspc = cloud, sspc_rows
         self.peers, self.references, self.bd = peer_rows, reference_rows, bd_rates
         self.losses, self.wins, self.notes = [], [], []
 
     def generate(self):
-        for codec, result in self.bd.items():
-            self._rate(codec, result)
+        for codec, by_metric in self.bd.items():
+            for metric, result in by_metric.items():
+                self._rate(codec, metric, result)
         self._ceiling()
         for codec, rows in self.peers.items():
             self._speed(codec, rows, "encode", "encodes")
@@ -53,22 +57,21 @@ class CloudFindings:
             self._far_points(codec, rows)
         return self
 
-    def _rate(self, codec, result):
-        name = label(codec)
+    def _rate(self, codec, metric, result):
+        name, psnr = label(codec), f"{metric.upper()} PSNR"
         if result.percent is None:
-            lo, hi = psnr_range(self.sspc)
-            others = self.peers.get(codec) or self.references.get(codec)
-            olo, ohi = psnr_range(others)
-            self.notes.append(f"No BD-rate against {name}: {result.reason} (sspc {lo:.1f}–{hi:.1f} dB, "
-                              f"{name} {olo:.1f}–{ohi:.1f} dB D2 PSNR).")
+            lo, hi = psnr_range(self.sspc, metric)
+            olo, ohi = psnr_range(self.peers.get(codec) or self.references.get(codec), metric)
+            self.notes.append(f"No BD-rate on {metric.upper()} against {name}: {result.reason} (sspc "
+                              f"{lo:.1f}–{hi:.1f} dB, {name} {olo:.1f}–{ohi:.1f} dB {psnr}).")
             return
-        span = f"{result.lo:.1f}–{result.hi:.1f} dB D2 PSNR, the range both cover"
+        span = f"{result.lo:.1f}–{result.hi:.1f} dB {psnr}, the range both cover"
         if result.percent > 0:
             self.losses.append(f"sspc needs {result.percent:.0f} % more bits than {name} for the same "
-                               f"D2 PSNR ({span}).")
+                               f"{psnr} ({span}).")
         else:
             self.wins.append(f"sspc needs {-result.percent:.0f} % fewer bits than {name} for the same "
-                             f"D2 PSNR ({span}).")
+                             f"{psnr} ({span}).")
 
     def _ceiling(self):
         top = best_quality(self.sspc)
@@ -107,15 +110,18 @@ class CloudFindings:
                                  f"{theirs:.0f} MiB (largest over each sweep).")
 
     def _far_points(self, codec, rows):
-        """Points the output misses, at sspc's default against the peer
-        setting nearest to it in D2 PSNR: PSNR averages such points away."""
+        """Points the output misses, at sspc's default against the peer's
+        cheapest setting at least as good on D2 PSNR: PSNR averages such
+        points away."""
         ours = next((r for r in self.sspc if r["setting"].endswith("(default)")), self.sspc[0])
-        theirs = nearest_in_quality(rows, ours["d2_psnr"])
+        theirs = cheapest_at_least(rows, ours["d2_psnr"])
+        relation = ("its cheapest setting at least as good on D2 PSNR" if theirs["d2_psnr"] >= ours["d2_psnr"]
+                    else "its best setting on D2 PSNR")
         a, b = ours["share_d1_above_spacing"], theirs["share_d1_above_spacing"]
         text = (f"At sspc's default ({ours['bpp']:.2f} bpp, {ours['d2_psnr']:.1f} dB) {100 * a:.1f} % of the "
                 f"reference points are farther than the spacing from the output; {codec} at "
-                f"{theirs['setting']} ({theirs['bpp']:.2f} bpp, {theirs['d2_psnr']:.1f} dB, the nearest in "
-                f"D2 PSNR) leaves {100 * b:.1f} %.")
+                f"{theirs['setting']} ({theirs['bpp']:.2f} bpp, {theirs['d2_psnr']:.1f} dB, {relation}) "
+                f"leaves {100 * b:.1f} %.")
         if a > b * 1.1 and a - b > 0.001:
             self.losses.append(text)
         elif b > a * 1.1 and b - a > 0.001:

@@ -93,10 +93,12 @@ class CloudSection:
         self.peers = OrderedDict((c, r) for c, r in self.measured.items() if c != "sspc")
         self.references = OrderedDict((c, peers_of_cloud[c]) for c in REFERENCE_CODECS if c in peers_of_cloud)
         self.peer_file = peers_of_cloud
+        # codec -> metric -> BdRate of sspc against it; D2 is the headline.
         self.bd = OrderedDict()
         for codec, group_rows in list(self.peers.items()) + list(self.references.items()):
-            self.bd[codec] = bd_rate([(r["bpp"], r["d2_psnr"]) for r in self.sspc],
-                                     [(r["bpp"], r["d2_psnr"]) for r in group_rows])
+            self.bd[codec] = {metric: bd_rate([(r["bpp"], r[f"{metric}_psnr"]) for r in self.sspc],
+                                              [(r["bpp"], r[f"{metric}_psnr"]) for r in group_rows])
+                              for metric in ("d2", "d1")}
 
     def plot(self, pyplot, img_dir):
         if pyplot is None:
@@ -134,7 +136,7 @@ def summary(sections):
         if not s.sspc:
             continue
         d2 = [r["d2_psnr"] for r in s.sspc]
-        cells = [tables.percent(s.bd[c].percent) if c in s.bd else "" for c in peers]
+        cells = [tables.percent(s.bd[c]["d2"].percent) if c in s.bd else "" for c in peers]
         rows.append([s.cloud, f"{s.sspc[0]['points_in']:,}", f"{min(d2):.1f}–{max(d2):.1f}"] + cells)
     header = ["cloud", "points", "sspc D2 PSNR dB"] + [f"BD-rate vs {findings.label(c)}" for c in peers]
     return ("## Summary\n\nBD-rate of sspc on D2 PSNR (negative: fewer bits than the peer at equal D2 "

@@ -108,6 +108,17 @@ def cloud_list(args, plan, scratch):
     return found
 
 
+def sweep_cloud(cloud, plan, codecs, measure):
+    log(f"{cloud.name}: {cloud.points} points ({cloud.origin}), {plan} sweep")
+    pending = []
+    for codec in codecs:
+        codec_rows = codec.sweep(cloud, plan, measure)
+        for row in codec_rows:
+            os.remove(row.pop("encoded"))
+        pending += codec_rows
+    return measure.complete(pending)
+
+
 def run(args):
     plan = "smoke" if args.smoke else "full"
     os.makedirs(args.out, exist_ok=True)
@@ -120,16 +131,9 @@ def run(args):
         info["codecs"] = [c.name for c in codecs]
         rows = []
         for cloud in cloud_list(args, plan, scratch):
-            cloud_plan = "smoke" if plan == "smoke" else cloud.sweep_plan()
-            log(f"{cloud.name}: {cloud.points} points ({cloud.origin}), {cloud_plan} sweep")
-            measure = CloudMeasurer(cloud, runner, args.sspc, scratch)
-            pending = []
-            for codec in codecs:
-                codec_rows = codec.sweep(cloud, cloud_plan, measure)
-                for row in codec_rows:
-                    os.remove(row.pop("encoded"))
-                pending += codec_rows
-            rows += measure.complete(pending)
+            rows += sweep_cloud(cloud, "smoke" if plan == "smoke" else cloud.sweep_plan(),
+                                codecs, CloudMeasurer(cloud, runner, args.sspc, scratch))
+            # Rewritten after every cloud, so an interrupted run keeps what it measured.
             results_csv.write_rows(os.path.join(args.out, "rate_distortion.csv"), rows)
         info["sweep_seconds"] = round(time.monotonic() - started, 1)
         with open(os.path.join(args.out, "run-info.json"), "w", encoding="utf-8") as f:

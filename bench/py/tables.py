@@ -54,14 +54,14 @@ def operating_points(measured):
 
 
 def bd_rates(results):
-    rows = []
-    for codec, r in results.items():
+    """results: codec -> {"d2": BdRate, "d1": BdRate}."""
+    def cells(r):
         if r.percent is None:
-            rows.append([codec, "—", "—", r.reason])
-        else:
-            rows.append([codec, percent(r.percent), f"{r.lo:.1f}–{r.hi:.1f}", ""])
-    return table(["sspc against", "BD-rate (D2)", "over D2 PSNR dB", "note"], rows,
-                 ["---", "---:", "---:", "---"])
+            return ["—", r.reason]
+        return [percent(r.percent), f"{r.lo:.1f}–{r.hi:.1f}"]
+    rows = [[codec] + cells(by_metric["d2"]) + cells(by_metric["d1"]) for codec, by_metric in results.items()]
+    return table(["sspc against", "BD-rate on D2", "over D2 PSNR dB", "BD-rate on D1", "over D1 PSNR dB"], rows,
+                 ["---", "---:", "---:", "---:", "---:"])
 
 
 def micro(rows):
