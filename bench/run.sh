@@ -85,12 +85,16 @@ micro_benchmarks() {
   if [ ! -x "$binary" ]; then
     say "no $binary (built only with Google Benchmark, Debian libbenchmark-dev): no stage timings"
     rm -f "$out/micro.csv"
-    return
+    return 0
   fi
   local args=(--benchmark_out="$json" --benchmark_out_format=json)
   ((smoke)) && args+=(--points=20K --benchmark_min_time=0.01)
   say "stage micro-benchmarks (one core)"
-  taskset -c 0 "$binary" "${args[@]}" >/dev/null
+  if ! taskset -c 0 "$binary" "${args[@]}" >/dev/null 2>"$out/micro.log"; then
+    cat "$out/micro.log" >&2
+    exit 1
+  fi
+  rm -f "$out/micro.log"
   "$python" "$src/bench/py/micro.py" "$json" "$out/micro.csv"
   rm -f "$json"
 }
@@ -106,8 +110,8 @@ mkdir -p "$out"
 sweep_args=(--codecs "$codecs" --source "$src" --build "$build" --sspc "$sspc" --out "$out" --data "$data")
 ((smoke)) && sweep_args+=(--smoke)
 "$python" "$src/bench/py/sweep.py" "${sweep_args[@]}"
+if ((do_micro)); then micro_benchmarks; else rm -f "$out/micro.csv"; fi
 "$python" "$src/bench/py/check.py" "$out"
-((do_micro)) && micro_benchmarks
 "$python" "$src/bench/py/report.py" "$out" --docs "$docs" --peers "$peers" \
   --elapsed "$(($(date +%s) - started))"
 say "done in $(($(date +%s) - started)) s: $docs/benchmarks.md"

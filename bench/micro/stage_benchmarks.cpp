@@ -15,6 +15,7 @@
 #include "engine/codec/tile_decoder.hpp"
 #include "engine/codec/tile_streams.hpp"
 #include "engine/geometry/seed_selector.hpp"
+#include "engine/metrics/cloud_metrics.hpp"
 #include "error/error.hpp"
 #include "tools/synth/point_count.hpp"
 #include "tools/synth/range_scan.hpp"
@@ -98,7 +99,8 @@ void decoding(benchmark::State& state, TilePipeline& p) {
   state.counters["patches"] = static_cast<double>(seeds);
 }
 
-// The surface sampler: ownership and blending of overlapping patches.
+// The surface sampler: ownership and blending of overlapping patches. The
+// D2 error of its output against the input is measured once, after timing.
 void consolidation(benchmark::State& state, TilePipeline& p) {
   engine::TileDecoder decoder = make_decoder(p);
   decoder.rebuild_patches(0, decoder.seed_count());
@@ -110,6 +112,7 @@ void consolidation(benchmark::State& state, TilePipeline& p) {
   }
   per_million_points(state, p);
   state.counters["points_out"] = static_cast<double>(xyz.size() / 3);
+  state.counters["d2_rmse"] = engine::compare_clouds(p.xyz(), xyz).d2_rmse;
 }
 
 // Takes --points=N (K, M suffixes) out of argv; the rest is Google Benchmark's.
@@ -156,7 +159,6 @@ int main(int argc, char** argv) {
   for (const auto& stage : stages)
     benchmark::RegisterBenchmark(stage.name, [&pipeline, run = stage.run](benchmark::State& s) { run(s, pipeline); })
         ->Unit(benchmark::kMillisecond)
-        ->MinTime(0.5)
         ->UseRealTime();
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();

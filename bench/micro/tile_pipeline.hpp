@@ -30,6 +30,7 @@ class TilePipeline {
   TilePipeline& operator=(const TilePipeline&) = delete;
 
   std::size_t points() const { return xyz_.size() / 3; }
+  const std::vector<double>& xyz() const { return xyz_; }
   const engine::PointKdTree& tree() const { return tree_; }
   const engine::CodecParameters& params() const { return params_; }
   const std::array<double, 3>& origin() const { return origin_; }

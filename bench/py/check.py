@@ -7,6 +7,7 @@ import math
 import os
 import sys
 
+import micro
 import results_csv
 
 PSNR_RANGE_DB = (20.0, 200.0)
@@ -49,6 +50,21 @@ def coverage_problems(rows, codecs, min_settings):
     return problems
 
 
+def micro_problems(results_dir):
+    """The stage timings, when the run made them: every stage timed."""
+    path = os.path.join(results_dir, "micro.csv")
+    if not os.path.isfile(path):
+        return []
+    rows = micro.read_csv(path)
+    problems = [] if rows else ["micro.csv: no stage"]
+    for r in rows:
+        for column in ("ms_per_run", "s_per_million_points"):
+            value = float(r[column])
+            if not (math.isfinite(value) and value > 0):
+                problems.append(f"micro.csv: {r['stage']}: {column} = {r[column]} is not a finite positive number")
+    return problems
+
+
 def check(results_dir, min_settings):
     rows = results_csv.read_rows(os.path.join(results_dir, "rate_distortion.csv"))
     with open(os.path.join(results_dir, "run-info.json"), encoding="utf-8") as f:
@@ -57,6 +73,7 @@ def check(results_dir, min_settings):
     for row in rows:
         problems += row_problems(row)
     problems += coverage_problems(rows, info["codecs"], min_settings)
+    problems += micro_problems(results_dir)
     for key in ("cpu", "cores", "compiler", "commit", "date"):
         if not info.get(key):
             problems.append(f"run-info.json: no {key}")
