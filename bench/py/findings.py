@@ -37,11 +37,11 @@ def qp_of(setting):
 
 
 class CloudFindings:
-    def __init__(self, cloud, sspc_rows, peer_rows, reference_rows, bd_rates):
+    def __init__(self, sspc_rows, peer_rows, reference_rows, bd_rates):
         """peer_rows: codec -> rows measured in this run; reference_rows:
         codec -> rows of peers.csv; bd_rates: codec -> {"d2", "d1"} -> BdRate
         of sspc against it."""
-        self.cloud, self.sspc = cloud, sspc_rows
+        self.sspc = sspc_rows
         self.peers, self.references, self.bd = peer_rows, reference_rows, bd_rates
         self.losses, self.wins, self.notes = [], [], []
 

@@ -113,7 +113,7 @@ class CloudSection:
         if image:
             out.append(f"![rate-distortion of {self.cloud}](img/{image})\n")
         if self.sspc:
-            found = findings.CloudFindings(self.cloud, self.sspc, self.peers, self.references, self.bd).generate()
+            found = findings.CloudFindings(self.sspc, self.peers, self.references, self.bd).generate()
             for codec, rows_here in self.peers.items():
                 note = findings.agreement_note(codec, rows_here, self.peer_file.get(codec, []))
                 if note:
