@@ -9,6 +9,8 @@ cubics) between the breakpoints of both curves."""
 import math
 
 GAUSS_NODES = (0.5 - 0.5 / math.sqrt(3.0), 0.5 + 0.5 / math.sqrt(3.0))
+# A narrower common range would make the average rest on a sliver of curve.
+MIN_OVERLAP_DB = 0.5
 
 
 def pareto_front(points):
@@ -91,12 +93,16 @@ def bd_rate(test_points, anchor_points):
     """Average rate change of test against anchor at equal PSNR, in percent
     (negative: test needs fewer bits). Points are (rate, psnr) pairs."""
     test, anchor = pareto_front(test_points), pareto_front(anchor_points)
-    if len(test) < 2 or len(anchor) < 2:
-        return BdRate(None, None, None, "fewer than two operating points")
+    if not test or not anchor:
+        return BdRate(None, None, None, "no usable operating point")
     lo = max(test[0][1], anchor[0][1])
     hi = min(test[-1][1], anchor[-1][1])
-    if hi <= lo:
-        return BdRate(None, None, None, "PSNR ranges do not overlap")
+    if hi < lo:
+        return BdRate(None, None, None, "the PSNR ranges do not overlap")
+    if len(test) < 2 or len(anchor) < 2:
+        return BdRate(None, None, None, "fewer than two Pareto-optimal operating points")
+    if hi - lo < MIN_OVERLAP_DB:
+        return BdRate(None, lo, hi, f"the PSNR ranges overlap by only {hi - lo:.2f} dB")
     curves = []
     for front in (test, anchor):
         curves.append(MonotoneCubic([q for _, q in front], [math.log10(r) for r, _ in front]))

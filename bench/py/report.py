@@ -140,7 +140,7 @@ def summary(sections):
         rows.append([s.cloud, f"{s.sspc[0]['points_in']:,}", f"{min(d2):.1f}–{max(d2):.1f}"] + cells)
     header = ["cloud", "points", "sspc D2 PSNR dB"] + [f"BD-rate vs {findings.label(c)}" for c in peers]
     return ("## Summary\n\nBD-rate of sspc on D2 PSNR (negative: fewer bits than the peer at equal D2 "
-            "PSNR; — where the PSNR ranges do not overlap).\n\n" + tables.table(header, rows) + "\n")
+            "PSNR; —: no BD-rate, the cloud's notes say why).\n\n" + tables.table(header, rows) + "\n")
 
 
 def plans_text():

@@ -34,7 +34,14 @@ class BdRateTest(unittest.TestCase):
         self.assertIn("overlap", result.reason)
 
     def test_one_point_has_no_value(self):
-        self.assertIsNone(bd_rate([(1.0, 60.0)], CURVE).percent)
+        result = bd_rate([(1.0, 65.0)], CURVE)
+        self.assertIsNone(result.percent)
+        self.assertIn("fewer than two", result.reason)
+
+    def test_a_sliver_of_overlap_has_no_value(self):
+        result = bd_rate([(1.0, 70.2), (2.0, 75.0)], CURVE)
+        self.assertIsNone(result.percent)
+        self.assertIn("only 0.30 dB", result.reason)
 
     def test_dominated_points_are_dropped(self):
         front = pareto_front([(1.0, 60.0), (2.0, 59.0), (3.0, 65.0), (float("nan"), 70.0)])
