@@ -1,5 +1,8 @@
 // sspc: self-similarity point cloud compression, command line.
 #include <cstdio>
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
 #include <exception>
 #include <utility>
 #include <vector>
@@ -9,6 +12,18 @@
 
 namespace {
 
+// One malloc arena for the whole process. Tiles allocate and free tens of
+// megabytes each on whichever worker codes them; with an arena per worker
+// glibc keeps every arena's high-water mark, and peak memory grows with the
+// number of tiles (164 MiB at 5 M points, 237 MiB at 500 M). With one arena
+// it stays flat (157 and 162 MiB at 5 M and 50 M) for about a tenth more
+// time.
+void use_one_malloc_arena() {
+#if defined(__GLIBC__)
+  mallopt(M_ARENA_MAX, 1);
+#endif
+}
+
 int exit_status_for(sspc::ErrorCode code) {
   return code == sspc::ErrorCode::InvalidArgument ? 2 : 1;
 }
@@ -16,6 +31,7 @@ int exit_status_for(sspc::ErrorCode code) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  use_one_malloc_arena();
   CLI::App app{"sspc: compress dense 3D point clouds by the self-similarity of their surfaces"};
   app.require_subcommand(1);
   app.set_version_flag("--version", "sspc 0.1.0");

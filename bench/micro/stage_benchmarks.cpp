@@ -84,7 +84,7 @@ void entropy_coding(benchmark::State& state, TilePipeline& p) {
 }
 
 engine::TileDecoder make_decoder(const TilePipeline& p) {
-  return engine::TileDecoder(p.params(), p.dictionary(), p.tile().payload, p.origin(), "micro-bench tile");
+  return engine::TileDecoder(p.params(), p.dictionary(), p.tile().payload, "micro-bench tile");
 }
 
 // Stream parsing (range decoding) and patch rebuilding as D x.
