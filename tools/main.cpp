@@ -12,15 +12,20 @@
 
 namespace {
 
-// One malloc arena for the whole process. Tiles allocate and free tens of
-// megabytes each on whichever worker codes them; with an arena per worker
-// glibc keeps every arena's high-water mark, and peak memory grows with the
-// number of tiles (164 MiB at 5 M points, 237 MiB at 500 M). With one arena
-// it stays flat (157 and 162 MiB at 5 M and 50 M) for about a tenth more
-// time.
-void use_one_malloc_arena() {
+// Allocator settings for a process that codes tile after tile. Tiles
+// allocate and free tens of megabytes each on whichever worker codes them:
+// - one arena: with an arena per worker glibc keeps every arena's
+//   high-water mark, and peak memory grew with the number of tiles
+//   (164 MiB at 5 M points, 237 MiB at 500 M); with one it stays flat;
+// - large blocks from the heap, kept when freed: mapping and unmapping them
+//   per tile cost a tenth of the run in page faults. The streaming layer
+//   trims the heap every few tiles instead.
+void tune_allocator() {
 #if defined(__GLIBC__)
+  constexpr int kLargeBlock = 512 << 20;
   mallopt(M_ARENA_MAX, 1);
+  mallopt(M_MMAP_THRESHOLD, kLargeBlock);
+  mallopt(M_TRIM_THRESHOLD, kLargeBlock);
 #endif
 }
 
@@ -31,7 +36,7 @@ int exit_status_for(sspc::ErrorCode code) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  use_one_malloc_arena();
+  tune_allocator();
   CLI::App app{"sspc: compress dense 3D point clouds by the self-similarity of their surfaces"};
   app.require_subcommand(1);
   app.set_version_flag("--version", "sspc 0.1.0");
