@@ -54,6 +54,19 @@ void append_point(io::PointBlock& out, const io::PointBlock& block, std::size_t 
     out.normals.insert(out.normals.end(), &block.normals[3 * i], &block.normals[3 * i] + 3);
 }
 
+// Appends the finite points of `block` to `out` until it holds `limit`; a
+// block without non-finite points goes in whole.
+void keep_prefix(const io::PointBlock& block, std::size_t finite, std::size_t limit, io::PointBlock& out) {
+  if (out.size() >= limit) return;
+  if (finite == block.size() && out.size() + finite <= limit) {
+    out.xyz.insert(out.xyz.end(), block.xyz.begin(), block.xyz.end());
+    out.normals.insert(out.normals.end(), block.normals.begin(), block.normals.end());
+    return;
+  }
+  for (std::size_t i = 0; i < block.size() && out.size() < limit; ++i)
+    if (is_finite_point(&block.xyz[3 * i])) append_point(out, block, i);
+}
+
 // Read 1: bounding box, counts and the probe, one block at a time.
 Survey survey(const std::string& input, std::size_t probe_points, std::uint64_t resident_points) {
   auto reader = open_input(input);
@@ -74,25 +87,25 @@ Survey survey(const std::string& input, std::size_t probe_points, std::uint64_t 
   s.hi = {-kInf, -kInf, -kInf};
   io::PointBlock block;
   while (reader->read(block, kBlockPoints) > 0) {
+    std::size_t finite_in_block = 0;
     for (std::size_t i = 0; i < block.size(); ++i) {
       const double* p = &block.xyz[3 * i];
-      if (!is_finite_point(p)) {
-        ++s.dropped;
-        continue;
-      }
-      ++s.finite;
-      if (s.probe.size() < probe_points) append_point(s.probe, block, i);
-      if (s.resident_complete && s.resident.size() < resident_points) {
-        append_point(s.resident, block, i);
-      } else if (s.resident_complete) {
-        s.resident_complete = false;
-        io::PointBlock().xyz.swap(s.resident.xyz);
-        io::PointBlock().normals.swap(s.resident.normals);
-      }
+      if (!is_finite_point(p)) continue;
+      ++finite_in_block;
       for (int a = 0; a < 3; ++a) {
         s.lo[a] = std::min(s.lo[a], p[a]);
         s.hi[a] = std::max(s.hi[a], p[a]);
       }
+    }
+    s.finite += finite_in_block;
+    s.dropped += block.size() - finite_in_block;
+    keep_prefix(block, finite_in_block, probe_points, s.probe);
+    if (s.resident_complete && s.resident.size() + finite_in_block <= resident_points) {
+      keep_prefix(block, finite_in_block, resident_points, s.resident);
+    } else if (s.resident_complete) {
+      s.resident_complete = false;
+      io::PointBlock().xyz.swap(s.resident.xyz);
+      io::PointBlock().normals.swap(s.resident.normals);
     }
   }
   if (s.finite == 0) s.lo = s.hi = {0, 0, 0};
@@ -194,7 +207,9 @@ TileBuckets bucket_points(const BucketingOptions& options) {
   const bool one_tile = s.resident_complete;
   // One tile has no neighbours to take a halo from.
   const double halo = one_tile ? 0.0 : choose_halo(options, s.probe);
-  const CellGrid cells(s.lo, s.hi, halo);
+  // One tile needs one cell: cells as wide as the whole extent.
+  const double cell_width = one_tile ? std::max(s.hi[0] - s.lo[0], s.hi[1] - s.lo[1]) : halo;
+  const CellGrid cells(s.lo, s.hi, cell_width);
   std::vector<std::uint64_t> cell_counts(cells.cell_count(), 0);
   if (!one_tile) cell_counts = count_cells(options.input, s, cells);
   TileLayout layout = TileLayout::balanced(cells, cell_counts, options.target_points);
