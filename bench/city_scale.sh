@@ -22,13 +22,7 @@ out="$here/results/city_scale.csv"
 pin=""
 command -v taskset >/dev/null && pin="taskset -c 0,1"
 
-# timed LOG cmd...: runs cmd under GNU time; prints "seconds peak_kib"
-timed() {
-  local log="$1"; shift
-  /usr/bin/time -v -o "$log" $pin "$@" >/dev/null 2>"$log.err" || { cat "$log.err" >&2; exit 1; }
-  awk -F': ' '/Elapsed \(wall clock\)/{n=split($2,t,":"); s=(n==3)?t[1]*3600+t[2]*60+t[3]:t[1]*60+t[2]}
-              /Maximum resident set size/{m=$2} END{printf "%.3f %d\n", s, m}' "$log"
-}
+. "$here/timed.sh"
 
 # peak_du DIR PIDFILE: largest size in bytes DIR reaches while the process runs
 watch_du() {

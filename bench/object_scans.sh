@@ -24,12 +24,7 @@ clouds=(
   "autzen - -"
 )
 
-timed() {  # timed LOG cmd... ; prints "seconds peak_kib"
-  local log="$1"; shift
-  /usr/bin/time -v -o "$log" $pin "$@" >/dev/null 2>>"$work/stderr" || { cat "$work/stderr" >&2; exit 1; }
-  awk -F': ' '/Elapsed \(wall clock\)/{split($2,t,":"); s=(length(t)==3)?t[1]*3600+t[2]*60+t[3]:t[1]*60+t[2]}
-              /Maximum resident set size/{m=$2} END{printf "%.3f %d\n", s, m}' "$log"
-}
+. "$here/timed.sh"
 
 echo "cloud,error,points_in,points_out,bytes,bpp,encode_s,decode_s,encode_mpts_s,decode_mpts_s,encode_rss_mib,decode_rss_mib,d1_rmse,d2_rmse,d1_psnr,d2_psnr,hausdorff,hausdorff_trimmed,threshold,share_d1_above,share_d2_above" > "$out"
 for entry in "${clouds[@]}"; do
