@@ -13,6 +13,11 @@ struct PointBlock {
 
   std::size_t size() const { return xyz.size() / 3; }
   bool has_normals() const { return !normals.empty(); }
+  // Appends point i of `from` (and its normal when `from` has normals).
+  void append(const PointBlock& from, std::size_t i) {
+    xyz.insert(xyz.end(), &from.xyz[3 * i], &from.xyz[3 * i] + 3);
+    if (from.has_normals()) normals.insert(normals.end(), &from.normals[3 * i], &from.normals[3 * i] + 3);
+  }
   void clear() {
     xyz.clear();
     normals.clear();

@@ -6,6 +6,7 @@ add_library(sspc_streaming STATIC
   dictionary_pass.cpp
   resource_plan.cpp
   tile_encoding.cpp
+  tile_reading.cpp
   decompressor.cpp
   bucket_file.cpp
   scratch_dir.cpp

@@ -14,15 +14,13 @@ constexpr std::size_t kBlockPoints = 1 << 16;
 // Appends the finite points of `block` to `out`; returns how many were not.
 std::uint64_t append_finite(const io::PointBlock& block, io::PointBlock& out) {
   std::uint64_t dropped = 0;
-  const bool normals = block.has_normals();
   for (std::size_t i = 0; i < block.size(); ++i) {
     const double* p = &block.xyz[3 * i];
     if (!std::isfinite(p[0]) || !std::isfinite(p[1]) || !std::isfinite(p[2])) {
       ++dropped;
       continue;
     }
-    out.xyz.insert(out.xyz.end(), p, p + 3);
-    if (normals) out.normals.insert(out.normals.end(), &block.normals[3 * i], &block.normals[3 * i] + 3);
+    out.append(block, i);
   }
   return dropped;
 }

@@ -131,13 +131,6 @@ io::ContainerHeader container_header(const TileBuckets& buckets, const CloudFram
   return h;
 }
 
-std::vector<std::size_t> occupied_tiles(const TileBuckets& buckets) {
-  std::vector<std::size_t> tiles;
-  for (std::size_t t = 0; t < buckets.tile_count(); ++t)
-    if (buckets.counts(t).own > 0) tiles.push_back(t);
-  return tiles;
-}
-
 }  // namespace
 
 CompressionReport compress_file(const CompressOptions& options) {

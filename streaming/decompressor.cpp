@@ -10,7 +10,6 @@
 #include <tbb/parallel_pipeline.h>
 
 #include "engine/codec/codec_parameters.hpp"
-#include "engine/codec/dictionary_codec.hpp"
 #include "engine/codec/tile_decoder.hpp"
 #include "error/error.hpp"
 #include "io/container_reader.hpp"
@@ -18,6 +17,7 @@
 #include "io/source_metadata.hpp"
 #include "streaming/free_memory.hpp"
 #include "streaming/seed_chunks.hpp"
+#include "streaming/tile_reading.hpp"
 
 namespace sspc::streaming {
 
@@ -61,26 +61,6 @@ void keep_inside(const QueryBox& q, std::vector<double>& xyz) {  // in place
   xyz.resize(kept);
 }
 
-// What the decoder needs besides a tile: parameters and atoms, read once.
-struct DecodingContext {
-  const io::ContainerReader& reader;
-  engine::CodecParameters params;
-  Eigen::MatrixXd dictionary;
-};
-
-DecodingContext decoding_context(const io::ContainerReader& reader) {
-  DecodingContext c{reader, {}, {}};
-  const std::vector<std::uint8_t> parameter_bytes(reader.parameters().begin(), reader.parameters().end());
-  c.params = engine::parse_parameters(parameter_bytes);
-  c.dictionary =
-      engine::decode_dictionary(reader.dictionary(), c.params.bins, c.params.dictionary_bits, c.params.atoms);
-  if (c.dictionary.cols() != c.params.atoms)
-    throw Error(ErrorCode::Corrupted, reader.name() + ": dictionary holds " +
-                                          std::to_string(c.dictionary.cols()) + " atoms, parameters say " +
-                                          std::to_string(c.params.atoms));
-  return c;
-}
-
 struct DecodedTile {
   std::size_t tile = 0;
   std::vector<std::vector<double>> parts;
@@ -89,17 +69,13 @@ struct DecodedTile {
   std::string failure;  // set when the tile was skipped
 };
 
-DecodedTile decode_tile(const DecodingContext& c, std::size_t t, const DecompressOptions& options) {
+DecodedTile decode_tile(const io::ContainerReader& reader, const DecodingContext& c, std::size_t t,
+                        const DecompressOptions& options) {
   DecodedTile d;
   d.tile = t;
-  const std::string context = c.reader.name() + ": tile " + std::to_string(t);
   try {
-    const std::vector<std::uint8_t> payload = c.reader.read_tile_payload(t);
-    d.bytes = c.reader.tile(t).size;
-    engine::TileDecoder decoder(c.params, c.dictionary, payload, context);
-    const io::TileIndexEntry& entry = c.reader.tile(t);
-    if (decoder.header().region_min != entry.bbox_min || decoder.header().region_max != entry.bbox_max)
-      throw Error(ErrorCode::Corrupted, context + ": region in the tile differs from the index");
+    d.bytes = reader.tile(t).size;
+    engine::TileDecoder decoder = open_tile(reader, c, t);
     d.seeds = decoder.seed_count();
     d.parts = decode_tile_points(decoder);
   } catch (const Error& e) {
@@ -184,7 +160,7 @@ DecompressionReport decompress_file(const DecompressOptions& options) {
                                             }) &
             tbb::make_filter<std::size_t, std::shared_ptr<DecodedTile>>(
                 tbb::filter_mode::parallel,
-                [&](std::size_t t) { return std::make_shared<DecodedTile>(decode_tile(context, t, options)); }) &
+                [&](std::size_t t) { return std::make_shared<DecodedTile>(decode_tile(reader, context, t, options)); }) &
             tbb::make_filter<std::shared_ptr<DecodedTile>, void>(
                 tbb::filter_mode::serial_in_order, [&](const std::shared_ptr<DecodedTile>& d) {
                   if (!d->failure.empty()) {

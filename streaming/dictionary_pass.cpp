@@ -26,13 +26,6 @@ double median_coordinate(const TilePoints& t, int axis) {
   return v[v.size() / 2];
 }
 
-void append_point(const TilePoints& from, std::size_t i, TilePoints& to) {
-  to.points.xyz.insert(to.points.xyz.end(), &from.points.xyz[3 * i], &from.points.xyz[3 * i] + 3);
-  if (from.points.has_normals())
-    to.points.normals.insert(to.points.normals.end(), &from.points.normals[3 * i],
-                             &from.points.normals[3 * i] + 3);
-}
-
 // A window of about `target` own points around the median of the tile's own
 // points, with its own halo of width `halo` from the rest of the tile: the
 // sample of a large tile costs as little as that, whatever the tile size.
@@ -57,19 +50,24 @@ TilePoints training_subset(const TilePoints& t, std::size_t target, double halo)
     return p[0] >= lo[0] - grow && p[0] <= hi[0] + grow && p[1] >= lo[1] - grow && p[1] <= hi[1] + grow;
   };
   for (std::size_t i = 0; i < t.own; ++i)
-    if (within(i, 0)) append_point(t, i, sub);
+    if (within(i, 0)) sub.points.append(t.points, i);
   sub.own = sub.points.size();
   for (std::size_t i = 0; i < t.points.size(); ++i)
-    if (!(i < t.own && within(i, 0)) && within(i, halo)) append_point(t, i, sub);
+    if (!(i < t.own && within(i, 0)) && within(i, halo)) sub.points.append(t.points, i);
   return sub;
 }
 
 }  // namespace
 
-std::vector<std::size_t> sample_tiles(const TileBuckets& buckets, std::size_t max_tiles) {
-  std::vector<std::size_t> occupied;
+std::vector<std::size_t> occupied_tiles(const TileBuckets& buckets) {
+  std::vector<std::size_t> tiles;
   for (std::size_t t = 0; t < buckets.tile_count(); ++t)
-    if (buckets.counts(t).own > 0) occupied.push_back(t);
+    if (buckets.counts(t).own > 0) tiles.push_back(t);
+  return tiles;
+}
+
+std::vector<std::size_t> sample_tiles(const TileBuckets& buckets, std::size_t max_tiles) {
+  const std::vector<std::size_t> occupied = occupied_tiles(buckets);
   if (occupied.size() <= max_tiles) return occupied;
   std::vector<std::size_t> chosen;
   for (std::size_t k = 0; k < max_tiles; ++k)

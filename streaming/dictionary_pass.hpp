@@ -26,6 +26,9 @@ struct DictionaryPassOptions {
   bool grow = false;
 };
 
+// The tiles that own at least one point, in layout order.
+std::vector<std::size_t> occupied_tiles(const TileBuckets& buckets);
+
 // Tiles with own points, evenly spread over the layout order (which walks
 // the extent region by region, so the sample is spatially stratified).
 std::vector<std::size_t> sample_tiles(const TileBuckets& buckets, std::size_t max_tiles);

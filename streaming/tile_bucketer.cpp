@@ -48,12 +48,6 @@ void validate(const BucketingOptions& options) {
     throw Error(ErrorCode::InvalidArgument, where + ": no function to choose the halo width");
 }
 
-void append_point(io::PointBlock& out, const io::PointBlock& block, std::size_t i) {
-  out.xyz.insert(out.xyz.end(), &block.xyz[3 * i], &block.xyz[3 * i] + 3);
-  if (block.has_normals())
-    out.normals.insert(out.normals.end(), &block.normals[3 * i], &block.normals[3 * i] + 3);
-}
-
 // Appends the finite points of `block` to `out` until it holds `limit`; a
 // block without non-finite points goes in whole.
 void keep_prefix(const io::PointBlock& block, std::size_t finite, std::size_t limit, io::PointBlock& out) {
@@ -64,7 +58,7 @@ void keep_prefix(const io::PointBlock& block, std::size_t finite, std::size_t li
     return;
   }
   for (std::size_t i = 0; i < block.size() && out.size() < limit; ++i)
-    if (is_finite_point(&block.xyz[3 * i])) append_point(out, block, i);
+    if (is_finite_point(&block.xyz[3 * i])) out.append(block, i);
 }
 
 // Read 1: bounding box, counts and the probe, one block at a time.

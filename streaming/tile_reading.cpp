@@ -1,0 +1,35 @@
+#include "streaming/tile_reading.hpp"
+
+#include <string>
+#include <vector>
+
+#include "engine/codec/dictionary_codec.hpp"
+#include "error/error.hpp"
+
+namespace sspc::streaming {
+
+DecodingContext decoding_context(const io::ContainerReader& reader) {
+  DecodingContext c;
+  const std::vector<std::uint8_t> parameter_bytes(reader.parameters().begin(), reader.parameters().end());
+  c.params = engine::parse_parameters(parameter_bytes);
+  c.dictionary =
+      engine::decode_dictionary(reader.dictionary(), c.params.bins, c.params.dictionary_bits, c.params.atoms);
+  if (c.dictionary.cols() != c.params.atoms)
+    throw Error(ErrorCode::Corrupted, reader.name() + ": dictionary holds " +
+                                          std::to_string(c.dictionary.cols()) + " atoms, parameters say " +
+                                          std::to_string(c.params.atoms));
+  return c;
+}
+
+engine::TileDecoder open_tile(const io::ContainerReader& reader, const DecodingContext& context,
+                              std::size_t t) {
+  const std::string where = reader.name() + ": tile " + std::to_string(t);
+  const std::vector<std::uint8_t> payload = reader.read_tile_payload(t);
+  engine::TileDecoder decoder(context.params, context.dictionary, payload, where);
+  const io::TileIndexEntry& entry = reader.tile(t);
+  if (decoder.header().region_min != entry.bbox_min || decoder.header().region_max != entry.bbox_max)
+    throw Error(ErrorCode::Corrupted, where + ": region in the tile differs from the index");
+  return decoder;
+}
+
+}  // namespace sspc::streaming
