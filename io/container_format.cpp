@@ -111,13 +111,12 @@ void encode_tile_index_entry(const TileIndexEntry& entry,
   store_le<std::uint64_t>(p + 56, entry.size);
   store_le<std::uint64_t>(p + 64, entry.point_count);
   store_le<std::uint32_t>(p + 72, entry.seed_count);
-  store_le<std::uint32_t>(p + 76, 0);
+  store_le<std::uint32_t>(p + 76, entry.direct_count);
   store_le<std::uint64_t>(p + 80, entry.checksum);
 }
 
 TileIndexEntry decode_tile_index_entry(
-    std::span<const std::uint8_t, kTileIndexEntrySize> bytes,
-    std::uint32_t& reserved) {
+    std::span<const std::uint8_t, kTileIndexEntrySize> bytes) {
   const std::uint8_t* p = bytes.data();
   TileIndexEntry e;
   e.bbox_min = get_doubles(p);
@@ -126,7 +125,7 @@ TileIndexEntry decode_tile_index_entry(
   e.size = load_le<std::uint64_t>(p + 56);
   e.point_count = load_le<std::uint64_t>(p + 64);
   e.seed_count = load_le<std::uint32_t>(p + 72);
-  reserved = load_le<std::uint32_t>(p + 76);
+  e.direct_count = load_le<std::uint32_t>(p + 76);
   e.checksum = load_le<std::uint64_t>(p + 80);
   return e;
 }

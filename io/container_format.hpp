@@ -1,5 +1,5 @@
 #pragma once
-// The byte layout of a .sspc container, version 2 (docs/format.md is the
+// The byte layout of a .sspc container, version 3 (docs/format.md is the
 // normative text; these constants and codecs follow it field by field).
 //
 //   file = FileHeader | parameters | dictionary | metadata | TileFrame* | TileIndex | Footer
@@ -19,7 +19,10 @@ inline constexpr std::array<std::uint8_t, 8> kContainerMagic{
     0x89, 'S', 'S', 'P', 'C', 0x0D, 0x0A, 0x1A};
 inline constexpr std::array<std::uint8_t, 4> kTileFrameMagic{'S', 'T', 'I', 'L'};
 inline constexpr std::array<std::uint8_t, 4> kFooterMagic{'S', 'S', 'P', 'E'};
-inline constexpr std::uint32_t kContainerVersion = 2;
+inline constexpr std::uint32_t kContainerVersion = 3;
+// Version 2 differs only in its tile payloads (no direct layer) and in the
+// index field that version 3 gives the direct point count (reserved there).
+inline constexpr std::uint32_t kOldestReadableVersion = 2;
 
 inline constexpr std::size_t kFileHeaderSize = 128;
 inline constexpr std::size_t kHeaderChecksumOffset = 120;
@@ -49,8 +52,9 @@ struct TileIndexEntry {
   std::array<double, 3> bbox_max{};
   std::uint64_t offset = 0;       // of the frame, from the start of the file
   std::uint64_t size = 0;         // of the frame, its 8-byte header included
-  std::uint64_t point_count = 0;  // decoded points
+  std::uint64_t point_count = 0;  // input points the tile owns
   std::uint32_t seed_count = 0;
+  std::uint32_t direct_count = 0;  // points coded directly (version 3; 0 before)
   std::uint64_t checksum = 0;     // XXH64 of the whole frame
 
   bool operator==(const TileIndexEntry&) const = default;
@@ -112,8 +116,7 @@ void encode_tile_frame_header(std::uint32_t tile_number,
 void encode_tile_index_entry(const TileIndexEntry& entry,
                              std::span<std::uint8_t, kTileIndexEntrySize> out);
 TileIndexEntry decode_tile_index_entry(
-    std::span<const std::uint8_t, kTileIndexEntrySize> bytes,
-    std::uint32_t& reserved);
+    std::span<const std::uint8_t, kTileIndexEntrySize> bytes);
 
 void encode_footer(std::uint64_t index_offset, std::uint64_t tile_count,
                    std::uint64_t index_checksum,

@@ -65,11 +65,12 @@ void ContainerReader::read_header() {
   read_exact_at(*source_, 0, bytes, "file header");
   const FileHeaderFields f = decode_file_header(bytes);
   if (f.magic != kContainerMagic) fail(ErrorCode::Corrupted, 0, "not an sspc container (bad magic)");
-  if (f.version != kContainerVersion) {
+  if (f.version < kOldestReadableVersion || f.version > kContainerVersion) {
     fail(ErrorCode::VersionUnsupported, 8,
          "format version " + std::to_string(f.version) + ", this reader knows " +
-             std::to_string(kContainerVersion));
+             std::to_string(kOldestReadableVersion) + " to " + std::to_string(kContainerVersion));
   }
+  version_ = f.version;
   if (f.parameters_size > kMaxParametersSize) {
     fail(ErrorCode::LimitExceeded, 104,
          "parameters blob of " + std::to_string(f.parameters_size) +
@@ -150,8 +151,6 @@ void ContainerReader::read_footer_and_index() {
   // The index is checked in chunks: its size is proven by the file size,
   // but it need not be held twice.
   tiles_.reserve(f.tile_count);
-  std::vector<std::uint32_t> reserved;
-  reserved.reserve(f.tile_count);
   Xxh64 hash;
   std::vector<std::uint8_t> chunk;
   for (std::uint64_t first = 0; first < f.tile_count; first += kIndexChunkEntries) {
@@ -162,11 +161,8 @@ void ContainerReader::read_footer_and_index() {
                   "tile index");
     hash.update(chunk);
     for (std::size_t i = 0; i < n; ++i) {
-      reserved.push_back(0);
-      tiles_.push_back(decode_tile_index_entry(
-          std::span<const std::uint8_t, kTileIndexEntrySize>(
-              chunk.data() + i * kTileIndexEntrySize, kTileIndexEntrySize),
-          reserved.back()));
+      tiles_.push_back(decode_tile_index_entry(std::span<const std::uint8_t, kTileIndexEntrySize>(
+          chunk.data() + i * kTileIndexEntrySize, kTileIndexEntrySize)));
     }
   }
   if (kCompareChecksums && hash.digest() != f.index_checksum) {
@@ -175,9 +171,15 @@ void ContainerReader::read_footer_and_index() {
              hex(hash.digest()));
   }
   for (std::size_t i = 0; i < tiles_.size(); ++i) {
-    if (reserved[i] != 0) {
+    const std::uint32_t direct = tiles_[i].direct_count;
+    if (version_ < 3 && direct != 0) {
       fail(ErrorCode::Corrupted, f.index_offset + i * kTileIndexEntrySize + 76,
            "tile " + std::to_string(i) + ": reserved index field set");
+    }
+    if (direct > tiles_[i].point_count) {
+      fail(ErrorCode::Corrupted, f.index_offset + i * kTileIndexEntrySize + 76,
+           "tile " + std::to_string(i) + ": " + std::to_string(direct) +
+               " direct points, more than its " + std::to_string(tiles_[i].point_count) + " points");
     }
   }
   check_frames(f.index_offset);

@@ -42,6 +42,7 @@ class ContainerReader {
   std::vector<std::uint8_t> read_tile_payload_head(std::size_t i, std::size_t max_bytes) const;
 
   std::uint64_t file_size() const { return file_size_; }
+  std::uint32_t version() const { return version_; }
   const std::string& name() const { return source_->name(); }
 
  private:
@@ -55,6 +56,7 @@ class ContainerReader {
 
   std::shared_ptr<const ByteSource> source_;
   std::uint64_t file_size_ = 0;
+  std::uint32_t version_ = 0;
   ContainerHeader header_;
   std::vector<std::uint8_t> parameters_;
   std::vector<std::uint8_t> dictionary_;

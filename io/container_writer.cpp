@@ -41,7 +41,8 @@ std::uint32_t ContainerWriter::append_tile(std::span<const std::uint8_t> payload
                                            const std::array<double, 3>& bbox_min,
                                            const std::array<double, 3>& bbox_max,
                                            std::uint64_t point_count,
-                                           std::uint32_t seed_count) {
+                                           std::uint32_t seed_count,
+                                           std::uint32_t direct_count) {
   const std::string where =
       file_.target() + ": tile " + std::to_string(index_.size()) + ": ";
   const std::string problem = bbox_problem(bbox_min, bbox_max);
@@ -70,6 +71,7 @@ std::uint32_t ContainerWriter::append_tile(std::span<const std::uint8_t> payload
   entry.size = kTileFrameHeaderSize + payload.size();
   entry.point_count = point_count;
   entry.seed_count = seed_count;
+  entry.direct_count = direct_count;
   entry.checksum = hash.digest();
   file_.write(frame_header);
   file_.write(payload);

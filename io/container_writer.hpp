@@ -36,7 +36,8 @@ class ContainerWriter {
                             const std::array<double, 3>& bbox_min,
                             const std::array<double, 3>& bbox_max,
                             std::uint64_t point_count,
-                            std::uint32_t seed_count);
+                            std::uint32_t seed_count,
+                            std::uint32_t direct_count = 0);
   // Writes the index and the footer, flushes and renames. Throws Io.
   void commit();
 

@@ -102,7 +102,7 @@ class TileCoder {
     c.encoded = t->code(omp_);
     c.header = t->header();
     c.own_points = t->points().own;
-    c.seeds = t->seed_count();
+    c.seeds = c.encoded.seeds;  // refused patches left out
     c.uncovered = t->uncovered();
     return c;
   }
@@ -195,8 +195,10 @@ CompressionReport compress_file(const CompressOptions& options) {
             tbb::make_filter<std::shared_ptr<CodedTile>, void>(
                 tbb::filter_mode::serial_in_order, [&](const std::shared_ptr<CodedTile>& c) {
               writer.append_tile(c->encoded.payload, c->header.region_min, c->header.region_max,
-                                 c->own_points, static_cast<std::uint32_t>(c->seeds));
+                                 c->own_points, static_cast<std::uint32_t>(c->seeds),
+                                 static_cast<std::uint32_t>(c->encoded.direct_points));
               report.seeds += c->seeds;
+              report.direct_points += c->encoded.direct_points;
               report.uncovered += c->uncovered;
               for (int s = 0; s < engine::kTileStreamCount; ++s) report.stream_bytes[s] += c->encoded.stream_bytes[s];
               points_done += c->own_points;

@@ -47,6 +47,7 @@ struct CompressionReport {
   std::uint64_t dropped_non_finite = 0;
   std::uint64_t uncovered = 0;      // outliers: no seed within R
   std::uint64_t seeds = 0;
+  std::uint64_t direct_points = 0;  // coded directly where patches miss
   std::uint64_t tiles = 0;
   std::uint64_t bytes = 0;          // whole file
   std::size_t dictionary_bytes = 0;

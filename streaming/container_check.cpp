@@ -28,6 +28,10 @@ TileVerdict check_tile(const io::ContainerReader& reader, const DecodingContext&
       throw Error(ErrorCode::Corrupted, reader.name() + ": tile " + std::to_string(t) + ": " +
                                             std::to_string(decoder.seed_count()) +
                                             " seeds, the index says " + std::to_string(entry.seed_count));
+    if (decoder.direct_point_count() != entry.direct_count)
+      throw Error(ErrorCode::Corrupted, reader.name() + ": tile " + std::to_string(t) + ": " +
+                                            std::to_string(decoder.direct_point_count()) +
+                                            " direct points, the index says " + std::to_string(entry.direct_count));
     v.seeds = decoder.seed_count();
   } catch (const Error& e) {
     if (e.code() == ErrorCode::Io) throw;
@@ -52,6 +56,8 @@ ContainerCheck check_container(const std::string& path, int threads) {
     return check;
   }
   check.tiles = reader->tile_count();
+  if (context.params.error_bound) check.error_bound = context.params.direct_error;
+  for (std::size_t t = 0; t < check.tiles; ++t) check.direct_points += reader->tile(t).direct_count;
   std::vector<TileVerdict> verdicts(check.tiles);
   tbb::task_arena arena = worker_arena(threads);
   arena.execute([&] {

@@ -17,6 +17,10 @@ struct ContainerCheck {
   std::size_t tiles = 0;
   std::uint64_t seeds = 0;
   std::vector<SkippedTile> bad_tiles;  // ascending tile order
+  std::uint64_t direct_points = 0;
+  // The distance every input point is guaranteed to be within, when the
+  // file was written with one (--max-error); 0 otherwise.
+  double error_bound = 0;
 
   bool passed() const { return file_problem.empty() && bad_tiles.empty(); }
 };

@@ -1,6 +1,7 @@
 #include "streaming/decompressor.hpp"
 
 #include <algorithm>
+#include <limits>
 #include <chrono>
 #include <cmath>
 #include <memory>
@@ -33,6 +34,7 @@ std::vector<std::vector<double>> decode_tile_points(engine::TileDecoder& decoder
   for_seed_chunks(n, [&](std::size_t c, std::size_t b, std::size_t e) {
     for (std::size_t i = b; i < e; ++i) decoder.sample(i, parts[c]);
   });
+  if (decoder.direct_point_count() > 0) decoder.direct_points(parts.emplace_back());
   return parts;
 }
 
@@ -61,6 +63,25 @@ void keep_inside(const QueryBox& q, std::vector<double>& xyz) {  // in place
   xyz.resize(kept);
 }
 
+// Float output rounds each coordinate; near a tile border that can carry a
+// point across into the neighbour's region. The nearest float inside keeps
+// every point in its tile (a move of at most one float step).
+void keep_in_region_as_float(const engine::TileHeader& region, std::vector<double>& xyz) {
+  std::array<float, 3> lo{}, hi{};
+  for (int a = 0; a < 3; ++a) {
+    lo[a] = static_cast<float>(region.region_min[a]);
+    if (lo[a] < region.region_min[a]) lo[a] = std::nextafter(lo[a], std::numeric_limits<float>::infinity());
+    hi[a] = static_cast<float>(region.region_max[a]);
+    if (hi[a] >= region.region_max[a]) hi[a] = std::nextafter(hi[a], -std::numeric_limits<float>::infinity());
+  }
+  for (std::size_t p = 0; p < xyz.size(); p += 3)
+    for (int a = 0; a < 3; ++a) {
+      const float f = static_cast<float>(xyz[p + a]);
+      if (f > hi[a] && hi[a] >= lo[a]) xyz[p + a] = hi[a];
+      else if (f < lo[a] && hi[a] >= lo[a]) xyz[p + a] = lo[a];
+    }
+}
+
 struct DecodedTile {
   std::size_t tile = 0;
   std::vector<std::vector<double>> parts;
@@ -70,7 +91,7 @@ struct DecodedTile {
 };
 
 DecodedTile decode_tile(const io::ContainerReader& reader, const DecodingContext& c, std::size_t t,
-                        const DecompressOptions& options) {
+                        const DecompressOptions& options, bool float_output) {
   DecodedTile d;
   d.tile = t;
   try {
@@ -78,6 +99,8 @@ DecodedTile decode_tile(const io::ContainerReader& reader, const DecodingContext
     engine::TileDecoder decoder = open_tile(reader, c, t);
     d.seeds = decoder.seed_count();
     d.parts = decode_tile_points(decoder);
+    if (float_output)
+      for (auto& part : d.parts) keep_in_region_as_float(decoder.header(), part);
   } catch (const Error& e) {
     if (!options.skip_corrupt || e.code() == ErrorCode::Io) throw;
     d.parts.clear();
@@ -144,7 +167,9 @@ DecompressionReport decompress_file(const DecompressOptions& options) {
   std::optional<io::SourceMetadata> source;
   if (!reader.metadata().empty()) source = io::parse_source_metadata(reader.metadata(), reader.name());
   io::PointWriterOptions out;
-  out.double_precision = needs_double(reader.header(), context.params.target_error);
+  out.double_precision = needs_double(reader.header(), context.params.direct_error > 0
+                                                               ? std::min(context.params.target_error, context.params.direct_error)
+                                                               : context.params.target_error);
   out.metadata = source ? &*source : nullptr;
   const std::unique_ptr<io::PointWriter> writer = io::open_point_writer(options.output, out);
   // One tile per worker in flight; each tile's seeds are parallel too.
@@ -160,7 +185,9 @@ DecompressionReport decompress_file(const DecompressOptions& options) {
                                             }) &
             tbb::make_filter<std::size_t, std::shared_ptr<DecodedTile>>(
                 tbb::filter_mode::parallel,
-                [&](std::size_t t) { return std::make_shared<DecodedTile>(decode_tile(reader, context, t, options)); }) &
+                [&](std::size_t t) {
+                  return std::make_shared<DecodedTile>(decode_tile(reader, context, t, options, !out.double_precision));
+                }) &
             tbb::make_filter<std::shared_ptr<DecodedTile>, void>(
                 tbb::filter_mode::serial_in_order, [&](const std::shared_ptr<DecodedTile>& d) {
                   if (!d->failure.empty()) {

@@ -29,4 +29,13 @@ void for_seed_chunks(std::size_t seeds, Body&& body) {
   });
 }
 
+// The engine's ranges (engine/codec/tile_coding_stages.hpp) as seed chunks in parallel.
+struct SeedChunkRanges {
+  std::size_t chunks(std::size_t n) const { return seed_chunk_count(n); }
+  template <class Body>
+  void operator()(std::size_t n, Body&& body) const {
+    for_seed_chunks(n, body);
+  }
+};
+
 }  // namespace sspc::streaming

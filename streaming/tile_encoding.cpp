@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "engine/codec/tile_coding_stages.hpp"
 #include "streaming/seed_chunks.hpp"
 
 namespace sspc::streaming {
@@ -37,9 +38,7 @@ Eigen::MatrixXd TileEncoding::training_signals(std::size_t count) const {
 }
 
 engine::EncodedTile TileEncoding::code(const engine::BatchOmp& omp) {
-  const std::size_t seeds = encoder_->seed_count();
-  for_seed_chunks(seeds, [&](std::size_t, std::size_t b, std::size_t e) { encoder_->code_patches(omp, b, e); });
-  return encoder_->finish();
+  return engine::code_tile(*encoder_, omp, SeedChunkRanges{});
 }
 
 }  // namespace sspc::streaming

@@ -59,7 +59,7 @@ class TileEncoding {
   // Weighted height maps of up to `count` non-empty patches spread over the
   // seed order (prepare() first).
   Eigen::MatrixXd training_signals(std::size_t count) const;
-  // Sparse codes in parallel, then the payload.
+  // Sparse codes in parallel, the points they miss, then the payload.
   engine::EncodedTile code(const engine::BatchOmp& omp);
 
   std::size_t seed_count() const { return encoder_ ? encoder_->seed_count() : 0; }

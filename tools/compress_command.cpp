@@ -17,17 +17,18 @@ constexpr std::uint64_t kMaxTilePoints = std::uint64_t{1} << 26;
 
 struct CompressArgs {
   streaming::CompressOptions job;
-  double error = 0, radius = 0;
+  double error = 0, radius = 0, max_error = 0;
   int atoms = 0, sparsity = 0, min_neighbors = 0;
   std::string memory, tile_points;
   bool force = false, quiet = false, progress = false;
-  CLI::Option *error_opt, *radius_opt, *atoms_opt, *sparsity_opt, *min_opt;
+  CLI::Option *error_opt, *radius_opt, *atoms_opt, *sparsity_opt, *min_opt, *max_error_opt;
 };
 
 int run_compress(CompressArgs& a) {
   check_output_path(a.job.input, a.job.output, a.force);
   if (*a.error_opt) a.job.codec.error = a.error;
   if (*a.radius_opt) a.job.codec.radius = a.radius;
+  if (*a.max_error_opt) a.job.codec.max_error = a.max_error;
   if (*a.atoms_opt) a.job.codec.atoms = a.atoms;
   if (*a.sparsity_opt) a.job.codec.sparsity = a.sparsity;
   if (*a.min_opt) a.job.codec.min_neighbors = a.min_neighbors;
@@ -45,10 +46,10 @@ int run_compress(CompressArgs& a) {
                    a.job.input.c_str(), static_cast<unsigned long long>(r.dropped_non_finite));
     const double bpp = r.points_in ? 8.0 * static_cast<double>(r.bytes) / static_cast<double>(r.points_in) : 0;
     std::fprintf(stderr,
-                 "sspc: %llu points, %llu tiles, %llu seeds, %llu outliers, %llu bytes, %.4f bpp, "
-                 "%.2f s (R %.6g, error %.6g)\n",
+                 "sspc: %llu points, %llu tiles, %llu seeds, %llu direct, %llu outliers, %llu bytes, "
+                 "%.4f bpp, %.2f s (R %.6g, error %.6g)\n",
                  static_cast<unsigned long long>(r.points_in), static_cast<unsigned long long>(r.tiles),
-                 static_cast<unsigned long long>(r.seeds),
+                 static_cast<unsigned long long>(r.seeds), static_cast<unsigned long long>(r.direct_points),
                  static_cast<unsigned long long>(r.uncovered), static_cast<unsigned long long>(r.bytes),
                  bpp, r.seconds, r.params.radius, r.params.target_error);
   }
@@ -66,6 +67,9 @@ CommandRunner add_compress_command(CLI::App& app) {
       "Target accuracy in file units, e.g. the scanner precision (default: measured noise)");
   a->radius_opt = sub->add_option("--radius", a->radius,
       "Patch radius R in file units (default: about bins^2 points per patch)");
+  a->max_error_opt = sub->add_option("--max-error", a->max_error,
+      "Guarantee: every input point within this distance of the output (points the patches miss "
+      "are coded directly)");
   sub->add_option("--bins", a->job.codec.bins, "Radial bins per patch side (default 16)");
   a->atoms_opt = sub->add_option("--atoms", a->atoms, "Dictionary atoms (default 32)");
   a->sparsity_opt = sub->add_option("--sparsity", a->sparsity, "Most atoms per patch (default 8)");

@@ -51,13 +51,15 @@ struct ByteBudget {
   std::uint64_t dictionary = 0;
   std::array<std::uint64_t, engine::kTileStreamCount> streams{};
   std::uint64_t seeds = 0;
+  std::uint64_t direct_points = 0;
 };
 
-// Tile header, seed count and five stream sizes, each varint at most 10 bytes.
-constexpr std::size_t kPayloadHeadBytes = engine::kTileHeaderSize + 6 * 10;
+// Tile header, then at most 12 varints of at most 10 bytes: seed and direct
+// counts, the direct window (offset and depth), six stream sizes.
+constexpr std::size_t kPayloadHeadBytes = engine::kTileHeaderSize + 12 * 10;
 
 // Reads the index and the head of every tile, not the tiles.
-ByteBudget measure(const io::ContainerReader& reader) {
+ByteBudget measure(const io::ContainerReader& reader, const engine::CodecParameters& params) {
   ByteBudget b;
   b.parameters = reader.parameters().size();
   b.dictionary = reader.dictionary().size();
@@ -65,12 +67,13 @@ ByteBudget measure(const io::ContainerReader& reader) {
   for (std::size_t t = 0; t < reader.tile_count(); ++t) {
     const std::string context = reader.name() + ": tile " + std::to_string(t);
     const std::vector<std::uint8_t> head = reader.read_tile_payload_head(t, kPayloadHeadBytes);
-    const auto sizes = engine::tile_stream_sizes(engine::tile_streams_part(head, context), context);
+    const auto sizes = engine::tile_stream_head(engine::tile_streams_part(head, context), params, context).sizes;
     for (int s = 0; s < engine::kTileStreamCount; ++s) {
       b.streams[s] += sizes[s];
       in_streams += sizes[s];
     }
     b.seeds += reader.tile(t).seed_count;
+    b.direct_points += reader.tile(t).direct_count;
   }
   b.container = reader.file_size() - b.parameters - b.dictionary - in_streams;
   return b;
@@ -80,8 +83,10 @@ int run_info(const InfoArgs& a) {
   const io::ContainerReader reader = io::ContainerReader::open_file(a.path);
   const std::vector<std::uint8_t> pbytes(reader.parameters().begin(), reader.parameters().end());
   const engine::CodecParameters p = engine::parse_parameters(pbytes);
-  const ByteBudget b = measure(reader);
+  const ByteBudget b = measure(reader, p);
   const auto& h = reader.header();
+  const double direct_share = h.input_point_count ? static_cast<double>(b.direct_points) /
+                                                        static_cast<double>(h.input_point_count) : 0;
   const double bpp = h.input_point_count ? 8.0 * static_cast<double>(reader.file_size()) /
                                                static_cast<double>(h.input_point_count) : 0;
   if (a.json) {
@@ -94,11 +99,15 @@ int run_info(const InfoArgs& a) {
     JsonObjectWriter out;
     out.add_string("file", a.path)
         .add_unsigned("file_bytes", reader.file_size())
-        .add_unsigned("format_version", io::kContainerVersion)
+        .add_unsigned("format_version", reader.version())
         .add_unsigned("points_in", h.input_point_count)
         .add_number("bpp", bpp)
         .add_unsigned("tiles", reader.tile_count())
         .add_unsigned("seeds", b.seeds)
+        .add_unsigned("direct_points", b.direct_points)
+        .add_number("direct_share", direct_share)
+        .add_number("direct_error", p.direct_error)
+        .add_bool("error_bound", p.error_bound)
         .add_number("radius", p.radius)
         .add_integer("bins", p.bins)
         .add_integer("atoms", p.atoms)
@@ -116,13 +125,17 @@ int run_info(const InfoArgs& a) {
     return 0;
   }
   std::printf("%s: sspc format %u, %llu bytes, %llu input points, %.4f bpp\n", a.path.c_str(),
-              io::kContainerVersion, static_cast<unsigned long long>(reader.file_size()),
+              reader.version(), static_cast<unsigned long long>(reader.file_size()),
               static_cast<unsigned long long>(h.input_point_count), bpp);
   std::printf("  bounds      (%.6g, %.6g, %.6g) .. (%.6g, %.6g, %.6g)\n", h.bbox_min[0], h.bbox_min[1],
               h.bbox_min[2], h.bbox_max[0], h.bbox_max[1], h.bbox_max[2]);
   std::printf("  tiles %zu, seeds %llu, R %.6g, bins %d, atoms %d, sparsity %d, error %.6g\n",
               reader.tile_count(), static_cast<unsigned long long>(b.seeds), p.radius, p.bins, p.atoms,
               p.sparsity, p.target_error);
+  if (p.direct_step > 0)
+    std::printf("  coded directly %llu points (%.2f %% of the input, %s %.6g), the rest by patches\n",
+                static_cast<unsigned long long>(b.direct_points), 100 * direct_share,
+                p.error_bound ? "every input point within" : "where patches miss by over", p.direct_error);
   auto line = [&](const char* name, std::uint64_t bytes) {
     std::printf("  %-13s %10llu bytes  %6.2f %%\n", name, static_cast<unsigned long long>(bytes),
                 100.0 * static_cast<double>(bytes) / static_cast<double>(reader.file_size()));

@@ -54,6 +54,14 @@ int run_verify(const VerifyArgs& a) {
     std::printf("%s\n", metrics_json(m).c_str());
   else
     print_metrics_table(m);
+  if (check.error_bound > 0) {
+    // The guarantee is one-sided: every reference point near the output.
+    const double worst = m.ref_to_test.hausdorff;
+    const bool held = worst <= check.error_bound;
+    std::fprintf(held && !a.json ? stdout : stderr, "%s: error bound %s: every reference point within %.6g, farthest %.6g\n",
+                 a.path.c_str(), held ? "held" : "FAILED", check.error_bound, worst);
+    if (!held) return kVerifyFailed;
+  }
   return 0;
 }
 

@@ -8,6 +8,8 @@ add_library(sspc_engine STATIC
   tile_header.cpp
   normal_predictor.cpp
   tile_encoder.cpp
+  patch_reconstruction.cpp
+  direct_lattice.cpp
   tile_decoder.cpp
   surface_sampler.cpp
 )

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <string>
 
+#include "engine/codec/direct_lattice.hpp"
 #include "engine/coding/byte_stream.hpp"
 #include "error/error.hpp"
 
@@ -16,6 +17,17 @@ namespace {
 constexpr double kOmpErrorShare = 0.5;
 constexpr double kCoefficientStepShare = 0.5;
 constexpr double kSeedStepPerRadius = 1.0 / 8;
+
+// Where patches miss by more than this, points are coded directly. Below a
+// few noise levels the direct layer would code noise; past a fraction of R
+// it would leave the misfits of wrong patches (two layers, thin parts)
+// in place.
+constexpr double kDirectErrorPerNoise = 4;
+constexpr double kDirectErrorPerRadius = 1.0 / 8;
+
+double default_direct_error(const CodecParameters& p) {
+  return std::max(kDirectErrorPerNoise * p.target_error, kDirectErrorPerRadius * p.radius);
+}
 
 void require(bool ok, const std::string& what) {
   if (!ok) throw Error(ErrorCode::InvalidArgument, "invalid codec parameter: " + what);
@@ -45,6 +57,9 @@ CodecParameters derive_parameters(const SpacingEstimate& spacing,
                                  : std::max(spacing.plane_fit_residual, p.radius * 1e-3);
   p.omp_error = kOmpErrorShare * p.target_error;
   p.coefficient_step = kCoefficientStepShare * p.target_error * std::sqrt(samples);
+  p.error_bound = options.max_error.has_value();
+  p.direct_error = options.max_error ? *options.max_error : default_direct_error(p);
+  p.direct_step = direct_step_for(p.direct_error);
   validate_parameters(p);
   return p;
 }
@@ -64,6 +79,10 @@ void validate_parameters(const CodecParameters& p) {
   require(finite_positive(p.coefficient_step), "coefficient step must be positive");
   require(p.dead_zone >= 0 && p.dead_zone < 0.5, "dead zone must be within [0, 0.5)");
   require(p.dictionary_bits >= 2 && p.dictionary_bits <= 16, "dictionary bits must be within 2..16");
+  const bool no_direct_layer = p.direct_error == 0 && p.direct_step == 0 && !p.error_bound;
+  require(no_direct_layer || (finite_positive(p.direct_error) && finite_positive(p.direct_step) &&
+                              p.direct_step <= direct_step_for(p.direct_error) * (1 + 1e-12)),
+          "--max-error must be positive (and the direct step within its bound)");
 }
 
 }  // namespace sspc::engine
@@ -71,7 +90,8 @@ void validate_parameters(const CodecParameters& p) {
 namespace sspc::engine {
 
 namespace {
-constexpr std::uint32_t kParametersTag = 0x31505053;  // "SPP1"
+constexpr std::uint32_t kParametersTagV1 = 0x31505053;  // "SPP1": no direct layer
+constexpr std::uint32_t kParametersTag = 0x32505053;    // "SPP2"
 }
 
 std::vector<std::uint8_t> serialize_parameters(const CodecParameters& p) {
@@ -90,12 +110,16 @@ std::vector<std::uint8_t> serialize_parameters(const CodecParameters& p) {
   w.write_f64(p.coefficient_step);
   w.write_f64(p.dead_zone);
   w.write_varint(static_cast<std::uint64_t>(p.dictionary_bits));
+  w.write_f64(p.direct_error);
+  w.write_f64(p.direct_step);
+  w.write_varint(p.error_bound ? 1 : 0);
   return w.take();
 }
 
 CodecParameters parse_parameters(const std::vector<std::uint8_t>& bytes) {
   ByteReader r(bytes, "parameters blob");
-  if (r.read_u32() != kParametersTag)
+  const std::uint32_t tag = r.read_u32();
+  if (tag != kParametersTag && tag != kParametersTagV1)
     throw Error(ErrorCode::Corrupted, "parameters blob: unknown tag");
   CodecParameters p;
   auto small = [&](const char* what) {
@@ -114,6 +138,12 @@ CodecParameters parse_parameters(const std::vector<std::uint8_t>& bytes) {
   p.coefficient_step = r.read_f64();
   p.dead_zone = r.read_f64();
   p.dictionary_bits = small("dictionary_bits");
+  if (tag == kParametersTag) {
+    p.direct_error = r.read_f64();
+    p.direct_step = r.read_f64();
+    const auto bound = r.read_count(1, "error bound flag");
+    p.error_bound = bound == 1;
+  }
   r.expect_end();
   try {
     validate_parameters(p);

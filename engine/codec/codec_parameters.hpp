@@ -23,6 +23,14 @@ struct CodecParameters {
   double coefficient_step = 0;  // scalar quantizer step of coefficients
   double dead_zone = 0.2;       // rounding offset taken off |c| / step
   int dictionary_bits = 7;      // atom sample precision
+  // Direct layer: input points farther than direct_error from the patches'
+  // surface are coded on a lattice of direct_step. 0: no direct layer (the
+  // parameters of containers before version 3).
+  double direct_error = 0;
+  double direct_step = 0;
+  // Whether direct_error binds every input point (--max-error) or only
+  // those with neighbours enough not to be outliers.
+  bool error_bound = false;
 };
 
 // What the user may set; unset values follow from the data.
@@ -33,6 +41,7 @@ struct CodecOptions {
   std::optional<int> sparsity;
   std::optional<double> error;
   std::optional<int> min_neighbors;
+  std::optional<double> max_error;  // a bound on every input point's error
 };
 
 CodecParameters derive_parameters(const SpacingEstimate& spacing,

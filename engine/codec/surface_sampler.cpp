@@ -37,7 +37,7 @@ SurfaceSampler::SurfaceSampler(std::span<const DecodedPatch> patches,
     tree.radius_search(&origins_[3 * s], 2 * radius_, found);
     std::sort(found.begin(), found.end());
     for (const auto& [c, d] : found)
-      if (c != s) candidates_.push_back(c);
+      if (c != s && patches[c].emits) candidates_.push_back(c);
     candidate_offsets_.push_back(static_cast<std::uint32_t>(candidates_.size()));
   }
 }

@@ -21,6 +21,9 @@ struct DecodedPatch {
   LocalFrame frame;
   std::vector<float> heights;  // grid.samples() unweighted heights
   PatchSupport support;
+  // A patch without points (too few inliers, or refused by the encoder)
+  // neither emits nor competes for its neighbours' points.
+  bool emits = true;
 };
 
 class SurfaceSampler {

@@ -5,6 +5,8 @@
 #include <numbers>
 
 #include "engine/codec/coefficient_quantizer.hpp"
+#include "engine/codec/direct_lattice.hpp"
+#include "error/error.hpp"
 
 namespace sspc::engine {
 
@@ -24,6 +26,17 @@ double support_area(const PatchSupport& support) {
 
 constexpr int kMinPointsForSurface = 3;
 
+// Covered means within this share of the direct error: what is left absorbs
+// the rounding of float output and of another build's arithmetic.
+constexpr double kCoverageMargin = 0.99;
+
+// A patch with more than this share of its points off the input is refused.
+constexpr double kMisfitShare = 0.5;
+
+// Unless the error is a bound, a point with fewer points than this within R
+// (itself included) is an outlier: not a seed, and not coded directly either.
+int direct_min_neighbors(const CodecParameters& p) { return std::max(2, p.min_neighbors / 4); }
+
 }  // namespace
 
 bool density_level(const PatchSamples& samples, double radius, std::int32_t& level) {
@@ -38,7 +51,7 @@ bool density_level(const PatchSamples& samples, double radius, std::int32_t& lev
 TileEncoder::TileEncoder(const CodecParameters& params, const TileInput& input)
     : params_(params),
       header_(input.header),
-      own_points_(input.own_points),
+      own_points_(std::min(input.own_points, input.tree.size())),
       extractor_(input.tree, input.normals, params, input.header.origin) {}
 
 std::size_t TileEncoder::select_seeds() {
@@ -101,8 +114,91 @@ void TileEncoder::code_patches(const BatchOmp& omp, std::size_t begin, std::size
   }
 }
 
+std::vector<DirectCell> TileEncoder::direct_cells() const {
+  std::vector<DirectCell> cells;
+  if (params_.direct_step <= 0) return cells;
+  const DirectLattice lattice(header_, params_.direct_step);
+  for (std::size_t i = 0; i < direct_.size(); ++i)
+    if (direct_[i]) cells.push_back(lattice.cell_of(&extractor_.tree().points()[3 * i]));
+  const DirectWindow window = window_of(cells);
+  if (window.depth > kMaxDirectDepth) {
+    if (!params_.error_bound) return {};  // a scatter that wide is outliers: leave it out
+    throw Error(ErrorCode::InvalidArgument,
+                "--max-error " + std::to_string(params_.direct_error) +
+                    " is too fine for the points this tile must code directly (they span over 2^21 "
+                    "steps): give a larger --max-error or fewer --tile-points");
+  }
+  canonical_order(cells, window);
+  if (cells.size() > kMaxDirectPointsPerTile)
+    throw Error(ErrorCode::LimitExceeded, "a tile holds more direct points than the format allows; "
+                                          "give fewer --tile-points");
+  return cells;
+}
+
+void TileEncoder::start_reconstruction(const Eigen::MatrixXd& dictionary) {
+  reconstruction_ = std::make_unique<PatchReconstruction>(params_, dictionary, header_, records_);
+  refused_.assign(records_.size(), 0);
+}
+
+void TileEncoder::judge_patch(std::size_t i, std::span<const double> points) {
+  if (params_.direct_step <= 0 || points.empty()) return;
+  const PointKdTree& input = extractor_.tree();
+  const double near_sq = std::pow(params_.direct_error, 2);
+  std::uint32_t nearest = 0;
+  double d_sq = 0;
+  std::size_t far = 0;
+  for (std::size_t p = 0; p < points.size(); p += 3)
+    if (input.knn_search(&points[p], 1, &nearest, &d_sq) == 1 && d_sq > near_sq) ++far;
+  if (static_cast<double>(far) > kMisfitShare * static_cast<double>(points.size() / 3)) {
+    refused_[i] = 1;
+    reconstruction_->silence(i);
+  }
+}
+
+bool TileEncoder::any_refused() const {
+  return std::find(refused_.begin(), refused_.end(), 1) != refused_.end();
+}
+
+void TileEncoder::rebuild_patches(std::size_t begin, std::size_t end) {
+  reconstruction_->rebuild_patches(begin, end);
+}
+
+void TileEncoder::prepare_sampling() { reconstruction_->prepare_sampling(); }
+
+void TileEncoder::sample_surface(std::size_t i, std::vector<double>& xyz) const {
+  reconstruction_->sample(i, xyz);
+}
+
+void TileEncoder::set_surface(std::vector<double> xyz) {
+  surface_ = std::move(xyz);
+  surface_tree_ = std::make_unique<PointKdTree>(surface_);
+  direct_.assign(own_points_, 0);
+}
+
+void TileEncoder::find_direct_points(std::size_t begin, std::size_t end) {
+  if (params_.direct_step <= 0) return;
+  const PointKdTree& input = extractor_.tree();
+  const double covered_sq = std::pow(kCoverageMargin * params_.direct_error, 2);
+  const std::size_t min_neighbors = static_cast<std::size_t>(direct_min_neighbors(params_));
+  std::uint32_t nearest = 0;
+  double d_sq = 0;
+  for (std::size_t i = begin; i < end; ++i) {
+    const double* p = &input.points()[3 * i];
+    if (surface_tree_->size() > 0 && surface_tree_->knn_search(p, 1, &nearest, &d_sq) == 1 &&
+        d_sq <= covered_sq)
+      continue;
+    if (!params_.error_bound && input.count_within(p, params_.radius) < min_neighbors) continue;
+    direct_[i] = 1;
+  }
+}
+
 EncodedTile TileEncoder::finish() const {
-  EncodedTile tile = encode_tile_streams(records_, params_);
+  // Seeds without points neither emit nor compete: leaving them out decodes
+  // to the same points.
+  TileContent content{{}, direct_cells()};
+  for (std::size_t i = 0; i < records_.size(); ++i)
+    if (!records_[i].empty && !(i < refused_.size() && refused_[i])) content.records.push_back(records_[i]);
+  EncodedTile tile = encode_tile_streams(content, params_);
   ByteWriter w;
   write_tile_header(w, header_);
   w.write_bytes(tile.payload);

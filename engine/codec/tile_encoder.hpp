@@ -3,9 +3,14 @@
 // caller (streaming/) can run the per-seed ones in parallel over disjoint
 // seed ranges; the engine itself starts no threads. Order:
 //   select_seeds → build_patches(ranges) → [dictionary learned by the caller
-//   from training_signals()] → code_patches(ranges) → finish.
+//   from training_signals()] → code_patches(ranges) → start_reconstruction →
+//   rebuild_patches(ranges) → prepare_sampling → sample_surface(ranges) →
+//   set_surface → find_direct_points(ranges of own points) → finish.
+// The reconstruction is the decoder's own (PatchReconstruction), so the
+// points it misses are exactly those the decoder would miss.
 #include <array>
 #include <limits>
+#include <memory>
 #include <span>
 #include <vector>
 
@@ -13,6 +18,7 @@
 
 #include "engine/codec/codec_parameters.hpp"
 #include "engine/codec/patch_extractor.hpp"
+#include "engine/codec/patch_reconstruction.hpp"
 #include "engine/codec/seed_record.hpp"
 #include "engine/codec/tile_header.hpp"
 #include "engine/codec/tile_streams.hpp"
@@ -44,6 +50,26 @@ class TileEncoder {
   Eigen::MatrixXd training_signals(std::size_t max_count) const;
   // omp: over the decoded dictionary.
   void code_patches(const BatchOmp& omp, std::size_t begin, std::size_t end);
+
+  // dictionary: the decoded one, which must outlive the encoder.
+  void start_reconstruction(const Eigen::MatrixXd& dictionary);
+  void rebuild_patches(std::size_t begin, std::size_t end);
+  void prepare_sampling();
+  // Appends the decoder's points of seed i.
+  void sample_surface(std::size_t i, std::vector<double>& xyz) const;
+  // Refuses patch i when most of its points (as sampled) are far from every
+  // input point: a surface where the input has none (two layers averaged,
+  // vegetation, a thin part's rim). A refused patch is left out of the
+  // payload; sample again after prepare_sampling() when any was refused.
+  void judge_patch(std::size_t i, std::span<const double> points);
+  bool any_refused() const;
+  // Every seed's points, in seed order.
+  void set_surface(std::vector<double> xyz);
+  std::size_t own_point_count() const { return own_points_; }
+  // Flags own points [begin, end) farther than the direct error from the
+  // surface (outliers excepted unless the error is a bound).
+  void find_direct_points(std::size_t begin, std::size_t end);
+
   // The payload: tile header, then the streams.
   EncodedTile finish() const;
 
@@ -51,6 +77,8 @@ class TileEncoder {
   Eigen::VectorXd weighted_heights(std::size_t i) const;
 
  private:
+  std::vector<DirectCell> direct_cells() const;
+
   const CodecParameters& params_;
   TileHeader header_;
   std::size_t own_points_;
@@ -58,6 +86,11 @@ class TileEncoder {
   std::vector<SeedCell> cells_;
   std::vector<SeedPatch> patches_;
   std::vector<SeedRecord> records_;
+  std::unique_ptr<PatchReconstruction> reconstruction_;
+  std::vector<double> surface_;
+  std::unique_ptr<PointKdTree> surface_tree_;
+  std::vector<std::uint8_t> direct_;   // per own point
+  std::vector<std::uint8_t> refused_;  // per seed
 };
 
 // Output lattice spacing level of a patch with `inliers` points over its

@@ -238,7 +238,43 @@ void code_all(std::span<SeedRecord> records, const CodecParameters& params,
   }
 }
 
+// Direct points as gaps between the Morton codes of their window cells,
+// which the canonical order makes strictly increasing.
+void code_direct(Coder& c, std::vector<DirectCell>& cells, std::size_t count, const DirectWindow& window) {
+  if (count == 0) return;
+  const std::uint64_t end = std::uint64_t{1} << (3 * window.depth);
+  auto morton_of = [&](const DirectCell& k) {
+    return morton_encode(static_cast<std::uint32_t>(k[0] - window.offset[0]),
+                         static_cast<std::uint32_t>(k[1] - window.offset[1]),
+                         static_cast<std::uint32_t>(k[2] - window.offset[2]));
+  };
+  GapModel gaps;
+  std::uint64_t prev = 0;
+  if (c.dec) cells.clear();
+  for (std::size_t i = 0; i < count; ++i) {
+    if (c.enc) {
+      const std::uint64_t m = morton_of(cells[i]);
+      if (m >= end || (i > 0 && m <= prev)) c.fail("direct cells out of order or outside their window");
+      gaps.encode(*c.enc, i == 0 ? m : m - prev - 1);
+      prev = m;
+      continue;
+    }
+    const std::uint64_t gap = gaps.decode(*c.dec);
+    if (gap >= end || (i > 0 && gap >= end - prev - 1)) c.fail("direct cell outside its window");
+    const std::uint64_t m = i == 0 ? gap : prev + 1 + gap;
+    cells.push_back({window.offset[0] + morton_compact(m), window.offset[1] + morton_compact(m >> 1),
+                     window.offset[2] + morton_compact(m >> 2)});
+    prev = m;
+    if ((i & 1023) == 0 && c.dec->overrun()) c.fail("stream ends early");
+  }
+  if (c.dec && c.dec->overrun()) c.fail("stream ends early");
+}
+
 }  // namespace
+
+int tile_stream_count(const CodecParameters& params) {
+  return params.direct_step > 0 ? kTileStreamCount : kTileStreamCount - 1;
+}
 
 const char* tile_stream_name(TileStream s) {
   switch (s) {
@@ -247,24 +283,41 @@ const char* tile_stream_name(TileStream s) {
     case TileStream::Supports: return "supports";
     case TileStream::Coefficients: return "coefficients";
     case TileStream::Densities: return "densities";
+    case TileStream::Direct: return "direct";
   }
   return "unknown";
 }
 
-EncodedTile encode_tile_streams(std::span<const SeedRecord> records,
-                                const CodecParameters& params) {
+EncodedTile encode_tile_streams(const TileContent& content, const CodecParameters& params) {
+  const int streams = tile_stream_count(params);
+  if (!content.direct.empty() && streams < kTileStreamCount)
+    throw Error(ErrorCode::Internal, "tile encoder: direct points without a direct layer");
+  const DirectWindow window = window_of(content.direct);
+  if (window.depth > kMaxDirectDepth)
+    throw Error(ErrorCode::Internal, "tile encoder: direct points span too wide a window");
   std::array<RangeEncoder, kTileStreamCount> encoders;
   std::array<RangeEncoder*, kTileStreamCount> enc{};
   for (int s = 0; s < kTileStreamCount; ++s) enc[s] = &encoders[s];
-  // The coders take mutable records (decoding fills them); encoding only
-  // reads, so a private copy keeps the caller's span const.
-  std::vector<SeedRecord> copy(records.begin(), records.end());
-  code_all(copy, params, enc, {});
+  // The coders take mutable data (decoding fills it); encoding only reads,
+  // so a private copy keeps the caller's content const.
+  TileContent copy = content;
+  code_all(copy.records, params, enc, {});
+  Coder direct{&encoders[static_cast<int>(TileStream::Direct)], nullptr};
+  code_direct(direct, copy.direct, copy.direct.size(), window);
   ByteWriter w;
-  w.write_varint(records.size());
+  w.write_varint(content.records.size());
+  if (streams == kTileStreamCount) {
+    w.write_varint(content.direct.size());
+    if (!content.direct.empty()) {
+      for (const std::uint64_t o : window.offset) w.write_varint(o);
+      w.write_varint(static_cast<std::uint64_t>(window.depth));
+    }
+  }
   EncodedTile tile;
+  tile.seeds = content.records.size();
+  tile.direct_points = content.direct.size();
   std::array<std::vector<std::uint8_t>, kTileStreamCount> bytes;
-  for (int s = 0; s < kTileStreamCount; ++s) {
+  for (int s = 0; s < streams; ++s) {
     bytes[s] = encoders[s].finish();
     w.write_varint(bytes[s].size());
     tile.stream_bytes[s] = bytes[s].size();
@@ -277,36 +330,46 @@ EncodedTile encode_tile_streams(std::span<const SeedRecord> records,
 namespace {
 
 struct PayloadLayout {
-  std::uint64_t seed_count = 0;
+  TileStreamHead head;
   std::array<std::span<const std::uint8_t>, kTileStreamCount> streams;
 };
 
-PayloadLayout parse_layout(std::span<const std::uint8_t> payload, const std::string& context) {
+TileStreamHead read_head(ByteReader& r, const CodecParameters& params, std::uint64_t max_stream) {
+  TileStreamHead head;
+  const int streams = tile_stream_count(params);
+  head.seeds = r.read_count(kMaxSeedsPerTile, "seed count");
+  if (streams == kTileStreamCount) {
+    head.direct_points = r.read_count(kMaxDirectPointsPerTile, "direct point count");
+    if (head.direct_points > 0) {
+      for (std::uint64_t& o : head.window.offset) o = r.read_count(kMaxDirectCell, "direct window offset");
+      head.window.depth = static_cast<int>(r.read_count(kMaxDirectDepth, "direct window depth"));
+    }
+  }
+  for (int s = 0; s < streams; ++s) head.sizes[s] = r.read_count(max_stream, "stream size");
+  return head;
+}
+
+PayloadLayout parse_layout(std::span<const std::uint8_t> payload, const CodecParameters& params,
+                           const std::string& context) {
   ByteReader r(payload, context);
   PayloadLayout layout;
-  layout.seed_count = r.read_count(kMaxSeedsPerTile, "seed count");
-  std::array<std::uint64_t, kTileStreamCount> sizes{};
-  for (auto& s : sizes) s = r.read_count(payload.size(), "stream size");
-  for (int s = 0; s < kTileStreamCount; ++s) layout.streams[s] = r.read_bytes(sizes[s]);
+  layout.head = read_head(r, params, payload.size());
+  for (int s = 0; s < kTileStreamCount; ++s) layout.streams[s] = r.read_bytes(layout.head.sizes[s]);
   r.expect_end();
   return layout;
 }
 
 }  // namespace
 
-std::array<std::size_t, kTileStreamCount> tile_stream_sizes(
-    std::span<const std::uint8_t> payload, const std::string& context) {
+TileStreamHead tile_stream_head(std::span<const std::uint8_t> payload, const CodecParameters& params,
+                                const std::string& context) {
   ByteReader r(payload, context);
-  r.read_count(kMaxSeedsPerTile, "seed count");
-  std::array<std::size_t, kTileStreamCount> sizes{};
-  for (auto& size : sizes) size = r.read_count(std::uint64_t{1} << 40, "stream size");
-  return sizes;
+  return read_head(r, params, std::uint64_t{1} << 40);
 }
 
-std::vector<SeedRecord> decode_tile_streams(std::span<const std::uint8_t> payload,
-                                            const CodecParameters& params,
-                                            const std::string& context) {
-  const PayloadLayout layout = parse_layout(payload, context);
+TileContent decode_tile_streams(std::span<const std::uint8_t> payload, const CodecParameters& params,
+                                const std::string& context) {
+  const PayloadLayout layout = parse_layout(payload, params, context);
   std::vector<RangeDecoder> decoders;
   decoders.reserve(kTileStreamCount);
   for (int s = 0; s < kTileStreamCount; ++s)
@@ -314,13 +377,16 @@ std::vector<SeedRecord> decode_tile_streams(std::span<const std::uint8_t> payloa
                           context + ": " + tile_stream_name(static_cast<TileStream>(s)) + " stream");
   std::array<RangeDecoder*, kTileStreamCount> dec{};
   for (int s = 0; s < kTileStreamCount; ++s) dec[s] = &decoders[s];
-  std::vector<SeedRecord> records(layout.seed_count);
-  code_all(records, params, {}, dec);
+  TileContent content;
+  content.records.resize(layout.head.seeds);
+  code_all(content.records, params, {}, dec);
+  Coder direct{nullptr, &decoders[static_cast<int>(TileStream::Direct)]};
+  code_direct(direct, content.direct, layout.head.direct_points, layout.head.window);
   // A cut stream can still decode to plausible symbols from the zeros fed
   // past its end; consuming it exactly is what proves it whole.
   for (const RangeDecoder& d : decoders)
     if (!d.at_exact_end()) d.fail("stream length does not match its content");
-  return records;
+  return content;
 }
 
 }  // namespace sspc::engine

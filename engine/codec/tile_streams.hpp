@@ -9,33 +9,51 @@
 #include <vector>
 
 #include "engine/codec/codec_parameters.hpp"
+#include "engine/codec/direct_lattice.hpp"
 #include "engine/codec/seed_record.hpp"
 
 namespace sspc::engine {
 
-enum class TileStream : int { Seeds, Frames, Supports, Coefficients, Densities };
-constexpr int kTileStreamCount = 5;
+enum class TileStream : int { Seeds, Frames, Supports, Coefficients, Densities, Direct };
+constexpr int kTileStreamCount = 6;
+// Parameters without a direct layer (direct_step == 0, containers of
+// version 2) have no direct stream and no direct count.
+int tile_stream_count(const CodecParameters& params);
 const char* tile_stream_name(TileStream s);
 
 // Bounds what a hostile payload can make the decoder allocate.
 constexpr std::uint64_t kMaxSeedsPerTile = 1u << 20;
 
+// What a tile payload holds after its header.
+struct TileContent {
+  std::vector<SeedRecord> records;
+  std::vector<DirectCell> direct;  // canonical order in their window (direct_lattice.hpp)
+};
+
 struct EncodedTile {
   std::vector<std::uint8_t> payload;
   std::array<std::size_t, kTileStreamCount> stream_bytes{};
+  std::size_t seeds = 0;  // in the payload
+  std::size_t direct_points = 0;
 };
 
-EncodedTile encode_tile_streams(std::span<const SeedRecord> records,
-                                const CodecParameters& params);
+// The direct cells must fit one window of at most kMaxDirectDepth levels.
+EncodedTile encode_tile_streams(const TileContent& content, const CodecParameters& params);
 
 // Throws Corrupted / Truncated / LimitExceeded naming `context` and the stream.
-std::vector<SeedRecord> decode_tile_streams(std::span<const std::uint8_t> payload,
-                                            const CodecParameters& params,
-                                            const std::string& context);
+TileContent decode_tile_streams(std::span<const std::uint8_t> payload, const CodecParameters& params,
+                                const std::string& context);
 
-// Sizes of the streams as the head of `streams` declares them (the stream
-// bytes themselves need not be present).
-std::array<std::size_t, kTileStreamCount> tile_stream_sizes(
-    std::span<const std::uint8_t> streams, const std::string& context);
+struct TileStreamHead {
+  std::size_t seeds = 0;
+  std::size_t direct_points = 0;
+  DirectWindow window;
+  std::array<std::size_t, kTileStreamCount> sizes{};
+};
+
+// Counts and stream sizes as the head of `streams` declares them (the
+// stream bytes themselves need not be present).
+TileStreamHead tile_stream_head(std::span<const std::uint8_t> streams, const CodecParameters& params,
+                                const std::string& context);
 
 }  // namespace sspc::engine

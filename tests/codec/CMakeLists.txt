@@ -15,3 +15,9 @@ sspc_add_test(sspc_codec_tests
   LIBS sspc::engine sspc::io sspc::streaming sspc::engine_metrics)
 target_compile_definitions(sspc_codec_tests PRIVATE
   SSPC_FUZZ_CORPUS="${PROJECT_SOURCE_DIR}/tests/fuzz/corpus")
+
+# Regenerates the tile-decoder seed corpus (not a test: run by hand when the
+# tile format changes, see its header).
+add_executable(tile_corpus_writer ${PROJECT_SOURCE_DIR}/tests/fuzz/tile_corpus_writer.cpp)
+target_include_directories(tile_corpus_writer PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(tile_corpus_writer PRIVATE sspc::engine sspc_warnings)

@@ -145,11 +145,13 @@ TEST_CASE("identical points have no measurable spacing", "[codec][bad_input]") {
   require_error(compress_in(dir), ErrorCode::InvalidArgument);
 }
 
-TEST_CASE("fewer points than min_neighbors give a container without points",
+TEST_CASE("fewer points than min_neighbors are coded directly, without seeds",
           "[codec][bad_input]") {
   sspc::test::ScratchDir dir("few");
   // 10 points of a plane: spacing is measurable, but no R-ball holds the
-  // 16 neighbours a seed needs, so there are no seeds and no output points.
+  // 16 neighbours a seed needs, so there are no seeds; the points are no
+  // outliers to each other, so the direct layer keeps them (those sharing a
+  // lattice cell as one).
   std::vector<double> xyz;
   for (int i = 0; i < 10; ++i) xyz.insert(xyz.end(), {0.1 * (i % 4), 0.1 * (i / 4), 0.0});
   sspc::test::write_ply(dir.file("in.ply"), xyz);
@@ -159,7 +161,9 @@ TEST_CASE("fewer points than min_neighbors give a container without points",
   CHECK(o.entries == std::vector<std::string>{"in.ply", "out.sspc"});
   const auto reader = sspc::io::ContainerReader::open_file(dir.file("out.sspc"));
   CHECK(reader.header().input_point_count == 10);
-  CHECK(decoded_points(dir) == 0);
+  CHECK(reader.tile(0).seed_count == 0);
+  CHECK(reader.tile(0).direct_count > 0);
+  CHECK(decoded_points(dir) == reader.tile(0).direct_count);
 }
 
 TEST_CASE("all-NaN input with a given radius gives a container without points",

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "engine/codec/codec_parameters.hpp"
+#include "engine/codec/direct_lattice.hpp"
 #include "engine/codec/patch_extractor.hpp"
 #include "engine/codec/seed_record.hpp"
 #include "engine/codec/tile_header.hpp"
@@ -180,7 +181,20 @@ inline engine::CodecParameters test_parameters(int atoms = 32, int bins = 16) {
   p.target_error = 0.01;
   p.omp_error = 0.005;
   p.coefficient_step = 0.08;
+  p.direct_error = 0.03;
+  p.direct_step = engine::direct_step_for(p.direct_error);
   return p;
+}
+
+// Distinct random direct cells within [base, base + span) per axis, in
+// canonical order.
+inline std::vector<engine::DirectCell> random_direct_cells(std::size_t n, std::uint64_t base, std::uint64_t span,
+                                                           CloudRng& rng) {
+  std::vector<engine::DirectCell> cells(n);
+  for (auto& c : cells)
+    for (auto& v : c) v = base + rng.below(span);
+  engine::canonical_order(cells, engine::window_of(cells));
+  return cells;
 }
 
 // Distinct random cells sorted in Morton order, as select_seeds returns them.

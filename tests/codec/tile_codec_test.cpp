@@ -8,6 +8,7 @@
 #include "engine/codec/analytic_atoms.hpp"
 #include "engine/codec/dictionary_codec.hpp"
 #include "engine/codec/patch_extractor.hpp"
+#include "engine/codec/tile_coding_stages.hpp"
 #include "engine/codec/tile_decoder.hpp"
 #include "engine/codec/tile_encoder.hpp"
 #include "engine/dictionary/batch_omp.hpp"
@@ -42,10 +43,9 @@ struct Encoded {
   std::array<double, 3> origin{};
 };
 
-Encoded encode(const std::vector<double>& xyz) {
+Encoded encode(const std::vector<double>& xyz, sspc::engine::CodecOptions options = {}) {
   Encoded e;
   const PointKdTree tree(xyz);
-  sspc::engine::CodecOptions options;
   options.error = 0.01;
   e.params = sspc::engine::derive_parameters(sspc::engine::estimate_spacing(tree), options);
   const sspc::engine::RadialGrid grid(e.params.bins, e.params.radius);
@@ -58,15 +58,74 @@ Encoded encode(const std::vector<double>& xyz) {
   TileEncoder encoder(e.params, {tree, {}, sspc::test::boundless_tile(e.origin)});
   const std::size_t n = encoder.select_seeds();
   encoder.build_patches(0, n);
-  const sspc::engine::BatchOmp omp(e.dictionary);
-  encoder.code_patches(omp, 0, n);
-  e.payload = encoder.finish().payload;
+  e.payload = sspc::engine::code_tile(encoder, sspc::engine::BatchOmp(e.dictionary), sspc::engine::SerialRanges{})
+                  .payload;
   sspc::engine::PatchExtractor extractor(tree, {}, e.params, e.origin);
   e.cells = extractor.select_seeds(tree.size());
   return e;
 }
 
+// Every decoded point of a tile: the patches' and the direct ones.
+std::vector<double> decode_all(const Encoded& e) {
+  TileDecoder decoder(e.params, e.dictionary, e.payload, "tile");
+  decoder.rebuild_patches(0, decoder.seed_count());
+  decoder.prepare_sampling();
+  std::vector<double> out;
+  for (std::size_t i = 0; i < decoder.seed_count(); ++i) decoder.sample(i, out);
+  decoder.direct_points(out);
+  return out;
+}
+
+double farthest_from(const std::vector<double>& from, const std::vector<double>& to) {
+  const PointKdTree tree(to);
+  double worst = 0;
+  std::uint32_t k = 0;
+  double d_sq = 0;
+  for (std::size_t i = 0; i < from.size(); i += 3) {
+    REQUIRE(tree.knn_search(&from[i], 1, &k, &d_sq) == 1);
+    worst = std::max(worst, std::sqrt(d_sq));
+  }
+  return worst;
+}
+
+// The bowl with what no patch can follow: a thin post, a wire above it and
+// scattered far points.
+std::vector<double> bowl_with_clutter() {
+  std::vector<double> xyz = bowl();
+  sspc::test::CloudRng rng(113);
+  for (int k = 0; k < 200; ++k) xyz.insert(xyz.end(), {30 + rng.uniform(-0.2, 0.2), 30 + rng.uniform(-0.2, 0.2), 0.05 * k});
+  for (int k = 0; k < 300; ++k) xyz.insert(xyz.end(), {10 + 0.3 * k, 80.0, 6 + rng.uniform(-0.05, 0.05)});
+  for (int k = 0; k < 30; ++k) xyz.insert(xyz.end(), {rng.uniform(0, 120), rng.uniform(0, 120), rng.uniform(20, 40)});
+  return xyz;
+}
+
 }  // namespace
+
+TEST_CASE("with an error bound every input point is within it of the decoded tile", "[codec][tile][direct]") {
+  const std::vector<double> xyz = bowl_with_clutter();
+  for (double bound : {0.05, 0.2, 1.0}) {
+    sspc::engine::CodecOptions options;
+    options.max_error = bound;
+    const Encoded e = encode(xyz, options);
+    REQUIRE(e.params.error_bound);
+    const std::vector<double> out = decode_all(e);
+    INFO("bound " << bound << ", points out " << out.size() / 3);
+    CHECK(farthest_from(xyz, out) <= bound);
+  }
+}
+
+TEST_CASE("without a bound the clutter is coded directly and isolated points are dropped", "[codec][tile][direct]") {
+  const std::vector<double> xyz = bowl_with_clutter();
+  const Encoded e = encode(xyz);
+  REQUIRE_FALSE(e.params.error_bound);
+  const std::vector<double> out = decode_all(e);
+  // Post and wire: within the direct error of the output.
+  const std::vector<double> post_and_wire(xyz.begin() + 3 * 14400, xyz.end() - 3 * 30);
+  CHECK(farthest_from(post_and_wire, out) <= e.params.direct_error);
+  // The 30 scattered points have no neighbours: outliers, left out.
+  const std::vector<double> scattered(xyz.end() - 3 * 30, xyz.end());
+  CHECK(farthest_from(scattered, out) > 5);
+}
 
 TEST_CASE("the decoder rebuilds the encoder's seeds and frames exactly", "[codec][tile]") {
   const std::vector<double> xyz = bowl();
@@ -152,7 +211,7 @@ TEST_CASE("a payload asking for more points than a tile may hold is refused", "[
     r.empty = false;
     r.density_level = sspc::engine::kMinDensityLevel;
   }
-  const auto payload = sspc::test::tile_payload(sspc::engine::encode_tile_streams(records, p).payload);
+  const auto payload = sspc::test::tile_payload(sspc::engine::encode_tile_streams({records, {}}, p).payload);
   const sspc::engine::RadialGrid grid(p.bins, p.radius);
   Eigen::MatrixXd dictionary = Eigen::MatrixXd::Zero(grid.samples(), p.atoms);
   dictionary.topRows(1).setOnes();
@@ -161,6 +220,6 @@ TEST_CASE("a payload asking for more points than a tile may hold is refused", "[
         }) == sspc::ErrorCode::LimitExceeded);
   // 4000 of them stay within the limit.
   records.resize(4000);
-  const auto fewer = sspc::test::tile_payload(sspc::engine::encode_tile_streams(records, p).payload);
+  const auto fewer = sspc::test::tile_payload(sspc::engine::encode_tile_streams({records, {}}, p).payload);
   CHECK_NOTHROW(TileDecoder(p, dictionary, fewer, "dense tile"));
 }

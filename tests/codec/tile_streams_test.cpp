@@ -20,25 +20,39 @@ using sspc::engine::CodecParameters;
 using sspc::engine::decode_tile_streams;
 using sspc::engine::encode_tile_streams;
 using sspc::engine::EncodedTile;
+using sspc::engine::DirectCell;
 using sspc::engine::SeedRecord;
+using sspc::engine::TileContent;
 using sspc::test::CloudRng;
 
-void require_round_trip(const std::vector<SeedRecord>& records, const CodecParameters& p) {
-  const EncodedTile tile = encode_tile_streams(records, p);
-  const std::vector<SeedRecord> back = decode_tile_streams(tile.payload, p, "test tile");
-  REQUIRE(back.size() == records.size());
-  for (std::size_t i = 0; i < records.size(); ++i) {
+TileContent content(std::vector<SeedRecord> records, std::vector<DirectCell> direct = {}) {
+  return TileContent{std::move(records), std::move(direct)};
+}
+
+void require_round_trip(const TileContent& in, const CodecParameters& p) {
+  const EncodedTile tile = encode_tile_streams(in, p);
+  const TileContent back = decode_tile_streams(tile.payload, p, "test tile");
+  REQUIRE(back.records.size() == in.records.size());
+  for (std::size_t i = 0; i < in.records.size(); ++i) {
     INFO("record " << i);
-    REQUIRE(sspc::test::same_record(back[i], records[i]));
+    REQUIRE(sspc::test::same_record(back.records[i], in.records[i]));
   }
-  // The head lists the stream sizes the encoder reported.
-  const auto sizes = sspc::engine::tile_stream_sizes(tile.payload, "test tile");
+  CHECK(back.direct == in.direct);
+  CHECK(tile.direct_points == in.direct.size());
+  // The head lists the counts and the stream sizes the encoder reported.
+  const auto head = sspc::engine::tile_stream_head(tile.payload, p, "test tile");
+  CHECK(head.seeds == in.records.size());
+  CHECK(head.direct_points == in.direct.size());
   std::size_t total = 0;
   for (int s = 0; s < sspc::engine::kTileStreamCount; ++s) {
-    CHECK(sizes[s] == tile.stream_bytes[s]);
-    total += sizes[s];
+    CHECK(head.sizes[s] == tile.stream_bytes[s]);
+    total += head.sizes[s];
   }
   CHECK(total < tile.payload.size());
+}
+
+void require_round_trip(const std::vector<SeedRecord>& records, const CodecParameters& p) {
+  require_round_trip(content(records), p);
 }
 
 // Every field of a decoded record is within the range its stream codes.
@@ -77,7 +91,7 @@ bool decoding_code(ErrorCode c) {
 // threw a decoding error; any other exception fails the test.
 bool decodes(const std::vector<std::uint8_t>& payload, const CodecParameters& p) {
   try {
-    require_in_range(decode_tile_streams(payload, p, "damaged tile"), p);
+    require_in_range(decode_tile_streams(payload, p, "damaged tile").records, p);
     return true;
   } catch (const Error& e) {
     INFO("message: " << e.what());
@@ -87,9 +101,12 @@ bool decodes(const std::vector<std::uint8_t>& payload, const CodecParameters& p)
   }
 }
 
-std::vector<std::uint8_t> head(std::uint64_t seeds, std::vector<std::uint64_t> sizes) {
+// A payload head with no direct points: seed count, direct count, sizes.
+std::vector<std::uint8_t> head(std::uint64_t seeds, std::vector<std::uint64_t> sizes,
+                               std::vector<std::uint64_t> direct = {0}) {
   sspc::engine::ByteWriter w;
   w.write_varint(seeds);
+  for (std::uint64_t d : direct) w.write_varint(d);
   for (std::uint64_t s : sizes) w.write_varint(s);
   return w.take();
 }
@@ -113,7 +130,7 @@ TEST_CASE("dense neighbouring cells round-trip exactly", "[codec][tile_streams]"
 TEST_CASE("zero and one record round-trip", "[codec][tile_streams]") {
   CloudRng rng(73);
   const CodecParameters p = sspc::test::test_parameters();
-  require_round_trip({}, p);
+  require_round_trip(std::vector<SeedRecord>{}, p);
   for (int k = 0; k < 20; ++k) require_round_trip(sspc::test::random_records(1, p, rng), p);
 }
 
@@ -146,13 +163,13 @@ TEST_CASE("encoding is deterministic", "[codec][tile_streams]") {
   CloudRng rng(75);
   const CodecParameters p = sspc::test::test_parameters();
   const auto records = sspc::test::random_records(500, p, rng);
-  CHECK(encode_tile_streams(records, p).payload == encode_tile_streams(records, p).payload);
+  CHECK(encode_tile_streams(content(records), p).payload == encode_tile_streams(content(records), p).payload);
 }
 
 TEST_CASE("every truncation of a payload throws a decoding error", "[codec][tile_streams]") {
   CloudRng rng(76);
   const CodecParameters p = sspc::test::test_parameters();
-  const auto payload = encode_tile_streams(sspc::test::random_records(40, p, rng), p).payload;
+  const auto payload = encode_tile_streams(content(sspc::test::random_records(40, p, rng)), p).payload;
   REQUIRE(payload.size() > 100);
   for (std::size_t n = 0; n < payload.size(); ++n) {
     INFO("prefix of " << n << " bytes");
@@ -164,7 +181,7 @@ TEST_CASE("bit flips never crash and rarely decode", "[codec][tile_streams]") {
   CloudRng rng(77);
   const CodecParameters p = sspc::test::test_parameters();
   const auto records = sspc::test::random_records(30, p, rng);
-  const auto payload = encode_tile_streams(records, p).payload;
+  const auto payload = encode_tile_streams(content(records), p).payload;
   std::size_t decoded = 0, trials = 0;
   for (std::size_t byte = 0; byte < payload.size(); ++byte)
     for (int bit = 0; bit < 8; ++bit) {
@@ -187,14 +204,14 @@ TEST_CASE("decoded seed cells ascend strictly in Morton order",
           "[codec][tile_streams]") {
   CloudRng rng(77);
   const CodecParameters p = sspc::test::test_parameters();
-  const auto payload = encode_tile_streams(sspc::test::random_records(30, p, rng), p).payload;
+  const auto payload = encode_tile_streams(content(sspc::test::random_records(30, p, rng)), p).payload;
   for (std::size_t byte = 0; byte < payload.size(); ++byte)
     for (int bit = 0; bit < 8; ++bit) {
       std::vector<std::uint8_t> damaged = payload;
       damaged[byte] ^= static_cast<std::uint8_t>(1u << bit);
       std::vector<SeedRecord> records;
       try {
-        records = decode_tile_streams(damaged, p, "damaged tile");
+        records = decode_tile_streams(damaged, p, "damaged tile").records;
       } catch (const Error&) {
         continue;
       }
@@ -206,7 +223,7 @@ TEST_CASE("decoded seed cells ascend strictly in Morton order",
 TEST_CASE("a byte after the last stream is rejected as corrupted", "[codec][tile_streams]") {
   CloudRng rng(78);
   const CodecParameters p = sspc::test::test_parameters();
-  auto payload = encode_tile_streams(sspc::test::random_records(10, p, rng), p).payload;
+  auto payload = encode_tile_streams(content(sspc::test::random_records(10, p, rng)), p).payload;
   payload.push_back(0);
   CHECK(sspc::test::error_code_of([&] { decode_tile_streams(payload, p, "t"); }) ==
         ErrorCode::Corrupted);
@@ -219,24 +236,69 @@ TEST_CASE("declared counts and sizes are checked before use", "[codec][tile_stre
   };
   CHECK(code({}) == ErrorCode::Truncated);
   // More seeds than a tile may hold.
-  CHECK(code(head(sspc::engine::kMaxSeedsPerTile + 1, {0, 0, 0, 0, 0})) == ErrorCode::LimitExceeded);
+  CHECK(code(head(sspc::engine::kMaxSeedsPerTile + 1, {0, 0, 0, 0, 0, 0})) == ErrorCode::LimitExceeded);
   // A stream larger than the whole payload.
-  CHECK(code(head(1, {1000, 0, 0, 0, 0})) == ErrorCode::LimitExceeded);
+  CHECK(code(head(1, {1000, 0, 0, 0, 0, 0})) == ErrorCode::LimitExceeded);
   // A stream that fits the payload but not the bytes left after the head.
-  CHECK(code(head(1, {3, 0, 0, 0, 0})) == ErrorCode::Truncated);
+  CHECK(code(head(1, {3, 0, 0, 0, 0, 0})) == ErrorCode::Truncated);
   // Seeds declared, streams empty.
-  const ErrorCode empty_streams = code(head(5, {0, 0, 0, 0, 0}));
+  const ErrorCode empty_streams = code(head(5, {0, 0, 0, 0, 0, 0}));
   CHECK(decoding_code(empty_streams));
   // A head cut inside the stream sizes.
   CHECK(code(head(5, {0, 0})) == ErrorCode::Truncated);
+  // More direct points than a tile may hold; a window past the largest cell
+  // or deeper than 21 levels.
+  CHECK(code(head(0, {0, 0, 0, 0, 0, 0}, {sspc::engine::kMaxDirectPointsPerTile + 1})) ==
+        ErrorCode::LimitExceeded);
+  CHECK(code(head(0, {0, 0, 0, 0, 0, 0}, {1, sspc::engine::kMaxDirectCell + 1, 0, 0, 0})) ==
+        ErrorCode::LimitExceeded);
+  CHECK(code(head(0, {0, 0, 0, 0, 0, 0}, {1, 0, 0, 0, 22})) == ErrorCode::LimitExceeded);
+  // Direct points declared, their stream empty.
+  CHECK(decoding_code(code(head(0, {0, 0, 0, 0, 0, 0}, {3, 0, 0, 0, 4}))));
 }
 
 TEST_CASE("stream sizes are read from the head alone", "[codec][tile_streams]") {
-  CHECK(sspc::test::error_code_of([] { sspc::engine::tile_stream_sizes({}, "t"); }) ==
+  const CodecParameters p = sspc::test::test_parameters();
+  CHECK(sspc::test::error_code_of([&] { sspc::engine::tile_stream_head({}, p, "t"); }) ==
         ErrorCode::Truncated);
-  const auto bytes = head(0, {0, 0, 0, 0, 0});
-  const auto sizes = sspc::engine::tile_stream_sizes(bytes, "t");
-  for (std::size_t s : sizes) CHECK(s == 0);
+  const auto bytes = head(7, {1, 2, 3, 4, 5, 6}, {9, 100, 200, 300, 5});
+  const auto h = sspc::engine::tile_stream_head(bytes, p, "t");
+  CHECK(h.seeds == 7);
+  CHECK(h.direct_points == 9);
+  CHECK(h.window.offset == DirectCell{100, 200, 300});
+  CHECK(h.window.depth == 5);
+  for (int s = 0; s < sspc::engine::kTileStreamCount; ++s) CHECK(h.sizes[s] == std::size_t(s + 1));
+}
+
+TEST_CASE("direct points round-trip in their window", "[codec][tile_streams]") {
+  CloudRng rng(79);
+  const CodecParameters p = sspc::test::test_parameters();
+  for (std::uint64_t span : {std::uint64_t{1}, std::uint64_t{8}, std::uint64_t{1} << 21}) {
+    const std::uint64_t base = rng.below(sspc::engine::kMaxDirectCell - span);
+    INFO("span " << span << ", base " << base);
+    require_round_trip(content(sspc::test::random_records(20, p, rng), sspc::test::random_direct_cells(500, base, span, rng)), p);
+  }
+  require_round_trip(content({}, {DirectCell{0, 0, 0}}), p);
+  require_round_trip(content({}, {DirectCell{sspc::engine::kMaxDirectCell, 5, 0}}), p);
+}
+
+TEST_CASE("parameters without a direct layer code five streams", "[codec][tile_streams]") {
+  CloudRng rng(80);
+  CodecParameters p = sspc::test::test_parameters();
+  p.direct_error = p.direct_step = 0;
+  REQUIRE(sspc::engine::tile_stream_count(p) == sspc::engine::kTileStreamCount - 1);
+  require_round_trip(sspc::test::random_records(100, p, rng), p);
+  // No direct count in the head: the first size follows the seed count.
+  const auto h = sspc::engine::tile_stream_head(head(3, {11, 0, 0, 0, 0}, {}), p, "t");
+  CHECK(h.seeds == 3);
+  CHECK(h.sizes[0] == 11);
+  CHECK_THROWS_AS(encode_tile_streams(content({}, {DirectCell{1, 2, 3}}), p), Error);
+}
+
+TEST_CASE("direct cells wider than one window are refused by the encoder", "[codec][tile_streams]") {
+  const CodecParameters p = sspc::test::test_parameters();
+  CHECK_THROWS_AS(encode_tile_streams(content({}, {DirectCell{0, 0, 0}, DirectCell{std::uint64_t{1} << 21, 0, 0}}), p),
+                  Error);
 }
 
 TEST_CASE("stream names are distinct", "[codec][tile_streams]") {
@@ -255,7 +317,7 @@ TEST_CASE("encoding an out-of-range density level throws instead of crashing",
   const CodecParameters p = sspc::test::test_parameters();
   std::vector<SeedRecord> records(1);
   records[0].density_level = sspc::engine::kMinDensityLevel - 1;
-  CHECK_THROWS_AS(encode_tile_streams(records, p), Error);
+  CHECK_THROWS_AS(encode_tile_streams(content(records), p), Error);
 }
 
 TEST_CASE("encoding an out-of-range normal cell throws instead of crashing",
@@ -263,7 +325,7 @@ TEST_CASE("encoding an out-of-range normal cell throws instead of crashing",
   const CodecParameters p = sspc::test::test_parameters();
   std::vector<SeedRecord> records(1);
   records[0].frame.normal_u = static_cast<std::uint16_t>(1u << p.normal_bits);
-  CHECK_THROWS_AS(encode_tile_streams(records, p), Error);
+  CHECK_THROWS_AS(encode_tile_streams(content(records), p), Error);
 }
 
 TEST_CASE("encoding a zero coefficient level throws instead of crashing",
@@ -272,5 +334,5 @@ TEST_CASE("encoding a zero coefficient level throws instead of crashing",
   std::vector<SeedRecord> records(1);
   records[0].code.atoms = {3};
   records[0].code.levels = {0};
-  CHECK_THROWS_AS(encode_tile_streams(records, p), Error);
+  CHECK_THROWS_AS(encode_tile_streams(content(records), p), Error);
 }

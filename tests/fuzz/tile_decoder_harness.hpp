@@ -23,6 +23,7 @@
 #include "engine/codec/analytic_atoms.hpp"
 #include "engine/codec/codec_parameters.hpp"
 #include "engine/codec/dictionary_codec.hpp"
+#include "engine/codec/tile_coding_stages.hpp"
 #include "engine/codec/tile_decoder.hpp"
 #include "engine/codec/tile_encoder.hpp"
 #include "engine/codec/tile_streams.hpp"
@@ -62,6 +63,9 @@ inline std::vector<double> sheet() {
       const double x = i + 0.6 * jitter(), y = j + 0.6 * jitter();
       xyz.insert(xyz.end(), {x, y, 1.5 * std::sin(x / 6) * std::cos(y / 7) + 0.05 * jitter()});
     }
+  // A post standing on it: points no patch fits, so the payload has a
+  // direct layer too.
+  for (int k = 0; k < 60; ++k) xyz.insert(xyz.end(), {20 + 0.1 * jitter(), 20 + 0.1 * jitter(), 2.0 + 0.1 * k});
   return xyz;
 }
 
@@ -91,8 +95,8 @@ inline Container build_container() {
   sspc::engine::TileEncoder encoder(c.params, {tree, {}, header});
   const std::size_t seeds = encoder.select_seeds();
   encoder.build_patches(0, seeds);
-  encoder.code_patches(sspc::engine::BatchOmp(c.dictionary), 0, seeds);
-  c.payload = encoder.finish().payload;
+  c.payload = sspc::engine::code_tile(encoder, sspc::engine::BatchOmp(c.dictionary),
+                                      sspc::engine::SerialRanges{}).payload;
   return c;
 }
 
@@ -102,6 +106,7 @@ inline const Container& container() {
     // The sheet's own tile must decode, or the harness itself is broken.
     sspc::engine::TileDecoder check(built.params, built.dictionary, built.payload, "sheet");
     if (check.seed_count() == 0) throw std::logic_error("the sheet tile decodes to no seeds");
+    if (check.direct_point_count() == 0) throw std::logic_error("the sheet tile has no direct points");
     return built;
   }();
   return c;
@@ -126,9 +131,11 @@ inline void decode_and_sample(std::span<const std::uint8_t> payload) {
   const auto streams = sspc::engine::tile_streams_part(payload, "fuzz");
   sspc::engine::ByteReader head(streams, "fuzz");
   if (head.read_varint() > kMaxFuzzSeeds) return;
-  const auto records = sspc::engine::decode_tile_streams(streams, c.params, "fuzz");
+  const auto content = sspc::engine::decode_tile_streams(streams, c.params, "fuzz");
+  const auto& records = content.records;
   sspc::engine::TileDecoder decoder(c.params, c.dictionary, payload, "fuzz");
   if (decoder.seed_count() != records.size()) throw std::logic_error("seed counts disagree");
+  if (decoder.direct_point_count() != content.direct.size()) throw std::logic_error("direct counts disagree");
   const std::size_t n = decoder.seed_count();
   // Two ranges, as parallel callers split them.
   decoder.rebuild_patches(0, n / 2);
@@ -138,6 +145,9 @@ inline void decode_and_sample(std::span<const std::uint8_t> payload) {
   decoder.prepare_sampling();
   std::vector<double> xyz;
   for (std::size_t i = 0; i < n; ++i) decoder.sample(i, xyz);
+  decoder.direct_points(xyz);
+  for (std::size_t p = 0; p < xyz.size(); p += 3)
+    if (!decoder.header().contains(&xyz[p])) throw std::logic_error("a decoded point is outside the region");
   if (xyz.size() % 3 != 0) throw std::logic_error("points are not triples");
   for (double v : xyz)
     if (!std::isfinite(v)) throw std::logic_error("a decoded coordinate is not finite");

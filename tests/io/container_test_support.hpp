@@ -18,6 +18,7 @@ struct TileSpec {
   std::array<double, 3> bbox_max{};
   std::uint64_t point_count = 0;
   std::uint32_t seed_count = 0;
+  std::uint32_t direct_count = 0;
 };
 
 inline ContainerHeader sample_header() {
@@ -31,7 +32,7 @@ inline ContainerHeader sample_header() {
 }
 
 inline std::vector<TileSpec> sample_tiles() {
-  return {{{0xAA, 0xBB}, {0, 0, 0}, {1, 1, 1}, 5, 2},
+  return {{{0xAA, 0xBB}, {0, 0, 0}, {1, 1, 1}, 5, 2, 3},
           {{}, {1, 1, 1}, {1, 1, 1}, 2, 1},
           {{1, 2, 3, 4, 5, 6, 7, 8, 9}, {-1, -2, -3}, {0, 0, 0}, 1000, 30}};
 }
@@ -44,7 +45,7 @@ inline std::vector<std::uint8_t> build_container(
   {
     ContainerWriter writer(path, header, parameters, dictionary, metadata);
     for (const TileSpec& t : tiles) {
-      writer.append_tile(t.payload, t.bbox_min, t.bbox_max, t.point_count, t.seed_count);
+      writer.append_tile(t.payload, t.bbox_min, t.bbox_max, t.point_count, t.seed_count, t.direct_count);
     }
     writer.commit();
   }

@@ -65,9 +65,9 @@ TEST_CASE("header identity checks", "[io][container][validation]") {
   require_open_error(bytes, ErrorCode::Corrupted, "bad magic");
 
   bytes = f.bytes();
-  patch<std::uint32_t>(bytes, 8, 3);
+  patch<std::uint32_t>(bytes, 8, 4);
   fix_header_checksum(bytes);
-  require_open_error(bytes, ErrorCode::VersionUnsupported, "byte offset 8: format version 3");
+  require_open_error(bytes, ErrorCode::VersionUnsupported, "byte offset 8: format version 4");
 
   bytes = f.bytes();
   patch<std::uint32_t>(bytes, 8, 1);  // tiles without their header and region
@@ -188,8 +188,17 @@ TEST_CASE("index entry checks", "[io][container][validation]") {
     fix_index_checksum(bytes);
     return bytes;
   };
-  require_open_error(patched(1, 76, std::uint32_t{1}), ErrorCode::Corrupted,
-                     "tile 1: reserved index field");
+  // Version 3 gives the field to the direct point count, at most the
+  // tile's points; version 2 reserved it.
+  require_open_error(patched(1, 76, std::uint32_t{3}), ErrorCode::Corrupted,
+                     "tile 1: 3 direct points, more than its 2 points");
+  CHECK_NOTHROW(ContainerReader::from_bytes(patched(1, 76, std::uint32_t{2}), "test.sspc"));
+  auto v2 = patched(1, 76, std::uint32_t{1});
+  patch<std::uint32_t>(v2, l.entry(0) + 76, std::uint32_t{0});
+  fix_index_checksum(v2);
+  patch<std::uint32_t>(v2, 8, 2);
+  fix_header_checksum(v2);
+  require_open_error(v2, ErrorCode::Corrupted, "tile 1: reserved index field");
   require_open_error(patched(2, 8, kNan), ErrorCode::Corrupted, "tile 2: bounding box y");
   require_open_error(patched(0, 24, -0.5), ErrorCode::Corrupted, "tile 0: bounding box is inverted");
   require_open_error(patched(2, 64, (std::uint64_t{1} << 32) + 1), ErrorCode::LimitExceeded,

@@ -54,4 +54,14 @@ expect 3 "verify a truncated file" "$sspc" verify "$work/short.sspc"
 expect 1 "decompress a truncated file" "$sspc" decompress "$work/short.sspc" -o "$work/short.ply"
 ls "$work" | grep -q "partial\|sspc-buckets" && { echo "FAIL: temporary files left: $(ls "$work")"; failures=$((failures + 1)); }
 
+# An error bound: verify holds the decoded cloud to it, and fails (3) for a
+# reference with a point the file never saw.
+expect 0 "compress with --max-error" "$sspc" compress "$work/in.ply" -o "$work/b.sspc" --max-error 0.05 -q
+expect 0 "verify the bound" "$sspc" verify "$work/b.sspc" --reference "$work/in.ply"
+grep -q "error bound held" "$work/out" || { echo "FAIL: verify did not report the bound"; failures=$((failures + 1)); }
+"$sspc" decompress "$work/b.sspc" -o "$work/b.xyz" -q
+echo "1000 1000 1000" >> "$work/b.xyz"
+expect 3 "verify a bound the reference breaks" "$sspc" verify "$work/b.sspc" --reference "$work/b.xyz"
+grep -q "error bound FAILED" "$work/err" || { echo "FAIL: verify did not say the bound failed"; failures=$((failures + 1)); }
+
 [ "$failures" -eq 0 ] && echo "all passed" || { echo "$failures failure(s)"; exit 1; }

@@ -1,0 +1,62 @@
+#include "engine/codec/direct_lattice.hpp"
+
+#include <algorithm>
+#include <bit>
+#include <cmath>
+
+#include "engine/geometry/morton.hpp"
+
+namespace sspc::engine {
+
+double direct_step_for(double max_error) {
+  constexpr double kRoundingMargin = 1 - 1e-9;
+  return 2 * max_error / std::sqrt(3.0) * kRoundingMargin;
+}
+
+DirectLattice::DirectLattice(const TileHeader& header, double step) : header_(header), step_(step) {}
+
+DirectCell DirectLattice::cell_of(const double* p) const {
+  DirectCell c{};
+  for (int a = 0; a < 3; ++a) {
+    const double k = std::floor((p[a] - header_.origin[a]) / step_);
+    c[a] = static_cast<std::uint64_t>(std::clamp(k, 0.0, static_cast<double>(kMaxDirectCell)));
+  }
+  return c;
+}
+
+void DirectLattice::position(const DirectCell& cell, double* out) const {
+  for (int a = 0; a < 3; ++a) {
+    const double centre = header_.origin[a] + (static_cast<double>(cell[a]) + 0.5) * step_;
+    // Half-open region: the largest double below its max still belongs to it.
+    const double top = header_.region_max[a] > header_.region_min[a]
+                           ? std::nextafter(header_.region_max[a], header_.region_min[a])
+                           : header_.region_min[a];
+    out[a] = std::clamp(centre, header_.region_min[a], top);
+  }
+}
+
+DirectWindow window_of(std::span<const DirectCell> cells) {
+  DirectWindow w;
+  if (cells.empty()) return w;
+  DirectCell hi{};
+  w.offset.fill(kMaxDirectCell);
+  for (const DirectCell& c : cells)
+    for (int a = 0; a < 3; ++a) {
+      w.offset[a] = std::min(w.offset[a], c[a]);
+      hi[a] = std::max(hi[a], c[a]);
+    }
+  for (int a = 0; a < 3; ++a) w.depth = std::max(w.depth, static_cast<int>(std::bit_width(hi[a] - w.offset[a])));
+  return w;
+}
+
+void canonical_order(std::vector<DirectCell>& cells, const DirectWindow& window) {
+  auto key = [&](const DirectCell& c) {
+    return morton_encode(static_cast<std::uint32_t>(c[0] - window.offset[0]),
+                         static_cast<std::uint32_t>(c[1] - window.offset[1]),
+                         static_cast<std::uint32_t>(c[2] - window.offset[2]));
+  };
+  std::sort(cells.begin(), cells.end(), [&](const DirectCell& a, const DirectCell& b) { return key(a) < key(b); });
+  cells.erase(std::unique(cells.begin(), cells.end()), cells.end());
+}
+
+}  // namespace sspc::engine

@@ -1,0 +1,70 @@
+#include "engine/codec/patch_reconstruction.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "engine/codec/patch_extractor.hpp"
+#include "engine/geometry/local_frame.hpp"
+
+namespace sspc::engine {
+
+double sheet_tolerance(const CodecParameters& params) {
+  return std::max(params.radius / 8, 4 * params.target_error);
+}
+
+void heights_from_code(const Eigen::MatrixXd& dictionary, const RadialGrid& grid,
+                       const QuantizedCode& code, double step, std::vector<float>& heights) {
+  Eigen::VectorXd y = Eigen::VectorXd::Zero(dictionary.rows());
+  for (std::size_t k = 0; k < code.atoms.size(); ++k)
+    y.noalias() += (code.levels[k] * step) * dictionary.col(code.atoms[k]);
+  heights.resize(static_cast<std::size_t>(grid.samples()));
+  for (int s = 0; s < grid.samples(); ++s)
+    heights[s] = static_cast<float>(y(s) / grid.weight(s));
+}
+
+PatchReconstruction::PatchReconstruction(const CodecParameters& params,
+                                         const Eigen::MatrixXd& dictionary,
+                                         const TileHeader& header,
+                                         std::span<const SeedRecord> records)
+    : params_(params),
+      dictionary_(dictionary),
+      header_(header),
+      records_(records),
+      origin_(header.origin[0], header.origin[1], header.origin[2]),
+      grid_(params.bins, params.radius),
+      patches_(records.size()) {}
+
+void PatchReconstruction::rebuild_patches(std::size_t begin, std::size_t end) {
+  const FrameQuantizer quantizer(params_.normal_bits, params_.angle_bits);
+  for (std::size_t i = begin; i < end; ++i) {
+    const SeedRecord& r = records_[i];
+    DecodedPatch& p = patches_[i];
+    p.frame = quantizer.decode(r.frame);
+    p.frame.origin = seed_position(r.cell, params_.seed_step, origin_);
+    p.support = r.support;
+    p.emits = !r.empty;
+    heights_from_code(dictionary_, grid_, r.code, params_.coefficient_step, p.heights);
+  }
+}
+
+void PatchReconstruction::prepare_sampling() {
+  sampler_ = std::make_unique<SurfaceSampler>(patches_, grid_, sheet_tolerance(params_));
+}
+
+void PatchReconstruction::sample(std::size_t i, std::vector<double>& xyz) const {
+  const SeedRecord& r = records_[i];
+  if (!patches_[i].emits) return;
+  const double spacing = params_.radius * std::exp2(static_cast<double>(r.density_level) / kDensitySteps);
+  const std::size_t first = xyz.size();
+  sampler_->sample(i, spacing, xyz);
+  // Keep only the region's points, compacting in place.
+  std::size_t kept = first;
+  for (std::size_t p = first; p < xyz.size(); p += 3) {
+    if (!header_.contains(&xyz[p])) continue;
+    for (int a = 0; a < 3; ++a) xyz[kept + a] = xyz[p + a];
+    kept += 3;
+  }
+  xyz.resize(kept);
+}
+
+}  // namespace sspc::engine

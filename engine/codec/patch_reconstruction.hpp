@@ -1,0 +1,59 @@
+#pragma once
+// The surface of one tile as the decoder sees it: patches rebuilt from their
+// records as D·X in their decoded frames, then sampled and cropped to the
+// tile's region (paper §5). The decoder outputs these points; the encoder
+// rebuilds the very same ones to find the input points they miss, so both
+// sides run this one piece of code. Ranges are parallel-safe; it starts no
+// threads.
+#include <memory>
+#include <span>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "engine/codec/codec_parameters.hpp"
+#include "engine/codec/seed_record.hpp"
+#include "engine/codec/surface_sampler.hpp"
+#include "engine/codec/tile_header.hpp"
+#include "engine/geometry/radial_grid.hpp"
+
+namespace sspc::engine {
+
+class PatchReconstruction {
+ public:
+  // params, dictionary and the records must outlive the reconstruction;
+  // dictionary: k by d decoded atoms. Movable until prepare_sampling().
+  PatchReconstruction(const CodecParameters& params, const Eigen::MatrixXd& dictionary,
+                      const TileHeader& header, std::span<const SeedRecord> records);
+
+  std::size_t seed_count() const { return records_.size(); }
+  void rebuild_patches(std::size_t begin, std::size_t end);
+  // After every patch is rebuilt.
+  void prepare_sampling();
+  // Appends the points of seed i (interleaved xyz) that lie in the tile's region.
+  void sample(std::size_t i, std::vector<double>& xyz) const;
+  // Takes patch i out: it no longer emits, and after the next
+  // prepare_sampling() no longer competes. Parallel-safe across seeds.
+  void silence(std::size_t i) { patches_[i].emits = false; }
+
+  const std::vector<DecodedPatch>& patches() const { return patches_; }
+
+ private:
+  const CodecParameters& params_;
+  const Eigen::MatrixXd& dictionary_;
+  TileHeader header_;
+  std::span<const SeedRecord> records_;
+  Eigen::Vector3d origin_;
+  RadialGrid grid_;
+  std::vector<DecodedPatch> patches_;
+  std::unique_ptr<SurfaceSampler> sampler_;
+};
+
+// Decoded heights (unweighted) of a quantized code over the dictionary.
+void heights_from_code(const Eigen::MatrixXd& dictionary, const RadialGrid& grid,
+                       const QuantizedCode& code, double step, std::vector<float>& heights);
+
+// How far a point may sit off a patch's surface and still be on it.
+double sheet_tolerance(const CodecParameters& params);
+
+}  // namespace sspc::engine

@@ -1,0 +1,77 @@
+#pragma once
+// The order of a TileEncoder's stages after the dictionary is known, in one
+// place for every caller. The engine starts no threads: `ranges` decides how
+// the per-seed and per-point stages run. It provides
+//   std::size_t chunks(std::size_t n) const;        // how many pieces [0, n) is cut into
+//   void operator()(std::size_t n, Body body) const; // body(chunk, begin, end) for each piece
+// and its pieces must not depend on the thread count, so the points gathered
+// per piece come out in the same order on every run.
+#include <cstddef>
+#include <span>
+#include <vector>
+
+#include "engine/codec/tile_encoder.hpp"
+#include "engine/dictionary/batch_omp.hpp"
+
+namespace sspc::engine {
+
+// The whole of [0, n) at once, on the calling thread.
+struct SerialRanges {
+  std::size_t chunks(std::size_t n) const { return n > 0 ? 1 : 0; }
+  template <class Body>
+  void operator()(std::size_t n, Body&& body) const {
+    if (n > 0) body(std::size_t{0}, std::size_t{0}, n);
+  }
+};
+
+namespace stages {
+
+// The decoder's points, one part per piece, refusing misfit patches on the
+// way; sampled again when any was refused (their neighbours then own what
+// they covered).
+template <class Ranges>
+std::vector<double> surface(TileEncoder& enc, const Ranges& ranges) {
+  const std::size_t seeds = enc.seed_count();
+  std::vector<std::vector<double>> parts(ranges.chunks(seeds));
+  ranges(seeds, [&](std::size_t c, std::size_t b, std::size_t e) {
+    for (std::size_t i = b; i < e; ++i) {
+      const std::size_t first = parts[c].size();
+      enc.sample_surface(i, parts[c]);
+      enc.judge_patch(i, std::span<const double>(parts[c]).subspan(first));
+    }
+  });
+  if (enc.any_refused()) {
+    enc.prepare_sampling();
+    ranges(seeds, [&](std::size_t c, std::size_t b, std::size_t e) {
+      parts[c].clear();
+      for (std::size_t i = b; i < e; ++i) enc.sample_surface(i, parts[c]);
+    });
+  }
+  std::size_t total = 0;
+  for (const auto& part : parts) total += part.size();
+  std::vector<double> xyz;
+  xyz.reserve(total);
+  for (auto& part : parts) {
+    xyz.insert(xyz.end(), part.begin(), part.end());
+    std::vector<double>().swap(part);
+  }
+  return xyz;
+}
+
+}  // namespace stages
+
+// Sparse codes, the surface the decoder will rebuild, the input points it
+// misses, then the payload.
+template <class Ranges>
+EncodedTile code_tile(TileEncoder& enc, const BatchOmp& omp, const Ranges& ranges) {
+  const std::size_t seeds = enc.seed_count();
+  ranges(seeds, [&](std::size_t, std::size_t b, std::size_t e) { enc.code_patches(omp, b, e); });
+  enc.start_reconstruction(omp.dictionary());
+  ranges(seeds, [&](std::size_t, std::size_t b, std::size_t e) { enc.rebuild_patches(b, e); });
+  enc.prepare_sampling();
+  enc.set_surface(stages::surface(enc, ranges));
+  ranges(enc.own_point_count(), [&](std::size_t, std::size_t b, std::size_t e) { enc.find_direct_points(b, e); });
+  return enc.finish();
+}
+
+}  // namespace sspc::engine

@@ -1,0 +1,56 @@
+// Writes the seed corpus of the tile-decoder fuzz target into a directory:
+// payloads for the harness's fixed container, each a different shape of
+// tile. Rerun it when the tile format changes:
+//   build/tests/codec/tile_corpus_writer tests/fuzz/corpus/tile_decoder
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "tests/fuzz/tile_decoder_harness.hpp"
+
+namespace {
+
+using sspc::engine::TileContent;
+
+std::vector<std::uint8_t> payload_of(const TileContent& content) {
+  const sspc::fuzz::Container& c = sspc::fuzz::container();
+  const auto header = std::span(c.payload).first(sspc::engine::kTileHeaderSize);
+  std::vector<std::uint8_t> out(header.begin(), header.end());
+  const auto streams = sspc::engine::encode_tile_streams(content, c.params).payload;
+  out.insert(out.end(), streams.begin(), streams.end());
+  return out;
+}
+
+void write(const std::filesystem::path& dir, const std::string& name, const std::vector<std::uint8_t>& bytes) {
+  std::ofstream(dir / name, std::ios::binary).write(reinterpret_cast<const char*>(bytes.data()),
+                                                   static_cast<std::streamsize>(bytes.size()));
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc != 2) {
+    std::fprintf(stderr, "usage: tile_corpus_writer DIR\n");
+    return 2;
+  }
+  const std::filesystem::path dir = argv[1];
+  std::filesystem::create_directories(dir);
+  const sspc::fuzz::Container& c = sspc::fuzz::container();
+  const TileContent sheet = sspc::engine::decode_tile_streams(
+      sspc::engine::tile_streams_part(c.payload, "sheet"), c.params, "sheet");
+  write(dir, "valid-sheet.tile", c.payload);
+  write(dir, "valid-empty.tile", payload_of({}));
+  write(dir, "valid-one-seed.tile", payload_of({{sheet.records.front()}, {}}));
+  write(dir, "valid-direct-only.tile", payload_of({{}, sheet.direct}));
+  TileContent partial;
+  for (const auto& r : sheet.records)
+    if (!r.support.full()) partial.records.push_back(r);
+  write(dir, "valid-partial-supports.tile", payload_of(partial));
+  std::vector<std::uint8_t> cut(c.payload.begin(), c.payload.end() - 7);
+  write(dir, "invalid-truncated.tile", cut);
+  std::printf("%zu seeds (%zu with partial supports), %zu direct points\n", sheet.records.size(),
+              partial.records.size(), sheet.direct.size());
+  return 0;
+}

@@ -1,0 +1,105 @@
+// --max-error through the tiled pipeline: every input point, the ones no
+// patch can follow included, comes back within the bound of the decoded
+// cloud, whichever tile owns it and however many threads code it.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "engine/geometry/kd_tree.hpp"
+#include "io/container_reader.hpp"
+#include "streaming/compressor.hpp"
+#include "streaming/container_check.hpp"
+#include "streaming/decompressor.hpp"
+#include "tests/codec/codec_test_support.hpp"
+
+namespace {
+
+// A noisy relief with clutter: thin posts, a wire and scattered far points.
+std::vector<double> cluttered_relief() {
+  std::vector<double> xyz = sspc::test::make_relief(150, 0.05, 401).noisy;
+  sspc::test::CloudRng rng(402);
+  for (int post = 0; post < 6; ++post) {
+    const double x = 10 + 22 * post, y = 20 + 18 * post;
+    for (int k = 0; k < 120; ++k) xyz.insert(xyz.end(), {x + rng.uniform(-0.1, 0.1), y + rng.uniform(-0.1, 0.1), 0.1 * k});
+  }
+  for (int k = 0; k < 400; ++k) xyz.insert(xyz.end(), {5 + 0.35 * k, 75.0, 9 + rng.uniform(-0.02, 0.02)});
+  for (int k = 0; k < 50; ++k) xyz.insert(xyz.end(), {rng.uniform(0, 150), rng.uniform(0, 150), rng.uniform(20, 60)});
+  return xyz;
+}
+
+double farthest_input_point(const std::vector<double>& input, const std::vector<double>& output) {
+  const sspc::engine::PointKdTree tree(output);
+  double worst = 0;
+  std::uint32_t k = 0;
+  double d_sq = 0;
+  for (std::size_t i = 0; i < input.size(); i += 3) {
+    if (tree.knn_search(&input[i], 1, &k, &d_sq) != 1) return INFINITY;
+    worst = std::max(worst, std::sqrt(d_sq));
+  }
+  return worst;
+}
+
+}  // namespace
+
+TEST_CASE("with --max-error every input point is within the bound of the output", "[streaming][error_bound]") {
+  sspc::test::ScratchDir dir("error-bound");
+  const std::vector<double> input = cluttered_relief();
+  sspc::test::write_ply(dir.file("in.ply"), input);
+  for (double bound : {0.08, 0.5}) {
+    std::vector<std::uint8_t> first;
+    for (int threads : {1, 2}) {
+      sspc::streaming::CompressOptions o;
+      o.input = dir.file("in.ply");
+      o.output = dir.file("out.sspc");
+      std::filesystem::remove(o.output);
+      o.threads = threads;
+      o.tile_points = 6000;
+      o.codec.max_error = bound;
+      const auto report = sspc::streaming::compress_file(o);
+      INFO("bound " << bound << ", threads " << threads << ", tiles " << report.tiles << ", direct "
+                    << report.direct_points);
+      REQUIRE(report.tiles >= 4);
+      CHECK(report.direct_points > 0);
+      const auto bytes = sspc::test::file_bytes(o.output);
+      if (first.empty()) first = bytes;
+      CHECK(bytes == first);
+
+      const auto check = sspc::streaming::check_container(o.output);
+      CHECK(check.passed());
+      CHECK(check.error_bound == bound);
+      CHECK(check.direct_points == report.direct_points);
+
+      sspc::streaming::DecompressOptions d;
+      d.input = o.output;
+      d.output = dir.file("decoded.ply");
+      std::filesystem::remove(d.output);
+      sspc::streaming::decompress_file(d);
+      CHECK(farthest_input_point(input, sspc::test::read_ply_points(d.output)) <= bound);
+    }
+  }
+}
+
+TEST_CASE("without a bound the direct layer keeps the clutter and drops isolated points", "[streaming][error_bound]") {
+  sspc::test::ScratchDir dir("direct-default");
+  const std::vector<double> input = cluttered_relief();
+  sspc::test::write_ply(dir.file("in.ply"), input);
+  sspc::streaming::CompressOptions o;
+  o.input = dir.file("in.ply");
+  o.output = dir.file("out.sspc");
+  o.tile_points = 6000;
+  const auto report = sspc::streaming::compress_file(o);
+  REQUIRE_FALSE(report.params.error_bound);
+  sspc::streaming::DecompressOptions d;
+  d.input = o.output;
+  d.output = dir.file("decoded.ply");
+  sspc::streaming::decompress_file(d);
+  const std::vector<double> out = sspc::test::read_ply_points(d.output);
+  const std::size_t scattered = 3 * 50;
+  const std::vector<double> clutter(input.end() - 3 * (6 * 120 + 400) - scattered, input.end() - scattered);
+  CHECK(farthest_input_point(clutter, out) <= report.params.direct_error);
+  const std::vector<double> far(input.end() - scattered, input.end());
+  CHECK(farthest_input_point(far, out) > 5);
+}
