@@ -30,8 +30,11 @@ constexpr int kMinPointsForSurface = 3;
 // the rounding of float output and of another build's arithmetic.
 constexpr double kCoverageMargin = 0.99;
 
-// A patch with more than this share of its points off the input is refused.
-constexpr double kMisfitShare = 0.5;
+// A patch with more than this share of its points off the input is
+// refused. Measured over 0.5, 0.25 and 0.1: the smallest gave the best D2 on
+// street, airborne and object scans alike (the spurious sheets went) at no
+// more bits, since a refused patch's own bits are saved.
+constexpr double kMisfitShare = 0.1;
 
 // Unless the error is a bound, a point with fewer points than this within R
 // (itself included) is an outlier: not a seed, and not coded directly either.
