@@ -131,15 +131,23 @@ TEST_CASE("the decoder rebuilds the encoder's seeds and frames exactly", "[codec
   const std::vector<double> xyz = bowl();
   const Encoded e = encode(xyz);
   TileDecoder decoder(e.params, e.dictionary, e.payload, "bowl tile");
-  REQUIRE(decoder.seed_count() == e.cells.size());
-  REQUIRE(decoder.seed_count() > 50);
+  // Patches the encoder refused (rims past the bowl's edge) are left out;
+  // the others come back in seed order.
+  REQUIRE(decoder.seed_count() <= e.cells.size());
+  REQUIRE(decoder.seed_count() > 0.8 * static_cast<double>(e.cells.size()));
   decoder.rebuild_patches(0, decoder.seed_count());
   const PointKdTree tree(xyz);
   const sspc::engine::PatchExtractor extractor(tree, {}, e.params, e.origin);
-  for (std::size_t i = 0; i < e.cells.size(); ++i) {
-    const sspc::engine::SeedPatch built = extractor.build(e.cells[i]);
+  std::size_t next = 0;
+  for (std::size_t i = 0; i < decoder.seed_count(); ++i) {
     const auto& decoded = decoder.patches()[i].frame;
+    const Eigen::Vector3d origin(e.origin[0], e.origin[1], e.origin[2]);
+    while (next < e.cells.size() &&
+           sspc::engine::seed_position(e.cells[next], e.params.seed_step, origin) != decoded.origin)
+      ++next;
     INFO("seed " << i);
+    REQUIRE(next < e.cells.size());
+    const sspc::engine::SeedPatch built = extractor.build(e.cells[next]);
     // Bit for bit: the encoder resampled its patch in exactly this frame.
     REQUIRE((decoded.origin.array() == built.frame.origin.array()).all());
     REQUIRE((decoded.n.array() == built.frame.n.array()).all());
