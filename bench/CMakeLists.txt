@@ -20,6 +20,8 @@ else()
   message(STATUS "sspc bench: PCL not found, sspc_pcl_codec (the PCL peer) is not built")
 endif()
 
+add_subdirectory(lattice)
+
 find_package(benchmark QUIET)
 if(benchmark_FOUND)
   add_subdirectory(micro)

@@ -6,6 +6,7 @@
 
 #include "engine/codec/normal_predictor.hpp"
 #include "engine/coding/byte_stream.hpp"
+#include "engine/coding/gap_model.hpp"
 #include "engine/coding/integer_models.hpp"
 #include "engine/coding/range_coder.hpp"
 #include "engine/geometry/morton.hpp"
@@ -16,47 +17,6 @@ namespace sspc::engine {
 namespace {
 
 constexpr std::int64_t kMaxLevelMagnitude = std::int64_t{1} << 24;
-
-// Strictly increasing 63-bit Morton codes, coded as gaps: bit length of the
-// gap (adaptive), its two leading mantissa bits (adaptive per length), the
-// rest raw.
-class GapModel {
- public:
-  void encode(RangeEncoder& enc, std::uint64_t gap) {
-    const int len = std::bit_width(gap);
-    length_.encode(enc, static_cast<std::uint32_t>(len));
-    if (len <= 1) return;
-    int rest = len - 1;
-    int node = 1;
-    for (int k = 0; k < 2 && rest > 0; ++k) {
-      const bool bit = (gap >> (rest - 1)) & 1;
-      enc.encode(bit, mantissa_[len][node]);
-      node = 2 * node + bit;
-      --rest;
-    }
-    if (rest > 0) enc.encode_raw_bits(gap & ((std::uint64_t{1} << rest) - 1), rest);
-  }
-  std::uint64_t decode(RangeDecoder& dec) {
-    const int len = static_cast<int>(length_.decode(dec));
-    if (len > 63) dec.fail("seed gap longer than 63 bits");
-    if (len <= 1) return static_cast<std::uint64_t>(len);
-    std::uint64_t gap = 1;
-    int rest = len - 1;
-    int node = 1;
-    for (int k = 0; k < 2 && rest > 0; ++k) {
-      const bool bit = dec.decode(mantissa_[len][node]);
-      gap = gap << 1 | bit;
-      node = 2 * node + bit;
-      --rest;
-    }
-    if (rest > 0) gap = gap << rest | dec.decode_raw_bits(rest);
-    return gap;
-  }
-
- private:
-  BitTreeModel length_{7};
-  std::array<std::array<BitModel, 4>, 65> mantissa_{};
-};
 
 SeedCell cell_of(std::uint64_t morton) {
   return {static_cast<std::int32_t>(morton_compact(morton)),
@@ -201,7 +161,7 @@ void code_all(std::span<SeedRecord> records, const CodecParameters& params,
         gaps.encode(*c.enc, first ? m : m - prev - 1);
         prev = m;
       } else {
-        const std::uint64_t gap = gaps.decode(*c.dec);
+        const std::uint64_t gap = gaps.decode(*c.dec, "seed");
         const std::uint64_t m = first ? gap : prev + 1 + gap;
         if ((!first && m <= prev) || (m >> 63) != 0) c.fail("seed order overflows");
         r.cell = cell_of(m);

@@ -2,6 +2,10 @@
 # and symbol models on it, and zstd frames.
 add_library(sspc_engine_coding STATIC
   byte_stream.cpp
+  gap_model.cpp
+  occupancy_contexts.cpp
+  occupancy_tree_coder.cpp
+  lattice_point_coder.cpp
   range_coder.cpp
   integer_models.cpp
   zstd_stream.cpp

@@ -1,0 +1,133 @@
+#pragma once
+// Probability models of the 8 child-occupancy bits of an octree node.
+//
+// Each bit gets a fine context: the child's index, which of the node's six
+// face neighbours are occupied, the already-known children of the
+// neighbours before it (below it in x, y or z) that touch the child, and
+// every sibling bit coded so far: 27,648 contexts. So many contexts learn
+// slowly on the small sets a tile holds, so each keeps only a fast,
+// short-memory estimate of its probability; the bit is coded with an
+// adaptive model chosen by that estimate (quantised) and its confidence,
+// which many fine contexts share and which therefore learns quickly. The
+// same two-stage idea is G-PCC's "OBUF".
+#include <algorithm>
+#include <array>
+#include <bit>
+#include <cstdint>
+#include <vector>
+
+#include "engine/coding/bit_model.hpp"
+
+namespace sspc::engine {
+
+struct ChildContext {
+  unsigned face_pattern;                 // bit f: face neighbour f occupied (-x +x -y +y -z +z)
+  std::array<std::uint8_t, 3> below;     // child occupancy of the -x, -y, -z neighbours (0 if none)
+  int remaining_levels;                  // the node has side 2^remaining_levels
+};
+
+// Where child i's contexts start, how many of its axes have a neighbour
+// child below it (those with bit i clear), and those bits packed.
+struct ChildContextLayout {
+  std::array<unsigned, 9> base{};
+  std::array<unsigned, 8> zero_axes{};
+  std::array<std::array<unsigned, 8>, 8> compact{};
+};
+constexpr ChildContextLayout make_child_context_layout() {
+  ChildContextLayout layout;
+  unsigned offset = 0;
+  for (unsigned i = 0; i < 8; ++i) {
+    unsigned zeros = 0;
+    for (unsigned a = 0; a < 3; ++a) zeros += (i >> a & 1u) ? 0 : 1;
+    layout.base[i] = offset;
+    layout.zero_axes[i] = zeros;
+    for (unsigned touching = 0; touching < 8; ++touching) {
+      unsigned packed = 0, at = 0;
+      for (unsigned a = 0; a < 3; ++a) {
+        if (i >> a & 1u) continue;
+        packed |= (touching >> a & 1u) << at++;
+      }
+      layout.compact[i][touching] = packed;
+    }
+    offset += (64u << zeros) << i;
+  }
+  layout.base[8] = offset;
+  return layout;
+}
+
+class OccupancyContexts {
+ public:
+  OccupancyContexts();
+
+  // Codes the 8 bits of `truth` (ignored by a decoding channel) and returns
+  // the coded occupancy, never 0: when the first 7 bits are 0 the last is 1
+  // and is not coded.
+  template <class Channel>
+  std::uint8_t code_children(Channel& channel, std::uint8_t truth, const ChildContext& context) {
+    unsigned occupancy = 0;
+    const unsigned level = level_class(context.remaining_levels);
+    for (unsigned i = 0; i < 8; ++i) {
+      if (i == 7 && occupancy == 0) return 0x80;
+      unsigned touching = 0;  // bit a: the child below along axis a, in the neighbour node
+      for (unsigned a = 0; a < 3; ++a) {
+        const unsigned b = 1u << a;
+        if (!(i & b)) touching |= ((context.below[a] >> (i | b)) & 1u) << a;
+      }
+      const unsigned fine = kLayout.base[i] +
+                            ((((context.face_pattern << kLayout.zero_axes[i]) |
+                               kLayout.compact[i][touching])
+                              << i) |
+                             occupancy);
+      const bool bit = code(channel, (truth >> i) & 1u, fine, level * 8 + i);
+      occupancy |= static_cast<unsigned>(bit) << i;
+    }
+    return static_cast<std::uint8_t>(occupancy);
+  }
+
+ private:
+  static constexpr ChildContextLayout kLayout = make_child_context_layout();
+
+ public:
+  static constexpr unsigned kFineContexts = kLayout.base[8];
+
+ private:
+  static constexpr int kLevelClasses = 3;
+  static constexpr int kBuckets = 24;
+  static constexpr int kConfidences = 4;
+  // Fine estimates adapt at 1/n up to this shift: short memory.
+  static constexpr int kFineShiftLimit = 4;
+
+  struct FineState {
+    std::uint16_t p_one = 1u << 15;
+    std::uint8_t seen = 0;
+  };
+
+  static unsigned level_class(int remaining) {
+    return static_cast<unsigned>(std::min(remaining, kLevelClasses) - 1);
+  }
+
+  template <class Channel>
+  bool code(Channel& channel, bool value, unsigned fine, unsigned coarse) {
+    FineState& state = fine_[fine];
+    const unsigned confidence = state.seen < 3 ? state.seen : 3;
+    BitModel& model = shared_[(coarse * kConfidences + confidence) * kBuckets +
+                              bucket_[state.p_one >> kBucketShift]];
+    const bool bit = channel.bit(value, model);
+    const int shift = std::min(static_cast<int>(std::bit_width(std::uint32_t{state.seen} + 1u)),
+                               kFineShiftLimit);
+    if (bit) {
+      state.p_one = static_cast<std::uint16_t>(state.p_one + ((65536u - state.p_one) >> shift));
+    } else {
+      state.p_one = static_cast<std::uint16_t>(state.p_one - (state.p_one >> shift));
+    }
+    if (state.seen < 255) ++state.seen;
+    return bit;
+  }
+
+  static constexpr int kBucketShift = 6;  // 1024 entries of the estimate
+  std::vector<FineState> fine_;
+  std::vector<BitModel> shared_;
+  std::array<std::uint8_t, (1u << 16 >> kBucketShift)> bucket_{};
+};
+
+}  // namespace sspc::engine
