@@ -8,9 +8,10 @@
 //
 // (table filled in below once measured)
 #include <algorithm>
-#include <chrono>
+#include <ctime>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <map>
 #include <sstream>
@@ -31,8 +32,9 @@ using sspc::engine::LatticeMode;
 using sspc::engine::RangeDecoder;
 using sspc::engine::RangeEncoder;
 
-double seconds_since(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+// Process CPU time: on a shared machine wall time also counts the others.
+double seconds_since(std::clock_t start) {
+  return static_cast<double>(std::clock() - start) / CLOCKS_PER_SEC;
 }
 
 std::vector<std::uint8_t> encoded(const LatticeSet& set, LatticeMode mode) {
@@ -48,18 +50,26 @@ struct Measure {
 };
 
 Measure measure(const LatticeSet& set) {
+  constexpr int kRuns = 3;  // the fastest run: the machine is shared
   Measure m;
-  const auto start = std::chrono::steady_clock::now();
-  const std::vector<std::uint8_t> tree = encoded(set, LatticeMode::OccupancyTree);
-  const double encode_s = seconds_since(start);
+  std::vector<std::uint8_t> tree;
+  double encode_s = 1e30, decode_s = 1e30;
+  for (int run = 0; run < kRuns; ++run) {
+    const std::clock_t start = std::clock();
+    tree = encoded(set, LatticeMode::OccupancyTree);
+    encode_s = std::min(encode_s, seconds_since(start));
+  }
   const std::vector<std::uint8_t> gaps = encoded(set, LatticeMode::MortonGaps);
   m.tree_bits = 8.0 * static_cast<double>(tree.size());
   m.gap_bits = 8.0 * static_cast<double>(gaps.size());
-  const auto decode_start = std::chrono::steady_clock::now();
   RangeDecoder decoder(tree, "lattice rates");
-  std::vector<sspc::engine::LatticeCell> back =
-      sspc::engine::decode_lattice_points(decoder, set.cells.size(), set.depth);
-  const double decode_s = seconds_since(decode_start);
+  std::vector<sspc::engine::LatticeCell> back;
+  for (int run = 0; run < kRuns; ++run) {
+    const std::clock_t start = std::clock();
+    decoder = RangeDecoder(tree, "lattice rates");
+    back = sspc::engine::decode_lattice_points(decoder, set.cells.size(), set.depth);
+    decode_s = std::min(decode_s, seconds_since(start));
+  }
   std::vector<sspc::engine::LatticeCell> expected = set.cells;
   std::sort(expected.begin(), expected.end());
   std::sort(back.begin(), back.end());
@@ -89,7 +99,15 @@ void header() {
   std::printf("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
 }
 
-void row(const std::string& name, const LatticeSet& set, double gpcc) {
+template <class Make>
+void row(const std::string& name, Make&& make, double gpcc) {
+  if (const char* only = std::getenv("LATTICE_ONLY")) {
+    bool hit = false;
+    std::stringstream ss(only);
+    for (std::string f; std::getline(ss, f, '|');) hit |= (name + " ").find(f + " ") != std::string::npos;
+    if (!hit) return;
+  }
+  const LatticeSet set = make();
   const Measure m = measure(set);
   const double cells = static_cast<double>(set.cells.size());
   const double best = std::min(m.tree_bits, m.gap_bits) / static_cast<double>(set.input_points);
@@ -111,15 +129,15 @@ int main(int argc, char** argv) {
     header();
     for (const int depth : {10, 16, 21}) {
       for (const std::uint64_t n : {10, 1000, 100000}) {
-        row("uniform " + std::to_string(n) + " in 2^" + std::to_string(depth), sspc::bench::uniform_cells(n, depth, 7), 0);
+        row("uniform " + std::to_string(n) + " in 2^" + std::to_string(depth), [&] { return sspc::bench::uniform_cells(n, depth, 7); }, 0);
       }
     }
     for (const double step : {1.0 / 256, 1.0 / 1024, 1.0 / 4096}) {
       char name[64];
       std::snprintf(name, sizeof name, "plane 1M, noise step/4, step 2^%.0f", std::log2(step));
-      row(name, sspc::bench::noisy_plane(1000000, step / 4, step, 3), 0);
+      row(name, [&] { return sspc::bench::noisy_plane(1000000, step / 4, step, 3); }, 0);
       std::snprintf(name, sizeof name, "sphere 1M, noise step/4, step 2^%.0f", std::log2(step));
-      row(name, sspc::bench::noisy_sphere(1000000, step / 4, step, 5), 0);
+      row(name, [&] { return sspc::bench::noisy_sphere(1000000, step / 4, step, 5); }, 0);
     }
     const std::map<std::string, double> gpcc = gpcc_rates(peers);
     const struct {
@@ -142,7 +160,7 @@ int main(int argc, char** argv) {
         char setting[32];
         std::snprintf(setting, sizeof setting, "depth%g", b);
         const auto it = gpcc.find(std::string(cloud.cloud) + "," + setting);
-        row(std::string(cloud.cloud) + " " + setting, sspc::bench::quantised_cloud(points, b),
+        row(std::string(cloud.cloud) + " " + setting, [&] { return sspc::bench::quantised_cloud(points, b); },
             it == gpcc.end() ? 0 : it->second);
       }
     }

@@ -21,6 +21,30 @@ void check_depth(int depth) {
   }
 }
 
+// Least significant digit first, over the 3 * depth bits a code has: a few
+// passes over memory instead of the n log n comparisons of std::sort.
+void radix_sort(std::vector<std::uint64_t>& codes, int depth) {
+  constexpr int kDigitBits = 11;
+  constexpr std::size_t kSmall = 4096;
+  if (codes.size() < kSmall) {
+    std::sort(codes.begin(), codes.end());
+    return;
+  }
+  std::vector<std::uint64_t> scratch(codes.size());
+  std::vector<std::size_t> start(std::size_t{1} << kDigitBits);
+  for (int shift = 0; shift < 3 * depth; shift += kDigitBits) {
+    std::fill(start.begin(), start.end(), 0);
+    const auto digit = [shift](std::uint64_t code) {
+      return static_cast<std::size_t>((code >> shift) & ((1u << kDigitBits) - 1));
+    };
+    for (const std::uint64_t code : codes) ++start[digit(code)];
+    std::size_t at = 0;
+    for (std::size_t& s : start) at += std::exchange(s, at);
+    for (const std::uint64_t code : codes) scratch[start[digit(code)]++] = code;
+    codes.swap(scratch);
+  }
+}
+
 // Sorted Morton codes of the cells; throws on a cell outside the cube or a
 // repeated one.
 std::vector<std::uint64_t> sorted_codes(std::span<const LatticeCell> cells, int depth) {
@@ -36,7 +60,7 @@ std::vector<std::uint64_t> sorted_codes(std::span<const LatticeCell> cells, int 
     }
     codes.push_back(morton_encode(c[0], c[1], c[2]));
   }
-  std::sort(codes.begin(), codes.end());
+  radix_sort(codes, depth);
   if (std::adjacent_find(codes.begin(), codes.end()) != codes.end()) {
     throw Error(ErrorCode::InvalidArgument, "lattice points: a cell is given twice");
   }

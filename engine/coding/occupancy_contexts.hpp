@@ -22,7 +22,9 @@ namespace sspc::engine {
 
 struct ChildContext {
   unsigned face_pattern;                 // bit f: face neighbour f occupied (-x +x -y +y -z +z)
-  std::array<std::uint8_t, 3> below;     // child occupancy of the -x, -y, -z neighbours (0 if none)
+  // Child occupancy of the neighbour nodes before this one, at offset o
+  // (bit a set: one step down axis a), 0 if none; entry 0 is unused.
+  std::array<std::uint8_t, 8> below;
   int remaining_levels;                  // the node has side 2^remaining_levels
 };
 
@@ -32,6 +34,11 @@ struct ChildContextLayout {
   std::array<unsigned, 9> base{};
   std::array<unsigned, 8> zero_axes{};
   std::array<std::array<unsigned, 8>, 8> compact{};
+  // For the neighbours one step down the axes of m: outside[m][o] holds the
+  // children i whose neighbour lies in the node at offset o (o = m & ~i),
+  // and permuted[m][x] moves bit i ^ m of x to bit i.
+  std::array<std::array<std::uint8_t, 8>, 8> outside{};
+  std::array<std::array<std::uint8_t, 256>, 8> permuted{};
 };
 constexpr ChildContextLayout make_child_context_layout() {
   ChildContextLayout layout;
@@ -49,7 +56,17 @@ constexpr ChildContextLayout make_child_context_layout() {
       }
       layout.compact[i][touching] = packed;
     }
-    offset += (64u << zeros) << i;
+    offset += (3 * 64u << zeros) << i;
+    for (unsigned m = 1; m < 8; ++m) {
+      layout.outside[m][m & ~i] = static_cast<std::uint8_t>(layout.outside[m][m & ~i] | 1u << i);
+    }
+  }
+  for (unsigned m = 0; m < 8; ++m) {
+    for (unsigned x = 0; x < 256; ++x) {
+      unsigned moved = 0;
+      for (unsigned i = 0; i < 8; ++i) moved |= (x >> (i ^ m) & 1u) << i;
+      layout.permuted[m][x] = static_cast<std::uint8_t>(moved);
+    }
   }
   layout.base[8] = offset;
   return layout;
@@ -64,20 +81,26 @@ class OccupancyContexts {
   // and is not coded.
   template <class Channel>
   std::uint8_t code_children(Channel& channel, std::uint8_t truth, const ChildContext& context) {
+    // seen[m] bit i: the neighbour of child i one step down the axes of m
+    // lies in an earlier node and is occupied.
+    std::array<unsigned, 8> seen{};
+    for (unsigned m = 1; m < 8; ++m) {
+      for (unsigned o = m; o != 0; o = (o - 1) & m) {
+        seen[m] |= kLayout.permuted[m][context.below[o]] & kLayout.outside[m][o];
+      }
+    }
     unsigned occupancy = 0;
     const unsigned level = level_class(context.remaining_levels);
     for (unsigned i = 0; i < 8; ++i) {
       if (i == 7 && occupancy == 0) return 0x80;
-      unsigned touching = 0;  // bit a: the child below along axis a, in the neighbour node
-      for (unsigned a = 0; a < 3; ++a) {
-        const unsigned b = 1u << a;
-        if (!(i & b)) touching |= ((context.below[a] >> (i | b)) & 1u) << a;
-      }
-      const unsigned fine = kLayout.base[i] +
-                            ((((context.face_pattern << kLayout.zero_axes[i]) |
-                               kLayout.compact[i][touching])
-                              << i) |
-                             occupancy);
+      // Along each axis, the touching neighbour child below in the node before.
+      const unsigned touching = (seen[1] >> i & 1u) | (seen[2] >> i & 1u) << 1 | (seen[4] >> i & 1u) << 2;
+      unsigned diagonal =
+          (seen[3] >> i & 1u) + (seen[5] >> i & 1u) + (seen[6] >> i & 1u) + (seen[7] >> i & 1u);
+      diagonal = std::min(diagonal, 2u);
+      const unsigned neighbourhood =
+          ((diagonal * 64 + context.face_pattern) << kLayout.zero_axes[i]) | kLayout.compact[i][touching];
+      const unsigned fine = kLayout.base[i] + ((neighbourhood << i) | occupancy);
       const bool bit = code(channel, (truth >> i) & 1u, fine, level * 8 + i);
       occupancy |= static_cast<unsigned>(bit) << i;
     }

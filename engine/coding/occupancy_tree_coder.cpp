@@ -25,7 +25,22 @@ struct TreeLevel {
   std::vector<std::uint32_t> leaf_end;       //   the sorted input
 
   std::size_t size() const { return code.size(); }
+  void clear() {
+    code.clear();
+    neighbours.clear();
+    only_child.clear();
+    leaf_begin.clear();
+    leaf_end.clear();
+  }
 };
+
+// Set bits of each byte: std::popcount compiles to a library call on the
+// baseline x86-64 target.
+constexpr std::array<std::uint8_t, 256> kBitCount = [] {
+  std::array<std::uint8_t, 256> table{};
+  for (unsigned x = 0; x < 256; ++x) table[x] = static_cast<std::uint8_t>((x & 1u) + table[x >> 1]);
+  return table;
+}();
 
 struct EncodeChannel {
   RangeEncoder& encoder;
@@ -91,7 +106,7 @@ class TreeWalk {
       : channel_(channel), codes_(codes), count_(count), depth_(depth) {}
 
   std::vector<std::uint64_t> run() {
-    TreeLevel level;
+    TreeLevel level, next;
     level.code.push_back(0);
     level.neighbours.push_back({kNone, kNone, kNone, kNone, kNone, kNone});
     level.only_child.push_back(0);
@@ -101,7 +116,8 @@ class TreeWalk {
     }
     for (int l = 0; l < depth_; ++l) {
       code_level(level, l);
-      level = next_level(level, l);
+      next_level(level, l, next);
+      std::swap(level, next);
       if constexpr (!kEncoding) {
         if (channel_.decoder.overrun()) channel_.decoder.fail("occupancy tree ends early");
       }
@@ -126,15 +142,12 @@ class TreeWalk {
     const int remaining = depth_ - l;  // the nodes have side 2^remaining
     const std::size_t n = level.size();
     occupancy_.assign(n, 0);
+    if constexpr (kEncoding) bounds_.resize(n);
     children_.assign(n, 0);
     for (std::size_t k = 0; k < n; ++k) {
       const FaceNeighbours& nb = level.neighbours[k];
       unsigned pattern = 0;
       for (int f = 0; f < 6; ++f) pattern |= static_cast<unsigned>(nb[f] != kNone) << f;
-      std::array<std::uint32_t, 9> bounds{};
-      if constexpr (kEncoding) {
-        bounds = child_bounds(codes_, level.leaf_begin[k], level.leaf_end[k], 3 * (remaining - 1));
-      }
       if (remaining >= 2 && pattern == 0 && level.only_child[k]) {
         const bool single = kEncoding && level.leaf_end[k] - level.leaf_begin[k] == 1;
         if (channel_.bit(single, direct_flag_[remaining])) {
@@ -142,16 +155,41 @@ class TreeWalk {
           continue;
         }
       }
-      const auto neighbour_occupancy = [&](int f) {
-        return nb[f] == kNone ? std::uint8_t{0} : occupancy_[static_cast<std::size_t>(nb[f])];
+      const auto neighbour_occupancy = [&](std::int32_t node) {
+        return node == kNone ? std::uint8_t{0} : occupancy_[static_cast<std::size_t>(node)];
       };
-      const ChildContext context{pattern, {neighbour_occupancy(0), neighbour_occupancy(2),
-                                           neighbour_occupancy(4)}, remaining};
-      const std::uint8_t truth = kEncoding ? occupancy_of(bounds) : 0;
+      ChildContext context{pattern, {}, remaining};
+      context.below[1] = neighbour_occupancy(nb[0]);
+      context.below[2] = neighbour_occupancy(nb[2]);
+      context.below[4] = neighbour_occupancy(nb[4]);
+      const std::int32_t xy = hop(level, k, 0, 2), xz = hop(level, k, 0, 4), yz = hop(level, k, 2, 4);
+      context.below[3] = neighbour_occupancy(xy);
+      context.below[5] = neighbour_occupancy(xz);
+      context.below[6] = neighbour_occupancy(yz);
+      std::int32_t corner = xy != kNone ? level.neighbours[static_cast<std::size_t>(xy)][4] : kNone;
+      if (corner == kNone && xz != kNone) corner = level.neighbours[static_cast<std::size_t>(xz)][2];
+      if (corner == kNone && yz != kNone) corner = level.neighbours[static_cast<std::size_t>(yz)][0];
+      context.below[7] = neighbour_occupancy(corner);
+      std::uint8_t truth = 0;
+      if constexpr (kEncoding) {
+        bounds_[k] = child_bounds(codes_, level.leaf_begin[k], level.leaf_end[k], 3 * (remaining - 1));
+        truth = occupancy_of(bounds_[k]);
+      }
       const std::uint8_t occupancy = contexts_.code_children(channel_, truth, context);
       occupancy_[k] = occupancy;
       children_[k] = occupancy;
     }
+  }
+
+  // The neighbour one step along face f1 then f2, or f2 then f1.
+  static std::int32_t hop(const TreeLevel& level, std::size_t k, int f1, int f2) {
+    const FaceNeighbours& nb = level.neighbours[k];
+    if (nb[f1] != kNone) {
+      const std::int32_t via = level.neighbours[static_cast<std::size_t>(nb[f1])][f2];
+      if (via != kNone) return via;
+    }
+    if (nb[f2] != kNone) return level.neighbours[static_cast<std::size_t>(nb[f2])][f1];
+    return kNone;
   }
 
   // The node holds one cell: its remaining 3 * `remaining` bits go raw.
@@ -166,13 +204,14 @@ class TreeWalk {
     if constexpr (!kEncoding) direct_.push_back(level.code[k] << bits | low);
   }
 
-  TreeLevel next_level(const TreeLevel& level, int l) {
+  // Fills `next` (its buffers are reused from level to level).
+  void next_level(const TreeLevel& level, int l, TreeLevel& next) {
     const std::size_t n = level.size();
     first_child_.resize(n);
     std::size_t total = 0;
     for (std::size_t k = 0; k < n; ++k) {
       first_child_[k] = static_cast<std::uint32_t>(total);
-      total += static_cast<std::size_t>(std::popcount(children_[k]));
+      total += kBitCount[children_[k]];
     }
     if constexpr (!kEncoding) {
       if (direct_.size() + total > count_) {
@@ -181,8 +220,7 @@ class TreeWalk {
       }
     }
     const bool leaf_level = l + 1 == depth_;
-    const int shift = 3 * (depth_ - l - 1);
-    TreeLevel next;
+    next.clear();
     next.code.reserve(total);
     next.only_child.reserve(total);
     if (!leaf_level) next.neighbours.reserve(total);
@@ -193,21 +231,18 @@ class TreeWalk {
     for (std::size_t k = 0; k < n; ++k) {
       const unsigned mask = children_[k];
       if (mask == 0) continue;
-      std::array<std::uint32_t, 9> bounds{};
-      if constexpr (kEncoding) bounds = child_bounds(codes_, level.leaf_begin[k], level.leaf_end[k], shift);
-      const std::uint8_t only = std::popcount(mask) == 1 ? 1 : 0;
+      const std::uint8_t only = kBitCount[mask] == 1 ? 1 : 0;
       for (int c = 0; c < 8; ++c) {
         if (!((mask >> c) & 1u)) continue;
         next.code.push_back(level.code[k] << 3 | static_cast<std::uint64_t>(c));
         next.only_child.push_back(only);
         if (!leaf_level) next.neighbours.push_back(child_neighbours(level, k, c));
         if constexpr (kEncoding) {
-          next.leaf_begin.push_back(bounds[c]);
-          next.leaf_end.push_back(bounds[c + 1]);
+          next.leaf_begin.push_back(bounds_[k][c]);
+          next.leaf_end.push_back(bounds_[k][c + 1]);
         }
       }
     }
-    return next;
   }
 
   // Index of child c of `node` in the next level, kNone if absent.
@@ -216,7 +251,7 @@ class TreeWalk {
     const unsigned mask = children_[static_cast<std::size_t>(node)];
     if (!((mask >> c) & 1u)) return kNone;
     return static_cast<std::int32_t>(first_child_[static_cast<std::size_t>(node)] +
-                                     static_cast<std::uint32_t>(std::popcount(mask & ((1u << c) - 1))));
+                                     kBitCount[mask & ((1u << c) - 1)]);
   }
 
   // A child's face neighbour is a sibling or a child of the parent's face
@@ -250,6 +285,7 @@ class TreeWalk {
   std::vector<std::uint8_t> children_;
   std::vector<std::uint32_t> first_child_;
   std::vector<std::uint64_t> direct_;  // decoder: cells coded directly
+  std::vector<std::array<std::uint32_t, 9>> bounds_;  // encoder: child_bounds of each node
 };
 
 void check_depth(int depth) {
