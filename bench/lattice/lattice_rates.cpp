@@ -6,7 +6,53 @@
 //
 //   build/bench/lattice/sspc_lattice_rates [data_dir] [peers.csv]
 //
-// (table filled in below once measured)
+// "tree" and "gaps" force one mode (bits per distinct cell); "best" is what
+// the chooser keeps, per input point as peers.csv counts G-PCC's rate.
+// Cells: floor((p - bbox min) / step), step = largest bbox side / 2^b for
+// "depthb" (G-PCC's grid). Speeds: one core, process CPU time, fastest of 3
+// runs, tree mode alone (the chooser adds the gap trial and the sort).
+// Measured at the commit that added this table (Release, g++ 12,
+// AMD EPYC, 2 shared cores, load ~6):
+//
+// | set | input pts | cells | depth | tree b/cell | gaps b/cell | best b/input pt | G-PCC b/input pt | enc Mpt/s | dec Mpt/s |
+// |---|---:|---:|---:|---:|---:|---:|---:|---:|---:|
+// | uniform 10 in 2^10 | 10 | 10 | 10 | 32.000 | 29.600 | 29.600 |  | 0.1 | 0.3 |
+// | uniform 1000 in 2^10 | 1000 | 1000 | 10 | 22.520 | 21.632 | 21.632 |  | 2.3 | 2.6 |
+// | uniform 100000 in 2^10 | 100000 | 100000 | 10 | 15.138 | 14.872 | 14.872 |  | 1.4 | 2.8 |
+// | uniform 10 in 2^16 | 10 | 10 | 16 | 49.600 | 48.000 | 48.000 |  | 0.3 | 0.3 |
+// | uniform 1000 in 2^16 | 1000 | 1000 | 16 | 40.496 | 39.640 | 39.640 |  | 2.4 | 2.8 |
+// | uniform 100000 in 2^16 | 100000 | 100000 | 16 | 33.135 | 32.871 | 32.871 |  | 2.6 | 2.8 |
+// | uniform 10 in 2^21 | 10 | 10 | 21 | 64.000 | 63.200 | 63.200 |  | 0.3 | 0.3 |
+// | uniform 1000 in 2^21 | 1000 | 1000 | 21 | 55.536 | 54.624 | 54.624 |  | 2.1 | 2.5 |
+// | uniform 100000 in 2^21 | 100000 | 100000 | 21 | 48.136 | 47.872 | 47.872 |  | 2.7 | 2.8 |
+// | plane 1M, noise step/4, step 2^-8 | 1000000 | 126727 | 9 | 0.667 | 1.988 | 0.085 |  | 16.7 | 19.2 |
+// | sphere 1M, noise step/4, step 2^-8 | 1000000 | 674502 | 10 | 2.602 | 3.976 | 1.755 |  | 7.0 | 8.3 |
+// | plane 1M, noise step/4, step 2^-10 | 1000000 | 737122 | 11 | 2.794 | 4.146 | 2.059 |  | 7.3 | 8.4 |
+// | sphere 1M, noise step/4, step 2^-10 | 1000000 | 973210 | 12 | 7.557 | 9.010 | 7.355 |  | 1.5 | 1.9 |
+// | plane 1M, noise step/4, step 2^-12 | 1000000 | 979677 | 13 | 7.979 | 9.386 | 7.817 |  | 1.4 | 2.1 |
+// | sphere 1M, noise step/4, step 2^-12 | 1000000 | 998257 | 14 | 13.384 | 14.874 | 13.361 |  | 1.6 | 1.8 |
+// | height field 1M (bench/micro surface) | 1000000 | 1000000 | 10 | 0.417 | 2.737 | 0.417 |  | 4.8 | 13.9 |
+// | bunny-scans-merged depth8 | 362272 | 152395 | 8 | 1.448 | 2.920 | 0.609 | 0.534 | 9.6 | 11.9 |
+// | bunny-scans-merged depth8.75 | 362272 | 276279 | 9 | 2.767 | 3.990 | 2.110 | 2.001 | 6.7 | 7.7 |
+// | bunny-scans-merged depth9 | 362272 | 302643 | 9 | 3.429 | 4.592 | 2.865 | 2.726 | 5.6 | 6.3 |
+// | bunny-scans-merged depth10 | 362272 | 351967 | 10 | 6.360 | 7.350 | 6.179 | 5.922 | 3.0 | 3.4 |
+// | dragon-stand-merged depth8.5 | 469193 | 170888 | 9 | 1.505 | 2.878 | 0.548 | 0.490 | 9.4 | 11.2 |
+// | dragon-stand-merged depth9 | 469193 | 279753 | 9 | 2.103 | 3.325 | 1.254 | 1.171 | 8.0 | 9.8 |
+// | dragon-stand-merged depth10 | 469193 | 424947 | 10 | 4.632 | 5.565 | 4.195 | 4.098 | 4.1 | 4.7 |
+// | lille-street depth8 | 170610 | 52055 | 8 | 1.345 | 2.796 | 0.410 | 0.389 | 10.8 | 12.9 |
+// | lille-street depth9 | 170610 | 141212 | 9 | 2.444 | 3.657 | 2.023 | 1.965 | 7.6 | 9.4 |
+// | lille-street depth10 | 170610 | 170604 | 10 | 5.446 | 6.475 | 5.446 | 5.209 | 3.7 | 4.0 |
+// | lille-street depth11 | 170610 | 170610 | 11 | 8.434 | 9.503 | 8.434 | 8.087 | 2.5 | 2.7 |
+// | kitti-000000 depth8 | 124668 | 8548 | 8 | 3.226 | 4.028 | 0.221 | 0.198 | 6.8 | 7.8 |
+// | kitti-000000 depth9 | 124668 | 19995 | 9 | 3.436 | 4.455 | 0.551 | 0.510 | 5.9 | 6.8 |
+// | kitti-000000 depth10 | 124668 | 41656 | 10 | 3.830 | 4.968 | 1.280 | 1.224 | 5.3 | 5.9 |
+// | kitti-000000 depth11 | 124668 | 73052 | 11 | 4.565 | 5.792 | 2.675 | 2.590 | 4.2 | 4.7 |
+// | kitti-000000 depth12 | 124668 | 102835 | 12 | 5.866 | 7.183 | 4.839 | 4.662 | 3.5 | 3.7 |
+// | autzen depth8 | 110000 | 29539 | 8 | 1.757 | 2.661 | 0.472 | 0.453 | 10.3 | 12.1 |
+// | autzen depth9 | 110000 | 78706 | 9 | 2.166 | 3.189 | 1.550 | 1.636 | 8.2 | 9.3 |
+// | autzen depth10 | 110000 | 107529 | 10 | 4.510 | 5.680 | 4.408 | 4.007 | 4.3 | 4.8 |
+// | autzen depth11 | 110000 | 109959 | 11 | 7.283 | 8.643 | 7.280 | 6.376 | 3.0 | 3.1 |
+// | autzen depth12 | 110000 | 109999 | 12 | 10.234 | 11.666 | 10.234 | 9.171 | 2.7 | 2.7 |
 #include <algorithm>
 #include <ctime>
 #include <cmath>
@@ -139,6 +185,7 @@ int main(int argc, char** argv) {
       std::snprintf(name, sizeof name, "sphere 1M, noise step/4, step 2^%.0f", std::log2(step));
       row(name, [&] { return sspc::bench::noisy_sphere(1000000, step / 4, step, 5); }, 0);
     }
+    row("height field 1M (bench/micro surface)", [] { return sspc::bench::height_field_cells(1000000); }, 0);
     const std::map<std::string, double> gpcc = gpcc_rates(peers);
     const struct {
       const char* cloud;

@@ -86,6 +86,20 @@ LatticeSet noisy_sphere(std::uint64_t samples, double noise, double step, std::u
   return quantise(xyz, origin, step);
 }
 
+LatticeSet height_field_cells(std::uint64_t count) {
+  const auto side = static_cast<std::uint32_t>(std::max(1.0, std::round(std::sqrt(static_cast<double>(count)))));
+  const double amplitude = side / 8.0, wavelength = side / 6.0;
+  std::vector<engine::LatticeCell> cells;
+  cells.reserve(std::uint64_t{side} * side);
+  for (std::uint32_t x = 0; x < side; ++x) {
+    for (std::uint32_t y = 0; y < side; ++y) {
+      const double z = side / 2.0 + amplitude * std::sin(x / wavelength) * std::cos(y / (1.3 * wavelength));
+      cells.push_back({x, y, static_cast<std::uint32_t>(z)});
+    }
+  }
+  return merged(std::move(cells), std::uint64_t{side} * side);
+}
+
 LatticeSet quantised_cloud(const io::PointBlock& points, double grid_bits) {
   double lo[3], hi[3];
   for (int a = 0; a < 3; ++a) {

@@ -28,6 +28,10 @@ LatticeSet noisy_plane(std::uint64_t samples, double noise, double step, std::ui
 // `step`.
 LatticeSet noisy_sphere(std::uint64_t samples, double noise, double step, std::uint64_t seed);
 
+// About `count` cells (the nearest square) of a smooth wavy height field,
+// one per (x, y) column: a dense surface.
+LatticeSet height_field_cells(std::uint64_t count);
+
 // Cells of side step = largest bounding-box side / 2^grid_bits from the box
 // minimum, depth ceil(grid_bits): G-PCC's "depth b" grids.
 LatticeSet quantised_cloud(const io::PointBlock& points, double grid_bits);

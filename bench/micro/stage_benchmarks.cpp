@@ -1,16 +1,20 @@
 // sspc_micro_bench: each engine stage of one tile timed alone on a generated
 // relief scan (default 1 M points, --points=N to change), single threaded.
 // Every stage reports seconds per million input points (s_per_Mpt) and what
-// it reached: seeds, residual RMS, bytes, points out.
+// it reached: seeds, residual RMS, bytes, points out. The lattice point
+// coder runs on a surface of the same number of cells
+// (bench/micro/lattice_benchmarks.cpp).
 //
 //   build/bench/micro/sspc_micro_bench --benchmark_out=micro.json --benchmark_out_format=json
 #include <cmath>
 #include <cstdio>
+#include <memory>
 #include <string_view>
 #include <vector>
 
 #include <benchmark/benchmark.h>
 
+#include "bench/micro/lattice_benchmarks.hpp"
 #include "bench/micro/tile_pipeline.hpp"
 #include "engine/codec/tile_decoder.hpp"
 #include "engine/codec/tile_streams.hpp"
@@ -148,7 +152,13 @@ int main(int argc, char** argv) {
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 2;
   std::fprintf(stderr, "sspc_micro_bench: running one tile of %llu relief points through the stages\n",
                static_cast<unsigned long long>(points));
-  TilePipeline pipeline(points);
+  // Built on first use, so that a filter leaving only the lattice coder
+  // does not pay for a whole tile.
+  std::unique_ptr<TilePipeline> pipeline;
+  const auto tile = [&]() -> TilePipeline& {
+    if (!pipeline) pipeline = std::make_unique<TilePipeline>(points);
+    return *pipeline;
+  };
   const struct {
     const char* name;
     void (*run)(benchmark::State&, TilePipeline&);
@@ -157,9 +167,10 @@ int main(int argc, char** argv) {
                 {"entropy_coding", entropy_coding}, {"decoding", decoding},
                 {"consolidation", consolidation}};
   for (const auto& stage : stages)
-    benchmark::RegisterBenchmark(stage.name, [&pipeline, run = stage.run](benchmark::State& s) { run(s, pipeline); })
+    benchmark::RegisterBenchmark(stage.name, [&tile, run = stage.run](benchmark::State& s) { run(s, tile()); })
         ->Unit(benchmark::kMillisecond)
         ->UseRealTime();
+  register_lattice_benchmarks(points);
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();
   return 0;

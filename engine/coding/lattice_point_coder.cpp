@@ -78,14 +78,18 @@ void encode_gaps(RangeEncoder& encoder, std::span<const std::uint64_t> codes) {
 
 std::vector<std::uint64_t> decode_gaps(RangeDecoder& decoder, std::size_t count, int depth) {
   constexpr std::size_t kOverrunCheckPeriod = 1024;
+  // Grown as cells decode: a corrupt stream fails long before a large
+  // count is reached.
+  constexpr std::size_t kReserveLimit = std::size_t{1} << 16;
   GapModel gaps;
-  std::vector<std::uint64_t> codes(count);
+  std::vector<std::uint64_t> codes;
+  codes.reserve(std::min(count, kReserveLimit));
   std::uint64_t next = 0;
   for (std::size_t i = 0; i < count; ++i) {
     const std::uint64_t code = next + gaps.decode(decoder, "lattice cell");
     // Both terms are below 2^63, so the sum cannot wrap.
     if ((code >> (3 * depth)) != 0) decoder.fail("lattice cell gap leaves the cube");
-    codes[i] = code;
+    codes.push_back(code);
     next = code + 1;
     if (i % kOverrunCheckPeriod == 0 && decoder.overrun()) decoder.fail("lattice gaps end early");
   }

@@ -5,7 +5,7 @@
 namespace sspc::engine {
 
 OccupancyContexts::OccupancyContexts()
-    : fine_(kFineContexts), shared_(static_cast<std::size_t>(kLevelClasses) * 8 * kConfidences * kBuckets) {
+    : fine_(kFineContexts), shared_(static_cast<std::size_t>(2 * kInLineClasses) * kConfidences * kBuckets) {
   // Buckets are even steps of the log-odds over [-8, 8]: the estimates that
   // matter most are the confident ones near 0 and 1.
   constexpr double kSpan = 8.0;

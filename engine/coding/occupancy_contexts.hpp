@@ -2,14 +2,19 @@
 // Probability models of the 8 child-occupancy bits of an octree node.
 //
 // Each bit gets a fine context: the child's index, which of the node's six
-// face neighbours are occupied, the already-known children of the
-// neighbours before it (below it in x, y or z) that touch the child, and
-// every sibling bit coded so far: 27,648 contexts. So many contexts learn
-// slowly on the small sets a tile holds, so each keeps only a fast,
-// short-memory estimate of its probability; the bit is coded with an
-// adaptive model chosen by that estimate (quantised) and its confidence,
-// which many fine contexts share and which therefore learns quickly. The
-// same two-stage idea is G-PCC's "OBUF".
+// face neighbours are occupied, the children of the neighbour nodes before
+// it (one step down x, y or z) that touch the child face to face (exactly)
+// and by an edge or corner (counted, 0 to 2+), and every sibling bit coded
+// so far: 82,944 contexts. So many contexts learn slowly on the small sets
+// a tile holds, so each keeps only a fast, short-memory estimate of its
+// probability, and the bit is coded with an adaptive model picked by that
+// estimate (32 log-odds buckets), its confidence (0, 1, 2, 3+ bits seen),
+// how many children of the neighbours below sit in line two steps away, and
+// the level bucket (are the children cells?): 1,024 models that many fine
+// contexts share and that therefore learn quickly. It is the idea of
+// G-PCC's "OBUF". Splitting the shared models further by child index or
+// into 3 to 5 level buckets cost 0.3 to 1 % on the scans of bench/lattice;
+// a plain model per fine context cost 2 to 6 %.
 #include <algorithm>
 #include <array>
 #include <bit>
@@ -25,7 +30,7 @@ struct ChildContext {
   // Child occupancy of the neighbour nodes before this one, at offset o
   // (bit a set: one step down axis a), 0 if none; entry 0 is unused.
   std::array<std::uint8_t, 8> below;
-  int remaining_levels;                  // the node has side 2^remaining_levels
+  bool leaf_children;  // the tree level bucket: the children are cells
 };
 
 // Where child i's contexts start, how many of its axes have a neighbour
@@ -90,7 +95,7 @@ class OccupancyContexts {
       }
     }
     unsigned occupancy = 0;
-    const unsigned level = level_class(context.remaining_levels);
+    const unsigned last_level = context.leaf_children ? 1 : 0;
     for (unsigned i = 0; i < 8; ++i) {
       if (i == 7 && occupancy == 0) return 0x80;
       // Along each axis, the touching neighbour child below in the node before.
@@ -101,7 +106,12 @@ class OccupancyContexts {
       const unsigned neighbourhood =
           ((diagonal * 64 + context.face_pattern) << kLayout.zero_axes[i]) | kLayout.compact[i][touching];
       const unsigned fine = kLayout.base[i] + ((neighbourhood << i) | occupancy);
-      const bool bit = code(channel, (truth >> i) & 1u, fine, level * 8 + i);
+      // Children of the neighbours below that sit two steps away, in line.
+      unsigned in_line = 0;
+      for (unsigned a = 0; a < 3; ++a) {
+        if (i >> a & 1u) in_line += context.below[1u << a] >> i & 1u;
+      }
+      const bool bit = code(channel, (truth >> i) & 1u, fine, last_level * kInLineClasses + in_line);
       occupancy |= static_cast<unsigned>(bit) << i;
     }
     return static_cast<std::uint8_t>(occupancy);
@@ -114,9 +124,9 @@ class OccupancyContexts {
   static constexpr unsigned kFineContexts = kLayout.base[8];
 
  private:
-  static constexpr int kLevelClasses = 3;
-  static constexpr int kBuckets = 24;
+  static constexpr int kBuckets = 32;
   static constexpr int kConfidences = 4;
+  static constexpr int kInLineClasses = 4;  // 0 to 3 children in line below
   // Fine estimates adapt at 1/n up to this shift: short memory.
   static constexpr int kFineShiftLimit = 4;
 
@@ -125,15 +135,11 @@ class OccupancyContexts {
     std::uint8_t seen = 0;
   };
 
-  static unsigned level_class(int remaining) {
-    return static_cast<unsigned>(std::min(remaining, kLevelClasses) - 1);
-  }
-
   template <class Channel>
-  bool code(Channel& channel, bool value, unsigned fine, unsigned coarse) {
+  bool code(Channel& channel, bool value, unsigned fine, unsigned shared) {
     FineState& state = fine_[fine];
     const unsigned confidence = state.seen < 3 ? state.seen : 3;
-    BitModel& model = shared_[(coarse * kConfidences + confidence) * kBuckets +
+    BitModel& model = shared_[(shared * kConfidences + confidence) * kBuckets +
                               bucket_[state.p_one >> kBucketShift]];
     const bool bit = channel.bit(value, model);
     const int shift = std::min(static_cast<int>(std::bit_width(std::uint32_t{state.seen} + 1u)),

@@ -12,6 +12,10 @@ namespace sspc::engine {
 namespace {
 
 constexpr std::int32_t kNone = -1;
+// Node indices are 32-bit.
+constexpr std::size_t kMaxLevelNodes = std::size_t{1} << 31;
+// Nodes between two checks that a decoded stream has not run past its end.
+constexpr std::size_t kOverrunCheckPeriod = 4096;
 // Indices of a node's face neighbours at its own level, kNone where empty,
 // in the order -x, +x, -y, +y, -z, +z (2 * axis + positive side).
 using FaceNeighbours = std::array<std::int32_t, 6>;
@@ -118,9 +122,6 @@ class TreeWalk {
       code_level(level, l);
       next_level(level, l, next);
       std::swap(level, next);
-      if constexpr (!kEncoding) {
-        if (channel_.decoder.overrun()) channel_.decoder.fail("occupancy tree ends early");
-      }
     }
     std::vector<std::uint64_t> cells;
     if constexpr (!kEncoding) {
@@ -145,10 +146,15 @@ class TreeWalk {
     if constexpr (kEncoding) bounds_.resize(n);
     children_.assign(n, 0);
     for (std::size_t k = 0; k < n; ++k) {
+      if constexpr (!kEncoding) {
+        if (k % kOverrunCheckPeriod == 0 && channel_.decoder.overrun()) {
+          channel_.decoder.fail("occupancy tree ends early at level " + std::to_string(l));
+        }
+      }
       const FaceNeighbours& nb = level.neighbours[k];
       unsigned pattern = 0;
       for (int f = 0; f < 6; ++f) pattern |= static_cast<unsigned>(nb[f] != kNone) << f;
-      if (remaining >= 2 && pattern == 0 && level.only_child[k]) {
+      if (remaining >= 2 && pattern == 0) {
         const bool single = kEncoding && level.leaf_end[k] - level.leaf_begin[k] == 1;
         if (channel_.bit(single, direct_flag_[remaining])) {
           code_direct(level, k, remaining);
@@ -158,7 +164,7 @@ class TreeWalk {
       const auto neighbour_occupancy = [&](std::int32_t node) {
         return node == kNone ? std::uint8_t{0} : occupancy_[static_cast<std::size_t>(node)];
       };
-      ChildContext context{pattern, {}, remaining};
+      ChildContext context{pattern, {}, remaining == 1};
       context.below[1] = neighbour_occupancy(nb[0]);
       context.below[2] = neighbour_occupancy(nb[2]);
       context.below[4] = neighbour_occupancy(nb[4]);
@@ -178,6 +184,9 @@ class TreeWalk {
       const std::uint8_t occupancy = contexts_.code_children(channel_, truth, context);
       occupancy_[k] = occupancy;
       children_[k] = occupancy;
+    }
+    if constexpr (!kEncoding) {
+      if (channel_.decoder.overrun()) channel_.decoder.fail("occupancy tree ends early at level " + std::to_string(l));
     }
   }
 
@@ -214,7 +223,7 @@ class TreeWalk {
       total += kBitCount[children_[k]];
     }
     if constexpr (!kEncoding) {
-      if (direct_.size() + total > count_) {
+      if (direct_.size() + total > count_ || total > kMaxLevelNodes) {
         channel_.decoder.fail("occupancy tree level " + std::to_string(l + 1) + " holds over " +
                               std::to_string(count_) + " cells");
       }
@@ -301,6 +310,9 @@ void encode_occupancy_tree(RangeEncoder& encoder, std::span<const std::uint64_t>
                            int depth) {
   check_depth(depth);
   if (codes.empty() || depth == 0) return;
+  if (codes.size() > kMaxLevelNodes) {
+    throw Error(ErrorCode::LimitExceeded, "occupancy tree: over 2^31 cells");
+  }
   TreeWalk<EncodeChannel>(EncodeChannel{encoder}, codes, codes.size(), depth).run();
 }
 
