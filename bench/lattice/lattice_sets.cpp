@@ -1,6 +1,7 @@
 #include "bench/lattice/lattice_sets.hpp"
 
 #include <algorithm>
+#include <array>
 #include <bit>
 #include <cmath>
 #include <limits>
@@ -57,31 +58,43 @@ LatticeSet quantise(const std::vector<double>& xyz, const double origin[3], doub
   return merged(std::move(cells), xyz.size() / 3);
 }
 
-LatticeSet noisy_plane(std::uint64_t samples, double noise, double step, std::uint64_t seed) {
+namespace {
+
+// `samples` points from sample(unit, gauss), unit uniform in [0, 1) and
+// gauss normal with sigma `noise`, both drawn from one seeded generator.
+template <class Sample>
+std::vector<double> sampled(std::uint64_t samples, double noise, std::uint64_t seed, Sample&& sample) {
   std::mt19937_64 rng(seed);
-  std::uniform_real_distribution<double> unit(0.0, 1.0);
-  std::normal_distribution<double> gauss(0.0, noise);
+  std::uniform_real_distribution<double> uniform(0.0, 1.0);
+  std::normal_distribution<double> normal(0.0, noise);
+  const auto unit = [&] { return uniform(rng); };
+  const auto gauss = [&] { return normal(rng); };
   std::vector<double> xyz;
   xyz.reserve(3 * samples);
   for (std::uint64_t i = 0; i < samples; ++i) {
-    const double x = unit(rng), y = unit(rng);
-    xyz.insert(xyz.end(), {x, y, 0.3 * x + 0.2 * y + gauss(rng)});
+    const std::array<double, 3> p = sample(unit, gauss);
+    xyz.insert(xyz.end(), p.begin(), p.end());
   }
+  return xyz;
+}
+
+}  // namespace
+
+LatticeSet noisy_plane(std::uint64_t samples, double noise, double step, std::uint64_t seed) {
+  const std::vector<double> xyz = sampled(samples, noise, seed, [](auto& unit, auto& gauss) {
+    const double x = unit(), y = unit();
+    return std::array<double, 3>{x, y, 0.3 * x + 0.2 * y + gauss()};
+  });
   const double origin[3] = {0.0, 0.0, -1.0};
   return quantise(xyz, origin, step);
 }
 
 LatticeSet noisy_sphere(std::uint64_t samples, double noise, double step, std::uint64_t seed) {
-  std::mt19937_64 rng(seed);
-  std::uniform_real_distribution<double> unit(0.0, 1.0);
-  std::normal_distribution<double> gauss(0.0, noise);
-  std::vector<double> xyz;
-  xyz.reserve(3 * samples);
-  for (std::uint64_t i = 0; i < samples; ++i) {
-    const double z = 2 * unit(rng) - 1, phi = 2 * std::numbers::pi * unit(rng);
-    const double r = std::sqrt(1 - z * z), radius = 1 + gauss(rng);
-    xyz.insert(xyz.end(), {radius * r * std::cos(phi), radius * r * std::sin(phi), radius * z});
-  }
+  const std::vector<double> xyz = sampled(samples, noise, seed, [](auto& unit, auto& gauss) {
+    const double z = 2 * unit() - 1, phi = 2 * std::numbers::pi * unit();
+    const double r = std::sqrt(1 - z * z), radius = 1 + gauss();
+    return std::array<double, 3>{radius * r * std::cos(phi), radius * r * std::sin(phi), radius * z};
+  });
   const double origin[3] = {-1.5, -1.5, -1.5};
   return quantise(xyz, origin, step);
 }

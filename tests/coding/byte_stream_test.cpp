@@ -8,26 +8,18 @@
 
 #include "engine/coding/byte_stream.hpp"
 #include "error/error.hpp"
+#include "error_code_of.hpp"
 #include "test_random.hpp"
 
 using sspc::Error;
 using sspc::ErrorCode;
+using sspc::test::code_of;
 using sspc::engine::ByteReader;
 using sspc::engine::ByteWriter;
 
 namespace {
 
 using Bytes = std::vector<std::uint8_t>;
-
-ErrorCode code_of(auto&& action) {
-  try {
-    action();
-  } catch (const Error& e) {
-    return e.code();
-  }
-  FAIL("no sspc::Error thrown");
-  return ErrorCode::Internal;
-}
 
 std::string message_of(auto&& action) {
   try {

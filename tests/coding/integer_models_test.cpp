@@ -6,10 +6,12 @@
 
 #include "engine/coding/integer_models.hpp"
 #include "error/error.hpp"
+#include "error_code_of.hpp"
 #include "test_random.hpp"
 
 using sspc::Error;
 using sspc::ErrorCode;
+using sspc::test::code_of;
 using sspc::engine::BitTreeModel;
 using sspc::engine::RangeDecoder;
 using sspc::engine::RangeEncoder;
@@ -21,16 +23,6 @@ using sspc::test::SplitMix64;
 namespace {
 
 using Bytes = std::vector<std::uint8_t>;
-
-ErrorCode code_of(auto&& action) {
-  try {
-    action();
-  } catch (const Error& e) {
-    return e.code();
-  }
-  FAIL("no sspc::Error thrown");
-  return ErrorCode::Internal;
-}
 
 // Codes `values` with one model per context (value index modulo contexts),
 // decodes them back and checks the stream ends exactly.

@@ -8,10 +8,12 @@
 #include "engine/coding/lattice_point_coder.hpp"
 #include "engine/geometry/morton.hpp"
 #include "error/error.hpp"
+#include "error_code_of.hpp"
 #include "test_random.hpp"
 
 using sspc::Error;
 using sspc::ErrorCode;
+using sspc::test::code_of;
 using sspc::engine::LatticeCell;
 using sspc::engine::LatticeMode;
 using sspc::engine::RangeDecoder;
@@ -86,16 +88,6 @@ Cells surface_cells(std::uint32_t side) {
     }
   }
   return cells;
-}
-
-ErrorCode code_of(auto&& action) {
-  try {
-    action();
-  } catch (const Error& e) {
-    return e.code();
-  }
-  FAIL("no sspc::Error thrown");
-  return ErrorCode::Internal;
 }
 
 }  // namespace
