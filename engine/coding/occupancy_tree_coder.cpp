@@ -4,6 +4,7 @@
 #include <array>
 #include <bit>
 #include <string>
+#include <type_traits>
 
 #include "engine/coding/occupancy_contexts.hpp"
 #include "error/error.hpp"
@@ -24,7 +25,6 @@ using FaceNeighbours = std::array<std::int32_t, 6>;
 struct TreeLevel {
   std::vector<std::uint64_t> code;           // Morton prefix of the node
   std::vector<FaceNeighbours> neighbours;    // not kept at the leaf level
-  std::vector<std::uint8_t> only_child;      // the parent had no other child
   std::vector<std::uint32_t> leaf_begin;     // encoder: the node's cells in
   std::vector<std::uint32_t> leaf_end;       //   the sorted input
 
@@ -32,7 +32,6 @@ struct TreeLevel {
   void clear() {
     code.clear();
     neighbours.clear();
-    only_child.clear();
     leaf_begin.clear();
     leaf_end.clear();
   }
@@ -113,7 +112,6 @@ class TreeWalk {
     TreeLevel level, next;
     level.code.push_back(0);
     level.neighbours.push_back({kNone, kNone, kNone, kNone, kNone, kNone});
-    level.only_child.push_back(0);
     if constexpr (kEncoding) {
       level.leaf_begin.push_back(0);
       level.leaf_end.push_back(static_cast<std::uint32_t>(codes_.size()));
@@ -231,7 +229,6 @@ class TreeWalk {
     const bool leaf_level = l + 1 == depth_;
     next.clear();
     next.code.reserve(total);
-    next.only_child.reserve(total);
     if (!leaf_level) next.neighbours.reserve(total);
     if constexpr (kEncoding) {
       next.leaf_begin.reserve(total);
@@ -240,11 +237,9 @@ class TreeWalk {
     for (std::size_t k = 0; k < n; ++k) {
       const unsigned mask = children_[k];
       if (mask == 0) continue;
-      const std::uint8_t only = kBitCount[mask] == 1 ? 1 : 0;
       for (int c = 0; c < 8; ++c) {
         if (!((mask >> c) & 1u)) continue;
         next.code.push_back(level.code[k] << 3 | static_cast<std::uint64_t>(c));
-        next.only_child.push_back(only);
         if (!leaf_level) next.neighbours.push_back(child_neighbours(level, k, c));
         if constexpr (kEncoding) {
           next.leaf_begin.push_back(bounds_[k][c]);

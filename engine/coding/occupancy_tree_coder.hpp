@@ -1,10 +1,19 @@
 #pragma once
-// Lossless coding of distinct lattice cells as an occupancy tree (octree):
-// from the root cube of side 2^depth, each node codes which of its 8
-// children hold cells, level by level in Morton order, so that every node
-// sees the final occupancy of its face neighbours at its own level and the
-// child occupancy of the neighbours before it. An isolated node may instead
-// code its one cell directly. Encoder and decoder run the same traversal.
+// Lossless coding of distinct lattice cells as an occupancy tree (octree).
+//
+// From the root cube of side 2^depth, every node codes which of its 8
+// children hold cells, as 8 adaptive binary decisions (engine/coding/
+// occupancy_contexts.hpp; the last is implied when the first 7 are empty).
+// The tree is walked breadth first, each level in Morton order: a node then
+// knows which of its 6 face neighbours at its own level are occupied, on the
+// far sides too, and the child occupancy of the neighbours before it, which
+// a depth-first walk would not give. A node with no occupied face neighbour
+// and at least 2 levels below it first codes one flag, "holds a single
+// cell" (adaptive per level); if set, the cell's remaining 3 bits per level
+// follow raw and the node is not split. Both sides derive the neighbours of
+// a level from those of the level above (a child's neighbour is a sibling
+// or a child of its parent's neighbour), so memory is a few tens of bytes
+// per node of two levels. Encoder and decoder run the same traversal.
 #include <cstddef>
 #include <cstdint>
 #include <span>
