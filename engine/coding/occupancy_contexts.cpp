@@ -5,7 +5,7 @@
 namespace sspc::engine {
 
 OccupancyContexts::OccupancyContexts()
-    : fine_(kFineContexts), shared_(static_cast<std::size_t>(2 * kInLineClasses) * kConfidences * kBuckets) {
+    : fine_(kFineContexts), planar_(kLayout.base_planar[8]), shared_(static_cast<std::size_t>(2 * 4) * kBuckets2 * kBuckets2) {
   // Buckets are even steps of the log-odds over [-8, 8]: the estimates that
   // matter most are the confident ones near 0 and 1.
   constexpr double kSpan = 8.0;

@@ -37,6 +37,7 @@ struct ChildContext {
 // child below it (those with bit i clear), and those bits packed.
 struct ChildContextLayout {
   std::array<unsigned, 9> base{};
+  std::array<unsigned, 9> base_planar{};
   std::array<unsigned, 8> zero_axes{};
   std::array<std::array<unsigned, 8>, 8> compact{};
   // For the neighbours one step down the axes of m: outside[m][o] holds the
@@ -47,7 +48,7 @@ struct ChildContextLayout {
 };
 constexpr ChildContextLayout make_child_context_layout() {
   ChildContextLayout layout;
-  unsigned offset = 0;
+  unsigned offset = 0, planar_offset = 0;
   for (unsigned i = 0; i < 8; ++i) {
     unsigned zeros = 0;
     for (unsigned a = 0; a < 3; ++a) zeros += (i >> a & 1u) ? 0 : 1;
@@ -62,6 +63,8 @@ constexpr ChildContextLayout make_child_context_layout() {
       layout.compact[i][touching] = packed;
     }
     offset += (3 * 64u << zeros) << i;
+    layout.base_planar[i] = planar_offset;
+    planar_offset += (36u << zeros) << i;
     for (unsigned m = 1; m < 8; ++m) {
       layout.outside[m][m & ~i] = static_cast<std::uint8_t>(layout.outside[m][m & ~i] | 1u << i);
     }
@@ -74,6 +77,7 @@ constexpr ChildContextLayout make_child_context_layout() {
     }
   }
   layout.base[8] = offset;
+  layout.base_planar[8] = planar_offset;
   return layout;
 }
 
@@ -111,7 +115,19 @@ class OccupancyContexts {
       for (unsigned a = 0; a < 3; ++a) {
         if (i >> a & 1u) in_line += context.below[1u << a] >> i & 1u;
       }
-      const bool bit = code(channel, (truth >> i) & 1u, fine, last_level * kInLineClasses + in_line);
+      // Along each axis, do the face neighbours below on the other two axes
+      // hold children in the child's half, or only in the other half?
+      unsigned agree = 0, disagree = 0;
+      for (unsigned a = 0; a < 3; ++a) {
+        const unsigned half = (i >> a & 1u) ? kHighHalf[a] : static_cast<unsigned>(~kHighHalf[a] & 0xFFu);
+        const unsigned lateral = context.below[1u << ((a + 1) % 3)] | context.below[1u << ((a + 2) % 3)];
+        if (lateral == 0) continue;
+        if (lateral & half) ++agree; else ++disagree;
+      }
+      const unsigned planes = std::min(agree, 2u) * 3 + std::min(disagree, 2u);
+      const unsigned planar = kLayout.base_planar[i] +
+                              (((((planes * 4 + in_line) << kLayout.zero_axes[i]) | kLayout.compact[i][touching]) << i) | occupancy);
+      const bool bit = code(channel, (truth >> i) & 1u, fine, planar, last_level);
       occupancy |= static_cast<unsigned>(bit) << i;
     }
     return static_cast<std::uint8_t>(occupancy);
@@ -126,7 +142,9 @@ class OccupancyContexts {
  private:
   static constexpr int kBuckets = 32;
   static constexpr int kConfidences = 4;
-  static constexpr int kInLineClasses = 4;  // 0 to 3 children in line below
+  static constexpr int kBuckets2 = 16;
+  static constexpr int kInLineClasses = 4;
+  static constexpr std::array<unsigned, 3> kHighHalf = {0xAA, 0xCC, 0xF0};
   // Fine estimates adapt at 1/n up to this shift: short memory.
   static constexpr int kFineShiftLimit = 4;
 
@@ -135,13 +153,7 @@ class OccupancyContexts {
     std::uint8_t seen = 0;
   };
 
-  template <class Channel>
-  bool code(Channel& channel, bool value, unsigned fine, unsigned shared) {
-    FineState& state = fine_[fine];
-    const unsigned confidence = state.seen < 3 ? state.seen : 3;
-    BitModel& model = shared_[(shared * kConfidences + confidence) * kBuckets +
-                              bucket_[state.p_one >> kBucketShift]];
-    const bool bit = channel.bit(value, model);
+  static void adapt(FineState& state, bool bit) {
     const int shift = std::min(static_cast<int>(std::bit_width(std::uint32_t{state.seen} + 1u)),
                                kFineShiftLimit);
     if (bit) {
@@ -150,11 +162,25 @@ class OccupancyContexts {
       state.p_one = static_cast<std::uint16_t>(state.p_one - (state.p_one >> shift));
     }
     if (state.seen < 255) ++state.seen;
+  }
+
+  template <class Channel>
+  bool code(Channel& channel, bool value, unsigned fine, unsigned planar, unsigned last_level) {
+    FineState& first = fine_[fine];
+    FineState& second = planar_[planar];
+    const unsigned confidence = (first.seen < 2 ? 0u : 1u) + (second.seen < 2 ? 0u : 2u);
+    BitModel& model = shared_[((last_level * 4 + confidence) * kBuckets2 + bucket_[first.p_one >> kBucketShift] / 2) *
+                                  kBuckets2 +
+                              bucket_[second.p_one >> kBucketShift] / 2];
+    const bool bit = channel.bit(value, model);
+    adapt(first, bit);
+    adapt(second, bit);
     return bit;
   }
 
   static constexpr int kBucketShift = 6;  // 1024 entries of the estimate
   std::vector<FineState> fine_;
+  std::vector<FineState> planar_;
   std::vector<BitModel> shared_;
   std::array<std::uint8_t, (1u << 16 >> kBucketShift)> bucket_{};
 };
