@@ -15,9 +15,6 @@ namespace sspc::engine {
 
 // A cell of the tile's lattice, counted from the tile's origin.
 using DirectCell = std::array<std::uint64_t, 3>;
-// A cell inside the window a tile codes: the window's offset subtracted.
-using LatticeCell = std::array<std::uint32_t, 3>;
-
 // Widest window a tile may code: cells per axis <= 2^21.
 constexpr int kMaxDirectDepth = 21;
 // Largest cell coordinate: every cell centre is exact in a double.

@@ -8,6 +8,7 @@
 #include "engine/coding/byte_stream.hpp"
 #include "engine/coding/gap_model.hpp"
 #include "engine/coding/integer_models.hpp"
+#include "engine/coding/lattice_point_coder.hpp"
 #include "engine/coding/range_coder.hpp"
 #include "engine/geometry/morton.hpp"
 #include "error/error.hpp"
@@ -198,36 +199,24 @@ void code_all(std::span<SeedRecord> records, const CodecParameters& params,
   }
 }
 
-// Direct points as gaps between the Morton codes of their window cells,
-// which the canonical order makes strictly increasing.
-void code_direct(Coder& c, std::vector<DirectCell>& cells, std::size_t count, const DirectWindow& window) {
-  if (count == 0) return;
-  const std::uint64_t end = std::uint64_t{1} << (3 * window.depth);
-  auto morton_of = [&](const DirectCell& k) {
-    return morton_encode(static_cast<std::uint32_t>(k[0] - window.offset[0]),
-                         static_cast<std::uint32_t>(k[1] - window.offset[1]),
-                         static_cast<std::uint32_t>(k[2] - window.offset[2]));
-  };
-  GapModel gaps;
-  std::uint64_t prev = 0;
-  if (c.dec) cells.clear();
-  for (std::size_t i = 0; i < count; ++i) {
-    if (c.enc) {
-      const std::uint64_t m = morton_of(cells[i]);
-      if (m >= end || (i > 0 && m <= prev)) c.fail("direct cells out of order or outside their window");
-      gaps.encode(*c.enc, i == 0 ? m : m - prev - 1);
-      prev = m;
-      continue;
-    }
-    const std::uint64_t gap = gaps.decode(*c.dec);
-    if (gap >= end || (i > 0 && gap >= end - prev - 1)) c.fail("direct cell outside its window");
-    const std::uint64_t m = i == 0 ? gap : prev + 1 + gap;
-    cells.push_back({window.offset[0] + morton_compact(m), window.offset[1] + morton_compact(m >> 1),
-                     window.offset[2] + morton_compact(m >> 2)});
-    prev = m;
-    if ((i & 1023) == 0 && c.dec->overrun()) c.fail("stream ends early");
-  }
-  if (c.dec && c.dec->overrun()) c.fail("stream ends early");
+// Direct points as cells of their window, through the lattice point coder
+// (occupancy tree or Morton gaps, whichever is cheaper for the tile). Both
+// sides hold them in ascending Morton order of their window cells.
+void encode_direct(RangeEncoder& enc, const std::vector<DirectCell>& cells, const DirectWindow& window) {
+  std::vector<LatticeCell> local(cells.size());
+  for (std::size_t i = 0; i < cells.size(); ++i)
+    for (int a = 0; a < 3; ++a) local[i][a] = static_cast<std::uint32_t>(cells[i][a] - window.offset[a]);
+  encode_lattice_points(enc, local, window.depth);
+}
+
+std::vector<DirectCell> decode_direct(RangeDecoder& dec, std::size_t count, const DirectWindow& window) {
+  std::vector<DirectCell> cells;
+  if (count == 0) return cells;
+  const std::vector<LatticeCell> local = decode_lattice_points(dec, count, window.depth);
+  cells.resize(local.size());
+  for (std::size_t i = 0; i < local.size(); ++i)
+    for (int a = 0; a < 3; ++a) cells[i][a] = window.offset[a] + local[i][a];
+  return cells;
 }
 
 }  // namespace
@@ -258,12 +247,11 @@ EncodedTile encode_tile_streams(const TileContent& content, const CodecParameter
   std::array<RangeEncoder, kTileStreamCount> encoders;
   std::array<RangeEncoder*, kTileStreamCount> enc{};
   for (int s = 0; s < kTileStreamCount; ++s) enc[s] = &encoders[s];
-  // The coders take mutable data (decoding fills it); encoding only reads,
-  // so a private copy keeps the caller's content const.
-  TileContent copy = content;
-  code_all(copy.records, params, enc, {});
-  Coder direct{&encoders[static_cast<int>(TileStream::Direct)], nullptr};
-  code_direct(direct, copy.direct, copy.direct.size(), window);
+  // The record coders take mutable records (decoding fills them); encoding
+  // only reads, so a private copy keeps the caller's content const.
+  std::vector<SeedRecord> records = content.records;
+  code_all(records, params, enc, {});
+  encode_direct(encoders[static_cast<int>(TileStream::Direct)], content.direct, window);
   ByteWriter w;
   w.write_varint(content.records.size());
   if (streams == kTileStreamCount) {
@@ -340,8 +328,8 @@ TileContent decode_tile_streams(std::span<const std::uint8_t> payload, const Cod
   TileContent content;
   content.records.resize(layout.head.seeds);
   code_all(content.records, params, {}, dec);
-  Coder direct{nullptr, &decoders[static_cast<int>(TileStream::Direct)]};
-  code_direct(direct, content.direct, layout.head.direct_points, layout.head.window);
+  content.direct = decode_direct(decoders[static_cast<int>(TileStream::Direct)], layout.head.direct_points,
+                                 layout.head.window);
   // A cut stream can still decode to plausible symbols from the zeros fed
   // past its end; consuming it exactly is what proves it whole.
   for (const RangeDecoder& d : decoders)
