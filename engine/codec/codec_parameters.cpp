@@ -14,8 +14,11 @@ namespace {
 // Quantization and sparse-coding targets as fractions of the accuracy E.
 // A surface-fitting codec cannot beat the scanner noise, so E is spent on
 // approximation and quantization error that adds to it in quadrature.
+// With the direct layer taking the misfits, a coarser coefficient step
+// (0.8 against 0.5) saved 10 % of the bits on the Stanford scans for
+// +3-5 % D2, and left the LiDAR scans' D2 within 1 %.
 constexpr double kOmpErrorShare = 0.5;
-constexpr double kCoefficientStepShare = 0.5;
+constexpr double kCoefficientStepShare = 0.8;
 constexpr double kSeedStepPerRadius = 1.0 / 8;
 
 // Where patches miss by more than this, points are coded directly. Below a

@@ -56,7 +56,11 @@ TEST_CASE("defaults follow from the spacing", "[codec][parameters]") {
   CHECK(p.seed_step == Approx(p.radius / 8).epsilon(1e-15));
   CHECK(p.target_error == Approx(s.plane_fit_residual).epsilon(1e-15));
   CHECK(p.omp_error == Approx(0.5 * p.target_error).epsilon(1e-15));
-  CHECK(p.coefficient_step == Approx(0.5 * p.target_error * 16).epsilon(1e-15));
+  CHECK(p.coefficient_step == Approx(0.8 * p.target_error * 16).epsilon(1e-15));
+  CHECK(p.direct_error == Approx(std::max(4 * p.target_error, p.radius / 8)).epsilon(1e-15));
+  CHECK(p.direct_step * std::sqrt(3.0) / 2 <= p.direct_error);
+  CHECK(p.direct_step * std::sqrt(3.0) / 2 > 0.999999 * p.direct_error);
+  CHECK_FALSE(p.error_bound);
   CHECK(p.atoms == 32);
   CHECK(p.sparsity == 8);
   CHECK_NOTHROW(validate_parameters(p));
@@ -77,7 +81,31 @@ TEST_CASE("given options override the derived values", "[codec][parameters]") {
   CHECK(p.sparsity == 3);
   CHECK(p.target_error == 0.002);
   CHECK(p.min_neighbors == 5);
-  CHECK(p.coefficient_step == Approx(0.5 * 0.002 * 8).epsilon(1e-15));
+  CHECK(p.coefficient_step == Approx(0.8 * 0.002 * 8).epsilon(1e-15));
+}
+
+TEST_CASE("a maximum error makes the direct error a bound", "[codec][parameters]") {
+  CodecOptions o;
+  o.max_error = 0.0123;
+  const CodecParameters p = derive_parameters(grid_spacing(), o);
+  CHECK(p.error_bound);
+  CHECK(p.direct_error == 0.0123);
+  CHECK(p.direct_step * std::sqrt(3.0) / 2 <= 0.0123);
+  o.max_error = -1;
+  CHECK_THROWS_AS(derive_parameters(grid_spacing(), o), sspc::Error);
+}
+
+TEST_CASE("a version 2 parameters blob has no direct layer", "[codec][parameters]") {
+  CodecParameters p = derive_parameters(grid_spacing(), CodecOptions{});
+  auto bytes = sspc::engine::serialize_parameters(p);
+  // "SPP1" and the fields up to the dictionary bits: the blob version 2 wrote.
+  bytes.resize(bytes.size() - 8 - 8 - 1);
+  bytes[0] = 0x53, bytes[1] = 0x50, bytes[2] = 0x50, bytes[3] = 0x31;
+  const CodecParameters back = sspc::engine::parse_parameters(bytes);
+  CHECK(back.direct_error == 0);
+  CHECK(back.direct_step == 0);
+  CHECK_FALSE(back.error_bound);
+  CHECK(back.radius == p.radius);
 }
 
 TEST_CASE("a noise-free cloud still gets a positive error target", "[codec][parameters]") {
