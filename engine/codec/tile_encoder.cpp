@@ -4,6 +4,8 @@
 #include <cmath>
 #include <numbers>
 
+#include <Eigen/Eigenvalues>
+
 #include "engine/codec/coefficient_quantizer.hpp"
 #include "engine/codec/direct_lattice.hpp"
 #include "error/error.hpp"
@@ -36,9 +38,47 @@ constexpr double kCoverageMargin = 0.99;
 // more bits, since a refused patch's own bits are saved.
 constexpr double kMisfitShare = 0.1;
 
-// Unless the error is a bound, a point with fewer points than this within R
-// (itself included) is an outlier: not a seed, and not coded directly either.
-int direct_min_neighbors(const CodecParameters& p) { return std::max(2, p.min_neighbors / 4); }
+// Unless the error is a bound, a point the patches miss is coded directly
+// only when it belongs to the data: two other input points within R/4 (a
+// post, a wire, a branch, a second layer), or its nearest points within R
+// on a line or a plane (a sparse scan line far from a spinning sensor). An
+// outlier is neither: with 10 % outliers uniform in a scan's box, about 2
+// lie within R of any point, a pair of them within R/4 of one in 2000, and
+// a handful lie flat by chance far more rarely still. Scan lines of a
+// spinning LiDAR 40-80 m out have their nearest point 0.3 R away (median).
+constexpr double kAttachedPerRadius = 0.25;
+constexpr std::size_t kAttachedPoints = 3;  // itself included
+constexpr std::size_t kStructurePoints = 6;  // itself included
+// Smallest over largest spread of those points: a line or a plane.
+constexpr double kFlatness = 0.02;
+
+bool lies_flat(const PointKdTree& input, const double* p, double radius) {
+  std::array<std::uint32_t, kStructurePoints> k{};
+  std::array<double, kStructurePoints> k_sq{};
+  if (input.knn_search(p, kStructurePoints, k.data(), k_sq.data()) < kStructurePoints ||
+      k_sq.back() > radius * radius)
+    return false;
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (std::uint32_t i : k) mean += Eigen::Vector3d::Map(&input.points()[3 * i]);
+  mean /= static_cast<double>(kStructurePoints);
+  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+  for (std::uint32_t i : k) {
+    const Eigen::Vector3d d = Eigen::Vector3d::Map(&input.points()[3 * i]) - mean;
+    cov += d * d.transpose();
+  }
+  const Eigen::Vector3d spread = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(cov, Eigen::EigenvaluesOnly).eigenvalues();
+  return spread(0) <= kFlatness * spread(2);
+}
+
+bool attached(const PointKdTree& input, const double* p, double radius) {
+  std::array<std::uint32_t, kAttachedPoints> k{};
+  std::array<double, kAttachedPoints> k_sq{};
+  const double reach = kAttachedPerRadius * radius;
+  if (input.knn_search(p, kAttachedPoints, k.data(), k_sq.data()) == kAttachedPoints &&
+      k_sq.back() <= reach * reach)
+    return true;
+  return lies_flat(input, p, radius);
+}
 
 }  // namespace
 
@@ -182,7 +222,6 @@ void TileEncoder::find_direct_points(std::size_t begin, std::size_t end) {
   if (params_.direct_step <= 0) return;
   const PointKdTree& input = extractor_.tree();
   const double covered_sq = std::pow(kCoverageMargin * params_.direct_error, 2);
-  const std::size_t min_neighbors = static_cast<std::size_t>(direct_min_neighbors(params_));
   std::uint32_t nearest = 0;
   double d_sq = 0;
   for (std::size_t i = begin; i < end; ++i) {
@@ -190,7 +229,7 @@ void TileEncoder::find_direct_points(std::size_t begin, std::size_t end) {
     if (surface_tree_->size() > 0 && surface_tree_->knn_search(p, 1, &nearest, &d_sq) == 1 &&
         d_sq <= covered_sq)
       continue;
-    if (!params_.error_bound && input.count_within(p, params_.radius) < min_neighbors) continue;
+    if (!params_.error_bound && !attached(input, p, params_.radius)) continue;
     direct_[i] = 1;
   }
 }

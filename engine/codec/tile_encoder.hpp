@@ -67,7 +67,8 @@ class TileEncoder {
   void set_surface(std::vector<double> xyz);
   std::size_t own_point_count() const { return own_points_; }
   // Flags own points [begin, end) farther than the direct error from the
-  // surface (outliers excepted unless the error is a bound).
+  // surface; unless the error is a bound, not the outliers among them (no
+  // other input point within R/4).
   void find_direct_points(std::size_t begin, std::size_t end);
 
   // The payload: tile header, then the streams.
