@@ -1,6 +1,7 @@
 # sspc_io: point formats, container bytes, checksums. No Eigen.
 add_library(sspc_io STATIC
   atomic_file.cpp
+  temporary_paths.cpp
   byte_cursor.cpp
   byte_source.cpp
   checksum.cpp

@@ -5,10 +5,12 @@
 #include <cerrno>
 #include <cstring>
 #include <filesystem>
+#include <string>
 #include <utility>
 #include <vector>
 
 #include "error/error.hpp"
+#include "io/temporary_paths.hpp"
 
 namespace sspc::streaming {
 
@@ -19,11 +21,14 @@ ScratchDir::ScratchDir(const std::string& parent, const std::string& prefix) {
   std::vector<char> name(pattern.begin(), pattern.end());
   name.push_back('\0');
   // mkdtemp picks the name and creates the directory in one step, so two
-  // concurrent runs under the same parent cannot collide.
-  if (::mkdtemp(name.data()) == nullptr)
-    throw Error(ErrorCode::Io, parent + ": cannot create a temporary directory: " +
-                                   std::strerror(errno));
-  path_ = name.data();
+  // concurrent runs under the same parent cannot collide; listed at once,
+  // so that an interrupted run removes it.
+  path_ = io::TemporaryPaths::of_process().create([&] {
+    if (::mkdtemp(name.data()) == nullptr)
+      throw Error(ErrorCode::Io, parent + ": cannot create a temporary directory: " +
+                                     std::strerror(errno));
+    return std::string(name.data());
+  });
 }
 
 ScratchDir::~ScratchDir() { remove(); }
@@ -40,8 +45,7 @@ ScratchDir& ScratchDir::operator=(ScratchDir&& other) noexcept {
 
 void ScratchDir::remove() noexcept {
   if (path_.empty()) return;
-  std::error_code ignored;  // a destructor cannot report; best effort
-  std::filesystem::remove_all(path_, ignored);
+  io::TemporaryPaths::of_process().remove(path_);  // best effort: a destructor cannot report
   path_.clear();
 }
 

@@ -1,7 +1,9 @@
 #pragma once
 // A uniquely named directory created under a given parent and removed, with
 // everything in it, when its owner goes away, including during stack
-// unwinding, so an aborted run leaves no bucket files behind.
+// unwinding, so an aborted run leaves no bucket files behind. It is listed
+// in io::TemporaryPaths, so a run stopped by SIGINT or SIGTERM removes it
+// too; only SIGKILL (or a power cut) can leave "<parent>/<prefix>XXXXXX".
 #include <string>
 
 namespace sspc::streaming {

@@ -25,3 +25,9 @@ foreach(area io geometry coding dictionary metrics codec tools streaming)
     add_subdirectory(${area})
   endif()
 endforeach()
+
+# The libFuzzer targets of a clang tree of their own (see tests/fuzz/fuzz_tests.cmake).
+set(SSPC_FUZZ_BUILD_DIR "" CACHE PATH "Build tree of the fuzz targets (-DSSPC_BUILD_FUZZERS=ON, clang); empty: no fuzz tests")
+if(SSPC_FUZZ_BUILD_DIR)
+  include(fuzz/fuzz_tests.cmake)
+endif()

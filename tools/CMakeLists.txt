@@ -5,6 +5,7 @@ add_subdirectory(synth)
 add_library(sspc_tools STATIC
   json_writer.cpp
   output_guard.cpp
+  interrupt_cleanup.cpp
   byte_size.cpp
   progress_meter.cpp
   compress_command.cpp

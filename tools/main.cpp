@@ -9,6 +9,7 @@
 
 #include "error/error.hpp"
 #include "tools/command.hpp"
+#include "tools/interrupt_cleanup.hpp"
 
 namespace {
 
@@ -36,6 +37,7 @@ int exit_status_for(sspc::ErrorCode code) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  sspc::tools::remove_temporaries_on_interrupt();
   tune_allocator();
   CLI::App app{"sspc: compress dense 3D point clouds by the self-similarity of their surfaces"};
   app.require_subcommand(1);

@@ -48,3 +48,13 @@ target_compile_options(fuzz_tile_decoder PRIVATE
   -fno-sanitize-recover=undefined)
 target_link_options(fuzz_tile_decoder PRIVATE -fsanitize=fuzzer,${SSPC_FUZZ_SANITIZERS})
 target_link_libraries(fuzz_tile_decoder PRIVATE sspc::engine sspc_warnings)
+
+# Every fuzz target and nothing else: `cmake --build build-fuzz --target
+# sspc_fuzzers` skips the tools, tests and benchmarks this tree does not need.
+include(${CMAKE_CURRENT_SOURCE_DIR}/fuzz_targets.cmake)
+add_custom_target(sspc_fuzzers)
+foreach(entry ${SSPC_FUZZ_TARGETS})
+  string(REPLACE ":" ";" entry "${entry}")
+  list(GET entry 0 target)
+  add_dependencies(sspc_fuzzers ${target})
+endforeach()

@@ -1,5 +1,6 @@
 sspc_add_test(sspc_io_tests
   SOURCES
+    atomic_file_test.cpp
     checksum_test.cpp
     container_golden_test.cpp
     container_round_trip_test.cpp

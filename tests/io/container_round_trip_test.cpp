@@ -125,7 +125,9 @@ TEST_CASE("an uncommitted container leaves no file", "[io][container]") {
     ContainerWriter writer(path, sample_header(), params, dict);
     writer.append_tile(payload, {0, 0, 0}, {0, 0, 0}, 1, 1);
     CHECK_FALSE(std::filesystem::exists(path));
-    CHECK(std::filesystem::exists(path + ".partial-" + std::to_string(::getpid())));
+    // An unnamed file where the file system has them, else the named one.
+    const std::vector<std::string> during = dir.entries();
+    CHECK((during.empty() || during == std::vector<std::string>{"y.sspc.partial-" + std::to_string(::getpid())}));
   }
   CHECK(dir.entries().empty());
 }

@@ -116,7 +116,10 @@ TEST_CASE("ply writer shows no target until commit and cleans up without it",
       PlyWriter writer(path, 4);
       writer.write(two_points(false));
       CHECK_FALSE(std::filesystem::exists(path));
-      CHECK(std::filesystem::exists(temp_name(path)));
+      // An unnamed file where the file system has them, else the named one.
+      const std::vector<std::string> during = dir.entries();
+      CHECK((during.empty() || during == std::vector<std::string>{
+                                            std::filesystem::path(temp_name(path)).filename().string()}));
     }
     CHECK(dir.entries().empty());
   }

@@ -18,3 +18,13 @@ sspc_add_test(sspc_city_tests
 add_test(NAME sspc_cli_exit_codes
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_exit_codes.sh $<TARGET_FILE:sspc>)
 set_tests_properties(sspc_cli_exit_codes PROPERTIES TIMEOUT 300)
+
+# Damaged containers: verify names the damaged part, --skip-corrupt keeps
+# exactly the intact tiles (20 random flips, every footer byte, 20 cuts;
+# docs/robustness.md has the large run).
+add_test(NAME sspc_corruption_sweep
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/corruption_sweep.sh $<TARGET_FILE:sspc> 20 20 1)
+# Refused writes and signals leave no partial output or scratch files.
+add_test(NAME sspc_no_partial_output
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/no_partial_output.sh $<TARGET_FILE:sspc>)
+set_tests_properties(sspc_corruption_sweep sspc_no_partial_output PROPERTIES LABELS tools TIMEOUT 300)

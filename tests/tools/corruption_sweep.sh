@@ -1,0 +1,148 @@
+#!/usr/bin/env bash
+# Damaged containers as a user meets them. A multi-tile .sspc file of a
+# generated city gets, one case at a time, a single flipped byte (at random
+# offsets, and once at every byte of the footer) or a cut at a random
+# length, all drawn from a seeded generator, so a run is reproducible. For
+# every case:
+# - `sspc verify` exits 3 (or 1), never 0 and never by a signal, and its
+#   message names the part that was hit: "tile N" for a tile frame, the
+#   header, the tile index or the footer;
+# - `sspc decompress --skip-corrupt` exits 0 when only a tile was hit and
+#   writes exactly the points that the intact file decodes to without that
+#   tile (the same bytes as `--tiles` with every other tile); otherwise it
+#   exits 1 and writes nothing;
+# - no temporary file or directory is left behind.
+# Usage: corruption_sweep.sh SSPC [FLIPS] [TRUNCATIONS] [SEED]
+set -u
+sspc="$1"
+flips="${2:-20}"
+cuts="${3:-20}"
+state="${4:-1}"
+work="$(mktemp -d)"
+trap 'rm -rf "$work"' EXIT
+passed=0
+failed=0
+
+# A 64-bit linear congruential generator (Knuth's MMIX constants), in
+# bash's wrapping 64-bit arithmetic, so that a seed gives the same cases on
+# every machine; the high 31 bits are used.
+random() {
+  state=$(( state * 6364136223846793005 + 1442695040888963407 ))
+  echo $(( (state >> 33) & 0x7fffffff ))
+}
+
+u32_at() { od -An -t u4 -j "$2" -N 4 "$1" | tr -d ' '; }
+u64_at() { od -An -t u8 -j "$2" -N 8 "$1" | tr -d ' '; }
+
+"$sspc" synth --kind city --points 300000 -o "$work/city.ply" >/dev/null 2>&1 &&
+  "$sspc" compress "$work/city.ply" -o "$work/good.sspc" --tile-points 40000 -q ||
+  { echo "cannot make the container"; exit 1; }
+good="$work/good.sspc"
+size=$(stat -c %s "$good")
+
+# The parts of the file (docs/format.md): header and blobs, tile frames,
+# tile index, footer.
+blobs_end=$(( 128 + $(u32_at "$good" 104) + $(u32_at "$good" 108) + $(u32_at "$good" 112) ))
+footer=$(( size - 32 ))
+index=$(u64_at "$good" "$footer")
+tiles=$(u64_at "$good" $(( footer + 8 )))
+frame_end=()
+for ((t = 0; t < tiles; t++)); do
+  entry=$(( index + 88 * t ))
+  frame_end[t]=$(( $(u64_at "$good" $(( entry + 48 ))) + $(u64_at "$good" $(( entry + 56 ))) ))
+done
+echo "container: $size bytes, header and blobs [0, $blobs_end), $tiles tiles, index at $index, footer at $footer"
+[ "$tiles" -ge 4 ] || { echo "expected a multi-tile container"; exit 1; }
+
+# What a decode without tile t gives, for every t.
+mkdir "$work/ref" "$work/case"
+for ((t = 0; t < tiles; t++)); do
+  others=$(for ((u = 0; u < tiles; u++)); do [ "$u" -ne "$t" ] && echo "$u"; done | paste -sd,)
+  "$sspc" decompress "$good" -o "$work/ref/without-$t.ply" --tiles "$others" -q ||
+    { echo "cannot decode the intact file without tile $t"; exit 1; }
+done
+
+part_of() {  # part_of OFFSET: "tile N", "header", "index" or "footer"
+  local at="$1" t
+  if [ "$at" -lt "$blobs_end" ]; then echo header; return; fi
+  if [ "$at" -ge "$footer" ]; then echo footer; return; fi
+  for ((t = 0; t < tiles; t++)); do
+    if [ "$at" -lt "${frame_end[t]}" ]; then echo "tile $t"; return; fi
+  done
+  echo index
+}
+
+# check CASE PART FILE: runs both commands on FILE and checks the outcomes.
+check() {
+  local what="$1" part="$2" bad="$3" problems="" status pattern
+  "$sspc" verify "$bad" >"$work/verify.out" 2>&1
+  status=$?
+  [ "$status" -eq 1 ] || [ "$status" -eq 3 ] || problems+=" verify exited $status;"
+  case "$part" in
+    tile*) pattern="^${part}: FAILED" ;;
+    header) pattern="header" ;;
+    index) pattern="index" ;;
+    footer) pattern="footer|index|tiles" ;;  # the tile count is a footer field
+  esac
+  grep -Eq "$pattern" "$work/verify.out" || problems+=" verify did not name the $part;"
+
+  rm -f "$work/case/out.ply"
+  "$sspc" decompress "$bad" -o "$work/case/out.ply" --skip-corrupt -q 2>"$work/decompress.err"
+  status=$?
+  if [[ "$part" == tile* ]]; then
+    if [ "$status" -ne 0 ]; then
+      problems+=" decompress --skip-corrupt exited $status;"
+    elif ! cmp -s "$work/case/out.ply" "$work/ref/without-${part#tile }.ply"; then
+      problems+=" decompress --skip-corrupt gave other points than the intact tiles;"
+    fi
+  else
+    [ "$status" -eq 1 ] || problems+=" decompress --skip-corrupt exited $status, expected 1;"
+    [ -e "$work/case/out.ply" ] && problems+=" a failed decompress left its output;"
+    grep -q "sspc: error: " "$work/decompress.err" || problems+=" decompress gave no error message;"
+  fi
+  ls "$work/case" | grep -q "partial\|sspc-" && problems+=" temporary files left: $(ls "$work/case");"
+  if [ -n "$problems" ]; then
+    failed=$((failed + 1))
+    echo "FAIL: $what ($part):$problems"
+    sed 's/^/    verify: /' "$work/verify.out" | head -3
+  else
+    passed=$((passed + 1))
+  fi
+}
+
+flip() {  # flip OFFSET MASK: the damaged copy of the container
+  local byte
+  cp "$good" "$work/case/bad.sspc"
+  byte=$(od -An -t u1 -j "$1" -N 1 "$good" | tr -d ' ')
+  printf "\\$(printf '%03o' $(( byte ^ $2 )))" |
+    dd of="$work/case/bad.sspc" bs=1 seek="$1" conv=notrunc status=none
+}
+
+declare -A per_part
+count_part() { per_part["$1"]=$(( ${per_part["$1"]:-0} + 1 )); }
+
+for ((i = 0; i < flips; i++)); do
+  at=$(( $(random) % size ))
+  mask=$(( $(random) % 255 + 1 ))
+  part=$(part_of "$at")
+  flip "$at" "$mask"
+  check "flip $i: byte $at ^ $mask" "$part" "$work/case/bad.sspc"
+  count_part "${part%% *}"
+done
+for ((at = footer; at < size; at++)); do
+  mask=$(( $(random) % 255 + 1 ))
+  flip "$at" "$mask"
+  check "footer flip: byte $at ^ $mask" footer "$work/case/bad.sspc"
+  count_part footer
+done
+for ((i = 0; i < cuts; i++)); do
+  length=$(( $(random) % size ))
+  head -c "$length" "$good" >"$work/case/bad.sspc"
+  # A cut file has lost its footer, whatever else it kept.
+  check "cut $i: first $length bytes" footer "$work/case/bad.sspc"
+  count_part truncation
+done
+
+for p in "${!per_part[@]}"; do echo "cases by part: $p ${per_part[$p]}"; done | sort
+echo "$passed passed, $failed failed"
+[ "$failed" -eq 0 ]

@@ -1,0 +1,49 @@
+#include "tools/interrupt_cleanup.hpp"
+
+#include <pthread.h>
+#include <signal.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <cstring>
+#include <thread>
+
+#include "io/temporary_paths.hpp"
+
+namespace sspc::tools {
+
+namespace {
+
+sigset_t interrupt_signals() {
+  sigset_t set;
+  sigemptyset(&set);
+  sigaddset(&set, SIGINT);
+  sigaddset(&set, SIGTERM);
+  sigaddset(&set, SIGHUP);
+  return set;
+}
+
+[[noreturn]] void wait_and_clean_up(sigset_t set) {
+  int signal = 0;
+  while (sigwait(&set, &signal) != 0) {
+  }
+  const std::size_t removed = io::TemporaryPaths::of_process().remove_all_and_hold();
+  const char* name = sigabbrev_np(signal);
+  std::fprintf(stderr, "\nsspc: error: interrupted by SIG%s: output not written, %zu temporary %s removed\n",
+               name ? name : "?", removed, removed == 1 ? "path" : "paths");
+  std::fflush(stderr);
+  // Not exit(): other threads are still running and static destructors
+  // must not run under them.
+  ::_exit(kInterruptedStatus);
+}
+
+}  // namespace
+
+void remove_temporaries_on_interrupt() {
+  const sigset_t set = interrupt_signals();
+  pthread_sigmask(SIG_BLOCK, &set, nullptr);
+  // Detached: it ends with the process, and never returns otherwise.
+  std::thread(wait_and_clean_up, set).detach();
+}
+
+}  // namespace sspc::tools
