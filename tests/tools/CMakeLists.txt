@@ -28,3 +28,7 @@ add_test(NAME sspc_corruption_sweep
 add_test(NAME sspc_no_partial_output
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/no_partial_output.sh $<TARGET_FILE:sspc>)
 set_tests_properties(sspc_corruption_sweep sspc_no_partial_output PROPERTIES LABELS tools TIMEOUT 300)
+
+sspc_add_test(sspc_bad_data_tests
+  SOURCES bad_data_test.cpp
+  LIBS sspc::synth sspc::streaming sspc::engine_metrics)
