@@ -25,10 +25,11 @@ failed=0
 
 # A 64-bit linear congruential generator (Knuth's MMIX constants), in
 # bash's wrapping 64-bit arithmetic, so that a seed gives the same cases on
-# every machine; the high 31 bits are used.
-random() {
+# every machine; the high 31 bits go to $drawn. (Called directly, not in
+# $(...), whose subshell would not keep the state.)
+draw() {
   state=$(( state * 6364136223846793005 + 1442695040888963407 ))
-  echo $(( (state >> 33) & 0x7fffffff ))
+  drawn=$(( (state >> 33) & 0x7fffffff ))
 }
 
 u32_at() { od -An -t u4 -j "$2" -N 4 "$1" | tr -d ' '; }
@@ -83,6 +84,7 @@ check() {
     header) pattern="header" ;;
     index) pattern="index" ;;
     footer) pattern="footer|index|tiles" ;;  # the tile count is a footer field
+    cut) pattern="footer|header" ;;  # what is lost first: the header's blobs, else the footer
   esac
   grep -Eq "$pattern" "$work/verify.out" || problems+=" verify did not name the $part;"
 
@@ -122,24 +124,24 @@ declare -A per_part
 count_part() { per_part["$1"]=$(( ${per_part["$1"]:-0} + 1 )); }
 
 for ((i = 0; i < flips; i++)); do
-  at=$(( $(random) % size ))
-  mask=$(( $(random) % 255 + 1 ))
+  draw; at=$(( drawn % size ))
+  draw; mask=$(( drawn % 255 + 1 ))
   part=$(part_of "$at")
   flip "$at" "$mask"
   check "flip $i: byte $at ^ $mask" "$part" "$work/case/bad.sspc"
   count_part "${part%% *}"
 done
 for ((at = footer; at < size; at++)); do
-  mask=$(( $(random) % 255 + 1 ))
+  draw; mask=$(( drawn % 255 + 1 ))
   flip "$at" "$mask"
   check "footer flip: byte $at ^ $mask" footer "$work/case/bad.sspc"
   count_part footer
 done
 for ((i = 0; i < cuts; i++)); do
-  length=$(( $(random) % size ))
+  draw; length=$(( drawn % size ))
   head -c "$length" "$good" >"$work/case/bad.sspc"
-  # A cut file has lost its footer, whatever else it kept.
-  check "cut $i: first $length bytes" footer "$work/case/bad.sspc"
+  # A cut file has lost its footer, and maybe part of the header's blobs.
+  check "cut $i: first $length bytes" cut "$work/case/bad.sspc"
   count_part truncation
 done
 
