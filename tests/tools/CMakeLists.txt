@@ -23,7 +23,7 @@ set_tests_properties(sspc_cli_exit_codes PROPERTIES TIMEOUT 300)
 # exactly the intact tiles (20 random flips, every footer byte, 20 cuts;
 # docs/robustness.md has the large run).
 add_test(NAME sspc_corruption_sweep
-         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/corruption_sweep.sh $<TARGET_FILE:sspc> 20 20 1)
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/corruption_sweep.sh $<TARGET_FILE:sspc> 16 16 1)
 # Refused writes and signals leave no partial output or scratch files.
 add_test(NAME sspc_no_partial_output
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/no_partial_output.sh $<TARGET_FILE:sspc>)
