@@ -5,6 +5,7 @@
 #include <catch2/catch.hpp>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <filesystem>
 #include <string>
@@ -22,19 +23,27 @@ namespace {
 
 constexpr double kEast = 636000.0, kNorth = 8480000.0;
 
-sspc::io::SourceMetadata utm_frame() {
+// A LAS source frame: LAS 1.<minor>, one scale on every axis, and a WKT
+// coordinate-system record.
+sspc::io::SourceMetadata las_frame(std::uint8_t minor, std::uint8_t point_format, double scale,
+                                   const std::array<double, 3>& offset, const std::string& system,
+                                   const std::string& wkt) {
   sspc::io::LasFrame las;
-  las.version_minor = 2;
-  las.point_format = 1;
-  las.scale = {0.001, 0.001, 0.001};
-  las.offset = {kEast, kNorth, 0};
-  las.system_identifier = "survey";
-  las.crs_records.push_back({"LASF_Projection", 2112, "OGC WKT", {'P', 'R', 'O', 'J', 'C', 'S', 0}});
+  las.version_minor = minor;
+  las.point_format = point_format;
+  las.scale = {scale, scale, scale};
+  las.offset = offset;
+  las.system_identifier = system;
+  std::vector<std::uint8_t> data(wkt.begin(), wkt.end());
+  data.push_back(0);
+  las.crs_records.push_back({"LASF_Projection", 2112, "OGC WKT", data});
   sspc::io::SourceMetadata m;
   m.format = sspc::io::PointFormat::Las;
   m.las = las;
   return m;
 }
+
+sspc::io::SourceMetadata utm_frame() { return las_frame(2, 1, 0.001, {kEast, kNorth, 0}, "survey", "PROJCS"); }
 
 void write_las(const std::string& path, const std::vector<double>& xyz, const sspc::io::SourceMetadata& frame) {
   sspc::io::PointWriterOptions o;
@@ -95,22 +104,11 @@ namespace {
 constexpr double kAutzenEast = 636000.0, kAutzenNorth = 848000.0;
 
 sspc::io::SourceMetadata autzen_frame() {
-  sspc::io::LasFrame las;
-  las.version_minor = 4;
-  las.point_format = 6;
-  las.global_encoding = 0x0011;  // adjusted GPS time, coordinate system as WKT
-  las.scale = {0.01, 0.01, 0.01};
-  las.offset = {kAutzenEast, kAutzenNorth, 0};
-  las.system_identifier = "airborne";
-  const std::string wkt =
+  sspc::io::SourceMetadata m = las_frame(
+      4, 6, 0.01, {kAutzenEast, kAutzenNorth, 0}, "airborne",
       "PROJCS[\"NAD83(HARN) / Oregon GIC Lambert (ft)\",GEOGCS[\"NAD83(HARN)\"],"
-      "PROJECTION[\"Lambert_Conformal_Conic_2SP\"],UNIT[\"foot\",0.3048]]";
-  std::vector<std::uint8_t> data(wkt.begin(), wkt.end());
-  data.push_back(0);
-  las.crs_records.push_back({"LASF_Projection", 2112, "OGC WKT", data});
-  sspc::io::SourceMetadata m;
-  m.format = sspc::io::PointFormat::Las;
-  m.las = las;
+      "PROJECTION[\"Lambert_Conformal_Conic_2SP\"],UNIT[\"foot\",0.3048]]");
+  m.las->global_encoding = 0x0011;  // adjusted GPS time, coordinate system as WKT
   return m;
 }
 
