@@ -47,7 +47,7 @@ void TemporaryPaths::forget(const std::string& path) {
   if (it != paths_.end()) paths_.erase(it);
 }
 
-std::size_t TemporaryPaths::remove_all_and_hold() noexcept {
+void TemporaryPaths::remove_all_and_hold() noexcept {
   mutex_.lock();  // never unlocked: the process exits next
   for (const std::string& path : paths_) {
     // Renamed first, so that a thread still writing cannot create a new
@@ -55,7 +55,6 @@ std::size_t TemporaryPaths::remove_all_and_hold() noexcept {
     const std::string doomed = path + ".removing-" + std::to_string(::getpid());
     remove_path(std::rename(path.c_str(), doomed.c_str()) == 0 ? doomed : path);
   }
-  return paths_.size();
 }
 
 }  // namespace sspc::io

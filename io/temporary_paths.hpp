@@ -6,7 +6,6 @@
 // from the moment it exists until its owner removes it or renames it to its
 // final name, and each of these steps runs under the list's lock, so a
 // cleanup never meets a rename or a removal half done.
-#include <cstddef>
 #include <functional>
 #include <mutex>
 #include <string>
@@ -34,8 +33,8 @@ class TemporaryPaths {
 
   // For a process about to exit on a signal: removes every listed path and
   // keeps the lock for good, so that nothing is created or published after
-  // it. Returns how many paths were removed.
-  std::size_t remove_all_and_hold() noexcept;
+  // it.
+  void remove_all_and_hold() noexcept;
 
  private:
   TemporaryPaths() = default;

@@ -1,6 +1,7 @@
 #include "streaming/scratch_dir.hpp"
 
 #include <stdlib.h>
+#include <unistd.h>
 
 #include <cerrno>
 #include <cstring>
@@ -17,7 +18,10 @@ namespace sspc::streaming {
 ScratchDir::ScratchDir(const std::string& parent, const std::string& prefix) {
   if (parent.empty())
     throw Error(ErrorCode::InvalidArgument, "temporary directory: no path given");
-  std::string pattern = (std::filesystem::path(parent) / (prefix + "XXXXXX")).string();
+  // The pid in the name tells a user whether the run that made a directory
+  // left behind (by SIGKILL) is still alive.
+  const std::string name_pattern = prefix + std::to_string(::getpid()) + "-XXXXXX";
+  std::string pattern = (std::filesystem::path(parent) / name_pattern).string();
   std::vector<char> name(pattern.begin(), pattern.end());
   name.push_back('\0');
   // mkdtemp picks the name and creates the directory in one step, so two

@@ -3,14 +3,14 @@
 // everything in it, when its owner goes away, including during stack
 // unwinding, so an aborted run leaves no bucket files behind. It is listed
 // in io::TemporaryPaths, so a run stopped by SIGINT or SIGTERM removes it
-// too; only SIGKILL (or a power cut) can leave "<parent>/<prefix>XXXXXX".
+// too; only SIGKILL (or a power cut) can leave "<parent>/<prefix><pid>-XXXXXX".
 #include <string>
 
 namespace sspc::streaming {
 
 class ScratchDir {
  public:
-  // Creates "<parent>/<prefix>XXXXXX" with a fresh unique suffix. Throws Io
+  // Creates "<parent>/<prefix><pid>-XXXXXX" with a fresh unique suffix. Throws Io
   // naming the parent when it cannot.
   ScratchDir(const std::string& parent, const std::string& prefix);
   ~ScratchDir();

@@ -14,6 +14,8 @@ namespace sspc::tools {
 
 namespace {
 
+constexpr int kInterruptedStatus = 1;  // as any other failed run
+
 sigset_t interrupt_signals() {
   sigset_t set;
   sigemptyset(&set);
@@ -27,10 +29,10 @@ sigset_t interrupt_signals() {
   int signal = 0;
   while (sigwait(&set, &signal) != 0) {
   }
-  const std::size_t removed = io::TemporaryPaths::of_process().remove_all_and_hold();
+  io::TemporaryPaths::of_process().remove_all_and_hold();
   const char* name = sigabbrev_np(signal);
-  std::fprintf(stderr, "\nsspc: error: interrupted by SIG%s: output not written, %zu temporary %s removed\n",
-               name ? name : "?", removed, removed == 1 ? "path" : "paths");
+  std::fprintf(stderr, "\nsspc: error: interrupted by SIG%s: output not written, temporary files removed\n",
+               name ? name : "?");
   std::fflush(stderr);
   // Not exit(): other threads are still running and static destructors
   // must not run under them.

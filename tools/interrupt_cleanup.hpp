@@ -7,8 +7,6 @@
 // no worker is interrupted in the middle of a system call.
 namespace sspc::tools {
 
-constexpr int kInterruptedStatus = 1;
-
 // Call first thing in main, before any other thread exists: threads
 // inherit the blocked signals from the thread that starts them.
 void remove_temporaries_on_interrupt();

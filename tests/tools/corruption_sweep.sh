@@ -6,7 +6,7 @@
 # every case:
 # - `sspc verify` exits 3 (or 1), never 0 and never by a signal, and its
 #   message names the part that was hit: "tile N" for a tile frame, the
-#   header, the tile index or the footer;
+#   header (or one of its blobs), the tile index or the footer;
 # - `sspc decompress --skip-corrupt` exits 0 when only a tile was hit and
 #   writes exactly the points that the intact file decodes to without that
 #   tile (the same bytes as `--tiles` with every other tile); otherwise it
@@ -81,7 +81,7 @@ check() {
   [ "$status" -eq 1 ] || [ "$status" -eq 3 ] || problems+=" verify exited $status;"
   case "$part" in
     tile*) pattern="^${part}: FAILED" ;;
-    header) pattern="header" ;;
+    header) pattern="header|blob" ;;  # the header's size fields name their blob
     index) pattern="index" ;;
     footer) pattern="footer|index|tiles" ;;  # the tile count is a footer field
     cut) pattern="footer|header" ;;  # what is lost first: the header's blobs, else the footer

@@ -9,7 +9,7 @@
 #   bucket directory, and an existing output (-f) untouched;
 # - SIGKILL: still nothing under the output name and no temporary output
 #   (it is an unnamed file until complete); only the bucket directory
-#   "sspc-buckets-XXXXXX" of a compress run remains, as documented.
+#   "sspc-buckets-<pid>-XXXXXX" of a compress run remains, as documented.
 # Usage: no_partial_output.sh SSPC
 set -u
 sspc="$1"
@@ -88,6 +88,7 @@ interrupt() {
     return
   fi
   kill -s "$signal" "$pid"
+  killed_pid="$pid"
   wait "$pid" 2>/dev/null
   status=$?
   if [ "$signal" = KILL ]; then
@@ -119,7 +120,7 @@ interrupt "SIGKILL while decompress writes" KILL "writing_output" \
 expect_left "decompress after SIGKILL"
 interrupt "SIGKILL while compress codes" KILL "writing_output" "${compress_big[@]}"
 left=$(ls -A "$work/out")
-[[ "$left" =~ ^sspc-buckets-[A-Za-z0-9]{6}$ ]] ||
-  fail "compress after SIGKILL: left [$left], expected only the bucket directory sspc-buckets-XXXXXX"
+[[ "$left" =~ ^sspc-buckets-${killed_pid}-[A-Za-z0-9]{6}$ ]] ||
+  fail "compress after SIGKILL: left [$left], expected only the bucket directory sspc-buckets-$killed_pid-XXXXXX"
 
 [ "$failures" -eq 0 ] && echo "all passed" || { echo "$failures failure(s)"; exit 1; }
