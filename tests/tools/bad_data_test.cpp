@@ -34,6 +34,7 @@ struct Run {
   std::string error;
   sspc::ErrorCode code = sspc::ErrorCode::Internal;
   std::size_t tiles = 0;
+  double direct_error = 0;  // how far a directly coded point may move
 };
 
 // Compresses `xyz` with tiles of `tile_points` and decodes it all; an
@@ -48,7 +49,9 @@ Run round_trip(const std::vector<double>& xyz, std::uint64_t tile_points) {
     c.output = dir.file("out.sspc");
     c.tile_points = tile_points;
     c.threads = 2;
-    run.tiles = sspc::streaming::compress_file(c).tiles;
+    const auto report = sspc::streaming::compress_file(c);
+    run.tiles = report.tiles;
+    run.direct_error = report.params.direct_error;
     sspc::streaming::DecompressOptions d;
     d.input = c.output;
     d.output = dir.file("out.ply");
@@ -129,18 +132,20 @@ OutlierRuns outlier_runs() {
 
 }  // namespace
 
-// What 10 % outliers do today (docs/robustness.md): seeds among them and
-// outliers inside the patches of the surface decode to points off it.
-// Measured (spacing 0.00065): D2 0.000184 -> 0.00165, far share 0.00005 ->
-// 0.073, points 59.6 K -> 68.2 K, trimmed Hausdorff 0.0020 -> 0.0101. These
-// bounds, with a margin, keep it from getting worse.
+// What 10 % outliers do today (docs/robustness.md): outliers inside the
+// patches of the surface tilt them a little, and the few outliers that sit
+// in pairs near the surface are coded directly. Measured (spacing 0.00065):
+// D2 0.000187 -> 0.000509, far share 0 -> 0.0052, points 58.9 K -> 60.1 K,
+// trimmed Hausdorff 0.0013 -> 0.0088 (before outliers were told apart from
+// missed structure: D2 0.00165, far share 0.073). These bounds, with a
+// margin, keep it from getting worse.
 TEST_CASE("10 % uniform outliers stay within the measured damage", "[tools][bad_data]") {
   const OutlierRuns r = outlier_runs();
   SSPC_INFO_OUTLIERS(r);
-  CHECK(r.dirty.d2_rmse <= 12 * r.clean.d2_rmse);
-  CHECK(r.far_dirty <= r.far_clean + 0.1);
-  CHECK(r.dirty.points_test <= 1.25 * r.clean.points_test);
-  CHECK(r.dirty.hausdorff_trimmed <= 7 * r.clean.hausdorff_trimmed);
+  CHECK(r.dirty.d2_rmse <= 4 * r.clean.d2_rmse);
+  CHECK(r.far_dirty <= r.far_clean + 0.02);
+  CHECK(r.dirty.points_test <= 1.1 * r.clean.points_test);
+  CHECK(r.dirty.hausdorff_trimmed <= 10 * r.clean.hausdorff_trimmed);
 }
 
 // The bounds the pipeline should meet: no patch and no artefact from the
@@ -211,11 +216,20 @@ TEST_CASE("a plane decodes within its spacing", "[tools][bad_data]") {
   const Run run = round_trip(plane, kTilePoints);
   REQUIRE(run.decoded);
   REQUIRE(run.tiles >= 4);
+  // The patches' points lie within a tenth of the spacing of the plane; the
+  // few at its rim that the patches' supports miss are coded directly, each
+  // within the direct error.
   double worst = 0;
-  for (std::size_t p = 2; p < run.decoded->size(); p += 3) worst = std::max(worst, std::abs((*run.decoded)[p]));
+  std::size_t off = 0;
+  for (std::size_t p = 2; p < run.decoded->size(); p += 3) {
+    worst = std::max(worst, std::abs((*run.decoded)[p]));
+    off += std::abs((*run.decoded)[p]) > 0.1;
+  }
   const auto m = sspc::engine::compare_clouds(plane, *run.decoded);
-  INFO("largest |z| " << worst << ", D1 " << m.d1_rmse << ", points " << m.points_test);
-  CHECK(worst <= 0.1);  // a tenth of the spacing off the plane at most
+  INFO("largest |z| " << worst << ", off by over 0.1: " << off << ", D1 " << m.d1_rmse << ", points "
+                      << m.points_test << ", direct error " << run.direct_error);
+  CHECK(off <= 0.02 * static_cast<double>(plane.size() / 3));
+  CHECK(worst <= run.direct_error);
   CHECK(std::abs(double(m.points_test) - double(plane.size() / 3)) <= 0.1 * (plane.size() / 3));
 }
 
