@@ -57,6 +57,9 @@
 #include <ctime>
 #include <cmath>
 #include <cstdio>
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
 #include <cstdlib>
 #include <fstream>
 #include <map>
@@ -169,6 +172,12 @@ void row(const std::string& name, Make&& make, double gpcc) {
 }  // namespace
 
 int main(int argc, char** argv) {
+#if defined(__GLIBC__)
+  // The heap settings of the sspc tool (tools/main.cpp): large blocks stay
+  // mapped between calls, as they do between tiles.
+  mallopt(M_MMAP_THRESHOLD, 512 << 20);
+  mallopt(M_TRIM_THRESHOLD, 512 << 20);
+#endif
   const std::string data = argc > 1 ? argv[1] : SSPC_SHARED_DATA;
   const std::string peers = argc > 2 ? argv[2] : data + "/../peers/peers.csv";
   try {

@@ -8,6 +8,7 @@ add_library(sspc_engine_coding STATIC
   lattice_point_coder.cpp
   range_coder.cpp
   integer_models.cpp
+  logistic_mixer.cpp
   zstd_stream.cpp
 )
 add_library(sspc::engine_coding ALIAS sspc_engine_coding)

@@ -5,7 +5,10 @@
 namespace sspc::engine {
 
 OccupancyContexts::OccupancyContexts()
-    : fine_(kFineContexts), planar_(kLayout.base_planar[8]), shared_(static_cast<std::size_t>(2 * 4) * kBuckets2 * kBuckets2) {
+    : neighbourhood_(kLayout.neighbourhood[8]),
+      planar_(kLayout.planar[8]),
+      lateral_(kLayout.lateral[8]),
+      shared_(std::size_t{2} * 4 * kBuckets * kBuckets) {
   // Buckets are even steps of the log-odds over [-8, 8]: the estimates that
   // matter most are the confident ones near 0 and 1.
   constexpr double kSpan = 8.0;

@@ -1,20 +1,29 @@
 #pragma once
-// Probability models of the 8 child-occupancy bits of an octree node.
+// Probability of each of the 8 child-occupancy bits of an octree node.
 //
-// Each bit gets a fine context: the child's index, which of the node's six
-// face neighbours are occupied, the children of the neighbour nodes before
-// it (one step down x, y or z) that touch the child face to face (exactly)
-// and by an edge or corner (counted, 0 to 2+), and every sibling bit coded
-// so far: 82,944 contexts. So many contexts learn slowly on the small sets
-// a tile holds, so each keeps only a fast, short-memory estimate of its
-// probability, and the bit is coded with an adaptive model picked by that
-// estimate (32 log-odds buckets), its confidence (0, 1, 2, 3+ bits seen),
-// how many children of the neighbours below sit in line two steps away, and
-// the level bucket (are the children cells?): 1,024 models that many fine
-// contexts share and that therefore learn quickly. It is the idea of
-// G-PCC's "OBUF". Splitting the shared models further by child index or
-// into 3 to 5 level buckets cost 0.3 to 1 % on the scans of bench/lattice;
-// a plain model per fine context cost 2 to 6 %.
+// Three context models each keep a fast, short-memory estimate per context
+// (count-based rate, 1/n up to 1/16):
+// - neighbourhood: the child's index, which of the node's six face
+//   neighbours are occupied, the children of the neighbour nodes before it
+//   (one step down x, y or z) that touch the child face to face (exactly)
+//   and by an edge or corner (counted, 0 to 2+), and every sibling bit coded
+//   so far: 82,944 contexts;
+// - planar: the child's index, the touching children, the sibling bits, how
+//   many children of the face neighbours below sit in line two steps away,
+//   and, per axis, whether the neighbours below on the other axes hold
+//   children in the child's half of the node or only in the other half
+//   (counted): 15,552 contexts;
+// - lateral: the planar context and the face neighbours with the number of
+//   siblings so far in place of the sibling bits: 248,832 contexts.
+// The first two estimates, quantised (16 log-odds buckets each) with their
+// confidence and the level bucket (are the children cells?), pick one of
+// 2,048 shared adaptive models: fine contexts learn slowly on the small
+// sets a tile holds, the shared models quickly (the idea of G-PCC's "OBUF").
+// A logistic mixer, with weights per level bucket and child index, combines
+// the shared model and the three estimates into the coded probability.
+// Measured on the scans of bench/lattice: the shared models by the first
+// estimate alone cost 1 to 3 % more, without the mixer 1 to 2 % more, a
+// plain model per neighbourhood context 2 to 6 % more.
 #include <algorithm>
 #include <array>
 #include <bit>
@@ -22,22 +31,34 @@
 #include <vector>
 
 #include "engine/coding/bit_model.hpp"
+#include "engine/coding/logistic_mixer.hpp"
 
 namespace sspc::engine {
 
 struct ChildContext {
-  unsigned face_pattern;                 // bit f: face neighbour f occupied (-x +x -y +y -z +z)
+  unsigned face_pattern;  // bit f: face neighbour f occupied (-x +x -y +y -z +z)
   // Child occupancy of the neighbour nodes before this one, at offset o
   // (bit a set: one step down axis a), 0 if none; entry 0 is unused.
   std::array<std::uint8_t, 8> below;
-  bool leaf_children;  // the tree level bucket: the children are cells
+  bool leaf_children;  // the level bucket: the children are cells
 };
 
-// Where child i's contexts start, how many of its axes have a neighbour
-// child below it (those with bit i clear), and those bits packed.
+// Set bits of each byte: std::popcount compiles to a library call on the
+// baseline x86-64 target.
+constexpr std::array<std::uint8_t, 256> kBitCount = [] {
+  std::array<std::uint8_t, 256> table{};
+  for (unsigned x = 0; x < 256; ++x) table[x] = static_cast<std::uint8_t>((x & 1u) + table[x >> 1]);
+  return table;
+}();
+
+// Index arithmetic of the three context models.
 struct ChildContextLayout {
-  std::array<unsigned, 9> base{};
-  std::array<unsigned, 9> base_planar{};
+  // Where child i's contexts start in each model (entry 8: the total).
+  std::array<unsigned, 9> neighbourhood{};
+  std::array<unsigned, 9> planar{};
+  std::array<unsigned, 9> lateral{};
+  // How many axes have a neighbour child below child i in another node
+  // (those with bit i clear), and the touching bits of those axes packed.
   std::array<unsigned, 8> zero_axes{};
   std::array<std::array<unsigned, 8>, 8> compact{};
   // For the neighbours one step down the axes of m: outside[m][o] holds the
@@ -46,13 +67,19 @@ struct ChildContextLayout {
   std::array<std::array<std::uint8_t, 8>, 8> outside{};
   std::array<std::array<std::uint8_t, 256>, 8> permuted{};
 };
+
+constexpr unsigned kDiagonalClasses = 3;   // 0, 1, 2+ edge or corner neighbours
+constexpr unsigned kPlaneClasses = 9;      // (agree 0..2+) x (disagree 0..2+)
+constexpr unsigned kInLineClasses = 4;     // 0 to 3 children in line below
+constexpr unsigned kSiblingClasses = 4;    // 0, 1, 2, 3+ siblings so far
+constexpr unsigned kFacePatterns = 64;
+
 constexpr ChildContextLayout make_child_context_layout() {
   ChildContextLayout layout;
-  unsigned offset = 0, planar_offset = 0;
+  unsigned neighbourhood = 0, planar = 0, lateral = 0;
   for (unsigned i = 0; i < 8; ++i) {
     unsigned zeros = 0;
     for (unsigned a = 0; a < 3; ++a) zeros += (i >> a & 1u) ? 0 : 1;
-    layout.base[i] = offset;
     layout.zero_axes[i] = zeros;
     for (unsigned touching = 0; touching < 8; ++touching) {
       unsigned packed = 0, at = 0;
@@ -62,13 +89,19 @@ constexpr ChildContextLayout make_child_context_layout() {
       }
       layout.compact[i][touching] = packed;
     }
-    offset += (3 * 64u << zeros) << i;
-    layout.base_planar[i] = planar_offset;
-    planar_offset += (36u << zeros) << i;
+    layout.neighbourhood[i] = neighbourhood;
+    neighbourhood += (kDiagonalClasses * kFacePatterns << zeros) << i;
+    layout.planar[i] = planar;
+    planar += (kPlaneClasses * kInLineClasses << zeros) << i;
+    layout.lateral[i] = lateral;
+    lateral += kPlaneClasses * kInLineClasses * kFacePatterns * kSiblingClasses << zeros;
     for (unsigned m = 1; m < 8; ++m) {
       layout.outside[m][m & ~i] = static_cast<std::uint8_t>(layout.outside[m][m & ~i] | 1u << i);
     }
   }
+  layout.neighbourhood[8] = neighbourhood;
+  layout.planar[8] = planar;
+  layout.lateral[8] = lateral;
   for (unsigned m = 0; m < 8; ++m) {
     for (unsigned x = 0; x < 256; ++x) {
       unsigned moved = 0;
@@ -76,8 +109,6 @@ constexpr ChildContextLayout make_child_context_layout() {
       layout.permuted[m][x] = static_cast<std::uint8_t>(moved);
     }
   }
-  layout.base[8] = offset;
-  layout.base_planar[8] = planar_offset;
   return layout;
 }
 
@@ -98,36 +129,25 @@ class OccupancyContexts {
         seen[m] |= kLayout.permuted[m][context.below[o]] & kLayout.outside[m][o];
       }
     }
+    const unsigned level = context.leaf_children ? 1 : 0;
     unsigned occupancy = 0;
-    const unsigned last_level = context.leaf_children ? 1 : 0;
     for (unsigned i = 0; i < 8; ++i) {
       if (i == 7 && occupancy == 0) return 0x80;
-      // Along each axis, the touching neighbour child below in the node before.
       const unsigned touching = (seen[1] >> i & 1u) | (seen[2] >> i & 1u) << 1 | (seen[4] >> i & 1u) << 2;
-      unsigned diagonal =
-          (seen[3] >> i & 1u) + (seen[5] >> i & 1u) + (seen[6] >> i & 1u) + (seen[7] >> i & 1u);
-      diagonal = std::min(diagonal, 2u);
-      const unsigned neighbourhood =
-          ((diagonal * 64 + context.face_pattern) << kLayout.zero_axes[i]) | kLayout.compact[i][touching];
-      const unsigned fine = kLayout.base[i] + ((neighbourhood << i) | occupancy);
-      // Children of the neighbours below that sit two steps away, in line.
-      unsigned in_line = 0;
-      for (unsigned a = 0; a < 3; ++a) {
-        if (i >> a & 1u) in_line += context.below[1u << a] >> i & 1u;
-      }
-      // Along each axis, do the face neighbours below on the other two axes
-      // hold children in the child's half, or only in the other half?
-      unsigned agree = 0, disagree = 0;
-      for (unsigned a = 0; a < 3; ++a) {
-        const unsigned half = (i >> a & 1u) ? kHighHalf[a] : static_cast<unsigned>(~kHighHalf[a] & 0xFFu);
-        const unsigned lateral = context.below[1u << ((a + 1) % 3)] | context.below[1u << ((a + 2) % 3)];
-        if (lateral == 0) continue;
-        if (lateral & half) ++agree; else ++disagree;
-      }
-      const unsigned planes = std::min(agree, 2u) * 3 + std::min(disagree, 2u);
-      const unsigned planar = kLayout.base_planar[i] +
-                              (((((planes * 4 + in_line) << kLayout.zero_axes[i]) | kLayout.compact[i][touching]) << i) | occupancy);
-      const bool bit = code(channel, (truth >> i) & 1u, fine, planar, last_level);
+      const unsigned packed = kLayout.compact[i][touching];
+      const unsigned zeros = kLayout.zero_axes[i];
+      const unsigned diagonal = std::min(
+          (seen[3] >> i & 1u) + (seen[5] >> i & 1u) + (seen[6] >> i & 1u) + (seen[7] >> i & 1u), 2u);
+      const unsigned planes = plane_class(context, i) * kInLineClasses + in_line(context, i);
+      const std::array<unsigned, 3> at = {
+          kLayout.neighbourhood[i] + (((((diagonal * kFacePatterns + context.face_pattern) << zeros) | packed) << i) |
+                                      occupancy),
+          kLayout.planar[i] + ((((planes << zeros) | packed) << i) | occupancy),
+          kLayout.lateral[i] + ((((planes * kFacePatterns + context.face_pattern) * kSiblingClasses +
+                                  std::min<unsigned>(kBitCount[occupancy], kSiblingClasses - 1))
+                                 << zeros) |
+                                packed)};
+      const bool bit = code(channel, (truth >> i) & 1u, at, level * 8 + i);
       occupancy |= static_cast<unsigned>(bit) << i;
     }
     return static_cast<std::uint8_t>(occupancy);
@@ -135,23 +155,38 @@ class OccupancyContexts {
 
  private:
   static constexpr ChildContextLayout kLayout = make_child_context_layout();
-
- public:
-  static constexpr unsigned kFineContexts = kLayout.base[8];
-
- private:
-  static constexpr int kBuckets = 32;
-  static constexpr int kConfidences = 4;
-  static constexpr int kBuckets2 = 16;
-  static constexpr int kInLineClasses = 4;
-  static constexpr std::array<unsigned, 3> kHighHalf = {0xAA, 0xCC, 0xF0};
-  // Fine estimates adapt at 1/n up to this shift: short memory.
+  static constexpr int kBuckets = 16;
+  static constexpr int kBucketShift = 6;  // the estimate's top 10 bits index bucket_
+  static constexpr int kConfident = 2;    // bits seen before an estimate counts as known
   static constexpr int kFineShiftLimit = 4;
+  static constexpr std::array<unsigned, 3> kHighHalf = {0xAA, 0xCC, 0xF0};  // children with bit a set
 
   struct FineState {
     std::uint16_t p_one = 1u << 15;
     std::uint8_t seen = 0;
   };
+
+  // Children of the face neighbours below that sit two steps away, in line.
+  static unsigned in_line(const ChildContext& context, unsigned i) {
+    unsigned count = 0;
+    for (unsigned a = 0; a < 3; ++a) {
+      if (i >> a & 1u) count += context.below[1u << a] >> i & 1u;
+    }
+    return count;
+  }
+
+  // Along each axis, do the face neighbours below on the other two axes hold
+  // children in the child's half of the node, or only in the other half?
+  static unsigned plane_class(const ChildContext& context, unsigned i) {
+    unsigned agree = 0, disagree = 0;
+    for (unsigned a = 0; a < 3; ++a) {
+      const unsigned half = (i >> a & 1u) ? kHighHalf[a] : (~kHighHalf[a] & 0xFFu);
+      const unsigned lateral = context.below[1u << ((a + 1) % 3)] | context.below[1u << ((a + 2) % 3)];
+      if (lateral == 0) continue;
+      if (lateral & half) ++agree; else ++disagree;
+    }
+    return std::min(agree, 2u) * 3 + std::min(disagree, 2u);
+  }
 
   static void adapt(FineState& state, bool bit) {
     const int shift = std::min(static_cast<int>(std::bit_width(std::uint32_t{state.seen} + 1u)),
@@ -165,23 +200,35 @@ class OccupancyContexts {
   }
 
   template <class Channel>
-  bool code(Channel& channel, bool value, unsigned fine, unsigned planar, unsigned last_level) {
-    FineState& first = fine_[fine];
-    FineState& second = planar_[planar];
-    const unsigned confidence = (first.seen < 2 ? 0u : 1u) + (second.seen < 2 ? 0u : 2u);
-    BitModel& model = shared_[((last_level * 4 + confidence) * kBuckets2 + bucket_[first.p_one >> kBucketShift] / 2) *
-                                  kBuckets2 +
-                              bucket_[second.p_one >> kBucketShift] / 2];
-    const bool bit = channel.bit(value, model);
-    adapt(first, bit);
-    adapt(second, bit);
+  bool code(Channel& channel, bool value, const std::array<unsigned, 3>& at, unsigned mixer_set) {
+    FineState& neighbourhood = neighbourhood_[at[0]];
+    FineState& planar = planar_[at[1]];
+    FineState& lateral = lateral_[at[2]];
+    const unsigned confidence = (neighbourhood.seen < kConfident ? 0u : 1u) + (planar.seen < kConfident ? 0u : 2u);
+    BitModel& model =
+        shared_[(((mixer_set / 8) * 4 + confidence) * kBuckets + bucket_[neighbourhood.p_one >> kBucketShift]) *
+                    kBuckets +
+                bucket_[planar.p_one >> kBucketShift]];
+    constexpr int kToMixer = 16 - LogisticMixer::kProbabilityBits;
+    const std::array<int, LogisticMixer::kInputs> inputs = {
+        LogisticMixer::stretch((65536u - model.p_zero()) >> kToMixer),
+        LogisticMixer::stretch(neighbourhood.p_one >> kToMixer), LogisticMixer::stretch(planar.p_one >> kToMixer),
+        LogisticMixer::stretch(lateral.p_one >> kToMixer), LogisticMixer::kBias};
+    const std::uint32_t p_one = mixer_.mix(inputs, static_cast<int>(mixer_set));
+    const bool bit = channel.bit(value, ((1u << LogisticMixer::kProbabilityBits) - p_one) << kToMixer);
+    model.update(bit);
+    adapt(neighbourhood, bit);
+    adapt(planar, bit);
+    adapt(lateral, bit);
+    mixer_.update(bit);
     return bit;
   }
 
-  static constexpr int kBucketShift = 6;  // 1024 entries of the estimate
-  std::vector<FineState> fine_;
+  std::vector<FineState> neighbourhood_;
   std::vector<FineState> planar_;
+  std::vector<FineState> lateral_;
   std::vector<BitModel> shared_;
+  LogisticMixer mixer_{16};
   std::array<std::uint8_t, (1u << 16 >> kBucketShift)> bucket_{};
 };
 

@@ -37,18 +37,15 @@ struct TreeLevel {
   }
 };
 
-// Set bits of each byte: std::popcount compiles to a library call on the
-// baseline x86-64 target.
-constexpr std::array<std::uint8_t, 256> kBitCount = [] {
-  std::array<std::uint8_t, 256> table{};
-  for (unsigned x = 0; x < 256; ++x) table[x] = static_cast<std::uint8_t>((x & 1u) + table[x >> 1]);
-  return table;
-}();
 
 struct EncodeChannel {
   RangeEncoder& encoder;
   bool bit(bool value, BitModel& model) {
     encoder.encode(value, model);
+    return value;
+  }
+  bool bit(bool value, std::uint32_t p_zero) {
+    encoder.encode(value, p_zero);
     return value;
   }
   std::uint64_t raw(std::uint64_t value, int bits) {
@@ -60,6 +57,7 @@ struct EncodeChannel {
 struct DecodeChannel {
   RangeDecoder& decoder;
   bool bit(bool, BitModel& model) { return decoder.decode(model); }
+  bool bit(bool, std::uint32_t p_zero) { return decoder.decode(p_zero); }
   std::uint64_t raw(std::uint64_t, int bits) { return decoder.decode_raw_bits(bits); }
 };
 

@@ -22,14 +22,20 @@ namespace sspc::engine {
 class RangeEncoder {
  public:
   void encode(bool bit, BitModel& model) {
-    const std::uint32_t bound = (range_ >> BitModel::kProbabilityBits) * model.p_zero();
+    encode(bit, model.p_zero());
+    model.update(bit);
+  }
+
+  // One decision with P(bit = 0) = p_zero / 2^16, p_zero in [1, 65535], for
+  // callers that combine models into the probability themselves.
+  void encode(bool bit, std::uint32_t p_zero) {
+    const std::uint32_t bound = (range_ >> BitModel::kProbabilityBits) * p_zero;
     if (bit) {
       low_ += bound;
       range_ -= bound;
     } else {
       range_ = bound;
     }
-    model.update(bit);
     while (range_ < kTop) {
       range_ <<= 8;
       shift_low();
@@ -79,12 +85,18 @@ class RangeDecoder {
   RangeDecoder(std::span<const std::uint8_t> bytes, std::string context);
 
   bool decode(BitModel& model) {
-    const std::uint32_t bound = (range_ >> BitModel::kProbabilityBits) * model.p_zero();
+    const bool bit = decode(model.p_zero());
+    model.update(bit);
+    return bit;
+  }
+
+  // Mirrors RangeEncoder::encode(bit, p_zero).
+  bool decode(std::uint32_t p_zero) {
+    const std::uint32_t bound = (range_ >> BitModel::kProbabilityBits) * p_zero;
     // Selects rather than branches: the decoded bit is unpredictable.
     const bool bit = code_ >= bound;
     code_ -= bound & (0u - static_cast<std::uint32_t>(bit));
     range_ = bit ? range_ - bound : bound;
-    model.update(bit);
     while (range_ < kTop) {
       range_ <<= 8;
       code_ = (code_ << 8) | next_byte();
