@@ -18,7 +18,8 @@ class LogisticMixer {
   static constexpr int kProbabilityBits = 12;
   static constexpr int kBias = 256;  // a constant input of log-odds 1
 
-  // `weight_sets` independent weight vectors; the caller picks one per decision.
+  // `weight_sets` independent weight vectors; the caller picks one per
+  // decision. The last input should be the constant kBias.
   explicit LogisticMixer(int weight_sets);
 
   static int stretch(std::uint32_t p_one) { return kTables.stretch[p_one]; }
@@ -52,6 +53,7 @@ class LogisticMixer {
     std::array<std::uint16_t, 2 * kStretchLimit + 1> squash{};
   };
   static Tables make_tables();
+  static std::array<std::int32_t, kInputs> initial_weights();
   static const Tables kTables;
 
   std::vector<std::array<std::int32_t, kInputs>> weights_;

@@ -6,6 +6,7 @@ sspc_add_test(sspc_coding_tests
     efficiency_test.cpp
     zstd_stream_test.cpp
     lattice_point_coder_test.cpp
+    logistic_mixer_test.cpp
   LIBS sspc::engine_coding zstd::libzstd_shared)
 
 # Throughput and adaptation figures, run by hand; not part of the test suite.
