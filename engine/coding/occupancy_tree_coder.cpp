@@ -139,7 +139,6 @@ class TreeWalk {
     const int remaining = depth_ - l;  // the nodes have side 2^remaining
     const std::size_t n = level.size();
     occupancy_.assign(n, 0);
-    if constexpr (kEncoding) bounds_.resize(n);
     children_.assign(n, 0);
     for (std::size_t k = 0; k < n; ++k) {
       if constexpr (!kEncoding) {
@@ -174,8 +173,7 @@ class TreeWalk {
       context.below[7] = neighbour_occupancy(corner);
       std::uint8_t truth = 0;
       if constexpr (kEncoding) {
-        bounds_[k] = child_bounds(codes_, level.leaf_begin[k], level.leaf_end[k], 3 * (remaining - 1));
-        truth = occupancy_of(bounds_[k]);
+        truth = occupancy_of(child_bounds(codes_, level.leaf_begin[k], level.leaf_end[k], 3 * (remaining - 1)));
       }
       const std::uint8_t occupancy = contexts_.code_children(channel_, truth, context);
       occupancy_[k] = occupancy;
@@ -226,6 +224,8 @@ class TreeWalk {
     }
     const bool leaf_level = l + 1 == depth_;
     next.clear();
+    // The encoder is done with the cells; the decoder returns them.
+    if (kEncoding && leaf_level) return;
     next.code.reserve(total);
     if (!leaf_level) next.neighbours.reserve(total);
     if constexpr (kEncoding) {
@@ -235,13 +235,17 @@ class TreeWalk {
     for (std::size_t k = 0; k < n; ++k) {
       const unsigned mask = children_[k];
       if (mask == 0) continue;
+      std::array<std::uint32_t, 9> bounds{};
+      if constexpr (kEncoding) {
+        bounds = child_bounds(codes_, level.leaf_begin[k], level.leaf_end[k], 3 * (depth_ - l - 1));
+      }
       for (int c = 0; c < 8; ++c) {
         if (!((mask >> c) & 1u)) continue;
         next.code.push_back(level.code[k] << 3 | static_cast<std::uint64_t>(c));
         if (!leaf_level) next.neighbours.push_back(child_neighbours(level, k, c));
         if constexpr (kEncoding) {
-          next.leaf_begin.push_back(bounds_[k][c]);
-          next.leaf_end.push_back(bounds_[k][c + 1]);
+          next.leaf_begin.push_back(bounds[c]);
+          next.leaf_end.push_back(bounds[c + 1]);
         }
       }
     }
@@ -287,7 +291,6 @@ class TreeWalk {
   std::vector<std::uint8_t> children_;
   std::vector<std::uint32_t> first_child_;
   std::vector<std::uint64_t> direct_;  // decoder: cells coded directly
-  std::vector<std::array<std::uint32_t, 9>> bounds_;  // encoder: child_bounds of each node
 };
 
 void check_depth(int depth) {
