@@ -13,8 +13,10 @@
 //   and, per axis, whether the neighbours below on the other axes hold
 //   children in the child's half of the node or only in the other half
 //   (counted): 15,552 contexts;
-// - lateral: the planar context and the face neighbours with the number of
-//   siblings so far in place of the sibling bits: 248,832 contexts.
+// - lateral: the plane counts and touching children of the planar context,
+//   the face neighbours, and the number of siblings so far in place of the
+//   sibling bits: 62,208 contexts (with the in-line count too, 4 times as
+//   many, for no gain).
 // The first two estimates, quantised (16 log-odds buckets each) with their
 // confidence and the level bucket (are the children cells?), pick one of
 // 2,048 shared adaptive models: fine contexts learn slowly on the small
@@ -94,7 +96,7 @@ constexpr ChildContextLayout make_child_context_layout() {
     layout.planar[i] = planar;
     planar += (kPlaneClasses * kInLineClasses << zeros) << i;
     layout.lateral[i] = lateral;
-    lateral += kPlaneClasses * kInLineClasses * kFacePatterns * kSiblingClasses << zeros;
+    lateral += kPlaneClasses * kFacePatterns * kSiblingClasses << zeros;
     for (unsigned m = 1; m < 8; ++m) {
       layout.outside[m][m & ~i] = static_cast<std::uint8_t>(layout.outside[m][m & ~i] | 1u << i);
     }
@@ -143,7 +145,7 @@ class OccupancyContexts {
           kLayout.neighbourhood[i] + (((((diagonal * kFacePatterns + context.face_pattern) << zeros) | packed) << i) |
                                       occupancy),
           kLayout.planar[i] + ((((planes << zeros) | packed) << i) | occupancy),
-          kLayout.lateral[i] + ((((planes * kFacePatterns + context.face_pattern) * kSiblingClasses +
+          kLayout.lateral[i] + ((((planes / kInLineClasses * kFacePatterns + context.face_pattern) * kSiblingClasses +
                                   std::min<unsigned>(kBitCount[occupancy], kSiblingClasses - 1))
                                  << zeros) |
                                 packed)};
