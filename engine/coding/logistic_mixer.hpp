@@ -14,7 +14,7 @@ namespace sspc::engine {
 
 class LogisticMixer {
  public:
-  static constexpr int kInputs = 5;
+  static constexpr int kInputs = 6;
   static constexpr int kProbabilityBits = 12;
   static constexpr int kBias = 256;  // a constant input of log-odds 1
 

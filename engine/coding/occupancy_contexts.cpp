@@ -8,6 +8,7 @@ OccupancyContexts::OccupancyContexts()
     : neighbourhood_(kLayout.neighbourhood[8]),
       planar_(kLayout.planar[8]),
       lateral_(kLayout.lateral[8]),
+      parent_(256 * 8 * 8 * kSiblingClasses),
       shared_(std::size_t{2} * 4 * kBuckets * kBuckets) {
   // Buckets are even steps of the log-odds over [-8, 8]: the estimates that
   // matter most are the confident ones near 0 and 1.

@@ -1,7 +1,7 @@
 #pragma once
 // Probability of each of the 8 child-occupancy bits of an octree node.
 //
-// Three context models each keep a fast, short-memory estimate per context
+// Four context models each keep a fast, short-memory estimate per context
 // (count-based rate, 1/n up to 1/16):
 // - neighbourhood: the child's index, which of the node's six face
 //   neighbours are occupied, the children of the neighbour nodes before it
@@ -16,13 +16,16 @@
 // - lateral: the plane counts and touching children of the planar context,
 //   the face neighbours, and the number of siblings so far in place of the
 //   sibling bits: 62,208 contexts (with the in-line count too, 4 times as
-//   many, for no gain).
+//   many, for no gain);
+// - parent: the occupancy of the node's parent (the node and its siblings),
+//   the node's place in it, the child's index and the number of siblings
+//   so far: 65,536 contexts, the surface's course one level up.
 // The first two estimates, quantised (16 log-odds buckets each) with their
 // confidence and the level bucket (are the children cells?), pick one of
 // 2,048 shared adaptive models: fine contexts learn slowly on the small
 // sets a tile holds, the shared models quickly (the idea of G-PCC's "OBUF").
 // A logistic mixer, with weights per level bucket and child index, combines
-// the shared model and the three estimates into the coded probability.
+// the shared model and the four estimates into the coded probability.
 // Measured on the scans of bench/lattice: the shared models by the first
 // estimate alone cost 1 to 3 % more, without the mixer 1 to 2 % more, a
 // plain model per neighbourhood context 2 to 6 % more.
@@ -43,6 +46,8 @@ struct ChildContext {
   // (bit a set: one step down axis a), 0 if none; entry 0 is unused.
   std::array<std::uint8_t, 8> below;
   bool leaf_children;  // the level bucket: the children are cells
+  unsigned parent;     // the parent's child occupancy
+  unsigned place;      // the node's index among its siblings
 };
 
 // Set bits of each byte: std::popcount compiles to a library call on the
@@ -141,14 +146,16 @@ class OccupancyContexts {
       const unsigned diagonal = std::min(
           (seen[3] >> i & 1u) + (seen[5] >> i & 1u) + (seen[6] >> i & 1u) + (seen[7] >> i & 1u), 2u);
       const unsigned planes = plane_class(context, i) * kInLineClasses + in_line(context, i);
-      const std::array<unsigned, 3> at = {
+      const std::array<unsigned, 4> at = {
           kLayout.neighbourhood[i] + (((((diagonal * kFacePatterns + context.face_pattern) << zeros) | packed) << i) |
                                       occupancy),
           kLayout.planar[i] + ((((planes << zeros) | packed) << i) | occupancy),
           kLayout.lateral[i] + ((((planes / kInLineClasses * kFacePatterns + context.face_pattern) * kSiblingClasses +
                                   std::min<unsigned>(kBitCount[occupancy], kSiblingClasses - 1))
                                  << zeros) |
-                                packed)};
+                                packed),
+          ((context.parent * 8 + context.place) * 8 + i) * kSiblingClasses +
+              std::min<unsigned>(kBitCount[occupancy], kSiblingClasses - 1)};
       const bool bit = code(channel, (truth >> i) & 1u, at, level * 8 + i);
       occupancy |= static_cast<unsigned>(bit) << i;
     }
@@ -202,7 +209,8 @@ class OccupancyContexts {
   }
 
   template <class Channel>
-  bool code(Channel& channel, bool value, const std::array<unsigned, 3>& at, unsigned mixer_set) {
+  bool code(Channel& channel, bool value, const std::array<unsigned, 4>& at, unsigned mixer_set) {
+    FineState& parent = parent_[at[3]];
     FineState& neighbourhood = neighbourhood_[at[0]];
     FineState& planar = planar_[at[1]];
     FineState& lateral = lateral_[at[2]];
@@ -215,13 +223,15 @@ class OccupancyContexts {
     const std::array<int, LogisticMixer::kInputs> inputs = {
         LogisticMixer::stretch((65536u - model.p_zero()) >> kToMixer),
         LogisticMixer::stretch(neighbourhood.p_one >> kToMixer), LogisticMixer::stretch(planar.p_one >> kToMixer),
-        LogisticMixer::stretch(lateral.p_one >> kToMixer), LogisticMixer::kBias};
+        LogisticMixer::stretch(lateral.p_one >> kToMixer), LogisticMixer::stretch(parent.p_one >> kToMixer),
+        LogisticMixer::kBias};
     const std::uint32_t p_one = mixer_.mix(inputs, static_cast<int>(mixer_set));
     const bool bit = channel.bit(value, ((1u << LogisticMixer::kProbabilityBits) - p_one) << kToMixer);
     model.update(bit);
     adapt(neighbourhood, bit);
     adapt(planar, bit);
     adapt(lateral, bit);
+    adapt(parent, bit);
     mixer_.update(bit);
     return bit;
   }
@@ -229,6 +239,7 @@ class OccupancyContexts {
   std::vector<FineState> neighbourhood_;
   std::vector<FineState> planar_;
   std::vector<FineState> lateral_;
+  std::vector<FineState> parent_;
   std::vector<BitModel> shared_;
   LogisticMixer mixer_{16};
   std::array<std::uint8_t, (1u << 16 >> kBucketShift)> bucket_{};

@@ -24,6 +24,7 @@ using FaceNeighbours = std::array<std::int32_t, 6>;
 // The occupied nodes of one level in Morton order.
 struct TreeLevel {
   std::vector<std::uint64_t> code;           // Morton prefix of the node
+  std::vector<std::uint8_t> parent;          // the parent's child occupancy
   std::vector<FaceNeighbours> neighbours;    // not kept at the leaf level
   std::vector<std::uint32_t> leaf_begin;     // encoder: the node's cells in
   std::vector<std::uint32_t> leaf_end;       //   the sorted input
@@ -31,6 +32,7 @@ struct TreeLevel {
   std::size_t size() const { return code.size(); }
   void clear() {
     code.clear();
+    parent.clear();
     neighbours.clear();
     leaf_begin.clear();
     leaf_end.clear();
@@ -109,6 +111,7 @@ class TreeWalk {
   std::vector<std::uint64_t> run() {
     TreeLevel level, next;
     level.code.push_back(0);
+    level.parent.push_back(1);
     level.neighbours.push_back({kNone, kNone, kNone, kNone, kNone, kNone});
     if constexpr (kEncoding) {
       level.leaf_begin.push_back(0);
@@ -159,7 +162,7 @@ class TreeWalk {
       const auto neighbour_occupancy = [&](std::int32_t node) {
         return node == kNone ? std::uint8_t{0} : occupancy_[static_cast<std::size_t>(node)];
       };
-      ChildContext context{pattern, {}, remaining == 1};
+      ChildContext context{pattern, {}, remaining == 1, level.parent[k], static_cast<unsigned>(level.code[k] & 7u)};
       context.below[1] = neighbour_occupancy(nb[0]);
       context.below[2] = neighbour_occupancy(nb[2]);
       context.below[4] = neighbour_occupancy(nb[4]);
@@ -227,6 +230,7 @@ class TreeWalk {
     // The encoder is done with the cells; the decoder returns them.
     if (kEncoding && leaf_level) return;
     next.code.reserve(total);
+    next.parent.reserve(total);
     if (!leaf_level) next.neighbours.reserve(total);
     if constexpr (kEncoding) {
       next.leaf_begin.reserve(total);
@@ -242,6 +246,7 @@ class TreeWalk {
       for (int c = 0; c < 8; ++c) {
         if (!((mask >> c) & 1u)) continue;
         next.code.push_back(level.code[k] << 3 | static_cast<std::uint64_t>(c));
+        next.parent.push_back(static_cast<std::uint8_t>(mask));
         if (!leaf_level) next.neighbours.push_back(child_neighbours(level, k, c));
         if constexpr (kEncoding) {
           next.leaf_begin.push_back(bounds[c]);
