@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <array>
-#include <bit>
 #include <string>
 #include <type_traits>
 
@@ -38,7 +37,6 @@ struct TreeLevel {
     leaf_end.clear();
   }
 };
-
 
 struct EncodeChannel {
   RangeEncoder& encoder;
