@@ -11,52 +11,58 @@
 // Cells: floor((p - bbox min) / step), step = largest bbox side / 2^b for
 // "depthb" (G-PCC's grid). Speeds: one core, process CPU time, fastest of 3
 // runs, tree mode alone (the chooser adds the gap trial and the sort).
-// Measured at the commit that added this table (Release, g++ 12,
-// AMD EPYC, 2 shared cores, load ~6):
+// Measured at the commit that last changed this table (Release, g++ 12,
+// AMD EPYC, 2 cores shared with other work at a load of about 6: speeds
+// are low by an unknown factor). G-PCC quantises on its own (origin,
+// rounding), so its cell counts differ by up to 2 % at the coarsest steps
+// (autzen depth8: 29,539 cells here, 30,113 points out of G-PCC).
 //
 // | set | input pts | cells | depth | tree b/cell | gaps b/cell | best b/input pt | G-PCC b/input pt | enc Mpt/s | dec Mpt/s |
 // |---|---:|---:|---:|---:|---:|---:|---:|---:|---:|
-// | uniform 10 in 2^10 | 10 | 10 | 10 | 32.000 | 29.600 | 29.600 |  | 0.1 | 0.3 |
-// | uniform 1000 in 2^10 | 1000 | 1000 | 10 | 22.520 | 21.632 | 21.632 |  | 2.3 | 2.6 |
-// | uniform 100000 in 2^10 | 100000 | 100000 | 10 | 15.138 | 14.872 | 14.872 |  | 1.4 | 2.8 |
-// | uniform 10 in 2^16 | 10 | 10 | 16 | 49.600 | 48.000 | 48.000 |  | 0.3 | 0.3 |
-// | uniform 1000 in 2^16 | 1000 | 1000 | 16 | 40.496 | 39.640 | 39.640 |  | 2.4 | 2.8 |
-// | uniform 100000 in 2^16 | 100000 | 100000 | 16 | 33.135 | 32.871 | 32.871 |  | 2.6 | 2.8 |
-// | uniform 10 in 2^21 | 10 | 10 | 21 | 64.000 | 63.200 | 63.200 |  | 0.3 | 0.3 |
-// | uniform 1000 in 2^21 | 1000 | 1000 | 21 | 55.536 | 54.624 | 54.624 |  | 2.1 | 2.5 |
-// | uniform 100000 in 2^21 | 100000 | 100000 | 21 | 48.136 | 47.872 | 47.872 |  | 2.7 | 2.8 |
-// | plane 1M, noise step/4, step 2^-8 | 1000000 | 126727 | 9 | 0.667 | 1.988 | 0.085 |  | 16.7 | 19.2 |
-// | sphere 1M, noise step/4, step 2^-8 | 1000000 | 674502 | 10 | 2.602 | 3.976 | 1.755 |  | 7.0 | 8.3 |
-// | plane 1M, noise step/4, step 2^-10 | 1000000 | 737122 | 11 | 2.794 | 4.146 | 2.059 |  | 7.3 | 8.4 |
-// | sphere 1M, noise step/4, step 2^-10 | 1000000 | 973210 | 12 | 7.557 | 9.010 | 7.355 |  | 1.5 | 1.9 |
-// | plane 1M, noise step/4, step 2^-12 | 1000000 | 979677 | 13 | 7.979 | 9.386 | 7.817 |  | 1.4 | 2.1 |
-// | sphere 1M, noise step/4, step 2^-12 | 1000000 | 998257 | 14 | 13.384 | 14.874 | 13.361 |  | 1.6 | 1.8 |
-// | height field 1M (bench/micro surface) | 1000000 | 1000000 | 10 | 0.417 | 2.737 | 0.417 |  | 4.8 | 13.9 |
-// | bunny-scans-merged depth8 | 362272 | 152395 | 8 | 1.448 | 2.920 | 0.609 | 0.534 | 9.6 | 11.9 |
-// | bunny-scans-merged depth8.75 | 362272 | 276279 | 9 | 2.767 | 3.990 | 2.110 | 2.001 | 6.7 | 7.7 |
-// | bunny-scans-merged depth9 | 362272 | 302643 | 9 | 3.429 | 4.592 | 2.865 | 2.726 | 5.6 | 6.3 |
-// | bunny-scans-merged depth10 | 362272 | 351967 | 10 | 6.360 | 7.350 | 6.179 | 5.922 | 3.0 | 3.4 |
-// | dragon-stand-merged depth8.5 | 469193 | 170888 | 9 | 1.505 | 2.878 | 0.548 | 0.490 | 9.4 | 11.2 |
-// | dragon-stand-merged depth9 | 469193 | 279753 | 9 | 2.103 | 3.325 | 1.254 | 1.171 | 8.0 | 9.8 |
-// | dragon-stand-merged depth10 | 469193 | 424947 | 10 | 4.632 | 5.565 | 4.195 | 4.098 | 4.1 | 4.7 |
-// | lille-street depth8 | 170610 | 52055 | 8 | 1.345 | 2.796 | 0.410 | 0.389 | 10.8 | 12.9 |
-// | lille-street depth9 | 170610 | 141212 | 9 | 2.444 | 3.657 | 2.023 | 1.965 | 7.6 | 9.4 |
-// | lille-street depth10 | 170610 | 170604 | 10 | 5.446 | 6.475 | 5.446 | 5.209 | 3.7 | 4.0 |
-// | lille-street depth11 | 170610 | 170610 | 11 | 8.434 | 9.503 | 8.434 | 8.087 | 2.5 | 2.7 |
-// | kitti-000000 depth8 | 124668 | 8548 | 8 | 3.226 | 4.028 | 0.221 | 0.198 | 6.8 | 7.8 |
-// | kitti-000000 depth9 | 124668 | 19995 | 9 | 3.436 | 4.455 | 0.551 | 0.510 | 5.9 | 6.8 |
-// | kitti-000000 depth10 | 124668 | 41656 | 10 | 3.830 | 4.968 | 1.280 | 1.224 | 5.3 | 5.9 |
-// | kitti-000000 depth11 | 124668 | 73052 | 11 | 4.565 | 5.792 | 2.675 | 2.590 | 4.2 | 4.7 |
-// | kitti-000000 depth12 | 124668 | 102835 | 12 | 5.866 | 7.183 | 4.839 | 4.662 | 3.5 | 3.7 |
-// | autzen depth8 | 110000 | 29539 | 8 | 1.757 | 2.661 | 0.472 | 0.453 | 10.3 | 12.1 |
-// | autzen depth9 | 110000 | 78706 | 9 | 2.166 | 3.189 | 1.550 | 1.636 | 8.2 | 9.3 |
-// | autzen depth10 | 110000 | 107529 | 10 | 4.510 | 5.680 | 4.408 | 4.007 | 4.3 | 4.8 |
-// | autzen depth11 | 110000 | 109959 | 11 | 7.283 | 8.643 | 7.280 | 6.376 | 3.0 | 3.1 |
-// | autzen depth12 | 110000 | 109999 | 12 | 10.234 | 11.666 | 10.234 | 9.171 | 2.7 | 2.7 |
+// | uniform 10 in 2^10 | 10 | 10 | 10 | 32.000 | 29.600 | 29.600 |  | 0.1 | 0.1 |
+// | uniform 1000 in 2^10 | 1000 | 1000 | 10 | 22.360 | 21.632 | 21.632 |  | 1.1 | 1.1 |
+// | uniform 100000 in 2^10 | 100000 | 100000 | 10 | 15.012 | 14.872 | 14.872 |  | 1.0 | 1.2 |
+// | uniform 10 in 2^16 | 10 | 10 | 16 | 49.600 | 48.000 | 48.000 |  | 0.1 | 0.1 |
+// | uniform 1000 in 2^16 | 1000 | 1000 | 16 | 40.320 | 39.640 | 39.640 |  | 1.1 | 1.1 |
+// | uniform 100000 in 2^16 | 100000 | 100000 | 16 | 33.012 | 32.871 | 32.871 |  | 1.1 | 1.2 |
+// | uniform 10 in 2^21 | 10 | 10 | 21 | 64.000 | 63.200 | 63.200 |  | 0.1 | 0.1 |
+// | uniform 1000 in 2^21 | 1000 | 1000 | 21 | 55.376 | 54.624 | 54.624 |  | 1.0 | 1.1 |
+// | uniform 100000 in 2^21 | 100000 | 100000 | 21 | 48.015 | 47.872 | 47.872 |  | 1.1 | 1.2 |
+// | plane 1M, noise step/4, step 2^-8 | 1000000 | 126727 | 9 | 0.586 | 1.988 | 0.074 |  | 7.0 | 10.4 |
+// | sphere 1M, noise step/4, step 2^-8 | 1000000 | 674502 | 10 | 2.500 | 3.976 | 1.686 |  | 3.0 | 3.3 |
+// | plane 1M, noise step/4, step 2^-10 | 1000000 | 737122 | 11 | 2.659 | 4.146 | 1.960 |  | 3.0 | 3.2 |
+// | sphere 1M, noise step/4, step 2^-10 | 1000000 | 973210 | 12 | 7.336 | 9.010 | 7.139 |  | 1.0 | 1.0 |
+// | plane 1M, noise step/4, step 2^-12 | 1000000 | 979677 | 13 | 7.608 | 9.386 | 7.453 |  | 0.9 | 1.0 |
+// | sphere 1M, noise step/4, step 2^-12 | 1000000 | 998257 | 14 | 13.163 | 14.874 | 13.140 |  | 0.9 | 0.9 |
+// | height field 1M (bench/micro surface) | 1000000 | 1000000 | 10 | 0.377 | 2.737 | 0.377 |  | 4.7 | 5.5 |
+// | bunny-scans-merged depth8 | 362272 | 152395 | 8 | 1.375 | 2.920 | 0.579 | 0.534 | 3.9 | 4.8 |
+// | bunny-scans-merged depth8.75 | 362272 | 276279 | 9 | 2.657 | 3.990 | 2.026 | 2.001 | 2.8 | 3.1 |
+// | bunny-scans-merged depth9 | 362272 | 302643 | 9 | 3.284 | 4.592 | 2.744 | 2.726 | 2.3 | 2.5 |
+// | bunny-scans-merged depth10 | 362272 | 351967 | 10 | 6.118 | 7.350 | 5.944 | 5.922 | 1.1 | 1.2 |
+// | dragon-stand-merged depth8.5 | 469193 | 170888 | 9 | 1.422 | 2.878 | 0.518 | 0.490 | 5.0 | 6.0 |
+// | dragon-stand-merged depth9 | 469193 | 279753 | 9 | 2.010 | 3.325 | 1.198 | 1.171 | 4.4 | 4.8 |
+// | dragon-stand-merged depth10 | 469193 | 424947 | 10 | 4.417 | 5.565 | 4.000 | 4.098 | 2.0 | 2.3 |
+// | lille-street depth8 | 170610 | 52055 | 8 | 1.235 | 2.796 | 0.377 | 0.389 | 5.9 | 6.2 |
+// | lille-street depth9 | 170610 | 141212 | 9 | 2.339 | 3.657 | 1.936 | 1.965 | 4.4 | 4.6 |
+// | lille-street depth10 | 170610 | 170604 | 10 | 5.217 | 6.475 | 5.217 | 5.209 | 1.7 | 1.8 |
+// | lille-street depth11 | 170610 | 170610 | 11 | 8.166 | 9.503 | 8.166 | 8.087 | 1.2 | 1.3 |
+// | kitti-000000 depth8 | 124668 | 8548 | 8 | 2.865 | 4.028 | 0.196 | 0.198 | 3.6 | 3.9 |
+// | kitti-000000 depth9 | 124668 | 19995 | 9 | 3.146 | 4.455 | 0.505 | 0.510 | 3.2 | 3.5 |
+// | kitti-000000 depth10 | 124668 | 41656 | 10 | 3.587 | 4.968 | 1.199 | 1.224 | 2.8 | 3.0 |
+// | kitti-000000 depth11 | 124668 | 73052 | 11 | 4.308 | 5.792 | 2.525 | 2.590 | 2.2 | 2.4 |
+// | kitti-000000 depth12 | 124668 | 102835 | 12 | 5.530 | 7.183 | 4.562 | 4.662 | 1.7 | 1.9 |
+// | autzen depth8 | 110000 | 29539 | 8 | 1.610 | 2.661 | 0.432 | 0.453 | 5.8 | 6.2 |
+// | autzen depth9 | 110000 | 78706 | 9 | 2.054 | 3.189 | 1.470 | 1.636 | 4.5 | 4.9 |
+// | autzen depth10 | 110000 | 107529 | 10 | 4.271 | 5.680 | 4.175 | 4.007 | 2.2 | 2.3 |
+// | autzen depth11 | 110000 | 109959 | 11 | 6.863 | 8.643 | 6.861 | 6.376 | 1.4 | 1.5 |
+// | autzen depth12 | 110000 | 109999 | 12 | 9.847 | 11.666 | 9.847 | 9.171 | 1.3 | 1.4 |
 #include <algorithm>
 #include <ctime>
 #include <cmath>
 #include <cstdio>
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
 #include <cstdlib>
 #include <fstream>
 #include <map>
@@ -169,6 +175,12 @@ void row(const std::string& name, Make&& make, double gpcc) {
 }  // namespace
 
 int main(int argc, char** argv) {
+#if defined(__GLIBC__)
+  // The heap settings of the sspc tool (tools/main.cpp): large blocks stay
+  // mapped between calls, as they do between tiles.
+  mallopt(M_MMAP_THRESHOLD, 512 << 20);
+  mallopt(M_TRIM_THRESHOLD, 512 << 20);
+#endif
   const std::string data = argc > 1 ? argv[1] : SSPC_SHARED_DATA;
   const std::string peers = argc > 2 ? argv[2] : data + "/../peers/peers.csv";
   try {

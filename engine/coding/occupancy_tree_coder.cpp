@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <array>
-#include <bit>
 #include <string>
 #include <type_traits>
 
@@ -24,6 +23,7 @@ using FaceNeighbours = std::array<std::int32_t, 6>;
 // The occupied nodes of one level in Morton order.
 struct TreeLevel {
   std::vector<std::uint64_t> code;           // Morton prefix of the node
+  std::vector<std::uint8_t> parent;          // the parent's child occupancy
   std::vector<FaceNeighbours> neighbours;    // not kept at the leaf level
   std::vector<std::uint32_t> leaf_begin;     // encoder: the node's cells in
   std::vector<std::uint32_t> leaf_end;       //   the sorted input
@@ -31,24 +31,21 @@ struct TreeLevel {
   std::size_t size() const { return code.size(); }
   void clear() {
     code.clear();
+    parent.clear();
     neighbours.clear();
     leaf_begin.clear();
     leaf_end.clear();
   }
 };
 
-// Set bits of each byte: std::popcount compiles to a library call on the
-// baseline x86-64 target.
-constexpr std::array<std::uint8_t, 256> kBitCount = [] {
-  std::array<std::uint8_t, 256> table{};
-  for (unsigned x = 0; x < 256; ++x) table[x] = static_cast<std::uint8_t>((x & 1u) + table[x >> 1]);
-  return table;
-}();
-
 struct EncodeChannel {
   RangeEncoder& encoder;
   bool bit(bool value, BitModel& model) {
     encoder.encode(value, model);
+    return value;
+  }
+  bool bit(bool value, std::uint32_t p_zero) {
+    encoder.encode(value, p_zero);
     return value;
   }
   std::uint64_t raw(std::uint64_t value, int bits) {
@@ -60,6 +57,7 @@ struct EncodeChannel {
 struct DecodeChannel {
   RangeDecoder& decoder;
   bool bit(bool, BitModel& model) { return decoder.decode(model); }
+  bool bit(bool, std::uint32_t p_zero) { return decoder.decode(p_zero); }
   std::uint64_t raw(std::uint64_t, int bits) { return decoder.decode_raw_bits(bits); }
 };
 
@@ -111,6 +109,7 @@ class TreeWalk {
   std::vector<std::uint64_t> run() {
     TreeLevel level, next;
     level.code.push_back(0);
+    level.parent.push_back(1);
     level.neighbours.push_back({kNone, kNone, kNone, kNone, kNone, kNone});
     if constexpr (kEncoding) {
       level.leaf_begin.push_back(0);
@@ -141,7 +140,6 @@ class TreeWalk {
     const int remaining = depth_ - l;  // the nodes have side 2^remaining
     const std::size_t n = level.size();
     occupancy_.assign(n, 0);
-    if constexpr (kEncoding) bounds_.resize(n);
     children_.assign(n, 0);
     for (std::size_t k = 0; k < n; ++k) {
       if constexpr (!kEncoding) {
@@ -162,7 +160,7 @@ class TreeWalk {
       const auto neighbour_occupancy = [&](std::int32_t node) {
         return node == kNone ? std::uint8_t{0} : occupancy_[static_cast<std::size_t>(node)];
       };
-      ChildContext context{pattern, {}, remaining == 1};
+      ChildContext context{pattern, {}, remaining == 1, level.parent[k], static_cast<unsigned>(level.code[k] & 7u)};
       context.below[1] = neighbour_occupancy(nb[0]);
       context.below[2] = neighbour_occupancy(nb[2]);
       context.below[4] = neighbour_occupancy(nb[4]);
@@ -176,8 +174,7 @@ class TreeWalk {
       context.below[7] = neighbour_occupancy(corner);
       std::uint8_t truth = 0;
       if constexpr (kEncoding) {
-        bounds_[k] = child_bounds(codes_, level.leaf_begin[k], level.leaf_end[k], 3 * (remaining - 1));
-        truth = occupancy_of(bounds_[k]);
+        truth = occupancy_of(child_bounds(codes_, level.leaf_begin[k], level.leaf_end[k], 3 * (remaining - 1)));
       }
       const std::uint8_t occupancy = contexts_.code_children(channel_, truth, context);
       occupancy_[k] = occupancy;
@@ -228,7 +225,10 @@ class TreeWalk {
     }
     const bool leaf_level = l + 1 == depth_;
     next.clear();
+    // The encoder is done with the cells; the decoder returns them.
+    if (kEncoding && leaf_level) return;
     next.code.reserve(total);
+    next.parent.reserve(total);
     if (!leaf_level) next.neighbours.reserve(total);
     if constexpr (kEncoding) {
       next.leaf_begin.reserve(total);
@@ -237,13 +237,18 @@ class TreeWalk {
     for (std::size_t k = 0; k < n; ++k) {
       const unsigned mask = children_[k];
       if (mask == 0) continue;
+      std::array<std::uint32_t, 9> bounds{};
+      if constexpr (kEncoding) {
+        bounds = child_bounds(codes_, level.leaf_begin[k], level.leaf_end[k], 3 * (depth_ - l - 1));
+      }
       for (int c = 0; c < 8; ++c) {
         if (!((mask >> c) & 1u)) continue;
         next.code.push_back(level.code[k] << 3 | static_cast<std::uint64_t>(c));
+        next.parent.push_back(static_cast<std::uint8_t>(mask));
         if (!leaf_level) next.neighbours.push_back(child_neighbours(level, k, c));
         if constexpr (kEncoding) {
-          next.leaf_begin.push_back(bounds_[k][c]);
-          next.leaf_end.push_back(bounds_[k][c + 1]);
+          next.leaf_begin.push_back(bounds[c]);
+          next.leaf_end.push_back(bounds[c + 1]);
         }
       }
     }
@@ -289,7 +294,6 @@ class TreeWalk {
   std::vector<std::uint8_t> children_;
   std::vector<std::uint32_t> first_child_;
   std::vector<std::uint64_t> direct_;  // decoder: cells coded directly
-  std::vector<std::array<std::uint32_t, 9>> bounds_;  // encoder: child_bounds of each node
 };
 
 void check_depth(int depth) {
