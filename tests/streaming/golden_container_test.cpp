@@ -1,11 +1,11 @@
-// A container written by an earlier build, committed with its decoded
-// cloud: it must keep opening, verifying and decoding to the same bytes, so
-// a change that breaks files already in users' archives is seen. The files
-// were made with
+// Containers written by earlier builds, committed with their decoded
+// clouds: they must keep opening, verifying and decoding to the same bytes,
+// so a change that breaks files already in users' archives is seen. Each
+// was made with
 //   sspc synth --points 6000 -o g.ply
-//   sspc compress g.ply -o relief-v2.sspc --tile-points 2000 -T 1
-//   sspc decompress relief-v2.sspc -o relief-v2.decoded.ply
-// and change only with a new format version (docs/format.md).
+//   sspc compress g.ply -o relief-vN.sspc --tile-points 2000 -T 1
+//   sspc decompress relief-vN.sspc -o relief-vN.decoded.ply
+// by the build of its format version N, and never changes (docs/format.md).
 #include <catch2/catch.hpp>
 
 #include <filesystem>
@@ -20,14 +20,15 @@ namespace {
 
 const std::string kGoldenDir = SSPC_GOLDEN_DIR;
 
-}  // namespace
-
-TEST_CASE("the committed version 2 container still decodes to the same points", "[streaming][golden]") {
-  const std::string golden = kGoldenDir + "/relief-v2.sspc";
+void require_same_decode(const std::string& name, std::uint32_t version, std::uint64_t direct_points) {
+  const std::string golden = kGoldenDir + "/" + name + ".sspc";
   const auto reader = sspc::io::ContainerReader::open_file(golden);
+  CHECK(reader.version() == version);
   CHECK(reader.tile_count() == 4);
   CHECK(reader.header().input_point_count == 6000);
-  CHECK(sspc::streaming::check_container(golden).passed());
+  const auto check = sspc::streaming::check_container(golden);
+  CHECK(check.passed());
+  CHECK(check.direct_points == direct_points);
 
   sspc::test::ScratchDir dir("golden");
   sspc::streaming::DecompressOptions o;
@@ -38,6 +39,16 @@ TEST_CASE("the committed version 2 container still decodes to the same points", 
     o.threads = threads;
     sspc::streaming::decompress_file(o);
     INFO(threads << " thread(s)");
-    CHECK(sspc::test::same_file_bytes(o.output, kGoldenDir + "/relief-v2.decoded.ply"));
+    CHECK(sspc::test::same_file_bytes(o.output, kGoldenDir + "/" + name + ".decoded.ply"));
   }
+}
+
+}  // namespace
+
+TEST_CASE("the committed version 2 container still decodes to the same points", "[streaming][golden]") {
+  require_same_decode("relief-v2", 2, 0);
+}
+
+TEST_CASE("the committed version 3 container still decodes to the same points", "[streaming][golden]") {
+  require_same_decode("relief-v3", 3, 192);
 }
