@@ -40,13 +40,18 @@ class LogisticMixer {
   void update(bool bit) {
     const int error = (static_cast<int>(bit) << kProbabilityBits) - static_cast<int>(mixed_);
     std::array<std::int32_t, kInputs>& w = weights_[static_cast<std::size_t>(set_)];
-    for (int j = 0; j < kInputs; ++j) w[j] += (inputs_[j] * error) >> kLearningShift;
+    // Bounded, so that no stream, however long or hostile, can overflow a
+    // weight (rounding down drifts them by up to 1 per decision); real
+    // streams keep them within a few times 1.0 = 2^16.
+    for (int j = 0; j < kInputs; ++j)
+      w[j] = std::clamp(w[j] + ((inputs_[j] * error) >> kLearningShift), -kMaxWeight, kMaxWeight);
   }
 
  private:
   static constexpr int kStretchLimit = 2047;
   static constexpr int kWeightBits = 16;
   static constexpr int kLearningShift = 12;
+  static constexpr std::int32_t kMaxWeight = std::int32_t{1} << 24;
 
   struct Tables {
     std::array<std::int16_t, 1u << kProbabilityBits> stretch{};

@@ -58,7 +58,7 @@ constexpr std::array<std::uint8_t, 256> kBitCount = [] {
   return table;
 }();
 
-// Index arithmetic of the three context models.
+// Index arithmetic of the four context models.
 struct ChildContextLayout {
   // Where child i's contexts start in each model (entry 8: the total).
   std::array<unsigned, 9> neighbourhood{};
