@@ -186,12 +186,8 @@ void TileEncoder::start_reconstruction(const Eigen::MatrixXd& dictionary) {
 void TileEncoder::judge_patch(std::size_t i, std::span<const double> points) {
   if (params_.direct_step <= 0 || points.empty()) return;
   const PointKdTree& input = extractor_.tree();
-  const double near_sq = std::pow(params_.direct_error, 2);
-  std::uint32_t nearest = 0;
-  double d_sq = 0;
   std::size_t far = 0;
-  for (std::size_t p = 0; p < points.size(); p += 3)
-    if (input.knn_search(&points[p], 1, &nearest, &d_sq) == 1 && d_sq > near_sq) ++far;
+  for (std::size_t p = 0; p < points.size(); p += 3) far += !input.any_within(&points[p], params_.direct_error);
   if (static_cast<double>(far) > kMisfitShare * static_cast<double>(points.size() / 3)) {
     refused_[i] = 1;
     reconstruction_->silence(i);
@@ -221,14 +217,10 @@ void TileEncoder::set_surface(std::vector<double> xyz) {
 void TileEncoder::find_direct_points(std::size_t begin, std::size_t end) {
   if (params_.direct_step <= 0) return;
   const PointKdTree& input = extractor_.tree();
-  const double covered_sq = std::pow(kCoverageMargin * params_.direct_error, 2);
-  std::uint32_t nearest = 0;
-  double d_sq = 0;
+  const double covered = kCoverageMargin * params_.direct_error;
   for (std::size_t i = begin; i < end; ++i) {
     const double* p = &input.points()[3 * i];
-    if (surface_tree_->size() > 0 && surface_tree_->knn_search(p, 1, &nearest, &d_sq) == 1 &&
-        d_sq <= covered_sq)
-      continue;
+    if (surface_tree_->any_within(p, covered)) continue;
     if (!params_.error_bound && !attached(input, p, params_.radius)) continue;
     direct_[i] = 1;
   }

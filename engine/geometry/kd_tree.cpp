@@ -29,6 +29,16 @@ struct CountingResultSet : InclusiveRadius {
   std::size_t size() const { return count; }
 };
 
+// Stops at the first point within the radius.
+struct AnyResultSet : InclusiveRadius {
+  bool found = false;
+  bool addPoint(double dist, std::uint32_t) {
+    found = dist <= radius_sq;
+    return !found;
+  }
+  std::size_t size() const { return found ? 1 : 0; }
+};
+
 struct CollectingResultSet : InclusiveRadius {
   std::vector<std::pair<std::uint32_t, double>>* out;
   bool addPoint(double dist, std::uint32_t index) {
@@ -60,6 +70,13 @@ std::size_t PointKdTree::count_within(const double* query, double radius) const 
   CountingResultSet results{{radius * radius}};
   index_->findNeighbors(results, query, nanoflann::SearchParams(32, 0, false));
   return results.count;
+}
+
+bool PointKdTree::any_within(const double* query, double radius) const {
+  if (size() == 0) return false;
+  AnyResultSet results{{radius * radius}};
+  index_->findNeighbors(results, query, nanoflann::SearchParams(32, 0, false));
+  return results.found;
 }
 
 std::size_t PointKdTree::knn_search(const double* query, std::size_t k,

@@ -27,6 +27,9 @@ class PointKdTree {
                      std::vector<std::pair<std::uint32_t, double>>& out) const;
   // Number of points within `radius` of `query`.
   std::size_t count_within(const double* query, double radius) const;
+  // Whether any point lies within `radius` of `query` (inclusive); stops at
+  // the first one.
+  bool any_within(const double* query, double radius) const;
   // The k nearest points, sorted by distance; returns how many were found.
   std::size_t knn_search(const double* query, std::size_t k,
                          std::uint32_t* indices, double* squared_distances) const;
