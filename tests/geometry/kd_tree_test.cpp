@@ -1,4 +1,4 @@
-// PointKdTree against brute force: radius_search, count_within and
+// PointKdTree against brute force: radius_search, count_within, any_within and
 // knn_search over random clouds with exact duplicates, on an empty tree, and
 // on a lattice where neighbours sit exactly on the query radius.
 #include <algorithm>
@@ -75,6 +75,7 @@ TEST_CASE("radius_search and count_within match brute force", "[geometry][kd_tre
       REQUIRE(sorted_indices(found) == expected);
       for (const auto& [i, d] : found) REQUIRE(d == squared_distance(xyz, i, q));
       REQUIRE(tree.count_within(q, radius) == expected.size());
+      REQUIRE(tree.any_within(q, radius) == !expected.empty());
       total += expected.size();
     }
   }
@@ -144,6 +145,7 @@ TEST_CASE("an empty tree answers every query with nothing", "[geometry][kd_tree]
   tree.radius_search(q, 1.0, found);
   CHECK(found.empty());
   CHECK(tree.count_within(q, 1.0) == 0);
+  CHECK_FALSE(tree.any_within(q, 1.0));
   std::uint32_t idx[4];
   double dist[4];
   CHECK(tree.knn_search(q, 4, idx, dist) == 0);
