@@ -249,7 +249,8 @@ TEST_CASE("las writer without a frame picks LAS 1.2, format 0 and a fine scale",
     PointBlock b;
     b.xyz = {636000.1234, 8480000, 0, 637000, 8480500, 100};
     write_las(path, b, nullptr);
-    const LasFrame& f = *open_las_reader(path)->metadata().las;
+    const auto reader = open_las_reader(path);  // the frame lives as long as the reader
+    const LasFrame& f = *reader->metadata().las;
     CHECK(f.scale == std::array<double, 3>{0.001, 0.001, 0.001});
     CHECK(f.offset == std::array<double, 3>{636000, 8480000, 0});
   }
