@@ -23,10 +23,19 @@ namespace {
 
 namespace fs = std::filesystem;
 
+// One per process, removed at its exit: ctest runs the test cases as
+// parallel processes, which must not write each other's captured output or
+// input files.
 fs::path scratch_dir() {
-  const fs::path dir = fs::path(SSPC_BINARY_DIR) / "metrics_compare_test";
-  fs::create_directories(dir);
-  return dir;
+  static const struct Scratch {
+    fs::path dir = fs::path(SSPC_BINARY_DIR) / ("metrics_compare_test-" + std::to_string(::getpid()));
+    Scratch() { fs::create_directories(dir); }
+    ~Scratch() {
+      std::error_code ignored;
+      fs::remove_all(dir, ignored);
+    }
+  } scratch;
+  return scratch.dir;
 }
 
 // Ascii PLY with double coordinates, printed to round-trip exactly.
