@@ -18,10 +18,17 @@ TileHeader header_of(std::span<const std::uint8_t> payload, const std::string& c
 }
 
 TileContent content_of(const CodecParameters& params, const Eigen::MatrixXd& dictionary,
-                       std::span<const std::uint8_t> payload, const std::string& context) {
+                       std::span<const std::uint8_t> payload, const TileHeader& header,
+                       const std::string& context) {
   if (dictionary.rows() != params.bins * params.bins || dictionary.cols() != params.atoms)
     throw Error(ErrorCode::Corrupted, context + ": dictionary does not match the parameters");
   TileContent content = decode_tile_streams(tile_streams_part(payload, context), params, context);
+  // Direct points come from the tile's own input points, which lie in its
+  // region: a region empty on an axis can hold none.
+  for (int a = 0; a < 3 && !content.direct.empty(); ++a)
+    if (!(header.region_min[a] < header.region_max[a]))
+      throw Error(ErrorCode::Corrupted, context + ": " + std::to_string(content.direct.size()) +
+                                            " direct points in a region empty along " + std::string(1, "xyz"[a]));
   // The lattice bounds what a patch can emit: refuse before sampling a
   // payload that would exceed what a tile may hold.
   double bound = static_cast<double>(content.direct.size());
@@ -40,7 +47,7 @@ TileDecoder::TileDecoder(const CodecParameters& params, const Eigen::MatrixXd& d
                          std::span<const std::uint8_t> payload, std::string context)
     : params_(params),
       header_(header_of(payload, context)),
-      content_(content_of(params, dictionary, payload, context)),
+      content_(content_of(params, dictionary, payload, header_, context)),
       surface_(params, dictionary, header_, content_.records) {}
 
 void TileDecoder::direct_points(std::vector<double>& xyz) const {
