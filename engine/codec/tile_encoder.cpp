@@ -4,10 +4,9 @@
 #include <cmath>
 #include <numbers>
 
-#include <Eigen/Eigenvalues>
-
 #include "engine/codec/coefficient_quantizer.hpp"
 #include "engine/codec/direct_lattice.hpp"
+#include "engine/geometry/local_frame.hpp"
 #include "error/error.hpp"
 
 namespace sspc::engine {
@@ -58,15 +57,7 @@ bool lies_flat(const PointKdTree& input, const double* p, double radius) {
   if (input.knn_search(p, kStructurePoints, k.data(), k_sq.data()) < kStructurePoints ||
       k_sq.back() > radius * radius)
     return false;
-  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-  for (std::uint32_t i : k) mean += Eigen::Vector3d::Map(&input.points()[3 * i]);
-  mean /= static_cast<double>(kStructurePoints);
-  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
-  for (std::uint32_t i : k) {
-    const Eigen::Vector3d d = Eigen::Vector3d::Map(&input.points()[3 * i]) - mean;
-    cov += d * d.transpose();
-  }
-  const Eigen::Vector3d spread = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(cov, Eigen::EigenvaluesOnly).eigenvalues();
+  const Eigen::Vector3d spread = principal_axes(input.points(), k).variances;
   return spread(0) <= kFlatness * spread(2);
 }
 
