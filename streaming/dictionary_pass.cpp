@@ -2,6 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
+
+#include <tbb/parallel_for.h>
 
 #include "engine/codec/analytic_atoms.hpp"
 #include "engine/dictionary/ksvd.hpp"
@@ -159,7 +162,12 @@ engine::EncodedDictionary DictionaryPass::learn(const engine::CodecParameters& p
   ksvd.grow_target_rms = params.omp_error;
   Eigen::MatrixXd atoms;
   if (signals.cols() > 0) {
-    engine::KsvdResult result = engine::learn_dictionary(signals, ksvd, &initial);
+    // The sparse coding of the training patches, piece by piece, on the
+    // arena's threads.
+    const engine::PieceRunner run_pieces = [](std::size_t pieces, const std::function<void(std::size_t)>& body) {
+      tbb::parallel_for(std::size_t{0}, pieces, [&](std::size_t p) { body(p); });
+    };
+    engine::KsvdResult result = engine::learn_dictionary(signals, ksvd, &initial, run_pieces);
     atoms = std::move(result.dictionary);
     rms = result.rms;
   }

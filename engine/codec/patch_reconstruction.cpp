@@ -51,6 +51,16 @@ void PatchReconstruction::prepare_sampling() {
   sampler_ = std::make_unique<SurfaceSampler>(patches_, grid_, sheet_tolerance(params_));
 }
 
+std::vector<std::uint8_t> PatchReconstruction::changed_by_silencing(
+    std::span<const std::uint8_t> silenced) const {
+  std::vector<std::uint8_t> changed(patches_.size(), 0);
+  for (std::size_t i = 0; i < patches_.size(); ++i) {
+    changed[i] = i < silenced.size() && silenced[i];
+    for (const std::uint32_t c : sampler_->competitors(i)) changed[i] |= c < silenced.size() && silenced[c];
+  }
+  return changed;
+}
+
 void PatchReconstruction::sample(std::size_t i, std::vector<double>& xyz) const {
   const SeedRecord& r = records_[i];
   if (!patches_[i].emits) return;

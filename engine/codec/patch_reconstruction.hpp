@@ -35,6 +35,10 @@ class PatchReconstruction {
   // Takes patch i out: it no longer emits, and after the next
   // prepare_sampling() no longer competes. Parallel-safe across seeds.
   void silence(std::size_t i) { patches_[i].emits = false; }
+  // Per seed, 1 when it or a patch it competes with is marked in `silenced`:
+  // the seeds whose points the next prepare_sampling() changes. Call it
+  // before that.
+  std::vector<std::uint8_t> changed_by_silencing(std::span<const std::uint8_t> silenced) const;
 
   const std::vector<DecodedPatch>& patches() const { return patches_; }
 

@@ -62,16 +62,20 @@ bool SurfaceSampler::project(std::size_t c, const Eigen::Vector3d& q,
 bool SurfaceSampler::owns(std::size_t s, const Eigen::Vector3d& q,
                           std::vector<Projection>* blend) const {
   const double own_sq = (q - patches_[s].frame.origin).squaredNorm();
-  Projection p;
-  for (std::uint32_t k = candidate_offsets_[s]; k < candidate_offsets_[s + 1]; ++k) {
-    const std::uint32_t c = candidates_[k];
+  const auto nearer = [&](std::uint32_t c) {
     const double dc = (q - patches_[c].frame.origin).squaredNorm();
-    const bool nearer = dc < own_sq || (dc == own_sq && c < s);
-    if (!nearer && !blend) continue;
-    if (!project(c, q, p)) continue;
-    if (nearer) return false;
-    blend->push_back(p);
-  }
+    return dc < own_sq || (dc == own_sq && c < s);
+  };
+  // Ownership first: most lattice points of a patch are some nearer
+  // patch's, and blending them would be wasted.
+  Projection p;
+  const std::uint32_t* first = candidates_.data() + candidate_offsets_[s];
+  const std::uint32_t* last = candidates_.data() + candidate_offsets_[s + 1];
+  for (const std::uint32_t* c = first; c != last; ++c)
+    if (nearer(*c) && project(*c, q, p)) return false;
+  if (!blend) return true;
+  for (const std::uint32_t* c = first; c != last; ++c)
+    if (!nearer(*c) && project(*c, q, p)) blend->push_back(p);
   return true;
 }
 

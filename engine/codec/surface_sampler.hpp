@@ -36,6 +36,12 @@ class SurfaceSampler {
                  double sheet_tolerance);
 
   std::size_t patch_count() const { return patches_.size(); }
+  // The patches whose surface may reach patch s's points: those that emit
+  // and whose seeds lie within 2R of its seed.
+  std::span<const std::uint32_t> competitors(std::size_t s) const {
+    return std::span<const std::uint32_t>(candidates_).subspan(
+        candidate_offsets_[s], candidate_offsets_[s + 1] - candidate_offsets_[s]);
+  }
 
   // Appends to xyz the consolidated points owned by patch s on a lattice of
   // the given spacing.

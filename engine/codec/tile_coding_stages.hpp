@@ -7,6 +7,7 @@
 // and its pieces must not depend on the thread count, so the points gathered
 // per piece come out in the same order on every run.
 #include <cstddef>
+#include <cstdint>
 #include <span>
 #include <vector>
 
@@ -26,34 +27,54 @@ struct SerialRanges {
 
 namespace stages {
 
+// One piece's sampled points and where each of its seeds' points end.
+struct SurfacePart {
+  std::vector<double> xyz;
+  std::vector<std::size_t> ends;
+};
+
 // The decoder's points, one part per piece, refusing misfit patches on the
-// way; sampled again when any was refused (their neighbours then own what
-// they covered).
+// way. When any was refused, the patches it competed with are sampled again
+// (their neighbours then own what it covered); the rest keep their points.
 template <class Ranges>
 std::vector<double> surface(TileEncoder& enc, const Ranges& ranges) {
   const std::size_t seeds = enc.seed_count();
-  std::vector<std::vector<double>> parts(ranges.chunks(seeds));
+  std::vector<SurfacePart> parts(ranges.chunks(seeds));
   ranges(seeds, [&](std::size_t c, std::size_t b, std::size_t e) {
+    SurfacePart& part = parts[c];
     for (std::size_t i = b; i < e; ++i) {
-      const std::size_t first = parts[c].size();
-      enc.sample_surface(i, parts[c]);
-      enc.judge_patch(i, std::span<const double>(parts[c]).subspan(first));
+      const std::size_t first = part.xyz.size();
+      enc.sample_surface(i, part.xyz);
+      enc.judge_patch(i, std::span<const double>(part.xyz).subspan(first));
+      part.ends.push_back(part.xyz.size());
     }
   });
   if (enc.any_refused()) {
+    const std::vector<std::uint8_t> again = enc.patches_changed_by_refusals();
     enc.prepare_sampling();
     ranges(seeds, [&](std::size_t c, std::size_t b, std::size_t e) {
-      parts[c].clear();
-      for (std::size_t i = b; i < e; ++i) enc.sample_surface(i, parts[c]);
+      SurfacePart& part = parts[c];
+      std::vector<double> fresh;
+      fresh.reserve(part.xyz.size());
+      std::size_t from = 0;
+      for (std::size_t i = b; i < e; ++i) {
+        const std::size_t to = part.ends[i - b];
+        if (again[i])
+          enc.sample_surface(i, fresh);
+        else
+          fresh.insert(fresh.end(), part.xyz.begin() + from, part.xyz.begin() + to);
+        from = to;
+      }
+      part.xyz.swap(fresh);
     });
   }
   std::size_t total = 0;
-  for (const auto& part : parts) total += part.size();
+  for (const SurfacePart& part : parts) total += part.xyz.size();
   std::vector<double> xyz;
   xyz.reserve(total);
-  for (auto& part : parts) {
-    xyz.insert(xyz.end(), part.begin(), part.end());
-    std::vector<double>().swap(part);
+  for (SurfacePart& part : parts) {
+    xyz.insert(xyz.end(), part.xyz.begin(), part.xyz.end());
+    SurfacePart().xyz.swap(part.xyz);
   }
   return xyz;
 }

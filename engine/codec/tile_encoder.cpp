@@ -172,13 +172,15 @@ std::vector<DirectCell> TileEncoder::direct_cells() const {
 void TileEncoder::start_reconstruction(const Eigen::MatrixXd& dictionary) {
   reconstruction_ = std::make_unique<PatchReconstruction>(params_, dictionary, header_, records_);
   refused_.assign(records_.size(), 0);
+  direct_.assign(own_points_, 0);
+  if (params_.direct_step > 0)
+    input_grid_ = std::make_unique<PointHashGrid>(extractor_.tree().points(), params_.direct_error);
 }
 
 void TileEncoder::judge_patch(std::size_t i, std::span<const double> points) {
   if (params_.direct_step <= 0 || points.empty()) return;
-  const PointKdTree& input = extractor_.tree();
   std::size_t far = 0;
-  for (std::size_t p = 0; p < points.size(); p += 3) far += !input.any_within(&points[p], params_.direct_error);
+  for (std::size_t p = 0; p < points.size(); p += 3) far += !input_grid_->any_within(&points[p], params_.direct_error);
   if (static_cast<double>(far) > kMisfitShare * static_cast<double>(points.size() / 3)) {
     refused_[i] = 1;
     reconstruction_->silence(i);
@@ -199,10 +201,13 @@ void TileEncoder::sample_surface(std::size_t i, std::vector<double>& xyz) const 
   reconstruction_->sample(i, xyz);
 }
 
+std::vector<std::uint8_t> TileEncoder::patches_changed_by_refusals() const {
+  return reconstruction_->changed_by_silencing(refused_);
+}
+
 void TileEncoder::set_surface(std::vector<double> xyz) {
   surface_ = std::move(xyz);
-  surface_tree_ = std::make_unique<PointKdTree>(surface_);
-  direct_.assign(own_points_, 0);
+  if (params_.direct_step > 0) surface_grid_ = std::make_unique<PointHashGrid>(surface_, params_.direct_error);
 }
 
 void TileEncoder::find_direct_points(std::size_t begin, std::size_t end) {
@@ -210,9 +215,8 @@ void TileEncoder::find_direct_points(std::size_t begin, std::size_t end) {
   const PointKdTree& input = extractor_.tree();
   const double covered = kCoverageMargin * params_.direct_error;
   for (std::size_t i = begin; i < end; ++i) {
-    const double* p = &input.points()[3 * i];
-    if (surface_tree_->any_within(p, covered)) continue;
-    if (!params_.error_bound && !attached(input, p, params_.radius)) continue;
+    if (surface_grid_->any_within(&input.points()[3 * i], covered)) continue;
+    if (!params_.error_bound && !attached(input, &input.points()[3 * i], params_.radius)) continue;
     direct_[i] = 1;
   }
 }

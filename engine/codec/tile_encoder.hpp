@@ -4,8 +4,10 @@
 // seed ranges; the engine itself starts no threads. Order:
 //   select_seeds → build_patches(ranges) → [dictionary learned by the caller
 //   from training_signals()] → code_patches(ranges) → start_reconstruction →
-//   rebuild_patches(ranges) → prepare_sampling → sample_surface(ranges) →
-//   set_surface → find_direct_points(ranges of own points) → finish.
+//   rebuild_patches(ranges) → prepare_sampling → sample_surface and
+//   judge_patch(ranges) → [patches_changed_by_refusals, prepare_sampling,
+//   sample_surface of those] → set_surface → find_direct_points(ranges of
+//   own points) → finish. tile_coding_stages.hpp runs them in this order.
 // The reconstruction is the decoder's own (PatchReconstruction), so the
 // points it misses are exactly those the decoder would miss.
 #include <array>
@@ -23,6 +25,7 @@
 #include "engine/codec/tile_header.hpp"
 #include "engine/codec/tile_streams.hpp"
 #include "engine/dictionary/batch_omp.hpp"
+#include "engine/geometry/point_hash_grid.hpp"
 
 namespace sspc::engine {
 
@@ -63,6 +66,9 @@ class TileEncoder {
   // payload; sample again after prepare_sampling() when any was refused.
   void judge_patch(std::size_t i, std::span<const double> points);
   bool any_refused() const;
+  // Per seed, 1 when its points change with the refusals: it was refused or
+  // competed with a refused patch. Before the next prepare_sampling().
+  std::vector<std::uint8_t> patches_changed_by_refusals() const;
   // Every seed's points, in seed order.
   void set_surface(std::vector<double> xyz);
   std::size_t own_point_count() const { return own_points_; }
@@ -88,8 +94,10 @@ class TileEncoder {
   std::vector<SeedPatch> patches_;
   std::vector<SeedRecord> records_;
   std::unique_ptr<PatchReconstruction> reconstruction_;
+  // All the tile's points, then the surface, in cells of the direct error.
+  std::unique_ptr<PointHashGrid> input_grid_;
   std::vector<double> surface_;
-  std::unique_ptr<PointKdTree> surface_tree_;
+  std::unique_ptr<PointHashGrid> surface_grid_;
   std::vector<std::uint8_t> direct_;   // per own point
   std::vector<std::uint8_t> refused_;  // per seed
 };

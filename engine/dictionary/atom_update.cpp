@@ -189,7 +189,7 @@ std::vector<std::uint32_t> atom_usage(const std::vector<SparseCode>& codes,
 
 std::vector<double> residual_norms_sq(const Eigen::Ref<const Eigen::MatrixXd>& signals,
                                       const Eigen::MatrixXd& dictionary,
-                                      const std::vector<SparseCode>& codes) {
+                                      std::span<const SparseCode> codes) {
   if (signals.rows() != dictionary.rows() ||
       static_cast<Eigen::Index>(codes.size()) != signals.cols()) {
     throw Error(ErrorCode::InvalidArgument,

@@ -9,6 +9,7 @@
 // error never increases. E is never formed: E g = Y_I g - D (X_I g) with the
 // j entry of X_I g left out, and E^T d = Y_I^T d - X_I^T (D^T d) likewise.
 #include <cstdint>
+#include <span>
 #include <vector>
 
 #include <Eigen/Core>
@@ -35,6 +36,6 @@ std::vector<std::uint32_t> atom_usage(const std::vector<SparseCode>& codes,
 // ||y_i - D x_i||^2 for every column, formed explicitly.  signals: k by n.
 std::vector<double> residual_norms_sq(const Eigen::Ref<const Eigen::MatrixXd>& signals,
                                       const Eigen::MatrixXd& dictionary,
-                                      const std::vector<SparseCode>& codes);
+                                      std::span<const SparseCode> codes);
 
 }  // namespace sspc::engine

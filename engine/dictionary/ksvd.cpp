@@ -3,12 +3,14 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <span>
 #include <string>
 #include <utility>
 
 #include "engine/dictionary/atom_seeding.hpp"
 #include "engine/dictionary/atom_update.hpp"
 #include "engine/dictionary/batch_omp.hpp"
+#include "engine/dictionary/correlation.hpp"
 #include "engine/dictionary/prng.hpp"
 #include "error/error.hpp"
 
@@ -83,20 +85,47 @@ double rms_of(const std::vector<double>& residual_sq, Eigen::Index samples) {
   return std::sqrt(sum / (static_cast<double>(samples) * static_cast<double>(residual_sq.size())));
 }
 
+// Signals per piece of parallel work: a multiple of the OMP's signal block,
+// so every signal is coded in the same block whatever runs the pieces.
+constexpr Eigen::Index kPieceSignals = 32 * RowMajorAtoms::kSignalBlock;
+
+// The signals in pieces of kPieceSignals columns, run by the caller's runner.
+class SignalPieces {
+ public:
+  SignalPieces(Eigen::Index signals, const PieceRunner& run) : signals_(signals), run_(run) {}
+
+  template <class Body>  // body(first column, column count)
+  void operator()(Body&& body) const {
+    const auto pieces = static_cast<std::size_t>((signals_ + kPieceSignals - 1) / kPieceSignals);
+    const auto one = [&](std::size_t p) {
+      const Eigen::Index first = static_cast<Eigen::Index>(p) * kPieceSignals;
+      body(first, std::min(kPieceSignals, signals_ - first));
+    };
+    if (run_ && pieces > 1)
+      run_(pieces, one);
+    else
+      for (std::size_t p = 0; p < pieces; ++p) one(p);
+  }
+
+ private:
+  Eigen::Index signals_;
+  const PieceRunner& run_;
+};
+
 // The alternation itself: the current dictionary, the codes of every
 // training signal and their exact residuals.
 class KsvdTrainer {
  public:
   KsvdTrainer(const Eigen::MatrixXd& signals, const OmpOptions& omp_options,
-              Eigen::MatrixXd dictionary, Xoshiro256& rng)
+              Eigen::MatrixXd dictionary, Xoshiro256& rng, const PieceRunner& run_pieces)
       : signals_(signals), omp_options_(omp_options), rng_(rng),
-        dictionary_(std::move(dictionary)) {}
+        dictionary_(std::move(dictionary)), pieces_(signals.cols(), run_pieces) {}
 
   // One OMP pass and one atom-update sweep; returns the RMS residual.
   double iterate() {
     encode();
     update_atoms(signals_, dictionary_, codes_);
-    residual_sq_ = residual_norms_sq(signals_, dictionary_, codes_);
+    update_residuals();
     replace_unused_atoms(signals_, residual_sq_, atom_usage(codes_, dictionary_.cols()),
                          dictionary_, rng_);
     return rms();
@@ -110,7 +139,7 @@ class KsvdTrainer {
   void ensure_codes() {
     if (has_codes_) return;
     encode();
-    residual_sq_ = residual_norms_sq(signals_, dictionary_, codes_);
+    update_residuals();
   }
 
   double rms() const { return rms_of(residual_sq_, signals_.rows()); }
@@ -119,9 +148,29 @@ class KsvdTrainer {
   std::vector<SparseCode>& codes() { return codes_; }
 
  private:
+  void update_residuals() {
+    residual_sq_.resize(codes_.size());
+    pieces_([&](Eigen::Index first, Eigen::Index count) {
+      const std::vector<double> r = residual_norms_sq(
+          signals_.middleCols(first, count), dictionary_,
+          std::span<const SparseCode>(codes_).subspan(static_cast<std::size_t>(first), static_cast<std::size_t>(count)));
+      std::copy(r.begin(), r.end(), residual_sq_.begin() + first);
+    });
+  }
+
   void encode() {
     const BatchOmp omp(dictionary_);
-    omp.encode_columns(signals_, omp_options_, fresh_, fresh_residual_sq_, workspace_);
+    const auto n = static_cast<std::size_t>(signals_.cols());
+    fresh_.resize(n);
+    fresh_residual_sq_.resize(n);
+    pieces_([&](Eigen::Index first, Eigen::Index count) {
+      std::vector<SparseCode> codes;
+      std::vector<double> residual_sq;
+      OmpWorkspace workspace;
+      omp.encode_columns(signals_.middleCols(first, count), omp_options_, codes, residual_sq, workspace);
+      std::move(codes.begin(), codes.end(), fresh_.begin() + first);
+      std::copy(residual_sq.begin(), residual_sq.end(), fresh_residual_sq_.begin() + first);
+    });
     if (!has_codes_) {
       codes_.swap(fresh_);
       has_codes_ = true;
@@ -144,21 +193,21 @@ class KsvdTrainer {
   std::vector<double> residual_sq_;
   std::vector<SparseCode> fresh_;
   std::vector<double> fresh_residual_sq_;
-  OmpWorkspace workspace_;
+  SignalPieces pieces_;
   bool has_codes_ = false;
 };
 
 }  // namespace
 
 KsvdResult learn_dictionary(const Eigen::MatrixXd& signals, const KsvdOptions& options,
-                            const Eigen::MatrixXd* initial_atoms) {
+                            const Eigen::MatrixXd* initial_atoms, const PieceRunner& run_pieces) {
   check_inputs(signals, options, initial_atoms);
   Xoshiro256 rng(options.seed);
   const double samples = static_cast<double>(signals.rows());
   const OmpOptions omp_options{options.sparsity,
                                samples * options.target_rms * options.target_rms};
   KsvdTrainer trainer(signals, omp_options,
-                      seed_dictionary(signals, initial_atoms, options.atoms, rng), rng);
+                      seed_dictionary(signals, initial_atoms, options.atoms, rng), rng, run_pieces);
   KsvdResult result;
   for (;;) {
     for (int it = 0; it < options.iterations; ++it) {

@@ -9,7 +9,9 @@
 // Unlike plain K-SVD, a signal whose new OMP code fits worse than its
 // previous (updated) code keeps the previous one, so with target_rms = 0 the
 // RMS history never increases.
+#include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 #include <Eigen/Core>
@@ -28,6 +30,11 @@ struct KsvdOptions {
   int max_atoms = 256;         // grow never exceeds this many atoms
   double grow_target_rms = 0;  // grow until the RMS is at most this
 };
+
+// Runs body(piece) for every piece in [0, pieces), in any order and possibly
+// at once on several threads; the engine starts none itself. The pieces are
+// fixed by the signals alone, so the result is the same however they run.
+using PieceRunner = std::function<void(std::size_t pieces, const std::function<void(std::size_t)>& body)>;
 
 struct KsvdResult {
   // k by d, unit-norm columns. No atom is ever placed parallel to another
@@ -56,7 +63,10 @@ struct KsvdResult {
 //
 // Throws InvalidArgument for bad options or inputs, LimitExceeded for more
 // atoms than BatchOmp::kMaxAtoms.
+// run_pieces: how the sparse coding of the signals, piece by piece, runs
+// (empty: serially, on the calling thread).
 KsvdResult learn_dictionary(const Eigen::MatrixXd& signals, const KsvdOptions& options,
-                            const Eigen::MatrixXd* initial_atoms = nullptr);
+                            const Eigen::MatrixXd* initial_atoms = nullptr,
+                            const PieceRunner& run_pieces = {});
 
 }  // namespace sspc::engine

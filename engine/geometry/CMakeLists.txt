@@ -1,5 +1,6 @@
 add_library(sspc_engine_geometry STATIC
   kd_tree.cpp
+  point_hash_grid.cpp
   spacing_estimator.cpp
   seed_selector.cpp
   local_frame.cpp

@@ -1,0 +1,120 @@
+// PointHashGrid against brute force: any_within and for_each_within over
+// random clouds with exact duplicates, queries on lattice points exactly one
+// radius apart (cell borders), queries outside the cloud, an empty grid, and
+// a cloud so wide that its cells must widen to fit the key.
+#include <algorithm>
+#include <catch2/catch.hpp>
+#include <cstdint>
+#include <limits>
+#include <vector>
+
+#include "engine/geometry/point_hash_grid.hpp"
+#include "error/error.hpp"
+#include "tests/geometry/test_cloud.hpp"
+
+namespace {
+
+using sspc::engine::PointHashGrid;
+using sspc::test::CloudRng;
+
+double squared_distance(const std::vector<double>& xyz, std::size_t i, const double* q) {
+  const double dx = q[0] - xyz[3 * i], dy = q[1] - xyz[3 * i + 1], dz = q[2] - xyz[3 * i + 2];
+  return dx * dx + dy * dy + dz * dz;
+}
+
+std::vector<std::uint32_t> brute_within(const std::vector<double>& xyz, const double* q, double radius) {
+  std::vector<std::uint32_t> out;
+  for (std::size_t i = 0; i < xyz.size() / 3; ++i)
+    if (squared_distance(xyz, i, q) <= radius * radius) out.push_back(static_cast<std::uint32_t>(i));
+  return out;
+}
+
+std::vector<std::uint32_t> grid_within(const PointHashGrid& grid, const double* q, double radius) {
+  std::vector<std::uint32_t> out;
+  grid.for_each_within(q, radius, [&](std::uint32_t i) { out.push_back(i); });
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+// Every query answers as brute force does; returns how many points were found.
+std::size_t check_queries(const PointHashGrid& grid, const std::vector<double>& xyz,
+                          const std::vector<double>& queries, double radius) {
+  std::size_t total = 0;
+  for (std::size_t k = 0; k + 2 < queries.size(); k += 3) {
+    const double* q = &queries[k];
+    const std::vector<std::uint32_t> expected = brute_within(xyz, q, radius);
+    REQUIRE(grid_within(grid, q, radius) == expected);
+    REQUIRE(grid.any_within(q, radius) == !expected.empty());
+    total += expected.size();
+  }
+  return total;
+}
+
+}  // namespace
+
+TEST_CASE("hash grid queries match brute force, duplicates included", "[geometry][hash_grid]") {
+  CloudRng rng(21);
+  std::vector<double> xyz = sspc::test::uniform_box(2000, 1.0, rng);
+  for (int k = 0; k < 300; ++k) {
+    const std::size_t i = rng.below(2000);
+    xyz.insert(xyz.end(), {xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2]});
+  }
+  std::vector<double> queries;
+  for (std::size_t i = 0; i < xyz.size() / 3; i += 5) queries.insert(queries.end(), &xyz[3 * i], &xyz[3 * i] + 3);
+  for (int k = 0; k < 300; ++k)
+    for (int a = 0; a < 3; ++a) queries.push_back(rng.uniform(-0.2, 1.2));
+  for (double cell : {0.02, 0.07}) {
+    const PointHashGrid grid(xyz, cell);
+    REQUIRE(grid.size() == 2300);
+    std::size_t found = 0;
+    for (double radius : {0.0, cell / 3, cell}) found += check_queries(grid, xyz, queries, radius);
+    CHECK(found > 1000);  // not all trivially empty
+  }
+}
+
+TEST_CASE("points exactly one radius away are found across cell borders", "[geometry][hash_grid]") {
+  // A lattice of step h with cells of h: every neighbour sits exactly on the
+  // radius, and on a cell border.
+  const double h = 0.1;
+  std::vector<double> xyz;
+  for (int i = 0; i < 6; ++i)
+    for (int j = 0; j < 6; ++j)
+      for (int k = 0; k < 6; ++k) xyz.insert(xyz.end(), {i * h, j * h, k * h});
+  const PointHashGrid grid(xyz, h);
+  const std::size_t found = check_queries(grid, xyz, xyz, h);
+  CHECK(found > 216);  // neighbours at exactly h were found, not only the points themselves
+}
+
+TEST_CASE("an empty hash grid finds nothing and a NaN query finds nothing", "[geometry][hash_grid]") {
+  const std::vector<double> none;
+  const PointHashGrid empty(none, 1.0);
+  const double q[3] = {0, 0, 0};
+  CHECK_FALSE(empty.any_within(q, 1.0));
+  const std::vector<double> one = {0, 0, 0};
+  const PointHashGrid grid(one, 1.0);
+  const double nan[3] = {std::numeric_limits<double>::quiet_NaN(), 0, 0};
+  CHECK(grid.any_within(q, 0.0));
+  CHECK_FALSE(grid.any_within(nan, 1.0));
+}
+
+TEST_CASE("a cloud wider than the key's cells still answers exactly", "[geometry][hash_grid]") {
+  // 2^21 cells of 1e-6 span 2.1 units; this cloud spans 100.
+  CloudRng rng(22);
+  std::vector<double> xyz = sspc::test::uniform_box(3000, 100.0, rng);
+  const PointHashGrid grid(xyz, 1e-6);
+  std::vector<double> queries(xyz.begin(), xyz.begin() + 300);
+  for (int k = 0; k < 100; ++k)
+    for (int a = 0; a < 3; ++a) queries.push_back(rng.uniform(0, 100));
+  std::vector<double> shifted(xyz.begin(), xyz.begin() + 300);
+  for (std::size_t k = 0; k < shifted.size(); k += 3) shifted[k] += 0.7e-6;
+  queries.insert(queries.end(), shifted.begin(), shifted.end());
+  CHECK(check_queries(grid, xyz, queries, 1e-6) >= 200);  // itself, and the shifted ones their originals
+}
+
+TEST_CASE("a hash grid refuses a radius it was not built for", "[geometry][hash_grid]") {
+  const std::vector<double> one = {0, 0, 0};
+  CHECK_THROWS_AS(PointHashGrid(one, 0.0), sspc::Error);
+  const PointHashGrid grid(one, 1.0);
+  const double q[3] = {0, 0, 0};
+  CHECK_THROWS_AS(grid.any_within(q, 2.0), sspc::Error);
+}
