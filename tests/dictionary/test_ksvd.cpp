@@ -2,6 +2,8 @@
 
 #include <cmath>
 #include <limits>
+#include <thread>
+#include <vector>
 
 #include "engine/dictionary/atom_seeding.hpp"
 #include "engine/dictionary/ksvd.hpp"
@@ -122,6 +124,38 @@ TEST_CASE("K-SVD is deterministic and driven by its seed", "[dictionary][ksvd]")
   options.seed = 2;
   const KsvdResult c = sspc::engine::learn_dictionary(p.signals, options);
   CHECK(c.dictionary != a.dictionary);
+}
+
+TEST_CASE("K-SVD gives the same result however its pieces run", "[dictionary][ksvd]") {
+  // 600 signals are several pieces; running them backwards, each on its own
+  // thread, must change nothing.
+  const Structured p = structured_problem(0.05, 600);
+  KsvdOptions options;
+  options.atoms = 20;
+  options.sparsity = 3;
+  options.iterations = 4;
+  options.grow = true;
+  options.max_atoms = 30;
+  options.grow_target_rms = 0.01;
+  std::size_t runs = 0;
+  const sspc::engine::PieceRunner backwards_on_threads =
+      [&](std::size_t pieces, const std::function<void(std::size_t)>& body) {
+        REQUIRE(pieces > 1);
+        ++runs;
+        std::vector<std::thread> threads;
+        for (std::size_t k = pieces; k-- > 0;) threads.emplace_back([&body, k] { body(k); });
+        for (std::thread& t : threads) t.join();
+      };
+  const KsvdResult serial = sspc::engine::learn_dictionary(p.signals, options);
+  const KsvdResult parallel = sspc::engine::learn_dictionary(p.signals, options, nullptr, backwards_on_threads);
+  CHECK(runs > 0);
+  CHECK(parallel.dictionary == serial.dictionary);
+  CHECK(parallel.rms_history == serial.rms_history);
+  REQUIRE(parallel.codes.size() == serial.codes.size());
+  for (std::size_t i = 0; i < serial.codes.size(); ++i) {
+    CHECK(parallel.codes[i].atoms == serial.codes[i].atoms);
+    CHECK(parallel.codes[i].values == serial.codes[i].values);
+  }
 }
 
 TEST_CASE("error-driven OMP inside K-SVD stops at the target accuracy", "[dictionary][ksvd]") {
