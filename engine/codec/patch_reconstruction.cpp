@@ -47,8 +47,14 @@ void PatchReconstruction::rebuild_patches(std::size_t begin, std::size_t end) {
   }
 }
 
+double PatchReconstruction::spacing_of(const SeedRecord& r) const {
+  return params_.radius * std::exp2(static_cast<double>(r.density_level) / kDensitySteps);
+}
+
 void PatchReconstruction::prepare_sampling() {
   sampler_ = std::make_unique<SurfaceSampler>(patches_, grid_, sheet_tolerance(params_));
+  for (std::size_t i = 0; i < records_.size(); ++i)
+    if (patches_[i].emits) sampler_->add_lattice(spacing_of(records_[i]));
 }
 
 std::vector<std::uint8_t> PatchReconstruction::changed_by_silencing(
@@ -64,9 +70,8 @@ std::vector<std::uint8_t> PatchReconstruction::changed_by_silencing(
 void PatchReconstruction::sample(std::size_t i, std::vector<double>& xyz) const {
   const SeedRecord& r = records_[i];
   if (!patches_[i].emits) return;
-  const double spacing = params_.radius * std::exp2(static_cast<double>(r.density_level) / kDensitySteps);
   const std::size_t first = xyz.size();
-  sampler_->sample(i, spacing, xyz);
+  sampler_->sample(i, spacing_of(r), xyz);
   // Keep only the region's points, compacting in place.
   std::size_t kept = first;
   for (std::size_t p = first; p < xyz.size(); p += 3) {

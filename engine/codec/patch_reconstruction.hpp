@@ -43,6 +43,8 @@ class PatchReconstruction {
   const std::vector<DecodedPatch>& patches() const { return patches_; }
 
  private:
+  double spacing_of(const SeedRecord& r) const;
+
   const CodecParameters& params_;
   const Eigen::MatrixXd& dictionary_;
   TileHeader header_;

@@ -37,7 +37,10 @@ SurfaceSampler::SurfaceSampler(std::span<const DecodedPatch> patches,
     tree.radius_search(&origins_[3 * s], 2 * radius_, found);
     std::sort(found.begin(), found.end());
     for (const auto& [c, d] : found)
-      if (c != s && patches[c].emits) candidates_.push_back(c);
+      if (c != s && patches[c].emits) {
+        candidates_.push_back(c);
+        candidate_origins_.insert(candidate_origins_.end(), &origins_[3 * c], &origins_[3 * c] + 3);
+      }
     candidate_offsets_.push_back(static_cast<std::uint32_t>(candidates_.size()));
   }
 }
@@ -62,26 +65,25 @@ bool SurfaceSampler::project(std::size_t c, const Eigen::Vector3d& q,
 bool SurfaceSampler::owns(std::size_t s, const Eigen::Vector3d& q,
                           std::vector<Projection>* blend) const {
   const double own_sq = (q - patches_[s].frame.origin).squaredNorm();
-  const auto nearer = [&](std::uint32_t c) {
-    const double dc = (q - patches_[c].frame.origin).squaredNorm();
-    return dc < own_sq || (dc == own_sq && c < s);
+  const std::uint32_t first = candidate_offsets_[s], last = candidate_offsets_[s + 1];
+  const auto nearer = [&](std::uint32_t k) {
+    const double* o = &candidate_origins_[3 * static_cast<std::size_t>(k)];
+    const double dc = (q - Eigen::Vector3d(o[0], o[1], o[2])).squaredNorm();
+    return dc < own_sq || (dc == own_sq && candidates_[k] < s);
   };
   // Ownership first: most lattice points of a patch are some nearer
   // patch's, and blending them would be wasted.
   Projection p;
-  const std::uint32_t* first = candidates_.data() + candidate_offsets_[s];
-  const std::uint32_t* last = candidates_.data() + candidate_offsets_[s + 1];
-  for (const std::uint32_t* c = first; c != last; ++c)
-    if (nearer(*c) && project(*c, q, p)) return false;
+  for (std::uint32_t k = first; k < last; ++k)
+    if (nearer(k) && project(candidates_[k], q, p)) return false;
   if (!blend) return true;
-  for (const std::uint32_t* c = first; c != last; ++c)
-    if (!nearer(*c) && project(*c, q, p)) blend->push_back(p);
+  for (std::uint32_t k = first; k < last; ++k)
+    if (!nearer(k) && project(candidates_[k], q, p)) blend->push_back(p);
   return true;
 }
 
-template <class Emit>
-void SurfaceSampler::walk(std::size_t s, double spacing, Emit&& emit) const {
-  const DecodedPatch& patch = patches_[s];
+SurfaceSampler::Lattice SurfaceSampler::make_lattice(double spacing) const {
+  Lattice lattice{spacing, {}};
   const int m = static_cast<int>(radius_ / spacing);
   const double r_sq = radius_ * radius_;
   for (int j = -m; j <= m; ++j) {
@@ -91,10 +93,37 @@ void SurfaceSampler::walk(std::size_t s, double spacing, Emit&& emit) const {
       if (u * u + v * v > r_sq) continue;
       const double rho = std::sqrt(u * u + v * v);
       const double phi = polar_angle(u, v);
-      if (!patch.support.contains_polar(rho, phi, radius_)) continue;
-      const double h = grid_.interpolate_polar(patch.heights, rho, phi);
-      emit(u, v, patch.frame.to_global(u, v, h));
+      lattice.points.push_back({u, v, rho, phi, grid_.stencil(rho, phi)});
     }
+  }
+  return lattice;
+}
+
+void SurfaceSampler::add_lattice(double spacing) {
+  // Finer lattices (a decoded file may ask for R/256) are built per patch
+  // as they come, so the cache stays small whatever the input declares.
+  constexpr double kMaxCachedSteps = 48;
+  if (!(radius_ / spacing <= kMaxCachedSteps)) return;
+  for (const Lattice& l : lattices_)
+    if (l.spacing == spacing) return;
+  lattices_.push_back(make_lattice(spacing));
+}
+
+template <class Emit>
+void SurfaceSampler::walk(std::size_t s, double spacing, Emit&& emit) const {
+  const Lattice* lattice = nullptr;
+  for (const Lattice& l : lattices_)
+    if (l.spacing == spacing) lattice = &l;
+  Lattice own;
+  if (!lattice) {
+    own = make_lattice(spacing);
+    lattice = &own;
+  }
+  const DecodedPatch& patch = patches_[s];
+  for (const LatticePoint& p : lattice->points) {
+    if (!patch.support.contains_polar(p.rho, p.phi, radius_)) continue;
+    const double h = grid_.apply(patch.heights, p.stencil);
+    emit(p.u, p.v, patch.frame.to_global(p.u, p.v, h));
   }
 }
 

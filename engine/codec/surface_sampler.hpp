@@ -43,6 +43,10 @@ class SurfaceSampler {
         candidate_offsets_[s], candidate_offsets_[s + 1] - candidate_offsets_[s]);
   }
 
+  // Precomputes the lattice of this spacing, if it is not too fine (before
+  // sampling starts; not thread-safe): patches sampled at it skip the polar
+  // coordinates and interpolation weights of every lattice point.
+  void add_lattice(double spacing);
   // Appends to xyz the consolidated points owned by patch s on a lattice of
   // the given spacing.
   void sample(std::size_t s, double spacing, std::vector<double>& xyz) const;
@@ -50,6 +54,15 @@ class SurfaceSampler {
   double owned_area(std::size_t s, double lattice_step) const;
 
  private:
+  struct LatticePoint {
+    double u, v, rho, phi;
+    RadialGrid::Stencil stencil;
+  };
+  struct Lattice {
+    double spacing;
+    std::vector<LatticePoint> points;
+  };
+  Lattice make_lattice(double spacing) const;
   struct Projection {
     Eigen::Vector3d position;  // predicted surface point
     double weight;
@@ -64,9 +77,11 @@ class SurfaceSampler {
   const RadialGrid& grid_;
   double radius_;
   double tolerance_;
+  std::vector<Lattice> lattices_;
   std::vector<double> origins_;
   std::vector<std::uint32_t> candidate_offsets_;  // CSR over candidates_
   std::vector<std::uint32_t> candidates_;         // patches within 2R
+  std::vector<double> candidate_origins_;         // their seeds, 3 per candidate
 };
 
 }  // namespace sspc::engine

@@ -49,36 +49,55 @@ double RadialGrid::interpolate(std::span<const float> heights, double u,
 
 double RadialGrid::interpolate_polar(std::span<const float> heights, double rho,
                                      double phi) const {
+  return apply(heights, stencil(rho, phi));
+}
+
+RadialGrid::Stencil RadialGrid::stencil(double rho, double phi) const {
   const int b = bins_;
+  Stencil s;
   const double y = phi * b / (2 * std::numbers::pi);
   int j0 = static_cast<int>(y);
   if (j0 >= b) j0 = b - 1;
-  double wa[4];
-  cubic_weights(y - j0, wa);
-  int cols[4];
-  for (int k = 0; k < 4; ++k) cols[k] = (j0 - 1 + k + b) % b;
-  auto ring_value = [&](int i) {
-    const float* ring = heights.data() + static_cast<std::size_t>(i) * b;
-    return wa[0] * ring[cols[0]] + wa[1] * ring[cols[1]] + wa[2] * ring[cols[2]] + wa[3] * ring[cols[3]];
-  };
+  cubic_weights(y - j0, s.wa);
+  for (int k = 0; k < 4; ++k) s.cols[k] = (j0 - 1 + k + b) % b;
   const double x = rho * b / radius_ - 0.5;
   if (x <= 0) {
-    double centre = 0;
-    for (int j = 0; j < b; ++j) centre += heights[j];
-    centre /= b;
-    const double t = rho / ring_radius(0);
-    return centre + (ring_value(0) - centre) * t;
+    s.kind = Stencil::Kind::Centre;
+    s.t = rho / ring_radius(0);
+    return s;
   }
-  if (x >= b - 1) return ring_value(b - 1);
+  if (x >= b - 1) {
+    s.kind = Stencil::Kind::Outer;
+    return s;
+  }
   const int i0 = static_cast<int>(x);
-  double wr[4];
-  cubic_weights(x - i0, wr);
-  double sum = 0;
-  for (int k = 0; k < 4; ++k) {
-    // Beyond the first and last rings the end rings repeat.
-    const int i = std::clamp(i0 - 1 + k, 0, b - 1);
-    sum += wr[k] * ring_value(i);
+  cubic_weights(x - i0, s.wr);
+  // Beyond the first and last rings the end rings repeat.
+  for (int k = 0; k < 4; ++k) s.rings[k] = std::clamp(i0 - 1 + k, 0, b - 1);
+  return s;
+}
+
+double RadialGrid::apply(std::span<const float> heights, const Stencil& s) const {
+  const int b = bins_;
+  auto ring_value = [&](int i) {
+    const float* ring = heights.data() + static_cast<std::size_t>(i) * b;
+    return s.wa[0] * ring[s.cols[0]] + s.wa[1] * ring[s.cols[1]] + s.wa[2] * ring[s.cols[2]] +
+           s.wa[3] * ring[s.cols[3]];
+  };
+  switch (s.kind) {
+    case Stencil::Kind::Centre: {
+      double centre = 0;
+      for (int j = 0; j < b; ++j) centre += heights[j];
+      centre /= b;
+      return centre + (ring_value(0) - centre) * s.t;
+    }
+    case Stencil::Kind::Outer:
+      return ring_value(b - 1);
+    case Stencil::Kind::Rings:
+      break;
   }
+  double sum = 0;
+  for (int k = 0; k < 4; ++k) sum += s.wr[k] * ring_value(s.rings[k]);
   return sum;
 }
 

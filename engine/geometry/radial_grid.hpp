@@ -33,6 +33,21 @@ class RadialGrid {
   // that already hold them.
   double interpolate_polar(std::span<const float> heights, double rho, double phi) const;
 
+  // Where polar coordinates fall among the samples and with what weights:
+  // interpolate_polar in two halves, for a lattice of positions that many
+  // patches sample with their own heights. apply(stencil(rho, phi)) is
+  // interpolate_polar(rho, phi), to the bit.
+  struct Stencil {
+    enum class Kind : unsigned char { Centre, Rings, Outer } kind = Kind::Rings;
+    int cols[4] = {0, 0, 0, 0};  // angle samples
+    double wa[4] = {0, 0, 0, 0};
+    int rings[4] = {0, 0, 0, 0};
+    double wr[4] = {0, 0, 0, 0};
+    double t = 0;  // Centre: the share of ring 0 against the centre's mean
+  };
+  Stencil stencil(double rho, double phi) const;
+  double apply(std::span<const float> heights, const Stencil& s) const;
+
  private:
   int bins_;
   double radius_;
