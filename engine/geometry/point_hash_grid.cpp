@@ -25,7 +25,8 @@ std::uint64_t mix(std::uint64_t k) {
 
 }  // namespace
 
-PointHashGrid::PointHashGrid(std::span<const double> xyz, double max_radius) : xyz_(xyz) {
+PointHashGrid::PointHashGrid(std::span<const double> xyz, double max_radius)
+    : xyz_(xyz), max_radius_(max_radius) {
   if (!(max_radius > 0) || !std::isfinite(max_radius))
     throw Error(ErrorCode::Internal, "PointHashGrid needs a positive, finite radius");
   const std::size_t n = size();
@@ -41,51 +42,49 @@ PointHashGrid::PointHashGrid(std::span<const double> xyz, double max_radius) : x
       min_[a] = std::min(min_[a], xyz[3 * i + a]);
       max[a] = std::max(max[a], xyz[3 * i + a]);
     }
-  cell_ = max_radius;
+  // Twice the radius: a query spans 2 cells per axis, and a probe costs more
+  // than the few more points a wider cell holds.
+  cell_ = 2 * max_radius;
   for (int a = 0; a < 3 && n > 0; ++a) cell_ = std::max(cell_, (max[a] - min_[a]) / (kAxisCells - 2));
   for (int a = 0; a < 3; ++a) cells_[a] = n > 0 ? static_cast<std::int64_t>((max[a] - min_[a]) / cell_) + 1 : 0;
 
-  // Two passes instead of a sort: count the points of every cell in the
-  // table, then place them, each cell's points in their input order.
-  std::vector<std::uint64_t> keys(n);
+  // Count every cell's points, then place them block by block, each cell's
+  // points in their input order.
+  std::vector<std::uint32_t> block_of(n);
+  std::vector<std::uint8_t> local_of(n);
+  std::vector<std::uint32_t> counts;
+  slots_.assign(16, Slot{});
   for (std::size_t i = 0; i < n; ++i) {
     std::int64_t c[3];
     for (int a = 0; a < 3; ++a)
       c[a] = std::min<std::int64_t>(static_cast<std::int64_t>((xyz[3 * i + a] - min_[a]) / cell_), cells_[a] - 1);
-    keys[i] = key_of(c);
+    const CellAddress at = address(c);
+    block_of[i] = insert(at.block_key);
+    local_of[i] = static_cast<std::uint8_t>(at.local);
+    if (counts.size() < std::size_t{blocks_} * kBlockCells) counts.resize(std::size_t{blocks_} * kBlockCells, 0);
+    ++counts[std::size_t{block_of[i]} * kBlockCells + at.local];
   }
-  // Count every cell's points, growing the table to keep it at most half
-  // full, then place the points, each cell's in their input order.
-  slots_.assign(16, Slot{});
-  std::size_t distinct = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    Slot& s = insert(keys[i], distinct);
-    ++s.end;  // a count for now
-  }
-  std::uint32_t at = 0;
-  for (Slot& s : slots_) {
-    if (s.key == kEmpty) continue;
-    s.begin = at;
-    at += s.end;
-    s.end = s.begin;
-  }
+  starts_.assign(counts.size() + 1, 0);
+  for (std::size_t k = 0; k < counts.size(); ++k) starts_[k + 1] = starts_[k] + counts[k];
+  std::vector<std::uint32_t> next(starts_.begin(), starts_.end() - 1);
   order_.resize(n);
-  for (std::size_t i = 0; i < n; ++i) order_[probe(keys[i])->end++] = static_cast<std::uint32_t>(i);
+  for (std::size_t i = 0; i < n; ++i)
+    order_[next[std::size_t{block_of[i]} * kBlockCells + local_of[i]]++] = static_cast<std::uint32_t>(i);
+  cell_xyz_.resize(3 * n);
+  for (std::size_t k = 0; k < n; ++k)
+    for (int a = 0; a < 3; ++a) cell_xyz_[3 * k + a] = xyz[3 * static_cast<std::size_t>(order_[k]) + a];
 }
 
-PointHashGrid::Slot& PointHashGrid::insert(std::uint64_t key, std::size_t& distinct) {
-  if (2 * (distinct + 1) > slots_.size()) {
+std::uint32_t PointHashGrid::insert(std::uint64_t key) {
+  if (2 * (std::size_t{blocks_} + 1) > slots_.size()) {
     std::vector<Slot> old(2 * slots_.size(), Slot{});
     old.swap(slots_);
     for (const Slot& s : old)
       if (s.key != kEmpty) *probe(s.key) = s;
   }
   Slot* s = probe(key);
-  if (s->key == kEmpty) {
-    s->key = key;
-    ++distinct;
-  }
-  return *s;
+  if (s->key == kEmpty) *s = Slot{key, blocks_++};
+  return s->block;
 }
 
 PointHashGrid::Slot* PointHashGrid::probe(std::uint64_t key) {
@@ -97,8 +96,8 @@ PointHashGrid::Slot* PointHashGrid::probe(std::uint64_t key) {
 
 bool PointHashGrid::cell_range(const double* query, double radius, std::int64_t lo[3],
                                std::int64_t hi[3]) const {
-  if (size() == 0 || !(radius <= cell_)) {
-    if (size() > 0 && radius > cell_)
+  if (size() == 0 || !(radius <= max_radius_)) {
+    if (size() > 0 && radius > max_radius_)
       throw Error(ErrorCode::Internal, "PointHashGrid queried past the radius it was built for");
     return false;
   }
@@ -115,18 +114,32 @@ bool PointHashGrid::cell_range(const double* query, double radius, std::int64_t 
   return true;
 }
 
-std::uint64_t PointHashGrid::key_of(const std::int64_t cell[3]) const {
-  return static_cast<std::uint64_t>(cell[0]) | static_cast<std::uint64_t>(cell[1]) << 21 |
-         static_cast<std::uint64_t>(cell[2]) << 42;
+PointHashGrid::CellAddress PointHashGrid::address(const std::int64_t cell[3]) const {
+  constexpr std::int64_t low = (1 << kBlockBits) - 1;
+  std::uint64_t key = 0;
+  std::uint32_t local = 0;
+  for (int a = 0; a < 3; ++a) {
+    key |= static_cast<std::uint64_t>(cell[a] >> kBlockBits) << (21 * a);
+    local |= static_cast<std::uint32_t>(cell[a] & low) << (kBlockBits * a);
+  }
+  return {key, local};
 }
 
-const PointHashGrid::Slot* PointHashGrid::find(std::uint64_t key) const {
+std::uint32_t PointHashGrid::find(std::uint64_t key) const {
   const std::size_t mask = slots_.size() - 1;
   for (std::size_t h = mix(key) & mask;; h = (h + 1) & mask) {
     const Slot& s = slots_[h];
-    if (s.key == key) return &s;
-    if (s.key == kEmpty) return nullptr;
+    if (s.key == key) return s.block;
+    if (s.key == kEmpty) return kNoBlock;
   }
+}
+
+PointHashGrid::Span PointHashGrid::cell_points(const std::int64_t cell[3]) const {
+  const CellAddress at = address(cell);
+  const std::uint32_t block = find(at.block_key);
+  if (block == kNoBlock) return {};
+  const std::size_t k = std::size_t{block} * kBlockCells + at.local;
+  return {starts_[k], starts_[k + 1]};
 }
 
 bool PointHashGrid::any_within(const double* query, double radius) const {
@@ -134,10 +147,9 @@ bool PointHashGrid::any_within(const double* query, double radius) const {
   if (!cell_range(query, radius, lo, hi)) return false;
   const double r_sq = radius * radius;
   const auto hit_in = [&](const std::int64_t c[3]) {
-    const Slot* s = find(key_of(c));
-    if (!s) return false;
-    for (std::uint32_t k = s->begin; k < s->end; ++k)
-      if (squared_distance(order_[k], query) <= r_sq) return true;
+    const Span s = cell_points(c);
+    for (std::uint32_t k = s.begin; k < s.end; ++k)
+      if (squared_distance(k, query) <= r_sq) return true;
     return false;
   };
   // The query's own cell first: on a surface sampled finer than the

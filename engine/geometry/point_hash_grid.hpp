@@ -1,10 +1,16 @@
 #pragma once
 // Points binned into cubic cells of a fixed size, for "is anything within r"
-// and "everything within r" queries with r up to the cell size: a query
-// reads 2 x 2 x 2 cells (3 along an axis when it
-// sits on a cell border). It replaces a k-d tree where one radius is
-// asked of many points (the encoder's surface checks), at a fraction of the
-// build and query cost. Reads the points in place, like PointKdTree.
+// and "everything within r" queries with r up to a radius fixed at build:
+// cells are twice that radius, so a query reads 2 x 2 x 2 cells (3 along an
+// axis when it sits on a cell border). It replaces a k-d tree where one
+// radius is asked of many points (the encoder's surface checks), at a
+// fraction of the build and query cost. Reads the points in place, like
+// PointKdTree.
+//
+// Cells are grouped in blocks of 4 x 4 x 4: only blocks are hashed, a
+// block's cells are a dense table, and its points lie together, so the
+// cells of one query cost about one hash probe and one sweep of memory
+// instead of a cache miss each.
 #include <cstddef>
 #include <cstdint>
 #include <span>
@@ -15,7 +21,7 @@ namespace sspc::engine {
 class PointHashGrid {
  public:
   // xyz: 3*N doubles, must outlive the grid. Queries may ask up to
-  // max_radius (> 0); the cells are at least that wide.
+  // max_radius (> 0).
   PointHashGrid(std::span<const double> xyz, double max_radius);
 
   std::size_t size() const { return xyz_.size() / 3; }
@@ -28,31 +34,52 @@ class PointHashGrid {
   void for_each_within(const double* query, double radius, Visit&& visit) const;
 
  private:
-  struct Slot {
-    std::uint64_t key = kEmpty;
-    std::uint32_t begin = 0, end = 0;  // into order_
-  };
+  static constexpr int kBlockBits = 2;  // 4 cells per block and axis
+  static constexpr int kBlockCells = 1 << (3 * kBlockBits);
   static constexpr std::uint64_t kEmpty = ~std::uint64_t{0};
+  struct Slot {
+    std::uint64_t key = kEmpty;  // of a block
+    std::uint32_t block = 0;
+  };
+  // Cell coordinates as the grid addresses them.
+  struct CellAddress {
+    std::uint64_t block_key;
+    std::uint32_t local;  // in the block
+  };
+  // Positions [begin, end) in cell order of a cell's points.
+  struct Span {
+    std::uint32_t begin = 0, end = 0;
+  };
 
   bool cell_range(const double* query, double radius, std::int64_t lo[3], std::int64_t hi[3]) const;
-  std::uint64_t key_of(const std::int64_t cell[3]) const;
-  const Slot* find(std::uint64_t key) const;
+  CellAddress address(const std::int64_t cell[3]) const;
+  // The block of key, or kNoBlock.
+  std::uint32_t find(std::uint64_t key) const;
+  Span cell_points(const std::int64_t cell[3]) const;
   // The slot of key, or the empty one where it goes (the table must have room).
   Slot* probe(std::uint64_t key);
-  // The slot of key, claimed if new; grows the table past half full.
-  Slot& insert(std::uint64_t key, std::size_t& distinct);
-  double squared_distance(std::uint32_t i, const double* q) const {
-    const double* p = &xyz_[3 * static_cast<std::size_t>(i)];
+  // The block of key, numbered in order of first sight when new.
+  std::uint32_t insert(std::uint64_t key);
+  // Of the k-th point in cell order.
+  double squared_distance(std::uint32_t k, const double* q) const {
+    const double* p = &cell_xyz_[3 * static_cast<std::size_t>(k)];
     const double dx = q[0] - p[0], dy = q[1] - p[1], dz = q[2] - p[2];
     return dx * dx + dy * dy + dz * dz;  // the order PointKdTree sums in
   }
+  static constexpr std::uint32_t kNoBlock = ~std::uint32_t{0};
 
   std::span<const double> xyz_;
+  double max_radius_;
   double cell_ = 1;
   double min_[3] = {0, 0, 0};
   std::int64_t cells_[3] = {0, 0, 0};  // per axis
-  std::vector<std::uint32_t> order_;   // point indices grouped by cell
   std::vector<Slot> slots_;            // open addressing, power-of-two size
+  std::uint32_t blocks_ = 0;
+  // Per block and cell, where its points start in cell order; one more
+  // entry at the end.
+  std::vector<std::uint32_t> starts_;
+  std::vector<std::uint32_t> order_;  // point indices in cell order
+  std::vector<double> cell_xyz_;      // their coordinates
 };
 
 template <class Visit>
@@ -64,10 +91,9 @@ void PointHashGrid::for_each_within(const double* query, double radius, Visit&& 
   for (c[2] = lo[2]; c[2] <= hi[2]; ++c[2])
     for (c[1] = lo[1]; c[1] <= hi[1]; ++c[1])
       for (c[0] = lo[0]; c[0] <= hi[0]; ++c[0]) {
-        const Slot* s = find(key_of(c));
-        if (!s) continue;
-        for (std::uint32_t k = s->begin; k < s->end; ++k)
-          if (squared_distance(order_[k], query) <= r_sq) visit(order_[k]);
+        const Span s = cell_points(c);
+        for (std::uint32_t k = s.begin; k < s.end; ++k)
+          if (squared_distance(k, query) <= r_sq) visit(order_[k]);
       }
 }
 
