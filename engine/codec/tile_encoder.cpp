@@ -206,8 +206,10 @@ std::vector<std::uint8_t> TileEncoder::patches_changed_by_refusals() const {
 }
 
 void TileEncoder::set_surface(std::vector<double> xyz) {
-  surface_ = std::move(xyz);
-  if (params_.direct_step > 0) surface_grid_ = std::make_unique<PointHashGrid>(surface_, params_.direct_error);
+  // Judging is over: the input's grid goes, and the surface lives on only
+  // in its own grid.
+  input_grid_.reset();
+  if (params_.direct_step > 0) surface_grid_ = std::make_unique<PointHashGrid>(xyz, params_.direct_error);
 }
 
 void TileEncoder::find_direct_points(std::size_t begin, std::size_t end) {
@@ -221,7 +223,8 @@ void TileEncoder::find_direct_points(std::size_t begin, std::size_t end) {
   }
 }
 
-EncodedTile TileEncoder::finish() const {
+EncodedTile TileEncoder::finish() {
+  surface_grid_.reset();  // every point is judged
   // Seeds without points neither emit nor compete: leaving them out decodes
   // to the same points.
   TileContent content{{}, direct_cells()};

@@ -78,7 +78,7 @@ class TileEncoder {
   void find_direct_points(std::size_t begin, std::size_t end);
 
   // The payload: tile header, then the streams.
-  EncodedTile finish() const;
+  EncodedTile finish();
 
   // Heights of patch i in the weighted domain (what the dictionary codes).
   Eigen::VectorXd weighted_heights(std::size_t i) const;
@@ -96,7 +96,6 @@ class TileEncoder {
   std::unique_ptr<PatchReconstruction> reconstruction_;
   // All the tile's points, then the surface, in cells of the direct error.
   std::unique_ptr<PointHashGrid> input_grid_;
-  std::vector<double> surface_;
   std::unique_ptr<PointHashGrid> surface_grid_;
   std::vector<std::uint8_t> direct_;   // per own point
   std::vector<std::uint8_t> refused_;  // per seed

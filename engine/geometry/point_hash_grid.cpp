@@ -26,10 +26,10 @@ std::uint64_t mix(std::uint64_t k) {
 }  // namespace
 
 PointHashGrid::PointHashGrid(std::span<const double> xyz, double max_radius)
-    : xyz_(xyz), max_radius_(max_radius) {
+    : max_radius_(max_radius) {
   if (!(max_radius > 0) || !std::isfinite(max_radius))
     throw Error(ErrorCode::Internal, "PointHashGrid needs a positive, finite radius");
-  const std::size_t n = size();
+  const std::size_t n = xyz.size() / 3;
   if (n > std::numeric_limits<std::uint32_t>::max())
     throw Error(ErrorCode::LimitExceeded, "PointHashGrid: more than 2^32 points");
   double max[3];

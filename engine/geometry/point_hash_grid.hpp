@@ -4,8 +4,8 @@
 // cells are twice that radius, so a query reads 2 x 2 x 2 cells (3 along an
 // axis when it sits on a cell border). It replaces a k-d tree where one
 // radius is asked of many points (the encoder's surface checks), at a
-// fraction of the build and query cost. Reads the points in place, like
-// PointKdTree.
+// fraction of the build and query cost. Keeps its own copy of the points,
+// in cell order, so the input may go once the grid is built.
 //
 // Cells are grouped in blocks of 4 x 4 x 4: only blocks are hashed, a
 // block's cells are a dense table, and its points lie together, so the
@@ -20,11 +20,10 @@ namespace sspc::engine {
 
 class PointHashGrid {
  public:
-  // xyz: 3*N doubles, must outlive the grid. Queries may ask up to
-  // max_radius (> 0).
+  // xyz: 3*N doubles, read only here. Queries may ask up to max_radius (> 0).
   PointHashGrid(std::span<const double> xyz, double max_radius);
 
-  std::size_t size() const { return xyz_.size() / 3; }
+  std::size_t size() const { return order_.size(); }
 
   // Whether any point lies within `radius` (inclusive) of `query`.
   bool any_within(const double* query, double radius) const;
@@ -68,7 +67,6 @@ class PointHashGrid {
   }
   static constexpr std::uint32_t kNoBlock = ~std::uint32_t{0};
 
-  std::span<const double> xyz_;
   double max_radius_;
   double cell_ = 1;
   double min_[3] = {0, 0, 0};
