@@ -4,6 +4,8 @@
 // unwinding, so an aborted run leaves no bucket files behind. It is listed
 // in io::TemporaryPaths, so a run stopped by SIGINT or SIGTERM removes it
 // too; only SIGKILL (or a power cut) can leave "<parent>/<prefix><pid>-XXXXXX".
+// Such leftovers are removed by the next run that makes a scratch
+// directory under the same parent, once no process has their pid.
 #include <string>
 
 namespace sspc::streaming {
@@ -20,11 +22,14 @@ class ScratchDir {
   ScratchDir& operator=(const ScratchDir&) = delete;
 
   const std::string& path() const { return path_; }
+  // Leftovers of dead runs removed when this one was made.
+  int stale_removed() const { return stale_removed_; }
 
  private:
   void remove() noexcept;
 
   std::string path_;  // empty once moved from
+  int stale_removed_ = 0;
 };
 
 }  // namespace sspc::streaming

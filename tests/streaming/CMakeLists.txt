@@ -2,6 +2,7 @@ sspc_add_test(sspc_streaming_tests
   SOURCES
     tile_layout_test.cpp
     bucket_file_test.cpp
+    scratch_dir_test.cpp
     tile_bucketer_test.cpp
     tiled_pipeline_test.cpp
     golden_container_test.cpp

@@ -9,7 +9,8 @@
 #   bucket directory, and an existing output (-f) untouched;
 # - SIGKILL: still nothing under the output name and no temporary output
 #   (it is an unnamed file until complete); only the bucket directory
-#   "sspc-buckets-<pid>-XXXXXX" of a compress run remains, as documented.
+#   "sspc-buckets-<pid>-XXXXXX" of a compress run remains, as documented,
+#   and the next compress under the same --tmp removes it.
 # Usage: no_partial_output.sh SSPC
 set -u
 sspc="$1"
@@ -122,5 +123,9 @@ interrupt "SIGKILL while compress codes" KILL "writing_output" "${compress_big[@
 left=$(ls -A "$work/out")
 [[ "$left" =~ ^sspc-buckets-${killed_pid}-[A-Za-z0-9]{6}$ ]] ||
   fail "compress after SIGKILL: left [$left], expected only the bucket directory sspc-buckets-$killed_pid-XXXXXX"
+"$sspc" compress "$work/big.ply" -o "$work/out/c.sspc" --tile-points 100K -T 2 -q --tmp "$work/out" ||
+  fail "compress after a killed one failed"
+left=$(ls -A "$work/out")
+[ "$left" = "c.sspc" ] || fail "the next compress left [$left], expected only c.sspc (the killed run's buckets removed)"
 
 [ "$failures" -eq 0 ] && echo "all passed" || { echo "$failures failure(s)"; exit 1; }
