@@ -21,9 +21,14 @@ DRACO_QP = {"full": list(range(8, 17)), "medium": [8, 9, 10, 12, 14, 16], "large
 PCL_QP = {"full": list(range(8, 15)), "medium": [8, 9, 10, 12, 14], "large": [10, 12], "smoke": [8, 11]}
 # sspc: --error as multiples of the noise sspc measures itself (its default;
 # coarser steps trade D2 for rate), then smaller patch radii at that noise
-# (more seeds: the top of sspc's quality range).
+# (more seeds), then --max-error at powers of two of the distance beyond which
+# the default file codes points directly (the direct layer: every input point
+# within it, outliers included), a step of about 6 dB like one Draco qp; the
+# top of sspc's quality and rate range, which on LiDAR scans the radius does
+# not reach (kitti: D2 PSNR falls with a smaller radius).
 SSPC_ERROR_FACTORS = {"full": [4.0, 8.0], "medium": [4.0, 8.0], "large": [4.0], "smoke": [4.0]}
 SSPC_RADIUS_FACTORS = {"full": [0.7, 0.5], "medium": [0.7, 0.5], "large": [0.7], "smoke": []}
+SSPC_MAX_ERROR_FACTORS = {"full": [2.0, 1.0, 0.5, 0.25], "medium": [], "large": [], "smoke": []}
 
 
 @dataclass
@@ -63,11 +68,12 @@ class Sspc(Codec):
         return [self.binary, "decompress", src, "-o", dst, "-f", "-q"]
 
     def sweep(self, cloud, plan, measure):
-        """The default first; its file says which noise and radius sspc
-        measured, and the other settings are multiples of those."""
+        """The default first; its file says which noise, radius and direct
+        coding distance sspc chose, and the other settings are multiples of
+        those."""
         default = measure(self, Setting("default"))
         info = json.loads(run_checked([self.binary, "info", default["encoded"], "--json"], "sspc info"))
-        noise, radius = info["error"], info["radius"]
+        noise, radius, direct = info["error"], info["radius"], info["direct_error"]
         default["setting"] = f"error={noise:.3g} radius={radius:.3g} (default)"
         rows = [default]
         for f in SSPC_ERROR_FACTORS[plan]:
@@ -76,6 +82,9 @@ class Sspc(Codec):
         for f in SSPC_RADIUS_FACTORS[plan]:
             rows.append(measure(self, Setting(f"radius={f * radius:.3g} ({f:g}x default)",
                                               ["--error", repr(noise), "--radius", repr(f * radius)])))
+        for f in SSPC_MAX_ERROR_FACTORS[plan]:
+            rows.append(measure(self, Setting(f"max-error={f * direct:.3g} ({f:g}x direct distance)",
+                                              ["--max-error", repr(f * direct)])))
         return rows
 
 
@@ -139,7 +148,9 @@ def describe_plans(clouds_of_plan):
     for plan, who in clouds_of_plan.items():
         errors = ", ".join(f"{f:g}x" for f in SSPC_ERROR_FACTORS[plan])
         radii = ", ".join(f"{f:g}x" for f in SSPC_RADIUS_FACTORS[plan])
+        bounds = ", ".join(f"{f:g}x" for f in SSPC_MAX_ERROR_FACTORS[plan])
         lines.append(f"{who}: sspc default, --error {errors} the measured noise"
                      + (f", --radius {radii} the default" if radii else "")
+                     + (f", --max-error {bounds} the default's direct coding distance" if bounds else "")
                      + f"; Draco -qp {qps(DRACO_QP[plan])}; PCL qp {qps(PCL_QP[plan])}")
     return lines

@@ -1,8 +1,8 @@
 """Rate-distortion plots, one PNG per cloud: bits per point against D2 PSNR
 and against D1 PSNR, every codec measured by the run plus the G-PCC figures
 of the peers file as reference lines. Every operating point is a marker; the
-line joins a codec's Pareto-optimal points (sspc's settings are two families,
---error and --radius, so its points in rate order are no curve)."""
+line joins a codec's Pareto-optimal points (sspc's settings are three families,
+--error, --radius and --max-error, so its points in rate order are no curve)."""
 import os
 
 from bdrate import pareto_front

@@ -34,10 +34,11 @@ METHOD = """## How it is measured
   estimated from the reference (16-NN PCA), both symmetric (the worse direction), PSNR =
   10 log10(3 peak^2 / MSE) with peak the largest side of the reference bounding box. "Share >
   spacing": reference points farther than the reference's median spacing from the output.
-- Sweeps: sspc at its default (the noise it measures itself), at multiples of that `--error`
-  and at smaller `--radius`; Draco at `-cl 10`; PCL's `OctreePointCloudCompression` (voxel
-  centres, geometry only) on Draco's grids, step = largest side / 2^qp. Each setting costs one
-  `sspc compare`, so larger clouds get fewer:
+- Sweeps: sspc at its default (the noise it measures itself), at multiples of that `--error`,
+  at smaller `--radius` and at `--max-error` powers of two of the distance beyond which its
+  default codes points directly (`direct_error` of `sspc info --json`); Draco at `-cl 10`;
+  PCL's `OctreePointCloudCompression` (voxel centres, geometry only) on Draco's grids, step =
+  largest side / 2^qp. Each setting costs one `sspc compare`, so larger clouds get fewer:
 {plans}
 - BD-rate: average rate difference of sspc against a peer at equal D2 PSNR, over the D2 PSNR
   range both cover, from monotone piecewise-cubic (PCHIP) fits of log rate through each codec's
