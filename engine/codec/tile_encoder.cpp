@@ -217,8 +217,9 @@ void TileEncoder::find_direct_points(std::size_t begin, std::size_t end) {
   const PointKdTree& input = extractor_.tree();
   const double covered = kCoverageMargin * params_.direct_error;
   for (std::size_t i = begin; i < end; ++i) {
-    if (surface_grid_->any_within(&input.points()[3 * i], covered)) continue;
-    if (!params_.error_bound && !attached(input, &input.points()[3 * i], params_.radius)) continue;
+    const double* p = &input.points()[3 * i];
+    if (surface_grid_->any_within(p, covered)) continue;
+    if (!params_.error_bound && !attached(input, p, params_.radius)) continue;
     direct_[i] = 1;
   }
 }

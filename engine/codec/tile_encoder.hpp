@@ -94,7 +94,8 @@ class TileEncoder {
   std::vector<SeedPatch> patches_;
   std::vector<SeedRecord> records_;
   std::unique_ptr<PatchReconstruction> reconstruction_;
-  // All the tile's points, then the surface, in cells of the direct error.
+  // All the tile's points while patches are judged, then the surface,
+  // each for queries of the direct error.
   std::unique_ptr<PointHashGrid> input_grid_;
   std::unique_ptr<PointHashGrid> surface_grid_;
   std::vector<std::uint8_t> direct_;   // per own point

@@ -29,6 +29,17 @@ ErrorCode code_of(const std::function<void()>& f) {
   return ErrorCode::Internal;
 }
 
+// Bit-identical dictionaries, histories and codes.
+void check_same_result(const KsvdResult& a, const KsvdResult& b) {
+  CHECK(a.dictionary == b.dictionary);
+  CHECK(a.rms_history == b.rms_history);
+  REQUIRE(a.codes.size() == b.codes.size());
+  for (std::size_t i = 0; i < a.codes.size(); ++i) {
+    CHECK(a.codes[i].atoms == b.codes[i].atoms);
+    CHECK(a.codes[i].values == b.codes[i].values);
+  }
+}
+
 // Unit-norm, finite, pairwise distinct columns.
 void check_valid_dictionary(const Eigen::MatrixXd& dictionary, Eigen::Index k, Eigen::Index d) {
   REQUIRE(dictionary.rows() == k);
@@ -114,13 +125,7 @@ TEST_CASE("K-SVD is deterministic and driven by its seed", "[dictionary][ksvd]")
   options.iterations = 5;
   const KsvdResult a = sspc::engine::learn_dictionary(p.signals, options);
   const KsvdResult b = sspc::engine::learn_dictionary(p.signals, options);
-  CHECK(a.dictionary == b.dictionary);
-  CHECK(a.rms_history == b.rms_history);
-  REQUIRE(a.codes.size() == b.codes.size());
-  for (std::size_t i = 0; i < a.codes.size(); ++i) {
-    CHECK(a.codes[i].atoms == b.codes[i].atoms);
-    CHECK(a.codes[i].values == b.codes[i].values);
-  }
+  check_same_result(a, b);
   options.seed = 2;
   const KsvdResult c = sspc::engine::learn_dictionary(p.signals, options);
   CHECK(c.dictionary != a.dictionary);
@@ -149,13 +154,7 @@ TEST_CASE("K-SVD gives the same result however its pieces run", "[dictionary][ks
   const KsvdResult serial = sspc::engine::learn_dictionary(p.signals, options);
   const KsvdResult parallel = sspc::engine::learn_dictionary(p.signals, options, nullptr, backwards_on_threads);
   CHECK(runs > 0);
-  CHECK(parallel.dictionary == serial.dictionary);
-  CHECK(parallel.rms_history == serial.rms_history);
-  REQUIRE(parallel.codes.size() == serial.codes.size());
-  for (std::size_t i = 0; i < serial.codes.size(); ++i) {
-    CHECK(parallel.codes[i].atoms == serial.codes[i].atoms);
-    CHECK(parallel.codes[i].values == serial.codes[i].values);
-  }
+  check_same_result(parallel, serial);
 }
 
 TEST_CASE("error-driven OMP inside K-SVD stops at the target accuracy", "[dictionary][ksvd]") {
