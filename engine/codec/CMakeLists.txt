@@ -7,6 +7,7 @@ add_library(sspc_engine STATIC
   tile_streams.cpp
   tile_header.cpp
   normal_predictor.cpp
+  seed_separation.cpp
   tile_encoder.cpp
   patch_reconstruction.cpp
   direct_lattice.cpp

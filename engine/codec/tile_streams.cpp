@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "engine/codec/normal_predictor.hpp"
+#include "engine/codec/seed_separation.hpp"
 #include "engine/coding/byte_stream.hpp"
 #include "engine/coding/gap_model.hpp"
 #include "engine/coding/integer_models.hpp"
@@ -170,6 +171,9 @@ void code_all(std::span<SeedRecord> records, const CodecParameters& params,
       }
       first = false;
     }, e(TileStream::Seeds), d(TileStream::Seeds));
+    // Checked on both sides: an encoder must never write a tile its decoder refuses.
+    if (find_crowded_seed(records, min_seed_separation_cells(params.radius, params.seed_step)))
+      Coder{e(TileStream::Seeds), d(TileStream::Seeds)}.fail("two seeds are closer than the radius allows");
   }
   {
     FrameModels frames(params);

@@ -120,11 +120,41 @@ TEST_CASE("random records round-trip exactly", "[codec][tile_streams]") {
     require_round_trip(sspc::test::random_records(n, p, rng), p);
 }
 
+// Seeds one cell apart are only possible when the seed step is the radius.
+CodecParameters coarse_step_parameters() {
+  CodecParameters p = sspc::test::test_parameters();
+  p.seed_step = p.radius;
+  return p;
+}
+
 TEST_CASE("dense neighbouring cells round-trip exactly", "[codec][tile_streams]") {
-  // Small gaps between Morton codes, as on a real surface.
+  // The smallest gaps between Morton codes.
   CloudRng rng(72);
-  const CodecParameters p = sspc::test::test_parameters();
+  const CodecParameters p = coarse_step_parameters();
   require_round_trip(sspc::test::random_records(2000, p, rng, 16), p);
+}
+
+TEST_CASE("seeds packed closer than the radius are refused on both sides", "[codec][tile_streams]") {
+  CloudRng rng(78);
+  const CodecParameters p = sspc::test::test_parameters();  // seed step R/8
+  const auto crowded = sspc::test::random_records(2000, p, rng, 16);
+  try {
+    encode_tile_streams(content(crowded), p);
+    FAIL("the encoder wrote crowded seeds");
+  } catch (const Error& e) {
+    CHECK(e.code() == ErrorCode::Internal);
+  }
+  // The seeds stream does not depend on the seed step, so a payload
+  // written under a coarse step is a hostile one under R/8.
+  const auto payload = encode_tile_streams(content(crowded), coarse_step_parameters()).payload;
+  try {
+    decode_tile_streams(payload, p, "hostile tile");
+    FAIL("crowded seeds decoded");
+  } catch (const Error& e) {
+    CHECK(e.code() == ErrorCode::Corrupted);
+    CHECK(std::string(e.what()).find("hostile tile") != std::string::npos);
+    CHECK(std::string(e.what()).find("closer than the radius") != std::string::npos);
+  }
 }
 
 TEST_CASE("zero and one record round-trip", "[codec][tile_streams]") {
