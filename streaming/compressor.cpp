@@ -60,6 +60,7 @@ CloudFrame cloud_frame(const TileBuckets& buckets) {
   f.bbox_max = buckets.bbox_max();
   // Every region reaches at most R <= halo below the box.
   for (int a = 0; a < 3; ++a) f.origin[a] = f.bbox_min[a] - buckets.halo();
+  f.halo = buckets.halo();
   return f;
 }
 
@@ -92,7 +93,7 @@ class TileCoder {
     return work;
   }
 
-  // Parallel: everything else (the k-d tree too), the tile's own stages in
+  // Parallel: everything else (the grid too), the tile's own stages in
   // parallel as well.
   CodedTile code(TileWork& work) const {
     std::unique_ptr<TileEncoding> t = std::move(work.ready);

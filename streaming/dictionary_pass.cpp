@@ -15,7 +15,7 @@ namespace sspc::streaming {
 
 namespace {
 
-// As many samples as a single tree over the whole sample would get, spread
+// As many samples as a single index over the whole sample would get, spread
 // over the tiles by their own points.
 constexpr std::size_t kSpacingSamples = 4096;
 // Points a training patch stands for in a sample tile's subset: about the
@@ -116,7 +116,7 @@ engine::CodecParameters DictionaryPass::derive_parameters() {
     const std::uint64_t own = w->points().own;
     if (own == 0) continue;
     const auto count = static_cast<std::size_t>(std::max<std::uint64_t>(1, kSpacingSamples * own / own_total));
-    pooled.append(engine::sample_spacing(w->tree(), count, own));
+    pooled.append(w->spacing_samples(count));
   }
   // No points at all: the spacing of nothing, which only a given radius
   // turns into parameters (derive_parameters says so otherwise).

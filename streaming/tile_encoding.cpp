@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "engine/codec/tile_coding_stages.hpp"
+#include "engine/geometry/nearest_points.hpp"
 #include "streaming/seed_chunks.hpp"
 
 namespace sspc::streaming {
@@ -22,13 +23,64 @@ engine::TileHeader tile_header_for(const TileBox& box, const CloudFrame& frame, 
   return h;
 }
 
+namespace {
+
+// A grid answers every query exactly whatever its cells; they only set
+// the cost. Patch neighbourhoods (radius R) are cheapest over cells of
+// about R, which read 3 x 3 x 3 of them; anything from R/2 to 2 R costs
+// about as much.
+constexpr double kWidestCellPerRadius = 2;
+constexpr double kNarrowestCellPerRadius = 0.5;
+// Before R is known: cells the halo wide (1.5 R from the file's first
+// points), or for a single tile, which has no halo, cells as wide as the
+// default R would be if the points covered half their box's surface, at
+// bins^2 = 256 points per R-disc: about 80 points per cell.
+constexpr double kPointsPerCell = 80;
+
+double cell_before_radius(const TilePoints& t, double halo) {
+  if (halo > 0) return halo;
+  const std::size_t n = t.points.size();
+  double lo[3] = {0, 0, 0}, hi[3] = {0, 0, 0};
+  for (std::size_t i = 0; i < n; ++i)
+    for (int a = 0; a < 3; ++a) {
+      const double v = t.points.xyz[3 * i + a];
+      lo[a] = i == 0 ? v : std::min(lo[a], v);
+      hi[a] = i == 0 ? v : std::max(hi[a], v);
+    }
+  const double e[3] = {hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]};
+  const double area = e[0] * e[1] + e[1] * e[2] + e[2] * e[0];
+  const double cell = std::sqrt(kPointsPerCell * area / static_cast<double>(std::max<std::size_t>(n, 1)));
+  if (cell > 0 && std::isfinite(cell)) return cell;
+  return std::max({e[0], e[1], e[2], 1.0});  // a line, a point or nothing: one cell will do
+}
+
+}  // namespace
+
 TileEncoding::TileEncoding(TilePoints points, const CloudFrame& frame)
-    : points_(std::move(points)), frame_(frame), tree_(points_.points.xyz) {}
+    : points_(std::move(points)), frame_(frame) {}
+
+const engine::PointHashGrid& TileEncoding::grid_near(double cell) {
+  const bool fits = grid_ && grid_->cell_side() >= kNarrowestCellPerRadius * cell &&
+                    grid_->cell_side() <= kWidestCellPerRadius * cell;
+  // The grid's radius is half its cell.
+  if (!fits) grid_ = std::make_unique<engine::PointHashGrid>(points_.points.xyz, cell / 2);
+  return *grid_;
+}
+
+engine::SpacingSamples TileEncoding::spacing_samples(std::size_t count) {
+  const engine::PointHashGrid& grid = grid_ ? *grid_ : grid_near(cell_before_radius(points_, frame_.halo));
+  engine::NearestPoints nearest(points_.points.xyz, grid);
+  const engine::NearestSearch search = [&](const double* q, std::size_t k, std::uint32_t* indices, double* d_sq) {
+    return nearest.search(q, k, indices, d_sq);
+  };
+  return engine::sample_spacing(points_.points.xyz, search, count, points_.own);
+}
 
 void TileEncoding::prepare(const engine::CodecParameters& params) {
   header_ = tile_header_for(points_.box, frame_, params.seed_step, params.radius);
+  const engine::PointHashGrid& grid = grid_near(params.radius);
   encoder_ = std::make_unique<engine::TileEncoder>(
-      params, engine::TileInput{tree_, points_.points.normals, header_, points_.own});
+      params, engine::TileInput{points_.points.xyz, grid, points_.points.normals, header_, points_.own});
   const std::size_t seeds = encoder_->select_seeds();
   for_seed_chunks(seeds, [&](std::size_t, std::size_t b, std::size_t e) { encoder_->build_patches(b, e); });
 }

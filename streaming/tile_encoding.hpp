@@ -1,6 +1,6 @@
 #pragma once
 // One tile of the out-of-core pipeline from its bucket points to its
-// payload: the k-d tree over own and halo points, the engine's stages with
+// payload: the grid over own and halo points, the engine's stages with
 // the per-seed ones in parallel over fixed seed chunks, and the tile header
 // that makes the tile decodable on its own.
 #include <array>
@@ -15,17 +15,20 @@
 #include "engine/codec/tile_encoder.hpp"
 #include "engine/codec/tile_header.hpp"
 #include "engine/dictionary/batch_omp.hpp"
-#include "engine/geometry/kd_tree.hpp"
+#include "engine/geometry/point_hash_grid.hpp"
+#include "engine/geometry/spacing_estimator.hpp"
 #include "io/point_block.hpp"
 #include "streaming/tile_layout.hpp"
 
 namespace sspc::streaming {
 
-// What the whole input shares: its box and the quantization lattice.
+// What the whole input shares: its box, the quantization lattice and the
+// width of the tiles' halos.
 struct CloudFrame {
   std::array<double, 3> bbox_min{};
   std::array<double, 3> bbox_max{};
   std::array<double, 3> origin{};  // of the seed lattice; at or below every region
+  double halo = 0;                 // about 1.5 R, from the first points of the file; R when given
 };
 
 // A tile's points as loaded from its buckets: own points first, then halo.
@@ -42,7 +45,7 @@ struct TilePoints {
 engine::TileHeader tile_header_for(const TileBox& box, const CloudFrame& frame, double seed_step,
                                    double margin);
 
-// A tile in the making. Holds the tree and the engine's encoder, which
+// A tile in the making. Holds the grid and the engine's encoder, which
 // refer to the points and to `params`: both must stay put while it lives.
 class TileEncoding {
  public:
@@ -51,7 +54,8 @@ class TileEncoding {
   TileEncoding& operator=(const TileEncoding&) = delete;
 
   const TilePoints& points() const { return points_; }
-  const engine::PointKdTree& tree() const { return tree_; }
+  // Spacing measures of `count` of its own points, for the parameters.
+  engine::SpacingSamples spacing_samples(std::size_t count);
 
   // Seeds and every patch, per-seed stages in parallel.
   void prepare(const engine::CodecParameters& params);
@@ -69,7 +73,9 @@ class TileEncoding {
  private:
   TilePoints points_;
   CloudFrame frame_;
-  engine::PointKdTree tree_;
+  // Built for the first query, at the patch scale where it is known.
+  const engine::PointHashGrid& grid_near(double cell);
+  std::unique_ptr<engine::PointHashGrid> grid_;
   engine::TileHeader header_;
   std::unique_ptr<engine::TileEncoder> encoder_;
 };

@@ -39,7 +39,7 @@ void per_million_points(benchmark::State& state, const TilePipeline& p) {
 void seed_selection(benchmark::State& state, TilePipeline& p) {
   const engine::SeedSelector selector(p.params().radius, p.params().min_neighbors);
   std::size_t seeds = 0;
-  for (auto _ : state) seeds = selector.select(p.tree()).seeds.size();
+  for (auto _ : state) seeds = selector.select(p.xyz(), p.grid()).seeds.size();
   per_million_points(state, p);
   state.counters["seeds"] = static_cast<double>(seeds);
 }

@@ -35,12 +35,12 @@ std::array<double, 3> lower_corner(const std::vector<double>& xyz) {
 TilePipeline::TilePipeline(std::uint64_t points)
     : xyz_(relief_points(points)),
       origin_(lower_corner(xyz_)),
-      tree_(xyz_),
-      params_(engine::derive_parameters(engine::estimate_spacing(tree_), {})) {
+      params_(engine::derive_parameters(engine::estimate_spacing(engine::PointKdTree(xyz_)), {})),
+      grid_(xyz_, params_.radius / 2) {
   // One tile owning everything: the region reaches far past the cloud.
   constexpr double kFar = 1e300;
   const engine::TileHeader header{origin_, {-kFar, -kFar, -kFar}, {kFar, kFar, kFar}};
-  encoder_ = std::make_unique<engine::TileEncoder>(params_, engine::TileInput{tree_, {}, header});
+  encoder_ = std::make_unique<engine::TileEncoder>(params_, engine::TileInput{xyz_, grid_, {}, header});
   const std::size_t seeds = encoder_->select_seeds();
   encoder_->build_patches(0, seeds);
   training_ = encoder_->training_signals(kTrainingPatches);

@@ -16,6 +16,7 @@
 #include "engine/dictionary/batch_omp.hpp"
 #include "engine/dictionary/ksvd.hpp"
 #include "engine/geometry/kd_tree.hpp"
+#include "engine/geometry/point_hash_grid.hpp"
 
 namespace sspc::bench {
 
@@ -31,7 +32,8 @@ class TilePipeline {
 
   std::size_t points() const { return xyz_.size() / 3; }
   const std::vector<double>& xyz() const { return xyz_; }
-  const engine::PointKdTree& tree() const { return tree_; }
+  // Over xyz(), cells of R as the streaming layer builds them.
+  const engine::PointHashGrid& grid() const { return grid_; }
   const engine::CodecParameters& params() const { return params_; }
   const std::array<double, 3>& origin() const { return origin_; }
   engine::TileEncoder& encoder() { return *encoder_; }
@@ -48,8 +50,8 @@ class TilePipeline {
  private:
   std::vector<double> xyz_;
   std::array<double, 3> origin_{};
-  engine::PointKdTree tree_;
   engine::CodecParameters params_;
+  engine::PointHashGrid grid_;
   std::unique_ptr<engine::TileEncoder> encoder_;
   Eigen::MatrixXd training_, all_signals_, initial_atoms_;
   engine::EncodedDictionary dictionary_;

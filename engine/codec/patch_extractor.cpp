@@ -20,22 +20,22 @@ Eigen::Vector3d seed_position(const SeedCell& cell, double step,
   return origin + step * Eigen::Vector3d(cell[0], cell[1], cell[2]);
 }
 
-PatchExtractor::PatchExtractor(const PointKdTree& tree,
+PatchExtractor::PatchExtractor(std::span<const double> xyz, const PointHashGrid& grid,
                                std::span<const float> normals,
                                const CodecParameters& params,
                                const std::array<double, 3>& origin)
-    : xyz_(tree.points()),
+    : xyz_(xyz),
       normals_(normals),
       params_(params),
       origin_(origin[0], origin[1], origin[2]),
-      tree_(tree),
-      grid_(params.bins, params.radius),
+      grid_(grid),
+      radial_(params.bins, params.radius),
       quantizer_(params.normal_bits, params.angle_bits),
-      builder_(grid_) {}
+      builder_(radial_) {}
 
 std::vector<SeedCell> PatchExtractor::select_seeds(std::size_t candidates) {
   const SeedSelection selection =
-      SeedSelector(params_.radius, params_.min_neighbors).select(tree_, candidates);
+      SeedSelector(params_.radius, params_.min_neighbors).select(xyz_, grid_, candidates);
   uncovered_ = selection.uncovered;
   constexpr double kMaxCell = kMortonMaxCell;
   std::vector<SeedCell> cells;
@@ -82,10 +82,8 @@ SeedPatch PatchExtractor::build(const SeedCell& cell) const {
   SeedPatch patch;
   patch.cell = cell;
   const Eigen::Vector3d centre = seed_position(cell, params_.seed_step, origin_);
-  std::vector<std::pair<std::uint32_t, double>> found;
-  tree_.radius_search(centre.data(), params_.radius, found);
-  std::vector<std::uint32_t> neighbors(found.size());
-  for (std::size_t k = 0; k < found.size(); ++k) neighbors[k] = found[k].first;
+  std::vector<std::uint32_t> neighbors;
+  grid_.for_each_within(centre.data(), params_.radius, [&](std::uint32_t j) { neighbors.push_back(j); });
   std::sort(neighbors.begin(), neighbors.end());  // order-independent sums
   patch.frame = frame_for(centre, neighbors, patch.frame_code);
   std::vector<Eigen::Vector3d> local(neighbors.size());

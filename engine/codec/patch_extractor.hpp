@@ -10,8 +10,8 @@
 
 #include "engine/codec/codec_parameters.hpp"
 #include "engine/geometry/height_map_builder.hpp"
-#include "engine/geometry/kd_tree.hpp"
 #include "engine/geometry/local_frame.hpp"
+#include "engine/geometry/point_hash_grid.hpp"
 #include "engine/geometry/radial_grid.hpp"
 
 namespace sspc::engine {
@@ -27,9 +27,10 @@ struct SeedPatch {
 
 class PatchExtractor {
  public:
-  // tree: over the tile's points; normals: empty or 3*N; both must outlive
-  // this. origin: the tile's quantization origin (seed cells are relative to it).
-  PatchExtractor(const PointKdTree& tree, std::span<const float> normals,
+  // xyz: the tile's points, 3*N; grid: over them; normals: empty or 3*N;
+  // all must outlive this. origin: the tile's quantization origin (seed
+  // cells are relative to it).
+  PatchExtractor(std::span<const double> xyz, const PointHashGrid& grid, std::span<const float> normals,
                  const CodecParameters& params, const std::array<double, 3>& origin);
 
   // Dart-throwing seeds among the first `candidates` points, returned as
@@ -39,8 +40,9 @@ class PatchExtractor {
 
   SeedPatch build(const SeedCell& cell) const;
 
-  const PointKdTree& tree() const { return tree_; }
-  const RadialGrid& grid() const { return grid_; }
+  std::span<const double> points() const { return xyz_; }
+  const PointHashGrid& grid() const { return grid_; }
+  const RadialGrid& radial_grid() const { return radial_; }
 
  private:
   LocalFrame frame_for(const Eigen::Vector3d& centre,
@@ -51,8 +53,8 @@ class PatchExtractor {
   std::span<const float> normals_;
   const CodecParameters& params_;
   Eigen::Vector3d origin_;
-  const PointKdTree& tree_;
-  RadialGrid grid_;
+  const PointHashGrid& grid_;
+  RadialGrid radial_;
   FrameQuantizer quantizer_;
   HeightMapBuilder builder_;
   std::size_t uncovered_ = 0;

@@ -51,24 +51,22 @@ constexpr std::size_t kStructurePoints = 6;  // itself included
 // Smallest over largest spread of those points: a line or a plane.
 constexpr double kFlatness = 0.02;
 
-bool lies_flat(const PointKdTree& input, const double* p, double radius) {
+// Whether p's kStructurePoints nearest points, all within radius, lie on a
+// line or a plane. The k nearest within a radius are the k nearest when
+// the k-th is within it, the only case the test accepts.
+bool lies_flat(std::span<const double> xyz, const PointHashGrid& grid, const double* p, double radius) {
+  std::vector<Neighbour> nearest;
+  if (grid.nearest_within(p, radius, kStructurePoints, nearest) < kStructurePoints) return false;
   std::array<std::uint32_t, kStructurePoints> k{};
-  std::array<double, kStructurePoints> k_sq{};
-  if (input.knn_search(p, kStructurePoints, k.data(), k_sq.data()) < kStructurePoints ||
-      k_sq.back() > radius * radius)
-    return false;
-  const Eigen::Vector3d spread = principal_axes(input.points(), k).variances;
+  for (std::size_t j = 0; j < kStructurePoints; ++j) k[j] = nearest[j].index;
+  const Eigen::Vector3d spread = principal_axes(xyz, k).variances;
   return spread(0) <= kFlatness * spread(2);
 }
 
-bool attached(const PointKdTree& input, const double* p, double radius) {
-  std::array<std::uint32_t, kAttachedPoints> k{};
-  std::array<double, kAttachedPoints> k_sq{};
-  const double reach = kAttachedPerRadius * radius;
-  if (input.knn_search(p, kAttachedPoints, k.data(), k_sq.data()) == kAttachedPoints &&
-      k_sq.back() <= reach * reach)
-    return true;
-  return lies_flat(input, p, radius);
+bool attached(std::span<const double> xyz, const PointHashGrid& grid, const double* p, double radius) {
+  std::size_t close = 0;
+  grid.for_each_within(p, kAttachedPerRadius * radius, [&](std::uint32_t) { ++close; });
+  return close >= kAttachedPoints || lies_flat(xyz, grid, p, radius);
 }
 
 }  // namespace
@@ -85,8 +83,8 @@ bool density_level(const PatchSamples& samples, double radius, std::int32_t& lev
 TileEncoder::TileEncoder(const CodecParameters& params, const TileInput& input)
     : params_(params),
       header_(input.header),
-      own_points_(std::min(input.own_points, input.tree.size())),
-      extractor_(input.tree, input.normals, params, input.header.origin) {}
+      own_points_(std::min(input.own_points, input.grid.size())),
+      extractor_(input.xyz, input.grid, input.normals, params, input.header.origin) {}
 
 std::size_t TileEncoder::select_seeds() {
   cells_ = extractor_.select_seeds(own_points_);
@@ -107,7 +105,7 @@ void TileEncoder::build_patches(std::size_t begin, std::size_t end) {
 }
 
 Eigen::VectorXd TileEncoder::weighted_heights(std::size_t i) const {
-  const RadialGrid& grid = extractor_.grid();
+  const RadialGrid& grid = extractor_.radial_grid();
   Eigen::VectorXd y(grid.samples());
   const auto& h = patches_[i].samples.heights;
   for (int s = 0; s < grid.samples(); ++s) y(s) = grid.weight(s) * h[s];
@@ -119,7 +117,7 @@ Eigen::MatrixXd TileEncoder::training_signals(std::size_t max_count) const {
   for (std::size_t i = 0; i < patches_.size(); ++i)
     if (!records_[i].empty) chosen.push_back(i);
   const std::size_t n = std::min(max_count, chosen.size());
-  Eigen::MatrixXd y(extractor_.grid().samples(), static_cast<Eigen::Index>(n));
+  Eigen::MatrixXd y(extractor_.radial_grid().samples(), static_cast<Eigen::Index>(n));
   const double stride = n ? static_cast<double>(chosen.size()) / n : 0;
   for (std::size_t k = 0; k < n; ++k)
     y.col(static_cast<Eigen::Index>(k)) = weighted_heights(chosen[static_cast<std::size_t>(k * stride)]);
@@ -128,7 +126,7 @@ Eigen::MatrixXd TileEncoder::training_signals(std::size_t max_count) const {
 
 void TileEncoder::code_patches(const BatchOmp& omp, std::size_t begin, std::size_t end) {
   const CoefficientQuantizer quantizer(params_.coefficient_step, params_.dead_zone);
-  const double k = static_cast<double>(extractor_.grid().samples());
+  const double k = static_cast<double>(extractor_.radial_grid().samples());
   OmpOptions options;
   options.max_atoms = params_.sparsity;
   options.target_residual_sq = k * params_.omp_error * params_.omp_error;
@@ -153,7 +151,7 @@ std::vector<DirectCell> TileEncoder::direct_cells() const {
   if (params_.direct_step <= 0) return cells;
   const DirectLattice lattice(header_, params_.direct_step);
   for (std::size_t i = 0; i < direct_.size(); ++i)
-    if (direct_[i]) cells.push_back(lattice.cell_of(&extractor_.tree().points()[3 * i]));
+    if (direct_[i]) cells.push_back(lattice.cell_of(&extractor_.points()[3 * i]));
   const DirectWindow window = window_of(cells);
   if (window.depth > kMaxDirectDepth) {
     if (!params_.error_bound) return {};  // a scatter that wide is outliers: leave it out
@@ -174,7 +172,7 @@ void TileEncoder::start_reconstruction(const Eigen::MatrixXd& dictionary) {
   refused_.assign(records_.size(), 0);
   direct_.assign(own_points_, 0);
   if (params_.direct_step > 0)
-    input_grid_ = std::make_unique<PointHashGrid>(extractor_.tree().points(), params_.direct_error);
+    input_grid_ = std::make_unique<PointHashGrid>(extractor_.points(), params_.direct_error);
 }
 
 void TileEncoder::judge_patch(std::size_t i, std::span<const double> points) {
@@ -214,12 +212,12 @@ void TileEncoder::set_surface(std::vector<double> xyz) {
 
 void TileEncoder::find_direct_points(std::size_t begin, std::size_t end) {
   if (params_.direct_step <= 0) return;
-  const PointKdTree& input = extractor_.tree();
+  const std::span<const double> xyz = extractor_.points();
   const double covered = kCoverageMargin * params_.direct_error;
   for (std::size_t i = begin; i < end; ++i) {
-    const double* p = &input.points()[3 * i];
+    const double* p = &xyz[3 * i];
     if (surface_grid_->any_within(p, covered)) continue;
-    if (!params_.error_bound && !attached(input, p, params_.radius)) continue;
+    if (!params_.error_bound && !attached(xyz, extractor_.grid(), p, params_.radius)) continue;
     direct_[i] = 1;
   }
 }

@@ -30,8 +30,11 @@
 namespace sspc::engine {
 
 struct TileInput {
-  // Over the tile's own points first, then its halo; must outlive the encoder.
-  const PointKdTree& tree;
+  // The tile's own points first, then its halo (3*N doubles), and the grid
+  // over them that answers the patch-radius queries; both must outlive the
+  // encoder.
+  std::span<const double> xyz;
+  const PointHashGrid& grid;
   std::span<const float> normals;  // empty or 3*N
   TileHeader header;               // seed cell origin and the region the tile owns
   // Points [0, own_points) may become seeds and must be covered; the rest

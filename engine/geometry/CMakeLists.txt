@@ -1,6 +1,7 @@
 add_library(sspc_engine_geometry STATIC
   kd_tree.cpp
   point_hash_grid.cpp
+  nearest_points.cpp
   spacing_estimator.cpp
   seed_selector.cpp
   local_frame.cpp

@@ -25,9 +25,8 @@ std::uint64_t mix(std::uint64_t k) {
 
 }  // namespace
 
-PointHashGrid::PointHashGrid(std::span<const double> xyz, double max_radius)
-    : max_radius_(max_radius) {
-  if (!(max_radius > 0) || !std::isfinite(max_radius))
+PointHashGrid::PointHashGrid(std::span<const double> xyz, double radius) {
+  if (!(radius > 0) || !std::isfinite(radius))
     throw Error(ErrorCode::Internal, "PointHashGrid needs a positive, finite radius");
   const std::size_t n = xyz.size() / 3;
   if (n > std::numeric_limits<std::uint32_t>::max())
@@ -44,7 +43,7 @@ PointHashGrid::PointHashGrid(std::span<const double> xyz, double max_radius)
     }
   // Twice the radius: a query spans 2 cells per axis, and a probe costs more
   // than the few more points a wider cell holds.
-  cell_ = 2 * max_radius;
+  cell_ = 2 * radius;
   for (int a = 0; a < 3 && n > 0; ++a) cell_ = std::max(cell_, (max[a] - min_[a]) / (kAxisCells - 2));
   for (int a = 0; a < 3; ++a) cells_[a] = n > 0 ? static_cast<std::int64_t>((max[a] - min_[a]) / cell_) + 1 : 0;
 
@@ -96,11 +95,7 @@ PointHashGrid::Slot* PointHashGrid::probe(std::uint64_t key) {
 
 bool PointHashGrid::cell_range(const double* query, double radius, std::int64_t lo[3],
                                std::int64_t hi[3]) const {
-  if (size() == 0 || !(radius <= max_radius_)) {
-    if (size() > 0 && radius > max_radius_)
-      throw Error(ErrorCode::Internal, "PointHashGrid queried past the radius it was built for");
-    return false;
-  }
+  if (size() == 0 || !(radius >= 0)) return false;
   // A point exactly `radius` away must not fall to a cell the rounding of
   // these sums left out: the range is padded, at worst by one more cell.
   const double reach = radius + 1e-9 * cell_;
@@ -109,9 +104,16 @@ bool PointHashGrid::cell_range(const double* query, double radius, std::int64_t 
     const double to = std::floor((query[a] - min_[a] + reach) / cell_);
     if (!(to >= 0) || !(from < static_cast<double>(cells_[a]))) return false;  // NaN too
     lo[a] = static_cast<std::int64_t>(std::max(from, 0.0));
-    hi[a] = std::min(static_cast<std::int64_t>(to), cells_[a] - 1);
+    hi[a] = static_cast<std::int64_t>(std::min(to, static_cast<double>(cells_[a] - 1)));
   }
   return true;
+}
+
+bool PointHashGrid::wider_than_grid(const std::int64_t lo[3], const std::int64_t hi[3]) const {
+  // In doubles: three axes of 2^21 cells overflow a signed product.
+  double cells = 1;
+  for (int a = 0; a < 3; ++a) cells *= static_cast<double>(hi[a] - lo[a] + 1);
+  return cells > static_cast<double>(starts_.size());
 }
 
 PointHashGrid::CellAddress PointHashGrid::address(const std::int64_t cell[3]) const {
@@ -146,19 +148,21 @@ bool PointHashGrid::any_within(const double* query, double radius) const {
   std::int64_t lo[3], hi[3];
   if (!cell_range(query, radius, lo, hi)) return false;
   const double r_sq = radius * radius;
-  const auto hit_in = [&](const std::int64_t c[3]) {
-    const Span s = cell_points(c);
+  const auto hit_among = [&](Span s) {
     for (std::uint32_t k = s.begin; k < s.end; ++k)
       if (squared_distance(k, query) <= r_sq) return true;
     return false;
   };
+  if (wider_than_grid(lo, hi)) return hit_among({0, static_cast<std::uint32_t>(size())});
+  const auto hit_in = [&](const std::int64_t c[3]) { return hit_among(cell_points(c)); };
   // The query's own cell first: on a surface sampled finer than the
   // radius, it nearly always answers.
   std::int64_t home[3];
   bool inside = true;
   for (int a = 0; a < 3; ++a) {
-    home[a] = static_cast<std::int64_t>(std::floor((query[a] - min_[a]) / cell_));
-    inside = inside && home[a] >= lo[a] && home[a] <= hi[a];
+    const double h = std::floor((query[a] - min_[a]) / cell_);  // far off for a wide radius
+    inside = inside && h >= static_cast<double>(lo[a]) && h <= static_cast<double>(hi[a]);
+    home[a] = inside ? static_cast<std::int64_t>(h) : 0;
   }
   if (inside && hit_in(home)) return true;
   std::int64_t c[3];
@@ -167,6 +171,20 @@ bool PointHashGrid::any_within(const double* query, double radius) const {
       for (c[0] = lo[0]; c[0] <= hi[0]; ++c[0])
         if (!(inside && c[0] == home[0] && c[1] == home[1] && c[2] == home[2]) && hit_in(c)) return true;
   return false;
+}
+
+std::size_t PointHashGrid::nearest_within(const double* query, double radius, std::size_t k,
+                                          std::vector<Neighbour>& out) const {
+  out.clear();
+  visit_within(query, radius, [&](std::uint32_t at, double d) { out.push_back({order_[at], d}); });
+  const auto nearer = [](const Neighbour& a, const Neighbour& b) {
+    return a.squared_distance < b.squared_distance ||
+           (a.squared_distance == b.squared_distance && a.index < b.index);
+  };
+  const auto kept = out.begin() + static_cast<std::ptrdiff_t>(std::min(k, out.size()));
+  std::partial_sort(out.begin(), kept, out.end(), nearer);
+  out.erase(kept, out.end());
+  return out.size();
 }
 
 }  // namespace sspc::engine

@@ -1,11 +1,13 @@
 #pragma once
-// Points binned into cubic cells of a fixed size, for "is anything within r"
-// and "everything within r" queries with r up to a radius fixed at build:
-// cells are twice that radius, so a query reads 2 x 2 x 2 cells (3 along an
-// axis when it sits on a cell border). It replaces a k-d tree where one
-// radius is asked of many points (the encoder's surface checks), at a
-// fraction of the build and query cost. Keeps its own copy of the points,
-// in cell order, so the input may go once the grid is built.
+// Points binned into cubic cells of a fixed size, for "is anything within r",
+// "everything within r" and "the k nearest within r" queries. Cells are twice
+// the radius given at build, so a query of that radius reads 2 x 2 x 2 cells
+// (3 along an axis when it sits on a cell border); a wider query reads more,
+// and one whose cells outnumber the occupied ones reads every point instead.
+// It replaces a k-d tree where queries share one scale (the encoder's
+// surface checks, a tile's patch neighbourhoods), at a fraction of the
+// build cost. Keeps its own copy of the points, in cell order, so the input
+// may go once the grid is built.
 //
 // Cells are grouped in blocks of 4 x 4 x 4: only blocks are hashed, a
 // block's cells are a dense table, and its points lie together, so the
@@ -18,12 +20,18 @@
 
 namespace sspc::engine {
 
+struct Neighbour {
+  std::uint32_t index = 0;
+  double squared_distance = 0;
+};
+
 class PointHashGrid {
  public:
-  // xyz: 3*N doubles, read only here. Queries may ask up to max_radius (> 0).
-  PointHashGrid(std::span<const double> xyz, double max_radius);
+  // xyz: 3*N doubles, read only here. radius (> 0): what most queries ask.
+  PointHashGrid(std::span<const double> xyz, double radius);
 
   std::size_t size() const { return order_.size(); }
+  double cell_side() const { return cell_; }
 
   // Whether any point lies within `radius` (inclusive) of `query`.
   bool any_within(const double* query, double radius) const;
@@ -31,6 +39,10 @@ class PointHashGrid {
   // particular order.
   template <class Visit>
   void for_each_within(const double* query, double radius, Visit&& visit) const;
+  // The k nearest points within `radius` (inclusive), by squared distance,
+  // equal ones by index; replaces the contents of `out`, returns its size.
+  std::size_t nearest_within(const double* query, double radius, std::size_t k,
+                             std::vector<Neighbour>& out) const;
 
  private:
   static constexpr int kBlockBits = 2;  // 4 cells per block and axis
@@ -50,7 +62,15 @@ class PointHashGrid {
     std::uint32_t begin = 0, end = 0;
   };
 
+  // Cells [lo, hi] per axis that may hold a point within radius; false
+  // when none may (NaN queries too).
   bool cell_range(const double* query, double radius, std::int64_t lo[3], std::int64_t hi[3]) const;
+  // Whether reading the cells [lo, hi] would cost more than reading every point.
+  bool wider_than_grid(const std::int64_t lo[3], const std::int64_t hi[3]) const;
+  // Calls visit(k, squared distance) for the k-th point in cell order of
+  // every point within radius.
+  template <class Visit>
+  void visit_within(const double* query, double radius, Visit&& visit) const;
   CellAddress address(const std::int64_t cell[3]) const;
   // The block of key, or kNoBlock.
   std::uint32_t find(std::uint64_t key) const;
@@ -67,7 +87,6 @@ class PointHashGrid {
   }
   static constexpr std::uint32_t kNoBlock = ~std::uint32_t{0};
 
-  double max_radius_;
   double cell_ = 1;
   double min_[3] = {0, 0, 0};
   std::int64_t cells_[3] = {0, 0, 0};  // per axis
@@ -81,18 +100,29 @@ class PointHashGrid {
 };
 
 template <class Visit>
-void PointHashGrid::for_each_within(const double* query, double radius, Visit&& visit) const {
+void PointHashGrid::visit_within(const double* query, double radius, Visit&& visit) const {
   std::int64_t lo[3], hi[3];
   if (!cell_range(query, radius, lo, hi)) return;
   const double r_sq = radius * radius;
+  const auto sweep = [&](std::uint32_t begin, std::uint32_t end) {
+    for (std::uint32_t k = begin; k < end; ++k) {
+      const double d = squared_distance(k, query);
+      if (d <= r_sq) visit(k, d);
+    }
+  };
+  if (wider_than_grid(lo, hi)) return sweep(0, static_cast<std::uint32_t>(size()));
   std::int64_t c[3];
   for (c[2] = lo[2]; c[2] <= hi[2]; ++c[2])
     for (c[1] = lo[1]; c[1] <= hi[1]; ++c[1])
       for (c[0] = lo[0]; c[0] <= hi[0]; ++c[0]) {
         const Span s = cell_points(c);
-        for (std::uint32_t k = s.begin; k < s.end; ++k)
-          if (squared_distance(k, query) <= r_sq) visit(order_[k]);
+        sweep(s.begin, s.end);
       }
+}
+
+template <class Visit>
+void PointHashGrid::for_each_within(const double* query, double radius, Visit&& visit) const {
+  visit_within(query, radius, [&](std::uint32_t k, double) { visit(order_[k]); });
 }
 
 }  // namespace sspc::engine

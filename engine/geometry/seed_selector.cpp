@@ -27,23 +27,24 @@ std::vector<std::uint32_t> visiting_order(std::size_t n) {
 
 }  // namespace
 
-SeedSelection SeedSelector::select(const PointKdTree& tree, std::size_t candidates) const {
-  const std::size_t n = tree.size();
+SeedSelection SeedSelector::select(std::span<const double> xyz, const PointHashGrid& grid,
+                                   std::size_t candidates) const {
+  const std::size_t n = grid.size();
   candidates = std::min(candidates, n);
   SeedSelection result;
   result.covered.assign(n, 0);
   std::vector<std::uint8_t> rejected(n, 0);
-  std::vector<std::pair<std::uint32_t, double>> neighbors;
-  const double* xyz = tree.points().data();
+  std::vector<std::uint32_t> neighbors;
   for (std::uint32_t i : visiting_order(candidates)) {
     if (result.covered[i] || rejected[i]) continue;
-    tree.radius_search(xyz + 3 * std::size_t{i}, radius_, neighbors);
+    neighbors.clear();
+    grid.for_each_within(&xyz[3 * std::size_t{i}], radius_, [&](std::uint32_t j) { neighbors.push_back(j); });
     if (neighbors.size() < static_cast<std::size_t>(min_neighbors_)) {
       rejected[i] = 1;
       continue;
     }
     result.seeds.push_back(i);
-    for (const auto& [j, d] : neighbors) result.covered[j] = 1;
+    for (std::uint32_t j : neighbors) result.covered[j] = 1;
   }
   for (std::size_t i = 0; i < candidates; ++i) result.uncovered += !result.covered[i];
   return result;

@@ -4,9 +4,10 @@
 // a seed, so isolated outliers create no patch; they stay uncovered unless a
 // real seed lies within R.
 #include <cstdint>
+#include <span>
 #include <vector>
 
-#include "engine/geometry/kd_tree.hpp"
+#include "engine/geometry/point_hash_grid.hpp"
 
 namespace sspc::engine {
 
@@ -20,11 +21,15 @@ class SeedSelector {
  public:
   SeedSelector(double radius, int min_neighbors)
       : radius_(radius), min_neighbors_(min_neighbors) {}
-  // Only the first `candidates` points of the tree may become seeds, and
-  // only they must be covered: the rest is a tile's halo, there so that
-  // seeds near the border count their whole neighbourhood.
-  SeedSelection select(const PointKdTree& tree, std::size_t candidates) const;
-  SeedSelection select(const PointKdTree& tree) const { return select(tree, tree.size()); }
+  // xyz: 3*N doubles, the points of `grid`. Only the first `candidates`
+  // may become seeds, and only they must be covered: the rest is a tile's
+  // halo, there so that seeds near the border count their whole
+  // neighbourhood.
+  SeedSelection select(std::span<const double> xyz, const PointHashGrid& grid,
+                       std::size_t candidates) const;
+  SeedSelection select(std::span<const double> xyz, const PointHashGrid& grid) const {
+    return select(xyz, grid, grid.size());
+  }
 
  private:
   double radius_;

@@ -26,10 +26,10 @@ double SpacingEstimate::radius_holding(double points) const {
   return std::sqrt(points / (std::numbers::pi * surface_density));
 }
 
-SpacingSamples sample_spacing(const PointKdTree& tree, std::size_t sample_count,
-                              std::size_t candidates) {
+SpacingSamples sample_spacing(std::span<const double> xyz, const NearestSearch& nearest,
+                              std::size_t sample_count, std::size_t candidates) {
   SpacingSamples out;
-  const std::size_t n = tree.size();
+  const std::size_t n = xyz.size() / 3;
   candidates = std::min(candidates, n);
   if (n < 2 || candidates == 0) return out;
   const std::size_t k = std::min(kDensityNeighbors + 1, n);
@@ -43,8 +43,7 @@ SpacingSamples sample_spacing(const PointKdTree& tree, std::size_t sample_count,
   out.density.reserve(samples);
   for (std::size_t s = 0; s < samples; ++s) {
     const std::size_t i = static_cast<std::size_t>(s * stride);
-    const double* p = tree.points().data() + 3 * i;
-    const std::size_t found = tree.knn_search(p, k, indices.data(), dist_sq.data());
+    const std::size_t found = nearest(xyz.data() + 3 * i, k, indices.data(), dist_sq.data());
     // Exact duplicates would give zero spacing: take the first distinct one.
     for (std::size_t j = 1; j < found; ++j)
       if (dist_sq[j] > 0) {
@@ -54,9 +53,17 @@ SpacingSamples sample_spacing(const PointKdTree& tree, std::size_t sample_count,
     if (found == k && dist_sq[k - 1] > 0)
       out.density.push_back(static_cast<double>(k) / (std::numbers::pi * dist_sq[k - 1]));
     if (found >= 4)
-      out.residual.push_back(std::sqrt(principal_axes(tree.points(), {indices.data(), found}).variances(0)));
+      out.residual.push_back(std::sqrt(principal_axes(xyz, {indices.data(), found}).variances(0)));
   }
   return out;
+}
+
+SpacingSamples sample_spacing(const PointKdTree& tree, std::size_t sample_count,
+                              std::size_t candidates) {
+  const NearestSearch nearest = [&](const double* q, std::size_t k, std::uint32_t* indices, double* d_sq) {
+    return tree.knn_search(q, k, indices, d_sq);
+  };
+  return sample_spacing(tree.points(), nearest, sample_count, candidates);
 }
 
 void SpacingSamples::append(const SpacingSamples& other) {

@@ -2,7 +2,10 @@
 // Sampling density of a cloud, measured on a deterministic subset of points.
 // The codec derives its default radius and its output density from it.
 #include <cstddef>
+#include <cstdint>
+#include <functional>
 #include <limits>
+#include <span>
 #include <vector>
 
 #include "engine/geometry/kd_tree.hpp"
@@ -34,8 +37,17 @@ struct SpacingSamples {
   SpacingEstimate estimate() const;
 };
 
+// The k nearest of xyz's points to a query, sorted by squared distance, as
+// PointKdTree::knn_search gives them; returns how many were found.
+using NearestSearch =
+    std::function<std::size_t(const double* query, std::size_t k, std::uint32_t* indices,
+                              double* squared_distances)>;
+
 // `sample_count` points at a fixed stride over the first `candidates`
-// points of the tree (all by default), measured against the whole tree.
+// points of xyz (all by default), measured against all of them.
+SpacingSamples sample_spacing(std::span<const double> xyz, const NearestSearch& nearest,
+                              std::size_t sample_count,
+                              std::size_t candidates = std::numeric_limits<std::size_t>::max());
 SpacingSamples sample_spacing(const PointKdTree& tree, std::size_t sample_count,
                               std::size_t candidates = std::numeric_limits<std::size_t>::max());
 

@@ -18,6 +18,7 @@
 namespace {
 
 using sspc::engine::CodecParameters;
+using sspc::engine::PointHashGrid;
 using sspc::engine::PointKdTree;
 using sspc::engine::TileDecoder;
 using sspc::engine::TileEncoder;
@@ -55,13 +56,14 @@ Encoded encode(const std::vector<double>& xyz, sspc::engine::CodecOptions option
   e.params.atoms = static_cast<int>(dict.atoms.cols());
   e.params.sparsity = std::min(e.params.sparsity, e.params.atoms);
   e.origin = {-0.5, -0.5, -1.0};
-  TileEncoder encoder(e.params, {tree, {}, sspc::test::boundless_tile(e.origin)});
+  const PointHashGrid points(xyz, e.params.radius);
+  TileEncoder encoder(e.params, {xyz, points, {}, sspc::test::boundless_tile(e.origin)});
   const std::size_t n = encoder.select_seeds();
   encoder.build_patches(0, n);
   e.payload = sspc::engine::code_tile(encoder, sspc::engine::BatchOmp(e.dictionary), sspc::engine::SerialRanges{})
                   .payload;
-  sspc::engine::PatchExtractor extractor(tree, {}, e.params, e.origin);
-  e.cells = extractor.select_seeds(tree.size());
+  sspc::engine::PatchExtractor extractor(xyz, points, {}, e.params, e.origin);
+  e.cells = extractor.select_seeds(points.size());
   return e;
 }
 
@@ -136,8 +138,8 @@ TEST_CASE("the decoder rebuilds the encoder's seeds and frames exactly", "[codec
   REQUIRE(decoder.seed_count() <= e.cells.size());
   REQUIRE(decoder.seed_count() > 0.8 * static_cast<double>(e.cells.size()));
   decoder.rebuild_patches(0, decoder.seed_count());
-  const PointKdTree tree(xyz);
-  const sspc::engine::PatchExtractor extractor(tree, {}, e.params, e.origin);
+  const PointHashGrid grid(xyz, e.params.radius);
+  const sspc::engine::PatchExtractor extractor(xyz, grid, {}, e.params, e.origin);
   std::size_t next = 0;
   for (std::size_t i = 0; i < decoder.seed_count(); ++i) {
     const auto& decoded = decoder.patches()[i].frame;

@@ -30,6 +30,7 @@
 #include "engine/coding/byte_stream.hpp"
 #include "engine/dictionary/batch_omp.hpp"
 #include "engine/geometry/kd_tree.hpp"
+#include "engine/geometry/point_hash_grid.hpp"
 #include "engine/geometry/spacing_estimator.hpp"
 #include "error/error.hpp"
 
@@ -92,7 +93,8 @@ inline Container build_container() {
   c.origin = {-1.0, -1.0, -2.0};
   constexpr double kFar = 1e300;
   const sspc::engine::TileHeader header{c.origin, {-kFar, -kFar, -kFar}, {kFar, kFar, kFar}};
-  sspc::engine::TileEncoder encoder(c.params, {tree, {}, header});
+  const sspc::engine::PointHashGrid points(xyz, c.params.radius);
+  sspc::engine::TileEncoder encoder(c.params, {xyz, points, {}, header});
   const std::size_t seeds = encoder.select_seeds();
   encoder.build_patches(0, seeds);
   c.payload = sspc::engine::code_tile(encoder, sspc::engine::BatchOmp(c.dictionary),

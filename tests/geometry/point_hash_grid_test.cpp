@@ -1,7 +1,9 @@
-// PointHashGrid against brute force: any_within and for_each_within over
-// random clouds with exact duplicates, queries on lattice points exactly one
-// radius apart (cell borders), queries outside the cloud, an empty grid, and
-// a cloud so wide that its cells must widen to fit the key.
+// PointHashGrid against brute force: any_within, for_each_within and
+// nearest_within over random clouds with exact duplicates, queries on
+// lattice points exactly one radius apart (cell borders), queries outside
+// the cloud and wider than the cells, an empty grid, NaN queries, a cloud
+// far from the origin, and a cloud so wide that its cells must widen to fit
+// the key.
 #include <algorithm>
 #include <catch2/catch.hpp>
 #include <cstdint>
@@ -36,6 +38,28 @@ std::vector<std::uint32_t> grid_within(const PointHashGrid& grid, const double* 
   return out;
 }
 
+// The `count` nearest within radius by brute force, ties by index.
+std::vector<std::uint32_t> brute_nearest(const std::vector<double>& xyz, const double* q, double radius,
+                                         std::size_t count) {
+  std::vector<std::uint32_t> within = brute_within(xyz, q, radius);
+  std::stable_sort(within.begin(), within.end(), [&](std::uint32_t a, std::uint32_t b) {
+    return squared_distance(xyz, a, q) < squared_distance(xyz, b, q);
+  });
+  within.resize(std::min(count, within.size()));
+  return within;
+}
+
+void check_nearest(const PointHashGrid& grid, const std::vector<double>& xyz, const double* q, double radius,
+                   std::size_t count) {
+  std::vector<sspc::engine::Neighbour> found;
+  const std::vector<std::uint32_t> expected = brute_nearest(xyz, q, radius, count);
+  REQUIRE(grid.nearest_within(q, radius, count, found) == expected.size());
+  for (std::size_t j = 0; j < expected.size(); ++j) {
+    REQUIRE(found[j].index == expected[j]);
+    REQUIRE(found[j].squared_distance == squared_distance(xyz, expected[j], q));
+  }
+}
+
 // Every query answers as brute force does; returns how many points were found.
 std::size_t check_queries(const PointHashGrid& grid, const std::vector<double>& xyz,
                           const std::vector<double>& queries, double radius) {
@@ -45,6 +69,7 @@ std::size_t check_queries(const PointHashGrid& grid, const std::vector<double>& 
     const std::vector<std::uint32_t> expected = brute_within(xyz, q, radius);
     REQUIRE(grid_within(grid, q, radius) == expected);
     REQUIRE(grid.any_within(q, radius) == !expected.empty());
+    for (std::size_t count : {1, 6}) check_nearest(grid, xyz, q, radius, count);
     total += expected.size();
   }
   return total;
@@ -89,12 +114,51 @@ TEST_CASE("an empty hash grid finds nothing and a NaN query finds nothing", "[ge
   const std::vector<double> none;
   const PointHashGrid empty(none, 1.0);
   const double q[3] = {0, 0, 0};
+  std::vector<sspc::engine::Neighbour> found(3);
   CHECK_FALSE(empty.any_within(q, 1.0));
+  CHECK(empty.nearest_within(q, 1.0, 4, found) == 0);
+  CHECK(found.empty());
   const std::vector<double> one = {0, 0, 0};
   const PointHashGrid grid(one, 1.0);
   const double nan[3] = {std::numeric_limits<double>::quiet_NaN(), 0, 0};
   CHECK(grid.any_within(q, 0.0));
+  CHECK(grid.nearest_within(q, 0.0, 4, found) == 1);
   CHECK_FALSE(grid.any_within(nan, 1.0));
+  CHECK(grid.nearest_within(nan, 1.0, 4, found) == 0);
+  CHECK(grid_within(grid, nan, 1.0).empty());
+  CHECK_FALSE(grid.any_within(q, std::numeric_limits<double>::quiet_NaN()));
+  CHECK(grid.nearest_within(q, 1.0, 0, found) == 0);
+}
+
+TEST_CASE("queries wider than the cells read as many cells as they need", "[geometry][hash_grid]") {
+  CloudRng rng(23);
+  std::vector<double> xyz = sspc::test::uniform_box(1500, 1.0, rng);
+  const PointHashGrid grid(xyz, 0.01);
+  std::vector<double> queries(xyz.begin(), xyz.begin() + 60);
+  for (int k = 0; k < 20; ++k)
+    for (int a = 0; a < 3; ++a) queries.push_back(rng.uniform(-3, 4));
+  std::size_t found = 0;
+  for (double radius : {0.05, 0.3, 2.5}) found += check_queries(grid, xyz, queries, radius);
+  CHECK(found > 1500);
+  // Past the whole cloud: every point, by distance.
+  const double q[3] = {0.5, 0.5, 0.5};
+  CHECK(grid_within(grid, q, std::numeric_limits<double>::infinity()).size() == 1500);
+  check_nearest(grid, xyz, q, std::numeric_limits<double>::infinity(), 40);
+}
+
+TEST_CASE("a cloud far from the origin answers exactly", "[geometry][hash_grid]") {
+  // Coordinates of a few million with millimetre spacing: cells of 2 mm
+  // keep their keys and borders where the sums put them.
+  CloudRng rng(24);
+  std::vector<double> xyz;
+  for (int k = 0; k < 2000; ++k)
+    xyz.insert(xyz.end(), {4.2e6 + rng.uniform(0, 0.2), -3.1e6 + rng.uniform(0, 0.2), 512.0 + rng.uniform(0, 0.01)});
+  for (int k = 0; k < 100; ++k) xyz.insert(xyz.end(), {xyz[3 * k], xyz[3 * k + 1], xyz[3 * k + 2]});
+  const PointHashGrid grid(xyz, 0.001);
+  std::vector<double> queries(xyz.begin(), xyz.begin() + 600);
+  for (std::size_t k = 0; k < 300; k += 3) queries.insert(queries.end(), {xyz[k] + 0.002, xyz[k + 1], xyz[k + 2]});
+  CHECK(check_queries(grid, xyz, queries, 0.004) > 300);
+  CHECK(check_queries(grid, xyz, queries, 0.001) >= 200);
 }
 
 TEST_CASE("a cloud wider than the key's cells still answers exactly", "[geometry][hash_grid]") {
@@ -111,10 +175,9 @@ TEST_CASE("a cloud wider than the key's cells still answers exactly", "[geometry
   CHECK(check_queries(grid, xyz, queries, 1e-6) >= 200);  // itself, and the shifted ones their originals
 }
 
-TEST_CASE("a hash grid refuses a radius it was not built for", "[geometry][hash_grid]") {
+TEST_CASE("a hash grid refuses a radius that is not positive and finite", "[geometry][hash_grid]") {
   const std::vector<double> one = {0, 0, 0};
   CHECK_THROWS_AS(PointHashGrid(one, 0.0), sspc::Error);
-  const PointHashGrid grid(one, 1.0);
-  const double q[3] = {0, 0, 0};
-  CHECK_THROWS_AS(grid.any_within(q, 2.0), sspc::Error);
+  CHECK_THROWS_AS(PointHashGrid(one, std::numeric_limits<double>::infinity()), sspc::Error);
+  CHECK_THROWS_AS(PointHashGrid(one, std::numeric_limits<double>::quiet_NaN()), sspc::Error);
 }

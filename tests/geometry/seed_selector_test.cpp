@@ -6,13 +6,13 @@
 #include <set>
 #include <vector>
 
-#include "engine/geometry/kd_tree.hpp"
+#include "engine/geometry/point_hash_grid.hpp"
 #include "engine/geometry/seed_selector.hpp"
 #include "tests/geometry/test_cloud.hpp"
 
 namespace {
 
-using sspc::engine::PointKdTree;
+using sspc::engine::PointHashGrid;
 using sspc::engine::SeedSelection;
 using sspc::engine::SeedSelector;
 using sspc::test::CloudRng;
@@ -48,15 +48,18 @@ Scene make_scene() {
   return s;
 }
 
+// Any cell answers the same; this one is near the selection radii.
+constexpr double kGridRadius = 0.1;
+
 }  // namespace
 
 TEST_CASE("seed selection covers every well-sampled point", "[geometry][seeds]") {
   const Scene scene = make_scene();
   const double radius = 0.15;
   const int min_neighbors = 12;
-  const PointKdTree tree(scene.xyz);
-  const SeedSelection sel = SeedSelector(radius, min_neighbors).select(tree);
-  const std::size_t n = tree.size();
+  const PointHashGrid grid(scene.xyz, kGridRadius);
+  const SeedSelection sel = SeedSelector(radius, min_neighbors).select(scene.xyz, grid);
+  const std::size_t n = grid.size();
   REQUIRE(sel.covered.size() == n);
   REQUIRE(!sel.seeds.empty());
 
@@ -84,8 +87,8 @@ TEST_CASE("seeds are distinct, eligible and pairwise farther than R", "[geometry
   const Scene scene = make_scene();
   const double radius = 0.15;
   const int min_neighbors = 12;
-  const PointKdTree tree(scene.xyz);
-  const SeedSelection sel = SeedSelector(radius, min_neighbors).select(tree);
+  const PointHashGrid grid(scene.xyz, kGridRadius);
+  const SeedSelection sel = SeedSelector(radius, min_neighbors).select(scene.xyz, grid);
   const std::vector<std::size_t> count = brute_counts(scene.xyz, radius);
   const std::set<std::uint32_t> unique(sel.seeds.begin(), sel.seeds.end());
   CHECK(unique.size() == sel.seeds.size());
@@ -101,17 +104,17 @@ TEST_CASE("seeds are distinct, eligible and pairwise farther than R", "[geometry
 
 TEST_CASE("seed selection is deterministic", "[geometry][seeds]") {
   const Scene scene = make_scene();
-  const PointKdTree tree(scene.xyz);
-  const SeedSelection a = SeedSelector(0.1, 8).select(tree);
-  const SeedSelection b = SeedSelector(0.1, 8).select(tree);
+  const PointHashGrid grid(scene.xyz, kGridRadius);
+  const SeedSelection a = SeedSelector(0.1, 8).select(scene.xyz, grid);
+  const SeedSelection b = SeedSelector(0.1, 8).select(scene.xyz, grid);
   CHECK(a.seeds == b.seeds);
   CHECK(a.covered == b.covered);
 }
 
 TEST_CASE("min_neighbors of 1 covers every point, outliers included", "[geometry][seeds]") {
   const Scene scene = make_scene();
-  const PointKdTree tree(scene.xyz);
-  const SeedSelection sel = SeedSelector(0.15, 1).select(tree);
+  const PointHashGrid grid(scene.xyz, kGridRadius);
+  const SeedSelection sel = SeedSelector(0.15, 1).select(scene.xyz, grid);
   CHECK(sel.uncovered == 0);
   const std::set<std::uint32_t> seeds(sel.seeds.begin(), sel.seeds.end());
   for (std::size_t o : scene.outliers) CHECK(seeds.count(static_cast<std::uint32_t>(o)) == 1);
@@ -120,16 +123,16 @@ TEST_CASE("min_neighbors of 1 covers every point, outliers included", "[geometry
 TEST_CASE("a cloud sparser than min_neighbors yields no seed", "[geometry][seeds]") {
   CloudRng rng(22);
   const std::vector<double> xyz = sspc::test::uniform_box(200, 10.0, rng);
-  const PointKdTree tree(xyz);
-  const SeedSelection sel = SeedSelector(0.2, 5).select(tree);
+  const PointHashGrid grid(xyz, kGridRadius);
+  const SeedSelection sel = SeedSelector(0.2, 5).select(xyz, grid);
   CHECK(sel.seeds.empty());
   CHECK(sel.uncovered == 200);
 }
 
 TEST_CASE("an empty cloud yields an empty selection", "[geometry][seeds]") {
   const std::vector<double> none;
-  const PointKdTree tree(none);
-  const SeedSelection sel = SeedSelector(1.0, 1).select(tree);
+  const PointHashGrid grid(none, kGridRadius);
+  const SeedSelection sel = SeedSelector(1.0, 1).select(none, grid);
   CHECK(sel.seeds.empty());
   CHECK(sel.covered.empty());
   CHECK(sel.uncovered == 0);

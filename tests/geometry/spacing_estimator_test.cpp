@@ -5,6 +5,8 @@
 #include <vector>
 
 #include "engine/geometry/kd_tree.hpp"
+#include "engine/geometry/nearest_points.hpp"
+#include "engine/geometry/point_hash_grid.hpp"
 #include "engine/geometry/spacing_estimator.hpp"
 #include "tests/geometry/test_cloud.hpp"
 
@@ -85,4 +87,28 @@ TEST_CASE("identical points give no spacing and no density", "[geometry][spacing
   CHECK(e.median_nn_distance == 0);
   CHECK(e.surface_density == 0);
   CHECK(e.radius_holding(256) == 0);
+}
+
+TEST_CASE("spacing samples from a grid's nearest points are the tree's", "[geometry][spacing]") {
+  // A noisy relief with doubled points: no two neighbours at one distance
+  // but the doubles, whose order cannot change a sum.
+  CloudRng rng(41);
+  std::vector<double> xyz;
+  for (int k = 0; k < 6000; ++k) {
+    const double x = rng.uniform(), y = rng.uniform();
+    xyz.insert(xyz.end(), {x, y, 0.1 * std::sin(6 * x) + 0.002 * rng.normal()});
+  }
+  for (int k = 0; k < 600; ++k) xyz.insert(xyz.end(), {xyz[9 * k], xyz[9 * k + 1], xyz[9 * k + 2]});
+  const sspc::engine::PointHashGrid grid(xyz, 0.02);
+  sspc::engine::NearestPoints nearest(xyz, grid);
+  const sspc::engine::NearestSearch search = [&](const double* q, std::size_t k, std::uint32_t* i, double* d) {
+    return nearest.search(q, k, i, d);
+  };
+  const sspc::engine::SpacingSamples from_grid = sspc::engine::sample_spacing(xyz, search, 1000, 5000);
+  const sspc::engine::SpacingSamples from_tree = sspc::engine::sample_spacing(PointKdTree(xyz), 1000, 5000);
+  CHECK_FALSE(nearest.built_tree());
+  CHECK(from_grid.nn_distance == from_tree.nn_distance);
+  CHECK(from_grid.density == from_tree.density);
+  CHECK(from_grid.residual == from_tree.residual);
+  CHECK(from_grid.residual.size() == 1000);
 }

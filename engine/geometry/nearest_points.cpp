@@ -1,0 +1,35 @@
+#include "engine/geometry/nearest_points.hpp"
+
+namespace sspc::engine {
+
+namespace {
+
+// Reaches tried, in cells: a quarter cell reads one or two cells per axis
+// and answers on a surface sampled finer than the grid; each next one
+// reads about four times as many cells per axis, up to 9 x 9 x 9.
+constexpr double kFirstReach = 0.25;
+constexpr double kReachGrowth = 4;
+constexpr double kLastReach = 4;
+
+}  // namespace
+
+NearestPoints::NearestPoints(std::span<const double> xyz, const PointHashGrid& grid)
+    : xyz_(xyz), grid_(grid) {}
+
+std::size_t NearestPoints::search(const double* query, std::size_t k, std::uint32_t* indices,
+                                  double* squared_distances) {
+  if (k == 0) return 0;
+  // With k points within a reach, the k nearest are all within it.
+  for (double reach = kFirstReach; reach <= kLastReach && grid_.size() >= k; reach *= kReachGrowth)
+    if (grid_.nearest_within(query, reach * grid_.cell_side(), k, found_) == k) {
+      for (std::size_t j = 0; j < k; ++j) {
+        indices[j] = found_[j].index;
+        squared_distances[j] = found_[j].squared_distance;
+      }
+      return k;
+    }
+  if (!tree_) tree_ = std::make_unique<PointKdTree>(xyz_);
+  return tree_->knn_search(query, k, indices, squared_distances);
+}
+
+}  // namespace sspc::engine

@@ -1,0 +1,40 @@
+#pragma once
+// Exact k nearest points from a PointHashGrid where they lie close, from a
+// k-d tree where they do not. A tile's grid is built at the scale of its
+// patches; the spacing samples drawn from it before that scale is settled
+// mostly find their neighbours within a few cells, so the tree, whose build
+// costs several times the grid's, is made only for a cloud with points that
+// far from the rest (sparse scan lines, outliers), at the first one.
+// Not thread-safe: searches may build the tree.
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <span>
+#include <vector>
+
+#include "engine/geometry/kd_tree.hpp"
+#include "engine/geometry/point_hash_grid.hpp"
+
+namespace sspc::engine {
+
+class NearestPoints {
+ public:
+  // xyz: the grid's points, 3*N doubles; both must outlive this.
+  NearestPoints(std::span<const double> xyz, const PointHashGrid& grid);
+
+  // As PointKdTree::knn_search. Points at equal distance come in index
+  // order when the grid answers, in the tree's order otherwise; the k-th
+  // place goes, among equals, to the lowest index or to the one the tree
+  // meets first.
+  std::size_t search(const double* query, std::size_t k, std::uint32_t* indices,
+                     double* squared_distances);
+  bool built_tree() const { return tree_ != nullptr; }
+
+ private:
+  std::span<const double> xyz_;
+  const PointHashGrid& grid_;
+  std::unique_ptr<PointKdTree> tree_;
+  std::vector<Neighbour> found_;
+};
+
+}  // namespace sspc::engine
