@@ -5,10 +5,11 @@ namespace sspc::engine {
 namespace {
 
 // Reaches tried, in cells: a quarter cell reads one or two cells per axis
-// and answers on a surface sampled finer than the grid; each next one
-// reads about four times as many cells per axis, up to 9 x 9 x 9.
+// and answers where the surface is sampled finer than the grid; each next
+// one doubles, up to four cells (9 x 9 x 9 of them). Doubling wastes less
+// on points found twice than a wider step would on points found once.
 constexpr double kFirstReach = 0.25;
-constexpr double kReachGrowth = 4;
+constexpr double kReachGrowth = 2;
 constexpr double kLastReach = 4;
 
 }  // namespace
