@@ -1,8 +1,9 @@
 #pragma once
 // How a memory budget becomes tile sizes and pipeline depth. The figures
-// per point are what a tile costs while it is coded (input points, the k-d
-// tree, seeds, patches and codes; measured at about 55 bytes per point on
-// city and object scans), with room for the allocator and the halo.
+// per point are what a tile costs while it is coded (input points, the grid
+// over them, seeds, patches and codes; measured at about 55 bytes per point
+// on city and object scans with a k-d tree, which the grid's copy of the
+// coordinates raises by about 24), with room for the allocator and the halo.
 #include <cstddef>
 #include <cstdint>
 

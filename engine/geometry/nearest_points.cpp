@@ -20,15 +20,20 @@ NearestPoints::NearestPoints(std::span<const double> xyz, const PointHashGrid& g
 std::size_t NearestPoints::search(const double* query, std::size_t k, std::uint32_t* indices,
                                   double* squared_distances) {
   if (k == 0) return 0;
+  // Once the grid has found as many points as the cloud holds, a tree
+  // would have cost less: about as much as reading each point a few times.
+  const bool grid_pays = !tree_ && points_found_ <= grid_.size();
   // With k points within a reach, the k nearest are all within it.
-  for (double reach = kFirstReach; reach <= kLastReach && grid_.size() >= k; reach *= kReachGrowth)
-    if (grid_.nearest_within(query, reach * grid_.cell_side(), k, found_) == k) {
+  for (double reach = kFirstReach; grid_pays && reach <= kLastReach && grid_.size() >= k; reach *= kReachGrowth) {
+    points_found_ += grid_.nearest_within(query, reach * grid_.cell_side(), k, found_);
+    if (found_.size() >= k) {
       for (std::size_t j = 0; j < k; ++j) {
         indices[j] = found_[j].index;
         squared_distances[j] = found_[j].squared_distance;
       }
       return k;
     }
+  }
   if (!tree_) tree_ = std::make_unique<PointKdTree>(xyz_);
   return tree_->knn_search(query, k, indices, squared_distances);
 }

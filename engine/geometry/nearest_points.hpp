@@ -4,7 +4,9 @@
 // patches; the spacing samples drawn from it before that scale is settled
 // mostly find their neighbours within a few cells, so the tree, whose build
 // costs several times the grid's, is made only for a cloud with points that
-// far from the rest (sparse scan lines, outliers), at the first one.
+// far from the rest (sparse scan lines, outliers), at the first one, or
+// one whose cells hold so many points (the dense near field of a street
+// scan) that the grid's answers have cost as much as a tree.
 // Not thread-safe: searches may build the tree.
 #include <cstddef>
 #include <cstdint>
@@ -35,6 +37,7 @@ class NearestPoints {
   const PointHashGrid& grid_;
   std::unique_ptr<PointKdTree> tree_;
   std::vector<Neighbour> found_;
+  std::size_t points_found_ = 0;  // by the grid, over all searches
 };
 
 }  // namespace sspc::engine

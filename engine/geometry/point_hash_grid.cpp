@@ -181,10 +181,11 @@ std::size_t PointHashGrid::nearest_within(const double* query, double radius, st
     return a.squared_distance < b.squared_distance ||
            (a.squared_distance == b.squared_distance && a.index < b.index);
   };
-  const auto kept = out.begin() + static_cast<std::ptrdiff_t>(std::min(k, out.size()));
+  const std::size_t within = out.size();
+  const auto kept = out.begin() + static_cast<std::ptrdiff_t>(std::min(k, within));
   std::partial_sort(out.begin(), kept, out.end(), nearer);
   out.erase(kept, out.end());
-  return out.size();
+  return within;
 }
 
 }  // namespace sspc::engine

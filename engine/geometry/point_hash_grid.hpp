@@ -40,7 +40,8 @@ class PointHashGrid {
   template <class Visit>
   void for_each_within(const double* query, double radius, Visit&& visit) const;
   // The k nearest points within `radius` (inclusive), by squared distance,
-  // equal ones by index; replaces the contents of `out`, returns its size.
+  // equal ones by index, replace the contents of `out`; returns how many
+  // points lie within the radius, k or not.
   std::size_t nearest_within(const double* query, double radius, std::size_t k,
                              std::vector<Neighbour>& out) const;
 

@@ -27,12 +27,14 @@ std::vector<double> sheet(std::size_t n, CloudRng& rng) {
   return xyz;
 }
 
-// Searches every point's k nearest; the squared distances match the tree's.
-void check_against_tree(NearestPoints& nearest, const std::vector<double>& xyz, std::size_t k) {
+// Searches the k nearest of every stride-th point; the squared distances
+// match the tree's.
+void check_against_tree(NearestPoints& nearest, const std::vector<double>& xyz, std::size_t k,
+                        std::size_t stride = 1) {
   const PointKdTree tree(xyz);
   std::vector<std::uint32_t> got(k), want(k);
   std::vector<double> got_sq(k), want_sq(k);
-  for (std::size_t i = 0; i < xyz.size() / 3; ++i) {
+  for (std::size_t i = 0; i < xyz.size() / 3; i += stride) {
     const double* q = &xyz[3 * i];
     const std::size_t n = nearest.search(q, k, got.data(), got_sq.data());
     REQUIRE(n == tree.knn_search(q, k, want.data(), want_sq.data()));
@@ -49,20 +51,29 @@ void check_against_tree(NearestPoints& nearest, const std::vector<double>& xyz, 
 
 TEST_CASE("nearest points from the grid match the tree without building it", "[geometry][nearest]") {
   CloudRng rng(31);
+  const std::vector<double> xyz = sheet(20000, rng);
+  const PointHashGrid grid(xyz, 0.02);
+  NearestPoints nearest(xyz, grid);
+  check_against_tree(nearest, xyz, 17, 100);
+  CHECK_FALSE(nearest.built_tree());
+}
+
+TEST_CASE("searches that find more points than the cloud holds move to the tree", "[geometry][nearest]") {
+  CloudRng rng(33);
   const std::vector<double> xyz = sheet(3000, rng);
   const PointHashGrid grid(xyz, 0.05);
   NearestPoints nearest(xyz, grid);
-  check_against_tree(nearest, xyz, 17);
-  CHECK_FALSE(nearest.built_tree());
+  check_against_tree(nearest, xyz, 17);  // every point: 17 found each at the least
+  CHECK(nearest.built_tree());
 }
 
 TEST_CASE("a point far from the rest makes the tree, and the answers stay exact", "[geometry][nearest]") {
   CloudRng rng(32);
-  std::vector<double> xyz = sheet(2000, rng);
-  xyz.insert(xyz.end(), {40.0, -25.0, 3.0});
+  std::vector<double> xyz = sheet(6000, rng);
+  xyz.insert(xyz.end(), {40.0, -25.0, 3.0});  // point 6600
   const PointHashGrid grid(xyz, 0.05);
   NearestPoints nearest(xyz, grid);
-  check_against_tree(nearest, xyz, 6);
+  check_against_tree(nearest, xyz, 6, 50);
   CHECK(nearest.built_tree());
 }
 

@@ -53,7 +53,8 @@ void check_nearest(const PointHashGrid& grid, const std::vector<double>& xyz, co
                    std::size_t count) {
   std::vector<sspc::engine::Neighbour> found;
   const std::vector<std::uint32_t> expected = brute_nearest(xyz, q, radius, count);
-  REQUIRE(grid.nearest_within(q, radius, count, found) == expected.size());
+  REQUIRE(grid.nearest_within(q, radius, count, found) == brute_within(xyz, q, radius).size());
+  REQUIRE(found.size() == expected.size());
   for (std::size_t j = 0; j < expected.size(); ++j) {
     REQUIRE(found[j].index == expected[j]);
     REQUIRE(found[j].squared_distance == squared_distance(xyz, expected[j], q));
@@ -123,11 +124,13 @@ TEST_CASE("an empty hash grid finds nothing and a NaN query finds nothing", "[ge
   const double nan[3] = {std::numeric_limits<double>::quiet_NaN(), 0, 0};
   CHECK(grid.any_within(q, 0.0));
   CHECK(grid.nearest_within(q, 0.0, 4, found) == 1);
+  CHECK(found.size() == 1);
   CHECK_FALSE(grid.any_within(nan, 1.0));
   CHECK(grid.nearest_within(nan, 1.0, 4, found) == 0);
   CHECK(grid_within(grid, nan, 1.0).empty());
   CHECK_FALSE(grid.any_within(q, std::numeric_limits<double>::quiet_NaN()));
-  CHECK(grid.nearest_within(q, 1.0, 0, found) == 0);
+  CHECK(grid.nearest_within(q, 1.0, 0, found) == 1);
+  CHECK(found.empty());
 }
 
 TEST_CASE("queries wider than the cells read as many cells as they need", "[geometry][hash_grid]") {

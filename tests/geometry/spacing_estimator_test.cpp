@@ -94,21 +94,21 @@ TEST_CASE("spacing samples from a grid's nearest points are the tree's", "[geome
   // but the doubles, whose order cannot change a sum.
   CloudRng rng(41);
   std::vector<double> xyz;
-  for (int k = 0; k < 6000; ++k) {
+  for (int k = 0; k < 40000; ++k) {
     const double x = rng.uniform(), y = rng.uniform();
     xyz.insert(xyz.end(), {x, y, 0.1 * std::sin(6 * x) + 0.002 * rng.normal()});
   }
-  for (int k = 0; k < 600; ++k) xyz.insert(xyz.end(), {xyz[9 * k], xyz[9 * k + 1], xyz[9 * k + 2]});
-  const sspc::engine::PointHashGrid grid(xyz, 0.02);
+  for (int k = 0; k < 4000; ++k) xyz.insert(xyz.end(), {xyz[9 * k], xyz[9 * k + 1], xyz[9 * k + 2]});
+  const sspc::engine::PointHashGrid grid(xyz, 0.01);
   sspc::engine::NearestPoints nearest(xyz, grid);
   const sspc::engine::NearestSearch search = [&](const double* q, std::size_t k, std::uint32_t* i, double* d) {
     return nearest.search(q, k, i, d);
   };
-  const sspc::engine::SpacingSamples from_grid = sspc::engine::sample_spacing(xyz, search, 1000, 5000);
-  const sspc::engine::SpacingSamples from_tree = sspc::engine::sample_spacing(PointKdTree(xyz), 1000, 5000);
+  const sspc::engine::SpacingSamples from_grid = sspc::engine::sample_spacing(xyz, search, 500, 30000);
+  const sspc::engine::SpacingSamples from_tree = sspc::engine::sample_spacing(PointKdTree(xyz), 500, 30000);
   CHECK_FALSE(nearest.built_tree());
   CHECK(from_grid.nn_distance == from_tree.nn_distance);
   CHECK(from_grid.density == from_tree.density);
   CHECK(from_grid.residual == from_tree.residual);
-  CHECK(from_grid.residual.size() == 1000);
+  CHECK(from_grid.residual.size() == 500);
 }
