@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <optional>
 
 #include "engine/codec/coefficient_quantizer.hpp"
 #include "engine/codec/direct_lattice.hpp"
@@ -38,37 +39,79 @@ constexpr double kCoverageMargin = 0.99;
 constexpr double kMisfitShare = 0.1;
 
 // Unless the error is a bound, a point the patches miss is coded directly
-// only when it belongs to the data: two other input points within R/4 (a
-// post, a wire, a branch, a second layer), or its nearest points within R
-// on a line or a plane (a sparse scan line far from a spinning sensor). An
-// outlier is neither: with 10 % outliers uniform in a scan's box, about 2
-// lie within R of any point, a pair of them within R/4 of one in 2000, and
-// a handful lie flat by chance far more rarely still. Scan lines of a
-// spinning LiDAR 40-80 m out have their nearest point 0.3 R away (median).
-constexpr double kAttachedPerRadius = 0.25;
-constexpr std::size_t kAttachedPoints = 3;  // itself included
-constexpr std::size_t kStructurePoints = 6;  // itself included
-// Smallest over largest spread of those points: a line or a plane.
-constexpr double kFlatness = 0.02;
+// only when it belongs to the data. Strong evidence, which outliers
+// scattered through a volume almost never give:
+// - its six nearest input points within R lie on a line (a sparse scan
+//   line far from a spinning sensor, whose nearest point is 0.3 R away at
+//   40-80 m, median; a wire), or its ten nearest on a plane;
+// - or it sits on the plane of its ten nearest other points, all within
+//   R/2 (a scan's density: R holds about bins^2 points), off by no more
+//   than their thickness (3 sigma) or the direct error: a rim or a hole's
+//   edge just past the patches' supports, a second layer, a post,
+//   vegetation (thick, so what lies inside it passes). An outlier hovering
+//   near a surface has the surface's points around it and sits off them.
+// Weak evidence: two other points within R/4 (a post or a branch seen
+// sparsely), or the six nearest within R on a plane (two scan lines). Six
+// scattered points pass that plane test one time in 14 (simulated), ten
+// one time in 1,700, so it is trusted only where chance cannot fake it:
+// when the points no seed covers, spread evenly over the tile's box, would
+// put fewer than kMaxChanceNeighbours within R of a point. At 0.5 a chance
+// pair within R/4 is one in 30,000, five within R one in 6,000. 10 %
+// outliers in a scan's box put about 2 within R; a spinning LiDAR's sparse
+// far rings, 0.04.
+constexpr std::size_t kLinePoints = 6;      // itself included
+constexpr std::size_t kPlanePoints = 10;    // itself included
+constexpr double kFlatness = 0.02;          // a smaller over the largest spread
+constexpr std::size_t kSurfacePoints = 11;  // itself and ten others
+constexpr double kSurfaceReach = 0.5;       // times R
+constexpr double kSurfaceSigmas = 3;
+constexpr std::size_t kPairPoints = 3;      // itself included
+constexpr double kPairReach = 0.25;         // times R
+constexpr double kMaxChanceNeighbours = 0.5;
 
-bool lies_flat(const PointKdTree& input, const double* p, double radius) {
-  std::array<std::uint32_t, kStructurePoints> k{};
-  std::array<double, kStructurePoints> k_sq{};
-  if (input.knn_search(p, kStructurePoints, k.data(), k_sq.data()) < kStructurePoints ||
-      k_sq.back() > radius * radius)
-    return false;
-  const Eigen::Vector3d spread = principal_axes(input.points(), k).variances;
-  return spread(0) <= kFlatness * spread(2);
+// The k nearest input points, when all lie within `radius`.
+template <std::size_t K>
+std::optional<std::array<std::uint32_t, K>> nearest_within(const PointKdTree& input, const double* p,
+                                                           double radius) {
+  std::array<std::uint32_t, K> k{};
+  std::array<double, K> k_sq{};
+  if (input.knn_search(p, K, k.data(), k_sq.data()) < K || k_sq.back() > radius * radius) return std::nullopt;
+  return k;
 }
 
-bool attached(const PointKdTree& input, const double* p, double radius) {
-  std::array<std::uint32_t, kAttachedPoints> k{};
-  std::array<double, kAttachedPoints> k_sq{};
-  const double reach = kAttachedPerRadius * radius;
-  if (input.knn_search(p, kAttachedPoints, k.data(), k_sq.data()) == kAttachedPoints &&
-      k_sq.back() <= reach * reach)
-    return true;
-  return lies_flat(input, p, radius);
+// Spreads (ascending) of the k nearest points, when all lie within R.
+template <std::size_t K>
+std::optional<Eigen::Vector3d> nearest_spreads(const PointKdTree& input, const double* p, double radius) {
+  const auto k = nearest_within<K>(input, p, radius);
+  if (!k) return std::nullopt;
+  return principal_axes(input.points(), *k).variances;
+}
+
+bool flat(const std::optional<Eigen::Vector3d>& spread, int smaller) {
+  return spread && (*spread)(smaller) <= kFlatness * spread->z();
+}
+
+bool on_input_surface(const PointKdTree& input, const double* p, double radius, double tolerance) {
+  const auto k = nearest_within<kSurfacePoints>(input, p, kSurfaceReach * radius);
+  if (!k) return false;
+  const auto others = std::span<const std::uint32_t>(*k).subspan(1);  // the nearest is p itself
+  const PrincipalAxes axes = principal_axes(input.points(), others);
+  if (!axes.valid) return false;
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+  for (std::uint32_t j : others) centroid += Eigen::Vector3d(&input.points()[3 * std::size_t{j}]);
+  centroid /= static_cast<double>(others.size());
+  const double offset = std::abs((Eigen::Vector3d(p) - centroid).dot(axes.normal));
+  return offset <= std::max(kSurfaceSigmas * std::sqrt(axes.variances.x()), tolerance);
+}
+
+bool strong_structure(const PointKdTree& input, const double* p, double radius, double tolerance) {
+  return flat(nearest_spreads<kLinePoints>(input, p, radius), 1) ||
+         flat(nearest_spreads<kPlanePoints>(input, p, radius), 0) || on_input_surface(input, p, radius, tolerance);
+}
+
+bool weak_structure(const PointKdTree& input, const double* p, double radius) {
+  return nearest_within<kPairPoints>(input, p, kPairReach * radius) ||
+         flat(nearest_spreads<kLinePoints>(input, p, radius), 0);
 }
 
 }  // namespace
@@ -210,6 +253,24 @@ void TileEncoder::set_surface(std::vector<double> xyz) {
   // in its own grid.
   input_grid_.reset();
   if (params_.direct_step > 0) surface_grid_ = std::make_unique<PointHashGrid>(xyz, params_.direct_error);
+  trust_weak_structure_ = uncovered_points_nearby() <= kMaxChanceNeighbours;
+}
+
+double TileEncoder::uncovered_points_nearby() const {
+  const std::span<const double> xyz = extractor_.tree().points();
+  if (own_points_ == 0) return 0;
+  std::array<double, 3> lo, hi;
+  for (int a = 0; a < 3; ++a) lo[a] = hi[a] = xyz[a];
+  for (std::size_t i = 0; i < own_points_; ++i)
+    for (int a = 0; a < 3; ++a) {
+      lo[a] = std::min(lo[a], xyz[3 * i + a]);
+      hi[a] = std::max(hi[a], xyz[3 * i + a]);
+    }
+  const double r = params_.radius;
+  // The box grown by R, so that a flat or linear tile still has a volume.
+  const double volume = (hi[0] - lo[0] + 2 * r) * (hi[1] - lo[1] + 2 * r) * (hi[2] - lo[2] + 2 * r);
+  const double ball = 4.0 / 3.0 * std::numbers::pi * r * r * r;
+  return static_cast<double>(uncovered_points()) * ball / volume;
 }
 
 void TileEncoder::find_direct_points(std::size_t begin, std::size_t end) {
@@ -219,8 +280,8 @@ void TileEncoder::find_direct_points(std::size_t begin, std::size_t end) {
   for (std::size_t i = begin; i < end; ++i) {
     const double* p = &input.points()[3 * i];
     if (surface_grid_->any_within(p, covered)) continue;
-    if (!params_.error_bound && !attached(input, p, params_.radius)) continue;
-    direct_[i] = 1;
+    direct_[i] = params_.error_bound || strong_structure(input, p, params_.radius, params_.direct_error) ||
+                 (trust_weak_structure_ && weak_structure(input, p, params_.radius));
   }
 }
 

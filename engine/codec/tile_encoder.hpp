@@ -73,8 +73,8 @@ class TileEncoder {
   void set_surface(std::vector<double> xyz);
   std::size_t own_point_count() const { return own_points_; }
   // Flags own points [begin, end) farther than the direct error from the
-  // surface; unless the error is a bound, not the outliers among them (no
-  // other input point within R/4).
+  // surface; unless the error is a bound, not the outliers among them
+  // (tile_encoder.cpp says how they are told apart).
   void find_direct_points(std::size_t begin, std::size_t end);
 
   // The payload: tile header, then the streams.
@@ -85,6 +85,9 @@ class TileEncoder {
 
  private:
   std::vector<DirectCell> direct_cells() const;
+  // How many of the points no seed covers would lie within R of a point,
+  // were they spread evenly over the tile's box.
+  double uncovered_points_nearby() const;
 
   const CodecParameters& params_;
   TileHeader header_;
@@ -98,6 +101,7 @@ class TileEncoder {
   // each for queries of the direct error.
   std::unique_ptr<PointHashGrid> input_grid_;
   std::unique_ptr<PointHashGrid> surface_grid_;
+  bool trust_weak_structure_ = false;
   std::vector<std::uint8_t> direct_;   // per own point
   std::vector<std::uint8_t> refused_;  // per seed
 };

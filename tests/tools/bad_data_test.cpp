@@ -101,14 +101,17 @@ struct OutlierRuns {
   double far = 0, far_clean = 0, far_dirty = 0;
 };
 
-// The relief alone and with 10 % outliers uniform in its bounding box, both
+// The relief alone and with 10 % outliers uniform in its bounding box (a
+// slab 2.5 R thick) grown in z by `extra_depth` on either side, both
 // compressed with small tiles and compared with the clean relief. "Far" is
 // five spacings from the clean input.
-OutlierRuns outlier_runs() {
+OutlierRuns outlier_runs(double extra_depth) {
   OutlierRuns r;
   const std::vector<double> clean = relief(kReliefPoints, &r.spacing);
   std::vector<double> dirty = clean;
-  const auto box = bounds(clean);
+  auto box = bounds(clean);
+  box[2] -= extra_depth;
+  box[5] += extra_depth;
   sspc::test::CloudRng rng(11);
   for (std::uint64_t i = 0; i < kReliefPoints / 10; ++i)
     for (int a = 0; a < 3; ++a) dirty.push_back(rng.uniform(box[a], box[3 + a]));
@@ -130,33 +133,32 @@ OutlierRuns outlier_runs() {
              << " -> " << r.dirty.points_test << ", far share " << r.far_clean << " -> " << r.far_dirty \
              << ", trimmed Hausdorff " << r.clean.hausdorff_trimmed << " -> " << r.dirty.hausdorff_trimmed)
 
-}  // namespace
-
-// What 10 % outliers do today (docs/robustness.md): outliers inside the
-// patches of the surface tilt them a little, and the few outliers that sit
-// in pairs near the surface are coded directly. Measured (spacing 0.00065):
-// D2 0.000187 -> 0.000509, far share 0 -> 0.0052, points 58.9 K -> 60.1 K,
-// trimmed Hausdorff 0.0013 -> 0.0088 (before outliers were told apart from
-// missed structure: D2 0.00165, far share 0.073). These bounds, with a
-// margin, keep it from getting worse.
-TEST_CASE("10 % uniform outliers stay within the measured damage", "[tools][bad_data]") {
-  const OutlierRuns r = outlier_runs();
-  SSPC_INFO_OUTLIERS(r);
-  CHECK(r.dirty.d2_rmse <= 4 * r.clean.d2_rmse);
-  CHECK(r.far_dirty <= r.far_clean + 0.02);
-  CHECK(r.dirty.points_test <= 1.1 * r.clean.points_test);
-  CHECK(r.dirty.hausdorff_trimmed <= 10 * r.clean.hausdorff_trimmed);
-}
-
-// The bounds the pipeline should meet: no patch and no artefact from the
-// outliers. Known to fail (see above); remove "!shouldfail" once it passes.
-TEST_CASE("10 % uniform outliers make no patches or artefacts", "[tools][bad_data][!shouldfail]") {
-  const OutlierRuns r = outlier_runs();
+// No patch and no artefact from the outliers: the decoded cloud is the
+// clean run's, within small margins.
+void require_no_outlier_artefacts(const OutlierRuns& r) {
   SSPC_INFO_OUTLIERS(r);
   CHECK(r.dirty.d2_rmse <= 1.25 * r.clean.d2_rmse);
   CHECK(r.far_dirty <= r.far_clean + 0.005);
   CHECK(std::abs(double(r.dirty.points_test) - double(r.clean.points_test)) <= 0.05 * r.clean.points_test);
   CHECK(r.dirty.hausdorff_trimmed <= 2 * r.clean.hausdorff_trimmed + r.far);
+}
+
+}  // namespace
+
+// The outliers crowd the surface: about 14 of them lie within R of any
+// point. Measured (spacing 0.00065): D2 0.000187 -> 0.000229, far share
+// 0 -> 0.0002, points 58.9 K -> 59.5 K, trimmed Hausdorff 0.0013 -> 0.0025.
+TEST_CASE("10 % uniform outliers in the relief's box make no patches or artefacts", "[tools][bad_data]") {
+  require_no_outlier_artefacts(outlier_runs(0));
+}
+
+// The same outliers through a box ten times deeper: sparser, but far from
+// any surface, where only the encoder's estimate of how many lie by chance
+// near each other keeps weak evidence of structure from admitting them.
+TEST_CASE("10 % uniform outliers in a deep box make no patches or artefacts", "[tools][bad_data]") {
+  double spacing = 0;
+  const auto box = bounds(relief(kReliefPoints, &spacing));
+  require_no_outlier_artefacts(outlier_runs(5 * (box[5] - box[2])));
 }
 
 TEST_CASE("every point twice decodes like the cloud once", "[tools][bad_data]") {
