@@ -69,49 +69,53 @@ constexpr std::size_t kPairPoints = 3;      // itself included
 constexpr double kPairReach = 0.25;         // times R
 constexpr double kMaxChanceNeighbours = 0.5;
 
-// The k nearest input points, when all lie within `radius`.
-template <std::size_t K>
-std::optional<std::array<std::uint32_t, K>> nearest_within(const PointKdTree& input, const double* p,
-                                                           double radius) {
-  std::array<std::uint32_t, K> k{};
-  std::array<double, K> k_sq{};
-  if (input.knn_search(p, K, k.data(), k_sq.data()) < K || k_sq.back() > radius * radius) return std::nullopt;
-  return k;
+// A missed point's nearest input points (itself first) and their squared
+// distances: every test below reads a prefix of them.
+struct Nearest {
+  std::array<std::uint32_t, kSurfacePoints> index{};
+  std::array<double, kSurfacePoints> dist_sq{};
+  std::size_t found = 0;
+
+  // Whether the first k all lie within `radius`.
+  bool within(std::size_t k, double radius) const { return found >= k && dist_sq[k - 1] <= radius * radius; }
+  std::span<const std::uint32_t> first(std::size_t k) const { return std::span(index).first(k); }
+};
+
+Nearest nearest_of(const PointKdTree& input, const double* p) {
+  Nearest n;
+  n.found = input.knn_search(p, kSurfacePoints, n.index.data(), n.dist_sq.data());
+  return n;
 }
 
-// Spreads (ascending) of the k nearest points, when all lie within R.
-template <std::size_t K>
-std::optional<Eigen::Vector3d> nearest_spreads(const PointKdTree& input, const double* p, double radius) {
-  const auto k = nearest_within<K>(input, p, radius);
-  if (!k) return std::nullopt;
-  return principal_axes(input.points(), *k).variances;
+// Whether the k nearest, all within R, have the smaller spread `axis`
+// (0: a plane, 1: a line) under kFlatness of the largest.
+bool flat(std::span<const double> xyz, const Nearest& n, std::size_t k, double radius, int axis) {
+  if (!n.within(k, radius)) return false;
+  const Eigen::Vector3d spread = principal_axes(xyz, n.first(k)).variances;
+  return spread(axis) <= kFlatness * spread.z();
 }
 
-bool flat(const std::optional<Eigen::Vector3d>& spread, int smaller) {
-  return spread && (*spread)(smaller) <= kFlatness * spread->z();
-}
-
-bool on_input_surface(const PointKdTree& input, const double* p, double radius, double tolerance) {
-  const auto k = nearest_within<kSurfacePoints>(input, p, kSurfaceReach * radius);
-  if (!k) return false;
-  const auto others = std::span<const std::uint32_t>(*k).subspan(1);  // the nearest is p itself
-  const PrincipalAxes axes = principal_axes(input.points(), others);
+bool on_input_surface(std::span<const double> xyz, const Nearest& n, const double* p, double radius,
+                      double tolerance) {
+  if (!n.within(kSurfacePoints, kSurfaceReach * radius)) return false;
+  const auto others = n.first(kSurfacePoints).subspan(1);  // the nearest is p itself
+  const PrincipalAxes axes = principal_axes(xyz, others);
   if (!axes.valid) return false;
   Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
-  for (std::uint32_t j : others) centroid += Eigen::Vector3d(&input.points()[3 * std::size_t{j}]);
+  for (std::uint32_t j : others) centroid += Eigen::Vector3d(&xyz[3 * std::size_t{j}]);
   centroid /= static_cast<double>(others.size());
   const double offset = std::abs((Eigen::Vector3d(p) - centroid).dot(axes.normal));
   return offset <= std::max(kSurfaceSigmas * std::sqrt(axes.variances.x()), tolerance);
 }
 
-bool strong_structure(const PointKdTree& input, const double* p, double radius, double tolerance) {
-  return flat(nearest_spreads<kLinePoints>(input, p, radius), 1) ||
-         flat(nearest_spreads<kPlanePoints>(input, p, radius), 0) || on_input_surface(input, p, radius, tolerance);
+bool strong_structure(std::span<const double> xyz, const Nearest& n, const double* p, double radius,
+                      double tolerance) {
+  return flat(xyz, n, kLinePoints, radius, 1) || flat(xyz, n, kPlanePoints, radius, 0) ||
+         on_input_surface(xyz, n, p, radius, tolerance);
 }
 
-bool weak_structure(const PointKdTree& input, const double* p, double radius) {
-  return nearest_within<kPairPoints>(input, p, kPairReach * radius) ||
-         flat(nearest_spreads<kLinePoints>(input, p, radius), 0);
+bool weak_structure(std::span<const double> xyz, const Nearest& n, double radius) {
+  return n.within(kPairPoints, kPairReach * radius) || flat(xyz, n, kLinePoints, radius, 0);
 }
 
 }  // namespace
@@ -280,8 +284,13 @@ void TileEncoder::find_direct_points(std::size_t begin, std::size_t end) {
   for (std::size_t i = begin; i < end; ++i) {
     const double* p = &input.points()[3 * i];
     if (surface_grid_->any_within(p, covered)) continue;
-    direct_[i] = params_.error_bound || strong_structure(input, p, params_.radius, params_.direct_error) ||
-                 (trust_weak_structure_ && weak_structure(input, p, params_.radius));
+    if (params_.error_bound) {
+      direct_[i] = 1;
+      continue;
+    }
+    const Nearest n = nearest_of(input, p);
+    direct_[i] = strong_structure(input.points(), n, p, params_.radius, params_.direct_error) ||
+                 (trust_weak_structure_ && weak_structure(input.points(), n, params_.radius));
   }
 }
 
