@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <optional>
 
 #include "engine/codec/coefficient_quantizer.hpp"
 #include "engine/codec/direct_lattice.hpp"
@@ -38,35 +39,90 @@ constexpr double kCoverageMargin = 0.99;
 constexpr double kMisfitShare = 0.1;
 
 // Unless the error is a bound, a point the patches miss is coded directly
-// only when it belongs to the data: two other input points within R/4 (a
-// post, a wire, a branch, a second layer), or its nearest points within R
-// on a line or a plane (a sparse scan line far from a spinning sensor). An
-// outlier is neither: with 10 % outliers uniform in a scan's box, about 2
-// lie within R of any point, a pair of them within R/4 of one in 2000, and
-// a handful lie flat by chance far more rarely still. Scan lines of a
-// spinning LiDAR 40-80 m out have their nearest point 0.3 R away (median).
-constexpr double kAttachedPerRadius = 0.25;
-constexpr std::size_t kAttachedPoints = 3;  // itself included
-constexpr std::size_t kStructurePoints = 6;  // itself included
-// Smallest over largest spread of those points: a line or a plane.
-constexpr double kFlatness = 0.02;
+// only when it belongs to the data. Strong evidence, which outliers
+// scattered through a volume almost never give:
+// - its six nearest input points within R lie on a line (a sparse scan
+//   line far from a spinning sensor, whose nearest point is 0.3 R away at
+//   40-80 m, median; a wire), or its ten nearest on a plane;
+// - or it sits on the plane of its ten nearest other points, all within
+//   R/2 (a scan's density: R holds about bins^2 points), off by no more
+//   than their thickness (3 sigma) or the direct error: a rim or a hole's
+//   edge just past the patches' supports, a second layer, a post,
+//   vegetation (thick, so what lies inside it passes). An outlier hovering
+//   near a surface has the surface's points around it and sits off them.
+// Weak evidence: two other points within R/4 (a post or a branch seen
+// sparsely), or the six nearest within R on a plane (two scan lines). Six
+// scattered points pass that plane test one time in 14 (simulated), ten
+// one time in 1,700, so it is trusted only where chance cannot fake it:
+// when the points no seed covers, spread evenly over the tile's box, would
+// put fewer than kMaxChanceNeighbours within R of a point. At 0.5 a chance
+// pair within R/4 is one in 30,000, five within R one in 6,000. 10 %
+// outliers in a scan's box put about 2 within R; a spinning LiDAR's sparse
+// far rings, 0.04.
+constexpr std::size_t kLinePoints = 6;      // itself included
+constexpr std::size_t kPlanePoints = 10;    // itself included
+constexpr double kFlatness = 0.02;          // a smaller over the largest spread
+constexpr std::size_t kSurfacePoints = 11;  // itself and ten others
+constexpr double kSurfaceReach = 0.5;       // times R
+constexpr double kSurfaceSigmas = 3;
+constexpr std::size_t kPairPoints = 3;      // itself included
+constexpr double kPairReach = 0.25;         // times R
+constexpr double kMaxChanceNeighbours = 0.5;
 
-// Whether p's kStructurePoints nearest points, all within radius, lie on a
-// line or a plane. The k nearest within a radius are the k nearest when
-// the k-th is within it, the only case the test accepts.
-bool lies_flat(std::span<const double> xyz, const PointHashGrid& grid, const double* p, double radius) {
-  std::vector<Neighbour> nearest;
-  if (grid.nearest_within(p, radius, kStructurePoints, nearest) < kStructurePoints) return false;
-  std::array<std::uint32_t, kStructurePoints> k{};
-  for (std::size_t j = 0; j < kStructurePoints; ++j) k[j] = nearest[j].index;
-  const Eigen::Vector3d spread = principal_axes(xyz, k).variances;
-  return spread(0) <= kFlatness * spread(2);
+// A missed point's nearest input points (itself first) and their squared
+// distances: every test below reads a prefix of them.
+struct Nearest {
+  std::array<std::uint32_t, kSurfacePoints> index{};
+  std::array<double, kSurfacePoints> dist_sq{};
+  std::size_t found = 0;
+
+  // Whether the first k all lie within `radius`.
+  bool within(std::size_t k, double radius) const { return found >= k && dist_sq[k - 1] <= radius * radius; }
+  std::span<const std::uint32_t> first(std::size_t k) const { return std::span(index).first(k); }
+};
+
+// The tests reach at most R: the nearest within R are all they need.
+Nearest nearest_of(const PointHashGrid& grid, const double* p, double radius) {
+  std::vector<Neighbour> found;
+  grid.nearest_within(p, radius, kSurfacePoints, found);
+  Nearest n;
+  n.found = found.size();
+  for (std::size_t j = 0; j < found.size(); ++j) {
+    n.index[j] = found[j].index;
+    n.dist_sq[j] = found[j].squared_distance;
+  }
+  return n;
 }
 
-bool attached(std::span<const double> xyz, const PointHashGrid& grid, const double* p, double radius) {
-  std::size_t close = 0;
-  grid.for_each_within(p, kAttachedPerRadius * radius, [&](std::uint32_t) { ++close; });
-  return close >= kAttachedPoints || lies_flat(xyz, grid, p, radius);
+// Whether the k nearest, all within R, have the smaller spread `axis`
+// (0: a plane, 1: a line) under kFlatness of the largest.
+bool flat(std::span<const double> xyz, const Nearest& n, std::size_t k, double radius, int axis) {
+  if (!n.within(k, radius)) return false;
+  const Eigen::Vector3d spread = principal_axes(xyz, n.first(k)).variances;
+  return spread(axis) <= kFlatness * spread.z();
+}
+
+bool on_input_surface(std::span<const double> xyz, const Nearest& n, const double* p, double radius,
+                      double tolerance) {
+  if (!n.within(kSurfacePoints, kSurfaceReach * radius)) return false;
+  const auto others = n.first(kSurfacePoints).subspan(1);  // the nearest is p itself
+  const PrincipalAxes axes = principal_axes(xyz, others);
+  if (!axes.valid) return false;
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+  for (std::uint32_t j : others) centroid += Eigen::Vector3d(&xyz[3 * std::size_t{j}]);
+  centroid /= static_cast<double>(others.size());
+  const double offset = std::abs((Eigen::Vector3d(p) - centroid).dot(axes.normal));
+  return offset <= std::max(kSurfaceSigmas * std::sqrt(axes.variances.x()), tolerance);
+}
+
+bool strong_structure(std::span<const double> xyz, const Nearest& n, const double* p, double radius,
+                      double tolerance) {
+  return flat(xyz, n, kLinePoints, radius, 1) || flat(xyz, n, kPlanePoints, radius, 0) ||
+         on_input_surface(xyz, n, p, radius, tolerance);
+}
+
+bool weak_structure(std::span<const double> xyz, const Nearest& n, double radius) {
+  return n.within(kPairPoints, kPairReach * radius) || flat(xyz, n, kLinePoints, radius, 0);
 }
 
 }  // namespace
@@ -208,6 +264,24 @@ void TileEncoder::set_surface(std::vector<double> xyz) {
   // in its own grid.
   input_grid_.reset();
   if (params_.direct_step > 0) surface_grid_ = std::make_unique<PointHashGrid>(xyz, params_.direct_error);
+  trust_weak_structure_ = uncovered_points_nearby() <= kMaxChanceNeighbours;
+}
+
+double TileEncoder::uncovered_points_nearby() const {
+  const std::span<const double> xyz = extractor_.points();
+  if (own_points_ == 0) return 0;
+  std::array<double, 3> lo, hi;
+  for (int a = 0; a < 3; ++a) lo[a] = hi[a] = xyz[a];
+  for (std::size_t i = 0; i < own_points_; ++i)
+    for (int a = 0; a < 3; ++a) {
+      lo[a] = std::min(lo[a], xyz[3 * i + a]);
+      hi[a] = std::max(hi[a], xyz[3 * i + a]);
+    }
+  const double r = params_.radius;
+  // The box grown by R, so that a flat or linear tile still has a volume.
+  const double volume = (hi[0] - lo[0] + 2 * r) * (hi[1] - lo[1] + 2 * r) * (hi[2] - lo[2] + 2 * r);
+  const double ball = 4.0 / 3.0 * std::numbers::pi * r * r * r;
+  return static_cast<double>(uncovered_points()) * ball / volume;
 }
 
 void TileEncoder::find_direct_points(std::size_t begin, std::size_t end) {
@@ -217,8 +291,13 @@ void TileEncoder::find_direct_points(std::size_t begin, std::size_t end) {
   for (std::size_t i = begin; i < end; ++i) {
     const double* p = &xyz[3 * i];
     if (surface_grid_->any_within(p, covered)) continue;
-    if (!params_.error_bound && !attached(xyz, extractor_.grid(), p, params_.radius)) continue;
-    direct_[i] = 1;
+    if (params_.error_bound) {
+      direct_[i] = 1;
+      continue;
+    }
+    const Nearest n = nearest_of(extractor_.grid(), p, params_.radius);
+    direct_[i] = strong_structure(xyz, n, p, params_.radius, params_.direct_error) ||
+                 (trust_weak_structure_ && weak_structure(xyz, n, params_.radius));
   }
 }
 
