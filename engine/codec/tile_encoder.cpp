@@ -81,10 +81,13 @@ struct Nearest {
   std::span<const std::uint32_t> first(std::size_t k) const { return std::span(index).first(k); }
 };
 
-// The tests reach at most R: the nearest within R are all they need.
+// The tests reach at most R: the nearest within R are all they need. Once
+// a smaller ball holds all eleven they are the nearest within R too, and
+// the grid reads fewer points for it: most missed points have company.
 Nearest nearest_of(const PointHashGrid& grid, const double* p, double radius) {
   std::vector<Neighbour> found;
-  grid.nearest_within(p, radius, kSurfacePoints, found);
+  for (double reach : {0.25 * radius, 0.5 * radius, radius})
+    if (grid.nearest_within(p, reach, kSurfacePoints, found) >= kSurfacePoints) break;
   Nearest n;
   n.found = found.size();
   for (std::size_t j = 0; j < found.size(); ++j) {
@@ -94,12 +97,15 @@ Nearest nearest_of(const PointHashGrid& grid, const double* p, double radius) {
   return n;
 }
 
-// Whether the k nearest, all within R, have the smaller spread `axis`
-// (0: a plane, 1: a line) under kFlatness of the largest.
-bool flat(std::span<const double> xyz, const Nearest& n, std::size_t k, double radius, int axis) {
-  if (!n.within(k, radius)) return false;
-  const Eigen::Vector3d spread = principal_axes(xyz, n.first(k)).variances;
-  return spread(axis) <= kFlatness * spread.z();
+// Spreads (ascending) of the k nearest, when all lie within R.
+std::optional<Eigen::Vector3d> spreads(std::span<const double> xyz, const Nearest& n, std::size_t k,
+                                       double radius) {
+  if (!n.within(k, radius)) return std::nullopt;
+  return principal_axes(xyz, n.first(k)).variances;
+}
+
+bool flat(const std::optional<Eigen::Vector3d>& spread, int smaller) {
+  return spread && (*spread)(smaller) <= kFlatness * spread->z();
 }
 
 bool on_input_surface(std::span<const double> xyz, const Nearest& n, const double* p, double radius,
@@ -115,14 +121,13 @@ bool on_input_surface(std::span<const double> xyz, const Nearest& n, const doubl
   return offset <= std::max(kSurfaceSigmas * std::sqrt(axes.variances.x()), tolerance);
 }
 
-bool strong_structure(std::span<const double> xyz, const Nearest& n, const double* p, double radius,
-                      double tolerance) {
-  return flat(xyz, n, kLinePoints, radius, 1) || flat(xyz, n, kPlanePoints, radius, 0) ||
-         on_input_surface(xyz, n, p, radius, tolerance);
-}
-
-bool weak_structure(std::span<const double> xyz, const Nearest& n, double radius) {
-  return n.within(kPairPoints, kPairReach * radius) || flat(xyz, n, kLinePoints, radius, 0);
+// Strong evidence, and weak evidence when trusted, cheapest tests first.
+bool belongs_to_data(std::span<const double> xyz, const Nearest& n, const double* p, double radius,
+                     double tolerance, bool trust_weak) {
+  if (trust_weak && n.within(kPairPoints, kPairReach * radius)) return true;
+  const auto six = spreads(xyz, n, kLinePoints, radius);
+  if (flat(six, 1) || (trust_weak && flat(six, 0))) return true;
+  return flat(spreads(xyz, n, kPlanePoints, radius), 0) || on_input_surface(xyz, n, p, radius, tolerance);
 }
 
 }  // namespace
@@ -296,8 +301,7 @@ void TileEncoder::find_direct_points(std::size_t begin, std::size_t end) {
       continue;
     }
     const Nearest n = nearest_of(extractor_.grid(), p, params_.radius);
-    direct_[i] = strong_structure(xyz, n, p, params_.radius, params_.direct_error) ||
-                 (trust_weak_structure_ && weak_structure(xyz, n, params_.radius));
+    direct_[i] = belongs_to_data(xyz, n, p, params_.radius, params_.direct_error, trust_weak_structure_);
   }
 }
 
