@@ -30,6 +30,17 @@ std::vector<double> cluttered_relief() {
   return xyz;
 }
 
+// Share of the input points within `reach` of the output.
+double share_within(const std::vector<double>& input, const std::vector<double>& output, double reach) {
+  const sspc::engine::PointKdTree tree(output);
+  std::size_t near = 0;
+  std::uint32_t k = 0;
+  double d_sq = 0;
+  for (std::size_t i = 0; i < input.size(); i += 3)
+    near += tree.knn_search(&input[i], 1, &k, &d_sq) == 1 && d_sq <= reach * reach;
+  return static_cast<double>(near) / static_cast<double>(input.size() / 3);
+}
+
 double farthest_input_point(const std::vector<double>& input, const std::vector<double>& output) {
   const sspc::engine::PointKdTree tree(output);
   double worst = 0;
@@ -102,4 +113,34 @@ TEST_CASE("without a bound the direct layer keeps the clutter and drops isolated
   CHECK(farthest_input_point(clutter, out) <= report.params.direct_error);
   const std::vector<double> far(input.end() - scattered, input.end());
   CHECK(farthest_input_point(far, out) > 5);
+}
+
+// Two scan lines 0.8 R apart, a point every 0.45 R, far above the relief:
+// too sparse for a patch, and their six nearest lie on a plane, not a line,
+// as on a spinning LiDAR's far rings. With nothing scattered about, that
+// weak evidence is trusted and the lines are coded directly, but for ends
+// with too few neighbours to tell.
+TEST_CASE("without a bound sparse pairs of scan lines are kept", "[streaming][error_bound]") {
+  sspc::test::ScratchDir dir("direct-lines");
+  constexpr double kRadius = 6;
+  std::vector<double> input = sspc::test::make_relief(150, 0.05, 403).noisy;
+  const std::size_t relief_values = input.size();
+  sspc::test::CloudRng rng(404);
+  for (double z : {30.0, 40.0, 50.0})
+    for (double y : {70.0, 70.0 + 0.8 * kRadius})
+      for (double x = 5; x < 145; x += 0.45 * kRadius)
+        input.insert(input.end(), {x + rng.uniform(-0.01, 0.01), y + rng.uniform(-0.01, 0.01), z});
+  sspc::test::write_ply(dir.file("in.ply"), input);
+  sspc::streaming::CompressOptions o;
+  o.input = dir.file("in.ply");
+  o.output = dir.file("out.sspc");
+  o.codec.radius = kRadius;
+  const auto report = sspc::streaming::compress_file(o);
+  REQUIRE_FALSE(report.params.error_bound);
+  sspc::streaming::DecompressOptions d;
+  d.input = o.output;
+  d.output = dir.file("decoded.ply");
+  sspc::streaming::decompress_file(d);
+  const std::vector<double> lines(input.begin() + static_cast<std::ptrdiff_t>(relief_values), input.end());
+  CHECK(share_within(lines, sspc::test::read_ply_points(d.output), report.params.direct_error) >= 0.9);
 }
