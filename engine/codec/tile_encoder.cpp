@@ -39,34 +39,29 @@ constexpr double kCoverageMargin = 0.99;
 constexpr double kMisfitShare = 0.1;
 
 // Unless the error is a bound, a point the patches miss is coded directly
-// only when it belongs to the data. Strong evidence, which outliers
-// scattered through a volume almost never give:
-// - its six nearest input points within R lie on a line (a sparse scan
-//   line far from a spinning sensor, whose nearest point is 0.3 R away at
-//   40-80 m, median; a wire), or its ten nearest on a plane;
-// - or it sits on the plane of its ten nearest other points, all within
-//   R/2 (a scan's density: R holds about bins^2 points), off by no more
-//   than their thickness (3 sigma) or the direct error: a rim or a hole's
-//   edge just past the patches' supports, a second layer, a post,
-//   vegetation (thick, so what lies inside it passes). An outlier hovering
-//   near a surface has the surface's points around it and sits off them.
-// Weak evidence: two other points within R/4 (a post or a branch seen
-// sparsely), or the six nearest within R on a plane (two scan lines). Six
-// scattered points pass that plane test one time in 14 (simulated), ten
-// one time in 1,700, so it is trusted only where chance cannot fake it:
-// when the points no seed covers, spread evenly over the tile's box, would
-// put fewer than kMaxChanceNeighbours within R of a point. At 0.5 a chance
-// pair within R/4 is one in 30,000, five within R one in 6,000. 10 %
-// outliers in a scan's box put about 2 within R; a spinning LiDAR's sparse
-// far rings, 0.04.
+// when it may belong to the data. Where outliers are too sparse to fake
+// structure, that is every missed point: the points no seed covers, spread
+// evenly over the tile's box, would put at most kMaxChanceNeighbours of
+// them within R of a point (0.04 on a spinning LiDAR's scan, whose sparse
+// far rings are data that no local test can vouch for, and whose D2 pays
+// dearly for each one dropped). Where they are dense enough (10 % outliers
+// in a scan's box put about 2 within R), only strong evidence, which
+// scattered points almost never give:
+// - the six nearest input points within R on a line (a sparse scan line, a
+//   wire), or the ten nearest on a plane: six scattered points pass a plane
+//   test one time in 14 (simulated), ten one time in 1,700;
+// - or the point on the plane of its ten nearest others, all within R/2 (a
+//   scan's density: R holds about bins^2 points), off it by no more than
+//   their thickness (3 sigma) or the direct error: a rim or a hole's edge
+//   just past the patches' supports, a second layer, a post, vegetation
+//   (thick, so what lies inside it passes). An outlier hovering near a
+//   surface has the surface's points around it and sits off them.
 constexpr std::size_t kLinePoints = 6;      // itself included
 constexpr std::size_t kPlanePoints = 10;    // itself included
 constexpr double kFlatness = 0.02;          // a smaller over the largest spread
 constexpr std::size_t kSurfacePoints = 11;  // itself and ten others
 constexpr double kSurfaceReach = 0.5;       // times R
 constexpr double kSurfaceSigmas = 3;
-constexpr std::size_t kPairPoints = 3;      // itself included
-constexpr double kPairReach = 0.25;         // times R
 constexpr double kMaxChanceNeighbours = 0.5;
 
 // A missed point's nearest input points (itself first) and their squared
@@ -121,13 +116,11 @@ bool on_input_surface(std::span<const double> xyz, const Nearest& n, const doubl
   return offset <= std::max(kSurfaceSigmas * std::sqrt(axes.variances.x()), tolerance);
 }
 
-// Strong evidence, and weak evidence when trusted, cheapest tests first.
-bool belongs_to_data(std::span<const double> xyz, const Nearest& n, const double* p, double radius,
-                     double tolerance, bool trust_weak) {
-  if (trust_weak && n.within(kPairPoints, kPairReach * radius)) return true;
-  const auto six = spreads(xyz, n, kLinePoints, radius);
-  if (flat(six, 1) || (trust_weak && flat(six, 0))) return true;
-  return flat(spreads(xyz, n, kPlanePoints, radius), 0) || on_input_surface(xyz, n, p, radius, tolerance);
+// Strong evidence, cheapest tests first.
+bool strong_structure(std::span<const double> xyz, const Nearest& n, const double* p, double radius,
+                      double tolerance) {
+  return flat(spreads(xyz, n, kLinePoints, radius), 1) || flat(spreads(xyz, n, kPlanePoints, radius), 0) ||
+         on_input_surface(xyz, n, p, radius, tolerance);
 }
 
 }  // namespace
@@ -269,7 +262,7 @@ void TileEncoder::set_surface(std::vector<double> xyz) {
   // in its own grid.
   input_grid_.reset();
   if (params_.direct_step > 0) surface_grid_ = std::make_unique<PointHashGrid>(xyz, params_.direct_error);
-  trust_weak_structure_ = uncovered_points_nearby() <= kMaxChanceNeighbours;
+  keep_every_miss_ = uncovered_points_nearby() <= kMaxChanceNeighbours;
 }
 
 double TileEncoder::uncovered_points_nearby() const {
@@ -296,12 +289,12 @@ void TileEncoder::find_direct_points(std::size_t begin, std::size_t end) {
   for (std::size_t i = begin; i < end; ++i) {
     const double* p = &xyz[3 * i];
     if (surface_grid_->any_within(p, covered)) continue;
-    if (params_.error_bound) {
+    if (params_.error_bound || keep_every_miss_) {
       direct_[i] = 1;
       continue;
     }
     const Nearest n = nearest_of(extractor_.grid(), p, params_.radius);
-    direct_[i] = belongs_to_data(xyz, n, p, params_.radius, params_.direct_error, trust_weak_structure_);
+    direct_[i] = strong_structure(xyz, n, p, params_.radius, params_.direct_error);
   }
 }
 

@@ -104,7 +104,7 @@ class TileEncoder {
   // each for queries of the direct error.
   std::unique_ptr<PointHashGrid> input_grid_;
   std::unique_ptr<PointHashGrid> surface_grid_;
-  bool trust_weak_structure_ = false;
+  bool keep_every_miss_ = false;  // outliers too sparse to matter
   std::vector<std::uint8_t> direct_;   // per own point
   std::vector<std::uint8_t> refused_;  // per seed
 };

@@ -116,7 +116,7 @@ TEST_CASE("with an error bound every input point is within it of the decoded til
   }
 }
 
-TEST_CASE("without a bound the clutter is coded directly and isolated points are dropped", "[codec][tile][direct]") {
+TEST_CASE("without a bound the clutter and a few isolated points are coded directly", "[codec][tile][direct]") {
   const std::vector<double> xyz = bowl_with_clutter();
   const Encoded e = encode(xyz);
   REQUIRE_FALSE(e.params.error_bound);
@@ -124,9 +124,11 @@ TEST_CASE("without a bound the clutter is coded directly and isolated points are
   // Post and wire: within the direct error of the output.
   const std::vector<double> post_and_wire(xyz.begin() + 3 * 14400, xyz.end() - 3 * 30);
   CHECK(farthest_from(post_and_wire, out) <= e.params.direct_error);
-  // The 30 scattered points have no neighbours: outliers, left out.
+  // 30 scattered points are too few to fake structure anywhere, so nothing
+  // says they are not data: they are kept too (dense outliers are not,
+  // tests/tools/bad_data_test.cpp).
   const std::vector<double> scattered(xyz.end() - 3 * 30, xyz.end());
-  CHECK(farthest_from(scattered, out) > 5);
+  CHECK(farthest_from(scattered, out) <= e.params.direct_error);
 }
 
 TEST_CASE("the decoder rebuilds the encoder's seeds and frames exactly", "[codec][tile]") {

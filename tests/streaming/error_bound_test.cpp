@@ -93,7 +93,7 @@ TEST_CASE("with --max-error every input point is within the bound of the output"
   }
 }
 
-TEST_CASE("without a bound the direct layer keeps the clutter and drops isolated points", "[streaming][error_bound]") {
+TEST_CASE("without a bound the direct layer keeps the clutter and a few isolated points", "[streaming][error_bound]") {
   sspc::test::ScratchDir dir("direct-default");
   const std::vector<double> input = cluttered_relief();
   sspc::test::write_ply(dir.file("in.ply"), input);
@@ -111,15 +111,15 @@ TEST_CASE("without a bound the direct layer keeps the clutter and drops isolated
   const std::size_t scattered = 3 * 50;
   const std::vector<double> clutter(input.end() - 3 * (6 * 120 + 400) - scattered, input.end() - scattered);
   CHECK(farthest_input_point(clutter, out) <= report.params.direct_error);
+  // 50 points scattered over the scene are too few to be told from data.
   const std::vector<double> far(input.end() - scattered, input.end());
-  CHECK(farthest_input_point(far, out) > 5);
+  CHECK(farthest_input_point(far, out) <= report.params.direct_error);
 }
 
 // Two scan lines 0.8 R apart, a point every 0.45 R, far above the relief:
 // too sparse for a patch, and their six nearest lie on a plane, not a line,
-// as on a spinning LiDAR's far rings. With nothing scattered about, that
-// weak evidence is trusted and the lines are coded directly, but for ends
-// with too few neighbours to tell.
+// as on a spinning LiDAR's far rings. With nothing scattered about, every
+// point the patches miss is kept, these lines too.
 TEST_CASE("without a bound sparse pairs of scan lines are kept", "[streaming][error_bound]") {
   sspc::test::ScratchDir dir("direct-lines");
   constexpr double kRadius = 6;
@@ -142,5 +142,5 @@ TEST_CASE("without a bound sparse pairs of scan lines are kept", "[streaming][er
   d.output = dir.file("decoded.ply");
   sspc::streaming::decompress_file(d);
   const std::vector<double> lines(input.begin() + static_cast<std::ptrdiff_t>(relief_values), input.end());
-  CHECK(share_within(lines, sspc::test::read_ply_points(d.output), report.params.direct_error) >= 0.9);
+  CHECK(share_within(lines, sspc::test::read_ply_points(d.output), report.params.direct_error) == 1.0);
 }
