@@ -146,8 +146,8 @@ void require_no_outlier_artefacts(const OutlierRuns& r) {
 }  // namespace
 
 // The outliers crowd the surface: about 14 of them lie within R of any
-// point. Measured (spacing 0.00065): D2 0.000187 -> 0.000229, far share
-// 0 -> 0.0002, points 58.9 K -> 59.5 K, trimmed Hausdorff 0.0013 -> 0.0025.
+// point. Measured (spacing 0.00065): D2 0.000184 -> 0.000229, far share
+// 0 -> 0.0002, points 59.0 K -> 59.5 K, trimmed Hausdorff 0.0013 -> 0.0025.
 TEST_CASE("10 % uniform outliers in the relief's box make no patches or artefacts", "[tools][bad_data]") {
   require_no_outlier_artefacts(outlier_runs(0));
 }
