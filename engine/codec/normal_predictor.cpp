@@ -4,17 +4,14 @@
 #include <cstdlib>
 #include <unordered_map>
 
+#include "engine/codec/cell_bucket_key.hpp"
+
 namespace sspc::engine {
 
 namespace {
 
 using Vec3 = std::array<std::int64_t, 3>;
 using Wide = __int128;
-
-std::uint64_t bucket_key(std::int64_t x, std::int64_t y, std::int64_t z) {
-  return (static_cast<std::uint64_t>(x) & 0x1FFFFF) | (static_cast<std::uint64_t>(y) & 0x1FFFFF) << 21 |
-         (static_cast<std::uint64_t>(z) & 0x1FFFFF) << 42;
-}
 
 // The covariance's smallest-eigenvalue direction is the dominant direction
 // of its adjugate (eigenvalues l2 l3, l1 l3, l1 l2): take the adjugate's
@@ -84,7 +81,7 @@ std::vector<std::optional<NormalCell>> predict_normal_cells(std::span<const Seed
   auto bucket_of = [&](const SeedCell& c, int a) { return c[a] / bucket; };
   for (std::uint32_t i = 0; i < records.size(); ++i) {
     const SeedCell& c = records[i].cell;
-    buckets[bucket_key(bucket_of(c, 0), bucket_of(c, 1), bucket_of(c, 2))].push_back(i);
+    buckets[cell_bucket_key(bucket_of(c, 0), bucket_of(c, 1), bucket_of(c, 2))].push_back(i);
   }
   const std::int64_t reach_sq = std::int64_t{reach} * reach;
   std::vector<std::optional<NormalCell>> out(records.size());
@@ -95,7 +92,7 @@ std::vector<std::optional<NormalCell>> predict_normal_cells(std::span<const Seed
     for (std::int64_t dz = -1; dz <= 1; ++dz)
       for (std::int64_t dy = -1; dy <= 1; ++dy)
         for (std::int64_t dx = -1; dx <= 1; ++dx) {
-          const auto it = buckets.find(bucket_key(bucket_of(c, 0) + dx, bucket_of(c, 1) + dy, bucket_of(c, 2) + dz));
+          const auto it = buckets.find(cell_bucket_key(bucket_of(c, 0) + dx, bucket_of(c, 1) + dy, bucket_of(c, 2) + dz));
           if (it == buckets.end()) continue;
           for (std::uint32_t j : it->second) {
             const Vec3 d{std::int64_t{records[j].cell[0]} - c[0], std::int64_t{records[j].cell[1]} - c[1],

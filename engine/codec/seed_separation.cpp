@@ -1,17 +1,13 @@
 #include "engine/codec/seed_separation.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <unordered_map>
 
-namespace sspc::engine {
+#include "engine/codec/cell_bucket_key.hpp"
 
-namespace {
-std::uint64_t bucket_key(std::int64_t x, std::int64_t y, std::int64_t z) {
-  return (static_cast<std::uint64_t>(x) & 0x1FFFFF) | (static_cast<std::uint64_t>(y) & 0x1FFFFF) << 21 |
-         (static_cast<std::uint64_t>(z) & 0x1FFFFF) << 42;
-}
-}  // namespace
+namespace sspc::engine {
 
 double min_seed_separation_cells(double radius, double seed_step) {
   return radius / seed_step - 2;
@@ -33,13 +29,13 @@ std::optional<std::size_t> find_crowded_seed(std::span<const SeedRecord> records
     for (std::int64_t dz = -span; dz <= span; ++dz)
       for (std::int64_t dy = -span; dy <= span; ++dy)
         for (std::int64_t dx = -span; dx <= span; ++dx) {
-          const auto it = occupant.find(bucket_key(b[0] + dx, b[1] + dy, b[2] + dz));
+          const auto it = occupant.find(cell_bucket_key(b[0] + dx, b[1] + dy, b[2] + dz));
           if (it == occupant.end()) continue;
           const SeedCell& o = records[it->second].cell;
           const double d[3] = {double(o[0]) - c[0], double(o[1]) - c[1], double(o[2]) - c[2]};
           if (d[0] * d[0] + d[1] * d[1] + d[2] * d[2] < min_sq) return i;
         }
-    occupant.emplace(bucket_key(b[0], b[1], b[2]), i);
+    occupant.emplace(cell_bucket_key(b[0], b[1], b[2]), i);
   }
   return std::nullopt;
 }
