@@ -30,17 +30,6 @@ std::vector<double> cluttered_relief() {
   return xyz;
 }
 
-// Share of the input points within `reach` of the output.
-double share_within(const std::vector<double>& input, const std::vector<double>& output, double reach) {
-  const sspc::engine::PointKdTree tree(output);
-  std::size_t near = 0;
-  std::uint32_t k = 0;
-  double d_sq = 0;
-  for (std::size_t i = 0; i < input.size(); i += 3)
-    near += tree.knn_search(&input[i], 1, &k, &d_sq) == 1 && d_sq <= reach * reach;
-  return static_cast<double>(near) / static_cast<double>(input.size() / 3);
-}
-
 double farthest_input_point(const std::vector<double>& input, const std::vector<double>& output) {
   const sspc::engine::PointKdTree tree(output);
   double worst = 0;
@@ -51,6 +40,27 @@ double farthest_input_point(const std::vector<double>& input, const std::vector<
     worst = std::max(worst, std::sqrt(d_sq));
   }
   return worst;
+}
+
+struct DefaultRun {
+  double direct_error = 0;
+  std::vector<double> decoded;
+};
+
+// Compresses `input` through the tiled pipeline without an error bound and
+// decodes it.
+DefaultRun default_round_trip(const std::vector<double>& input, sspc::streaming::CompressOptions o,
+                              const sspc::test::ScratchDir& dir) {
+  sspc::test::write_ply(dir.file("in.ply"), input);
+  o.input = dir.file("in.ply");
+  o.output = dir.file("out.sspc");
+  const auto report = sspc::streaming::compress_file(o);
+  REQUIRE_FALSE(report.params.error_bound);
+  sspc::streaming::DecompressOptions d;
+  d.input = o.output;
+  d.output = dir.file("decoded.ply");
+  sspc::streaming::decompress_file(d);
+  return {report.params.direct_error, sspc::test::read_ply_points(d.output)};
 }
 
 }  // namespace
@@ -96,24 +106,15 @@ TEST_CASE("with --max-error every input point is within the bound of the output"
 TEST_CASE("without a bound the direct layer keeps the clutter and a few isolated points", "[streaming][error_bound]") {
   sspc::test::ScratchDir dir("direct-default");
   const std::vector<double> input = cluttered_relief();
-  sspc::test::write_ply(dir.file("in.ply"), input);
   sspc::streaming::CompressOptions o;
-  o.input = dir.file("in.ply");
-  o.output = dir.file("out.sspc");
   o.tile_points = 6000;
-  const auto report = sspc::streaming::compress_file(o);
-  REQUIRE_FALSE(report.params.error_bound);
-  sspc::streaming::DecompressOptions d;
-  d.input = o.output;
-  d.output = dir.file("decoded.ply");
-  sspc::streaming::decompress_file(d);
-  const std::vector<double> out = sspc::test::read_ply_points(d.output);
+  const DefaultRun run = default_round_trip(input, o, dir);
   const std::size_t scattered = 3 * 50;
   const std::vector<double> clutter(input.end() - 3 * (6 * 120 + 400) - scattered, input.end() - scattered);
-  CHECK(farthest_input_point(clutter, out) <= report.params.direct_error);
+  CHECK(farthest_input_point(clutter, run.decoded) <= run.direct_error);
   // 50 points scattered over the scene are too few to be told from data.
   const std::vector<double> far(input.end() - scattered, input.end());
-  CHECK(farthest_input_point(far, out) <= report.params.direct_error);
+  CHECK(farthest_input_point(far, run.decoded) <= run.direct_error);
 }
 
 // Two scan lines 0.8 R apart, a point every 0.45 R, far above the relief:
@@ -130,17 +131,9 @@ TEST_CASE("without a bound sparse pairs of scan lines are kept", "[streaming][er
     for (double y : {70.0, 70.0 + 0.8 * kRadius})
       for (double x = 5; x < 145; x += 0.45 * kRadius)
         input.insert(input.end(), {x + rng.uniform(-0.01, 0.01), y + rng.uniform(-0.01, 0.01), z});
-  sspc::test::write_ply(dir.file("in.ply"), input);
   sspc::streaming::CompressOptions o;
-  o.input = dir.file("in.ply");
-  o.output = dir.file("out.sspc");
   o.codec.radius = kRadius;
-  const auto report = sspc::streaming::compress_file(o);
-  REQUIRE_FALSE(report.params.error_bound);
-  sspc::streaming::DecompressOptions d;
-  d.input = o.output;
-  d.output = dir.file("decoded.ply");
-  sspc::streaming::decompress_file(d);
+  const DefaultRun run = default_round_trip(input, o, dir);
   const std::vector<double> lines(input.begin() + static_cast<std::ptrdiff_t>(relief_values), input.end());
-  CHECK(share_within(lines, sspc::test::read_ply_points(d.output), report.params.direct_error) == 1.0);
+  CHECK(farthest_input_point(lines, run.decoded) <= run.direct_error);
 }
