@@ -1,7 +1,10 @@
 // sspc: self-similarity point cloud compression, command line.
 #include <cstdio>
+#include <cstdint>
+#include <cstdlib>
 #if defined(__GLIBC__)
 #include <malloc.h>
+#include <sys/mman.h>
 #endif
 #include <exception>
 #include <utility>
@@ -30,6 +33,27 @@ void tune_allocator() {
 #endif
 }
 
+// Every block then comes from the one heap, and its pages are first
+// touched soon after they are allocated: on 4 KiB pages that cost the
+// bunny's encode 19,000 page faults, more than a quarter of its time.
+// Growing the heap once by a stretch advised for transparent huge pages,
+// and giving it back to the allocator (the trim threshold keeps it), puts
+// the first blocks on 2 MiB pages: 800 faults. Nothing is resident until
+// touched, and where the kernel has no such pages the advice is ignored.
+void back_heap_with_huge_pages() {
+#if defined(__GLIBC__) && defined(MADV_HUGEPAGE)
+  constexpr std::size_t kStretch = std::size_t{256} << 20;
+  constexpr std::uintptr_t kHugePage = std::uintptr_t{2} << 20;
+  void* block = std::malloc(kStretch);
+  if (!block) return;
+  const auto begin = reinterpret_cast<std::uintptr_t>(block);
+  const std::uintptr_t first = (begin + kHugePage - 1) & ~(kHugePage - 1);
+  const std::uintptr_t last = (begin + kStretch) & ~(kHugePage - 1);
+  madvise(reinterpret_cast<void*>(first), last - first, MADV_HUGEPAGE);
+  std::free(block);
+#endif
+}
+
 int exit_status_for(sspc::ErrorCode code) {
   return code == sspc::ErrorCode::InvalidArgument ? 2 : 1;
 }
@@ -39,6 +63,7 @@ int exit_status_for(sspc::ErrorCode code) {
 int main(int argc, char** argv) {
   sspc::tools::remove_temporaries_on_interrupt();
   tune_allocator();
+  back_heap_with_huge_pages();
   CLI::App app{"sspc: compress dense 3D point clouds by the self-similarity of their surfaces"};
   app.require_subcommand(1);
   app.set_version_flag("--version", "sspc 0.1.0");
