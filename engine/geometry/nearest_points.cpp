@@ -6,11 +6,20 @@ namespace {
 
 // Reaches tried, in cells: a quarter cell reads one or two cells per axis
 // and answers where the surface is sampled finer than the grid; each next
-// one doubles, up to four cells (9 x 9 x 9 of them). Doubling wastes less
-// on points found twice than a wider step would on points found once.
+// one doubles, up to 32 cells (65^3 of them, mostly empty: a few
+// milliseconds, where a tree over a merged scan costs a tenth of a
+// second). Doubling wastes less on points found twice than a wider step
+// would on points found once.
 constexpr double kFirstReach = 0.25;
 constexpr double kReachGrowth = 2;
-constexpr double kLastReach = 4;
+constexpr double kLastReach = 32;
+
+// What a search of `reach` cells costs, in points read: the cells it
+// probes (an empty one costs about what a point does) and the points found.
+double search_cost(double reach, std::size_t found) {
+  const double side = 2 * reach + 1;
+  return side * side * side + static_cast<double>(found);
+}
 
 }  // namespace
 
@@ -20,12 +29,13 @@ NearestPoints::NearestPoints(std::span<const double> xyz, const PointHashGrid& g
 std::size_t NearestPoints::search(const double* query, std::size_t k, std::uint32_t* indices,
                                   double* squared_distances) {
   if (k == 0) return 0;
-  // Once the grid has found as many points as the cloud holds, a tree
-  // would have cost less: about as much as reading each point a few times.
-  const bool grid_pays = !tree_ && points_found_ <= grid_.size();
+  // Once the grid's searches have cost as much as reading every point, a
+  // tree would have cost less: about as much as reading each point a few
+  // times.
+  const bool grid_pays = !tree_ && grid_cost_ <= static_cast<double>(grid_.size());
   // With k points within a reach, the k nearest are all within it.
   for (double reach = kFirstReach; grid_pays && reach <= kLastReach && grid_.size() >= k; reach *= kReachGrowth) {
-    points_found_ += grid_.nearest_within(query, reach * grid_.cell_side(), k, found_);
+    grid_cost_ += search_cost(reach, grid_.nearest_within(query, reach * grid_.cell_side(), k, found_));
     if (found_.size() >= k) {
       for (std::size_t j = 0; j < k; ++j) {
         indices[j] = found_[j].index;

@@ -37,7 +37,7 @@ class NearestPoints {
   const PointHashGrid& grid_;
   std::unique_ptr<PointKdTree> tree_;
   std::vector<Neighbour> found_;
-  std::size_t points_found_ = 0;  // by the grid, over all searches
+  double grid_cost_ = 0;  // of the grid's searches so far, in points read
 };
 
 }  // namespace sspc::engine
