@@ -86,7 +86,12 @@ void TileEncoding::prepare(const engine::CodecParameters& params) {
 }
 
 Eigen::MatrixXd TileEncoding::training_signals(std::size_t count) const {
-  return encoder_->training_signals(count);
+  const std::vector<std::size_t> chosen = encoder_->training_patches(count);
+  Eigen::MatrixXd y(encoder_->signal_length(), static_cast<Eigen::Index>(chosen.size()));
+  for_seed_chunks(chosen.size(), [&](std::size_t, std::size_t b, std::size_t e) {
+    encoder_->fill_training_signals(chosen, b, e, y);
+  });
+  return y;
 }
 
 engine::EncodedTile TileEncoding::code(const engine::BatchOmp& omp) {

@@ -166,15 +166,28 @@ Eigen::VectorXd TileEncoder::weighted_heights(std::size_t i) const {
   return y;
 }
 
-Eigen::MatrixXd TileEncoder::training_signals(std::size_t max_count) const {
-  std::vector<std::size_t> chosen;
+std::vector<std::size_t> TileEncoder::training_patches(std::size_t max_count) const {
+  std::vector<std::size_t> candidates;
   for (std::size_t i = 0; i < patches_.size(); ++i)
-    if (!records_[i].empty) chosen.push_back(i);
-  const std::size_t n = std::min(max_count, chosen.size());
-  Eigen::MatrixXd y(extractor_.radial_grid().samples(), static_cast<Eigen::Index>(n));
-  const double stride = n ? static_cast<double>(chosen.size()) / n : 0;
-  for (std::size_t k = 0; k < n; ++k)
-    y.col(static_cast<Eigen::Index>(k)) = weighted_heights(chosen[static_cast<std::size_t>(k * stride)]);
+    if (!records_[i].empty) candidates.push_back(i);
+  const std::size_t n = std::min(max_count, candidates.size());
+  const double stride = n ? static_cast<double>(candidates.size()) / n : 0;
+  std::vector<std::size_t> chosen(n);
+  for (std::size_t k = 0; k < n; ++k) chosen[k] = candidates[static_cast<std::size_t>(k * stride)];
+  return chosen;
+}
+
+void TileEncoder::fill_training_signals(std::span<const std::size_t> chosen, std::size_t begin,
+                                        std::size_t end, Eigen::MatrixXd& y) const {
+  for (std::size_t k = begin; k < end; ++k) y.col(static_cast<Eigen::Index>(k)) = weighted_heights(chosen[k]);
+}
+
+Eigen::Index TileEncoder::signal_length() const { return extractor_.radial_grid().samples(); }
+
+Eigen::MatrixXd TileEncoder::training_signals(std::size_t max_count) const {
+  const std::vector<std::size_t> chosen = training_patches(max_count);
+  Eigen::MatrixXd y(signal_length(), static_cast<Eigen::Index>(chosen.size()));
+  fill_training_signals(chosen, 0, chosen.size(), y);
   return y;
 }
 

@@ -54,6 +54,12 @@ class TileEncoder {
   // Weighted height maps (k by n) of up to max_count patches spread evenly
   // over the seed order, for learning the dictionary.
   Eigen::MatrixXd training_signals(std::size_t max_count) const;
+  // The same in two steps, so the columns can be filled in parallel ranges:
+  // the patches chosen, then columns [begin, end) of y (k by chosen.size()).
+  std::vector<std::size_t> training_patches(std::size_t max_count) const;
+  Eigen::Index signal_length() const;  // k, the rows of y
+  void fill_training_signals(std::span<const std::size_t> chosen, std::size_t begin, std::size_t end,
+                             Eigen::MatrixXd& y) const;
   // omp: over the decoded dictionary.
   void code_patches(const BatchOmp& omp, std::size_t begin, std::size_t end);
 
