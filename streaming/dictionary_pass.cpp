@@ -151,7 +151,10 @@ engine::EncodedDictionary DictionaryPass::learn(const engine::CodecParameters& p
     signals.middleCols(at, p.cols()) = p;
     at += p.cols();
   }
-  const Eigen::MatrixXd initial = engine::analytic_atoms(grid);
+  // The analytic atoms come lowest degree first; a dictionary smaller than
+  // their number starts from its share of them.
+  const Eigen::MatrixXd analytic = engine::analytic_atoms(grid);
+  const Eigen::MatrixXd initial = analytic.leftCols(std::min<Eigen::Index>(analytic.cols(), params.atoms));
   engine::KsvdOptions ksvd;
   ksvd.atoms = params.atoms;
   ksvd.sparsity = params.sparsity;

@@ -48,9 +48,13 @@ def scan_clouds(data_dir):
     return clouds
 
 
+def generated_name(kind, points):
+    return f"synth-{kind}-{format_count(points)}"
+
+
 def generated_cloud(sspc, scratch, kind, points):
     """`sspc synth` of `points` points of scene `kind`, written to scratch."""
-    name = f"synth-{kind}-{format_count(points)}"
+    name = generated_name(kind, points)
     path = os.path.join(scratch, name + ".ply")
     run_checked([sspc, "synth", "-o", path, "--points", str(points), "--kind", kind, "-f"],
                 f"generating {name}", capture=False)

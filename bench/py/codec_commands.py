@@ -55,14 +55,15 @@ class Codec:
 class Sspc(Codec):
     name, extension = "sspc", ".sspc"
 
-    def __init__(self, binary):
+    def __init__(self, binary, extra_args=()):
         self.binary = binary
+        self.extra_args = list(extra_args)  # given to every compress, before the setting's own
 
     def missing(self):
         return None if os.access(self.binary, os.X_OK) else f"no sspc executable at {self.binary}"
 
     def encode_argv(self, setting, src, dst):
-        return [self.binary, "compress", src, "-o", dst, "-f", "-q", *setting.args]
+        return [self.binary, "compress", src, "-o", dst, "-f", "-q", *self.extra_args, *setting.args]
 
     def decode_argv(self, src, dst):
         return [self.binary, "decompress", src, "-o", dst, "-f", "-q"]
@@ -131,8 +132,8 @@ class PclOctree(Codec):
         return [self.binary, "decode", src, dst]
 
 
-def make_codecs(names, sspc, pcl_codec):
-    known = {"sspc": lambda: Sspc(sspc), "draco": Draco, "pcl": lambda: PclOctree(pcl_codec)}
+def make_codecs(names, sspc, pcl_codec, sspc_args=()):
+    known = {"sspc": lambda: Sspc(sspc, sspc_args), "draco": Draco, "pcl": lambda: PclOctree(pcl_codec)}
     unknown = [n for n in names if n not in known]
     if unknown:
         raise ValueError(f"unknown codec(s) {', '.join(unknown)}; known: {', '.join(known)}")

@@ -8,6 +8,7 @@ import concurrent.futures
 import json
 import os
 import re
+import shlex
 import shutil
 import signal
 import sys
@@ -87,7 +88,8 @@ def make_row(pending, m):
 
 def usable_codecs(args):
     codecs = []
-    for codec in codec_commands.make_codecs(args.codecs.split(","), args.sspc, args.pcl_codec):
+    for codec in codec_commands.make_codecs(args.codecs.split(","), args.sspc, args.pcl_codec,
+                                              shlex.split(args.sspc_args)):
         reason = codec.missing()
         if reason:
             log(f"skipping {codec.name}: {reason}")
@@ -102,7 +104,12 @@ def cloud_list(args, plan, scratch):
     found = [] if plan == "smoke" else cloud_sources.scan_clouds(args.data)
     if plan != "smoke" and not found:
         log(f"no scans at {args.data}: generated clouds only")
+    wanted = set(args.only.split(",")) if args.only else None
+    found = [c for c in found if wanted is None or c.name in wanted]
     for kind, points in GENERATED[plan]:
+        name = cloud_sources.generated_name(kind, points)
+        if wanted is not None and name not in wanted:
+            continue
         log(f"generating {kind} cloud of {points} points")
         found.append(cloud_sources.generated_cloud(args.sspc, scratch, kind, points))
     return found
@@ -163,6 +170,10 @@ def main():
     parser.add_argument("--out", default=os.path.join(source, "bench", "results"), help="CSV directory")
     parser.add_argument("--work", default=None, help="scratch directory parent (default: system temp)")
     parser.add_argument("--cores", default="0,1", help="CPU list for taskset")
+    parser.add_argument("--only", default="", help="comma-separated cloud names to run (e.g. kitti-000000,"
+                        "synth-relief-1M); default every scan and generated cloud")
+    parser.add_argument("--sspc-args", default="", help="extra arguments for every sspc compress, "
+                        "e.g. \"--atoms 32\" to sweep another default")
     args = parser.parse_args()
     args.sspc = args.sspc or os.path.join(args.build, "tools", "sspc")
     args.pcl_codec = args.pcl_codec or os.path.join(args.build, "bench", "pcl", "sspc_pcl_codec")

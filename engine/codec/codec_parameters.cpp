@@ -54,7 +54,14 @@ CodecParameters derive_parameters(const SpacingEstimate& spacing,
   p.min_neighbors = options.min_neighbors ? *options.min_neighbors
                                           : std::max(4, static_cast<int>(samples / 16));
   p.seed_step = p.radius * kSeedStepPerRadius;
-  p.atoms = options.atoms ? *options.atoms : 32;
+  // Each atom costs the file about 75 bytes, whatever the cloud. Measured
+  // on every scan in ../shared/data and two generated scenes, 12 atoms gave
+  // the lowest rate at equal D2 (BD-rate against 32: -0.5 % on the
+  // generated relief, -4 % on the merged bunny, -9 to -17 % on the LiDAR
+  // scans and the single bunny scan, whose few hundred patches paid for a
+  // large dictionary the most); 8 lost quality on the single scan and the
+  // relief.
+  p.atoms = options.atoms ? *options.atoms : kDefaultAtoms;
   p.sparsity = options.sparsity ? *options.sparsity : 8;
   p.target_error = options.error ? *options.error
                                  : std::max(spacing.plane_fit_residual, p.radius * 1e-3);

@@ -9,6 +9,8 @@
 
 namespace sspc::engine {
 
+inline constexpr int kDefaultAtoms = 12;
+
 struct CodecParameters {
   double radius = 0;            // R, file units
   int bins = 16;                // Nbins: B x B samples per patch
@@ -16,7 +18,7 @@ struct CodecParameters {
   double seed_step = 0;         // quantization step of seed positions
   int normal_bits = 4;          // per hemi-octahedral axis
   int angle_bits = 0;           // in-plane angle of t1 over [0, pi)
-  int atoms = 32;               // dictionary size
+  int atoms = kDefaultAtoms;    // dictionary size
   int sparsity = 8;             // most atoms per patch
   double target_error = 0;      // E: accuracy asked for, file units
   double omp_error = 0;         // RMS residual where OMP stops

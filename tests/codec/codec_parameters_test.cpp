@@ -61,7 +61,7 @@ TEST_CASE("defaults follow from the spacing", "[codec][parameters]") {
   CHECK(p.direct_step * std::sqrt(3.0) / 2 <= p.direct_error);
   CHECK(p.direct_step * std::sqrt(3.0) / 2 > 0.999999 * p.direct_error);
   CHECK_FALSE(p.error_bound);
-  CHECK(p.atoms == 32);
+  CHECK(p.atoms == 12);
   CHECK(p.sparsity == 8);
   CHECK_NOTHROW(validate_parameters(p));
 }

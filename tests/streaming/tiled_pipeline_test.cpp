@@ -169,6 +169,29 @@ TEST_CASE("a failure after bucketing leaves no temporary file and no output", "[
   CHECK_FALSE(std::filesystem::exists(f.dir.file("missing-dir")));
 }
 
+TEST_CASE("a dictionary smaller than the analytic atoms starts from its share of them", "[streaming][tiled]") {
+  const TiledFixture f;
+  for (const int atoms : {1, 4}) {
+    CompressOptions o;
+    o.input = f.input;
+    o.output = f.dir.file("small-dictionary.sspc");
+    std::filesystem::remove(o.output);
+    o.temp_dir = f.temp;
+    o.codec.error = kSigma;
+    o.codec.atoms = atoms;
+    o.codec.sparsity = 1;
+    const CompressionReport r = sspc::streaming::compress_file(o);
+    CHECK(r.params.atoms == atoms);
+    CHECK(r.seeds > 0);
+    const std::vector<double> decoded = f.decode("small-dictionary.sspc");
+    const auto m = sspc::engine::compare_clouds(f.cloud.noisy, decoded);
+    // Flat or tilted patches miss the relief's bumps; the direct layer
+    // codes what they miss beyond the direct coding distance.
+    CAPTURE(atoms, m.d2_rmse);
+    CHECK(m.d2_rmse <= r.params.direct_error);
+  }
+}
+
 TEST_CASE("queries name what is wrong with them", "[streaming][tiled]") {
   const TiledFixture f;
   f.compress("tiled.sspc", 6000);
