@@ -137,10 +137,13 @@ engine::EncodedDictionary DictionaryPass::learn(const engine::CodecParameters& p
       sample_.empty() ? 0 : (options_.training_patches + sample_.size() - 1) / sample_.size();
   std::vector<Eigen::MatrixXd> parts;
   Eigen::Index columns = 0;
+  std::uint64_t sample_seeds = 0, sample_own = 0;
   for (auto& w : windows_) {
     w->prepare(params);
     parts.push_back(w->training_signals(quota));
     columns += parts.back().cols();
+    sample_seeds += w->seed_count();
+    sample_own += w->points().own;
   }
   // Windows are done with; a single tile stays for coding.
   if (buckets_.tile_count() > 1) windows_.clear();
@@ -151,17 +154,23 @@ engine::EncodedDictionary DictionaryPass::learn(const engine::CodecParameters& p
     signals.middleCols(at, p.cols()) = p;
     at += p.cols();
   }
+  // The windows' seeds per own point, over the whole cloud.
+  const double expected_patches = sample_own ? static_cast<double>(sample_seeds) *
+                                                   static_cast<double>(buckets_.point_count()) /
+                                                   static_cast<double>(sample_own)
+                                             : 0;
+  const int atom_count = options_.codec.atoms ? params.atoms : engine::default_atom_count(expected_patches);
   // The analytic atoms come lowest degree first; a dictionary smaller than
   // their number starts from its share of them.
   const Eigen::MatrixXd analytic = engine::analytic_atoms(grid);
-  const Eigen::MatrixXd initial = analytic.leftCols(std::min<Eigen::Index>(analytic.cols(), params.atoms));
+  const Eigen::MatrixXd initial = analytic.leftCols(std::min<Eigen::Index>(analytic.cols(), atom_count));
   engine::KsvdOptions ksvd;
-  ksvd.atoms = params.atoms;
+  ksvd.atoms = atom_count;
   ksvd.sparsity = params.sparsity;
   ksvd.iterations = options_.iterations;
   ksvd.target_rms = params.omp_error;
   ksvd.grow = options_.grow;
-  ksvd.max_atoms = params.atoms;
+  ksvd.max_atoms = atom_count;
   ksvd.grow_target_rms = params.omp_error;
   Eigen::MatrixXd atoms;
   if (signals.cols() > 0) {

@@ -1,5 +1,6 @@
 #include "engine/codec/codec_parameters.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -54,13 +55,8 @@ CodecParameters derive_parameters(const SpacingEstimate& spacing,
   p.min_neighbors = options.min_neighbors ? *options.min_neighbors
                                           : std::max(4, static_cast<int>(samples / 16));
   p.seed_step = p.radius * kSeedStepPerRadius;
-  // Each atom costs the file about 75 bytes, whatever the cloud. Measured
-  // on every scan in ../shared/data and two generated scenes, 12 atoms gave
-  // the lowest rate at equal D2 (BD-rate against 32: -0.5 % on the
-  // generated relief, -4 % on the merged bunny, -9 to -17 % on the LiDAR
-  // scans and the single bunny scan, whose few hundred patches paid for a
-  // large dictionary the most); 8 lost quality on the single scan and the
-  // relief.
+  // The fewest atoms default_atom_count gives; the dictionary pass sets
+  // the count for the cloud's size unless --atoms did.
   p.atoms = options.atoms ? *options.atoms : kDefaultAtoms;
   p.sparsity = options.sparsity ? *options.sparsity : 8;
   p.target_error = options.error ? *options.error
@@ -124,6 +120,23 @@ std::vector<std::uint8_t> serialize_parameters(const CodecParameters& p) {
   w.write_f64(p.direct_step);
   w.write_varint(p.error_bound ? 1 : 0);
   return w.take();
+}
+
+int default_atom_count(double expected_patches) {
+  // Each atom costs the file about 75 bytes, whatever the cloud; what it
+  // saves grows with the patches it serves. Measured on every scan in
+  // ../shared/data and two generated scenes, all with a few hundred to
+  // 6,500 patches, 12 atoms gave the lowest rate at equal D2 (BD-rate
+  // against 32: -3 to -17 %, +0.2 % on the generated relief; 8 lost 1 dB
+  // on the single bunny scan and the relief). A 5 M point city scene of
+  // 33,000 patches took 3 % more bytes for 0.16 dB less with 12 than with
+  // 32: there the dictionary is 1 % of the file. One atom per thousand
+  // patches joins the two.
+  constexpr double kPatchesPerAtom = 1000;
+  constexpr int kMostAtoms = 32;
+  if (!(expected_patches > 0)) return kDefaultAtoms;
+  const double atoms = std::round(expected_patches / kPatchesPerAtom);
+  return static_cast<int>(std::clamp(atoms, double{kDefaultAtoms}, double{kMostAtoms}));
 }
 
 CodecParameters parse_parameters(const std::vector<std::uint8_t>& bytes) {

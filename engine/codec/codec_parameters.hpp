@@ -49,6 +49,10 @@ struct CodecOptions {
 CodecParameters derive_parameters(const SpacingEstimate& spacing,
                                   const CodecOptions& options);
 
+// The dictionary size for a cloud expected to hold `expected_patches`
+// patches: 12 up to 12,000 patches, one more per thousand, 32 from 32,000.
+int default_atom_count(double expected_patches);
+
 // Checks ranges; throws sspc::Error(InvalidArgument) naming the parameter.
 void validate_parameters(const CodecParameters& p);
 

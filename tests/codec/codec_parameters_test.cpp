@@ -239,3 +239,16 @@ TEST_CASE("every single bit flip of a blob parses to a valid set or throws",
     }
   CHECK(refused > 0);
 }
+
+TEST_CASE("the default dictionary grows with the patches it serves", "[codec][parameters]") {
+  using sspc::engine::default_atom_count;
+  CHECK(default_atom_count(0) == 12);
+  CHECK(default_atom_count(std::nan("")) == 12);
+  CHECK(default_atom_count(125) == 12);       // a LiDAR frame
+  CHECK(default_atom_count(3300) == 12);      // the merged bunny
+  CHECK(default_atom_count(12'000) == 12);
+  CHECK(default_atom_count(20'000) == 20);
+  CHECK(default_atom_count(32'805) == 32);    // a 5 M point city scene
+  CHECK(default_atom_count(3.3e6) == 32);     // 500 M points
+  for (double n = 1000; n < 1e6; n *= 1.3) CHECK(default_atom_count(n) <= default_atom_count(1.3 * n));
+}
