@@ -38,11 +38,15 @@ void tune_allocator() {
 // bunny's encode 19,000 page faults, more than a quarter of its time.
 // Growing the heap once by a stretch advised for transparent huge pages,
 // and giving it back to the allocator (the trim threshold keeps it), puts
-// the first blocks on 2 MiB pages: 800 faults. Nothing is resident until
+// the first blocks on 2 MiB pages: 600 faults. Nothing is resident until
 // touched, and where the kernel has no such pages the advice is ignored.
+// The stretch is kept to what one tile's coding reuses: over 256 MiB, a
+// 50 M point city run, whose tiles free and reuse the stretch, peaked 47
+// MiB higher (freed pieces of huge pages stay resident); over 128 MiB, as
+// without the advice.
 void back_heap_with_huge_pages() {
 #if defined(__GLIBC__) && defined(MADV_HUGEPAGE)
-  constexpr std::size_t kStretch = std::size_t{256} << 20;
+  constexpr std::size_t kStretch = std::size_t{128} << 20;
   constexpr std::uintptr_t kHugePage = std::uintptr_t{2} << 20;
   void* block = std::malloc(kStretch);
   if (!block) return;
