@@ -126,7 +126,7 @@ int default_atom_count(double expected_patches) {
   // Each atom costs the file about 75 bytes, whatever the cloud; what it
   // saves grows with the patches it serves. Measured on every scan in
   // ../shared/data and two generated scenes, all with a few hundred to
-  // 6,500 patches, 12 atoms gave the lowest rate at equal D2 (BD-rate
+  // 8,400 patches, 12 atoms gave the lowest rate at equal D2 (BD-rate
   // against 32: -3 to -17 %, +0.2 % on the generated relief; 8 lost 1 dB
   // on the single bunny scan and the relief). A 5 M point city scene of
   // 33,000 patches took 3 % more bytes for 0.16 dB less with 12 than with

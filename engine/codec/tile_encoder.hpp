@@ -52,7 +52,7 @@ class TileEncoder {
 
   void build_patches(std::size_t begin, std::size_t end);
   // Weighted height maps (k by n) of up to max_count patches spread evenly
-  // over the seed order, for learning the dictionary.
+  // over the seed order, for learning the dictionary; serial.
   Eigen::MatrixXd training_signals(std::size_t max_count) const;
   // The same in two steps, so the columns can be filled in parallel ranges:
   // the patches chosen, then columns [begin, end) of y (k by chosen.size()).
