@@ -86,12 +86,7 @@ void TileEncoding::prepare(const engine::CodecParameters& params) {
 }
 
 Eigen::MatrixXd TileEncoding::training_signals(std::size_t count) const {
-  const std::vector<std::size_t> chosen = encoder_->training_patches(count);
-  Eigen::MatrixXd y(encoder_->signal_length(), static_cast<Eigen::Index>(chosen.size()));
-  for_seed_chunks(chosen.size(), [&](std::size_t, std::size_t b, std::size_t e) {
-    encoder_->fill_training_signals(chosen, b, e, y);
-  });
-  return y;
+  return engine::training_signals(*encoder_, count, SeedChunkRanges{});
 }
 
 engine::EncodedTile TileEncoding::code(const engine::BatchOmp& omp) {

@@ -4,6 +4,7 @@
 #include <limits>
 
 #include "engine/codec/analytic_atoms.hpp"
+#include "engine/codec/tile_coding_stages.hpp"
 #include "engine/geometry/spacing_estimator.hpp"
 #include "io/point_block.hpp"
 #include "tools/synth/relief_scan.hpp"
@@ -43,8 +44,8 @@ TilePipeline::TilePipeline(std::uint64_t points)
   encoder_ = std::make_unique<engine::TileEncoder>(params_, engine::TileInput{xyz_, grid_, {}, header});
   const std::size_t seeds = encoder_->select_seeds();
   encoder_->build_patches(0, seeds);
-  training_ = encoder_->training_signals(kTrainingPatches);
-  all_signals_ = encoder_->training_signals(seeds);
+  training_ = engine::training_signals(*encoder_, kTrainingPatches, engine::SerialRanges{});
+  all_signals_ = engine::training_signals(*encoder_, seeds, engine::SerialRanges{});
   initial_atoms_ = engine::analytic_atoms(engine::RadialGrid(params_.bins, params_.radius));
   const engine::KsvdResult learned =
       engine::learn_dictionary(training_, ksvd_options(kDictionaryIterations), &initial_atoms_);

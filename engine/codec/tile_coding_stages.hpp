@@ -11,6 +11,8 @@
 #include <span>
 #include <vector>
 
+#include <Eigen/Core>
+
 #include "engine/codec/tile_encoder.hpp"
 #include "engine/dictionary/batch_omp.hpp"
 
@@ -24,6 +26,16 @@ struct SerialRanges {
     if (n > 0) body(std::size_t{0}, std::size_t{0}, n);
   }
 };
+
+// The dictionary's training signals of up to max_count patches (see
+// TileEncoder::training_patches), their columns filled over `ranges`.
+template <class Ranges>
+Eigen::MatrixXd training_signals(const TileEncoder& enc, std::size_t max_count, const Ranges& ranges) {
+  const std::vector<std::size_t> chosen = enc.training_patches(max_count);
+  Eigen::MatrixXd y(enc.signal_length(), static_cast<Eigen::Index>(chosen.size()));
+  ranges(chosen.size(), [&](std::size_t, std::size_t b, std::size_t e) { enc.fill_training_signals(chosen, b, e, y); });
+  return y;
+}
 
 namespace stages {
 

@@ -184,13 +184,6 @@ void TileEncoder::fill_training_signals(std::span<const std::size_t> chosen, std
 
 Eigen::Index TileEncoder::signal_length() const { return extractor_.radial_grid().samples(); }
 
-Eigen::MatrixXd TileEncoder::training_signals(std::size_t max_count) const {
-  const std::vector<std::size_t> chosen = training_patches(max_count);
-  Eigen::MatrixXd y(signal_length(), static_cast<Eigen::Index>(chosen.size()));
-  fill_training_signals(chosen, 0, chosen.size(), y);
-  return y;
-}
-
 void TileEncoder::code_patches(const BatchOmp& omp, std::size_t begin, std::size_t end) {
   const CoefficientQuantizer quantizer(params_.coefficient_step, params_.dead_zone);
   const double k = static_cast<double>(extractor_.radial_grid().samples());

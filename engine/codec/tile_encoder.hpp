@@ -3,7 +3,7 @@
 // caller (streaming/) can run the per-seed ones in parallel over disjoint
 // seed ranges; the engine itself starts no threads. Order:
 //   select_seeds → build_patches(ranges) → [dictionary learned by the caller
-//   from training_signals()] → code_patches(ranges) → start_reconstruction →
+//   from training_signals(ranges)] → code_patches(ranges) → start_reconstruction →
 //   rebuild_patches(ranges) → prepare_sampling → sample_surface and
 //   judge_patch(ranges) → [patches_changed_by_refusals, prepare_sampling,
 //   sample_surface of those] → set_surface → find_direct_points(ranges of
@@ -52,10 +52,10 @@ class TileEncoder {
 
   void build_patches(std::size_t begin, std::size_t end);
   // Weighted height maps (k by n) of up to max_count patches spread evenly
-  // over the seed order, for learning the dictionary; serial.
-  Eigen::MatrixXd training_signals(std::size_t max_count) const;
-  // The same in two steps, so the columns can be filled in parallel ranges:
-  // the patches chosen, then columns [begin, end) of y (k by chosen.size()).
+  // over the seed order, for learning the dictionary, in two steps so the
+  // columns can be filled over ranges (training_signals in
+  // tile_coding_stages.hpp): the patches chosen, then columns [begin, end)
+  // of y (k by chosen.size()).
   std::vector<std::size_t> training_patches(std::size_t max_count) const;
   Eigen::Index signal_length() const;  // k, the rows of y
   void fill_training_signals(std::span<const std::size_t> chosen, std::size_t begin, std::size_t end,
