@@ -140,7 +140,7 @@ CompressionReport compress_file(const CompressOptions& options) {
   tbb::task_arena arena = worker_arena(plan.threads);
   CompressionReport report;
   report_progress(options, "bucketing", 0, 0, 0, 0);
-  const TileBuckets buckets = bucket(options, plan);
+  TileBuckets buckets = bucket(options, plan);
   report.points_in = buckets.point_count();
   report.dropped_non_finite = buckets.dropped_non_finite();
   const CloudFrame frame = cloud_frame(buckets);

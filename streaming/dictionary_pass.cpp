@@ -2,14 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
-#include <functional>
-
-#include <tbb/parallel_for.h>
 
 #include "engine/codec/analytic_atoms.hpp"
 #include "engine/dictionary/ksvd.hpp"
 #include "engine/geometry/spacing_estimator.hpp"
 #include "error/error.hpp"
+#include "streaming/seed_chunks.hpp"
 
 namespace sspc::streaming {
 
@@ -78,16 +76,32 @@ std::vector<std::size_t> sample_tiles(const TileBuckets& buckets, std::size_t ma
   return chosen;
 }
 
-TilePoints load_tile(const TileBuckets& buckets, std::size_t tile) {
+namespace {
+
+// Tile `tile` without its points.
+TilePoints empty_tile(const TileBuckets& buckets, std::size_t tile) {
   TilePoints t;
   t.tile = tile;
   t.box = buckets.tile_box(tile);
-  buckets.load(tile, t.points);
   t.own = static_cast<std::size_t>(buckets.counts(tile).own);
   return t;
 }
 
-DictionaryPass::DictionaryPass(const TileBuckets& buckets, const CloudFrame& frame,
+}  // namespace
+
+TilePoints load_tile(const TileBuckets& buckets, std::size_t tile) {
+  TilePoints t = empty_tile(buckets, tile);
+  buckets.load(tile, t.points);
+  return t;
+}
+
+TilePoints take_tile(TileBuckets& buckets, std::size_t tile) {
+  TilePoints t = empty_tile(buckets, tile);
+  buckets.hand_over(tile, t.points);
+  return t;
+}
+
+DictionaryPass::DictionaryPass(TileBuckets& buckets, const CloudFrame& frame,
                                DictionaryPassOptions options)
     : buckets_(buckets), frame_(frame), options_(options),
       sample_(sample_tiles(buckets, options.max_tiles)) {
@@ -96,8 +110,9 @@ DictionaryPass::DictionaryPass(const TileBuckets& buckets, const CloudFrame& fra
   const std::size_t window =
       sample_.empty() ? 0 : options_.training_patches * kSubsetPointsPerPatch / sample_.size();
   for (std::size_t tile : sample_) {
-    TilePoints points = load_tile(buckets_, tile);
-    if (buckets_.tile_count() > 1) points = training_subset(points, window, buckets_.halo());
+    // One tile is coded from the points its window holds.
+    TilePoints points = buckets_.tile_count() > 1 ? training_subset(load_tile(buckets_, tile), window, buckets_.halo())
+                                                  : take_tile(buckets_, tile);
     windows_.push_back(std::make_unique<TileEncoding>(std::move(points), frame_));
   }
 }
@@ -176,10 +191,7 @@ engine::EncodedDictionary DictionaryPass::learn(const engine::CodecParameters& p
   if (signals.cols() > 0) {
     // The sparse coding of the training patches, piece by piece, on the
     // arena's threads.
-    const engine::PieceRunner run_pieces = [](std::size_t pieces, const std::function<void(std::size_t)>& body) {
-      tbb::parallel_for(std::size_t{0}, pieces, [&](std::size_t p) { body(p); });
-    };
-    engine::KsvdResult result = engine::learn_dictionary(signals, ksvd, &initial, run_pieces);
+    engine::KsvdResult result = engine::learn_dictionary(signals, ksvd, &initial, parallel_pieces());
     atoms = std::move(result.dictionary);
     rms = result.rms;
   }

@@ -34,10 +34,14 @@ std::vector<std::size_t> occupied_tiles(const TileBuckets& buckets);
 std::vector<std::size_t> sample_tiles(const TileBuckets& buckets, std::size_t max_tiles);
 
 TilePoints load_tile(const TileBuckets& buckets, std::size_t tile);
+// The same, handing over a tile held in memory (TileBuckets::hand_over).
+TilePoints take_tile(TileBuckets& buckets, std::size_t tile);
 
 class DictionaryPass {
  public:
-  DictionaryPass(const TileBuckets& buckets, const CloudFrame& frame, DictionaryPassOptions options);
+  // A one-tile input's points are handed over to the pass, which codes
+  // them (take).
+  DictionaryPass(TileBuckets& buckets, const CloudFrame& frame, DictionaryPassOptions options);
 
   // The codec parameters from the sample's density, R at most the halo the
   // buckets were made with. Throws InvalidArgument for an input with no
@@ -51,7 +55,7 @@ class DictionaryPass {
   std::unique_ptr<TileEncoding> take(std::size_t tile);
 
  private:
-  const TileBuckets& buckets_;
+  TileBuckets& buckets_;
   CloudFrame frame_;
   DictionaryPassOptions options_;
   std::vector<std::size_t> sample_;

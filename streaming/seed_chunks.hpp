@@ -4,9 +4,12 @@
 // anything gathered per chunk comes out in the same order on every run.
 #include <algorithm>
 #include <cstddef>
+#include <functional>
 
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
+
+#include "engine/piece_runner.hpp"
 
 namespace sspc::streaming {
 
@@ -15,6 +18,13 @@ constexpr std::size_t kSeedChunk = 64;
 // The arena a job's parallel stages run in: `threads` workers, 0 for all cores.
 inline tbb::task_arena worker_arena(int threads) {
   return tbb::task_arena(threads > 0 ? threads : tbb::task_arena::automatic);
+}
+
+// The engine's own pieces on the arena's threads.
+inline engine::PieceRunner parallel_pieces() {
+  return [](std::size_t pieces, const std::function<void(std::size_t)>& body) {
+    tbb::parallel_for(std::size_t{0}, pieces, [&](std::size_t p) { body(p); });
+  };
 }
 
 inline std::size_t seed_chunk_count(std::size_t seeds) {
@@ -36,6 +46,7 @@ struct SeedChunkRanges {
   void operator()(std::size_t n, Body&& body) const {
     for_seed_chunks(n, body);
   }
+  engine::PieceRunner pieces() const { return parallel_pieces(); }
 };
 
 }  // namespace sspc::streaming

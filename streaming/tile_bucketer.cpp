@@ -71,12 +71,8 @@ Survey survey(const std::string& input, std::size_t probe_points, std::uint64_t 
   // Readers check the declared count against the file size, so it is safe
   // to size from; both blocks are prefixes of the input.
   const auto expected = [&](std::uint64_t limit) { return static_cast<std::size_t>(std::min(reader->point_count(), limit)); };
-  s.probe.xyz.reserve(3 * expected(probe_points));
   s.resident.xyz.reserve(3 * expected(resident_points));
-  if (s.normals) {
-    s.probe.normals.reserve(3 * expected(probe_points));
-    s.resident.normals.reserve(3 * expected(resident_points));
-  }
+  if (s.normals) s.resident.normals.reserve(3 * expected(resident_points));
   s.lo = {kInf, kInf, kInf};
   s.hi = {-kInf, -kInf, -kInf};
   io::PointBlock block;
@@ -93,14 +89,19 @@ Survey survey(const std::string& input, std::size_t probe_points, std::uint64_t 
     }
     s.finite += finite_in_block;
     s.dropped += block.size() - finite_in_block;
-    keep_prefix(block, finite_in_block, probe_points, s.probe);
     if (s.resident_complete && s.resident.size() + finite_in_block <= resident_points) {
       keep_prefix(block, finite_in_block, resident_points, s.resident);
-    } else if (s.resident_complete) {
+      continue;
+    }
+    if (s.resident_complete) {
+      // Too many for one tile: the probe is what the resident block began
+      // with, and the rest of it goes.
       s.resident_complete = false;
+      keep_prefix(s.resident, s.resident.size(), probe_points, s.probe);
       io::PointBlock().xyz.swap(s.resident.xyz);
       io::PointBlock().normals.swap(s.resident.normals);
     }
+    keep_prefix(block, finite_in_block, probe_points, s.probe);
   }
   if (s.finite == 0) s.lo = s.hi = {0, 0, 0};
   return s;
@@ -177,10 +178,22 @@ std::vector<TileCounts> distribute(const BucketingOptions& options, const Survey
 
 }  // namespace
 
-void TileBuckets::load(std::size_t tile, io::PointBlock& out) const {
+void TileBuckets::check_loadable(std::size_t tile) const {
   if (tile >= tile_count())
     throw Error(ErrorCode::InvalidArgument, dir_.path() + ": tile " + std::to_string(tile) +
                                                 " out of range (" + std::to_string(tile_count()) + " tiles)");
+  if (handed_over_) throw Error(ErrorCode::Internal, "the in-memory tile was already handed over");
+}
+
+void TileBuckets::hand_over(std::size_t tile, io::PointBlock& out) {
+  check_loadable(tile);
+  if (!in_memory_) return load(tile, out);
+  out = std::move(resident_);
+  handed_over_ = true;
+}
+
+void TileBuckets::load(std::size_t tile, io::PointBlock& out) const {
+  check_loadable(tile);
   if (in_memory_) {
     out = resident_;
     return;
@@ -219,7 +232,6 @@ TileBuckets bucket_points(const BucketingOptions& options) {
   buckets.bbox_max_ = s.hi;
   buckets.normals_ = s.normals;
   buckets.halo_ = halo;
-  buckets.probe_ = std::move(s.probe);
   buckets.metadata_ = std::move(s.metadata);
   return buckets;
 }

@@ -30,10 +30,9 @@ struct BucketingOptions {
   std::string temp_dir;              // parent of the bucket directory
   std::uint64_t target_points = 0;   // own points per tile wanted, at most (unless one cell holds more)
   // Called once, after the first read, unless the input fits one tile (which
-  // has no halo), with the first `probe_points` finite
-  // points of the input in file order (all of them when the input has fewer,
-  // none for a cloud without finite points); returns the halo width R. Must
-  // return a finite value >= 0.
+  // has no halo), with the first `probe_points` finite points of the input
+  // in file order (all of them when the input has fewer); returns the halo
+  // width R. Must return a finite value >= 0.
   std::function<double(const io::PointBlock& probe)> halo_for;
   std::size_t probe_points = std::size_t{1} << 20;
   std::size_t buffer_budget = std::size_t{16} << 20;  // bytes, all buckets together
@@ -62,7 +61,6 @@ class TileBuckets {
   bool has_normals() const { return normals_; }
   const std::string& directory() const { return dir_.path(); }
   double halo() const { return halo_; }
-  const io::PointBlock& probe() const { return probe_; }
   // What the input's reader learned of its format and frame.
   const io::SourceMetadata& metadata() const { return metadata_; }
 
@@ -72,10 +70,14 @@ class TileBuckets {
   // Throws InvalidArgument for a tile out of range, Io/Corrupted/Truncated
   // naming the bucket file otherwise.
   void load(std::size_t tile, io::PointBlock& out) const;
+  // As load, except that a cloud held in memory (one tile) is handed over,
+  // not copied: it cannot be loaded again (Internal).
+  void hand_over(std::size_t tile, io::PointBlock& out);
 
  private:
   friend TileBuckets bucket_points(const BucketingOptions& options);
   TileBuckets(ScratchDir dir, TileLayout layout) : dir_(std::move(dir)), layout_(std::move(layout)) {}
+  void check_loadable(std::size_t tile) const;
 
   ScratchDir dir_;
   TileLayout layout_;
@@ -86,10 +88,10 @@ class TileBuckets {
   std::array<double, 3> bbox_max_{};
   bool normals_ = false;
   double halo_ = 0;
-  io::PointBlock probe_;
   io::SourceMetadata metadata_;
   io::PointBlock resident_;  // the only tile's points, when the input fits one
   bool in_memory_ = false;
+  bool handed_over_ = false;  // resident_ is gone
 };
 
 // Throws InvalidArgument for unusable options (target_points 0, no halo

@@ -4,7 +4,7 @@
 #include <cmath>
 
 #include "engine/codec/tile_coding_stages.hpp"
-#include "engine/geometry/nearest_points.hpp"
+#include "engine/geometry/spacing_estimator.hpp"
 #include "streaming/seed_chunks.hpp"
 
 namespace sspc::streaming {
@@ -63,17 +63,13 @@ const engine::PointHashGrid& TileEncoding::grid_near(double cell) {
   const bool fits = grid_ && grid_->cell_side() >= kNarrowestCellPerRadius * cell &&
                     grid_->cell_side() <= kWidestCellPerRadius * cell;
   // The grid's radius is half its cell.
-  if (!fits) grid_ = std::make_unique<engine::PointHashGrid>(points_.points.xyz, cell / 2);
+  if (!fits) grid_ = std::make_unique<engine::PointHashGrid>(points_.points.xyz, cell / 2, parallel_pieces());
   return *grid_;
 }
 
 engine::SpacingSamples TileEncoding::spacing_samples(std::size_t count) {
   const engine::PointHashGrid& grid = grid_ ? *grid_ : grid_near(cell_before_radius(points_, frame_.halo));
-  engine::NearestPoints nearest(points_.points.xyz, grid);
-  const engine::NearestSearch search = [&](const double* q, std::size_t k, std::uint32_t* indices, double* d_sq) {
-    return nearest.search(q, k, indices, d_sq);
-  };
-  return engine::sample_spacing(points_.points.xyz, search, count, points_.own);
+  return engine::sample_spacing(points_.points.xyz, grid, count, points_.own, parallel_pieces());
 }
 
 void TileEncoding::prepare(const engine::CodecParameters& params) {

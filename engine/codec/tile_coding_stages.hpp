@@ -4,6 +4,7 @@
 // the per-seed and per-point stages run. It provides
 //   std::size_t chunks(std::size_t n) const;        // how many pieces [0, n) is cut into
 //   void operator()(std::size_t n, Body body) const; // body(chunk, begin, end) for each piece
+//   PieceRunner pieces() const;                       // for pieces the engine cuts itself
 // and its pieces must not depend on the thread count, so the points gathered
 // per piece come out in the same order on every run.
 #include <cstddef>
@@ -15,6 +16,7 @@
 
 #include "engine/codec/tile_encoder.hpp"
 #include "engine/dictionary/batch_omp.hpp"
+#include "engine/piece_runner.hpp"
 
 namespace sspc::engine {
 
@@ -25,6 +27,7 @@ struct SerialRanges {
   void operator()(std::size_t n, Body&& body) const {
     if (n > 0) body(std::size_t{0}, std::size_t{0}, n);
   }
+  PieceRunner pieces() const { return {}; }
 };
 
 // The dictionary's training signals of up to max_count patches (see
@@ -99,10 +102,10 @@ template <class Ranges>
 EncodedTile code_tile(TileEncoder& enc, const BatchOmp& omp, const Ranges& ranges) {
   const std::size_t seeds = enc.seed_count();
   ranges(seeds, [&](std::size_t, std::size_t b, std::size_t e) { enc.code_patches(omp, b, e); });
-  enc.start_reconstruction(omp.dictionary());
+  enc.start_reconstruction(omp.dictionary(), ranges.pieces());
   ranges(seeds, [&](std::size_t, std::size_t b, std::size_t e) { enc.rebuild_patches(b, e); });
   enc.prepare_sampling();
-  enc.set_surface(stages::surface(enc, ranges));
+  enc.set_surface(stages::surface(enc, ranges), ranges.pieces());
   ranges(enc.own_point_count(), [&](std::size_t, std::size_t b, std::size_t e) { enc.find_direct_points(b, e); });
   return enc.finish();
 }

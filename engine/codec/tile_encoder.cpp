@@ -227,12 +227,12 @@ std::vector<DirectCell> TileEncoder::direct_cells() const {
   return cells;
 }
 
-void TileEncoder::start_reconstruction(const Eigen::MatrixXd& dictionary) {
+void TileEncoder::start_reconstruction(const Eigen::MatrixXd& dictionary, const PieceRunner& run) {
   reconstruction_ = std::make_unique<PatchReconstruction>(params_, dictionary, header_, records_);
   refused_.assign(records_.size(), 0);
   direct_.assign(own_points_, 0);
   if (params_.direct_step > 0)
-    input_grid_ = std::make_unique<PointHashGrid>(extractor_.points(), params_.direct_error);
+    input_grid_ = std::make_unique<PointHashGrid>(extractor_.points(), params_.direct_error, run);
 }
 
 void TileEncoder::judge_patch(std::size_t i, std::span<const double> points) {
@@ -263,11 +263,11 @@ std::vector<std::uint8_t> TileEncoder::patches_changed_by_refusals() const {
   return reconstruction_->changed_by_silencing(refused_);
 }
 
-void TileEncoder::set_surface(std::vector<double> xyz) {
+void TileEncoder::set_surface(std::vector<double> xyz, const PieceRunner& run) {
   // Judging is over: the input's grid goes, and the surface lives on only
   // in its own grid.
   input_grid_.reset();
-  if (params_.direct_step > 0) surface_grid_ = std::make_unique<PointHashGrid>(xyz, params_.direct_error);
+  if (params_.direct_step > 0) surface_grid_ = std::make_unique<PointHashGrid>(xyz, params_.direct_error, run);
   keep_every_miss_ = uncovered_points_nearby() <= kMaxChanceNeighbours;
 }
 

@@ -26,6 +26,7 @@
 #include "engine/codec/tile_streams.hpp"
 #include "engine/dictionary/batch_omp.hpp"
 #include "engine/geometry/point_hash_grid.hpp"
+#include "engine/piece_runner.hpp"
 
 namespace sspc::engine {
 
@@ -64,7 +65,7 @@ class TileEncoder {
   void code_patches(const BatchOmp& omp, std::size_t begin, std::size_t end);
 
   // dictionary: the decoded one, which must outlive the encoder.
-  void start_reconstruction(const Eigen::MatrixXd& dictionary);
+  void start_reconstruction(const Eigen::MatrixXd& dictionary, const PieceRunner& run = {});
   void rebuild_patches(std::size_t begin, std::size_t end);
   void prepare_sampling();
   // Appends the decoder's points of seed i.
@@ -79,7 +80,7 @@ class TileEncoder {
   // competed with a refused patch. Before the next prepare_sampling().
   std::vector<std::uint8_t> patches_changed_by_refusals() const;
   // Every seed's points, in seed order.
-  void set_surface(std::vector<double> xyz);
+  void set_surface(std::vector<double> xyz, const PieceRunner& run = {});
   std::size_t own_point_count() const { return own_points_; }
   // Flags own points [begin, end) farther than the direct error from the
   // surface; unless the error is a bound, not the outliers among them

@@ -61,30 +61,49 @@ AtomUsers index_users(const std::vector<SparseCode>& codes, std::size_t atom_cou
   return users;
 }
 
+// Users per piece of one atom's update. Fixed, so each piece's partial
+// sums, added in piece order, give the same atom however the pieces run.
+constexpr std::size_t kUserPiece = 512;
+
+// One piece's share of E g: Y_I g, and X_I g over the atoms it met.
+struct PartialDirection {
+  std::vector<double> signal_sum;      // k
+  std::vector<double> weights;         // d
+  std::vector<std::uint16_t> touched;  // atoms with a weight, in order of sight
+};
+
 class AtomUpdater {
  public:
   AtomUpdater(const Eigen::Ref<const Eigen::MatrixXd>& signals, Eigen::MatrixXd& dictionary,
-              std::vector<SparseCode>& codes)
+              std::vector<SparseCode>& codes, const PieceRunner& run)
       : signals_(signals),
         dictionary_(dictionary),
         codes_(codes),
+        run_(run),
         users_(index_users(codes, static_cast<std::size_t>(dictionary.cols()))),
         k_(static_cast<std::size_t>(dictionary.rows())),
+        d_(static_cast<std::size_t>(dictionary.cols())),
         direction_(k_),
-        weights_(static_cast<std::size_t>(dictionary.cols()), 0.0),
-        projections_(static_cast<std::size_t>(dictionary.cols()), 0.0),
-        touched_flag_(static_cast<std::size_t>(dictionary.cols()), 0) {}
+        weights_(d_, 0.0),
+        projections_(d_, 0.0),
+        touched_flag_(d_, 0) {}
 
   void update(std::size_t atom) {
     const std::size_t begin = users_.offsets[atom];
     const std::size_t end = users_.offsets[atom + 1];
     if (begin == end) return;
-    if (!gather_direction(begin, end)) {
+    const ItemPieces pieces{end - begin, kUserPiece};
+    if (!gather_direction(begin, pieces)) {
       // E g vanished: keep the atom, still refit its coefficients.
       std::copy_n(dictionary_.col(static_cast<Eigen::Index>(atom)).data(), k_,
                   direction_.begin());
     }
-    refit_coefficients(begin, end);
+    for (std::uint16_t j : touched_) {
+      projections_[j] = kernels::dot(dictionary_.col(j).data(), direction_.data(), k_);
+    }
+    run_pieces(run_, pieces.count(), [&](std::size_t p) {
+      refit_coefficients(begin + pieces.begin(p), begin + pieces.end(p));
+    });
     std::copy(direction_.begin(), direction_.end(),
               dictionary_.col(static_cast<Eigen::Index>(atom)).data());
     for (std::uint16_t j : touched_) {
@@ -99,22 +118,43 @@ class AtomUpdater {
     return signals_.data() + static_cast<Eigen::Index>(i) * signals_.outerStride();
   }
 
-  // direction_ = E g normalised; false when E g is zero.
-  bool gather_direction(std::size_t begin, std::size_t end) {
-    std::fill(direction_.begin(), direction_.end(), 0.0);
+  // The users [begin, end)'s sums, from zero.
+  PartialDirection gather_piece(std::size_t begin, std::size_t end) const {
+    PartialDirection part{std::vector<double>(k_, 0.0), std::vector<double>(d_, 0.0), {}};
+    std::vector<unsigned char> seen(d_, 0);
     for (std::size_t u = begin; u < end; ++u) {
       const SparseCode& code = codes_[users_.signal[u]];
       const std::uint16_t slot = users_.slot[u];
       const double g = code.values[slot];
-      kernels::axpy(g, signal(users_.signal[u]), direction_.data(), k_);
+      kernels::axpy(g, signal(users_.signal[u]), part.signal_sum.data(), k_);
       for (std::size_t q = 0; q < code.atoms.size(); ++q) {
         if (q == slot) continue;
         const std::uint16_t other = code.atoms[q];
-        if (!touched_flag_[other]) {
-          touched_flag_[other] = 1;
-          touched_.push_back(other);
+        if (!seen[other]) {
+          seen[other] = 1;
+          part.touched.push_back(other);
         }
-        weights_[other] += g * code.values[q];
+        part.weights[other] += g * code.values[q];
+      }
+    }
+    return part;
+  }
+
+  // direction_ = E g normalised; false when E g is zero.
+  bool gather_direction(std::size_t begin, const ItemPieces& pieces) {
+    std::vector<PartialDirection> parts(pieces.count());
+    run_pieces(run_, pieces.count(), [&](std::size_t p) {
+      parts[p] = gather_piece(begin + pieces.begin(p), begin + pieces.end(p));
+    });
+    std::fill(direction_.begin(), direction_.end(), 0.0);
+    for (const PartialDirection& part : parts) {
+      for (std::size_t r = 0; r < k_; ++r) direction_[r] += part.signal_sum[r];
+      for (std::uint16_t j : part.touched) {
+        if (!touched_flag_[j]) {
+          touched_flag_[j] = 1;
+          touched_.push_back(j);
+        }
+        weights_[j] += part.weights[j];
       }
     }
     // A fixed (ascending) order for the D (X_I g) subtraction.
@@ -130,9 +170,6 @@ class AtomUpdater {
 
   // g = E^T d for the new direction d, with the other atoms still in D.
   void refit_coefficients(std::size_t begin, std::size_t end) {
-    for (std::uint16_t j : touched_) {
-      projections_[j] = kernels::dot(dictionary_.col(j).data(), direction_.data(), k_);
-    }
     for (std::size_t u = begin; u < end; ++u) {
       SparseCode& code = codes_[users_.signal[u]];
       const std::uint16_t slot = users_.slot[u];
@@ -147,8 +184,10 @@ class AtomUpdater {
   const Eigen::Ref<const Eigen::MatrixXd>& signals_;
   Eigen::MatrixXd& dictionary_;
   std::vector<SparseCode>& codes_;
+  const PieceRunner& run_;
   AtomUsers users_;
   std::size_t k_;
+  std::size_t d_;
   std::vector<double> direction_;        // k
   std::vector<double> weights_;          // d: X_I g, other atoms only
   std::vector<double> projections_;      // d: D^T d for touched atoms
@@ -159,7 +198,7 @@ class AtomUpdater {
 }  // namespace
 
 void update_atoms(const Eigen::Ref<const Eigen::MatrixXd>& signals,
-                  Eigen::MatrixXd& dictionary, std::vector<SparseCode>& codes) {
+                  Eigen::MatrixXd& dictionary, std::vector<SparseCode>& codes, const PieceRunner& run) {
   if (signals.rows() != dictionary.rows()) {
     throw Error(ErrorCode::InvalidArgument,
                 "K-SVD atom update: signals have " + std::to_string(signals.rows()) +
@@ -171,7 +210,7 @@ void update_atoms(const Eigen::Ref<const Eigen::MatrixXd>& signals,
                                               " signals exceed 2^32 - 1");
   }
   check_codes(codes, dictionary.cols(), signals.cols());
-  AtomUpdater updater(signals, dictionary, codes);
+  AtomUpdater updater(signals, dictionary, codes, run);
   for (std::size_t j = 0; j < static_cast<std::size_t>(dictionary.cols()); ++j) {
     updater.update(j);
   }

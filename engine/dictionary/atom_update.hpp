@@ -15,6 +15,7 @@
 #include <Eigen/Core>
 
 #include "engine/dictionary/sparse_code.hpp"
+#include "engine/piece_runner.hpp"
 
 namespace sspc::engine {
 
@@ -26,8 +27,11 @@ namespace sspc::engine {
 //   codes:      n codes over `dictionary`; supports are kept, values are
 //               updated in place. Throws InvalidArgument for a code that
 //               names an atom out of range or twice.
+//   run:        how each atom's users, in fixed pieces, are gathered and
+//               refitted (the result is the same however).
 void update_atoms(const Eigen::Ref<const Eigen::MatrixXd>& signals,
-                  Eigen::MatrixXd& dictionary, std::vector<SparseCode>& codes);
+                  Eigen::MatrixXd& dictionary, std::vector<SparseCode>& codes,
+                  const PieceRunner& run = {});
 
 // How many codes use each atom: d counts.
 std::vector<std::uint32_t> atom_usage(const std::vector<SparseCode>& codes,

@@ -101,11 +101,10 @@ class SignalPieces {
       const Eigen::Index first = static_cast<Eigen::Index>(p) * kPieceSignals;
       body(first, std::min(kPieceSignals, signals_ - first));
     };
-    if (run_ && pieces > 1)
-      run_(pieces, one);
-    else
-      for (std::size_t p = 0; p < pieces; ++p) one(p);
+    run_pieces(run_, pieces, one);
   }
+
+  const PieceRunner& runner() const { return run_; }
 
  private:
   Eigen::Index signals_;
@@ -117,14 +116,14 @@ class SignalPieces {
 class KsvdTrainer {
  public:
   KsvdTrainer(const Eigen::MatrixXd& signals, const OmpOptions& omp_options,
-              Eigen::MatrixXd dictionary, Xoshiro256& rng, const PieceRunner& run_pieces)
+              Eigen::MatrixXd dictionary, Xoshiro256& rng, const PieceRunner& run)
       : signals_(signals), omp_options_(omp_options), rng_(rng),
-        dictionary_(std::move(dictionary)), pieces_(signals.cols(), run_pieces) {}
+        dictionary_(std::move(dictionary)), pieces_(signals.cols(), run) {}
 
   // One OMP pass and one atom-update sweep; returns the RMS residual.
   double iterate() {
     encode();
-    update_atoms(signals_, dictionary_, codes_);
+    update_atoms(signals_, dictionary_, codes_, pieces_.runner());
     update_residuals();
     replace_unused_atoms(signals_, residual_sq_, atom_usage(codes_, dictionary_.cols()),
                          dictionary_, rng_);
@@ -200,14 +199,14 @@ class KsvdTrainer {
 }  // namespace
 
 KsvdResult learn_dictionary(const Eigen::MatrixXd& signals, const KsvdOptions& options,
-                            const Eigen::MatrixXd* initial_atoms, const PieceRunner& run_pieces) {
+                            const Eigen::MatrixXd* initial_atoms, const PieceRunner& run) {
   check_inputs(signals, options, initial_atoms);
   Xoshiro256 rng(options.seed);
   const double samples = static_cast<double>(signals.rows());
   const OmpOptions omp_options{options.sparsity,
                                samples * options.target_rms * options.target_rms};
   KsvdTrainer trainer(signals, omp_options,
-                      seed_dictionary(signals, initial_atoms, options.atoms, rng), rng, run_pieces);
+                      seed_dictionary(signals, initial_atoms, options.atoms, rng), rng, run);
   KsvdResult result;
   for (;;) {
     for (int it = 0; it < options.iterations; ++it) {

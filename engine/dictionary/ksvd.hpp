@@ -17,6 +17,7 @@
 #include <Eigen/Core>
 
 #include "engine/dictionary/sparse_code.hpp"
+#include "engine/piece_runner.hpp"
 
 namespace sspc::engine {
 
@@ -30,11 +31,6 @@ struct KsvdOptions {
   int max_atoms = 256;         // grow never exceeds this many atoms
   double grow_target_rms = 0;  // grow until the RMS is at most this
 };
-
-// Runs body(piece) for every piece in [0, pieces), in any order and possibly
-// at once on several threads; the engine starts none itself. The pieces are
-// fixed by the signals alone, so the result is the same however they run.
-using PieceRunner = std::function<void(std::size_t pieces, const std::function<void(std::size_t)>& body)>;
 
 struct KsvdResult {
   // k by d, unit-norm columns. No atom is ever placed parallel to another

@@ -23,8 +23,19 @@ double search_cost(double reach, std::size_t found) {
 
 }  // namespace
 
+const PointKdTree& LazyKdTree::tree() {
+  std::call_once(once_, [this] { tree_ = std::make_unique<PointKdTree>(xyz_); });
+  return *tree_;
+}
+
 NearestPoints::NearestPoints(std::span<const double> xyz, const PointHashGrid& grid)
-    : xyz_(xyz), grid_(grid) {}
+    : grid_(grid),
+      own_tree_(std::make_unique<LazyKdTree>(xyz)),
+      tree_(*own_tree_),
+      budget_(static_cast<double>(grid.size())) {}
+
+NearestPoints::NearestPoints(const PointHashGrid& grid, LazyKdTree& tree, double budget)
+    : grid_(grid), tree_(tree), budget_(budget) {}
 
 std::size_t NearestPoints::search(const double* query, std::size_t k, std::uint32_t* indices,
                                   double* squared_distances) {
@@ -32,7 +43,7 @@ std::size_t NearestPoints::search(const double* query, std::size_t k, std::uint3
   // Once the grid's searches have cost as much as reading every point, a
   // tree would have cost less: about as much as reading each point a few
   // times.
-  const bool grid_pays = !tree_ && grid_cost_ <= static_cast<double>(grid_.size());
+  const bool grid_pays = !use_tree_ && grid_cost_ <= budget_;
   // With k points within a reach, the k nearest are all within it.
   for (double reach = kFirstReach; grid_pays && reach <= kLastReach && grid_.size() >= k; reach *= kReachGrowth) {
     grid_cost_ += search_cost(reach, grid_.nearest_within(query, reach * grid_.cell_side(), k, found_));
@@ -44,8 +55,8 @@ std::size_t NearestPoints::search(const double* query, std::size_t k, std::uint3
       return k;
     }
   }
-  if (!tree_) tree_ = std::make_unique<PointKdTree>(xyz_);
-  return tree_->knn_search(query, k, indices, squared_distances);
+  use_tree_ = true;
+  return tree_.tree().knn_search(query, k, indices, squared_distances);
 }
 
 }  // namespace sspc::engine

@@ -7,10 +7,11 @@
 // far from the rest (sparse scan lines, outliers), at the first one, or
 // one whose cells hold so many points (the dense near field of a street
 // scan) that the grid's answers have cost as much as a tree.
-// Not thread-safe: searches may build the tree.
+// One NearestPoints per thread; several may share one LazyKdTree.
 #include <cstddef>
 #include <cstdint>
 #include <memory>
+#include <mutex>
 #include <span>
 #include <vector>
 
@@ -19,10 +20,27 @@
 
 namespace sspc::engine {
 
+// A k-d tree over a grid's points, built by the first search that needs it.
+class LazyKdTree {
+ public:
+  // xyz: the grid's points, 3*N doubles; must outlive this.
+  explicit LazyKdTree(std::span<const double> xyz) : xyz_(xyz) {}
+  const PointKdTree& tree();
+
+ private:
+  std::span<const double> xyz_;
+  std::once_flag once_;
+  std::unique_ptr<PointKdTree> tree_;
+};
+
 class NearestPoints {
  public:
-  // xyz: the grid's points, 3*N doubles; both must outlive this.
+  // xyz: the grid's points, 3*N doubles; both must outlive this. The grid
+  // answers until its searches have cost as much as reading every point.
   NearestPoints(std::span<const double> xyz, const PointHashGrid& grid);
+  // The same over a shared tree, the grid answering until its searches have
+  // cost `budget` points read.
+  NearestPoints(const PointHashGrid& grid, LazyKdTree& tree, double budget);
 
   // As PointKdTree::knn_search. Points at equal distance come in index
   // order when the grid answers, in the tree's order otherwise; the k-th
@@ -30,12 +48,14 @@ class NearestPoints {
   // meets first.
   std::size_t search(const double* query, std::size_t k, std::uint32_t* indices,
                      double* squared_distances);
-  bool built_tree() const { return tree_ != nullptr; }
+  bool built_tree() const { return use_tree_; }
 
  private:
-  std::span<const double> xyz_;
   const PointHashGrid& grid_;
-  std::unique_ptr<PointKdTree> tree_;
+  std::unique_ptr<LazyKdTree> own_tree_;
+  LazyKdTree& tree_;
+  double budget_;
+  bool use_tree_ = false;
   std::vector<Neighbour> found_;
   double grid_cost_ = 0;  // of the grid's searches so far, in points read
 };

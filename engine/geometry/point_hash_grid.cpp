@@ -1,6 +1,7 @@
 #include "engine/geometry/point_hash_grid.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 
@@ -25,53 +26,92 @@ std::uint64_t mix(std::uint64_t k) {
 
 }  // namespace
 
-PointHashGrid::PointHashGrid(std::span<const double> xyz, double radius) {
+// Points per piece of the parallel parts of a build.
+constexpr std::size_t kBuildPiece = 16384;
+
+PointHashGrid::PointHashGrid(std::span<const double> xyz, double radius, const PieceRunner& run) {
   if (!(radius > 0) || !std::isfinite(radius))
     throw Error(ErrorCode::Internal, "PointHashGrid needs a positive, finite radius");
   const std::size_t n = xyz.size() / 3;
   if (n > std::numeric_limits<std::uint32_t>::max())
     throw Error(ErrorCode::LimitExceeded, "PointHashGrid: more than 2^32 points");
+  const ItemPieces pieces{n, kBuildPiece};
   double max[3];
-  for (int a = 0; a < 3; ++a) {
-    min_[a] = std::numeric_limits<double>::infinity();
-    max[a] = -std::numeric_limits<double>::infinity();
-  }
-  for (std::size_t i = 0; i < n; ++i)
-    for (int a = 0; a < 3; ++a) {
-      min_[a] = std::min(min_[a], xyz[3 * i + a]);
-      max[a] = std::max(max[a], xyz[3 * i + a]);
-    }
+  find_bounds(xyz, pieces, run, max);
   // Twice the radius: a query spans 2 cells per axis, and a probe costs more
   // than the few more points a wider cell holds.
   cell_ = 2 * radius;
   for (int a = 0; a < 3 && n > 0; ++a) cell_ = std::max(cell_, (max[a] - min_[a]) / (kAxisCells - 2));
   for (int a = 0; a < 3; ++a) cells_[a] = n > 0 ? static_cast<std::int64_t>((max[a] - min_[a]) / cell_) + 1 : 0;
 
-  // Count every cell's points, then place them block by block, each cell's
-  // points in their input order.
-  std::vector<std::uint32_t> block_of(n);
-  std::vector<std::uint8_t> local_of(n);
+  // Each point's block key, then in its place its cell's number (block and
+  // cell in the block), which is all the placing below needs.
+  std::vector<std::uint64_t> key_then_cell(n);
+  std::vector<std::uint8_t> local(n);
+  run_pieces(run, pieces.count(), [&](std::size_t p) {
+    for (std::size_t i = pieces.begin(p); i < pieces.end(p); ++i) {
+      const CellAddress at = address_of(&xyz[3 * i]);
+      key_then_cell[i] = at.block_key;
+      local[i] = static_cast<std::uint8_t>(at.local);
+    }
+  });
+  // Blocks are numbered in order of first sight, and each cell's points
+  // kept in input order: one pass in order, which mostly meets the block of
+  // the point before.
   std::vector<std::uint32_t> counts;
   slots_.assign(16, Slot{});
+  std::uint64_t last_key = kEmpty;
+  std::uint32_t last_block = 0;
   for (std::size_t i = 0; i < n; ++i) {
-    std::int64_t c[3];
-    for (int a = 0; a < 3; ++a)
-      c[a] = std::min<std::int64_t>(static_cast<std::int64_t>((xyz[3 * i + a] - min_[a]) / cell_), cells_[a] - 1);
-    const CellAddress at = address(c);
-    block_of[i] = insert(at.block_key);
-    local_of[i] = static_cast<std::uint8_t>(at.local);
-    if (counts.size() < std::size_t{blocks_} * kBlockCells) counts.resize(std::size_t{blocks_} * kBlockCells, 0);
-    ++counts[std::size_t{block_of[i]} * kBlockCells + at.local];
+    if (key_then_cell[i] != last_key) {
+      last_key = key_then_cell[i];
+      last_block = insert(last_key);
+      if (counts.size() < std::size_t{blocks_} * kBlockCells) counts.resize(std::size_t{blocks_} * kBlockCells, 0);
+    }
+    key_then_cell[i] = std::uint64_t{last_block} * kBlockCells + local[i];
+    ++counts[key_then_cell[i]];
   }
   starts_.assign(counts.size() + 1, 0);
   for (std::size_t k = 0; k < counts.size(); ++k) starts_[k + 1] = starts_[k] + counts[k];
-  std::vector<std::uint32_t> next(starts_.begin(), starts_.end() - 1);
+  std::vector<std::uint32_t>& next = counts;
+  std::copy(starts_.begin(), starts_.end() - 1, next.begin());
   order_.resize(n);
-  for (std::size_t i = 0; i < n; ++i)
-    order_[next[std::size_t{block_of[i]} * kBlockCells + local_of[i]]++] = static_cast<std::uint32_t>(i);
+  for (std::size_t i = 0; i < n; ++i) order_[next[key_then_cell[i]]++] = static_cast<std::uint32_t>(i);
   cell_xyz_.resize(3 * n);
-  for (std::size_t k = 0; k < n; ++k)
-    for (int a = 0; a < 3; ++a) cell_xyz_[3 * k + a] = xyz[3 * static_cast<std::size_t>(order_[k]) + a];
+  run_pieces(run, pieces.count(), [&](std::size_t p) {
+    for (std::size_t k = pieces.begin(p); k < pieces.end(p); ++k)
+      for (int a = 0; a < 3; ++a) cell_xyz_[3 * k + a] = xyz[3 * static_cast<std::size_t>(order_[k]) + a];
+  });
+}
+
+void PointHashGrid::find_bounds(std::span<const double> xyz, const ItemPieces& pieces, const PieceRunner& run,
+                                double max[3]) {
+  constexpr double inf = std::numeric_limits<double>::infinity();
+  // Per piece, then over pieces: minima and maxima come out the same in any order.
+  std::vector<std::array<double, 6>> piece_bounds(pieces.count(), {inf, inf, inf, -inf, -inf, -inf});
+  run_pieces(run, pieces.count(), [&](std::size_t p) {
+    std::array<double, 6>& b = piece_bounds[p];
+    for (std::size_t i = pieces.begin(p); i < pieces.end(p); ++i)
+      for (int a = 0; a < 3; ++a) {
+        b[a] = std::min(b[a], xyz[3 * i + a]);
+        b[3 + a] = std::max(b[3 + a], xyz[3 * i + a]);
+      }
+  });
+  for (int a = 0; a < 3; ++a) {
+    min_[a] = inf;
+    max[a] = -inf;
+    for (const auto& b : piece_bounds) {
+      min_[a] = std::min(min_[a], b[a]);
+      max[a] = std::max(max[a], b[3 + a]);
+    }
+  }
+}
+
+PointHashGrid::CellAddress PointHashGrid::address_of(const double* p) const {
+  std::int64_t c[3];
+  for (int a = 0; a < 3; ++a)
+    c[a] = std::min<std::int64_t>(static_cast<std::int64_t>((p[a] - min_[a]) / cell_), cells_[a] - 1);
+  return address(c);
 }
 
 std::uint32_t PointHashGrid::insert(std::uint64_t key) {

@@ -18,6 +18,8 @@
 #include <span>
 #include <vector>
 
+#include "engine/piece_runner.hpp"
+
 namespace sspc::engine {
 
 struct Neighbour {
@@ -28,7 +30,8 @@ struct Neighbour {
 class PointHashGrid {
  public:
   // xyz: 3*N doubles, read only here. radius (> 0): what most queries ask.
-  PointHashGrid(std::span<const double> xyz, double radius);
+  // run: how the build's per-point passes run (the grid is the same however).
+  PointHashGrid(std::span<const double> xyz, double radius, const PieceRunner& run = {});
 
   std::size_t size() const { return order_.size(); }
   double cell_side() const { return cell_; }
@@ -73,6 +76,10 @@ class PointHashGrid {
   template <class Visit>
   void visit_within(const double* query, double radius, Visit&& visit) const;
   CellAddress address(const std::int64_t cell[3]) const;
+  // Of a point (whose cell is clamped into the grid).
+  CellAddress address_of(const double* p) const;
+  // Sets min_ and max from every point.
+  void find_bounds(std::span<const double> xyz, const ItemPieces& pieces, const PieceRunner& run, double max[3]);
   // The block of key, or kNoBlock.
   std::uint32_t find(std::uint64_t key) const;
   Span cell_points(const std::int64_t cell[3]) const;

@@ -1,6 +1,7 @@
 #include "engine/geometry/spacing_estimator.hpp"
 
 #include "engine/geometry/local_frame.hpp"
+#include "engine/geometry/nearest_points.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -26,22 +27,23 @@ double SpacingEstimate::radius_holding(double points) const {
   return std::sqrt(points / (std::numbers::pi * surface_density));
 }
 
-SpacingSamples sample_spacing(std::span<const double> xyz, const NearestSearch& nearest,
-                              std::size_t sample_count, std::size_t candidates) {
+namespace {
+
+// Samples [first, last) of `samples` at a fixed stride over the first
+// `candidates` points.
+SpacingSamples sample_range(std::span<const double> xyz, const NearestSearch& nearest, std::size_t samples,
+                            std::size_t candidates, std::size_t first, std::size_t last) {
   SpacingSamples out;
   const std::size_t n = xyz.size() / 3;
-  candidates = std::min(candidates, n);
-  if (n < 2 || candidates == 0) return out;
   const std::size_t k = std::min(kDensityNeighbors + 1, n);
-  const std::size_t samples = std::min(sample_count, candidates);
   // A fixed stride keeps the estimate deterministic and spread over the
   // whole file order (scan lines, scans of a merged set).
   const double stride = static_cast<double>(candidates) / static_cast<double>(samples);
   std::vector<std::uint32_t> indices(k);
   std::vector<double> dist_sq(k);
-  out.nn_distance.reserve(samples);
-  out.density.reserve(samples);
-  for (std::size_t s = 0; s < samples; ++s) {
+  out.nn_distance.reserve(last - first);
+  out.density.reserve(last - first);
+  for (std::size_t s = first; s < last; ++s) {
     const std::size_t i = static_cast<std::size_t>(s * stride);
     const std::size_t found = nearest(xyz.data() + 3 * i, k, indices.data(), dist_sq.data());
     // Exact duplicates would give zero spacing: take the first distinct one.
@@ -55,6 +57,47 @@ SpacingSamples sample_spacing(std::span<const double> xyz, const NearestSearch& 
     if (found >= 4)
       out.residual.push_back(std::sqrt(principal_axes(xyz, {indices.data(), found}).variances(0)));
   }
+  return out;
+}
+
+// How many of sample_count samples a cloud of n points, `candidates` of
+// them eligible, gets.
+std::size_t samples_for(std::size_t n, std::size_t sample_count, std::size_t candidates) {
+  if (n < 2) return 0;
+  return std::min(sample_count, std::min(candidates, n));
+}
+
+// Samples per piece when they are measured in parallel.
+constexpr std::size_t kSamplePiece = 256;
+
+}  // namespace
+
+SpacingSamples sample_spacing(std::span<const double> xyz, const NearestSearch& nearest,
+                              std::size_t sample_count, std::size_t candidates) {
+  const std::size_t samples = samples_for(xyz.size() / 3, sample_count, candidates);
+  if (samples == 0) return {};
+  return sample_range(xyz, nearest, samples, std::min(candidates, xyz.size() / 3), 0, samples);
+}
+
+SpacingSamples sample_spacing(std::span<const double> xyz, const PointHashGrid& grid,
+                              std::size_t sample_count, std::size_t candidates, const PieceRunner& run) {
+  const std::size_t samples = samples_for(xyz.size() / 3, sample_count, candidates);
+  if (samples == 0) return {};
+  candidates = std::min(candidates, xyz.size() / 3);
+  const ItemPieces pieces{samples, kSamplePiece};
+  std::vector<SpacingSamples> parts(pieces.count());
+  LazyKdTree tree(xyz);
+  run_pieces(run, pieces.count(), [&](std::size_t p) {
+    // Each piece's share of what the grid may cost before the tree pays.
+    const double share = static_cast<double>(pieces.end(p) - pieces.begin(p)) / static_cast<double>(samples);
+    NearestPoints nearest(grid, tree, share * static_cast<double>(grid.size()));
+    const NearestSearch search = [&](const double* q, std::size_t k, std::uint32_t* indices, double* d_sq) {
+      return nearest.search(q, k, indices, d_sq);
+    };
+    parts[p] = sample_range(xyz, search, samples, candidates, pieces.begin(p), pieces.end(p));
+  });
+  SpacingSamples out;
+  for (const SpacingSamples& part : parts) out.append(part);
   return out;
 }
 

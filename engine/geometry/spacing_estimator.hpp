@@ -9,6 +9,8 @@
 #include <vector>
 
 #include "engine/geometry/kd_tree.hpp"
+#include "engine/geometry/point_hash_grid.hpp"
+#include "engine/piece_runner.hpp"
 
 namespace sspc::engine {
 
@@ -50,6 +52,12 @@ SpacingSamples sample_spacing(std::span<const double> xyz, const NearestSearch& 
                               std::size_t candidates = std::numeric_limits<std::size_t>::max());
 SpacingSamples sample_spacing(const PointKdTree& tree, std::size_t sample_count,
                               std::size_t candidates = std::numeric_limits<std::size_t>::max());
+// The same samples, measured against the grid's points (xyz, which the grid
+// was built from) in fixed pieces run by `run`, sharing one k-d tree for
+// the queries the grid does not answer cheaply.
+SpacingSamples sample_spacing(std::span<const double> xyz, const PointHashGrid& grid,
+                              std::size_t sample_count, std::size_t candidates,
+                              const PieceRunner& run);
 
 SpacingEstimate estimate_spacing(const PointKdTree& tree,
                                  std::size_t sample_count = 4096);

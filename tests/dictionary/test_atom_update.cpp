@@ -4,6 +4,7 @@
 
 #include "engine/dictionary/atom_update.hpp"
 #include "error/error.hpp"
+#include "tests/backwards_runner.hpp"
 #include "tests/dictionary/dictionary_test_support.hpp"
 
 namespace {
@@ -92,6 +93,26 @@ TEST_CASE("the atom update matches the explicit residual-matrix formulation",
   sspc::engine::update_atoms(y, dictionary, codes);
   CHECK((dictionary - oracle_d).cwiseAbs().maxCoeff() < 1e-12);
   CHECK((dense_codes(codes, d) - oracle_x).cwiseAbs().maxCoeff() < 1e-12);
+}
+
+TEST_CASE("the atom update gives the same atoms and codes however its pieces run", "[dictionary][ksvd]") {
+  // 3000 signals over 4 atoms: each atom has over a thousand users, which
+  // it gathers and refits in several pieces.
+  Xoshiro256 rng(35);
+  const Eigen::Index k = 16, n = 3000, d = 4;
+  const Eigen::MatrixXd y = t::random_matrix(k, n, rng);
+  const Eigen::MatrixXd start = t::random_unit_dictionary(k, d, rng);
+  const std::vector<SparseCode> codes = random_codes(n, static_cast<int>(d), 2, rng);
+
+  Eigen::MatrixXd serial_d = start, parallel_d = start;
+  std::vector<SparseCode> serial_x = codes, parallel_x = codes;
+  std::size_t runs = 0;
+  sspc::engine::update_atoms(y, serial_d, serial_x);
+  sspc::engine::update_atoms(y, parallel_d, parallel_x, sspc::test::backwards_on_threads(runs));
+  CHECK(runs >= static_cast<std::size_t>(d));
+  CHECK(parallel_d == serial_d);
+  CHECK(dense_codes(parallel_x, d) == dense_codes(serial_x, d));
+  CHECK(total_error(y, serial_d, serial_x) < total_error(y, start, codes));
 }
 
 TEST_CASE("the atom update never increases the error for fixed supports",

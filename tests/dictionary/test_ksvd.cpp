@@ -8,6 +8,7 @@
 #include "engine/dictionary/atom_seeding.hpp"
 #include "engine/dictionary/ksvd.hpp"
 #include "error/error.hpp"
+#include "tests/backwards_runner.hpp"
 #include "tests/dictionary/dictionary_test_support.hpp"
 
 namespace {
@@ -143,16 +144,9 @@ TEST_CASE("K-SVD gives the same result however its pieces run", "[dictionary][ks
   options.max_atoms = 30;
   options.grow_target_rms = 0.01;
   std::size_t runs = 0;
-  const sspc::engine::PieceRunner backwards_on_threads =
-      [&](std::size_t pieces, const std::function<void(std::size_t)>& body) {
-        REQUIRE(pieces > 1);
-        ++runs;
-        std::vector<std::thread> threads;
-        for (std::size_t k = pieces; k-- > 0;) threads.emplace_back([&body, k] { body(k); });
-        for (std::thread& t : threads) t.join();
-      };
   const KsvdResult serial = sspc::engine::learn_dictionary(p.signals, options);
-  const KsvdResult parallel = sspc::engine::learn_dictionary(p.signals, options, nullptr, backwards_on_threads);
+  const KsvdResult parallel =
+      sspc::engine::learn_dictionary(p.signals, options, nullptr, sspc::test::backwards_on_threads(runs));
   CHECK(runs > 0);
   check_same_result(parallel, serial);
 }

@@ -12,6 +12,7 @@
 
 #include "engine/geometry/point_hash_grid.hpp"
 #include "error/error.hpp"
+#include "tests/backwards_runner.hpp"
 #include "tests/geometry/test_cloud.hpp"
 
 namespace {
@@ -95,6 +96,37 @@ TEST_CASE("hash grid queries match brute force, duplicates included", "[geometry
     std::size_t found = 0;
     for (double radius : {0.0, cell / 3, cell}) found += check_queries(grid, xyz, queries, radius);
     CHECK(found > 1000);  // not all trivially empty
+  }
+}
+
+TEST_CASE("a hash grid built in pieces on threads answers as one built in a single pass",
+          "[geometry][hash_grid]") {
+  // 70,000 points are several build pieces; the nearest points come back
+  // in the grid's own order of equals, which the pieces must not change.
+  CloudRng rng(23);
+  std::vector<double> xyz = sspc::test::uniform_box(70000, 1.0, rng);
+  for (int k = 0; k < 5000; ++k) {
+    const std::size_t i = rng.below(70000);
+    xyz.insert(xyz.end(), {xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2]});
+  }
+  std::size_t runs = 0;
+  const PointHashGrid serial(xyz, 0.01);
+  const PointHashGrid parallel(xyz, 0.01, sspc::test::backwards_on_threads(runs));
+  CHECK(runs > 0);
+  REQUIRE(parallel.size() == serial.size());
+  std::vector<sspc::engine::Neighbour> a, b;
+  for (std::size_t i = 0; i < xyz.size() / 3; i += 37) {
+    const double* q = &xyz[3 * i];
+    REQUIRE(parallel.nearest_within(q, 0.02, 8, a) == serial.nearest_within(q, 0.02, 8, b));
+    REQUIRE(a.size() == b.size());
+    for (std::size_t j = 0; j < a.size(); ++j) {
+      REQUIRE(a[j].index == b[j].index);
+      REQUIRE(a[j].squared_distance == b[j].squared_distance);
+    }
+    std::vector<std::uint32_t> visited_a, visited_b;
+    parallel.for_each_within(q, 0.015, [&](std::uint32_t j) { visited_a.push_back(j); });
+    serial.for_each_within(q, 0.015, [&](std::uint32_t j) { visited_b.push_back(j); });
+    REQUIRE(visited_a == visited_b);  // the same cell order too
   }
 }
 

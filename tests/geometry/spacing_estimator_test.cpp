@@ -8,6 +8,7 @@
 #include "engine/geometry/nearest_points.hpp"
 #include "engine/geometry/point_hash_grid.hpp"
 #include "engine/geometry/spacing_estimator.hpp"
+#include "tests/backwards_runner.hpp"
 #include "tests/geometry/test_cloud.hpp"
 
 namespace {
@@ -111,4 +112,35 @@ TEST_CASE("spacing samples from a grid's nearest points are the tree's", "[geome
   CHECK(from_grid.density == from_tree.density);
   CHECK(from_grid.residual == from_tree.residual);
   CHECK(from_grid.residual.size() == 500);
+}
+
+TEST_CASE("spacing samples measured in pieces on threads are those of one pass", "[geometry][spacing]") {
+  // A relief whose samples the grid answers until they have cost what a
+  // tree would (in each piece its share), the shared tree the rest; then
+  // the same with a sparse line of points fifty cells apart, which only
+  // the tree answers.
+  CloudRng rng(43);
+  std::vector<double> xyz;
+  for (int k = 0; k < 30000; ++k) {
+    const double x = rng.uniform(), y = rng.uniform();
+    xyz.insert(xyz.end(), {x, y, 0.1 * std::sin(6 * x) + 0.002 * rng.normal()});
+  }
+  for (const bool far_line : {false, true}) {
+    if (far_line)
+      for (int k = 0; k < 400; ++k) xyz.insert(xyz.end(), {2.0 + k, 0.5, 0.0});
+    const sspc::engine::PointHashGrid grid(xyz, 0.01);
+    std::size_t runs = 0;
+    const std::size_t n = xyz.size() / 3;
+    const sspc::engine::SpacingSamples serial = sspc::engine::sample_spacing(xyz, grid, 2000, n, {});
+    const sspc::engine::SpacingSamples parallel =
+        sspc::engine::sample_spacing(xyz, grid, 2000, n, sspc::test::backwards_on_threads(runs));
+    const sspc::engine::SpacingSamples tree = sspc::engine::sample_spacing(PointKdTree(xyz), 2000, n);
+    CHECK(runs == 1);
+    CHECK(parallel.nn_distance == serial.nn_distance);
+    CHECK(parallel.density == serial.density);
+    CHECK(parallel.residual == serial.residual);
+    CHECK(parallel.residual.size() == 2000);
+    // Every sample's distances are exact, whichever search answered it.
+    CHECK(parallel.nn_distance == tree.nn_distance);
+  }
 }

@@ -108,6 +108,18 @@ TEST_CASE("bucketing: many tiles and a tiny buffer budget", "[streaming][buckete
   check_against_oracle(buckets, test::read_ply(input), 0.004);
 }
 
+namespace {
+
+// The first `count` finite points of `cloud`, with their normals.
+io::PointBlock first_finite(const io::PointBlock& cloud, std::size_t count) {
+  io::PointBlock first;
+  for (std::size_t i = 0; i < cloud.size() && first.size() < count; ++i)
+    if (test::finite_point(&cloud.xyz[3 * i])) first.append(cloud, i);
+  return first;
+}
+
+}  // namespace
+
 TEST_CASE("bucketing: the probe is the first finite points, the halo its function's", "[streaming][bucketer]") {
   TempDir tmp("bucketer-probe");
   const io::PointBlock cloud = test::make_cloud(5000, 2.0, 2.0, 31, 7, true);
@@ -116,30 +128,48 @@ TEST_CASE("bucketing: the probe is the first finite points, the halo its functio
   BucketingOptions o = options_for(input, tmp, 800, 0);
   o.probe_points = 1000;
   int calls = 0;
-  std::size_t probe_size = 0;
-  o.halo_for = [&](const io::PointBlock& probe) {
+  io::PointBlock probe;
+  o.halo_for = [&](const io::PointBlock& given) {
     ++calls;
-    probe_size = probe.size();
+    probe = given;
     return 0.04;
   };
   const TileBuckets buckets = bucket_points(o);
   CHECK(calls == 1);
-  CHECK(probe_size == 1000);
   CHECK(buckets.halo() == 0.04);
-
-  io::PointBlock first;
-  for (std::size_t i = 0; i < cloud.size() && first.size() < 1000; ++i)
-    if (test::finite_point(&cloud.xyz[3 * i])) {
-      first.xyz.insert(first.xyz.end(), &cloud.xyz[3 * i], &cloud.xyz[3 * i] + 3);
-      first.normals.insert(first.normals.end(), &cloud.normals[3 * i], &cloud.normals[3 * i] + 3);
-    }
-  CHECK(buckets.probe().xyz == first.xyz);
-  CHECK(buckets.probe().normals == first.normals);
+  const io::PointBlock first = first_finite(cloud, 1000);
+  CHECK(probe.xyz == first.xyz);
+  CHECK(probe.normals == first.normals);
   check_against_oracle(buckets, cloud, 0.04);
 
   o.probe_points = 100000;  // more than there are: all of them
-  const TileBuckets all = bucket_points(o);
-  CHECK(all.probe().size() == all.point_count());
+  bucket_points(o);
+  CHECK(probe.xyz == first_finite(cloud, cloud.size()).xyz);
+}
+
+TEST_CASE("bucketing: a cloud that outgrows one tile after several blocks keeps its first points as the probe",
+          "[streaming][bucketer]") {
+  // More points than one read block, and a tile target past that block: the
+  // first block is held as the one tile's points, then the second shows
+  // the cloud needs tiles, and the probe is taken from what was held.
+  TempDir tmp("bucketer-probe-resident");
+  const io::PointBlock cloud = test::make_cloud(150000, 2.0, 2.0, 33, 11, true);
+  const std::string input = tmp.file("probe.ply");
+  test::write_ply(input, cloud);
+  BucketingOptions o = options_for(input, tmp, 100000, 0);
+  io::PointBlock probe;
+  o.halo_for = [&](const io::PointBlock& given) {
+    probe = given;
+    return 0.04;
+  };
+  for (std::size_t wanted : {std::size_t{1000}, std::size_t{70000}}) {
+    o.probe_points = wanted;
+    const TileBuckets buckets = bucket_points(o);
+    CHECK(buckets.tile_count() > 1);
+    const io::PointBlock first = first_finite(cloud, wanted);
+    CHECK(probe.xyz == first.xyz);
+    CHECK(probe.normals == first.normals);
+  }
 }
 
 TEST_CASE("bucketing: two runs write identical buckets", "[streaming][bucketer]") {
