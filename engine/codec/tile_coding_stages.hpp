@@ -107,7 +107,7 @@ EncodedTile code_tile(TileEncoder& enc, const BatchOmp& omp, const Ranges& range
   enc.prepare_sampling();
   enc.set_surface(stages::surface(enc, ranges), ranges.pieces());
   ranges(enc.own_point_count(), [&](std::size_t, std::size_t b, std::size_t e) { enc.find_direct_points(b, e); });
-  return enc.finish();
+  return enc.finish(ranges.pieces());
 }
 
 }  // namespace sspc::engine

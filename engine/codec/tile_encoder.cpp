@@ -304,14 +304,14 @@ void TileEncoder::find_direct_points(std::size_t begin, std::size_t end) {
   }
 }
 
-EncodedTile TileEncoder::finish() {
+EncodedTile TileEncoder::finish(const PieceRunner& run) {
   surface_grid_.reset();  // every point is judged
   // Seeds without points neither emit nor compete: leaving them out decodes
   // to the same points.
   TileContent content{{}, direct_cells()};
   for (std::size_t i = 0; i < records_.size(); ++i)
     if (!records_[i].empty && !(i < refused_.size() && refused_[i])) content.records.push_back(records_[i]);
-  EncodedTile tile = encode_tile_streams(content, params_);
+  EncodedTile tile = encode_tile_streams(content, params_, run);
   ByteWriter w;
   write_tile_header(w, header_);
   w.write_bytes(tile.payload);

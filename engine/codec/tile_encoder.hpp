@@ -87,8 +87,9 @@ class TileEncoder {
   // (tile_encoder.cpp says how they are told apart).
   void find_direct_points(std::size_t begin, std::size_t end);
 
-  // The payload: tile header, then the streams.
-  EncodedTile finish();
+  // The payload: tile header, then the streams, which `run` codes at once
+  // or in turn.
+  EncodedTile finish(const PieceRunner& run = {});
 
   // Heights of patch i in the weighted domain (what the dictionary codes).
   Eigen::VectorXd weighted_heights(std::size_t i) const;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <bit>
 #include <cmath>
+#include <functional>
 
 #include "engine/codec/normal_predictor.hpp"
 #include "engine/codec/seed_separation.hpp"
@@ -148,59 +149,62 @@ void code_stream(std::span<SeedRecord> records, Step&& step, RangeEncoder* enc,
   run_stream(c, records, step);
 }
 
+// Decoding runs the streams in order: frames are predicted from the decoded
+// seeds. Encoding only reads the records, so `run` may run its streams at
+// once, each on its own coder.
 void code_all(std::span<SeedRecord> records, const CodecParameters& params,
               std::array<RangeEncoder*, kTileStreamCount> enc,
-              std::array<RangeDecoder*, kTileStreamCount> dec) {
+              std::array<RangeDecoder*, kTileStreamCount> dec, const PieceRunner& run = {}) {
   auto e = [&](TileStream s) { return enc[static_cast<int>(s)]; };
   auto d = [&](TileStream s) { return dec[static_cast<int>(s)]; };
-  {
-    GapModel gaps;
-    std::uint64_t prev = 0;
-    bool first = true;
-    code_stream(records, [&](Coder& c, SeedRecord& r) {
-      if (c.enc) {
-        const std::uint64_t m = morton_code(r.cell);
-        gaps.encode(*c.enc, first ? m : m - prev - 1);
-        prev = m;
-      } else {
-        const std::uint64_t gap = gaps.decode(*c.dec, "seed");
-        const std::uint64_t m = first ? gap : prev + 1 + gap;
-        if ((!first && m <= prev) || (m >> 63) != 0) c.fail("seed order overflows");
-        r.cell = cell_of(m);
-        prev = m;
-      }
-      first = false;
-    }, e(TileStream::Seeds), d(TileStream::Seeds));
-    // Checked on both sides: an encoder must never write a tile its decoder refuses.
-    if (find_crowded_seed(records, min_seed_separation_cells(params.radius, params.seed_step)))
-      Coder{e(TileStream::Seeds), d(TileStream::Seeds)}.fail("two seeds are closer than the radius allows");
-  }
-  {
-    FrameModels frames(params);
-    const int reach = static_cast<int>(std::lround(2 * params.radius / params.seed_step));
-    const auto predicted = predict_normal_cells(records, reach, params.normal_bits);
-    code_stream(records,
-                [&](Coder& c, SeedRecord& r) { frames.code(c, r.frame, predicted[&r - records.data()]); },
-                e(TileStream::Frames), d(TileStream::Frames));
-  }
-  {
-    SupportModels supports;
-    code_stream(records,
-                [&](Coder& c, SeedRecord& r) { supports.code(c, r.support); },
-                e(TileStream::Supports), d(TileStream::Supports));
-  }
-  {
-    CoefficientModels coefficients(params.atoms);
-    code_stream(records,
-                [&](Coder& c, SeedRecord& r) { coefficients.code(c, r.code); },
-                e(TileStream::Coefficients), d(TileStream::Coefficients));
-  }
-  {
-    DensityModels densities;
-    code_stream(records,
-                [&](Coder& c, SeedRecord& r) { densities.code(c, r); },
-                e(TileStream::Densities), d(TileStream::Densities));
-  }
+  const std::array<std::function<void()>, 5> streams = {
+      [&] {
+        GapModel gaps;
+        std::uint64_t prev = 0;
+        bool first = true;
+        code_stream(records, [&](Coder& c, SeedRecord& r) {
+          if (c.enc) {
+            const std::uint64_t m = morton_code(r.cell);
+            gaps.encode(*c.enc, first ? m : m - prev - 1);
+            prev = m;
+          } else {
+            const std::uint64_t gap = gaps.decode(*c.dec, "seed");
+            const std::uint64_t m = first ? gap : prev + 1 + gap;
+            if ((!first && m <= prev) || (m >> 63) != 0) c.fail("seed order overflows");
+            r.cell = cell_of(m);
+            prev = m;
+          }
+          first = false;
+        }, e(TileStream::Seeds), d(TileStream::Seeds));
+        // Checked on both sides: an encoder must never write a tile its decoder refuses.
+        if (find_crowded_seed(records, min_seed_separation_cells(params.radius, params.seed_step)))
+          Coder{e(TileStream::Seeds), d(TileStream::Seeds)}.fail("two seeds are closer than the radius allows");
+      },
+      [&] {
+        FrameModels frames(params);
+        const int reach = static_cast<int>(std::lround(2 * params.radius / params.seed_step));
+        const auto predicted = predict_normal_cells(records, reach, params.normal_bits);
+        code_stream(records,
+                    [&](Coder& c, SeedRecord& r) { frames.code(c, r.frame, predicted[&r - records.data()]); },
+                    e(TileStream::Frames), d(TileStream::Frames));
+      },
+      [&] {
+        SupportModels supports;
+        code_stream(records, [&](Coder& c, SeedRecord& r) { supports.code(c, r.support); },
+                    e(TileStream::Supports), d(TileStream::Supports));
+      },
+      [&] {
+        CoefficientModels coefficients(params.atoms);
+        code_stream(records, [&](Coder& c, SeedRecord& r) { coefficients.code(c, r.code); },
+                    e(TileStream::Coefficients), d(TileStream::Coefficients));
+      },
+      [&] {
+        DensityModels densities;
+        code_stream(records, [&](Coder& c, SeedRecord& r) { densities.code(c, r); },
+                    e(TileStream::Densities), d(TileStream::Densities));
+      },
+  };
+  run_pieces(run, streams.size(), [&](std::size_t p) { streams[p](); });
 }
 
 // Direct points as cells of their window, through the lattice point coder
@@ -241,7 +245,8 @@ const char* tile_stream_name(TileStream s) {
   return "unknown";
 }
 
-EncodedTile encode_tile_streams(const TileContent& content, const CodecParameters& params) {
+EncodedTile encode_tile_streams(const TileContent& content, const CodecParameters& params,
+                                const PieceRunner& run) {
   const int streams = tile_stream_count(params);
   if (!content.direct.empty() && streams < kTileStreamCount)
     throw Error(ErrorCode::Internal, "tile encoder: direct points without a direct layer");
@@ -254,8 +259,10 @@ EncodedTile encode_tile_streams(const TileContent& content, const CodecParameter
   // The record coders take mutable records (decoding fills them); encoding
   // only reads, so a private copy keeps the caller's content const.
   std::vector<SeedRecord> records = content.records;
-  code_all(records, params, enc, {});
-  encode_direct(encoders[static_cast<int>(TileStream::Direct)], content.direct, window);
+  run_pieces(run, 2, [&](std::size_t p) {
+    if (p == 0) code_all(records, params, enc, {}, run);
+    else encode_direct(encoders[static_cast<int>(TileStream::Direct)], content.direct, window);
+  });
   ByteWriter w;
   w.write_varint(content.records.size());
   if (streams == kTileStreamCount) {

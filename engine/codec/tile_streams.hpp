@@ -11,6 +11,7 @@
 #include "engine/codec/codec_parameters.hpp"
 #include "engine/codec/direct_lattice.hpp"
 #include "engine/codec/seed_record.hpp"
+#include "engine/piece_runner.hpp"
 
 namespace sspc::engine {
 
@@ -38,7 +39,9 @@ struct EncodedTile {
 };
 
 // The direct cells must fit one window of at most kMaxDirectDepth levels.
-EncodedTile encode_tile_streams(const TileContent& content, const CodecParameters& params);
+// run: how the streams are coded, at once or in turn (the bytes are the same).
+EncodedTile encode_tile_streams(const TileContent& content, const CodecParameters& params,
+                                const PieceRunner& run = {});
 
 // Throws Corrupted / Truncated / LimitExceeded naming `context` and the stream.
 TileContent decode_tile_streams(std::span<const std::uint8_t> payload, const CodecParameters& params,

@@ -88,9 +88,10 @@ SpacingSamples sample_spacing(std::span<const double> xyz, const PointHashGrid& 
   std::vector<SpacingSamples> parts(pieces.count());
   LazyKdTree tree(xyz);
   run_pieces(run, pieces.count(), [&](std::size_t p) {
-    // Each piece's share of what the grid may cost before the tree pays.
-    const double share = static_cast<double>(pieces.end(p) - pieces.begin(p)) / static_cast<double>(samples);
-    NearestPoints nearest(grid, tree, share * static_cast<double>(grid.size()));
+    // The tree pays once one piece's searches have cost as much as reading
+    // every point: a share of that for each would build it for a cloud
+    // whose grid answers a few pieces slowly, and it costs several grids.
+    NearestPoints nearest(grid, tree, static_cast<double>(grid.size()));
     const NearestSearch search = [&](const double* q, std::size_t k, std::uint32_t* indices, double* d_sq) {
       return nearest.search(q, k, indices, d_sq);
     };

@@ -10,6 +10,7 @@
 
 #include "engine/codec/tile_streams.hpp"
 #include "engine/coding/byte_stream.hpp"
+#include "tests/backwards_runner.hpp"
 #include "tests/codec/codec_test_support.hpp"
 
 namespace {
@@ -194,6 +195,16 @@ TEST_CASE("encoding is deterministic", "[codec][tile_streams]") {
   const CodecParameters p = sspc::test::test_parameters();
   const auto records = sspc::test::random_records(500, p, rng);
   CHECK(encode_tile_streams(content(records), p).payload == encode_tile_streams(content(records), p).payload);
+}
+
+TEST_CASE("streams coded at once on threads give the bytes of streams coded in turn", "[codec][tile_streams]") {
+  CloudRng rng(80);
+  const CodecParameters p = sspc::test::test_parameters();
+  const TileContent c = content(sspc::test::random_records(500, p, rng),
+                                sspc::test::random_direct_cells(300, 1000, 4096, rng));
+  std::size_t runs = 0;
+  CHECK(encode_tile_streams(c, p, sspc::test::backwards_on_threads(runs)).payload == encode_tile_streams(c, p).payload);
+  CHECK(runs == 2);  // the records' streams beside the direct points, and the five record streams
 }
 
 TEST_CASE("every truncation of a payload throws a decoding error", "[codec][tile_streams]") {

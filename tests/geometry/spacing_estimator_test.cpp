@@ -115,8 +115,8 @@ TEST_CASE("spacing samples from a grid's nearest points are the tree's", "[geome
 }
 
 TEST_CASE("spacing samples measured in pieces on threads are those of one pass", "[geometry][spacing]") {
-  // A relief whose samples the grid answers until they have cost what a
-  // tree would (in each piece its share), the shared tree the rest; then
+  // A relief whose samples the grid answers until a piece's have cost what
+  // a tree would, the shared tree the rest; then
   // the same with a sparse line of points fifty cells apart, which only
   // the tree answers.
   CloudRng rng(43);
