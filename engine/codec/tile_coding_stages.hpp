@@ -52,7 +52,7 @@ struct SurfacePart {
 // way. When any was refused, the patches it competed with are sampled again
 // (their neighbours then own what it covered); the rest keep their points.
 template <class Ranges>
-std::vector<double> surface(TileEncoder& enc, const Ranges& ranges) {
+std::vector<SurfacePart> surface(TileEncoder& enc, const Ranges& ranges) {
   const std::size_t seeds = enc.seed_count();
   std::vector<SurfacePart> parts(ranges.chunks(seeds));
   ranges(seeds, [&](std::size_t c, std::size_t b, std::size_t e) {
@@ -83,15 +83,7 @@ std::vector<double> surface(TileEncoder& enc, const Ranges& ranges) {
       part.xyz.swap(fresh);
     });
   }
-  std::size_t total = 0;
-  for (const SurfacePart& part : parts) total += part.xyz.size();
-  std::vector<double> xyz;
-  xyz.reserve(total);
-  for (SurfacePart& part : parts) {
-    xyz.insert(xyz.end(), part.xyz.begin(), part.xyz.end());
-    SurfacePart().xyz.swap(part.xyz);
-  }
-  return xyz;
+  return parts;
 }
 
 }  // namespace stages
@@ -105,7 +97,12 @@ EncodedTile code_tile(TileEncoder& enc, const BatchOmp& omp, const Ranges& range
   enc.start_reconstruction(omp.dictionary(), ranges.pieces());
   ranges(seeds, [&](std::size_t, std::size_t b, std::size_t e) { enc.rebuild_patches(b, e); });
   enc.prepare_sampling();
-  enc.set_surface(stages::surface(enc, ranges), ranges.pieces());
+  {
+    const std::vector<stages::SurfacePart> parts = stages::surface(enc, ranges);
+    std::vector<std::span<const double>> points;
+    for (const stages::SurfacePart& part : parts) points.emplace_back(part.xyz);
+    enc.set_surface(points, ranges.pieces());
+  }
   ranges(enc.own_point_count(), [&](std::size_t, std::size_t b, std::size_t e) { enc.find_direct_points(b, e); });
   return enc.finish(ranges.pieces());
 }

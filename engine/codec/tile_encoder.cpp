@@ -263,11 +263,11 @@ std::vector<std::uint8_t> TileEncoder::patches_changed_by_refusals() const {
   return reconstruction_->changed_by_silencing(refused_);
 }
 
-void TileEncoder::set_surface(std::vector<double> xyz, const PieceRunner& run) {
+void TileEncoder::set_surface(std::span<const std::span<const double>> parts, const PieceRunner& run) {
   // Judging is over: the input's grid goes, and the surface lives on only
   // in its own grid.
   input_grid_.reset();
-  if (params_.direct_step > 0) surface_grid_ = std::make_unique<PointHashGrid>(xyz, params_.direct_error, run);
+  if (params_.direct_step > 0) surface_grid_ = std::make_unique<PointHashGrid>(parts, params_.direct_error, run);
   keep_every_miss_ = uncovered_points_nearby() <= kMaxChanceNeighbours;
 }
 

@@ -79,8 +79,8 @@ class TileEncoder {
   // Per seed, 1 when its points change with the refusals: it was refused or
   // competed with a refused patch. Before the next prepare_sampling().
   std::vector<std::uint8_t> patches_changed_by_refusals() const;
-  // Every seed's points, in seed order.
-  void set_surface(std::vector<double> xyz, const PieceRunner& run = {});
+  // Every seed's points, in seed order, in parts read only here.
+  void set_surface(std::span<const std::span<const double>> parts, const PieceRunner& run = {});
   std::size_t own_point_count() const { return own_points_; }
   // Flags own points [begin, end) farther than the direct error from the
   // surface; unless the error is a bound, not the outliers among them

@@ -24,35 +24,55 @@ std::uint64_t mix(std::uint64_t k) {
   return k ^ (k >> 31);
 }
 
-}  // namespace
-
 // Points per piece of the parallel parts of a build.
 constexpr std::size_t kBuildPiece = 16384;
 
-PointHashGrid::PointHashGrid(std::span<const double> xyz, double radius, const PieceRunner& run) {
+}  // namespace
+
+// Pieces of at most kBuildPiece points, each within one part.
+std::vector<PointHashGrid::BuildPiece> PointHashGrid::build_pieces(std::span<const std::span<const double>> parts) {
+  std::vector<BuildPiece> pieces;
+  std::size_t first = 0;
+  for (const std::span<const double> part : parts) {
+    const std::size_t n = part.size() / 3;
+    for (std::size_t b = 0; b < n; b += kBuildPiece)
+      pieces.push_back({part.data() + 3 * b, first + b, std::min(kBuildPiece, n - b)});
+    first += n;
+  }
+  return pieces;
+}
+
+PointHashGrid::PointHashGrid(std::span<const double> xyz, double radius, const PieceRunner& run)
+    : PointHashGrid(std::span<const std::span<const double>>(&xyz, 1), radius, run) {}
+
+PointHashGrid::PointHashGrid(std::span<const std::span<const double>> parts, double radius, const PieceRunner& run) {
   if (!(radius > 0) || !std::isfinite(radius))
     throw Error(ErrorCode::Internal, "PointHashGrid needs a positive, finite radius");
-  const std::size_t n = xyz.size() / 3;
+  std::size_t n = 0;
+  for (const std::span<const double> part : parts) n += part.size() / 3;
   if (n > std::numeric_limits<std::uint32_t>::max())
     throw Error(ErrorCode::LimitExceeded, "PointHashGrid: more than 2^32 points");
-  const ItemPieces pieces{n, kBuildPiece};
+  const std::vector<BuildPiece> pieces = build_pieces(parts);
+  const auto over_pieces = [&](auto&& body) {
+    run_pieces(run, pieces.size(), [&](std::size_t p) { body(pieces[p]); });
+  };
   double max[3];
-  find_bounds(xyz, pieces, run, max);
+  find_bounds(pieces, run, max);
   // Twice the radius: a query spans 2 cells per axis, and a probe costs more
   // than the few more points a wider cell holds.
   cell_ = 2 * radius;
   for (int a = 0; a < 3 && n > 0; ++a) cell_ = std::max(cell_, (max[a] - min_[a]) / (kAxisCells - 2));
   for (int a = 0; a < 3; ++a) cells_[a] = n > 0 ? static_cast<std::int64_t>((max[a] - min_[a]) / cell_) + 1 : 0;
 
-  // Each point's block key, then in its place its cell's number (block and
-  // cell in the block), which is all the placing below needs.
-  std::vector<std::uint64_t> key_then_cell(n);
+  // Each point's block key, then its cell's number (block and cell in the
+  // block), then its place in cell order: all the placing below needs.
+  std::vector<std::uint64_t> key_cell_place(n);
   std::vector<std::uint8_t> local(n);
-  run_pieces(run, pieces.count(), [&](std::size_t p) {
-    for (std::size_t i = pieces.begin(p); i < pieces.end(p); ++i) {
-      const CellAddress at = address_of(&xyz[3 * i]);
-      key_then_cell[i] = at.block_key;
-      local[i] = static_cast<std::uint8_t>(at.local);
+  over_pieces([&](const BuildPiece& piece) {
+    for (std::size_t j = 0; j < piece.count; ++j) {
+      const CellAddress at = address_of(piece.xyz + 3 * j);
+      key_cell_place[piece.first + j] = at.block_key;
+      local[piece.first + j] = static_cast<std::uint8_t>(at.local);
     }
   });
   // Blocks are numbered in order of first sight, and each cell's points
@@ -63,38 +83,40 @@ PointHashGrid::PointHashGrid(std::span<const double> xyz, double radius, const P
   std::uint64_t last_key = kEmpty;
   std::uint32_t last_block = 0;
   for (std::size_t i = 0; i < n; ++i) {
-    if (key_then_cell[i] != last_key) {
-      last_key = key_then_cell[i];
+    if (key_cell_place[i] != last_key) {
+      last_key = key_cell_place[i];
       last_block = insert(last_key);
       if (counts.size() < std::size_t{blocks_} * kBlockCells) counts.resize(std::size_t{blocks_} * kBlockCells, 0);
     }
-    key_then_cell[i] = std::uint64_t{last_block} * kBlockCells + local[i];
-    ++counts[key_then_cell[i]];
+    key_cell_place[i] = std::uint64_t{last_block} * kBlockCells + local[i];
+    ++counts[key_cell_place[i]];
   }
   starts_.assign(counts.size() + 1, 0);
   for (std::size_t k = 0; k < counts.size(); ++k) starts_[k + 1] = starts_[k] + counts[k];
   std::vector<std::uint32_t>& next = counts;
   std::copy(starts_.begin(), starts_.end() - 1, next.begin());
   order_.resize(n);
-  for (std::size_t i = 0; i < n; ++i) order_[next[key_then_cell[i]]++] = static_cast<std::uint32_t>(i);
+  for (std::size_t i = 0; i < n; ++i) {
+    key_cell_place[i] = next[key_cell_place[i]]++;
+    order_[key_cell_place[i]] = static_cast<std::uint32_t>(i);
+  }
   cell_xyz_.resize(3 * n);
-  run_pieces(run, pieces.count(), [&](std::size_t p) {
-    for (std::size_t k = pieces.begin(p); k < pieces.end(p); ++k)
-      for (int a = 0; a < 3; ++a) cell_xyz_[3 * k + a] = xyz[3 * static_cast<std::size_t>(order_[k]) + a];
+  over_pieces([&](const BuildPiece& piece) {
+    for (std::size_t j = 0; j < piece.count; ++j)
+      std::copy_n(piece.xyz + 3 * j, 3, &cell_xyz_[3 * key_cell_place[piece.first + j]]);
   });
 }
 
-void PointHashGrid::find_bounds(std::span<const double> xyz, const ItemPieces& pieces, const PieceRunner& run,
-                                double max[3]) {
+void PointHashGrid::find_bounds(std::span<const BuildPiece> pieces, const PieceRunner& run, double max[3]) {
   constexpr double inf = std::numeric_limits<double>::infinity();
   // Per piece, then over pieces: minima and maxima come out the same in any order.
-  std::vector<std::array<double, 6>> piece_bounds(pieces.count(), {inf, inf, inf, -inf, -inf, -inf});
-  run_pieces(run, pieces.count(), [&](std::size_t p) {
+  std::vector<std::array<double, 6>> piece_bounds(pieces.size(), {inf, inf, inf, -inf, -inf, -inf});
+  run_pieces(run, pieces.size(), [&](std::size_t p) {
     std::array<double, 6>& b = piece_bounds[p];
-    for (std::size_t i = pieces.begin(p); i < pieces.end(p); ++i)
+    for (std::size_t j = 0; j < pieces[p].count; ++j)
       for (int a = 0; a < 3; ++a) {
-        b[a] = std::min(b[a], xyz[3 * i + a]);
-        b[3 + a] = std::max(b[3 + a], xyz[3 * i + a]);
+        b[a] = std::min(b[a], pieces[p].xyz[3 * j + a]);
+        b[3 + a] = std::max(b[3 + a], pieces[p].xyz[3 * j + a]);
       }
   });
   for (int a = 0; a < 3; ++a) {

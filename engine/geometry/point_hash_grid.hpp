@@ -32,6 +32,8 @@ class PointHashGrid {
   // xyz: 3*N doubles, read only here. radius (> 0): what most queries ask.
   // run: how the build's per-point passes run (the grid is the same however).
   PointHashGrid(std::span<const double> xyz, double radius, const PieceRunner& run = {});
+  // The points of all parts, numbered part after part.
+  PointHashGrid(std::span<const std::span<const double>> parts, double radius, const PieceRunner& run = {});
 
   std::size_t size() const { return order_.size(); }
   double cell_side() const { return cell_; }
@@ -78,8 +80,15 @@ class PointHashGrid {
   CellAddress address(const std::int64_t cell[3]) const;
   // Of a point (whose cell is clamped into the grid).
   CellAddress address_of(const double* p) const;
+  // A stretch of one part's points, for the build's parallel passes.
+  struct BuildPiece {
+    const double* xyz;  // its first point
+    std::size_t first;  // index of that point over all parts
+    std::size_t count;
+  };
+  static std::vector<BuildPiece> build_pieces(std::span<const std::span<const double>> parts);
   // Sets min_ and max from every point.
-  void find_bounds(std::span<const double> xyz, const ItemPieces& pieces, const PieceRunner& run, double max[3]);
+  void find_bounds(std::span<const BuildPiece> pieces, const PieceRunner& run, double max[3]);
   // The block of key, or kNoBlock.
   std::uint32_t find(std::uint64_t key) const;
   Span cell_points(const std::int64_t cell[3]) const;

@@ -8,6 +8,7 @@
 #include <catch2/catch.hpp>
 #include <cstdint>
 #include <limits>
+#include <span>
 #include <vector>
 
 #include "engine/geometry/point_hash_grid.hpp"
@@ -127,6 +128,26 @@ TEST_CASE("a hash grid built in pieces on threads answers as one built in a sing
     parallel.for_each_within(q, 0.015, [&](std::uint32_t j) { visited_a.push_back(j); });
     serial.for_each_within(q, 0.015, [&](std::uint32_t j) { visited_b.push_back(j); });
     REQUIRE(visited_a == visited_b);  // the same cell order too
+  }
+}
+
+TEST_CASE("a hash grid over parts numbers their points part after part", "[geometry][hash_grid]") {
+  CloudRng rng(24);
+  const std::vector<double> xyz = sspc::test::uniform_box(40000, 1.0, rng);
+  // Uneven parts, one empty, one past a build piece.
+  const std::span<const double> all(xyz);
+  const std::vector<std::span<const double>> parts = {all.subspan(0, 3 * 100), all.subspan(300, 0),
+                                                      all.subspan(300, 3 * 20000), all.subspan(3 * 20100)};
+  std::size_t runs = 0;
+  const PointHashGrid whole(xyz, 0.01);
+  const PointHashGrid in_parts(parts, 0.01, sspc::test::backwards_on_threads(runs));
+  CHECK(runs > 0);
+  REQUIRE(in_parts.size() == whole.size());
+  std::vector<sspc::engine::Neighbour> a, b;
+  for (std::size_t i = 0; i < xyz.size() / 3; i += 29) {
+    const double* q = &xyz[3 * i];
+    REQUIRE(in_parts.nearest_within(q, 0.02, 5, a) == whole.nearest_within(q, 0.02, 5, b));
+    for (std::size_t j = 0; j < a.size(); ++j) REQUIRE(a[j].index == b[j].index);
   }
 }
 
