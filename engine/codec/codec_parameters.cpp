@@ -58,7 +58,8 @@ CodecParameters derive_parameters(const SpacingEstimate& spacing,
   // The fewest atoms default_atom_count gives; the dictionary pass sets
   // the count for the cloud's size unless --atoms did.
   p.atoms = options.atoms ? *options.atoms : kDefaultAtoms;
-  p.sparsity = options.sparsity ? *options.sparsity : 8;
+  // A dictionary smaller than the default sparsity is used whole.
+  p.sparsity = options.sparsity ? *options.sparsity : std::min(kDefaultSparsity, p.atoms);
   p.target_error = options.error ? *options.error
                                  : std::max(spacing.plane_fit_residual, p.radius * 1e-3);
   p.omp_error = kOmpErrorShare * p.target_error;

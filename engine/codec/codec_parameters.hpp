@@ -10,6 +10,7 @@
 namespace sspc::engine {
 
 inline constexpr int kDefaultAtoms = 12;
+inline constexpr int kDefaultSparsity = 8;
 
 struct CodecParameters {
   double radius = 0;            // R, file units
@@ -19,7 +20,7 @@ struct CodecParameters {
   int normal_bits = 4;          // per hemi-octahedral axis
   int angle_bits = 0;           // in-plane angle of t1 over [0, pi)
   int atoms = kDefaultAtoms;    // dictionary size
-  int sparsity = 8;             // most atoms per patch
+  int sparsity = kDefaultSparsity;  // most atoms per patch
   double target_error = 0;      // E: accuracy asked for, file units
   double omp_error = 0;         // RMS residual where OMP stops
   double coefficient_step = 0;  // scalar quantizer step of coefficients

@@ -84,6 +84,17 @@ TEST_CASE("given options override the derived values", "[codec][parameters]") {
   CHECK(p.coefficient_step == Approx(0.8 * 0.002 * 8).epsilon(1e-15));
 }
 
+TEST_CASE("a dictionary smaller than the default sparsity is used whole", "[codec][parameters]") {
+  // Only --atoms given: the default sparsity of 8 must not turn it into an error.
+  for (int atoms : {1, 4, 7, 8, 9}) {
+    CodecOptions o;
+    o.atoms = atoms;
+    const CodecParameters p = derive_parameters(grid_spacing(), o);
+    CHECK(p.atoms == atoms);
+    CHECK(p.sparsity == std::min(atoms, 8));
+  }
+}
+
 TEST_CASE("a maximum error makes the direct error a bound", "[codec][parameters]") {
   CodecOptions o;
   o.max_error = 0.0123;
