@@ -66,8 +66,8 @@ PointHashGrid::PointHashGrid(std::span<const std::span<const double>> parts, dou
 
   // Each point's block key, then its cell's number (block and cell in the
   // block), then its place in cell order: all the placing below needs.
-  std::vector<std::uint64_t> key_cell_place(n);
-  std::vector<std::uint8_t> local(n);
+  std::vector<std::uint64_t, UntouchedAllocator<std::uint64_t>> key_cell_place(n);
+  std::vector<std::uint8_t, UntouchedAllocator<std::uint8_t>> local(n);
   over_pieces([&](const BuildPiece& piece) {
     for (std::size_t j = 0; j < piece.count; ++j) {
       const CellAddress at = address_of(piece.xyz + 3 * j);

@@ -18,6 +18,7 @@
 #include <span>
 #include <vector>
 
+#include "engine/geometry/untouched_allocator.hpp"
 #include "engine/piece_runner.hpp"
 
 namespace sspc::engine {
@@ -112,8 +113,8 @@ class PointHashGrid {
   // Per block and cell, where its points start in cell order; one more
   // entry at the end.
   std::vector<std::uint32_t> starts_;
-  std::vector<std::uint32_t> order_;  // point indices in cell order
-  std::vector<double> cell_xyz_;      // their coordinates
+  std::vector<std::uint32_t> order_;                               // point indices in cell order
+  std::vector<double, UntouchedAllocator<double>> cell_xyz_;       // their coordinates
 };
 
 template <class Visit>
