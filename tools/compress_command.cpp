@@ -71,7 +71,7 @@ CommandRunner add_compress_command(CLI::App& app) {
       "Guarantee: every input point within this distance of the output (points the patches miss "
       "are coded directly)");
   sub->add_option("--bins", a->job.codec.bins, "Radial bins per patch side (default 16)");
-  a->atoms_opt = sub->add_option("--atoms", a->atoms, "Dictionary atoms (default 12)");
+  a->atoms_opt = sub->add_option("--atoms", a->atoms, "Dictionary atoms (default 12 to 32, by the cloud's patch count)");
   a->sparsity_opt = sub->add_option("--sparsity", a->sparsity, "Most atoms per patch (default 8, or --atoms when fewer)");
   a->min_opt = sub->add_option("--min-neighbors", a->min_neighbors,
       "Fewest points within R for a seed (default bins^2/16)");
