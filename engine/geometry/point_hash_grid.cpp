@@ -42,10 +42,22 @@ std::vector<PointHashGrid::BuildPiece> PointHashGrid::build_pieces(std::span<con
   return pieces;
 }
 
-PointHashGrid::PointHashGrid(std::span<const double> xyz, double radius, const PieceRunner& run)
-    : PointHashGrid(std::span<const std::span<const double>>(&xyz, 1), radius, run) {}
+PointHashGrid::PointHashGrid(std::span<const double> xyz, double radius, const PieceRunner& run) {
+  build(std::span<const std::span<const double>>(&xyz, 1), radius, run);
+  xyz_ = xyz.subspan(0, 3 * size());
+}
 
 PointHashGrid::PointHashGrid(std::span<const std::span<const double>> parts, double radius, const PieceRunner& run) {
+  const std::vector<BuildPiece> pieces = build(parts, radius, run);
+  owned_.resize(3 * size());
+  run_pieces(run, pieces.size(), [&](std::size_t p) {
+    std::copy_n(pieces[p].xyz, 3 * pieces[p].count, &owned_[3 * pieces[p].first]);
+  });
+  xyz_ = owned_;
+}
+
+std::vector<PointHashGrid::BuildPiece> PointHashGrid::build(std::span<const std::span<const double>> parts,
+                                                            double radius, const PieceRunner& run) {
   if (!(radius > 0) || !std::isfinite(radius))
     throw Error(ErrorCode::Internal, "PointHashGrid needs a positive, finite radius");
   std::size_t n = 0;
@@ -65,13 +77,13 @@ PointHashGrid::PointHashGrid(std::span<const std::span<const double>> parts, dou
   for (int a = 0; a < 3; ++a) cells_[a] = n > 0 ? static_cast<std::int64_t>((max[a] - min_[a]) / cell_) + 1 : 0;
 
   // Each point's block key, then its cell's number (block and cell in the
-  // block), then its place in cell order: all the placing below needs.
-  std::vector<std::uint64_t, UntouchedAllocator<std::uint64_t>> key_cell_place(n);
+  // block): all the placing below needs.
+  std::vector<std::uint64_t, UntouchedAllocator<std::uint64_t>> key_then_cell(n);
   std::vector<std::uint8_t, UntouchedAllocator<std::uint8_t>> local(n);
   over_pieces([&](const BuildPiece& piece) {
     for (std::size_t j = 0; j < piece.count; ++j) {
       const CellAddress at = address_of(piece.xyz + 3 * j);
-      key_cell_place[piece.first + j] = at.block_key;
+      key_then_cell[piece.first + j] = at.block_key;
       local[piece.first + j] = static_cast<std::uint8_t>(at.local);
     }
   });
@@ -83,28 +95,21 @@ PointHashGrid::PointHashGrid(std::span<const std::span<const double>> parts, dou
   std::uint64_t last_key = kEmpty;
   std::uint32_t last_block = 0;
   for (std::size_t i = 0; i < n; ++i) {
-    if (key_cell_place[i] != last_key) {
-      last_key = key_cell_place[i];
+    if (key_then_cell[i] != last_key) {
+      last_key = key_then_cell[i];
       last_block = insert(last_key);
       if (counts.size() < std::size_t{blocks_} * kBlockCells) counts.resize(std::size_t{blocks_} * kBlockCells, 0);
     }
-    key_cell_place[i] = std::uint64_t{last_block} * kBlockCells + local[i];
-    ++counts[key_cell_place[i]];
+    key_then_cell[i] = std::uint64_t{last_block} * kBlockCells + local[i];
+    ++counts[key_then_cell[i]];
   }
   starts_.assign(counts.size() + 1, 0);
   for (std::size_t k = 0; k < counts.size(); ++k) starts_[k + 1] = starts_[k] + counts[k];
   std::vector<std::uint32_t>& next = counts;
   std::copy(starts_.begin(), starts_.end() - 1, next.begin());
   order_.resize(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    key_cell_place[i] = next[key_cell_place[i]]++;
-    order_[key_cell_place[i]] = static_cast<std::uint32_t>(i);
-  }
-  cell_xyz_.resize(3 * n);
-  over_pieces([&](const BuildPiece& piece) {
-    for (std::size_t j = 0; j < piece.count; ++j)
-      std::copy_n(piece.xyz + 3 * j, 3, &cell_xyz_[3 * key_cell_place[piece.first + j]]);
-  });
+  for (std::size_t i = 0; i < n; ++i) order_[next[key_then_cell[i]]++] = static_cast<std::uint32_t>(i);
+  return pieces;
 }
 
 void PointHashGrid::find_bounds(std::span<const BuildPiece> pieces, const PieceRunner& run, double max[3]) {

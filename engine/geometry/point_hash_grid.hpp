@@ -6,13 +6,15 @@
 // and one whose cells outnumber the occupied ones reads every point instead.
 // It replaces a k-d tree where queries share one scale (the encoder's
 // surface checks, a tile's patch neighbourhoods), at a fraction of the
-// build cost. Keeps its own copy of the points, in cell order, so the input
-// may go once the grid is built.
+// build cost. Reads the points of one span where they lie, so they must
+// outlive the grid: a copy in cell order cost the encoder two more copies of
+// each tile in flight (60 MiB of 324 on the 50 M point city scene) and no
+// measurable time. Points given in parts are copied into one span.
 //
 // Cells are grouped in blocks of 4 x 4 x 4: only blocks are hashed, a
-// block's cells are a dense table, and its points lie together, so the
-// cells of one query cost about one hash probe and one sweep of memory
-// instead of a cache miss each.
+// block's cells are a dense table, and its points' indices lie together,
+// so the cells of one query cost about one hash probe and one sweep of the
+// index instead of a cache miss each.
 #include <cstddef>
 #include <cstdint>
 #include <span>
@@ -30,10 +32,12 @@ struct Neighbour {
 
 class PointHashGrid {
  public:
-  // xyz: 3*N doubles, read only here. radius (> 0): what most queries ask.
+  // xyz: 3*N doubles, which must outlive the grid. radius (> 0): what most
+  // queries ask.
   // run: how the build's per-point passes run (the grid is the same however).
   PointHashGrid(std::span<const double> xyz, double radius, const PieceRunner& run = {});
-  // The points of all parts, numbered part after part.
+  // The points of all parts, numbered part after part, copied (the parts
+  // may go once the grid is built).
   PointHashGrid(std::span<const std::span<const double>> parts, double radius, const PieceRunner& run = {});
 
   std::size_t size() const { return order_.size(); }
@@ -88,6 +92,8 @@ class PointHashGrid {
     std::size_t count;
   };
   static std::vector<BuildPiece> build_pieces(std::span<const std::span<const double>> parts);
+  // Everything but the points' storage; returns the pieces it cut.
+  std::vector<BuildPiece> build(std::span<const std::span<const double>> parts, double radius, const PieceRunner& run);
   // Sets min_ and max from every point.
   void find_bounds(std::span<const BuildPiece> pieces, const PieceRunner& run, double max[3]);
   // The block of key, or kNoBlock.
@@ -99,7 +105,7 @@ class PointHashGrid {
   std::uint32_t insert(std::uint64_t key);
   // Of the k-th point in cell order.
   double squared_distance(std::uint32_t k, const double* q) const {
-    const double* p = &cell_xyz_[3 * static_cast<std::size_t>(k)];
+    const double* p = &xyz_[3 * static_cast<std::size_t>(order_[k])];
     const double dx = q[0] - p[0], dy = q[1] - p[1], dz = q[2] - p[2];
     return dx * dx + dy * dy + dz * dz;  // the order PointKdTree sums in
   }
@@ -114,7 +120,8 @@ class PointHashGrid {
   // entry at the end.
   std::vector<std::uint32_t> starts_;
   std::vector<std::uint32_t> order_;                               // point indices in cell order
-  std::vector<double, UntouchedAllocator<double>> cell_xyz_;       // their coordinates
+  std::vector<double, UntouchedAllocator<double>> owned_;          // points given in parts
+  std::span<const double> xyz_;                                    // the points, input order
 };
 
 template <class Visit>

@@ -151,6 +151,24 @@ TEST_CASE("a hash grid over parts numbers their points part after part", "[geome
   }
 }
 
+TEST_CASE("a hash grid over parts keeps its own copy of them", "[geometry][hash_grid]") {
+  // The encoder frees the sampled surface's parts once their grid is built:
+  // overwriting them afterwards must change no answer, even for one part.
+  CloudRng rng(25);
+  const std::vector<double> xyz = sspc::test::uniform_box(5000, 1.0, rng);
+  for (const std::size_t cut : {std::size_t{0}, std::size_t{2500}}) {
+    std::vector<double> scratch = xyz;
+    const std::span<const double> all(scratch);
+    std::vector<std::span<const double>> parts = {all};
+    if (cut > 0) parts = {all.subspan(0, 3 * cut), all.subspan(3 * cut)};
+    const PointHashGrid grid(parts, 0.05);
+    std::fill(scratch.begin(), scratch.end(), std::numeric_limits<double>::quiet_NaN());
+    std::vector<double> queries;
+    for (std::size_t i = 0; i < xyz.size() / 3; i += 50) queries.insert(queries.end(), &xyz[3 * i], &xyz[3 * i] + 3);
+    CHECK(check_queries(grid, xyz, queries, 0.05) > 100);
+  }
+}
+
 TEST_CASE("points exactly one radius away are found across cell borders", "[geometry][hash_grid]") {
   // A lattice of step h with cells of h: every neighbour sits exactly on the
   // radius, and on a cell border.
