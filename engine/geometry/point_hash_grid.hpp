@@ -8,7 +8,7 @@
 // surface checks, a tile's patch neighbourhoods), at a fraction of the
 // build cost. Reads the points of one span where they lie, so they must
 // outlive the grid: a copy in cell order cost the encoder two more copies of
-// each tile in flight (60 MiB of 324 on the 50 M point city scene) and no
+// each tile in flight (76 MiB of 322 on the 50 M point city scene) and no
 // measurable time. Points given in parts are copied into one span.
 //
 // Cells are grouped in blocks of 4 x 4 x 4: only blocks are hashed, a
