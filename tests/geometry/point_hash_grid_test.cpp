@@ -78,6 +78,28 @@ std::size_t check_queries(const PointHashGrid& grid, const std::vector<double>& 
   return total;
 }
 
+// Two grids over the same points answer every query at xyz's points (every
+// `stride`-th one) alike: the nearest in the same order of equals, and the
+// points within a radius visited in the same cell order.
+void require_same_answers(const PointHashGrid& a, const PointHashGrid& b, const std::vector<double>& xyz,
+                          std::size_t stride, std::size_t k) {
+  REQUIRE(a.size() == b.size());
+  std::vector<sspc::engine::Neighbour> found_a, found_b;
+  for (std::size_t i = 0; i < xyz.size() / 3; i += stride) {
+    const double* q = &xyz[3 * i];
+    REQUIRE(a.nearest_within(q, 0.02, k, found_a) == b.nearest_within(q, 0.02, k, found_b));
+    REQUIRE(found_a.size() == found_b.size());
+    for (std::size_t j = 0; j < found_a.size(); ++j) {
+      REQUIRE(found_a[j].index == found_b[j].index);
+      REQUIRE(found_a[j].squared_distance == found_b[j].squared_distance);
+    }
+    std::vector<std::uint32_t> visited_a, visited_b;
+    a.for_each_within(q, 0.015, [&](std::uint32_t j) { visited_a.push_back(j); });
+    b.for_each_within(q, 0.015, [&](std::uint32_t j) { visited_b.push_back(j); });
+    REQUIRE(visited_a == visited_b);
+  }
+}
+
 }  // namespace
 
 TEST_CASE("hash grid queries match brute force, duplicates included", "[geometry][hash_grid]") {
@@ -114,21 +136,7 @@ TEST_CASE("a hash grid built in pieces on threads answers as one built in a sing
   const PointHashGrid serial(xyz, 0.01);
   const PointHashGrid parallel(xyz, 0.01, sspc::test::backwards_on_threads(runs));
   CHECK(runs > 0);
-  REQUIRE(parallel.size() == serial.size());
-  std::vector<sspc::engine::Neighbour> a, b;
-  for (std::size_t i = 0; i < xyz.size() / 3; i += 37) {
-    const double* q = &xyz[3 * i];
-    REQUIRE(parallel.nearest_within(q, 0.02, 8, a) == serial.nearest_within(q, 0.02, 8, b));
-    REQUIRE(a.size() == b.size());
-    for (std::size_t j = 0; j < a.size(); ++j) {
-      REQUIRE(a[j].index == b[j].index);
-      REQUIRE(a[j].squared_distance == b[j].squared_distance);
-    }
-    std::vector<std::uint32_t> visited_a, visited_b;
-    parallel.for_each_within(q, 0.015, [&](std::uint32_t j) { visited_a.push_back(j); });
-    serial.for_each_within(q, 0.015, [&](std::uint32_t j) { visited_b.push_back(j); });
-    REQUIRE(visited_a == visited_b);  // the same cell order too
-  }
+  require_same_answers(parallel, serial, xyz, 37, 8);
 }
 
 TEST_CASE("a hash grid over parts numbers their points part after part", "[geometry][hash_grid]") {
@@ -142,13 +150,7 @@ TEST_CASE("a hash grid over parts numbers their points part after part", "[geome
   const PointHashGrid whole(xyz, 0.01);
   const PointHashGrid in_parts(parts, 0.01, sspc::test::backwards_on_threads(runs));
   CHECK(runs > 0);
-  REQUIRE(in_parts.size() == whole.size());
-  std::vector<sspc::engine::Neighbour> a, b;
-  for (std::size_t i = 0; i < xyz.size() / 3; i += 29) {
-    const double* q = &xyz[3 * i];
-    REQUIRE(in_parts.nearest_within(q, 0.02, 5, a) == whole.nearest_within(q, 0.02, 5, b));
-    for (std::size_t j = 0; j < a.size(); ++j) REQUIRE(a[j].index == b[j].index);
-  }
+  require_same_answers(in_parts, whole, xyz, 29, 5);
 }
 
 TEST_CASE("a hash grid over parts keeps its own copy of them", "[geometry][hash_grid]") {
