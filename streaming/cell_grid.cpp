@@ -32,18 +32,7 @@ CellGrid::CellGrid(const std::array<double, 3>& bbox_min, const std::array<doubl
     while (n > 1 && min_[a] + static_cast<double>(n - 1) * width_[a] >= max_[a]) --n;
     count_[a] = n;
   }
-}
-
-std::size_t CellGrid::cell(int axis, double v) const {
-  const std::size_t n = count_[axis];
-  const double t = std::floor((v - min_[axis]) / width_[axis]);
-  std::size_t k = 0;
-  if (t > 0) k = t >= static_cast<double>(n) ? n - 1 : static_cast<std::size_t>(t);
-  // The division may round across an edge; settle on the cell whose edges,
-  // computed exactly as edge() computes them, bracket v.
-  while (k > 0 && v < edge(axis, k)) --k;
-  while (k + 1 < n && v >= edge(axis, k + 1)) ++k;
-  return k;
+  for (int a = 0; a < 2; ++a) inverse_width_[a] = 1 / width_[a];
 }
 
 }  // namespace sspc::streaming

@@ -35,13 +35,26 @@ class CellGrid {
     return k == count_[axis] ? max_[axis] : min_[axis] + static_cast<double>(k) * width_[axis];
   }
   // The cell of `axis` holding v; values outside the box clamp to its border.
-  std::size_t cell(int axis, double v) const;
+  // Inline: pass 1 asks it several times for every input point.
+  std::size_t cell(int axis, double v) const {
+    const std::size_t n = count_[axis];
+    const double t = (v - min_[axis]) * inverse_width_[axis];
+    std::size_t k = 0;
+    if (t > 0) k = t >= static_cast<double>(n) ? n - 1 : static_cast<std::size_t>(t);
+    // The product may round across an edge; settle on the cell whose edges,
+    // computed exactly as edge() computes them, bracket v.
+    while (k > 0 && v < edge(axis, k)) --k;
+    while (k + 1 < n && v >= edge(axis, k + 1)) ++k;
+    return k;
+  }
   std::size_t cell_of(double x, double y) const { return index(cell(0, x), cell(1, y)); }
 
  private:
   std::array<double, 3> min_;
   std::array<double, 3> max_;
   std::array<double, 2> width_{1, 1};
+  // Multiplying by it finds a value's cell to within one; edge() decides.
+  std::array<double, 2> inverse_width_{1, 1};
   std::array<std::size_t, 2> count_{1, 1};
 };
 

@@ -140,7 +140,8 @@ CompressionReport compress_file(const CompressOptions& options) {
   tbb::task_arena arena = worker_arena(plan.threads);
   CompressionReport report;
   report_progress(options, "bucketing", 0, 0, 0, 0);
-  TileBuckets buckets = bucket(options, plan);
+  // Pass 1's reads run on the job's threads too.
+  TileBuckets buckets = arena.execute([&] { return bucket(options, plan); });
   report.points_in = buckets.point_count();
   report.dropped_non_finite = buckets.dropped_non_finite();
   const CloudFrame frame = cloud_frame(buckets);
@@ -150,7 +151,8 @@ CompressionReport compress_file(const CompressOptions& options) {
   dp.training_patches = options.training_patches;
   dp.iterations = options.dictionary_iterations;
   dp.grow = options.grow_dictionary;
-  DictionaryPass sample(buckets, frame, dp);
+  // The sample tiles are read on the job's threads.
+  DictionaryPass sample = arena.execute([&] { return DictionaryPass(buckets, frame, dp); });
   const std::vector<std::size_t> tiles = occupied_tiles(buckets);
   report_progress(options, "dictionary", 0, tiles.size(), 0, report.points_in);
   engine::CodecParameters params;
@@ -173,6 +175,7 @@ CompressionReport compress_file(const CompressOptions& options) {
   io::ContainerWriter writer(options.output, container_header(buckets, frame, params), parameter_bytes,
                              dictionary.bytes, metadata);
   TileCoder coder(buckets, frame, sample, params, omp);
+  report_progress(options, "coding", 0, tiles.size(), 0, report.points_in);
   std::size_t next = 0;
   std::uint64_t points_done = 0;
   arena.execute([&] {

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include <tbb/parallel_for.h>
+
 #include "engine/codec/analytic_atoms.hpp"
 #include "engine/dictionary/ksvd.hpp"
 #include "engine/geometry/spacing_estimator.hpp"
@@ -109,12 +111,15 @@ DictionaryPass::DictionaryPass(TileBuckets& buckets, const CloudFrame& frame,
   // state. Otherwise each sampled tile lends a window of its points.
   const std::size_t window =
       sample_.empty() ? 0 : options_.training_patches * kSubsetPointsPerPatch / sample_.size();
-  for (std::size_t tile : sample_) {
+  // The tiles' bucket files are read side by side.
+  windows_.resize(sample_.size());
+  tbb::parallel_for(std::size_t{0}, sample_.size(), [&](std::size_t k) {
+    const std::size_t tile = sample_[k];
     // One tile is coded from the points its window holds.
     TilePoints points = buckets_.tile_count() > 1 ? training_subset(load_tile(buckets_, tile), window, buckets_.halo())
                                                   : take_tile(buckets_, tile);
-    windows_.push_back(std::make_unique<TileEncoding>(std::move(points), frame_));
-  }
+    windows_[k] = std::make_unique<TileEncoding>(std::move(points), frame_);
+  });
 }
 
 std::unique_ptr<TileEncoding> DictionaryPass::take(std::size_t tile) {
@@ -126,13 +131,15 @@ std::unique_ptr<TileEncoding> DictionaryPass::take(std::size_t tile) {
 engine::CodecParameters DictionaryPass::derive_parameters() {
   std::uint64_t own_total = 0;
   for (const auto& w : windows_) own_total += w->points().own;
-  engine::SpacingSamples pooled;
-  for (const auto& w : windows_) {
-    const std::uint64_t own = w->points().own;
-    if (own == 0) continue;
+  std::vector<engine::SpacingSamples> samples(windows_.size());
+  tbb::parallel_for(std::size_t{0}, windows_.size(), [&](std::size_t k) {
+    const std::uint64_t own = windows_[k]->points().own;
+    if (own == 0) return;
     const auto count = static_cast<std::size_t>(std::max<std::uint64_t>(1, kSpacingSamples * own / own_total));
-    pooled.append(w->spacing_samples(count));
-  }
+    samples[k] = windows_[k]->spacing_samples(count);
+  });
+  engine::SpacingSamples pooled;
+  for (const engine::SpacingSamples& s : samples) pooled.append(s);
   // No points at all: the spacing of nothing, which only a given radius
   // turns into parameters (derive_parameters says so otherwise).
   const engine::SpacingEstimate estimate = pooled.estimate();
@@ -150,15 +157,19 @@ engine::CodecParameters DictionaryPass::derive_parameters() {
 engine::EncodedDictionary DictionaryPass::learn(const engine::CodecParameters& params, double& rms) {
   const std::size_t quota =
       sample_.empty() ? 0 : (options_.training_patches + sample_.size() - 1) / sample_.size();
-  std::vector<Eigen::MatrixXd> parts;
+  // Windows are prepared side by side, each with its own stages in
+  // parallel too; their patches are joined in sample order.
+  std::vector<Eigen::MatrixXd> parts(windows_.size());
+  tbb::parallel_for(std::size_t{0}, windows_.size(), [&](std::size_t k) {
+    windows_[k]->prepare(params);
+    parts[k] = windows_[k]->training_signals(quota);
+  });
   Eigen::Index columns = 0;
   std::uint64_t sample_seeds = 0, sample_own = 0;
-  for (auto& w : windows_) {
-    w->prepare(params);
-    parts.push_back(w->training_signals(quota));
-    columns += parts.back().cols();
-    sample_seeds += w->seed_count();
-    sample_own += w->points().own;
+  for (std::size_t k = 0; k < windows_.size(); ++k) {
+    columns += parts[k].cols();
+    sample_seeds += windows_[k]->seed_count();
+    sample_own += windows_[k]->points().own;
   }
   // Windows are done with; a single tile stays for coding.
   if (buckets_.tile_count() > 1) windows_.clear();

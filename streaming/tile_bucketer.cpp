@@ -5,9 +5,12 @@
 #include <limits>
 #include <memory>
 
+#include <tbb/task_arena.h>
+
 #include "error/error.hpp"
 #include "io/point_format.hpp"
 #include "io/source_metadata.hpp"
+#include "streaming/block_pipeline.hpp"
 #include "streaming/bucket_file.hpp"
 
 namespace sspc::streaming {
@@ -15,6 +18,13 @@ namespace sspc::streaming {
 namespace {
 
 constexpr std::size_t kBlockPoints = 1 << 16;
+
+// Blocks read ahead of the in-order stage: two per thread of the caller's
+// arena keep every thread busy while one parses; at most 16 (about 40 MB).
+std::size_t blocks_in_flight() {
+  const int threads = tbb::this_task_arena::max_concurrency();
+  return static_cast<std::size_t>(std::clamp(2 * threads, 2, 16));
+}
 
 bool is_finite_point(const double* p) {
   return std::isfinite(p[0]) && std::isfinite(p[1]) && std::isfinite(p[2]);
@@ -61,8 +71,57 @@ void keep_prefix(const io::PointBlock& block, std::size_t finite, std::size_t li
     if (is_finite_point(&block.xyz[3 * i])) out.append(block, i);
 }
 
-// Read 1: bounding box, counts and the probe, one block at a time.
-Survey survey(const std::string& input, std::size_t probe_points, std::uint64_t resident_points) {
+// What read 1 learns of one block, in parallel.
+struct BlockBounds {
+  std::size_t finite = 0;
+  std::array<double, 3> lo{};
+  std::array<double, 3> hi{};
+};
+
+void find_bounds(const io::PointBlock& block, BlockBounds& b) {
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  b.finite = 0;
+  b.lo = {kInf, kInf, kInf};
+  b.hi = {-kInf, -kInf, -kInf};
+  for (std::size_t i = 0; i < block.size(); ++i) {
+    const double* p = &block.xyz[3 * i];
+    if (!is_finite_point(p)) continue;
+    ++b.finite;
+    for (int a = 0; a < 3; ++a) {
+      b.lo[a] = std::min(b.lo[a], p[a]);
+      b.hi[a] = std::max(b.hi[a], p[a]);
+    }
+  }
+}
+
+// Read 1's serial part, in file order: the box (min and max do not depend
+// on the order, the prefixes do), counts, and the resident block or probe.
+void take_bounds(const io::PointBlock& block, const BlockBounds& b, std::size_t probe_points,
+                 std::uint64_t resident_points, Survey& s) {
+  for (int a = 0; a < 3; ++a) {
+    s.lo[a] = std::min(s.lo[a], b.lo[a]);
+    s.hi[a] = std::max(s.hi[a], b.hi[a]);
+  }
+  s.finite += b.finite;
+  s.dropped += block.size() - b.finite;
+  if (s.resident_complete && s.resident.size() + b.finite <= resident_points) {
+    keep_prefix(block, b.finite, resident_points, s.resident);
+    return;
+  }
+  if (s.resident_complete) {
+    // Too many for one tile: the probe is what the resident block began
+    // with, and the rest of it goes.
+    s.resident_complete = false;
+    keep_prefix(s.resident, s.resident.size(), probe_points, s.probe);
+    io::PointBlock().xyz.swap(s.resident.xyz);
+    io::PointBlock().normals.swap(s.resident.normals);
+  }
+  keep_prefix(block, b.finite, probe_points, s.probe);
+}
+
+// Read 1: bounding box, counts and the probe.
+Survey survey(const std::string& input, std::size_t probe_points, std::uint64_t resident_points,
+              std::size_t tokens) {
   auto reader = open_input(input);
   constexpr double kInf = std::numeric_limits<double>::infinity();
   Survey s;
@@ -75,34 +134,11 @@ Survey survey(const std::string& input, std::size_t probe_points, std::uint64_t 
   if (s.normals) s.resident.normals.reserve(3 * expected(resident_points));
   s.lo = {kInf, kInf, kInf};
   s.hi = {-kInf, -kInf, -kInf};
-  io::PointBlock block;
-  while (reader->read(block, kBlockPoints) > 0) {
-    std::size_t finite_in_block = 0;
-    for (std::size_t i = 0; i < block.size(); ++i) {
-      const double* p = &block.xyz[3 * i];
-      if (!is_finite_point(p)) continue;
-      ++finite_in_block;
-      for (int a = 0; a < 3; ++a) {
-        s.lo[a] = std::min(s.lo[a], p[a]);
-        s.hi[a] = std::max(s.hi[a], p[a]);
-      }
-    }
-    s.finite += finite_in_block;
-    s.dropped += block.size() - finite_in_block;
-    if (s.resident_complete && s.resident.size() + finite_in_block <= resident_points) {
-      keep_prefix(block, finite_in_block, resident_points, s.resident);
-      continue;
-    }
-    if (s.resident_complete) {
-      // Too many for one tile: the probe is what the resident block began
-      // with, and the rest of it goes.
-      s.resident_complete = false;
-      keep_prefix(s.resident, s.resident.size(), probe_points, s.probe);
-      io::PointBlock().xyz.swap(s.resident.xyz);
-      io::PointBlock().normals.swap(s.resident.normals);
-    }
-    keep_prefix(block, finite_in_block, probe_points, s.probe);
-  }
+  stream_point_blocks<BlockBounds>(
+      *reader, kBlockPoints, tokens, [](PointBlockJob<BlockBounds>& job) { find_bounds(job.points, job.result); },
+      [&](const PointBlockJob<BlockBounds>& job) {
+        take_bounds(job.points, job.result, probe_points, resident_points, s);
+      });
   if (s.finite == 0) s.lo = s.hi = {0, 0, 0};
   return s;
 }
@@ -125,53 +161,121 @@ bool inside(const Survey& s, const double* p) {
   return true;
 }
 
-// Reads 2 and 3: visits every finite point with its normal (or nullptr),
-// checking that they are the points the survey saw.
-template <class Visit>
-void reread(const std::string& input, const Survey& s, Visit&& visit) {
+// Marks a point that is not finite in a read's per-point results.
+constexpr std::uint32_t kSkipped = std::numeric_limits<std::uint32_t>::max();
+
+// A block of reads 2 and 3: per point a cell or tile (kSkipped where the
+// point is not finite), and whether every finite point lay in read 1's box.
+struct BlockPlaces {
+  std::size_t finite = 0;
+  bool all_inside = true;
+  std::vector<std::uint32_t> place;
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> halo;  // (point in block, tile), read 3
+};
+
+// The parallel part of reads 2 and 3: place(p) of every finite point, then
+// halo(p, i, places) for read 3's halo tiles.
+template <class Place, class Halo>
+void find_places(const io::PointBlock& block, const Survey& s, BlockPlaces& b, Place&& place, Halo&& halo) {
+  b.finite = 0;
+  b.all_inside = true;
+  b.place.assign(block.size(), kSkipped);
+  b.halo.clear();
+  for (std::size_t i = 0; i < block.size(); ++i) {
+    const double* p = &block.xyz[3 * i];
+    if (!is_finite_point(p)) continue;
+    ++b.finite;
+    b.all_inside = b.all_inside && inside(s, p);
+    b.place[i] = static_cast<std::uint32_t>(place(p));
+    halo(p, i, b);
+  }
+}
+
+// Reads 2 and 3 check, block by block in file order, that they see the
+// points the survey saw; `seen` counts finite points so far. The message
+// names the first point that differs, as a serial read would.
+void check_unchanged(const std::string& input, const Survey& s, const PointBlockJob<BlockPlaces>& job,
+                     std::uint64_t& seen) {
+  const BlockPlaces& b = job.result;
+  if (b.all_inside && seen + b.finite <= s.finite) {
+    seen += b.finite;
+    return;
+  }
+  for (std::size_t i = 0; i < job.points.size(); ++i) {
+    const double* p = &job.points.xyz[3 * i];
+    if (!is_finite_point(p)) continue;
+    if (++seen > s.finite || !inside(s, p))
+      changed(input, "point " + std::to_string(job.first_index + i) + " is new or outside the first read's box");
+  }
+}
+
+// Reads 2 and 3: find(job) in parallel, then, in file order, the check and
+// take(job).
+template <class Find, class Take>
+void reread(const std::string& input, const Survey& s, std::size_t tokens, Find&& find, Take&& take) {
   auto reader = open_input(input);
   if (reader->has_normals() != s.normals) changed(input, "normals appeared or vanished");
-  io::PointBlock block;
   std::uint64_t seen = 0;
-  std::uint64_t index = 0;  // position in the file, for messages
-  while (reader->read(block, kBlockPoints) > 0) {
-    for (std::size_t i = 0; i < block.size(); ++i, ++index) {
-      const double* p = &block.xyz[3 * i];
-      if (!is_finite_point(p)) continue;
-      if (++seen > s.finite || !inside(s, p))
-        changed(input, "point " + std::to_string(index) + " is new or outside the first read's box");
-      visit(p, s.normals ? &block.normals[3 * i] : nullptr);
-    }
-  }
+  stream_point_blocks<BlockPlaces>(*reader, kBlockPoints, tokens, find, [&](const PointBlockJob<BlockPlaces>& job) {
+    check_unchanged(input, s, job, seen);
+    take(job);
+  });
   if (seen != s.finite)
     changed(input, std::to_string(seen) + " finite points, first read had " + std::to_string(s.finite));
 }
 
 // Read 2: the population of every fine cell.
-std::vector<std::uint64_t> count_cells(const std::string& input, const Survey& s, const CellGrid& cells) {
+std::vector<std::uint64_t> count_cells(const std::string& input, const Survey& s, const CellGrid& cells,
+                                       std::size_t tokens) {
   std::vector<std::uint64_t> counts(cells.cell_count(), 0);
-  reread(input, s, [&](const double* p, const float*) { ++counts[cells.cell_of(p[0], p[1])]; });
+  reread(
+      input, s, tokens,
+      [&](PointBlockJob<BlockPlaces>& job) {
+        find_places(job.points, s, job.result, [&](const double* p) { return cells.cell_of(p[0], p[1]); },
+                    [](const double*, std::size_t, BlockPlaces&) {});
+      },
+      [&](const PointBlockJob<BlockPlaces>& job) {
+        for (std::uint32_t c : job.result.place)
+          if (c != kSkipped) ++counts[c];
+      });
   return counts;
 }
 
 // Read 3: every finite point to its own bucket and to its halo buckets.
-std::vector<TileCounts> distribute(const BucketingOptions& options, const Survey& s,
-                                   const TileLayout& layout, double halo, const std::string& directory) {
+std::vector<TileCounts> distribute(const BucketingOptions& options, const Survey& s, const TileLayout& layout,
+                                   double halo, const std::string& directory, std::size_t tokens) {
   std::vector<std::array<double, 3>> bases(layout.tile_count());
   for (std::size_t t = 0; t < bases.size(); ++t) bases[t] = layout.box(t).min;
   BucketWriterSet writers(directory, std::move(bases), s.normals, options.buffer_budget);
   std::vector<TileCounts> counts(layout.tile_count());
-  std::vector<std::size_t> halo_tiles;
-  reread(options.input, s, [&](const double* p, const float* n) {
-    const std::size_t own = layout.tile_of(p[0], p[1]);
-    writers.append(own, BucketKind::Own, p, n);
-    ++counts[own].own;
-    layout.halo_tiles(p[0], p[1], halo, halo_tiles);
-    for (std::size_t t : halo_tiles) {
-      writers.append(t, BucketKind::Halo, p, n);
-      ++counts[t].halo;
+  const auto find = [&](PointBlockJob<BlockPlaces>& job) {
+    std::vector<std::size_t> halo_tiles;
+    find_places(
+        job.points, s, job.result, [&](const double* p) { return layout.tile_of(p[0], p[1]); },
+        [&](const double* p, std::size_t i, BlockPlaces& b) {
+          layout.halo_tiles(b.place[i], p[0], p[1], halo, halo_tiles);
+          for (std::size_t t : halo_tiles)
+            b.halo.emplace_back(static_cast<std::uint32_t>(i), static_cast<std::uint32_t>(t));
+        });
+  };
+  // Own and halo buckets each get their points in file order.
+  const auto take = [&](const PointBlockJob<BlockPlaces>& job) {
+    const io::PointBlock& block = job.points;
+    auto next_halo = job.result.halo.begin();
+    for (std::size_t i = 0; i < block.size(); ++i) {
+      const std::uint32_t own = job.result.place[i];
+      if (own == kSkipped) continue;
+      const double* p = &block.xyz[3 * i];
+      const float* n = s.normals ? &block.normals[3 * i] : nullptr;
+      writers.append(own, BucketKind::Own, p, n);
+      ++counts[own].own;
+      for (; next_halo != job.result.halo.end() && next_halo->first == i; ++next_halo) {
+        writers.append(next_halo->second, BucketKind::Halo, p, n);
+        ++counts[next_halo->second].halo;
+      }
     }
-  });
+  };
+  reread(options.input, s, tokens, find, take);
   writers.finish();
   return counts;
 }
@@ -210,7 +314,8 @@ TileBuckets bucket_points(const BucketingOptions& options) {
   // Made first so an unusable temporary directory fails before the long
   // reads; removed by its destructor whatever throws below.
   ScratchDir dir(options.temp_dir, "sspc-buckets-");
-  Survey s = survey(options.input, options.probe_points, options.target_points);
+  const std::size_t tokens = blocks_in_flight();
+  Survey s = survey(options.input, options.probe_points, options.target_points, tokens);
   const bool one_tile = s.resident_complete;
   // One tile has no neighbours to take a halo from.
   const double halo = one_tile ? 0.0 : choose_halo(options, s.probe);
@@ -218,10 +323,10 @@ TileBuckets bucket_points(const BucketingOptions& options) {
   const double cell_width = one_tile ? std::max(s.hi[0] - s.lo[0], s.hi[1] - s.lo[1]) : halo;
   const CellGrid cells(s.lo, s.hi, cell_width);
   std::vector<std::uint64_t> cell_counts(cells.cell_count(), 0);
-  if (!one_tile) cell_counts = count_cells(options.input, s, cells);
+  if (!one_tile) cell_counts = count_cells(options.input, s, cells, tokens);
   TileLayout layout = TileLayout::balanced(cells, cell_counts, options.target_points);
   std::vector<TileCounts> counts{TileCounts{s.finite, 0}};
-  if (!one_tile) counts = distribute(options, s, layout, halo, dir.path());
+  if (!one_tile) counts = distribute(options, s, layout, halo, dir.path(), tokens);
   TileBuckets buckets(std::move(dir), std::move(layout));
   buckets.resident_ = std::move(s.resident);
   buckets.in_memory_ = one_tile;

@@ -153,8 +153,20 @@ bool TileLayout::grown_contains(std::size_t tile, double x, double y, double hal
 }
 
 void TileLayout::halo_tiles(double x, double y, double halo, std::vector<std::size_t>& out) const {
+  halo_tiles(tile_of(x, y), x, y, halo, out);
+}
+
+void TileLayout::halo_tiles(std::size_t own, double x, double y, double halo,
+                            std::vector<std::size_t>& out) const {
   out.clear();
-  const std::size_t own = tile_of(x, y);
+  // Most points of a tile lie deeper inside it than the halo. Every other
+  // tile is cut off from the own one along some axis, beyond its edge, so
+  // the rounded edge +- halo that grown_contains compares with is no nearer
+  // than the own tile's: past those, no grown box reaches the point.
+  const CellRect& q = tiles_[own];
+  if (x > cells_.edge(0, q.column_begin) + halo && x < cells_.edge(0, q.column_end) - halo &&
+      y > cells_.edge(1, q.row_begin) + halo && y < cells_.edge(1, q.row_end) - halo)
+    return;
   // Candidate cells are widened by one to absorb rounding of v +- halo and
   // the closed grown edge that a point exactly at the halo distance sits on;
   // the exact test below decides.

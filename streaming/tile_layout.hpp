@@ -56,6 +56,8 @@ class TileLayout {
   // by `halo` on every x-y side (closed) contains (x, y); ascending order.
   // Fast while `halo` is at most the cell width the grid was made for.
   void halo_tiles(double x, double y, double halo, std::vector<std::size_t>& out) const;
+  // The same, for a caller that knows `own` is tile_of(x, y).
+  void halo_tiles(std::size_t own, double x, double y, double halo, std::vector<std::size_t>& out) const;
 
  private:
   TileLayout(const CellGrid& cells, std::vector<CellRect> tiles);

@@ -41,12 +41,19 @@ void ProgressMeter::update(const streaming::ProgressEvent& e) {
   const Clock::time_point now = Clock::now();
   const bool last = e.tiles_total > 0 && e.tiles_done == e.tiles_total;
   const auto gap = mode_ == Mode::Terminal ? std::chrono::milliseconds(200) : std::chrono::seconds(5);
-  if (!last && drawn_ && now - last_ < gap) return;
+  const bool new_stage = e.stage != stage_;
+  if (!last && !new_stage && drawn_ && now - last_ < gap) return;
   last_ = now;
+  stage_ = e.stage;
   const double elapsed = std::chrono::duration<double>(now - start_).count();
-  std::string line = std::string("sspc: ") + e.stage;
-  if (e.tiles_total > 0)
-    line += " " + std::to_string(e.tiles_done) + "/" + std::to_string(e.tiles_total) + " tiles";
+  std::string line = "sspc: ";
+  line += e.stage;
+  if (e.tiles_total > 0) {
+    char buf[64];
+    std::snprintf(buf, sizeof buf, " %llu/%llu tiles", static_cast<unsigned long long>(e.tiles_done),
+                  static_cast<unsigned long long>(e.tiles_total));
+    line += buf;
+  }
   if (e.points_done > 0 && elapsed > 0) {
     char buf[48];
     std::snprintf(buf, sizeof buf, ", %.2f M points/s", static_cast<double>(e.points_done) / elapsed / 1e6);

@@ -1,9 +1,11 @@
 #pragma once
 // Progress of a long job on stderr: stage, tiles done of total, points per
 // second and the time left. On a terminal one line is redrawn in place; when
-// asked for with --progress elsewhere (a log), a line every few seconds.
+// asked for with --progress elsewhere (a log), a line every few seconds and
+// one at every change of stage, so a log shows how long each stage took.
 #include <chrono>
 #include <cstdio>
+#include <string>
 
 #include "streaming/compressor.hpp"
 
@@ -31,6 +33,7 @@ class ProgressMeter {
   Clock::time_point start_ = Clock::now();
   Clock::time_point last_{};
   bool drawn_ = false;
+  std::string stage_;
 };
 
 }  // namespace sspc::tools

@@ -14,6 +14,10 @@ sspc_add_test(sspc_city_tests
     city_synth_command_test.cpp
   LIBS sspc::synth sspc::tools)
 
+sspc_add_test(sspc_tool_tests
+  SOURCES progress_meter_test.cpp
+  LIBS sspc::tools)
+
 # The executable's exit statuses and refusals, end to end.
 add_test(NAME sspc_cli_exit_codes
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_exit_codes.sh $<TARGET_FILE:sspc>)

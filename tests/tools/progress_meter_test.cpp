@@ -1,0 +1,47 @@
+#include "tools/progress_meter.hpp"
+
+#include <catch2/catch.hpp>
+#include <cstdio>
+#include <memory>
+#include <string>
+
+namespace sspc::tools {
+namespace {
+
+std::string written(std::FILE* f) {
+  std::string text;
+  std::rewind(f);
+  for (int c; (c = std::fgetc(f)) != EOF;) text.push_back(static_cast<char>(c));
+  return text;
+}
+
+std::size_t lines(const std::string& text) {
+  std::size_t n = 0;
+  for (char c : text) n += c == '\n';
+  return n;
+}
+
+}  // namespace
+
+TEST_CASE("progress log: a line at each change of stage, not at every event", "[tools][progress]") {
+  const std::unique_ptr<std::FILE, int (*)(std::FILE*)> out(std::tmpfile(), &std::fclose);
+  REQUIRE(out);
+  {
+    ProgressMeter meter(ProgressMeter::Mode::Log, out.get());
+    meter.update({"bucketing", 0, 0, 0, 0});
+    meter.update({"dictionary", 0, 4, 0, 100});
+    // Within the log's few seconds of the last line, and not the last tile.
+    meter.update({"coding", 1, 4, 25, 100});
+    meter.update({"coding", 2, 4, 50, 100});
+    meter.update({"coding", 4, 4, 100, 100});
+  }
+  const std::string text = written(out.get());
+  CHECK(lines(text) == 4);
+  CHECK(text.find("sspc: bucketing\n") == 0);
+  CHECK(text.find("sspc: dictionary 0/4 tiles") != std::string::npos);
+  CHECK(text.find("coding 1/4 tiles") != std::string::npos);
+  CHECK(text.find("coding 2/4 tiles") == std::string::npos);
+  CHECK(text.find("coding 4/4 tiles") != std::string::npos);
+}
+
+}  // namespace sspc::tools
