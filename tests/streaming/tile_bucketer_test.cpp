@@ -1,4 +1,5 @@
 #include <catch2/catch.hpp>
+#include <tbb/task_arena.h>
 
 #include <cmath>
 #include <filesystem>
@@ -186,6 +187,30 @@ TEST_CASE("bucketing: two runs write identical buckets", "[streaming][bucketer]"
               io::test::read_bytes(bucket_path(b.directory(), t, kind)));
 }
 
+TEST_CASE("bucketing: 1, 2 and 4 threads write the same buckets, those of the oracle", "[streaming][bucketer]") {
+  TempDir tmp("bucketer-threads");
+  const std::string input = tmp.file("threads.ply");
+  // Several of the reads' blocks, so they are in flight together.
+  const io::PointBlock cloud = test::make_cloud(300000, 4.0, 2.0, 31, 100);
+  test::write_ply(input, cloud);
+  const auto on_threads = [&](int threads) {
+    tbb::task_arena arena(threads);
+    return arena.execute([&] { return bucket_points(options_for(input, tmp, 40000, 0.05)); });
+  };
+  const TileBuckets one = on_threads(1);
+  REQUIRE(one.tile_count() > 4);
+  check_against_oracle(one, cloud, 0.05);
+  for (int threads : {2, 4}) {
+    INFO(threads << " threads");
+    const TileBuckets many = on_threads(threads);
+    REQUIRE(many.tile_count() == one.tile_count());
+    for (std::size_t t = 0; t < one.tile_count(); ++t)
+      for (BucketKind kind : {BucketKind::Own, BucketKind::Halo})
+        REQUIRE(io::test::read_bytes(bucket_path(many.directory(), t, kind)) ==
+                io::test::read_bytes(bucket_path(one.directory(), t, kind)));
+  }
+}
+
 TEST_CASE("bucketing: the bucket directory goes away with its owner", "[streaming][bucketer]") {
   TempDir tmp("bucketer-cleanup");
   const std::string input = tmp.file("c.ply");
@@ -249,6 +274,8 @@ TEST_CASE("bucketing: errors leave no bucket directory behind", "[streaming][buc
       return 0.01;
     };
     require_error([&] { bucket_points(o); }, ErrorCode::Corrupted, "ok.ply: input changed between reads");
+    test::write_ply(input, cloud);  // the first read sees the original again
+    require_error([&] { bucket_points(o); }, ErrorCode::Corrupted, "point 1500 is new or outside");
     o.halo_for = [&](const io::PointBlock&) {
       test::write_ply(input, test::make_cloud(2999, 1.0, 1.0, 2));
       return 0.01;
