@@ -81,9 +81,11 @@ struct TileWork {
 
 class TileCoder {
  public:
+  // With `adapt_radius`, each tile's patch radius follows its own density.
   TileCoder(const TileBuckets& buckets, const CloudFrame& frame, DictionaryPass& sample,
-            const engine::CodecParameters& params, const engine::BatchOmp& omp)
-      : buckets_(buckets), frame_(frame), sample_(sample), params_(params), omp_(omp) {}
+            const engine::CodecParameters& params, const engine::BatchOmp& omp, bool adapt_radius)
+      : buckets_(buckets), frame_(frame), sample_(sample), params_(params), omp_(omp),
+        adapt_radius_(adapt_radius) {}
 
   // Serial: the kept tile, or the tile's buckets read from disk.
   std::shared_ptr<TileWork> open(std::size_t tile) {
@@ -98,7 +100,7 @@ class TileCoder {
   CodedTile code(TileWork& work) const {
     std::unique_ptr<TileEncoding> t = std::move(work.ready);
     if (!t) t = std::make_unique<TileEncoding>(std::move(work.points), frame_);
-    if (!t->prepared()) t->prepare(params_);
+    if (!t->prepared()) t->prepare(params_, adapt_radius_ ? t->radius_scale(params_) : 0);
     CodedTile c;
     c.encoded = t->code(omp_);
     c.header = t->header();
@@ -114,6 +116,7 @@ class TileCoder {
   DictionaryPass& sample_;
   const engine::CodecParameters& params_;
   const engine::BatchOmp& omp_;
+  bool adapt_radius_;
 };
 
 void report_progress(const CompressOptions& o, const char* stage, std::uint64_t tiles_done,
@@ -174,7 +177,9 @@ CompressionReport compress_file(const CompressOptions& options) {
   const std::vector<std::uint8_t> metadata = io::serialize_source_metadata(buckets.metadata());
   io::ContainerWriter writer(options.output, container_header(buckets, frame, params), parameter_bytes,
                              dictionary.bytes, metadata);
-  TileCoder coder(buckets, frame, sample, params, omp);
+  // A given radius is the user's; one tile has the radius of its own density.
+  const bool adapt_radius = !options.codec.radius && buckets.tile_count() > 1;
+  TileCoder coder(buckets, frame, sample, params, omp, adapt_radius);
   report_progress(options, "coding", 0, tiles.size(), 0, report.points_in);
   std::size_t next = 0;
   std::uint64_t points_done = 0;

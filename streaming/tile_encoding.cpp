@@ -36,6 +36,9 @@ constexpr double kNarrowestCellPerRadius = 0.5;
 // default R would be if the points covered half their box's surface, at
 // bins^2 = 256 points per R-disc: about 80 points per cell.
 constexpr double kPointsPerCell = 80;
+// Enough for a tile's own density, as the sample tiles together give the
+// container's.
+constexpr std::size_t kTileSpacingSamples = 4096;
 
 double cell_before_radius(const TilePoints& t, double halo) {
   if (halo > 0) return halo;
@@ -72,11 +75,20 @@ engine::SpacingSamples TileEncoding::spacing_samples(std::size_t count) {
   return engine::sample_spacing(points_.points.xyz, grid, count, points_.own, parallel_pieces());
 }
 
-void TileEncoding::prepare(const engine::CodecParameters& params) {
-  header_ = tile_header_for(points_.box, frame_, params.seed_step, params.radius);
-  const engine::PointHashGrid& grid = grid_near(params.radius);
+int TileEncoding::radius_scale(const engine::CodecParameters& params) {
+  if (points_.own == 0) return 0;
+  const double wanted = spacing_samples(kTileSpacingSamples).estimate().radius_holding(
+      static_cast<double>(params.bins) * params.bins);
+  return engine::radius_scale_for(params, wanted, frame_.halo);
+}
+
+void TileEncoding::prepare(const engine::CodecParameters& params, int radius_scale) {
+  params_ = engine::tile_parameters(params, radius_scale);
+  header_ = tile_header_for(points_.box, frame_, params_.seed_step, params_.radius);
+  header_.radius_scale = radius_scale;
+  const engine::PointHashGrid& grid = grid_near(params_.radius);
   encoder_ = std::make_unique<engine::TileEncoder>(
-      params, engine::TileInput{points_.points.xyz, grid, points_.points.normals, header_, points_.own});
+      params_, engine::TileInput{points_.points.xyz, grid, points_.points.normals, header_, points_.own});
   const std::size_t seeds = encoder_->select_seeds();
   for_seed_chunks(seeds, [&](std::size_t, std::size_t b, std::size_t e) { encoder_->build_patches(b, e); });
 }

@@ -46,7 +46,7 @@ engine::TileHeader tile_header_for(const TileBox& box, const CloudFrame& frame, 
                                    double margin);
 
 // A tile in the making. Holds the grid and the engine's encoder, which
-// refer to the points and to `params`: both must stay put while it lives.
+// refer to the points: they must stay put while it lives.
 class TileEncoding {
  public:
   TileEncoding(TilePoints points, const CloudFrame& frame);
@@ -57,8 +57,12 @@ class TileEncoding {
   // Spacing measures of `count` of its own points, for the parameters.
   engine::SpacingSamples spacing_samples(std::size_t count);
 
-  // Seeds and every patch, per-seed stages in parallel.
-  void prepare(const engine::CodecParameters& params);
+  // The radius scale the tile's own density asks for under `params`, at
+  // most the halo its points were bucketed with (see radius_scale_for).
+  int radius_scale(const engine::CodecParameters& params);
+  // Seeds and every patch, per-seed stages in parallel, at the container's
+  // radius times 2^(radius_scale / 2).
+  void prepare(const engine::CodecParameters& params, int radius_scale = 0);
   bool prepared() const { return encoder_ != nullptr; }
   // Weighted height maps of up to `count` non-empty patches spread over the
   // seed order (prepare() first).
@@ -77,6 +81,7 @@ class TileEncoding {
   const engine::PointHashGrid& grid_near(double cell);
   std::unique_ptr<engine::PointHashGrid> grid_;
   engine::TileHeader header_;
+  engine::CodecParameters params_;  // the container's, with the tile's own radius
   std::unique_ptr<engine::TileEncoder> encoder_;
 };
 

@@ -1,5 +1,7 @@
 // sspc info FILE [--json]: what an .sspc file holds and where its bytes go.
+#include <algorithm>
 #include <cstdio>
+#include <span>
 #include <memory>
 #include <string>
 #include <vector>
@@ -22,24 +24,25 @@ struct InfoArgs {
   bool tiles = false;
 };
 
-JsonObjectWriter tile_json(std::size_t t, const io::TileIndexEntry& e) {
+JsonObjectWriter tile_json(std::size_t t, const io::TileIndexEntry& e, double radius) {
   JsonObjectWriter j;
   j.add_unsigned("tile", t)
       .add_numbers("bbox_min", e.bbox_min)
       .add_numbers("bbox_max", e.bbox_max)
       .add_unsigned("points", e.point_count)
       .add_unsigned("seeds", e.seed_count)
+      .add_number("radius", radius)
       .add_unsigned("offset", e.offset)
       .add_unsigned("bytes", e.size);
   return j;
 }
 
-void print_tile_table(const io::ContainerReader& reader) {
-  std::printf("  %6s %10s %8s %10s  region\n", "tile", "points", "seeds", "bytes");
+void print_tile_table(const io::ContainerReader& reader, const std::vector<double>& radii) {
+  std::printf("  %6s %10s %8s %10s %10s  region\n", "tile", "points", "seeds", "R", "bytes");
   for (std::size_t t = 0; t < reader.tile_count(); ++t) {
     const auto& e = reader.tile(t);
-    std::printf("  %6zu %10llu %8u %10llu  (%.6g, %.6g, %.6g) .. (%.6g, %.6g, %.6g)\n", t,
-                static_cast<unsigned long long>(e.point_count), e.seed_count,
+    std::printf("  %6zu %10llu %8u %10.4g %10llu  (%.6g, %.6g, %.6g) .. (%.6g, %.6g, %.6g)\n", t,
+                static_cast<unsigned long long>(e.point_count), e.seed_count, radii[t],
                 static_cast<unsigned long long>(e.size), e.bbox_min[0], e.bbox_min[1], e.bbox_min[2],
                 e.bbox_max[0], e.bbox_max[1], e.bbox_max[2]);
   }
@@ -52,11 +55,12 @@ struct ByteBudget {
   std::array<std::uint64_t, engine::kTileStreamCount> streams{};
   std::uint64_t seeds = 0;
   std::uint64_t direct_points = 0;
+  std::vector<double> tile_radius;  // each tile's patch radius, from its head
 };
 
-// Tile header, then at most 12 varints of at most 10 bytes: seed and direct
+// Tile header (with its radius scale), then at most 12 varints of at most 10 bytes: seed and direct
 // counts, the direct window (offset and depth), six stream sizes.
-constexpr std::size_t kPayloadHeadBytes = engine::kTileHeaderSize + 12 * 10;
+constexpr std::size_t kPayloadHeadBytes = engine::kFixedTileHeaderSize + 1 + 12 * 10;
 
 // Reads the index and the head of every tile, not the tiles.
 ByteBudget measure(const io::ContainerReader& reader, const engine::CodecParameters& params) {
@@ -67,7 +71,11 @@ ByteBudget measure(const io::ContainerReader& reader, const engine::CodecParamet
   for (std::size_t t = 0; t < reader.tile_count(); ++t) {
     const std::string context = reader.name() + ": tile " + std::to_string(t);
     const std::vector<std::uint8_t> head = reader.read_tile_payload_head(t, kPayloadHeadBytes);
-    const auto sizes = engine::tile_stream_head(engine::tile_streams_part(head, context), params, context).sizes;
+    const engine::TileHeaderLayout layout = engine::tile_header_layout(params);
+    const auto sizes = engine::tile_stream_head(engine::tile_streams_part(head, layout, context), params, context).sizes;
+    engine::ByteReader tile_head(std::span<const std::uint8_t>(head).first(engine::tile_header_size(layout)), context);
+    b.tile_radius.push_back(
+        engine::tile_parameters(params, engine::read_tile_header(tile_head, layout).radius_scale).radius);
     for (int s = 0; s < engine::kTileStreamCount; ++s) {
       b.streams[s] += sizes[s];
       in_streams += sizes[s];
@@ -118,7 +126,8 @@ int run_info(const InfoArgs& a) {
         .add_object("stream_bytes", streams);
     if (a.tiles) {
       std::vector<JsonObjectWriter> list;
-      for (std::size_t t = 0; t < reader.tile_count(); ++t) list.push_back(tile_json(t, reader.tile(t)));
+      for (std::size_t t = 0; t < reader.tile_count(); ++t)
+        list.push_back(tile_json(t, reader.tile(t), b.tile_radius[t]));
       out.add_objects("tile_list", list);
     }
     std::printf("%s\n", out.str().c_str());
@@ -132,6 +141,10 @@ int run_info(const InfoArgs& a) {
   std::printf("  tiles %zu, seeds %llu, R %.6g, bins %d, atoms %d, sparsity %d, error %.6g\n",
               reader.tile_count(), static_cast<unsigned long long>(b.seeds), p.radius, p.bins, p.atoms,
               p.sparsity, p.target_error);
+  if (!b.tile_radius.empty()) {
+    const auto [least, most] = std::minmax_element(b.tile_radius.begin(), b.tile_radius.end());
+    if (*least != *most) std::printf("  tile radii %.6g to %.6g, by their density\n", *least, *most);
+  }
   if (p.direct_step > 0)
     std::printf("  coded directly %llu points (%.2f %% of the input, %s %.6g), the rest by patches\n",
                 static_cast<unsigned long long>(b.direct_points), 100 * direct_share,
@@ -145,7 +158,7 @@ int run_info(const InfoArgs& a) {
   line("dictionary", b.dictionary);
   for (int s = 0; s < engine::kTileStreamCount; ++s)
     line(engine::tile_stream_name(static_cast<engine::TileStream>(s)), b.streams[s]);
-  if (a.tiles) print_tile_table(reader);
+  if (a.tiles) print_tile_table(reader, b.tile_radius);
   return 0;
 }
 
@@ -156,7 +169,7 @@ CommandRunner add_info_command(CLI::App& app) {
   auto a = std::make_shared<InfoArgs>();
   sub->add_option("FILE", a->path, "An .sspc file")->required();
   sub->add_flag("--json", a->json, "Print one JSON object");
-  sub->add_flag("--tiles", a->tiles, "Also list every tile: region, points, seeds, bytes");
+  sub->add_flag("--tiles", a->tiles, "Also list every tile: region, points, seeds, radius, bytes");
   return [a] { return run_info(*a); };
 }
 

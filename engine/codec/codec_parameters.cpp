@@ -5,6 +5,7 @@
 #include <string>
 
 #include "engine/codec/direct_lattice.hpp"
+#include "engine/codec/tile_header.hpp"
 #include "engine/coding/byte_stream.hpp"
 #include "error/error.hpp"
 
@@ -67,8 +68,32 @@ CodecParameters derive_parameters(const SpacingEstimate& spacing,
   p.error_bound = options.max_error.has_value();
   p.direct_error = options.max_error ? *options.max_error : default_direct_error(p);
   p.direct_step = direct_step_for(p.direct_error);
+  p.tile_radius_scales = true;
   validate_parameters(p);
   return p;
+}
+
+int radius_scale_for(const CodecParameters& p, double wanted, double largest) {
+  if (!(wanted > 0) || !std::isfinite(wanted)) return 0;
+  const auto half_octaves = [&](double r) { return 2 * std::log2(r / p.radius); };
+  // The seed step and the largest radius bound the scale; a rounding
+  // error must not carry it past either.
+  const int lowest = std::max(kMinRadiusScale, static_cast<int>(std::ceil(half_octaves(p.seed_step) - 1e-9)));
+  const int highest = largest > p.radius && std::isfinite(largest)
+                          ? std::min(kMaxRadiusScale, static_cast<int>(std::floor(half_octaves(largest) + 1e-9)))
+                          : 0;
+  const int toward = static_cast<int>(std::trunc(half_octaves(wanted)));
+  int s = std::clamp(toward, std::min(lowest, 0), highest);
+  while (s < 0 && p.radius * std::exp2(0.5 * s) < p.seed_step) ++s;
+  while (s > 0 && p.radius * std::exp2(0.5 * s) > largest) --s;
+  return s;
+}
+
+CodecParameters tile_parameters(const CodecParameters& p, int radius_scale) {
+  CodecParameters t = p;
+  t.radius = p.radius * std::exp2(0.5 * radius_scale);
+  validate_parameters(t);
+  return t;
 }
 
 void validate_parameters(const CodecParameters& p) {
@@ -98,12 +123,13 @@ namespace sspc::engine {
 
 namespace {
 constexpr std::uint32_t kParametersTagV1 = 0x31505053;  // "SPP1": no direct layer
-constexpr std::uint32_t kParametersTag = 0x32505053;    // "SPP2"
+constexpr std::uint32_t kParametersTagV2 = 0x32505053;  // "SPP2": tiles of one radius
+constexpr std::uint32_t kParametersTag = 0x33505053;    // "SPP3"
 }
 
 std::vector<std::uint8_t> serialize_parameters(const CodecParameters& p) {
   ByteWriter w;
-  w.write_u32(kParametersTag);
+  w.write_u32(p.tile_radius_scales ? kParametersTag : kParametersTagV2);
   w.write_f64(p.radius);
   w.write_varint(static_cast<std::uint64_t>(p.bins));
   w.write_varint(static_cast<std::uint64_t>(p.min_neighbors));
@@ -143,9 +169,10 @@ int default_atom_count(double expected_patches) {
 CodecParameters parse_parameters(const std::vector<std::uint8_t>& bytes) {
   ByteReader r(bytes, "parameters blob");
   const std::uint32_t tag = r.read_u32();
-  if (tag != kParametersTag && tag != kParametersTagV1)
+  if (tag != kParametersTag && tag != kParametersTagV2 && tag != kParametersTagV1)
     throw Error(ErrorCode::Corrupted, "parameters blob: unknown tag");
   CodecParameters p;
+  p.tile_radius_scales = tag == kParametersTag;
   auto small = [&](const char* what) {
     return static_cast<int>(r.read_count(1u << 20, what));
   };
@@ -162,7 +189,7 @@ CodecParameters parse_parameters(const std::vector<std::uint8_t>& bytes) {
   p.coefficient_step = r.read_f64();
   p.dead_zone = r.read_f64();
   p.dictionary_bits = small("dictionary_bits");
-  if (tag == kParametersTag) {
+  if (tag != kParametersTagV1) {
     p.direct_error = r.read_f64();
     p.direct_step = r.read_f64();
     const auto bound = r.read_count(1, "error bound flag");

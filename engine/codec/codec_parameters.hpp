@@ -34,6 +34,9 @@ struct CodecParameters {
   // Whether direct_error binds every input point (--max-error) or only
   // those with neighbours enough not to be outliers.
   bool error_bound = false;
+  // Whether every tile head carries its own radius scale (parameters
+  // "SPP3", container version 4; docs/format.md).
+  bool tile_radius_scales = false;
 };
 
 // What the user may set; unset values follow from the data.
@@ -53,6 +56,17 @@ CodecParameters derive_parameters(const SpacingEstimate& spacing,
 // The dictionary size for a cloud expected to hold `expected_patches`
 // patches: 12 up to 12,000 patches, one more per thousand, 32 from 32,000.
 int default_atom_count(double expected_patches);
+
+// The parameters of a tile whose patch radius is R * 2^(radius_scale / 2).
+// Throws InvalidArgument when that radius is below the seed step.
+CodecParameters tile_parameters(const CodecParameters& p, int radius_scale);
+
+// The radius scale (engine/codec/tile_header.hpp) of a tile whose own
+// density asks for `wanted` where the container has p.radius: whole half
+// octaves toward it, none while it is within a factor of sqrt(2), never
+// past `largest` (the halo its neighbourhoods were bucketed with) nor below
+// the seed step. 0 when `wanted` is not a positive finite radius.
+int radius_scale_for(const CodecParameters& p, double wanted, double largest);
 
 // Checks ranges; throws sspc::Error(InvalidArgument) naming the parameter.
 void validate_parameters(const CodecParameters& p);

@@ -21,7 +21,7 @@ namespace sspc::engine {
 
 class PatchReconstruction {
  public:
-  // params, dictionary and the records must outlive the reconstruction;
+  // dictionary and the records must outlive the reconstruction;
   // dictionary: k by d decoded atoms. Movable until prepare_sampling().
   PatchReconstruction(const CodecParameters& params, const Eigen::MatrixXd& dictionary,
                       const TileHeader& header, std::span<const SeedRecord> records);
@@ -45,7 +45,7 @@ class PatchReconstruction {
  private:
   double spacing_of(const SeedRecord& r) const;
 
-  const CodecParameters& params_;
+  CodecParameters params_;  // a copy: a tile's own are made for it
   const Eigen::MatrixXd& dictionary_;
   TileHeader header_;
   std::span<const SeedRecord> records_;

@@ -11,10 +11,19 @@ namespace {
 
 constexpr double kMaxTilePoints = 4294967296.0;  // the container's per-tile limit
 
-TileHeader header_of(std::span<const std::uint8_t> payload, const std::string& context) {
-  tile_streams_part(payload, context);  // Truncated when shorter than a header
-  ByteReader head(payload.first(kTileHeaderSize), context);
-  return read_tile_header(head);
+TileHeader header_of(std::span<const std::uint8_t> payload, TileHeaderLayout layout, const std::string& context) {
+  tile_streams_part(payload, layout, context);  // Truncated when shorter than a header
+  ByteReader head(payload.first(tile_header_size(layout)), context);
+  return read_tile_header(head, layout);
+}
+
+CodecParameters parameters_of(const CodecParameters& params, const TileHeader& header, const std::string& context) {
+  try {
+    return tile_parameters(params, header.radius_scale);
+  } catch (const Error& e) {
+    throw Error(ErrorCode::Corrupted, context + ": tile header: radius scale " +
+                                          std::to_string(header.radius_scale) + ": " + e.what());
+  }
 }
 
 TileContent content_of(const CodecParameters& params, const Eigen::MatrixXd& dictionary,
@@ -22,7 +31,8 @@ TileContent content_of(const CodecParameters& params, const Eigen::MatrixXd& dic
                        const std::string& context) {
   if (dictionary.rows() != params.bins * params.bins || dictionary.cols() != params.atoms)
     throw Error(ErrorCode::Corrupted, context + ": dictionary does not match the parameters");
-  TileContent content = decode_tile_streams(tile_streams_part(payload, context), params, context);
+  TileContent content =
+      decode_tile_streams(tile_streams_part(payload, tile_header_layout(params), context), params, context);
   // Direct points come from the tile's own input points, which lie in its
   // region: a region empty on an axis can hold none.
   for (int a = 0; a < 3 && !content.direct.empty(); ++a)
@@ -45,10 +55,10 @@ TileContent content_of(const CodecParameters& params, const Eigen::MatrixXd& dic
 
 TileDecoder::TileDecoder(const CodecParameters& params, const Eigen::MatrixXd& dictionary,
                          std::span<const std::uint8_t> payload, std::string context)
-    : params_(params),
-      header_(header_of(payload, context)),
-      content_(content_of(params, dictionary, payload, header_, context)),
-      surface_(params, dictionary, header_, content_.records) {}
+    : header_(header_of(payload, tile_header_layout(params), context)),
+      params_(parameters_of(params, header_, context)),
+      content_(content_of(params_, dictionary, payload, header_, context)),
+      surface_(params_, dictionary, header_, content_.records) {}
 
 void TileDecoder::direct_points(std::vector<double>& xyz) const {
   const DirectLattice lattice(header_, params_.direct_step);

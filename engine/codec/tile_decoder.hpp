@@ -40,8 +40,8 @@ class TileDecoder {
   const std::vector<DecodedPatch>& patches() const { return surface_.patches(); }
 
  private:
-  const CodecParameters& params_;
   TileHeader header_;
+  CodecParameters params_;  // the container's, with the tile's own radius
   TileContent content_;
   PatchReconstruction surface_;
 };

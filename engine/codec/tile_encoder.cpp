@@ -313,7 +313,7 @@ EncodedTile TileEncoder::finish(const PieceRunner& run) {
     if (!records_[i].empty && !(i < refused_.size() && refused_[i])) content.records.push_back(records_[i]);
   EncodedTile tile = encode_tile_streams(content, params_, run);
   ByteWriter w;
-  write_tile_header(w, header_);
+  write_tile_header(w, header_, tile_header_layout(params_));
   w.write_bytes(tile.payload);
   tile.payload = w.take();
   return tile;

@@ -10,6 +10,7 @@ sspc_add_test(sspc_codec_tests
     bad_input_test.cpp
     surface_sampler_test.cpp
     tile_codec_test.cpp
+    tile_header_test.cpp
     corpus_replay_test.cpp
     normal_predictor_test.cpp
     seed_separation_test.cpp

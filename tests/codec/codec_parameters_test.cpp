@@ -30,7 +30,9 @@ bool identical(const CodecParameters& a, const CodecParameters& b) {
          a.angle_bits == b.angle_bits && a.atoms == b.atoms && a.sparsity == b.sparsity &&
          same_bits(a.target_error, b.target_error) && same_bits(a.omp_error, b.omp_error) &&
          same_bits(a.coefficient_step, b.coefficient_step) && same_bits(a.dead_zone, b.dead_zone) &&
-         a.dictionary_bits == b.dictionary_bits;
+         a.dictionary_bits == b.dictionary_bits && same_bits(a.direct_error, b.direct_error) &&
+         same_bits(a.direct_step, b.direct_step) && a.error_bound == b.error_bound &&
+         a.tile_radius_scales == b.tile_radius_scales;
 }
 
 SpacingEstimate grid_spacing() {
@@ -117,6 +119,53 @@ TEST_CASE("a version 2 parameters blob has no direct layer", "[codec][parameters
   CHECK(back.direct_step == 0);
   CHECK_FALSE(back.error_bound);
   CHECK(back.radius == p.radius);
+}
+
+TEST_CASE("a version 3 parameters blob gives tiles of one radius", "[codec][parameters]") {
+  const CodecParameters p = derive_parameters(grid_spacing(), CodecOptions{});
+  REQUIRE(p.tile_radius_scales);
+  auto bytes = serialize_parameters(p);
+  CHECK(bytes[3] == 0x33);  // "SPP3"
+  bytes[3] = 0x32;          // "SPP2": the same fields, tiles without a radius scale
+  CodecParameters expected = p;
+  expected.tile_radius_scales = false;
+  CHECK(identical(parse_parameters(bytes), expected));
+  CHECK(serialize_parameters(expected) == bytes);
+}
+
+TEST_CASE("a tile's radius scale goes toward its own density in half octaves, within bounds",
+          "[codec][parameters]") {
+  using sspc::engine::radius_scale_for;
+  CodecParameters p = derive_parameters(grid_spacing(), CodecOptions{});
+  const double R = p.radius;
+  const double roomy = 100 * R;  // no halo bound
+  // Within a factor of sqrt(2) either way: the container's own.
+  CHECK(radius_scale_for(p, R, roomy) == 0);
+  CHECK(radius_scale_for(p, 1.4 * R, roomy) == 0);
+  CHECK(radius_scale_for(p, R / 1.4, roomy) == 0);
+  // Whole half octaves toward the wanted radius, never past it.
+  CHECK(radius_scale_for(p, 1.5 * R, roomy) == 1);
+  CHECK(radius_scale_for(p, 2.1 * R, roomy) == 2);
+  CHECK(radius_scale_for(p, 0.6 * R, roomy) == -1);
+  CHECK(radius_scale_for(p, 0.45 * R, roomy) == -2);
+  // The halo bounds a sparse tile; the seed step (R / 8) a dense one.
+  CHECK(radius_scale_for(p, 4 * R, 1.5 * R) == 1);
+  CHECK(radius_scale_for(p, 4 * R, R) == 0);
+  CHECK(radius_scale_for(p, 4 * R, 0) == 0);
+  CHECK(radius_scale_for(p, 1e-6 * R, roomy) == -6);
+  p.seed_step = R / 2;
+  CHECK(radius_scale_for(p, 1e-6 * R, roomy) == -2);
+  // No measurable density: the container's radius.
+  CHECK(radius_scale_for(p, 0, roomy) == 0);
+  CHECK(radius_scale_for(p, std::numeric_limits<double>::infinity(), roomy) == 0);
+  CHECK(radius_scale_for(p, std::nan(""), roomy) == 0);
+
+  const CodecParameters scaled = sspc::engine::tile_parameters(p, 2);
+  CHECK(scaled.radius == 2 * R);
+  CHECK(scaled.seed_step == p.seed_step);
+  CHECK(scaled.target_error == p.target_error);
+  CHECK(sspc::test::error_code_of([&] { sspc::engine::tile_parameters(p, -3); }) ==
+        ErrorCode::InvalidArgument);  // R / 2^1.5 is below the seed step R / 2
 }
 
 TEST_CASE("a noise-free cloud still gets a positive error target", "[codec][parameters]") {

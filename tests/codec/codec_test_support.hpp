@@ -40,10 +40,12 @@ inline engine::TileHeader boundless_tile(const std::array<double, 3>& origin) {
   return {origin, {-kFar, -kFar, -kFar}, {kFar, kFar, kFar}};
 }
 
-// A whole tile payload around encoded streams: a boundless tile header first.
-inline std::vector<std::uint8_t> tile_payload(std::span<const std::uint8_t> streams) {
+// A whole tile payload around streams encoded with `params`: a boundless
+// tile header first.
+inline std::vector<std::uint8_t> tile_payload(std::span<const std::uint8_t> streams,
+                                              const engine::CodecParameters& params) {
   engine::ByteWriter w;
-  engine::write_tile_header(w, boundless_tile({0, 0, 0}));
+  engine::write_tile_header(w, boundless_tile({0, 0, 0}), engine::tile_header_layout(params));
   w.write_bytes(streams);
   return w.take();
 }

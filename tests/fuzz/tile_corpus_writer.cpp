@@ -16,7 +16,7 @@ using sspc::engine::TileContent;
 
 std::vector<std::uint8_t> payload_of(const TileContent& content) {
   const sspc::fuzz::Container& c = sspc::fuzz::container();
-  const auto header = std::span(c.payload).first(sspc::engine::kTileHeaderSize);
+  const auto header = std::span(c.payload).first(sspc::engine::tile_header_size(sspc::engine::tile_header_layout(c.params)));
   std::vector<std::uint8_t> out(header.begin(), header.end());
   const auto streams = sspc::engine::encode_tile_streams(content, c.params).payload;
   out.insert(out.end(), streams.begin(), streams.end());
@@ -39,7 +39,7 @@ int main(int argc, char** argv) {
   std::filesystem::create_directories(dir);
   const sspc::fuzz::Container& c = sspc::fuzz::container();
   const TileContent sheet = sspc::engine::decode_tile_streams(
-      sspc::engine::tile_streams_part(c.payload, "sheet"), c.params, "sheet");
+      sspc::engine::tile_streams_part(c.payload, sspc::engine::tile_header_layout(c.params), "sheet"), c.params, "sheet");
   write(dir, "valid-sheet.tile", c.payload);
   write(dir, "valid-empty.tile", payload_of({}));
   write(dir, "valid-one-seed.tile", payload_of({{sheet.records.front()}, {}}));

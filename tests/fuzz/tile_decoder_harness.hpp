@@ -130,7 +130,7 @@ inline double lattice_points(const std::vector<sspc::engine::SeedRecord>& record
 // invariant (which the fuzzer turns into a crash).
 inline void decode_and_sample(std::span<const std::uint8_t> payload) {
   const Container& c = container();
-  const auto streams = sspc::engine::tile_streams_part(payload, "fuzz");
+  const auto streams = sspc::engine::tile_streams_part(payload, sspc::engine::tile_header_layout(c.params), "fuzz");
   sspc::engine::ByteReader head(streams, "fuzz");
   if (head.read_varint() > kMaxFuzzSeeds) return;
   const auto content = sspc::engine::decode_tile_streams(streams, c.params, "fuzz");

@@ -9,6 +9,7 @@ sspc_add_test(sspc_streaming_tests
     container_check_test.cpp
     geo_round_trip_test.cpp
     error_bound_test.cpp
+    adaptive_radius_test.cpp
   LIBS sspc::streaming sspc::engine_metrics)
 target_compile_definitions(sspc_streaming_tests PRIVATE
   SSPC_GOLDEN_DIR="${PROJECT_SOURCE_DIR}/tests/data/golden")

@@ -1,0 +1,144 @@
+// Tiles of one cloud at two densities: each tile's patch radius follows its
+// own density, the file still decodes tile by tile to exactly the full
+// decode, and --max-error still binds every input point.
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "engine/codec/codec_parameters.hpp"
+#include "engine/codec/tile_header.hpp"
+#include "engine/coding/byte_stream.hpp"
+#include "engine/geometry/kd_tree.hpp"
+#include "io/container_reader.hpp"
+#include "streaming/compressor.hpp"
+#include "streaming/decompressor.hpp"
+#include "tests/codec/codec_test_support.hpp"
+
+namespace {
+
+constexpr double kSplit = 120;  // x: dense below, sparse above
+
+// One relief, sampled at spacing 1 below x = kSplit and at spacing 2 above:
+// four times fewer points per area, the same surface and scanner noise.
+std::vector<double> two_densities() {
+  sspc::test::CloudRng rng(733);
+  std::vector<double> xyz;
+  const auto add = [&](double x, double y) {
+    xyz.insert(xyz.end(), {x, y, sspc::test::relief_height(x, y) + 0.05 * rng.normal()});
+  };
+  for (int j = 0; j < 120; ++j)
+    for (int i = 0; i < 120; ++i) add(i + rng.uniform(-0.35, 0.35), j + rng.uniform(-0.35, 0.35));
+  for (int j = 0; j < 60; ++j)
+    for (int i = 0; i < 60; ++i) add(kSplit + 2 * i + rng.uniform(-0.7, 0.7), 2 * j + rng.uniform(-0.7, 0.7));
+  return xyz;
+}
+
+// The radius scale in tile t's head.
+int radius_scale(const sspc::io::ContainerReader& reader, std::size_t t) {
+  const auto payload = reader.read_tile_payload(t);
+  const auto layout = sspc::engine::TileHeaderLayout::WithRadiusScale;
+  sspc::engine::ByteReader head(std::span<const std::uint8_t>(payload).first(sspc::engine::tile_header_size(layout)), "tile");
+  return sspc::engine::read_tile_header(head, layout).radius_scale;
+}
+
+double farthest_input_point(const std::vector<double>& input, const std::vector<double>& output) {
+  const sspc::engine::PointKdTree tree(output);
+  double worst = 0;
+  std::uint32_t k = 0;
+  double d_sq = 0;
+  for (std::size_t i = 0; i < input.size(); i += 3) {
+    if (tree.knn_search(&input[i], 1, &k, &d_sq) != 1) return INFINITY;
+    worst = std::max(worst, std::sqrt(d_sq));
+  }
+  return worst;
+}
+
+struct Fixture {
+  sspc::test::ScratchDir dir{"adaptive-radius"};
+  std::vector<double> input = two_densities();
+
+  Fixture() { sspc::test::write_ply(dir.file("in.ply"), input); }
+
+  sspc::streaming::CompressionReport compress(sspc::streaming::CompressOptions o) const {
+    o.input = dir.file("in.ply");
+    o.output = dir.file("out.sspc");
+    o.tile_points = 3000;
+    std::filesystem::remove(o.output);
+    return sspc::streaming::compress_file(o);
+  }
+
+  std::vector<double> decode(sspc::streaming::DecompressOptions d = {}) const {
+    d.input = dir.file("out.sspc");
+    d.output = dir.file("decoded.ply");
+    std::filesystem::remove(d.output);
+    sspc::streaming::decompress_file(d);
+    return sspc::test::read_ply_points(d.output);
+  }
+};
+
+}  // namespace
+
+TEST_CASE("sparse tiles get a larger radius, dense ones keep the container's", "[streaming][adaptive_radius]") {
+  const Fixture f;
+  const auto report = f.compress({});
+  const auto reader = sspc::io::ContainerReader::open_file(f.dir.file("out.sspc"));
+  REQUIRE(reader.tile_count() >= 6);
+  std::size_t dense = 0, sparse = 0;
+  for (std::size_t t = 0; t < reader.tile_count(); ++t) {
+    const auto& e = reader.tile(t);
+    INFO("tile " << t << " x " << e.bbox_min[0] << ".." << e.bbox_max[0] << ", R " << report.params.radius);
+    if (e.bbox_max[0] <= kSplit) {
+      CHECK(radius_scale(reader, t) == 0);
+      ++dense;
+    } else if (e.bbox_min[0] >= kSplit) {
+      CHECK(radius_scale(reader, t) >= 1);
+      ++sparse;
+    }
+  }
+  CHECK(dense >= 2);
+  CHECK(sparse >= 1);
+
+  // Tiles of either radius decode alone to exactly their share.
+  std::vector<double> full = f.decode(), joined;
+  for (std::size_t t = 0; t < reader.tile_count(); ++t) {
+    sspc::streaming::DecompressOptions d;
+    d.tiles = std::vector<std::size_t>{t};
+    const auto part = f.decode(d);
+    joined.insert(joined.end(), part.begin(), part.end());
+  }
+  CHECK(joined == full);
+  // Each side decodes to about its own point count, whatever its radius.
+  const auto count_sparse = [](const std::vector<double>& xyz) {
+    std::size_t n = 0;
+    for (std::size_t i = 0; i < xyz.size(); i += 3) n += xyz[i] >= kSplit;
+    return static_cast<double>(n);
+  };
+  const double in_sparse = count_sparse(f.input), out_sparse = count_sparse(full);
+  const double in_dense = static_cast<double>(f.input.size() / 3) - in_sparse;
+  const double out_dense = static_cast<double>(full.size() / 3) - out_sparse;
+  INFO("sparse " << in_sparse << " -> " << out_sparse << ", dense " << in_dense << " -> " << out_dense);
+  CHECK(std::abs(out_sparse - in_sparse) <= 0.1 * in_sparse);
+  CHECK(std::abs(out_dense - in_dense) <= 0.1 * in_dense);
+}
+
+TEST_CASE("a given radius is kept in every tile", "[streaming][adaptive_radius]") {
+  const Fixture f;
+  sspc::streaming::CompressOptions o;
+  o.codec.radius = 4.0;
+  f.compress(o);
+  const auto reader = sspc::io::ContainerReader::open_file(f.dir.file("out.sspc"));
+  for (std::size_t t = 0; t < reader.tile_count(); ++t) CHECK(radius_scale(reader, t) == 0);
+}
+
+TEST_CASE("with --max-error tiles of every radius keep each input point within the bound",
+          "[streaming][adaptive_radius]") {
+  const Fixture f;
+  sspc::streaming::CompressOptions o;
+  o.codec.max_error = 0.12;
+  f.compress(o);
+  CHECK(farthest_input_point(f.input, f.decode()) <= 0.12);
+}
