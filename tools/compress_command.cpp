@@ -66,7 +66,8 @@ CommandRunner add_compress_command(CLI::App& app) {
   a->error_opt = sub->add_option("--error", a->error,
       "Target accuracy in file units, e.g. the scanner precision (default: measured noise)");
   a->radius_opt = sub->add_option("--radius", a->radius,
-      "Patch radius R in file units (default: about bins^2 points per patch)");
+      "Patch radius R in file units, in every tile (default: about bins^2 points per patch, "
+      "each tile at its own density)");
   a->max_error_opt = sub->add_option("--max-error", a->max_error,
       "Guarantee: every input point within this distance of the output (points the patches miss "
       "are coded directly)");
