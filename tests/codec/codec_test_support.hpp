@@ -20,6 +20,7 @@
 #include "engine/codec/patch_extractor.hpp"
 #include "engine/codec/seed_record.hpp"
 #include "engine/codec/tile_header.hpp"
+#include "engine/geometry/kd_tree.hpp"
 #include "error/error.hpp"
 #include "io/ply_reader.hpp"
 #include "io/ply_writer.hpp"
@@ -253,6 +254,21 @@ inline bool same_record(const engine::SeedRecord& a, const engine::SeedRecord& b
          a.frame.normal_v == b.frame.normal_v && a.frame.angle == b.frame.angle &&
          a.support.extent == b.support.extent && a.code.atoms == b.code.atoms &&
          a.code.levels == b.code.levels && a.empty == b.empty && a.density_level == b.density_level;
+}
+
+// The one-sided Hausdorff distance from `from` to `to`: how far the input
+// point worst served by the output is from it. Infinite for an empty `to`.
+inline double farthest_from(const std::vector<double>& from, const std::vector<double>& to) {
+  if (to.empty()) return INFINITY;
+  const engine::PointKdTree tree(to);
+  double worst = 0;
+  std::uint32_t k = 0;
+  double d_sq = 0;
+  for (std::size_t i = 0; i < from.size(); i += 3) {
+    REQUIRE(tree.knn_search(&from[i], 1, &k, &d_sq) == 1);
+    worst = std::max(worst, std::sqrt(d_sq));
+  }
+  return worst;
 }
 
 }  // namespace sspc::test

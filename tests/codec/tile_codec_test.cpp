@@ -78,18 +78,6 @@ std::vector<double> decode_all(const Encoded& e) {
   return out;
 }
 
-double farthest_from(const std::vector<double>& from, const std::vector<double>& to) {
-  const PointKdTree tree(to);
-  double worst = 0;
-  std::uint32_t k = 0;
-  double d_sq = 0;
-  for (std::size_t i = 0; i < from.size(); i += 3) {
-    REQUIRE(tree.knn_search(&from[i], 1, &k, &d_sq) == 1);
-    worst = std::max(worst, std::sqrt(d_sq));
-  }
-  return worst;
-}
-
 // The bowl with what no patch can follow: a thin post, a wire above it and
 // scattered far points.
 std::vector<double> bowl_with_clutter() {
@@ -112,7 +100,7 @@ TEST_CASE("with an error bound every input point is within it of the decoded til
     REQUIRE(e.params.error_bound);
     const std::vector<double> out = decode_all(e);
     INFO("bound " << bound << ", points out " << out.size() / 3);
-    CHECK(farthest_from(xyz, out) <= bound);
+    CHECK(sspc::test::farthest_from(xyz, out) <= bound);
   }
 }
 
@@ -123,12 +111,12 @@ TEST_CASE("without a bound the clutter and a few isolated points are coded direc
   const std::vector<double> out = decode_all(e);
   // Post and wire: within the direct error of the output.
   const std::vector<double> post_and_wire(xyz.begin() + 3 * 14400, xyz.end() - 3 * 30);
-  CHECK(farthest_from(post_and_wire, out) <= e.params.direct_error);
+  CHECK(sspc::test::farthest_from(post_and_wire, out) <= e.params.direct_error);
   // 30 scattered points are too few to fake structure anywhere, so nothing
   // says they are not data: they are kept too (dense outliers are not,
   // tests/tools/bad_data_test.cpp).
   const std::vector<double> scattered(xyz.end() - 3 * 30, xyz.end());
-  CHECK(farthest_from(scattered, out) <= e.params.direct_error);
+  CHECK(sspc::test::farthest_from(scattered, out) <= e.params.direct_error);
 }
 
 TEST_CASE("the decoder rebuilds the encoder's seeds and frames exactly", "[codec][tile]") {

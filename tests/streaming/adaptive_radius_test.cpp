@@ -12,7 +12,6 @@
 #include "engine/codec/codec_parameters.hpp"
 #include "engine/codec/tile_header.hpp"
 #include "engine/coding/byte_stream.hpp"
-#include "engine/geometry/kd_tree.hpp"
 #include "io/container_reader.hpp"
 #include "streaming/compressor.hpp"
 #include "streaming/decompressor.hpp"
@@ -43,18 +42,6 @@ int radius_scale(const sspc::io::ContainerReader& reader, std::size_t t) {
   const auto layout = sspc::engine::TileHeaderLayout::WithRadiusScale;
   sspc::engine::ByteReader head(std::span<const std::uint8_t>(payload).first(sspc::engine::tile_header_size(layout)), "tile");
   return sspc::engine::read_tile_header(head, layout).radius_scale;
-}
-
-double farthest_input_point(const std::vector<double>& input, const std::vector<double>& output) {
-  const sspc::engine::PointKdTree tree(output);
-  double worst = 0;
-  std::uint32_t k = 0;
-  double d_sq = 0;
-  for (std::size_t i = 0; i < input.size(); i += 3) {
-    if (tree.knn_search(&input[i], 1, &k, &d_sq) != 1) return INFINITY;
-    worst = std::max(worst, std::sqrt(d_sq));
-  }
-  return worst;
 }
 
 struct Fixture {
@@ -140,5 +127,5 @@ TEST_CASE("with --max-error tiles of every radius keep each input point within t
   sspc::streaming::CompressOptions o;
   o.codec.max_error = 0.12;
   f.compress(o);
-  CHECK(farthest_input_point(f.input, f.decode()) <= 0.12);
+  CHECK(sspc::test::farthest_from(f.input, f.decode()) <= 0.12);
 }

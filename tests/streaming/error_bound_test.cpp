@@ -8,7 +8,6 @@
 #include <string>
 #include <vector>
 
-#include "engine/geometry/kd_tree.hpp"
 #include "io/container_reader.hpp"
 #include "streaming/compressor.hpp"
 #include "streaming/container_check.hpp"
@@ -28,18 +27,6 @@ std::vector<double> cluttered_relief() {
   for (int k = 0; k < 400; ++k) xyz.insert(xyz.end(), {5 + 0.35 * k, 75.0, 9 + rng.uniform(-0.02, 0.02)});
   for (int k = 0; k < 50; ++k) xyz.insert(xyz.end(), {rng.uniform(0, 150), rng.uniform(0, 150), rng.uniform(20, 60)});
   return xyz;
-}
-
-double farthest_input_point(const std::vector<double>& input, const std::vector<double>& output) {
-  const sspc::engine::PointKdTree tree(output);
-  double worst = 0;
-  std::uint32_t k = 0;
-  double d_sq = 0;
-  for (std::size_t i = 0; i < input.size(); i += 3) {
-    if (tree.knn_search(&input[i], 1, &k, &d_sq) != 1) return INFINITY;
-    worst = std::max(worst, std::sqrt(d_sq));
-  }
-  return worst;
 }
 
 struct DefaultRun {
@@ -98,7 +85,7 @@ TEST_CASE("with --max-error every input point is within the bound of the output"
       d.output = dir.file("decoded.ply");
       std::filesystem::remove(d.output);
       sspc::streaming::decompress_file(d);
-      CHECK(farthest_input_point(input, sspc::test::read_ply_points(d.output)) <= bound);
+      CHECK(sspc::test::farthest_from(input, sspc::test::read_ply_points(d.output)) <= bound);
     }
   }
 }
@@ -111,10 +98,10 @@ TEST_CASE("without a bound the direct layer keeps the clutter and a few isolated
   const DefaultRun run = default_round_trip(input, o, dir);
   const std::size_t scattered = 3 * 50;
   const std::vector<double> clutter(input.end() - 3 * (6 * 120 + 400) - scattered, input.end() - scattered);
-  CHECK(farthest_input_point(clutter, run.decoded) <= run.direct_error);
+  CHECK(sspc::test::farthest_from(clutter, run.decoded) <= run.direct_error);
   // 50 points scattered over the scene are too few to be told from data.
   const std::vector<double> far(input.end() - scattered, input.end());
-  CHECK(farthest_input_point(far, run.decoded) <= run.direct_error);
+  CHECK(sspc::test::farthest_from(far, run.decoded) <= run.direct_error);
 }
 
 // Two scan lines 0.8 R apart, a point every 0.45 R, far above the relief:
@@ -135,5 +122,5 @@ TEST_CASE("without a bound sparse pairs of scan lines are kept", "[streaming][er
   o.codec.radius = kRadius;
   const DefaultRun run = default_round_trip(input, o, dir);
   const std::vector<double> lines(input.begin() + static_cast<std::ptrdiff_t>(relief_values), input.end());
-  CHECK(farthest_input_point(lines, run.decoded) <= run.direct_error);
+  CHECK(sspc::test::farthest_from(lines, run.decoded) <= run.direct_error);
 }
