@@ -52,3 +52,7 @@ TEST_CASE("the committed version 2 container still decodes to the same points", 
 TEST_CASE("the committed version 3 container still decodes to the same points", "[streaming][golden]") {
   require_same_decode("relief-v3", 3, 192);
 }
+
+TEST_CASE("the committed version 4 container still decodes to the same points", "[streaming][golden]") {
+  require_same_decode("relief-v4", 4, 193);
+}
