@@ -1,7 +1,6 @@
 // sspc info FILE [--json]: what an .sspc file holds and where its bytes go.
 #include <algorithm>
 #include <cstdio>
-#include <span>
 #include <memory>
 #include <string>
 #include <vector>
@@ -60,7 +59,8 @@ struct ByteBudget {
 
 // Tile header (with its radius scale), then at most 12 varints of at most 10 bytes: seed and direct
 // counts, the direct window (offset and depth), six stream sizes.
-constexpr std::size_t kPayloadHeadBytes = engine::kFixedTileHeaderSize + 1 + 12 * 10;
+constexpr std::size_t kPayloadHeadBytes =
+    engine::tile_header_size(engine::TileHeaderLayout::WithRadiusScale) + 12 * 10;
 
 // Reads the index and the head of every tile, not the tiles.
 ByteBudget measure(const io::ContainerReader& reader, const engine::CodecParameters& params) {
@@ -73,9 +73,8 @@ ByteBudget measure(const io::ContainerReader& reader, const engine::CodecParamet
     const std::vector<std::uint8_t> head = reader.read_tile_payload_head(t, kPayloadHeadBytes);
     const engine::TileHeaderLayout layout = engine::tile_header_layout(params);
     const auto sizes = engine::tile_stream_head(engine::tile_streams_part(head, layout, context), params, context).sizes;
-    engine::ByteReader tile_head(std::span<const std::uint8_t>(head).first(engine::tile_header_size(layout)), context);
     b.tile_radius.push_back(
-        engine::tile_parameters(params, engine::read_tile_header(tile_head, layout).radius_scale).radius);
+        engine::tile_parameters(params, engine::read_tile_header(head, layout, context).radius_scale).radius);
     for (int s = 0; s < engine::kTileStreamCount; ++s) {
       b.streams[s] += sizes[s];
       in_streams += sizes[s];

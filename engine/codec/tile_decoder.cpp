@@ -11,12 +11,6 @@ namespace {
 
 constexpr double kMaxTilePoints = 4294967296.0;  // the container's per-tile limit
 
-TileHeader header_of(std::span<const std::uint8_t> payload, TileHeaderLayout layout, const std::string& context) {
-  tile_streams_part(payload, layout, context);  // Truncated when shorter than a header
-  ByteReader head(payload.first(tile_header_size(layout)), context);
-  return read_tile_header(head, layout);
-}
-
 CodecParameters parameters_of(const CodecParameters& params, const TileHeader& header, const std::string& context) {
   try {
     return tile_parameters(params, header.radius_scale);
@@ -55,7 +49,7 @@ TileContent content_of(const CodecParameters& params, const Eigen::MatrixXd& dic
 
 TileDecoder::TileDecoder(const CodecParameters& params, const Eigen::MatrixXd& dictionary,
                          std::span<const std::uint8_t> payload, std::string context)
-    : header_(header_of(payload, tile_header_layout(params), context)),
+    : header_(read_tile_header(payload, tile_header_layout(params), context)),
       params_(parameters_of(params, header_, context)),
       content_(content_of(params_, dictionary, payload, header_, context)),
       surface_(params_, dictionary, header_, content_.records) {}

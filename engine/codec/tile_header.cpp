@@ -58,6 +58,13 @@ TileHeader read_tile_header(ByteReader& r, TileHeaderLayout layout) {
   return h;
 }
 
+TileHeader read_tile_header(std::span<const std::uint8_t> payload, TileHeaderLayout layout,
+                            const std::string& context) {
+  tile_streams_part(payload, layout, context);  // Truncated when shorter than a header
+  ByteReader head(payload.first(tile_header_size(layout)), context);
+  return read_tile_header(head, layout);
+}
+
 std::span<const std::uint8_t> tile_streams_part(std::span<const std::uint8_t> payload, TileHeaderLayout layout,
                                                 const std::string& context) {
   const std::size_t head = tile_header_size(layout);

@@ -27,7 +27,7 @@ inline TileHeaderLayout tile_header_layout(const CodecParameters& params) {
   return params.tile_radius_scales ? TileHeaderLayout::WithRadiusScale : TileHeaderLayout::Fixed;
 }
 
-inline std::size_t tile_header_size(TileHeaderLayout layout) {
+constexpr std::size_t tile_header_size(TileHeaderLayout layout) {
   return kFixedTileHeaderSize + (layout == TileHeaderLayout::WithRadiusScale ? 1 : 0);
 }
 
@@ -55,6 +55,11 @@ std::string tile_header_problem(const TileHeader& header);
 void write_tile_header(ByteWriter& w, const TileHeader& header, TileHeaderLayout layout);
 // Throws Truncated, or Corrupted naming the reader's context and the field.
 TileHeader read_tile_header(ByteReader& r, TileHeaderLayout layout);
+
+// The header at the start of a tile payload: Truncated when the payload is
+// shorter than one, Corrupted as read_tile_header.
+TileHeader read_tile_header(std::span<const std::uint8_t> payload, TileHeaderLayout layout,
+                            const std::string& context);
 
 // The payload after its tile header; Truncated when it is shorter than one.
 std::span<const std::uint8_t> tile_streams_part(std::span<const std::uint8_t> payload, TileHeaderLayout layout,

@@ -11,7 +11,6 @@
 
 #include "engine/codec/codec_parameters.hpp"
 #include "engine/codec/tile_header.hpp"
-#include "engine/coding/byte_stream.hpp"
 #include "io/container_reader.hpp"
 #include "streaming/compressor.hpp"
 #include "streaming/decompressor.hpp"
@@ -38,10 +37,9 @@ std::vector<double> two_densities() {
 
 // The radius scale in tile t's head.
 int radius_scale(const sspc::io::ContainerReader& reader, std::size_t t) {
-  const auto payload = reader.read_tile_payload(t);
-  const auto layout = sspc::engine::TileHeaderLayout::WithRadiusScale;
-  sspc::engine::ByteReader head(std::span<const std::uint8_t>(payload).first(sspc::engine::tile_header_size(layout)), "tile");
-  return sspc::engine::read_tile_header(head, layout).radius_scale;
+  return sspc::engine::read_tile_header(reader.read_tile_payload(t), sspc::engine::TileHeaderLayout::WithRadiusScale,
+                                       "tile " + std::to_string(t))
+      .radius_scale;
 }
 
 struct Fixture {
