@@ -75,17 +75,14 @@ CodecParameters derive_parameters(const SpacingEstimate& spacing,
 
 int radius_scale_for(const CodecParameters& p, double wanted, double largest) {
   if (!(wanted > 0) || !std::isfinite(wanted)) return 0;
-  const auto half_octaves = [&](double r) { return 2 * std::log2(r / p.radius); };
-  // The seed step and the largest radius bound the scale; a rounding
-  // error must not carry it past either.
-  const int lowest = std::max(kMinRadiusScale, static_cast<int>(std::ceil(half_octaves(p.seed_step) - 1e-9)));
-  const int highest = largest > p.radius && std::isfinite(largest)
-                          ? std::min(kMaxRadiusScale, static_cast<int>(std::floor(half_octaves(largest) + 1e-9)))
-                          : 0;
-  const int toward = static_cast<int>(std::trunc(half_octaves(wanted)));
-  int s = std::clamp(toward, std::min(lowest, 0), highest);
-  while (s < 0 && p.radius * std::exp2(0.5 * s) < p.seed_step) ++s;
-  while (s > 0 && p.radius * std::exp2(0.5 * s) > largest) --s;
+  // An unbounded `largest` gives no room, as one below R does.
+  const double room = std::isfinite(largest) ? largest : p.radius;
+  const auto radius = [&](int s) { return p.radius * std::exp2(0.5 * s); };
+  int s = std::clamp(static_cast<int>(std::trunc(2 * std::log2(wanted / p.radius))), kMinRadiusScale,
+                     kMaxRadiusScale);
+  // Tested on the radius itself, as the decoder's checks see it.
+  while (s < 0 && radius(s) < p.seed_step) ++s;
+  while (s > 0 && radius(s) > room) --s;
   return s;
 }
 
