@@ -1,5 +1,5 @@
 #pragma once
-// The byte layout of a .sspc container, version 4 (docs/format.md is the
+// The byte layout of a .sspc container, version 5 (docs/format.md is the
 // normative text; these constants and codecs follow it field by field).
 //
 //   file = FileHeader | parameters | dictionary | metadata | TileFrame* | TileIndex | Footer
@@ -19,9 +19,10 @@ inline constexpr std::array<std::uint8_t, 8> kContainerMagic{
     0x89, 'S', 'S', 'P', 'C', 0x0D, 0x0A, 0x1A};
 inline constexpr std::array<std::uint8_t, 4> kTileFrameMagic{'S', 'T', 'I', 'L'};
 inline constexpr std::array<std::uint8_t, 4> kFooterMagic{'S', 'S', 'P', 'E'};
-inline constexpr std::uint32_t kContainerVersion = 4;
-// Versions 2 and 3 differ only in their parameters and tile payloads (no
-// direct layer in 2, no radius scale before 4) and version 2 in the index
+inline constexpr std::uint32_t kContainerVersion = 5;
+// Versions 2 to 5 differ only in their parameters and tile payloads (no
+// direct layer in 2, no radius scale before 4, no sensor sweeps before 5)
+// and version 2 in the index
 // field that version 3 gives the direct point count (reserved there).
 inline constexpr std::uint32_t kOldestReadableVersion = 2;
 

@@ -12,8 +12,9 @@ DecodingContext decoding_context(const io::ContainerReader& reader) {
   DecodingContext c;
   const std::vector<std::uint8_t> parameter_bytes(reader.parameters().begin(), reader.parameters().end());
   c.params = engine::parse_parameters(parameter_bytes);
-  // Version 4 tiles carry a radius scale, and only its parameters say so.
-  if ((reader.version() >= 4) != c.params.tile_radius_scales)
+  // Version 4 tiles carry a radius scale and version 5 ones may hold sensor
+  // sweeps; only the parameters say so.
+  if ((reader.version() >= 4) != c.params.tile_radius_scales || (reader.version() >= 5) != c.params.direct_sweeps)
     throw Error(ErrorCode::Corrupted, reader.name() + ": parameters blob of another format version than " +
                                           std::to_string(reader.version()));
   c.dictionary =

@@ -23,7 +23,7 @@ struct InfoArgs {
   bool tiles = false;
 };
 
-JsonObjectWriter tile_json(std::size_t t, const io::TileIndexEntry& e, double radius) {
+JsonObjectWriter tile_json(std::size_t t, const io::TileIndexEntry& e, double radius, bool swept) {
   JsonObjectWriter j;
   j.add_unsigned("tile", t)
       .add_numbers("bbox_min", e.bbox_min)
@@ -31,6 +31,7 @@ JsonObjectWriter tile_json(std::size_t t, const io::TileIndexEntry& e, double ra
       .add_unsigned("points", e.point_count)
       .add_unsigned("seeds", e.seed_count)
       .add_number("radius", radius)
+      .add_string("direct_form", swept ? "sweeps" : "cells")
       .add_unsigned("offset", e.offset)
       .add_unsigned("bytes", e.size);
   return j;
@@ -54,13 +55,15 @@ struct ByteBudget {
   std::array<std::uint64_t, engine::kTileStreamCount> streams{};
   std::uint64_t seeds = 0;
   std::uint64_t direct_points = 0;
-  std::vector<double> tile_radius;  // each tile's patch radius, from its head
+  std::uint64_t swept_points = 0;     // of the direct points, those coded as sensor sweeps
+  std::vector<double> tile_radius;    // each tile's patch radius, from its head
+  std::vector<bool> tile_swept;       // whether its direct points are sweeps
 };
 
-// Tile header (with its radius scale), then at most 12 varints of at most 10 bytes: seed and direct
-// counts, the direct window (offset and depth), six stream sizes.
+// Tile header (with its radius scale), then at most 13 varints of at most 10 bytes: seed and direct
+// counts, the direct form, the direct window (offset and depth), six stream sizes.
 constexpr std::size_t kPayloadHeadBytes =
-    engine::tile_header_size(engine::TileHeaderLayout::WithRadiusScale) + 12 * 10;
+    engine::tile_header_size(engine::TileHeaderLayout::WithRadiusScale) + 13 * 10;
 
 // Reads the index and the head of every tile, not the tiles.
 ByteBudget measure(const io::ContainerReader& reader, const engine::CodecParameters& params) {
@@ -72,7 +75,10 @@ ByteBudget measure(const io::ContainerReader& reader, const engine::CodecParamet
     const std::string context = reader.name() + ": tile " + std::to_string(t);
     const std::vector<std::uint8_t> head = reader.read_tile_payload_head(t, kPayloadHeadBytes);
     const engine::TileHeaderLayout layout = engine::tile_header_layout(params);
-    const auto sizes = engine::tile_stream_head(engine::tile_streams_part(head, layout, context), params, context).sizes;
+    const auto streams = engine::tile_stream_head(engine::tile_streams_part(head, layout, context), params, context);
+    const auto& sizes = streams.sizes;
+    b.tile_swept.push_back(streams.swept);
+    if (streams.swept) b.swept_points += streams.direct_points;
     b.tile_radius.push_back(
         engine::tile_parameters(params, engine::read_tile_header(head, layout, context).radius_scale).radius);
     for (int s = 0; s < engine::kTileStreamCount; ++s) {
@@ -112,6 +118,7 @@ int run_info(const InfoArgs& a) {
         .add_unsigned("tiles", reader.tile_count())
         .add_unsigned("seeds", b.seeds)
         .add_unsigned("direct_points", b.direct_points)
+        .add_unsigned("swept_points", b.swept_points)
         .add_number("direct_share", direct_share)
         .add_number("direct_error", p.direct_error)
         .add_bool("error_bound", p.error_bound)
@@ -126,7 +133,7 @@ int run_info(const InfoArgs& a) {
     if (a.tiles) {
       std::vector<JsonObjectWriter> list;
       for (std::size_t t = 0; t < reader.tile_count(); ++t)
-        list.push_back(tile_json(t, reader.tile(t), b.tile_radius[t]));
+        list.push_back(tile_json(t, reader.tile(t), b.tile_radius[t], b.tile_swept[t]));
       out.add_objects("tile_list", list);
     }
     std::printf("%s\n", out.str().c_str());
@@ -148,6 +155,9 @@ int run_info(const InfoArgs& a) {
     std::printf("  coded directly %llu points (%.2f %% of the input, %s %.6g), the rest by patches\n",
                 static_cast<unsigned long long>(b.direct_points), 100 * direct_share,
                 p.error_bound ? "every input point within" : "where patches miss by over", p.direct_error);
+  if (b.swept_points > 0)
+    std::printf("  of them %llu as a spinning sensor's sweeps, the rest as lattice cells\n",
+                static_cast<unsigned long long>(b.swept_points));
   auto line = [&](const char* name, std::uint64_t bytes) {
     std::printf("  %-13s %10llu bytes  %6.2f %%\n", name, static_cast<unsigned long long>(bytes),
                 100.0 * static_cast<double>(bytes) / static_cast<double>(reader.file_size()));

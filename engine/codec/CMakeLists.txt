@@ -11,6 +11,7 @@ add_library(sspc_engine STATIC
   tile_encoder.cpp
   patch_reconstruction.cpp
   direct_lattice.cpp
+  sensor_sweep.cpp
   tile_decoder.cpp
   surface_sampler.cpp
 )

@@ -69,6 +69,7 @@ CodecParameters derive_parameters(const SpacingEstimate& spacing,
   p.direct_error = options.max_error ? *options.max_error : default_direct_error(p);
   p.direct_step = direct_step_for(p.direct_error);
   p.tile_radius_scales = true;
+  p.direct_sweeps = true;
   validate_parameters(p);
   return p;
 }
@@ -121,12 +122,18 @@ namespace sspc::engine {
 namespace {
 constexpr std::uint32_t kParametersTagV1 = 0x31505053;  // "SPP1": no direct layer
 constexpr std::uint32_t kParametersTagV2 = 0x32505053;  // "SPP2": tiles of one radius
-constexpr std::uint32_t kParametersTag = 0x33505053;    // "SPP3"
+constexpr std::uint32_t kParametersTagV3 = 0x33505053;  // "SPP3": direct points as cells only
+constexpr std::uint32_t kParametersTag = 0x34505053;    // "SPP4"
+
+std::uint32_t parameters_tag(const CodecParameters& p) {
+  if (p.direct_sweeps) return kParametersTag;
+  return p.tile_radius_scales ? kParametersTagV3 : kParametersTagV2;
+}
 }
 
 std::vector<std::uint8_t> serialize_parameters(const CodecParameters& p) {
   ByteWriter w;
-  w.write_u32(p.tile_radius_scales ? kParametersTag : kParametersTagV2);
+  w.write_u32(parameters_tag(p));
   w.write_f64(p.radius);
   w.write_varint(static_cast<std::uint64_t>(p.bins));
   w.write_varint(static_cast<std::uint64_t>(p.min_neighbors));
@@ -166,10 +173,11 @@ int default_atom_count(double expected_patches) {
 CodecParameters parse_parameters(const std::vector<std::uint8_t>& bytes) {
   ByteReader r(bytes, "parameters blob");
   const std::uint32_t tag = r.read_u32();
-  if (tag != kParametersTag && tag != kParametersTagV2 && tag != kParametersTagV1)
+  if (tag != kParametersTag && tag != kParametersTagV3 && tag != kParametersTagV2 && tag != kParametersTagV1)
     throw Error(ErrorCode::Corrupted, "parameters blob: unknown tag");
   CodecParameters p;
-  p.tile_radius_scales = tag == kParametersTag;
+  p.tile_radius_scales = tag == kParametersTag || tag == kParametersTagV3;
+  p.direct_sweeps = tag == kParametersTag;
   auto small = [&](const char* what) {
     return static_cast<int>(r.read_count(1u << 20, what));
   };

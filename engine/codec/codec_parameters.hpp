@@ -37,6 +37,10 @@ struct CodecParameters {
   // Whether every tile head carries its own radius scale (parameters
   // "SPP3", container version 4; docs/format.md).
   bool tile_radius_scales = false;
+  // Whether a tile's direct points may go as a sensor's sweeps instead of
+  // lattice cells (parameters "SPP4", container version 5; needs
+  // tile_radius_scales).
+  bool direct_sweeps = false;
 };
 
 // What the user may set; unset values follow from the data.

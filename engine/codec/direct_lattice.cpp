@@ -25,13 +25,18 @@ DirectCell DirectLattice::cell_of(const double* p) const {
 }
 
 void DirectLattice::position(const DirectCell& cell, double* out) const {
+  double centre[3];
+  for (int a = 0; a < 3; ++a) centre[a] = header_.origin[a] + (static_cast<double>(cell[a]) + 0.5) * step_;
+  clamp_to_region(header_, centre, out);
+}
+
+void clamp_to_region(const TileHeader& header, const double* p, double* out) {
   for (int a = 0; a < 3; ++a) {
-    const double centre = header_.origin[a] + (static_cast<double>(cell[a]) + 0.5) * step_;
     // Half-open region: the largest double below its max still belongs to it.
-    const double top = header_.region_max[a] > header_.region_min[a]
-                           ? std::nextafter(header_.region_max[a], header_.region_min[a])
-                           : header_.region_min[a];
-    out[a] = std::clamp(centre, header_.region_min[a], top);
+    const double top = header.region_max[a] > header.region_min[a]
+                           ? std::nextafter(header.region_max[a], header.region_min[a])
+                           : header.region_min[a];
+    out[a] = std::clamp(p[a], header.region_min[a], top);
   }
 }
 

@@ -41,6 +41,10 @@ class DirectLattice {
   double step_;
 };
 
+// The nearest point to p in the tile's half-open region: a decoded point
+// is kept in its tile, and a point of the region only comes nearer.
+void clamp_to_region(const TileHeader& header, const double* p, double* out);
+
 // The box of cells a tile codes: cells are offset + [0, 2^depth) per axis.
 struct DirectWindow {
   DirectCell offset{};

@@ -29,13 +29,14 @@ TileContent content_of(const CodecParameters& params, const Eigen::MatrixXd& dic
       decode_tile_streams(tile_streams_part(payload, tile_header_layout(params), context), params, context);
   // Direct points come from the tile's own input points, which lie in its
   // region: a region empty on an axis can hold none.
-  for (int a = 0; a < 3 && !content.direct.empty(); ++a)
+  const std::size_t direct = content.direct_count();
+  for (int a = 0; a < 3 && direct > 0; ++a)
     if (!(header.region_min[a] < header.region_max[a]))
-      throw Error(ErrorCode::Corrupted, context + ": " + std::to_string(content.direct.size()) +
+      throw Error(ErrorCode::Corrupted, context + ": " + std::to_string(direct) +
                                             " direct points in a region empty along " + std::string(1, "xyz"[a]));
   // The lattice bounds what a patch can emit: refuse before sampling a
   // payload that would exceed what a tile may hold.
-  double bound = static_cast<double>(content.direct.size());
+  double bound = static_cast<double>(direct);
   for (const SeedRecord& r : content.records)
     if (!r.empty) bound += 4 * std::exp2(-2.0 * r.density_level / kDensitySteps) + 4;
   if (bound > kMaxTilePoints)
@@ -59,6 +60,11 @@ void TileDecoder::direct_points(std::vector<double>& xyz) const {
   for (const DirectCell& c : content_.direct) {
     double p[3];
     lattice.position(c, p);
+    xyz.insert(xyz.end(), {p[0], p[1], p[2]});
+  }
+  for (std::size_t i = 0; i < content_.direct_xyz.size(); i += 3) {
+    double p[3];
+    clamp_to_region(header_, &content_.direct_xyz[i], p);
     xyz.insert(xyz.end(), {p[0], p[1], p[2]});
   }
 }

@@ -34,7 +34,7 @@ class TileDecoder {
   void sample(std::size_t i, std::vector<double>& xyz) const { surface_.sample(i, xyz); }
   // Appends the directly coded points (all inside the region).
   void direct_points(std::vector<double>& xyz) const;
-  std::size_t direct_point_count() const { return content_.direct.size(); }
+  std::size_t direct_point_count() const { return content_.direct_count(); }
 
   const TileHeader& header() const { return header_; }
   const std::vector<DecodedPatch>& patches() const { return surface_.patches(); }

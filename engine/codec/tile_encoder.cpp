@@ -7,6 +7,7 @@
 
 #include "engine/codec/coefficient_quantizer.hpp"
 #include "engine/codec/direct_lattice.hpp"
+#include "engine/codec/sensor_sweep.hpp"
 #include "engine/geometry/local_frame.hpp"
 #include "error/error.hpp"
 
@@ -227,6 +228,13 @@ std::vector<DirectCell> TileEncoder::direct_cells() const {
   return cells;
 }
 
+std::vector<double> TileEncoder::direct_positions() const {
+  std::vector<double> xyz;
+  for (std::size_t i = 0; i < direct_.size(); ++i)
+    if (direct_[i]) xyz.insert(xyz.end(), &extractor_.points()[3 * i], &extractor_.points()[3 * i + 3]);
+  return xyz;
+}
+
 void TileEncoder::start_reconstruction(const Eigen::MatrixXd& dictionary, const PieceRunner& run) {
   reconstruction_ = std::make_unique<PatchReconstruction>(params_, dictionary, header_, records_);
   refused_.assign(records_.size(), 0);
@@ -308,7 +316,9 @@ EncodedTile TileEncoder::finish(const PieceRunner& run) {
   surface_grid_.reset();  // every point is judged
   // Seeds without points neither emit nor compete: leaving them out decodes
   // to the same points.
-  TileContent content{{}, direct_cells()};
+  TileContent content{{}, direct_cells(), {}};
+  // Too few cells (or none kept) leave nothing a sweep could win.
+  if (params_.direct_sweeps && content.direct.size() >= kMinSweepPoints) content.direct_xyz = direct_positions();
   for (std::size_t i = 0; i < records_.size(); ++i)
     if (!records_[i].empty && !(i < refused_.size() && refused_[i])) content.records.push_back(records_[i]);
   EncodedTile tile = encode_tile_streams(content, params_, run);

@@ -32,7 +32,7 @@ bool identical(const CodecParameters& a, const CodecParameters& b) {
          same_bits(a.coefficient_step, b.coefficient_step) && same_bits(a.dead_zone, b.dead_zone) &&
          a.dictionary_bits == b.dictionary_bits && same_bits(a.direct_error, b.direct_error) &&
          same_bits(a.direct_step, b.direct_step) && a.error_bound == b.error_bound &&
-         a.tile_radius_scales == b.tile_radius_scales;
+         a.tile_radius_scales == b.tile_radius_scales && a.direct_sweeps == b.direct_sweeps;
 }
 
 SpacingEstimate grid_spacing() {
@@ -121,16 +121,28 @@ TEST_CASE("a version 2 parameters blob has no direct layer", "[codec][parameters
   CHECK(back.radius == p.radius);
 }
 
-TEST_CASE("a version 3 parameters blob gives tiles of one radius", "[codec][parameters]") {
+TEST_CASE("version 3 and 4 parameters blobs give tiles of one radius, and no sweeps", "[codec][parameters]") {
   const CodecParameters p = derive_parameters(grid_spacing(), CodecOptions{});
   REQUIRE(p.tile_radius_scales);
+  REQUIRE(p.direct_sweeps);
   auto bytes = serialize_parameters(p);
-  CHECK(bytes[3] == 0x33);  // "SPP3"
-  bytes[3] = 0x32;          // "SPP2": the same fields, tiles without a radius scale
-  CodecParameters expected = p;
-  expected.tile_radius_scales = false;
-  CHECK(identical(parse_parameters(bytes), expected));
-  CHECK(serialize_parameters(expected) == bytes);
+  CHECK(bytes[3] == 0x34);  // "SPP4"
+  CHECK(identical(parse_parameters(bytes), p));
+
+  bytes[3] = 0x33;  // "SPP3": the same fields, direct points as lattice cells only
+  CodecParameters v4 = p;
+  v4.direct_sweeps = false;
+  CHECK(identical(parse_parameters(bytes), v4));
+  CHECK(serialize_parameters(v4) == bytes);
+
+  bytes[3] = 0x32;  // "SPP2": tiles without a radius scale either
+  CodecParameters v3 = v4;
+  v3.tile_radius_scales = false;
+  CHECK(identical(parse_parameters(bytes), v3));
+  CHECK(serialize_parameters(v3) == bytes);
+
+  bytes[3] = 0x35;  // no such blob
+  CHECK_THROWS_AS(parse_parameters(bytes), sspc::Error);
 }
 
 TEST_CASE("a tile's radius scale goes toward its own density in half octaves, within bounds",

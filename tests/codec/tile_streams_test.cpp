@@ -10,6 +10,7 @@
 
 #include "engine/codec/tile_streams.hpp"
 #include "engine/coding/byte_stream.hpp"
+#include "engine/geometry/point_hash_grid.hpp"
 #include "tests/backwards_runner.hpp"
 #include "tests/codec/codec_test_support.hpp"
 
@@ -321,6 +322,69 @@ TEST_CASE("direct points round-trip in their window", "[codec][tile_streams]") {
   }
   require_round_trip(content({}, {DirectCell{0, 0, 0}}), p);
   require_round_trip(content({}, {DirectCell{sspc::engine::kMaxDirectCell, 5, 0}}), p);
+}
+
+namespace {
+
+// The direct content of a tile whose direct points are `xyz`: their cells
+// and the points themselves.
+TileContent direct_content(const std::vector<double>& xyz, const CodecParameters& p) {
+  sspc::engine::TileHeader header;
+  header.origin = {-100, -100, -100};
+  const sspc::engine::DirectLattice lattice(header, p.direct_step);
+  TileContent c;
+  for (std::size_t i = 0; i < xyz.size(); i += 3) c.direct.push_back(lattice.cell_of(&xyz[i]));
+  sspc::engine::canonical_order(c.direct, sspc::engine::window_of(c.direct));
+  c.direct_xyz = xyz;
+  return c;
+}
+
+CodecParameters sweep_parameters() {
+  CodecParameters p = sspc::test::test_parameters();
+  p.tile_radius_scales = p.direct_sweeps = true;
+  p.direct_error = 0.02;
+  p.direct_step = sspc::engine::direct_step_for(p.direct_error);
+  return p;
+}
+
+}  // namespace
+
+TEST_CASE("a sensor's frame goes as sweeps when the parameters allow them", "[codec][tile_streams]") {
+  CodecParameters p = sweep_parameters();
+  const std::vector<double> scan = sspc::test::ring_scan(16, 900, 0.01, 12);
+  const TileContent in = direct_content(scan, p);
+  const EncodedTile tile = encode_tile_streams(in, p);
+  REQUIRE(tile.swept);
+  const TileContent back = decode_tile_streams(tile.payload, p, "test tile");
+  CHECK(back.direct.empty());
+  REQUIRE(back.direct_xyz.size() == 3 * tile.direct_points);
+  CHECK(back.direct_count() == tile.direct_points);
+  CHECK(sspc::engine::tile_stream_head(tile.payload, p, "test tile").direct_points == tile.direct_points);
+  const sspc::engine::PointHashGrid decoded(back.direct_xyz, p.direct_error);
+  std::size_t missed = 0;
+  for (std::size_t i = 0; i < scan.size(); i += 3) missed += !decoded.any_within(&scan[i], p.direct_error);
+  CHECK(missed == 0);
+
+  SECTION("parameters of version 4 keep the cells") {
+    p.direct_sweeps = false;
+    const EncodedTile cells = encode_tile_streams(in, p);
+    CHECK_FALSE(cells.swept);
+    CHECK(cells.payload.size() > tile.payload.size());
+    CHECK(decode_tile_streams(cells.payload, p, "test tile").direct == in.direct);
+  }
+}
+
+TEST_CASE("a scatter far from any sensor keeps its lattice cells", "[codec][tile_streams]") {
+  const CodecParameters p = sweep_parameters();
+  CloudRng rng(13);
+  std::vector<double> xyz;
+  for (int i = 0; i < 3000; ++i) xyz.insert(xyz.end(), {rng.uniform(50, 51), rng.uniform(7, 8), rng.uniform(0, 0.2)});
+  const TileContent in = direct_content(xyz, p);
+  const EncodedTile tile = encode_tile_streams(in, p);
+  CHECK_FALSE(tile.swept);
+  const TileContent back = decode_tile_streams(tile.payload, p, "test tile");
+  CHECK(back.direct == in.direct);
+  CHECK(back.direct_xyz.empty());
 }
 
 TEST_CASE("parameters without a direct layer code five streams", "[codec][tile_streams]") {

@@ -8,7 +8,9 @@
 #include <string>
 #include <vector>
 
+#include "engine/codec/direct_lattice.hpp"
 #include "tests/fuzz/tile_decoder_harness.hpp"
+#include "tests/geometry/test_cloud.hpp"
 
 namespace {
 
@@ -21,6 +23,29 @@ std::vector<std::uint8_t> payload_of(const TileContent& content) {
   const auto streams = sspc::engine::encode_tile_streams(content, c.params).payload;
   out.insert(out.end(), streams.begin(), streams.end());
   return out;
+}
+
+// A spinning sensor's frame as the direct points of a tile, scaled so the
+// direct error is a few centimetres of it: the payload codes them as sweeps.
+TileContent swept_content() {
+  const sspc::fuzz::Container& c = sspc::fuzz::container();
+  TileContent content;
+  content.direct_xyz = sspc::test::ring_scan(8, 400, 0.01, 1);
+  for (double& v : content.direct_xyz) v *= 50;
+  const sspc::engine::DirectLattice lattice(
+      sspc::engine::read_tile_header(c.payload, sspc::engine::tile_header_layout(c.params), "sheet"),
+      c.params.direct_step);
+  for (std::size_t i = 0; i < content.direct_xyz.size(); i += 3)
+    content.direct.push_back(lattice.cell_of(&content.direct_xyz[i]));
+  sspc::engine::canonical_order(content.direct, sspc::engine::window_of(content.direct));
+  return content;
+}
+
+// A tile's payload with its region emptied along x.
+std::vector<std::uint8_t> with_empty_region(std::vector<std::uint8_t> payload) {
+  constexpr std::size_t kRegionMinX = 24, kRegionMaxX = 48;
+  std::copy_n(payload.begin() + kRegionMinX, 8, payload.begin() + kRegionMaxX);
+  return payload;
 }
 
 void write(const std::filesystem::path& dir, const std::string& name, const std::vector<std::uint8_t>& bytes) {
@@ -48,6 +73,15 @@ int main(int argc, char** argv) {
   for (const auto& r : sheet.records)
     if (!r.support.full()) partial.records.push_back(r);
   write(dir, "valid-partial-supports.tile", payload_of(partial));
+  const TileContent swept = swept_content();
+  const auto swept_tile = sspc::engine::encode_tile_streams(swept, c.params);
+  if (!swept_tile.swept) {
+    std::fprintf(stderr, "tile_corpus_writer: the sensor's frame did not go as sweeps (%zu bytes, direct error %g)\n",
+                 swept_tile.payload.size(), c.params.direct_error);
+    return 1;
+  }
+  write(dir, "valid-swept.tile", payload_of(swept));
+  write(dir, "invalid-direct-in-empty-region.tile", with_empty_region(payload_of({{}, sheet.direct})));
   std::vector<std::uint8_t> cut(c.payload.begin(), c.payload.end() - 7);
   write(dir, "invalid-truncated.tile", cut);
   std::printf("%zu seeds (%zu with partial supports), %zu direct points\n", sheet.records.size(),

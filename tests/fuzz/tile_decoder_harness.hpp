@@ -137,7 +137,7 @@ inline void decode_and_sample(std::span<const std::uint8_t> payload) {
   const auto& records = content.records;
   sspc::engine::TileDecoder decoder(c.params, c.dictionary, payload, "fuzz");
   if (decoder.seed_count() != records.size()) throw std::logic_error("seed counts disagree");
-  if (decoder.direct_point_count() != content.direct.size()) throw std::logic_error("direct counts disagree");
+  if (decoder.direct_point_count() != content.direct_count()) throw std::logic_error("direct counts disagree");
   const std::size_t n = decoder.seed_count();
   // Two ranges, as parallel callers split them.
   decoder.rebuild_patches(0, n / 2);

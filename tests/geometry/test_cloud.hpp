@@ -128,4 +128,26 @@ std::vector<Eigen::Vector3d> local_height_field(double r, double step, Height&& 
   return local;
 }
 
+// One frame of a spinning sensor at the origin: `lasers` rings from -15 to
+// +1 degrees of elevation, `columns` shots per turn with a little azimuth
+// jitter and range noise `sigma`, over a ground plane 1.7 below the sensor
+// and inside a round wall of radius 20 (x, y, z triples).
+inline std::vector<double> ring_scan(int lasers, int columns, double sigma, std::uint64_t seed) {
+  CloudRng rng(seed);
+  std::vector<double> xyz;
+  constexpr double kDegree = std::numbers::pi / 180;
+  for (int l = 0; l < lasers; ++l) {
+    const double elevation = (-15.0 + 16.0 * l / lasers) * kDegree;
+    for (int c = 0; c < columns; ++c) {
+      const double azimuth = (c + rng.uniform(-0.02, 0.02)) * 2 * std::numbers::pi / columns;
+      const double to_wall = 20 / std::cos(elevation);
+      const double to_ground = elevation < 0 ? -1.7 / std::sin(elevation) : to_wall;
+      const double range = std::min(to_wall, to_ground) + sigma * rng.normal();
+      xyz.insert(xyz.end(), {range * std::cos(elevation) * std::cos(azimuth),
+                             range * std::cos(elevation) * std::sin(azimuth), range * std::sin(elevation)});
+    }
+  }
+  return xyz;
+}
+
 }  // namespace sspc::test

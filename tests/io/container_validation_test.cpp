@@ -65,9 +65,9 @@ TEST_CASE("header identity checks", "[io][container][validation]") {
   require_open_error(bytes, ErrorCode::Corrupted, "bad magic");
 
   bytes = f.bytes();
-  patch<std::uint32_t>(bytes, 8, 5);
+  patch<std::uint32_t>(bytes, 8, 6);
   fix_header_checksum(bytes);
-  require_open_error(bytes, ErrorCode::VersionUnsupported, "byte offset 8: format version 5");
+  require_open_error(bytes, ErrorCode::VersionUnsupported, "byte offset 8: format version 6");
 
   bytes = f.bytes();
   patch<std::uint32_t>(bytes, 8, 1);  // tiles without their header and region

@@ -1,0 +1,64 @@
+#pragma once
+// Direct points of a spinning sensor's scan (one LiDAR frame in the sensor's
+// own coordinates), coded as sweeps around the sensor instead of cells of
+// the direct lattice. Such a scan is a few dozen rings of points at a
+// regular azimuth pitch; on a lattice each point costs the bits of its
+// position along the ring, here only its range does: the ring and the
+// pitch predict the direction.
+//
+// A point is held as integers around the origin o: its range index k (range
+// k·s, s the direct step) and its azimuth and elevation in units of
+// 2π/2^32. Each is quantized so that the point moves by at most s/2 along
+// the ray and s/2 across it each way, so by at most s·√3/2, the direct
+// lattice's own bound; the encoder checks every point against the direct
+// error besides, and declines the whole set when one misses. Everything the
+// decoder predicts from is an integer: encoder and decoder cannot drift.
+// The bit layout is pinned in docs/format.md ("direct stream").
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "engine/coding/range_coder.hpp"
+
+namespace sspc::engine {
+
+// Smaller sets are left to the lattice: too few to learn the sweep from.
+inline constexpr std::size_t kMinSweepPoints = 64;
+// Decoded range indices and angles stay within these (a hostile stream
+// cannot push the arithmetic past them).
+inline constexpr std::int64_t kMaxSweepRange = std::int64_t{1} << 31;
+inline constexpr std::int64_t kMaxSweepAngle = std::int64_t{1} << 40;
+
+struct SweepPosition {
+  std::int64_t range = 0;      // k: the range is k·step
+  std::int64_t azimuth = 0;    // 2π/2^32 units, from +x toward +y
+  std::int64_t elevation = 0;  // 2π/2^32 units, from the xy plane toward +z
+};
+
+// The angular quantum at range index k: the largest multiple of the unit
+// that is at most 1/(k + 1) radians, so an angle rounded to it moves the
+// point by at most half a step across the ray.
+std::int64_t sweep_angle_step(std::int64_t range);
+
+// Where the decoder puts a position.
+void sweep_point(const std::array<double, 3>& origin, double step, const SweepPosition& s, double* out);
+
+// Codes `xyz` (x, y, z triples) as sweeps around `origin` into `encoder`,
+// in an order of its own, when every point then lies within `max_error` of
+// a decoded one and the encoder's stream stays under `budget` bytes, and
+// returns how many points it coded (a point that near the last one coded is
+// left out). Otherwise, and for fewer than kMinSweepPoints points, returns
+// 0 and leaves `encoder` as it was. A set that is no sensor's frame costs a
+// sort and the part of a trial the budget allows.
+std::size_t encode_sensor_sweep(RangeEncoder& encoder, std::span<const double> xyz,
+                                const std::array<double, 3>& origin, double step, double max_error,
+                                std::size_t budget = SIZE_MAX);
+
+// Exactly `count` points, in coded order (not clamped to any region).
+// Corrupted, naming the decoder's context, on an origin not finite or a
+// range or angle out of bounds.
+std::vector<double> decode_sensor_sweep(RangeDecoder& decoder, std::size_t count, double step);
+
+}  // namespace sspc::engine
