@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <limits>
 #include <memory>
+#include <numbers>
 #include <string>
 #include <system_error>
 
@@ -17,12 +18,13 @@
 #include "tools/synth/point_count.hpp"
 #include "tools/synth/range_scan.hpp"
 #include "tools/synth/relief_scan.hpp"
+#include "tools/synth/spinning_scan.hpp"
 
 namespace sspc::tools {
 namespace {
 
 constexpr std::size_t kBlockPoints = 65536;
-constexpr const char* kKinds = "relief, city";
+constexpr const char* kKinds = "relief, city, lidar";
 
 struct SynthArguments {
   std::string output;
@@ -55,7 +57,7 @@ class BoundingBox {
 };
 
 void check_arguments(const SynthArguments& args) {
-  if (args.kind != "relief" && args.kind != "city")
+  if (args.kind != "relief" && args.kind != "city" && args.kind != "lidar")
     throw Error(ErrorCode::InvalidArgument,
                 "synth: unknown --kind '" + args.kind + "'; kinds: " + kKinds);
   if (args.noise_given && !(args.noise >= 0.0))
@@ -93,6 +95,21 @@ void print_summary(const SynthArguments& args, const CityScanGenerator& generato
                generator.noise());
 }
 
+void print_summary(const SynthArguments& args, const SpinningScanGenerator& generator,
+                   const BoundingBox& box) {
+  constexpr double kDegreesPerRadian = 180.0 / std::numbers::pi;
+  std::fprintf(stderr,
+               "synth: %s: %" PRIu64 " points (lidar, seed %" PRIu64 "), %d lasers x %" PRIu64
+               " columns (azimuth pitch %.4g deg), max range %.4g m, in the sensor's frame "
+               "(origin at the sensor, x forward, y left, z up, ground at z = %.4g), "
+               "bbox [%.6g, %.6g] x [%.6g, %.6g] x [%.6g, %.6g] m, spacing %.4g m at %.4g m, "
+               "range noise %.4g m\n",
+               args.output.c_str(), generator.points(), args.seed, generator.lasers().size(),
+               generator.columns(), generator.azimuth_pitch() * kDegreesPerRadian,
+               generator.max_range(), kStreetGroundZ, box.lo(0), box.hi(0), box.lo(1), box.hi(1),
+               box.lo(2), box.hi(2), generator.spacing(), kSpacingReference, generator.noise());
+}
+
 template <class Generator>
 int write_cloud(const SynthArguments& args, Generator& generator) {
   io::PlyWriterOptions format;
@@ -126,6 +143,14 @@ int run_synth(const SynthArguments& args) {
     CityScanGenerator generator(options);
     return write_cloud(args, generator);
   }
+  if (args.kind == "lidar") {
+    SpinningScanOptions options;
+    options.points = points;
+    options.seed = args.seed;
+    options.noise = noise;
+    SpinningScanGenerator generator(options);
+    return write_cloud(args, generator);
+  }
   ReliefScanOptions options;
   options.points = points;
   options.seed = args.seed;
@@ -138,7 +163,9 @@ int run_synth(const SynthArguments& args) {
 
 CommandRunner add_synth_command(CLI::App& app) {
   CLI::App* sub = app.add_subcommand(
-      "synth", "Write a deterministic scan-like test cloud (a carved relief or a city) as PLY");
+      "synth",
+      "Write a deterministic scan-like test cloud (a carved relief, a city or a LiDAR frame) "
+      "as PLY");
   auto args = std::make_shared<SynthArguments>();
   sub->add_option("-o,--output", args->output, "Output PLY file")->required();
   sub->add_option("--points", args->points, "Number of points; K, M, G suffixes (1M = 1000000)")
@@ -148,7 +175,7 @@ CommandRunner add_synth_command(CLI::App& app) {
   CLI::Option* noise =
       sub->add_option("--noise", args->noise,
                       "Noise sigma along the view direction, file units (default 0.2 x "
-                      "sample spacing)");
+                      "sample spacing; lidar: range noise, default 0.02 m)");
   sub->add_flag("--ascii", args->ascii, "Write ASCII PLY instead of binary little-endian");
   sub->add_flag("-f,--force", args->force, "Overwrite OUT if it exists");
   return [args, noise] {

@@ -14,6 +14,10 @@ sspc_add_test(sspc_city_tests
     city_synth_command_test.cpp
   LIBS sspc::synth sspc::tools)
 
+sspc_add_test(sspc_lidar_tests
+  SOURCES spinning_scan_test.cpp
+  LIBS sspc::synth)
+
 sspc_add_test(sspc_tool_tests
   SOURCES progress_meter_test.cpp
   LIBS sspc::tools)

@@ -16,6 +16,7 @@
 #include "tests/tools/synth_test_support.hpp"
 #include "tools/command.hpp"
 #include "tools/synth/relief_scan.hpp"
+#include "tools/synth/spinning_scan.hpp"
 
 namespace {
 
@@ -131,6 +132,23 @@ TEST_CASE("synth --ascii --noise writes the same points as text", "[synth][cli]"
   CHECK(ply.xyz == expected_floats(1500, 1, 0.0001));
 }
 
+TEST_CASE("synth --kind lidar writes the spinning scan's frame", "[synth][lidar][cli]") {
+  TempDir dir;
+  const std::string out = dir.file("lidar.ply");
+  REQUIRE(run_synth("-o " + out + " --points 20K --kind lidar --seed 5 --noise 0.01") == 0);
+  const PlyFile ply = read_ply(out);
+  CHECK(ply.vertices == 20000);
+  sspc::tools::SpinningScanOptions options;
+  options.points = 20000;
+  options.seed = 5;
+  options.noise = 0.01;
+  sspc::tools::SpinningScanGenerator generator(options);
+  std::vector<float> expected;
+  for (const double v : sspc::tools::test::drain(generator, 4096))
+    expected.push_back(static_cast<float>(v));
+  CHECK(ply.xyz == expected);
+}
+
 TEST_CASE("synth refuses to overwrite unless forced", "[synth][cli]") {
   TempDir dir;
   const std::string out = dir.file("taken.ply");
@@ -146,7 +164,9 @@ TEST_CASE("synth rejects unusable arguments before writing anything", "[synth][c
   TempDir dir;
   const std::string out = dir.file("never.ply");
   require_error([&] { run_synth("-o " + out + " --points 1000 --kind castle"); },
-                ErrorCode::InvalidArgument, "kinds: relief");
+                ErrorCode::InvalidArgument, "kinds: relief, city, lidar");
+  require_error([&] { run_synth("-o " + out + " --points 1000 --kind lidar --noise 0.5"); },
+                ErrorCode::InvalidArgument, "0.25 m");
   require_error([&] { run_synth("-o " + out + " --points 0"); }, ErrorCode::InvalidArgument, "'0'");
   require_error([&] { run_synth("-o " + out + " --points 20G"); }, ErrorCode::InvalidArgument,
                 "outside");

@@ -11,6 +11,8 @@ add_library(sspc_synth STATIC
   city_sheets.cpp
   city_scene.cpp
   city_scan.cpp
+  street_scene.cpp
+  spinning_scan.cpp
 )
 add_library(sspc::synth ALIAS sspc_synth)
 target_include_directories(sspc_synth PUBLIC ${PROJECT_SOURCE_DIR})
