@@ -1,5 +1,7 @@
 #include "streaming/decompressor.hpp"
 
+#include "engine/codec/direct_lattice.hpp"
+
 #include <algorithm>
 #include <limits>
 #include <chrono>
@@ -39,12 +41,13 @@ std::vector<std::vector<double>> decode_tile_points(engine::TileDecoder& decoder
 }
 
 // Float output keeps the codec's accuracy unless coordinates are large
-// (geo-referenced): then doubles.
+// (geo-referenced): then doubles. Half a float step on each axis is at most
+// 1.2e-7 of the magnitude; the encoder leaves room for it in a bound.
 bool needs_double(const io::ContainerHeader& h, double accuracy) {
   double magnitude = 0;
   for (int a = 0; a < 3; ++a)
     magnitude = std::max({magnitude, std::abs(h.bbox_min[a]), std::abs(h.bbox_max[a])});
-  return magnitude * 1.2e-7 > 0.01 * accuracy;
+  return magnitude * 1.2e-7 > engine::kFloatOutputShare * accuracy;
 }
 
 bool inside(const QueryBox& q, const double* p) {

@@ -67,7 +67,8 @@ CodecParameters derive_parameters(const SpacingEstimate& spacing,
   p.coefficient_step = kCoefficientStepShare * p.target_error * std::sqrt(samples);
   p.error_bound = options.max_error.has_value();
   p.direct_error = options.max_error ? *options.max_error : default_direct_error(p);
-  p.direct_step = direct_step_for(p.direct_error);
+  // A bound must survive the output's float rounding too.
+  p.direct_step = direct_step_for(p.error_bound ? p.direct_error * (1 - kOutputSlack) : p.direct_error);
   p.tile_radius_scales = true;
   p.direct_sweeps = true;
   validate_parameters(p);

@@ -26,6 +26,15 @@ constexpr std::uint64_t kMaxDirectPointsPerTile = std::uint64_t{1} << 24;
 // cell's half diagonal, shortened by a hair so rounding never crosses it.
 double direct_step_for(double max_error);
 
+// Writing decoded coordinates as floats moves a point by up to this share of
+// the codec's accuracy: the decompressor writes doubles beyond it
+// (streaming/decompressor.cpp).
+inline constexpr double kFloatOutputShare = 0.01;
+// What a promised bound keeps free of the direct error for that rounding:
+// twice the share, since a point nudged back into its region moves by up
+// to a whole float step.
+inline constexpr double kOutputSlack = 2 * kFloatOutputShare;
+
 class DirectLattice {
  public:
   DirectLattice(const TileHeader& header, double step);

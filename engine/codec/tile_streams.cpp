@@ -240,8 +240,10 @@ std::size_t encode_direct(RangeEncoder& enc, const TileContent& content, const D
   encode_direct_cells(enc, content.direct, window);
   if (!params.direct_sweeps || content.direct_xyz.size() / 3 > kMaxDirectPointsPerTile) return 0;
   RangeEncoder swept;
+  // The lattice step keeps the bound's slack for float output; sweeps keep it too.
+  const double within = params.error_bound ? params.direct_error * (1 - kOutputSlack) : params.direct_error;
   const std::size_t count = encode_sensor_sweep(swept, content.direct_xyz, kSensorOrigin, params.direct_step,
-                                                params.direct_error, RangeEncoder(enc).finish().size());
+                                                within, RangeEncoder(enc).finish().size());
   if (count == 0) return 0;
   enc = std::move(swept);
   return count;
