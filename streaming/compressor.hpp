@@ -48,6 +48,7 @@ struct CompressionReport {
   std::uint64_t uncovered = 0;      // outliers: no seed within R
   std::uint64_t seeds = 0;
   std::uint64_t direct_points = 0;  // coded directly where patches miss
+  std::uint64_t swept_points = 0;   // of those, coded as a spinning sensor's sweeps
   std::uint64_t tiles = 0;
   std::uint64_t bytes = 0;          // whole file
   std::size_t dictionary_bytes = 0;

@@ -46,10 +46,11 @@ int run_compress(CompressArgs& a) {
                    a.job.input.c_str(), static_cast<unsigned long long>(r.dropped_non_finite));
     const double bpp = r.points_in ? 8.0 * static_cast<double>(r.bytes) / static_cast<double>(r.points_in) : 0;
     std::fprintf(stderr,
-                 "sspc: %llu points, %llu tiles, %llu seeds, %llu direct, %llu outliers, %llu bytes, "
+                 "sspc: %llu points, %llu tiles, %llu seeds, %llu direct%s, %llu outliers, %llu bytes, "
                  "%.4f bpp, %.2f s (R %.6g, error %.6g)\n",
                  static_cast<unsigned long long>(r.points_in), static_cast<unsigned long long>(r.tiles),
                  static_cast<unsigned long long>(r.seeds), static_cast<unsigned long long>(r.direct_points),
+                 r.swept_points > 0 ? (" (" + std::to_string(r.swept_points) + " as sensor sweeps)").c_str() : "",
                  static_cast<unsigned long long>(r.uncovered), static_cast<unsigned long long>(r.bytes),
                  bpp, r.seconds, r.params.radius, r.params.target_error);
   }

@@ -90,6 +90,42 @@ TEST_CASE("with --max-error every input point is within the bound of the output"
   }
 }
 
+// A spinning sensor's frame at scanner precision: its direct points go as
+// sweeps, in one tile or in several, and the bound holds on the float output.
+TEST_CASE("a spinning sensor's frame is swept and keeps the bound", "[streaming][error_bound]") {
+  sspc::test::ScratchDir dir("error-bound-sweep");
+  const std::vector<double> input = sspc::test::ring_scan(32, 1200, 0.02, 405);
+  sspc::test::write_ply(dir.file("in.ply"), input);
+  const double bound = 0.02;
+  for (std::uint64_t tile_points : {std::uint64_t{1} << 20, std::uint64_t{10000}}) {
+    std::vector<std::uint8_t> first;
+    for (int threads : {1, 2}) {
+      sspc::streaming::CompressOptions o;
+      o.input = dir.file("in.ply");
+      o.output = dir.file("out.sspc");
+      std::filesystem::remove(o.output);
+      o.threads = threads;
+      o.tile_points = tile_points;
+      o.codec.max_error = bound;
+      const auto report = sspc::streaming::compress_file(o);
+      INFO("tile points " << tile_points << ", threads " << threads << ", tiles " << report.tiles);
+      CHECK(report.tiles >= (tile_points < 20000 ? 4u : 1u));
+      CHECK(report.swept_points > report.direct_points / 2);
+      const auto bytes = sspc::test::file_bytes(o.output);
+      if (first.empty()) first = bytes;
+      CHECK(bytes == first);
+      CHECK(sspc::streaming::check_container(o.output).passed());
+
+      sspc::streaming::DecompressOptions d;
+      d.input = o.output;
+      d.output = dir.file("decoded.ply");
+      std::filesystem::remove(d.output);
+      sspc::streaming::decompress_file(d);
+      CHECK(sspc::test::farthest_from(input, sspc::test::read_ply_points(d.output)) <= bound);
+    }
+  }
+}
+
 TEST_CASE("without a bound the direct layer keeps the clutter and a few isolated points", "[streaming][error_bound]") {
   sspc::test::ScratchDir dir("direct-default");
   const std::vector<double> input = cluttered_relief();

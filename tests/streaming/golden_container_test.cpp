@@ -1,11 +1,16 @@
 // Containers written by earlier builds, committed with their decoded
 // clouds: they must keep opening, verifying and decoding to the same bytes,
 // so a change that breaks files already in users' archives is seen. Each
-// was made with
+// was made by the build of its format version N, and never changes
+// (docs/format.md):
 //   sspc synth --points 6000 -o g.ply
 //   sspc compress g.ply -o relief-vN.sspc --tile-points 2000 -T 1
 //   sspc decompress relief-vN.sspc -o relief-vN.decoded.ply
-// by the build of its format version N, and never changes (docs/format.md).
+// and, for version 5, whose direct points may be a spinning sensor's
+// sweeps (5 of its 8 tiles hold them, the others lattice cells):
+//   sspc synth --kind lidar --points 12000 -o g.ply
+//   sspc compress g.ply -o lidar-v5.sspc --tile-points 2000 --max-error 0.1 -T 1
+//   sspc decompress lidar-v5.sspc -o lidar-v5.decoded.ply
 #include <catch2/catch.hpp>
 
 #include <filesystem>
@@ -20,12 +25,22 @@ namespace {
 
 const std::string kGoldenDir = SSPC_GOLDEN_DIR;
 
-void require_same_decode(const std::string& name, std::uint32_t version, std::uint64_t direct_points) {
+struct Golden {
+  std::string name;
+  std::uint32_t version;
+  std::uint64_t direct_points;
+  std::size_t tiles = 4;
+  std::uint64_t points = 6000;
+};
+
+void require_same_decode(const Golden& g) {
+  const std::string& name = g.name;
   const std::string golden = kGoldenDir + "/" + name + ".sspc";
   const auto reader = sspc::io::ContainerReader::open_file(golden);
-  CHECK(reader.version() == version);
-  CHECK(reader.tile_count() == 4);
-  CHECK(reader.header().input_point_count == 6000);
+  const std::uint64_t direct_points = g.direct_points;
+  CHECK(reader.version() == g.version);
+  CHECK(reader.tile_count() == g.tiles);
+  CHECK(reader.header().input_point_count == g.points);
   const auto check = sspc::streaming::check_container(golden);
   CHECK(check.passed());
   CHECK(check.direct_points == direct_points);
@@ -46,13 +61,18 @@ void require_same_decode(const std::string& name, std::uint32_t version, std::ui
 }  // namespace
 
 TEST_CASE("the committed version 2 container still decodes to the same points", "[streaming][golden]") {
-  require_same_decode("relief-v2", 2, 0);
+  require_same_decode({"relief-v2", 2, 0});
 }
 
 TEST_CASE("the committed version 3 container still decodes to the same points", "[streaming][golden]") {
-  require_same_decode("relief-v3", 3, 192);
+  require_same_decode({"relief-v3", 3, 192});
 }
 
 TEST_CASE("the committed version 4 container still decodes to the same points", "[streaming][golden]") {
-  require_same_decode("relief-v4", 4, 193);
+  require_same_decode({"relief-v4", 4, 193});
+}
+
+TEST_CASE("the committed version 5 container, sweeps and cells, still decodes to the same points",
+          "[streaming][golden]") {
+  require_same_decode({"lidar-v5", 5, 11447, 8, 12000});
 }

@@ -27,6 +27,12 @@ expect 0 "verify against the reference" "$sspc" verify "$work/a.sspc" --referenc
 grep -q '"d2_rmse"' "$work/out" || { echo "FAIL: verify --json printed no metrics"; failures=$((failures + 1)); }
 expect 0 "info lists the tiles" "$sspc" info "$work/a.sspc" --json --tiles
 grep -q '"tile_list"' "$work/out" || { echo "FAIL: info --tiles listed nothing"; failures=$((failures + 1)); }
+expect 0 "synth a spinning LiDAR frame" "$sspc" synth --kind lidar --points 30K -o "$work/lidar.ply"
+expect 0 "compress it at scanner precision" "$sspc" compress "$work/lidar.ply" -o "$work/l.sspc" --max-error 0.02
+grep -q 'as sensor sweeps' "$work/err" || { echo "FAIL: compress reported no sweeps"; failures=$((failures + 1)); }
+expect 0 "info counts the swept points" "$sspc" info "$work/l.sspc" --json --tiles
+grep -q '"direct_form":"sweeps"' "$work/out" || { echo "FAIL: info --tiles shows no swept tile"; failures=$((failures + 1)); }
+expect 0 "the bound holds on the sweeps" "$sspc" verify "$work/l.sspc" --reference "$work/lidar.ply"
 
 expect 2 "refuse to overwrite without -f" "$sspc" compress "$work/in.ply" -o "$work/a.sspc" -q
 expect 2 "a box of five numbers" "$sspc" decompress "$work/a.sspc" -o "$work/q.ply" --bbox 0,0,0,1,1
