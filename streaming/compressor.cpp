@@ -102,7 +102,7 @@ class TileCoder {
     if (!t) t = std::make_unique<TileEncoding>(std::move(work.points), frame_);
     if (!t->prepared()) t->prepare(params_, adapt_radius_ ? t->radius_scale(params_) : 0);
     CodedTile c;
-    c.encoded = t->code(omp_);
+    c.encoded = t->code(omp_, params_);
     c.header = t->header();
     c.own_points = t->points().own;
     c.seeds = c.encoded.seeds;  // refused patches left out

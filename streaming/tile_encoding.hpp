@@ -67,8 +67,10 @@ class TileEncoding {
   // Weighted height maps of up to `count` non-empty patches spread over the
   // seed order (prepare() first).
   Eigen::MatrixXd training_signals(std::size_t count) const;
-  // Sparse codes in parallel, the points they miss, then the payload.
-  engine::EncodedTile code(const engine::BatchOmp& omp);
+  // Sparse codes in parallel, the points they miss, then the payload, for
+  // the container's dictionary (`omp`) and its size in `container` (a tile
+  // kept from the dictionary pass was prepared before that size was known).
+  engine::EncodedTile code(const engine::BatchOmp& omp, const engine::CodecParameters& container);
 
   std::size_t seed_count() const { return encoder_ ? encoder_->seed_count() : 0; }
   std::size_t uncovered() const { return encoder_ ? encoder_->uncovered_points() : 0; }

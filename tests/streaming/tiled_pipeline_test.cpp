@@ -192,6 +192,26 @@ TEST_CASE("a dictionary smaller than the analytic atoms starts from its share of
   }
 }
 
+// A one-tile file is prepared for the dictionary pass and coded from that
+// state; the dictionary's size, which the patches it holds decide, is only
+// known after. Its coefficients must still be coded for that size.
+TEST_CASE("a single tile whose dictionary grows past the default size decodes", "[streaming][tiled]") {
+  sspc::test::ScratchDir dir("grown-dictionary");
+  sspc::test::write_ply(dir.file("in.ply"), sspc::test::make_relief(390, 0.05, 31).noisy);
+  CompressOptions o;
+  o.input = dir.file("in.ply");
+  o.output = dir.file("out.sspc");
+  o.codec.radius = 2.4;  // about 13,000 patches: 13 or more atoms
+  const CompressionReport r = sspc::streaming::compress_file(o);
+  REQUIRE(r.tiles == 1);
+  REQUIRE(r.params.atoms > sspc::engine::kDefaultAtoms);
+  sspc::streaming::DecompressOptions d;
+  d.input = o.output;
+  d.output = dir.file("decoded.ply");
+  REQUIRE_NOTHROW(sspc::streaming::decompress_file(d));
+  CHECK(sspc::test::read_ply_points(d.output).size() > 3 * 100000);
+}
+
 TEST_CASE("queries name what is wrong with them", "[streaming][tiled]") {
   const TiledFixture f;
   f.compress("tiled.sspc", 6000);
