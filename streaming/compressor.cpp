@@ -208,7 +208,7 @@ CompressionReport compress_file(const CompressOptions& options) {
                                  static_cast<std::uint32_t>(c->encoded.direct_points));
               report.seeds += c->seeds;
               report.direct_points += c->encoded.direct_points;
-              if (c->encoded.swept) report.swept_points += c->encoded.direct_points;
+              report.swept_points += c->encoded.swept_points;
               report.uncovered += c->uncovered;
               for (int s = 0; s < engine::kTileStreamCount; ++s) report.stream_bytes[s] += c->encoded.stream_bytes[s];
               points_done += c->own_points;

@@ -23,7 +23,7 @@ struct InfoArgs {
   bool tiles = false;
 };
 
-JsonObjectWriter tile_json(std::size_t t, const io::TileIndexEntry& e, double radius, bool swept) {
+JsonObjectWriter tile_json(std::size_t t, const io::TileIndexEntry& e, double radius, engine::DirectForm form) {
   JsonObjectWriter j;
   j.add_unsigned("tile", t)
       .add_numbers("bbox_min", e.bbox_min)
@@ -31,7 +31,7 @@ JsonObjectWriter tile_json(std::size_t t, const io::TileIndexEntry& e, double ra
       .add_unsigned("points", e.point_count)
       .add_unsigned("seeds", e.seed_count)
       .add_number("radius", radius)
-      .add_string("direct_form", swept ? "sweeps" : "cells")
+      .add_string("direct_form", engine::direct_form_name(form))
       .add_unsigned("offset", e.offset)
       .add_unsigned("bytes", e.size);
   return j;
@@ -57,13 +57,13 @@ struct ByteBudget {
   std::uint64_t direct_points = 0;
   std::uint64_t swept_points = 0;     // of the direct points, those coded as sensor sweeps
   std::vector<double> tile_radius;    // each tile's patch radius, from its head
-  std::vector<bool> tile_swept;       // whether its direct points are sweeps
+  std::vector<engine::DirectForm> tile_form;  // how its direct points are coded
 };
 
-// Tile header (with its radius scale), then at most 13 varints of at most 10 bytes: seed and direct
-// counts, the direct form, the direct window (offset and depth), six stream sizes.
+// Tile header (with its radius scale), then at most 14 varints of at most 10 bytes: seed and direct
+// counts, the direct form and cell count, the direct window (offset and depth), six stream sizes.
 constexpr std::size_t kPayloadHeadBytes =
-    engine::tile_header_size(engine::TileHeaderLayout::WithRadiusScale) + 13 * 10;
+    engine::tile_header_size(engine::TileHeaderLayout::WithRadiusScale) + 14 * 10;
 
 // Reads the index and the head of every tile, not the tiles.
 ByteBudget measure(const io::ContainerReader& reader, const engine::CodecParameters& params) {
@@ -77,8 +77,8 @@ ByteBudget measure(const io::ContainerReader& reader, const engine::CodecParamet
     const engine::TileHeaderLayout layout = engine::tile_header_layout(params);
     const auto streams = engine::tile_stream_head(engine::tile_streams_part(head, layout, context), params, context);
     const auto& sizes = streams.sizes;
-    b.tile_swept.push_back(streams.swept);
-    if (streams.swept) b.swept_points += streams.direct_points;
+    b.tile_form.push_back(streams.direct.form);
+    b.swept_points += streams.direct.swept();
     b.tile_radius.push_back(
         engine::tile_parameters(params, engine::read_tile_header(head, layout, context).radius_scale).radius);
     for (int s = 0; s < engine::kTileStreamCount; ++s) {
@@ -133,7 +133,7 @@ int run_info(const InfoArgs& a) {
     if (a.tiles) {
       std::vector<JsonObjectWriter> list;
       for (std::size_t t = 0; t < reader.tile_count(); ++t)
-        list.push_back(tile_json(t, reader.tile(t), b.tile_radius[t], b.tile_swept[t]));
+        list.push_back(tile_json(t, reader.tile(t), b.tile_radius[t], b.tile_form[t]));
       out.add_objects("tile_list", list);
     }
     std::printf("%s\n", out.str().c_str());

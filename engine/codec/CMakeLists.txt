@@ -12,6 +12,7 @@ add_library(sspc_engine STATIC
   patch_reconstruction.cpp
   direct_lattice.cpp
   sensor_sweep.cpp
+  direct_stream.cpp
   tile_decoder.cpp
   surface_sampler.cpp
 )

@@ -228,11 +228,14 @@ std::vector<DirectCell> TileEncoder::direct_cells() const {
   return cells;
 }
 
-std::vector<double> TileEncoder::direct_positions() const {
-  std::vector<double> xyz;
+void TileEncoder::add_direct_positions(TileContent& content) const {
+  const DirectLattice lattice(header_, params_.direct_step);
   for (std::size_t i = 0; i < direct_.size(); ++i)
-    if (direct_[i]) xyz.insert(xyz.end(), &extractor_.points()[3 * i], &extractor_.points()[3 * i + 3]);
-  return xyz;
+    if (direct_[i]) {
+      const double* p = &extractor_.points()[3 * i];
+      content.direct_xyz.insert(content.direct_xyz.end(), p, p + 3);
+      content.direct_point_cells.push_back(lattice.cell_of(p));
+    }
 }
 
 void TileEncoder::start_reconstruction(const Eigen::MatrixXd& dictionary, const PieceRunner& run) {
@@ -318,7 +321,7 @@ EncodedTile TileEncoder::finish(const PieceRunner& run) {
   // to the same points.
   TileContent content{{}, direct_cells(), {}};
   // Too few cells (or none kept) leave nothing a sweep could win.
-  if (params_.direct_sweeps && content.direct.size() >= kMinSweepPoints) content.direct_xyz = direct_positions();
+  if (params_.direct_sweeps && content.direct.size() >= kMinSweepPoints) add_direct_positions(content);
   for (std::size_t i = 0; i < records_.size(); ++i)
     if (!records_[i].empty && !(i < refused_.size() && refused_[i])) content.records.push_back(records_[i]);
   EncodedTile tile = encode_tile_streams(content, params_, run);

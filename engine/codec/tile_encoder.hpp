@@ -96,8 +96,9 @@ class TileEncoder {
 
  private:
   std::vector<DirectCell> direct_cells() const;
-  // The input points behind those cells, for a sensor-sweep trial.
-  std::vector<double> direct_positions() const;
+  // The input points behind those cells, each with its cell, for a
+  // sensor-sweep trial.
+  void add_direct_positions(TileContent& content) const;
   // How many of the points no seed covers would lie within R of a point,
   // were they spread evenly over the tile's box.
   double uncovered_points_nearby() const;

@@ -7,11 +7,9 @@
 
 #include "engine/codec/normal_predictor.hpp"
 #include "engine/codec/seed_separation.hpp"
-#include "engine/codec/sensor_sweep.hpp"
 #include "engine/coding/byte_stream.hpp"
 #include "engine/coding/gap_model.hpp"
 #include "engine/coding/integer_models.hpp"
-#include "engine/coding/lattice_point_coder.hpp"
 #include "engine/coding/range_coder.hpp"
 #include "engine/geometry/morton.hpp"
 #include "error/error.hpp"
@@ -208,55 +206,6 @@ void code_all(std::span<SeedRecord> records, const CodecParameters& params,
   run_pieces(run, streams.size(), [&](std::size_t p) { streams[p](); });
 }
 
-// Direct points as cells of their window, through the lattice point coder
-// (occupancy tree or Morton gaps, whichever is cheaper for the tile). Both
-// sides hold them in ascending Morton order of their window cells.
-void encode_direct_cells(RangeEncoder& enc, const std::vector<DirectCell>& cells, const DirectWindow& window) {
-  std::vector<LatticeCell> local(cells.size());
-  for (std::size_t i = 0; i < cells.size(); ++i)
-    for (int a = 0; a < 3; ++a) local[i][a] = static_cast<std::uint32_t>(cells[i][a] - window.offset[a]);
-  encode_lattice_points(enc, local, window.depth);
-}
-
-std::vector<DirectCell> decode_direct_cells(RangeDecoder& dec, std::size_t count, const DirectWindow& window) {
-  std::vector<DirectCell> cells;
-  if (count == 0) return cells;
-  const std::vector<LatticeCell> local = decode_lattice_points(dec, count, window.depth);
-  cells.resize(local.size());
-  for (std::size_t i = 0; i < local.size(); ++i)
-    for (int a = 0; a < 3; ++a) cells[i][a] = window.offset[a] + local[i][a];
-  return cells;
-}
-
-// A spinning sensor's scans are in its own frame, the sensor at the origin.
-constexpr std::array<double, 3> kSensorOrigin = {0, 0, 0};
-
-// The direct stream: the points as lattice cells or, when the parameters
-// allow it (version 5) and that is smaller, as a sensor's sweeps. Returns
-// the number of swept points, 0 when they went as cells.
-std::size_t encode_direct(RangeEncoder& enc, const TileContent& content, const DirectWindow& window,
-                          const CodecParameters& params) {
-  if (content.direct.empty()) return 0;
-  encode_direct_cells(enc, content.direct, window);
-  if (!params.direct_sweeps || content.direct_xyz.size() / 3 > kMaxDirectPointsPerTile) return 0;
-  RangeEncoder swept;
-  // The lattice step keeps the bound's slack for float output; sweeps keep it too.
-  const double within = params.error_bound ? params.direct_error * (1 - kOutputSlack) : params.direct_error;
-  const std::size_t count = encode_sensor_sweep(swept, content.direct_xyz, kSensorOrigin, params.direct_step,
-                                                within, RangeEncoder(enc).finish().size());
-  if (count == 0) return 0;
-  enc = std::move(swept);
-  return count;
-}
-
-void decode_direct(RangeDecoder& dec, const TileStreamHead& head, const CodecParameters& params,
-                   TileContent& content) {
-  if (head.swept)
-    content.direct_xyz = decode_sensor_sweep(dec, head.direct_points, params.direct_step);
-  else
-    content.direct = decode_direct_cells(dec, head.direct_points, head.window);
-}
-
 }  // namespace
 
 int tile_stream_count(const CodecParameters& params) {
@@ -280,8 +229,7 @@ EncodedTile encode_tile_streams(const TileContent& content, const CodecParameter
   const int streams = tile_stream_count(params);
   if (!content.direct.empty() && streams < kTileStreamCount)
     throw Error(ErrorCode::Internal, "tile encoder: direct points without a direct layer");
-  const DirectWindow window = window_of(content.direct);
-  if (window.depth > kMaxDirectDepth)
+  if (window_of(content.direct).depth > kMaxDirectDepth)
     throw Error(ErrorCode::Internal, "tile encoder: direct points span too wide a window");
   std::array<RangeEncoder, kTileStreamCount> encoders;
   std::array<RangeEncoder*, kTileStreamCount> enc{};
@@ -289,26 +237,20 @@ EncodedTile encode_tile_streams(const TileContent& content, const CodecParameter
   // The record coders take mutable records (decoding fills them); encoding
   // only reads, so a private copy keeps the caller's content const.
   std::vector<SeedRecord> records = content.records;
-  std::size_t swept = 0;
+  DirectHead direct;
   run_pieces(run, 2, [&](std::size_t p) {
     if (p == 0) code_all(records, params, enc, {}, run);
-    else swept = encode_direct(encoders[static_cast<int>(TileStream::Direct)], content, window, params);
+    else
+      direct = encode_direct_stream(encoders[static_cast<int>(TileStream::Direct)],
+                                    {content.direct, content.direct_xyz, content.direct_point_cells}, params);
   });
-  const std::size_t direct_count = swept > 0 ? swept : content.direct.size();
   ByteWriter w;
   w.write_varint(content.records.size());
-  if (streams == kTileStreamCount) {
-    w.write_varint(direct_count);
-    if (direct_count > 0 && params.direct_sweeps) w.write_varint(swept > 0 ? 1 : 0);
-    if (direct_count > 0 && swept == 0) {
-      for (const std::uint64_t o : window.offset) w.write_varint(o);
-      w.write_varint(static_cast<std::uint64_t>(window.depth));
-    }
-  }
+  if (streams == kTileStreamCount) write_direct_head(w, direct, params);
   EncodedTile tile;
   tile.seeds = content.records.size();
-  tile.direct_points = direct_count;
-  tile.swept = swept > 0;
+  tile.direct_points = direct.count;
+  tile.swept_points = direct.swept();
   std::array<std::vector<std::uint8_t>, kTileStreamCount> bytes;
   for (int s = 0; s < streams; ++s) {
     bytes[s] = encoders[s].finish();
@@ -331,14 +273,7 @@ TileStreamHead read_head(ByteReader& r, const CodecParameters& params, std::uint
   TileStreamHead head;
   const int streams = tile_stream_count(params);
   head.seeds = r.read_count(kMaxSeedsPerTile, "seed count");
-  if (streams == kTileStreamCount) {
-    head.direct_points = r.read_count(kMaxDirectPointsPerTile, "direct point count");
-    if (head.direct_points > 0 && params.direct_sweeps) head.swept = r.read_count(1, "direct form") == 1;
-    if (head.direct_points > 0 && !head.swept) {
-      for (std::uint64_t& o : head.window.offset) o = r.read_count(kMaxDirectCell, "direct window offset");
-      head.window.depth = static_cast<int>(r.read_count(kMaxDirectDepth, "direct window depth"));
-    }
-  }
+  if (streams == kTileStreamCount) head.direct = read_direct_head(r, params);
   for (int s = 0; s < streams; ++s) head.sizes[s] = r.read_count(max_stream, "stream size");
   return head;
 }
@@ -374,7 +309,9 @@ TileContent decode_tile_streams(std::span<const std::uint8_t> payload, const Cod
   TileContent content;
   content.records.resize(layout.head.seeds);
   code_all(content.records, params, {}, dec);
-  decode_direct(decoders[static_cast<int>(TileStream::Direct)], layout.head, params, content);
+  DecodedDirect direct = decode_direct_stream(decoders[static_cast<int>(TileStream::Direct)], layout.head.direct, params);
+  content.direct = std::move(direct.cells);
+  content.direct_xyz = std::move(direct.swept);
   // A cut stream can still decode to plausible symbols from the zeros fed
   // past its end; consuming it exactly is what proves it whole.
   for (const RangeDecoder& d : decoders)

@@ -10,6 +10,7 @@
 
 #include "engine/codec/codec_parameters.hpp"
 #include "engine/codec/direct_lattice.hpp"
+#include "engine/codec/direct_stream.hpp"
 #include "engine/codec/seed_record.hpp"
 #include "engine/piece_runner.hpp"
 
@@ -29,12 +30,14 @@ constexpr std::uint64_t kMaxSeedsPerTile = 1u << 20;
 struct TileContent {
   std::vector<SeedRecord> records;
   std::vector<DirectCell> direct;  // canonical order in their window (direct_lattice.hpp)
-  // x, y, z of the direct points themselves. Encoding: the points the cells
-  // came from, coded as a sensor's sweeps instead when the parameters allow
-  // it and that is smaller (sensor_sweep.hpp); decoding: the swept points,
-  // when the tile coded them so (then `direct` is empty).
+  // x, y, z of direct points themselves. Encoding: the points the cells came
+  // from (with the cell of each), which may go as a sensor's sweeps instead
+  // when the parameters allow it and that is smaller (direct_stream.hpp);
+  // decoding: the swept points, beside the cells.
   std::vector<double> direct_xyz;
-  std::size_t direct_count() const { return direct.empty() ? direct_xyz.size() / 3 : direct.size(); }
+  std::vector<DirectCell> direct_point_cells;
+  // Decoded: cells and swept points.
+  std::size_t direct_count() const { return direct.size() + direct_xyz.size() / 3; }
 };
 
 struct EncodedTile {
@@ -42,7 +45,7 @@ struct EncodedTile {
   std::array<std::size_t, kTileStreamCount> stream_bytes{};
   std::size_t seeds = 0;  // in the payload
   std::size_t direct_points = 0;
-  bool swept = false;  // the direct points went as sensor sweeps
+  std::size_t swept_points = 0;  // of those, coded as a sensor's sweeps
 };
 
 // The direct cells must fit one window of at most kMaxDirectDepth levels.
@@ -56,9 +59,7 @@ TileContent decode_tile_streams(std::span<const std::uint8_t> payload, const Cod
 
 struct TileStreamHead {
   std::size_t seeds = 0;
-  std::size_t direct_points = 0;
-  bool swept = false;  // the direct points are sensor sweeps (version 5), not cells of `window`
-  DirectWindow window;
+  DirectHead direct;
   std::array<std::size_t, kTileStreamCount> sizes{};
 };
 

@@ -44,7 +44,7 @@ void require_round_trip(const TileContent& in, const CodecParameters& p) {
   // The head lists the counts and the stream sizes the encoder reported.
   const auto head = sspc::engine::tile_stream_head(tile.payload, p, "test tile");
   CHECK(head.seeds == in.records.size());
-  CHECK(head.direct_points == in.direct.size());
+  CHECK(head.direct.count == in.direct.size());
   std::size_t total = 0;
   for (int s = 0; s < sspc::engine::kTileStreamCount; ++s) {
     CHECK(head.sizes[s] == tile.stream_bytes[s]);
@@ -306,9 +306,9 @@ TEST_CASE("stream sizes are read from the head alone", "[codec][tile_streams]") 
   const auto bytes = head(7, {1, 2, 3, 4, 5, 6}, {9, 100, 200, 300, 5});
   const auto h = sspc::engine::tile_stream_head(bytes, p, "t");
   CHECK(h.seeds == 7);
-  CHECK(h.direct_points == 9);
-  CHECK(h.window.offset == DirectCell{100, 200, 300});
-  CHECK(h.window.depth == 5);
+  CHECK(h.direct.count == 9);
+  CHECK(h.direct.window.offset == DirectCell{100, 200, 300});
+  CHECK(h.direct.window.depth == 5);
   for (int s = 0; s < sspc::engine::kTileStreamCount; ++s) CHECK(h.sizes[s] == std::size_t(s + 1));
 }
 
@@ -333,7 +333,8 @@ TileContent direct_content(const std::vector<double>& xyz, const CodecParameters
   header.origin = {-100, -100, -100};
   const sspc::engine::DirectLattice lattice(header, p.direct_step);
   TileContent c;
-  for (std::size_t i = 0; i < xyz.size(); i += 3) c.direct.push_back(lattice.cell_of(&xyz[i]));
+  for (std::size_t i = 0; i < xyz.size(); i += 3) c.direct_point_cells.push_back(lattice.cell_of(&xyz[i]));
+  c.direct = c.direct_point_cells;
   sspc::engine::canonical_order(c.direct, sspc::engine::window_of(c.direct));
   c.direct_xyz = xyz;
   return c;
@@ -354,12 +355,12 @@ TEST_CASE("a sensor's frame goes as sweeps when the parameters allow them", "[co
   const std::vector<double> scan = sspc::test::ring_scan(16, 900, 0.01, 12);
   const TileContent in = direct_content(scan, p);
   const EncodedTile tile = encode_tile_streams(in, p);
-  REQUIRE(tile.swept);
+  REQUIRE(tile.swept_points == tile.direct_points);
   const TileContent back = decode_tile_streams(tile.payload, p, "test tile");
   CHECK(back.direct.empty());
   REQUIRE(back.direct_xyz.size() == 3 * tile.direct_points);
   CHECK(back.direct_count() == tile.direct_points);
-  CHECK(sspc::engine::tile_stream_head(tile.payload, p, "test tile").direct_points == tile.direct_points);
+  CHECK(sspc::engine::tile_stream_head(tile.payload, p, "test tile").direct.count == tile.direct_points);
   const sspc::engine::PointHashGrid decoded(back.direct_xyz, p.direct_error);
   std::size_t missed = 0;
   for (std::size_t i = 0; i < scan.size(); i += 3) missed += !decoded.any_within(&scan[i], p.direct_error);
@@ -368,10 +369,41 @@ TEST_CASE("a sensor's frame goes as sweeps when the parameters allow them", "[co
   SECTION("parameters of version 4 keep the cells") {
     p.direct_sweeps = false;
     const EncodedTile cells = encode_tile_streams(in, p);
-    CHECK_FALSE(cells.swept);
+    CHECK(cells.swept_points == 0);
     CHECK(cells.payload.size() > tile.payload.size());
     CHECK(decode_tile_streams(cells.payload, p, "test tile").direct == in.direct);
   }
+}
+
+TEST_CASE("dense rings near the sensor go as cells and the sparse far ones as sweeps", "[codec][tile_streams]") {
+  CodecParameters p = sweep_parameters();
+  p.direct_error = 0.05;
+  p.direct_step = sspc::engine::direct_step_for(p.direct_error);
+  const std::vector<double> scan = sspc::test::ring_scan(32, 2000, 0.02, 3);
+  const TileContent in = direct_content(scan, p);
+  const EncodedTile tile = encode_tile_streams(in, p);
+  const auto head = sspc::engine::tile_stream_head(tile.payload, p, "test tile");
+  REQUIRE(head.direct.form == sspc::engine::DirectForm::Split);
+  CHECK(tile.swept_points == head.direct.swept());
+  const TileContent back = decode_tile_streams(tile.payload, p, "test tile");
+  REQUIRE(back.direct.size() == head.direct.cells);
+  REQUIRE(back.direct_xyz.size() == 3 * head.direct.swept());
+  // Every point lies within the error of a decoded cell centre or swept point.
+  sspc::engine::TileHeader header;
+  header.origin = {-100, -100, -100};
+  header.region_min = {-100, -100, -100};
+  header.region_max = {100, 100, 100};
+  const sspc::engine::DirectLattice lattice(header, p.direct_step);
+  std::vector<double> decoded = back.direct_xyz;
+  for (const DirectCell& c : back.direct) {
+    double q[3];
+    lattice.position(c, q);
+    decoded.insert(decoded.end(), q, q + 3);
+  }
+  CHECK(sspc::test::farthest_from(scan, decoded) <= p.direct_error);
+  // Smaller than either form alone.
+  p.direct_sweeps = false;
+  CHECK(tile.payload.size() < encode_tile_streams(in, p).payload.size());
 }
 
 TEST_CASE("a scatter far from any sensor keeps its lattice cells", "[codec][tile_streams]") {
@@ -381,7 +413,7 @@ TEST_CASE("a scatter far from any sensor keeps its lattice cells", "[codec][tile
   for (int i = 0; i < 3000; ++i) xyz.insert(xyz.end(), {rng.uniform(50, 51), rng.uniform(7, 8), rng.uniform(0, 0.2)});
   const TileContent in = direct_content(xyz, p);
   const EncodedTile tile = encode_tile_streams(in, p);
-  CHECK_FALSE(tile.swept);
+  CHECK(tile.swept_points == 0);
   const TileContent back = decode_tile_streams(tile.payload, p, "test tile");
   CHECK(back.direct == in.direct);
   CHECK(back.direct_xyz.empty());

@@ -16,27 +16,43 @@ namespace {
 
 using sspc::engine::TileContent;
 
-std::vector<std::uint8_t> payload_of(const TileContent& content) {
+sspc::engine::TileHeader sheet_header() {
   const sspc::fuzz::Container& c = sspc::fuzz::container();
-  const auto header = std::span(c.payload).first(sspc::engine::tile_header_size(sspc::engine::tile_header_layout(c.params)));
-  std::vector<std::uint8_t> out(header.begin(), header.end());
-  const auto streams = sspc::engine::encode_tile_streams(content, c.params).payload;
-  out.insert(out.end(), streams.begin(), streams.end());
-  return out;
+  return sspc::engine::read_tile_header(c.payload, sspc::engine::tile_header_layout(c.params), "sheet");
 }
 
+// The streams of `content` behind `header` (the sheet's own by default).
+std::vector<std::uint8_t> payload_of(const TileContent& content, const sspc::engine::TileHeader& header = sheet_header()) {
+  const sspc::fuzz::Container& c = sspc::fuzz::container();
+  sspc::engine::ByteWriter w;
+  sspc::engine::write_tile_header(w, header, sspc::engine::tile_header_layout(c.params));
+  w.write_bytes(sspc::engine::encode_tile_streams(content, c.params).payload);
+  return w.take();
+}
+
+// The sheet's header with its lattice measured from far enough below a
+// sensor frame for every cell to be counted from it.
+sspc::engine::TileHeader frame_header(double reach) {
+  sspc::engine::TileHeader h = sheet_header();
+  h.origin = {-reach, -reach, -reach};
+  return h;
+}
+
+// Farther than any point of a scaled ring scan from its sensor.
+constexpr double kFrameReach = 1e4;
+
 // A spinning sensor's frame as the direct points of a tile, scaled so the
-// direct error is a few centimetres of it: the payload codes them as sweeps.
-TileContent swept_content() {
+// direct error is `error` of it: the payload codes them as sweeps (or, for
+// dense near rings, partly as cells).
+TileContent swept_content(int lasers, int columns, double noise, std::uint64_t seed, double error) {
   const sspc::fuzz::Container& c = sspc::fuzz::container();
   TileContent content;
-  content.direct_xyz = sspc::test::ring_scan(8, 400, 0.01, 1);
-  for (double& v : content.direct_xyz) v *= 50;
-  const sspc::engine::DirectLattice lattice(
-      sspc::engine::read_tile_header(c.payload, sspc::engine::tile_header_layout(c.params), "sheet"),
-      c.params.direct_step);
+  content.direct_xyz = sspc::test::ring_scan(lasers, columns, noise, seed);
+  for (double& v : content.direct_xyz) v *= c.params.direct_error / error;
+  const sspc::engine::DirectLattice lattice(frame_header(kFrameReach), c.params.direct_step);
   for (std::size_t i = 0; i < content.direct_xyz.size(); i += 3)
-    content.direct.push_back(lattice.cell_of(&content.direct_xyz[i]));
+    content.direct_point_cells.push_back(lattice.cell_of(&content.direct_xyz[i]));
+  content.direct = content.direct_point_cells;
   sspc::engine::canonical_order(content.direct, sspc::engine::window_of(content.direct));
   return content;
 }
@@ -73,14 +89,18 @@ int main(int argc, char** argv) {
   for (const auto& r : sheet.records)
     if (!r.support.full()) partial.records.push_back(r);
   write(dir, "valid-partial-supports.tile", payload_of(partial));
-  const TileContent swept = swept_content();
+  const TileContent swept = swept_content(8, 400, 0.01, 1, 0.0223);
+  const TileContent split = swept_content(64, 1000, 0.02, 3, 0.1);
   const auto swept_tile = sspc::engine::encode_tile_streams(swept, c.params);
-  if (!swept_tile.swept) {
-    std::fprintf(stderr, "tile_corpus_writer: the sensor's frame did not go as sweeps (%zu bytes, direct error %g)\n",
-                 swept_tile.payload.size(), c.params.direct_error);
+  const auto split_tile = sspc::engine::encode_tile_streams(split, c.params);
+  const sspc::engine::TileHeader frame = frame_header(kFrameReach);
+  if (swept_tile.swept_points != swept_tile.direct_points || split_tile.swept_points == 0 ||
+      split_tile.swept_points == split_tile.direct_points) {
+    std::fprintf(stderr, "tile_corpus_writer: the sensor's frames did not go as sweeps and as a split (%zu of %zu, %zu of %zu swept)\n", swept_tile.swept_points, swept_tile.direct_points, split_tile.swept_points, split_tile.direct_points);
     return 1;
   }
-  write(dir, "valid-swept.tile", payload_of(swept));
+  write(dir, "valid-swept.tile", payload_of(swept, frame));
+  write(dir, "valid-split.tile", payload_of(split, frame));
   write(dir, "invalid-direct-in-empty-region.tile", with_empty_region(payload_of({{}, sheet.direct})));
   std::vector<std::uint8_t> cut(c.payload.begin(), c.payload.end() - 7);
   write(dir, "invalid-truncated.tile", cut);

@@ -1,0 +1,173 @@
+#include "engine/codec/direct_stream.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <optional>
+#include <string>
+
+#include "engine/codec/sensor_sweep.hpp"
+#include "engine/coding/lattice_point_coder.hpp"
+#include "error/error.hpp"
+
+namespace sspc::engine {
+
+namespace {
+
+// A spinning sensor's frame is in its own coordinates, the sensor at the origin.
+constexpr std::array<double, 3> kSensorOrigin = {0, 0, 0};
+// Near points go as cells, the rest as sweeps, split at these quantiles of
+// the points' ranges from the sensor: dense rings near it fill lattice
+// cells, sparse far ones do not.
+constexpr std::array<double, 3> kSplitQuantiles = {0.5, 0.7, 0.9};
+// Sweeps of every point are tried against this many times the cells'
+// bytes: a frame they come that near to may sweep its far rings smaller.
+constexpr double kSplitTrialShare = 1.5;
+
+std::size_t stream_size(const RangeEncoder& enc) { return RangeEncoder(enc).finish().size(); }
+
+// Cells through the lattice point coder (occupancy tree or Morton gaps,
+// whichever is cheaper), in ascending Morton order of their window.
+void encode_cells(RangeEncoder& enc, std::span<const DirectCell> cells, const DirectWindow& window) {
+  std::vector<LatticeCell> local(cells.size());
+  for (std::size_t i = 0; i < cells.size(); ++i)
+    for (int a = 0; a < 3; ++a) local[i][a] = static_cast<std::uint32_t>(cells[i][a] - window.offset[a]);
+  encode_lattice_points(enc, local, window.depth);
+}
+
+std::vector<DirectCell> decode_cells(RangeDecoder& dec, std::size_t count, const DirectWindow& window) {
+  std::vector<DirectCell> cells;
+  if (count == 0) return cells;
+  const std::vector<LatticeCell> local = decode_lattice_points(dec, count, window.depth);
+  cells.resize(local.size());
+  for (std::size_t i = 0; i < local.size(); ++i)
+    for (int a = 0; a < 3; ++a) cells[i][a] = window.offset[a] + local[i][a];
+  return cells;
+}
+
+struct Candidate {
+  RangeEncoder enc;
+  DirectHead head;
+  std::size_t bytes;
+};
+
+double sweep_error(const CodecParameters& params) {
+  // The lattice step keeps a bound's slack for float output; sweeps keep it too.
+  return params.error_bound ? params.direct_error * (1 - kOutputSlack) : params.direct_error;
+}
+
+// The points nearer than `threshold` to the sensor as cells, the others as
+// sweeps after them, when that beats `best`.
+std::optional<Candidate> split_at(const RangeEncoder& start, const DirectPoints& points,
+                                  const std::vector<double>& ranges, double threshold,
+                                  const CodecParameters& params, std::size_t best) {
+  std::vector<DirectCell> near;
+  std::vector<double> far;
+  for (std::size_t i = 0; i < ranges.size(); ++i) {
+    if (ranges[i] < threshold) near.push_back(points.point_cells[i]);
+    else far.insert(far.end(), &points.xyz[3 * i], &points.xyz[3 * i + 3]);
+  }
+  if (near.empty() || far.size() / 3 < kMinSweepPoints) return std::nullopt;
+  const DirectWindow window = window_of(near);
+  canonical_order(near, window);
+  Candidate c{start, {}, 0};
+  encode_cells(c.enc, near, window);
+  if (stream_size(c.enc) >= best) return std::nullopt;
+  const std::size_t swept =
+      encode_sensor_sweep(c.enc, far, kSensorOrigin, params.direct_step, sweep_error(params), best);
+  if (swept == 0) return std::nullopt;
+  c.head = {near.size() + swept, DirectForm::Split, near.size(), window};
+  c.bytes = stream_size(c.enc);
+  return c;
+}
+
+std::vector<double> sensor_ranges(std::span<const double> xyz) {
+  std::vector<double> ranges(xyz.size() / 3);
+  for (std::size_t i = 0; i < ranges.size(); ++i) {
+    double d2 = 0;
+    for (int a = 0; a < 3; ++a) d2 += (xyz[3 * i + a] - kSensorOrigin[a]) * (xyz[3 * i + a] - kSensorOrigin[a]);
+    ranges[i] = std::sqrt(d2);
+  }
+  return ranges;
+}
+
+}  // namespace
+
+const char* direct_form_name(DirectForm form) {
+  switch (form) {
+    case DirectForm::Cells: return "cells";
+    case DirectForm::Sweeps: return "sweeps";
+    case DirectForm::Split: return "cells and sweeps";
+  }
+  return "unknown";
+}
+
+void write_direct_head(ByteWriter& w, const DirectHead& head, const CodecParameters& params) {
+  w.write_varint(head.count);
+  if (head.count == 0) return;
+  if (params.direct_sweeps) {
+    w.write_varint(static_cast<std::uint64_t>(head.form));
+    if (head.form == DirectForm::Split) w.write_varint(head.cells);
+  } else if (head.form != DirectForm::Cells) {
+    throw Error(ErrorCode::Internal, "tile encoder: sweeps without parameters that allow them");
+  }
+  if (head.form == DirectForm::Sweeps) return;
+  for (const std::uint64_t o : head.window.offset) w.write_varint(o);
+  w.write_varint(static_cast<std::uint64_t>(head.window.depth));
+}
+
+DirectHead read_direct_head(ByteReader& r, const CodecParameters& params) {
+  DirectHead head;
+  head.count = r.read_count(kMaxDirectPointsPerTile, "direct point count");
+  head.cells = head.count;
+  if (head.count == 0) return head;
+  if (params.direct_sweeps) {
+    const std::uint64_t form = r.read_count(2, "direct form");
+    head.form = static_cast<DirectForm>(form);
+    if (head.form == DirectForm::Sweeps) head.cells = 0;
+    if (head.form == DirectForm::Split) {
+      head.cells = r.read_count(head.count - 1, "direct cell count");
+      if (head.cells == 0)
+        throw Error(ErrorCode::Corrupted, r.context() + ": a direct stream split into cells and sweeps has no cells");
+    }
+  }
+  if (head.form == DirectForm::Sweeps) return head;
+  for (std::uint64_t& o : head.window.offset) o = r.read_count(kMaxDirectCell, "direct window offset");
+  head.window.depth = static_cast<int>(r.read_count(kMaxDirectDepth, "direct window depth"));
+  return head;
+}
+
+DirectHead encode_direct_stream(RangeEncoder& enc, const DirectPoints& points, const CodecParameters& params) {
+  Candidate best{enc, {points.cells.size(), DirectForm::Cells, points.cells.size(), window_of(points.cells)}, 0};
+  if (points.cells.empty()) return best.head;
+  encode_cells(best.enc, points.cells, best.head.window);
+  best.bytes = stream_size(best.enc);
+  const std::size_t count = points.xyz.size() / 3;
+  if (params.direct_sweeps && count > 0 && count <= kMaxDirectPointsPerTile) {
+    RangeEncoder swept = enc;
+    const auto budget = static_cast<std::size_t>(kSplitTrialShare * static_cast<double>(best.bytes));
+    const std::size_t n =
+        encode_sensor_sweep(swept, points.xyz, kSensorOrigin, params.direct_step, sweep_error(params), budget);
+    if (n > 0) {
+      if (stream_size(swept) < best.bytes) best = {swept, {n, DirectForm::Sweeps, 0, {}}, stream_size(swept)};
+      const std::vector<double> ranges = sensor_ranges(points.xyz);
+      std::vector<double> sorted = ranges;
+      std::sort(sorted.begin(), sorted.end());
+      for (const double q : kSplitQuantiles) {
+        const double threshold = sorted[static_cast<std::size_t>(q * static_cast<double>(sorted.size() - 1))];
+        if (auto c = split_at(enc, points, ranges, threshold, params, best.bytes)) best = std::move(*c);
+      }
+    }
+  }
+  enc = std::move(best.enc);
+  return best.head;
+}
+
+DecodedDirect decode_direct_stream(RangeDecoder& dec, const DirectHead& head, const CodecParameters& params) {
+  DecodedDirect out;
+  out.cells = decode_cells(dec, head.cells, head.window);
+  if (head.swept() > 0) out.swept = decode_sensor_sweep(dec, head.swept(), params.direct_step);
+  return out;
+}
+
+}  // namespace sspc::engine

@@ -1,0 +1,55 @@
+#pragma once
+// The direct stream of a tile payload and what its head says of it: the
+// points no patch represents, as cells of the direct lattice
+// (direct_lattice.hpp, through the lattice point coder), as a spinning
+// sensor's sweeps (sensor_sweep.hpp), or (format version 5) the ones near
+// the sensor as cells and the far rings as sweeps. The encoder keeps the
+// smallest; docs/format.md pins the layout.
+#include <cstddef>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "engine/codec/codec_parameters.hpp"
+#include "engine/codec/direct_lattice.hpp"
+#include "engine/coding/byte_stream.hpp"
+#include "engine/coding/range_coder.hpp"
+
+namespace sspc::engine {
+
+enum class DirectForm : std::uint8_t { Cells = 0, Sweeps = 1, Split = 2 };
+const char* direct_form_name(DirectForm form);
+
+// The direct part of a payload head.
+struct DirectHead {
+  std::size_t count = 0;  // cells and swept points together
+  DirectForm form = DirectForm::Cells;
+  std::size_t cells = 0;  // of `count`, lattice cells; the rest are swept points
+  DirectWindow window;    // of the cells
+  std::size_t swept() const { return count - cells; }
+};
+
+// Before version 5 (no sweeps in the parameters) the head has no form field.
+void write_direct_head(ByteWriter& w, const DirectHead& head, const CodecParameters& params);
+// Throws Corrupted / LimitExceeded naming the reader's context and the field.
+DirectHead read_direct_head(ByteReader& r, const CodecParameters& params);
+
+// What the encoder may code: the tile's direct cells (canonical order) and,
+// for a sweep, the points themselves with the cell of each.
+struct DirectPoints {
+  std::span<const DirectCell> cells;
+  std::span<const double> xyz;
+  std::span<const DirectCell> point_cells;
+};
+
+// Codes the smallest form the parameters allow into `enc` and returns its
+// head. The cells must fit one window of at most kMaxDirectDepth levels.
+DirectHead encode_direct_stream(RangeEncoder& enc, const DirectPoints& points, const CodecParameters& params);
+
+struct DecodedDirect {
+  std::vector<DirectCell> cells;  // ascending Morton order of the window
+  std::vector<double> swept;      // x, y, z, in coded order
+};
+DecodedDirect decode_direct_stream(RangeDecoder& dec, const DirectHead& head, const CodecParameters& params);
+
+}  // namespace sspc::engine

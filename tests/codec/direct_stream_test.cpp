@@ -1,0 +1,114 @@
+// The direct part of a payload head in every form, and a split stream:
+// cells near the sensor, sweeps beyond, in one range-coded stream.
+#include <catch2/catch.hpp>
+#include <cstdint>
+#include <vector>
+
+#include "engine/codec/direct_stream.hpp"
+#include "engine/codec/sensor_sweep.hpp"
+#include "engine/coding/byte_stream.hpp"
+#include "engine/coding/lattice_point_coder.hpp"
+#include "error/error.hpp"
+#include "tests/codec/codec_test_support.hpp"
+
+namespace {
+
+using sspc::ErrorCode;
+using sspc::engine::ByteReader;
+using sspc::engine::ByteWriter;
+using sspc::engine::CodecParameters;
+using sspc::engine::DirectForm;
+using sspc::engine::DirectHead;
+
+CodecParameters parameters(bool sweeps) {
+  CodecParameters p = sspc::test::test_parameters();
+  p.tile_radius_scales = true;
+  p.direct_sweeps = sweeps;
+  return p;
+}
+
+DirectHead round_trip(const DirectHead& head, const CodecParameters& p) {
+  ByteWriter w;
+  sspc::engine::write_direct_head(w, head, p);
+  const std::vector<std::uint8_t> bytes = w.take();
+  ByteReader r(bytes, "test head");
+  const DirectHead back = sspc::engine::read_direct_head(r, p);
+  r.expect_end();
+  return back;
+}
+
+ErrorCode head_error(const std::vector<std::uint64_t>& varints, const CodecParameters& p) {
+  ByteWriter w;
+  for (const std::uint64_t v : varints) w.write_varint(v);
+  const std::vector<std::uint8_t> bytes = w.take();
+  return sspc::test::error_code_of([&] {
+    ByteReader r(bytes, "test head");
+    sspc::engine::read_direct_head(r, p);
+  });
+}
+
+}  // namespace
+
+TEST_CASE("the direct head round-trips in every form", "[codec][direct_stream]") {
+  const CodecParameters v5 = parameters(true);
+  const DirectHead cells{9, DirectForm::Cells, 9, {{100, 200, 300}, 5}};
+  const DirectHead sweeps{70, DirectForm::Sweeps, 0, {}};
+  const DirectHead split{70, DirectForm::Split, 20, {{1, 2, 3}, 7}};
+  for (const DirectHead& h : {cells, sweeps, split}) {
+    INFO(sspc::engine::direct_form_name(h.form));
+    const DirectHead back = round_trip(h, v5);
+    CHECK(back.count == h.count);
+    CHECK(back.form == h.form);
+    CHECK(back.cells == h.cells);
+    CHECK(back.swept() == h.swept());
+    CHECK(back.window.offset == h.window.offset);
+    CHECK(back.window.depth == h.window.depth);
+  }
+  // Before version 5 the head has no form: cells only, and none may be written otherwise.
+  const CodecParameters v4 = parameters(false);
+  CHECK(round_trip(cells, v4).window.depth == 5);
+  ByteWriter w;
+  for (const std::uint64_t v : {9, 100, 200, 300, 5}) w.write_varint(v);
+  ByteWriter mine;
+  sspc::engine::write_direct_head(mine, cells, v4);
+  CHECK(mine.take() == w.take());
+  ByteWriter refused;
+  CHECK_THROWS_AS(sspc::engine::write_direct_head(refused, sweeps, v4), sspc::Error);
+}
+
+TEST_CASE("a direct head with an unknown form or an impossible split is refused", "[codec][direct_stream]") {
+  const CodecParameters v5 = parameters(true);
+  CHECK(head_error({5, 3}, v5) == ErrorCode::LimitExceeded);     // no form 3
+  CHECK(head_error({5, 2, 0}, v5) == ErrorCode::Corrupted);      // a split without cells
+  CHECK(head_error({5, 2, 5}, v5) == ErrorCode::LimitExceeded);  // a split without sweeps
+  CHECK(head_error({5, 2}, v5) == ErrorCode::Truncated);
+  CHECK(head_error({(std::uint64_t{1} << 24) + 1}, v5) == ErrorCode::LimitExceeded);
+}
+
+TEST_CASE("a split stream decodes its cells, then its sweeps", "[codec][direct_stream]") {
+  CodecParameters p = parameters(true);
+  p.direct_error = 0.02;
+  p.direct_step = sspc::engine::direct_step_for(p.direct_error);
+  sspc::test::CloudRng rng(21);
+  const std::vector<sspc::engine::DirectCell> cells = sspc::test::random_direct_cells(300, 1000, 64, rng);
+  const sspc::engine::DirectWindow window = sspc::engine::window_of(cells);
+  const std::vector<double> scan = sspc::test::ring_scan(8, 400, 0.01, 22);
+
+  sspc::engine::RangeEncoder enc;
+  std::vector<sspc::engine::LatticeCell> local;
+  for (const auto& c : cells)
+    local.push_back({static_cast<std::uint32_t>(c[0] - window.offset[0]), static_cast<std::uint32_t>(c[1] - window.offset[1]),
+                     static_cast<std::uint32_t>(c[2] - window.offset[2])});
+  sspc::engine::encode_lattice_points(enc, local, window.depth);
+  const std::size_t swept = sspc::engine::encode_sensor_sweep(enc, scan, {0, 0, 0}, p.direct_step, p.direct_error);
+  REQUIRE(swept > 0);
+  const std::vector<std::uint8_t> bytes = enc.finish();
+
+  const DirectHead head{cells.size() + swept, DirectForm::Split, cells.size(), window};
+  sspc::engine::RangeDecoder dec(bytes, "test split");
+  const sspc::engine::DecodedDirect out = sspc::engine::decode_direct_stream(dec, head, p);
+  CHECK(dec.at_exact_end());
+  CHECK(out.cells == cells);
+  CHECK(out.swept.size() == 3 * swept);
+  CHECK(sspc::test::farthest_from(scan, out.swept) <= p.direct_error);
+}
