@@ -57,10 +57,11 @@ double sweep_error(const CodecParameters& params) {
 }
 
 // The points nearer than `threshold` to the sensor as cells, the others as
-// sweeps after them, when that beats `best`.
+// sweeps after them (at the bin width the whole set swept best with), when
+// that beats `best`.
 std::optional<Candidate> split_at(const RangeEncoder& start, const DirectPoints& points,
                                   const std::vector<double>& ranges, double threshold,
-                                  const CodecParameters& params, std::size_t best) {
+                                  const CodecParameters& params, std::size_t best, double bin_degrees) {
   std::vector<DirectCell> near;
   std::vector<double> far;
   for (std::size_t i = 0; i < ranges.size(); ++i) {
@@ -74,7 +75,8 @@ std::optional<Candidate> split_at(const RangeEncoder& start, const DirectPoints&
   encode_cells(c.enc, near, window);
   if (stream_size(c.enc) >= best) return std::nullopt;
   const std::size_t swept =
-      encode_sensor_sweep(c.enc, far, kSensorOrigin, params.direct_step, sweep_error(params), best);
+      encode_sensor_sweep(c.enc, far, kSensorOrigin, params.direct_step, {sweep_error(params), best, bin_degrees})
+          .count;
   if (swept == 0) return std::nullopt;
   c.head = {near.size() + swept, DirectForm::Split, near.size(), window};
   c.bytes = stream_size(c.enc);
@@ -137,7 +139,8 @@ DirectHead read_direct_head(ByteReader& r, const CodecParameters& params) {
   return head;
 }
 
-DirectHead encode_direct_stream(RangeEncoder& enc, const DirectPoints& points, const CodecParameters& params) {
+DirectHead encode_direct_stream(RangeEncoder& enc, const DirectPoints& points, const CodecParameters& params,
+                                const PieceRunner& run) {
   Candidate best{enc, {points.cells.size(), DirectForm::Cells, points.cells.size(), window_of(points.cells)}, 0};
   if (points.cells.empty()) return best.head;
   encode_cells(best.enc, points.cells, best.head.window);
@@ -146,17 +149,22 @@ DirectHead encode_direct_stream(RangeEncoder& enc, const DirectPoints& points, c
   if (params.direct_sweeps && count > 0 && count <= kMaxDirectPointsPerTile) {
     RangeEncoder swept = enc;
     const auto budget = static_cast<std::size_t>(kSplitTrialShare * static_cast<double>(best.bytes));
-    const std::size_t n =
-        encode_sensor_sweep(swept, points.xyz, kSensorOrigin, params.direct_step, sweep_error(params), budget);
-    if (n > 0) {
-      if (stream_size(swept) < best.bytes) best = {swept, {n, DirectForm::Sweeps, 0, {}}, stream_size(swept)};
+    const SweepResult whole =
+        encode_sensor_sweep(swept, points.xyz, kSensorOrigin, params.direct_step, {sweep_error(params), budget, 0});
+    if (whole.count > 0) {
+      if (stream_size(swept) < best.bytes) best = {swept, {whole.count, DirectForm::Sweeps, 0, {}}, stream_size(swept)};
       const std::vector<double> ranges = sensor_ranges(points.xyz);
       std::vector<double> sorted = ranges;
       std::sort(sorted.begin(), sorted.end());
-      for (const double q : kSplitQuantiles) {
-        const double threshold = sorted[static_cast<std::size_t>(q * static_cast<double>(sorted.size() - 1))];
-        if (auto c = split_at(enc, points, ranges, threshold, params, best.bytes)) best = std::move(*c);
-      }
+      // The splits side by side, each against the best form so far; the
+      // smallest wins, the earlier quantile on a tie.
+      std::array<std::optional<Candidate>, kSplitQuantiles.size()> splits;
+      run_pieces(run, splits.size(), [&](std::size_t k) {
+        const auto at = static_cast<std::size_t>(kSplitQuantiles[k] * static_cast<double>(sorted.size() - 1));
+        splits[k] = split_at(enc, points, ranges, sorted[at], params, best.bytes, whole.bin_degrees);
+      });
+      for (auto& c : splits)
+        if (c && c->bytes < best.bytes) best = std::move(*c);
     }
   }
   enc = std::move(best.enc);

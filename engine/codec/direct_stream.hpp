@@ -14,6 +14,7 @@
 #include "engine/codec/direct_lattice.hpp"
 #include "engine/coding/byte_stream.hpp"
 #include "engine/coding/range_coder.hpp"
+#include "engine/piece_runner.hpp"
 
 namespace sspc::engine {
 
@@ -44,7 +45,9 @@ struct DirectPoints {
 
 // Codes the smallest form the parameters allow into `enc` and returns its
 // head. The cells must fit one window of at most kMaxDirectDepth levels.
-DirectHead encode_direct_stream(RangeEncoder& enc, const DirectPoints& points, const CodecParameters& params);
+// run: how the trials run, at once or in turn (the bytes are the same).
+DirectHead encode_direct_stream(RangeEncoder& enc, const DirectPoints& points, const CodecParameters& params,
+                                const PieceRunner& run = {});
 
 struct DecodedDirect {
   std::vector<DirectCell> cells;  // ascending Morton order of the window

@@ -263,24 +263,29 @@ void sweep_point(const std::array<double, 3>& origin, double step, const SweepPo
   out[2] = origin[2] + r * std::sin(elevation);
 }
 
-std::size_t encode_sensor_sweep(RangeEncoder& encoder, std::span<const double> xyz,
-                                const std::array<double, 3>& origin, double step, double max_error,
-                                std::size_t budget) {
-  if (xyz.size() / 3 < kMinSweepPoints || !(step > 0)) return 0;
+SweepResult encode_sensor_sweep(RangeEncoder& encoder, std::span<const double> xyz,
+                                const std::array<double, 3>& origin, double step, const SweepTrial& trial) {
+  if (xyz.size() / 3 < kMinSweepPoints || !(step > 0)) return {};
   std::vector<PolarPoint> points = polar_points(xyz, origin, step);
+  const std::span<const double> bins =
+      trial.bin_degrees > 0 ? std::span<const double>(&trial.bin_degrees, 1) : std::span<const double>(kElevationBins);
   std::optional<OrderedStream> best;
-  for (const double bin : kElevationBins) {
+  double best_bin = 0;
+  std::size_t budget = trial.budget;
+  for (const double bin : bins) {
     const std::vector<bool> starts = order_in_bins(points, bin);
-    auto trial = encode_ordered(encoder, xyz, points, starts, origin, step, max_error, budget);
-    if (!trial) {
-      if (!best) return 0;
+    auto stream = encode_ordered(encoder, xyz, points, starts, origin, step, trial.max_error, budget);
+    if (!stream) {
+      if (!best) return {};  // the first width decides whether the set is a sensor's frame at all
       continue;
     }
-    budget = RangeEncoder(trial->encoder).finish().size();
-    best = std::move(trial);
+    // Each later width must beat the best so far, and stops once it cannot.
+    budget = RangeEncoder(stream->encoder).finish().size();
+    best = std::move(stream);
+    best_bin = bin;
   }
   encoder = std::move(best->encoder);
-  return best->count;
+  return {best->count, best_bin};
 }
 
 std::vector<double> decode_sensor_sweep(RangeDecoder& decoder, std::size_t count, double step) {

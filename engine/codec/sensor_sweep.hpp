@@ -45,16 +45,30 @@ std::int64_t sweep_angle_step(std::int64_t range);
 // Where the decoder puts a position.
 void sweep_point(const std::array<double, 3>& origin, double step, const SweepPosition& s, double* out);
 
+// How a sweep is tried: the error every input point must keep, the bytes
+// the encoder's whole stream must stay under, and the elevation bins
+// (degrees) the rings are told apart at (0 for each of the encoder's own).
+struct SweepTrial {
+  double max_error = 0;
+  std::size_t budget = SIZE_MAX;
+  double bin_degrees = 0;
+};
+
+struct SweepResult {
+  std::size_t count = 0;   // points coded, 0 when declined
+  double bin_degrees = 0;  // the bin width it used
+};
+
 // Codes `xyz` (x, y, z triples) as sweeps around `origin` into `encoder`,
-// in an order of its own, when every point then lies within `max_error` of
-// a decoded one and the encoder's stream stays under `budget` bytes, and
-// returns how many points it coded (a point that near the last one coded is
-// left out). Otherwise, and for fewer than kMinSweepPoints points, returns
-// 0 and leaves `encoder` as it was. A set that is no sensor's frame costs a
-// sort and the part of a trial the budget allows.
-std::size_t encode_sensor_sweep(RangeEncoder& encoder, std::span<const double> xyz,
-                                const std::array<double, 3>& origin, double step, double max_error,
-                                std::size_t budget = SIZE_MAX);
+// in an order of its own, when every point then lies within
+// `trial.max_error` of a decoded one and the stream stays under the budget,
+// and returns how many points it coded (a point that near the last one
+// coded is left out). Otherwise, and for fewer than kMinSweepPoints
+// points, returns a count of 0 and leaves `encoder` as it was. A set that
+// is no sensor's frame costs a sort and the part of a trial the budget
+// allows.
+SweepResult encode_sensor_sweep(RangeEncoder& encoder, std::span<const double> xyz,
+                                const std::array<double, 3>& origin, double step, const SweepTrial& trial);
 
 // Exactly `count` points, in coded order (not clamped to any region).
 // Corrupted, naming the decoder's context, on an origin not finite or a

@@ -242,7 +242,7 @@ EncodedTile encode_tile_streams(const TileContent& content, const CodecParameter
     if (p == 0) code_all(records, params, enc, {}, run);
     else
       direct = encode_direct_stream(encoders[static_cast<int>(TileStream::Direct)],
-                                    {content.direct, content.direct_xyz, content.direct_point_cells}, params);
+                                    {content.direct, content.direct_xyz, content.direct_point_cells}, params, run);
   });
   ByteWriter w;
   w.write_varint(content.records.size());

@@ -100,7 +100,7 @@ TEST_CASE("a split stream decodes its cells, then its sweeps", "[codec][direct_s
     local.push_back({static_cast<std::uint32_t>(c[0] - window.offset[0]), static_cast<std::uint32_t>(c[1] - window.offset[1]),
                      static_cast<std::uint32_t>(c[2] - window.offset[2])});
   sspc::engine::encode_lattice_points(enc, local, window.depth);
-  const std::size_t swept = sspc::engine::encode_sensor_sweep(enc, scan, {0, 0, 0}, p.direct_step, p.direct_error);
+  const std::size_t swept = sspc::engine::encode_sensor_sweep(enc, scan, {0, 0, 0}, p.direct_step, {p.direct_error}).count;
   REQUIRE(swept > 0);
   const std::vector<std::uint8_t> bytes = enc.finish();
 

@@ -37,7 +37,7 @@ struct Swept {
 Swept sweep(std::span<const double> xyz, double max_error, const std::array<double, 3>& origin = kOrigin) {
   RangeEncoder enc;
   Swept s;
-  s.count = encode_sensor_sweep(enc, xyz, origin, sspc::engine::direct_step_for(max_error), max_error);
+  s.count = encode_sensor_sweep(enc, xyz, origin, sspc::engine::direct_step_for(max_error), {max_error}).count;
   s.bytes = enc.finish();
   return s;
 }
@@ -137,7 +137,7 @@ TEST_CASE("a sweep is declined for too few points and leaves the encoder as it w
   RangeEncoder enc;
   enc.encode_raw_bits(5, 3);
   RangeEncoder before = enc;
-  CHECK(encode_sensor_sweep(enc, scan, kOrigin, 0.01, 0.01) == 0);
+  CHECK(encode_sensor_sweep(enc, scan, kOrigin, 0.01, {0.01}).count == 0);
   CHECK(enc.finish() == before.finish());
 }
 
@@ -145,7 +145,7 @@ TEST_CASE("a sweep is declined when a range is past what the stream holds") {
   std::vector<double> scan = ring_scan(8, 100, 0.01, 9);
   scan[0] = 1e12;  // 2^31 range steps of 1e-3 are 2.1e6
   RangeEncoder enc;
-  CHECK(encode_sensor_sweep(enc, scan, kOrigin, 1e-3, 1e-3) == 0);
+  CHECK(encode_sensor_sweep(enc, scan, kOrigin, 1e-3, {1e-3}).count == 0);
 }
 
 TEST_CASE("a swept stream that is cut or asks for more points is refused") {
