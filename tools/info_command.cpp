@@ -37,12 +37,14 @@ JsonObjectWriter tile_json(std::size_t t, const io::TileIndexEntry& e, double ra
   return j;
 }
 
-void print_tile_table(const io::ContainerReader& reader, const std::vector<double>& radii) {
-  std::printf("  %6s %10s %8s %10s %10s  region\n", "tile", "points", "seeds", "R", "bytes");
+void print_tile_table(const io::ContainerReader& reader, const std::vector<double>& radii,
+                      const std::vector<engine::DirectForm>& forms) {
+  std::printf("  %6s %10s %8s %10s %-16s %10s  region\n", "tile", "points", "seeds", "R", "direct", "bytes");
   for (std::size_t t = 0; t < reader.tile_count(); ++t) {
     const auto& e = reader.tile(t);
-    std::printf("  %6zu %10llu %8u %10.4g %10llu  (%.6g, %.6g, %.6g) .. (%.6g, %.6g, %.6g)\n", t,
+    std::printf("  %6zu %10llu %8u %10.4g %-16s %10llu  (%.6g, %.6g, %.6g) .. (%.6g, %.6g, %.6g)\n", t,
                 static_cast<unsigned long long>(e.point_count), e.seed_count, radii[t],
+                e.direct_count > 0 ? engine::direct_form_name(forms[t]) : "-",
                 static_cast<unsigned long long>(e.size), e.bbox_min[0], e.bbox_min[1], e.bbox_min[2],
                 e.bbox_max[0], e.bbox_max[1], e.bbox_max[2]);
   }
@@ -167,7 +169,7 @@ int run_info(const InfoArgs& a) {
   line("dictionary", b.dictionary);
   for (int s = 0; s < engine::kTileStreamCount; ++s)
     line(engine::tile_stream_name(static_cast<engine::TileStream>(s)), b.streams[s]);
-  if (a.tiles) print_tile_table(reader, b.tile_radius);
+  if (a.tiles) print_tile_table(reader, b.tile_radius, b.tile_form);
   return 0;
 }
 
@@ -178,7 +180,7 @@ CommandRunner add_info_command(CLI::App& app) {
   auto a = std::make_shared<InfoArgs>();
   sub->add_option("FILE", a->path, "An .sspc file")->required();
   sub->add_flag("--json", a->json, "Print one JSON object");
-  sub->add_flag("--tiles", a->tiles, "Also list every tile: region, points, seeds, radius, bytes");
+  sub->add_flag("--tiles", a->tiles, "Also list every tile: region, points, seeds, radius, direct form, bytes");
   return [a] { return run_info(*a); };
 }
 
