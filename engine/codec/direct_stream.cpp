@@ -14,8 +14,6 @@ namespace sspc::engine {
 
 namespace {
 
-// A spinning sensor's frame is in its own coordinates, the sensor at the origin.
-constexpr std::array<double, 3> kSensorOrigin = {0, 0, 0};
 // Near points go as cells, the rest as sweeps, split at these quantiles of
 // the points' ranges from the sensor: dense rings near it fill lattice
 // cells, sparse far ones do not.

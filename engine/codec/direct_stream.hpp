@@ -5,6 +5,7 @@
 // sensor's sweeps (sensor_sweep.hpp), or (format version 5) the ones near
 // the sensor as cells and the far rings as sweeps. The encoder keeps the
 // smallest; docs/format.md pins the layout.
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <span>
@@ -17,6 +18,10 @@
 #include "engine/piece_runner.hpp"
 
 namespace sspc::engine {
+
+// A spinning sensor's frame is in its own coordinates, the sensor at the
+// origin: where sweeps are tried around.
+inline constexpr std::array<double, 3> kSensorOrigin = {0, 0, 0};
 
 enum class DirectForm : std::uint8_t { Cells = 0, Sweeps = 1, Split = 2 };
 const char* direct_form_name(DirectForm form);

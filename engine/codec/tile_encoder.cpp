@@ -7,6 +7,7 @@
 
 #include "engine/codec/coefficient_quantizer.hpp"
 #include "engine/codec/direct_lattice.hpp"
+#include "engine/codec/direct_stream.hpp"
 #include "engine/codec/sensor_sweep.hpp"
 #include "engine/geometry/local_frame.hpp"
 #include "error/error.hpp"
@@ -320,8 +321,10 @@ EncodedTile TileEncoder::finish(const PieceRunner& run) {
   // Seeds without points neither emit nor compete: leaving them out decodes
   // to the same points.
   TileContent content{{}, direct_cells(), {}};
-  // Too few cells (or none kept) leave nothing a sweep could win.
-  if (params_.direct_sweeps && content.direct.size() >= kMinSweepPoints) add_direct_positions(content);
+  // Too few cells (or none kept) leave nothing a sweep could win, and a
+  // tile away from the sensor holds no frame of it to sweep.
+  if (params_.direct_sweeps && content.direct.size() >= kMinSweepPoints && header_.contains(kSensorOrigin.data()))
+    add_direct_positions(content);
   for (std::size_t i = 0; i < records_.size(); ++i)
     if (!records_[i].empty && !(i < refused_.size() && refused_[i])) content.records.push_back(records_[i]);
   EncodedTile tile = encode_tile_streams(content, params_, run);
