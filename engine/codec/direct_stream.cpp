@@ -141,6 +141,8 @@ DirectHead encode_direct_stream(RangeEncoder& enc, const DirectPoints& points, c
                                 const PieceRunner& run) {
   Candidate best{enc, {points.cells.size(), DirectForm::Cells, points.cells.size(), window_of(points.cells)}, 0};
   if (points.cells.empty()) return best.head;
+  if (best.head.window.depth > kMaxDirectDepth)
+    throw Error(ErrorCode::Internal, "tile encoder: direct points span too wide a window");
   encode_cells(best.enc, points.cells, best.head.window);
   best.bytes = stream_size(best.enc);
   const std::size_t count = points.xyz.size() / 3;
@@ -150,7 +152,8 @@ DirectHead encode_direct_stream(RangeEncoder& enc, const DirectPoints& points, c
     const SweepResult whole =
         encode_sensor_sweep(swept, points.xyz, kSensorOrigin, params.direct_step, {sweep_error(params), budget, 0});
     if (whole.count > 0) {
-      if (stream_size(swept) < best.bytes) best = {swept, {whole.count, DirectForm::Sweeps, 0, {}}, stream_size(swept)};
+      const std::size_t swept_bytes = stream_size(swept);
+      if (swept_bytes < best.bytes) best = {swept, {whole.count, DirectForm::Sweeps, 0, {}}, swept_bytes};
       const std::vector<double> ranges = sensor_ranges(points.xyz);
       std::vector<double> sorted = ranges;
       std::sort(sorted.begin(), sorted.end());

@@ -201,7 +201,8 @@ constexpr double kCoverShare = 1.0;
 
 struct OrderedStream {
   RangeEncoder encoder;
-  std::size_t count = 0;
+  std::size_t count = 0;  // points coded
+  std::size_t bytes = 0;  // of the whole stream once finished
 };
 
 double squared_distance(const double* a, const double* b) {
@@ -243,8 +244,9 @@ std::optional<OrderedStream> encode_ordered(RangeEncoder encoder, std::span<cons
     run_pending = false;
     ++count;
   }
-  if (RangeEncoder(encoder).finish().size() >= budget) return std::nullopt;
-  return OrderedStream{std::move(encoder), count};
+  const std::size_t bytes = RangeEncoder(encoder).finish().size();
+  if (bytes >= budget) return std::nullopt;
+  return OrderedStream{std::move(encoder), count, bytes};
 }
 
 double read_double(RangeDecoder& d) { return std::bit_cast<double>(d.decode_raw_bits(64)); }
@@ -280,7 +282,7 @@ SweepResult encode_sensor_sweep(RangeEncoder& encoder, std::span<const double> x
       continue;
     }
     // Each later width must beat the best so far, and stops once it cannot.
-    budget = RangeEncoder(stream->encoder).finish().size();
+    budget = stream->bytes;
     best = std::move(stream);
     best_bin = bin;
   }

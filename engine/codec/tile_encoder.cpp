@@ -208,12 +208,16 @@ void TileEncoder::code_patches(const BatchOmp& omp, std::size_t begin, std::size
   }
 }
 
-std::vector<DirectCell> TileEncoder::direct_cells() const {
+std::vector<DirectCell> TileEncoder::direct_point_cells() const {
   std::vector<DirectCell> cells;
   if (params_.direct_step <= 0) return cells;
   const DirectLattice lattice(header_, params_.direct_step);
   for (std::size_t i = 0; i < direct_.size(); ++i)
     if (direct_[i]) cells.push_back(lattice.cell_of(&extractor_.points()[3 * i]));
+  return cells;
+}
+
+std::vector<DirectCell> TileEncoder::direct_cells(std::vector<DirectCell> cells) const {
   const DirectWindow window = window_of(cells);
   if (window.depth > kMaxDirectDepth) {
     if (!params_.error_bound) return {};  // a scatter that wide is outliers: leave it out
@@ -229,14 +233,11 @@ std::vector<DirectCell> TileEncoder::direct_cells() const {
   return cells;
 }
 
-void TileEncoder::add_direct_positions(TileContent& content) const {
-  const DirectLattice lattice(header_, params_.direct_step);
+std::vector<double> TileEncoder::direct_positions() const {
+  std::vector<double> xyz;
   for (std::size_t i = 0; i < direct_.size(); ++i)
-    if (direct_[i]) {
-      const double* p = &extractor_.points()[3 * i];
-      content.direct_xyz.insert(content.direct_xyz.end(), p, p + 3);
-      content.direct_point_cells.push_back(lattice.cell_of(p));
-    }
+    if (direct_[i]) xyz.insert(xyz.end(), &extractor_.points()[3 * i], &extractor_.points()[3 * i + 3]);
+  return xyz;
 }
 
 void TileEncoder::start_reconstruction(const Eigen::MatrixXd& dictionary, const PieceRunner& run) {
@@ -320,11 +321,14 @@ EncodedTile TileEncoder::finish(const PieceRunner& run) {
   surface_grid_.reset();  // every point is judged
   // Seeds without points neither emit nor compete: leaving them out decodes
   // to the same points.
-  TileContent content{{}, direct_cells(), {}};
+  std::vector<DirectCell> point_cells = direct_point_cells();
+  TileContent content{{}, direct_cells(point_cells), {}};
   // Too few cells (or none kept) leave nothing a sweep could win, and a
   // tile away from the sensor holds no frame of it to sweep.
-  if (params_.direct_sweeps && content.direct.size() >= kMinSweepPoints && header_.contains(kSensorOrigin.data()))
-    add_direct_positions(content);
+  if (params_.direct_sweeps && content.direct.size() >= kMinSweepPoints && header_.contains(kSensorOrigin.data())) {
+    content.direct_xyz = direct_positions();
+    content.direct_point_cells = std::move(point_cells);
+  }
   for (std::size_t i = 0; i < records_.size(); ++i)
     if (!records_[i].empty && !(i < refused_.size() && refused_[i])) content.records.push_back(records_[i]);
   EncodedTile tile = encode_tile_streams(content, params_, run);

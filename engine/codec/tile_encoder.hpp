@@ -95,10 +95,13 @@ class TileEncoder {
   Eigen::VectorXd weighted_heights(std::size_t i) const;
 
  private:
-  std::vector<DirectCell> direct_cells() const;
-  // The input points behind those cells, each with its cell, for a
-  // sensor-sweep trial.
-  void add_direct_positions(TileContent& content) const;
+  // The lattice cell of each point coded directly, in point order.
+  std::vector<DirectCell> direct_point_cells() const;
+  // Those cells in canonical order, once each (none for a scatter too wide
+  // to be anything but outliers).
+  std::vector<DirectCell> direct_cells(std::vector<DirectCell> point_cells) const;
+  // The points coded directly, in point order, for a sensor-sweep trial.
+  std::vector<double> direct_positions() const;
   // How many of the points no seed covers would lie within R of a point,
   // were they spread evenly over the tile's box.
   double uncovered_points_nearby() const;

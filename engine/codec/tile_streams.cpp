@@ -229,8 +229,6 @@ EncodedTile encode_tile_streams(const TileContent& content, const CodecParameter
   const int streams = tile_stream_count(params);
   if (!content.direct.empty() && streams < kTileStreamCount)
     throw Error(ErrorCode::Internal, "tile encoder: direct points without a direct layer");
-  if (window_of(content.direct).depth > kMaxDirectDepth)
-    throw Error(ErrorCode::Internal, "tile encoder: direct points span too wide a window");
   std::array<RangeEncoder, kTileStreamCount> encoders;
   std::array<RangeEncoder*, kTileStreamCount> enc{};
   for (int s = 0; s < kTileStreamCount; ++s) enc[s] = &encoders[s];
