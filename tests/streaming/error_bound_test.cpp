@@ -50,6 +50,34 @@ DefaultRun default_round_trip(const std::vector<double>& input, sspc::streaming:
   return {report.params.direct_error, sspc::test::read_ply_points(d.output)};
 }
 
+struct BoundedRun {
+  sspc::streaming::CompressionReport report;
+  std::vector<std::uint8_t> bytes;  // of out.sspc
+  std::vector<double> decoded;
+};
+
+// Compresses dir's in.ply with --max-error `bound` into tiles of
+// `tile_points` on `threads` threads, into out.sspc, and decodes it.
+BoundedRun bounded_round_trip(const sspc::test::ScratchDir& dir, double bound, std::uint64_t tile_points, int threads) {
+  sspc::streaming::CompressOptions o;
+  o.input = dir.file("in.ply");
+  o.output = dir.file("out.sspc");
+  std::filesystem::remove(o.output);
+  o.threads = threads;
+  o.tile_points = tile_points;
+  o.codec.max_error = bound;
+  BoundedRun run;
+  run.report = sspc::streaming::compress_file(o);
+  run.bytes = sspc::test::file_bytes(o.output);
+  sspc::streaming::DecompressOptions d;
+  d.input = o.output;
+  d.output = dir.file("decoded.ply");
+  std::filesystem::remove(d.output);
+  sspc::streaming::decompress_file(d);
+  run.decoded = sspc::test::read_ply_points(d.output);
+  return run;
+}
+
 }  // namespace
 
 TEST_CASE("with --max-error every input point is within the bound of the output", "[streaming][error_bound]") {
@@ -59,33 +87,20 @@ TEST_CASE("with --max-error every input point is within the bound of the output"
   for (double bound : {0.08, 0.5}) {
     std::vector<std::uint8_t> first;
     for (int threads : {1, 2}) {
-      sspc::streaming::CompressOptions o;
-      o.input = dir.file("in.ply");
-      o.output = dir.file("out.sspc");
-      std::filesystem::remove(o.output);
-      o.threads = threads;
-      o.tile_points = 6000;
-      o.codec.max_error = bound;
-      const auto report = sspc::streaming::compress_file(o);
+      const BoundedRun run = bounded_round_trip(dir, bound, 6000, threads);
+      const auto& report = run.report;
       INFO("bound " << bound << ", threads " << threads << ", tiles " << report.tiles << ", direct "
                     << report.direct_points);
       REQUIRE(report.tiles >= 4);
       CHECK(report.direct_points > 0);
-      const auto bytes = sspc::test::file_bytes(o.output);
-      if (first.empty()) first = bytes;
-      CHECK(bytes == first);
+      if (first.empty()) first = run.bytes;
+      CHECK(run.bytes == first);
 
-      const auto check = sspc::streaming::check_container(o.output);
+      const auto check = sspc::streaming::check_container(dir.file("out.sspc"));
       CHECK(check.passed());
       CHECK(check.error_bound == bound);
       CHECK(check.direct_points == report.direct_points);
-
-      sspc::streaming::DecompressOptions d;
-      d.input = o.output;
-      d.output = dir.file("decoded.ply");
-      std::filesystem::remove(d.output);
-      sspc::streaming::decompress_file(d);
-      CHECK(sspc::test::farthest_from(input, sspc::test::read_ply_points(d.output)) <= bound);
+      CHECK(sspc::test::farthest_from(input, run.decoded) <= bound);
     }
   }
 }
@@ -101,28 +116,15 @@ TEST_CASE("a spinning sensor's frame is swept and keeps the bound", "[streaming]
   for (std::uint64_t tile_points : {std::uint64_t{1} << 20, std::uint64_t{10000}}) {
     std::vector<std::uint8_t> first;
     for (int threads : {1, 2}) {
-      sspc::streaming::CompressOptions o;
-      o.input = dir.file("in.ply");
-      o.output = dir.file("out.sspc");
-      std::filesystem::remove(o.output);
-      o.threads = threads;
-      o.tile_points = tile_points;
-      o.codec.max_error = bound;
-      const auto report = sspc::streaming::compress_file(o);
+      const BoundedRun run = bounded_round_trip(dir, bound, tile_points, threads);
+      const auto& report = run.report;
       INFO("tile points " << tile_points << ", threads " << threads << ", tiles " << report.tiles);
       CHECK(report.tiles >= (tile_points < 20000 ? 4u : 1u));
       CHECK(report.swept_points > (tile_points < 20000 ? report.direct_points / 10 : report.direct_points / 2));
-      const auto bytes = sspc::test::file_bytes(o.output);
-      if (first.empty()) first = bytes;
-      CHECK(bytes == first);
-      CHECK(sspc::streaming::check_container(o.output).passed());
-
-      sspc::streaming::DecompressOptions d;
-      d.input = o.output;
-      d.output = dir.file("decoded.ply");
-      std::filesystem::remove(d.output);
-      sspc::streaming::decompress_file(d);
-      CHECK(sspc::test::farthest_from(input, sspc::test::read_ply_points(d.output)) <= bound);
+      if (first.empty()) first = run.bytes;
+      CHECK(run.bytes == first);
+      CHECK(sspc::streaming::check_container(dir.file("out.sspc")).passed());
+      CHECK(sspc::test::farthest_from(input, run.decoded) <= bound);
     }
   }
 }
