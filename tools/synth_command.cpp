@@ -126,6 +126,17 @@ int write_cloud(const SynthArguments& args, Generator& generator) {
   return 0;
 }
 
+// Every kind takes the same count, seed and noise (negative: its own default).
+template <class Generator, class Options>
+int write_kind(const SynthArguments& args, std::uint64_t points, double noise) {
+  Options options;
+  options.points = points;
+  options.seed = args.seed;
+  options.noise = noise;
+  Generator generator(options);
+  return write_cloud(args, generator);
+}
+
 int run_synth(const SynthArguments& args) {
   check_arguments(args);
   std::uint64_t points = 0;
@@ -135,28 +146,9 @@ int run_synth(const SynthArguments& args) {
     throw Error(e.code(), std::string("synth: --points: ") + e.what());
   }
   const double noise = args.noise_given ? args.noise : -1.0;
-  if (args.kind == "city") {
-    CityScanOptions options;
-    options.points = points;
-    options.seed = args.seed;
-    options.noise = noise;
-    CityScanGenerator generator(options);
-    return write_cloud(args, generator);
-  }
-  if (args.kind == "lidar") {
-    SpinningScanOptions options;
-    options.points = points;
-    options.seed = args.seed;
-    options.noise = noise;
-    SpinningScanGenerator generator(options);
-    return write_cloud(args, generator);
-  }
-  ReliefScanOptions options;
-  options.points = points;
-  options.seed = args.seed;
-  options.noise = noise;
-  ReliefScanGenerator generator(options);
-  return write_cloud(args, generator);
+  if (args.kind == "city") return write_kind<CityScanGenerator, CityScanOptions>(args, points, noise);
+  if (args.kind == "lidar") return write_kind<SpinningScanGenerator, SpinningScanOptions>(args, points, noise);
+  return write_kind<ReliefScanGenerator, ReliefScanOptions>(args, points, noise);
 }
 
 }  // namespace
