@@ -79,13 +79,18 @@ struct TileWork {
   std::unique_ptr<TileEncoding> ready;
 };
 
+// How each tile's patch radius is chosen: the container's everywhere, or
+// per tile from its density (and, with grow_where_flat, its flatness).
+struct RadiusRule {
+  bool per_tile = false;
+  bool grow_where_flat = false;
+};
+
 class TileCoder {
  public:
-  // With `adapt_radius`, each tile's patch radius follows its own density.
   TileCoder(const TileBuckets& buckets, const CloudFrame& frame, DictionaryPass& sample,
-            const engine::CodecParameters& params, const engine::BatchOmp& omp, bool adapt_radius)
-      : buckets_(buckets), frame_(frame), sample_(sample), params_(params), omp_(omp),
-        adapt_radius_(adapt_radius) {}
+            const engine::CodecParameters& params, const engine::BatchOmp& omp, RadiusRule rule)
+      : buckets_(buckets), frame_(frame), sample_(sample), params_(params), omp_(omp), rule_(rule) {}
 
   // Serial: the kept tile, or the tile's buckets read from disk.
   std::shared_ptr<TileWork> open(std::size_t tile) {
@@ -100,7 +105,9 @@ class TileCoder {
   CodedTile code(TileWork& work) const {
     std::unique_ptr<TileEncoding> t = std::move(work.ready);
     if (!t) t = std::make_unique<TileEncoding>(std::move(work.points), frame_);
-    if (!t->prepared()) t->prepare(params_, adapt_radius_ ? t->radius_scale(params_) : 0);
+    const int scale = rule_.per_tile ? t->radius_scale(params_, rule_.grow_where_flat) : 0;
+    // A tile kept from the dictionary pass was prepared at the container's R.
+    if (!t->prepared() || t->header().radius_scale != scale) t->prepare(params_, scale);
     CodedTile c;
     c.encoded = t->code(omp_, params_);
     c.header = t->header();
@@ -116,7 +123,7 @@ class TileCoder {
   DictionaryPass& sample_;
   const engine::CodecParameters& params_;
   const engine::BatchOmp& omp_;
-  bool adapt_radius_;
+  RadiusRule rule_;
 };
 
 void report_progress(const CompressOptions& o, const char* stage, std::uint64_t tiles_done,
@@ -177,9 +184,12 @@ CompressionReport compress_file(const CompressOptions& options) {
   const std::vector<std::uint8_t> metadata = io::serialize_source_metadata(buckets.metadata());
   io::ContainerWriter writer(options.output, container_header(buckets, frame, params), parameter_bytes,
                              dictionary.bytes, metadata);
-  // A given radius is the user's; one tile has the radius of its own density.
-  const bool adapt_radius = !options.codec.radius && buckets.tile_count() > 1;
-  TileCoder coder(buckets, frame, sample, params, omp, adapt_radius);
+  // A given radius is the user's; one tile has the radius of its own density
+  // unless it may grow where flat.
+  RadiusRule rule;
+  rule.per_tile = !options.codec.radius && (buckets.tile_count() > 1 || options.flat_radius);
+  rule.grow_where_flat = options.flat_radius;
+  TileCoder coder(buckets, frame, sample, params, omp, rule);
   report_progress(options, "coding", 0, tiles.size(), 0, report.points_in);
   std::size_t next = 0;
   std::uint64_t points_done = 0;

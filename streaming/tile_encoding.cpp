@@ -6,6 +6,7 @@
 
 #include "engine/codec/tile_coding_stages.hpp"
 #include "engine/geometry/spacing_estimator.hpp"
+#include "engine/geometry/surface_bending.hpp"
 #include "error/error.hpp"
 #include "streaming/seed_chunks.hpp"
 
@@ -41,6 +42,15 @@ constexpr double kPointsPerCell = 80;
 // Enough for a tile's own density, as the sample tiles together give the
 // container's.
 constexpr std::size_t kTileSpacingSamples = 4096;
+// The median bending (engine/geometry/surface_bending.hpp) up to which a
+// tile is flat enough to grow its patches a half octave: a sphere of
+// about 3 R bends that much over the grown radius. Measured on tiled scans
+// (docs/results.md, "Patches that grow where the surface is flat"): at
+// 0.05 the BD-rate falls on the city, street and statue scans and rises by
+// under 1 % on the airborne and bunny scans; from 0.06 on, the airborne
+// scan, whose rough tiles are vegetation, loses more.
+constexpr double kFlatBending = 0.05;
+constexpr std::size_t kTileBendingSamples = 512;
 
 double cell_before_radius(const TilePoints& t, double halo) {
   if (halo > 0) return halo;
@@ -77,11 +87,18 @@ engine::SpacingSamples TileEncoding::spacing_samples(std::size_t count) {
   return engine::sample_spacing(points_.points.xyz, grid, count, points_.own, parallel_pieces());
 }
 
-int TileEncoding::radius_scale(const engine::CodecParameters& params) {
+int TileEncoding::radius_scale(const engine::CodecParameters& params, bool grow_where_flat) {
   if (points_.own == 0) return 0;
-  const double wanted = spacing_samples(kTileSpacingSamples).estimate().radius_holding(
-      static_cast<double>(params.bins) * params.bins);
-  return engine::radius_scale_for(params, wanted, frame_.halo);
+  const engine::SpacingEstimate spacing = spacing_samples(kTileSpacingSamples).estimate();
+  const int s = engine::radius_scale_for(params, spacing.radius_holding(static_cast<double>(params.bins) * params.bins),
+                                         frame_.halo);
+  if (!grow_where_flat || s == engine::kMaxRadiusScale) return s;
+  const double grown = engine::tile_parameters(params, s + 1).radius;
+  if (grown > frame_.halo) return s;
+  const double bending = engine::median_bending(points_.points.xyz, grid_near(grown), grown,
+                                                spacing.plane_fit_residual, kTileBendingSamples, points_.own,
+                                                parallel_pieces());
+  return bending <= kFlatBending ? s + 1 : s;
 }
 
 void TileEncoding::prepare(const engine::CodecParameters& params, int radius_scale) {

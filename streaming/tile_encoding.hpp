@@ -57,9 +57,11 @@ class TileEncoding {
   // Spacing measures of `count` of its own points, for the parameters.
   engine::SpacingSamples spacing_samples(std::size_t count);
 
-  // The radius scale the tile's own density asks for under `params`, at
-  // most the halo its points were bucketed with (see radius_scale_for).
-  int radius_scale(const engine::CodecParameters& params);
+  // The radius scale the tile's own density asks for under `params`; with
+  // `grow_where_flat`, a half octave more where its surface stays flat over
+  // that wider radius. At most the halo its points were bucketed with (see
+  // radius_scale_for).
+  int radius_scale(const engine::CodecParameters& params, bool grow_where_flat = false);
   // Seeds and every patch, per-seed stages in parallel, at the container's
   // radius times 2^(radius_scale / 2).
   void prepare(const engine::CodecParameters& params, int radius_scale = 0);

@@ -83,6 +83,10 @@ CommandRunner add_compress_command(CLI::App& app) {
       "K-SVD iterations (default 5)");
   sub->add_flag("--grow-dictionary", a->job.grow_dictionary,
       "Add atoms until the dictionary meets the error target (up to --atoms)");
+  sub->add_flag("--flat-radius", a->job.flat_radius,
+         "Patches of sqrt(2) R in tiles whose surface is flat over that radius: fewer bits for the "
+         "same D2 PSNR, a lower ceiling on accuracy there")
+      ->excludes(a->radius_opt);
   sub->add_option("-T,--threads", a->job.threads, "Worker threads (default 0: all cores)");
   sub->add_option("--memory", a->memory,
       "Memory budget, e.g. 1G or 512M (default 1G); sets tile size and tiles in flight");

@@ -3,6 +3,7 @@ add_library(sspc_engine_geometry STATIC
   point_hash_grid.cpp
   nearest_points.cpp
   spacing_estimator.cpp
+  surface_bending.cpp
   seed_selector.cpp
   local_frame.cpp
   radial_grid.cpp

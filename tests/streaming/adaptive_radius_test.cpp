@@ -127,3 +127,66 @@ TEST_CASE("with --max-error tiles of every radius keep each input point within t
   f.compress(o);
   CHECK(sspc::test::farthest_from(f.input, f.decode()) <= 0.12);
 }
+
+namespace {
+
+// A plane below x = kSplit, corrugations of about the patch radius above
+// (the same density and noise): flat tiles and bent ones.
+std::vector<double> flat_and_bent() {
+  sspc::test::CloudRng rng(734);
+  std::vector<double> xyz;
+  for (int j = 0; j < 120; ++j)
+    for (int i = 0; i < 240; ++i) {
+      const double x = i + rng.uniform(-0.35, 0.35), y = j + rng.uniform(-0.35, 0.35);
+      const double z = x < kSplit ? 0 : 3 * std::sin(x / 3) * std::sin(y / 3);
+      xyz.insert(xyz.end(), {x, y, z + 0.05 * rng.normal()});
+    }
+  return xyz;
+}
+
+}  // namespace
+
+TEST_CASE("with --flat-radius only flat tiles grow their radius", "[streaming][adaptive_radius]") {
+  Fixture f;
+  f.input = flat_and_bent();
+  sspc::test::write_ply(f.dir.file("in.ply"), f.input);
+  const auto scales = [&](bool flat_radius) {
+    sspc::streaming::CompressOptions o;
+    o.flat_radius = flat_radius;
+    f.compress(o);
+    const auto reader = sspc::io::ContainerReader::open_file(f.dir.file("out.sspc"));
+    std::vector<std::pair<double, int>> out;  // (tile's x extent's middle, its scale)
+    for (std::size_t t = 0; t < reader.tile_count(); ++t) {
+      const auto& e = reader.tile(t);
+      out.emplace_back((e.bbox_min[0] + e.bbox_max[0]) / 2, radius_scale(reader, t));
+    }
+    return out;
+  };
+  for (const auto& [x, s] : scales(false)) CHECK(s == 0);
+  std::size_t flat = 0, bent = 0;
+  for (const auto& [x, s] : scales(true)) {
+    INFO("tile about x = " << x);
+    if (x < kSplit - 20) {
+      CHECK(s == 1);
+      ++flat;
+    } else if (x > kSplit + 20) {
+      CHECK(s == 0);
+      ++bent;
+    }
+  }
+  CHECK(flat >= 2);
+  CHECK(bent >= 2);
+  // Tiles of either radius decode alone to exactly their share.
+  std::vector<double> full = f.decode(), joined;
+  const auto reader = sspc::io::ContainerReader::open_file(f.dir.file("out.sspc"));
+  for (std::size_t t = 0; t < reader.tile_count(); ++t) {
+    sspc::streaming::DecompressOptions d;
+    d.tiles = std::vector<std::size_t>{t};
+    const auto part = f.decode(d);
+    joined.insert(joined.end(), part.begin(), part.end());
+  }
+  CHECK(joined == full);
+  // Grown patches still put out about the input's density.
+  CHECK(std::abs(static_cast<double>(full.size()) - static_cast<double>(f.input.size())) <=
+        0.1 * static_cast<double>(f.input.size()));
+}

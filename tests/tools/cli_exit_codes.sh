@@ -23,6 +23,8 @@ expect() {  # expect STATUS DESCRIPTION cmd...
 expect 0 "synth" "$sspc" synth --points 40K -o "$work/in.ply"
 expect 0 "compress into many tiles" "$sspc" compress "$work/in.ply" -o "$work/a.sspc" --tile-points 8K -q
 expect 0 "verify a good file" "$sspc" verify "$work/a.sspc"
+expect 0 "compress with flat tiles' radius grown" "$sspc" compress "$work/in.ply" -o "$work/g.sspc" --tile-points 8K --flat-radius -q
+expect 0 "verify it" "$sspc" verify "$work/g.sspc" --reference "$work/in.ply"
 expect 0 "verify against the reference" "$sspc" verify "$work/a.sspc" --reference "$work/in.ply" --json
 grep -q '"d2_rmse"' "$work/out" || { echo "FAIL: verify --json printed no metrics"; failures=$((failures + 1)); }
 expect 0 "info lists the tiles" "$sspc" info "$work/a.sspc" --json --tiles
@@ -39,6 +41,7 @@ expect 2 "a box of five numbers" "$sspc" decompress "$work/a.sspc" -o "$work/q.p
 expect 2 "an inverted box" "$sspc" decompress "$work/a.sspc" -o "$work/q.ply" --bbox 1,0,0,0,1,1
 expect 2 "a tile that does not exist" "$sspc" decompress "$work/a.sspc" -o "$work/q.ply" --tiles 0,999
 expect 2 "--bbox with --tiles" "$sspc" decompress "$work/a.sspc" -o "$work/q.ply" --tiles 0 --bbox 0,0,0,1,1,1
+expect 2 "--flat-radius with a given --radius" "$sspc" compress "$work/in.ply" -o "$work/r.sspc" --radius 0.01 --flat-radius
 expect 2 "a memory budget too small" "$sspc" compress "$work/in.ply" -o "$work/m.sspc" --memory 1M
 expect 2 "a memory budget that is not a size" "$sspc" compress "$work/in.ply" -o "$work/m.sspc" --memory lots
 [ -e "$work/q.ply" ] || [ -e "$work/m.sspc" ] && { echo "FAIL: a refused run left output"; failures=$((failures + 1)); }
