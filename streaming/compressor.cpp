@@ -105,9 +105,7 @@ class TileCoder {
   CodedTile code(TileWork& work) const {
     std::unique_ptr<TileEncoding> t = std::move(work.ready);
     if (!t) t = std::make_unique<TileEncoding>(std::move(work.points), frame_);
-    const int scale = rule_.per_tile ? t->radius_scale(params_, rule_.grow_where_flat) : 0;
-    // A tile kept from the dictionary pass was prepared at the container's R.
-    if (!t->prepared() || t->header().radius_scale != scale) t->prepare(params_, scale);
+    if (!t->prepared()) t->prepare(params_, rule_.per_tile ? t->radius_scale(params_, rule_.grow_where_flat) : 0);
     CodedTile c;
     c.encoded = t->code(omp_, params_);
     c.header = t->header();
@@ -185,9 +183,10 @@ CompressionReport compress_file(const CompressOptions& options) {
   io::ContainerWriter writer(options.output, container_header(buckets, frame, params), parameter_bytes,
                              dictionary.bytes, metadata);
   // A given radius is the user's; one tile has the radius of its own density
-  // unless it may grow where flat.
+  // (growing it where flat gained on two one-tile scans and lost far more
+  // on a third: docs/results.md).
   RadiusRule rule;
-  rule.per_tile = !options.codec.radius && (buckets.tile_count() > 1 || options.flat_radius);
+  rule.per_tile = !options.codec.radius && buckets.tile_count() > 1;
   rule.grow_where_flat = options.flat_radius;
   TileCoder coder(buckets, frame, sample, params, omp, rule);
   report_progress(options, "coding", 0, tiles.size(), 0, report.points_in);

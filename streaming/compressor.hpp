@@ -39,9 +39,10 @@ struct CompressOptions {
   std::size_t training_patches = 4096;
   int dictionary_iterations = 5;
   bool grow_dictionary = false;     // add atoms until the error target is met
-  // Tiles whose surface is flat over sqrt(2) R take that radius: fewer bits
-  // at equal D2 PSNR, but a lower ceiling on a flat tile's accuracy (its
-  // height maps are coarser), so a given --error is met less closely.
+  // In a file of several tiles, those whose surface is flat over sqrt(2) R
+  // take that radius: fewer bits at equal D2 PSNR, but a lower ceiling on a
+  // flat tile's accuracy (its height maps are coarser), so a given --error
+  // is met less closely.
   bool flat_radius = false;
   ProgressSink progress;            // called from one thread at a time; may be empty
 };

@@ -42,14 +42,17 @@ constexpr double kPointsPerCell = 80;
 // Enough for a tile's own density, as the sample tiles together give the
 // container's.
 constexpr std::size_t kTileSpacingSamples = 4096;
-// The median bending (engine/geometry/surface_bending.hpp) up to which a
-// tile is flat enough to grow its patches a half octave: a sphere of
-// about 3 R bends that much over the grown radius. Measured on tiled scans
-// (docs/results.md, "Patches that grow where the surface is flat"): at
-// 0.05 the BD-rate falls on the city, street and statue scans and rises by
-// under 1 % on the airborne and bunny scans; from 0.06 on, the airborne
-// scan, whose rough tiles are vegetation, loses more.
-constexpr double kFlatBending = 0.05;
+// A tile is flat enough for patches a half octave wider when three
+// quarters of its discs of that radius bend by at most 0.1
+// (engine/geometry/surface_bending.hpp), as a sphere of twice R bends
+// over the grown radius; the last quarter is left to edges, poles and
+// vegetation. Measured on the shared scans, tiled and whole, and the city
+// (docs/results.md, "Patches that grow where the surface is flat"): the
+// BD-rate falls or stays even on every one; the median at 0.05 or the
+// quartile at 0.12 let a whole airborne scan or its rough tiles grow, and
+// those lose.
+constexpr double kFlatQuantile = 0.75;
+constexpr double kFlatBending = 0.1;
 constexpr std::size_t kTileBendingSamples = 512;
 
 double cell_before_radius(const TilePoints& t, double halo) {
@@ -95,9 +98,9 @@ int TileEncoding::radius_scale(const engine::CodecParameters& params, bool grow_
   if (!grow_where_flat || s == engine::kMaxRadiusScale) return s;
   const double grown = engine::tile_parameters(params, s + 1).radius;
   if (grown > frame_.halo) return s;
-  const double bending = engine::median_bending(points_.points.xyz, grid_near(grown), grown,
-                                                spacing.plane_fit_residual, kTileBendingSamples, points_.own,
-                                                parallel_pieces());
+  const double bending =
+      engine::bending_quantile(points_.points.xyz, grid_near(grown), grown, spacing.plane_fit_residual,
+                               kFlatQuantile, kTileBendingSamples, points_.own, parallel_pieces());
   return bending <= kFlatBending ? s + 1 : s;
 }
 

@@ -84,8 +84,8 @@ CommandRunner add_compress_command(CLI::App& app) {
   sub->add_flag("--grow-dictionary", a->job.grow_dictionary,
       "Add atoms until the dictionary meets the error target (up to --atoms)");
   sub->add_flag("--flat-radius", a->job.flat_radius,
-         "Patches of sqrt(2) R in tiles whose surface is flat over that radius: fewer bits for the "
-         "same D2 PSNR, a lower ceiling on accuracy there")
+         "In a file of several tiles, patches of sqrt(2) R in the tiles whose surface is flat over "
+         "that radius: fewer bits for the same D2 PSNR, a lower ceiling on accuracy there")
       ->excludes(a->radius_opt);
   sub->add_option("-T,--threads", a->job.threads, "Worker threads (default 0: all cores)");
   sub->add_option("--memory", a->memory,

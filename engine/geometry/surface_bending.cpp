@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
 #include <vector>
 
@@ -34,8 +35,9 @@ double bending_at(std::span<const double> xyz, const PointHashGrid& grid, std::s
 }
 }  // namespace
 
-double median_bending(std::span<const double> xyz, const PointHashGrid& grid, double radius, double noise,
-                      std::size_t sample_count, std::size_t candidates, const PieceRunner& run) {
+double bending_quantile(std::span<const double> xyz, const PointHashGrid& grid, double radius, double noise,
+                        double quantile, std::size_t sample_count, std::size_t candidates,
+                        const PieceRunner& run) {
   candidates = std::min(candidates, xyz.size() / 3);
   const std::size_t samples = std::min(sample_count, candidates);
   if (samples == 0 || !(radius > 0)) return 0;
@@ -52,9 +54,10 @@ double median_bending(std::span<const double> xyz, const PointHashGrid& grid, do
   std::vector<double> all;
   for (const auto& part : parts) all.insert(all.end(), part.begin(), part.end());
   if (all.empty()) return 0;
-  auto mid = all.begin() + all.size() / 2;
-  std::nth_element(all.begin(), mid, all.end());
-  return *mid;
+  const double rank = std::clamp(quantile, 0.0, 1.0) * static_cast<double>(all.size() - 1);
+  const auto at = all.begin() + static_cast<std::ptrdiff_t>(rank + 0.5);
+  std::nth_element(all.begin(), at, all.end());
+  return *at;
 }
 
 }  // namespace sspc::engine

@@ -1,9 +1,9 @@
 #pragma once
 // How far a surface bends away from a plane over discs of a given radius,
 // measured on a deterministic subset of points. A patch is a height map
-// over its seed's tangent plane: where the surface curves or folds within
-// R, its heights leave the few shapes a sparse code captures well, and a
-// smaller R serves it better. The codec's adaptive radius reads it.
+// over its seed's tangent plane: where the surface stays flat over a wider
+// disc, fewer and larger patches hold the same shapes. The tiles' radius
+// rule (streaming/tile_encoding.cpp, --flat-radius) reads it.
 #include <cstddef>
 #include <span>
 
@@ -16,10 +16,12 @@ namespace sspc::engine {
 // their least-squares plane, less the scanner noise `noise` (in
 // quadrature), over the radius: about 0.14 kR on a surface of curvature
 // k, about t / 2R where two layers t apart share the disc, 0 on a plane.
-// Returns the median over `sample_count` points at a fixed stride over the
-// first `candidates` points of xyz (which the grid was built from); 0 when
-// none has enough neighbours to fit a plane.
-double median_bending(std::span<const double> xyz, const PointHashGrid& grid, double radius, double noise,
-                      std::size_t sample_count, std::size_t candidates, const PieceRunner& run = {});
+// Returns the `quantile` (0 to 1; 0.5 the median) of that bending over
+// `sample_count` points at a fixed stride over the first `candidates`
+// points of xyz (which the grid was built from); 0 when none has enough
+// neighbours to fit a plane.
+double bending_quantile(std::span<const double> xyz, const PointHashGrid& grid, double radius, double noise,
+                        double quantile, std::size_t sample_count, std::size_t candidates,
+                        const PieceRunner& run = {});
 
 }  // namespace sspc::engine

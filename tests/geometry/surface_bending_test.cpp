@@ -1,6 +1,7 @@
-// median_bending on surfaces whose bending at a radius is known: a plane
-// (none once the noise is taken out), a sphere (about 0.144 r / rho) and two
-// parallel sheets (half their gap over the radius).
+// bending_quantile on surfaces whose bending at a radius is known: a plane
+// (none once the noise is taken out), a sphere (about 0.144 r / rho), two
+// parallel sheets (half their gap over the radius), and a plane beside a
+// sphere, whose quantiles tell them apart.
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <numbers>
@@ -12,7 +13,7 @@
 #include "tests/geometry/test_cloud.hpp"
 
 namespace {
-using sspc::engine::median_bending;
+using sspc::engine::bending_quantile;
 using sspc::engine::PointHashGrid;
 using sspc::test::CloudRng;
 
@@ -20,7 +21,7 @@ constexpr std::size_t kSamples = 256;
 
 double bending(const std::vector<double>& xyz, double radius, double noise = 0) {
   const PointHashGrid grid(xyz, radius);
-  return median_bending(xyz, grid, radius, noise, kSamples, xyz.size() / 3);
+  return bending_quantile(xyz, grid, radius, noise, 0.5, kSamples, xyz.size() / 3);
 }
 
 // n points uniform in area on the sphere of radius rho about the origin.
@@ -68,7 +69,7 @@ TEST_CASE("two sheets in one disc read as half their gap over the radius", "[geo
 TEST_CASE("bending is 0 without points to fit and the same however it is run", "[geometry][bending]") {
   const std::vector<double> none;
   const PointHashGrid empty(none, 1.0);
-  CHECK(median_bending(none, empty, 1.0, 0, kSamples, 0) == 0);
+  CHECK(bending_quantile(none, empty, 1.0, 0, 0.5, kSamples, 0) == 0);
   // Points too far apart for any disc to hold a plane's worth of them.
   const std::vector<double> sparse = sspc::test::grid_plane(10, 10, 5.0);
   CHECK(bending(sparse, 1.0) == 0);
@@ -76,11 +77,35 @@ TEST_CASE("bending is 0 without points to fit and the same however it is run", "
   CloudRng rng(14);
   const std::vector<double> xyz = sphere(50000, 2, rng);
   const PointHashGrid grid(xyz, 0.6);
-  const double in_order = median_bending(xyz, grid, 0.6, 0, 1000, xyz.size() / 3);
+  const double in_order = bending_quantile(xyz, grid, 0.6, 0, 0.75, 1000, xyz.size() / 3);
   std::size_t runs = 0;
   const double backwards =
-      median_bending(xyz, grid, 0.6, 0, 1000, xyz.size() / 3, sspc::test::backwards_on_threads(runs));
+      bending_quantile(xyz, grid, 0.6, 0, 0.75, 1000, xyz.size() / 3, sspc::test::backwards_on_threads(runs));
   CHECK(runs == 1);  // in pieces
   CHECK(in_order == backwards);
   CHECK(in_order > 0);
+}
+
+TEST_CASE("the quantiles of a plane beside a sphere are the plane's below, the sphere's above",
+          "[geometry][bending]") {
+  CloudRng rng(15);
+  const double rho = 3, r = 1.0;
+  // A disc and a sphere of about the same point count and density, far
+  // apart: a quarter of the samples on each side of the middle is theirs.
+  std::vector<double> xyz = sspc::test::noisy_disc(60000, {0, 0, 0}, {0, 0, 1}, 2 * rho, 0, rng);
+  std::vector<double> ball = sphere(60000, rho, rng);
+  for (std::size_t i = 0; i < ball.size(); i += 3) ball[i] += 100;
+  xyz.insert(xyz.end(), ball.begin(), ball.end());
+  const PointHashGrid grid(xyz, r);
+  const auto q = [&](double quantile) {
+    return bending_quantile(xyz, grid, r, 0, quantile, 2000, xyz.size() / 3);
+  };
+  const double sphere_bending = r / (2 * std::sqrt(12.0) * rho);
+  CHECK(q(0.25) < 0.1 * sphere_bending);
+  CHECK(q(0.75) == Approx(sphere_bending).epsilon(0.1));
+  CHECK(q(0) <= q(0.25));
+  CHECK(q(0.75) <= q(1));
+  // Quantiles outside 0..1 are the extremes.
+  CHECK(q(-1) == q(0));
+  CHECK(q(2) == q(1));
 }
