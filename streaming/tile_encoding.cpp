@@ -46,11 +46,10 @@ constexpr std::size_t kTileSpacingSamples = 4096;
 // quarters of its discs of that radius bend by at most 0.1
 // (engine/geometry/surface_bending.hpp), as a sphere of twice R bends
 // over the grown radius; the last quarter is left to edges, poles and
-// vegetation. Measured on the shared scans, tiled and whole, and the city
-// (docs/results.md, "Patches that grow where the surface is flat"): the
-// BD-rate falls or stays even on every one; the median at 0.05 or the
-// quartile at 0.12 let a whole airborne scan or its rough tiles grow, and
-// those lose.
+// vegetation. Measured on the shared scans cut into 10 to 16 tiles and on
+// the city (docs/results.md, "Patches that grow where the surface is
+// flat"): the BD-rate falls or stays even on every one; the median at 0.05
+// or the quartile at 0.12 let rough airborne tiles grow, and those lose.
 constexpr double kFlatQuantile = 0.75;
 constexpr double kFlatBending = 0.1;
 constexpr std::size_t kTileBendingSamples = 512;
