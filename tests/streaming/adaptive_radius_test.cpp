@@ -63,6 +63,18 @@ struct Fixture {
     sspc::streaming::decompress_file(d);
     return sspc::test::read_ply_points(d.output);
   }
+
+  // Every tile decoded on its own, the parts joined in tile order.
+  std::vector<double> decode_tile_by_tile(std::size_t tile_count) const {
+    std::vector<double> joined;
+    for (std::size_t t = 0; t < tile_count; ++t) {
+      sspc::streaming::DecompressOptions d;
+      d.tiles = std::vector<std::size_t>{t};
+      const auto part = decode(d);
+      joined.insert(joined.end(), part.begin(), part.end());
+    }
+    return joined;
+  }
 };
 
 }  // namespace
@@ -88,14 +100,8 @@ TEST_CASE("sparse tiles get a larger radius, dense ones keep the container's", "
   CHECK(sparse >= 1);
 
   // Tiles of either radius decode alone to exactly their share.
-  std::vector<double> full = f.decode(), joined;
-  for (std::size_t t = 0; t < reader.tile_count(); ++t) {
-    sspc::streaming::DecompressOptions d;
-    d.tiles = std::vector<std::size_t>{t};
-    const auto part = f.decode(d);
-    joined.insert(joined.end(), part.begin(), part.end());
-  }
-  CHECK(joined == full);
+  const std::vector<double> full = f.decode();
+  CHECK(f.decode_tile_by_tile(reader.tile_count()) == full);
   // Each side decodes to about its own point count, whatever its radius.
   const auto count_sparse = [](const std::vector<double>& xyz) {
     std::size_t n = 0;
@@ -177,15 +183,9 @@ TEST_CASE("with --flat-radius only flat tiles grow their radius", "[streaming][a
   CHECK(flat >= 2);
   CHECK(bent >= 2);
   // Tiles of either radius decode alone to exactly their share.
-  std::vector<double> full = f.decode(), joined;
+  const std::vector<double> full = f.decode();
   const auto reader = sspc::io::ContainerReader::open_file(f.dir.file("out.sspc"));
-  for (std::size_t t = 0; t < reader.tile_count(); ++t) {
-    sspc::streaming::DecompressOptions d;
-    d.tiles = std::vector<std::size_t>{t};
-    const auto part = f.decode(d);
-    joined.insert(joined.end(), part.begin(), part.end());
-  }
-  CHECK(joined == full);
+  CHECK(f.decode_tile_by_tile(reader.tile_count()) == full);
   // Grown patches still put out about the input's density.
   CHECK(std::abs(static_cast<double>(full.size()) - static_cast<double>(f.input.size())) <=
         0.1 * static_cast<double>(f.input.size()));

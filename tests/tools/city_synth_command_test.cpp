@@ -56,9 +56,6 @@ TEST_CASE("synth --kind city writes the city generator's points", "[synth][city]
   options.points = 12345;
   options.seed = 9;
   sspc::tools::CityScanGenerator generator(options);
-  std::vector<float> expected;
-  for (const double v : sspc::tools::test::drain(generator, 4096))
-    expected.push_back(static_cast<float>(v));
-  CHECK(read_binary_xyz(out, 12345) == expected);
+  CHECK(read_binary_xyz(out, 12345) == sspc::tools::test::drain_as_float(generator, 4096));
   fs::remove_all(dir);
 }

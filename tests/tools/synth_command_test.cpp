@@ -102,10 +102,7 @@ std::vector<float> expected_floats(std::uint64_t points, std::uint64_t seed, dou
   options.seed = seed;
   options.noise = noise;
   sspc::tools::ReliefScanGenerator generator(options);
-  std::vector<float> out;
-  for (const double v : sspc::tools::test::drain(generator, 1000))
-    out.push_back(static_cast<float>(v));
-  return out;
+  return sspc::tools::test::drain_as_float(generator, 1000);
 }
 
 }  // namespace
@@ -143,10 +140,7 @@ TEST_CASE("synth --kind lidar writes the spinning scan's frame", "[synth][lidar]
   options.seed = 5;
   options.noise = 0.01;
   sspc::tools::SpinningScanGenerator generator(options);
-  std::vector<float> expected;
-  for (const double v : sspc::tools::test::drain(generator, 4096))
-    expected.push_back(static_cast<float>(v));
-  CHECK(ply.xyz == expected);
+  CHECK(ply.xyz == sspc::tools::test::drain_as_float(generator, 4096));
 }
 
 TEST_CASE("synth refuses to overwrite unless forced", "[synth][cli]") {

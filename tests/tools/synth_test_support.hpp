@@ -27,6 +27,14 @@ std::vector<double> drain(Source& source, std::size_t block_points) {
   return xyz;
 }
 
+// The same points as a binary float PLY holds them.
+template <class Source>
+std::vector<float> drain_as_float(Source& source, std::size_t block_points) {
+  std::vector<float> out;
+  for (const double v : drain(source, block_points)) out.push_back(static_cast<float>(v));
+  return out;
+}
+
 // Least-squares plane z = a + b x + c y through `xyz`; returns the RMS of the
 // residuals corrected for the three fitted parameters, an unbiased estimate
 // of the noise sigma.
