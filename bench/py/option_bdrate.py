@@ -17,7 +17,6 @@ import tempfile
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from bdrate import bd_rate  # noqa: E402
-from clouds import ply_vertex_count  # noqa: E402
 from measure import run_checked  # noqa: E402
 
 ERROR_FACTORS = [0.5, 1.0, 2.0, 4.0, 8.0]
@@ -29,7 +28,7 @@ def point(sspc, cloud, args, scratch):
     run_checked([sspc, "compress", cloud, "-o", encoded, "-f", "-q"] + args, "sspc compress", capture=False)
     run_checked([sspc, "decompress", encoded, "-o", decoded, "-f", "-q"], "sspc decompress", capture=False)
     metrics = json.loads(run_checked([sspc, "compare", cloud, decoded, "--json"], "sspc compare"))
-    return 8.0 * os.path.getsize(encoded) / ply_vertex_count(cloud), metrics["d2_psnr"]
+    return 8.0 * os.path.getsize(encoded) / metrics["points_ref"], metrics["d2_psnr"]
 
 
 def measured_noise(sspc, cloud, base, scratch):
