@@ -1,0 +1,56 @@
+#pragma once
+// The order in which a tile's attribute values are coded, and for each
+// point the earlier points that predict it. Built from the decoded
+// positions alone, so the encoder and the decoder build the same one.
+//
+// The points are put on a lattice of 2^21 cells along the largest side of
+// their bounding box and sorted by the Morton code of their cell (equal
+// codes by point index). Each point, in that order, takes as predictors up
+// to kMaxNeighbours of the kWindow points before it: the nearest by squared
+// lattice distance (an exact integer), equal ones the most recent first.
+// The lattice, the sort and the search use only integer comparisons after
+// the one rounding of each coordinate, so the result does not depend on the
+// machine, the compiler's float contraction or any thread count. A window
+// rather than a full search keeps the build linear (as G-PCC's predicting
+// transform does): a million points in random order take about 0.3 s of one
+// core.
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+namespace sspc::engine {
+
+struct Predictor {
+  std::uint32_t position = 0;           // in coding order, before the predicted point's
+  std::uint64_t squared_distance = 0;   // in lattice cells squared
+};
+
+class CodingOrder {
+ public:
+  static constexpr int kLatticeBits = 21;
+  static constexpr std::size_t kMaxNeighbours = 3;
+  static constexpr std::size_t kWindow = 128;
+
+  // xyz: 3*N doubles (N < 2^32), the decoded points in decoder order; not
+  // kept. Non-finite coordinates go to lattice cell 0 (still deterministic).
+  explicit CodingOrder(std::span<const double> xyz);
+
+  std::size_t size() const { return order_.size(); }
+  // The point coded at `position` (an index into the decoded points).
+  std::uint32_t point(std::size_t position) const { return order_[position]; }
+  std::span<const std::uint32_t> points() const { return order_; }
+  // The predictors of the point at `position`, nearest first (0 to 3; none
+  // for position 0).
+  std::span<const Predictor> predictors(std::size_t position) const {
+    return {&predictors_[kMaxNeighbours * position], predictor_count_[position]};
+  }
+
+ private:
+  std::vector<std::uint32_t> order_;
+  std::vector<std::uint8_t> predictor_count_;
+  std::vector<Predictor> predictors_;  // kMaxNeighbours per position
+};
+
+}  // namespace sspc::engine

@@ -1,0 +1,257 @@
+// Continuous attributes: quantised values predicted from the coding order's
+// predictors (and, in scheme 3, from the residual of a reference attribute
+// at the same point), residuals range-coded (layout: attribute_coder.hpp).
+#include <algorithm>
+#include <bit>
+#include <cmath>
+#include <limits>
+#include <string>
+
+#include "engine/attributes/attribute_coder.hpp"
+#include "engine/attributes/attribute_streams.hpp"
+#include "engine/attributes/residual_model.hpp"
+#include "engine/coding/byte_stream.hpp"
+#include "error/error.hpp"
+
+namespace sspc::engine::attribute_streams {
+namespace {
+
+constexpr std::uint64_t kMaxSpan = std::uint64_t{1} << 62;
+constexpr int kSpreadContexts = 15;  // 1..15; 0 is "no predictor"
+constexpr std::size_t kSpreadSlots = 1 + kSpreadContexts;
+constexpr int kReferenceClasses = 4;  // of |reference offset|, scheme 3 only
+
+std::int64_t quantised(double v, double step) {
+  if (!std::isfinite(v)) {
+    throw Error(ErrorCode::InvalidArgument, "attribute coder: non-finite continuous value");
+  }
+  const double ratio = v / step;
+  const double limit = static_cast<double>(kMaxQuantisedMagnitude);
+  if (!(std::fabs(ratio) <= limit)) {
+    throw Error(ErrorCode::InvalidArgument,
+                "attribute coder: value " + std::to_string(v) + " is over 2^61 steps of " + std::to_string(step));
+  }
+  return std::llround(ratio);
+}
+
+// The weighted prediction of position p from the values of earlier
+// positions in qs (the rule of scheme 1), unclamped.
+std::int64_t weighted_prediction(std::span<const Predictor> preds, std::span<const std::int64_t> qs) {
+  const std::int64_t base = qs[preds[0].position];
+  if (preds.size() == 1) return base;
+  double sum = 0, weight_sum = 0;
+  for (const Predictor& k : preds) {
+    const double w = 1.0 / static_cast<double>(std::max<std::uint64_t>(k.squared_distance, 1));
+    sum += w * static_cast<double>(qs[k.position] - base);
+    weight_sum += w;
+  }
+  return base + static_cast<std::int64_t>(std::llround(sum / weight_sum));
+}
+
+// Per position, the reference attribute's own prediction residual in steps
+// of the coded attribute: what scheme 3 adds, times its gain, to the
+// weighted prediction. Both sides compute it from the reference values
+// alone (the values given to its encoder or the ones its decoder
+// returned: both quantise to the same integers).
+std::vector<double> reference_offsets(const CodingOrder& order, const AttributeReference& reference, double step,
+                                      const std::string& context) {
+  if (reference.coding.kind != AttributeKind::Continuous || reference.values.size() != order.size()) {
+    throw Error(ErrorCode::InvalidArgument,
+                context + ": the reference attribute must be continuous and have a value per point");
+  }
+  const std::size_t n = order.size();
+  std::vector<std::int64_t> ref(n);
+  for (std::size_t p = 0; p < n; ++p) ref[p] = quantised(reference.values[order.point(p)], reference.coding.step);
+  const double ratio = reference.coding.step / step;
+  std::vector<double> offsets(n, 0.0);
+  for (std::size_t p = 1; p < n; ++p) {
+    const std::int64_t residual = ref[p] - weighted_prediction(order.predictors(p), ref);
+    offsets[p] = static_cast<double>(residual) * ratio;
+  }
+  return offsets;
+}
+
+// The prediction rule of a scheme over the quantised values in coding
+// order; the encoder and the decoder call predict() and context() on the
+// same earlier values.
+class Predictions {
+ public:
+  Predictions(const CodingOrder& order, AttributeScheme scheme, std::int64_t q_min, std::uint64_t q_span,
+              std::span<const double> offsets = {}, int gain_sixteenths = 0)
+      : order_(order), scheme_(scheme), q_min_(q_min),
+        q_max_(q_min + static_cast<std::int64_t>(q_span)),
+        fallback_(q_min + static_cast<std::int64_t>(q_span >> 1)),
+        offsets_(offsets), gain_(gain_sixteenths / 16.0) {}
+
+  std::int64_t q_min() const { return q_min_; }
+  std::int64_t q_max() const { return q_max_; }
+  std::size_t context_count() const {
+    return scheme_ == AttributeScheme::ContinuousReferenced ? kSpreadSlots * kReferenceClasses : kSpreadSlots;
+  }
+
+  std::int64_t predict(std::span<const std::int64_t> qs, std::size_t p) const {
+    const std::span<const Predictor> preds = order_.predictors(p);
+    if (preds.empty()) return fallback_;
+    if (scheme_ == AttributeScheme::ContinuousNearest) return qs[preds[0].position];
+    std::int64_t prediction = std::clamp(weighted_prediction(preds, qs), q_min_, q_max_);
+    if (scheme_ == AttributeScheme::ContinuousReferenced) {
+      // Clamped first: the offset is at most 2^62 steps of the reference.
+      const double shift = std::clamp(gain_ * offsets_[p], -0x1p62, 0x1p62);
+      prediction = std::clamp<std::int64_t>(prediction + std::llround(shift), q_min_, q_max_);
+    }
+    return prediction;
+  }
+
+  std::size_t context(std::span<const std::int64_t> qs, std::size_t p) const {
+    const std::span<const Predictor> preds = order_.predictors(p);
+    if (preds.empty()) return 0;
+    std::int64_t lo = qs[preds[0].position], hi = lo;
+    for (const Predictor& k : preds) {
+      lo = std::min(lo, qs[k.position]);
+      hi = std::max(hi, qs[k.position]);
+    }
+    const int width = std::bit_width(static_cast<std::uint64_t>(hi - lo));
+    const std::size_t spread = 1 + static_cast<std::size_t>(std::min(width, kSpreadContexts - 1));
+    if (scheme_ != AttributeScheme::ContinuousReferenced) return spread;
+    const double magnitude = std::min(std::fabs(gain_ * offsets_[p]), 1e6);
+    const int klass =
+        std::min(static_cast<int>(std::bit_width(static_cast<std::uint64_t>(magnitude + 0.5))), kReferenceClasses - 1);
+    return spread + kSpreadSlots * static_cast<std::size_t>(klass);
+  }
+
+ private:
+  const CodingOrder& order_;
+  AttributeScheme scheme_;
+  std::int64_t q_min_, q_max_, fallback_;
+  std::span<const double> offsets_;
+  double gain_;
+};
+
+std::vector<std::uint8_t> encode_residuals(const Predictions& rule, AttributeScheme scheme,
+                                           std::span<const std::int64_t> qs, int gain_sixteenths) {
+  ByteWriter w;
+  w.write_u8(static_cast<std::uint8_t>(scheme));
+  w.write_signed_varint(rule.q_min());
+  w.write_varint(static_cast<std::uint64_t>(rule.q_max() - rule.q_min()));
+  if (scheme == AttributeScheme::ContinuousReferenced) w.write_u8(static_cast<std::uint8_t>(gain_sixteenths));
+  std::vector<ResidualModel> models(rule.context_count());
+  RangeEncoder enc;
+  for (std::size_t p = 0; p < qs.size(); ++p) {
+    models[rule.context(qs, p)].encode(enc, qs[p] - rule.predict(qs, p));
+  }
+  w.write_bytes(enc.finish());
+  return w.take();
+}
+
+// The least-squares gain of the reference offsets on the residuals of the
+// weighted prediction, in sixteenths within [-128, 127].
+int fitted_gain(const CodingOrder& order, std::span<const std::int64_t> qs, std::span<const double> offsets) {
+  double cross = 0, square = 0;
+  for (std::size_t p = 1; p < qs.size(); ++p) {
+    const double residual = static_cast<double>(qs[p] - weighted_prediction(order.predictors(p), qs));
+    cross += residual * offsets[p];
+    square += offsets[p] * offsets[p];
+  }
+  if (!(square > 0)) return 0;
+  return static_cast<int>(std::clamp(std::round(16 * cross / square), -128.0, 127.0));
+}
+
+}  // namespace
+
+std::vector<std::uint8_t> encode_continuous(double step, const CodingOrder& order, std::span<const double> values,
+                                            const AttributeReference& reference) {
+  const std::size_t n = order.size();
+  std::vector<std::int64_t> qs(n);
+  for (std::size_t p = 0; p < n; ++p) qs[p] = quantised(values[order.point(p)], step);
+  const auto [lo, hi] = std::minmax_element(qs.begin(), qs.end());
+  const std::int64_t q_min = *lo;
+  const auto q_span = static_cast<std::uint64_t>(*hi - *lo);
+  if (q_span == 0) {
+    ByteWriter w;
+    w.write_u8(static_cast<std::uint8_t>(AttributeScheme::ContinuousConstant));
+    w.write_signed_varint(q_min);
+    return w.take();
+  }
+  std::vector<std::uint8_t> best;
+  const auto keep = [&](std::vector<std::uint8_t> bytes) {
+    if (best.empty() || bytes.size() < best.size()) best = std::move(bytes);
+  };
+  for (const AttributeScheme scheme : {AttributeScheme::ContinuousWeighted, AttributeScheme::ContinuousNearest}) {
+    keep(encode_residuals(Predictions(order, scheme, q_min, q_span), scheme, qs, 0));
+  }
+  if (!reference.values.empty()) {
+    const std::vector<double> offsets = reference_offsets(order, reference, step, "attribute coder");
+    const int gain = fitted_gain(order, qs, offsets);
+    if (gain != 0) {
+      const AttributeScheme scheme = AttributeScheme::ContinuousReferenced;
+      keep(encode_residuals(Predictions(order, scheme, q_min, q_span, offsets, gain), scheme, qs, gain));
+    }
+  }
+  return best;
+}
+
+std::vector<double> decode_continuous(double step, const CodingOrder& order, std::span<const std::uint8_t> bytes,
+                                      const std::string& context, const AttributeReference& reference) {
+  ByteReader r(bytes, context);
+  const auto scheme = static_cast<AttributeScheme>(r.read_u8());
+  const std::size_t n = order.size();
+  std::vector<double> values(n);
+  if (scheme == AttributeScheme::ContinuousConstant) {
+    const std::int64_t q = r.read_signed_varint();
+    if (q < -kMaxQuantisedMagnitude || q > kMaxQuantisedMagnitude) {
+      throw Error(ErrorCode::LimitExceeded, context + ": constant value past 2^61 steps");
+    }
+    r.expect_end();
+    std::fill(values.begin(), values.end(), static_cast<double>(q) * step);
+    return values;
+  }
+  if (scheme != AttributeScheme::ContinuousWeighted && scheme != AttributeScheme::ContinuousNearest &&
+      scheme != AttributeScheme::ContinuousReferenced) {
+    throw Error(ErrorCode::Corrupted, context + ": unknown continuous attribute scheme " +
+                                          std::to_string(static_cast<unsigned>(scheme)));
+  }
+  const std::int64_t q_min = r.read_signed_varint();
+  const std::uint64_t q_span = r.read_varint();
+  if (q_span == 0) throw Error(ErrorCode::Corrupted, context + ": value range of zero width outside the constant scheme");
+  if (q_span > kMaxSpan || q_min < -kMaxQuantisedMagnitude ||
+      q_min > kMaxQuantisedMagnitude - static_cast<std::int64_t>(q_span)) {
+    throw Error(ErrorCode::LimitExceeded, context + ": value range past 2^61 steps");
+  }
+  std::vector<double> offsets;
+  int gain = 0;
+  if (scheme == AttributeScheme::ContinuousReferenced) {
+    gain = static_cast<std::int8_t>(r.read_u8());
+    if (gain == 0) throw Error(ErrorCode::Corrupted, context + ": reference gain of zero");
+    if (reference.values.empty()) {
+      throw Error(ErrorCode::Corrupted, context + ": the stream predicts from a reference attribute and none is given");
+    }
+    offsets = reference_offsets(order, reference, step, context);
+  }
+  const Predictions rule(order, scheme, q_min, q_span, offsets, gain);
+  std::vector<ResidualModel> models(rule.context_count());
+  std::vector<std::int64_t> qs(n);
+  RangeDecoder dec(r.read_bytes(r.remaining()), context);
+  decode_range_part(dec, [&] {
+    for (std::size_t p = 0; p < n; ++p) {
+      if (p % kOverrunCheckPeriod == 0 && dec.overrun()) fail_range_part(dec, "stream ends early");
+      const std::size_t ctx = rule.context(qs, p);
+      const std::int64_t prediction = rule.predict(qs, p);
+      const std::int64_t residual = models[ctx].decode(dec);
+      if (residual < rule.q_min() - prediction || residual > rule.q_max() - prediction) {
+        fail_range_part(dec, "value outside its declared range at point " + std::to_string(p));
+      }
+      qs[p] = prediction + residual;
+    }
+  });
+  for (std::size_t p = 0; p < n; ++p) values[order.point(p)] = static_cast<double>(qs[p]) * step;
+  return values;
+}
+
+void fail_range_part(const RangeDecoder& decoder, const std::string& what) {
+  if (decoder.overrun()) {
+    throw Error(ErrorCode::Truncated, decoder.context() + ": stream ends early (" + what + ")");
+  }
+  decoder.fail(what);
+}
+
+}  // namespace sspc::engine::attribute_streams
