@@ -1,6 +1,8 @@
 # sspc_io: point formats, container bytes, checksums. No Eigen.
 add_library(sspc_io STATIC
   atomic_file.cpp
+  attribute_blob.cpp
+  attribute_selection.cpp
   temporary_paths.cpp
   byte_cursor.cpp
   byte_source.cpp
@@ -10,6 +12,7 @@ add_library(sspc_io STATIC
   container_writer.cpp
   counted_point_reader.cpp
   las_format.cpp
+  las_point_fields.cpp
   las_reader.cpp
   las_writer.cpp
   pcd_header.cpp
@@ -20,6 +23,7 @@ add_library(sspc_io STATIC
   ply_header.cpp
   ply_reader.cpp
   ply_writer.cpp
+  point_attributes.cpp
   point_encoding.cpp
   point_format.cpp
   point_reader.cpp
@@ -32,5 +36,5 @@ add_library(sspc_io STATIC
 add_library(sspc::io ALIAS sspc_io)
 target_include_directories(sspc_io PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(sspc_io
-  PUBLIC sspc::error
+  PUBLIC sspc::error sspc::laz
   PRIVATE PkgConfig::XXHASH sspc_warnings)

@@ -49,7 +49,7 @@ void encode_file_header(const ContainerHeader& header, const BlobSizes& sizes,
                         std::span<std::uint8_t, kFileHeaderSize> out) {
   std::uint8_t* p = out.data();
   std::copy(kContainerMagic.begin(), kContainerMagic.end(), p);
-  store_le<std::uint32_t>(p + 8, kContainerVersion);
+  store_le<std::uint32_t>(p + 8, sizes.attributes > 0 ? kContainerVersion : kVersionWithoutAttributes);
   store_le<std::uint32_t>(p + 12, 0);
   put_doubles(p + 16, header.origin);
   store_le<double>(p + 40, header.scale);
@@ -59,7 +59,7 @@ void encode_file_header(const ContainerHeader& header, const BlobSizes& sizes,
   store_le<std::uint32_t>(p + 104, sizes.parameters);
   store_le<std::uint32_t>(p + 108, sizes.dictionary);
   store_le<std::uint32_t>(p + 112, sizes.metadata);
-  store_le<std::uint32_t>(p + 116, 0);
+  store_le<std::uint32_t>(p + 116, sizes.attributes);
   store_le<std::uint64_t>(p + kHeaderChecksumOffset, checksum);
 }
 
@@ -87,12 +87,14 @@ std::uint64_t file_header_checksum(
     std::span<const std::uint8_t, kFileHeaderSize> header,
     std::span<const std::uint8_t> parameters,
     std::span<const std::uint8_t> dictionary,
-    std::span<const std::uint8_t> metadata) {
+    std::span<const std::uint8_t> metadata,
+    std::span<const std::uint8_t> attributes) {
   Xxh64 hash;
   hash.update(header.first<kHeaderChecksumOffset>());
   hash.update(parameters);
   hash.update(dictionary);
   hash.update(metadata);
+  hash.update(attributes);
   return hash.digest();
 }
 

@@ -19,7 +19,16 @@ inline constexpr std::array<std::uint8_t, 8> kContainerMagic{
     0x89, 'S', 'S', 'P', 'C', 0x0D, 0x0A, 0x1A};
 inline constexpr std::array<std::uint8_t, 4> kTileFrameMagic{'S', 'T', 'I', 'L'};
 inline constexpr std::array<std::uint8_t, 4> kFooterMagic{'S', 'S', 'P', 'E'};
-inline constexpr std::uint32_t kContainerVersion = 5;
+// A file with attributes is version 6: the attribute blob's size in the
+// header's last reserved field, and each frame's payload followed by its
+// attribute section. A file without attributes is written as version 5,
+// byte for byte what a version 5 writer makes.
+inline constexpr std::uint32_t kContainerVersion = 6;
+inline constexpr std::uint32_t kVersionWithoutAttributes = 5;
+inline constexpr std::uint32_t kFirstAttributeVersion = 6;
+// A version 6 frame header: magic, tile number, u32 payload size G.
+inline constexpr std::size_t kAttributeFrameHeaderSize = 12;
+inline constexpr std::uint32_t kMaxAttributeBlobSize = std::uint32_t{1} << 20;
 // Versions 2 to 5 differ only in their parameters and tile payloads (no
 // direct layer in 2, no radius scale before 4, no sensor sweeps before 5)
 // and version 2 in the index
@@ -80,6 +89,7 @@ struct BlobSizes {
   std::uint32_t parameters = 0;
   std::uint32_t dictionary = 0;
   std::uint32_t metadata = 0;
+  std::uint32_t attributes = 0;  // version 6; 0 writes version 5
 };
 
 struct FooterFields {
@@ -97,19 +107,21 @@ std::string container_header_problem(const ContainerHeader& header);
 std::string bbox_problem(const std::array<double, 3>& bbox_min,
                          const std::array<double, 3>& bbox_max);
 
-// Writes the header with kContainerVersion, flags 0 and the given checksum.
+// Writes the header with flags 0 and the given checksum: version 6 when
+// sizes.attributes > 0, else version 5.
 void encode_file_header(const ContainerHeader& header, const BlobSizes& sizes,
                         std::uint64_t checksum,
                         std::span<std::uint8_t, kFileHeaderSize> out);
 FileHeaderFields decode_file_header(
     std::span<const std::uint8_t, kFileHeaderSize> bytes);
-// XXH64 of header bytes [0, 120), then the parameters, the dictionary and
-// the metadata.
+// XXH64 of header bytes [0, 120), then the parameters, the dictionary, the
+// metadata and the attribute blob (empty before version 6).
 std::uint64_t file_header_checksum(
     std::span<const std::uint8_t, kFileHeaderSize> header,
     std::span<const std::uint8_t> parameters,
     std::span<const std::uint8_t> dictionary,
-    std::span<const std::uint8_t> metadata);
+    std::span<const std::uint8_t> metadata,
+    std::span<const std::uint8_t> attributes = {});
 
 void encode_tile_frame_header(std::uint32_t tile_number,
                               std::span<std::uint8_t, kTileFrameHeaderSize> out);

@@ -86,7 +86,14 @@ void ContainerReader::read_header() {
          "metadata blob of " + std::to_string(f.metadata_size) +
              " bytes, over the limit of " + std::to_string(kMaxMetadataSize));
   }
-  data_offset_ = kFileHeaderSize + std::uint64_t{f.parameters_size} + f.dictionary_size + f.metadata_size;
+  const std::uint32_t attribute_size = f.version >= kFirstAttributeVersion ? f.reserved : 0;
+  if (attribute_size > kMaxAttributeBlobSize) {
+    fail(ErrorCode::LimitExceeded, 116,
+         "attribute blob of " + std::to_string(attribute_size) + " bytes, over the limit of " +
+             std::to_string(kMaxAttributeBlobSize));
+  }
+  data_offset_ = kFileHeaderSize + std::uint64_t{f.parameters_size} + f.dictionary_size + f.metadata_size +
+                 attribute_size;
   if (data_offset_ + kFooterSize > file_size_) {
     fail(ErrorCode::Truncated, kFileHeaderSize,
          "header declares blobs of " + std::to_string(f.parameters_size) + " + " +
@@ -100,7 +107,10 @@ void ContainerReader::read_header() {
   read_exact_at(*source_, kFileHeaderSize + f.parameters_size, dictionary_, "dictionary blob");
   read_exact_at(*source_, kFileHeaderSize + f.parameters_size + f.dictionary_size, metadata_,
                 "metadata blob");
-  const std::uint64_t actual = file_header_checksum(bytes, parameters_, dictionary_, metadata_);
+  attributes_.resize(attribute_size);
+  read_exact_at(*source_, kFileHeaderSize + std::uint64_t{f.parameters_size} + f.dictionary_size + f.metadata_size,
+                attributes_, "attribute blob");
+  const std::uint64_t actual = file_header_checksum(bytes, parameters_, dictionary_, metadata_, attributes_);
   if (kCompareChecksums && actual != f.checksum) {
     fail(ErrorCode::ChecksumMismatch, kHeaderChecksumOffset,
          "header checksum " + hex(f.checksum) + ", the bytes give " + hex(actual));
@@ -108,8 +118,11 @@ void ContainerReader::read_header() {
   if (f.flags != 0) {
     fail(ErrorCode::Corrupted, 12, "reserved flag bits set: " + hex(f.flags));
   }
-  if (f.reserved != 0) {
+  if (f.version < kFirstAttributeVersion && f.reserved != 0) {
     fail(ErrorCode::Corrupted, 116, "reserved header field set: " + hex(f.reserved));
+  }
+  if (f.version >= kFirstAttributeVersion && attribute_size == 0) {
+    fail(ErrorCode::Corrupted, 116, "a version 6 file without an attribute blob");
   }
   const std::string problem = container_header_problem(f.header);
   if (!problem.empty()) fail(ErrorCode::Corrupted, 16, "header " + problem);
@@ -200,9 +213,10 @@ void ContainerReader::check_frames(std::uint64_t index_offset) const {
            tile + std::to_string(t.point_count) + " points, over the limit of " +
                std::to_string(kMaxTilePointCount));
     }
-    if (t.size < kTileFrameHeaderSize) {
+    const std::uint64_t least = frame_header_size() + (attributes_.empty() ? 0 : 8);
+    if (t.size < least) {
       fail(ErrorCode::Corrupted, at + 56,
-           tile + "frame size " + std::to_string(t.size) + " is below 8");
+           tile + "frame size " + std::to_string(t.size) + " is below " + std::to_string(least));
     }
     if (t.offset > file_size_ || t.size > file_size_ - t.offset) {
       fail(ErrorCode::Truncated, at + 48,
@@ -244,12 +258,47 @@ const TileIndexEntry& ContainerReader::tile(std::size_t i) const {
   return tiles_[i];
 }
 
+std::size_t ContainerReader::frame_header_size() const {
+  return attributes_.empty() ? kTileFrameHeaderSize : kAttributeFrameHeaderSize;
+}
+
+std::uint64_t ContainerReader::payload_size(std::size_t i) const {
+  const TileIndexEntry& t = tile(i);
+  if (attributes_.empty()) return t.size - kTileFrameHeaderSize;
+  std::array<std::uint8_t, 4> size{};
+  read_exact_at(*source_, t.offset + kTileFrameHeaderSize, size, "tile payload size");
+  const std::uint64_t g = load_le<std::uint32_t>(size.data());
+  if (g > t.size - kAttributeFrameHeaderSize - 8) {
+    fail(ErrorCode::Corrupted, t.offset + kTileFrameHeaderSize,
+         "tile " + std::to_string(i) + ": payload of " + std::to_string(g) + " bytes does not fit its frame of " +
+             std::to_string(t.size) + " bytes with an attribute section");
+  }
+  return g;
+}
+
+std::vector<std::uint8_t> ContainerReader::read_tile_attribute_section(std::size_t i) const {
+  if (attributes_.empty()) return {};
+  const TileIndexEntry& t = tile(i);
+  const std::uint64_t g = payload_size(i);
+  const std::uint64_t start = t.offset + kAttributeFrameHeaderSize + g;
+  std::vector<std::uint8_t> section(static_cast<std::size_t>(t.size - kAttributeFrameHeaderSize - g));
+  read_exact_at(*source_, start, section, "tile attribute section");
+  const std::uint64_t stored = load_le<std::uint64_t>(section.data() + section.size() - 8);
+  section.resize(section.size() - 8);
+  if (kCompareChecksums && xxh64(section) != stored) {
+    fail(ErrorCode::ChecksumMismatch, start + section.size(),
+         "tile " + std::to_string(i) + ": attribute section checksum " + hex(stored) + ", the bytes give " +
+             hex(xxh64(section)));
+  }
+  return section;
+}
+
 std::vector<std::uint8_t> ContainerReader::read_tile_payload(std::size_t i) const {
   const TileIndexEntry& t = tile(i);
-  std::array<std::uint8_t, kTileFrameHeaderSize> frame{};
-  std::vector<std::uint8_t> payload(t.size - kTileFrameHeaderSize);
+  std::vector<std::uint8_t> frame(frame_header_size());
+  std::vector<std::uint8_t> payload(static_cast<std::size_t>(payload_size(i)));
   read_exact_at(*source_, t.offset, frame, "tile frame header");
-  read_exact_at(*source_, t.offset + kTileFrameHeaderSize, payload, "tile payload");
+  read_exact_at(*source_, t.offset + frame.size(), payload, "tile payload");
   Xxh64 hash;
   hash.update(frame);
   hash.update(payload);
@@ -264,7 +313,7 @@ std::vector<std::uint8_t> ContainerReader::read_tile_payload(std::size_t i) cons
   if (!std::equal(frame.begin(), frame.begin() + 4, expected.begin())) {
     fail(ErrorCode::Corrupted, t.offset, tile + "frame magic is not \"STIL\"");
   }
-  if (!std::equal(frame.begin() + 4, frame.end(), expected.begin() + 4)) {
+  if (!std::equal(frame.begin() + 4, frame.begin() + 8, expected.begin() + 4)) {
     fail(ErrorCode::Corrupted, t.offset + 4,
          tile + "frame carries tile number " +
              std::to_string(load_le<std::uint32_t>(frame.data() + 4)));
@@ -276,8 +325,8 @@ std::vector<std::uint8_t> ContainerReader::read_tile_payload_head(std::size_t i,
                                                                   std::size_t max_bytes) const {
   const TileIndexEntry& t = tile(i);
   std::vector<std::uint8_t> head(
-      static_cast<std::size_t>(std::min<std::uint64_t>(max_bytes, t.size - kTileFrameHeaderSize)));
-  read_exact_at(*source_, t.offset + kTileFrameHeaderSize, head, "tile payload");
+      static_cast<std::size_t>(std::min<std::uint64_t>(max_bytes, payload_size(i))));
+  read_exact_at(*source_, t.offset + frame_header_size(), head, "tile payload");
   return head;
 }
 

@@ -30,6 +30,8 @@ class ContainerReader {
   std::span<const std::uint8_t> dictionary() const { return dictionary_; }
   // The input's source metadata blob (io/source_metadata.hpp); may be empty.
   std::span<const std::uint8_t> metadata() const { return metadata_; }
+  // The attribute blob (version 6); empty for a file without attributes.
+  std::span<const std::uint8_t> attributes() const { return attributes_; }
   std::size_t tile_count() const { return tiles_.size(); }
   // Throws InvalidArgument when i >= tile_count().
   const TileIndexEntry& tile(std::size_t i) const;
@@ -40,6 +42,12 @@ class ContainerReader {
   // Up to `max_bytes` first bytes of payload i, without the checksum check
   // (a summary reads the head of a tile, not the whole frame).
   std::vector<std::uint8_t> read_tile_payload_head(std::size_t i, std::size_t max_bytes) const;
+  // The attribute section of frame i (version 6: the bytes after the
+  // payload, less their trailing XXH64, which is checked): empty in a file
+  // without attributes. Reads none of the payload. Throws
+  // ChecksumMismatch, Corrupted when the frame's payload size leaves no
+  // room for the checksum, Truncated when the file has shrunk.
+  std::vector<std::uint8_t> read_tile_attribute_section(std::size_t i) const;
 
   std::uint64_t file_size() const { return file_size_; }
   std::uint32_t version() const { return version_; }
@@ -51,6 +59,10 @@ class ContainerReader {
   void read_header();
   void read_footer_and_index();
   void check_frames(std::uint64_t index_offset) const;
+  std::size_t frame_header_size() const;
+  // Frame i's payload size: from its header in version 6, else the frame
+  // size less the header. Checked against the frame.
+  std::uint64_t payload_size(std::size_t i) const;
   [[noreturn]] void fail(ErrorCode code, std::uint64_t offset,
                          const std::string& what) const;
 
@@ -58,6 +70,7 @@ class ContainerReader {
   std::uint64_t file_size_ = 0;
   std::uint32_t version_ = 0;
   ContainerHeader header_;
+  std::vector<std::uint8_t> attributes_;
   std::vector<std::uint8_t> parameters_;
   std::vector<std::uint8_t> dictionary_;
   std::vector<std::uint8_t> metadata_;

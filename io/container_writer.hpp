@@ -21,10 +21,14 @@ class ContainerWriter {
   // for blobs over their limits, Io when the file cannot be written.
   // metadata: what the input's format needs to be written back in its own
   // frame (io/source_metadata.hpp); may be empty.
+  // attributes: the attribute blob (what each attribute is and how it is
+  // coded); non-empty makes a version 6 file, whose tiles carry attribute
+  // sections.
   ContainerWriter(std::string path, const ContainerHeader& header,
                   std::span<const std::uint8_t> parameters,
                   std::span<const std::uint8_t> dictionary,
-                  std::span<const std::uint8_t> metadata = {});
+                  std::span<const std::uint8_t> metadata = {},
+                  std::span<const std::uint8_t> attributes = {});
   ~ContainerWriter();
   ContainerWriter(const ContainerWriter&) = delete;
   ContainerWriter& operator=(const ContainerWriter&) = delete;
@@ -32,12 +36,16 @@ class ContainerWriter {
   // Writes one tile frame and returns its tile number (0, 1, ...). Throws
   // InvalidArgument for a bad box, LimitExceeded past kMaxTilePointCount
   // points or kMaxTileCount tiles, Io.
+  // attribute_section: the tile's attribute streams as the codec frames
+  // them, to which the writer appends their XXH64; only in a version 6
+  // file (InvalidArgument otherwise).
   std::uint32_t append_tile(std::span<const std::uint8_t> payload,
                             const std::array<double, 3>& bbox_min,
                             const std::array<double, 3>& bbox_max,
                             std::uint64_t point_count,
                             std::uint32_t seed_count,
-                            std::uint32_t direct_count = 0);
+                            std::uint32_t direct_count = 0,
+                            std::span<const std::uint8_t> attribute_section = {});
   // Writes the index and the footer, flushes and renames. Throws Io.
   void commit();
 
@@ -48,6 +56,7 @@ class ContainerWriter {
  private:
   AtomicFile file_;
   std::vector<TileIndexEntry> index_;
+  bool attributes_ = false;  // version 6
 };
 
 }  // namespace sspc::io

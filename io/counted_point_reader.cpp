@@ -13,9 +13,11 @@ std::size_t CountedPointReader::read(PointBlock& block, std::size_t max_points) 
       std::min<std::uint64_t>(max_points, count_ - done_));
   block.xyz.resize(3 * n);
   block.normals.resize(normals_ ? 3 * n : 0);
+  block.set_attribute_fields(attributes_);
+  block.attributes.resize(n);
   if (n == 0) return 0;
   try {
-    decode(done_, n, block.xyz.data(), normals_ ? block.normals.data() : nullptr);
+    decode(done_, n, block.xyz.data(), normals_ ? block.normals.data() : nullptr, block.attributes);
   } catch (const Error& e) {
     failure_ = e;
     block.clear();
@@ -23,6 +25,11 @@ std::size_t CountedPointReader::read(PointBlock& block, std::size_t max_points) 
   }
   done_ += n;
   return n;
+}
+
+void CountedPointReader::set_attributes(std::vector<AttributeField> fields) {
+  check_unique_names(fields, path());
+  attributes_ = std::move(fields);
 }
 
 }  // namespace sspc::io

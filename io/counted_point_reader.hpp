@@ -17,6 +17,7 @@ class CountedPointReader : public PointReader {
  public:
   std::uint64_t point_count() const final { return count_; }
   bool has_normals() const final { return normals_; }
+  const std::vector<AttributeField>& attribute_fields() const final { return attributes_; }
   std::size_t read(PointBlock& block, std::size_t max_points) final;
   const SourceMetadata& metadata() const final { return metadata_; }
 
@@ -28,11 +29,16 @@ class CountedPointReader : public PointReader {
     count_ = count;
     normals_ = normals;
   }
-  // Decodes the next n >= 1 points into xyz (3n) and, when the file has
-  // normals, normals (3n); `first` is the index of the first, for messages.
-  // Throws Truncated or Corrupted.
+  // Before the first read: the attributes every block will carry. Throws
+  // Corrupted when two share a name.
+  void set_attributes(std::vector<AttributeField> fields);
+  // Decodes the next n >= 1 points into xyz (3n), when the file has
+  // normals normals (3n), and the attribute values of rows [0, n) of
+  // `attributes` (sized to n, with the fields set); `first` is the index
+  // of the first, for messages. Throws Truncated or Corrupted (an attribute
+  // value that cannot be stored too).
   virtual void decode(std::uint64_t first, std::size_t n, double* xyz,
-                      float* normals) = 0;
+                      float* normals, AttributeTable& attributes) = 0;
 
   SourceMetadata metadata_;
 
@@ -40,6 +46,7 @@ class CountedPointReader : public PointReader {
   std::uint64_t count_ = 0;
   std::uint64_t done_ = 0;
   bool normals_ = false;
+  std::vector<AttributeField> attributes_;
   std::optional<Error> failure_;
 };
 

@@ -1,12 +1,14 @@
 #include "io/las_reader.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 #include "error/error.hpp"
 #include "io/byte_cursor.hpp"
 #include "io/byte_source.hpp"
 #include "io/counted_point_reader.hpp"
 #include "io/las_format.hpp"
+#include "io/las_point_fields.hpp"
 #include "io/sequential_reader.hpp"
 
 namespace sspc::io {
@@ -102,22 +104,22 @@ class RecordScanner {
              std::string(extended ? "EVLR " : "VLR ") + std::to_string(i) + " of " +
                  std::to_string(r.length) + " bytes runs past " + end_name);
       }
-      keep_if_crs(r, data);
+      keep_if_wanted(r, data);
       at = data + r.length;
     }
   }
 
-  void keep_if_crs(const RecordHeader& r, std::uint64_t data_offset) {
-    if (!is_crs_record(r.user_id, r.record_id)) return;
+  void keep_if_wanted(const RecordHeader& r, std::uint64_t data_offset) {
+    if (!is_kept_record(r.user_id, r.record_id)) return;
     kept_ += r.length;
     if (kept_ > kMaxCrsBytes) {
       fail(ErrorCode::LimitExceeded, source_, data_offset,
-           "coordinate system records exceed " + std::to_string(kMaxCrsBytes) + " bytes");
+           "coordinate system and extra-bytes records exceed " + std::to_string(kMaxCrsBytes) + " bytes");
     }
     LasRecord record{r.user_id, r.record_id, r.description, {}};
     record.data.resize(static_cast<std::size_t>(r.length));
-    read_exact_at(source_, data_offset, record.data, "coordinate system record");
-    frame_.crs_records.push_back(std::move(record));
+    read_exact_at(source_, data_offset, record.data, "kept record");
+    frame_.kept_records.push_back(std::move(record));
   }
 
   const ByteSource& source_;
@@ -150,15 +152,43 @@ class LasPointReader final : public CountedPointReader {
     scanner.scan_vlrs();
     const std::uint64_t points_end = check_points_fit(*source, header_);
     if (frame.version_minor >= 4) scanner.scan_evlrs(points_end);
+    slots_ = record_slots(frame, header_, source->name());
+    std::vector<AttributeField> fields;
+    for (const LasFieldSlot& s : slots_) {
+      if (!is_integer(s.field.type)) float_fields_.push_back(fields.size());
+      fields.push_back(s.field);
+    }
+    set_attributes(std::move(fields));
     metadata_.las = std::move(frame);
     set_points(header_.point_count, false);
     in_.skip(header_.point_data_offset);
   }
 
   const std::string& path() const override { return in_.name(); }
+  std::vector<std::string> dropped_fields() const override {
+    if (!las_has_wave_packets(header_.frame.point_format)) return {};
+    return {"wave packet descriptors of point format " + std::to_string(header_.frame.point_format) +
+            " (the waveform data they point to is not kept)"};
+  }
 
  private:
-  void decode(std::uint64_t first, std::size_t n, double* xyz, float*) override {
+  // The standard fields of the point format, then the extra bytes as the
+  // extra-bytes record describes them (undocumented bytes without one).
+  static std::vector<LasFieldSlot> record_slots(const LasFrame& frame, const LasHeader& h,
+                                                const std::string& name) {
+    std::vector<LasFieldSlot> slots = las_standard_slots(frame.point_format);
+    const std::uint16_t standard = kLasRecordLength[frame.point_format];
+    std::span<const std::uint8_t> descriptors;
+    for (const LasRecord& r : frame.kept_records)
+      if (is_extra_bytes_record(r.user_id, r.record_id)) descriptors = r.data;
+    if (h.record_length > standard || !descriptors.empty()) {
+      const auto extra = las_extra_slots(descriptors, standard, h.record_length, slots, name);
+      slots.insert(slots.end(), extra.begin(), extra.end());
+    }
+    return slots;
+  }
+
+  void decode(std::uint64_t first, std::size_t n, double* xyz, float*, AttributeTable& attributes) override {
     const std::size_t stride = header_.record_length;
     buffer_.resize(n * stride);
     if (in_.read(buffer_) != buffer_.size()) {
@@ -175,10 +205,17 @@ class LasPointReader final : public CountedPointReader {
         const auto q = load_le<std::int32_t>(record + 4 * a);
         xyz[3 * i + a] = static_cast<double>(q) * scale[a] + offset[a];
       }
+      read_las_slots(slots_, record, attributes, i);
+      for (std::size_t f : float_fields_) {
+        const double v = attributes.get(f, i);
+        if (!std::isfinite(v)) check_value(slots_[f].field, v, in_.name() + ": point " + std::to_string(first + i));
+      }
     }
   }
 
   LasHeader header_;
+  std::vector<LasFieldSlot> slots_;
+  std::vector<std::size_t> float_fields_;  // GPS time, float extra bytes: checked finite
   SequentialReader in_;
   std::vector<std::uint8_t> buffer_;
 };

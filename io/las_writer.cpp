@@ -26,6 +26,20 @@ std::uint8_t return_one_of_one(std::uint8_t point_format) {
   return point_format >= 6 ? 0x11 : 0x09;
 }
 
+bool has(const std::vector<AttributeField>& fields, const char* name) {
+  return std::any_of(fields.begin(), fields.end(), [&](const AttributeField& f) { return f.name == name; });
+}
+
+// The smallest point format with a field for each of these attributes.
+std::uint8_t point_format_for(const std::vector<AttributeField>& a) {
+  const bool time = has(a, "gps_time");
+  const bool colour = has(a, "red") || has(a, "green") || has(a, "blue");
+  if (has(a, "nir")) return 8;
+  if (has(a, "overlap") || has(a, "scanner_channel")) return colour ? 7 : 6;
+  if (colour) return time ? 3 : 2;
+  return time ? 1 : 0;
+}
+
 void check_frame(const LasFrame& f, const std::string& path) {
   if (f.point_format > kLasMaxPointFormat || f.version_minor > 4) {
     throw Error(ErrorCode::InvalidArgument,
@@ -61,6 +75,7 @@ LasWriter::LasWriter(std::string path, LasWriterOptions options)
   header_.frame.system_identifier = "OTHER";
   header_.frame.generating_software = "sspc";
   if (options.frame) adopt_frame(*options.frame);
+  lay_out_fields(options.attributes);
   write_preamble();
 }
 
@@ -72,12 +87,12 @@ void LasWriter::adopt_frame(const LasFrame& frame) {
   f = frame;
   f.version_minor = std::max(f.version_minor, las_min_minor(f.point_format));
   f.global_encoding &= kKeptGlobalEncoding;
-  for (std::size_t i = 0; i < f.crs_records.size(); ++i) {
-    if (f.crs_records[i].data.size() <= kMaxVlrData) continue;
+  for (std::size_t i = 0; i < f.kept_records.size(); ++i) {
+    if (f.kept_records[i].data.size() <= kMaxVlrData) continue;
     if (f.version_minor < 4) {
       throw Error(ErrorCode::LimitExceeded,
                   path() + ": coordinate system record of " +
-                      std::to_string(f.crs_records[i].data.size()) +
+                      std::to_string(f.kept_records[i].data.size()) +
                       " bytes needs an EVLR, which LAS 1." +
                       std::to_string(f.version_minor) + " does not have");
     }
@@ -86,17 +101,80 @@ void LasWriter::adopt_frame(const LasFrame& frame) {
   frame_fixed_ = true;
 }
 
+void LasWriter::lay_out_fields(const std::vector<AttributeField>& attributes) {
+  check_unique_names(attributes, path());
+  attributes_ = attributes;
+  LasFrame& f = header_.frame;
+  if (!frame_fixed_) f.point_format = point_format_for(attributes);
+  f.point_format = las_format_without_waves(f.point_format);
+  f.version_minor = std::max(f.version_minor, las_min_minor(f.point_format));
+  slots_ = las_standard_slots(f.point_format);
+  std::vector<bool> placed(attributes.size(), false);
+  for (const LasFieldSlot& s : slots_) {
+    int source = -1;
+    for (std::size_t a = 0; a < attributes.size(); ++a) {
+      if (attributes[a].name == s.field.name) {
+        source = static_cast<int>(a);
+        placed[a] = true;
+      }
+    }
+    slot_source_.push_back(source);
+    if (s.field.name == "return_number" && source >= 0) return_field_ = static_cast<std::size_t>(source);
+  }
+  std::vector<AttributeField> extra;
+  std::vector<int> extra_source;
+  for (std::size_t a = 0; a < attributes.size(); ++a) {
+    if (placed[a]) continue;
+    extra.push_back(attributes[a]);
+    extra_source.push_back(static_cast<int>(a));
+  }
+  // The frame's description of its extra bytes goes back only when it
+  // describes exactly the attributes left over.
+  std::vector<std::uint8_t> descriptors;
+  for (const LasRecord& r : f.kept_records)
+    if (is_extra_bytes_record(r.user_id, r.record_id)) descriptors = r.data;
+  std::erase_if(f.kept_records, [](const LasRecord& r) { return is_extra_bytes_record(r.user_id, r.record_id); });
+  const std::uint16_t standard = kLasRecordLength[f.point_format];
+  std::size_t length = standard;
+  for (const AttributeField& e : extra) length += scalar_size(e.type);
+  if (length > 0xFFFF) throw Error(ErrorCode::LimitExceeded, path() + ": LAS records cannot hold " + std::to_string(extra.size()) + " extra attributes");
+  std::vector<LasFieldSlot> extra_slots;
+  if (!extra.empty() && !descriptors.empty()) {
+    try {
+      extra_slots = las_extra_slots(descriptors, standard, static_cast<std::uint16_t>(length), slots_, path());
+    } catch (const Error&) {
+      extra_slots.clear();
+    }
+    bool same = extra_slots.size() == extra.size();
+    for (std::size_t i = 0; same && i < extra.size(); ++i)
+      same = extra_slots[i].field.name == extra[i].name && extra_slots[i].field.type == extra[i].type;
+    if (!same) {
+      extra_slots.clear();
+      descriptors.clear();
+    }
+  }
+  if (!extra.empty() && extra_slots.empty()) {
+    descriptors = las_extra_bytes_descriptors(extra);
+    extra_slots = las_extra_slots(descriptors, standard, static_cast<std::uint16_t>(length), slots_, path());
+  }
+  if (!extra.empty()) {
+    f.kept_records.push_back(LasRecord{"LASF_Spec", 4, "Extra Bytes Record", descriptors});
+  }
+  slots_.insert(slots_.end(), extra_slots.begin(), extra_slots.end());
+  slot_source_.insert(slot_source_.end(), extra_source.begin(), extra_source.end());
+  header_.record_length = static_cast<std::uint16_t>(length);
+}
+
 void LasWriter::write_preamble() {
   const LasFrame& f = header_.frame;
   header_.header_size = las_header_size(f.version_minor);
-  header_.record_length = kLasRecordLength[f.point_format];
   ByteAppender records;
   std::uint32_t vlrs = 0;
   // LAS 1.0 names the reserved field "record signature" and wants 0xAABB.
   const std::uint16_t reserved = f.version_minor == 0 ? 0xAABB : 0;
-  for (std::size_t i = 0; i < f.crs_records.size(); ++i) {
+  for (std::size_t i = 0; i < f.kept_records.size(); ++i) {
     if (std::find(evlrs_.begin(), evlrs_.end(), i) != evlrs_.end()) continue;
-    append_record(records, f.crs_records[i], false, reserved);
+    append_record(records, f.kept_records[i], false, reserved);
     ++vlrs;
   }
   if (f.version_minor == 0) records.append(kLas10DataStart);
@@ -140,7 +218,7 @@ void LasWriter::choose_frame(const PointBlock& first) {
 }
 
 void LasWriter::write(const PointBlock& block) {
-  check_block(block, false, path());
+  check_block(block, false, path(), &attributes_);
   const std::size_t n = block.size();
   point_count_.check_room(written_, n, path());
   if (header_.frame.version_minor < 4 && written_ + n > kMaxLegacyCount) {
@@ -186,6 +264,13 @@ void LasWriter::quantize(const PointBlock& block) {
       header_.max[a] = written_ + i == 0 ? stored : std::max(header_.max[a], stored);
     }
     record[kLasReturnByte] = returns;
+    write_las_slots(slots_, slot_source_, block.attributes, i, record, path(), written_ + i);
+    if (return_field_) {
+      const double r = block.attributes.get(*return_field_, i);
+      if (r >= 1 && r <= 15) ++by_return_[static_cast<std::size_t>(r) - 1];
+    } else {
+      ++by_return_[0];
+    }
   }
 }
 
@@ -193,13 +278,12 @@ void LasWriter::commit() {
   if (file_.committed()) return;
   point_count_.check_complete(written_, path());
   header_.point_count = written_;
-  header_.count_by_return.fill(0);
-  header_.count_by_return[0] = written_;
+  header_.count_by_return = by_return_;
   if (!evlrs_.empty()) {
     header_.first_evlr_offset = file_.bytes_written();
     header_.evlr_count = static_cast<std::uint32_t>(evlrs_.size());
     ByteAppender records;
-    for (std::size_t i : evlrs_) append_record(records, header_.frame.crs_records[i], true, 0);
+    for (std::size_t i : evlrs_) append_record(records, header_.frame.kept_records[i], true, 0);
     file_.write(records.bytes());
   }
   const auto head = encode_las_header(header_);

@@ -9,9 +9,16 @@
 // offset its minimum corner rounded down to a multiple of a million steps
 // (so the whole file may span over 2000 times the first block's extent).
 //
-// Only x, y, z carry data: each record has return 1 of 1 (agreeing with the
-// header's counts by return) and every other field zero. Normals are not
-// stored. Coordinates are quantized as round((x - offset) / scale); one
+// Attributes go in the fields of the point format that bear their names
+// (io/las_point_fields.hpp); a field no attribute fills is zero, but for
+// return number and number of returns, 1 of 1. Attributes the format has
+// no field for go in extra bytes, described by an extra-bytes record (the
+// frame's own when it describes exactly them, so its descriptions, scales
+// and offsets are kept). Without a frame, the point format is the
+// smallest that holds GPS time, colour and NIR when present (0, 1, 2, 3
+// or 8; 6 or 7 for an overlap flag or a scanner channel). Wave packets are
+// not written (format 4 goes out as 1, 5 as 3, 9 as 6, 10 as 8). The
+// counts by return come from the return numbers. Normals are not stored. Coordinates are quantized as round((x - offset) / scale); one
 // that does not fit an int32 throws LimitExceeded. The bounding box and the
 // point counts are filled in at commit, so the count need not be known.
 #include <array>
@@ -22,6 +29,7 @@
 
 #include "io/atomic_file.hpp"
 #include "io/las_format.hpp"
+#include "io/las_point_fields.hpp"
 #include "io/point_writer.hpp"
 
 namespace sspc::io {
@@ -29,6 +37,9 @@ namespace sspc::io {
 struct LasWriterOptions {
   std::optional<std::uint64_t> point_count;  // empty: unknown
   const LasFrame* frame = nullptr;           // not owned; null: chosen from the data
+  // The attributes blocks carry: those the point format has go in their
+  // fields, the others in extra bytes.
+  std::vector<AttributeField> attributes;
 };
 
 class LasWriter final : public PointWriter {
@@ -54,13 +65,19 @@ class LasWriter final : public PointWriter {
   void choose_frame(const PointBlock& first);
   void write_preamble();
   void quantize(const PointBlock& block);
+  void lay_out_fields(const std::vector<AttributeField>& attributes);
 
   AtomicFile file_;
   DeclaredCount point_count_;
   LasHeader header_;
   bool frame_fixed_ = false;  // false until the scale and offset are chosen
-  std::vector<std::size_t> evlrs_;  // crs_records written after the points
+  std::vector<std::size_t> evlrs_;  // kept_records written after the points
   std::vector<std::uint8_t> buffer_;     // one block's records
+  std::vector<AttributeField> attributes_;
+  std::vector<LasFieldSlot> slots_;      // of each record, standard then extra
+  std::vector<int> slot_source_;         // attribute of each slot, or -1
+  std::optional<std::size_t> return_field_;
+  std::array<std::uint64_t, 15> by_return_{};
   std::uint64_t written_ = 0;
 };
 

@@ -4,6 +4,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "io/point_block.hpp"
 
@@ -20,6 +21,12 @@ class PointReader {
   // size buffers from it.
   virtual std::uint64_t point_count() const = 0;
   virtual bool has_normals() const = 0;
+  // The attributes every block carries, in this order; none by default.
+  virtual const std::vector<AttributeField>& attribute_fields() const;
+  // What the reader leaves out of the blocks that the file has (LAS wave
+  // packets, PLY list properties), for the user to be told; empty when
+  // nothing is dropped.
+  virtual std::vector<std::string> dropped_fields() const { return {}; }
   // Replaces the contents of `block` with up to `max_points` next points;
   // returns how many were read, 0 at the end of the file. Throws sspc::Error
   // naming the file and the position on malformed or truncated input.

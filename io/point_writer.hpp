@@ -7,6 +7,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "io/point_block.hpp"
 #include "io/point_format.hpp"
@@ -38,6 +39,10 @@ struct PointWriterOptions {
   std::optional<std::uint64_t> point_count;
   // Not owned; may be null. The LAS writer gives back a LAS input's frame.
   const SourceMetadata* metadata = nullptr;
+  // The attributes every block carries, written after the coordinates
+  // (and normals) under their names; LAS puts those it knows in their
+  // record fields and its extra bytes.
+  std::vector<AttributeField> attributes;
 };
 
 // The format a writer would use for `path`. Throws InvalidArgument naming
@@ -70,7 +75,9 @@ class DeclaredCount {
 };
 
 // The checks every writer makes on a block: whole points, and normals when
-// `normals`. Throws InvalidArgument naming `path`.
-void check_block(const PointBlock& block, bool normals, const std::string& path);
+// `normals`, and the attribute fields `attributes` with a row per point
+// (when not null). Throws InvalidArgument naming `path`.
+void check_block(const PointBlock& block, bool normals, const std::string& path,
+                 const std::vector<AttributeField>* attributes = nullptr);
 
 }  // namespace sspc::io

@@ -37,11 +37,11 @@ void put_frame(ByteAppender& out, const LasFrame& las) {
   for (double v : las.offset) out.put<double>(v);
   put_string(out, las.system_identifier, kIdentifierBytes, "system identifier");
   put_string(out, las.generating_software, kIdentifierBytes, "generating software");
-  if (las.crs_records.size() > 0xFFFF) {
+  if (las.kept_records.size() > 0xFFFF) {
     throw Error(ErrorCode::LimitExceeded, "source metadata: more than 65535 records");
   }
-  out.put<std::uint16_t>(static_cast<std::uint16_t>(las.crs_records.size()));
-  for (const LasRecord& r : las.crs_records) {
+  out.put<std::uint16_t>(static_cast<std::uint16_t>(las.kept_records.size()));
+  for (const LasRecord& r : las.kept_records) {
     put_string(out, r.user_id, kUserIdBytes, "record user id");
     out.put<std::uint16_t>(r.record_id);
     put_string(out, r.description, kDescriptionBytes, "record description");
@@ -125,7 +125,7 @@ class MetadataParser {
     las.system_identifier = string(kIdentifierBytes, "system identifier");
     las.generating_software = string(kIdentifierBytes, "generating software");
     const auto count = in_.get<std::uint16_t>("record count");
-    for (std::uint16_t i = 0; i < count; ++i) las.crs_records.push_back(record());
+    for (std::uint16_t i = 0; i < count; ++i) las.kept_records.push_back(record());
     return las;
   }
 
@@ -150,6 +150,14 @@ bool is_crs_record(const std::string& user_id, std::uint16_t record_id) {
   return user_id == "LASF_Projection" &&
          (record_id == 34735 || record_id == 34736 || record_id == 34737 ||
           record_id == 2112);
+}
+
+bool is_extra_bytes_record(const std::string& user_id, std::uint16_t record_id) {
+  return user_id == "LASF_Spec" && record_id == 4;
+}
+
+bool is_kept_record(const std::string& user_id, std::uint16_t record_id) {
+  return is_crs_record(user_id, record_id) || is_extra_bytes_record(user_id, record_id);
 }
 
 std::vector<std::uint8_t> serialize_source_metadata(const SourceMetadata& metadata) {

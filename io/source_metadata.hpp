@@ -31,6 +31,12 @@ struct LasRecord {
 // "LASF_Projection", record ids 34735 (GeoKeyDirectory), 34736
 // (GeoDoubleParams), 34737 (GeoAsciiParams) and 2112 (OGC WKT).
 bool is_crs_record(const std::string& user_id, std::uint16_t record_id);
+// The record that describes a LAS 1.4 point's extra bytes: user id
+// "LASF_Spec", record id 4.
+bool is_extra_bytes_record(const std::string& user_id, std::uint16_t record_id);
+// What a LAS reader keeps verbatim: the coordinate system records and the
+// extra-bytes description.
+bool is_kept_record(const std::string& user_id, std::uint16_t record_id);
 
 struct LasFrame {
   std::uint8_t version_minor = 2;  // LAS 1.<minor>, 0..4
@@ -41,7 +47,9 @@ struct LasFrame {
   std::array<double, 3> offset{0, 0, 0};
   std::string system_identifier;    // at most 32 bytes
   std::string generating_software;  // at most 32 bytes
-  std::vector<LasRecord> crs_records;  // in file order, VLRs then EVLRs
+  // The coordinate system records and the extra-bytes description, in file
+  // order, VLRs then EVLRs.
+  std::vector<LasRecord> kept_records;
 
   bool operator==(const LasFrame&) const = default;
 };

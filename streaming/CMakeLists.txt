@@ -2,9 +2,11 @@
 add_library(sspc_streaming STATIC
   cloud_loader.cpp
   compressor.cpp
+  converter.cpp
   container_check.cpp
   dictionary_pass.cpp
   resource_plan.cpp
+  tile_attributes.cpp
   tile_encoding.cpp
   tile_reading.cpp
   decompressor.cpp
@@ -17,5 +19,5 @@ add_library(sspc_streaming STATIC
 add_library(sspc::streaming ALIAS sspc_streaming)
 target_include_directories(sspc_streaming PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(sspc_streaming
-  PUBLIC sspc::io sspc::engine TBB::tbb
+  PUBLIC sspc::io sspc::engine sspc::engine_attributes TBB::tbb
   PRIVATE sspc_warnings)

@@ -26,21 +26,26 @@ using FileHandle = std::unique_ptr<std::FILE, FileCloser>;
   throw Error(ErrorCode::Io, path + ": " + what + ": " + std::strerror(errno));
 }
 
-void encode(std::uint8_t* p, const double* xyz, const std::array<double, 3>& base,
-            const float* normal, bool normals) {
+void encode(std::uint8_t* p, const io::PointBlock& block, std::size_t i, const std::array<double, 3>& base,
+            bool normals) {
+  const double* xyz = &block.xyz[3 * i];
   for (int a = 0; a < 3; ++a) io::store_le<float>(p + 4 * a, static_cast<float>(xyz[a] - base[a]));
   if (normals)
-    for (int a = 0; a < 3; ++a) io::store_le<float>(p + 12 + 4 * a, normal[a]);
+    for (int a = 0; a < 3; ++a) io::store_le<float>(p + 12 + 4 * a, block.normals[3 * i + a]);
+  if (block.attributes.has_fields()) block.attributes.write_row(i, p + (normals ? 24 : 12));
 }
 
 void decode(const std::uint8_t* p, std::size_t count, const std::array<double, 3>& base,
-            bool normals, io::PointBlock& out) {
-  const std::size_t size = bucket_record_size(normals);
+            const BucketLayout& layout, io::PointBlock& out) {
+  const std::size_t size = layout.record_size();
+  const bool normals = layout.normals;
+  const bool attributes = !layout.attributes.empty();
   for (std::size_t i = 0; i < count; ++i, p += size) {
     for (int a = 0; a < 3; ++a)
       out.xyz.push_back(base[a] + static_cast<double>(io::load_le<float>(p + 4 * a)));
     if (normals)
       for (int a = 0; a < 3; ++a) out.normals.push_back(io::load_le<float>(p + 12 + 4 * a));
+    if (attributes) out.attributes.append_row(p + (normals ? 24 : 12));
   }
 }
 
@@ -56,17 +61,23 @@ std::uintmax_t bucket_bytes(const std::string& path) {
 
 }  // namespace
 
+std::size_t BucketLayout::record_size() const {
+  std::size_t bytes = 3 * 4 + (normals ? 3 * 4 : 0);
+  for (const io::AttributeField& f : attributes) bytes += io::scalar_size(f.type);
+  return bytes;
+}
+
 std::string bucket_path(const std::string& directory, std::size_t tile, BucketKind kind) {
   const char* suffix = kind == BucketKind::Own ? "-own.bin" : "-halo.bin";
   return (std::filesystem::path(directory) / ("tile-" + std::to_string(tile) + suffix)).string();
 }
 
 BucketWriterSet::BucketWriterSet(std::string directory, std::vector<std::array<double, 3>> bases,
-                                 bool normals, std::size_t buffer_budget)
+                                 BucketLayout layout, std::size_t buffer_budget)
     : directory_(std::move(directory)),
       bases_(std::move(bases)),
-      normals_(normals),
-      record_size_(bucket_record_size(normals)),
+      layout_(std::move(layout)),
+      record_size_(layout_.record_size()),
       buffers_(2 * bases_.size()),
       files_(2 * bases_.size(), nullptr) {
   const std::size_t share = buffers_.empty() ? buffer_budget : buffer_budget / buffers_.size();
@@ -84,8 +95,7 @@ std::string BucketWriterSet::path(std::size_t slot) const {
   return bucket_path(directory_, slot / 2, static_cast<BucketKind>(slot % 2));
 }
 
-void BucketWriterSet::append(std::size_t tile, BucketKind kind, const double* xyz,
-                             const float* normal) {
+void BucketWriterSet::append(std::size_t tile, BucketKind kind, const io::PointBlock& block, std::size_t i) {
   const std::size_t s = slot(tile, kind);
   std::vector<std::uint8_t>& buffer = buffers_[s];
   // Buffers are sized on first use, so buckets that never receive a point
@@ -93,7 +103,7 @@ void BucketWriterSet::append(std::size_t tile, BucketKind kind, const double* xy
   if (buffer.capacity() < capacity_) buffer.reserve(capacity_);
   const std::size_t at = buffer.size();
   buffer.resize(at + record_size_);
-  encode(buffer.data() + at, xyz, bases_[tile], normal, normals_);
+  encode(buffer.data() + at, block, i, bases_[tile], layout_.normals);
   if (buffer.size() + record_size_ > capacity_) flush(s);
 }
 
@@ -137,12 +147,15 @@ void BucketWriterSet::finish() {
   open_ring_.clear();
 }
 
-void read_bucket(const std::string& path, const std::array<double, 3>& base, bool normals,
+void read_bucket(const std::string& path, const std::array<double, 3>& base, const BucketLayout& layout,
                  std::uint64_t records, io::PointBlock& out) {
+  const bool normals = layout.normals;
   if (out.normals.size() != (normals ? out.xyz.size() : 0))
     throw Error(ErrorCode::InvalidArgument, path + ": the block to append to " +
                                                 (normals ? "lacks" : "has") + " normals");
-  const std::size_t size = bucket_record_size(normals);
+  if (out.attributes.fields() != layout.attributes)
+    throw Error(ErrorCode::InvalidArgument, path + ": the block to append to has other attributes");
+  const std::size_t size = layout.record_size();
   const std::uintmax_t bytes = bucket_bytes(path);
   if (records > std::numeric_limits<std::uint64_t>::max() / size || bytes != records * size)
     throw Error(ErrorCode::Corrupted, path + ": bucket file holds " + std::to_string(bytes) +
@@ -161,7 +174,7 @@ void read_bucket(const std::string& path, const std::array<double, 3>& base, boo
       throw Error(ErrorCode::Truncated, path + ": bucket file ends inside record " +
                                             std::to_string(done + got) + " of " + std::to_string(records) +
                                             " (byte offset " + std::to_string((done + got) * size) + ")");
-    decode(chunk.data(), n, base, normals, out);
+    decode(chunk.data(), n, base, layout, out);
     done += n;
   }
 }

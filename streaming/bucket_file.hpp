@@ -3,6 +3,8 @@
 // its halo points, each a headerless run of little-endian records
 //   f32 dx, f32 dy, f32 dz      the point minus the tile's base point
 //   [f32 nx, f32 ny, f32 nz]    only when the input has normals
+//   [attribute values]          the input's attributes in their own types,
+//                               field after field (AttributeTable rows)
 // in the order the points were read from the input. Offsets from a base
 // inside the tile keep float precision at the scale of a tile while the
 // file costs what a float PLY of the same points costs.
@@ -19,9 +21,12 @@ namespace sspc::streaming {
 
 enum class BucketKind : std::uint8_t { Own = 0, Halo = 1 };
 
-constexpr std::size_t bucket_record_size(bool normals) {
-  return 3 * 4 + (normals ? 3 * 4 : 0);
-}
+// What each record of a bucket holds besides the coordinates.
+struct BucketLayout {
+  bool normals = false;
+  std::vector<io::AttributeField> attributes;
+  std::size_t record_size() const;
+};
 
 // "<directory>/tile-<index>-own.bin" or "<directory>/tile-<index>-halo.bin"
 std::string bucket_path(const std::string& directory, std::size_t tile, BucketKind kind);
@@ -37,14 +42,14 @@ class BucketWriterSet {
   static constexpr std::size_t kMaxOpenFiles = 64;
 
   // One base point per tile: records hold the point minus its tile's base.
-  BucketWriterSet(std::string directory, std::vector<std::array<double, 3>> bases, bool normals,
+  BucketWriterSet(std::string directory, std::vector<std::array<double, 3>> bases, BucketLayout layout,
                   std::size_t buffer_budget);
   ~BucketWriterSet();  // closes handles without flushing: finish() did or failed
   BucketWriterSet(const BucketWriterSet&) = delete;
   BucketWriterSet& operator=(const BucketWriterSet&) = delete;
 
-  // `normal` is read only when the set was made with normals. Throws Io.
-  void append(std::size_t tile, BucketKind kind, const double* xyz, const float* normal);
+  // Point i of `block`, whose layout must be the set's. Throws Io.
+  void append(std::size_t tile, BucketKind kind, const io::PointBlock& block, std::size_t i);
   // Writes every buffer out and closes every file. Throws Io.
   void finish();
 
@@ -61,7 +66,7 @@ class BucketWriterSet {
 
   std::string directory_;
   std::vector<std::array<double, 3>> bases_;
-  bool normals_;
+  BucketLayout layout_;
   std::size_t record_size_;
   std::size_t capacity_;
   std::vector<std::vector<std::uint8_t>> buffers_;  // per slot
@@ -71,12 +76,13 @@ class BucketWriterSet {
 };
 
 // Appends the `records` points of one bucket file to `out`: base + offset in
-// double, and the normals when `normals` (then `out` must hold normals for
-// every point it already has, and none otherwise). A missing file is an
+// double, the normals when the layout has them (then `out` must hold
+// normals for every point it already has, and none otherwise) and the
+// attributes (`out` must have the layout's fields). A missing file is an
 // empty bucket. Throws InvalidArgument for such a layout mismatch, Io when
 // the file cannot be read, Corrupted naming the file when its size disagrees
 // with `records`, Truncated when it ends early while being read.
-void read_bucket(const std::string& path, const std::array<double, 3>& base, bool normals,
+void read_bucket(const std::string& path, const std::array<double, 3>& base, const BucketLayout& layout,
                  std::uint64_t records, io::PointBlock& out);
 
 }  // namespace sspc::streaming

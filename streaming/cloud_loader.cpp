@@ -32,6 +32,8 @@ LoadedCloud load_cloud(const std::string& path) {
   cloud.declared_points = reader->point_count();
   cloud.points.xyz.reserve(3 * cloud.declared_points);
   if (reader->has_normals()) cloud.points.normals.reserve(3 * cloud.declared_points);
+  // PointBlock::append copies only the fields the target already has.
+  cloud.points.set_attribute_fields(reader->attribute_fields());
   io::PointBlock block;
   while (reader->read(block, kBlockPoints) > 0)
     cloud.dropped_non_finite += append_finite(block, cloud.points);

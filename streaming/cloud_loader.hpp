@@ -1,6 +1,7 @@
 #pragma once
 // Loads a point file into memory for in-core compression of one tile,
-// dropping (and counting) points with non-finite coordinates.
+// dropping (and counting) points with non-finite coordinates; the points
+// keep the attributes the file carries.
 #include <array>
 #include <cstdint>
 #include <string>

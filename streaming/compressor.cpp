@@ -6,6 +6,7 @@
 
 #include <tbb/parallel_pipeline.h>
 
+#include "engine/codec/tile_decoder.hpp"
 #include "engine/codec/tile_encoder.hpp"
 #include "engine/geometry/spacing_estimator.hpp"
 #include "error/error.hpp"
@@ -14,6 +15,8 @@
 #include "streaming/dictionary_pass.hpp"
 #include "streaming/free_memory.hpp"
 #include "streaming/seed_chunks.hpp"
+#include "streaming/tile_attributes.hpp"
+#include "streaming/tile_reading.hpp"
 #include "streaming/tile_bucketer.hpp"
 
 namespace sspc::streaming {
@@ -51,6 +54,7 @@ TileBuckets bucket(const CompressOptions& options, const ResourcePlan& plan) {
   b.target_points = options.tile_points ? options.tile_points : plan.tile_points;
   b.halo_for = [&](const io::PointBlock& probe) { return halo_from_probe(probe, options); };
   b.probe_points = kProbePoints;
+  b.attributes = options.attributes;
   return bucket_points(b);
 }
 
@@ -66,6 +70,7 @@ CloudFrame cloud_frame(const TileBuckets& buckets) {
 
 struct CodedTile {
   engine::EncodedTile encoded;
+  std::vector<std::uint8_t> attribute_section;
   engine::TileHeader header;
   std::uint64_t own_points = 0;
   std::size_t seeds = 0;
@@ -89,8 +94,10 @@ struct RadiusRule {
 class TileCoder {
  public:
   TileCoder(const TileBuckets& buckets, const CloudFrame& frame, DictionaryPass& sample,
-            const engine::CodecParameters& params, const engine::BatchOmp& omp, RadiusRule rule)
-      : buckets_(buckets), frame_(frame), sample_(sample), params_(params), omp_(omp), rule_(rule) {}
+            const engine::CodecParameters& params, const engine::BatchOmp& omp, RadiusRule rule,
+            const std::vector<io::StoredAttribute>& attributes)
+      : buckets_(buckets), frame_(frame), sample_(sample), params_(params), omp_(omp), rule_(rule),
+        attributes_(attributes) {}
 
   // Serial: the kept tile, or the tile's buckets read from disk.
   std::shared_ptr<TileWork> open(std::size_t tile) {
@@ -112,6 +119,7 @@ class TileCoder {
     c.own_points = t->points().own;
     c.seeds = c.encoded.seeds;  // refused patches left out
     c.uncovered = t->uncovered();
+    if (!attributes_.empty()) c.attribute_section = code_attributes(c.encoded.payload, t->points().points);
     return c;
   }
 
@@ -120,8 +128,17 @@ class TileCoder {
   const CloudFrame& frame_;
   DictionaryPass& sample_;
   const engine::CodecParameters& params_;
+  // The attributes on the points the decoder will make of `payload`.
+  std::vector<std::uint8_t> code_attributes(std::span<const std::uint8_t> payload, const io::PointBlock& input) const {
+    engine::TileDecoder decoder(params_, omp_.dictionary(), payload, buckets_.directory() + ": own tile");
+    std::vector<double> decoded;
+    for (const std::vector<double>& part : decode_tile_points(decoder)) decoded.insert(decoded.end(), part.begin(), part.end());
+    return encode_tile_attributes(attributes_, decoded, input);
+  }
+
   const engine::BatchOmp& omp_;
   RadiusRule rule_;
+  const std::vector<io::StoredAttribute>& attributes_;
 };
 
 void report_progress(const CompressOptions& o, const char* stage, std::uint64_t tiles_done,
@@ -180,15 +197,19 @@ CompressionReport compress_file(const CompressOptions& options) {
 
   const std::vector<std::uint8_t> parameter_bytes = engine::serialize_parameters(params);
   const std::vector<std::uint8_t> metadata = io::serialize_source_metadata(buckets.metadata());
+  report.attributes = plan_attributes(buckets.attribute_fields(), buckets.attribute_peaks(), options.attribute_steps);
+  report.dropped_fields = buckets.dropped_fields();
+  const std::vector<std::uint8_t> attribute_blob =
+      report.attributes.empty() ? std::vector<std::uint8_t>{} : io::serialize_attribute_blob(report.attributes);
   io::ContainerWriter writer(options.output, container_header(buckets, frame, params), parameter_bytes,
-                             dictionary.bytes, metadata);
+                             dictionary.bytes, metadata, attribute_blob);
   // A given radius is the user's; one tile has the radius of its own density
   // (growing it where flat gained on two one-tile scans and lost far more
   // on a third: docs/results.md).
   RadiusRule rule;
   rule.per_tile = !options.codec.radius && buckets.tile_count() > 1;
   rule.grow_where_flat = options.flat_radius;
-  TileCoder coder(buckets, frame, sample, params, omp, rule);
+  TileCoder coder(buckets, frame, sample, params, omp, rule, report.attributes);
   report_progress(options, "coding", 0, tiles.size(), 0, report.points_in);
   std::size_t next = 0;
   std::uint64_t points_done = 0;
@@ -214,7 +235,8 @@ CompressionReport compress_file(const CompressOptions& options) {
                 tbb::filter_mode::serial_in_order, [&](const std::shared_ptr<CodedTile>& c) {
               writer.append_tile(c->encoded.payload, c->header.region_min, c->header.region_max,
                                  c->own_points, static_cast<std::uint32_t>(c->seeds),
-                                 static_cast<std::uint32_t>(c->encoded.direct_points));
+                                 static_cast<std::uint32_t>(c->encoded.direct_points), c->attribute_section);
+              report.attribute_bytes += c->attribute_section.size() + (c->attribute_section.empty() ? 0 : 12);
               report.seeds += c->seeds;
               report.direct_points += c->encoded.direct_points;
               report.swept_points += c->encoded.swept_points;

@@ -11,10 +11,14 @@
 #include <array>
 #include <cstdint>
 #include <functional>
+#include <map>
 #include <string>
+#include <vector>
 
 #include "engine/codec/codec_parameters.hpp"
 #include "engine/codec/tile_streams.hpp"
+#include "io/attribute_blob.hpp"
+#include "io/attribute_selection.hpp"
 #include "streaming/resource_plan.hpp"
 
 namespace sspc::streaming {
@@ -44,6 +48,8 @@ struct CompressOptions {
   // flat tile's accuracy (its height maps are coarser), so a given --error
   // is met less closely.
   bool flat_radius = false;
+  io::AttributeSelection attributes;               // which of the input's to keep: all by default
+  std::map<std::string, double> attribute_steps;  // continuous ones, by name: the step to code within
   ProgressSink progress;            // called from one thread at a time; may be empty
 };
 
@@ -60,6 +66,9 @@ struct CompressionReport {
   std::array<std::size_t, engine::kTileStreamCount> stream_bytes{};
   engine::CodecParameters params;
   double dictionary_rms = 0;
+  std::vector<io::StoredAttribute> attributes;  // kept, as stored
+  std::uint64_t attribute_bytes = 0;             // every tile's attribute sections
+  std::vector<std::string> dropped_fields;       // what the input has that is not kept
   double seconds = 0;
 };
 

@@ -20,25 +20,12 @@
 #include "io/source_metadata.hpp"
 #include "streaming/free_memory.hpp"
 #include "streaming/seed_chunks.hpp"
+#include "streaming/tile_attributes.hpp"
 #include "streaming/tile_reading.hpp"
 
 namespace sspc::streaming {
 
 namespace {
-
-// The points of a tile, one part per fixed seed chunk (so the order does
-// not depend on threads); parts are written as they are, never joined.
-std::vector<std::vector<double>> decode_tile_points(engine::TileDecoder& decoder) {
-  const std::size_t n = decoder.seed_count();
-  for_seed_chunks(n, [&](std::size_t, std::size_t b, std::size_t e) { decoder.rebuild_patches(b, e); });
-  decoder.prepare_sampling();
-  std::vector<std::vector<double>> parts(seed_chunk_count(n));
-  for_seed_chunks(n, [&](std::size_t c, std::size_t b, std::size_t e) {
-    for (std::size_t i = b; i < e; ++i) decoder.sample(i, parts[c]);
-  });
-  if (decoder.direct_point_count() > 0) decoder.direct_points(parts.emplace_back());
-  return parts;
-}
 
 // Float output keeps the codec's accuracy unless coordinates are large
 // (geo-referenced): then doubles. Half a float step on each axis is at most
@@ -56,14 +43,23 @@ bool inside(const QueryBox& q, const double* p) {
   return true;
 }
 
-void keep_inside(const QueryBox& q, std::vector<double>& xyz) {  // in place
-  std::size_t kept = 0;
-  for (std::size_t p = 0; p < xyz.size(); p += 3) {
-    if (!inside(q, &xyz[p])) continue;
-    for (int a = 0; a < 3; ++a) xyz[kept + a] = xyz[p + a];
-    kept += 3;
+void keep_inside(const QueryBox& q, io::PointBlock& block) {  // in place
+  if (!block.attributes.has_fields()) {
+    std::vector<double>& xyz = block.xyz;
+    std::size_t kept = 0;
+    for (std::size_t p = 0; p < xyz.size(); p += 3) {
+      if (!inside(q, &xyz[p])) continue;
+      for (int a = 0; a < 3; ++a) xyz[kept + a] = xyz[p + a];
+      kept += 3;
+    }
+    xyz.resize(kept);
+    return;
   }
-  xyz.resize(kept);
+  io::PointBlock kept;
+  kept.set_attribute_fields(block.attributes.fields());
+  for (std::size_t i = 0; i < block.size(); ++i)
+    if (inside(q, &block.xyz[3 * i])) kept.append(block, i);
+  block = std::move(kept);
 }
 
 // Float output rounds each coordinate; near a tile border that can carry a
@@ -87,23 +83,50 @@ void keep_in_region_as_float(const engine::TileHeader& region, std::vector<doubl
 
 struct DecodedTile {
   std::size_t tile = 0;
-  std::vector<std::vector<double>> parts;
+  std::vector<io::PointBlock> parts;
   std::size_t seeds = 0;
   std::uint64_t bytes = 0;
   std::string failure;  // set when the tile was skipped
 };
 
+// The attributes a decompression gives back: their place in the file and
+// what they are.
+struct WantedAttributes {
+  std::vector<io::StoredAttribute> stored;  // all the file has
+  std::vector<std::size_t> wanted;          // indices into stored, ascending
+  std::vector<io::AttributeField> fields;   // of the wanted ones
+};
+
+// The tile's points, with the wanted attributes decoded on exactly the
+// points the encoder gave them to (before any rounding for the output).
+std::vector<io::PointBlock> tile_blocks(const io::ContainerReader& reader, std::size_t t, engine::TileDecoder& decoder,
+                                        const WantedAttributes& attributes) {
+  std::vector<std::vector<double>> parts = decode_tile_points(decoder);
+  std::vector<io::PointBlock> blocks;
+  if (attributes.wanted.empty()) {
+    for (auto& part : parts) blocks.emplace_back().xyz = std::move(part);
+    return blocks;
+  }
+  io::PointBlock& all = blocks.emplace_back();
+  for (const auto& part : parts) all.xyz.insert(all.xyz.end(), part.begin(), part.end());
+  parts = {};
+  all.set_attribute_fields(attributes.fields);
+  decode_tile_attributes(attributes.stored, attributes.wanted, reader.read_tile_attribute_section(t), all.xyz,
+                         all.attributes, reader.name() + ": tile " + std::to_string(t));
+  return blocks;
+}
+
 DecodedTile decode_tile(const io::ContainerReader& reader, const DecodingContext& c, std::size_t t,
-                        const DecompressOptions& options, bool float_output) {
+                        const DecompressOptions& options, bool float_output, const WantedAttributes& attributes) {
   DecodedTile d;
   d.tile = t;
   try {
     d.bytes = reader.tile(t).size;
     engine::TileDecoder decoder = open_tile(reader, c, t);
     d.seeds = decoder.seed_count();
-    d.parts = decode_tile_points(decoder);
+    d.parts = tile_blocks(reader, t, decoder, attributes);
     if (float_output)
-      for (auto& part : d.parts) keep_in_region_as_float(decoder.header(), part);
+      for (auto& part : d.parts) keep_in_region_as_float(decoder.header(), part.xyz);
   } catch (const Error& e) {
     if (!options.skip_corrupt || e.code() == ErrorCode::Io) throw;
     d.parts.clear();
@@ -112,6 +135,28 @@ DecodedTile decode_tile(const io::ContainerReader& reader, const DecodingContext
   if (options.box)
     for (auto& part : d.parts) keep_inside(*options.box, part);
   return d;
+}
+
+WantedAttributes wanted_attributes(const io::ContainerReader& reader, const io::AttributeSelection& selection) {
+  WantedAttributes w;
+  if (reader.attributes().empty()) {
+    if (selection && !selection->empty())
+      throw Error(ErrorCode::InvalidArgument, reader.name() + ": the file holds no attributes");
+    return w;
+  }
+  w.stored = io::parse_attribute_blob(reader.attributes(), reader.name());
+  for (std::size_t i = 0; i < w.stored.size(); ++i) {
+    const bool chosen = !selection || std::find(selection->begin(), selection->end(), w.stored[i].field.name) !=
+                                          selection->end();
+    if (!chosen) continue;
+    w.wanted.push_back(i);
+    w.fields.push_back(w.stored[i].field);
+  }
+  if (selection)
+    for (const std::string& name : *selection)
+      if (std::none_of(w.fields.begin(), w.fields.end(), [&](const io::AttributeField& f) { return f.name == name; }))
+        throw Error(ErrorCode::InvalidArgument, reader.name() + ": the file holds no attribute " + name);
+  return w;
 }
 
 std::vector<std::array<double, 6>> tile_regions(const io::ContainerReader& reader) {
@@ -169,7 +214,9 @@ DecompressionReport decompress_file(const DecompressOptions& options) {
   // coordinate system.
   std::optional<io::SourceMetadata> source;
   if (!reader.metadata().empty()) source = io::parse_source_metadata(reader.metadata(), reader.name());
+  const WantedAttributes attributes = wanted_attributes(reader, options.attributes);
   io::PointWriterOptions out;
+  out.attributes = attributes.fields;
   out.double_precision = needs_double(reader.header(), context.params.direct_error > 0
                                                                ? std::min(context.params.target_error, context.params.direct_error)
                                                                : context.params.target_error);
@@ -189,7 +236,8 @@ DecompressionReport decompress_file(const DecompressOptions& options) {
             tbb::make_filter<std::size_t, std::shared_ptr<DecodedTile>>(
                 tbb::filter_mode::parallel,
                 [&](std::size_t t) {
-                  return std::make_shared<DecodedTile>(decode_tile(reader, context, t, options, !out.double_precision));
+                  return std::make_shared<DecodedTile>(
+                      decode_tile(reader, context, t, options, !out.double_precision, attributes));
                 }) &
             tbb::make_filter<std::shared_ptr<DecodedTile>, void>(
                 tbb::filter_mode::serial_in_order, [&](const std::shared_ptr<DecodedTile>& d) {
@@ -198,16 +246,15 @@ DecompressionReport decompress_file(const DecompressOptions& options) {
                   } else {
                     ++report.tiles;
                   }
-                  io::PointBlock block;
-                  for (auto& part : d->parts) {
-                    block.xyz = std::move(part);
+                  for (io::PointBlock& block : d->parts) {
+                    if (!block.attributes.has_fields()) block.set_attribute_fields(attributes.fields);
                     writer->write(block);
                     report.points_out += block.size();
+                    block = {};
                   }
                   report.seeds += d->seeds;
                   report.bytes_read += d->bytes;
                   d->parts = {};
-                  block = {};
                   return_free_memory(report.tiles + report.skipped.size());
                   if (options.progress)
                     options.progress({"decoding", report.tiles + report.skipped.size(), tiles.size(),

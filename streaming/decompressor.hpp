@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "io/attribute_selection.hpp"
 #include "streaming/compressor.hpp"
 
 namespace sspc::streaming {
@@ -27,6 +28,7 @@ struct DecompressOptions {
   std::optional<std::vector<std::size_t>> tiles;  // only these tiles
   std::optional<QueryBox> box;             // only the points inside
   bool skip_corrupt = false;               // decode the other tiles when one fails
+  io::AttributeSelection attributes;       // which of the file's to give back: all by default
   ProgressSink progress;
 };
 

@@ -30,14 +30,16 @@ bool is_finite_point(const double* p) {
   return std::isfinite(p[0]) && std::isfinite(p[1]) && std::isfinite(p[2]);
 }
 
-std::unique_ptr<io::PointReader> open_input(const std::string& path) {
-  return io::open_point_reader(path);
+std::unique_ptr<io::PointReader> open_input(const BucketingOptions& options) {
+  return io::select_attributes(io::open_point_reader(options.input), options.attributes);
 }
 
 struct Survey {
   std::uint64_t finite = 0;
   std::uint64_t dropped = 0;
-  bool normals = false;
+  BucketLayout layout;
+  std::vector<std::string> dropped_fields;  // what the reader leaves out
+  std::vector<double> peaks;                 // of each attribute
   std::array<double, 3> lo{};
   std::array<double, 3> hi{};
   io::PointBlock probe;
@@ -63,8 +65,7 @@ void validate(const BucketingOptions& options) {
 void keep_prefix(const io::PointBlock& block, std::size_t finite, std::size_t limit, io::PointBlock& out) {
   if (out.size() >= limit) return;
   if (finite == block.size() && out.size() + finite <= limit) {
-    out.xyz.insert(out.xyz.end(), block.xyz.begin(), block.xyz.end());
-    out.normals.insert(out.normals.end(), block.normals.begin(), block.normals.end());
+    out.append_all(block);
     return;
   }
   for (std::size_t i = 0; i < block.size() && out.size() < limit; ++i)
@@ -76,6 +77,7 @@ struct BlockBounds {
   std::size_t finite = 0;
   std::array<double, 3> lo{};
   std::array<double, 3> hi{};
+  std::vector<double> peaks;  // largest magnitude of each attribute
 };
 
 void find_bounds(const io::PointBlock& block, BlockBounds& b) {
@@ -92,6 +94,10 @@ void find_bounds(const io::PointBlock& block, BlockBounds& b) {
       b.hi[a] = std::max(b.hi[a], p[a]);
     }
   }
+  b.peaks.assign(block.attributes.field_count(), 0.0);
+  for (std::size_t f = 0; f < b.peaks.size(); ++f)
+    for (std::size_t i = 0; i < block.attributes.size(); ++i)
+      b.peaks[f] = std::max(b.peaks[f], std::abs(block.attributes.get(f, i)));
 }
 
 // Read 1's serial part, in file order: the box (min and max do not depend
@@ -104,6 +110,8 @@ void take_bounds(const io::PointBlock& block, const BlockBounds& b, std::size_t 
   }
   s.finite += b.finite;
   s.dropped += block.size() - b.finite;
+  s.peaks.resize(b.peaks.size(), 0.0);
+  for (std::size_t f = 0; f < b.peaks.size(); ++f) s.peaks[f] = std::max(s.peaks[f], b.peaks[f]);
   if (s.resident_complete && s.resident.size() + b.finite <= resident_points) {
     keep_prefix(block, b.finite, resident_points, s.resident);
     return;
@@ -113,25 +121,27 @@ void take_bounds(const io::PointBlock& block, const BlockBounds& b, std::size_t 
     // with, and the rest of it goes.
     s.resident_complete = false;
     keep_prefix(s.resident, s.resident.size(), probe_points, s.probe);
-    io::PointBlock().xyz.swap(s.resident.xyz);
-    io::PointBlock().normals.swap(s.resident.normals);
+    s.resident = io::PointBlock();
   }
   keep_prefix(block, b.finite, probe_points, s.probe);
 }
 
 // Read 1: bounding box, counts and the probe.
-Survey survey(const std::string& input, std::size_t probe_points, std::uint64_t resident_points,
+Survey survey(const BucketingOptions& options, std::size_t probe_points, std::uint64_t resident_points,
               std::size_t tokens) {
-  auto reader = open_input(input);
+  auto reader = open_input(options);
   constexpr double kInf = std::numeric_limits<double>::infinity();
   Survey s;
-  s.normals = reader->has_normals();
+  s.layout = BucketLayout{reader->has_normals(), reader->attribute_fields()};
+  s.dropped_fields = reader->dropped_fields();
   s.metadata = reader->metadata();
+  s.resident.set_attribute_fields(s.layout.attributes);
+  s.probe.set_attribute_fields(s.layout.attributes);
   // Readers check the declared count against the file size, so it is safe
   // to size from; both blocks are prefixes of the input.
   const auto expected = [&](std::uint64_t limit) { return static_cast<std::size_t>(std::min(reader->point_count(), limit)); };
   s.resident.xyz.reserve(3 * expected(resident_points));
-  if (s.normals) s.resident.normals.reserve(3 * expected(resident_points));
+  if (s.layout.normals) s.resident.normals.reserve(3 * expected(resident_points));
   s.lo = {kInf, kInf, kInf};
   s.hi = {-kInf, -kInf, -kInf};
   stream_point_blocks<BlockBounds>(
@@ -212,9 +222,11 @@ void check_unchanged(const std::string& input, const Survey& s, const PointBlock
 // Reads 2 and 3: find(job) in parallel, then, in file order, the check and
 // take(job).
 template <class Find, class Take>
-void reread(const std::string& input, const Survey& s, std::size_t tokens, Find&& find, Take&& take) {
-  auto reader = open_input(input);
-  if (reader->has_normals() != s.normals) changed(input, "normals appeared or vanished");
+void reread(const BucketingOptions& options, const Survey& s, std::size_t tokens, Find&& find, Take&& take) {
+  const std::string& input = options.input;
+  auto reader = open_input(options);
+  if (reader->has_normals() != s.layout.normals) changed(input, "normals appeared or vanished");
+  if (reader->attribute_fields() != s.layout.attributes) changed(input, "its attributes changed");
   std::uint64_t seen = 0;
   stream_point_blocks<BlockPlaces>(*reader, kBlockPoints, tokens, find, [&](const PointBlockJob<BlockPlaces>& job) {
     check_unchanged(input, s, job, seen);
@@ -225,11 +237,11 @@ void reread(const std::string& input, const Survey& s, std::size_t tokens, Find&
 }
 
 // Read 2: the population of every fine cell.
-std::vector<std::uint64_t> count_cells(const std::string& input, const Survey& s, const CellGrid& cells,
+std::vector<std::uint64_t> count_cells(const BucketingOptions& options, const Survey& s, const CellGrid& cells,
                                        std::size_t tokens) {
   std::vector<std::uint64_t> counts(cells.cell_count(), 0);
   reread(
-      input, s, tokens,
+      options, s, tokens,
       [&](PointBlockJob<BlockPlaces>& job) {
         find_places(job.points, s, job.result, [&](const double* p) { return cells.cell_of(p[0], p[1]); },
                     [](const double*, std::size_t, BlockPlaces&) {});
@@ -246,7 +258,7 @@ std::vector<TileCounts> distribute(const BucketingOptions& options, const Survey
                                    double halo, const std::string& directory, std::size_t tokens) {
   std::vector<std::array<double, 3>> bases(layout.tile_count());
   for (std::size_t t = 0; t < bases.size(); ++t) bases[t] = layout.box(t).min;
-  BucketWriterSet writers(directory, std::move(bases), s.normals, options.buffer_budget);
+  BucketWriterSet writers(directory, std::move(bases), s.layout, options.buffer_budget);
   std::vector<TileCounts> counts(layout.tile_count());
   const auto find = [&](PointBlockJob<BlockPlaces>& job) {
     std::vector<std::size_t> halo_tiles;
@@ -265,17 +277,15 @@ std::vector<TileCounts> distribute(const BucketingOptions& options, const Survey
     for (std::size_t i = 0; i < block.size(); ++i) {
       const std::uint32_t own = job.result.place[i];
       if (own == kSkipped) continue;
-      const double* p = &block.xyz[3 * i];
-      const float* n = s.normals ? &block.normals[3 * i] : nullptr;
-      writers.append(own, BucketKind::Own, p, n);
+      writers.append(own, BucketKind::Own, block, i);
       ++counts[own].own;
       for (; next_halo != job.result.halo.end() && next_halo->first == i; ++next_halo) {
-        writers.append(next_halo->second, BucketKind::Halo, p, n);
+        writers.append(next_halo->second, BucketKind::Halo, block, i);
         ++counts[next_halo->second].halo;
       }
     }
   };
-  reread(options.input, s, tokens, find, take);
+  reread(options, s, tokens, find, take);
   writers.finish();
   return counts;
 }
@@ -304,9 +314,10 @@ void TileBuckets::load(std::size_t tile, io::PointBlock& out) const {
   }
   const TileCounts c = counts_[tile];
   const std::array<double, 3> base = layout_.box(tile).min;
-  out.clear();
-  read_bucket(bucket_path(dir_.path(), tile, BucketKind::Own), base, normals_, c.own, out);
-  read_bucket(bucket_path(dir_.path(), tile, BucketKind::Halo), base, normals_, c.halo, out);
+  out = io::PointBlock();
+  out.set_attribute_fields(layout_of_points_.attributes);
+  read_bucket(bucket_path(dir_.path(), tile, BucketKind::Own), base, layout_of_points_, c.own, out);
+  read_bucket(bucket_path(dir_.path(), tile, BucketKind::Halo), base, layout_of_points_, c.halo, out);
 }
 
 TileBuckets bucket_points(const BucketingOptions& options) {
@@ -315,7 +326,7 @@ TileBuckets bucket_points(const BucketingOptions& options) {
   // reads; removed by its destructor whatever throws below.
   ScratchDir dir(options.temp_dir, "sspc-buckets-");
   const std::size_t tokens = blocks_in_flight();
-  Survey s = survey(options.input, options.probe_points, options.target_points, tokens);
+  Survey s = survey(options, options.probe_points, options.target_points, tokens);
   const bool one_tile = s.resident_complete;
   // One tile has no neighbours to take a halo from.
   const double halo = one_tile ? 0.0 : choose_halo(options, s.probe);
@@ -323,7 +334,7 @@ TileBuckets bucket_points(const BucketingOptions& options) {
   const double cell_width = one_tile ? std::max(s.hi[0] - s.lo[0], s.hi[1] - s.lo[1]) : halo;
   const CellGrid cells(s.lo, s.hi, cell_width);
   std::vector<std::uint64_t> cell_counts(cells.cell_count(), 0);
-  if (!one_tile) cell_counts = count_cells(options.input, s, cells, tokens);
+  if (!one_tile) cell_counts = count_cells(options, s, cells, tokens);
   TileLayout layout = TileLayout::balanced(cells, cell_counts, options.target_points);
   std::vector<TileCounts> counts{TileCounts{s.finite, 0}};
   if (!one_tile) counts = distribute(options, s, layout, halo, dir.path(), tokens);
@@ -335,7 +346,9 @@ TileBuckets bucket_points(const BucketingOptions& options) {
   buckets.dropped_ = s.dropped;
   buckets.bbox_min_ = s.lo;
   buckets.bbox_max_ = s.hi;
-  buckets.normals_ = s.normals;
+  buckets.layout_of_points_ = s.layout;
+  buckets.dropped_fields_ = s.dropped_fields;
+  buckets.attribute_peaks_ = s.peaks;
   buckets.halo_ = halo;
   buckets.metadata_ = std::move(s.metadata);
   return buckets;

@@ -18,7 +18,9 @@
 #include <utility>
 #include <vector>
 
+#include "io/attribute_selection.hpp"
 #include "io/point_block.hpp"
+#include "streaming/bucket_file.hpp"
 #include "io/source_metadata.hpp"
 #include "streaming/scratch_dir.hpp"
 #include "streaming/tile_layout.hpp"
@@ -36,6 +38,7 @@ struct BucketingOptions {
   std::function<double(const io::PointBlock& probe)> halo_for;
   std::size_t probe_points = std::size_t{1} << 20;
   std::size_t buffer_budget = std::size_t{16} << 20;  // bytes, all buckets together
+  io::AttributeSelection attributes;  // which of the input's attributes are kept
 };
 
 struct TileCounts {
@@ -58,7 +61,13 @@ class TileBuckets {
   std::uint64_t dropped_non_finite() const { return dropped_; }
   const std::array<double, 3>& bbox_min() const { return bbox_min_; }
   const std::array<double, 3>& bbox_max() const { return bbox_max_; }
-  bool has_normals() const { return normals_; }
+  bool has_normals() const { return layout_of_points_.normals; }
+  // The attributes every point carries, as kept.
+  const std::vector<io::AttributeField>& attribute_fields() const { return layout_of_points_.attributes; }
+  // What the input's reader left out (io::PointReader::dropped_fields).
+  const std::vector<std::string>& dropped_fields() const { return dropped_fields_; }
+  // The largest magnitude each attribute takes, for its default step.
+  const std::vector<double>& attribute_peaks() const { return attribute_peaks_; }
   const std::string& directory() const { return dir_.path(); }
   double halo() const { return halo_; }
   // What the input's reader learned of its format and frame.
@@ -86,7 +95,9 @@ class TileBuckets {
   std::uint64_t dropped_ = 0;
   std::array<double, 3> bbox_min_{};
   std::array<double, 3> bbox_max_{};
-  bool normals_ = false;
+  BucketLayout layout_of_points_;
+  std::vector<std::string> dropped_fields_;
+  std::vector<double> attribute_peaks_;
   double halo_ = 0;
   io::SourceMetadata metadata_;
   io::PointBlock resident_;  // the only tile's points, when the input fits one

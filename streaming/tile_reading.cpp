@@ -5,6 +5,7 @@
 
 #include "engine/codec/dictionary_codec.hpp"
 #include "error/error.hpp"
+#include "streaming/seed_chunks.hpp"
 
 namespace sspc::streaming {
 
@@ -35,6 +36,18 @@ engine::TileDecoder open_tile(const io::ContainerReader& reader, const DecodingC
   if (decoder.header().region_min != entry.bbox_min || decoder.header().region_max != entry.bbox_max)
     throw Error(ErrorCode::Corrupted, where + ": region in the tile differs from the index");
   return decoder;
+}
+
+std::vector<std::vector<double>> decode_tile_points(engine::TileDecoder& decoder) {
+  const std::size_t n = decoder.seed_count();
+  for_seed_chunks(n, [&](std::size_t, std::size_t b, std::size_t e) { decoder.rebuild_patches(b, e); });
+  decoder.prepare_sampling();
+  std::vector<std::vector<double>> parts(seed_chunk_count(n));
+  for_seed_chunks(n, [&](std::size_t c, std::size_t b, std::size_t e) {
+    for (std::size_t i = b; i < e; ++i) decoder.sample(i, parts[c]);
+  });
+  if (decoder.direct_point_count() > 0) decoder.direct_points(parts.emplace_back());
+  return parts;
 }
 
 }  // namespace sspc::streaming

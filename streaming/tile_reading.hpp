@@ -3,6 +3,7 @@
 // verification: the parameters and atoms every tile needs, read once, and
 // one tile read, checked and parsed.
 #include <cstddef>
+#include <vector>
 
 #include <Eigen/Core>
 
@@ -25,5 +26,11 @@ DecodingContext decoding_context(const io::ContainerReader& reader);
 // in the tile must equal the index's). The decoder refers to `context`.
 engine::TileDecoder open_tile(const io::ContainerReader& reader, const DecodingContext& context,
                               std::size_t t);
+
+// The points of a tile, in the decoder's order: one part per fixed seed
+// chunk (so the order does not depend on threads), then the direct points.
+// The one way a tile's points are made, for the decompressor and for the
+// encoder, which gives attributes to exactly these points.
+std::vector<std::vector<double>> decode_tile_points(engine::TileDecoder& decoder);
 
 }  // namespace sspc::streaming

@@ -10,8 +10,11 @@ add_library(sspc_tools STATIC
   progress_meter.cpp
   compress_command.cpp
   decompress_command.cpp
+  convert_command.cpp
+  query_box.cpp
   compare_command.cpp
   cloud_comparison.cpp
+  attribute_comparison.cpp
   verify_command.cpp
   info_command.cpp
   synth_command.cpp
@@ -20,7 +23,8 @@ add_library(sspc_tools STATIC
 add_library(sspc::tools ALIAS sspc_tools)
 target_include_directories(sspc_tools PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(sspc_tools
-  PUBLIC sspc::streaming sspc::io sspc::engine sspc::engine_metrics sspc::synth sspc::error
+  PUBLIC sspc::streaming sspc::io sspc::engine sspc::engine_metrics sspc::engine_attributes
+         sspc::synth sspc::error
          CLI11::CLI11
   PRIVATE sspc_warnings)
 

@@ -34,7 +34,8 @@ bool normals_usable(const io::PointBlock& block) {
 
 }  // namespace
 
-std::string metrics_json(const engine::CloudMetrics& m) {
+std::string comparison_json(const FileComparison& c) {
+  const engine::CloudMetrics& m = c.geometry;
   JsonObjectWriter json;
   json.add_unsigned("points_ref", m.points_ref)
       .add_unsigned("points_test", m.points_test)
@@ -51,7 +52,9 @@ std::string metrics_json(const engine::CloudMetrics& m) {
       .add_number("hausdorff", m.hausdorff)
       .add_number("hausdorff_trimmed", m.hausdorff_trimmed)
       .add_number("share_d1_above_threshold", m.share_d1_above_threshold)
-      .add_number("share_d2_above_threshold", m.share_d2_above_threshold);
+      .add_number("share_d2_above_threshold", m.share_d2_above_threshold)
+      .add_objects("attributes", attributes_json(c.attributes));
+  if (c.attributes.colour) json.add_object("colour", colour_json(*c.attributes.colour));
   return json.str();
 }
 
@@ -63,7 +66,8 @@ void print_row(const char* label, double forward, double backward, double symmet
 
 }  // namespace
 
-void print_metrics_table(const engine::CloudMetrics& m) {
+void print_comparison(const FileComparison& c) {
+  const engine::CloudMetrics& m = c.geometry;
   const engine::DirectionMetrics& f = m.ref_to_test;
   const engine::DirectionMetrics& b = m.test_to_ref;
   std::printf("%-18s %15s %15s %15s\n", "", "ref->test", "test->ref", "symmetric");
@@ -80,10 +84,11 @@ void print_metrics_table(const engine::CloudMetrics& m) {
   std::printf("%-18s %15zu %15zu\n", "points", m.points_ref, m.points_test);
   std::printf("%-18s %15.6g\n", "peak", m.peak);
   std::printf("%-18s %15.6g\n", "threshold", m.threshold);
+  print_attribute_table(c.attributes);
 }
 
-engine::CloudMetrics compare_files(const std::string& ref_path, const std::string& test_path,
-                                   const engine::MetricsOptions& options) {
+FileComparison compare_files(const std::string& ref_path, const std::string& test_path,
+                             const engine::MetricsOptions& options) {
   const streaming::LoadedCloud ref = load_finite(ref_path);
   const streaming::LoadedCloud test = load_finite(test_path);
   const bool use_normals = normals_usable(ref.points);
@@ -92,9 +97,12 @@ engine::CloudMetrics compare_files(const std::string& ref_path, const std::strin
                  "sspc: warning: %s: some normals are zero or not finite; "
                  "estimating reference normals instead\n",
                  ref_path.c_str());
-  return engine::compare_clouds(ref.points.xyz, test.points.xyz, options,
-                                use_normals ? std::span<const float>(ref.points.normals)
-                                            : std::span<const float>());
+  FileComparison c;
+  c.geometry = engine::compare_clouds(ref.points.xyz, test.points.xyz, options,
+                                      use_normals ? std::span<const float>(ref.points.normals)
+                                                  : std::span<const float>());
+  c.attributes = compare_attributes(ref.points, test.points);
+  return c;
 }
 
 }  // namespace sspc::tools

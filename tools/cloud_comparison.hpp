@@ -1,19 +1,28 @@
 #pragma once
 // Distortion of one point file against a reference, shared by `compare` and
-// `verify --reference`, printed as a table or one JSON object.
+// `verify --reference`, printed as tables or one JSON object.
 #include <string>
 
 #include "engine/metrics/cloud_metrics.hpp"
+#include "tools/attribute_comparison.hpp"
 
 namespace sspc::tools {
 
-// Loads both files (dropping non-finite points with a warning naming the
-// file) and measures TEST against REF; reference normals come from the file
-// when all of them are usable, else from PCA.
-engine::CloudMetrics compare_files(const std::string& ref_path, const std::string& test_path,
-                                   const engine::MetricsOptions& options);
+struct FileComparison {
+  engine::CloudMetrics geometry;
+  AttributeReport attributes;
+};
 
-std::string metrics_json(const engine::CloudMetrics& m);
-void print_metrics_table(const engine::CloudMetrics& m);
+// Loads both files (dropping non-finite points with a warning naming the
+// file) and measures TEST against REF, geometry and attributes; reference
+// normals come from the file when all of them are usable, else from PCA.
+FileComparison compare_files(const std::string& ref_path, const std::string& test_path,
+                             const engine::MetricsOptions& options);
+
+// The geometry fields, then "attributes" (an array, empty when neither file
+// has any) and, with colour in both files, "colour".
+std::string comparison_json(const FileComparison& c);
+// The geometry table, then the attribute table when there are attributes.
+void print_comparison(const FileComparison& c);
 
 }  // namespace sspc::tools

@@ -14,6 +14,7 @@ using CommandRunner = std::function<int()>;
 
 CommandRunner add_compress_command(CLI::App& app);
 CommandRunner add_decompress_command(CLI::App& app);
+CommandRunner add_convert_command(CLI::App& app);
 CommandRunner add_compare_command(CLI::App& app);
 CommandRunner add_info_command(CLI::App& app);
 CommandRunner add_verify_command(CLI::App& app);

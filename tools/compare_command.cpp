@@ -28,11 +28,11 @@ int run_compare(const CompareOptions& options) {
   engine::MetricsOptions metrics_options;
   if (options.peak_option->count() > 0) metrics_options.peak = options.peak;
   if (options.threshold_option->count() > 0) metrics_options.threshold = options.threshold;
-  const engine::CloudMetrics metrics = compare_files(options.ref_path, options.test_path, metrics_options);
+  const FileComparison comparison = compare_files(options.ref_path, options.test_path, metrics_options);
   if (options.json)
-    std::printf("%s\n", metrics_json(metrics).c_str());
+    std::printf("%s\n", comparison_json(comparison).c_str());
   else
-    print_metrics_table(metrics);
+    print_comparison(comparison);
   return 0;
 }
 
@@ -40,7 +40,8 @@ int run_compare(const CompareOptions& options) {
 
 CommandRunner add_compare_command(CLI::App& app) {
   CLI::App* sub = app.add_subcommand(
-      "compare", "Distortion of TEST against the reference REF (MPEG D1/D2, PSNR, Hausdorff)");
+      "compare", "Distortion of TEST against the reference REF (MPEG D1/D2, PSNR, Hausdorff; "
+      "attribute PSNR and agreement)");
   auto options = std::make_shared<CompareOptions>();
   sub->add_option("REF", options->ref_path, "Reference cloud (PLY, LAS, PCD or XYZ)")->required();
   sub->add_option("TEST", options->test_path, "Cloud to measure (PLY, LAS, PCD or XYZ)")->required();

@@ -1,6 +1,12 @@
 // sspc compress IN -o OUT.sspc [--error E] [--radius R] ... [-T N]
+#include <algorithm>
 #include <cstdio>
+#include <cstdlib>
+#include <map>
 #include <memory>
+#include <string>
+
+#include "error/error.hpp"
 
 #include "streaming/compressor.hpp"
 #include "tools/command.hpp"
@@ -13,13 +19,31 @@ namespace sspc::tools {
 
 namespace {
 
+// "intensity=4,rgb=2" to steps by name. Throws InvalidArgument.
+std::map<std::string, double> parse_attribute_steps(const std::string& text) {
+  std::map<std::string, double> steps;
+  std::size_t from = 0;
+  while (from < text.size()) {
+    const std::size_t comma = std::min(text.find(',', from), text.size());
+    const std::string item = text.substr(from, comma - from);
+    const std::size_t eq = item.find('=');
+    char* end = nullptr;
+    const double step = eq == std::string::npos ? 0 : std::strtod(item.c_str() + eq + 1, &end);
+    if (eq == std::string::npos || eq == 0 || end == item.c_str() + eq + 1 || *end != '\0')
+      throw Error(ErrorCode::InvalidArgument, "--attribute-step \"" + item + "\": expected NAME=STEP, e.g. intensity=4");
+    steps[item.substr(0, eq)] = step;
+    from = comma + 1;
+  }
+  return steps;
+}
+
 constexpr std::uint64_t kMaxTilePoints = std::uint64_t{1} << 26;
 
 struct CompressArgs {
   streaming::CompressOptions job;
   double error = 0, radius = 0, max_error = 0;
   int atoms = 0, sparsity = 0, min_neighbors = 0;
-  std::string memory, tile_points;
+  std::string memory, tile_points, attributes, attribute_steps;
   bool force = false, quiet = false, progress = false;
   CLI::Option *error_opt, *radius_opt, *atoms_opt, *sparsity_opt, *min_opt, *max_error_opt;
 };
@@ -34,6 +58,8 @@ int run_compress(CompressArgs& a) {
   if (*a.min_opt) a.job.codec.min_neighbors = a.min_neighbors;
   if (!a.memory.empty()) a.job.memory_budget = parse_byte_size(a.memory);
   if (!a.tile_points.empty()) a.job.tile_points = parse_point_count(a.tile_points, kMaxTilePoints);
+  if (!a.attributes.empty()) a.job.attributes = io::parse_attribute_selection(a.attributes);
+  if (!a.attribute_steps.empty()) a.job.attribute_steps = parse_attribute_steps(a.attribute_steps);
   streaming::CompressionReport r;
   {
     ProgressMeter meter(ProgressMeter::mode_for(a.progress, a.quiet));
@@ -41,6 +67,8 @@ int run_compress(CompressArgs& a) {
     r = streaming::compress_file(a.job);
   }
   if (!a.quiet) {
+    for (const std::string& d : r.dropped_fields)
+      std::fprintf(stderr, "sspc: warning: %s: not kept: %s\n", a.job.input.c_str(), d.c_str());
     if (r.dropped_non_finite > 0)
       std::fprintf(stderr, "sspc: warning: %s: dropped %llu points with non-finite coordinates\n",
                    a.job.input.c_str(), static_cast<unsigned long long>(r.dropped_non_finite));
@@ -53,6 +81,13 @@ int run_compress(CompressArgs& a) {
                  r.swept_points > 0 ? (" (" + std::to_string(r.swept_points) + " as sensor sweeps)").c_str() : "",
                  static_cast<unsigned long long>(r.uncovered), static_cast<unsigned long long>(r.bytes),
                  bpp, r.seconds, r.params.radius, r.params.target_error);
+    if (!r.attributes.empty()) {
+      std::string names;
+      for (const io::StoredAttribute& s : r.attributes) names += (names.empty() ? "" : ", ") + s.field.name;
+      std::fprintf(stderr, "sspc: %zu attributes kept (%s): %llu bytes, %.4f bpp\n", r.attributes.size(),
+                   names.c_str(), static_cast<unsigned long long>(r.attribute_bytes),
+                   r.points_in ? 8.0 * static_cast<double>(r.attribute_bytes) / static_cast<double>(r.points_in) : 0);
+    }
   }
   return 0;
 }
@@ -87,6 +122,10 @@ CommandRunner add_compress_command(CLI::App& app) {
          "In a file of several tiles, patches of sqrt(2) R in the tiles whose surface is flat over "
          "that radius: fewer bits for the same D2 PSNR, a lower ceiling on accuracy there")
       ->excludes(a->radius_opt);
+  sub->add_option("--attributes", a->attributes,
+                  "Attributes to keep: all (default), none, or names such as intensity,rgb,classification");
+  sub->add_option("--attribute-step", a->attribute_steps,
+                  "Steps of continuous attributes, e.g. intensity=4,rgb=2,gps_time=1e-4 (defaults: docs/attributes.md)");
   sub->add_option("-T,--threads", a->job.threads, "Worker threads (default 0: all cores)");
   sub->add_option("--memory", a->memory,
       "Memory budget, e.g. 1G or 512M (default 1G); sets tile size and tiles in flight");

@@ -10,6 +10,7 @@
 #include "tools/command.hpp"
 #include "tools/output_guard.hpp"
 #include "tools/progress_meter.hpp"
+#include "tools/query_box.hpp"
 
 namespace sspc::tools {
 
@@ -19,28 +20,15 @@ struct DecompressArgs {
   streaming::DecompressOptions job;
   std::vector<double> bbox;
   std::vector<std::size_t> tiles;
+  std::string attributes;
   bool force = false, quiet = false, progress = false;
 };
-
-streaming::QueryBox query_box(const std::vector<double>& v) {
-  if (v.size() != 6)
-    throw Error(ErrorCode::InvalidArgument,
-                "--bbox takes six numbers x0,y0,z0,x1,y1,z1, got " + std::to_string(v.size()));
-  streaming::QueryBox q;
-  for (int a = 0; a < 3; ++a) {
-    q.min[a] = v[a];
-    q.max[a] = v[3 + a];
-    if (!std::isfinite(q.min[a]) || !std::isfinite(q.max[a]) || q.min[a] > q.max[a])
-      throw Error(ErrorCode::InvalidArgument, std::string("--bbox: ") + "xyz"[a] +
-                                                  " range must be finite with min <= max");
-  }
-  return q;
-}
 
 int run_decompress(DecompressArgs& a) {
   check_output_path(a.job.input, a.job.output, a.force);
   if (!a.bbox.empty()) a.job.box = query_box(a.bbox);
   if (!a.tiles.empty()) a.job.tiles = a.tiles;
+  if (!a.attributes.empty()) a.job.attributes = io::parse_attribute_selection(a.attributes);
   streaming::DecompressionReport r;
   {
     ProgressMeter meter(ProgressMeter::mode_for(a.progress, a.quiet));
@@ -73,6 +61,8 @@ CommandRunner add_decompress_command(CLI::App& app) {
       ->excludes(bbox);
   sub->add_flag("--skip-corrupt", a->job.skip_corrupt,
                 "Decode every tile that passes its checks and warn about the others");
+  sub->add_option("--attributes", a->attributes,
+                  "Attributes to give back: all the file has (default), none, or names such as intensity,rgb");
   sub->add_option("-T,--threads", a->job.threads, "Worker threads (default 0: all cores)");
   sub->add_flag("--progress", a->progress, "Report progress on stderr even when it is not a terminal");
   sub->add_flag("-f,--force", a->force, "Overwrite an existing output");

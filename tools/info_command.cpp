@@ -13,6 +13,8 @@
 #include "tools/command.hpp"
 #include "tools/json_writer.hpp"
 
+#include "io/attribute_blob.hpp"
+
 namespace sspc::tools {
 
 namespace {
@@ -60,7 +62,23 @@ struct ByteBudget {
   std::uint64_t swept_points = 0;     // of the direct points, those coded as sensor sweeps
   std::vector<double> tile_radius;    // each tile's patch radius, from its head
   std::vector<engine::DirectForm> tile_form;  // how its direct points are coded
+  std::vector<io::StoredAttribute> attributes;
+  std::vector<std::uint64_t> attribute_bytes;  // per attribute, over every tile
 };
+
+// Every tile's attribute section, stream by stream (the sections are read,
+// their checksums checked; nothing is decoded).
+void measure_attributes(const io::ContainerReader& reader, ByteBudget& b) {
+  if (reader.attributes().empty()) return;
+  b.attributes = io::parse_attribute_blob(reader.attributes(), reader.name());
+  b.attribute_bytes.assign(b.attributes.size(), 0);
+  for (std::size_t t = 0; t < reader.tile_count(); ++t) {
+    const std::vector<std::uint8_t> section = reader.read_tile_attribute_section(t);
+    for (const io::AttributeStream& s :
+         io::parse_attribute_section(section, b.attributes.size(), reader.name() + ": tile " + std::to_string(t)))
+      b.attribute_bytes[s.attribute] += s.bytes.size();
+  }
+}
 
 // Tile header (with its radius scale), then at most 14 varints of at most 10 bytes: seed and direct
 // counts, the direct form and cell count, the direct window (offset and depth), six stream sizes.
@@ -90,6 +108,8 @@ ByteBudget measure(const io::ContainerReader& reader, const engine::CodecParamet
     b.seeds += reader.tile(t).seed_count;
     b.direct_points += reader.tile(t).direct_count;
   }
+  measure_attributes(reader, b);
+  for (std::uint64_t bytes : b.attribute_bytes) in_streams += bytes;
   b.container = reader.file_size() - b.parameters - b.dictionary - in_streams;
   return b;
 }
@@ -132,6 +152,18 @@ int run_info(const InfoArgs& a) {
         .add_number("seed_step", p.seed_step)
         .add_number("coefficient_step", p.coefficient_step)
         .add_object("stream_bytes", streams);
+    std::vector<JsonObjectWriter> attributes;
+    for (std::size_t i = 0; i < b.attributes.size(); ++i) {
+      const io::StoredAttribute& s = b.attributes[i];
+      JsonObjectWriter j;
+      j.add_string("name", s.field.name)
+          .add_string("type", io::scalar_type_name(s.field.type))
+          .add_string("kind", io::attribute_kind_name(s.field.kind))
+          .add_unsigned("bytes", b.attribute_bytes[i]);
+      if (s.field.kind == io::AttributeKind::Continuous) j.add_number("step", s.step);
+      attributes.push_back(std::move(j));
+    }
+    out.add_objects("attributes", attributes);
     if (a.tiles) {
       std::vector<JsonObjectWriter> list;
       for (std::size_t t = 0; t < reader.tile_count(); ++t)
@@ -169,6 +201,15 @@ int run_info(const InfoArgs& a) {
   line("dictionary", b.dictionary);
   for (int s = 0; s < engine::kTileStreamCount; ++s)
     line(engine::tile_stream_name(static_cast<engine::TileStream>(s)), b.streams[s]);
+  for (std::size_t i = 0; i < b.attributes.size(); ++i) {
+    const io::StoredAttribute& s = b.attributes[i];
+    const std::string label = "attr " + s.field.name;
+    line(label.c_str(), b.attribute_bytes[i]);
+    if (s.field.kind == io::AttributeKind::Continuous)
+      std::printf("  %-13s %s, continuous, within %.6g\n", "", io::scalar_type_name(s.field.type), s.step / 2);
+    else
+      std::printf("  %-13s %s, categorical, exact values of nearby input points\n", "", io::scalar_type_name(s.field.type));
+  }
   if (a.tiles) print_tile_table(reader, b.tile_radius, b.tile_form);
   return 0;
 }

@@ -79,6 +79,7 @@ int main(int argc, char** argv) {
   };
   add(sspc::tools::add_compress_command);
   add(sspc::tools::add_decompress_command);
+  add(sspc::tools::add_convert_command);
   add(sspc::tools::add_compare_command);
   add(sspc::tools::add_info_command);
   add(sspc::tools::add_verify_command);

@@ -25,7 +25,7 @@ struct VerifyArgs {
 };
 
 // Decodes the whole file to a scratch file and measures it.
-engine::CloudMetrics measure_against(const VerifyArgs& a) {
+FileComparison measure_against(const VerifyArgs& a) {
   const streaming::ScratchDir scratch(std::filesystem::temp_directory_path().string(), "sspc-verify-");
   streaming::DecompressOptions job;
   job.input = a.path;
@@ -49,11 +49,12 @@ int run_verify(const VerifyArgs& a) {
   std::printf("%s: ok: %zu tiles, %llu seeds, every checksum and stream valid\n", a.path.c_str(),
               check.tiles, static_cast<unsigned long long>(check.seeds));
   if (a.reference.empty()) return 0;
-  const engine::CloudMetrics m = measure_against(a);
+  const FileComparison comparison = measure_against(a);
+  const engine::CloudMetrics& m = comparison.geometry;
   if (a.json)
-    std::printf("%s\n", metrics_json(m).c_str());
+    std::printf("%s\n", comparison_json(comparison).c_str());
   else
-    print_metrics_table(m);
+    print_comparison(comparison);
   if (check.error_bound > 0) {
     // The guarantee is one-sided: every reference point near the output.
     const double worst = m.ref_to_test.hausdorff;

@@ -65,9 +65,14 @@ TEST_CASE("header identity checks", "[io][container][validation]") {
   require_open_error(bytes, ErrorCode::Corrupted, "bad magic");
 
   bytes = f.bytes();
-  patch<std::uint32_t>(bytes, 8, 6);
+  patch<std::uint32_t>(bytes, 8, 7);
   fix_header_checksum(bytes);
-  require_open_error(bytes, ErrorCode::VersionUnsupported, "byte offset 8: format version 6");
+  require_open_error(bytes, ErrorCode::VersionUnsupported, "byte offset 8: format version 7");
+
+  bytes = f.bytes();
+  patch<std::uint32_t>(bytes, 8, 6);  // version 6 has attributes: an empty blob cannot be
+  fix_header_checksum(bytes);
+  require_open_error(bytes, ErrorCode::Corrupted, "a version 6 file without an attribute blob");
 
   bytes = f.bytes();
   patch<std::uint32_t>(bytes, 8, 1);  // tiles without their header and region

@@ -40,7 +40,7 @@ LasFrame geo_frame() {
   f.offset = {636000, 8480000, 0};
   f.system_identifier = "scanner";
   f.generating_software = "survey tool 1.0";
-  f.crs_records = {
+  f.kept_records = {
       {"LASF_Projection", 34735, "GeoKeyDirectoryTag", {1, 0, 1, 0, 3, 0, 0, 0}},
       {"LASF_Projection", 34736, "GeoDoubleParamsTag", std::vector<std::uint8_t>(16, 0x40)},
       {"LASF_Projection", 34737, "GeoAsciiParamsTag", bytes_of("NAD83 / Oregon|")},
@@ -61,7 +61,7 @@ PointBlock geo_points() {
 
 void write_las(const std::string& path, const PointBlock& points, const LasFrame* frame,
                std::optional<std::uint64_t> count = std::nullopt) {
-  LasWriter writer(path, {count, frame});
+  LasWriter writer(path, {count, frame, {}});
   writer.write(points);
   writer.commit();
 }
@@ -129,12 +129,12 @@ TEST_CASE("las reader honours the offset to point data, VLRs, EVLRs and 1.4 coun
   CHECK(m.las->point_format == 6);
   CHECK(m.las->system_identifier == "test system");
   CHECK(m.las->generating_software == "test software");
-  REQUIRE(m.las->crs_records.size() == 2);  // "Other" is not a coordinate system record
-  CHECK(m.las->crs_records[0].record_id == 2112);
-  CHECK(m.las->crs_records[0].data == bytes_of("WKT"));
-  CHECK(m.las->crs_records[0].description == "desc");
-  CHECK(m.las->crs_records[1].record_id == 34737);
-  CHECK(m.las->crs_records[1].data == bytes_of("ascii params"));
+  REQUIRE(m.las->kept_records.size() == 2);  // "Other" is not a coordinate system record
+  CHECK(m.las->kept_records[0].record_id == 2112);
+  CHECK(m.las->kept_records[0].data == bytes_of("WKT"));
+  CHECK(m.las->kept_records[0].description == "desc");
+  CHECK(m.las->kept_records[1].record_id == 34737);
+  CHECK(m.las->kept_records[1].data == bytes_of("ascii params"));
 }
 
 TEST_CASE("las writer keeps geographic coordinates exact at scale 0.01", "[io][las]") {
@@ -184,7 +184,7 @@ TEST_CASE("las writer: 1.4 with a record over 65535 bytes writes it as an EVLR",
   frame.version_minor = 4;
   frame.point_format = 7;
   frame.global_encoding = 0x0017;  // waveform bits are dropped on output
-  frame.crs_records[3].data.assign(70000, 'W');
+  frame.kept_records[3].data.assign(70000, 'W');
   const std::string path = dir.file("big.las");
   write_las(path, geo_points(), &frame, 100);
   auto reader = open_las_reader(path);
@@ -200,7 +200,7 @@ TEST_CASE("las writer: 1.4 with a record over 65535 bytes writes it as an EVLR",
   SECTION("LAS 1.2 cannot hold it") {
     frame.version_minor = 2;
     frame.point_format = 3;
-    require_error([&] { LasWriter(dir.file("no.las"), {std::nullopt, &frame}); },
+    require_error([&] { LasWriter(dir.file("no.las"), {std::nullopt, &frame, {}}); },
                   ErrorCode::LimitExceeded, "EVLR");
   }
 }

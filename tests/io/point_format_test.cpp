@@ -119,13 +119,13 @@ TEST_CASE("a LAS input's frame goes through the writer options", "[io][format][l
   metadata.las = LasFrame{};
   metadata.las->scale = {0.25, 0.25, 0.25};
   metadata.las->offset = {636000, 8480000, 0};
-  metadata.las->crs_records = {{"LASF_Projection", 2112, "wkt", to_bytes("GEOGCS[]")}};
+  metadata.las->kept_records = {{"LASF_Projection", 2112, "wkt", to_bytes("GEOGCS[]")}};
   PointWriterOptions options;
   options.metadata = &metadata;
   options.write_normals = true;  // LAS stores none: ignored
   write_with(dir.file("m.las"), options);
   auto reader = open_point_reader(dir.file("m.las"));
-  CHECK(reader->metadata().las->crs_records == metadata.las->crs_records);
+  CHECK(reader->metadata().las->kept_records == metadata.las->kept_records);
   CHECK(reader->metadata().las->scale == metadata.las->scale);
   CHECK(read_all(*reader).xyz == sample(false).xyz);  // every value is on the 0.25 grid
 }

@@ -21,7 +21,7 @@ SourceMetadata las_metadata() {
   f.offset = {636000, 8480000, -100};
   f.system_identifier = std::string(32, 'S');
   f.generating_software = "lastools";
-  f.crs_records = {{"LASF_Projection", 34735, "keys", {1, 2, 3, 4}},
+  f.kept_records = {{"LASF_Projection", 34735, "keys", {1, 2, 3, 4}},
                    {"LASF_Projection", 2112, std::string(32, 'd'), std::vector<std::uint8_t>(300, 7)}};
   m.las = f;
   return m;
@@ -88,7 +88,7 @@ TEST_CASE("source metadata parse refuses what it cannot trust", "[io][metadata][
     std::vector<std::uint8_t> big(kMaxSourceMetadataBytes + 1, 0);
     require_error([&] { parse(big); }, ErrorCode::LimitExceeded, "over the limit");
     SourceMetadata m = las_metadata();
-    m.las->crs_records[1].data.assign(kMaxSourceMetadataBytes, 0);
+    m.las->kept_records[1].data.assign(kMaxSourceMetadataBytes, 0);
     require_error([&] { serialize_source_metadata(m); }, ErrorCode::LimitExceeded, "limit");
   }
 }

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -134,7 +135,8 @@ std::string expected_json(const sspc::engine::CloudMetrics& m) {
       .add_number("hausdorff", m.hausdorff)
       .add_number("hausdorff_trimmed", m.hausdorff_trimmed)
       .add_number("share_d1_above_threshold", m.share_d1_above_threshold)
-      .add_number("share_d2_above_threshold", m.share_d2_above_threshold);
+      .add_number("share_d2_above_threshold", m.share_d2_above_threshold)
+      .add_objects("attributes", std::span<const sspc::tools::JsonObjectWriter>());
   return w.str() + "\n";
 }
 
@@ -184,7 +186,7 @@ TEST_CASE("compare --json writes null for an infinite PSNR and forwards the opti
           "\"d2_rmse\":0,\"d1_psnr\":null,\"d2_psnr\":null,\"d1_rmse_ref_to_test\":0,"
           "\"d1_rmse_test_to_ref\":0,\"d2_rmse_ref_to_test\":0,\"d2_rmse_test_to_ref\":0,"
           "\"hausdorff\":0,\"hausdorff_trimmed\":0,\"share_d1_above_threshold\":0,"
-          "\"share_d2_above_threshold\":0}\n");
+          "\"share_d2_above_threshold\":0,\"attributes\":[]}\n");
 }
 
 TEST_CASE("compare uses the reference normals of the file", "[metrics][compare]") {

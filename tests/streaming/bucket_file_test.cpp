@@ -1,5 +1,6 @@
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <filesystem>
 #include <vector>
 
@@ -14,15 +15,23 @@ using test::TempDir;
 
 using Bases = std::vector<std::array<double, 3>>;
 
+// One point, with its normal when `n` is not null, as a block to append.
+io::PointBlock one_point(const double* p, const float* n) {
+  io::PointBlock b;
+  b.xyz.assign(p, p + 3);
+  if (n != nullptr) b.normals.assign(n, n + 3);
+  return b;
+}
+
 TEST_CASE("bucket file: records are little-endian offsets from the tile base", "[streaming][bucket]") {
   TempDir dir("bucket-layout");
-  BucketWriterSet writers(dir.file(""), Bases{{0, 0, 0}, {10, 20, 30}}, true, 1 << 20);
+  BucketWriterSet writers(dir.file(""), Bases{{0, 0, 0}, {10, 20, 30}}, BucketLayout{true, {}}, 1 << 20);
   const double p[3] = {11.0, 18.0, 30.25};
   const float n[3] = {0.25f, 0.5f, -1.0f};
-  writers.append(1, BucketKind::Halo, p, n);
+  writers.append(1, BucketKind::Halo, one_point(p, n), 0);
   writers.finish();
-  CHECK(bucket_record_size(true) == 24);
-  CHECK(bucket_record_size(false) == 12);
+  CHECK(BucketLayout{true, {}}.record_size() == 24);
+  CHECK(BucketLayout{false, {}}.record_size() == 12);
   CHECK(bucket_path("d", 7, BucketKind::Own) == "d/tile-7-own.bin");
   CHECK(bucket_path("d", 7, BucketKind::Halo) == "d/tile-7-halo.bin");
   const std::vector<std::uint8_t> bytes = io::test::read_bytes(bucket_path(dir.file(""), 1, BucketKind::Halo));
@@ -38,13 +47,13 @@ TEST_CASE("bucket file: records are little-endian offsets from the tile base", "
 TEST_CASE("bucket file: points and normals come back about their base, appended", "[streaming][bucket]") {
   TempDir dir("bucket-roundtrip");
   const std::array<double, 3> base{651234.5, 6861234.25, 42.0};  // projected coordinates
-  BucketWriterSet writers(dir.file(""), Bases{base}, true, 1 << 20);
+  BucketWriterSet writers(dir.file(""), Bases{base}, BucketLayout{true, {}}, 1 << 20);
   test::Rng rng(5);
   io::PointBlock written;
   for (int i = 0; i < 5000; ++i) {
     const double p[3] = {base[0] + rng.uniform(-2, 50), base[1] + rng.uniform(-2, 50), base[2] + rng.uniform(0, 30)};
     const float n[3] = {static_cast<float>(rng.uniform(-1, 1)), 0.5f, static_cast<float>(i)};
-    writers.append(0, i % 4 == 0 ? BucketKind::Halo : BucketKind::Own, p, n);
+    writers.append(0, i % 4 == 0 ? BucketKind::Halo : BucketKind::Own, one_point(p, n), 0);
     written.xyz.insert(written.xyz.end(), p, p + 3);
     written.normals.insert(written.normals.end(), n, n + 3);
   }
@@ -53,8 +62,8 @@ TEST_CASE("bucket file: points and normals come back about their base, appended"
   io::PointBlock got;
   got.xyz = {1, 2, 3};
   got.normals = {0, 0, 1};
-  read_bucket(bucket_path(dir.file(""), 0, BucketKind::Own), base, true, 3750, got);
-  read_bucket(bucket_path(dir.file(""), 0, BucketKind::Halo), base, true, 1250, got);
+  read_bucket(bucket_path(dir.file(""), 0, BucketKind::Own), base, BucketLayout{true, {}}, 3750, got);
+  read_bucket(bucket_path(dir.file(""), 0, BucketKind::Halo), base, BucketLayout{true, {}}, 1250, got);
   REQUIRE(got.size() == 5001);
   CHECK(got.xyz[0] == 1);  // appended after what was there
   CHECK(got.normals[2] == 1);
@@ -76,8 +85,8 @@ TEST_CASE("bucket file: tiny budget and many tiles give the same files", "[strea
   TempDir big("bucket-big"), small("bucket-small");
   Bases bases(kTiles);
   for (std::size_t t = 0; t < kTiles; ++t) bases[t] = {static_cast<double>(t), 0.5, -1};
-  BucketWriterSet a(big.file(""), bases, false, std::size_t{1} << 30);
-  BucketWriterSet b(small.file(""), bases, false, 1);
+  BucketWriterSet a(big.file(""), bases, BucketLayout{false, {}}, std::size_t{1} << 30);
+  BucketWriterSet b(small.file(""), bases, BucketLayout{false, {}}, 1);
   CHECK(a.bucket_buffer_bytes() == BucketWriterSet::kMaxBucketBuffer / 12 * 12);
   CHECK(b.bucket_buffer_bytes() == 12);
   test::Rng rng(3);
@@ -85,8 +94,8 @@ TEST_CASE("bucket file: tiny budget and many tiles give the same files", "[strea
     const std::size_t t = rng.next() % kTiles;
     const double p[3] = {rng.uniform(0, 1), rng.uniform(0, 1), static_cast<double>(i)};
     const BucketKind kind = (i % 3 == 0) ? BucketKind::Halo : BucketKind::Own;
-    a.append(t, kind, p, nullptr);
-    b.append(t, kind, p, nullptr);
+    a.append(t, kind, one_point(p, nullptr), 0);
+    b.append(t, kind, one_point(p, nullptr), 0);
   }
   a.finish();
   b.finish();
@@ -101,37 +110,69 @@ TEST_CASE("bucket file: tiny budget and many tiles give the same files", "[strea
 TEST_CASE("bucket file: reading back checks the size against the records", "[streaming][bucket]") {
   TempDir dir("bucket-read");
   const std::array<double, 3> base{1, 1, 1};
-  BucketWriterSet writers(dir.file(""), Bases{base}, false, 1 << 20);
+  BucketWriterSet writers(dir.file(""), Bases{base}, BucketLayout{false, {}}, 1 << 20);
   const double p[3] = {1, 2, 3}, q[3] = {4, 5, 6};
-  writers.append(0, BucketKind::Own, p, nullptr);
-  writers.append(0, BucketKind::Own, q, nullptr);
+  writers.append(0, BucketKind::Own, one_point(p, nullptr), 0);
+  writers.append(0, BucketKind::Own, one_point(q, nullptr), 0);
   writers.finish();
   const std::string path = bucket_path(dir.file(""), 0, BucketKind::Own);
   io::PointBlock block;
-  read_bucket(path, base, false, 2, block);
+  read_bucket(path, base, BucketLayout{false, {}}, 2, block);
   CHECK(block.xyz == std::vector<double>{1, 2, 3, 4, 5, 6});
   CHECK_FALSE(block.has_normals());
 
   block.clear();
-  require_error([&] { read_bucket(path, base, false, 3, block); }, ErrorCode::Corrupted, path);
-  require_error([&] { read_bucket(path, base, false, 1, block); }, ErrorCode::Corrupted, "24 bytes");
-  require_error([&] { read_bucket(path, base, true, 2, block); }, ErrorCode::Corrupted, path);
+  require_error([&] { read_bucket(path, base, BucketLayout{false, {}}, 3, block); }, ErrorCode::Corrupted, path);
+  require_error([&] { read_bucket(path, base, BucketLayout{false, {}}, 1, block); }, ErrorCode::Corrupted, "24 bytes");
+  require_error([&] { read_bucket(path, base, BucketLayout{true, {}}, 2, block); }, ErrorCode::Corrupted, path);
   // A block holding points without normals cannot take points with them.
   block.xyz = {0, 0, 0};
-  require_error([&] { read_bucket(path, base, true, 1, block); }, ErrorCode::InvalidArgument, path);
+  require_error([&] { read_bucket(path, base, BucketLayout{true, {}}, 1, block); }, ErrorCode::InvalidArgument, path);
 
   // No file is an empty bucket, and only that.
   const std::string absent = bucket_path(dir.file(""), 0, BucketKind::Halo);
   block.clear();
-  read_bucket(absent, base, false, 0, block);
+  read_bucket(absent, base, BucketLayout{false, {}}, 0, block);
   CHECK(block.size() == 0);
-  require_error([&] { read_bucket(absent, base, false, 1, block); }, ErrorCode::Corrupted, "tile-0-halo.bin");
+  require_error([&] { read_bucket(absent, base, BucketLayout{false, {}}, 1, block); }, ErrorCode::Corrupted, "tile-0-halo.bin");
 
   // A file cut inside a record.
   std::vector<std::uint8_t> bytes = io::test::read_bytes(path);
   bytes.resize(bytes.size() - 5);
   io::test::write_bytes(path, bytes);
-  require_error([&] { read_bucket(path, base, false, 2, block); }, ErrorCode::Corrupted, "19 bytes");
+  require_error([&] { read_bucket(path, base, BucketLayout{false, {}}, 2, block); }, ErrorCode::Corrupted, "19 bytes");
+}
+
+
+TEST_CASE("bucket file: attributes come back in their own types, after the normals", "[streaming][bucket]") {
+  TempDir dir("bucket-attributes");
+  const std::array<double, 3> base{10, 20, 30};
+  const std::vector<io::AttributeField> fields{io::make_attribute_field("intensity", io::ScalarType::U16),
+                                               io::make_attribute_field("gps_time", io::ScalarType::F64),
+                                               io::make_attribute_field("classification", io::ScalarType::U8)};
+  const BucketLayout layout{true, fields};
+  CHECK(layout.record_size() == 24 + 2 + 8 + 1);
+  io::PointBlock written;
+  written.set_attribute_fields(fields);
+  BucketWriterSet writers(dir.file(""), Bases{base}, layout, 1 << 20);
+  for (int i = 0; i < 300; ++i) {
+    written.xyz.insert(written.xyz.end(), {10.5 + i, 20.25, 30.0 + i % 7});
+    written.normals.insert(written.normals.end(), {0, 0, 1});
+    written.attributes.resize(written.attributes.size() + 1);
+    written.attributes.set(0, i, 65535 - i);
+    written.attributes.set(1, i, 331234567.123456 + i * 1e-5);
+    written.attributes.set(2, i, i % 19);
+    writers.append(0, BucketKind::Own, written, i);
+  }
+  writers.finish();
+  io::PointBlock got;
+  got.set_attribute_fields(fields);
+  read_bucket(bucket_path(dir.file(""), 0, BucketKind::Own), base, layout, 300, got);
+  REQUIRE(got.size() == 300);
+  for (std::size_t f = 0; f < fields.size(); ++f) CHECK(std::ranges::equal(got.attributes.column(f), written.attributes.column(f)));
+  io::PointBlock other;
+  require_error([&] { read_bucket(bucket_path(dir.file(""), 0, BucketKind::Own), base, layout, 300, other); },
+                ErrorCode::InvalidArgument, "other attributes");
 }
 
 }  // namespace

@@ -36,7 +36,7 @@ sspc::io::SourceMetadata las_frame(std::uint8_t minor, std::uint8_t point_format
   las.system_identifier = system;
   std::vector<std::uint8_t> data(wkt.begin(), wkt.end());
   data.push_back(0);
-  las.crs_records.push_back({"LASF_Projection", 2112, "OGC WKT", data});
+  las.kept_records.push_back({"LASF_Projection", 2112, "OGC WKT", data});
   sspc::io::SourceMetadata m;
   m.format = sspc::io::PointFormat::Las;
   m.las = las;
@@ -88,7 +88,7 @@ TEST_CASE("a geo-referenced LAS comes back in its own frame and accuracy", "[str
   CHECK(back.offset == frame.las->offset);
   CHECK(back.point_format == frame.las->point_format);
   CHECK(back.system_identifier == frame.las->system_identifier);
-  CHECK(back.crs_records == frame.las->crs_records);
+  CHECK(back.kept_records == frame.las->kept_records);
   const std::vector<double> output = sspc::io::read_all(*reader).xyz;
   const auto m = sspc::engine::compare_clouds(input, output);
   INFO("D2 " << m.d2_rmse << ", points " << m.points_ref << " -> " << m.points_test);
@@ -163,7 +163,7 @@ TEST_CASE("autzen as LAS 1.4 in its state-plane frame comes back with its header
   CHECK(back.scale == frame.las->scale);
   CHECK(back.offset == frame.las->offset);
   CHECK(back.system_identifier == frame.las->system_identifier);
-  CHECK(back.crs_records == frame.las->crs_records);
+  CHECK(back.kept_records == frame.las->kept_records);
   // The decoded points sit in the state-plane frame, on the 0.01 ft grid.
   double off_grid = 0;
   for (double v : decoded) off_grid = std::max(off_grid, std::abs(v * 100 - std::round(v * 100)));

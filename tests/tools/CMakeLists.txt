@@ -40,3 +40,12 @@ set_tests_properties(sspc_corruption_sweep sspc_no_partial_output PROPERTIES LAB
 sspc_add_test(sspc_bad_data_tests
   SOURCES bad_data_test.cpp
   LIBS sspc::synth sspc::streaming sspc::engine_metrics)
+
+# Attribute metrics of `sspc compare`: in-process on built clouds, and end
+# to end with the JSON parsed by python3.
+sspc_add_test(sspc_attribute_comparison_tests
+  SOURCES attribute_comparison_test.cpp
+  LIBS sspc::tools)
+add_test(NAME sspc_compare_attributes
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/compare_attributes.sh $<TARGET_FILE:sspc> ${SSPC_SHARED_DATA})
+set_tests_properties(sspc_compare_attributes PROPERTIES LABELS tools TIMEOUT 300 SKIP_RETURN_CODE 77)

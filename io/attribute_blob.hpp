@@ -1,0 +1,73 @@
+#pragma once
+// The bytes of a container's attributes (format version 6; docs/format.md
+// is the normative text): the attribute blob after the metadata blob, which
+// says what each attribute is and how its streams are coded, and the
+// attribute section of each tile frame, a counted list of streams, each
+// with the attribute it belongs to and its size, so a reader takes the
+// streams it wants and skips the others unread.
+//
+// Attribute blob:
+//   u8 blob version (1) | u16 count A (1..1024) | A entries:
+//   u8 name length (1..64) | name (snake_case ASCII) | u8 scalar type
+//   (1..10, io::ScalarType) | u8 kind (0 continuous, 1 categorical) |
+//   u8 coder | f64 step (finite, > 0 for continuous; 0 for categorical) |
+//   u8 flags (reserved, 0)
+// A coder id a reader does not know is VersionUnsupported when that
+// attribute is asked for, and skipped otherwise.
+//
+// Attribute section (the frame bytes after the payload, before their
+// XXH64):
+//   u16 stream count S (<= A) | S times: u16 attribute (strictly
+//   increasing, < A), u32 size | the S streams, in that order, filling the
+//   section exactly.
+#include <cstddef>
+#include <cstdint>
+#include <span>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "io/point_attributes.hpp"
+
+namespace sspc::io {
+
+// How an attribute's streams are coded. Pinned values.
+enum class AttributeCoder : std::uint8_t {
+  // Values given to the decoded points from the nearest input points and
+  // coded in the order of those points (engine/attributes).
+  Resampled = 0,
+};
+
+struct StoredAttribute {
+  AttributeField field;
+  std::uint8_t coder = 0;  // AttributeCoder, or one this build does not know
+  double step = 0;         // continuous: the quantization step
+  bool operator==(const StoredAttribute&) const = default;
+};
+
+inline constexpr std::uint8_t kAttributeBlobVersion = 1;
+inline constexpr std::size_t kMaxStoredAttributes = 1024;
+inline constexpr std::size_t kMaxAttributeNameBytes = 64;
+
+// Throws InvalidArgument for a name too long or empty, a bad step, or too
+// many attributes.
+std::vector<std::uint8_t> serialize_attribute_blob(const std::vector<StoredAttribute>& attributes);
+// Throws Truncated, Corrupted, VersionUnsupported naming `name` and the
+// byte offset.
+std::vector<StoredAttribute> parse_attribute_blob(std::span<const std::uint8_t> bytes,
+                                                  const std::string& name);
+
+struct AttributeStream {
+  std::size_t attribute = 0;  // index in the blob
+  std::span<const std::uint8_t> bytes;
+};
+
+std::vector<std::uint8_t> encode_attribute_section(
+    const std::vector<std::pair<std::size_t, std::vector<std::uint8_t>>>& streams);
+// The streams of a section, over `bytes` (which must outlive them). Throws
+// Truncated / Corrupted naming `context`.
+std::vector<AttributeStream> parse_attribute_section(std::span<const std::uint8_t> bytes,
+                                                     std::size_t attribute_count,
+                                                     const std::string& context);
+
+}  // namespace sspc::io

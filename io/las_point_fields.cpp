@@ -1,0 +1,226 @@
+#include "io/las_point_fields.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+
+#include "error/error.hpp"
+#include "io/byte_order.hpp"
+#include "io/las_format.hpp"
+
+namespace sspc::io {
+namespace {
+
+constexpr std::size_t kDescriptorSize = 192;
+constexpr std::size_t kDescriptorName = 4;
+constexpr std::size_t kDescriptorNameBytes = 32;
+constexpr std::uint8_t kOptionScale = 1u << 3;
+
+LasFieldSlot whole(const char* name, ScalarType type, std::uint16_t offset) {
+  return {make_attribute_field(name, type), offset, 0, 0};
+}
+
+LasFieldSlot bit_field(const char* name, std::uint16_t offset, std::uint8_t shift, std::uint8_t bits) {
+  return {make_attribute_field(name, ScalarType::U8), offset, shift, bits};
+}
+
+void add_colour(std::vector<LasFieldSlot>& s, std::uint16_t at) {
+  s.push_back(whole("red", ScalarType::U16, at));
+  s.push_back(whole("green", ScalarType::U16, at + 2));
+  s.push_back(whole("blue", ScalarType::U16, at + 4));
+}
+
+std::vector<LasFieldSlot> legacy_slots(std::uint8_t f) {
+  std::vector<LasFieldSlot> s{
+      whole("intensity", ScalarType::U16, 12),
+      bit_field("return_number", 14, 0, 3),
+      bit_field("number_of_returns", 14, 3, 3),
+      bit_field("scan_direction", 14, 6, 1),
+      bit_field("edge_of_flight_line", 14, 7, 1),
+      bit_field("classification", 15, 0, 5),
+      bit_field("synthetic", 15, 5, 1),
+      bit_field("key_point", 15, 6, 1),
+      bit_field("withheld", 15, 7, 1),
+      whole("scan_angle", ScalarType::I8, 16),
+      whole("user_data", ScalarType::U8, 17),
+      whole("point_source_id", ScalarType::U16, 18),
+  };
+  if (f == 1 || f >= 3) s.push_back(whole("gps_time", ScalarType::F64, 20));
+  if (f == 2) add_colour(s, 20);
+  if (f == 3 || f == 5) add_colour(s, 28);
+  return s;
+}
+
+std::vector<LasFieldSlot> extended_slots(std::uint8_t f) {
+  std::vector<LasFieldSlot> s{
+      whole("intensity", ScalarType::U16, 12),
+      bit_field("return_number", 14, 0, 4),
+      bit_field("number_of_returns", 14, 4, 4),
+      bit_field("synthetic", 15, 0, 1),
+      bit_field("key_point", 15, 1, 1),
+      bit_field("withheld", 15, 2, 1),
+      bit_field("overlap", 15, 3, 1),
+      bit_field("scanner_channel", 15, 4, 2),
+      bit_field("scan_direction", 15, 6, 1),
+      bit_field("edge_of_flight_line", 15, 7, 1),
+      whole("classification", ScalarType::U8, 16),
+      whole("user_data", ScalarType::U8, 17),
+      whole("scan_angle", ScalarType::I16, 18),
+      whole("point_source_id", ScalarType::U16, 20),
+      whole("gps_time", ScalarType::F64, 22),
+  };
+  if (f == 7 || f == 8 || f == 10) add_colour(s, 30);
+  if (f == 8 || f == 10) s.push_back(whole("nir", ScalarType::U16, 36));
+  return s;
+}
+
+}  // namespace
+
+std::vector<LasFieldSlot> las_standard_slots(std::uint8_t point_format) {
+  if (point_format > kLasMaxPointFormat) return {};
+  return point_format <= 5 ? legacy_slots(point_format) : extended_slots(point_format);
+}
+
+bool las_has_wave_packets(std::uint8_t f) { return f == 4 || f == 5 || f == 9 || f == 10; }
+
+std::uint8_t las_format_without_waves(std::uint8_t f) {
+  switch (f) {
+    case 4: return 1;
+    case 5: return 3;
+    case 9: return 6;
+    case 10: return 8;
+    default: return f;
+  }
+}
+
+std::vector<LasFieldSlot> las_extra_slots(std::span<const std::uint8_t> descriptors,
+                                          std::uint16_t first_offset, std::uint16_t record_length,
+                                          const std::vector<LasFieldSlot>& standard, const std::string& name) {
+  const auto fail = [&](const std::string& what) {
+    throw Error(ErrorCode::Corrupted, name + ": extra bytes: " + what);
+  };
+  if (descriptors.size() % kDescriptorSize != 0) {
+    fail("the description record of " + std::to_string(descriptors.size()) +
+         " bytes is not a whole number of 192-byte descriptors");
+  }
+  std::vector<LasFieldSlot> slots;
+  std::size_t at = first_offset;
+  for (std::size_t d = 0; d < descriptors.size() / kDescriptorSize; ++d) {
+    const std::uint8_t* p = descriptors.data() + d * kDescriptorSize;
+    const std::uint8_t type = p[2];
+    const std::uint8_t options = p[3];
+    const char* raw_name = reinterpret_cast<const char*>(p + kDescriptorName);
+    const std::string label(raw_name, strnlen(raw_name, kDescriptorNameBytes));
+    if (type > 30) fail("descriptor " + std::to_string(d) + " (\"" + label + "\") has the unknown data type " + std::to_string(type));
+    // Types 11-30 (deprecated since LAS 1.4 R14, still written) are arrays
+    // of 2 or 3 values of type 1-10: one field per value.
+    const std::size_t count = type == 0 ? 1 : static_cast<std::size_t>((type - 1) / 10 + 1);
+    const auto base = static_cast<ScalarType>(type == 0 ? 1 : (type - 1) % 10 + 1);
+    const std::size_t width = type == 0 ? options : count * scalar_size(base);
+    if (at + width > record_length) {
+      fail("descriptor " + std::to_string(d) + " (\"" + label + "\") ends at record byte " +
+           std::to_string(at + width) + ", past the record length " + std::to_string(record_length));
+    }
+    if (type == 0) {
+      for (std::size_t b = 0; b < width; ++b) {
+        const std::string n = "extra_" + std::to_string(at + b);
+        slots.push_back({AttributeField{n, ScalarType::U8, AttributeKind::Categorical},
+                         static_cast<std::uint16_t>(at + b), 0, 0});
+      }
+    } else {
+      const std::string stem = label.empty() ? "extra_" + std::to_string(at) : label;
+      for (std::size_t k = 0; k < count; ++k) {
+        const std::string n = count == 1 ? stem : stem + "_" + std::to_string(k);
+        LasFieldSlot s{make_attribute_field(n, base), static_cast<std::uint16_t>(at + k * scalar_size(base)), 0, 0};
+        // A scaled integer is a measurement: it may be coded within a step.
+        if (options & kOptionScale) s.field.kind = AttributeKind::Continuous;
+        slots.push_back(std::move(s));
+      }
+    }
+    at += width;
+  }
+  // Bytes no descriptor covers are kept as undocumented ones.
+  for (; at < record_length; ++at) {
+    slots.push_back({AttributeField{"extra_" + std::to_string(at), ScalarType::U8, AttributeKind::Categorical},
+                     static_cast<std::uint16_t>(at), 0, 0});
+  }
+  std::vector<std::string> taken{"x", "y", "z"};
+  for (const LasFieldSlot& s : standard) taken.push_back(s.field.name);
+  for (LasFieldSlot& s : slots) {
+    while (std::find(taken.begin(), taken.end(), s.field.name) != taken.end()) s.field.name = "extra_" + s.field.name;
+    taken.push_back(s.field.name);
+  }
+  std::vector<AttributeField> fields;
+  for (const LasFieldSlot& s : slots) fields.push_back(s.field);
+  try {
+    check_unique_names(fields, name);
+  } catch (const Error& e) {
+    fail(e.what());
+  }
+  return slots;
+}
+
+std::vector<std::uint8_t> las_extra_bytes_descriptors(const std::vector<AttributeField>& fields) {
+  std::vector<std::uint8_t> out(fields.size() * kDescriptorSize, 0);
+  for (std::size_t i = 0; i < fields.size(); ++i) {
+    std::uint8_t* p = out.data() + i * kDescriptorSize;
+    p[2] = static_cast<std::uint8_t>(fields[i].type);  // the LAS data types are ScalarType's codes
+    std::memcpy(p + kDescriptorName, fields[i].name.data(),
+                std::min(fields[i].name.size(), kDescriptorNameBytes));
+  }
+  return out;
+}
+
+void read_las_slots(const std::vector<LasFieldSlot>& slots, const std::uint8_t* record,
+                    AttributeTable& table, std::size_t row) {
+  for (std::size_t i = 0; i < slots.size(); ++i) {
+    const LasFieldSlot& s = slots[i];
+    if (s.bits != 0) {
+      const unsigned v = (record[s.offset] >> s.shift) & ((1u << s.bits) - 1);
+      table.column(i)[row] = static_cast<std::uint8_t>(v);
+    } else {
+      const std::size_t w = scalar_size(s.field.type);
+      std::memcpy(table.column(i).data() + row * w, record + s.offset, w);
+    }
+  }
+}
+
+void write_las_slots(const std::vector<LasFieldSlot>& slots, const std::vector<int>& source,
+                     const AttributeTable& table, std::size_t row, std::uint8_t* record,
+                     const std::string& path, std::uint64_t point) {
+  for (std::size_t i = 0; i < slots.size(); ++i) {
+    if (source[i] < 0) continue;
+    const LasFieldSlot& s = slots[i];
+    const auto f = static_cast<std::size_t>(source[i]);
+    const AttributeField& from = table.fields()[f];
+    if (s.bits == 0 && from.type == s.field.type) {
+      const std::size_t w = scalar_size(s.field.type);
+      std::memcpy(record + s.offset, table.column(f).data() + row * w, w);
+      continue;
+    }
+    double v = table.get(f, row);
+    // LAS 1.0-1.3 scan angles are whole degrees, 1.4's steps of 0.006°.
+    if (s.field.name == "scan_angle" && from.type == ScalarType::I8 && s.field.type == ScalarType::I16) v /= 0.006;
+    if (s.field.name == "scan_angle" && from.type == ScalarType::I16 && s.field.type == ScalarType::I8) v *= 0.006;
+    const double hi = s.bits != 0 ? static_cast<double>((1u << s.bits) - 1) : scalar_max(s.field.type);
+    const double lo = s.bits != 0 ? 0.0 : scalar_min(s.field.type);
+    const double r = is_integer(s.field.type) ? std::nearbyint(v) : v;
+    if (!(r >= lo && r <= hi)) {
+      throw Error(ErrorCode::LimitExceeded, path + ": point " + std::to_string(point) + ": " + s.field.name + " " + std::to_string(v) +
+                                                " does not fit its LAS field (" + std::to_string(lo) +
+                                                ".." + std::to_string(hi) + ")");
+    }
+    if (s.bits != 0) {
+      const auto mask = static_cast<std::uint8_t>(((1u << s.bits) - 1) << s.shift);
+      record[s.offset] = static_cast<std::uint8_t>((record[s.offset] & ~mask) |
+                                                   ((static_cast<unsigned>(r) << s.shift) & mask));
+      continue;
+    }
+    AttributeTable one({s.field});
+    one.resize(1);
+    one.set(0, 0, r);
+    std::memcpy(record + s.offset, one.column(0).data(), scalar_size(s.field.type));
+  }
+}
+
+}  // namespace sspc::io

@@ -1,0 +1,272 @@
+#include "io/point_attributes.hpp"
+
+#include <array>
+#include <cctype>
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <set>
+
+#include "error/error.hpp"
+#include "io/byte_order.hpp"
+
+namespace sspc::io {
+namespace {
+
+struct TypeInfo {
+  ScalarType type;
+  std::size_t size;
+  const char* name;
+  double min, max;
+};
+
+constexpr double kU64Max = 18446744073709551615.0;
+constexpr double kI64Max = 9223372036854775807.0;
+
+constexpr std::array<TypeInfo, 10> kTypes{{
+    {ScalarType::U8, 1, "uint8", 0, 255},
+    {ScalarType::I8, 1, "int8", -128, 127},
+    {ScalarType::U16, 2, "uint16", 0, 65535},
+    {ScalarType::I16, 2, "int16", -32768, 32767},
+    {ScalarType::U32, 4, "uint32", 0, 4294967295.0},
+    {ScalarType::I32, 4, "int32", -2147483648.0, 2147483647.0},
+    {ScalarType::U64, 8, "uint64", 0, kU64Max},
+    {ScalarType::I64, 8, "int64", -kI64Max - 1, kI64Max},
+    {ScalarType::F32, 4, "float32", -std::numeric_limits<float>::max(), std::numeric_limits<float>::max()},
+    {ScalarType::F64, 8, "float64", -std::numeric_limits<double>::max(), std::numeric_limits<double>::max()},
+}};
+
+const TypeInfo& info(ScalarType type) {
+  const auto i = static_cast<std::size_t>(type) - 1;
+  if (i >= kTypes.size()) throw Error(ErrorCode::Internal, "attribute: unknown scalar type");
+  return kTypes[i];
+}
+
+std::string lower(std::string_view s) {
+  std::string out(s);
+  for (char& c : out) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return out;
+}
+
+// "PointSourceId" -> "point_source_id", "My Field" -> "my_field",
+// "scan-angle" -> "scan_angle".
+std::string snake_case(std::string_view s) {
+  std::string out;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    const auto c = static_cast<unsigned char>(s[i]);
+    if (std::isupper(c)) {
+      const bool after_lower = i > 0 && (std::islower(static_cast<unsigned char>(s[i - 1])) ||
+                                         std::isdigit(static_cast<unsigned char>(s[i - 1])));
+      const bool before_lower = i + 1 < s.size() && std::islower(static_cast<unsigned char>(s[i + 1])) &&
+                                i > 0 && std::isupper(static_cast<unsigned char>(s[i - 1]));
+      if ((after_lower || before_lower) && !out.empty() && out.back() != '_') out += '_';
+      out += static_cast<char>(std::tolower(c));
+    } else if (std::isalnum(c)) {
+      out += static_cast<char>(c);
+    } else if (!out.empty() && out.back() != '_') {
+      out += '_';
+    }
+  }
+  while (!out.empty() && out.back() == '_') out.pop_back();
+  return out.empty() ? std::string("attribute") : out;
+}
+
+struct Alias {
+  const char* spelled;  // snake_case form of a spelling
+  const char* canonical;
+};
+
+// Spellings of PLY writers, PDAL (CamelCase, snake-cased first),
+// CloudCompare ("scalar_" prefixes, stripped first) and PCL.
+constexpr std::array<Alias, 24> kAliases{{
+    {"reflectance", "intensity"},   {"remission", "intensity"},
+    {"i", "intensity"},             {"r", "red"},
+    {"g", "green"},                 {"b", "blue"},
+    {"diffuse_red", "red"},         {"diffuse_green", "green"},
+    {"diffuse_blue", "blue"},       {"infrared", "nir"},
+    {"near_infrared", "nir"},       {"time", "gps_time"},
+    {"gpstime", "gps_time"},        {"timestamp", "gps_time"},
+    {"classification", "classification"}, {"class", "classification"},
+    {"label", "classification"},    {"return_num", "return_number"},
+    {"num_returns", "number_of_returns"}, {"scan_angle_rank", "scan_angle"},
+    {"point_source", "point_source_id"},  {"user", "user_data"},
+    {"channel", "scanner_channel"}, {"edge_of_flight", "edge_of_flight_line"},
+}};
+
+constexpr std::array<const char*, 7> kContinuous{"intensity", "red", "green", "blue", "nir", "gps_time", "scan_angle"};
+constexpr std::array<const char*, 13> kCategorical{
+    "classification", "return_number", "number_of_returns", "synthetic", "key_point", "withheld", "overlap",
+    "scanner_channel", "scan_direction", "edge_of_flight_line", "user_data", "point_source_id", "scan_direction_flag"};
+
+}  // namespace
+
+std::size_t scalar_size(ScalarType type) { return info(type).size; }
+const char* scalar_type_name(ScalarType type) { return info(type).name; }
+bool is_integer(ScalarType type) { return type != ScalarType::F32 && type != ScalarType::F64; }
+double scalar_min(ScalarType type) { return info(type).min; }
+double scalar_max(ScalarType type) { return info(type).max; }
+
+std::optional<ScalarType> scalar_type_from_code(std::uint8_t code) {
+  if (code < 1 || code > kTypes.size()) return std::nullopt;
+  return static_cast<ScalarType>(code);
+}
+
+std::optional<ScalarType> scalar_type_from_name(std::string_view name) {
+  static constexpr std::array<std::pair<const char*, ScalarType>, 18> kNames{{
+      {"char", ScalarType::I8},     {"uchar", ScalarType::U8},     {"short", ScalarType::I16},
+      {"ushort", ScalarType::U16},  {"int", ScalarType::I32},      {"uint", ScalarType::U32},
+      {"float", ScalarType::F32},   {"double", ScalarType::F64},   {"uint8", ScalarType::U8},
+      {"int8", ScalarType::I8},     {"uint16", ScalarType::U16},   {"int16", ScalarType::I16},
+      {"uint32", ScalarType::U32},  {"int32", ScalarType::I32},    {"uint64", ScalarType::U64},
+      {"int64", ScalarType::I64},   {"float32", ScalarType::F32},  {"float64", ScalarType::F64},
+  }};
+  for (const auto& [n, t] : kNames)
+    if (name == n) return t;
+  return std::nullopt;
+}
+
+const char* attribute_kind_name(AttributeKind kind) {
+  return kind == AttributeKind::Categorical ? "categorical" : "continuous";
+}
+
+std::string canonical_attribute_name(std::string_view spelled) {
+  std::string s = lower(spelled);
+  if (s.rfind("scalar_", 0) == 0 && s.size() > 7) spelled.remove_prefix(7);
+  s = snake_case(spelled);
+  for (const Alias& a : kAliases)
+    if (s == a.spelled) return a.canonical;
+  return s;
+}
+
+AttributeKind default_attribute_kind(std::string_view canonical, ScalarType type) {
+  for (const char* n : kContinuous)
+    if (canonical == n) return AttributeKind::Continuous;
+  for (const char* n : kCategorical)
+    if (canonical == n) return AttributeKind::Categorical;
+  return is_integer(type) ? AttributeKind::Categorical : AttributeKind::Continuous;
+}
+
+AttributeField make_attribute_field(std::string_view spelled, ScalarType type) {
+  AttributeField f;
+  f.name = canonical_attribute_name(spelled);
+  f.type = type;
+  f.kind = default_attribute_kind(f.name, type);
+  return f;
+}
+
+void check_unique_names(const std::vector<AttributeField>& fields, const std::string& where) {
+  std::set<std::string> seen{"x", "y", "z", "nx", "ny", "nz"};
+  for (const AttributeField& f : fields) {
+    if (!seen.insert(f.name).second) {
+      throw Error(ErrorCode::Corrupted,
+                  where + ": two attributes are named \"" + f.name + "\" (after spelling is unified), or one is named as a coordinate");
+    }
+  }
+}
+
+void check_value(const AttributeField& field, double value, const std::string& where) {
+  if (!std::isfinite(value)) {
+    throw Error(ErrorCode::Corrupted, where + ": attribute \"" + field.name + "\" is not a finite number");
+  }
+  if (value < scalar_min(field.type) || value > scalar_max(field.type)) {
+    throw Error(ErrorCode::Corrupted, where + ": attribute \"" + field.name + "\" value " +
+                                                std::to_string(value) + " is outside the range of " +
+                                                scalar_type_name(field.type));
+  }
+}
+
+AttributeTable::AttributeTable(std::vector<AttributeField> fields) : fields_(std::move(fields)) {
+  for (const AttributeField& f : fields_) {
+    widths_.push_back(scalar_size(f.type));
+    row_size_ += widths_.back();
+  }
+  columns_.resize(fields_.size());
+}
+
+std::optional<std::size_t> AttributeTable::find(std::string_view name) const {
+  for (std::size_t i = 0; i < fields_.size(); ++i)
+    if (fields_[i].name == name) return i;
+  return std::nullopt;
+}
+
+double AttributeTable::get(std::size_t field, std::size_t point) const {
+  const std::uint8_t* p = columns_[field].data() + point * widths_[field];
+  switch (fields_[field].type) {
+    case ScalarType::U8: return p[0];
+    case ScalarType::I8: return static_cast<std::int8_t>(p[0]);
+    case ScalarType::U16: return load_le<std::uint16_t>(p);
+    case ScalarType::I16: return load_le<std::int16_t>(p);
+    case ScalarType::U32: return load_le<std::uint32_t>(p);
+    case ScalarType::I32: return load_le<std::int32_t>(p);
+    case ScalarType::U64: return static_cast<double>(load_le<std::uint64_t>(p));
+    case ScalarType::I64: return static_cast<double>(load_le<std::int64_t>(p));
+    case ScalarType::F32: return load_le<float>(p);
+    case ScalarType::F64: return load_le<double>(p);
+  }
+  return 0;
+}
+
+namespace {
+template <class T>
+void store_rounded(std::uint8_t* p, double v) {
+  const double lo = static_cast<double>(std::numeric_limits<T>::min());
+  // The largest double below 2^bits, so the cast stays defined for 64 bits.
+  const double hi = std::nextafter(static_cast<double>(std::numeric_limits<T>::max()), 0.0);
+  double r = std::nearbyint(v);
+  if (!(r >= lo)) r = lo;
+  if (r > hi) r = hi;
+  store_le<T>(p, static_cast<T>(r));
+}
+}  // namespace
+
+void AttributeTable::set(std::size_t field, std::size_t point, double value) {
+  std::uint8_t* p = columns_[field].data() + point * widths_[field];
+  switch (fields_[field].type) {
+    case ScalarType::U8: store_rounded<std::uint8_t>(p, value); break;
+    case ScalarType::I8: store_rounded<std::int8_t>(p, value); break;
+    case ScalarType::U16: store_rounded<std::uint16_t>(p, value); break;
+    case ScalarType::I16: store_rounded<std::int16_t>(p, value); break;
+    case ScalarType::U32: store_rounded<std::uint32_t>(p, value); break;
+    case ScalarType::I32: store_rounded<std::int32_t>(p, value); break;
+    case ScalarType::U64: store_rounded<std::uint64_t>(p, value); break;
+    case ScalarType::I64: store_rounded<std::int64_t>(p, value); break;
+    case ScalarType::F32: store_le<float>(p, static_cast<float>(value)); break;
+    case ScalarType::F64: store_le<double>(p, value); break;
+  }
+}
+
+void AttributeTable::resize(std::size_t points) {
+  for (std::size_t f = 0; f < fields_.size(); ++f) columns_[f].resize(points * widths_[f]);
+  size_ = points;
+}
+
+void AttributeTable::append(const AttributeTable& from, std::size_t i) {
+  for (std::size_t f = 0; f < fields_.size(); ++f) {
+    const std::uint8_t* p = from.columns_[f].data() + i * widths_[f];
+    columns_[f].insert(columns_[f].end(), p, p + widths_[f]);
+  }
+  ++size_;
+}
+
+void AttributeTable::append_all(const AttributeTable& from) {
+  for (std::size_t f = 0; f < fields_.size(); ++f)
+    columns_[f].insert(columns_[f].end(), from.columns_[f].begin(), from.columns_[f].end());
+  size_ += from.size_;
+}
+
+void AttributeTable::write_row(std::size_t point, std::uint8_t* out) const {
+  for (std::size_t f = 0; f < fields_.size(); ++f) {
+    std::memcpy(out, columns_[f].data() + point * widths_[f], widths_[f]);
+    out += widths_[f];
+  }
+}
+
+void AttributeTable::append_row(const std::uint8_t* in) {
+  for (std::size_t f = 0; f < fields_.size(); ++f) {
+    columns_[f].insert(columns_[f].end(), in, in + widths_[f]);
+    in += widths_[f];
+  }
+  ++size_;
+}
+
+}  // namespace sspc::io

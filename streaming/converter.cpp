@@ -1,0 +1,59 @@
+#include "streaming/converter.hpp"
+
+#include <chrono>
+#include <memory>
+
+#include "io/point_format.hpp"
+#include "io/point_writer.hpp"
+
+namespace sspc::streaming {
+namespace {
+
+constexpr std::size_t kBlockPoints = std::size_t{1} << 16;
+
+bool inside(const QueryBox& q, const double* p) {
+  for (int a = 0; a < 3; ++a)
+    if (!(p[a] >= q.min[a] && p[a] <= q.max[a])) return false;
+  return true;
+}
+
+}  // namespace
+
+ConversionReport convert_file(const ConvertOptions& options) {
+  const auto start = std::chrono::steady_clock::now();
+  std::unique_ptr<io::PointReader> reader =
+      io::select_attributes(io::open_point_reader(options.input), options.attributes);
+  ConversionReport report;
+  report.attributes = reader->attribute_fields();
+  report.dropped_fields = reader->dropped_fields();
+  io::PointWriterOptions out;
+  out.metadata = &reader->metadata();
+  out.attributes = report.attributes;
+  out.write_normals = reader->has_normals() && io::point_format_for_path(options.output) != io::PointFormat::Las;
+  out.double_precision = true;  // a conversion keeps what the input holds
+  if (!options.box) out.point_count = reader->point_count();
+  const std::unique_ptr<io::PointWriter> writer = io::open_point_writer(options.output, out);
+  io::PointBlock block;
+  io::PointBlock kept;
+  while (reader->read(block, kBlockPoints) > 0) {
+    report.points_in += block.size();
+    if (!out.write_normals) block.normals.clear();
+    if (options.box) {
+      kept.clear();
+      kept.set_attribute_fields(block.attributes.fields());
+      for (std::size_t i = 0; i < block.size(); ++i)
+        if (inside(*options.box, &block.xyz[3 * i])) kept.append(block, i);
+      writer->write(kept);
+      report.points_out += kept.size();
+    } else {
+      writer->write(block);
+      report.points_out += block.size();
+    }
+    if (options.progress) options.progress({"converting", 0, 0, report.points_in, reader->point_count()});
+  }
+  writer->commit();
+  report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return report;
+}
+
+}  // namespace sspc::streaming

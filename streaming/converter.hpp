@@ -1,0 +1,36 @@
+#pragma once
+// Point file -> point file, block by block, every attribute and the frame
+// kept: a LAS file's scale, offset, coordinate system and extra-bytes
+// description go to a LAS output, so LAS to LAS gives the same point
+// records. An optional box keeps the points inside it.
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "io/attribute_selection.hpp"
+#include "streaming/decompressor.hpp"
+
+namespace sspc::streaming {
+
+struct ConvertOptions {
+  std::string input;
+  std::string output;
+  std::optional<QueryBox> box;        // only the points inside (closed)
+  io::AttributeSelection attributes;  // all by default
+  ProgressSink progress;
+};
+
+struct ConversionReport {
+  std::uint64_t points_in = 0;
+  std::uint64_t points_out = 0;
+  std::vector<io::AttributeField> attributes;  // written
+  std::vector<std::string> dropped_fields;     // what the input has that the output lacks
+  double seconds = 0;
+};
+
+// Throws as the reader and the writer do; nothing is left under the output
+// name on failure.
+ConversionReport convert_file(const ConvertOptions& options);
+
+}  // namespace sspc::streaming

@@ -1,0 +1,49 @@
+#pragma once
+// A tile's attributes, between io/'s columns and the engine's coders. The
+// decoder resamples the surface, so attributes live on the decoded points:
+// the encoder decodes its own payload (decode_tile_points, the decoder's
+// one way), gives each decoded point values from the tile's input points
+// (own and halo) and codes one stream per attribute in the order of those
+// points; the decoder rebuilds the same order from the same points.
+#include <cstddef>
+#include <cstdint>
+#include <map>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "io/attribute_blob.hpp"
+#include "io/point_block.hpp"
+
+namespace sspc::streaming {
+
+// The step a continuous attribute is coded within by default, from the
+// largest magnitude it takes in the input (`peak`): a 64th of the power of
+// two at or above it for integer fields (4 for 8-bit colour and intensity,
+// 1024 for 16-bit) but at least 1, the same for floats without the floor;
+// GPS time 1e-5 s; scan angle 1 (a whole step of its field).
+double default_attribute_step(const io::AttributeField& field, double peak);
+
+// What the container stores of each attribute. steps: the user's, by
+// canonical name ("rgb" for red, green and blue), overriding the default;
+// InvalidArgument for a name that is not a continuous attribute of the
+// input or a step that is not finite and positive.
+std::vector<io::StoredAttribute> plan_attributes(const std::vector<io::AttributeField>& fields,
+                                                 const std::vector<double>& peaks,
+                                                 const std::map<std::string, double>& steps);
+
+// The attribute section of a tile whose decoded points are `decoded_xyz`
+// (3 D doubles, the decoder's order) from its input points `input` (own
+// then halo, with the attributes of `stored`, in that order).
+std::vector<std::uint8_t> encode_tile_attributes(const std::vector<io::StoredAttribute>& stored,
+                                                 std::span<const double> decoded_xyz, const io::PointBlock& input);
+
+// Decodes the attributes `wanted` (indices into `stored`, ascending) of a
+// tile's section into `out`, whose fields must be theirs, as D rows.
+// Throws VersionUnsupported for a coder this build does not know,
+// Corrupted / Truncated naming `context` for a bad section or stream.
+void decode_tile_attributes(const std::vector<io::StoredAttribute>& stored, const std::vector<std::size_t>& wanted,
+                            std::span<const std::uint8_t> section, std::span<const double> decoded_xyz,
+                            io::AttributeTable& out, const std::string& context);
+
+}  // namespace sspc::streaming

@@ -1,0 +1,59 @@
+// sspc convert IN OUT [--bbox x0,y0,z0,x1,y1,z1] [--attributes ...]
+#include <cstdio>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "error/error.hpp"
+#include "streaming/converter.hpp"
+#include "tools/command.hpp"
+#include "tools/output_guard.hpp"
+#include "tools/progress_meter.hpp"
+#include "tools/query_box.hpp"
+
+namespace sspc::tools {
+
+namespace {
+
+struct ConvertArgs {
+  streaming::ConvertOptions job;
+  std::vector<double> bbox;
+  std::string attributes;
+  bool force = false, quiet = false, progress = false;
+};
+
+int run_convert(ConvertArgs& a) {
+  check_output_path(a.job.input, a.job.output, a.force);
+  if (!a.bbox.empty()) a.job.box = query_box(a.bbox);
+  if (!a.attributes.empty()) a.job.attributes = io::parse_attribute_selection(a.attributes);
+  streaming::ConversionReport r;
+  {
+    ProgressMeter meter(ProgressMeter::mode_for(a.progress, a.quiet));
+    a.job.progress = meter.sink();
+    r = streaming::convert_file(a.job);
+  }
+  if (a.quiet) return 0;
+  for (const std::string& d : r.dropped_fields)
+    std::fprintf(stderr, "sspc: warning: %s: not kept: %s\n", a.job.input.c_str(), d.c_str());
+  std::fprintf(stderr, "sspc: %llu of %llu points with %zu attributes to %s, %.2f s\n",
+               static_cast<unsigned long long>(r.points_out), static_cast<unsigned long long>(r.points_in),
+               r.attributes.size(), a.job.output.c_str(), r.seconds);
+  return 0;
+}
+
+}  // namespace
+
+CommandRunner add_convert_command(CLI::App& app) {
+  CLI::App* sub = app.add_subcommand("convert", "Convert a point cloud between PLY, LAS, PCD and XYZ, keeping every attribute");
+  auto a = std::make_shared<ConvertArgs>();
+  sub->add_option("IN", a->job.input, "Input cloud (format detected from the content)")->required();
+  sub->add_option("OUT", a->job.output, "Output cloud; the extension picks the format")->required();
+  sub->add_option("--bbox", a->bbox, "Only the points inside x0,y0,z0,x1,y1,z1")->delimiter(',')->expected(6);
+  sub->add_option("--attributes", a->attributes, "Attributes to keep: all (default), none, or names");
+  sub->add_flag("--progress", a->progress, "Report progress on stderr even when it is not a terminal");
+  sub->add_flag("-f,--force", a->force, "Overwrite an existing output");
+  sub->add_flag("-q,--quiet", a->quiet, "No progress and no summary on stderr");
+  return [a] { return run_convert(*a); };
+}
+
+}  // namespace sspc::tools

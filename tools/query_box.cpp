@@ -1,0 +1,25 @@
+#include "tools/query_box.hpp"
+
+#include <cmath>
+#include <string>
+
+#include "error/error.hpp"
+
+namespace sspc::tools {
+
+streaming::QueryBox query_box(const std::vector<double>& v) {
+  if (v.size() != 6)
+    throw Error(ErrorCode::InvalidArgument,
+                "--bbox takes six numbers x0,y0,z0,x1,y1,z1, got " + std::to_string(v.size()));
+  streaming::QueryBox q;
+  for (int a = 0; a < 3; ++a) {
+    q.min[a] = v[a];
+    q.max[a] = v[3 + a];
+    if (!std::isfinite(q.min[a]) || !std::isfinite(q.max[a]) || q.min[a] > q.max[a])
+      throw Error(ErrorCode::InvalidArgument, std::string("--bbox: ") + "xyz"[a] +
+                                                  " range must be finite with min <= max");
+  }
+  return q;
+}
+
+}  // namespace sspc::tools
