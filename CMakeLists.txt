@@ -28,6 +28,7 @@ if(SSPC_SANITIZE)
 endif()
 
 add_subdirectory(error)
+add_subdirectory(io/laz)
 add_subdirectory(io)
 add_subdirectory(engine)
 add_subdirectory(streaming)

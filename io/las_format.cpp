@@ -24,9 +24,6 @@ constexpr std::size_t kScaleOffset = 131;
 
 void check_point_layout(const LasHeader& h, std::uint8_t raw_format,
                         const std::string& name) {
-  if (raw_format & kLasCompressedBit) {
-    refuse_laz(name);
-  }
   if (raw_format > kLasMaxPointFormat) {
     fail(ErrorCode::Corrupted, name, kPointFormatOffset,
          "point data format " + std::to_string(raw_format) + " is not one of 0..10");
@@ -66,12 +63,6 @@ void check_offsets(const LasHeader& h, const std::string& name) {
 }
 
 }  // namespace
-
-void refuse_laz(const std::string& name) {
-  throw Error(ErrorCode::InvalidArgument,
-              name + ": LAZ (compressed LAS) is not supported; decompress it with laszip "
-                     "first (laszip -i in.laz -o out.las)");
-}
 
 std::uint16_t las_header_size(std::uint8_t minor) {
   if (minor >= 4) return 375;
@@ -113,8 +104,11 @@ LasHeader decode_las_header(std::span<const std::uint8_t> bytes,
   h.vlr_count = in.get<std::uint32_t>("number of VLRs");
   const auto raw_format = in.get<std::uint8_t>("point data format");
   h.record_length = in.get<std::uint16_t>("point record length");
-  check_point_layout(h, raw_format, name);
-  f.point_format = raw_format;
+  // LAZ sets the top bit (and LASzip 1.x the one below it as well).
+  h.compressed = (raw_format & kLasCompressedBit) != 0;
+  const std::uint8_t format = h.compressed ? static_cast<std::uint8_t>(raw_format & 0x3F) : raw_format;
+  check_point_layout(h, format, name);
+  f.point_format = format;
   h.point_count = in.get<std::uint32_t>("legacy point count");
   for (std::size_t r = 0; r < kLegacyReturns; ++r) {
     h.count_by_return[r] = in.get<std::uint32_t>("legacy points by return");
@@ -156,7 +150,7 @@ std::vector<std::uint8_t> encode_las_header(const LasHeader& h) {
   out.put<std::uint16_t>(h.header_size);
   out.put<std::uint32_t>(h.point_data_offset);
   out.put<std::uint32_t>(h.vlr_count);
-  out.put<std::uint8_t>(f.point_format);
+  out.put<std::uint8_t>(static_cast<std::uint8_t>(f.point_format | (h.compressed ? kLasCompressedBit : 0)));
   out.put<std::uint16_t>(h.record_length);
   // LAS 1.4 keeps the legacy fields zero for formats 6..10 and for counts
   // they cannot hold.

@@ -38,10 +38,6 @@ inline constexpr std::array<std::uint8_t, 2> kLas10DataStart{0xDD, 0xCC};
 // The byte of a point record holding return number and number of returns.
 inline constexpr std::size_t kLasReturnByte = 14;
 
-// Throws InvalidArgument: LAZ is compressed and not read, decompress it
-// with laszip first.
-[[noreturn]] void refuse_laz(const std::string& name);
-
 // Header size that LAS 1.<minor> defines.
 std::uint16_t las_header_size(std::uint8_t minor);
 // The lowest LAS 1.<minor> that defines `point_format`.
@@ -60,13 +56,14 @@ struct LasHeader {
   std::array<double, 3> min{}, max{};
   std::uint64_t first_evlr_offset = 0;  // 1.4
   std::uint32_t evlr_count = 0;         // 1.4
+  bool compressed = false;              // LAZ: the point format's top bit
 };
 
 // Decodes the public header from its first bytes (at least 227, up to 375)
 // and checks it: signature, version, header size, point format and record
-// length, scale and offset. Records (VLRs) are not read here. Throws
-// Corrupted, VersionUnsupported, Truncated, and InvalidArgument for LAZ,
-// naming `name` and the byte offset.
+// length, scale and offset. Records (VLRs) are not read here. A LAZ
+// header reads as its LAS one with `compressed` set. Throws Corrupted,
+// VersionUnsupported or Truncated naming `name` and the byte offset.
 LasHeader decode_las_header(std::span<const std::uint8_t> bytes,
                             const std::string& name);
 

@@ -9,6 +9,8 @@
 #include "io/counted_point_reader.hpp"
 #include "io/las_format.hpp"
 #include "io/las_point_fields.hpp"
+#include "io/laz/laz_record_reader.hpp"
+#include "io/laz/laz_vlr.hpp"
 #include "io/sequential_reader.hpp"
 
 namespace sspc::io {
@@ -72,6 +74,9 @@ class RecordScanner {
          "the start of the point data at byte offset " + std::to_string(end));
   }
 
+  // The LASzip record of a LAZ file, when one was seen.
+  const std::vector<std::uint8_t>& laszip_record() const { return laszip_; }
+
   void scan_evlrs(std::uint64_t points_end) {
     if (header_.evlr_count == 0) return;
     const std::uint64_t size = source_.size();
@@ -110,6 +115,11 @@ class RecordScanner {
   }
 
   void keep_if_wanted(const RecordHeader& r, std::uint64_t data_offset) {
+    if (header_.compressed && r.user_id == laz::kLazVlrUserId && r.record_id == laz::kLazVlrRecordId) {
+      laszip_.resize(static_cast<std::size_t>(std::min<std::uint64_t>(r.length, kMaxCrsBytes)));
+      read_exact_at(source_, data_offset, laszip_, "LASzip record");
+      return;
+    }
     if (!is_kept_record(r.user_id, r.record_id)) return;
     kept_ += r.length;
     if (kept_ > kMaxCrsBytes) {
@@ -126,6 +136,7 @@ class RecordScanner {
   const LasHeader& header_;
   LasFrame& frame_;
   std::uint64_t kept_ = 0;
+  std::vector<std::uint8_t> laszip_;
 };
 
 // Returns the byte offset just past the last point record.
@@ -150,8 +161,13 @@ class LasPointReader final : public CountedPointReader {
     LasFrame frame = header_.frame;
     RecordScanner scanner(*source, header_, frame);
     scanner.scan_vlrs();
-    const std::uint64_t points_end = check_points_fit(*source, header_);
-    if (frame.version_minor >= 4) scanner.scan_evlrs(points_end);
+    if (header_.compressed) {
+      if (frame.version_minor >= 4) scanner.scan_evlrs(header_.point_data_offset);
+      open_laz(source, scanner.laszip_record());
+    } else {
+      const std::uint64_t points_end = check_points_fit(*source, header_);
+      if (frame.version_minor >= 4) scanner.scan_evlrs(points_end);
+    }
     slots_ = record_slots(frame, header_, source->name());
     std::vector<AttributeField> fields;
     for (const LasFieldSlot& s : slots_) {
@@ -161,7 +177,7 @@ class LasPointReader final : public CountedPointReader {
     set_attributes(std::move(fields));
     metadata_.las = std::move(frame);
     set_points(header_.point_count, false);
-    in_.skip(header_.point_data_offset);
+    if (!laz_) in_.skip(header_.point_data_offset);
   }
 
   const std::string& path() const override { return in_.name(); }
@@ -188,10 +204,35 @@ class LasPointReader final : public CountedPointReader {
     return slots;
   }
 
+  // LAZ: the points come from the LASzip chunks, which end where the
+  // EVLRs (if any) begin.
+  void open_laz(const std::shared_ptr<const ByteSource>& source, const std::vector<std::uint8_t>& record) {
+    if (record.empty()) {
+      throw Error(ErrorCode::Corrupted, source->name() + ": a LAZ file (compressed point format) without its " +
+                                            "\"laszip encoded\" record");
+    }
+    const std::uint8_t format = header_.frame.point_format;
+    laz::LazVlr vlr = laz::decode_laz_vlr(record, format, header_.record_length, source->name());
+    const std::uint64_t end = header_.evlr_count > 0 && header_.first_evlr_offset > header_.point_data_offset
+                                  ? header_.first_evlr_offset
+                                  : source->size();
+    laz_ = std::make_unique<laz::LazRecordReader>(source, header_.point_data_offset, header_.point_count,
+                                                  header_.record_length, format, std::move(vlr), end);
+  }
+
   void decode(std::uint64_t first, std::size_t n, double* xyz, float*, AttributeTable& attributes) override {
     const std::size_t stride = header_.record_length;
     buffer_.resize(n * stride);
-    if (in_.read(buffer_) != buffer_.size()) {
+    if (laz_) {
+      for (std::size_t done = 0; done < n;) {
+        const std::size_t got = laz_->read(std::span<std::uint8_t>(buffer_).subspan(done * stride), n - done);
+        if (got == 0) {
+          throw Error(ErrorCode::Corrupted, in_.name() + ": the LAZ chunks hold " + std::to_string(first + done) +
+                                                " points, the header declares " + std::to_string(header_.point_count));
+        }
+        done += got;
+      }
+    } else if (in_.read(buffer_) != buffer_.size()) {
       throw Error(ErrorCode::Truncated,
                   in_.name() + ": byte offset " + std::to_string(in_.position()) +
                       ": file ends within points " + std::to_string(first) + ".." +
@@ -215,6 +256,7 @@ class LasPointReader final : public CountedPointReader {
 
   LasHeader header_;
   std::vector<LasFieldSlot> slots_;
+  std::unique_ptr<laz::LazRecordReader> laz_;  // LAZ: the records' source
   std::vector<std::size_t> float_fields_;  // GPS time, float extra bytes: checked finite
   SequentialReader in_;
   std::vector<std::uint8_t> buffer_;

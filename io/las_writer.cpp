@@ -6,6 +6,8 @@
 
 #include "error/error.hpp"
 #include "io/byte_cursor.hpp"
+#include "io/byte_order.hpp"
+#include "io/laz/laz_vlr.hpp"
 
 namespace sspc::io {
 namespace {
@@ -72,6 +74,7 @@ void append_record(ByteAppender& out, const LasRecord& r, bool extended,
 
 LasWriter::LasWriter(std::string path, LasWriterOptions options)
     : file_(std::move(path)), point_count_(options.point_count) {
+  header_.compressed = options.compressed;
   header_.frame.system_identifier = "OTHER";
   header_.frame.generating_software = "sspc";
   if (options.frame) adopt_frame(*options.frame);
@@ -177,6 +180,12 @@ void LasWriter::write_preamble() {
     append_record(records, f.kept_records[i], false, reserved);
     ++vlrs;
   }
+  if (header_.compressed) {
+    const laz::LazVlr vlr = laz::default_laz_vlr(f.point_format, header_.record_length);
+    append_record(records, LasRecord{laz::kLazVlrUserId, laz::kLazVlrRecordId, "sspc", laz::encode_laz_vlr(vlr)},
+                  false, reserved);
+    ++vlrs;
+  }
   if (f.version_minor == 0) records.append(kLas10DataStart);
   const std::uint64_t data_offset = header_.header_size + records.bytes().size();
   if (data_offset > std::numeric_limits<std::uint32_t>::max()) {
@@ -187,6 +196,11 @@ void LasWriter::write_preamble() {
   const auto head = encode_las_header(header_);
   file_.write(reinterpret_cast<const char*>(head.data()), head.size());
   file_.write(records.bytes());
+  if (header_.compressed) {
+    laz_ = std::make_unique<laz::LazRecordWriter>(
+        f.point_format, header_.record_length, [this](std::span<const std::uint8_t> bytes) { file_.write(bytes); },
+        header_.point_data_offset);
+  }
 }
 
 void LasWriter::choose_frame(const PointBlock& first) {
@@ -229,7 +243,11 @@ void LasWriter::write(const PointBlock& block) {
   if (n == 0) return;
   if (!frame_fixed_) choose_frame(block);
   quantize(block);
-  file_.write(buffer_);
+  if (laz_) {
+    laz_->write(buffer_, n);
+  } else {
+    file_.write(buffer_);
+  }
   written_ += n;
 }
 
@@ -279,6 +297,12 @@ void LasWriter::commit() {
   point_count_.check_complete(written_, path());
   header_.point_count = written_;
   header_.count_by_return = by_return_;
+  if (laz_) {
+    const laz::LazWriteResult r = laz_->finish();
+    std::array<std::uint8_t, 8> table{};
+    store_le<std::int64_t>(table.data(), static_cast<std::int64_t>(r.chunk_table_offset));
+    file_.overwrite(header_.point_data_offset, reinterpret_cast<const char*>(table.data()), table.size());
+  }
   if (!evlrs_.empty()) {
     header_.first_evlr_offset = file_.bytes_written();
     header_.evlr_count = static_cast<std::uint32_t>(evlrs_.size());

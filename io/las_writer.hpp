@@ -1,5 +1,5 @@
 #pragma once
-// LAS writer, uncompressed. Given a frame (from a LAS input's metadata) it
+// LAS and LAZ writer. Given a frame (from a LAS input's metadata) it
 // writes that version, point format, scale, offset, identification strings
 // and coordinate system records (as VLRs, or as EVLRs in LAS 1.4 when over
 // 65535 bytes); the version is raised when it does not define the point
@@ -22,6 +22,7 @@
 // that does not fit an int32 throws LimitExceeded. The bounding box and the
 // point counts are filled in at commit, so the count need not be known.
 #include <array>
+#include <memory>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -30,6 +31,7 @@
 #include "io/atomic_file.hpp"
 #include "io/las_format.hpp"
 #include "io/las_point_fields.hpp"
+#include "io/laz/laz_record_writer.hpp"
 #include "io/point_writer.hpp"
 
 namespace sspc::io {
@@ -40,6 +42,9 @@ struct LasWriterOptions {
   // The attributes blocks carry: those the point format has go in their
   // fields, the others in extra bytes.
   std::vector<AttributeField> attributes;
+  // LAZ: the points as LASzip chunks of 50,000 (io/laz), with their
+  // "laszip encoded" record and chunk table.
+  bool compressed = false;
 };
 
 class LasWriter final : public PointWriter {
@@ -78,6 +83,7 @@ class LasWriter final : public PointWriter {
   std::vector<int> slot_source_;         // attribute of each slot, or -1
   std::optional<std::size_t> return_field_;
   std::array<std::uint64_t, 15> by_return_{};
+  std::unique_ptr<laz::LazRecordWriter> laz_;  // LAZ: where the records go
   std::uint64_t written_ = 0;
 };
 

@@ -19,7 +19,6 @@
 namespace sspc::io {
 namespace {
 
-constexpr std::size_t kLasPointFormatByte = 104;
 
 bool starts_with(std::string_view text, std::string_view prefix) {
   return text.substr(0, prefix.size()) == prefix;
@@ -29,7 +28,7 @@ bool starts_with(std::string_view text, std::string_view prefix) {
 std::optional<PointFormat> claimed_format(const std::string& name) {
   const std::string ext = file_extension(name);
   if (ext == ".ply") return PointFormat::Ply;
-  if (ext == ".las") return PointFormat::Las;
+  if (ext == ".las" || ext == ".laz") return PointFormat::Las;
   if (ext == ".pcd") return PointFormat::Pcd;
   return std::nullopt;
 }
@@ -91,16 +90,10 @@ std::string file_extension(const std::string& path) {
 }
 
 PointFormat detect_point_format(std::span<const std::uint8_t> head, const std::string& name) {
-  if (file_extension(name) == ".laz") refuse_laz(name);
   head = head.first(std::min(head.size(), kDetectionBytes));
   const std::string_view text(reinterpret_cast<const char*>(head.data()), head.size());
   if (starts_with(text, "ply\n") || starts_with(text, "ply\r\n")) return PointFormat::Ply;
-  if (starts_with(text, "LASF")) {
-    if (head.size() > kLasPointFormatByte && (head[kLasPointFormatByte] & kLasCompressedBit)) {
-      refuse_laz(name);
-    }
-    return PointFormat::Las;
-  }
+  if (starts_with(text, "LASF")) return PointFormat::Las;  // LAZ too
   // Content that is none of them under a name that says PLY, LAS or PCD:
   // that format's reader says best what is wrong with it.
   const auto from_text = text.empty() ? std::nullopt : detect_text(text);

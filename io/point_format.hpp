@@ -27,8 +27,7 @@ inline constexpr std::size_t kDetectionBytes = 4096;
 // VERSION or FIELDS line is PCD, whatever the name says. Other content
 // under a .ply, .las or .pcd name is taken as that format, so that its
 // reader says what is wrong with it; otherwise text with a numeric line is
-// XYZ. Compressed LAS (LAZ: the compression bit 0x80 of the point format,
-// or a .laz name) is refused with InvalidArgument. Throws Io when the file
+// XYZ. LAZ is LAS (its reader decodes the compressed points). Throws Io when the file
 // cannot be read, Corrupted when the bytes are none of these (an empty
 // file is XYZ only under an XYZ name).
 PointFormat detect_point_format(const std::string& path);

@@ -32,7 +32,8 @@ void DeclaredCount::check_complete(std::uint64_t written, const std::string& pat
   }
 }
 
-void check_block(const PointBlock& block, bool normals, const std::string& path) {
+void check_block(const PointBlock& block, bool normals, const std::string& path,
+                 const std::vector<AttributeField>* attributes) {
   const std::size_t n = block.size();
   if (block.xyz.size() != 3 * n) {
     throw Error(ErrorCode::InvalidArgument,
@@ -44,6 +45,12 @@ void check_block(const PointBlock& block, bool normals, const std::string& path)
                     std::to_string(block.normals.size()) +
                     " normal values, 3 per point are needed");
   }
+  if (attributes && !attributes->empty() &&
+      (block.attributes.fields() != *attributes || block.attributes.size() != n)) {
+    throw Error(ErrorCode::InvalidArgument,
+                path + ": block attributes differ from the " + std::to_string(attributes->size()) +
+                    " fields the writer was opened with");
+  }
 }
 
 PointFormat point_format_for_path(const std::string& path) {
@@ -52,10 +59,7 @@ PointFormat point_format_for_path(const std::string& path) {
   if (ext == ".las") return PointFormat::Las;
   if (ext == ".pcd") return PointFormat::Pcd;
   if (ext == ".xyz" || ext == ".txt" || ext == ".csv") return PointFormat::Xyz;
-  if (ext == ".laz") {
-    throw Error(ErrorCode::InvalidArgument,
-                path + ": LAZ output is not supported; write .las and compress it with laszip");
-  }
+  if (ext == ".laz") return PointFormat::Las;
   throw Error(ErrorCode::InvalidArgument,
               path + ": extension \"" + ext +
                   "\" names no point format (use .ply, .las, .pcd, .xyz, .txt or .csv)");
@@ -70,21 +74,24 @@ std::unique_ptr<PointWriter> open_point_writer(const std::string& path,
       ply.encoding = options.ascii ? PlyEncoding::Ascii : PlyEncoding::BinaryLittleEndian;
       ply.write_normals = options.write_normals;
       ply.double_precision = options.double_precision;
+      ply.attributes = options.attributes;
       return std::make_unique<PlyWriter>(path, options.point_count, ply);
     }
     case PointFormat::Las: {
       const LasFrame* frame =
           options.metadata && options.metadata->las ? &*options.metadata->las : nullptr;
-      return std::make_unique<LasWriter>(path, LasWriterOptions{options.point_count, frame});
+      return std::make_unique<LasWriter>(path, LasWriterOptions{options.point_count, frame, options.attributes,
+                                                              file_extension(path) == ".laz"});
     }
     case PointFormat::Pcd:
       return std::make_unique<PcdWriter>(
-          path, PcdWriterOptions{options.ascii, options.write_normals,
-                                 options.double_precision, options.point_count});
+          path, PcdWriterOptions{options.ascii, options.write_normals, options.double_precision,
+                                 options.point_count, options.attributes});
     case PointFormat::Xyz:
       return std::make_unique<XyzWriter>(
           path, XyzWriterOptions{file_extension(path) == ".csv", options.write_normals,
-                                 options.double_precision, options.point_count});
+                                 options.double_precision, options.point_count,
+                                 options.attributes});
   }
   throw Error(ErrorCode::Internal, path + ": unhandled point format");
 }

@@ -35,9 +35,20 @@ sspc_add_fuzzer(fuzz_xyz_reader)
 sspc_add_fuzzer(fuzz_source_metadata)
 sspc_add_fuzzer(fuzz_container_reader)
 
+# Pointwise LAZ chunks and chunk tables (sspc_laz is instrumented below).
+sspc_add_fuzzer(fuzz_laz_reader)
+target_link_libraries(fuzz_laz_reader PRIVATE sspc::laz)
+
+# sspc_laz gets the instrumentation of sspc_io; then one layered LAZ chunk.
+target_compile_options(sspc_laz PRIVATE
+  -fsanitize=fuzzer-no-link,${SSPC_FUZZ_SANITIZERS} -fno-omit-frame-pointer
+  -fno-sanitize-recover=undefined)
+sspc_add_fuzzer(fuzz_laz_layered)
+target_link_libraries(fuzz_laz_layered PRIVATE sspc::laz)
+
 # Tile payloads against a fixed valid container built in memory: the engine
 # libraries it drives get the same instrumentation.
-foreach(lib sspc_engine sspc_engine_coding sspc_engine_geometry sspc_engine_dictionary)
+foreach(lib sspc_engine sspc_engine_coding sspc_engine_geometry sspc_engine_dictionary sspc_engine_attributes)
   target_compile_options(${lib} PRIVATE
     -fsanitize=fuzzer-no-link,${SSPC_FUZZ_SANITIZERS} -fno-omit-frame-pointer
     -fno-sanitize-recover=undefined)
@@ -48,6 +59,13 @@ target_compile_options(fuzz_tile_decoder PRIVATE
   -fno-sanitize-recover=undefined)
 target_link_options(fuzz_tile_decoder PRIVATE -fsanitize=fuzzer,${SSPC_FUZZ_SANITIZERS})
 target_link_libraries(fuzz_tile_decoder PRIVATE sspc::engine sspc_warnings)
+# One attribute stream against a fixed small cloud, as both kinds.
+add_executable(fuzz_attribute_decoder fuzz_attribute_decoder.cpp)
+target_compile_options(fuzz_attribute_decoder PRIVATE
+  -fsanitize=fuzzer,${SSPC_FUZZ_SANITIZERS} -fno-omit-frame-pointer
+  -fno-sanitize-recover=undefined)
+target_link_options(fuzz_attribute_decoder PRIVATE -fsanitize=fuzzer,${SSPC_FUZZ_SANITIZERS})
+target_link_libraries(fuzz_attribute_decoder PRIVATE sspc::engine_attributes sspc_warnings)
 
 # Every fuzz target and nothing else: `cmake --build build-fuzz --target
 # sspc_fuzzers` skips the tools, tests and benchmarks this tree does not need.

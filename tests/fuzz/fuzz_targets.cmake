@@ -8,5 +8,8 @@ set(SSPC_FUZZ_TARGETS
   fuzz_xyz_reader:fuzz_xyz_reader
   fuzz_source_metadata:fuzz_source_metadata
   fuzz_container_reader:fuzz_container_reader
+  fuzz_laz_reader:fuzz_laz_reader
   fuzz_tile_decoder:tile_decoder
+  fuzz_attribute_decoder:attribute_decoder
+  fuzz_laz_layered:fuzz_laz_layered
 )

@@ -1,0 +1,252 @@
+#include "io/laz/laz_record_reader.hpp"
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+#include <tbb/task_group.h>
+
+#include <algorithm>
+#include <cstring>
+#include <string>
+
+#include "error/error.hpp"
+#include "io/laz/laz_pointwise_chunk.hpp"
+#include "io/laz/laz_vlr.hpp"
+
+#include "io/laz/laz_layered_chunk.hpp"
+
+namespace sspc::io::laz {
+
+struct LazRecordReader::Layout {
+  std::shared_ptr<const ByteSource> source;
+  std::uint64_t point_count = 0;
+  std::uint16_t record_length = 0;
+  std::uint8_t point_format = 0;
+  LazVlr vlr;
+  LazChunkTable table;
+
+  void decode(std::size_t i, std::vector<std::uint8_t>& records) const;
+};
+
+struct LazRecordReader::Prefetch {
+  tbb::task_group group;
+  std::vector<std::vector<std::uint8_t>> chunks;
+  std::size_t first = 0;
+  bool running = false;
+
+  // Waits for the batch in flight; its error, if any, is the caller's.
+  void finish() {
+    if (!running) return;
+    running = false;
+    group.wait();
+  }
+};
+
+namespace {
+
+// Chunks decoded per batch and worker thread: enough to keep every thread
+// busy through uneven chunks, few enough to bound memory (two batches are
+// alive at a time: the one handed out and the one decoding).
+constexpr std::size_t kChunksPerThread = 2;
+constexpr std::uint64_t kReusedChunkBytes = 16u << 20;
+
+std::size_t batch_chunks() {
+  return static_cast<std::size_t>(std::max(1, tbb::this_task_arena::max_concurrency())) * kChunksPerThread;
+}
+
+void decode_range(const LazRecordReader::Layout& layout, std::size_t first,
+                  std::vector<std::vector<std::uint8_t>>& chunks) {
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, chunks.size(), 1),
+                    [&](const tbb::blocked_range<std::size_t>& r) {
+                      for (std::size_t k = r.begin(); k != r.end(); ++k) layout.decode(first + k, chunks[k]);
+                    });
+}
+
+}  // namespace
+
+void LazRecordReader::Layout::decode(std::size_t i, std::vector<std::uint8_t>& records) const {
+  if (i >= table.size()) {
+    throw Error(ErrorCode::InvalidArgument, source->name() + ": no LAZ chunk " + std::to_string(i) + " (" +
+                                                std::to_string(table.size()) + " chunks)");
+  }
+  const ChunkContext where{source->name(), i, table.offsets[i]};
+  const std::uint64_t points = table.point_counts[i];
+  // The count was checked against the header; the product against memory.
+  if (points > std::numeric_limits<std::size_t>::max() / record_length) {
+    throw Error(ErrorCode::LimitExceeded, where.describe() + ": " + std::to_string(points) + " points");
+  }
+  records.resize(static_cast<std::size_t>(points) * record_length);
+  // One buffer per thread for the coded bytes: chunks are decoded one
+  // after another on each thread, and a fresh buffer each time costs page
+  // faults comparable to the decoding itself. Only ordinary chunk sizes
+  // are kept past the call.
+  thread_local std::vector<std::uint8_t> reused;
+  std::vector<std::uint8_t> once;
+  auto& bytes = table.sizes[i] <= kReusedChunkBytes ? reused : once;
+  bytes.resize(static_cast<std::size_t>(table.sizes[i]));
+  if (source->read_at(table.offsets[i], bytes) != bytes.size()) {
+    throw Error(ErrorCode::Truncated, where.describe() + ": the file ends inside the chunk's " +
+                                          std::to_string(bytes.size()) + " bytes");
+  }
+  if (vlr.compressor == LazCompressor::LayeredChunked) {
+    decode_layered_chunk(vlr.items, bytes, static_cast<std::size_t>(points), records, where);
+    return;
+  }
+  decode_pointwise_chunk(vlr.items, bytes, static_cast<std::size_t>(points), records, where,
+                         vlr.compressor != LazCompressor::Pointwise);
+}
+
+LazRecordReader::LazRecordReader(std::shared_ptr<const ByteSource> source,
+                                 std::uint64_t point_data_offset, std::uint64_t point_count,
+                                 std::uint16_t record_length, std::uint8_t point_format, LazVlr vlr,
+                                 std::uint64_t data_end)
+    : ahead_(std::make_unique<Prefetch>()) {
+  auto layout = std::make_shared<Layout>();
+  layout->source = std::move(source);
+  layout->point_count = point_count;
+  layout->record_length = record_length;
+  layout->point_format = point_format;
+  layout->vlr = std::move(vlr);
+  const std::string& name = layout->source->name();
+  const std::size_t covered = laz_record_length(layout->vlr.items);
+  if (covered != record_length || record_length == 0) {
+    throw Error(ErrorCode::Corrupted, name + ": LAZ items cover " + std::to_string(covered) + " bytes of a " +
+                                          std::to_string(record_length) + "-byte record");
+  }
+  const std::uint64_t end = std::min(data_end, layout->source->size());
+  if (point_data_offset > end) {
+    throw Error(ErrorCode::Truncated, name + ": point data offset " + std::to_string(point_data_offset) +
+                                          " past the end of the data " + std::to_string(end));
+  }
+  LazChunkTable& table = layout->table;
+  const LazCompressor compressor = layout->vlr.compressor;
+  if (compressor == LazCompressor::Pointwise) {
+    // One stream over all points, from the point data start to its end.
+    if (point_count != 0) {
+      table.offsets = {point_data_offset};
+      table.sizes = {end - point_data_offset};
+      table.point_counts = {point_count};
+      table.first_points = {0};
+    }
+    table.table_offset = end;
+  } else if (compressor == LazCompressor::PointwiseChunked || compressor == LazCompressor::LayeredChunked) {
+    table = read_laz_chunk_table(*layout->source, point_data_offset, point_count, layout->vlr.chunk_size, end);
+  } else {
+    throw Error(ErrorCode::VersionUnsupported,
+                name + ": LAZ compressor " + std::to_string(static_cast<int>(compressor)));
+  }
+  layout_ = std::move(layout);
+}
+
+LazRecordReader::~LazRecordReader() {
+  if (!ahead_) return;
+  try {
+    ahead_->finish();
+  } catch (...) {
+    // The batch nobody will read failed: nothing to report it to.
+  }
+}
+
+LazRecordReader::LazRecordReader(LazRecordReader&&) noexcept = default;
+
+LazRecordReader& LazRecordReader::operator=(LazRecordReader&& other) noexcept {
+  if (this != &other) {
+    // The batch in flight refers to this reader's buffers: let it land.
+    if (ahead_) {
+      try {
+        ahead_->finish();
+      } catch (...) {
+      }
+    }
+    layout_ = std::move(other.layout_);
+    ahead_ = std::move(other.ahead_);
+    batch_ = std::move(other.batch_);
+    batch_first_ = other.batch_first_;
+    batch_index_ = other.batch_index_;
+    batch_offset_ = other.batch_offset_;
+    next_chunk_ = other.next_chunk_;
+  }
+  return *this;
+}
+
+const LazChunkTable& LazRecordReader::chunks() const { return layout_->table; }
+std::uint64_t LazRecordReader::point_count() const { return layout_->point_count; }
+std::uint16_t LazRecordReader::record_length() const { return layout_->record_length; }
+const LazVlr& LazRecordReader::vlr() const { return layout_->vlr; }
+
+void LazRecordReader::decode_chunk(std::size_t i, std::vector<std::uint8_t>& records) const {
+  layout_->decode(i, records);
+}
+
+void LazRecordReader::seek_chunk(std::size_t i) {
+  try {
+    ahead_->finish();
+  } catch (const Error&) {
+    // The batch being dropped does not matter; chunk i is decoded afresh.
+  }
+  batch_.clear();
+  batch_index_ = batch_offset_ = 0;
+  next_chunk_ = std::min(i, layout_->table.size());
+  batch_first_ = next_chunk_;
+}
+
+void LazRecordReader::next_batch() {
+  const std::size_t chunk_count = layout_->table.size();
+  batch_index_ = batch_offset_ = 0;
+  if (ahead_->running) {
+    try {
+      ahead_->finish();
+    } catch (...) {
+      // A later read() decodes these chunks again and meets the same
+      // error, rather than skipping them.
+      batch_.clear();
+      next_chunk_ = ahead_->first;
+      throw;
+    }
+    batch_.swap(ahead_->chunks);
+    batch_first_ = ahead_->first;
+  } else {
+    std::vector<std::vector<std::uint8_t>> chunks(std::min(batch_chunks(), chunk_count - next_chunk_));
+    batch_.clear();
+    decode_range(*layout_, next_chunk_, chunks);
+    batch_.swap(chunks);
+    batch_first_ = next_chunk_;
+    next_chunk_ += batch_.size();
+  }
+  // Start on the following batch while this one is handed out.
+  if (next_chunk_ < chunk_count) {
+    Prefetch& p = *ahead_;
+    p.chunks.resize(std::min(batch_chunks(), chunk_count - next_chunk_));
+    p.first = next_chunk_;
+    next_chunk_ += p.chunks.size();
+    p.running = true;
+    p.group.run([layout = layout_, &p] { decode_range(*layout, p.first, p.chunks); });
+  }
+}
+
+std::size_t LazRecordReader::read(std::span<std::uint8_t> out, std::size_t max_points) {
+  const std::size_t length = layout_->record_length;
+  const std::size_t want = std::min(max_points, out.size() / length);
+  std::size_t done = 0;
+  while (done < want) {
+    if (batch_index_ >= batch_.size()) {
+      if (!ahead_->running && next_chunk_ >= layout_->table.size()) break;
+      next_batch();
+      continue;
+    }
+    auto& chunk = batch_[batch_index_];
+    const std::size_t available = (chunk.size() - batch_offset_) / length;
+    const std::size_t take = std::min(available, want - done);
+    std::memcpy(out.data() + done * length, chunk.data() + batch_offset_, take * length);
+    done += take;
+    batch_offset_ += take * length;
+    if (batch_offset_ >= chunk.size()) {
+      chunk.clear();  // keeps its capacity for a later batch
+      ++batch_index_;
+      batch_offset_ = 0;
+    }
+  }
+  return done;
+}
+
+}  // namespace sspc::io::laz
