@@ -10,6 +10,7 @@ sspc_add_test(sspc_streaming_tests
     geo_round_trip_test.cpp
     error_bound_test.cpp
     adaptive_radius_test.cpp
+    attribute_pipeline_test.cpp
   LIBS sspc::streaming sspc::engine_metrics)
 target_compile_definitions(sspc_streaming_tests PRIVATE
   SSPC_GOLDEN_DIR="${PROJECT_SOURCE_DIR}/tests/data/golden")
