@@ -37,8 +37,10 @@ std::vector<std::uint8_t> serialize_attribute_blob(const std::vector<StoredAttri
     out.put<std::uint8_t>(static_cast<std::uint8_t>(a.field.type));
     out.put<std::uint8_t>(static_cast<std::uint8_t>(a.field.kind));
     out.put<std::uint8_t>(a.coder);
+    if (a.adaptive && !continuous)
+      throw Error(ErrorCode::InvalidArgument, "attribute blob: " + a.field.name + ": only continuous attributes adapt");
     out.put<double>(a.step);
-    out.put<std::uint8_t>(0);
+    out.put<std::uint8_t>(a.adaptive ? 1 : 0);
   }
   return std::move(out.bytes());
 }
@@ -69,7 +71,10 @@ std::vector<StoredAttribute> parse_attribute_blob(std::span<const std::uint8_t> 
     const bool continuous = a.field.kind == AttributeKind::Continuous;
     if (continuous ? !(std::isfinite(a.step) && a.step > 0) : a.step != 0)
       fail(ErrorCode::Corrupted, a.field.name + ": step " + std::to_string(a.step));
-    if (in.get<std::uint8_t>("attribute flags") != 0) fail(ErrorCode::Corrupted, a.field.name + ": reserved flags set");
+    const auto flags = in.get<std::uint8_t>("attribute flags");
+    if ((flags & ~1u) != 0 || ((flags & 1u) && !continuous))
+      fail(ErrorCode::Corrupted, a.field.name + ": reserved flags set");
+    a.adaptive = (flags & 1u) != 0;
     out.push_back(std::move(a));
   }
   if (in.remaining() != 0) fail(ErrorCode::Corrupted, std::to_string(in.remaining()) + " bytes after the attributes");
@@ -83,21 +88,23 @@ std::vector<StoredAttribute> parse_attribute_blob(std::span<const std::uint8_t> 
   return out;
 }
 
-std::vector<std::uint8_t> encode_attribute_section(
-    const std::vector<std::pair<std::size_t, std::vector<std::uint8_t>>>& streams) {
+std::vector<std::uint8_t> encode_attribute_section(const std::vector<CodedAttributeStream>& streams) {
   ByteAppender out;
   out.put<std::uint16_t>(static_cast<std::uint16_t>(streams.size()));
-  for (const auto& [attribute, bytes] : streams) {
-    if (bytes.size() > 0xFFFFFFFFu) throw Error(ErrorCode::LimitExceeded, "attribute stream over 4 GiB");
-    out.put<std::uint16_t>(static_cast<std::uint16_t>(attribute));
-    out.put<std::uint32_t>(static_cast<std::uint32_t>(bytes.size()));
+  for (const CodedAttributeStream& s : streams) {
+    if (s.bytes.size() > 0xFFFFFFFFu) throw Error(ErrorCode::LimitExceeded, "attribute stream over 4 GiB");
+    out.put<std::uint16_t>(static_cast<std::uint16_t>(s.attribute));
+    out.put<std::uint8_t>(s.step_exponent);
+    out.put<std::uint32_t>(static_cast<std::uint32_t>(s.bytes.size()));
   }
-  for (const auto& s : streams) out.append(s.second);
+  for (const CodedAttributeStream& s : streams) out.append(s.bytes);
   return std::move(out.bytes());
 }
 
 std::vector<AttributeStream> parse_attribute_section(std::span<const std::uint8_t> bytes,
-                                                     std::size_t attribute_count, const std::string& context) {
+                                                     const std::vector<StoredAttribute>& attributes,
+                                                     const std::string& context) {
+  const std::size_t attribute_count = attributes.size();
   ByteCursor in(bytes, context + ": attribute section", 0);
   const auto count = in.get<std::uint16_t>("attribute stream count");
   if (count > attribute_count)
@@ -107,10 +114,15 @@ std::vector<AttributeStream> parse_attribute_section(std::span<const std::uint8_
   std::uint64_t total = 0;
   for (std::size_t i = 0; i < count; ++i) {
     out[i].attribute = in.get<std::uint16_t>("stream attribute");
+    out[i].step_exponent = in.get<std::uint8_t>("stream step exponent");
     const auto size = in.get<std::uint32_t>("stream size");
     if (out[i].attribute >= attribute_count || (i > 0 && out[i].attribute <= out[i - 1].attribute))
       throw Error(ErrorCode::Corrupted, in.where() + "stream " + std::to_string(i) + " names attribute " +
                                             std::to_string(out[i].attribute) + " out of order or range");
+    if (out[i].step_exponent > kMaxStepExponent ||
+        (out[i].step_exponent != 0 && !attributes[out[i].attribute].adaptive))
+      throw Error(ErrorCode::Corrupted, in.where() + "stream " + std::to_string(i) + " has step exponent " +
+                                            std::to_string(out[i].step_exponent));
     total += size;
     out[i].bytes = std::span<const std::uint8_t>(bytes.data(), size);  // placed below
   }

@@ -11,15 +11,17 @@
 //   u8 name length (1..64) | name (snake_case ASCII) | u8 scalar type
 //   (1..10, io::ScalarType) | u8 kind (0 continuous, 1 categorical) |
 //   u8 coder | f64 step (finite, > 0 for continuous; 0 for categorical) |
-//   u8 flags (reserved, 0)
+//   u8 flags: bit 0 "adaptive" (continuous only): each tile codes within
+//   step * 2^k, k its own; other bits reserved, 0
 // A coder id a reader does not know is VersionUnsupported when that
 // attribute is asked for, and skipped otherwise.
 //
 // Attribute section (the frame bytes after the payload, before their
 // XXH64):
 //   u16 stream count S (<= A) | S times: u16 attribute (strictly
-//   increasing, < A), u32 size | the S streams, in that order, filling the
-//   section exactly.
+//   increasing, < A), u8 step exponent k (0..40; 0 unless the attribute is
+//   adaptive), u32 size | the S streams, in that order, filling the section
+//   exactly.
 #include <cstddef>
 #include <cstdint>
 #include <span>
@@ -41,7 +43,8 @@ enum class AttributeCoder : std::uint8_t {
 struct StoredAttribute {
   AttributeField field;
   std::uint8_t coder = 0;  // AttributeCoder, or one this build does not know
-  double step = 0;         // continuous: the quantization step
+  double step = 0;         // continuous: the quantization step (the finest, when adaptive)
+  bool adaptive = false;   // continuous: tiles code within step * 2^k, k their own
   bool operator==(const StoredAttribute&) const = default;
 };
 
@@ -57,17 +60,27 @@ std::vector<std::uint8_t> serialize_attribute_blob(const std::vector<StoredAttri
 std::vector<StoredAttribute> parse_attribute_blob(std::span<const std::uint8_t> bytes,
                                                   const std::string& name);
 
+inline constexpr std::uint8_t kMaxStepExponent = 40;
+
 struct AttributeStream {
   std::size_t attribute = 0;  // index in the blob
+  std::uint8_t step_exponent = 0;
   std::span<const std::uint8_t> bytes;
 };
 
-std::vector<std::uint8_t> encode_attribute_section(
-    const std::vector<std::pair<std::size_t, std::vector<std::uint8_t>>>& streams);
+struct CodedAttributeStream {
+  std::size_t attribute = 0;
+  std::uint8_t step_exponent = 0;
+  std::vector<std::uint8_t> bytes;
+};
+
+std::vector<std::uint8_t> encode_attribute_section(const std::vector<CodedAttributeStream>& streams);
 // The streams of a section, over `bytes` (which must outlive them). Throws
-// Truncated / Corrupted naming `context`.
+// Truncated / Corrupted naming `context`; a step exponent above
+// kMaxStepExponent, or not 0 for an attribute that is not adaptive, is
+// Corrupted.
 std::vector<AttributeStream> parse_attribute_section(std::span<const std::uint8_t> bytes,
-                                                     std::size_t attribute_count,
+                                                     const std::vector<StoredAttribute>& attributes,
                                                      const std::string& context);
 
 }  // namespace sspc::io

@@ -1,14 +1,20 @@
 #pragma once
 // PCD 0.7 writer: DATA binary (little-endian) or ascii, fields x y z and
-// optionally normal_x normal_y normal_z, all F 4 or all F 8. An unorganized
-// cloud: HEIGHT 1, WIDTH = POINTS. Without a count up front WIDTH and
-// POINTS are written as 20 zero-padded digits and overwritten at commit.
+// optionally normal_x normal_y normal_z, all F 4 or all F 8, then one field
+// per attribute under its canonical name in its own type (I/U 1 2 4 8, F 4
+// 8). red, green and blue, when all three are uint8, are packed into one
+// field as PCL does: rgb (F 4, the bits 0xFFRRGGBB) or, with a uint8 alpha,
+// rgba (U 4, 0xAARRGGBB), at red's place; ascii writes the packed value
+// as an unsigned integer, as PCL does. An unorganized cloud: HEIGHT 1,
+// WIDTH = POINTS. Without a count up front WIDTH and POINTS are written as
+// 20 zero-padded digits and overwritten at commit.
 #include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "io/atomic_file.hpp"
+#include "io/point_encoding.hpp"
 #include "io/point_writer.hpp"
 
 namespace sspc::io {
@@ -18,6 +24,8 @@ struct PcdWriterOptions {
   bool write_normals = false;
   bool double_precision = false;
   std::optional<std::uint64_t> point_count;  // empty: unknown
+  // The fields every block carries (check_unique_names holds for them).
+  std::vector<AttributeField> attributes{};
 };
 
 class PcdWriter final : public PointWriter {
@@ -37,6 +45,7 @@ class PcdWriter final : public PointWriter {
 
   AtomicFile file_;
   PcdWriterOptions options_;
+  RecordLayout layout_;
   DeclaredCount point_count_;
   std::uint64_t width_offset_ = 0;   // where the WIDTH digits start
   std::uint64_t points_offset_ = 0;  // where the POINTS digits start

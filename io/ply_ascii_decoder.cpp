@@ -34,10 +34,14 @@ class AsciiVertexDecoder final : public VertexDecoder {
       : vertex_(vertex), slot_(vertex.properties.size(), -1) {
     const int wanted = fields.has_normals ? 6 : 3;
     for (int k = 0; k < wanted; ++k) slot_[fields.property[k]] = k;
+    for (std::size_t j = 0; j < fields.attribute_property.size(); ++j) {
+      slot_[fields.attribute_property[j]] = kFirstAttribute + static_cast<int>(j);
+    }
+    attribute_tokens_.resize(fields.attribute_property.size());
   }
 
   void decode(SequentialReader& in, std::uint64_t first, std::size_t n,
-              double* xyz, float* normals) override {
+              double* xyz, float* normals, AttributeTable& attributes) override {
     for (std::size_t i = 0; i < n; ++i) {
       const std::uint64_t index = first + i;
       if (!next_record_line(in, line_, line_number_)) {
@@ -46,7 +50,7 @@ class AsciiVertexDecoder final : public VertexDecoder {
                         ": file ends after " + std::to_string(index) + " of " +
                         std::to_string(vertex_.count) + " vertices");
       }
-      decode_line(in, index, xyz + 3 * i, normals ? normals + 3 * i : nullptr);
+      decode_line(in, index, xyz + 3 * i, normals ? normals + 3 * i : nullptr, attributes, i);
     }
   }
 
@@ -58,7 +62,7 @@ class AsciiVertexDecoder final : public VertexDecoder {
   }
 
   void decode_line(const SequentialReader& in, std::uint64_t index, double* xyz,
-                   float* normal) {
+                   float* normal, AttributeTable& attributes, std::size_t row) {
     WordTokens tokens(line_);
     std::string_view token;
     std::size_t values = 0;
@@ -76,13 +80,18 @@ class AsciiVertexDecoder final : public VertexDecoder {
         skip_list(in, tokens, token, index, values);
         continue;
       }
+      const int slot = slot_[p];
+      if (slot >= kFirstAttribute) {
+        // Parsed once the coordinates are known (parse_attribute_token).
+        attribute_tokens_[static_cast<std::size_t>(slot - kFirstAttribute)] = token;
+        continue;
+      }
       double value = 0;
       if (!parse_value(token, property.type, value)) {
         fail(in, ErrorCode::Corrupted,
              in_quotes(token) + " is not a number (vertex " +
                  std::to_string(index) + ", property " + property.name + ")");
       }
-      const int slot = slot_[p];
       if (slot >= 3) {
         normal[slot - 3] = static_cast<float>(value);
       } else if (slot >= 0) {
@@ -93,6 +102,16 @@ class AsciiVertexDecoder final : public VertexDecoder {
       fail(in, ErrorCode::Corrupted,
            "vertex " + std::to_string(index) +
                " has more values than its properties");
+    }
+    const bool finite = finite_point(xyz);
+    for (std::size_t j = 0; j < attribute_tokens_.size(); ++j) {
+      parse_attribute_token(
+          attribute_tokens_[j], attributes, j, row,
+          [&] {
+            return in.name() + ": line " + std::to_string(line_number_) + ": vertex " +
+                   std::to_string(index);
+          },
+          finite);
     }
   }
 
@@ -116,7 +135,11 @@ class AsciiVertexDecoder final : public VertexDecoder {
   }
 
   const PlyElement& vertex_;
-  std::vector<int> slot_;  // per property: 0..5 = x y z nx ny nz, -1 unused
+  // Per property: 0..5 x y z nx ny nz, kFirstAttribute + j attribute j,
+  // -1 unused.
+  static constexpr int kFirstAttribute = 6;
+  std::vector<int> slot_;
+  std::vector<std::string_view> attribute_tokens_;  // into line_
   std::string line_;
   std::uint64_t line_number_ = 0;
 };

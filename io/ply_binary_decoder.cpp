@@ -1,9 +1,12 @@
 // Binary PLY records. Vertex elements without list properties have a fixed
 // record size and are read in large chunks and converted in a tight loop;
 // the common all-float or all-double layouts get a loop specialised on the
-// types. Records with lists are walked one value at a time.
+// types. Attributes keep their PLY type, so each is copied column by column
+// as it is (byte-swapped from big endian), never through double. Records
+// with lists are walked one value at a time.
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <string>
 #include <type_traits>
 #include <vector>
@@ -11,6 +14,7 @@
 #include "error/error.hpp"
 #include "io/byte_order.hpp"
 #include "io/ply_vertex_decoder.hpp"
+#include "io/text_fields.hpp"
 
 namespace sspc::io {
 namespace {
@@ -99,6 +103,64 @@ ConvertFn pick_convert(const FixedLayout& l) {
   return &convert_generic<kBig>;
 }
 
+// Copies one attribute of n records, `stride` bytes apart, into its
+// little-endian column. Returns the index of the first value that is NaN or
+// infinite (the copy stops there), or n.
+using CopyFn = std::size_t (*)(const std::uint8_t*, std::size_t, std::size_t,
+                               std::uint8_t*);
+
+template <class T, bool kBig>
+std::size_t copy_column(const std::uint8_t* rec, std::size_t stride,
+                        std::size_t n, std::uint8_t* column) {
+  for (std::size_t i = 0; i < n; ++i, rec += stride, column += sizeof(T)) {
+    const T value = load<T, kBig>(rec);
+    if constexpr (std::is_floating_point_v<T>) {
+      if (!std::isfinite(value)) return i;
+    }
+    store_le<T>(column, value);
+  }
+  return n;
+}
+
+template <bool kBig>
+CopyFn pick_copy(PlyType type) {
+  switch (type) {
+    case PlyType::Int8: return &copy_column<std::int8_t, kBig>;
+    case PlyType::UInt8: return &copy_column<std::uint8_t, kBig>;
+    case PlyType::Int16: return &copy_column<std::int16_t, kBig>;
+    case PlyType::UInt16: return &copy_column<std::uint16_t, kBig>;
+    case PlyType::Int32: return &copy_column<std::int32_t, kBig>;
+    case PlyType::UInt32: return &copy_column<std::uint32_t, kBig>;
+    case PlyType::Float32: return &copy_column<float, kBig>;
+    case PlyType::Float64: return &copy_column<double, kBig>;
+  }
+  return nullptr;
+}
+
+// Stores a value read as a double back in its own PLY type, which holds it
+// exactly: every PLY type is exact in a double.
+void store_exact(PlyType type, double value, std::uint8_t* out) {
+  switch (type) {
+    case PlyType::Int8: store_le<std::int8_t>(out, static_cast<std::int8_t>(value)); break;
+    case PlyType::UInt8: store_le<std::uint8_t>(out, static_cast<std::uint8_t>(value)); break;
+    case PlyType::Int16: store_le<std::int16_t>(out, static_cast<std::int16_t>(value)); break;
+    case PlyType::UInt16: store_le<std::uint16_t>(out, static_cast<std::uint16_t>(value)); break;
+    case PlyType::Int32: store_le<std::int32_t>(out, static_cast<std::int32_t>(value)); break;
+    case PlyType::UInt32: store_le<std::uint32_t>(out, static_cast<std::uint32_t>(value)); break;
+    case PlyType::Float32: store_le<float>(out, static_cast<float>(value)); break;
+    case PlyType::Float64: store_le<double>(out, value); break;
+  }
+}
+
+// Throws the error of check_value for a value that cannot be an
+// attribute.
+[[noreturn]] void throw_bad_value(const SequentialReader& in, const AttributeField& field,
+                                  double value, std::uint64_t index) {
+  check_value(field, value, vertex_position(in, index));
+  throw Error(ErrorCode::Internal, vertex_position(in, index) + ": attribute \"" +
+                                       field.name + "\" was refused without a reason");
+}
+
 [[noreturn]] void throw_short_vertices(const SequentialReader& in,
                                        std::uint64_t read, std::uint64_t count) {
   throw Error(ErrorCode::Truncated,
@@ -125,10 +187,17 @@ class FixedVertexDecoder final : public VertexDecoder {
       layout_.type[k] = vertex.properties[fields.property[k]].type;
     }
     convert_ = big ? pick_convert<true>(layout_) : pick_convert<false>(layout_);
+    for (std::size_t j = 0; j < fields.attributes.size(); ++j) {
+      const std::size_t p = fields.attribute_property[j];
+      const PlyType type = vertex.properties[p].type;
+      attributes_.push_back({offsets[p], ply_type_size(type), type,
+                             big ? pick_copy<true>(type) : pick_copy<false>(type)});
+    }
+    big_ = big;
   }
 
   void decode(SequentialReader& in, std::uint64_t first, std::size_t n,
-              double* xyz, float* normals) override {
+              double* xyz, float* normals, AttributeTable& attributes) override {
     const std::size_t per_chunk =
         std::max<std::size_t>(1, kChunkBytes / layout_.record_size);
     std::size_t done = 0;
@@ -142,14 +211,49 @@ class FixedVertexDecoder final : public VertexDecoder {
       }
       convert_(layout_, chunk_.data(), take, xyz + 3 * done,
                normals ? normals + 3 * done : nullptr);
+      copy_attributes(in, first + done, take, done, xyz + 3 * done, attributes);
       done += take;
     }
   }
 
  private:
+  struct AttributeSlot {
+    std::size_t offset;  // in the record
+    std::size_t size;
+    PlyType type;
+    CopyFn copy;
+  };
+
+  // Records [0, take) of the chunk into rows [row, row + take); `xyz` holds
+  // their coordinates.
+  void copy_attributes(const SequentialReader& in, std::uint64_t first, std::size_t take,
+                       std::size_t row, const double* xyz, AttributeTable& attributes) const {
+    const std::size_t stride = layout_.record_size;
+    for (std::size_t j = 0; j < attributes_.size(); ++j) {
+      const AttributeSlot& a = attributes_[j];
+      const std::uint8_t* rec = chunk_.data() + a.offset;
+      std::uint8_t* column = attributes.column(j).data() + row * a.size;
+      for (std::size_t i = 0; i < take;) {
+        i += a.copy(rec + i * stride, stride, take - i, column + i * a.size);
+        if (i == take) break;
+        // A point without a finite position is dropped before coding: its
+        // value is not refused but zeroed (see parse_attribute_token).
+        if (!finite_point(xyz + 3 * i)) {
+          std::fill_n(column + i * a.size, a.size, std::uint8_t{0});
+          ++i;
+          continue;
+        }
+        throw_bad_value(in, attributes.fields()[j], load_as_double(a.type, rec + i * stride, big_),
+                        first + i);
+      }
+    }
+  }
+
   std::uint64_t count_;
   FixedLayout layout_;
   ConvertFn convert_ = nullptr;
+  std::vector<AttributeSlot> attributes_;
+  bool big_ = false;
   std::vector<std::uint8_t> chunk_;
 };
 
@@ -189,12 +293,22 @@ class ListVertexDecoder final : public VertexDecoder {
         scalars_(vertex.properties.size()) {}
 
   void decode(SequentialReader& in, std::uint64_t first, std::size_t n,
-              double* xyz, float* normals) override {
+              double* xyz, float* normals, AttributeTable& attributes) override {
     for (std::size_t i = 0; i < n; ++i) {
       if (!walk_record(in, vertex_, big_, &scalars_)) {
         throw_short_vertices(in, first + i, vertex_.count);
       }
       for (int k = 0; k < 3; ++k) xyz[3 * i + k] = scalars_[fields_.property[k]];
+      for (std::size_t j = 0; j < fields_.attributes.size(); ++j) {
+        const std::size_t p = fields_.attribute_property[j];
+        double value = scalars_[p];
+        if (!std::isfinite(value)) {
+          if (finite_point(xyz + 3 * i)) throw_bad_value(in, fields_.attributes[j], value, first + i);
+          value = 0;  // as in FixedVertexDecoder
+        }
+        const PlyType type = vertex_.properties[p].type;
+        store_exact(type, value, attributes.column(j).data() + i * ply_type_size(type));
+      }
       if (!normals) continue;
       for (int k = 0; k < 3; ++k) {
         normals[3 * i + k] = static_cast<float>(scalars_[fields_.property[3 + k]]);

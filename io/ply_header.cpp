@@ -213,6 +213,20 @@ std::optional<PlyType> ply_type_from_name(std::string_view name) {
   return std::nullopt;
 }
 
+ScalarType ply_scalar_type(PlyType type) {
+  switch (type) {
+    case PlyType::Int8: return ScalarType::I8;
+    case PlyType::UInt8: return ScalarType::U8;
+    case PlyType::Int16: return ScalarType::I16;
+    case PlyType::UInt16: return ScalarType::U16;
+    case PlyType::Int32: return ScalarType::I32;
+    case PlyType::UInt32: return ScalarType::U32;
+    case PlyType::Float32: return ScalarType::F32;
+    case PlyType::Float64: return ScalarType::F64;
+  }
+  return ScalarType::F64;
+}
+
 bool PlyElement::has_lists() const {
   for (const PlyProperty& p : properties) {
     if (p.is_list) return true;

@@ -8,6 +8,7 @@
 #include <string_view>
 #include <vector>
 
+#include "io/point_attributes.hpp"
 #include "io/sequential_reader.hpp"
 
 namespace sspc::io {
@@ -22,6 +23,9 @@ std::size_t ply_type_size(PlyType type);
 bool ply_type_is_integer(PlyType type);
 // Both the classic names (char, uchar, ...) and the sized ones (int8, ...).
 std::optional<PlyType> ply_type_from_name(std::string_view name);
+// The attribute type that holds a PLY type's values exactly: the same
+// width and signedness, so a binary value is copied as it is.
+ScalarType ply_scalar_type(PlyType type);
 
 struct PlyProperty {
   std::string name;

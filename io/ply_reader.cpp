@@ -1,5 +1,6 @@
 #include "io/ply_reader.hpp"
 
+#include <algorithm>
 #include <optional>
 
 #include "error/error.hpp"
@@ -11,11 +12,22 @@
 
 namespace sspc::io {
 
-VertexFields find_vertex_fields(const PlyElement& vertex) {
-  const auto find = [&](const char* name) -> std::optional<std::size_t> {
+namespace {
+
+bool is_geometry_name(const std::string& name) {
+  for (const char* g : {"x", "y", "z", "nx", "ny", "nz"}) {
+    if (name == g) return true;
+  }
+  return false;
+}
+
+}  // namespace
+
+VertexFields find_vertex_fields(const PlyElement& vertex, const std::string& name) {
+  const auto find = [&](const char* wanted) -> std::optional<std::size_t> {
     for (std::size_t i = 0; i < vertex.properties.size(); ++i) {
       const PlyProperty& p = vertex.properties[i];
-      if (p.name == name && !p.is_list) return i;
+      if (p.name == wanted && !p.is_list) return i;
     }
     return std::nullopt;
   };
@@ -31,7 +43,38 @@ VertexFields find_vertex_fields(const PlyElement& vertex) {
     fields.property[4] = *ny;
     fields.property[5] = *nz;
   }
+  for (std::size_t i = 0; i < vertex.properties.size(); ++i) {
+    const PlyProperty& p = vertex.properties[i];
+    if (p.is_list) {
+      fields.dropped.push_back("vertex property '" + p.name + "' (a list)");
+      continue;
+    }
+    if (is_geometry_name(p.name)) {
+      const auto taken = fields.property.begin() + (fields.has_normals ? 6 : 3);
+      if (std::find(fields.property.begin(), taken, i) == taken) {
+        fields.dropped.push_back("vertex property '" + p.name + "' (" +
+                                 (fields.has_normals ? "a second one"
+                                                     : "normals need all of nx, ny and nz") +
+                                 ")");
+      }
+      continue;
+    }
+    AttributeField field = make_attribute_field(p.name, ply_scalar_type(p.type));
+    for (std::size_t j = 0; j < fields.attributes.size(); ++j) {
+      if (fields.attributes[j].name != field.name) continue;
+      throw Error(ErrorCode::Corrupted,
+                  name + ": vertex properties '" +
+                      vertex.properties[fields.attribute_property[j]].name + "' and '" +
+                      p.name + "' are both the attribute \"" + field.name + "\"");
+    }
+    fields.attribute_property.push_back(i);
+    fields.attributes.push_back(std::move(field));
+  }
   return fields;
+}
+
+std::string vertex_position(const SequentialReader& in, std::uint64_t index) {
+  return in.name() + ": vertex " + std::to_string(index);
 }
 
 namespace {
@@ -83,19 +126,21 @@ class PlyPointReader final : public CountedPointReader {
       }
     }
     const PlyElement& vertex = header_.elements[header_.vertex_element];
-    fields_ = find_vertex_fields(vertex);
+    fields_ = find_vertex_fields(vertex, in_.name());
     set_points(vertex.count, fields_.has_normals);
+    set_attributes(fields_.attributes);
     decoder_ = header_.format == PlyFormat::Ascii
                    ? make_ascii_vertex_decoder(header_, fields_)
                    : make_binary_vertex_decoder(header_, fields_);
   }
 
   const std::string& path() const override { return in_.name(); }
+  std::vector<std::string> dropped_fields() const override { return fields_.dropped; }
 
  private:
   void decode(std::uint64_t first, std::size_t n, double* xyz,
-              float* normals) override {
-    decoder_->decode(in_, first, n, xyz, normals);
+              float* normals, AttributeTable& attributes) override {
+    decoder_->decode(in_, first, n, xyz, normals, attributes);
   }
 
   SequentialReader in_;

@@ -5,34 +5,53 @@
 #include <cstddef>
 #include <cstdint>
 #include <memory>
+#include <string>
+#include <vector>
 
 #include "io/ply_header.hpp"
+#include "io/point_attributes.hpp"
 #include "io/sequential_reader.hpp"
 
 namespace sspc::io {
 
-// Which vertex properties hold x, y, z and (when has_normals) nx, ny, nz.
+// Which vertex properties hold x, y, z, (when has_normals) nx, ny, nz and
+// the attributes, and which the reader leaves out.
 struct VertexFields {
   std::array<std::size_t, 6> property{};  // indices into the vertex properties
   bool has_normals = false;
+  // Every numeric scalar property but the coordinates and normals, in file
+  // order: attribute_property[j] holds attributes[j].
+  std::vector<std::size_t> attribute_property;
+  std::vector<AttributeField> attributes;
+  // Lists, and nx ny nz when not all three are present, as the user is told.
+  std::vector<std::string> dropped;
 };
 
-VertexFields find_vertex_fields(const PlyElement& vertex);
+// Throws Corrupted naming `name` (the file) when two properties give
+// the same attribute name ("intensity" and "Intensity", "red" and
+// "diffuse_red").
+VertexFields find_vertex_fields(const PlyElement& vertex, const std::string& name);
 
 class VertexDecoder {
  public:
   virtual ~VertexDecoder() = default;
-  // Decodes the next n vertex records into xyz (3n values) and, when the
-  // fields have normals, normals (3n values). `first` is the index of the
-  // first record, for messages. Throws Truncated or Corrupted.
+  // Decodes the next n vertex records into xyz (3n values), when the fields
+  // have normals normals (3n values), and rows [0, n) of `attributes`
+  // (sized to n, with the fields' attributes). `first` is the index of the
+  // first record, for messages. Throws Truncated or Corrupted, and
+  // Corrupted (check_value) for an attribute value that is NaN or
+  // infinite.
   virtual void decode(SequentialReader& in, std::uint64_t first, std::size_t n,
-                      double* xyz, float* normals) = 0;
+                      double* xyz, float* normals, AttributeTable& attributes) = 0;
 };
 
 std::unique_ptr<VertexDecoder> make_ascii_vertex_decoder(
     const PlyHeader& header, const VertexFields& fields);
 std::unique_ptr<VertexDecoder> make_binary_vertex_decoder(
     const PlyHeader& header, const VertexFields& fields);
+
+// "file: vertex 12", where attribute errors are reported.
+std::string vertex_position(const SequentialReader& in, std::uint64_t index);
 
 // Moves `in` past every record of `element`.
 void skip_ascii_element(SequentialReader& in, const PlyElement& element);

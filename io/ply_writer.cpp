@@ -15,11 +15,34 @@ const char* encoding_name(PlyEncoding encoding) {
   return "ascii";
 }
 
+const char* ply_type_name(ScalarType type) {
+  switch (type) {
+    case ScalarType::U8: return "uchar";
+    case ScalarType::I8: return "char";
+    case ScalarType::U16: return "ushort";
+    case ScalarType::I16: return "short";
+    case ScalarType::U32: return "uint";
+    case ScalarType::I32: return "int";
+    case ScalarType::F32: return "float";
+    default: return "double";  // and the 64-bit integers, which PLY lacks
+  }
+}
+
+std::vector<AttributeColumn> ply_columns(const std::vector<AttributeField>& fields) {
+  std::vector<AttributeColumn> columns = plain_columns(fields);
+  for (AttributeColumn& c : columns) {
+    if (c.type == ScalarType::U64 || c.type == ScalarType::I64) c.type = ScalarType::F64;
+  }
+  return columns;
+}
+
 }  // namespace
 
 PlyWriter::PlyWriter(std::string path, std::optional<std::uint64_t> point_count,
                      PlyWriterOptions options)
-    : file_(std::move(path)), point_count_(point_count), options_(options) {
+    : file_(std::move(path)), point_count_(point_count), options_(std::move(options)) {
+  check_header_names(options_.attributes, file_.target());
+  layout_ = {options_.write_normals, options_.double_precision, ply_columns(options_.attributes)};
   write_header();
 }
 
@@ -37,20 +60,23 @@ void PlyWriter::write_header() {
     if (name[0] == 'n' && !options_.write_normals) break;
     header += std::string("property ") + type + " " + name + "\n";
   }
+  for (const AttributeColumn& c : layout_.attributes) {
+    header += std::string("property ") + ply_type_name(c.type) + " " +
+              options_.attributes[c.field].name + "\n";
+  }
   header += "end_header\n";
   file_.write(header.data(), header.size());
 }
 
 void PlyWriter::write(const PointBlock& block) {
   const std::size_t n = block.size();
-  check_block(block, options_.write_normals, path());
+  check_block(block, options_.write_normals, path(), &options_.attributes);
   point_count_.check_room(written_, n, path());
   buffer_.clear();
-  const RecordLayout layout{options_.write_normals, options_.double_precision};
   if (options_.encoding == PlyEncoding::Ascii) {
-    append_text_records(buffer_, block, layout, ' ');
+    append_text_records(buffer_, block, layout_, ' ');
   } else {
-    append_binary_records(buffer_, block, layout,
+    append_binary_records(buffer_, block, layout_,
                           options_.encoding == PlyEncoding::BinaryBigEndian);
   }
   file_.write(buffer_.data(), buffer_.size());

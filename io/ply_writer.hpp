@@ -7,7 +7,10 @@
 // file is written under a temporary name beside the target and renamed onto
 // it only by commit(), so a failure never leaves a partial file.
 // Ascii values are printed in the shortest form that reads back to the same
-// float or double.
+// float or double. Attributes follow x y z [nx ny nz], one property each
+// under its canonical name and in its own type (uchar char ushort short
+// uint int float double); PLY has no 64-bit integers, so those are written
+// as double (exact up to 2^53).
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -15,6 +18,7 @@
 
 #include "io/atomic_file.hpp"
 #include "io/point_block.hpp"
+#include "io/point_encoding.hpp"
 #include "io/point_writer.hpp"
 
 namespace sspc::io {
@@ -27,11 +31,14 @@ struct PlyWriterOptions {
   PlyEncoding encoding = PlyEncoding::BinaryLittleEndian;
   bool write_normals = false;     // blocks must then carry normals
   bool double_precision = false;  // property double instead of float
+  // The fields every block carries (check_unique_names holds for them).
+  std::vector<AttributeField> attributes{};
 };
 
 class PlyWriter final : public PointWriter {
  public:
-  // Creates the temporary file and writes the header. Throws Io. Without a
+  // Creates the temporary file and writes the header. Throws Io, and
+  // InvalidArgument for attribute names check_header_names refuses. Without a
   // point_count (std::nullopt) any number of points may be written.
   PlyWriter(std::string path, std::optional<std::uint64_t> point_count,
             PlyWriterOptions options = {});
@@ -39,8 +46,8 @@ class PlyWriter final : public PointWriter {
   PlyWriter(const PlyWriter&) = delete;
   PlyWriter& operator=(const PlyWriter&) = delete;
 
-  // Throws InvalidArgument when the block lacks the normals the options ask
-  // for or would exceed point_count; Io when the bytes cannot be written.
+  // Throws InvalidArgument when the block lacks the normals or attributes
+  // the options ask for or would exceed point_count; Io when the bytes cannot be written.
   void write(const PointBlock& block) override;
   // With a declared count, checks that exactly that many points were
   // written (InvalidArgument); without one, writes the count into the
@@ -58,6 +65,7 @@ class PlyWriter final : public PointWriter {
   std::uint64_t count_field_offset_ = 0;  // where the count digits start
   std::uint64_t written_ = 0;
   PlyWriterOptions options_;
+  RecordLayout layout_;
   std::vector<char> buffer_;  // one block's encoded bytes
 };
 

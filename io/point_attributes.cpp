@@ -210,8 +210,10 @@ namespace {
 template <class T>
 void store_rounded(std::uint8_t* p, double v) {
   const double lo = static_cast<double>(std::numeric_limits<T>::min());
-  // The largest double below 2^bits, so the cast stays defined for 64 bits.
-  const double hi = std::nextafter(static_cast<double>(std::numeric_limits<T>::max()), 0.0);
+  // 64-bit maxima round up to 2^bits as doubles: the largest double below
+  // keeps the cast defined. Narrower maxima are exact.
+  const double top = static_cast<double>(std::numeric_limits<T>::max());
+  const double hi = sizeof(T) < 8 ? top : std::nextafter(top, 0.0);
   double r = std::nearbyint(v);
   if (!(r >= lo)) r = lo;
   if (r > hi) r = hi;

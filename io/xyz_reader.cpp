@@ -56,15 +56,37 @@ void split_fields(std::string_view line, char delimiter, std::vector<std::string
   }
 }
 
+// A header field without its quotes, as spelled.
 std::string column_name(std::string_view field) {
   field = trimmed(field);
   if (field.size() >= 2 && (field.front() == '"' || field.front() == '\'') &&
       field.back() == field.front()) {
     field = field.substr(1, field.size() - 2);
   }
-  std::string name(field);
+  return std::string(trimmed(field));
+}
+
+std::string lowered(std::string name) {
   for (char& c : name) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
   return name;
+}
+
+bool is_geometry_name(const std::string& lower) {
+  for (const char* g : {"x", "y", "z", "nx", "ny", "nz", "normal_x", "normal_y", "normal_z"}) {
+    if (lower == g) return true;
+  }
+  return false;
+}
+
+// Text says nothing of a column's type: a categorical name (classification,
+// return_number, ...) is int32, whose values are whole numbers, any other
+// float64, which holds every number a text column can write exactly
+// enough.
+AttributeField text_attribute_field(const std::string& spelled) {
+  const std::string canonical = canonical_attribute_name(spelled);
+  const bool categorical =
+      default_attribute_kind(canonical, ScalarType::F64) == AttributeKind::Categorical;
+  return make_attribute_field(spelled, categorical ? ScalarType::I32 : ScalarType::F64);
 }
 
 // What the opening scan learns: how lines split, which columns to take,
@@ -75,10 +97,22 @@ struct XyzLayout {
   bool normals = false;
   std::uint64_t header_line = 0;  // 0: no header line
   std::uint64_t points = 0;
+  // The named columns but the coordinates and normals; attribute_columns[j]
+  // holds attributes[j].
+  std::vector<std::size_t> attribute_columns;
+  std::vector<AttributeField> attributes;
+  std::vector<std::string> dropped;
 };
 
-// Columns of x y z [nx ny nz] from header names; false without x, y, z.
-bool columns_from_names(const std::vector<std::string>& names, XyzLayout& layout) {
+// Columns of x y z [nx ny nz] and the attributes from header names (as
+// spelled); false without x, y, z. A named column that is not a number on
+// the first data line (`numeric` lists those that are; null without data)
+// holds text, such as point names, and is left out. Throws Corrupted
+// naming `file` when two columns give the same attribute name.
+bool columns_from_names(const std::vector<std::string>& spelled, XyzLayout& layout,
+                        const std::string& file, const std::vector<std::size_t>* numeric) {
+  std::vector<std::string> names;
+  for (const std::string& n : spelled) names.push_back(lowered(n));
   const auto find = [&](std::initializer_list<const char*> aliases) -> std::optional<std::size_t> {
     for (std::size_t i = 0; i < names.size(); ++i) {
       for (const char* alias : aliases) {
@@ -93,6 +127,33 @@ bool columns_from_names(const std::vector<std::string>& names, XyzLayout& layout
              nz = find({"nz", "normal_z"});
   layout.normals = nx && ny && nz;
   layout.columns = {*x, *y, *z, nx.value_or(0), ny.value_or(0), nz.value_or(0)};
+  const auto used = layout.columns.begin() + (layout.normals ? 6 : 3);
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    if (names[i].empty()) continue;  // a trailing delimiter
+    if (is_geometry_name(names[i])) {
+      if (std::find(layout.columns.begin(), used, i) == used) {
+        layout.dropped.push_back("column '" + spelled[i] + "' (" +
+                                 (names[i][0] == 'n' && !layout.normals
+                                      ? "normals need all of nx, ny and nz"
+                                      : "a second one") +
+                                 ")");
+      }
+      continue;
+    }
+    if (numeric && std::find(numeric->begin(), numeric->end(), i) == numeric->end()) {
+      layout.dropped.push_back("column '" + spelled[i] + "' (not a number on the first data line)");
+      continue;
+    }
+    AttributeField field = text_attribute_field(spelled[i]);
+    for (std::size_t j = 0; j < layout.attributes.size(); ++j) {
+      if (layout.attributes[j].name != field.name) continue;
+      throw Error(ErrorCode::Corrupted,
+                  file + ": columns '" + spelled[layout.attribute_columns[j]] + "' and '" +
+                      spelled[i] + "' both give the attribute \"" + field.name + "\"");
+    }
+    layout.attribute_columns.push_back(i);
+    layout.attributes.push_back(std::move(field));
+  }
   return true;
 }
 
@@ -167,8 +228,12 @@ class XyzScanner {
       layout_.normals = given_.size() == 6;
       return;
     }
-    if (columns_from_names(header_, layout_)) return;
-    if (layout_.header_line == 0 && columns_from_names(names_of(last_comment_), layout_)) return;
+    const std::vector<std::size_t>* numeric = seen_data_ ? &first_numeric_ : nullptr;
+    if (columns_from_names(header_, layout_, in_.name(), numeric)) return;
+    if (layout_.header_line == 0 &&
+        columns_from_names(names_of(last_comment_), layout_, in_.name(), numeric)) {
+      return;
+    }
     if (!seen_data_) return;  // no points: the columns do not matter
     if (first_numeric_.size() < 3) {
       throw Error(ErrorCode::Corrupted, in_.name() + ": line " + std::to_string(data_line_) +
@@ -197,9 +262,11 @@ class XyzPointReader final : public CountedPointReader {
     SequentialReader scan(std::move(source));
     layout_ = XyzScanner(scan, columns).run();
     set_points(layout_.points, layout_.normals);
+    set_attributes(layout_.attributes);
   }
 
   const std::string& path() const override { return in_.name(); }
+  std::vector<std::string> dropped_fields() const override { return layout_.dropped; }
 
  private:
   [[noreturn]] void fail(ErrorCode code, const std::string& what) const {
@@ -218,7 +285,8 @@ class XyzPointReader final : public CountedPointReader {
     }
   }
 
-  void decode(std::uint64_t first, std::size_t n, double* xyz, float* normals) override {
+  void decode(std::uint64_t first, std::size_t n, double* xyz, float* normals,
+              AttributeTable& attributes) override {
     const int wanted = layout_.normals ? 6 : 3;
     for (std::size_t i = 0; i < n; ++i) {
       next_data_line(first + i);
@@ -239,6 +307,18 @@ class XyzPointReader final : public CountedPointReader {
         } else {
           normals[3 * i + k - 3] = static_cast<float>(value);
         }
+      }
+      const bool finite = finite_point(xyz + 3 * i);
+      for (std::size_t j = 0; j < layout_.attribute_columns.size(); ++j) {
+        const std::size_t column = layout_.attribute_columns[j];
+        if (column >= fields_.size()) {
+          fail(ErrorCode::Corrupted, std::to_string(fields_.size()) + " columns, column " +
+                                         std::to_string(column) + " (" +
+                                         layout_.attributes[j].name + ") is needed");
+        }
+        parse_attribute_token(
+            fields_[column], attributes, j, i,
+            [&] { return in_.name() + ": line " + std::to_string(line_number_); }, finite);
       }
     }
   }

@@ -9,7 +9,13 @@
 // comment just before the first data line (CloudCompare writes
 // "//X,Y,Z,Nx,Ny,Nz"); else the first three numeric columns of the first
 // data line, without normals. Values are parsed as doubles; nan and inf
-// are passed through. The file is scanned once when opened to count its
+// are passed through. The other columns a header line names are
+// attributes under their canonical names, float64, or int32 for the
+// categorical names (classification, return_number, ...), whose values
+// must be whole numbers; a named column that is not a number on the first
+// data line holds text (point names) and is left out, as dropped_fields()
+// says. Without a header line, or with the columns given, there are no
+// attributes. The file is scanned once when opened to count its
 // points.
 #include <cstddef>
 #include <cstdint>
@@ -23,8 +29,9 @@ namespace sspc::io {
 
 // Throws Io when the file cannot be opened; InvalidArgument for a column
 // list that is not 3 or 6 indices; Corrupted naming the line for a line
-// whose columns are missing or not numbers, or a file with no usable
-// columns.
+// whose columns are missing or not numbers or whose attribute values cannot
+// be stored, a file with no usable columns, or two header columns giving
+// the same attribute name.
 std::unique_ptr<PointReader> open_xyz_reader(const std::string& path,
                                              const std::vector<std::size_t>& columns = {});
 

@@ -1,14 +1,18 @@
 #pragma once
 // XYZ / CSV text writer: one point per line, x y z [nx ny nz] in the
 // shortest form that reads back exactly (as float, or as double with
-// double_precision). Space separated, or for CSV comma separated under a
-// header line "x,y,z[,nx,ny,nz]".
+// double_precision), then the attributes, each exactly in its type
+// (integers as integers, floats in the shortest form of their float or
+// double). Space separated, or for CSV comma separated; a header line names
+// the columns ("x,y,z[,nx,ny,nz],intensity,...") for CSV always, for space
+// separated files when there are attributes.
 #include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "io/atomic_file.hpp"
+#include "io/point_encoding.hpp"
 #include "io/point_writer.hpp"
 
 namespace sspc::io {
@@ -18,6 +22,8 @@ struct XyzWriterOptions {
   bool write_normals = false;
   bool double_precision = false;
   std::optional<std::uint64_t> point_count;  // checked when given
+  // The fields every block carries (check_unique_names holds for them).
+  std::vector<AttributeField> attributes{};
 };
 
 class XyzWriter final : public PointWriter {
@@ -35,6 +41,7 @@ class XyzWriter final : public PointWriter {
  private:
   AtomicFile file_;
   XyzWriterOptions options_;
+  RecordLayout layout_;
   DeclaredCount point_count_;
   std::vector<char> buffer_;
   std::uint64_t written_ = 0;

@@ -1,6 +1,8 @@
 #include "streaming/tile_attributes.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <optional>
 
 #include <tbb/parallel_for.h>
 
@@ -12,11 +14,12 @@
 namespace sspc::streaming {
 namespace {
 
-// 64 levels below the peak's power of two: the quantization error stays
-// far below the error of giving a resampled point its neighbour's value
-// (docs/results.md), at a few bits per point.
-constexpr double kLevelsBelowPeak = 64;
-constexpr double kGpsTimeStep = 1e-5;
+// The finest steps, which each tile coarsens to what its resampling holds:
+// an integer field's own unit; a float's 2^16th of the power of two at or
+// above its peak; a microsecond of GPS time.
+constexpr double kLevelsBelowPeak = 65536;
+constexpr double kGpsTimeStep = 1e-6;
+constexpr double kQuantizationShare = 0.5;
 
 engine::AttributeCoding coding_of(const io::StoredAttribute& a) {
   engine::AttributeCoding c;
@@ -30,10 +33,8 @@ engine::AttributeCoding coding_of(const io::StoredAttribute& a) {
 
 double default_attribute_step(const io::AttributeField& field, double peak) {
   if (field.name == "gps_time") return kGpsTimeStep;
-  if (field.name == "scan_angle") return 1;
   const double top = peak > 0 && std::isfinite(peak) ? std::exp2(std::ceil(std::log2(peak))) : 1.0;
-  const double step = top / kLevelsBelowPeak;
-  return io::is_integer(field.type) ? std::max(1.0, step) : step;
+  return io::is_integer(field.type) ? 1.0 : top / kLevelsBelowPeak;
 }
 
 std::vector<io::StoredAttribute> plan_attributes(const std::vector<io::AttributeField>& fields,
@@ -57,6 +58,9 @@ std::vector<io::StoredAttribute> plan_attributes(const std::vector<io::Attribute
     if (a.field.kind == io::AttributeKind::Continuous) {
       const auto g = given.find(a.field.name);
       a.step = g != given.end() ? g->second : default_attribute_step(a.field, i < peaks.size() ? peaks[i] : 0);
+      // A step the user gives is kept in every tile; the default is the
+      // finest, each tile coarsening it to what its resampling can hold.
+      a.adaptive = g == given.end();
       if (g != given.end()) given.erase(g);
     }
     out.push_back(std::move(a));
@@ -67,23 +71,82 @@ std::vector<io::StoredAttribute> plan_attributes(const std::vector<io::Attribute
   return out;
 }
 
+namespace {
+
+// Red and blue are predicted from green's residuals when all three are
+// there: colour channels move together.
+struct ColourRoles {
+  std::optional<std::size_t> green;
+  std::vector<bool> follows_green;  // per attribute
+};
+
+ColourRoles colour_roles(const std::vector<io::StoredAttribute>& stored) {
+  ColourRoles roles;
+  roles.follows_green.assign(stored.size(), false);
+  std::optional<std::size_t> red, green, blue;
+  for (std::size_t a = 0; a < stored.size(); ++a) {
+    if (stored[a].field.kind != io::AttributeKind::Continuous) continue;
+    if (stored[a].field.name == "red") red = a;
+    if (stored[a].field.name == "green") green = a;
+    if (stored[a].field.name == "blue") blue = a;
+  }
+  if (!(red && green && blue)) return roles;
+  roles.green = green;
+  roles.follows_green[*red] = roles.follows_green[*blue] = true;
+  return roles;
+}
+
+double tile_step(const io::StoredAttribute& a, std::uint8_t exponent) { return std::ldexp(a.step, exponent); }
+
+// The exponent k of the coarsest step a.step * 2^k whose noise stays within
+// half of what giving each decoded point its nearest input's value costs
+// (engine::suggested_step): precision the resampled geometry cannot hold is
+// not paid for. On autzen, half against an eighth: intensity 23.7 against
+// 24.7 dB (the nearest value's 21.7 dB) for 25 KB against 35 KB, colour
+// luma 38.8 against 40.1 dB (37.5 dB); a whole share put intensity 0.7 dB
+// below the nearest value's (docs/results.md).
+std::uint8_t adaptive_exponent(const io::StoredAttribute& a, const engine::AttributeTransfer& transfer,
+                               std::span<const double> values) {
+  if (!a.adaptive) return 0;
+  const std::vector<double> nearest = transfer.categorical(values);
+  const double mse = transfer.measure(nearest, values).mse();
+  const double step = engine::suggested_step(a.step, mse, kQuantizationShare);
+  const int k = static_cast<int>(std::lround(std::log2(step / a.step)));
+  return static_cast<std::uint8_t>(std::clamp(k, 0, static_cast<int>(io::kMaxStepExponent)));
+}
+
+}  // namespace
+
 std::vector<std::uint8_t> encode_tile_attributes(const std::vector<io::StoredAttribute>& stored,
                                                  std::span<const double> decoded_xyz, const io::PointBlock& input) {
   if (input.attributes.field_count() != stored.size())
     throw Error(ErrorCode::Internal, "tile attributes: the points carry other attributes than the file");
-  std::vector<std::pair<std::size_t, std::vector<std::uint8_t>>> streams(stored.size());
-  if (decoded_xyz.empty()) {
-    for (std::size_t a = 0; a < stored.size(); ++a) streams[a].first = a;
-    return io::encode_attribute_section(streams);
-  }
+  std::vector<io::CodedAttributeStream> streams(stored.size());
+  for (std::size_t a = 0; a < stored.size(); ++a) streams[a].attribute = a;
+  if (decoded_xyz.empty()) return io::encode_attribute_section(streams);
   const engine::AttributeTransfer transfer(decoded_xyz, input.xyz);
   const engine::CodingOrder order(decoded_xyz);
-  tbb::parallel_for(std::size_t{0}, stored.size(), [&](std::size_t a) {
+  const ColourRoles roles = colour_roles(stored);
+  std::vector<std::vector<double>> given(stored.size());
+  std::vector<engine::AttributeCoding> codings(stored.size());
+  const auto code = [&](std::size_t a) {
     std::vector<double> values(input.size());
     for (std::size_t i = 0; i < values.size(); ++i) values[i] = input.attributes.get(a, i);
     const bool categorical = stored[a].field.kind == io::AttributeKind::Categorical;
-    const std::vector<double> given = categorical ? transfer.categorical(values) : transfer.continuous(values);
-    streams[a] = {a, engine::encode_attribute(coding_of(stored[a]), order, given)};
+    streams[a].step_exponent = categorical ? 0 : adaptive_exponent(stored[a], transfer, values);
+    codings[a] = coding_of(stored[a]);
+    codings[a].step = categorical ? 1.0 : tile_step(stored[a], streams[a].step_exponent);
+    given[a] = categorical ? transfer.categorical_balanced(values) : transfer.continuous(values);
+    engine::AttributeReference reference;
+    if (roles.follows_green[a]) reference = {codings[*roles.green], given[*roles.green]};
+    streams[a].bytes = engine::encode_attribute(codings[a], order, given[a], reference);
+  };
+  // Green first: red and blue are predicted from it.
+  tbb::parallel_for(std::size_t{0}, stored.size(), [&](std::size_t a) {
+    if (!roles.follows_green[a]) code(a);
+  });
+  tbb::parallel_for(std::size_t{0}, stored.size(), [&](std::size_t a) {
+    if (roles.follows_green[a]) code(a);
   });
   return io::encode_attribute_section(streams);
 }
@@ -99,19 +162,39 @@ void decode_tile_attributes(const std::vector<io::StoredAttribute>& stored, cons
       throw Error(ErrorCode::VersionUnsupported, context + ": attribute " + stored[w].field.name +
                                                      " is coded with coder " + std::to_string(stored[w].coder) +
                                                      ", which this build does not know");
-  const std::vector<io::AttributeStream> streams = io::parse_attribute_section(section, stored.size(), context);
+  const std::vector<io::AttributeStream> streams = io::parse_attribute_section(section, stored, context);
   std::vector<const io::AttributeStream*> of(stored.size(), nullptr);
   for (const io::AttributeStream& s : streams) of[s.attribute] = &s;
-  for (std::size_t w : wanted)
-    if (of[w] == nullptr) throw Error(ErrorCode::Corrupted, context + ": no stream for attribute " + stored[w].field.name);
+  const ColourRoles roles = colour_roles(stored);
+  // Red or blue asked for alone still needs green's values.
+  std::vector<bool> needed(stored.size(), false);
+  for (std::size_t w : wanted) {
+    needed[w] = true;
+    if (roles.follows_green[w]) needed[*roles.green] = true;
+  }
+  for (std::size_t a = 0; a < stored.size(); ++a)
+    if (needed[a] && of[a] == nullptr) throw Error(ErrorCode::Corrupted, context + ": no stream for attribute " + stored[a].field.name);
   if (n == 0) return;
   const engine::CodingOrder order(decoded_xyz);
-  tbb::parallel_for(std::size_t{0}, wanted.size(), [&](std::size_t k) {
-    const io::StoredAttribute& a = stored[wanted[k]];
-    const std::vector<double> values =
-        engine::decode_attribute(coding_of(a), order, of[wanted[k]]->bytes, n, context + ": attribute " + a.field.name);
-    for (std::size_t i = 0; i < n; ++i) out.set(k, i, values[i]);
+  std::vector<std::vector<double>> values(stored.size());
+  std::vector<engine::AttributeCoding> codings(stored.size());
+  const auto decode = [&](std::size_t a) {
+    const bool categorical = stored[a].field.kind == io::AttributeKind::Categorical;
+    codings[a] = coding_of(stored[a]);
+    codings[a].step = categorical ? 1.0 : tile_step(stored[a], of[a]->step_exponent);
+    engine::AttributeReference reference;
+    if (roles.follows_green[a]) reference = {codings[*roles.green], values[*roles.green]};
+    values[a] = engine::decode_attribute(codings[a], order, of[a]->bytes, n, context + ": attribute " + stored[a].field.name,
+                                         reference);
+  };
+  tbb::parallel_for(std::size_t{0}, stored.size(), [&](std::size_t a) {
+    if (needed[a] && !roles.follows_green[a]) decode(a);
   });
+  tbb::parallel_for(std::size_t{0}, stored.size(), [&](std::size_t a) {
+    if (needed[a] && roles.follows_green[a]) decode(a);
+  });
+  for (std::size_t k = 0; k < wanted.size(); ++k)
+    for (std::size_t i = 0; i < n; ++i) out.set(k, i, values[wanted[k]][i]);
 }
 
 }  // namespace sspc::streaming

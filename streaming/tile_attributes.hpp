@@ -17,11 +17,12 @@
 
 namespace sspc::streaming {
 
-// The step a continuous attribute is coded within by default, from the
-// largest magnitude it takes in the input (`peak`): a 64th of the power of
-// two at or above it for integer fields (4 for 8-bit colour and intensity,
-// 1024 for 16-bit) but at least 1, the same for floats without the floor;
-// GPS time 1e-5 s; scan angle 1 (a whole step of its field).
+// The finest step a continuous attribute is coded within by default (each
+// tile coarsens it by powers of two while the quantization noise stays
+// within an eighth of its resampling's own error), from the largest
+// magnitude it takes in the input (`peak`): 1 for integer fields, a
+// 65536th of the power of two at or above the peak for floats, 1e-6 s for
+// GPS time.
 double default_attribute_step(const io::AttributeField& field, double peak);
 
 // What the container stores of each attribute. steps: the user's, by

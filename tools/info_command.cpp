@@ -1,5 +1,6 @@
 // sspc info FILE [--json]: what an .sspc file holds and where its bytes go.
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <memory>
 #include <string>
@@ -14,6 +15,7 @@
 #include "tools/json_writer.hpp"
 
 #include "io/attribute_blob.hpp"
+#include "io/source_metadata.hpp"
 
 namespace sspc::tools {
 
@@ -64,6 +66,7 @@ struct ByteBudget {
   std::vector<engine::DirectForm> tile_form;  // how its direct points are coded
   std::vector<io::StoredAttribute> attributes;
   std::vector<std::uint64_t> attribute_bytes;  // per attribute, over every tile
+  std::vector<std::uint8_t> least_exponent, most_exponent;  // of the tiles' steps
 };
 
 // Every tile's attribute section, stream by stream (the sections are read,
@@ -72,11 +75,16 @@ void measure_attributes(const io::ContainerReader& reader, ByteBudget& b) {
   if (reader.attributes().empty()) return;
   b.attributes = io::parse_attribute_blob(reader.attributes(), reader.name());
   b.attribute_bytes.assign(b.attributes.size(), 0);
+  b.least_exponent.assign(b.attributes.size(), io::kMaxStepExponent);
+  b.most_exponent.assign(b.attributes.size(), 0);
   for (std::size_t t = 0; t < reader.tile_count(); ++t) {
     const std::vector<std::uint8_t> section = reader.read_tile_attribute_section(t);
     for (const io::AttributeStream& s :
-         io::parse_attribute_section(section, b.attributes.size(), reader.name() + ": tile " + std::to_string(t)))
+         io::parse_attribute_section(section, b.attributes, reader.name() + ": tile " + std::to_string(t))) {
       b.attribute_bytes[s.attribute] += s.bytes.size();
+      b.least_exponent[s.attribute] = std::min(b.least_exponent[s.attribute], s.step_exponent);
+      b.most_exponent[s.attribute] = std::max(b.most_exponent[s.attribute], s.step_exponent);
+    }
   }
 }
 
@@ -119,6 +127,10 @@ int run_info(const InfoArgs& a) {
   const std::vector<std::uint8_t> pbytes(reader.parameters().begin(), reader.parameters().end());
   const engine::CodecParameters p = engine::parse_parameters(pbytes);
   const ByteBudget b = measure(reader, p);
+  // The input files and their points (none listed by files before the
+  // source list existed).
+  std::vector<io::SourceFile> sources;
+  if (!reader.metadata().empty()) sources = io::parse_source_metadata(reader.metadata(), reader.name()).sources;
   const auto& h = reader.header();
   const double direct_share = h.input_point_count ? static_cast<double>(b.direct_points) /
                                                         static_cast<double>(h.input_point_count) : 0;
@@ -160,10 +172,22 @@ int run_info(const InfoArgs& a) {
           .add_string("type", io::scalar_type_name(s.field.type))
           .add_string("kind", io::attribute_kind_name(s.field.kind))
           .add_unsigned("bytes", b.attribute_bytes[i]);
-      if (s.field.kind == io::AttributeKind::Continuous) j.add_number("step", s.step);
+      if (s.field.kind == io::AttributeKind::Continuous) {
+        const bool any = b.least_exponent[i] <= b.most_exponent[i];
+        j.add_number("step", std::ldexp(s.step, any ? b.least_exponent[i] : 0))
+            .add_number("step_max", std::ldexp(s.step, any ? b.most_exponent[i] : 0))
+            .add_bool("adaptive", s.adaptive);
+      }
       attributes.push_back(std::move(j));
     }
     out.add_objects("attributes", attributes);
+    std::vector<JsonObjectWriter> source_list;
+    for (const io::SourceFile& f : sources) {
+      JsonObjectWriter j;
+      j.add_string("name", f.name).add_unsigned("points", f.points);
+      source_list.push_back(std::move(j));
+    }
+    out.add_objects("sources", source_list);
     if (a.tiles) {
       std::vector<JsonObjectWriter> list;
       for (std::size_t t = 0; t < reader.tile_count(); ++t)
@@ -178,6 +202,9 @@ int run_info(const InfoArgs& a) {
               static_cast<unsigned long long>(h.input_point_count), bpp);
   std::printf("  bounds      (%.6g, %.6g, %.6g) .. (%.6g, %.6g, %.6g)\n", h.bbox_min[0], h.bbox_min[1],
               h.bbox_min[2], h.bbox_max[0], h.bbox_max[1], h.bbox_max[2]);
+  if (!sources.empty()) std::printf("  sources     %zu file%s\n", sources.size(), sources.size() == 1 ? "" : "s");
+  for (const io::SourceFile& f : sources)
+    std::printf("    %-32s %12llu points\n", f.name.c_str(), static_cast<unsigned long long>(f.points));
   std::printf("  tiles %zu, seeds %llu, R %.6g, bins %d, atoms %d, sparsity %d, error %.6g\n",
               reader.tile_count(), static_cast<unsigned long long>(b.seeds), p.radius, p.bins, p.atoms,
               p.sparsity, p.target_error);
@@ -205,8 +232,13 @@ int run_info(const InfoArgs& a) {
     const io::StoredAttribute& s = b.attributes[i];
     const std::string label = "attr " + s.field.name;
     line(label.c_str(), b.attribute_bytes[i]);
-    if (s.field.kind == io::AttributeKind::Continuous)
-      std::printf("  %-13s %s, continuous, within %.6g\n", "", io::scalar_type_name(s.field.type), s.step / 2);
+    if (s.field.kind == io::AttributeKind::Continuous && b.least_exponent[i] < b.most_exponent[i])
+      std::printf("  %-13s %s, continuous, within half a step of %.6g to %.6g by tile\n", "",
+                  io::scalar_type_name(s.field.type), std::ldexp(s.step, b.least_exponent[i]),
+                  std::ldexp(s.step, b.most_exponent[i]));
+    else if (s.field.kind == io::AttributeKind::Continuous)
+      std::printf("  %-13s %s, continuous, within half a step of %.6g\n", "", io::scalar_type_name(s.field.type),
+                  std::ldexp(s.step, std::min(b.least_exponent[i], b.most_exponent[i])));
     else
       std::printf("  %-13s %s, categorical, exact values of nearby input points\n", "", io::scalar_type_name(s.field.type));
   }

@@ -1,13 +1,16 @@
 sspc_add_test(sspc_io_tests
   SOURCES
     atomic_file_test.cpp
+    attribute_io_test.cpp
     checksum_test.cpp
     container_golden_test.cpp
     container_round_trip_test.cpp
     container_validation_test.cpp
     corpus_replay_test.cpp
+    las_attributes_test.cpp
     las_test.cpp
     pcd_test.cpp
+    ply_attributes_test.cpp
     ply_errors_test.cpp
     ply_reader_test.cpp
     ply_round_trip_test.cpp

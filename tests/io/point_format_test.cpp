@@ -72,18 +72,17 @@ TEST_CASE("detection goes by the content, not the name", "[io][format]") {
                 "/nonexistent/dir/cloud.ply");
 }
 
-TEST_CASE("LAZ is refused by its compression bit or its name", "[io][format][las]") {
+TEST_CASE("LAZ is LAS by its compression bit or its name; without its LASzip record it is refused",
+          "[io][format][las]") {
   test::LasSpec s;
   s.point_format = 0x80 | 1;
   s.record_length = 28;
   const auto laz = test::las_file(s, {}, {});
-  require_error([&] { detect_point_format(laz, "scan.las"); }, ErrorCode::InvalidArgument,
-                "scan.las: LAZ (compressed LAS) is not supported; decompress it with laszip");
-  require_error([&] { open_point_reader_from_bytes(laz, "scan.las"); },
-                ErrorCode::InvalidArgument, "laszip");
+  CHECK(detect_point_format(laz, "scan.las") == PointFormat::Las);
+  require_error([&] { open_point_reader_from_bytes(laz, "scan.las"); }, ErrorCode::Corrupted,
+                "scan.las: a LAZ file (compressed point format) without its \"laszip encoded\" record");
   s.point_format = 1;
-  require_error([&] { detect_point_format(test::las_file(s, {}, {}), "scan.LAZ"); },
-                ErrorCode::InvalidArgument, "laszip");
+  CHECK(detect_point_format(test::las_file(s, {}, {}), "scan.LAZ") == PointFormat::Las);
 }
 
 TEST_CASE("open_point_writer picks the format from the extension", "[io][format]") {
@@ -102,8 +101,12 @@ TEST_CASE("open_point_writer picks the format from the extension", "[io][format]
   }
   require_error([&] { open_point_writer(dir.file("a.obj"), {}); }, ErrorCode::InvalidArgument,
                 "extension \".obj\" names no point format");
-  require_error([&] { open_point_writer(dir.file("a.laz"), {}); }, ErrorCode::InvalidArgument,
-                "LAZ output is not supported");
+  {
+    auto laz = open_point_writer(dir.file("a.laz"), {});
+    laz->write(sample(false));
+    laz->commit();
+    CHECK(read_all(*open_point_reader(dir.file("a.laz"))).xyz.size() == sample(false).xyz.size());
+  }
   require_error([&] { open_point_writer(dir.file("noext"), {}); }, ErrorCode::InvalidArgument,
                 "extension \"\"");
   PointWriterOptions forced;
