@@ -5,6 +5,7 @@
 #include <tbb/parallel_for.h>
 
 #include "error/error.hpp"
+#include "io/attribute_blob.hpp"
 #include "io/container_reader.hpp"
 #include "io/source_metadata.hpp"
 #include "streaming/seed_chunks.hpp"
@@ -19,9 +20,24 @@ struct TileVerdict {
   std::string problem;
 };
 
-TileVerdict check_tile(const io::ContainerReader& reader, const DecodingContext& context, std::size_t t) {
+// The attribute section's checksum and stream table; its streams decode
+// only on the decoded points, which a check does not make.
+void check_attribute_section(const io::ContainerReader& reader, const std::vector<io::StoredAttribute>& stored,
+                             std::size_t t) {
+  if (stored.empty()) return;
+  const std::vector<std::uint8_t> section = reader.read_tile_attribute_section(t);
+  const auto streams = io::parse_attribute_section(section, stored, reader.name() + ": tile " + std::to_string(t));
+  if (streams.size() != stored.size())
+    throw Error(ErrorCode::Corrupted, reader.name() + ": tile " + std::to_string(t) + ": " +
+                                          std::to_string(streams.size()) + " attribute streams, the file has " +
+                                          std::to_string(stored.size()) + " attributes");
+}
+
+TileVerdict check_tile(const io::ContainerReader& reader, const DecodingContext& context,
+                       const std::vector<io::StoredAttribute>& stored, std::size_t t) {
   TileVerdict v;
   try {
+    check_attribute_section(reader, stored, t);
     const engine::TileDecoder decoder = open_tile(reader, context, t);
     const io::TileIndexEntry& entry = reader.tile(t);
     if (decoder.seed_count() != entry.seed_count)
@@ -46,10 +62,12 @@ ContainerCheck check_container(const std::string& path, int threads) {
   ContainerCheck check;
   std::optional<io::ContainerReader> reader;
   DecodingContext context;
+  std::vector<io::StoredAttribute> stored;
   try {
     reader.emplace(io::ContainerReader::open_file(path));
     context = decoding_context(*reader);
     if (!reader->metadata().empty()) io::parse_source_metadata(reader->metadata(), reader->name());
+    if (!reader->attributes().empty()) stored = io::parse_attribute_blob(reader->attributes(), reader->name());
   } catch (const Error& e) {
     if (e.code() == ErrorCode::Io) throw;
     check.file_problem = e.what();
@@ -62,7 +80,7 @@ ContainerCheck check_container(const std::string& path, int threads) {
   tbb::task_arena arena = worker_arena(threads);
   arena.execute([&] {
     tbb::parallel_for(std::size_t{0}, check.tiles,
-                      [&](std::size_t t) { verdicts[t] = check_tile(*reader, context, t); });
+                      [&](std::size_t t) { verdicts[t] = check_tile(*reader, context, stored, t); });
   });
   for (std::size_t t = 0; t < check.tiles; ++t) {
     check.seeds += verdicts[t].seeds;

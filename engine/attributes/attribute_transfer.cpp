@@ -88,8 +88,8 @@ struct BackwardMoments {
 };
 
 // Golden section steps after the coarse scan of t.
-constexpr int kRefineSteps = 12;
-constexpr int kCoarseSteps = 8;  // t = 0, 1/8, ..., 1
+constexpr int kRefineSteps = 6;
+constexpr int kCoarseSteps = 4;  // t = 0, 1/4, ..., 1
 
 }  // namespace
 
