@@ -129,14 +129,23 @@ std::vector<std::uint8_t> encode_tile_attributes(const std::vector<io::StoredAtt
   const ColourRoles roles = colour_roles(stored);
   std::vector<std::vector<double>> given(stored.size());
   std::vector<engine::AttributeCoding> codings(stored.size());
+  const std::size_t decoded_count = decoded_xyz.size() / 3;
   const auto code = [&](std::size_t a) {
     std::vector<double> values(input.size());
     for (std::size_t i = 0; i < values.size(); ++i) values[i] = input.attributes.get(a, i);
     const bool categorical = stored[a].field.kind == io::AttributeKind::Categorical;
-    streams[a].step_exponent = categorical ? 0 : adaptive_exponent(stored[a], transfer, values);
+    // A value every input point shares is every decoded point's (LAS
+    // files carry many such fields): no transfer to make.
+    const bool constant =
+        !values.empty() && std::all_of(values.begin(), values.end(), [&](double v) { return v == values.front(); });
+    streams[a].step_exponent = categorical || constant ? 0 : adaptive_exponent(stored[a], transfer, values);
     codings[a] = coding_of(stored[a]);
     codings[a].step = categorical ? 1.0 : tile_step(stored[a], streams[a].step_exponent);
-    given[a] = categorical ? transfer.categorical_balanced(values) : transfer.continuous(values);
+    if (constant) {
+      given[a].assign(decoded_count, values.front());
+    } else {
+      given[a] = categorical ? transfer.categorical_balanced(values) : transfer.continuous(values);
+    }
     engine::AttributeReference reference;
     if (roles.follows_green[a]) reference = {codings[*roles.green], given[*roles.green]};
     streams[a].bytes = engine::encode_attribute(codings[a], order, given[a], reference);
