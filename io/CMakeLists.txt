@@ -10,11 +10,13 @@ add_library(sspc_io STATIC
   container_format.cpp
   container_reader.cpp
   container_writer.cpp
+  copc_index.cpp
   counted_point_reader.cpp
   las_format.cpp
   las_point_fields.cpp
   las_reader.cpp
   las_writer.cpp
+  multi_file_reader.cpp
   pcd_header.cpp
   pcd_reader.cpp
   pcd_writer.cpp
@@ -28,6 +30,7 @@ add_library(sspc_io STATIC
   point_format.cpp
   point_reader.cpp
   point_writer.cpp
+  region_filter.cpp
   source_metadata.cpp
   sequential_reader.cpp
   xyz_reader.cpp

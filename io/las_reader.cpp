@@ -6,6 +6,7 @@
 #include "error/error.hpp"
 #include "io/byte_cursor.hpp"
 #include "io/byte_source.hpp"
+#include "io/copc_index.hpp"
 #include "io/counted_point_reader.hpp"
 #include "io/las_format.hpp"
 #include "io/las_point_fields.hpp"
@@ -76,6 +77,8 @@ class RecordScanner {
 
   // The LASzip record of a LAZ file, when one was seen.
   const std::vector<std::uint8_t>& laszip_record() const { return laszip_; }
+  // The COPC info record, when one was seen.
+  const std::vector<std::uint8_t>& copc_info() const { return copc_info_; }
 
   void scan_evlrs(std::uint64_t points_end) {
     if (header_.evlr_count == 0) return;
@@ -120,6 +123,11 @@ class RecordScanner {
       read_exact_at(source_, data_offset, laszip_, "LASzip record");
       return;
     }
+    if (header_.compressed && r.user_id == kCopcUserId && r.record_id == kCopcInfoRecordId) {
+      copc_info_.resize(static_cast<std::size_t>(std::min<std::uint64_t>(r.length, kCopcInfoSize)));
+      read_exact_at(source_, data_offset, copc_info_, "COPC info record");
+      return;
+    }
     if (!is_kept_record(r.user_id, r.record_id)) return;
     kept_ += r.length;
     if (kept_ > kMaxCrsBytes) {
@@ -137,6 +145,7 @@ class RecordScanner {
   LasFrame& frame_;
   std::uint64_t kept_ = 0;
   std::vector<std::uint8_t> laszip_;
+  std::vector<std::uint8_t> copc_info_;
 };
 
 // Returns the byte offset just past the last point record.
@@ -154,7 +163,7 @@ std::uint64_t check_points_fit(const ByteSource& source, const LasHeader& h) {
 
 class LasPointReader final : public CountedPointReader {
  public:
-  explicit LasPointReader(std::shared_ptr<const ByteSource> source)
+  LasPointReader(std::shared_ptr<const ByteSource> source, const std::optional<LasRegion>& region)
       : CountedPointReader(PointFormat::Las),
         header_(read_header(*source)),
         in_(source) {
@@ -164,6 +173,7 @@ class LasPointReader final : public CountedPointReader {
     if (header_.compressed) {
       if (frame.version_minor >= 4) scanner.scan_evlrs(header_.point_data_offset);
       open_laz(source, scanner.laszip_record());
+      if (region && !scanner.copc_info().empty()) limit_to_region(source, scanner.copc_info(), *region);
     } else {
       const std::uint64_t points_end = check_points_fit(*source, header_);
       if (frame.version_minor >= 4) scanner.scan_evlrs(points_end);
@@ -176,7 +186,7 @@ class LasPointReader final : public CountedPointReader {
     }
     set_attributes(std::move(fields));
     metadata_.las = std::move(frame);
-    set_points(header_.point_count, false);
+    set_points(laz_ ? points_read_ : header_.point_count, false);
     if (!laz_) in_.skip(header_.point_data_offset);
   }
 
@@ -218,6 +228,30 @@ class LasPointReader final : public CountedPointReader {
                                   : source->size();
     laz_ = std::make_unique<laz::LazRecordReader>(source, header_.point_data_offset, header_.point_count,
                                                   header_.record_length, format, std::move(vlr), end);
+    points_read_ = header_.point_count;
+  }
+
+  // COPC: only the chunks of the octree nodes whose cube meets the region,
+  // in file order; the points outside it in those nodes are the caller's
+  // to drop.
+  void limit_to_region(const std::shared_ptr<const ByteSource>& source, const std::vector<std::uint8_t>& info,
+                       const LasRegion& region) {
+    const laz::LazChunkTable& table = laz_->chunks();
+    CopcIndex index(source, decode_copc_info(info, source->name()), header_.point_data_offset + 8,
+                    table.table_offset);
+    // A point on a cube's face may lie a rounding outside it (the cube's
+    // corners are computed in doubles: 1e-13 on a shared file), or a
+    // writer may have placed it before its coordinates were rounded: the
+    // box grows by one coordinate step.
+    CopcBox box;
+    for (int a = 0; a < 3; ++a) {
+      box.min[a] = region[a] - header_.frame.scale[a];
+      box.max[a] = region[3 + a] + header_.frame.scale[a];
+    }
+    const std::vector<CopcNode> nodes = index.select(box);
+    points_read_ = 0;
+    for (const CopcNode& n : nodes) points_read_ += n.point_count;
+    laz_->select_chunks(copc_node_chunks(nodes, table, source->name()));
   }
 
   void decode(std::uint64_t first, std::size_t n, double* xyz, float*, AttributeTable& attributes) override {
@@ -228,7 +262,7 @@ class LasPointReader final : public CountedPointReader {
         const std::size_t got = laz_->read(std::span<std::uint8_t>(buffer_).subspan(done * stride), n - done);
         if (got == 0) {
           throw Error(ErrorCode::Corrupted, in_.name() + ": the LAZ chunks hold " + std::to_string(first + done) +
-                                                " points, the header declares " + std::to_string(header_.point_count));
+                                                " points, " + std::to_string(points_read_) + " expected");
         }
         done += got;
       }
@@ -257,6 +291,7 @@ class LasPointReader final : public CountedPointReader {
   LasHeader header_;
   std::vector<LasFieldSlot> slots_;
   std::unique_ptr<laz::LazRecordReader> laz_;  // LAZ: the records' source
+  std::uint64_t points_read_ = 0;  // LAZ: the header's count, or the region's nodes' sum
   std::vector<std::size_t> float_fields_;  // GPS time, float extra bytes: checked finite
   SequentialReader in_;
   std::vector<std::uint8_t> buffer_;
@@ -264,13 +299,18 @@ class LasPointReader final : public CountedPointReader {
 
 }  // namespace
 
-std::unique_ptr<PointReader> open_las_reader(const std::string& path) {
-  return std::make_unique<LasPointReader>(open_file_source(path));
+std::unique_ptr<PointReader> open_las_reader(const std::string& path, const std::optional<LasRegion>& region) {
+  return std::make_unique<LasPointReader>(open_file_source(path), region);
+}
+
+std::unique_ptr<PointReader> open_las_reader(std::shared_ptr<const ByteSource> source,
+                                             const std::optional<LasRegion>& region) {
+  return std::make_unique<LasPointReader>(std::move(source), region);
 }
 
 std::unique_ptr<PointReader> open_las_reader_from_bytes(std::vector<std::uint8_t> bytes,
                                                         std::string name) {
-  return std::make_unique<LasPointReader>(memory_source(std::move(bytes), std::move(name)));
+  return std::make_unique<LasPointReader>(memory_source(std::move(bytes), std::move(name)), std::nullopt);
 }
 
 }  // namespace sspc::io

@@ -141,7 +141,7 @@ std::unique_ptr<PointReader> open_point_reader(const std::string& path,
                                                const PointReaderOptions& options) {
   switch (detect_point_format(path)) {
     case PointFormat::Ply: return open_ply_reader(path);
-    case PointFormat::Las: return open_las_reader(path);
+    case PointFormat::Las: return open_las_reader(path, options.region);
     case PointFormat::Pcd: return open_pcd_reader(path);
     case PointFormat::Xyz: return open_xyz_reader(path, options.xyz_columns);
   }

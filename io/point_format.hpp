@@ -1,9 +1,11 @@
 #pragma once
 // The point file formats sspc reads and writes, how a file's format is told
 // from its first bytes, and the one entry point that opens any of them.
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
@@ -42,6 +44,11 @@ struct PointReaderOptions {
   // XYZ only: zero-based columns of x y z, or of x y z nx ny nz. Empty:
   // taken from a header line, else the first three numeric columns.
   std::vector<std::size_t> xyz_columns;
+  // x0, y0, z0, x1, y1, z1: a hint that only points in this closed box are
+  // wanted. A COPC file then reads only the octree nodes that meet it (see
+  // LasRegion); every other file is read whole. Points outside may still
+  // come: the caller drops them.
+  std::optional<std::array<double, 6>> region;
 };
 
 // "0,1,2" or "3,4,5,0,1,2" to column indices. Throws InvalidArgument.

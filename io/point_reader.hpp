@@ -27,6 +27,9 @@ class PointReader {
   // packets, PLY list properties), for the user to be told; empty when
   // nothing is dropped.
   virtual std::vector<std::string> dropped_fields() const { return {}; }
+  // What the user should be told about how the input was read (several
+  // files' frames merged); empty by default.
+  virtual std::vector<std::string> notes() const { return {}; }
   // Replaces the contents of `block` with up to `max_points` next points;
   // returns how many were read, 0 at the end of the file. Throws sspc::Error
   // naming the file and the position on malformed or truncated input.

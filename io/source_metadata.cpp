@@ -14,6 +14,8 @@ constexpr std::size_t kDescriptionBytes = 32;
 constexpr std::size_t kIdentifierBytes = 32;
 constexpr std::uint8_t kMaxLasMinor = 4;
 constexpr std::uint8_t kMaxLasPointFormat = 10;
+constexpr std::uint8_t kVersionWithoutSources = 1;
+constexpr std::size_t kSourceNameBytes = 255;
 
 void put_string(ByteAppender& out, const std::string& text, std::size_t limit,
                 const char* what) {
@@ -53,6 +55,17 @@ void put_frame(ByteAppender& out, const LasFrame& las) {
   }
 }
 
+void put_sources(ByteAppender& out, const std::vector<SourceFile>& sources) {
+  if (sources.size() > 0xFFFFFFFFu) {
+    throw Error(ErrorCode::LimitExceeded, "source metadata: more than 2^32 - 1 sources");
+  }
+  out.put<std::uint32_t>(static_cast<std::uint32_t>(sources.size()));
+  for (const SourceFile& f : sources) {
+    put_string(out, f.name, kSourceNameBytes, "source name");
+    out.put<std::uint64_t>(f.points);
+  }
+}
+
 // Reads the blob field by field; every failure names the byte offset.
 class MetadataParser {
  public:
@@ -61,9 +74,9 @@ class MetadataParser {
 
   SourceMetadata run() {
     const auto version = in_.get<std::uint8_t>("metadata version");
-    if (version != kSourceMetadataVersion) {
+    if (version != kSourceMetadataVersion && version != kVersionWithoutSources) {
       fail(ErrorCode::VersionUnsupported,
-           "source metadata version " + std::to_string(version) + " (this build reads " +
+           "source metadata version " + std::to_string(version) + " (this build reads 1 and " +
                std::to_string(kSourceMetadataVersion) + ")", 0);
     }
     SourceMetadata metadata;
@@ -77,6 +90,7 @@ class MetadataParser {
       fail(ErrorCode::Corrupted, "reserved flag bits set", 2);
     }
     if (flags & kHasLasFrame) metadata.las = frame();
+    if (version == kSourceMetadataVersion) metadata.sources = sources();
     if (in_.remaining() != 0) {
       fail(ErrorCode::Corrupted,
            std::to_string(in_.remaining()) + " bytes after the metadata", in_.position());
@@ -129,6 +143,24 @@ class MetadataParser {
     return las;
   }
 
+  // Version 2's list; an empty one is written as version 1, so it is refused
+  // here to keep one serialized form per metadata.
+  std::vector<SourceFile> sources() {
+    const std::size_t at = in_.position();
+    const auto count = in_.get<std::uint32_t>("source count");
+    if (count == 0) fail(ErrorCode::Corrupted, "version 2 source metadata lists no source", at);
+    std::vector<SourceFile> list;
+    // Grown as entries parse: a count the bytes cannot hold fails at the
+    // first missing entry, before much is allocated.
+    for (std::uint32_t i = 0; i < count; ++i) {
+      SourceFile f;
+      f.name = string(kSourceNameBytes, "source name");
+      f.points = in_.get<std::uint64_t>("source point count");
+      list.push_back(std::move(f));
+    }
+    return list;
+  }
+
   LasRecord record() {
     LasRecord r;
     r.user_id = string(kUserIdBytes, "record user id");
@@ -162,10 +194,12 @@ bool is_kept_record(const std::string& user_id, std::uint16_t record_id) {
 
 std::vector<std::uint8_t> serialize_source_metadata(const SourceMetadata& metadata) {
   ByteAppender out;
-  out.put<std::uint8_t>(kSourceMetadataVersion);
+  const bool with_sources = !metadata.sources.empty();
+  out.put<std::uint8_t>(with_sources ? kSourceMetadataVersion : kVersionWithoutSources);
   out.put<std::uint8_t>(static_cast<std::uint8_t>(metadata.format));
   out.put<std::uint8_t>(metadata.las ? kHasLasFrame : 0);
   if (metadata.las) put_frame(out, *metadata.las);
+  if (with_sources) put_sources(out, metadata.sources);
   if (out.bytes().size() > kMaxSourceMetadataBytes) {
     throw Error(ErrorCode::LimitExceeded,
                 "source metadata: " + std::to_string(out.bytes().size()) +

@@ -1,7 +1,8 @@
 #pragma once
 // What a reader learned about the frame of its input that a writer needs to
 // give the same frame back: for LAS, the version, point format, scale,
-// offset, identification strings and the coordinate system records. It
+// offset, identification strings and the coordinate system records; and
+// the input files with their point counts (several make one scene). It
 // travels inside a container as a compact blob (layout in
 // docs/formats-io.md): little-endian, versioned, every length checked on
 // parse, at most kMaxSourceMetadataBytes.
@@ -54,14 +55,27 @@ struct LasFrame {
   bool operator==(const LasFrame&) const = default;
 };
 
+// One file of the input: its name without directory, and its points.
+struct SourceFile {
+  std::string name;  // at most 255 bytes
+  std::uint64_t points = 0;
+
+  bool operator==(const SourceFile&) const = default;
+};
+
 struct SourceMetadata {
   PointFormat format = PointFormat::Ply;
   std::optional<LasFrame> las;  // LAS inputs only
+  // The files the points came from, in the order they were read; empty when
+  // not known (a version 1 blob).
+  std::vector<SourceFile> sources;
 
   bool operator==(const SourceMetadata&) const = default;
 };
 
-inline constexpr std::uint8_t kSourceMetadataVersion = 1;
+// Version 2 adds the source list; a blob without sources is written as
+// version 1, so every blob has one serialized form.
+inline constexpr std::uint8_t kSourceMetadataVersion = 2;
 inline constexpr std::size_t kMaxSourceMetadataBytes = std::size_t{1} << 20;
 
 // Throws LimitExceeded when a string or the whole blob is over its limit.

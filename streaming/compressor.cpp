@@ -11,6 +11,7 @@
 #include "engine/geometry/spacing_estimator.hpp"
 #include "error/error.hpp"
 #include "io/container_writer.hpp"
+#include "io/multi_file_reader.hpp"
 #include "io/source_metadata.hpp"
 #include "streaming/dictionary_pass.hpp"
 #include "streaming/free_memory.hpp"
@@ -43,18 +44,30 @@ double halo_from_probe(const io::PointBlock& probe, const CompressOptions& optio
   try {
     return kHaloMargin * engine::derive_parameters(engine::estimate_spacing(tree), options.codec).radius;
   } catch (const Error& e) {
-    throw Error(e.code(), options.input + ": " + e.what());
+    throw Error(e.code(), io::scene_label(options.inputs) + ": " + e.what());
   }
 }
 
 TileBuckets bucket(const CompressOptions& options, const ResourcePlan& plan) {
   BucketingOptions b;
-  b.input = options.input;
+  b.inputs = options.inputs;
   b.temp_dir = temp_parent(options);
   b.target_points = options.tile_points ? options.tile_points : plan.tile_points;
   b.halo_for = [&](const io::PointBlock& probe) { return halo_from_probe(probe, options); };
   b.probe_points = kProbePoints;
   b.attributes = options.attributes;
+  b.crop = options.crop;
+  // Points over all three reads, so the time left spans the whole pass.
+  if (options.progress && options.inputs.size() > 1)
+    b.progress = [&options](int read, const io::ReadProgress& p) {
+      ProgressEvent e;
+      e.stage = "bucketing";
+      e.points_done = static_cast<std::uint64_t>(read - 1) * p.points_total + p.points_done;
+      e.points_total = 3 * p.points_total;
+      e.files_done = p.files_done;
+      e.files_total = p.files_total;
+      options.progress(e);
+    };
   return bucket_points(b);
 }
 
@@ -119,7 +132,8 @@ class TileCoder {
     c.own_points = t->points().own;
     c.seeds = c.encoded.seeds;  // refused patches left out
     c.uncovered = t->uncovered();
-    if (!attributes_.empty()) c.attribute_section = code_attributes(c.encoded.payload, t->points().points);
+    if (!attributes_.empty())
+      c.attribute_section = code_attributes(c.encoded.payload, t->points().points, t->points().own);
     return c;
   }
 
@@ -129,11 +143,12 @@ class TileCoder {
   DictionaryPass& sample_;
   const engine::CodecParameters& params_;
   // The attributes on the points the decoder will make of `payload`.
-  std::vector<std::uint8_t> code_attributes(std::span<const std::uint8_t> payload, const io::PointBlock& input) const {
+  std::vector<std::uint8_t> code_attributes(std::span<const std::uint8_t> payload, const io::PointBlock& input,
+                                            std::size_t own) const {
     engine::TileDecoder decoder(params_, omp_.dictionary(), payload, buckets_.directory() + ": own tile");
     std::vector<double> decoded;
     for (const std::vector<double>& part : decode_tile_points(decoder)) decoded.insert(decoded.end(), part.begin(), part.end());
-    return encode_tile_attributes(attributes_, decoded, input);
+    return encode_tile_attributes(attributes_, decoded, input, own);
   }
 
   const engine::BatchOmp& omp_;
@@ -143,7 +158,7 @@ class TileCoder {
 
 void report_progress(const CompressOptions& o, const char* stage, std::uint64_t tiles_done,
                      std::uint64_t tiles_total, std::uint64_t points_done, std::uint64_t points_total) {
-  if (o.progress) o.progress({stage, tiles_done, tiles_total, points_done, points_total});
+  if (o.progress) o.progress({stage, tiles_done, tiles_total, points_done, points_total, 0, 0});
 }
 
 io::ContainerHeader container_header(const TileBuckets& buckets, const CloudFrame& frame,
@@ -186,7 +201,7 @@ CompressionReport compress_file(const CompressOptions& options) {
     try {
       params = sample.derive_parameters();
     } catch (const Error& e) {
-      throw Error(e.code(), options.input + ": " + e.what());
+      throw Error(e.code(), io::scene_label(options.inputs) + ": " + e.what());
     }
     dictionary = sample.learn(params, report.dictionary_rms);
   });
@@ -199,6 +214,7 @@ CompressionReport compress_file(const CompressOptions& options) {
   const std::vector<std::uint8_t> metadata = io::serialize_source_metadata(buckets.metadata());
   report.attributes = plan_attributes(buckets.attribute_fields(), buckets.attribute_peaks(), options.attribute_steps);
   report.dropped_fields = buckets.dropped_fields();
+  report.notes = buckets.notes();
   const std::vector<std::uint8_t> attribute_blob =
       report.attributes.empty() ? std::vector<std::uint8_t>{} : io::serialize_attribute_blob(report.attributes);
   io::ContainerWriter writer(options.output, container_header(buckets, frame, params), parameter_bytes,

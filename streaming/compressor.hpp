@@ -12,6 +12,7 @@
 #include <cstdint>
 #include <functional>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -19,6 +20,7 @@
 #include "engine/codec/tile_streams.hpp"
 #include "io/attribute_blob.hpp"
 #include "io/attribute_selection.hpp"
+#include "io/region_filter.hpp"
 #include "streaming/resource_plan.hpp"
 
 namespace sspc::streaming {
@@ -29,11 +31,15 @@ struct ProgressEvent {
   std::uint64_t tiles_total = 0;
   std::uint64_t points_done = 0;
   std::uint64_t points_total = 0;
+  std::uint64_t files_done = 0;   // bucketing several files: those read so far in the current read
+  std::uint64_t files_total = 0;  // 0: one file
 };
 using ProgressSink = std::function<void(const ProgressEvent&)>;
 
 struct CompressOptions {
-  std::string input;
+  // One point file, or several read as one scene (city tiles) in a canonical
+  // order: by file name, then path, so their order changes no byte.
+  std::vector<std::string> inputs;
   std::string output;
   std::string temp_dir;             // empty: the output's directory
   engine::CodecOptions codec;
@@ -49,6 +55,10 @@ struct CompressOptions {
   // is met less closely.
   bool flat_radius = false;
   io::AttributeSelection attributes;               // which of the input's to keep: all by default
+  // Only the input points inside this box (x0, y0, z0, x1, y1, z1, closed),
+  // as if the input were a cropped copy; a COPC file reads only the octree
+  // nodes that meet it.
+  std::optional<io::RegionBox> crop;
   std::map<std::string, double> attribute_steps;  // continuous ones, by name: the step to code within
   ProgressSink progress;            // called from one thread at a time; may be empty
 };
@@ -69,6 +79,7 @@ struct CompressionReport {
   std::vector<io::StoredAttribute> attributes;  // kept, as stored
   std::uint64_t attribute_bytes = 0;             // every tile's attribute sections
   std::vector<std::string> dropped_fields;       // what the input has that is not kept
+  std::vector<std::string> notes;                // how several files were merged
   double seconds = 0;
 };
 

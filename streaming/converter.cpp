@@ -1,5 +1,6 @@
 #include "streaming/converter.hpp"
 
+#include <array>
 #include <chrono>
 #include <memory>
 
@@ -17,12 +18,23 @@ bool inside(const QueryBox& q, const double* p) {
   return true;
 }
 
+// The box as a region hint: a COPC input then reads only the octree nodes
+// that meet it; the points outside are dropped below all the same.
+io::PointReaderOptions reader_options(const ConvertOptions& options) {
+  io::PointReaderOptions o;
+  if (options.box) {
+    const QueryBox& q = *options.box;
+    o.region = std::array<double, 6>{q.min[0], q.min[1], q.min[2], q.max[0], q.max[1], q.max[2]};
+  }
+  return o;
+}
+
 }  // namespace
 
 ConversionReport convert_file(const ConvertOptions& options) {
   const auto start = std::chrono::steady_clock::now();
   std::unique_ptr<io::PointReader> reader =
-      io::select_attributes(io::open_point_reader(options.input), options.attributes);
+      io::select_attributes(io::open_point_reader(options.input, reader_options(options)), options.attributes);
   ConversionReport report;
   report.attributes = reader->attribute_fields();
   report.dropped_fields = reader->dropped_fields();

@@ -118,20 +118,21 @@ std::uint8_t adaptive_exponent(const io::StoredAttribute& a, const engine::Attri
 }  // namespace
 
 std::vector<std::uint8_t> encode_tile_attributes(const std::vector<io::StoredAttribute>& stored,
-                                                 std::span<const double> decoded_xyz, const io::PointBlock& input) {
-  if (input.attributes.field_count() != stored.size())
+                                                 std::span<const double> decoded_xyz, const io::PointBlock& input,
+                                                 std::size_t own) {
+  if (input.attributes.field_count() != stored.size() || own > input.size())
     throw Error(ErrorCode::Internal, "tile attributes: the points carry other attributes than the file");
   std::vector<io::CodedAttributeStream> streams(stored.size());
   for (std::size_t a = 0; a < stored.size(); ++a) streams[a].attribute = a;
   if (decoded_xyz.empty()) return io::encode_attribute_section(streams);
-  const engine::AttributeTransfer transfer(decoded_xyz, input.xyz);
+  const engine::AttributeTransfer transfer(decoded_xyz, std::span<const double>(input.xyz).first(3 * own));
   const engine::CodingOrder order(decoded_xyz);
   const ColourRoles roles = colour_roles(stored);
   std::vector<std::vector<double>> given(stored.size());
   std::vector<engine::AttributeCoding> codings(stored.size());
   const std::size_t decoded_count = decoded_xyz.size() / 3;
   const auto code = [&](std::size_t a) {
-    std::vector<double> values(input.size());
+    std::vector<double> values(own);
     for (std::size_t i = 0; i < values.size(); ++i) values[i] = input.attributes.get(a, i);
     const bool categorical = stored[a].field.kind == io::AttributeKind::Categorical;
     // A value every input point shares is every decoded point's (LAS

@@ -34,10 +34,14 @@ std::vector<io::StoredAttribute> plan_attributes(const std::vector<io::Attribute
                                                  const std::map<std::string, double>& steps);
 
 // The attribute section of a tile whose decoded points are `decoded_xyz`
-// (3 D doubles, the decoder's order) from its input points `input` (own
-// then halo, with the attributes of `stored`, in that order).
+// (3 D doubles, the decoder's order) from the first `own` points of
+// `input` (with the attributes of `stored`, in that order): the tile's own
+// points. Its halo's points lie beyond the decoded points, so the nearest
+// decoded point of each would be one at the border, and their values would
+// pull the border's away from its own input's.
 std::vector<std::uint8_t> encode_tile_attributes(const std::vector<io::StoredAttribute>& stored,
-                                                 std::span<const double> decoded_xyz, const io::PointBlock& input);
+                                                 std::span<const double> decoded_xyz, const io::PointBlock& input,
+                                                 std::size_t own);
 
 // Decodes the attributes `wanted` (indices into `stored`, ascending) of a
 // tile's section into `out`, whose fields must be theirs, as D rows.

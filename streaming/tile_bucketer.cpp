@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <limits>
 #include <memory>
 
@@ -9,6 +10,7 @@
 
 #include "error/error.hpp"
 #include "io/point_format.hpp"
+#include "io/region_filter.hpp"
 #include "io/source_metadata.hpp"
 #include "streaming/block_pipeline.hpp"
 #include "streaming/bucket_file.hpp"
@@ -30,9 +32,17 @@ bool is_finite_point(const double* p) {
   return std::isfinite(p[0]) && std::isfinite(p[1]) && std::isfinite(p[2]);
 }
 
-std::unique_ptr<io::PointReader> open_input(const BucketingOptions& options) {
-  return io::select_attributes(io::open_point_reader(options.input), options.attributes);
+std::unique_ptr<io::PointReader> open_input(const BucketingOptions& options, int read) {
+  io::ReadProgressSink progress;
+  if (options.progress) progress = [&options, read](const io::ReadProgress& p) { options.progress(read, p); };
+  // One file gets the crop as a region hint too: a COPC file then reads
+  // only the octree nodes that meet it.
+  if (options.crop && options.inputs.size() == 1)
+    return io::select_attributes(io::open_cropped_reader(options.inputs[0], *options.crop), options.attributes);
+  auto reader = io::open_scene_reader(options.inputs, options.attributes, std::move(progress));
+  return options.crop ? io::keep_inside(std::move(reader), *options.crop) : std::move(reader);
 }
+
 
 struct Survey {
   std::uint64_t finite = 0;
@@ -44,6 +54,7 @@ struct Survey {
   std::array<double, 3> hi{};
   io::PointBlock probe;
   io::SourceMetadata metadata;
+  std::vector<std::string> notes;
   // Every finite point, while they number at most one tile's worth: a cloud
   // that fits one tile is then coded from memory, with no more reads.
   io::PointBlock resident;
@@ -51,9 +62,10 @@ struct Survey {
 };
 
 void validate(const BucketingOptions& options) {
-  const std::string where = options.input.empty() ? std::string("bucketing") : options.input;
-  if (options.input.empty())
+  if (options.inputs.empty() ||
+      std::any_of(options.inputs.begin(), options.inputs.end(), [](const std::string& i) { return i.empty(); }))
     throw Error(ErrorCode::InvalidArgument, "bucketing: no input file given");
+  const std::string where = io::scene_label(options.inputs);
   if (options.target_points == 0)
     throw Error(ErrorCode::InvalidArgument, where + ": target points per tile must be at least 1");
   if (!options.halo_for)
@@ -129,12 +141,12 @@ void take_bounds(const io::PointBlock& block, const BlockBounds& b, std::size_t 
 // Read 1: bounding box, counts and the probe.
 Survey survey(const BucketingOptions& options, std::size_t probe_points, std::uint64_t resident_points,
               std::size_t tokens) {
-  auto reader = open_input(options);
+  auto reader = open_input(options, 1);
   constexpr double kInf = std::numeric_limits<double>::infinity();
   Survey s;
   s.layout = BucketLayout{reader->has_normals(), reader->attribute_fields()};
   s.dropped_fields = reader->dropped_fields();
-  s.metadata = reader->metadata();
+  s.notes = reader->notes();
   s.resident.set_attribute_fields(s.layout.attributes);
   s.probe.set_attribute_fields(s.layout.attributes);
   // Readers check the declared count against the file size, so it is safe
@@ -150,13 +162,17 @@ Survey survey(const BucketingOptions& options, std::size_t probe_points, std::ui
         take_bounds(job.points, job.result, probe_points, resident_points, s);
       });
   if (s.finite == 0) s.lo = s.hi = {0, 0, 0};
+  // After the read: the sources' counts are then those read.
+  s.metadata = reader->metadata();
+  if (s.metadata.sources.empty())
+    s.metadata.sources.push_back({std::filesystem::path(options.inputs[0]).filename().string(), s.finite + s.dropped});
   return s;
 }
 
 double choose_halo(const BucketingOptions& options, const io::PointBlock& probe) {
   const double halo = options.halo_for(probe);
   if (!std::isfinite(halo) || halo < 0)
-    throw Error(ErrorCode::InvalidArgument, options.input + ": halo width " + std::to_string(halo) +
+    throw Error(ErrorCode::InvalidArgument, io::scene_label(options.inputs) + ": halo width " + std::to_string(halo) +
                                                 " chosen from the probe is not finite and non-negative");
   return halo;
 }
@@ -222,9 +238,9 @@ void check_unchanged(const std::string& input, const Survey& s, const PointBlock
 // Reads 2 and 3: find(job) in parallel, then, in file order, the check and
 // take(job).
 template <class Find, class Take>
-void reread(const BucketingOptions& options, const Survey& s, std::size_t tokens, Find&& find, Take&& take) {
-  const std::string& input = options.input;
-  auto reader = open_input(options);
+void reread(const BucketingOptions& options, int read, const Survey& s, std::size_t tokens, Find&& find, Take&& take) {
+  const std::string input = io::scene_label(options.inputs);
+  auto reader = open_input(options, read);
   if (reader->has_normals() != s.layout.normals) changed(input, "normals appeared or vanished");
   if (reader->attribute_fields() != s.layout.attributes) changed(input, "its attributes changed");
   std::uint64_t seen = 0;
@@ -241,7 +257,7 @@ std::vector<std::uint64_t> count_cells(const BucketingOptions& options, const Su
                                        std::size_t tokens) {
   std::vector<std::uint64_t> counts(cells.cell_count(), 0);
   reread(
-      options, s, tokens,
+      options, 2, s, tokens,
       [&](PointBlockJob<BlockPlaces>& job) {
         find_places(job.points, s, job.result, [&](const double* p) { return cells.cell_of(p[0], p[1]); },
                     [](const double*, std::size_t, BlockPlaces&) {});
@@ -285,7 +301,7 @@ std::vector<TileCounts> distribute(const BucketingOptions& options, const Survey
       }
     }
   };
-  reread(options, s, tokens, find, take);
+  reread(options, 3, s, tokens, find, take);
   writers.finish();
   return counts;
 }
@@ -348,6 +364,7 @@ TileBuckets bucket_points(const BucketingOptions& options) {
   buckets.bbox_max_ = s.hi;
   buckets.layout_of_points_ = s.layout;
   buckets.dropped_fields_ = s.dropped_fields;
+  buckets.notes_ = s.notes;
   buckets.attribute_peaks_ = s.peaks;
   buckets.halo_ = halo;
   buckets.metadata_ = std::move(s.metadata);

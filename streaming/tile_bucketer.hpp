@@ -14,12 +14,15 @@
 #include <cstddef>
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
 
 #include "io/attribute_selection.hpp"
+#include "io/multi_file_reader.hpp"
 #include "io/point_block.hpp"
+#include "io/region_filter.hpp"
 #include "streaming/bucket_file.hpp"
 #include "io/source_metadata.hpp"
 #include "streaming/scratch_dir.hpp"
@@ -28,7 +31,11 @@
 namespace sspc::streaming {
 
 struct BucketingOptions {
-  std::string input;                 // point file
+  // Point files: one, or several read as one scene in a canonical order
+  // (io::open_scene_reader), so their order changes nothing. Every read
+  // reads the points: a LAS header's box may be stale, and read 1 needs the
+  // counts, the probe and the attribute peaks anyway.
+  std::vector<std::string> inputs;
   std::string temp_dir;              // parent of the bucket directory
   std::uint64_t target_points = 0;   // own points per tile wanted, at most (unless one cell holds more)
   // Called once, after the first read, unless the input fits one tile (which
@@ -39,6 +46,11 @@ struct BucketingOptions {
   std::size_t probe_points = std::size_t{1} << 20;
   std::size_t buffer_budget = std::size_t{16} << 20;  // bytes, all buckets together
   io::AttributeSelection attributes;  // which of the input's attributes are kept
+  // Only the points inside this box, in every read: the input as a
+  // cropped copy of it would be.
+  std::optional<io::RegionBox> crop;
+  // Several inputs: called as each of the reads (1 to 3) goes through them.
+  std::function<void(int read, const io::ReadProgress&)> progress;
 };
 
 struct TileCounts {
@@ -66,11 +78,14 @@ class TileBuckets {
   const std::vector<io::AttributeField>& attribute_fields() const { return layout_of_points_.attributes; }
   // What the input's reader left out (io::PointReader::dropped_fields).
   const std::vector<std::string>& dropped_fields() const { return dropped_fields_; }
+  // What the reader had to say about the input (io::PointReader::notes).
+  const std::vector<std::string>& notes() const { return notes_; }
   // The largest magnitude each attribute takes, for its default step.
   const std::vector<double>& attribute_peaks() const { return attribute_peaks_; }
   const std::string& directory() const { return dir_.path(); }
   double halo() const { return halo_; }
-  // What the input's reader learned of its format and frame.
+  // What the input's reader learned of its format and frame, and the input
+  // files with the points read from each.
   const io::SourceMetadata& metadata() const { return metadata_; }
 
   // Replaces `out` with tile `tile`'s own points in input order, then its
@@ -97,6 +112,7 @@ class TileBuckets {
   std::array<double, 3> bbox_max_{};
   BucketLayout layout_of_points_;
   std::vector<std::string> dropped_fields_;
+  std::vector<std::string> notes_;
   std::vector<double> attribute_peaks_;
   double halo_ = 0;
   io::SourceMetadata metadata_;

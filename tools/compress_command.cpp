@@ -1,4 +1,4 @@
-// sspc compress IN -o OUT.sspc [--error E] [--radius R] ... [-T N]
+// sspc compress IN... -o OUT.sspc [--error E] [--radius R] ... [-T N]
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
@@ -7,12 +7,14 @@
 #include <string>
 
 #include "error/error.hpp"
+#include "io/multi_file_reader.hpp"
 
 #include "streaming/compressor.hpp"
 #include "tools/command.hpp"
 #include "tools/byte_size.hpp"
 #include "tools/output_guard.hpp"
 #include "tools/progress_meter.hpp"
+#include "tools/query_box.hpp"
 #include "tools/synth/point_count.hpp"
 
 namespace sspc::tools {
@@ -43,13 +45,17 @@ struct CompressArgs {
   streaming::CompressOptions job;
   double error = 0, radius = 0, max_error = 0;
   int atoms = 0, sparsity = 0, min_neighbors = 0;
+  std::vector<std::string> inputs;  // files, directories, @lists
   std::string memory, tile_points, attributes, attribute_steps;
+  std::vector<double> bbox;
   bool force = false, quiet = false, progress = false;
   CLI::Option *error_opt, *radius_opt, *atoms_opt, *sparsity_opt, *min_opt, *max_error_opt;
 };
 
 int run_compress(CompressArgs& a) {
-  check_output_path(a.job.input, a.job.output, a.force);
+  a.job.inputs = io::expand_point_inputs(a.inputs);
+  for (const std::string& in : a.job.inputs) check_output_path(in, a.job.output, a.force);
+  const std::string label = io::scene_label(a.job.inputs);
   if (*a.error_opt) a.job.codec.error = a.error;
   if (*a.radius_opt) a.job.codec.radius = a.radius;
   if (*a.max_error_opt) a.job.codec.max_error = a.max_error;
@@ -60,6 +66,10 @@ int run_compress(CompressArgs& a) {
   if (!a.tile_points.empty()) a.job.tile_points = parse_point_count(a.tile_points, kMaxTilePoints);
   if (!a.attributes.empty()) a.job.attributes = io::parse_attribute_selection(a.attributes);
   if (!a.attribute_steps.empty()) a.job.attribute_steps = parse_attribute_steps(a.attribute_steps);
+  if (!a.bbox.empty()) {
+    const streaming::QueryBox q = query_box(a.bbox);
+    a.job.crop = io::RegionBox{q.min[0], q.min[1], q.min[2], q.max[0], q.max[1], q.max[2]};
+  }
   streaming::CompressionReport r;
   {
     ProgressMeter meter(ProgressMeter::mode_for(a.progress, a.quiet));
@@ -67,11 +77,12 @@ int run_compress(CompressArgs& a) {
     r = streaming::compress_file(a.job);
   }
   if (!a.quiet) {
+    for (const std::string& n : r.notes) std::fprintf(stderr, "sspc: note: %s\n", n.c_str());
     for (const std::string& d : r.dropped_fields)
-      std::fprintf(stderr, "sspc: warning: %s: not kept: %s\n", a.job.input.c_str(), d.c_str());
+      std::fprintf(stderr, "sspc: warning: %s: not kept: %s\n", label.c_str(), d.c_str());
     if (r.dropped_non_finite > 0)
       std::fprintf(stderr, "sspc: warning: %s: dropped %llu points with non-finite coordinates\n",
-                   a.job.input.c_str(), static_cast<unsigned long long>(r.dropped_non_finite));
+                   label.c_str(), static_cast<unsigned long long>(r.dropped_non_finite));
     const double bpp = r.points_in ? 8.0 * static_cast<double>(r.bytes) / static_cast<double>(r.points_in) : 0;
     std::fprintf(stderr,
                  "sspc: %llu points, %llu tiles, %llu seeds, %llu direct%s, %llu outliers, %llu bytes, "
@@ -97,7 +108,10 @@ int run_compress(CompressArgs& a) {
 CommandRunner add_compress_command(CLI::App& app) {
   CLI::App* sub = app.add_subcommand("compress", "Compress a point cloud into an .sspc file, out of core, tile by tile");
   auto a = std::make_shared<CompressArgs>();
-  sub->add_option("IN", a->job.input, "Input cloud (PLY, LAS, PCD or XYZ, detected from the content)")->required();
+  sub->add_option("IN", a->inputs,
+                  "Input cloud (PLY, LAS, LAZ, PCD or XYZ, detected from the content); several files, a directory "
+                  "of them or @list.txt are one scene, whatever their order")
+      ->required();
   sub->add_option("-o,--output", a->job.output, "Output .sspc file")->required();
   a->error_opt = sub->add_option("--error", a->error,
       "Target accuracy in file units, e.g. the scanner precision (default: measured noise)");
@@ -126,6 +140,11 @@ CommandRunner add_compress_command(CLI::App& app) {
                   "Attributes to keep: all (default), none, or names such as intensity,rgb,classification");
   sub->add_option("--attribute-step", a->attribute_steps,
                   "Steps of continuous attributes, e.g. intensity=4,rgb=2,gps_time=1e-4 (defaults: docs/attributes.md)");
+  sub->add_option("--bbox", a->bbox,
+                  "Only the input points inside x0,y0,z0,x1,y1,z1 (a COPC input reads only the octree nodes "
+                  "that meet the box)")
+      ->delimiter(',')
+      ->expected(6);
   sub->add_option("-T,--threads", a->job.threads, "Worker threads (default 0: all cores)");
   sub->add_option("--memory", a->memory,
       "Memory budget, e.g. 1G or 512M (default 1G); sets tile size and tiles in flight");

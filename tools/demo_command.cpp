@@ -55,7 +55,7 @@ int run_demo(const DemoArgs& a) {
   write_sample(sample, a.points);
 
   streaming::CompressOptions c;
-  c.input = sample;
+  c.inputs = {sample};
   c.output = packed;
   c.threads = a.threads;
   const streaming::CompressionReport cr = streaming::compress_file(c);

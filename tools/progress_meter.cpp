@@ -54,6 +54,12 @@ void ProgressMeter::update(const streaming::ProgressEvent& e) {
                   static_cast<unsigned long long>(e.tiles_total));
     line += buf;
   }
+  if (e.files_total > 0) {
+    char buf[64];
+    std::snprintf(buf, sizeof buf, " %llu/%llu files", static_cast<unsigned long long>(e.files_done),
+                  static_cast<unsigned long long>(e.files_total));
+    line += buf;
+  }
   if (e.points_done > 0 && elapsed > 0) {
     char buf[48];
     std::snprintf(buf, sizeof buf, ", %.2f M points/s", static_cast<double>(e.points_done) / elapsed / 1e6);

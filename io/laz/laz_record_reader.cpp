@@ -54,11 +54,14 @@ std::size_t batch_chunks() {
   return static_cast<std::size_t>(std::max(1, tbb::this_task_arena::max_concurrency())) * kChunksPerThread;
 }
 
-void decode_range(const LazRecordReader::Layout& layout, std::size_t first,
-                  std::vector<std::vector<std::uint8_t>>& chunks) {
+// Decodes the chunks at positions first.. of `selection` (of the file when
+// null) into `chunks`.
+void decode_range(const LazRecordReader::Layout& layout, const std::vector<std::size_t>* selection,
+                  std::size_t first, std::vector<std::vector<std::uint8_t>>& chunks) {
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, chunks.size(), 1),
                     [&](const tbb::blocked_range<std::size_t>& r) {
-                      for (std::size_t k = r.begin(); k != r.end(); ++k) layout.decode(first + k, chunks[k]);
+                      for (std::size_t k = r.begin(); k != r.end(); ++k)
+                        layout.decode(selection ? (*selection)[first + k] : first + k, chunks[k]);
                     });
 }
 
@@ -165,6 +168,7 @@ LazRecordReader& LazRecordReader::operator=(LazRecordReader&& other) noexcept {
     batch_index_ = other.batch_index_;
     batch_offset_ = other.batch_offset_;
     next_chunk_ = other.next_chunk_;
+    selection_ = std::move(other.selection_);
   }
   return *this;
 }
@@ -186,12 +190,27 @@ void LazRecordReader::seek_chunk(std::size_t i) {
   }
   batch_.clear();
   batch_index_ = batch_offset_ = 0;
-  next_chunk_ = std::min(i, layout_->table.size());
+  next_chunk_ = std::min(i, positions());
   batch_first_ = next_chunk_;
 }
 
+void LazRecordReader::select_chunks(std::vector<std::size_t> chunks) {
+  for (std::size_t k = 0; k < chunks.size(); ++k) {
+    if (chunks[k] >= layout_->table.size() || (k > 0 && chunks[k] <= chunks[k - 1])) {
+      throw Error(ErrorCode::InvalidArgument, layout_->source->name() + ": chunk selection is not increasing " +
+                                                  "chunk indices below " + std::to_string(layout_->table.size()));
+    }
+  }
+  seek_chunk(0);
+  selection_ = std::make_shared<const std::vector<std::size_t>>(std::move(chunks));
+}
+
+std::size_t LazRecordReader::positions() const {
+  return selection_ ? selection_->size() : layout_->table.size();
+}
+
 void LazRecordReader::next_batch() {
-  const std::size_t chunk_count = layout_->table.size();
+  const std::size_t chunk_count = positions();
   batch_index_ = batch_offset_ = 0;
   if (ahead_->running) {
     try {
@@ -208,7 +227,7 @@ void LazRecordReader::next_batch() {
   } else {
     std::vector<std::vector<std::uint8_t>> chunks(std::min(batch_chunks(), chunk_count - next_chunk_));
     batch_.clear();
-    decode_range(*layout_, next_chunk_, chunks);
+    decode_range(*layout_, selection_.get(), next_chunk_, chunks);
     batch_.swap(chunks);
     batch_first_ = next_chunk_;
     next_chunk_ += batch_.size();
@@ -220,7 +239,9 @@ void LazRecordReader::next_batch() {
     p.first = next_chunk_;
     next_chunk_ += p.chunks.size();
     p.running = true;
-    p.group.run([layout = layout_, &p] { decode_range(*layout, p.first, p.chunks); });
+    p.group.run([layout = layout_, selection = selection_, &p] {
+      decode_range(*layout, selection.get(), p.first, p.chunks);
+    });
   }
 }
 
@@ -230,7 +251,7 @@ std::size_t LazRecordReader::read(std::span<std::uint8_t> out, std::size_t max_p
   std::size_t done = 0;
   while (done < want) {
     if (batch_index_ >= batch_.size()) {
-      if (!ahead_->running && next_chunk_ >= layout_->table.size()) break;
+      if (!ahead_->running && next_chunk_ >= positions()) break;
       next_batch();
       continue;
     }

@@ -42,7 +42,13 @@ class LazRecordReader {
   void decode_chunk(std::size_t i, std::vector<std::uint8_t>& records) const;
 
   // Makes the next read() start at chunk `i` (random access by chunk).
+  // With a selection, `i` counts the selected chunks.
   void seek_chunk(std::size_t i);
+
+  // Makes read() hand out only these chunks (increasing indices, each
+  // below chunks().size(), else InvalidArgument), from the first of them:
+  // a region read of a file indexed by chunk (COPC).
+  void select_chunks(std::vector<std::size_t> chunks);
 
   const LazChunkTable& chunks() const;
   std::uint64_t point_count() const;
@@ -54,6 +60,8 @@ class LazRecordReader {
 
  private:
   void next_batch();
+  std::size_t positions() const;  // chunks read() hands out
+
 
   std::shared_ptr<const Layout> layout_;
   std::unique_ptr<Prefetch> ahead_;
@@ -61,6 +69,9 @@ class LazRecordReader {
   std::vector<std::vector<std::uint8_t>> batch_;
   std::size_t batch_first_ = 0, batch_index_ = 0, batch_offset_ = 0;
   std::size_t next_chunk_ = 0;  // first chunk not in batch_ nor ahead_
+  // The chunks read() hands out, in order; null: all of them. With one,
+  // batch_first_ and next_chunk_ are positions in it.
+  std::shared_ptr<const std::vector<std::size_t>> selection_;
 };
 
 }  // namespace sspc::io::laz

@@ -36,7 +36,7 @@ struct Outcome {
 // Compresses dir/in.ply to dir/out.sspc and records what happened.
 Outcome compress_in(const sspc::test::ScratchDir& dir, std::optional<double> radius = {}) {
   sspc::streaming::CompressOptions o;
-  o.input = dir.file("in.ply");
+  o.inputs = {dir.file("in.ply")};
   o.output = dir.file("out.sspc");
   o.threads = 1;
   o.codec.radius = radius;

@@ -20,7 +20,7 @@ TEST_CASE("the bunny scan compresses to within 0.2 mm", "[codec][real_scan]") {
   }
   sspc::test::ScratchDir dir("bunny");
   sspc::streaming::CompressOptions c;
-  c.input = input;
+  c.inputs = {input};
   c.output = dir.file("bunny.sspc");
   c.threads = 2;
   c.codec.error = 0.0001;

@@ -21,7 +21,7 @@ using sspc::test::same_file_bytes;
 
 CompressionReport compress(const std::string& in, const std::string& out, int threads, double error) {
   CompressOptions o;
-  o.input = in;
+  o.inputs = {in};
   o.output = out;
   o.threads = threads;
   o.codec.error = error;

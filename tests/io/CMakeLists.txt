@@ -6,6 +6,7 @@ sspc_add_test(sspc_io_tests
     container_golden_test.cpp
     container_round_trip_test.cpp
     container_validation_test.cpp
+    copc_test.cpp
     corpus_replay_test.cpp
     las_attributes_test.cpp
     las_test.cpp

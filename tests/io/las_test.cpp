@@ -313,7 +313,7 @@ TEST_CASE("las reader errors name the file and the byte offset", "[io][las][erro
         {25, 5, ErrorCode::VersionUnsupported, "1.5"},
         {104, 11, ErrorCode::Corrupted, "point data format 11"},
         {104, 1, ErrorCode::Corrupted, "shorter than the 28 bytes"},
-        {104, 0x83, ErrorCode::Corrupted, "without its \"laszip encoded\" record"},
+        {104, 0x83, ErrorCode::Corrupted, "shorter than the 34 bytes of point format 3"},
     };
     for (const Patch& p : patches) {
       CAPTURE(p.offset, int(p.value));

@@ -52,7 +52,7 @@ TEST_CASE("source metadata parse refuses what it cannot trust", "[io][metadata][
   }
   SECTION("version") {
     auto b = good;
-    b[0] = 2;
+    b[0] = 3;
     require_error([&] { parse(b); }, ErrorCode::VersionUnsupported, "meta: byte offset 0");
   }
   SECTION("format, flags, LAS numbers") {

@@ -15,6 +15,16 @@ sspc_add_test(sspc_streaming_tests
 target_compile_definitions(sspc_streaming_tests PRIVATE
   SSPC_GOLDEN_DIR="${PROJECT_SOURCE_DIR}/tests/data/golden")
 
+# Several files as one scene: a split relief, frames that disagree.
+sspc_add_test(sspc_multi_file_tests
+  SOURCES multi_file_test.cpp
+  LIBS sspc::streaming sspc::engine_metrics)
+
+# A crop on input against a copy cropped beforehand, on LAS and COPC.
+sspc_add_test(sspc_crop_tests
+  SOURCES crop_test.cpp
+  LIBS sspc::streaming)
+
 # Not a test: buckets a synthetic cloud of a given size, for measuring the
 # peak memory of pass 1 with /usr/bin/time -v.
 add_executable(sspc_bucket_driver bucket_driver.cpp)

@@ -49,7 +49,7 @@ struct Fixture {
   Fixture() { sspc::test::write_ply(dir.file("in.ply"), input); }
 
   sspc::streaming::CompressionReport compress(sspc::streaming::CompressOptions o) const {
-    o.input = dir.file("in.ply");
+    o.inputs = {dir.file("in.ply")};
     o.output = dir.file("out.sspc");
     o.tile_points = 3000;
     std::filesystem::remove(o.output);

@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "engine/attributes/attribute_transfer.hpp"
 #include "engine/geometry/kd_tree.hpp"
 #include "io/container_reader.hpp"
 #include "io/point_format.hpp"
@@ -72,7 +73,7 @@ struct AttributeFixture {
 
   CompressionReport compress(const std::string& out, int threads = 2) const {
     CompressOptions o;
-    o.input = input;
+    o.inputs = {input};
     o.output = dir.file(out);
     o.temp_dir = temp;
     o.threads = threads;
@@ -105,7 +106,6 @@ TEST_CASE("attributes: categorical values come from input points near them, tile
   // Each decoded class is the class of an input point within 2 R.
   const sspc::engine::PointKdTree tree(f.points.xyz);
   std::size_t invented = 0;
-  double intensity_squares = 0;
   std::vector<std::pair<std::uint32_t, double>> near;
   for (std::size_t i = 0; i < full.size(); ++i) {
     tree.radius_search(&full.xyz[3 * i], 2 * r.params.radius, near);
@@ -113,19 +113,20 @@ TEST_CASE("attributes: categorical values come from input points near them, tile
     const bool found =
         std::any_of(near.begin(), near.end(), [&](const auto& k) { return f.points.attributes.get(1, k.first) == c; });
     if (!found) ++invented;
-    std::uint32_t nearest = 0;
-    double d2 = 0;
-    tree.knn_search(&full.xyz[3 * i], 1, &nearest, &d2);
-    const double e = full.attributes.get(0, i) - f.points.attributes.get(0, nearest);
-    intensity_squares += e * e;
   }
   CHECK(invented == 0);
-  // Intensity varies by 40 per unit of height and the points move by about
-  // the noise (0.1) and the step (1024 / 64 = 16): their RMS, and room for
-  // the blend near tile borders.
-  const double intensity_rms = std::sqrt(intensity_squares / static_cast<double>(full.size()));
-  INFO("intensity RMS against the nearest input point " << intensity_rms);
-  CHECK(intensity_rms < 12);
+  // Intensity and GPS time within 1 dB of the transfer ceiling: what the
+  // decoded points reach when each holds its nearest input point's value.
+  const sspc::engine::AttributeTransfer transfer(full.xyz, f.points.xyz);
+  for (std::size_t a : {std::size_t{0}, std::size_t{2}}) {
+    std::vector<double> input(f.points.size()), decoded(full.size());
+    for (std::size_t i = 0; i < input.size(); ++i) input[i] = f.points.attributes.get(a, i);
+    for (std::size_t i = 0; i < decoded.size(); ++i) decoded[i] = full.attributes.get(a, i);
+    const double achieved = transfer.measure(decoded, input).mse();
+    const double ceiling = transfer.measure(transfer.categorical(input), input).mse();
+    INFO(test_fields()[a].name << ": MSE " << achieved << ", ceiling " << ceiling);
+    CHECK(achieved <= 1.26 * ceiling);
+  }
 
   PointBlock joined;
   joined.set_attribute_fields(test_fields());

@@ -76,7 +76,7 @@ int main(int argc, char** argv) {
       write_cloud(input, std::strtoull(argv[1], nullptr, 10));
     }
     sspc::streaming::BucketingOptions options;
-    options.input = input;
+    options.inputs = {input};
     options.temp_dir = dir;
     options.target_points = argc > 3 ? std::strtoull(argv[3], nullptr, 10) : 1000000;
     const double halo = argc > 4 ? std::strtod(argv[4], nullptr) : -1;

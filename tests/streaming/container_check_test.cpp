@@ -29,7 +29,7 @@ struct DamageFixture {
   DamageFixture() {
     sspc::test::write_ply(dir.file("in.ply"), sspc::test::make_relief(160, 0.1, 77).noisy);
     sspc::streaming::CompressOptions o;
-    o.input = dir.file("in.ply");
+    o.inputs = {dir.file("in.ply")};
     o.output = file;
     o.tile_points = 5000;
     o.codec.error = 0.1;

@@ -39,7 +39,7 @@ struct DefaultRun {
 DefaultRun default_round_trip(const std::vector<double>& input, sspc::streaming::CompressOptions o,
                               const sspc::test::ScratchDir& dir) {
   sspc::test::write_ply(dir.file("in.ply"), input);
-  o.input = dir.file("in.ply");
+  o.inputs = {dir.file("in.ply")};
   o.output = dir.file("out.sspc");
   const auto report = sspc::streaming::compress_file(o);
   REQUIRE_FALSE(report.params.error_bound);
@@ -60,7 +60,7 @@ struct BoundedRun {
 // `tile_points` on `threads` threads, into out.sspc, and decodes it.
 BoundedRun bounded_round_trip(const sspc::test::ScratchDir& dir, double bound, std::uint64_t tile_points, int threads) {
   sspc::streaming::CompressOptions o;
-  o.input = dir.file("in.ply");
+  o.inputs = {dir.file("in.ply")};
   o.output = dir.file("out.sspc");
   std::filesystem::remove(o.output);
   o.threads = threads;

@@ -71,7 +71,7 @@ TEST_CASE("a geo-referenced LAS comes back in its own frame and accuracy", "[str
   const std::vector<double> input = sspc::io::read_all(*sspc::io::open_point_reader(dir.file("in.las"))).xyz;
 
   sspc::streaming::CompressOptions c;
-  c.input = dir.file("in.las");
+  c.inputs = {dir.file("in.las")};
   c.output = dir.file("geo.sspc");
   c.codec.error = 0.1;
   c.tile_points = 8000;
@@ -117,7 +117,7 @@ sspc::io::SourceMetadata autzen_frame() {
 double default_d2(const std::string& input, const sspc::test::ScratchDir& dir,
                   std::vector<double>* decoded = nullptr) {
   sspc::streaming::CompressOptions c;
-  c.input = input;
+  c.inputs = {input};
   c.output = dir.file("d2.sspc");
   std::filesystem::remove(c.output);
   sspc::streaming::compress_file(c);

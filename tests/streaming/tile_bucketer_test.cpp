@@ -22,7 +22,7 @@ using test::TempDir;
 BucketingOptions options_for(const std::string& input, const TempDir& tmp, std::uint64_t target,
                              double halo) {
   BucketingOptions o;
-  o.input = input;
+  o.inputs = {input};
   o.temp_dir = tmp.file("scratch");
   o.target_points = target;
   o.halo_for = [halo](const io::PointBlock&) { return halo; };
@@ -243,7 +243,7 @@ TEST_CASE("bucketing: errors leave no bucket directory behind", "[streaming][buc
     const std::string cut = tmp.file("cut.ply");
     io::test::write_bytes(cut, bytes);
     BucketingOptions o = good;
-    o.input = cut;
+    o.inputs = {cut};
     require_error([&] { bucket_points(o); }, ErrorCode::Truncated, "cut.ply");
   }
   SECTION("malformed line in the middle of an ascii input") {
@@ -256,12 +256,12 @@ TEST_CASE("bucketing: errors leave no bucket directory behind", "[streaming][buc
     text.erase(text.rfind('\n', text.size() - 2) + 1);  // keep the declared count
     std::ofstream(ascii, std::ios::trunc) << text;
     BucketingOptions o = good;
-    o.input = ascii;
+    o.inputs = {ascii};
     require_error([&] { bucket_points(o); }, ErrorCode::Corrupted, "bad.ply");
   }
   SECTION("missing input") {
     BucketingOptions o = good;
-    o.input = tmp.file("absent.ply");
+    o.inputs = {tmp.file("absent.ply")};
     require_error([&] { bucket_points(o); }, ErrorCode::Io, "absent.ply");
   }
   SECTION("input changed after the first read") {

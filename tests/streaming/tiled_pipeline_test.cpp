@@ -38,7 +38,7 @@ struct TiledFixture {
 
   CompressionReport compress(const std::string& out, std::uint64_t tile_points, int threads = 2) const {
     CompressOptions o;
-    o.input = input;
+    o.inputs = {input};
     o.output = dir.file(out);
     o.temp_dir = temp;
     o.threads = threads;
@@ -160,7 +160,7 @@ TEST_CASE("tiling costs little accuracy and rate and leaves no seams", "[streami
 TEST_CASE("a failure after bucketing leaves no temporary file and no output", "[streaming][tiled]") {
   const TiledFixture f;
   CompressOptions o;
-  o.input = f.input;
+  o.inputs = {f.input};
   o.output = f.dir.file("missing-dir/out.sspc");  // fails when the container is opened
   o.temp_dir = f.temp;
   o.tile_points = 6000;
@@ -173,7 +173,7 @@ TEST_CASE("a dictionary smaller than the analytic atoms starts from its share of
   const TiledFixture f;
   for (const int atoms : {1, 4}) {
     CompressOptions o;
-    o.input = f.input;
+    o.inputs = {f.input};
     o.output = f.dir.file("small-dictionary.sspc");
     std::filesystem::remove(o.output);
     o.temp_dir = f.temp;
@@ -199,7 +199,7 @@ TEST_CASE("a single tile whose dictionary grows past the default size decodes", 
   sspc::test::ScratchDir dir("grown-dictionary");
   sspc::test::write_ply(dir.file("in.ply"), sspc::test::make_relief(390, 0.05, 31).noisy);
   CompressOptions o;
-  o.input = dir.file("in.ply");
+  o.inputs = {dir.file("in.ply")};
   o.output = dir.file("out.sspc");
   o.codec.radius = 2.4;  // about 13,000 patches: 13 or more atoms
   const CompressionReport r = sspc::streaming::compress_file(o);

@@ -45,7 +45,7 @@ Run round_trip(const std::vector<double>& xyz, std::uint64_t tile_points) {
   Run run;
   try {
     sspc::streaming::CompressOptions c;
-    c.input = dir.file("in.ply");
+    c.inputs = {dir.file("in.ply")};
     c.output = dir.file("out.sspc");
     c.tile_points = tile_points;
     c.threads = 2;

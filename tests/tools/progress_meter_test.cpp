@@ -45,3 +45,17 @@ TEST_CASE("progress log: a line at each change of stage, not at every event", "[
 }
 
 }  // namespace sspc::tools
+
+namespace sspc::tools {
+
+TEST_CASE("progress: bucketing several files shows the files read", "[tools][progress]") {
+  const std::unique_ptr<std::FILE, int (*)(std::FILE*)> out(std::tmpfile(), &std::fclose);
+  REQUIRE(out);
+  {
+    ProgressMeter meter(ProgressMeter::Mode::Log, out.get());
+    meter.update({"bucketing", 0, 0, 10, 300, 2, 16});
+  }
+  CHECK(written(out.get()).find("sspc: bucketing 2/16 files") == 0);
+}
+
+}  // namespace sspc::tools
