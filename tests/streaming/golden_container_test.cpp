@@ -11,6 +11,11 @@
 //   sspc synth --kind lidar --points 12000 -o g.ply
 //   sspc compress g.ply -o lidar-v5.sspc --tile-points 2000 --max-error 0.1 -T 1
 //   sspc decompress lidar-v5.sspc -o lidar-v5.decoded.ply
+// and, for version 6, whose tiles carry attributes (intensity,
+// classification, GPS time and colour, tests/data/golden/attributed_ply.py):
+//   sspc synth --points 6000 -o g.ply && python3 attributed_ply.py g.ply ga.ply
+//   sspc compress ga.ply -o attributes-v6.sspc --tile-points 2000 -T 1
+//   sspc decompress attributes-v6.sspc -o attributes-v6.decoded.ply
 #include <catch2/catch.hpp>
 
 #include <filesystem>
@@ -75,4 +80,9 @@ TEST_CASE("the committed version 4 container still decodes to the same points", 
 TEST_CASE("the committed version 5 container, sweeps and cells, still decodes to the same points",
           "[streaming][golden]") {
   require_same_decode({"lidar-v5", 5, 11447, 8, 12000});
+}
+
+TEST_CASE("the committed version 6 container, with attributes, still decodes to the same points and values",
+          "[streaming][golden]") {
+  require_same_decode({"attributes-v6", 6, 193});
 }
