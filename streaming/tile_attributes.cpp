@@ -10,6 +10,7 @@
 #include "engine/attributes/attribute_transfer.hpp"
 #include "engine/attributes/coding_order.hpp"
 #include "error/error.hpp"
+#include "streaming/seed_chunks.hpp"
 
 namespace sspc::streaming {
 namespace {
@@ -125,8 +126,9 @@ std::vector<std::uint8_t> encode_tile_attributes(const std::vector<io::StoredAtt
   std::vector<io::CodedAttributeStream> streams(stored.size());
   for (std::size_t a = 0; a < stored.size(); ++a) streams[a].attribute = a;
   if (decoded_xyz.empty()) return io::encode_attribute_section(streams);
-  const engine::AttributeTransfer transfer(decoded_xyz, std::span<const double>(input.xyz).first(3 * own));
-  const engine::CodingOrder order(decoded_xyz);
+  const engine::AttributeTransfer transfer(decoded_xyz, std::span<const double>(input.xyz).first(3 * own),
+                                           parallel_pieces());
+  const engine::CodingOrder order(decoded_xyz, parallel_pieces());
   const ColourRoles roles = colour_roles(stored);
   std::vector<std::vector<double>> given(stored.size());
   std::vector<engine::AttributeCoding> codings(stored.size());
@@ -185,7 +187,7 @@ void decode_tile_attributes(const std::vector<io::StoredAttribute>& stored, cons
   for (std::size_t a = 0; a < stored.size(); ++a)
     if (needed[a] && of[a] == nullptr) throw Error(ErrorCode::Corrupted, context + ": no stream for attribute " + stored[a].field.name);
   if (n == 0) return;
-  const engine::CodingOrder order(decoded_xyz);
+  const engine::CodingOrder order(decoded_xyz, parallel_pieces());
   std::vector<std::vector<double>> values(stored.size());
   std::vector<engine::AttributeCoding> codings(stored.size());
   const auto decode = [&](std::size_t a) {

@@ -66,15 +66,22 @@ SortedCloud morton_sorted(std::span<const double> xyz) {
 
 // Per point of `queries` (by original index), the original index of its
 // nearest point of `points`.
-std::vector<std::uint32_t> nearest_of_each(const SortedCloud& points, const SortedCloud& queries) {
+// Queries in pieces of fixed size: each answer depends on its query and the
+// tree alone, so the result is the same however the pieces run.
+std::vector<std::uint32_t> nearest_of_each(const SortedCloud& points, const SortedCloud& queries,
+                                           const PieceRunner& run) {
+  constexpr std::size_t kPieceQueries = 16384;
   const PointKdTree tree(points.xyz);
   std::vector<std::uint32_t> nearest(queries.original.size());
-  for (std::size_t k = 0; k < nearest.size(); ++k) {
-    std::uint32_t index = 0;
-    double squared_distance = 0;
-    tree.knn_search(&queries.xyz[3 * k], 1, &index, &squared_distance);
-    nearest[queries.original[k]] = points.original[index];
-  }
+  const ItemPieces pieces{nearest.size(), kPieceQueries};
+  run_pieces(run, pieces.count(), [&](std::size_t p) {
+    for (std::size_t k = pieces.begin(p); k < pieces.end(p); ++k) {
+      std::uint32_t index = 0;
+      double squared_distance = 0;
+      tree.knn_search(&queries.xyz[3 * k], 1, &index, &squared_distance);
+      nearest[queries.original[k]] = points.original[index];
+    }
+  });
   return nearest;
 }
 
@@ -99,7 +106,8 @@ double TransferError::psnr(double peak) const {
   return 10.0 * std::log10(peak * peak / e);
 }
 
-AttributeTransfer::AttributeTransfer(std::span<const double> decoded_xyz, std::span<const double> input_xyz) {
+AttributeTransfer::AttributeTransfer(std::span<const double> decoded_xyz, std::span<const double> input_xyz,
+                                     const PieceRunner& run) {
   const std::size_t d = point_count(decoded_xyz, "decoded cloud");
   const std::size_t n = point_count(input_xyz, "input cloud");
   if (d > 0 && n == 0) {
@@ -113,8 +121,13 @@ AttributeTransfer::AttributeTransfer(std::span<const double> decoded_xyz, std::s
   if (d == 0) return;
   const SortedCloud decoded = morton_sorted(decoded_xyz);
   const SortedCloud input = morton_sorted(input_xyz);
-  nearest_input_ = nearest_of_each(input, decoded);
-  nearest_decoded_ = nearest_of_each(decoded, input);
+  // The two directions, each with a tree of its own to build, side by side.
+  run_pieces(run, 2, [&](std::size_t direction) {
+    if (direction == 0)
+      nearest_input_ = nearest_of_each(input, decoded, run);
+    else
+      nearest_decoded_ = nearest_of_each(decoded, input, run);
+  });
   backward_start_.assign(d + 1, 0);
   for (const std::uint32_t j : nearest_decoded_) ++backward_start_[j + 1];
   for (std::size_t j = 0; j < d; ++j) backward_start_[j + 1] += backward_start_[j];

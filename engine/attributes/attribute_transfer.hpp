@@ -19,6 +19,8 @@
 #include <span>
 #include <vector>
 
+#include "engine/piece_runner.hpp"
+
 namespace sspc::engine {
 
 // Both directions of the attribute error of D decoded values against N
@@ -43,7 +45,10 @@ class AttributeTransfer {
  public:
   // InvalidArgument when the decoded cloud has points and the input none,
   // or when a span's length is not a multiple of 3.
-  AttributeTransfer(std::span<const double> decoded_xyz, std::span<const double> input_xyz);
+  // `run` takes the nearest-neighbour queries in pieces of fixed size (the
+  // result does not depend on how they run).
+  AttributeTransfer(std::span<const double> decoded_xyz, std::span<const double> input_xyz,
+                    const PieceRunner& run = {});
 
   std::size_t decoded_count() const { return nearest_input_.size(); }
   std::size_t input_count() const { return input_count_; }

@@ -58,9 +58,35 @@ std::uint64_t squared_distance(const LatticePoint& p, const LatticePoint& q) {
   return sum;
 }
 
+// The predictors of points [begin, end) in coding order: up to
+// kMaxNeighbours of the kWindow points before each.
+void search_predictors(const std::vector<LatticePoint>& ordered, std::size_t begin, std::size_t end,
+                       Predictor* predictors, std::uint8_t* counts) {
+  constexpr std::size_t kMaxNeighbours = CodingOrder::kMaxNeighbours;
+  constexpr std::size_t kWindow = CodingOrder::kWindow;
+  for (std::size_t i = begin > 1 ? begin : 1; i < end; ++i) {
+    Predictor* best = &predictors[kMaxNeighbours * i];
+    std::size_t count = 0;
+    const std::size_t first = i > kWindow ? i - kWindow : 0;
+    // Most recent first; a later candidate replaces a kept one only when
+    // strictly nearer, so equal distances keep the most recent.
+    for (std::size_t j = i; j-- > first;) {
+      const std::uint64_t d = squared_distance(ordered[i], ordered[j]);
+      if (count == kMaxNeighbours && d >= best[count - 1].squared_distance) continue;
+      std::size_t k = count < kMaxNeighbours ? count++ : count - 1;
+      while (k > 0 && best[k - 1].squared_distance > d) {
+        best[k] = best[k - 1];
+        --k;
+      }
+      best[k] = {static_cast<std::uint32_t>(j), d};
+    }
+    counts[i] = static_cast<std::uint8_t>(count);
+  }
+}
+
 }  // namespace
 
-CodingOrder::CodingOrder(std::span<const double> xyz) {
+CodingOrder::CodingOrder(std::span<const double> xyz, const PieceRunner& run) {
   if (xyz.size() % 3 != 0 || xyz.size() / 3 >= std::numeric_limits<std::uint32_t>::max()) {
     throw Error(ErrorCode::InvalidArgument,
                 "attribute coding order: " + std::to_string(xyz.size()) + " coordinates");
@@ -83,24 +109,12 @@ CodingOrder::CodingOrder(std::span<const double> xyz) {
 
   predictor_count_.assign(n, 0);
   predictors_.assign(kMaxNeighbours * n, Predictor{});
-  for (std::size_t i = 1; i < n; ++i) {
-    Predictor* best = &predictors_[kMaxNeighbours * i];
-    std::size_t count = 0;
-    const std::size_t first = i > kWindow ? i - kWindow : 0;
-    // Most recent first; a later candidate replaces a kept one only when
-    // strictly nearer, so equal distances keep the most recent.
-    for (std::size_t j = i; j-- > first;) {
-      const std::uint64_t d = squared_distance(ordered[i], ordered[j]);
-      if (count == kMaxNeighbours && d >= best[count - 1].squared_distance) continue;
-      std::size_t k = count < kMaxNeighbours ? count++ : count - 1;
-      while (k > 0 && best[k - 1].squared_distance > d) {
-        best[k] = best[k - 1];
-        --k;
-      }
-      best[k] = {static_cast<std::uint32_t>(j), d};
-    }
-    predictor_count_[i] = static_cast<std::uint8_t>(count);
-  }
+  // Each point's search reads the ordered points only: pieces are independent.
+  constexpr std::size_t kPiecePoints = 16384;
+  const ItemPieces pieces{n, kPiecePoints};
+  run_pieces(run, pieces.count(), [&](std::size_t p) {
+    search_predictors(ordered, pieces.begin(p), pieces.end(p), predictors_.data(), predictor_count_.data());
+  });
 }
 
 }  // namespace sspc::engine

@@ -20,6 +20,8 @@
 #include <span>
 #include <vector>
 
+#include "engine/piece_runner.hpp"
+
 namespace sspc::engine {
 
 struct Predictor {
@@ -35,7 +37,9 @@ class CodingOrder {
 
   // xyz: 3*N doubles (N < 2^32), the decoded points in decoder order; not
   // kept. Non-finite coordinates go to lattice cell 0 (still deterministic).
-  explicit CodingOrder(std::span<const double> xyz);
+  // `run` takes the predictor search in pieces of fixed points (the result
+  // does not depend on how they run).
+  explicit CodingOrder(std::span<const double> xyz, const PieceRunner& run = {});
 
   std::size_t size() const { return order_.size(); }
   // The point coded at `position` (an index into the decoded points).
