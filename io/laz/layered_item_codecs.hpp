@@ -27,6 +27,20 @@
 
 namespace sspc::io::laz::layered {
 
+// The layers of a Point14 item, in the order the chunk stores their sizes.
+enum Layer14 : std::size_t {
+  kXy = 0,
+  kZ,
+  kClassification,
+  kFlags,
+  kIntensity,
+  kScanAngle,
+  kUserData,
+  kPointSource,
+  kGpsTime
+};
+
+
 using Layer = std::span<const std::uint8_t>;
 
 inline constexpr std::size_t kPoint14Size = 30;

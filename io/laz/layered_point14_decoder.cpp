@@ -8,18 +8,6 @@
 namespace sspc::io::laz::layered {
 namespace {
 
-enum Layer14 : std::size_t {
-  kXy = 0,
-  kZ,
-  kClassification,
-  kFlags,
-  kIntensity,
-  kScanAngle,
-  kUserData,
-  kPointSource,
-  kGpsTime
-};
-
 // Wrapping arithmetic of the format (32-bit two's complement), without
 // signed overflow.
 std::int32_t wrap_add(std::int32_t a, std::int32_t b) {

@@ -9,18 +9,6 @@
 namespace sspc::io::laz::layered {
 namespace {
 
-enum Layer14 : std::size_t {
-  kXy = 0,
-  kZ,
-  kClassification,
-  kFlags,
-  kIntensity,
-  kScanAngle,
-  kUserData,
-  kPointSource,
-  kGpsTime
-};
-
 std::int32_t wrap_sub(std::int32_t a, std::int32_t b) {
   return static_cast<std::int32_t>(static_cast<std::uint32_t>(a) - static_cast<std::uint32_t>(b));
 }

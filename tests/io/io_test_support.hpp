@@ -13,6 +13,8 @@
 #include <string_view>
 #include <vector>
 
+#include "io/byte_order.hpp"
+
 #include "error/error.hpp"
 
 namespace Catch {
@@ -71,6 +73,33 @@ inline void write_bytes(const std::string& path, const std::vector<std::uint8_t>
 inline std::vector<std::uint8_t> to_bytes(std::string_view text) {
   return {text.begin(), text.end()};
 }
+
+// Builds a PLY body value by value in the chosen byte order.
+class PlyBody {
+ public:
+  explicit PlyBody(bool big) : big_(big) {}
+  template <class T>
+  PlyBody& put(T value) {
+    std::uint8_t b[sizeof(T)];
+    if (big_) {
+      store<T, true>(b, value);
+    } else {
+      store<T, false>(b, value);
+    }
+    bytes_.insert(bytes_.end(), b, b + sizeof(T));
+    return *this;
+  }
+  // The header's bytes, then the body's.
+  std::vector<std::uint8_t> after(const std::string& header) const {
+    std::vector<std::uint8_t> all = to_bytes(header);
+    all.insert(all.end(), bytes_.begin(), bytes_.end());
+    return all;
+  }
+
+ private:
+  bool big_;
+  std::vector<std::uint8_t> bytes_;
+};
 
 // splitmix64: the same sequence on every platform.
 class Rng {

@@ -21,31 +21,7 @@ using test::require_error;
 using test::TempDir;
 using test::to_bytes;
 
-// A PLY body value by value in the chosen byte order.
-class Body {
- public:
-  explicit Body(bool big) : big_(big) {}
-  template <class T>
-  Body& put(T value) {
-    std::uint8_t b[sizeof(T)];
-    if (big_) {
-      store<T, true>(b, value);
-    } else {
-      store<T, false>(b, value);
-    }
-    bytes_.insert(bytes_.end(), b, b + sizeof(T));
-    return *this;
-  }
-  std::vector<std::uint8_t> after(const std::string& header) const {
-    std::vector<std::uint8_t> all = to_bytes(header);
-    all.insert(all.end(), bytes_.begin(), bytes_.end());
-    return all;
-  }
-
- private:
-  bool big_;
-  std::vector<std::uint8_t> bytes_;
-};
+using Body = test::PlyBody;
 
 std::string binary_header(bool big, int count, const std::string& properties) {
   return std::string("ply\nformat ") + (big ? "binary_big_endian" : "binary_little_endian") +

@@ -13,31 +13,7 @@ namespace {
 
 using test::to_bytes;
 
-// Builds a PLY body value by value in the chosen byte order.
-class Body {
- public:
-  explicit Body(bool big) : big_(big) {}
-  template <class T>
-  Body& put(T value) {
-    std::uint8_t b[sizeof(T)];
-    if (big_) {
-      store<T, true>(b, value);
-    } else {
-      store<T, false>(b, value);
-    }
-    bytes_.insert(bytes_.end(), b, b + sizeof(T));
-    return *this;
-  }
-  std::vector<std::uint8_t> after(const std::string& header) const {
-    std::vector<std::uint8_t> all = to_bytes(header);
-    all.insert(all.end(), bytes_.begin(), bytes_.end());
-    return all;
-  }
-
- private:
-  bool big_;
-  std::vector<std::uint8_t> bytes_;
-};
+using Body = test::PlyBody;
 
 PointBlock read_bytes_all(const std::vector<std::uint8_t>& bytes) {
   return read_all(*open_ply_reader_from_bytes(bytes, "test.ply"));

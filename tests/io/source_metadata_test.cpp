@@ -34,7 +34,7 @@ SourceMetadata parse(const std::vector<std::uint8_t>& bytes) {
 }  // namespace
 
 TEST_CASE("source metadata round trips", "[io][metadata]") {
-  for (const SourceMetadata& m : {SourceMetadata{}, SourceMetadata{PointFormat::Xyz, {}}, las_metadata()}) {
+  for (const SourceMetadata& m : {SourceMetadata{}, SourceMetadata{PointFormat::Xyz, {}, {}}, las_metadata()}) {
     const auto bytes = serialize_source_metadata(m);
     CHECK(parse(bytes) == m);
   }
