@@ -1,11 +1,13 @@
 // Arbitrary bytes as a .sspc container: opening either validates the file
 // or throws sspc::Error; every tile then reads or throws sspc::Error on its
-// own, and a payload that reads has the size its index entry gives.
+// own, and a payload and attribute section that read fill the frame its
+// index entry gives.
 #include <cstddef>
 #include <cstdint>
 #include <vector>
 
 #include "error/error.hpp"
+#include "io/container_format.hpp"
 #include "io/container_reader.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
@@ -15,7 +17,11 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     for (std::size_t i = 0; i < reader.tile_count(); ++i) {
       try {
         const auto payload = reader.read_tile_payload(i);
-        if (payload.size() + sspc::io::kTileFrameHeaderSize != reader.tile(i).size) {
+        const bool attributes = !reader.attributes().empty();
+        const std::size_t framing =
+            attributes ? sspc::io::kAttributeFrameHeaderSize + 8 : sspc::io::kTileFrameHeaderSize;
+        const auto section = reader.read_tile_attribute_section(i);
+        if (payload.size() + section.size() + framing != reader.tile(i).size) {
           __builtin_trap();
         }
       } catch (const sspc::Error&) {
