@@ -73,4 +73,25 @@ echo "1000 1000 1000" >> "$work/b.xyz"
 expect 3 "verify a bound the reference breaks" "$sspc" verify "$work/b.sspc" --reference "$work/b.xyz"
 grep -q "error bound FAILED" "$work/err" || { echo "FAIL: verify did not say the bound failed"; failures=$((failures + 1)); }
 
+# Attributes: kept through compress, decompress and convert (LAS and LAZ);
+# bad attribute input is exit 1 and leaves nothing; an unknown name is usage.
+printf 'x,y,z,intensity,classification\n' > "$work/attr.csv"
+awk 'NR > 1 { printf "%s,%s,%s,%d,%d\n", $1, $2, $3, 100 + NR % 50, NR % 3 }' FS=' ' "$work/b.xyz" | head -20000 >> "$work/attr.csv"
+expect 0 "compress a cloud with attributes" "$sspc" compress "$work/attr.csv" -o "$work/attr.sspc" -q
+expect 0 "info lists them" "$sspc" info "$work/attr.sspc" --json
+grep -q '"name": *"intensity"' "$work/out" || { echo "FAIL: info did not list intensity"; failures=$((failures + 1)); }
+expect 0 "decompress them to LAZ" "$sspc" decompress "$work/attr.sspc" -o "$work/attr.laz" -q
+expect 0 "LAZ back to LAS" "$sspc" convert "$work/attr.laz" "$work/attr.las" -q
+expect 0 "compare the attributes" "$sspc" compare "$work/attr.csv" "$work/attr.las" --json
+grep -q '"agreement"' "$work/out" || { echo "FAIL: compare gave no agreement"; failures=$((failures + 1)); }
+expect 2 "an attribute the input lacks" "$sspc" compress "$work/attr.csv" -o "$work/n.sspc" --attributes nir
+printf 'ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\nproperty float z\nproperty float intensity\nproperty float Intensity\nend_header\n0 0 0 1 2\n' > "$work/dup.ply"
+expect 1 "two properties with one name" "$sspc" compress "$work/dup.ply" -o "$work/dup.sspc"
+printf 'ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\nproperty float z\nproperty float intensity\nend_header\n0 0 0 nan\n' > "$work/nan.ply"
+expect 1 "an attribute that is not a number" "$sspc" compress "$work/nan.ply" -o "$work/nan.sspc"
+head -c 2000 "$work/attr.laz" > "$work/cut.laz"
+expect 1 "a truncated LAZ" "$sspc" convert "$work/cut.laz" "$work/cut.las"
+[ -e "$work/dup.sspc" ] || [ -e "$work/nan.sspc" ] || [ -e "$work/n.sspc" ] || [ -e "$work/cut.las" ] &&
+  { echo "FAIL: a refused run left output"; failures=$((failures + 1)); }
+
 [ "$failures" -eq 0 ] && echo "all passed" || { echo "$failures failure(s)"; exit 1; }
