@@ -59,7 +59,10 @@ int run_demo(const DemoArgs& a) {
   c.output = packed;
   c.threads = a.threads;
   const streaming::CompressionReport cr = streaming::compress_file(c);
-  streaming::DecompressOptions d{packed, decoded, a.threads};
+  streaming::DecompressOptions d;
+  d.input = packed;
+  d.output = decoded;
+  d.threads = a.threads;
   const streaming::DecompressionReport dr = streaming::decompress_file(d);
 
   const streaming::LoadedCloud ref = streaming::load_cloud(sample);
