@@ -126,32 +126,42 @@ std::vector<std::uint8_t> encode_tile_attributes(const std::vector<io::StoredAtt
   std::vector<io::CodedAttributeStream> streams(stored.size());
   for (std::size_t a = 0; a < stored.size(); ++a) streams[a].attribute = a;
   if (decoded_xyz.empty()) return io::encode_attribute_section(streams);
-  const engine::AttributeTransfer transfer(decoded_xyz, std::span<const double>(input.xyz).first(3 * own),
-                                           parallel_pieces());
+  // A value every input point shares is every decoded point's (LAS files
+  // carry many such fields): no transfer to make, and none to build when
+  // every attribute of the tile is so.
+  std::vector<std::optional<double>> shared(stored.size());
+  for (std::size_t a = 0; a < stored.size(); ++a) {
+    const double first = own > 0 ? input.attributes.get(a, 0) : 0;
+    bool same = own > 0;
+    for (std::size_t i = 1; same && i < own; ++i) same = input.attributes.get(a, i) == first;
+    if (same) shared[a] = first;
+  }
+  std::optional<engine::AttributeTransfer> transfer;
+  if (std::any_of(shared.begin(), shared.end(), [](const auto& v) { return !v; }))
+    transfer.emplace(decoded_xyz, std::span<const double>(input.xyz).first(3 * own), parallel_pieces());
   const engine::CodingOrder order(decoded_xyz, parallel_pieces());
   const ColourRoles roles = colour_roles(stored);
   std::vector<std::vector<double>> given(stored.size());
   std::vector<engine::AttributeCoding> codings(stored.size());
   const std::size_t decoded_count = decoded_xyz.size() / 3;
   const auto code = [&](std::size_t a) {
-    std::vector<double> values(own);
-    for (std::size_t i = 0; i < values.size(); ++i) values[i] = input.attributes.get(a, i);
     const bool categorical = stored[a].field.kind == io::AttributeKind::Categorical;
-    // A value every input point shares is every decoded point's (LAS
-    // files carry many such fields): no transfer to make.
-    const bool constant =
-        !values.empty() && std::all_of(values.begin(), values.end(), [&](double v) { return v == values.front(); });
-    streams[a].step_exponent = categorical || constant ? 0 : adaptive_exponent(stored[a], transfer, values);
     codings[a] = coding_of(stored[a]);
-    codings[a].step = categorical ? 1.0 : tile_step(stored[a], streams[a].step_exponent);
-    if (constant) {
-      given[a].assign(decoded_count, values.front());
+    if (shared[a]) {
+      given[a].assign(decoded_count, *shared[a]);
     } else {
-      given[a] = categorical ? transfer.categorical_balanced(values) : transfer.continuous(values);
+      std::vector<double> values(own);
+      for (std::size_t i = 0; i < values.size(); ++i) values[i] = input.attributes.get(a, i);
+      streams[a].step_exponent = categorical ? 0 : adaptive_exponent(stored[a], *transfer, values);
+      given[a] = categorical ? transfer->categorical_balanced(values) : transfer->continuous(values);
     }
+    codings[a].step = categorical ? 1.0 : tile_step(stored[a], streams[a].step_exponent);
     engine::AttributeReference reference;
     if (roles.follows_green[a]) reference = {codings[*roles.green], given[*roles.green]};
     streams[a].bytes = engine::encode_attribute(codings[a], order, given[a], reference);
+    // Only green's values are read again (red and blue's reference): the
+    // others go now, so a tile holds a few value arrays, not one per field.
+    if (!(roles.green && a == *roles.green)) std::vector<double>().swap(given[a]);
   };
   // Green first: red and blue are predicted from it.
   tbb::parallel_for(std::size_t{0}, stored.size(), [&](std::size_t a) {
@@ -160,6 +170,8 @@ std::vector<std::uint8_t> encode_tile_attributes(const std::vector<io::StoredAtt
   tbb::parallel_for(std::size_t{0}, stored.size(), [&](std::size_t a) {
     if (roles.follows_green[a]) code(a);
   });
+  for (std::size_t a = 0; a < stored.size(); ++a)
+    if (streams[a].bytes.empty()) throw Error(ErrorCode::Internal, "tile attributes: coding was cancelled");
   return io::encode_attribute_section(streams);
 }
 
@@ -205,6 +217,10 @@ void decode_tile_attributes(const std::vector<io::StoredAttribute>& stored, cons
   tbb::parallel_for(std::size_t{0}, stored.size(), [&](std::size_t a) {
     if (needed[a] && roles.follows_green[a]) decode(a);
   });
+  // A job that fails elsewhere cancels the loops above, which then skip
+  // what they had not begun: say so rather than read what was not made.
+  for (std::size_t w : wanted)
+    if (values[w].size() != n) throw Error(ErrorCode::Internal, context + ": attribute decoding was cancelled");
   for (std::size_t k = 0; k < wanted.size(); ++k)
     for (std::size_t i = 0; i < n; ++i) out.set(k, i, values[wanted[k]][i]);
 }
