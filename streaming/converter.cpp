@@ -3,6 +3,7 @@
 #include <array>
 #include <chrono>
 #include <memory>
+#include <optional>
 
 #include "io/point_format.hpp"
 #include "io/point_writer.hpp"
@@ -12,20 +13,11 @@ namespace {
 
 constexpr std::size_t kBlockPoints = std::size_t{1} << 16;
 
-bool inside(const QueryBox& q, const double* p) {
-  for (int a = 0; a < 3; ++a)
-    if (!(p[a] >= q.min[a] && p[a] <= q.max[a])) return false;
-  return true;
-}
-
 // The box as a region hint: a COPC input then reads only the octree nodes
 // that meet it; the points outside are dropped below all the same.
 io::PointReaderOptions reader_options(const ConvertOptions& options) {
   io::PointReaderOptions o;
-  if (options.box) {
-    const QueryBox& q = *options.box;
-    o.region = std::array<double, 6>{q.min[0], q.min[1], q.min[2], q.max[0], q.max[1], q.max[2]};
-  }
+  if (options.box) o.region = options.box->region();
   return o;
 }
 
@@ -35,6 +27,8 @@ ConversionReport convert_file(const ConvertOptions& options) {
   const auto start = std::chrono::steady_clock::now();
   std::unique_ptr<io::PointReader> reader =
       io::select_attributes(io::open_point_reader(options.input, reader_options(options)), options.attributes);
+  const std::optional<io::RegionBox> reader_region =
+      options.box ? std::optional<io::RegionBox>(options.box->region()) : std::nullopt;
   ConversionReport report;
   report.attributes = reader->attribute_fields();
   report.dropped_fields = reader->dropped_fields();
@@ -54,7 +48,7 @@ ConversionReport convert_file(const ConvertOptions& options) {
       kept.clear();
       kept.set_attribute_fields(block.attributes.fields());
       for (std::size_t i = 0; i < block.size(); ++i)
-        if (inside(*options.box, &block.xyz[3 * i])) kept.append(block, i);
+        if (io::region_contains(*reader_region, &block.xyz[3 * i])) kept.append(block, i);
       writer->write(kept);
       report.points_out += kept.size();
     } else {

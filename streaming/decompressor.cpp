@@ -37,18 +37,13 @@ bool needs_double(const io::ContainerHeader& h, double accuracy) {
   return magnitude * 1.2e-7 > engine::kFloatOutputShare * accuracy;
 }
 
-bool inside(const QueryBox& q, const double* p) {
-  for (int a = 0; a < 3; ++a)
-    if (!(p[a] >= q.min[a] && p[a] <= q.max[a])) return false;
-  return true;
-}
-
 void keep_inside(const QueryBox& q, io::PointBlock& block) {  // in place
+  const io::RegionBox box = q.region();
   if (!block.attributes.has_fields()) {
     std::vector<double>& xyz = block.xyz;
     std::size_t kept = 0;
     for (std::size_t p = 0; p < xyz.size(); p += 3) {
-      if (!inside(q, &xyz[p])) continue;
+      if (!io::region_contains(box, &xyz[p])) continue;
       for (int a = 0; a < 3; ++a) xyz[kept + a] = xyz[p + a];
       kept += 3;
     }
@@ -58,7 +53,7 @@ void keep_inside(const QueryBox& q, io::PointBlock& block) {  // in place
   io::PointBlock kept;
   kept.set_attribute_fields(block.attributes.fields());
   for (std::size_t i = 0; i < block.size(); ++i)
-    if (inside(q, &block.xyz[3 * i])) kept.append(block, i);
+    if (io::region_contains(box, &block.xyz[3 * i])) kept.append(block, i);
   block = std::move(kept);
 }
 

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "io/attribute_selection.hpp"
+#include "io/region_filter.hpp"
 #include "streaming/compressor.hpp"
 
 namespace sspc::streaming {
@@ -19,6 +20,8 @@ namespace sspc::streaming {
 struct QueryBox {
   std::array<double, 3> min{};  // closed: min <= p <= max on each axis
   std::array<double, 3> max{};
+  // The same box as io/ takes it (io::region_contains, region hints).
+  io::RegionBox region() const { return {min[0], min[1], min[2], max[0], max[1], max[2]}; }
 };
 
 struct DecompressOptions {

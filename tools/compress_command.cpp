@@ -68,7 +68,7 @@ int run_compress(CompressArgs& a) {
   if (!a.attribute_steps.empty()) a.job.attribute_steps = parse_attribute_steps(a.attribute_steps);
   if (!a.bbox.empty()) {
     const streaming::QueryBox q = query_box(a.bbox);
-    a.job.crop = io::RegionBox{q.min[0], q.min[1], q.min[2], q.max[0], q.max[1], q.max[2]};
+    a.job.crop = q.region();
   }
   streaming::CompressionReport r;
   {
