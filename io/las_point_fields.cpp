@@ -216,10 +216,7 @@ void write_las_slots(const std::vector<LasFieldSlot>& slots, const std::vector<i
                                                    ((static_cast<unsigned>(r) << s.shift) & mask));
       continue;
     }
-    AttributeTable one({s.field});
-    one.resize(1);
-    one.set(0, 0, r);
-    std::memcpy(record + s.offset, one.column(0).data(), scalar_size(s.field.type));
+    store_scalar(s.field.type, record + s.offset, r);
   }
 }
 

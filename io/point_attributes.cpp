@@ -189,9 +189,8 @@ std::optional<std::size_t> AttributeTable::find(std::string_view name) const {
   return std::nullopt;
 }
 
-double AttributeTable::get(std::size_t field, std::size_t point) const {
-  const std::uint8_t* p = columns_[field].data() + point * widths_[field];
-  switch (fields_[field].type) {
+double load_scalar(ScalarType type, const std::uint8_t* p) {
+  switch (type) {
     case ScalarType::U8: return p[0];
     case ScalarType::I8: return static_cast<std::int8_t>(p[0]);
     case ScalarType::U16: return load_le<std::uint16_t>(p);
@@ -221,9 +220,8 @@ void store_rounded(std::uint8_t* p, double v) {
 }
 }  // namespace
 
-void AttributeTable::set(std::size_t field, std::size_t point, double value) {
-  std::uint8_t* p = columns_[field].data() + point * widths_[field];
-  switch (fields_[field].type) {
+void store_scalar(ScalarType type, std::uint8_t* p, double value) {
+  switch (type) {
     case ScalarType::U8: store_rounded<std::uint8_t>(p, value); break;
     case ScalarType::I8: store_rounded<std::int8_t>(p, value); break;
     case ScalarType::U16: store_rounded<std::uint16_t>(p, value); break;
@@ -235,6 +233,14 @@ void AttributeTable::set(std::size_t field, std::size_t point, double value) {
     case ScalarType::F32: store_le<float>(p, static_cast<float>(value)); break;
     case ScalarType::F64: store_le<double>(p, value); break;
   }
+}
+
+double AttributeTable::get(std::size_t field, std::size_t point) const {
+  return load_scalar(fields_[field].type, columns_[field].data() + point * widths_[field]);
+}
+
+void AttributeTable::set(std::size_t field, std::size_t point, double value) {
+  store_scalar(fields_[field].type, columns_[field].data() + point * widths_[field], value);
 }
 
 void AttributeTable::resize(std::size_t points) {

@@ -27,6 +27,11 @@ const char* scalar_type_name(ScalarType type);
 std::optional<ScalarType> scalar_type_from_name(std::string_view name);
 std::optional<ScalarType> scalar_type_from_code(std::uint8_t code);
 bool is_integer(ScalarType type);
+// One little-endian value of `type` at `p`, as a double (exact but for
+// 64-bit integers beyond 2^53); and its store, rounded to nearest and
+// clamped to the type's range for integers.
+double load_scalar(ScalarType type, const std::uint8_t* p);
+void store_scalar(ScalarType type, std::uint8_t* p, double value);
 // The range a value of `type` may take: values outside it (and NaN in an
 // integer field) cannot be stored.
 double scalar_min(ScalarType type);
