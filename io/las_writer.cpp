@@ -122,6 +122,9 @@ void LasWriter::lay_out_fields(const std::vector<AttributeField>& attributes) {
       }
     }
     slot_source_.push_back(source);
+    if (source >= 0 && !is_integer(attributes[source].type) && is_integer(s.field.type))
+      notes_.push_back(s.field.name + " (" + scalar_type_name(attributes[source].type) +
+                       ") is rounded to whole numbers in its LAS field (" + scalar_type_name(s.field.type) + ")");
     if (s.field.name == "return_number" && source >= 0) return_field_ = static_cast<std::size_t>(source);
   }
   std::vector<AttributeField> extra;

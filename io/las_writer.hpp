@@ -62,6 +62,7 @@ class LasWriter final : public PointWriter {
   void commit() override;
 
   const std::string& path() const override { return file_.target(); }
+  std::vector<std::string> notes() const override { return notes_; }
   std::uint64_t points_written() const override { return written_; }
   const LasFrame& frame() const { return header_.frame; }
 
@@ -81,6 +82,7 @@ class LasWriter final : public PointWriter {
   std::vector<AttributeField> attributes_;
   std::vector<LasFieldSlot> slots_;      // of each record, standard then extra
   std::vector<int> slot_source_;         // attribute of each slot, or -1
+  std::vector<std::string> notes_;
   std::optional<std::size_t> return_field_;
   std::array<std::uint64_t, 15> by_return_{};
   std::unique_ptr<laz::LazRecordWriter> laz_;  // LAZ: where the records go

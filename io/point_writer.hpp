@@ -27,6 +27,9 @@ class PointWriter {
   virtual void commit() = 0;
   virtual std::uint64_t points_written() const = 0;
   virtual const std::string& path() const = 0;
+  // What the format cannot hold as given (a float attribute rounded into
+  // an integer LAS field), for the user to be told; empty when nothing.
+  virtual std::vector<std::string> notes() const { return {}; }
 };
 
 struct PointWriterOptions {

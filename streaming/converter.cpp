@@ -39,6 +39,7 @@ ConversionReport convert_file(const ConvertOptions& options) {
   out.double_precision = true;  // a conversion keeps what the input holds
   if (!options.box) out.point_count = reader->point_count();
   const std::unique_ptr<io::PointWriter> writer = io::open_point_writer(options.output, out);
+  report.notes = writer->notes();
   io::PointBlock block;
   io::PointBlock kept;
   while (reader->read(block, kBlockPoints) > 0) {

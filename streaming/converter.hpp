@@ -26,6 +26,7 @@ struct ConversionReport {
   std::uint64_t points_out = 0;
   std::vector<io::AttributeField> attributes;  // written
   std::vector<std::string> dropped_fields;     // what the input has that the output lacks
+  std::vector<std::string> notes;              // what the output format changes (PointWriter::notes)
   double seconds = 0;
 };
 

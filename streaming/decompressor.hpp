@@ -47,6 +47,7 @@ struct DecompressionReport {
   std::uint64_t tiles_in_file = 0;
   std::uint64_t bytes_read = 0;    // tile frames read
   std::vector<SkippedTile> skipped;
+  std::vector<std::string> notes;  // what the output format changes (PointWriter::notes)
   double seconds = 0;
 };
 

@@ -33,6 +33,8 @@ int run_convert(ConvertArgs& a) {
     r = streaming::convert_file(a.job);
   }
   if (a.quiet) return 0;
+  for (const std::string& n : r.notes)
+    std::fprintf(stderr, "sspc: warning: %s: %s\n", a.job.output.c_str(), n.c_str());
   for (const std::string& d : r.dropped_fields)
     std::fprintf(stderr, "sspc: warning: %s: not kept: %s\n", a.job.input.c_str(), d.c_str());
   std::fprintf(stderr, "sspc: %llu of %llu points with %zu attributes to %s, %.2f s\n",

@@ -35,6 +35,8 @@ int run_decompress(DecompressArgs& a) {
     a.job.progress = meter.sink();
     r = streaming::decompress_file(a.job);
   }
+  for (const std::string& n : r.notes)
+    std::fprintf(stderr, "sspc: warning: %s: %s\n", a.job.output.c_str(), n.c_str());
   for (const auto& s : r.skipped)
     std::fprintf(stderr, "sspc: warning: skipped corrupt tile %zu: %s\n", s.tile, s.reason.c_str());
   if (!a.quiet)

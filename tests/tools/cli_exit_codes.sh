@@ -89,6 +89,9 @@ printf 'ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty floa
 expect 1 "two properties with one name" "$sspc" compress "$work/dup.ply" -o "$work/dup.sspc"
 printf 'ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\nproperty float z\nproperty float intensity\nend_header\n0 0 0 nan\n' > "$work/nan.ply"
 expect 1 "an attribute that is not a number" "$sspc" compress "$work/nan.ply" -o "$work/nan.sspc"
+printf 'ply\nformat ascii 1.0\nelement vertex 2\nproperty float x\nproperty float y\nproperty float z\nproperty float intensity\nend_header\n0 0 0 0.25\n1 0 0 0.75\n' > "$work/fi.ply"
+expect 0 "a float intensity into LAS" "$sspc" convert "$work/fi.ply" "$work/fi.las"
+grep -q "intensity (float32) is rounded" "$work/err" || { echo "FAIL: no warning for a rounded intensity"; failures=$((failures + 1)); }
 head -c 2000 "$work/attr.laz" > "$work/cut.laz"
 expect 1 "a truncated LAZ" "$sspc" convert "$work/cut.laz" "$work/cut.las"
 [ -e "$work/dup.sspc" ] || [ -e "$work/nan.sspc" ] || [ -e "$work/n.sspc" ] || [ -e "$work/cut.las" ] &&
