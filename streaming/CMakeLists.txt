@@ -7,6 +7,7 @@ add_library(sspc_streaming STATIC
   dictionary_pass.cpp
   resource_plan.cpp
   tile_attributes.cpp
+  kept_tiles.cpp
   tile_encoding.cpp
   tile_reading.cpp
   decompressor.cpp

@@ -3,6 +3,7 @@
 #include <chrono>
 #include <filesystem>
 #include <memory>
+#include <optional>
 
 #include <tbb/parallel_pipeline.h>
 
@@ -15,6 +16,7 @@
 #include "io/source_metadata.hpp"
 #include "streaming/dictionary_pass.hpp"
 #include "streaming/free_memory.hpp"
+#include "streaming/kept_tiles.hpp"
 #include "streaming/seed_chunks.hpp"
 #include "streaming/tile_attributes.hpp"
 #include "streaming/tile_reading.hpp"
@@ -57,6 +59,7 @@ TileBuckets bucket(const CompressOptions& options, const ResourcePlan& plan) {
   b.probe_points = kProbePoints;
   b.attributes = options.attributes;
   b.crop = options.crop;
+  b.halo_points = !options.keep_points;
   // Points over all three reads, so the time left spans the whole pass.
   if (options.progress && options.inputs.size() > 1)
     b.progress = [&options](int read, const io::ReadProgress& p) {
@@ -90,6 +93,16 @@ struct CodedTile {
   std::size_t uncovered = 0;
 };
 
+CodedTile coded(KeptTile kept) {
+  CodedTile c;
+  c.encoded.payload = std::move(kept.payload);
+  c.encoded.direct_points = kept.points;
+  c.attribute_section = std::move(kept.attribute_section);
+  c.header = kept.header;
+  c.own_points = kept.points;
+  return c;
+}
+
 // What the reading stage hands to the coding stage: a tile's points, or a
 // tile the dictionary pass already prepared.
 struct TileWork {
@@ -106,7 +119,9 @@ struct RadiusRule {
 
 class TileCoder {
  public:
-  TileCoder(const TileBuckets& buckets, const CloudFrame& frame, DictionaryPass& sample,
+  // sample: the dictionary pass, whose prepared tiles are taken over;
+  // none for kept points.
+  TileCoder(TileBuckets& buckets, const CloudFrame& frame, DictionaryPass* sample,
             const engine::CodecParameters& params, const engine::BatchOmp& omp, RadiusRule rule,
             const std::vector<io::StoredAttribute>& attributes)
       : buckets_(buckets), frame_(frame), sample_(sample), params_(params), omp_(omp), rule_(rule),
@@ -115,14 +130,16 @@ class TileCoder {
   // Serial: the kept tile, or the tile's buckets read from disk.
   std::shared_ptr<TileWork> open(std::size_t tile) {
     auto work = std::make_shared<TileWork>();
-    work->ready = sample_.take(tile);
-    if (!work->ready) work->points = load_tile(buckets_, tile);
+    if (sample_) work->ready = sample_->take(tile);
+    // Without a dictionary pass, a cloud held in memory is handed over here.
+    if (!work->ready) work->points = sample_ ? load_tile(buckets_, tile) : take_tile(buckets_, tile);
     return work;
   }
 
   // Parallel: everything else (the grid too), the tile's own stages in
   // parallel as well.
   CodedTile code(TileWork& work) const {
+    if (params_.kept_points) return coded(code_kept_tile(work.points, frame_, params_, attributes_));
     std::unique_ptr<TileEncoding> t = std::move(work.ready);
     if (!t) t = std::make_unique<TileEncoding>(std::move(work.points), frame_);
     if (!t->prepared()) t->prepare(params_, rule_.per_tile ? t->radius_scale(params_, rule_.grow_where_flat) : 0);
@@ -138,9 +155,9 @@ class TileCoder {
   }
 
  private:
-  const TileBuckets& buckets_;
+  TileBuckets& buckets_;
   const CloudFrame& frame_;
-  DictionaryPass& sample_;
+  DictionaryPass* sample_;
   const engine::CodecParameters& params_;
   // The attributes on the points the decoder will make of `payload`.
   std::vector<std::uint8_t> code_attributes(std::span<const std::uint8_t> payload, const io::PointBlock& input,
@@ -184,35 +201,45 @@ CompressionReport compress_file(const CompressOptions& options) {
   TileBuckets buckets = arena.execute([&] { return bucket(options, plan); });
   report.points_in = buckets.point_count();
   report.dropped_non_finite = buckets.dropped_non_finite();
-  const CloudFrame frame = cloud_frame(buckets);
-
-  DictionaryPassOptions dp;
-  dp.codec = options.codec;
-  dp.training_patches = options.training_patches;
-  dp.iterations = options.dictionary_iterations;
-  dp.grow = options.grow_dictionary;
-  // The sample tiles are read on the job's threads.
-  DictionaryPass sample = arena.execute([&] { return DictionaryPass(buckets, frame, dp); });
-  const std::vector<std::size_t> tiles = occupied_tiles(buckets);
-  report_progress(options, "dictionary", 0, tiles.size(), 0, report.points_in);
+  CloudFrame frame;
   engine::CodecParameters params;
   engine::EncodedDictionary dictionary;
-  arena.execute([&] {
-    try {
-      params = sample.derive_parameters();
-    } catch (const Error& e) {
-      throw Error(e.code(), io::scene_label(options.inputs) + ": " + e.what());
-    }
-    dictionary = sample.learn(params, report.dictionary_rms);
-  });
-  // The stored atom count is what the decoder checks the blob against.
-  params.atoms = static_cast<int>(dictionary.atoms.cols());
-  params.sparsity = std::min(params.sparsity, params.atoms);
+  std::optional<DictionaryPass> sample;
+  const std::vector<std::size_t> tiles = occupied_tiles(buckets);
+  if (options.keep_points) {
+    const KeptLattice lattice = kept_lattice(options.codec.max_error, buckets.metadata(), buckets.bbox_min(),
+                                             io::scene_label(options.inputs));
+    frame = kept_frame(lattice, buckets.bbox_min(), buckets.bbox_max());
+    params = kept_parameters(lattice);
+    dictionary = unused_dictionary(params);
+  } else {
+    frame = cloud_frame(buckets);
+    DictionaryPassOptions dp;
+    dp.codec = options.codec;
+    dp.training_patches = options.training_patches;
+    dp.iterations = options.dictionary_iterations;
+    dp.grow = options.grow_dictionary;
+    // The sample tiles are read on the job's threads.
+    arena.execute([&] { sample.emplace(buckets, frame, dp); });
+    report_progress(options, "dictionary", 0, tiles.size(), 0, report.points_in);
+    arena.execute([&] {
+      try {
+        params = sample->derive_parameters();
+      } catch (const Error& e) {
+        throw Error(e.code(), io::scene_label(options.inputs) + ": " + e.what());
+      }
+      dictionary = sample->learn(params, report.dictionary_rms);
+    });
+    // The stored atom count is what the decoder checks the blob against.
+    params.atoms = static_cast<int>(dictionary.atoms.cols());
+    params.sparsity = std::min(params.sparsity, params.atoms);
+  }
   const engine::BatchOmp omp(dictionary.atoms);
 
   const std::vector<std::uint8_t> parameter_bytes = engine::serialize_parameters(params);
   const std::vector<std::uint8_t> metadata = io::serialize_source_metadata(buckets.metadata());
-  report.attributes = plan_attributes(buckets.attribute_fields(), buckets.attribute_peaks(), options.attribute_steps);
+  report.attributes = plan_attributes(buckets.attribute_fields(), buckets.attribute_peaks(), options.attribute_steps,
+                                      options.keep_points);
   report.dropped_fields = buckets.dropped_fields();
   report.notes = buckets.notes();
   const std::vector<std::uint8_t> attribute_blob =
@@ -225,7 +252,7 @@ CompressionReport compress_file(const CompressOptions& options) {
   RadiusRule rule;
   rule.per_tile = !options.codec.radius && buckets.tile_count() > 1;
   rule.grow_where_flat = options.flat_radius;
-  TileCoder coder(buckets, frame, sample, params, omp, rule, report.attributes);
+  TileCoder coder(buckets, frame, sample ? &*sample : nullptr, params, omp, rule, report.attributes);
   report_progress(options, "coding", 0, tiles.size(), 0, report.points_in);
   std::size_t next = 0;
   std::uint64_t points_done = 0;

@@ -60,6 +60,10 @@ struct CompressOptions {
   // nodes that meet it.
   std::optional<io::RegionBox> crop;
   std::map<std::string, double> attribute_steps;  // continuous ones, by name: the step to code within
+  // Every input point decoded once, within codec.max_error of itself (by
+  // default the input's LAS scale), with its own attributes: no patches
+  // (streaming/kept_tiles.hpp).
+  bool keep_points = false;
   ProgressSink progress;            // called from one thread at a time; may be empty
 };
 

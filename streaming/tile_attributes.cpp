@@ -1,7 +1,10 @@
 #include "streaming/tile_attributes.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
+#include <cstdlib>
+#include <functional>
 #include <optional>
 
 #include <tbb/parallel_for.h>
@@ -21,6 +24,10 @@ namespace {
 constexpr double kLevelsBelowPeak = 65536;
 constexpr double kGpsTimeStep = 1e-6;
 constexpr double kQuantizationShare = 0.5;
+// Kept points: a float's finest step is 2^-61 of the power of two at or
+// above its peak, so every value down to 2^-8 of the peak (2^-37 for a
+// float32) is a whole number of steps, under the coder's 2^61.
+constexpr int kExactStepBits = 61;
 
 engine::AttributeCoding coding_of(const io::StoredAttribute& a) {
   engine::AttributeCoding c;
@@ -32,15 +39,24 @@ engine::AttributeCoding coding_of(const io::StoredAttribute& a) {
 
 }  // namespace
 
+namespace {
+double power_of_two_above(double peak) {
+  return peak > 0 && std::isfinite(peak) ? std::exp2(std::ceil(std::log2(peak))) : 1.0;
+}
+}  // namespace
+
 double default_attribute_step(const io::AttributeField& field, double peak) {
   if (field.name == "gps_time") return kGpsTimeStep;
-  const double top = peak > 0 && std::isfinite(peak) ? std::exp2(std::ceil(std::log2(peak))) : 1.0;
-  return io::is_integer(field.type) ? 1.0 : top / kLevelsBelowPeak;
+  return io::is_integer(field.type) ? 1.0 : power_of_two_above(peak) / kLevelsBelowPeak;
+}
+
+double exact_attribute_step(const io::AttributeField& field, double peak) {
+  return io::is_integer(field.type) ? 1.0 : std::ldexp(power_of_two_above(peak), -kExactStepBits);
 }
 
 std::vector<io::StoredAttribute> plan_attributes(const std::vector<io::AttributeField>& fields,
                                                  const std::vector<double>& peaks,
-                                                 const std::map<std::string, double>& steps) {
+                                                 const std::map<std::string, double>& steps, bool kept) {
   std::map<std::string, double> given;
   for (const auto& [name, step] : steps) {
     if (!(std::isfinite(step) && step > 0))
@@ -58,10 +74,13 @@ std::vector<io::StoredAttribute> plan_attributes(const std::vector<io::Attribute
     a.coder = static_cast<std::uint8_t>(io::AttributeCoder::Resampled);
     if (a.field.kind == io::AttributeKind::Continuous) {
       const auto g = given.find(a.field.name);
-      a.step = g != given.end() ? g->second : default_attribute_step(a.field, i < peaks.size() ? peaks[i] : 0);
+      const double peak = i < peaks.size() ? peaks[i] : 0;
+      const double fallback = kept ? exact_attribute_step(a.field, peak) : default_attribute_step(a.field, peak);
+      a.step = g != given.end() ? g->second : fallback;
       // A step the user gives is kept in every tile; the default is the
-      // finest, each tile coarsening it to what its resampling can hold.
-      a.adaptive = g == given.end();
+      // finest, each tile coarsening it to what its resampling can hold or,
+      // for kept points, to the coarsest its values are whole multiples of.
+      a.adaptive = g == given.end() && !(kept && io::is_integer(a.field.type));
       if (g != given.end()) given.erase(g);
     }
     out.push_back(std::move(a));
@@ -116,45 +135,31 @@ std::uint8_t adaptive_exponent(const io::StoredAttribute& a, const engine::Attri
   return static_cast<std::uint8_t>(std::clamp(k, 0, static_cast<int>(io::kMaxStepExponent)));
 }
 
-}  // namespace
+// How a tile's decoded points get each attribute's values, and the step
+// exponent they are coded with.
+struct TileValues {
+  std::vector<double> values;  // one per decoded point
+  std::uint8_t exponent = 0;
+};
+using ValuesOf = std::function<TileValues(std::size_t attribute)>;
 
-std::vector<std::uint8_t> encode_tile_attributes(const std::vector<io::StoredAttribute>& stored,
-                                                 std::span<const double> decoded_xyz, const io::PointBlock& input,
-                                                 std::size_t own) {
-  if (input.attributes.field_count() != stored.size() || own > input.size())
-    throw Error(ErrorCode::Internal, "tile attributes: the points carry other attributes than the file");
+// One stream per attribute on the decoded points, in the coding order of
+// their positions.
+std::vector<std::uint8_t> code_section(const std::vector<io::StoredAttribute>& stored,
+                                       std::span<const double> decoded_xyz, const ValuesOf& values_of) {
   std::vector<io::CodedAttributeStream> streams(stored.size());
   for (std::size_t a = 0; a < stored.size(); ++a) streams[a].attribute = a;
   if (decoded_xyz.empty()) return io::encode_attribute_section(streams);
-  // A value every input point shares is every decoded point's (LAS files
-  // carry many such fields): no transfer to make, and none to build when
-  // every attribute of the tile is so.
-  std::vector<std::optional<double>> shared(stored.size());
-  for (std::size_t a = 0; a < stored.size(); ++a) {
-    const double first = own > 0 ? input.attributes.get(a, 0) : 0;
-    bool same = own > 0;
-    for (std::size_t i = 1; same && i < own; ++i) same = input.attributes.get(a, i) == first;
-    if (same) shared[a] = first;
-  }
-  std::optional<engine::AttributeTransfer> transfer;
-  if (std::any_of(shared.begin(), shared.end(), [](const auto& v) { return !v; }))
-    transfer.emplace(decoded_xyz, std::span<const double>(input.xyz).first(3 * own), parallel_pieces());
   const engine::CodingOrder order(decoded_xyz, parallel_pieces());
   const ColourRoles roles = colour_roles(stored);
   std::vector<std::vector<double>> given(stored.size());
   std::vector<engine::AttributeCoding> codings(stored.size());
-  const std::size_t decoded_count = decoded_xyz.size() / 3;
   const auto code = [&](std::size_t a) {
     const bool categorical = stored[a].field.kind == io::AttributeKind::Categorical;
     codings[a] = coding_of(stored[a]);
-    if (shared[a]) {
-      given[a].assign(decoded_count, *shared[a]);
-    } else {
-      std::vector<double> values(own);
-      for (std::size_t i = 0; i < values.size(); ++i) values[i] = input.attributes.get(a, i);
-      streams[a].step_exponent = categorical ? 0 : adaptive_exponent(stored[a], *transfer, values);
-      given[a] = categorical ? transfer->categorical_balanced(values) : transfer->continuous(values);
-    }
+    TileValues v = values_of(a);
+    given[a] = std::move(v.values);
+    streams[a].step_exponent = categorical ? 0 : v.exponent;
     codings[a].step = categorical ? 1.0 : tile_step(stored[a], streams[a].step_exponent);
     engine::AttributeReference reference;
     if (roles.follows_green[a]) reference = {codings[*roles.green], given[*roles.green]};
@@ -173,6 +178,82 @@ std::vector<std::uint8_t> encode_tile_attributes(const std::vector<io::StoredAtt
   for (std::size_t a = 0; a < stored.size(); ++a)
     if (streams[a].bytes.empty()) throw Error(ErrorCode::Internal, "tile attributes: coding was cancelled");
   return io::encode_attribute_section(streams);
+}
+
+void check_fields(const std::vector<io::StoredAttribute>& stored, const io::PointBlock& input, std::size_t own) {
+  if (input.attributes.field_count() != stored.size() || own > input.size())
+    throw Error(ErrorCode::Internal, "tile attributes: the points carry other attributes than the file");
+}
+
+// The exponent k (at most kMaxStepExponent) of the coarsest step
+// a.step * 2^k of which every value is a whole multiple: the values then
+// decode exactly. 0 when one is finer than a.step itself (it is rounded to
+// it) or the attribute is not adaptive.
+std::uint8_t exact_exponent(const io::StoredAttribute& a, std::span<const double> values) {
+  if (!a.adaptive) return 0;
+  int k = io::kMaxStepExponent;
+  for (double v : values) {
+    const double q = v / a.step;
+    if (!(std::fabs(q) <= static_cast<double>(engine::kMaxQuantisedMagnitude)) || q != std::floor(q)) return 0;
+    const auto whole = static_cast<std::uint64_t>(std::llabs(static_cast<long long>(q)));
+    if (whole != 0) k = std::min(k, std::countr_zero(whole));
+    if (k == 0) return 0;
+  }
+  return static_cast<std::uint8_t>(k);
+}
+
+}  // namespace
+
+std::vector<std::uint8_t> encode_tile_attributes(const std::vector<io::StoredAttribute>& stored,
+                                                 std::span<const double> decoded_xyz, const io::PointBlock& input,
+                                                 std::size_t own) {
+  check_fields(stored, input, own);
+  if (decoded_xyz.empty()) return code_section(stored, decoded_xyz, {});
+  // A value every input point shares is every decoded point's (LAS files
+  // carry many such fields): no transfer to make, and none to build when
+  // every attribute of the tile is so.
+  std::vector<std::optional<double>> shared(stored.size());
+  for (std::size_t a = 0; a < stored.size(); ++a) {
+    const double first = own > 0 ? input.attributes.get(a, 0) : 0;
+    bool same = own > 0;
+    for (std::size_t i = 1; same && i < own; ++i) same = input.attributes.get(a, i) == first;
+    if (same) shared[a] = first;
+  }
+  std::optional<engine::AttributeTransfer> transfer;
+  if (std::any_of(shared.begin(), shared.end(), [](const auto& v) { return !v; }))
+    transfer.emplace(decoded_xyz, std::span<const double>(input.xyz).first(3 * own), parallel_pieces());
+  const std::size_t decoded_count = decoded_xyz.size() / 3;
+  return code_section(stored, decoded_xyz, [&](std::size_t a) {
+    TileValues v;
+    if (shared[a]) {
+      v.values.assign(decoded_count, *shared[a]);
+      return v;
+    }
+    std::vector<double> values(own);
+    for (std::size_t i = 0; i < values.size(); ++i) values[i] = input.attributes.get(a, i);
+    if (stored[a].field.kind == io::AttributeKind::Categorical) {
+      v.values = transfer->categorical_balanced(values);
+    } else {
+      v.exponent = adaptive_exponent(stored[a], *transfer, values);
+      v.values = transfer->continuous(values);
+    }
+    return v;
+  });
+}
+
+std::vector<std::uint8_t> encode_kept_attributes(const std::vector<io::StoredAttribute>& stored,
+                                                 std::span<const double> decoded_xyz, const io::PointBlock& input,
+                                                 std::span<const std::uint32_t> order) {
+  check_fields(stored, input, order.size());
+  if (decoded_xyz.size() != 3 * order.size())
+    throw Error(ErrorCode::Internal, "tile attributes: a kept tile decodes to other points than its own");
+  return code_section(stored, decoded_xyz, [&](std::size_t a) {
+    TileValues v;
+    v.values.resize(order.size());
+    for (std::size_t i = 0; i < order.size(); ++i) v.values[i] = input.attributes.get(a, order[i]);
+    if (stored[a].field.kind == io::AttributeKind::Continuous) v.exponent = exact_exponent(stored[a], v.values);
+    return v;
+  });
 }
 
 void decode_tile_attributes(const std::vector<io::StoredAttribute>& stored, const std::vector<std::size_t>& wanted,

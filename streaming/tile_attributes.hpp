@@ -25,13 +25,20 @@ namespace sspc::streaming {
 // GPS time.
 double default_attribute_step(const io::AttributeField& field, double peak);
 
+// The finest step of a continuous attribute of kept points: 1 for integer
+// fields (exact), 2^-61 of the power of two at or above the peak for floats,
+// which each tile coarsens to the largest step every one of its values is a
+// whole multiple of (exact, but for values under 2^-8 of the peak).
+double exact_attribute_step(const io::AttributeField& field, double peak);
+
 // What the container stores of each attribute. steps: the user's, by
 // canonical name ("rgb" for red, green and blue), overriding the default;
 // InvalidArgument for a name that is not a continuous attribute of the
-// input or a step that is not finite and positive.
+// input or a step that is not finite and positive. kept: the steps of kept
+// points (exact_attribute_step) rather than resampled ones.
 std::vector<io::StoredAttribute> plan_attributes(const std::vector<io::AttributeField>& fields,
                                                  const std::vector<double>& peaks,
-                                                 const std::map<std::string, double>& steps);
+                                                 const std::map<std::string, double>& steps, bool kept = false);
 
 // The attribute section of a tile whose decoded points are `decoded_xyz`
 // (3 D doubles, the decoder's order) from the first `own` points of
@@ -42,6 +49,14 @@ std::vector<io::StoredAttribute> plan_attributes(const std::vector<io::Attribute
 std::vector<std::uint8_t> encode_tile_attributes(const std::vector<io::StoredAttribute>& stored,
                                                  std::span<const double> decoded_xyz, const io::PointBlock& input,
                                                  std::size_t own);
+
+// The attribute section of a tile of kept points (engine/codec/
+// kept_points.hpp): decoded point i, at decoded_xyz[3 i], is input point
+// order[i] of the tile's own, and carries its values, within the steps of
+// `stored` (exact by default).
+std::vector<std::uint8_t> encode_kept_attributes(const std::vector<io::StoredAttribute>& stored,
+                                                 std::span<const double> decoded_xyz, const io::PointBlock& input,
+                                                 std::span<const std::uint32_t> order);
 
 // Decodes the attributes `wanted` (indices into `stored`, ascending) of a
 // tile's section into `out`, whose fields must be theirs, as D rows.

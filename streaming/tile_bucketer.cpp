@@ -281,6 +281,7 @@ std::vector<TileCounts> distribute(const BucketingOptions& options, const Survey
     find_places(
         job.points, s, job.result, [&](const double* p) { return layout.tile_of(p[0], p[1]); },
         [&](const double* p, std::size_t i, BlockPlaces& b) {
+          if (!options.halo_points) return;
           layout.halo_tiles(b.place[i], p[0], p[1], halo, halo_tiles);
           for (std::size_t t : halo_tiles)
             b.halo.emplace_back(static_cast<std::uint32_t>(i), static_cast<std::uint32_t>(t));
@@ -366,7 +367,7 @@ TileBuckets bucket_points(const BucketingOptions& options) {
   buckets.dropped_fields_ = s.dropped_fields;
   buckets.notes_ = s.notes;
   buckets.attribute_peaks_ = s.peaks;
-  buckets.halo_ = halo;
+  buckets.halo_ = options.halo_points ? halo : 0.0;
   buckets.metadata_ = std::move(s.metadata);
   return buckets;
 }

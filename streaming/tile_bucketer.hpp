@@ -49,6 +49,10 @@ struct BucketingOptions {
   // Only the points inside this box, in every read: the input as a
   // cropped copy of it would be.
   std::optional<io::RegionBox> crop;
+  // Whether tiles need their neighbours' points near the border (patches
+  // do; kept points, each coded alone, do not): false writes no halo
+  // bucket, though the halo width still sizes the grid cells.
+  bool halo_points = true;
   // Several inputs: called as each of the reads (1 to 3) goes through them.
   std::function<void(int read, const io::ReadProgress&)> progress;
 };

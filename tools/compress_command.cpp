@@ -84,7 +84,15 @@ int run_compress(CompressArgs& a) {
       std::fprintf(stderr, "sspc: warning: %s: dropped %llu points with non-finite coordinates\n",
                    label.c_str(), static_cast<unsigned long long>(r.dropped_non_finite));
     const double bpp = r.points_in ? 8.0 * static_cast<double>(r.bytes) / static_cast<double>(r.points_in) : 0;
-    std::fprintf(stderr,
+    if (r.params.kept_points)
+      std::fprintf(stderr,
+                   "sspc: %llu points kept, each within %.6g of itself, in %llu tiles: %llu bytes, %.4f bpp, "
+                   "%.2f s\n",
+                   static_cast<unsigned long long>(r.points_in), r.params.direct_error,
+                   static_cast<unsigned long long>(r.tiles), static_cast<unsigned long long>(r.bytes), bpp,
+                   r.seconds);
+    else
+      std::fprintf(stderr,
                  "sspc: %llu points, %llu tiles, %llu seeds, %llu direct%s, %llu outliers, %llu bytes, "
                  "%.4f bpp, %.2f s (R %.6g, error %.6g)\n",
                  static_cast<unsigned long long>(r.points_in), static_cast<unsigned long long>(r.tiles),
@@ -136,6 +144,14 @@ CommandRunner add_compress_command(CLI::App& app) {
          "In a file of several tiles, patches of sqrt(2) R in the tiles whose surface is flat over "
          "that radius: fewer bits for the same D2 PSNR, a lower ceiling on accuracy there")
       ->excludes(a->radius_opt);
+  sub->add_flag("--keep-points", a->job.keep_points,
+                "Every input point once, within --max-error of itself (default: the input's LAS scale, which "
+                "gives back its coordinates), with its own attributes, exact by default; no patches")
+      ->excludes(a->error_opt)
+      ->excludes(a->radius_opt)
+      ->excludes(a->atoms_opt)
+      ->excludes(a->sparsity_opt)
+      ->excludes(a->min_opt);
   sub->add_option("--attributes", a->attributes,
                   "Attributes to keep: all (default), none, or names such as intensity,rgb,classification");
   sub->add_option("--attribute-step", a->attribute_steps,

@@ -154,6 +154,7 @@ int run_info(const InfoArgs& a) {
         .add_unsigned("direct_points", b.direct_points)
         .add_unsigned("swept_points", b.swept_points)
         .add_number("direct_share", direct_share)
+        .add_string("points", p.kept_points ? "kept" : "resampled")
         .add_number("direct_error", p.direct_error)
         .add_bool("error_bound", p.error_bound)
         .add_number("radius", p.radius)
@@ -205,14 +206,18 @@ int run_info(const InfoArgs& a) {
   if (!sources.empty()) std::printf("  sources     %zu file%s\n", sources.size(), sources.size() == 1 ? "" : "s");
   for (const io::SourceFile& f : sources)
     std::printf("    %-32s %12llu points\n", f.name.c_str(), static_cast<unsigned long long>(f.points));
-  std::printf("  tiles %zu, seeds %llu, R %.6g, bins %d, atoms %d, sparsity %d, error %.6g\n",
+  if (p.kept_points)
+    std::printf("  tiles %zu, every input point kept once, within %.6g of itself, on a lattice of %.6g\n",
+                reader.tile_count(), p.direct_error, p.direct_step);
+  else
+    std::printf("  tiles %zu, seeds %llu, R %.6g, bins %d, atoms %d, sparsity %d, error %.6g\n",
               reader.tile_count(), static_cast<unsigned long long>(b.seeds), p.radius, p.bins, p.atoms,
               p.sparsity, p.target_error);
   if (!b.tile_radius.empty()) {
     const auto [least, most] = std::minmax_element(b.tile_radius.begin(), b.tile_radius.end());
     if (*least != *most) std::printf("  tile radii %.6g to %.6g, by their density\n", *least, *most);
   }
-  if (p.direct_step > 0)
+  if (p.direct_step > 0 && !p.kept_points)
     std::printf("  coded directly %llu points (%.2f %% of the input, %s %.6g), the rest by patches\n",
                 static_cast<unsigned long long>(b.direct_points), 100 * direct_share,
                 p.error_bound ? "every input point within" : "where patches miss by over", p.direct_error);
@@ -227,7 +232,8 @@ int run_info(const InfoArgs& a) {
   line("parameters", b.parameters);
   line("dictionary", b.dictionary);
   for (int s = 0; s < engine::kTileStreamCount; ++s)
-    line(engine::tile_stream_name(static_cast<engine::TileStream>(s)), b.streams[s]);
+    if (!p.kept_points || s == static_cast<int>(engine::TileStream::Direct))
+      line(p.kept_points ? "points" : engine::tile_stream_name(static_cast<engine::TileStream>(s)), b.streams[s]);
   for (std::size_t i = 0; i < b.attributes.size(); ++i) {
     const io::StoredAttribute& s = b.attributes[i];
     const std::string label = "attr " + s.field.name;
@@ -240,7 +246,8 @@ int run_info(const InfoArgs& a) {
       std::printf("  %-13s %s, continuous, within half a step of %.6g\n", "", io::scalar_type_name(s.field.type),
                   std::ldexp(s.step, std::min(b.least_exponent[i], b.most_exponent[i])));
     else
-      std::printf("  %-13s %s, categorical, exact values of nearby input points\n", "", io::scalar_type_name(s.field.type));
+      std::printf("  %-13s %s, categorical, exact values of %s\n", "", io::scalar_type_name(s.field.type),
+                  p.kept_points ? "their own input points" : "nearby input points");
   }
   if (a.tiles) print_tile_table(reader, b.tile_radius, b.tile_form);
   return 0;

@@ -114,6 +114,8 @@ void validate_parameters(const CodecParameters& p) {
   require(no_direct_layer || (finite_positive(p.direct_error) && finite_positive(p.direct_step) &&
                               p.direct_step <= direct_step_for(p.direct_error) * (1 + 1e-12)),
           "--max-error must be positive (and the direct step within its bound)");
+  require(!p.kept_points || (p.direct_step > 0 && p.error_bound && p.tile_radius_scales && p.direct_sweeps),
+          "kept points need a direct lattice under a bound");
 }
 
 }  // namespace sspc::engine
@@ -124,10 +126,14 @@ namespace {
 constexpr std::uint32_t kParametersTagV1 = 0x31505053;  // "SPP1": no direct layer
 constexpr std::uint32_t kParametersTagV2 = 0x32505053;  // "SPP2": tiles of one radius
 constexpr std::uint32_t kParametersTagV3 = 0x33505053;  // "SPP3": direct points as cells only
-constexpr std::uint32_t kParametersTag = 0x34505053;    // "SPP4"
+constexpr std::uint32_t kParametersTagV4 = 0x34505053;  // "SPP4": resampled points
+constexpr std::uint32_t kParametersTag = 0x35505053;    // "SPP5": a point mode follows
+// The point mode of an "SPP5" blob: the only one it has so far.
+constexpr std::uint64_t kKeptPointsMode = 1;
 
 std::uint32_t parameters_tag(const CodecParameters& p) {
-  if (p.direct_sweeps) return kParametersTag;
+  if (p.kept_points) return kParametersTag;
+  if (p.direct_sweeps) return kParametersTagV4;
   return p.tile_radius_scales ? kParametersTagV3 : kParametersTagV2;
 }
 }
@@ -151,6 +157,7 @@ std::vector<std::uint8_t> serialize_parameters(const CodecParameters& p) {
   w.write_f64(p.direct_error);
   w.write_f64(p.direct_step);
   w.write_varint(p.error_bound ? 1 : 0);
+  if (p.kept_points) w.write_varint(kKeptPointsMode);
   return w.take();
 }
 
@@ -174,11 +181,12 @@ int default_atom_count(double expected_patches) {
 CodecParameters parse_parameters(const std::vector<std::uint8_t>& bytes) {
   ByteReader r(bytes, "parameters blob");
   const std::uint32_t tag = r.read_u32();
-  if (tag != kParametersTag && tag != kParametersTagV3 && tag != kParametersTagV2 && tag != kParametersTagV1)
+  if (tag != kParametersTag && tag != kParametersTagV4 && tag != kParametersTagV3 && tag != kParametersTagV2 &&
+      tag != kParametersTagV1)
     throw Error(ErrorCode::Corrupted, "parameters blob: unknown tag");
   CodecParameters p;
-  p.tile_radius_scales = tag == kParametersTag || tag == kParametersTagV3;
-  p.direct_sweeps = tag == kParametersTag;
+  p.tile_radius_scales = tag == kParametersTag || tag == kParametersTagV4 || tag == kParametersTagV3;
+  p.direct_sweeps = tag == kParametersTag || tag == kParametersTagV4;
   auto small = [&](const char* what) {
     return static_cast<int>(r.read_count(1u << 20, what));
   };
@@ -200,6 +208,14 @@ CodecParameters parse_parameters(const std::vector<std::uint8_t>& bytes) {
     p.direct_step = r.read_f64();
     const auto bound = r.read_count(1, "error bound flag");
     p.error_bound = bound == 1;
+  }
+  if (tag == kParametersTag) {
+    // A mode this build does not know changes what every tile holds.
+    const std::uint64_t mode = r.read_varint();
+    if (mode != kKeptPointsMode)
+      throw Error(ErrorCode::VersionUnsupported,
+                  "parameters blob: point mode " + std::to_string(mode) + ", which this build does not know");
+    p.kept_points = true;
   }
   r.expect_end();
   try {

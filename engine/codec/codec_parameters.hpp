@@ -41,6 +41,10 @@ struct CodecParameters {
   // lattice cells (parameters "SPP4", container version 5; needs
   // tile_radius_scales).
   bool direct_sweeps = false;
+  // Whether every input point is decoded once, on the direct lattice, with
+  // no patches (`--keep-points`, parameters "SPP5"; engine/codec/
+  // kept_points.hpp): the tiles then carry kept-point payloads.
+  bool kept_points = false;
 };
 
 // What the user may set; unset values follow from the data.

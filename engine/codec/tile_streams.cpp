@@ -5,6 +5,7 @@
 #include <cmath>
 #include <functional>
 
+#include "engine/codec/kept_points.hpp"
 #include "engine/codec/normal_predictor.hpp"
 #include "engine/codec/seed_separation.hpp"
 #include "engine/coding/byte_stream.hpp"
@@ -290,12 +291,25 @@ PayloadLayout parse_layout(std::span<const std::uint8_t> payload, const CodecPar
 
 TileStreamHead tile_stream_head(std::span<const std::uint8_t> payload, const CodecParameters& params,
                                 const std::string& context) {
+  if (params.kept_points) {
+    // Kept points: the cells and their repeats count as the direct stream.
+    const KeptHead kept = kept_points_head(payload, context);
+    TileStreamHead head;
+    head.direct.count = head.direct.cells = kept.points;
+    head.sizes[static_cast<int>(TileStream::Direct)] = kept.cell_bytes + kept.repeat_bytes;
+    return head;
+  }
   ByteReader r(payload, context);
   return read_head(r, params, std::uint64_t{1} << 40);
 }
 
 TileContent decode_tile_streams(std::span<const std::uint8_t> payload, const CodecParameters& params,
                                 const std::string& context) {
+  if (params.kept_points) {
+    TileContent kept;
+    kept.direct = decode_kept_points(payload, context);
+    return kept;
+  }
   const PayloadLayout layout = parse_layout(payload, params, context);
   std::vector<RangeDecoder> decoders;
   decoders.reserve(kTileStreamCount);

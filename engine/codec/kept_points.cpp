@@ -1,0 +1,217 @@
+#include "engine/codec/kept_points.hpp"
+
+#include <algorithm>
+#include <array>
+#include <numeric>
+
+#include "engine/coding/byte_stream.hpp"
+#include "engine/coding/integer_models.hpp"
+#include "engine/coding/lattice_point_coder.hpp"
+#include "engine/coding/range_coder.hpp"
+#include "engine/geometry/morton.hpp"
+#include "error/error.hpp"
+
+namespace sspc::engine {
+namespace {
+
+// Copies of a cell beyond the first, coded per cell in the cells' order:
+// a "repeated" bit, then the copies beyond the second. Both in the context
+// of whether the cell before was repeated: duplicates and the returns of one
+// pulse come in runs.
+class RepeatModels {
+ public:
+  void encode(RangeEncoder& e, std::uint32_t repeats) {
+    e.encode(repeats > 0, repeated_[previous_]);
+    if (repeats > 0) more_[previous_].encode(e, repeats - 1);
+    previous_ = repeats > 0 ? 1 : 0;
+  }
+  std::uint32_t decode(RangeDecoder& d) {
+    std::uint32_t repeats = 0;
+    if (d.decode(repeated_[previous_])) repeats = 1 + more_[previous_].decode(d);
+    previous_ = repeats > 0 ? 1 : 0;
+    return repeats;
+  }
+
+ private:
+  std::array<BitModel, 2> repeated_{};
+  std::array<UnsignedIntModel, 2> more_{};
+  int previous_ = 0;
+};
+
+std::uint64_t window_key(const DirectCell& c, const DirectWindow& w) {
+  return morton_encode(static_cast<std::uint32_t>(c[0] - w.offset[0]), static_cast<std::uint32_t>(c[1] - w.offset[1]),
+                       static_cast<std::uint32_t>(c[2] - w.offset[2]));
+}
+
+}  // namespace
+
+namespace {
+
+// Windows are the occupied blocks of 2^21 cells a side, in ascending
+// (z, y, x) order of their block.
+using BlockKey = std::array<std::uint64_t, 3>;
+
+BlockKey block_of(const DirectCell& c) {
+  return {c[2] >> kMaxDirectDepth, c[1] >> kMaxDirectDepth, c[0] >> kMaxDirectDepth};
+}
+
+void write_window(ByteWriter& w, std::size_t cells, const DirectWindow& window) {
+  w.write_varint(cells);
+  for (int a = 0; a < 3; ++a) w.write_varint(window.offset[a]);
+  w.write_varint(static_cast<std::uint64_t>(window.depth));
+}
+
+}  // namespace
+
+KeptPoints encode_kept_points(const CodecParameters& params, const TileHeader& header, std::span<const double> xyz) {
+  const std::size_t n = xyz.size() / 3;
+  if (n > kMaxDirectPointsPerTile)
+    throw Error(ErrorCode::LimitExceeded, "kept points: " + std::to_string(n) + " points in one tile, over 2^24");
+  KeptPoints out;
+  ByteWriter w;
+  w.write_varint(n);
+  if (n == 0) {
+    out.streams = w.take();
+    return out;
+  }
+  const DirectLattice lattice(header, params.direct_step);
+  std::vector<DirectCell> cells(n);
+  for (std::size_t i = 0; i < n; ++i) cells[i] = lattice.cell_of(&xyz[3 * i]);
+  out.order.resize(n);
+  std::iota(out.order.begin(), out.order.end(), 0u);
+  std::stable_sort(out.order.begin(), out.order.end(),
+                   [&](std::uint32_t a, std::uint32_t b) { return block_of(cells[a]) < block_of(cells[b]); });
+  ByteWriter windows;
+  std::size_t window_count = 0;
+  RangeEncoder cell_coder;
+  std::vector<std::uint32_t> repeats;
+  for (std::size_t begin = 0; begin < n;) {
+    const BlockKey block = block_of(cells[out.order[begin]]);
+    std::size_t end = begin + 1;
+    while (end < n && block_of(cells[out.order[end]]) == block) ++end;
+    std::vector<DirectCell> mine(end - begin);
+    for (std::size_t k = begin; k < end; ++k) mine[k - begin] = cells[out.order[k]];
+    const DirectWindow window = window_of(mine);
+    const auto key = [&](std::uint32_t i) { return window_key(cells[i], window); };
+    std::stable_sort(out.order.begin() + static_cast<std::ptrdiff_t>(begin),
+                     out.order.begin() + static_cast<std::ptrdiff_t>(end),
+                     [&](std::uint32_t a, std::uint32_t b) { return key(a) < key(b); });
+    std::vector<LatticeCell> distinct;
+    for (std::size_t k = begin; k < end; ++k) {
+      const std::uint32_t i = out.order[k];
+      if (k > begin && key(i) == key(out.order[k - 1])) {
+        ++repeats.back();
+        continue;
+      }
+      distinct.push_back({static_cast<std::uint32_t>(cells[i][0] - window.offset[0]),
+                          static_cast<std::uint32_t>(cells[i][1] - window.offset[1]),
+                          static_cast<std::uint32_t>(cells[i][2] - window.offset[2])});
+      repeats.push_back(0);
+    }
+    encode_lattice_points(cell_coder, distinct, window.depth);
+    write_window(windows, distinct.size(), window);
+    ++window_count;
+    out.cells += distinct.size();
+    begin = end;
+  }
+  RangeEncoder repeat_coder;
+  if (out.cells < n) {
+    RepeatModels models;
+    for (std::uint32_t r : repeats) models.encode(repeat_coder, r);
+  }
+  const std::vector<std::uint8_t> cell_bytes = cell_coder.finish();
+  const std::vector<std::uint8_t> repeat_bytes = out.cells < n ? repeat_coder.finish() : std::vector<std::uint8_t>{};
+  w.write_varint(window_count);
+  w.write_bytes(windows.take());
+  w.write_varint(cell_bytes.size());
+  w.write_varint(repeat_bytes.size());
+  w.write_bytes(cell_bytes);
+  w.write_bytes(repeat_bytes);
+  out.streams = w.take();
+  out.cell_bytes = cell_bytes.size();
+  out.repeat_bytes = repeat_bytes.size();
+  return out;
+}
+
+namespace {
+
+struct KeptWindow {
+  std::size_t cells = 0;
+  DirectWindow window;
+};
+
+struct KeptLayout {
+  KeptHead head;
+  std::vector<KeptWindow> windows;
+};
+
+// Reads the head; with `streams_follow`, checks that exactly the declared
+// stream bytes follow it.
+KeptLayout read_layout(ByteReader& r, const std::string& context, std::uint64_t max_stream) {
+  KeptLayout l;
+  l.head.points = r.read_count(kMaxDirectPointsPerTile, "point count");
+  if (l.head.points == 0) return l;
+  const std::size_t count = r.read_count(l.head.points, "window count");
+  if (count == 0) throw Error(ErrorCode::Corrupted, context + ": kept points: no window for the points");
+  for (std::size_t k = 0; k < count; ++k) {
+    KeptWindow kw;
+    kw.cells = r.read_count(l.head.points - l.head.cells, "cell count");
+    if (kw.cells == 0) throw Error(ErrorCode::Corrupted, context + ": kept points: a window of no cell");
+    for (int a = 0; a < 3; ++a) kw.window.offset[a] = r.read_count(kMaxDirectCell, "window offset");
+    kw.window.depth = static_cast<int>(r.read_count(kMaxDirectDepth, "window depth"));
+    for (int a = 0; a < 3; ++a)
+      if (kw.window.offset[a] + (std::uint64_t{1} << kw.window.depth) - 1 > kMaxDirectCell)
+        throw Error(ErrorCode::Corrupted, context + ": kept points: window past the largest cell");
+    l.head.cells += kw.cells;
+    l.windows.push_back(kw);
+  }
+  l.head.cell_bytes = r.read_count(max_stream, "cells stream size");
+  l.head.repeat_bytes = r.read_count(max_stream, "repeats stream size");
+  return l;
+}
+
+}  // namespace
+
+KeptHead kept_points_head(std::span<const std::uint8_t> streams, const std::string& context) {
+  ByteReader r(streams, context + ": kept points");
+  return read_layout(r, context, std::uint64_t{1} << 40).head;
+}
+
+std::vector<DirectCell> decode_kept_points(std::span<const std::uint8_t> streams, const std::string& context) {
+  ByteReader r(streams, context + ": kept points");
+  const KeptLayout layout = read_layout(r, context, streams.size());
+  const std::size_t n = layout.head.points;
+  std::vector<DirectCell> out;
+  if (n == 0) {
+    r.expect_end();
+    return out;
+  }
+  const std::span<const std::uint8_t> cell_bytes = r.read_bytes(layout.head.cell_bytes);
+  const std::span<const std::uint8_t> repeat_bytes = r.read_bytes(layout.head.repeat_bytes);
+  r.expect_end();
+  const bool repeated = layout.head.cells < n;
+  if (repeated == repeat_bytes.empty())
+    throw Error(ErrorCode::Corrupted, context + ": kept points: a repeats stream must be there exactly when cells repeat");
+  RangeDecoder cell_decoder(cell_bytes, context + ": kept cells stream");
+  RangeDecoder repeat_decoder(repeat_bytes, context + ": kept repeats stream");
+  RepeatModels models;
+  out.reserve(n);
+  for (const KeptWindow& kw : layout.windows) {
+    const std::vector<LatticeCell> cells = decode_lattice_points(cell_decoder, kw.cells, kw.window.depth);
+    const DirectWindow& w = kw.window;
+    for (const LatticeCell& cell : cells) {
+      const std::uint64_t copies = 1 + (repeated ? std::uint64_t{models.decode(repeat_decoder)} : 0);
+      if (copies > n - out.size() || repeat_decoder.overrun())
+        repeat_decoder.fail("more points than the tile's " + std::to_string(n));
+      out.insert(out.end(), copies, DirectCell{w.offset[0] + cell[0], w.offset[1] + cell[1], w.offset[2] + cell[2]});
+    }
+  }
+  if (!cell_decoder.at_exact_end()) cell_decoder.fail("stream length does not match its content");
+  if (out.size() != n)
+    throw Error(ErrorCode::Corrupted, context + ": kept points: the cells hold " + std::to_string(out.size()) +
+                                          " points, the tile says " + std::to_string(n));
+  if (repeated && !repeat_decoder.at_exact_end()) repeat_decoder.fail("stream length does not match its content");
+  return out;
+}
+
+}  // namespace sspc::engine
