@@ -107,7 +107,7 @@ std::vector<io::PointBlock> tile_blocks(const io::ContainerReader& reader, std::
   parts = {};
   all.set_attribute_fields(attributes.fields);
   decode_tile_attributes(attributes.stored, attributes.wanted, reader.read_tile_attribute_section(t), all.xyz,
-                         all.attributes, reader.name() + ": tile " + std::to_string(t));
+                         all.attributes, reader.name() + ": tile " + std::to_string(t), decoder.in_input_order());
   return blocks;
 }
 

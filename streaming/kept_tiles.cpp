@@ -96,14 +96,14 @@ CloudFrame kept_frame(const KeptLattice& lattice, const std::array<double, 3>& b
   return f;
 }
 
-KeptTile code_kept_tile(const TilePoints& tile, const CloudFrame& frame, const engine::CodecParameters& params,
-                        const std::vector<io::StoredAttribute>& attributes) {
+namespace {
+
+KeptTile code_in(engine::KeptOrder order, const TilePoints& tile, const engine::TileHeader& header,
+                 const engine::CodecParameters& params, const std::vector<io::StoredAttribute>& attributes) {
   KeptTile out;
-  // Regions reach a cell past the cloud's box on its outer sides; the
-  // header's origin is a whole number of cells from the frame's.
-  out.header = tile_header_for(tile.box, frame, params.direct_step, params.direct_step);
+  out.header = header;
   const std::span<const double> own = std::span<const double>(tile.points.xyz).first(3 * tile.own);
-  engine::KeptPoints kept = engine::encode_kept_points(params, out.header, own);
+  engine::KeptPoints kept = engine::encode_kept_points(params, out.header, own, order);
   engine::ByteWriter w;
   engine::write_tile_header(w, out.header, engine::TileHeaderLayout::WithRadiusScale);
   w.write_bytes(kept.streams);
@@ -116,8 +116,24 @@ KeptTile code_kept_tile(const TilePoints& tile, const CloudFrame& frame, const e
   std::vector<double> decoded(3 * kept.order.size());
   for (std::size_t i = 0; i < kept.order.size(); ++i)
     lattice.position(lattice.cell_of(&own[3 * kept.order[i]]), &decoded[3 * i]);
-  out.attribute_section = encode_kept_attributes(attributes, decoded, tile.points, kept.order);
+  out.attribute_section = encode_kept_attributes(attributes, decoded, tile.points, kept.order,
+                                                 order == engine::KeptOrder::Sequence);
   return out;
+}
+
+}  // namespace
+
+KeptTile code_kept_tile(const TilePoints& tile, const CloudFrame& frame, const engine::CodecParameters& params,
+                        const std::vector<io::StoredAttribute>& attributes) {
+  // Regions reach a cell past the cloud's box on its outer sides; the
+  // header's origin is a whole number of cells from the frame's.
+  const engine::TileHeader header = tile_header_for(tile.box, frame, params.direct_step, params.direct_step);
+  // Points as scanned (in time) or as placed (in space): whichever is
+  // smaller for this tile, attributes included.
+  KeptTile lattice = code_in(engine::KeptOrder::Lattice, tile, header, params, attributes);
+  KeptTile sequence = code_in(engine::KeptOrder::Sequence, tile, header, params, attributes);
+  const auto bytes = [](const KeptTile& t) { return t.payload.size() + t.attribute_section.size(); };
+  return bytes(sequence) < bytes(lattice) ? std::move(sequence) : std::move(lattice);
 }
 
 }  // namespace sspc::streaming

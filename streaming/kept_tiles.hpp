@@ -56,8 +56,9 @@ struct KeptTile {
   std::size_t cells = 0;  // distinct lattice cells
 };
 
-// The tile's own points (its halo is not read); `attributes` as the
-// container stores them (empty: none).
+// The tile's own points (its halo is not read), in lattice order or in
+// their input order, whichever codes smaller; `attributes` as the container
+// stores them (empty: none).
 KeptTile code_kept_tile(const TilePoints& tile, const CloudFrame& frame, const engine::CodecParameters& params,
                         const std::vector<io::StoredAttribute>& attributes);
 

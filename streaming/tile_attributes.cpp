@@ -27,6 +27,9 @@ constexpr double kQuantizationShare = 0.5;
 // Kept points: a float's finest step is 2^-61 of the power of two at or
 // above its peak, so every value down to 2^-8 of the peak (2^-37 for a
 // float32) is a whole number of steps, under the coder's 2^61.
+// Each tile then codes within the coarsest power-of-two multiple of that
+// step which all its values are whole numbers of (integers stored times 256,
+// such as 8-bit colour in 16-bit fields, within 256): exact either way.
 constexpr int kExactStepBits = 61;
 
 engine::AttributeCoding coding_of(const io::StoredAttribute& a) {
@@ -80,7 +83,7 @@ std::vector<io::StoredAttribute> plan_attributes(const std::vector<io::Attribute
       // A step the user gives is kept in every tile; the default is the
       // finest, each tile coarsening it to what its resampling can hold or,
       // for kept points, to the coarsest its values are whole multiples of.
-      a.adaptive = g == given.end() && !(kept && io::is_integer(a.field.type));
+      a.adaptive = g == given.end();
       if (g != given.end()) given.erase(g);
     }
     out.push_back(std::move(a));
@@ -143,14 +146,43 @@ struct TileValues {
 };
 using ValuesOf = std::function<TileValues(std::size_t attribute)>;
 
-// One stream per attribute on the decoded points, in the coding order of
-// their positions.
+// The coding orders a tile's streams may use: the spatial one of the
+// decoded positions and, for kept points in input order, that order itself.
+// Such a tile's streams then begin with a byte naming theirs (StreamOrder).
+struct TileOrders {
+  engine::CodingOrder spatial;
+  std::optional<engine::CodingOrder> sequence;
+};
+
+enum class StreamOrder : std::uint8_t { Spatial = 0, Sequence = 1 };
+
+TileOrders tile_orders(std::span<const double> decoded_xyz, bool in_sequence) {
+  TileOrders orders{engine::CodingOrder(decoded_xyz, parallel_pieces()), std::nullopt};
+  if (in_sequence) orders.sequence = engine::CodingOrder::in_sequence(decoded_xyz.size() / 3);
+  return orders;
+}
+
+// The stream of one attribute: in the spatial order, or in the order that
+// codes it smaller, prefixed with its name, when there are two.
+std::vector<std::uint8_t> encode_stream(const engine::AttributeCoding& coding, const TileOrders& orders,
+                                        std::span<const double> values, const engine::AttributeReference& reference) {
+  std::vector<std::uint8_t> best = engine::encode_attribute(coding, orders.spatial, values, reference);
+  if (!orders.sequence) return best;
+  std::vector<std::uint8_t> in_sequence = engine::encode_attribute(coding, *orders.sequence, values, reference);
+  const bool sequence = in_sequence.size() < best.size();
+  if (sequence) best.swap(in_sequence);
+  best.insert(best.begin(), static_cast<std::uint8_t>(sequence ? StreamOrder::Sequence : StreamOrder::Spatial));
+  return best;
+}
+
+// One stream per attribute on the decoded points.
 std::vector<std::uint8_t> code_section(const std::vector<io::StoredAttribute>& stored,
-                                       std::span<const double> decoded_xyz, const ValuesOf& values_of) {
+                                       std::span<const double> decoded_xyz, const ValuesOf& values_of,
+                                       bool in_sequence = false) {
   std::vector<io::CodedAttributeStream> streams(stored.size());
   for (std::size_t a = 0; a < stored.size(); ++a) streams[a].attribute = a;
   if (decoded_xyz.empty()) return io::encode_attribute_section(streams);
-  const engine::CodingOrder order(decoded_xyz, parallel_pieces());
+  const TileOrders orders = tile_orders(decoded_xyz, in_sequence);
   const ColourRoles roles = colour_roles(stored);
   std::vector<std::vector<double>> given(stored.size());
   std::vector<engine::AttributeCoding> codings(stored.size());
@@ -163,7 +195,7 @@ std::vector<std::uint8_t> code_section(const std::vector<io::StoredAttribute>& s
     codings[a].step = categorical ? 1.0 : tile_step(stored[a], streams[a].step_exponent);
     engine::AttributeReference reference;
     if (roles.follows_green[a]) reference = {codings[*roles.green], given[*roles.green]};
-    streams[a].bytes = engine::encode_attribute(codings[a], order, given[a], reference);
+    streams[a].bytes = encode_stream(codings[a], orders, given[a], reference);
     // Only green's values are read again (red and blue's reference): the
     // others go now, so a tile holds a few value arrays, not one per field.
     if (!(roles.green && a == *roles.green)) std::vector<double>().swap(given[a]);
@@ -243,7 +275,7 @@ std::vector<std::uint8_t> encode_tile_attributes(const std::vector<io::StoredAtt
 
 std::vector<std::uint8_t> encode_kept_attributes(const std::vector<io::StoredAttribute>& stored,
                                                  std::span<const double> decoded_xyz, const io::PointBlock& input,
-                                                 std::span<const std::uint32_t> order) {
+                                                 std::span<const std::uint32_t> order, bool in_sequence) {
   check_fields(stored, input, order.size());
   if (decoded_xyz.size() != 3 * order.size())
     throw Error(ErrorCode::Internal, "tile attributes: a kept tile decodes to other points than its own");
@@ -253,12 +285,12 @@ std::vector<std::uint8_t> encode_kept_attributes(const std::vector<io::StoredAtt
     for (std::size_t i = 0; i < order.size(); ++i) v.values[i] = input.attributes.get(a, order[i]);
     if (stored[a].field.kind == io::AttributeKind::Continuous) v.exponent = exact_exponent(stored[a], v.values);
     return v;
-  });
+  }, in_sequence);
 }
 
 void decode_tile_attributes(const std::vector<io::StoredAttribute>& stored, const std::vector<std::size_t>& wanted,
                             std::span<const std::uint8_t> section, std::span<const double> decoded_xyz,
-                            io::AttributeTable& out, const std::string& context) {
+                            io::AttributeTable& out, const std::string& context, bool in_sequence) {
   const std::size_t n = decoded_xyz.size() / 3;
   out.resize(n);
   if (wanted.empty()) return;
@@ -280,7 +312,7 @@ void decode_tile_attributes(const std::vector<io::StoredAttribute>& stored, cons
   for (std::size_t a = 0; a < stored.size(); ++a)
     if (needed[a] && of[a] == nullptr) throw Error(ErrorCode::Corrupted, context + ": no stream for attribute " + stored[a].field.name);
   if (n == 0) return;
-  const engine::CodingOrder order(decoded_xyz, parallel_pieces());
+  const TileOrders orders = tile_orders(decoded_xyz, in_sequence);
   std::vector<std::vector<double>> values(stored.size());
   std::vector<engine::AttributeCoding> codings(stored.size());
   const auto decode = [&](std::size_t a) {
@@ -289,8 +321,17 @@ void decode_tile_attributes(const std::vector<io::StoredAttribute>& stored, cons
     codings[a].step = categorical ? 1.0 : tile_step(stored[a], of[a]->step_exponent);
     engine::AttributeReference reference;
     if (roles.follows_green[a]) reference = {codings[*roles.green], values[*roles.green]};
-    values[a] = engine::decode_attribute(codings[a], order, of[a]->bytes, n, context + ": attribute " + stored[a].field.name,
-                                         reference);
+    const std::string where = context + ": attribute " + stored[a].field.name;
+    std::span<const std::uint8_t> bytes = of[a]->bytes;
+    const engine::CodingOrder* order = &orders.spatial;
+    if (orders.sequence) {
+      if (bytes.empty()) throw Error(ErrorCode::Truncated, where + ": no order byte");
+      if (bytes[0] > static_cast<std::uint8_t>(StreamOrder::Sequence))
+        throw Error(ErrorCode::Corrupted, where + ": unknown coding order " + std::to_string(bytes[0]));
+      if (bytes[0] == static_cast<std::uint8_t>(StreamOrder::Sequence)) order = &*orders.sequence;
+      bytes = bytes.subspan(1);
+    }
+    values[a] = engine::decode_attribute(codings[a], *order, bytes, n, where, reference);
   };
   tbb::parallel_for(std::size_t{0}, stored.size(), [&](std::size_t a) {
     if (needed[a] && !roles.follows_green[a]) decode(a);

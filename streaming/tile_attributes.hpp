@@ -53,17 +53,21 @@ std::vector<std::uint8_t> encode_tile_attributes(const std::vector<io::StoredAtt
 // The attribute section of a tile of kept points (engine/codec/
 // kept_points.hpp): decoded point i, at decoded_xyz[3 i], is input point
 // order[i] of the tile's own, and carries its values, within the steps of
-// `stored` (exact by default).
+// `stored` (exact by default). in_sequence: the points decode in their input
+// order, and each stream is coded in that order or the spatial one,
+// whichever is smaller, after a byte saying which (0 spatial, 1 sequence).
 std::vector<std::uint8_t> encode_kept_attributes(const std::vector<io::StoredAttribute>& stored,
                                                  std::span<const double> decoded_xyz, const io::PointBlock& input,
-                                                 std::span<const std::uint32_t> order);
+                                                 std::span<const std::uint32_t> order, bool in_sequence);
 
 // Decodes the attributes `wanted` (indices into `stored`, ascending) of a
-// tile's section into `out`, whose fields must be theirs, as D rows.
+// tile's section into `out`, whose fields must be theirs, as D rows;
+// in_sequence for a tile of kept points in input order (their streams
+// begin with an order byte).
 // Throws VersionUnsupported for a coder this build does not know,
 // Corrupted / Truncated naming `context` for a bad section or stream.
 void decode_tile_attributes(const std::vector<io::StoredAttribute>& stored, const std::vector<std::size_t>& wanted,
                             std::span<const std::uint8_t> section, std::span<const double> decoded_xyz,
-                            io::AttributeTable& out, const std::string& context);
+                            io::AttributeTable& out, const std::string& context, bool in_sequence = false);
 
 }  // namespace sspc::streaming

@@ -4,7 +4,7 @@
 add_library(sspc_engine_attributes STATIC
   attribute_transfer.cpp
   coding_order.cpp
-  residual_model.cpp
+  recurring_residuals.cpp
   attribute_coder.cpp
   continuous_coder.cpp
   categorical_coder.cpp

@@ -73,6 +73,7 @@ const char* attribute_scheme_name(std::uint8_t scheme) {
     case AttributeScheme::ContinuousWeighted: return "continuous weighted";
     case AttributeScheme::ContinuousNearest: return "continuous nearest";
     case AttributeScheme::ContinuousReferenced: return "continuous referenced";
+    case AttributeScheme::ContinuousRecurring: return "continuous recurring";
     case AttributeScheme::CategoricalConstant: return "categorical constant";
     case AttributeScheme::CategoricalPalette: return "categorical palette";
   }

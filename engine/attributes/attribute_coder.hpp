@@ -35,6 +35,11 @@
 //                         attribute's own scheme 1 residual at that point
 //                         times its step over this one's (below): colour
 //                         channels after the first.
+//     4  Recurring        as 2, each residual coded through the move-to-
+//                         front table of recurring_residuals.hpp (its new
+//                         values with the ResidualModel of the point's
+//                         context): GPS time, whose gaps to a neighbour's
+//                         recur.
 //   Categorical
 //     16 Constant         f64 value: every point decodes to it.
 //     17 Palette          varint P (2 to min(65536, point count)), u8 form,
@@ -106,6 +111,7 @@ enum class AttributeScheme : std::uint8_t {
   ContinuousWeighted = 1,
   ContinuousNearest = 2,
   ContinuousReferenced = 3,
+  ContinuousRecurring = 4,
   CategoricalConstant = 16,
   CategoricalPalette = 17,
 };

@@ -117,4 +117,21 @@ CodingOrder::CodingOrder(std::span<const double> xyz, const PieceRunner& run) {
   });
 }
 
+CodingOrder CodingOrder::in_sequence(std::size_t n) {
+  if (n >= std::numeric_limits<std::uint32_t>::max())
+    throw Error(ErrorCode::InvalidArgument, "attribute coding order: " + std::to_string(n) + " points");
+  CodingOrder c;
+  c.order_.resize(n);
+  for (std::size_t i = 0; i < n; ++i) c.order_[i] = static_cast<std::uint32_t>(i);
+  c.predictor_count_.assign(n, 0);
+  c.predictors_.assign(kMaxNeighbours * n, Predictor{});
+  for (std::size_t i = 1; i < n; ++i) {
+    const std::size_t count = std::min(i, kMaxNeighbours);
+    for (std::size_t k = 0; k < count; ++k)
+      c.predictors_[kMaxNeighbours * i + k] = {static_cast<std::uint32_t>(i - 1 - k), (k + 1) * (k + 1)};
+    c.predictor_count_[i] = static_cast<std::uint8_t>(count);
+  }
+  return c;
+}
+
 }  // namespace sspc::engine

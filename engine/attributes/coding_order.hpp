@@ -41,6 +41,12 @@ class CodingOrder {
   // does not depend on how they run).
   explicit CodingOrder(std::span<const double> xyz, const PieceRunner& run = {});
 
+  // Points coded in their own order, each predicted by the (up to) 3 before
+  // it at squared distances 1, 4 and 9: for points that come in the order a
+  // scanner took them (kept points in input order), whose neighbours in
+  // time carry the attributes a spatial order scatters (GPS time above all).
+  static CodingOrder in_sequence(std::size_t n);
+
   std::size_t size() const { return order_.size(); }
   // The point coded at `position` (an index into the decoded points).
   std::uint32_t point(std::size_t position) const { return order_[position]; }
@@ -52,6 +58,8 @@ class CodingOrder {
   }
 
  private:
+  CodingOrder() = default;
+
   std::vector<std::uint32_t> order_;
   std::vector<std::uint8_t> predictor_count_;
   std::vector<Predictor> predictors_;  // kMaxNeighbours per position

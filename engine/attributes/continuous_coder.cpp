@@ -9,7 +9,8 @@
 
 #include "engine/attributes/attribute_coder.hpp"
 #include "engine/attributes/attribute_streams.hpp"
-#include "engine/attributes/residual_model.hpp"
+#include "engine/attributes/recurring_residuals.hpp"
+#include "engine/coding/residual_model.hpp"
 #include "engine/coding/byte_stream.hpp"
 #include "error/error.hpp"
 
@@ -92,7 +93,8 @@ class Predictions {
   std::int64_t predict(std::span<const std::int64_t> qs, std::size_t p) const {
     const std::span<const Predictor> preds = order_.predictors(p);
     if (preds.empty()) return fallback_;
-    if (scheme_ == AttributeScheme::ContinuousNearest) return qs[preds[0].position];
+    if (scheme_ == AttributeScheme::ContinuousNearest || scheme_ == AttributeScheme::ContinuousRecurring)
+      return qs[preds[0].position];
     std::int64_t prediction = std::clamp(weighted_prediction(preds, qs), q_min_, q_max_);
     if (scheme_ == AttributeScheme::ContinuousReferenced) {
       // Clamped first: the offset is at most 2^62 steps of the reference.
@@ -134,10 +136,13 @@ std::vector<std::uint8_t> encode_residuals(const Predictions& rule, AttributeSch
   w.write_signed_varint(rule.q_min());
   w.write_varint(static_cast<std::uint64_t>(rule.q_max() - rule.q_min()));
   if (scheme == AttributeScheme::ContinuousReferenced) w.write_u8(static_cast<std::uint8_t>(gain_sixteenths));
-  std::vector<ResidualModel> models(rule.context_count());
   RangeEncoder enc;
-  for (std::size_t p = 0; p < qs.size(); ++p) {
-    models[rule.context(qs, p)].encode(enc, qs[p] - rule.predict(qs, p));
+  if (scheme == AttributeScheme::ContinuousRecurring) {
+    RecurringResiduals residuals(rule.context_count());
+    for (std::size_t p = 0; p < qs.size(); ++p) residuals.encode(enc, qs[p] - rule.predict(qs, p), rule.context(qs, p));
+  } else {
+    std::vector<ResidualModel> models(rule.context_count());
+    for (std::size_t p = 0; p < qs.size(); ++p) models[rule.context(qs, p)].encode(enc, qs[p] - rule.predict(qs, p));
   }
   w.write_bytes(enc.finish());
   return w.take();
@@ -176,7 +181,8 @@ std::vector<std::uint8_t> encode_continuous(double step, const CodingOrder& orde
   const auto keep = [&](std::vector<std::uint8_t> bytes) {
     if (best.empty() || bytes.size() < best.size()) best = std::move(bytes);
   };
-  for (const AttributeScheme scheme : {AttributeScheme::ContinuousWeighted, AttributeScheme::ContinuousNearest}) {
+  for (const AttributeScheme scheme : {AttributeScheme::ContinuousWeighted, AttributeScheme::ContinuousNearest,
+                                       AttributeScheme::ContinuousRecurring}) {
     keep(encode_residuals(Predictions(order, scheme, q_min, q_span), scheme, qs, 0));
   }
   if (!reference.values.empty()) {
@@ -206,7 +212,7 @@ std::vector<double> decode_continuous(double step, const CodingOrder& order, std
     return values;
   }
   if (scheme != AttributeScheme::ContinuousWeighted && scheme != AttributeScheme::ContinuousNearest &&
-      scheme != AttributeScheme::ContinuousReferenced) {
+      scheme != AttributeScheme::ContinuousReferenced && scheme != AttributeScheme::ContinuousRecurring) {
     throw Error(ErrorCode::Corrupted, context + ": unknown continuous attribute scheme " +
                                           std::to_string(static_cast<unsigned>(scheme)));
   }
@@ -229,6 +235,7 @@ std::vector<double> decode_continuous(double step, const CodingOrder& order, std
   }
   const Predictions rule(order, scheme, q_min, q_span, offsets, gain);
   std::vector<ResidualModel> models(rule.context_count());
+  RecurringResiduals recurring(scheme == AttributeScheme::ContinuousRecurring ? rule.context_count() : 0);
   std::vector<std::int64_t> qs(n);
   RangeDecoder dec(r.read_bytes(r.remaining()), context);
   decode_range_part(dec, [&] {
@@ -236,7 +243,8 @@ std::vector<double> decode_continuous(double step, const CodingOrder& order, std
       if (p % kOverrunCheckPeriod == 0 && dec.overrun()) fail_range_part(dec, "stream ends early");
       const std::size_t ctx = rule.context(qs, p);
       const std::int64_t prediction = rule.predict(qs, p);
-      const std::int64_t residual = models[ctx].decode(dec);
+      const std::int64_t residual =
+          scheme == AttributeScheme::ContinuousRecurring ? recurring.decode(dec, ctx) : models[ctx].decode(dec);
       if (residual < rule.q_min() - prediction || residual > rule.q_max() - prediction) {
         fail_range_part(dec, "value outside its declared range at point " + std::to_string(p));
       }

@@ -6,14 +6,22 @@
 // one input point, and its attributes are that point's own.
 //
 // The payload after the tile header (docs/format.md, "Kept points"):
-//   varint N, the points (<= 2^24); when N > 0:
-//   varint W, the windows (1..N): the occupied blocks of 2^21 cells a side,
-//   in ascending (z, y, x) order of their block; per window, varint C (its
-//   distinct cells, >= 1, all windows' together at most N), 3 varints (its
-//   offset), varint L (its depth, <= 21);
-//   varints, the sizes of the cells and repeats streams; the cells stream
-//   (each window's cells in turn, lattice point coder, count C, depth L);
-//   the repeats stream (empty when the cells number N).
+//   varint N, the points (<= 2^24); when N > 0, varint, the order (0 lattice,
+//   1 sequence), then
+//   lattice: varint W, the windows (1..N): the occupied blocks of 2^21 cells
+//   a side, in ascending (z, y, x) order of their block; per window, varint
+//   C (its distinct cells, >= 1, all windows' together at most N), 3
+//   varints (its offset), varint L (its depth, <= 21); varints, the sizes
+//   of the cells and repeats streams; the cells stream (each window's cells
+//   in turn, lattice point coder, count C, depth L); the repeats stream
+//   (empty when the cells number N);
+//   sequence: 3 varints, the first cell; varint, the size of the sequence
+//   stream; the stream: for every later point and axis, its step from the
+//   point before less the median of the last three steps (fewer: the last
+//   one, or 0), through the ResidualModel of context (s, c): s = min(bit
+//   width of the axis's last step, 10); c = 0 for x, min(w(r_x), 6) for y,
+//   min(w(r_x) + w(r_y), 8) for z, w the bit width of |residual| coded
+//   before at that point.
 #include <cstdint>
 #include <span>
 #include <string>
@@ -25,10 +33,18 @@
 
 namespace sspc::engine {
 
+// The order the points of a tile decode in: cells in Morton order, or the
+// tile's own points in their input order (a scanner's, whose neighbours in
+// time carry GPS time, returns and scan lines that a spatial order
+// scatters).
+enum class KeptOrder : std::uint8_t { Lattice = 0, Sequence = 1 };
+
 struct KeptPoints {
+  KeptOrder point_order = KeptOrder::Lattice;
   std::vector<std::uint8_t> streams;  // the payload after the tile header
-  // Decoded point i is input point order[i]: cells in ascending Morton
-  // order of their window, the points of a cell in input order.
+  // Decoded point i is input point order[i]: in lattice order, cells in
+  // ascending Morton order of their window, the points of a cell in input
+  // order; in sequence, i itself.
   std::vector<std::uint32_t> order;
   std::size_t cells = 0;
   std::size_t cell_bytes = 0;
@@ -38,11 +54,13 @@ struct KeptPoints {
 // xyz: the tile's own points (3 per point), all inside header's region, at
 // most kMaxDirectPointsPerTile. The lattice is the parameters' direct step
 // from the header's origin.
-KeptPoints encode_kept_points(const CodecParameters& params, const TileHeader& header, std::span<const double> xyz);
+KeptPoints encode_kept_points(const CodecParameters& params, const TileHeader& header, std::span<const double> xyz,
+                              KeptOrder order = KeptOrder::Lattice);
 
 // What the head of a kept-point payload declares (the stream bytes
 // themselves need not be there).
 struct KeptHead {
+  KeptOrder order = KeptOrder::Lattice;
   std::size_t points = 0;
   std::size_t cells = 0;
   std::size_t cell_bytes = 0;
@@ -50,8 +68,12 @@ struct KeptHead {
 };
 KeptHead kept_points_head(std::span<const std::uint8_t> streams, const std::string& context);
 
-// The cells of the decoded points, one per point, in decoding order.
+struct DecodedKeptPoints {
+  KeptOrder order = KeptOrder::Lattice;
+  std::vector<DirectCell> cells;  // one per point, in decoding order
+};
+
 // Throws Corrupted / Truncated / LimitExceeded naming `context`.
-std::vector<DirectCell> decode_kept_points(std::span<const std::uint8_t> streams, const std::string& context);
+DecodedKeptPoints decode_kept_points(std::span<const std::uint8_t> streams, const std::string& context);
 
 }  // namespace sspc::engine

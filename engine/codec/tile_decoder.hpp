@@ -35,6 +35,9 @@ class TileDecoder {
   // Appends the directly coded points (all inside the region).
   void direct_points(std::vector<double>& xyz) const;
   std::size_t direct_point_count() const { return content_.direct_count(); }
+  // Kept points in their input order (their attribute streams say their
+  // coding order).
+  bool in_input_order() const { return content_.in_input_order; }
 
   const TileHeader& header() const { return header_; }
   const std::vector<DecodedPatch>& patches() const { return surface_.patches(); }

@@ -306,8 +306,10 @@ TileStreamHead tile_stream_head(std::span<const std::uint8_t> payload, const Cod
 TileContent decode_tile_streams(std::span<const std::uint8_t> payload, const CodecParameters& params,
                                 const std::string& context) {
   if (params.kept_points) {
+    DecodedKeptPoints decoded = decode_kept_points(payload, context);
     TileContent kept;
-    kept.direct = decode_kept_points(payload, context);
+    kept.direct = std::move(decoded.cells);
+    kept.in_input_order = decoded.order == KeptOrder::Sequence;
     return kept;
   }
   const PayloadLayout layout = parse_layout(payload, params, context);

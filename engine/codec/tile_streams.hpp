@@ -36,6 +36,9 @@ struct TileContent {
   // decoding: the swept points, beside the cells.
   std::vector<double> direct_xyz;
   std::vector<DirectCell> direct_point_cells;
+  // Kept points (CodecParameters::kept_points) decoded in their input
+  // order rather than the cells' (engine/codec/kept_points.hpp).
+  bool in_input_order = false;
   // Decoded: cells and swept points.
   std::size_t direct_count() const { return direct.size() + direct_xyz.size() / 3; }
 };

@@ -7,6 +7,7 @@ add_library(sspc_engine_coding STATIC
   occupancy_tree_coder.cpp
   lattice_point_coder.cpp
   range_coder.cpp
+  residual_model.cpp
   integer_models.cpp
   logistic_mixer.cpp
   zstd_stream.cpp

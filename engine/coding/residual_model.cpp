@@ -1,4 +1,4 @@
-#include "engine/attributes/residual_model.hpp"
+#include "engine/coding/residual_model.hpp"
 
 #include <bit>
 #include <limits>
