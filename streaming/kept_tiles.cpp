@@ -98,6 +98,22 @@ CloudFrame kept_frame(const KeptLattice& lattice, const std::array<double, 3>& b
 
 namespace {
 
+// The order of a tile is chosen on its first points in input order (a
+// stretch of the scan, or of the file's order, as the whole has); both
+// orders on the whole took 2.5 times as long for the same choice on every
+// shared scan.
+constexpr std::size_t kTrialPoints = 32768;
+
+TilePoints first_points(const TilePoints& tile, std::size_t count) {
+  TilePoints t;
+  t.tile = tile.tile;
+  t.box = tile.box;
+  t.own = std::min(tile.own, count);
+  t.points.set_attribute_fields(tile.points.attributes.fields());
+  for (std::size_t i = 0; i < t.own; ++i) t.points.append(tile.points, i);
+  return t;
+}
+
 KeptTile code_in(engine::KeptOrder order, const TilePoints& tile, const engine::TileHeader& header,
                  const engine::CodecParameters& params, const std::vector<io::StoredAttribute>& attributes) {
   KeptTile out;
@@ -128,12 +144,14 @@ KeptTile code_kept_tile(const TilePoints& tile, const CloudFrame& frame, const e
   // Regions reach a cell past the cloud's box on its outer sides; the
   // header's origin is a whole number of cells from the frame's.
   const engine::TileHeader header = tile_header_for(tile.box, frame, params.direct_step, params.direct_step);
-  // Points as scanned (in time) or as placed (in space): whichever is
-  // smaller for this tile, attributes included.
-  KeptTile lattice = code_in(engine::KeptOrder::Lattice, tile, header, params, attributes);
-  KeptTile sequence = code_in(engine::KeptOrder::Sequence, tile, header, params, attributes);
+  // Points as scanned (in time) or as placed (in space): whichever codes
+  // the tile's first points smaller, attributes included.
+  const TilePoints trial = first_points(tile, kTrialPoints);
   const auto bytes = [](const KeptTile& t) { return t.payload.size() + t.attribute_section.size(); };
-  return bytes(sequence) < bytes(lattice) ? std::move(sequence) : std::move(lattice);
+  const bool in_sequence = bytes(code_in(engine::KeptOrder::Sequence, trial, header, params, attributes)) <
+                           bytes(code_in(engine::KeptOrder::Lattice, trial, header, params, attributes));
+  return code_in(in_sequence ? engine::KeptOrder::Sequence : engine::KeptOrder::Lattice, tile, header, params,
+                 attributes);
 }
 
 }  // namespace sspc::streaming

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "engine/codec/codec_parameters.hpp"
+#include "engine/codec/kept_points.hpp"
 #include "engine/codec/tile_header.hpp"
 #include "engine/codec/tile_streams.hpp"
 #include "io/container_format.hpp"
@@ -27,7 +28,18 @@ struct InfoArgs {
   bool tiles = false;
 };
 
-JsonObjectWriter tile_json(std::size_t t, const io::TileIndexEntry& e, double radius, engine::DirectForm form) {
+// How a tile's points are coded, for the tile list: the form of its direct
+// points, or the order of its kept points.
+std::string tile_coding(const engine::CodecParameters& params, const io::TileIndexEntry& entry,
+                        const engine::TileStreamHead& head, std::span<const std::uint8_t> streams,
+                        const std::string& context) {
+  if (params.kept_points)
+    return engine::kept_points_head(streams, context).order == engine::KeptOrder::Sequence ? "kept in sequence"
+                                                                                          : "kept in lattice";
+  return entry.direct_count > 0 ? engine::direct_form_name(head.direct.form) : "-";
+}
+
+JsonObjectWriter tile_json(std::size_t t, const io::TileIndexEntry& e, double radius, const std::string& coding) {
   JsonObjectWriter j;
   j.add_unsigned("tile", t)
       .add_numbers("bbox_min", e.bbox_min)
@@ -35,20 +47,20 @@ JsonObjectWriter tile_json(std::size_t t, const io::TileIndexEntry& e, double ra
       .add_unsigned("points", e.point_count)
       .add_unsigned("seeds", e.seed_count)
       .add_number("radius", radius)
-      .add_string("direct_form", engine::direct_form_name(form))
+      .add_string("direct_form", coding)
       .add_unsigned("offset", e.offset)
       .add_unsigned("bytes", e.size);
   return j;
 }
 
 void print_tile_table(const io::ContainerReader& reader, const std::vector<double>& radii,
-                      const std::vector<engine::DirectForm>& forms) {
+                      const std::vector<std::string>& codings) {
   std::printf("  %6s %10s %8s %10s %-16s %10s  region\n", "tile", "points", "seeds", "R", "direct", "bytes");
   for (std::size_t t = 0; t < reader.tile_count(); ++t) {
     const auto& e = reader.tile(t);
     std::printf("  %6zu %10llu %8u %10.4g %-16s %10llu  (%.6g, %.6g, %.6g) .. (%.6g, %.6g, %.6g)\n", t,
                 static_cast<unsigned long long>(e.point_count), e.seed_count, radii[t],
-                e.direct_count > 0 ? engine::direct_form_name(forms[t]) : "-",
+                codings[t].c_str(),
                 static_cast<unsigned long long>(e.size), e.bbox_min[0], e.bbox_min[1], e.bbox_min[2],
                 e.bbox_max[0], e.bbox_max[1], e.bbox_max[2]);
   }
@@ -63,7 +75,7 @@ struct ByteBudget {
   std::uint64_t direct_points = 0;
   std::uint64_t swept_points = 0;     // of the direct points, those coded as sensor sweeps
   std::vector<double> tile_radius;    // each tile's patch radius, from its head
-  std::vector<engine::DirectForm> tile_form;  // how its direct points are coded
+  std::vector<std::string> tile_coding;  // how its points are coded (tile_coding)
   std::vector<io::StoredAttribute> attributes;
   std::vector<std::uint64_t> attribute_bytes;  // per attribute, over every tile
   std::vector<std::uint8_t> least_exponent, most_exponent;  // of the tiles' steps
@@ -103,9 +115,10 @@ ByteBudget measure(const io::ContainerReader& reader, const engine::CodecParamet
     const std::string context = reader.name() + ": tile " + std::to_string(t);
     const std::vector<std::uint8_t> head = reader.read_tile_payload_head(t, kPayloadHeadBytes);
     const engine::TileHeaderLayout layout = engine::tile_header_layout(params);
-    const auto streams = engine::tile_stream_head(engine::tile_streams_part(head, layout, context), params, context);
+    const auto part = engine::tile_streams_part(head, layout, context);
+    const auto streams = engine::tile_stream_head(part, params, context);
     const auto& sizes = streams.sizes;
-    b.tile_form.push_back(streams.direct.form);
+    b.tile_coding.push_back(tile_coding(params, reader.tile(t), streams, part, context));
     b.swept_points += streams.direct.swept();
     b.tile_radius.push_back(
         engine::tile_parameters(params, engine::read_tile_header(head, layout, context).radius_scale).radius);
@@ -192,7 +205,7 @@ int run_info(const InfoArgs& a) {
     if (a.tiles) {
       std::vector<JsonObjectWriter> list;
       for (std::size_t t = 0; t < reader.tile_count(); ++t)
-        list.push_back(tile_json(t, reader.tile(t), b.tile_radius[t], b.tile_form[t]));
+        list.push_back(tile_json(t, reader.tile(t), b.tile_radius[t], b.tile_coding[t]));
       out.add_objects("tile_list", list);
     }
     std::printf("%s\n", out.str().c_str());
@@ -249,7 +262,7 @@ int run_info(const InfoArgs& a) {
       std::printf("  %-13s %s, categorical, exact values of %s\n", "", io::scalar_type_name(s.field.type),
                   p.kept_points ? "their own input points" : "nearby input points");
   }
-  if (a.tiles) print_tile_table(reader, b.tile_radius, b.tile_form);
+  if (a.tiles) print_tile_table(reader, b.tile_radius, b.tile_coding);
   return 0;
 }
 

@@ -21,6 +21,10 @@ constexpr std::uint64_t kMaxSpan = std::uint64_t{1} << 62;
 constexpr int kSpreadContexts = 15;  // 1..15; 0 is "no predictor"
 constexpr std::size_t kSpreadSlots = 1 + kSpreadContexts;
 constexpr int kReferenceClasses = 4;  // of |reference offset|, scheme 3 only
+// Schemes are compared on this many points of the coding order, not all:
+// the choice is the encoder's, and a prefix of 16384 points chose as the
+// whole did on the shared scans' tiles but for a few bytes.
+constexpr std::size_t kTrialPositions = 16384;
 
 std::int64_t quantised(double v, double step) {
   if (!std::isfinite(v)) {
@@ -177,23 +181,35 @@ std::vector<std::uint8_t> encode_continuous(double step, const CodingOrder& orde
     w.write_signed_varint(q_min);
     return w.take();
   }
-  std::vector<std::uint8_t> best;
-  const auto keep = [&](std::vector<std::uint8_t> bytes) {
-    if (best.empty() || bytes.size() < best.size()) best = std::move(bytes);
-  };
-  for (const AttributeScheme scheme : {AttributeScheme::ContinuousWeighted, AttributeScheme::ContinuousNearest,
-                                       AttributeScheme::ContinuousRecurring}) {
-    keep(encode_residuals(Predictions(order, scheme, q_min, q_span), scheme, qs, 0));
-  }
+  // Every scheme on the first kTrialPositions of the order (a prefix codes
+  // alone: predictors come before), then the smallest on them all.
+  const std::span<const std::int64_t> trial = std::span<const std::int64_t>(qs).first(std::min(n, kTrialPositions));
+  std::vector<double> offsets;
+  int gain = 0;
   if (!reference.values.empty()) {
-    const std::vector<double> offsets = reference_offsets(order, reference, step, "attribute coder");
-    const int gain = fitted_gain(order, qs, offsets);
-    if (gain != 0) {
-      const AttributeScheme scheme = AttributeScheme::ContinuousReferenced;
-      keep(encode_residuals(Predictions(order, scheme, q_min, q_span, offsets, gain), scheme, qs, gain));
+    offsets = reference_offsets(order, reference, step, "attribute coder");
+    gain = fitted_gain(order, qs, offsets);
+  }
+  const auto rule_of = [&](AttributeScheme scheme) {
+    const bool referenced = scheme == AttributeScheme::ContinuousReferenced;
+    return Predictions(order, scheme, q_min, q_span, referenced ? std::span<const double>(offsets) : std::span<const double>{},
+                       referenced ? gain : 0);
+  };
+  AttributeScheme chosen = AttributeScheme::ContinuousWeighted;
+  std::vector<std::uint8_t> best;  // the chosen one's trial bytes
+  for (const AttributeScheme scheme : {AttributeScheme::ContinuousWeighted, AttributeScheme::ContinuousNearest,
+                                       AttributeScheme::ContinuousRecurring, AttributeScheme::ContinuousReferenced}) {
+    const int g = scheme == AttributeScheme::ContinuousReferenced ? gain : 0;
+    if (scheme == AttributeScheme::ContinuousReferenced && gain == 0) continue;
+    std::vector<std::uint8_t> bytes = encode_residuals(rule_of(scheme), scheme, trial, g);
+    if (best.empty() || bytes.size() < best.size()) {
+      best = std::move(bytes);
+      chosen = scheme;
     }
   }
-  return best;
+  if (trial.size() == n) return best;
+  const int g = chosen == AttributeScheme::ContinuousReferenced ? gain : 0;
+  return encode_residuals(rule_of(chosen), chosen, qs, g);
 }
 
 std::vector<double> decode_continuous(double step, const CodingOrder& order, std::span<const std::uint8_t> bytes,

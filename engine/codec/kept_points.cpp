@@ -276,7 +276,9 @@ KeptLayout read_layout(ByteReader& r, const std::string& context, std::uint64_t 
   KeptLayout l;
   l.head.points = r.read_count(kMaxDirectPointsPerTile, "point count");
   if (l.head.points == 0) return l;
-  const std::uint64_t order = r.read_count(1, "point order");
+  const std::uint64_t order = r.read_varint();
+  if (order > static_cast<std::uint64_t>(KeptOrder::Sequence))
+    throw Error(ErrorCode::Corrupted, context + ": kept points: unknown point order " + std::to_string(order));
   l.head.order = static_cast<KeptOrder>(order);
   if (l.head.order == KeptOrder::Lattice) {
     read_windows(r, l, context);

@@ -66,6 +66,13 @@ target_compile_options(fuzz_attribute_decoder PRIVATE
   -fno-sanitize-recover=undefined)
 target_link_options(fuzz_attribute_decoder PRIVATE -fsanitize=fuzzer,${SSPC_FUZZ_SANITIZERS})
 target_link_libraries(fuzz_attribute_decoder PRIVATE sspc::engine_attributes sspc_warnings)
+# One tile of kept points, after its tile header.
+add_executable(fuzz_kept_points fuzz_kept_points.cpp)
+target_compile_options(fuzz_kept_points PRIVATE
+  -fsanitize=fuzzer,${SSPC_FUZZ_SANITIZERS} -fno-omit-frame-pointer
+  -fno-sanitize-recover=undefined)
+target_link_options(fuzz_kept_points PRIVATE -fsanitize=fuzzer,${SSPC_FUZZ_SANITIZERS})
+target_link_libraries(fuzz_kept_points PRIVATE sspc::engine sspc_warnings)
 
 # Every fuzz target and nothing else: `cmake --build build-fuzz --target
 # sspc_fuzzers` skips the tools, tests and benchmarks this tree does not need.

@@ -12,4 +12,5 @@ set(SSPC_FUZZ_TARGETS
   fuzz_tile_decoder:tile_decoder
   fuzz_attribute_decoder:attribute_decoder
   fuzz_laz_layered:fuzz_laz_layered
+  fuzz_kept_points:fuzz_kept_points
 )

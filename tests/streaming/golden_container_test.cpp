@@ -16,6 +16,11 @@
 //   sspc synth --points 6000 -o g.ply && python3 attributed_ply.py g.ply ga.ply
 //   sspc compress ga.ply -o attributes-v6.sspc --tile-points 2000 -T 1
 //   sspc decompress attributes-v6.sspc -o attributes-v6.decoded.ply
+// and, for kept points (parameters "SPP5"; one tile in sequence, three in
+// lattice order, the points with x > 0 being shuffled):
+//   python3 attributed_ply.py g.ply gs.ply --shuffle-right && sspc convert gs.ply gs.las
+//   sspc compress gs.las -o kept-v6.sspc --keep-points --tile-points 2000 -T 1
+//   sspc decompress kept-v6.sspc -o kept-v6.decoded.ply
 #include <catch2/catch.hpp>
 
 #include <filesystem>
@@ -85,4 +90,9 @@ TEST_CASE("the committed version 5 container, sweeps and cells, still decodes to
 TEST_CASE("the committed version 6 container, with attributes, still decodes to the same points and values",
           "[streaming][golden]") {
   require_same_decode({"attributes-v6", 6, 193});
+}
+
+TEST_CASE("the committed container of kept points still decodes to the same points and values",
+          "[streaming][golden][kept]") {
+  require_same_decode({"kept-v6", 6, 6000});
 }

@@ -42,6 +42,10 @@ expect 2 "an inverted box" "$sspc" decompress "$work/a.sspc" -o "$work/q.ply" --
 expect 2 "a tile that does not exist" "$sspc" decompress "$work/a.sspc" -o "$work/q.ply" --tiles 0,999
 expect 2 "--bbox with --tiles" "$sspc" decompress "$work/a.sspc" -o "$work/q.ply" --tiles 0 --bbox 0,0,0,1,1,1
 expect 2 "--flat-radius with a given --radius" "$sspc" compress "$work/in.ply" -o "$work/r.sspc" --radius 0.01 --flat-radius
+expect 2 "--keep-points with a patch --error" "$sspc" compress "$work/in.ply" -o "$work/k.sspc" --keep-points --error 0.01
+expect 2 "--keep-points of a PLY without --max-error" "$sspc" compress "$work/in.ply" -o "$work/k.sspc" --keep-points
+expect 0 "--keep-points of a PLY within a bound" "$sspc" compress "$work/in.ply" -o "$work/k.sspc" --keep-points --max-error 0.001 --tile-points 8K -q
+expect 0 "kept points verify against their input" "$sspc" verify "$work/k.sspc" --reference "$work/in.ply"
 expect 2 "a memory budget too small" "$sspc" compress "$work/in.ply" -o "$work/m.sspc" --memory 1M
 expect 2 "a memory budget that is not a size" "$sspc" compress "$work/in.ply" -o "$work/m.sspc" --memory lots
 [ -e "$work/q.ply" ] || [ -e "$work/m.sspc" ] && { echo "FAIL: a refused run left output"; failures=$((failures + 1)); }

@@ -1,0 +1,168 @@
+// `--keep-points` through the out-of-core pipeline: exactly the input's
+// points come back, each within M of its own position and with its own
+// attribute values; tiles decode alone to their share of the full decode;
+// the shared LAS files come back record for record at the default bound.
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "io/container_reader.hpp"
+#include "io/las_format.hpp"
+#include "io/point_format.hpp"
+#include "io/point_writer.hpp"
+#include "streaming/compressor.hpp"
+#include "streaming/decompressor.hpp"
+#include "tests/codec/codec_test_support.hpp"
+
+namespace {
+
+using sspc::io::PointBlock;
+using sspc::io::ScalarType;
+using sspc::streaming::CompressOptions;
+using sspc::streaming::DecompressOptions;
+
+// A relief with duplicates, a float attribute, a class and a GPS time that
+// names each point (unique, so decoded points match input ones one to one).
+PointBlock attributed_relief() {
+  const sspc::test::NoisyCloud cloud = sspc::test::make_relief(120, 0.05, 77);
+  PointBlock b;
+  b.xyz = cloud.noisy;
+  b.xyz.insert(b.xyz.end(), cloud.noisy.begin(), cloud.noisy.begin() + 300);  // 100 duplicates
+  b.set_attribute_fields({sspc::io::make_attribute_field("reflectance", ScalarType::F32),
+                          sspc::io::make_attribute_field("classification", ScalarType::U8),
+                          sspc::io::make_attribute_field("gps_time", ScalarType::F64)});
+  b.attributes.resize(b.size());
+  for (std::size_t i = 0; i < b.size(); ++i) {
+    const double* p = &b.xyz[3 * i];
+    b.attributes.set(0, i, static_cast<float>(0.3 + 0.01 * std::sin(p[0]) + 1e-4 * static_cast<double>(i % 13)));
+    b.attributes.set(1, i, static_cast<double>((i * 7) % 5));
+    b.attributes.set(2, i, 4.0e5 + 1e-5 * static_cast<double>(i) + 1e-9 * std::cos(static_cast<double>(i)));
+  }
+  return b;
+}
+
+struct KeptFixture {
+  sspc::test::ScratchDir dir{"kept-points"};
+  std::string input = dir.file("in.ply");
+  PointBlock points = attributed_relief();
+
+  KeptFixture() {
+    sspc::io::PointWriterOptions o;
+    o.attributes = points.attributes.fields();
+    o.double_precision = true;
+    auto writer = sspc::io::open_point_writer(input, o);
+    writer->write(points);
+    writer->commit();
+  }
+
+  sspc::streaming::CompressionReport compress(const std::string& out, std::optional<double> max_error) const {
+    CompressOptions o;
+    o.inputs = {input};
+    o.output = dir.file(out);
+    o.temp_dir = dir.file("");
+    o.tile_points = 4000;
+    o.keep_points = true;
+    o.codec.max_error = max_error;
+    return sspc::streaming::compress_file(o);
+  }
+
+  PointBlock decode(const std::string& in, DecompressOptions o = {}) const {
+    o.input = dir.file(in);
+    o.output = dir.file("decoded.ply");
+    std::filesystem::remove(o.output);
+    sspc::streaming::decompress_file(o);
+    return sspc::io::read_all(*sspc::io::open_point_reader(o.output));
+  }
+};
+
+}  // namespace
+
+TEST_CASE("kept points: every input point once, within M, with its own values", "[streaming][kept]") {
+  const KeptFixture f;
+  constexpr double kM = 0.02;
+  const auto r = f.compress("k.sspc", kM);
+  REQUIRE(r.tiles >= 4);
+  CHECK(r.params.kept_points);
+  const PointBlock out = f.decode("k.sspc");
+  REQUIRE(out.size() == f.points.size());
+  std::map<double, std::size_t> by_time;
+  for (std::size_t i = 0; i < f.points.size(); ++i) by_time[f.points.attributes.get(2, i)] = i;
+  std::vector<bool> seen(f.points.size(), false);
+  double farthest = 0;
+  for (std::size_t i = 0; i < out.size(); ++i) {
+    const auto it = by_time.find(out.attributes.get(2, i));
+    REQUIRE(it != by_time.end());  // GPS time exact
+    const std::size_t j = it->second;
+    REQUIRE(!seen[j]);
+    seen[j] = true;
+    CHECK(out.attributes.get(0, i) == f.points.attributes.get(0, j));  // a float, exact
+    CHECK(out.attributes.get(1, i) == f.points.attributes.get(1, j));
+    double d2 = 0;
+    for (int a = 0; a < 3; ++a) d2 += std::pow(out.xyz[3 * i + a] - f.points.xyz[3 * j + a], 2);
+    farthest = std::max(farthest, std::sqrt(d2));
+  }
+  INFO("farthest " << farthest);
+  CHECK(farthest <= kM);
+}
+
+TEST_CASE("kept points: each tile decodes alone to its share of the full decode", "[streaming][kept]") {
+  const KeptFixture f;
+  f.compress("k.sspc", 0.05);
+  const PointBlock full = f.decode("k.sspc");
+  PointBlock joined;
+  joined.set_attribute_fields(full.attributes.fields());
+  const auto reader = sspc::io::ContainerReader::open_file(f.dir.file("k.sspc"));
+  for (std::size_t t = 0; t < reader.tile_count(); ++t) {
+    DecompressOptions o;
+    o.tiles = std::vector<std::size_t>{t};
+    joined.append_all(f.decode("k.sspc", o));
+  }
+  REQUIRE(joined.xyz == full.xyz);
+  for (std::size_t a = 0; a < 3; ++a) CHECK(std::ranges::equal(joined.attributes.column(a), full.attributes.column(a)));
+}
+
+TEST_CASE("kept points of a file with no coordinate step need a bound", "[streaming][kept]") {
+  const KeptFixture f;
+  CHECK(sspc::test::error_code_of([&] { f.compress("none.sspc", std::nullopt); }) == sspc::ErrorCode::InvalidArgument);
+  CHECK(!std::filesystem::exists(f.dir.file("none.sspc")));
+}
+
+TEST_CASE("kept points give back the shared LAS files' point records", "[streaming][kept][data]") {
+  const std::string dir_path = std::string(SSPC_SHARED_DATA) + "/las";
+  if (!std::filesystem::exists(dir_path)) {
+    WARN("skipped: " << dir_path << " is absent");
+    return;
+  }
+  sspc::test::ScratchDir dir("kept-las");
+  for (const char* name : {"autzen_trim.las", "simple.las", "test1_4.las", "extrabytes.las"}) {
+    INFO(name);
+    CompressOptions o;
+    o.inputs = {dir_path + "/" + name};
+    o.output = dir.file("k.sspc");
+    o.keep_points = true;
+    std::filesystem::remove(o.output);
+    sspc::streaming::compress_file(o);
+    DecompressOptions d;
+    d.input = o.output;
+    d.output = dir.file("k.las");
+    std::filesystem::remove(d.output);
+    sspc::streaming::decompress_file(d);
+    const auto records = [](const std::string& path) {
+      const auto bytes = sspc::test::file_bytes(path);
+      const auto h = sspc::io::decode_las_header(bytes, path);
+      std::vector<std::vector<std::uint8_t>> out;
+      for (std::uint64_t i = 0; i < h.point_count; ++i) {
+        const auto at = bytes.begin() + static_cast<std::ptrdiff_t>(h.point_data_offset + i * h.record_length);
+        out.emplace_back(at, at + h.record_length);
+      }
+      std::sort(out.begin(), out.end());
+      return out;
+    };
+    CHECK(records(o.inputs[0]) == records(d.output));
+  }
+}
