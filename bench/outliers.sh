@@ -14,7 +14,7 @@ trap 'rm -rf "$work"' EXIT
 python3 "$here/py/add_outliers.py" "$clean" "$work/dirty.ply" --share 0.1 --seed 11 >&2
 echo "input,summary,d2_rmse,d2_ref_to_test,d2_test_to_ref,points_out,hausdorff_trimmed"
 for input in "$clean" "$work/dirty.ply"; do
-  summary=$("$sspc" compress "$input" -o "$work/out.sspc" -f --error 0.00012 2>&1 | tail -1)
+  summary=$("$sspc" compress "$input" -o "$work/out.sspc" -f --error 0.00012 2>&1 | grep -E "seeds|points coded" | tail -1)
   "$sspc" decompress "$work/out.sspc" -o "$work/out.ply" -f -q
   metrics=$("$sspc" compare "$clean" "$work/out.ply" --json | python3 -c '
 import json, sys

@@ -1,6 +1,7 @@
 # sspc_io: point formats, container bytes, checksums. No Eigen.
 add_library(sspc_io STATIC
   atomic_file.cpp
+  output_target.cpp
   attribute_blob.cpp
   attribute_selection.cpp
   temporary_paths.cpp
@@ -9,6 +10,7 @@ add_library(sspc_io STATIC
   checksum.cpp
   container_format.cpp
   container_reader.cpp
+  frame_scanner.cpp
   container_writer.cpp
   copc_index.cpp
   counted_point_reader.cpp

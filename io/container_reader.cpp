@@ -29,29 +29,52 @@ std::string hex(std::uint64_t v) {
 }  // namespace
 
 ContainerReader ContainerReader::open_file(const std::string& path) {
-  return ContainerReader(open_file_source(path));
+  return ContainerReader(open_file_source(path), false);
 }
 
 ContainerReader ContainerReader::from_bytes(std::vector<std::uint8_t> bytes,
                                             std::string name) {
-  return ContainerReader(memory_source(std::move(bytes), std::move(name)));
+  return ContainerReader(memory_source(std::move(bytes), std::move(name)), false);
 }
 
 ContainerReader ContainerReader::from_source(
     std::shared_ptr<const ByteSource> source) {
-  return ContainerReader(std::move(source));
+  return ContainerReader(std::move(source), false);
 }
 
-ContainerReader::ContainerReader(std::shared_ptr<const ByteSource> source)
+ContainerReader ContainerReader::open_file_tolerating_index(const std::string& path) {
+  return ContainerReader(open_file_source(path), true);
+}
+
+ContainerReader ContainerReader::from_source_tolerating_index(std::shared_ptr<const ByteSource> source) {
+  return ContainerReader(std::move(source), true);
+}
+
+ContainerReader::ContainerReader(std::shared_ptr<const ByteSource> source, bool tolerate_index)
     : source_(std::move(source)), file_size_(source_->size()) {
-  if (file_size_ < kFileHeaderSize + kFooterSize) {
+  // A reader tolerating a lost index needs the header and blobs only: the
+  // footer may be what was cut off.
+  const std::uint64_t footer_room = tolerate_index ? 0 : kFooterSize;
+  if (file_size_ < kFileHeaderSize + footer_room) {
     fail(ErrorCode::Truncated, 0,
          std::to_string(file_size_) + " bytes, too short for the " +
-             std::to_string(kFileHeaderSize) + "-byte header and the " +
-             std::to_string(kFooterSize) + "-byte footer");
+             std::to_string(kFileHeaderSize) + "-byte header" +
+             (tolerate_index ? std::string() : " and the " + std::to_string(kFooterSize) + "-byte footer"));
   }
-  read_header();
-  read_footer_and_index();
+  read_header(footer_room);
+  if (!tolerate_index) {
+    read_footer_and_index();
+    return;
+  }
+  try {
+    if (file_size_ < data_offset_ + kFooterSize)
+      fail(ErrorCode::Truncated, data_offset_, "no room for the footer after the header and blobs");
+    read_footer_and_index();
+  } catch (const Error& e) {
+    if (e.code() == ErrorCode::Io) throw;
+    tiles_.clear();
+    index_problem_ = e.what();
+  }
 }
 
 void ContainerReader::fail(ErrorCode code, std::uint64_t offset,
@@ -60,7 +83,7 @@ void ContainerReader::fail(ErrorCode code, std::uint64_t offset,
                         ": " + what);
 }
 
-void ContainerReader::read_header() {
+void ContainerReader::read_header(std::uint64_t footer_room) {
   std::array<std::uint8_t, kFileHeaderSize> bytes{};
   read_exact_at(*source_, 0, bytes, "file header");
   const FileHeaderFields f = decode_file_header(bytes);
@@ -94,7 +117,7 @@ void ContainerReader::read_header() {
   }
   data_offset_ = kFileHeaderSize + std::uint64_t{f.parameters_size} + f.dictionary_size + f.metadata_size +
                  attribute_size;
-  if (data_offset_ + kFooterSize > file_size_) {
+  if (data_offset_ + footer_room > file_size_) {
     fail(ErrorCode::Truncated, kFileHeaderSize,
          "header declares blobs of " + std::to_string(f.parameters_size) + " + " +
              std::to_string(f.dictionary_size) + " + " + std::to_string(f.metadata_size) +
@@ -247,6 +270,22 @@ void ContainerReader::check_frames(std::uint64_t index_offset) const {
          "tile index starts at " + std::to_string(index_offset) +
              ", the last frame ends at " + std::to_string(expected));
   }
+}
+
+void ContainerReader::adopt_scanned_tiles(std::vector<TileIndexEntry> tiles) {
+  const auto refuse = [&](const std::string& what) {
+    throw Error(ErrorCode::InvalidArgument, source_->name() + ": scanned tiles refused: " + what);
+  };
+  if (index_problem_.empty()) refuse("the file's own index was read");
+  std::uint64_t expected = data_offset_;
+  for (std::size_t i = 0; i < tiles.size(); ++i) {
+    const TileIndexEntry& t = tiles[i];
+    if (t.offset != expected || t.size < frame_header_size() || t.size > file_size_ - t.offset)
+      refuse("tile " + std::to_string(i) + " does not start where the frames before it end, or leaves the file");
+    if (!bbox_problem(t.bbox_min, t.bbox_max).empty()) refuse("tile " + std::to_string(i) + ": a bad region");
+    expected = t.offset + t.size;
+  }
+  tiles_ = std::move(tiles);
 }
 
 const TileIndexEntry& ContainerReader::tile(std::size_t i) const {

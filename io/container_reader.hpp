@@ -24,6 +24,14 @@ class ContainerReader {
   static ContainerReader from_bytes(std::vector<std::uint8_t> bytes,
                                     std::string name = "<memory>");
   static ContainerReader from_source(std::shared_ptr<const ByteSource> source);
+  // As open_file, except that a footer or tile index that cannot be used
+  // (cut off, damaged, failing its checksum or its structural checks) is
+  // not an error: the reader then has no tiles and index_problem() says
+  // why, so that the frames can be found by scanning (io/frame_scanner.hpp)
+  // and handed over with adopt_scanned_tiles(). A header or blob problem
+  // still throws, and so does a file too short for the header and blobs.
+  static ContainerReader open_file_tolerating_index(const std::string& path);
+  static ContainerReader from_source_tolerating_index(std::shared_ptr<const ByteSource> source);
 
   const ContainerHeader& header() const { return header_; }
   std::span<const std::uint8_t> parameters() const { return parameters_; }
@@ -49,14 +57,28 @@ class ContainerReader {
   // room for the checksum, Truncated when the file has shrunk.
   std::vector<std::uint8_t> read_tile_attribute_section(std::size_t i) const;
 
+  // Why the footer or the index could not be used; empty when they were
+  // read (always, unless opened tolerating them).
+  const std::string& index_problem() const { return index_problem_; }
+  // Where the first frame starts: the end of the header and blobs.
+  std::uint64_t frames_offset() const { return data_offset_; }
+  const ByteSource& source() const { return *source_; }
+  // Gives a reader whose index was unusable the tiles found by scanning
+  // their frames, in the place of index entries: contiguous from
+  // frames_offset(), in tile order, within the file, each with the
+  // checksum the index would hold (ScannedFrame::checksum) and its region
+  // from its tile header. Throws InvalidArgument when the index was read
+  // or the entries break those rules.
+  void adopt_scanned_tiles(std::vector<TileIndexEntry> tiles);
+
   std::uint64_t file_size() const { return file_size_; }
   std::uint32_t version() const { return version_; }
   const std::string& name() const { return source_->name(); }
 
  private:
-  explicit ContainerReader(std::shared_ptr<const ByteSource> source);
+  ContainerReader(std::shared_ptr<const ByteSource> source, bool tolerate_index);
 
-  void read_header();
+  void read_header(std::uint64_t footer_room);
   void read_footer_and_index();
   void check_frames(std::uint64_t index_offset) const;
   std::size_t frame_header_size() const;
@@ -76,6 +98,7 @@ class ContainerReader {
   std::vector<std::uint8_t> metadata_;
   std::uint64_t data_offset_ = 0;  // first byte after the blobs
   std::vector<TileIndexEntry> tiles_;
+  std::string index_problem_;
 };
 
 }  // namespace sspc::io

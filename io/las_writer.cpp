@@ -73,7 +73,7 @@ void append_record(ByteAppender& out, const LasRecord& r, bool extended,
 }  // namespace
 
 LasWriter::LasWriter(std::string path, LasWriterOptions options)
-    : file_(std::move(path)), point_count_(options.point_count) {
+    : file_(std::move(path), WriteOrder::rewrites), point_count_(options.point_count) {
   header_.compressed = options.compressed;
   header_.frame.system_identifier = "OTHER";
   header_.frame.generating_software = "sspc";

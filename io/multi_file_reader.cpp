@@ -155,8 +155,11 @@ void sort_scene_inputs(std::vector<std::string>& paths) {
 }
 
 MultiFileReader::MultiFileReader(std::vector<std::string> paths, AttributeSelection selection,
-                                 ReadProgressSink progress)
-    : paths_(std::move(paths)), selection_(std::move(selection)), progress_(std::move(progress)) {
+                                 ReadProgressSink progress, PointReaderOptions options)
+    : paths_(std::move(paths)),
+      selection_(std::move(selection)),
+      progress_(std::move(progress)),
+      options_(std::move(options)) {
   if (paths_.empty()) throw Error(ErrorCode::InvalidArgument, "no input file given");
   label_ = scene_label(paths_);
   std::vector<SourceMetadata> frames;
@@ -184,7 +187,7 @@ MultiFileReader::MultiFileReader(std::vector<std::string> paths, AttributeSelect
 }
 
 std::unique_ptr<PointReader> MultiFileReader::open(std::size_t file) const {
-  return select_attributes(open_point_reader(paths_[file]), selection_);
+  return select_attributes(open_point_reader(paths_[file], options_), selection_);
 }
 
 void MultiFileReader::merge_frames(const std::vector<SourceMetadata>& frames) {
@@ -257,11 +260,11 @@ std::size_t MultiFileReader::read(PointBlock& block, std::size_t max_points) {
 }
 
 std::unique_ptr<PointReader> open_scene_reader(std::vector<std::string> paths, const AttributeSelection& selection,
-                                               ReadProgressSink progress) {
+                                               ReadProgressSink progress, PointReaderOptions options) {
   if (paths.empty()) throw Error(ErrorCode::InvalidArgument, "no input file given");
-  if (paths.size() == 1) return select_attributes(open_point_reader(paths[0]), selection);
+  if (paths.size() == 1) return select_attributes(open_point_reader(paths[0], options), selection);
   sort_scene_inputs(paths);
-  return std::make_unique<MultiFileReader>(std::move(paths), selection, std::move(progress));
+  return std::make_unique<MultiFileReader>(std::move(paths), selection, std::move(progress), std::move(options));
 }
 
 }  // namespace sspc::io

@@ -65,7 +65,10 @@ using ReadProgressSink = std::function<void(const ReadProgress&)>;
 // when opened.
 class MultiFileReader final : public PointReader {
  public:
-  MultiFileReader(std::vector<std::string> paths, AttributeSelection selection, ReadProgressSink progress = {});
+  // options: how each file is opened (a region hint goes to every file, so
+  // each COPC file reads only the octree nodes that meet it).
+  MultiFileReader(std::vector<std::string> paths, AttributeSelection selection, ReadProgressSink progress = {},
+                  PointReaderOptions options = {});
 
   const std::string& path() const override { return label_; }
   std::uint64_t point_count() const override { return point_count_; }
@@ -83,6 +86,7 @@ class MultiFileReader final : public PointReader {
   std::vector<std::string> paths_;
   AttributeSelection selection_;
   ReadProgressSink progress_;
+  PointReaderOptions options_;
   std::string label_;  // "first (and N more files)", for messages
   std::uint64_t point_count_ = 0;
   bool normals_ = false;
@@ -99,6 +103,6 @@ class MultiFileReader final : public PointReader {
 // One file as itself, several as a MultiFileReader in the canonical order
 // (sort_scene_inputs). Throws InvalidArgument for no file.
 std::unique_ptr<PointReader> open_scene_reader(std::vector<std::string> paths, const AttributeSelection& selection,
-                                               ReadProgressSink progress = {});
+                                               ReadProgressSink progress = {}, PointReaderOptions options = {});
 
 }  // namespace sspc::io

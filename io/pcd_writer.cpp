@@ -45,7 +45,8 @@ char pcd_type_letter(ScalarType type) {
 }  // namespace
 
 PcdWriter::PcdWriter(std::string path, PcdWriterOptions options)
-    : file_(std::move(path)), options_(std::move(options)), point_count_(options_.point_count) {
+    : file_(std::move(path), options.point_count ? WriteOrder::sequential : WriteOrder::rewrites),
+      options_(std::move(options)), point_count_(options_.point_count) {
   check_header_names(options_.attributes, file_.target());
   layout_ = {options_.write_normals, options_.double_precision, pcd_columns(options_.attributes)};
   write_header();

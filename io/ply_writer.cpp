@@ -40,7 +40,8 @@ std::vector<AttributeColumn> ply_columns(const std::vector<AttributeField>& fiel
 
 PlyWriter::PlyWriter(std::string path, std::optional<std::uint64_t> point_count,
                      PlyWriterOptions options)
-    : file_(std::move(path)), point_count_(point_count), options_(std::move(options)) {
+    : file_(std::move(path), point_count ? WriteOrder::sequential : WriteOrder::rewrites),
+      point_count_(point_count), options_(std::move(options)) {
   check_header_names(options_.attributes, file_.target());
   layout_ = {options_.write_normals, options_.double_precision, ply_columns(options_.attributes)};
   write_header();

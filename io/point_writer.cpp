@@ -2,6 +2,7 @@
 
 #include "error/error.hpp"
 #include "io/las_writer.hpp"
+#include "io/output_target.hpp"
 #include "io/pcd_writer.hpp"
 #include "io/ply_writer.hpp"
 #include "io/source_metadata.hpp"
@@ -60,6 +61,8 @@ PointFormat point_format_for_path(const std::string& path) {
   if (ext == ".pcd") return PointFormat::Pcd;
   if (ext == ".xyz" || ext == ".txt" || ext == ".csv") return PointFormat::Xyz;
   if (ext == ".laz") return PointFormat::Las;
+  // stdout, a pipe or a device has no extension to go by (-o -, /dev/null).
+  if (resolve_output(path).kind == OutputKind::stream) return PointFormat::Ply;
   throw Error(ErrorCode::InvalidArgument,
               path + ": extension \"" + ext +
                   "\" names no point format (use .ply, .las, .pcd, .xyz, .txt or .csv)");

@@ -2,7 +2,9 @@
 // Block writer interface: every point format is written through it. Each
 // writer writes under a temporary name beside the target (AtomicFile) and
 // renames onto it only in commit(), so a failure leaves nothing under the
-// target name and an existing file there untouched.
+// target name and an existing file there untouched; to a stream (stdout, a
+// pipe, a device) the bytes go through in order, or, for a writer that
+// fills in its header at the end, at commit().
 #include <cstdint>
 #include <memory>
 #include <optional>
@@ -48,8 +50,10 @@ struct PointWriterOptions {
   std::vector<AttributeField> attributes;
 };
 
-// The format a writer would use for `path`. Throws InvalidArgument naming
-// an extension that says no format (or says LAZ, which is not written).
+// The format a writer would use for `path`: its extension's (.laz is LAS,
+// compressed), PLY for a stream without one (stdout "-", a pipe, a device;
+// "-.las" is stdout in LAS: io/output_target.hpp). Throws InvalidArgument
+// naming a file's extension that says no format.
 PointFormat point_format_for_path(const std::string& path);
 
 // Throws InvalidArgument for a bad combination of options (normals in

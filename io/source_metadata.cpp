@@ -1,6 +1,8 @@
 #include "io/source_metadata.hpp"
 
 #include <cmath>
+#include <utility>
+#include <vector>
 
 #include "error/error.hpp"
 #include "io/byte_cursor.hpp"
@@ -182,6 +184,48 @@ bool is_crs_record(const std::string& user_id, std::uint16_t record_id) {
   return user_id == "LASF_Projection" &&
          (record_id == 34735 || record_id == 34736 || record_id == 34737 ||
           record_id == 2112);
+}
+
+namespace {
+
+// The GeoTIFF keys held in place (location 0) of a GeoKeyDirectory record.
+std::vector<std::pair<std::uint16_t, std::uint16_t>> geo_keys(const std::vector<std::uint8_t>& data) {
+  const auto u16 = [&](std::size_t i) {
+    return static_cast<std::uint16_t>(data[2 * i] | (data[2 * i + 1] << 8));
+  };
+  std::vector<std::pair<std::uint16_t, std::uint16_t>> keys;
+  if (data.size() < 8) return keys;
+  const std::size_t count = u16(3);
+  for (std::size_t k = 0; k < count && 2 * (4 + 4 * k + 4) <= data.size(); ++k)
+    if (u16(4 + 4 * k + 1) == 0) keys.emplace_back(u16(4 + 4 * k), u16(4 + 4 * k + 3));
+  return keys;
+}
+
+}  // namespace
+
+std::string crs_description(const LasFrame& frame) {
+  for (const LasRecord& r : frame.kept_records)
+    if (r.user_id == "LASF_Projection" && r.record_id == 2112) {
+      std::string wkt(r.data.begin(), r.data.end());
+      wkt = wkt.substr(0, wkt.find('\0'));
+      return wkt.empty() ? "an empty WKT record" : wkt;
+    }
+  for (const LasRecord& r : frame.kept_records) {
+    if (!(r.user_id == "LASF_Projection" && r.record_id == 34735)) continue;
+    std::uint16_t projected = 0, geographic = 0, vertical = 0;
+    for (const auto& [key, value] : geo_keys(r.data)) {
+      if (key == 3072) projected = value;
+      if (key == 2048) geographic = value;
+      if (key == 4096) vertical = value;
+    }
+    const std::uint16_t horizontal = projected != 0 ? projected : geographic;
+    // 32767 is GeoTIFF's "user-defined": no code to name.
+    if (horizontal == 0 || horizontal == 32767) return "GeoTIFF keys without an EPSG code";
+    std::string out = "EPSG:" + std::to_string(horizontal);
+    if (vertical != 0 && vertical != 32767) out += "+" + std::to_string(vertical);
+    return out;
+  }
+  return {};
 }
 
 bool is_extra_bytes_record(const std::string& user_id, std::uint16_t record_id) {

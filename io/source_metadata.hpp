@@ -86,4 +86,10 @@ std::vector<std::uint8_t> serialize_source_metadata(const SourceMetadata& metada
 SourceMetadata parse_source_metadata(std::span<const std::uint8_t> bytes,
                                      const std::string& name);
 
+// What a LAS frame says of its coordinate system, for reports: the OGC WKT
+// record's text when there is one, else "EPSG:<code>" from the GeoTIFF keys
+// (projected, else geographic; "+<code>" for a vertical one), else empty.
+// Records that do not parse are described as such, never thrown on.
+std::string crs_description(const LasFrame& frame);
+
 }  // namespace sspc::io

@@ -11,6 +11,7 @@ add_library(sspc_streaming STATIC
   tile_encoding.cpp
   tile_reading.cpp
   decompressor.cpp
+  salvage.cpp
   bucket_file.cpp
   scratch_dir.cpp
   tile_bucketer.cpp

@@ -8,6 +8,7 @@
 #include "io/attribute_blob.hpp"
 #include "io/container_reader.hpp"
 #include "io/source_metadata.hpp"
+#include "streaming/salvage.hpp"
 #include "streaming/seed_chunks.hpp"
 #include "streaming/tile_reading.hpp"
 
@@ -64,10 +65,14 @@ ContainerCheck check_container(const std::string& path, int threads) {
   DecodingContext context;
   std::vector<io::StoredAttribute> stored;
   try {
-    reader.emplace(io::ContainerReader::open_file(path));
+    reader.emplace(io::ContainerReader::open_file_tolerating_index(path));
     context = decoding_context(*reader);
     if (!reader->metadata().empty()) io::parse_source_metadata(reader->metadata(), reader->name());
     if (!reader->attributes().empty()) stored = io::parse_attribute_blob(reader->attributes(), reader->name());
+    if (!reader->index_problem().empty()) {
+      check.salvage = salvage_tiles(*reader, context);
+      check.file_problem = salvage_summary(reader->name(), *check.salvage);
+    }
   } catch (const Error& e) {
     if (e.code() == ErrorCode::Io) throw;
     check.file_problem = e.what();

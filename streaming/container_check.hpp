@@ -2,9 +2,12 @@
 // Checks a whole .sspc file without writing anything: the header and index
 // (as opening validates them), then every tile's checksum, frame and
 // streams, and that its region agrees with the index. Every failing tile is
-// listed, not just the first.
+// listed, not just the first. When the footer or the index is unusable the
+// tiles are found by scanning their frames (streaming/salvage.hpp), those
+// recovered are checked, and the file fails all the same.
 #include <cstddef>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -13,7 +16,10 @@
 namespace sspc::streaming {
 
 struct ContainerCheck {
-  std::string file_problem;          // header, blobs or index unusable: no tile was checked
+  // Header, blobs or index unusable. With the header and blobs sound but
+  // the index not, the salvage summary: the tiles it recovered were checked.
+  std::string file_problem;
+  std::optional<SalvageReport> salvage;  // set when the index was unusable
   std::size_t tiles = 0;
   std::uint64_t seeds = 0;
   std::vector<SkippedTile> bad_tiles;  // ascending tile order

@@ -154,6 +154,36 @@ WantedAttributes wanted_attributes(const io::ContainerReader& reader, const io::
   return w;
 }
 
+// With skip_corrupt a file whose index is unusable is opened all the same,
+// for a salvage.
+io::ContainerReader open_input(const DecompressOptions& options) {
+  return options.skip_corrupt ? io::ContainerReader::open_file_tolerating_index(options.input)
+                              : io::ContainerReader::open_file(options.input);
+}
+
+// Scans the frames of a file whose index is unusable; with nothing
+// recovered there is nothing to write: Corrupted, before any output.
+SalvageReport salvage_or_refuse(io::ContainerReader& reader, const DecodingContext& context) {
+  SalvageReport salvage = salvage_tiles(reader, context);
+  if (salvage.tiles == 0) throw Error(ErrorCode::Corrupted, salvage_summary(reader.name(), salvage));
+  return salvage;
+}
+
+// Tiles asked for that the salvage did not recover are lost: reported as
+// skipped and left out of the query, which then reads the others.
+std::vector<SkippedTile> drop_lost_tiles(DecompressOptions& query, const io::ContainerReader& reader) {
+  std::vector<SkippedTile> lost;
+  if (!query.tiles) return lost;
+  std::erase_if(*query.tiles, [&](std::size_t t) {
+    if (t < reader.tile_count()) return false;
+    lost.push_back({t, reader.name() + ": tile " + std::to_string(t) + " was not recovered: the tile index is "
+                                                                      "unusable and the scan found " +
+                           std::to_string(reader.tile_count()) + " tiles"});
+    return true;
+  });
+  return lost;
+}
+
 std::vector<std::array<double, 6>> tile_regions(const io::ContainerReader& reader) {
   std::vector<std::array<double, 6>> regions(reader.tile_count());
   for (std::size_t t = 0; t < reader.tile_count(); ++t) {
@@ -198,11 +228,16 @@ std::vector<std::size_t> select_tiles(const std::string& file, std::size_t tile_
 DecompressionReport decompress_file(const DecompressOptions& options) {
   const auto start = std::chrono::steady_clock::now();
   tbb::task_arena arena = worker_arena(options.threads);
-  const io::ContainerReader reader = io::ContainerReader::open_file(options.input);
+  io::ContainerReader reader = open_input(options);
   const DecodingContext context = decoding_context(reader);
-  const std::vector<std::size_t> tiles =
-      select_tiles(options.input, reader.tile_count(), tile_regions(reader), options);
   DecompressionReport report;
+  DecompressOptions query = options;
+  if (!reader.index_problem().empty()) {
+    report.salvage = salvage_or_refuse(reader, context);
+    report.skipped = drop_lost_tiles(query, reader);
+  }
+  const std::vector<std::size_t> tiles =
+      select_tiles(options.input, reader.tile_count(), tile_regions(reader), query);
   report.tiles_in_file = reader.tile_count();
 
   // The input's frame, so that a LAS comes back with its scale, offset and
@@ -259,6 +294,11 @@ DecompressionReport decompress_file(const DecompressOptions& options) {
   });
   writer->commit();
   report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (report.salvage && options.fail_after_salvage)
+    throw Error(ErrorCode::Corrupted, salvage_summary(reader.name(), *report.salvage) + "; " +
+                                          std::to_string(report.points_out) + " points of " +
+                                          std::to_string(report.tiles) + " recovered tiles written to " +
+                                          options.output);
   return report;
 }
 

@@ -14,6 +14,7 @@
 #include "io/attribute_selection.hpp"
 #include "io/region_filter.hpp"
 #include "streaming/compressor.hpp"
+#include "streaming/salvage.hpp"
 
 namespace sspc::streaming {
 
@@ -30,7 +31,18 @@ struct DecompressOptions {
   int threads = 0;                         // 0: all cores
   std::optional<std::vector<std::size_t>> tiles;  // only these tiles
   std::optional<QueryBox> box;             // only the points inside
-  bool skip_corrupt = false;               // decode the other tiles when one fails
+  // Decode the other tiles when one fails; and when the tile index is
+  // unusable (a file cut short, a damaged footer or index), find the tiles
+  // by scanning their frames and decode those that are whole
+  // (streaming/salvage.hpp).
+  bool skip_corrupt = false;
+  // A salvaged file is damaged even when every frame came back, so by
+  // default decompress_file throws Corrupted after writing the recovered
+  // tiles' output, with salvage_summary() as its message: a caller that
+  // looks only for errors (the command line: exit 1) does not take the
+  // output for the whole file. Cleared, it returns the report instead, its
+  // `salvage` set.
+  bool fail_after_salvage = true;
   io::AttributeSelection attributes;       // which of the file's to give back: all by default
   ProgressSink progress;
 };
@@ -46,7 +58,10 @@ struct DecompressionReport {
   std::uint64_t tiles = 0;         // decoded
   std::uint64_t tiles_in_file = 0;
   std::uint64_t bytes_read = 0;    // tile frames read
-  std::vector<SkippedTile> skipped;
+  std::vector<SkippedTile> skipped;  // also the tiles asked for that a salvage did not recover
+  // Set when the tile index was unusable and the tiles came from scanning
+  // their frames: what was recovered and what was lost.
+  std::optional<SalvageReport> salvage;
   std::vector<std::string> notes;  // what the output format changes (PointWriter::notes)
   double seconds = 0;
 };

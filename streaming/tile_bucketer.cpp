@@ -35,11 +35,11 @@ bool is_finite_point(const double* p) {
 std::unique_ptr<io::PointReader> open_input(const BucketingOptions& options, int read) {
   io::ReadProgressSink progress;
   if (options.progress) progress = [&options, read](const io::ReadProgress& p) { options.progress(read, p); };
-  // One file gets the crop as a region hint too: a COPC file then reads
-  // only the octree nodes that meet it.
-  if (options.crop && options.inputs.size() == 1)
-    return io::select_attributes(io::open_cropped_reader(options.inputs[0], *options.crop), options.attributes);
-  auto reader = io::open_scene_reader(options.inputs, options.attributes, std::move(progress));
+  // The crop goes to every file as a region hint too: a COPC file then
+  // reads only the octree nodes that meet it.
+  io::PointReaderOptions hint;
+  if (options.crop) hint.region = *options.crop;
+  auto reader = io::open_scene_reader(options.inputs, options.attributes, std::move(progress), hint);
   return options.crop ? io::keep_inside(std::move(reader), *options.crop) : std::move(reader);
 }
 

@@ -5,6 +5,9 @@ add_subdirectory(synth)
 add_library(sspc_tools STATIC
   json_writer.cpp
   output_guard.cpp
+  output_names.cpp
+  input_spool.cpp
+  run_summary.cpp
   interrupt_cleanup.cpp
   byte_size.cpp
   progress_meter.cpp
@@ -16,6 +19,7 @@ add_library(sspc_tools STATIC
   cloud_comparison.cpp
   attribute_comparison.cpp
   verify_command.cpp
+  usage_errors.cpp
   info_command.cpp
   synth_command.cpp
   demo_command.cpp

@@ -1,4 +1,4 @@
-// sspc compress IN... -o OUT.sspc [--error E] [--radius R] ... [-T N]
+// sspc compress IN... [-o OUT.sspc | -c] [--error E] [--radius R] ... [-T N]
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
@@ -8,13 +8,18 @@
 
 #include "error/error.hpp"
 #include "io/multi_file_reader.hpp"
+#include "io/output_target.hpp"
+#include "io/region_filter.hpp"
 
 #include "streaming/compressor.hpp"
 #include "tools/command.hpp"
 #include "tools/byte_size.hpp"
+#include "tools/input_spool.hpp"
 #include "tools/output_guard.hpp"
+#include "tools/output_names.hpp"
 #include "tools/progress_meter.hpp"
 #include "tools/query_box.hpp"
+#include "tools/run_summary.hpp"
 #include "tools/synth/point_count.hpp"
 
 namespace sspc::tools {
@@ -40,22 +45,33 @@ std::map<std::string, double> parse_attribute_steps(const std::string& text) {
 }
 
 constexpr std::uint64_t kMaxTilePoints = std::uint64_t{1} << 26;
+// Points read per look into a --bbox for whether it holds any.
+constexpr std::size_t kBoxProbePoints = std::size_t{1} << 16;
 
 struct CompressArgs {
   streaming::CompressOptions job;
   double error = 0, radius = 0, max_error = 0;
   int atoms = 0, sparsity = 0, min_neighbors = 0;
-  std::vector<std::string> inputs;  // files, directories, @lists
+  std::vector<std::string> inputs;  // files, directories, @lists, "-"
+  std::string output;               // -o as typed; empty: derived from the input
   std::string memory, tile_points, attributes, attribute_steps;
   std::vector<double> bbox;
-  bool force = false, quiet = false, progress = false;
+  bool force = false, quiet = false, progress = false, to_stdout = false;
   CLI::Option *error_opt, *radius_opt, *atoms_opt, *sparsity_opt, *min_opt, *max_error_opt;
 };
 
-int run_compress(CompressArgs& a) {
-  a.job.inputs = io::expand_point_inputs(a.inputs);
-  for (const std::string& in : a.job.inputs) check_output_path(in, a.job.output, a.force);
-  const std::string label = io::scene_label(a.job.inputs);
+// Whether any input point lies in the crop box. Reads until the first one
+// (a COPC file only the nodes that meet the box): an empty crop is refused
+// before any output exists, where the compressor would write an empty
+// file (or fail to measure a spacing) only after reading everything.
+bool crop_holds_a_point(const std::vector<std::string>& inputs, const io::RegionBox& box) {
+  io::PointBlock block;
+  for (const std::string& in : inputs)
+    if (io::open_cropped_reader(in, box)->read(block, kBoxProbePoints) > 0) return true;
+  return false;
+}
+
+void apply_options(CompressArgs& a) {
   if (*a.error_opt) a.job.codec.error = a.error;
   if (*a.radius_opt) a.job.codec.radius = a.radius;
   if (*a.max_error_opt) a.job.codec.max_error = a.max_error;
@@ -66,49 +82,95 @@ int run_compress(CompressArgs& a) {
   if (!a.tile_points.empty()) a.job.tile_points = parse_point_count(a.tile_points, kMaxTilePoints);
   if (!a.attributes.empty()) a.job.attributes = io::parse_attribute_selection(a.attributes);
   if (!a.attribute_steps.empty()) a.job.attribute_steps = parse_attribute_steps(a.attribute_steps);
-  if (!a.bbox.empty()) {
-    const streaming::QueryBox q = query_box(a.bbox);
-    a.job.crop = q.region();
+  if (!a.bbox.empty()) a.job.crop = query_box(a.bbox).region();
+}
+
+// What was read and written: the first line of every summary.
+void print_sizes(const std::string& label, const std::string& output, const streaming::CompressionReport& r,
+                 std::uint64_t in_bytes) {
+  std::fprintf(stderr, "sspc: %s: %llu points, %llu bytes -> %s: %llu bytes, ratio %s, %.4f bpp, %.2f s\n",
+               label.c_str(), static_cast<unsigned long long>(r.points_in),
+               static_cast<unsigned long long>(in_bytes), io::output_label(output).c_str(),
+               static_cast<unsigned long long>(r.bytes), ratio_text(in_bytes, r.bytes).c_str(),
+               bits_per_point(r.bytes, r.points_in), r.seconds);
+}
+
+// How the points were coded. Outliers are named only when some were
+// dropped: under --max-error every point is kept.
+void print_coding(const streaming::CompressionReport& r) {
+  const bool bounded = r.params.error_bound;
+  if (r.params.kept_points) {
+    std::fprintf(stderr, "sspc: %llu points kept, each within %.6g of itself, in %s\n",
+                 static_cast<unsigned long long>(r.points_in), r.params.direct_error,
+                 count_of(r.tiles, "tile").c_str());
+    return;
   }
-  streaming::CompressionReport r;
-  {
-    ProgressMeter meter(ProgressMeter::mode_for(a.progress, a.quiet));
-    a.job.progress = meter.sink();
-    r = streaming::compress_file(a.job);
-  }
-  if (!a.quiet) {
-    for (const std::string& n : r.notes) std::fprintf(stderr, "sspc: note: %s\n", n.c_str());
-    for (const std::string& d : r.dropped_fields)
-      std::fprintf(stderr, "sspc: warning: %s: not kept: %s\n", label.c_str(), d.c_str());
-    if (r.dropped_non_finite > 0)
-      std::fprintf(stderr, "sspc: warning: %s: dropped %llu points with non-finite coordinates\n",
-                   label.c_str(), static_cast<unsigned long long>(r.dropped_non_finite));
-    const double bpp = r.points_in ? 8.0 * static_cast<double>(r.bytes) / static_cast<double>(r.points_in) : 0;
-    if (r.params.kept_points)
-      std::fprintf(stderr,
-                   "sspc: %llu points kept, each within %.6g of itself, in %llu tiles: %llu bytes, %.4f bpp, "
-                   "%.2f s\n",
-                   static_cast<unsigned long long>(r.points_in), r.params.direct_error,
-                   static_cast<unsigned long long>(r.tiles), static_cast<unsigned long long>(r.bytes), bpp,
-                   r.seconds);
-    else
-      std::fprintf(stderr,
-                 "sspc: %llu points, %llu tiles, %llu seeds, %llu direct%s, %llu outliers, %llu bytes, "
-                 "%.4f bpp, %.2f s (R %.6g, error %.6g)\n",
-                 static_cast<unsigned long long>(r.points_in), static_cast<unsigned long long>(r.tiles),
-                 static_cast<unsigned long long>(r.seeds), static_cast<unsigned long long>(r.direct_points),
-                 r.swept_points > 0 ? (" (" + std::to_string(r.swept_points) + " as sensor sweeps)").c_str() : "",
-                 static_cast<unsigned long long>(r.uncovered), static_cast<unsigned long long>(r.bytes),
-                 bpp, r.seconds, r.params.radius, r.params.target_error);
-    if (!r.attributes.empty()) {
-      std::string names;
-      for (const io::StoredAttribute& s : r.attributes) names += (names.empty() ? "" : ", ") + s.field.name;
-      std::fprintf(stderr, "sspc: %zu attributes kept (%s): %llu bytes, %.4f bpp\n", r.attributes.size(),
-                   names.c_str(), static_cast<unsigned long long>(r.attribute_bytes),
-                   r.points_in ? 8.0 * static_cast<double>(r.attribute_bytes) / static_cast<double>(r.points_in) : 0);
+  std::string coded = count_of(r.tiles, "tile") + ", " + count_of(r.seeds, "seed") + ", " +
+                      std::to_string(r.direct_points) + " points coded directly";
+  if (r.swept_points > 0) coded += " (" + std::to_string(r.swept_points) + " as sensor sweeps)";
+  if (!bounded && r.uncovered > 0) coded += ", " + count_of(r.uncovered, "outlier") + " dropped";
+  char accuracy[96];
+  if (bounded)
+    std::snprintf(accuracy, sizeof accuracy, "target error %.6g, every input point within %.6g",
+                  r.params.target_error, r.params.direct_error);
+  else
+    std::snprintf(accuracy, sizeof accuracy, "target error %.6g", r.params.target_error);
+  std::fprintf(stderr, "sspc: %s; R %.6g, %s\n", coded.c_str(), r.params.radius, accuracy);
+}
+
+void print_summary(const std::string& label, const std::string& output, const streaming::CompressionReport& r,
+                   std::uint64_t in_bytes) {
+  for (const std::string& n : r.notes) std::fprintf(stderr, "sspc: note: %s\n", n.c_str());
+  print_sizes(label, output, r, in_bytes);
+  print_coding(r);
+  if (r.attributes.empty()) return;
+  std::string names;
+  for (const io::StoredAttribute& s : r.attributes) names += (names.empty() ? "" : ", ") + s.field.name;
+  std::fprintf(stderr, "sspc: %zu attributes kept (%s): %llu bytes, %.4f bpp\n", r.attributes.size(), names.c_str(),
+               static_cast<unsigned long long>(r.attribute_bytes), bits_per_point(r.attribute_bytes, r.points_in));
+}
+
+void print_warnings(const std::string& label, const streaming::CompressionReport& r) {
+  for (const std::string& d : r.dropped_fields)
+    std::fprintf(stderr, "sspc: warning: %s: not kept: %s\n", label.c_str(), d.c_str());
+  if (r.dropped_non_finite > 0)
+    std::fprintf(stderr, "sspc: warning: %s: dropped %llu points with non-finite coordinates\n", label.c_str(),
+                 static_cast<unsigned long long>(r.dropped_non_finite));
+}
+
+int run_compress(CompressArgs& a) {
+  const std::string output = container_output_name(a.output, a.to_stdout, a.inputs);
+  check_output(output, a.force, true);
+  warn_unless_container_name(output);
+  a.job.output = output;
+  apply_options(a);
+  // Buckets and copies of piped inputs: never in /dev beside a device.
+  if (a.job.temp_dir.empty() && io::resolve_output(output).kind == io::OutputKind::stream)
+    a.job.temp_dir = scratch_directory("", output);
+  InputSpool spool(scratch_directory(a.job.temp_dir, output));
+  std::vector<std::string> readable;
+  for (const std::string& in : a.inputs) readable.push_back(spool.readable(in));
+  return with_user_names(spool, [&] {
+    a.job.inputs = io::expand_point_inputs(readable);
+    for (const std::string& in : a.job.inputs) check_not_input(in, output);
+    const std::string label = spool.user_names(io::scene_label(a.job.inputs));
+    if (a.job.crop && !crop_holds_a_point(a.job.inputs, *a.job.crop)) {
+      // Exit 1, not 2: the box is well formed; this input has nothing in it.
+      std::fprintf(stderr, "sspc: error: %s: no point inside --bbox %s: nothing to compress, %s not written\n",
+                   label.c_str(), box_text(a.bbox).c_str(), io::output_label(output).c_str());
+      return 1;
     }
-  }
-  return 0;
+    streaming::CompressionReport r;
+    {
+      ProgressMeter meter(ProgressMeter::mode_for(a.progress, a.quiet));
+      a.job.progress = meter.sink();
+      r = streaming::compress_file(a.job);
+    }
+    if (a.quiet) return 0;
+    print_warnings(label, r);
+    print_summary(label, output, r, file_bytes(a.job.inputs));
+    return 0;
+  });
 }
 
 }  // namespace
@@ -117,10 +179,13 @@ CommandRunner add_compress_command(CLI::App& app) {
   CLI::App* sub = app.add_subcommand("compress", "Compress a point cloud into an .sspc file, out of core, tile by tile");
   auto a = std::make_shared<CompressArgs>();
   sub->add_option("IN", a->inputs,
-                  "Input cloud (PLY, LAS, LAZ, PCD or XYZ, detected from the content); several files, a directory "
-                  "of them or @list.txt are one scene, whatever their order")
+                  "Input cloud (PLY, LAS, LAZ, PCD or XYZ, detected from the content), - for stdin; several files, a "
+                  "directory of them or @list.txt are one scene, whatever their order")
       ->required();
-  sub->add_option("-o,--output", a->job.output, "Output .sspc file")->required();
+  auto* output = sub->add_option("-o,--output", a->output,
+                                 "Output .sspc file, - for stdout (default: IN with its extension replaced by "
+                                 ".sspc; stdout when IN is -)");
+  sub->add_flag("-c,--stdout", a->to_stdout, "Write to stdout")->excludes(output);
   a->error_opt = sub->add_option("--error", a->error,
       "Target accuracy in file units, e.g. the scanner precision (default: measured noise)");
   a->radius_opt = sub->add_option("--radius", a->radius,
@@ -167,7 +232,8 @@ CommandRunner add_compress_command(CLI::App& app) {
   sub->add_option("--tile-points", a->tile_points,
       "Most points per tile, e.g. 500K (default: from --memory, at most 1M)");
   sub->add_option("--tmp", a->job.temp_dir,
-      "Directory for the temporary tile buckets (default: beside the output)");
+      "Directory for the temporary tile buckets and a copy of a piped input (default: beside the output; "
+      "$TMPDIR or /tmp when the output is stdout, a pipe or a device)");
   sub->add_flag("--progress", a->progress, "Report progress on stderr even when it is not a terminal");
   sub->add_flag("-f,--force", a->force, "Overwrite an existing output");
   sub->add_flag("-q,--quiet", a->quiet, "No progress and no summary on stderr");

@@ -1,50 +1,131 @@
-// sspc decompress IN.sspc -o OUT [--bbox x0,y0,z0,x1,y1,z1 | --tiles i,j,...] [-T N]
+// sspc decompress IN.sspc [-o OUT | -c] [--format F] [--bbox x0,y0,z0,x1,y1,z1 | --tiles i,j,...] [-T N]
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "error/error.hpp"
+#include "io/container_reader.hpp"
+#include "io/output_target.hpp"
 #include "streaming/decompressor.hpp"
 #include "tools/command.hpp"
+#include "tools/input_spool.hpp"
 #include "tools/output_guard.hpp"
+#include "tools/output_names.hpp"
 #include "tools/progress_meter.hpp"
 #include "tools/query_box.hpp"
+#include "tools/run_summary.hpp"
 
 namespace sspc::tools {
 
 namespace {
 
+// The decoder resamples the surface at the density it measured, so counts
+// differ a little; past this share the cloud is worth a look.
+constexpr double kCountWarningShare = 0.10;
+
 struct DecompressArgs {
   streaming::DecompressOptions job;
+  std::string output, format;  // as typed; empty: derived from the input
   std::vector<double> bbox;
-  std::vector<std::size_t> tiles;
+  std::vector<long long> tiles;  // as typed: negative ones are refused
   std::string attributes;
-  bool force = false, quiet = false, progress = false;
+  bool force = false, quiet = false, progress = false, to_stdout = false;
 };
 
-int run_decompress(DecompressArgs& a) {
-  check_output_path(a.job.input, a.job.output, a.force);
-  if (!a.bbox.empty()) a.job.box = query_box(a.bbox);
-  if (!a.tiles.empty()) a.job.tiles = a.tiles;
-  if (!a.attributes.empty()) a.job.attributes = io::parse_attribute_selection(a.attributes);
-  streaming::DecompressionReport r;
-  {
-    ProgressMeter meter(ProgressMeter::mode_for(a.progress, a.quiet));
-    a.job.progress = meter.sink();
-    r = streaming::decompress_file(a.job);
+// The input points the decoded ones stand for: the file's, or the chosen
+// tiles', less the tiles skipped as corrupt. None for a box: the file does
+// not say how many of its points fall inside one.
+std::optional<std::uint64_t> points_in(const std::string& input, const DecompressArgs& a,
+                                       const streaming::DecompressionReport& r) {
+  if (!a.bbox.empty()) return std::nullopt;
+  try {
+    const io::ContainerReader reader = io::ContainerReader::open_file(input);
+    std::uint64_t n = 0;
+    if (!a.job.tiles) {
+      n = reader.header().input_point_count;
+    } else {
+      for (const std::size_t t : *a.job.tiles) n += reader.tile(t).point_count;
+    }
+    for (const streaming::SkippedTile& s : r.skipped) n -= std::min(n, reader.tile(s.tile).point_count);
+    return n;
+  } catch (const Error&) {
+    return std::nullopt;  // decoded already: only the summary misses the count
   }
-  for (const std::string& n : r.notes)
-    std::fprintf(stderr, "sspc: warning: %s: %s\n", a.job.output.c_str(), n.c_str());
-  for (const auto& s : r.skipped)
-    std::fprintf(stderr, "sspc: warning: skipped corrupt tile %zu: %s\n", s.tile, s.reason.c_str());
-  if (!a.quiet)
-    std::fprintf(stderr, "sspc: %llu points from %llu seeds in %llu of %llu tiles (read %llu tile bytes), %.2f s\n",
-                 static_cast<unsigned long long>(r.points_out), static_cast<unsigned long long>(r.seeds),
-                 static_cast<unsigned long long>(r.tiles), static_cast<unsigned long long>(r.tiles_in_file),
-                 static_cast<unsigned long long>(r.bytes_read), r.seconds);
-  return 0;
+}
+
+void print_summary(const std::string& output, const streaming::DecompressionReport& r,
+                   std::optional<std::uint64_t> in) {
+  const std::string of = in ? "; " + std::to_string(*in) + " points in" : "";
+  std::fprintf(stderr, "sspc: %llu points from %llu seeds in %llu of %llu tiles (read %llu tile bytes) to %s, %.2f s%s\n",
+               static_cast<unsigned long long>(r.points_out), static_cast<unsigned long long>(r.seeds),
+               static_cast<unsigned long long>(r.tiles), static_cast<unsigned long long>(r.tiles_in_file),
+               static_cast<unsigned long long>(r.bytes_read), io::output_label(output).c_str(), r.seconds, of.c_str());
+}
+
+void warn_about_counts(const DecompressArgs& a, const std::string& output, const streaming::DecompressionReport& r,
+                       std::optional<std::uint64_t> in) {
+  if (!a.bbox.empty() && r.points_out == 0)
+    std::fprintf(stderr, "sspc: warning: --bbox %s holds no decoded point: %s has none\n", box_text(a.bbox).c_str(),
+                 io::output_label(output).c_str());
+  if (!in || *in == 0) return;
+  const double out = static_cast<double>(r.points_out), want = static_cast<double>(*in);
+  if (std::abs(out - want) > kCountWarningShare * want)
+    std::fprintf(stderr,
+                 "sspc: warning: %llu points decoded for %llu input points (%+.0f %%): the decoder resamples the "
+                 "surface at the density it measured, and this is far from it (sspc compare shows how far)\n",
+                 static_cast<unsigned long long>(r.points_out), static_cast<unsigned long long>(*in),
+                 100.0 * (out - want) / want);
+}
+
+// Tile numbers as typed: CLI11 would wrap "-1" around to 2^64 - 1.
+std::vector<std::size_t> tile_numbers(const std::vector<long long>& typed) {
+  std::vector<std::size_t> tiles;
+  for (const long long t : typed) {
+    if (t < 0) throw Error(ErrorCode::InvalidArgument, "--tiles " + std::to_string(t) + ": tile numbers start at 0");
+    tiles.push_back(static_cast<std::size_t>(t));
+  }
+  return tiles;
+}
+
+int run_decompress(DecompressArgs& a) {
+  const std::string input = a.job.input;
+  const std::string output = point_output_name(a.output, a.to_stdout, a.format, input);
+  check_output(output, a.force, binary_points(output));
+  a.job.output = output;
+  if (!a.bbox.empty()) a.job.box = query_box(a.bbox);
+  if (!a.tiles.empty()) a.job.tiles = tile_numbers(a.tiles);
+  // A salvaged file is reported here, with the rest of the summary.
+  a.job.fail_after_salvage = false;
+  if (!a.attributes.empty()) a.job.attributes = io::parse_attribute_selection(a.attributes);
+  InputSpool spool(scratch_directory("", output));
+  a.job.input = spool.readable(input);
+  return with_user_names(spool, [&] {
+    check_not_input(a.job.input, output);
+    streaming::DecompressionReport r;
+    {
+      ProgressMeter meter(ProgressMeter::mode_for(a.progress, a.quiet));
+      a.job.progress = meter.sink();
+      r = streaming::decompress_file(a.job);
+    }
+    const std::string label = io::output_label(output);
+    for (const std::string& n : r.notes) std::fprintf(stderr, "sspc: warning: %s: %s\n", label.c_str(), n.c_str());
+    for (const auto& s : r.skipped)
+      std::fprintf(stderr, "sspc: warning: skipped corrupt tile %zu: %s\n", s.tile, spool.user_names(s.reason).c_str());
+    const std::optional<std::uint64_t> in = points_in(a.job.input, a, r);
+    warn_about_counts(a, output, r, in);
+    if (!a.quiet) print_summary(output, r, in);
+    if (r.salvage) {
+      // Whatever came back, the file is damaged: the status says so.
+      std::fprintf(stderr, "sspc: error: %s\n",
+                   spool.user_names(streaming::salvage_summary(input, *r.salvage)).c_str());
+      return 1;
+    }
+    return 0;
+  });
 }
 
 }  // namespace
@@ -52,8 +133,15 @@ int run_decompress(DecompressArgs& a) {
 CommandRunner add_decompress_command(CLI::App& app) {
   CLI::App* sub = app.add_subcommand("decompress", "Decompress an .sspc file, all of it or a region, into a point cloud");
   auto a = std::make_shared<DecompressArgs>();
-  sub->add_option("IN", a->job.input, "Input .sspc file")->required();
-  sub->add_option("-o,--output", a->job.output, "Output cloud; the extension picks the format (.ply .las .pcd .xyz)")->required();
+  sub->add_option("IN", a->job.input, "Input .sspc file, - for stdin")->required();
+  auto* output = sub->add_option("-o,--output", a->output,
+                                 "Output cloud, - for stdout; the extension picks the format (.ply .las .laz .pcd "
+                                 ".xyz) (default: IN without .sspc, as .ply; stdout when IN is -)");
+  sub->add_flag("-c,--stdout", a->to_stdout, "Write to stdout")->excludes(output);
+  sub->add_option("--format", a->format,
+                  "Format of stdout, or of the output name derived from IN (default ply); a named output's "
+                  "extension must agree")
+      ->check(CLI::IsMember({"ply", "las", "laz", "pcd", "xyz", "csv"}));
   auto* bbox = sub->add_option("--bbox", a->bbox,
                                "Only the points in this box, x0,y0,z0,x1,y1,z1 (reads only the tiles it meets)")
                    ->delimiter(',')

@@ -16,6 +16,7 @@
 #include "tools/json_writer.hpp"
 
 #include "io/attribute_blob.hpp"
+#include "io/point_format.hpp"
 #include "io/source_metadata.hpp"
 
 namespace sspc::tools {
@@ -143,7 +144,13 @@ int run_info(const InfoArgs& a) {
   // The input files and their points (none listed by files before the
   // source list existed).
   std::vector<io::SourceFile> sources;
-  if (!reader.metadata().empty()) sources = io::parse_source_metadata(reader.metadata(), reader.name()).sources;
+  std::string source_format = "unknown", crs;
+  if (!reader.metadata().empty()) {
+    const io::SourceMetadata metadata = io::parse_source_metadata(reader.metadata(), reader.name());
+    sources = metadata.sources;
+    source_format = io::point_format_name(metadata.format);
+    if (metadata.las) crs = io::crs_description(*metadata.las);
+  }
   const auto& h = reader.header();
   const double direct_share = h.input_point_count ? static_cast<double>(b.direct_points) /
                                                         static_cast<double>(h.input_point_count) : 0;
@@ -161,6 +168,14 @@ int run_info(const InfoArgs& a) {
         .add_unsigned("file_bytes", reader.file_size())
         .add_unsigned("format_version", reader.version())
         .add_unsigned("points_in", h.input_point_count)
+        .add_numbers("bbox_min", h.bbox_min)
+        .add_numbers("bbox_max", h.bbox_max)
+        .add_string("source_format", source_format);
+    if (crs.empty())
+      out.add_null("crs");
+    else
+      out.add_string("crs", crs);
+    out
         .add_number("bpp", bpp)
         .add_unsigned("tiles", reader.tile_count())
         .add_unsigned("seeds", b.seeds)
@@ -216,6 +231,8 @@ int run_info(const InfoArgs& a) {
               static_cast<unsigned long long>(h.input_point_count), bpp);
   std::printf("  bounds      (%.6g, %.6g, %.6g) .. (%.6g, %.6g, %.6g)\n", h.bbox_min[0], h.bbox_min[1],
               h.bbox_min[2], h.bbox_max[0], h.bbox_max[1], h.bbox_max[2]);
+  std::printf("  from        %s%s%s\n", source_format.c_str(), crs.empty() ? "" : ", CRS ",
+              crs.size() > 60 ? (crs.substr(0, 57) + "...").c_str() : crs.c_str());
   if (!sources.empty()) std::printf("  sources     %zu file%s\n", sources.size(), sources.size() == 1 ? "" : "s");
   for (const io::SourceFile& f : sources)
     std::printf("    %-32s %12llu points\n", f.name.c_str(), static_cast<unsigned long long>(f.points));

@@ -4,6 +4,7 @@
 #include <signal.h>
 #include <unistd.h>
 
+#include <csignal>
 #include <cstdio>
 #include <cstring>
 #include <thread>
@@ -42,6 +43,11 @@ sigset_t interrupt_signals() {
 }  // namespace
 
 void remove_temporaries_on_interrupt() {
+  // A reader that goes away (`sspc decompress x.sspc -o - | head`) makes
+  // the next write fail with EPIPE, an Io error that removes the
+  // temporaries like any other, where SIGPIPE would kill the process and
+  // leave a compress run's buckets behind.
+  std::signal(SIGPIPE, SIG_IGN);
   const sigset_t set = interrupt_signals();
   pthread_sigmask(SIG_BLOCK, &set, nullptr);
   // Detached: it ends with the process, and never returns otherwise.

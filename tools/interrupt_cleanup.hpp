@@ -4,7 +4,9 @@
 // stderr says so, and the exit status is 1. The signals are blocked in
 // every thread and taken by one thread of their own with sigwait, so the
 // cleanup runs as ordinary code rather than inside a signal handler, and
-// no worker is interrupted in the middle of a system call.
+// no worker is interrupted in the middle of a system call. SIGPIPE is
+// ignored, so that a closed output pipe is a failed write (exit 1, the
+// temporaries removed) rather than a kill.
 namespace sspc::tools {
 
 // Call first thing in main, before any other thread exists: threads

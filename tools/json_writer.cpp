@@ -96,6 +96,12 @@ JsonObjectWriter& JsonObjectWriter::add_object(std::string_view key, const JsonO
   return *this;
 }
 
+JsonObjectWriter& JsonObjectWriter::add_raw(std::string_view key, std::string_view json) {
+  begin_field(key);
+  body_ += json;
+  return *this;
+}
+
 std::string JsonObjectWriter::str() const { return "{" + body_ + "}"; }
 
 JsonObjectWriter& JsonObjectWriter::add_objects(std::string_view key,

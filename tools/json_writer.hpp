@@ -20,6 +20,8 @@ class JsonObjectWriter {
   JsonObjectWriter& add_null(std::string_view key);
   // Nests a finished object as the value of `key`.
   JsonObjectWriter& add_object(std::string_view key, const JsonObjectWriter& value);
+  // Nests JSON text another writer made (a whole object or array) as is.
+  JsonObjectWriter& add_raw(std::string_view key, std::string_view json);
   JsonObjectWriter& add_objects(std::string_view key, std::span<const JsonObjectWriter> values);
   JsonObjectWriter& add_numbers(std::string_view key, std::span<const double> values);
 

@@ -13,6 +13,7 @@
 #include "error/error.hpp"
 #include "tools/command.hpp"
 #include "tools/interrupt_cleanup.hpp"
+#include "tools/usage_errors.hpp"
 
 namespace {
 
@@ -68,7 +69,8 @@ int main(int argc, char** argv) {
   sspc::tools::remove_temporaries_on_interrupt();
   tune_allocator();
   back_heap_with_huge_pages();
-  CLI::App app{"sspc: compress dense 3D point clouds by the self-similarity of their surfaces"};
+  // Named, so usage lines say "sspc" rather than the path it was run by.
+  CLI::App app{"sspc: compress dense 3D point clouds by the self-similarity of their surfaces", "sspc"};
   app.require_subcommand(1);
   app.set_version_flag("--version", "sspc 0.1.0");
   std::vector<std::pair<CLI::App*, sspc::tools::CommandRunner>> commands;
@@ -90,8 +92,9 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     // --help and --version are "errors" with status 0; every real usage
     // error exits 2 whatever CLI11's own numbering.
-    const int status = app.exit(e);
-    return status == 0 ? 0 : 2;
+    if (e.get_exit_code() == 0) return app.exit(e);
+    std::fputs(sspc::tools::usage_error_message(app, e, argc, argv).c_str(), stderr);
+    return 2;
   }
   try {
     for (auto& [sub, run] : commands)

@@ -8,6 +8,7 @@
 #include "engine/codec/kept_points.hpp"
 #include "engine/codec/normal_predictor.hpp"
 #include "engine/codec/seed_separation.hpp"
+#include "engine/codec/tile_header.hpp"
 #include "engine/coding/byte_stream.hpp"
 #include "engine/coding/gap_model.hpp"
 #include "engine/coding/integer_models.hpp"
@@ -301,6 +302,46 @@ TileStreamHead tile_stream_head(std::span<const std::uint8_t> payload, const Cod
   }
   ByteReader r(payload, context);
   return read_head(r, params, std::uint64_t{1} << 40);
+}
+
+namespace {
+
+bool kept_head_within(std::span<const std::uint8_t> streams, const std::string& context) {
+  try {
+    kept_points_head(streams, context);
+    return true;
+  } catch (const Error& e) {
+    if (e.code() != ErrorCode::Truncated) throw;
+    return false;
+  }
+}
+
+// A kept-point head does not declare its own length. Its parser reads the
+// same fields from any prefix that holds them and runs out (Truncated) on
+// any shorter one, so the head's length is the shortest prefix it parses.
+std::uint64_t kept_payload_size(std::span<const std::uint8_t> streams, const std::string& context) {
+  const KeptHead head = kept_points_head(streams, context);
+  std::size_t cut = 0, whole = streams.size();  // the head runs past `cut` bytes and fits in `whole`
+  while (whole - cut > 1) {
+    const std::size_t mid = cut + (whole - cut) / 2;
+    (kept_head_within(streams.first(mid), context) ? whole : cut) = mid;
+  }
+  return std::uint64_t{whole} + head.cell_bytes + head.repeat_bytes;
+}
+
+}  // namespace
+
+std::uint64_t tile_payload_size(std::span<const std::uint8_t> head, const CodecParameters& params,
+                                const std::string& context) {
+  const TileHeaderLayout layout = tile_header_layout(params);
+  const std::span<const std::uint8_t> streams = tile_streams_part(head, layout, context);
+  const std::uint64_t header = tile_header_size(layout);
+  if (params.kept_points) return header + kept_payload_size(streams, context);
+  ByteReader r(streams, context);
+  const TileStreamHead declared = read_head(r, params, std::uint64_t{1} << 40);
+  std::uint64_t size = header + r.offset();
+  for (std::size_t s : declared.sizes) size += s;
+  return size;
 }
 
 TileContent decode_tile_streams(std::span<const std::uint8_t> payload, const CodecParameters& params,

@@ -71,4 +71,14 @@ struct TileStreamHead {
 TileStreamHead tile_stream_head(std::span<const std::uint8_t> streams, const CodecParameters& params,
                                 const std::string& context);
 
+// The length of the whole tile payload (tile header included) that `head`
+// begins, as its head declares it: the tile header, the head's own bytes
+// and the streams they declare (kept points: kept_points.hpp's head and its
+// streams). Only the start need be in `head`: Truncated when the head is
+// not all there, Corrupted / LimitExceeded as tile_stream_head. For finding
+// where a frame ends in a file whose tile index is lost; nothing here
+// proves the streams (decoding does).
+std::uint64_t tile_payload_size(std::span<const std::uint8_t> head, const CodecParameters& params,
+                                const std::string& context);
+
 }  // namespace sspc::engine

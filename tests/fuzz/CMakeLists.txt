@@ -19,13 +19,19 @@ target_compile_options(sspc_io PRIVATE
   -fno-sanitize-recover=undefined)
 target_compile_definitions(sspc_io PRIVATE FUZZING_BUILD_MODE_UNSAFE_FOR_PRODUCTION)
 
+# sspc_add_fuzzer(name [libraries...]): the target name.cpp, linked with
+# the libraries it drives (sspc::io when none are named).
 function(sspc_add_fuzzer name)
   add_executable(${name} ${name}.cpp)
   target_compile_options(${name} PRIVATE
     -fsanitize=fuzzer,${SSPC_FUZZ_SANITIZERS} -fno-omit-frame-pointer
     -fno-sanitize-recover=undefined)
   target_link_options(${name} PRIVATE -fsanitize=fuzzer,${SSPC_FUZZ_SANITIZERS})
-  target_link_libraries(${name} PRIVATE sspc::io sspc_warnings)
+  set(libraries ${ARGN})
+  if(NOT libraries)
+    set(libraries sspc::io)
+  endif()
+  target_link_libraries(${name} PRIVATE ${libraries} sspc_warnings)
 endfunction()
 
 sspc_add_fuzzer(fuzz_ply_reader)
@@ -53,26 +59,11 @@ foreach(lib sspc_engine sspc_engine_coding sspc_engine_geometry sspc_engine_dict
     -fsanitize=fuzzer-no-link,${SSPC_FUZZ_SANITIZERS} -fno-omit-frame-pointer
     -fno-sanitize-recover=undefined)
 endforeach()
-add_executable(fuzz_tile_decoder fuzz_tile_decoder.cpp)
-target_compile_options(fuzz_tile_decoder PRIVATE
-  -fsanitize=fuzzer,${SSPC_FUZZ_SANITIZERS} -fno-omit-frame-pointer
-  -fno-sanitize-recover=undefined)
-target_link_options(fuzz_tile_decoder PRIVATE -fsanitize=fuzzer,${SSPC_FUZZ_SANITIZERS})
-target_link_libraries(fuzz_tile_decoder PRIVATE sspc::engine sspc_warnings)
+sspc_add_fuzzer(fuzz_tile_decoder sspc::engine)
 # One attribute stream against a fixed small cloud, as both kinds.
-add_executable(fuzz_attribute_decoder fuzz_attribute_decoder.cpp)
-target_compile_options(fuzz_attribute_decoder PRIVATE
-  -fsanitize=fuzzer,${SSPC_FUZZ_SANITIZERS} -fno-omit-frame-pointer
-  -fno-sanitize-recover=undefined)
-target_link_options(fuzz_attribute_decoder PRIVATE -fsanitize=fuzzer,${SSPC_FUZZ_SANITIZERS})
-target_link_libraries(fuzz_attribute_decoder PRIVATE sspc::engine_attributes sspc_warnings)
+sspc_add_fuzzer(fuzz_attribute_decoder sspc::engine_attributes)
 # One tile of kept points, after its tile header.
-add_executable(fuzz_kept_points fuzz_kept_points.cpp)
-target_compile_options(fuzz_kept_points PRIVATE
-  -fsanitize=fuzzer,${SSPC_FUZZ_SANITIZERS} -fno-omit-frame-pointer
-  -fno-sanitize-recover=undefined)
-target_link_options(fuzz_kept_points PRIVATE -fsanitize=fuzzer,${SSPC_FUZZ_SANITIZERS})
-target_link_libraries(fuzz_kept_points PRIVATE sspc::engine sspc_warnings)
+sspc_add_fuzzer(fuzz_kept_points sspc::engine)
 
 # Every fuzz target and nothing else: `cmake --build build-fuzz --target
 # sspc_fuzzers` skips the tools, tests and benchmarks this tree does not need.

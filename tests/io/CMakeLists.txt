@@ -1,6 +1,7 @@
 sspc_add_test(sspc_io_tests
   SOURCES
     atomic_file_test.cpp
+    output_target_test.cpp
     attribute_io_test.cpp
     checksum_test.cpp
     container_golden_test.cpp

@@ -169,12 +169,16 @@ TEST_CASE("ply writer argument and i/o errors", "[io][ply][writer]") {
                   "no/such/dir.ply");
   }
   SECTION("a target that cannot be replaced") {
-    std::filesystem::create_directories(dir.file("e.ply/inner"));
+    // A directory there from the start is refused when the writer opens
+    // (io::resolve_output); one that appears while it writes, at commit.
+    std::filesystem::create_directories(dir.file("f.ply/inner"));
+    require_error([&] { PlyWriter(dir.file("f.ply"), 0); }, ErrorCode::InvalidArgument, "is a directory");
     {
       PlyWriter writer(dir.file("e.ply"), 0);
+      std::filesystem::create_directories(dir.file("e.ply/inner"));
       require_error([&] { writer.commit(); }, ErrorCode::Io, "cannot rename");
     }
-    CHECK(dir.entries() == std::vector<std::string>{"e.ply"});
+    CHECK(dir.entries() == std::vector<std::string>{"e.ply", "f.ply"});
   }
 }
 

@@ -16,6 +16,12 @@ sspc_add_test(sspc_streaming_tests
 target_compile_definitions(sspc_streaming_tests PRIVATE
   SSPC_GOLDEN_DIR="${PROJECT_SOURCE_DIR}/tests/data/golden")
 
+# Containers whose tile index is unusable: frames found by scanning, cut
+# at every frame boundary and inside every frame.
+sspc_add_test(sspc_salvage_tests
+  SOURCES salvage_test.cpp frame_scanner_test.cpp
+  LIBS sspc::streaming)
+
 # Several files as one scene: a split relief, frames that disagree.
 sspc_add_test(sspc_multi_file_tests
   SOURCES multi_file_test.cpp

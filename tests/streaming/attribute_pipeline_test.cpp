@@ -20,6 +20,7 @@
 #include "streaming/compressor.hpp"
 #include "streaming/decompressor.hpp"
 #include "tests/codec/codec_test_support.hpp"
+#include "tests/streaming/point_file_fixture.hpp"
 
 namespace {
 
@@ -55,19 +56,10 @@ PointBlock attributed_relief() {
   return b;
 }
 
-struct AttributeFixture {
-  sspc::test::ScratchDir dir{"attribute-pipeline"};
-  std::string input = dir.file("in.ply");
+struct AttributeFixture : sspc::test::PointFileFixture {
   std::string temp = dir.file("tmp");
-  PointBlock points = attributed_relief();
 
-  AttributeFixture() {
-    sspc::io::PointWriterOptions o;
-    o.attributes = points.attributes.fields();
-    o.double_precision = true;
-    auto writer = sspc::io::open_point_writer(input, o);
-    writer->write(points);
-    writer->commit();
+  AttributeFixture() : PointFileFixture("attribute-pipeline", attributed_relief()) {
     std::filesystem::create_directory(temp);
   }
 
@@ -80,14 +72,6 @@ struct AttributeFixture {
     o.tile_points = 6000;
     o.codec.error = kSigma;
     return sspc::streaming::compress_file(o);
-  }
-
-  PointBlock decode(const std::string& in, DecompressOptions o = {}) const {
-    o.input = dir.file(in);
-    o.output = dir.file("decoded.ply");
-    std::filesystem::remove(o.output);
-    sspc::streaming::decompress_file(o);
-    return sspc::io::read_all(*sspc::io::open_point_reader(o.output));
   }
 };
 

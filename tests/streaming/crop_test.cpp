@@ -14,8 +14,10 @@
 #include <string>
 #include <vector>
 
+#include "io/container_reader.hpp"
 #include "io/point_format.hpp"
 #include "io/region_filter.hpp"
+#include "io/source_metadata.hpp"
 #include "streaming/compressor.hpp"
 #include "streaming/converter.hpp"
 #include "tests/codec/codec_test_support.hpp"
@@ -90,6 +92,38 @@ TEST_CASE("compress with a crop gives the bytes of a cropped copy: LAS", "[strea
 TEST_CASE("compress with a crop gives the bytes of a cropped copy: COPC", "[streaming][crop]") {
   check_crop_matches_cropped_copy("1.2-with-color.copc.laz", 0.2, 0.9);
   check_crop_matches_cropped_copy("lone-star.copc.laz", 0.3, 0.6);
+}
+
+TEST_CASE("a crop reaches every COPC file of a scene: each reads only the nodes that meet it", "[streaming][crop]") {
+  const std::string input = std::string(SSPC_SHARED_DATA) + "/las/lone-star.copc.laz";
+  if (!std::filesystem::exists(input)) {
+    WARN("skipped: " << input << " is absent");
+    return;
+  }
+  sspc::test::ScratchDir dir("crop-scene");
+  std::filesystem::copy_file(input, dir.file("a.copc.laz"));
+  std::filesystem::copy_file(input, dir.file("b.copc.laz"));
+  const sspc::io::RegionBox box = part_of(input, 0.3, 0.5);
+  sspc::streaming::CompressOptions c;
+  c.codec.error = 0.05;
+  c.crop = box;
+  c.inputs = {input};
+  c.output = dir.file("one.sspc");
+  const auto one = sspc::streaming::compress_file(c);
+  c.inputs = {dir.file("a.copc.laz"), dir.file("b.copc.laz")};
+  c.output = dir.file("two.sspc");
+  const auto two = sspc::streaming::compress_file(c);
+  CHECK(two.points_in == 2 * one.points_in);
+  // What each file gave the scene: the points of the nodes read, not all.
+  const auto reader = sspc::io::open_point_reader(input);
+  const auto scene = sspc::io::ContainerReader::open_file(dir.file("two.sspc"));
+  const auto sources = sspc::io::parse_source_metadata(scene.metadata(), scene.name()).sources;
+  REQUIRE(sources.size() == 2);
+  for (const auto& f : sources) {
+    INFO(f.name << ": " << f.points << " of " << reader->point_count());
+    CHECK(f.points >= one.points_in);
+    CHECK(f.points < reader->point_count() / 2);
+  }
 }
 
 TEST_CASE("a crop box that is empty on an axis is refused", "[streaming][crop]") {

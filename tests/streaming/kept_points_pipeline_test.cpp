@@ -18,6 +18,7 @@
 #include "streaming/compressor.hpp"
 #include "streaming/decompressor.hpp"
 #include "tests/codec/codec_test_support.hpp"
+#include "tests/streaming/point_file_fixture.hpp"
 
 namespace {
 
@@ -46,19 +47,8 @@ PointBlock attributed_relief() {
   return b;
 }
 
-struct KeptFixture {
-  sspc::test::ScratchDir dir{"kept-points"};
-  std::string input = dir.file("in.ply");
-  PointBlock points = attributed_relief();
-
-  KeptFixture() {
-    sspc::io::PointWriterOptions o;
-    o.attributes = points.attributes.fields();
-    o.double_precision = true;
-    auto writer = sspc::io::open_point_writer(input, o);
-    writer->write(points);
-    writer->commit();
-  }
+struct KeptFixture : sspc::test::PointFileFixture {
+  KeptFixture() : PointFileFixture("kept-points", attributed_relief()) {}
 
   sspc::streaming::CompressionReport compress(const std::string& out, std::optional<double> max_error) const {
     CompressOptions o;
@@ -69,14 +59,6 @@ struct KeptFixture {
     o.keep_points = true;
     o.codec.max_error = max_error;
     return sspc::streaming::compress_file(o);
-  }
-
-  PointBlock decode(const std::string& in, DecompressOptions o = {}) const {
-    o.input = dir.file(in);
-    o.output = dir.file("decoded.ply");
-    std::filesystem::remove(o.output);
-    sspc::streaming::decompress_file(o);
-    return sspc::io::read_all(*sspc::io::open_point_reader(o.output));
   }
 };
 

@@ -36,6 +36,12 @@ add_test(NAME sspc_corruption_sweep
 add_test(NAME sspc_no_partial_output
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/no_partial_output.sh $<TARGET_FILE:sspc>)
 set_tests_properties(sspc_corruption_sweep sspc_no_partial_output PROPERTIES LABELS tools TIMEOUT 300)
+# Outputs that are not regular files (stdout, /dev/null, FIFOs, links) are
+# written through or followed, never replaced; pipes end to end give the
+# same points as files; default output names.
+add_test(NAME sspc_outputs_and_pipes
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/outputs_and_pipes.sh $<TARGET_FILE:sspc>)
+set_tests_properties(sspc_outputs_and_pipes PROPERTIES LABELS tools TIMEOUT 300)
 
 sspc_add_test(sspc_bad_data_tests
   SOURCES bad_data_test.cpp

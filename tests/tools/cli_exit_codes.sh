@@ -101,4 +101,88 @@ expect 1 "a truncated LAZ" "$sspc" convert "$work/cut.laz" "$work/cut.las"
 [ -e "$work/dup.sspc" ] || [ -e "$work/nan.sspc" ] || [ -e "$work/n.sspc" ] || [ -e "$work/cut.las" ] &&
   { echo "FAIL: a refused run left output"; failures=$((failures + 1)); }
 
+# outputs and pipes: a device, stdout, a pipe and default names; each line
+# says the exit status, the message and what is left on disk
+# (tests/tools/outputs_and_pipes.sh has FIFOs, links and every format).
+outputs_fail() { echo "FAIL: $*"; cat "$work/err"; failures=$((failures + 1)); }
+expect 0 "compress -o /dev/null -f: written through" "$sspc" compress "$work/in.ply" -o /dev/null -f -q
+[ -c /dev/null ] || outputs_fail "/dev/null is no longer a character device"
+expect 0 "compress -o /dev/stdout" "$sspc" compress "$work/in.ply" -o /dev/stdout --tile-points 8K -q
+cmp -s "$work/out" "$work/a.sspc" || outputs_fail "-o /dev/stdout gave other bytes than the file output"
+expect 0 "compress prints sizes, ratio and output" "$sspc" compress "$work/in.ply" -o "$work/sum.sspc" --max-error 0.05
+grep -q "in.ply: 40000 points, [0-9]* bytes -> .*sum.sspc: [0-9]* bytes, ratio [0-9.]*:1" "$work/err" ||
+  outputs_fail "the compress summary lacks input and output sizes"
+grep -q "outlier" "$work/err" && outputs_fail "outliers reported under --max-error"
+grep -q "target error" "$work/err" || outputs_fail "the compress summary does not call the target a target"
+cat "$work/in.ply" | "$sspc" compress - -o - --tile-points 8K -q | "$sspc" decompress - -o "$work/pipe.ply" -q
+"$sspc" decompress "$work/a.sspc" -o "$work/file.ply" -q
+cmp -s "$work/pipe.ply" "$work/file.ply" || outputs_fail "cat in.ply | compress - -o - | decompress - gave other points"
+expect 0 "decompress prints points out, points in and output" "$sspc" decompress "$work/a.sspc" -o "$work/sum.ply"
+grep -q "points from .* to .*sum.ply, .* s; 40000 points in" "$work/err" || outputs_fail "the decompress summary"
+mkdir -p "$work/names" && cp "$work/in.ply" "$work/names/scan.ply"
+expect 0 "compress names/scan.ply with no -o" "$sspc" compress "$work/names/scan.ply" -q
+[ -f "$work/names/scan.sspc" ] || outputs_fail "no names/scan.sspc"
+expect 2 "compress again: names/scan.sspc exists" "$sspc" compress "$work/names/scan.ply"
+grep -q "names/scan.sspc: exists; use -f to overwrite it" "$work/err" || outputs_fail "the refusal does not name the file"
+expect 2 "decompress names/scan.sspc: names/scan.ply exists" "$sspc" decompress "$work/names/scan.sspc"
+cmp -s "$work/names/scan.ply" "$work/in.ply" || outputs_fail "the refused default output was touched"
+expect 0 "compress -o oops.ply: a container under a point name" "$sspc" compress "$work/in.ply" -o "$work/oops.ply" -q
+grep -q "sspc: warning: .*oops.ply: an .sspc container is written there, but the name says .ply" "$work/err" ||
+  outputs_fail "no warning for the extension"
+expect 1 "compress --bbox holding no point" "$sspc" compress "$work/in.ply" -o "$work/nobox.sspc" --bbox 100,100,100,101,101,101
+grep -q "no point inside --bbox 100,100,100,101,101,101: nothing to compress" "$work/err" || outputs_fail "empty box message"
+[ -e "$work/nobox.sspc" ] && outputs_fail "an empty box left nobox.sspc"
+expect 0 "decompress --bbox holding no point" "$sspc" decompress "$work/a.sspc" -o "$work/nobox.ply" --bbox 100,100,100,101,101,101
+grep -q "sspc: warning: --bbox 100,100,100,101,101,101 holds no decoded point" "$work/err" || outputs_fail "empty box warning"
+# outputs and pipes end
+
+# salvage: a file cut in half has lost its index and footer; --skip-corrupt
+# gives back every tile whose frame lies whole before the cut (the same
+# bytes as --tiles with those tiles), says what it recovered and lost, and
+# still exits 1: a salvaged file is damaged. verify fails on it.
+salvage_u64() { od -An -t u8 -j "$2" -N 8 "$1" | tr -d ' '; }
+salvage_size=$(stat -c %s "$work/a.sspc")
+salvage_cut=$((salvage_size / 2))
+head -c "$salvage_cut" "$work/a.sspc" > "$work/cut.sspc"
+salvage_index=$(salvage_u64 "$work/a.sspc" $((salvage_size - 32)))
+salvage_whole=""
+for ((t = 0; t < $(salvage_u64 "$work/a.sspc" $((salvage_size - 24))); t++)); do
+  salvage_entry=$((salvage_index + 88 * t))
+  [ $(( $(salvage_u64 "$work/a.sspc" $((salvage_entry + 48))) + $(salvage_u64 "$work/a.sspc" $((salvage_entry + 56))) )) \
+    -le "$salvage_cut" ] && salvage_whole+="${salvage_whole:+,}$t"
+done
+expect 1 "decompress --skip-corrupt a cut file" "$sspc" decompress "$work/cut.sspc" -o "$work/cut.ply" --skip-corrupt
+grep -q "recovered [0-9]* tiles (tiles 0 to [0-9]*).*any tile after tile [0-9]* is lost" "$work/err" ||
+  { echo "FAIL: the salvage did not say what it recovered and lost"; cat "$work/err"; failures=$((failures + 1)); }
+[ -n "$salvage_whole" ] && "$sspc" decompress "$work/a.sspc" -o "$work/whole.ply" --tiles "$salvage_whole" -q &&
+  cmp -s "$work/cut.ply" "$work/whole.ply" ||
+  { echo "FAIL: the salvage did not write the tiles $salvage_whole of the intact file"; failures=$((failures + 1)); }
+expect 1 "decompress a cut file without --skip-corrupt" "$sspc" decompress "$work/cut.sspc" -o "$work/strict.ply"
+[ -e "$work/strict.ply" ] && { echo "FAIL: a refused cut file left output"; failures=$((failures + 1)); }
+expect 3 "verify a cut file" "$sspc" verify "$work/cut.sspc"
+grep -q "recovered" "$work/out" || { echo "FAIL: verify did not report the salvage"; failures=$((failures + 1)); }
+# salvage end
+
+# messages and verify: parser errors say sspc: error: and suggest the near
+# miss; verify --json prints one document whatever the outcome; a container
+# checked against an unrelated cloud fails.
+expect 2 "a mistyped command" "$sspc" compres "$work/in.ply"
+grep -q "^sspc: error: unknown command 'compres': did you mean 'compress'?" "$work/err" ||
+  { echo "FAIL: no suggestion for compres"; cat "$work/err"; failures=$((failures + 1)); }
+expect 2 "a mistyped option" "$sspc" compress "$work/in.ply" -o "$work/t.sspc" --eror 0.1
+grep -q "did you mean --error?" "$work/err" || { echo "FAIL: no suggestion for --eror"; failures=$((failures + 1)); }
+grep -q "/" "$work/err" && { echo "FAIL: a path in the usage message"; cat "$work/err"; failures=$((failures + 1)); }
+expect 2 "a negative tile number" "$sspc" decompress "$work/a.sspc" -o "$work/n.ply" --tiles -1
+grep -q "tile numbers start at 0" "$work/err" || { echo "FAIL: --tiles -1 not explained"; failures=$((failures + 1)); }
+expect 0 "verify --json without a reference" "$sspc" verify "$work/a.sspc" --json
+python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); assert d["passed"] is True' "$work/out" ||
+  { echo "FAIL: verify --json is not one JSON document"; failures=$((failures + 1)); }
+"$sspc" synth --kind lidar --points 20K -o "$work/other.ply" > /dev/null 2>&1
+expect 3 "verify against an unrelated cloud" "$sspc" verify "$work/a.sspc" --reference "$work/other.ply" --json
+python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); assert d["passed"] is False and d["bound"]["held"] is False' "$work/out" ||
+  { echo "FAIL: verify against an unrelated cloud did not fail in its JSON"; failures=$((failures + 1)); }
+expect 0 "info --json gives bounds and the source format" "$sspc" info "$work/a.sspc" --json
+python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); assert len(d["bbox_min"]) == 3 and d["source_format"] == "PLY" and d["crs"] is None' "$work/out" ||
+  { echo "FAIL: info --json lacks bounds, source format or crs"; failures=$((failures + 1)); }
+
 [ "$failures" -eq 0 ] && echo "all passed" || { echo "$failures failure(s)"; exit 1; }

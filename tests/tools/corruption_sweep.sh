@@ -9,8 +9,13 @@
 #   header (or one of its blobs), the tile index or the footer;
 # - `sspc decompress --skip-corrupt` exits 0 when only a tile was hit and
 #   writes exactly the points that the intact file decodes to without that
-#   tile (the same bytes as `--tiles` with every other tile); otherwise it
-#   exits 1 and writes nothing;
+#   tile (the same bytes as `--tiles` with every other tile); when the tile
+#   index or the footer was hit, or the file was cut after some whole
+#   frames, it salvages (docs/robustness.md): exits 1, says what it
+#   recovered, and writes exactly the points of the tiles before the damage
+#   (the same bytes as `--tiles 0,...,k-1` of the intact file); otherwise
+#   (header, blobs, or a cut before the first whole frame) it exits 1 and
+#   writes nothing;
 # - no temporary file or directory is left behind.
 # Usage: corruption_sweep.sh SSPC [FLIPS] [TRUNCATIONS] [SEED]
 set -u
@@ -43,7 +48,8 @@ size=$(stat -c %s "$good")
 
 # The parts of the file (docs/format.md): header and blobs, tile frames,
 # tile index, footer.
-blobs_end=$(( 128 + $(u32_at "$good" 104) + $(u32_at "$good" 108) + $(u32_at "$good" 112) ))
+# (The attribute blob's size at 116 is 0 in a version 5 file.)
+blobs_end=$(( 128 + $(u32_at "$good" 104) + $(u32_at "$good" 108) + $(u32_at "$good" 112) + $(u32_at "$good" 116) ))
 footer=$(( size - 32 ))
 index=$(u64_at "$good" "$footer")
 tiles=$(u64_at "$good" $(( footer + 8 )))
@@ -63,6 +69,23 @@ for ((t = 0; t < tiles; t++)); do
     { echo "cannot decode the intact file without tile $t"; exit 1; }
 done
 
+# What a salvage of the first k tiles gives, for every k > 0.
+for ((k = 1; k <= tiles; k++)); do
+  "$sspc" decompress "$good" -o "$work/ref/first-$k.ply" --tiles "$(seq -s, 0 $((k - 1)))" -q ||
+    { echo "cannot decode the first $k tiles of the intact file"; exit 1; }
+done
+
+# salvaged_by LENGTH: the reference a salvage of the first LENGTH bytes must
+# give (the tiles whose frames lie wholly within them), or nothing when no
+# tile can come back.
+salvaged_by() {
+  local length="$1" k=0
+  [ "$length" -ge "$blobs_end" ] || return 0
+  while [ "$k" -lt "$tiles" ] && [ "${frame_end[k]}" -le "$length" ]; do k=$((k + 1)); done
+  [ "$k" -gt 0 ] && echo "$work/ref/first-$k.ply"
+  return 0
+}
+
 part_of() {  # part_of OFFSET: "tile N", "header", "index" or "footer"
   local at="$1" t
   if [ "$at" -lt "$blobs_end" ]; then echo header; return; fi
@@ -73,9 +96,10 @@ part_of() {  # part_of OFFSET: "tile N", "header", "index" or "footer"
   echo index
 }
 
-# check CASE PART FILE: runs both commands on FILE and checks the outcomes.
+# check CASE PART FILE [SALVAGED]: runs both commands on FILE and checks the
+# outcomes; SALVAGED is what a salvage must write, when one can.
 check() {
-  local what="$1" part="$2" bad="$3" problems="" status pattern
+  local what="$1" part="$2" bad="$3" salvaged="${4:-}" problems="" status pattern
   "$sspc" verify "$bad" >"$work/verify.out" 2>&1
   status=$?
   [ "$status" -eq 1 ] || [ "$status" -eq 3 ] || problems+=" verify exited $status;"
@@ -97,6 +121,10 @@ check() {
     elif ! cmp -s "$work/case/out.ply" "$work/ref/without-${part#tile }.ply"; then
       problems+=" decompress --skip-corrupt gave other points than the intact tiles;"
     fi
+  elif [ -n "$salvaged" ]; then
+    [ "$status" -eq 1 ] || problems+=" a salvaging decompress --skip-corrupt exited $status, expected 1;"
+    cmp -s "$work/case/out.ply" "$salvaged" || problems+=" the salvage gave other points than the tiles before the damage;"
+    grep -q "recovered .* is lost" "$work/decompress.err" || problems+=" the salvage did not say what it recovered and lost;"
   else
     [ "$status" -eq 1 ] || problems+=" decompress --skip-corrupt exited $status, expected 1;"
     [ -e "$work/case/out.ply" ] && problems+=" a failed decompress left its output;"
@@ -128,20 +156,23 @@ for ((i = 0; i < flips; i++)); do
   draw; mask=$(( drawn % 255 + 1 ))
   part=$(part_of "$at")
   flip "$at" "$mask"
-  check "flip $i: byte $at ^ $mask" "$part" "$work/case/bad.sspc"
+  # Damage to the index leaves every frame whole: a salvage gives them all.
+  salvaged=""
+  [ "$part" = index ] && salvaged="$work/ref/first-$tiles.ply"
+  check "flip $i: byte $at ^ $mask" "$part" "$work/case/bad.sspc" "$salvaged"
   count_part "${part%% *}"
 done
 for ((at = footer; at < size; at++)); do
   draw; mask=$(( drawn % 255 + 1 ))
   flip "$at" "$mask"
-  check "footer flip: byte $at ^ $mask" footer "$work/case/bad.sspc"
+  check "footer flip: byte $at ^ $mask" footer "$work/case/bad.sspc" "$work/ref/first-$tiles.ply"
   count_part footer
 done
 for ((i = 0; i < cuts; i++)); do
   draw; length=$(( drawn % size ))
   head -c "$length" "$good" >"$work/case/bad.sspc"
   # A cut file has lost its footer, and maybe part of the header's blobs.
-  check "cut $i: first $length bytes" cut "$work/case/bad.sspc"
+  check "cut $i: first $length bytes" cut "$work/case/bad.sspc" "$(salvaged_by "$length")"
   count_part truncation
 done
 

@@ -1,0 +1,42 @@
+#pragma once
+// Salvage of a container whose tile index is unusable: a file cut short
+// (the index and the footer are its last bytes), or whose footer or index
+// is damaged or fails its checksum. Every frame carries its magic and tile
+// number, and its extent follows from its own bytes, so the frames are
+// found by scanning from the end of the blobs (io/frame_scanner.hpp, with
+// the codec measuring payloads that declare no size), and each is taken
+// only when it decodes fully. A salvaged file is a damaged file even when
+// every frame came back: nothing says how many tiles it had.
+#include <cstddef>
+#include <cstdint>
+#include <string>
+
+#include "io/container_reader.hpp"
+#include "streaming/tile_reading.hpp"
+
+namespace sspc::streaming {
+
+struct SalvageReport {
+  std::string index_problem;     // why the footer or the tile index could not be used
+  std::size_t tiles = 0;         // recovered: tiles 0 to tiles - 1
+  std::uint64_t frames_begin = 0;  // where the frames start (the end of the blobs)
+  std::uint64_t frames_end = 0;  // where the last recovered frame ends (frames_begin with none)
+  std::uint64_t file_size = 0;
+  std::string stop_reason;       // why the scan took no further frame
+};
+
+// What came back and what was lost, in one message naming the file.
+std::string salvage_summary(const std::string& file, const SalvageReport& report);
+
+// Scans the frames of `reader`, which was opened tolerating its index and
+// has an index_problem(): from the end of the blobs, frame after frame,
+// each accepted only when its framing is whole and its payload decodes
+// fully (every stream consumed exactly, the tile header valid; version 6:
+// the attribute section matches its XXH64 and its stream table fits the
+// attribute blob). The scan stops at the first frame that does not pass:
+// it and everything after it are lost. The reader then holds the accepted
+// tiles in place of its index, their regions from their tile headers.
+// Throws only Io, and what the attribute blob's parser throws.
+SalvageReport salvage_tiles(io::ContainerReader& reader, const DecodingContext& context);
+
+}  // namespace sspc::streaming
