@@ -54,16 +54,18 @@ ArithmeticSymbolModel::ArithmeticSymbolModel(std::uint32_t symbols) : symbols_(s
     while (symbols > (1u << (table_bits + 2))) ++table_bits;
     table_size_ = 1u << table_bits;
     table_shift_ = kSymbolLengthShift - table_bits;
-    decoder_table_.assign(table_size_ + 2, 0);
   } else {
     table_size_ = table_shift_ = 0;
   }
-  distribution_.assign(symbols, 0);
-  symbol_count_.assign(symbols, 0);
-  reset();
 }
 
-void ArithmeticSymbolModel::reset() {
+void ArithmeticSymbolModel::initialise() {
+  if (distribution_.empty()) {
+    if (table_size_ != 0) decoder_table_.assign(table_size_ + 2, 0);
+    distribution_.assign(symbols_, 0);
+    symbol_count_.assign(symbols_, 0);
+  }
+  pending_ = false;
   total_count_ = 0;
   update_cycle_ = symbols_;
   for (auto& c : symbol_count_) c = 1;
@@ -179,6 +181,7 @@ void ArithmeticEncoder::encode_bit(ArithmeticBitModel& m, std::uint32_t bit) {
 }
 
 void ArithmeticEncoder::encode_symbol(ArithmeticSymbolModel& m, std::uint32_t sym) {
+  m.ready();
   if (sym > m.last_symbol_) {
     throw Error(ErrorCode::Internal, "laz: symbol " + std::to_string(sym) + " of a " +
                                          std::to_string(m.symbols_) + "-symbol model");

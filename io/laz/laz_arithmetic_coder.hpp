@@ -33,13 +33,21 @@ class ArithmeticSymbolModel {
  public:
   // symbols: 2..2048, as the format allows.
   explicit ArithmeticSymbolModel(std::uint32_t symbols);
-  void reset();
+  // Back to the initial distribution, which is built when the model is
+  // first used: an item coder holds hundreds of models per chunk, most of
+  // which a small chunk (COPC's, a fuzz input's) never touches.
+  void reset() { pending_ = true; }
   std::uint32_t symbols() const { return symbols_; }
 
  private:
   friend class ArithmeticDecoder;
   friend class ArithmeticEncoder;
+  void ready() {
+    if (pending_) initialise();
+  }
+  void initialise();
   void update();
+  bool pending_ = true;
   std::uint32_t symbols_;
   std::uint32_t last_symbol_, table_size_, table_shift_;
   std::uint32_t update_cycle_, symbols_until_update_, total_count_;
@@ -131,6 +139,7 @@ inline std::uint32_t ArithmeticDecoder::decode_bit(ArithmeticBitModel& m) {
 }
 
 inline std::uint32_t ArithmeticDecoder::decode_symbol(ArithmeticSymbolModel& m) {
+  m.ready();
   std::uint32_t n, sym, x, y = length_;
   if (m.table_size_ != 0) {
     const std::uint32_t dv = value_ / (length_ >>= coder_detail::kSymbolLengthShift);
