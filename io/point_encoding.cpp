@@ -118,7 +118,12 @@ template <class T>
 void append_text(std::vector<char>& out, const PointBlock& block, const RecordLayout& layout,
                  char separator) {
   for (std::size_t i = 0; i < block.size(); ++i) {
-    for (int k = 0; k < 3; ++k) append_number(out, static_cast<T>(block.xyz[3 * i + k]), separator);
+    for (int k = 0; k < 3; ++k) {
+      if (layout.coordinate_decimals >= 0)
+        append_fixed(out, block.xyz[3 * i + k], layout.coordinate_decimals, separator);
+      else
+        append_number(out, static_cast<T>(block.xyz[3 * i + k]), separator);
+    }
     if (layout.normals) {
       for (int k = 0; k < 3; ++k) {
         append_number(out, static_cast<T>(block.normals[3 * i + k]), separator);

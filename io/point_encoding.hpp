@@ -32,6 +32,9 @@ struct RecordLayout {
   bool normals = false;           // the block must then carry normals
   bool double_precision = false;  // doubles instead of floats
   std::vector<AttributeColumn> attributes;
+  // Text only: coordinates with this many decimals (the input's grid, a
+  // LAS scale of 10^-d); -1, the shortest form that reads back exactly.
+  int coordinate_decimals = -1;
 };
 
 // Throws InvalidArgument naming `path` for attribute names a writer is

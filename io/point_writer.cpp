@@ -1,5 +1,8 @@
 #include "io/point_writer.hpp"
 
+#include <array>
+#include <cmath>
+
 #include "error/error.hpp"
 #include "io/las_writer.hpp"
 #include "io/output_target.hpp"
@@ -9,6 +12,21 @@
 #include "io/xyz_writer.hpp"
 
 namespace sspc::io {
+namespace {
+
+// The decimals of a LAS frame whose scales are one power of ten, 10^-d
+// with d in 0..12: text output then writes the input's own grid rather
+// than 17 digits of the double. -1 otherwise.
+int grid_decimals(const SourceMetadata* metadata) {
+  if (metadata == nullptr || !metadata->las) return -1;
+  const std::array<double, 3>& s = metadata->las->scale;
+  if (!(s[0] == s[1] && s[1] == s[2])) return -1;
+  for (int d = 0; d <= 12; ++d)
+    if (std::fabs(s[0] * std::pow(10.0, d) - 1) < 1e-9) return d;
+  return -1;
+}
+
+}  // namespace
 
 std::string padded_count(std::uint64_t count) {
   const std::string digits = std::to_string(count);
@@ -94,7 +112,7 @@ std::unique_ptr<PointWriter> open_point_writer(const std::string& path,
       return std::make_unique<XyzWriter>(
           path, XyzWriterOptions{file_extension(path) == ".csv", options.write_normals,
                                  options.double_precision, options.point_count,
-                                 options.attributes});
+                                 options.attributes, grid_decimals(options.metadata)});
   }
   throw Error(ErrorCode::Internal, path + ": unhandled point format");
 }

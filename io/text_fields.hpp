@@ -179,4 +179,13 @@ void append_number(std::vector<char>& out, T value, char separator) {
   out.push_back(separator);
 }
 
+// Appends `value` with exactly `decimals` digits after the point (a grid of
+// 10^-decimals, as a LAS scale of 0.01 is), then `separator`.
+inline void append_fixed(std::vector<char>& out, double value, int decimals, char separator) {
+  char text[400];
+  const auto [end, ec] = std::to_chars(text, text + sizeof(text), value, std::chars_format::fixed, decimals);
+  out.insert(out.end(), text, ec == std::errc() ? end : text);
+  out.push_back(separator);
+}
+
 }  // namespace sspc::io

@@ -7,7 +7,8 @@ namespace sspc::io {
 XyzWriter::XyzWriter(std::string path, XyzWriterOptions options)
     : file_(std::move(path)), options_(std::move(options)), point_count_(options_.point_count) {
   check_header_names(options_.attributes, file_.target());
-  layout_ = {options_.write_normals, options_.double_precision, plain_columns(options_.attributes)};
+  layout_ = {options_.write_normals, options_.double_precision, plain_columns(options_.attributes),
+             options_.coordinate_decimals};
   if (!options_.csv && options_.attributes.empty()) return;
   const char separator = options_.csv ? ',' : ' ';
   std::string header;

@@ -24,6 +24,8 @@ struct XyzWriterOptions {
   std::optional<std::uint64_t> point_count;  // checked when given
   // The fields every block carries (check_unique_names holds for them).
   std::vector<AttributeField> attributes{};
+  // Coordinates with this many decimals; -1: the shortest exact form.
+  int coordinate_decimals = -1;
 };
 
 class XyzWriter final : public PointWriter {

@@ -223,10 +223,10 @@ CommandRunner add_compress_command(CLI::App& app) {
                   "Steps of continuous attributes, e.g. intensity=4,rgb=2,gps_time=1e-4 (defaults: docs/attributes.md)");
   sub->add_option("--bbox", a->bbox,
                   "Only the input points inside x0,y0,z0,x1,y1,z1 (a COPC input reads only the octree nodes "
-                  "that meet the box)")
+                  "that meet the box); -inf or inf leaves a side open")
       ->delimiter(',')
       ->expected(6);
-  sub->add_option("-T,--threads", a->job.threads, "Worker threads (default 0: all cores)");
+  sub->add_option("-T,--threads", a->job.threads, "Worker threads (default 0: all cores)")->check(CLI::Range(0, 4096));
   sub->add_option("--memory", a->memory,
       "Memory budget, e.g. 1G or 512M (default 1G); sets tile size and tiles in flight");
   sub->add_option("--tile-points", a->tile_points,

@@ -64,7 +64,7 @@ CommandRunner add_convert_command(CLI::App& app) {
   sub->add_option("OUT", a->output, "Output cloud, - for stdout; the extension picks the format")->required();
   sub->add_option("--format", a->format, "Format of stdout (default ply); a named output's extension must agree")
       ->check(CLI::IsMember({"ply", "las", "laz", "pcd", "xyz", "csv"}));
-  sub->add_option("--bbox", a->bbox, "Only the points inside x0,y0,z0,x1,y1,z1")->delimiter(',')->expected(6);
+  sub->add_option("--bbox", a->bbox, "Only the points inside x0,y0,z0,x1,y1,z1; -inf or inf leaves a side open")->delimiter(',')->expected(6);
   sub->add_option("--attributes", a->attributes, "Attributes to keep: all (default), none, or names");
   sub->add_flag("--progress", a->progress, "Report progress on stderr even when it is not a terminal");
   sub->add_flag("-f,--force", a->force, "Overwrite an existing output");

@@ -143,7 +143,8 @@ CommandRunner add_decompress_command(CLI::App& app) {
                   "extension must agree")
       ->check(CLI::IsMember({"ply", "las", "laz", "pcd", "xyz", "csv"}));
   auto* bbox = sub->add_option("--bbox", a->bbox,
-                               "Only the points in this box, x0,y0,z0,x1,y1,z1 (reads only the tiles it meets)")
+                               "Only the points in this box, x0,y0,z0,x1,y1,z1 (reads only the tiles it meets); -inf or inf "
+                               "leaves a side open")
                    ->delimiter(',')
                    ->expected(6);
   sub->add_option("--tiles", a->tiles, "Only these tiles, i,j,... (numbers as `sspc info` lists them)")
@@ -153,7 +154,7 @@ CommandRunner add_decompress_command(CLI::App& app) {
                 "Decode every tile that passes its checks and warn about the others");
   sub->add_option("--attributes", a->attributes,
                   "Attributes to give back: all the file has (default), none, or names such as intensity,rgb");
-  sub->add_option("-T,--threads", a->job.threads, "Worker threads (default 0: all cores)");
+  sub->add_option("-T,--threads", a->job.threads, "Worker threads (default 0: all cores)")->check(CLI::Range(0, 4096));
   sub->add_flag("--progress", a->progress, "Report progress on stderr even when it is not a terminal");
   sub->add_flag("-f,--force", a->force, "Overwrite an existing output");
   sub->add_flag("-q,--quiet", a->quiet, "No progress and no summary on stderr");

@@ -11,6 +11,8 @@
 #include "streaming/compressor.hpp"
 #include "streaming/decompressor.hpp"
 #include "tools/command.hpp"
+#include "tools/synth/point_count.hpp"
+#include "tools/synth/range_scan.hpp"
 #include "tools/synth/relief_scan.hpp"
 
 namespace sspc::tools {
@@ -18,7 +20,7 @@ namespace sspc::tools {
 namespace {
 
 struct DemoArgs {
-  std::uint64_t points = 300000;
+  std::string points = "300000";  // as synth takes them: 300K, 1M, ...
   int threads = 0;
   std::string keep;  // directory to keep the files in; empty: a removed temp dir
 };
@@ -43,6 +45,7 @@ struct ScratchDir {
 
 int run_demo(const DemoArgs& a) {
   namespace fs = std::filesystem;
+  const std::uint64_t points = parse_point_count(a.points, kMaxScanPoints);
   ScratchDir dir{a.keep.empty() ? fs::temp_directory_path() / ("sspc-demo-" + std::to_string(::getpid()))
                                 : fs::path(a.keep),
                  !a.keep.empty()};
@@ -51,8 +54,8 @@ int run_demo(const DemoArgs& a) {
   const std::string packed = (dir.path / "sample.sspc").string();
   const std::string decoded = (dir.path / "decoded.ply").string();
   std::fprintf(stderr, "sspc demo: generating a %llu-point relief scan\n",
-               static_cast<unsigned long long>(a.points));
-  write_sample(sample, a.points);
+               static_cast<unsigned long long>(points));
+  write_sample(sample, points);
 
   streaming::CompressOptions c;
   c.inputs = {sample};
@@ -88,8 +91,8 @@ int run_demo(const DemoArgs& a) {
 CommandRunner add_demo_command(CLI::App& app) {
   CLI::App* sub = app.add_subcommand("demo", "Generate a sample scan, compress, decompress and compare");
   auto a = std::make_shared<DemoArgs>();
-  sub->add_option("--points", a->points, "Points of the sample scan (default 300000)");
-  sub->add_option("-T,--threads", a->threads, "Worker threads (default 0: all cores)");
+  sub->add_option("--points", a->points, "Points of the sample scan, e.g. 300K or 2M (default 300000)");
+  sub->add_option("-T,--threads", a->threads, "Worker threads (default 0: all cores)")->check(CLI::Range(0, 4096));
   sub->add_option("--keep", a->keep, "Keep the generated files in this directory");
   return [a] { return run_demo(*a); };
 }

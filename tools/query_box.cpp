@@ -15,9 +15,13 @@ streaming::QueryBox query_box(const std::vector<double>& v) {
   for (int a = 0; a < 3; ++a) {
     q.min[a] = v[a];
     q.max[a] = v[3 + a];
-    if (!std::isfinite(q.min[a]) || !std::isfinite(q.max[a]) || q.min[a] > q.max[a])
+    // A side may be open (-inf as a minimum, inf as a maximum): a 2-D box
+    // leaves z open.
+    const bool usable = !std::isnan(q.min[a]) && !std::isnan(q.max[a]) && q.min[a] != HUGE_VAL &&
+                        q.max[a] != -HUGE_VAL && q.min[a] <= q.max[a];
+    if (!usable)
       throw Error(ErrorCode::InvalidArgument, std::string("--bbox: ") + "xyz"[a] +
-                                                  " range must be finite with min <= max");
+                                                  " range must have min <= max (-inf and inf leave a side open)");
   }
   return q;
 }

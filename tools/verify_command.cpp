@@ -161,7 +161,7 @@ CommandRunner add_verify_command(CLI::App& app) {
                   "The original cloud: report the error metrics and fail (exit 3) unless the decoded cloud matches "
                   "it within the bound the file states");
   sub->add_flag("--json", a->json, "One JSON document: the checks, the metrics and the verdict");
-  sub->add_option("-T,--threads", a->threads, "Worker threads (default 0: all cores)");
+  sub->add_option("-T,--threads", a->threads, "Worker threads (default 0: all cores)")->check(CLI::Range(0, 4096));
   return [a] { return run_verify(*a); };
 }
 

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "io/point_format.hpp"
+#include "io/point_writer.hpp"
 #include "io/source_metadata.hpp"
 #include "io/xyz_reader.hpp"
 #include "io/xyz_writer.hpp"
@@ -75,6 +76,30 @@ TEST_CASE("xyz writer text", "[io][xyz]") {
   plain.write(b);
   plain.commit();
   CHECK(read_bytes(dir.file("a.xyz")) == to_bytes("636000.25 8480000.5 0.1\n1 2 3\n"));
+}
+
+TEST_CASE("xyz writer keeps a LAS input's grid of decimals", "[io][xyz]") {
+  TempDir dir("xyz-grid");
+  PointBlock b;
+  b.xyz = {636000.25, 8480000.5, 0.1, 1, 2, 3.004999};
+  XyzWriterOptions o{false, false, true, std::nullopt};
+  o.coordinate_decimals = 2;
+  XyzWriter grid(dir.file("g.xyz"), o);
+  grid.write(b);
+  grid.commit();
+  CHECK(read_bytes(dir.file("g.xyz")) == to_bytes("636000.25 8480000.50 0.10\n1.00 2.00 3.00\n"));
+  // Through open_point_writer, from the frame of a LAS file of scale 0.01.
+  SourceMetadata m;
+  m.format = PointFormat::Las;
+  m.las = LasFrame{};
+  m.las->scale = {0.01, 0.01, 0.01};
+  PointWriterOptions w;
+  w.metadata = &m;
+  w.double_precision = true;
+  auto writer = open_point_writer(dir.file("h.xyz"), w);
+  writer->write(b);
+  writer->commit();
+  CHECK(read_bytes(dir.file("h.xyz")) == read_bytes(dir.file("g.xyz")));
 }
 
 TEST_CASE("xyz reader column rules", "[io][xyz]") {

@@ -181,6 +181,9 @@ python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); assert d["passed"] 
 expect 3 "verify against an unrelated cloud" "$sspc" verify "$work/a.sspc" --reference "$work/other.ply" --json
 python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); assert d["passed"] is False and d["bound"]["held"] is False' "$work/out" ||
   { echo "FAIL: verify against an unrelated cloud did not fail in its JSON"; failures=$((failures + 1)); }
+expect 2 "a negative thread count" "$sspc" compress "$work/in.ply" -o "$work/t.sspc" -T -3
+expect 0 "a box open in z" "$sspc" decompress "$work/a.sspc" -o "$work/open.ply" --bbox -inf,-inf,-inf,0,inf,inf -q
+expect 0 "demo takes 10K as synth does" "$sspc" demo --points 10K
 expect 0 "info --json gives bounds and the source format" "$sspc" info "$work/a.sspc" --json
 python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); assert len(d["bbox_min"]) == 3 and d["source_format"] == "PLY" and d["crs"] is None' "$work/out" ||
   { echo "FAIL: info --json lacks bounds, source format or crs"; failures=$((failures + 1)); }
