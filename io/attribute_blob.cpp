@@ -1,5 +1,7 @@
 #include "io/attribute_blob.hpp"
 
+#include <algorithm>
+
 #include <cmath>
 
 #include "error/error.hpp"
@@ -101,21 +103,22 @@ std::vector<std::uint8_t> encode_attribute_section(const std::vector<CodedAttrib
   return std::move(out.bytes());
 }
 
-std::vector<AttributeStream> parse_attribute_section(std::span<const std::uint8_t> bytes,
-                                                     const std::vector<StoredAttribute>& attributes,
-                                                     const std::string& context) {
+std::vector<AttributeStreamEntry> parse_attribute_section_head(std::span<const std::uint8_t> head,
+                                                               std::uint64_t section_size,
+                                                               const std::vector<StoredAttribute>& attributes,
+                                                               const std::string& context) {
   const std::size_t attribute_count = attributes.size();
-  ByteCursor in(bytes, context + ": attribute section", 0);
+  ByteCursor in(head, context + ": attribute section", 0);
   const auto count = in.get<std::uint16_t>("attribute stream count");
   if (count > attribute_count)
     throw Error(ErrorCode::Corrupted, in.where() + std::to_string(count) + " attribute streams, the file has " +
                                           std::to_string(attribute_count) + " attributes");
-  std::vector<AttributeStream> out(count);
+  std::vector<AttributeStreamEntry> out(count);
   std::uint64_t total = 0;
   for (std::size_t i = 0; i < count; ++i) {
     out[i].attribute = in.get<std::uint16_t>("stream attribute");
     out[i].step_exponent = in.get<std::uint8_t>("stream step exponent");
-    const auto size = in.get<std::uint32_t>("stream size");
+    out[i].size = in.get<std::uint32_t>("stream size");
     if (out[i].attribute >= attribute_count || (i > 0 && out[i].attribute <= out[i - 1].attribute))
       throw Error(ErrorCode::Corrupted, in.where() + "stream " + std::to_string(i) + " names attribute " +
                                             std::to_string(out[i].attribute) + " out of order or range");
@@ -123,16 +126,25 @@ std::vector<AttributeStream> parse_attribute_section(std::span<const std::uint8_
         (out[i].step_exponent != 0 && !attributes[out[i].attribute].adaptive))
       throw Error(ErrorCode::Corrupted, in.where() + "stream " + std::to_string(i) + " has step exponent " +
                                             std::to_string(out[i].step_exponent));
-    total += size;
-    out[i].bytes = std::span<const std::uint8_t>(bytes.data(), size);  // placed below
+    total += out[i].size;
   }
-  if (total != in.remaining())
-    throw Error(in.remaining() < total ? ErrorCode::Truncated : ErrorCode::Corrupted,
-                in.where() + "streams of " + std::to_string(total) + " bytes in " + std::to_string(in.remaining()));
-  std::size_t at = in.position();
-  for (AttributeStream& s : out) {
-    s.bytes = bytes.subspan(at, s.bytes.size());
-    at += s.bytes.size();
+  const std::uint64_t rest = section_size - std::min<std::uint64_t>(section_size, in.position());
+  if (total != rest)
+    throw Error(rest < total ? ErrorCode::Truncated : ErrorCode::Corrupted,
+                in.where() + "streams of " + std::to_string(total) + " bytes in " + std::to_string(rest));
+  return out;
+}
+
+std::vector<AttributeStream> parse_attribute_section(std::span<const std::uint8_t> bytes,
+                                                     const std::vector<StoredAttribute>& attributes,
+                                                     const std::string& context) {
+  const std::vector<AttributeStreamEntry> entries =
+      parse_attribute_section_head(bytes, bytes.size(), attributes, context);
+  std::vector<AttributeStream> out(entries.size());
+  std::size_t at = 2 + 7 * entries.size();
+  for (std::size_t i = 0; i < entries.size(); ++i) {
+    out[i] = {entries[i].attribute, entries[i].step_exponent, bytes.subspan(at, entries[i].size)};
+    at += entries[i].size;
   }
   return out;
 }

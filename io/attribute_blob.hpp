@@ -75,6 +75,25 @@ struct CodedAttributeStream {
 };
 
 std::vector<std::uint8_t> encode_attribute_section(const std::vector<CodedAttributeStream>& streams);
+// What the head of a section declares of one stream.
+struct AttributeStreamEntry {
+  std::size_t attribute = 0;
+  std::uint8_t step_exponent = 0;
+  std::uint32_t size = 0;
+};
+
+// The stream entries of a section of `section_size` bytes from its first
+// bytes (`head`, at least the count and the entries), checked as
+// parse_attribute_section checks them: what `sspc info` reads, not the
+// streams.
+std::vector<AttributeStreamEntry> parse_attribute_section_head(std::span<const std::uint8_t> head,
+                                                               std::uint64_t section_size,
+                                                               const std::vector<StoredAttribute>& attributes,
+                                                               const std::string& context);
+
+// The most bytes a section head takes: the count and 1024 entries.
+inline constexpr std::size_t kMaxAttributeSectionHead = 2 + 7 * 1024;
+
 // The streams of a section, over `bytes` (which must outlive them). Throws
 // Truncated / Corrupted naming `context`; a step exponent above
 // kMaxStepExponent, or not 0 for an attribute that is not adaptive, is

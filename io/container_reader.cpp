@@ -332,6 +332,18 @@ std::vector<std::uint8_t> ContainerReader::read_tile_attribute_section(std::size
   return section;
 }
 
+std::vector<std::uint8_t> ContainerReader::read_tile_attribute_section_head(std::size_t i, std::size_t max_bytes,
+                                                                            std::uint64_t& section_size) const {
+  section_size = 0;
+  if (attributes_.empty()) return {};
+  const TileIndexEntry& t = tile(i);
+  const std::uint64_t g = payload_size(i);
+  section_size = t.size - kAttributeFrameHeaderSize - g - 8;
+  std::vector<std::uint8_t> head(static_cast<std::size_t>(std::min<std::uint64_t>(section_size, max_bytes)));
+  read_exact_at(*source_, t.offset + kAttributeFrameHeaderSize + g, head, "tile attribute section");
+  return head;
+}
+
 std::vector<std::uint8_t> ContainerReader::read_tile_payload(std::size_t i) const {
   const TileIndexEntry& t = tile(i);
   std::vector<std::uint8_t> frame(frame_header_size());

@@ -56,6 +56,11 @@ class ContainerReader {
   // ChecksumMismatch, Corrupted when the frame's payload size leaves no
   // room for the checksum, Truncated when the file has shrunk.
   std::vector<std::uint8_t> read_tile_attribute_section(std::size_t i) const;
+  // The first bytes of that section (at most max_bytes) and its whole size,
+  // without the checksum: enough for its head (io::parse_attribute_section_head),
+  // with none of its streams read or checked. Empty and 0 without attributes.
+  std::vector<std::uint8_t> read_tile_attribute_section_head(std::size_t i, std::size_t max_bytes,
+                                                             std::uint64_t& section_size) const;
 
   // Why the footer or the index could not be used; empty when they were
   // read (always, unless opened tolerating them).

@@ -82,8 +82,8 @@ struct ByteBudget {
   std::vector<std::uint8_t> least_exponent, most_exponent;  // of the tiles' steps
 };
 
-// Every tile's attribute section, stream by stream (the sections are read,
-// their checksums checked; nothing is decoded).
+// Every tile's attribute section, stream by stream, from the heads of the
+// sections alone (their streams are neither read nor checked).
 void measure_attributes(const io::ContainerReader& reader, ByteBudget& b) {
   if (reader.attributes().empty()) return;
   b.attributes = io::parse_attribute_blob(reader.attributes(), reader.name());
@@ -91,10 +91,11 @@ void measure_attributes(const io::ContainerReader& reader, ByteBudget& b) {
   b.least_exponent.assign(b.attributes.size(), io::kMaxStepExponent);
   b.most_exponent.assign(b.attributes.size(), 0);
   for (std::size_t t = 0; t < reader.tile_count(); ++t) {
-    const std::vector<std::uint8_t> section = reader.read_tile_attribute_section(t);
-    for (const io::AttributeStream& s :
-         io::parse_attribute_section(section, b.attributes, reader.name() + ": tile " + std::to_string(t))) {
-      b.attribute_bytes[s.attribute] += s.bytes.size();
+    std::uint64_t size = 0;
+    const std::vector<std::uint8_t> head = reader.read_tile_attribute_section_head(t, io::kMaxAttributeSectionHead, size);
+    for (const io::AttributeStreamEntry& s :
+         io::parse_attribute_section_head(head, size, b.attributes, reader.name() + ": tile " + std::to_string(t))) {
+      b.attribute_bytes[s.attribute] += s.size;
       b.least_exponent[s.attribute] = std::min(b.least_exponent[s.attribute], s.step_exponent);
       b.most_exponent[s.attribute] = std::max(b.most_exponent[s.attribute], s.step_exponent);
     }
