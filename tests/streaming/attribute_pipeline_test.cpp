@@ -112,14 +112,7 @@ TEST_CASE("attributes: categorical values come from input points near them, tile
     CHECK(achieved <= 1.26 * ceiling);
   }
 
-  PointBlock joined;
-  joined.set_attribute_fields(test_fields());
-  const auto reader = sspc::io::ContainerReader::open_file(f.dir.file("a.sspc"));
-  for (std::size_t t = 0; t < reader.tile_count(); ++t) {
-    DecompressOptions o;
-    o.tiles = std::vector<std::size_t>{t};
-    joined.append_all(f.decode("a.sspc", o));
-  }
+  const PointBlock joined = f.decode_tile_by_tile("a.sspc");
   REQUIRE(joined.xyz == full.xyz);
   for (std::size_t a = 0; a < 3; ++a) CHECK(std::ranges::equal(joined.attributes.column(a), full.attributes.column(a)));
 }

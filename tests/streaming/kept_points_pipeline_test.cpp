@@ -96,14 +96,7 @@ TEST_CASE("kept points: each tile decodes alone to its share of the full decode"
   const KeptFixture f;
   f.compress("k.sspc", 0.05);
   const PointBlock full = f.decode("k.sspc");
-  PointBlock joined;
-  joined.set_attribute_fields(full.attributes.fields());
-  const auto reader = sspc::io::ContainerReader::open_file(f.dir.file("k.sspc"));
-  for (std::size_t t = 0; t < reader.tile_count(); ++t) {
-    DecompressOptions o;
-    o.tiles = std::vector<std::size_t>{t};
-    joined.append_all(f.decode("k.sspc", o));
-  }
+  const PointBlock joined = f.decode_tile_by_tile("k.sspc");
   REQUIRE(joined.xyz == full.xyz);
   for (std::size_t a = 0; a < 3; ++a) CHECK(std::ranges::equal(joined.attributes.column(a), full.attributes.column(a)));
 }

@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <string>
 
+#include "io/container_reader.hpp"
 #include "io/point_format.hpp"
 #include "io/point_writer.hpp"
 #include "streaming/decompressor.hpp"
@@ -34,6 +35,21 @@ struct PointFileFixture {
     std::filesystem::remove(o.output);
     streaming::decompress_file(o);
     return io::read_all(*io::open_point_reader(o.output));
+  }
+
+  // Every tile of container `in` decoded alone, the tiles' points one after
+  // the other: what a full decode must equal.
+  io::PointBlock decode_tile_by_tile(const std::string& in) const {
+    io::PointBlock joined;
+    const auto reader = io::ContainerReader::open_file(dir.file(in));
+    for (std::size_t t = 0; t < reader.tile_count(); ++t) {
+      streaming::DecompressOptions o;
+      o.tiles = std::vector<std::size_t>{t};
+      io::PointBlock tile = decode(in, o);
+      if (t == 0) joined.set_attribute_fields(tile.attributes.fields());
+      joined.append_all(tile);
+    }
+    return joined;
   }
 };
 
