@@ -26,13 +26,21 @@ using FileHandle = std::unique_ptr<std::FILE, FileCloser>;
   throw Error(ErrorCode::Io, path + ": " + what + ": " + std::strerror(errno));
 }
 
+std::size_t coordinate_bytes(const BucketLayout& layout) { return layout.exact_coordinates ? 24 : 12; }
+
 void encode(std::uint8_t* p, const io::PointBlock& block, std::size_t i, const std::array<double, 3>& base,
-            bool normals) {
+            const BucketLayout& layout) {
   const double* xyz = &block.xyz[3 * i];
-  for (int a = 0; a < 3; ++a) io::store_le<float>(p + 4 * a, static_cast<float>(xyz[a] - base[a]));
-  if (normals)
-    for (int a = 0; a < 3; ++a) io::store_le<float>(p + 12 + 4 * a, block.normals[3 * i + a]);
-  if (block.attributes.has_fields()) block.attributes.write_row(i, p + (normals ? 24 : 12));
+  for (int a = 0; a < 3; ++a) {
+    if (layout.exact_coordinates)
+      io::store_le<double>(p + 8 * a, xyz[a]);
+    else
+      io::store_le<float>(p + 4 * a, static_cast<float>(xyz[a] - base[a]));
+  }
+  p += coordinate_bytes(layout);
+  if (layout.normals)
+    for (int a = 0; a < 3; ++a) io::store_le<float>(p + 4 * a, block.normals[3 * i + a]);
+  if (block.attributes.has_fields()) block.attributes.write_row(i, p + (layout.normals ? 12 : 0));
 }
 
 void decode(const std::uint8_t* p, std::size_t count, const std::array<double, 3>& base,
@@ -40,12 +48,14 @@ void decode(const std::uint8_t* p, std::size_t count, const std::array<double, 3
   const std::size_t size = layout.record_size();
   const bool normals = layout.normals;
   const bool attributes = !layout.attributes.empty();
+  const std::size_t coordinates = coordinate_bytes(layout);
   for (std::size_t i = 0; i < count; ++i, p += size) {
     for (int a = 0; a < 3; ++a)
-      out.xyz.push_back(base[a] + static_cast<double>(io::load_le<float>(p + 4 * a)));
+      out.xyz.push_back(layout.exact_coordinates ? io::load_le<double>(p + 8 * a)
+                                                 : base[a] + static_cast<double>(io::load_le<float>(p + 4 * a)));
     if (normals)
-      for (int a = 0; a < 3; ++a) out.normals.push_back(io::load_le<float>(p + 12 + 4 * a));
-    if (attributes) out.attributes.append_row(p + (normals ? 24 : 12));
+      for (int a = 0; a < 3; ++a) out.normals.push_back(io::load_le<float>(p + coordinates + 4 * a));
+    if (attributes) out.attributes.append_row(p + coordinates + (normals ? 12 : 0));
   }
 }
 
@@ -62,7 +72,7 @@ std::uintmax_t bucket_bytes(const std::string& path) {
 }  // namespace
 
 std::size_t BucketLayout::record_size() const {
-  std::size_t bytes = 3 * 4 + (normals ? 3 * 4 : 0);
+  std::size_t bytes = coordinate_bytes(*this) + (normals ? 3 * 4 : 0);
   for (const io::AttributeField& f : attributes) bytes += io::scalar_size(f.type);
   return bytes;
 }
@@ -103,7 +113,7 @@ void BucketWriterSet::append(std::size_t tile, BucketKind kind, const io::PointB
   if (buffer.capacity() < capacity_) buffer.reserve(capacity_);
   const std::size_t at = buffer.size();
   buffer.resize(at + record_size_);
-  encode(buffer.data() + at, block, i, bases_[tile], layout_.normals);
+  encode(buffer.data() + at, block, i, bases_[tile], layout_);
   if (buffer.size() + record_size_ > capacity_) flush(s);
 }
 

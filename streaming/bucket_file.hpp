@@ -2,6 +2,7 @@
 // Bucket files: two per tile, one for the points the tile owns and one for
 // its halo points, each a headerless run of little-endian records
 //   f32 dx, f32 dy, f32 dz      the point minus the tile's base point
+//                               (f64 x, y, z themselves with exact_coordinates)
 //   [f32 nx, f32 ny, f32 nz]    only when the input has normals
 //   [attribute values]          the input's attributes in their own types,
 //                               field after field (AttributeTable rows)
@@ -25,6 +26,9 @@ enum class BucketKind : std::uint8_t { Own = 0, Halo = 1 };
 struct BucketLayout {
   bool normals = false;
   std::vector<io::AttributeField> attributes;
+  // The coordinates as read, in doubles: kept points promise every point
+  // within M of itself, which float offsets over a wide tile would not keep.
+  bool exact_coordinates = false;
   std::size_t record_size() const;
 };
 

@@ -60,6 +60,7 @@ TileBuckets bucket(const CompressOptions& options, const ResourcePlan& plan) {
   b.attributes = options.attributes;
   b.crop = options.crop;
   b.halo_points = !options.keep_points;
+  b.exact_coordinates = options.keep_points;
   // Points over all three reads, so the time left spans the whole pass.
   if (options.progress && options.inputs.size() > 1)
     b.progress = [&options](int read, const io::ReadProgress& p) {

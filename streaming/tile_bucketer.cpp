@@ -144,7 +144,7 @@ Survey survey(const BucketingOptions& options, std::size_t probe_points, std::ui
   auto reader = open_input(options, 1);
   constexpr double kInf = std::numeric_limits<double>::infinity();
   Survey s;
-  s.layout = BucketLayout{reader->has_normals(), reader->attribute_fields()};
+  s.layout = BucketLayout{reader->has_normals(), reader->attribute_fields(), options.exact_coordinates};
   s.dropped_fields = reader->dropped_fields();
   s.notes = reader->notes();
   s.resident.set_attribute_fields(s.layout.attributes);

@@ -53,6 +53,9 @@ struct BucketingOptions {
   // do; kept points, each coded alone, do not): false writes no halo
   // bucket, though the halo width still sizes the grid cells.
   bool halo_points = true;
+  // Bucket files hold the coordinates as read (doubles), not float offsets
+  // from their tile's base (BucketLayout::exact_coordinates).
+  bool exact_coordinates = false;
   // Several inputs: called as each of the reads (1 to 3) goes through them.
   std::function<void(int read, const io::ReadProgress&)> progress;
 };
@@ -94,7 +97,8 @@ class TileBuckets {
 
   // Replaces `out` with tile `tile`'s own points in input order, then its
   // halo points in input order: counts(tile).own tells where the halo
-  // starts. Points come back as the tile box minimum plus a float offset.
+  // starts. Points come back as the tile box minimum plus a float offset
+  // (as read, with BucketingOptions::exact_coordinates).
   // Throws InvalidArgument for a tile out of range, Io/Corrupted/Truncated
   // naming the bucket file otherwise.
   void load(std::size_t tile, io::PointBlock& out) const;

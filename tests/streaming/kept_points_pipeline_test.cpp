@@ -101,6 +101,41 @@ TEST_CASE("kept points: each tile decodes alone to its share of the full decode"
   for (std::size_t a = 0; a < 3; ++a) CHECK(std::ranges::equal(joined.attributes.column(a), full.attributes.column(a)));
 }
 
+TEST_CASE("kept points keep their bound over tiles kilometres wide", "[streaming][kept]") {
+  // Float offsets from a tile's corner would move a point 13 km away by
+  // half a millimetre: the bucket files of kept points hold doubles.
+  PointBlock line;
+  for (int i = 0; i < 12000; ++i) {
+    const double x = 3.3 * i + 0.000123 * (i % 7);
+    line.xyz.insert(line.xyz.end(), {x, 0.5 * std::sin(0.01 * i), 100 + 0.001 * (i % 11)});
+  }
+  sspc::test::PointFileFixture f("kept-wide", line);
+  CompressOptions o;
+  o.inputs = {f.input};
+  o.output = f.dir.file("w.sspc");
+  o.temp_dir = f.dir.file("");
+  o.tile_points = 4000;
+  o.keep_points = true;
+  constexpr double kM = 0.0005;
+  o.codec.max_error = kM;
+  REQUIRE(sspc::streaming::compress_file(o).tiles >= 3);
+  const PointBlock out = f.decode("w.sspc");
+  REQUIRE(out.size() == line.size());
+  // Points come back in their input order here (one sequence per tile), so
+  // each is matched by its x.
+  std::vector<std::size_t> order(out.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return out.xyz[3 * a] < out.xyz[3 * b]; });
+  double farthest = 0;
+  for (std::size_t k = 0; k < order.size(); ++k) {
+    double d2 = 0;
+    for (int a = 0; a < 3; ++a) d2 += std::pow(out.xyz[3 * order[k] + a] - line.xyz[3 * k + a], 2);
+    farthest = std::max(farthest, std::sqrt(d2));
+  }
+  INFO("farthest " << farthest);
+  CHECK(farthest <= kM);
+}
+
 TEST_CASE("kept points of a file with no coordinate step need a bound", "[streaming][kept]") {
   const KeptFixture f;
   CHECK(sspc::test::error_code_of([&] { f.compress("none.sspc", std::nullopt); }) == sspc::ErrorCode::InvalidArgument);
