@@ -22,6 +22,18 @@ pkg_check_modules(XXHASH REQUIRED IMPORTED_TARGET libxxhash)
 
 add_library(sspc_warnings INTERFACE)
 target_compile_options(sspc_warnings INTERFACE -Wall -Wextra -Wpedantic)
+# GCC 12's libstdc++ trips its own -Wrestrict and -Wstringop-overread on
+# string concatenation and on comparing byte vectors once inlined (GCC bug
+# 105329 and its kin): false positives inside the library's headers.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  target_compile_options(sspc_warnings INTERFACE -Wno-restrict -Wno-stringop-overread)
+endif()
+# Warnings as errors where the build is checked (scripts/setup.sh, which the
+# test command and CI run): none may come back.
+option(SSPC_WERROR "Treat compiler warnings as errors" OFF)
+if(SSPC_WERROR)
+  target_compile_options(sspc_warnings INTERFACE -Werror)
+endif()
 if(SSPC_SANITIZE)
   target_compile_options(sspc_warnings INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer)
   target_link_options(sspc_warnings INTERFACE -fsanitize=address,undefined)

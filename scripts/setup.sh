@@ -28,5 +28,6 @@ cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_COMPILER=clang++
       -DSSPC_BUILD_FUZZERS=ON -DSSPC_BUILD_TESTS=OFF
 cmake --build build-fuzz -j"$(nproc)" --target sspc_fuzzers
 
-cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DSSPC_FUZZ_BUILD_DIR="$PWD/build-fuzz"
+# Warnings are errors here: this is the build the tests and CI check.
+cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DSSPC_FUZZ_BUILD_DIR="$PWD/build-fuzz" -DSSPC_WERROR=ON
 cmake --build build -j"$(nproc)"

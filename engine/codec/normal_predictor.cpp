@@ -11,7 +11,8 @@ namespace sspc::engine {
 namespace {
 
 using Vec3 = std::array<std::int64_t, 3>;
-using Wide = __int128;
+// A GCC and Clang extension, which -Wpedantic names unless marked so.
+__extension__ typedef __int128 Wide;
 
 // The covariance's smallest-eigenvalue direction is the dominant direction
 // of its adjugate (eigenvalues l2 l3, l1 l3, l1 l2): take the adjugate's

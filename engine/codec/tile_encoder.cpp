@@ -322,7 +322,7 @@ EncodedTile TileEncoder::finish(const PieceRunner& run) {
   // Seeds without points neither emit nor compete: leaving them out decodes
   // to the same points.
   std::vector<DirectCell> point_cells = direct_point_cells();
-  TileContent content{{}, direct_cells(point_cells), {}};
+  TileContent content = TileContent::of({}, direct_cells(point_cells));
   // Too few cells (or none kept) leave nothing a sweep could win, and a
   // tile away from the sensor holds no frame of it to sweep.
   if (params_.direct_sweeps && content.direct.size() >= kMinSweepPoints && header_.contains(kSensorOrigin.data())) {

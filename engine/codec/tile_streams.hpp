@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <span>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "engine/codec/codec_parameters.hpp"
@@ -41,6 +42,13 @@ struct TileContent {
   bool in_input_order = false;
   // Decoded: cells and swept points.
   std::size_t direct_count() const { return direct.size() + direct_xyz.size() / 3; }
+  // Seed records and lattice cells alone, nothing swept.
+  static TileContent of(std::vector<SeedRecord> records, std::vector<DirectCell> cells = {}) {
+    TileContent c;
+    c.records = std::move(records);
+    c.direct = std::move(cells);
+    return c;
+  }
 };
 
 struct EncodedTile {

@@ -211,7 +211,7 @@ TEST_CASE("a payload asking for more points than a tile may hold is refused", "[
     r.empty = false;
     r.density_level = sspc::engine::kMinDensityLevel;
   }
-  const auto payload = sspc::test::tile_payload(sspc::engine::encode_tile_streams({records, {}}, p).payload, p);
+  const auto payload = sspc::test::tile_payload(sspc::engine::encode_tile_streams(sspc::engine::TileContent::of(records), p).payload, p);
   const sspc::engine::RadialGrid grid(p.bins, p.radius);
   Eigen::MatrixXd dictionary = Eigen::MatrixXd::Zero(grid.samples(), p.atoms);
   dictionary.topRows(1).setOnes();
@@ -220,6 +220,6 @@ TEST_CASE("a payload asking for more points than a tile may hold is refused", "[
         }) == sspc::ErrorCode::LimitExceeded);
   // 4000 of them stay within the limit.
   records.resize(4000);
-  const auto fewer = sspc::test::tile_payload(sspc::engine::encode_tile_streams({records, {}}, p).payload, p);
+  const auto fewer = sspc::test::tile_payload(sspc::engine::encode_tile_streams(sspc::engine::TileContent::of(records), p).payload, p);
   CHECK_NOTHROW(TileDecoder(p, dictionary, fewer, "dense tile"));
 }

@@ -28,7 +28,7 @@ using sspc::engine::TileContent;
 using sspc::test::CloudRng;
 
 TileContent content(std::vector<SeedRecord> records, std::vector<DirectCell> direct = {}) {
-  return TileContent{std::move(records), std::move(direct)};
+  return TileContent::of(std::move(records), std::move(direct));
 }
 
 void require_round_trip(const TileContent& in, const CodecParameters& p) {

@@ -83,8 +83,8 @@ int main(int argc, char** argv) {
       sspc::engine::tile_streams_part(c.payload, sspc::engine::tile_header_layout(c.params), "sheet"), c.params, "sheet");
   write(dir, "valid-sheet.tile", c.payload);
   write(dir, "valid-empty.tile", payload_of({}));
-  write(dir, "valid-one-seed.tile", payload_of({{sheet.records.front()}, {}}));
-  write(dir, "valid-direct-only.tile", payload_of({{}, sheet.direct}));
+  write(dir, "valid-one-seed.tile", payload_of(TileContent::of({sheet.records.front()})));
+  write(dir, "valid-direct-only.tile", payload_of(TileContent::of({}, sheet.direct)));
   TileContent partial;
   for (const auto& r : sheet.records)
     if (!r.support.full()) partial.records.push_back(r);
@@ -101,7 +101,7 @@ int main(int argc, char** argv) {
   }
   write(dir, "valid-swept.tile", payload_of(swept, frame));
   write(dir, "valid-split.tile", payload_of(split, frame));
-  write(dir, "invalid-direct-in-empty-region.tile", with_empty_region(payload_of({{}, sheet.direct})));
+  write(dir, "invalid-direct-in-empty-region.tile", with_empty_region(payload_of(TileContent::of({}, sheet.direct))));
   std::vector<std::uint8_t> cut(c.payload.begin(), c.payload.end() - 7);
   write(dir, "invalid-truncated.tile", cut);
   std::printf("%zu seeds (%zu with partial supports), %zu direct points\n", sheet.records.size(),
