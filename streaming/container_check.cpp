@@ -80,6 +80,7 @@ ContainerCheck check_container(const std::string& path, int threads) {
   }
   check.tiles = reader->tile_count();
   if (context.params.error_bound) check.error_bound = context.params.direct_error;
+  check.direct_distance = context.params.direct_error > 0 ? context.params.direct_error : context.params.target_error;
   for (std::size_t t = 0; t < check.tiles; ++t) check.direct_points += reader->tile(t).direct_count;
   std::vector<TileVerdict> verdicts(check.tiles);
   tbb::task_arena arena = worker_arena(threads);

@@ -27,6 +27,10 @@ struct ContainerCheck {
   // The distance every input point is guaranteed to be within, when the
   // file was written with one (--max-error); 0 otherwise.
   double error_bound = 0;
+  // The distance past which the encoder coded an input point directly (or,
+  // without a bound, left it out as an outlier): the parameters' direct
+  // error, else their target error; 0 when the parameters were not read.
+  double direct_distance = 0;
 
   bool passed() const { return file_problem.empty() && bad_tiles.empty(); }
 };

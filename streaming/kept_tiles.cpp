@@ -125,7 +125,6 @@ KeptTile code_in(engine::KeptOrder order, const TilePoints& tile, const engine::
   w.write_bytes(kept.streams);
   out.payload = w.take();
   out.points = kept.order.size();
-  out.cells = kept.cells;
   if (attributes.empty()) return out;
   // The decoder's positions, by the decoder's rule for a cell.
   const engine::DirectLattice lattice(out.header, params.direct_step);
@@ -145,11 +144,16 @@ KeptTile code_kept_tile(const TilePoints& tile, const CloudFrame& frame, const e
   // header's origin is a whole number of cells from the frame's.
   const engine::TileHeader header = tile_header_for(tile.box, frame, params.direct_step, params.direct_step);
   // Points as scanned (in time) or as placed (in space): whichever codes
-  // the tile's first points smaller, attributes included.
-  const TilePoints trial = first_points(tile, kTrialPoints);
+  // the tile's first points smaller, attributes included. A tile of no more
+  // points than the trial is coded both ways once, and keeps the smaller.
   const auto bytes = [](const KeptTile& t) { return t.payload.size() + t.attribute_section.size(); };
-  const bool in_sequence = bytes(code_in(engine::KeptOrder::Sequence, trial, header, params, attributes)) <
-                           bytes(code_in(engine::KeptOrder::Lattice, trial, header, params, attributes));
+  const bool whole = tile.own <= kTrialPoints;
+  const TilePoints trial = whole ? TilePoints{} : first_points(tile, kTrialPoints);
+  const TilePoints& tried = whole ? tile : trial;
+  KeptTile sequence = code_in(engine::KeptOrder::Sequence, tried, header, params, attributes);
+  KeptTile lattice = code_in(engine::KeptOrder::Lattice, tried, header, params, attributes);
+  const bool in_sequence = bytes(sequence) < bytes(lattice);
+  if (whole) return in_sequence ? std::move(sequence) : std::move(lattice);
   return code_in(in_sequence ? engine::KeptOrder::Sequence : engine::KeptOrder::Lattice, tile, header, params,
                  attributes);
 }

@@ -53,7 +53,6 @@ struct KeptTile {
   std::vector<std::uint8_t> payload;
   std::vector<std::uint8_t> attribute_section;  // empty without attributes
   std::size_t points = 0;
-  std::size_t cells = 0;  // distinct lattice cells
 };
 
 // The tile's own points (its halo is not read), in lattice order or in

@@ -11,6 +11,7 @@
 #include "streaming/compressor.hpp"
 #include "streaming/decompressor.hpp"
 #include "tools/command.hpp"
+#include "tools/run_summary.hpp"
 #include "tools/synth/point_count.hpp"
 #include "tools/synth/range_scan.hpp"
 #include "tools/synth/relief_scan.hpp"
@@ -71,7 +72,7 @@ int run_demo(const DemoArgs& a) {
   const streaming::LoadedCloud ref = streaming::load_cloud(sample);
   const streaming::LoadedCloud out = streaming::load_cloud(decoded);
   const engine::CloudMetrics m = engine::compare_clouds(ref.points.xyz, out.points.xyz);
-  const double bpp = 8.0 * static_cast<double>(cr.bytes) / static_cast<double>(cr.points_in);
+  const double bpp = bits_per_point(cr.bytes, cr.points_in);
   std::printf("input       %llu points (%s)\n", static_cast<unsigned long long>(cr.points_in), sample.c_str());
   std::printf("compressed  %llu bytes, %.4f bpp, %llu seeds, R %.4g, %.2f s (%.2f M points/s)\n",
               static_cast<unsigned long long>(cr.bytes), bpp, static_cast<unsigned long long>(cr.seeds),

@@ -7,13 +7,13 @@
 #include <vector>
 
 #include "engine/codec/codec_parameters.hpp"
-#include "engine/codec/kept_points.hpp"
 #include "engine/codec/tile_header.hpp"
 #include "engine/codec/tile_streams.hpp"
 #include "io/container_format.hpp"
 #include "io/container_reader.hpp"
 #include "tools/command.hpp"
 #include "tools/json_writer.hpp"
+#include "tools/run_summary.hpp"
 
 #include "io/attribute_blob.hpp"
 #include "io/point_format.hpp"
@@ -32,11 +32,8 @@ struct InfoArgs {
 // How a tile's points are coded, for the tile list: the form of its direct
 // points, or the order of its kept points.
 std::string tile_coding(const engine::CodecParameters& params, const io::TileIndexEntry& entry,
-                        const engine::TileStreamHead& head, std::span<const std::uint8_t> streams,
-                        const std::string& context) {
-  if (params.kept_points)
-    return engine::kept_points_head(streams, context).order == engine::KeptOrder::Sequence ? "kept in sequence"
-                                                                                          : "kept in lattice";
+                        const engine::TileStreamHead& head) {
+  if (params.kept_points) return head.in_input_order ? "kept in sequence" : "kept in lattice";
   return entry.direct_count > 0 ? engine::direct_form_name(head.direct.form) : "-";
 }
 
@@ -117,10 +114,9 @@ ByteBudget measure(const io::ContainerReader& reader, const engine::CodecParamet
     const std::string context = reader.name() + ": tile " + std::to_string(t);
     const std::vector<std::uint8_t> head = reader.read_tile_payload_head(t, kPayloadHeadBytes);
     const engine::TileHeaderLayout layout = engine::tile_header_layout(params);
-    const auto part = engine::tile_streams_part(head, layout, context);
-    const auto streams = engine::tile_stream_head(part, params, context);
+    const auto streams = engine::tile_stream_head(engine::tile_streams_part(head, layout, context), params, context);
     const auto& sizes = streams.sizes;
-    b.tile_coding.push_back(tile_coding(params, reader.tile(t), streams, part, context));
+    b.tile_coding.push_back(tile_coding(params, reader.tile(t), streams));
     b.swept_points += streams.direct.swept();
     b.tile_radius.push_back(
         engine::tile_parameters(params, engine::read_tile_header(head, layout, context).radius_scale).radius);
@@ -155,8 +151,7 @@ int run_info(const InfoArgs& a) {
   const auto& h = reader.header();
   const double direct_share = h.input_point_count ? static_cast<double>(b.direct_points) /
                                                         static_cast<double>(h.input_point_count) : 0;
-  const double bpp = h.input_point_count ? 8.0 * static_cast<double>(reader.file_size()) /
-                                               static_cast<double>(h.input_point_count) : 0;
+  const double bpp = bits_per_point(reader.file_size(), h.input_point_count);
   if (a.json) {
     JsonObjectWriter streams;
     streams.add_unsigned("container", b.container)

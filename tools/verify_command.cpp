@@ -9,8 +9,6 @@
 #include <string>
 #include <vector>
 
-#include "engine/codec/codec_parameters.hpp"
-#include "io/container_reader.hpp"
 #include "streaming/container_check.hpp"
 #include "streaming/decompressor.hpp"
 #include "streaming/scratch_dir.hpp"
@@ -44,12 +42,9 @@ struct StatedBound {
   bool every_point = false;  // --max-error: every input point within it
 };
 
-StatedBound stated_bound(const std::string& path, const streaming::ContainerCheck& check) {
+StatedBound stated_bound(const streaming::ContainerCheck& check) {
   if (check.error_bound > 0) return {check.error_bound, true};
-  const auto reader = io::ContainerReader::open_file(path);
-  const std::vector<std::uint8_t> bytes(reader.parameters().begin(), reader.parameters().end());
-  const engine::CodecParameters p = engine::parse_parameters(bytes);
-  return {p.direct_error > 0 ? p.direct_error : p.target_error, false};
+  return {check.direct_distance, false};
 }
 
 // Decodes the whole file to a scratch file and measures it, counting the
@@ -126,7 +121,7 @@ int run_verify(const VerifyArgs& a) {
                 static_cast<unsigned long long>(check.seeds));
   bool passed = true;
   if (!a.reference.empty()) {
-    const StatedBound bound = stated_bound(a.path, check);
+    const StatedBound bound = stated_bound(check);
     const FileComparison comparison = measure_against(a, bound.distance);
     const BoundVerdict verdict = judge(bound, comparison.geometry);
     passed = verdict.held;

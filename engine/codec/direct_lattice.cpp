@@ -4,6 +4,7 @@
 #include <bit>
 #include <cmath>
 
+#include "engine/coding/lattice_point_coder.hpp"
 #include "engine/geometry/morton.hpp"
 
 namespace sspc::engine {
@@ -54,14 +55,33 @@ DirectWindow window_of(std::span<const DirectCell> cells) {
   return w;
 }
 
+std::uint64_t window_code(const DirectCell& c, const DirectWindow& window) {
+  return morton_encode(static_cast<std::uint32_t>(c[0] - window.offset[0]),
+                       static_cast<std::uint32_t>(c[1] - window.offset[1]),
+                       static_cast<std::uint32_t>(c[2] - window.offset[2]));
+}
+
 void canonical_order(std::vector<DirectCell>& cells, const DirectWindow& window) {
-  auto key = [&](const DirectCell& c) {
-    return morton_encode(static_cast<std::uint32_t>(c[0] - window.offset[0]),
-                         static_cast<std::uint32_t>(c[1] - window.offset[1]),
-                         static_cast<std::uint32_t>(c[2] - window.offset[2]));
-  };
-  std::sort(cells.begin(), cells.end(), [&](const DirectCell& a, const DirectCell& b) { return key(a) < key(b); });
+  std::sort(cells.begin(), cells.end(),
+            [&](const DirectCell& a, const DirectCell& b) { return window_code(a, window) < window_code(b, window); });
   cells.erase(std::unique(cells.begin(), cells.end()), cells.end());
+}
+
+void encode_window_cells(RangeEncoder& encoder, std::span<const DirectCell> cells, const DirectWindow& window) {
+  std::vector<LatticeCell> local(cells.size());
+  for (std::size_t i = 0; i < cells.size(); ++i)
+    for (int a = 0; a < 3; ++a) local[i][a] = static_cast<std::uint32_t>(cells[i][a] - window.offset[a]);
+  encode_lattice_points(encoder, local, window.depth);
+}
+
+std::vector<DirectCell> decode_window_cells(RangeDecoder& decoder, std::size_t count, const DirectWindow& window) {
+  std::vector<DirectCell> cells;
+  if (count == 0) return cells;
+  const std::vector<LatticeCell> local = decode_lattice_points(decoder, count, window.depth);
+  cells.resize(local.size());
+  for (std::size_t i = 0; i < local.size(); ++i)
+    for (int a = 0; a < 3; ++a) cells[i][a] = window.offset[a] + local[i][a];
+  return cells;
 }
 
 }  // namespace sspc::engine

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "engine/codec/tile_header.hpp"
+#include "engine/coding/range_coder.hpp"
 
 namespace sspc::engine {
 
@@ -64,8 +65,18 @@ struct DirectWindow {
 // callers check).
 DirectWindow window_of(std::span<const DirectCell> cells);
 
+// The Morton code of a cell within its window: the key of the canonical
+// order below and of the lattice point coder's order.
+std::uint64_t window_code(const DirectCell& cell, const DirectWindow& window);
+
 // Sorted in Morton order of their window cells with duplicates removed: the
 // canonical order of a tile's direct points.
 void canonical_order(std::vector<DirectCell>& cells, const DirectWindow& window);
+
+// Distinct cells of `window` through the lattice point coder (engine/coding/
+// lattice_point_coder.hpp), as offsets from the window's corner; the
+// decoder gives `count` of them back in canonical order.
+void encode_window_cells(RangeEncoder& encoder, std::span<const DirectCell> cells, const DirectWindow& window);
+std::vector<DirectCell> decode_window_cells(RangeDecoder& decoder, std::size_t count, const DirectWindow& window);
 
 }  // namespace sspc::engine

@@ -7,7 +7,6 @@
 #include <string>
 
 #include "engine/codec/sensor_sweep.hpp"
-#include "engine/coding/lattice_point_coder.hpp"
 #include "error/error.hpp"
 
 namespace sspc::engine {
@@ -23,25 +22,6 @@ constexpr std::array<double, 3> kSplitQuantiles = {0.5, 0.7, 0.9};
 constexpr double kSplitTrialShare = 1.5;
 
 std::size_t stream_size(const RangeEncoder& enc) { return RangeEncoder(enc).finish().size(); }
-
-// Cells through the lattice point coder (occupancy tree or Morton gaps,
-// whichever is cheaper), in ascending Morton order of their window.
-void encode_cells(RangeEncoder& enc, std::span<const DirectCell> cells, const DirectWindow& window) {
-  std::vector<LatticeCell> local(cells.size());
-  for (std::size_t i = 0; i < cells.size(); ++i)
-    for (int a = 0; a < 3; ++a) local[i][a] = static_cast<std::uint32_t>(cells[i][a] - window.offset[a]);
-  encode_lattice_points(enc, local, window.depth);
-}
-
-std::vector<DirectCell> decode_cells(RangeDecoder& dec, std::size_t count, const DirectWindow& window) {
-  std::vector<DirectCell> cells;
-  if (count == 0) return cells;
-  const std::vector<LatticeCell> local = decode_lattice_points(dec, count, window.depth);
-  cells.resize(local.size());
-  for (std::size_t i = 0; i < local.size(); ++i)
-    for (int a = 0; a < 3; ++a) cells[i][a] = window.offset[a] + local[i][a];
-  return cells;
-}
 
 struct Candidate {
   RangeEncoder enc;
@@ -70,7 +50,7 @@ std::optional<Candidate> split_at(const RangeEncoder& start, const DirectPoints&
   const DirectWindow window = window_of(near);
   canonical_order(near, window);
   Candidate c{start, {}, 0};
-  encode_cells(c.enc, near, window);
+  encode_window_cells(c.enc, near, window);
   if (stream_size(c.enc) >= best) return std::nullopt;
   const std::size_t swept =
       encode_sensor_sweep(c.enc, far, kSensorOrigin, params.direct_step, {sweep_error(params), best, bin_degrees})
@@ -143,7 +123,7 @@ DirectHead encode_direct_stream(RangeEncoder& enc, const DirectPoints& points, c
   if (points.cells.empty()) return best.head;
   if (best.head.window.depth > kMaxDirectDepth)
     throw Error(ErrorCode::Internal, "tile encoder: direct points span too wide a window");
-  encode_cells(best.enc, points.cells, best.head.window);
+  encode_window_cells(best.enc, points.cells, best.head.window);
   best.bytes = stream_size(best.enc);
   const std::size_t count = points.xyz.size() / 3;
   if (params.direct_sweeps && count > 0 && count <= kMaxDirectPointsPerTile) {
@@ -174,7 +154,7 @@ DirectHead encode_direct_stream(RangeEncoder& enc, const DirectPoints& points, c
 
 DecodedDirect decode_direct_stream(RangeDecoder& dec, const DirectHead& head, const CodecParameters& params) {
   DecodedDirect out;
-  out.cells = decode_cells(dec, head.cells, head.window);
+  out.cells = decode_window_cells(dec, head.cells, head.window);
   if (head.swept() > 0) out.swept = decode_sensor_sweep(dec, head.swept(), params.direct_step);
   return out;
 }

@@ -7,10 +7,8 @@
 
 #include "engine/coding/byte_stream.hpp"
 #include "engine/coding/integer_models.hpp"
-#include "engine/coding/lattice_point_coder.hpp"
 #include "engine/coding/range_coder.hpp"
 #include "engine/coding/residual_model.hpp"
-#include "engine/geometry/morton.hpp"
 #include "error/error.hpp"
 
 namespace sspc::engine {
@@ -39,11 +37,6 @@ class RepeatModels {
   std::array<UnsignedIntModel, 2> more_{};
   int previous_ = 0;
 };
-
-std::uint64_t window_key(const DirectCell& c, const DirectWindow& w) {
-  return morton_encode(static_cast<std::uint32_t>(c[0] - w.offset[0]), static_cast<std::uint32_t>(c[1] - w.offset[1]),
-                       static_cast<std::uint32_t>(c[2] - w.offset[2]));
-}
 
 // Windows are the occupied blocks of 2^21 cells a side, in ascending
 // (z, y, x) order of their block.
@@ -77,23 +70,21 @@ void encode_in_lattice_order(const std::vector<DirectCell>& cells, ByteWriter& w
     std::vector<DirectCell> mine(end - begin);
     for (std::size_t k = begin; k < end; ++k) mine[k - begin] = cells[out.order[k]];
     const DirectWindow window = window_of(mine);
-    const auto key = [&](std::uint32_t i) { return window_key(cells[i], window); };
+    const auto key = [&](std::uint32_t i) { return window_code(cells[i], window); };
     std::stable_sort(out.order.begin() + static_cast<std::ptrdiff_t>(begin),
                      out.order.begin() + static_cast<std::ptrdiff_t>(end),
                      [&](std::uint32_t a, std::uint32_t b) { return key(a) < key(b); });
-    std::vector<LatticeCell> distinct;
+    std::vector<DirectCell> distinct;
     for (std::size_t k = begin; k < end; ++k) {
       const std::uint32_t i = out.order[k];
-      if (k > begin && key(i) == key(out.order[k - 1])) {
+      if (k > begin && cells[i] == cells[out.order[k - 1]]) {
         ++repeats.back();
         continue;
       }
-      distinct.push_back({static_cast<std::uint32_t>(cells[i][0] - window.offset[0]),
-                          static_cast<std::uint32_t>(cells[i][1] - window.offset[1]),
-                          static_cast<std::uint32_t>(cells[i][2] - window.offset[2])});
+      distinct.push_back(cells[i]);
       repeats.push_back(0);
     }
-    encode_lattice_points(cell_coder, distinct, window.depth);
+    encode_window_cells(cell_coder, distinct, window);
     write_window(windows, distinct.size(), window);
     ++window_count;
     out.cells += distinct.size();
@@ -154,6 +145,10 @@ class SequenceModels {
     }
     return recent_[best][2] - recent_[seen_ % kRecent][2];
   }
+  // The predicted step along `axis`, x and y of the point being known.
+  std::int64_t predicted(int axis, std::uint64_t x, std::uint64_t y) const {
+    return axis < 2 ? prediction(axis) : z_prediction(static_cast<std::int64_t>(x), static_cast<std::int64_t>(y));
+  }
   void start(const DirectCell& first) {
     for (int a = 0; a < 3; ++a) recent_[0][a] = static_cast<std::int64_t>(first[a]);
   }
@@ -200,10 +195,7 @@ void encode_in_sequence(const std::vector<DirectCell>& cells, ByteWriter& w, Kep
     std::array<std::int64_t, 3> step{}, residual{};
     for (int a = 0; a < 3; ++a) {
       step[a] = static_cast<std::int64_t>(cells[i][a]) - static_cast<std::int64_t>(cells[i - 1][a]);
-      const std::int64_t predicted =
-          a < 2 ? models.prediction(a)
-                : models.z_prediction(static_cast<std::int64_t>(cells[i][0]), static_cast<std::int64_t>(cells[i][1]));
-      residual[a] = step[a] - predicted;
+      residual[a] = step[a] - models.predicted(a, cells[i][0], cells[i][1]);
       models.model(a, residual).encode(coder, residual[a]);
     }
     models.record(step, residual[0]);
@@ -223,7 +215,6 @@ KeptPoints encode_kept_points(const CodecParameters& params, const TileHeader& h
   if (n > kMaxDirectPointsPerTile)
     throw Error(ErrorCode::LimitExceeded, "kept points: " + std::to_string(n) + " points in one tile, over 2^24");
   KeptPoints out;
-  out.point_order = order;
   ByteWriter w;
   w.write_varint(n);
   if (n == 0) {
@@ -305,13 +296,11 @@ std::vector<DirectCell> decode_in_lattice_order(const KeptLayout& layout, std::s
   std::vector<DirectCell> out;
   out.reserve(n);
   for (const KeptWindow& kw : layout.windows) {
-    const std::vector<LatticeCell> cells = decode_lattice_points(cell_decoder, kw.cells, kw.window.depth);
-    const DirectWindow& w = kw.window;
-    for (const LatticeCell& cell : cells) {
+    for (const DirectCell& cell : decode_window_cells(cell_decoder, kw.cells, kw.window)) {
       const std::uint64_t copies = 1 + (repeated ? std::uint64_t{models.decode(repeat_decoder)} : 0);
       if (copies > n - out.size() || repeat_decoder.overrun())
         repeat_decoder.fail("more points than the tile's " + std::to_string(n));
-      out.insert(out.end(), copies, DirectCell{w.offset[0] + cell[0], w.offset[1] + cell[1], w.offset[2] + cell[2]});
+      out.insert(out.end(), copies, cell);
     }
   }
   if (!cell_decoder.at_exact_end()) cell_decoder.fail("stream length does not match its content");
@@ -341,10 +330,7 @@ std::vector<DirectCell> decode_in_sequence(const KeptLayout& layout, std::span<c
       // Every step and prediction lies within +-2^52: a residual past 2^54
       // cannot come from an encoder, and refusing it keeps the sums exact.
       if (residual[a] > 4 * kLargest || residual[a] < -4 * kLargest) decoder.fail("cell step out of range");
-      const std::int64_t predicted =
-          a < 2 ? models.prediction(a)
-                : models.z_prediction(static_cast<std::int64_t>(cell[0]), static_cast<std::int64_t>(cell[1]));
-      step[a] = predicted + residual[a];
+      step[a] = models.predicted(a, cell[0], cell[1]) + residual[a];
       const std::int64_t c = static_cast<std::int64_t>(out.back()[a]) + step[a];
       if (c < 0 || c > kLargest) decoder.fail("cell out of range at point " + std::to_string(i));
       cell[a] = static_cast<std::uint64_t>(c);
@@ -360,7 +346,9 @@ std::vector<DirectCell> decode_in_sequence(const KeptLayout& layout, std::span<c
 
 KeptHead kept_points_head(std::span<const std::uint8_t> streams, const std::string& context) {
   ByteReader r(streams, context + ": kept points");
-  return read_layout(r, context, std::uint64_t{1} << 40).head;
+  KeptHead head = read_layout(r, context, std::uint64_t{1} << 40).head;
+  head.head_bytes = r.offset();
+  return head;
 }
 
 DecodedKeptPoints decode_kept_points(std::span<const std::uint8_t> streams, const std::string& context) {

@@ -40,7 +40,6 @@ namespace sspc::engine {
 enum class KeptOrder : std::uint8_t { Lattice = 0, Sequence = 1 };
 
 struct KeptPoints {
-  KeptOrder point_order = KeptOrder::Lattice;
   std::vector<std::uint8_t> streams;  // the payload after the tile header
   // Decoded point i is input point order[i]: in lattice order, cells in
   // ascending Morton order of their window, the points of a cell in input
@@ -61,6 +60,7 @@ KeptPoints encode_kept_points(const CodecParameters& params, const TileHeader& h
 // themselves need not be there).
 struct KeptHead {
   KeptOrder order = KeptOrder::Lattice;
+  std::size_t head_bytes = 0;  // of the payload before its streams
   std::size_t points = 0;
   std::size_t cells = 0;
   std::size_t cell_bytes = 0;

@@ -297,6 +297,7 @@ TileStreamHead tile_stream_head(std::span<const std::uint8_t> payload, const Cod
     const KeptHead kept = kept_points_head(payload, context);
     TileStreamHead head;
     head.direct.count = head.direct.cells = kept.points;
+    head.in_input_order = kept.order == KeptOrder::Sequence;
     head.sizes[static_cast<int>(TileStream::Direct)] = kept.cell_bytes + kept.repeat_bytes;
     return head;
   }
@@ -304,39 +305,15 @@ TileStreamHead tile_stream_head(std::span<const std::uint8_t> payload, const Cod
   return read_head(r, params, std::uint64_t{1} << 40);
 }
 
-namespace {
-
-bool kept_head_within(std::span<const std::uint8_t> streams, const std::string& context) {
-  try {
-    kept_points_head(streams, context);
-    return true;
-  } catch (const Error& e) {
-    if (e.code() != ErrorCode::Truncated) throw;
-    return false;
-  }
-}
-
-// A kept-point head does not declare its own length. Its parser reads the
-// same fields from any prefix that holds them and runs out (Truncated) on
-// any shorter one, so the head's length is the shortest prefix it parses.
-std::uint64_t kept_payload_size(std::span<const std::uint8_t> streams, const std::string& context) {
-  const KeptHead head = kept_points_head(streams, context);
-  std::size_t cut = 0, whole = streams.size();  // the head runs past `cut` bytes and fits in `whole`
-  while (whole - cut > 1) {
-    const std::size_t mid = cut + (whole - cut) / 2;
-    (kept_head_within(streams.first(mid), context) ? whole : cut) = mid;
-  }
-  return std::uint64_t{whole} + head.cell_bytes + head.repeat_bytes;
-}
-
-}  // namespace
-
 std::uint64_t tile_payload_size(std::span<const std::uint8_t> head, const CodecParameters& params,
                                 const std::string& context) {
   const TileHeaderLayout layout = tile_header_layout(params);
   const std::span<const std::uint8_t> streams = tile_streams_part(head, layout, context);
   const std::uint64_t header = tile_header_size(layout);
-  if (params.kept_points) return header + kept_payload_size(streams, context);
+  if (params.kept_points) {
+    const KeptHead kept = kept_points_head(streams, context);
+    return header + kept.head_bytes + kept.cell_bytes + kept.repeat_bytes;
+  }
   ByteReader r(streams, context);
   const TileStreamHead declared = read_head(r, params, std::uint64_t{1} << 40);
   std::uint64_t size = header + r.offset();

@@ -72,6 +72,7 @@ struct TileStreamHead {
   std::size_t seeds = 0;
   DirectHead direct;
   std::array<std::size_t, kTileStreamCount> sizes{};
+  bool in_input_order = false;  // kept points in their input order (TileContent::in_input_order)
 };
 
 // Counts and stream sizes as the head of `streams` declares them (the

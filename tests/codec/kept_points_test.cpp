@@ -88,6 +88,7 @@ TEST_CASE("kept points decode to every input point's cell once, in either order"
     CHECK(head.points == 5000);
     CHECK(head.cells == kept.cells);
     CHECK(head.cell_bytes + head.repeat_bytes == kept.cell_bytes + kept.repeat_bytes);
+    CHECK(head.head_bytes + head.cell_bytes + head.repeat_bytes == kept.streams.size());
   }
 }
 

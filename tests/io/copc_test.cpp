@@ -61,6 +61,12 @@ struct CopcFile {
   CopcIndex index() const {
     return CopcIndex(memory_source(bytes, path), info, header.point_data_offset + 8, table_offset);
   }
+  // The file's point data as LAZ, chunk by chunk.
+  laz::LazRecordReader records() const {
+    const laz::LazVlr vlr = laz::decode_laz_vlr(laszip, header.frame.point_format, header.record_length, path);
+    return laz::LazRecordReader(memory_source(bytes, path), header.point_data_offset, header.point_count,
+                                header.record_length, header.frame.point_format, vlr);
+  }
 };
 
 std::optional<CopcFile> open_copc(const std::string& name) {
@@ -129,9 +135,7 @@ TEST_CASE("COPC: the hierarchy accounts for every point, one node per LAZ chunk"
     std::uint64_t points = 0;
     for (const CopcNode& n : nodes) points += n.point_count;
     CHECK(points == f->header.point_count);
-    const laz::LazVlr vlr = laz::decode_laz_vlr(f->laszip, f->header.frame.point_format, f->header.record_length, name);
-    const laz::LazRecordReader laz(memory_source(f->bytes, name), f->header.point_data_offset, f->header.point_count,
-                                   f->header.record_length, f->header.frame.point_format, vlr);
+    const laz::LazRecordReader laz = f->records();
     const std::vector<std::size_t> chunks = copc_node_chunks(nodes, laz.chunks(), name);
     CHECK(chunks.size() == laz.chunks().size());
     CHECK(index.pages_read() >= 1);
@@ -145,9 +149,7 @@ TEST_CASE("COPC: every node's cube holds its points", "[io][copc]") {
     INFO(name);
     CopcIndex index = f->index();
     const std::vector<CopcNode> nodes = index.all_nodes();
-    const laz::LazVlr vlr = laz::decode_laz_vlr(f->laszip, f->header.frame.point_format, f->header.record_length, name);
-    const laz::LazRecordReader laz(memory_source(f->bytes, name), f->header.point_data_offset, f->header.point_count,
-                                   f->header.record_length, f->header.frame.point_format, vlr);
+    const laz::LazRecordReader laz = f->records();
     const std::vector<std::size_t> chunks = copc_node_chunks(nodes, laz.chunks(), name);
     std::vector<std::uint8_t> records;
     std::size_t outside = 0;
