@@ -251,7 +251,8 @@ DecompressionReport decompress_file(const DecompressOptions& options) {
                                                                ? std::min(context.params.target_error, context.params.direct_error)
                                                                : context.params.target_error);
   out.metadata = source ? &*source : nullptr;
-  const std::unique_ptr<io::PointWriter> writer = io::open_point_writer(options.output, out);
+  const std::unique_ptr<io::PointWriter> writer =
+      options.open_writer ? options.open_writer(out) : io::open_point_writer(options.output, out);
   report.notes = writer->notes();
   // One tile per worker in flight; each tile's seeds are parallel too.
   const std::size_t tokens = static_cast<std::size_t>(arena.max_concurrency());

@@ -7,11 +7,14 @@
 // it needs.
 #include <array>
 #include <cstdint>
+#include <functional>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "io/attribute_selection.hpp"
+#include "io/point_writer.hpp"
 #include "io/region_filter.hpp"
 #include "streaming/compressor.hpp"
 #include "streaming/salvage.hpp"
@@ -45,6 +48,11 @@ struct DecompressOptions {
   bool fail_after_salvage = true;
   io::AttributeSelection attributes;       // which of the file's to give back: all by default
   ProgressSink progress;
+  // Where the points go, given what a file writer would be opened with;
+  // empty: io::open_point_writer(output, ...). A caller that wants the
+  // points in memory hands over a writer that keeps them (`output` then
+  // only names it in messages).
+  std::function<std::unique_ptr<io::PointWriter>(const io::PointWriterOptions&)> open_writer;
 };
 
 struct SkippedTile {

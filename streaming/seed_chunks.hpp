@@ -7,13 +7,24 @@
 #include <functional>
 
 #include <tbb/parallel_for.h>
+#include <tbb/task_group.h>
 #include <tbb/task_arena.h>
 
 #include "engine/piece_runner.hpp"
+#include "error/error.hpp"
 
 namespace sspc::streaming {
 
 constexpr std::size_t kSeedChunk = 64;
+
+// A job that fails (or is cancelled) elsewhere cancels the loops of the
+// tiles still in flight, which then return with pieces not run: the tile is
+// given up rather than finished from what was not made. The job's first
+// exception is the one its caller sees; this one is dropped.
+inline void give_up_if_cancelled() {
+  if (tbb::is_current_task_group_canceling())
+    throw Error(ErrorCode::Internal, "a tile's parallel loop was cancelled: the job is stopping");
+}
 
 // The arena a job's parallel stages run in: `threads` workers, 0 for all cores.
 inline tbb::task_arena worker_arena(int threads) {
@@ -24,6 +35,7 @@ inline tbb::task_arena worker_arena(int threads) {
 inline engine::PieceRunner parallel_pieces() {
   return [](std::size_t pieces, const std::function<void(std::size_t)>& body) {
     tbb::parallel_for(std::size_t{0}, pieces, [&](std::size_t p) { body(p); });
+    give_up_if_cancelled();
   };
 }
 
@@ -37,6 +49,7 @@ void for_seed_chunks(std::size_t seeds, Body&& body) {
   tbb::parallel_for(std::size_t{0}, seed_chunk_count(seeds), [&](std::size_t c) {
     body(c, c * kSeedChunk, std::min(seeds, (c + 1) * kSeedChunk));
   });
+  give_up_if_cancelled();
 }
 
 // The engine's ranges (engine/codec/tile_coding_stages.hpp) as seed chunks in parallel.

@@ -32,5 +32,10 @@ target_link_libraries(sspc_tools
          CLI11::CLI11
   PRIVATE sspc_warnings)
 
+if(SSPC_MPI)
+  target_link_libraries(sspc_tools PUBLIC sspc::streaming_mpi)
+  target_compile_definitions(sspc_tools PRIVATE SSPC_WITH_MPI)
+endif()
+
 add_executable(sspc main.cpp)
-target_link_libraries(sspc PRIVATE sspc::tools sspc_warnings)
+target_link_libraries(sspc PRIVATE sspc::tools sspc_process sspc_warnings)
