@@ -72,6 +72,7 @@ struct ByteBudget {
   std::uint64_t seeds = 0;
   std::uint64_t direct_points = 0;
   std::uint64_t swept_points = 0;     // of the direct points, those coded as sensor sweeps
+  std::uint64_t filled_points = 0;    // what the direct points stand for beyond themselves
   std::vector<double> tile_radius;    // each tile's patch radius, from its head
   std::vector<std::string> tile_coding;  // how its points are coded (tile_coding)
   std::vector<io::StoredAttribute> attributes;
@@ -99,10 +100,11 @@ void measure_attributes(const io::ContainerReader& reader, ByteBudget& b) {
   }
 }
 
-// Tile header (with its radius scale), then at most 14 varints of at most 10 bytes: seed and direct
-// counts, the direct form and cell count, the direct window (offset and depth), six stream sizes.
+// Tile header (with its radius scale), then at most 15 varints of at most 10 bytes: seed and direct
+// counts, the filled count, the direct form and cell count, the direct window (offset and depth), six
+// stream sizes.
 constexpr std::size_t kPayloadHeadBytes =
-    engine::tile_header_size(engine::TileHeaderLayout::WithRadiusScale) + 14 * 10;
+    engine::tile_header_size(engine::TileHeaderLayout::WithRadiusScale) + 15 * 10;
 
 // Reads the index and the head of every tile, not the tiles.
 ByteBudget measure(const io::ContainerReader& reader, const engine::CodecParameters& params) {
@@ -118,6 +120,7 @@ ByteBudget measure(const io::ContainerReader& reader, const engine::CodecParamet
     const auto& sizes = streams.sizes;
     b.tile_coding.push_back(tile_coding(params, reader.tile(t), streams));
     b.swept_points += streams.direct.swept();
+    b.filled_points += streams.direct.filled;
     b.tile_radius.push_back(
         engine::tile_parameters(params, engine::read_tile_header(head, layout, context).radius_scale).radius);
     for (int s = 0; s < engine::kTileStreamCount; ++s) {
@@ -131,6 +134,49 @@ ByteBudget measure(const io::ContainerReader& reader, const engine::CodecParamet
   for (std::uint64_t bytes : b.attribute_bytes) in_streams += bytes;
   b.container = reader.file_size() - b.parameters - b.dictionary - in_streams;
   return b;
+}
+
+// Below this share of a file's bytes following --error, a larger --error
+// cannot lower its rate much: `info` says where the rest goes.
+constexpr double kRateFloorShare = 0.2;
+
+// The bytes a larger --error can still lower: the coefficients, and the
+// direct points once the error sets their distance.
+struct ErrorReach {
+  std::uint64_t bytes = 0;
+  bool direct = false;    // the direct points are among them
+  double moving = 0;      // the --error from which they would be (infinite: none)
+  bool floor = false;     // under kRateFloorShare of the file
+};
+
+ErrorReach error_reach(const engine::CodecParameters& p, const ByteBudget& b, std::uint64_t file_bytes) {
+  ErrorReach r;
+  r.moving = engine::error_moving_direct_points(p);
+  r.direct = p.target_error >= r.moving;
+  r.bytes = b.streams[static_cast<int>(engine::TileStream::Coefficients)] +
+            (r.direct ? b.streams[static_cast<int>(engine::TileStream::Direct)] : 0);
+  r.floor = !p.kept_points && file_bytes > 0 &&
+            static_cast<double>(r.bytes) < kRateFloorShare * static_cast<double>(file_bytes);
+  return r;
+}
+
+void print_rate_floor(const engine::CodecParameters& p, const ByteBudget& b, const ErrorReach& r,
+                      std::uint64_t file_bytes) {
+  const double total = static_cast<double>(file_bytes);
+  const double following = 100.0 * static_cast<double>(r.bytes) / total;
+  const double direct = 100.0 * static_cast<double>(b.streams[static_cast<int>(engine::TileStream::Direct)]) / total;
+  if (r.direct || b.direct_points == 0)
+    std::printf("  rate floor    a larger --error can save at most %.1f %% of these bytes%s\n", following,
+                r.direct ? " (coefficients and direct points)" : " (the coefficients)");
+  else if (std::isfinite(r.moving))
+    std::printf("  rate floor    a larger --error can save at most %.1f %% of these bytes (the coefficients) "
+                "until it reaches %.6g: the direct points (%.1f %%) are coded past R/8 = %.6g, not 4 x the "
+                "error; --max-error above that or a larger --radius codes fewer\n",
+                following, r.moving, direct, p.direct_error);
+  else
+    std::printf("  rate floor    a larger --error can save at most %.1f %% of these bytes (the coefficients): "
+                "the direct points (%.1f %%) are coded past the bound %.6g, which only --max-error moves\n",
+                following, direct, p.direct_error);
 }
 
 int run_info(const InfoArgs& a) {
@@ -152,6 +198,7 @@ int run_info(const InfoArgs& a) {
   const double direct_share = h.input_point_count ? static_cast<double>(b.direct_points) /
                                                         static_cast<double>(h.input_point_count) : 0;
   const double bpp = bits_per_point(reader.file_size(), h.input_point_count);
+  const ErrorReach reach = error_reach(p, b, reader.file_size());
   if (a.json) {
     JsonObjectWriter streams;
     streams.add_unsigned("container", b.container)
@@ -177,6 +224,7 @@ int run_info(const InfoArgs& a) {
         .add_unsigned("seeds", b.seeds)
         .add_unsigned("direct_points", b.direct_points)
         .add_unsigned("swept_points", b.swept_points)
+        .add_unsigned("filled_points", b.filled_points)
         .add_number("direct_share", direct_share)
         .add_string("points", p.kept_points ? "kept" : "resampled")
         .add_number("direct_error", p.direct_error)
@@ -188,6 +236,13 @@ int run_info(const InfoArgs& a) {
         .add_number("error", p.target_error)
         .add_number("seed_step", p.seed_step)
         .add_number("coefficient_step", p.coefficient_step)
+        .add_unsigned("bytes_following_error", reach.bytes)
+        .add_bool("rate_floor", reach.floor);
+    if (std::isfinite(reach.moving))
+      out.add_number("error_moving_direct_points", reach.moving);
+    else
+      out.add_null("error_moving_direct_points");
+    out
         .add_object("stream_bytes", streams);
     std::vector<JsonObjectWriter> attributes;
     for (std::size_t i = 0; i < b.attributes.size(); ++i) {
@@ -250,6 +305,9 @@ int run_info(const InfoArgs& a) {
   if (b.swept_points > 0)
     std::printf("  of them %llu as a spinning sensor's sweeps, the rest as lattice cells\n",
                 static_cast<unsigned long long>(b.swept_points));
+  if (b.filled_points > 0)
+    std::printf("  standing for %llu more input points, which the decoder puts back beside them\n",
+                static_cast<unsigned long long>(b.filled_points));
   auto line = [&](const char* name, std::uint64_t bytes) {
     std::printf("  %-13s %10llu bytes  %6.2f %%\n", name, static_cast<unsigned long long>(bytes),
                 100.0 * static_cast<double>(bytes) / static_cast<double>(reader.file_size()));
@@ -275,6 +333,7 @@ int run_info(const InfoArgs& a) {
       std::printf("  %-13s %s, categorical, exact values of %s\n", "", io::scalar_type_name(s.field.type),
                   p.kept_points ? "their own input points" : "nearby input points");
   }
+  if (reach.floor) print_rate_floor(p, b, reach, reader.file_size());
   if (a.tiles) print_tile_table(reader, b.tile_radius, b.tile_coding);
   return 0;
 }

@@ -13,6 +13,7 @@ add_library(sspc_engine STATIC
   direct_lattice.cpp
   sensor_sweep.cpp
   direct_stream.cpp
+  direct_fill.cpp
   kept_points.cpp
   tile_decoder.cpp
   surface_sampler.cpp

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <string>
 
 #include "engine/codec/direct_lattice.hpp"
@@ -71,8 +72,14 @@ CodecParameters derive_parameters(const SpacingEstimate& spacing,
   p.direct_step = direct_step_for(p.error_bound ? p.direct_error * (1 - kOutputSlack) : p.direct_error);
   p.tile_radius_scales = true;
   p.direct_sweeps = true;
+  p.direct_point_fill = true;
   validate_parameters(p);
   return p;
+}
+
+double error_moving_direct_points(const CodecParameters& p) {
+  if (p.error_bound || p.kept_points || p.direct_step <= 0) return std::numeric_limits<double>::infinity();
+  return kDirectErrorPerRadius * p.radius / kDirectErrorPerNoise;
 }
 
 int radius_scale_for(const CodecParameters& p, double wanted, double largest) {
@@ -116,6 +123,8 @@ void validate_parameters(const CodecParameters& p) {
           "--max-error must be positive (and the direct step within its bound)");
   require(!p.kept_points || (p.direct_step > 0 && p.error_bound && p.tile_radius_scales && p.direct_sweeps),
           "kept points need a direct lattice under a bound");
+  require(!p.direct_point_fill || (p.direct_step > 0 && p.direct_sweeps && !p.kept_points),
+          "filled direct points need a direct layer with sweeps, and resampled points");
 }
 
 }  // namespace sspc::engine
@@ -128,11 +137,12 @@ constexpr std::uint32_t kParametersTagV2 = 0x32505053;  // "SPP2": tiles of one 
 constexpr std::uint32_t kParametersTagV3 = 0x33505053;  // "SPP3": direct points as cells only
 constexpr std::uint32_t kParametersTagV4 = 0x34505053;  // "SPP4": resampled points
 constexpr std::uint32_t kParametersTag = 0x35505053;    // "SPP5": a point mode follows
-// The point mode of an "SPP5" blob: the only one it has so far.
+// The point modes of an "SPP5" blob.
 constexpr std::uint64_t kKeptPointsMode = 1;
+constexpr std::uint64_t kFilledDirectMode = 2;  // resampled, direct points filled to the input's count
 
 std::uint32_t parameters_tag(const CodecParameters& p) {
-  if (p.kept_points) return kParametersTag;
+  if (p.kept_points || p.direct_point_fill) return kParametersTag;
   if (p.direct_sweeps) return kParametersTagV4;
   return p.tile_radius_scales ? kParametersTagV3 : kParametersTagV2;
 }
@@ -158,6 +168,7 @@ std::vector<std::uint8_t> serialize_parameters(const CodecParameters& p) {
   w.write_f64(p.direct_step);
   w.write_varint(p.error_bound ? 1 : 0);
   if (p.kept_points) w.write_varint(kKeptPointsMode);
+  else if (p.direct_point_fill) w.write_varint(kFilledDirectMode);
   return w.take();
 }
 
@@ -212,10 +223,11 @@ CodecParameters parse_parameters(const std::vector<std::uint8_t>& bytes) {
   if (tag == kParametersTag) {
     // A mode this build does not know changes what every tile holds.
     const std::uint64_t mode = r.read_varint();
-    if (mode != kKeptPointsMode)
+    if (mode != kKeptPointsMode && mode != kFilledDirectMode)
       throw Error(ErrorCode::VersionUnsupported,
                   "parameters blob: point mode " + std::to_string(mode) + ", which this build does not know");
-    p.kept_points = true;
+    p.kept_points = mode == kKeptPointsMode;
+    p.direct_point_fill = mode == kFilledDirectMode;
   }
   r.expect_end();
   try {

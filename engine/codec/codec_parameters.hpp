@@ -45,6 +45,13 @@ struct CodecParameters {
   // no patches (`--keep-points`, parameters "SPP5"; engine/codec/
   // kept_points.hpp): the tiles then carry kept-point payloads.
   bool kept_points = false;
+  // Whether a tile's direct head also states how many more input points its
+  // direct stream stands for than it codes (a lattice cell holds every
+  // point that falls in it, a sweep drops the points next to the one
+  // before), and the decoder puts that many more among the direct points,
+  // so that the output keeps the input's density there too (parameters
+  // "SPP5", point mode 2; needs direct_sweeps, not with kept_points).
+  bool direct_point_fill = false;
 };
 
 // What the user may set; unset values follow from the data.
@@ -75,6 +82,12 @@ CodecParameters tile_parameters(const CodecParameters& p, int radius_scale);
 // past `largest` (the halo its neighbourhoods were bucketed with) nor below
 // the seed step. 0 when `wanted` is not a positive finite radius.
 int radius_scale_for(const CodecParameters& p, double wanted, double largest);
+
+// The --error at and above which the default direct distance, max(4 E,
+// R/8), follows the error rather than the radius: below it a larger
+// --error leaves the points coded directly as they are. Infinite for a
+// bound (--max-error) or kept points, whose direct distance no --error moves.
+double error_moving_direct_points(const CodecParameters& p);
 
 // Checks ranges; throws sspc::Error(InvalidArgument) naming the parameter.
 void validate_parameters(const CodecParameters& p);

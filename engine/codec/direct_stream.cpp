@@ -56,7 +56,7 @@ std::optional<Candidate> split_at(const RangeEncoder& start, const DirectPoints&
       encode_sensor_sweep(c.enc, far, kSensorOrigin, params.direct_step, {sweep_error(params), best, bin_degrees})
           .count;
   if (swept == 0) return std::nullopt;
-  c.head = {near.size() + swept, DirectForm::Split, near.size(), window};
+  c.head = {near.size() + swept, DirectForm::Split, near.size(), window, 0};
   c.bytes = stream_size(c.enc);
   return c;
 }
@@ -85,6 +85,9 @@ const char* direct_form_name(DirectForm form) {
 void write_direct_head(ByteWriter& w, const DirectHead& head, const CodecParameters& params) {
   w.write_varint(head.count);
   if (head.count == 0) return;
+  if (params.direct_point_fill) w.write_varint(head.filled);
+  else if (head.filled > 0)
+    throw Error(ErrorCode::Internal, "tile encoder: filled direct points without parameters that allow them");
   if (params.direct_sweeps) {
     w.write_varint(static_cast<std::uint64_t>(head.form));
     if (head.form == DirectForm::Split) w.write_varint(head.cells);
@@ -101,6 +104,8 @@ DirectHead read_direct_head(ByteReader& r, const CodecParameters& params) {
   head.count = r.read_count(kMaxDirectPointsPerTile, "direct point count");
   head.cells = head.count;
   if (head.count == 0) return head;
+  if (params.direct_point_fill)
+    head.filled = r.read_count(kMaxDirectPointsPerTile - head.count, "direct filled point count");
   if (params.direct_sweeps) {
     const std::uint64_t form = r.read_count(2, "direct form");
     head.form = static_cast<DirectForm>(form);
@@ -119,7 +124,7 @@ DirectHead read_direct_head(ByteReader& r, const CodecParameters& params) {
 
 DirectHead encode_direct_stream(RangeEncoder& enc, const DirectPoints& points, const CodecParameters& params,
                                 const PieceRunner& run) {
-  Candidate best{enc, {points.cells.size(), DirectForm::Cells, points.cells.size(), window_of(points.cells)}, 0};
+  Candidate best{enc, {points.cells.size(), DirectForm::Cells, points.cells.size(), window_of(points.cells), 0}, 0};
   if (points.cells.empty()) return best.head;
   if (best.head.window.depth > kMaxDirectDepth)
     throw Error(ErrorCode::Internal, "tile encoder: direct points span too wide a window");
@@ -133,7 +138,7 @@ DirectHead encode_direct_stream(RangeEncoder& enc, const DirectPoints& points, c
         encode_sensor_sweep(swept, points.xyz, kSensorOrigin, params.direct_step, {sweep_error(params), budget, 0});
     if (whole.count > 0) {
       const std::size_t swept_bytes = stream_size(swept);
-      if (swept_bytes < best.bytes) best = {swept, {whole.count, DirectForm::Sweeps, 0, {}}, swept_bytes};
+      if (swept_bytes < best.bytes) best = {swept, {whole.count, DirectForm::Sweeps, 0, {}, 0}, swept_bytes};
       const std::vector<double> ranges = sensor_ranges(points.xyz);
       std::vector<double> sorted = ranges;
       std::sort(sorted.begin(), sorted.end());
@@ -149,6 +154,11 @@ DirectHead encode_direct_stream(RangeEncoder& enc, const DirectPoints& points, c
     }
   }
   enc = std::move(best.enc);
+  // Each input point is within the direct error of the one cell or swept
+  // point that stands for it; the decoder puts the rest back beside them.
+  if (params.direct_point_fill && points.input_points > best.head.count)
+    best.head.filled = std::min<std::size_t>(points.input_points - best.head.count,
+                                             kMaxDirectPointsPerTile - best.head.count);
   return best.head;
 }
 

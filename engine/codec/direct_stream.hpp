@@ -32,6 +32,9 @@ struct DirectHead {
   DirectForm form = DirectForm::Cells;
   std::size_t cells = 0;  // of `count`, lattice cells; the rest are swept points
   DirectWindow window;    // of the cells
+  // Input points the stream stands for beyond `count`, which the decoder
+  // adds among them (CodecParameters::direct_point_fill; 0 otherwise).
+  std::size_t filled = 0;
   std::size_t swept() const { return count - cells; }
 };
 
@@ -46,6 +49,7 @@ struct DirectPoints {
   std::span<const DirectCell> cells;
   std::span<const double> xyz;
   std::span<const DirectCell> point_cells;
+  std::size_t input_points = 0;  // the tile's input points these stand for
 };
 
 // Codes the smallest form the parameters allow into `enc` and returns its

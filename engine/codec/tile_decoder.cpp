@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "engine/codec/direct_fill.hpp"
 #include "engine/codec/direct_lattice.hpp"
 #include "error/error.hpp"
 
@@ -36,7 +37,7 @@ TileContent content_of(const CodecParameters& params, const Eigen::MatrixXd& dic
                                             " direct points in a region empty along " + std::string(1, "xyz"[a]));
   // The lattice bounds what a patch can emit: refuse before sampling a
   // payload that would exceed what a tile may hold.
-  double bound = static_cast<double>(direct);
+  double bound = static_cast<double>(direct + content.direct_filled);
   for (const SeedRecord& r : content.records)
     if (!r.empty) bound += 4 * std::exp2(-2.0 * r.density_level / kDensitySteps) + 4;
   if (bound > kMaxTilePoints)
@@ -56,6 +57,7 @@ TileDecoder::TileDecoder(const CodecParameters& params, const Eigen::MatrixXd& d
       surface_(params_, dictionary, header_, content_.records) {}
 
 void TileDecoder::direct_points(std::vector<double>& xyz) const {
+  const std::size_t first = xyz.size();
   const DirectLattice lattice(header_, params_.direct_step);
   for (const DirectCell& c : content_.direct) {
     double p[3];
@@ -67,6 +69,9 @@ void TileDecoder::direct_points(std::vector<double>& xyz) const {
     clamp_to_region(header_, &content_.direct_xyz[i], p);
     xyz.insert(xyz.end(), {p[0], p[1], p[2]});
   }
+  if (content_.direct_filled == 0) return;
+  const std::vector<double> coded(xyz.begin() + static_cast<std::ptrdiff_t>(first), xyz.end());
+  fill_direct_points(coded, content_.direct_filled, params_.direct_step, header_, xyz);
 }
 
 }  // namespace sspc::engine

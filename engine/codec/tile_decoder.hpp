@@ -32,9 +32,11 @@ class TileDecoder {
   // Appends the points of seed i (interleaved xyz) that lie in the tile's
   // region.
   void sample(std::size_t i, std::vector<double>& xyz) const { surface_.sample(i, xyz); }
-  // Appends the directly coded points (all inside the region).
+  // Appends the directly coded points, then the points the direct stream
+  // stands for beyond them (direct_fill.hpp), all inside the region.
   void direct_points(std::vector<double>& xyz) const;
   std::size_t direct_point_count() const { return content_.direct_count(); }
+  std::size_t filled_point_count() const { return content_.direct_filled; }
   // Kept points in their input order (their attribute streams say their
   // coding order).
   bool in_input_order() const { return content_.in_input_order; }

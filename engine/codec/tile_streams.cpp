@@ -241,8 +241,9 @@ EncodedTile encode_tile_streams(const TileContent& content, const CodecParameter
   run_pieces(run, 2, [&](std::size_t p) {
     if (p == 0) code_all(records, params, enc, {}, run);
     else
-      direct = encode_direct_stream(encoders[static_cast<int>(TileStream::Direct)],
-                                    {content.direct, content.direct_xyz, content.direct_point_cells}, params, run);
+      direct = encode_direct_stream(
+          encoders[static_cast<int>(TileStream::Direct)],
+          {content.direct, content.direct_xyz, content.direct_point_cells, content.direct_input_points}, params, run);
   });
   ByteWriter w;
   w.write_varint(content.records.size());
@@ -344,6 +345,7 @@ TileContent decode_tile_streams(std::span<const std::uint8_t> payload, const Cod
   DecodedDirect direct = decode_direct_stream(decoders[static_cast<int>(TileStream::Direct)], layout.head.direct, params);
   content.direct = std::move(direct.cells);
   content.direct_xyz = std::move(direct.swept);
+  content.direct_filled = layout.head.direct.filled;
   // A cut stream can still decode to plausible symbols from the zeros fed
   // past its end; consuming it exactly is what proves it whole.
   for (const RangeDecoder& d : decoders)

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <utility>
 #include <vector>
 
 
@@ -13,12 +14,36 @@ namespace sspc::engine {
 
 namespace {
 constexpr std::size_t kDensityNeighbors = 16;
+// Neighbours asked for beyond those measured: a point written twice (or a
+// sensor's repeated return) takes one position however often it occurs,
+// and these leave room for such copies.
+constexpr std::size_t kCopyRoom = 16;
 
 double median_of(std::vector<double>& values) {
   if (values.empty()) return 0;
   auto mid = values.begin() + values.size() / 2;
   std::nth_element(values.begin(), mid, values.end());
   return *mid;
+}
+
+// The value below which half the total weight lies.
+double weighted_median(std::vector<std::pair<double, double>>& value_weight) {
+  if (value_weight.empty()) return 0;
+  std::sort(value_weight.begin(), value_weight.end());
+  double total = 0;
+  for (const auto& [value, weight] : value_weight) total += weight;
+  double below = 0;
+  for (const auto& [value, weight] : value_weight) {
+    below += weight;
+    if (below >= 0.5 * total) return value;
+  }
+  return value_weight.back().first;
+}
+
+bool same_position(std::span<const double> xyz, std::uint32_t a, std::uint32_t b) {
+  return xyz[3 * std::size_t{a}] == xyz[3 * std::size_t{b}] &&
+         xyz[3 * std::size_t{a} + 1] == xyz[3 * std::size_t{b} + 1] &&
+         xyz[3 * std::size_t{a} + 2] == xyz[3 * std::size_t{b} + 2];
 }
 }  // namespace
 
@@ -35,27 +60,51 @@ SpacingSamples sample_range(std::span<const double> xyz, const NearestSearch& ne
                             std::size_t candidates, std::size_t first, std::size_t last) {
   SpacingSamples out;
   const std::size_t n = xyz.size() / 3;
-  const std::size_t k = std::min(kDensityNeighbors + 1, n);
+  const std::size_t k = std::min(kDensityNeighbors + 1, n);  // the point itself and its neighbours
+  const std::size_t plain = k, roomy = std::min(k + kCopyRoom, n);
   // A fixed stride keeps the estimate deterministic and spread over the
   // whole file order (scan lines, scans of a merged set).
   const double stride = static_cast<double>(candidates) / static_cast<double>(samples);
-  std::vector<std::uint32_t> indices(k);
-  std::vector<double> dist_sq(k);
+  std::vector<std::uint32_t> indices(roomy), distinct;
+  std::vector<double> dist_sq(roomy), distinct_sq;
   out.nn_distance.reserve(last - first);
   out.density.reserve(last - first);
   for (std::size_t s = first; s < last; ++s) {
     const std::size_t i = static_cast<std::size_t>(s * stride);
-    const std::size_t found = nearest(xyz.data() + 3 * i, k, indices.data(), dist_sq.data());
-    // Exact duplicates would give zero spacing: take the first distinct one.
-    for (std::size_t j = 1; j < found; ++j)
-      if (dist_sq[j] > 0) {
-        out.nn_distance.push_back(std::sqrt(dist_sq[j]));
-        break;
+    // Copies of a position measure nothing: a cluster of them would read as
+    // a noiseless, infinitely dense surface. Copies lie at one distance,
+    // so each is looked for among those at its own distance only; where
+    // the plain neighbourhood holds some, a wider one is asked for, with
+    // room for twice as many among the points it adds.
+    std::size_t found = 0;
+    for (std::size_t asked = plain, round = 0; round < 2; ++round) {
+      found = nearest(xyz.data() + 3 * i, asked, indices.data(), dist_sq.data());
+      distinct.clear();
+      distinct_sq.clear();
+      for (std::size_t j = 0; j < found && distinct.size() < k; ++j) {
+        bool copy = false;
+        for (std::size_t d = distinct.size(); d-- > 0 && distinct_sq[d] == dist_sq[j] && !copy;)
+          copy = same_position(xyz, distinct[d], indices[j]);
+        if (copy) continue;
+        distinct.push_back(indices[j]);
+        distinct_sq.push_back(dist_sq[j]);
       }
-    if (found == k && dist_sq[k - 1] > 0)
-      out.density.push_back(static_cast<double>(k) / (std::numbers::pi * dist_sq[k - 1]));
-    if (found >= 4)
-      out.residual.push_back(std::sqrt(principal_axes(xyz, {indices.data(), found}).variances(0)));
+      if (distinct.size() == found) break;
+      asked = std::min(roomy, k + 2 * (found - distinct.size()));
+    }
+    if (distinct.size() >= 2) out.nn_distance.push_back(std::sqrt(distinct_sq[1]));
+    // A small cloud is measured whole; otherwise a neighbourhood drowned in
+    // copies is left out rather than measured on a few points.
+    const bool whole_cloud = found == n;
+    if (distinct.size() < (whole_cloud ? 4 : k)) continue;
+    double area = 0;
+    if (distinct.size() == k && distinct_sq[k - 1] > 0) {
+      const double density = static_cast<double>(k) / (std::numbers::pi * distinct_sq[k - 1]);
+      out.density.push_back(density);
+      area = 1 / density;
+    }
+    out.residual.push_back(std::sqrt(principal_axes(xyz, distinct).variances(0)));
+    out.residual_area.push_back(area);
   }
   return out;
 }
@@ -114,14 +163,32 @@ void SpacingSamples::append(const SpacingSamples& other) {
   nn_distance.insert(nn_distance.end(), other.nn_distance.begin(), other.nn_distance.end());
   density.insert(density.end(), other.density.begin(), other.density.end());
   residual.insert(residual.end(), other.residual.begin(), other.residual.end());
+  residual_area.insert(residual_area.end(), other.residual_area.begin(), other.residual_area.end());
 }
 
 SpacingEstimate SpacingSamples::estimate() const {
   SpacingEstimate e;
   std::vector<double> v = nn_distance;
   e.median_nn_distance = median_of(v);
-  v = residual;
-  e.plane_fit_residual = median_of(v);
+  // Points sampled at a stride crowd into the densest parts (a spot a
+  // scanner dwelt on, the returns near a spinning sensor), which need not
+  // be the noisiest; by the area each stands for, the sparsest parts would
+  // decide instead, where 16 neighbours span much more than the noise (the
+  // far rings of a spinning sensor: 12 cm on a KITTI frame). Weighing each
+  // residual by the square root of its area lies between: a spot holding
+  // 60 % of the points on 0.2 % of the surface weighs 4 %. On the shared
+  // scans this moved the estimate by 0-5 % (the object scans, lille,
+  // lone-star), 33 % (autzen) and from 6.9 mm to 1.9 cm (kitti).
+  std::vector<double> areas;
+  for (double a : residual_area)
+    if (a > 0) areas.push_back(a);
+  const double typical_area = areas.empty() ? 1 : median_of(areas);
+  std::vector<std::pair<double, double>> weighted(residual.size());
+  for (std::size_t i = 0; i < residual.size(); ++i) {
+    const double a = i < residual_area.size() && residual_area[i] > 0 ? residual_area[i] : typical_area;
+    weighted[i] = {residual[i], std::sqrt(a)};
+  }
+  e.plane_fit_residual = weighted_median(weighted);
   v = density;
   e.surface_density = median_of(v);
   return e;

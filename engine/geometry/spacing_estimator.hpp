@@ -19,8 +19,10 @@ struct SpacingEstimate {
   // Points per unit surface area, from the k-NN disc of each sampled point
   // (a locally planar surface holds k points in a disc of radius d_k).
   double surface_density = 0;
-  // Median RMS distance of a point's 16 nearest neighbours to their own
+  // RMS distance of a point's 16 nearest distinct neighbours to their own
   // least-squares plane: the scanner noise, plus curvature at this scale.
+  // The median over samples weighed by the square root of the surface
+  // area each stands for, so dense spots do not decide it.
   double plane_fit_residual = 0;
 
   // Radius whose disc holds `points` points at this density.
@@ -34,6 +36,9 @@ struct SpacingSamples {
   std::vector<double> nn_distance;
   std::vector<double> density;   // k / (pi d_k^2) at each sampled point
   std::vector<double> residual;
+  // The surface area each residual stands for (1 / density there; 0 where
+  // the density is unknown: the median area then).
+  std::vector<double> residual_area;
 
   void append(const SpacingSamples& other);
   SpacingEstimate estimate() const;

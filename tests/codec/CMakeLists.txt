@@ -16,6 +16,7 @@ sspc_add_test(sspc_codec_tests
     seed_separation_test.cpp
     sensor_sweep_test.cpp
     direct_stream_test.cpp
+    direct_fill_test.cpp
     kept_points_test.cpp
   LIBS sspc::engine sspc::io sspc::streaming sspc::engine_metrics)
 target_compile_definitions(sspc_codec_tests PRIVATE

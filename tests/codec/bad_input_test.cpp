@@ -151,7 +151,7 @@ TEST_CASE("fewer points than min_neighbors are coded directly, without seeds",
   // 10 points of a plane: spacing is measurable, but no R-ball holds the
   // 16 neighbours a seed needs, so there are no seeds; the points are no
   // outliers to each other, so the direct layer keeps them (those sharing a
-  // lattice cell as one).
+  // lattice cell as one, and the decoder puts the others back beside it).
   std::vector<double> xyz;
   for (int i = 0; i < 10; ++i) xyz.insert(xyz.end(), {0.1 * (i % 4), 0.1 * (i / 4), 0.0});
   sspc::test::write_ply(dir.file("in.ply"), xyz);
@@ -163,7 +163,8 @@ TEST_CASE("fewer points than min_neighbors are coded directly, without seeds",
   CHECK(reader.header().input_point_count == 10);
   CHECK(reader.tile(0).seed_count == 0);
   CHECK(reader.tile(0).direct_count > 0);
-  CHECK(decoded_points(dir) == reader.tile(0).direct_count);
+  CHECK(reader.tile(0).direct_count < 10);
+  CHECK(decoded_points(dir) == 10);
 }
 
 TEST_CASE("all-NaN input with a given radius gives a container without points",

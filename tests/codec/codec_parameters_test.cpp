@@ -32,7 +32,14 @@ bool identical(const CodecParameters& a, const CodecParameters& b) {
          same_bits(a.coefficient_step, b.coefficient_step) && same_bits(a.dead_zone, b.dead_zone) &&
          a.dictionary_bits == b.dictionary_bits && same_bits(a.direct_error, b.direct_error) &&
          same_bits(a.direct_step, b.direct_step) && a.error_bound == b.error_bound &&
-         a.tile_radius_scales == b.tile_radius_scales && a.direct_sweeps == b.direct_sweeps;
+         a.tile_radius_scales == b.tile_radius_scales && a.direct_sweeps == b.direct_sweeps &&
+         a.kept_points == b.kept_points && a.direct_point_fill == b.direct_point_fill;
+}
+
+// Derived parameters as the builds before filled direct points wrote them.
+CodecParameters unfilled(CodecParameters p) {
+  p.direct_point_fill = false;
+  return p;
 }
 
 SpacingEstimate grid_spacing() {
@@ -109,7 +116,7 @@ TEST_CASE("a maximum error makes the direct error a bound", "[codec][parameters]
 }
 
 TEST_CASE("a version 2 parameters blob has no direct layer", "[codec][parameters]") {
-  CodecParameters p = derive_parameters(grid_spacing(), CodecOptions{});
+  CodecParameters p = unfilled(derive_parameters(grid_spacing(), CodecOptions{}));
   auto bytes = sspc::engine::serialize_parameters(p);
   // "SPP1" and the fields up to the dictionary bits: the blob version 2 wrote.
   bytes.resize(bytes.size() - 8 - 8 - 1);
@@ -122,7 +129,7 @@ TEST_CASE("a version 2 parameters blob has no direct layer", "[codec][parameters
 }
 
 TEST_CASE("version 3 and 4 parameters blobs give tiles of one radius, and no sweeps", "[codec][parameters]") {
-  const CodecParameters p = derive_parameters(grid_spacing(), CodecOptions{});
+  const CodecParameters p = unfilled(derive_parameters(grid_spacing(), CodecOptions{}));
   REQUIRE(p.tile_radius_scales);
   REQUIRE(p.direct_sweeps);
   auto bytes = serialize_parameters(p);
@@ -141,8 +148,34 @@ TEST_CASE("version 3 and 4 parameters blobs give tiles of one radius, and no swe
   CHECK(identical(parse_parameters(bytes), v3));
   CHECK(serialize_parameters(v3) == bytes);
 
-  bytes[3] = 0x35;  // no such blob
+  bytes[3] = 0x36;  // no such blob
   CHECK_THROWS_AS(parse_parameters(bytes), sspc::Error);
+}
+
+TEST_CASE("derived parameters fill the direct points, as point mode 2 of an SPP5 blob", "[codec][parameters]") {
+  const CodecParameters p = derive_parameters(grid_spacing(), CodecOptions{});
+  REQUIRE(p.direct_point_fill);
+  REQUIRE_FALSE(p.kept_points);
+  auto bytes = serialize_parameters(p);
+  CHECK(bytes[3] == 0x35);  // "SPP5"
+  CHECK(bytes.back() == 2);  // the point mode
+  CHECK(identical(parse_parameters(bytes), p));
+  // The "SPP4" fields alone: the same parameters without the fill.
+  std::vector<std::uint8_t> spp4(bytes.begin(), bytes.end() - 1);
+  spp4[3] = 0x34;
+  CHECK(identical(parse_parameters(spp4), unfilled(p)));
+  CHECK(serialize_parameters(unfilled(p)) == spp4);
+  // A mode this build does not know.
+  bytes.back() = 3;
+  CHECK(sspc::test::error_code_of([&] { parse_parameters(bytes); }) == sspc::ErrorCode::VersionUnsupported);
+  // Filled direct points need a direct layer with sweeps, and resampled points.
+  CodecParameters kept = p;
+  kept.kept_points = true;
+  kept.error_bound = true;
+  CHECK_THROWS_AS(sspc::engine::validate_parameters(kept), sspc::Error);
+  CodecParameters no_sweeps = p;
+  no_sweeps.direct_sweeps = false;
+  CHECK_THROWS_AS(sspc::engine::validate_parameters(no_sweeps), sspc::Error);
 }
 
 TEST_CASE("a tile's radius scale goes toward its own density in half octaves, within bounds",

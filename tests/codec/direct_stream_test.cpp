@@ -104,7 +104,7 @@ TEST_CASE("a split stream decodes its cells, then its sweeps", "[codec][direct_s
   REQUIRE(swept > 0);
   const std::vector<std::uint8_t> bytes = enc.finish();
 
-  const DirectHead head{cells.size() + swept, DirectForm::Split, cells.size(), window};
+  const DirectHead head{cells.size() + swept, DirectForm::Split, cells.size(), window, 0};
   sspc::engine::RangeDecoder dec(bytes, "test split");
   const sspc::engine::DecodedDirect out = sspc::engine::decode_direct_stream(dec, head, p);
   CHECK(dec.at_exact_end());

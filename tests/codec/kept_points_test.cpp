@@ -162,7 +162,7 @@ TEST_CASE("kept-point parameters round-trip as SPP5; an unknown point mode is re
   const CodecParameters back = sspc::engine::parse_parameters(bytes);
   CHECK(back.kept_points);
   CHECK(back.direct_step == p.direct_step);
-  bytes.back() = 2;
+  bytes.back() = 3;  // mode 2 is resampled points with filled direct points
   CHECK(sspc::test::error_code_of([&] { sspc::engine::parse_parameters(bytes); }) == ErrorCode::VersionUnsupported);
   CodecParameters unbound = p;
   unbound.error_bound = false;

@@ -81,6 +81,7 @@ inline Container build_container() {
   // payloads stay valid when defaults change (and the angle path is covered).
   c.params.normal_bits = 4;
   c.params.angle_bits = 3;
+  c.params.direct_point_fill = false;  // the corpus's payload heads have no filled count
   const sspc::engine::RadialGrid grid(c.params.bins, c.params.radius);
   const auto encoded = sspc::engine::encode_dictionary(sspc::engine::analytic_atoms(grid), c.params.bins,
                                                        c.params.dictionary_bits);

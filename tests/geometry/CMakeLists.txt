@@ -5,6 +5,7 @@ sspc_add_test(sspc_geometry_tests
     nearest_points_test.cpp
     seed_selector_test.cpp
     spacing_estimator_test.cpp
+    noise_estimate_test.cpp
     surface_bending_test.cpp
     local_frame_test.cpp
     radial_grid_test.cpp

@@ -105,13 +105,16 @@ TEST_CASE("spacing samples from a grid's nearest points are the tree's", "[geome
   const sspc::engine::NearestSearch search = [&](const double* q, std::size_t k, std::uint32_t* i, double* d) {
     return nearest.search(q, k, i, d);
   };
-  const sspc::engine::SpacingSamples from_grid = sspc::engine::sample_spacing(xyz, search, 500, 30000);
-  const sspc::engine::SpacingSamples from_tree = sspc::engine::sample_spacing(PointKdTree(xyz), 500, 30000);
+  // Few enough samples that the grid answers them all, though it is asked
+  // again wider wherever a double is among the nearest.
+  const sspc::engine::SpacingSamples from_grid = sspc::engine::sample_spacing(xyz, search, 200, 30000);
+  const sspc::engine::SpacingSamples from_tree = sspc::engine::sample_spacing(PointKdTree(xyz), 200, 30000);
   CHECK_FALSE(nearest.built_tree());
   CHECK(from_grid.nn_distance == from_tree.nn_distance);
   CHECK(from_grid.density == from_tree.density);
   CHECK(from_grid.residual == from_tree.residual);
-  CHECK(from_grid.residual.size() == 500);
+  CHECK(from_grid.residual_area == from_tree.residual_area);
+  CHECK(from_grid.residual.size() == 200);
 }
 
 TEST_CASE("spacing samples measured in pieces on threads are those of one pass", "[geometry][spacing]") {
@@ -139,6 +142,7 @@ TEST_CASE("spacing samples measured in pieces on threads are those of one pass",
     CHECK(parallel.nn_distance == serial.nn_distance);
     CHECK(parallel.density == serial.density);
     CHECK(parallel.residual == serial.residual);
+    CHECK(parallel.residual_area == serial.residual_area);
     CHECK(parallel.residual.size() == 2000);
     // Every sample's distances are exact, whichever search answered it.
     CHECK(parallel.nn_distance == tree.nn_distance);

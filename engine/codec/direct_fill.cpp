@@ -1,0 +1,94 @@
+#include "engine/codec/direct_fill.hpp"
+
+#include <algorithm>
+#include <array>
+
+#include "engine/codec/direct_lattice.hpp"
+#include "engine/geometry/point_hash_grid.hpp"
+
+namespace sspc::engine {
+
+namespace {
+// Cells of a line, a ring or a surface touch their neighbours (at most
+// √3 steps apart), and a sweep codes the next point just past the direct
+// error (√3/2 steps) of the last: two steps find them either way.
+constexpr double kNeighbourReach = 2;
+constexpr std::size_t kNeighbours = 6;
+// A quarter of the way stays inside the cell of a lattice point. Measured
+// on the airborne and street scans, where most points are coded directly:
+// an eighth and a sixteenth kept the added points farther from the input.
+constexpr double kFirstShare = 0.25;
+// How many coded neighbours a point's share of the added points follows,
+// at most: the cells of a dense part have more of them about, and held
+// more points (measured as above: nearer the input than an even share).
+constexpr std::size_t kMostCounted = 26;
+
+// The neighbours of coded point i, as offsets from it.
+std::vector<std::array<double, 3>> neighbours_of(std::span<const double> coded, std::size_t i,
+                                                 const PointHashGrid& grid, double reach,
+                                                 std::vector<Neighbour>& near) {
+  const double* p = &coded[3 * i];
+  grid.nearest_within(p, reach, kNeighbours + 1, near);
+  std::vector<std::array<double, 3>> toward;
+  for (const Neighbour& q : near) {
+    if (q.squared_distance == 0 || toward.size() == kNeighbours) continue;  // itself, or a copy
+    const double* o = &coded[3 * std::size_t{q.index}];
+    toward.push_back({o[0] - p[0], o[1] - p[1], o[2] - p[2]});
+  }
+  return toward;
+}
+}  // namespace
+
+void fill_direct_points(std::span<const double> coded, std::size_t filled, double step, const TileHeader& header,
+                        std::vector<double>& out) {
+  const std::size_t n = coded.size() / 3;
+  if (n == 0 || filled == 0 || !(step > 0)) return;
+  const double reach = kNeighbourReach * step;
+  const PointHashGrid grid(coded, reach);
+  std::vector<Neighbour> near;
+  // Each point takes a share of the added points by the coded neighbours
+  // within reach of it; one with none gives no direction to follow, and
+  // takes none while any other has some.
+  std::vector<std::size_t> weight(n);
+  std::size_t total = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    grid.nearest_within(&coded[3 * i], reach, kMostCounted + 1, near);
+    for (const Neighbour& q : near) weight[i] += q.squared_distance > 0;
+    total += weight[i];
+  }
+  if (total == 0) {
+    std::fill(weight.begin(), weight.end(), 1);
+    total = n;
+  }
+  out.reserve(out.size() + 3 * filled);
+  std::size_t before = 0;  // weight of the points before i
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::size_t extra = (before + weight[i]) * filled / total - before * filled / total;
+    before += weight[i];
+    if (extra == 0) continue;
+    const double* p = &coded[3 * i];
+    std::vector<std::array<double, 3>> toward = neighbours_of(coded, i, grid, reach, near);
+    // The added points start from the centroid of the point and its
+    // neighbours: nearer the input's structure than any one of them.
+    double centre[3] = {p[0], p[1], p[2]};
+    for (const auto& d : toward)
+      for (int a = 0; a < 3; ++a) centre[a] += d[a] / static_cast<double>(toward.size() + 1);
+    for (auto& d : toward)
+      for (int a = 0; a < 3; ++a) d[a] += p[a] - centre[a];
+    const std::size_t ways = toward.empty() ? 6 : toward.size();
+    for (std::size_t k = 0; k < extra; ++k) {
+      const double share = kFirstShare / static_cast<double>(1 + k / ways);
+      const std::size_t way = k % ways;
+      double q[3] = {centre[0], centre[1], centre[2]};
+      if (toward.empty())
+        q[way / 2] += (way % 2 ? -share : share) * step;
+      else
+        for (int a = 0; a < 3; ++a) q[a] += share * toward[way][a];
+      double clamped[3];
+      clamp_to_region(header, q, clamped);
+      out.insert(out.end(), {clamped[0], clamped[1], clamped[2]});
+    }
+  }
+}
+
+}  // namespace sspc::engine
