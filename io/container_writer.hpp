@@ -14,6 +14,36 @@
 
 namespace sspc::io {
 
+// The bytes of a container, part by part, for writers that place the parts
+// themselves (several processes writing one file at offsets); the
+// ContainerWriter below streams the same bytes. `name` goes in messages.
+
+// The file header and the blobs. Throws as the ContainerWriter constructor.
+std::vector<std::uint8_t> encode_container_head(const std::string& name, const ContainerHeader& header,
+                                                std::span<const std::uint8_t> parameters,
+                                                std::span<const std::uint8_t> dictionary,
+                                                std::span<const std::uint8_t> metadata,
+                                                std::span<const std::uint8_t> attributes);
+
+// What one tile is in the container: its index entry (offset set to
+// `offset`) and the frame bytes appended to `frame`. with_attributes: a
+// version 6 file. Throws as ContainerWriter::append_tile.
+struct TileFrameInput {
+  std::uint32_t number = 0;
+  std::span<const std::uint8_t> payload;
+  std::array<double, 3> bbox_min{};
+  std::array<double, 3> bbox_max{};
+  std::uint64_t point_count = 0;
+  std::uint32_t seed_count = 0;
+  std::uint32_t direct_count = 0;
+  std::span<const std::uint8_t> attribute_section;
+};
+TileIndexEntry encode_tile_frame(const std::string& name, const TileFrameInput& tile, bool with_attributes,
+                                 std::uint64_t offset, std::vector<std::uint8_t>& frame);
+
+// The tile index and the footer for frames ending at `index_offset`.
+std::vector<std::uint8_t> encode_container_tail(std::span<const TileIndexEntry> index, std::uint64_t index_offset);
+
 class ContainerWriter {
  public:
   // Throws InvalidArgument for a header the reader would reject (scale not

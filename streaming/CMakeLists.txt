@@ -2,6 +2,9 @@
 add_library(sspc_streaming STATIC
   cloud_loader.cpp
   compressor.cpp
+  compression_job.cpp
+  tile_coding.cpp
+  job_journal.cpp
   converter.cpp
   container_check.cpp
   dictionary_pass.cpp
@@ -23,3 +26,13 @@ target_include_directories(sspc_streaming PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(sspc_streaming
   PUBLIC sspc::io sspc::engine sspc::engine_attributes TBB::tbb
   PRIVATE sspc_warnings)
+
+# The MPI job, in a library of its own so that only it (and the command
+# line that calls it) sees MPI.
+if(SSPC_MPI)
+  add_library(sspc_streaming_mpi STATIC mpi_compression.cpp mpi_container_file.cpp)
+  add_library(sspc::streaming_mpi ALIAS sspc_streaming_mpi)
+  target_link_libraries(sspc_streaming_mpi
+    PUBLIC sspc::streaming MPI::MPI_CXX
+    PRIVATE sspc_warnings)
+endif()

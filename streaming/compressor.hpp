@@ -7,7 +7,8 @@
 //   pass 2   a tbb::parallel_pipeline: serial bucket reader → parallel
 //            seeds, patches, sparse codes and coding per tile → serial
 //            in-order container writer. The token count bounds memory.
-// Output bytes do not depend on the thread count.
+// Output bytes do not depend on the thread count, nor on whether the job
+// was resumed (CompressOptions::resume).
 #include <array>
 #include <cstdint>
 #include <functional>
@@ -59,11 +60,20 @@ struct CompressOptions {
   // as if the input were a cropped copy; a COPC file reads only the octree
   // nodes that meet it.
   std::optional<io::RegionBox> crop;
+  // XYZ inputs: the zero-based columns of x y z [nx ny nz]
+  // (io::PointReaderOptions::xyz_columns); empty: from the header line.
+  std::vector<std::size_t> xyz_columns;
   std::map<std::string, double> attribute_steps;  // continuous ones, by name: the step to code within
   // Every input point decoded once, within codec.max_error of itself (by
   // default the input's LAS scale), with its own attributes: no patches
   // (streaming/kept_tiles.hpp).
   bool keep_points = false;
+  // Resumable: the tiles finished go to a journal beside the output as they
+  // are done, and those a journal of the same job already holds are taken
+  // from it rather than coded again (streaming/job_journal.hpp). The
+  // journal is removed once the output is complete; a failed or killed run
+  // leaves it for the next one.
+  bool resume = false;
   ProgressSink progress;            // called from one thread at a time; may be empty
 };
 
@@ -83,7 +93,8 @@ struct CompressionReport {
   std::vector<io::StoredAttribute> attributes;  // kept, as stored
   std::uint64_t attribute_bytes = 0;             // every tile's attribute sections
   std::vector<std::string> dropped_fields;       // what the input has that is not kept
-  std::vector<std::string> notes;                // how several files were merged
+  std::vector<std::string> notes;                // how several files were merged; journal parts not used
+  std::uint64_t resumed_tiles = 0;               // taken from the journal, not coded
   double seconds = 0;
 };
 

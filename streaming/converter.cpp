@@ -18,6 +18,7 @@ constexpr std::size_t kBlockPoints = std::size_t{1} << 16;
 io::PointReaderOptions reader_options(const ConvertOptions& options) {
   io::PointReaderOptions o;
   if (options.box) o.region = options.box->region();
+  o.xyz_columns = options.xyz_columns;
   return o;
 }
 
@@ -36,7 +37,9 @@ ConversionReport convert_file(const ConvertOptions& options) {
   out.metadata = &reader->metadata();
   out.attributes = report.attributes;
   out.write_normals = reader->has_normals() && io::point_format_for_path(options.output) != io::PointFormat::Las;
-  out.double_precision = true;  // a conversion keeps what the input holds
+  // A conversion keeps what the input holds: floats as floats, anything
+  // else (doubles, LAS integers on a scale) as doubles.
+  out.double_precision = !reader->float_coordinates();
   if (!options.box) out.point_count = reader->point_count();
   const std::unique_ptr<io::PointWriter> writer = io::open_point_writer(options.output, out);
   report.notes = writer->notes();

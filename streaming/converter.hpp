@@ -18,6 +18,7 @@ struct ConvertOptions {
   std::string output;
   std::optional<QueryBox> box;        // only the points inside (closed)
   io::AttributeSelection attributes;  // all by default
+  std::vector<std::size_t> xyz_columns;  // an XYZ input's x y z [nx ny nz] (io::PointReaderOptions)
   ProgressSink progress;
 };
 

@@ -234,7 +234,35 @@ std::uint8_t exact_exponent(const io::StoredAttribute& a, std::span<const double
   return static_cast<std::uint8_t>(k);
 }
 
+// Per attribute, the value all `own` first points of `input` hold, if they
+// hold one.
+std::vector<std::optional<double>> shared_values(const io::PointBlock& input, std::size_t own) {
+  std::vector<std::optional<double>> shared(input.attributes.field_count());
+  for (std::size_t a = 0; a < shared.size(); ++a) {
+    const double first = own > 0 ? input.attributes.get(a, 0) : 0;
+    bool same = own > 0;
+    for (std::size_t i = 1; same && i < own; ++i) same = input.attributes.get(a, i) == first;
+    if (same) shared[a] = first;
+  }
+  return shared;
+}
+
 }  // namespace
+
+std::optional<std::vector<std::uint8_t>> encode_uniform_tile_attributes(const std::vector<io::StoredAttribute>& stored,
+                                                                        const io::PointBlock& input, std::size_t own) {
+  check_fields(stored, input, own);
+  const std::vector<std::optional<double>> shared = shared_values(input, own);
+  std::vector<io::CodedAttributeStream> streams(stored.size());
+  for (std::size_t a = 0; a < stored.size(); ++a) {
+    if (!shared[a]) return std::nullopt;
+    // The step exponent stays 0, as the transfer path leaves it for a
+    // shared value: the same bytes either way.
+    streams[a].attribute = a;
+    streams[a].bytes = engine::encode_uniform_attribute(coding_of(stored[a]), *shared[a]);
+  }
+  return io::encode_attribute_section(streams);
+}
 
 std::vector<std::uint8_t> encode_tile_attributes(const std::vector<io::StoredAttribute>& stored,
                                                  std::span<const double> decoded_xyz, const io::PointBlock& input,
@@ -244,13 +272,7 @@ std::vector<std::uint8_t> encode_tile_attributes(const std::vector<io::StoredAtt
   // A value every input point shares is every decoded point's (LAS files
   // carry many such fields): no transfer to make, and none to build when
   // every attribute of the tile is so.
-  std::vector<std::optional<double>> shared(stored.size());
-  for (std::size_t a = 0; a < stored.size(); ++a) {
-    const double first = own > 0 ? input.attributes.get(a, 0) : 0;
-    bool same = own > 0;
-    for (std::size_t i = 1; same && i < own; ++i) same = input.attributes.get(a, i) == first;
-    if (same) shared[a] = first;
-  }
+  const std::vector<std::optional<double>> shared = shared_values(input, own);
   std::optional<engine::AttributeTransfer> transfer;
   if (std::any_of(shared.begin(), shared.end(), [](const auto& v) { return !v; }))
     transfer.emplace(decoded_xyz, std::span<const double>(input.xyz).first(3 * own), parallel_pieces());
@@ -312,26 +334,46 @@ void decode_tile_attributes(const std::vector<io::StoredAttribute>& stored, cons
   for (std::size_t a = 0; a < stored.size(); ++a)
     if (needed[a] && of[a] == nullptr) throw Error(ErrorCode::Corrupted, context + ": no stream for attribute " + stored[a].field.name);
   if (n == 0) return;
-  const TileOrders orders = tile_orders(decoded_xyz, in_sequence);
-  std::vector<std::vector<double>> values(stored.size());
+  // Each needed stream's coding, order and bytes, and its value when it
+  // holds one for every point: a tile whose needed streams all do (constant
+  // fields, as LAS files carry many) builds no coding order.
   std::vector<engine::AttributeCoding> codings(stored.size());
-  const auto decode = [&](std::size_t a) {
+  std::vector<StreamOrder> stream_orders(stored.size(), StreamOrder::Spatial);
+  std::vector<std::span<const std::uint8_t>> payloads(stored.size());
+  std::vector<std::optional<double>> uniform(stored.size());
+  bool ordered = false;
+  for (std::size_t a = 0; a < stored.size(); ++a) {
+    if (!needed[a]) continue;
     const bool categorical = stored[a].field.kind == io::AttributeKind::Categorical;
     codings[a] = coding_of(stored[a]);
     codings[a].step = categorical ? 1.0 : tile_step(stored[a], of[a]->step_exponent);
-    engine::AttributeReference reference;
-    if (roles.follows_green[a]) reference = {codings[*roles.green], values[*roles.green]};
     const std::string where = context + ": attribute " + stored[a].field.name;
     std::span<const std::uint8_t> bytes = of[a]->bytes;
-    const engine::CodingOrder* order = &orders.spatial;
-    if (orders.sequence) {
+    if (in_sequence) {
       if (bytes.empty()) throw Error(ErrorCode::Truncated, where + ": no order byte");
       if (bytes[0] > static_cast<std::uint8_t>(StreamOrder::Sequence))
         throw Error(ErrorCode::Corrupted, where + ": unknown coding order " + std::to_string(bytes[0]));
-      if (bytes[0] == static_cast<std::uint8_t>(StreamOrder::Sequence)) order = &*orders.sequence;
+      stream_orders[a] = static_cast<StreamOrder>(bytes[0]);
       bytes = bytes.subspan(1);
     }
-    values[a] = engine::decode_attribute(codings[a], *order, bytes, n, where, reference);
+    payloads[a] = bytes;
+    uniform[a] = engine::uniform_attribute_value(codings[a], bytes, where);
+    ordered = ordered || !uniform[a];
+  }
+  const std::optional<TileOrders> orders =
+      ordered ? std::optional<TileOrders>(tile_orders(decoded_xyz, in_sequence)) : std::nullopt;
+  std::vector<std::vector<double>> values(stored.size());
+  const auto decode = [&](std::size_t a) {
+    if (uniform[a]) {
+      values[a].assign(n, *uniform[a]);
+      return;
+    }
+    engine::AttributeReference reference;
+    if (roles.follows_green[a]) reference = {codings[*roles.green], values[*roles.green]};
+    const std::string where = context + ": attribute " + stored[a].field.name;
+    const engine::CodingOrder& order =
+        stream_orders[a] == StreamOrder::Sequence ? *orders->sequence : orders->spatial;
+    values[a] = engine::decode_attribute(codings[a], order, payloads[a], n, where, reference);
   };
   tbb::parallel_for(std::size_t{0}, stored.size(), [&](std::size_t a) {
     if (needed[a] && !roles.follows_green[a]) decode(a);

@@ -8,6 +8,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <map>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
@@ -49,6 +50,15 @@ std::vector<io::StoredAttribute> plan_attributes(const std::vector<io::Attribute
 std::vector<std::uint8_t> encode_tile_attributes(const std::vector<io::StoredAttribute>& stored,
                                                  std::span<const double> decoded_xyz, const io::PointBlock& input,
                                                  std::size_t own);
+
+// The section encode_tile_attributes makes when each attribute holds one
+// value over the first `own` points of `input` (as LAS files often do:
+// flags, point source, a format's fields the scanner leaves at zero), made
+// without the decoded points or a coding order; none when an attribute
+// varies. Only for a tile that decodes to at least one point: a tile of none
+// has empty streams.
+std::optional<std::vector<std::uint8_t>> encode_uniform_tile_attributes(const std::vector<io::StoredAttribute>& stored,
+                                                                        const io::PointBlock& input, std::size_t own);
 
 // The attribute section of a tile of kept points (engine/codec/
 // kept_points.hpp): decoded point i, at decoded_xyz[3 i], is input point

@@ -39,6 +39,7 @@ std::unique_ptr<io::PointReader> open_input(const BucketingOptions& options, int
   // reads only the octree nodes that meet it.
   io::PointReaderOptions hint;
   if (options.crop) hint.region = *options.crop;
+  hint.xyz_columns = options.xyz_columns;
   auto reader = io::open_scene_reader(options.inputs, options.attributes, std::move(progress), hint);
   return options.crop ? io::keep_inside(std::move(reader), *options.crop) : std::move(reader);
 }

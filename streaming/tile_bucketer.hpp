@@ -49,6 +49,7 @@ struct BucketingOptions {
   // Only the points inside this box, in every read: the input as a
   // cropped copy of it would be.
   std::optional<io::RegionBox> crop;
+  std::vector<std::size_t> xyz_columns;  // XYZ inputs (io::PointReaderOptions)
   // Whether tiles need their neighbours' points near the border (patches
   // do; kept points, each coded alone, do not): false writes no halo
   // bucket, though the halo width still sizes the grid cells.

@@ -118,14 +118,15 @@ Eigen::MatrixXd TileEncoding::training_signals(std::size_t count) const {
   return engine::training_signals(*encoder_, count, SeedChunkRanges{});
 }
 
-engine::EncodedTile TileEncoding::code(const engine::BatchOmp& omp, const engine::CodecParameters& container) {
+engine::EncodedTile TileEncoding::code(const engine::BatchOmp& omp, const engine::CodecParameters& container,
+                                       bool keep_surface) {
   // The encoder reads these through its reference to params_.
   params_.atoms = container.atoms;
   params_.sparsity = container.sparsity;
   if (omp.atom_count() != params_.atoms)
     throw Error(ErrorCode::Internal, "tile encoder: the dictionary holds " + std::to_string(omp.atom_count()) +
                                          " atoms, the parameters say " + std::to_string(params_.atoms));
-  return engine::code_tile(*encoder_, omp, SeedChunkRanges{});
+  return engine::code_tile(*encoder_, omp, SeedChunkRanges{}, keep_surface);
 }
 
 }  // namespace sspc::streaming

@@ -72,7 +72,10 @@ class TileEncoding {
   // Sparse codes in parallel, the points they miss, then the payload, for
   // the container's dictionary (`omp`) and its size in `container` (a tile
   // kept from the dictionary pass was prepared before that size was known).
-  engine::EncodedTile code(const engine::BatchOmp& omp, const engine::CodecParameters& container);
+  // keep_surface: the decoder's surface points in the result too
+  // (engine::code_tile).
+  engine::EncodedTile code(const engine::BatchOmp& omp, const engine::CodecParameters& container,
+                           bool keep_surface = false);
 
   std::size_t seed_count() const { return encoder_ ? encoder_->seed_count() : 0; }
   std::size_t uncovered() const { return encoder_ ? encoder_->uncovered_points() : 0; }

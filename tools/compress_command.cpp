@@ -9,9 +9,13 @@
 #include "error/error.hpp"
 #include "io/multi_file_reader.hpp"
 #include "io/output_target.hpp"
+#include "io/point_format.hpp"
 #include "io/region_filter.hpp"
 
 #include "streaming/compressor.hpp"
+#ifdef SSPC_WITH_MPI
+#include "streaming/mpi_compression.hpp"
+#endif
 #include "tools/command.hpp"
 #include "tools/byte_size.hpp"
 #include "tools/input_spool.hpp"
@@ -54,7 +58,7 @@ struct CompressArgs {
   int atoms = 0, sparsity = 0, min_neighbors = 0;
   std::vector<std::string> inputs;  // files, directories, @lists, "-"
   std::string output;               // -o as typed; empty: derived from the input
-  std::string memory, tile_points, attributes, attribute_steps;
+  std::string memory, tile_points, attributes, attribute_steps, columns;
   std::vector<double> bbox;
   bool force = false, quiet = false, progress = false, to_stdout = false;
   CLI::Option *error_opt, *radius_opt, *atoms_opt, *sparsity_opt, *min_opt, *max_error_opt;
@@ -64,10 +68,13 @@ struct CompressArgs {
 // (a COPC file only the nodes that meet the box): an empty crop is refused
 // before any output exists, where the compressor would write an empty
 // file (or fail to measure a spacing) only after reading everything.
-bool crop_holds_a_point(const std::vector<std::string>& inputs, const io::RegionBox& box) {
+bool crop_holds_a_point(const std::vector<std::string>& inputs, const io::RegionBox& box,
+                        const std::vector<std::size_t>& xyz_columns) {
   io::PointBlock block;
+  io::PointReaderOptions options;
+  options.xyz_columns = xyz_columns;
   for (const std::string& in : inputs)
-    if (io::open_cropped_reader(in, box)->read(block, kBoxProbePoints) > 0) return true;
+    if (io::open_cropped_reader(in, box, options)->read(block, kBoxProbePoints) > 0) return true;
   return false;
 }
 
@@ -83,6 +90,7 @@ void apply_options(CompressArgs& a) {
   if (!a.attributes.empty()) a.job.attributes = io::parse_attribute_selection(a.attributes);
   if (!a.attribute_steps.empty()) a.job.attribute_steps = parse_attribute_steps(a.attribute_steps);
   if (!a.bbox.empty()) a.job.crop = query_box(a.bbox).region();
+  if (!a.columns.empty()) a.job.xyz_columns = io::parse_column_list(a.columns);
 }
 
 // What was read and written: the first line of every summary.
@@ -122,6 +130,9 @@ void print_summary(const std::string& label, const std::string& output, const st
                    std::uint64_t in_bytes) {
   for (const std::string& n : r.notes) std::fprintf(stderr, "sspc: note: %s\n", n.c_str());
   print_sizes(label, output, r, in_bytes);
+  if (r.resumed_tiles > 0)
+    std::fprintf(stderr, "sspc: resumed: %llu of %s taken from the journal\n",
+                 static_cast<unsigned long long>(r.resumed_tiles), count_of(r.tiles, "tile").c_str());
   print_coding(r);
   if (r.attributes.empty()) return;
   std::string names;
@@ -144,6 +155,9 @@ int run_compress(CompressArgs& a) {
   warn_unless_container_name(output);
   a.job.output = output;
   apply_options(a);
+  if (a.job.resume && io::resolve_output(output).kind == io::OutputKind::stream)
+    throw Error(ErrorCode::InvalidArgument, "--resume: " + io::output_label(output) +
+                                                " is a stream: the journal goes beside an output file");
   // Buckets and copies of piped inputs: never in /dev beside a device.
   if (a.job.temp_dir.empty() && io::resolve_output(output).kind == io::OutputKind::stream)
     a.job.temp_dir = scratch_directory("", output);
@@ -154,7 +168,7 @@ int run_compress(CompressArgs& a) {
     a.job.inputs = io::expand_point_inputs(readable);
     for (const std::string& in : a.job.inputs) check_not_input(in, output);
     const std::string label = spool.user_names(io::scene_label(a.job.inputs));
-    if (a.job.crop && !crop_holds_a_point(a.job.inputs, *a.job.crop)) {
+    if (a.job.crop && !crop_holds_a_point(a.job.inputs, *a.job.crop, a.job.xyz_columns)) {
       // Exit 1, not 2: the box is well formed; this input has nothing in it.
       std::fprintf(stderr, "sspc: error: %s: no point inside --bbox %s: nothing to compress, %s not written\n",
                    label.c_str(), box_text(a.bbox).c_str(), io::output_label(output).c_str());
@@ -172,6 +186,51 @@ int run_compress(CompressArgs& a) {
     return 0;
   });
 }
+
+#ifdef SSPC_WITH_MPI
+// Under mpirun: one job over the ranks (streaming/mpi_compression.hpp).
+// Every rank parses and checks the same arguments; rank 0 alone reports,
+// and an error reaches every rank's exit status but only rank 0's stderr.
+int run_compress_mpi(CompressArgs& a) {
+  const streaming::MpiSession session;
+  const bool lead = session.rank() == 0;
+  try {
+    std::string output;
+    session.agree([&] {
+      for (const std::string& in : a.inputs)
+        if (in == "-") throw Error(ErrorCode::InvalidArgument, "under mpirun the inputs are files every rank reads, not -");
+      output = container_output_name(a.output, a.to_stdout, a.inputs);
+      if (io::resolve_output(output).kind == io::OutputKind::stream)
+        throw Error(ErrorCode::InvalidArgument, "under mpirun the output is a file the ranks write together, not " +
+                                                    io::output_label(output));
+      check_output(output, a.force, true);
+      if (lead) warn_unless_container_name(output);
+      a.job.output = output;
+      apply_options(a);
+      a.job.inputs = io::expand_point_inputs(a.inputs);
+      for (const std::string& in : a.job.inputs) check_not_input(in, output);
+      if (lead && a.job.crop && !crop_holds_a_point(a.job.inputs, *a.job.crop, a.job.xyz_columns))
+        throw Error(ErrorCode::Io, io::scene_label(a.job.inputs) + ": no point inside --bbox " + box_text(a.bbox) +
+                                       ": nothing to compress, " + io::output_label(output) + " not written");
+    });
+    streaming::CompressionReport r;
+    {
+      ProgressMeter meter(ProgressMeter::mode_for(a.progress && lead, a.quiet || !lead));
+      if (lead) a.job.progress = meter.sink();
+      r = streaming::compress_file_mpi(a.job, session);
+    }
+    if (a.quiet || !lead) return 0;
+    const std::string label = io::scene_label(a.job.inputs);
+    print_warnings(label, r);
+    print_summary(label, output, r, file_bytes(a.job.inputs));
+    std::fprintf(stderr, "sspc: %d ranks\n", session.size());
+    return 0;
+  } catch (const Error& e) {
+    if (lead) throw;
+    return e.code() == ErrorCode::InvalidArgument ? 2 : 1;
+  }
+}
+#endif
 
 }  // namespace
 
@@ -221,6 +280,9 @@ CommandRunner add_compress_command(CLI::App& app) {
                   "Attributes to keep: all (default), none, or names such as intensity,rgb,classification");
   sub->add_option("--attribute-step", a->attribute_steps,
                   "Steps of continuous attributes, e.g. intensity=4,rgb=2,gps_time=1e-4 (defaults: docs/attributes.md)");
+  sub->add_option("--columns", a->columns,
+                  "XYZ input: zero-based columns of x,y,z or x,y,z,nx,ny,nz (default: from the header line, "
+                  "else the first three numbers)");
   sub->add_option("--bbox", a->bbox,
                   "Only the input points inside x0,y0,z0,x1,y1,z1 (a COPC input reads only the octree nodes "
                   "that meet the box); -inf or inf leaves a side open")
@@ -234,9 +296,16 @@ CommandRunner add_compress_command(CLI::App& app) {
   sub->add_option("--tmp", a->job.temp_dir,
       "Directory for the temporary tile buckets and a copy of a piped input (default: beside the output; "
       "$TMPDIR or /tmp when the output is stdout, a pipe or a device)");
+  sub->add_flag("--resume", a->job.resume,
+                "Resumable: keep a journal of the finished tiles beside the output (OUT.journal) and take the "
+                "tiles a journal of the same job holds from it; the output is the same bytes, and the journal is "
+                "removed once it is complete");
   sub->add_flag("--progress", a->progress, "Report progress on stderr even when it is not a terminal");
   sub->add_flag("-f,--force", a->force, "Overwrite an existing output");
   sub->add_flag("-q,--quiet", a->quiet, "No progress and no summary on stderr");
+#ifdef SSPC_WITH_MPI
+  if (streaming::started_by_mpi_launcher()) return [a] { return run_compress_mpi(*a); };
+#endif
   return [a] { return run_compress(*a); };
 }
 

@@ -11,6 +11,11 @@
 #include "io/container_reader.hpp"
 #include "io/output_target.hpp"
 #include "streaming/decompressor.hpp"
+#ifdef SSPC_WITH_MPI
+#include <filesystem>
+
+#include "streaming/mpi_compression.hpp"
+#endif
 #include "tools/command.hpp"
 #include "tools/input_spool.hpp"
 #include "tools/output_guard.hpp"
@@ -34,6 +39,7 @@ struct DecompressArgs {
   std::vector<long long> tiles;  // as typed: negative ones are refused
   std::string attributes;
   bool force = false, quiet = false, progress = false, to_stdout = false;
+  bool split = false;  // under mpirun: one file per rank
 };
 
 // The input points the decoded ones stand for: the file's, or the chosen
@@ -128,6 +134,64 @@ int run_decompress(DecompressArgs& a) {
   });
 }
 
+#ifdef SSPC_WITH_MPI
+// "scene.laz" for rank 3: "scene.3.laz".
+std::string rank_output_name(const std::string& output, int rank) {
+  const std::filesystem::path p(output);
+  return (p.parent_path() / (p.stem().string() + "." + std::to_string(rank) + p.extension().string())).string();
+}
+
+// Under mpirun, with --split: each rank decodes a contiguous run of the
+// tiles (streaming::contiguous_share, by their point counts) into a file of
+// its own; the files in rank order hold a whole decode's points in its order.
+int run_decompress_mpi(DecompressArgs& a) {
+  const streaming::MpiSession session;
+  const bool lead = session.rank() == 0;
+  try {
+    std::vector<std::size_t> share;
+    session.agree([&] {
+      if (!a.split)
+        throw Error(ErrorCode::InvalidArgument,
+                    "under mpirun, decompress writes one file per rank: give --split (OUT.ext becomes OUT.<rank>.ext)");
+      if (a.job.input == "-" || a.to_stdout)
+        throw Error(ErrorCode::InvalidArgument, "under mpirun, decompress reads and writes files, not - or stdout");
+      const std::string base = point_output_name(a.output, false, a.format, a.job.input);
+      a.job.output = rank_output_name(base, session.rank());
+      check_output(a.job.output, a.force, binary_points(a.job.output));
+      check_not_input(a.job.input, a.job.output);
+      if (!a.bbox.empty()) a.job.box = query_box(a.bbox);
+      if (!a.attributes.empty()) a.job.attributes = io::parse_attribute_selection(a.attributes);
+      const io::ContainerReader reader = io::ContainerReader::open_file(a.job.input);
+      std::vector<std::size_t> tiles = a.tiles.empty() ? std::vector<std::size_t>{} : tile_numbers(a.tiles);
+      if (a.tiles.empty())
+        for (std::size_t t = 0; t < reader.tile_count(); ++t) tiles.push_back(t);
+      std::vector<std::uint64_t> points;
+      for (std::size_t t : tiles) points.push_back(t < reader.tile_count() ? reader.tile(t).point_count : 0);
+      const auto [first, last] = streaming::contiguous_share(points, session.rank(), session.size());
+      share.assign(tiles.begin() + static_cast<std::ptrdiff_t>(first), tiles.begin() + static_cast<std::ptrdiff_t>(last));
+    });
+    streaming::DecompressionReport r;
+    session.agree([&] {
+      if (share.empty()) return;  // nothing to decode: no file
+      a.job.tiles = share;
+      ProgressMeter meter(ProgressMeter::mode_for(a.progress && lead, a.quiet || !lead));
+      if (lead) a.job.progress = meter.sink();
+      r = streaming::decompress_file(a.job);
+    });
+    const std::uint64_t points = streaming::sum_over_ranks(r.points_out);
+    const std::uint64_t tiles = streaming::sum_over_ranks(r.tiles);
+    if (lead && !a.quiet)
+      std::fprintf(stderr, "sspc: %llu points from %llu tiles, one file per rank that had tiles (%s, ...), %d ranks\n",
+                   static_cast<unsigned long long>(points), static_cast<unsigned long long>(tiles),
+                   io::output_label(a.job.output).c_str(), session.size());
+    return 0;
+  } catch (const Error& e) {
+    if (lead) throw;
+    return e.code() == ErrorCode::InvalidArgument ? 2 : 1;
+  }
+}
+#endif
+
 }  // namespace
 
 CommandRunner add_decompress_command(CLI::App& app) {
@@ -158,6 +222,11 @@ CommandRunner add_decompress_command(CLI::App& app) {
   sub->add_flag("--progress", a->progress, "Report progress on stderr even when it is not a terminal");
   sub->add_flag("-f,--force", a->force, "Overwrite an existing output");
   sub->add_flag("-q,--quiet", a->quiet, "No progress and no summary on stderr");
+#ifdef SSPC_WITH_MPI
+  sub->add_flag("--split", a->split,
+                "Under mpirun: the tiles split over the ranks, each writing its own file, OUT.<rank>.ext");
+  if (streaming::started_by_mpi_launcher()) return [a] { return run_decompress_mpi(*a); };
+#endif
   return [a] { return run_decompress(*a); };
 }
 

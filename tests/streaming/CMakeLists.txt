@@ -16,6 +16,12 @@ sspc_add_test(sspc_streaming_tests
 target_compile_definitions(sspc_streaming_tests PRIVATE
   SSPC_GOLDEN_DIR="${PROJECT_SOURCE_DIR}/tests/data/golden")
 
+# Resumable compression: stopped runs resumed from their journal give the
+# same bytes; journals of other jobs, cut or damaged, cost only their tiles.
+sspc_add_test(sspc_resume_tests
+  SOURCES resume_test.cpp
+  LIBS sspc::streaming)
+
 # Containers whose tile index is unusable: frames found by scanning, cut
 # at every frame boundary and inside every frame.
 sspc_add_test(sspc_salvage_tests

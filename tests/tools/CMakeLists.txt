@@ -36,6 +36,18 @@ add_test(NAME sspc_corruption_sweep
 add_test(NAME sspc_no_partial_output
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/no_partial_output.sh $<TARGET_FILE:sspc>)
 set_tests_properties(sspc_corruption_sweep sspc_no_partial_output PROPERTIES LABELS tools TIMEOUT 300)
+# compress --resume killed part way (SIGKILL, SIGTERM) and run again: the
+# bytes of a run never stopped, only the unfinished tiles coded again.
+add_test(NAME sspc_resume_after_kill
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/resume_after_kill.sh $<TARGET_FILE:sspc>)
+set_tests_properties(sspc_resume_after_kill PROPERTIES LABELS tools TIMEOUT 300)
+# One job over 2 and 3 MPI ranks: the bytes of one process, a failing rank,
+# a killed rank and a resume on another rank count.
+if(SSPC_MPI)
+  add_test(NAME sspc_mpi_compress
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mpi_compress.sh ${MPIEXEC_EXECUTABLE} $<TARGET_FILE:sspc>)
+  set_tests_properties(sspc_mpi_compress PROPERTIES LABELS tools TIMEOUT 300)
+endif()
 # Outputs that are not regular files (stdout, /dev/null, FIFOs, links) are
 # written through or followed, never replaced; pipes end to end give the
 # same points as files; default output names.
@@ -46,6 +58,12 @@ set_tests_properties(sspc_outputs_and_pipes PROPERTIES LABELS tools TIMEOUT 300)
 sspc_add_test(sspc_bad_data_tests
   SOURCES bad_data_test.cpp
   LIBS sspc::synth sspc::streaming sspc::engine_metrics)
+
+# The decoded point count against the input's, end to end at the bench's
+# settings.
+sspc_add_test(sspc_point_count_tests
+  SOURCES decoded_point_count_test.cpp
+  LIBS sspc::synth sspc::streaming)
 
 # Attribute metrics of `sspc compare`: in-process on built clouds, and end
 # to end with the JSON parsed by python3.

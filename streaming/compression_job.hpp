@@ -1,0 +1,54 @@
+#pragma once
+// What compress_file decides before it codes the first tile: pass 1 (the
+// buckets) and the sample (parameters, dictionary), with the container's
+// header and blobs and the list of tiles to code. One process prepares a
+// job; the processes that code its tiles need only its TileCodingContext
+// and the bucket files (streaming/mpi_compression.hpp).
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include <tbb/task_arena.h>
+
+#include "io/container_format.hpp"
+#include "streaming/compressor.hpp"
+#include "streaming/dictionary_pass.hpp"
+#include "streaming/resource_plan.hpp"
+#include "streaming/tile_bucketer.hpp"
+#include "streaming/tile_coding.hpp"
+
+namespace sspc::streaming {
+
+struct PreparedCompression {
+  explicit PreparedCompression(TileBuckets b) : buckets(std::move(b)) {}
+
+  TileBuckets buckets;
+  std::optional<DictionaryPass> sample;  // refers to buckets; none for kept points
+  TileCodingContext context;
+  // The tiles with own points, in layout order: container tile i is tiles[i].
+  std::vector<std::size_t> tiles;
+  io::ContainerHeader header;
+  std::vector<std::uint8_t> parameters;
+  std::vector<std::uint8_t> dictionary;
+  std::vector<std::uint8_t> metadata;
+  std::vector<std::uint8_t> attribute_blob;  // empty: no attributes (version 5)
+  // What is known before coding: input counts, parameters, dictionary,
+  // attributes, dropped fields, notes.
+  CompressionReport report;
+  // Of everything the tiles' bytes depend on (streaming/job_journal.hpp).
+  std::uint64_t journal_key = 0;
+};
+
+// Pass 1 and the sample on `arena`'s threads. Throws what bucketing and the
+// dictionary pass throw, messages naming the input.
+std::unique_ptr<PreparedCompression> prepare_compression(const CompressOptions& options, const ResourcePlan& plan,
+                                                         tbb::task_arena& arena);
+
+// Loads tiles from the job's buckets (the one in-memory tile handed over).
+TileLoader bucket_loader(PreparedCompression& job);
+
+// Adds a finished tile's counts to the report.
+void count_tile(CompressionReport& report, const FinishedTile& tile);
+
+}  // namespace sspc::streaming

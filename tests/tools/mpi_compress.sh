@@ -1,0 +1,128 @@
+#!/usr/bin/env bash
+# One compression job over MPI ranks (mpirun --oversubscribe on any core
+# count) against `sspc compress` in one process:
+# - 2 and 3 ranks write the same bytes; so do 3 ranks on a cloud of one
+#   tile (ranks with nothing to code);
+# - a rank that fails (its journal refused by a file size limit) ends the
+#   job non-zero with no output, no partial file and no bucket directory;
+# - a rank killed with SIGKILL part way, or the whole job stopped by SIGTERM,
+#   ends the job non-zero with no output; `--resume` on another rank count
+#   then takes the finished tiles from the journal parts and writes the
+#   same bytes, leaving no partial output or bucket directory;
+# - decompress --split on 3 ranks: the rank files in order hold the points
+#   of a whole decode, in its order.
+# Usage: mpi_compress.sh MPIEXEC SSPC
+set -u
+mpiexec="$1"
+sspc="$2"
+work="$(mktemp -d)"
+trap 'rm -rf "$work"' EXIT
+failures=0
+fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
+# OpenMPI refuses root unless told; CI runs as root.
+export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
+ranks() { local n="$1"; shift; "$mpiexec" -np "$n" --oversubscribe "$@"; }
+
+"$sspc" synth --kind city --points 600K -o "$work/city.ply" >/dev/null 2>&1 || { echo "synth failed"; exit 1; }
+"$sspc" synth --kind city --points 60K --seed 2 -o "$work/small.ply" >/dev/null 2>&1 || { echo "synth failed"; exit 1; }
+opts=(--tile-points 25K -T 1)
+"$sspc" compress "$work/city.ply" -o "$work/one.sspc" "${opts[@]}" -q || { echo "compress failed"; exit 1; }
+"$sspc" compress "$work/small.ply" -o "$work/small-one.sspc" -T 1 -q || { echo "compress failed"; exit 1; }
+left_over() { compgen -G "$work/$1.partial-*" >/dev/null || compgen -G "$work/sspc-buckets-*" >/dev/null; }
+
+for n in 2 3; do
+  ranks "$n" "$sspc" compress "$work/city.ply" -o "$work/np$n.sspc" "${opts[@]}" 2>"$work/log" ||
+    fail "-np $n: exit $?: $(cat "$work/log")"
+  cmp "$work/one.sspc" "$work/np$n.sspc" && echo "ok: -np $n: the bytes of one process ($(grep -o '[0-9]* tiles' "$work/log" | head -1))" ||
+    fail "-np $n: output differs from one process"
+done
+ranks 3 "$sspc" compress "$work/small.ply" -o "$work/small-np3.sspc" -T 1 -q || fail "-np 3, one tile: exit $?"
+cmp "$work/small-one.sspc" "$work/small-np3.sspc" && echo "ok: -np 3 on one tile: the same bytes" ||
+  fail "-np 3, one tile: output differs"
+
+# decompress --split on 3 ranks: the rank files in order hold a whole decode's points.
+"$sspc" decompress "$work/one.sspc" -o "$work/whole.ply" -q || fail "decompress: exit $?"
+ranks 3 "$sspc" decompress "$work/one.sspc" -o "$work/part.ply" --split -q || fail "decompress --split: exit $?"
+body() {  # the vertex bytes of a binary PLY
+  local at
+  at=$(grep -abo "end_header" "$1" | head -1 | cut -d: -f1)
+  tail -c +$((at + 12)) "$1"
+}
+cat <(body "$work/part.0.ply") <(body "$work/part.1.ply") <(body "$work/part.2.ply") | cmp - <(body "$work/whole.ply") &&
+  echo "ok: decompress --split on 3 ranks: the points of a whole decode, in its order" ||
+  fail "decompress --split: the rank files differ from a whole decode"
+ranks 2 "$sspc" decompress "$work/one.sspc" -o "$work/nosplit.ply" -q 2>"$work/log"
+[ $? -eq 2 ] && grep -q "give --split" "$work/log" || fail "decompress under mpirun without --split: not refused: $(cat "$work/log")"
+
+# Rank 1 cannot write its journal part: every rank fails, nothing is left but the journal.
+ranks 2 bash -c 'trap "" XFSZ; [ "$OMPI_COMM_WORLD_RANK" = 1 ] && ulimit -f 1; exec "$@"' _ \
+  "$sspc" compress "$work/city.ply" -o "$work/fail.sspc" "${opts[@]}" --resume -q 2>"$work/log"
+status=$?
+[ "$status" -ne 0 ] || fail "failing rank: exit 0"
+grep -q "rank 1 of 2: .*fail.sspc.journal-1.*File too large" "$work/log" || fail "failing rank: no clear message: $(cat "$work/log")"
+[ -e "$work/fail.sspc" ] && fail "failing rank: output left"
+left_over fail && fail "failing rank: partial output or bucket directory left"
+echo "ok: a failing rank: exit $status, $(grep -o 'rank 1 of 2: .*' "$work/log" | head -1)"
+
+# SIGKILL of rank 1 once its journal part holds a few tiles, then a resume on 3 ranks.
+ranks 2 "$sspc" compress "$work/city.ply" -o "$work/kill.sspc" "${opts[@]}" --resume -q 2>"$work/log" &
+launcher=$!
+killed=0
+for ((i = 0; i < 1500; i++)); do
+  if [ "$(stat -c %s "$work/kill.sspc.journal-1" 2>/dev/null || echo 0)" -gt 6000 ]; then
+    for p in $(pgrep -f "compress $work/city.ply -o $work/kill.sspc"); do
+      if tr '\0' '\n' <"/proc/$p/environ" 2>/dev/null | grep -qx "OMPI_COMM_WORLD_RANK=1"; then
+        kill -KILL "$p" && killed=1
+      fi
+    done
+    break
+  fi
+  kill -0 "$launcher" 2>/dev/null || break
+  sleep 0.02
+done
+wait "$launcher"
+status=$?
+if [ "$killed" -eq 0 ]; then
+  fail "kill: the job ended before rank 1 could be killed"
+else
+  [ "$status" -ne 0 ] || fail "kill: exit 0 after a rank was killed"
+  [ -e "$work/kill.sspc" ] && fail "kill: output left"
+  ranks 3 "$sspc" compress "$work/city.ply" -o "$work/kill.sspc" "${opts[@]}" --resume 2>"$work/log" ||
+    fail "resume on 3 ranks: exit $?: $(cat "$work/log")"
+  grep -q "resumed: [1-9][0-9]* of" "$work/log" || fail "resume: no tile taken from the journal: $(cat "$work/log")"
+  cmp "$work/one.sspc" "$work/kill.sspc" || fail "resume: output differs from one process"
+  compgen -G "$work/kill.sspc.journal*" >/dev/null && fail "resume: journal left after the output was complete"
+  left_over kill && fail "resume: partial output or bucket directory left"
+  echo "ok: rank 1 killed (exit $status), resumed on 3 ranks: $(grep -o 'resumed: [0-9]* of [0-9]* tiles' "$work/log")"
+fi
+
+# SIGTERM to the whole job, ranks and launcher, as a scheduler sends it at a
+# time limit (mpirun alone passes it on late), then a resume on one rank.
+ranks 2 "$sspc" compress "$work/city.ply" -o "$work/term.sspc" "${opts[@]}" --resume -q 2>"$work/log" &
+launcher=$!
+stopped=0
+for ((i = 0; i < 1500; i++)); do
+  if [ "$(stat -c %s "$work/term.sspc.journal-1" 2>/dev/null || echo 0)" -gt 6000 ]; then
+    kill -TERM $(pgrep -f "compress $work/city.ply -o $work/term.sspc") "$launcher" && stopped=1
+    break
+  fi
+  kill -0 "$launcher" 2>/dev/null || break
+  sleep 0.02
+done
+wait "$launcher"
+status=$?
+if [ "$stopped" -eq 0 ]; then
+  fail "SIGTERM: the job ended before it could be stopped"
+else
+  [ "$status" -ne 0 ] || fail "SIGTERM: exit 0"
+  [ -e "$work/term.sspc" ] && fail "SIGTERM: output left"
+  ranks 1 "$sspc" compress "$work/city.ply" -o "$work/term.sspc" "${opts[@]}" --resume 2>"$work/log" ||
+    fail "resume on 1 rank: exit $?: $(cat "$work/log")"
+  grep -q "resumed: [1-9][0-9]* of" "$work/log" || fail "resume after SIGTERM: no tile taken from the journal: $(cat "$work/log")"
+  cmp "$work/one.sspc" "$work/term.sspc" || fail "resume after SIGTERM: output differs from one process"
+  left_over term && fail "resume after SIGTERM: partial output or bucket directory left"
+  echo "ok: SIGTERM to the job (exit $status), resumed on 1 rank: $(grep -o 'resumed: [0-9]* of [0-9]* tiles' "$work/log")"
+fi
+
+[ "$failures" -eq 0 ] || { echo "$failures failure(s)"; exit 1; }
+echo "all MPI checks passed"
