@@ -77,6 +77,11 @@ class PcdPointReader final : public CountedPointReader {
 
   const std::string& path() const override { return in_.name(); }
   std::vector<std::string> dropped_fields() const override { return dropped_; }
+  bool float_coordinates() const override {
+    for (int a = 0; a < 3; ++a)
+      if (header_.fields[wanted_[a]].type != 'F' || header_.fields[wanted_[a]].size != 4) return false;
+    return true;
+  }
 
  private:
   void check_count_fits() const {

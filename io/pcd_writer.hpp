@@ -7,7 +7,7 @@
 // rgba (U 4, 0xAARRGGBB), at red's place; ascii writes the packed value
 // as an unsigned integer, as PCL does. An unorganized cloud: HEIGHT 1,
 // WIDTH = POINTS. Without a count up front WIDTH and POINTS are written as
-// 20 zero-padded digits and overwritten at commit.
+// a 20-character field and overwritten at commit (the count, then spaces).
 #include <cstdint>
 #include <optional>
 #include <string>

@@ -136,6 +136,12 @@ class PlyPointReader final : public CountedPointReader {
 
   const std::string& path() const override { return in_.name(); }
   std::vector<std::string> dropped_fields() const override { return fields_.dropped; }
+  bool float_coordinates() const override {
+    const PlyElement& vertex = header_.elements[header_.vertex_element];
+    for (int a = 0; a < 3; ++a)
+      if (vertex.properties[fields_.property[a]].type != PlyType::Float32) return false;
+    return true;
+  }
 
  private:
   void decode(std::uint64_t first, std::size_t n, double* xyz,

@@ -1,9 +1,9 @@
 #pragma once
 // PLY writer. The point count goes into the header: either it is given up
-// front, or the header holds a fixed-width field of kPlyCountDigits zeros
-// ("element vertex 00000000000000000000") that commit() overwrites with the
-// count written, zero-padded. Leading zeros are plain decimal to every PLY
-// reader we know of (ours, sscanf "%ld", istream >>, Python's int()). The
+// front, or the header holds a field of kCountFieldDigits characters that
+// commit() overwrites with the count written and trailing spaces, which
+// every PLY reader we know of skips (ours, sscanf "%ld", istream >>,
+// Python's split()). The
 // file is written under a temporary name beside the target and renamed onto
 // it only by commit(), so a failure never leaves a partial file.
 // Ascii values are printed in the shortest form that reads back to the same

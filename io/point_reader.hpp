@@ -21,6 +21,11 @@ class PointReader {
   // size buffers from it.
   virtual std::uint64_t point_count() const = 0;
   virtual bool has_normals() const = 0;
+  // Whether the file stores x, y and z as 32-bit floats (PLY, PCD): a
+  // writer keeps every value when it writes floats, and text then needs no
+  // more digits than a float's. False by default (doubles, or integers on a
+  // scale as LAS).
+  virtual bool float_coordinates() const { return false; }
   // The attributes every block carries, in this order; none by default.
   virtual const std::vector<AttributeField>& attribute_fields() const;
   // What the reader leaves out of the blocks that the file has (LAS wave

@@ -30,7 +30,7 @@ int grid_decimals(const SourceMetadata* metadata) {
 
 std::string padded_count(std::uint64_t count) {
   const std::string digits = std::to_string(count);
-  return std::string(kCountFieldDigits - digits.size(), '0') + digits;
+  return digits + std::string(kCountFieldDigits - digits.size(), ' ');
 }
 
 void DeclaredCount::check_room(std::uint64_t written, std::size_t n,

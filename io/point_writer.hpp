@@ -62,7 +62,10 @@ std::unique_ptr<PointWriter> open_point_writer(const std::string& path,
                                                const PointWriterOptions& options);
 
 // Digits of a count field written before the count is known and
-// overwritten at commit: enough for any 64-bit count, zero-padded.
+// overwritten at commit: enough for any 64-bit count, then spaces to the
+// field's width. Readers split header lines at white space, so trailing
+// spaces read as the plain count (leading zeros did too, but looked like a
+// defect and read as octal to some).
 inline constexpr std::size_t kCountFieldDigits = 20;
 std::string padded_count(std::uint64_t count);
 

@@ -13,6 +13,7 @@ class CroppedReader final : public PointReader {
   const std::string& path() const override { return inner_->path(); }
   std::uint64_t point_count() const override { return inner_->point_count(); }
   bool has_normals() const override { return inner_->has_normals(); }
+  bool float_coordinates() const override { return inner_->float_coordinates(); }
   const std::vector<AttributeField>& attribute_fields() const override { return inner_->attribute_fields(); }
   std::vector<std::string> dropped_fields() const override { return inner_->dropped_fields(); }
   const SourceMetadata& metadata() const override { return inner_->metadata(); }

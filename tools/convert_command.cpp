@@ -1,4 +1,4 @@
-// sspc convert IN OUT [--format F] [--bbox x0,y0,z0,x1,y1,z1] [--attributes ...]
+// sspc convert IN OUT [--format F] [--bbox x0,y0,z0,x1,y1,z1] [--attributes ...] [--columns ...]
 #include <cstdio>
 #include <memory>
 #include <string>
@@ -22,7 +22,7 @@ struct ConvertArgs {
   streaming::ConvertOptions job;
   std::string output, format;  // as typed
   std::vector<double> bbox;
-  std::string attributes;
+  std::string attributes, columns;
   bool force = false, quiet = false, progress = false;
 };
 
@@ -33,6 +33,7 @@ int run_convert(ConvertArgs& a) {
   a.job.output = output;
   if (!a.bbox.empty()) a.job.box = query_box(a.bbox);
   if (!a.attributes.empty()) a.job.attributes = io::parse_attribute_selection(a.attributes);
+  if (!a.columns.empty()) a.job.xyz_columns = io::parse_column_list(a.columns);
   InputSpool spool(scratch_directory("", output));
   a.job.input = spool.readable(input);
   return with_user_names(spool, [&] {
@@ -66,6 +67,9 @@ CommandRunner add_convert_command(CLI::App& app) {
       ->check(CLI::IsMember({"ply", "las", "laz", "pcd", "xyz", "csv"}));
   sub->add_option("--bbox", a->bbox, "Only the points inside x0,y0,z0,x1,y1,z1; -inf or inf leaves a side open")->delimiter(',')->expected(6);
   sub->add_option("--attributes", a->attributes, "Attributes to keep: all (default), none, or names");
+  sub->add_option("--columns", a->columns,
+                  "XYZ input: zero-based columns of x,y,z or x,y,z,nx,ny,nz (default: from the header line, "
+                  "else the first three numbers)");
   sub->add_flag("--progress", a->progress, "Report progress on stderr even when it is not a terminal");
   sub->add_flag("-f,--force", a->force, "Overwrite an existing output");
   sub->add_flag("-q,--quiet", a->quiet, "No progress and no summary on stderr");

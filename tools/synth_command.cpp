@@ -35,6 +35,7 @@ struct SynthArguments {
   bool noise_given = false;
   bool ascii = false;
   bool force = false;
+  bool quiet = false;
 };
 
 class BoundingBox {
@@ -122,7 +123,7 @@ int write_cloud(const SynthArguments& args, Generator& generator) {
     writer.write(block);
   }
   writer.commit();
-  print_summary(args, generator, box);
+  if (!args.quiet) print_summary(args, generator, box);
   return 0;
 }
 
@@ -170,6 +171,7 @@ CommandRunner add_synth_command(CLI::App& app) {
                       "sample spacing; lidar: range noise, default 0.02 m)");
   sub->add_flag("--ascii", args->ascii, "Write ASCII PLY instead of binary little-endian");
   sub->add_flag("-f,--force", args->force, "Overwrite OUT if it exists");
+  sub->add_flag("-q,--quiet", args->quiet, "No summary on stderr");
   return [args, noise] {
     args->noise_given = noise->count() > 0;
     return run_synth(*args);

@@ -56,6 +56,21 @@ std::vector<double> decode_attribute(const AttributeCoding& coding, const Coding
              : attribute_streams::decode_categorical(order, bytes, context);
 }
 
+std::vector<std::uint8_t> encode_uniform_attribute(const AttributeCoding& coding, double value) {
+  // One point codes as every point does when all hold one value.
+  return encode_attribute(coding, CodingOrder::in_sequence(1), std::span<const double>(&value, 1));
+}
+
+std::optional<double> uniform_attribute_value(const AttributeCoding& coding, std::span<const std::uint8_t> bytes,
+                                              const std::string& context) {
+  check_coding(coding);
+  const auto constant = static_cast<std::uint8_t>(coding.kind == AttributeKind::Continuous
+                                                      ? AttributeScheme::ContinuousConstant
+                                                      : AttributeScheme::CategoricalConstant);
+  if (bytes.empty() || bytes[0] != constant) return std::nullopt;
+  return decode_attribute(coding, CodingOrder::in_sequence(1), bytes, 1, context)[0];
+}
+
 double suggested_step(double base_step, double transfer_mse, double share) {
   if (!(std::isfinite(base_step) && base_step > 0 && std::isfinite(share) && share > 0)) {
     throw Error(ErrorCode::InvalidArgument, "attribute coder: suggested step needs a finite base step and share > 0");

@@ -88,6 +88,7 @@
 // InvalidArgument when the caller's coding, order and point count disagree.
 #include <cstddef>
 #include <cstdint>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
@@ -145,6 +146,18 @@ std::vector<std::uint8_t> encode_attribute(const AttributeCoding& coding, const 
 std::vector<double> decode_attribute(const AttributeCoding& coding, const CodingOrder& order,
                                      std::span<const std::uint8_t> bytes, std::size_t point_count,
                                      const std::string& context, const AttributeReference& reference = {});
+
+// The stream of an attribute whose every point holds `value`, as
+// encode_attribute writes it then (the constant scheme: the same bytes
+// whatever the point count, so no coding order is needed). InvalidArgument
+// as encode_attribute.
+std::vector<std::uint8_t> encode_uniform_attribute(const AttributeCoding& coding, double value);
+
+// The value of every point of a non-empty stream in the constant scheme of
+// its kind, checked as decode_attribute checks it; none for another scheme
+// (whose points need a coding order).
+std::optional<double> uniform_attribute_value(const AttributeCoding& coding, std::span<const std::uint8_t> bytes,
+                                              const std::string& context);
 
 // The coarsest step base_step * 2^k (k >= 0, at most 2^20) whose uniform
 // quantisation noise, step^2 / 12, stays within `share` of transfer_mse:

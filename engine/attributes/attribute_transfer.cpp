@@ -215,22 +215,34 @@ std::vector<double> AttributeTransfer::continuous(std::span<const double> input_
     m.sum[j] += offset;
     m.square_sum[j] += offset * offset;
   }
+  // The larger of both errors at weight t. With o_j = S_j g(|B_j|, t) for S_j
+  // the sum of offsets at j, both errors depend on the points only through
+  // A_c = sum of S_j^2 over the points j with |B_j| = c, and the sum Q of
+  // the squared offsets:
+  //   D forward  = sum_c g(c, t)^2 A_c,
+  //   N backward = Q - 2 sum_c g(c, t) A_c + sum_c c g(c, t)^2 A_c,
+  // so each t of the search costs one pass over the counts, not the points.
+  std::vector<double> square_sums_by_count;
+  double offset_squares = 0;
+  for (std::size_t j = 0; j < d_count; ++j) {
+    const std::uint32_t count = backward_size(j);
+    if (count >= square_sums_by_count.size()) square_sums_by_count.resize(count + 1, 0.0);
+    square_sums_by_count[count] += m.sum[j] * m.sum[j];
+    offset_squares += m.square_sum[j];
+  }
   const double d = static_cast<double>(d_count);
   const double n = static_cast<double>(input_count());
-  // The offset from a_j that weight t gives point j.
-  const auto offset_at = [&](double t, std::size_t j) {
-    const std::uint32_t count = backward_size(j);
+  // The factor g that turns S_j into point j's offset from a_j at weight t.
+  const auto gain_at = [&](double t, std::uint32_t count) {
     if (count == 0 || t <= 0) return 0.0;
-    return (t * m.sum[j] / n) / ((1 - t) / d + t * count / n);
+    return (t / n) / ((1 - t) / d + t * count / n);
   };
-  // The larger of both errors at weight t (each error up to its constant
-  // factor 1/D or 1/N, applied here).
   const auto error_at = [&](double t) {
-    double forward = 0, backward = 0;
-    for (std::size_t j = 0; j < d_count; ++j) {
-      const double o = offset_at(t, j);
-      forward += o * o;
-      backward += m.square_sum[j] - 2 * o * m.sum[j] + backward_size(j) * o * o;
+    double forward = 0, backward = offset_squares;
+    for (std::uint32_t c = 1; c < square_sums_by_count.size(); ++c) {
+      const double g = gain_at(t, c), a = square_sums_by_count[c];
+      forward += g * g * a;
+      backward += (c * g * g - 2 * g) * a;
     }
     forward /= d;
     backward /= n;
@@ -263,7 +275,7 @@ std::vector<double> AttributeTransfer::continuous(std::span<const double> input_
   const double x = e1 < e2 ? x1 : x2;
   if (std::min(e1, e2) < best_error) best_t = x;
   if (best_t <= 0) return out;
-  for (std::size_t j = 0; j < d_count; ++j) out[j] += offset_at(best_t, j);
+  for (std::size_t j = 0; j < d_count; ++j) out[j] += m.sum[j] * gain_at(best_t, backward_size(j));
   return out;
 }
 

@@ -89,22 +89,34 @@ std::vector<SurfacePart> surface(TileEncoder& enc, const Ranges& ranges) {
 }  // namespace stages
 
 // Sparse codes, the surface the decoder will rebuild, the input points it
-// misses, then the payload.
+// misses, then the payload; with keep_surface, the surface too.
 template <class Ranges>
-EncodedTile code_tile(TileEncoder& enc, const BatchOmp& omp, const Ranges& ranges) {
+EncodedTile code_tile(TileEncoder& enc, const BatchOmp& omp, const Ranges& ranges, bool keep_surface = false) {
   const std::size_t seeds = enc.seed_count();
   ranges(seeds, [&](std::size_t, std::size_t b, std::size_t e) { enc.code_patches(omp, b, e); });
   enc.start_reconstruction(omp.dictionary(), ranges.pieces());
   ranges(seeds, [&](std::size_t, std::size_t b, std::size_t e) { enc.rebuild_patches(b, e); });
   enc.prepare_sampling();
+  std::size_t surface_points = 0;
+  std::vector<double> surface;
   {
     const std::vector<stages::SurfacePart> parts = stages::surface(enc, ranges);
     std::vector<std::span<const double>> points;
-    for (const stages::SurfacePart& part : parts) points.emplace_back(part.xyz);
+    for (const stages::SurfacePart& part : parts) {
+      points.emplace_back(part.xyz);
+      surface_points += part.xyz.size() / 3;
+    }
     enc.set_surface(points, ranges.pieces());
+    if (keep_surface) {
+      surface.reserve(3 * surface_points);
+      for (const stages::SurfacePart& part : parts) surface.insert(surface.end(), part.xyz.begin(), part.xyz.end());
+    }
   }
   ranges(enc.own_point_count(), [&](std::size_t, std::size_t b, std::size_t e) { enc.find_direct_points(b, e); });
-  return enc.finish(ranges.pieces());
+  EncodedTile tile = enc.finish(ranges.pieces());
+  tile.surface_points = surface_points;
+  tile.surface = std::move(surface);
+  return tile;
 }
 
 }  // namespace sspc::engine

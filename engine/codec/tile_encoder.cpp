@@ -323,6 +323,8 @@ EncodedTile TileEncoder::finish(const PieceRunner& run) {
   // to the same points.
   std::vector<DirectCell> point_cells = direct_point_cells();
   TileContent content = TileContent::of({}, direct_cells(point_cells));
+  // A scatter left out as outliers stands for nothing.
+  if (!content.direct.empty()) content.direct_input_points = point_cells.size();
   // Too few cells (or none kept) leave nothing a sweep could win, and a
   // tile away from the sensor holds no frame of it to sweep.
   if (params_.direct_sweeps && content.direct.size() >= kMinSweepPoints && header_.contains(kSensorOrigin.data())) {

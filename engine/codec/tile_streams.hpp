@@ -37,6 +37,11 @@ struct TileContent {
   // decoding: the swept points, beside the cells.
   std::vector<double> direct_xyz;
   std::vector<DirectCell> direct_point_cells;
+  // Encoding: the input points coded directly, before cells merge them and
+  // sweeps drop them. Decoding: the points to add among the direct ones
+  // (DirectHead::filled).
+  std::size_t direct_input_points = 0;
+  std::size_t direct_filled = 0;
   // Kept points (CodecParameters::kept_points) decoded in their input
   // order rather than the cells' (engine/codec/kept_points.hpp).
   bool in_input_order = false;
@@ -57,6 +62,14 @@ struct EncodedTile {
   std::size_t seeds = 0;  // in the payload
   std::size_t direct_points = 0;
   std::size_t swept_points = 0;  // of those, coded as a sensor's sweeps
+  // The points the decoder samples from the payload's patches (code_tile
+  // sets it; 0 from encode_tile_streams alone): its own surface, so a caller
+  // knows the tile decodes to points without decoding it.
+  std::size_t surface_points = 0;
+  // Those points themselves (3 doubles each, in the decoder's order) when
+  // code_tile was asked to keep them: what attributes are coded on, without
+  // decoding the payload again.
+  std::vector<double> surface;
 };
 
 // The direct cells must fit one window of at most kMaxDirectDepth levels.

@@ -117,6 +117,30 @@ TEST_CASE("constant and empty attributes cost almost nothing", "[attributes][cod
   check_categorical(one, {3});
 }
 
+TEST_CASE("a uniform attribute's stream is the one every point count gives, read without an order", "[attributes][coder]") {
+  const auto cloud = sspc::test::generated_cloud(3000, 16);
+  const CodingOrder order(cloud.xyz);
+  for (const double value : {41.5, -3.0, 4.2e8}) {
+    const std::vector<double> same(cloud.size(), value);
+    const Bytes continuous_stream = encode_uniform_attribute(continuous(0.5), value);
+    CHECK(continuous_stream == encode_attribute(continuous(0.5), order, same));
+    CHECK(uniform_attribute_value(continuous(0.5), continuous_stream, "test") == value);
+    const Bytes categorical_stream = encode_uniform_attribute(kCategorical, value);
+    CHECK(categorical_stream == encode_attribute(kCategorical, order, same));
+    CHECK(uniform_attribute_value(kCategorical, categorical_stream, "test") == value);
+  }
+  // Other schemes need the order; a constant stream with a byte after it
+  // is refused as decode_attribute refuses it.
+  std::vector<double> varied(cloud.size());
+  for (std::size_t i = 0; i < varied.size(); ++i) varied[i] = static_cast<double>(i % 7);
+  CHECK_FALSE(uniform_attribute_value(continuous(1), encode_attribute(continuous(1), order, varied), "test"));
+  CHECK_FALSE(uniform_attribute_value(kCategorical, encode_attribute(kCategorical, order, varied), "test"));
+  CHECK_FALSE(uniform_attribute_value(kCategorical, Bytes{}, "test"));
+  Bytes padded = encode_uniform_attribute(kCategorical, 2);
+  padded.push_back(0);
+  CHECK(code_of([&] { uniform_attribute_value(kCategorical, padded, "test"); }) == ErrorCode::Corrupted);
+}
+
 TEST_CASE("the encoder refuses what it cannot code", "[attributes][coder]") {
   const CodingOrder order(std::vector<double>{0, 0, 0, 1, 0, 0});
   CHECK(code_of([&] { encode_attribute(continuous(0), order, std::vector<double>{1, 2}); }) ==

@@ -40,6 +40,8 @@ struct Encoded {
   CodecParameters params;
   Eigen::MatrixXd dictionary;
   std::vector<std::uint8_t> payload;
+  std::size_t surface_points = 0;  // as code_tile counts them
+  std::vector<double> surface;     // as code_tile keeps them
   std::vector<sspc::engine::SeedCell> cells;
   std::array<double, 3> origin{};
 };
@@ -60,8 +62,11 @@ Encoded encode(const std::vector<double>& xyz, sspc::engine::CodecOptions option
   TileEncoder encoder(e.params, {xyz, points, {}, sspc::test::boundless_tile(e.origin)});
   const std::size_t n = encoder.select_seeds();
   encoder.build_patches(0, n);
-  e.payload = sspc::engine::code_tile(encoder, sspc::engine::BatchOmp(e.dictionary), sspc::engine::SerialRanges{})
-                  .payload;
+  const sspc::engine::EncodedTile coded =
+      sspc::engine::code_tile(encoder, sspc::engine::BatchOmp(e.dictionary), sspc::engine::SerialRanges{}, true);
+  e.payload = coded.payload;
+  e.surface_points = coded.surface_points;
+  e.surface = coded.surface;
   sspc::engine::PatchExtractor extractor(xyz, points, {}, e.params, e.origin);
   e.cells = extractor.select_seeds(points.size());
   return e;
@@ -117,6 +122,23 @@ TEST_CASE("without a bound the clutter and a few isolated points are coded direc
   // tests/tools/bad_data_test.cpp).
   const std::vector<double> scattered(xyz.end() - 3 * 30, xyz.end());
   CHECK(sspc::test::farthest_from(scattered, out) <= e.params.direct_error);
+}
+
+TEST_CASE("the encoder keeps the points the decoder samples from the patches", "[codec][tile]") {
+  // The bowl's rim patches are refused and its neighbours sampled again;
+  // the clutter adds direct points, which the count leaves out.
+  for (const std::vector<double>& xyz : {bowl(), bowl_with_clutter()}) {
+    const Encoded e = encode(xyz);
+    TileDecoder decoder(e.params, e.dictionary, e.payload, "tile");
+    decoder.rebuild_patches(0, decoder.seed_count());
+    decoder.prepare_sampling();
+    std::vector<double> surface;
+    for (std::size_t i = 0; i < decoder.seed_count(); ++i) decoder.sample(i, surface);
+    REQUIRE(surface.size() > 0);
+    CHECK(e.surface_points == surface.size() / 3);
+    // Bit for bit, in the same order: attributes are coded on these.
+    CHECK(e.surface == surface);
+  }
 }
 
 TEST_CASE("the decoder rebuilds the encoder's seeds and frames exactly", "[codec][tile]") {

@@ -92,8 +92,8 @@ TEST_CASE("pcd writer header, with the count patched at commit", "[io][pcd]") {
   writer.commit();
   CHECK(read_bytes(path) == to_bytes(std::string(kHeader) +
                                      "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\n"
-                                     "WIDTH 00000000000000000001\nHEIGHT 1\n"
-                                     "VIEWPOINT 0 0 0 1 0 0 0\nPOINTS 00000000000000000001\n"
+                                     "WIDTH 1                   \nHEIGHT 1\n"
+                                     "VIEWPOINT 0 0 0 1 0 0 0\nPOINTS 1                   \n"
                                      "DATA ascii\n1 2 3\n"));
 }
 

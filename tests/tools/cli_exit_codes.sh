@@ -21,6 +21,8 @@ expect() {  # expect STATUS DESCRIPTION cmd...
 }
 
 expect 0 "synth" "$sspc" synth --points 40K -o "$work/in.ply"
+expect 0 "synth -q" "$sspc" synth --points 1K -o "$work/quiet.ply" -q
+[ -s "$work/err" ] && { echo "FAIL: synth -q printed: $(cat "$work/err")"; failures=$((failures + 1)); }
 expect 0 "compress into many tiles" "$sspc" compress "$work/in.ply" -o "$work/a.sspc" --tile-points 8K -q
 expect 0 "verify a good file" "$sspc" verify "$work/a.sspc"
 expect 0 "compress with flat tiles' radius grown" "$sspc" compress "$work/in.ply" -o "$work/g.sspc" --tile-points 8K --flat-radius -q
@@ -35,6 +37,12 @@ grep -q 'as sensor sweeps' "$work/err" || { echo "FAIL: compress reported no swe
 expect 0 "info counts the swept points" "$sspc" info "$work/l.sspc" --json --tiles
 grep -q '"direct_form":"sweeps"' "$work/out" || { echo "FAIL: info --tiles shows no swept tile"; failures=$((failures + 1)); }
 expect 0 "the bound holds on the sweeps" "$sspc" verify "$work/l.sspc" --reference "$work/lidar.ply"
+expect 0 "info on a bound" "$sspc" info "$work/l.sspc" --json
+grep -q '"error_moving_direct_points":null' "$work/out" || { echo "FAIL: info has --error moving a bound's direct points"; failures=$((failures + 1)); }
+expect 0 "compress the frame at its defaults" "$sspc" compress "$work/lidar.ply" -o "$work/ld.sspc" -q
+expect 0 "info on it" "$sspc" info "$work/ld.sspc"
+grep -q 'rate floor' "$work/out" || { echo "FAIL: info names no rate floor on a frame coded mostly directly"; failures=$((failures + 1)); }
+grep -q 'standing for' "$work/out" || { echo "FAIL: info names no filled direct points"; failures=$((failures + 1)); }
 
 expect 2 "refuse to overwrite without -f" "$sspc" compress "$work/in.ply" -o "$work/a.sspc" -q
 expect 2 "a box of five numbers" "$sspc" decompress "$work/a.sspc" -o "$work/q.ply" --bbox 0,0,0,1,1

@@ -121,6 +121,30 @@ says "no .sspc extension" "underivable name"
 check 2 "compress of two inputs, no -o" "$sspc" compress x.ply x.las
 says "give -o OUT.sspc" "several inputs need -o"
 
+# XYZ columns chosen on the command line: a file whose first numbers are
+# not x y z (an index, then z, x, y) reads as the plain file does.
+awk 'NR > 0 { printf "%d %s %s %s\n", NR, $3, $1, $2 }' x.xyz > shuffled.txt
+check 0 "convert --columns 2,3,1 of shuffled columns" "$sspc" convert shuffled.txt cols.xyz --columns 2,3,1 -q
+same cols.xyz x.xyz "--columns reads the shuffled file as the plain one"
+check 0 "compress --columns 2,3,1" "$sspc" compress shuffled.txt -o cols.sspc --columns 2,3,1 -q
+"$sspc" decompress cols.sspc -o cols.ply -q && "$sspc" compress x.xyz -o plain.sspc -q && "$sspc" decompress plain.sspc -o plain.ply -q
+same cols.ply plain.ply "compress --columns decodes to the plain file's points"
+check 2 "--columns with two indices" "$sspc" convert shuffled.txt bad.xyz --columns 1,2
+says "give 3 (x,y,z) or 6" "--columns count"; [ -e bad.xyz ] && fail "a refused --columns left bad.xyz"
+check 1 "--columns past the line's columns" "$sspc" convert shuffled.txt bad.xyz --columns 1,2,7
+[ -e bad.xyz ] && fail "a failed --columns read left bad.xyz"
+
+# A float PLY converts to text in a float's digits, which read back to the
+# same floats; the same points from doubles keep a double's.
+printf 'ply\nformat ascii 1.0\nelement vertex 2\nproperty float x\nproperty float y\nproperty float z\nend_header\n0.1 0.2 0.3\n1.25 -7.1 1e-3\n' > f32.ply
+check 0 "convert a float PLY to XYZ" "$sspc" convert f32.ply f32.xyz -q
+[ "$(head -1 f32.xyz)" = "0.1 0.2 0.3" ] && ok "float PLY to XYZ prints 0.1 0.2 0.3" || fail "float PLY to XYZ: $(head -1 f32.xyz)"
+"$sspc" convert f32.xyz f32-back.ply -q && "$sspc" convert f32-back.ply f32-again.xyz -q
+same f32-again.xyz f32.xyz "a float PLY's text reads back to the same values"
+sed 's/property float/property double/' f32.ply > f64.ply
+check 0 "convert a double PLY to XYZ" "$sspc" convert f64.ply f64.xyz -q
+[ "$(head -1 f64.xyz)" = "0.1 0.2 0.3" ] && ok "double PLY keeps the shortest double digits" || fail "double PLY to XYZ: $(head -1 f64.xyz)"
+
 [ -z "$(ls -A "$TMPDIR")" ] || fail "temporary files left in TMPDIR: $(ls -A "$TMPDIR")"
 [ -z "$(ls -A | grep -e partial -e sspc-stdin -e sspc-buckets)" ] || fail "temporary files left: $(ls -A)"
 [ "$failures" -eq 0 ] && echo "all passed" || { echo "$failures failure(s)"; exit 1; }
