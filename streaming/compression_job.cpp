@@ -224,6 +224,7 @@ void count_tile(CompressionReport& report, const FinishedTile& f) {
   report.direct_points += f.direct_points;
   report.swept_points += f.swept_points;
   report.uncovered += f.uncovered;
+  report.achieved.add(f.achieved);
   for (int s = 0; s < engine::kTileStreamCount; ++s) report.stream_bytes[s] += f.stream_bytes[s];
 }
 

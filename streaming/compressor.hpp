@@ -92,6 +92,9 @@ struct CompressionReport {
   double dictionary_rms = 0;
   std::vector<io::StoredAttribute> attributes;  // kept, as stored
   std::uint64_t attribute_bytes = 0;             // every tile's attribute sections
+  // The encoder's sample of the error it achieved, over every tile coded
+  // with patches (engine::SampledError); empty for kept points.
+  engine::SampledError achieved;
   std::vector<std::string> dropped_fields;       // what the input has that is not kept
   std::vector<std::string> notes;                // how several files were merged; journal parts not used
   std::uint64_t resumed_tiles = 0;               // taken from the journal, not coded

@@ -219,7 +219,7 @@ TilePoints read_tile(const SharedJob& job, const JobTile& t) {
 // The report's counts, summed over ranks.
 std::vector<std::uint64_t> counts_of(const CompressionReport& r) {
   std::vector<std::uint64_t> c{r.seeds, r.direct_points, r.swept_points, r.uncovered, r.attribute_bytes,
-                               r.resumed_tiles};
+                               r.resumed_tiles, r.achieved.samples, r.achieved.far};
   c.insert(c.end(), r.stream_bytes.begin(), r.stream_bytes.end());
   return c;
 }
@@ -231,7 +231,9 @@ void set_counts(CompressionReport& r, const std::vector<std::uint64_t>& c) {
   r.uncovered = c[3];
   r.attribute_bytes = c[4];
   r.resumed_tiles = c[5];
-  for (int s = 0; s < engine::kTileStreamCount; ++s) r.stream_bytes[s] = c[6 + static_cast<std::size_t>(s)];
+  r.achieved.samples = c[6];
+  r.achieved.far = c[7];
+  for (int s = 0; s < engine::kTileStreamCount; ++s) r.stream_bytes[s] = c[8 + static_cast<std::size_t>(s)];
 }
 
 }  // namespace
@@ -396,6 +398,16 @@ CompressionReport compress_file_mpi(const CompressOptions& options, const MpiSes
   MPI_Reduce(rank == 0 ? MPI_IN_PLACE : counts.data(), counts.data(), static_cast<int>(counts.size()), MPI_UINT64_T,
              MPI_SUM, 0, MPI_COMM_WORLD);
   if (rank == 0) set_counts(report, counts);
+  // The sample's sums and largest values, gathered as the counts are.
+  double squares = report.achieved.squared_sum;
+  double largest[2] = {report.achieved.max, report.achieved.far_distance};
+  MPI_Reduce(rank == 0 ? MPI_IN_PLACE : &squares, &squares, 1, MPI_DOUBLE, MPI_SUM, 0, MPI_COMM_WORLD);
+  MPI_Reduce(rank == 0 ? MPI_IN_PLACE : largest, largest, 2, MPI_DOUBLE, MPI_MAX, 0, MPI_COMM_WORLD);
+  if (rank == 0) {
+    report.achieved.squared_sum = squares;
+    report.achieved.max = largest[0];
+    report.achieved.far_distance = largest[1];
+  }
 
   std::optional<PartialOutput> partial;
   Message name;

@@ -17,7 +17,7 @@ namespace {
 // serialize_finished_tile's layout: the region (6 f64), the counts (5 u64),
 // the stream sizes (u64 each), then the payload and the attribute section,
 // each as a u64 size and its bytes.
-constexpr std::size_t kFixedBytes = 6 * 8 + 5 * 8 + engine::kTileStreamCount * 8;
+constexpr std::size_t kFixedBytes = 6 * 8 + 5 * 8 + engine::kTileStreamCount * 8 + 5 * 8;
 
 class Packer {
  public:
@@ -93,6 +93,9 @@ std::vector<std::uint8_t> serialize_finished_tile(const FinishedTile& t) {
   for (double v : t.region_max) p.put(v);
   for (std::uint64_t v : {t.own_points, t.seeds, t.direct_points, t.swept_points, t.uncovered}) p.put(v);
   for (std::uint64_t v : t.stream_bytes) p.put(v);
+  p.put(std::uint64_t{t.achieved.samples});
+  p.put(std::uint64_t{t.achieved.far});
+  for (double v : {t.achieved.squared_sum, t.achieved.max, t.achieved.far_distance}) p.put(v);
   p.put_bytes(t.payload);
   p.put_bytes(t.attribute_section);
   return out;
@@ -106,6 +109,9 @@ FinishedTile parse_finished_tile(std::span<const std::uint8_t> bytes, const std:
   for (std::uint64_t* v : {&t.own_points, &t.seeds, &t.direct_points, &t.swept_points, &t.uncovered})
     *v = u.get<std::uint64_t>();
   for (std::uint64_t& v : t.stream_bytes) v = u.get<std::uint64_t>();
+  t.achieved.samples = u.get<std::uint64_t>();
+  t.achieved.far = u.get<std::uint64_t>();
+  for (double* v : {&t.achieved.squared_sum, &t.achieved.max, &t.achieved.far_distance}) *v = u.get<double>();
   t.payload = u.get_bytes();
   t.attribute_section = u.get_bytes();
   u.finish();
@@ -140,6 +146,7 @@ FinishedTile TileCoder::code(TileWork& work) const {
   f.swept_points = encoded.swept_points;
   f.uncovered = t->uncovered();
   for (int s = 0; s < engine::kTileStreamCount; ++s) f.stream_bytes[s] = encoded.stream_bytes[s];
+  f.achieved = encoded.achieved;
   if (!context_.attributes.empty())
     f.attribute_section = code_attributes(encoded, t->points().points, t->points().own);
   f.payload = std::move(encoded.payload);

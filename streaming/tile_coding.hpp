@@ -39,6 +39,7 @@ struct FinishedTile {
   std::uint64_t swept_points = 0;
   std::uint64_t uncovered = 0;
   std::array<std::uint64_t, engine::kTileStreamCount> stream_bytes{};
+  engine::SampledError achieved;  // none for kept points, each within its bound
   bool operator==(const FinishedTile&) const = default;
 };
 

@@ -1,5 +1,6 @@
 // sspc compress IN... [-o OUT.sspc | -c] [--error E] [--radius R] ... [-T N]
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <map>
@@ -103,6 +104,18 @@ void print_sizes(const std::string& label, const std::string& output, const stre
                bits_per_point(r.bytes, r.points_in), r.seconds);
 }
 
+// What the encoder measured of its own output: a sample of the input points
+// against the decoded surface and cells (engine::SampledError).
+void print_achieved(const engine::SampledError& e) {
+  if (e.samples == 0) return;
+  const double rms = std::sqrt(e.squared_sum / static_cast<double>(e.samples));
+  char far[96] = "";
+  if (e.far > 0)
+    std::snprintf(far, sizeof far, "; %zu farther than %.6g (outliers left out)", e.far, e.far_distance);
+  std::fprintf(stderr, "sspc: achieved D1 error, input to output, on 1 point in %zu: RMS %.6g, largest %.6g%s\n",
+               engine::SampledError::kErrorSampleStride, rms, e.max, far);
+}
+
 // How the points were coded. Outliers are named only when some were
 // dropped: under --max-error every point is kept.
 void print_coding(const streaming::CompressionReport& r) {
@@ -124,6 +137,7 @@ void print_coding(const streaming::CompressionReport& r) {
   else
     std::snprintf(accuracy, sizeof accuracy, "target error %.6g", r.params.target_error);
   std::fprintf(stderr, "sspc: %s; R %.6g, %s\n", coded.c_str(), r.params.radius, accuracy);
+  print_achieved(r.achieved);
 }
 
 void print_summary(const std::string& label, const std::string& output, const streaming::CompressionReport& r,

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <optional>
 
@@ -33,6 +34,12 @@ constexpr int kMinPointsForSurface = 3;
 // Covered means within this share of the direct error: what is left absorbs
 // the rounding of float output and of another build's arithmetic.
 constexpr double kCoverageMargin = 0.99;
+
+// How far the sample of the achieved error looks for the surface, in direct
+// errors: a point farther from it and not coded directly is an outlier
+// left out, counted apart (SampledError::far). Farther would cost more grid
+// cells per sampled point than the point's own test does.
+constexpr double kSampleReach = 4;
 
 // A patch with more than this share of its points off the input is
 // refused. Measured over 0.5, 0.25 and 0.1: the smallest gave the best D2 on
@@ -281,6 +288,9 @@ void TileEncoder::set_surface(std::span<const std::span<const double>> parts, co
   // in its own grid.
   input_grid_.reset();
   if (params_.direct_step > 0) surface_grid_ = std::make_unique<PointHashGrid>(parts, params_.direct_error, run);
+  const std::size_t stride = SampledError::kErrorSampleStride;
+  sampled_distance_.assign(params_.direct_step > 0 ? (own_points_ + stride - 1) / stride : 0,
+                           std::numeric_limits<double>::infinity());
   keep_every_miss_ = uncovered_points_nearby() <= kMaxChanceNeighbours;
 }
 
@@ -305,8 +315,16 @@ void TileEncoder::find_direct_points(std::size_t begin, std::size_t end) {
   if (params_.direct_step <= 0) return;
   const std::span<const double> xyz = extractor_.points();
   const double covered = kCoverageMargin * params_.direct_error;
+  std::vector<Neighbour> nearest;
   for (std::size_t i = begin; i < end; ++i) {
     const double* p = &xyz[3 * i];
+    if (i % SampledError::kErrorSampleStride == 0) {
+      // Distinct slots per sampled point: ranges run in parallel.
+      const double reach = kSampleReach * params_.direct_error;
+      sampled_distance_[i / SampledError::kErrorSampleStride] =
+          surface_grid_->nearest_within(p, reach, 1, nearest) > 0 ? std::sqrt(nearest[0].squared_distance)
+                                                                 : std::numeric_limits<double>::infinity();
+    }
     if (surface_grid_->any_within(p, covered)) continue;
     if (params_.error_bound || keep_every_miss_) {
       direct_[i] = 1;
@@ -315,6 +333,32 @@ void TileEncoder::find_direct_points(std::size_t begin, std::size_t end) {
     const Nearest n = nearest_of(extractor_.grid(), p, params_.radius);
     direct_[i] = strong_structure(xyz, n, p, params_.radius, params_.direct_error);
   }
+}
+
+SampledError TileEncoder::sampled_error(bool direct_kept) const {
+  SampledError e;
+  if (sampled_distance_.empty()) return e;
+  e.far_distance = kSampleReach * params_.direct_error;
+  const DirectLattice lattice(header_, params_.direct_step);
+  const std::span<const double> xyz = extractor_.points();
+  for (std::size_t k = 0; k < sampled_distance_.size(); ++k) {
+    const std::size_t i = k * SampledError::kErrorSampleStride;
+    double d = sampled_distance_[k];
+    if (direct_kept && direct_[i]) {
+      double at[3];
+      lattice.position(lattice.cell_of(&xyz[3 * i]), at);
+      const double dx = xyz[3 * i] - at[0], dy = xyz[3 * i + 1] - at[1], dz = xyz[3 * i + 2] - at[2];
+      d = std::min(d, std::sqrt(dx * dx + dy * dy + dz * dz));
+    }
+    if (!(d <= e.far_distance)) {
+      ++e.far;
+      continue;
+    }
+    ++e.samples;
+    e.squared_sum += d * d;
+    e.max = std::max(e.max, d);
+  }
+  return e;
 }
 
 EncodedTile TileEncoder::finish(const PieceRunner& run) {
@@ -334,6 +378,7 @@ EncodedTile TileEncoder::finish(const PieceRunner& run) {
   for (std::size_t i = 0; i < records_.size(); ++i)
     if (!records_[i].empty && !(i < refused_.size() && refused_[i])) content.records.push_back(records_[i]);
   EncodedTile tile = encode_tile_streams(content, params_, run);
+  tile.achieved = sampled_error(!content.direct.empty());
   ByteWriter w;
   write_tile_header(w, header_, tile_header_layout(params_));
   w.write_bytes(tile.payload);

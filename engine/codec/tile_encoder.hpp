@@ -119,6 +119,11 @@ class TileEncoder {
   std::unique_ptr<PointHashGrid> input_grid_;
   std::unique_ptr<PointHashGrid> surface_grid_;
   bool keep_every_miss_ = false;  // outliers too sparse to matter
+  // Per sampled own point (SampledError), its distance to the surface, or
+  // +inf beyond the sample's reach; written by find_direct_points.
+  std::vector<double> sampled_distance_;
+  // What finish() reports of them, the direct points taken into account.
+  SampledError sampled_error(bool direct_kept) const;
   std::vector<std::uint8_t> direct_;   // per own point
   std::vector<std::uint8_t> refused_;  // per seed
 };

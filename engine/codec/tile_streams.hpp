@@ -2,6 +2,7 @@
 // Entropy coding of the per-seed records of one tile, one independent
 // range-coded stream per kind of data (so each can be measured and a
 // corrupt stream is named). Encoder and decoder mirror each other.
+#include <algorithm>
 #include <array>
 #include <cstdint>
 #include <span>
@@ -56,6 +57,30 @@ struct TileContent {
   }
 };
 
+// How far a sample of a tile's own input points lies from the points the
+// decoder makes of the tile: every kErrorSampleStride-th own point, its
+// distance to the nearest surface point or, when it is coded directly, to
+// its cell's decoded point (a sensor sweep decodes within the same bound).
+// Points farther than `far_distance` from both count in `far` only: dropped
+// outliers, mostly.
+struct SampledError {
+  static constexpr std::size_t kErrorSampleStride = 64;
+  std::size_t samples = 0;  // within far_distance
+  double squared_sum = 0;
+  double max = 0;
+  std::size_t far = 0;
+  double far_distance = 0;
+
+  bool operator==(const SampledError&) const = default;
+  void add(const SampledError& other) {
+    samples += other.samples;
+    squared_sum += other.squared_sum;
+    max = std::max(max, other.max);
+    far += other.far;
+    far_distance = std::max(far_distance, other.far_distance);
+  }
+};
+
 struct EncodedTile {
   std::vector<std::uint8_t> payload;
   std::array<std::size_t, kTileStreamCount> stream_bytes{};
@@ -70,6 +95,7 @@ struct EncodedTile {
   // code_tile was asked to keep them: what attributes are coded on, without
   // decoding the payload again.
   std::vector<double> surface;
+  SampledError achieved;  // set by TileEncoder::finish
 };
 
 // The direct cells must fit one window of at most kMaxDirectDepth levels.

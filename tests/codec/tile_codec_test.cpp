@@ -42,6 +42,7 @@ struct Encoded {
   std::vector<std::uint8_t> payload;
   std::size_t surface_points = 0;  // as code_tile counts them
   std::vector<double> surface;     // as code_tile keeps them
+  sspc::engine::SampledError achieved;
   std::vector<sspc::engine::SeedCell> cells;
   std::array<double, 3> origin{};
 };
@@ -67,6 +68,7 @@ Encoded encode(const std::vector<double>& xyz, sspc::engine::CodecOptions option
   e.payload = coded.payload;
   e.surface_points = coded.surface_points;
   e.surface = coded.surface;
+  e.achieved = coded.achieved;
   sspc::engine::PatchExtractor extractor(xyz, points, {}, e.params, e.origin);
   e.cells = extractor.select_seeds(points.size());
   return e;
@@ -106,6 +108,13 @@ TEST_CASE("with an error bound every input point is within it of the decoded til
     const std::vector<double> out = decode_all(e);
     INFO("bound " << bound << ", points out " << out.size() / 3);
     CHECK(sspc::test::farthest_from(xyz, out) <= bound);
+    // The encoder's own sample of the error: 1 in 64 of the points, each
+    // within the bound of the surface or of its own cell.
+    const std::size_t stride = sspc::engine::SampledError::kErrorSampleStride;
+    CHECK(e.achieved.samples + e.achieved.far == (xyz.size() / 3 + stride - 1) / stride);
+    CHECK(e.achieved.far == 0);
+    CHECK(e.achieved.max <= bound);
+    CHECK(e.achieved.squared_sum > 0);
   }
 }
 
