@@ -28,8 +28,7 @@ streaming::CompressOptions compress_options(const CompressSettings& s) {
   o.keep_points = s.keep_points;
   o.attributes = api::attribute_selection(s.attributes);
   o.attribute_steps = s.attribute_steps;
-  if (s.crop) o.crop = io::RegionBox{s.crop->min[0], s.crop->min[1], s.crop->min[2],
-                                     s.crop->max[0], s.crop->max[1], s.crop->max[2]};
+  if (s.crop) o.crop = streaming::QueryBox{s.crop->min, s.crop->max}.region();
   o.threads = s.threads;
   if (s.memory_budget) o.memory_budget = s.memory_budget;
   o.tile_points = s.tile_points;

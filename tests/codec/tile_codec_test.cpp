@@ -74,13 +74,19 @@ Encoded encode(const std::vector<double>& xyz, sspc::engine::CodecOptions option
   return e;
 }
 
-// Every decoded point of a tile: the patches' and the direct ones.
-std::vector<double> decode_all(const Encoded& e) {
-  TileDecoder decoder(e.params, e.dictionary, e.payload, "tile");
+// The points a tile's decoder samples from its patches, in seed order.
+std::vector<double> decode_surface(TileDecoder& decoder) {
   decoder.rebuild_patches(0, decoder.seed_count());
   decoder.prepare_sampling();
   std::vector<double> out;
   for (std::size_t i = 0; i < decoder.seed_count(); ++i) decoder.sample(i, out);
+  return out;
+}
+
+// Every decoded point of a tile: the patches' and the direct ones.
+std::vector<double> decode_all(const Encoded& e) {
+  TileDecoder decoder(e.params, e.dictionary, e.payload, "tile");
+  std::vector<double> out = decode_surface(decoder);
   decoder.direct_points(out);
   return out;
 }
@@ -139,10 +145,7 @@ TEST_CASE("the encoder keeps the points the decoder samples from the patches", "
   for (const std::vector<double>& xyz : {bowl(), bowl_with_clutter()}) {
     const Encoded e = encode(xyz);
     TileDecoder decoder(e.params, e.dictionary, e.payload, "tile");
-    decoder.rebuild_patches(0, decoder.seed_count());
-    decoder.prepare_sampling();
-    std::vector<double> surface;
-    for (std::size_t i = 0; i < decoder.seed_count(); ++i) decoder.sample(i, surface);
+    const std::vector<double> surface = decode_surface(decoder);
     REQUIRE(surface.size() > 0);
     CHECK(e.surface_points == surface.size() / 3);
     // Bit for bit, in the same order: attributes are coded on these.
@@ -183,10 +186,7 @@ TEST_CASE("decoded tile points lie on the coded surface", "[codec][tile]") {
   const std::vector<double> xyz = bowl();
   const Encoded e = encode(xyz);
   TileDecoder decoder(e.params, e.dictionary, e.payload, "bowl tile");
-  decoder.rebuild_patches(0, decoder.seed_count());
-  decoder.prepare_sampling();
-  std::vector<double> out;
-  for (std::size_t i = 0; i < decoder.seed_count(); ++i) decoder.sample(i, out);
+  const std::vector<double> out = decode_surface(decoder);
   const double n = static_cast<double>(out.size() / 3);
   CHECK(std::abs(n - 14400) < 0.1 * 14400);
   double worst = 0, sum_sq = 0;
