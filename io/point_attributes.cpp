@@ -1,5 +1,6 @@
 #include "io/point_attributes.hpp"
 
+#include <algorithm>
 #include <array>
 #include <cctype>
 #include <cmath>
@@ -181,6 +182,7 @@ AttributeTable::AttributeTable(std::vector<AttributeField> fields) : fields_(std
     row_size_ += widths_.back();
   }
   columns_.resize(fields_.size());
+  folded_.assign(fields_.size(), false);
 }
 
 std::optional<std::size_t> AttributeTable::find(std::string_view name) const {
@@ -236,42 +238,108 @@ void store_scalar(ScalarType type, std::uint8_t* p, double value) {
 }
 
 double AttributeTable::get(std::size_t field, std::size_t point) const {
-  return load_scalar(fields_[field].type, columns_[field].data() + point * widths_[field]);
+  return load_scalar(fields_[field].type, value_bytes(field, point));
 }
 
 void AttributeTable::set(std::size_t field, std::size_t point, double value) {
+  if (folded_[field]) unfold(field, size_);
   store_scalar(fields_[field].type, columns_[field].data() + point * widths_[field], value);
 }
 
+std::span<const std::uint8_t> AttributeTable::column(std::size_t field) const {
+  if (folded_[field])
+    throw Error(ErrorCode::Internal, "attribute \"" + fields_[field].name + "\": its column is folded");
+  return columns_[field];
+}
+
+std::span<std::uint8_t> AttributeTable::column(std::size_t field) {
+  if (folded_[field]) unfold(field, size_);
+  return columns_[field];
+}
+
+void AttributeTable::fold_repeats() {
+  if (size_ != 0) throw Error(ErrorCode::Internal, "attribute table: folding a table that holds points");
+  for (std::size_t f = 0; f < fields_.size(); ++f) {
+    folded_[f] = true;
+    columns_[f].assign(widths_[f], 0);
+  }
+}
+
+std::optional<double> AttributeTable::folded_value(std::size_t field) const {
+  if (!folded_[field] || size_ == 0) return std::nullopt;
+  return load_scalar(fields_[field].type, columns_[field].data());
+}
+
+const std::uint8_t* AttributeTable::value_bytes(std::size_t field, std::size_t point) const {
+  return columns_[field].data() + (folded_[field] ? 0 : point * widths_[field]);
+}
+
+void AttributeTable::unfold(std::size_t field, std::size_t held) {
+  folded_[field] = false;
+  const std::vector<std::uint8_t> value = std::move(columns_[field]);
+  columns_[field].clear();
+  columns_[field].reserve(held * widths_[field]);
+  for (std::size_t i = 0; i < held; ++i) columns_[field].insert(columns_[field].end(), value.begin(), value.end());
+}
+
+void AttributeTable::append_value(std::size_t field, const std::uint8_t* value, std::size_t held) {
+  std::vector<std::uint8_t>& c = columns_[field];
+  const std::size_t w = widths_[field];
+  if (folded_[field]) {
+    // The first value becomes the column's; a repeat costs nothing.
+    if (held == 0) std::memcpy(c.data(), value, w);
+    if (std::memcmp(c.data(), value, w) == 0) return;
+    unfold(field, held);
+  }
+  c.insert(c.end(), value, value + w);
+}
+
+void AttributeTable::reserve(std::size_t points) {
+  for (std::size_t f = 0; f < fields_.size(); ++f)
+    if (!folded_[f]) columns_[f].reserve(points * widths_[f]);
+}
+
 void AttributeTable::resize(std::size_t points) {
-  for (std::size_t f = 0; f < fields_.size(); ++f) columns_[f].resize(points * widths_[f]);
+  for (std::size_t f = 0; f < fields_.size(); ++f) {
+    std::vector<std::uint8_t>& c = columns_[f];
+    if (folded_[f] && points > size_) {
+      // New values are zeros: a column with no value yet or holding zeros
+      // stays folded; one holding another value cannot.
+      if (size_ == 0) std::fill(c.begin(), c.end(), std::uint8_t{0});
+      if (std::all_of(c.begin(), c.end(), [](std::uint8_t b) { return b == 0; })) continue;
+      unfold(f, size_);
+    }
+    if (!folded_[f]) c.resize(points * widths_[f]);
+  }
   size_ = points;
 }
 
 void AttributeTable::append(const AttributeTable& from, std::size_t i) {
-  for (std::size_t f = 0; f < fields_.size(); ++f) {
-    const std::uint8_t* p = from.columns_[f].data() + i * widths_[f];
-    columns_[f].insert(columns_[f].end(), p, p + widths_[f]);
-  }
+  for (std::size_t f = 0; f < fields_.size(); ++f) append_value(f, from.value_bytes(f, i), size_);
   ++size_;
 }
 
 void AttributeTable::append_all(const AttributeTable& from) {
-  for (std::size_t f = 0; f < fields_.size(); ++f)
-    columns_[f].insert(columns_[f].end(), from.columns_[f].begin(), from.columns_[f].end());
+  for (std::size_t f = 0; f < fields_.size(); ++f) {
+    if (folded_[f] || from.folded_[f]) {
+      for (std::size_t i = 0; i < from.size_; ++i) append_value(f, from.value_bytes(f, i), size_ + i);
+    } else {
+      columns_[f].insert(columns_[f].end(), from.columns_[f].begin(), from.columns_[f].end());
+    }
+  }
   size_ += from.size_;
 }
 
 void AttributeTable::write_row(std::size_t point, std::uint8_t* out) const {
   for (std::size_t f = 0; f < fields_.size(); ++f) {
-    std::memcpy(out, columns_[f].data() + point * widths_[f], widths_[f]);
+    std::memcpy(out, value_bytes(f, point), widths_[f]);
     out += widths_[f];
   }
 }
 
 void AttributeTable::append_row(const std::uint8_t* in) {
   for (std::size_t f = 0; f < fields_.size(); ++f) {
-    columns_[f].insert(columns_[f].end(), in, in + widths_[f]);
+    append_value(f, in, size_);
     in += widths_[f];
   }
   ++size_;

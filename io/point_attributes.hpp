@@ -87,9 +87,24 @@ class AttributeTable {
   // Stores `value` converted to the field's type: rounded to nearest for
   // integers, which must already be in range (check_value).
   void set(std::size_t field, std::size_t point, double value);
-  std::span<const std::uint8_t> column(std::size_t field) const { return columns_[field]; }
-  std::span<std::uint8_t> column(std::size_t field) { return columns_[field]; }
+  // A column's bytes, size() values. The mutable form unfolds a folded
+  // column first; the const form throws Internal on one (see fold_repeats).
+  std::span<const std::uint8_t> column(std::size_t field) const;
+  std::span<std::uint8_t> column(std::size_t field);
 
+  // From now on, while every value a column holds is the same, the column
+  // keeps that value once rather than size() copies; a different value
+  // unfolds it. A tile read back from its bucket files holds many such
+  // columns (LAS formats carry fields no scanner fills), and it is the
+  // tiles in flight that set the peak memory of a compression. Only for a
+  // table that holds no point yet.
+  void fold_repeats();
+  // The value every point of `field` holds, when the column is folded and
+  // not empty; none otherwise (an unfolded column may still be uniform).
+  std::optional<double> folded_value(std::size_t field) const;
+
+  // Room for `points` points in every unfolded column.
+  void reserve(std::size_t points);
   // Resizes every column (new values are zero).
   void resize(std::size_t points);
   // Drops the values, keeps the fields.
@@ -108,7 +123,16 @@ class AttributeTable {
  private:
   std::vector<AttributeField> fields_;
   std::vector<std::size_t> widths_;
+  // Bytes of value `point` of `field`, wherever the column keeps it.
+  const std::uint8_t* value_bytes(std::size_t field, std::size_t point) const;
+  // Appends one value's bytes to `field`, which holds `held` values,
+  // keeping the column folded while they repeat its value.
+  void append_value(std::size_t field, const std::uint8_t* value, std::size_t held);
+  // Writes out the `held` copies of a folded column's value.
+  void unfold(std::size_t field, std::size_t held);
+
   std::vector<std::vector<std::uint8_t>> columns_;
+  std::vector<bool> folded_;  // per field: columns_ holds one value for all
   std::size_t row_size_ = 0;
   std::size_t size_ = 0;
 };

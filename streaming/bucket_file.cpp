@@ -175,6 +175,7 @@ void read_bucket(const std::string& path, const std::array<double, 3>& base, con
   FileHandle file(std::fopen(path.c_str(), "rb"));
   if (!file) fail_io(path, "cannot open bucket file");
   out.xyz.reserve(out.xyz.size() + 3 * records);
+  out.attributes.reserve(out.attributes.size() + records);
   if (normals) out.normals.reserve(out.normals.size() + 3 * records);
   std::vector<std::uint8_t> chunk(kReadChunkRecords * size);
   for (std::uint64_t done = 0; done < records;) {
@@ -187,6 +188,19 @@ void read_bucket(const std::string& path, const std::array<double, 3>& base, con
     decode(chunk.data(), n, base, layout, out);
     done += n;
   }
+}
+
+io::PointBlock read_tile_buckets(const std::string& directory, std::size_t tile, const std::array<double, 3>& base,
+                                 const BucketLayout& layout, std::uint64_t own, std::uint64_t halo) {
+  io::PointBlock out;
+  out.set_attribute_fields(layout.attributes);
+  out.attributes.fold_repeats();
+  out.xyz.reserve(3 * (own + halo));
+  out.attributes.reserve(own + halo);
+  if (layout.normals) out.normals.reserve(3 * (own + halo));
+  read_bucket(bucket_path(directory, tile, BucketKind::Own), base, layout, own, out);
+  read_bucket(bucket_path(directory, tile, BucketKind::Halo), base, layout, halo, out);
+  return out;
 }
 
 }  // namespace sspc::streaming

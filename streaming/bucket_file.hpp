@@ -89,4 +89,11 @@ class BucketWriterSet {
 void read_bucket(const std::string& path, const std::array<double, 3>& base, const BucketLayout& layout,
                  std::uint64_t records, io::PointBlock& out);
 
+// A tile's points as its two bucket files in `directory` hold them, own
+// then halo, with `base` the tile's base point. Attribute columns whose
+// values all repeat are folded (AttributeTable::fold_repeats): the tiles
+// in flight set a compression's peak memory. Throws as read_bucket.
+io::PointBlock read_tile_buckets(const std::string& directory, std::size_t tile, const std::array<double, 3>& base,
+                                 const BucketLayout& layout, std::uint64_t own, std::uint64_t halo);
+
 }  // namespace sspc::streaming

@@ -208,11 +208,7 @@ TilePoints read_tile(const SharedJob& job, const JobTile& t) {
   p.tile = t.tile;
   p.box = t.box;
   p.own = static_cast<std::size_t>(t.counts.own);
-  p.points.set_attribute_fields(job.layout.attributes);
-  read_bucket(bucket_path(job.bucket_directory, t.tile, BucketKind::Own), t.box.min, job.layout, t.counts.own,
-              p.points);
-  read_bucket(bucket_path(job.bucket_directory, t.tile, BucketKind::Halo), t.box.min, job.layout, t.counts.halo,
-              p.points);
+  p.points = read_tile_buckets(job.bucket_directory, t.tile, t.box.min, job.layout, t.counts.own, t.counts.halo);
   return p;
 }
 

@@ -239,6 +239,11 @@ std::uint8_t exact_exponent(const io::StoredAttribute& a, std::span<const double
 std::vector<std::optional<double>> shared_values(const io::PointBlock& input, std::size_t own) {
   std::vector<std::optional<double>> shared(input.attributes.field_count());
   for (std::size_t a = 0; a < shared.size(); ++a) {
+    // A folded column knows its value without a scan.
+    if (const std::optional<double> folded = input.attributes.folded_value(a); folded && own > 0) {
+      shared[a] = folded;
+      continue;
+    }
     const double first = own > 0 ? input.attributes.get(a, 0) : 0;
     bool same = own > 0;
     for (std::size_t i = 1; same && i < own; ++i) same = input.attributes.get(a, i) == first;

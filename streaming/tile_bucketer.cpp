@@ -332,10 +332,7 @@ void TileBuckets::load(std::size_t tile, io::PointBlock& out) const {
   }
   const TileCounts c = counts_[tile];
   const std::array<double, 3> base = layout_.box(tile).min;
-  out = io::PointBlock();
-  out.set_attribute_fields(layout_of_points_.attributes);
-  read_bucket(bucket_path(dir_.path(), tile, BucketKind::Own), base, layout_of_points_, c.own, out);
-  read_bucket(bucket_path(dir_.path(), tile, BucketKind::Halo), base, layout_of_points_, c.halo, out);
+  out = read_tile_buckets(dir_.path(), tile, base, layout_of_points_, c.own, c.halo);
 }
 
 TileBuckets bucket_points(const BucketingOptions& options) {

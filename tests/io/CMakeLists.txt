@@ -4,6 +4,7 @@ sspc_add_test(sspc_io_tests
     output_target_test.cpp
     attribute_io_test.cpp
     attribute_section_test.cpp
+    attribute_table_test.cpp
     checksum_test.cpp
     container_golden_test.cpp
     container_round_trip_test.cpp
