@@ -1,6 +1,7 @@
 #include "streaming/compression_job.hpp"
 
 #include <algorithm>
+#include <cstdio>
 #include <filesystem>
 #include <system_error>
 #include <type_traits>
@@ -147,6 +148,32 @@ std::uint64_t journal_key(const PreparedCompression& job, const CompressOptions&
   return k.digest();
 }
 
+// With fewer patches than this over the whole cloud, self-similarity has
+// nothing to work with: the dictionary alone outweighs the patches it
+// would serve (on a 1,065-point airborne file, 7 patches and a 1.3 KB
+// dictionary, 23 % of the file, for a D1 error of 64 ft).
+constexpr double kMinPatches = 64;
+
+// A cloud held in memory (one tile), from a format that declares its
+// coordinate step, with no error, bound or radius given, that the sample
+// finds too sparse for patches: kept points code it exactly instead.
+bool too_few_patches(const PreparedCompression& job, const CompressOptions& options) {
+  const engine::CodecOptions& c = options.codec;
+  return job.buckets.tile_count() == 1 && !c.error && !c.max_error && !c.radius &&
+         job.sample->expected_patches() < kMinPatches && coordinate_quantum(job.buckets.metadata()) > 0;
+}
+
+std::string too_few_patches_note(const PreparedCompression& job, const CompressOptions& options) {
+  char text[400];
+  std::snprintf(text, sizeof text,
+                "%s: only %llu surface patches fit this cloud, too few to learn from: every point is kept "
+                "within its coordinate step %.6g instead (--keep-points); give --error to resample it",
+                io::scene_label(options.inputs).c_str(),
+                static_cast<unsigned long long>(job.sample->sample_seeds()),
+                coordinate_quantum(job.buckets.metadata()));
+  return text;
+}
+
 }  // namespace
 
 std::unique_ptr<PreparedCompression> prepare_compression(const CompressOptions& options, const ResourcePlan& plan,
@@ -162,13 +189,8 @@ std::unique_ptr<PreparedCompression> prepare_compression(const CompressOptions& 
   engine::CodecParameters& params = job->context.params;
   engine::EncodedDictionary dictionary;
   job->tiles = occupied_tiles(buckets);
-  if (options.keep_points) {
-    const KeptLattice lattice = kept_lattice(options.codec.max_error, buckets.metadata(), buckets.bbox_min(),
-                                             io::scene_label(options.inputs));
-    frame = kept_frame(lattice, buckets.bbox_min(), buckets.bbox_max());
-    params = kept_parameters(lattice);
-    dictionary = unused_dictionary(params);
-  } else {
+  bool keep_points = options.keep_points;
+  if (!keep_points) {
     frame = cloud_frame(buckets);
     DictionaryPassOptions dp;
     dp.codec = options.codec;
@@ -189,16 +211,29 @@ std::unique_ptr<PreparedCompression> prepare_compression(const CompressOptions& 
     // The stored atom count is what the decoder checks the blob against.
     params.atoms = static_cast<int>(dictionary.atoms.cols());
     params.sparsity = std::min(params.sparsity, params.atoms);
+    if (too_few_patches(*job, options)) {
+      report.notes.push_back(too_few_patches_note(*job, options));
+      job->sample->hand_back();
+      job->sample.reset();
+      keep_points = true;
+    }
+  }
+  if (keep_points) {
+    const KeptLattice lattice = kept_lattice(options.codec.max_error, buckets.metadata(), buckets.bbox_min(),
+                                             io::scene_label(options.inputs));
+    frame = kept_frame(lattice, buckets.bbox_min(), buckets.bbox_max());
+    params = kept_parameters(lattice);
+    dictionary = unused_dictionary(params);
   }
   job->context.atoms = dictionary.atoms;
   job->parameters = engine::serialize_parameters(params);
   job->dictionary = std::move(dictionary.bytes);
   job->metadata = io::serialize_source_metadata(buckets.metadata());
   report.attributes = plan_attributes(buckets.attribute_fields(), buckets.attribute_peaks(), options.attribute_steps,
-                                      options.keep_points);
+                                      keep_points);
   job->context.attributes = report.attributes;
   report.dropped_fields = buckets.dropped_fields();
-  report.notes = buckets.notes();
+  report.notes.insert(report.notes.begin(), buckets.notes().begin(), buckets.notes().end());
   if (!report.attributes.empty()) job->attribute_blob = io::serialize_attribute_blob(report.attributes);
   job->header = container_header(buckets, frame, params);
   // A given radius is the user's; one tile has the radius of its own density

@@ -128,6 +128,14 @@ std::unique_ptr<TileEncoding> DictionaryPass::take(std::size_t tile) {
   return std::move(windows_[0]);
 }
 
+void DictionaryPass::hand_back() {
+  if (buckets_.tile_count() != 1 || windows_.empty() || !windows_[0])
+    throw Error(ErrorCode::Internal, "dictionary pass: no one-tile input to hand back");
+  TilePoints points = std::move(*windows_[0]).release_points();
+  windows_.clear();
+  buckets_.hand_back(std::move(points.points));
+}
+
 engine::CodecParameters DictionaryPass::derive_parameters() {
   std::uint64_t own_total = 0;
   for (const auto& w : windows_) own_total += w->points().own;
@@ -185,6 +193,8 @@ engine::EncodedDictionary DictionaryPass::learn(const engine::CodecParameters& p
                                                    static_cast<double>(buckets_.point_count()) /
                                                    static_cast<double>(sample_own)
                                              : 0;
+  sample_seeds_ = sample_seeds;
+  expected_patches_ = expected_patches;
   const int atom_count = options_.codec.atoms ? params.atoms : engine::default_atom_count(expected_patches);
   // The analytic atoms come lowest degree first; a dictionary smaller than
   // their number starts from its share of them.

@@ -53,6 +53,14 @@ class DictionaryPass {
 
   // The prepared tile of a one-tile input, once; nullptr otherwise.
   std::unique_ptr<TileEncoding> take(std::size_t tile);
+  // The one tile's points back to the buckets, for a one-tile input that
+  // will not be coded with patches after all. Throws Internal otherwise.
+  void hand_back();
+
+  // Seeds of the sampled windows, and the patches the whole cloud is
+  // expected to hold from them (after learn).
+  std::uint64_t sample_seeds() const { return sample_seeds_; }
+  double expected_patches() const { return expected_patches_; }
 
  private:
   TileBuckets& buckets_;
@@ -60,6 +68,8 @@ class DictionaryPass {
   DictionaryPassOptions options_;
   std::vector<std::size_t> sample_;
   std::vector<std::unique_ptr<TileEncoding>> windows_;
+  std::uint64_t sample_seeds_ = 0;
+  double expected_patches_ = 0;
 };
 
 }  // namespace sspc::streaming

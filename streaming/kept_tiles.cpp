@@ -11,15 +11,15 @@
 #include "streaming/tile_attributes.hpp"
 
 namespace sspc::streaming {
-namespace {
 
-// The input's coordinate step: the finest of a LAS file's scales.
-double quantum_of(const io::SourceMetadata& metadata) {
+double coordinate_quantum(const io::SourceMetadata& metadata) {
   if (!metadata.las) return 0;
   const std::array<double, 3>& s = metadata.las->scale;
   const double q = std::min({s[0], s[1], s[2]});
   return std::isfinite(q) && q > 0 ? q : 0;
 }
+
+namespace {
 
 bool cubic_grid(const io::SourceMetadata& metadata) {
   const std::array<double, 3>& s = metadata.las->scale;
@@ -35,7 +35,7 @@ constexpr double kUnderQuantum = 1 - 1e-6;
 KeptLattice kept_lattice(std::optional<double> max_error, const io::SourceMetadata& metadata,
                          const std::array<double, 3>& bbox_min, const std::string& label) {
   KeptLattice l;
-  l.quantum = quantum_of(metadata);
+  l.quantum = coordinate_quantum(metadata);
   if (!max_error && l.quantum == 0)
     throw Error(ErrorCode::InvalidArgument,
                 label + ": --keep-points needs --max-error: the input's coordinates have no declared step (a LAS "

@@ -39,6 +39,10 @@ struct KeptLattice {
 // per axis, so rounding gives the coordinates back). InvalidArgument, naming `label`,
 // when the input has no quantum and no M is given, or M is not finite and
 // positive.
+// The input's coordinate step: the finest of a LAS file's scales; 0 for a
+// format that declares none.
+double coordinate_quantum(const io::SourceMetadata& metadata);
+
 KeptLattice kept_lattice(std::optional<double> max_error, const io::SourceMetadata& metadata,
                          const std::array<double, 3>& bbox_min, const std::string& label);
 

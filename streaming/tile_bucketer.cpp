@@ -335,6 +335,12 @@ void TileBuckets::load(std::size_t tile, io::PointBlock& out) const {
   out = read_tile_buckets(dir_.path(), tile, base, layout_of_points_, c.own, c.halo);
 }
 
+void TileBuckets::hand_back(io::PointBlock points) {
+  if (!in_memory_ || !handed_over_) throw Error(ErrorCode::Internal, "no in-memory tile was handed over");
+  resident_ = std::move(points);
+  handed_over_ = false;
+}
+
 TileBuckets bucket_points(const BucketingOptions& options) {
   validate(options);
   // Made first so an unusable temporary directory fails before the long

@@ -106,6 +106,10 @@ class TileBuckets {
   // As load, except that a cloud held in memory (one tile) is handed over,
   // not copied: it cannot be loaded again (Internal).
   void hand_over(std::size_t tile, io::PointBlock& out);
+  // Takes back the points hand_over gave out, for a cloud held in memory
+  // whose coding changed its course (they can be handed over again).
+  // Throws Internal when nothing was handed over.
+  void hand_back(io::PointBlock points);
 
  private:
   friend TileBuckets bucket_points(const BucketingOptions& options);

@@ -54,6 +54,8 @@ class TileEncoding {
   TileEncoding& operator=(const TileEncoding&) = delete;
 
   const TilePoints& points() const { return points_; }
+  // The points, moved out: the encoding is done with (destroy it next).
+  TilePoints release_points() && { return std::move(points_); }
   // Spacing measures of `count` of its own points, for the parameters.
   engine::SpacingSamples spacing_samples(std::size_t count);
 

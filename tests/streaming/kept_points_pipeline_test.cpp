@@ -176,3 +176,73 @@ TEST_CASE("kept points give back the shared LAS files' point records", "[streami
     CHECK(records(o.inputs[0]) == records(d.output));
   }
 }
+
+namespace {
+
+// 800 points strewn over a square kilometre: far too sparse for surface
+// patches, as a thinned airborne file is.
+PointBlock strewn_points() {
+  PointBlock b;
+  std::uint64_t state = 12345;
+  const auto next = [&state] {
+    state = state * 6364136223846793005ull + 1442695040888963407ull;
+    return static_cast<double>(state >> 11) / 9007199254740992.0;
+  };
+  for (int i = 0; i < 800; ++i) b.xyz.insert(b.xyz.end(), {1000 * next(), 1000 * next(), 50 + 5 * next()});
+  return b;
+}
+
+std::string joined_notes(const sspc::streaming::CompressionReport& r) {
+  std::string all;
+  for (const std::string& n : r.notes) all += n + "\n";
+  return all;
+}
+
+}  // namespace
+
+TEST_CASE("a cloud too sparse for patches is kept, when its format declares a step", "[streaming][kept]") {
+  sspc::test::ScratchDir dir("kept-sparse");
+  const PointBlock points = strewn_points();
+  for (const char* name : {"in.las", "in.ply"}) {
+    sspc::io::PointWriterOptions w;
+    w.double_precision = true;
+    auto writer = sspc::io::open_point_writer(dir.file(name), w);
+    writer->write(points);
+    writer->commit();
+  }
+  CompressOptions o;
+  o.inputs = {dir.file("in.las")};
+  o.output = dir.file("las.sspc");
+  const auto r = sspc::streaming::compress_file(o);
+  INFO(joined_notes(r));
+  REQUIRE(r.params.kept_points);
+  CHECK(joined_notes(r).find("too few to learn from") != std::string::npos);
+  DecompressOptions d;
+  d.input = o.output;
+  d.output = dir.file("las.ply");
+  sspc::streaming::decompress_file(d);
+  const PointBlock out = sspc::io::read_all(*sspc::io::open_point_reader(d.output));
+  REQUIRE(out.size() == points.size());
+  // Each decoded point is one of the input's, to the LAS file's step.
+  const PointBlock stored = sspc::io::read_all(*sspc::io::open_point_reader(dir.file("in.las")));
+  std::vector<std::array<double, 3>> a(stored.size()), b(out.size());
+  for (std::size_t i = 0; i < a.size(); ++i) a[i] = {stored.xyz[3 * i], stored.xyz[3 * i + 1], stored.xyz[3 * i + 2]};
+  for (std::size_t i = 0; i < b.size(); ++i) b[i] = {out.xyz[3 * i], out.xyz[3 * i + 1], out.xyz[3 * i + 2]};
+  std::sort(a.begin(), a.end());
+  std::sort(b.begin(), b.end());
+  double farthest = 0;
+  for (std::size_t i = 0; i < a.size(); ++i)
+    for (int k = 0; k < 3; ++k) farthest = std::max(farthest, std::abs(a[i][k] - b[i][k]));
+  CHECK(farthest <= r.params.direct_error);
+
+  SECTION("a given error resamples it with patches") {
+    o.output = dir.file("error.sspc");
+    o.codec.error = 1.0;
+    CHECK_FALSE(sspc::streaming::compress_file(o).params.kept_points);
+  }
+  SECTION("a format with no declared step keeps patches") {
+    o.inputs = {dir.file("in.ply")};
+    o.output = dir.file("ply.sspc");
+    CHECK_FALSE(sspc::streaming::compress_file(o).params.kept_points);
+  }
+}
