@@ -19,6 +19,7 @@ add_library(sspc_io STATIC
   las_reader.cpp
   las_writer.cpp
   multi_file_reader.cpp
+  scene_share.cpp
   pcd_header.cpp
   pcd_reader.cpp
   pcd_writer.cpp

@@ -27,6 +27,18 @@ std::size_t CountedPointReader::read(PointBlock& block, std::size_t max_points) 
   return n;
 }
 
+void CountedPointReader::start_at(std::uint64_t record) {
+  const std::uint64_t step = start_step();
+  if (done_ != 0 || record > count_ || (record != 0 && (step == 0 || record % step != 0)))
+    throw Error(ErrorCode::InvalidArgument, path() + ": a read cannot start at point " + std::to_string(record) +
+                                                " of " + std::to_string(count_) + " here");
+  if (record == 0) return;
+  move_to(record);
+  done_ = record;
+}
+
+void CountedPointReader::move_to(std::uint64_t record) { PointReader::start_at(record); }
+
 void CountedPointReader::set_attributes(std::vector<AttributeField> fields) {
   check_unique_names(fields, path());
   attributes_ = std::move(fields);

@@ -20,6 +20,7 @@ class CountedPointReader : public PointReader {
   const std::vector<AttributeField>& attribute_fields() const final { return attributes_; }
   std::size_t read(PointBlock& block, std::size_t max_points) final;
   const SourceMetadata& metadata() const final { return metadata_; }
+  void start_at(std::uint64_t record) final;
 
  protected:
   explicit CountedPointReader(PointFormat format) { metadata_.format = format; }
@@ -39,6 +40,10 @@ class CountedPointReader : public PointReader {
   // value that cannot be stored too).
   virtual void decode(std::uint64_t first, std::size_t n, double* xyz,
                       float* normals, AttributeTable& attributes) = 0;
+
+  // Moves the format's position to record `record`, which start_at has
+  // checked against start_step(); only formats with a start step have one.
+  virtual void move_to(std::uint64_t record);
 
   SourceMetadata metadata_;
 

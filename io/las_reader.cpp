@@ -191,6 +191,8 @@ class LasPointReader final : public CountedPointReader {
   }
 
   const std::string& path() const override { return in_.name(); }
+  // Uncompressed records have a fixed length; LAZ chunks are read whole.
+  std::uint64_t start_step() const override { return laz_ ? 0 : 1; }
   std::vector<std::string> dropped_fields() const override {
     if (!las_has_wave_packets(header_.frame.point_format)) return {};
     return {"wave packet descriptors of point format " + std::to_string(header_.frame.point_format) +
@@ -252,6 +254,10 @@ class LasPointReader final : public CountedPointReader {
     points_read_ = 0;
     for (const CopcNode& n : nodes) points_read_ += n.point_count;
     laz_->select_chunks(copc_node_chunks(nodes, table, source->name()));
+  }
+
+  void move_to(std::uint64_t record) override {
+    in_.seek(header_.point_data_offset + record * header_.record_length);
   }
 
   void decode(std::uint64_t first, std::size_t n, double* xyz, float*, AttributeTable& attributes) override {

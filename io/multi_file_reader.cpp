@@ -155,17 +155,22 @@ void sort_scene_inputs(std::vector<std::string>& paths) {
 }
 
 MultiFileReader::MultiFileReader(std::vector<std::string> paths, AttributeSelection selection,
-                                 ReadProgressSink progress, PointReaderOptions options)
+                                 ReadProgressSink progress, PointReaderOptions options,
+                                 std::vector<RecordRange> share)
     : paths_(std::move(paths)),
       selection_(std::move(selection)),
       progress_(std::move(progress)),
-      options_(std::move(options)) {
+      options_(std::move(options)),
+      share_(std::move(share)) {
   if (paths_.empty()) throw Error(ErrorCode::InvalidArgument, "no input file given");
+  if (!share_.empty() && share_.size() != paths_.size())
+    throw Error(ErrorCode::InvalidArgument, scene_label(paths_) + ": a share of " + std::to_string(share_.size()) +
+                                                " files for " + std::to_string(paths_.size()));
   label_ = scene_label(paths_);
   std::vector<SourceMetadata> frames;
   std::set<std::string> dropped;
   for (std::size_t i = 0; i < paths_.size(); ++i) {
-    const std::unique_ptr<PointReader> r = open(i);
+    const std::unique_ptr<PointReader> r = open(i, false);
     if (i == 0) {
       normals_ = r->has_normals();
       fields_ = r->attribute_fields();
@@ -186,8 +191,10 @@ MultiFileReader::MultiFileReader(std::vector<std::string> paths, AttributeSelect
   merge_frames(frames);
 }
 
-std::unique_ptr<PointReader> MultiFileReader::open(std::size_t file) const {
-  return select_attributes(open_point_reader(paths_[file], options_), selection_);
+std::unique_ptr<PointReader> MultiFileReader::open(std::size_t file, bool in_share) const {
+  std::unique_ptr<PointReader> whole = open_point_reader(paths_[file], options_);
+  if (in_share && !share_.empty()) whole = read_range(std::move(whole), share_[file]);
+  return select_attributes(std::move(whole), selection_);
 }
 
 void MultiFileReader::merge_frames(const std::vector<SourceMetadata>& frames) {
@@ -239,7 +246,11 @@ std::size_t MultiFileReader::read(PointBlock& block, std::size_t max_points) {
         block.clear();
         return 0;
       }
-      current_ = open(next_);
+      if (!share_.empty() && share_[next_].size() == 0) {
+        ++next_;  // outside the share: not opened
+        continue;
+      }
+      current_ = open(next_, true);
       if (current_->has_normals() != normals_ || current_->attribute_fields() != fields_)
         throw Error(ErrorCode::Corrupted,
                     paths_[next_] + ": input changed since it was opened: its normals or attributes differ");
@@ -265,6 +276,20 @@ std::unique_ptr<PointReader> open_scene_reader(std::vector<std::string> paths, c
   if (paths.size() == 1) return select_attributes(open_point_reader(paths[0], options), selection);
   sort_scene_inputs(paths);
   return std::make_unique<MultiFileReader>(std::move(paths), selection, std::move(progress), std::move(options));
+}
+
+std::unique_ptr<PointReader> open_scene_share(std::vector<std::string> paths, const AttributeSelection& selection,
+                                              std::vector<RecordRange> share, ReadProgressSink progress,
+                                              PointReaderOptions options) {
+  if (paths.empty()) throw Error(ErrorCode::InvalidArgument, "no input file given");
+  if (share.size() != paths.size())
+    throw Error(ErrorCode::InvalidArgument, scene_label(paths) + ": a share of " + std::to_string(share.size()) +
+                                                " files for " + std::to_string(paths.size()));
+  if (paths.size() == 1)
+    return select_attributes(read_range(open_point_reader(paths[0], options), share[0]), selection);
+  sort_scene_inputs(paths);
+  return std::make_unique<MultiFileReader>(std::move(paths), selection, std::move(progress), std::move(options),
+                                           std::move(share));
 }
 
 }  // namespace sspc::io

@@ -14,6 +14,7 @@
 
 #include "io/attribute_selection.hpp"
 #include "io/point_reader.hpp"
+#include "io/scene_share.hpp"
 #include "io/source_metadata.hpp"
 
 namespace sspc::io {
@@ -67,8 +68,11 @@ class MultiFileReader final : public PointReader {
  public:
   // options: how each file is opened (a region hint goes to every file, so
   // each COPC file reads only the octree nodes that meet it).
+  // share: one range per file (io/scene_share.hpp), the records read() reads
+  // of it, a file with none left unread; empty: every file whole. The
+  // files' checks and metadata are those of every file whole all the same.
   MultiFileReader(std::vector<std::string> paths, AttributeSelection selection, ReadProgressSink progress = {},
-                  PointReaderOptions options = {});
+                  PointReaderOptions options = {}, std::vector<RecordRange> share = {});
 
   const std::string& path() const override { return label_; }
   std::uint64_t point_count() const override { return point_count_; }
@@ -80,13 +84,15 @@ class MultiFileReader final : public PointReader {
   std::size_t read(PointBlock& block, std::size_t max_points) override;
 
  private:
-  std::unique_ptr<PointReader> open(std::size_t file) const;
+  // The file whole, or (in_share) its range of the share.
+  std::unique_ptr<PointReader> open(std::size_t file, bool in_share) const;
   void merge_frames(const std::vector<SourceMetadata>& frames);
 
   std::vector<std::string> paths_;
   AttributeSelection selection_;
   ReadProgressSink progress_;
   PointReaderOptions options_;
+  std::vector<RecordRange> share_;
   std::string label_;  // "first (and N more files)", for messages
   std::uint64_t point_count_ = 0;
   bool normals_ = false;
@@ -104,5 +110,12 @@ class MultiFileReader final : public PointReader {
 // (sort_scene_inputs). Throws InvalidArgument for no file.
 std::unique_ptr<PointReader> open_scene_reader(std::vector<std::string> paths, const AttributeSelection& selection,
                                                ReadProgressSink progress = {}, PointReaderOptions options = {});
+
+// The same reading only `share` of the scene: one range per file, the files
+// in the canonical order (scene_share over file_extents of the sorted
+// paths). Throws InvalidArgument when the share has another file count.
+std::unique_ptr<PointReader> open_scene_share(std::vector<std::string> paths, const AttributeSelection& selection,
+                                              std::vector<RecordRange> share, ReadProgressSink progress = {},
+                                              PointReaderOptions options = {});
 
 }  // namespace sspc::io

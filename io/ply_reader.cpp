@@ -129,6 +129,7 @@ class PlyPointReader final : public CountedPointReader {
     fields_ = find_vertex_fields(vertex, in_.name());
     set_points(vertex.count, fields_.has_normals);
     set_attributes(fields_.attributes);
+    vertex_start_ = in_.position();
     decoder_ = header_.format == PlyFormat::Ascii
                    ? make_ascii_vertex_decoder(header_, fields_)
                    : make_binary_vertex_decoder(header_, fields_);
@@ -136,6 +137,11 @@ class PlyPointReader final : public CountedPointReader {
 
   const std::string& path() const override { return in_.name(); }
   std::vector<std::string> dropped_fields() const override { return fields_.dropped; }
+  // Binary records of a fixed size can be found by their index.
+  std::uint64_t start_step() const override {
+    const PlyElement& vertex = header_.elements[header_.vertex_element];
+    return header_.format != PlyFormat::Ascii && !vertex.has_lists() ? 1 : 0;
+  }
   bool float_coordinates() const override {
     const PlyElement& vertex = header_.elements[header_.vertex_element];
     for (int a = 0; a < 3; ++a)
@@ -149,8 +155,13 @@ class PlyPointReader final : public CountedPointReader {
     decoder_->decode(in_, first, n, xyz, normals, attributes);
   }
 
+  void move_to(std::uint64_t record) override {
+    in_.seek(vertex_start_ + record * header_.elements[header_.vertex_element].min_binary_record_size());
+  }
+
   SequentialReader in_;
   PlyHeader header_;
+  std::uint64_t vertex_start_ = 0;  // byte offset of the first vertex record
   VertexFields fields_;
   std::unique_ptr<VertexDecoder> decoder_;
 };

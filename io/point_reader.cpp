@@ -1,5 +1,6 @@
 #include "io/point_reader.hpp"
 
+#include "error/error.hpp"
 #include "io/source_metadata.hpp"
 
 namespace sspc::io {
@@ -12,6 +13,12 @@ const SourceMetadata& PointReader::metadata() const {
 const std::vector<AttributeField>& PointReader::attribute_fields() const {
   static const std::vector<AttributeField> kNone;
   return kNone;
+}
+
+void PointReader::start_at(std::uint64_t record) {
+  if (record == 0) return;
+  throw Error(ErrorCode::InvalidArgument,
+              path() + ": a read cannot start at point " + std::to_string(record) + " of this file");
 }
 
 PointBlock read_all(PointReader& reader) {

@@ -42,6 +42,14 @@ class PointReader {
   // What the file says about its frame, for a writer to give back. The
   // default holds the format PLY and nothing else.
   virtual const SourceMetadata& metadata() const;
+  // Where a read can start inside the file, so that several processes can
+  // each read a part of it (io/scene_share.hpp): at any multiple of this
+  // many records; 0 when only at the first (text, lists, compressed
+  // chunks), the default.
+  virtual std::uint64_t start_step() const { return 0; }
+  // Before the first read: reads begin at record `record`, a multiple of
+  // start_step() at most point_count(). Throws InvalidArgument otherwise.
+  virtual void start_at(std::uint64_t record);
 };
 
 // Reads every remaining point of `reader` into one block.

@@ -41,6 +41,11 @@ std::size_t SequentialReader::read(std::span<std::uint8_t> out) {
   return done + more;
 }
 
+void SequentialReader::seek(std::uint64_t position) {
+  position_ = std::min(position, source_->size());
+  begin_ = end_ = 0;
+}
+
 std::uint64_t SequentialReader::skip(std::uint64_t n) {
   if (n <= buffered()) {
     begin_ += static_cast<std::size_t>(n);

@@ -27,6 +27,9 @@ class SequentialReader {
 
   // Copies up to out.size() bytes; fewer only at the end of the source.
   std::size_t read(std::span<std::uint8_t> out);
+  // Moves to byte `position` (at most the source's size); the line number
+  // no longer counts from the start after it.
+  void seek(std::uint64_t position);
   // Skips up to n bytes; returns how many were skipped.
   std::uint64_t skip(std::uint64_t n);
   // Reads the next line without its "\n" or "\r\n"; false at the end of the

@@ -18,6 +18,7 @@ add_library(sspc_streaming STATIC
   bucket_file.cpp
   scratch_dir.cpp
   tile_bucketer.cpp
+  point_block_bytes.cpp
   cell_grid.cpp
   tile_layout.cpp
 )
@@ -30,7 +31,7 @@ target_link_libraries(sspc_streaming
 # The MPI job, in a library of its own so that only it (and the command
 # line that calls it) sees MPI.
 if(SSPC_MPI)
-  add_library(sspc_streaming_mpi STATIC mpi_compression.cpp mpi_container_file.cpp)
+  add_library(sspc_streaming_mpi STATIC mpi_compression.cpp mpi_container_file.cpp mpi_bucketing_group.cpp)
   add_library(sspc::streaming_mpi ALIAS sspc_streaming_mpi)
   target_link_libraries(sspc_streaming_mpi
     PUBLIC sspc::streaming MPI::MPI_CXX

@@ -82,9 +82,16 @@ std::string bucket_path(const std::string& directory, std::size_t tile, BucketKi
   return (std::filesystem::path(directory) / ("tile-" + std::to_string(tile) + suffix)).string();
 }
 
+std::string bucket_part_path(const std::string& directory, std::size_t tile, BucketKind kind, int part) {
+  const char* what = kind == BucketKind::Own ? "-own." : "-halo.";
+  return (std::filesystem::path(directory) / ("tile-" + std::to_string(tile) + what + std::to_string(part) + ".bin"))
+      .string();
+}
+
 BucketWriterSet::BucketWriterSet(std::string directory, std::vector<std::array<double, 3>> bases,
-                                 BucketLayout layout, std::size_t buffer_budget)
+                                 BucketLayout layout, std::size_t buffer_budget, int part)
     : directory_(std::move(directory)),
+      part_(part),
       bases_(std::move(bases)),
       layout_(std::move(layout)),
       record_size_(layout_.record_size()),
@@ -102,7 +109,8 @@ BucketWriterSet::~BucketWriterSet() {
 }
 
 std::string BucketWriterSet::path(std::size_t slot) const {
-  return bucket_path(directory_, slot / 2, static_cast<BucketKind>(slot % 2));
+  const auto kind = static_cast<BucketKind>(slot % 2);
+  return part_ < 0 ? bucket_path(directory_, slot / 2, kind) : bucket_part_path(directory_, slot / 2, kind, part_);
 }
 
 void BucketWriterSet::append(std::size_t tile, BucketKind kind, const io::PointBlock& block, std::size_t i) {
@@ -187,6 +195,28 @@ void read_bucket(const std::string& path, const std::array<double, 3>& base, con
     decode(chunk.data(), n, base, layout, out);
     done += n;
   }
+}
+
+void read_bucket_parts(const std::string& directory, std::size_t tile, BucketKind kind, int parts,
+                       const std::array<double, 3>& base, const BucketLayout& layout, std::uint64_t records,
+                       io::PointBlock& out) {
+  if (parts == 0) return read_bucket(bucket_path(directory, tile, kind), base, layout, records, out);
+  const std::size_t size = layout.record_size();
+  std::uint64_t read = 0;
+  for (int part = 0; part < parts; ++part) {
+    const std::string path = bucket_part_path(directory, tile, kind, part);
+    // A size that is not whole records is read_bucket's to report.
+    const std::uint64_t in_part = (bucket_bytes(path) + size - 1) / size;
+    if (in_part > records - read)
+      throw Error(ErrorCode::Corrupted, path + ": the parts of the bucket hold more than its " +
+                                            std::to_string(records) + " records");
+    read_bucket(path, base, layout, in_part, out);
+    read += in_part;
+  }
+  if (read != records)
+    throw Error(ErrorCode::Corrupted, bucket_path(directory, tile, kind) + ": its " + std::to_string(parts) +
+                                          " parts hold " + std::to_string(read) + " records, expected " +
+                                          std::to_string(records));
 }
 
 }  // namespace sspc::streaming

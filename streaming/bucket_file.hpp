@@ -35,6 +35,12 @@ struct BucketLayout {
 // "<directory>/tile-<index>-own.bin" or "<directory>/tile-<index>-halo.bin"
 std::string bucket_path(const std::string& directory, std::size_t tile, BucketKind kind);
 
+// When several processes bucket the input together, each its share of it
+// (streaming/bucketing_group.hpp), each writes its own part of a bucket:
+// "<directory>/tile-<index>-own.<part>.bin" and so on. The parts in part
+// order are the bucket, since the shares in part order are the input.
+std::string bucket_part_path(const std::string& directory, std::size_t tile, BucketKind kind, int part);
+
 // Appends records to many bucket files through per-bucket buffers. Memory is
 // bounded by `buffer_budget` bytes in total (each bucket gets an equal share,
 // capped at kMaxBucketBuffer, at least one record) and by kMaxOpenFiles open
@@ -46,8 +52,9 @@ class BucketWriterSet {
   static constexpr std::size_t kMaxOpenFiles = 64;
 
   // One base point per tile: records hold the point minus its tile's base.
+  // part >= 0: the set writes that part of every bucket (bucket_part_path).
   BucketWriterSet(std::string directory, std::vector<std::array<double, 3>> bases, BucketLayout layout,
-                  std::size_t buffer_budget);
+                  std::size_t buffer_budget, int part = -1);
   ~BucketWriterSet();  // closes handles without flushing: finish() did or failed
   BucketWriterSet(const BucketWriterSet&) = delete;
   BucketWriterSet& operator=(const BucketWriterSet&) = delete;
@@ -69,6 +76,7 @@ class BucketWriterSet {
   void close(std::size_t slot);
 
   std::string directory_;
+  int part_ = -1;
   std::vector<std::array<double, 3>> bases_;
   BucketLayout layout_;
   std::size_t record_size_;
@@ -88,5 +96,13 @@ class BucketWriterSet {
 // with `records`, Truncated when it ends early while being read.
 void read_bucket(const std::string& path, const std::array<double, 3>& base, const BucketLayout& layout,
                  std::uint64_t records, io::PointBlock& out);
+
+// read_bucket of tile `tile`'s bucket of `kind`: the one file when `parts`
+// is 0, else parts 0 to parts - 1 in order (each as long as its file; a
+// missing one is empty), which must hold `records` together (Corrupted
+// naming the directory and tile otherwise).
+void read_bucket_parts(const std::string& directory, std::size_t tile, BucketKind kind, int parts,
+                       const std::array<double, 3>& base, const BucketLayout& layout, std::uint64_t records,
+                       io::PointBlock& out);
 
 }  // namespace sspc::streaming

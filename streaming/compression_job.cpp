@@ -43,8 +43,9 @@ double halo_from_probe(const io::PointBlock& probe, const CompressOptions& optio
   }
 }
 
-TileBuckets bucket(const CompressOptions& options, const ResourcePlan& plan) {
+TileBuckets bucket(const CompressOptions& options, const ResourcePlan& plan, const BucketingGroup* group) {
   BucketingOptions b;
+  b.group = group;
   b.inputs = options.inputs;
   b.temp_dir = temp_parent(options);
   b.target_points = options.tile_points ? options.tile_points : plan.tile_points;
@@ -149,11 +150,21 @@ std::uint64_t journal_key(const PreparedCompression& job, const CompressOptions&
 
 }  // namespace
 
-std::unique_ptr<PreparedCompression> prepare_compression(const CompressOptions& options, const ResourcePlan& plan,
-                                                         tbb::task_arena& arena) {
+TileBuckets bucket_input(const CompressOptions& options, const ResourcePlan& plan, tbb::task_arena& arena,
+                         const BucketingGroup* group) {
   if (options.progress) options.progress({"bucketing", 0, 0, 0, 0, 0, 0});
   // Pass 1's reads run on the job's threads too.
-  auto job = std::make_unique<PreparedCompression>(arena.execute([&] { return bucket(options, plan); }));
+  return arena.execute([&] { return bucket(options, plan, group); });
+}
+
+std::unique_ptr<PreparedCompression> prepare_compression(const CompressOptions& options, const ResourcePlan& plan,
+                                                         tbb::task_arena& arena) {
+  return prepare_compression(options, arena, bucket_input(options, plan, arena, nullptr));
+}
+
+std::unique_ptr<PreparedCompression> prepare_compression(const CompressOptions& options, tbb::task_arena& arena,
+                                                         TileBuckets pass1) {
+  auto job = std::make_unique<PreparedCompression>(std::move(pass1));
   TileBuckets& buckets = job->buckets;
   CompressionReport& report = job->report;
   report.points_in = buckets.point_count();

@@ -45,6 +45,15 @@ struct PreparedCompression {
 std::unique_ptr<PreparedCompression> prepare_compression(const CompressOptions& options, const ResourcePlan& plan,
                                                          tbb::task_arena& arena);
 
+// Pass 1 alone, on `arena`'s threads: this process alone (group null), or
+// its share of the input in `group` (collective; streaming/tile_bucketer.hpp).
+TileBuckets bucket_input(const CompressOptions& options, const ResourcePlan& plan, tbb::task_arena& arena,
+                         const BucketingGroup* group);
+
+// The sample and the rest of the preparation, from pass 1's buckets.
+std::unique_ptr<PreparedCompression> prepare_compression(const CompressOptions& options, tbb::task_arena& arena,
+                                                         TileBuckets pass1);
+
 // Loads tiles from the job's buckets (the one in-memory tile handed over).
 TileLoader bucket_loader(PreparedCompression& job);
 

@@ -98,6 +98,8 @@ struct CompressionReport {
   std::vector<std::string> dropped_fields;       // what the input has that is not kept
   std::vector<std::string> notes;                // how several files were merged; journal parts not used
   std::uint64_t resumed_tiles = 0;               // taken from the journal, not coded
+  // Under MPI, on rank 0: the input's points each rank read in pass 1.
+  std::vector<std::uint64_t> points_read_by_rank;
   double seconds = 0;
 };
 

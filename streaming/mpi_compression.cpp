@@ -23,6 +23,7 @@
 #include "streaming/bucket_file.hpp"
 #include "streaming/compression_job.hpp"
 #include "streaming/job_journal.hpp"
+#include "streaming/mpi_bucketing_group.hpp"
 #include "streaming/mpi_container_file.hpp"
 #include "streaming/seed_chunks.hpp"
 #include "streaming/tile_coding.hpp"
@@ -120,6 +121,7 @@ struct SharedJob {
   std::string bucket_directory;
   std::string bucket_host;
   BucketLayout layout;
+  int parts = 0;  // TileBuckets::parts
   bool in_memory = false;  // one tile, held by rank 0
   std::vector<JobTile> tiles;  // container order
   std::uint64_t head_size = 0;
@@ -151,6 +153,7 @@ Message describe(const PreparedCompression& job, std::uint64_t head_size) {
     m.put(f.type);
     m.put(f.kind);
   }
+  m.put<int>(job.buckets.parts());
   m.put<bool>(job.buckets.tile_count() == 1);
   m.put<std::uint64_t>(job.tiles.size());
   for (std::size_t t : job.tiles) m.put(JobTile{t, job.buckets.tile_box(t), job.buckets.counts(t)});
@@ -185,6 +188,7 @@ SharedJob understand(Message& m) {
     f.kind = m.get<io::AttributeKind>();
     s.layout.attributes.push_back(f);
   }
+  s.parts = m.get<int>();
   s.in_memory = m.get<bool>();
   s.tiles.resize(static_cast<std::size_t>(m.get<std::uint64_t>()));
   for (JobTile& t : s.tiles) t = m.get<JobTile>();
@@ -202,6 +206,13 @@ std::pair<std::size_t, std::size_t> share_of(const SharedJob& job, int rank, int
   return contiguous_share(points, rank, ranks);
 }
 
+// The input's points each rank read in pass 1, on rank 0 (empty elsewhere).
+std::vector<std::uint64_t> points_read_by_rank(std::uint64_t mine, int rank, int ranks) {
+  std::vector<std::uint64_t> all(rank == 0 ? static_cast<std::size_t>(ranks) : 0);
+  MPI_Gather(&mine, 1, MPI_UINT64_T, all.data(), 1, MPI_UINT64_T, 0, MPI_COMM_WORLD);
+  return all;
+}
+
 // Reads a tile from the shared bucket directory, as TileBuckets::load does.
 TilePoints read_tile(const SharedJob& job, const JobTile& t) {
   TilePoints p;
@@ -209,10 +220,10 @@ TilePoints read_tile(const SharedJob& job, const JobTile& t) {
   p.box = t.box;
   p.own = static_cast<std::size_t>(t.counts.own);
   p.points.set_attribute_fields(job.layout.attributes);
-  read_bucket(bucket_path(job.bucket_directory, t.tile, BucketKind::Own), t.box.min, job.layout, t.counts.own,
-              p.points);
-  read_bucket(bucket_path(job.bucket_directory, t.tile, BucketKind::Halo), t.box.min, job.layout, t.counts.halo,
-              p.points);
+  read_bucket_parts(job.bucket_directory, t.tile, BucketKind::Own, job.parts, t.box.min, job.layout, t.counts.own,
+                    p.points);
+  read_bucket_parts(job.bucket_directory, t.tile, BucketKind::Halo, job.parts, t.box.min, job.layout,
+                    t.counts.halo, p.points);
   return p;
 }
 
@@ -319,9 +330,15 @@ CompressionReport compress_file_mpi(const CompressOptions& options, const MpiSes
   std::unique_ptr<PreparedCompression> job;
   std::vector<std::uint8_t> head;
   Message description;
+  // Pass 1 over all ranks, each its share of the input; then the sample on
+  // rank 0 from the buckets.
+  const MpiBucketingGroup group(session);
+  std::optional<TileBuckets> buckets;
+  buckets.emplace(bucket_input(options, plan, arena, &group));
+  const std::vector<std::uint64_t> points_read = points_read_by_rank(buckets->points_read(), rank, session.size());
   session.agree([&] {
     if (rank != 0) return;
-    job = prepare_compression(options, plan, arena);
+    job = prepare_compression(options, arena, std::move(*buckets));
     head = io::encode_container_head(options.output, job->header, job->parameters, job->dictionary, job->metadata,
                                      job->attribute_blob);
     description = describe(*job, head.size());
@@ -338,7 +355,9 @@ CompressionReport compress_file_mpi(const CompressOptions& options, const MpiSes
     share_points += shared.tiles[i].counts.own;
   }
 
+  buckets.reset();  // rank 0's are the job's now; the others' own nothing
   CompressionReport report = rank == 0 ? job->report : CompressionReport{};
+  report.points_read_by_rank = points_read;
   RankFrames frames;
   std::optional<JobJournal> journal;
   session.agree([&] {

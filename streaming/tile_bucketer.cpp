@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <limits>
 #include <memory>
@@ -10,10 +11,13 @@
 
 #include "error/error.hpp"
 #include "io/point_format.hpp"
+#include "io/checksum.hpp"
 #include "io/region_filter.hpp"
+#include "io/scene_share.hpp"
 #include "io/source_metadata.hpp"
 #include "streaming/block_pipeline.hpp"
 #include "streaming/bucket_file.hpp"
+#include "streaming/point_block_bytes.hpp"
 
 namespace sspc::streaming {
 
@@ -32,22 +36,35 @@ bool is_finite_point(const double* p) {
   return std::isfinite(p[0]) && std::isfinite(p[1]) && std::isfinite(p[2]);
 }
 
-std::unique_ptr<io::PointReader> open_input(const BucketingOptions& options, int read) {
+// This process's share of the input: one range per file in the canonical
+// order; empty when it reads the whole input (alone).
+using InputShare = std::vector<io::RecordRange>;
+
+io::PointReaderOptions reader_hint(const BucketingOptions& options) {
+  io::PointReaderOptions hint;
+  if (options.crop) hint.region = *options.crop;
+  hint.xyz_columns = options.xyz_columns;
+  return hint;
+}
+
+std::unique_ptr<io::PointReader> open_input(const BucketingOptions& options, int read, const InputShare& share) {
   io::ReadProgressSink progress;
   if (options.progress) progress = [&options, read](const io::ReadProgress& p) { options.progress(read, p); };
   // The crop goes to every file as a region hint too: a COPC file then
   // reads only the octree nodes that meet it.
-  io::PointReaderOptions hint;
-  if (options.crop) hint.region = *options.crop;
-  hint.xyz_columns = options.xyz_columns;
-  auto reader = io::open_scene_reader(options.inputs, options.attributes, std::move(progress), hint);
+  const io::PointReaderOptions hint = reader_hint(options);
+  auto reader = share.empty() ? io::open_scene_reader(options.inputs, options.attributes, std::move(progress), hint)
+                              : io::open_scene_share(options.inputs, options.attributes, share, std::move(progress),
+                                                     hint);
   return options.crop ? io::keep_inside(std::move(reader), *options.crop) : std::move(reader);
 }
 
 
 struct Survey {
-  std::uint64_t finite = 0;
+  std::uint64_t finite = 0;   // of the whole input, once combined
   std::uint64_t dropped = 0;
+  std::uint64_t share_finite = 0;  // of this process's share
+  std::uint64_t share_read = 0;    // points of the share, finite or not
   BucketLayout layout;
   std::vector<std::string> dropped_fields;  // what the reader leaves out
   std::vector<double> peaks;                 // of each attribute
@@ -140,9 +157,9 @@ void take_bounds(const io::PointBlock& block, const BlockBounds& b, std::size_t 
 }
 
 // Read 1: bounding box, counts and the probe.
-Survey survey(const BucketingOptions& options, std::size_t probe_points, std::uint64_t resident_points,
-              std::size_t tokens) {
-  auto reader = open_input(options, 1);
+Survey survey(const BucketingOptions& options, const InputShare& share, std::size_t probe_points,
+              std::uint64_t resident_points, std::size_t tokens) {
+  auto reader = open_input(options, 1, share);
   constexpr double kInf = std::numeric_limits<double>::infinity();
   Survey s;
   s.layout = BucketLayout{reader->has_normals(), reader->attribute_fields(), options.exact_coordinates};
@@ -162,11 +179,10 @@ Survey survey(const BucketingOptions& options, std::size_t probe_points, std::ui
       [&](const PointBlockJob<BlockBounds>& job) {
         take_bounds(job.points, job.result, probe_points, resident_points, s);
       });
-  if (s.finite == 0) s.lo = s.hi = {0, 0, 0};
   // After the read: the sources' counts are then those read.
   s.metadata = reader->metadata();
-  if (s.metadata.sources.empty())
-    s.metadata.sources.push_back({std::filesystem::path(options.inputs[0]).filename().string(), s.finite + s.dropped});
+  s.share_finite = s.finite;
+  s.share_read = s.finite + s.dropped;
   return s;
 }
 
@@ -224,14 +240,14 @@ void find_places(const io::PointBlock& block, const Survey& s, BlockPlaces& b, P
 void check_unchanged(const std::string& input, const Survey& s, const PointBlockJob<BlockPlaces>& job,
                      std::uint64_t& seen) {
   const BlockPlaces& b = job.result;
-  if (b.all_inside && seen + b.finite <= s.finite) {
+  if (b.all_inside && seen + b.finite <= s.share_finite) {
     seen += b.finite;
     return;
   }
   for (std::size_t i = 0; i < job.points.size(); ++i) {
     const double* p = &job.points.xyz[3 * i];
     if (!is_finite_point(p)) continue;
-    if (++seen > s.finite || !inside(s, p))
+    if (++seen > s.share_finite || !inside(s, p))
       changed(input, "point " + std::to_string(job.first_index + i) + " is new or outside the first read's box");
   }
 }
@@ -239,9 +255,10 @@ void check_unchanged(const std::string& input, const Survey& s, const PointBlock
 // Reads 2 and 3: find(job) in parallel, then, in file order, the check and
 // take(job).
 template <class Find, class Take>
-void reread(const BucketingOptions& options, int read, const Survey& s, std::size_t tokens, Find&& find, Take&& take) {
+void reread(const BucketingOptions& options, const InputShare& share, int read, const Survey& s, std::size_t tokens,
+            Find&& find, Take&& take) {
   const std::string input = io::scene_label(options.inputs);
-  auto reader = open_input(options, read);
+  auto reader = open_input(options, read, share);
   if (reader->has_normals() != s.layout.normals) changed(input, "normals appeared or vanished");
   if (reader->attribute_fields() != s.layout.attributes) changed(input, "its attributes changed");
   std::uint64_t seen = 0;
@@ -249,16 +266,16 @@ void reread(const BucketingOptions& options, int read, const Survey& s, std::siz
     check_unchanged(input, s, job, seen);
     take(job);
   });
-  if (seen != s.finite)
-    changed(input, std::to_string(seen) + " finite points, first read had " + std::to_string(s.finite));
+  if (seen != s.share_finite)
+    changed(input, std::to_string(seen) + " finite points, first read had " + std::to_string(s.share_finite));
 }
 
 // Read 2: the population of every fine cell.
-std::vector<std::uint64_t> count_cells(const BucketingOptions& options, const Survey& s, const CellGrid& cells,
-                                       std::size_t tokens) {
+std::vector<std::uint64_t> count_cells(const BucketingOptions& options, const InputShare& share, const Survey& s,
+                                       const CellGrid& cells, std::size_t tokens) {
   std::vector<std::uint64_t> counts(cells.cell_count(), 0);
   reread(
-      options, 2, s, tokens,
+      options, share, 2, s, tokens,
       [&](PointBlockJob<BlockPlaces>& job) {
         find_places(job.points, s, job.result, [&](const double* p) { return cells.cell_of(p[0], p[1]); },
                     [](const double*, std::size_t, BlockPlaces&) {});
@@ -271,11 +288,12 @@ std::vector<std::uint64_t> count_cells(const BucketingOptions& options, const Su
 }
 
 // Read 3: every finite point to its own bucket and to its halo buckets.
-std::vector<TileCounts> distribute(const BucketingOptions& options, const Survey& s, const TileLayout& layout,
-                                   double halo, const std::string& directory, std::size_t tokens) {
+std::vector<TileCounts> distribute(const BucketingOptions& options, const InputShare& share, const Survey& s,
+                                   const TileLayout& layout, double halo, const std::string& directory, int part,
+                                   std::size_t tokens) {
   std::vector<std::array<double, 3>> bases(layout.tile_count());
   for (std::size_t t = 0; t < bases.size(); ++t) bases[t] = layout.box(t).min;
-  BucketWriterSet writers(directory, std::move(bases), s.layout, options.buffer_budget);
+  BucketWriterSet writers(directory, std::move(bases), s.layout, options.buffer_budget, part);
   std::vector<TileCounts> counts(layout.tile_count());
   const auto find = [&](PointBlockJob<BlockPlaces>& job) {
     std::vector<std::size_t> halo_tiles;
@@ -303,16 +321,168 @@ std::vector<TileCounts> distribute(const BucketingOptions& options, const Survey
       }
     }
   };
-  reread(options, 3, s, tokens, find, take);
+  reread(options, share, 3, s, tokens, find, take);
   writers.finish();
   return counts;
+}
+
+
+// ---- Members of a group: what they agree on and combine between reads.
+
+template <class T>
+void put_value(const T& value, std::vector<std::uint8_t>& out) {
+  const auto* p = reinterpret_cast<const std::uint8_t*>(&value);
+  out.insert(out.end(), p, p + sizeof(T));
+}
+
+template <class T>
+T value_at(const std::vector<std::uint8_t>& bytes, std::size_t at) {
+  T value{};
+  if (at + sizeof(T) <= bytes.size()) std::memcpy(&value, bytes.data() + at, sizeof(T));
+  return value;
+}
+
+double broadcast_value(const BucketingGroup& group, double value) {
+  std::vector<std::uint8_t> bytes;
+  put_value(value, bytes);
+  group.broadcast(bytes);
+  return value_at<double>(bytes, 0);
+}
+
+// Member 0's bucket directory, on every member, which must see it.
+void share_directory(const BucketingGroup& group, const std::optional<ScratchDir>& dir, std::string& directory) {
+  std::vector<std::uint8_t> bytes;
+  if (dir) bytes.assign(dir->path().begin(), dir->path().end());
+  group.broadcast(bytes);
+  directory.assign(bytes.begin(), bytes.end());
+  group.agree([&] {
+    if (!dir && !std::filesystem::is_directory(directory))
+      throw Error(ErrorCode::Io, directory + ": the bucket directory made by the first process of the job is not "
+                                             "visible here: --tmp must be a directory they all share");
+  });
+}
+
+// The input as one member sees it: the files in the canonical order, what
+// the cut needs of each, and a digest of those with each file's name, size
+// and time of change.
+struct InputView {
+  std::vector<io::FileExtent> extents;
+  std::uint64_t points = 0;
+  std::uint64_t digest = 0;
+};
+
+InputView input_view(const BucketingOptions& options) {
+  std::vector<std::string> paths = options.inputs;
+  io::sort_scene_inputs(paths);
+  InputView view;
+  view.extents = io::file_extents(paths, reader_hint(options));
+  io::Xxh64 hash;
+  const auto add = [&](const auto& value) {
+    hash.update(std::span(reinterpret_cast<const std::uint8_t*>(&value), sizeof value));
+  };
+  for (std::size_t i = 0; i < paths.size(); ++i) {
+    const std::string name = std::filesystem::path(paths[i]).filename().string();
+    hash.update(std::span(reinterpret_cast<const std::uint8_t*>(name.data()), name.size()));
+    std::error_code ec;
+    add(static_cast<std::uint64_t>(std::filesystem::file_size(paths[i], ec)));
+    add(static_cast<std::int64_t>(std::filesystem::last_write_time(paths[i], ec).time_since_epoch().count()));
+    add(view.extents[i].points);
+    add(view.extents[i].start_step);
+    view.points += view.extents[i].points;
+  }
+  view.digest = hash.digest();
+  return view;
+}
+
+// This member's share, once every member has found it sees the input
+// member 0 sees. Empty alone: the whole input.
+InputShare agree_on_share(const BucketingOptions& options, const BucketingGroup& group) {
+  if (group.members() == 1) return {};
+  InputView view;
+  group.agree([&] { view = input_view(options); });
+  std::vector<std::uint8_t> lead;
+  put_value(view.digest, lead);
+  put_value(static_cast<std::uint64_t>(view.extents.size()), lead);
+  put_value(view.points, lead);
+  group.broadcast(lead);
+  InputShare share;
+  group.agree([&] {
+    if (value_at<std::uint64_t>(lead, 0) != view.digest)
+      throw Error(ErrorCode::InvalidArgument,
+                  io::scene_label(options.inputs) + ": the input differs between the processes of the job: here " +
+                      std::to_string(view.extents.size()) + " files of " + std::to_string(view.points) +
+                      " points, for the first process " + std::to_string(value_at<std::uint64_t>(lead, 8)) +
+                      " files of " + std::to_string(value_at<std::uint64_t>(lead, 16)) +
+                      " points (names, sizes and times of change compared): every process must see the same files");
+    share = io::scene_share(view.extents, group.member(), group.members());
+  });
+  return share;
+}
+
+// The survey of the whole input from the members' surveys of their shares:
+// counts summed, the box's bounds and the attribute peaks reduced, the
+// sources' counts as read summed; a one-tile cloud gathered on member 0.
+void combine_surveys(const BucketingGroup& group, const BucketingOptions& options, const InputShare& share,
+                     Survey& s) {
+  std::vector<std::uint64_t> counts{s.finite, s.dropped};
+  const bool per_file = !share.empty() && s.metadata.sources.size() == share.size();
+  for (std::size_t i = 0; per_file && i < share.size(); ++i)
+    counts.push_back(share[i].size() > 0 ? s.metadata.sources[i].points : 0);
+  group.sum(counts);
+  s.finite = counts[0];
+  s.dropped = counts[1];
+  for (std::size_t i = 0; per_file && i < share.size(); ++i) s.metadata.sources[i].points = counts[2 + i];
+  if (s.metadata.sources.empty())
+    s.metadata.sources.push_back({std::filesystem::path(options.inputs[0]).filename().string(), s.finite + s.dropped});
+  std::vector<double> lo(s.lo.begin(), s.lo.end()), hi(s.hi.begin(), s.hi.end());
+  s.peaks.resize(s.layout.attributes.size(), 0.0);
+  group.least(lo);
+  group.largest(hi);
+  group.largest(s.peaks);
+  std::copy(lo.begin(), lo.end(), s.lo.begin());
+  std::copy(hi.begin(), hi.end(), s.hi.begin());
+  if (s.finite + s.dropped == 0) s.peaks.clear();  // no block read: as one process has them
+  if (s.finite == 0) s.lo = s.hi = {0, 0, 0};
+  if (group.members() == 1) return;
+  if (s.finite <= options.target_points) {
+    std::vector<std::uint8_t> mine;
+    append_point_bytes(s.resident, s.resident.size(), mine);
+    const std::vector<std::uint8_t> all = group.gather(mine);
+    s.resident = io::PointBlock();
+    s.resident.set_attribute_fields(s.layout.attributes);
+    read_point_bytes(all, s.layout.normals, s.resident);
+    return;
+  }
+  // A share that fits one tile held its points: the probe begins them.
+  if (s.resident_complete) keep_prefix(s.resident, s.resident.size(), options.probe_points, s.probe);
+  s.resident = io::PointBlock();
+}
+
+// The input's first `limit` finite points, from the members' first points
+// of their shares in member order, on member 0.
+std::vector<std::uint8_t> gather_first_points(const BucketingGroup& group, std::size_t limit,
+                                              const io::PointBlock& probe) {
+  const std::uint64_t before = std::min<std::uint64_t>(group.sum_before(probe.size()), limit);
+  std::vector<std::uint8_t> mine;
+  append_point_bytes(probe, static_cast<std::size_t>(std::min<std::uint64_t>(probe.size(), limit - before)), mine);
+  return group.gather(mine);
+}
+
+void sum_counts(const BucketingGroup& group, std::vector<TileCounts>& counts) {
+  std::vector<std::uint64_t> flat;
+  for (const TileCounts& c : counts) {
+    flat.push_back(c.own);
+    flat.push_back(c.halo);
+  }
+  group.sum(flat);
+  for (std::size_t t = 0; t < counts.size(); ++t) counts[t] = {flat[2 * t], flat[2 * t + 1]};
 }
 
 }  // namespace
 
 void TileBuckets::check_loadable(std::size_t tile) const {
   if (tile >= tile_count())
-    throw Error(ErrorCode::InvalidArgument, dir_.path() + ": tile " + std::to_string(tile) +
+    throw Error(ErrorCode::InvalidArgument, directory_ + ": tile " + std::to_string(tile) +
                                                 " out of range (" + std::to_string(tile_count()) + " tiles)");
   if (handed_over_) throw Error(ErrorCode::Internal, "the in-memory tile was already handed over");
 }
@@ -334,29 +504,62 @@ void TileBuckets::load(std::size_t tile, io::PointBlock& out) const {
   const std::array<double, 3> base = layout_.box(tile).min;
   out = io::PointBlock();
   out.set_attribute_fields(layout_of_points_.attributes);
-  read_bucket(bucket_path(dir_.path(), tile, BucketKind::Own), base, layout_of_points_, c.own, out);
-  read_bucket(bucket_path(dir_.path(), tile, BucketKind::Halo), base, layout_of_points_, c.halo, out);
+  read_bucket_parts(directory_, tile, BucketKind::Own, parts_, base, layout_of_points_, c.own, out);
+  read_bucket_parts(directory_, tile, BucketKind::Halo, parts_, base, layout_of_points_, c.halo, out);
 }
 
 TileBuckets bucket_points(const BucketingOptions& options) {
   validate(options);
+  const SoloGroup alone;
+  const BucketingGroup& group = options.group ? *options.group : alone;
+  const bool lead = group.member() == 0;
+  const int part = group.members() > 1 ? group.member() : -1;
   // Made first so an unusable temporary directory fails before the long
   // reads; removed by its destructor whatever throws below.
-  ScratchDir dir(options.temp_dir, "sspc-buckets-");
+  std::optional<ScratchDir> dir;
+  std::string directory;
+  group.agree([&] {
+    if (lead) dir.emplace(options.temp_dir, "sspc-buckets-");
+  });
+  share_directory(group, dir, directory);
+  const InputShare share = agree_on_share(options, group);
   const std::size_t tokens = blocks_in_flight();
-  Survey s = survey(options, options.probe_points, options.target_points, tokens);
-  const bool one_tile = s.resident_complete;
+  Survey s;
+  group.agree([&] { s = survey(options, share, options.probe_points, options.target_points, tokens); });
+  combine_surveys(group, options, share, s);
+  const bool one_tile = s.finite <= options.target_points;
   // One tile has no neighbours to take a halo from.
-  const double halo = one_tile ? 0.0 : choose_halo(options, s.probe);
+  double halo = 0;
+  const std::vector<std::uint8_t> first_points =
+      one_tile || group.members() == 1 ? std::vector<std::uint8_t>{}
+                                       : gather_first_points(group, options.probe_points, s.probe);
+  group.agree([&] {
+    if (!lead || one_tile) return;
+    if (group.members() > 1) {
+      s.probe = io::PointBlock();
+      s.probe.set_attribute_fields(s.layout.attributes);
+      read_point_bytes(first_points, s.layout.normals, s.probe);
+    }
+    halo = choose_halo(options, s.probe);
+  });
+  halo = broadcast_value(group, halo);
   // One tile needs one cell: cells as wide as the whole extent.
   const double cell_width = one_tile ? std::max(s.hi[0] - s.lo[0], s.hi[1] - s.lo[1]) : halo;
   const CellGrid cells(s.lo, s.hi, cell_width);
   std::vector<std::uint64_t> cell_counts(cells.cell_count(), 0);
-  if (!one_tile) cell_counts = count_cells(options, s, cells, tokens);
+  if (!one_tile) {
+    group.agree([&] { cell_counts = count_cells(options, share, s, cells, tokens); });
+    group.sum(cell_counts);
+  }
   TileLayout layout = TileLayout::balanced(cells, cell_counts, options.target_points);
   std::vector<TileCounts> counts{TileCounts{s.finite, 0}};
-  if (!one_tile) counts = distribute(options, s, layout, halo, dir.path(), tokens);
-  TileBuckets buckets(std::move(dir), std::move(layout));
+  if (!one_tile) {
+    group.agree([&] { counts = distribute(options, share, s, layout, halo, directory, part, tokens); });
+    sum_counts(group, counts);
+  }
+  TileBuckets buckets(std::move(dir), std::move(directory), std::move(layout));
+  buckets.parts_ = part < 0 ? 0 : group.members();
+  buckets.points_read_ = s.share_read;
   buckets.resident_ = std::move(s.resident);
   buckets.in_memory_ = one_tile;
   buckets.counts_ = std::move(counts);

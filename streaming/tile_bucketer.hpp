@@ -23,8 +23,9 @@
 #include "io/multi_file_reader.hpp"
 #include "io/point_block.hpp"
 #include "io/region_filter.hpp"
-#include "streaming/bucket_file.hpp"
 #include "io/source_metadata.hpp"
+#include "streaming/bucket_file.hpp"
+#include "streaming/bucketing_group.hpp"
 #include "streaming/scratch_dir.hpp"
 #include "streaming/tile_layout.hpp"
 
@@ -59,6 +60,12 @@ struct BucketingOptions {
   bool exact_coordinates = false;
   // Several inputs: called as each of the reads (1 to 3) goes through them.
   std::function<void(int read, const io::ReadProgress&)> progress;
+  // The processes that bucket the input together, each reading its share
+  // (io/scene_share.hpp) and writing its part of every bucket; every
+  // member gets the same layout and counts, and the buckets' parts in
+  // member order hold what one process alone writes. Null: this process
+  // alone (SoloGroup). Outlives the call.
+  const BucketingGroup* group = nullptr;
 };
 
 struct TileCounts {
@@ -67,7 +74,7 @@ struct TileCounts {
 };
 
 // The buckets of one input. Owns the bucket directory and removes it when
-// destroyed.
+// destroyed (in a group, member 0's does).
 class TileBuckets {
  public:
   TileBuckets(TileBuckets&&) noexcept = default;
@@ -90,7 +97,12 @@ class TileBuckets {
   const std::vector<std::string>& notes() const { return notes_; }
   // The largest magnitude each attribute takes, for its default step.
   const std::vector<double>& attribute_peaks() const { return attribute_peaks_; }
-  const std::string& directory() const { return dir_.path(); }
+  const std::string& directory() const { return directory_; }
+  // 0: one file per bucket; else the number of parts (bucket_part_path).
+  int parts() const { return parts_; }
+  // The input's points this process read (each of the three reads): all of
+  // them alone, its share in a group.
+  std::uint64_t points_read() const { return points_read_; }
   double halo() const { return halo_; }
   // What the input's reader learned of its format and frame, and the input
   // files with the points read from each.
@@ -109,10 +121,14 @@ class TileBuckets {
 
  private:
   friend TileBuckets bucket_points(const BucketingOptions& options);
-  TileBuckets(ScratchDir dir, TileLayout layout) : dir_(std::move(dir)), layout_(std::move(layout)) {}
+  TileBuckets(std::optional<ScratchDir> dir, std::string directory, TileLayout layout)
+      : dir_(std::move(dir)), directory_(std::move(directory)), layout_(std::move(layout)) {}
   void check_loadable(std::size_t tile) const;
 
-  ScratchDir dir_;
+  std::optional<ScratchDir> dir_;  // on the member that made it
+  std::string directory_;
+  int parts_ = 0;
+  std::uint64_t points_read_ = 0;
   TileLayout layout_;
   std::vector<TileCounts> counts_;
   std::uint64_t finite_points_ = 0;
@@ -135,7 +151,9 @@ class TileBuckets {
 // non-finite width; Io when the temporary directory cannot be made or a
 // bucket file cannot be written; the reader's errors for a bad input;
 // Corrupted when the input changes between the reads. Every message names
-// the file. The bucket directory is removed on any error.
+// the file. The bucket directory is removed on any error. In a group,
+// collective: an error on any member is thrown on every member, and
+// InvalidArgument when the members see different inputs.
 TileBuckets bucket_points(const BucketingOptions& options);
 
 }  // namespace sspc::streaming

@@ -238,6 +238,11 @@ int run_compress_mpi(CompressArgs& a) {
     print_warnings(label, r);
     print_summary(label, output, r, file_bytes(a.job.inputs));
     std::fprintf(stderr, "sspc: %d ranks\n", session.size());
+    // Pass 1's reads: each rank its share of the input (docs/scaling.md).
+    std::string read;
+    for (std::uint64_t n : r.points_read_by_rank) read += (read.empty() ? "" : " ") + std::to_string(n);
+    std::fprintf(stderr, "sspc: pass 1: points read by rank: %s of %llu\n", read.c_str(),
+                 static_cast<unsigned long long>(r.points_in + r.dropped_non_finite));
     return 0;
   } catch (const Error& e) {
     if (lead) throw;
