@@ -19,6 +19,7 @@ add_library(sspc_streaming STATIC
   scratch_dir.cpp
   tile_bucketer.cpp
   point_block_bytes.cpp
+  bucketing_exchange.cpp
   cell_grid.cpp
   tile_layout.cpp
 )

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstring>
 #include <filesystem>
 #include <limits>
 #include <memory>
@@ -11,12 +10,12 @@
 
 #include "error/error.hpp"
 #include "io/point_format.hpp"
-#include "io/checksum.hpp"
 #include "io/region_filter.hpp"
 #include "io/scene_share.hpp"
 #include "io/source_metadata.hpp"
 #include "streaming/block_pipeline.hpp"
 #include "streaming/bucket_file.hpp"
+#include "streaming/bucketing_exchange.hpp"
 #include "streaming/point_block_bytes.hpp"
 
 namespace sspc::streaming {
@@ -327,98 +326,6 @@ std::vector<TileCounts> distribute(const BucketingOptions& options, const InputS
 }
 
 
-// ---- Members of a group: what they agree on and combine between reads.
-
-template <class T>
-void put_value(const T& value, std::vector<std::uint8_t>& out) {
-  const auto* p = reinterpret_cast<const std::uint8_t*>(&value);
-  out.insert(out.end(), p, p + sizeof(T));
-}
-
-template <class T>
-T value_at(const std::vector<std::uint8_t>& bytes, std::size_t at) {
-  T value{};
-  if (at + sizeof(T) <= bytes.size()) std::memcpy(&value, bytes.data() + at, sizeof(T));
-  return value;
-}
-
-double broadcast_value(const BucketingGroup& group, double value) {
-  std::vector<std::uint8_t> bytes;
-  put_value(value, bytes);
-  group.broadcast(bytes);
-  return value_at<double>(bytes, 0);
-}
-
-// Member 0's bucket directory, on every member, which must see it.
-void share_directory(const BucketingGroup& group, const std::optional<ScratchDir>& dir, std::string& directory) {
-  std::vector<std::uint8_t> bytes;
-  if (dir) bytes.assign(dir->path().begin(), dir->path().end());
-  group.broadcast(bytes);
-  directory.assign(bytes.begin(), bytes.end());
-  group.agree([&] {
-    if (!dir && !std::filesystem::is_directory(directory))
-      throw Error(ErrorCode::Io, directory + ": the bucket directory made by the first process of the job is not "
-                                             "visible here: --tmp must be a directory they all share");
-  });
-}
-
-// The input as one member sees it: the files in the canonical order, what
-// the cut needs of each, and a digest of those with each file's name, size
-// and time of change.
-struct InputView {
-  std::vector<io::FileExtent> extents;
-  std::uint64_t points = 0;
-  std::uint64_t digest = 0;
-};
-
-InputView input_view(const BucketingOptions& options) {
-  std::vector<std::string> paths = options.inputs;
-  io::sort_scene_inputs(paths);
-  InputView view;
-  view.extents = io::file_extents(paths, reader_hint(options));
-  io::Xxh64 hash;
-  const auto add = [&](const auto& value) {
-    hash.update(std::span(reinterpret_cast<const std::uint8_t*>(&value), sizeof value));
-  };
-  for (std::size_t i = 0; i < paths.size(); ++i) {
-    const std::string name = std::filesystem::path(paths[i]).filename().string();
-    hash.update(std::span(reinterpret_cast<const std::uint8_t*>(name.data()), name.size()));
-    std::error_code ec;
-    add(static_cast<std::uint64_t>(std::filesystem::file_size(paths[i], ec)));
-    add(static_cast<std::int64_t>(std::filesystem::last_write_time(paths[i], ec).time_since_epoch().count()));
-    add(view.extents[i].points);
-    add(view.extents[i].start_step);
-    view.points += view.extents[i].points;
-  }
-  view.digest = hash.digest();
-  return view;
-}
-
-// This member's share, once every member has found it sees the input
-// member 0 sees. Empty alone: the whole input.
-InputShare agree_on_share(const BucketingOptions& options, const BucketingGroup& group) {
-  if (group.members() == 1) return {};
-  InputView view;
-  group.agree([&] { view = input_view(options); });
-  std::vector<std::uint8_t> lead;
-  put_value(view.digest, lead);
-  put_value(static_cast<std::uint64_t>(view.extents.size()), lead);
-  put_value(view.points, lead);
-  group.broadcast(lead);
-  InputShare share;
-  group.agree([&] {
-    if (value_at<std::uint64_t>(lead, 0) != view.digest)
-      throw Error(ErrorCode::InvalidArgument,
-                  io::scene_label(options.inputs) + ": the input differs between the processes of the job: here " +
-                      std::to_string(view.extents.size()) + " files of " + std::to_string(view.points) +
-                      " points, for the first process " + std::to_string(value_at<std::uint64_t>(lead, 8)) +
-                      " files of " + std::to_string(value_at<std::uint64_t>(lead, 16)) +
-                      " points (names, sizes and times of change compared): every process must see the same files");
-    share = io::scene_share(view.extents, group.member(), group.members());
-  });
-  return share;
-}
-
 // The survey of the whole input from the members' surveys of their shares:
 // counts summed, the box's bounds and the attribute peaks reduced, the
 // sources' counts as read summed; a one-tile cloud gathered on member 0.
@@ -456,16 +363,6 @@ void combine_surveys(const BucketingGroup& group, const BucketingOptions& option
   // A share that fits one tile held its points: the probe begins them.
   if (s.resident_complete) keep_prefix(s.resident, s.resident.size(), options.probe_points, s.probe);
   s.resident = io::PointBlock();
-}
-
-// The input's first `limit` finite points, from the members' first points
-// of their shares in member order, on member 0.
-std::vector<std::uint8_t> gather_first_points(const BucketingGroup& group, std::size_t limit,
-                                              const io::PointBlock& probe) {
-  const std::uint64_t before = std::min<std::uint64_t>(group.sum_before(probe.size()), limit);
-  std::vector<std::uint8_t> mine;
-  append_point_bytes(probe, static_cast<std::size_t>(std::min<std::uint64_t>(probe.size(), limit - before)), mine);
-  return group.gather(mine);
 }
 
 void sum_counts(const BucketingGroup& group, std::vector<TileCounts>& counts) {
@@ -517,12 +414,11 @@ TileBuckets bucket_points(const BucketingOptions& options) {
   // Made first so an unusable temporary directory fails before the long
   // reads; removed by its destructor whatever throws below.
   std::optional<ScratchDir> dir;
-  std::string directory;
   group.agree([&] {
     if (lead) dir.emplace(options.temp_dir, "sspc-buckets-");
   });
-  share_directory(group, dir, directory);
-  const InputShare share = agree_on_share(options, group);
+  std::string directory = share_directory(group, dir ? &*dir : nullptr);
+  const InputShare share = agree_on_share(group, options.inputs, reader_hint(options));
   const std::size_t tokens = blocks_in_flight();
   Survey s;
   group.agree([&] { s = survey(options, share, options.probe_points, options.target_points, tokens); });

@@ -1,6 +1,7 @@
 #include <catch2/catch.hpp>
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <vector>
 
@@ -176,4 +177,41 @@ TEST_CASE("bucket file: attributes come back in their own types, after the norma
 }
 
 }  // namespace
+TEST_CASE("bucket file: parts written by several writers read back, in part order, as one bucket",
+          "[streaming][bucket]") {
+  TempDir dir("bucket-parts");
+  const std::array<double, 3> base{100, 200, 0};
+  CHECK(bucket_part_path("d", 7, BucketKind::Own, 2) == "d/tile-7-own.2.bin");
+  CHECK(bucket_part_path("d", 7, BucketKind::Halo, 0) == "d/tile-7-halo.0.bin");
+  // Parts 0 and 2 hold points of tile 0; part 1 none (no file).
+  test::Rng rng(3);
+  io::PointBlock written;
+  for (int part : {0, 1, 2}) {
+    BucketWriterSet writers(dir.file(""), Bases{base}, BucketLayout{false, {}}, 1 << 16, part);
+    for (int i = 0; part != 1 && i < 700 + 100 * part; ++i) {
+      const double p[3] = {base[0] + rng.uniform(0, 9), base[1] + rng.uniform(0, 9), rng.uniform(0, 3)};
+      writers.append(0, BucketKind::Own, one_point(p, nullptr), 0);
+      written.xyz.insert(written.xyz.end(), p, p + 3);
+    }
+    writers.finish();
+  }
+  CHECK_FALSE(std::filesystem::exists(bucket_part_path(dir.file(""), 0, BucketKind::Own, 1)));
+  CHECK_FALSE(std::filesystem::exists(bucket_path(dir.file(""), 0, BucketKind::Own)));
+  io::PointBlock got;
+  read_bucket_parts(dir.file(""), 0, BucketKind::Own, 3, base, BucketLayout{false, {}}, 1600, got);
+  REQUIRE(got.size() == 1600);
+  for (std::size_t i = 0; i < got.xyz.size(); ++i) REQUIRE(std::abs(got.xyz[i] - written.xyz[i]) < 1e-5);
+  // An empty bucket has no part; counts that disagree with the parts are refused.
+  io::PointBlock none;
+  read_bucket_parts(dir.file(""), 0, BucketKind::Halo, 3, base, BucketLayout{false, {}}, 0, none);
+  CHECK(none.size() == 0);
+  require_error([&] { read_bucket_parts(dir.file(""), 0, BucketKind::Own, 3, base, BucketLayout{false, {}}, 1601, none); },
+                ErrorCode::Corrupted, "parts hold 1600 records");
+  require_error([&] { read_bucket_parts(dir.file(""), 0, BucketKind::Own, 3, base, BucketLayout{false, {}}, 1000, none); },
+                ErrorCode::Corrupted, "tile-0-own.2.bin");
+  // Fewer parts than were written: the last is not read.
+  require_error([&] { read_bucket_parts(dir.file(""), 0, BucketKind::Own, 2, base, BucketLayout{false, {}}, 1600, none); },
+                ErrorCode::Corrupted, "parts hold 700 records");
+}
+
 }  // namespace sspc::streaming

@@ -1,0 +1,120 @@
+#include "streaming/bucketing_exchange.hpp"
+
+#include <algorithm>
+#include <cstring>
+#include <filesystem>
+
+#include "error/error.hpp"
+#include "io/checksum.hpp"
+#include "io/multi_file_reader.hpp"
+#include "streaming/point_block_bytes.hpp"
+
+namespace sspc::streaming {
+
+namespace {
+
+template <class T>
+void put_value(const T& value, std::vector<std::uint8_t>& out) {
+  const std::size_t at = out.size();
+  out.resize(at + sizeof(T));
+  std::memcpy(out.data() + at, &value, sizeof(T));
+}
+
+template <class T>
+T value_at(const std::vector<std::uint8_t>& bytes, std::size_t at) {
+  T value{};
+  if (at + sizeof(T) <= bytes.size()) std::memcpy(&value, bytes.data() + at, sizeof(T));
+  return value;
+}
+
+}  // namespace
+
+double broadcast_value(const BucketingGroup& group, double value) {
+  std::vector<std::uint8_t> bytes;
+  put_value(value, bytes);
+  group.broadcast(bytes);
+  return value_at<double>(bytes, 0);
+}
+
+std::string share_directory(const BucketingGroup& group, const ScratchDir* made) {
+  std::vector<std::uint8_t> bytes;
+  if (made) bytes.assign(made->path().begin(), made->path().end());
+  group.broadcast(bytes);
+  const std::string directory(bytes.begin(), bytes.end());
+  group.agree([&] {
+    if (!made && !std::filesystem::is_directory(directory))
+      throw Error(ErrorCode::Io, directory + ": the bucket directory made by the first process of the job is not "
+                                             "visible here: --tmp must be a directory they all share");
+  });
+  return directory;
+}
+
+namespace {
+
+// The input as one member sees it: the files in the canonical order, what
+// the cut needs of each, and a digest of those with each file's name, size
+// and time of change.
+struct InputView {
+  std::vector<io::FileExtent> extents;
+  std::uint64_t points = 0;
+  std::uint64_t digest = 0;
+};
+
+InputView input_view(const std::vector<std::string>& inputs, const io::PointReaderOptions& hint) {
+  std::vector<std::string> paths = inputs;
+  io::sort_scene_inputs(paths);
+  InputView view;
+  view.extents = io::file_extents(paths, hint);
+  io::Xxh64 hash;
+  const auto add = [&](const auto& value) {
+    hash.update(std::span(reinterpret_cast<const std::uint8_t*>(&value), sizeof value));
+  };
+  for (std::size_t i = 0; i < paths.size(); ++i) {
+    const std::string name = std::filesystem::path(paths[i]).filename().string();
+    hash.update(std::span(reinterpret_cast<const std::uint8_t*>(name.data()), name.size()));
+    std::error_code ec;
+    add(static_cast<std::uint64_t>(std::filesystem::file_size(paths[i], ec)));
+    add(static_cast<std::int64_t>(std::filesystem::last_write_time(paths[i], ec).time_since_epoch().count()));
+    add(view.extents[i].points);
+    add(view.extents[i].start_step);
+    view.points += view.extents[i].points;
+  }
+  view.digest = hash.digest();
+  return view;
+}
+
+}  // namespace
+
+std::vector<io::RecordRange> agree_on_share(const BucketingGroup& group, const std::vector<std::string>& inputs,
+                                            const io::PointReaderOptions& hint) {
+  if (group.members() == 1) return {};
+  InputView view;
+  group.agree([&] { view = input_view(inputs, hint); });
+  std::vector<std::uint8_t> lead;
+  put_value(view.digest, lead);
+  put_value(static_cast<std::uint64_t>(view.extents.size()), lead);
+  put_value(view.points, lead);
+  group.broadcast(lead);
+  std::vector<io::RecordRange> share;
+  group.agree([&] {
+    if (value_at<std::uint64_t>(lead, 0) != view.digest)
+      throw Error(ErrorCode::InvalidArgument,
+                  io::scene_label(inputs) + ": the input differs between the processes of the job: here " +
+                      std::to_string(view.extents.size()) + " files of " + std::to_string(view.points) +
+                      " points, for the first process " + std::to_string(value_at<std::uint64_t>(lead, 8)) +
+                      " files of " + std::to_string(value_at<std::uint64_t>(lead, 16)) +
+                      " points (names, sizes and times of change compared): every process must see the same files");
+    share = io::scene_share(view.extents, group.member(), group.members());
+  });
+  return share;
+}
+
+std::vector<std::uint8_t> gather_first_points(const BucketingGroup& group, std::size_t limit,
+                                              const io::PointBlock& first) {
+  const std::uint64_t before = std::min<std::uint64_t>(group.sum_before(first.size()), limit);
+  std::vector<std::uint8_t> mine;
+  append_point_bytes(first, static_cast<std::size_t>(std::min<std::uint64_t>(first.size(), limit - before)), mine);
+  return group.gather(mine);
+}
+
+}  // namespace sspc::streaming
