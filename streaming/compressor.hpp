@@ -98,8 +98,12 @@ struct CompressionReport {
   std::vector<std::string> dropped_fields;       // what the input has that is not kept
   std::vector<std::string> notes;                // how several files were merged; journal parts not used
   std::uint64_t resumed_tiles = 0;               // taken from the journal, not coded
-  // Under MPI, on rank 0: the input's points each rank read in pass 1.
-  std::vector<std::uint64_t> points_read_by_rank;
+  // Under MPI, on rank 0: pass 1 on each rank (docs/scaling.md).
+  struct SplitPass1 {
+    std::vector<std::uint64_t> points_read;  // of the input (inside --bbox), each of the three reads
+    std::vector<double> cpu_seconds;         // all the rank's threads
+    double wall_seconds = 0;                 // rank 0's, to the end of pass 1
+  } pass1;
   double seconds = 0;
 };
 

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <ctime>
 #include <climits>
 #include <cstdlib>
 #include <cstring>
@@ -206,12 +207,16 @@ std::pair<std::size_t, std::size_t> share_of(const SharedJob& job, int rank, int
   return contiguous_share(points, rank, ranks);
 }
 
-// The input's points each rank read in pass 1, on rank 0 (empty elsewhere).
-std::vector<std::uint64_t> points_read_by_rank(std::uint64_t mine, int rank, int ranks) {
-  std::vector<std::uint64_t> all(rank == 0 ? static_cast<std::size_t>(ranks) : 0);
-  MPI_Gather(&mine, 1, MPI_UINT64_T, all.data(), 1, MPI_UINT64_T, 0, MPI_COMM_WORLD);
+// Every rank's value, on rank 0 (empty elsewhere).
+template <class T>
+std::vector<T> gather_on_rank_0(T mine, MPI_Datatype type, int rank, int ranks) {
+  std::vector<T> all(rank == 0 ? static_cast<std::size_t>(ranks) : 0);
+  MPI_Gather(&mine, 1, type, all.data(), 1, type, 0, MPI_COMM_WORLD);
   return all;
 }
+
+// CPU seconds of this process so far, all its threads.
+double cpu_seconds() { return static_cast<double>(std::clock()) / CLOCKS_PER_SEC; }
 
 // Reads a tile from the shared bucket directory, as TileBuckets::load does.
 TilePoints read_tile(const SharedJob& job, const JobTile& t) {
@@ -334,8 +339,11 @@ CompressionReport compress_file_mpi(const CompressOptions& options, const MpiSes
   // rank 0 from the buckets.
   const MpiBucketingGroup group(session);
   std::optional<TileBuckets> buckets;
+  const double cpu_before = cpu_seconds();
   buckets.emplace(bucket_input(options, plan, arena, &group));
-  const std::vector<std::uint64_t> points_read = points_read_by_rank(buckets->points_read(), rank, session.size());
+  const double pass1_wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const auto points_read = gather_on_rank_0<std::uint64_t>(buckets->points_read(), MPI_UINT64_T, rank, session.size());
+  const auto pass1_cpu = gather_on_rank_0<double>(cpu_seconds() - cpu_before, MPI_DOUBLE, rank, session.size());
   session.agree([&] {
     if (rank != 0) return;
     job = prepare_compression(options, arena, std::move(*buckets));
@@ -357,7 +365,9 @@ CompressionReport compress_file_mpi(const CompressOptions& options, const MpiSes
 
   buckets.reset();  // rank 0's are the job's now; the others' own nothing
   CompressionReport report = rank == 0 ? job->report : CompressionReport{};
-  report.points_read_by_rank = points_read;
+  report.pass1.points_read = points_read;
+  report.pass1.cpu_seconds = pass1_cpu;
+  report.pass1.wall_seconds = pass1_wall;
   RankFrames frames;
   std::optional<JobJournal> journal;
   session.agree([&] {

@@ -3,13 +3,17 @@
 //   mpirun -np N sspc compress INPUTS -o OUT.sspc
 // gives the bytes `sspc compress` gives in one process, for any N.
 //
-//   rank 0    runs pass 1 and the sample (streaming/compression_job.hpp):
-//             the buckets go to the bucket directory, under --tmp (by
-//             default beside the output), which every rank must see: the
-//             shared file system carries them, since a tile's points are
-//             read once, by the rank that codes it, at disk speed and with
-//             no rank holding another's; the parameters, the dictionary
-//             and the layout are broadcast.
+//   all       run pass 1, each on its share of the input (by file and
+//             record range, io/scene_share.hpp; streaming/tile_bucketer.hpp
+//             with an MpiBucketingGroup): counts and bounds reduced, the
+//             probe gathered in rank order; each rank writes its part of
+//             every bucket to the bucket directory, under --tmp (by default
+//             beside the output), which every rank must see: the shared
+//             file system carries them, since a part is written once and
+//             read once, by the rank that codes its tile, with no rank
+//             holding another's points.
+//   rank 0    runs the sample from the buckets (streaming/compression_job.hpp);
+//             the parameters, the dictionary and the layout are broadcast.
 //   all       code contiguous runs of the container's tiles, cut where the
 //             running sum of the tiles' points (own and halo) crosses
 //             rank x total / N, each with its own TBB threads (-T); the

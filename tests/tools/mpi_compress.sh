@@ -1,10 +1,14 @@
 #!/usr/bin/env bash
 # One compression job over MPI ranks (mpirun --oversubscribe on any core
 # count) against `sspc compress` in one process:
-# - 2 and 3 ranks write the same bytes; so do 3 ranks on a cloud of one
+# - 2 and 3 ranks write the same bytes, each rank reading its share of the
+#   input in pass 1 (none the whole of it); so do 3 ranks on a cloud of one
 #   tile (ranks with nothing to code);
-# - a rank that fails (its journal refused by a file size limit) ends the
-#   job non-zero with no output, no partial file and no bucket directory;
+# - the same on a scene of three files (LAS, PLY, XYZ), and on two XYZ
+#   files over 3 ranks, one of which has nothing to read;
+# - ranks that see different inputs: a clear error, no output;
+# - a rank that fails (its bucket part refused by a file size limit) ends
+#   the job non-zero with no output, no partial file and no bucket directory;
 # - a rank killed with SIGKILL part way, or the whole job stopped by SIGTERM,
 #   ends the job non-zero with no output; `--resume` on another rank count
 #   then takes the finished tiles from the journal parts and writes the
@@ -30,12 +34,70 @@ opts=(--tile-points 25K -T 1)
 "$sspc" compress "$work/small.ply" -o "$work/small-one.sspc" -T 1 -q || { echo "compress failed"; exit 1; }
 left_over() { compgen -G "$work/$1.partial-*" >/dev/null || compgen -G "$work/sspc-buckets-*" >/dev/null; }
 
+# "sspc: pass 1: points read by rank: A B C of T": N counts, every one below
+# T when N >= 2 (no rank reads the whole input), together T; at least
+# `empty` of them 0.
+check_reads() {
+  local log="$1" n="$2" what="$3" empty="${4:-0}" line sum=0 zeros=0 total c
+  line=$(grep -o 'points read by rank: .*' "$log") || { fail "$what: no count of the points each rank read"; return; }
+  read -r -a words <<<"${line#points read by rank: }"
+  total="${words[-1]}"
+  [ "${#words[@]}" -eq $((n + 2)) ] && [ "${words[-2]}" = of ] || { fail "$what: not $n counts: $line"; return; }
+  for c in "${words[@]:0:n}"; do
+    [ "$c" -lt "$total" ] || fail "$what: a rank read the whole input: $line"
+    sum=$((sum + c))
+    [ "$c" -eq 0 ] && zeros=$((zeros + 1))
+  done
+  [ "$sum" -eq "$total" ] || fail "$what: the ranks read $sum points of $total: $line"
+  [ "$zeros" -ge "$empty" ] || fail "$what: no rank without a share: $line"
+}
+
 for n in 2 3; do
   ranks "$n" "$sspc" compress "$work/city.ply" -o "$work/np$n.sspc" "${opts[@]}" 2>"$work/log" ||
     fail "-np $n: exit $?: $(cat "$work/log")"
   cmp "$work/one.sspc" "$work/np$n.sspc" && echo "ok: -np $n: the bytes of one process ($(grep -o '[0-9]* tiles' "$work/log" | head -1))" ||
     fail "-np $n: output differs from one process"
+  check_reads "$work/log" "$n" "-np $n"
+  echo "ok: -np $n: pass 1 split, $(grep -o 'points read by rank: .*' "$work/log")"
 done
+
+# The city cut into three files of three formats: LAS and binary PLY are cut
+# at records, XYZ goes whole to one rank. Two XYZ files on three ranks leave
+# one rank with nothing to read.
+mkdir -p "$work/scene" "$work/text"
+"$sspc" convert "$work/city.ply" "$work/scene/a.las" --bbox=-inf,-inf,-inf,-5,inf,inf -q &&
+  "$sspc" convert "$work/city.ply" "$work/scene/b.ply" --bbox=-5,-inf,-inf,5,inf,inf -q &&
+  "$sspc" convert "$work/city.ply" "$work/scene/c.xyz" --bbox=5,-inf,-inf,inf,inf,inf -q &&
+  "$sspc" convert "$work/scene/b.ply" "$work/text/b.xyz" -q && cp "$work/scene/c.xyz" "$work/text/" ||
+  { echo "cutting the city failed"; exit 1; }
+scene_opts=("${opts[@]}" --attributes none)
+for scene in scene text; do
+  "$sspc" compress "$work/$scene" -o "$work/$scene-one.sspc" "${scene_opts[@]}" -q || { echo "compress $scene failed"; exit 1; }
+done
+for n in 2 3; do
+  ranks "$n" "$sspc" compress "$work/scene" -o "$work/scene-np$n.sspc" "${scene_opts[@]}" 2>"$work/log" ||
+    fail "three files, -np $n: exit $?: $(cat "$work/log")"
+  cmp "$work/scene-one.sspc" "$work/scene-np$n.sspc" || fail "three files, -np $n: output differs from one process"
+  check_reads "$work/log" "$n" "three files, -np $n"
+  echo "ok: three files (LAS, PLY, XYZ), -np $n: the same bytes, $(grep -o 'points read by rank: .*' "$work/log")"
+done
+ranks 3 "$sspc" compress "$work/text" -o "$work/text-np3.sspc" "${scene_opts[@]}" 2>"$work/log" ||
+  fail "two XYZ files, -np 3: exit $?: $(cat "$work/log")"
+cmp "$work/text-one.sspc" "$work/text-np3.sspc" || fail "two XYZ files, -np 3: output differs from one process"
+check_reads "$work/log" 3 "two XYZ files, -np 3" 1
+echo "ok: two XYZ files on 3 ranks, one with nothing to read: the same bytes, $(grep -o 'points read by rank: .*' "$work/log")"
+
+# Ranks that see different inputs (here told different directories): a
+# clear error, no output, nothing left.
+"$mpiexec" --oversubscribe -np 1 "$sspc" compress "$work/scene" -o "$work/views.sspc" "${scene_opts[@]}" -q : \
+  -np 1 "$sspc" compress "$work/text" -o "$work/views.sspc" "${scene_opts[@]}" -q 2>"$work/log"
+status=$?
+[ "$status" -ne 0 ] || fail "different inputs: exit 0"
+grep -q "rank 1 of 2: .*the input differs between the processes of the job" "$work/log" ||
+  fail "different inputs: no clear message: $(cat "$work/log")"
+[ -e "$work/views.sspc" ] && fail "different inputs: output left"
+left_over views && fail "different inputs: partial output or bucket directory left"
+echo "ok: ranks that see different inputs: exit $status, $(grep -o 'the input differs[^:]*' "$work/log" | head -1)"
 ranks 3 "$sspc" compress "$work/small.ply" -o "$work/small-np3.sspc" -T 1 -q || fail "-np 3, one tile: exit $?"
 cmp "$work/small-one.sspc" "$work/small-np3.sspc" && echo "ok: -np 3 on one tile: the same bytes" ||
   fail "-np 3, one tile: output differs"
@@ -54,12 +116,14 @@ cat <(body "$work/part.0.ply") <(body "$work/part.1.ply") <(body "$work/part.2.p
 ranks 2 "$sspc" decompress "$work/one.sspc" -o "$work/nosplit.ply" -q 2>"$work/log"
 [ $? -eq 2 ] && grep -q "give --split" "$work/log" || fail "decompress under mpirun without --split: not refused: $(cat "$work/log")"
 
-# Rank 1 cannot write its journal part: every rank fails, nothing is left but the journal.
+# Rank 1 cannot write files past 1 KB: its first bucket part in pass 1
+# fails, every rank fails, nothing is left but the journal.
 ranks 2 bash -c 'trap "" XFSZ; [ "$OMPI_COMM_WORLD_RANK" = 1 ] && ulimit -f 1; exec "$@"' _ \
   "$sspc" compress "$work/city.ply" -o "$work/fail.sspc" "${opts[@]}" --resume -q 2>"$work/log"
 status=$?
 [ "$status" -ne 0 ] || fail "failing rank: exit 0"
-grep -q "rank 1 of 2: .*fail.sspc.journal-1.*File too large" "$work/log" || fail "failing rank: no clear message: $(cat "$work/log")"
+grep -q "rank 1 of 2: .*/tile-[0-9]*-own.1.bin: cannot write bucket file: File too large" "$work/log" ||
+  fail "failing rank: no clear message: $(cat "$work/log")"
 [ -e "$work/fail.sspc" ] && fail "failing rank: output left"
 left_over fail && fail "failing rank: partial output or bucket directory left"
 echo "ok: a failing rank: exit $status, $(grep -o 'rank 1 of 2: .*' "$work/log" | head -1)"
