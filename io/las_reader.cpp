@@ -191,8 +191,10 @@ class LasPointReader final : public CountedPointReader {
   }
 
   const std::string& path() const override { return in_.name(); }
-  // Uncompressed records have a fixed length; LAZ chunks are read whole.
-  std::uint64_t start_step() const override { return laz_ ? 0 : 1; }
+  // Uncompressed records have a fixed length; LAZ starts at a chunk, when
+  // every chunk but the last holds the same number of points (a COPC
+  // file's octree nodes do not, nor does a region's selection of them).
+  std::uint64_t start_step() const override { return laz_ ? laz_step_ : 1; }
   std::vector<std::string> dropped_fields() const override {
     if (!las_has_wave_packets(header_.frame.point_format)) return {};
     return {"wave packet descriptors of point format " + std::to_string(header_.frame.point_format) +
@@ -231,6 +233,7 @@ class LasPointReader final : public CountedPointReader {
     laz_ = std::make_unique<laz::LazRecordReader>(source, header_.point_data_offset, header_.point_count,
                                                   header_.record_length, format, std::move(vlr), end);
     points_read_ = header_.point_count;
+    laz_step_ = even_chunk_points(laz_->chunks());
   }
 
   // COPC: only the chunks of the octree nodes whose cube meets the region,
@@ -254,10 +257,21 @@ class LasPointReader final : public CountedPointReader {
     points_read_ = 0;
     for (const CopcNode& n : nodes) points_read_ += n.point_count;
     laz_->select_chunks(copc_node_chunks(nodes, table, source->name()));
+    laz_step_ = 0;
   }
 
   void move_to(std::uint64_t record) override {
+    if (laz_) return laz_->seek_chunk(static_cast<std::size_t>(record / laz_step_));
     in_.seek(header_.point_data_offset + record * header_.record_length);
+  }
+
+  // The points of each chunk when all but the last hold as many; else 0.
+  static std::uint64_t even_chunk_points(const laz::LazChunkTable& table) {
+    if (table.size() == 0 || table.point_counts[0] == 0) return 0;
+    for (std::size_t i = 0; i + 1 < table.size(); ++i)
+      if (table.point_counts[i] != table.point_counts[0] || table.first_points[i] != i * table.point_counts[0])
+        return 0;
+    return table.point_counts[0];
   }
 
   void decode(std::uint64_t first, std::size_t n, double* xyz, float*, AttributeTable& attributes) override {
@@ -298,6 +312,7 @@ class LasPointReader final : public CountedPointReader {
   std::vector<LasFieldSlot> slots_;
   std::unique_ptr<laz::LazRecordReader> laz_;  // LAZ: the records' source
   std::uint64_t points_read_ = 0;  // LAZ: the header's count, or the region's nodes' sum
+  std::uint64_t laz_step_ = 0;     // LAZ: the start step (start_step)
   std::vector<std::size_t> float_fields_;  // GPS time, float extra bytes: checked finite
   SequentialReader in_;
   std::vector<std::uint8_t> buffer_;

@@ -32,7 +32,9 @@ class RangeReader final : public PointReader {
       throw Error(ErrorCode::InvalidArgument, inner_->path() + ": points " + std::to_string(range.first) + ".." +
                                                   std::to_string(range.last) + " are not in the file's " +
                                                   std::to_string(inner_->point_count()));
-    inner_->start_at(range.first);
+    // An empty range reads nothing, wherever it lies (at the end of a file
+    // read only whole).
+    if (range.size() > 0) inner_->start_at(range.first);
   }
 
   const std::string& path() const override { return inner_->path(); }

@@ -3,9 +3,9 @@
 // scene's records (its files in the canonical order, one after the other)
 // cut into contiguous runs, one per process, so that the shares in process
 // order are the scene in its order. A file is cut where its reader can
-// start (PointReader::start_step): binary PLY and LAS at any record; text,
-// PLY with lists and LAZ only at their start, so such a file goes whole to
-// one process.
+// start (PointReader::start_step): binary PLY and LAS at any record, LAZ
+// at its chunks when they are of one size; text, PLY with lists and COPC
+// only at their start, so such a file goes whole to one process.
 #include <cstdint>
 #include <memory>
 #include <string>

@@ -1,7 +1,7 @@
 // A scene cut into shares for processes that read it together: the shares
 // cover every record once, in order, cut only where a file can start; a
-// read of a range of a binary PLY or LAS file gives those points of a whole
-// read; text and ascii PLY only go whole.
+// read of a range of a binary PLY, LAS or LAZ file (at its chunks) gives
+// those points of a whole read; text and ascii PLY only go whole.
 #include <numeric>
 
 #include "io/multi_file_reader.hpp"
@@ -101,6 +101,22 @@ TEST_CASE("a range of a binary PLY or LAS file reads those points of a whole rea
   }
 }
 
+TEST_CASE("a LAZ file starts at its chunks; a range of chunks reads those points of a whole read", "[io][share]") {
+  test::TempDir dir("share-laz");
+  const std::size_t n = 2 * 50000 + 1234;  // two chunks of the writer's size and a short last one
+  const PointBlock points = cloud(n);
+  const std::string path = dir.file("a.laz");
+  write_cloud(path, points);
+  const PointBlock whole = read_all(*open_point_reader(path));
+  REQUIRE(whole.size() == n);
+  REQUIRE(open_point_reader(path)->start_step() == 50000);
+  for (const RecordRange r : {RecordRange{50000, n}, RecordRange{0, 50000}, RecordRange{100000, 100007}}) {
+    auto reader = read_range(open_point_reader(path), r);
+    CHECK(read_all(*reader).xyz == xyz_of_range(whole, r));
+  }
+  test::require_error([&] { read_range(open_point_reader(path), {1, n}); }, ErrorCode::InvalidArgument, path);
+}
+
 TEST_CASE("text and ascii PLY start only at their first record", "[io][share]") {
   test::TempDir dir("share-text");
   const PointBlock points = cloud(100);
@@ -110,6 +126,8 @@ TEST_CASE("text and ascii PLY start only at their first record", "[io][share]") 
     CAPTURE(path);
     CHECK(open_point_reader(path)->start_step() == 0);
     CHECK(read_range(open_point_reader(path), {0, 100})->point_count() == 100);
+    PointBlock none;
+    CHECK(read_range(open_point_reader(path), {100, 100})->read(none, 10) == 0);
     test::require_error([&] { read_range(open_point_reader(path), {1, 100}); }, ErrorCode::InvalidArgument, path);
   }
 }
