@@ -241,7 +241,11 @@ int run_compress_mpi(CompressArgs& a) {
     // Pass 1's reads: each rank its share of the input (docs/scaling.md).
     std::string read, cpu;
     for (std::uint64_t n : r.pass1.points_read) read += (read.empty() ? "" : " ") + std::to_string(n);
-    for (double t : r.pass1.cpu_seconds) cpu += (cpu.empty() ? "" : " ") + std::to_string(t).substr(0, 5);
+    for (double t : r.pass1.cpu_seconds) {
+      char text[32];
+      std::snprintf(text, sizeof text, "%s%.3f", cpu.empty() ? "" : " ", t);
+      cpu += text;
+    }
     std::fprintf(stderr, "sspc: pass 1: points read by rank: %s of %llu\n", read.c_str(),
                  static_cast<unsigned long long>(r.points_in + r.dropped_non_finite));
     std::fprintf(stderr, "sspc: pass 1: %.2f s on rank 0, CPU seconds by rank: %s\n", r.pass1.wall_seconds,
