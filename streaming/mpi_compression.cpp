@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <ctime>
 #include <climits>
 #include <cstdlib>
 #include <cstring>
@@ -23,6 +24,7 @@
 #include "streaming/bucket_file.hpp"
 #include "streaming/compression_job.hpp"
 #include "streaming/job_journal.hpp"
+#include "streaming/mpi_bucketing_group.hpp"
 #include "streaming/mpi_container_file.hpp"
 #include "streaming/seed_chunks.hpp"
 #include "streaming/tile_coding.hpp"
@@ -120,6 +122,7 @@ struct SharedJob {
   std::string bucket_directory;
   std::string bucket_host;
   BucketLayout layout;
+  int parts = 0;  // TileBuckets::parts
   bool in_memory = false;  // one tile, held by rank 0
   std::vector<JobTile> tiles;  // container order
   std::uint64_t head_size = 0;
@@ -151,6 +154,7 @@ Message describe(const PreparedCompression& job, std::uint64_t head_size) {
     m.put(f.type);
     m.put(f.kind);
   }
+  m.put<int>(job.buckets.parts());
   m.put<bool>(job.buckets.tile_count() == 1);
   m.put<std::uint64_t>(job.tiles.size());
   for (std::size_t t : job.tiles) m.put(JobTile{t, job.buckets.tile_box(t), job.buckets.counts(t)});
@@ -185,6 +189,7 @@ SharedJob understand(Message& m) {
     f.kind = m.get<io::AttributeKind>();
     s.layout.attributes.push_back(f);
   }
+  s.parts = m.get<int>();
   s.in_memory = m.get<bool>();
   s.tiles.resize(static_cast<std::size_t>(m.get<std::uint64_t>()));
   for (JobTile& t : s.tiles) t = m.get<JobTile>();
@@ -202,13 +207,25 @@ std::pair<std::size_t, std::size_t> share_of(const SharedJob& job, int rank, int
   return contiguous_share(points, rank, ranks);
 }
 
+// Every rank's value, on rank 0 (empty elsewhere).
+template <class T>
+std::vector<T> gather_on_rank_0(T mine, MPI_Datatype type, int rank, int ranks) {
+  std::vector<T> all(rank == 0 ? static_cast<std::size_t>(ranks) : 0);
+  MPI_Gather(&mine, 1, type, all.data(), 1, type, 0, MPI_COMM_WORLD);
+  return all;
+}
+
+// CPU seconds of this process so far, all its threads.
+double cpu_seconds() { return static_cast<double>(std::clock()) / CLOCKS_PER_SEC; }
+
 // Reads a tile from the shared bucket directory, as TileBuckets::load does.
 TilePoints read_tile(const SharedJob& job, const JobTile& t) {
   TilePoints p;
   p.tile = t.tile;
   p.box = t.box;
   p.own = static_cast<std::size_t>(t.counts.own);
-  p.points = read_tile_buckets(job.bucket_directory, t.tile, t.box.min, job.layout, t.counts.own, t.counts.halo);
+  p.points = read_tile_buckets(job.bucket_directory, t.tile, job.parts, t.box.min, job.layout, t.counts.own,
+                               t.counts.halo);
   return p;
 }
 
@@ -315,9 +332,18 @@ CompressionReport compress_file_mpi(const CompressOptions& options, const MpiSes
   std::unique_ptr<PreparedCompression> job;
   std::vector<std::uint8_t> head;
   Message description;
+  // Pass 1 over all ranks, each its share of the input; then the sample on
+  // rank 0 from the buckets.
+  const MpiBucketingGroup group(session);
+  std::optional<TileBuckets> buckets;
+  const double cpu_before = cpu_seconds();
+  buckets.emplace(bucket_input(options, plan, arena, &group));
+  const double pass1_wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const auto points_read = gather_on_rank_0<std::uint64_t>(buckets->points_read(), MPI_UINT64_T, rank, session.size());
+  const auto pass1_cpu = gather_on_rank_0<double>(cpu_seconds() - cpu_before, MPI_DOUBLE, rank, session.size());
   session.agree([&] {
     if (rank != 0) return;
-    job = prepare_compression(options, plan, arena);
+    job = prepare_compression(options, arena, std::move(*buckets));
     head = io::encode_container_head(options.output, job->header, job->parameters, job->dictionary, job->metadata,
                                      job->attribute_blob);
     description = describe(*job, head.size());
@@ -334,7 +360,11 @@ CompressionReport compress_file_mpi(const CompressOptions& options, const MpiSes
     share_points += shared.tiles[i].counts.own;
   }
 
+  buckets.reset();  // rank 0's are the job's now; the others' own nothing
   CompressionReport report = rank == 0 ? job->report : CompressionReport{};
+  report.pass1.points_read = points_read;
+  report.pass1.cpu_seconds = pass1_cpu;
+  report.pass1.wall_seconds = pass1_wall;
   RankFrames frames;
   std::optional<JobJournal> journal;
   session.agree([&] {
