@@ -92,6 +92,8 @@ DecodeRequest decode_request(const py::dict& options) {
   r.read("tiles", d.tiles);
   d.attributes = attribute_names(r.take("attributes"));
   r.read("skip_corrupt", d.skip_corrupt);
+  r.read("spacing", d.spacing);
+  r.read("points_per_unit_area", d.points_per_unit_area);
   r.read("threads", d.threads);
   r.check_all_used("decompress");
   return d;

@@ -13,6 +13,7 @@ add_library(sspc_streaming STATIC
   kept_tiles.cpp
   tile_encoding.cpp
   tile_reading.cpp
+  nearest_attributes.cpp
   decompressor.cpp
   salvage.cpp
   bucket_file.cpp

@@ -6,6 +6,7 @@
 #include <limits>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <memory>
 #include <string>
 #include <vector>
@@ -19,6 +20,7 @@
 #include "io/point_writer.hpp"
 #include "io/source_metadata.hpp"
 #include "streaming/free_memory.hpp"
+#include "streaming/nearest_attributes.hpp"
 #include "streaming/seed_chunks.hpp"
 #include "streaming/tile_attributes.hpp"
 #include "streaming/tile_reading.hpp"
@@ -76,6 +78,13 @@ void keep_in_region_as_float(const engine::TileHeader& region, std::vector<doubl
     }
 }
 
+// A number as a message shows it: 1e-09 rather than to_string's 0.000000.
+std::string shown(double v) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%g", v);
+  return text;
+}
+
 struct DecodedTile {
   std::size_t tile = 0;
   std::vector<io::PointBlock> parts;
@@ -92,22 +101,40 @@ struct WantedAttributes {
   std::vector<io::AttributeField> fields;   // of the wanted ones
 };
 
-// The tile's points, with the wanted attributes decoded on exactly the
-// points the encoder gave them to (before any rounding for the output).
-std::vector<io::PointBlock> tile_blocks(const io::ContainerReader& reader, std::size_t t, engine::TileDecoder& decoder,
-                                        const WantedAttributes& attributes) {
-  std::vector<std::vector<double>> parts = decode_tile_points(decoder);
-  std::vector<io::PointBlock> blocks;
-  if (attributes.wanted.empty()) {
-    for (auto& part : parts) blocks.emplace_back().xyz = std::move(part);
-    return blocks;
-  }
-  io::PointBlock& all = blocks.emplace_back();
-  for (const auto& part : parts) all.xyz.insert(all.xyz.end(), part.begin(), part.end());
-  parts = {};
+// The tile's points in one block, with the wanted attributes decoded on
+// exactly the points the encoder gave them to (before any rounding for the
+// output): the decoder's at the stored density.
+io::PointBlock attributed_block(const io::ContainerReader& reader, std::size_t t, engine::TileDecoder& decoder,
+                                const WantedAttributes& attributes) {
+  io::PointBlock all;
+  for (const auto& part : decode_tile_points(decoder)) all.xyz.insert(all.xyz.end(), part.begin(), part.end());
   all.set_attribute_fields(attributes.fields);
   decode_tile_attributes(attributes.stored, attributes.wanted, reader.read_tile_attribute_section(t), all.xyz,
                          all.attributes, reader.name() + ": tile " + std::to_string(t), decoder.in_input_order());
+  return all;
+}
+
+// The tile's points from `decoder` (at the requested spacing, if any), with
+// the wanted attributes.
+std::vector<io::PointBlock> tile_blocks(const io::ContainerReader& reader, const DecodingContext& c, std::size_t t,
+                                        engine::TileDecoder& decoder, const WantedAttributes& attributes,
+                                        const std::optional<double>& spacing) {
+  std::vector<io::PointBlock> blocks;
+  if (attributes.wanted.empty()) {
+    for (auto& part : decode_tile_points(decoder)) blocks.emplace_back().xyz = std::move(part);
+    return blocks;
+  }
+  if (!spacing) {
+    blocks.push_back(attributed_block(reader, t, decoder, attributes));
+    return blocks;
+  }
+  // The attribute streams decode only on the stored-density points
+  // (streaming/nearest_attributes.hpp): those first, then the points asked for.
+  engine::TileDecoder stored = open_tile(reader, c, t);
+  const io::PointBlock full = attributed_block(reader, t, stored, attributes);
+  io::PointBlock& spaced = blocks.emplace_back();
+  for (const auto& part : decode_tile_points(decoder)) spaced.xyz.insert(spaced.xyz.end(), part.begin(), part.end());
+  take_nearest_attributes(full, spaced);
   return blocks;
 }
 
@@ -117,9 +144,9 @@ DecodedTile decode_tile(const io::ContainerReader& reader, const DecodingContext
   d.tile = t;
   try {
     d.bytes = reader.tile(t).size;
-    engine::TileDecoder decoder = open_tile(reader, c, t);
+    engine::TileDecoder decoder = open_tile(reader, c, t, options.spacing);
     d.seeds = decoder.seed_count();
-    d.parts = tile_blocks(reader, t, decoder, attributes);
+    d.parts = tile_blocks(reader, c, t, decoder, attributes, options.spacing);
     if (float_output)
       for (auto& part : d.parts) keep_in_region_as_float(decoder.header(), part.xyz);
   } catch (const Error& e) {
@@ -225,8 +252,29 @@ std::vector<std::size_t> select_tiles(const std::string& file, std::size_t tile_
   return chosen;
 }
 
+std::optional<double> requested_spacing(std::optional<double> spacing, std::optional<double> points_per_unit_area) {
+  if (spacing && points_per_unit_area)
+    throw Error(ErrorCode::InvalidArgument,
+                "a spacing and a density (points per unit area) are the same request: give one of them");
+  if (points_per_unit_area) {
+    const double d = *points_per_unit_area;
+    if (!(d > 0) || !std::isfinite(d))
+      throw Error(ErrorCode::InvalidArgument,
+                  "points per unit area " + shown(d) + ": the density asked for must be positive and finite");
+    return 1 / std::sqrt(d);
+  }
+  if (spacing && !(*spacing > 0 && std::isfinite(*spacing)))
+    throw Error(ErrorCode::InvalidArgument,
+                "spacing " + shown(*spacing) + ": the spacing asked for must be positive and finite");
+  return spacing;
+}
+
 DecompressionReport decompress_file(const DecompressOptions& options) {
   const auto start = std::chrono::steady_clock::now();
+  // Checked before the file is opened: a bad request writes nothing.
+  if (options.spacing && !(*options.spacing > 0 && std::isfinite(*options.spacing)))
+    throw Error(ErrorCode::InvalidArgument, options.input + ": spacing " + shown(*options.spacing) +
+                                                ": the spacing asked for must be positive and finite");
   tbb::task_arena arena = worker_arena(options.threads);
   io::ContainerReader reader = open_input(options);
   const DecodingContext context = decoding_context(reader);

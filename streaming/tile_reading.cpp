@@ -28,10 +28,10 @@ DecodingContext decoding_context(const io::ContainerReader& reader) {
 }
 
 engine::TileDecoder open_tile(const io::ContainerReader& reader, const DecodingContext& context,
-                              std::size_t t) {
+                              std::size_t t, std::optional<double> spacing) {
   const std::string where = reader.name() + ": tile " + std::to_string(t);
   const std::vector<std::uint8_t> payload = reader.read_tile_payload(t);
-  engine::TileDecoder decoder(context.params, context.dictionary, payload, where);
+  engine::TileDecoder decoder(context.params, context.dictionary, payload, where, spacing);
   const io::TileIndexEntry& entry = reader.tile(t);
   if (decoder.header().region_min != entry.bbox_min || decoder.header().region_max != entry.bbox_max)
     throw Error(ErrorCode::Corrupted, where + ": region in the tile differs from the index");

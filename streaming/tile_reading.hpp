@@ -3,6 +3,7 @@
 // verification: the parameters and atoms every tile needs, read once, and
 // one tile read, checked and parsed.
 #include <cstddef>
+#include <optional>
 #include <vector>
 
 #include <Eigen/Core>
@@ -23,9 +24,11 @@ struct DecodingContext {
 DecodingContext decoding_context(const io::ContainerReader& reader);
 
 // Tile t with its checksum, frame, streams and region checked (the region
-// in the tile must equal the index's). The decoder refers to `context`.
+// in the tile must equal the index's). The decoder refers to `context`;
+// spacing: the step between decoded points asked for (TileDecoder), unset
+// for the stored density.
 engine::TileDecoder open_tile(const io::ContainerReader& reader, const DecodingContext& context,
-                              std::size_t t);
+                              std::size_t t, std::optional<double> spacing = std::nullopt);
 
 // The points of a tile, in the decoder's order: one part per fixed seed
 // chunk (so the order does not depend on threads), then the direct points.

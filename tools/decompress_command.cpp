@@ -1,4 +1,5 @@
-// sspc decompress IN.sspc [-o OUT | -c] [--format F] [--bbox x0,y0,z0,x1,y1,z1 | --tiles i,j,...] [-T N]
+// sspc decompress IN.sspc [-o OUT | -c] [--format F] [--bbox x0,y0,z0,x1,y1,z1 | --tiles i,j,...]
+//                 [--spacing S | --points-per-unit-area D] [-T N]
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -38,6 +39,8 @@ struct DecompressArgs {
   std::vector<double> bbox;
   std::vector<long long> tiles;  // as typed: negative ones are refused
   std::string attributes;
+  double spacing = 0, points_per_unit_area = 0;  // as typed, when their options are given
+  CLI::Option *spacing_opt = nullptr, *density_opt = nullptr;
   bool force = false, quiet = false, progress = false, to_stdout = false;
   bool split = false;  // under mpirun: one file per rank
 };
@@ -77,7 +80,8 @@ void warn_about_counts(const DecompressArgs& a, const std::string& output, const
   if (!a.bbox.empty() && r.points_out == 0)
     std::fprintf(stderr, "sspc: warning: --bbox %s holds no decoded point: %s has none\n", box_text(a.bbox).c_str(),
                  io::output_label(output).c_str());
-  if (!in || *in == 0) return;
+  // A requested spacing is meant to move the count away from the input's.
+  if (!in || *in == 0 || a.job.spacing) return;
   const double out = static_cast<double>(r.points_out), want = static_cast<double>(*in);
   if (std::abs(out - want) > kCountWarningShare * want)
     std::fprintf(stderr,
@@ -97,8 +101,16 @@ std::vector<std::size_t> tile_numbers(const std::vector<long long>& typed) {
   return tiles;
 }
 
+// --spacing or --points-per-unit-area, checked: InvalidArgument (exit 2)
+// for a value that is not positive and finite.
+std::optional<double> requested_spacing(const DecompressArgs& a) {
+  const auto given = [](const CLI::Option* o, double v) { return *o ? std::optional<double>(v) : std::nullopt; };
+  return streaming::requested_spacing(given(a.spacing_opt, a.spacing), given(a.density_opt, a.points_per_unit_area));
+}
+
 int run_decompress(DecompressArgs& a) {
   const std::string input = a.job.input;
+  a.job.spacing = requested_spacing(a);
   const std::string output = point_output_name(a.output, a.to_stdout, a.format, input);
   check_output(output, a.force, binary_points(output));
   a.job.output = output;
@@ -161,6 +173,7 @@ int run_decompress_mpi(DecompressArgs& a) {
       check_not_input(a.job.input, a.job.output);
       if (!a.bbox.empty()) a.job.box = query_box(a.bbox);
       if (!a.attributes.empty()) a.job.attributes = io::parse_attribute_selection(a.attributes);
+      a.job.spacing = requested_spacing(a);
       const io::ContainerReader reader = io::ContainerReader::open_file(a.job.input);
       std::vector<std::size_t> tiles = a.tiles.empty() ? std::vector<std::size_t>{} : tile_numbers(a.tiles);
       if (a.tiles.empty())
@@ -218,6 +231,13 @@ CommandRunner add_decompress_command(CLI::App& app) {
                 "Decode every tile that passes its checks and warn about the others");
   sub->add_option("--attributes", a->attributes,
                   "Attributes to give back: all the file has (default), none, or names such as intensity,rgb");
+  a->spacing_opt = sub->add_option("--spacing", a->spacing,
+                                  "Step between decoded points, in file units: the surface is sampled at it rather "
+                                  "than at the stored density (coarser reads the same tiles and does less work; finer "
+                                  "works too) and direct points are thinned to one per cell of it");
+  a->density_opt = sub->add_option("--points-per-unit-area", a->points_per_unit_area,
+                                   "The same request as a density: points per unit of surface area (1 / spacing^2)")
+                       ->excludes(a->spacing_opt);
   sub->add_option("-T,--threads", a->job.threads, "Worker threads (default 0: all cores)")->check(CLI::Range(0, 4096));
   sub->add_flag("--progress", a->progress, "Report progress on stderr even when it is not a terminal");
   sub->add_flag("-f,--force", a->force, "Overwrite an existing output");

@@ -17,6 +17,7 @@ add_library(sspc_engine STATIC
   kept_points.cpp
   tile_decoder.cpp
   surface_sampler.cpp
+  lattice_thinning.cpp
 )
 add_library(sspc::engine ALIAS sspc_engine)
 target_include_directories(sspc_engine PUBLIC ${PROJECT_SOURCE_DIR})

@@ -1,6 +1,8 @@
 #include "engine/codec/patch_reconstruction.hpp"
 
 #include <algorithm>
+#include <array>
+#include <cstdint>
 #include <cmath>
 
 #include "engine/codec/patch_extractor.hpp"
@@ -25,11 +27,13 @@ void heights_from_code(const Eigen::MatrixXd& dictionary, const RadialGrid& grid
 PatchReconstruction::PatchReconstruction(const CodecParameters& params,
                                          const Eigen::MatrixXd& dictionary,
                                          const TileHeader& header,
-                                         std::span<const SeedRecord> records)
+                                         std::span<const SeedRecord> records,
+                                         std::optional<double> spacing)
     : params_(params),
       dictionary_(dictionary),
       header_(header),
       records_(records),
+      spacing_(spacing),
       origin_(header.origin[0], header.origin[1], header.origin[2]),
       grid_(params.bins, params.radius),
       patches_(records.size()) {}
@@ -47,12 +51,29 @@ void PatchReconstruction::rebuild_patches(std::size_t begin, std::size_t end) {
   }
 }
 
+namespace {
+
+// Two numbers in [0, 1) drawn from a seed's cell alone (splitmix64), so a
+// seed shifts its lattice the same way whichever tiles are decoded.
+std::array<double, 2> lattice_shift(const SeedCell& cell) {
+  std::uint64_t z = 0x9E3779B97F4A7C15u;
+  for (const std::int32_t c : cell) z = (z ^ static_cast<std::uint32_t>(c)) * 0xBF58476D1CE4E5B9u;
+  z ^= z >> 31;
+  z *= 0x94D049BB133111EBu;
+  z ^= z >> 29;
+  return {static_cast<double>(z >> 40) * 0x1.0p-24, static_cast<double>(z & 0xFFFFFF) * 0x1.0p-24};
+}
+
+}  // namespace
+
 double PatchReconstruction::spacing_of(const SeedRecord& r) const {
+  if (spacing_) return *spacing_;
   return params_.radius * std::exp2(static_cast<double>(r.density_level) / kDensitySteps);
 }
 
 void PatchReconstruction::prepare_sampling() {
   sampler_ = std::make_unique<SurfaceSampler>(patches_, grid_, sheet_tolerance(params_));
+  if (spacing_) return;  // shifted lattices, one per seed: none to share
   for (std::size_t i = 0; i < records_.size(); ++i)
     if (patches_[i].emits) sampler_->add_lattice(spacing_of(records_[i]));
 }
@@ -71,7 +92,15 @@ void PatchReconstruction::sample(std::size_t i, std::vector<double>& xyz) const 
   const SeedRecord& r = records_[i];
   if (!patches_[i].emits) return;
   const std::size_t first = xyz.size();
-  sampler_->sample(i, spacing_of(r), xyz);
+  // At a requested spacing each seed's lattice is shifted off the seed: a
+  // lattice through the seed always holds the seed's own point, which
+  // counts too many points on the small regions a coarse lattice barely
+  // covers; a shift drawn evenly over a cell makes a patch's count its
+  // owned area / spacing² on average (a 5 M city at 4 stored spacings:
+  // 389,065 points rather than 408,279). The stored density keeps the
+  // lattice of docs/format.md, which the encoder rebuilds.
+  const std::array<double, 2> shift = spacing_ ? lattice_shift(r.cell) : std::array<double, 2>{0, 0};
+  sampler_->sample(i, spacing_of(r), xyz, shift);
   // Keep only the region's points, compacting in place.
   std::size_t kept = first;
   for (std::size_t p = first; p < xyz.size(); p += 3) {

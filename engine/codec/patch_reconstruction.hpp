@@ -6,6 +6,7 @@
 // sides run this one piece of code. Ranges are parallel-safe; it starts no
 // threads.
 #include <memory>
+#include <optional>
 #include <span>
 #include <vector>
 
@@ -23,8 +24,11 @@ class PatchReconstruction {
  public:
   // dictionary and the records must outlive the reconstruction;
   // dictionary: k by d decoded atoms. Movable until prepare_sampling().
+  // spacing: the lattice step every seed samples at (the surface is
+  // continuous, so any step works); unset, each seed's own stored density.
   PatchReconstruction(const CodecParameters& params, const Eigen::MatrixXd& dictionary,
-                      const TileHeader& header, std::span<const SeedRecord> records);
+                      const TileHeader& header, std::span<const SeedRecord> records,
+                      std::optional<double> spacing = std::nullopt);
 
   std::size_t seed_count() const { return records_.size(); }
   void rebuild_patches(std::size_t begin, std::size_t end);
@@ -49,6 +53,7 @@ class PatchReconstruction {
   const Eigen::MatrixXd& dictionary_;
   TileHeader header_;
   std::span<const SeedRecord> records_;
+  std::optional<double> spacing_;
   Eigen::Vector3d origin_;
   RadialGrid grid_;
   std::vector<DecodedPatch> patches_;

@@ -82,14 +82,15 @@ bool SurfaceSampler::owns(std::size_t s, const Eigen::Vector3d& q,
   return true;
 }
 
-SurfaceSampler::Lattice SurfaceSampler::make_lattice(double spacing) const {
+SurfaceSampler::Lattice SurfaceSampler::make_lattice(double spacing, const std::array<double, 2>& shift) const {
   Lattice lattice{spacing, {}};
-  const int m = static_cast<int>(radius_ / spacing);
+  const bool shifted = shift[0] != 0 || shift[1] != 0;
+  const int m = static_cast<int>(radius_ / spacing) + (shifted ? 1 : 0);
   const double r_sq = radius_ * radius_;
   for (int j = -m; j <= m; ++j) {
-    const double v = j * spacing;
+    const double v = (j + shift[1]) * spacing;
     for (int i = -m; i <= m; ++i) {
-      const double u = i * spacing;
+      const double u = (i + shift[0]) * spacing;
       if (u * u + v * v > r_sq) continue;
       const double rho = std::sqrt(u * u + v * v);
       const double phi = polar_angle(u, v);
@@ -110,13 +111,14 @@ void SurfaceSampler::add_lattice(double spacing) {
 }
 
 template <class Emit>
-void SurfaceSampler::walk(std::size_t s, double spacing, Emit&& emit) const {
+void SurfaceSampler::walk(std::size_t s, double spacing, const std::array<double, 2>& shift, Emit&& emit) const {
   const Lattice* lattice = nullptr;
-  for (const Lattice& l : lattices_)
-    if (l.spacing == spacing) lattice = &l;
+  if (shift[0] == 0 && shift[1] == 0)
+    for (const Lattice& l : lattices_)
+      if (l.spacing == spacing) lattice = &l;
   Lattice own;
   if (!lattice) {
-    own = make_lattice(spacing);
+    own = make_lattice(spacing, shift);
     lattice = &own;
   }
   const DecodedPatch& patch = patches_[s];
@@ -127,10 +129,10 @@ void SurfaceSampler::walk(std::size_t s, double spacing, Emit&& emit) const {
   }
 }
 
-void SurfaceSampler::sample(std::size_t s, double spacing,
-                            std::vector<double>& xyz) const {
+void SurfaceSampler::sample(std::size_t s, double spacing, std::vector<double>& xyz,
+                            const std::array<double, 2>& shift) const {
   std::vector<Projection> blend;
-  walk(s, spacing, [&](double u, double v, const Eigen::Vector3d& q) {
+  walk(s, spacing, shift, [&](double u, double v, const Eigen::Vector3d& q) {
     blend.clear();
     if (!owns(s, q, &blend)) return;
     double wsum = rim_weight(u * u + v * v, radius_);
@@ -146,7 +148,7 @@ void SurfaceSampler::sample(std::size_t s, double spacing,
 
 double SurfaceSampler::owned_area(std::size_t s, double lattice_step) const {
   std::size_t count = 0;
-  walk(s, lattice_step, [&](double, double, const Eigen::Vector3d& q) {
+  walk(s, lattice_step, {0, 0}, [&](double, double, const Eigen::Vector3d& q) {
     count += owns(s, q, nullptr);
   });
   return static_cast<double>(count) * lattice_step * lattice_step;

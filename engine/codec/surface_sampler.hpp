@@ -6,6 +6,7 @@
 // weighted mean of the positions predicted by all patches covering it, with
 // weights falling to zero at each patch's rim (so overlaps are not seamed).
 // The encoder runs the same predicate to measure each patch's owned area.
+#include <array>
 #include <cstdint>
 #include <span>
 #include <vector>
@@ -48,8 +49,10 @@ class SurfaceSampler {
   // coordinates and interpolation weights of every lattice point.
   void add_lattice(double spacing);
   // Appends to xyz the consolidated points owned by patch s on a lattice of
-  // the given spacing.
-  void sample(std::size_t s, double spacing, std::vector<double>& xyz) const;
+  // the given spacing, through the seed or, with a shift, through the seed
+  // moved by shift · spacing along (t1, t2) (shift in [0, 1)², not cached).
+  void sample(std::size_t s, double spacing, std::vector<double>& xyz,
+              const std::array<double, 2>& shift = {0, 0}) const;
   // Area of the tangent-plane region patch s owns, counted on a lattice.
   double owned_area(std::size_t s, double lattice_step) const;
 
@@ -62,14 +65,14 @@ class SurfaceSampler {
     double spacing;
     std::vector<LatticePoint> points;
   };
-  Lattice make_lattice(double spacing) const;
+  Lattice make_lattice(double spacing, const std::array<double, 2>& shift = {0, 0}) const;
   struct Projection {
     Eigen::Vector3d position;  // predicted surface point
     double weight;
   };
   // Walks the lattice of patch s; for each owned point calls emit(q, s-local).
   template <class Emit>
-  void walk(std::size_t s, double spacing, Emit&& emit) const;
+  void walk(std::size_t s, double spacing, const std::array<double, 2>& shift, Emit&& emit) const;
   bool owns(std::size_t s, const Eigen::Vector3d& q, std::vector<Projection>* blend) const;
   bool project(std::size_t c, const Eigen::Vector3d& q, Projection& out) const;
 

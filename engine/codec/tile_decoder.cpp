@@ -4,6 +4,7 @@
 
 #include "engine/codec/direct_fill.hpp"
 #include "engine/codec/direct_lattice.hpp"
+#include "engine/codec/lattice_thinning.hpp"
 #include "error/error.hpp"
 
 namespace sspc::engine {
@@ -21,9 +22,18 @@ CodecParameters parameters_of(const CodecParameters& params, const TileHeader& h
   }
 }
 
+// What bounds the points seed r's lattice can emit: at its own spacing
+// R · 2^(ℓ/8), 4 (R / spacing)² + 4 (docs/format.md); at a requested one,
+// whose lattice is shifted off the seed, (2 R / spacing + 2)², the square
+// around the disc.
+double lattice_bound(const SeedRecord& r, double radius, std::optional<double> spacing) {
+  if (spacing) return (2 * radius / *spacing + 2) * (2 * radius / *spacing + 2);
+  return 4 * std::exp2(-2.0 * r.density_level / kDensitySteps) + 4;
+}
+
 TileContent content_of(const CodecParameters& params, const Eigen::MatrixXd& dictionary,
                        std::span<const std::uint8_t> payload, const TileHeader& header,
-                       const std::string& context) {
+                       const std::string& context, std::optional<double> spacing) {
   if (dictionary.rows() != params.bins * params.bins || dictionary.cols() != params.atoms)
     throw Error(ErrorCode::Corrupted, context + ": dictionary does not match the parameters");
   TileContent content =
@@ -39,7 +49,7 @@ TileContent content_of(const CodecParameters& params, const Eigen::MatrixXd& dic
   // payload that would exceed what a tile may hold.
   double bound = static_cast<double>(direct + content.direct_filled);
   for (const SeedRecord& r : content.records)
-    if (!r.empty) bound += 4 * std::exp2(-2.0 * r.density_level / kDensitySteps) + 4;
+    if (!r.empty) bound += lattice_bound(r, params.radius, spacing);
   if (bound > kMaxTilePoints)
     throw Error(ErrorCode::LimitExceeded, context + ": densities ask for up to " +
                                               std::to_string(static_cast<std::uint64_t>(bound)) +
@@ -50,11 +60,13 @@ TileContent content_of(const CodecParameters& params, const Eigen::MatrixXd& dic
 }  // namespace
 
 TileDecoder::TileDecoder(const CodecParameters& params, const Eigen::MatrixXd& dictionary,
-                         std::span<const std::uint8_t> payload, std::string context)
+                         std::span<const std::uint8_t> payload, std::string context,
+                         std::optional<double> spacing)
     : header_(read_tile_header(payload, tile_header_layout(params), context)),
       params_(parameters_of(params, header_, context)),
-      content_(content_of(params_, dictionary, payload, header_, context)),
-      surface_(params_, dictionary, header_, content_.records) {}
+      spacing_(spacing),
+      content_(content_of(params_, dictionary, payload, header_, context, spacing)),
+      surface_(params_, dictionary, header_, content_.records, spacing) {}
 
 void TileDecoder::direct_points(std::vector<double>& xyz) const {
   const std::size_t first = xyz.size();
@@ -69,9 +81,14 @@ void TileDecoder::direct_points(std::vector<double>& xyz) const {
     clamp_to_region(header_, &content_.direct_xyz[i], p);
     xyz.insert(xyz.end(), {p[0], p[1], p[2]});
   }
-  if (content_.direct_filled == 0) return;
-  const std::vector<double> coded(xyz.begin() + static_cast<std::ptrdiff_t>(first), xyz.end());
-  fill_direct_points(coded, content_.direct_filled, params_.direct_step, header_, xyz);
+  // The filled points lie within a step of a coded one, so thinning to a
+  // spacing of a step or more would drop nearly all of them again: they are
+  // only made for a finer spacing.
+  if (content_.direct_filled > 0 && !(spacing_ && *spacing_ >= params_.direct_step)) {
+    const std::vector<double> coded(xyz.begin() + static_cast<std::ptrdiff_t>(first), xyz.end());
+    fill_direct_points(coded, content_.direct_filled, params_.direct_step, header_, xyz);
+  }
+  if (spacing_) thin_on_lattice(xyz, first / 3, *spacing_);
 }
 
 }  // namespace sspc::engine

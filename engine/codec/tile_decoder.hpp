@@ -3,6 +3,7 @@
 // streams → rebuild patches as D·X (ranges, parallel-safe) → prepare the
 // sampler → sample points per seed (ranges, parallel-safe), then the points
 // coded directly. The engine itself starts no threads.
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
@@ -19,9 +20,14 @@ namespace sspc::engine {
 class TileDecoder {
  public:
   // dictionary: k by d decoded atoms; payload: tile header and streams;
-  // context names the tile in errors.
+  // context names the tile in errors. spacing: the step between decoded
+  // points asked for (positive, finite): every seed samples its surface on a
+  // lattice of that step instead of its stored density, and the direct
+  // points are thinned to one per cell of that step (lattice_thinning.hpp);
+  // unset, the stored density.
   TileDecoder(const CodecParameters& params, const Eigen::MatrixXd& dictionary,
-              std::span<const std::uint8_t> payload, std::string context);
+              std::span<const std::uint8_t> payload, std::string context,
+              std::optional<double> spacing = std::nullopt);
   // Movable until prepare_sampling(): the reconstruction refers to the
   // records' buffer, which a move carries over.
   TileDecoder(TileDecoder&&) = default;
@@ -33,7 +39,8 @@ class TileDecoder {
   // region.
   void sample(std::size_t i, std::vector<double>& xyz) const { surface_.sample(i, xyz); }
   // Appends the directly coded points, then the points the direct stream
-  // stands for beyond them (direct_fill.hpp), all inside the region.
+  // stands for beyond them (direct_fill.hpp), all inside the region; at a
+  // requested spacing, those of them the thinning keeps.
   void direct_points(std::vector<double>& xyz) const;
   std::size_t direct_point_count() const { return content_.direct_count(); }
   std::size_t filled_point_count() const { return content_.direct_filled; }
@@ -47,6 +54,7 @@ class TileDecoder {
  private:
   TileHeader header_;
   CodecParameters params_;  // the container's, with the tile's own radius
+  std::optional<double> spacing_;
   TileContent content_;
   PatchReconstruction surface_;
 };

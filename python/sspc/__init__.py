@@ -64,29 +64,31 @@ def compress_file(inputs, output, *, progress=None, attributes=None, **options):
 
 
 def decompress(data_or_path, bbox=None, tiles=None, *, attributes=None, skip_corrupt=False,
-               threads=0, progress=None):
+               spacing=None, points_per_unit_area=None, threads=0, progress=None):
     """Decodes an .sspc file (a path, or its bytes) into ``(xyz, attributes)``.
 
     The points are those ``sspc decompress`` writes, in its order, as
     float64 (a float PLY holds them rounded to float32). ``bbox`` or
     ``tiles`` decode only part of the file, reading only the tiles needed;
     ``attributes``: "all" (default), "none" or a list of names.
+    ``spacing`` (file units) or ``points_per_unit_area``: decode at that
+    density rather than the stored one, as ``sspc decompress --spacing``.
     """
     options = _options(bbox=bbox, tiles=tiles, attributes=attributes, skip_corrupt=skip_corrupt,
-                       threads=threads)
+                       spacing=spacing, points_per_unit_area=points_per_unit_area, threads=threads)
     if isinstance(data_or_path, (bytes, bytearray, memoryview)):
         return _decompress(data_or_path, options, progress)
     return _decompress(_os.fspath(data_or_path), options, progress)
 
 
 def decompress_file(input, output, bbox=None, tiles=None, *, attributes=None, skip_corrupt=False,
-                    threads=0, progress=None):
+                    spacing=None, points_per_unit_area=None, threads=0, progress=None):
     """Decodes an .sspc file into a point file whose extension gives the
     format (.ply .las .laz .pcd .xyz), as ``sspc decompress``; returns a
     summary dict. An existing ``output`` is replaced once the new one is
-    complete."""
+    complete. ``spacing`` / ``points_per_unit_area``: as :func:`decompress`."""
     options = _options(bbox=bbox, tiles=tiles, attributes=attributes, skip_corrupt=skip_corrupt,
-                       threads=threads)
+                       spacing=spacing, points_per_unit_area=points_per_unit_area, threads=threads)
     return _decompress_file(input, output, options, progress)
 
 
@@ -99,13 +101,19 @@ class Container(_Container):
     reading only the tiles they need.
     """
 
-    def query(self, bbox, *, attributes=None, threads=0, progress=None):
-        """The points ``sspc decompress --bbox`` gives for this box."""
-        return self._decode(_options(bbox=bbox, attributes=attributes, threads=threads), progress)
+    def query(self, bbox, spacing=None, *, points_per_unit_area=None, attributes=None, threads=0,
+              progress=None):
+        """The points ``sspc decompress --bbox`` gives for this box, at
+        ``spacing`` (or ``points_per_unit_area``) when given."""
+        return self._decode(_options(bbox=bbox, spacing=spacing, points_per_unit_area=points_per_unit_area,
+                                     attributes=attributes, threads=threads), progress)
 
-    def decode(self, tiles=None, *, attributes=None, skip_corrupt=False, threads=0, progress=None):
-        """These tiles' points (all of them by default)."""
+    def decode(self, tiles=None, *, attributes=None, skip_corrupt=False, spacing=None,
+               points_per_unit_area=None, threads=0, progress=None):
+        """These tiles' points (all of them by default), at ``spacing`` (or
+        ``points_per_unit_area``) when given."""
         return self._decode(_options(tiles=tiles, attributes=attributes, skip_corrupt=skip_corrupt,
+                                     spacing=spacing, points_per_unit_area=points_per_unit_area,
                                      threads=threads), progress)
 
     def __repr__(self):

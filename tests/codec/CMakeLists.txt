@@ -18,6 +18,7 @@ sspc_add_test(sspc_codec_tests
     direct_stream_test.cpp
     direct_fill_test.cpp
     kept_points_test.cpp
+    lattice_thinning_test.cpp
   LIBS sspc::engine sspc::io sspc::streaming sspc::engine_metrics)
 target_compile_definitions(sspc_codec_tests PRIVATE
   SSPC_FUZZ_CORPUS="${PROJECT_SOURCE_DIR}/tests/fuzz/corpus")

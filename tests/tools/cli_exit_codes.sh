@@ -49,6 +49,13 @@ expect 2 "a box of five numbers" "$sspc" decompress "$work/a.sspc" -o "$work/q.p
 expect 2 "an inverted box" "$sspc" decompress "$work/a.sspc" -o "$work/q.ply" --bbox 1,0,0,0,1,1
 expect 2 "a tile that does not exist" "$sspc" decompress "$work/a.sspc" -o "$work/q.ply" --tiles 0,999
 expect 2 "--bbox with --tiles" "$sspc" decompress "$work/a.sspc" -o "$work/q.ply" --tiles 0 --bbox 0,0,0,1,1,1
+expect 2 "--spacing with --points-per-unit-area" "$sspc" decompress "$work/a.sspc" -o "$work/q.ply" --spacing 0.1 --points-per-unit-area 100
+expect 2 "--spacing 0" "$sspc" decompress "$work/a.sspc" -o "$work/q.ply" --spacing 0
+grep -q "positive and finite" "$work/err" || { echo "FAIL: --spacing 0 named no cause"; failures=$((failures + 1)); }
+expect 2 "a negative --spacing" "$sspc" decompress "$work/a.sspc" -o "$work/q.ply" --spacing -0.5
+expect 2 "--spacing inf" "$sspc" decompress "$work/a.sspc" -o "$work/q.ply" --spacing inf
+expect 2 "--points-per-unit-area 0" "$sspc" decompress "$work/a.sspc" -o "$work/q.ply" --points-per-unit-area 0
+expect 2 "a negative --points-per-unit-area" "$sspc" decompress "$work/a.sspc" -o "$work/q.ply" --points-per-unit-area -4
 expect 2 "--flat-radius with a given --radius" "$sspc" compress "$work/in.ply" -o "$work/r.sspc" --radius 0.01 --flat-radius
 expect 2 "--keep-points with a patch --error" "$sspc" compress "$work/in.ply" -o "$work/k.sspc" --keep-points --error 0.01
 expect 2 "--keep-points of a PLY without --max-error" "$sspc" compress "$work/in.ply" -o "$work/k.sspc" --keep-points
@@ -59,6 +66,8 @@ expect 2 "a memory budget that is not a size" "$sspc" compress "$work/in.ply" -o
 [ -e "$work/q.ply" ] || [ -e "$work/m.sspc" ] && { echo "FAIL: a refused run left output"; failures=$((failures + 1)); }
 expect 0 "a box query" "$sspc" decompress "$work/a.sspc" -o "$work/q.ply" --bbox -1,-1,-1,0,0,1
 expect 0 "a tile query" "$sspc" decompress "$work/a.sspc" -o "$work/t.ply" --tiles 0,1
+expect 0 "a coarse --spacing" "$sspc" decompress "$work/a.sspc" -o "$work/s.ply" --spacing 0.05
+grep -q "points from" "$work/err" || { echo "FAIL: decompress --spacing printed no summary"; failures=$((failures + 1)); }
 
 # Damage one tile: verify names it and fails; decompress fails; skip-corrupt decodes the rest.
 cp "$work/a.sspc" "$work/bad.sspc"
