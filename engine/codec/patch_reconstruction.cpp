@@ -53,15 +53,25 @@ void PatchReconstruction::rebuild_patches(std::size_t begin, std::size_t end) {
 
 namespace {
 
-// Two numbers in [0, 1) drawn from a seed's cell alone (splitmix64), so a
-// seed shifts its lattice the same way whichever tiles are decoded.
+// Shifts of a seed's lattice at a requested spacing: the centres of a
+// 4 x 4 grid over a lattice cell, one drawn from the seed's cell alone
+// (splitmix64), so a seed shifts its lattice the same way whichever tiles
+// are decoded. Sixteen shifts spread a patch's count as evenly as any shift
+// would, and sixteen lattices can be made once per tile.
+constexpr int kShiftsPerAxis = 4;
+
+std::array<double, 2> shift_of(std::uint64_t k) {
+  return {(static_cast<double>(k % kShiftsPerAxis) + 0.5) / kShiftsPerAxis,
+          (static_cast<double>(k / kShiftsPerAxis) + 0.5) / kShiftsPerAxis};
+}
+
 std::array<double, 2> lattice_shift(const SeedCell& cell) {
   std::uint64_t z = 0x9E3779B97F4A7C15u;
   for (const std::int32_t c : cell) z = (z ^ static_cast<std::uint32_t>(c)) * 0xBF58476D1CE4E5B9u;
   z ^= z >> 31;
   z *= 0x94D049BB133111EBu;
   z ^= z >> 29;
-  return {static_cast<double>(z >> 40) * 0x1.0p-24, static_cast<double>(z & 0xFFFFFF) * 0x1.0p-24};
+  return shift_of(z % (kShiftsPerAxis * kShiftsPerAxis));
 }
 
 }  // namespace
@@ -73,7 +83,10 @@ double PatchReconstruction::spacing_of(const SeedRecord& r) const {
 
 void PatchReconstruction::prepare_sampling() {
   sampler_ = std::make_unique<SurfaceSampler>(patches_, grid_, sheet_tolerance(params_));
-  if (spacing_) return;  // shifted lattices, one per seed: none to share
+  if (spacing_) {
+    for (std::uint64_t k = 0; k < kShiftsPerAxis * kShiftsPerAxis; ++k) sampler_->add_lattice(*spacing_, shift_of(k));
+    return;
+  }
   for (std::size_t i = 0; i < records_.size(); ++i)
     if (patches_[i].emits) sampler_->add_lattice(spacing_of(records_[i]));
 }

@@ -83,7 +83,7 @@ bool SurfaceSampler::owns(std::size_t s, const Eigen::Vector3d& q,
 }
 
 SurfaceSampler::Lattice SurfaceSampler::make_lattice(double spacing, const std::array<double, 2>& shift) const {
-  Lattice lattice{spacing, {}};
+  Lattice lattice{spacing, shift, {}};
   const bool shifted = shift[0] != 0 || shift[1] != 0;
   const int m = static_cast<int>(radius_ / spacing) + (shifted ? 1 : 0);
   const double r_sq = radius_ * radius_;
@@ -100,22 +100,21 @@ SurfaceSampler::Lattice SurfaceSampler::make_lattice(double spacing, const std::
   return lattice;
 }
 
-void SurfaceSampler::add_lattice(double spacing) {
+void SurfaceSampler::add_lattice(double spacing, const std::array<double, 2>& shift) {
   // Finer lattices (a decoded file may ask for R/256) are built per patch
   // as they come, so the cache stays small whatever the input declares.
   constexpr double kMaxCachedSteps = 48;
   if (!(radius_ / spacing <= kMaxCachedSteps)) return;
   for (const Lattice& l : lattices_)
-    if (l.spacing == spacing) return;
-  lattices_.push_back(make_lattice(spacing));
+    if (l.spacing == spacing && l.shift == shift) return;
+  lattices_.push_back(make_lattice(spacing, shift));
 }
 
 template <class Emit>
 void SurfaceSampler::walk(std::size_t s, double spacing, const std::array<double, 2>& shift, Emit&& emit) const {
   const Lattice* lattice = nullptr;
-  if (shift[0] == 0 && shift[1] == 0)
-    for (const Lattice& l : lattices_)
-      if (l.spacing == spacing) lattice = &l;
+  for (const Lattice& l : lattices_)
+    if (l.spacing == spacing && l.shift == shift) lattice = &l;
   Lattice own;
   if (!lattice) {
     own = make_lattice(spacing, shift);

@@ -44,13 +44,14 @@ class SurfaceSampler {
         candidate_offsets_[s], candidate_offsets_[s + 1] - candidate_offsets_[s]);
   }
 
-  // Precomputes the lattice of this spacing, if it is not too fine (before
-  // sampling starts; not thread-safe): patches sampled at it skip the polar
-  // coordinates and interpolation weights of every lattice point.
-  void add_lattice(double spacing);
+  // Precomputes the lattice of this spacing and shift, if it is not too
+  // fine (before sampling starts; not thread-safe): patches sampled at it
+  // skip the polar coordinates and interpolation weights of every lattice
+  // point.
+  void add_lattice(double spacing, const std::array<double, 2>& shift = {0, 0});
   // Appends to xyz the consolidated points owned by patch s on a lattice of
   // the given spacing, through the seed or, with a shift, through the seed
-  // moved by shift · spacing along (t1, t2) (shift in [0, 1)², not cached).
+  // moved by shift · spacing along (t1, t2) (shift in [0, 1)²).
   void sample(std::size_t s, double spacing, std::vector<double>& xyz,
               const std::array<double, 2>& shift = {0, 0}) const;
   // Area of the tangent-plane region patch s owns, counted on a lattice.
@@ -63,6 +64,7 @@ class SurfaceSampler {
   };
   struct Lattice {
     double spacing;
+    std::array<double, 2> shift;
     std::vector<LatticePoint> points;
   };
   Lattice make_lattice(double spacing, const std::array<double, 2>& shift = {0, 0}) const;

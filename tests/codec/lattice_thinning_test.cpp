@@ -60,3 +60,11 @@ TEST_CASE("thinning a dense random cloud leaves one point per occupied cell", "[
   thin_on_lattice(fine, 0, 1e-9);
   CHECK(fine == xyz);
 }
+
+TEST_CASE("thinning points whose cells are too far apart to pack", "[codec][thinning]") {
+  // 5,000,000 cells apart on x: more than a packed key's 2^21.
+  std::vector<double> xyz = {0.0001, 0, 0, 5000.0002, 0, 0, 0.0004, 0, 0, 5000.0009, 0, 0};
+  thin_on_lattice(xyz, 0, 0.001);
+  const std::vector<double> want = {5000.0002, 0, 0, 0.0004, 0, 0};
+  CHECK(xyz == want);
+}

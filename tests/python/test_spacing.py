@@ -30,8 +30,11 @@ def test_four_times_the_spacing_gives_a_sixteenth(tiled_file):
     spacing, full = stored_spacing(tiled_file)
     coarse, _ = sspc.decompress(tiled_file, spacing=4 * spacing, attributes="none")
     assert 0.75 * full / 16 <= len(coarse) <= 1.25 * full / 16, (len(coarse), full)
+    # The same request as a density (1 / spacing², back to a spacing within
+    # an ulp, so the points agree within rounding).
     same, _ = sspc.decompress(tiled_file, points_per_unit_area=1 / (4 * spacing) ** 2, attributes="none")
-    np.testing.assert_array_equal(same, coarse)
+    assert same.shape == coarse.shape
+    np.testing.assert_allclose(same, coarse, rtol=0, atol=1e-9)
 
 
 @pytest.mark.parametrize("factor", [3.0, 0.6])
