@@ -3,6 +3,7 @@
 // error codes.
 #include <algorithm>
 #include <catch2/catch.hpp>
+#include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <string>
@@ -147,6 +148,44 @@ TEST_CASE("a query gives exactly the full decode's points inside its box, readin
   DecodeRequest no_attributes;
   no_attributes.attributes = std::vector<std::string>{};
   CHECK(container.decode_tiles({0}, no_attributes).attributes.empty());
+}
+
+TEST_CASE("a request for a spacing reaches every decode, a box query gives its crop, bad ones are refused",
+          "[api][spacing]") {
+  ScratchDir dir("api-spacing");
+  compress(sample().view(), dir.file("a.sspc"), small_tiles());
+  const Container container(dir.file("a.sspc"));
+  const PointCloud stored = container.decode();
+  DecodeRequest coarse;
+  coarse.spacing = 3 * std::sqrt((container.info().bbox.max[0] - container.info().bbox.min[0]) *
+                                 (container.info().bbox.max[1] - container.info().bbox.min[1]) /
+                                 static_cast<double>(stored.size()));
+  const PointCloud all = container.decode(coarse);
+  REQUIRE(all.size() > 0);
+  CHECK(all.size() < stored.size() / 4);
+  REQUIRE(all.attributes.size() == 1);
+  CHECK(all.attributes[0].values.size() == 2 * all.size());
+  CHECK(decompress(dir.file("a.sspc"), coarse).xyz == all.xyz);
+  const Box& b = container.info().bbox;
+  Box box = b;
+  for (int a = 0; a < 2; ++a) box.max[a] = b.min[a] + 0.5 * (b.max[a] - b.min[a]);
+  const PointCloud expected = inside(all, box);
+  REQUIRE(expected.size() > 0);
+  CHECK(container.query(box, coarse).xyz == expected.xyz);
+  CHECK(container.query(box, coarse).attributes[0].values == expected.attributes[0].values);
+
+  DecodeRequest both = coarse;
+  both.points_per_unit_area = 10.0;
+  DecodeRequest zero;
+  zero.points_per_unit_area = 0.0;
+  for (const DecodeRequest& bad : {both, zero}) {
+    try {
+      container.decode(bad);
+      FAIL("a bad spacing request was decoded");
+    } catch (const Error& e) {
+      CHECK(e.code() == ErrorCode::InvalidArgument);
+    }
+  }
 }
 
 TEST_CASE("progress reaches every stage, and a callback returning false cancels and leaves nothing", "[api]") {
