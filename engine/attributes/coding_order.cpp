@@ -5,6 +5,10 @@
 #include <limits>
 #include <string>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 #include "engine/geometry/morton.hpp"
 #include "error/error.hpp"
 
@@ -49,36 +53,132 @@ std::vector<LatticePoint> lattice_points(std::span<const double> xyz) {
   return cells;
 }
 
-std::uint64_t squared_distance(const LatticePoint& p, const LatticePoint& q) {
-  std::uint64_t sum = 0;
-  for (int a = 0; a < 3; ++a) {
-    const std::int64_t d = static_cast<std::int64_t>(p.cell[a]) - static_cast<std::int64_t>(q.cell[a]);
-    sum += static_cast<std::uint64_t>(d * d);
+// The lattice cells in coding order, one array per axis, held as doubles:
+// a cell is below 2^21, so every difference, square and sum of three squares
+// below is an exact integer under 2^53, compared exactly as the integers
+// would be, and the distance loop vectorises.
+struct OrderedLattice {
+  std::vector<double> x, y, z;
+};
+
+OrderedLattice ordered_lattice(const std::vector<LatticePoint>& cells, std::span<const std::uint32_t> order) {
+  OrderedLattice lattice{std::vector<double>(order.size()), std::vector<double>(order.size()),
+                         std::vector<double>(order.size())};
+  for (std::size_t i = 0; i < order.size(); ++i) {
+    const LatticePoint& c = cells[order[i]];
+    lattice.x[i] = c.cell[0];
+    lattice.y[i] = c.cell[1];
+    lattice.z[i] = c.cell[2];
   }
-  return sum;
+  return lattice;
+}
+
+// A candidate predictor j of point i as one number: its squared lattice
+// distance times 256 plus its age i - j (1 to kWindow < 256). Ordering by it
+// is ordering by distance, then by age, the rule of coding_order.hpp, and
+// no two candidates share one, so the three smallest are found by minima
+// alone, without a branch on the data. Exact: the distance is under 3 * 2^42,
+// the key under 2^52.
+constexpr double kAgeSlots = 256;
+static_assert(CodingOrder::kWindow < kAgeSlots);
+
+// Lanes of the selection, each keeping the three smallest keys of its share
+// of the window; a multiple of what a vector register holds.
+constexpr std::size_t kLanes = 4;
+static_assert(CodingOrder::kWindow % kLanes == 0);
+
+// ages[k] = kWindow - k: the age of window slot k of a full window.
+struct WindowAges {
+  double age[CodingOrder::kWindow];
+  constexpr WindowAges() : age() {
+    for (std::size_t k = 0; k < CodingOrder::kWindow; ++k) age[k] = static_cast<double>(CodingOrder::kWindow - k);
+  }
+};
+constexpr WindowAges kWindowAges;
+
+// The keys of the `count` points before point i, oldest first (keys[k] is
+// that of point i - count + k), then infinities up to a whole number of
+// lane groups; returns how many keys that makes.
+std::size_t window_keys(const OrderedLattice& lattice, std::size_t i, std::size_t count, double* keys) {
+  const double* x = lattice.x.data() + (i - count);
+  const double* y = lattice.y.data() + (i - count);
+  const double* z = lattice.z.data() + (i - count);
+  const double* age = kWindowAges.age + (CodingOrder::kWindow - count);
+  const double xi = lattice.x[i], yi = lattice.y[i], zi = lattice.z[i];
+  for (std::size_t k = 0; k < count; ++k) {
+    const double dx = x[k] - xi, dy = y[k] - yi, dz = z[k] - zi;
+    keys[k] = (dx * dx + dy * dy + dz * dz) * kAgeSlots + age[k];
+  }
+  const std::size_t padded = (count + kLanes - 1) / kLanes * kLanes;
+  for (std::size_t k = count; k < padded; ++k) keys[k] = std::numeric_limits<double>::infinity();
+  return padded;
+}
+
+// Puts key among the ascending three smallest so far (first, second,
+// third), dropping the largest of the four.
+template <class Value, class Min, class Max>
+inline void keep_smallest(Value key, Value& first, Value& second, Value& third, Min min, Max max) {
+  const Value a = min(first, key);
+  key = max(first, key);
+  const Value b = min(second, key);
+  key = max(second, key);
+  first = a;
+  second = b;
+  third = min(third, key);
+}
+
+inline double min_of(double a, double b) { return b < a ? b : a; }
+inline double max_of(double a, double b) { return a < b ? b : a; }
+
+// The three smallest of keys[0, count) (count a multiple of kLanes),
+// ascending. Each lane keeps the three smallest of its own keys; the lanes'
+// twelve are then merged. No key is NaN, so the vector minima are exact.
+std::array<double, 3> three_smallest(const double* keys, std::size_t count) {
+  constexpr double kNone = std::numeric_limits<double>::infinity();
+  double first[kLanes], second[kLanes], third[kLanes];
+#if defined(__SSE2__)
+  static_assert(kLanes == 4);
+  const auto min2 = [](__m128d a, __m128d b) { return _mm_min_pd(a, b); };
+  const auto max2 = [](__m128d a, __m128d b) { return _mm_max_pd(a, b); };
+  __m128d f0 = _mm_set1_pd(kNone), s0 = f0, t0 = f0, f1 = f0, s1 = f0, t1 = f0;
+  for (std::size_t k = 0; k < count; k += kLanes) {
+    keep_smallest(_mm_loadu_pd(keys + k), f0, s0, t0, min2, max2);
+    keep_smallest(_mm_loadu_pd(keys + k + 2), f1, s1, t1, min2, max2);
+  }
+  _mm_storeu_pd(first, f0), _mm_storeu_pd(first + 2, f1);
+  _mm_storeu_pd(second, s0), _mm_storeu_pd(second + 2, s1);
+  _mm_storeu_pd(third, t0), _mm_storeu_pd(third + 2, t1);
+#else
+  for (std::size_t l = 0; l < kLanes; ++l) first[l] = second[l] = third[l] = kNone;
+  for (std::size_t k = 0; k < count; k += kLanes)
+    for (std::size_t l = 0; l < kLanes; ++l) keep_smallest(keys[k + l], first[l], second[l], third[l], min_of, max_of);
+#endif
+  double a = first[0], b = second[0], c = third[0];
+  for (std::size_t l = 1; l < kLanes; ++l) {
+    keep_smallest(first[l], a, b, c, min_of, max_of);
+    keep_smallest(second[l], a, b, c, min_of, max_of);
+    keep_smallest(third[l], a, b, c, min_of, max_of);
+  }
+  return {a, b, c};
 }
 
 // The predictors of points [begin, end) in coding order: up to
 // kMaxNeighbours of the kWindow points before each.
-void search_predictors(const std::vector<LatticePoint>& ordered, std::size_t begin, std::size_t end,
-                       Predictor* predictors, std::uint8_t* counts) {
+void search_predictors(const OrderedLattice& lattice, std::size_t begin, std::size_t end, Predictor* predictors,
+                       std::uint8_t* counts) {
   constexpr std::size_t kMaxNeighbours = CodingOrder::kMaxNeighbours;
   constexpr std::size_t kWindow = CodingOrder::kWindow;
+  static_assert(kMaxNeighbours == 3);
+  double keys[kWindow];
   for (std::size_t i = begin > 1 ? begin : 1; i < end; ++i) {
+    const std::size_t window = i > kWindow ? kWindow : i;
+    const std::array<double, 3> smallest = three_smallest(keys, window_keys(lattice, i, window, keys));
+    const std::size_t count = std::min(window, kMaxNeighbours);
     Predictor* best = &predictors[kMaxNeighbours * i];
-    std::size_t count = 0;
-    const std::size_t first = i > kWindow ? i - kWindow : 0;
-    // Most recent first; a later candidate replaces a kept one only when
-    // strictly nearer, so equal distances keep the most recent.
-    for (std::size_t j = i; j-- > first;) {
-      const std::uint64_t d = squared_distance(ordered[i], ordered[j]);
-      if (count == kMaxNeighbours && d >= best[count - 1].squared_distance) continue;
-      std::size_t k = count < kMaxNeighbours ? count++ : count - 1;
-      while (k > 0 && best[k - 1].squared_distance > d) {
-        best[k] = best[k - 1];
-        --k;
-      }
-      best[k] = {static_cast<std::uint32_t>(j), d};
+    for (std::size_t s = 0; s < count; ++s) {
+      const double distance = std::floor(smallest[s] / kAgeSlots);
+      const auto age = static_cast<std::size_t>(smallest[s] - distance * kAgeSlots);
+      best[s] = {static_cast<std::uint32_t>(i - age), static_cast<std::uint64_t>(distance)};
     }
     counts[i] = static_cast<std::uint8_t>(count);
   }
@@ -103,9 +203,7 @@ CodingOrder::CodingOrder(std::span<const double> xyz, const PieceRunner& run) {
     order_.resize(n);
     for (std::size_t i = 0; i < n; ++i) order_[i] = keyed[i].second;
   }
-  // The lattice points in coding order, for a compact window scan.
-  std::vector<LatticePoint> ordered(n);
-  for (std::size_t i = 0; i < n; ++i) ordered[i] = cells[order_[i]];
+  const OrderedLattice ordered = ordered_lattice(cells, order_);
 
   predictor_count_.assign(n, 0);
   predictors_.assign(kMaxNeighbours * n, Predictor{});

@@ -10,6 +10,56 @@
 
 using sspc::engine::CodingOrder;
 
+namespace {
+
+// The lattice of coding_order.hpp, written out again from its description:
+// 2^21 - 1 cells along the largest side of the bounding box, rounded down.
+std::vector<std::int64_t> lattice_cells(const std::vector<double>& xyz) {
+  const std::size_t n = xyz.size() / 3;
+  double lo[3], hi[3];
+  for (int a = 0; a < 3; ++a) lo[a] = INFINITY, hi[a] = -INFINITY;
+  for (std::size_t i = 0; i < n; ++i)
+    for (int a = 0; a < 3; ++a) lo[a] = std::min(lo[a], xyz[3 * i + a]), hi[a] = std::max(hi[a], xyz[3 * i + a]);
+  double side = 0;
+  for (int a = 0; a < 3; ++a) side = std::max(side, hi[a] - lo[a]);
+  const double cells = (1 << 21) - 1;
+  std::vector<std::int64_t> out(xyz.size());
+  for (std::size_t k = 0; k < xyz.size(); ++k)
+    out[k] = static_cast<std::int64_t>(std::min(std::floor((xyz[k] - lo[k % 3]) * cells / side), cells));
+  return out;
+}
+
+// Every point's predictors are, of the kWindow points before it in the
+// order, the three nearest on the lattice, equal distances to the most
+// recent, nearest first: checked against a plain scan of the window.
+void check_predictors_against_scan(const std::vector<double>& xyz) {
+  const CodingOrder order(xyz);
+  const std::vector<std::int64_t> cell = lattice_cells(xyz);
+  const auto distance = [&](std::size_t p, std::size_t q) {
+    std::uint64_t d = 0;
+    for (int a = 0; a < 3; ++a) {
+      const std::int64_t e = cell[3 * order.point(p) + a] - cell[3 * order.point(q) + a];
+      d += static_cast<std::uint64_t>(e * e);
+    }
+    return d;
+  };
+  for (std::size_t p = 0; p < order.size(); ++p) {
+    std::vector<std::pair<std::uint64_t, std::size_t>> window;  // distance, age
+    for (std::size_t q = p > CodingOrder::kWindow ? p - CodingOrder::kWindow : 0; q < p; ++q)
+      window.emplace_back(distance(p, q), p - q);
+    std::sort(window.begin(), window.end());
+    const auto preds = order.predictors(p);
+    REQUIRE(preds.size() == std::min(window.size(), CodingOrder::kMaxNeighbours));
+    for (std::size_t k = 0; k < preds.size(); ++k) {
+      INFO("position " << p << ", predictor " << k);
+      REQUIRE(preds[k].position == p - window[k].second);
+      REQUIRE(preds[k].squared_distance == window[k].first);
+    }
+  }
+}
+
+}  // namespace
+
 TEST_CASE("coding order is a permutation with earlier, nearest predictors", "[attributes][order]") {
   const auto cloud = sspc::test::generated_cloud(3000, 7);
   const CodingOrder order(cloud.xyz);
@@ -63,4 +113,22 @@ TEST_CASE("coding order of degenerate clouds", "[attributes][order]") {
   const CodingOrder same(std::vector<double>{1, 1, 1, 1, 1, 1, 1, 1, 1, NAN, 1, 1});
   CHECK(same.size() == 4);
   CHECK(same.predictors(3).size() == 3);
+}
+
+TEST_CASE("coding order predictors are the window's nearest on the lattice", "[attributes][order]") {
+  SECTION("scattered points") { check_predictors_against_scan(sspc::test::generated_cloud(3000, 11).xyz); }
+  SECTION("a regular grid with copies: many equal distances") {
+    std::vector<double> xyz;
+    for (int copy = 0; copy < 2; ++copy)
+      for (int x = 0; x < 20; ++x)
+        for (int y = 0; y < 20; ++y)
+          for (int z = 0; z < 3; ++z) xyz.insert(xyz.end(), {x * 0.5, y * 0.5, z * 2.0});
+    check_predictors_against_scan(xyz);
+  }
+  SECTION("far apart clusters, so windows span large distances") {
+    const auto cloud = sspc::test::generated_cloud(1500, 12);
+    std::vector<double> xyz = cloud.xyz;
+    for (std::size_t i = 0; i < xyz.size(); i += 3) xyz[i] += (i / 3) % 2 == 0 ? 0 : 1e6;
+    check_predictors_against_scan(xyz);
+  }
 }
