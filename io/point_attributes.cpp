@@ -6,6 +6,7 @@
 #include <cstring>
 #include <limits>
 #include <set>
+#include <type_traits>
 
 #include "error/error.hpp"
 #include "io/byte_order.hpp"
@@ -233,6 +234,48 @@ void store_scalar(ScalarType type, std::uint8_t* p, double value) {
     case ScalarType::F32: store_le<float>(p, static_cast<float>(value)); break;
     case ScalarType::F64: store_le<double>(p, value); break;
   }
+}
+
+namespace {
+// store_scalar over a whole column, the type chosen once.
+template <class T>
+void store_column(std::uint8_t* p, std::span<const double> values) {
+  for (std::size_t i = 0; i < values.size(); ++i) {
+    if constexpr (std::is_floating_point_v<T>) {
+      store_le<T>(p + i * sizeof(T), static_cast<T>(values[i]));
+    } else {
+      store_rounded<T>(p + i * sizeof(T), values[i]);
+    }
+  }
+}
+}  // namespace
+
+void AttributeTable::set_column(std::size_t field, std::span<const double> values) {
+  if (values.size() != size_)
+    throw Error(ErrorCode::Internal, "attribute table: " + std::to_string(values.size()) + " values for a column of " +
+                                         std::to_string(size_) + " points");
+  std::uint8_t* p = columns_[field].data();
+  switch (fields_[field].type) {
+    case ScalarType::U8: store_column<std::uint8_t>(p, values); break;
+    case ScalarType::I8: store_column<std::int8_t>(p, values); break;
+    case ScalarType::U16: store_column<std::uint16_t>(p, values); break;
+    case ScalarType::I16: store_column<std::int16_t>(p, values); break;
+    case ScalarType::U32: store_column<std::uint32_t>(p, values); break;
+    case ScalarType::I32: store_column<std::int32_t>(p, values); break;
+    case ScalarType::U64: store_column<std::uint64_t>(p, values); break;
+    case ScalarType::I64: store_column<std::int64_t>(p, values); break;
+    case ScalarType::F32: store_column<float>(p, values); break;
+    case ScalarType::F64: store_column<double>(p, values); break;
+  }
+}
+
+void AttributeTable::fill(std::size_t field, double value) {
+  if (size_ == 0) return;
+  // One value stored, then its bytes repeated.
+  std::uint8_t* p = columns_[field].data();
+  const std::size_t w = widths_[field];
+  store_scalar(fields_[field].type, p, value);
+  for (std::size_t i = 1; i < size_; ++i) std::memcpy(p + i * w, p, w);
 }
 
 double AttributeTable::get(std::size_t field, std::size_t point) const {

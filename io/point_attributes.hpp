@@ -87,6 +87,11 @@ class AttributeTable {
   // Stores `value` converted to the field's type: rounded to nearest for
   // integers, which must already be in range (check_value).
   void set(std::size_t field, std::size_t point, double value);
+  // set() at every point i with values[i] (size() of them; Internal
+  // otherwise), the field's type looked at once.
+  void set_column(std::size_t field, std::span<const double> values);
+  // set() at every point with one value.
+  void fill(std::size_t field, double value);
   std::span<const std::uint8_t> column(std::size_t field) const { return columns_[field]; }
   std::span<std::uint8_t> column(std::size_t field) { return columns_[field]; }
 

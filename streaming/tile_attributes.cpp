@@ -362,18 +362,29 @@ void decode_tile_attributes(const std::vector<io::StoredAttribute>& stored, cons
   }
   const std::optional<TileOrders> orders =
       ordered ? std::optional<TileOrders>(tile_orders(decoded_xyz, in_sequence)) : std::nullopt;
-  std::vector<std::vector<double>> values(stored.size());
+  // Each attribute goes to its column as soon as it is decoded, so a tile
+  // holds one value array per stream in flight, not one per field; green's
+  // stays until red and blue, which it predicts, are done.
+  std::vector<std::optional<std::size_t>> column_of(stored.size());
+  for (std::size_t k = 0; k < wanted.size(); ++k) column_of[wanted[k]] = k;
+  std::vector<std::vector<double>> kept_values(stored.size());
+  std::vector<std::uint8_t> done(stored.size(), 0);  // bytes: set from several threads
   const auto decode = [&](std::size_t a) {
     if (uniform[a]) {
-      values[a].assign(n, *uniform[a]);
+      if (column_of[a]) out.fill(*column_of[a], *uniform[a]);
+      if (roles.green && a == *roles.green) kept_values[a].assign(n, *uniform[a]);
+      done[a] = 1;
       return;
     }
     engine::AttributeReference reference;
-    if (roles.follows_green[a]) reference = {codings[*roles.green], values[*roles.green]};
+    if (roles.follows_green[a]) reference = {codings[*roles.green], kept_values[*roles.green]};
     const std::string where = context + ": attribute " + stored[a].field.name;
     const engine::CodingOrder& order =
         stream_orders[a] == StreamOrder::Sequence ? *orders->sequence : orders->spatial;
-    values[a] = engine::decode_attribute(codings[a], order, payloads[a], n, where, reference);
+    std::vector<double> values = engine::decode_attribute(codings[a], order, payloads[a], n, where, reference);
+    if (column_of[a]) out.set_column(*column_of[a], values);
+    if (roles.green && a == *roles.green) kept_values[a] = std::move(values);
+    done[a] = 1;
   };
   tbb::parallel_for(std::size_t{0}, stored.size(), [&](std::size_t a) {
     if (needed[a] && !roles.follows_green[a]) decode(a);
@@ -384,9 +395,7 @@ void decode_tile_attributes(const std::vector<io::StoredAttribute>& stored, cons
   // A job that fails elsewhere cancels the loops above, which then skip
   // what they had not begun: say so rather than read what was not made.
   for (std::size_t w : wanted)
-    if (values[w].size() != n) throw Error(ErrorCode::Internal, context + ": attribute decoding was cancelled");
-  for (std::size_t k = 0; k < wanted.size(); ++k)
-    for (std::size_t i = 0; i < n; ++i) out.set(k, i, values[wanted[k]][i]);
+    if (!done[w]) throw Error(ErrorCode::Internal, context + ": attribute decoding was cancelled");
 }
 
 }  // namespace sspc::streaming

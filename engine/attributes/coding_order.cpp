@@ -53,22 +53,22 @@ std::vector<LatticePoint> lattice_points(std::span<const double> xyz) {
   return cells;
 }
 
-// The lattice cells in coding order, one array per axis, held as doubles:
-// a cell is below 2^21, so every difference, square and sum of three squares
-// below is an exact integer under 2^53, compared exactly as the integers
-// would be, and the distance loop vectorises.
+// The lattice cells in coding order, one array per axis, for a distance
+// loop that vectorises. The search computes in doubles: a cell is below
+// 2^21, so every difference, square and sum of three squares is an exact
+// integer under 2^53, compared exactly as the integers would be.
 struct OrderedLattice {
-  std::vector<double> x, y, z;
+  std::vector<std::int32_t> x, y, z;
 };
 
 OrderedLattice ordered_lattice(const std::vector<LatticePoint>& cells, std::span<const std::uint32_t> order) {
-  OrderedLattice lattice{std::vector<double>(order.size()), std::vector<double>(order.size()),
-                         std::vector<double>(order.size())};
+  OrderedLattice lattice{std::vector<std::int32_t>(order.size()), std::vector<std::int32_t>(order.size()),
+                         std::vector<std::int32_t>(order.size())};
   for (std::size_t i = 0; i < order.size(); ++i) {
     const LatticePoint& c = cells[order[i]];
-    lattice.x[i] = c.cell[0];
-    lattice.y[i] = c.cell[1];
-    lattice.z[i] = c.cell[2];
+    lattice.x[i] = static_cast<std::int32_t>(c.cell[0]);
+    lattice.y[i] = static_cast<std::int32_t>(c.cell[1]);
+    lattice.z[i] = static_cast<std::int32_t>(c.cell[2]);
   }
   return lattice;
 }
@@ -100,9 +100,9 @@ constexpr WindowAges kWindowAges;
 // that of point i - count + k), then infinities up to a whole number of
 // lane groups; returns how many keys that makes.
 std::size_t window_keys(const OrderedLattice& lattice, std::size_t i, std::size_t count, double* keys) {
-  const double* x = lattice.x.data() + (i - count);
-  const double* y = lattice.y.data() + (i - count);
-  const double* z = lattice.z.data() + (i - count);
+  const std::int32_t* x = lattice.x.data() + (i - count);
+  const std::int32_t* y = lattice.y.data() + (i - count);
+  const std::int32_t* z = lattice.z.data() + (i - count);
   const double* age = kWindowAges.age + (CodingOrder::kWindow - count);
   const double xi = lattice.x[i], yi = lattice.y[i], zi = lattice.z[i];
   for (std::size_t k = 0; k < count; ++k) {
@@ -192,8 +192,11 @@ CodingOrder::CodingOrder(std::span<const double> xyz, const PieceRunner& run) {
                 "attribute coding order: " + std::to_string(xyz.size()) + " coordinates");
   }
   const std::size_t n = xyz.size() / 3;
-  const std::vector<LatticePoint> cells = lattice_points(xyz);
+  // The lattice in coding order, its other forms freed before the
+  // predictors take their room: a tile's peak memory is paid in page faults.
+  OrderedLattice ordered;
   {
+    const std::vector<LatticePoint> cells = lattice_points(xyz);
     std::vector<std::pair<std::uint64_t, std::uint32_t>> keyed(n);
     for (std::size_t i = 0; i < n; ++i) {
       const LatticePoint& c = cells[i];
@@ -202,9 +205,9 @@ CodingOrder::CodingOrder(std::span<const double> xyz, const PieceRunner& run) {
     std::sort(keyed.begin(), keyed.end());
     order_.resize(n);
     for (std::size_t i = 0; i < n; ++i) order_[i] = keyed[i].second;
+    std::vector<std::pair<std::uint64_t, std::uint32_t>>().swap(keyed);
+    ordered = ordered_lattice(cells, order_);
   }
-  const OrderedLattice ordered = ordered_lattice(cells, order_);
-
   predictor_count_.assign(n, 0);
   predictors_.assign(kMaxNeighbours * n, Predictor{});
   // Each point's search reads the ordered points only: pieces are independent.

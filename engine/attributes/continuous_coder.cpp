@@ -26,6 +26,14 @@ constexpr int kReferenceClasses = 4;  // of |reference offset|, scheme 3 only
 // whole did on the shared scans' tiles but for a few bytes.
 constexpr std::size_t kTrialPositions = 16384;
 
+// std::llround (halves away from zero) for |x| < 2^63, without the call:
+// x - trunc(x) is exact (Sterbenz), so the comparison with one half is.
+inline std::int64_t rounded(double x) {
+  const auto whole = static_cast<std::int64_t>(x);
+  const double fraction = x - static_cast<double>(whole);
+  return whole + (fraction >= 0.5) - (fraction <= -0.5);
+}
+
 std::int64_t quantised(double v, double step) {
   if (!std::isfinite(v)) {
     throw Error(ErrorCode::InvalidArgument, "attribute coder: non-finite continuous value");
@@ -36,21 +44,30 @@ std::int64_t quantised(double v, double step) {
     throw Error(ErrorCode::InvalidArgument,
                 "attribute coder: value " + std::to_string(v) + " is over 2^61 steps of " + std::to_string(step));
   }
-  return std::llround(ratio);
+  return rounded(ratio);
+}
+
+// The rule of scheme 1 from the predictors' values v[k] (nearest first),
+// unclamped: the nearest one's value plus the inverse squared distance
+// weighted mean of the others' offsets from it.
+inline std::int64_t weighted_mean(std::span<const Predictor> preds, const std::int64_t* v) {
+  const std::int64_t base = v[0];
+  if (preds.size() == 1) return base;
+  double sum = 0, weight_sum = 0;
+  for (std::size_t k = 0; k < preds.size(); ++k) {
+    const double w = 1.0 / static_cast<double>(std::max<std::uint64_t>(preds[k].squared_distance, 1));
+    sum += w * static_cast<double>(v[k] - base);
+    weight_sum += w;
+  }
+  return base + rounded(sum / weight_sum);
 }
 
 // The weighted prediction of position p from the values of earlier
 // positions in qs (the rule of scheme 1), unclamped.
 std::int64_t weighted_prediction(std::span<const Predictor> preds, std::span<const std::int64_t> qs) {
-  const std::int64_t base = qs[preds[0].position];
-  if (preds.size() == 1) return base;
-  double sum = 0, weight_sum = 0;
-  for (const Predictor& k : preds) {
-    const double w = 1.0 / static_cast<double>(std::max<std::uint64_t>(k.squared_distance, 1));
-    sum += w * static_cast<double>(qs[k.position] - base);
-    weight_sum += w;
-  }
-  return base + static_cast<std::int64_t>(std::llround(sum / weight_sum));
+  std::int64_t v[CodingOrder::kMaxNeighbours] = {};
+  for (std::size_t k = 0; k < preds.size(); ++k) v[k] = qs[preds[k].position];
+  return weighted_mean(preds, v);
 }
 
 // Per position, the reference attribute's own prediction residual in steps
@@ -94,35 +111,38 @@ class Predictions {
     return scheme_ == AttributeScheme::ContinuousReferenced ? kSpreadSlots * kReferenceClasses : kSpreadSlots;
   }
 
-  std::int64_t predict(std::span<const std::int64_t> qs, std::size_t p) const {
-    const std::span<const Predictor> preds = order_.predictors(p);
-    if (preds.empty()) return fallback_;
-    if (scheme_ == AttributeScheme::ContinuousNearest || scheme_ == AttributeScheme::ContinuousRecurring)
-      return qs[preds[0].position];
-    std::int64_t prediction = std::clamp(weighted_prediction(preds, qs), q_min_, q_max_);
-    if (scheme_ == AttributeScheme::ContinuousReferenced) {
-      // Clamped first: the offset is at most 2^62 steps of the reference.
-      const double shift = std::clamp(gain_ * offsets_[p], -0x1p62, 0x1p62);
-      prediction = std::clamp<std::int64_t>(prediction + std::llround(shift), q_min_, q_max_);
-    }
-    return prediction;
-  }
+  // What a point is coded against: its prediction and the context of its
+  // residual.
+  struct Coded {
+    std::int64_t prediction;
+    std::size_t context;
+  };
 
-  std::size_t context(std::span<const std::int64_t> qs, std::size_t p) const {
+  // Position p's, from the values of the earlier positions in qs. One look
+  // at its predictors serves both.
+  Coded at(std::span<const std::int64_t> qs, std::size_t p) const {
     const std::span<const Predictor> preds = order_.predictors(p);
-    if (preds.empty()) return 0;
+    if (preds.empty()) return {fallback_, 0};
+    std::int64_t v[CodingOrder::kMaxNeighbours];
     std::int64_t lo = qs[preds[0].position], hi = lo;
-    for (const Predictor& k : preds) {
-      lo = std::min(lo, qs[k.position]);
-      hi = std::max(hi, qs[k.position]);
+    for (std::size_t k = 0; k < preds.size(); ++k) {
+      v[k] = qs[preds[k].position];
+      lo = std::min(lo, v[k]);
+      hi = std::max(hi, v[k]);
     }
     const int width = std::bit_width(static_cast<std::uint64_t>(hi - lo));
     const std::size_t spread = 1 + static_cast<std::size_t>(std::min(width, kSpreadContexts - 1));
-    if (scheme_ != AttributeScheme::ContinuousReferenced) return spread;
+    if (scheme_ == AttributeScheme::ContinuousNearest || scheme_ == AttributeScheme::ContinuousRecurring)
+      return {v[0], spread};
+    const std::int64_t prediction = std::clamp(weighted_mean(preds, v), q_min_, q_max_);
+    if (scheme_ != AttributeScheme::ContinuousReferenced) return {prediction, spread};
+    // Clamped first: the offset is at most 2^62 steps of the reference.
+    const double shift = std::clamp(gain_ * offsets_[p], -0x1p62, 0x1p62);
     const double magnitude = std::min(std::fabs(gain_ * offsets_[p]), 1e6);
     const int klass =
         std::min(static_cast<int>(std::bit_width(static_cast<std::uint64_t>(magnitude + 0.5))), kReferenceClasses - 1);
-    return spread + kSpreadSlots * static_cast<std::size_t>(klass);
+    return {std::clamp<std::int64_t>(prediction + rounded(shift), q_min_, q_max_),
+            spread + kSpreadSlots * static_cast<std::size_t>(klass)};
   }
 
  private:
@@ -143,10 +163,16 @@ std::vector<std::uint8_t> encode_residuals(const Predictions& rule, AttributeSch
   RangeEncoder enc;
   if (scheme == AttributeScheme::ContinuousRecurring) {
     RecurringResiduals residuals(rule.context_count());
-    for (std::size_t p = 0; p < qs.size(); ++p) residuals.encode(enc, qs[p] - rule.predict(qs, p), rule.context(qs, p));
+    for (std::size_t p = 0; p < qs.size(); ++p) {
+      const Predictions::Coded c = rule.at(qs, p);
+      residuals.encode(enc, qs[p] - c.prediction, c.context);
+    }
   } else {
     std::vector<ResidualModel> models(rule.context_count());
-    for (std::size_t p = 0; p < qs.size(); ++p) models[rule.context(qs, p)].encode(enc, qs[p] - rule.predict(qs, p));
+    for (std::size_t p = 0; p < qs.size(); ++p) {
+      const Predictions::Coded c = rule.at(qs, p);
+      models[c.context].encode(enc, qs[p] - c.prediction);
+    }
   }
   w.write_bytes(enc.finish());
   return w.take();
@@ -257,10 +283,10 @@ std::vector<double> decode_continuous(double step, const CodingOrder& order, std
   decode_range_part(dec, [&] {
     for (std::size_t p = 0; p < n; ++p) {
       if (p % kOverrunCheckPeriod == 0 && dec.overrun()) fail_range_part(dec, "stream ends early");
-      const std::size_t ctx = rule.context(qs, p);
-      const std::int64_t prediction = rule.predict(qs, p);
+      const Predictions::Coded c = rule.at(qs, p);
+      const std::int64_t prediction = c.prediction;
       const std::int64_t residual =
-          scheme == AttributeScheme::ContinuousRecurring ? recurring.decode(dec, ctx) : models[ctx].decode(dec);
+          scheme == AttributeScheme::ContinuousRecurring ? recurring.decode(dec, c.context) : models[c.context].decode(dec);
       if (residual < rule.q_min() - prediction || residual > rule.q_max() - prediction) {
         fail_range_part(dec, "value outside its declared range at point " + std::to_string(p));
       }
