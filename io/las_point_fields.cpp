@@ -199,13 +199,15 @@ void write_las_slots(const std::vector<LasFieldSlot>& slots, const std::vector<i
       continue;
     }
     double v = table.get(f, row);
+    // An integer field's value is whole already, unless converted below.
+    bool whole = is_integer(from.type);
     // LAS 1.0-1.3 scan angles are whole degrees, 1.4's steps of 0.006°.
     // The types first: the name is compared only where they differ so.
-    if (from.type == ScalarType::I8 && s.field.type == ScalarType::I16 && s.field.name == "scan_angle") v /= 0.006;
-    if (from.type == ScalarType::I16 && s.field.type == ScalarType::I8 && s.field.name == "scan_angle") v *= 0.006;
+    if (from.type == ScalarType::I8 && s.field.type == ScalarType::I16 && s.field.name == "scan_angle") v /= 0.006, whole = false;
+    if (from.type == ScalarType::I16 && s.field.type == ScalarType::I8 && s.field.name == "scan_angle") v *= 0.006, whole = false;
     const double hi = s.bits != 0 ? static_cast<double>((1u << s.bits) - 1) : scalar_max(s.field.type);
     const double lo = s.bits != 0 ? 0.0 : scalar_min(s.field.type);
-    const double r = is_integer(s.field.type) ? std::nearbyint(v) : v;
+    const double r = is_integer(s.field.type) && !whole ? std::nearbyint(v) : v;
     if (!(r >= lo && r <= hi)) {
       throw Error(ErrorCode::LimitExceeded, path + ": point " + std::to_string(point) + ": " + s.field.name + " " + std::to_string(v) +
                                                 " does not fit its LAS field (" + std::to_string(lo) +
