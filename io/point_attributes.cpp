@@ -250,6 +250,35 @@ void store_column(std::uint8_t* p, std::span<const double> values) {
 }
 }  // namespace
 
+namespace {
+// load_scalar over the first values.size() points of a column.
+template <class T>
+void load_column(const std::uint8_t* p, std::span<double> values) {
+  for (std::size_t i = 0; i < values.size(); ++i) values[i] = static_cast<double>(load_le<T>(p + i * sizeof(T)));
+}
+}  // namespace
+
+std::vector<double> AttributeTable::column_values(std::size_t field, std::size_t count) const {
+  if (count > size_)
+    throw Error(ErrorCode::Internal, "attribute table: " + std::to_string(count) + " values of a column of " +
+                                         std::to_string(size_) + " points");
+  std::vector<double> values(count);
+  const std::uint8_t* p = columns_[field].data();
+  switch (fields_[field].type) {
+    case ScalarType::U8: load_column<std::uint8_t>(p, values); break;
+    case ScalarType::I8: load_column<std::int8_t>(p, values); break;
+    case ScalarType::U16: load_column<std::uint16_t>(p, values); break;
+    case ScalarType::I16: load_column<std::int16_t>(p, values); break;
+    case ScalarType::U32: load_column<std::uint32_t>(p, values); break;
+    case ScalarType::I32: load_column<std::int32_t>(p, values); break;
+    case ScalarType::U64: load_column<std::uint64_t>(p, values); break;
+    case ScalarType::I64: load_column<std::int64_t>(p, values); break;
+    case ScalarType::F32: load_column<float>(p, values); break;
+    case ScalarType::F64: load_column<double>(p, values); break;
+  }
+  return values;
+}
+
 void AttributeTable::set_column(std::size_t field, std::span<const double> values) {
   if (values.size() != size_)
     throw Error(ErrorCode::Internal, "attribute table: " + std::to_string(values.size()) + " values for a column of " +

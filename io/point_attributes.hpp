@@ -84,6 +84,9 @@ class AttributeTable {
   // Point `point` of field `field` as a double (exact for every type but
   // 64-bit integers beyond 2^53).
   double get(std::size_t field, std::size_t point) const;
+  // get() of the first `count` points (at most size(); Internal otherwise),
+  // the field's type looked at once.
+  std::vector<double> column_values(std::size_t field, std::size_t count) const;
   // Stores `value` converted to the field's type: rounded to nearest for
   // integers, which must already be in range (check_value).
   void set(std::size_t field, std::size_t point, double value);

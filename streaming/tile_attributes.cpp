@@ -238,11 +238,9 @@ std::uint8_t exact_exponent(const io::StoredAttribute& a, std::span<const double
 // hold one.
 std::vector<std::optional<double>> shared_values(const io::PointBlock& input, std::size_t own) {
   std::vector<std::optional<double>> shared(input.attributes.field_count());
-  for (std::size_t a = 0; a < shared.size(); ++a) {
-    const double first = own > 0 ? input.attributes.get(a, 0) : 0;
-    bool same = own > 0;
-    for (std::size_t i = 1; same && i < own; ++i) same = input.attributes.get(a, i) == first;
-    if (same) shared[a] = first;
+  for (std::size_t a = 0; a < shared.size() && own > 0; ++a) {
+    const std::vector<double> values = input.attributes.column_values(a, own);
+    if (std::all_of(values.begin(), values.end(), [&](double v) { return v == values[0]; })) shared[a] = values[0];
   }
   return shared;
 }
@@ -283,8 +281,7 @@ std::vector<std::uint8_t> encode_tile_attributes(const std::vector<io::StoredAtt
       v.values.assign(decoded_count, *shared[a]);
       return v;
     }
-    std::vector<double> values(own);
-    for (std::size_t i = 0; i < values.size(); ++i) values[i] = input.attributes.get(a, i);
+    const std::vector<double> values = input.attributes.column_values(a, own);
     if (stored[a].field.kind == io::AttributeKind::Categorical) {
       v.values = transfer->categorical_balanced(values);
     } else {
