@@ -214,7 +214,9 @@ void store_rounded(std::uint8_t* p, double v) {
   // keeps the cast defined. Narrower maxima are exact.
   const double top = static_cast<double>(std::numeric_limits<T>::max());
   const double hi = sizeof(T) < 8 ? top : std::nextafter(top, 0.0);
-  double r = std::nearbyint(v);
+  // A whole value (what integer fields mostly get) skips the rounding call.
+  const bool whole = std::fabs(v) < 0x1p52 && static_cast<double>(static_cast<std::int64_t>(v)) == v;
+  double r = whole ? v : std::nearbyint(v);
   if (!(r >= lo)) r = lo;
   if (r > hi) r = hi;
   store_le<T>(p, static_cast<T>(r));
