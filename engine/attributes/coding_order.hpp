@@ -8,9 +8,10 @@
 // codes by point index). Each point, in that order, takes as predictors up
 // to kMaxNeighbours of the kWindow points before it: the nearest by squared
 // lattice distance (an exact integer), equal ones the most recent first.
-// The lattice, the sort and the search use only integer comparisons after
-// the one rounding of each coordinate, so the result does not depend on the
-// machine, the compiler's float contraction or any thread count. A window
+// The lattice, the sort and the search use only exact integer arithmetic
+// after the one rounding of each coordinate (the search holds its integers,
+// all under 2^53, in doubles to vectorise), so the result does not depend on
+// the machine, the compiler's float contraction or any thread count. A window
 // rather than a full search keeps the build linear (as G-PCC's predicting
 // transform does): a million points in random order take about 0.3 s of one
 // core.
