@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 #include <string>
+#include <utility>
 
 #include "engine/geometry/kd_tree.hpp"
 #include "engine/geometry/morton.hpp"
@@ -30,6 +31,24 @@ struct SortedCloud {
   std::vector<std::uint32_t> original;
 };
 
+// Pairs (key under 2^30, i) made in the order of i, sorted as std::sort
+// sorts them (by key, then i): a stable radix sort of the keys, three passes
+// of 10 bits, in linear time.
+void sort_by_key(std::vector<std::pair<std::uint32_t, std::uint32_t>>& keyed) {
+  constexpr int kDigitBits = 10;
+  constexpr std::uint32_t kDigitMask = (1u << kDigitBits) - 1;
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> sorted(keyed.size());
+  std::vector<std::uint32_t> start(std::size_t{1} << kDigitBits);
+  for (int shift = 0; shift < 3 * kDigitBits; shift += kDigitBits) {
+    std::fill(start.begin(), start.end(), 0u);
+    for (const auto& e : keyed) ++start[(e.first >> shift) & kDigitMask];
+    std::uint32_t sum = 0;
+    for (std::uint32_t& s : start) sum += std::exchange(s, sum);
+    for (const auto& e : keyed) sorted[start[(e.first >> shift) & kDigitMask]++] = e;
+    keyed.swap(sorted);
+  }
+}
+
 SortedCloud morton_sorted(std::span<const double> xyz) {
   const std::size_t n = xyz.size() / 3;
   double lo[3], hi[3];
@@ -54,7 +73,7 @@ SortedCloud morton_sorted(std::span<const double> xyz) {
     }
     keyed[i] = {static_cast<std::uint32_t>(morton_encode(c[0], c[1], c[2])), static_cast<std::uint32_t>(i)};
   }
-  std::sort(keyed.begin(), keyed.end());
+  sort_by_key(keyed);
   SortedCloud out{std::vector<double>(3 * n), std::vector<std::uint32_t>(n)};
   for (std::size_t k = 0; k < n; ++k) {
     const std::uint32_t i = keyed[k].second;
