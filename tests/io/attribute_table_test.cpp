@@ -104,4 +104,17 @@ TEST_CASE("attribute table: appending and resizing keep every value", "[io][attr
   CHECK(z.folded_value(0) == 0.0);
 }
 
+TEST_CASE("attribute table: whole-column reads and writes see through a fold", "[io][attributes]") {
+  AttributeTable t = two_fields();
+  t.fold_repeats();
+  for (int i = 0; i < 5; ++i) t.append_row(row(3, 40).data());
+  CHECK(t.column_values(0, 4) == std::vector<double>{3, 3, 3, 3});
+  t.set_column(0, std::vector<double>{1, 2, 3, 4, 5});
+  CHECK_FALSE(t.folded_value(0).has_value());
+  CHECK(t.get(0, 4) == 5.0);
+  t.fill(1, 7.0);
+  CHECK_FALSE(t.folded_value(1).has_value());
+  CHECK(t.column_values(1, 5) == std::vector<double>{7, 7, 7, 7, 7});
+}
+
 }  // namespace sspc::io
