@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <optional>
 #include <filesystem>
 #include <system_error>
 #include <type_traits>
@@ -155,23 +156,29 @@ std::uint64_t journal_key(const PreparedCompression& job, const CompressOptions&
 // dictionary, 23 % of the file, for a D1 error of 64 ft).
 constexpr double kMinPatches = 64;
 
-// A cloud held in memory (one tile), from a format that declares its
-// coordinate step, with no error, bound or radius given, that the sample
-// finds too sparse for patches: kept points code it exactly instead.
-bool too_few_patches(const PreparedCompression& job, const CompressOptions& options) {
+// A cloud held in memory (one tile), with no error, bound or radius given,
+// that the sample finds too sparse for patches: kept points code it
+// instead, each point within the bound this returns (the coordinate step a
+// LAS file declares, else the error the parameters chose). None otherwise.
+std::optional<double> kept_instead_of_patches(const PreparedCompression& job, const CompressOptions& options,
+                                              const engine::CodecParameters& params) {
   const engine::CodecOptions& c = options.codec;
-  return job.buckets.tile_count() == 1 && !c.error && !c.max_error && !c.radius &&
-         job.sample->expected_patches() < kMinPatches && coordinate_quantum(job.buckets.metadata()) > 0;
+  if (job.buckets.tile_count() != 1 || c.error || c.max_error || c.radius ||
+      job.sample->expected_patches() >= kMinPatches)
+    return std::nullopt;
+  const double quantum = coordinate_quantum(job.buckets.metadata());
+  return quantum > 0 ? quantum : params.target_error;
 }
 
-std::string too_few_patches_note(const PreparedCompression& job, const CompressOptions& options) {
+std::string kept_instead_note(const PreparedCompression& job, const CompressOptions& options, double bound) {
+  const bool step = coordinate_quantum(job.buckets.metadata()) > 0;
   char text[400];
   std::snprintf(text, sizeof text,
                 "%s: only %llu surface patches fit this cloud, too few to learn from: every point is kept "
-                "within its coordinate step %.6g instead (--keep-points); give --error to resample it",
+                "within %.6g (%s) instead, as --keep-points does; give --error to resample it",
                 io::scene_label(options.inputs).c_str(),
-                static_cast<unsigned long long>(job.sample->sample_seeds()),
-                coordinate_quantum(job.buckets.metadata()));
+                static_cast<unsigned long long>(job.sample->sample_seeds()), bound,
+                step ? "its coordinate step" : "the error measured on it");
   return text;
 }
 
@@ -201,6 +208,7 @@ std::unique_ptr<PreparedCompression> prepare_compression(const CompressOptions& 
   engine::EncodedDictionary dictionary;
   job->tiles = occupied_tiles(buckets);
   bool keep_points = options.keep_points;
+  std::optional<double> kept_bound = options.codec.max_error;
   if (!keep_points) {
     frame = cloud_frame(buckets);
     DictionaryPassOptions dp;
@@ -222,15 +230,16 @@ std::unique_ptr<PreparedCompression> prepare_compression(const CompressOptions& 
     // The stored atom count is what the decoder checks the blob against.
     params.atoms = static_cast<int>(dictionary.atoms.cols());
     params.sparsity = std::min(params.sparsity, params.atoms);
-    if (too_few_patches(*job, options)) {
-      report.notes.push_back(too_few_patches_note(*job, options));
+    if (const std::optional<double> bound = kept_instead_of_patches(*job, options, params)) {
+      report.notes.push_back(kept_instead_note(*job, options, *bound));
       job->sample->hand_back();
       job->sample.reset();
       keep_points = true;
+      kept_bound = bound;
     }
   }
   if (keep_points) {
-    const KeptLattice lattice = kept_lattice(options.codec.max_error, buckets.metadata(), buckets.bbox_min(),
+    const KeptLattice lattice = kept_lattice(kept_bound, buckets.metadata(), buckets.bbox_min(),
                                              io::scene_label(options.inputs));
     frame = kept_frame(lattice, buckets.bbox_min(), buckets.bbox_max());
     params = kept_parameters(lattice);

@@ -145,13 +145,12 @@ TEST_CASE("identical points have no measurable spacing", "[codec][bad_input]") {
   require_error(compress_in(dir), ErrorCode::InvalidArgument);
 }
 
-TEST_CASE("fewer points than min_neighbors are coded directly, without seeds",
+TEST_CASE("fewer points than min_neighbors are kept, without seeds",
           "[codec][bad_input]") {
   sspc::test::ScratchDir dir("few");
   // 10 points of a plane: spacing is measurable, but no R-ball holds the
-  // 16 neighbours a seed needs, so there are no seeds; the points are no
-  // outliers to each other, so the direct layer keeps them (those sharing a
-  // lattice cell as one, and the decoder puts the others back beside it).
+  // 16 neighbours a seed needs, so no patch fits; the cloud is then kept,
+  // every point once within the error measured on it.
   std::vector<double> xyz;
   for (int i = 0; i < 10; ++i) xyz.insert(xyz.end(), {0.1 * (i % 4), 0.1 * (i / 4), 0.0});
   sspc::test::write_ply(dir.file("in.ply"), xyz);
@@ -162,8 +161,7 @@ TEST_CASE("fewer points than min_neighbors are coded directly, without seeds",
   const auto reader = sspc::io::ContainerReader::open_file(dir.file("out.sspc"));
   CHECK(reader.header().input_point_count == 10);
   CHECK(reader.tile(0).seed_count == 0);
-  CHECK(reader.tile(0).direct_count > 0);
-  CHECK(reader.tile(0).direct_count < 10);
+  CHECK(reader.tile(0).direct_count == 10);
   CHECK(decoded_points(dir) == 10);
 }
 

@@ -200,7 +200,7 @@ std::string joined_notes(const sspc::streaming::CompressionReport& r) {
 
 }  // namespace
 
-TEST_CASE("a cloud too sparse for patches is kept, when its format declares a step", "[streaming][kept]") {
+TEST_CASE("a cloud too sparse for patches is kept, at its format's step when it declares one", "[streaming][kept]") {
   sspc::test::ScratchDir dir("kept-sparse");
   const PointBlock points = strewn_points();
   for (const char* name : {"in.las", "in.ply"}) {
@@ -240,9 +240,15 @@ TEST_CASE("a cloud too sparse for patches is kept, when its format declares a st
     o.codec.error = 1.0;
     CHECK_FALSE(sspc::streaming::compress_file(o).params.kept_points);
   }
-  SECTION("a format with no declared step keeps patches") {
+  SECTION("a format with no declared step is kept within the error measured on it") {
     o.inputs = {dir.file("in.ply")};
     o.output = dir.file("ply.sspc");
-    CHECK_FALSE(sspc::streaming::compress_file(o).params.kept_points);
+    const auto p = sspc::streaming::compress_file(o);
+    REQUIRE(p.params.kept_points);
+    CHECK(joined_notes(p).find("the error measured on it") != std::string::npos);
+    d.input = o.output;
+    d.output = dir.file("ply.ply");
+    sspc::streaming::decompress_file(d);
+    CHECK(sspc::io::read_all(*sspc::io::open_point_reader(d.output)).size() == points.size());
   }
 }
