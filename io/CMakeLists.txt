@@ -1,4 +1,4 @@
-# sspc_io: point formats, container bytes, checksums. No Eigen.
+# sspc_io: point formats, container bytes, checksums, PNG pictures. No Eigen.
 add_library(sspc_io STATIC
   atomic_file.cpp
   output_target.cpp
@@ -33,6 +33,7 @@ add_library(sspc_io STATIC
   point_format.cpp
   point_reader.cpp
   point_writer.cpp
+  png_image.cpp
   region_filter.cpp
   source_metadata.cpp
   sequential_reader.cpp
@@ -43,4 +44,4 @@ add_library(sspc::io ALIAS sspc_io)
 target_include_directories(sspc_io PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(sspc_io
   PUBLIC sspc::error sspc::laz
-  PRIVATE PkgConfig::XXHASH sspc_warnings)
+  PRIVATE PkgConfig::XXHASH PNG::PNG sspc_warnings)

@@ -20,7 +20,7 @@ case "${1:-}" in
 esac
 
 packages=(cmake g++ make pkg-config libeigen3-dev libtbb-dev libzstd-dev
-          libnanoflann-dev libcli11-dev libxxhash-dev)
+          libnanoflann-dev libcli11-dev libxxhash-dev libpng-dev)
 # catch2 for the suites; clang and libclang-rt-dev (libFuzzer and the
 # sanitizer runtimes) for the fuzz targets, llvm for llvm-symbolizer, which
 # puts names in their reports; pybind11-dev, python3-numpy and python3-pytest

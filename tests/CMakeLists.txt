@@ -20,7 +20,7 @@ function(sspc_add_test name)
   catch_discover_tests(${name} TEST_PREFIX "${name}:" PROPERTIES TIMEOUT 600)
 endfunction()
 
-foreach(area io laz geometry coding dictionary metrics attributes codec tools streaming)
+foreach(area io laz geometry coding dictionary metrics attributes codec tools streaming render)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt)
     add_subdirectory(${area})
   endif()

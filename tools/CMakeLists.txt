@@ -23,11 +23,15 @@ add_library(sspc_tools STATIC
   info_command.cpp
   synth_command.cpp
   demo_command.cpp
+  picture_options.cpp
+  heatmap_file.cpp
+  raster_point_writer.cpp
+  render_command.cpp
 )
 add_library(sspc::tools ALIAS sspc_tools)
 target_include_directories(sspc_tools PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(sspc_tools
-  PUBLIC sspc::streaming sspc::io sspc::engine sspc::engine_metrics sspc::engine_attributes
+  PUBLIC sspc::streaming sspc::render sspc::io sspc::engine sspc::engine_metrics sspc::engine_attributes
          sspc::synth sspc::error
          CLI11::CLI11
   PRIVATE sspc_warnings)

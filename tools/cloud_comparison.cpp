@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 #include <span>
+#include <utility>
 
 #include "streaming/cloud_loader.hpp"
 #include "tools/json_writer.hpp"
@@ -89,7 +90,7 @@ void print_comparison(const FileComparison& c) {
 
 FileComparison compare_files(const std::string& ref_path, const std::string& test_path,
                              const engine::MetricsOptions& options) {
-  const streaming::LoadedCloud ref = load_finite(ref_path);
+  streaming::LoadedCloud ref = load_finite(ref_path);
   const streaming::LoadedCloud test = load_finite(test_path);
   const bool use_normals = normals_usable(ref.points);
   if (ref.points.has_normals() && !use_normals)
@@ -102,6 +103,7 @@ FileComparison compare_files(const std::string& ref_path, const std::string& tes
                                       use_normals ? std::span<const float>(ref.points.normals)
                                                   : std::span<const float>());
   c.attributes = compare_attributes(ref.points, test.points);
+  if (options.keep_ref_distances) c.ref_xyz = std::move(ref.points.xyz);
   return c;
 }
 

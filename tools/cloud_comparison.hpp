@@ -2,6 +2,7 @@
 // Distortion of one point file against a reference, shared by `compare` and
 // `verify --reference`, printed as tables or one JSON object.
 #include <string>
+#include <vector>
 
 #include "engine/metrics/cloud_metrics.hpp"
 #include "tools/attribute_comparison.hpp"
@@ -11,6 +12,9 @@ namespace sspc::tools {
 struct FileComparison {
   engine::CloudMetrics geometry;
   AttributeReport attributes;
+  // With MetricsOptions::keep_ref_distances: the reference's coordinates,
+  // matching geometry.ref_distances; else empty.
+  std::vector<double> ref_xyz;
 };
 
 // Loads both files (dropping non-finite points with a warning naming the

@@ -20,5 +20,6 @@ CommandRunner add_info_command(CLI::App& app);
 CommandRunner add_verify_command(CLI::App& app);
 CommandRunner add_synth_command(CLI::App& app);
 CommandRunner add_demo_command(CLI::App& app);
+CommandRunner add_render_command(CLI::App& app);
 
 }  // namespace sspc::tools

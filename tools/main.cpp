@@ -41,6 +41,7 @@ int main(int argc, char** argv) {
   add(sspc::tools::add_verify_command);
   add(sspc::tools::add_synth_command);
   add(sspc::tools::add_demo_command);
+  add(sspc::tools::add_render_command);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

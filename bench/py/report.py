@@ -108,10 +108,16 @@ class CloudSection:
         plots.rate_distortion_png(pyplot, os.path.join(img_dir, name), self.cloud, self.measured, self.references)
         return name
 
-    def markdown(self, image):
+    def markdown(self, image, img_dir):
         rows = self.sspc or next(iter(self.measured.values()))
         out = [f"## {self.cloud}\n", f"{rows[0]['points_in']:,} points.\n"]
-        if image:
+        # bench/heatmaps.sh draws where sspc's default errs, beside the plot.
+        heat = f"heat-{self.cloud}.png"
+        if image and os.path.exists(os.path.join(img_dir, heat)):
+            out.append(f"| rate–distortion | D1 error of sspc's default (`sspc compare --heatmap`, top view) |\n"
+                       f"|---|---|\n"
+                       f"| ![rate-distortion of {self.cloud}](img/{image}) | ![heat map of {self.cloud}](img/{heat}) |\n")
+        elif image:
             out.append(f"![rate-distortion of {self.cloud}](img/{image})\n")
         if self.sspc:
             found = findings.CloudFindings(self.sspc, self.peers, self.references, self.bd).generate()
@@ -169,7 +175,7 @@ def write_page(results_dir, docs_dir, peers_path, elapsed):
     parts = [PAGE_HEADER, run_info_section(info), summary(sections),
              METHOD.format(pinned=info.get("pinned_to", "?"), memory=info.get("peak_rss_from", "?"),
                            plans=plans_text())]
-    parts += [s.markdown(s.plot(pyplot, img_dir)) for s in sections]
+    parts += [s.markdown(s.plot(pyplot, img_dir), img_dir) for s in sections]
     micro_csv = os.path.join(results_dir, "micro.csv")
     if os.path.isfile(micro_csv):
         parts.append(micro_section(micro.read_csv(micro_csv)))

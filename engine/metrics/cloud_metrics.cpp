@@ -213,6 +213,10 @@ CloudMetrics compare_clouds(std::span<const double> ref_xyz, std::span<const dou
   SquaredErrors forward = nearest_errors(ref, test_tree, surface.normals, true);
   m.share_d1_above_threshold = share_above(forward.d1, m.threshold);
   m.share_d2_above_threshold = share_above(forward.d2, m.threshold);
+  if (options.keep_ref_distances) {
+    m.ref_distances.resize(m.points_ref);
+    for (std::size_t k = 0; k < m.points_ref; ++k) m.ref_distances[ref_order[k]] = std::sqrt(forward.d1[k]);
+  }
   m.ref_to_test = summarize(forward);
   SquaredErrors backward = nearest_errors(test, ref_tree, surface.normals, false);
   m.test_to_ref = summarize(backward);

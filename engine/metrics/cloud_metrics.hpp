@@ -7,6 +7,7 @@
 #include <cstddef>
 #include <optional>
 #include <span>
+#include <vector>
 
 namespace sspc::engine {
 
@@ -20,6 +21,9 @@ struct MetricsOptions {
   // Distance above which a reference point counts as badly reproduced;
   // default: the median nearest-neighbour spacing of the reference.
   std::optional<double> threshold;
+  // Also hand back each reference point's D1 distance (CloudMetrics::
+  // ref_distances), for a picture of where the error is.
+  bool keep_ref_distances = false;
 };
 
 // One direction: every point of the source cloud against its nearest point
@@ -54,6 +58,9 @@ struct CloudMetrics {
   // strictly above the threshold, point-to-point and point-to-plane.
   double share_d1_above_threshold = 0;
   double share_d2_above_threshold = 0;
+  // With MetricsOptions::keep_ref_distances: the distance of each reference
+  // point (in the order given) to its nearest test point; else empty.
+  std::vector<double> ref_distances;
 };
 
 // 10 log10(3 peak^2 / mse); +infinity when mse == 0.

@@ -73,3 +73,9 @@ sspc_add_test(sspc_attribute_comparison_tests
 add_test(NAME sspc_compare_attributes
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/compare_attributes.sh $<TARGET_FILE:sspc> ${SSPC_SHARED_DATA})
 set_tests_properties(sspc_compare_attributes PROPERTIES LABELS tools TIMEOUT 300 SKIP_RETURN_CODE 77)
+
+# compare --heatmap and render end to end: PNGs of the asked size, refused
+# arguments exit 2 with no picture left.
+add_test(NAME sspc_pictures
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/pictures.sh $<TARGET_FILE:sspc>)
+set_tests_properties(sspc_pictures PROPERTIES LABELS tools TIMEOUT 300)
