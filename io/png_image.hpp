@@ -1,7 +1,8 @@
 #pragma once
 // An 8-bit RGB picture and its PNG file, through libpng. The file is
 // written through io::AtomicFile, so a failed write leaves nothing under
-// the target name.
+// the target name. A picture of at most 256 colours is stored with a
+// palette; it reads back as the same RGB.
 #include <cstdint>
 #include <string>
 #include <vector>
