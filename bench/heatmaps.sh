@@ -3,13 +3,16 @@
 # default, decoded, and `sspc compare REF DECODED --heatmap` drawn from the
 # top (a reference point's colour is its D1 distance to the decoded cloud,
 # the worst 0.1 % marked). Writes docs/img/heat-NAME.png, small enough to
-# commit (warns past 100 KB), then rerun bench/py/report.py to place them.
+# commit (warns past 100 KB). bench/run.sh runs it before writing the page;
+# run alone, place the pictures with
+#   python3 bench/py/report.py bench/results --docs docs --peers ../shared/peers/peers.csv --keep-plots
 #
 #   bench/heatmaps.sh [--sspc PATH] [--data DIR] [--docs DIR] [--width PX] [NAME...]
 #
 # NAME: a PLY of the data directory without .ply, or synth-KIND-POINTS
 # (synth-city-1M) as bench/run.sh names its generated clouds. Default: every
-# PLY of the data directory and synth-relief-1M, synth-city-1M.
+# PLY of the data directory and the generated clouds of bench/run.sh
+# (synth-relief-1M, synth-city-1M, synth-relief-10M, synth-city-10M).
 set -euo pipefail
 src="$(cd "$(dirname "$0")/.." && pwd)"
 sspc="$src/build/tools/sspc"
@@ -23,7 +26,7 @@ while (($#)); do
     --data) data="$2"; shift ;;
     --docs) docs="$2"; shift ;;
     --width) width="$2"; shift ;;
-    -h|--help) sed -n '2,12p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    -h|--help) sed -n '2,15p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
     -*) echo "heatmaps: unknown option $1" >&2; exit 2 ;;
     *) names+=("$1") ;;
   esac
@@ -31,7 +34,7 @@ while (($#)); do
 done
 if ((${#names[@]} == 0)); then
   for f in "$data"/*.ply; do [ -e "$f" ] && names+=("$(basename "$f" .ply)"); done
-  names+=(synth-relief-1M synth-city-1M)
+  names+=(synth-relief-1M synth-city-1M synth-relief-10M synth-city-10M)
 fi
 scratch="$(mktemp -d)"
 trap 'rm -rf "$scratch"' EXIT

@@ -112,6 +112,8 @@ sweep_args=(--codecs "$codecs" --source "$src" --build "$build" --sspc "$sspc" -
 "$python" "$src/bench/py/sweep.py" "${sweep_args[@]}"
 if ((do_micro)); then micro_benchmarks; else rm -f "$out/micro.csv"; fi
 "$python" "$src/bench/py/check.py" "$out"
+# The heat maps beside the plots: where sspc's default errs on each cloud.
+((smoke)) || "$src/bench/heatmaps.sh" --sspc "$sspc" --data "$data" --docs "$docs"
 "$python" "$src/bench/py/report.py" "$out" --docs "$docs" --peers "$peers" \
   --elapsed "$(($(date +%s) - started))"
 say "done in $(($(date +%s) - started)) s: $docs/benchmarks.md"

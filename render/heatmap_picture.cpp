@@ -97,8 +97,9 @@ void draw_legend(io::RgbImage& image, const HeatmapLayout& l, double top) {
   for (int k = 0; k < kTicks; ++k) {
     const double t = double(k) / (kTicks - 1);
     const int row = l.bar_y + int(std::lround((1 - t) * (l.bar_height - 1)));
-    fill_rect(image, l.bar_x + l.bar_width, row, 3 * s, s, kText);
-    draw_text(image, l.bar_x + l.bar_width + 5 * s, row - (kGlyphHeight * s) / 2, tick_label(t * top), kText, s);
+    // The tick sits on the bar's right edge: outside it, it would read as a minus sign.
+    fill_rect(image, l.bar_x + l.bar_width - 4 * s, row, 4 * s, s, kText);
+    draw_text(image, l.bar_x + l.bar_width + 4 * s, row - (kGlyphHeight * s) / 2, tick_label(t * top), kText, s);
   }
   fill_rect(image, l.swatch_x, l.swatch_y, l.swatch_size, l.swatch_size, kWorstMarker);
   draw_text(image, l.swatch_x + l.swatch_size + 4 * s, l.swatch_y, "WORST 0.1%", kText, s);

@@ -45,9 +45,10 @@ PlotFrame::PlotFrame(View view, const Box3& box, std::uint32_t max_width, std::u
   const double w = std::max<std::uint32_t>(max_width, 1), h = std::max<std::uint32_t>(max_height, 1);
   pixel_size_ = std::max(extent_u / w, extent_v / h);
   if (!(pixel_size_ > 0)) pixel_size_ = std::max({extent_u, extent_v, 1.0});
-  // Sizes round up, within the limits; the far edge falls in the last pixel.
-  width_ = std::uint32_t(std::clamp(std::ceil(extent_u / pixel_size_ - 1e-6), 1.0, w));
-  height_ = std::uint32_t(std::clamp(std::ceil(extent_v / pixel_size_ - 1e-6), 1.0, h));
+  // Sizes round up, within the limits; what overhangs by under a hundredth
+  // of a pixel (rounding of the box) falls in the last pixel, not a new one.
+  width_ = std::uint32_t(std::clamp(std::ceil(extent_u / pixel_size_ - 0.01), 1.0, w));
+  height_ = std::uint32_t(std::clamp(std::ceil(extent_v / pixel_size_ - 0.01), 1.0, h));
   u_min_ = lo[0];
   v_max_ = hi[1];
   depth_min_ = lo[2];

@@ -108,6 +108,11 @@ class CloudSection:
         plots.rate_distortion_png(pyplot, os.path.join(img_dir, name), self.cloud, self.measured, self.references)
         return name
 
+    def kept_plot(self, img_dir):
+        """The plot an earlier run of the same results drew, if it is there."""
+        name = f"rd-{self.cloud}.png"
+        return name if os.path.exists(os.path.join(img_dir, name)) else None
+
     def markdown(self, image, img_dir):
         rows = self.sspc or next(iter(self.measured.values()))
         out = [f"## {self.cloud}\n", f"{rows[0]['points_in']:,} points.\n"]
@@ -159,7 +164,7 @@ def plans_text():
     return "\n".join(f"  - {line}" for line in lines)
 
 
-def write_page(results_dir, docs_dir, peers_path, elapsed):
+def write_page(results_dir, docs_dir, peers_path, elapsed, keep_plots=False):
     rows = results_csv.read_rows(os.path.join(results_dir, "rate_distortion.csv"))
     with open(os.path.join(results_dir, "run-info.json"), encoding="utf-8") as f:
         info = json.load(f)
@@ -175,7 +180,8 @@ def write_page(results_dir, docs_dir, peers_path, elapsed):
     parts = [PAGE_HEADER, run_info_section(info), summary(sections),
              METHOD.format(pinned=info.get("pinned_to", "?"), memory=info.get("peak_rss_from", "?"),
                            plans=plans_text())]
-    parts += [s.markdown(s.plot(pyplot, img_dir), img_dir) for s in sections]
+    parts += [s.markdown(s.kept_plot(img_dir) if keep_plots else s.plot(pyplot, img_dir), img_dir)
+              for s in sections]
     micro_csv = os.path.join(results_dir, "micro.csv")
     if os.path.isfile(micro_csv):
         parts.append(micro_section(micro.read_csv(micro_csv)))
@@ -201,9 +207,12 @@ def main():
     parser.add_argument("--docs", required=True, help="where benchmarks.md and img/ go")
     parser.add_argument("--peers", help="peers.csv of codecs measured elsewhere (G-PCC)")
     parser.add_argument("--elapsed", type=float, help="wall seconds of the whole command so far")
+    parser.add_argument("--keep-plots", action="store_true",
+                        help="use the rate-distortion plots already in img/ (drawn from these same results) "
+                             "instead of drawing them: to place new heat maps without matplotlib")
     args = parser.parse_args()
     try:
-        write_page(args.results, args.docs, args.peers, args.elapsed)
+        write_page(args.results, args.docs, args.peers, args.elapsed, args.keep_plots)
     except (OSError, ValueError, KeyError) as e:
         print(f"report: {e}", file=sys.stderr)
         return 1

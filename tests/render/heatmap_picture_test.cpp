@@ -148,7 +148,7 @@ TEST_CASE("heat map of a plane: colours, bar, ticks and the worst points where e
   auto ink_near = [&](int row) {
     int ink = 0;
     for (int y = row - 4 * l.scale; y <= row + 4 * l.scale; ++y)
-      for (int x = l.bar_x + l.bar_width + 5 * l.scale; x < int(image.width); ++x) ink += pixel(image, x, y) == kText;
+      for (int x = l.bar_x + l.bar_width + 4 * l.scale; x < int(image.width); ++x) ink += pixel(image, x, y) == kText;
     return ink;
   };
   CHECK(ink_near(l.bar_y) > 10);
