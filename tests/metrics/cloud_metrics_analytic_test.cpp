@@ -1,5 +1,6 @@
 // compare_clouds on cases whose answer is known in closed form, and its
 // rejection of unusable input.
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <string>
@@ -201,4 +202,28 @@ TEST_CASE("a single-point reference needs an explicit threshold", "[metrics][err
   REQUIRE(m.test_to_ref.d1_rmse == Approx(std::sqrt((0.25 + 1.0) / 2)).epsilon(1e-15));
   REQUIRE(m.hausdorff == 1.0);
   REQUIRE(m.share_d1_above_threshold == 0.0);
+}
+
+TEST_CASE("kept reference distances are each point's own, in the order given", "[metrics][analytic]") {
+  sspc::test::SplitMix64 rng(42);
+  std::vector<double> ref, test;
+  for (int i = 0; i < 500; ++i) ref.insert(ref.end(), {rng.uniform(), rng.uniform(), rng.uniform()});
+  for (int i = 0; i < 300; ++i) test.insert(test.end(), {rng.uniform(), rng.uniform(), rng.uniform()});
+  MetricsOptions options;
+  CHECK(compare_clouds(ref, test, options).ref_distances.empty());
+  options.keep_ref_distances = true;
+  const CloudMetrics m = compare_clouds(ref, test, options);
+  REQUIRE(m.ref_distances.size() == 500);
+  double largest = 0;
+  for (std::size_t a = 0; a < 500; ++a) {
+    double best = std::numeric_limits<double>::infinity();
+    for (std::size_t b = 0; b < 300; ++b) {
+      const double dx = ref[3 * a] - test[3 * b], dy = ref[3 * a + 1] - test[3 * b + 1],
+                   dz = ref[3 * a + 2] - test[3 * b + 2];
+      best = std::min(best, dx * dx + dy * dy + dz * dz);
+    }
+    REQUIRE(m.ref_distances[a] == Approx(std::sqrt(best)).epsilon(1e-12));
+    largest = std::max(largest, std::sqrt(best));
+  }
+  CHECK(m.ref_to_test.hausdorff == Approx(largest).epsilon(1e-12));
 }

@@ -1,8 +1,11 @@
 #include <catch2/catch.hpp>
 
+#include <cmath>
+
 #include "render/bitmap_font.hpp"
 #include "render/colour_map.hpp"
 #include "render/depth_raster.hpp"
+#include "render/preview_picture.hpp"
 #include "render/view.hpp"
 
 using namespace sspc::render;
@@ -86,4 +89,32 @@ TEST_CASE("the font draws digits as their glyphs", "[render]") {
   CHECK(image.at(3, 1)[0] == 0);  // its top stroke
   CHECK(text_width("0.5", 2) == (3 * kGlyphAdvance - 1) * 2);
   CHECK_THROWS(draw_text(image, 0, 0, "?", kText, 1));
+}
+
+TEST_CASE("the preview colours each pixel by its height and shades it", "[render]") {
+  const PlotFrame frame(View::front, Box3{{0, 0, 0}, {16, 16, 16}}, 16, 16);
+  DepthRaster raster(frame);
+  // A wall facing the viewer, low half and high half, and one empty column.
+  for (int i = 0; i < 15; ++i)
+    for (int k = 0; k < 16; ++k) {
+      const double p[3] = {i + 0.5, 4.0, k + 0.5};
+      raster.add_point(p, float(p[2] / 16), 1);
+    }
+  const sspc::io::RgbImage image = draw_preview(raster);
+  REQUIRE((image.width == 16 && image.height == 16));
+  for (std::uint32_t y = 0; y < 16; ++y) {
+    const std::uint8_t* empty = image.at(15, y);
+    CHECK((empty[0] == 255 && empty[1] == 255 && empty[2] == 255));
+    for (std::uint32_t x = 0; x < 15; ++x) {
+      const Rgb c = colour_at(raster.value(x, y));
+      const float s = raster.shade(x, y);
+      const std::uint8_t* p = image.at(x, y);
+      CHECK(int(p[0]) == int(std::lround(c.r * s)));
+      CHECK(int(p[1]) == int(std::lround(c.g * s)));
+      CHECK(int(p[2]) == int(std::lround(c.b * s)));
+    }
+  }
+  // Top rows are high: lighter on the colour map than the bottom rows.
+  CHECK(raster.value(3, 0) > 0.9f);
+  CHECK(raster.value(3, 15) < 0.1f);
 }
