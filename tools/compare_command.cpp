@@ -70,7 +70,8 @@ CommandRunner add_compare_command(CLI::App& app) {
   sub->add_option("--heatmap", options->heatmap,
                   "Also write a PNG of the reference coloured by each point's D1 distance to TEST, "
                   "the worst 0.1 % marked");
-  add_picture_options(*sub, options->picture, render::kMinHeatmapWidth);
+  add_picture_options(*sub, options->picture, render::kMinHeatmapWidth,
+                      "Heat map width in pixels, legend included");
   return [options] { return run_compare(*options); };
 }
 

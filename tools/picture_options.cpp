@@ -11,11 +11,12 @@ render::View PictureOptions::parsed_view() const {
   throw Error(ErrorCode::InvalidArgument, "--view must be top, front or side, got '" + view + "'");
 }
 
-void add_picture_options(CLI::App& sub, PictureOptions& options, std::uint32_t min_width) {
+void add_picture_options(CLI::App& sub, PictureOptions& options, std::uint32_t min_width,
+                         const std::string& width_help) {
   sub.add_option("--view", options.view, "View: top (down -z), front (along +y) or side (along +x)")
       ->check(CLI::IsMember({"top", "front", "side"}))
       ->capture_default_str();
-  sub.add_option("--width", options.width, "Picture width in pixels")
+  sub.add_option("--width", options.width, width_help)
       ->check(CLI::Range(min_width, render::kMaxPictureWidth))
       ->capture_default_str();
   sub.add_flag("-f,--force", options.force, "Replace an existing picture");

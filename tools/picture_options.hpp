@@ -18,8 +18,10 @@ struct PictureOptions {
   render::View parsed_view() const;
 };
 
-// Adds --view, --width and -f; `min_width` is the least the picture can be.
-void add_picture_options(CLI::App& sub, PictureOptions& options, std::uint32_t min_width);
+// Adds --view, --width (described by `width_help`) and -f; `min_width` is
+// the least the picture can be.
+void add_picture_options(CLI::App& sub, PictureOptions& options, std::uint32_t min_width,
+                         const std::string& width_help);
 // Throws InvalidArgument before any work when `path` cannot take the
 // picture, exists and !force, or lacks the .png extension.
 void check_picture_output(const std::string& path, bool force);

@@ -79,7 +79,9 @@ CommandRunner add_render_command(CLI::App& app) {
   auto a = std::make_shared<RenderArgs>();
   sub->add_option("FILE", a->input, "Container (.sspc)")->required();
   sub->add_option("-o,--output", a->output, "Picture to write (.png)")->required();
-  add_picture_options(*sub, a->picture, kMinRenderWidth);
+  add_picture_options(*sub, a->picture, kMinRenderWidth,
+                      "Largest picture width in pixels (a view taller than wide is narrower; "
+                      "the height is at most twice this)");
   a->spacing_opt = sub->add_option(
       "--spacing", a->spacing, "Decode step in file units (default: the pixel size, about a point per pixel)");
   sub->add_option("-T,--threads", a->threads, "Worker threads (default 0: all cores)")->check(CLI::Range(0, 4096));
