@@ -49,8 +49,6 @@ bool SurfaceSampler::project(std::size_t c, const Eigen::Vector3d& q,
                              Projection& out) const {
   const DecodedPatch& patch = patches_[c];
   const Eigen::Vector3d d = q - patch.frame.origin;
-  const double dist_sq = d.squaredNorm();
-  if (dist_sq > radius_ * radius_) return false;
   const double u = d.dot(patch.frame.t1), v = d.dot(patch.frame.t2);
   const double rho = std::sqrt(u * u + v * v);
   const double phi = polar_angle(u, v);
@@ -65,20 +63,29 @@ bool SurfaceSampler::project(std::size_t c, const Eigen::Vector3d& q,
 bool SurfaceSampler::owns(std::size_t s, const Eigen::Vector3d& q,
                           std::vector<Projection>* blend) const {
   const double own_sq = (q - patches_[s].frame.origin).squaredNorm();
+  const double r_sq = radius_ * radius_;
   const std::uint32_t first = candidate_offsets_[s], last = candidate_offsets_[s + 1];
-  const auto nearer = [&](std::uint32_t k) {
+  // From the candidates' own copy of their seeds: a competitor farther than
+  // R from q is ruled out without reading its patch.
+  const auto squared_distance = [&](std::uint32_t k) {
     const double* o = &candidate_origins_[3 * static_cast<std::size_t>(k)];
-    const double dc = (q - Eigen::Vector3d(o[0], o[1], o[2])).squaredNorm();
+    return (q - Eigen::Vector3d(o[0], o[1], o[2])).squaredNorm();
+  };
+  const auto nearer = [&](std::uint32_t k, double dc) {
     return dc < own_sq || (dc == own_sq && candidates_[k] < s);
   };
   // Ownership first: most lattice points of a patch are some nearer
   // patch's, and blending them would be wasted.
   Projection p;
-  for (std::uint32_t k = first; k < last; ++k)
-    if (nearer(k) && project(candidates_[k], q, p)) return false;
+  for (std::uint32_t k = first; k < last; ++k) {
+    const double dc = squared_distance(k);
+    if (dc <= r_sq && nearer(k, dc) && project(candidates_[k], q, p)) return false;
+  }
   if (!blend) return true;
-  for (std::uint32_t k = first; k < last; ++k)
-    if (!nearer(k) && project(candidates_[k], q, p)) blend->push_back(p);
+  for (std::uint32_t k = first; k < last; ++k) {
+    const double dc = squared_distance(k);
+    if (dc <= r_sq && !nearer(k, dc) && project(candidates_[k], q, p)) blend->push_back(p);
+  }
   return true;
 }
 

@@ -76,6 +76,7 @@ class SurfaceSampler {
   template <class Emit>
   void walk(std::size_t s, double spacing, const std::array<double, 2>& shift, Emit&& emit) const;
   bool owns(std::size_t s, const Eigen::Vector3d& q, std::vector<Projection>* blend) const;
+  // q: within R of patch c's seed (the caller has checked).
   bool project(std::size_t c, const Eigen::Vector3d& q, Projection& out) const;
 
   std::span<const DecodedPatch> patches_;

@@ -24,18 +24,27 @@ Quadric monomials(double u, double v) {
 Quadric fit_quadric(std::span<const Eigen::Vector3d> local,
                     const std::vector<double>& weight,
                     const std::vector<char>& keep, double inv_r) {
+  // The normal matrix is symmetric: only its lower triangle is summed, each
+  // term (w m_r) m_c as the full outer product sums it, and mirrored once at
+  // the end, so the fit is the same to the bit at 21 of 36 products a point.
   Eigen::Matrix<double, 6, 6> a = Eigen::Matrix<double, 6, 6>::Zero();
   Quadric b = Quadric::Zero();
   int count = 0;
   for (std::size_t i = 0; i < local.size(); ++i) {
     if (!keep[i]) continue;
     const Quadric m = monomials(local[i].x() * inv_r, local[i].y() * inv_r);
-    a.noalias() += weight[i] * m * m.transpose();
-    b.noalias() += weight[i] * local[i].z() * m;
+    const double w = weight[i], wz = weight[i] * local[i].z();
+    for (int r = 0; r < 6; ++r) {
+      const double wm = w * m[r];
+      for (int c = 0; c <= r; ++c) a(r, c) += wm * m[c];
+      b[r] += wz * m[r];
+    }
     ++count;
   }
   Quadric c = Quadric::Zero();
   if (count == 0) return c;
+  for (int r = 0; r < 6; ++r)
+    for (int c = r + 1; c < 6; ++c) a(r, c) = a(c, r);
   // Too few points for curvature: fit a plane, or a constant.
   const int terms = count >= 12 ? 6 : (count >= 4 ? 3 : 1);
   a.diagonal().array() += 1e-9 * (a.trace() + 1e-30);
@@ -81,12 +90,20 @@ void HeightMapBuilder::build(std::span<const Eigen::Vector3d> local,
   std::vector<double> mass(sum.size(), 0.0);
   int inliers = 0;
   std::array<double, PatchSupport::kSectors> reach{};
+  double least_reach = 0;  // of reach
   for (std::size_t i = 0; i < n; ++i) {
     if (!keep[i]) continue;
     ++inliers;
     const double u = local[i].x(), v = local[i].y();
-    const int sector = PatchSupport::sector_of(u, v);
-    reach[sector] = std::max(reach[sector], std::sqrt(u * u + v * v));
+    // A point no farther out than every sector's reach so far moves none of
+    // them, whatever its sector: its angle is not needed (most points, once
+    // the rim has been seen all round).
+    const double rho = std::sqrt(u * u + v * v);
+    if (rho > least_reach) {
+      const int sector = PatchSupport::sector_of(u, v);
+      reach[sector] = std::max(reach[sector], rho);
+      least_reach = *std::min_element(reach.begin(), reach.end());
+    }
     const double res = local[i].z() - evaluate(quad, u * inv_r, v * inv_r);
     const double x = (u + r) / step, y = (v + r) / step;
     const int x0 = std::clamp(static_cast<int>(x), 0, g - 2);

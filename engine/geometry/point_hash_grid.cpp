@@ -203,9 +203,10 @@ std::uint32_t PointHashGrid::find(std::uint64_t key) const {
   }
 }
 
-PointHashGrid::Span PointHashGrid::cell_points(const std::int64_t cell[3]) const {
+PointHashGrid::Span PointHashGrid::cell_points(const std::int64_t cell[3], BlockLookup& last) const {
   const CellAddress at = address(cell);
-  const std::uint32_t block = find(at.block_key);
+  if (at.block_key != last.key) last = {at.block_key, find(at.block_key)};
+  const std::uint32_t block = last.block;
   if (block == kNoBlock) return {};
   const std::size_t k = std::size_t{block} * kBlockCells + at.local;
   return {starts_[k], starts_[k + 1]};
@@ -221,7 +222,8 @@ bool PointHashGrid::any_within(const double* query, double radius) const {
     return false;
   };
   if (wider_than_grid(lo, hi)) return hit_among({0, static_cast<std::uint32_t>(size())});
-  const auto hit_in = [&](const std::int64_t c[3]) { return hit_among(cell_points(c)); };
+  BlockLookup last;
+  const auto hit_in = [&](const std::int64_t c[3]) { return hit_among(cell_points(c, last)); };
   // The query's own cell first: on a surface sampled finer than the
   // radius, it nearly always answers.
   std::int64_t home[3];

@@ -59,6 +59,7 @@ class PointHashGrid {
   static constexpr int kBlockBits = 2;  // 4 cells per block and axis
   static constexpr int kBlockCells = 1 << (3 * kBlockBits);
   static constexpr std::uint64_t kEmpty = ~std::uint64_t{0};
+  static constexpr std::uint32_t kNoBlock = ~std::uint32_t{0};
   struct Slot {
     std::uint64_t key = kEmpty;  // of a block
     std::uint32_t block = 0;
@@ -98,7 +99,13 @@ class PointHashGrid {
   void find_bounds(std::span<const BuildPiece> pieces, const PieceRunner& run, double max[3]);
   // The block of key, or kNoBlock.
   std::uint32_t find(std::uint64_t key) const;
-  Span cell_points(const std::int64_t cell[3]) const;
+  // The block a query looked up last: the cells of one query mostly share
+  // a block, and a hit here spares the hash probe.
+  struct BlockLookup {
+    std::uint64_t key = kEmpty;  // no block has this key
+    std::uint32_t block = kNoBlock;
+  };
+  Span cell_points(const std::int64_t cell[3], BlockLookup& last) const;
   // The slot of key, or the empty one where it goes (the table must have room).
   Slot* probe(std::uint64_t key);
   // The block of key, numbered in order of first sight when new.
@@ -109,7 +116,6 @@ class PointHashGrid {
     const double dx = q[0] - p[0], dy = q[1] - p[1], dz = q[2] - p[2];
     return dx * dx + dy * dy + dz * dz;  // the order PointKdTree sums in
   }
-  static constexpr std::uint32_t kNoBlock = ~std::uint32_t{0};
 
   double cell_ = 1;
   double min_[3] = {0, 0, 0};
@@ -137,10 +143,11 @@ void PointHashGrid::visit_within(const double* query, double radius, Visit&& vis
   };
   if (wider_than_grid(lo, hi)) return sweep(0, static_cast<std::uint32_t>(size()));
   std::int64_t c[3];
+  BlockLookup last;
   for (c[2] = lo[2]; c[2] <= hi[2]; ++c[2])
     for (c[1] = lo[1]; c[1] <= hi[1]; ++c[1])
       for (c[0] = lo[0]; c[0] <= hi[0]; ++c[0]) {
-        const Span s = cell_points(c);
+        const Span s = cell_points(c, last);
         sweep(s.begin, s.end);
       }
 }
