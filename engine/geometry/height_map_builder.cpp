@@ -56,11 +56,33 @@ double evaluate(const Quadric& c, double u, double v) {
   return c.dot(monomials(u, v));
 }
 
+// Nodes of the residual lattice per side.
+constexpr int kLatticeNodes = kLatticeCellsPerRadius * 2 + 1;
+
 }  // namespace
+
+HeightMapBuilder::HeightMapBuilder(const RadialGrid& grid) : grid_(grid) {
+  const int b = grid_.bins();
+  const double r = grid_.radius();
+  const double inv_r = 1.0 / r;
+  const int g = kLatticeNodes;
+  const double step = r / kLatticeCellsPerRadius;
+  samples_.resize(static_cast<std::size_t>(b) * b);
+  for (int k = 0; k < b * b; ++k) {
+    const double u = grid_.sample_u(k), v = grid_.sample_v(k);
+    const double x = (u + r) / step, y = (v + r) / step;
+    const int x0 = std::clamp(static_cast<int>(x), 0, g - 2);
+    const int y0 = std::clamp(static_cast<int>(y), 0, g - 2);
+    const double fx = x - x0, fy = y - y0;
+    SampleTerms& t = samples_[k];
+    t.monomials = monomials(u * inv_r, v * inv_r);
+    t.corner = y0 * g + x0;
+    t.tent = {(1 - fx) * (1 - fy), fx * (1 - fy), (1 - fx) * fy, fx * fy};
+  }
+}
 
 void HeightMapBuilder::build(std::span<const Eigen::Vector3d> local,
                              PatchSamples& out) const {
-  const int b = grid_.bins();
   const double r = grid_.radius();
   const double inv_r = 1.0 / r;
   const std::size_t n = local.size();
@@ -84,7 +106,7 @@ void HeightMapBuilder::build(std::span<const Eigen::Vector3d> local,
   }
 
   // Residual detail on a (b+1) x (b+1) lattice over [-R, R]^2, tent splat.
-  const int g = kLatticeCellsPerRadius * 2 + 1;
+  const int g = kLatticeNodes;
   const double step = r / kLatticeCellsPerRadius;
   std::vector<double> sum(static_cast<std::size_t>(g) * g, 0.0);
   std::vector<double> mass(sum.size(), 0.0);
@@ -120,18 +142,13 @@ void HeightMapBuilder::build(std::span<const Eigen::Vector3d> local,
   constexpr double kPrior = 0.05;
   for (std::size_t k = 0; k < sum.size(); ++k) sum[k] /= (mass[k] + kPrior);
 
-  out.heights.resize(static_cast<std::size_t>(b) * b);
-  for (int i = 0; i < b; ++i) {
-    for (int j = 0; j < b; ++j) {
-      const double u = grid_.sample_u(i * b + j), v = grid_.sample_v(i * b + j);
-      const double x = (u + r) / step, y = (v + r) / step;
-      const int x0 = std::clamp(static_cast<int>(x), 0, g - 2);
-      const int y0 = std::clamp(static_cast<int>(y), 0, g - 2);
-      const double fx = x - x0, fy = y - y0;
-      const double detail = (1 - fx) * (1 - fy) * sum[y0 * g + x0] + fx * (1 - fy) * sum[y0 * g + x0 + 1] +
-                            (1 - fx) * fy * sum[(y0 + 1) * g + x0] + fx * fy * sum[(y0 + 1) * g + x0 + 1];
-      out.heights[i * b + j] = static_cast<float>(evaluate(quad, u * inv_r, v * inv_r) + detail);
-    }
+  out.heights.resize(samples_.size());
+  for (std::size_t k = 0; k < samples_.size(); ++k) {
+    const SampleTerms& t = samples_[k];
+    const int c = t.corner;
+    const double detail =
+        t.tent[0] * sum[c] + t.tent[1] * sum[c + 1] + t.tent[2] * sum[c + g] + t.tent[3] * sum[c + g + 1];
+    out.heights[k] = static_cast<float>(quad.dot(t.monomials) + detail);
   }
   for (int s = 0; s < PatchSupport::kSectors; ++s) {
     const int level = static_cast<int>(std::ceil(reach[s] / r * PatchSupport::kLevels));

@@ -5,6 +5,7 @@
 // Cartesian lattice of step 2R/B, which also takes out much of the scanner
 // noise. Points far off the fitted sheet (another layer of a thin part, an
 // outlier) are rejected before the final fit.
+#include <array>
 #include <span>
 #include <vector>
 
@@ -23,12 +24,22 @@ struct PatchSamples {
 
 class HeightMapBuilder {
  public:
-  explicit HeightMapBuilder(const RadialGrid& grid) : grid_(grid) {}
+  explicit HeightMapBuilder(const RadialGrid& grid);
   // local: (u, v, h) of every neighbour within the patch radius.
   void build(std::span<const Eigen::Vector3d> local, PatchSamples& out) const;
 
  private:
+  // What the last step reads at one sample of the grid: the quadric's
+  // monomials there, and the residual lattice's cell and tent weights. They
+  // depend on the grid alone, so every patch shares them.
+  struct SampleTerms {
+    Eigen::Matrix<double, 6, 1> monomials;
+    int corner = 0;  // lattice node at the cell's low corner
+    std::array<double, 4> tent{};
+  };
+
   const RadialGrid& grid_;
+  std::vector<SampleTerms> samples_;  // grid_.samples() of them
 };
 
 }  // namespace sspc::engine
