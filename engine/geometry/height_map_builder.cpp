@@ -93,16 +93,28 @@ void HeightMapBuilder::build(std::span<const Eigen::Vector3d> local,
     weight[i] = std::max(0.05, 1 - rho2);  // the seed's own sheet dominates
   }
   Quadric quad = fit_quadric(local, weight, keep, inv_r);
+  // Signed, off the quadric in use, while residuals_current.
   std::vector<double> residual(n);
-  for (int pass = 0; pass < 1 && n >= 8; ++pass) {
+  bool residuals_current = false;
+  if (n >= 8) {
     for (std::size_t i = 0; i < n; ++i)
-      residual[i] = std::abs(local[i].z() - evaluate(quad, local[i].x() * inv_r, local[i].y() * inv_r));
-    std::vector<double> sorted(residual);
+      residual[i] = local[i].z() - evaluate(quad, local[i].x() * inv_r, local[i].y() * inv_r);
+    std::vector<double> sorted(n);
+    for (std::size_t i = 0; i < n; ++i) sorted[i] = std::abs(residual[i]);
     auto mid = sorted.begin() + sorted.size() / 2;
     std::nth_element(sorted.begin(), mid, sorted.end());
     const double limit = std::max(8.0 * *mid, 1e-3 * r);
-    for (std::size_t i = 0; i < n; ++i) keep[i] = residual[i] <= limit;
-    quad = fit_quadric(local, weight, keep, inv_r);
+    bool rejected_any = false;
+    for (std::size_t i = 0; i < n; ++i) {
+      keep[i] = std::abs(residual[i]) <= limit;
+      rejected_any = rejected_any || !keep[i];
+    }
+    // With every point kept the fit would sum the same terms again and
+    // come out the same: most patches of a clean surface keep all.
+    if (rejected_any)
+      quad = fit_quadric(local, weight, keep, inv_r);
+    else
+      residuals_current = true;
   }
 
   // Residual detail on a (b+1) x (b+1) lattice over [-R, R]^2, tent splat.
@@ -126,7 +138,7 @@ void HeightMapBuilder::build(std::span<const Eigen::Vector3d> local,
       reach[sector] = std::max(reach[sector], rho);
       least_reach = *std::min_element(reach.begin(), reach.end());
     }
-    const double res = local[i].z() - evaluate(quad, u * inv_r, v * inv_r);
+    const double res = residuals_current ? residual[i] : local[i].z() - evaluate(quad, u * inv_r, v * inv_r);
     const double x = (u + r) / step, y = (v + r) / step;
     const int x0 = std::clamp(static_cast<int>(x), 0, g - 2);
     const int y0 = std::clamp(static_cast<int>(y), 0, g - 2);
