@@ -59,7 +59,14 @@ RadialGrid::Stencil RadialGrid::stencil(double rho, double phi) const {
   int j0 = static_cast<int>(y);
   if (j0 >= b) j0 = b - 1;
   cubic_weights(y - j0, s.wa);
-  for (int k = 0; k < 4; ++k) s.cols[k] = (j0 - 1 + k + b) % b;
+  // Columns j0 - 1 .. j0 + 2 wrapped around the ring, without a division
+  // each (this runs for every point a patch projects).
+  for (int k = 0; k < 4; ++k) {
+    int j = j0 - 1 + k;
+    while (j < 0) j += b;
+    while (j >= b) j -= b;
+    s.cols[k] = j;
+  }
   const double x = rho * b / radius_ - 0.5;
   if (x <= 0) {
     s.kind = Stencil::Kind::Centre;
