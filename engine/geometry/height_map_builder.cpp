@@ -24,18 +24,27 @@ Quadric monomials(double u, double v) {
 Quadric fit_quadric(std::span<const Eigen::Vector3d> local,
                     const std::vector<double>& weight,
                     const std::vector<char>& keep, double inv_r) {
+  // The normal matrix is symmetric: only its lower triangle is summed, each
+  // term (w m_r) m_c as the full outer product sums it, and mirrored once at
+  // the end, so the fit is the same to the bit at 21 of 36 products a point.
   Eigen::Matrix<double, 6, 6> a = Eigen::Matrix<double, 6, 6>::Zero();
   Quadric b = Quadric::Zero();
   int count = 0;
   for (std::size_t i = 0; i < local.size(); ++i) {
     if (!keep[i]) continue;
     const Quadric m = monomials(local[i].x() * inv_r, local[i].y() * inv_r);
-    a.noalias() += weight[i] * m * m.transpose();
-    b.noalias() += weight[i] * local[i].z() * m;
+    const double w = weight[i], wz = weight[i] * local[i].z();
+    for (int r = 0; r < 6; ++r) {
+      const double wm = w * m[r];
+      for (int c = 0; c <= r; ++c) a(r, c) += wm * m[c];
+      b[r] += wz * m[r];
+    }
     ++count;
   }
   Quadric c = Quadric::Zero();
   if (count == 0) return c;
+  for (int r = 0; r < 6; ++r)
+    for (int c = r + 1; c < 6; ++c) a(r, c) = a(c, r);
   // Too few points for curvature: fit a plane, or a constant.
   const int terms = count >= 12 ? 6 : (count >= 4 ? 3 : 1);
   a.diagonal().array() += 1e-9 * (a.trace() + 1e-30);
@@ -47,11 +56,33 @@ double evaluate(const Quadric& c, double u, double v) {
   return c.dot(monomials(u, v));
 }
 
+// Nodes of the residual lattice per side.
+constexpr int kLatticeNodes = kLatticeCellsPerRadius * 2 + 1;
+
 }  // namespace
+
+HeightMapBuilder::HeightMapBuilder(const RadialGrid& grid) : grid_(grid) {
+  const int b = grid_.bins();
+  const double r = grid_.radius();
+  const double inv_r = 1.0 / r;
+  const int g = kLatticeNodes;
+  const double step = r / kLatticeCellsPerRadius;
+  samples_.resize(static_cast<std::size_t>(b) * b);
+  for (int k = 0; k < b * b; ++k) {
+    const double u = grid_.sample_u(k), v = grid_.sample_v(k);
+    const double x = (u + r) / step, y = (v + r) / step;
+    const int x0 = std::clamp(static_cast<int>(x), 0, g - 2);
+    const int y0 = std::clamp(static_cast<int>(y), 0, g - 2);
+    const double fx = x - x0, fy = y - y0;
+    SampleTerms& t = samples_[k];
+    t.monomials = monomials(u * inv_r, v * inv_r);
+    t.corner = y0 * g + x0;
+    t.tent = {(1 - fx) * (1 - fy), fx * (1 - fy), (1 - fx) * fy, fx * fy};
+  }
+}
 
 void HeightMapBuilder::build(std::span<const Eigen::Vector3d> local,
                              PatchSamples& out) const {
-  const int b = grid_.bins();
   const double r = grid_.radius();
   const double inv_r = 1.0 / r;
   const std::size_t n = local.size();
@@ -62,32 +93,52 @@ void HeightMapBuilder::build(std::span<const Eigen::Vector3d> local,
     weight[i] = std::max(0.05, 1 - rho2);  // the seed's own sheet dominates
   }
   Quadric quad = fit_quadric(local, weight, keep, inv_r);
+  // Signed, off the quadric in use, while residuals_current.
   std::vector<double> residual(n);
-  for (int pass = 0; pass < 1 && n >= 8; ++pass) {
+  bool residuals_current = false;
+  if (n >= 8) {
     for (std::size_t i = 0; i < n; ++i)
-      residual[i] = std::abs(local[i].z() - evaluate(quad, local[i].x() * inv_r, local[i].y() * inv_r));
-    std::vector<double> sorted(residual);
+      residual[i] = local[i].z() - evaluate(quad, local[i].x() * inv_r, local[i].y() * inv_r);
+    std::vector<double> sorted(n);
+    for (std::size_t i = 0; i < n; ++i) sorted[i] = std::abs(residual[i]);
     auto mid = sorted.begin() + sorted.size() / 2;
     std::nth_element(sorted.begin(), mid, sorted.end());
     const double limit = std::max(8.0 * *mid, 1e-3 * r);
-    for (std::size_t i = 0; i < n; ++i) keep[i] = residual[i] <= limit;
-    quad = fit_quadric(local, weight, keep, inv_r);
+    bool rejected_any = false;
+    for (std::size_t i = 0; i < n; ++i) {
+      keep[i] = std::abs(residual[i]) <= limit;
+      rejected_any = rejected_any || !keep[i];
+    }
+    // With every point kept the fit would sum the same terms again and
+    // come out the same: most patches of a clean surface keep all.
+    if (rejected_any)
+      quad = fit_quadric(local, weight, keep, inv_r);
+    else
+      residuals_current = true;
   }
 
   // Residual detail on a (b+1) x (b+1) lattice over [-R, R]^2, tent splat.
-  const int g = kLatticeCellsPerRadius * 2 + 1;
+  const int g = kLatticeNodes;
   const double step = r / kLatticeCellsPerRadius;
   std::vector<double> sum(static_cast<std::size_t>(g) * g, 0.0);
   std::vector<double> mass(sum.size(), 0.0);
   int inliers = 0;
   std::array<double, PatchSupport::kSectors> reach{};
+  double least_reach = 0;  // of reach
   for (std::size_t i = 0; i < n; ++i) {
     if (!keep[i]) continue;
     ++inliers;
     const double u = local[i].x(), v = local[i].y();
-    const int sector = PatchSupport::sector_of(u, v);
-    reach[sector] = std::max(reach[sector], std::sqrt(u * u + v * v));
-    const double res = local[i].z() - evaluate(quad, u * inv_r, v * inv_r);
+    // A point no farther out than every sector's reach so far moves none of
+    // them, whatever its sector: its angle is not needed (most points, once
+    // the rim has been seen all round).
+    const double rho = std::sqrt(u * u + v * v);
+    if (rho > least_reach) {
+      const int sector = PatchSupport::sector_of(u, v);
+      reach[sector] = std::max(reach[sector], rho);
+      least_reach = *std::min_element(reach.begin(), reach.end());
+    }
+    const double res = residuals_current ? residual[i] : local[i].z() - evaluate(quad, u * inv_r, v * inv_r);
     const double x = (u + r) / step, y = (v + r) / step;
     const int x0 = std::clamp(static_cast<int>(x), 0, g - 2);
     const int y0 = std::clamp(static_cast<int>(y), 0, g - 2);
@@ -103,18 +154,13 @@ void HeightMapBuilder::build(std::span<const Eigen::Vector3d> local,
   constexpr double kPrior = 0.05;
   for (std::size_t k = 0; k < sum.size(); ++k) sum[k] /= (mass[k] + kPrior);
 
-  out.heights.resize(static_cast<std::size_t>(b) * b);
-  for (int i = 0; i < b; ++i) {
-    for (int j = 0; j < b; ++j) {
-      const double u = grid_.sample_u(i * b + j), v = grid_.sample_v(i * b + j);
-      const double x = (u + r) / step, y = (v + r) / step;
-      const int x0 = std::clamp(static_cast<int>(x), 0, g - 2);
-      const int y0 = std::clamp(static_cast<int>(y), 0, g - 2);
-      const double fx = x - x0, fy = y - y0;
-      const double detail = (1 - fx) * (1 - fy) * sum[y0 * g + x0] + fx * (1 - fy) * sum[y0 * g + x0 + 1] +
-                            (1 - fx) * fy * sum[(y0 + 1) * g + x0] + fx * fy * sum[(y0 + 1) * g + x0 + 1];
-      out.heights[i * b + j] = static_cast<float>(evaluate(quad, u * inv_r, v * inv_r) + detail);
-    }
+  out.heights.resize(samples_.size());
+  for (std::size_t k = 0; k < samples_.size(); ++k) {
+    const SampleTerms& t = samples_[k];
+    const int c = t.corner;
+    const double detail =
+        t.tent[0] * sum[c] + t.tent[1] * sum[c + 1] + t.tent[2] * sum[c + g] + t.tent[3] * sum[c + g + 1];
+    out.heights[k] = static_cast<float>(quad.dot(t.monomials) + detail);
   }
   for (int s = 0; s < PatchSupport::kSectors; ++s) {
     const int level = static_cast<int>(std::ceil(reach[s] / r * PatchSupport::kLevels));
