@@ -292,6 +292,12 @@ MpiSession::MpiSession() {
 
 MpiSession::~MpiSession() { MPI_Finalize(); }
 
+void MpiSession::wait_for_all() const {
+  MPI_Request request;
+  MPI_Ibarrier(MPI_COMM_WORLD, &request);
+  wait_idle(request);
+}
+
 void MpiSession::agree(const std::function<void()>& step) const {
   ErrorCode code = ErrorCode::Internal;
   std::string message;

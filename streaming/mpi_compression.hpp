@@ -65,6 +65,8 @@ class MpiSession {
   // every rank throws the error of the lowest such rank (sspc::Error with
   // its code; anything else as Internal). Collective.
   void agree(const std::function<void()>& step) const;
+  // Returns once every rank has called it, asleep meanwhile. Collective.
+  void wait_for_all() const;
 
  private:
   int rank_ = 0;

@@ -252,8 +252,7 @@ int run_compress_mpi(CompressArgs& a) {
                  cpu.c_str());
     return 0;
   } catch (const Error& e) {
-    if (lead) throw;
-    return e.code() == ErrorCode::InvalidArgument ? 2 : 1;
+    return end_job_with_error(session, e);
   }
 }
 #endif

@@ -199,8 +199,7 @@ int run_decompress_mpi(DecompressArgs& a) {
                    io::output_label(a.job.output).c_str(), session.size());
     return 0;
   } catch (const Error& e) {
-    if (lead) throw;
-    return e.code() == ErrorCode::InvalidArgument ? 2 : 1;
+    return end_job_with_error(session, e);
   }
 }
 #endif

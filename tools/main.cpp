@@ -12,14 +12,6 @@
 #include "tools/interrupt_cleanup.hpp"
 #include "tools/usage_errors.hpp"
 
-namespace {
-
-int exit_status_for(sspc::ErrorCode code) {
-  return code == sspc::ErrorCode::InvalidArgument ? 2 : 1;
-}
-
-}  // namespace
-
 int main(int argc, char** argv) {
   sspc::tools::remove_temporaries_on_interrupt();
   sspc::tune_process_allocator();
@@ -56,7 +48,7 @@ int main(int argc, char** argv) {
       if (sub->parsed()) return run();
   } catch (const sspc::Error& e) {
     std::fprintf(stderr, "sspc: error: %s\n", e.what());
-    return exit_status_for(e.code());
+    return sspc::tools::exit_status_for(e.code());
   } catch (const std::exception& e) {
     std::fprintf(stderr, "sspc: internal error: %s\n", e.what());
     return 1;
