@@ -22,6 +22,7 @@ add_library(sspc_streaming STATIC
   point_block_bytes.cpp
   bucketing_exchange.cpp
   cell_grid.cpp
+  rank_progress.cpp
   tile_layout.cpp
 )
 add_library(sspc::streaming ALIAS sspc_streaming)

@@ -84,7 +84,7 @@ CloudFrame cloud_frame(const TileBuckets& buckets) {
 
 void report_progress(const CompressOptions& o, const char* stage, std::uint64_t tiles_total,
                      std::uint64_t points_total) {
-  if (o.progress) o.progress({stage, 0, tiles_total, 0, points_total, 0, 0});
+  if (o.progress) o.progress(progress_of(stage, 0, tiles_total, 0, points_total));
 }
 
 io::ContainerHeader container_header(const TileBuckets& buckets, const CloudFrame& frame,
@@ -186,7 +186,7 @@ std::string kept_instead_note(const PreparedCompression& job, const CompressOpti
 
 TileBuckets bucket_input(const CompressOptions& options, const ResourcePlan& plan, tbb::task_arena& arena,
                          const BucketingGroup* group) {
-  if (options.progress) options.progress({"bucketing", 0, 0, 0, 0, 0, 0});
+  if (options.progress) options.progress(progress_of("bucketing", 0, 0, 0, 0));
   // Pass 1's reads run on the job's threads too.
   return arena.execute([&] { return bucket(options, plan, group); });
 }

@@ -27,7 +27,7 @@ CompressionReport compress_file(const CompressOptions& options) {
   }
   TileCoder coder(job->context, bucket_loader(*job), job->sample ? &*job->sample : nullptr, job->buckets.directory());
   const std::size_t total = job->tiles.size();
-  if (options.progress) options.progress({"coding", 0, total, 0, report.points_in, 0, 0});
+  if (options.progress) options.progress(progress_of("coding", 0, total, 0, report.points_in));
   std::uint64_t points_done = 0;
   arena.execute([&] {
     report.resumed_tiles = code_tiles(coder, job->tiles, plan.tokens, journal ? &*journal : nullptr,
@@ -39,7 +39,7 @@ CompressionReport compress_file(const CompressOptions& options) {
                  points_done += f.own_points;
                  return_free_memory(writer.tile_count());
                  if (options.progress)
-                   options.progress({"coding", writer.tile_count(), total, points_done, report.points_in, 0, 0});
+                   options.progress(progress_of("coding", writer.tile_count(), total, points_done, report.points_in));
                });
   });
   writer.commit();

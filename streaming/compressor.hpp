@@ -34,8 +34,23 @@ struct ProgressEvent {
   std::uint64_t points_total = 0;
   std::uint64_t files_done = 0;   // bucketing several files: those read so far in the current read
   std::uint64_t files_total = 0;  // 0: one file
+  // Under MPI, on rank 0 while coding: each rank's points per second (the
+  // counts above are then the sums over the ranks).
+  std::vector<double> rank_rates;
 };
 using ProgressSink = std::function<void(const ProgressEvent&)>;
+
+// A stage's counts, of one file and one process.
+inline ProgressEvent progress_of(const char* stage, std::uint64_t tiles_done, std::uint64_t tiles_total,
+                                 std::uint64_t points_done, std::uint64_t points_total) {
+  ProgressEvent e;
+  e.stage = stage;
+  e.tiles_done = tiles_done;
+  e.tiles_total = tiles_total;
+  e.points_done = points_done;
+  e.points_total = points_total;
+  return e;
+}
 
 struct CompressOptions {
   // One point file, or several read as one scene (city tiles) in a canonical
@@ -104,6 +119,12 @@ struct CompressionReport {
     std::vector<double> cpu_seconds;         // all the rank's threads
     double wall_seconds = 0;                 // rank 0's, to the end of pass 1
   } pass1;
+  // Under MPI, on rank 0: the coding stage on each rank.
+  struct SplitCoding {
+    std::vector<std::uint64_t> tiles;   // coded or read back from the journal
+    std::vector<std::uint64_t> points;  // own points of those tiles
+    std::vector<double> seconds;        // from the rank's first tile to its last
+  } coding;
   double seconds = 0;
 };
 

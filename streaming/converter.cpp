@@ -59,7 +59,7 @@ ConversionReport convert_file(const ConvertOptions& options) {
       writer->write(block);
       report.points_out += block.size();
     }
-    if (options.progress) options.progress({"converting", 0, 0, report.points_in, reader->point_count()});
+    if (options.progress) options.progress(progress_of("converting", 0, 0, report.points_in, reader->point_count()));
   }
   writer->commit();
   report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

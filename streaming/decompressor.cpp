@@ -337,8 +337,8 @@ DecompressionReport decompress_file(const DecompressOptions& options) {
                   d->parts = {};
                   return_free_memory(report.tiles + report.skipped.size());
                   if (options.progress)
-                    options.progress({"decoding", report.tiles + report.skipped.size(), tiles.size(),
-                                      report.points_out, 0});
+                    options.progress(progress_of("decoding", report.tiles + report.skipped.size(), tiles.size(),
+                                                 report.points_out, 0));
                 }));
   });
   writer->commit();

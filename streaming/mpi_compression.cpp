@@ -26,6 +26,7 @@
 #include "streaming/job_journal.hpp"
 #include "streaming/mpi_bucketing_group.hpp"
 #include "streaming/mpi_container_file.hpp"
+#include "streaming/rank_progress.hpp"
 #include "streaming/seed_chunks.hpp"
 #include "streaming/tile_coding.hpp"
 
@@ -360,8 +361,10 @@ CompressionReport compress_file_mpi(const CompressOptions& options, const MpiSes
   const TileCodingContext& context = rank == 0 ? job->context : shared.context;
   const auto [first, last] = share_of(shared, rank, session.size());
   std::vector<std::size_t> mine;
-  std::uint64_t share_points = 0, points_done = 0;  // own points, for rank 0's progress
-  for (std::size_t i = first; i < last; ++i) {
+  std::uint64_t share_points = 0, all_points = 0;  // own points, for the progress
+  for (std::size_t i = 0; i < shared.tiles.size(); ++i) {
+    all_points += shared.tiles[i].counts.own;
+    if (i < first || i >= last) continue;
     mine.push_back(shared.tiles[i].tile);
     share_points += shared.tiles[i].counts.own;
   }
@@ -373,6 +376,8 @@ CompressionReport compress_file_mpi(const CompressOptions& options, const MpiSes
   report.pass1.wall_seconds = pass1_wall;
   RankFrames frames;
   std::optional<JobJournal> journal;
+  std::optional<RankProgressBoard> board;
+  RankCoding coded;
   session.agree([&] {
     if (options.resume) {
       journal.emplace(options.output, shared.journal_key, rank);
@@ -391,7 +396,19 @@ CompressionReport compress_file_mpi(const CompressOptions& options, const MpiSes
     });
     DictionaryPass* sample = rank == 0 && job->sample ? &*job->sample : nullptr;
     TileCoder coder(context, std::move(load), sample, shared.bucket_directory);
-    if (options.progress) options.progress({"coding", 0, mine.size(), 0, share_points, 0, 0});
+    board.emplace(shared.bucket_directory, rank, session.size());
+    coded = {0, mine.size(), 0, share_points, 0};
+    const auto coding_start = std::chrono::steady_clock::now();
+    const auto tell = [&] {
+      coded.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - coding_start).count();
+      board->post(coded);
+      if (!options.progress) return;
+      ProgressEvent e = board->coding_event(coded);
+      e.tiles_total = shared.tiles.size();  // ranks yet to post count too
+      e.points_total = all_points;
+      options.progress(e);
+    };
+    tell();
     arena.execute([&] {
       report.resumed_tiles = code_tiles(coder, mine, plan.tokens, journal ? &*journal : nullptr,
                                         [&](std::size_t position, const FinishedTile& f) {
@@ -402,11 +419,16 @@ CompressionReport compress_file_mpi(const CompressOptions& options, const MpiSes
         frames.entries.push_back(io::encode_tile_frame(options.output, input, shared.with_attributes,
                                                        frames.bytes.size(), frames.bytes));
         count_tile(report, f);
-        points_done += f.own_points;
-        if (options.progress) options.progress({"coding", position + 1, mine.size(), points_done, share_points, 0, 0});
+        coded.tiles_done = position + 1;
+        coded.points_done += f.own_points;
+        tell();
       });
     });
   });
+
+  report.coding.tiles = gather_on_rank_0<std::uint64_t>(coded.tiles_done, MPI_UINT64_T, rank, session.size());
+  report.coding.points = gather_on_rank_0<std::uint64_t>(coded.points_done, MPI_UINT64_T, rank, session.size());
+  report.coding.seconds = gather_on_rank_0<double>(coded.seconds, MPI_DOUBLE, rank, session.size());
 
   // Offsets: the ranks' frames follow each other in rank order.
   std::uint64_t my_bytes = frames.bytes.size(), before = 0, total = 0;
@@ -450,7 +472,7 @@ CompressionReport compress_file_mpi(const CompressOptions& options, const MpiSes
   });
   broadcast(name.bytes, 0);
   const std::string path = name.get_string();
-  if (options.progress) options.progress({"writing", 0, 0, 0, 0, 0, 0});
+  if (options.progress) options.progress(progress_of("writing", 0, 0, 0, 0));
   const std::vector<std::uint8_t> tail = rank == 0 ? io::encode_container_tail(index, index_offset)
                                                    : std::vector<std::uint8_t>{};
   const std::optional<std::string> failure =

@@ -202,6 +202,21 @@ int run_compress(CompressArgs& a) {
 }
 
 #ifdef SSPC_WITH_MPI
+// Each rank's tiles and rate while it coded: where the load balance by
+// tile size fell short, and which rank the job waited for.
+void print_coding_by_rank(const streaming::CompressionReport::SplitCoding& c) {
+  std::string tiles, rates;
+  for (std::size_t r = 0; r < c.tiles.size(); ++r) {
+    char text[48];
+    std::snprintf(text, sizeof text, "%s%llu", r ? " " : "", static_cast<unsigned long long>(c.tiles[r]));
+    tiles += text;
+    const double rate = c.seconds[r] > 0 ? static_cast<double>(c.points[r]) / c.seconds[r] / 1e6 : 0;
+    std::snprintf(text, sizeof text, "%s%.2f (%.1f s)", r ? " " : "", rate, c.seconds[r]);
+    rates += text;
+  }
+  std::fprintf(stderr, "sspc: coding: tiles by rank: %s; M points/s by rank: %s\n", tiles.c_str(), rates.c_str());
+}
+
 // Under mpirun: one job over the ranks (streaming/mpi_compression.hpp).
 // Every rank parses and checks the same arguments; rank 0 alone reports,
 // and an error reaches every rank's exit status but only rank 0's stderr.
@@ -250,6 +265,7 @@ int run_compress_mpi(CompressArgs& a) {
                  static_cast<unsigned long long>(r.points_in + r.dropped_non_finite));
     std::fprintf(stderr, "sspc: pass 1: %.2f s on rank 0, CPU seconds by rank: %s\n", r.pass1.wall_seconds,
                  cpu.c_str());
+    print_coding_by_rank(r.coding);
     return 0;
   } catch (const Error& e) {
     return end_job_with_error(session, e);

@@ -65,6 +65,14 @@ void ProgressMeter::update(const streaming::ProgressEvent& e) {
     std::snprintf(buf, sizeof buf, ", %.2f M points/s", static_cast<double>(e.points_done) / elapsed / 1e6);
     line += buf;
   }
+  if (!e.rank_rates.empty()) {
+    line += ", by rank";
+    for (double rate : e.rank_rates) {
+      char buf[24];
+      std::snprintf(buf, sizeof buf, " %.2f", rate / 1e6);
+      line += buf;
+    }
+  }
   if (e.points_total > 0 && e.points_done > 0 && !last) {
     const double rate = static_cast<double>(e.points_done) / elapsed;
     line += ", ETA " + duration_text(static_cast<double>(e.points_total - e.points_done) / rate);

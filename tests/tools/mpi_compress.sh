@@ -52,6 +52,20 @@ check_reads() {
   [ "$zeros" -ge "$empty" ] || fail "$what: no rank without a share: $line"
 }
 
+# "sspc: coding: tiles by rank: A B C; M points/s by rank: ...": N tile
+# counts that add up to the file's, each rank with a share coding some.
+check_coding() {
+  local log="$1" n="$2" tiles="$3" what="$4" line sum=0 c
+  line=$(grep -o 'coding: tiles by rank: [0-9 ]*' "$log") || { fail "$what: no tiles by rank"; return; }
+  read -r -a words <<<"${line#coding: tiles by rank: }"
+  [ "${#words[@]}" -eq "$n" ] || { fail "$what: not $n tile counts: $line"; return; }
+  for c in "${words[@]}"; do
+    [ "$c" -gt 0 ] || fail "$what: a rank coded no tile: $line"
+    sum=$((sum + c))
+  done
+  [ "$sum" -eq "$tiles" ] || fail "$what: the ranks coded $sum tiles of $tiles: $line"
+}
+
 for n in 2 3; do
   ranks "$n" "$sspc" compress "$work/city.ply" -o "$work/np$n.sspc" "${opts[@]}" 2>"$work/log" ||
     fail "-np $n: exit $?: $(cat "$work/log")"
@@ -59,6 +73,8 @@ for n in 2 3; do
     fail "-np $n: output differs from one process"
   check_reads "$work/log" "$n" "-np $n"
   echo "ok: -np $n: pass 1 split, $(grep -o 'points read by rank: .*' "$work/log")"
+  check_coding "$work/log" "$n" "$(grep -o '^sspc: [0-9]* tiles' "$work/log" | grep -o '[0-9]*')" "-np $n"
+  echo "ok: -np $n: $(grep -o 'coding: tiles by rank: .*' "$work/log")"
 done
 
 # The city cut into three files of three formats: LAS and binary PLY are cut
