@@ -17,6 +17,10 @@ constexpr std::size_t kIdentifierBytes = 32;
 constexpr std::uint8_t kMaxLasMinor = 4;
 constexpr std::uint8_t kMaxLasPointFormat = 10;
 constexpr std::uint8_t kVersionWithoutSources = 1;
+constexpr std::uint8_t kVersionWithSources = 2;
+constexpr std::uint8_t kVersionWithNotKept = 3;
+constexpr std::size_t kNotKeptBytes = 1024;
+constexpr std::size_t kMaxNotKept = 256;
 constexpr std::size_t kSourceNameBytes = 255;
 
 void put_string(ByteAppender& out, const std::string& text, std::size_t limit,
@@ -68,6 +72,21 @@ void put_sources(ByteAppender& out, const std::vector<SourceFile>& sources) {
   }
 }
 
+void put_not_kept(ByteAppender& out, const std::vector<std::string>& not_kept) {
+  if (not_kept.size() > kMaxNotKept)
+    throw Error(ErrorCode::LimitExceeded, "source metadata: more than " + std::to_string(kMaxNotKept) +
+                                              " descriptions of what was not kept");
+  out.put<std::uint16_t>(static_cast<std::uint16_t>(not_kept.size()));
+  for (const std::string& d : not_kept) {
+    if (d.empty() || d.size() > kNotKeptBytes)
+      throw Error(ErrorCode::LimitExceeded, "source metadata: a description of what was not kept of " +
+                                                std::to_string(d.size()) + " bytes (1.." +
+                                                std::to_string(kNotKeptBytes) + ")");
+    out.put<std::uint16_t>(static_cast<std::uint16_t>(d.size()));
+    out.append(std::span(reinterpret_cast<const std::uint8_t*>(d.data()), d.size()));
+  }
+}
+
 // Reads the blob field by field; every failure names the byte offset.
 class MetadataParser {
  public:
@@ -76,9 +95,9 @@ class MetadataParser {
 
   SourceMetadata run() {
     const auto version = in_.get<std::uint8_t>("metadata version");
-    if (version != kSourceMetadataVersion && version != kVersionWithoutSources) {
+    if (version < kVersionWithoutSources || version > kSourceMetadataVersion) {
       fail(ErrorCode::VersionUnsupported,
-           "source metadata version " + std::to_string(version) + " (this build reads 1 and " +
+           "source metadata version " + std::to_string(version) + " (this build reads 1 to " +
                std::to_string(kSourceMetadataVersion) + ")", 0);
     }
     SourceMetadata metadata;
@@ -92,7 +111,8 @@ class MetadataParser {
       fail(ErrorCode::Corrupted, "reserved flag bits set", 2);
     }
     if (flags & kHasLasFrame) metadata.las = frame();
-    if (version == kSourceMetadataVersion) metadata.sources = sources();
+    if (version >= kVersionWithSources) metadata.sources = sources(version);
+    if (version >= kVersionWithNotKept) metadata.not_kept = not_kept();
     if (in_.remaining() != 0) {
       fail(ErrorCode::Corrupted,
            std::to_string(in_.remaining()) + " bytes after the metadata", in_.position());
@@ -146,11 +166,12 @@ class MetadataParser {
   }
 
   // Version 2's list; an empty one is written as version 1, so it is refused
-  // here to keep one serialized form per metadata.
-  std::vector<SourceFile> sources() {
+  // there to keep one serialized form per metadata (version 3 may list none).
+  std::vector<SourceFile> sources(std::uint8_t version) {
     const std::size_t at = in_.position();
     const auto count = in_.get<std::uint32_t>("source count");
-    if (count == 0) fail(ErrorCode::Corrupted, "version 2 source metadata lists no source", at);
+    if (count == 0 && version == kVersionWithSources)
+      fail(ErrorCode::Corrupted, "version 2 source metadata lists no source", at);
     std::vector<SourceFile> list;
     // Grown as entries parse: a count the bytes cannot hold fails at the
     // first missing entry, before much is allocated.
@@ -159,6 +180,26 @@ class MetadataParser {
       f.name = string(kSourceNameBytes, "source name");
       f.points = in_.get<std::uint64_t>("source point count");
       list.push_back(std::move(f));
+    }
+    return list;
+  }
+
+  // Version 3's list: at least one entry (none is written as version 1 or 2).
+  std::vector<std::string> not_kept() {
+    const std::size_t at = in_.position();
+    const auto count = in_.get<std::uint16_t>("not-kept count");
+    if (count == 0 || count > kMaxNotKept)
+      fail(ErrorCode::Corrupted, "a not-kept count of " + std::to_string(count) + " (1.." +
+                                     std::to_string(kMaxNotKept) + ")", at);
+    std::vector<std::string> list;
+    for (std::uint16_t i = 0; i < count; ++i) {
+      const std::size_t entry = in_.position();
+      const auto length = in_.get<std::uint16_t>("not-kept length");
+      if (length == 0 || length > kNotKeptBytes)
+        fail(ErrorCode::Corrupted, "a not-kept description of " + std::to_string(length) + " bytes (1.." +
+                                       std::to_string(kNotKeptBytes) + ")", entry);
+      const auto raw = in_.take(length, "not-kept description");
+      list.emplace_back(raw.begin(), raw.end());
     }
     return list;
   }
@@ -238,12 +279,15 @@ bool is_kept_record(const std::string& user_id, std::uint16_t record_id) {
 
 std::vector<std::uint8_t> serialize_source_metadata(const SourceMetadata& metadata) {
   ByteAppender out;
-  const bool with_sources = !metadata.sources.empty();
-  out.put<std::uint8_t>(with_sources ? kSourceMetadataVersion : kVersionWithoutSources);
+  const std::uint8_t version = !metadata.not_kept.empty() ? kVersionWithNotKept
+                               : !metadata.sources.empty() ? kVersionWithSources
+                                                           : kVersionWithoutSources;
+  out.put<std::uint8_t>(version);
   out.put<std::uint8_t>(static_cast<std::uint8_t>(metadata.format));
   out.put<std::uint8_t>(metadata.las ? kHasLasFrame : 0);
   if (metadata.las) put_frame(out, *metadata.las);
-  if (with_sources) put_sources(out, metadata.sources);
+  if (version >= kVersionWithSources) put_sources(out, metadata.sources);
+  if (version >= kVersionWithNotKept) put_not_kept(out, metadata.not_kept);
   if (out.bytes().size() > kMaxSourceMetadataBytes) {
     throw Error(ErrorCode::LimitExceeded,
                 "source metadata: " + std::to_string(out.bytes().size()) +

@@ -69,13 +69,19 @@ struct SourceMetadata {
   // The files the points came from, in the order they were read; empty when
   // not known (a version 1 blob).
   std::vector<SourceFile> sources;
+  // What the input held that its reader could not keep (wave packet
+  // descriptors, a PLY's list properties, ...), as the reader described
+  // it, so that a container says so long after its compression; empty when
+  // nothing was left out, or not known (blobs before version 3).
+  std::vector<std::string> not_kept;
 
   bool operator==(const SourceMetadata&) const = default;
 };
 
-// Version 2 adds the source list; a blob without sources is written as
-// version 1, so every blob has one serialized form.
-inline constexpr std::uint8_t kSourceMetadataVersion = 2;
+// Version 2 adds the source list, version 3 the list of what was not kept.
+// A blob is written in the lowest version that holds it (without sources
+// or anything left out, version 1), so every blob has one serialized form.
+inline constexpr std::uint8_t kSourceMetadataVersion = 3;
 inline constexpr std::size_t kMaxSourceMetadataBytes = std::size_t{1} << 20;
 
 // Throws LimitExceeded when a string or the whole blob is over its limit.

@@ -248,7 +248,11 @@ std::unique_ptr<PreparedCompression> prepare_compression(const CompressOptions& 
   job->context.atoms = dictionary.atoms;
   job->parameters = engine::serialize_parameters(params);
   job->dictionary = std::move(dictionary.bytes);
-  job->metadata = io::serialize_source_metadata(buckets.metadata());
+  // What the reader could not keep goes in the file too: `info` says so
+  // long after this run's warning has scrolled away.
+  io::SourceMetadata metadata = buckets.metadata();
+  metadata.not_kept = buckets.dropped_fields();
+  job->metadata = io::serialize_source_metadata(metadata);
   report.attributes = plan_attributes(buckets.attribute_fields(), buckets.attribute_peaks(), options.attribute_steps,
                                       keep_points);
   job->context.attributes = report.attributes;

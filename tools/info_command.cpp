@@ -187,10 +187,12 @@ int run_info(const InfoArgs& a) {
   // The input files and their points (none listed by files before the
   // source list existed).
   std::vector<io::SourceFile> sources;
+  std::vector<std::string> not_kept;
   std::string source_format = "unknown", crs;
   if (!reader.metadata().empty()) {
     const io::SourceMetadata metadata = io::parse_source_metadata(reader.metadata(), reader.name());
     sources = metadata.sources;
+    not_kept = metadata.not_kept;
     source_format = io::point_format_name(metadata.format);
     if (metadata.las) crs = io::crs_description(*metadata.las);
   }
@@ -268,6 +270,7 @@ int run_info(const InfoArgs& a) {
       source_list.push_back(std::move(j));
     }
     out.add_objects("sources", source_list);
+    out.add_strings("not_kept", not_kept);
     if (a.tiles) {
       std::vector<JsonObjectWriter> list;
       for (std::size_t t = 0; t < reader.tile_count(); ++t)
@@ -287,6 +290,7 @@ int run_info(const InfoArgs& a) {
   if (!sources.empty()) std::printf("  sources     %zu file%s\n", sources.size(), sources.size() == 1 ? "" : "s");
   for (const io::SourceFile& f : sources)
     std::printf("    %-32s %12llu points\n", f.name.c_str(), static_cast<unsigned long long>(f.points));
+  for (const std::string& d : not_kept) std::printf("  not kept    %s\n", d.c_str());
   if (p.kept_points)
     std::printf("  tiles %zu, every input point kept once, within %.6g of itself, on a lattice of %.6g\n",
                 reader.tile_count(), p.direct_error, p.direct_step);

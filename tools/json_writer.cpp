@@ -121,4 +121,12 @@ JsonObjectWriter& JsonObjectWriter::add_numbers(std::string_view key, std::span<
   return *this;
 }
 
+JsonObjectWriter& JsonObjectWriter::add_strings(std::string_view key, std::span<const std::string> values) {
+  begin_field(key);
+  body_ += '[';
+  for (std::size_t i = 0; i < values.size(); ++i) body_ += (i ? "," : "") + json_quote(values[i]);
+  body_ += ']';
+  return *this;
+}
+
 }  // namespace sspc::tools

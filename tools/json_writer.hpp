@@ -24,6 +24,7 @@ class JsonObjectWriter {
   JsonObjectWriter& add_raw(std::string_view key, std::string_view json);
   JsonObjectWriter& add_objects(std::string_view key, std::span<const JsonObjectWriter> values);
   JsonObjectWriter& add_numbers(std::string_view key, std::span<const double> values);
+  JsonObjectWriter& add_strings(std::string_view key, std::span<const std::string> values);
 
   // The object as compact JSON text, without a trailing newline.
   std::string str() const;

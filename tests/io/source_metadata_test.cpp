@@ -34,11 +34,51 @@ SourceMetadata parse(const std::vector<std::uint8_t>& bytes) {
 }  // namespace
 
 TEST_CASE("source metadata round trips", "[io][metadata]") {
-  for (const SourceMetadata& m : {SourceMetadata{}, SourceMetadata{PointFormat::Xyz, {}, {}}, las_metadata()}) {
+  for (const SourceMetadata& m : {SourceMetadata{}, SourceMetadata{PointFormat::Xyz, {}, {}, {}}, las_metadata()}) {
     const auto bytes = serialize_source_metadata(m);
     CHECK(parse(bytes) == m);
   }
   CHECK(serialize_source_metadata(SourceMetadata{}) == std::vector<std::uint8_t>{1, 0, 0});
+}
+
+// Version 3: what the reader could not keep, listed for `info`.
+SourceMetadata with_not_kept(bool sources) {
+  SourceMetadata m = las_metadata();
+  if (sources) m.sources = {{"a.las", 10}, {"b.las", 0}};
+  m.not_kept = {"wave packet descriptors of point format 4 (the waveform data they point to is not kept)",
+                std::string(1024, 'x')};
+  return m;
+}
+
+TEST_CASE("source metadata lists what was not kept, in version 3 only", "[io][metadata]") {
+  for (bool sources : {false, true}) {
+    const SourceMetadata m = with_not_kept(sources);
+    const auto bytes = serialize_source_metadata(m);
+    CHECK(bytes[0] == 3);
+    CHECK(parse(bytes) == m);
+    SourceMetadata plain = m;
+    plain.not_kept.clear();
+    CHECK(serialize_source_metadata(plain)[0] == (sources ? 2 : 1));  // the lowest version that holds it
+    for (std::size_t n = 0; n < bytes.size(); ++n) {
+      CAPTURE(sources, n);
+      require_error([&] { parse({bytes.begin(), bytes.begin() + static_cast<long>(n)}); }, ErrorCode::Truncated,
+                    "meta: byte offset");
+    }
+  }
+  const auto good = serialize_source_metadata(with_not_kept(false));
+  const std::size_t list = good.size() - (2 + 87) - (2 + 1024) - 2;  // the count, after a source count of 0
+  CHECK(good[list - 4] == 0);
+  auto b = good;
+  b[list] = 0;
+  b[list + 1] = 0;
+  require_error([&] { parse(b); }, ErrorCode::Corrupted, "not-kept count of 0");
+  b = good;
+  b[list + 2] = 0;
+  b[list + 3] = 0;
+  require_error([&] { parse(b); }, ErrorCode::Corrupted, "not-kept description of 0 bytes");
+  SourceMetadata m = with_not_kept(false);
+  m.not_kept[1].push_back('y');
+  require_error([&] { serialize_source_metadata(m); }, ErrorCode::LimitExceeded, "1025 bytes");
 }
 
 TEST_CASE("source metadata parse refuses what it cannot trust", "[io][metadata][errors]") {
@@ -52,8 +92,10 @@ TEST_CASE("source metadata parse refuses what it cannot trust", "[io][metadata][
   }
   SECTION("version") {
     auto b = good;
-    b[0] = 3;
+    b[0] = 4;
     require_error([&] { parse(b); }, ErrorCode::VersionUnsupported, "meta: byte offset 0");
+    b[0] = 0;
+    require_error([&] { parse(b); }, ErrorCode::VersionUnsupported, "reads 1 to 3");
   }
   SECTION("format, flags, LAS numbers") {
     auto b = good;

@@ -108,6 +108,15 @@ grep -q '"agreement"' "$work/out" || { echo "FAIL: compare gave no agreement"; f
 expect 2 "an attribute the input lacks" "$sspc" compress "$work/attr.csv" -o "$work/n.sspc" --attributes nir
 printf 'ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\nproperty float z\nproperty float intensity\nproperty float Intensity\nend_header\n0 0 0 1 2\n' > "$work/dup.ply"
 expect 1 "two properties with one name" "$sspc" compress "$work/dup.ply" -o "$work/dup.sspc"
+# What the reader cannot keep is said at compression and stays in the file.
+awk 'NR <= 3000 { printf "%s %s %s 2 %d %d\n", $1, $2, $3, NR % 5, NR % 7 }' FS=' ' "$work/b.xyz" > "$work/lists.body"
+{ printf 'ply\nformat ascii 1.0\nelement vertex %d\nproperty float x\nproperty float y\nproperty float z\n' "$(wc -l < "$work/lists.body")"
+  printf 'property list uchar int labels\nend_header\n'; cat "$work/lists.body"; } > "$work/lists.ply"
+expect 0 "compress a PLY with a list property" "$sspc" compress "$work/lists.ply" -o "$work/lists.sspc"
+grep -q "not kept: vertex property 'labels'" "$work/err" || { echo "FAIL: compress did not say the list was not kept"; failures=$((failures + 1)); }
+expect 0 "info says what was not kept" "$sspc" info "$work/lists.sspc" --json
+grep -q '"not_kept": *\["vertex property '"'"'labels'"'"' (a list)"\]' "$work/out" ||
+  { echo "FAIL: info --json did not list what was not kept: $(cat "$work/out")"; failures=$((failures + 1)); }
 printf 'ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\nproperty float z\nproperty float intensity\nend_header\n0 0 0 nan\n' > "$work/nan.ply"
 expect 1 "an attribute that is not a number" "$sspc" compress "$work/nan.ply" -o "$work/nan.sspc"
 printf 'ply\nformat ascii 1.0\nelement vertex 2\nproperty float x\nproperty float y\nproperty float z\nproperty float intensity\nend_header\n0 0 0 0.25\n1 0 0 0.75\n' > "$work/fi.ply"
