@@ -21,6 +21,11 @@
 //   python3 attributed_ply.py g.ply gs.ply --shuffle-right && sspc convert gs.ply gs.las
 //   sspc compress gs.las -o kept-v6.sspc --keep-points --tile-points 2000 -T 1
 //   sspc decompress kept-v6.sspc -o kept-v6.decoded.ply
+// and, for direct streams that stand for more input points than they code
+// (parameters "SPP5" point mode 2: 4,450 coded, 2,119 more put back):
+//   sspc synth --kind lidar --points 12000 -o g.ply
+//   sspc compress g.ply -o fill-v5.sspc --tile-points 2000 -T 1
+//   sspc decompress fill-v5.sspc -o fill-v5.decoded.ply
 #include <catch2/catch.hpp>
 
 #include <filesystem>
@@ -95,4 +100,9 @@ TEST_CASE("the committed version 6 container, with attributes, still decodes to 
 TEST_CASE("the committed container of kept points still decodes to the same points and values",
           "[streaming][golden][kept]") {
   require_same_decode({"kept-v6", 6, 6000});
+}
+
+TEST_CASE("the committed container whose direct points stand for more input points still decodes the same",
+          "[streaming][golden]") {
+  require_same_decode({"fill-v5", 5, 4450, 8, 12000});
 }
