@@ -23,6 +23,7 @@ add_library(sspc_streaming STATIC
   bucketing_exchange.cpp
   cell_grid.cpp
   rank_progress.cpp
+  rank_parts.cpp
   tile_layout.cpp
 )
 add_library(sspc::streaming ALIAS sspc_streaming)

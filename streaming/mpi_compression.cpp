@@ -278,6 +278,12 @@ std::uint64_t sum_over_ranks(std::uint64_t value) {
   return sum;
 }
 
+std::string text_from_rank(const std::string& text, int root) {
+  std::vector<std::uint8_t> bytes(text.begin(), text.end());
+  broadcast(bytes, root);
+  return std::string(bytes.begin(), bytes.end());
+}
+
 bool started_by_mpi_launcher() {
   for (const char* name : {"OMPI_COMM_WORLD_SIZE", "PMIX_RANK", "PMI_RANK"})
     if (std::getenv(name)) return true;

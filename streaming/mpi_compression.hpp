@@ -39,6 +39,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <functional>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -81,6 +82,8 @@ std::pair<std::size_t, std::size_t> contiguous_share(const std::vector<std::uint
 
 // Collective: the sum of every rank's `value`.
 std::uint64_t sum_over_ranks(std::uint64_t value);
+// Collective: rank `root`'s `text` on every rank.
+std::string text_from_rank(const std::string& text, int root);
 
 // Collective. Throws sspc::Error on every rank when any rank fails.
 // The report is complete on rank 0 (its seconds, the job's wall time);

@@ -1,11 +1,13 @@
 // sspc decompress IN.sspc [-o OUT | -c] [--format F] [--bbox x0,y0,z0,x1,y1,z1 | --tiles i,j,...]
 //                 [--spacing S | --points-per-unit-area D] [-T N]
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <memory>
 #include <optional>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "error/error.hpp"
@@ -16,6 +18,8 @@
 #include <filesystem>
 
 #include "streaming/mpi_compression.hpp"
+#include "streaming/rank_parts.hpp"
+#include "streaming/scratch_dir.hpp"
 #endif
 #include "tools/command.hpp"
 #include "tools/input_spool.hpp"
@@ -153,50 +157,100 @@ std::string rank_output_name(const std::string& output, int rank) {
   return (p.parent_path() / (p.stem().string() + "." + std::to_string(rank) + p.extension().string())).string();
 }
 
-// Under mpirun, with --split: each rank decodes a contiguous run of the
-// tiles (streaming::contiguous_share, by their point counts) into a file of
-// its own; the files in rank order hold a whole decode's points in its order.
+// The tiles to decode (all, or --tiles) and rank `rank`'s contiguous run of
+// them, by their point counts (streaming::contiguous_share). For one ordered
+// file, rank 0 writes the file, so it takes the first tile when the share
+// would leave it none.
+std::vector<std::size_t> rank_share(const DecompressArgs& a, int rank, int ranks, bool rank_0_writes) {
+  const io::ContainerReader reader = io::ContainerReader::open_file(a.job.input);
+  std::vector<std::size_t> tiles = a.tiles.empty() ? std::vector<std::size_t>{} : tile_numbers(a.tiles);
+  if (a.tiles.empty())
+    for (std::size_t t = 0; t < reader.tile_count(); ++t) tiles.push_back(t);
+  std::vector<std::uint64_t> points;
+  for (std::size_t t : tiles) points.push_back(t < reader.tile_count() ? reader.tile(t).point_count : 0);
+  const auto run = [&](int r) { return streaming::contiguous_share(points, r, ranks); };
+  auto [first, last] = run(rank);
+  if (rank_0_writes && !tiles.empty() && run(0).first == run(0).second) {
+    if (rank == 0) std::tie(first, last) = std::pair<std::size_t, std::size_t>{0, 1};
+    else if (first == 0) first = std::min<std::size_t>(1, last);
+  }
+  return {tiles.begin() + static_cast<std::ptrdiff_t>(first), tiles.begin() + static_cast<std::ptrdiff_t>(last)};
+}
+
+void print_mpi_summary(const streaming::DecompressionReport& r, const std::string& what, int ranks) {
+  const std::uint64_t points = streaming::sum_over_ranks(r.points_out);
+  const std::uint64_t tiles = streaming::sum_over_ranks(r.tiles);
+  if (what.empty()) return;
+  if (points == 0) std::fprintf(stderr, "sspc: warning: no decoded point in the tiles and box asked for\n");
+  std::fprintf(stderr, "sspc: %llu points from %llu tiles, %s, %d ranks\n", static_cast<unsigned long long>(points),
+               static_cast<unsigned long long>(tiles), what.c_str(), ranks);
+}
+
+// Under mpirun: each rank decodes a contiguous run of the tiles. With
+// --split, into a file of its own: the files in rank order hold a whole
+// decode's points in its order. Otherwise into one file, the one a single
+// process writes (streaming/rank_parts.hpp): the ranks after the first
+// write parts in a scratch directory beside the output, which must be one
+// every rank sees, and rank 0 writes its run and then theirs.
 int run_decompress_mpi(DecompressArgs& a) {
   const streaming::MpiSession session;
-  const bool lead = session.rank() == 0;
+  const int rank = session.rank();
+  const bool lead = rank == 0;
   try {
     std::vector<std::size_t> share;
+    std::string output;
     session.agree([&] {
-      if (!a.split)
-        throw Error(ErrorCode::InvalidArgument,
-                    "under mpirun, decompress writes one file per rank: give --split (OUT.ext becomes OUT.<rank>.ext)");
       if (a.job.input == "-" || a.to_stdout)
         throw Error(ErrorCode::InvalidArgument, "under mpirun, decompress reads and writes files, not - or stdout");
-      const std::string base = point_output_name(a.output, false, a.format, a.job.input);
-      a.job.output = rank_output_name(base, session.rank());
-      check_output(a.job.output, a.force, binary_points(a.job.output));
-      check_not_input(a.job.input, a.job.output);
+      output = point_output_name(a.output, false, a.format, a.job.input);
+      if (a.split) output = rank_output_name(output, rank);
+      check_output(output, a.force, binary_points(output));
+      check_not_input(a.job.input, output);
       if (!a.bbox.empty()) a.job.box = query_box(a.bbox);
       if (!a.attributes.empty()) a.job.attributes = io::parse_attribute_selection(a.attributes);
       a.job.spacing = requested_spacing(a);
-      const io::ContainerReader reader = io::ContainerReader::open_file(a.job.input);
-      std::vector<std::size_t> tiles = a.tiles.empty() ? std::vector<std::size_t>{} : tile_numbers(a.tiles);
-      if (a.tiles.empty())
-        for (std::size_t t = 0; t < reader.tile_count(); ++t) tiles.push_back(t);
-      std::vector<std::uint64_t> points;
-      for (std::size_t t : tiles) points.push_back(t < reader.tile_count() ? reader.tile(t).point_count : 0);
-      const auto [first, last] = streaming::contiguous_share(points, session.rank(), session.size());
-      share.assign(tiles.begin() + static_cast<std::ptrdiff_t>(first), tiles.begin() + static_cast<std::ptrdiff_t>(last));
+      share = rank_share(a, rank, session.size(), !a.split);
     });
+    std::optional<streaming::ScratchDir> parts;
+    session.agree([&] {
+      if (!a.split && lead) parts.emplace(scratch_directory("", output), ".sspc-ranks-");
+    });
+    const std::string parts_dir = a.split ? std::string() : streaming::text_from_rank(lead ? parts->path() : "", 0);
+    streaming::OrderedOutput ordered;
     streaming::DecompressionReport r;
     session.agree([&] {
-      if (share.empty()) return;  // nothing to decode: no file
+      // Rank 0 writes the ordered file even when no tile is asked for.
+      if (share.empty() && (a.split || !lead)) return;
       a.job.tiles = share;
+      a.job.output = output;
+      if (!a.split && lead) {
+        a.job.open_writer = [&](const io::PointWriterOptions& o) { return ordered.open(output, o); };
+      } else if (!a.split) {
+        if (!std::filesystem::is_directory(parts_dir))
+          throw Error(ErrorCode::Io, parts_dir + ": the directory rank 0 made beside the output is not visible here: "
+                                                 "the output's directory must be one every rank shares (or give --split)");
+        a.job.output = streaming::rank_part_path(parts_dir, rank);
+        a.job.open_writer = [&](const io::PointWriterOptions& o) {
+          return io::open_point_writer(a.job.output, streaming::rank_part_options(o));
+        };
+      }
       ProgressMeter meter(ProgressMeter::mode_for(a.progress && lead, a.quiet || !lead));
       if (lead) a.job.progress = meter.sink();
       r = streaming::decompress_file(a.job);
     });
-    const std::uint64_t points = streaming::sum_over_ranks(r.points_out);
-    const std::uint64_t tiles = streaming::sum_over_ranks(r.tiles);
-    if (lead && !a.quiet)
-      std::fprintf(stderr, "sspc: %llu points from %llu tiles, one file per rank that had tiles (%s, ...), %d ranks\n",
-                   static_cast<unsigned long long>(points), static_cast<unsigned long long>(tiles),
-                   io::output_label(a.job.output).c_str(), session.size());
+    session.agree([&] {
+      if (a.split || !lead) return;
+      std::vector<std::string> files;
+      for (int k = 1; k < session.size(); ++k) files.push_back(streaming::rank_part_path(parts_dir, k));
+      ProgressMeter meter(ProgressMeter::mode_for(a.progress, a.quiet));
+      ordered.finish(files, meter.sink());
+      const std::string label = io::output_label(output);
+      for (const std::string& n : r.notes) std::fprintf(stderr, "sspc: warning: %s: %s\n", label.c_str(), n.c_str());
+    });
+    const std::string what = a.quiet || !lead ? std::string()
+                             : a.split        ? "one file per rank that had tiles (" + io::output_label(output) + ", ...)"
+                                              : "written in order to " + io::output_label(output);
+    print_mpi_summary(r, what, session.size());
     return 0;
   } catch (const Error& e) {
     return end_job_with_error(session, e);
@@ -243,7 +297,7 @@ CommandRunner add_decompress_command(CLI::App& app) {
   sub->add_flag("-q,--quiet", a->quiet, "No progress and no summary on stderr");
 #ifdef SSPC_WITH_MPI
   sub->add_flag("--split", a->split,
-                "Under mpirun: the tiles split over the ranks, each writing its own file, OUT.<rank>.ext");
+                "Under mpirun: each rank writes its own file, OUT.<rank>.ext (without it: one file, in order)");
   if (streaming::started_by_mpi_launcher()) return [a] { return run_decompress_mpi(*a); };
 #endif
   return [a] { return run_decompress(*a); };

@@ -14,7 +14,8 @@
 #   then takes the finished tiles from the journal parts and writes the
 #   same bytes, leaving no partial output or bucket directory;
 # - decompress --split on 3 ranks: the rank files in order hold the points
-#   of a whole decode, in its order.
+#   of a whole decode, in its order; without --split, one file of the bytes
+#   one process writes (PLY, LAS, LAZ, XYZ on 2 to 5 ranks).
 # Usage: mpi_compress.sh MPIEXEC SSPC
 set -u
 mpiexec="$1"
@@ -129,8 +130,34 @@ body() {  # the vertex bytes of a binary PLY
 cat <(body "$work/part.0.ply") <(body "$work/part.1.ply") <(body "$work/part.2.ply") | cmp - <(body "$work/whole.ply") &&
   echo "ok: decompress --split on 3 ranks: the points of a whole decode, in its order" ||
   fail "decompress --split: the rank files differ from a whole decode"
-ranks 2 "$sspc" decompress "$work/one.sspc" -o "$work/nosplit.ply" -q 2>"$work/log"
-[ $? -eq 2 ] && grep -q "give --split" "$work/log" || fail "decompress under mpirun without --split: not refused: $(cat "$work/log")"
+# Without --split, one file: the bytes of a single process, in every
+# format (LAS with the city's attributes through a LAS copy), whatever the
+# rank count, with rank 0 taking the one tile of a --tiles run that the
+# share would give another rank; no part left beside it.
+"$sspc" convert "$work/city.ply" "$work/city.las" -q && "$sspc" compress "$work/city.las" -o "$work/las.sspc" "${opts[@]}" -q ||
+  fail "compress of the LAS copy: exit $?"
+for case in "one.sspc ply 3" "las.sspc las 2" "las.sspc laz 3" "one.sspc xyz 5"; do
+  read -r file ext n <<<"$case"
+  "$sspc" decompress "$work/$file" -o "$work/single.$ext" -q -T 1 || fail "decompress $file to .$ext: exit $?"
+  ranks "$n" "$sspc" decompress "$work/$file" -o "$work/ordered.$ext" -T 1 2>"$work/log" ||
+    fail "-np $n decompress to .$ext: exit $?: $(cat "$work/log")"
+  cmp "$work/single.$ext" "$work/ordered.$ext" && echo "ok: -np $n decompress to one .$ext: the bytes of one process" ||
+    fail "-np $n decompress to one .$ext: differs from one process"
+done
+"$sspc" decompress "$work/one.sspc" --tiles 0 -o "$work/single.ply" -q -f -T 1
+ranks 3 "$sspc" decompress "$work/one.sspc" --tiles 0 -o "$work/ordered.ply" -q -f -T 1 || fail "-np 3 --tiles 0: exit $?"
+cmp "$work/single.ply" "$work/ordered.ply" && echo "ok: -np 3 decompress of one tile: the bytes of one process" ||
+  fail "-np 3 decompress of one tile differs"
+compgen -G "$work/.sspc-ranks-*" >/dev/null && fail "decompress under mpirun left its parts behind"
+# Rank 1 cannot write its part: every rank fails, and neither the output
+# nor any part is left.
+ranks 2 bash -c 'trap "" XFSZ; [ "$OMPI_COMM_WORLD_RANK" = 1 ] && ulimit -f 1; exec "$@"' _ \
+  "$sspc" decompress "$work/one.sspc" -o "$work/failed.ply" -T 1 2>"$work/log"
+status=$?
+[ "$status" -eq 1 ] && [ ! -e "$work/failed.ply" ] && ! compgen -G "$work/.sspc-ranks-*" >/dev/null &&
+  ! compgen -G "$work/failed.ply.partial-*" >/dev/null &&
+  echo "ok: a rank that cannot write its part: exit 1, nothing left, $(grep -o 'rank 1 of 2[^:]*' "$work/log" | head -1)" ||
+  fail "a failing part: exit $status, left: $(ls -a "$work" | grep -e failed -e sspc-ranks | tr '\n' ' ') $(cat "$work/log")"
 
 # Rank 1 cannot write files past 1 KB: its first bucket part in pass 1
 # fails, every rank fails, nothing is left but the journal.
