@@ -14,6 +14,7 @@ sspc_add_test(sspc_streaming_tests
     kept_points_pipeline_test.cpp
     decode_spacing_test.cpp
     rank_progress_test.cpp
+    rank_parts_test.cpp
   LIBS sspc::streaming sspc::engine_metrics)
 target_compile_definitions(sspc_streaming_tests PRIVATE
   SSPC_GOLDEN_DIR="${PROJECT_SOURCE_DIR}/tests/data/golden")
