@@ -10,6 +10,7 @@
 #include "io/source_metadata.hpp"
 #include "streaming/rank_parts.hpp"
 #include "tests/codec/codec_test_support.hpp"
+#include "tests/io/io_test_support.hpp"
 
 namespace {
 
@@ -78,13 +79,8 @@ TEST_CASE("rank parts appended in order give the bytes of one writer", "[streami
 TEST_CASE("rank parts refuse what PLY cannot carry exactly", "[streaming][mpi][parts]") {
   sspc::io::PointWriterOptions options;
   options.attributes = {{"big", ScalarType::U64, AttributeKind::Categorical}};
-  try {
-    sspc::streaming::rank_part_options(options);
-    FAIL("a 64-bit integer attribute was accepted");
-  } catch (const sspc::Error& e) {
-    CHECK(e.code() == sspc::ErrorCode::InvalidArgument);
-    CHECK(std::string(e.what()).find("attribute big is a 64-bit integer") != std::string::npos);
-  }
+  sspc::test::require_error([&] { sspc::streaming::rank_part_options(options); }, sspc::ErrorCode::InvalidArgument,
+                             "attribute big is a 64-bit integer");
 }
 
 TEST_CASE("an ordered output destroyed unfinished writes nothing", "[streaming][mpi][parts]") {
