@@ -24,14 +24,8 @@
 #include "error/error.hpp"
 #include "io/ply_reader.hpp"
 #include "io/ply_writer.hpp"
+#include "tests/error_test_support.hpp"
 #include "tests/geometry/test_cloud.hpp"
-
-namespace Catch {
-template <>
-struct StringMaker<sspc::ErrorCode> {
-  static std::string convert(sspc::ErrorCode code) { return sspc::error_code_name(code); }
-};
-}  // namespace Catch
 
 namespace sspc::test {
 

@@ -16,15 +16,7 @@
 #include "io/byte_order.hpp"
 
 #include "error/error.hpp"
-
-namespace Catch {
-template <>
-struct StringMaker<sspc::ErrorCode> {
-  static std::string convert(sspc::ErrorCode code) {
-    return sspc::error_code_name(code);
-  }
-};
-}  // namespace Catch
+#include "tests/error_test_support.hpp"
 
 namespace sspc::io::test {
 
@@ -120,21 +112,6 @@ class Rng {
   std::uint64_t state_;
 };
 
-// Runs f and requires that it throws sspc::Error with `code` and a message
-// containing `fragment`.
-template <class F>
-void require_error(F&& f, ErrorCode code, std::string_view fragment = {}) {
-  try {
-    f();
-  } catch (const Error& e) {
-    INFO("message: " << e.what());
-    CHECK(e.code() == code);
-    if (!fragment.empty()) {
-      CHECK(std::string_view(e.what()).find(fragment) != std::string_view::npos);
-    }
-    return;
-  }
-  FAIL("no sspc::Error was thrown");
-}
+using sspc::test::require_error;
 
 }  // namespace sspc::io::test

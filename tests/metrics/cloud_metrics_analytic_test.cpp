@@ -11,6 +11,7 @@
 #include "engine/metrics/cloud_metrics.hpp"
 #include "error/error.hpp"
 #include "tests/metrics/test_clouds.hpp"
+#include "tests/error_test_support.hpp"
 
 namespace {
 
@@ -19,20 +20,7 @@ using sspc::engine::CloudMetrics;
 using sspc::engine::compare_clouds;
 using sspc::engine::MetricsOptions;
 
-// Runs `call`, requires an sspc::Error with `code` whose message contains
-// `needle`.
-template <class Call>
-void require_error(Call call, ErrorCode code, const std::string& needle) {
-  try {
-    call();
-  } catch (const sspc::Error& e) {
-    INFO(e.what());
-    REQUIRE(e.code() == code);
-    REQUIRE(std::string(e.what()).find(needle) != std::string::npos);
-    return;
-  }
-  FAIL("no sspc::Error thrown");
-}
+using sspc::test::require_error;
 
 constexpr double kStep = 0.25;  // exact in binary: grid distances are exact
 

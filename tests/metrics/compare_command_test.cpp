@@ -19,6 +19,7 @@
 #include "tests/metrics/test_clouds.hpp"
 #include "tools/command.hpp"
 #include "tools/json_writer.hpp"
+#include "tests/error_test_support.hpp"
 
 namespace {
 
@@ -140,18 +141,7 @@ std::string expected_json(const sspc::engine::CloudMetrics& m) {
   return w.str() + "\n";
 }
 
-template <class Call>
-void require_error(Call call, sspc::ErrorCode code, const std::string& needle) {
-  try {
-    call();
-  } catch (const sspc::Error& e) {
-    INFO(e.what());
-    REQUIRE(e.code() == code);
-    REQUIRE(std::string(e.what()).find(needle) != std::string::npos);
-    return;
-  }
-  FAIL("no sspc::Error thrown");
-}
+using sspc::test::require_error;
 
 }  // namespace
 

@@ -10,7 +10,6 @@
 #include "io/source_metadata.hpp"
 #include "streaming/rank_parts.hpp"
 #include "tests/codec/codec_test_support.hpp"
-#include "tests/io/io_test_support.hpp"
 
 namespace {
 

@@ -10,6 +10,7 @@
 
 #include "error/error.hpp"
 #include "io/point_block.hpp"
+#include "tests/error_test_support.hpp"
 
 namespace sspc::tools::test {
 
@@ -72,17 +73,6 @@ inline double plane_fit_sigma(const std::vector<double>& xyz) {
   return std::sqrt(sum / static_cast<double>(n - 3));
 }
 
-template <class Call>
-void require_error(Call call, ErrorCode code, const std::string& needle = "") {
-  try {
-    call();
-  } catch (const Error& e) {
-    INFO(e.what());
-    REQUIRE(e.code() == code);
-    REQUIRE(std::string(e.what()).find(needle) != std::string::npos);
-    return;
-  }
-  FAIL("no sspc::Error thrown");
-}
+using sspc::test::require_error;
 
 }  // namespace sspc::tools::test
