@@ -8,6 +8,14 @@
 #if defined(__SSE2__)
 #include <emmintrin.h>
 #endif
+// The window search in 256-bit vectors where the processor has them, chosen
+// when the search runs: the build itself targets plain x86-64.
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+#define SSPC_WINDOW_AVX2 1
+#include <immintrin.h>
+#else
+#define SSPC_WINDOW_AVX2 0
+#endif
 
 #include "engine/geometry/morton.hpp"
 #include "error/error.hpp"
@@ -56,19 +64,21 @@ std::vector<LatticePoint> lattice_points(std::span<const double> xyz) {
 // The lattice cells in coding order, one array per axis, for a distance
 // loop that vectorises. The search computes in doubles: a cell is below
 // 2^21, so every difference, square and sum of three squares is an exact
-// integer under 2^53, compared exactly as the integers would be.
+// integer under 2^53, compared exactly as the integers would be. The cells
+// are held as doubles already: each is read by 128 searches, and converting
+// it in every one took a fifth of the search's instructions.
 struct OrderedLattice {
-  std::vector<std::int32_t> x, y, z;
+  std::vector<double> x, y, z;
 };
 
 OrderedLattice ordered_lattice(const std::vector<LatticePoint>& cells, std::span<const std::uint32_t> order) {
-  OrderedLattice lattice{std::vector<std::int32_t>(order.size()), std::vector<std::int32_t>(order.size()),
-                         std::vector<std::int32_t>(order.size())};
+  OrderedLattice lattice{std::vector<double>(order.size()), std::vector<double>(order.size()),
+                         std::vector<double>(order.size())};
   for (std::size_t i = 0; i < order.size(); ++i) {
     const LatticePoint& c = cells[order[i]];
-    lattice.x[i] = static_cast<std::int32_t>(c.cell[0]);
-    lattice.y[i] = static_cast<std::int32_t>(c.cell[1]);
-    lattice.z[i] = static_cast<std::int32_t>(c.cell[2]);
+    lattice.x[i] = static_cast<double>(c.cell[0]);
+    lattice.y[i] = static_cast<double>(c.cell[1]);
+    lattice.z[i] = static_cast<double>(c.cell[2]);
   }
   return lattice;
 }
@@ -100,9 +110,9 @@ constexpr WindowAges kWindowAges;
 // that of point i - count + k), then infinities up to a whole number of
 // lane groups; returns how many keys that makes.
 std::size_t window_keys(const OrderedLattice& lattice, std::size_t i, std::size_t count, double* keys) {
-  const std::int32_t* x = lattice.x.data() + (i - count);
-  const std::int32_t* y = lattice.y.data() + (i - count);
-  const std::int32_t* z = lattice.z.data() + (i - count);
+  const double* x = lattice.x.data() + (i - count);
+  const double* y = lattice.y.data() + (i - count);
+  const double* z = lattice.z.data() + (i - count);
   const double* age = kWindowAges.age + (CodingOrder::kWindow - count);
   const double xi = lattice.x[i], yi = lattice.y[i], zi = lattice.z[i];
   for (std::size_t k = 0; k < count; ++k) {
@@ -162,6 +172,77 @@ std::array<double, 3> three_smallest(const double* keys, std::size_t count) {
   return {a, b, c};
 }
 
+#if SSPC_WINDOW_AVX2
+#define SSPC_AVX2 __attribute__((target("avx2")))
+
+// keep_smallest() on four lanes.
+SSPC_AVX2 inline void keep_smallest4(__m256d key, __m256d& first, __m256d& second, __m256d& third) {
+  const __m256d a = _mm256_min_pd(first, key);
+  key = _mm256_max_pd(first, key);
+  const __m256d b = _mm256_min_pd(second, key);
+  key = _mm256_max_pd(second, key);
+  first = a;
+  second = b;
+  third = _mm256_min_pd(third, key);
+}
+
+// The keys of window slots k to k + 3 of point i's full window.
+SSPC_AVX2 inline __m256d window_keys4(const double* x, const double* y, const double* z, __m256d xi, __m256d yi,
+                                      __m256d zi, std::size_t k) {
+  const __m256d dx = _mm256_sub_pd(_mm256_loadu_pd(x + k), xi);
+  const __m256d dy = _mm256_sub_pd(_mm256_loadu_pd(y + k), yi);
+  const __m256d dz = _mm256_sub_pd(_mm256_loadu_pd(z + k), zi);
+  const __m256d d = _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(dx, dx), _mm256_mul_pd(dy, dy)), _mm256_mul_pd(dz, dz));
+  return _mm256_add_pd(_mm256_mul_pd(d, _mm256_set1_pd(kAgeSlots)), _mm256_loadu_pd(kWindowAges.age + k));
+}
+
+// The three smallest keys of the full window before point i (i >= kWindow),
+// ascending: window_keys() and three_smallest() in one pass, four keys to a
+// vector and two vectors to a step, the keys never stored. The same exact
+// integers in doubles, so the same keys and the same three.
+SSPC_AVX2 std::array<double, 3> three_nearest_avx2(const OrderedLattice& lattice, std::size_t i) {
+  constexpr std::size_t kWindow = CodingOrder::kWindow;
+  const double* x = lattice.x.data() + (i - kWindow);
+  const double* y = lattice.y.data() + (i - kWindow);
+  const double* z = lattice.z.data() + (i - kWindow);
+  const __m256d xi = _mm256_set1_pd(lattice.x[i]), yi = _mm256_set1_pd(lattice.y[i]), zi = _mm256_set1_pd(lattice.z[i]);
+  const __m256d none = _mm256_set1_pd(std::numeric_limits<double>::infinity());
+  __m256d f0 = none, s0 = none, t0 = none, f1 = none, s1 = none, t1 = none;
+  for (std::size_t k = 0; k < kWindow; k += 8) {
+    keep_smallest4(window_keys4(x, y, z, xi, yi, zi, k), f0, s0, t0);
+    keep_smallest4(window_keys4(x, y, z, xi, yi, zi, k + 4), f1, s1, t1);
+  }
+  // The second set's three into the first's, lane by lane.
+  keep_smallest4(f1, f0, s0, t0);
+  keep_smallest4(s1, f0, s0, t0);
+  keep_smallest4(t1, f0, s0, t0);
+  double first[4], second[4], third[4];
+  _mm256_storeu_pd(first, f0), _mm256_storeu_pd(second, s0), _mm256_storeu_pd(third, t0);
+  double a = first[0], b = second[0], c = third[0];
+  for (std::size_t l = 1; l < 4; ++l) {
+    keep_smallest(first[l], a, b, c, min_of, max_of);
+    keep_smallest(second[l], a, b, c, min_of, max_of);
+    keep_smallest(third[l], a, b, c, min_of, max_of);
+  }
+  return {a, b, c};
+}
+
+bool has_avx2() { return __builtin_cpu_supports("avx2"); }
+#endif
+
+// The three smallest keys of the window before point i, ascending (fewer
+// than three only while i < 3, the rest infinite).
+std::array<double, 3> three_nearest(const OrderedLattice& lattice, std::size_t i, bool avx2, double* keys) {
+  constexpr std::size_t kWindow = CodingOrder::kWindow;
+#if SSPC_WINDOW_AVX2
+  if (avx2 && i >= kWindow) return three_nearest_avx2(lattice, i);
+#else
+  (void)avx2;
+#endif
+  const std::size_t window = i > kWindow ? kWindow : i;
+  return three_smallest(keys, window_keys(lattice, i, window, keys));
+}
+
 // The predictors of points [begin, end) in coding order: up to
 // kMaxNeighbours of the kWindow points before each.
 void search_predictors(const OrderedLattice& lattice, std::size_t begin, std::size_t end, Predictor* predictors,
@@ -169,10 +250,15 @@ void search_predictors(const OrderedLattice& lattice, std::size_t begin, std::si
   constexpr std::size_t kMaxNeighbours = CodingOrder::kMaxNeighbours;
   constexpr std::size_t kWindow = CodingOrder::kWindow;
   static_assert(kMaxNeighbours == 3);
+#if SSPC_WINDOW_AVX2
+  const bool avx2 = has_avx2();
+#else
+  const bool avx2 = false;
+#endif
   double keys[kWindow];
   for (std::size_t i = begin > 1 ? begin : 1; i < end; ++i) {
     const std::size_t window = i > kWindow ? kWindow : i;
-    const std::array<double, 3> smallest = three_smallest(keys, window_keys(lattice, i, window, keys));
+    const std::array<double, 3> smallest = three_nearest(lattice, i, avx2, keys);
     const std::size_t count = std::min(window, kMaxNeighbours);
     Predictor* best = &predictors[kMaxNeighbours * i];
     for (std::size_t s = 0; s < count; ++s) {
