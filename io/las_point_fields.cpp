@@ -185,9 +185,48 @@ void read_las_slots(const std::vector<LasFieldSlot>& slots, const std::uint8_t* 
   }
 }
 
-void write_las_slots(const std::vector<LasFieldSlot>& slots, const std::vector<int>& source,
-                     const AttributeTable& table, std::size_t row, std::uint8_t* record,
-                     const std::string& path, std::uint64_t point) {
+namespace {
+
+// A misfit at `row`, if it comes before the one found so far (rows first,
+// then slots: the order a point-by-point writer meets them in).
+void note_misfit(std::optional<LasSlotMisfit>& first, std::size_t row, const LasFieldSlot& s, double v, double lo,
+                 double hi) {
+  if (first && first->row <= row) return;
+  first = LasSlotMisfit{row, s.field.name + " " + std::to_string(v) + " does not fit its LAS field (" +
+                                 std::to_string(lo) + ".." + std::to_string(hi) + ")"};
+}
+
+// Slot `s` of every record from `values` (one per row), converted to the
+// slot's type; the first misfit goes to `first`. An integer field's value
+// is whole already (`whole`), unless converted on the way.
+void write_slot_values(const LasFieldSlot& s, std::span<const double> values, bool whole, std::uint8_t* records,
+                       std::size_t stride, std::optional<LasSlotMisfit>& first) {
+  const double hi = s.bits != 0 ? static_cast<double>((1u << s.bits) - 1) : scalar_max(s.field.type);
+  const double lo = s.bits != 0 ? 0.0 : scalar_min(s.field.type);
+  const bool rounds = is_integer(s.field.type) && !whole;
+  const auto mask = static_cast<std::uint8_t>(((1u << s.bits) - 1) << s.shift);
+  for (std::size_t row = 0; row < values.size(); ++row) {
+    const double v = values[row];
+    const double r = rounds ? std::nearbyint(v) : v;
+    if (!(r >= lo && r <= hi)) {
+      note_misfit(first, row, s, v, lo, hi);
+      return;  // later rows of this slot come after this misfit
+    }
+    std::uint8_t* at = records + row * stride + s.offset;
+    if (s.bits != 0) {
+      *at = static_cast<std::uint8_t>((*at & ~mask) | ((static_cast<unsigned>(r) << s.shift) & mask));
+    } else {
+      store_scalar(s.field.type, at, r);
+    }
+  }
+}
+
+}  // namespace
+
+std::optional<LasSlotMisfit> write_las_slots(const std::vector<LasFieldSlot>& slots, const std::vector<int>& source,
+                                             const AttributeTable& table, std::size_t count, std::uint8_t* records,
+                                             std::size_t stride) {
+  std::optional<LasSlotMisfit> first;
   for (std::size_t i = 0; i < slots.size(); ++i) {
     if (source[i] < 0) continue;
     const LasFieldSlot& s = slots[i];
@@ -195,32 +234,25 @@ void write_las_slots(const std::vector<LasFieldSlot>& slots, const std::vector<i
     const AttributeField& from = table.fields()[f];
     if (s.bits == 0 && from.type == s.field.type) {
       const std::size_t w = scalar_size(s.field.type);
-      std::memcpy(record + s.offset, table.column(f).data() + row * w, w);
+      const std::uint8_t* column = table.column(f).data();
+      for (std::size_t row = 0; row < count; ++row) std::memcpy(records + row * stride + s.offset, column + row * w, w);
       continue;
     }
-    double v = table.get(f, row);
-    // An integer field's value is whole already, unless converted below.
+    std::vector<double> values = table.column_values(f, count);
     bool whole = is_integer(from.type);
     // LAS 1.0-1.3 scan angles are whole degrees, 1.4's steps of 0.006°.
     // The types first: the name is compared only where they differ so.
-    if (from.type == ScalarType::I8 && s.field.type == ScalarType::I16 && s.field.name == "scan_angle") v /= 0.006, whole = false;
-    if (from.type == ScalarType::I16 && s.field.type == ScalarType::I8 && s.field.name == "scan_angle") v *= 0.006, whole = false;
-    const double hi = s.bits != 0 ? static_cast<double>((1u << s.bits) - 1) : scalar_max(s.field.type);
-    const double lo = s.bits != 0 ? 0.0 : scalar_min(s.field.type);
-    const double r = is_integer(s.field.type) && !whole ? std::nearbyint(v) : v;
-    if (!(r >= lo && r <= hi)) {
-      throw Error(ErrorCode::LimitExceeded, path + ": point " + std::to_string(point) + ": " + s.field.name + " " + std::to_string(v) +
-                                                " does not fit its LAS field (" + std::to_string(lo) +
-                                                ".." + std::to_string(hi) + ")");
+    if (from.type == ScalarType::I8 && s.field.type == ScalarType::I16 && s.field.name == "scan_angle") {
+      for (double& v : values) v /= 0.006;
+      whole = false;
     }
-    if (s.bits != 0) {
-      const auto mask = static_cast<std::uint8_t>(((1u << s.bits) - 1) << s.shift);
-      record[s.offset] = static_cast<std::uint8_t>((record[s.offset] & ~mask) |
-                                                   ((static_cast<unsigned>(r) << s.shift) & mask));
-      continue;
+    if (from.type == ScalarType::I16 && s.field.type == ScalarType::I8 && s.field.name == "scan_angle") {
+      for (double& v : values) v *= 0.006;
+      whole = false;
     }
-    store_scalar(s.field.type, record + s.offset, r);
+    write_slot_values(s, values, whole, records, stride, first);
   }
+  return first;
 }
 
 }  // namespace sspc::io

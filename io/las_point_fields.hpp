@@ -23,6 +23,7 @@
 // 1, 5 as 3, 9 as 6, 10 as 8).
 #include <cstddef>
 #include <cstdint>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
@@ -70,13 +71,22 @@ std::vector<std::uint8_t> las_extra_bytes_descriptors(const std::vector<Attribut
 void read_las_slots(const std::vector<LasFieldSlot>& slots, const std::uint8_t* record,
                     AttributeTable& table, std::size_t row);
 
-// Writes into one record the values of row `row` of `table`: slot i takes
-// field source[i] of the table, or nothing when source[i] < 0 (the record
-// keeps what it holds there). A value that does not fit its slot (a class
-// of 32 in format 0-5's five bits) throws LimitExceeded naming `path` and
-// point `point`.
-void write_las_slots(const std::vector<LasFieldSlot>& slots, const std::vector<int>& source,
-                     const AttributeTable& table, std::size_t row, std::uint8_t* record,
-                     const std::string& path, std::uint64_t point);
+// Writes into records [0, count) (`stride` bytes apart from `records`) the
+// values of rows [0, count) of `table`, field by field: slot i takes field
+// source[i] of the table, or nothing when source[i] < 0 (the record keeps
+// what it holds there). One pass over each column, its type looked at once,
+// rather than every field of every record in turn: on a decoded LAS scan
+// of 16 fields that packing was three times the time of the records'
+// coordinates. A value that does not fit its slot (a class of 32 in format
+// 0-5's five bits) is returned, not thrown: the caller, which writes other
+// parts of the records, reports the first of all misfits, as a writer
+// going point after point would meet them.
+struct LasSlotMisfit {
+  std::size_t row = 0;   // the first row with a value that does not fit
+  std::string message;   // "<field> <value> does not fit its LAS field (lo..hi)"
+};
+std::optional<LasSlotMisfit> write_las_slots(const std::vector<LasFieldSlot>& slots, const std::vector<int>& source,
+                                             const AttributeTable& table, std::size_t count, std::uint8_t* records,
+                                             std::size_t stride);
 
 }  // namespace sspc::io

@@ -259,7 +259,13 @@ void LasWriter::quantize(const PointBlock& block) {
   const std::size_t stride = header_.record_length;
   buffer_.assign(block.size() * stride, 0);
   const std::uint8_t returns = return_one_of_one(f.point_format);
-  for (std::size_t i = 0; i < block.size(); ++i) {
+  for (std::size_t i = 0; i < block.size(); ++i) buffer_[i * stride + kLasReturnByte] = returns;
+  // The attributes field by field; a value that does not fit is reported
+  // after the coordinates of the points before it, as point by point.
+  const std::optional<LasSlotMisfit> misfit =
+      write_las_slots(slots_, slot_source_, block.attributes, block.size(), buffer_.data(), stride);
+  const std::size_t checked = misfit ? misfit->row + 1 : block.size();
+  for (std::size_t i = 0; i < checked; ++i) {
     std::uint8_t* record = buffer_.data() + i * stride;
     for (int a = 0; a < 3; ++a) {
       const double x = block.xyz[3 * i + a];
@@ -284,15 +290,21 @@ void LasWriter::quantize(const PointBlock& block) {
       header_.min[a] = written_ + i == 0 ? stored : std::min(header_.min[a], stored);
       header_.max[a] = written_ + i == 0 ? stored : std::max(header_.max[a], stored);
     }
-    record[kLasReturnByte] = returns;
-    write_las_slots(slots_, slot_source_, block.attributes, i, record, path(), written_ + i);
-    if (return_field_) {
-      const double r = block.attributes.get(*return_field_, i);
-      if (r >= 1 && r <= 15) ++by_return_[static_cast<std::size_t>(r) - 1];
-    } else {
-      ++by_return_[0];
-    }
   }
+  if (misfit) {
+    throw Error(ErrorCode::LimitExceeded,
+                path() + ": point " + std::to_string(written_ + misfit->row) + ": " + misfit->message);
+  }
+  count_returns(block);
+}
+
+void LasWriter::count_returns(const PointBlock& block) {
+  if (!return_field_) {
+    by_return_[0] += block.size();
+    return;
+  }
+  for (const double r : block.attributes.column_values(*return_field_, block.size()))
+    if (r >= 1 && r <= 15) ++by_return_[static_cast<std::size_t>(r) - 1];
 }
 
 void LasWriter::commit() {

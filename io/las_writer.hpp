@@ -71,6 +71,8 @@ class LasWriter final : public PointWriter {
   void choose_frame(const PointBlock& first);
   void write_preamble();
   void quantize(const PointBlock& block);
+  // The points of each return number, into by_return_.
+  void count_returns(const PointBlock& block);
   void lay_out_fields(const std::vector<AttributeField>& attributes);
 
   AtomicFile file_;

@@ -76,13 +76,12 @@ TEST_CASE("las fields: every standard field of formats 0-10 comes back from its 
     const PointBlock b = attributed_points(fields, 50, limits);
     std::vector<int> source(slots.size());
     for (std::size_t i = 0; i < source.size(); ++i) source[i] = static_cast<int>(i);
-    std::vector<std::uint8_t> record(kLasRecordLength[format], 0);
+    const std::size_t stride = kLasRecordLength[format];
+    std::vector<std::uint8_t> records(b.size() * stride, 0);
+    REQUIRE_FALSE(write_las_slots(slots, source, b.attributes, b.size(), records.data(), stride));
     AttributeTable back(fields);
     back.resize(b.size());
-    for (std::size_t i = 0; i < b.size(); ++i) {
-      write_las_slots(slots, source, b.attributes, i, record.data(), "test", i);
-      read_las_slots(slots, record.data(), back, i);
-    }
+    for (std::size_t i = 0; i < b.size(); ++i) read_las_slots(slots, records.data() + i * stride, back, i);
     for (std::size_t f = 0; f < fields.size(); ++f) CHECK(std::ranges::equal(back.column(f), b.attributes.column(f)));
   }
 }
@@ -139,6 +138,37 @@ TEST_CASE("las writer: a value its field cannot hold is refused", "[io][las][att
   options.attributes = fields;
   auto writer = open_point_writer(dir.file("c.las"), options);
   require_error([&] { writer->write(b); }, ErrorCode::LimitExceeded, "point 2: classification");
+}
+
+TEST_CASE("las writer: of several values that do not fit, the first point's is named", "[io][las][attributes]") {
+  TempDir dir("las-attribute-first-misfit");
+  const std::vector<AttributeField> fields{make_attribute_field("return_number", ScalarType::U8),
+                                           make_attribute_field("classification", ScalarType::U8)};
+  const auto refused = [&](const PointBlock& b, const std::string& name) {
+    PointWriterOptions options;
+    options.attributes = fields;
+    auto writer = open_point_writer(dir.file(name), options);
+    std::string message;
+    try {
+      writer->write(b);
+    } catch (const Error& e) {
+      message = e.what();
+    }
+    return message;
+  };
+  PointBlock b = attributed_points(fields, 6);
+  b.attributes.set(0, 4, 9);   // three bits of return number: its slot comes first
+  b.attributes.set(1, 2, 40);  // five bits of class, at an earlier point
+  const std::string both = refused(b, "a.las");
+  CHECK_THAT(both, Catch::Matchers::Contains("point 2: classification 40"));
+  b.xyz[3 * 3] = std::numeric_limits<double>::quiet_NaN();  // after the class: still the class
+  CHECK_THAT(refused(b, "b.las"), Catch::Matchers::Contains("point 2: classification 40"));
+  b.xyz[3 * 2 + 1] = std::numeric_limits<double>::infinity();  // the same point: its coordinates first
+  CHECK_THAT(refused(b, "c.las"), Catch::Matchers::Contains("point 2 axis 1"));
+  b.attributes.set(1, 2, 1);
+  b.xyz[3 * 2 + 1] = 0;
+  b.xyz[3 * 3] = 0;
+  CHECK_THAT(refused(b, "d.las"), Catch::Matchers::Contains("point 4: return_number 9"));
 }
 
 TEST_CASE("las reader: a GPS time that is not a number is refused", "[io][las][attributes]") {
