@@ -41,7 +41,38 @@ struct Vote {
   std::size_t second_pattern = 0;
 };
 
+// vote() of three predictors holding s0, s1, s2 (nearest first), spelled
+// out: most points have three, and the general loop's branches on the data
+// mispredicted there.
+inline Vote vote_of_three(std::uint32_t s0, std::uint32_t s1, std::uint32_t s2) {
+  Vote v;
+  if (s0 == s1) {
+    v.first = s0;
+    if (s2 == s0) {
+      v.first_pattern = 3;  // (3,3)
+      return v;
+    }
+    v.second = s2;
+    v.first_pattern = 4, v.second_pattern = 1;  // (3,2), then (3: 2,1)
+    return v;
+  }
+  if (s0 == s2 || s1 == s2) {
+    // Two votes for s2's value; the other is the second.
+    v.first = s2;
+    v.second = s0 == s2 ? s1 : s0;
+    v.first_pattern = 4, v.second_pattern = 1;
+    return v;
+  }
+  // Three candidates of one vote: the nearest first, the next nearest second.
+  v.first = s0;
+  v.second = s1;
+  v.first_pattern = 5, v.second_pattern = 2;  // (3,1), then (3: 1,1)
+  return v;
+}
+
 Vote vote(std::span<const Predictor> preds, std::span<const std::uint32_t> symbols) {
+  if (preds.size() == 3)
+    return vote_of_three(symbols[preds[0].position], symbols[preds[1].position], symbols[preds[2].position]);
   std::uint32_t candidate[3];
   int votes[3] = {0, 0, 0};
   int distinct = 0;
