@@ -4,10 +4,12 @@
 #include <bit>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <string>
 #include <utility>
 
-#include "engine/geometry/kd_tree.hpp"
+#include "engine/geometry/nearest_point_grid.hpp"
+#include "engine/geometry/nearest_points.hpp"
 #include "engine/geometry/morton.hpp"
 #include "error/error.hpp"
 
@@ -86,19 +88,30 @@ SortedCloud morton_sorted(std::span<const double> xyz) {
 // Per point of `queries` (by original index), the original index of its
 // nearest point of `points`.
 // Queries in pieces of fixed size: each answer depends on its query and the
-// tree alone, so the result is the same however the pieces run.
+// tree alone, so the result is the same however the pieces run. A grid
+// answers where one point is strictly nearest, which is then the tree's
+// answer too; the k-d tree, built at the first query the grid leaves, takes
+// the rest, equal distances above all, so that the point chosen among
+// equals stays the tree's (and the bytes with it). On autzen the grid
+// answers all but a few hundred of 213,000 queries.
 std::vector<std::uint32_t> nearest_of_each(const SortedCloud& points, const SortedCloud& queries,
                                            const PieceRunner& run) {
   constexpr std::size_t kPieceQueries = 16384;
-  const PointKdTree tree(points.xyz);
+  const NearestPointGrid grid(points.xyz);
+  LazyKdTree tree(points.xyz);
   std::vector<std::uint32_t> nearest(queries.original.size());
   const ItemPieces pieces{nearest.size(), kPieceQueries};
   run_pieces(run, pieces.count(), [&](std::size_t p) {
     for (std::size_t k = pieces.begin(p); k < pieces.end(p); ++k) {
-      std::uint32_t index = 0;
-      double squared_distance = 0;
-      tree.knn_search(&queries.xyz[3 * k], 1, &index, &squared_distance);
-      nearest[queries.original[k]] = points.original[index];
+      const double* query = &queries.xyz[3 * k];
+      std::optional<std::uint32_t> index = grid.sole_nearest(query);
+      if (!index) {
+        std::uint32_t i = 0;
+        double squared_distance = 0;
+        tree.tree().knn_search(query, 1, &i, &squared_distance);
+        index = i;
+      }
+      nearest[queries.original[k]] = points.original[*index];
     }
   });
   return nearest;

@@ -1,5 +1,6 @@
 add_library(sspc_engine_geometry STATIC
   kd_tree.cpp
+  nearest_point_grid.cpp
   point_hash_grid.cpp
   nearest_points.cpp
   spacing_estimator.cpp

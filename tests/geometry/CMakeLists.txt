@@ -1,6 +1,7 @@
 sspc_add_test(sspc_geometry_tests
   SOURCES
     kd_tree_test.cpp
+    nearest_point_grid_test.cpp
     point_hash_grid_test.cpp
     nearest_points_test.cpp
     seed_selector_test.cpp
