@@ -189,15 +189,50 @@ std::vector<double> read_palette(ByteReader& r, std::size_t point_count) {
   return palette;
 }
 
+// The distinct bit patterns of `values`, ascending. A set of the patterns
+// seen rather than a sort of all of them: a tile's categorical field holds
+// a few values at its 100,000 points, and sorting them all was 2.5 % of
+// autzen's encode.
+std::vector<std::uint64_t> distinct_bit_patterns(std::span<const double> values) {
+  // Open addressing, linear probing, kept under half full.
+  std::size_t capacity = 64;
+  std::vector<std::uint64_t> slot(capacity);
+  std::vector<std::uint8_t> used(capacity, 0);
+  std::vector<std::uint64_t> distinct;
+  const auto home = [&](std::uint64_t key) {
+    return static_cast<std::size_t>((key * 0x9E3779B97F4A7C15ull) >> 32) & (capacity - 1);
+  };
+  const auto place = [&](std::uint64_t key) {
+    std::size_t at = home(key);
+    while (used[at] && slot[at] != key) at = (at + 1) & (capacity - 1);
+    if (used[at]) return false;
+    used[at] = 1, slot[at] = key;
+    return true;
+  };
+  std::uint64_t previous = 0;
+  for (std::size_t i = 0; i < values.size(); ++i) {
+    const std::uint64_t key = bits_of(values[i]);
+    if (i > 0 && key == previous) continue;  // runs of one value are common
+    previous = key;
+    if (!place(key)) continue;
+    distinct.push_back(key);
+    if (2 * distinct.size() > capacity) {
+      capacity *= 4;
+      slot.assign(capacity, 0);
+      used.assign(capacity, 0);
+      for (const std::uint64_t d : distinct) place(d);
+    }
+  }
+  std::sort(distinct.begin(), distinct.end());
+  return distinct;
+}
+
 }  // namespace
 
 std::vector<std::uint8_t> encode_categorical(const CodingOrder& order, std::span<const double> values) {
   const std::size_t n = order.size();
   // Distinct values by bit pattern, so -0.0 and NaN payloads stay apart.
-  std::vector<std::uint64_t> distinct(n);
-  for (std::size_t i = 0; i < n; ++i) distinct[i] = bits_of(values[i]);
-  std::sort(distinct.begin(), distinct.end());
-  distinct.erase(std::unique(distinct.begin(), distinct.end()), distinct.end());
+  const std::vector<std::uint64_t> distinct = distinct_bit_patterns(values);
   ByteWriter w;
   if (distinct.size() == 1) {
     w.write_u8(static_cast<std::uint8_t>(AttributeScheme::CategoricalConstant));
