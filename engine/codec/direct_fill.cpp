@@ -52,8 +52,11 @@ void fill_direct_points(std::span<const double> coded, std::size_t filled, doubl
   std::vector<std::size_t> weight(n);
   std::size_t total = 0;
   for (std::size_t i = 0; i < n; ++i) {
-    grid.nearest_within(&coded[3 * i], reach, kMostCounted + 1, near);
-    for (const Neighbour& q : near) weight[i] += q.squared_distance > 0;
+    // Of the kMostCounted + 1 nearest within reach (the point itself and
+    // its copies first, at distance 0), those that are not copies: counted,
+    // not sorted out.
+    const PointHashGrid::WithinCount c = grid.count_within(&coded[3 * i], reach);
+    weight[i] = std::min(c.within, kMostCounted + 1) - std::min(c.coincident, kMostCounted + 1);
     total += weight[i];
   }
   if (total == 0) {

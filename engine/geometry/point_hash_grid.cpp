@@ -257,4 +257,13 @@ std::size_t PointHashGrid::nearest_within(const double* query, double radius, st
   return within;
 }
 
+PointHashGrid::WithinCount PointHashGrid::count_within(const double* query, double radius) const {
+  WithinCount c;
+  visit_within(query, radius, [&](std::uint32_t, double d) {
+    ++c.within;
+    c.coincident += d == 0;
+  });
+  return c;
+}
+
 }  // namespace sspc::engine

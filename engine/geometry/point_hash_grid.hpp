@@ -54,6 +54,14 @@ class PointHashGrid {
   // points lie within the radius, k or not.
   std::size_t nearest_within(const double* query, double radius, std::size_t k,
                              std::vector<Neighbour>& out) const;
+  // How many points lie within `radius` (inclusive) of `query`, and of
+  // them how many at squared distance 0 (the query's own copies): what a
+  // count of nearest_within's answer needs, without sorting it.
+  struct WithinCount {
+    std::size_t within = 0;
+    std::size_t coincident = 0;
+  };
+  WithinCount count_within(const double* query, double radius) const;
 
  private:
   static constexpr int kBlockBits = 2;  // 4 cells per block and axis
