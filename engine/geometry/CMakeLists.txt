@@ -4,6 +4,7 @@ add_library(sspc_engine_geometry STATIC
   nearest_points.cpp
   spacing_estimator.cpp
   surface_bending.cpp
+  height_map_misfit.cpp
   seed_selector.cpp
   local_frame.cpp
   radial_grid.cpp

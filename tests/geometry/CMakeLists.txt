@@ -7,6 +7,7 @@ sspc_add_test(sspc_geometry_tests
     spacing_estimator_test.cpp
     noise_estimate_test.cpp
     surface_bending_test.cpp
+    height_map_misfit_test.cpp
     local_frame_test.cpp
     radial_grid_test.cpp
     height_map_builder_test.cpp

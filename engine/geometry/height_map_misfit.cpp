@@ -1,0 +1,99 @@
+#include "engine/geometry/height_map_misfit.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include "engine/geometry/height_map_builder.hpp"
+#include "engine/geometry/local_frame.hpp"
+#include "engine/geometry/radial_grid.hpp"
+
+namespace sspc::engine {
+
+namespace {
+// Fewer points than this fit no quadric worth reading.
+constexpr std::size_t kFewestNeighbours = 12;
+// A stride over a denser disc gives the same map within its noise, at a
+// bounded cost per sample.
+constexpr std::size_t kMostNeighbours = 4096;
+constexpr std::size_t kSamplePiece = 32;
+
+LocalFrame frame_of(const PrincipalAxes& axes, const Eigen::Vector3d& centre) {
+  LocalFrame f;
+  f.origin = centre;
+  f.n = axes.normal.normalized();
+  Eigen::Vector3d t1 = axes.major - axes.major.dot(f.n) * f.n;
+  if (t1.norm() < 1e-12) t1 = f.n.unitOrthogonal();
+  f.t1 = t1.normalized();
+  f.t2 = f.n.cross(f.t1);
+  return f;
+}
+
+struct Scratch {
+  std::vector<std::uint32_t> within, fitted;
+  std::vector<Eigen::Vector3d> local;
+  PatchSamples samples;
+};
+
+double misfit_at(std::span<const double> xyz, const PointHashGrid& grid, const RadialGrid& radial,
+                 const HeightMapBuilder& builder, std::size_t i, double noise, Scratch& s) {
+  const double radius = radial.radius();
+  s.within.clear();
+  grid.for_each_within(&xyz[3 * i], radius, [&](std::uint32_t j) { s.within.push_back(j); });
+  if (s.within.size() < kFewestNeighbours) return -1;
+  std::sort(s.within.begin(), s.within.end());
+  const std::size_t kept = std::min(s.within.size(), kMostNeighbours);
+  s.fitted.resize(kept);
+  for (std::size_t j = 0; j < kept; ++j) s.fitted[j] = s.within[j * s.within.size() / kept];
+  const PrincipalAxes axes = principal_axes(xyz, s.fitted);
+  if (!axes.valid) return -1;
+  const LocalFrame frame = frame_of(axes, Eigen::Vector3d(&xyz[3 * i]));
+  s.local.resize(kept);
+  for (std::size_t j = 0; j < kept; ++j)
+    s.local[j] = frame.to_local(Eigen::Vector3d(&xyz[3 * std::size_t{s.fitted[j]}]));
+  builder.build(s.local, s.samples);
+  double sum = 0;
+  for (const Eigen::Vector3d& q : s.local) {
+    const double d = q.z() - radial.interpolate(s.samples.heights, q.x(), q.y());
+    sum += d * d;
+  }
+  const double excess = std::max(0.0, sum / static_cast<double>(kept) - noise * noise);
+  return std::sqrt(excess);
+}
+}  // namespace
+
+std::vector<double> height_map_misfits(std::span<const double> xyz, const PointHashGrid& grid, double radius,
+                                       int bins, double noise, std::size_t sample_count, std::size_t candidates,
+                                       const PieceRunner& run) {
+  candidates = std::min(candidates, xyz.size() / 3);
+  const std::size_t samples = std::min(sample_count, candidates);
+  if (samples == 0 || !(radius > 0)) return {};
+  const RadialGrid radial(bins, radius);
+  const HeightMapBuilder builder(radial);
+  const double stride = static_cast<double>(candidates) / static_cast<double>(samples);
+  const ItemPieces pieces{samples, kSamplePiece};
+  std::vector<std::vector<double>> parts(pieces.count());
+  run_pieces(run, pieces.count(), [&](std::size_t p) {
+    Scratch scratch;
+    for (std::size_t k = pieces.begin(p); k < pieces.end(p); ++k) {
+      const double m = misfit_at(xyz, grid, radial, builder, static_cast<std::size_t>(k * stride), noise, scratch);
+      if (m >= 0) parts[p].push_back(m);
+    }
+  });
+  std::vector<double> all;
+  for (const auto& part : parts) all.insert(all.end(), part.begin(), part.end());
+  return all;
+}
+
+double quantile_of(std::vector<double> values, double quantile) {
+  if (values.empty()) return 0;
+  const double rank = std::clamp(quantile, 0.0, 1.0) * static_cast<double>(values.size() - 1);
+  const auto at = values.begin() + static_cast<std::ptrdiff_t>(rank + 0.5);
+  std::nth_element(values.begin(), at, values.end());
+  return *at;
+}
+
+}  // namespace sspc::engine
