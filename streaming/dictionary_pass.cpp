@@ -2,11 +2,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include <tbb/parallel_for.h>
 
 #include "engine/codec/analytic_atoms.hpp"
 #include "engine/dictionary/ksvd.hpp"
+#include "engine/geometry/height_map_misfit.hpp"
 #include "engine/geometry/spacing_estimator.hpp"
 #include "error/error.hpp"
 #include "streaming/seed_chunks.hpp"
@@ -21,6 +23,23 @@ constexpr std::size_t kSpacingSamples = 4096;
 // Points a training patch stands for in a sample tile's subset: about the
 // own points per seed at the default radius, with room for empty patches.
 constexpr std::size_t kSubsetPointsPerPatch = 128;
+// The surface rule for R: from the density's radius (bins^2 points per
+// disc, enough for every bin) up the half octaves, while the median
+// sampled disc's height map follows its points within the error asked
+// for, the noise taken out (engine/geometry/height_map_misfit.hpp). Where
+// a dense scan oversamples a smooth surface, the patches then follow the
+// surface and the error, not the point count: at --error 0.00012 the
+// merged bunny and its random half and quarter all take R = 6.5-6.7 mm
+// and about 9.5 kB (docs/results.md, "Patch radius by the surface").
+// A bound (--max-error) under four times the error is the error asked for
+// instead: the direct layer takes what the patches miss by more, so wider
+// patches would only move points to it. Measured shares of the error on
+// the tuning half: 0.9 and 1.0 grow the same clouds at the default.
+constexpr int kMostSurfaceSteps = 4;
+constexpr double kMisfitShareOfError = 1.0;
+constexpr double kDirectPerError = 4;  // the default direct distance, in errors (codec_parameters.cpp)
+constexpr double kMisfitQuantile = 0.5;
+constexpr std::size_t kMisfitSamples = 512;
 
 double median_coordinate(const TilePoints& t, int axis) {
   std::vector<double> v(t.own);
@@ -159,7 +178,38 @@ engine::CodecParameters DictionaryPass::derive_parameters() {
     codec.radius = buckets_.halo();
     params = engine::derive_parameters(estimate, codec);
   }
-  return params;
+  if (codec.radius) return params;
+  const int steps = surface_steps(params, estimate.plane_fit_residual);
+  radius_growth_ = std::exp2(0.5 * steps);
+  if (steps == 0) return params;
+  // The error stays the one the density's radius gave.
+  codec.error = params.target_error;
+  codec.radius = params.radius * radius_growth_;
+  return engine::derive_parameters(estimate, codec);
+}
+
+int DictionaryPass::surface_steps(const engine::CodecParameters& params, double noise) {
+  std::uint64_t own_total = 0;
+  for (const auto& w : windows_) own_total += w->points().own;
+  const double largest = buckets_.tile_count() > 1 ? buckets_.halo() : std::numeric_limits<double>::infinity();
+  const double budget = kMisfitShareOfError * std::min(params.target_error, params.direct_error / kDirectPerError);
+  int steps = 0;
+  for (int s = 1; s <= kMostSurfaceSteps; ++s) {
+    const double radius = params.radius * std::exp2(0.5 * s);
+    if (radius > largest) break;
+    std::vector<std::vector<double>> parts(windows_.size());
+    tbb::parallel_for(std::size_t{0}, windows_.size(), [&](std::size_t k) {
+      const std::uint64_t own = windows_[k]->points().own;
+      if (own == 0) return;
+      const auto count = static_cast<std::size_t>(std::max<std::uint64_t>(1, kMisfitSamples * own / own_total));
+      parts[k] = windows_[k]->height_map_misfits(radius, params.bins, noise, count);
+    });
+    std::vector<double> pooled;
+    for (const auto& p : parts) pooled.insert(pooled.end(), p.begin(), p.end());
+    if (engine::quantile_of(std::move(pooled), kMisfitQuantile) > budget) break;
+    steps = s;
+  }
+  return steps;
 }
 
 engine::EncodedDictionary DictionaryPass::learn(const engine::CodecParameters& params, double& rms) {

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "engine/codec/tile_coding_stages.hpp"
+#include "engine/geometry/height_map_misfit.hpp"
 #include "engine/geometry/spacing_estimator.hpp"
 #include "engine/geometry/surface_bending.hpp"
 #include "error/error.hpp"
@@ -89,10 +90,15 @@ engine::SpacingSamples TileEncoding::spacing_samples(std::size_t count) {
   return engine::sample_spacing(points_.points.xyz, grid, count, points_.own, parallel_pieces());
 }
 
-int TileEncoding::radius_scale(const engine::CodecParameters& params, bool grow_where_flat) {
+std::vector<double> TileEncoding::height_map_misfits(double radius, int bins, double noise, std::size_t count) {
+  return engine::height_map_misfits(points_.points.xyz, grid_near(radius), radius, bins, noise, count, points_.own,
+                                    parallel_pieces());
+}
+
+int TileEncoding::radius_scale(const engine::CodecParameters& params, bool grow_where_flat, double surface_growth) {
   if (points_.own == 0) return 0;
   const engine::SpacingEstimate spacing = spacing_samples(kTileSpacingSamples).estimate();
-  const int s = engine::radius_scale_for(params, spacing.radius_holding(static_cast<double>(params.bins) * params.bins),
+  const int s = engine::radius_scale_for(params, surface_growth * spacing.radius_holding(static_cast<double>(params.bins) * params.bins),
                                          frame_.halo);
   if (!grow_where_flat || s == engine::kMaxRadiusScale) return s;
   const double grown = engine::tile_parameters(params, s + 1).radius;

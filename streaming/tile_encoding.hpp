@@ -58,12 +58,16 @@ class TileEncoding {
   TilePoints release_points() && { return std::move(points_); }
   // Spacing measures of `count` of its own points, for the parameters.
   engine::SpacingSamples spacing_samples(std::size_t count);
+  // Height-map misfits of `count` of its own points' discs of `radius`
+  // (engine/geometry/height_map_misfit.hpp).
+  std::vector<double> height_map_misfits(double radius, int bins, double noise, std::size_t count);
 
   // The radius scale the tile's own density asks for under `params`; with
   // `grow_where_flat`, a half octave more where its surface stays flat over
   // that wider radius. At most the halo its points were bucketed with (see
   // radius_scale_for).
-  int radius_scale(const engine::CodecParameters& params, bool grow_where_flat = false);
+  // `surface_growth` scales the density's radius first (RadiusRule).
+  int radius_scale(const engine::CodecParameters& params, bool grow_where_flat = false, double surface_growth = 1);
   // Seeds and every patch, per-seed stages in parallel, at the container's
   // radius times 2^(radius_scale / 2).
   void prepare(const engine::CodecParameters& params, int radius_scale = 0);

@@ -34,7 +34,7 @@ LocalFrame frame_of(const PrincipalAxes& axes, const Eigen::Vector3d& centre) {
 
 struct Scratch {
   std::vector<std::uint32_t> within, fitted;
-  std::vector<Eigen::Vector3d> local;
+  std::vector<Eigen::Vector3d> local, held_out;
   PatchSamples samples;
 };
 
@@ -51,16 +51,26 @@ double misfit_at(std::span<const double> xyz, const PointHashGrid& grid, const R
   const PrincipalAxes axes = principal_axes(xyz, s.fitted);
   if (!axes.valid) return -1;
   const LocalFrame frame = frame_of(axes, Eigen::Vector3d(&xyz[3 * i]));
-  s.local.resize(kept);
+  // The map of every other point, read at those points and at the rest:
+  // on its own points a map follows some of their noise, more where it has
+  // fewer points per cell, and between them it adds as much of its own, so
+  // the mean of the two squares is the noise plus what the map cannot hold
+  // at any density.
+  s.local.clear();
+  s.held_out.clear();
   for (std::size_t j = 0; j < kept; ++j)
-    s.local[j] = frame.to_local(Eigen::Vector3d(&xyz[3 * std::size_t{s.fitted[j]}]));
+    (j % 2 ? s.held_out : s.local).push_back(frame.to_local(Eigen::Vector3d(&xyz[3 * std::size_t{s.fitted[j]}])));
   builder.build(s.local, s.samples);
-  double sum = 0;
-  for (const Eigen::Vector3d& q : s.local) {
-    const double d = q.z() - radial.interpolate(s.samples.heights, q.x(), q.y());
-    sum += d * d;
-  }
-  const double excess = std::max(0.0, sum / static_cast<double>(kept) - noise * noise);
+  const auto mean_square = [&](const std::vector<Eigen::Vector3d>& points) {
+    double sum = 0;
+    for (const Eigen::Vector3d& q : points) {
+      const double d = q.z() - radial.interpolate(s.samples.heights, q.x(), q.y());
+      sum += d * d;
+    }
+    return sum / static_cast<double>(points.size());
+  };
+  const double square = 0.5 * (mean_square(s.local) + mean_square(s.held_out));
+  const double excess = std::max(0.0, square - noise * noise);
   return std::sqrt(excess);
 }
 }  // namespace

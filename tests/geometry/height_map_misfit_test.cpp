@@ -1,7 +1,8 @@
 // height_map_misfits on surfaces whose misfit is known: a noisy plane (the
 // noise, or nothing once it is taken out), a sphere (which a plane misses
 // and a height map holds), and a corrugation that the map holds over small
-// discs and averages away over wide ones, whose cells are then too coarse.
+// discs and averages away over wide ones, whose cells are then too coarse;
+// and the same surface sampled at four times the density reads the same.
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <numbers>
@@ -42,10 +43,10 @@ TEST_CASE("a plane's height maps miss it by its noise alone", "[geometry][misfit
   const double sigma = 0.01;
   const std::vector<double> xyz = sspc::test::noisy_disc(40000, {0, 0, 0}, {0.3, -0.2, 1}, 10, sigma, rng);
   CHECK(misfit(sspc::test::grid_plane(100, 100, 0.1), 0.8) < 1e-9);
-  // Left in, the noise reads as a little under sigma: the map's cells
-  // average some of it away.
+  // Left in, the noise reads as sigma: what the map follows of it on its
+  // own points it adds between them.
   const double with_noise = misfit(xyz, 0.8);
-  CHECK(with_noise > 0.8 * sigma);
+  CHECK(with_noise > 0.9 * sigma);
   CHECK(with_noise < 1.05 * sigma);
   CHECK(misfit(xyz, 0.8, sigma) < 0.35 * sigma);
 }
@@ -77,4 +78,22 @@ TEST_CASE("a corrugation finer than a wide disc's cells is averaged away", "[geo
   CHECK(small < 0.15 * amplitude);
   CHECK(wide > 0.5 * amplitude);
   CHECK(wide < 0.8 * amplitude);
+}
+
+TEST_CASE("a surface reads the same misfit at a quarter of its density", "[geometry][misfit]") {
+  CloudRng rng(24);
+  // Both at least bins^2 points per disc, as the radius rule reads them.
+  const double amplitude = 0.05, wavelength = 2, sigma = 0.01;
+  for (const double radius : {1.0, 2.0}) {
+    INFO("radius " << radius);
+    std::vector<double> dense = corrugation(400000, 16, amplitude, wavelength, rng);
+    for (std::size_t i = 2; i < dense.size(); i += 3) dense[i] += sigma * rng.normal();
+    std::vector<double> sparse;
+    for (std::size_t i = 0; i < dense.size() / 3; i += 4) sparse.insert(sparse.end(), &dense[3 * i], &dense[3 * i + 3]);
+    const double a = misfit(dense, radius, sigma), b = misfit(sparse, radius, sigma);
+    CHECK(a > 0.1 * sigma);
+    // Within a tenth of the noise (0.20 and 0.27 sigma over discs of 1,
+    // 0.64 and 0.64 over discs of 2).
+    CHECK(std::abs(a - b) < 0.1 * sigma);
+  }
 }
