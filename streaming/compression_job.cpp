@@ -138,7 +138,6 @@ std::uint64_t journal_key(const PreparedCompression& job, const CompressOptions&
   }
   k.add<std::uint8_t>(job.context.rule.per_tile);
   k.add<std::uint8_t>(job.context.rule.grow_where_flat);
-  k.add(job.context.rule.surface_growth);
   std::vector<std::string> inputs = options.inputs;
   std::sort(inputs.begin(), inputs.end());
   for (const std::string& in : inputs) {
@@ -223,7 +222,6 @@ std::unique_ptr<PreparedCompression> prepare_compression(const CompressOptions& 
     arena.execute([&] {
       try {
         params = job->sample->derive_parameters();
-        job->context.rule.surface_growth = job->sample->radius_growth();
       } catch (const Error& e) {
         throw Error(e.code(), io::scene_label(options.inputs) + ": " + e.what());
       }

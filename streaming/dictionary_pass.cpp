@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
 
 #include <tbb/parallel_for.h>
 
@@ -178,25 +177,25 @@ engine::CodecParameters DictionaryPass::derive_parameters() {
     codec.radius = buckets_.halo();
     params = engine::derive_parameters(estimate, codec);
   }
-  if (codec.radius) return params;
+  // A tiled file's halo is sized from the density of its first points
+  // (1.5 R): growing the container's R into it would leave its sparse
+  // tiles no room for their own larger radius.
+  if (codec.radius || buckets_.tile_count() > 1) return params;
   const int steps = surface_steps(params, estimate.plane_fit_residual);
-  radius_growth_ = std::exp2(0.5 * steps);
   if (steps == 0) return params;
   // The error stays the one the density's radius gave.
   codec.error = params.target_error;
-  codec.radius = params.radius * radius_growth_;
+  codec.radius = params.radius * std::exp2(0.5 * steps);
   return engine::derive_parameters(estimate, codec);
 }
 
 int DictionaryPass::surface_steps(const engine::CodecParameters& params, double noise) {
   std::uint64_t own_total = 0;
   for (const auto& w : windows_) own_total += w->points().own;
-  const double largest = buckets_.tile_count() > 1 ? buckets_.halo() : std::numeric_limits<double>::infinity();
   const double budget = kMisfitShareOfError * std::min(params.target_error, params.direct_error / kDirectPerError);
   int steps = 0;
   for (int s = 1; s <= kMostSurfaceSteps; ++s) {
     const double radius = params.radius * std::exp2(0.5 * s);
-    if (radius > largest) break;
     std::vector<std::vector<double>> parts(windows_.size());
     tbb::parallel_for(std::size_t{0}, windows_.size(), [&](std::size_t k) {
       const std::uint64_t own = windows_[k]->points().own;

@@ -61,9 +61,6 @@ class DictionaryPass {
   // expected to hold from them (after learn).
   std::uint64_t sample_seeds() const { return sample_seeds_; }
   double expected_patches() const { return expected_patches_; }
-  // The container's R over the radius its density asks for (after
-  // derive_parameters): what the surface rule added, 1 when nothing.
-  double radius_growth() const { return radius_growth_; }
 
  private:
   // Half octaves above the density's radius (params.radius) that the
@@ -77,7 +74,6 @@ class DictionaryPass {
   std::vector<std::unique_ptr<TileEncoding>> windows_;
   std::uint64_t sample_seeds_ = 0;
   double expected_patches_ = 0;
-  double radius_growth_ = 1;
 };
 
 }  // namespace sspc::streaming

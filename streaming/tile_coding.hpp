@@ -53,10 +53,6 @@ FinishedTile parse_finished_tile(std::span<const std::uint8_t> bytes, const std:
 struct RadiusRule {
   bool per_tile = false;
   bool grow_where_flat = false;
-  // The container's R over the radius its sample's density asks for
-  // (DictionaryPass::radius_growth): each tile's density radius is grown
-  // by as much.
-  double surface_growth = 1;
 };
 
 // What every tile of one job is coded with.

@@ -66,8 +66,7 @@ class TileEncoding {
   // `grow_where_flat`, a half octave more where its surface stays flat over
   // that wider radius. At most the halo its points were bucketed with (see
   // radius_scale_for).
-  // `surface_growth` scales the density's radius first (RadiusRule).
-  int radius_scale(const engine::CodecParameters& params, bool grow_where_flat = false, double surface_growth = 1);
+  int radius_scale(const engine::CodecParameters& params, bool grow_where_flat = false);
   // Seeds and every patch, per-seed stages in parallel, at the container's
   // radius times 2^(radius_scale / 2).
   void prepare(const engine::CodecParameters& params, int radius_scale = 0);
