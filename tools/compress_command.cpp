@@ -274,7 +274,8 @@ CommandRunner add_compress_command(CLI::App& app) {
       "Target accuracy in file units, e.g. the scanner precision (default: measured noise)");
   a->radius_opt = sub->add_option("--radius", a->radius,
       "Patch radius R in file units, in every tile (default: about bins^2 points per patch, "
-      "each tile at its own density)");
+      "wider where the surface allows at --error in a one-tile file, each tile at its own density "
+      "in a tiled one)");
   a->max_error_opt = sub->add_option("--max-error", a->max_error,
       "Guarantee: every input point within this distance of the output (points the patches miss "
       "are coded directly)");

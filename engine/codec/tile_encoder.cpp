@@ -60,7 +60,7 @@ constexpr double kMisfitShare = 0.1;
 //   wire), or the ten nearest on a plane: six scattered points pass a plane
 //   test one time in 14 (simulated), ten one time in 1,700;
 // - or the point on the plane of its ten nearest others, all within R/2 (a
-//   scan's density: R holds about bins^2 points), off it by no more than
+//   scan's density: R holds at least bins^2 points), off it by no more than
 //   their thickness (3 sigma) or the direct error: a rim or a hole's edge
 //   just past the patches' supports, a second layer, a post, vegetation
 //   (thick, so what lies inside it passes). An outlier hovering near a
