@@ -24,6 +24,7 @@ streaming::CompressOptions compress_options(const CompressSettings& s) {
   o.codec.sparsity = s.sparsity;
   o.codec.min_neighbors = s.min_neighbors;
   o.flat_radius = s.flat_radius;
+  o.surface_radius = s.surface_radius;
   o.grow_dictionary = s.grow_dictionary;
   o.keep_points = s.keep_points;
   o.attributes = api::attribute_selection(s.attributes);

@@ -216,6 +216,7 @@ std::unique_ptr<PreparedCompression> prepare_compression(const CompressOptions& 
     dp.training_patches = options.training_patches;
     dp.iterations = options.dictionary_iterations;
     dp.grow = options.grow_dictionary;
+    dp.surface_radius = options.surface_radius;
     // The sample tiles are read on the job's threads.
     arena.execute([&] { job->sample.emplace(buckets, frame, dp); });
     report_progress(options, "dictionary", job->tiles.size(), report.points_in);

@@ -55,6 +55,11 @@ struct CompressOptions {
   // flat tile's accuracy (its height maps are coarser), so a given --error
   // is met less closely.
   bool flat_radius = false;
+  // In a one-tile file, R grows from the density's radius by half octaves
+  // while sampled height maps still follow the points within --error
+  // (streaming/dictionary_pass.cpp): a denser scan of a surface then costs
+  // about what a sparser one does, but the error is met less closely.
+  bool surface_radius = false;
   io::AttributeSelection attributes;               // which of the input's to keep: all by default
   // Only the input points inside this box (x0, y0, z0, x1, y1, z1, closed),
   // as if the input were a cropped copy; a COPC file reads only the octree

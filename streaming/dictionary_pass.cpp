@@ -22,14 +22,16 @@ constexpr std::size_t kSpacingSamples = 4096;
 // Points a training patch stands for in a sample tile's subset: about the
 // own points per seed at the default radius, with room for empty patches.
 constexpr std::size_t kSubsetPointsPerPatch = 128;
-// The surface rule for R: from the density's radius (bins^2 points per
+// The surface rule for R (--surface-radius): from the density's radius (bins^2 points per
 // disc, enough for every bin) up the half octaves, while the median
 // sampled disc's height map follows its points within the error asked
 // for, the noise taken out (engine/geometry/height_map_misfit.hpp). Where
 // a dense scan oversamples a smooth surface, the patches then follow the
 // surface and the error, not the point count: at --error 0.00012 the
 // merged bunny and its random half and quarter all take R = 6.5-6.7 mm
-// and about 9.5 kB (docs/results.md, "Patch radius by the surface").
+// and about 9.5 kB, at D2 0.179 mm against the 0.125 mm of the density's
+// 3.3 mm on the full scan, which is why it is not the default
+// (docs/results.md, "Patch radius by the surface").
 // A bound (--max-error) under four times the error is the error asked for
 // instead: the direct layer takes what the patches miss by more, so wider
 // patches would only move points to it. Measured shares of the error on
@@ -180,7 +182,7 @@ engine::CodecParameters DictionaryPass::derive_parameters() {
   // A tiled file's halo is sized from the density of its first points
   // (1.5 R): growing the container's R into it would leave its sparse
   // tiles no room for their own larger radius.
-  if (codec.radius || buckets_.tile_count() > 1) return params;
+  if (!options_.surface_radius || codec.radius || buckets_.tile_count() > 1) return params;
   const int steps = surface_steps(params, estimate.plane_fit_residual);
   if (steps == 0) return params;
   // The error stays the one the density's radius gave.

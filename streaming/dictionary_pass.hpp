@@ -24,6 +24,7 @@ struct DictionaryPassOptions {
   std::size_t training_patches = 4096;
   int iterations = 5;
   bool grow = false;
+  bool surface_radius = false;  // CompressOptions::surface_radius
 };
 
 // The tiles that own at least one point, in layout order.

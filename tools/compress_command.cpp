@@ -274,8 +274,7 @@ CommandRunner add_compress_command(CLI::App& app) {
       "Target accuracy in file units, e.g. the scanner precision (default: measured noise)");
   a->radius_opt = sub->add_option("--radius", a->radius,
       "Patch radius R in file units, in every tile (default: about bins^2 points per patch, "
-      "wider where the surface allows at --error in a one-tile file, each tile at its own density "
-      "in a tiled one)");
+      "each tile at its own density)");
   a->max_error_opt = sub->add_option("--max-error", a->max_error,
       "Guarantee: every input point within this distance of the output (points the patches miss "
       "are coded directly)");
@@ -293,6 +292,11 @@ CommandRunner add_compress_command(CLI::App& app) {
   sub->add_flag("--flat-radius", a->job.flat_radius,
          "In a file of several tiles, patches of sqrt(2) R in the tiles whose surface is flat over "
          "that radius: fewer bits for the same D2 PSNR, a lower ceiling on accuracy there")
+      ->excludes(a->radius_opt);
+  sub->add_flag("--surface-radius", a->job.surface_radius,
+         "In a one-tile file, R up to 4x the density's while sampled height maps follow the points "
+         "within --error: a denser scan of a surface costs about what a sparser one does, the error "
+         "is met less closely")
       ->excludes(a->radius_opt);
   sub->add_flag("--keep-points", a->job.keep_points,
                 "Every input point once, within --max-error of itself (default: the input's LAS scale, which "

@@ -23,6 +23,7 @@ struct CompressSettings {
   std::optional<int> sparsity;
   std::optional<int> min_neighbors;
   bool flat_radius = false;
+  bool surface_radius = false;  // one-tile files: R as wide as the surface allows at the error
   bool grow_dictionary = false;
   bool keep_points = false;  // every input point once, every attribute exact
   // Which attributes to keep: all (unset), none (empty), or these names.

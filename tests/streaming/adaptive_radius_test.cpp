@@ -48,10 +48,11 @@ struct Fixture {
 
   Fixture() { sspc::test::write_ply(dir.file("in.ply"), input); }
 
-  sspc::streaming::CompressionReport compress(sspc::streaming::CompressOptions o) const {
+  sspc::streaming::CompressionReport compress(sspc::streaming::CompressOptions o,
+                                              std::uint64_t tile_points = 3000) const {
     o.inputs = {dir.file("in.ply")};
     o.output = dir.file("out.sspc");
-    o.tile_points = 3000;
+    o.tile_points = tile_points;
     std::filesystem::remove(o.output);
     return sspc::streaming::compress_file(o);
   }
@@ -189,4 +190,28 @@ TEST_CASE("with --flat-radius only flat tiles grow their radius", "[streaming][a
   // Grown patches still put out about the input's density.
   CHECK(std::abs(static_cast<double>(full.size()) - static_cast<double>(f.input.size())) <=
         0.1 * static_cast<double>(f.input.size()));
+}
+
+TEST_CASE("--surface-radius widens a one-tile file's R where the surface allows, and no tiled file's",
+          "[streaming][adaptive_radius]") {
+  const Fixture f;
+  constexpr std::uint64_t kOneTile = 1u << 20;
+  sspc::streaming::CompressOptions o;
+  const double density_radius = f.compress(o, kOneTile).params.radius;
+  o.surface_radius = true;
+  const auto grown = f.compress(o, kOneTile);
+  // Whole half octaves above the density's radius: a smooth relief allows some.
+  const double steps = 2 * std::log2(grown.params.radius / density_radius);
+  INFO("R " << density_radius << " -> " << grown.params.radius);
+  CHECK(steps >= 1 - 1e-9);
+  CHECK(std::abs(steps - std::round(steps)) < 1e-9);
+  const std::vector<double> decoded = f.decode();
+  const double in = static_cast<double>(f.input.size() / 3), out = static_cast<double>(decoded.size() / 3);
+  CHECK(std::abs(out - in) <= 0.1 * in);
+
+  // Tiled (3,000 points a tile): the option changes nothing.
+  sspc::streaming::CompressOptions tiled;
+  const double tiled_radius = f.compress(tiled).params.radius;
+  tiled.surface_radius = true;
+  CHECK(f.compress(tiled).params.radius == tiled_radius);
 }
