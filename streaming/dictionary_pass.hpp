@@ -24,6 +24,7 @@ struct DictionaryPassOptions {
   std::size_t training_patches = 4096;
   int iterations = 5;
   bool grow = false;
+  bool surface_radius = false;  // CompressOptions::surface_radius
 };
 
 // The tiles that own at least one point, in layout order.
@@ -63,6 +64,10 @@ class DictionaryPass {
   double expected_patches() const { return expected_patches_; }
 
  private:
+  // Half octaves above the density's radius (params.radius) that the
+  // sampled height maps allow at params.target_error.
+  int surface_steps(const engine::CodecParameters& params, double noise);
+
   TileBuckets& buckets_;
   CloudFrame frame_;
   DictionaryPassOptions options_;

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "engine/codec/tile_coding_stages.hpp"
+#include "engine/geometry/height_map_misfit.hpp"
 #include "engine/geometry/spacing_estimator.hpp"
 #include "engine/geometry/surface_bending.hpp"
 #include "error/error.hpp"
@@ -87,6 +88,11 @@ const engine::PointHashGrid& TileEncoding::grid_near(double cell) {
 engine::SpacingSamples TileEncoding::spacing_samples(std::size_t count) {
   const engine::PointHashGrid& grid = grid_ ? *grid_ : grid_near(cell_before_radius(points_, frame_.halo));
   return engine::sample_spacing(points_.points.xyz, grid, count, points_.own, parallel_pieces());
+}
+
+std::vector<double> TileEncoding::height_map_misfits(double radius, int bins, double noise, std::size_t count) {
+  return engine::height_map_misfits(points_.points.xyz, grid_near(radius), radius, bins, noise, count, points_.own,
+                                    parallel_pieces());
 }
 
 int TileEncoding::radius_scale(const engine::CodecParameters& params, bool grow_where_flat) {

@@ -58,6 +58,9 @@ class TileEncoding {
   TilePoints release_points() && { return std::move(points_); }
   // Spacing measures of `count` of its own points, for the parameters.
   engine::SpacingSamples spacing_samples(std::size_t count);
+  // Height-map misfits of `count` of its own points' discs of `radius`
+  // (engine/geometry/height_map_misfit.hpp).
+  std::vector<double> height_map_misfits(double radius, int bins, double noise, std::size_t count);
 
   // The radius scale the tile's own density asks for under `params`; with
   // `grow_where_flat`, a half octave more where its surface stays flat over

@@ -309,6 +309,11 @@ CommandRunner add_compress_command(CLI::App& app) {
          "In a file of several tiles, patches of sqrt(2) R in the tiles whose surface is flat over "
          "that radius: fewer bits for the same D2 PSNR, a lower ceiling on accuracy there")
       ->excludes(a->radius_opt);
+  sub->add_flag("--surface-radius", a->job.surface_radius,
+         "In a one-tile file, R up to 4x the density's while sampled height maps follow the points "
+         "within --error: a denser scan of a surface costs about what a sparser one does, the error "
+         "is met less closely")
+      ->excludes(a->radius_opt);
   sub->add_flag("--keep-points", a->job.keep_points,
                 "Every input point once, within --max-error of itself (default: the input's LAS scale, which "
                 "gives back its coordinates), with its own attributes, exact by default; no patches")
