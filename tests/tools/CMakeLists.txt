@@ -15,7 +15,7 @@ sspc_add_test(sspc_city_tests
   LIBS sspc::synth sspc::tools)
 
 sspc_add_test(sspc_lidar_tests
-  SOURCES spinning_scan_test.cpp
+  SOURCES spinning_scan_test.cpp spinning_scan_options_test.cpp
   LIBS sspc::synth)
 
 sspc_add_test(sspc_tool_tests

@@ -13,6 +13,7 @@ add_library(sspc_synth STATIC
   city_scan.cpp
   street_scene.cpp
   spinning_scan.cpp
+  world_pose.cpp
 )
 add_library(sspc::synth ALIAS sspc_synth)
 target_include_directories(sspc_synth PUBLIC ${PROJECT_SOURCE_DIR})
