@@ -12,6 +12,7 @@ add_library(sspc_engine STATIC
   patch_reconstruction.cpp
   direct_lattice.cpp
   sensor_sweep.cpp
+  sensor_locator.cpp
   direct_stream.cpp
   direct_fill.cpp
   kept_points.cpp

@@ -34,10 +34,15 @@ double sweep_error(const CodecParameters& params) {
   return params.error_bound ? params.direct_error * (1 - kOutputSlack) : params.direct_error;
 }
 
+DirectForm swept_form(const SensorPose& sensor, bool split) {
+  if (sensor.tilted()) return split ? DirectForm::TiltedSplit : DirectForm::TiltedSweeps;
+  return split ? DirectForm::Split : DirectForm::Sweeps;
+}
+
 // The points nearer than `threshold` to the sensor as cells, the others as
 // sweeps after them (at the bin width the whole set swept best with), when
 // that beats `best`.
-std::optional<Candidate> split_at(const RangeEncoder& start, const DirectPoints& points,
+std::optional<Candidate> split_at(const RangeEncoder& start, const DirectPoints& points, const SensorPose& sensor,
                                   const std::vector<double>& ranges, double threshold,
                                   const CodecParameters& params, std::size_t best, double bin_degrees) {
   std::vector<DirectCell> near;
@@ -53,22 +58,45 @@ std::optional<Candidate> split_at(const RangeEncoder& start, const DirectPoints&
   encode_window_cells(c.enc, near, window);
   if (stream_size(c.enc) >= best) return std::nullopt;
   const std::size_t swept =
-      encode_sensor_sweep(c.enc, far, kSensorOrigin, params.direct_step, {sweep_error(params), best, bin_degrees})
-          .count;
+      encode_sensor_sweep(c.enc, far, sensor, params.direct_step, {sweep_error(params), best, bin_degrees}).count;
   if (swept == 0) return std::nullopt;
-  c.head = {near.size() + swept, DirectForm::Split, near.size(), window, 0};
+  c.head = {near.size() + swept, swept_form(sensor, true), near.size(), window, 0};
   c.bytes = stream_size(c.enc);
   return c;
 }
 
-std::vector<double> sensor_ranges(std::span<const double> xyz) {
+std::vector<double> sensor_ranges(std::span<const double> xyz, const std::array<double, 3>& sensor) {
   std::vector<double> ranges(xyz.size() / 3);
   for (std::size_t i = 0; i < ranges.size(); ++i) {
     double d2 = 0;
-    for (int a = 0; a < 3; ++a) d2 += (xyz[3 * i + a] - kSensorOrigin[a]) * (xyz[3 * i + a] - kSensorOrigin[a]);
+    for (int a = 0; a < 3; ++a) d2 += (xyz[3 * i + a] - sensor[a]) * (xyz[3 * i + a] - sensor[a]);
     ranges[i] = std::sqrt(d2);
   }
   return ranges;
+}
+
+// Sweeps around `sensor`, of every point and split, into `best` when smaller.
+void try_sensor(Candidate& best, const RangeEncoder& enc, const DirectPoints& points, const SensorPose& sensor,
+                std::size_t cell_bytes, const CodecParameters& params, const PieceRunner& run) {
+  RangeEncoder swept = enc;
+  const auto budget = static_cast<std::size_t>(kSplitTrialShare * static_cast<double>(cell_bytes));
+  const SweepResult whole =
+      encode_sensor_sweep(swept, points.xyz, sensor, params.direct_step, {sweep_error(params), budget, 0});
+  if (whole.count == 0) return;
+  const std::size_t swept_bytes = stream_size(swept);
+  if (swept_bytes < best.bytes) best = {swept, {whole.count, swept_form(sensor, false), 0, {}, 0}, swept_bytes};
+  const std::vector<double> ranges = sensor_ranges(points.xyz, sensor.origin);
+  std::vector<double> sorted = ranges;
+  std::sort(sorted.begin(), sorted.end());
+  // The splits side by side, each against the best form so far; the
+  // smallest wins, the earlier quantile on a tie.
+  std::array<std::optional<Candidate>, kSplitQuantiles.size()> splits;
+  run_pieces(run, splits.size(), [&](std::size_t k) {
+    const auto at = static_cast<std::size_t>(kSplitQuantiles[k] * static_cast<double>(sorted.size() - 1));
+    splits[k] = split_at(enc, points, sensor, ranges, sorted[at], params, best.bytes, whole.bin_degrees);
+  });
+  for (auto& c : splits)
+    if (c && c->bytes < best.bytes) best = std::move(*c);
 }
 
 }  // namespace
@@ -78,6 +106,8 @@ const char* direct_form_name(DirectForm form) {
     case DirectForm::Cells: return "cells";
     case DirectForm::Sweeps: return "sweeps";
     case DirectForm::Split: return "cells and sweeps";
+    case DirectForm::TiltedSweeps: return "sweeps of a tilted sensor";
+    case DirectForm::TiltedSplit: return "cells and sweeps of a tilted sensor";
   }
   return "unknown";
 }
@@ -90,11 +120,11 @@ void write_direct_head(ByteWriter& w, const DirectHead& head, const CodecParamet
     throw Error(ErrorCode::Internal, "tile encoder: filled direct points without parameters that allow them");
   if (params.direct_sweeps) {
     w.write_varint(static_cast<std::uint64_t>(head.form));
-    if (head.form == DirectForm::Split) w.write_varint(head.cells);
+    if (is_split(head.form)) w.write_varint(head.cells);
   } else if (head.form != DirectForm::Cells) {
     throw Error(ErrorCode::Internal, "tile encoder: sweeps without parameters that allow them");
   }
-  if (head.form == DirectForm::Sweeps) return;
+  if (is_swept_only(head.form)) return;
   for (const std::uint64_t o : head.window.offset) w.write_varint(o);
   w.write_varint(static_cast<std::uint64_t>(head.window.depth));
 }
@@ -107,16 +137,16 @@ DirectHead read_direct_head(ByteReader& r, const CodecParameters& params) {
   if (params.direct_point_fill)
     head.filled = r.read_count(kMaxDirectPointsPerTile - head.count, "direct filled point count");
   if (params.direct_sweeps) {
-    const std::uint64_t form = r.read_count(2, "direct form");
+    const std::uint64_t form = r.read_count(4, "direct form");
     head.form = static_cast<DirectForm>(form);
-    if (head.form == DirectForm::Sweeps) head.cells = 0;
-    if (head.form == DirectForm::Split) {
+    if (is_swept_only(head.form)) head.cells = 0;
+    if (is_split(head.form)) {
       head.cells = r.read_count(head.count - 1, "direct cell count");
       if (head.cells == 0)
         throw Error(ErrorCode::Corrupted, r.context() + ": a direct stream split into cells and sweeps has no cells");
     }
   }
-  if (head.form == DirectForm::Sweeps) return head;
+  if (is_swept_only(head.form)) return head;
   for (std::uint64_t& o : head.window.offset) o = r.read_count(kMaxDirectCell, "direct window offset");
   head.window.depth = static_cast<int>(r.read_count(kMaxDirectDepth, "direct window depth"));
   return head;
@@ -132,26 +162,8 @@ DirectHead encode_direct_stream(RangeEncoder& enc, const DirectPoints& points, c
   best.bytes = stream_size(best.enc);
   const std::size_t count = points.xyz.size() / 3;
   if (params.direct_sweeps && count > 0 && count <= kMaxDirectPointsPerTile) {
-    RangeEncoder swept = enc;
-    const auto budget = static_cast<std::size_t>(kSplitTrialShare * static_cast<double>(best.bytes));
-    const SweepResult whole =
-        encode_sensor_sweep(swept, points.xyz, kSensorOrigin, params.direct_step, {sweep_error(params), budget, 0});
-    if (whole.count > 0) {
-      const std::size_t swept_bytes = stream_size(swept);
-      if (swept_bytes < best.bytes) best = {swept, {whole.count, DirectForm::Sweeps, 0, {}, 0}, swept_bytes};
-      const std::vector<double> ranges = sensor_ranges(points.xyz);
-      std::vector<double> sorted = ranges;
-      std::sort(sorted.begin(), sorted.end());
-      // The splits side by side, each against the best form so far; the
-      // smallest wins, the earlier quantile on a tie.
-      std::array<std::optional<Candidate>, kSplitQuantiles.size()> splits;
-      run_pieces(run, splits.size(), [&](std::size_t k) {
-        const auto at = static_cast<std::size_t>(kSplitQuantiles[k] * static_cast<double>(sorted.size() - 1));
-        splits[k] = split_at(enc, points, ranges, sorted[at], params, best.bytes, whole.bin_degrees);
-      });
-      for (auto& c : splits)
-        if (c && c->bytes < best.bytes) best = std::move(*c);
-    }
+    const std::size_t cell_bytes = best.bytes;
+    for (const SensorPose& sensor : points.sensors) try_sensor(best, enc, points, sensor, cell_bytes, params, run);
   }
   enc = std::move(best.enc);
   // Each input point is within the direct error of the one cell or swept
@@ -165,7 +177,7 @@ DirectHead encode_direct_stream(RangeEncoder& enc, const DirectPoints& points, c
 DecodedDirect decode_direct_stream(RangeDecoder& dec, const DirectHead& head, const CodecParameters& params) {
   DecodedDirect out;
   out.cells = decode_window_cells(dec, head.cells, head.window);
-  if (head.swept() > 0) out.swept = decode_sensor_sweep(dec, head.swept(), params.direct_step);
+  if (head.swept() > 0) out.swept = decode_sensor_sweep(dec, head.swept(), params.direct_step, is_tilted(head.form));
   return out;
 }
 

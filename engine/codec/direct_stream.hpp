@@ -13,18 +13,25 @@
 
 #include "engine/codec/codec_parameters.hpp"
 #include "engine/codec/direct_lattice.hpp"
+#include "engine/codec/sensor_sweep.hpp"
 #include "engine/coding/byte_stream.hpp"
 #include "engine/coding/range_coder.hpp"
 #include "engine/piece_runner.hpp"
 
 namespace sspc::engine {
 
-// A spinning sensor's frame is in its own coordinates, the sensor at the
-// origin: where sweeps are tried around.
+// A spinning sensor's frame in its own coordinates has the sensor at the
+// origin: where sweeps are tried around in the tile that holds it, besides
+// wherever the tile's points place a sensor (sensor_locator.hpp).
 inline constexpr std::array<double, 3> kSensorOrigin = {0, 0, 0};
 
-enum class DirectForm : std::uint8_t { Cells = 0, Sweeps = 1, Split = 2 };
+// Forms 3 and 4 are 1 and 2 around a tilted sensor: the sweep body carries
+// the tilt, and a reader from before them refuses the form.
+enum class DirectForm : std::uint8_t { Cells = 0, Sweeps = 1, Split = 2, TiltedSweeps = 3, TiltedSplit = 4 };
 const char* direct_form_name(DirectForm form);
+inline bool is_split(DirectForm f) { return f == DirectForm::Split || f == DirectForm::TiltedSplit; }
+inline bool is_tilted(DirectForm f) { return f == DirectForm::TiltedSweeps || f == DirectForm::TiltedSplit; }
+inline bool is_swept_only(DirectForm f) { return f == DirectForm::Sweeps || f == DirectForm::TiltedSweeps; }
 
 // The direct part of a payload head.
 struct DirectHead {
@@ -50,6 +57,7 @@ struct DirectPoints {
   std::span<const double> xyz;
   std::span<const DirectCell> point_cells;
   std::size_t input_points = 0;  // the tile's input points these stand for
+  std::span<const SensorPose> sensors;  // where sweeps are tried around, each in turn
 };
 
 // Codes the smallest form the parameters allow into `enc` and returns its

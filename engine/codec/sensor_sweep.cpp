@@ -123,10 +123,13 @@ struct PolarPoint {
   std::size_t index;
 };
 
-std::vector<PolarPoint> polar_points(std::span<const double> xyz, const std::array<double, 3>& origin, double step) {
+std::vector<PolarPoint> polar_points(std::span<const double> xyz, const SweepFrame& frame, double step) {
+  const std::array<double, 3>& origin = frame.pose().origin;
   std::vector<PolarPoint> out(xyz.size() / 3);
   for (std::size_t i = 0; i < out.size(); ++i) {
-    const double dx = xyz[3 * i] - origin[0], dy = xyz[3 * i + 1] - origin[1], dz = xyz[3 * i + 2] - origin[2];
+    double d[3] = {xyz[3 * i] - origin[0], xyz[3 * i + 1] - origin[1], xyz[3 * i + 2] - origin[2]};
+    frame.to_sensor(d, d);
+    const double dx = d[0], dy = d[1], dz = d[2];
     const double horizontal = std::hypot(dx, dy);
     out[i] = {std::hypot(horizontal, dz) / step, std::atan2(dy, dx) / kAngleUnit,
               std::atan2(dz, horizontal) / kAngleUnit, i};
@@ -215,11 +218,13 @@ double squared_distance(const double* a, const double* b) {
 // the stream reaches `budget` bytes.
 std::optional<OrderedStream> encode_ordered(RangeEncoder encoder, std::span<const double> xyz,
                                             const std::vector<PolarPoint>& points, const std::vector<bool>& starts,
-                                            const std::array<double, 3>& origin, double step, double max_error,
+                                            const SweepFrame& frame, double step, double max_error,
                                             std::size_t budget) {
   SweepState state;
   state.pitch = estimate_pitch(points, starts);
-  for (const double o : origin) write_double(encoder, o);
+  for (const double o : frame.pose().origin) write_double(encoder, o);
+  if (frame.pose().tilted())
+    for (const double t : frame.pose().tilt) write_double(encoder, t);
   encoder.encode_raw_bits(static_cast<std::uint64_t>(state.pitch), 32);
   SweepModels models;
   const double limit = max_error * max_error;
@@ -236,7 +241,7 @@ std::optional<OrderedStream> encode_ordered(RangeEncoder encoder, std::span<cons
     if (!s) return std::nullopt;
     const auto p = state.next(*s);
     if (!p) return std::nullopt;
-    sweep_point(origin, step, *p, last);
+    sweep_point(frame, step, *p, last);
     if (!(squared_distance(last, original) <= limit)) return std::nullopt;
     SweepSymbols coded = *s;
     models.code(&encoder, nullptr, state, coded);
@@ -249,26 +254,66 @@ std::optional<OrderedStream> encode_ordered(RangeEncoder encoder, std::span<cons
   return OrderedStream{std::move(encoder), count, bytes};
 }
 
+// What the decoder accepts (an upright pose's origin need only be finite).
+bool within_bounds(const SensorPose& pose) {
+  for (const double o : pose.origin)
+    if (!std::isfinite(o) || (pose.tilted() && !(std::abs(o) <= kMaxSweepOrigin))) return false;
+  for (const double t : pose.tilt)
+    if (!(std::abs(t) <= kMaxSweepTilt)) return false;
+  return true;
+}
+
 double read_double(RangeDecoder& d) { return std::bit_cast<double>(d.decode_raw_bits(64)); }
 
 }  // namespace
 
 std::int64_t sweep_angle_step(std::int64_t range) { return std::max<std::int64_t>(1, kUnitsPerRadian / (range + 1)); }
 
-void sweep_point(const std::array<double, 3>& origin, double step, const SweepPosition& s, double* out) {
+SweepFrame::SweepFrame(const SensorPose& pose) : pose_(pose) {
+  const double ca = std::cos(pose.tilt[0]), sa = std::sin(pose.tilt[0]);
+  const double cb = std::cos(pose.tilt[1]), sb = std::sin(pose.tilt[1]);
+  // Ry(b)·Rx(a).
+  rotation_ = {{{cb, sb * sa, sb * ca}, {0, ca, -sa}, {-sb, cb * sa, cb * ca}}};
+}
+
+// An upright sensor's frame is the file's: nothing is computed, so its
+// points come out bit for bit as before tilts were coded.
+void SweepFrame::to_sensor(const double* world, double* sensor) const {
+  if (!pose_.tilted()) {
+    if (sensor != world) std::copy(world, world + 3, sensor);
+    return;
+  }
+  const double w[3] = {world[0], world[1], world[2]};
+  for (int c = 0; c < 3; ++c) sensor[c] = rotation_[0][c] * w[0] + rotation_[1][c] * w[1] + rotation_[2][c] * w[2];
+}
+
+void SweepFrame::to_world(const double* sensor, double* world) const {
+  if (!pose_.tilted()) {
+    if (sensor != world) std::copy(sensor, sensor + 3, world);
+    return;
+  }
+  const double q[3] = {sensor[0], sensor[1], sensor[2]};
+  for (int r = 0; r < 3; ++r) world[r] = rotation_[r][0] * q[0] + rotation_[r][1] * q[1] + rotation_[r][2] * q[2];
+}
+
+void sweep_point(const SweepFrame& frame, double step, const SweepPosition& s, double* out) {
   const double r = static_cast<double>(s.range) * step;
   const double azimuth = static_cast<double>(s.azimuth) * kAngleUnit;
   const double elevation = static_cast<double>(s.elevation) * kAngleUnit;
   const double horizontal = r * std::cos(elevation);
-  out[0] = origin[0] + horizontal * std::cos(azimuth);
-  out[1] = origin[1] + horizontal * std::sin(azimuth);
-  out[2] = origin[2] + r * std::sin(elevation);
+  double d[3] = {horizontal * std::cos(azimuth), horizontal * std::sin(azimuth), r * std::sin(elevation)};
+  frame.to_world(d, d);
+  const std::array<double, 3>& origin = frame.pose().origin;
+  out[0] = origin[0] + d[0];
+  out[1] = origin[1] + d[1];
+  out[2] = origin[2] + d[2];
 }
 
-SweepResult encode_sensor_sweep(RangeEncoder& encoder, std::span<const double> xyz,
-                                const std::array<double, 3>& origin, double step, const SweepTrial& trial) {
-  if (xyz.size() / 3 < kMinSweepPoints || !(step > 0)) return {};
-  std::vector<PolarPoint> points = polar_points(xyz, origin, step);
+SweepResult encode_sensor_sweep(RangeEncoder& encoder, std::span<const double> xyz, const SensorPose& pose,
+                                double step, const SweepTrial& trial) {
+  if (xyz.size() / 3 < kMinSweepPoints || !(step > 0) || !within_bounds(pose)) return {};
+  const SweepFrame frame(pose);
+  std::vector<PolarPoint> points = polar_points(xyz, frame, step);
   const std::span<const double> bins =
       trial.bin_degrees > 0 ? std::span<const double>(&trial.bin_degrees, 1) : std::span<const double>(kElevationBins);
   std::optional<OrderedStream> best;
@@ -276,7 +321,7 @@ SweepResult encode_sensor_sweep(RangeEncoder& encoder, std::span<const double> x
   std::size_t budget = trial.budget;
   for (const double bin : bins) {
     const std::vector<bool> starts = order_in_bins(points, bin);
-    auto stream = encode_ordered(encoder, xyz, points, starts, origin, step, trial.max_error, budget);
+    auto stream = encode_ordered(encoder, xyz, points, starts, frame, step, trial.max_error, budget);
     if (!stream) {
       if (!best) return {};  // the first width decides whether the set is a sensor's frame at all
       continue;
@@ -290,12 +335,22 @@ SweepResult encode_sensor_sweep(RangeEncoder& encoder, std::span<const double> x
   return {best->count, best_bin};
 }
 
-std::vector<double> decode_sensor_sweep(RangeDecoder& decoder, std::size_t count, double step) {
-  std::array<double, 3> origin;
-  for (double& o : origin) {
+std::vector<double> decode_sensor_sweep(RangeDecoder& decoder, std::size_t count, double step, bool tilted) {
+  SensorPose pose;
+  for (double& o : pose.origin) {
     o = read_double(decoder);
     if (!std::isfinite(o)) decoder.fail("sweep origin is not finite");
+    // (Before tilts the origin had only to be finite; a tilted pose's is bounded.)
+    if (tilted && !(std::abs(o) <= kMaxSweepOrigin)) decoder.fail("sweep origin beyond 1e15");
   }
+  if (tilted) {
+    for (double& t : pose.tilt) {
+      t = read_double(decoder);
+      if (!(std::abs(t) <= kMaxSweepTilt)) decoder.fail("sweep tilt is not finite or beyond a quarter turn");
+    }
+    if (!pose.tilted()) decoder.fail("a tilted sweep's tilt is zero");
+  }
+  const SweepFrame frame(pose);
   SweepState state;
   state.pitch = static_cast<std::int64_t>(decoder.decode_raw_bits(32));
   SweepModels models;
@@ -308,7 +363,7 @@ std::vector<double> decode_sensor_sweep(RangeDecoder& decoder, std::size_t count
     if (!p) decoder.fail("sweep point " + std::to_string(i) + " out of bounds");
     state.advance(s, *p);
     double out[3];
-    sweep_point(origin, step, *p, out);
+    sweep_point(frame, step, *p, out);
     xyz.insert(xyz.end(), {out[0], out[1], out[2]});
     if ((i & 1023) == 0 && decoder.overrun()) decoder.fail("sweep stream ends early");
   }

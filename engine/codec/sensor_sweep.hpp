@@ -6,7 +6,9 @@
 // position along the ring, here only its range does: the ring and the
 // pitch predict the direction.
 //
-// A point is held as integers around the origin o: its range index k (range
+// A point is held as integers around the sensor's position o, in the
+// sensor's frame (its spin axis tilted from z by a rotation, none for a
+// sensor that stands upright): its range index k (range
 // k·s, s the direct step) and its azimuth and elevation in units of
 // 2π/2^32. Each is quantized so that the point moves by at most s/2 along
 // the ray and s/2 across it each way, so by at most s·√3/2, the direct
@@ -31,6 +33,32 @@ inline constexpr std::size_t kMinSweepPoints = 64;
 inline constexpr std::int64_t kMaxSweepRange = std::int64_t{1} << 31;
 inline constexpr std::int64_t kMaxSweepAngle = std::int64_t{1} << 40;
 
+// Where the sensor is and how its spin axis leans: the frame its sweeps
+// are coded in. The axis is Ry(tilt[1])·Rx(tilt[0]) applied to z (a turn
+// about x, then about y); a turn about the axis itself is the azimuth's.
+struct SensorPose {
+  std::array<double, 3> origin{};
+  std::array<double, 2> tilt{};  // radians
+  bool tilted() const { return tilt[0] != 0 || tilt[1] != 0; }
+};
+// A decoded pose stays within these (a hostile stream cannot push the
+// arithmetic past them): metres from the file's origin, radians of tilt.
+inline constexpr double kMaxSweepOrigin = 1e15;
+inline constexpr double kMaxSweepTilt = 1.5707963267948966;  // a quarter turn
+
+// The sensor's frame: directions into it and back.
+class SweepFrame {
+ public:
+  explicit SweepFrame(const SensorPose& pose);
+  void to_sensor(const double* world, double* sensor) const;
+  void to_world(const double* sensor, double* world) const;
+  const SensorPose& pose() const { return pose_; }
+
+ private:
+  SensorPose pose_;
+  std::array<std::array<double, 3>, 3> rotation_{};  // rows: sensor to world
+};
+
 struct SweepPosition {
   std::int64_t range = 0;      // k: the range is k·step
   std::int64_t azimuth = 0;    // 2π/2^32 units, from +x toward +y
@@ -43,7 +71,7 @@ struct SweepPosition {
 std::int64_t sweep_angle_step(std::int64_t range);
 
 // Where the decoder puts a position.
-void sweep_point(const std::array<double, 3>& origin, double step, const SweepPosition& s, double* out);
+void sweep_point(const SweepFrame& frame, double step, const SweepPosition& s, double* out);
 
 // How a sweep is tried: the error every input point must keep, the bytes
 // the encoder's whole stream must stay under, and the elevation bins
@@ -59,7 +87,7 @@ struct SweepResult {
   double bin_degrees = 0;  // the bin width it used
 };
 
-// Codes `xyz` (x, y, z triples) as sweeps around `origin` into `encoder`,
+// Codes `xyz` (x, y, z triples) as sweeps around `pose` into `encoder`,
 // in an order of its own, when every point then lies within
 // `trial.max_error` of a decoded one and the stream stays under the budget,
 // and returns how many points it coded (a point that near the last one
@@ -67,12 +95,15 @@ struct SweepResult {
 // points, returns a count of 0 and leaves `encoder` as it was. A set that
 // is no sensor's frame costs a sort and the part of a trial the budget
 // allows.
-SweepResult encode_sensor_sweep(RangeEncoder& encoder, std::span<const double> xyz,
-                                const std::array<double, 3>& origin, double step, const SweepTrial& trial);
+// The body starts with the pose's origin, and its tilt when it is tilted:
+// the decoder is told which (decode_sensor_sweep's `tilted`).
+SweepResult encode_sensor_sweep(RangeEncoder& encoder, std::span<const double> xyz, const SensorPose& pose,
+                                double step, const SweepTrial& trial);
 
 // Exactly `count` points, in coded order (not clamped to any region).
-// Corrupted, naming the decoder's context, on an origin not finite or a
-// range or angle out of bounds.
-std::vector<double> decode_sensor_sweep(RangeDecoder& decoder, std::size_t count, double step);
+// Corrupted, naming the decoder's context, on an origin or tilt not finite
+// or out of bounds, or a range or angle out of bounds. `tilted`: the body
+// holds a tilt after the origin.
+std::vector<double> decode_sensor_sweep(RangeDecoder& decoder, std::size_t count, double step, bool tilted);
 
 }  // namespace sspc::engine

@@ -9,6 +9,7 @@
 #include "engine/codec/coefficient_quantizer.hpp"
 #include "engine/codec/direct_lattice.hpp"
 #include "engine/codec/direct_stream.hpp"
+#include "engine/codec/sensor_locator.hpp"
 #include "engine/codec/sensor_sweep.hpp"
 #include "engine/geometry/local_frame.hpp"
 #include "error/error.hpp"
@@ -369,11 +370,18 @@ EncodedTile TileEncoder::finish(const PieceRunner& run) {
   TileContent content = TileContent::of({}, direct_cells(point_cells));
   // A scatter left out as outliers stands for nothing.
   if (!content.direct.empty()) content.direct_input_points = point_cells.size();
-  // Too few cells (or none kept) leave nothing a sweep could win, and a
-  // tile away from the sensor holds no frame of it to sweep.
-  if (params_.direct_sweeps && content.direct.size() >= kMinSweepPoints && header_.contains(kSensorOrigin.data())) {
-    content.direct_xyz = direct_positions();
-    content.direct_point_cells = std::move(point_cells);
+  // Too few cells (or none kept) leave nothing a sweep could win. Sweeps
+  // are tried around the file's origin in the tile that holds it (a frame
+  // in its sensor's own coordinates), and around wherever the tile's points
+  // place a sensor.
+  if (params_.direct_sweeps && content.direct.size() >= kMinSweepPoints) {
+    std::vector<double> xyz = direct_positions();
+    if (header_.contains(kSensorOrigin.data())) content.sensors.push_back({kSensorOrigin, {}});
+    if (const std::optional<SensorPose> located = locate_sensor(xyz)) content.sensors.push_back(*located);
+    if (!content.sensors.empty()) {
+      content.direct_xyz = std::move(xyz);
+      content.direct_point_cells = std::move(point_cells);
+    }
   }
   for (std::size_t i = 0; i < records_.size(); ++i)
     if (!records_[i].empty && !(i < refused_.size() && refused_[i])) content.records.push_back(records_[i]);

@@ -243,7 +243,9 @@ EncodedTile encode_tile_streams(const TileContent& content, const CodecParameter
     else
       direct = encode_direct_stream(
           encoders[static_cast<int>(TileStream::Direct)],
-          {content.direct, content.direct_xyz, content.direct_point_cells, content.direct_input_points}, params, run);
+          {content.direct, content.direct_xyz, content.direct_point_cells, content.direct_input_points,
+           content.sensors},
+          params, run);
   });
   ByteWriter w;
   w.write_varint(content.records.size());

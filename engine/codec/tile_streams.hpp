@@ -38,6 +38,8 @@ struct TileContent {
   // decoding: the swept points, beside the cells.
   std::vector<double> direct_xyz;
   std::vector<DirectCell> direct_point_cells;
+  // Encoding: where sweeps of direct_xyz are tried around, in turn.
+  std::vector<SensorPose> sensors;
   // Encoding: the input points coded directly, before cells merge them and
   // sweeps drop them. Decoding: the points to add among the direct ones
   // (DirectHead::filled).

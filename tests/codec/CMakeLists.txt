@@ -20,6 +20,11 @@ sspc_add_test(sspc_codec_tests
     kept_points_test.cpp
     lattice_thinning_test.cpp
   LIBS sspc::engine sspc::io sspc::streaming sspc::engine_metrics)
+# The sensor locator, on synthetic LiDAR frames carried into world coordinates.
+sspc_add_test(sspc_sensor_locator_tests
+  SOURCES sensor_locator_test.cpp
+  LIBS sspc::engine sspc::synth)
+
 target_compile_definitions(sspc_codec_tests PRIVATE
   SSPC_FUZZ_CORPUS="${PROJECT_SOURCE_DIR}/tests/fuzz/corpus")
 

@@ -54,7 +54,9 @@ TEST_CASE("the direct head round-trips in every form", "[codec][direct_stream]")
   const DirectHead cells{9, DirectForm::Cells, 9, {{100, 200, 300}, 5}};
   const DirectHead sweeps{70, DirectForm::Sweeps, 0, {}};
   const DirectHead split{70, DirectForm::Split, 20, {{1, 2, 3}, 7}};
-  for (const DirectHead& h : {cells, sweeps, split}) {
+  const DirectHead tilted_sweeps{70, DirectForm::TiltedSweeps, 0, {}};
+  const DirectHead tilted_split{70, DirectForm::TiltedSplit, 20, {{1, 2, 3}, 7}};
+  for (const DirectHead& h : {cells, sweeps, split, tilted_sweeps, tilted_split}) {
     INFO(sspc::engine::direct_form_name(h.form));
     const DirectHead back = round_trip(h, v5);
     CHECK(back.count == h.count);
@@ -78,9 +80,11 @@ TEST_CASE("the direct head round-trips in every form", "[codec][direct_stream]")
 
 TEST_CASE("a direct head with an unknown form or an impossible split is refused", "[codec][direct_stream]") {
   const CodecParameters v5 = parameters(true);
-  CHECK(head_error({5, 3}, v5) == ErrorCode::LimitExceeded);     // no form 3
+  CHECK(head_error({5, 5}, v5) == ErrorCode::LimitExceeded);     // no form 5
   CHECK(head_error({5, 2, 0}, v5) == ErrorCode::Corrupted);      // a split without cells
+  CHECK(head_error({5, 4, 0}, v5) == ErrorCode::Corrupted);      // a tilted split without cells
   CHECK(head_error({5, 2, 5}, v5) == ErrorCode::LimitExceeded);  // a split without sweeps
+  CHECK(head_error({5, 4, 5}, v5) == ErrorCode::LimitExceeded);
   CHECK(head_error({5, 2}, v5) == ErrorCode::Truncated);
   CHECK(head_error({(std::uint64_t{1} << 24) + 1}, v5) == ErrorCode::LimitExceeded);
 }
@@ -100,7 +104,7 @@ TEST_CASE("a split stream decodes its cells, then its sweeps", "[codec][direct_s
     local.push_back({static_cast<std::uint32_t>(c[0] - window.offset[0]), static_cast<std::uint32_t>(c[1] - window.offset[1]),
                      static_cast<std::uint32_t>(c[2] - window.offset[2])});
   sspc::engine::encode_lattice_points(enc, local, window.depth);
-  const std::size_t swept = sspc::engine::encode_sensor_sweep(enc, scan, {0, 0, 0}, p.direct_step, {p.direct_error}).count;
+  const std::size_t swept = sspc::engine::encode_sensor_sweep(enc, scan, {}, p.direct_step, {p.direct_error}).count;
   REQUIRE(swept > 0);
   const std::vector<std::uint8_t> bytes = enc.finish();
 

@@ -3,11 +3,13 @@
 // stream is refused, never followed.
 #include <catch2/catch.hpp>
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <cstdint>
 #include <limits>
 #include <numeric>
 #include <span>
+#include <string>
 #include <vector>
 
 #include "engine/codec/direct_lattice.hpp"
@@ -27,24 +29,24 @@ using sspc::engine::RangeDecoder;
 using sspc::engine::RangeEncoder;
 using sspc::test::ring_scan;
 
-constexpr std::array<double, 3> kOrigin = {0, 0, 0};
+const sspc::engine::SensorPose kOrigin{};
 
 struct Swept {
   std::vector<std::uint8_t> bytes;
   std::size_t count = 0;
 };
 
-Swept sweep(std::span<const double> xyz, double max_error, const std::array<double, 3>& origin = kOrigin) {
+Swept sweep(std::span<const double> xyz, double max_error, const std::array<double, 3>& origin = {0, 0, 0}) {
   RangeEncoder enc;
   Swept s;
-  s.count = encode_sensor_sweep(enc, xyz, origin, sspc::engine::direct_step_for(max_error), {max_error}).count;
+  s.count = encode_sensor_sweep(enc, xyz, {origin, {}}, sspc::engine::direct_step_for(max_error), {max_error}).count;
   s.bytes = enc.finish();
   return s;
 }
 
 std::vector<double> unsweep(const Swept& s, double max_error) {
   RangeDecoder dec(s.bytes, "test sweep");
-  std::vector<double> out = decode_sensor_sweep(dec, s.count, sspc::engine::direct_step_for(max_error));
+  std::vector<double> out = decode_sensor_sweep(dec, s.count, sspc::engine::direct_step_for(max_error), false);
   REQUIRE(dec.at_exact_end());
   return out;
 }
@@ -159,7 +161,7 @@ TEST_CASE("a swept stream that is cut or asks for more points is refused") {
     RangeDecoder dec(s.bytes, "test sweep");
     bool refused = false;
     try {
-      decode_sensor_sweep(dec, 2 * s.count, step);
+      decode_sensor_sweep(dec, 2 * s.count, step, false);
       refused = !dec.at_exact_end();
     } catch (const Error& e) {
       refused = e.code() == ErrorCode::Corrupted || e.code() == ErrorCode::Truncated;
@@ -169,7 +171,7 @@ TEST_CASE("a swept stream that is cut or asks for more points is refused") {
   SECTION("the stream cut in half") {
     const std::vector<std::uint8_t> half(s.bytes.begin(), s.bytes.begin() + s.bytes.size() / 2);
     RangeDecoder dec(half, "test sweep");
-    CHECK_THROWS_AS(decode_sensor_sweep(dec, s.count, step), Error);
+    CHECK_THROWS_AS(decode_sensor_sweep(dec, s.count, step, false), Error);
   }
 }
 
@@ -182,7 +184,7 @@ TEST_CASE("a swept stream whose origin is not finite is corrupt") {
   const std::vector<std::uint8_t> bytes = enc.finish();
   RangeDecoder dec(bytes, "test sweep");
   try {
-    decode_sensor_sweep(dec, 1, 0.01);
+    decode_sensor_sweep(dec, 1, 0.01, false);
     FAIL("a NaN origin was accepted");
   } catch (const Error& e) {
     CHECK(e.code() == ErrorCode::Corrupted);
@@ -197,10 +199,70 @@ TEST_CASE("random bytes decode as a sweep to an error or to bounded points, noth
     for (auto& b : bytes) b = static_cast<std::uint8_t>(rng.below(256));
     RangeDecoder dec(bytes, "random sweep");
     try {
-      const std::vector<double> out = decode_sensor_sweep(dec, 50, 0.01);
+      const std::vector<double> out = decode_sensor_sweep(dec, 50, 0.01, false);
       CHECK(out.size() == 150);
     } catch (const Error& e) {
       CHECK((e.code() == ErrorCode::Corrupted || e.code() == ErrorCode::Truncated));
     }
   }
+}
+
+namespace {
+
+// The ring scan carried to a sensor at `pose` (its frame turned by the tilt).
+std::vector<double> posed_scan(const sspc::engine::SensorPose& pose) {
+  std::vector<double> scan = ring_scan(8, 400, 0.01, 12);
+  const sspc::engine::SweepFrame frame(pose);
+  for (std::size_t i = 0; i < scan.size(); i += 3) {
+    frame.to_world(&scan[i], &scan[i]);
+    for (int a = 0; a < 3; ++a) scan[i + a] += pose.origin[static_cast<std::size_t>(a)];
+  }
+  return scan;
+}
+
+}  // namespace
+
+TEST_CASE("a tilted sensor's sweeps carry its pose and keep the error", "[codec][sensor_sweep]") {
+  const sspc::engine::SensorPose pose{{512300.5, 4181200.25, 37.5}, {-0.0205, 0.0089}};
+  const std::vector<double> scan = posed_scan(pose);
+  const double max_error = 0.02, step = sspc::engine::direct_step_for(max_error);
+  RangeEncoder enc;
+  const std::size_t count = encode_sensor_sweep(enc, scan, pose, step, {max_error}).count;
+  REQUIRE(count > 0);
+  const std::vector<std::uint8_t> bytes = enc.finish();
+  RangeDecoder dec(bytes, "test sweep");
+  const std::vector<double> out = decode_sensor_sweep(dec, count, step, true);
+  CHECK(dec.at_exact_end());
+  CHECK(uncovered(scan, out, max_error) == 0);
+  // Around the upright pose at the same place the rings smear across the
+  // elevation bins: the tilted sweep is the smaller.
+  RangeEncoder upright;
+  const auto plain = encode_sensor_sweep(upright, scan, {pose.origin, {}}, step, {max_error});
+  if (plain.count > 0) CHECK(bytes.size() < upright.finish().size());
+}
+
+TEST_CASE("a tilted sweep whose tilt is out of bounds, zero or not finite is corrupt", "[codec][sensor_sweep]") {
+  for (const double tilt : {2.0, -1.6, 0.0, std::numeric_limits<double>::quiet_NaN()}) {
+    RangeEncoder enc;
+    for (int a = 0; a < 3; ++a) enc.encode_raw_bits(0, 64);
+    enc.encode_raw_bits(std::bit_cast<std::uint64_t>(tilt), 64);
+    enc.encode_raw_bits(0, 64);
+    enc.encode_raw_bits(0, 32);
+    const std::vector<std::uint8_t> bytes = enc.finish();
+    RangeDecoder dec(bytes, "test sweep");
+    INFO("tilt " << tilt);
+    try {
+      decode_sensor_sweep(dec, 1, 0.01, true);
+      FAIL("a bad tilt was accepted");
+    } catch (const Error& e) {
+      CHECK(e.code() == ErrorCode::Corrupted);
+      CHECK(std::string(e.what()).find("tilt") != std::string::npos);
+    }
+  }
+  // A tilted pose's origin is bounded too.
+  RangeEncoder enc;
+  enc.encode_raw_bits(std::bit_cast<std::uint64_t>(1e300), 64);
+  const std::vector<std::uint8_t> bytes = enc.finish();
+  RangeDecoder dec(bytes, "test sweep");
+  CHECK(sspc::test::error_code_of([&] { decode_sensor_sweep(dec, 1, 0.01, true); }) == ErrorCode::Corrupted);
 }

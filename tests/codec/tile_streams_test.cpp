@@ -327,7 +327,7 @@ TEST_CASE("direct points round-trip in their window", "[codec][tile_streams]") {
 namespace {
 
 // The direct content of a tile whose direct points are `xyz`: their cells
-// and the points themselves.
+// and the points themselves, to be swept around the origin.
 TileContent direct_content(const std::vector<double>& xyz, const CodecParameters& p) {
   sspc::engine::TileHeader header;
   header.origin = {-100, -100, -100};
@@ -337,6 +337,7 @@ TileContent direct_content(const std::vector<double>& xyz, const CodecParameters
   c.direct = c.direct_point_cells;
   sspc::engine::canonical_order(c.direct, sspc::engine::window_of(c.direct));
   c.direct_xyz = xyz;
+  c.sensors.push_back({});
   return c;
 }
 

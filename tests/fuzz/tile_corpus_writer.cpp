@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "engine/codec/direct_lattice.hpp"
+#include "engine/codec/sensor_sweep.hpp"
 #include "tests/fuzz/tile_decoder_harness.hpp"
 #include "tests/geometry/test_cloud.hpp"
 
@@ -44,11 +45,21 @@ constexpr double kFrameReach = 1e4;
 // A spinning sensor's frame as the direct points of a tile, scaled so the
 // direct error is `error` of it: the payload codes them as sweeps (or, for
 // dense near rings, partly as cells).
-TileContent swept_content(int lasers, int columns, double noise, std::uint64_t seed, double error) {
+// `sensor`: where the frame's sensor stands and leans (the ring scan is
+// carried there), and where the sweeps are tried around.
+TileContent swept_content(int lasers, int columns, double noise, std::uint64_t seed, double error,
+                          const sspc::engine::SensorPose& sensor = {}) {
   const sspc::fuzz::Container& c = sspc::fuzz::container();
   TileContent content;
   content.direct_xyz = sspc::test::ring_scan(lasers, columns, noise, seed);
   for (double& v : content.direct_xyz) v *= c.params.direct_error / error;
+  const sspc::engine::SweepFrame frame(sensor);
+  for (std::size_t i = 0; i < content.direct_xyz.size(); i += 3) {
+    double* p = &content.direct_xyz[i];
+    frame.to_world(p, p);
+    for (int a = 0; a < 3; ++a) p[a] += sensor.origin[static_cast<std::size_t>(a)];
+  }
+  content.sensors = {sensor};
   const sspc::engine::DirectLattice lattice(frame_header(kFrameReach), c.params.direct_step);
   for (std::size_t i = 0; i < content.direct_xyz.size(); i += 3)
     content.direct_point_cells.push_back(lattice.cell_of(&content.direct_xyz[i]));
@@ -93,14 +104,18 @@ int main(int argc, char** argv) {
   const TileContent split = swept_content(64, 1000, 0.02, 3, 0.1);
   const auto swept_tile = sspc::engine::encode_tile_streams(swept, c.params);
   const auto split_tile = sspc::engine::encode_tile_streams(split, c.params);
+  // A sensor away from the origin and leaning: direct form 3.
+  const TileContent tilted = swept_content(8, 400, 0.01, 2, 0.0223, {{3.5, -2.25, 1.0}, {0.02, -0.01}});
+  const auto tilted_tile = sspc::engine::encode_tile_streams(tilted, c.params);
   const sspc::engine::TileHeader frame = frame_header(kFrameReach);
   if (swept_tile.swept_points != swept_tile.direct_points || split_tile.swept_points == 0 ||
-      split_tile.swept_points == split_tile.direct_points) {
+      split_tile.swept_points == split_tile.direct_points || tilted_tile.swept_points != tilted_tile.direct_points) {
     std::fprintf(stderr, "tile_corpus_writer: the sensor's frames did not go as sweeps and as a split (%zu of %zu, %zu of %zu swept)\n", swept_tile.swept_points, swept_tile.direct_points, split_tile.swept_points, split_tile.direct_points);
     return 1;
   }
   write(dir, "valid-swept.tile", payload_of(swept, frame));
   write(dir, "valid-split.tile", payload_of(split, frame));
+  write(dir, "valid-tilted-swept.tile", payload_of(tilted, frame));
   write(dir, "invalid-direct-in-empty-region.tile", with_empty_region(payload_of(TileContent::of({}, sheet.direct))));
   std::vector<std::uint8_t> cut(c.payload.begin(), c.payload.end() - 7);
   write(dir, "invalid-truncated.tile", cut);

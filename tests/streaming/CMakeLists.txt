@@ -17,6 +17,11 @@ sspc_add_test(sspc_streaming_tests
 target_compile_definitions(sspc_streaming_tests PRIVATE
   SSPC_GOLDEN_DIR="${PROJECT_SOURCE_DIR}/tests/data/golden")
 
+# A LiDAR frame in world coordinates, its sensor found and swept around.
+sspc_add_test(sspc_posed_sensor_tests
+  SOURCES posed_sensor_test.cpp
+  LIBS sspc::streaming sspc::synth sspc::engine_metrics)
+
 # Resumable compression: stopped runs resumed from their journal give the
 # same bytes; journals of other jobs, cut or damaged, cost only their tiles.
 sspc_add_test(sspc_resume_tests

@@ -11,6 +11,12 @@
 //   sspc synth --kind lidar --points 12000 -o g.ply
 //   sspc compress g.ply -o lidar-v5.sspc --tile-points 2000 --max-error 0.1 -T 1
 //   sspc decompress lidar-v5.sspc -o lidar-v5.decoded.ply
+// and, for version 5 with a tilted sensor away from the origin (direct
+// form 3: its one tile's direct points all swept around the located pose):
+//   sspc synth --kind lidar --points 20000 --rings 16 --elevations uneven --mount-height 1.8
+//     --pose 512300.5,4181200.25,35.7,0.7,0.02,-0.01 -o g.ply   (one line)
+//   sspc compress g.ply -o lidar-posed-v5.sspc --max-error 0.1 -T 1
+//   sspc decompress lidar-posed-v5.sspc -o lidar-posed-v5.decoded.ply
 // and, for version 6, whose tiles carry attributes (intensity,
 // classification, GPS time and colour, tests/data/golden/attributed_ply.py):
 //   sspc synth --points 6000 -o g.ply && python3 attributed_ply.py g.ply ga.ply
@@ -85,6 +91,10 @@ TEST_CASE("the committed version 4 container still decodes to the same points", 
 TEST_CASE("the committed version 5 container, sweeps and cells, still decodes to the same points",
           "[streaming][golden]") {
   require_same_decode({"lidar-v5", 5, 11447, 8, 12000});
+}
+
+TEST_CASE("the committed container of a tilted sensor's sweeps still decodes to the same points", "[streaming][golden]") {
+  require_same_decode({"lidar-posed-v5", 5, 13362, 1, 20000});
 }
 
 TEST_CASE("the committed version 6 container, with attributes, still decodes to the same points and values",
