@@ -13,10 +13,13 @@
 #include <string>
 #include <vector>
 
+#include "io/ply_reader.hpp"
+#include "io/point_reader.hpp"
 #include "tests/tools/synth_test_support.hpp"
 #include "tools/command.hpp"
 #include "tools/synth/relief_scan.hpp"
 #include "tools/synth/spinning_scan.hpp"
+#include "tools/synth/world_pose.hpp"
 
 namespace {
 
@@ -177,4 +180,26 @@ TEST_CASE("synth reports an unwritable output as an I/O error", "[synth][cli][er
   TempDir dir;
   require_error([&] { run_synth("-o " + dir.file("missing/dir/out.ply") + " --points 10"); },
                 ErrorCode::Io);
+}
+
+TEST_CASE("synth --pose writes the posed frame as doubles; lidar options refuse other kinds", "[synth][lidar][cli]") {
+  TempDir dir;
+  const std::string out = dir.file("posed.ply");
+  REQUIRE(run_synth("-o " + out + " --points 5K --kind lidar --rings 32 --elevations uneven --mount-height 1.8 " +
+                    "--pose 512300.5,4181200.25,35.7,0.7,0.02,-0.01") == 0);
+  auto reader = sspc::io::open_ply_reader(out);
+  const std::vector<double> written = sspc::io::read_all(*reader).xyz;
+  sspc::tools::SpinningScanOptions options;
+  options.points = 5000;
+  options.lasers = 32;
+  options.elevations = sspc::tools::LaserElevations::Uneven;
+  options.mount_height = 1.8;
+  sspc::tools::SpinningScanGenerator generator(options);
+  sspc::io::PointBlock all;
+  all.xyz = sspc::tools::test::drain(generator, 4096);
+  sspc::tools::WorldPose({512300.5, 4181200.25, 35.7}, 0.7, 0.02, -0.01).apply(all);
+  CHECK(written == all.xyz);  // doubles, bit for bit
+  require_error([&] { run_synth("-o " + dir.file("r.ply") + " --points 1000 --rings 32"); }, ErrorCode::InvalidArgument,
+                "--kind lidar only");
+  CHECK(!fs::exists(dir.file("r.ply")));
 }
