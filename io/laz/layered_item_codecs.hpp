@@ -49,13 +49,6 @@ inline constexpr std::size_t kRgbNir14Size = 8;
 inline constexpr std::size_t kPoint14Layers = 9;
 inline constexpr std::uint32_t kChannels = 4;
 
-// A model created on first use, as the format creates it: fresh then.
-inline ArithmeticSymbolModel& lazy_model(std::optional<ArithmeticSymbolModel>& m,
-                                         std::uint32_t symbols) {
-  if (!m) m.emplace(symbols);
-  return *m;
-}
-
 // A decoder for a layer the chunk has and the reader wants; none for a
 // zero-byte or unwanted layer (its field then keeps its last value).
 inline std::optional<ArithmeticDecoder> open_layer(Layer bytes, bool wanted) {
@@ -178,7 +171,7 @@ struct Point14Channel {
   // channel/returns/xy layer
   std::vector<ArithmeticSymbolModel> changed_values;  // 8 of 128 symbols
   ArithmeticSymbolModel scanner_channel{3};
-  std::array<std::optional<ArithmeticSymbolModel>, 16> number_of_returns, return_number;
+  ContextModels number_of_returns{16, 16}, return_number{16, 16};
   ArithmeticSymbolModel return_number_gps_same{13};
   IntegerCoder dx{32, 2}, dy{32, 22};
   std::array<StreamingMedian5, 12> x_median, y_median;
@@ -186,7 +179,7 @@ struct Point14Channel {
   IntegerCoder z{32, 20};
   std::array<std::int32_t, 8> last_z{};
   // classification, flags and user data layers
-  std::array<std::optional<ArithmeticSymbolModel>, 64> classification, flags, user_data;
+  ContextModels classification{64, 256}, flags{64, 64}, user_data{64, 256};
   // intensity, scan angle and point source layers
   IntegerCoder intensity{16, 4};
   std::array<std::uint16_t, 8> last_intensity{};

@@ -81,7 +81,7 @@ void Point14Decoder::decode(std::uint8_t* record, std::uint32_t& context) {
   std::uint32_t n = last.number_of_returns;
   std::uint32_t r = last.return_number;
   if (changed & (1u << 2)) {
-    n = xy.decode_symbol(lazy_model(ch->number_of_returns[n], 16));
+    n = xy.decode_symbol(ch->number_of_returns[n]);
     last.number_of_returns = static_cast<std::uint8_t>(n);
   }
   switch (changed & 3u) {
@@ -95,7 +95,7 @@ void Point14Decoder::decode(std::uint8_t* record, std::uint32_t& context) {
       break;
     default:
       if (gps_time_change) {
-        r = xy.decode_symbol(lazy_model(ch->return_number[r], 16));
+        r = xy.decode_symbol(ch->return_number[r]);
       } else {
         r = (r + xy.decode_symbol(ch->return_number_gps_same) + 2) & 15;
       }
@@ -130,12 +130,12 @@ void Point14Decoder::decode(std::uint8_t* record, std::uint32_t& context) {
   if (layers_[kClassification]) {
     const std::uint32_t ctx = ((last.classification & 0x1Fu) << 1) + (cpr == 3 ? 1u : 0u);
     last.classification = static_cast<std::uint8_t>(
-        layers_[kClassification]->decode_symbol(lazy_model(ch->classification[ctx], 256)));
+        layers_[kClassification]->decode_symbol(ch->classification[ctx]));
   }
 
   if (layers_[kFlags]) {
     const std::uint32_t f =
-        layers_[kFlags]->decode_symbol(lazy_model(ch->flags[last.coded_flags()], 64));
+        layers_[kFlags]->decode_symbol(ch->flags[last.coded_flags()]);
     last.edge_of_flight_line = static_cast<std::uint8_t>((f >> 5) & 1);
     last.scan_direction = static_cast<std::uint8_t>((f >> 4) & 1);
     last.classification_flags = static_cast<std::uint8_t>(f & 0x0F);
@@ -156,7 +156,7 @@ void Point14Decoder::decode(std::uint8_t* record, std::uint32_t& context) {
 
   if (layers_[kUserData]) {
     last.user_data = static_cast<std::uint8_t>(
-        layers_[kUserData]->decode_symbol(lazy_model(ch->user_data[last.user_data / 4], 256)));
+        layers_[kUserData]->decode_symbol(ch->user_data[last.user_data / 4]));
   }
 
   if (layers_[kPointSource] && point_source_change) {

@@ -96,10 +96,10 @@ void Point14Encoder::encode(const std::uint8_t* record, std::uint32_t& context) 
   if (version_ >= 4) context = current_;
   Point14& last = ch->last;
 
-  if (n != last_n) xy.encode_symbol(lazy_model(ch->number_of_returns[last_n], 16), n);
+  if (n != last_n) xy.encode_symbol(ch->number_of_returns[last_n], n);
   if ((changed & 3) == 3) {
     if (gps_time_change) {
-      xy.encode_symbol(lazy_model(ch->return_number[last_r], 16), r);
+      xy.encode_symbol(ch->return_number[last_r], r);
     } else {
       // r = (last_r + sym + 2) mod 16, sym in 0..12
       xy.encode_symbol(ch->return_number_gps_same, (r + 16 - last_r - 2) & 15);
@@ -132,7 +132,7 @@ void Point14Encoder::encode(const std::uint8_t* record, std::uint32_t& context) 
   {
     if (p.classification != last.classification) changed_[kClassification] = true;
     const std::uint32_t ctx = ((last.classification & 0x1Fu) << 1) + (cpr == 3 ? 1u : 0u);
-    layers_[kClassification].encode_symbol(lazy_model(ch->classification[ctx], 256),
+    layers_[kClassification].encode_symbol(ch->classification[ctx],
                                            p.classification);
   }
 
@@ -140,7 +140,7 @@ void Point14Encoder::encode(const std::uint8_t* record, std::uint32_t& context) 
     const std::uint32_t before_flags = last.coded_flags();
     const std::uint32_t flags = p.coded_flags();
     if (flags != before_flags) changed_[kFlags] = true;
-    layers_[kFlags].encode_symbol(lazy_model(ch->flags[before_flags], 64), flags);
+    layers_[kFlags].encode_symbol(ch->flags[before_flags], flags);
   }
 
   {
@@ -158,7 +158,7 @@ void Point14Encoder::encode(const std::uint8_t* record, std::uint32_t& context) 
 
   {
     if (p.user_data != last.user_data) changed_[kUserData] = true;
-    layers_[kUserData].encode_symbol(lazy_model(ch->user_data[last.user_data / 4], 256),
+    layers_[kUserData].encode_symbol(ch->user_data[last.user_data / 4],
                                      p.user_data);
   }
 

@@ -11,6 +11,7 @@
 // a model used out of range (Internal).
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <span>
 #include <vector>
 
@@ -33,11 +34,24 @@ class ArithmeticSymbolModel {
  public:
   // symbols: 2..2048, as the format allows.
   explicit ArithmeticSymbolModel(std::uint32_t symbols);
+  ArithmeticSymbolModel(const ArithmeticSymbolModel& other);
+  ArithmeticSymbolModel& operator=(const ArithmeticSymbolModel& other);
+  ArithmeticSymbolModel(ArithmeticSymbolModel&&) noexcept = default;
+  ArithmeticSymbolModel& operator=(ArithmeticSymbolModel&&) noexcept = default;
+  ~ArithmeticSymbolModel() = default;
   // Back to the initial distribution, which is built when the model is
-  // first used: an item coder holds hundreds of models per chunk, most of
-  // which a small chunk (COPC's, a fuzz input's) never touches.
+  // next used: an item coder holds hundreds of models, most of which a
+  // small chunk (COPC's, a fuzz input's) never touches. The tables stay
+  // allocated, so a reader's later chunks allocate nothing.
   void reset() { pending_ = true; }
   std::uint32_t symbols() const { return symbols_; }
+  // Words the model's tables take (its distribution, counts and table).
+  std::size_t words() const;
+  // Makes the model keep its tables in `storage` (words() of them, owned
+  // by the caller and alive as long as the model) rather than in a block
+  // of its own: a coder of many models gives them one block. A copy of
+  // the model has a block of its own again.
+  void use_storage(std::uint32_t* storage);
 
  private:
   friend class ArithmeticDecoder;
@@ -47,11 +61,38 @@ class ArithmeticSymbolModel {
   }
   void initialise();
   void update();
+  void allocate();  // the model's own block of the three, on first use
+  void point_into(std::uint32_t* base);
   bool pending_ = true;
   std::uint32_t symbols_;
   std::uint32_t last_symbol_, table_size_, table_shift_;
-  std::uint32_t update_cycle_, symbols_until_update_, total_count_;
-  std::vector<std::uint32_t> distribution_, symbol_count_, decoder_table_;
+  std::uint32_t update_cycle_ = 0, symbols_until_update_ = 0, total_count_ = 0;
+  std::unique_ptr<std::uint32_t[]> words_;  // the model's own block; null until first use, or given storage
+  std::uint32_t* distribution_ = nullptr;
+  std::uint32_t* symbol_count_ = nullptr;
+  std::uint32_t* decoder_table_ = nullptr;
+};
+
+// Models of one alphabet indexed by a context (the previous value of a
+// field), each made on first use, as the format makes them, in one vector
+// that grows with the contexts a file uses (a handful in most). A model
+// is used at once and never kept across another context's first use.
+// reset() puts every model made back to its initial distribution.
+class ContextModels {
+ public:
+  ContextModels(std::size_t contexts, std::uint32_t symbols);
+  // The model of `context` (below the count given, else Internal).
+  ArithmeticSymbolModel& operator[](std::size_t context) {
+    if (context < slots_.size() && slots_[context] != 0) return models_[slots_[context] - 1];
+    return make(context);
+  }
+  void reset();
+
+ private:
+  ArithmeticSymbolModel& make(std::size_t context);
+  std::uint32_t symbols_;
+  std::vector<std::uint32_t> slots_;  // 1 + the model's index in models_, 0: not made
+  std::vector<ArithmeticSymbolModel> models_;
 };
 
 class ArithmeticDecoder {

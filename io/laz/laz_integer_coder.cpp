@@ -46,6 +46,18 @@ void IntegerCoder::build_models() {
   for (std::uint32_t i = 1; i <= corr_bits_; ++i) {
     corrector_.emplace_back(i <= bits_high_ ? 1u << i : 1u << bits_high_);
   }
+  std::size_t words = 0;
+  for (const auto& m : bit_models_) words += m.words();
+  for (const auto& m : corrector_) words += m.words();
+  // Left unset: each model writes its part when first used.
+  model_words_ = std::make_unique_for_overwrite<std::uint32_t[]>(words);
+  std::uint32_t* at = model_words_.get();
+  for (auto* models : {&bit_models_, &corrector_}) {
+    for (auto& m : *models) {
+      m.use_storage(at);
+      at += m.words();
+    }
+  }
   corrector_zero_.reset();
 }
 

@@ -5,6 +5,7 @@
 // (the high ones by a model per k, the rest raw). Both directions share
 // the models' layout, so encoder and decoder are one class used one way.
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include "io/laz/laz_arithmetic_coder.hpp"
@@ -36,6 +37,9 @@ class IntegerCoder {
   std::vector<ArithmeticSymbolModel> bit_models_;  // per context: the class k
   ArithmeticBitModel corrector_zero_;              // k = 0: the corrector is 0 or 1
   std::vector<ArithmeticSymbolModel> corrector_;   // k = 1..corr_bits: its high bits
+  // The tables of all the symbol models above, in one block (one
+  // allocation per coder, not per model).
+  std::unique_ptr<std::uint32_t[]> model_words_;
 };
 
 }  // namespace sspc::io::laz

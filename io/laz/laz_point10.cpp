@@ -135,21 +135,9 @@ class Median5 {
 
 // 256 symbol models indexed by the previous byte, made on first use: most
 // files touch a handful, and a chunk start resets only those.
-class ByteContextModels {
+class ByteContextModels : public ContextModels {
  public:
-  ArithmeticSymbolModel& operator[](std::uint8_t context) {
-    auto& m = models_[context];
-    if (!m) m = std::make_unique<ArithmeticSymbolModel>(256);
-    return *m;
-  }
-  void reset() {
-    for (auto& m : models_) {
-      if (m) m->reset();
-    }
-  }
-
- private:
-  std::array<std::unique_ptr<ArithmeticSymbolModel>, 256> models_;
+  ByteContextModels() : ContextModels(256, 256) {}
 };
 
 class Point10V2 final : public PointwiseItemCodec {

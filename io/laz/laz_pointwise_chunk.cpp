@@ -1,7 +1,9 @@
 #include "io/laz/laz_pointwise_chunk.hpp"
 
+#include <algorithm>
 #include <cstring>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "error/error.hpp"
@@ -61,11 +63,22 @@ std::vector<ItemSlot> make_slots(const std::vector<LazItem>& items) {
 
 }  // namespace
 
-void decode_pointwise_chunk(const std::vector<LazItem>& items, std::span<const std::uint8_t> chunk,
-                            std::size_t point_count, std::span<std::uint8_t> records,
-                            const ChunkContext& where, bool exact_end) {
-  if (point_count == 0) return;
-  const std::size_t length = laz_record_length(items);
+struct PointwiseChunkDecoder::Slot : ItemSlot {};
+
+PointwiseChunkDecoder::PointwiseChunkDecoder(const std::vector<LazItem>& items)
+    : record_length_(laz_record_length(items)) {
+  for (auto& s : make_slots(items)) slots_.push_back(Slot{std::move(s)});
+}
+
+PointwiseChunkDecoder::~PointwiseChunkDecoder() = default;
+PointwiseChunkDecoder::PointwiseChunkDecoder(PointwiseChunkDecoder&&) noexcept = default;
+PointwiseChunkDecoder& PointwiseChunkDecoder::operator=(PointwiseChunkDecoder&&) noexcept = default;
+
+std::size_t PointwiseChunkDecoder::decode(std::span<const std::uint8_t> chunk, std::size_t point_count,
+                                          std::span<std::uint8_t> records, const ChunkContext& where,
+                                          ChunkEnd end) {
+  if (point_count == 0) return 0;
+  const std::size_t length = record_length_;
   if (records.size() / length < point_count) {
     throw Error(ErrorCode::Internal, where.describe() + ": record buffer too small");
   }
@@ -74,21 +87,19 @@ void decode_pointwise_chunk(const std::vector<LazItem>& items, std::span<const s
                                           std::to_string(length) + " bytes, the chunk has " +
                                           std::to_string(chunk.size()));
   }
-  std::vector<ItemSlot> slots;
-  try {
-    slots = make_slots(items);
-  } catch (const Error& e) {
-    throw Error(e.code(), where.describe() + ": " + e.what());
-  }
   std::uint8_t* out = records.data();
   std::memcpy(out, chunk.data(), length);
-  for (auto& s : slots) s.codec->init(out + s.offset);
-  if (point_count == 1) return;  // LASzip's stream tail is then not needed
+  for (auto& s : slots_) s.codec->init(out + s.offset);
   const auto stream = chunk.subspan(length);
+  // A one-point chunk's stream is only the coder's closing bytes (the 4
+  // its decoder would read first), which nothing needs to decode.
+  if (point_count == 1) {
+    return end == ChunkEnd::Exact ? chunk.size() : length + std::min<std::size_t>(4, stream.size());
+  }
   ArithmeticDecoder in(stream);
   for (std::size_t i = 1; i < point_count; ++i) {
     std::uint8_t* record = out + i * length;
-    for (auto& s : slots) s.codec->decode(in, record + s.offset);
+    for (auto& s : slots_) s.codec->decode(in, record + s.offset);
     // A stream past its bytes decodes zeros; stop soon rather than
     // spending a whole chunk of work on garbage.
     if ((i & 1023) == 0 && in.overran()) break;
@@ -97,11 +108,25 @@ void decode_pointwise_chunk(const std::vector<LazItem>& items, std::span<const s
     throw Error(ErrorCode::Corrupted, where.describe() + ": the coded points run past the chunk's " +
                                           std::to_string(chunk.size()) + " bytes");
   }
-  if (exact_end && in.position() != stream.size()) {
+  if (end == ChunkEnd::Exact && in.position() != stream.size()) {
     throw Error(ErrorCode::Corrupted, where.describe() + ": the coded points end at byte " +
                                           std::to_string(length + in.position()) + " of the chunk's " +
                                           std::to_string(chunk.size()));
   }
+  return length + in.position();
+}
+
+void decode_pointwise_chunk(const std::vector<LazItem>& items, std::span<const std::uint8_t> chunk,
+                            std::size_t point_count, std::span<std::uint8_t> records,
+                            const ChunkContext& where, bool exact_end) {
+  if (point_count == 0) return;
+  std::optional<PointwiseChunkDecoder> decoder;
+  try {
+    decoder.emplace(items);
+  } catch (const Error& e) {
+    throw Error(e.code(), where.describe() + ": " + e.what());
+  }
+  decoder->decode(chunk, point_count, records, where, exact_end ? ChunkEnd::Exact : ChunkEnd::Open);
 }
 
 std::vector<std::uint8_t> encode_pointwise_chunk(const std::vector<LazItem>& items,

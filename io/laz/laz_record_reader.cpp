@@ -1,6 +1,7 @@
 #include "io/laz/laz_record_reader.hpp"
 
 #include <tbb/blocked_range.h>
+#include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 #include <tbb/task_group.h>
@@ -24,6 +25,9 @@ struct LazRecordReader::Layout {
   std::uint8_t point_format = 0;
   LazVlr vlr;
   LazChunkTable table;
+  // Pointwise item codecs, one set per thread, made on its first chunk
+  // and reset at every chunk after (their models are built once).
+  mutable tbb::enumerable_thread_specific<std::unique_ptr<PointwiseChunkDecoder>> pointwise;
 
   void decode(std::size_t i, std::vector<std::uint8_t>& records) const;
 };
@@ -95,8 +99,16 @@ void LazRecordReader::Layout::decode(std::size_t i, std::vector<std::uint8_t>& r
     decode_layered_chunk(vlr.items, bytes, static_cast<std::size_t>(points), records, where);
     return;
   }
-  decode_pointwise_chunk(vlr.items, bytes, static_cast<std::size_t>(points), records, where,
-                         vlr.compressor != LazCompressor::Pointwise);
+  std::unique_ptr<PointwiseChunkDecoder>& decoder = pointwise.local();
+  if (!decoder) {
+    try {
+      decoder = std::make_unique<PointwiseChunkDecoder>(vlr.items);
+    } catch (const Error& e) {
+      throw Error(e.code(), where.describe() + ": " + e.what());
+    }
+  }
+  decoder->decode(bytes, static_cast<std::size_t>(points), records, where,
+                  vlr.compressor == LazCompressor::Pointwise ? ChunkEnd::Open : ChunkEnd::Exact);
 }
 
 LazRecordReader::LazRecordReader(std::shared_ptr<const ByteSource> source,
