@@ -2,18 +2,23 @@
 # One long libFuzzer run per target, to a fixed number of executions, with
 # the counts and any finding recorded. CI fuzzes for 30 s per target; this
 # is the archive-grade run (10 M executions each by default).
-# Usage: bench/fuzz_long.sh FUZZ_BUILD_DIR [RUNS] [OUT_DIR]
+# Usage: bench/fuzz_long.sh FUZZ_BUILD_DIR [RUNS] [OUT_DIR] [TARGET...]
 #   FUZZ_BUILD_DIR  a tree configured with -DSSPC_BUILD_FUZZERS=ON and
 #                   built with --target sspc_fuzzers (scripts/setup.sh makes build-fuzz)
 #   RUNS            executions per target (default 10000000)
-#   OUT_DIR         logs, the grown corpus and crash artefacts (default a new temporary dir)
+#   OUT_DIR         logs, the grown corpus and crash artefacts (default a new temporary dir);
+#                   inputs already in OUT_DIR/corpus-<target> (an earlier run's) are kept
+#   TARGET...       only these targets (default every one in fuzz_targets.cmake)
+# One process per target, one after another: one core.
 # Writes OUT_DIR/summary.csv: target,runs,seconds,exit,corpus_files. A
 # non-zero exit is a finding: its input is OUT_DIR/<target>-crash-*.
 set -uo pipefail
 here="$(cd "$(dirname "$0")" && pwd)"
-fuzz_build="${1:?usage: bench/fuzz_long.sh FUZZ_BUILD_DIR [RUNS] [OUT_DIR]}"
+fuzz_build="${1:?usage: bench/fuzz_long.sh FUZZ_BUILD_DIR [RUNS] [OUT_DIR] [TARGET...]}"
 runs="${2:-10000000}"
 out="${3:-$(mktemp -d)}"
+shift $(( $# < 3 ? $# : 3 ))
+only=" $* "
 mkdir -p "$out"
 corpus_root="$here/../tests/fuzz/corpus"
 
@@ -26,6 +31,7 @@ status=0
 for entry in $targets; do
   target="${entry%%:*}"
   corpus="${entry#*:}"
+  [ "$only" = "  " ] || [[ "$only" == *" $target "* ]] || continue
   binary="$fuzz_build/tests/fuzz/$target"
   [ -x "$binary" ] || { echo "$binary: not built (build target sspc_fuzzers)" >&2; exit 2; }
   work="$out/corpus-$target"
