@@ -19,6 +19,7 @@ class SelectedAttributeReader final : public PointReader {
   bool float_coordinates() const override { return inner_->float_coordinates(); }
   const std::vector<AttributeField>& attribute_fields() const override { return fields_; }
   std::vector<std::string> dropped_fields() const override { return inner_->dropped_fields(); }
+  std::vector<std::string> notes() const override { return inner_->notes(); }
   const SourceMetadata& metadata() const override { return inner_->metadata(); }
 
   std::size_t read(PointBlock& block, std::size_t max_points) override {

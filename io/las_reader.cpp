@@ -200,6 +200,10 @@ class LasPointReader final : public CountedPointReader {
     return {"wave packet descriptors of point format " + std::to_string(header_.frame.point_format) +
             " (the waveform data they point to is not kept)"};
   }
+  std::vector<std::string> notes() const override {
+    if (!laz_) return {};
+    return laz_->notes();
+  }
 
  private:
   // The standard fields of the point format, then the extra bytes as the

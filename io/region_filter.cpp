@@ -16,6 +16,7 @@ class CroppedReader final : public PointReader {
   bool float_coordinates() const override { return inner_->float_coordinates(); }
   const std::vector<AttributeField>& attribute_fields() const override { return inner_->attribute_fields(); }
   std::vector<std::string> dropped_fields() const override { return inner_->dropped_fields(); }
+  std::vector<std::string> notes() const override { return inner_->notes(); }
   const SourceMetadata& metadata() const override { return inner_->metadata(); }
 
   // Reads on until a block keeps at least one point: a 0 must mean the end.

@@ -42,7 +42,9 @@ ConversionReport convert_file(const ConvertOptions& options) {
   out.double_precision = !reader->float_coordinates();
   if (!options.box) out.point_count = reader->point_count();
   const std::unique_ptr<io::PointWriter> writer = io::open_point_writer(options.output, out);
-  report.notes = writer->notes();
+  report.notes = reader->notes();
+  const std::vector<std::string> writer_notes = writer->notes();
+  report.notes.insert(report.notes.end(), writer_notes.begin(), writer_notes.end());
   io::PointBlock block;
   io::PointBlock kept;
   while (reader->read(block, kBlockPoints) > 0) {

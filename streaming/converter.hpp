@@ -27,7 +27,7 @@ struct ConversionReport {
   std::uint64_t points_out = 0;
   std::vector<io::AttributeField> attributes;  // written
   std::vector<std::string> dropped_fields;     // what the input has that the output lacks
-  std::vector<std::string> notes;              // what the output format changes (PointWriter::notes)
+  std::vector<std::string> notes;              // how the input was read (PointReader::notes), what the output format changes (PointWriter::notes)
   double seconds = 0;
 };
 

@@ -3,6 +3,7 @@
 # meaning. No Eigen.
 add_library(sspc_laz STATIC
   laz_arithmetic_coder.cpp
+  laz_chunk_scan.cpp
   laz_chunk_table.cpp
   layered_byte14.cpp
   layered_point14.cpp

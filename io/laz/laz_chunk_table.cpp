@@ -103,9 +103,8 @@ LazChunkTable decode_laz_chunk_table(std::span<const std::uint8_t> table, std::u
   return t;
 }
 
-LazChunkTable read_laz_chunk_table(const ByteSource& source, std::uint64_t point_data_offset,
-                                   std::uint64_t point_count, std::uint32_t chunk_size,
-                                   std::uint64_t data_end) {
+std::uint64_t locate_laz_chunk_table(const ByteSource& source, std::uint64_t point_data_offset,
+                                    std::uint64_t data_end) {
   const std::string& name = source.name();
   const std::uint64_t file_size = source.size();
   data_end = std::min(data_end, file_size);
@@ -138,6 +137,16 @@ LazChunkTable read_laz_chunk_table(const ByteSource& source, std::uint64_t point
     fail(ErrorCode::Corrupted, name, point_data_offset,
          "table offset " + std::to_string(at) + " past the end of the point data " + std::to_string(data_end));
   }
+  return at;
+}
+
+LazChunkTable read_laz_chunk_table(const ByteSource& source, std::uint64_t point_data_offset,
+                                   std::uint64_t point_count, std::uint32_t chunk_size,
+                                   std::uint64_t data_end) {
+  const std::string& name = source.name();
+  const std::uint64_t file_size = source.size();
+  const std::uint64_t at = locate_laz_chunk_table(source, point_data_offset, data_end);
+  const std::uint64_t chunks_start = point_data_offset + 8;
   // The chunk count comes first; it bounds how much of the rest to read.
   std::array<std::uint8_t, 8> table_head{};
   if (file_size - at < 8 || source.read_at(at, table_head) != table_head.size()) {

@@ -36,6 +36,12 @@ LazChunkTable read_laz_chunk_table(const ByteSource& source, std::uint64_t point
                                    std::uint64_t point_count, std::uint32_t chunk_size,
                                    std::uint64_t data_end);
 
+// Where the table starts, as the i64 at the point data start (or, when
+// that is -1, the file's last 8 bytes) says: checked to lie within the
+// point data, else Corrupted or Truncated naming the file.
+std::uint64_t locate_laz_chunk_table(const ByteSource& source, std::uint64_t point_data_offset,
+                                    std::uint64_t data_end);
+
 // The table from its bytes (`table`, from the version field on, may run
 // past the table's end), for chunks starting at `chunks_start` and ending
 // by `table_offset`; `name` is for messages.

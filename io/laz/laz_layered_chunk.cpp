@@ -115,6 +115,34 @@ struct ItemCoders {
 
 }  // namespace
 
+std::uint64_t layered_chunk_extent(const std::vector<LazItem>& items, std::span<const std::uint8_t> bytes,
+                                   std::size_t point_count, const ChunkContext& where) {
+  LayeredPlan plan;
+  try {
+    plan = plan_items(items, ErrorCode::Corrupted);
+  } catch (const Error& e) {
+    throw Error(e.code(), where.describe() + ": " + e.what());
+  }
+  const std::uint64_t rs = plan.record_size;
+  const auto truncated = [&](const char* what) {
+    throw Error(ErrorCode::Truncated, where.describe() + ": the data ends inside " + std::string(what));
+  };
+  if (bytes.size() < rs) truncated("the first point");
+  const std::uint64_t head = rs + 4 + 4 * static_cast<std::uint64_t>(plan.layer_count);
+  // A chunk of one point may end with it (see decode_layered_chunk).
+  const bool counted = bytes.size() >= rs + 4 && load_le<std::uint32_t>(bytes.data() + rs) == point_count;
+  if (point_count == 1 && !counted) return rs;
+  if (bytes.size() < head) truncated("the chunk head");
+  const auto count = load_le<std::uint32_t>(bytes.data() + rs);
+  if (count != point_count) {
+    throw Error(ErrorCode::Corrupted, where.describe() + ": the chunk holds " + std::to_string(count) +
+                                          " points, chunks of this file hold " + std::to_string(point_count));
+  }
+  std::uint64_t total = head;
+  for (std::size_t i = 0; i < plan.layer_count; ++i) total += load_le<std::uint32_t>(bytes.data() + rs + 4 + 4 * i);
+  return total;
+}
+
 void decode_layered_chunk(const std::vector<LazItem>& items, std::span<const std::uint8_t> chunk,
                           std::size_t point_count, std::span<std::uint8_t> records,
                           const ChunkContext& where) {

@@ -65,6 +65,14 @@ void decode_layered_chunk(const std::vector<LazItem>& items, std::span<const std
                           std::size_t point_count, std::span<std::uint8_t> records,
                           const ChunkContext& where, const LayeredSelection& selection);
 
+// The bytes of the chunk of `point_count` points that starts `bytes`, from
+// its head (the raw first point, the point count, the layers' byte counts;
+// `bytes` may end after it): the caller checks that they fit. Throws
+// Truncated when `bytes` end inside the head, Corrupted when the chunk's
+// count is not `point_count`, naming `where`.
+std::uint64_t layered_chunk_extent(const std::vector<LazItem>& items, std::span<const std::uint8_t> bytes,
+                                   std::size_t point_count, const ChunkContext& where);
+
 // The chunk of `point_count` records (each the sum of the item sizes) in
 // the layout above, as LASzip writes it. Throws InvalidArgument for an item
 // list it does not encode or `records` of the wrong size.

@@ -7,10 +7,14 @@
 #include <tbb/task_group.h>
 
 #include <algorithm>
+#include <array>
 #include <cstring>
+#include <optional>
 #include <string>
 
 #include "error/error.hpp"
+#include "io/byte_order.hpp"
+#include "io/laz/laz_chunk_scan.hpp"
 #include "io/laz/laz_pointwise_chunk.hpp"
 #include "io/laz/laz_vlr.hpp"
 
@@ -25,6 +29,7 @@ struct LazRecordReader::Layout {
   std::uint8_t point_format = 0;
   LazVlr vlr;
   LazChunkTable table;
+  std::vector<std::string> notes;  // the chunk table rebuilt, and why
   // Pointwise item codecs, one set per thread, made on its first chunk
   // and reset at every chunk after (their models are built once).
   mutable tbb::enumerable_thread_specific<std::unique_ptr<PointwiseChunkDecoder>> pointwise;
@@ -111,6 +116,53 @@ void LazRecordReader::Layout::decode(std::size_t i, std::vector<std::uint8_t>& r
                   vlr.compressor == LazCompressor::Pointwise ? ChunkEnd::Open : ChunkEnd::Exact);
 }
 
+namespace {
+
+// Where a chunk table stands whose offset is usable and whose version
+// field is the format's 0, though the table failed a check; else none.
+std::optional<std::uint64_t> standing_table(const ByteSource& source, std::uint64_t point_data_offset,
+                                            std::uint64_t end) {
+  std::uint64_t at = 0;
+  try {
+    at = locate_laz_chunk_table(source, point_data_offset, end);
+  } catch (const Error&) {
+    return std::nullopt;  // no usable offset: the chunks run to the end of the point data
+  }
+  std::array<std::uint8_t, 4> version{};
+  if (source.read_at(at, version) != version.size() || load_le<std::uint32_t>(version.data()) != 0) {
+    return std::nullopt;
+  }
+  return at;
+}
+
+// The chunk table as the file has it or, when that is missing or does not
+// pass its checks and the chunks are of a fixed size, as reading the
+// chunks in sequence finds it (with a note saying so).
+LazChunkTable chunk_table_of(const ByteSource& source, const LazVlr& vlr, std::uint64_t point_data_offset,
+                             std::uint64_t point_count, std::uint64_t end, std::vector<std::string>& notes) {
+  try {
+    return read_laz_chunk_table(source, point_data_offset, point_count, vlr.chunk_size, end);
+  } catch (const Error& e) {
+    if (vlr.chunk_size == kVariableChunkSize) {
+      throw Error(e.code(), std::string(e.what()) +
+                                "; the chunks vary in size, so without the table they cannot be found");
+    }
+    const std::optional<std::uint64_t> table_at = standing_table(source, point_data_offset, end);
+    LazChunkTable table;
+    try {
+      table = scan_laz_chunks(source, vlr, point_data_offset + 8, point_count, end, table_at);
+    } catch (const Error& scan) {
+      throw Error(scan.code(), std::string(scan.what()) + " (reading the chunks in sequence, since " +
+                                   e.what() + ")");
+    }
+    notes.push_back(std::string(e.what()) + ": the table was rebuilt by reading the " +
+                    std::to_string(table.size()) + " chunks in sequence");
+    return table;
+  }
+}
+
+}  // namespace
+
 LazRecordReader::LazRecordReader(std::shared_ptr<const ByteSource> source,
                                  std::uint64_t point_data_offset, std::uint64_t point_count,
                                  std::uint16_t record_length, std::uint8_t point_format, LazVlr vlr,
@@ -145,7 +197,7 @@ LazRecordReader::LazRecordReader(std::shared_ptr<const ByteSource> source,
     }
     table.table_offset = end;
   } else if (compressor == LazCompressor::PointwiseChunked || compressor == LazCompressor::LayeredChunked) {
-    table = read_laz_chunk_table(*layout->source, point_data_offset, point_count, layout->vlr.chunk_size, end);
+    table = chunk_table_of(*layout->source, layout->vlr, point_data_offset, point_count, end, layout->notes);
   } else {
     throw Error(ErrorCode::VersionUnsupported,
                 name + ": LAZ compressor " + std::to_string(static_cast<int>(compressor)));
@@ -189,6 +241,7 @@ const LazChunkTable& LazRecordReader::chunks() const { return layout_->table; }
 std::uint64_t LazRecordReader::point_count() const { return layout_->point_count; }
 std::uint16_t LazRecordReader::record_length() const { return layout_->record_length; }
 const LazVlr& LazRecordReader::vlr() const { return layout_->vlr; }
+const std::vector<std::string>& LazRecordReader::notes() const { return layout_->notes; }
 
 void LazRecordReader::decode_chunk(std::size_t i, std::vector<std::uint8_t>& records) const {
   layout_->decode(i, records);

@@ -10,6 +10,7 @@
 #include <limits>
 #include <memory>
 #include <span>
+#include <string>
 #include <vector>
 
 #include "io/byte_source.hpp"
@@ -23,8 +24,10 @@ class LazRecordReader {
   // `vlr` as decode_laz_vlr gave it for this point format and record
   // length; `data_end` bounds the point data (the first EVLR, or the file
   // size when larger). Reads and checks the chunk table (a pointwise file
-  // is one chunk of all points). Throws Corrupted, Truncated or
-  // VersionUnsupported naming the file.
+  // is one chunk of all points). A table that is missing or fails its
+  // checks is rebuilt by reading the chunks when they are of a fixed size
+  // (see laz_chunk_scan.hpp and notes()). Throws Corrupted, Truncated or
+  // VersionUnsupported naming the file, and the chunk where one is at fault.
   LazRecordReader(std::shared_ptr<const ByteSource> source, std::uint64_t point_data_offset,
                   std::uint64_t point_count, std::uint16_t record_length, std::uint8_t point_format,
                   LazVlr vlr, std::uint64_t data_end = std::numeric_limits<std::uint64_t>::max());
@@ -54,6 +57,9 @@ class LazRecordReader {
   std::uint64_t point_count() const;
   std::uint16_t record_length() const;
   const LazVlr& vlr() const;
+  // What the reader had to work around: a chunk table missing or failing
+  // its checks, rebuilt by reading the chunks (one note), else none.
+  const std::vector<std::string>& notes() const;
 
   struct Layout;    // what decoding a chunk needs, shared with background work
   struct Prefetch;  // the batch decoding ahead

@@ -1,5 +1,6 @@
 sspc_add_test(sspc_laz_tests
   SOURCES
+    laz_chunk_scan_test.cpp
     laz_coder_test.cpp
     laz_corpus_replay_test.cpp
     laz_errors_test.cpp

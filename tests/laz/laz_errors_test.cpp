@@ -15,70 +15,16 @@
 #include "io/laz/laz_record_writer.hpp"
 #include "io/laz/laz_vlr.hpp"
 #include "laz_test_support.hpp"
+#include "laz_written_cloud.hpp"
 
 namespace sspc::io::laz {
 namespace {
 
-template <class F>
-Error error_of(F&& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e;
-  }
-  FAIL("no sspc::Error thrown");
-  return Error(ErrorCode::Internal, "unreachable");
-}
-
-// A small generated cloud of point format 3 written by LazRecordWriter:
-// a file of a 8-byte stand-in header, then the point data.
-struct Written {
-  std::vector<std::uint8_t> file;
-  std::vector<std::uint8_t> records;
-  LazWriteResult result;
-  static constexpr std::uint64_t kDataOffset = 8;
-  static constexpr std::uint16_t kLength = 34;
-};
-
-Written write_cloud(std::size_t points, std::uint32_t chunk_size) {
-  Written w;
-  w.records.resize(points * Written::kLength);
-  for (std::size_t i = 0; i < points; ++i) {
-    std::uint8_t* r = w.records.data() + i * Written::kLength;
-    store_le<std::int32_t>(r, static_cast<std::int32_t>(1000 + 3 * i + (i % 7)));
-    store_le<std::int32_t>(r + 4, static_cast<std::int32_t>(-500 + 2 * i));
-    store_le<std::int32_t>(r + 8, static_cast<std::int32_t>((i * i) % 1000));
-    store_le<std::uint16_t>(r + 12, static_cast<std::uint16_t>(i % 300));
-    r[14] = static_cast<std::uint8_t>(1 | (1 << 3));
-    r[15] = static_cast<std::uint8_t>(i % 3);
-    r[16] = static_cast<std::uint8_t>(i % 5);
-    store_le<double>(r + 20, 1000.0 + 0.001 * static_cast<double>(i));
-    store_le<std::uint16_t>(r + 28, static_cast<std::uint16_t>(i * 11));
-    store_le<std::uint16_t>(r + 30, static_cast<std::uint16_t>(i * 13));
-    store_le<std::uint16_t>(r + 32, static_cast<std::uint16_t>(i * 17));
-  }
-  w.file.assign(Written::kDataOffset, 0);
-  LazRecordWriter writer(3, Written::kLength,
-                         [&](std::span<const std::uint8_t> b) { w.file.insert(w.file.end(), b.begin(), b.end()); },
-                         Written::kDataOffset, chunk_size);
-  writer.write(w.records, points);
-  w.result = writer.finish();
-  store_le<std::int64_t>(w.file.data() + Written::kDataOffset, static_cast<std::int64_t>(w.result.chunk_table_offset));
-  return w;
-}
-
-LazRecordReader reader_of(const std::vector<std::uint8_t>& file, std::size_t points, const LazVlr& vlr) {
-  return LazRecordReader(memory_source(file, "bad.laz"), Written::kDataOffset, points, Written::kLength, 3, vlr);
-}
-
-std::vector<std::uint8_t> read_all(LazRecordReader& reader) {
-  std::vector<std::uint8_t> out(reader.point_count() * reader.record_length());
-  std::size_t done = 0;
-  while (std::size_t n = reader.read(std::span<std::uint8_t>(out).subspan(done * reader.record_length()), 4096)) {
-    done += n;
-  }
-  return out;
-}
+using test::error_of;
+using test::read_all;
+using test::reader_of;
+using test::Written;
+using test::write_cloud;
 
 }  // namespace
 
@@ -179,36 +125,59 @@ TEST_CASE("laz reader reports a bad chunk again on the next read, never skips it
 }
 
 TEST_CASE("laz wrong chunk tables are Corrupted", "[laz][errors]") {
+  // A table that fails its checks is rebuilt by reading the chunks when
+  // they are of a fixed size (laz_chunk_scan_test.cpp); these are the
+  // table decoder's own checks, and a header whose count the chunks
+  // disagree with.
   const auto w = write_cloud(2500, 1000);
   const std::uint64_t table_at = w.result.chunk_table_offset;
+  const std::span<const std::uint8_t> table(w.file.data() + table_at, w.file.size() - table_at);
+  const auto decode = [&](std::span<const std::uint8_t> bytes, std::uint64_t points) {
+    return decode_laz_chunk_table(bytes, Written::kDataOffset + 8, table_at, points, 1000, "bad.laz");
+  };
+  CHECK(decode(table, 2500).sizes == reader_of(w.file, 2500, w.result.vlr).chunks().sizes);
   SECTION("table offset past the file") {
     auto bad = w.file;
     store_le<std::int64_t>(bad.data() + Written::kDataOffset, static_cast<std::int64_t>(bad.size() + 100));
-    CHECK(error_of([&] { reader_of(bad, 2500, w.result.vlr); }).code() == ErrorCode::Corrupted);
+    CHECK(error_of([&] { read_laz_chunk_table(*memory_source(bad, "bad.laz"), Written::kDataOffset, 2500, 1000,
+                                              bad.size()); }).code() == ErrorCode::Corrupted);
   }
   SECTION("table offset never written") {
     auto bad = w.file;
     store_le<std::int64_t>(bad.data() + Written::kDataOffset, static_cast<std::int64_t>(Written::kDataOffset));
-    CHECK(error_of([&] { reader_of(bad, 2500, w.result.vlr); }).code() == ErrorCode::Corrupted);
+    CHECK(error_of([&] { read_laz_chunk_table(*memory_source(bad, "bad.laz"), Written::kDataOffset, 2500, 1000,
+                                              bad.size()); }).code() == ErrorCode::Corrupted);
   }
   SECTION("chunk count disagrees with the point count") {
-    auto bad = w.file;
-    store_le<std::uint32_t>(bad.data() + table_at + 4, 7);
-    CHECK(error_of([&] { reader_of(bad, 2500, w.result.vlr); }).code() == ErrorCode::Corrupted);
-    CHECK(error_of([&] { reader_of(w.file, 3100, w.result.vlr); }).code() == ErrorCode::Corrupted);
+    std::vector<std::uint8_t> bad(table.begin(), table.end());
+    store_le<std::uint32_t>(bad.data() + 4, 7);
+    CHECK(error_of([&] { decode(bad, 2500); }).code() == ErrorCode::Corrupted);
+    CHECK(error_of([&] { decode(table, 3100); }).code() == ErrorCode::Corrupted);
+    // Through the reader: the chunks read in sequence do not end where
+    // the table starts, or run out.
+    auto e = error_of([&] { reader_of(w.file, 2000, w.result.vlr); });
+    CHECK(e.code() == ErrorCode::Corrupted);
+    CHECK_THAT(e.what(), Catch::Contains("bad.laz") && Catch::Contains("chunk 1"));
+    e = error_of([&] { reader_of(w.file, 3100, w.result.vlr); });
+    CHECK_THAT(e.what(), Catch::Contains("bad.laz") && Catch::Contains("chunk 2"));
+  }
+  SECTION("a count within the table's chunks, off by a few points, names the last chunk") {
+    for (std::size_t points : {2400u, 2600u}) {
+      auto reader = reader_of(w.file, points, w.result.vlr);
+      const auto e = error_of([&] { read_all(reader); });
+      CHECK(e.code() == ErrorCode::Corrupted);
+      CHECK_THAT(e.what(), Catch::Contains("bad.laz") && Catch::Contains("chunk 2"));
+    }
   }
   SECTION("version") {
-    auto bad = w.file;
-    store_le<std::uint32_t>(bad.data() + table_at, 1);
-    CHECK(error_of([&] { reader_of(bad, 2500, w.result.vlr); }).code() == ErrorCode::VersionUnsupported);
+    std::vector<std::uint8_t> bad(table.begin(), table.end());
+    store_le<std::uint32_t>(bad.data(), 1);
+    CHECK(error_of([&] { decode(bad, 2500); }).code() == ErrorCode::VersionUnsupported);
   }
   SECTION("sizes past the table") {
     const std::vector<std::uint64_t> sizes{100, 100, 1u << 30}, counts{1000, 1000, 500};
-    auto bad = w.file;
-    bad.resize(table_at);
     const auto t = encode_laz_chunk_table(sizes, counts, false);
-    bad.insert(bad.end(), t.begin(), t.end());
-    const auto e = error_of([&] { reader_of(bad, 2500, w.result.vlr); });
+    const auto e = error_of([&] { decode(t, 2500); });
     CHECK(e.code() == ErrorCode::Corrupted);
     CHECK_THAT(e.what(), Catch::Contains("chunk 2"));
   }
@@ -228,6 +197,7 @@ TEST_CASE("laz wrong chunk tables are Corrupted", "[laz][errors]") {
     store_le<std::int64_t>(tail, static_cast<std::int64_t>(table_at));
     moved.insert(moved.end(), tail, tail + 8);
     auto reader = reader_of(moved, 2500, w.result.vlr);
+    CHECK(reader.notes().empty());
     CHECK(read_all(reader) == w.records);
   }
 }

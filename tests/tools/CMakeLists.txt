@@ -27,6 +27,13 @@ add_test(NAME sspc_cli_exit_codes
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_exit_codes.sh $<TARGET_FILE:sspc>)
 set_tests_properties(sspc_cli_exit_codes PROPERTIES TIMEOUT 300)
 
+# Damaged LAZ (cut, a chunk changed, a wrong chunk table, an unknown
+# compressor or item version, a point count the chunks disagree with):
+# exit 1 naming the file and the chunk, no output; a lost table rebuilt.
+add_test(NAME sspc_laz_bad_input
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/laz_bad_input.sh $<TARGET_FILE:sspc>)
+set_tests_properties(sspc_laz_bad_input PROPERTIES TIMEOUT 300)
+
 # Damaged containers: verify names the damaged part, --skip-corrupt keeps
 # exactly the intact tiles (20 random flips, every footer byte, 20 cuts;
 # docs/robustness.md has the large run).
