@@ -7,7 +7,7 @@
 #include <string>
 
 #include "io/laz/laz_chunk_table.hpp"
-#include "io/laz/laz_layered_chunk.hpp"
+#include "io/laz/laz_record_writer.hpp"
 #include "io/laz/laz_vlr.hpp"
 #include "laz_test_support.hpp"
 #include "laz_written_cloud.hpp"
@@ -169,6 +169,33 @@ TEST_CASE("laz files of LASzip with their table offset lost read the same", "[la
     CHECK(read(lost, notes) == with_table);
     CHECK(notes.size() == 1);
   }
+}
+
+TEST_CASE("laz layered chunks of a fixed size are found without the table too", "[laz][scan][real]") {
+  const char* name = "autzen_trim_7.las";
+  if (!test::have_shared(name)) {
+    WARN("skipped: " << test::shared_las(name) << " not present");
+    return;
+  }
+  const auto las = test::parse_las(test::shared_las(name));
+  const std::span<const std::uint8_t> records(las.bytes.data() + las.point_data_offset,
+                                              las.point_count * las.record_length);
+  // Point format 7 in chunks of 20,000: six chunks, the last of 10,000.
+  std::vector<std::uint8_t> file(las.point_data_offset, 0);
+  LazRecordWriter writer(las.point_format, las.record_length,
+                         [&](std::span<const std::uint8_t> b) { file.insert(file.end(), b.begin(), b.end()); },
+                         las.point_data_offset, 20000);
+  writer.write(records, las.point_count);
+  const auto result = writer.finish();
+  REQUIRE(result.vlr.compressor == LazCompressor::LayeredChunked);
+  store_le<std::int64_t>(file.data() + las.point_data_offset, -1);
+  LazRecordReader reader(memory_source(file, "layered.laz"), las.point_data_offset, las.point_count,
+                         las.record_length, las.point_format, result.vlr);
+  REQUIRE(reader.notes().size() == 1);
+  CHECK(reader.chunks().size() == 6);
+  CHECK(reader.chunks().table_offset == result.chunk_table_offset);
+  const auto back = read_all(reader);
+  CHECK(std::equal(back.begin(), back.end(), records.begin(), records.end()));
 }
 
 }  // namespace sspc::io::laz
