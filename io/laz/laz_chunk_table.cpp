@@ -115,12 +115,14 @@ std::uint64_t locate_laz_chunk_table(const ByteSource& source, std::uint64_t poi
   }
   const std::uint64_t chunks_start = point_data_offset + 8;
   std::int64_t table_offset = load_le<std::int64_t>(head.data());
+  std::string source_of_offset = "table offset ";
   if (table_offset == -1) {
     // A writer that could not seek put the offset at the file's end.
     if (file_size < chunks_start + 8 || source.read_at(file_size - 8, head) != head.size()) {
       fail(ErrorCode::Truncated, name, file_size, "no table offset at the end of the file");
     }
     table_offset = load_le<std::int64_t>(head.data());
+    source_of_offset = "table offset -1, and the file's last 8 bytes read as ";
   }
   if (table_offset == static_cast<std::int64_t>(point_data_offset)) {
     fail(ErrorCode::Corrupted, name, point_data_offset,
@@ -129,13 +131,13 @@ std::uint64_t locate_laz_chunk_table(const ByteSource& source, std::uint64_t poi
   if (table_offset < static_cast<std::int64_t>(chunks_start) ||
       static_cast<std::uint64_t>(table_offset) > file_size) {
     fail(ErrorCode::Corrupted, name, point_data_offset,
-         "table offset " + std::to_string(table_offset) + " outside the point data [" +
+         source_of_offset + std::to_string(table_offset) + " outside the point data [" +
              std::to_string(chunks_start) + ", " + std::to_string(file_size) + "]");
   }
   const auto at = static_cast<std::uint64_t>(table_offset);
   if (at > data_end) {
     fail(ErrorCode::Corrupted, name, point_data_offset,
-         "table offset " + std::to_string(at) + " past the end of the point data " + std::to_string(data_end));
+         source_of_offset + std::to_string(at) + " past the end of the point data " + std::to_string(data_end));
   }
   return at;
 }
