@@ -29,7 +29,8 @@ set_tests_properties(sspc_cli_exit_codes PROPERTIES TIMEOUT 300)
 
 # Damaged LAZ (cut, a chunk changed, a wrong chunk table, an unknown
 # compressor or item version, a point count the chunks disagree with):
-# exit 1 naming the file and the chunk, no output; a lost table rebuilt.
+# exit 1 naming the file and the chunk, no output; a lost table rebuilt;
+# a COPC (variable chunks) without its table refused (skipped without shared/).
 add_test(NAME sspc_laz_bad_input
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/laz_bad_input.sh $<TARGET_FILE:sspc>)
 set_tests_properties(sspc_laz_bad_input PROPERTIES TIMEOUT 300)

@@ -92,6 +92,22 @@ rebuilt() {
   echo "ok: $what: read with the table rebuilt"
 }
 
+# refused_copy SRC WHAT TEXT...: as refused, for a copy of SRC broken so.
+refused_copy() {
+  local src="$1" what="$2"; shift 2
+  local name="copy-$what"
+  patch "$src" "$work/$name.laz" "$what"
+  "$sspc" convert "$work/$name.laz" "$work/$name.las" >"$work/out" 2>"$work/err"
+  local got=$?
+  [ "$got" -eq 1 ] || { fail "$name: exit $got, expected 1"; return; }
+  for text in "$name.laz" "$@"; do
+    grep -q -- "$text" "$work/err" || { fail "$name: the message does not say '$text'"; return; }
+  done
+  [ -e "$work/$name.las" ] && { fail "$name: output left behind"; return; }
+  passed=$((passed + 1))
+  echo "ok: $name: exit 1, $(head -c 300 "$work/err")"
+}
+
 refused truncated "chunk"
 refused chunk "chunk 0"
 refused compressor "compressor 9"
@@ -100,6 +116,14 @@ refused fewer-points "chunk 2"
 refused more-points "chunk 2"
 rebuilt table-offset
 rebuilt table-count
+
+# Chunks of variable size (COPC) cannot be found without their table.
+copc="$(cd "$(dirname "$0")/../.." && pwd)/../shared/data/las/lone-star.copc.laz"
+if [ -f "$copc" ]; then
+  refused_copy "$copc" table-offset "vary in size"
+else
+  echo "skipped: COPC without its table ($copc is absent)"
+fi
 
 echo "$passed passed, $failures failed"
 [ "$failures" -eq 0 ]
