@@ -62,7 +62,10 @@ void check_counts(const std::vector<double>& xyz) {
 }
 
 std::vector<double> spinning_frame(std::uint64_t points, std::uint64_t seed) {
-  sspc::tools::SpinningScanGenerator generator({points, seed, -1, 0.0005});
+  sspc::tools::SpinningScanOptions options;
+  options.points = points;
+  options.seed = seed;
+  sspc::tools::SpinningScanGenerator generator(options);
   return sspc::tools::test::drain(generator, 1 << 14);
 }
 
