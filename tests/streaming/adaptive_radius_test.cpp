@@ -192,7 +192,7 @@ TEST_CASE("with --flat-radius only flat tiles grow their radius", "[streaming][a
         0.1 * static_cast<double>(f.input.size()));
 }
 
-TEST_CASE("--surface-radius widens a one-tile file's R where the surface allows, and no tiled file's",
+TEST_CASE("compress --surface-radius widens a one-tile file's R where the surface allows, and no tiled file's",
           "[streaming][adaptive_radius]") {
   const Fixture f;
   constexpr std::uint64_t kOneTile = 1u << 20;
