@@ -11,6 +11,7 @@
 
 #include "tests/geometry/test_cloud.hpp"
 #include "tools/synth/relief_scan.hpp"
+#include "tests/tools/synth_test_support.hpp"
 #include "tools/synth/spinning_scan.hpp"
 #include "tools/synth/world_pose.hpp"
 
@@ -28,14 +29,7 @@ std::vector<double> posed_frame(int lasers, sspc::tools::LaserElevations elevati
   o.lasers = lasers;
   o.elevations = elevations;
   o.mount_height = 1.8;
-  sspc::tools::SpinningScanGenerator generator(o);
-  std::vector<double> xyz;
-  sspc::io::PointBlock block;
-  while (generator.next(block, 65536) > 0) {
-    pose.apply(block);
-    xyz.insert(xyz.end(), block.xyz.begin(), block.xyz.end());
-  }
-  return xyz;
+  return sspc::tools::test::posed_frame(o, pose);
 }
 
 // The spin axis of a located pose (Ry(b)·Rx(a)·z).

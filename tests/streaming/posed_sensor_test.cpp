@@ -10,8 +10,7 @@
 #include "streaming/container_check.hpp"
 #include "streaming/decompressor.hpp"
 #include "tests/codec/codec_test_support.hpp"
-#include "tools/synth/spinning_scan.hpp"
-#include "tools/synth/world_pose.hpp"
+#include "tests/tools/synth_test_support.hpp"
 
 namespace {
 
@@ -21,15 +20,7 @@ std::vector<double> posed_frame(const char* pose_text) {
   o.seed = 4;
   o.elevations = sspc::tools::LaserElevations::Uneven;
   o.mount_height = 1.8;
-  sspc::tools::SpinningScanGenerator generator(o);
-  const sspc::tools::WorldPose pose = sspc::tools::WorldPose::parse(pose_text, "test pose");
-  std::vector<double> xyz;
-  sspc::io::PointBlock block;
-  while (generator.next(block, 65536) > 0) {
-    pose.apply(block);
-    xyz.insert(xyz.end(), block.xyz.begin(), block.xyz.end());
-  }
-  return xyz;
+  return sspc::tools::test::posed_frame(o, sspc::tools::WorldPose::parse(pose_text, "test pose"));
 }
 
 }  // namespace

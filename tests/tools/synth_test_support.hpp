@@ -11,8 +11,23 @@
 #include "error/error.hpp"
 #include "io/point_block.hpp"
 #include "tests/error_test_support.hpp"
+#include "tools/synth/spinning_scan.hpp"
+#include "tools/synth/world_pose.hpp"
 
 namespace sspc::tools::test {
+
+// A spinning sensor's frame as `options` make it, carried into the world
+// by `pose`, as x0 y0 z0 x1 ...
+inline std::vector<double> posed_frame(const SpinningScanOptions& options, const WorldPose& pose) {
+  SpinningScanGenerator generator(options);
+  std::vector<double> xyz;
+  io::PointBlock block;
+  while (generator.next(block, 65536) > 0) {
+    pose.apply(block);
+    xyz.insert(xyz.end(), block.xyz.begin(), block.xyz.end());
+  }
+  return xyz;
+}
 
 // All points of `source` (anything with next(PointBlock&, size_t)), read
 // `block_points` at a time, as x0 y0 z0 x1 ...
