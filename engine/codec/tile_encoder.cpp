@@ -1,6 +1,7 @@
 #include "engine/codec/tile_encoder.hpp"
 
 #include <algorithm>
+#include <cstdio>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -229,10 +230,13 @@ std::vector<DirectCell> TileEncoder::direct_cells(std::vector<DirectCell> cells)
   const DirectWindow window = window_of(cells);
   if (window.depth > kMaxDirectDepth) {
     if (!params_.error_bound) return {};  // a scatter that wide is outliers: leave it out
+    char bound[32];
+    std::snprintf(bound, sizeof bound, "%g", params_.direct_error);
     throw Error(ErrorCode::InvalidArgument,
-                "--max-error " + std::to_string(params_.direct_error) +
+                std::string("--max-error ") + bound +
                     " is too fine for the points this tile must code directly (they span over 2^21 "
-                    "steps): give a larger --max-error or fewer --tile-points");
+                    "steps): give a larger --max-error, fewer --tile-points, or --keep-points without --max-error to keep "
+                    "a LAS or LAZ input's points exactly");
   }
   canonical_order(cells, window);
   if (cells.size() > kMaxDirectPointsPerTile)
