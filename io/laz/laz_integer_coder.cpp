@@ -9,7 +9,7 @@ namespace sspc::io::laz {
 
 IntegerCoder::IntegerCoder(std::uint32_t bits, std::uint32_t contexts, std::uint32_t bits_high,
                            std::uint32_t range)
-    : bits_(bits), contexts_(contexts), bits_high_(bits_high), range_(range) {
+    : contexts_(contexts), bits_high_(bits_high) {
   if (contexts == 0 || bits_high == 0 || bits_high > 11 || bits > 32) {
     throw Error(ErrorCode::Internal, "laz: integer coder of " + std::to_string(bits) +
                                          " bits, " + std::to_string(contexts) + " contexts");

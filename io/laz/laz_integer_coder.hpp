@@ -30,7 +30,8 @@ class IntegerCoder {
 
  private:
   void build_models();
-  std::uint32_t bits_, contexts_, bits_high_, range_;
+  // bits and range set the corrector's width below; they need no keeping.
+  std::uint32_t contexts_, bits_high_;
   std::uint32_t corr_bits_, corr_range_;
   std::int32_t corr_min_, corr_max_;
   std::uint32_t k_ = 0;
