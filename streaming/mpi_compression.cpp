@@ -407,7 +407,8 @@ CompressionReport compress_file_mpi(const CompressOptions& options, const MpiSes
     const auto coding_start = std::chrono::steady_clock::now();
     const auto tell = [&] {
       coded.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - coding_start).count();
-      board->post(coded);
+      // Rank 0 reports from its own state: only the others' need a file.
+      if (rank != 0) board->post(coded);
       if (!options.progress) return;
       ProgressEvent e = board->coding_event(coded);
       e.tiles_total = shared.tiles.size();  // ranks yet to post count too

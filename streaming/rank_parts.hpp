@@ -36,7 +36,6 @@ class OrderedOutput {
   // The writer to give the decoder (DecompressOptions::open_writer) for the
   // output `path`, opened with the options the decoder asks for.
   std::unique_ptr<io::PointWriter> open(const std::string& path, const io::PointWriterOptions& options);
-  bool opened() const { return output_ != nullptr; }
   // Appends each existing part in order, then commits. Returns the points
   // appended.
   std::uint64_t finish(const std::vector<std::string>& parts, const ProgressSink& progress);

@@ -10,6 +10,7 @@
 #include "engine/geometry/height_map_builder.hpp"
 #include "engine/geometry/local_frame.hpp"
 #include "engine/geometry/radial_grid.hpp"
+#include "engine/geometry/strided_samples.hpp"
 
 namespace sspc::engine {
 
@@ -44,10 +45,8 @@ double misfit_at(std::span<const double> xyz, const PointHashGrid& grid, const R
   s.within.clear();
   grid.for_each_within(&xyz[3 * i], radius, [&](std::uint32_t j) { s.within.push_back(j); });
   if (s.within.size() < kFewestNeighbours) return -1;
-  std::sort(s.within.begin(), s.within.end());
-  const std::size_t kept = std::min(s.within.size(), kMostNeighbours);
-  s.fitted.resize(kept);
-  for (std::size_t j = 0; j < kept; ++j) s.fitted[j] = s.within[j * s.within.size() / kept];
+  keep_at_stride(s.within, kMostNeighbours, s.fitted);
+  const std::size_t kept = s.fitted.size();
   const PrincipalAxes axes = principal_axes(xyz, s.fitted);
   if (!axes.valid) return -1;
   const LocalFrame frame = frame_of(axes, Eigen::Vector3d(&xyz[3 * i]));
@@ -83,27 +82,9 @@ std::vector<double> height_map_misfits(std::span<const double> xyz, const PointH
   if (samples == 0 || !(radius > 0)) return {};
   const RadialGrid radial(bins, radius);
   const HeightMapBuilder builder(radial);
-  const double stride = static_cast<double>(candidates) / static_cast<double>(samples);
-  const ItemPieces pieces{samples, kSamplePiece};
-  std::vector<std::vector<double>> parts(pieces.count());
-  run_pieces(run, pieces.count(), [&](std::size_t p) {
-    Scratch scratch;
-    for (std::size_t k = pieces.begin(p); k < pieces.end(p); ++k) {
-      const double m = misfit_at(xyz, grid, radial, builder, static_cast<std::size_t>(k * stride), noise, scratch);
-      if (m >= 0) parts[p].push_back(m);
-    }
+  return measure_at_stride<Scratch>(samples, candidates, kSamplePiece, run, [&](std::size_t i, Scratch& scratch) {
+    return misfit_at(xyz, grid, radial, builder, i, noise, scratch);
   });
-  std::vector<double> all;
-  for (const auto& part : parts) all.insert(all.end(), part.begin(), part.end());
-  return all;
-}
-
-double quantile_of(std::vector<double> values, double quantile) {
-  if (values.empty()) return 0;
-  const double rank = std::clamp(quantile, 0.0, 1.0) * static_cast<double>(values.size() - 1);
-  const auto at = values.begin() + static_cast<std::ptrdiff_t>(rank + 0.5);
-  std::nth_element(values.begin(), at, values.end());
-  return *at;
 }
 
 }  // namespace sspc::engine

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "engine/geometry/point_hash_grid.hpp"
+#include "engine/geometry/strided_samples.hpp"  // quantile_of, for the misfits
 #include "engine/piece_runner.hpp"
 
 namespace sspc::engine {
@@ -23,8 +24,5 @@ namespace sspc::engine {
 std::vector<double> height_map_misfits(std::span<const double> xyz, const PointHashGrid& grid, double radius,
                                        int bins, double noise, std::size_t sample_count, std::size_t candidates,
                                        const PieceRunner& run = {});
-
-// The `quantile` (0 to 1) of `values`; 0 when there are none.
-double quantile_of(std::vector<double> values, double quantile);
 
 }  // namespace sspc::engine

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "engine/geometry/local_frame.hpp"
+#include "engine/geometry/strided_samples.hpp"
 
 namespace sspc::engine {
 
@@ -18,18 +19,19 @@ constexpr std::size_t kFewestNeighbours = 8;
 constexpr std::size_t kMostNeighbours = 512;
 constexpr std::size_t kSamplePiece = 64;
 
+struct Scratch {
+  std::vector<std::uint32_t> within, fitted;
+};
+
 double bending_at(std::span<const double> xyz, const PointHashGrid& grid, std::size_t i, double radius,
-                  double noise, std::vector<std::uint32_t>& within, std::vector<std::uint32_t>& fitted) {
-  within.clear();
-  grid.for_each_within(&xyz[3 * i], radius, [&](std::uint32_t j) { within.push_back(j); });
-  if (within.size() < kFewestNeighbours) return -1;
+                  double noise, Scratch& s) {
+  s.within.clear();
+  grid.for_each_within(&xyz[3 * i], radius, [&](std::uint32_t j) { s.within.push_back(j); });
+  if (s.within.size() < kFewestNeighbours) return -1;
   // A stride over the whole disc, not its nearest points: the bending is
   // that of the radius asked.
-  std::sort(within.begin(), within.end());
-  const std::size_t kept = std::min(within.size(), kMostNeighbours);
-  fitted.resize(kept);
-  for (std::size_t j = 0; j < kept; ++j) fitted[j] = within[j * within.size() / kept];
-  const PrincipalAxes axes = principal_axes(xyz, fitted);
+  keep_at_stride(s.within, kMostNeighbours, s.fitted);
+  const PrincipalAxes axes = principal_axes(xyz, s.fitted);
   const double excess = std::max(0.0, axes.variances(0) - noise * noise);
   return std::sqrt(excess) / radius;
 }
@@ -41,23 +43,11 @@ double bending_quantile(std::span<const double> xyz, const PointHashGrid& grid, 
   candidates = std::min(candidates, xyz.size() / 3);
   const std::size_t samples = std::min(sample_count, candidates);
   if (samples == 0 || !(radius > 0)) return 0;
-  const double stride = static_cast<double>(candidates) / static_cast<double>(samples);
-  const ItemPieces pieces{samples, kSamplePiece};
-  std::vector<std::vector<double>> parts(pieces.count());
-  run_pieces(run, pieces.count(), [&](std::size_t p) {
-    std::vector<std::uint32_t> within, fitted;
-    for (std::size_t s = pieces.begin(p); s < pieces.end(p); ++s) {
-      const double b = bending_at(xyz, grid, static_cast<std::size_t>(s * stride), radius, noise, within, fitted);
-      if (b >= 0) parts[p].push_back(b);
-    }
-  });
-  std::vector<double> all;
-  for (const auto& part : parts) all.insert(all.end(), part.begin(), part.end());
-  if (all.empty()) return 0;
-  const double rank = std::clamp(quantile, 0.0, 1.0) * static_cast<double>(all.size() - 1);
-  const auto at = all.begin() + static_cast<std::ptrdiff_t>(rank + 0.5);
-  std::nth_element(all.begin(), at, all.end());
-  return *at;
+  return quantile_of(measure_at_stride<Scratch>(samples, candidates, kSamplePiece, run,
+                                                 [&](std::size_t i, Scratch& scratch) {
+                                                   return bending_at(xyz, grid, i, radius, noise, scratch);
+                                                 }),
+                     quantile);
 }
 
 }  // namespace sspc::engine
