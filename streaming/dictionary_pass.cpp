@@ -173,6 +173,7 @@ engine::CodecParameters DictionaryPass::derive_parameters() {
   const engine::SpacingEstimate estimate = pooled.estimate();
   engine::CodecOptions codec = options_.codec;
   engine::CodecParameters params = engine::derive_parameters(estimate, codec);
+  radius_growth_ = codec.radius ? 1 : engine::radius_growth_for_error(estimate, codec.bins, codec.error);
   if (!codec.radius && buckets_.tile_count() > 1 && params.radius > buckets_.halo()) {
     // The halo was sized from the first points of the file; a sample that
     // asks for more would see clipped neighbourhoods at tile borders.

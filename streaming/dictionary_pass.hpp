@@ -62,6 +62,10 @@ class DictionaryPass {
   // expected to hold from them (after learn).
   std::uint64_t sample_seeds() const { return sample_seeds_; }
   double expected_patches() const { return expected_patches_; }
+  // How much the given --error grew R past the density's radius
+  // (engine::radius_growth_for_error; after derive_parameters): each tile
+  // of a tiled file grows its own density's radius as much.
+  double radius_growth() const { return radius_growth_; }
 
  private:
   // Half octaves above the density's radius (params.radius) that the
@@ -75,6 +79,7 @@ class DictionaryPass {
   std::vector<std::unique_ptr<TileEncoding>> windows_;
   std::uint64_t sample_seeds_ = 0;
   double expected_patches_ = 0;
+  double radius_growth_ = 1;
 };
 
 }  // namespace sspc::streaming

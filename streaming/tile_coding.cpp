@@ -135,7 +135,8 @@ FinishedTile TileCoder::code(TileWork& work) const {
   std::unique_ptr<TileEncoding> t = std::move(work.ready);
   if (!t) t = std::make_unique<TileEncoding>(std::move(work.points), context_.frame);
   const RadiusRule& rule = context_.rule;
-  if (!t->prepared()) t->prepare(params, rule.per_tile ? t->radius_scale(params, rule.grow_where_flat) : 0);
+  if (!t->prepared())
+    t->prepare(params, rule.per_tile ? t->radius_scale(params, rule.radius_growth, rule.grow_where_flat) : 0);
   engine::EncodedTile encoded = t->code(omp_, params, !context_.attributes.empty());
   FinishedTile f;
   f.region_min = t->header().region_min;

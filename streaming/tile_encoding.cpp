@@ -95,11 +95,11 @@ std::vector<double> TileEncoding::height_map_misfits(double radius, int bins, do
                                     parallel_pieces());
 }
 
-int TileEncoding::radius_scale(const engine::CodecParameters& params, bool grow_where_flat) {
+int TileEncoding::radius_scale(const engine::CodecParameters& params, double growth, bool grow_where_flat) {
   if (points_.own == 0) return 0;
   const engine::SpacingEstimate spacing = spacing_samples(kTileSpacingSamples).estimate();
-  const int s = engine::radius_scale_for(params, spacing.radius_holding(static_cast<double>(params.bins) * params.bins),
-                                         frame_.halo);
+  const double wanted = spacing.radius_holding(static_cast<double>(params.bins) * params.bins) * growth;
+  const int s = engine::radius_scale_for(params, wanted, frame_.halo);
   if (!grow_where_flat || s == engine::kMaxRadiusScale) return s;
   const double grown = engine::tile_parameters(params, s + 1).radius;
   if (grown > frame_.halo) return s;

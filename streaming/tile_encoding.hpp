@@ -62,11 +62,11 @@ class TileEncoding {
   // (engine/geometry/height_map_misfit.hpp).
   std::vector<double> height_map_misfits(double radius, int bins, double noise, std::size_t count);
 
-  // The radius scale the tile's own density asks for under `params`; with
-  // `grow_where_flat`, a half octave more where its surface stays flat over
-  // that wider radius. At most the halo its points were bucketed with (see
-  // radius_scale_for).
-  int radius_scale(const engine::CodecParameters& params, bool grow_where_flat = false);
+  // The radius scale the tile's own density asks for under `params`, that
+  // density's radius times `growth`; with `grow_where_flat`, a half octave
+  // more where its surface stays flat over that wider radius. At most the
+  // halo its points were bucketed with (see radius_scale_for).
+  int radius_scale(const engine::CodecParameters& params, double growth = 1, bool grow_where_flat = false);
   // Seeds and every patch, per-seed stages in parallel, at the container's
   // radius times 2^(radius_scale / 2).
   void prepare(const engine::CodecParameters& params, int radius_scale = 0);

@@ -20,13 +20,14 @@ DRACO_QP = {"full": list(range(8, 17)), "medium": [8, 9, 10, 12, 14, 16], "large
             "smoke": [8, 11]}
 PCL_QP = {"full": list(range(8, 15)), "medium": [8, 9, 10, 12, 14], "large": [10, 12], "smoke": [8, 11]}
 # sspc: --error as multiples of the noise sspc measures itself (its default;
-# coarser steps trade D2 for rate), then smaller patch radii at that noise
+# coarser steps trade D2 for rate; 16x to 64x reach the low rates of G-PCC
+# trisoup on the small clouds), then smaller patch radii at that noise
 # (more seeds), then --max-error at powers of two of the distance beyond which
 # the default file codes points directly (the direct layer: every input point
 # within it, outliers included), a step of about 6 dB like one Draco qp; the
 # top of sspc's quality and rate range, which on LiDAR scans the radius does
 # not reach (kitti: D2 PSNR falls with a smaller radius).
-SSPC_ERROR_FACTORS = {"full": [4.0, 8.0], "medium": [4.0, 8.0], "large": [4.0], "smoke": [4.0]}
+SSPC_ERROR_FACTORS = {"full": [4.0, 8.0, 16.0, 32.0, 64.0], "medium": [4.0, 8.0], "large": [4.0], "smoke": [4.0]}
 SSPC_RADIUS_FACTORS = {"full": [0.7, 0.5], "medium": [0.7, 0.5], "large": [0.7], "smoke": []}
 SSPC_MAX_ERROR_FACTORS = {"full": [2.0, 1.0, 0.5, 0.25], "medium": [], "large": [], "smoke": []}
 

@@ -4,14 +4,19 @@ defaults on both halves.
 
   split_sweep.py run --sspc BIN --out rows.csv [--half tuning|checking] [--only a,b]
   split_sweep.py report BEFORE.csv AFTER.csv
+  split_sweep.py peers ROWS.csv [ROWS.csv ...] [--peers peers.csv]
 
 `run` measures, per cloud, the default, --error 4x and 8x the noise the
-default measured (the range near the noise floor) and --max-error 2, 1, 0.5
-and 0.25 times the default's direct coding distance (the rest of the bench's
-sweep); every distortion figure comes from `sspc compare --json`.
+default measured (the range near the noise floor), --error 16x, 32x and 64x
+(the low-rate end) and --max-error 2, 1, 0.5 and 0.25 times the default's
+direct coding distance (the rest of the bench's sweep); every distortion figure comes from `sspc compare --json`.
 `report` prints, per cloud and half, the BD-rate of AFTER against BEFORE on
 D2 and D1 PSNR over both ranges, the default's bytes and D2, and the decoded
-point count over the input's at every setting."""
+point count over the input's at every setting.
+`peers` prints, per cloud of the rows that peers.csv has G-PCC trisoup rows
+for, the lowest D2 PSNR sspc and trisoup reach and sspc's BD-rate on D2
+against G-PCC trisoup and octree over the range they share (rows of several
+files are pooled: a sweep and a run of extra settings)."""
 import argparse
 import csv
 import json
@@ -26,7 +31,7 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 SOURCE = os.path.dirname(os.path.dirname(HERE))
 FIELDS = ["half", "cloud", "setting", "points_in", "points_out", "bytes", "d1_psnr", "d2_psnr", "error",
           "radius", "direct_error", "seeds", "direct_points"]
-ERROR_FACTORS = [4.0, 8.0]
+ERROR_FACTORS = [4.0, 8.0, 16.0, 32.0, 64.0]
 MAX_ERROR_FACTORS = [2.0, 1.0, 0.5, 0.25]
 NEAR_FLOOR = ("default", "error 4x", "error 8x")
 
@@ -145,6 +150,36 @@ def report(args):
               f"{ratios(b)} → {ratios(a)} |")
 
 
+def read_peer_curves(path):
+    curves = {}
+    with open(path, encoding="utf-8") as f:
+        for r in csv.DictReader(f):
+            curves.setdefault(r["cloud"], {}).setdefault(r["codec"], []).append(
+                (float(r["bpp"]), float(r["d2_psnr"])))
+    return curves
+
+
+def peers(args):
+    rows = {}
+    for path in args.rows:
+        for key, cloud_rows in load(path).items():
+            rows.setdefault(key[1], {}).update({r["setting"]: r for r in cloud_rows})
+    peer = read_peer_curves(args.peers)
+    print("| cloud | lowest D2 dB, sspc | lowest D2 dB, trisoup | BD-rate D2 vs trisoup | over dB | "
+          "BD-rate D2 vs G-PCC octree | over dB |")
+    print("|---|---:|---:|---:|---|---:|---|")
+    for cloud in sorted(rows):
+        if "gpcc_trisoup" not in peer.get(cloud, {}):
+            continue
+        ours = [(8 * float(r["bytes"]) / int(r["points_in"]), float(r["d2_psnr"])) for r in rows[cloud].values()]
+        cells = [f"{min(d for _, d in ours):.2f}", f"{min(d for _, d in peer[cloud]['gpcc_trisoup']):.2f}"]
+        for codec in ("gpcc_trisoup", "gpcc_octree"):
+            result = bdrate.bd_rate(ours, peer[cloud].get(codec, []))
+            span = f"{result.lo:.1f}–{result.hi:.1f}" if result.lo is not None else result.reason
+            cells += [percent(result), span]
+        print(f"| {cloud} | " + " | ".join(cells) + " |")
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     sub = parser.add_subparsers(dest="command", required=True)
@@ -160,8 +195,11 @@ def main():
     p = sub.add_parser("report")
     p.add_argument("before")
     p.add_argument("after")
+    q = sub.add_parser("peers")
+    q.add_argument("rows", nargs="+")
+    q.add_argument("--peers", default=os.path.join(SOURCE, "..", "shared", "peers", "peers.csv"))
     args = parser.parse_args()
-    sweep(args) if args.command == "run" else report(args)
+    {"run": sweep, "report": report, "peers": peers}[args.command](args)
 
 
 if __name__ == "__main__":

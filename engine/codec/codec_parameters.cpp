@@ -31,6 +31,15 @@ constexpr double kSeedStepPerRadius = 1.0 / 8;
 constexpr double kDirectErrorPerNoise = 4;
 constexpr double kDirectErrorPerRadius = 1.0 / 8;
 
+// Up to twice the noise the patches stay at the density's radius (the
+// core targets at the noise level are held there); past it R grows with
+// E. On the tuning half (bunny-scans-merged, autzen, kitti) a larger R at
+// the same E reached a lower rate at equal D2 than a larger E at the same
+// R (docs/results.md, "the low-rate end").
+constexpr double kErrorBeforeRadiusGrowth = 2;
+constexpr double kRadiusGrowthPerError = 1;
+constexpr double kMostRadiusGrowth = 4;
+
 double default_direct_error(const CodecParameters& p) {
   return std::max(kDirectErrorPerNoise * p.target_error, kDirectErrorPerRadius * p.radius);
 }
@@ -47,7 +56,8 @@ CodecParameters derive_parameters(const SpacingEstimate& spacing,
   p.bins = options.bins;
   require(p.bins >= 4 && p.bins <= 64, "--bins must be within 4..64");
   const double samples = static_cast<double>(p.bins) * p.bins;
-  p.radius = options.radius ? *options.radius : spacing.radius_holding(samples);
+  p.radius = options.radius ? *options.radius
+                            : spacing.radius_holding(samples) * radius_growth_for_error(spacing, p.bins, options.error);
   if (!(p.radius > 0) || !std::isfinite(p.radius))
     throw Error(ErrorCode::InvalidArgument,
                 "cannot derive a patch radius: the cloud has no measurable spacing "
@@ -75,6 +85,17 @@ CodecParameters derive_parameters(const SpacingEstimate& spacing,
   p.direct_point_fill = true;
   validate_parameters(p);
   return p;
+}
+
+double radius_growth_for_error(const SpacingEstimate& spacing, int bins, std::optional<double> error) {
+  if (!error) return 1;
+  const double density_radius = spacing.radius_holding(static_cast<double>(bins) * bins);
+  // The noise as the default error takes it (a noise-free cloud gets a
+  // thousandth of R).
+  const double noise = std::max(spacing.plane_fit_residual, density_radius * 1e-3);
+  if (!(noise > 0) || !std::isfinite(noise) || !(*error > kErrorBeforeRadiusGrowth * noise)) return 1;
+  const double growth = std::pow(*error / (kErrorBeforeRadiusGrowth * noise), kRadiusGrowthPerError);
+  return std::min(growth, kMostRadiusGrowth);
 }
 
 double error_moving_direct_points(const CodecParameters& p) {

@@ -1,10 +1,12 @@
 // Codec parameters: defaults derived from the spacing, range checks, and the
 // parameters blob (exact round trip; every damaged or invalid blob refused).
 #include <catch2/catch.hpp>
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <functional>
 #include <limits>
+#include <optional>
 #include <vector>
 
 #include "engine/codec/codec_parameters.hpp"
@@ -356,4 +358,39 @@ TEST_CASE("the default dictionary grows with the patches it serves", "[codec][pa
   CHECK(default_atom_count(32'805) == 32);    // a 5 M point city scene
   CHECK(default_atom_count(3.3e6) == 32);     // 500 M points
   for (double n = 1000; n < 1e6; n *= 1.3) CHECK(default_atom_count(n) <= default_atom_count(1.3 * n));
+}
+
+TEST_CASE("past twice the noise the default radius grows with the error, at most 4x", "[codec][parameters]") {
+  using sspc::engine::radius_growth_for_error;
+  const SpacingEstimate s = grid_spacing();
+  const double noise = s.plane_fit_residual;
+  const double density_radius = s.radius_holding(256);
+  CHECK(radius_growth_for_error(s, 16, std::nullopt) == 1);
+  // The default and errors up to twice the noise keep the density's radius.
+  for (double multiple : {0.5, 1.0, 1.5, 2.0}) {
+    CodecOptions o;
+    o.error = multiple * noise;
+    CHECK(radius_growth_for_error(s, 16, o.error) == 1);
+    CHECK(derive_parameters(s, o).radius == derive_parameters(s, CodecOptions{}).radius);
+  }
+  double previous = 1;
+  for (double multiple : {3.0, 4.0, 8.0, 16.0, 64.0}) {
+    CodecOptions o;
+    o.error = multiple * noise;
+    const double growth = radius_growth_for_error(s, 16, o.error);
+    INFO(multiple << "x the noise: growth " << growth);
+    CHECK(growth > 1);
+    CHECK(growth >= previous);
+    CHECK(growth <= 4);
+    CHECK(growth == Approx(std::min(multiple / 2, 4.0)).epsilon(1e-12));
+    const CodecParameters p = derive_parameters(s, o);
+    CHECK(p.radius == Approx(density_radius * growth).epsilon(1e-12));
+    CHECK(p.direct_error == Approx(std::max(4 * p.target_error, p.radius / 8)).epsilon(1e-15));
+    previous = growth;
+  }
+  // A given radius is the user's, whatever the error.
+  CodecOptions given;
+  given.error = 64 * noise;
+  given.radius = 0.3;
+  CHECK(derive_parameters(s, given).radius == 0.3);
 }
