@@ -32,13 +32,15 @@ constexpr double kDirectErrorPerNoise = 4;
 constexpr double kDirectErrorPerRadius = 1.0 / 8;
 
 // Up to twice the noise the patches stay at the density's radius (the
-// core targets at the noise level are held there); past it R grows with
-// E. On the tuning half (bunny-scans-merged, autzen, kitti) a larger R at
-// the same E reached a lower rate at equal D2 than a larger E at the same
-// R (docs/results.md, "the low-rate end").
+// core targets at the noise level are held there); past it R grows as the
+// square root of E (a patch's sagitta, R^2 / 2r, then grows with E), so
+// that it still grows at 64x the noise. Growth in proportion to E, capped
+// at 4x, lost 6-9 dB of D2 from 4x to 8x on the bunny and the generated
+// city and stopped lowering the rate past 8x (docs/results.md, "the
+// low-rate end").
 constexpr double kErrorBeforeRadiusGrowth = 2;
-constexpr double kRadiusGrowthPerError = 1;
-constexpr double kMostRadiusGrowth = 4;
+constexpr double kRadiusGrowthPerError = 0.5;
+constexpr double kMostRadiusGrowth = 8;
 
 double default_direct_error(const CodecParameters& p) {
   return std::max(kDirectErrorPerNoise * p.target_error, kDirectErrorPerRadius * p.radius);

@@ -71,8 +71,8 @@ CodecParameters derive_parameters(const SpacingEstimate& spacing,
 // How much larger than the density's radius (about bins^2 points per
 // patch) the default radius is at accuracy `error` over a surface of this
 // spacing: 1 without an error or up to kErrorBeforeRadiusGrowth x the noise
-// (the error the default takes), then in proportion to the error past it,
-// up to kMostRadiusGrowth. A patch's fixed cost (seed, frame, support,
+// (the error the default takes), then as the square root of the error past
+// it, up to kMostRadiusGrowth (8). A patch's fixed cost (seed, frame, support,
 // density) does not fall with the error, its coefficients do: with R held,
 // the rate stops falling once they are few.
 double radius_growth_for_error(const SpacingEstimate& spacing, int bins, std::optional<double> error);

@@ -360,7 +360,8 @@ TEST_CASE("the default dictionary grows with the patches it serves", "[codec][pa
   for (double n = 1000; n < 1e6; n *= 1.3) CHECK(default_atom_count(n) <= default_atom_count(1.3 * n));
 }
 
-TEST_CASE("past twice the noise the default radius grows with the error, at most 4x", "[codec][parameters]") {
+TEST_CASE("past twice the noise the default radius grows as the root of the error, at most 8x",
+          "[codec][parameters]") {
   using sspc::engine::radius_growth_for_error;
   const SpacingEstimate s = grid_spacing();
   const double noise = s.plane_fit_residual;
@@ -374,15 +375,15 @@ TEST_CASE("past twice the noise the default radius grows with the error, at most
     CHECK(derive_parameters(s, o).radius == derive_parameters(s, CodecOptions{}).radius);
   }
   double previous = 1;
-  for (double multiple : {3.0, 4.0, 8.0, 16.0, 64.0}) {
+  for (double multiple : {3.0, 4.0, 8.0, 16.0, 64.0, 128.0, 512.0}) {
     CodecOptions o;
     o.error = multiple * noise;
     const double growth = radius_growth_for_error(s, 16, o.error);
     INFO(multiple << "x the noise: growth " << growth);
     CHECK(growth > 1);
     CHECK(growth >= previous);
-    CHECK(growth <= 4);
-    CHECK(growth == Approx(std::min(multiple / 2, 4.0)).epsilon(1e-12));
+    CHECK(growth <= 8);
+    CHECK(growth == Approx(std::min(std::sqrt(multiple / 2), 8.0)).epsilon(1e-12));
     const CodecParameters p = derive_parameters(s, o);
     CHECK(p.radius == Approx(density_radius * growth).epsilon(1e-12));
     CHECK(p.direct_error == Approx(std::max(4 * p.target_error, p.radius / 8)).epsilon(1e-15));
