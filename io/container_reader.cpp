@@ -272,20 +272,29 @@ void ContainerReader::check_frames(std::uint64_t index_offset) const {
   }
 }
 
-void ContainerReader::adopt_scanned_tiles(std::vector<TileIndexEntry> tiles) {
+void ContainerReader::adopt_scanned_tiles(std::vector<TileIndexEntry> tiles, std::vector<std::string> lost) {
   const auto refuse = [&](const std::string& what) {
     throw Error(ErrorCode::InvalidArgument, source_->name() + ": scanned tiles refused: " + what);
   };
   if (index_problem_.empty()) refuse("the file's own index was read");
+  if (!lost.empty() && lost.size() != tiles.size()) refuse("a lost mark for some tiles only");
   std::uint64_t expected = data_offset_;
   for (std::size_t i = 0; i < tiles.size(); ++i) {
     const TileIndexEntry& t = tiles[i];
-    if (t.offset != expected || t.size < frame_header_size() || t.size > file_size_ - t.offset)
+    const bool whole = lost.empty() || lost[i].empty();
+    if (t.offset != expected || (whole && t.size < frame_header_size()) || t.size > file_size_ - t.offset)
       refuse("tile " + std::to_string(i) + " does not start where the frames before it end, or leaves the file");
     if (!bbox_problem(t.bbox_min, t.bbox_max).empty()) refuse("tile " + std::to_string(i) + ": a bad region");
     expected = t.offset + t.size;
   }
   tiles_ = std::move(tiles);
+  lost_ = std::move(lost);
+}
+
+const std::string& ContainerReader::lost_reason(std::size_t i) const {
+  static const std::string kReadable;
+  tile(i);  // the range check
+  return lost_.empty() ? kReadable : lost_[i];
 }
 
 const TileIndexEntry& ContainerReader::tile(std::size_t i) const {
@@ -303,6 +312,9 @@ std::size_t ContainerReader::frame_header_size() const {
 
 std::uint64_t ContainerReader::payload_size(std::size_t i) const {
   const TileIndexEntry& t = tile(i);
+  // Every read of a frame starts here, so a lost tile is refused once.
+  // The reason names the file, the byte offset and the tile already.
+  if (!lost_reason(i).empty()) throw Error(ErrorCode::Corrupted, "lost in the salvage: " + lost_reason(i));
   if (attributes_.empty()) return t.size - kTileFrameHeaderSize;
   std::array<std::uint8_t, 4> size{};
   read_exact_at(*source_, t.offset + kTileFrameHeaderSize, size, "tile payload size");

@@ -72,9 +72,15 @@ class ContainerReader {
   // their frames, in the place of index entries: contiguous from
   // frames_offset(), in tile order, within the file, each with the
   // checksum the index would hold (ScannedFrame::checksum) and its region
-  // from its tile header. Throws InvalidArgument when the index was read
-  // or the entries break those rules.
-  void adopt_scanned_tiles(std::vector<TileIndexEntry> tiles);
+  // from its tile header. A tile whose frame was damaged, known only
+  // because a later frame carries a higher number, is lost: `lost` (empty,
+  // or one entry per tile) holds why, its entry the damaged bytes (possibly
+  // none) and the file's bounds as its region, and reading it throws
+  // Corrupted with that reason. Throws InvalidArgument when the index was
+  // read or the entries break those rules.
+  void adopt_scanned_tiles(std::vector<TileIndexEntry> tiles, std::vector<std::string> lost = {});
+  // Why tile i was lost in a salvage; empty for a tile that can be read.
+  const std::string& lost_reason(std::size_t i) const;
 
   std::uint64_t file_size() const { return file_size_; }
   std::uint32_t version() const { return version_; }
@@ -103,6 +109,7 @@ class ContainerReader {
   std::vector<std::uint8_t> metadata_;
   std::uint64_t data_offset_ = 0;  // first byte after the blobs
   std::vector<TileIndexEntry> tiles_;
+  std::vector<std::string> lost_;  // empty, or a reason (maybe empty) per tile
   std::string index_problem_;
 };
 

@@ -15,6 +15,10 @@ namespace {
 // it has what it needs or the file ends.
 constexpr std::size_t kFirstHeadBytes = 4096;
 constexpr std::size_t kSectionEntryBytes = 7;  // u16 attribute, u8 step exponent, u32 size
+// A resync reads the file forward in windows of this size, each overlapping
+// the one before by a frame header less a byte, so no magic and number are
+// missed at a window's edge.
+constexpr std::size_t kResyncWindowBytes = std::size_t{1} << 16;
 
 std::string tile_name(std::uint32_t tile) { return "tile " + std::to_string(tile) + ": "; }
 
@@ -40,6 +44,28 @@ std::optional<ScannedFrame> FrameScanner::next() {
     stop_reason_ = e.what();
     return std::nullopt;
   }
+}
+
+bool FrameScanner::resync(std::uint64_t from, std::uint32_t least_tile) {
+  const std::uint64_t file_size = source_.size();
+  std::vector<std::uint8_t> window(kResyncWindowBytes);
+  for (std::uint64_t at = from; at + kTileFrameHeaderSize <= file_size;) {
+    const std::size_t n = static_cast<std::size_t>(std::min<std::uint64_t>(window.size(), file_size - at));
+    read_exact_at(source_, at, std::span(window).first(n), "tile frames, searching for the next frame");
+    for (std::size_t i = 0; i + kTileFrameHeaderSize <= n; ++i) {
+      if (!std::equal(kTileFrameMagic.begin(), kTileFrameMagic.end(), window.begin() + static_cast<std::ptrdiff_t>(i)))
+        continue;
+      const std::uint32_t number = load_le<std::uint32_t>(window.data() + i + 4);
+      if (number < least_tile || number >= kMaxTileCount) continue;
+      position_ = at + i;
+      next_tile_ = number;
+      stop_reason_.clear();
+      return true;
+    }
+    if (n < window.size()) break;
+    at += n - (kTileFrameHeaderSize - 1);
+  }
+  return false;
 }
 
 ScannedFrame FrameScanner::read_frame() const {

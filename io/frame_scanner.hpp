@@ -53,9 +53,19 @@ class FrameScanner {
   // The frame at position(), numbered next_tile(), when its framing is
   // whole (its bytes inside the file, its magic and number right, a version
   // 6 section matching its checksum); then position() moves past it.
-  // Otherwise nullopt, for good: stop_reason() says why, naming the file,
-  // the tile and the byte offset. Throws only Io.
+  // Otherwise nullopt: stop_reason() says why, naming the file, the tile
+  // and the byte offset, and next() gives nothing more until resync().
+  // Throws only Io.
   std::optional<ScannedFrame> next();
+
+  // Resumes the scan past damaged bytes: at the first offset >= `from`
+  // where a frame magic is followed by a tile number >= `least_tile`
+  // (frame numbers only grow), which becomes position() and next_tile().
+  // Finds a candidate only: four bytes of a payload can read "STIL", so the
+  // caller still accepts a frame only when its payload decodes. False when
+  // the file holds no further candidate; the scan then stays stopped.
+  // Throws only Io.
+  bool resync(std::uint64_t from, std::uint32_t least_tile);
 
   std::uint64_t position() const { return position_; }
   std::uint32_t next_tile() const { return next_tile_; }

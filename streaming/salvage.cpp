@@ -58,17 +58,58 @@ io::FrameScanner scanner_for(const io::ContainerReader& reader, const DecodingCo
 std::string salvage_summary(const std::string& file, const SalvageReport& r) {
   std::string s = file + ": the tile index is unusable (" + r.index_problem + "); scanning the frames from byte " +
                   std::to_string(r.frames_begin) + " ";
+  std::size_t known = r.tiles;
+  for (const LostTiles& l : r.lost) known += l.last - l.first + 1;
   if (r.tiles == 0) {
     s += "recovered no tile";
   } else {
-    s += "recovered " + std::to_string(r.tiles) + (r.tiles == 1 ? " tile (tile 0" : " tiles (tiles 0 to ") +
-         (r.tiles == 1 ? "" : std::to_string(r.tiles - 1)) + "), whose frames end at byte " +
+    const std::string span = known == 1 ? "tile 0" : "tiles 0 to " + std::to_string(known - 1);
+    s += "recovered " + std::to_string(r.tiles) + (r.tiles == 1 ? " tile" : " tiles") +
+         (r.lost.empty() ? " (" + span + ")" : " of " + span) + ", whose frames end at byte " +
          std::to_string(r.frames_end) + " of " + std::to_string(r.file_size);
   }
+  for (const LostTiles& l : r.lost)
+    s += "; " + (l.first == l.last ? "tile " + std::to_string(l.first) + " is"
+                                   : "tiles " + std::to_string(l.first) + " to " + std::to_string(l.last) + " are") +
+         " lost, bytes " + std::to_string(l.offset) + " to " + std::to_string(l.end) + " (" + l.reason + ")";
   s += "; the scan stopped there (" + r.stop_reason + "): ";
-  s += r.tiles == 0 ? "every tile is lost" : "any tile after tile " + std::to_string(r.tiles - 1) + " is lost";
+  s += r.tiles == 0 ? "every tile is lost" : "any tile after tile " + std::to_string(known - 1) + " is lost";
   return s;
 }
+
+namespace {
+
+// The tiles the scan has so far, the lost ones marked, as the reader will
+// adopt them.
+struct ScannedTiles {
+  std::vector<io::TileIndexEntry> entries;
+  std::vector<std::string> lost;  // a reason per entry, empty when taken
+  std::size_t taken = 0;
+
+  void take(io::TileIndexEntry e) {
+    entries.push_back(e);
+    lost.emplace_back();
+    ++taken;
+  }
+  // Tiles from entries.size() up to `next_tile` (not included), lost to the
+  // damage in [offset, end): the first holds its bytes, the others none;
+  // each has the file's bounds as its region.
+  void lose(std::uint32_t next_tile, std::uint64_t offset, std::uint64_t end, const std::string& reason,
+            const io::ContainerHeader& header, SalvageReport& report) {
+    report.lost.push_back({static_cast<std::uint32_t>(entries.size()), next_tile - 1, offset, end, reason});
+    while (entries.size() < next_tile) {
+      io::TileIndexEntry e;
+      e.bbox_min = header.bbox_min;
+      e.bbox_max = header.bbox_max;
+      e.offset = entries.empty() ? offset : entries.back().offset + entries.back().size;
+      e.size = end - e.offset;
+      entries.push_back(e);
+      lost.push_back(reason);
+    }
+  }
+};
+
+}  // namespace
 
 SalvageReport salvage_tiles(io::ContainerReader& reader, const DecodingContext& context) {
   SalvageReport report;
@@ -79,20 +120,36 @@ SalvageReport salvage_tiles(io::ContainerReader& reader, const DecodingContext& 
   if (!reader.attributes().empty()) stored = io::parse_attribute_blob(reader.attributes(), reader.name());
 
   io::FrameScanner scanner = scanner_for(reader, context);
-  std::vector<io::TileIndexEntry> tiles;
-  while (const std::optional<io::ScannedFrame> frame = scanner.next()) {
-    try {
-      tiles.push_back(accepted_entry(*frame, context, stored, reader.name()));
-    } catch (const Error& e) {
-      if (e.code() == ErrorCode::Io) throw;
-      report.stop_reason = e.what();
-      break;
+  ScannedTiles tiles;
+  std::string damage;           // why the frame at damage_at was not taken
+  std::uint64_t damage_at = 0;
+  for (;;) {
+    std::optional<io::ScannedFrame> frame = scanner.next();
+    if (frame) {
+      try {
+        const io::TileIndexEntry e = accepted_entry(*frame, context, stored, reader.name());
+        if (!damage.empty()) tiles.lose(frame->tile, damage_at, frame->offset, damage, reader.header(), report);
+        damage.clear();
+        tiles.take(e);
+        report.frames_end = frame->offset + frame->size;
+        continue;
+      } catch (const Error& e) {
+        if (e.code() == ErrorCode::Io) throw;
+        if (damage.empty()) damage = e.what(), damage_at = frame->offset;
+      }
+    } else if (damage.empty()) {
+      damage = scanner.stop_reason();
+      damage_at = scanner.position();
     }
-    report.frames_end = frame->offset + frame->size;
+    // Past the damage: frames follow each other with no gaps, so the tile
+    // whose frame should have started at damage_at is lost, and the scan
+    // goes on at the next frame numbered after it.
+    const std::uint64_t from = (frame ? frame->offset : scanner.position()) + 1;
+    if (!scanner.resync(from, static_cast<std::uint32_t>(tiles.entries.size() + 1))) break;
   }
-  if (report.stop_reason.empty()) report.stop_reason = scanner.stop_reason();
-  report.tiles = tiles.size();
-  reader.adopt_scanned_tiles(std::move(tiles));
+  report.stop_reason = damage;
+  report.tiles = tiles.taken;
+  reader.adopt_scanned_tiles(std::move(tiles.entries), std::move(tiles.lost));
   return report;
 }
 

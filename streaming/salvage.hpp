@@ -10,15 +10,27 @@
 #include <cstddef>
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "io/container_reader.hpp"
 #include "streaming/tile_reading.hpp"
 
 namespace sspc::streaming {
 
+// Tiles first to last whose frames were damaged: the scan found a later
+// frame at `end`, past the damage that starts at `offset`.
+struct LostTiles {
+  std::uint32_t first = 0;
+  std::uint32_t last = 0;
+  std::uint64_t offset = 0;
+  std::uint64_t end = 0;
+  std::string reason;  // why the first of them was not taken
+};
+
 struct SalvageReport {
   std::string index_problem;     // why the footer or the tile index could not be used
-  std::size_t tiles = 0;         // recovered: tiles 0 to tiles - 1
+  std::size_t tiles = 0;         // recovered: tiles 0 to tiles + lost ones - 1, but the lost
+  std::vector<LostTiles> lost;   // in tile order, between recovered tiles
   std::uint64_t frames_begin = 0;  // where the frames start (the end of the blobs)
   std::uint64_t frames_end = 0;  // where the last recovered frame ends (frames_begin with none)
   std::uint64_t file_size = 0;
@@ -33,9 +45,11 @@ std::string salvage_summary(const std::string& file, const SalvageReport& report
 // each accepted only when its framing is whole and its payload decodes
 // fully (every stream consumed exactly, the tile header valid; version 6:
 // the attribute section matches its XXH64 and its stream table fits the
-// attribute blob). The scan stops at the first frame that does not pass:
-// it and everything after it are lost. The reader then holds the accepted
-// tiles in place of its index, their regions from their tile headers.
+// attribute blob). Past a frame that does not pass, the scan looks for the
+// next frame magic with a higher tile number and goes on from there: the
+// tiles between are lost, and so is whatever follows the last frame taken.
+// The reader then holds the accepted tiles in place of its index, their
+// regions from their tile headers, and the lost ones marked as such.
 // Throws only Io, and what the attribute blob's parser throws.
 SalvageReport salvage_tiles(io::ContainerReader& reader, const DecodingContext& context);
 

@@ -64,6 +64,13 @@ sspc_add_fuzzer(fuzz_tile_decoder sspc::engine)
 sspc_add_fuzzer(fuzz_attribute_decoder sspc::engine_attributes)
 # One tile of kept points, after its tile header.
 sspc_add_fuzzer(fuzz_kept_points sspc::engine)
+# A damaged container salvaged by scanning its frames: the two streaming
+# sources the scan needs, not the streaming library with its jobs.
+sspc_add_fuzzer(fuzz_salvage sspc::engine)
+target_sources(fuzz_salvage PRIVATE ${PROJECT_SOURCE_DIR}/streaming/salvage.cpp
+                                    ${PROJECT_SOURCE_DIR}/streaming/tile_reading.cpp)
+target_include_directories(fuzz_salvage PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(fuzz_salvage PRIVATE sspc::io TBB::tbb)
 
 # Every fuzz target and nothing else: `cmake --build build-fuzz --target
 # sspc_fuzzers` skips the tools, tests and benchmarks this tree does not need.

@@ -13,4 +13,5 @@ set(SSPC_FUZZ_TARGETS
   fuzz_attribute_decoder:attribute_decoder
   fuzz_laz_layered:fuzz_laz_layered
   fuzz_kept_points:fuzz_kept_points
+  fuzz_salvage:fuzz_salvage
 )

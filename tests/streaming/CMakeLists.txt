@@ -35,6 +35,8 @@ sspc_add_test(sspc_resume_tests
 sspc_add_test(sspc_salvage_tests
   SOURCES salvage_test.cpp frame_scanner_test.cpp
   LIBS sspc::streaming)
+target_compile_definitions(sspc_salvage_tests PRIVATE
+  SSPC_FUZZ_CORPUS="${PROJECT_SOURCE_DIR}/tests/fuzz/corpus")
 
 # Several files as one scene: a split relief, frames that disagree.
 sspc_add_test(sspc_multi_file_tests

@@ -141,3 +141,30 @@ TEST_CASE("frame scanner: a frame with another tile number stops the scan", "[io
   CHECK(stop.find("carries tile number 7") != std::string::npos);
   CHECK(stop.find("byte offset " + std::to_string(c.index[2].offset + 4)) != std::string::npos);
 }
+
+TEST_CASE("frame scanner: a resync finds the next frame magic with a number high enough, at any window edge",
+          "[streaming][salvage]") {
+  // Bytes that are no container: zeros, with frame headers planted where a
+  // search window (64 KiB, each overlapping the last by 7 bytes) ends.
+  const std::size_t window = std::size_t{1} << 16;
+  for (const std::uint64_t planted : {std::uint64_t{window - 8}, std::uint64_t{window - 5}, std::uint64_t{window - 3},
+                                      std::uint64_t{window}, std::uint64_t{2 * window - 10}}) {
+    INFO("a frame header planted at byte " << planted);
+    std::vector<std::uint8_t> b(3 * window, 0);
+    const auto plant = [&](std::uint64_t at, std::uint32_t number) {
+      std::array<std::uint8_t, sspc::io::kTileFrameHeaderSize> h{};
+      sspc::io::encode_tile_frame_header(number, h);
+      std::copy(h.begin(), h.end(), b.begin() + static_cast<std::ptrdiff_t>(at));
+    };
+    plant(100, 2);      // numbered too low: passed over
+    plant(planted, 5);
+    const auto source = sspc::io::memory_source(b, "zeros.sspc");
+    FrameScanner scanner(*source, 0, FrameLayout::Plain, fake_measure);
+    CHECK_FALSE(scanner.next());
+    REQUIRE(scanner.resync(1, 3));
+    CHECK(scanner.position() == planted);
+    CHECK(scanner.next_tile() == 5);
+    CHECK(scanner.stop_reason().empty());
+    CHECK_FALSE(scanner.resync(planted + 1, 3));  // nothing after it
+  }
+}

@@ -154,6 +154,24 @@ std::vector<TileIndexEntry> scanned(const SalvageFixture& f, std::vector<std::ui
   return tiles;
 }
 
+// As scanned, for a file with damaged frames: the reader's tiles, lost
+// ones included (their reads refused).
+std::vector<TileIndexEntry> scanned_with_lost(const SalvageFixture& f, std::vector<std::uint8_t> b,
+                                              sspc::streaming::SalvageReport& report) {
+  auto reader = sspc::io::ContainerReader::from_source_tolerating_index(
+      sspc::io::memory_source(std::move(b), "damaged.sspc"));
+  REQUIRE_FALSE(reader.index_problem().empty());
+  report = sspc::streaming::salvage_tiles(reader, sspc::streaming::decoding_context(reader));
+  CHECK(report.frames_begin == f.frames_begin());
+  std::vector<TileIndexEntry> tiles;
+  for (std::size_t t = 0; t < reader.tile_count(); ++t) {
+    tiles.push_back(reader.tile(t));
+    if (!reader.lost_reason(t).empty())
+      CHECK(sspc::test::error_code_of([&] { reader.read_tile_payload(t); }) == sspc::ErrorCode::Corrupted);
+  }
+  return tiles;
+}
+
 // What a scanned tile must equal: the intact index's entry, but for the
 // point count, which no frame carries.
 std::vector<TileIndexEntry> expected_entries(const SalvageFixture& f, std::size_t k) {
@@ -308,4 +326,92 @@ TEST_CASE("salvage: kept points without attributes (their heads measured) cut an
   REQUIRE(f.bytes[8] == 5);
   check_cuts_between_and_after_frames(f);
   check_cuts_inside_frames(f);
+}
+
+namespace {
+
+// The fixture with its index and footer cut off and one byte of each frame
+// in `damaged` changed (its payload's middle, or its magic): the scan goes
+// on past each damaged frame and gives back every other tile.
+void check_damage_before_the_cut(const SalvageFixture& f, const std::vector<std::size_t>& damaged, bool magic) {
+  REQUIRE(f.frames.size() == kTiles);
+  std::vector<std::uint8_t> b = f.cut(f.frames_end());
+  for (const std::size_t t : damaged) b[f.frames[t].offset + (magic ? 1 : f.frames[t].size / 2)] ^= 0x5a;
+  INFO("frames " << damaged.front() << " to " << damaged.back() << " damaged " << (magic ? "in their magic" : "inside"));
+  sspc::streaming::SalvageReport report;
+  const std::vector<TileIndexEntry> tiles = scanned_with_lost(f, b, report);
+  REQUIRE(tiles.size() == kTiles);
+  CHECK(report.tiles == kTiles - damaged.size());
+  for (std::size_t t = 0; t < kTiles; ++t) {
+    if (std::find(damaged.begin(), damaged.end(), t) != damaged.end()) continue;
+    TileIndexEntry want = f.frames[t];
+    want.point_count = 0;
+    CHECK(tiles[t] == want);
+  }
+  // Consecutive damaged frames are one lost run; the last frame is whole.
+  REQUIRE_FALSE(report.lost.empty());
+  CHECK(report.lost.front().first == damaged.front());
+  CHECK(report.lost.back().last == damaged.back());
+  CHECK(report.lost.front().offset == f.frames[damaged.front()].offset);
+  CHECK(report.frames_end == f.frames_end());
+
+  // Decoded, the output is every other tile's points, in tile order, and
+  // the lost ones are reported skipped.
+  DecompressOptions o;
+  o.skip_corrupt = true;
+  o.fail_after_salvage = false;
+  o.input = f.save(b, "damaged.sspc");
+  o.output = f.dir.file("salvaged.ply");
+  std::filesystem::remove(o.output);
+  const auto decoded = sspc::streaming::decompress_file(o);
+  PointBlock want;
+  want.set_attribute_fields(f.fields);
+  for (std::size_t t = 0; t < kTiles; ++t)
+    if (std::find(damaged.begin(), damaged.end(), t) == damaged.end()) want.append_all(f.tile_points[t]);
+  CHECK(same_points(sspc::io::read_all(*sspc::io::open_point_reader(o.output)), want));
+  REQUIRE(decoded.skipped.size() == damaged.size());
+  CHECK(decoded.skipped.front().reason.find("lost") != std::string::npos);
+  const std::string summary = sspc::streaming::salvage_summary("damaged.sspc", *decoded.salvage);
+  CHECK(summary.find(" lost, bytes " + std::to_string(f.frames[damaged.front()].offset)) != std::string::npos);
+
+  // verify names the lost tiles as bad ones.
+  const auto check = sspc::streaming::check_container(o.input);
+  CHECK_FALSE(check.passed());
+  CHECK(check.tiles == kTiles);
+  CHECK(check.bad_tiles.size() == damaged.size());
+}
+
+}  // namespace
+
+TEST_CASE("salvage: the scan goes on past a damaged frame to the tiles after it", "[streaming][salvage]") {
+  for (const bool attributes : {false, true}) {
+    const SalvageFixture f(attributes ? "salvage-resync-v6" : "salvage-resync-v5", attributes);
+    for (const bool magic : {false, true}) {
+      check_damage_before_the_cut(f, {2}, magic);
+      check_damage_before_the_cut(f, {0}, magic);
+      check_damage_before_the_cut(f, {3, 4}, magic);
+    }
+  }
+}
+
+TEST_CASE("salvage: the fuzz seeds, damaged files all, each give back tiles and account for every one",
+          "[streaming][salvage][corpus]") {
+  const std::filesystem::path dir = std::filesystem::path(SSPC_FUZZ_CORPUS) / "fuzz_salvage";
+  REQUIRE(std::filesystem::is_directory(dir));
+  std::size_t files = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(dir)) {
+    CAPTURE(entry.path().filename().string());
+    auto reader = sspc::io::ContainerReader::from_source_tolerating_index(
+        sspc::io::open_file_source(entry.path().string()));
+    REQUIRE_FALSE(reader.index_problem().empty());
+    const auto report = sspc::streaming::salvage_tiles(reader, sspc::streaming::decoding_context(reader));
+    std::size_t lost = 0;
+    for (const auto& run : report.lost) lost += run.last - run.first + 1;
+    CHECK(report.tiles > 0);
+    CHECK(report.tiles + lost == reader.tile_count());
+    for (std::size_t t = 0; t < reader.tile_count(); ++t)
+      if (reader.lost_reason(t).empty()) CHECK_NOTHROW(reader.read_tile_payload(t));
+    ++files;
+  }
+  CHECK(files >= 4);
 }

@@ -187,6 +187,20 @@ expect 1 "decompress a cut file without --skip-corrupt" "$sspc" decompress "$wor
 [ -e "$work/strict.ply" ] && { echo "FAIL: a refused cut file left output"; failures=$((failures + 1)); }
 expect 3 "verify a cut file" "$sspc" verify "$work/cut.sspc"
 grep -q "recovered" "$work/out" || { echo "FAIL: verify did not report the salvage"; failures=$((failures + 1)); }
+# The same cut with a byte of the first tile's payload changed: the scan
+# goes on past it, tile 0 is reported lost, the others come back.
+salvage_first=$(salvage_u64 "$work/a.sspc" $((salvage_index + 48)))
+salvage_first_size=$(salvage_u64 "$work/a.sspc" $((salvage_index + 56)))
+cp "$work/cut.sspc" "$work/hurt.sspc"
+printf '\x5a' | dd of="$work/hurt.sspc" bs=1 seek=$((salvage_first + salvage_first_size / 2)) conv=notrunc status=none
+expect 1 "decompress --skip-corrupt a cut file with a damaged frame" \
+  "$sspc" decompress "$work/hurt.sspc" -o "$work/hurt.ply" --skip-corrupt
+grep -q "tile 0 is lost, bytes $salvage_first to" "$work/err" ||
+  { echo "FAIL: the salvage did not name the lost tile"; cat "$work/err"; failures=$((failures + 1)); }
+salvage_rest=${salvage_whole#0}; salvage_rest=${salvage_rest#,}
+[ -n "$salvage_rest" ] && "$sspc" decompress "$work/a.sspc" -o "$work/rest.ply" --tiles "$salvage_rest" -q &&
+  cmp -s "$work/hurt.ply" "$work/rest.ply" ||
+  { echo "FAIL: the salvage past a damaged frame did not write the tiles $salvage_rest"; failures=$((failures + 1)); }
 # salvage end
 
 # messages and verify: parser errors say sspc: error: and suggest the near
