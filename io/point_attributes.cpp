@@ -410,6 +410,31 @@ void AttributeTable::append_all(const AttributeTable& from) {
   size_ += from.size_;
 }
 
+void AttributeTable::reorder(std::span<const std::uint32_t> order) {
+  if (order.size() != size_) throw Error(ErrorCode::Internal, "attribute table: reordering with a wrong count");
+  std::vector<std::uint8_t> moved;
+  for (std::size_t f = 0; f < fields_.size(); ++f) {
+    if (folded_[f]) continue;
+    const std::size_t w = widths_[f];
+    const std::vector<std::uint8_t>& c = columns_[f];
+    moved.resize(c.size());
+    for (std::size_t k = 0; k < order.size(); ++k) {
+      if (order[k] >= size_) throw Error(ErrorCode::Internal, "attribute table: reordering to a missing point");
+      std::memcpy(moved.data() + k * w, c.data() + std::size_t{order[k]} * w, w);
+    }
+    columns_[f].swap(moved);
+  }
+}
+
+bool AttributeTable::values_before(std::size_t a, std::size_t b) const {
+  for (std::size_t f = 0; f < fields_.size(); ++f) {
+    if (folded_[f]) continue;
+    const int c = std::memcmp(value_bytes(f, a), value_bytes(f, b), widths_[f]);
+    if (c != 0) return c < 0;
+  }
+  return false;
+}
+
 void AttributeTable::write_row(std::size_t point, std::uint8_t* out) const {
   for (std::size_t f = 0; f < fields_.size(); ++f) {
     std::memcpy(out, value_bytes(f, point), widths_[f]);

@@ -121,6 +121,13 @@ class AttributeTable {
   void append(const AttributeTable& from, std::size_t i);
   // Appends every point of `from`, whose fields must be the same.
   void append_all(const AttributeTable& from);
+  // Row k becomes what row order[k] was; `order` must be a permutation of
+  // [0, size()) (Internal otherwise). A folded column stays folded.
+  void reorder(std::span<const std::uint32_t> order);
+  // Whether point a's values go before point b's, field after field by
+  // their stored bytes: an order of points by their values alone, which
+  // tells apart points the coordinates cannot (not an order by magnitude).
+  bool values_before(std::size_t a, std::size_t b) const;
 
   // One point's values packed field after field, as bucket files hold
   // them: row_size() bytes.

@@ -5,6 +5,8 @@
 // independent of the math; engine/ reads the same memory through std::span
 // without a copy.
 #include <cstddef>
+#include <cstdint>
+#include <span>
 #include <vector>
 
 #include "io/point_attributes.hpp"
@@ -29,6 +31,21 @@ struct PointBlock {
     xyz.insert(xyz.end(), from.xyz.begin(), from.xyz.end());
     normals.insert(normals.end(), from.normals.begin(), from.normals.end());
     if (from.attributes.has_fields()) attributes.append_all(from.attributes);
+  }
+  // Point k becomes what point order[k] was, with its normal and
+  // attributes; `order` must be a permutation of [0, size()).
+  void reorder(std::span<const std::uint32_t> order) {
+    std::vector<double> moved(xyz.size());
+    for (std::size_t k = 0; k < order.size(); ++k)
+      for (std::size_t c = 0; c < 3; ++c) moved[3 * k + c] = xyz[3 * std::size_t{order[k]} + c];
+    xyz.swap(moved);
+    if (has_normals()) {
+      std::vector<float> turned(normals.size());
+      for (std::size_t k = 0; k < order.size(); ++k)
+        for (std::size_t c = 0; c < 3; ++c) turned[3 * k + c] = normals[3 * std::size_t{order[k]} + c];
+      normals.swap(turned);
+    }
+    if (attributes.has_fields()) attributes.reorder(order);
   }
   // Drops the points, keeps the attribute fields.
   void clear() {

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "engine/codec/tile_coding_stages.hpp"
+#include "engine/geometry/canonical_order.hpp"
 #include "engine/geometry/spacing_estimator.hpp"
 #include "engine/geometry/surface_bending.hpp"
 #include "error/error.hpp"
@@ -71,10 +72,33 @@ double cell_before_radius(const TilePoints& t, double halo) {
   return std::max({e[0], e[1], e[2], 1.0});  // a line, a point or nothing: one cell will do
 }
 
+// Points at one position in the order of their normals, then of their
+// attributes: copies that differ in neither are the same point twice.
+engine::CopyOrder copy_order(const io::PointBlock& b) {
+  return [&b](std::uint32_t p, std::uint32_t q) {
+    if (b.has_normals())
+      for (std::size_t c = 0; c < 3; ++c)
+        if (b.normals[3 * std::size_t{p} + c] != b.normals[3 * std::size_t{q} + c])
+          return b.normals[3 * std::size_t{p} + c] < b.normals[3 * std::size_t{q} + c];
+    return b.attributes.has_fields() && b.attributes.values_before(p, q);
+  };
+}
+
 }  // namespace
 
 TileEncoding::TileEncoding(TilePoints points, const CloudFrame& frame)
-    : points_(std::move(points)), frame_(frame) {}
+    : points_(std::move(points)),
+      given_order_(engine::canonical_order(points_.points.xyz, points_.own, copy_order(points_.points))),
+      frame_(frame) {
+  points_.points.reorder(given_order_);
+}
+
+TilePoints TileEncoding::release_points() && {
+  std::vector<std::uint32_t> back(given_order_.size());
+  for (std::size_t k = 0; k < back.size(); ++k) back[given_order_[k]] = static_cast<std::uint32_t>(k);
+  points_.points.reorder(back);
+  return std::move(points_);
+}
 
 const engine::PointHashGrid& TileEncoding::grid_near(double cell) {
   const bool fits = grid_ && grid_->cell_side() >= kNarrowestCellPerRadius * cell &&

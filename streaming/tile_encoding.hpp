@@ -28,7 +28,7 @@ struct CloudFrame {
   std::array<double, 3> bbox_min{};
   std::array<double, 3> bbox_max{};
   std::array<double, 3> origin{};  // of the seed lattice; at or below every region
-  double halo = 0;                 // about 1.5 R, from the first points of the file; R when given
+  double halo = 0;                 // about 1.5 R, from pass 1's probe; R when given
 };
 
 // A tile's points as loaded from its buckets: own points first, then halo.
@@ -49,13 +49,18 @@ engine::TileHeader tile_header_for(const TileBox& box, const CloudFrame& frame, 
 // refer to the points: they must stay put while it lives.
 class TileEncoding {
  public:
+  // Puts the points in their canonical order (engine/geometry/
+  // canonical_order.hpp), so that the tile's bytes follow from its point
+  // set alone, whatever order the input held them in.
   TileEncoding(TilePoints points, const CloudFrame& frame);
   TileEncoding(const TileEncoding&) = delete;
   TileEncoding& operator=(const TileEncoding&) = delete;
 
+  // In the canonical order.
   const TilePoints& points() const { return points_; }
-  // The points, moved out: the encoding is done with (destroy it next).
-  TilePoints release_points() && { return std::move(points_); }
+  // The points, moved out in the order they were given: the encoding is
+  // done with (destroy it next).
+  TilePoints release_points() &&;
   // Spacing measures of `count` of its own points, for the parameters.
   engine::SpacingSamples spacing_samples(std::size_t count);
 
@@ -85,6 +90,7 @@ class TileEncoding {
 
  private:
   TilePoints points_;
+  std::vector<std::uint32_t> given_order_;  // points_ index k was given at given_order_[k]
   CloudFrame frame_;
   // Built for the first query, at the patch scale where it is known.
   const engine::PointHashGrid& grid_near(double cell);

@@ -5,6 +5,7 @@ add_library(sspc_engine_geometry STATIC
   spacing_estimator.cpp
   surface_bending.cpp
   seed_selector.cpp
+  canonical_order.cpp
   local_frame.cpp
   radial_grid.cpp
   height_map_builder.cpp
