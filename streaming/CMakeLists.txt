@@ -19,6 +19,7 @@ add_library(sspc_streaming STATIC
   bucket_file.cpp
   scratch_dir.cpp
   tile_bucketer.cpp
+  coordinate_sample.cpp
   point_block_bytes.cpp
   bucketing_exchange.cpp
   cell_grid.cpp

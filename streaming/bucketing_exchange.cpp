@@ -7,7 +7,6 @@
 #include "error/error.hpp"
 #include "io/checksum.hpp"
 #include "io/multi_file_reader.hpp"
-#include "streaming/point_block_bytes.hpp"
 
 namespace sspc::streaming {
 
@@ -109,12 +108,28 @@ std::vector<io::RecordRange> agree_on_share(const BucketingGroup& group, const s
   return share;
 }
 
-std::vector<std::uint8_t> gather_first_points(const BucketingGroup& group, std::size_t limit,
-                                              const io::PointBlock& first) {
-  const std::uint64_t before = std::min<std::uint64_t>(group.sum_before(first.size()), limit);
-  std::vector<std::uint8_t> mine;
-  append_point_bytes(first, static_cast<std::size_t>(std::min<std::uint64_t>(first.size(), limit - before)), mine);
-  return group.gather(mine);
+CoordinateSample gather_sample(const BucketingGroup& group, const CoordinateSample& mine) {
+  std::vector<double> level{static_cast<double>(mine.level())};
+  group.largest(level);
+  CoordinateSample raised = mine;
+  raised.raise_to(static_cast<int>(level[0]));
+  std::vector<std::uint8_t> bytes;
+  const io::PointBlock points = raised.points();
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const double* p = &points.xyz[3 * i];
+    put_value(coordinate_hash(p), bytes);
+    for (int a = 0; a < 3; ++a) put_value(p[a], bytes);
+  }
+  const std::vector<std::uint8_t> all = group.gather(bytes);
+  if (group.member() != 0) return raised;
+  CoordinateSample merged(raised.budget());
+  merged.raise_to(raised.level());
+  constexpr std::size_t kRecord = sizeof(std::uint64_t) + 3 * sizeof(double);
+  for (std::size_t at = 0; at + kRecord <= all.size(); at += kRecord) {
+    const double p[3] = {value_at<double>(all, at + 8), value_at<double>(all, at + 16), value_at<double>(all, at + 24)};
+    merged.offer(p, value_at<std::uint64_t>(all, at));
+  }
+  return merged;
 }
 
 }  // namespace sspc::streaming

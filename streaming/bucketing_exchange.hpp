@@ -2,7 +2,7 @@
 // What the members of a BucketingGroup agree on and pass to each other
 // around pass 1's reads (streaming/tile_bucketer.cpp): the bucket
 // directory, each member's share of the input once all have found they see
-// the same input, the halo width, the input's first points.
+// the same input, the halo width, the probe.
 #include <cstddef>
 #include <cstdint>
 #include <string>
@@ -12,6 +12,7 @@
 #include "io/point_format.hpp"
 #include "io/scene_share.hpp"
 #include "streaming/bucketing_group.hpp"
+#include "streaming/coordinate_sample.hpp"
 #include "streaming/scratch_dir.hpp"
 
 namespace sspc::streaming {
@@ -32,11 +33,9 @@ std::string share_directory(const BucketingGroup& group, const ScratchDir* made)
 std::vector<io::RecordRange> agree_on_share(const BucketingGroup& group, const std::vector<std::string>& inputs,
                                             const io::PointReaderOptions& hint);
 
-// Points [0, n) of each member's `first`, n such that the members' runs in
-// member order are the first `limit` points of their concatenation; the
-// bytes (streaming/point_block_bytes.hpp) on member 0. `first` holds the
-// first points of the member's share. Collective.
-std::vector<std::uint8_t> gather_first_points(const BucketingGroup& group, std::size_t limit,
-                                              const io::PointBlock& first);
+// The merge of every member's sample of its share, on member 0: the sample
+// one process would take of the whole input (CoordinateSample). Elsewhere
+// the member's own, raised to the common level. Collective.
+CoordinateSample gather_sample(const BucketingGroup& group, const CoordinateSample& mine);
 
 }  // namespace sspc::streaming

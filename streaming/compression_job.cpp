@@ -21,8 +21,8 @@ namespace sspc::streaming {
 
 namespace {
 
-// Halo margin over the radius the first points of the file suggest: the
-// sampled tiles may be a little sparser.
+// Halo margin over the radius the probe suggests: the sampled tiles may be
+// a little sparser.
 constexpr double kHaloMargin = 1.5;
 // Enough for a density estimate; few enough that its k-d tree is cheap
 // next to the tiles'.
@@ -34,12 +34,13 @@ std::string temp_parent(const CompressOptions& options) {
   return parent.empty() ? std::string(".") : parent.string();
 }
 
-double halo_from_probe(const io::PointBlock& probe, const CompressOptions& options) {
+double halo_from_probe(const PointProbe& probe, const CompressOptions& options) {
   if (options.codec.radius) return *options.codec.radius;
-  if (probe.size() == 0) return 0;
-  const engine::PointKdTree tree(probe.xyz);
+  if (probe.points.size() == 0) return 0;
+  const engine::PointKdTree tree(probe.points.xyz);
   try {
-    return kHaloMargin * engine::derive_parameters(engine::estimate_spacing(tree), options.codec).radius;
+    const engine::SpacingEstimate whole = engine::whole_from_share(engine::estimate_spacing(tree), probe.kept_fraction);
+    return kHaloMargin * engine::derive_parameters(whole, options.codec).radius;
   } catch (const Error& e) {
     throw Error(e.code(), io::scene_label(options.inputs) + ": " + e.what());
   }
@@ -51,7 +52,7 @@ TileBuckets bucket(const CompressOptions& options, const ResourcePlan& plan, con
   b.inputs = options.inputs;
   b.temp_dir = temp_parent(options);
   b.target_points = options.tile_points ? options.tile_points : plan.tile_points;
-  b.halo_for = [&](const io::PointBlock& probe) { return halo_from_probe(probe, options); };
+  b.halo_for = [&](const PointProbe& probe) { return halo_from_probe(probe, options); };
   b.probe_points = kProbePoints;
   b.attributes = options.attributes;
   b.crop = options.crop;

@@ -154,7 +154,7 @@ engine::CodecParameters DictionaryPass::derive_parameters() {
   engine::CodecOptions codec = options_.codec;
   engine::CodecParameters params = engine::derive_parameters(estimate, codec);
   if (!codec.radius && buckets_.tile_count() > 1 && params.radius > buckets_.halo()) {
-    // The halo was sized from the first points of the file; a sample that
+    // The halo was sized from pass 1's probe; a sample that
     // asks for more would see clipped neighbourhoods at tile borders.
     codec.radius = buckets_.halo();
     params = engine::derive_parameters(estimate, codec);

@@ -69,7 +69,7 @@ struct Survey {
   std::vector<double> peaks;                 // of each attribute
   std::array<double, 3> lo{};
   std::array<double, 3> hi{};
-  io::PointBlock probe;
+  CoordinateSample probe{0};
   io::SourceMetadata metadata;
   std::vector<std::string> notes;
   // Every finite point, while they number at most one tile's worth: a cloud
@@ -107,6 +107,7 @@ struct BlockBounds {
   std::array<double, 3> lo{};
   std::array<double, 3> hi{};
   std::vector<double> peaks;  // largest magnitude of each attribute
+  std::vector<std::uint64_t> hashes;  // coordinate_hash of each finite point, for the probe
 };
 
 void find_bounds(const io::PointBlock& block, BlockBounds& b) {
@@ -114,10 +115,12 @@ void find_bounds(const io::PointBlock& block, BlockBounds& b) {
   b.finite = 0;
   b.lo = {kInf, kInf, kInf};
   b.hi = {-kInf, -kInf, -kInf};
+  b.hashes.assign(block.size(), 0);
   for (std::size_t i = 0; i < block.size(); ++i) {
     const double* p = &block.xyz[3 * i];
     if (!is_finite_point(p)) continue;
     ++b.finite;
+    b.hashes[i] = coordinate_hash(p);
     for (int a = 0; a < 3; ++a) {
       b.lo[a] = std::min(b.lo[a], p[a]);
       b.hi[a] = std::max(b.hi[a], p[a]);
@@ -129,10 +132,15 @@ void find_bounds(const io::PointBlock& block, BlockBounds& b) {
       b.peaks[f] = std::max(b.peaks[f], std::abs(block.attributes.get(f, i)));
 }
 
+void offer_to_probe(const io::PointBlock& block, const BlockBounds& b, CoordinateSample& probe) {
+  for (std::size_t i = 0; i < block.size(); ++i)
+    if (is_finite_point(&block.xyz[3 * i])) probe.offer(&block.xyz[3 * i], b.hashes[i]);
+}
+
 // Read 1's serial part, in file order: the box (min and max do not depend
-// on the order, the prefixes do), counts, and the resident block or probe.
-void take_bounds(const io::PointBlock& block, const BlockBounds& b, std::size_t probe_points,
-                 std::uint64_t resident_points, Survey& s) {
+// on the order, nor does the probe), counts, and the resident block or
+// the probe.
+void take_bounds(const io::PointBlock& block, const BlockBounds& b, std::uint64_t resident_points, Survey& s) {
   for (int a = 0; a < 3; ++a) {
     s.lo[a] = std::min(s.lo[a], b.lo[a]);
     s.hi[a] = std::max(s.hi[a], b.hi[a]);
@@ -146,13 +154,12 @@ void take_bounds(const io::PointBlock& block, const BlockBounds& b, std::size_t 
     return;
   }
   if (s.resident_complete) {
-    // Too many for one tile: the probe is what the resident block began
-    // with, and the rest of it goes.
+    // Too many for one tile: the resident block goes to the probe.
     s.resident_complete = false;
-    keep_prefix(s.resident, s.resident.size(), probe_points, s.probe);
+    s.probe.offer_all(s.resident);
     s.resident = io::PointBlock();
   }
-  keep_prefix(block, b.finite, probe_points, s.probe);
+  offer_to_probe(block, b, s.probe);
 }
 
 // Read 1: bounding box, counts and the probe.
@@ -165,9 +172,9 @@ Survey survey(const BucketingOptions& options, const InputShare& share, std::siz
   s.dropped_fields = reader->dropped_fields();
   s.notes = reader->notes();
   s.resident.set_attribute_fields(s.layout.attributes);
-  s.probe.set_attribute_fields(s.layout.attributes);
+  s.probe = CoordinateSample(probe_points);
   // Readers check the declared count against the file size, so it is safe
-  // to size from; both blocks are prefixes of the input.
+  // to size from; the resident block is a prefix of the input.
   const auto expected = [&](std::uint64_t limit) { return static_cast<std::size_t>(std::min(reader->point_count(), limit)); };
   s.resident.xyz.reserve(3 * expected(resident_points));
   if (s.layout.normals) s.resident.normals.reserve(3 * expected(resident_points));
@@ -176,7 +183,7 @@ Survey survey(const BucketingOptions& options, const InputShare& share, std::siz
   stream_point_blocks<BlockBounds>(
       *reader, kBlockPoints, tokens, [](PointBlockJob<BlockBounds>& job) { find_bounds(job.points, job.result); },
       [&](const PointBlockJob<BlockBounds>& job) {
-        take_bounds(job.points, job.result, probe_points, resident_points, s);
+        take_bounds(job.points, job.result, resident_points, s);
       });
   // After the read: the sources' counts are then those read.
   s.metadata = reader->metadata();
@@ -185,8 +192,8 @@ Survey survey(const BucketingOptions& options, const InputShare& share, std::siz
   return s;
 }
 
-double choose_halo(const BucketingOptions& options, const io::PointBlock& probe) {
-  const double halo = options.halo_for(probe);
+double choose_halo(const BucketingOptions& options, const CoordinateSample& sample) {
+  const double halo = options.halo_for(PointProbe{sample.points(), sample.kept_fraction()});
   if (!std::isfinite(halo) || halo < 0)
     throw Error(ErrorCode::InvalidArgument, io::scene_label(options.inputs) + ": halo width " + std::to_string(halo) +
                                                 " chosen from the probe is not finite and non-negative");
@@ -360,8 +367,8 @@ void combine_surveys(const BucketingGroup& group, const BucketingOptions& option
     read_point_bytes(all, s.layout.normals, s.resident);
     return;
   }
-  // A share that fits one tile held its points: the probe begins them.
-  if (s.resident_complete) keep_prefix(s.resident, s.resident.size(), options.probe_points, s.probe);
+  // A share that fits one tile held its points: they go to the probe.
+  if (s.resident_complete) s.probe.offer_all(s.resident);
   s.resident = io::PointBlock();
 }
 
@@ -429,17 +436,10 @@ TileBuckets bucket_points(const BucketingOptions& options) {
   const bool one_tile = s.finite <= options.target_points;
   // One tile has no neighbours to take a halo from.
   double halo = 0;
-  const std::vector<std::uint8_t> first_points =
-      one_tile || group.members() == 1 ? std::vector<std::uint8_t>{}
-                                       : gather_first_points(group, options.probe_points, s.probe);
+  // The members' probes together are the probe of the whole input.
+  if (!one_tile && group.members() > 1) s.probe = gather_sample(group, s.probe);
   group.agree([&] {
-    if (!lead || one_tile) return;
-    if (group.members() > 1) {
-      s.probe = io::PointBlock();
-      s.probe.set_attribute_fields(s.layout.attributes);
-      read_point_bytes(first_points, s.layout.normals, s.probe);
-    }
-    halo = choose_halo(options, s.probe);
+    if (lead && !one_tile) halo = choose_halo(options, s.probe);
   });
   halo = broadcast_value(group, halo);
   // One tile needs one cell: cells as wide as the whole extent.

@@ -2,14 +2,14 @@
 // Pass 1 of the out-of-core pipeline: spatial bucketing of a cloud that need
 // not fit in memory. A cloud of at most target_points points is one tile,
 // kept in memory from the first read. Otherwise three streaming reads of the
-// input: the first finds the
-// bounding box, the finite point count and a probe of the first points,
-// from which the caller picks the halo width; the second counts points in
-// the cells of a fine grid, which a TileLayout splits into tiles of about
-// the target population; the third appends each point to its own tile's
-// bucket and to the halo bucket of every other tile whose box grown by the
-// halo contains it, so each tile can later be coded alone with full patches
-// at its border.
+// input: the first finds the bounding box, the finite point count and a
+// probe of points picked by a hash of their coordinates, from which the
+// caller picks the halo width; the second counts points in the cells of a
+// fine grid, which a TileLayout splits into tiles of about the target
+// population; the third appends each point to its own tile's bucket and to
+// the halo bucket of every other tile whose box grown by the halo contains
+// it, so each tile can later be coded alone with full patches at its
+// border.
 #include <array>
 #include <cstddef>
 #include <cstdint>
@@ -26,10 +26,19 @@
 #include "io/source_metadata.hpp"
 #include "streaming/bucket_file.hpp"
 #include "streaming/bucketing_group.hpp"
+#include "streaming/coordinate_sample.hpp"
 #include "streaming/scratch_dir.hpp"
 #include "streaming/tile_layout.hpp"
 
 namespace sspc::streaming {
+
+// A sample of the input's points for choosing the halo: the points (no
+// normals or attributes) and the share of the input's finite points they
+// are, so that a density measured on them is the input's times that share.
+struct PointProbe {
+  io::PointBlock points;
+  double kept_fraction = 1;
+};
 
 struct BucketingOptions {
   // Point files: one, or several read as one scene in a canonical order
@@ -40,10 +49,13 @@ struct BucketingOptions {
   std::string temp_dir;              // parent of the bucket directory
   std::uint64_t target_points = 0;   // own points per tile wanted, at most (unless one cell holds more)
   // Called once, after the first read, unless the input fits one tile (which
-  // has no halo), with the first `probe_points` finite points of the input
-  // in file order (all of them when the input has fewer); returns the halo
-  // width R. Must return a finite value >= 0.
-  std::function<double(const io::PointBlock& probe)> halo_for;
+  // has no halo), with a probe of at most `probe_points` of the input's
+  // finite points (all of them when the input has no more): those a hash
+  // of their coordinates keeps (streaming/coordinate_sample.hpp), so the
+  // same whatever the order of the points and however the input is cut
+  // into files or shares. Returns the halo width R; must return a finite
+  // value >= 0.
+  std::function<double(const PointProbe& probe)> halo_for;
   std::size_t probe_points = std::size_t{1} << 20;
   std::size_t buffer_budget = std::size_t{16} << 20;  // bytes, all buckets together
   io::AttributeSelection attributes;  // which of the input's attributes are kept

@@ -2,10 +2,12 @@
 
 #include "engine/geometry/local_frame.hpp"
 #include "engine/geometry/nearest_points.hpp"
+#include "error/error.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -196,6 +198,15 @@ SpacingEstimate SpacingSamples::estimate() const {
 
 SpacingEstimate estimate_spacing(const PointKdTree& tree, std::size_t sample_count) {
   return sample_spacing(tree, sample_count).estimate();
+}
+
+SpacingEstimate whole_from_share(const SpacingEstimate& share, double kept_fraction) {
+  if (!(kept_fraction > 0) || kept_fraction > 1)
+    throw Error(ErrorCode::Internal, "spacing estimate: a share of " + std::to_string(kept_fraction) + " of the points");
+  SpacingEstimate whole = share;
+  whole.surface_density = share.surface_density / kept_fraction;
+  whole.median_nn_distance = share.median_nn_distance * std::sqrt(kept_fraction);
+  return whole;
 }
 
 }  // namespace sspc::engine

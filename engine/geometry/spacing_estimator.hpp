@@ -51,7 +51,9 @@ using NearestSearch =
                               double* squared_distances)>;
 
 // `sample_count` points at a fixed stride over the first `candidates`
-// points of xyz (all by default), measured against all of them.
+// points of xyz (all by default), measured against all of them. The stride
+// walks the points in their order: a tile's is canonical (canonical_order.
+// hpp), the probe's that of its hashes.
 SpacingSamples sample_spacing(std::span<const double> xyz, const NearestSearch& nearest,
                               std::size_t sample_count,
                               std::size_t candidates = std::numeric_limits<std::size_t>::max());
@@ -66,5 +68,13 @@ SpacingSamples sample_spacing(std::span<const double> xyz, const PointHashGrid& 
 
 SpacingEstimate estimate_spacing(const PointKdTree& tree,
                                  std::size_t sample_count = 4096);
+
+// The estimate for a whole cloud from one measured on a share of its
+// points, `kept_fraction` of them, drawn without regard to position (a
+// hash of their coordinates): a surface holds the fraction of its points,
+// so the density is the share's over the fraction and the nearest point is
+// nearer by the square root of it. The plane fit residual stays as
+// measured; it holds the bending over the share's wider neighbourhoods.
+SpacingEstimate whole_from_share(const SpacingEstimate& share, double kept_fraction);
 
 }  // namespace sspc::engine
