@@ -33,17 +33,17 @@ std::vector<KeyedIndex> morton_keys(std::span<const double> xyz) {
   std::vector<KeyedIndex> keys(n);
   for (std::size_t i = 0; i < n; ++i) {
     std::array<std::uint32_t, 3> cell{};
-    for (int a = 0; a < 3; ++a) {
-      const double c = std::floor((xyz[3 * i + a] - lo[a]) * per_unit);
-      cell[a] = static_cast<std::uint32_t>(std::clamp(c, 0.0, static_cast<double>(kMortonMaxCell)));
-    }
+    // At or above lo, so truncation is the floor.
+    for (int a = 0; a < 3; ++a)
+      cell[a] = static_cast<std::uint32_t>(std::min((xyz[3 * i + a] - lo[a]) * per_unit, double{kMortonMaxCell}));
     keys[i] = {morton_encode(cell[0], cell[1], cell[2]), static_cast<std::uint32_t>(i)};
   }
   return keys;
 }
 
-// Least significant digit first, 8 bits a pass; a pass whose digit is the
-// same for every key is skipped. Stable, so equal codes keep their order.
+// Least significant digit first, 11 bits a pass (six for a code, their
+// counts in the cache); a pass whose digit is the same for every key is
+// skipped. Stable, so equal codes keep their order.
 void radix_sort(std::vector<KeyedIndex>::iterator first, std::vector<KeyedIndex>::iterator last,
                 std::vector<KeyedIndex>& scratch) {
   const std::size_t n = static_cast<std::size_t>(last - first);
@@ -52,9 +52,12 @@ void radix_sort(std::vector<KeyedIndex>::iterator first, std::vector<KeyedIndex>
   KeyedIndex* from = &*first;
   KeyedIndex* to = scratch.data();
   constexpr int kCodeBits = 3 * kMortonBits;
-  for (int shift = 0; shift < kCodeBits; shift += 8) {
-    std::array<std::size_t, 256> count{};
-    for (std::size_t i = 0; i < n; ++i) ++count[(from[i].key >> shift) & 0xFF];
+  constexpr int kDigitBits = 11;
+  constexpr std::uint64_t kDigitMask = (std::uint64_t{1} << kDigitBits) - 1;
+  std::vector<std::size_t> count(std::size_t{1} << kDigitBits);
+  for (int shift = 0; shift < kCodeBits; shift += kDigitBits) {
+    std::fill(count.begin(), count.end(), std::size_t{0});
+    for (std::size_t i = 0; i < n; ++i) ++count[(from[i].key >> shift) & kDigitMask];
     if (std::any_of(count.begin(), count.end(), [n](std::size_t c) { return c == n; })) continue;
     std::size_t at = 0;
     for (std::size_t& c : count) {
@@ -62,7 +65,7 @@ void radix_sort(std::vector<KeyedIndex>::iterator first, std::vector<KeyedIndex>
       c = at;
       at += here;
     }
-    for (std::size_t i = 0; i < n; ++i) to[count[(from[i].key >> shift) & 0xFF]++] = from[i];
+    for (std::size_t i = 0; i < n; ++i) to[count[(from[i].key >> shift) & kDigitMask]++] = from[i];
     std::swap(from, to);
   }
   if (from != &*first) std::copy(from, from + n, first);

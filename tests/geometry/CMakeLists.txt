@@ -4,6 +4,7 @@ sspc_add_test(sspc_geometry_tests
     point_hash_grid_test.cpp
     nearest_points_test.cpp
     seed_selector_test.cpp
+    canonical_order_test.cpp
     spacing_estimator_test.cpp
     noise_estimate_test.cpp
     surface_bending_test.cpp

@@ -13,6 +13,7 @@ sspc_add_test(sspc_streaming_tests
     attribute_pipeline_test.cpp
     kept_points_pipeline_test.cpp
     decode_spacing_test.cpp
+    point_order_test.cpp
   LIBS sspc::streaming sspc::engine_metrics)
 target_compile_definitions(sspc_streaming_tests PRIVATE
   SSPC_GOLDEN_DIR="${PROJECT_SOURCE_DIR}/tests/data/golden")

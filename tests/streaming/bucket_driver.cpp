@@ -47,10 +47,10 @@ void write_cloud(const std::string& path, std::uint64_t n) {
   writer.commit();
 }
 
-double probe_radius(const sspc::io::PointBlock& probe) {
-  if (probe.size() < 2) return 0;
-  const sspc::engine::PointKdTree tree{std::span<const double>(probe.xyz)};
-  return sspc::engine::estimate_spacing(tree).radius_holding(256);
+double probe_radius(const sspc::streaming::PointProbe& probe) {
+  if (probe.points.size() < 2) return 0;
+  const sspc::engine::PointKdTree tree{std::span<const double>(probe.points.xyz)};
+  return sspc::engine::whole_from_share(sspc::engine::estimate_spacing(tree), probe.kept_fraction).radius_holding(256);
 }
 
 std::uintmax_t directory_bytes(const std::string& dir) {
@@ -80,7 +80,7 @@ int main(int argc, char** argv) {
     options.temp_dir = dir;
     options.target_points = argc > 3 ? std::strtoull(argv[3], nullptr, 10) : 1000000;
     const double halo = argc > 4 ? std::strtod(argv[4], nullptr) : -1;
-    options.halo_for = [halo](const sspc::io::PointBlock& probe) {
+    options.halo_for = [halo](const sspc::streaming::PointProbe& probe) {
       return halo >= 0 ? halo : probe_radius(probe);
     };
     const auto buckets = sspc::streaming::bucket_points(options);

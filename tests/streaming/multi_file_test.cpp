@@ -1,6 +1,6 @@
 // Several files as one scene: a relief split into four LAS files by x
-// quarters compresses as the single file does (tile grid, bytes, D2), and
-// to the same bytes in any order, as a directory and as an @list; files
+// quarters compresses as the single file does (the same tiles, payloads
+// and D2: only the source list differs), and to the same bytes in any order, as a directory and as an @list; files
 // that disagree (coordinate system, attributes, normals) are refused; LAS
 // frames of different scales keep the finest; the container lists the
 // sources.
@@ -22,6 +22,7 @@
 #include "streaming/compressor.hpp"
 #include "streaming/decompressor.hpp"
 #include "tests/codec/codec_test_support.hpp"
+#include "tests/streaming/point_file_fixture.hpp"
 
 namespace {
 
@@ -118,24 +119,22 @@ TEST_CASE("four x quarters compress as the whole file, in any order", "[streamin
   REQUIRE(four.points_in == one.points_in);
   REQUIRE(one.tiles > 1);
 
-  // The same grid: the tiles' own points and regions as the single file's,
-  // to within a cell of the halo (the probe that sets it is the first
-  // points read, which are not the same ones).
+  // The same grid and the same coding: the probe that sets the halo is a
+  // hash sample of the point set, and each tile codes its points in their
+  // canonical order. Only the source list (four files, not one) differs.
   const auto a = tiles_of(s.dir.file("one.sspc")), b = tiles_of(s.dir.file("four.sspc"));
   REQUIRE(a.size() == b.size());
-  const double cell = 1.5 * one.params.radius;  // the halo, the grid's cell width
   for (std::size_t t = 0; t < a.size(); ++t) {
-    CHECK(a[t].point_count == Approx(b[t].point_count).epsilon(0.1));
-    for (int k = 0; k < 2; ++k) {
-      CHECK(std::abs(a[t].bbox_min[k] - b[t].bbox_min[k]) <= cell);
-      CHECK(std::abs(a[t].bbox_max[k] - b[t].bbox_max[k]) <= cell);
-    }
+    CHECK(a[t].point_count == b[t].point_count);
+    CHECK(a[t].bbox_min == b[t].bbox_min);
+    CHECK(a[t].bbox_max == b[t].bbox_max);
   }
+  CHECK(sspc::test::same_coding(s.dir.file("one.sspc"), s.dir.file("four.sspc")));
   const double bytes_ratio = static_cast<double>(four.bytes) / static_cast<double>(one.bytes);
   const double d2_one = s.d2("one.sspc"), d2_four = s.d2("four.sspc");
   INFO("bytes " << one.bytes << " -> " << four.bytes << ", D2 " << d2_one << " -> " << d2_four);
   CHECK(std::abs(bytes_ratio - 1) <= 0.01);
-  CHECK(std::abs(d2_four / d2_one - 1) <= 0.01);
+  CHECK(d2_four == d2_one);
 
   // Any order, a directory, a list: the same bytes.
   s.compress({q[3], q[1], q[0], q[2]}, "shuffled.sspc");

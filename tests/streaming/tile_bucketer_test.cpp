@@ -10,8 +10,10 @@
 #include <vector>
 
 #include "streaming/bucket_file.hpp"
+#include "streaming/coordinate_sample.hpp"
 #include "streaming/tile_bucketer.hpp"
 #include "tests/streaming/bucket_test_support.hpp"
+#include "tests/streaming/shuffled_points.hpp"
 
 namespace sspc::streaming {
 namespace {
@@ -25,7 +27,7 @@ BucketingOptions options_for(const std::string& input, const TempDir& tmp, std::
   o.inputs = {input};
   o.temp_dir = tmp.file("scratch");
   o.target_points = target;
-  o.halo_for = [halo](const io::PointBlock&) { return halo; };
+  o.halo_for = [halo](const PointProbe&) { return halo; };
   std::filesystem::create_directories(o.temp_dir);
   return o;
 }
@@ -111,17 +113,18 @@ TEST_CASE("bucketing: many tiles and a tiny buffer budget", "[streaming][buckete
 
 namespace {
 
-// The first `count` finite points of `cloud`, with their normals.
-io::PointBlock first_finite(const io::PointBlock& cloud, std::size_t count) {
-  io::PointBlock first;
-  for (std::size_t i = 0; i < cloud.size() && first.size() < count; ++i)
-    if (test::finite_point(&cloud.xyz[3 * i])) first.append(cloud, i);
-  return first;
+// What a coordinate sample of `budget` keeps of `cloud`'s finite points.
+CoordinateSample finite_sample(const io::PointBlock& cloud, std::size_t budget) {
+  CoordinateSample s(budget);
+  for (std::size_t i = 0; i < cloud.size(); ++i)
+    if (test::finite_point(&cloud.xyz[3 * i])) s.offer(&cloud.xyz[3 * i], coordinate_hash(&cloud.xyz[3 * i]));
+  return s;
 }
 
 }  // namespace
 
-TEST_CASE("bucketing: the probe is the first finite points, the halo its function's", "[streaming][bucketer]") {
+TEST_CASE("bucketing: the probe is a coordinate sample of the finite points, the halo its function's",
+          "[streaming][bucketer]") {
   TempDir tmp("bucketer-probe");
   const io::PointBlock cloud = test::make_cloud(5000, 2.0, 2.0, 31, 7, true);
   const std::string input = tmp.file("probe.ply");
@@ -129,8 +132,8 @@ TEST_CASE("bucketing: the probe is the first finite points, the halo its functio
   BucketingOptions o = options_for(input, tmp, 800, 0);
   o.probe_points = 1000;
   int calls = 0;
-  io::PointBlock probe;
-  o.halo_for = [&](const io::PointBlock& given) {
+  PointProbe probe;
+  o.halo_for = [&](const PointProbe& given) {
     ++calls;
     probe = given;
     return 0.04;
@@ -138,28 +141,32 @@ TEST_CASE("bucketing: the probe is the first finite points, the halo its functio
   const TileBuckets buckets = bucket_points(o);
   CHECK(calls == 1);
   CHECK(buckets.halo() == 0.04);
-  const io::PointBlock first = first_finite(cloud, 1000);
-  CHECK(probe.xyz == first.xyz);
-  CHECK(probe.normals == first.normals);
+  const CoordinateSample expected = finite_sample(cloud, 1000);
+  CHECK(expected.level() == 3);  // 4,286 finite points, 1,000 at most: an eighth
+  CHECK(probe.kept_fraction == 1.0 / 8);
+  CHECK(probe.points.xyz == expected.points().xyz);
+  CHECK(probe.points.normals.empty());  // coordinates are what the halo is chosen from
   check_against_oracle(buckets, cloud, 0.04);
 
   o.probe_points = 100000;  // more than there are: all of them
   bucket_points(o);
-  CHECK(probe.xyz == first_finite(cloud, cloud.size()).xyz);
+  CHECK(probe.kept_fraction == 1);
+  CHECK(probe.points.size() == finite_sample(cloud, cloud.size()).size());
+  CHECK(probe.points.xyz == finite_sample(cloud, cloud.size()).points().xyz);
 }
 
-TEST_CASE("bucketing: a cloud that outgrows one tile after several blocks keeps its first points as the probe",
+TEST_CASE("bucketing: a cloud that outgrows one tile after several blocks samples the points it held too",
           "[streaming][bucketer]") {
   // More points than one read block, and a tile target past that block: the
   // first block is held as the one tile's points, then the second shows
-  // the cloud needs tiles, and the probe is taken from what was held.
+  // the cloud needs tiles, and the held points go to the probe.
   TempDir tmp("bucketer-probe-resident");
   const io::PointBlock cloud = test::make_cloud(150000, 2.0, 2.0, 33, 11, true);
   const std::string input = tmp.file("probe.ply");
   test::write_ply(input, cloud);
   BucketingOptions o = options_for(input, tmp, 100000, 0);
-  io::PointBlock probe;
-  o.halo_for = [&](const io::PointBlock& given) {
+  PointProbe probe;
+  o.halo_for = [&](const PointProbe& given) {
     probe = given;
     return 0.04;
   };
@@ -167,9 +174,95 @@ TEST_CASE("bucketing: a cloud that outgrows one tile after several blocks keeps 
     o.probe_points = wanted;
     const TileBuckets buckets = bucket_points(o);
     CHECK(buckets.tile_count() > 1);
-    const io::PointBlock first = first_finite(cloud, wanted);
-    CHECK(probe.xyz == first.xyz);
-    CHECK(probe.normals == first.normals);
+    const CoordinateSample expected = finite_sample(cloud, wanted);
+    CHECK(probe.kept_fraction == expected.kept_fraction());
+    CHECK(probe.points.xyz == expected.points().xyz);
+  }
+}
+
+namespace {
+
+CoordinateSample sample_of(const io::PointBlock& b, std::size_t first, std::size_t last, std::size_t budget) {
+  CoordinateSample s(budget);
+  for (std::size_t i = first; i < last; ++i) s.offer(&b.xyz[3 * i], coordinate_hash(&b.xyz[3 * i]));
+  return s;
+}
+
+}  // namespace
+
+TEST_CASE("a coordinate sample follows from the point set: any order, any cut", "[streaming][bucketer][order]") {
+  const io::PointBlock cloud = test::make_cloud(20000, 4.0, 3.0, 5);
+  const io::PointBlock other = sspc::test::shuffled(cloud, 0, cloud.size(), 17);
+  const CoordinateSample a = sample_of(cloud, 0, cloud.size(), 1500);
+  const CoordinateSample b = sample_of(other, 0, other.size(), 1500);
+  // 20,000 points into 1,500: four halvings (1,250 expected).
+  CHECK(a.level() == 4);
+  CHECK(a.kept_fraction() == 1.0 / 16);
+  CHECK(a.size() <= 1500);
+  CHECK(a.size() > 1000);
+  CHECK(a.points().xyz == b.points().xyz);
+  // Three shares of unequal size, each sampled alone, then merged.
+  CoordinateSample merged = sample_of(other, 0, 2000, 1500);
+  merged.merge(sample_of(other, 2000, 15000, 1500));
+  merged.merge(sample_of(other, 15000, other.size(), 1500));
+  CHECK(merged.level() == a.level());
+  CHECK(merged.points().xyz == a.points().xyz);
+  // A set within the budget is kept whole.
+  const CoordinateSample whole = sample_of(cloud, 0, cloud.size(), cloud.size());
+  CHECK(whole.level() == 0);
+  CHECK(whole.size() == cloud.size());
+}
+
+TEST_CASE("bucketing: the probe and the grid are the same for a shuffled input and for the input in three files",
+          "[streaming][bucketer][order]") {
+  test::TempDir tmp("bucketer-order");
+  std::filesystem::create_directories(tmp.file("scratch"));
+  const io::PointBlock cloud = test::make_cloud(30000, 3.0, 2.0, 41);
+  const io::PointBlock other = sspc::test::shuffled(cloud, 0, cloud.size(), 3);
+  test::write_ply(tmp.file("a.ply"), cloud);
+  test::write_ply(tmp.file("b.ply"), other);
+  const std::size_t cuts[] = {0, 7000, 19000, other.size()};
+  std::vector<std::string> thirds;
+  for (int k = 0; k < 3; ++k) {
+    io::PointBlock part;
+    for (std::size_t i = cuts[k]; i < cuts[k + 1]; ++i) part.append(other, i);
+    thirds.push_back(tmp.file("third" + std::to_string(k) + ".ply"));
+    test::write_ply(thirds.back(), part);
+  }
+  struct Seen {
+    std::vector<double> probe;
+    double fraction = 0;
+    std::vector<TileBox> boxes;
+  };
+  const auto bucket = [&](const std::vector<std::string>& inputs) {
+    BucketingOptions o;
+    o.inputs = inputs;
+    o.temp_dir = tmp.file("scratch");
+    o.target_points = 4000;
+    o.probe_points = 5000;
+    Seen seen;
+    o.halo_for = [&](const PointProbe& p) {
+      seen.probe = p.points.xyz;
+      seen.fraction = p.kept_fraction;
+      // A halo that follows the probe, so the grid would show another one.
+      return 0.02 + 1e-3 * p.points.xyz[0];
+    };
+    const TileBuckets buckets = bucket_points(o);
+    for (std::size_t t = 0; t < buckets.tile_count(); ++t) seen.boxes.push_back(buckets.tile_box(t));
+    return seen;
+  };
+  const Seen a = bucket({tmp.file("a.ply")});
+  CHECK(a.fraction == 1.0 / 8);
+  CHECK(a.probe.size() / 3 <= 5000);
+  CHECK(a.boxes.size() > 1);
+  for (const Seen& s : {bucket({tmp.file("b.ply")}), bucket(thirds)}) {
+    CHECK(s.fraction == a.fraction);
+    CHECK(s.probe == a.probe);
+    REQUIRE(s.boxes.size() == a.boxes.size());
+    for (std::size_t t = 0; t < a.boxes.size(); ++t) {
+      CHECK(s.boxes[t].min == a.boxes[t].min);
+      CHECK(s.boxes[t].max == a.boxes[t].max);
+    }
   }
 }
 
@@ -269,14 +362,14 @@ TEST_CASE("bucketing: errors leave no bucket directory behind", "[streaming][buc
     BucketingOptions o = good;
     io::PointBlock moved = cloud;
     moved.xyz[3 * 1500] += 5;  // leaves the first read's box
-    o.halo_for = [&](const io::PointBlock&) {
+    o.halo_for = [&](const PointProbe&) {
       test::write_ply(input, moved);
       return 0.01;
     };
     require_error([&] { bucket_points(o); }, ErrorCode::Corrupted, "ok.ply: input changed between reads");
     test::write_ply(input, cloud);  // the first read sees the original again
     require_error([&] { bucket_points(o); }, ErrorCode::Corrupted, "point 1500 is new or outside");
-    o.halo_for = [&](const io::PointBlock&) {
+    o.halo_for = [&](const PointProbe&) {
       test::write_ply(input, test::make_cloud(2999, 1.0, 1.0, 2));
       return 0.01;
     };
@@ -290,7 +383,7 @@ TEST_CASE("bucketing: errors leave no bucket directory behind", "[streaming][buc
     o.halo_for = nullptr;
     require_error([&] { bucket_points(o); }, ErrorCode::InvalidArgument, "ok.ply");
     for (double bad : {-1.0, std::nan(""), std::numeric_limits<double>::infinity()}) {
-      o.halo_for = [bad](const io::PointBlock&) { return bad; };
+      o.halo_for = [bad](const PointProbe&) { return bad; };
       require_error([&] { bucket_points(o); }, ErrorCode::InvalidArgument, "ok.ply: halo");
     }
   }
@@ -331,7 +424,7 @@ TEST_CASE("bucketing: a cloud of only NaN points gives one empty tile", "[stream
   test::write_ply(input, test::make_cloud(10, 1.0, 1.0, 3, 1));
   BucketingOptions o = options_for(input, tmp, 100, 0.1);
   bool asked = false;
-  o.halo_for = [&](const io::PointBlock&) {
+  o.halo_for = [&](const PointProbe&) {
     asked = true;
     return 0.1;
   };
