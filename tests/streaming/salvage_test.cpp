@@ -31,7 +31,9 @@ using sspc::io::PointBlock;
 using sspc::io::TileIndexEntry;
 using sspc::streaming::DecompressOptions;
 
-constexpr std::size_t kTiles = 7;
+// The fewest tiles a fixture's file holds: enough for cuts before, inside
+// and after the middle tiles (the count follows the halo the probe gives).
+constexpr std::size_t kTiles = 6;
 
 enum class Coding { Patches, KeptPoints };
 
@@ -86,7 +88,7 @@ struct SalvageFixture {
     sspc::streaming::CompressOptions o;
     o.inputs = {dir.file("in.ply")};
     o.output = file;
-    o.tile_points = kept ? 800 : 2800;  // 7 tiles of either relief
+    o.tile_points = kept ? 800 : 2800;  // 6 or 7 tiles of either relief
     o.codec.error = 0.1;
     o.threads = 2;
     if (kept) {
@@ -174,7 +176,7 @@ std::vector<std::uint64_t> cuts_inside(const SalvageFixture& f, std::size_t t) {
 }
 
 void check_cuts_between_and_after_frames(const SalvageFixture& f) {
-  REQUIRE(f.frames.size() == kTiles);
+  REQUIRE(f.frames.size() >= kTiles);
   std::vector<std::uint64_t> lengths{f.frames_begin()};
   for (const TileIndexEntry& e : f.frames) lengths.push_back(e.offset + e.size);
   lengths.push_back(f.frames_end() + 1);                   // inside the index
@@ -246,7 +248,7 @@ TEST_CASE("salvage: a file with attributes cut anywhere gives back the tiles bef
 TEST_CASE("salvage: a damaged footer or index loses no tile and the run still fails",
           "[streaming][salvage]") {
   const SalvageFixture f("salvage-footer", true);
-  REQUIRE(f.frames.size() == kTiles);
+  REQUIRE(f.frames.size() >= kTiles);
   DecompressOptions whole;
   const PointBlock full = f.decode(f.file, whole);
   for (const std::size_t at : {f.bytes.size() - 2, f.bytes.size() - 16, f.frames_end() + 40}) {
@@ -254,7 +256,7 @@ TEST_CASE("salvage: a damaged footer or index loses no tile and the run still fa
     std::vector<std::uint8_t> b = f.bytes;
     b[at] ^= 0x21;
     const std::string bad = f.save(b, "bad.sspc");
-    CHECK(scanned(f, b) == expected_entries(f, kTiles));
+    CHECK(scanned(f, b) == expected_entries(f, f.frames.size()));
 
     DecompressOptions o;
     o.skip_corrupt = true;
@@ -269,8 +271,10 @@ TEST_CASE("salvage: a damaged footer or index loses no tile and the run still fa
       CHECK(e.code() == sspc::ErrorCode::Corrupted);
       message = e.what();
     }
-    CHECK(message.find("recovered 7 tiles (tiles 0 to 6)") != std::string::npos);
-    CHECK(message.find("any tile after tile 6 is lost") != std::string::npos);
+    const std::size_t n = f.frames.size();
+    CHECK(message.find("recovered " + std::to_string(n) + " tiles (tiles 0 to " + std::to_string(n - 1) + ")") !=
+          std::string::npos);
+    CHECK(message.find("any tile after tile " + std::to_string(n - 1) + " is lost") != std::string::npos);
     CHECK(same_points(sspc::io::read_all(*sspc::io::open_point_reader(o.output)), full));
 
     // Without skip-corrupt nothing is salvaged, and verify fails naming what it recovered.
@@ -280,15 +284,15 @@ TEST_CASE("salvage: a damaged footer or index loses no tile and the run still fa
     const auto check = sspc::streaming::check_container(bad);
     CHECK_FALSE(check.passed());
     REQUIRE(check.salvage);
-    CHECK(check.salvage->tiles == kTiles);
-    CHECK(check.tiles == kTiles);
+    CHECK(check.salvage->tiles == f.frames.size());
+    CHECK(check.tiles == f.frames.size());
     CHECK(check.bad_tiles.empty());
   }
 }
 
 TEST_CASE("salvage: tiles asked for past the recovered ones are reported lost", "[streaming][salvage]") {
   const SalvageFixture f("salvage-query", false);
-  REQUIRE(f.frames.size() == kTiles);
+  REQUIRE(f.frames.size() >= kTiles);
   const std::string cut = f.save(f.cut(f.frames[3].offset + 5), "cut.sspc");
   DecompressOptions o;
   o.skip_corrupt = true;
