@@ -85,7 +85,7 @@ CloudFrame cloud_frame(const TileBuckets& buckets) {
 
 void report_progress(const CompressOptions& o, const char* stage, std::uint64_t tiles_total,
                      std::uint64_t points_total) {
-  if (o.progress) o.progress({stage, 0, tiles_total, 0, points_total, 0, 0});
+  if (o.progress) o.progress(progress_of(stage, 0, tiles_total, 0, points_total));
 }
 
 io::ContainerHeader container_header(const TileBuckets& buckets, const CloudFrame& frame,
@@ -187,7 +187,7 @@ std::string kept_instead_note(const PreparedCompression& job, const CompressOpti
 
 TileBuckets bucket_input(const CompressOptions& options, const ResourcePlan& plan, tbb::task_arena& arena,
                          const BucketingGroup* group) {
-  if (options.progress) options.progress({"bucketing", 0, 0, 0, 0, 0, 0});
+  if (options.progress) options.progress(progress_of("bucketing", 0, 0, 0, 0));
   // Pass 1's reads run on the job's threads too.
   return arena.execute([&] { return bucket(options, plan, group); });
 }
@@ -217,6 +217,7 @@ std::unique_ptr<PreparedCompression> prepare_compression(const CompressOptions& 
     dp.training_patches = options.training_patches;
     dp.iterations = options.dictionary_iterations;
     dp.grow = options.grow_dictionary;
+    dp.surface_radius = options.surface_radius;
     // The sample tiles are read on the job's threads.
     arena.execute([&] { job->sample.emplace(buckets, frame, dp); });
     report_progress(options, "dictionary", job->tiles.size(), report.points_in);
@@ -249,7 +250,11 @@ std::unique_ptr<PreparedCompression> prepare_compression(const CompressOptions& 
   job->context.atoms = dictionary.atoms;
   job->parameters = engine::serialize_parameters(params);
   job->dictionary = std::move(dictionary.bytes);
-  job->metadata = io::serialize_source_metadata(buckets.metadata());
+  // What the reader could not keep goes in the file too: `info` says so
+  // long after this run's warning has scrolled away.
+  io::SourceMetadata metadata = buckets.metadata();
+  metadata.not_kept = buckets.dropped_fields();
+  job->metadata = io::serialize_source_metadata(metadata);
   report.attributes = plan_attributes(buckets.attribute_fields(), buckets.attribute_peaks(), options.attribute_steps,
                                       keep_points);
   job->context.attributes = report.attributes;

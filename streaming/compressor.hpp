@@ -34,8 +34,23 @@ struct ProgressEvent {
   std::uint64_t points_total = 0;
   std::uint64_t files_done = 0;   // bucketing several files: those read so far in the current read
   std::uint64_t files_total = 0;  // 0: one file
+  // Under MPI, on rank 0 while coding: each rank's points per second (the
+  // counts above are then the sums over the ranks).
+  std::vector<double> rank_rates;
 };
 using ProgressSink = std::function<void(const ProgressEvent&)>;
+
+// A stage's counts, of one file and one process.
+inline ProgressEvent progress_of(const char* stage, std::uint64_t tiles_done, std::uint64_t tiles_total,
+                                 std::uint64_t points_done, std::uint64_t points_total) {
+  ProgressEvent e;
+  e.stage = stage;
+  e.tiles_done = tiles_done;
+  e.tiles_total = tiles_total;
+  e.points_done = points_done;
+  e.points_total = points_total;
+  return e;
+}
 
 struct CompressOptions {
   // One point file, or several read as one scene (city tiles) in a canonical
@@ -55,6 +70,11 @@ struct CompressOptions {
   // flat tile's accuracy (its height maps are coarser), so a given --error
   // is met less closely.
   bool flat_radius = false;
+  // In a one-tile file, R grows from the density's radius by half octaves
+  // while sampled height maps still follow the points within --error
+  // (streaming/dictionary_pass.cpp): a denser scan of a surface then costs
+  // about what a sparser one does, but the error is met less closely.
+  bool surface_radius = false;
   io::AttributeSelection attributes;               // which of the input's to keep: all by default
   // Only the input points inside this box (x0, y0, z0, x1, y1, z1, closed),
   // as if the input were a cropped copy; a COPC file reads only the octree
@@ -104,6 +124,12 @@ struct CompressionReport {
     std::vector<double> cpu_seconds;         // all the rank's threads
     double wall_seconds = 0;                 // rank 0's, to the end of pass 1
   } pass1;
+  // Under MPI, on rank 0: the coding stage on each rank.
+  struct SplitCoding {
+    std::vector<std::uint64_t> tiles;   // coded or read back from the journal
+    std::vector<std::uint64_t> points;  // own points of those tiles
+    std::vector<double> seconds;        // from the rank's first tile to its last
+  } coding;
   double seconds = 0;
 };
 

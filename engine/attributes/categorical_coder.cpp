@@ -41,7 +41,38 @@ struct Vote {
   std::size_t second_pattern = 0;
 };
 
+// vote() of three predictors holding s0, s1, s2 (nearest first), spelled
+// out: most points have three, and the general loop's branches on the data
+// mispredicted there.
+inline Vote vote_of_three(std::uint32_t s0, std::uint32_t s1, std::uint32_t s2) {
+  Vote v;
+  if (s0 == s1) {
+    v.first = s0;
+    if (s2 == s0) {
+      v.first_pattern = 3;  // (3,3)
+      return v;
+    }
+    v.second = s2;
+    v.first_pattern = 4, v.second_pattern = 1;  // (3,2), then (3: 2,1)
+    return v;
+  }
+  if (s0 == s2 || s1 == s2) {
+    // Two votes for s2's value; the other is the second.
+    v.first = s2;
+    v.second = s0 == s2 ? s1 : s0;
+    v.first_pattern = 4, v.second_pattern = 1;
+    return v;
+  }
+  // Three candidates of one vote: the nearest first, the next nearest second.
+  v.first = s0;
+  v.second = s1;
+  v.first_pattern = 5, v.second_pattern = 2;  // (3,1), then (3: 1,1)
+  return v;
+}
+
 Vote vote(std::span<const Predictor> preds, std::span<const std::uint32_t> symbols) {
+  if (preds.size() == 3)
+    return vote_of_three(symbols[preds[0].position], symbols[preds[1].position], symbols[preds[2].position]);
   std::uint32_t candidate[3];
   int votes[3] = {0, 0, 0};
   int distinct = 0;
@@ -158,15 +189,50 @@ std::vector<double> read_palette(ByteReader& r, std::size_t point_count) {
   return palette;
 }
 
+// The distinct bit patterns of `values`, ascending. A set of the patterns
+// seen rather than a sort of all of them: a tile's categorical field holds
+// a few values at its 100,000 points, and sorting them all was 2.5 % of
+// autzen's encode.
+std::vector<std::uint64_t> distinct_bit_patterns(std::span<const double> values) {
+  // Open addressing, linear probing, kept under half full.
+  std::size_t capacity = 64;
+  std::vector<std::uint64_t> slot(capacity);
+  std::vector<std::uint8_t> used(capacity, 0);
+  std::vector<std::uint64_t> distinct;
+  const auto home = [&](std::uint64_t key) {
+    return static_cast<std::size_t>((key * 0x9E3779B97F4A7C15ull) >> 32) & (capacity - 1);
+  };
+  const auto place = [&](std::uint64_t key) {
+    std::size_t at = home(key);
+    while (used[at] && slot[at] != key) at = (at + 1) & (capacity - 1);
+    if (used[at]) return false;
+    used[at] = 1, slot[at] = key;
+    return true;
+  };
+  std::uint64_t previous = 0;
+  for (std::size_t i = 0; i < values.size(); ++i) {
+    const std::uint64_t key = bits_of(values[i]);
+    if (i > 0 && key == previous) continue;  // runs of one value are common
+    previous = key;
+    if (!place(key)) continue;
+    distinct.push_back(key);
+    if (2 * distinct.size() > capacity) {
+      capacity *= 4;
+      slot.assign(capacity, 0);
+      used.assign(capacity, 0);
+      for (const std::uint64_t d : distinct) place(d);
+    }
+  }
+  std::sort(distinct.begin(), distinct.end());
+  return distinct;
+}
+
 }  // namespace
 
 std::vector<std::uint8_t> encode_categorical(const CodingOrder& order, std::span<const double> values) {
   const std::size_t n = order.size();
   // Distinct values by bit pattern, so -0.0 and NaN payloads stay apart.
-  std::vector<std::uint64_t> distinct(n);
-  for (std::size_t i = 0; i < n; ++i) distinct[i] = bits_of(values[i]);
-  std::sort(distinct.begin(), distinct.end());
-  distinct.erase(std::unique(distinct.begin(), distinct.end()), distinct.end());
+  const std::vector<std::uint64_t> distinct = distinct_bit_patterns(values);
   ByteWriter w;
   if (distinct.size() == 1) {
     w.write_u8(static_cast<std::uint8_t>(AttributeScheme::CategoricalConstant));

@@ -1,6 +1,7 @@
 #include "engine/codec/tile_encoder.hpp"
 
 #include <algorithm>
+#include <cstdio>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -9,6 +10,7 @@
 #include "engine/codec/coefficient_quantizer.hpp"
 #include "engine/codec/direct_lattice.hpp"
 #include "engine/codec/direct_stream.hpp"
+#include "engine/codec/sensor_locator.hpp"
 #include "engine/codec/sensor_sweep.hpp"
 #include "engine/geometry/local_frame.hpp"
 #include "error/error.hpp"
@@ -60,7 +62,7 @@ constexpr double kMisfitShare = 0.1;
 //   wire), or the ten nearest on a plane: six scattered points pass a plane
 //   test one time in 14 (simulated), ten one time in 1,700;
 // - or the point on the plane of its ten nearest others, all within R/2 (a
-//   scan's density: R holds about bins^2 points), off it by no more than
+//   scan's density: R holds at least bins^2 points), off it by no more than
 //   their thickness (3 sigma) or the direct error: a rim or a hole's edge
 //   just past the patches' supports, a second layer, a post, vegetation
 //   (thick, so what lies inside it passes). An outlier hovering near a
@@ -228,10 +230,13 @@ std::vector<DirectCell> TileEncoder::direct_cells(std::vector<DirectCell> cells)
   const DirectWindow window = window_of(cells);
   if (window.depth > kMaxDirectDepth) {
     if (!params_.error_bound) return {};  // a scatter that wide is outliers: leave it out
+    char bound[32];
+    std::snprintf(bound, sizeof bound, "%g", params_.direct_error);
     throw Error(ErrorCode::InvalidArgument,
-                "--max-error " + std::to_string(params_.direct_error) +
+                std::string("--max-error ") + bound +
                     " is too fine for the points this tile must code directly (they span over 2^21 "
-                    "steps): give a larger --max-error or fewer --tile-points");
+                    "steps): give a larger --max-error, fewer --tile-points, or --keep-points without --max-error to keep "
+                    "a LAS or LAZ input's points exactly");
   }
   canonical_order(cells, window);
   if (cells.size() > kMaxDirectPointsPerTile)
@@ -369,11 +374,18 @@ EncodedTile TileEncoder::finish(const PieceRunner& run) {
   TileContent content = TileContent::of({}, direct_cells(point_cells));
   // A scatter left out as outliers stands for nothing.
   if (!content.direct.empty()) content.direct_input_points = point_cells.size();
-  // Too few cells (or none kept) leave nothing a sweep could win, and a
-  // tile away from the sensor holds no frame of it to sweep.
-  if (params_.direct_sweeps && content.direct.size() >= kMinSweepPoints && header_.contains(kSensorOrigin.data())) {
-    content.direct_xyz = direct_positions();
-    content.direct_point_cells = std::move(point_cells);
+  // Too few cells (or none kept) leave nothing a sweep could win. Sweeps
+  // are tried around the file's origin in the tile that holds it (a frame
+  // in its sensor's own coordinates), and around wherever the tile's points
+  // place a sensor.
+  if (params_.direct_sweeps && content.direct.size() >= kMinSweepPoints) {
+    std::vector<double> xyz = direct_positions();
+    if (header_.contains(kSensorOrigin.data())) content.sensors.push_back({kSensorOrigin, {}});
+    if (const std::optional<SensorPose> located = locate_sensor(xyz)) content.sensors.push_back(*located);
+    if (!content.sensors.empty()) {
+      content.direct_xyz = std::move(xyz);
+      content.direct_point_cells = std::move(point_cells);
+    }
   }
   for (std::size_t i = 0; i < records_.size(); ++i)
     if (!records_[i].empty && !(i < refused_.size() && refused_[i])) content.records.push_back(records_[i]);

@@ -1,9 +1,11 @@
 add_library(sspc_engine_geometry STATIC
   kd_tree.cpp
+  nearest_point_grid.cpp
   point_hash_grid.cpp
   nearest_points.cpp
   spacing_estimator.cpp
   surface_bending.cpp
+  height_map_misfit.cpp
   seed_selector.cpp
   canonical_order.cpp
   local_frame.cpp

@@ -9,7 +9,7 @@ namespace sspc::io::laz {
 
 IntegerCoder::IntegerCoder(std::uint32_t bits, std::uint32_t contexts, std::uint32_t bits_high,
                            std::uint32_t range)
-    : bits_(bits), contexts_(contexts), bits_high_(bits_high), range_(range) {
+    : contexts_(contexts), bits_high_(bits_high) {
   if (contexts == 0 || bits_high == 0 || bits_high > 11 || bits > 32) {
     throw Error(ErrorCode::Internal, "laz: integer coder of " + std::to_string(bits) +
                                          " bits, " + std::to_string(contexts) + " contexts");
@@ -45,6 +45,18 @@ void IntegerCoder::build_models() {
   corrector_.reserve(corr_bits_);
   for (std::uint32_t i = 1; i <= corr_bits_; ++i) {
     corrector_.emplace_back(i <= bits_high_ ? 1u << i : 1u << bits_high_);
+  }
+  std::size_t words = 0;
+  for (const auto& m : bit_models_) words += m.words();
+  for (const auto& m : corrector_) words += m.words();
+  // Left unset: each model writes its part when first used.
+  model_words_ = std::make_unique_for_overwrite<std::uint32_t[]>(words);
+  std::uint32_t* at = model_words_.get();
+  for (auto* models : {&bit_models_, &corrector_}) {
+    for (auto& m : *models) {
+      m.use_storage(at);
+      at += m.words();
+    }
   }
   corrector_zero_.reset();
 }

@@ -14,9 +14,16 @@ sspc_add_test(sspc_streaming_tests
     kept_points_pipeline_test.cpp
     decode_spacing_test.cpp
     point_order_test.cpp
+    rank_progress_test.cpp
+    rank_parts_test.cpp
   LIBS sspc::streaming sspc::engine_metrics)
 target_compile_definitions(sspc_streaming_tests PRIVATE
   SSPC_GOLDEN_DIR="${PROJECT_SOURCE_DIR}/tests/data/golden")
+
+# A LiDAR frame in world coordinates, its sensor found and swept around.
+sspc_add_test(sspc_posed_sensor_tests
+  SOURCES posed_sensor_test.cpp
+  LIBS sspc::streaming sspc::synth sspc::engine_metrics)
 
 # Resumable compression: stopped runs resumed from their journal give the
 # same bytes; journals of other jobs, cut or damaged, cost only their tiles.

@@ -11,6 +11,12 @@
 //   sspc synth --kind lidar --points 12000 -o g.ply
 //   sspc compress g.ply -o lidar-v5.sspc --tile-points 2000 --max-error 0.1 -T 1
 //   sspc decompress lidar-v5.sspc -o lidar-v5.decoded.ply
+// and, for version 5 with a tilted sensor away from the origin (direct
+// form 3: its one tile's direct points all swept around the located pose):
+//   sspc synth --kind lidar --points 20000 --rings 16 --elevations uneven --mount-height 1.8
+//     --pose 512300.5,4181200.25,35.7,0.7,0.02,-0.01 -o g.ply   (one line)
+//   sspc compress g.ply -o lidar-posed-v5.sspc --max-error 0.1 -T 1
+//   sspc decompress lidar-posed-v5.sspc -o lidar-posed-v5.decoded.ply
 // and, for version 6, whose tiles carry attributes (intensity,
 // classification, GPS time and colour, tests/data/golden/attributed_ply.py):
 //   sspc synth --points 6000 -o g.ply && python3 attributed_ply.py g.ply ga.ply
@@ -21,6 +27,11 @@
 //   python3 attributed_ply.py g.ply gs.ply --shuffle-right && sspc convert gs.ply gs.las
 //   sspc compress gs.las -o kept-v6.sspc --keep-points --tile-points 2000 -T 1
 //   sspc decompress kept-v6.sspc -o kept-v6.decoded.ply
+// and, for direct streams that stand for more input points than they code
+// (parameters "SPP5" point mode 2: 4,450 coded, 2,119 more put back):
+//   sspc synth --kind lidar --points 12000 -o g.ply
+//   sspc compress g.ply -o fill-v5.sspc --tile-points 2000 -T 1
+//   sspc decompress fill-v5.sspc -o fill-v5.decoded.ply
 #include <catch2/catch.hpp>
 
 #include <filesystem>
@@ -87,6 +98,10 @@ TEST_CASE("the committed version 5 container, sweeps and cells, still decodes to
   require_same_decode({"lidar-v5", 5, 11447, 8, 12000});
 }
 
+TEST_CASE("the committed container of a tilted sensor's sweeps still decodes to the same points", "[streaming][golden]") {
+  require_same_decode({"lidar-posed-v5", 5, 13362, 1, 20000});
+}
+
 TEST_CASE("the committed version 6 container, with attributes, still decodes to the same points and values",
           "[streaming][golden]") {
   require_same_decode({"attributes-v6", 6, 193});
@@ -95,4 +110,9 @@ TEST_CASE("the committed version 6 container, with attributes, still decodes to 
 TEST_CASE("the committed container of kept points still decodes to the same points and values",
           "[streaming][golden][kept]") {
   require_same_decode({"kept-v6", 6, 6000});
+}
+
+TEST_CASE("the committed container whose direct points stand for more input points still decodes the same",
+          "[streaming][golden]") {
+  require_same_decode({"fill-v5", 5, 4450, 8, 12000});
 }
