@@ -6,6 +6,7 @@
 #include <set>
 #include <vector>
 
+#include "engine/geometry/canonical_order.hpp"
 #include "engine/geometry/point_hash_grid.hpp"
 #include "engine/geometry/seed_selector.hpp"
 #include "tests/geometry/test_cloud.hpp"
@@ -135,5 +136,28 @@ TEST_CASE("an empty cloud yields an empty selection", "[geometry][seeds]") {
   const SeedSelection sel = SeedSelector(1.0, 1).select(none, grid);
   CHECK(sel.seeds.empty());
   CHECK(sel.covered.empty());
+  CHECK(sel.uncovered == 0);
+}
+
+TEST_CASE("over the canonical order the first seeds fall in every quarter of a square", "[geometry][seeds]") {
+  // A 64 x 64 lattice of spacing 1 in the order a tile codes it: the first
+  // four points offered are one of each quarter, far apart, so the first
+  // four seeds are one in each (a scramble would put two in one quarter
+  // about nine times in ten).
+  std::vector<double> lattice;
+  for (int x = 0; x < 64; ++x)
+    for (int y = 0; y < 64; ++y) lattice.insert(lattice.end(), {static_cast<double>(x), static_cast<double>(y), 0.0});
+  const std::vector<std::uint32_t> order = sspc::engine::canonical_order(lattice, lattice.size() / 3);
+  std::vector<double> xyz;
+  for (std::uint32_t i : order) xyz.insert(xyz.end(), &lattice[3 * std::size_t{i}], &lattice[3 * std::size_t{i}] + 3);
+  const PointHashGrid grid(xyz, 2.0);
+  const SeedSelection sel = SeedSelector(4.0, 8).select(xyz, grid);
+  REQUIRE(sel.seeds.size() >= 4);
+  std::set<int> quarters;
+  for (std::size_t k = 0; k < 4; ++k) {
+    const double* p = &xyz[3 * std::size_t{sel.seeds[k]}];
+    quarters.insert((p[0] >= 32 ? 1 : 0) + (p[1] >= 32 ? 2 : 0));
+  }
+  CHECK(quarters.size() == 4);
   CHECK(sel.uncovered == 0);
 }
