@@ -7,6 +7,7 @@ add_library(sspc_engine_geometry STATIC
   surface_bending.cpp
   height_map_misfit.cpp
   seed_selector.cpp
+  canonical_order.cpp
   local_frame.cpp
   radial_grid.cpp
   height_map_builder.cpp
