@@ -15,9 +15,11 @@
 // rather than a full search keeps the build linear (as G-PCC's predicting
 // transform does): a million points in random order take about 0.3 s of one
 // core.
+#include <algorithm>
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <iterator>
 #include <span>
 #include <vector>
 
@@ -30,11 +32,31 @@ struct Predictor {
   std::uint64_t squared_distance = 0;   // in lattice cells squared
 };
 
+// What the weighted prediction of the continuous schemes
+// (attribute_coder.hpp) needs of a point's predictors, the same doubles for
+// every attribute of a tile, so its order computes them once: the weights
+// 1 / max(1, squared distance) of the second and third predictors (0 past
+// the count; the nearest one's offset from itself is 0, so its weight
+// never multiplies one) and 1 over the sum of all the weights, added
+// nearest first. 24 bytes a point: memory first touched costs page faults.
+struct PredictorWeights {
+  double inverse_distance[2] = {0, 0};
+  double inverse_total = 0;
+};
+
+// The sum of the predictors' weights, nearest first.
+inline double total_weight(std::span<const Predictor> preds) {
+  double total = 0;
+  for (const Predictor& k : preds) total += 1.0 / static_cast<double>(std::max<std::uint64_t>(k.squared_distance, 1));
+  return total;
+}
+
 class CodingOrder {
  public:
   static constexpr int kLatticeBits = 21;
   static constexpr std::size_t kMaxNeighbours = 3;
   static constexpr std::size_t kWindow = 128;
+  static_assert(kMaxNeighbours == 1 + std::size(PredictorWeights{}.inverse_distance));
 
   // xyz: 3*N doubles (N < 2^32), the decoded points in decoder order; not
   // kept. Non-finite coordinates go to lattice cell 0 (still deterministic).
@@ -57,6 +79,7 @@ class CodingOrder {
   std::span<const Predictor> predictors(std::size_t position) const {
     return {&predictors_[kMaxNeighbours * position], predictor_count_[position]};
   }
+  const PredictorWeights& weights(std::size_t position) const { return weights_[position]; }
 
  private:
   CodingOrder() = default;
@@ -64,6 +87,9 @@ class CodingOrder {
   std::vector<std::uint32_t> order_;
   std::vector<std::uint8_t> predictor_count_;
   std::vector<Predictor> predictors_;  // kMaxNeighbours per position
+  std::vector<PredictorWeights> weights_;
+
+  void weigh_predictors();
 };
 
 }  // namespace sspc::engine

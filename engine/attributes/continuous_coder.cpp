@@ -47,27 +47,34 @@ std::int64_t quantised(double v, double step) {
   return rounded(ratio);
 }
 
-// The rule of scheme 1 from the predictors' values v[k] (nearest first),
-// unclamped: the nearest one's value plus the inverse squared distance
-// weighted mean of the others' offsets from it.
-inline std::int64_t weighted_mean(std::span<const Predictor> preds, const std::int64_t* v) {
+// The rule of scheme 1 from the predictors' values v[k] (nearest first)
+// and their weights, unclamped: the nearest one's value plus the inverse
+// squared distance weighted mean of the others' offsets from it.
+inline std::int64_t weighted_mean(std::span<const Predictor> preds, const PredictorWeights& w, const std::int64_t* v) {
   const std::int64_t base = v[0];
   if (preds.size() == 1) return base;
-  double sum = 0, weight_sum = 0;
-  for (std::size_t k = 0; k < preds.size(); ++k) {
-    const double w = 1.0 / static_cast<double>(std::max<std::uint64_t>(preds[k].squared_distance, 1));
-    sum += w * static_cast<double>(v[k] - base);
-    weight_sum += w;
-  }
-  return base + rounded(sum / weight_sum);
+  // The nearest one's term, w_0 * 0, adds nothing.
+  double sum = 0;
+  for (std::size_t k = 1; k < preds.size(); ++k) sum += w.inverse_distance[k - 1] * static_cast<double>(v[k] - base);
+  // The decoder waits for this value before the next point's: the product
+  // by 1 / total, which does not wait for the values, is within 2^-51 of
+  // the quotient, so where it lies further than 2^-40 of its magnitude from
+  // a half-integer, the quotient rounds as it does (rounding jumps at
+  // half-integers only). Elsewhere, the quotient itself.
+  const double mean = sum * w.inverse_total;
+  const auto whole = static_cast<double>(static_cast<std::int64_t>(mean));
+  const double from_half = std::fabs(std::fabs(mean - whole) - 0.5);
+  if (from_half > 0x1p-40 * (std::fabs(mean) + 1)) return base + rounded(mean);
+  return base + rounded(sum / total_weight(preds));
 }
 
 // The weighted prediction of position p from the values of earlier
 // positions in qs (the rule of scheme 1), unclamped.
-std::int64_t weighted_prediction(std::span<const Predictor> preds, std::span<const std::int64_t> qs) {
+std::int64_t weighted_prediction(const CodingOrder& order, std::size_t p, std::span<const std::int64_t> qs) {
+  const std::span<const Predictor> preds = order.predictors(p);
   std::int64_t v[CodingOrder::kMaxNeighbours] = {};
   for (std::size_t k = 0; k < preds.size(); ++k) v[k] = qs[preds[k].position];
-  return weighted_mean(preds, v);
+  return weighted_mean(preds, order.weights(p), v);
 }
 
 // Per position, the reference attribute's own prediction residual in steps
@@ -87,7 +94,7 @@ std::vector<double> reference_offsets(const CodingOrder& order, const AttributeR
   const double ratio = reference.coding.step / step;
   std::vector<double> offsets(n, 0.0);
   for (std::size_t p = 1; p < n; ++p) {
-    const std::int64_t residual = ref[p] - weighted_prediction(order.predictors(p), ref);
+    const std::int64_t residual = ref[p] - weighted_prediction(order, p, ref);
     offsets[p] = static_cast<double>(residual) * ratio;
   }
   return offsets;
@@ -134,7 +141,7 @@ class Predictions {
     const std::size_t spread = 1 + static_cast<std::size_t>(std::min(width, kSpreadContexts - 1));
     if (scheme_ == AttributeScheme::ContinuousNearest || scheme_ == AttributeScheme::ContinuousRecurring)
       return {v[0], spread};
-    const std::int64_t prediction = std::clamp(weighted_mean(preds, v), q_min_, q_max_);
+    const std::int64_t prediction = std::clamp(weighted_mean(preds, order_.weights(p), v), q_min_, q_max_);
     if (scheme_ != AttributeScheme::ContinuousReferenced) return {prediction, spread};
     // Clamped first: the offset is at most 2^62 steps of the reference.
     const double shift = std::clamp(gain_ * offsets_[p], -0x1p62, 0x1p62);
@@ -183,7 +190,7 @@ std::vector<std::uint8_t> encode_residuals(const Predictions& rule, AttributeSch
 int fitted_gain(const CodingOrder& order, std::span<const std::int64_t> qs, std::span<const double> offsets) {
   double cross = 0, square = 0;
   for (std::size_t p = 1; p < qs.size(); ++p) {
-    const double residual = static_cast<double>(qs[p] - weighted_prediction(order.predictors(p), qs));
+    const double residual = static_cast<double>(qs[p] - weighted_prediction(order, p, qs));
     cross += residual * offsets[p];
     square += offsets[p] * offsets[p];
   }

@@ -3,9 +3,11 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 #include "engine/attributes/coding_order.hpp"
+#include "engine/geometry/morton.hpp"
 #include "tests/attributes/attribute_test_support.hpp"
 
 using sspc::engine::CodingOrder;
@@ -130,5 +132,49 @@ TEST_CASE("coding order predictors are the window's nearest on the lattice", "[a
     std::vector<double> xyz = cloud.xyz;
     for (std::size_t i = 0; i < xyz.size(); i += 3) xyz[i] += (i / 3) % 2 == 0 ? 0 : 1e6;
     check_predictors_against_scan(xyz);
+  }
+}
+
+TEST_CASE("coding order is the lattice's Morton order, equal codes by point index", "[attributes][order]") {
+  // Scattered points, and copies on a coarse grid (many equal codes): the
+  // order the radix sort gives is std::sort's of (code, index).
+  std::vector<double> xyz = sspc::test::generated_cloud(4000, 21).xyz;
+  for (int i = 0; i < 3000; ++i) xyz.insert(xyz.end(), {double(i % 7), double((i / 7) % 5), double(i % 3)});
+  const CodingOrder order(xyz);
+  // The cells as the order computes them, (x - min) times (2^21 - 1) / side:
+  // lattice_cells() divides last, which may round a cell the other way.
+  double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
+  for (std::size_t k = 0; k < xyz.size(); ++k) lo[k % 3] = std::min(lo[k % 3], xyz[k]), hi[k % 3] = std::max(hi[k % 3], xyz[k]);
+  const double side = std::max({hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]});
+  const double scale = ((1 << 21) - 1) / side;
+  std::vector<std::int64_t> cell(xyz.size());
+  for (std::size_t k = 0; k < xyz.size(); ++k)
+    cell[k] = static_cast<std::int64_t>(std::min(std::floor((xyz[k] - lo[k % 3]) * scale), (1 << 21) - 1.0));
+  std::vector<std::pair<std::uint64_t, std::uint32_t>> keyed(xyz.size() / 3);
+  for (std::size_t i = 0; i < keyed.size(); ++i) {
+    const auto c = [&](int a) { return static_cast<std::uint32_t>(cell[3 * i + a]); };
+    keyed[i] = {sspc::engine::morton_encode(c(0), c(1), c(2)), static_cast<std::uint32_t>(i)};
+  }
+  std::sort(keyed.begin(), keyed.end());
+  REQUIRE(order.size() == keyed.size());
+  for (std::size_t p = 0; p < keyed.size(); ++p) REQUIRE(order.point(p) == keyed[p].second);
+}
+
+TEST_CASE("coding order weights are the inverse squared distances of the predictors", "[attributes][order]") {
+  const auto cloud = sspc::test::generated_cloud(2000, 9);
+  for (const CodingOrder& order : {CodingOrder(cloud.xyz), CodingOrder::in_sequence(50)}) {
+    for (std::size_t p = 0; p < order.size(); ++p) {
+      const auto preds = order.predictors(p);
+      const sspc::engine::PredictorWeights& w = order.weights(p);
+      double weight[3] = {0, 0, 0}, total = 0;
+      for (std::size_t k = 0; k < preds.size(); ++k) {
+        weight[k] = 1.0 / static_cast<double>(std::max<std::uint64_t>(preds[k].squared_distance, 1));
+        total += weight[k];
+      }
+      REQUIRE(w.inverse_distance[0] == weight[1]);
+      REQUIRE(w.inverse_distance[1] == weight[2]);
+      REQUIRE(w.inverse_total == (preds.empty() ? 0.0 : 1.0 / total));
+      REQUIRE(sspc::engine::total_weight(preds) == total);
+    }
   }
 }
