@@ -37,6 +37,7 @@ add_library(sspc_io STATIC
   region_filter.cpp
   source_metadata.cpp
   sequential_reader.cpp
+  text_lines.cpp
   xyz_reader.cpp
   xyz_writer.cpp
 )

@@ -71,6 +71,26 @@ class MemoryByteSource final : public ByteSource {
   std::string name_;
 };
 
+// The first bytes of another source.
+class PrefixByteSource final : public ByteSource {
+ public:
+  PrefixByteSource(std::shared_ptr<const ByteSource> whole, std::uint64_t size)
+      : whole_(std::move(whole)), size_(std::min(size, whole_->size())) {}
+
+  const std::string& name() const override { return whole_->name(); }
+  std::uint64_t size() const override { return size_; }
+
+  std::size_t read_at(std::uint64_t offset, std::span<std::uint8_t> out) const override {
+    if (offset >= size_) return 0;
+    const std::uint64_t left = size_ - offset;
+    return whole_->read_at(offset, out.first(static_cast<std::size_t>(std::min<std::uint64_t>(out.size(), left))));
+  }
+
+ private:
+  std::shared_ptr<const ByteSource> whole_;
+  std::uint64_t size_;
+};
+
 }  // namespace
 
 std::shared_ptr<const ByteSource> open_file_source(const std::string& path) {
@@ -96,6 +116,10 @@ std::shared_ptr<const ByteSource> open_file_source(const std::string& path) {
 std::shared_ptr<const ByteSource> memory_source(std::vector<std::uint8_t> bytes,
                                                 std::string name) {
   return std::make_shared<MemoryByteSource>(std::move(bytes), std::move(name));
+}
+
+std::shared_ptr<const ByteSource> source_prefix(std::shared_ptr<const ByteSource> whole, std::uint64_t size) {
+  return std::make_shared<PrefixByteSource>(std::move(whole), size);
 }
 
 void read_exact_at(const ByteSource& source, std::uint64_t offset,

@@ -30,6 +30,11 @@ std::shared_ptr<const ByteSource> open_file_source(const std::string& path);
 std::shared_ptr<const ByteSource> memory_source(std::vector<std::uint8_t> bytes,
                                                 std::string name);
 
+// The first `size` bytes of `whole` (all of it when shorter), under its
+// name: a reader of a share of a text file sees the file end where the
+// share's lines end.
+std::shared_ptr<const ByteSource> source_prefix(std::shared_ptr<const ByteSource> whole, std::uint64_t size);
+
 // Reads exactly out.size() bytes at `offset` or throws Truncated, saying
 // what was being read (`what`) and where.
 void read_exact_at(const ByteSource& source, std::uint64_t offset,

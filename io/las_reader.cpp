@@ -195,6 +195,8 @@ class LasPointReader final : public CountedPointReader {
   // every chunk but the last holds the same number of points (a COPC
   // file's octree nodes do not, nor does a region's selection of them).
   std::uint64_t start_step() const override { return laz_ ? laz_step_ : 1; }
+  // Chunks of several sizes (COPC): a read starts at any of them.
+  std::vector<std::uint64_t> chunk_starts() const override { return chunk_starts_; }
   std::vector<std::string> dropped_fields() const override {
     if (!las_has_wave_packets(header_.frame.point_format)) return {};
     return {"wave packet descriptors of point format " + std::to_string(header_.frame.point_format) +
@@ -238,6 +240,7 @@ class LasPointReader final : public CountedPointReader {
                                                   header_.record_length, format, std::move(vlr), end);
     points_read_ = header_.point_count;
     laz_step_ = even_chunk_points(laz_->chunks());
+    if (laz_step_ == 0) chunk_starts_ = starts_of(laz_->chunks().point_counts);
   }
 
   // COPC: only the chunks of the octree nodes whose cube meets the region,
@@ -259,13 +262,36 @@ class LasPointReader final : public CountedPointReader {
     }
     const std::vector<CopcNode> nodes = index.select(box);
     points_read_ = 0;
-    for (const CopcNode& n : nodes) points_read_ += n.point_count;
+    std::vector<std::uint64_t> counts;
+    for (const CopcNode& n : nodes) {
+      points_read_ += n.point_count;
+      counts.push_back(n.point_count);
+    }
     laz_->select_chunks(copc_node_chunks(nodes, table, source->name()));
     laz_step_ = 0;
+    chunk_starts_ = starts_of(counts);
+  }
+
+  // The first record of each chunk of these point counts, in order.
+  template <class Counts>
+  static std::vector<std::uint64_t> starts_of(const Counts& counts) {
+    std::vector<std::uint64_t> starts;
+    std::uint64_t first = 0;
+    for (const auto n : counts) {
+      starts.push_back(first);
+      first += n;
+    }
+    return starts;
   }
 
   void move_to(std::uint64_t record) override {
-    if (laz_) return laz_->seek_chunk(static_cast<std::size_t>(record / laz_step_));
+    if (laz_ && laz_step_ > 0) return laz_->seek_chunk(static_cast<std::size_t>(record / laz_step_));
+    if (laz_) {
+      // start_at has found `record` among the starts: the first chunk there
+      // (a chunk of no points starts where the next does).
+      const auto at = std::lower_bound(chunk_starts_.begin(), chunk_starts_.end(), record);
+      return laz_->seek_chunk(static_cast<std::size_t>(at - chunk_starts_.begin()));
+    }
     in_.seek(header_.point_data_offset + record * header_.record_length);
   }
 
@@ -278,7 +304,7 @@ class LasPointReader final : public CountedPointReader {
     return table.point_counts[0];
   }
 
-  void decode(std::uint64_t first, std::size_t n, double* xyz, float*, AttributeTable& attributes) override {
+  std::size_t decode(std::uint64_t first, std::size_t n, double* xyz, float*, AttributeTable& attributes) override {
     const std::size_t stride = header_.record_length;
     buffer_.resize(n * stride);
     if (laz_) {
@@ -310,6 +336,7 @@ class LasPointReader final : public CountedPointReader {
         if (!std::isfinite(v)) check_value(slots_[f].field, v, in_.name() + ": point " + std::to_string(first + i));
       }
     }
+    return n;
   }
 
   LasHeader header_;
@@ -317,6 +344,7 @@ class LasPointReader final : public CountedPointReader {
   std::unique_ptr<laz::LazRecordReader> laz_;  // LAZ: the records' source
   std::uint64_t points_read_ = 0;  // LAZ: the header's count, or the region's nodes' sum
   std::uint64_t laz_step_ = 0;     // LAZ: the start step (start_step)
+  std::vector<std::uint64_t> chunk_starts_;  // LAZ without a step: the chunks' first records
   std::vector<std::size_t> float_fields_;  // GPS time, float extra bytes: checked finite
   SequentialReader in_;
   std::vector<std::uint8_t> buffer_;

@@ -167,6 +167,9 @@ MultiFileReader::MultiFileReader(std::vector<std::string> paths, AttributeSelect
     throw Error(ErrorCode::InvalidArgument, scene_label(paths_) + ": a share of " + std::to_string(share_.size()) +
                                                 " files for " + std::to_string(paths_.size()));
   label_ = scene_label(paths_);
+  // A share reads its part of a text file, not the whole of it to count
+  // its points.
+  if (!share_.empty()) options_.count_text_points = false;
   std::vector<SourceMetadata> frames;
   std::set<std::string> dropped;
   for (std::size_t i = 0; i < paths_.size(); ++i) {
@@ -285,8 +288,10 @@ std::unique_ptr<PointReader> open_scene_share(std::vector<std::string> paths, co
   if (share.size() != paths.size())
     throw Error(ErrorCode::InvalidArgument, scene_label(paths) + ": a share of " + std::to_string(share.size()) +
                                                 " files for " + std::to_string(paths.size()));
-  if (paths.size() == 1)
+  if (paths.size() == 1) {
+    options.count_text_points = false;
     return select_attributes(read_range(open_point_reader(paths[0], options), share[0]), selection);
+  }
   sort_scene_inputs(paths);
   return std::make_unique<MultiFileReader>(std::move(paths), selection, std::move(progress), std::move(options),
                                            std::move(share));

@@ -70,7 +70,8 @@ class MultiFileReader final : public PointReader {
   // each COPC file reads only the octree nodes that meet it).
   // share: one range per file (io/scene_share.hpp), the records read() reads
   // of it, a file with none left unread; empty: every file whole. The
-  // files' checks and metadata are those of every file whole all the same.
+  // files' checks and metadata are those of every file whole all the same,
+  // but a text file's points are not counted (its declared count is 0).
   MultiFileReader(std::vector<std::string> paths, AttributeSelection selection, ReadProgressSink progress = {},
                   PointReaderOptions options = {}, std::vector<RecordRange> share = {});
 

@@ -12,6 +12,7 @@
 #include "io/pcd_header.hpp"
 #include "io/sequential_reader.hpp"
 #include "io/text_fields.hpp"
+#include "io/text_lines.hpp"
 
 namespace sspc::io {
 namespace {
@@ -55,7 +56,7 @@ struct FieldUse {
 class PcdPointReader final : public CountedPointReader {
  public:
   explicit PcdPointReader(std::shared_ptr<const ByteSource> source)
-      : CountedPointReader(PointFormat::Pcd), in_(std::move(source)),
+      : CountedPointReader(PointFormat::Pcd), source_(source), in_(std::move(source)),
         header_(parse_pcd_header(in_)) {
     if (header_.data == PcdData::BinaryCompressed) {
       throw Error(ErrorCode::InvalidArgument,
@@ -77,6 +78,11 @@ class PcdPointReader final : public CountedPointReader {
 
   const std::string& path() const override { return in_.name(); }
   std::vector<std::string> dropped_fields() const override { return dropped_; }
+  // Binary records have one size; ascii lines are cut by bytes.
+  std::uint64_t start_step() const override { return header_.data == PcdData::Binary ? 1 : 0; }
+  std::uint64_t text_bytes() const override {
+    return header_.data == PcdData::Ascii ? source_->size() - header_.data_offset : 0;
+  }
   bool float_coordinates() const override {
     for (int a = 0; a < 3; ++a)
       if (header_.fields[wanted_[a]].type != 'F' || header_.fields[wanted_[a]].size != 4) return false;
@@ -158,16 +164,33 @@ class PcdPointReader final : public CountedPointReader {
   }
 
   std::string point_position(std::uint64_t index) const {
-    return in_.name() + ": " +
-           (header_.data == PcdData::Ascii ? "line " + std::to_string(line_number_) + ": " : "") +
-           "point " + std::to_string(index);
+    return in_.name() + ": " + (header_.data == PcdData::Ascii ? line_position() + ": " : "") + "point " +
+           std::to_string(index);
   }
 
-  void decode(std::uint64_t first, std::size_t n, double* xyz, float* normals,
-              AttributeTable& attributes) override {
+  // In a share of the lines, which does not count them from the start of
+  // the file, by its byte offset (the point numbers count from the share's
+  // first line).
+  std::string line_position() const {
+    return to_end_of_lines_ ? "the line at byte offset " + std::to_string(line_start_)
+                            : "line " + std::to_string(line_number_);
+  }
+
+  void move_to(std::uint64_t record) override { in_.seek(header_.data_offset + record * header_.record_size); }
+
+  // A share of the lines: the file ends, for this reader, where they do.
+  void keep_lines(std::uint64_t first, std::uint64_t last) override {
+    const LineSpan span = lines_starting_in(*source_, header_.data_offset, first, last);
+    in_ = SequentialReader(source_prefix(source_, span.end));
+    in_.seek(span.begin);
+    to_end_of_lines_ = true;
+  }
+
+  std::size_t decode(std::uint64_t first, std::size_t n, double* xyz, float* normals,
+                     AttributeTable& attributes) override {
     for (std::size_t i = 0; i < n; ++i) {
       if (header_.data == PcdData::Ascii) {
-        decode_line(first + i);
+        if (!decode_line(first + i)) return i;
       } else {
         decode_record(first + i);
       }
@@ -183,6 +206,7 @@ class PcdPointReader final : public CountedPointReader {
         }
       }
     }
+    return n;
   }
 
   void decode_record(std::uint64_t index) {
@@ -260,13 +284,16 @@ class PcdPointReader final : public CountedPointReader {
   }
 
   [[noreturn]] void fail_line(ErrorCode code, const std::string& what) const {
-    throw Error(code, in_.name() + ": line " + std::to_string(line_number_) + ": " + what);
+    throw Error(code, in_.name() + ": " + line_position() + ": " + what);
   }
 
-  void decode_line(std::uint64_t index) {
+  // False at the end of a share's lines.
+  bool decode_line(std::uint64_t index) {
     do {
       line_number_ = in_.line_number();
+      line_start_ = in_.position();
       if (!in_.read_line(line_, kMaxAsciiLine)) {
+        if (to_end_of_lines_) return false;
         fail_line(ErrorCode::Truncated, "file ends after " + std::to_string(index) + " of " +
                                             std::to_string(header_.points) + " points");
       }
@@ -288,6 +315,7 @@ class PcdPointReader final : public CountedPointReader {
                                           std::to_string(value) + " of its " +
                                           std::to_string(header_.value_count) + " values");
     }
+    return true;
   }
 
   void parse_wanted(std::size_t field, std::string_view token, std::uint64_t index) {
@@ -302,6 +330,7 @@ class PcdPointReader final : public CountedPointReader {
     }
   }
 
+  std::shared_ptr<const ByteSource> source_;  // the whole file
   SequentialReader in_;
   PcdHeader header_;
   std::array<std::size_t, 6> wanted_{};  // field indices of x y z nx ny nz
@@ -314,6 +343,8 @@ class PcdPointReader final : public CountedPointReader {
   std::vector<std::uint8_t> record_;
   std::string line_;
   std::uint64_t line_number_ = 0;
+  std::uint64_t line_start_ = 0;  // byte offset of line_
+  bool to_end_of_lines_ = false;  // a share of the lines: they end the input
 };
 
 }  // namespace

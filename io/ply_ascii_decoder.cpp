@@ -20,9 +20,10 @@ bool parse_value(std::string_view token, PlyType type, double& value) {
 
 // Reads the next non-blank line; false at the end of the input.
 bool next_record_line(SequentialReader& in, std::string& line,
-                      std::uint64_t& line_number) {
+                      std::uint64_t& line_number, std::uint64_t& line_start) {
   for (;;) {
     line_number = in.line_number();
+    line_start = in.position();
     if (!in.read_line(line, kMaxAsciiLine)) return false;
     if (!WordTokens(line).at_end()) return true;
   }
@@ -40,11 +41,12 @@ class AsciiVertexDecoder final : public VertexDecoder {
     attribute_tokens_.resize(fields.attribute_property.size());
   }
 
-  void decode(SequentialReader& in, std::uint64_t first, std::size_t n,
-              double* xyz, float* normals, AttributeTable& attributes) override {
+  std::size_t decode(SequentialReader& in, std::uint64_t first, std::size_t n,
+                     double* xyz, float* normals, AttributeTable& attributes) override {
     for (std::size_t i = 0; i < n; ++i) {
       const std::uint64_t index = first + i;
-      if (!next_record_line(in, line_, line_number_)) {
+      if (!next_record_line(in, line_, line_number_, line_start_)) {
+        if (to_end_of_lines_) return i;
         throw Error(ErrorCode::Truncated,
                     in.name() + ": line " + std::to_string(line_number_) +
                         ": file ends after " + std::to_string(index) + " of " +
@@ -52,13 +54,21 @@ class AsciiVertexDecoder final : public VertexDecoder {
       }
       decode_line(in, index, xyz + 3 * i, normals ? normals + 3 * i : nullptr, attributes, i);
     }
+    return n;
   }
 
  private:
   [[noreturn]] void fail(const SequentialReader& in, ErrorCode code,
                          const std::string& what) const {
-    throw Error(code, in.name() + ": line " + std::to_string(line_number_) +
-                          ": " + what);
+    throw Error(code, in.name() + ": " + line_position() + ": " + what);
+  }
+
+  // In a share of the lines, which does not count them from the start of
+  // the file, by its byte offset (the vertex numbers count from the share's
+  // first line).
+  std::string line_position() const {
+    return to_end_of_lines_ ? "the line at byte offset " + std::to_string(line_start_)
+                            : "line " + std::to_string(line_number_);
   }
 
   void decode_line(const SequentialReader& in, std::uint64_t index, double* xyz,
@@ -108,8 +118,7 @@ class AsciiVertexDecoder final : public VertexDecoder {
       parse_attribute_token(
           attribute_tokens_[j], attributes, j, row,
           [&] {
-            return in.name() + ": line " + std::to_string(line_number_) + ": vertex " +
-                   std::to_string(index);
+            return in.name() + ": " + line_position() + ": vertex " + std::to_string(index);
           },
           finite);
     }
@@ -142,6 +151,7 @@ class AsciiVertexDecoder final : public VertexDecoder {
   std::vector<std::string_view> attribute_tokens_;  // into line_
   std::string line_;
   std::uint64_t line_number_ = 0;
+  std::uint64_t line_start_ = 0;  // byte offset of line_
 };
 
 }  // namespace
@@ -155,9 +165,9 @@ std::unique_ptr<VertexDecoder> make_ascii_vertex_decoder(
 void skip_ascii_element(SequentialReader& in, const PlyElement& element) {
   if (element.properties.empty()) return;  // such records have no text
   std::string line;
-  std::uint64_t line_number = 0;
+  std::uint64_t line_number = 0, line_start = 0;
   for (std::uint64_t i = 0; i < element.count; ++i) {
-    if (!next_record_line(in, line, line_number)) {
+    if (!next_record_line(in, line, line_number, line_start)) {
       throw Error(ErrorCode::Truncated,
                   in.name() + ": line " + std::to_string(line_number) +
                       ": file ends after " + std::to_string(i) + " of " +

@@ -196,8 +196,8 @@ class FixedVertexDecoder final : public VertexDecoder {
     big_ = big;
   }
 
-  void decode(SequentialReader& in, std::uint64_t first, std::size_t n,
-              double* xyz, float* normals, AttributeTable& attributes) override {
+  std::size_t decode(SequentialReader& in, std::uint64_t first, std::size_t n,
+                     double* xyz, float* normals, AttributeTable& attributes) override {
     const std::size_t per_chunk =
         std::max<std::size_t>(1, kChunkBytes / layout_.record_size);
     std::size_t done = 0;
@@ -214,6 +214,7 @@ class FixedVertexDecoder final : public VertexDecoder {
       copy_attributes(in, first + done, take, done, xyz + 3 * done, attributes);
       done += take;
     }
+    return n;
   }
 
  private:
@@ -292,8 +293,8 @@ class ListVertexDecoder final : public VertexDecoder {
       : vertex_(vertex), fields_(fields), big_(big),
         scalars_(vertex.properties.size()) {}
 
-  void decode(SequentialReader& in, std::uint64_t first, std::size_t n,
-              double* xyz, float* normals, AttributeTable& attributes) override {
+  std::size_t decode(SequentialReader& in, std::uint64_t first, std::size_t n,
+                     double* xyz, float* normals, AttributeTable& attributes) override {
     for (std::size_t i = 0; i < n; ++i) {
       if (!walk_record(in, vertex_, big_, &scalars_)) {
         throw_short_vertices(in, first + i, vertex_.count);
@@ -314,6 +315,7 @@ class ListVertexDecoder final : public VertexDecoder {
         normals[3 * i + k] = static_cast<float>(scalars_[fields_.property[3 + k]]);
       }
     }
+    return n;
   }
 
  private:

@@ -9,6 +9,7 @@
 #include "io/ply_header.hpp"
 #include "io/ply_vertex_decoder.hpp"
 #include "io/sequential_reader.hpp"
+#include "io/text_lines.hpp"
 
 namespace sspc::io {
 
@@ -114,6 +115,7 @@ class PlyPointReader final : public CountedPointReader {
  public:
   explicit PlyPointReader(std::shared_ptr<const ByteSource> source)
       : CountedPointReader(PointFormat::Ply),
+        source_(source),
         in_(std::move(source)),
         header_(parse_ply_header(in_)) {
     check_counts_fit(header_, in_.name(), in_.remaining());
@@ -142,6 +144,14 @@ class PlyPointReader final : public CountedPointReader {
     const PlyElement& vertex = header_.elements[header_.vertex_element];
     return header_.format != PlyFormat::Ascii && !vertex.has_lists() ? 1 : 0;
   }
+  // Ascii vertex lines that end the file (the elements after them hold no
+  // record) are cut by bytes: a line is a record, with lists or not.
+  std::uint64_t text_bytes() const override {
+    if (header_.format != PlyFormat::Ascii) return 0;
+    for (std::size_t e = header_.vertex_element + 1; e < header_.elements.size(); ++e)
+      if (header_.elements[e].count > 0) return 0;
+    return source_->size() - vertex_start_;
+  }
   bool float_coordinates() const override {
     const PlyElement& vertex = header_.elements[header_.vertex_element];
     for (int a = 0; a < 3; ++a)
@@ -150,15 +160,25 @@ class PlyPointReader final : public CountedPointReader {
   }
 
  private:
-  void decode(std::uint64_t first, std::size_t n, double* xyz,
-              float* normals, AttributeTable& attributes) override {
-    decoder_->decode(in_, first, n, xyz, normals, attributes);
+  std::size_t decode(std::uint64_t first, std::size_t n, double* xyz,
+                     float* normals, AttributeTable& attributes) override {
+    return decoder_->decode(in_, first, n, xyz, normals, attributes);
+  }
+
+  // A share of the vertex lines: the file ends, for this reader, where
+  // they do.
+  void keep_lines(std::uint64_t first, std::uint64_t last) override {
+    const LineSpan span = lines_starting_in(*source_, vertex_start_, first, last);
+    in_ = SequentialReader(source_prefix(source_, span.end));
+    in_.seek(span.begin);
+    decoder_->read_to_end_of_lines();
   }
 
   void move_to(std::uint64_t record) override {
     in_.seek(vertex_start_ + record * header_.elements[header_.vertex_element].min_binary_record_size());
   }
 
+  std::shared_ptr<const ByteSource> source_;  // the whole file
   SequentialReader in_;
   PlyHeader header_;
   std::uint64_t vertex_start_ = 0;  // byte offset of the first vertex record

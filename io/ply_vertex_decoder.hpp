@@ -38,11 +38,18 @@ class VertexDecoder {
   // Decodes the next n vertex records into xyz (3n values), when the fields
   // have normals normals (3n values), and rows [0, n) of `attributes`
   // (sized to n, with the fields' attributes). `first` is the index of the
-  // first record, for messages. Throws Truncated or Corrupted, and
+  // first record, for messages. Returns n, or (after read_to_end_of_lines)
+  // fewer at the end of the input. Throws Truncated or Corrupted, and
   // Corrupted (check_value) for an attribute value that is NaN or
   // infinite.
-  virtual void decode(SequentialReader& in, std::uint64_t first, std::size_t n,
-                      double* xyz, float* normals, AttributeTable& attributes) = 0;
+  virtual std::size_t decode(SequentialReader& in, std::uint64_t first, std::size_t n,
+                             double* xyz, float* normals, AttributeTable& attributes) = 0;
+  // Ascii: the input is a share of the vertex lines (io/text_lines.hpp),
+  // which ends where they do; messages name a line by its byte offset.
+  void read_to_end_of_lines() { to_end_of_lines_ = true; }
+
+ protected:
+  bool to_end_of_lines_ = false;
 };
 
 std::unique_ptr<VertexDecoder> make_ascii_vertex_decoder(

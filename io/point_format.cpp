@@ -143,7 +143,7 @@ std::unique_ptr<PointReader> open_point_reader(const std::string& path,
     case PointFormat::Ply: return open_ply_reader(path);
     case PointFormat::Las: return open_las_reader(path, options.region);
     case PointFormat::Pcd: return open_pcd_reader(path);
-    case PointFormat::Xyz: return open_xyz_reader(path, options.xyz_columns);
+    case PointFormat::Xyz: return open_xyz_reader(path, options.xyz_columns, options.count_text_points);
   }
   throw Error(ErrorCode::Internal, path + ": unhandled point format");
 }

@@ -49,6 +49,11 @@ struct PointReaderOptions {
   // LasRegion); every other file is read whole. Points outside may still
   // come: the caller drops them.
   std::optional<std::array<double, 6>> region;
+  // XYZ only: false skips the scan of the whole file that counts its
+  // points when it is opened (point_count() is then 0 and reads go on to
+  // the end of its lines): a process reading a share of the file
+  // (io/scene_share.hpp) reads only that share.
+  bool count_text_points = true;
 };
 
 // "0,1,2" or "3,4,5,0,1,2" to column indices. Throws InvalidArgument.

@@ -21,6 +21,11 @@ void PointReader::start_at(std::uint64_t record) {
               path() + ": a read cannot start at point " + std::to_string(record) + " of this file");
 }
 
+void PointReader::read_text_bytes(std::uint64_t first, std::uint64_t last) {
+  throw Error(ErrorCode::InvalidArgument, path() + ": bytes " + std::to_string(first) + ".." + std::to_string(last) +
+                                              ": this file is not read by byte ranges");
+}
+
 PointBlock read_all(PointReader& reader) {
   // Readers check declared counts against the file size, so reserving for
   // the declared count cannot be tricked into a huge allocation.

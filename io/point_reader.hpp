@@ -18,7 +18,9 @@ class PointReader {
   virtual const std::string& path() const = 0;
   // Number of points the file declares (all of them, before any filtering).
   // Readers check it against the file size when opening, so it is safe to
-  // size buffers from it.
+  // size buffers from it. 0 when not known before the read: a text file
+  // opened without its count (PointReaderOptions::count_text_points), a
+  // share of a text file (read_text_bytes).
   virtual std::uint64_t point_count() const = 0;
   virtual bool has_normals() const = 0;
   // Whether the file stores x, y and z as 32-bit floats (PLY, PCD): a
@@ -44,12 +46,26 @@ class PointReader {
   virtual const SourceMetadata& metadata() const;
   // Where a read can start inside the file, so that several processes can
   // each read a part of it (io/scene_share.hpp): at any multiple of this
-  // many records; 0 when only at the first (text, lists, compressed
-  // chunks), the default.
+  // many records; 0 when only at the first (lists, chunks of several
+  // sizes), the default.
   virtual std::uint64_t start_step() const { return 0; }
+  // The records a read can start at when they are not the multiples of a
+  // step: the first of each chunk, increasing (LAZ with chunks of several
+  // sizes, COPC's octree nodes); empty by default.
+  virtual std::vector<std::uint64_t> chunk_starts() const { return {}; }
   // Before the first read: reads begin at record `record`, a multiple of
-  // start_step() at most point_count(). Throws InvalidArgument otherwise.
+  // start_step() or one of chunk_starts(), at most point_count(). Throws
+  // InvalidArgument otherwise.
   virtual void start_at(std::uint64_t record);
+  // Text whose records are its lines (io/text_lines.hpp) is cut by bytes
+  // instead: the bytes of its data, from the first record line on, where a
+  // read can start at any byte; 0 for a file cut by records (the default)
+  // or with no record line.
+  virtual std::uint64_t text_bytes() const { return 0; }
+  // Before the first read: reads only the records whose lines start in
+  // bytes [first, last) of the data (first <= last <= text_bytes()), to the
+  // end of the last one. Throws InvalidArgument otherwise.
+  virtual void read_text_bytes(std::uint64_t first, std::uint64_t last);
 };
 
 // Reads every remaining point of `reader` into one block.

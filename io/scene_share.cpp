@@ -8,37 +8,49 @@ namespace sspc::io {
 
 namespace {
 
-// Where cut number k of `parts` falls: a record index of the scene.
+// Where a read of `f` can start nearest before `into` (< f.length).
+std::uint64_t start_before(const FileExtent& f, std::uint64_t into) {
+  if (f.by_bytes) return into;
+  if (f.start_step > 0) return into / f.start_step * f.start_step;
+  if (!f.chunk_starts.empty()) {
+    const auto after = std::upper_bound(f.chunk_starts.begin(), f.chunk_starts.end(), into);
+    return after == f.chunk_starts.begin() ? 0 : *(after - 1);
+  }
+  return 2 * into < f.length ? 0 : f.length;
+}
+
+// Where cut number k of `parts` falls: a place in the scene, its files'
+// lengths one after the other.
 std::uint64_t cut(const std::vector<FileExtent>& files, std::uint64_t total, int k, int parts) {
   // k x total / parts without overflow: parts and k are small.
   const auto n = static_cast<std::uint64_t>(parts), i = static_cast<std::uint64_t>(k);
   const std::uint64_t wanted = total / n * i + total % n * i / n;
   std::uint64_t start = 0;
   for (const FileExtent& f : files) {
-    if (wanted < start + f.points) {
-      const std::uint64_t into = wanted - start;
-      if (f.start_step > 0) return start + into / f.start_step * f.start_step;
-      return 2 * into < f.points ? start : start + f.points;
-    }
-    start += f.points;
+    if (wanted < start + f.length) return start + start_before(f, wanted - start);
+    start += f.length;
   }
   return total;
 }
 
 class RangeReader final : public PointReader {
  public:
-  RangeReader(std::unique_ptr<PointReader> inner, RecordRange range) : inner_(std::move(inner)), range_(range) {
-    if (range.last < range.first || range.last > inner_->point_count())
-      throw Error(ErrorCode::InvalidArgument, inner_->path() + ": points " + std::to_string(range.first) + ".." +
-                                                  std::to_string(range.last) + " are not in the file's " +
-                                                  std::to_string(inner_->point_count()));
+  RangeReader(std::unique_ptr<PointReader> inner, RecordRange range)
+      : inner_(std::move(inner)), range_(range), by_bytes_(inner_->text_bytes() > 0) {
+    const std::uint64_t length = by_bytes_ ? inner_->text_bytes() : inner_->point_count();
+    if (range.last < range.first || range.last > length)
+      throw Error(ErrorCode::InvalidArgument, inner_->path() + ": " + (by_bytes_ ? "bytes " : "points ") +
+                                                  std::to_string(range.first) + ".." + std::to_string(range.last) +
+                                                  " are not in the file's " + std::to_string(length));
     // An empty range reads nothing, wherever it lies (at the end of a file
     // read only whole).
-    if (range.size() > 0) inner_->start_at(range.first);
+    if (range.size() == 0) return;
+    if (by_bytes_) inner_->read_text_bytes(range.first, range.last);
+    else inner_->start_at(range.first);
   }
 
   const std::string& path() const override { return inner_->path(); }
-  std::uint64_t point_count() const override { return range_.size(); }
+  std::uint64_t point_count() const override { return by_bytes_ ? 0 : range_.size(); }
   bool has_normals() const override { return inner_->has_normals(); }
   bool float_coordinates() const override { return inner_->float_coordinates(); }
   const std::vector<AttributeField>& attribute_fields() const override { return inner_->attribute_fields(); }
@@ -47,7 +59,8 @@ class RangeReader final : public PointReader {
   const SourceMetadata& metadata() const override { return inner_->metadata(); }
 
   std::size_t read(PointBlock& block, std::size_t max_points) override {
-    const std::uint64_t left = range_.size() - done_;
+    // Lines go on to the end of those of the range, however many they are.
+    const std::uint64_t left = range_.size() == 0 ? 0 : by_bytes_ ? max_points : range_.size() - done_;
     if (left == 0) {
       block.clear();
       return 0;
@@ -60,16 +73,21 @@ class RangeReader final : public PointReader {
  private:
   std::unique_ptr<PointReader> inner_;
   RecordRange range_;
+  bool by_bytes_ = false;
   std::uint64_t done_ = 0;
 };
 
 }  // namespace
 
 std::vector<FileExtent> file_extents(const std::vector<std::string>& paths, const PointReaderOptions& options) {
+  PointReaderOptions uncounted = options;
+  uncounted.count_text_points = false;
   std::vector<FileExtent> extents;
   for (const std::string& p : paths) {
-    const std::unique_ptr<PointReader> r = open_point_reader(p, options);
-    extents.push_back({r->point_count(), r->start_step()});
+    const std::unique_ptr<PointReader> r = open_point_reader(p, uncounted);
+    if (r->text_bytes() > 0) extents.push_back({r->text_bytes(), 0, {}, true});
+    else if (r->start_step() > 0) extents.push_back({r->point_count(), r->start_step(), {}, false});
+    else extents.push_back({r->point_count(), 0, r->chunk_starts(), false});
   }
   return extents;
 }
@@ -78,16 +96,16 @@ std::vector<RecordRange> scene_share(const std::vector<FileExtent>& files, int p
   if (parts < 1 || part < 0 || part >= parts)
     throw Error(ErrorCode::InvalidArgument, "share " + std::to_string(part) + " of " + std::to_string(parts));
   std::uint64_t total = 0;
-  for (const FileExtent& f : files) total += f.points;
+  for (const FileExtent& f : files) total += f.length;
   const std::uint64_t begin = cut(files, total, part, parts);
   const std::uint64_t end = cut(files, total, part + 1, parts);
   std::vector<RecordRange> share;
   std::uint64_t start = 0;
   for (const FileExtent& f : files) {
-    const std::uint64_t first = std::clamp(begin, start, start + f.points) - start;
-    const std::uint64_t last = std::clamp(end, start, start + f.points) - start;
+    const std::uint64_t first = std::clamp(begin, start, start + f.length) - start;
+    const std::uint64_t last = std::clamp(end, start, start + f.length) - start;
     share.push_back({first, last});
-    start += f.points;
+    start += f.length;
   }
   return share;
 }

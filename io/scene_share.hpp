@@ -1,11 +1,16 @@
 #pragma once
 // A scene read by several processes together, each its own share: the
-// scene's records (its files in the canonical order, one after the other)
-// cut into contiguous runs, one per process, so that the shares in process
-// order are the scene in its order. A file is cut where its reader can
-// start (PointReader::start_step): binary PLY and LAS at any record, LAZ
-// at its chunks when they are of one size; text, PLY with lists and COPC
-// only at their start, so such a file goes whole to one process.
+// scene (its files in the canonical order, one after the other) cut into
+// contiguous runs, one per process, so that the shares in process order
+// are the scene in its order. A file is measured in records, or, when its
+// records are lines whose count is not known without reading them all
+// (XYZ and CSV text, ascii PLY and PCD), in bytes of its data; the cuts
+// fall on that measure and are moved to where the file's reader can start
+// (PointReader::start_step, chunk_starts, text_bytes): binary PLY, binary
+// PCD and LAS at any record, LAZ and COPC at their chunks, text at any
+// byte (its share then holds the lines that start in its bytes,
+// io/text_lines.hpp); binary PLY with lists only at its start, so such a
+// file goes whole to one process.
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -16,7 +21,9 @@
 
 namespace sspc::io {
 
-// Records [first, last) of one file.
+// Records [first, last) of one file; of a file cut by bytes
+// (FileExtent::by_bytes), the records whose lines start in bytes
+// [first, last) of its data.
 struct RecordRange {
   std::uint64_t first = 0;
   std::uint64_t last = 0;
@@ -24,26 +31,33 @@ struct RecordRange {
   bool operator==(const RecordRange&) const = default;
 };
 
-// What the cut needs of a file: its declared records and start step.
+// What the cut needs of a file: its length (declared records, or the
+// bytes of its data when by_bytes) and where a read can start in it.
 struct FileExtent {
-  std::uint64_t points = 0;
-  std::uint64_t start_step = 0;
+  std::uint64_t length = 0;
+  std::uint64_t start_step = 0;             // records: at its multiples
+  std::vector<std::uint64_t> chunk_starts;  // records, without a step: at these
+  bool by_bytes = false;                    // at any byte
 };
 
-// Opens each file (in the order given) for its extent. Throws as
-// open_point_reader.
+// Opens each file (in the order given) for its extent, a text file without
+// counting its points. Throws as open_point_reader.
 std::vector<FileExtent> file_extents(const std::vector<std::string>& paths, const PointReaderOptions& options);
 
 // Share `part` of `parts` (0 <= part < parts): one range per file. Cut
-// number k lies at k x total / parts records, moved back to the nearest
-// record its file can start at (the nearer end of a file that can only be
-// read whole), so the shares are disjoint, cover every record, and follow
-// each other in part order. A share may be empty.
+// number k lies at k x total / parts of the files' lengths (records and
+// bytes alike), moved back to the nearest place its file can start at (the
+// nearer end of a file that can only be read whole), so the shares are
+// disjoint, cover every record, and follow each other in part order. A
+// share may be empty.
 std::vector<RecordRange> scene_share(const std::vector<FileExtent>& files, int part, int parts);
 
 // Reads records [range.first, range.last) of `reader` (which has read
-// nothing yet) and no other: point_count() is the range's size. Throws
-// InvalidArgument when the reader cannot start at range.first.
+// nothing yet) and no other: point_count() is the range's size; of a
+// reader cut by bytes (text_bytes() > 0), the records whose lines start in
+// those bytes of its data: point_count() is then 0, not known before the
+// read. Throws InvalidArgument when the reader cannot start at
+// range.first.
 std::unique_ptr<PointReader> read_range(std::unique_ptr<PointReader> reader, RecordRange range);
 
 }  // namespace sspc::io

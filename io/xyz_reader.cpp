@@ -11,6 +11,7 @@
 #include "io/counted_point_reader.hpp"
 #include "io/sequential_reader.hpp"
 #include "io/text_fields.hpp"
+#include "io/text_lines.hpp"
 
 namespace sspc::io {
 namespace {
@@ -90,13 +91,16 @@ AttributeField text_attribute_field(const std::string& spelled) {
 }
 
 // What the opening scan learns: how lines split, which columns to take,
-// how many points there are.
+// where the data lines begin, how many points there are.
 struct XyzLayout {
   char delimiter = kWhitespace;
   std::array<std::size_t, 6> columns{};
   bool normals = false;
   std::uint64_t header_line = 0;  // 0: no header line
-  std::uint64_t points = 0;
+  // Byte offset of the first data line (the file's size without one): the
+  // header line and the comments before it lie before.
+  std::uint64_t data_begin = 0;
+  std::uint64_t points = 0;  // when counted
   // The named columns but the coordinates and normals; attribute_columns[j]
   // holds attributes[j].
   std::vector<std::size_t> attribute_columns;
@@ -157,29 +161,32 @@ bool columns_from_names(const std::vector<std::string>& spelled, XyzLayout& layo
   return true;
 }
 
-// The opening pass over the whole file.
+// The opening pass: to the first data line, or (count) over the whole file.
 class XyzScanner {
  public:
   XyzScanner(SequentialReader& in, const std::vector<std::size_t>& columns)
       : in_(in), given_(columns) {}
 
-  XyzLayout run() {
+  XyzLayout run(bool count) {
     std::string line;
+    layout_.data_begin = in_.position() + in_.remaining();
     for (;;) {
       const std::uint64_t number = in_.line_number();
+      const std::uint64_t start = in_.position();
       if (!in_.read_line(line, kMaxLine)) break;
       if (seen_data_) {
         if (classify(line) == LineKind::Content) ++layout_.points;
         continue;
       }
-      scan_opening_line(line, number);
+      scan_opening_line(line, number, start);
+      if (seen_data_ && !count) break;
     }
     choose_columns();
     return layout_;
   }
 
  private:
-  void scan_opening_line(const std::string& line, std::uint64_t number) {
+  void scan_opening_line(const std::string& line, std::uint64_t number, std::uint64_t start) {
     const LineKind kind = classify(line);
     if (kind == LineKind::Blank) return;
     if (kind == LineKind::Comment) {
@@ -206,6 +213,7 @@ class XyzScanner {
     seen_data_ = true;
     first_numeric_ = numeric;
     data_line_ = number;
+    layout_.data_begin = start;
     ++layout_.points;
   }
 
@@ -257,39 +265,59 @@ class XyzScanner {
 class XyzPointReader final : public CountedPointReader {
  public:
   XyzPointReader(std::shared_ptr<const ByteSource> source,
-                 const std::vector<std::size_t>& columns)
-      : CountedPointReader(PointFormat::Xyz), in_(source) {
+                 const std::vector<std::size_t>& columns, bool count)
+      : CountedPointReader(PointFormat::Xyz), source_(source), in_(source) {
     SequentialReader scan(std::move(source));
-    layout_ = XyzScanner(scan, columns).run();
-    set_points(layout_.points, layout_.normals);
+    layout_ = XyzScanner(scan, columns).run(count);
+    if (count) set_points(layout_.points, layout_.normals);
+    else set_unknown_points(layout_.normals);
+    to_end_ = !count;
     set_attributes(layout_.attributes);
   }
 
   const std::string& path() const override { return in_.name(); }
   std::vector<std::string> dropped_fields() const override { return layout_.dropped; }
+  std::uint64_t text_bytes() const override { return source_->size() - layout_.data_begin; }
 
  private:
-  [[noreturn]] void fail(ErrorCode code, const std::string& what) const {
-    throw Error(code, in_.name() + ": line " + std::to_string(line_number_) + ": " + what);
+  // A share of the lines: the file ends, for this reader, where they do.
+  void keep_lines(std::uint64_t first, std::uint64_t last) override {
+    const LineSpan span = lines_starting_in(*source_, layout_.data_begin, first, last);
+    in_ = SequentialReader(source_prefix(source_, span.end));
+    in_.seek(span.begin);
+    lines_from_start_ = false;
+    to_end_ = true;
   }
 
-  void next_data_line(std::uint64_t index) {
+  // The line's number when the reader began at the start of the file,
+  // else its byte offset.
+  [[noreturn]] void fail(ErrorCode code, const std::string& what) const {
+    throw Error(code, in_.name() + (lines_from_start_ ? ": line " + std::to_string(line_number_)
+                                                      : ": the line at byte offset " + std::to_string(line_start_)) +
+                          ": " + what);
+  }
+
+  // False at the end of a read to the end of the lines.
+  bool next_data_line(std::uint64_t index) {
     for (;;) {
       line_number_ = in_.line_number();
+      line_start_ = in_.position();
       if (!in_.read_line(line_, kMaxLine)) {
+        if (to_end_) return false;
         fail(ErrorCode::Truncated, "file ends after " + std::to_string(index) + " of " +
                                        std::to_string(point_count()) + " points");
       }
-      if (line_number_ == layout_.header_line) continue;
-      if (classify(line_) == LineKind::Content) return;
+      // The header line lies before the data, where a share never begins.
+      if (lines_from_start_ && line_number_ == layout_.header_line) continue;
+      if (classify(line_) == LineKind::Content) return true;
     }
   }
 
-  void decode(std::uint64_t first, std::size_t n, double* xyz, float* normals,
-              AttributeTable& attributes) override {
+  std::size_t decode(std::uint64_t first, std::size_t n, double* xyz, float* normals,
+                     AttributeTable& attributes) override {
     const int wanted = layout_.normals ? 6 : 3;
     for (std::size_t i = 0; i < n; ++i) {
-      next_data_line(first + i);
+      if (!next_data_line(first + i)) return i;
       split_fields(line_, layout_.delimiter, fields_);
       for (int k = 0; k < wanted; ++k) {
         const std::size_t column = layout_.columns[k];
@@ -318,30 +346,40 @@ class XyzPointReader final : public CountedPointReader {
         }
         parse_attribute_token(
             fields_[column], attributes, j, i,
-            [&] { return in_.name() + ": line " + std::to_string(line_number_); }, finite);
+            [&] {
+              return in_.name() + (lines_from_start_ ? ": line " + std::to_string(line_number_)
+                                                     : ": the line at byte offset " + std::to_string(line_start_));
+            },
+            finite);
       }
     }
+    return n;
   }
 
+  std::shared_ptr<const ByteSource> source_;  // the whole file
   SequentialReader in_;
   XyzLayout layout_;
+  bool to_end_ = false;             // reads end at the end of the lines, not at a count
+  bool lines_from_start_ = true;    // line numbers count from the file's start
   std::string line_;
   std::uint64_t line_number_ = 0;
+  std::uint64_t line_start_ = 0;    // byte offset of line_
   std::vector<std::string_view> fields_;
 };
 
 }  // namespace
 
 std::unique_ptr<PointReader> open_xyz_reader(const std::string& path,
-                                             const std::vector<std::size_t>& columns) {
-  return std::make_unique<XyzPointReader>(open_file_source(path), columns);
+                                             const std::vector<std::size_t>& columns, bool count_points) {
+  return std::make_unique<XyzPointReader>(open_file_source(path), columns, count_points);
 }
 
 std::unique_ptr<PointReader> open_xyz_reader_from_bytes(std::vector<std::uint8_t> bytes,
                                                         std::string name,
-                                                        const std::vector<std::size_t>& columns) {
+                                                        const std::vector<std::size_t>& columns,
+                                                        bool count_points) {
   return std::make_unique<XyzPointReader>(memory_source(std::move(bytes), std::move(name)),
-                                          columns);
+                                          columns, count_points);
 }
 
 }  // namespace sspc::io

@@ -16,7 +16,10 @@
 // data line holds text (point names) and is left out, as dropped_fields()
 // says. Without a header line, or with the columns given, there are no
 // attributes. The file is scanned once when opened to count its
-// points.
+// points (count_points; without it, only to its first data line, and reads
+// go on to the end of the lines). A share of its lines (read_text_bytes)
+// is read as the lines that start in its bytes (io/text_lines.hpp); its
+// messages name a line by its byte offset.
 #include <cstddef>
 #include <cstdint>
 #include <memory>
@@ -33,10 +36,11 @@ namespace sspc::io {
 // be stored, a file with no usable columns, or two header columns giving
 // the same attribute name.
 std::unique_ptr<PointReader> open_xyz_reader(const std::string& path,
-                                             const std::vector<std::size_t>& columns = {});
+                                             const std::vector<std::size_t>& columns = {},
+                                             bool count_points = true);
 
 std::unique_ptr<PointReader> open_xyz_reader_from_bytes(
     std::vector<std::uint8_t> bytes, std::string name = "<memory>",
-    const std::vector<std::size_t>& columns = {});
+    const std::vector<std::size_t>& columns = {}, bool count_points = true);
 
 }  // namespace sspc::io

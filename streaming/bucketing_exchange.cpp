@@ -53,10 +53,12 @@ namespace {
 
 // The input as one member sees it: the files in the canonical order, what
 // the cut needs of each, and a digest of those with each file's name, size
-// and time of change.
+// and time of change. A text file's points are not known before it is read:
+// its extent is its bytes, which with its size and time of change stand
+// for its contents.
 struct InputView {
   std::vector<io::FileExtent> extents;
-  std::uint64_t points = 0;
+  std::uint64_t length = 0;  // records, and bytes of the files cut by bytes
   std::uint64_t digest = 0;
 };
 
@@ -75,9 +77,14 @@ InputView input_view(const std::vector<std::string>& inputs, const io::PointRead
     std::error_code ec;
     add(static_cast<std::uint64_t>(std::filesystem::file_size(paths[i], ec)));
     add(static_cast<std::int64_t>(std::filesystem::last_write_time(paths[i], ec).time_since_epoch().count()));
-    add(view.extents[i].points);
-    add(view.extents[i].start_step);
-    view.points += view.extents[i].points;
+    const io::FileExtent& e = view.extents[i];
+    add(e.length);
+    add(e.start_step);
+    add(static_cast<std::uint8_t>(e.by_bytes));
+    add(static_cast<std::uint64_t>(e.chunk_starts.size()));
+    hash.update(std::span(reinterpret_cast<const std::uint8_t*>(e.chunk_starts.data()),
+                          e.chunk_starts.size() * sizeof(std::uint64_t)));
+    view.length += e.length;
   }
   view.digest = hash.digest();
   return view;
@@ -93,17 +100,19 @@ std::vector<io::RecordRange> agree_on_share(const BucketingGroup& group, const s
   std::vector<std::uint8_t> lead;
   put_value(view.digest, lead);
   put_value(static_cast<std::uint64_t>(view.extents.size()), lead);
-  put_value(view.points, lead);
+  put_value(view.length, lead);
   group.broadcast(lead);
   std::vector<io::RecordRange> share;
   group.agree([&] {
     if (value_at<std::uint64_t>(lead, 0) != view.digest)
       throw Error(ErrorCode::InvalidArgument,
                   io::scene_label(inputs) + ": the input differs between the processes of the job: here " +
-                      std::to_string(view.extents.size()) + " files of " + std::to_string(view.points) +
-                      " points, for the first process " + std::to_string(value_at<std::uint64_t>(lead, 8)) +
-                      " files of " + std::to_string(value_at<std::uint64_t>(lead, 16)) +
-                      " points (names, sizes and times of change compared): every process must see the same files");
+                      std::to_string(view.extents.size()) + " files of " + std::to_string(view.length) +
+                      " points (bytes of text), for the first process " +
+                      std::to_string(value_at<std::uint64_t>(lead, 8)) + " files of " +
+                      std::to_string(value_at<std::uint64_t>(lead, 16)) +
+                      " (names, sizes, times of change and point counts compared): every process must see the same "
+                      "files");
     share = io::scene_share(view.extents, group.member(), group.members());
   });
   return share;

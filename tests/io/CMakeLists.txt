@@ -21,6 +21,7 @@ sspc_add_test(sspc_io_tests
     ply_writer_test.cpp
     point_format_test.cpp
     scene_share_test.cpp
+    text_lines_test.cpp
     source_metadata_test.cpp
     xyz_test.cpp
   LIBS sspc::io)

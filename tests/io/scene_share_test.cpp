@@ -1,7 +1,10 @@
 // A scene cut into shares for processes that read it together: the shares
 // cover every record once, in order, cut only where a file can start; a
-// read of a range of a binary PLY, LAS or LAZ file (at its chunks) gives
-// those points of a whole read; text and ascii PLY only go whole.
+// read of a range of a binary PLY, binary PCD, LAS or LAZ file (at its
+// chunks, COPC's too) gives those points of a whole read; text is cut by
+// bytes (tests/io/text_lines_test.cpp); binary PLY with lists goes whole.
+#include <algorithm>
+#include <filesystem>
 #include <numeric>
 
 #include "io/multi_file_reader.hpp"
@@ -12,6 +15,10 @@
 namespace sspc::io {
 namespace {
 
+FileExtent records(std::uint64_t n, std::uint64_t step) { return {n, step, {}, false}; }
+FileExtent bytes(std::uint64_t n) { return {n, 0, {}, true}; }
+FileExtent chunks(std::uint64_t n, std::vector<std::uint64_t> starts) { return {n, 0, std::move(starts), false}; }
+
 // The shares of every part, one after the other, as scene record indices.
 std::vector<std::pair<std::uint64_t, std::uint64_t>> runs_of(const std::vector<FileExtent>& files, int parts) {
   std::vector<std::pair<std::uint64_t, std::uint64_t>> runs;
@@ -20,11 +27,15 @@ std::vector<std::pair<std::uint64_t, std::uint64_t>> runs_of(const std::vector<F
     for (std::size_t f = 0; f < files.size(); ++f) {
       const RecordRange r = scene_share(files, p, parts)[f];
       REQUIRE(r.first <= r.last);
-      REQUIRE(r.last <= files[f].points);
+      const FileExtent& e = files[f];
+      REQUIRE(r.last <= e.length);
       if (r.size() > 0) runs.emplace_back(start + r.first, start + r.last);
-      if (r.size() > 0 && files[f].start_step == 0) REQUIRE(r == RecordRange{0, files[f].points});
-      if (r.size() > 0 && files[f].start_step > 0) REQUIRE(r.first % files[f].start_step == 0);
-      start += files[f].points;
+      const bool whole = !e.by_bytes && e.start_step == 0 && e.chunk_starts.empty();
+      if (r.size() > 0 && whole) REQUIRE(r == RecordRange{0, e.length});
+      if (r.size() > 0 && e.start_step > 0) REQUIRE(r.first % e.start_step == 0);
+      if (r.size() > 0 && !e.chunk_starts.empty())
+        REQUIRE(std::binary_search(e.chunk_starts.begin(), e.chunk_starts.end(), r.first));
+      start += e.length;
     }
   }
   return runs;
@@ -55,8 +66,9 @@ std::vector<double> xyz_of_range(const PointBlock& all, RecordRange r) {
 }  // namespace
 
 TEST_CASE("scene shares cover every record once, in part order", "[io][share]") {
-  const std::vector<FileExtent> files{{1000, 1}, {250, 0}, {0, 1}, {777, 1}, {90, 0}};
-  const std::uint64_t total = 1000 + 250 + 777 + 90;
+  const std::vector<FileExtent> files{records(1000, 1), records(250, 0), records(0, 1), records(777, 1),
+                                      records(90, 0),   bytes(5000),     chunks(300, {0, 7, 100, 260})};
+  const std::uint64_t total = 1000 + 250 + 777 + 90 + 5000 + 300;
   for (int parts : {1, 2, 3, 5, 8, 40}) {
     CAPTURE(parts);
     const auto runs = runs_of(files, parts);
@@ -68,14 +80,20 @@ TEST_CASE("scene shares cover every record once, in part order", "[io][share]") 
     CHECK(next == total);
   }
   // Cut at k x total / parts, moved back to a start a file allows.
-  CHECK(scene_share({{100, 1}}, 1, 3)[0] == RecordRange{33, 66});
-  CHECK(scene_share({{100, 16}}, 1, 3)[0] == RecordRange{32, 64});
+  CHECK(scene_share({records(100, 1)}, 1, 3)[0] == RecordRange{33, 66});
+  CHECK(scene_share({records(100, 16)}, 1, 3)[0] == RecordRange{32, 64});
   // A file read only whole goes to the part its nearer end falls in.
-  const std::vector<FileExtent> text{{60, 0}, {60, 0}};
+  const std::vector<FileExtent> text{records(60, 0), records(60, 0)};
   CHECK(scene_share(text, 0, 3) == std::vector<RecordRange>{{0, 60}, {0, 0}});
   CHECK(scene_share(text, 1, 3) == std::vector<RecordRange>{{60, 60}, {0, 0}});
   CHECK(scene_share(text, 2, 3) == std::vector<RecordRange>{{60, 60}, {0, 60}});
-  test::require_error([] { scene_share({{10, 1}}, 2, 2); }, ErrorCode::InvalidArgument);
+  // Bytes of text: at any byte; chunks: back to the chunk the cut falls in.
+  CHECK(scene_share({bytes(1000)}, 1, 3)[0] == RecordRange{333, 666});
+  CHECK(scene_share({chunks(300, {0, 7, 100, 260})}, 0, 3)[0] == RecordRange{0, 100});
+  CHECK(scene_share({chunks(300, {0, 7, 100, 260})}, 1, 3)[0] == RecordRange{100, 100});
+  CHECK(scene_share({chunks(300, {0, 7, 100, 260})}, 2, 3)[0] == RecordRange{100, 300});
+  CHECK(scene_share({chunks(300, {0, 7, 100, 260})}, 1, 2)[0] == RecordRange{100, 300});
+  test::require_error([] { scene_share({records(10, 1)}, 2, 2); }, ErrorCode::InvalidArgument);
 }
 
 TEST_CASE("a range of a binary PLY or LAS file reads those points of a whole read", "[io][share]") {
@@ -117,19 +135,66 @@ TEST_CASE("a LAZ file starts at its chunks; a range of chunks reads those points
   test::require_error([&] { read_range(open_point_reader(path), {1, n}); }, ErrorCode::InvalidArgument, path);
 }
 
-TEST_CASE("text and ascii PLY start only at their first record", "[io][share]") {
+TEST_CASE("text, ascii PLY and ascii PCD are cut by bytes, not records", "[io][share]") {
   test::TempDir dir("share-text");
   const PointBlock points = cloud(100);
   write_cloud(dir.file("a.xyz"), points);
   write_cloud(dir.file("b.ply"), points, true);
-  for (const std::string& path : {dir.file("a.xyz"), dir.file("b.ply")}) {
+  write_cloud(dir.file("c.pcd"), points, true);
+  for (const std::string& path : {dir.file("a.xyz"), dir.file("b.ply"), dir.file("c.pcd")}) {
     CAPTURE(path);
-    CHECK(open_point_reader(path)->start_step() == 0);
-    CHECK(read_range(open_point_reader(path), {0, 100})->point_count() == 100);
-    PointBlock none;
-    CHECK(read_range(open_point_reader(path), {100, 100})->read(none, 10) == 0);
-    test::require_error([&] { read_range(open_point_reader(path), {1, 100}); }, ErrorCode::InvalidArgument, path);
+    const auto reader = open_point_reader(path);
+    CHECK(reader->start_step() == 0);
+    CHECK(reader->text_bytes() > 0);
+    const PointBlock whole = read_all(*open_point_reader(path));
+    const std::uint64_t length = reader->text_bytes();
+    PointBlock joined;
+    for (std::uint64_t k = 0; k < 7; ++k)
+      joined.append_all(read_all(*read_range(open_point_reader(path), {length * k / 7, length * (k + 1) / 7})));
+    CHECK(joined.xyz == whole.xyz);
+    // Records cannot be found by their index.
+    test::require_error([&] { open_point_reader(path)->start_at(1); }, ErrorCode::InvalidArgument, path);
   }
+}
+
+TEST_CASE("a binary PCD file starts at any record", "[io][share]") {
+  test::TempDir dir("share-pcd");
+  const PointBlock points = cloud(3000);
+  const std::string path = dir.file("a.pcd");
+  write_cloud(path, points);
+  const PointBlock whole = read_all(*open_point_reader(path));
+  REQUIRE(open_point_reader(path)->start_step() == 1);
+  for (const RecordRange r : {RecordRange{0, 3000}, RecordRange{1234, 2345}, RecordRange{2999, 3000}})
+    CHECK(read_all(*read_range(open_point_reader(path), r)).xyz == xyz_of_range(whole, r));
+}
+
+TEST_CASE("COPC starts at its octree nodes' chunks, in file order", "[io][share][copc]") {
+  const std::string path = std::string(SSPC_SHARED_DATA) + "/las/lone-star.copc.laz";
+  if (!std::filesystem::exists(path)) {
+    WARN("skipped: " << path << " is absent");
+    return;
+  }
+  const auto reader = open_point_reader(path);
+  CHECK(reader->start_step() == 0);
+  const std::vector<std::uint64_t> starts = reader->chunk_starts();
+  REQUIRE(starts.size() > 2);
+  CHECK(starts.front() == 0);
+  CHECK(std::is_sorted(starts.begin(), starts.end()));
+  const PointBlock whole = read_all(*open_point_reader(path));
+  const std::uint64_t n = whole.size();
+  const std::vector<FileExtent> extents = file_extents({path}, {});
+  REQUIRE(extents[0].chunk_starts == starts);
+  PointBlock joined;
+  for (int p = 0; p < 3; ++p) {
+    const RecordRange r = scene_share(extents, p, 3)[0];
+    CHECK(r.size() < n);
+    const PointBlock part = read_all(*read_range(open_point_reader(path), r));
+    CHECK(part.xyz == xyz_of_range(whole, r));
+    joined.append_all(part);
+  }
+  CHECK(joined.xyz == whole.xyz);
+  test::require_error([&] { read_range(open_point_reader(path), {starts[1] + 1, n}); }, ErrorCode::InvalidArgument,
+                      path);
 }
 
 TEST_CASE("the shares of a scene of several files read, in part order, the scene", "[io][share]") {

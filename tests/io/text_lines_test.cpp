@@ -1,0 +1,120 @@
+// Where a share of a text file begins: the first line start at or after a
+// byte offset, after the header; and reads of consecutive byte ranges of
+// XYZ, CSV, ascii PLY and ascii PCD files that give, one after the other,
+// the points of a whole read, wherever the cuts fall (inside "\r\n", a
+// comment, a blank line, a number, at the end of a file without a final
+// newline).
+#include <string>
+
+#include "io/byte_source.hpp"
+#include "io/point_format.hpp"
+#include "io/scene_share.hpp"
+#include "io/text_lines.hpp"
+#include "io_test_support.hpp"
+
+namespace sspc::io {
+namespace {
+
+std::shared_ptr<const ByteSource> text(const std::string& s) {
+  return memory_source(std::vector<std::uint8_t>(s.begin(), s.end()), "text");
+}
+
+// Every point a read of `reader` gives.
+PointBlock everything(PointReader& reader) {
+  PointBlock all, block;
+  all.set_attribute_fields(reader.attribute_fields());
+  while (reader.read(block, 3) > 0) all.append_all(block);
+  return all;
+}
+
+}  // namespace
+
+TEST_CASE("line starts: the first at or after an offset, never before the data", "[io][text]") {
+  // Bytes: "hdr\r\n" 0-4, "1 2\r\n" 5-9, "# comment\r\n" 10-20, "\r\n"
+  // 21-22, "3 4" 23-25.
+  const auto s = text("hdr\r\n1 2\r\n# comment\r\n\r\n3 4");
+  const ByteSource& src = *s;
+  // Before or at the data: the data's first byte.
+  CHECK(line_start_at_or_after(src, 5, 0) == 5);
+  CHECK(line_start_at_or_after(src, 5, 5) == 5);
+  // Inside "\r\n": the line starts after its "\n".
+  CHECK(line_start_at_or_after(src, 5, 9) == 10);
+  CHECK(line_start_at_or_after(src, 5, 10) == 10);
+  // Inside a comment: the next line.
+  CHECK(line_start_at_or_after(src, 5, 13) == 21);
+  // A blank line is a line.
+  CHECK(line_start_at_or_after(src, 5, 22) == 23);
+  // The last line has no newline: nothing starts after it; at or past the
+  // end, the end.
+  CHECK(line_start_at_or_after(src, 5, 24) == 26);
+  CHECK(line_start_at_or_after(src, 5, 26) == 26);
+  CHECK(line_start_at_or_after(src, 5, 1000) == 26);
+  // Offsets from the data's start.
+  CHECK(lines_starting_in(src, 5, 4, 17) == LineSpan{10, 23});
+  CHECK(lines_starting_in(src, 5, 8, 8) == LineSpan{21, 21});
+  CHECK(lines_starting_in(src, 5, 0, 21) == LineSpan{5, 26});
+  // A data offset past the end.
+  CHECK(line_start_at_or_after(*text("abc"), 9, 0) == 3);
+}
+
+TEST_CASE("line starts: found past a read buffer's length", "[io][text]") {
+  std::string s(200000, 'x');
+  s += "\n1 2 3\n";
+  const auto src = text(s);
+  CHECK(line_start_at_or_after(*src, 0, 1) == 200001);
+  CHECK(line_start_at_or_after(*src, 0, 200001) == 200001);
+  CHECK(line_start_at_or_after(*src, 0, 200002) == s.size());
+}
+
+TEST_CASE("text cut by bytes: two shares at every cut read the whole read's points", "[io][text][share]") {
+  test::TempDir dir("text-cut");
+  const std::vector<std::pair<std::string, std::string>> files{
+      {"a.xyz", "# made by hand\r\n1 2 3\r\n4 5 6\r\n\r\n# between\r\n7 8 9\r\n-1 -2 -3"},
+      {"b.csv", "x,y,z,intensity\n1.5,2,3,10\n// note\n4,5,6,11\n\n7,8,9,12\n10,11,12,13\n"},
+      {"c.ply",
+       "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\nproperty float z\n"
+       "end_header\r\n1 2 3\r\n\r\n4 5 6\r\n7 8 9\r\n10 11 12"},
+      {"d.pcd",
+       "# .PCD v0.7\nVERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 4\nHEIGHT 1\n"
+       "VIEWPOINT 0 0 0 1 0 0 0\nPOINTS 4\nDATA ascii\n1 2 3\n4 5 6\n\n7 8 9\r\n10 11 12\n"}};
+  for (const auto& [name, body] : files) {
+    CAPTURE(name);
+    const std::string path = dir.file(name);
+    test::write_bytes(path, std::vector<std::uint8_t>(body.begin(), body.end()));
+    const PointBlock whole = read_all(*open_point_reader(path));
+    REQUIRE(whole.size() == 4);
+    PointReaderOptions uncounted;
+    uncounted.count_text_points = false;
+    const std::uint64_t bytes = open_point_reader(path, uncounted)->text_bytes();
+    REQUIRE(bytes > 0);
+    REQUIRE(file_extents({path}, {}).front().by_bytes);
+    for (std::uint64_t cut = 0; cut <= bytes; ++cut) {
+      CAPTURE(cut);
+      auto before = read_range(open_point_reader(path, uncounted), {0, cut});
+      auto after = read_range(open_point_reader(path, uncounted), {cut, bytes});
+      CHECK(before->point_count() == 0);  // not known before the read
+      PointBlock joined = everything(*before);
+      joined.append_all(everything(*after));
+      REQUIRE(joined.xyz == whole.xyz);
+      REQUIRE(joined.attributes.size() == whole.attributes.size());
+      for (std::size_t f = 0; f < whole.attributes.field_count(); ++f)
+        for (std::size_t i = 0; i < whole.size(); ++i)
+          REQUIRE(joined.attributes.get(f, i) == whole.attributes.get(f, i));
+    }
+    test::require_error([&] { read_range(open_point_reader(path, uncounted), {0, bytes + 1}); },
+                        ErrorCode::InvalidArgument, path);
+  }
+}
+
+TEST_CASE("text cut by bytes: a bad line in a share is named by its byte offset", "[io][text][share]") {
+  test::TempDir dir("text-bad");
+  const std::string body = "1 2 3\n4 5 6\n7 x 9\n";
+  const std::string path = dir.file("bad.xyz");
+  test::write_bytes(path, std::vector<std::uint8_t>(body.begin(), body.end()));
+  PointReaderOptions uncounted;
+  uncounted.count_text_points = false;
+  auto share = read_range(open_point_reader(path, uncounted), {7, 18});
+  test::require_error([&] { everything(*share); }, ErrorCode::Corrupted, "the line at byte offset 12");
+}
+
+}  // namespace sspc::io
