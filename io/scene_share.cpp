@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "error/error.hpp"
+#include "io/byte_source.hpp"
 
 namespace sspc::io {
 
@@ -19,18 +20,49 @@ std::uint64_t start_before(const FileExtent& f, std::uint64_t into) {
   return 2 * into < f.length ? 0 : f.length;
 }
 
-// Where cut number k of `parts` falls: a place in the scene, its files'
-// lengths one after the other.
-std::uint64_t cut(const std::vector<FileExtent>& files, std::uint64_t total, int k, int parts) {
+// a x b / c, exactly (a product of a file's bytes and records may pass
+// 2^64).
+std::uint64_t scaled(std::uint64_t a, std::uint64_t b, std::uint64_t c) {
+  __extension__ using Wide = unsigned __int128;
+  return static_cast<std::uint64_t>(static_cast<Wide>(a) * b / c);
+}
+
+// The records a file weighs in the cut.
+std::uint64_t records_of(const FileExtent& f) { return f.by_bytes && f.estimated_records > 0 ? f.estimated_records : f.length; }
+
+// A place in the scene: a file and a place in it (of its length), or past
+// the last file.
+struct Place {
+  std::size_t file = 0;
+  std::uint64_t at = 0;
+};
+
+// Where cut number k of `parts` falls.
+Place cut(const std::vector<FileExtent>& files, std::uint64_t total, int k, int parts) {
   // k x total / parts without overflow: parts and k are small.
   const auto n = static_cast<std::uint64_t>(parts), i = static_cast<std::uint64_t>(k);
   const std::uint64_t wanted = total / n * i + total % n * i / n;
   std::uint64_t start = 0;
-  for (const FileExtent& f : files) {
-    if (wanted < start + f.length) return start + start_before(f, wanted - start);
-    start += f.length;
+  for (std::size_t file = 0; file < files.size(); ++file) {
+    const FileExtent& f = files[file];
+    const std::uint64_t records = records_of(f);
+    if (wanted < start + records) {
+      const std::uint64_t into = wanted - start;
+      // As far into the bytes as into the records.
+      const std::uint64_t place = records == f.length ? into : scaled(into, f.length, records);
+      return {file, start_before(f, place)};
+    }
+    start += records;
   }
-  return total;
+  return {files.size(), 0};
+}
+
+// Where `place` lies in file `file`, of `length`: its start, its end, or
+// inside.
+std::uint64_t within(const Place& place, std::size_t file, std::uint64_t length) {
+  if (place.file < file) return 0;
+  if (place.file > file) return length;
+  return place.at;
 }
 
 class RangeReader final : public PointReader {
@@ -77,6 +109,19 @@ class RangeReader final : public PointReader {
   std::uint64_t done_ = 0;
 };
 
+// The lines of the last `data` bytes of file `path` (its data), estimated
+// from those that start in their first 64 KiB: the same on every process
+// that sees the same file.
+std::uint64_t estimated_lines(const std::string& path, std::uint64_t data) {
+  const std::shared_ptr<const ByteSource> source = open_file_source(path);
+  std::vector<std::uint8_t> sample(static_cast<std::size_t>(std::min<std::uint64_t>(data, 1 << 16)));
+  const std::size_t got = source->read_at(source->size() - data, sample);
+  if (got == 0) return 1;
+  const auto newlines = static_cast<std::uint64_t>(
+      std::count(sample.begin(), sample.begin() + static_cast<std::ptrdiff_t>(got), '\n'));
+  return std::max<std::uint64_t>(1, scaled(newlines, data, got));
+}
+
 }  // namespace
 
 std::vector<FileExtent> file_extents(const std::vector<std::string>& paths, const PointReaderOptions& options) {
@@ -85,9 +130,9 @@ std::vector<FileExtent> file_extents(const std::vector<std::string>& paths, cons
   std::vector<FileExtent> extents;
   for (const std::string& p : paths) {
     const std::unique_ptr<PointReader> r = open_point_reader(p, uncounted);
-    if (r->text_bytes() > 0) extents.push_back({r->text_bytes(), 0, {}, true});
-    else if (r->start_step() > 0) extents.push_back({r->point_count(), r->start_step(), {}, false});
-    else extents.push_back({r->point_count(), 0, r->chunk_starts(), false});
+    if (r->text_bytes() > 0) extents.push_back({r->text_bytes(), 0, {}, true, estimated_lines(p, r->text_bytes())});
+    else if (r->start_step() > 0) extents.push_back({r->point_count(), r->start_step(), {}, false, 0});
+    else extents.push_back({r->point_count(), 0, r->chunk_starts(), false, 0});
   }
   return extents;
 }
@@ -96,17 +141,12 @@ std::vector<RecordRange> scene_share(const std::vector<FileExtent>& files, int p
   if (parts < 1 || part < 0 || part >= parts)
     throw Error(ErrorCode::InvalidArgument, "share " + std::to_string(part) + " of " + std::to_string(parts));
   std::uint64_t total = 0;
-  for (const FileExtent& f : files) total += f.length;
-  const std::uint64_t begin = cut(files, total, part, parts);
-  const std::uint64_t end = cut(files, total, part + 1, parts);
+  for (const FileExtent& f : files) total += records_of(f);
+  const Place begin = cut(files, total, part, parts);
+  const Place end = cut(files, total, part + 1, parts);
   std::vector<RecordRange> share;
-  std::uint64_t start = 0;
-  for (const FileExtent& f : files) {
-    const std::uint64_t first = std::clamp(begin, start, start + f.length) - start;
-    const std::uint64_t last = std::clamp(end, start, start + f.length) - start;
-    share.push_back({first, last});
-    start += f.length;
-  }
+  for (std::size_t file = 0; file < files.size(); ++file)
+    share.push_back({within(begin, file, files[file].length), within(end, file, files[file].length)});
   return share;
 }
 

@@ -5,7 +5,8 @@
 // are the scene in its order. A file is measured in records, or, when its
 // records are lines whose count is not known without reading them all
 // (XYZ and CSV text, ascii PLY and PCD), in bytes of its data; the cuts
-// fall on that measure and are moved to where the file's reader can start
+// fall at even numbers of records (a text file's estimated from the lines
+// of its first bytes) and are moved to where the file's reader can start
 // (PointReader::start_step, chunk_starts, text_bytes): binary PLY, binary
 // PCD and LAS at any record, LAZ and COPC at their chunks, text at any
 // byte (its share then holds the lines that start in its bytes,
@@ -38,18 +39,23 @@ struct FileExtent {
   std::uint64_t start_step = 0;             // records: at its multiples
   std::vector<std::uint64_t> chunk_starts;  // records, without a step: at these
   bool by_bytes = false;                    // at any byte
+  // by_bytes: its records as estimated, which weigh it against the other
+  // files (a byte of text is not a record); 0: its length.
+  std::uint64_t estimated_records = 0;
 };
 
 // Opens each file (in the order given) for its extent, a text file without
-// counting its points. Throws as open_point_reader.
+// counting its points: its records are estimated from the lines that start
+// in its data's first 64 KiB. Throws as open_point_reader.
 std::vector<FileExtent> file_extents(const std::vector<std::string>& paths, const PointReaderOptions& options);
 
 // Share `part` of `parts` (0 <= part < parts): one range per file. Cut
-// number k lies at k x total / parts of the files' lengths (records and
-// bytes alike), moved back to the nearest place its file can start at (the
-// nearer end of a file that can only be read whole), so the shares are
-// disjoint, cover every record, and follow each other in part order. A
-// share may be empty.
+// number k lies at k x total / parts records (in a file cut by bytes, the
+// byte as far into it as the record into its estimated records), moved
+// back to the nearest place its file can start at (the nearer end of a
+// file that can only be read whole), so the shares are disjoint, cover
+// every record, and follow each other in part order. A share may be
+// empty.
 std::vector<RecordRange> scene_share(const std::vector<FileExtent>& files, int part, int parts);
 
 // Reads records [range.first, range.last) of `reader` (which has read

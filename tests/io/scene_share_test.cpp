@@ -15,9 +15,9 @@
 namespace sspc::io {
 namespace {
 
-FileExtent records(std::uint64_t n, std::uint64_t step) { return {n, step, {}, false}; }
-FileExtent bytes(std::uint64_t n) { return {n, 0, {}, true}; }
-FileExtent chunks(std::uint64_t n, std::vector<std::uint64_t> starts) { return {n, 0, std::move(starts), false}; }
+FileExtent records(std::uint64_t n, std::uint64_t step) { return {n, step, {}, false, 0}; }
+FileExtent bytes(std::uint64_t n, std::uint64_t estimated = 0) { return {n, 0, {}, true, estimated}; }
+FileExtent chunks(std::uint64_t n, std::vector<std::uint64_t> starts) { return {n, 0, std::move(starts), false, 0}; }
 
 // The shares of every part, one after the other, as scene record indices.
 std::vector<std::pair<std::uint64_t, std::uint64_t>> runs_of(const std::vector<FileExtent>& files, int parts) {
@@ -67,8 +67,8 @@ std::vector<double> xyz_of_range(const PointBlock& all, RecordRange r) {
 
 TEST_CASE("scene shares cover every record once, in part order", "[io][share]") {
   const std::vector<FileExtent> files{records(1000, 1), records(250, 0), records(0, 1), records(777, 1),
-                                      records(90, 0),   bytes(5000),     chunks(300, {0, 7, 100, 260})};
-  const std::uint64_t total = 1000 + 250 + 777 + 90 + 5000 + 300;
+                                      records(90, 0),   bytes(5000, 120),chunks(300, {0, 7, 100, 260})};
+  const std::uint64_t total = 1000 + 250 + 777 + 90 + 5000 + 300;  // the runs cover the files' lengths
   for (int parts : {1, 2, 3, 5, 8, 40}) {
     CAPTURE(parts);
     const auto runs = runs_of(files, parts);
@@ -89,6 +89,13 @@ TEST_CASE("scene shares cover every record once, in part order", "[io][share]") 
   CHECK(scene_share(text, 2, 3) == std::vector<RecordRange>{{60, 60}, {0, 60}});
   // Bytes of text: at any byte; chunks: back to the chunk the cut falls in.
   CHECK(scene_share({bytes(1000)}, 1, 3)[0] == RecordRange{333, 666});
+  // A text file weighs its estimated records, not its bytes, against the
+  // others: 1000 bytes of 100 lines after 100 records.
+  const std::vector<FileExtent> mixed{records(100, 1), bytes(1000, 100)};
+  CHECK(scene_share(mixed, 0, 2) == std::vector<RecordRange>{{0, 100}, {0, 0}});
+  CHECK(scene_share(mixed, 1, 2) == std::vector<RecordRange>{{100, 100}, {0, 1000}});
+  CHECK(scene_share(mixed, 2, 4) == std::vector<RecordRange>{{100, 100}, {0, 500}});
+  CHECK(scene_share(mixed, 3, 4) == std::vector<RecordRange>{{100, 100}, {500, 1000}});
   CHECK(scene_share({chunks(300, {0, 7, 100, 260})}, 0, 3)[0] == RecordRange{0, 100});
   CHECK(scene_share({chunks(300, {0, 7, 100, 260})}, 1, 3)[0] == RecordRange{100, 100});
   CHECK(scene_share({chunks(300, {0, 7, 100, 260})}, 2, 3)[0] == RecordRange{100, 300});

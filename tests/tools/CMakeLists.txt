@@ -49,11 +49,13 @@ set_tests_properties(sspc_corruption_sweep sspc_no_partial_output PROPERTIES LAB
 add_test(NAME sspc_resume_after_kill
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/resume_after_kill.sh $<TARGET_FILE:sspc>)
 set_tests_properties(sspc_resume_after_kill PROPERTIES LABELS tools TIMEOUT 300)
-# One job over 2 and 3 MPI ranks: the bytes of one process, a failing rank,
-# a killed rank and a resume on another rank count.
+# One job over 2 and 3 MPI ranks: the bytes of one process (text, PCD and
+# COPC cut among the ranks too), a failing rank, a killed rank and a resume
+# on another rank count.
 if(SSPC_MPI)
   add_test(NAME sspc_mpi_compress
-           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mpi_compress.sh ${MPIEXEC_EXECUTABLE} $<TARGET_FILE:sspc>)
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mpi_compress.sh ${MPIEXEC_EXECUTABLE} $<TARGET_FILE:sspc>
+                   ${SSPC_SHARED_DATA})
   set_tests_properties(sspc_mpi_compress PROPERTIES LABELS tools TIMEOUT 300)
 endif()
 # Outputs that are not regular files (stdout, /dev/null, FIFOs, links) are

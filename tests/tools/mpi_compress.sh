@@ -4,8 +4,13 @@
 # - 2 and 3 ranks write the same bytes, each rank reading its share of the
 #   input in pass 1 (none the whole of it); so do 3 ranks on a cloud of one
 #   tile (ranks with nothing to code);
-# - the same on a scene of three files (LAS, PLY, XYZ), and on two XYZ
-#   files over 3 ranks, one of which has nothing to read;
+# - the same on a scene of three files (LAS, PLY, XYZ), on two XYZ files
+#   over 3 ranks, and on two LAZ files of one chunk each over 3 ranks, one
+#   of which has nothing to read;
+# - the same on one XYZ file (CRLF, a header line, comments), one ascii
+#   PLY, one binary and one ascii PCD, one COPC file (the shared data's;
+#   skipped when absent), each cut among the ranks (text by bytes of its
+#   lines, COPC at its nodes' chunks): no rank reads the whole file;
 # - ranks that see different inputs: a clear error, no output;
 # - a rank that fails (its bucket part refused by a file size limit) ends
 #   the job non-zero with no output, no partial file and no bucket directory;
@@ -16,10 +21,11 @@
 # - decompress --split on 3 ranks: the rank files in order hold the points
 #   of a whole decode, in its order; without --split, one file of the bytes
 #   one process writes (PLY, LAS, LAZ, XYZ on 2 to 5 ranks).
-# Usage: mpi_compress.sh MPIEXEC SSPC
+# Usage: mpi_compress.sh MPIEXEC SSPC [SHARED_DATA]
 set -u
 mpiexec="$1"
 sspc="$2"
+data="${3:-}"
 work="$(mktemp -d)"
 trap 'rm -rf "$work"' EXIT
 failures=0
@@ -79,16 +85,20 @@ for n in 2 3; do
 done
 
 # The city cut into three files of three formats: LAS and binary PLY are cut
-# at records, XYZ goes whole to one rank. Two XYZ files on three ranks leave
-# one rank with nothing to read.
+# at records, XYZ at bytes. Two LAZ files of one chunk each on three ranks
+# leave one rank with nothing to read.
 mkdir -p "$work/scene" "$work/text"
 "$sspc" convert "$work/city.ply" "$work/scene/a.las" --bbox=-inf,-inf,-inf,-5,inf,inf -q &&
   "$sspc" convert "$work/city.ply" "$work/scene/b.ply" --bbox=-5,-inf,-inf,5,inf,inf -q &&
   "$sspc" convert "$work/city.ply" "$work/scene/c.xyz" --bbox=5,-inf,-inf,inf,inf,inf -q &&
   "$sspc" convert "$work/scene/b.ply" "$work/text/b.xyz" -q && cp "$work/scene/c.xyz" "$work/text/" ||
   { echo "cutting the city failed"; exit 1; }
+mkdir -p "$work/chunks"
+"$sspc" convert "$work/city.ply" "$work/chunks/a.laz" --bbox=-inf,-inf,-inf,-12,inf,inf -q &&
+  "$sspc" convert "$work/city.ply" "$work/chunks/b.laz" --bbox=12,-inf,-inf,inf,inf,inf -q ||
+  { echo "cutting the city to LAZ failed"; exit 1; }
 scene_opts=("${opts[@]}" --attributes none)
-for scene in scene text; do
+for scene in scene text chunks; do
   "$sspc" compress "$work/$scene" -o "$work/$scene-one.sspc" "${scene_opts[@]}" -q || { echo "compress $scene failed"; exit 1; }
 done
 for n in 2 3; do
@@ -101,8 +111,47 @@ done
 ranks 3 "$sspc" compress "$work/text" -o "$work/text-np3.sspc" "${scene_opts[@]}" 2>"$work/log" ||
   fail "two XYZ files, -np 3: exit $?: $(cat "$work/log")"
 cmp "$work/text-one.sspc" "$work/text-np3.sspc" || fail "two XYZ files, -np 3: output differs from one process"
-check_reads "$work/log" 3 "two XYZ files, -np 3" 1
-echo "ok: two XYZ files on 3 ranks, one with nothing to read: the same bytes, $(grep -o 'points read by rank: .*' "$work/log")"
+check_reads "$work/log" 3 "two XYZ files, -np 3"
+echo "ok: two XYZ files on 3 ranks, cut by bytes: the same bytes, $(grep -o 'points read by rank: .*' "$work/log")"
+ranks 3 "$sspc" compress "$work/chunks" -o "$work/chunks-np3.sspc" "${scene_opts[@]}" 2>"$work/log" ||
+  fail "two LAZ files, -np 3: exit $?: $(cat "$work/log")"
+cmp "$work/chunks-one.sspc" "$work/chunks-np3.sspc" || fail "two LAZ files, -np 3: output differs from one process"
+check_reads "$work/log" 3 "two LAZ files of one chunk, -np 3" 1
+echo "ok: two LAZ files of one chunk on 3 ranks, one with nothing to read: the same bytes, $(grep -o 'points read by rank: .*' "$work/log")"
+
+# One file alone, of each format a share begins in by other means than a
+# record's offset: text (XYZ with CRLF line ends, a header line and
+# comments; ascii PLY; ascii PCD) at the lines that start in its bytes,
+# binary PCD at any record, COPC at its octree nodes' chunks.
+mkdir -p "$work/alone"
+"$sspc" synth --kind city --points 60K --seed 3 -o "$work/mid.ply" >/dev/null 2>&1 &&
+  "$sspc" convert "$work/mid.ply" "$work/mid.xyz" -q &&
+  "$sspc" convert "$work/mid.ply" "$work/alone/binary.pcd" -q &&
+  "$sspc" synth --kind city --points 60K --seed 4 --ascii -o "$work/alone/ascii.ply" >/dev/null 2>&1 ||
+  { echo "making the single files failed"; exit 1; }
+{ printf '# the city, with a header line\r\nx y z\r\n'; awk 'NR % 2000 == 0 { print "# line " NR "\r" } { print $0 "\r" }' "$work/mid.xyz"; } >"$work/alone/crlf.xyz"
+points=$(wc -l <"$work/mid.xyz")
+{ printf '# .PCD v0.7\nVERSION 0.7\nFIELDS x y z\nSIZE 8 8 8\nTYPE F F F\nCOUNT 1 1 1\n'
+  printf 'WIDTH %d\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS %d\nDATA ascii\n' "$points" "$points"
+  cat "$work/mid.xyz"; } >"$work/alone/ascii.pcd"
+alone=("$work"/alone/*)
+# The COPC scan cropped to a tenth (its nodes that meet the box, their
+# chunks in file order), to keep the test short.
+copc="$data/las/lone-star.copc.laz"
+if [ -n "$data" ] && [ -f "$copc" ]; then alone+=("$copc"); else echo "skipped: COPC alone ($copc is absent)"; fi
+for input in "${alone[@]}"; do
+  name=$(basename "$input")
+  alone_opts=(--tile-points 15K -T 1)
+  [ "$input" = "$copc" ] && alone_opts=(--tile-points 20K -T 1 --bbox=-inf,-inf,-inf,515385,inf,inf)
+  "$sspc" compress "$input" -o "$work/alone-one.sspc" "${alone_opts[@]}" -f -q || { fail "$name: one process: exit $?"; continue; }
+  for n in 2 3; do
+    ranks "$n" "$sspc" compress "$input" -o "$work/alone-np$n.sspc" "${alone_opts[@]}" -f 2>"$work/log" ||
+      { fail "$name, -np $n: exit $?: $(cat "$work/log")"; continue; }
+    cmp "$work/alone-one.sspc" "$work/alone-np$n.sspc" || fail "$name, -np $n: output differs from one process"
+    check_reads "$work/log" "$n" "$name, -np $n"
+    echo "ok: $name alone, -np $n: the same bytes, $(grep -o 'points read by rank: .*' "$work/log")"
+  done
+done
 
 # Ranks that see different inputs (here told different directories): a
 # clear error, no output, nothing left.
