@@ -81,6 +81,7 @@ InputView input_view(const std::vector<std::string>& inputs, const io::PointRead
     add(e.length);
     add(e.start_step);
     add(static_cast<std::uint8_t>(e.by_bytes));
+    add(e.estimated_records);
     add(static_cast<std::uint64_t>(e.chunk_starts.size()));
     hash.update(std::span(reinterpret_cast<const std::uint8_t*>(e.chunk_starts.data()),
                           e.chunk_starts.size() * sizeof(std::uint64_t)));
@@ -107,11 +108,11 @@ std::vector<io::RecordRange> agree_on_share(const BucketingGroup& group, const s
     if (value_at<std::uint64_t>(lead, 0) != view.digest)
       throw Error(ErrorCode::InvalidArgument,
                   io::scene_label(inputs) + ": the input differs between the processes of the job: here " +
-                      std::to_string(view.extents.size()) + " files of " + std::to_string(view.length) +
-                      " points (bytes of text), for the first process " +
-                      std::to_string(value_at<std::uint64_t>(lead, 8)) + " files of " +
+                      std::to_string(view.extents.size()) + " files (" + std::to_string(view.length) +
+                      " points and bytes of text), for the first process " +
+                      std::to_string(value_at<std::uint64_t>(lead, 8)) + " files (" +
                       std::to_string(value_at<std::uint64_t>(lead, 16)) +
-                      " (names, sizes, times of change and point counts compared): every process must see the same "
+                      ") (names, sizes, times of change and point counts compared): every process must see the same "
                       "files");
     share = io::scene_share(view.extents, group.member(), group.members());
   });

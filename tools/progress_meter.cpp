@@ -73,7 +73,9 @@ void ProgressMeter::update(const streaming::ProgressEvent& e) {
       line += buf;
     }
   }
-  if (e.points_total > 0 && e.points_done > 0 && !last) {
+  // A total below the points done is not known (a share of a text file,
+  // whose points are counted as it is read): no ETA.
+  if (e.points_total > e.points_done && e.points_done > 0 && !last) {
     const double rate = static_cast<double>(e.points_done) / elapsed;
     line += ", ETA " + duration_text(static_cast<double>(e.points_total - e.points_done) / rate);
   }
