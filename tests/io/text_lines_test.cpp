@@ -117,4 +117,24 @@ TEST_CASE("text cut by bytes: a bad line in a share is named by its byte offset"
   test::require_error([&] { everything(*share); }, ErrorCode::Corrupted, "the line at byte offset 12");
 }
 
+TEST_CASE("an ascii PLY with records after its vertices is read only whole", "[io][text][share]") {
+  test::TempDir dir("text-faces");
+  const std::string body =
+      "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+      "element face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n";
+  const std::string path = dir.file("faces.ply");
+  test::write_bytes(path, std::vector<std::uint8_t>(body.begin(), body.end()));
+  // A byte cut could not tell a face line from a vertex line.
+  const auto reader = open_point_reader(path);
+  CHECK(reader->text_bytes() == 0);
+  CHECK(reader->start_step() == 0);
+  const FileExtent extent = file_extents({path}, {}).front();
+  CHECK_FALSE(extent.by_bytes);
+  CHECK(extent.length == 3);
+  CHECK(scene_share({extent}, 0, 2)[0] == RecordRange{0, 0});
+  CHECK(scene_share({extent}, 1, 2)[0] == RecordRange{0, 3});
+  CHECK(read_all(*read_range(open_point_reader(path), {0, 3})).size() == 3);
+  test::require_error([&] { open_point_reader(path)->read_text_bytes(0, 5); }, ErrorCode::InvalidArgument, path);
+}
+
 }  // namespace sspc::io
