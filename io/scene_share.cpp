@@ -110,16 +110,25 @@ class RangeReader final : public PointReader {
 };
 
 // The lines of the last `data` bytes of file `path` (its data), estimated
-// from those that start in their first 64 KiB: the same on every process
+// from the newlines in four 16 KiB windows spread over them (lines may be
+// longer in one part of a file than in another): the same on every process
 // that sees the same file.
 std::uint64_t estimated_lines(const std::string& path, std::uint64_t data) {
+  constexpr std::uint64_t kWindow = 1 << 14;
+  constexpr std::uint64_t kWindows = 4;
   const std::shared_ptr<const ByteSource> source = open_file_source(path);
-  std::vector<std::uint8_t> sample(static_cast<std::size_t>(std::min<std::uint64_t>(data, 1 << 16)));
-  const std::size_t got = source->read_at(source->size() - data, sample);
-  if (got == 0) return 1;
-  const auto newlines = static_cast<std::uint64_t>(
-      std::count(sample.begin(), sample.begin() + static_cast<std::ptrdiff_t>(got), '\n'));
-  return std::max<std::uint64_t>(1, scaled(newlines, data, got));
+  const std::uint64_t begin = source->size() - data;
+  const std::uint64_t window = std::min(data, kWindow);
+  std::vector<std::uint8_t> bytes(static_cast<std::size_t>(window));
+  std::uint64_t newlines = 0, sampled = 0;
+  for (std::uint64_t k = 0; k < kWindows; ++k) {
+    const std::size_t got = source->read_at(begin + (data - window) * k / (kWindows - 1), bytes);
+    newlines += static_cast<std::uint64_t>(
+        std::count(bytes.begin(), bytes.begin() + static_cast<std::ptrdiff_t>(got), '\n'));
+    sampled += got;
+  }
+  if (sampled == 0) return 1;
+  return std::max<std::uint64_t>(1, scaled(newlines, data, sampled));
 }
 
 }  // namespace

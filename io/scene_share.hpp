@@ -6,7 +6,7 @@
 // records are lines whose count is not known without reading them all
 // (XYZ and CSV text, ascii PLY and PCD), in bytes of its data; the cuts
 // fall at even numbers of records (a text file's estimated from the lines
-// of its first bytes) and are moved to where the file's reader can start
+// in a sample of its bytes) and are moved to where the file's reader can start
 // (PointReader::start_step, chunk_starts, text_bytes): binary PLY, binary
 // PCD and LAS at any record, LAZ and COPC at their chunks, text at any
 // byte (its share then holds the lines that start in its bytes,
@@ -45,8 +45,8 @@ struct FileExtent {
 };
 
 // Opens each file (in the order given) for its extent, a text file without
-// counting its points: its records are estimated from the lines that start
-// in its data's first 64 KiB. Throws as open_point_reader.
+// counting its points: its records are estimated from the newlines in four
+// windows of 16 KiB spread over its data. Throws as open_point_reader.
 std::vector<FileExtent> file_extents(const std::vector<std::string>& paths, const PointReaderOptions& options);
 
 // Share `part` of `parts` (0 <= part < parts): one range per file. Cut
