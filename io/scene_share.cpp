@@ -28,7 +28,9 @@ std::uint64_t scaled(std::uint64_t a, std::uint64_t b, std::uint64_t c) {
 }
 
 // The records a file weighs in the cut.
-std::uint64_t records_of(const FileExtent& f) { return f.by_bytes && f.estimated_records > 0 ? f.estimated_records : f.length; }
+std::uint64_t records_of(const FileExtent& f) {
+  return f.by_bytes && f.estimated_records > 0 ? f.estimated_records : f.length;
+}
 
 // A place in the scene: a file and a place in it (of its length), or past
 // the last file.
