@@ -74,14 +74,40 @@ struct ScanStep {
   const double* to;
 };
 
+// The two nearest points within kNeighbourReach of a sampled point, by
+// distance and then index, looked for first within kFirstReach on a grid
+// of cells that size: when two lie that near they are the nearest within
+// the whole reach too. A grid of the whole reach's cells read every point
+// of a ring's dense stretch near the sensor for each query (two thirds of
+// the locator's time on KITTI); it is built only for the points that need
+// it.
+class NearestTwo {
+ public:
+  explicit NearestTwo(std::span<const double> xyz) : xyz_(xyz), near_grid_(xyz, kFirstReach) {}
+
+  const std::vector<Neighbour>& of(const double* p) {
+    if (near_grid_.nearest_within(p, kFirstReach, 2, found_) >= 2) return found_;
+    if (!far_grid_) far_grid_.emplace(xyz_, kNeighbourReach);
+    far_grid_->nearest_within(p, kNeighbourReach, 2, found_);
+    return found_;
+  }
+
+ private:
+  static constexpr double kFirstReach = kNeighbourReach / 8;
+  std::span<const double> xyz_;
+  PointHashGrid near_grid_;
+  std::optional<PointHashGrid> far_grid_;
+  std::vector<Neighbour> found_;
+};
+
 std::vector<ScanStep> scan_steps(std::span<const double> xyz, std::span<const double> sample) {
-  const PointHashGrid grid(xyz, kNeighbourReach);
-  std::vector<Neighbour> near;
+  NearestTwo nearest(xyz);
   std::vector<ScanStep> steps;
   for (std::size_t i = 0; i < sample.size(); i += 3) {
     const double* p = &sample[i];
     // The point itself is its own nearest (distance 0): the other is the neighbour.
-    if (grid.nearest_within(p, kNeighbourReach, 2, near) < 2) continue;
+    const std::vector<Neighbour>& near = nearest.of(p);
+    if (near.size() < 2) continue;
     const Neighbour& n = near[0].squared_distance > 0 ? near[0] : near[1];
     if (n.squared_distance > 0) steps.push_back({p, &xyz[3 * static_cast<std::size_t>(n.index)]});
   }
