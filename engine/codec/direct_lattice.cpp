@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <bit>
 #include <cmath>
+#include <utility>
+#include <vector>
 
 #include "engine/coding/lattice_point_coder.hpp"
 #include "engine/geometry/morton.hpp"
@@ -62,9 +64,18 @@ std::uint64_t window_code(const DirectCell& c, const DirectWindow& window) {
 }
 
 void canonical_order(std::vector<DirectCell>& cells, const DirectWindow& window) {
-  std::sort(cells.begin(), cells.end(),
-            [&](const DirectCell& a, const DirectCell& b) { return window_code(a, window) < window_code(b, window); });
-  cells.erase(std::unique(cells.begin(), cells.end()), cells.end());
+  // Each cell's code once, not twice a comparison: the sort was a tenth of
+  // a LiDAR frame's encode, run on every split the sweeps try. Within a
+  // window of at most kMortonBits levels equal codes are equal cells, so
+  // the order and the duplicates dropped are the comparison sort's.
+  std::vector<std::pair<std::uint64_t, std::size_t>> keyed(cells.size());
+  for (std::size_t i = 0; i < cells.size(); ++i) keyed[i] = {window_code(cells[i], window), i};
+  std::sort(keyed.begin(), keyed.end());
+  std::vector<DirectCell> sorted;
+  sorted.reserve(cells.size());
+  for (const auto& [code, i] : keyed)
+    if (sorted.empty() || sorted.back() != cells[i]) sorted.push_back(cells[i]);
+  cells = std::move(sorted);
 }
 
 void encode_window_cells(RangeEncoder& encoder, std::span<const DirectCell> cells, const DirectWindow& window) {
