@@ -42,25 +42,26 @@ DirectForm swept_form(const SensorPose& sensor, bool split) {
 // The points nearer than `threshold` to the sensor as cells, the others as
 // sweeps after them (at the bin width the whole set swept best with), when
 // that beats `best`.
-std::optional<Candidate> split_at(const RangeEncoder& start, const DirectPoints& points, const SensorPose& sensor,
+std::optional<Candidate> split_at(const RangeEncoder& start, const DirectPoints& points, const SweepPoints& swept,
                                   const std::vector<double>& ranges, double threshold,
                                   const CodecParameters& params, std::size_t best, double bin_degrees) {
   std::vector<DirectCell> near;
-  std::vector<double> far;
+  std::vector<bool> far(ranges.size());
+  std::size_t far_count = 0;
   for (std::size_t i = 0; i < ranges.size(); ++i) {
-    if (ranges[i] < threshold) near.push_back(points.point_cells[i]);
-    else far.insert(far.end(), &points.xyz[3 * i], &points.xyz[3 * i + 3]);
+    far[i] = !(ranges[i] < threshold);
+    if (far[i]) ++far_count;
+    else near.push_back(points.point_cells[i]);
   }
-  if (near.empty() || far.size() / 3 < kMinSweepPoints) return std::nullopt;
+  if (near.empty() || far_count < kMinSweepPoints) return std::nullopt;
   const DirectWindow window = window_of(near);
   canonical_order(near, window);
   Candidate c{start, {}, 0};
   encode_window_cells(c.enc, near, window);
   if (stream_size(c.enc) >= best) return std::nullopt;
-  const std::size_t swept =
-      encode_sensor_sweep(c.enc, far, sensor, params.direct_step, {sweep_error(params), best, bin_degrees}).count;
-  if (swept == 0) return std::nullopt;
-  c.head = {near.size() + swept, swept_form(sensor, true), near.size(), window, 0};
+  const std::size_t count = encode_sensor_sweep(c.enc, swept.subset(far), {sweep_error(params), best, bin_degrees}).count;
+  if (count == 0) return std::nullopt;
+  c.head = {near.size() + count, swept_form(swept.pose(), true), near.size(), window, 0};
   c.bytes = stream_size(c.enc);
   return c;
 }
@@ -75,25 +76,38 @@ std::vector<double> sensor_ranges(std::span<const double> xyz, const std::array<
   return ranges;
 }
 
+// The ranges at the split quantiles: each the value a full sort puts at
+// its place, found by selection (the quantiles rise, so each selects
+// among what lies above the last).
+std::array<double, kSplitQuantiles.size()> split_thresholds(std::vector<double> ranges) {
+  std::array<double, kSplitQuantiles.size()> out{};
+  auto from = ranges.begin();
+  for (std::size_t k = 0; k < out.size(); ++k) {
+    const auto at = ranges.begin() + static_cast<std::ptrdiff_t>(kSplitQuantiles[k] * static_cast<double>(ranges.size() - 1));
+    std::nth_element(from, at, ranges.end());
+    out[k] = *at;
+    from = at;
+  }
+  return out;
+}
+
 // Sweeps around `sensor`, of every point and split, into `best` when smaller.
 void try_sensor(Candidate& best, const RangeEncoder& enc, const DirectPoints& points, const SensorPose& sensor,
                 std::size_t cell_bytes, const CodecParameters& params, const PieceRunner& run) {
   RangeEncoder swept = enc;
   const auto budget = static_cast<std::size_t>(kSplitTrialShare * static_cast<double>(cell_bytes));
-  const SweepResult whole =
-      encode_sensor_sweep(swept, points.xyz, sensor, params.direct_step, {sweep_error(params), budget, 0});
+  const SweepPoints all(points.xyz, sensor, params.direct_step);
+  const SweepResult whole = encode_sensor_sweep(swept, all, {sweep_error(params), budget, 0});
   if (whole.count == 0) return;
   const std::size_t swept_bytes = stream_size(swept);
   if (swept_bytes < best.bytes) best = {swept, {whole.count, swept_form(sensor, false), 0, {}, 0}, swept_bytes};
   const std::vector<double> ranges = sensor_ranges(points.xyz, sensor.origin);
-  std::vector<double> sorted = ranges;
-  std::sort(sorted.begin(), sorted.end());
+  const auto thresholds = split_thresholds(ranges);
   // The splits side by side, each against the best form so far; the
   // smallest wins, the earlier quantile on a tie.
   std::array<std::optional<Candidate>, kSplitQuantiles.size()> splits;
   run_pieces(run, splits.size(), [&](std::size_t k) {
-    const auto at = static_cast<std::size_t>(kSplitQuantiles[k] * static_cast<double>(sorted.size() - 1));
-    splits[k] = split_at(enc, points, sensor, ranges, sorted[at], params, best.bytes, whole.bin_degrees);
+    splits[k] = split_at(enc, points, all, ranges, thresholds[k], params, best.bytes, whole.bin_degrees);
   });
   for (auto& c : splits)
     if (c && c->bytes < best.bytes) best = std::move(*c);

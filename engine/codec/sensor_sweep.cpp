@@ -117,38 +117,44 @@ struct SweepModels {
   }
 };
 
-// A point as the encoder sees it: range in steps, angles in units.
-struct PolarPoint {
-  double range, azimuth, elevation;
-  std::size_t index;
-};
+using PolarPoint = SweepPoints::Polar;
 
-std::vector<PolarPoint> polar_points(std::span<const double> xyz, const SweepFrame& frame, double step) {
-  const std::array<double, 3>& origin = frame.pose().origin;
-  std::vector<PolarPoint> out(xyz.size() / 3);
-  for (std::size_t i = 0; i < out.size(); ++i) {
-    double d[3] = {xyz[3 * i] - origin[0], xyz[3 * i + 1] - origin[1], xyz[3 * i + 2] - origin[2]};
-    frame.to_sensor(d, d);
-    const double dx = d[0], dy = d[1], dz = d[2];
-    const double horizontal = std::hypot(dx, dy);
-    out[i] = {std::hypot(horizontal, dz) / step, std::atan2(dy, dx) / kAngleUnit,
-              std::atan2(dz, horizontal) / kAngleUnit, i};
-  }
-  return out;
+// Whether a before b in the order every bin width starts from.
+bool before_in_azimuth(const PolarPoint& a, const PolarPoint& b) {
+  if (a.azimuth != b.azimuth) return a.azimuth < b.azimuth;
+  if (a.range != b.range) return a.range < b.range;
+  return a.index < b.index;
 }
 
 // Rings in the order of elevation bins, each by azimuth; a bin change
-// starts a run.
-std::vector<bool> order_in_bins(std::vector<PolarPoint>& points, double bin_degrees) {
+// starts a run. The points come in azimuth order, so sorting them by bin
+// alone, keeping that order within a bin (by counting), gives the order of
+// (bin, azimuth, range, index), which is a total order: the one a sort by
+// all four keys gives, at the cost of two passes.
+std::vector<bool> order_in_bins(const std::vector<PolarPoint>& by_azimuth, double bin_degrees,
+                                std::vector<PolarPoint>& points) {
   const double width = bin_degrees * std::numbers::pi / 180 / kAngleUnit;
   auto bin = [&](const PolarPoint& p) { return std::floor(p.elevation / width); };
-  std::sort(points.begin(), points.end(), [&](const PolarPoint& a, const PolarPoint& b) {
-    const double ba = bin(a), bb = bin(b);
-    if (ba != bb) return ba < bb;
-    if (a.azimuth != b.azimuth) return a.azimuth < b.azimuth;
-    if (a.range != b.range) return a.range < b.range;
-    return a.index < b.index;
-  });
+  std::vector<double> bins(by_azimuth.size());
+  double lowest = 0, highest = 0;
+  for (std::size_t i = 0; i < bins.size(); ++i) {
+    bins[i] = bin(by_azimuth[i]);
+    lowest = i == 0 ? bins[i] : std::min(lowest, bins[i]);
+    highest = i == 0 ? bins[i] : std::max(highest, bins[i]);
+  }
+  // Elevations span a half turn: a few thousand bins at the widths tried.
+  // Wider spans (bins of a caller's width too fine to count) sort instead.
+  constexpr double kMostCountedBins = 1 << 20;
+  points.resize(by_azimuth.size());
+  if (highest - lowest < kMostCountedBins) {
+    std::vector<std::size_t> first(static_cast<std::size_t>(highest - lowest) + 2, 0);
+    for (const double b : bins) ++first[static_cast<std::size_t>(b - lowest) + 1];
+    for (std::size_t k = 1; k < first.size(); ++k) first[k] += first[k - 1];
+    for (std::size_t i = 0; i < bins.size(); ++i) points[first[static_cast<std::size_t>(bins[i] - lowest)]++] = by_azimuth[i];
+  } else {
+    points = by_azimuth;
+    std::stable_sort(points.begin(), points.end(), [&](const PolarPoint& a, const PolarPoint& b) { return bin(a) < bin(b); });
+  }
   std::vector<bool> starts(points.size());
   for (std::size_t i = 0; i < points.size(); ++i) starts[i] = i == 0 || bin(points[i]) != bin(points[i - 1]);
   return starts;
@@ -309,19 +315,45 @@ void sweep_point(const SweepFrame& frame, double step, const SweepPosition& s, d
   out[2] = origin[2] + d[2];
 }
 
-SweepResult encode_sensor_sweep(RangeEncoder& encoder, std::span<const double> xyz, const SensorPose& pose,
-                                double step, const SweepTrial& trial) {
-  if (xyz.size() / 3 < kMinSweepPoints || !(step > 0) || !within_bounds(pose)) return {};
+SweepPoints::SweepPoints(std::span<const double> xyz, const SensorPose& pose, double step)
+    : xyz_(xyz), pose_(pose), step_(step) {
+  if (!codable()) return;
   const SweepFrame frame(pose);
-  std::vector<PolarPoint> points = polar_points(xyz, frame, step);
+  by_azimuth_.resize(xyz.size() / 3);
+  for (std::size_t i = 0; i < by_azimuth_.size(); ++i) {
+    double d[3] = {xyz[3 * i] - pose.origin[0], xyz[3 * i + 1] - pose.origin[1], xyz[3 * i + 2] - pose.origin[2]};
+    frame.to_sensor(d, d);
+    const double dx = d[0], dy = d[1], dz = d[2];
+    const double horizontal = std::hypot(dx, dy);
+    by_azimuth_[i] = {std::hypot(horizontal, dz) / step, std::atan2(dy, dx) / kAngleUnit,
+                      std::atan2(dz, horizontal) / kAngleUnit, i};
+  }
+  std::sort(by_azimuth_.begin(), by_azimuth_.end(), before_in_azimuth);
+}
+
+SweepPoints SweepPoints::subset(const std::vector<bool>& keep) const {
+  std::vector<Polar> kept;
+  for (const Polar& p : by_azimuth_)
+    if (keep[p.index]) kept.push_back(p);
+  return SweepPoints(xyz_, pose_, step_, std::move(kept));
+}
+
+bool SweepPoints::codable() const {
+  return xyz_.size() / 3 >= kMinSweepPoints && step_ > 0 && within_bounds(pose_);
+}
+
+SweepResult encode_sensor_sweep(RangeEncoder& encoder, const SweepPoints& points, const SweepTrial& trial) {
+  if (!points.codable() || points.by_azimuth().size() < kMinSweepPoints) return {};
+  const SweepFrame frame(points.pose());
   const std::span<const double> bins =
       trial.bin_degrees > 0 ? std::span<const double>(&trial.bin_degrees, 1) : std::span<const double>(kElevationBins);
   std::optional<OrderedStream> best;
   double best_bin = 0;
   std::size_t budget = trial.budget;
+  std::vector<PolarPoint> ordered;
   for (const double bin : bins) {
-    const std::vector<bool> starts = order_in_bins(points, bin);
-    auto stream = encode_ordered(encoder, xyz, points, starts, frame, step, trial.max_error, budget);
+    const std::vector<bool> starts = order_in_bins(points.by_azimuth(), bin, ordered);
+    auto stream = encode_ordered(encoder, points.xyz(), ordered, starts, frame, points.step(), trial.max_error, budget);
     if (!stream) {
       if (!best) return {};  // the first width decides whether the set is a sensor's frame at all
       continue;
@@ -333,6 +365,11 @@ SweepResult encode_sensor_sweep(RangeEncoder& encoder, std::span<const double> x
   }
   encoder = std::move(best->encoder);
   return {best->count, best_bin};
+}
+
+SweepResult encode_sensor_sweep(RangeEncoder& encoder, std::span<const double> xyz, const SensorPose& pose,
+                                double step, const SweepTrial& trial) {
+  return encode_sensor_sweep(encoder, SweepPoints(xyz, pose, step), trial);
 }
 
 std::vector<double> decode_sensor_sweep(RangeDecoder& decoder, std::size_t count, double step, bool tilted) {

@@ -20,6 +20,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <span>
+#include <utility>
 #include <vector>
 
 #include "engine/coding/range_coder.hpp"
@@ -87,16 +88,50 @@ struct SweepResult {
   double bin_degrees = 0;  // the bin width it used
 };
 
-// Codes `xyz` (x, y, z triples) as sweeps around `pose` into `encoder`,
-// in an order of its own, when every point then lies within
-// `trial.max_error` of a decoded one and the stream stays under the budget,
-// and returns how many points it coded (a point that near the last one
-// coded is left out). Otherwise, and for fewer than kMinSweepPoints
-// points, returns a count of 0 and leaves `encoder` as it was. A set that
-// is no sensor's frame costs a sort and the part of a trial the budget
-// allows.
+// A set's points as the sweep coder sees them from one pose (range in
+// steps, angles in units), in azimuth order: the order every elevation bin
+// width starts from. A trial of the whole set and of the far points of each
+// of its splits share one conversion and one sort; a subset keeps the
+// set's order, which is the order of its own points.
+class SweepPoints {
+ public:
+  // `xyz` (x, y, z triples) must outlive the set and its subsets.
+  SweepPoints(std::span<const double> xyz, const SensorPose& pose, double step);
+  // The points i with keep[i], one flag per point of `xyz`.
+  SweepPoints subset(const std::vector<bool>& keep) const;
+
+  struct Polar {
+    double range, azimuth, elevation;
+    std::size_t index;  // into xyz
+  };
+  std::span<const double> xyz() const { return xyz_; }
+  const SensorPose& pose() const { return pose_; }
+  double step() const { return step_; }
+  // Whether a sweep can be tried at all: a step, a pose the decoder
+  // accepts, enough points.
+  bool codable() const;
+  const std::vector<Polar>& by_azimuth() const { return by_azimuth_; }
+
+ private:
+  SweepPoints(std::span<const double> xyz, const SensorPose& pose, double step, std::vector<Polar> by_azimuth)
+      : xyz_(xyz), pose_(pose), step_(step), by_azimuth_(std::move(by_azimuth)) {}
+  std::span<const double> xyz_;
+  SensorPose pose_;
+  double step_;
+  std::vector<Polar> by_azimuth_;
+};
+
+// Codes `points` as sweeps around their pose into `encoder`, in an order of
+// its own, when every point then lies within `trial.max_error` of a decoded
+// one and the stream stays under the budget, and returns how many points it
+// coded (a point that near the last one coded is left out). Otherwise, and
+// for fewer than kMinSweepPoints points, returns a count of 0 and leaves
+// `encoder` as it was. A set that is no sensor's frame costs a sort and the
+// part of a trial the budget allows.
 // The body starts with the pose's origin, and its tilt when it is tilted:
 // the decoder is told which (decode_sensor_sweep's `tilted`).
+SweepResult encode_sensor_sweep(RangeEncoder& encoder, const SweepPoints& points, const SweepTrial& trial);
+// The same of `xyz` (x, y, z triples) around `pose`.
 SweepResult encode_sensor_sweep(RangeEncoder& encoder, std::span<const double> xyz, const SensorPose& pose,
                                 double step, const SweepTrial& trial);
 
