@@ -202,9 +202,22 @@ double ground_near(std::span<const double> xyz, const std::array<double, 2>& cen
 }
 
 // The scorer: a histogram of the sines of elevation, reused between calls.
+// Standing at an origin keeps each point's offset from it and its length,
+// so the scores of poses there (every tilt of the grid, a refinement's
+// turns) skip the square root; the sums are the same.
 class RingScorer {
  public:
   explicit RingScorer(std::span<const double> xyz) : xyz_(xyz) {}
+
+  void stand_at(const std::array<double, 3>& origin) {
+    standing_ = origin;
+    offsets_.clear();
+    for (std::size_t i = 0; i < xyz_.size(); i += 3) {
+      const Offset o = offset(&xyz_[i], origin);
+      if (o.r > 0) offsets_.push_back(o);
+    }
+    standing_valid_ = true;
+  }
 
   double operator()(const SensorPose& pose, double bin) {
     const double ca = std::cos(pose.tilt[0]), sa = std::sin(pose.tilt[0]);
@@ -214,13 +227,18 @@ class RingScorer {
     counts_.clear();
     counts_.resize(bins, 0);
     std::size_t n = 0;
-    for (std::size_t i = 0; i < xyz_.size(); i += 3) {
-      const double d[3] = {xyz_[i] - pose.origin[0], xyz_[i + 1] - pose.origin[1], xyz_[i + 2] - pose.origin[2]};
-      const double r = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
-      if (!(r > 0)) continue;
-      const double s = (axis[0] * d[0] + axis[1] * d[1] + axis[2] * d[2]) / r;  // in [-1, 1]
+    const auto count = [&](const Offset& o) {
+      const double s = (axis[0] * o.d[0] + axis[1] * o.d[1] + axis[2] * o.d[2]) / o.r;  // in [-1, 1]
       ++counts_[std::min(bins - 1, static_cast<std::size_t>((s + 1.0) / bin))];
       ++n;
+    };
+    if (standing_valid_ && pose.origin == standing_) {
+      for (const Offset& o : offsets_) count(o);
+    } else {
+      for (std::size_t i = 0; i < xyz_.size(); i += 3) {
+        const Offset o = offset(&xyz_[i], pose.origin);
+        if (o.r > 0) count(o);
+      }
     }
     if (n == 0) return 0;
     // Pairs within neighbouring bins: a ring narrower than a bin counts
@@ -237,13 +255,27 @@ class RingScorer {
   }
 
  private:
+  struct Offset {
+    double d[3];
+    double r;
+  };
+  static Offset offset(const double* p, const std::array<double, 3>& origin) {
+    Offset o{{p[0] - origin[0], p[1] - origin[1], p[2] - origin[2]}, 0};
+    o.r = std::sqrt(o.d[0] * o.d[0] + o.d[1] * o.d[1] + o.d[2] * o.d[2]);
+    return o;
+  }
+
   std::span<const double> xyz_;
   std::vector<std::uint32_t> counts_;
+  std::array<double, 3> standing_{};
+  bool standing_valid_ = false;
+  std::vector<Offset> offsets_;
 };
 
 // The tilt that sharpens the rings most about `pose`'s position.
 SensorPose tilt_grid(std::span<const double> sample, SensorPose pose) {
   RingScorer score(sample);
+  score.stand_at(pose.origin);
   const int reach = static_cast<int>(std::lround(kGridTilt / kGridTiltPitch));
   SensorPose best = pose;
   double best_score = score(pose, kTiltGridBin);
@@ -263,6 +295,7 @@ SensorPose tilt_grid(std::span<const double> sample, SensorPose pose) {
 // nearer the road, the road's rings merge into one, which would win.)
 SensorPose refine(std::span<const double> sample, SensorPose pose, bool tilt) {
   RingScorer score(sample);
+  score.stand_at(pose.origin);
   double current = score(pose, kTiltBin);
   double step = kFirstStep, tilt_step = kFirstTiltStep;
   for (; step >= kLastStep; step /= 2, tilt_step /= 2) {
@@ -278,6 +311,7 @@ SensorPose refine(std::span<const double> sample, SensorPose pose, bool tilt) {
           if (s > best_score) best_score = s, best = p;
         }
       if (best_score <= current) break;
+      if (best.origin != pose.origin) score.stand_at(best.origin);
       pose = best;
       current = best_score;
     }
