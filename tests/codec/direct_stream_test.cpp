@@ -1,9 +1,11 @@
 // The direct part of a payload head in every form, and a split stream:
 // cells near the sensor, sweeps beyond, in one range-coded stream.
 #include <catch2/catch.hpp>
+#include <algorithm>
 #include <cstdint>
 #include <vector>
 
+#include "engine/codec/direct_lattice.hpp"
 #include "engine/codec/direct_stream.hpp"
 #include "engine/codec/sensor_sweep.hpp"
 #include "engine/coding/byte_stream.hpp"
@@ -115,4 +117,23 @@ TEST_CASE("a split stream decodes its cells, then its sweeps", "[codec][direct_s
   CHECK(out.cells == cells);
   CHECK(out.swept.size() == 3 * swept);
   CHECK(sspc::test::farthest_from(scan, out.swept) <= p.direct_error);
+}
+
+TEST_CASE("the canonical order is the cells sorted by window code, each once", "[codec][direct_stream]") {
+  // Cells of a window offset from zero (the order within it is not the
+  // cells' own Morton order), many of them twice or more.
+  sspc::test::CloudRng rng(11);
+  std::vector<sspc::engine::DirectCell> cells;
+  for (int i = 0; i < 5000; ++i) {
+    const sspc::engine::DirectCell c{1000 + rng.below(300), 77 + rng.below(40), 5 + rng.below(900)};
+    for (std::uint64_t copies = 1 + rng.below(3); copies > 0; --copies) cells.push_back(c);
+  }
+  const sspc::engine::DirectWindow window = sspc::engine::window_of(cells);
+  std::vector<sspc::engine::DirectCell> expected = cells;
+  std::sort(expected.begin(), expected.end(), [&](const auto& a, const auto& b) {
+    return sspc::engine::window_code(a, window) < sspc::engine::window_code(b, window);
+  });
+  expected.erase(std::unique(expected.begin(), expected.end()), expected.end());
+  sspc::engine::canonical_order(cells, window);
+  CHECK(cells == expected);
 }

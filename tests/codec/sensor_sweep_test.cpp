@@ -266,3 +266,33 @@ TEST_CASE("a tilted sweep whose tilt is out of bounds, zero or not finite is cor
   RangeDecoder dec(bytes, "test sweep");
   CHECK(sspc::test::error_code_of([&] { decode_sensor_sweep(dec, 1, 0.01, true); }) == ErrorCode::Corrupted);
 }
+
+TEST_CASE("a subset's sweep codes the same bytes as its points copied out", "[codec][sensor_sweep]") {
+  const sspc::engine::SensorPose upright{{3.5, -2.25, 1.5}, {}};
+  const sspc::engine::SensorPose tilted{{512300.5, 4181200.25, 37.5}, {-0.0205, 0.0089}};
+  for (const sspc::engine::SensorPose& pose : {upright, tilted}) {
+    const std::vector<double> scan = posed_scan(pose);
+    const double max_error = 0.02, step = sspc::engine::direct_step_for(max_error);
+    // Every third point left out, and the nearest half: a split's far part
+    // and a mask with no order to it.
+    std::vector<bool> keep(scan.size() / 3);
+    std::vector<double> kept;
+    for (std::size_t i = 0; i < keep.size(); ++i) {
+      const double dx = scan[3 * i] - pose.origin[0], dy = scan[3 * i + 1] - pose.origin[1];
+      keep[i] = i % 3 != 0 && std::hypot(dx, dy) > 6;
+      if (keep[i]) kept.insert(kept.end(), &scan[3 * i], &scan[3 * i + 3]);
+    }
+    REQUIRE(kept.size() / 3 >= sspc::engine::kMinSweepPoints);
+    const sspc::engine::SweepPoints all(scan, pose, step);
+    for (const double bin : {0.0, 0.1, 0.4}) {
+      INFO("tilted " << pose.tilted() << ", bin " << bin);
+      RangeEncoder copied, subset;
+      const auto a = encode_sensor_sweep(copied, kept, pose, step, {max_error, SIZE_MAX, bin});
+      const auto b = encode_sensor_sweep(subset, all.subset(keep), {max_error, SIZE_MAX, bin});
+      REQUIRE(a.count > 0);
+      CHECK(b.count == a.count);
+      CHECK(b.bin_degrees == a.bin_degrees);
+      CHECK(subset.finish() == copied.finish());
+    }
+  }
+}
