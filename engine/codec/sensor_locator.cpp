@@ -74,14 +74,40 @@ struct ScanStep {
   const double* to;
 };
 
+// The two nearest points within kNeighbourReach of a sampled point, by
+// distance and then index, looked for first within kFirstReach on a grid
+// of cells that size: when two lie that near they are the nearest within
+// the whole reach too. A grid of the whole reach's cells read every point
+// of a ring's dense stretch near the sensor for each query (two thirds of
+// the locator's time on KITTI); it is built only for the points that need
+// it.
+class NearestTwo {
+ public:
+  explicit NearestTwo(std::span<const double> xyz) : xyz_(xyz), near_grid_(xyz, kFirstReach) {}
+
+  const std::vector<Neighbour>& of(const double* p) {
+    if (near_grid_.nearest_within(p, kFirstReach, 2, found_) >= 2) return found_;
+    if (!far_grid_) far_grid_.emplace(xyz_, kNeighbourReach);
+    far_grid_->nearest_within(p, kNeighbourReach, 2, found_);
+    return found_;
+  }
+
+ private:
+  static constexpr double kFirstReach = kNeighbourReach / 8;
+  std::span<const double> xyz_;
+  PointHashGrid near_grid_;
+  std::optional<PointHashGrid> far_grid_;
+  std::vector<Neighbour> found_;
+};
+
 std::vector<ScanStep> scan_steps(std::span<const double> xyz, std::span<const double> sample) {
-  const PointHashGrid grid(xyz, kNeighbourReach);
-  std::vector<Neighbour> near;
+  NearestTwo nearest(xyz);
   std::vector<ScanStep> steps;
   for (std::size_t i = 0; i < sample.size(); i += 3) {
     const double* p = &sample[i];
     // The point itself is its own nearest (distance 0): the other is the neighbour.
-    if (grid.nearest_within(p, kNeighbourReach, 2, near) < 2) continue;
+    const std::vector<Neighbour>& near = nearest.of(p);
+    if (near.size() < 2) continue;
     const Neighbour& n = near[0].squared_distance > 0 ? near[0] : near[1];
     if (n.squared_distance > 0) steps.push_back({p, &xyz[3 * static_cast<std::size_t>(n.index)]});
   }
@@ -176,9 +202,22 @@ double ground_near(std::span<const double> xyz, const std::array<double, 2>& cen
 }
 
 // The scorer: a histogram of the sines of elevation, reused between calls.
+// Standing at an origin keeps each point's offset from it and its length,
+// so the scores of poses there (every tilt of the grid, a refinement's
+// turns) skip the square root; the sums are the same.
 class RingScorer {
  public:
   explicit RingScorer(std::span<const double> xyz) : xyz_(xyz) {}
+
+  void stand_at(const std::array<double, 3>& origin) {
+    standing_ = origin;
+    offsets_.clear();
+    for (std::size_t i = 0; i < xyz_.size(); i += 3) {
+      const Offset o = offset(&xyz_[i], origin);
+      if (o.r > 0) offsets_.push_back(o);
+    }
+    standing_valid_ = true;
+  }
 
   double operator()(const SensorPose& pose, double bin) {
     const double ca = std::cos(pose.tilt[0]), sa = std::sin(pose.tilt[0]);
@@ -188,13 +227,18 @@ class RingScorer {
     counts_.clear();
     counts_.resize(bins, 0);
     std::size_t n = 0;
-    for (std::size_t i = 0; i < xyz_.size(); i += 3) {
-      const double d[3] = {xyz_[i] - pose.origin[0], xyz_[i + 1] - pose.origin[1], xyz_[i + 2] - pose.origin[2]};
-      const double r = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
-      if (!(r > 0)) continue;
-      const double s = (axis[0] * d[0] + axis[1] * d[1] + axis[2] * d[2]) / r;  // in [-1, 1]
+    const auto count = [&](const Offset& o) {
+      const double s = (axis[0] * o.d[0] + axis[1] * o.d[1] + axis[2] * o.d[2]) / o.r;  // in [-1, 1]
       ++counts_[std::min(bins - 1, static_cast<std::size_t>((s + 1.0) / bin))];
       ++n;
+    };
+    if (standing_valid_ && pose.origin == standing_) {
+      for (const Offset& o : offsets_) count(o);
+    } else {
+      for (std::size_t i = 0; i < xyz_.size(); i += 3) {
+        const Offset o = offset(&xyz_[i], pose.origin);
+        if (o.r > 0) count(o);
+      }
     }
     if (n == 0) return 0;
     // Pairs within neighbouring bins: a ring narrower than a bin counts
@@ -211,13 +255,27 @@ class RingScorer {
   }
 
  private:
+  struct Offset {
+    double d[3];
+    double r;
+  };
+  static Offset offset(const double* p, const std::array<double, 3>& origin) {
+    Offset o{{p[0] - origin[0], p[1] - origin[1], p[2] - origin[2]}, 0};
+    o.r = std::sqrt(o.d[0] * o.d[0] + o.d[1] * o.d[1] + o.d[2] * o.d[2]);
+    return o;
+  }
+
   std::span<const double> xyz_;
   std::vector<std::uint32_t> counts_;
+  std::array<double, 3> standing_{};
+  bool standing_valid_ = false;
+  std::vector<Offset> offsets_;
 };
 
 // The tilt that sharpens the rings most about `pose`'s position.
 SensorPose tilt_grid(std::span<const double> sample, SensorPose pose) {
   RingScorer score(sample);
+  score.stand_at(pose.origin);
   const int reach = static_cast<int>(std::lround(kGridTilt / kGridTiltPitch));
   SensorPose best = pose;
   double best_score = score(pose, kTiltGridBin);
@@ -237,6 +295,7 @@ SensorPose tilt_grid(std::span<const double> sample, SensorPose pose) {
 // nearer the road, the road's rings merge into one, which would win.)
 SensorPose refine(std::span<const double> sample, SensorPose pose, bool tilt) {
   RingScorer score(sample);
+  score.stand_at(pose.origin);
   double current = score(pose, kTiltBin);
   double step = kFirstStep, tilt_step = kFirstTiltStep;
   for (; step >= kLastStep; step /= 2, tilt_step /= 2) {
@@ -252,6 +311,7 @@ SensorPose refine(std::span<const double> sample, SensorPose pose, bool tilt) {
           if (s > best_score) best_score = s, best = p;
         }
       if (best_score <= current) break;
+      if (best.origin != pose.origin) score.stand_at(best.origin);
       pose = best;
       current = best_score;
     }
