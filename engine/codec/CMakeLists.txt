@@ -14,6 +14,7 @@ add_library(sspc_engine STATIC
   sensor_sweep.cpp
   sensor_locator.cpp
   direct_stream.cpp
+  density_balance.cpp
   direct_fill.cpp
   kept_points.cpp
   tile_decoder.cpp

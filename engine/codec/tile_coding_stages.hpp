@@ -7,6 +7,7 @@
 //   PieceRunner pieces() const;                       // for pieces the engine cuts itself
 // and its pieces must not depend on the thread count, so the points gathered
 // per piece come out in the same order on every run.
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
 #include <span>
@@ -42,15 +43,39 @@ Eigen::MatrixXd training_signals(const TileEncoder& enc, std::size_t max_count, 
 
 namespace stages {
 
-// One piece's sampled points and where each of its seeds' points end.
+// One piece's sampled points and where each of its seeds' points end (in
+// doubles, within the piece).
 struct SurfacePart {
   std::vector<double> xyz;
   std::vector<std::size_t> ends;
 };
 
+// Samples again, after prepare_sampling(), the seeds marked in `again`; the
+// rest keep their points.
+template <class Ranges>
+void sample_again(TileEncoder& enc, const Ranges& ranges, std::span<const std::uint8_t> again,
+                  std::vector<SurfacePart>& parts) {
+  ranges(enc.seed_count(), [&](std::size_t c, std::size_t b, std::size_t e) {
+    SurfacePart& part = parts[c];
+    std::vector<double> fresh;
+    fresh.reserve(part.xyz.size());
+    std::size_t from = 0;
+    for (std::size_t i = b; i < e; ++i) {
+      std::size_t& to = part.ends[i - b];
+      if (again[i])
+        enc.sample_surface(i, fresh);
+      else
+        fresh.insert(fresh.end(), part.xyz.begin() + from, part.xyz.begin() + to);
+      from = to;
+      to = fresh.size();
+    }
+    part.xyz.swap(fresh);
+  });
+}
+
 // The decoder's points, one part per piece, refusing misfit patches on the
 // way. When any was refused, the patches it competed with are sampled again
-// (their neighbours then own what it covered); the rest keep their points.
+// (their neighbours then own what it covered).
 template <class Ranges>
 std::vector<SurfacePart> surface(TileEncoder& enc, const Ranges& ranges) {
   const std::size_t seeds = enc.seed_count();
@@ -67,23 +92,39 @@ std::vector<SurfacePart> surface(TileEncoder& enc, const Ranges& ranges) {
   if (enc.any_refused()) {
     const std::vector<std::uint8_t> again = enc.patches_changed_by_refusals();
     enc.prepare_sampling();
-    ranges(seeds, [&](std::size_t c, std::size_t b, std::size_t e) {
-      SurfacePart& part = parts[c];
-      std::vector<double> fresh;
-      fresh.reserve(part.xyz.size());
-      std::size_t from = 0;
-      for (std::size_t i = b; i < e; ++i) {
-        const std::size_t to = part.ends[i - b];
-        if (again[i])
-          enc.sample_surface(i, fresh);
-        else
-          fresh.insert(fresh.end(), part.xyz.begin() + from, part.xyz.begin() + to);
-        from = to;
-      }
-      part.xyz.swap(fresh);
-    });
+    sample_again(enc, ranges, again, parts);
   }
   return parts;
+}
+
+inline std::vector<std::span<const double>> views(const std::vector<SurfacePart>& parts) {
+  std::vector<std::span<const double>> points;
+  for (const SurfacePart& part : parts) points.emplace_back(part.xyz);
+  return points;
+}
+
+// Per seed, one past its last point in the surface numbered part after part.
+inline std::vector<std::size_t> seed_ends(const std::vector<SurfacePart>& parts) {
+  std::vector<std::size_t> ends;
+  std::size_t before = 0;
+  for (const SurfacePart& part : parts) {
+    for (const std::size_t e : part.ends) ends.push_back(before + e / 3);
+    before += part.xyz.size() / 3;
+  }
+  return ends;
+}
+
+// The surface with each patch's density level balanced against the input
+// points it stands for (TileEncoder::balance_density), set on the encoder.
+template <class Ranges>
+void balanced_surface(TileEncoder& enc, const Ranges& ranges, std::vector<SurfacePart>& parts) {
+  enc.set_surface(views(parts), ranges.pieces());
+  ranges(enc.own_point_count(), [&](std::size_t, std::size_t b, std::size_t e) { enc.find_nearest_surface(b, e); });
+  const std::vector<std::uint8_t> changed = enc.balance_density(seed_ends(parts));
+  if (std::find(changed.begin(), changed.end(), 1) == changed.end()) return;
+  enc.prepare_sampling();
+  sample_again(enc, ranges, changed, parts);
+  enc.set_surface(views(parts), ranges.pieces());
 }
 
 }  // namespace stages
@@ -100,13 +141,9 @@ EncodedTile code_tile(TileEncoder& enc, const BatchOmp& omp, const Ranges& range
   std::size_t surface_points = 0;
   std::vector<double> surface;
   {
-    const std::vector<stages::SurfacePart> parts = stages::surface(enc, ranges);
-    std::vector<std::span<const double>> points;
-    for (const stages::SurfacePart& part : parts) {
-      points.emplace_back(part.xyz);
-      surface_points += part.xyz.size() / 3;
-    }
-    enc.set_surface(points, ranges.pieces());
+    std::vector<stages::SurfacePart> parts = stages::surface(enc, ranges);
+    stages::balanced_surface(enc, ranges, parts);
+    for (const stages::SurfacePart& part : parts) surface_points += part.xyz.size() / 3;
     if (keep_surface) {
       surface.reserve(3 * surface_points);
       for (const stages::SurfacePart& part : parts) surface.insert(surface.end(), part.xyz.begin(), part.xyz.end());

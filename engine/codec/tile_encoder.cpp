@@ -8,6 +8,7 @@
 #include <optional>
 
 #include "engine/codec/coefficient_quantizer.hpp"
+#include "engine/codec/density_balance.hpp"
 #include "engine/codec/direct_lattice.hpp"
 #include "engine/codec/direct_stream.hpp"
 #include "engine/codec/sensor_locator.hpp"
@@ -256,6 +257,7 @@ void TileEncoder::start_reconstruction(const Eigen::MatrixXd& dictionary, const 
   reconstruction_ = std::make_unique<PatchReconstruction>(params_, dictionary, header_, records_);
   refused_.assign(records_.size(), 0);
   direct_.assign(own_points_, 0);
+  if (params_.direct_step > 0) nearest_surface_.assign(own_points_, kNoSurfacePoint);
   if (params_.direct_step > 0)
     input_grid_ = std::make_unique<PointHashGrid>(extractor_.points(), params_.direct_error, run);
 }
@@ -314,6 +316,32 @@ double TileEncoder::uncovered_points_nearby() const {
   const double volume = (hi[0] - lo[0] + 2 * r) * (hi[1] - lo[1] + 2 * r) * (hi[2] - lo[2] + 2 * r);
   const double ball = 4.0 / 3.0 * std::numbers::pi * r * r * r;
   return static_cast<double>(uncovered_points()) * ball / volume;
+}
+
+void TileEncoder::find_nearest_surface(std::size_t begin, std::size_t end) {
+  if (!surface_grid_ || nearest_surface_.empty()) return;
+  const std::span<const double> xyz = extractor_.points();
+  const double covered = kCoverageMargin * params_.direct_error;
+  std::vector<Neighbour> nearest;
+  for (std::size_t i = begin; i < end; ++i)
+    nearest_surface_[i] =
+        surface_grid_->nearest_within(&xyz[3 * i], covered, 1, nearest) > 0 ? nearest[0].index : kNoSurfacePoint;
+}
+
+std::vector<std::uint8_t> TileEncoder::balance_density(std::span<const std::size_t> seed_ends) {
+  std::vector<std::uint8_t> changed(records_.size(), 0);
+  if (nearest_surface_.empty()) return changed;
+  const std::vector<std::size_t> stands_for = points_stood_for(seed_ends, nearest_surface_);
+  nearest_surface_ = {};
+  for (std::size_t i = 0; i < records_.size(); ++i) {
+    SeedRecord& r = records_[i];
+    if (r.empty || refused_[i]) continue;
+    const std::size_t emitted = seed_ends[i] - (i > 0 ? seed_ends[i - 1] : 0);
+    const std::int32_t level = balanced_density_level(r.density_level, emitted, stands_for[i]);
+    changed[i] = level != r.density_level;
+    r.density_level = level;
+  }
+  return changed;
 }
 
 void TileEncoder::find_direct_points(std::size_t begin, std::size_t end) {

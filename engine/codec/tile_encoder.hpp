@@ -82,6 +82,15 @@ class TileEncoder {
   // Every seed's points, in seed order, in parts read only here.
   void set_surface(std::span<const std::span<const double>> parts, const PieceRunner& run = {});
   std::size_t own_point_count() const { return own_points_; }
+  // Notes, for own points [begin, end), the surface point nearest each
+  // within the direct error: the patch whose point it is stands for it.
+  // After set_surface.
+  void find_nearest_surface(std::size_t begin, std::size_t end);
+  // Moves each patch's density level so that it emits about the points it
+  // stands for (density_balance.hpp); seed_ends[i]: one past the last
+  // surface point of seed i. Returns, per seed, 1 when its level moved:
+  // sample those again after prepare_sampling(), then set_surface.
+  std::vector<std::uint8_t> balance_density(std::span<const std::size_t> seed_ends);
   // Flags own points [begin, end) farther than the direct error from the
   // surface; unless the error is a bound, not the outliers among them
   // (tile_encoder.cpp says how they are told apart).
@@ -126,6 +135,7 @@ class TileEncoder {
   SampledError sampled_error(bool direct_kept) const;
   std::vector<std::uint8_t> direct_;   // per own point
   std::vector<std::uint8_t> refused_;  // per seed
+  std::vector<std::uint32_t> nearest_surface_;  // per own point, while densities are balanced
 };
 
 // Output lattice spacing level of a patch with `inliers` points over its

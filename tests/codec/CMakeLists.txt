@@ -19,6 +19,7 @@ sspc_add_test(sspc_codec_tests
     direct_fill_test.cpp
     kept_points_test.cpp
     lattice_thinning_test.cpp
+    density_balance_test.cpp
   LIBS sspc::engine sspc::io sspc::streaming sspc::engine_metrics)
 # The sensor locator, on synthetic LiDAR frames carried into world coordinates.
 sspc_add_test(sspc_sensor_locator_tests

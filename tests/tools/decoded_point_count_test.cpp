@@ -121,3 +121,27 @@ TEST_CASE("a relief decodes to about its own point count", "[tools][count]") {
   sspc::tools::ReliefScanGenerator generator(sspc::tools::ReliefScanOptions{30000, 8, -1});
   check_counts(sspc::tools::test::drain(generator, 1 << 14));
 }
+
+TEST_CASE("a ground under tree crowns of scattered points keeps its count", "[tools][count]") {
+  // Vegetation as an airborne scan sees it: a ground of 160 x 160 points
+  // 0.25 apart, and twelve crowns of 1,500 points each spread through the
+  // volume of a ball 3 across at 6 over it. Patches of every orientation
+  // fit inside a crown, and each once measured its density from all the
+  // points in its disc (1.35 x the count at --max-error 2x).
+  sspc::test::CloudRng rng(7);
+  std::vector<double> xyz;
+  for (int i = 0; i < 160; ++i)
+    for (int j = 0; j < 160; ++j)
+      xyz.insert(xyz.end(), {0.25 * i + rng.uniform(-0.08, 0.08), 0.25 * j + rng.uniform(-0.08, 0.08),
+                             0.02 * rng.normal()});
+  for (int t = 0; t < 12; ++t) {
+    const double cx = 4 + (t % 4) * 10 + rng.uniform(-1, 1), cy = 6 + (t / 4) * 13 + rng.uniform(-1, 1);
+    for (int k = 0; k < 1500;) {
+      const double x = rng.uniform(-1, 1), y = rng.uniform(-1, 1), z = rng.uniform(-1, 1);
+      if (x * x + y * y + z * z > 1) continue;
+      xyz.insert(xyz.end(), {cx + 3 * x, cy + 3 * y, 6 + 3 * z});
+      ++k;
+    }
+  }
+  check_counts(xyz);
+}
