@@ -6,8 +6,10 @@
 //   from training_signals(ranges)] → code_patches(ranges) → start_reconstruction →
 //   rebuild_patches(ranges) → prepare_sampling → sample_surface and
 //   judge_patch(ranges) → [patches_changed_by_refusals, prepare_sampling,
-//   sample_surface of those] → set_surface → find_direct_points(ranges of
-//   own points) → finish. tile_coding_stages.hpp runs them in this order.
+//   sample_surface of those] → set_surface → find_nearest_surface(ranges of
+//   own points) → balance_density → [prepare_sampling, sample_surface of the
+//   moved, set_surface] → find_direct_points(ranges of own points) → finish.
+//   tile_coding_stages.hpp runs them in this order.
 // The reconstruction is the decoder's own (PatchReconstruction), so the
 // points it misses are exactly those the decoder would miss.
 #include <array>
@@ -139,7 +141,8 @@ class TileEncoder {
 };
 
 // Output lattice spacing level of a patch with `inliers` points over its
-// support (tangent-plane area), so decoded density follows the input's.
+// support (tangent-plane area), so decoded density follows the input's: the
+// first guess, which balance_density corrects where patches overlap.
 bool density_level(const PatchSamples& samples, double radius, std::int32_t& level);
 
 }  // namespace sspc::engine
