@@ -334,13 +334,33 @@ TEST_CASE("salvage: kept points without attributes (their heads measured) cut an
 
 namespace {
 
+// Where to change a byte of frame t so that the scan sees it: its magic, or
+// the first byte from the middle of its payload on whose change the frame
+// no longer decodes. Without the index's checksum the scan judges a frame
+// by decoding it, and a changed byte of a range-coded stream can still
+// decode (to other values), which the scan cannot tell from intact.
+std::uint64_t damage_offset(const SalvageFixture& f, std::size_t t, bool magic) {
+  const TileIndexEntry& e = f.frames[t];
+  if (magic) return e.offset + 1;
+  for (std::uint64_t at = e.offset + e.size / 2; at < e.offset + e.size; ++at) {
+    std::vector<std::uint8_t> b = f.cut(f.frames_end());
+    b[at] ^= 0x5a;
+    auto reader = sspc::io::ContainerReader::from_source_tolerating_index(
+        sspc::io::memory_source(std::move(b), "probe.sspc"));
+    const auto report = sspc::streaming::salvage_tiles(reader, sspc::streaming::decoding_context(reader));
+    if (!report.lost.empty() || report.tiles < kTiles) return at;
+  }
+  FAIL("no byte in the second half of frame " << t << " is seen when changed");
+  return 0;
+}
+
 // The fixture with its index and footer cut off and one byte of each frame
 // in `damaged` changed (its payload's middle, or its magic): the scan goes
 // on past each damaged frame and gives back every other tile.
 void check_damage_before_the_cut(const SalvageFixture& f, const std::vector<std::size_t>& damaged, bool magic) {
   REQUIRE(f.frames.size() == kTiles);
   std::vector<std::uint8_t> b = f.cut(f.frames_end());
-  for (const std::size_t t : damaged) b[f.frames[t].offset + (magic ? 1 : f.frames[t].size / 2)] ^= 0x5a;
+  for (const std::size_t t : damaged) b[damage_offset(f, t, magic)] ^= 0x5a;
   INFO("frames " << damaged.front() << " to " << damaged.back() << " damaged " << (magic ? "in their magic" : "inside"));
   sspc::streaming::SalvageReport report;
   const std::vector<TileIndexEntry> tiles = scanned_with_lost(f, b, report);
