@@ -7,7 +7,6 @@
 #include "error/error.hpp"
 #include "io/checksum.hpp"
 #include "io/multi_file_reader.hpp"
-#include "streaming/point_block_bytes.hpp"
 
 namespace sspc::streaming {
 
@@ -53,10 +52,12 @@ namespace {
 
 // The input as one member sees it: the files in the canonical order, what
 // the cut needs of each, and a digest of those with each file's name, size
-// and time of change.
+// and time of change. A text file's points are not known before it is read:
+// its extent is its bytes, which with its size and time of change stand
+// for its contents.
 struct InputView {
   std::vector<io::FileExtent> extents;
-  std::uint64_t points = 0;
+  std::uint64_t length = 0;  // records, and bytes of the files cut by bytes
   std::uint64_t digest = 0;
 };
 
@@ -75,9 +76,15 @@ InputView input_view(const std::vector<std::string>& inputs, const io::PointRead
     std::error_code ec;
     add(static_cast<std::uint64_t>(std::filesystem::file_size(paths[i], ec)));
     add(static_cast<std::int64_t>(std::filesystem::last_write_time(paths[i], ec).time_since_epoch().count()));
-    add(view.extents[i].points);
-    add(view.extents[i].start_step);
-    view.points += view.extents[i].points;
+    const io::FileExtent& e = view.extents[i];
+    add(e.length);
+    add(e.start_step);
+    add(static_cast<std::uint8_t>(e.by_bytes));
+    add(e.estimated_records);
+    add(static_cast<std::uint64_t>(e.chunk_starts.size()));
+    hash.update(std::span(reinterpret_cast<const std::uint8_t*>(e.chunk_starts.data()),
+                          e.chunk_starts.size() * sizeof(std::uint64_t)));
+    view.length += e.length;
   }
   view.digest = hash.digest();
   return view;
@@ -93,28 +100,46 @@ std::vector<io::RecordRange> agree_on_share(const BucketingGroup& group, const s
   std::vector<std::uint8_t> lead;
   put_value(view.digest, lead);
   put_value(static_cast<std::uint64_t>(view.extents.size()), lead);
-  put_value(view.points, lead);
+  put_value(view.length, lead);
   group.broadcast(lead);
   std::vector<io::RecordRange> share;
   group.agree([&] {
     if (value_at<std::uint64_t>(lead, 0) != view.digest)
       throw Error(ErrorCode::InvalidArgument,
                   io::scene_label(inputs) + ": the input differs between the processes of the job: here " +
-                      std::to_string(view.extents.size()) + " files of " + std::to_string(view.points) +
-                      " points, for the first process " + std::to_string(value_at<std::uint64_t>(lead, 8)) +
-                      " files of " + std::to_string(value_at<std::uint64_t>(lead, 16)) +
-                      " points (names, sizes and times of change compared): every process must see the same files");
+                      std::to_string(view.extents.size()) + " files (" + std::to_string(view.length) +
+                      " points and bytes of text), for the first process " +
+                      std::to_string(value_at<std::uint64_t>(lead, 8)) + " files (" +
+                      std::to_string(value_at<std::uint64_t>(lead, 16)) +
+                      ") (names, sizes, times of change and point counts compared): every process must see the same "
+                      "files");
     share = io::scene_share(view.extents, group.member(), group.members());
   });
   return share;
 }
 
-std::vector<std::uint8_t> gather_first_points(const BucketingGroup& group, std::size_t limit,
-                                              const io::PointBlock& first) {
-  const std::uint64_t before = std::min<std::uint64_t>(group.sum_before(first.size()), limit);
-  std::vector<std::uint8_t> mine;
-  append_point_bytes(first, static_cast<std::size_t>(std::min<std::uint64_t>(first.size(), limit - before)), mine);
-  return group.gather(mine);
+CoordinateSample gather_sample(const BucketingGroup& group, const CoordinateSample& mine) {
+  std::vector<double> level{static_cast<double>(mine.level())};
+  group.largest(level);
+  CoordinateSample raised = mine;
+  raised.raise_to(static_cast<int>(level[0]));
+  std::vector<std::uint8_t> bytes;
+  const io::PointBlock points = raised.points();
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const double* p = &points.xyz[3 * i];
+    put_value(coordinate_hash(p), bytes);
+    for (int a = 0; a < 3; ++a) put_value(p[a], bytes);
+  }
+  const std::vector<std::uint8_t> all = group.gather(bytes);
+  if (group.member() != 0) return raised;
+  CoordinateSample merged(raised.budget());
+  merged.raise_to(raised.level());
+  constexpr std::size_t kRecord = sizeof(std::uint64_t) + 3 * sizeof(double);
+  for (std::size_t at = 0; at + kRecord <= all.size(); at += kRecord) {
+    const double p[3] = {value_at<double>(all, at + 8), value_at<double>(all, at + 16), value_at<double>(all, at + 24)};
+    merged.offer(p, value_at<std::uint64_t>(all, at));
+  }
+  return merged;
 }
 
 }  // namespace sspc::streaming

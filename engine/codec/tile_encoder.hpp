@@ -6,8 +6,10 @@
 //   from training_signals(ranges)] → code_patches(ranges) → start_reconstruction →
 //   rebuild_patches(ranges) → prepare_sampling → sample_surface and
 //   judge_patch(ranges) → [patches_changed_by_refusals, prepare_sampling,
-//   sample_surface of those] → set_surface → find_direct_points(ranges of
-//   own points) → finish. tile_coding_stages.hpp runs them in this order.
+//   sample_surface of those] → set_surface → find_nearest_surface(ranges of
+//   own points) → balance_density → [prepare_sampling, sample_surface of the
+//   moved, set_surface] → find_direct_points(ranges of own points) → finish.
+//   tile_coding_stages.hpp runs them in this order.
 // The reconstruction is the decoder's own (PatchReconstruction), so the
 // points it misses are exactly those the decoder would miss.
 #include <array>
@@ -82,6 +84,15 @@ class TileEncoder {
   // Every seed's points, in seed order, in parts read only here.
   void set_surface(std::span<const std::span<const double>> parts, const PieceRunner& run = {});
   std::size_t own_point_count() const { return own_points_; }
+  // Notes, for own points [begin, end), the surface point nearest each
+  // within the direct error: the patch whose point it is stands for it.
+  // After set_surface.
+  void find_nearest_surface(std::size_t begin, std::size_t end);
+  // Moves each patch's density level so that it emits about the points it
+  // stands for (density_balance.hpp); seed_ends[i]: one past the last
+  // surface point of seed i. Returns, per seed, 1 when its level moved:
+  // sample those again after prepare_sampling(), then set_surface.
+  std::vector<std::uint8_t> balance_density(std::span<const std::size_t> seed_ends);
   // Flags own points [begin, end) farther than the direct error from the
   // surface; unless the error is a bound, not the outliers among them
   // (tile_encoder.cpp says how they are told apart).
@@ -126,10 +137,12 @@ class TileEncoder {
   SampledError sampled_error(bool direct_kept) const;
   std::vector<std::uint8_t> direct_;   // per own point
   std::vector<std::uint8_t> refused_;  // per seed
+  std::vector<std::uint32_t> nearest_surface_;  // per own point, while densities are balanced
 };
 
 // Output lattice spacing level of a patch with `inliers` points over its
-// support (tangent-plane area), so decoded density follows the input's.
+// support (tangent-plane area), so decoded density follows the input's: the
+// first guess, which balance_density corrects where patches overlap.
 bool density_level(const PatchSamples& samples, double radius, std::int32_t& level);
 
 }  // namespace sspc::engine

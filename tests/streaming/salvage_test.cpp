@@ -31,7 +31,9 @@ using sspc::io::PointBlock;
 using sspc::io::TileIndexEntry;
 using sspc::streaming::DecompressOptions;
 
-constexpr std::size_t kTiles = 7;
+// The fewest tiles a fixture's file holds: enough for cuts before, inside
+// and after the middle tiles (the count follows the halo the probe gives).
+constexpr std::size_t kTiles = 6;
 
 enum class Coding { Patches, KeptPoints };
 
@@ -86,7 +88,7 @@ struct SalvageFixture {
     sspc::streaming::CompressOptions o;
     o.inputs = {dir.file("in.ply")};
     o.output = file;
-    o.tile_points = kept ? 800 : 2800;  // 7 tiles of either relief
+    o.tile_points = kept ? 800 : 2800;  // 6 or 7 tiles of either relief
     o.codec.error = 0.1;
     o.threads = 2;
     if (kept) {
@@ -154,6 +156,24 @@ std::vector<TileIndexEntry> scanned(const SalvageFixture& f, std::vector<std::ui
   return tiles;
 }
 
+// As scanned, for a file with damaged frames: the reader's tiles, lost
+// ones included (their reads refused).
+std::vector<TileIndexEntry> scanned_with_lost(const SalvageFixture& f, std::vector<std::uint8_t> b,
+                                              sspc::streaming::SalvageReport& report) {
+  auto reader = sspc::io::ContainerReader::from_source_tolerating_index(
+      sspc::io::memory_source(std::move(b), "damaged.sspc"));
+  REQUIRE_FALSE(reader.index_problem().empty());
+  report = sspc::streaming::salvage_tiles(reader, sspc::streaming::decoding_context(reader));
+  CHECK(report.frames_begin == f.frames_begin());
+  std::vector<TileIndexEntry> tiles;
+  for (std::size_t t = 0; t < reader.tile_count(); ++t) {
+    tiles.push_back(reader.tile(t));
+    if (!reader.lost_reason(t).empty())
+      CHECK(sspc::test::error_code_of([&] { reader.read_tile_payload(t); }) == sspc::ErrorCode::Corrupted);
+  }
+  return tiles;
+}
+
 // What a scanned tile must equal: the intact index's entry, but for the
 // point count, which no frame carries.
 std::vector<TileIndexEntry> expected_entries(const SalvageFixture& f, std::size_t k) {
@@ -174,7 +194,7 @@ std::vector<std::uint64_t> cuts_inside(const SalvageFixture& f, std::size_t t) {
 }
 
 void check_cuts_between_and_after_frames(const SalvageFixture& f) {
-  REQUIRE(f.frames.size() == kTiles);
+  REQUIRE(f.frames.size() >= kTiles);
   std::vector<std::uint64_t> lengths{f.frames_begin()};
   for (const TileIndexEntry& e : f.frames) lengths.push_back(e.offset + e.size);
   lengths.push_back(f.frames_end() + 1);                   // inside the index
@@ -246,7 +266,7 @@ TEST_CASE("salvage: a file with attributes cut anywhere gives back the tiles bef
 TEST_CASE("salvage: a damaged footer or index loses no tile and the run still fails",
           "[streaming][salvage]") {
   const SalvageFixture f("salvage-footer", true);
-  REQUIRE(f.frames.size() == kTiles);
+  REQUIRE(f.frames.size() >= kTiles);
   DecompressOptions whole;
   const PointBlock full = f.decode(f.file, whole);
   for (const std::size_t at : {f.bytes.size() - 2, f.bytes.size() - 16, f.frames_end() + 40}) {
@@ -254,7 +274,7 @@ TEST_CASE("salvage: a damaged footer or index loses no tile and the run still fa
     std::vector<std::uint8_t> b = f.bytes;
     b[at] ^= 0x21;
     const std::string bad = f.save(b, "bad.sspc");
-    CHECK(scanned(f, b) == expected_entries(f, kTiles));
+    CHECK(scanned(f, b) == expected_entries(f, f.frames.size()));
 
     DecompressOptions o;
     o.skip_corrupt = true;
@@ -269,8 +289,10 @@ TEST_CASE("salvage: a damaged footer or index loses no tile and the run still fa
       CHECK(e.code() == sspc::ErrorCode::Corrupted);
       message = e.what();
     }
-    CHECK(message.find("recovered 7 tiles (tiles 0 to 6)") != std::string::npos);
-    CHECK(message.find("any tile after tile 6 is lost") != std::string::npos);
+    const std::size_t n = f.frames.size();
+    CHECK(message.find("recovered " + std::to_string(n) + " tiles (tiles 0 to " + std::to_string(n - 1) + ")") !=
+          std::string::npos);
+    CHECK(message.find("any tile after tile " + std::to_string(n - 1) + " is lost") != std::string::npos);
     CHECK(same_points(sspc::io::read_all(*sspc::io::open_point_reader(o.output)), full));
 
     // Without skip-corrupt nothing is salvaged, and verify fails naming what it recovered.
@@ -280,15 +302,15 @@ TEST_CASE("salvage: a damaged footer or index loses no tile and the run still fa
     const auto check = sspc::streaming::check_container(bad);
     CHECK_FALSE(check.passed());
     REQUIRE(check.salvage);
-    CHECK(check.salvage->tiles == kTiles);
-    CHECK(check.tiles == kTiles);
+    CHECK(check.salvage->tiles == f.frames.size());
+    CHECK(check.tiles == f.frames.size());
     CHECK(check.bad_tiles.empty());
   }
 }
 
 TEST_CASE("salvage: tiles asked for past the recovered ones are reported lost", "[streaming][salvage]") {
   const SalvageFixture f("salvage-query", false);
-  REQUIRE(f.frames.size() == kTiles);
+  REQUIRE(f.frames.size() >= kTiles);
   const std::string cut = f.save(f.cut(f.frames[3].offset + 5), "cut.sspc");
   DecompressOptions o;
   o.skip_corrupt = true;
@@ -308,4 +330,112 @@ TEST_CASE("salvage: kept points without attributes (their heads measured) cut an
   REQUIRE(f.bytes[8] == 5);
   check_cuts_between_and_after_frames(f);
   check_cuts_inside_frames(f);
+}
+
+namespace {
+
+// Where to change a byte of frame t so that the scan sees it: its magic, or
+// the first byte from the middle of its payload on whose change the frame
+// no longer decodes. Without the index's checksum the scan judges a frame
+// by decoding it, and a changed byte of a range-coded stream can still
+// decode (to other values), which the scan cannot tell from intact.
+std::uint64_t damage_offset(const SalvageFixture& f, std::size_t t, bool magic) {
+  const TileIndexEntry& e = f.frames[t];
+  if (magic) return e.offset + 1;
+  for (std::uint64_t at = e.offset + e.size / 2; at < e.offset + e.size; ++at) {
+    std::vector<std::uint8_t> b = f.cut(f.frames_end());
+    b[at] ^= 0x5a;
+    auto reader = sspc::io::ContainerReader::from_source_tolerating_index(
+        sspc::io::memory_source(std::move(b), "probe.sspc"));
+    const auto report = sspc::streaming::salvage_tiles(reader, sspc::streaming::decoding_context(reader));
+    if (!report.lost.empty() || report.tiles < kTiles) return at;
+  }
+  FAIL("no byte in the second half of frame " << t << " is seen when changed");
+  return 0;
+}
+
+// The fixture with its index and footer cut off and one byte of each frame
+// in `damaged` changed (its payload's middle, or its magic): the scan goes
+// on past each damaged frame and gives back every other tile.
+void check_damage_before_the_cut(const SalvageFixture& f, const std::vector<std::size_t>& damaged, bool magic) {
+  REQUIRE(f.frames.size() == kTiles);
+  std::vector<std::uint8_t> b = f.cut(f.frames_end());
+  for (const std::size_t t : damaged) b[damage_offset(f, t, magic)] ^= 0x5a;
+  INFO("frames " << damaged.front() << " to " << damaged.back() << " damaged " << (magic ? "in their magic" : "inside"));
+  sspc::streaming::SalvageReport report;
+  const std::vector<TileIndexEntry> tiles = scanned_with_lost(f, b, report);
+  REQUIRE(tiles.size() == kTiles);
+  CHECK(report.tiles == kTiles - damaged.size());
+  for (std::size_t t = 0; t < kTiles; ++t) {
+    if (std::find(damaged.begin(), damaged.end(), t) != damaged.end()) continue;
+    TileIndexEntry want = f.frames[t];
+    want.point_count = 0;
+    CHECK(tiles[t] == want);
+  }
+  // Consecutive damaged frames are one lost run; the last frame is whole.
+  REQUIRE_FALSE(report.lost.empty());
+  CHECK(report.lost.front().first == damaged.front());
+  CHECK(report.lost.back().last == damaged.back());
+  CHECK(report.lost.front().offset == f.frames[damaged.front()].offset);
+  CHECK(report.frames_end == f.frames_end());
+
+  // Decoded, the output is every other tile's points, in tile order, and
+  // the lost ones are reported skipped.
+  DecompressOptions o;
+  o.skip_corrupt = true;
+  o.fail_after_salvage = false;
+  o.input = f.save(b, "damaged.sspc");
+  o.output = f.dir.file("salvaged.ply");
+  std::filesystem::remove(o.output);
+  const auto decoded = sspc::streaming::decompress_file(o);
+  PointBlock want;
+  want.set_attribute_fields(f.fields);
+  for (std::size_t t = 0; t < kTiles; ++t)
+    if (std::find(damaged.begin(), damaged.end(), t) == damaged.end()) want.append_all(f.tile_points[t]);
+  CHECK(same_points(sspc::io::read_all(*sspc::io::open_point_reader(o.output)), want));
+  REQUIRE(decoded.skipped.size() == damaged.size());
+  CHECK(decoded.skipped.front().reason.find("lost") != std::string::npos);
+  const std::string summary = sspc::streaming::salvage_summary("damaged.sspc", *decoded.salvage);
+  CHECK(summary.find(" lost, bytes " + std::to_string(f.frames[damaged.front()].offset)) != std::string::npos);
+
+  // verify names the lost tiles as bad ones.
+  const auto check = sspc::streaming::check_container(o.input);
+  CHECK_FALSE(check.passed());
+  CHECK(check.tiles == kTiles);
+  CHECK(check.bad_tiles.size() == damaged.size());
+}
+
+}  // namespace
+
+TEST_CASE("salvage: the scan goes on past a damaged frame to the tiles after it", "[streaming][salvage]") {
+  for (const bool attributes : {false, true}) {
+    const SalvageFixture f(attributes ? "salvage-resync-v6" : "salvage-resync-v5", attributes);
+    for (const bool magic : {false, true}) {
+      check_damage_before_the_cut(f, {2}, magic);
+      check_damage_before_the_cut(f, {0}, magic);
+      check_damage_before_the_cut(f, {3, 4}, magic);
+    }
+  }
+}
+
+TEST_CASE("salvage: the fuzz seeds, damaged files all, each give back tiles and account for every one",
+          "[streaming][salvage][corpus]") {
+  const std::filesystem::path dir = std::filesystem::path(SSPC_FUZZ_CORPUS) / "fuzz_salvage";
+  REQUIRE(std::filesystem::is_directory(dir));
+  std::size_t files = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(dir)) {
+    CAPTURE(entry.path().filename().string());
+    auto reader = sspc::io::ContainerReader::from_source_tolerating_index(
+        sspc::io::open_file_source(entry.path().string()));
+    REQUIRE_FALSE(reader.index_problem().empty());
+    const auto report = sspc::streaming::salvage_tiles(reader, sspc::streaming::decoding_context(reader));
+    std::size_t lost = 0;
+    for (const auto& run : report.lost) lost += run.last - run.first + 1;
+    CHECK(report.tiles > 0);
+    CHECK(report.tiles + lost == reader.tile_count());
+    for (std::size_t t = 0; t < reader.tile_count(); ++t)
+      if (reader.lost_reason(t).empty()) CHECK_NOTHROW(reader.read_tile_payload(t));
+    ++files;
+  }
+  CHECK(files >= 4);
 }
