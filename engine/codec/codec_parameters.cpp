@@ -42,6 +42,12 @@ constexpr double kErrorBeforeRadiusGrowth = 2;
 constexpr double kRadiusGrowthPerError = 0.5;
 constexpr double kMostRadiusGrowth = 8;
 
+// The error a default run takes: the noise the spacing samples measured,
+// and for a noise-free cloud a thousandth of the radius.
+double measured_noise(const SpacingEstimate& spacing, double radius) {
+  return std::max(spacing.plane_fit_residual, radius * 1e-3);
+}
+
 double default_direct_error(const CodecParameters& p) {
   return std::max(kDirectErrorPerNoise * p.target_error, kDirectErrorPerRadius * p.radius);
 }
@@ -74,8 +80,7 @@ CodecParameters derive_parameters(const SpacingEstimate& spacing,
   p.atoms = options.atoms ? *options.atoms : kDefaultAtoms;
   // A dictionary smaller than the default sparsity is used whole.
   p.sparsity = options.sparsity ? *options.sparsity : std::min(kDefaultSparsity, p.atoms);
-  p.target_error = options.error ? *options.error
-                                 : std::max(spacing.plane_fit_residual, p.radius * 1e-3);
+  p.target_error = options.error ? *options.error : measured_noise(spacing, p.radius);
   p.omp_error = kOmpErrorShare * p.target_error;
   p.coefficient_step = kCoefficientStepShare * p.target_error * std::sqrt(samples);
   p.error_bound = options.max_error.has_value();
@@ -92,9 +97,7 @@ CodecParameters derive_parameters(const SpacingEstimate& spacing,
 double radius_growth_for_error(const SpacingEstimate& spacing, int bins, std::optional<double> error) {
   if (!error) return 1;
   const double density_radius = spacing.radius_holding(static_cast<double>(bins) * bins);
-  // The noise as the default error takes it (a noise-free cloud gets a
-  // thousandth of R).
-  const double noise = std::max(spacing.plane_fit_residual, density_radius * 1e-3);
+  const double noise = measured_noise(spacing, density_radius);
   if (!(noise > 0) || !std::isfinite(noise) || !(*error > kErrorBeforeRadiusGrowth * noise)) return 1;
   const double growth = std::pow(*error / (kErrorBeforeRadiusGrowth * noise), kRadiusGrowthPerError);
   return std::min(growth, kMostRadiusGrowth);
