@@ -139,7 +139,7 @@ std::uint64_t journal_key(const PreparedCompression& job, const CompressOptions&
   }
   k.add<std::uint8_t>(job.context.rule.per_tile);
   k.add<std::uint8_t>(job.context.rule.grow_where_flat);
-  k.add(job.context.rule.radius_growth);
+  k.add(job.context.params.radius_growth.factor);
   std::vector<std::string> inputs = options.inputs;
   std::sort(inputs.begin(), inputs.end());
   for (const std::string& in : inputs) {
@@ -268,7 +268,6 @@ std::unique_ptr<PreparedCompression> prepare_compression(const CompressOptions& 
   // on a third: docs/results.md).
   job->context.rule.per_tile = !options.codec.radius && buckets.tile_count() > 1;
   job->context.rule.grow_where_flat = options.flat_radius;
-  if (job->sample) job->context.rule.radius_growth = job->sample->radius_growth();
   report.dictionary_bytes = job->dictionary.size();
   report.params = params;
   job->journal_key = journal_key(*job, options);

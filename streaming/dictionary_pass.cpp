@@ -172,24 +172,26 @@ engine::CodecParameters DictionaryPass::derive_parameters() {
   // turns into parameters (derive_parameters says so otherwise).
   const engine::SpacingEstimate estimate = pooled.estimate();
   engine::CodecOptions codec = options_.codec;
+  // The halo was sized from pass 1's probe; a sample that asks for more
+  // would see clipped neighbourhoods at tile borders.
+  if (buckets_.tile_count() > 1) codec.largest_radius = buckets_.halo();
   engine::CodecParameters params = engine::derive_parameters(estimate, codec);
-  radius_growth_ = codec.radius ? 1 : engine::radius_growth_for_error(estimate, codec.bins, codec.error);
-  if (!codec.radius && buckets_.tile_count() > 1 && params.radius > buckets_.halo()) {
-    // The halo was sized from pass 1's probe; a sample that
-    // asks for more would see clipped neighbourhoods at tile borders.
-    codec.radius = buckets_.halo();
-    params = engine::derive_parameters(estimate, codec);
-  }
   // A tiled file's halo is sized from the density of its first points
   // (1.5 R): growing the container's R into it would leave its sparse
   // tiles no room for their own larger radius.
   if (!options_.surface_radius || codec.radius || buckets_.tile_count() > 1) return params;
   const int steps = surface_steps(params, estimate.plane_fit_residual);
+  // Short of its most half octaves, a larger error may give the surface
+  // rule more, from an error this sample does not say.
+  if (steps < kMostSurfaceSteps) params.radius_growth.stop_known = false;
   if (steps == 0) return params;
   // The error stays the one the density's radius gave.
   codec.error = params.target_error;
   codec.radius = params.radius * std::exp2(0.5 * steps);
-  return engine::derive_parameters(estimate, codec);
+  engine::CodecParameters surface = engine::derive_parameters(estimate, codec);
+  // The steps are on top of the error's growth, not instead of it.
+  surface.radius_growth = params.radius_growth;
+  return surface;
 }
 
 int DictionaryPass::surface_steps(const engine::CodecParameters& params, double noise) {

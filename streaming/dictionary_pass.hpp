@@ -45,7 +45,8 @@ class DictionaryPass {
   DictionaryPass(TileBuckets& buckets, const CloudFrame& frame, DictionaryPassOptions options);
 
   // The codec parameters from the sample's density, R at most the halo the
-  // buckets were made with. Throws InvalidArgument for an input with no
+  // buckets were made with, with how far the error grew R
+  // (CodecParameters::radius_growth). Throws InvalidArgument for an input with no
   // usable points.
   engine::CodecParameters derive_parameters();
   // Prepares the sampled tiles with `params` (which must outlive the kept
@@ -62,10 +63,6 @@ class DictionaryPass {
   // expected to hold from them (after learn).
   std::uint64_t sample_seeds() const { return sample_seeds_; }
   double expected_patches() const { return expected_patches_; }
-  // How much the given --error grew R past the density's radius
-  // (engine::radius_growth_for_error; after derive_parameters): each tile
-  // of a tiled file grows its own density's radius as much.
-  double radius_growth() const { return radius_growth_; }
 
  private:
   // Half octaves above the density's radius (params.radius) that the
@@ -79,7 +76,6 @@ class DictionaryPass {
   std::vector<std::unique_ptr<TileEncoding>> windows_;
   std::uint64_t sample_seeds_ = 0;
   double expected_patches_ = 0;
-  double radius_growth_ = 1;
 };
 
 }  // namespace sspc::streaming

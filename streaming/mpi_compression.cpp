@@ -144,7 +144,6 @@ Message describe(const PreparedCompression& job, std::uint64_t head_size) {
                         static_cast<std::size_t>(atoms.size()) * sizeof(double)));
   m.put(job.context.rule.per_tile);
   m.put(job.context.rule.grow_where_flat);
-  m.put(job.context.rule.radius_growth);
   m.put_bytes(job.attribute_blob);
   m.put_string(job.buckets.directory());
   m.put_string(host_name());
@@ -176,7 +175,6 @@ SharedJob understand(Message& m) {
   std::memcpy(s.context.atoms.data(), atoms.data(), atoms.size());
   s.context.rule.per_tile = m.get<bool>();
   s.context.rule.grow_where_flat = m.get<bool>();
-  s.context.rule.radius_growth = m.get<double>();
   const std::vector<std::uint8_t> blob = m.get_bytes();
   s.with_attributes = !blob.empty();
   if (s.with_attributes) s.context.attributes = io::parse_attribute_blob(blob, "the attributes from rank 0");

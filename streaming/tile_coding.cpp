@@ -136,7 +136,7 @@ FinishedTile TileCoder::code(TileWork& work) const {
   if (!t) t = std::make_unique<TileEncoding>(std::move(work.points), context_.frame);
   const RadiusRule& rule = context_.rule;
   if (!t->prepared())
-    t->prepare(params, rule.per_tile ? t->radius_scale(params, rule.radius_growth, rule.grow_where_flat) : 0);
+    t->prepare(params, rule.per_tile ? t->radius_scale(params, params.radius_growth.factor, rule.grow_where_flat) : 0);
   engine::EncodedTile encoded = t->code(omp_, params, !context_.attributes.empty());
   FinishedTile f;
   f.region_min = t->header().region_min;

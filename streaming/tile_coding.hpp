@@ -50,11 +50,11 @@ FinishedTile parse_finished_tile(std::span<const std::uint8_t> bytes, const std:
 
 // How each tile's patch radius is chosen: the container's everywhere, or
 // per tile from its density (and, with grow_where_flat, its flatness),
-// grown as the container's was by the error (radius_growth).
+// grown as the container's was by the error (the parameters'
+// radius_growth).
 struct RadiusRule {
   bool per_tile = false;
   bool grow_where_flat = false;
-  double radius_growth = 1;
 };
 
 // What every tile of one job is coded with.

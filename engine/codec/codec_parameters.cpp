@@ -48,6 +48,35 @@ double measured_noise(const SpacingEstimate& spacing, double radius) {
   return std::max(spacing.plane_fit_residual, radius * 1e-3);
 }
 
+// The noise the growth of R is measured in: the default's, at the
+// density's radius.
+double growth_noise(const SpacingEstimate& spacing, int bins) {
+  return measured_noise(spacing, spacing.radius_holding(static_cast<double>(bins) * bins));
+}
+
+bool grows(double noise) { return noise > 0 && std::isfinite(noise); }
+
+// The one rule for R's growth, and the multiple of the noise where it
+// reaches its cap (its inverse there).
+double growth_at(double error, double noise) {
+  if (!grows(noise) || !(error > kErrorBeforeRadiusGrowth * noise)) return 1;
+  const double growth = std::pow(error / (kErrorBeforeRadiusGrowth * noise), kRadiusGrowthPerError);
+  return std::min(growth, kMostRadiusGrowth);
+}
+
+double noise_multiple_at_cap() {
+  return kErrorBeforeRadiusGrowth * std::pow(kMostRadiusGrowth, 1 / kRadiusGrowthPerError);
+}
+
+RadiusGrowth radius_growth_of(const SpacingEstimate& spacing, const CodecOptions& options) {
+  RadiusGrowth g;
+  g.stop_known = true;
+  if (options.radius) return g;  // the user's R, whatever the error
+  g.factor = radius_growth_for_error(spacing, options.bins, options.error);
+  g.stop_error = error_stopping_radius_growth(spacing, options.bins);
+  return g;
+}
+
 double default_direct_error(const CodecParameters& p) {
   return std::max(kDirectErrorPerNoise * p.target_error, kDirectErrorPerRadius * p.radius);
 }
@@ -64,8 +93,10 @@ CodecParameters derive_parameters(const SpacingEstimate& spacing,
   p.bins = options.bins;
   require(p.bins >= 4 && p.bins <= 64, "--bins must be within 4..64");
   const double samples = static_cast<double>(p.bins) * p.bins;
-  p.radius = options.radius ? *options.radius
-                            : spacing.radius_holding(samples) * radius_growth_for_error(spacing, p.bins, options.error);
+  p.radius_growth = radius_growth_of(spacing, options);
+  p.radius = options.radius ? *options.radius : spacing.radius_holding(samples) * p.radius_growth.factor;
+  if (!options.radius && options.largest_radius && std::isfinite(p.radius) && p.radius > *options.largest_radius)
+    p.radius = *options.largest_radius;
   if (!(p.radius > 0) || !std::isfinite(p.radius))
     throw Error(ErrorCode::InvalidArgument,
                 "cannot derive a patch radius: the cloud has no measurable spacing "
@@ -95,13 +126,17 @@ CodecParameters derive_parameters(const SpacingEstimate& spacing,
 }
 
 double radius_growth_for_error(const SpacingEstimate& spacing, int bins, std::optional<double> error) {
-  if (!error) return 1;
-  const double density_radius = spacing.radius_holding(static_cast<double>(bins) * bins);
-  const double noise = measured_noise(spacing, density_radius);
-  if (!(noise > 0) || !std::isfinite(noise) || !(*error > kErrorBeforeRadiusGrowth * noise)) return 1;
-  const double growth = std::pow(*error / (kErrorBeforeRadiusGrowth * noise), kRadiusGrowthPerError);
-  return std::min(growth, kMostRadiusGrowth);
+  return error ? growth_at(*error, growth_noise(spacing, bins)) : 1;
 }
+
+double error_stopping_radius_growth(const SpacingEstimate& spacing, int bins) {
+  const double noise = growth_noise(spacing, bins);
+  return grows(noise) ? noise_multiple_at_cap() * noise : 0;
+}
+
+double most_radius_growth() { return kMostRadiusGrowth; }
+
+double noise_multiple_stopping_radius_growth() { return noise_multiple_at_cap(); }
 
 double error_moving_direct_points(const CodecParameters& p) {
   if (p.error_bound || p.kept_points || p.direct_step <= 0) return std::numeric_limits<double>::infinity();

@@ -12,6 +12,23 @@ namespace sspc::engine {
 inline constexpr int kDefaultAtoms = 12;
 inline constexpr int kDefaultSparsity = 8;
 
+// How far a larger --error still widens R (derive_parameters). The
+// encoder's alone: the parameters blob has no field for it (docs/format.md),
+// so parameters parsed from a file have stop_known false.
+struct RadiusGrowth {
+  // R over the density's radius (about bins^2 points per patch) that
+  // --error asked for (radius_growth_for_error); 1 with --radius. Each tile
+  // of a tiled file grows its own density's radius as much.
+  double factor = 1;
+  // Whether stop_error is known: not for parsed parameters, nor under the
+  // surface rule short of its most half octaves (streaming/dictionary_pass.cpp).
+  bool stop_known = false;
+  // The --error from which a larger one widens R no more: where factor
+  // reaches its cap (error_stopping_radius_growth); 0 when R does not
+  // follow the error (--radius).
+  double stop_error = 0;
+};
+
 struct CodecParameters {
   double radius = 0;            // R, file units
   int bins = 16;                // Nbins: B x B samples per patch
@@ -52,6 +69,7 @@ struct CodecParameters {
   // so that the output keeps the input's density there too (parameters
   // "SPP5", point mode 2; needs direct_sweeps, not with kept_points).
   bool direct_point_fill = false;
+  RadiusGrowth radius_growth;  // not stored: see RadiusGrowth
 };
 
 // What the user may set; unset values follow from the data.
@@ -63,6 +81,9 @@ struct CodecOptions {
   std::optional<double> error;
   std::optional<int> min_neighbors;
   std::optional<double> max_error;  // a bound on every input point's error
+  // A default R is held at most this (the halo a tiled input's buckets were
+  // made with); its growth factor stays the error's.
+  std::optional<double> largest_radius;
 };
 
 CodecParameters derive_parameters(const SpacingEstimate& spacing,
@@ -76,6 +97,16 @@ CodecParameters derive_parameters(const SpacingEstimate& spacing,
 // density) does not fall with the error, its coefficients do: with R held,
 // the rate stops falling once they are few.
 double radius_growth_for_error(const SpacingEstimate& spacing, int bins, std::optional<double> error);
+
+// The --error from which radius_growth_for_error is at its cap: its
+// inverse there. 0 for a spacing whose noise gives no growth.
+double error_stopping_radius_growth(const SpacingEstimate& spacing, int bins);
+
+// The cap of radius_growth_for_error, and the multiple of the measured
+// noise at which it is reached (for what a file, which stores neither the
+// noise nor the growth, can still say).
+double most_radius_growth();
+double noise_multiple_stopping_radius_growth();
 
 // The dictionary size for a cloud expected to hold `expected_patches`
 // patches: 12 up to 12,000 patches, one more per thousand, 32 from 32,000.

@@ -395,3 +395,63 @@ TEST_CASE("past twice the noise the default radius grows as the root of the erro
   given.radius = 0.3;
   CHECK(derive_parameters(s, given).radius == 0.3);
 }
+
+TEST_CASE("the parameters carry the radius growth and the error from which R grows no more",
+          "[codec][parameters]") {
+  using sspc::engine::error_stopping_radius_growth;
+  using sspc::engine::most_radius_growth;
+  using sspc::engine::radius_growth_for_error;
+  const SpacingEstimate s = grid_spacing();
+  const double noise = s.plane_fit_residual;
+  const double stop = error_stopping_radius_growth(s, 16);
+  // The cap of the growth rule, and not before it.
+  CHECK(stop == Approx(sspc::engine::noise_multiple_stopping_radius_growth() * noise).epsilon(1e-15));
+  CHECK(radius_growth_for_error(s, 16, stop) == Approx(most_radius_growth()).epsilon(1e-12));
+  CHECK(radius_growth_for_error(s, 16, 0.99 * stop) < most_radius_growth());
+  CHECK(radius_growth_for_error(s, 16, 4 * stop) == most_radius_growth());
+  // The default follows a larger error from the same point.
+  const CodecParameters d = derive_parameters(s, CodecOptions{});
+  CHECK(d.radius_growth.stop_known);
+  CHECK(d.radius_growth.factor == 1);
+  CHECK(d.radius_growth.stop_error == stop);
+  for (double multiple : {1.0, 4.0, 16.0, 64.0, 128.0, 256.0}) {
+    CodecOptions o;
+    o.error = multiple * noise;
+    const CodecParameters p = derive_parameters(s, o);
+    INFO(multiple << "x the noise");
+    CHECK(p.radius_growth.stop_known);
+    CHECK(p.radius_growth.factor == radius_growth_for_error(s, 16, o.error));
+    CHECK(p.radius_growth.stop_error == stop);
+    CHECK((p.target_error >= p.radius_growth.stop_error) == (p.radius_growth.factor == most_radius_growth()));
+  }
+  // A given radius does not follow the error.
+  CodecOptions given;
+  given.error = 16 * noise;
+  given.radius = 0.3;
+  const CodecParameters g = derive_parameters(s, given);
+  CHECK(g.radius_growth.stop_known);
+  CHECK(g.radius_growth.factor == 1);
+  CHECK(g.radius_growth.stop_error == 0);
+  // A file's parameters do not say.
+  CHECK_FALSE(parse_parameters(serialize_parameters(d)).radius_growth.stop_known);
+}
+
+TEST_CASE("a default radius held under the halo keeps the error's growth", "[codec][parameters]") {
+  const SpacingEstimate s = grid_spacing();
+  CodecOptions o;
+  o.error = 32 * s.plane_fit_residual;
+  const CodecParameters free = derive_parameters(s, o);
+  CodecOptions held = o;
+  held.largest_radius = 0.5 * free.radius;
+  const CodecParameters p = derive_parameters(s, held);
+  CHECK(p.radius == *held.largest_radius);
+  CHECK(p.radius_growth.factor == free.radius_growth.factor);
+  CHECK(p.radius_growth.stop_error == free.radius_growth.stop_error);
+  // Every other field as with that radius given.
+  CodecOptions given = o;
+  given.radius = held.largest_radius;
+  CHECK(identical(p, derive_parameters(s, given)));
+  // A bound above the radius changes nothing.
+  held.largest_radius = 2 * free.radius;
+  CHECK(identical(derive_parameters(s, held), free));
+}
