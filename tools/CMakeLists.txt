@@ -21,6 +21,7 @@ add_library(sspc_tools STATIC
   verify_command.cpp
   usage_errors.cpp
   info_command.cpp
+  rate_floor.cpp
   synth_command.cpp
   demo_command.cpp
   picture_options.cpp

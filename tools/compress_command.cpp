@@ -24,6 +24,7 @@
 #include "tools/output_names.hpp"
 #include "tools/progress_meter.hpp"
 #include "tools/query_box.hpp"
+#include "tools/rate_floor.hpp"
 #include "tools/run_summary.hpp"
 #include "tools/synth/point_count.hpp"
 
@@ -140,6 +141,17 @@ void print_coding(const streaming::CompressionReport& r) {
   print_achieved(r.achieved);
 }
 
+// Where a larger --error stops lowering the rate: here, unlike in `info`,
+// how R followed the error is known (engine::RadiusGrowth).
+void print_rate_floor(const streaming::CompressionReport& r) {
+  CodedBytes coded;
+  for (int s = 0; s < engine::kTileStreamCount; ++s) coded.streams[s] = r.stream_bytes[s];
+  coded.file = r.bytes;
+  coded.direct_points = r.direct_points;
+  const std::string floor = rate_floor_text(r.params, coded, error_reach(r.params, coded));
+  if (!floor.empty()) std::fprintf(stderr, "sspc: rate floor: %s\n", floor.c_str());
+}
+
 void print_summary(const std::string& label, const std::string& output, const streaming::CompressionReport& r,
                    std::uint64_t in_bytes) {
   for (const std::string& n : r.notes) std::fprintf(stderr, "sspc: note: %s\n", n.c_str());
@@ -148,6 +160,7 @@ void print_summary(const std::string& label, const std::string& output, const st
     std::fprintf(stderr, "sspc: resumed: %llu of %s taken from the journal\n",
                  static_cast<unsigned long long>(r.resumed_tiles), count_of(r.tiles, "tile").c_str());
   print_coding(r);
+  print_rate_floor(r);
   if (r.attributes.empty()) return;
   std::string names;
   for (const io::StoredAttribute& s : r.attributes) names += (names.empty() ? "" : ", ") + s.field.name;

@@ -13,6 +13,7 @@
 #include "io/container_reader.hpp"
 #include "tools/command.hpp"
 #include "tools/json_writer.hpp"
+#include "tools/rate_floor.hpp"
 #include "tools/run_summary.hpp"
 
 #include "io/attribute_blob.hpp"
@@ -136,47 +137,13 @@ ByteBudget measure(const io::ContainerReader& reader, const engine::CodecParamet
   return b;
 }
 
-// Below this share of a file's bytes following --error, a larger --error
-// cannot lower its rate much: `info` says where the rest goes.
-constexpr double kRateFloorShare = 0.2;
-
-// The bytes a larger --error can still lower: the coefficients, and the
-// direct points once the error sets their distance.
-struct ErrorReach {
-  std::uint64_t bytes = 0;
-  bool direct = false;    // the direct points are among them
-  double moving = 0;      // the --error from which they would be (infinite: none)
-  bool floor = false;     // under kRateFloorShare of the file
-};
-
-ErrorReach error_reach(const engine::CodecParameters& p, const ByteBudget& b, std::uint64_t file_bytes) {
-  ErrorReach r;
-  r.moving = engine::error_moving_direct_points(p);
-  r.direct = p.target_error >= r.moving;
-  r.bytes = b.streams[static_cast<int>(engine::TileStream::Coefficients)] +
-            (r.direct ? b.streams[static_cast<int>(engine::TileStream::Direct)] : 0);
-  r.floor = !p.kept_points && file_bytes > 0 &&
-            static_cast<double>(r.bytes) < kRateFloorShare * static_cast<double>(file_bytes);
-  return r;
-}
-
-void print_rate_floor(const engine::CodecParameters& p, const ByteBudget& b, const ErrorReach& r,
-                      std::uint64_t file_bytes) {
-  const double total = static_cast<double>(file_bytes);
-  const double following = 100.0 * static_cast<double>(r.bytes) / total;
-  const double direct = 100.0 * static_cast<double>(b.streams[static_cast<int>(engine::TileStream::Direct)]) / total;
-  if (r.direct || b.direct_points == 0)
-    std::printf("  rate floor    a larger --error can save at most %.1f %% of these bytes%s\n", following,
-                r.direct ? " (coefficients and direct points)" : " (the coefficients)");
-  else if (std::isfinite(r.moving))
-    std::printf("  rate floor    a larger --error can save at most %.1f %% of these bytes (the coefficients) "
-                "until it reaches %.6g: the direct points (%.1f %%) are coded past R/8 = %.6g, not 4 x the "
-                "error; --max-error above that or a larger --radius codes fewer\n",
-                following, r.moving, direct, p.direct_error);
-  else
-    std::printf("  rate floor    a larger --error can save at most %.1f %% of these bytes (the coefficients): "
-                "the direct points (%.1f %%) are coded past the bound %.6g, which only --max-error moves\n",
-                following, direct, p.direct_error);
+// The stream bytes the rate floor is judged on.
+CodedBytes coded_bytes(const ByteBudget& b, std::uint64_t file_bytes) {
+  CodedBytes c;
+  c.streams = b.streams;
+  c.file = file_bytes;
+  c.direct_points = b.direct_points;
+  return c;
 }
 
 int run_info(const InfoArgs& a) {
@@ -200,7 +167,8 @@ int run_info(const InfoArgs& a) {
   const double direct_share = h.input_point_count ? static_cast<double>(b.direct_points) /
                                                         static_cast<double>(h.input_point_count) : 0;
   const double bpp = bits_per_point(reader.file_size(), h.input_point_count);
-  const ErrorReach reach = error_reach(p, b, reader.file_size());
+  const CodedBytes coded = coded_bytes(b, reader.file_size());
+  const ErrorReach reach = error_reach(p, coded);
   if (a.json) {
     JsonObjectWriter streams;
     streams.add_unsigned("container", b.container)
@@ -337,7 +305,10 @@ int run_info(const InfoArgs& a) {
       std::printf("  %-13s %s, categorical, exact values of %s\n", "", io::scalar_type_name(s.field.type),
                   p.kept_points ? "their own input points" : "nearby input points");
   }
-  if (reach.floor) print_rate_floor(p, b, reach, reader.file_size());
+  // The parameters of a file do not say how R followed the error
+  // (engine::RadiusGrowth), so the line says what holds with R held.
+  const std::string floor = rate_floor_text(p, coded, reach);
+  if (!floor.empty()) std::printf("  rate floor    %s\n", floor.c_str());
   if (a.tiles) print_tile_table(reader, b.tile_radius, b.tile_coding);
   return 0;
 }

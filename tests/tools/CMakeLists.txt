@@ -19,7 +19,7 @@ sspc_add_test(sspc_lidar_tests
   LIBS sspc::synth)
 
 sspc_add_test(sspc_tool_tests
-  SOURCES progress_meter_test.cpp
+  SOURCES progress_meter_test.cpp rate_floor_test.cpp
   LIBS sspc::tools)
 
 # The executable's exit statuses and refusals, end to end.
