@@ -10,6 +10,10 @@ namespace {
 // Below this share of a file's bytes following --error, a larger --error
 // cannot lower its rate much: the line says where the rest goes.
 constexpr double kRateFloorShare = 0.2;
+// An --error as it is written, to six digits (as the line prints the cap's),
+// that rounds below the cap leaves R under a hundred-thousandth short of
+// it: that is the cap.
+constexpr double kWrittenErrorPrecision = 1e-5;
 
 std::uint64_t stream(const CodedBytes& b, engine::TileStream s) { return b.streams[static_cast<int>(s)]; }
 
@@ -17,7 +21,7 @@ RadiusReach radius_reach(const engine::CodecParameters& p) {
   const engine::RadiusGrowth& g = p.radius_growth;
   if (!g.stop_known) return RadiusReach::Unknown;
   if (g.stop_error <= 0) return RadiusReach::Given;
-  return p.target_error >= g.stop_error ? RadiusReach::AtCap : RadiusReach::Growing;
+  return p.target_error >= g.stop_error * (1 - kWrittenErrorPrecision) ? RadiusReach::AtCap : RadiusReach::Growing;
 }
 
 template <typename... Values>

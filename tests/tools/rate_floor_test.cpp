@@ -52,7 +52,8 @@ std::string number(double v) {
 
 TEST_CASE("info rate floor: below the radius cap the line says a larger error still lowers the rate", "[tools][rate_floor]") {
   const CodedBytes b = low_rate_bytes(200);
-  for (double multiple : {1.0, 16.0, 64.0}) {
+  const double cap = engine::noise_multiple_stopping_radius_growth();
+  for (double multiple : {1.0, 16.0, 64.0, 0.999 * cap}) {
     const CodecParameters p = at_error(multiple);
     INFO(multiple << "x the noise");
     REQUIRE(p.target_error < p.radius_growth.stop_error);
@@ -74,7 +75,8 @@ TEST_CASE("info rate floor: at and past the radius cap the floor is the cap's er
           "[tools][rate_floor]") {
   const CodedBytes b = low_rate_bytes(200);
   const double cap = engine::noise_multiple_stopping_radius_growth();
-  for (double multiple : {cap, 2 * cap, 8 * cap}) {
+  // The cap's error as the line prints it, six digits, may round below it.
+  for (double multiple : {cap * (1 - 4e-6), cap, 2 * cap, 8 * cap}) {
     const CodecParameters p = at_error(multiple);
     INFO(multiple << "x the noise");
     const ErrorReach r = error_reach(p, b);
