@@ -93,7 +93,7 @@ std::string rate_floor_text(const engine::CodecParameters& p, const CodedBytes& 
                  cap, engine::noise_multiple_stopping_radius_growth()) +
          saving_with_radius_held(p, b, r) +
          printed("; below its cap a default R widens with --error and lowers the seeds, frames, supports and "
-                 "densities (%.1f %%) too, and the file does not say which R it has",
+                 "densities (%.1f %%) too, and the parameters do not record where it stops",
                  percent(r.patch_bytes, b));
 }
 

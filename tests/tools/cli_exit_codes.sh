@@ -43,7 +43,7 @@ expect 0 "compress the frame at its defaults" "$sspc" compress "$work/lidar.ply"
 grep -q 'rate floor: not reached: a larger --error still widens R' "$work/err" || { echo "FAIL: compress does not say a larger --error still widens the default R"; failures=$((failures + 1)); }
 expect 0 "info on it" "$sspc" info "$work/ld.sspc"
 grep -q 'rate floor' "$work/out" || { echo "FAIL: info names no rate floor on a frame coded mostly directly"; failures=$((failures + 1)); }
-grep -q 'the file does not say which R it has' "$work/out" || { echo "FAIL: info claims to know how R followed the error"; failures=$((failures + 1)); }
+grep -q 'the parameters do not record where it stops' "$work/out" || { echo "FAIL: info claims to know how R followed the error"; failures=$((failures + 1)); }
 grep -q 'standing for' "$work/out" || { echo "FAIL: info names no filled direct points"; failures=$((failures + 1)); }
 expect 0 "compress the frame with R given" "$sspc" compress "$work/lidar.ply" -o "$work/lr.sspc" -f --radius 2
 grep -q 'rate floor: R does not follow --error (--radius)' "$work/err" || { echo "FAIL: compress does not say a given R is held"; failures=$((failures + 1)); }

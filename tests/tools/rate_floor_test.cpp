@@ -110,7 +110,7 @@ TEST_CASE("info rate floor: a given radius is a floor at any error, a file's par
   CHECK(u.bytes == 200);
   const std::string text = rate_floor_text(parsed, b, u);
   CHECK(says(text, "with R held"));
-  CHECK(says(text, "the file does not say which R it has"));
+  CHECK(says(text, "the parameters do not record where it stops"));
 }
 
 TEST_CASE("info rate floor: no line while the coefficients are a fifth of the file or more, nor for kept points",
