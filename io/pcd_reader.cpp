@@ -83,6 +83,10 @@ class PcdPointReader final : public CountedPointReader {
   std::uint64_t text_bytes() const override {
     return header_.data == PcdData::Ascii ? source_->size() - header_.data_offset : 0;
   }
+  std::optional<DeclaredLines> declared_lines() const override {
+    if (text_bytes() == 0) return std::nullopt;
+    return declared();
+  }
   bool float_coordinates() const override {
     for (int a = 0; a < 3; ++a)
       if (header_.fields[wanted_[a]].type != 'F' || header_.fields[wanted_[a]].size != 4) return false;
@@ -175,6 +179,8 @@ class PcdPointReader final : public CountedPointReader {
     return to_end_of_lines_ ? "the line at byte offset " + std::to_string(line_start_)
                             : "line " + std::to_string(line_number_);
   }
+
+  DeclaredLines declared() const { return {header_.points, "points"}; }
 
   void move_to(std::uint64_t record) override { in_.seek(header_.data_offset + record * header_.record_size); }
 
@@ -294,8 +300,7 @@ class PcdPointReader final : public CountedPointReader {
       line_start_ = in_.position();
       if (!in_.read_line(line_, kMaxAsciiLine)) {
         if (to_end_of_lines_) return false;
-        fail_line(ErrorCode::Truncated, "file ends after " + std::to_string(index) + " of " +
-                                            std::to_string(header_.points) + " points");
+        throw lines_end_early(in_.name(), line_number_, index, declared());
       }
     } while (WordTokens(line_).at_end());
     WordTokens tokens(line_);

@@ -7,6 +7,7 @@
 #include "error/error.hpp"
 #include "io/ply_vertex_decoder.hpp"
 #include "io/text_fields.hpp"
+#include "io/text_lines.hpp"
 
 namespace sspc::io {
 namespace {
@@ -47,10 +48,7 @@ class AsciiVertexDecoder final : public VertexDecoder {
       const std::uint64_t index = first + i;
       if (!next_record_line(in, line_, line_number_, line_start_)) {
         if (to_end_of_lines_) return i;
-        throw Error(ErrorCode::Truncated,
-                    in.name() + ": line " + std::to_string(line_number_) +
-                        ": file ends after " + std::to_string(index) + " of " +
-                        std::to_string(vertex_.count) + " vertices");
+        throw lines_end_early(in.name(), line_number_, index, {vertex_.count, kVertexNoun});
       }
       decode_line(in, index, xyz + 3 * i, normals ? normals + 3 * i : nullptr, attributes, i);
     }

@@ -152,6 +152,10 @@ class PlyPointReader final : public CountedPointReader {
       if (header_.elements[e].count > 0) return 0;
     return source_->size() - vertex_start_;
   }
+  std::optional<DeclaredLines> declared_lines() const override {
+    if (text_bytes() == 0) return std::nullopt;
+    return DeclaredLines{header_.elements[header_.vertex_element].count, kVertexNoun};
+  }
   bool float_coordinates() const override {
     const PlyElement& vertex = header_.elements[header_.vertex_element];
     for (int a = 0; a < 3; ++a)

@@ -14,6 +14,9 @@
 
 namespace sspc::io {
 
+// What messages call the vertex records.
+inline constexpr const char* kVertexNoun = "vertices";
+
 // Which vertex properties hold x, y, z, (when has_normals) nx, ny, nz and
 // the attributes, and which the reader leaves out.
 struct VertexFields {

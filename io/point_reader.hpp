@@ -3,10 +3,12 @@
 // a time, so callers never need the whole file in memory.
 #include <cstddef>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "io/point_block.hpp"
+#include "io/text_lines.hpp"
 
 namespace sspc::io {
 
@@ -66,6 +68,12 @@ class PointReader {
   // bytes [first, last) of the data (first <= last <= text_bytes()), to the
   // end of the last one. Throws InvalidArgument otherwise.
   virtual void read_text_bytes(std::uint64_t first, std::uint64_t last);
+  // Of a file cut by bytes whose header declares its records (ascii PLY,
+  // ascii PCD; not XYZ or CSV): that count, which its lines together must
+  // hold, as a read of the whole file checks; none by default. A job that
+  // reads the file in shares checks their records summed against it
+  // (streaming/bucketing_exchange.hpp).
+  virtual std::optional<DeclaredLines> declared_lines() const { return std::nullopt; }
 };
 
 // Reads every remaining point of `reader` into one block.

@@ -94,7 +94,9 @@ class RangeReader final : public PointReader {
 
   std::size_t read(PointBlock& block, std::size_t max_points) override {
     // Lines go on to the end of those of the range, however many they are.
-    const std::uint64_t left = range_.size() == 0 ? 0 : by_bytes_ ? max_points : range_.size() - done_;
+    const std::uint64_t left = range_.size() == 0 ? 0
+                               : by_bytes_        ? std::min<std::uint64_t>(max_points, range_.most - done_)
+                                                  : range_.size() - done_;
     if (left == 0) {
       block.clear();
       return 0;
@@ -109,6 +111,31 @@ class RangeReader final : public PointReader {
   RecordRange range_;
   bool by_bytes_ = false;
   std::uint64_t done_ = 0;
+};
+
+class CountingReader final : public PointReader {
+ public:
+  CountingReader(std::unique_ptr<PointReader> inner, std::uint64_t& records)
+      : inner_(std::move(inner)), records_(records) {}
+
+  const std::string& path() const override { return inner_->path(); }
+  std::uint64_t point_count() const override { return inner_->point_count(); }
+  bool has_normals() const override { return inner_->has_normals(); }
+  bool float_coordinates() const override { return inner_->float_coordinates(); }
+  const std::vector<AttributeField>& attribute_fields() const override { return inner_->attribute_fields(); }
+  std::vector<std::string> dropped_fields() const override { return inner_->dropped_fields(); }
+  std::vector<std::string> notes() const override { return inner_->notes(); }
+  const SourceMetadata& metadata() const override { return inner_->metadata(); }
+
+  std::size_t read(PointBlock& block, std::size_t max_points) override {
+    const std::size_t n = inner_->read(block, max_points);
+    records_ += n;
+    return n;
+  }
+
+ private:
+  std::unique_ptr<PointReader> inner_;
+  std::uint64_t& records_;
 };
 
 // The lines of the last `data` bytes of file `path` (its data), estimated
@@ -141,7 +168,8 @@ std::vector<FileExtent> file_extents(const std::vector<std::string>& paths, cons
   std::vector<FileExtent> extents;
   for (const std::string& p : paths) {
     const std::unique_ptr<PointReader> r = open_point_reader(p, uncounted);
-    if (r->text_bytes() > 0) extents.push_back({r->text_bytes(), 0, {}, true, estimated_lines(p, r->text_bytes())});
+    if (r->text_bytes() > 0)
+      extents.push_back({r->text_bytes(), 0, {}, true, estimated_lines(p, r->text_bytes()), r->declared_lines()});
     else if (r->start_step() > 0) extents.push_back({r->point_count(), r->start_step(), {}, false, 0});
     else extents.push_back({r->point_count(), 0, r->chunk_starts(), false, 0});
   }
@@ -163,6 +191,10 @@ std::vector<RecordRange> scene_share(const std::vector<FileExtent>& files, int p
 
 std::unique_ptr<PointReader> read_range(std::unique_ptr<PointReader> reader, RecordRange range) {
   return std::make_unique<RangeReader>(std::move(reader), range);
+}
+
+std::unique_ptr<PointReader> count_records(std::unique_ptr<PointReader> inner, std::uint64_t& records) {
+  return std::make_unique<CountingReader>(std::move(inner), records);
 }
 
 }  // namespace sspc::io

@@ -13,7 +13,9 @@
 // io/text_lines.hpp); binary PLY with lists only at its start, so such a
 // file goes whole to one process.
 #include <cstdint>
+#include <limits>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -28,6 +30,10 @@ namespace sspc::io {
 struct RecordRange {
   std::uint64_t first = 0;
   std::uint64_t last = 0;
+  // Of a file cut by bytes, the most records read: the share whose lines
+  // run past the count its file declares stops where a read of the whole
+  // file stops (streaming/bucketing_exchange.hpp).
+  std::uint64_t most = std::numeric_limits<std::uint64_t>::max();
   std::uint64_t size() const { return last - first; }
   bool operator==(const RecordRange&) const = default;
 };
@@ -42,6 +48,8 @@ struct FileExtent {
   // by_bytes: its records as estimated, which weigh it against the other
   // files (a byte of text is not a record); 0: its length.
   std::uint64_t estimated_records = 0;
+  // by_bytes: what its header declares of its lines (PointReader::declared_lines).
+  std::optional<DeclaredLines> declared = std::nullopt;
 };
 
 // Opens each file (in the order given) for its extent, a text file without
@@ -65,5 +73,10 @@ std::vector<RecordRange> scene_share(const std::vector<FileExtent>& files, int p
 // read. Throws InvalidArgument when the reader cannot start at
 // range.first.
 std::unique_ptr<PointReader> read_range(std::unique_ptr<PointReader> reader, RecordRange range);
+
+// `inner`, adding to `records` the records each read hands on: placed
+// before a crop, the records of a share as its file holds them. `records`
+// outlives the reader.
+std::unique_ptr<PointReader> count_records(std::unique_ptr<PointReader> inner, std::uint64_t& records);
 
 }  // namespace sspc::io

@@ -29,4 +29,31 @@ LineSpan lines_starting_in(const ByteSource& source, std::uint64_t data_begin, s
           line_start_at_or_after(source, data_begin, data_begin + last)};
 }
 
+std::uint64_t newlines_in(const ByteSource& source, std::uint64_t first, std::uint64_t last) {
+  std::array<std::uint8_t, 1 << 16> buffer;
+  std::uint64_t newlines = 0;
+  for (std::uint64_t at = first; at < last;) {
+    const std::size_t want = static_cast<std::size_t>(std::min<std::uint64_t>(buffer.size(), last - at));
+    const std::size_t got = source.read_at(at, std::span(buffer.data(), want));
+    if (got == 0) break;
+    newlines += static_cast<std::uint64_t>(std::count(buffer.begin(), buffer.begin() + static_cast<std::ptrdiff_t>(got), '\n'));
+    at += got;
+  }
+  return newlines;
+}
+
+std::uint64_t end_line(const ByteSource& source, std::uint64_t data_begin, std::uint64_t data_newlines) {
+  const std::uint64_t size = source.size();
+  std::array<std::uint8_t, 1> last{'\n'};
+  if (size > 0 && source.read_at(size - 1, last) != 1) last[0] = '\n';
+  return 1 + newlines_in(source, 0, std::min(data_begin, size)) + data_newlines + (last[0] != '\n' ? 1 : 0);
+}
+
+Error lines_end_early(const std::string& name, std::uint64_t line, std::uint64_t found,
+                      const DeclaredLines& declared) {
+  return Error(ErrorCode::Truncated, name + ": line " + std::to_string(line) + ": file ends after " +
+                                         std::to_string(found) + " of " + std::to_string(declared.records) + " " +
+                                         declared.noun);
+}
+
 }  // namespace sspc::io

@@ -7,7 +7,9 @@
 // line split by a cut belongs to the share its first byte lies in, and
 // consecutive byte ranges give consecutive runs of whole lines.
 #include <cstdint>
+#include <string>
 
+#include "error/error.hpp"
 #include "io/byte_source.hpp"
 
 namespace sspc::io {
@@ -30,5 +32,31 @@ std::uint64_t line_start_at_or_after(const ByteSource& source, std::uint64_t dat
 // `data_begin`; first <= last).
 LineSpan lines_starting_in(const ByteSource& source, std::uint64_t data_begin, std::uint64_t first,
                            std::uint64_t last);
+
+// The "\n" bytes in bytes [first, last) of `source` (last at most its
+// size). Throws Io on a failed read.
+std::uint64_t newlines_in(const ByteSource& source, std::uint64_t first, std::uint64_t last);
+
+// The line a read of the whole of `source` ends at, one past its last (a
+// last line without "\n" is a line), from `data_newlines`, the newlines in
+// its bytes from `data_begin` on, which the processes reading its shares
+// count each in its own: what a read of the whole file calls the line at
+// its end. Throws Io on a failed read.
+std::uint64_t end_line(const ByteSource& source, std::uint64_t data_begin, std::uint64_t data_newlines);
+
+// What a text format's header declares of its record lines (ascii PLY's
+// vertex count, ascii PCD's POINTS), and what its messages call a record.
+struct DeclaredLines {
+  std::uint64_t records = 0;
+  std::string noun;
+};
+
+// The error a read of file `name` raises when its lines end, at line
+// `line` (one past its last line), after `found` of the records `declared`
+// says it holds. One function, so that a read of the whole file and the
+// check of its shares' records summed over the processes of a job
+// (streaming/bucketing_exchange.hpp) say the same.
+Error lines_end_early(const std::string& name, std::uint64_t line, std::uint64_t found,
+                      const DeclaredLines& declared);
 
 }  // namespace sspc::io

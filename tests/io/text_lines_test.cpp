@@ -138,3 +138,91 @@ TEST_CASE("an ascii PLY with records after its vertices is read only whole", "[i
 }
 
 }  // namespace sspc::io
+
+namespace sspc::io {
+namespace {
+
+// An ascii PLY and an ascii PCD that declare 4 records, with `lines` of
+// them (a blank line and "\r\n" among them; the last without its newline
+// when `open_end`).
+std::vector<std::pair<std::string, std::string>> declaring_files(int lines, bool open_end) {
+  std::string body;
+  // Lines long enough that the file is not too short for 4 at opening.
+  for (int i = 0; i < lines; ++i)
+    body += std::to_string(i) + ".25 " + std::to_string(2 * i) + ".5 1.0" + (i == 1 ? "\r\n\n" : "\n");
+  if (open_end) body.pop_back();
+  return {{"short.ply", "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\n"
+                        "property float z\nend_header\n" + body},
+          {"short.pcd", "# .PCD v0.7\nVERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 4\n"
+                        "HEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 4\nDATA ascii\n" + body}};
+}
+
+}  // namespace
+
+TEST_CASE("text short of its declared records: its shares' counts give the whole read's error", "[io][text][share]") {
+  test::TempDir dir("text-short");
+  for (const bool open_end : {false, true}) {
+    for (const auto& [name, body] : declaring_files(3, open_end)) {
+      CAPTURE(name, open_end);
+      const std::string path = dir.file(name);
+      test::write_bytes(path, std::vector<std::uint8_t>(body.begin(), body.end()));
+      std::string whole_error;
+      try {
+        read_all(*open_point_reader(path));
+      } catch (const Error& e) {
+        CHECK(e.code() == ErrorCode::Truncated);
+        whole_error = e.what();
+      }
+      REQUIRE_THAT(whole_error, Catch::Contains("file ends after 3 of 4"));
+      const FileExtent extent = file_extents({path}, {}).front();
+      REQUIRE(extent.declared);
+      CHECK(extent.declared->records == 4);
+      PointReaderOptions uncounted;
+      uncounted.count_text_points = false;
+      const auto source = open_file_source(path);
+      const std::uint64_t data_begin = source->size() - extent.length;
+      for (std::uint64_t cut = 0; cut <= extent.length; ++cut) {
+        CAPTURE(cut);
+        std::uint64_t found = 0, newlines = 0;
+        for (const RecordRange range : {RecordRange{0, cut}, RecordRange{cut, extent.length}}) {
+          found += everything(*read_range(open_point_reader(path, uncounted), range)).size();
+          newlines += newlines_in(*source, data_begin + range.first, data_begin + range.last);
+        }
+        CHECK(found == 3);
+        const Error shares_error =
+            lines_end_early(path, end_line(*source, data_begin, newlines), found, *extent.declared);
+        CHECK(std::string(shares_error.what()) == whole_error);
+        CHECK(shares_error.code() == ErrorCode::Truncated);
+      }
+    }
+  }
+}
+
+TEST_CASE("text past its declared records: a whole read stops at the count, shares end there", "[io][text][share]") {
+  test::TempDir dir("text-long");
+  for (const auto& [name, body] : declaring_files(6, false)) {
+    CAPTURE(name);
+    const std::string path = dir.file(name);
+    test::write_bytes(path, std::vector<std::uint8_t>(body.begin(), body.end()));
+    // One process reads the records the header declares and no more.
+    const PointBlock whole = read_all(*open_point_reader(path));
+    REQUIRE(whole.size() == 4);
+    const FileExtent extent = file_extents({path}, {}).front();
+    PointReaderOptions uncounted;
+    uncounted.count_text_points = false;
+    for (std::uint64_t cut = 0; cut <= extent.length; ++cut) {
+      CAPTURE(cut);
+      RecordRange before{0, cut}, after{cut, extent.length};
+      // Each share alone holds at most the declared count.
+      const std::uint64_t first = everything(*read_range(open_point_reader(path, uncounted), before)).size();
+      CHECK(first <= 4);
+      // The share after the first ends where the declared records do.
+      after.most = 4 - first;
+      PointBlock joined = everything(*read_range(open_point_reader(path, uncounted), before));
+      joined.append_all(everything(*read_range(open_point_reader(path, uncounted), after)));
+      REQUIRE(joined.xyz == whole.xyz);
+    }
+  }
+}
+
+}  // namespace sspc::io
