@@ -3,10 +3,14 @@
 #include <algorithm>
 #include <cstring>
 #include <filesystem>
+#include <memory>
+#include <span>
 
 #include "error/error.hpp"
+#include "io/byte_source.hpp"
 #include "io/checksum.hpp"
 #include "io/multi_file_reader.hpp"
+#include "io/text_lines.hpp"
 
 namespace sspc::streaming {
 
@@ -56,6 +60,7 @@ namespace {
 // its extent is its bytes, which with its size and time of change stand
 // for its contents.
 struct InputView {
+  std::vector<std::string> paths;
   std::vector<io::FileExtent> extents;
   std::uint64_t length = 0;  // records, and bytes of the files cut by bytes
   std::uint64_t digest = 0;
@@ -66,6 +71,7 @@ InputView input_view(const std::vector<std::string>& inputs, const io::PointRead
   io::sort_scene_inputs(paths);
   InputView view;
   view.extents = io::file_extents(paths, hint);
+  view.paths = paths;
   io::Xxh64 hash;
   const auto add = [&](const auto& value) {
     hash.update(std::span(reinterpret_cast<const std::uint8_t*>(&value), sizeof value));
@@ -84,6 +90,8 @@ InputView input_view(const std::vector<std::string>& inputs, const io::PointRead
     add(static_cast<std::uint64_t>(e.chunk_starts.size()));
     hash.update(std::span(reinterpret_cast<const std::uint8_t*>(e.chunk_starts.data()),
                           e.chunk_starts.size() * sizeof(std::uint64_t)));
+    add(static_cast<std::uint8_t>(e.declared.has_value()));
+    add(e.declared ? e.declared->records : 0);
     view.length += e.length;
   }
   view.digest = hash.digest();
@@ -92,8 +100,8 @@ InputView input_view(const std::vector<std::string>& inputs, const io::PointRead
 
 }  // namespace
 
-std::vector<io::RecordRange> agree_on_share(const BucketingGroup& group, const std::vector<std::string>& inputs,
-                                            const io::PointReaderOptions& hint) {
+SharedInput agree_on_share(const BucketingGroup& group, const std::vector<std::string>& inputs,
+                           const io::PointReaderOptions& hint) {
   if (group.members() == 1) return {};
   InputView view;
   group.agree([&] { view = input_view(inputs, hint); });
@@ -102,7 +110,7 @@ std::vector<io::RecordRange> agree_on_share(const BucketingGroup& group, const s
   put_value(static_cast<std::uint64_t>(view.extents.size()), lead);
   put_value(view.length, lead);
   group.broadcast(lead);
-  std::vector<io::RecordRange> share;
+  SharedInput shared;
   group.agree([&] {
     if (value_at<std::uint64_t>(lead, 0) != view.digest)
       throw Error(ErrorCode::InvalidArgument,
@@ -113,9 +121,62 @@ std::vector<io::RecordRange> agree_on_share(const BucketingGroup& group, const s
                       std::to_string(value_at<std::uint64_t>(lead, 16)) +
                       ") (names, sizes, times of change and point counts compared): every process must see the same "
                       "files");
-    share = io::scene_share(view.extents, group.member(), group.members());
+    shared.share = io::scene_share(view.extents, group.member(), group.members());
   });
-  return share;
+  shared.paths = std::move(view.paths);
+  shared.extents = std::move(view.extents);
+  return shared;
+}
+
+namespace {
+
+// The line a read of the whole of file `file` ends at: its data's newlines
+// counted by each member in its share, summed.
+std::uint64_t line_at_end(const BucketingGroup& group, const SharedInput& input, std::size_t file) {
+  std::shared_ptr<const io::ByteSource> source;
+  std::vector<std::uint64_t> newlines{0};
+  std::uint64_t data_begin = 0;
+  group.agree([&] {
+    source = io::open_file_source(input.paths[file]);
+    data_begin = source->size() - input.extents[file].length;
+    const io::RecordRange& range = input.share[file];
+    newlines[0] = io::newlines_in(*source, data_begin + range.first, data_begin + range.last);
+  });
+  group.sum(newlines);
+  std::uint64_t line = 0;
+  group.agree([&] { line = io::end_line(*source, data_begin, newlines[0]); });
+  return line;
+}
+
+}  // namespace
+
+bool hold_to_declared(const BucketingGroup& group, SharedInput& input, const std::vector<std::uint64_t>& found) {
+  std::vector<std::size_t> declaring;
+  for (std::size_t i = 0; i < input.extents.size(); ++i)
+    if (input.extents[i].declared) declaring.push_back(i);
+  if (declaring.empty() || input.share.empty()) return false;
+  std::vector<std::uint64_t> sums;
+  for (std::size_t i : declaring) sums.push_back(found.at(i));
+  group.sum(sums);
+  for (std::size_t k = 0; k < declaring.size(); ++k) {
+    const io::DeclaredLines& declared = *input.extents[declaring[k]].declared;
+    if (sums[k] >= declared.records) continue;
+    // Every member has the same sums, so every member is here.
+    const std::uint64_t line = line_at_end(group, input, declaring[k]);
+    group.agree([&] { throw io::lines_end_early(input.paths[declaring[k]], line, sums[k], declared); });
+  }
+  bool changed = false;
+  for (std::size_t k = 0; k < declaring.size(); ++k) {
+    const std::size_t file = declaring[k];
+    const std::uint64_t records = input.extents[file].declared->records;
+    if (sums[k] == records) continue;
+    const std::uint64_t before = group.sum_before(found[file]);
+    const std::uint64_t most = records > before ? records - before : 0;
+    if (most >= found[file]) continue;
+    input.share[file].most = most;
+    changed = true;
+  }
+  return changed;
 }
 
 CoordinateSample gather_sample(const BucketingGroup& group, const CoordinateSample& mine) {

@@ -46,7 +46,9 @@ io::PointReaderOptions reader_hint(const BucketingOptions& options) {
   return hint;
 }
 
-std::unique_ptr<io::PointReader> open_input(const BucketingOptions& options, int read, const InputShare& share) {
+// `records`, when given, counts the records read before the crop.
+std::unique_ptr<io::PointReader> open_input(const BucketingOptions& options, int read, const InputShare& share,
+                                            std::uint64_t* records = nullptr) {
   io::ReadProgressSink progress;
   if (options.progress) progress = [&options, read](const io::ReadProgress& p) { options.progress(read, p); };
   // The crop goes to every file as a region hint too: a COPC file then
@@ -55,6 +57,7 @@ std::unique_ptr<io::PointReader> open_input(const BucketingOptions& options, int
   auto reader = share.empty() ? io::open_scene_reader(options.inputs, options.attributes, std::move(progress), hint)
                               : io::open_scene_share(options.inputs, options.attributes, share, std::move(progress),
                                                      hint);
+  if (records) reader = io::count_records(std::move(reader), *records);
   return options.crop ? io::keep_inside(std::move(reader), *options.crop) : std::move(reader);
 }
 
@@ -64,6 +67,7 @@ struct Survey {
   std::uint64_t dropped = 0;
   std::uint64_t share_finite = 0;  // of this process's share
   std::uint64_t share_read = 0;    // points of the share, finite or not
+  std::vector<std::uint64_t> file_records;  // of each file of the share, before the crop
   BucketLayout layout;
   std::vector<std::string> dropped_fields;  // what the reader leaves out
   std::vector<double> peaks;                 // of each attribute
@@ -165,7 +169,8 @@ void take_bounds(const io::PointBlock& block, const BlockBounds& b, std::uint64_
 // Read 1: bounding box, counts and the probe.
 Survey survey(const BucketingOptions& options, const InputShare& share, std::size_t probe_points,
               std::uint64_t resident_points, std::size_t tokens) {
-  auto reader = open_input(options, 1, share);
+  std::uint64_t records = 0;
+  auto reader = open_input(options, 1, share, &records);
   constexpr double kInf = std::numeric_limits<double>::infinity();
   Survey s;
   s.layout = BucketLayout{reader->has_normals(), reader->attribute_fields(), options.exact_coordinates};
@@ -187,6 +192,11 @@ Survey survey(const BucketingOptions& options, const InputShare& share, std::siz
       });
   // After the read: the sources' counts are then those read.
   s.metadata = reader->metadata();
+  // Of several files, the sources' counts as read (a file outside the
+  // share still has its declared count there).
+  if (share.size() == 1) s.file_records = {records};
+  for (std::size_t i = 0; share.size() > 1 && i < share.size(); ++i)
+    s.file_records.push_back(share[i].size() > 0 ? s.metadata.sources.at(i).points : 0);
   s.share_finite = s.finite;
   s.share_read = s.finite + s.dropped;
   return s;
@@ -428,10 +438,17 @@ TileBuckets bucket_points(const BucketingOptions& options) {
     if (lead) dir.emplace(options.temp_dir, "sspc-buckets-");
   });
   std::string directory = share_directory(group, dir ? &*dir : nullptr);
-  const InputShare share = agree_on_share(group, options.inputs, reader_hint(options));
+  SharedInput input = agree_on_share(group, options.inputs, reader_hint(options));
+  const InputShare& share = input.share;
   const std::size_t tokens = blocks_in_flight();
   Survey s;
   group.agree([&] { s = survey(options, share, options.probe_points, options.target_points, tokens); });
+  // A file whose lines hold other than the count it declares fails here, or
+  // its shares end at that count and are surveyed again.
+  const bool resurvey = hold_to_declared(group, input, s.file_records);
+  group.agree([&] {
+    if (resurvey) s = survey(options, share, options.probe_points, options.target_points, tokens);
+  });
   combine_surveys(group, options, share, s);
   const bool one_tile = s.finite <= options.target_points;
   // One tile has no neighbours to take a halo from.

@@ -11,6 +11,9 @@
 #   PLY, one binary and one ascii PCD, one COPC file (the shared data's;
 #   skipped when absent), each cut among the ranks (text by bytes of its
 #   lines, COPC at its nodes' chunks): no rank reads the whole file;
+# - an ascii PLY and an ascii PCD short of the points their headers
+#   declare: every rank fails with the message of one process, no output;
+#   with lines past the count: the bytes of one process;
 # - ranks that see different inputs: a clear error, no output;
 # - a rank that fails (its bucket part refused by a file size limit) ends
 #   the job non-zero with no output, no partial file and no bucket directory;
@@ -150,6 +153,55 @@ for input in "${alone[@]}"; do
     cmp "$work/alone-one.sspc" "$work/alone-np$n.sspc" || fail "$name, -np $n: output differs from one process"
     check_reads "$work/log" "$n" "$name, -np $n"
     echo "ok: $name alone, -np $n: the same bytes, $(grep -o 'points read by rank: .*' "$work/log")"
+  done
+done
+
+# An ascii PLY and an ascii PCD whose headers declare 8000 points: short
+# of 10 lines, one process fails (the reader's message: the file, the line
+# at its end, the points found and declared) and so does every rank of a
+# job, with that message, leaving no output; with 3 lines past the count,
+# which one process does not read, the job writes its bytes.
+mkdir -p "$work/declared"
+declared() {  # NAME LINES: the first LINES lines of mid.xyz under a header declaring 8000
+  local header
+  case "$1" in
+    *.ply) header='ply\nformat ascii 1.0\nelement vertex 8000\nproperty double x\nproperty double y\nproperty double z\nend_header\n' ;;
+    *.pcd) header='# .PCD v0.7\nVERSION 0.7\nFIELDS x y z\nSIZE 8 8 8\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 8000\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 8000\nDATA ascii\n' ;;
+  esac
+  { printf "$header"; head -n "$2" "$work/mid.xyz"; } >"$work/declared/$1"
+}
+declared_opts=(--tile-points 2K -T 1)
+for kind in ply pcd; do
+  declared "short.$kind" 7990
+  "$sspc" compress "$work/declared/short.$kind" -o "$work/short.sspc" "${declared_opts[@]}" -q 2>"$work/log"
+  status=$?
+  alone_says=$(sed -n 's/^sspc: error: //p' "$work/log")
+  [ "$status" -eq 1 ] && [[ "$alone_says" == *"short.$kind: line "*": file ends after 7990 of 8000 "* ]] ||
+    { fail "short.$kind, one process: exit $status, $(cat "$work/log")"; continue; }
+  for n in 2 3; do
+    # mpirun told not to end the other ranks when one exits non-zero, so
+    # that each rank's own exit is seen (mpirun's is then 0).
+    ranks "$n" --mca orte_abort_on_non_zero_status 0 bash -c \
+      '"$@"; status=$?; echo "$status" >"'"$work"'/rank-exit.$OMPI_COMM_WORLD_RANK"; exit "$status"' _ \
+      "$sspc" compress "$work/declared/short.$kind" -o "$work/short.sspc" "${declared_opts[@]}" -q 2>"$work/log"
+    exits=$(cat "$work"/rank-exit.* 2>/dev/null | tr '\n' ' ')
+    rm -f "$work"/rank-exit.*
+    [ "$exits" = "$(printf '1 %.0s' $(seq "$n"))" ] || fail "short.$kind, -np $n: exits by rank: $exits"
+    grep -qxF "sspc: error: rank 0 of $n: $alone_says" "$work/log" ||
+      fail "short.$kind, -np $n: not the message of one process ($alone_says): $(cat "$work/log")"
+    [ -e "$work/short.sspc" ] && fail "short.$kind, -np $n: output left"
+    left_over short.sspc && fail "short.$kind, -np $n: partial output or bucket directory left"
+    echo "ok: short.$kind, -np $n: exits by rank $exits, the message of one process: $alone_says"
+  done
+  declared "long.$kind" 8003
+  "$sspc" compress "$work/declared/long.$kind" -o "$work/long-one.sspc" "${declared_opts[@]}" -f -q ||
+    { fail "long.$kind, one process: exit $?"; continue; }
+  for n in 2 3; do
+    ranks "$n" "$sspc" compress "$work/declared/long.$kind" -o "$work/long-np$n.sspc" "${declared_opts[@]}" -f 2>"$work/log" ||
+      { fail "long.$kind, -np $n: exit $?: $(cat "$work/log")"; continue; }
+    cmp "$work/long-one.sspc" "$work/long-np$n.sspc" || fail "long.$kind, -np $n: output differs from one process"
+    grep -q "points read by rank: .* of 8000$" "$work/log" || fail "long.$kind, -np $n: not 8000 points read: $(cat "$work/log")"
+    echo "ok: long.$kind (3 lines past its 8000), -np $n: the bytes of one process, $(grep -o 'points read by rank: .*' "$work/log")"
   done
 done
 
