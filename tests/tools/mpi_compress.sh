@@ -189,7 +189,7 @@ for kind in ply pcd; do
     [ "$exits" = "$(printf '1 %.0s' $(seq "$n"))" ] || fail "short.$kind, -np $n: exits by rank: $exits"
     grep -qxF "sspc: error: rank 0 of $n: $alone_says" "$work/log" ||
       fail "short.$kind, -np $n: not the message of one process ($alone_says): $(cat "$work/log")"
-    [ -e "$work/short.sspc" ] && fail "short.$kind, -np $n: output left"
+    [ -e "$work/short.sspc" ] && { fail "short.$kind, -np $n: output left"; rm -f "$work/short.sspc"; }
     left_over short.sspc && fail "short.$kind, -np $n: partial output or bucket directory left"
     echo "ok: short.$kind, -np $n: exits by rank $exits, the message of one process: $alone_says"
   done
