@@ -22,6 +22,7 @@ ContainerInfo info_of(const io::ContainerReader& reader) {
       std::vector<std::uint8_t>(reader.parameters().begin(), reader.parameters().end()));
   info.radius = params.radius;
   info.target_error = params.target_error;
+  if (params.input_spacing > 0) info.input_spacing = params.input_spacing;
   if (params.error_bound) info.max_error = params.direct_error;
   info.keep_points = params.kept_points;
   if (!reader.attributes().empty())

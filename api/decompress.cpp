@@ -20,7 +20,7 @@ streaming::DecompressOptions decompress_options(const std::string& input, const 
   o.tiles = r.tiles;
   if (r.box) o.box = streaming::QueryBox{r.box->min, r.box->max};
   o.skip_corrupt = r.skip_corrupt;
-  o.spacing = streaming::requested_spacing(r.spacing, r.points_per_unit_area);
+  o.density = streaming::checked_density(r.spacing, r.points_per_unit_area);
   o.attributes = api::attribute_selection(r.attributes);
   o.progress = api::progress_relay(r.progress);
   return o;

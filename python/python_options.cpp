@@ -135,6 +135,7 @@ py::dict info_to_python(const ContainerInfo& info) {
   d["tiles"] = info.tiles;
   d["radius"] = info.radius;
   d["target_error"] = info.target_error;
+  d["input_spacing"] = info.input_spacing ? py::object(py::float_(*info.input_spacing)) : py::object(py::none());
   d["max_error"] = info.max_error ? py::object(py::float_(*info.max_error)) : py::object(py::none());
   d["keep_points"] = info.keep_points;
   py::list attributes;

@@ -78,13 +78,6 @@ void keep_in_region_as_float(const engine::TileHeader& region, std::vector<doubl
     }
 }
 
-// A number as a message shows it: 1e-09 rather than to_string's 0.000000.
-std::string shown(double v) {
-  char text[32];
-  std::snprintf(text, sizeof text, "%g", v);
-  return text;
-}
-
 struct DecodedTile {
   std::size_t tile = 0;
   std::vector<io::PointBlock> parts;
@@ -114,17 +107,17 @@ io::PointBlock attributed_block(const io::ContainerReader& reader, std::size_t t
   return all;
 }
 
-// The tile's points from `decoder` (at the requested spacing, if any), with
+// The tile's points from `decoder` (at the requested density, if any), with
 // the wanted attributes.
 std::vector<io::PointBlock> tile_blocks(const io::ContainerReader& reader, const DecodingContext& c, std::size_t t,
                                         engine::TileDecoder& decoder, const WantedAttributes& attributes,
-                                        const std::optional<double>& spacing) {
+                                        bool stored_density) {
   std::vector<io::PointBlock> blocks;
   if (attributes.wanted.empty()) {
     for (auto& part : decode_tile_points(decoder)) blocks.emplace_back().xyz = std::move(part);
     return blocks;
   }
-  if (!spacing) {
+  if (stored_density) {
     blocks.push_back(attributed_block(reader, t, decoder, attributes));
     return blocks;
   }
@@ -144,9 +137,9 @@ DecodedTile decode_tile(const io::ContainerReader& reader, const DecodingContext
   d.tile = t;
   try {
     d.bytes = reader.tile(t).size;
-    engine::TileDecoder decoder = open_tile(reader, c, t, options.spacing);
+    engine::TileDecoder decoder = open_tile(reader, c, t, output_sampling(c, options.density));
     d.seeds = decoder.seed_count();
-    d.parts = tile_blocks(reader, c, t, decoder, attributes, options.spacing);
+    d.parts = tile_blocks(reader, c, t, decoder, attributes, !options.density.given());
     if (float_output)
       for (auto& part : d.parts) keep_in_region_as_float(decoder.header(), part.xyz);
   } catch (const Error& e) {
@@ -252,29 +245,14 @@ std::vector<std::size_t> select_tiles(const std::string& file, std::size_t tile_
   return chosen;
 }
 
-std::optional<double> requested_spacing(std::optional<double> spacing, std::optional<double> points_per_unit_area) {
-  if (spacing && points_per_unit_area)
-    throw Error(ErrorCode::InvalidArgument,
-                "a spacing and a density (points per unit area) are the same request: give one of them");
-  if (points_per_unit_area) {
-    const double d = *points_per_unit_area;
-    if (!(d > 0) || !std::isfinite(d))
-      throw Error(ErrorCode::InvalidArgument,
-                  "points per unit area " + shown(d) + ": the density asked for must be positive and finite");
-    return 1 / std::sqrt(d);
-  }
-  if (spacing && !(*spacing > 0 && std::isfinite(*spacing)))
-    throw Error(ErrorCode::InvalidArgument,
-                "spacing " + shown(*spacing) + ": the spacing asked for must be positive and finite");
-  return spacing;
-}
-
 DecompressionReport decompress_file(const DecompressOptions& options) {
   const auto start = std::chrono::steady_clock::now();
   // Checked before the file is opened: a bad request writes nothing.
-  if (options.spacing && !(*options.spacing > 0 && std::isfinite(*options.spacing)))
-    throw Error(ErrorCode::InvalidArgument, options.input + ": spacing " + shown(*options.spacing) +
-                                                ": the spacing asked for must be positive and finite");
+  try {
+    checked_density(options.density.spacing, options.density.points_per_unit_area);
+  } catch (const Error& e) {
+    throw Error(e.code(), options.input + ": " + e.what());
+  }
   tbb::task_arena arena = worker_arena(options.threads);
   io::ContainerReader reader = open_input(options);
   const DecodingContext context = decoding_context(reader);

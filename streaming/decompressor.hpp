@@ -47,13 +47,12 @@ struct DecompressOptions {
   // `salvage` set.
   bool fail_after_salvage = true;
   io::AttributeSelection attributes;       // which of the file's to give back: all by default
-  // The step between decoded points, in file units (positive, finite):
-  // each tile's surface is sampled on a lattice of this step and its direct
-  // points thinned to one per cell of it, rather than at the density the
-  // encoder stored. A tile decodes to the same points whichever others are
-  // read. Attributes are decoded on the stored-density points, as they were
-  // coded, and each point takes those of its nearest stored-density point.
-  std::optional<double> spacing;
+  // A density other than the one the encoder stored (DensityRequest,
+  // tile_reading.hpp; checked_density). A tile decodes to the same points
+  // whichever others are read. Attributes are decoded on the stored-density
+  // points, as they were coded, and each point takes those of its nearest
+  // stored-density point.
+  DensityRequest density;
   ProgressSink progress;
   // Where the points go, given what a file writer would be opened with;
   // empty: io::open_point_writer(output, ...). A caller that wants the
@@ -82,11 +81,6 @@ struct DecompressionReport {
 };
 
 DecompressionReport decompress_file(const DecompressOptions& options);
-
-// The spacing a request gives as either a spacing or a density (points per
-// unit area, 1 / spacing²). InvalidArgument when both are given or the one
-// given is not positive and finite; unset when neither is.
-std::optional<double> requested_spacing(std::optional<double> spacing, std::optional<double> points_per_unit_area);
 
 // The tiles a query needs, ascending. Throws InvalidArgument naming the
 // file for a tile number out of range or an inverted box.

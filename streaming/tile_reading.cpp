@@ -1,5 +1,7 @@
 #include "streaming/tile_reading.hpp"
 
+#include <cmath>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -27,11 +29,42 @@ DecodingContext decoding_context(const io::ContainerReader& reader) {
   return c;
 }
 
+namespace {
+
+std::string shown(double v) {
+  std::ostringstream s;
+  s << v;
+  return s.str();
+}
+
+}  // namespace
+
+DensityRequest checked_density(std::optional<double> spacing, std::optional<double> points_per_unit_area) {
+  if (spacing && points_per_unit_area)
+    throw Error(ErrorCode::InvalidArgument,
+                "a spacing and a density (points per unit area) are two ways to ask for a density: give one of them");
+  if (points_per_unit_area && !(*points_per_unit_area > 0 && std::isfinite(*points_per_unit_area)))
+    throw Error(ErrorCode::InvalidArgument, "points per unit area " + shown(*points_per_unit_area) +
+                                                ": the density asked for must be positive and finite");
+  if (spacing && !(*spacing > 0 && std::isfinite(*spacing)))
+    throw Error(ErrorCode::InvalidArgument,
+                "spacing " + shown(*spacing) + ": the spacing asked for must be positive and finite");
+  return {spacing, points_per_unit_area};
+}
+
+engine::OutputSampling output_sampling(const DecodingContext& context, const DensityRequest& request) {
+  if (request.points_per_unit_area) return engine::OutputSampling::uniform(1 / std::sqrt(*request.points_per_unit_area));
+  if (!request.spacing) return engine::OutputSampling::stored();
+  const double unit = context.params.input_spacing;
+  if (!(unit > 0)) return engine::OutputSampling::uniform(*request.spacing);
+  return engine::OutputSampling::scaled(*request.spacing / unit);
+}
+
 engine::TileDecoder open_tile(const io::ContainerReader& reader, const DecodingContext& context,
-                              std::size_t t, std::optional<double> spacing) {
+                              std::size_t t, const engine::OutputSampling& sampling) {
   const std::string where = reader.name() + ": tile " + std::to_string(t);
   const std::vector<std::uint8_t> payload = reader.read_tile_payload(t);
-  engine::TileDecoder decoder(context.params, context.dictionary, payload, where, spacing);
+  engine::TileDecoder decoder(context.params, context.dictionary, payload, where, sampling);
   const io::TileIndexEntry& entry = reader.tile(t);
   if (decoder.header().region_min != entry.bbox_min || decoder.header().region_max != entry.bbox_max)
     throw Error(ErrorCode::Corrupted, where + ": region in the tile differs from the index");

@@ -23,12 +23,34 @@ struct DecodingContext {
 // parameters or the dictionary are unusable or disagree on the atom count.
 DecodingContext decoding_context(const io::ContainerReader& reader);
 
+// A density other than the stored one, asked for in one of two ways (at
+// most one; docs/library.md, "Decoding at another density"):
+// - spacing: the density the input would have at a median nearest-neighbour
+//   spacing of `spacing`, in the measure of the input's own, which the file
+//   stores: every region is thinned (or thickened) by the same factor, so
+//   twice the input's spacing keeps a quarter of the points;
+// - points_per_unit_area: one square lattice everywhere, of step 1/sqrt(D).
+struct DensityRequest {
+  std::optional<double> spacing;
+  std::optional<double> points_per_unit_area;
+  bool given() const { return spacing || points_per_unit_area; }
+};
+
+// The request checked: InvalidArgument when both are given or the one given
+// is not positive and finite.
+DensityRequest checked_density(std::optional<double> spacing, std::optional<double> points_per_unit_area);
+
+// How the tiles of this file are sampled for `request`. A file that does
+// not store its input's spacing (before parameters "SPP6", and kept points)
+// takes a spacing as one lattice step everywhere, as a density is taken.
+engine::OutputSampling output_sampling(const DecodingContext& context, const DensityRequest& request);
+
 // Tile t with its checksum, frame, streams and region checked (the region
 // in the tile must equal the index's). The decoder refers to `context`;
-// spacing: the step between decoded points asked for (TileDecoder), unset
-// for the stored density.
+// sampling: the density asked for (TileDecoder).
 engine::TileDecoder open_tile(const io::ContainerReader& reader, const DecodingContext& context,
-                              std::size_t t, std::optional<double> spacing = std::nullopt);
+                              std::size_t t,
+                              const engine::OutputSampling& sampling = engine::OutputSampling::stored());
 
 // The points of a tile, in the decoder's order: one part per fixed seed
 // chunk (so the order does not depend on threads), then the direct points.

@@ -85,7 +85,7 @@ void warn_about_counts(const DecompressArgs& a, const std::string& output, const
     std::fprintf(stderr, "sspc: warning: --bbox %s holds no decoded point: %s has none\n", box_text(a.bbox).c_str(),
                  io::output_label(output).c_str());
   // A requested spacing is meant to move the count away from the input's.
-  if (!in || *in == 0 || a.job.spacing) return;
+  if (!in || *in == 0 || a.job.density.given()) return;
   const double out = static_cast<double>(r.points_out), want = static_cast<double>(*in);
   if (std::abs(out - want) > kCountWarningShare * want)
     std::fprintf(stderr,
@@ -107,14 +107,14 @@ std::vector<std::size_t> tile_numbers(const std::vector<long long>& typed) {
 
 // --spacing or --points-per-unit-area, checked: InvalidArgument (exit 2)
 // for a value that is not positive and finite.
-std::optional<double> requested_spacing(const DecompressArgs& a) {
+streaming::DensityRequest requested_density(const DecompressArgs& a) {
   const auto given = [](const CLI::Option* o, double v) { return *o ? std::optional<double>(v) : std::nullopt; };
-  return streaming::requested_spacing(given(a.spacing_opt, a.spacing), given(a.density_opt, a.points_per_unit_area));
+  return streaming::checked_density(given(a.spacing_opt, a.spacing), given(a.density_opt, a.points_per_unit_area));
 }
 
 int run_decompress(DecompressArgs& a) {
   const std::string input = a.job.input;
-  a.job.spacing = requested_spacing(a);
+  a.job.density = requested_density(a);
   const std::string output = point_output_name(a.output, a.to_stdout, a.format, input);
   check_output(output, a.force, binary_points(output));
   a.job.output = output;
@@ -208,7 +208,7 @@ int run_decompress_mpi(DecompressArgs& a) {
       check_not_input(a.job.input, output);
       if (!a.bbox.empty()) a.job.box = query_box(a.bbox);
       if (!a.attributes.empty()) a.job.attributes = io::parse_attribute_selection(a.attributes);
-      a.job.spacing = requested_spacing(a);
+      a.job.density = requested_density(a);
       share = rank_share(a, rank, session.size(), !a.split);
     });
     std::optional<streaming::ScratchDir> parts;
@@ -285,11 +285,13 @@ CommandRunner add_decompress_command(CLI::App& app) {
   sub->add_option("--attributes", a->attributes,
                   "Attributes to give back: all the file has (default), none, or names such as intensity,rgb");
   a->spacing_opt = sub->add_option("--spacing", a->spacing,
-                                  "Step between decoded points, in file units: the surface is sampled at it rather "
-                                  "than at the stored density (coarser reads the same tiles and does less work; finer "
-                                  "works too) and direct points are thinned to one per cell of it");
+                                  "Median spacing of the output, in file units and in the measure of the input's own "
+                                  "(`sspc info` shows it): every region keeps (input spacing / S)^2 of its points, "
+                                  "so 2x the input's spacing gives a quarter of them (coarser reads the same tiles "
+                                  "and does less work; finer works too)");
   a->density_opt = sub->add_option("--points-per-unit-area", a->points_per_unit_area,
-                                   "The same request as a density: points per unit of surface area (1 / spacing^2)")
+                                   "One density everywhere: the surface sampled on a square lattice of step "
+                                   "1/sqrt(D), the direct points thinned to one per cube of that side")
                        ->excludes(a->spacing_opt);
   sub->add_option("-T,--threads", a->job.threads, "Worker threads (default 0: all cores)")->check(CLI::Range(0, 4096));
   sub->add_flag("--progress", a->progress, "Report progress on stderr even when it is not a terminal");

@@ -231,7 +231,12 @@ int run_info(const InfoArgs& a) {
         .add_string("points", p.kept_points ? "kept" : "resampled")
         .add_number("direct_error", p.direct_error)
         .add_bool("error_bound", p.error_bound)
-        .add_number("radius", p.radius)
+        .add_number("radius", p.radius);
+    if (p.input_spacing > 0)
+      out.add_number("input_spacing", p.input_spacing);
+    else
+      out.add_null("input_spacing");
+    out
         .add_integer("bins", p.bins)
         .add_integer("atoms", p.atoms)
         .add_integer("sparsity", p.sparsity)
@@ -302,6 +307,9 @@ int run_info(const InfoArgs& a) {
     const auto [least, most] = std::minmax_element(b.tile_radius.begin(), b.tile_radius.end());
     if (*least != *most) std::printf("  tile radii %.6g to %.6g, by their density\n", *least, *most);
   }
+  if (p.input_spacing > 0)
+    std::printf("  input spacing %.6g (median nearest-neighbour distance, the unit of decompress --spacing)\n",
+                p.input_spacing);
   if (p.direct_step > 0 && !p.kept_points)
     std::printf("  coded directly %llu points (%.2f %% of the input, %s %.6g), the rest by patches\n",
                 static_cast<unsigned long long>(b.direct_points), 100 * direct_share,

@@ -45,7 +45,7 @@ int run_render(const RenderArgs& a) {
   check_not_input(a.input, a.output);
   const render::View view = a.picture.parsed_view();
   const std::optional<double> given =
-      a.spacing_opt->count() > 0 ? streaming::requested_spacing(a.spacing, std::nullopt) : std::nullopt;
+      a.spacing_opt->count() > 0 ? streaming::checked_density(a.spacing, std::nullopt).spacing : std::nullopt;
   const render::Box3 box = file_box(a.input);
   const render::PlotFrame frame(view, box, a.picture.width, 2 * a.picture.width);
   const double spacing = given.value_or(frame.pixel_size());
@@ -55,7 +55,8 @@ int run_render(const RenderArgs& a) {
   job.input = a.input;
   job.output = a.output;
   job.threads = a.threads;
-  job.spacing = spacing;
+  // One lattice step everywhere: the splats are sized by it.
+  job.density.points_per_unit_area = 1 / (spacing * spacing);
   job.attributes = std::vector<std::string>{};  // geometry only
   const int splat = render::splat_for_spacing(spacing, frame.pixel_size());
   job.open_writer = [&](const io::PointWriterOptions&) -> std::unique_ptr<io::PointWriter> {

@@ -90,6 +90,7 @@ CodecParameters derive_parameters(const SpacingEstimate& spacing,
   p.tile_radius_scales = true;
   p.direct_sweeps = true;
   p.direct_point_fill = true;
+  p.input_spacing = std::isfinite(spacing.median_nn_distance) ? spacing.median_nn_distance : 0;
   validate_parameters(p);
   return p;
 }
@@ -151,6 +152,9 @@ void validate_parameters(const CodecParameters& p) {
           "kept points need a direct lattice under a bound");
   require(!p.direct_point_fill || (p.direct_step > 0 && p.direct_sweeps && !p.kept_points),
           "filled direct points need a direct layer with sweeps, and resampled points");
+  require(std::isfinite(p.input_spacing) && p.input_spacing >= 0 &&
+              (p.input_spacing == 0 || p.kept_points || p.direct_point_fill),
+          "the input's spacing must be finite and >= 0, and stored only with a point mode");
 }
 
 }  // namespace sspc::engine
@@ -162,13 +166,20 @@ constexpr std::uint32_t kParametersTagV1 = 0x31505053;  // "SPP1": no direct lay
 constexpr std::uint32_t kParametersTagV2 = 0x32505053;  // "SPP2": tiles of one radius
 constexpr std::uint32_t kParametersTagV3 = 0x33505053;  // "SPP3": direct points as cells only
 constexpr std::uint32_t kParametersTagV4 = 0x34505053;  // "SPP4": resampled points
-constexpr std::uint32_t kParametersTag = 0x35505053;    // "SPP5": a point mode follows
+constexpr std::uint32_t kParametersTagV5 = 0x35505053;  // "SPP5": a point mode follows
+constexpr std::uint32_t kParametersTag = 0x36505053;    // "SPP6": then the input's spacing
 // The point modes of an "SPP5" blob.
 constexpr std::uint64_t kKeptPointsMode = 1;
 constexpr std::uint64_t kFilledDirectMode = 2;  // resampled, direct points filled to the input's count
 
+// The input's spacing goes only after a point mode (validate_parameters).
+bool stores_spacing(const CodecParameters& p) {
+  return p.input_spacing > 0 && (p.kept_points || p.direct_point_fill);
+}
+
 std::uint32_t parameters_tag(const CodecParameters& p) {
-  if (p.kept_points || p.direct_point_fill) return kParametersTag;
+  if (stores_spacing(p)) return kParametersTag;
+  if (p.kept_points || p.direct_point_fill) return kParametersTagV5;
   if (p.direct_sweeps) return kParametersTagV4;
   return p.tile_radius_scales ? kParametersTagV3 : kParametersTagV2;
 }
@@ -195,6 +206,7 @@ std::vector<std::uint8_t> serialize_parameters(const CodecParameters& p) {
   w.write_varint(p.error_bound ? 1 : 0);
   if (p.kept_points) w.write_varint(kKeptPointsMode);
   else if (p.direct_point_fill) w.write_varint(kFilledDirectMode);
+  if (stores_spacing(p)) w.write_f64(p.input_spacing);
   return w.take();
 }
 
@@ -218,12 +230,13 @@ int default_atom_count(double expected_patches) {
 CodecParameters parse_parameters(const std::vector<std::uint8_t>& bytes) {
   ByteReader r(bytes, "parameters blob");
   const std::uint32_t tag = r.read_u32();
-  if (tag != kParametersTag && tag != kParametersTagV4 && tag != kParametersTagV3 && tag != kParametersTagV2 &&
+  if (tag != kParametersTag && tag != kParametersTagV5 && tag != kParametersTagV4 && tag != kParametersTagV3 && tag != kParametersTagV2 &&
       tag != kParametersTagV1)
     throw Error(ErrorCode::Corrupted, "parameters blob: unknown tag");
   CodecParameters p;
-  p.tile_radius_scales = tag == kParametersTag || tag == kParametersTagV4 || tag == kParametersTagV3;
-  p.direct_sweeps = tag == kParametersTag || tag == kParametersTagV4;
+  const bool point_mode = tag == kParametersTag || tag == kParametersTagV5;
+  p.tile_radius_scales = point_mode || tag == kParametersTagV4 || tag == kParametersTagV3;
+  p.direct_sweeps = point_mode || tag == kParametersTagV4;
   auto small = [&](const char* what) {
     return static_cast<int>(r.read_count(1u << 20, what));
   };
@@ -246,7 +259,7 @@ CodecParameters parse_parameters(const std::vector<std::uint8_t>& bytes) {
     const auto bound = r.read_count(1, "error bound flag");
     p.error_bound = bound == 1;
   }
-  if (tag == kParametersTag) {
+  if (point_mode) {
     // A mode this build does not know changes what every tile holds.
     const std::uint64_t mode = r.read_varint();
     if (mode != kKeptPointsMode && mode != kFilledDirectMode)
@@ -254,6 +267,11 @@ CodecParameters parse_parameters(const std::vector<std::uint8_t>& bytes) {
                   "parameters blob: point mode " + std::to_string(mode) + ", which this build does not know");
     p.kept_points = mode == kKeptPointsMode;
     p.direct_point_fill = mode == kFilledDirectMode;
+  }
+  if (tag == kParametersTag) {
+    p.input_spacing = r.read_f64();
+    if (!(p.input_spacing > 0))
+      throw Error(ErrorCode::Corrupted, "parameters blob: the input's spacing must be positive");
   }
   r.expect_end();
   try {

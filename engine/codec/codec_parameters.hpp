@@ -52,6 +52,11 @@ struct CodecParameters {
   // so that the output keeps the input's density there too (parameters
   // "SPP5", point mode 2; needs direct_sweeps, not with kept_points).
   bool direct_point_fill = false;
+  // The input's median distance from a point to its nearest other one, as
+  // the encoder measured it (parameters "SPP6"): the unit of a decode at
+  // another spacing (output_sampling.hpp). 0: not stored (files before it,
+  // and kept points).
+  double input_spacing = 0;
 };
 
 // What the user may set; unset values follow from the data.

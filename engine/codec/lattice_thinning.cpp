@@ -107,4 +107,18 @@ void thin_on_lattice(std::vector<double>& xyz, std::size_t first, double step) {
   xyz.resize(out);
 }
 
+void thin_in_order(std::vector<double>& xyz, std::size_t first, double fraction) {
+  const std::size_t count = xyz.size() / 3;
+  if (first >= count || !(fraction < 1)) return;
+  const double f = std::max(fraction, 0.0);
+  std::size_t kept = first;
+  for (std::size_t k = 0; k < count - first; ++k) {
+    const double at = static_cast<double>(k);
+    if (std::floor((at + 0.5) * f) == std::floor((at - 0.5) * f)) continue;
+    for (int a = 0; a < 3; ++a) xyz[3 * kept + a] = xyz[3 * (first + k) + a];
+    ++kept;
+  }
+  xyz.resize(3 * kept);
+}
+
 }  // namespace sspc::engine

@@ -16,4 +16,15 @@ namespace sspc::engine {
 // point: such cells are finer than the coordinates' own resolution.
 void thin_on_lattice(std::vector<double>& xyz, std::size_t first, double step);
 
+// Keeps `fraction` (clamped to [0, 1]) of xyz's points from point `first`
+// on, evenly along their order: the k-th of them (from 0) stays when
+// floor((k + 1/2) · fraction) steps up from floor((k - 1/2) · fraction), so
+// any run of n points keeps n · fraction of them, to within one. The
+// direct points decode in a spatial order (the occupancy tree's cells, a
+// sweep's points along its rings), so an even share of that order is an
+// even share of space; and unlike a lattice it keeps the same share of a
+// line of points as of a sheet, so a scaled density thins every part of a
+// cloud alike.
+void thin_in_order(std::vector<double>& xyz, std::size_t first, double fraction);
+
 }  // namespace sspc::engine

@@ -28,12 +28,12 @@ PatchReconstruction::PatchReconstruction(const CodecParameters& params,
                                          const Eigen::MatrixXd& dictionary,
                                          const TileHeader& header,
                                          std::span<const SeedRecord> records,
-                                         std::optional<double> spacing)
+                                         const OutputSampling& sampling)
     : params_(params),
       dictionary_(dictionary),
       header_(header),
       records_(records),
-      spacing_(spacing),
+      sampling_(sampling),
       origin_(header.origin[0], header.origin[1], header.origin[2]),
       grid_(params.bins, params.radius),
       patches_(records.size()) {}
@@ -76,19 +76,24 @@ std::array<double, 2> lattice_shift(const SeedCell& cell) {
 
 }  // namespace
 
-double PatchReconstruction::spacing_of(const SeedRecord& r) const {
-  if (spacing_) return *spacing_;
-  return params_.radius * std::exp2(static_cast<double>(r.density_level) / kDensitySteps);
+double lattice_step(const SeedRecord& r, double radius, const OutputSampling& sampling) {
+  if (sampling.kind == OutputSampling::Kind::Uniform) return sampling.value;
+  const double stored = radius * std::exp2(static_cast<double>(r.density_level) / kDensitySteps);
+  return sampling.kind == OutputSampling::Kind::Scaled ? stored * sampling.value : stored;
 }
 
 void PatchReconstruction::prepare_sampling() {
   sampler_ = std::make_unique<SurfaceSampler>(patches_, grid_, sheet_tolerance(params_));
-  if (spacing_) {
-    for (std::uint64_t k = 0; k < kShiftsPerAxis * kShiftsPerAxis; ++k) sampler_->add_lattice(*spacing_, shift_of(k));
+  if (sampling_.kind == OutputSampling::Kind::Uniform) {
+    for (std::uint64_t k = 0; k < kShiftsPerAxis * kShiftsPerAxis; ++k)
+      sampler_->add_lattice(sampling_.value, shift_of(k));
     return;
   }
+  const bool shifted = !sampling_.is_stored();
   for (std::size_t i = 0; i < records_.size(); ++i)
-    if (patches_[i].emits) sampler_->add_lattice(spacing_of(records_[i]));
+    if (patches_[i].emits)
+      sampler_->add_lattice(spacing_of(records_[i]),
+                            shifted ? lattice_shift(records_[i].cell) : std::array<double, 2>{0, 0});
 }
 
 std::vector<std::uint8_t> PatchReconstruction::changed_by_silencing(
@@ -112,7 +117,7 @@ void PatchReconstruction::sample(std::size_t i, std::vector<double>& xyz) const 
   // owned area / spacing² on average (a 5 M city at 4 stored spacings:
   // 389,065 points rather than 408,279). The stored density keeps the
   // lattice of docs/format.md, which the encoder rebuilds.
-  const std::array<double, 2> shift = spacing_ ? lattice_shift(r.cell) : std::array<double, 2>{0, 0};
+  const std::array<double, 2> shift = sampling_.is_stored() ? std::array<double, 2>{0, 0} : lattice_shift(r.cell);
   sampler_->sample(i, spacing_of(r), xyz, shift);
   // Keep only the region's points, compacting in place.
   std::size_t kept = first;

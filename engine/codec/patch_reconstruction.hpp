@@ -13,6 +13,7 @@
 #include <Eigen/Core>
 
 #include "engine/codec/codec_parameters.hpp"
+#include "engine/codec/output_sampling.hpp"
 #include "engine/codec/seed_record.hpp"
 #include "engine/codec/surface_sampler.hpp"
 #include "engine/codec/tile_header.hpp"
@@ -20,15 +21,19 @@
 
 namespace sspc::engine {
 
+// The step of seed r's lattice under `sampling` in a tile of patch radius
+// `radius`: its stored R · 2^(ℓ/8), that times a scale, or one step.
+double lattice_step(const SeedRecord& r, double radius, const OutputSampling& sampling);
+
 class PatchReconstruction {
  public:
   // dictionary and the records must outlive the reconstruction;
   // dictionary: k by d decoded atoms. Movable until prepare_sampling().
-  // spacing: the lattice step every seed samples at (the surface is
-  // continuous, so any step works); unset, each seed's own stored density.
+  // sampling: the lattice each seed samples its surface on (the surface is
+  // continuous, so any step works); by default each seed's stored density.
   PatchReconstruction(const CodecParameters& params, const Eigen::MatrixXd& dictionary,
                       const TileHeader& header, std::span<const SeedRecord> records,
-                      std::optional<double> spacing = std::nullopt);
+                      const OutputSampling& sampling = OutputSampling::stored());
 
   std::size_t seed_count() const { return records_.size(); }
   void rebuild_patches(std::size_t begin, std::size_t end);
@@ -47,13 +52,13 @@ class PatchReconstruction {
   const std::vector<DecodedPatch>& patches() const { return patches_; }
 
  private:
-  double spacing_of(const SeedRecord& r) const;
+  double spacing_of(const SeedRecord& r) const { return lattice_step(r, params_.radius, sampling_); }
 
   CodecParameters params_;  // a copy: a tile's own are made for it
   const Eigen::MatrixXd& dictionary_;
   TileHeader header_;
   std::span<const SeedRecord> records_;
-  std::optional<double> spacing_;
+  OutputSampling sampling_;
   Eigen::Vector3d origin_;
   RadialGrid grid_;
   std::vector<DecodedPatch> patches_;

@@ -26,14 +26,15 @@ CodecParameters parameters_of(const CodecParameters& params, const TileHeader& h
 // R · 2^(ℓ/8), 4 (R / spacing)² + 4 (docs/format.md); at a requested one,
 // whose lattice is shifted off the seed, (2 R / spacing + 2)², the square
 // around the disc.
-double lattice_bound(const SeedRecord& r, double radius, std::optional<double> spacing) {
-  if (spacing) return (2 * radius / *spacing + 2) * (2 * radius / *spacing + 2);
-  return 4 * std::exp2(-2.0 * r.density_level / kDensitySteps) + 4;
+double lattice_bound(const SeedRecord& r, double radius, const OutputSampling& sampling) {
+  if (sampling.is_stored()) return 4 * std::exp2(-2.0 * r.density_level / kDensitySteps) + 4;
+  const double across = 2 * radius / lattice_step(r, radius, sampling) + 2;
+  return across * across;
 }
 
 TileContent content_of(const CodecParameters& params, const Eigen::MatrixXd& dictionary,
                        std::span<const std::uint8_t> payload, const TileHeader& header,
-                       const std::string& context, std::optional<double> spacing) {
+                       const std::string& context, const OutputSampling& sampling) {
   if (dictionary.rows() != params.bins * params.bins || dictionary.cols() != params.atoms)
     throw Error(ErrorCode::Corrupted, context + ": dictionary does not match the parameters");
   TileContent content =
@@ -49,7 +50,7 @@ TileContent content_of(const CodecParameters& params, const Eigen::MatrixXd& dic
   // payload that would exceed what a tile may hold.
   double bound = static_cast<double>(direct + content.direct_filled);
   for (const SeedRecord& r : content.records)
-    if (!r.empty) bound += lattice_bound(r, params.radius, spacing);
+    if (!r.empty) bound += lattice_bound(r, params.radius, sampling);
   if (bound > kMaxTilePoints)
     throw Error(ErrorCode::LimitExceeded, context + ": densities ask for up to " +
                                               std::to_string(static_cast<std::uint64_t>(bound)) +
@@ -61,12 +62,12 @@ TileContent content_of(const CodecParameters& params, const Eigen::MatrixXd& dic
 
 TileDecoder::TileDecoder(const CodecParameters& params, const Eigen::MatrixXd& dictionary,
                          std::span<const std::uint8_t> payload, std::string context,
-                         std::optional<double> spacing)
+                         const OutputSampling& sampling)
     : header_(read_tile_header(payload, tile_header_layout(params), context)),
       params_(parameters_of(params, header_, context)),
-      spacing_(spacing),
-      content_(content_of(params_, dictionary, payload, header_, context, spacing)),
-      surface_(params_, dictionary, header_, content_.records, spacing) {}
+      sampling_(sampling),
+      content_(content_of(params_, dictionary, payload, header_, context, sampling)),
+      surface_(params_, dictionary, header_, content_.records, sampling) {}
 
 void TileDecoder::direct_points(std::vector<double>& xyz) const {
   const std::size_t first = xyz.size();
@@ -81,14 +82,22 @@ void TileDecoder::direct_points(std::vector<double>& xyz) const {
     clamp_to_region(header_, &content_.direct_xyz[i], p);
     xyz.insert(xyz.end(), {p[0], p[1], p[2]});
   }
-  // The filled points lie within a step of a coded one, so thinning to a
-  // spacing of a step or more would drop nearly all of them again: they are
-  // only made for a finer spacing.
-  if (content_.direct_filled > 0 && !(spacing_ && *spacing_ >= params_.direct_step)) {
-    const std::vector<double> coded(xyz.begin() + static_cast<std::ptrdiff_t>(first), xyz.end());
-    fill_direct_points(coded, content_.direct_filled, params_.direct_step, header_, xyz);
+  // The filled points lie within a step of a coded one, so a coarser
+  // output would drop nearly all of them again: they are only made at the
+  // stored density or a finer one, and a scaled thinning keeps as many more
+  // coded points as they would have been.
+  const std::size_t coded = xyz.size() / 3 - first / 3;
+  const bool coarser = (sampling_.kind == OutputSampling::Kind::Uniform && sampling_.value >= params_.direct_step) ||
+                       (sampling_.kind == OutputSampling::Kind::Scaled && sampling_.value > 1);
+  if (content_.direct_filled > 0 && !coarser) {
+    const std::vector<double> coded_xyz(xyz.begin() + static_cast<std::ptrdiff_t>(first), xyz.end());
+    fill_direct_points(coded_xyz, content_.direct_filled, params_.direct_step, header_, xyz);
   }
-  if (spacing_) thin_on_lattice(xyz, first / 3, *spacing_);
+  if (sampling_.kind == OutputSampling::Kind::Uniform) thin_on_lattice(xyz, first / 3, sampling_.value);
+  if (sampling_.kind == OutputSampling::Kind::Scaled && coarser && coded > 0) {
+    const double stood_for = static_cast<double>(coded + content_.direct_filled) / static_cast<double>(coded);
+    thin_in_order(xyz, first / 3, stood_for / (sampling_.value * sampling_.value));
+  }
 }
 
 }  // namespace sspc::engine

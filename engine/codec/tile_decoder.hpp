@@ -20,14 +20,12 @@ namespace sspc::engine {
 class TileDecoder {
  public:
   // dictionary: k by d decoded atoms; payload: tile header and streams;
-  // context names the tile in errors. spacing: the step between decoded
-  // points asked for (positive, finite): every seed samples its surface on a
-  // lattice of that step instead of its stored density, and the direct
-  // points are thinned to one per cell of that step (lattice_thinning.hpp);
-  // unset, the stored density.
+  // context names the tile in errors. sampling: the density asked for
+  // (output_sampling.hpp): the seeds' lattices, and which direct points
+  // are kept (lattice_thinning.hpp); by default the stored density.
   TileDecoder(const CodecParameters& params, const Eigen::MatrixXd& dictionary,
               std::span<const std::uint8_t> payload, std::string context,
-              std::optional<double> spacing = std::nullopt);
+              const OutputSampling& sampling = OutputSampling::stored());
   // Movable until prepare_sampling(): the reconstruction refers to the
   // records' buffer, which a move carries over.
   TileDecoder(TileDecoder&&) = default;
@@ -40,7 +38,7 @@ class TileDecoder {
   void sample(std::size_t i, std::vector<double>& xyz) const { surface_.sample(i, xyz); }
   // Appends the directly coded points, then the points the direct stream
   // stands for beyond them (direct_fill.hpp), all inside the region; at a
-  // requested spacing, those of them the thinning keeps.
+  // requested density, those of them the thinning keeps.
   void direct_points(std::vector<double>& xyz) const;
   std::size_t direct_point_count() const { return content_.direct_count(); }
   std::size_t filled_point_count() const { return content_.direct_filled; }
@@ -54,7 +52,7 @@ class TileDecoder {
  private:
   TileHeader header_;
   CodecParameters params_;  // the container's, with the tile's own radius
-  std::optional<double> spacing_;
+  OutputSampling sampling_;
   TileContent content_;
   PatchReconstruction surface_;
 };

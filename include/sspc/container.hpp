@@ -29,6 +29,10 @@ struct ContainerInfo {
   std::size_t tiles = 0;
   double radius = 0;          // patch radius R, file units
   double target_error = 0;
+  // The input's median nearest-neighbour distance, the unit of a decode at
+  // another spacing (DecodeRequest::spacing); unset in files that do not
+  // store it.
+  std::optional<double> input_spacing;
   std::optional<double> max_error;  // when every input point is bound within it
   bool keep_points = false;
   std::vector<AttributeInfo> attributes;

@@ -20,12 +20,14 @@ struct DecodeRequest {
   // Which attributes to give back: all (unset), none (empty: no attribute
   // byte is read), or these names.
   std::optional<std::vector<std::string>> attributes;
-  // The step between decoded points, in file units (`--spacing`), or the
-  // same request as points per unit area (`--points-per-unit-area`, 1 /
-  // spacing²); one or neither, positive and finite (else InvalidArgument).
-  // Unset: the density the encoder stored. A tile gives the same points
-  // whichever others are decoded; attributes are those of the nearest
-  // stored-density point (docs/library.md).
+  // Another density (docs/library.md, "Decoding at another density"): the
+  // output's median spacing in the measure of the input's own, which the
+  // file stores (`--spacing`: every region keeps (input spacing / S)² of its
+  // points), or one density everywhere (`--points-per-unit-area`, a lattice
+  // of step 1 / √D); one or neither, positive and finite (else
+  // InvalidArgument). Unset: the density the encoder stored. A tile gives
+  // the same points whichever others are decoded; attributes are those of
+  // the nearest stored-density point.
   std::optional<double> spacing;
   std::optional<double> points_per_unit_area;
   bool skip_corrupt = false;  // decode the tiles that pass their checks, leave out the others

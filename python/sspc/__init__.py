@@ -71,8 +71,11 @@ def decompress(data_or_path, bbox=None, tiles=None, *, attributes=None, skip_cor
     float64 (a float PLY holds them rounded to float32). ``bbox`` or
     ``tiles`` decode only part of the file, reading only the tiles needed;
     ``attributes``: "all" (default), "none" or a list of names.
-    ``spacing`` (file units) or ``points_per_unit_area``: decode at that
-    density rather than the stored one, as ``sspc decompress --spacing``.
+    ``spacing`` (file units, in the measure of the input's own median
+    nearest-neighbour distance, ``Container(path).info["input_spacing"]``:
+    twice it keeps a quarter of the points) or ``points_per_unit_area`` (one
+    lattice everywhere): decode at that density rather than the stored one,
+    as ``sspc decompress --spacing`` / ``--points-per-unit-area``.
     """
     options = _options(bbox=bbox, tiles=tiles, attributes=attributes, skip_corrupt=skip_corrupt,
                        spacing=spacing, points_per_unit_area=points_per_unit_area, threads=threads)

@@ -35,12 +35,20 @@ bool identical(const CodecParameters& a, const CodecParameters& b) {
          a.dictionary_bits == b.dictionary_bits && same_bits(a.direct_error, b.direct_error) &&
          same_bits(a.direct_step, b.direct_step) && a.error_bound == b.error_bound &&
          a.tile_radius_scales == b.tile_radius_scales && a.direct_sweeps == b.direct_sweeps &&
-         a.kept_points == b.kept_points && a.direct_point_fill == b.direct_point_fill;
+         a.kept_points == b.kept_points && a.direct_point_fill == b.direct_point_fill &&
+         same_bits(a.input_spacing, b.input_spacing);
 }
 
 // Derived parameters as the builds before filled direct points wrote them.
 CodecParameters unfilled(CodecParameters p) {
   p.direct_point_fill = false;
+  p.input_spacing = 0;
+  return p;
+}
+
+// Derived parameters as the builds before the input's spacing wrote them.
+CodecParameters without_spacing(CodecParameters p) {
+  p.input_spacing = 0;
   return p;
 }
 
@@ -150,26 +158,42 @@ TEST_CASE("version 3 and 4 parameters blobs give tiles of one radius, and no swe
   CHECK(identical(parse_parameters(bytes), v3));
   CHECK(serialize_parameters(v3) == bytes);
 
-  bytes[3] = 0x36;  // no such blob
+  bytes[3] = 0x37;  // no such blob
   CHECK_THROWS_AS(parse_parameters(bytes), sspc::Error);
 }
 
-TEST_CASE("derived parameters fill the direct points, as point mode 2 of an SPP5 blob", "[codec][parameters]") {
+TEST_CASE("derived parameters fill the direct points and store the input's spacing, as an SPP6 blob",
+          "[codec][parameters]") {
   const CodecParameters p = derive_parameters(grid_spacing(), CodecOptions{});
   REQUIRE(p.direct_point_fill);
   REQUIRE_FALSE(p.kept_points);
+  CHECK(p.input_spacing == grid_spacing().median_nn_distance);
   auto bytes = serialize_parameters(p);
-  CHECK(bytes[3] == 0x35);  // "SPP5"
-  CHECK(bytes.back() == 2);  // the point mode
+  CHECK(bytes[3] == 0x36);  // "SPP6"
   CHECK(identical(parse_parameters(bytes), p));
+  // The "SPP5" fields alone: the point mode last, no spacing.
+  std::vector<std::uint8_t> spp5(bytes.begin(), bytes.end() - 8);
+  spp5[3] = 0x35;
+  CHECK(spp5.back() == 2);  // the point mode
+  CHECK(identical(parse_parameters(spp5), without_spacing(p)));
+  CHECK(serialize_parameters(without_spacing(p)) == spp5);
   // The "SPP4" fields alone: the same parameters without the fill.
-  std::vector<std::uint8_t> spp4(bytes.begin(), bytes.end() - 1);
+  std::vector<std::uint8_t> spp4(spp5.begin(), spp5.end() - 1);
   spp4[3] = 0x34;
   CHECK(identical(parse_parameters(spp4), unfilled(p)));
   CHECK(serialize_parameters(unfilled(p)) == spp4);
   // A mode this build does not know.
-  bytes.back() = 3;
-  CHECK(sspc::test::error_code_of([&] { parse_parameters(bytes); }) == sspc::ErrorCode::VersionUnsupported);
+  std::vector<std::uint8_t> unknown_mode = spp5;
+  unknown_mode.back() = 3;
+  CHECK(sspc::test::error_code_of([&] { parse_parameters(unknown_mode); }) == sspc::ErrorCode::VersionUnsupported);
+  // A spacing that is not positive and finite, or missing, is corrupt.
+  for (const double bad : {0.0, -1.0, std::numeric_limits<double>::infinity(), std::nan("")}) {
+    std::vector<std::uint8_t> b = bytes;
+    std::memcpy(b.data() + b.size() - 8, &bad, 8);
+    CHECK(sspc::test::error_code_of([&] { parse_parameters(b); }) == sspc::ErrorCode::Corrupted);
+  }
+  std::vector<std::uint8_t> short_spacing(bytes.begin(), bytes.end() - 1);
+  CHECK_THROWS_AS(parse_parameters(short_spacing), sspc::Error);
   // Filled direct points need a direct layer with sweeps, and resampled points.
   CodecParameters kept = p;
   kept.kept_points = true;
@@ -178,6 +202,10 @@ TEST_CASE("derived parameters fill the direct points, as point mode 2 of an SPP5
   CodecParameters no_sweeps = p;
   no_sweeps.direct_sweeps = false;
   CHECK_THROWS_AS(sspc::engine::validate_parameters(no_sweeps), sspc::Error);
+  // The spacing is stored only with a point mode.
+  CodecParameters no_mode = unfilled(p);
+  no_mode.input_spacing = 0.01;
+  CHECK_THROWS_AS(sspc::engine::validate_parameters(no_mode), sspc::Error);
 }
 
 TEST_CASE("a tile's radius scale goes toward its own density in half octaves, within bounds",

@@ -11,6 +11,7 @@
 #include "engine/codec/lattice_thinning.hpp"
 #include "tests/codec/codec_test_support.hpp"
 
+using sspc::engine::thin_in_order;
 using sspc::engine::thin_on_lattice;
 
 TEST_CASE("thinning keeps the point nearest each cell's centre, in order", "[codec][thinning]") {
@@ -67,4 +68,33 @@ TEST_CASE("thinning points whose cells are too far apart to pack", "[codec][thin
   thin_on_lattice(xyz, 0, 0.001);
   const std::vector<double> want = {5000.0002, 0, 0, 0.0004, 0, 0};
   CHECK(xyz == want);
+}
+
+TEST_CASE("thinning in order keeps an even share of any run, after `first`", "[codec][thinning]") {
+  std::vector<double> xyz;
+  for (int i = 0; i < 1000; ++i) xyz.insert(xyz.end(), {double(i), 0.0, 0.0});
+  std::vector<double> quarter = xyz;
+  thin_in_order(quarter, 10, 0.25);
+  // The ten points before `first` stay; of the 990 after, 990 / 4 to within one.
+  REQUIRE(quarter.size() % 3 == 0);
+  const std::size_t kept = quarter.size() / 3 - 10;
+  CHECK(kept >= 247);
+  CHECK(kept <= 248);
+  for (int i = 0; i < 10; ++i) CHECK(quarter[3 * i] == i);
+  // Evenly: the kept points are four apart, in their order.
+  for (std::size_t k = 11; k < quarter.size() / 3; ++k) CHECK(quarter[3 * k] - quarter[3 * (k - 1)] == 4);
+  // A share of one or more keeps all, none keeps none after `first`.
+  std::vector<double> all = xyz;
+  thin_in_order(all, 0, 1.5);
+  CHECK(all == xyz);
+  std::vector<double> none = xyz;
+  thin_in_order(none, 3, 0);
+  CHECK(none.size() == 9);
+  // Any share: within one of n · share.
+  for (const double share : {0.1, 1.0 / 16, 0.37, 0.9}) {
+    std::vector<double> t = xyz;
+    thin_in_order(t, 0, share);
+    INFO(share);
+    CHECK(std::abs(static_cast<double>(t.size() / 3) - 1000 * share) <= 1);
+  }
 }

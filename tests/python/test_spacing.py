@@ -27,14 +27,18 @@ def stored_spacing(path):
 
 
 def test_four_times_the_spacing_gives_a_sixteenth(tiled_file):
-    spacing, full = stored_spacing(tiled_file)
-    coarse, _ = sspc.decompress(tiled_file, spacing=4 * spacing, attributes="none")
+    # A spacing is in the measure of the input's own, which the file stores.
+    unit = sspc.Container(tiled_file).info["input_spacing"]
+    assert unit is not None and unit > 0
+    full = len(sspc.decompress(tiled_file, attributes="none")[0])
+    coarse, _ = sspc.decompress(tiled_file, spacing=4 * unit, attributes="none")
     assert 0.75 * full / 16 <= len(coarse) <= 1.25 * full / 16, (len(coarse), full)
-    # The same request as a density (1 / spacing², back to a spacing within
-    # an ulp, so the points agree within rounding).
-    same, _ = sspc.decompress(tiled_file, points_per_unit_area=1 / (4 * spacing) ** 2, attributes="none")
-    assert same.shape == coarse.shape
-    np.testing.assert_allclose(same, coarse, rtol=0, atol=1e-9)
+
+
+def test_a_density_is_one_lattice_everywhere(tiled_file):
+    area_spacing, full = stored_spacing(tiled_file)
+    coarse, _ = sspc.decompress(tiled_file, points_per_unit_area=1 / (4 * area_spacing) ** 2, attributes="none")
+    assert 0.75 * full / 16 <= len(coarse) <= 1.25 * full / 16, (len(coarse), full)
 
 
 @pytest.mark.parametrize("factor", [3.0, 0.6])

@@ -1,6 +1,6 @@
-// Decoding at a requested spacing (`decompress --spacing`): the count
-// follows the spacing asked for on a synthetic surface whose stored
-// spacing is known, a tile decoded alone gives exactly its share of a
+// Decoding at a requested spacing (`decompress --spacing`, in the input's
+// own measure) or density (`--points-per-unit-area`): the count follows
+// the request on a synthetic surface, patches and direct points alike, a tile decoded alone gives exactly its share of a
 // full decode at a coarse and at a fine spacing (patches and direct points
 // both), a box query gives the crop (engine thinning:
 // tests/codec/lattice_thinning_test.cpp), attributes come from the nearest
@@ -14,7 +14,9 @@
 #include <string>
 #include <vector>
 
+#include "engine/codec/codec_parameters.hpp"
 #include "engine/geometry/kd_tree.hpp"
+#include "engine/metrics/normal_estimator.hpp"
 #include "error/error.hpp"
 #include "io/container_reader.hpp"
 #include "streaming/compressor.hpp"
@@ -71,8 +73,20 @@ struct SpacingFixture : sspc::test::PointFileFixture {
   }
 
   PointBlock decode_at(const std::string& in, std::optional<double> spacing, DecompressOptions o = {}) const {
-    o.spacing = spacing;
+    o.density.spacing = spacing;
     return decode(in, o);
+  }
+
+  PointBlock decode_at_density(const std::string& in, double points_per_unit_area) const {
+    DecompressOptions o;
+    o.density.points_per_unit_area = points_per_unit_area;
+    return decode(in, o);
+  }
+
+  double stored_input_spacing(const std::string& in) const {
+    const auto reader = sspc::io::ContainerReader::open_file(dir.file(in));
+    const std::vector<std::uint8_t> bytes(reader.parameters().begin(), reader.parameters().end());
+    return sspc::engine::parse_parameters(bytes).input_spacing;
   }
 
   PointBlock decode_tile_by_tile(const std::string& in, double spacing) const {
@@ -91,22 +105,50 @@ struct SpacingFixture : sspc::test::PointFileFixture {
 
 }  // namespace
 
-TEST_CASE("spacing: four times the stored spacing gives a sixteenth of the points", "[streaming][spacing]") {
+TEST_CASE("spacing: four times the input's median spacing gives a sixteenth of the points",
+          "[streaming][spacing]") {
   const SpacingFixture f(relief_block(200, 301));
   f.compress("s.sspc", 12000);
+  // The unit is the input's own median nearest-neighbour distance, as a
+  // user measures it (a jittered grid's is well under its step), and the
+  // file stores the encoder's measure of it.
+  const double m = sspc::engine::median_nn_spacing(f.points.xyz);
+  const double stored = f.stored_input_spacing("s.sspc");
+  INFO("input median spacing " << m << ", stored " << stored);
+  REQUIRE(m > 0);
+  REQUIRE(m < 0.9 * kInputSpacing);
+  CHECK(stored == Approx(m).epsilon(0.05));
   const double full = static_cast<double>(f.decode_at("s.sspc", std::nullopt).size());
   REQUIRE(full > 0.9 * static_cast<double>(f.points.size()));
-  const double coarse = static_cast<double>(f.decode_at("s.sspc", 4 * kInputSpacing).size());
+  const double coarse = static_cast<double>(f.decode_at("s.sspc", 4 * m).size());
   INFO("full " << full << ", at 4x the spacing " << coarse);
   CHECK(coarse >= 0.75 * full / 16);
   CHECK(coarse <= 1.25 * full / 16);
-  // Finer than stored works too: the surface is continuous.
-  const double fine = static_cast<double>(f.decode_at("s.sspc", 0.5 * kInputSpacing).size());
+  // Finer than the input works too: the surface is continuous.
+  const double fine = static_cast<double>(f.decode_at("s.sspc", 0.5 * m).size());
   INFO("at half the spacing " << fine);
   CHECK(fine >= 0.75 * 4 * full);
   CHECK(fine <= 1.25 * 4 * full);
-  // The same request as a density.
-  CHECK(sspc::streaming::requested_spacing(std::nullopt, 1 / 16.0) == 4.0);
+  // A density is one lattice everywhere: a square of side 4 per point over
+  // the relief's 200 x 200 (a little more surface than that, for its slopes).
+  const double lattice = static_cast<double>(f.decode_at_density("s.sspc", 1 / 16.0).size());
+  INFO("at 1/16 point per unit area " << lattice);
+  CHECK(lattice >= 0.9 * 200 * 200 / 16.0);
+  CHECK(lattice <= 1.3 * 200 * 200 / 16.0);
+}
+
+TEST_CASE("spacing: a scaled density thins the direct points by the same share", "[streaming][spacing]") {
+  const SpacingFixture f(relief_block(200, 303));
+  // A tight bound sends many points to the direct layer.
+  const CompressionReport r = f.compress("d.sspc", 100000, 0.15);
+  REQUIRE(r.direct_points > 2000);
+  const double m = f.stored_input_spacing("d.sspc");
+  REQUIRE(m > 0);
+  const double full = static_cast<double>(f.decode_at("d.sspc", std::nullopt).size());
+  const double coarse = static_cast<double>(f.decode_at("d.sspc", 3 * m).size());
+  INFO("direct " << r.direct_points << ", full " << full << ", at 3x " << coarse);
+  CHECK(coarse >= 0.8 * full / 9);
+  CHECK(coarse <= 1.2 * full / 9);
 }
 
 TEST_CASE("spacing: every tile decodes alone to its share of the full decode, coarse and fine",
@@ -185,17 +227,18 @@ TEST_CASE("spacing: attributes are those of the nearest stored-density point of 
 }
 
 TEST_CASE("spacing: bad requests are refused before any output", "[streaming][spacing]") {
-  using sspc::streaming::requested_spacing;
-  CHECK_THROWS_AS(requested_spacing(1.0, 1.0), sspc::Error);
+  using sspc::streaming::checked_density;
+  CHECK_THROWS_AS(checked_density(1.0, 1.0), sspc::Error);
   for (const double bad : {0.0, -1.0, std::numeric_limits<double>::infinity(), std::nan("")}) {
     INFO(bad);
-    CHECK_THROWS_AS(requested_spacing(bad, std::nullopt), sspc::Error);
-    CHECK_THROWS_AS(requested_spacing(std::nullopt, bad), sspc::Error);
+    CHECK_THROWS_AS(checked_density(bad, std::nullopt), sspc::Error);
+    CHECK_THROWS_AS(checked_density(std::nullopt, bad), sspc::Error);
   }
-  CHECK(requested_spacing(std::nullopt, std::nullopt) == std::nullopt);
-  CHECK(requested_spacing(0.25, std::nullopt) == 0.25);
+  CHECK_FALSE(checked_density(std::nullopt, std::nullopt).given());
+  CHECK(checked_density(0.25, std::nullopt).spacing == 0.25);
+  CHECK(checked_density(std::nullopt, 4.0).points_per_unit_area == 4.0);
   try {
-    requested_spacing(1.0, 2.0);
+    checked_density(1.0, 2.0);
   } catch (const sspc::Error& e) {
     CHECK(e.code() == sspc::ErrorCode::InvalidArgument);
   }
@@ -205,7 +248,7 @@ TEST_CASE("spacing: bad requests are refused before any output", "[streaming][sp
   DecompressOptions o;
   o.input = f.dir.file("e.sspc");
   o.output = f.dir.file("e.ply");
-  o.spacing = -2;
+  o.density.spacing = -2;
   try {
     sspc::streaming::decompress_file(o);
     FAIL("a negative spacing was decoded");

@@ -65,7 +65,9 @@ TEST_CASE("a tile codes to the same bytes, attributes too, whatever the order of
   const engine::PointKdTree tree(cloud.xyz);
   context.params = engine::derive_parameters(engine::estimate_spacing(tree), {});
   const engine::RadialGrid grid(context.params.bins, context.params.radius);
-  context.atoms = engine::analytic_atoms(grid).leftCols(context.params.atoms);
+  // The analytic atoms are six: the dictionary is all of them.
+  context.atoms = engine::analytic_atoms(grid);
+  context.params.atoms = static_cast<int>(context.atoms.cols());
   context.params.sparsity = std::min(context.params.sparsity, context.params.atoms);
   context.frame.bbox_min = {-1, -1, -10};
   context.frame.bbox_max = {71, 71, 10};
