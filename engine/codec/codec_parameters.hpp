@@ -12,9 +12,9 @@ namespace sspc::engine {
 inline constexpr int kDefaultAtoms = 12;
 inline constexpr int kDefaultSparsity = 8;
 
-// How far a larger --error still widens R (derive_parameters). The
-// encoder's alone: the parameters blob has no field for it (docs/format.md),
-// so parameters parsed from a file have stop_known false.
+// How far a larger --error still widens R (derive_parameters). Stored from
+// parameters "SPP6" on (docs/format.md); parameters parsed from an older
+// blob have stop_known false.
 struct RadiusGrowth {
   // R over the density's radius (about bins^2 points per patch) that
   // --error asked for (radius_growth_for_error); 1 with --radius. Each tile
@@ -69,7 +69,12 @@ struct CodecParameters {
   // so that the output keeps the input's density there too (parameters
   // "SPP5", point mode 2; needs direct_sweeps, not with kept_points).
   bool direct_point_fill = false;
-  RadiusGrowth radius_growth;  // not stored: see RadiusGrowth
+  // The input's median distance from a point to its nearest other one, as
+  // the encoder measured it (parameters "SPP6"): the unit of a decode at
+  // another spacing (output_sampling.hpp). 0: not stored (files before it,
+  // and kept points).
+  double input_spacing = 0;
+  RadiusGrowth radius_growth;  // stored with the input's spacing ("SPP6")
 };
 
 // What the user may set; unset values follow from the data.

@@ -92,7 +92,7 @@ TEST_CASE("info rate floor: at and past the radius cap the floor is the cap's er
   }
 }
 
-TEST_CASE("info rate floor: a given radius is a floor at any error, a file's parameters say what holds with R held",
+TEST_CASE("info rate floor: a given radius is a floor at any error, a file's parameters say where R stops, an older file's what holds with R held",
           "[tools][rate_floor]") {
   const CodedBytes b = low_rate_bytes(200);
   CodecOptions o;
@@ -104,7 +104,14 @@ TEST_CASE("info rate floor: a given radius is a floor at any error, a file's par
   CHECK(g.floor);
   CHECK(says(rate_floor_text(given, b, g), "R does not follow --error (--radius)"));
 
-  const CodecParameters parsed = engine::parse_parameters(engine::serialize_parameters(at_error(16)));
+  // A file's parameters carry the growth ("SPP6"): the same reach as the encoder's.
+  const CodecParameters stored = engine::parse_parameters(engine::serialize_parameters(at_error(16)));
+  CHECK(error_reach(stored, b).radius == RadiusReach::Growing);
+  CHECK(stored.radius_growth.stop_error == at_error(16).radius_growth.stop_error);
+  // An older file's ("SPP5") do not.
+  CodecParameters older = at_error(16);
+  older.input_spacing = 0;
+  const CodecParameters parsed = engine::parse_parameters(engine::serialize_parameters(older));
   const ErrorReach u = error_reach(parsed, b);
   CHECK(u.radius == RadiusReach::Unknown);
   CHECK(u.bytes == 200);
