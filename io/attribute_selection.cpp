@@ -7,20 +7,13 @@
 namespace sspc::io {
 namespace {
 
-class SelectedAttributeReader final : public PointReader {
+class SelectedAttributeReader final : public FilteringReader {
  public:
   SelectedAttributeReader(std::unique_ptr<PointReader> inner, std::vector<std::size_t> kept)
-      : inner_(std::move(inner)), kept_(std::move(kept)) {
+      : FilteringReader(std::move(inner)), kept_(std::move(kept)) {
     for (std::size_t k : kept_) fields_.push_back(inner_->attribute_fields()[k]);
   }
-  const std::string& path() const override { return inner_->path(); }
-  std::uint64_t point_count() const override { return inner_->point_count(); }
-  bool has_normals() const override { return inner_->has_normals(); }
-  bool float_coordinates() const override { return inner_->float_coordinates(); }
   const std::vector<AttributeField>& attribute_fields() const override { return fields_; }
-  std::vector<std::string> dropped_fields() const override { return inner_->dropped_fields(); }
-  std::vector<std::string> notes() const override { return inner_->notes(); }
-  const SourceMetadata& metadata() const override { return inner_->metadata(); }
 
   std::size_t read(PointBlock& block, std::size_t max_points) override {
     const std::size_t n = inner_->read(scratch_, max_points);
@@ -36,7 +29,6 @@ class SelectedAttributeReader final : public PointReader {
   }
 
  private:
-  std::unique_ptr<PointReader> inner_;
   std::vector<std::size_t> kept_;
   std::vector<AttributeField> fields_;
   PointBlock scratch_;

@@ -3,6 +3,7 @@
 // a time, so callers never need the whole file in memory.
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -74,6 +75,28 @@ class PointReader {
   // reads the file in shares checks their records summed against it
   // (streaming/bucketing_exchange.hpp).
   virtual std::optional<DeclaredLines> declared_lines() const { return std::nullopt; }
+};
+
+// A reader that changes what another gives (a crop, a range, a choice of
+// attributes, a count) and otherwise describes the file as that one does:
+// path, counts, normals, fields, notes and metadata are its inner reader's
+// unless a derived class says otherwise. Positioning (start_at, text bytes,
+// chunks) is not passed on: a filter reads from where its inner reader is.
+class FilteringReader : public PointReader {
+ public:
+  explicit FilteringReader(std::unique_ptr<PointReader> inner) : inner_(std::move(inner)) {}
+
+  const std::string& path() const override { return inner_->path(); }
+  std::uint64_t point_count() const override { return inner_->point_count(); }
+  bool has_normals() const override { return inner_->has_normals(); }
+  bool float_coordinates() const override { return inner_->float_coordinates(); }
+  const std::vector<AttributeField>& attribute_fields() const override { return inner_->attribute_fields(); }
+  std::vector<std::string> dropped_fields() const override { return inner_->dropped_fields(); }
+  std::vector<std::string> notes() const override { return inner_->notes(); }
+  const SourceMetadata& metadata() const override { return inner_->metadata(); }
+
+ protected:
+  std::unique_ptr<PointReader> inner_;
 };
 
 // Reads every remaining point of `reader` into one block.

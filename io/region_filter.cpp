@@ -7,17 +7,10 @@
 namespace sspc::io {
 namespace {
 
-class CroppedReader final : public PointReader {
+class CroppedReader final : public FilteringReader {
  public:
-  CroppedReader(std::unique_ptr<PointReader> inner, const RegionBox& box) : inner_(std::move(inner)), box_(box) {}
-  const std::string& path() const override { return inner_->path(); }
-  std::uint64_t point_count() const override { return inner_->point_count(); }
-  bool has_normals() const override { return inner_->has_normals(); }
-  bool float_coordinates() const override { return inner_->float_coordinates(); }
-  const std::vector<AttributeField>& attribute_fields() const override { return inner_->attribute_fields(); }
-  std::vector<std::string> dropped_fields() const override { return inner_->dropped_fields(); }
-  std::vector<std::string> notes() const override { return inner_->notes(); }
-  const SourceMetadata& metadata() const override { return inner_->metadata(); }
+  CroppedReader(std::unique_ptr<PointReader> inner, const RegionBox& box)
+      : FilteringReader(std::move(inner)), box_(box) {}
 
   // Reads on until a block keeps at least one point: a 0 must mean the end.
   std::size_t read(PointBlock& block, std::size_t max_points) override {
@@ -32,7 +25,6 @@ class CroppedReader final : public PointReader {
   }
 
  private:
-  std::unique_ptr<PointReader> inner_;
   RegionBox box_;
   PointBlock scratch_;
 };

@@ -67,10 +67,10 @@ std::uint64_t within(const Place& place, std::size_t file, std::uint64_t length)
   return place.at;
 }
 
-class RangeReader final : public PointReader {
+class RangeReader final : public FilteringReader {
  public:
   RangeReader(std::unique_ptr<PointReader> inner, RecordRange range)
-      : inner_(std::move(inner)), range_(range), by_bytes_(inner_->text_bytes() > 0) {
+      : FilteringReader(std::move(inner)), range_(range), by_bytes_(inner_->text_bytes() > 0) {
     const std::uint64_t length = by_bytes_ ? inner_->text_bytes() : inner_->point_count();
     if (range.last < range.first || range.last > length)
       throw Error(ErrorCode::InvalidArgument, inner_->path() + ": " + (by_bytes_ ? "bytes " : "points ") +
@@ -83,14 +83,7 @@ class RangeReader final : public PointReader {
     else inner_->start_at(range.first);
   }
 
-  const std::string& path() const override { return inner_->path(); }
   std::uint64_t point_count() const override { return by_bytes_ ? 0 : range_.size(); }
-  bool has_normals() const override { return inner_->has_normals(); }
-  bool float_coordinates() const override { return inner_->float_coordinates(); }
-  const std::vector<AttributeField>& attribute_fields() const override { return inner_->attribute_fields(); }
-  std::vector<std::string> dropped_fields() const override { return inner_->dropped_fields(); }
-  std::vector<std::string> notes() const override { return inner_->notes(); }
-  const SourceMetadata& metadata() const override { return inner_->metadata(); }
 
   std::size_t read(PointBlock& block, std::size_t max_points) override {
     // Lines go on to the end of those of the range, however many they are.
@@ -107,25 +100,16 @@ class RangeReader final : public PointReader {
   }
 
  private:
-  std::unique_ptr<PointReader> inner_;
   RecordRange range_;
   bool by_bytes_ = false;
   std::uint64_t done_ = 0;
 };
 
-class CountingReader final : public PointReader {
+class CountingReader final : public FilteringReader {
  public:
   CountingReader(std::unique_ptr<PointReader> inner, std::uint64_t& records)
-      : inner_(std::move(inner)), records_(records) {}
+      : FilteringReader(std::move(inner)), records_(records) {}
 
-  const std::string& path() const override { return inner_->path(); }
-  std::uint64_t point_count() const override { return inner_->point_count(); }
-  bool has_normals() const override { return inner_->has_normals(); }
-  bool float_coordinates() const override { return inner_->float_coordinates(); }
-  const std::vector<AttributeField>& attribute_fields() const override { return inner_->attribute_fields(); }
-  std::vector<std::string> dropped_fields() const override { return inner_->dropped_fields(); }
-  std::vector<std::string> notes() const override { return inner_->notes(); }
-  const SourceMetadata& metadata() const override { return inner_->metadata(); }
 
   std::size_t read(PointBlock& block, std::size_t max_points) override {
     const std::size_t n = inner_->read(block, max_points);
@@ -134,7 +118,6 @@ class CountingReader final : public PointReader {
   }
 
  private:
-  std::unique_ptr<PointReader> inner_;
   std::uint64_t& records_;
 };
 
