@@ -44,6 +44,18 @@ constexpr double kCoverageMargin = 0.99;
 // cells per sampled point than the point's own test does.
 constexpr double kSampleReach = 4;
 
+// The surface's grid answers, per input point, the nearest surface point
+// within the direct error or 4 of them, and whether any lies within the
+// direct error. Its cells are at most the direct error's, and at most this
+// many times the surface's median spacing in radius: the direct error grows
+// as --error does, the spacing only as R (its square root, to 8x), so cells
+// of the direct error held thousands of surface points each at a large
+// --error, all read by every input point (kitti at 128x its noise: 97 % of
+// the encode time). The nearest-point query reads rings of cells until no
+// nearer point can lie beyond (PointHashGrid::nearest), which over cells of
+// a few spacings are the few around the point.
+constexpr double kSurfaceCellSpacings = 2;
+
 // A patch with more than this share of its points off the input is
 // refused. Measured over 0.5, 0.25 and 0.1: the smallest gave the best D2 on
 // street, airborne and object scans alike (the spurious sheets went) at no
@@ -136,6 +148,18 @@ bool strong_structure(std::span<const double> xyz, const Nearest& n, const doubl
 }
 
 }  // namespace
+
+double surface_grid_radius(const CodecParameters& params, std::span<const SeedRecord> records,
+                           std::span<const std::uint8_t> refused) {
+  std::vector<std::int32_t> levels;
+  for (std::size_t i = 0; i < records.size(); ++i)
+    if (!records[i].empty && !(i < refused.size() && refused[i])) levels.push_back(records[i].density_level);
+  if (levels.empty()) return params.direct_error;
+  const auto median = levels.begin() + static_cast<std::ptrdiff_t>(levels.size() / 2);
+  std::nth_element(levels.begin(), median, levels.end());
+  const double spacing = params.radius * std::exp2(static_cast<double>(*median) / kDensitySteps);
+  return std::min(params.direct_error, kSurfaceCellSpacings * spacing);
+}
 
 bool density_level(const PatchSamples& samples, double radius, std::int32_t& level) {
   const double area = support_area(samples.support) * radius * radius;
@@ -294,7 +318,8 @@ void TileEncoder::set_surface(std::span<const std::span<const double>> parts, co
   // Judging is over: the input's grid goes, and the surface lives on only
   // in its own grid.
   input_grid_.reset();
-  if (params_.direct_step > 0) surface_grid_ = std::make_unique<PointHashGrid>(parts, params_.direct_error, run);
+  if (params_.direct_step > 0)
+    surface_grid_ = std::make_unique<PointHashGrid>(parts, surface_grid_radius(params_, records_, refused_), run);
   const std::size_t stride = SampledError::kErrorSampleStride;
   sampled_distance_.assign(params_.direct_step > 0 ? (own_points_ + stride - 1) / stride : 0,
                            std::numeric_limits<double>::infinity());
@@ -322,10 +347,10 @@ void TileEncoder::find_nearest_surface(std::size_t begin, std::size_t end) {
   if (!surface_grid_ || nearest_surface_.empty()) return;
   const std::span<const double> xyz = extractor_.points();
   const double covered = kCoverageMargin * params_.direct_error;
-  std::vector<Neighbour> nearest;
-  for (std::size_t i = begin; i < end; ++i)
-    nearest_surface_[i] =
-        surface_grid_->nearest_within(&xyz[3 * i], covered, 1, nearest) > 0 ? nearest[0].index : kNoSurfacePoint;
+  for (std::size_t i = begin; i < end; ++i) {
+    const std::optional<Neighbour> nearest = surface_grid_->nearest(&xyz[3 * i], covered);
+    nearest_surface_[i] = nearest ? nearest->index : kNoSurfacePoint;
+  }
 }
 
 std::vector<std::uint8_t> TileEncoder::balance_density(std::span<const std::size_t> seed_ends) {
@@ -348,15 +373,14 @@ void TileEncoder::find_direct_points(std::size_t begin, std::size_t end) {
   if (params_.direct_step <= 0) return;
   const std::span<const double> xyz = extractor_.points();
   const double covered = kCoverageMargin * params_.direct_error;
-  std::vector<Neighbour> nearest;
   for (std::size_t i = begin; i < end; ++i) {
     const double* p = &xyz[3 * i];
     if (i % SampledError::kErrorSampleStride == 0) {
       // Distinct slots per sampled point: ranges run in parallel.
       const double reach = kSampleReach * params_.direct_error;
+      const std::optional<Neighbour> nearest = surface_grid_->nearest(p, reach);
       sampled_distance_[i / SampledError::kErrorSampleStride] =
-          surface_grid_->nearest_within(p, reach, 1, nearest) > 0 ? std::sqrt(nearest[0].squared_distance)
-                                                                 : std::numeric_limits<double>::infinity();
+          nearest ? std::sqrt(nearest->squared_distance) : std::numeric_limits<double>::infinity();
     }
     if (surface_grid_->any_within(p, covered)) continue;
     if (params_.error_bound || keep_every_miss_) {

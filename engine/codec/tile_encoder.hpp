@@ -140,6 +140,12 @@ class TileEncoder {
   std::vector<std::uint32_t> nearest_surface_;  // per own point, while densities are balanced
 };
 
+// The radius the surface's grid is built for (its cells are twice it): the
+// direct error, or a small multiple of the median spacing of the patches
+// that emit (not empty, not refused) where that is less.
+double surface_grid_radius(const CodecParameters& params, std::span<const SeedRecord> records,
+                           std::span<const std::uint8_t> refused);
+
 // Output lattice spacing level of a patch with `inliers` points over its
 // support (tangent-plane area), so decoded density follows the input's: the
 // first guess, which balance_density corrects where patches overlap.
