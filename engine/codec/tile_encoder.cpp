@@ -44,18 +44,6 @@ constexpr double kCoverageMargin = 0.99;
 // cells per sampled point than the point's own test does.
 constexpr double kSampleReach = 4;
 
-// The surface's grid answers, per input point, the nearest surface point
-// within the direct error or 4 of them, and whether any lies within the
-// direct error. Its cells are at most the direct error's, and at most this
-// many times the surface's median spacing in radius: the direct error grows
-// as --error does, the spacing only as R (its square root, to 8x), so cells
-// of the direct error held thousands of surface points each at a large
-// --error, all read by every input point (kitti at 128x its noise: 97 % of
-// the encode time). The nearest-point query reads rings of cells until no
-// nearer point can lie beyond (PointHashGrid::nearest), which over cells of
-// a few spacings are the few around the point.
-constexpr double kSurfaceCellSpacings = 2;
-
 // A patch with more than this share of its points off the input is
 // refused. Measured over 0.5, 0.25 and 0.1: the smallest gave the best D2 on
 // street, airborne and object scans alike (the spurious sheets went) at no
@@ -148,18 +136,6 @@ bool strong_structure(std::span<const double> xyz, const Nearest& n, const doubl
 }
 
 }  // namespace
-
-double surface_grid_radius(const CodecParameters& params, std::span<const SeedRecord> records,
-                           std::span<const std::uint8_t> refused) {
-  std::vector<std::int32_t> levels;
-  for (std::size_t i = 0; i < records.size(); ++i)
-    if (!records[i].empty && !(i < refused.size() && refused[i])) levels.push_back(records[i].density_level);
-  if (levels.empty()) return params.direct_error;
-  const auto median = levels.begin() + static_cast<std::ptrdiff_t>(levels.size() / 2);
-  std::nth_element(levels.begin(), median, levels.end());
-  const double spacing = params.radius * std::exp2(static_cast<double>(*median) / kDensitySteps);
-  return std::min(params.direct_error, kSurfaceCellSpacings * spacing);
-}
 
 bool density_level(const PatchSamples& samples, double radius, std::int32_t& level) {
   const double area = support_area(samples.support) * radius * radius;
@@ -283,13 +259,13 @@ void TileEncoder::start_reconstruction(const Eigen::MatrixXd& dictionary, const 
   direct_.assign(own_points_, 0);
   if (params_.direct_step > 0) nearest_surface_.assign(own_points_, kNoSurfacePoint);
   if (params_.direct_step > 0)
-    input_grid_ = std::make_unique<PointHashGrid>(extractor_.points(), params_.direct_error, run);
+    input_index_ = std::make_unique<RadiusIndex>(extractor_.points(), params_.direct_error, run);
 }
 
 void TileEncoder::judge_patch(std::size_t i, std::span<const double> points) {
   if (params_.direct_step <= 0 || points.empty()) return;
   std::size_t far = 0;
-  for (std::size_t p = 0; p < points.size(); p += 3) far += !input_grid_->any_within(&points[p], params_.direct_error);
+  for (std::size_t p = 0; p < points.size(); p += 3) far += !input_index_->any_within(&points[p], params_.direct_error);
   if (static_cast<double>(far) > kMisfitShare * static_cast<double>(points.size() / 3)) {
     refused_[i] = 1;
     reconstruction_->silence(i);
@@ -315,11 +291,10 @@ std::vector<std::uint8_t> TileEncoder::patches_changed_by_refusals() const {
 }
 
 void TileEncoder::set_surface(std::span<const std::span<const double>> parts, const PieceRunner& run) {
-  // Judging is over: the input's grid goes, and the surface lives on only
-  // in its own grid.
-  input_grid_.reset();
-  if (params_.direct_step > 0)
-    surface_grid_ = std::make_unique<PointHashGrid>(parts, surface_grid_radius(params_, records_, refused_), run);
+  // Judging is over: the input's index goes, and the surface lives on only
+  // in its own index.
+  input_index_.reset();
+  if (params_.direct_step > 0) surface_index_ = std::make_unique<RadiusIndex>(parts, params_.direct_error, run);
   const std::size_t stride = SampledError::kErrorSampleStride;
   sampled_distance_.assign(params_.direct_step > 0 ? (own_points_ + stride - 1) / stride : 0,
                            std::numeric_limits<double>::infinity());
@@ -344,11 +319,12 @@ double TileEncoder::uncovered_points_nearby() const {
 }
 
 void TileEncoder::find_nearest_surface(std::size_t begin, std::size_t end) {
-  if (!surface_grid_ || nearest_surface_.empty()) return;
+  if (!surface_index_ || nearest_surface_.empty()) return;
   const std::span<const double> xyz = extractor_.points();
   const double covered = kCoverageMargin * params_.direct_error;
+  std::vector<Neighbour> scratch;
   for (std::size_t i = begin; i < end; ++i) {
-    const std::optional<Neighbour> nearest = surface_grid_->nearest(&xyz[3 * i], covered);
+    const std::optional<Neighbour> nearest = surface_index_->nearest_within(&xyz[3 * i], covered, scratch);
     nearest_surface_[i] = nearest ? nearest->index : kNoSurfacePoint;
   }
 }
@@ -373,16 +349,17 @@ void TileEncoder::find_direct_points(std::size_t begin, std::size_t end) {
   if (params_.direct_step <= 0) return;
   const std::span<const double> xyz = extractor_.points();
   const double covered = kCoverageMargin * params_.direct_error;
+  std::vector<Neighbour> scratch;
   for (std::size_t i = begin; i < end; ++i) {
     const double* p = &xyz[3 * i];
     if (i % SampledError::kErrorSampleStride == 0) {
       // Distinct slots per sampled point: ranges run in parallel.
       const double reach = kSampleReach * params_.direct_error;
-      const std::optional<Neighbour> nearest = surface_grid_->nearest(p, reach);
+      const std::optional<Neighbour> nearest = surface_index_->nearest_within(p, reach, scratch);
       sampled_distance_[i / SampledError::kErrorSampleStride] =
           nearest ? std::sqrt(nearest->squared_distance) : std::numeric_limits<double>::infinity();
     }
-    if (surface_grid_->any_within(p, covered)) continue;
+    if (surface_index_->any_within(p, covered)) continue;
     if (params_.error_bound || keep_every_miss_) {
       direct_[i] = 1;
       continue;
@@ -419,7 +396,7 @@ SampledError TileEncoder::sampled_error(bool direct_kept) const {
 }
 
 EncodedTile TileEncoder::finish(const PieceRunner& run) {
-  surface_grid_.reset();  // every point is judged
+  surface_index_.reset();  // every point is judged
   // Seeds without points neither emit nor compete: leaving them out decodes
   // to the same points.
   std::vector<DirectCell> point_cells = direct_point_cells();

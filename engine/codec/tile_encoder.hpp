@@ -28,6 +28,7 @@
 #include "engine/codec/tile_streams.hpp"
 #include "engine/dictionary/batch_omp.hpp"
 #include "engine/geometry/point_hash_grid.hpp"
+#include "engine/geometry/radius_index.hpp"
 #include "engine/piece_runner.hpp"
 
 namespace sspc::engine {
@@ -127,8 +128,8 @@ class TileEncoder {
   std::unique_ptr<PatchReconstruction> reconstruction_;
   // All the tile's points while patches are judged, then the surface,
   // each for queries of the direct error.
-  std::unique_ptr<PointHashGrid> input_grid_;
-  std::unique_ptr<PointHashGrid> surface_grid_;
+  std::unique_ptr<RadiusIndex> input_index_;
+  std::unique_ptr<RadiusIndex> surface_index_;
   bool keep_every_miss_ = false;  // outliers too sparse to matter
   // Per sampled own point (SampledError), its distance to the surface, or
   // +inf beyond the sample's reach; written by find_direct_points.
@@ -139,12 +140,6 @@ class TileEncoder {
   std::vector<std::uint8_t> refused_;  // per seed
   std::vector<std::uint32_t> nearest_surface_;  // per own point, while densities are balanced
 };
-
-// The radius the surface's grid is built for (its cells are twice it): the
-// direct error, or a small multiple of the median spacing of the patches
-// that emit (not empty, not refused) where that is less.
-double surface_grid_radius(const CodecParameters& params, std::span<const SeedRecord> records,
-                           std::span<const std::uint8_t> refused);
 
 // Output lattice spacing level of a patch with `inliers` points over its
 // support (tangent-plane area), so decoded density follows the input's: the

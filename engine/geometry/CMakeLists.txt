@@ -2,6 +2,7 @@ add_library(sspc_engine_geometry STATIC
   kd_tree.cpp
   nearest_point_grid.cpp
   point_hash_grid.cpp
+  radius_index.cpp
   nearest_points.cpp
   spacing_estimator.cpp
   surface_bending.cpp

@@ -48,6 +48,26 @@ struct CollectingResultSet : InclusiveRadius {
   std::size_t size() const { return out->size(); }
 };
 
+// The nearest so far, of equals the smallest index. nanoflann offers a
+// point only when it is strictly nearer than worstDist() and enters a branch
+// only when its bound is at most that: a little past the best keeps every
+// equal point on offer, however the bounds' sums round.
+struct NearestResultSet {
+  double radius_sq;
+  std::optional<std::pair<std::uint32_t, double>> best;
+  bool full() const { return true; }
+  double worstDist() const {
+    const double d = best ? best->second : radius_sq;
+    return std::nextafter(d * (1 + 1e-9), std::numeric_limits<double>::infinity());
+  }
+  bool addPoint(double dist, std::uint32_t index) {
+    if (dist <= radius_sq && (!best || dist < best->second || (dist == best->second && index < best->first)))
+      best = std::pair{index, dist};
+    return true;
+  }
+  std::size_t size() const { return best ? 1 : 0; }
+};
+
 }  // namespace
 
 PointKdTree::PointKdTree(std::span<const double> xyz) : xyz_(xyz) {
@@ -77,6 +97,14 @@ bool PointKdTree::any_within(const double* query, double radius) const {
   AnyResultSet results{{radius * radius}};
   index_->findNeighbors(results, query, nanoflann::SearchParams(32, 0, false));
   return results.found;
+}
+
+std::optional<std::pair<std::uint32_t, double>> PointKdTree::nearest_within(const double* query,
+                                                                            double radius) const {
+  if (size() == 0 || !(radius >= 0)) return std::nullopt;
+  NearestResultSet results{radius * radius, std::nullopt};
+  index_->findNeighbors(results, query, nanoflann::SearchParams(32, 0, false));
+  return results.best;
 }
 
 std::size_t PointKdTree::knn_search(const double* query, std::size_t k,

@@ -5,6 +5,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <span>
 #include <utility>
 #include <vector>
@@ -30,6 +31,11 @@ class PointKdTree {
   // Whether any point lies within `radius` of `query` (inclusive); stops at
   // the first one.
   bool any_within(const double* query, double radius) const;
+  // The nearest point within `radius` (inclusive), of equally near ones the
+  // one of smallest index, as (index, squared distance): the answer of every
+  // exact search that breaks ties by index (PointHashGrid::nearest_within
+  // with k = 1), at a cost that follows the distance to it, not the radius.
+  std::optional<std::pair<std::uint32_t, double>> nearest_within(const double* query, double radius) const;
   // The k nearest points, sorted by distance; returns how many were found.
   std::size_t knn_search(const double* query, std::size_t k,
                          std::uint32_t* indices, double* squared_distances) const;

@@ -257,74 +257,10 @@ std::size_t PointHashGrid::nearest_within(const double* query, double radius, st
   return within;
 }
 
-template <class Visit>
-void PointHashGrid::for_each_in_ring(const std::int64_t home[3], std::int64_t ring, const std::int64_t lo[3],
-                                     const std::int64_t hi[3], Visit&& visit) {
-  std::int64_t from[3], to[3];
-  for (int a = 0; a < 3; ++a) {
-    from[a] = std::max(lo[a], home[a] - ring);
-    to[a] = std::min(hi[a], home[a] + ring);
-    if (from[a] > to[a]) return;
-  }
-  std::int64_t c[3];
-  for (c[2] = from[2]; c[2] <= to[2]; ++c[2])
-    for (c[1] = from[1]; c[1] <= to[1]; ++c[1]) {
-      if (c[2] == home[2] - ring || c[2] == home[2] + ring || c[1] == home[1] - ring || c[1] == home[1] + ring) {
-        for (c[0] = from[0]; c[0] <= to[0]; ++c[0]) visit(c);
-        continue;
-      }
-      // Between the ring's faces along z and y (ring > 0 here): only its two x ends.
-      for (const std::int64_t x : {home[0] - ring, home[0] + ring})
-        if (x >= from[0] && x <= to[0]) {
-          c[0] = x;
-          visit(c);
-        }
-    }
-}
-
-std::optional<Neighbour> PointHashGrid::nearest(const double* query, double radius, std::size_t* points_read) const {
-  std::size_t read = 0;
-  std::optional<Neighbour> best;
-  const double r_sq = radius * radius;
-  const auto measure = [&](Span s) {
-    read += s.end - s.begin;
-    for (std::uint32_t k = s.begin; k < s.end; ++k) {
-      const double d = squared_distance(k, query);
-      const std::uint32_t index = order_[k];
-      if (d <= r_sq && (!best || d < best->squared_distance || (d == best->squared_distance && index < best->index)))
-        best = Neighbour{index, d};
-    }
-  };
-  std::int64_t lo[3], hi[3];
-  if (cell_range(query, radius, lo, hi)) {
-    // The query's cell, or the nearest one just outside [lo, hi] on an axis
-    // where the query lies beyond: a cell `ring` rings out from it lies at
-    // least ring - 1 cells from the query either way.
-    std::int64_t home[3];
-    std::int64_t last = 0;
-    for (int a = 0; a < 3; ++a) {
-      const double h = std::floor((query[a] - min_[a]) / cell_);
-      home[a] = static_cast<std::int64_t>(
-          std::clamp(h, static_cast<double>(lo[a] - 1), static_cast<double>(hi[a] + 1)));
-      last = std::max({last, hi[a] - home[a], home[a] - lo[a]});
-    }
-    // Past as many cells as the grid holds, every point costs less: the
-    // points are read once more, which finds the same nearest.
-    std::size_t cells = 0;
-    BlockLookup block;
-    for (std::int64_t ring = 0; ring <= last && cells <= starts_.size(); ++ring) {
-      // Less a little for the rounding of the cells' bounds and the sums.
-      const double gap = (static_cast<double>(ring - 1) - 1e-6) * cell_;
-      if (best && ring > 1 && gap * gap > best->squared_distance) break;
-      for_each_in_ring(home, ring, lo, hi, [&](const std::int64_t c[3]) {
-        ++cells;
-        measure(cell_points(c, block));
-      });
-    }
-    if (cells > starts_.size()) measure({0, static_cast<std::uint32_t>(size())});
-  }
-  if (points_read) *points_read = read;
-  return best;
+std::size_t PointHashGrid::occupied_cells() const {
+  std::size_t occupied = 0;
+  for (std::size_t k = 0; k + 1 < starts_.size(); ++k) occupied += starts_[k + 1] > starts_[k];
+  return occupied;
 }
 
 PointHashGrid::WithinCount PointHashGrid::count_within(const double* query, double radius) const {

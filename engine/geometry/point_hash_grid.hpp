@@ -17,7 +17,6 @@
 // index instead of a cache miss each.
 #include <cstddef>
 #include <cstdint>
-#include <optional>
 #include <span>
 #include <vector>
 
@@ -42,6 +41,10 @@ class PointHashGrid {
   PointHashGrid(std::span<const std::span<const double>> parts, double radius, const PieceRunner& run = {});
 
   std::size_t size() const { return order_.size(); }
+  // The points as the grid numbers them (its own copy for a grid over parts).
+  std::span<const double> points() const { return xyz_; }
+  // Cells that hold a point.
+  std::size_t occupied_cells() const;
   double cell_side() const { return cell_; }
 
   // Whether any point lies within `radius` (inclusive) of `query`.
@@ -55,14 +58,6 @@ class PointHashGrid {
   // points lie within the radius, k or not.
   std::size_t nearest_within(const double* query, double radius, std::size_t k,
                              std::vector<Neighbour>& out) const;
-  // The nearest point within `radius` (inclusive), equal ones by index:
-  // nearest_within's first with k = 1. It reads cells in rings around the
-  // query's own and stops once no ring further out can hold a nearer point,
-  // so its cost follows the distance to that point, not the radius: a wide
-  // radius over fine cells costs about what a narrow one does where a point
-  // lies near. points_read, when given, receives how many points it
-  // measured (what tests bound).
-  std::optional<Neighbour> nearest(const double* query, double radius, std::size_t* points_read = nullptr) const;
   // How many points lie within `radius` (inclusive) of `query`, and of
   // them how many at squared distance 0 (the query's own copies): what a
   // count of nearest_within's answer needs, without sorting it.
@@ -123,11 +118,6 @@ class PointHashGrid {
     std::uint32_t block = kNoBlock;
   };
   Span cell_points(const std::int64_t cell[3], BlockLookup& last) const;
-  // Calls visit(cell) for each cell of [lo, hi] whose largest offset from
-  // `home` along an axis is `ring`.
-  template <class Visit>
-  static void for_each_in_ring(const std::int64_t home[3], std::int64_t ring, const std::int64_t lo[3],
-                               const std::int64_t hi[3], Visit&& visit);
   // The slot of key, or the empty one where it goes (the table must have room).
   Slot* probe(std::uint64_t key);
   // The block of key, numbered in order of first sight when new.

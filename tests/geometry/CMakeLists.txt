@@ -3,6 +3,7 @@ sspc_add_test(sspc_geometry_tests
     kd_tree_test.cpp
     nearest_point_grid_test.cpp
     point_hash_grid_test.cpp
+    radius_index_test.cpp
     nearest_points_test.cpp
     seed_selector_test.cpp
     canonical_order_test.cpp

@@ -1,5 +1,5 @@
-// PointHashGrid against brute force: any_within, for_each_within,
-// nearest_within and nearest over random clouds with exact duplicates, queries on
+// PointHashGrid against brute force: any_within, for_each_within and
+// nearest_within over random clouds with exact duplicates, queries on
 // lattice points exactly one radius apart (cell borders), queries outside
 // the cloud and wider than the cells, an empty grid, NaN queries, a cloud
 // far from the origin, and a cloud so wide that its cells must widen to fit
@@ -8,7 +8,6 @@
 #include <catch2/catch.hpp>
 #include <cstdint>
 #include <limits>
-#include <optional>
 #include <span>
 #include <vector>
 
@@ -61,13 +60,6 @@ void check_nearest(const PointHashGrid& grid, const std::vector<double>& xyz, co
   for (std::size_t j = 0; j < expected.size(); ++j) {
     REQUIRE(found[j].index == expected[j]);
     REQUIRE(found[j].squared_distance == squared_distance(xyz, expected[j], q));
-  }
-  // The ring search gives nearest_within's first.
-  const std::optional<sspc::engine::Neighbour> nearest = grid.nearest(q, radius);
-  REQUIRE(nearest.has_value() == !expected.empty());
-  if (nearest) {
-    REQUIRE(nearest->index == expected[0]);
-    REQUIRE(nearest->squared_distance == squared_distance(xyz, expected[0], q));
   }
 }
 
@@ -264,55 +256,4 @@ TEST_CASE("a hash grid refuses a radius that is not positive and finite", "[geom
   CHECK_THROWS_AS(PointHashGrid(one, 0.0), sspc::Error);
   CHECK_THROWS_AS(PointHashGrid(one, std::numeric_limits<double>::infinity()), sspc::Error);
   CHECK_THROWS_AS(PointHashGrid(one, std::numeric_limits<double>::quiet_NaN()), sspc::Error);
-}
-
-TEST_CASE("the nearest point over fine cells is found across many rings, ties by index", "[geometry][hash_grid]") {
-  // A unit lattice on z = 0, each point twice (the copy numbered later),
-  // over cells of 0.1: a query off the plane by h finds its nearest about
-  // 10 h rings out, and one at a lattice cell's centre sits as far from
-  // four points (eight with the copies).
-  std::vector<double> xyz;
-  for (int copy = 0; copy < 2; ++copy)
-    for (int i = 0; i < 8; ++i)
-      for (int j = 0; j < 8; ++j) xyz.insert(xyz.end(), {double(i), double(j), 0.0});
-  const PointHashGrid grid(xyz, 0.05);
-  std::vector<double> queries;
-  for (double h : {0.0, 0.3, 1.7, 4.0})
-    for (double x : {0.0, 2.5, 3.2, -1.5, 9.0}) queries.insert(queries.end(), {x, 3.5, h});
-  for (double radius : {0.5, 2.0, 6.0, 40.0}) check_queries(grid, xyz, queries, radius);
-  const double centre[3] = {2.5, 3.5, 0.0};
-  const std::optional<sspc::engine::Neighbour> nearest = grid.nearest(centre, 1.0);
-  REQUIRE(nearest);
-  CHECK(nearest->index == 2 * 8 + 3);  // (2, 3): the first of the eight at 0.5^2 + 0.5^2
-  CHECK(nearest->squared_distance == 0.5);
-}
-
-TEST_CASE("the nearest point's work follows its distance, not the radius", "[geometry][hash_grid]") {
-  // A plane sampled every 0.01 over cells of 0.04 (16 points a cell): a
-  // point on it asked for its nearest within 1 (31,400 points of the plane
-  // lie within) reads its own cell's ring and the next, not the ball.
-  std::vector<double> xyz;
-  for (int i = 0; i < 300; ++i)
-    for (int j = 0; j < 300; ++j) xyz.insert(xyz.end(), {0.01 * i, 0.01 * j, 0.0});
-  const PointHashGrid grid(xyz, 0.02);
-  CloudRng rng(25);
-  std::size_t most = 0;
-  for (int k = 0; k < 200; ++k) {
-    const double q[3] = {rng.uniform(1, 2), rng.uniform(1, 2), rng.uniform(-0.005, 0.005)};
-    std::size_t read = 0;
-    const std::optional<sspc::engine::Neighbour> nearest = grid.nearest(q, 1.0, &read);
-    REQUIRE(nearest);
-    REQUIRE(nearest->squared_distance <= 0.0001);
-    most = std::max(most, read);
-  }
-  // Its own cell and the ring around it: 3 x 3 cells of about 16 points
-  // (up to 25 where the sums round a point over a border).
-  CHECK(most <= 9 * 25);
-  // Nothing within the radius: the cells in reach are read and give none.
-  const double above[3] = {1.5, 1.5, 0.2};
-  std::size_t read = 0;
-  CHECK_FALSE(grid.nearest(above, 0.19, &read));
-  CHECK(read > 1000);
-  CHECK_FALSE(grid.nearest(above, 0.15, &read));  // the plane's cells out of reach
-  CHECK(read == 0);
 }

@@ -1,0 +1,36 @@
+#include "engine/geometry/radius_index.hpp"
+
+namespace sspc::engine {
+
+RadiusIndex::RadiusIndex(std::span<const double> xyz, double radius, const PieceRunner& run)
+    : grid_(xyz, radius, run) {
+  choose_structure();
+}
+
+RadiusIndex::RadiusIndex(std::span<const std::span<const double>> parts, double radius, const PieceRunner& run)
+    : grid_(parts, radius, run) {
+  choose_structure();
+}
+
+void RadiusIndex::choose_structure() {
+  const double occupied = static_cast<double>(grid_.occupied_cells());
+  if (static_cast<double>(grid_.size()) > kCrowdedCellPoints * occupied)
+    tree_ = std::make_unique<PointKdTree>(grid_.points());
+}
+
+bool RadiusIndex::any_within(const double* query, double radius) const {
+  return tree_ ? tree_->any_within(query, radius) : grid_.any_within(query, radius);
+}
+
+std::optional<Neighbour> RadiusIndex::nearest_within(const double* query, double radius,
+                                                     std::vector<Neighbour>& scratch) const {
+  if (tree_) {
+    const auto found = tree_->nearest_within(query, radius);
+    if (!found) return std::nullopt;
+    return Neighbour{found->first, found->second};
+  }
+  if (grid_.nearest_within(query, radius, 1, scratch) == 0) return std::nullopt;
+  return scratch[0];
+}
+
+}  // namespace sspc::engine
