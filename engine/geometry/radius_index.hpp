@@ -2,8 +2,8 @@
 // Points for queries of one radius: "is any point within r" and "the
 // nearest point within r". Both answers are exact whichever structure
 // holds the points; the structure only sets the cost:
-// - a hash grid of cells 2 r wide (point_hash_grid.hpp), cheapest while a
-//   cell holds a few dozen points;
+// - a hash grid of cells 2 r wide (point_hash_grid.hpp), cheapest while its
+//   cells hold a few points each;
 // - a k-d tree over the same points once the grid's occupied cells hold
 //   more than kCrowdedCellPoints on average. A grid query reads a cell's
 //   points whole (nearest) or in cell order until one is near enough (any),
