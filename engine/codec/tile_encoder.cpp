@@ -259,13 +259,13 @@ void TileEncoder::start_reconstruction(const Eigen::MatrixXd& dictionary, const 
   direct_.assign(own_points_, 0);
   if (params_.direct_step > 0) nearest_surface_.assign(own_points_, kNoSurfacePoint);
   if (params_.direct_step > 0)
-    input_grid_ = std::make_unique<PointHashGrid>(extractor_.points(), params_.direct_error, run);
+    input_index_ = std::make_unique<RadiusIndex>(extractor_.points(), params_.direct_error, run);
 }
 
 void TileEncoder::judge_patch(std::size_t i, std::span<const double> points) {
   if (params_.direct_step <= 0 || points.empty()) return;
   std::size_t far = 0;
-  for (std::size_t p = 0; p < points.size(); p += 3) far += !input_grid_->any_within(&points[p], params_.direct_error);
+  for (std::size_t p = 0; p < points.size(); p += 3) far += !input_index_->any_within(&points[p], params_.direct_error);
   if (static_cast<double>(far) > kMisfitShare * static_cast<double>(points.size() / 3)) {
     refused_[i] = 1;
     reconstruction_->silence(i);
@@ -291,10 +291,10 @@ std::vector<std::uint8_t> TileEncoder::patches_changed_by_refusals() const {
 }
 
 void TileEncoder::set_surface(std::span<const std::span<const double>> parts, const PieceRunner& run) {
-  // Judging is over: the input's grid goes, and the surface lives on only
-  // in its own grid.
-  input_grid_.reset();
-  if (params_.direct_step > 0) surface_grid_ = std::make_unique<PointHashGrid>(parts, params_.direct_error, run);
+  // Judging is over: the input's index goes, and the surface lives on only
+  // in its own index.
+  input_index_.reset();
+  if (params_.direct_step > 0) surface_index_ = std::make_unique<RadiusIndex>(parts, params_.direct_error, run);
   const std::size_t stride = SampledError::kErrorSampleStride;
   sampled_distance_.assign(params_.direct_step > 0 ? (own_points_ + stride - 1) / stride : 0,
                            std::numeric_limits<double>::infinity());
@@ -319,13 +319,14 @@ double TileEncoder::uncovered_points_nearby() const {
 }
 
 void TileEncoder::find_nearest_surface(std::size_t begin, std::size_t end) {
-  if (!surface_grid_ || nearest_surface_.empty()) return;
+  if (!surface_index_ || nearest_surface_.empty()) return;
   const std::span<const double> xyz = extractor_.points();
   const double covered = kCoverageMargin * params_.direct_error;
-  std::vector<Neighbour> nearest;
-  for (std::size_t i = begin; i < end; ++i)
-    nearest_surface_[i] =
-        surface_grid_->nearest_within(&xyz[3 * i], covered, 1, nearest) > 0 ? nearest[0].index : kNoSurfacePoint;
+  std::vector<Neighbour> scratch;
+  for (std::size_t i = begin; i < end; ++i) {
+    const std::optional<Neighbour> nearest = surface_index_->nearest_within(&xyz[3 * i], covered, scratch);
+    nearest_surface_[i] = nearest ? nearest->index : kNoSurfacePoint;
+  }
 }
 
 std::vector<std::uint8_t> TileEncoder::balance_density(std::span<const std::size_t> seed_ends) {
@@ -348,17 +349,17 @@ void TileEncoder::find_direct_points(std::size_t begin, std::size_t end) {
   if (params_.direct_step <= 0) return;
   const std::span<const double> xyz = extractor_.points();
   const double covered = kCoverageMargin * params_.direct_error;
-  std::vector<Neighbour> nearest;
+  std::vector<Neighbour> scratch;
   for (std::size_t i = begin; i < end; ++i) {
     const double* p = &xyz[3 * i];
     if (i % SampledError::kErrorSampleStride == 0) {
       // Distinct slots per sampled point: ranges run in parallel.
       const double reach = kSampleReach * params_.direct_error;
+      const std::optional<Neighbour> nearest = surface_index_->nearest_within(p, reach, scratch);
       sampled_distance_[i / SampledError::kErrorSampleStride] =
-          surface_grid_->nearest_within(p, reach, 1, nearest) > 0 ? std::sqrt(nearest[0].squared_distance)
-                                                                 : std::numeric_limits<double>::infinity();
+          nearest ? std::sqrt(nearest->squared_distance) : std::numeric_limits<double>::infinity();
     }
-    if (surface_grid_->any_within(p, covered)) continue;
+    if (surface_index_->any_within(p, covered)) continue;
     if (params_.error_bound || keep_every_miss_) {
       direct_[i] = 1;
       continue;
@@ -395,7 +396,7 @@ SampledError TileEncoder::sampled_error(bool direct_kept) const {
 }
 
 EncodedTile TileEncoder::finish(const PieceRunner& run) {
-  surface_grid_.reset();  // every point is judged
+  surface_index_.reset();  // every point is judged
   // Seeds without points neither emit nor compete: leaving them out decodes
   // to the same points.
   std::vector<DirectCell> point_cells = direct_point_cells();

@@ -28,6 +28,7 @@
 #include "engine/codec/tile_streams.hpp"
 #include "engine/dictionary/batch_omp.hpp"
 #include "engine/geometry/point_hash_grid.hpp"
+#include "engine/geometry/radius_index.hpp"
 #include "engine/piece_runner.hpp"
 
 namespace sspc::engine {
@@ -127,8 +128,8 @@ class TileEncoder {
   std::unique_ptr<PatchReconstruction> reconstruction_;
   // All the tile's points while patches are judged, then the surface,
   // each for queries of the direct error.
-  std::unique_ptr<PointHashGrid> input_grid_;
-  std::unique_ptr<PointHashGrid> surface_grid_;
+  std::unique_ptr<RadiusIndex> input_index_;
+  std::unique_ptr<RadiusIndex> surface_index_;
   bool keep_every_miss_ = false;  // outliers too sparse to matter
   // Per sampled own point (SampledError), its distance to the surface, or
   // +inf beyond the sample's reach; written by find_direct_points.

@@ -257,6 +257,12 @@ std::size_t PointHashGrid::nearest_within(const double* query, double radius, st
   return within;
 }
 
+std::size_t PointHashGrid::occupied_cells() const {
+  std::size_t occupied = 0;
+  for (std::size_t k = 0; k + 1 < starts_.size(); ++k) occupied += starts_[k + 1] > starts_[k];
+  return occupied;
+}
+
 PointHashGrid::WithinCount PointHashGrid::count_within(const double* query, double radius) const {
   WithinCount c;
   visit_within(query, radius, [&](std::uint32_t, double d) {

@@ -41,6 +41,10 @@ class PointHashGrid {
   PointHashGrid(std::span<const std::span<const double>> parts, double radius, const PieceRunner& run = {});
 
   std::size_t size() const { return order_.size(); }
+  // The points as the grid numbers them (its own copy for a grid over parts).
+  std::span<const double> points() const { return xyz_; }
+  // Cells that hold a point.
+  std::size_t occupied_cells() const;
   double cell_side() const { return cell_; }
 
   // Whether any point lies within `radius` (inclusive) of `query`.
