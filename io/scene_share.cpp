@@ -4,6 +4,7 @@
 
 #include "error/error.hpp"
 #include "io/byte_source.hpp"
+#include "io/text_lines.hpp"
 
 namespace sspc::io {
 
@@ -131,13 +132,11 @@ std::uint64_t estimated_lines(const std::string& path, std::uint64_t data) {
   const std::shared_ptr<const ByteSource> source = open_file_source(path);
   const std::uint64_t begin = source->size() - data;
   const std::uint64_t window = std::min(data, kWindow);
-  std::vector<std::uint8_t> bytes(static_cast<std::size_t>(window));
   std::uint64_t newlines = 0, sampled = 0;
   for (std::uint64_t k = 0; k < kWindows; ++k) {
-    const std::size_t got = source->read_at(begin + (data - window) * k / (kWindows - 1), bytes);
-    newlines += static_cast<std::uint64_t>(
-        std::count(bytes.begin(), bytes.begin() + static_cast<std::ptrdiff_t>(got), '\n'));
-    sampled += got;
+    const std::uint64_t at = begin + (data - window) * k / (kWindows - 1);
+    newlines += newlines_in(*source, at, at + window);
+    sampled += window;
   }
   if (sampled == 0) return 1;
   return std::max<std::uint64_t>(1, scaled(newlines, data, sampled));

@@ -141,8 +141,8 @@ void print_coding(const streaming::CompressionReport& r) {
   print_achieved(r.achieved);
 }
 
-// Where a larger --error stops lowering the rate: here, unlike in `info`,
-// how R followed the error is known (engine::RadiusGrowth).
+// Where a larger --error stops lowering the rate, from how R followed the
+// error (engine::RadiusGrowth), as `info` says it of the file.
 void print_rate_floor(const streaming::CompressionReport& r) {
   CodedBytes coded;
   for (int s = 0; s < engine::kTileStreamCount; ++s) coded.streams[s] = r.stream_bytes[s];

@@ -27,7 +27,7 @@ enum class RadiusReach {
   Given,    // --radius: it stays
   AtCap,    // the error's growth is at its cap
   Growing,  // it still widens, up to radius_growth.stop_error
-  Unknown,  // the parameters do not say (a file's: docs/format.md)
+  Unknown,  // the parameters do not say (a file's from before "SPP6", or the surface rule short of its steps)
 };
 
 struct ErrorReach {

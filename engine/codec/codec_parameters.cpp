@@ -64,10 +64,6 @@ double growth_at(double error, double noise) {
   return std::min(growth, kMostRadiusGrowth);
 }
 
-double noise_multiple_at_cap() {
-  return kErrorBeforeRadiusGrowth * std::pow(kMostRadiusGrowth, 1 / kRadiusGrowthPerError);
-}
-
 RadiusGrowth radius_growth_of(const SpacingEstimate& spacing, const CodecOptions& options) {
   RadiusGrowth g;
   g.stop_known = true;
@@ -132,12 +128,14 @@ double radius_growth_for_error(const SpacingEstimate& spacing, int bins, std::op
 
 double error_stopping_radius_growth(const SpacingEstimate& spacing, int bins) {
   const double noise = growth_noise(spacing, bins);
-  return grows(noise) ? noise_multiple_at_cap() * noise : 0;
+  return grows(noise) ? noise_multiple_stopping_radius_growth() * noise : 0;
 }
 
 double most_radius_growth() { return kMostRadiusGrowth; }
 
-double noise_multiple_stopping_radius_growth() { return noise_multiple_at_cap(); }
+double noise_multiple_stopping_radius_growth() {
+  return kErrorBeforeRadiusGrowth * std::pow(kMostRadiusGrowth, 1 / kRadiusGrowthPerError);
+}
 
 double error_moving_direct_points(const CodecParameters& p) {
   if (p.error_bound || p.kept_points || p.direct_step <= 0) return std::numeric_limits<double>::infinity();

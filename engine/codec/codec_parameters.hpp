@@ -20,8 +20,9 @@ struct RadiusGrowth {
   // --error asked for (radius_growth_for_error); 1 with --radius. Each tile
   // of a tiled file grows its own density's radius as much.
   double factor = 1;
-  // Whether stop_error is known: not for parsed parameters, nor under the
-  // surface rule short of its most half octaves (streaming/dictionary_pass.cpp).
+  // Whether stop_error is known: not for parameters parsed from a blob
+  // before "SPP6", nor under the surface rule short of its most half
+  // octaves (streaming/dictionary_pass.cpp).
   bool stop_known = false;
   // The --error from which a larger one widens R no more: where factor
   // reaches its cap (error_stopping_radius_growth); 0 when R does not
@@ -108,8 +109,8 @@ double radius_growth_for_error(const SpacingEstimate& spacing, int bins, std::op
 double error_stopping_radius_growth(const SpacingEstimate& spacing, int bins);
 
 // The cap of radius_growth_for_error, and the multiple of the measured
-// noise at which it is reached (for what a file, which stores neither the
-// noise nor the growth, can still say).
+// noise at which it is reached (for what a file from before "SPP6", which
+// stores neither the noise nor the growth, can still say).
 double most_radius_growth();
 double noise_multiple_stopping_radius_growth();
 
