@@ -15,6 +15,11 @@ double min_seed_separation_cells(double radius, double seed_step) {
 
 std::optional<std::size_t> find_crowded_seed(std::span<const SeedRecord> records, double min_cells) {
   if (!(min_cells > 1)) return std::nullopt;  // distinct cells are all a tile can hold then
+  // Cells are 32-bit on each axis, so no two lie this far apart: every seed
+  // after the first is crowded. (A file's R over its seed step may be this
+  // large, or infinite, and would not fit the buckets' integers.)
+  constexpr double kFartherThanAnyCells = 1e10;
+  if (!(min_cells < kFartherThanAnyCells)) return records.size() > 1 ? std::optional<std::size_t>(1) : std::nullopt;
   // Two cells in one bucket of side `side` are at most sqrt(3)(side - 1) <
   // min_cells apart, so a valid tile has at most one seed per bucket and
   // the scan below visits a fixed number of buckets per seed.

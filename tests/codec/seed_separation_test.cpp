@@ -2,6 +2,10 @@
 // cells at several densities and separations.
 #include <catch2/catch.hpp>
 
+#include <limits>
+#include <optional>
+#include <span>
+
 #include <optional>
 #include <vector>
 
@@ -70,4 +74,17 @@ TEST_CASE("a separation of one cell or less accepts any distinct cells", "[codec
   sspc::test::CloudRng rng(92);
   const auto records = records_at(500, 8, rng);  // many duplicates even
   CHECK_FALSE(find_crowded_seed(records, min_seed_separation_cells(1.0, 1.0)));
+}
+
+TEST_CASE("a separation wider than any two cells can lie apart makes every later seed crowded",
+          "[codec][seeds]") {
+  std::vector<sspc::engine::SeedRecord> records(3);
+  records[0].cell = {-2147483647, -2147483647, -2147483647};
+  records[1].cell = {2147483647, 2147483647, 2147483647};
+  records[2].cell = {0, 0, 0};
+  for (const double min_cells : {1e12, std::numeric_limits<double>::infinity()}) {
+    INFO(min_cells);
+    CHECK(sspc::engine::find_crowded_seed(records, min_cells) == std::optional<std::size_t>(1));
+    CHECK_FALSE(sspc::engine::find_crowded_seed(std::span(records).first(1), min_cells).has_value());
+  }
 }
