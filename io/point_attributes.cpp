@@ -11,6 +11,7 @@
 
 #include "error/error.hpp"
 #include "io/byte_order.hpp"
+#include "io/order_in_place.hpp"
 
 namespace sspc::io {
 namespace {
@@ -412,18 +413,8 @@ void AttributeTable::append_all(const AttributeTable& from) {
 
 void AttributeTable::reorder(std::span<const std::uint32_t> order) {
   if (order.size() != size_) throw Error(ErrorCode::Internal, "attribute table: reordering with a wrong count");
-  std::vector<std::uint8_t> moved;
-  for (std::size_t f = 0; f < fields_.size(); ++f) {
-    if (folded_[f]) continue;
-    const std::size_t w = widths_[f];
-    const std::vector<std::uint8_t>& c = columns_[f];
-    moved.resize(c.size());
-    for (std::size_t k = 0; k < order.size(); ++k) {
-      if (order[k] >= size_) throw Error(ErrorCode::Internal, "attribute table: reordering to a missing point");
-      std::memcpy(moved.data() + k * w, c.data() + std::size_t{order[k]} * w, w);
-    }
-    columns_[f].swap(moved);
-  }
+  for (std::size_t f = 0; f < fields_.size(); ++f)
+    if (!folded_[f]) order_in_place(std::span<std::uint8_t>(columns_[f]), widths_[f], order);
 }
 
 bool AttributeTable::values_before(std::size_t a, std::size_t b) const {

@@ -9,6 +9,7 @@
 #include <span>
 #include <vector>
 
+#include "io/order_in_place.hpp"
 #include "io/point_attributes.hpp"
 
 namespace sspc::io {
@@ -34,17 +35,10 @@ struct PointBlock {
   }
   // Point k becomes what point order[k] was, with its normal and
   // attributes; `order` must be a permutation of [0, size()).
+  // Reordered where they lie (io/order_in_place.hpp).
   void reorder(std::span<const std::uint32_t> order) {
-    std::vector<double> moved(xyz.size());
-    for (std::size_t k = 0; k < order.size(); ++k)
-      for (std::size_t c = 0; c < 3; ++c) moved[3 * k + c] = xyz[3 * std::size_t{order[k]} + c];
-    xyz.swap(moved);
-    if (has_normals()) {
-      std::vector<float> turned(normals.size());
-      for (std::size_t k = 0; k < order.size(); ++k)
-        for (std::size_t c = 0; c < 3; ++c) turned[3 * k + c] = normals[3 * std::size_t{order[k]} + c];
-      normals.swap(turned);
-    }
+    order_in_place(std::span<double>(xyz), 3, order);
+    if (has_normals()) order_in_place(std::span<float>(normals), 3, order);
     if (attributes.has_fields()) attributes.reorder(order);
   }
   // Drops the points, keeps the attribute fields.

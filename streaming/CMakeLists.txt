@@ -26,6 +26,7 @@ add_library(sspc_streaming STATIC
   rank_progress.cpp
   rank_parts.cpp
   tile_layout.cpp
+  large_block_cache.cpp
 )
 add_library(sspc::streaming ALIAS sspc_streaming)
 target_include_directories(sspc_streaming PUBLIC ${PROJECT_SOURCE_DIR})

@@ -16,6 +16,9 @@ constexpr std::uint64_t kMinTilePoints = std::uint64_t{1} << 16;
 // Larger tiles save little (halo and border seeds are a few per cent at this
 // size), make peak memory larger, and make a query of one tile slower.
 constexpr std::uint64_t kMaxTilePoints = 1'000'000;
+// Of kBytesPerTilePoint, what a tile's point grids and the copy of its
+// decoded surface take at most.
+constexpr std::uint64_t kKeptBytesPerTilePoint = 96;
 }  // namespace
 
 ResourcePlan plan_resources(std::uint64_t memory_budget, int threads) {
@@ -30,6 +33,7 @@ ResourcePlan plan_resources(std::uint64_t memory_budget, int threads) {
                     " worker(s) need");
   const std::uint64_t per_token = (memory_budget - kReserve) / plan.tokens / kBytesPerTilePoint;
   plan.tile_points = std::clamp(per_token, kMinTilePoints, kMaxTilePoints);
+  plan.kept_block_bytes = plan.tokens * plan.tile_points * kKeptBytesPerTilePoint;
   return plan;
 }
 

@@ -15,6 +15,10 @@ struct ResourcePlan {
   int threads = 1;                 // workers, resolved from 0 = all cores
   std::size_t tokens = 1;          // tiles in flight in the pipeline
   std::uint64_t tile_points = 0;   // most own points per tile
+  // Freed large blocks the tile coder keeps for the next tiles
+  // (streaming/large_block_cache.hpp): a share of what the tiles in flight
+  // are budgeted, so that keeping them never takes more than coding did.
+  std::uint64_t kept_block_bytes = 0;
 };
 
 // Throws InvalidArgument when the budget cannot hold one smallest tile.

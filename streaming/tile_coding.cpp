@@ -118,8 +118,10 @@ FinishedTile parse_finished_tile(std::span<const std::uint8_t> bytes, const std:
   return t;
 }
 
-TileCoder::TileCoder(const TileCodingContext& context, TileLoader load, DictionaryPass* sample, std::string label)
-    : context_(context), omp_(context.atoms), load_(std::move(load)), sample_(sample), label_(std::move(label)) {}
+TileCoder::TileCoder(const TileCodingContext& context, TileLoader load, DictionaryPass* sample, std::string label,
+                     std::size_t kept_block_bytes)
+    : memory_(kept_block_bytes),
+      context_(context), omp_(context.atoms), load_(std::move(load)), sample_(sample), label_(std::move(label)) {}
 
 std::shared_ptr<TileWork> TileCoder::open(std::size_t tile) {
   auto work = std::make_shared<TileWork>();
@@ -133,7 +135,7 @@ FinishedTile TileCoder::code(TileWork& work) const {
   const engine::CodecParameters& params = context_.params;
   if (params.kept_points) return finished(code_kept_tile(work.points, context_.frame, params, context_.attributes));
   std::unique_ptr<TileEncoding> t = std::move(work.ready);
-  if (!t) t = std::make_unique<TileEncoding>(std::move(work.points), context_.frame);
+  if (!t) t = std::make_unique<TileEncoding>(std::move(work.points), context_.frame, &memory_);
   const RadiusRule& rule = context_.rule;
   if (!t->prepared())
     t->prepare(params, rule.per_tile ? t->radius_scale(params, params.radius_growth.factor, rule.grow_where_flat) : 0);

@@ -21,6 +21,7 @@
 #include "engine/dictionary/batch_omp.hpp"
 #include "io/attribute_blob.hpp"
 #include "streaming/dictionary_pass.hpp"
+#include "streaming/large_block_cache.hpp"
 #include "streaming/tile_encoding.hpp"
 
 namespace sspc::streaming {
@@ -82,7 +83,10 @@ class TileCoder {
  public:
   // sample: the dictionary pass, whose prepared tile (of a one-tile input)
   // is taken over; may be null. label names the tiles' source in messages.
-  TileCoder(const TileCodingContext& context, TileLoader load, DictionaryPass* sample, std::string label);
+  // kept_block_bytes: how much freed memory the coder keeps for its next
+  // tiles (ResourcePlan::kept_block_bytes).
+  TileCoder(const TileCodingContext& context, TileLoader load, DictionaryPass* sample, std::string label,
+            std::size_t kept_block_bytes);
 
   // Serial: the tile's points read, or its prepared state taken over.
   std::shared_ptr<TileWork> open(std::size_t tile);
@@ -94,6 +98,9 @@ class TileCoder {
   std::vector<std::uint8_t> code_attributes(engine::EncodedTile& encoded, const io::PointBlock& input,
                                             std::size_t own) const;
 
+  // Before the tiles that allocate from it. Mutable: coding tiles, which
+  // changes nothing a caller sees, takes and gives back its blocks.
+  mutable LargeBlockCache memory_;
   const TileCodingContext& context_;
   engine::BatchOmp omp_;
   TileLoader load_;

@@ -87,10 +87,11 @@ engine::CopyOrder copy_order(const io::PointBlock& b) {
 
 }  // namespace
 
-TileEncoding::TileEncoding(TilePoints points, const CloudFrame& frame)
+TileEncoding::TileEncoding(TilePoints points, const CloudFrame& frame, std::pmr::memory_resource* memory)
     : points_(std::move(points)),
       given_order_(engine::canonical_order(points_.points.xyz, points_.own, copy_order(points_.points))),
-      frame_(frame) {
+      frame_(frame),
+      memory_(memory) {
   points_.points.reorder(given_order_);
 }
 
@@ -105,7 +106,8 @@ const engine::PointHashGrid& TileEncoding::grid_near(double cell) {
   const bool fits = grid_ && grid_->cell_side() >= kNarrowestCellPerRadius * cell &&
                     grid_->cell_side() <= kWidestCellPerRadius * cell;
   // The grid's radius is half its cell.
-  if (!fits) grid_ = std::make_unique<engine::PointHashGrid>(points_.points.xyz, cell / 2, parallel_pieces());
+  if (!fits)
+    grid_ = std::make_unique<engine::PointHashGrid>(points_.points.xyz, cell / 2, parallel_pieces(), memory_);
   return *grid_;
 }
 
@@ -139,7 +141,7 @@ void TileEncoding::prepare(const engine::CodecParameters& params, int radius_sca
   header_.radius_scale = radius_scale;
   const engine::PointHashGrid& grid = grid_near(params_.radius);
   encoder_ = std::make_unique<engine::TileEncoder>(
-      params_, engine::TileInput{points_.points.xyz, grid, points_.points.normals, header_, points_.own});
+      params_, engine::TileInput{points_.points.xyz, grid, points_.points.normals, header_, points_.own, memory_});
   const std::size_t seeds = encoder_->select_seeds();
   for_seed_chunks(seeds, [&](std::size_t, std::size_t b, std::size_t e) { encoder_->build_patches(b, e); });
 }

@@ -7,6 +7,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <memory>
+#include <memory_resource>
 #include <vector>
 
 #include <Eigen/Core>
@@ -51,8 +52,11 @@ class TileEncoding {
  public:
   // Puts the points in their canonical order (engine/geometry/
   // canonical_order.hpp), so that the tile's bytes follow from its point
-  // set alone, whatever order the input held them in.
-  TileEncoding(TilePoints points, const CloudFrame& frame);
+  // set alone, whatever order the input held them in. memory: where the
+  // grids and the encoder's large arrays come from (a job's
+  // LargeBlockCache); it must outlive the encoding.
+  TileEncoding(TilePoints points, const CloudFrame& frame,
+               std::pmr::memory_resource* memory = std::pmr::get_default_resource());
   TileEncoding(const TileEncoding&) = delete;
   TileEncoding& operator=(const TileEncoding&) = delete;
 
@@ -95,6 +99,7 @@ class TileEncoding {
   TilePoints points_;
   std::vector<std::uint32_t> given_order_;  // points_ index k was given at given_order_[k]
   CloudFrame frame_;
+  std::pmr::memory_resource* memory_;
   // Built for the first query, at the patch scale where it is known.
   const engine::PointHashGrid& grid_near(double cell);
   std::unique_ptr<engine::PointHashGrid> grid_;

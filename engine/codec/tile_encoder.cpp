@@ -150,6 +150,7 @@ TileEncoder::TileEncoder(const CodecParameters& params, const TileInput& input)
     : params_(params),
       header_(input.header),
       own_points_(std::min(input.own_points, input.grid.size())),
+      memory_(input.memory),
       extractor_(input.xyz, input.grid, input.normals, params, input.header.origin) {}
 
 std::size_t TileEncoder::select_seeds() {
@@ -259,7 +260,7 @@ void TileEncoder::start_reconstruction(const Eigen::MatrixXd& dictionary, const 
   direct_.assign(own_points_, 0);
   if (params_.direct_step > 0) nearest_surface_.assign(own_points_, kNoSurfacePoint);
   if (params_.direct_step > 0)
-    input_index_ = std::make_unique<RadiusIndex>(extractor_.points(), params_.direct_error, run);
+    input_index_ = std::make_unique<RadiusIndex>(extractor_.points(), params_.direct_error, run, memory_);
 }
 
 void TileEncoder::judge_patch(std::size_t i, std::span<const double> points) {
@@ -294,7 +295,8 @@ void TileEncoder::set_surface(std::span<const std::span<const double>> parts, co
   // Judging is over: the input's index goes, and the surface lives on only
   // in its own index.
   input_index_.reset();
-  if (params_.direct_step > 0) surface_index_ = std::make_unique<RadiusIndex>(parts, params_.direct_error, run);
+  if (params_.direct_step > 0)
+    surface_index_ = std::make_unique<RadiusIndex>(parts, params_.direct_error, run, memory_);
   const std::size_t stride = SampledError::kErrorSampleStride;
   sampled_distance_.assign(params_.direct_step > 0 ? (own_points_ + stride - 1) / stride : 0,
                            std::numeric_limits<double>::infinity());

@@ -15,6 +15,7 @@
 #include <array>
 #include <limits>
 #include <memory>
+#include <memory_resource>
 #include <span>
 #include <vector>
 
@@ -44,6 +45,9 @@ struct TileInput {
   // Points [0, own_points) may become seeds and must be covered; the rest
   // only lends patches near the border their whole neighbourhood.
   std::size_t own_points = std::numeric_limits<std::size_t>::max();
+  // Where the encoder's large arrays (its point indexes) come from; it must
+  // outlive the encoder.
+  std::pmr::memory_resource* memory = std::pmr::get_default_resource();
 };
 
 class TileEncoder {
@@ -121,6 +125,7 @@ class TileEncoder {
   const CodecParameters& params_;
   TileHeader header_;
   std::size_t own_points_;
+  std::pmr::memory_resource* memory_;
   PatchExtractor extractor_;
   std::vector<SeedCell> cells_;
   std::vector<SeedPatch> patches_;

@@ -42,12 +42,16 @@ std::vector<PointHashGrid::BuildPiece> PointHashGrid::build_pieces(std::span<con
   return pieces;
 }
 
-PointHashGrid::PointHashGrid(std::span<const double> xyz, double radius, const PieceRunner& run) {
+PointHashGrid::PointHashGrid(std::span<const double> xyz, double radius, const PieceRunner& run,
+                             std::pmr::memory_resource* memory)
+    : slots_(memory), starts_(memory), order_(memory), owned_(memory) {
   build(std::span<const std::span<const double>>(&xyz, 1), radius, run);
   xyz_ = xyz.subspan(0, 3 * size());
 }
 
-PointHashGrid::PointHashGrid(std::span<const std::span<const double>> parts, double radius, const PieceRunner& run) {
+PointHashGrid::PointHashGrid(std::span<const std::span<const double>> parts, double radius, const PieceRunner& run,
+                             std::pmr::memory_resource* memory)
+    : slots_(memory), starts_(memory), order_(memory), owned_(memory) {
   const std::vector<BuildPiece> pieces = build(parts, radius, run);
   owned_.resize(3 * size());
   run_pieces(run, pieces.size(), [&](std::size_t p) {
@@ -78,8 +82,9 @@ std::vector<PointHashGrid::BuildPiece> PointHashGrid::build(std::span<const std:
 
   // Each point's block key, then its cell's number (block and cell in the
   // block): all the placing below needs.
-  std::vector<std::uint64_t, UntouchedAllocator<std::uint64_t>> key_then_cell(n);
-  std::vector<std::uint8_t, UntouchedAllocator<std::uint8_t>> local(n);
+  std::pmr::memory_resource* const memory = order_.get_allocator().resource();
+  UntouchedVector<std::uint64_t> key_then_cell(n, memory);
+  UntouchedVector<std::uint8_t> local(n, memory);
   over_pieces([&](const BuildPiece& piece) {
     for (std::size_t j = 0; j < piece.count; ++j) {
       const CellAddress at = address_of(piece.xyz + 3 * j);
@@ -90,7 +95,7 @@ std::vector<PointHashGrid::BuildPiece> PointHashGrid::build(std::span<const std:
   // Blocks are numbered in order of first sight, and each cell's points
   // kept in input order: one pass in order, which mostly meets the block of
   // the point before.
-  std::vector<std::uint32_t> counts;
+  UntouchedVector<std::uint32_t> counts(memory);
   slots_.assign(16, Slot{});
   std::uint64_t last_key = kEmpty;
   std::uint32_t last_block = 0;
@@ -105,7 +110,7 @@ std::vector<PointHashGrid::BuildPiece> PointHashGrid::build(std::span<const std:
   }
   starts_.assign(counts.size() + 1, 0);
   for (std::size_t k = 0; k < counts.size(); ++k) starts_[k + 1] = starts_[k] + counts[k];
-  std::vector<std::uint32_t>& next = counts;
+  UntouchedVector<std::uint32_t>& next = counts;
   std::copy(starts_.begin(), starts_.end() - 1, next.begin());
   order_.resize(n);
   for (std::size_t i = 0; i < n; ++i) order_[next[key_then_cell[i]]++] = static_cast<std::uint32_t>(i);
@@ -143,7 +148,7 @@ PointHashGrid::CellAddress PointHashGrid::address_of(const double* p) const {
 
 std::uint32_t PointHashGrid::insert(std::uint64_t key) {
   if (2 * (std::size_t{blocks_} + 1) > slots_.size()) {
-    std::vector<Slot> old(2 * slots_.size(), Slot{});
+    UntouchedVector<Slot> old(2 * slots_.size(), Slot{}, slots_.get_allocator());
     old.swap(slots_);
     for (const Slot& s : old)
       if (s.key != kEmpty) *probe(s.key) = s;

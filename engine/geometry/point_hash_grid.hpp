@@ -17,6 +17,7 @@
 // index instead of a cache miss each.
 #include <cstddef>
 #include <cstdint>
+#include <memory_resource>
 #include <span>
 #include <vector>
 
@@ -35,10 +36,13 @@ class PointHashGrid {
   // xyz: 3*N doubles, which must outlive the grid. radius (> 0): what most
   // queries ask.
   // run: how the build's per-point passes run (the grid is the same however).
-  PointHashGrid(std::span<const double> xyz, double radius, const PieceRunner& run = {});
+  // memory: where the grid's arrays come from; it must outlive the grid.
+  PointHashGrid(std::span<const double> xyz, double radius, const PieceRunner& run = {},
+                std::pmr::memory_resource* memory = std::pmr::get_default_resource());
   // The points of all parts, numbered part after part, copied (the parts
   // may go once the grid is built).
-  PointHashGrid(std::span<const std::span<const double>> parts, double radius, const PieceRunner& run = {});
+  PointHashGrid(std::span<const std::span<const double>> parts, double radius, const PieceRunner& run = {},
+                std::pmr::memory_resource* memory = std::pmr::get_default_resource());
 
   std::size_t size() const { return order_.size(); }
   // The points as the grid numbers them (its own copy for a grid over parts).
@@ -132,13 +136,13 @@ class PointHashGrid {
   double cell_ = 1;
   double min_[3] = {0, 0, 0};
   std::int64_t cells_[3] = {0, 0, 0};  // per axis
-  std::vector<Slot> slots_;            // open addressing, power-of-two size
+  UntouchedVector<Slot> slots_;        // open addressing, power-of-two size
   std::uint32_t blocks_ = 0;
   // Per block and cell, where its points start in cell order; one more
   // entry at the end.
-  std::vector<std::uint32_t> starts_;
-  std::vector<std::uint32_t> order_;                               // point indices in cell order
-  std::vector<double, UntouchedAllocator<double>> owned_;          // points given in parts
+  UntouchedVector<std::uint32_t> starts_;
+  UntouchedVector<std::uint32_t> order_;  // point indices in cell order
+  UntouchedVector<double> owned_;         // points given in parts
   std::span<const double> xyz_;                                    // the points, input order
 };
 

@@ -2,13 +2,15 @@
 
 namespace sspc::engine {
 
-RadiusIndex::RadiusIndex(std::span<const double> xyz, double radius, const PieceRunner& run)
-    : grid_(xyz, radius, run) {
+RadiusIndex::RadiusIndex(std::span<const double> xyz, double radius, const PieceRunner& run,
+                         std::pmr::memory_resource* memory)
+    : grid_(xyz, radius, run, memory) {
   choose_structure();
 }
 
-RadiusIndex::RadiusIndex(std::span<const std::span<const double>> parts, double radius, const PieceRunner& run)
-    : grid_(parts, radius, run) {
+RadiusIndex::RadiusIndex(std::span<const std::span<const double>> parts, double radius, const PieceRunner& run,
+                         std::pmr::memory_resource* memory)
+    : grid_(parts, radius, run, memory) {
   choose_structure();
 }
 

@@ -16,6 +16,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <memory>
+#include <memory_resource>
 #include <optional>
 #include <span>
 #include <vector>
@@ -36,10 +37,13 @@ class RadiusIndex {
   static constexpr double kCrowdedCellPoints = 16;
 
   // xyz: 3*N doubles, which must outlive the index. radius (> 0): what the
-  // queries ask. run: how the grid's build passes run.
-  RadiusIndex(std::span<const double> xyz, double radius, const PieceRunner& run = {});
+  // queries ask. run: how the grid's build passes run. memory: where the
+  // grid's arrays come from (PointHashGrid).
+  RadiusIndex(std::span<const double> xyz, double radius, const PieceRunner& run = {},
+              std::pmr::memory_resource* memory = std::pmr::get_default_resource());
   // The points of all parts, numbered part after part, copied.
-  RadiusIndex(std::span<const std::span<const double>> parts, double radius, const PieceRunner& run = {});
+  RadiusIndex(std::span<const std::span<const double>> parts, double radius, const PieceRunner& run = {},
+              std::pmr::memory_resource* memory = std::pmr::get_default_resource());
 
   std::size_t size() const { return grid_.size(); }
   // Whether the k-d tree answers (the grid's cells are crowded).

@@ -24,6 +24,7 @@ sspc_add_test(sspc_io_tests
     text_lines_test.cpp
     source_metadata_test.cpp
     xyz_test.cpp
+    order_in_place_test.cpp
   LIBS sspc::io)
 target_compile_definitions(sspc_io_tests PRIVATE
   SSPC_FUZZ_CORPUS="${PROJECT_SOURCE_DIR}/tests/fuzz/corpus")

@@ -76,7 +76,7 @@ TEST_CASE("a tile codes to the same bytes, attributes too, whatever the order of
   context.attributes = plan_attributes(cloud.attributes.fields(), {2000, 6}, {});
 
   const auto code = [&](const TilePoints& given) {
-    TileCoder coder(context, [&](std::size_t) { return given; }, nullptr, "tile");
+    TileCoder coder(context, [&](std::size_t) { return given; }, nullptr, "tile", std::size_t{64} << 20);
     return coder.code(*coder.open(0));
   };
   const FinishedTile first = code(tile);
