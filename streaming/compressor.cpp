@@ -26,7 +26,7 @@ CompressionReport compress_file(const CompressOptions& options) {
     report.notes.insert(report.notes.end(), journal->notes().begin(), journal->notes().end());
   }
   TileCoder coder(job->context, bucket_loader(*job), job->sample ? &*job->sample : nullptr, job->buckets.directory(),
-                  plan.kept_block_bytes);
+                  options.keep_freed_blocks ? plan.kept_block_bytes : 0);
   const std::size_t total = job->tiles.size();
   if (options.progress) options.progress(progress_of("coding", 0, total, 0, report.points_in));
   std::uint64_t points_done = 0;

@@ -65,6 +65,12 @@ struct CompressOptions {
   std::size_t training_patches = 4096;
   int dictionary_iterations = 5;
   bool grow_dictionary = false;     // add atoms until the error target is met
+  // Whether the tile coder keeps the large blocks its tiles free for the
+  // next ones (streaming/large_block_cache.hpp). A process whose allocator
+  // keeps freed memory itself (sspc::tune_process_allocator, which the
+  // command line calls) gains nothing from it: the blocks kept aside would
+  // stand beside what the allocator keeps (10 M points: a peak 13 % higher).
+  bool keep_freed_blocks = true;
   // In a file of several tiles, those whose surface is flat over sqrt(2) R
   // take that radius: fewer bits at equal D2 PSNR, but a lower ceiling on a
   // flat tile's accuracy (its height maps are coarser), so a given --error

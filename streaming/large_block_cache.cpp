@@ -7,10 +7,11 @@ namespace sspc::streaming {
 
 namespace {
 
-// A kept block serves requests down to half its size: tiles of one job
-// differ by tens of per cent, and a block twice too large wastes only
-// address space past what its user touches.
-constexpr std::size_t kWidestServed = 2;
+// A kept block serves requests down to four fifths of its size: tiles of
+// one job differ by some per cent, and the pages of a block that a larger
+// user touched stay resident under a smaller one (the command line's peak
+// rose by an eighth when blocks served requests down to half their size).
+constexpr std::size_t kServedFifths = 5;
 
 }  // namespace
 
@@ -32,7 +33,7 @@ void* LargeBlockCache::do_allocate(std::size_t bytes, std::size_t alignment) {
   {
     const std::lock_guard<std::mutex> lock(mutex_);
     const auto it = kept_.lower_bound(size);
-    if (it != kept_.end() && it->first <= kWidestServed * size) {
+    if (it != kept_.end() && 4 * it->first <= kServedFifths * size) {
       void* p = it->second;
       in_use_.emplace(p, it->first);
       kept_bytes_ -= it->first;

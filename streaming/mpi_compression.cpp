@@ -401,7 +401,8 @@ CompressionReport compress_file_mpi(const CompressOptions& options, const MpiSes
       return read_tile(shared, *it);
     });
     DictionaryPass* sample = rank == 0 && job->sample ? &*job->sample : nullptr;
-    TileCoder coder(context, std::move(load), sample, shared.bucket_directory, plan.kept_block_bytes);
+    TileCoder coder(context, std::move(load), sample, shared.bucket_directory,
+                    options.keep_freed_blocks ? plan.kept_block_bytes : 0);
     board.emplace(shared.bucket_directory, rank, session.size());
     coded = {0, mine.size(), 0, share_points, 0};
     const auto coding_start = std::chrono::steady_clock::now();

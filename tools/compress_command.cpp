@@ -81,6 +81,8 @@ bool crop_holds_a_point(const std::vector<std::string>& inputs, const io::Region
 }
 
 void apply_options(CompressArgs& a) {
+  // main() tuned the allocator to keep freed memory (sspc/process.hpp).
+  a.job.keep_freed_blocks = false;
   if (*a.error_opt) a.job.codec.error = a.error;
   if (*a.radius_opt) a.job.codec.radius = a.radius;
   if (*a.max_error_opt) a.job.codec.max_error = a.max_error;
