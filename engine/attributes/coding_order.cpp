@@ -54,8 +54,10 @@ std::vector<LatticePoint> lattice_points(std::span<const double> xyz) {
   std::vector<LatticePoint> cells(n);
   for (std::size_t i = 0; i < n; ++i) {
     for (int a = 0; a < 3; ++a) {
-      const double c = std::floor((xyz[3 * i + a] - lo[a]) * scale);
-      // Written so that NaN fails the first test.
+      // Rounded down by the conversion, which truncates: the same as
+      // std::floor at and above 0, where it is used, and far shorter where
+      // the build targets plain x86-64. Written so that NaN fails the test.
+      const double c = (xyz[3 * i + a] - lo[a]) * scale;
       cells[i].cell[a] = c >= 0 ? static_cast<std::uint32_t>(std::min(c, max_cell)) : 0u;
     }
   }
@@ -90,7 +92,9 @@ OrderedLattice ordered_lattice(const std::vector<LatticePoint>& cells, std::span
 // no two candidates share one, so the three smallest are found by minima
 // alone, without a branch on the data. Exact: the distance is under 3 * 2^42,
 // the key under 2^52.
-constexpr double kAgeSlots = 256;
+constexpr int kAgeBits = 8;
+constexpr std::uint64_t kAgeSlotCount = std::uint64_t{1} << kAgeBits;
+constexpr double kAgeSlots = static_cast<double>(kAgeSlotCount);
 static_assert(CodingOrder::kWindow < kAgeSlots);
 
 // Lanes of the selection, each keeping the three smallest keys of its share
@@ -262,10 +266,12 @@ void search_predictors(const OrderedLattice& lattice, std::size_t begin, std::si
     const std::array<double, 3> smallest = three_nearest(lattice, i, avx2, keys);
     const std::size_t count = std::min(window, kMaxNeighbours);
     Predictor* best = &predictors[kMaxNeighbours * i];
+    // A key is a whole number under 2^52, so its integer holds the distance
+    // above its eight bits of age (std::floor takes a long sequence where
+    // the build targets plain x86-64).
     for (std::size_t s = 0; s < count; ++s) {
-      const double distance = std::floor(smallest[s] / kAgeSlots);
-      const auto age = static_cast<std::size_t>(smallest[s] - distance * kAgeSlots);
-      best[s] = {static_cast<std::uint32_t>(i - age), static_cast<std::uint64_t>(distance)};
+      const auto key = static_cast<std::uint64_t>(smallest[s]);
+      best[s] = {static_cast<std::uint32_t>(i - (key & (kAgeSlotCount - 1))), key >> kAgeBits};
     }
     counts[i] = static_cast<std::uint8_t>(count);
   }

@@ -5,6 +5,7 @@
 #include <bit>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <string>
 
 #include "engine/attributes/attribute_coder.hpp"
@@ -160,30 +161,67 @@ class Predictions {
   double gain_;
 };
 
-std::vector<std::uint8_t> encode_residuals(const Predictions& rule, AttributeScheme scheme,
-                                           std::span<const std::int64_t> qs, int gain_sixteenths) {
-  ByteWriter w;
-  w.write_u8(static_cast<std::uint8_t>(scheme));
-  w.write_signed_varint(rule.q_min());
-  w.write_varint(static_cast<std::uint64_t>(rule.q_max() - rule.q_min()));
-  if (scheme == AttributeScheme::ContinuousReferenced) w.write_u8(static_cast<std::uint8_t>(gain_sixteenths));
-  RangeEncoder enc;
-  if (scheme == AttributeScheme::ContinuousRecurring) {
-    RecurringResiduals residuals(rule.context_count());
-    for (std::size_t p = 0; p < qs.size(); ++p) {
-      const Predictions::Coded c = rule.at(qs, p);
-      residuals.encode(enc, qs[p] - c.prediction, c.context);
-    }
-  } else {
-    std::vector<ResidualModel> models(rule.context_count());
-    for (std::size_t p = 0; p < qs.size(); ++p) {
-      const Predictions::Coded c = rule.at(qs, p);
-      models[c.context].encode(enc, qs[p] - c.prediction);
-    }
+// One scheme's stream being written: its head, then the residuals of the
+// positions in coding order, which may stop and go on. The trials code a
+// prefix of the order with each scheme, and the chosen one goes on from
+// where its trial stopped: the coder is sequential, so its bytes are those
+// of coding every position at once.
+class ResidualStream {
+ public:
+  ResidualStream(const Predictions& rule, AttributeScheme scheme, int gain_sixteenths) : rule_(rule), scheme_(scheme) {
+    head_.write_u8(static_cast<std::uint8_t>(scheme));
+    head_.write_signed_varint(rule.q_min());
+    head_.write_varint(static_cast<std::uint64_t>(rule.q_max() - rule.q_min()));
+    if (scheme == AttributeScheme::ContinuousReferenced) head_.write_u8(static_cast<std::uint8_t>(gain_sixteenths));
+    if (scheme == AttributeScheme::ContinuousRecurring)
+      recurring_.emplace(rule.context_count());
+    else
+      models_.resize(rule.context_count());
   }
-  w.write_bytes(enc.finish());
-  return w.take();
-}
+
+  AttributeScheme scheme() const { return scheme_; }
+
+  // Codes positions from the next one up to `end`. Stops early, returning
+  // false, once the bytes settled already reach `limit`: the stream can then
+  // no longer come out smaller than a stream of `limit` bytes.
+  bool code_until(std::span<const std::int64_t> qs, std::size_t end,
+                  std::size_t limit = std::numeric_limits<std::size_t>::max()) {
+    constexpr std::size_t kLimitCheckPeriod = 512;
+    while (next_ < end) {
+      const std::size_t stop = std::min(end, next_ + kLimitCheckPeriod);
+      if (recurring_) {
+        for (; next_ < stop; ++next_) {
+          const Predictions::Coded c = rule_.at(qs, next_);
+          recurring_->encode(enc_, qs[next_] - c.prediction, c.context);
+        }
+      } else {
+        for (; next_ < stop; ++next_) {
+          const Predictions::Coded c = rule_.at(qs, next_);
+          models_[c.context].encode(enc_, qs[next_] - c.prediction);
+        }
+      }
+      if (head_.size() + enc_.emitted_bytes() >= limit) return false;
+    }
+    return true;
+  }
+
+  // The stream of the positions coded so far; coding may go on after.
+  std::vector<std::uint8_t> bytes() const {
+    std::vector<std::uint8_t> out = head_.bytes();
+    const std::vector<std::uint8_t> range_part = RangeEncoder(enc_).finish();
+    out.insert(out.end(), range_part.begin(), range_part.end());
+    return out;
+  }
+
+ private:
+  const Predictions& rule_;
+  AttributeScheme scheme_;
+  ByteWriter head_;
+  RangeEncoder enc_;
+  std::vector<ResidualModel> models_;
+  std::optional<RecurringResiduals> recurring_;
+  std::size_t next_ = 0;
+};
 
 // The least-squares gain of the reference offsets on the residuals of the
 // weighted prediction, in sixteenths within [-128, 127].
@@ -228,21 +266,28 @@ std::vector<std::uint8_t> encode_continuous(double step, const CodingOrder& orde
     return Predictions(order, scheme, q_min, q_span, referenced ? std::span<const double>(offsets) : std::span<const double>{},
                        referenced ? gain : 0);
   };
-  AttributeScheme chosen = AttributeScheme::ContinuousWeighted;
+  // A trial stops once it is as large as the smallest so far: it cannot be
+  // chosen, and the choice (the first smallest) is the same.
+  std::vector<Predictions> rules;
+  rules.reserve(4);
+  std::optional<ResidualStream> chosen;
   std::vector<std::uint8_t> best;  // the chosen one's trial bytes
   for (const AttributeScheme scheme : {AttributeScheme::ContinuousWeighted, AttributeScheme::ContinuousNearest,
                                        AttributeScheme::ContinuousRecurring, AttributeScheme::ContinuousReferenced}) {
-    const int g = scheme == AttributeScheme::ContinuousReferenced ? gain : 0;
     if (scheme == AttributeScheme::ContinuousReferenced && gain == 0) continue;
-    std::vector<std::uint8_t> bytes = encode_residuals(rule_of(scheme), scheme, trial, g);
+    const Predictions& rule = rules.emplace_back(rule_of(scheme));
+    ResidualStream stream(rule, scheme, scheme == AttributeScheme::ContinuousReferenced ? gain : 0);
+    const std::size_t limit = best.empty() ? std::numeric_limits<std::size_t>::max() : best.size();
+    if (!stream.code_until(trial, trial.size(), limit)) continue;
+    std::vector<std::uint8_t> bytes = stream.bytes();
     if (best.empty() || bytes.size() < best.size()) {
       best = std::move(bytes);
-      chosen = scheme;
+      chosen.emplace(std::move(stream));
     }
   }
   if (trial.size() == n) return best;
-  const int g = chosen == AttributeScheme::ContinuousReferenced ? gain : 0;
-  return encode_residuals(rule_of(chosen), chosen, qs, g);
+  chosen->code_until(qs, n);
+  return chosen->bytes();
 }
 
 std::vector<double> decode_continuous(double step, const CodingOrder& order, std::span<const std::uint8_t> bytes,

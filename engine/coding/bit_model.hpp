@@ -41,7 +41,7 @@ class BitModel {
  private:
   static constexpr std::uint32_t kOne = 1u << kProbabilityBits;
   // bit_width(kWarmUpEnd + 1) == kSlowShift: past it the shifts are fixed.
-  static constexpr std::uint8_t kWarmUpEnd = (1u << (kSlowShift - 1)) - 1;
+  static constexpr std::uint16_t kWarmUpEnd = (1u << (kSlowShift - 1)) - 1;
 
   static std::uint16_t adapted(std::uint32_t p, bool bit, int shift) {
     const std::uint32_t after_one = p - (p >> shift);
@@ -52,7 +52,9 @@ class BitModel {
   // Both stay within [1, 65535]: a shift of at least 1 never reaches 0 or 2^16.
   std::uint16_t fast_ = kOne / 2;
   std::uint16_t slow_ = kOne / 2;
-  std::uint8_t seen_ = 0;
+  // Not a byte: a store to a byte may alias anything, so the coders would
+  // reload their state from memory after every update.
+  std::uint16_t seen_ = 0;
 };
 
 }  // namespace sspc::engine

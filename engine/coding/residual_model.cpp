@@ -38,10 +38,22 @@ void ResidualModel::encode(RangeEncoder& encoder, std::int64_t value) {
 std::int64_t ResidualModel::decode(RangeDecoder& decoder) {
   if (!decoder.decode(zero_)) return 0;
   const bool negative = decoder.decode(negative_);
+  // Each level's decision waits on the one above it. Both children's
+  // probabilities are read while the parent's bit is decoded, and the bit
+  // picks one: the next decision does not also wait on a load from an
+  // address the bit gives.
   std::uint32_t node = 1;
-  for (int i = 0; i < kLengthBits; ++i) {
-    node = (node << 1) | static_cast<std::uint32_t>(decoder.decode(length_tree_[node]));
+  std::uint32_t p_zero = length_tree_[1].p_zero();
+  for (int i = 0; i < kLengthBits - 1; ++i) {
+    const std::uint32_t p_left = length_tree_[2 * node].p_zero(), p_right = length_tree_[2 * node + 1].p_zero();
+    const bool bit = decoder.decode(p_zero);
+    length_tree_[node].update(bit);
+    node = (node << 1) | static_cast<std::uint32_t>(bit);
+    p_zero = bit ? p_right : p_left;
   }
+  const bool last = decoder.decode(p_zero);
+  length_tree_[node].update(last);
+  node = (node << 1) | static_cast<std::uint32_t>(last);
   const int length = static_cast<int>(node - (1u << kLengthBits)) + 1;
   if (length > kMaxLength) decoder.fail("residual bit length " + std::to_string(length) + " is over 63");
   std::uint64_t magnitude = 1;
