@@ -164,11 +164,14 @@ TileOrders tile_orders(std::span<const double> decoded_xyz, bool in_sequence) {
 
 // The stream of one attribute: in the spatial order, or in the order that
 // codes it smaller, prefixed with its name, when there are two.
+// A reference's residuals, when it has them, are those of the spatial order.
 std::vector<std::uint8_t> encode_stream(const engine::AttributeCoding& coding, const TileOrders& orders,
                                         std::span<const double> values, const engine::AttributeReference& reference) {
   std::vector<std::uint8_t> best = engine::encode_attribute(coding, orders.spatial, values, reference);
   if (!orders.sequence) return best;
-  std::vector<std::uint8_t> in_sequence = engine::encode_attribute(coding, *orders.sequence, values, reference);
+  engine::AttributeReference own_order = reference;
+  own_order.residuals = {};
+  std::vector<std::uint8_t> in_sequence = engine::encode_attribute(coding, *orders.sequence, values, own_order);
   const bool sequence = in_sequence.size() < best.size();
   if (sequence) best.swap(in_sequence);
   best.insert(best.begin(), static_cast<std::uint8_t>(sequence ? StreamOrder::Sequence : StreamOrder::Spatial));
@@ -186,6 +189,7 @@ std::vector<std::uint8_t> code_section(const std::vector<io::StoredAttribute>& s
   const ColourRoles roles = colour_roles(stored);
   std::vector<std::vector<double>> given(stored.size());
   std::vector<engine::AttributeCoding> codings(stored.size());
+  std::vector<std::int64_t> green_residuals;  // in the spatial order, red and blue's shared reference
   const auto code = [&](std::size_t a) {
     const bool categorical = stored[a].field.kind == io::AttributeKind::Categorical;
     codings[a] = coding_of(stored[a]);
@@ -194,7 +198,7 @@ std::vector<std::uint8_t> code_section(const std::vector<io::StoredAttribute>& s
     streams[a].step_exponent = categorical ? 0 : v.exponent;
     codings[a].step = categorical ? 1.0 : tile_step(stored[a], streams[a].step_exponent);
     engine::AttributeReference reference;
-    if (roles.follows_green[a]) reference = {codings[*roles.green], given[*roles.green]};
+    if (roles.follows_green[a]) reference = {codings[*roles.green], given[*roles.green], green_residuals};
     streams[a].bytes = encode_stream(codings[a], orders, given[a], reference);
     // Only green's values are read again (red and blue's reference): the
     // others go now, so a tile holds a few value arrays, not one per field.
@@ -204,6 +208,8 @@ std::vector<std::uint8_t> code_section(const std::vector<io::StoredAttribute>& s
   tbb::parallel_for(std::size_t{0}, stored.size(), [&](std::size_t a) {
     if (!roles.follows_green[a]) code(a);
   });
+  if (roles.green && !streams[*roles.green].bytes.empty())
+    green_residuals = engine::reference_residuals(orders.spatial, {codings[*roles.green], given[*roles.green]});
   tbb::parallel_for(std::size_t{0}, stored.size(), [&](std::size_t a) {
     if (roles.follows_green[a]) code(a);
   });
@@ -371,6 +377,7 @@ void decode_tile_attributes(const std::vector<io::StoredAttribute>& stored, cons
   for (std::size_t k = 0; k < wanted.size(); ++k) column_of[wanted[k]] = k;
   std::vector<std::vector<double>> kept_values(stored.size());
   std::vector<std::uint8_t> done(stored.size(), 0);  // bytes: set from several threads
+  std::vector<std::int64_t> green_residuals;  // in the spatial order, red and blue's shared reference
   const auto decode = [&](std::size_t a) {
     if (uniform[a]) {
       if (column_of[a]) out.fill(*column_of[a], *uniform[a]);
@@ -379,10 +386,12 @@ void decode_tile_attributes(const std::vector<io::StoredAttribute>& stored, cons
       return;
     }
     engine::AttributeReference reference;
-    if (roles.follows_green[a]) reference = {codings[*roles.green], kept_values[*roles.green]};
+    const bool spatial = stream_orders[a] == StreamOrder::Spatial;
+    if (roles.follows_green[a])
+      reference = {codings[*roles.green], kept_values[*roles.green],
+                   spatial ? std::span<const std::int64_t>(green_residuals) : std::span<const std::int64_t>{}};
     const std::string where = context + ": attribute " + stored[a].field.name;
-    const engine::CodingOrder& order =
-        stream_orders[a] == StreamOrder::Sequence ? *orders->sequence : orders->spatial;
+    const engine::CodingOrder& order = spatial ? orders->spatial : *orders->sequence;
     std::vector<double> values = engine::decode_attribute(codings[a], order, payloads[a], n, where, reference);
     if (column_of[a]) out.set_column(*column_of[a], values);
     if (roles.green && a == *roles.green) kept_values[a] = std::move(values);
@@ -391,6 +400,13 @@ void decode_tile_attributes(const std::vector<io::StoredAttribute>& stored, cons
   tbb::parallel_for(std::size_t{0}, stored.size(), [&](std::size_t a) {
     if (needed[a] && !roles.follows_green[a]) decode(a);
   });
+  // Worked out once for red and blue, when one of them needs a coding order.
+  bool shared_reference = false;
+  for (std::size_t a = 0; a < stored.size(); ++a)
+    shared_reference = shared_reference ||
+                       (needed[a] && roles.follows_green[a] && !uniform[a] && stream_orders[a] == StreamOrder::Spatial);
+  if (shared_reference && done[*roles.green])
+    green_residuals = engine::reference_residuals(orders->spatial, {codings[*roles.green], kept_values[*roles.green]});
   tbb::parallel_for(std::size_t{0}, stored.size(), [&](std::size_t a) {
     if (needed[a] && roles.follows_green[a]) decode(a);
   });

@@ -56,6 +56,11 @@ std::vector<double> decode_attribute(const AttributeCoding& coding, const Coding
              : attribute_streams::decode_categorical(order, bytes, context);
 }
 
+std::vector<std::int64_t> reference_residuals(const CodingOrder& order, const AttributeReference& reference) {
+  check_coding(reference.coding);
+  return attribute_streams::reference_residuals(order, reference);
+}
+
 std::vector<std::uint8_t> encode_uniform_attribute(const AttributeCoding& coding, double value) {
   // One point codes as every point does when all hold one value.
   return encode_attribute(coding, CodingOrder::in_sequence(1), std::span<const double>(&value, 1));

@@ -130,7 +130,18 @@ inline constexpr std::uint32_t kMaxPaletteSize = 65536;
 struct AttributeReference {
   AttributeCoding coding;
   std::span<const double> values;
+  // Optional: reference_residuals() of these values in the coding order the
+  // dependent attribute is coded in, so that red and blue, which share
+  // green, do not each work them out again. Empty: worked out from values.
+  std::span<const std::int64_t> residuals = {};
 };
+
+// Per position of `order`, the reference's quantised value (llround(v /
+// step)) less scheme 1's prediction of it from the earlier ones, unclamped;
+// 0 at the first position. What scheme 3 scales by its gain. InvalidArgument
+// as encode_attribute, or when the reference is not continuous with a value
+// per point.
+std::vector<std::int64_t> reference_residuals(const CodingOrder& order, const AttributeReference& reference);
 
 // values: one per decoded point, by point index (not coding order); as many
 // as order.size(). InvalidArgument for a bad step, a non-finite continuous

@@ -19,6 +19,8 @@ std::vector<std::uint8_t> encode_continuous(double step, const CodingOrder& orde
 std::vector<double> decode_continuous(double step, const CodingOrder& order, std::span<const std::uint8_t> bytes,
                                       const std::string& context, const AttributeReference& reference);
 
+std::vector<std::int64_t> reference_residuals(const CodingOrder& order, const AttributeReference& reference);
+
 std::vector<std::uint8_t> encode_categorical(const CodingOrder& order, std::span<const double> values);
 std::vector<double> decode_categorical(const CodingOrder& order, std::span<const std::uint8_t> bytes,
                                        const std::string& context);

@@ -78,26 +78,38 @@ std::int64_t weighted_prediction(const CodingOrder& order, std::size_t p, std::s
   return weighted_mean(preds, order.weights(p), v);
 }
 
+// reference_residuals() of a checked reference.
+std::vector<std::int64_t> residuals_of_reference(const CodingOrder& order, const AttributeReference& reference) {
+  const std::size_t n = order.size();
+  std::vector<std::int64_t> ref(n);
+  for (std::size_t p = 0; p < n; ++p) ref[p] = quantised(reference.values[order.point(p)], reference.coding.step);
+  std::vector<std::int64_t> residuals(n, 0);
+  for (std::size_t p = 1; p < n; ++p) residuals[p] = ref[p] - weighted_prediction(order, p, ref);
+  return residuals;
+}
+
+void check_reference(const CodingOrder& order, const AttributeReference& reference, const std::string& context) {
+  if (reference.coding.kind != AttributeKind::Continuous || reference.values.size() != order.size() ||
+      !(reference.residuals.empty() || reference.residuals.size() == order.size())) {
+    throw Error(ErrorCode::InvalidArgument,
+                context + ": the reference attribute must be continuous and have a value per point");
+  }
+}
+
 // Per position, the reference attribute's own prediction residual in steps
 // of the coded attribute: what scheme 3 adds, times its gain, to the
 // weighted prediction. Both sides compute it from the reference values
 // alone (the values given to its encoder or the ones its decoder
-// returned: both quantise to the same integers).
+// returned: both quantise to the same integers), or are given it.
 std::vector<double> reference_offsets(const CodingOrder& order, const AttributeReference& reference, double step,
                                       const std::string& context) {
-  if (reference.coding.kind != AttributeKind::Continuous || reference.values.size() != order.size()) {
-    throw Error(ErrorCode::InvalidArgument,
-                context + ": the reference attribute must be continuous and have a value per point");
-  }
-  const std::size_t n = order.size();
-  std::vector<std::int64_t> ref(n);
-  for (std::size_t p = 0; p < n; ++p) ref[p] = quantised(reference.values[order.point(p)], reference.coding.step);
+  check_reference(order, reference, context);
+  std::vector<std::int64_t> computed;
+  std::span<const std::int64_t> residuals = reference.residuals;
+  if (residuals.empty()) residuals = computed = residuals_of_reference(order, reference);
   const double ratio = reference.coding.step / step;
-  std::vector<double> offsets(n, 0.0);
-  for (std::size_t p = 1; p < n; ++p) {
-    const std::int64_t residual = ref[p] - weighted_prediction(order, p, ref);
-    offsets[p] = static_cast<double>(residual) * ratio;
-  }
+  std::vector<double> offsets(order.size(), 0.0);
+  for (std::size_t p = 1; p < offsets.size(); ++p) offsets[p] = static_cast<double>(residuals[p]) * ratio;
   return offsets;
 }
 
@@ -347,6 +359,11 @@ std::vector<double> decode_continuous(double step, const CodingOrder& order, std
   });
   for (std::size_t p = 0; p < n; ++p) values[order.point(p)] = static_cast<double>(qs[p]) * step;
   return values;
+}
+
+std::vector<std::int64_t> reference_residuals(const CodingOrder& order, const AttributeReference& reference) {
+  check_reference(order, reference, "attribute coder");
+  return residuals_of_reference(order, reference);
 }
 
 void fail_range_part(const RangeDecoder& decoder, const std::string& what) {
