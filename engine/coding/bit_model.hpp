@@ -30,12 +30,19 @@ class BitModel {
   }
 
   void update(bool bit) {
+    // Past the warm-up, the shifts are constants: most updates, at half the
+    // instructions of a shift by a variable.
+    if (seen_ >= kWarmUpEnd) {
+      fast_ = adapted(fast_, bit, kFastShift);
+      slow_ = adapted(slow_, bit, kSlowShift);
+      return;
+    }
     const int warm_up = std::bit_width(std::uint32_t{seen_} + 1u);
     const int fast_shift = std::min(warm_up, kFastShift);
     const int slow_shift = std::min(warm_up, kSlowShift);
     fast_ = adapted(fast_, bit, fast_shift);
     slow_ = adapted(slow_, bit, slow_shift);
-    if (seen_ < kWarmUpEnd) ++seen_;
+    ++seen_;
   }
 
  private:
