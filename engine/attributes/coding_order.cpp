@@ -178,7 +178,7 @@ std::array<double, 3> three_smallest(const double* keys, std::size_t count) {
 }
 
 #if SSPC_WINDOW_AVX2
-#define SSPC_AVX2 __attribute__((target("avx2")))
+#define SSPC_AVX2 __attribute__((target("avx2,fma")))
 
 // keep_smallest() on four lanes.
 SSPC_AVX2 inline void keep_smallest4(__m256d key, __m256d& first, __m256d& second, __m256d& third) {
@@ -197,8 +197,10 @@ SSPC_AVX2 inline __m256d window_keys4(const double* x, const double* y, const do
   const __m256d dx = _mm256_sub_pd(_mm256_loadu_pd(x + k), xi);
   const __m256d dy = _mm256_sub_pd(_mm256_loadu_pd(y + k), yi);
   const __m256d dz = _mm256_sub_pd(_mm256_loadu_pd(z + k), zi);
-  const __m256d d = _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(dx, dx), _mm256_mul_pd(dy, dy)), _mm256_mul_pd(dz, dz));
-  return _mm256_add_pd(_mm256_mul_pd(d, _mm256_set1_pd(kAgeSlots)), _mm256_loadu_pd(kWindowAges.age + k));
+  // Fused: every product and sum is an exact integer, so rounding once or
+  // twice gives the same keys.
+  const __m256d d = _mm256_fmadd_pd(dx, dx, _mm256_fmadd_pd(dy, dy, _mm256_mul_pd(dz, dz)));
+  return _mm256_fmadd_pd(d, _mm256_set1_pd(kAgeSlots), _mm256_loadu_pd(kWindowAges.age + k));
 }
 
 // The three smallest keys of the full window before point i (i >= kWindow),
@@ -232,7 +234,7 @@ SSPC_AVX2 std::array<double, 3> three_nearest_avx2(const OrderedLattice& lattice
   return {a, b, c};
 }
 
-bool has_avx2() { return __builtin_cpu_supports("avx2"); }
+bool has_avx2() { return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma"); }
 #endif
 
 // The three smallest keys of the window before point i, ascending (fewer
