@@ -156,7 +156,8 @@ FinishedTile TileCoder::code(TileWork& work) const {
 
 // The attributes on the points the decoder will make of the payload: the
 // encoder's surface (the decoder's own), then the direct points as the
-// payload decodes them. A tile whose every attribute holds one value needs
+// payload decodes them (made from the coded cells where no sweep needs a
+// decode). A tile whose every attribute holds one value needs
 // only to know it makes some (LAS formats bring fields a scan leaves
 // constant).
 std::vector<std::uint8_t> TileCoder::code_attributes(engine::EncodedTile& encoded, const io::PointBlock& input,
@@ -164,9 +165,14 @@ std::vector<std::uint8_t> TileCoder::code_attributes(engine::EncodedTile& encode
   if (encoded.surface_points > 0)
     if (std::optional<std::vector<std::uint8_t>> uniform = encode_uniform_tile_attributes(context_.attributes, input, own))
       return std::move(*uniform);
-  const engine::TileDecoder decoder(context_.params, omp_.dictionary(), encoded.payload, label_ + ": own tile");
   std::vector<double> decoded = std::move(encoded.surface);
-  if (decoder.direct_point_count() > 0) decoder.direct_points(decoded);
+  if (encoded.direct) {
+    decoded.insert(decoded.end(), encoded.direct->begin(), encoded.direct->end());
+  } else {
+    // Sweeps: their points as the decoder makes them.
+    const engine::TileDecoder decoder(context_.params, omp_.dictionary(), encoded.payload, label_ + ": own tile");
+    if (decoder.direct_point_count() > 0) decoder.direct_points(decoded);
+  }
   return encode_tile_attributes(context_.attributes, decoded, input, own);
 }
 

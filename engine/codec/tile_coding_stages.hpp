@@ -130,7 +130,8 @@ void balanced_surface(TileEncoder& enc, const Ranges& ranges, std::vector<Surfac
 }  // namespace stages
 
 // Sparse codes, the surface the decoder will rebuild, the input points it
-// misses, then the payload; with keep_surface, the surface too.
+// misses, then the payload; with keep_surface, the surface too, and the
+// direct points where they need no decode.
 template <class Ranges>
 EncodedTile code_tile(TileEncoder& enc, const BatchOmp& omp, const Ranges& ranges, bool keep_surface = false) {
   const std::size_t seeds = enc.seed_count();
@@ -150,7 +151,7 @@ EncodedTile code_tile(TileEncoder& enc, const BatchOmp& omp, const Ranges& range
     }
   }
   ranges(enc.own_point_count(), [&](std::size_t, std::size_t b, std::size_t e) { enc.find_direct_points(b, e); });
-  EncodedTile tile = enc.finish(ranges.pieces());
+  EncodedTile tile = enc.finish(ranges.pieces(), keep_surface);
   tile.surface_points = surface_points;
   tile.surface = std::move(surface);
   return tile;

@@ -69,19 +69,44 @@ TileDecoder::TileDecoder(const CodecParameters& params, const Eigen::MatrixXd& d
       content_(content_of(params_, dictionary, payload, header_, context, sampling)),
       surface_(params_, dictionary, header_, content_.records, sampling) {}
 
-void TileDecoder::direct_points(std::vector<double>& xyz) const {
-  const std::size_t first = xyz.size();
-  const DirectLattice lattice(header_, params_.direct_step);
-  for (const DirectCell& c : content_.direct) {
+namespace {
+
+// The coded direct points: the cells' positions, then the given points.
+void coded_direct_points(const TileHeader& header, double direct_step, std::span<const DirectCell> cells,
+                         std::span<const double> direct_xyz, std::vector<double>& xyz) {
+  const DirectLattice lattice(header, direct_step);
+  for (const DirectCell& c : cells) {
     double p[3];
     lattice.position(c, p);
     xyz.insert(xyz.end(), {p[0], p[1], p[2]});
   }
-  for (std::size_t i = 0; i < content_.direct_xyz.size(); i += 3) {
+  for (std::size_t i = 0; i < direct_xyz.size(); i += 3) {
     double p[3];
-    clamp_to_region(header_, &content_.direct_xyz[i], p);
+    clamp_to_region(header, &direct_xyz[i], p);
     xyz.insert(xyz.end(), {p[0], p[1], p[2]});
   }
+}
+
+// Then the filled ones beside those from xyz[first].
+void filled_direct_points(const TileHeader& header, double direct_step, std::size_t first, std::size_t filled,
+                          std::vector<double>& xyz) {
+  if (filled == 0) return;
+  const std::vector<double> coded_xyz(xyz.begin() + static_cast<std::ptrdiff_t>(first), xyz.end());
+  fill_direct_points(coded_xyz, filled, direct_step, header, xyz);
+}
+
+}  // namespace
+
+void stored_direct_points(const TileHeader& header, double direct_step, std::span<const DirectCell> cells,
+                          std::span<const double> direct_xyz, std::size_t filled, std::vector<double>& xyz) {
+  const std::size_t first = xyz.size();
+  coded_direct_points(header, direct_step, cells, direct_xyz, xyz);
+  filled_direct_points(header, direct_step, first, filled, xyz);
+}
+
+void TileDecoder::direct_points(std::vector<double>& xyz) const {
+  const std::size_t first = xyz.size();
+  coded_direct_points(header_, params_.direct_step, content_.direct, content_.direct_xyz, xyz);
   // The filled points lie within a step of a coded one, so a coarser
   // output would drop nearly all of them again: they are only made at the
   // stored density or a finer one, and a scaled thinning keeps as many more
@@ -89,10 +114,7 @@ void TileDecoder::direct_points(std::vector<double>& xyz) const {
   const std::size_t coded = xyz.size() / 3 - first / 3;
   const bool coarser = (sampling_.kind == OutputSampling::Kind::Uniform && sampling_.value >= params_.direct_step) ||
                        (sampling_.kind == OutputSampling::Kind::Scaled && sampling_.value > 1);
-  if (content_.direct_filled > 0 && !coarser) {
-    const std::vector<double> coded_xyz(xyz.begin() + static_cast<std::ptrdiff_t>(first), xyz.end());
-    fill_direct_points(coded_xyz, content_.direct_filled, params_.direct_step, header_, xyz);
-  }
+  if (!coarser) filled_direct_points(header_, params_.direct_step, first, content_.direct_filled, xyz);
   if (sampling_.kind == OutputSampling::Kind::Uniform) thin_on_lattice(xyz, first / 3, sampling_.value);
   if (sampling_.kind == OutputSampling::Kind::Scaled && coarser && coded > 0) {
     const double stood_for = static_cast<double>(coded + content_.direct_filled) / static_cast<double>(coded);

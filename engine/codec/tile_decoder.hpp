@@ -17,6 +17,14 @@
 
 namespace sspc::engine {
 
+// The direct points a tile decodes to at its stored density, appended to
+// xyz: each cell's position, then the points given themselves (swept),
+// clamped into the region, then `filled` points beside them
+// (direct_fill.hpp). What TileDecoder::direct_points makes, and what an
+// encoder makes of the cells it coded without decoding them.
+void stored_direct_points(const TileHeader& header, double direct_step, std::span<const DirectCell> cells,
+                          std::span<const double> direct_xyz, std::size_t filled, std::vector<double>& xyz);
+
 class TileDecoder {
  public:
   // dictionary: k by d decoded atoms; payload: tile header and streams;

@@ -9,6 +9,7 @@
 
 #include "engine/codec/coefficient_quantizer.hpp"
 #include "engine/codec/density_balance.hpp"
+#include "engine/codec/tile_decoder.hpp"
 #include "engine/codec/direct_lattice.hpp"
 #include "engine/codec/direct_stream.hpp"
 #include "engine/codec/sensor_locator.hpp"
@@ -395,7 +396,7 @@ SampledError TileEncoder::sampled_error(bool direct_kept) const {
   return e;
 }
 
-EncodedTile TileEncoder::finish(const PieceRunner& run) {
+EncodedTile TileEncoder::finish(const PieceRunner& run, bool keep_direct) {
   surface_index_.reset();  // every point is judged
   // Seeds without points neither emit nor compete: leaving them out decodes
   // to the same points.
@@ -420,6 +421,12 @@ EncodedTile TileEncoder::finish(const PieceRunner& run) {
     if (!records_[i].empty && !(i < refused_.size() && refused_[i])) content.records.push_back(records_[i]);
   EncodedTile tile = encode_tile_streams(content, params_, run);
   tile.achieved = sampled_error(!content.direct.empty());
+  // The cells are in the canonical order of their window, the one the
+  // decoder reads them back in.
+  if (keep_direct && tile.direct_cells_only) {
+    tile.direct.emplace();
+    stored_direct_points(header_, params_.direct_step, content.direct, {}, tile.direct_filled, *tile.direct);
+  }
   ByteWriter w;
   write_tile_header(w, header_, tile_header_layout(params_));
   w.write_bytes(tile.payload);

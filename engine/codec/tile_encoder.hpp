@@ -100,8 +100,9 @@ class TileEncoder {
   void find_direct_points(std::size_t begin, std::size_t end);
 
   // The payload: tile header, then the streams, which `run` codes at once
-  // or in turn.
-  EncodedTile finish(const PieceRunner& run = {});
+  // or in turn. keep_direct: the decoded direct points too, where they need
+  // no decode (EncodedTile::direct).
+  EncodedTile finish(const PieceRunner& run = {}, bool keep_direct = false);
 
   // Heights of patch i in the weighted domain (what the dictionary codes).
   Eigen::VectorXd weighted_heights(std::size_t i) const;

@@ -254,6 +254,8 @@ EncodedTile encode_tile_streams(const TileContent& content, const CodecParameter
   tile.seeds = content.records.size();
   tile.direct_points = direct.count;
   tile.swept_points = direct.swept();
+  tile.direct_cells_only = direct.swept() == 0 && direct.cells == content.direct.size();
+  tile.direct_filled = direct.filled;
   std::array<std::vector<std::uint8_t>, kTileStreamCount> bytes;
   for (int s = 0; s < streams; ++s) {
     bytes[s] = encoders[s].finish();

@@ -8,6 +8,7 @@
 #include <span>
 #include <string>
 #include <utility>
+#include <optional>
 #include <vector>
 
 #include "engine/codec/codec_parameters.hpp"
@@ -97,7 +98,16 @@ struct EncodedTile {
   // code_tile was asked to keep them: what attributes are coded on, without
   // decoding the payload again.
   std::vector<double> surface;
+  // With keep_direct (TileEncoder::finish), the direct points as the decoder
+  // makes them of the payload at the stored density, when it codes them as
+  // cells alone (no sweeps, whose decoded points only a decode gives); none
+  // otherwise. Attributes follow `surface` with them.
+  std::optional<std::vector<double>> direct;
   SampledError achieved;  // set by TileEncoder::finish
+  // Set by encode_tile_streams: the direct stream codes its cells alone, and
+  // the decoder adds this many filled points beside them.
+  bool direct_cells_only = false;
+  std::size_t direct_filled = 0;
 };
 
 // The direct cells must fit one window of at most kMaxDirectDepth levels.
