@@ -1,5 +1,6 @@
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -259,6 +260,17 @@ TEST_CASE("a reference attribute predicts a correlated one", "[attributes][coder
   for (std::size_t i = 0; i < red.size(); ++i) REQUIRE(std::fabs(out[i] - red[i]) <= 0.25);
   CHECK(code_of([&] { decode_attribute(continuous(0.5), order, with, red.size(), "red"); }) == ErrorCode::Corrupted);
   CHECK(code_of([&] { encode_attribute(continuous(0.5), order, red, {kCategorical, green}); }) ==
+        ErrorCode::InvalidArgument);
+  // The reference's residuals worked out once and given (red and blue share
+  // green's): the same stream and the same values.
+  const std::vector<std::int64_t> residuals = sspc::engine::reference_residuals(order, reference);
+  REQUIRE(residuals.size() == green.size());
+  CHECK(residuals[0] == 0);
+  CHECK(std::any_of(residuals.begin(), residuals.end(), [](std::int64_t r) { return r != 0; }));
+  CHECK(encode_attribute(continuous(0.5), order, red, {continuous(1), green, residuals}) == with);
+  CHECK(decode_attribute(continuous(0.5), order, with, red.size(), "red", {continuous(1), green_out, residuals}) == out);
+  const std::vector<std::int64_t> short_residuals(residuals.begin(), residuals.end() - 1);
+  CHECK(code_of([&] { encode_attribute(continuous(0.5), order, red, {continuous(1), green, short_residuals}); }) ==
         ErrorCode::InvalidArgument);
 }
 

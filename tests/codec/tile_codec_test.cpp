@@ -3,6 +3,7 @@
 // encoder used, and its points lie on the coded surface.
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <optional>
 #include <vector>
 
 #include "engine/codec/analytic_atoms.hpp"
@@ -42,6 +43,7 @@ struct Encoded {
   std::vector<std::uint8_t> payload;
   std::size_t surface_points = 0;  // as code_tile counts them
   std::vector<double> surface;     // as code_tile keeps them
+  std::optional<std::vector<double>> direct;  // as code_tile makes them, when it does
   sspc::engine::SampledError achieved;
   std::vector<sspc::engine::SeedCell> cells;
   std::array<double, 3> origin{};
@@ -68,6 +70,7 @@ Encoded encode(const std::vector<double>& xyz, sspc::engine::CodecOptions option
   e.payload = coded.payload;
   e.surface_points = coded.surface_points;
   e.surface = coded.surface;
+  e.direct = coded.direct;
   e.achieved = coded.achieved;
   sspc::engine::PatchExtractor extractor(xyz, points, {}, e.params, e.origin);
   e.cells = extractor.select_seeds(points.size());
@@ -151,6 +154,28 @@ TEST_CASE("the encoder keeps the points the decoder samples from the patches", "
     // Bit for bit, in the same order: attributes are coded on these.
     CHECK(e.surface == surface);
   }
+}
+
+TEST_CASE("the encoder makes the decoder's direct points where it codes cells alone", "[codec][tile][direct]") {
+  // Without a bound and with bounds that code more points directly (and
+  // fill points in beside them).
+  std::size_t compared = 0;
+  for (const std::optional<double> bound : {std::optional<double>{}, std::optional<double>{0.2}, std::optional<double>{0.05}}) {
+    sspc::engine::CodecOptions options;
+    options.max_error = bound;
+    const Encoded e = encode(bowl_with_clutter(), options);
+    TileDecoder decoder(e.params, e.dictionary, e.payload, "tile");
+    INFO("bound " << bound.value_or(0) << ", direct points " << decoder.direct_point_count() << ", filled "
+                  << decoder.filled_point_count());
+    REQUIRE(decoder.direct_point_count() > 0);
+    if (!e.direct) continue;  // sweeps: the encoder decodes them
+    std::vector<double> decoded;
+    decoder.direct_points(decoded);
+    // Bit for bit, in the same order: attributes are coded on these.
+    CHECK(*e.direct == decoded);
+    ++compared;
+  }
+  CHECK(compared > 0);
 }
 
 TEST_CASE("the decoder rebuilds the encoder's seeds and frames exactly", "[codec][tile]") {
