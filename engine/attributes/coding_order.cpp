@@ -54,8 +54,10 @@ std::vector<LatticePoint> lattice_points(std::span<const double> xyz) {
   std::vector<LatticePoint> cells(n);
   for (std::size_t i = 0; i < n; ++i) {
     for (int a = 0; a < 3; ++a) {
-      const double c = std::floor((xyz[3 * i + a] - lo[a]) * scale);
-      // Written so that NaN fails the first test.
+      // Rounded down by the conversion, which truncates: the same as
+      // std::floor at and above 0, where it is used, and far shorter where
+      // the build targets plain x86-64. Written so that NaN fails the test.
+      const double c = (xyz[3 * i + a] - lo[a]) * scale;
       cells[i].cell[a] = c >= 0 ? static_cast<std::uint32_t>(std::min(c, max_cell)) : 0u;
     }
   }
@@ -90,7 +92,9 @@ OrderedLattice ordered_lattice(const std::vector<LatticePoint>& cells, std::span
 // no two candidates share one, so the three smallest are found by minima
 // alone, without a branch on the data. Exact: the distance is under 3 * 2^42,
 // the key under 2^52.
-constexpr double kAgeSlots = 256;
+constexpr int kAgeBits = 8;
+constexpr std::uint64_t kAgeSlotCount = std::uint64_t{1} << kAgeBits;
+constexpr double kAgeSlots = static_cast<double>(kAgeSlotCount);
 static_assert(CodingOrder::kWindow < kAgeSlots);
 
 // Lanes of the selection, each keeping the three smallest keys of its share
@@ -174,7 +178,7 @@ std::array<double, 3> three_smallest(const double* keys, std::size_t count) {
 }
 
 #if SSPC_WINDOW_AVX2
-#define SSPC_AVX2 __attribute__((target("avx2")))
+#define SSPC_AVX2 __attribute__((target("avx2,fma")))
 
 // keep_smallest() on four lanes.
 SSPC_AVX2 inline void keep_smallest4(__m256d key, __m256d& first, __m256d& second, __m256d& third) {
@@ -193,8 +197,10 @@ SSPC_AVX2 inline __m256d window_keys4(const double* x, const double* y, const do
   const __m256d dx = _mm256_sub_pd(_mm256_loadu_pd(x + k), xi);
   const __m256d dy = _mm256_sub_pd(_mm256_loadu_pd(y + k), yi);
   const __m256d dz = _mm256_sub_pd(_mm256_loadu_pd(z + k), zi);
-  const __m256d d = _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(dx, dx), _mm256_mul_pd(dy, dy)), _mm256_mul_pd(dz, dz));
-  return _mm256_add_pd(_mm256_mul_pd(d, _mm256_set1_pd(kAgeSlots)), _mm256_loadu_pd(kWindowAges.age + k));
+  // Fused: every product and sum is an exact integer, so rounding once or
+  // twice gives the same keys.
+  const __m256d d = _mm256_fmadd_pd(dx, dx, _mm256_fmadd_pd(dy, dy, _mm256_mul_pd(dz, dz)));
+  return _mm256_fmadd_pd(d, _mm256_set1_pd(kAgeSlots), _mm256_loadu_pd(kWindowAges.age + k));
 }
 
 // The three smallest keys of the full window before point i (i >= kWindow),
@@ -228,7 +234,7 @@ SSPC_AVX2 std::array<double, 3> three_nearest_avx2(const OrderedLattice& lattice
   return {a, b, c};
 }
 
-bool has_avx2() { return __builtin_cpu_supports("avx2"); }
+bool has_avx2() { return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma"); }
 #endif
 
 // The three smallest keys of the window before point i, ascending (fewer
@@ -262,10 +268,12 @@ void search_predictors(const OrderedLattice& lattice, std::size_t begin, std::si
     const std::array<double, 3> smallest = three_nearest(lattice, i, avx2, keys);
     const std::size_t count = std::min(window, kMaxNeighbours);
     Predictor* best = &predictors[kMaxNeighbours * i];
+    // A key is a whole number under 2^52, so its integer holds the distance
+    // above its eight bits of age (std::floor takes a long sequence where
+    // the build targets plain x86-64).
     for (std::size_t s = 0; s < count; ++s) {
-      const double distance = std::floor(smallest[s] / kAgeSlots);
-      const auto age = static_cast<std::size_t>(smallest[s] - distance * kAgeSlots);
-      best[s] = {static_cast<std::uint32_t>(i - age), static_cast<std::uint64_t>(distance)};
+      const auto key = static_cast<std::uint64_t>(smallest[s]);
+      best[s] = {static_cast<std::uint32_t>(i - (key & (kAgeSlotCount - 1))), key >> kAgeBits};
     }
     counts[i] = static_cast<std::uint8_t>(count);
   }
