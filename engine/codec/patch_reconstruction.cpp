@@ -96,37 +96,61 @@ void PatchReconstruction::prepare_sampling() {
                             shifted ? lattice_shift(records_[i].cell) : std::array<double, 2>{0, 0});
 }
 
-std::vector<std::uint8_t> PatchReconstruction::changed_by_silencing(
-    std::span<const std::uint8_t> silenced) const {
-  std::vector<std::uint8_t> changed(patches_.size(), 0);
+SilencedCompetitors PatchReconstruction::silenced_competitors(std::span<const std::uint8_t> silenced) const {
+  const auto is_silenced = [&](std::size_t c) { return c < silenced.size() && silenced[c]; };
+  SilencedCompetitors out;
+  out.changed.assign(patches_.size(), 0);
   for (std::size_t i = 0; i < patches_.size(); ++i) {
-    changed[i] = i < silenced.size() && silenced[i];
-    for (const std::uint32_t c : sampler_->competitors(i)) changed[i] |= c < silenced.size() && silenced[c];
+    for (const std::uint32_t c : sampler_->competitors(i))
+      if (is_silenced(c)) out.seeds.push_back(c);
+    out.offsets.push_back(static_cast<std::uint32_t>(out.seeds.size()));
+    out.changed[i] = is_silenced(i) || !out.of(i).empty();
   }
-  return changed;
+  return out;
 }
 
-void PatchReconstruction::sample(std::size_t i, std::vector<double>& xyz) const {
-  const SeedRecord& r = records_[i];
+// At a requested spacing each seed's lattice is shifted off the seed: a
+// lattice through the seed always holds the seed's own point, which
+// counts too many points on the small regions a coarse lattice barely
+// covers; a shift drawn evenly over a cell makes a patch's count its
+// owned area / spacing² on average (a 5 M city at 4 stored spacings:
+// 389,065 points rather than 408,279). The stored density keeps the
+// lattice of docs/format.md, which the encoder rebuilds.
+std::array<double, 2> PatchReconstruction::shift_of_seed(std::size_t i) const {
+  return sampling_.is_stored() ? std::array<double, 2>{0, 0} : lattice_shift(records_[i].cell);
+}
+
+void PatchReconstruction::sample(std::size_t i, std::vector<double>& xyz,
+                                 std::vector<std::uint32_t>* lattice_index) const {
   if (!patches_[i].emits) return;
   const std::size_t first = xyz.size();
-  // At a requested spacing each seed's lattice is shifted off the seed: a
-  // lattice through the seed always holds the seed's own point, which
-  // counts too many points on the small regions a coarse lattice barely
-  // covers; a shift drawn evenly over a cell makes a patch's count its
-  // owned area / spacing² on average (a 5 M city at 4 stored spacings:
-  // 389,065 points rather than 408,279). The stored density keeps the
-  // lattice of docs/format.md, which the encoder rebuilds.
-  const std::array<double, 2> shift = sampling_.is_stored() ? std::array<double, 2>{0, 0} : lattice_shift(r.cell);
-  sampler_->sample(i, spacing_of(r), xyz, shift);
-  // Keep only the region's points, compacting in place.
+  sampler_->sample(i, spacing_of(records_[i]), xyz, shift_of_seed(i), lattice_index);
+  keep_region(first, xyz, lattice_index);
+}
+
+void PatchReconstruction::resample(std::size_t i, std::span<const std::uint32_t> silenced,
+                                   const SurfaceSampler::EarlierPoints& earlier, std::vector<double>& xyz,
+                                   std::vector<std::uint32_t>* lattice_index) const {
+  if (!patches_[i].emits) return;
+  const std::size_t first = xyz.size();
+  sampler_->resample(i, spacing_of(records_[i]), shift_of_seed(i), silenced, earlier, xyz, lattice_index);
+  // The kept points were in the region and are again: the test is the same.
+  keep_region(first, xyz, lattice_index);
+}
+
+void PatchReconstruction::keep_region(std::size_t first, std::vector<double>& xyz,
+                                      std::vector<std::uint32_t>* lattice_index) const {
+  // Compacting in place; the lattice indices, one per point, alike.
+  const std::size_t first_index = lattice_index ? lattice_index->size() - (xyz.size() - first) / 3 : 0;
   std::size_t kept = first;
   for (std::size_t p = first; p < xyz.size(); p += 3) {
     if (!header_.contains(&xyz[p])) continue;
     for (int a = 0; a < 3; ++a) xyz[kept + a] = xyz[p + a];
+    if (lattice_index) (*lattice_index)[first_index + (kept - first) / 3] = (*lattice_index)[first_index + (p - first) / 3];
     kept += 3;
   }
   xyz.resize(kept);
+  if (lattice_index) lattice_index->resize(first_index + (kept - first) / 3);
 }
 
 }  // namespace sspc::engine

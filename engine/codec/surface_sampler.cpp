@@ -128,33 +128,83 @@ void SurfaceSampler::walk(std::size_t s, double spacing, const std::array<double
     lattice = &own;
   }
   const DecodedPatch& patch = patches_[s];
-  for (const LatticePoint& p : lattice->points) {
+  for (std::size_t k = 0; k < lattice->points.size(); ++k) {
+    const LatticePoint& p = lattice->points[k];
     if (!patch.support.contains_polar(p.rho, p.phi, radius_)) continue;
     const double h = grid_.apply(patch.heights, p.stencil);
-    emit(p.u, p.v, patch.frame.to_global(p.u, p.v, h));
+    emit(static_cast<std::uint32_t>(k), p.u, p.v, patch.frame.to_global(p.u, p.v, h));
   }
 }
 
+bool SurfaceSampler::consolidate(std::size_t s, double u, double v, const Eigen::Vector3d& q,
+                                 std::vector<Projection>& blend, Eigen::Vector3d& out) const {
+  blend.clear();
+  if (!owns(s, q, &blend)) return false;
+  double wsum = rim_weight(u * u + v * v, radius_);
+  Eigen::Vector3d sum = wsum * q;
+  for (const Projection& p : blend) {
+    sum += p.weight * p.position;
+    wsum += p.weight;
+  }
+  out = wsum > 0 ? Eigen::Vector3d(sum / wsum) : q;
+  return true;
+}
+
 void SurfaceSampler::sample(std::size_t s, double spacing, std::vector<double>& xyz,
-                            const std::array<double, 2>& shift) const {
+                            const std::array<double, 2>& shift, std::vector<std::uint32_t>* lattice_index) const {
   std::vector<Projection> blend;
-  walk(s, spacing, shift, [&](double u, double v, const Eigen::Vector3d& q) {
-    blend.clear();
-    if (!owns(s, q, &blend)) return;
-    double wsum = rim_weight(u * u + v * v, radius_);
-    Eigen::Vector3d sum = wsum * q;
-    for (const Projection& p : blend) {
-      sum += p.weight * p.position;
-      wsum += p.weight;
-    }
-    const Eigen::Vector3d out = wsum > 0 ? Eigen::Vector3d(sum / wsum) : q;
+  Eigen::Vector3d out;
+  walk(s, spacing, shift, [&](std::uint32_t k, double u, double v, const Eigen::Vector3d& q) {
+    if (!consolidate(s, u, v, q, blend, out)) return;
     xyz.insert(xyz.end(), {out.x(), out.y(), out.z()});
+    if (lattice_index) lattice_index->push_back(k);
+  });
+}
+
+void SurfaceSampler::resample(std::size_t s, double spacing, const std::array<double, 2>& shift,
+                              std::span<const std::uint32_t> silenced, const EarlierPoints& earlier,
+                              std::vector<double>& xyz, std::vector<std::uint32_t>* lattice_index) const {
+  // Why a lattice point farther than R from every silenced seed keeps its
+  // earlier point, to the bit: the walk to it (lattice, support, heights)
+  // is patch s's own and unchanged. owns() reads a competitor c only where
+  // |q - seed of c|² <= R² (in both its loops), and then only c's frame,
+  // heights and support, which silencing leaves alone. This sampler's
+  // competitors of s are the earlier one's less the silenced, in the same
+  // (index) order, since both come from the same seeds. So at such a point
+  // both samplers run the same projections in the same order: the same
+  // ownership, the same blend summed in the same order, the same point.
+  // The test below has a margin over R² so that a rounding of the distance
+  // other than owns()'s (a fused multiply-add) cannot call far what owns()
+  // reads as near; a point near by the margin only is sampled again.
+  constexpr double kNearMargin = 1e-9;
+  const double near_sq = radius_ * radius_ * (1 + kNearMargin);
+  std::vector<Eigen::Vector3d> gone;
+  for (const std::uint32_t c : silenced) gone.emplace_back(&origins_[3 * static_cast<std::size_t>(c)]);
+  const auto near_gone = [&](const Eigen::Vector3d& q) {
+    for (const Eigen::Vector3d& o : gone)
+      if ((q - o).squaredNorm() <= near_sq) return true;
+    return false;
+  };
+  std::size_t next = 0;  // in earlier, whose lattice indices ascend as the walk's do
+  const auto append = [&](const double* p, std::uint32_t k) {
+    xyz.insert(xyz.end(), p, p + 3);
+    if (lattice_index) lattice_index->push_back(k);
+  };
+  std::vector<Projection> blend;
+  Eigen::Vector3d out;
+  walk(s, spacing, shift, [&](std::uint32_t k, double u, double v, const Eigen::Vector3d& q) {
+    if (!near_gone(q)) {
+      while (next < earlier.lattice_index.size() && earlier.lattice_index[next] < k) ++next;
+      if (next < earlier.lattice_index.size() && earlier.lattice_index[next] == k) append(&earlier.xyz[3 * next], k);
+      return;
+    }
+    if (consolidate(s, u, v, q, blend, out)) append(out.data(), k);
   });
 }
 
 double SurfaceSampler::owned_area(std::size_t s, double lattice_step) const {
   std::size_t count = 0;
-  walk(s, lattice_step, {0, 0}, [&](double, double, const Eigen::Vector3d& q) {
+  walk(s, lattice_step, {0, 0}, [&](std::uint32_t, double, double, const Eigen::Vector3d& q) {
     count += owns(s, q, nullptr);
   });
   return static_cast<double>(count) * lattice_step * lattice_step;

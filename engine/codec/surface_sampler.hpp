@@ -51,9 +51,26 @@ class SurfaceSampler {
   void add_lattice(double spacing, const std::array<double, 2>& shift = {0, 0});
   // Appends to xyz the consolidated points owned by patch s on a lattice of
   // the given spacing, through the seed or, with a shift, through the seed
-  // moved by shift · spacing along (t1, t2) (shift in [0, 1)²).
+  // moved by shift · spacing along (t1, t2) (shift in [0, 1)²). With
+  // lattice_index, appends there the lattice point each came from.
   void sample(std::size_t s, double spacing, std::vector<double>& xyz,
-              const std::array<double, 2>& shift = {0, 0}) const;
+              const std::array<double, 2>& shift = {0, 0},
+              std::vector<std::uint32_t>* lattice_index = nullptr) const;
+  // Patch s's points of an earlier sample (in lattice order, a subset of
+  // what it emitted, each with its lattice point), for resample().
+  struct EarlierPoints {
+    std::span<const double> xyz;
+    std::span<const std::uint32_t> lattice_index;
+  };
+  // What sample() gives on this sampler, when `earlier` came from one over
+  // the same patches (this one's lattices, frames and heights) where the
+  // patches `silenced`, since taken out, still competed with s: only the
+  // lattice points within R of one of them are sampled again, the others
+  // keep their earlier points (surface_sampler.cpp says why that is exact).
+  // Points the caller dropped from `earlier` stay dropped.
+  void resample(std::size_t s, double spacing, const std::array<double, 2>& shift,
+                std::span<const std::uint32_t> silenced, const EarlierPoints& earlier,
+                std::vector<double>& xyz, std::vector<std::uint32_t>* lattice_index = nullptr) const;
   // Area of the tangent-plane region patch s owns, counted on a lattice.
   double owned_area(std::size_t s, double lattice_step) const;
 
@@ -72,9 +89,14 @@ class SurfaceSampler {
     Eigen::Vector3d position;  // predicted surface point
     double weight;
   };
-  // Walks the lattice of patch s; for each owned point calls emit(q, s-local).
+  // Walks the lattice of patch s; for each of its lattice points on the
+  // patch's support calls emit(lattice index, u, v, surface point).
   template <class Emit>
   void walk(std::size_t s, double spacing, const std::array<double, 2>& shift, Emit&& emit) const;
+  // The consolidated point of patch s at its surface point q (tangent
+  // coordinates u, v), when s owns q; blend: scratch.
+  bool consolidate(std::size_t s, double u, double v, const Eigen::Vector3d& q,
+                   std::vector<Projection>& blend, Eigen::Vector3d& out) const;
   bool owns(std::size_t s, const Eigen::Vector3d& q, std::vector<Projection>* blend) const;
   // q: within R of patch c's seed (the caller has checked).
   bool project(std::size_t c, const Eigen::Vector3d& q, Projection& out) const;

@@ -44,38 +44,49 @@ Eigen::MatrixXd training_signals(const TileEncoder& enc, std::size_t max_count, 
 namespace stages {
 
 // One piece's sampled points and where each of its seeds' points end (in
-// doubles, within the piece).
+// doubles, within the piece); until the refusals are settled, the lattice
+// point of each point too.
 struct SurfacePart {
   std::vector<double> xyz;
   std::vector<std::size_t> ends;
+  std::vector<std::uint32_t> lattice;
 };
 
-// Samples again, after prepare_sampling(), the seeds marked in `again`; the
-// rest keep their points.
-template <class Ranges>
+// Samples again, after prepare_sampling(), the seeds marked in `again`, by
+// sample_seed(i, earlier points of i, xyz); the rest keep their points.
+// The earlier points carry their lattice indices while the part has them;
+// the part has none after.
+template <class Ranges, class SampleSeed>
 void sample_again(TileEncoder& enc, const Ranges& ranges, std::span<const std::uint8_t> again,
-                  std::vector<SurfacePart>& parts) {
+                  std::vector<SurfacePart>& parts, SampleSeed&& sample_seed) {
   ranges(enc.seed_count(), [&](std::size_t c, std::size_t b, std::size_t e) {
     SurfacePart& part = parts[c];
+    const bool indexed = 3 * part.lattice.size() == part.xyz.size();
     std::vector<double> fresh;
     fresh.reserve(part.xyz.size());
     std::size_t from = 0;
     for (std::size_t i = b; i < e; ++i) {
       std::size_t& to = part.ends[i - b];
-      if (again[i])
-        enc.sample_surface(i, fresh);
-      else
-        fresh.insert(fresh.end(), part.xyz.begin() + from, part.xyz.begin() + to);
+      const std::span<const double> earlier = std::span<const double>(part.xyz).subspan(from, to - from);
+      if (again[i]) {
+        const std::span<const std::uint32_t> lattice =
+            indexed ? std::span<const std::uint32_t>(part.lattice).subspan(from / 3, (to - from) / 3)
+                    : std::span<const std::uint32_t>();
+        sample_seed(i, SurfaceSampler::EarlierPoints{earlier, lattice}, fresh);
+      } else {
+        fresh.insert(fresh.end(), earlier.begin(), earlier.end());
+      }
       from = to;
       to = fresh.size();
     }
     part.xyz.swap(fresh);
+    part.lattice = {};
   });
 }
 
 // The decoder's points, one part per piece, refusing misfit patches on the
 // way. When any was refused, the patches it competed with are sampled again
-// (their neighbours then own what it covered).
+// where it competed (their neighbours then own what it covered).
 template <class Ranges>
 std::vector<SurfacePart> surface(TileEncoder& enc, const Ranges& ranges) {
   const std::size_t seeds = enc.seed_count();
@@ -84,16 +95,21 @@ std::vector<SurfacePart> surface(TileEncoder& enc, const Ranges& ranges) {
     SurfacePart& part = parts[c];
     for (std::size_t i = b; i < e; ++i) {
       const std::size_t first = part.xyz.size();
-      enc.sample_surface(i, part.xyz);
+      enc.sample_surface(i, part.xyz, &part.lattice);
       enc.judge_patch(i, std::span<const double>(part.xyz).subspan(first));
       part.ends.push_back(part.xyz.size());
     }
   });
   if (enc.any_refused()) {
-    const std::vector<std::uint8_t> again = enc.patches_changed_by_refusals();
+    const SilencedCompetitors refused = enc.refused_competitors();
     enc.prepare_sampling();
-    sample_again(enc, ranges, again, parts);
+    sample_again(enc, ranges, refused.changed, parts,
+                 [&](std::size_t i, const SurfaceSampler::EarlierPoints& earlier, std::vector<double>& xyz) {
+                   enc.resample_surface(i, refused, earlier, xyz);
+                 });
   }
+  // Settled: what follows samples whole seeds again.
+  for (SurfacePart& part : parts) part.lattice = {};
   return parts;
 }
 
@@ -123,7 +139,10 @@ void balanced_surface(TileEncoder& enc, const Ranges& ranges, std::vector<Surfac
   const std::vector<std::uint8_t> changed = enc.balance_density(seed_ends(parts));
   if (std::find(changed.begin(), changed.end(), 1) == changed.end()) return;
   enc.prepare_sampling();
-  sample_again(enc, ranges, changed, parts);
+  sample_again(enc, ranges, changed, parts,
+               [&](std::size_t i, const SurfaceSampler::EarlierPoints&, std::vector<double>& xyz) {
+                 enc.sample_surface(i, xyz);
+               });
   enc.set_surface(views(parts), ranges.pieces());
 }
 

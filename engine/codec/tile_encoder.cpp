@@ -282,12 +282,18 @@ void TileEncoder::rebuild_patches(std::size_t begin, std::size_t end) {
 
 void TileEncoder::prepare_sampling() { reconstruction_->prepare_sampling(); }
 
-void TileEncoder::sample_surface(std::size_t i, std::vector<double>& xyz) const {
-  reconstruction_->sample(i, xyz);
+void TileEncoder::sample_surface(std::size_t i, std::vector<double>& xyz,
+                                 std::vector<std::uint32_t>* lattice_index) const {
+  reconstruction_->sample(i, xyz, lattice_index);
 }
 
-std::vector<std::uint8_t> TileEncoder::patches_changed_by_refusals() const {
-  return reconstruction_->changed_by_silencing(refused_);
+SilencedCompetitors TileEncoder::refused_competitors() const {
+  return reconstruction_->silenced_competitors(refused_);
+}
+
+void TileEncoder::resample_surface(std::size_t i, const SilencedCompetitors& refused,
+                                   const SurfaceSampler::EarlierPoints& earlier, std::vector<double>& xyz) const {
+  reconstruction_->resample(i, refused.of(i), earlier, xyz);
 }
 
 void TileEncoder::set_surface(std::span<const std::span<const double>> parts, const PieceRunner& run) {

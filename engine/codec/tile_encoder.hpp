@@ -5,8 +5,8 @@
 //   select_seeds → build_patches(ranges) → [dictionary learned by the caller
 //   from training_signals(ranges)] → code_patches(ranges) → start_reconstruction →
 //   rebuild_patches(ranges) → prepare_sampling → sample_surface and
-//   judge_patch(ranges) → [patches_changed_by_refusals, prepare_sampling,
-//   sample_surface of those] → set_surface → find_nearest_surface(ranges of
+//   judge_patch(ranges) → [refused_competitors, prepare_sampling,
+//   resample_surface of those changed] → set_surface → find_nearest_surface(ranges of
 //   own points) → balance_density → [prepare_sampling, sample_surface of the
 //   moved, set_surface] → find_direct_points(ranges of own points) → finish.
 //   tile_coding_stages.hpp runs them in this order.
@@ -71,17 +71,25 @@ class TileEncoder {
   void start_reconstruction(const Eigen::MatrixXd& dictionary, const PieceRunner& run = {});
   void rebuild_patches(std::size_t begin, std::size_t end);
   void prepare_sampling();
-  // Appends the decoder's points of seed i.
-  void sample_surface(std::size_t i, std::vector<double>& xyz) const;
+  // Appends the decoder's points of seed i; with lattice_index, the
+  // lattice point of each too (for resample_surface).
+  void sample_surface(std::size_t i, std::vector<double>& xyz,
+                      std::vector<std::uint32_t>* lattice_index = nullptr) const;
   // Refuses patch i when most of its points (as sampled) are far from every
   // input point: a surface where the input has none (two layers averaged,
   // vegetation, a thin part's rim). A refused patch is left out of the
   // payload; sample again after prepare_sampling() when any was refused.
   void judge_patch(std::size_t i, std::span<const double> points);
   bool any_refused() const;
-  // Per seed, 1 when its points change with the refusals: it was refused or
-  // competed with a refused patch. Before the next prepare_sampling().
-  std::vector<std::uint8_t> patches_changed_by_refusals() const;
+  // Per seed, the refused patches it competed with; its points change
+  // with the refusals (`changed`) when it has any or was refused. Before
+  // the next prepare_sampling().
+  SilencedCompetitors refused_competitors() const;
+  // After that prepare_sampling(): seed i's points with the refusals, from
+  // those sample_surface(i, .., lattice_index) gave before them, sampled
+  // again only near the refused (PatchReconstruction::resample).
+  void resample_surface(std::size_t i, const SilencedCompetitors& refused, const SurfaceSampler::EarlierPoints& earlier,
+                        std::vector<double>& xyz) const;
   // Every seed's points, in seed order, in parts read only here.
   void set_surface(std::span<const std::span<const double>> parts, const PieceRunner& run = {});
   std::size_t own_point_count() const { return own_points_; }

@@ -1,6 +1,7 @@
 // One tile through TileEncoder and TileDecoder in memory, with the analytic
 // atoms as dictionary: the decoder rebuilds exactly the seeds and frames the
 // encoder used, and its points lie on the coded surface.
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <vector>
@@ -253,4 +254,49 @@ TEST_CASE("a payload asking for more points than a tile may hold is refused", "[
   records.resize(4000);
   const auto fewer = sspc::test::tile_payload(sspc::engine::encode_tile_streams(sspc::engine::TileContent::of(records), p).payload, p);
   CHECK_NOTHROW(TileDecoder(p, dictionary, fewer, "dense tile"));
+}
+
+TEST_CASE("the surface resampled after refusals is the full rebuild's, to the bit", "[codec][tile]") {
+  // Two sheets 0.4 apart over a third of the bowl: patches spanning both
+  // average them and are refused, and their neighbours sample again.
+  std::vector<double> xyz = bowl();
+  sspc::test::CloudRng rng(117);
+  for (std::size_t p = 0; p < xyz.size(); p += 3)
+    if (xyz[p] < 40 && rng.coin(0.5)) xyz[p + 2] += 0.4;
+  const PointKdTree tree(xyz);
+  sspc::engine::CodecOptions options;
+  options.error = 0.01;
+  CodecParameters params = sspc::engine::derive_parameters(sspc::engine::estimate_spacing(tree), options);
+  const sspc::engine::RadialGrid grid(params.bins, params.radius);
+  const auto dict = sspc::engine::encode_dictionary(sspc::engine::analytic_atoms(grid), params.bins,
+                                                    params.dictionary_bits);
+  params.atoms = static_cast<int>(dict.atoms.cols());
+  params.sparsity = std::min(params.sparsity, params.atoms);
+  const PointHashGrid points(xyz, params.radius);
+  TileEncoder encoder(params, {xyz, points, {}, sspc::test::boundless_tile({-0.5, -0.5, -1.0})});
+  const std::size_t n = encoder.select_seeds();
+  encoder.build_patches(0, n);
+  const sspc::engine::BatchOmp omp(dict.atoms);
+  encoder.code_patches(omp, 0, n);
+  encoder.start_reconstruction(dict.atoms);
+  encoder.rebuild_patches(0, n);
+  encoder.prepare_sampling();
+  std::vector<std::vector<double>> unrefused(n);
+  for (std::size_t i = 0; i < n; ++i) encoder.sample_surface(i, unrefused[i]);
+  const std::vector<sspc::engine::stages::SurfacePart> parts =
+      sspc::engine::stages::surface(encoder, sspc::engine::SerialRanges{});
+  REQUIRE(encoder.any_refused());
+  // The full rebuild: every seed sampled whole with the refusals in place.
+  std::vector<double> full;
+  std::size_t changed = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::size_t first = full.size();
+    encoder.sample_surface(i, full);
+    changed += !std::equal(full.begin() + static_cast<std::ptrdiff_t>(first), full.end(), unrefused[i].begin(),
+                           unrefused[i].end());
+  }
+  // Refused seeds and neighbours that took over their points.
+  CHECK(changed > 10);
+  REQUIRE(parts.size() == 1);
+  REQUIRE(parts[0].xyz == full);  // bitwise: the same doubles in the same order
 }
