@@ -257,6 +257,77 @@ std::size_t PointHashGrid::nearest_within(const double* query, double radius, st
   return within;
 }
 
+double PointHashGrid::cell_distance_bound(const double at[3], const std::int64_t cell[3]) const {
+  // A point's cell is its coordinate's offset from min_ over cell_,
+  // truncated (and clamped into the last cell): in exact arithmetic it lies
+  // in [c, c + 1) cells, or beyond the last one. The division rounds by a
+  // few ulps of the cell count (2^21 at most), far below the slack taken
+  // off each gap; the sum is shrunk again for the rounding of a point's
+  // own squared distance.
+  constexpr double kCellSlack = 1e-6;
+  double sum = 0;
+  for (int a = 0; a < 3; ++a) {
+    const double t = at[a];
+    double gap = 0;
+    if (t < static_cast<double>(cell[a]))
+      gap = static_cast<double>(cell[a]) - t;
+    else if (t > static_cast<double>(cell[a] + 1) && cell[a] + 1 < cells_[a])
+      gap = t - static_cast<double>(cell[a] + 1);
+    gap = std::max(0.0, gap - kCellSlack) * cell_;
+    sum += gap * gap;
+  }
+  return sum * (1 - 1e-9);
+}
+
+std::optional<Neighbour> PointHashGrid::nearest_one(const double* query, double radius) const {
+  std::int64_t lo[3], hi[3];
+  if (!cell_range(query, radius, lo, hi)) return std::nullopt;
+  const double r_sq = radius * radius;
+  // (squared distance, index) ordered as nearest_within orders them.
+  Neighbour best{0, std::numeric_limits<double>::infinity()};
+  bool found = false;
+  const auto sweep = [&](Span span) {
+    for (std::uint32_t k = span.begin; k < span.end; ++k) {
+      const double d = squared_distance(k, query);
+      if (!(d <= r_sq)) continue;
+      const std::uint32_t index = order_[k];
+      if (!found || d < best.squared_distance || (d == best.squared_distance && index < best.index)) {
+        best = {index, d};
+        found = true;
+      }
+    }
+  };
+  if (wider_than_grid(lo, hi)) {
+    sweep({0, static_cast<std::uint32_t>(size())});
+  } else {
+    BlockLookup last;
+    // The query's own cell first: on a surface sampled finer than the
+    // radius it holds the nearest point, and most other cells then lie
+    // too far to be read.
+    double at[3];  // the query in cell units
+    std::int64_t home[3];
+    bool inside = true;
+    for (int a = 0; a < 3; ++a) {
+      at[a] = (query[a] - min_[a]) / cell_;
+      const double h = std::floor(at[a]);
+      inside = inside && h >= static_cast<double>(lo[a]) && h <= static_cast<double>(hi[a]);
+      home[a] = inside ? static_cast<std::int64_t>(h) : 0;
+    }
+    if (inside) sweep(cell_points(home, last));
+    std::int64_t c[3];
+    for (c[2] = lo[2]; c[2] <= hi[2]; ++c[2])
+      for (c[1] = lo[1]; c[1] <= hi[1]; ++c[1])
+        for (c[0] = lo[0]; c[0] <= hi[0]; ++c[0]) {
+          if (inside && c[0] == home[0] && c[1] == home[1] && c[2] == home[2]) continue;
+          // Strictly farther than the best: no point there is nearer or as near.
+          if (found && cell_distance_bound(at, c) > best.squared_distance) continue;
+          sweep(cell_points(c, last));
+        }
+  }
+  if (!found) return std::nullopt;
+  return best;
+}
+
 std::size_t PointHashGrid::occupied_cells() const {
   std::size_t occupied = 0;
   for (std::size_t k = 0; k + 1 < starts_.size(); ++k) occupied += starts_[k + 1] > starts_[k];

@@ -17,6 +17,7 @@
 // index instead of a cache miss each.
 #include <cstddef>
 #include <cstdint>
+#include <optional>
 #include <span>
 #include <vector>
 
@@ -41,6 +42,9 @@ class PointHashGrid {
   PointHashGrid(std::span<const std::span<const double>> parts, double radius, const PieceRunner& run = {});
 
   std::size_t size() const { return order_.size(); }
+  // Every point's index once, cell by cell: an order of queries that reads
+  // nearby memory from one query to the next.
+  std::span<const std::uint32_t> cell_order() const { return order_; }
   // The points as the grid numbers them (its own copy for a grid over parts).
   std::span<const double> points() const { return xyz_; }
   // Cells that hold a point.
@@ -58,6 +62,11 @@ class PointHashGrid {
   // points lie within the radius, k or not.
   std::size_t nearest_within(const double* query, double radius, std::size_t k,
                              std::vector<Neighbour>& out) const;
+  // The nearest point within `radius` (inclusive), of equally near ones the
+  // one of smallest index: nearest_within(.., 1, ..)'s answer, without
+  // gathering every point within reach (cells that cannot hold a point as
+  // near as the nearest so far are not read). nullopt when none lies within.
+  std::optional<Neighbour> nearest_one(const double* query, double radius) const;
   // How many points lie within `radius` (inclusive) of `query`, and of
   // them how many at squared distance 0 (the query's own copies): what a
   // count of nearest_within's answer needs, without sorting it.
@@ -95,6 +104,10 @@ class PointHashGrid {
   // every point within radius.
   template <class Visit>
   void visit_within(const double* query, double radius, Visit&& visit) const;
+  // A lower bound of the squared distance from a query at `at` (its offset
+  // from min_ over cell_, per axis) to any point the grid put in `cell`
+  // (every cell coordinate's rounding allowed for).
+  double cell_distance_bound(const double at[3], const std::int64_t cell[3]) const;
   CellAddress address(const std::int64_t cell[3]) const;
   // Of a point (whose cell is clamped into the grid).
   CellAddress address_of(const double* p) const;

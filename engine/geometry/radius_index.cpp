@@ -22,15 +22,13 @@ bool RadiusIndex::any_within(const double* query, double radius) const {
   return tree_ ? tree_->any_within(query, radius) : grid_.any_within(query, radius);
 }
 
-std::optional<Neighbour> RadiusIndex::nearest_within(const double* query, double radius,
-                                                     std::vector<Neighbour>& scratch) const {
+std::optional<Neighbour> RadiusIndex::nearest_within(const double* query, double radius) const {
   if (tree_) {
     const auto found = tree_->nearest_within(query, radius);
     if (!found) return std::nullopt;
     return Neighbour{found->first, found->second};
   }
-  if (grid_.nearest_within(query, radius, 1, scratch) == 0) return std::nullopt;
-  return scratch[0];
+  return grid_.nearest_one(query, radius);
 }
 
 }  // namespace sspc::engine

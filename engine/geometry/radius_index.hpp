@@ -48,9 +48,8 @@ class RadiusIndex {
   // Whether any point lies within `radius` (inclusive) of `query`.
   bool any_within(const double* query, double radius) const;
   // The nearest point within `radius` (inclusive), of equally near ones the
-  // one of smallest index. scratch: what the grid gathers into, reused
-  // from query to query by the caller.
-  std::optional<Neighbour> nearest_within(const double* query, double radius, std::vector<Neighbour>& scratch) const;
+  // one of smallest index.
+  std::optional<Neighbour> nearest_within(const double* query, double radius) const;
 
  private:
   void choose_structure();

@@ -1,5 +1,5 @@
-// PointHashGrid against brute force: any_within, for_each_within and
-// nearest_within over random clouds with exact duplicates, queries on
+// PointHashGrid against brute force: any_within, for_each_within,
+// nearest_within and nearest_one over random clouds with exact duplicates, queries on
 // lattice points exactly one radius apart (cell borders), queries outside
 // the cloud and wider than the cells, an empty grid, NaN queries, a cloud
 // far from the origin, and a cloud so wide that its cells must widen to fit
@@ -8,6 +8,7 @@
 #include <catch2/catch.hpp>
 #include <cstdint>
 #include <limits>
+#include <optional>
 #include <span>
 #include <vector>
 
@@ -60,6 +61,13 @@ void check_nearest(const PointHashGrid& grid, const std::vector<double>& xyz, co
   for (std::size_t j = 0; j < expected.size(); ++j) {
     REQUIRE(found[j].index == expected[j]);
     REQUIRE(found[j].squared_distance == squared_distance(xyz, expected[j], q));
+  }
+  // nearest_one, which skips the cells too far to matter, agrees.
+  const std::optional<sspc::engine::Neighbour> one = grid.nearest_one(q, radius);
+  REQUIRE(one.has_value() == !expected.empty());
+  if (one) {
+    REQUIRE(one->index == expected[0]);
+    REQUIRE(one->squared_distance == squared_distance(xyz, expected[0], q));
   }
 }
 

@@ -41,11 +41,10 @@ std::optional<Neighbour> brute_nearest(const std::vector<double>& xyz, const dou
 std::size_t check_queries(const RadiusIndex& index, const std::vector<double>& xyz,
                           const std::vector<double>& queries, double radius) {
   std::size_t found = 0;
-  std::vector<Neighbour> scratch;
   for (std::size_t k = 0; k + 2 < queries.size(); k += 3) {
     const double* q = &queries[k];
     const std::optional<Neighbour> expected = brute_nearest(xyz, q, radius);
-    const std::optional<Neighbour> got = index.nearest_within(q, radius, scratch);
+    const std::optional<Neighbour> got = index.nearest_within(q, radius);
     REQUIRE(index.any_within(q, radius) == expected.has_value());
     REQUIRE(got.has_value() == expected.has_value());
     if (expected) {
@@ -116,8 +115,7 @@ TEST_CASE("a crowded radius index finds points exactly one radius away, the firs
   CHECK(check_queries(index, xyz, queries, 0.0) == xyz.size() / 3);  // the lattice points themselves
   // Halfway between four lattice points (eight with the copies): the first.
   const double centre[3] = {0.35, 0.45, 0.1};
-  std::vector<Neighbour> scratch;
-  const std::optional<Neighbour> nearest = index.nearest_within(centre, 0.1, scratch);
+  const std::optional<Neighbour> nearest = index.nearest_within(centre, 0.1);
   REQUIRE(nearest);
   CHECK(nearest->index == brute_nearest(xyz, centre, 0.1)->index);
   CHECK(nearest->index < xyz.size() / 6);  // of the first copy
@@ -143,15 +141,14 @@ TEST_CASE("an empty radius index finds nothing, nor does a NaN query", "[geometr
   const std::vector<double> none;
   const RadiusIndex empty(none, 1.0);
   const double q[3] = {0, 0, 0};
-  std::vector<Neighbour> scratch;
   CHECK_FALSE(empty.any_within(q, 1.0));
-  CHECK_FALSE(empty.nearest_within(q, 1.0, scratch));
+  CHECK_FALSE(empty.nearest_within(q, 1.0));
   CloudRng rng(33);
   const std::vector<double> xyz = noisy_plane(30, 0.1, 1, rng);
   const RadiusIndex crowded(xyz, 1.0);
   REQUIRE(crowded.uses_tree());
   const double nan[3] = {std::numeric_limits<double>::quiet_NaN(), 0, 0};
   CHECK_FALSE(crowded.any_within(nan, 1.0));
-  CHECK_FALSE(crowded.nearest_within(nan, 1.0, scratch));
-  CHECK_FALSE(crowded.nearest_within(q, std::numeric_limits<double>::quiet_NaN(), scratch));
+  CHECK_FALSE(crowded.nearest_within(nan, 1.0));
+  CHECK_FALSE(crowded.nearest_within(q, std::numeric_limits<double>::quiet_NaN()));
 }
