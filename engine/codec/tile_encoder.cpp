@@ -34,6 +34,21 @@ double support_area(const PatchSupport& support) {
 
 constexpr int kMinPointsForSurface = 3;
 
+// Whether a squared distance, as one search rounded it, lies within
+// `radius` by a margin no other rounding of it could cross: another
+// search's "any point within radius" then answers yes.
+bool surely_within(double squared_distance, double radius) {
+  constexpr double kRoundingMargin = 1e-9;
+  return squared_distance <= radius * radius * (1 - kRoundingMargin);
+}
+
+// The seed whose points hold surface point q (seed_ends as in
+// points_stood_for); q must be one of them.
+std::size_t seed_of_surface_point(std::span<const std::size_t> seed_ends, std::uint32_t q) {
+  return static_cast<std::size_t>(std::upper_bound(seed_ends.begin(), seed_ends.end(), std::size_t{q}) -
+                                  seed_ends.begin());
+}
+
 // Covered means within this share of the direct error: what is left absorbs
 // the rounding of float output and of another build's arithmetic.
 constexpr double kCoverageMargin = 0.99;
@@ -258,15 +273,28 @@ void TileEncoder::start_reconstruction(const Eigen::MatrixXd& dictionary, const 
   refused_.assign(records_.size(), 0);
   direct_.assign(own_points_, 0);
   if (params_.direct_step > 0) nearest_surface_.assign(own_points_, kNoSurfacePoint);
+  if (params_.direct_step > 0) well_covered_.assign(own_points_, 0);
+  stays_covered_.clear();
+  own_in_cell_order_.clear();
+  own_in_cell_order_.reserve(own_points_);
+  for (const std::uint32_t i : extractor_.grid().cell_order())
+    if (i < own_points_) own_in_cell_order_.push_back(i);
   if (params_.direct_step > 0)
     input_index_ = std::make_unique<RadiusIndex>(extractor_.points(), params_.direct_error, run);
 }
 
 void TileEncoder::judge_patch(std::size_t i, std::span<const double> points) {
   if (params_.direct_step <= 0 || points.empty()) return;
+  const std::size_t n = points.size() / 3;
+  const double most_far = kMisfitShare * static_cast<double>(n);
+  // The count stops once it decides: past most_far, or too few points left
+  // to pass it.
   std::size_t far = 0;
-  for (std::size_t p = 0; p < points.size(); p += 3) far += !input_index_->any_within(&points[p], params_.direct_error);
-  if (static_cast<double>(far) > kMisfitShare * static_cast<double>(points.size() / 3)) {
+  for (std::size_t k = 0; k < n; ++k) {
+    far += !input_index_->any_within(&points[3 * k], params_.direct_error);
+    if (static_cast<double>(far) > most_far || static_cast<double>(far + (n - k - 1)) <= most_far) break;
+  }
+  if (static_cast<double>(far) > most_far) {
     refused_[i] = 1;
     reconstruction_->silence(i);
   }
@@ -328,10 +356,11 @@ void TileEncoder::find_nearest_surface(std::size_t begin, std::size_t end) {
   if (!surface_index_ || nearest_surface_.empty()) return;
   const std::span<const double> xyz = extractor_.points();
   const double covered = kCoverageMargin * params_.direct_error;
-  std::vector<Neighbour> scratch;
-  for (std::size_t i = begin; i < end; ++i) {
-    const std::optional<Neighbour> nearest = surface_index_->nearest_within(&xyz[3 * i], covered, scratch);
+  for (std::size_t k = begin; k < end; ++k) {
+    const std::size_t i = own_in_cell_order_[k];
+    const std::optional<Neighbour> nearest = surface_index_->nearest_within(&xyz[3 * i], covered);
     nearest_surface_[i] = nearest ? nearest->index : kNoSurfacePoint;
+    well_covered_[i] = nearest && surely_within(nearest->squared_distance, covered);
   }
 }
 
@@ -339,7 +368,6 @@ std::vector<std::uint8_t> TileEncoder::balance_density(std::span<const std::size
   std::vector<std::uint8_t> changed(records_.size(), 0);
   if (nearest_surface_.empty()) return changed;
   const std::vector<std::size_t> stands_for = points_stood_for(seed_ends, nearest_surface_);
-  nearest_surface_ = {};
   for (std::size_t i = 0; i < records_.size(); ++i) {
     SeedRecord& r = records_[i];
     if (r.empty || refused_[i]) continue;
@@ -348,6 +376,14 @@ std::vector<std::uint8_t> TileEncoder::balance_density(std::span<const std::size
     changed[i] = level != r.density_level;
     r.density_level = level;
   }
+  // The seeds that kept their level keep their points (they are not
+  // sampled again), so a point well within the direct error of one of
+  // them is covered by the final surface too.
+  stays_covered_.assign(own_points_, 0);
+  for (std::size_t p = 0; p < own_points_; ++p)
+    stays_covered_[p] = well_covered_[p] && !changed[seed_of_surface_point(seed_ends, nearest_surface_[p])];
+  nearest_surface_ = {};
+  well_covered_ = {};
   return changed;
 }
 
@@ -355,16 +391,17 @@ void TileEncoder::find_direct_points(std::size_t begin, std::size_t end) {
   if (params_.direct_step <= 0) return;
   const std::span<const double> xyz = extractor_.points();
   const double covered = kCoverageMargin * params_.direct_error;
-  std::vector<Neighbour> scratch;
-  for (std::size_t i = begin; i < end; ++i) {
+  for (std::size_t k = begin; k < end; ++k) {
+    const std::size_t i = own_in_cell_order_[k];
     const double* p = &xyz[3 * i];
     if (i % SampledError::kErrorSampleStride == 0) {
       // Distinct slots per sampled point: ranges run in parallel.
       const double reach = kSampleReach * params_.direct_error;
-      const std::optional<Neighbour> nearest = surface_index_->nearest_within(p, reach, scratch);
+      const std::optional<Neighbour> nearest = surface_index_->nearest_within(p, reach);
       sampled_distance_[i / SampledError::kErrorSampleStride] =
           nearest ? std::sqrt(nearest->squared_distance) : std::numeric_limits<double>::infinity();
     }
+    if (!stays_covered_.empty() && stays_covered_[i]) continue;
     if (surface_index_->any_within(p, covered)) continue;
     if (params_.error_bound || keep_every_miss_) {
       direct_[i] = 1;

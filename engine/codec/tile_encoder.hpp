@@ -93,17 +93,18 @@ class TileEncoder {
   // Every seed's points, in seed order, in parts read only here.
   void set_surface(std::span<const std::span<const double>> parts, const PieceRunner& run = {});
   std::size_t own_point_count() const { return own_points_; }
-  // Notes, for own points [begin, end), the surface point nearest each
-  // within the direct error: the patch whose point it is stands for it.
-  // After set_surface.
+  // Notes, for own points [begin, end) of the tile's cell order (which
+  // visits every own point once), the surface point nearest each within
+  // the direct error: the patch whose point it is stands for it. After
+  // set_surface.
   void find_nearest_surface(std::size_t begin, std::size_t end);
   // Moves each patch's density level so that it emits about the points it
   // stands for (density_balance.hpp); seed_ends[i]: one past the last
   // surface point of seed i. Returns, per seed, 1 when its level moved:
   // sample those again after prepare_sampling(), then set_surface.
   std::vector<std::uint8_t> balance_density(std::span<const std::size_t> seed_ends);
-  // Flags own points [begin, end) farther than the direct error from the
-  // surface; unless the error is a bound, not the outliers among them
+  // Flags own points [begin, end) of the tile's cell order farther than
+  // the direct error from the surface; unless the error is a bound, not the outliers among them
   // (tile_encoder.cpp says how they are told apart).
   void find_direct_points(std::size_t begin, std::size_t end);
 
@@ -147,6 +148,16 @@ class TileEncoder {
   std::vector<std::uint8_t> direct_;   // per own point
   std::vector<std::uint8_t> refused_;  // per seed
   std::vector<std::uint32_t> nearest_surface_;  // per own point, while densities are balanced
+  // The own points in the order of the tile's grid cells: the surface
+  // queries walk them so, each answer being the point's alone, for the
+  // cache (the input's own order may scatter them over the tile).
+  std::vector<std::uint32_t> own_in_cell_order_;
+  // Per own point, 1 when that nearest surface point lies within the
+  // direct error by a margin (find_nearest_surface), then (balance_density)
+  // when it is also of a seed whose level stayed: the point stays covered,
+  // and find_direct_points need not ask the final surface.
+  std::vector<std::uint8_t> well_covered_;
+  std::vector<std::uint8_t> stays_covered_;
 };
 
 // Output lattice spacing level of a patch with `inliers` points over its
