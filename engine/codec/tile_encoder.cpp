@@ -440,6 +440,8 @@ SampledError TileEncoder::sampled_error(bool direct_kept) const {
 
 EncodedTile TileEncoder::finish(const PieceRunner& run) {
   surface_index_.reset();  // every point is judged
+  own_in_cell_order_ = {};
+  stays_covered_ = {};
   // Seeds without points neither emit nor compete: leaving them out decodes
   // to the same points.
   std::vector<DirectCell> point_cells = direct_point_cells();
