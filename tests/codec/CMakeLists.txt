@@ -4,6 +4,7 @@ sspc_add_test(sspc_codec_tests
     dictionary_codec_test.cpp
     coefficient_quantizer_test.cpp
     codec_parameters_test.cpp
+    radius_growth_test.cpp
     analytic_atoms_test.cpp
     round_trip_test.cpp
     real_scan_test.cpp
