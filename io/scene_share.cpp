@@ -111,7 +111,6 @@ class CountingReader final : public FilteringReader {
   CountingReader(std::unique_ptr<PointReader> inner, std::uint64_t& records)
       : FilteringReader(std::move(inner)), records_(records) {}
 
-
   std::size_t read(PointBlock& block, std::size_t max_points) override {
     const std::size_t n = inner_->read(block, max_points);
     records_ += n;

@@ -14,7 +14,7 @@ namespace sspc::streaming {
 
 CompressionReport compress_file(const CompressOptions& options) {
   const auto start = std::chrono::steady_clock::now();
-  const ResourcePlan plan = plan_resources(options.memory_budget, options.threads);
+  const ResourcePlan plan = plan_resources(options.memory_budget, options.threads, options.keep_freed_blocks);
   tbb::task_arena arena = worker_arena(plan.threads);
   const std::unique_ptr<PreparedCompression> job = prepare_compression(options, plan, arena);
   CompressionReport report = job->report;
@@ -26,7 +26,7 @@ CompressionReport compress_file(const CompressOptions& options) {
     report.notes.insert(report.notes.end(), journal->notes().begin(), journal->notes().end());
   }
   TileCoder coder(job->context, bucket_loader(*job), job->sample ? &*job->sample : nullptr, job->buckets.directory(),
-                  options.keep_freed_blocks ? plan.kept_block_bytes : 0);
+                  plan.kept_block_bytes);
   const std::size_t total = job->tiles.size();
   if (options.progress) options.progress(progress_of("coding", 0, total, 0, report.points_in));
   std::uint64_t points_done = 0;

@@ -340,7 +340,7 @@ void MpiSession::agree(const std::function<void()>& step) const {
 CompressionReport compress_file_mpi(const CompressOptions& options, const MpiSession& session) {
   const auto start = std::chrono::steady_clock::now();
   const int rank = session.rank();
-  const ResourcePlan plan = plan_resources(options.memory_budget, options.threads);
+  const ResourcePlan plan = plan_resources(options.memory_budget, options.threads, options.keep_freed_blocks);
   tbb::task_arena arena = worker_arena(plan.threads);
   std::unique_ptr<PreparedCompression> job;
   std::vector<std::uint8_t> head;
@@ -401,8 +401,7 @@ CompressionReport compress_file_mpi(const CompressOptions& options, const MpiSes
       return read_tile(shared, *it);
     });
     DictionaryPass* sample = rank == 0 && job->sample ? &*job->sample : nullptr;
-    TileCoder coder(context, std::move(load), sample, shared.bucket_directory,
-                    options.keep_freed_blocks ? plan.kept_block_bytes : 0);
+    TileCoder coder(context, std::move(load), sample, shared.bucket_directory, plan.kept_block_bytes);
     board.emplace(shared.bucket_directory, rank, session.size());
     coded = {0, mine.size(), 0, share_points, 0};
     const auto coding_start = std::chrono::steady_clock::now();

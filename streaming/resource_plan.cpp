@@ -21,7 +21,7 @@ constexpr std::uint64_t kMaxTilePoints = 1'000'000;
 constexpr std::uint64_t kKeptBytesPerTilePoint = 96;
 }  // namespace
 
-ResourcePlan plan_resources(std::uint64_t memory_budget, int threads) {
+ResourcePlan plan_resources(std::uint64_t memory_budget, int threads, bool keep_freed_blocks) {
   ResourcePlan plan;
   plan.threads = threads > 0 ? threads : std::max(1, tbb::info::default_concurrency());
   plan.tokens = static_cast<std::size_t>(plan.threads);
@@ -33,7 +33,7 @@ ResourcePlan plan_resources(std::uint64_t memory_budget, int threads) {
                     " worker(s) need");
   const std::uint64_t per_token = (memory_budget - kReserve) / plan.tokens / kBytesPerTilePoint;
   plan.tile_points = std::clamp(per_token, kMinTilePoints, kMaxTilePoints);
-  plan.kept_block_bytes = plan.tokens * plan.tile_points * kKeptBytesPerTilePoint;
+  if (keep_freed_blocks) plan.kept_block_bytes = plan.tokens * plan.tile_points * kKeptBytesPerTilePoint;
   return plan;
 }
 

@@ -17,11 +17,13 @@ struct ResourcePlan {
   std::uint64_t tile_points = 0;   // most own points per tile
   // Freed large blocks the tile coder keeps for the next tiles
   // (streaming/large_block_cache.hpp): a share of what the tiles in flight
-  // are budgeted, so that keeping them never takes more than coding did.
+  // are budgeted, so that keeping them never takes more than coding did;
+  // 0 when the job keeps none (CompressOptions::keep_freed_blocks).
   std::uint64_t kept_block_bytes = 0;
 };
 
 // Throws InvalidArgument when the budget cannot hold one smallest tile.
-ResourcePlan plan_resources(std::uint64_t memory_budget, int threads);
+// keep_freed_blocks: whether the tile coder keeps freed blocks at all.
+ResourcePlan plan_resources(std::uint64_t memory_budget, int threads, bool keep_freed_blocks);
 
 }  // namespace sspc::streaming

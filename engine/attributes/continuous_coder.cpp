@@ -180,7 +180,7 @@ class Predictions {
 // of coding every position at once.
 class ResidualStream {
  public:
-  ResidualStream(const Predictions& rule, AttributeScheme scheme, int gain_sixteenths) : rule_(rule), scheme_(scheme) {
+  ResidualStream(const Predictions& rule, AttributeScheme scheme, int gain_sixteenths) : rule_(rule) {
     head_.write_u8(static_cast<std::uint8_t>(scheme));
     head_.write_signed_varint(rule.q_min());
     head_.write_varint(static_cast<std::uint64_t>(rule.q_max() - rule.q_min()));
@@ -190,8 +190,6 @@ class ResidualStream {
     else
       models_.resize(rule.context_count());
   }
-
-  AttributeScheme scheme() const { return scheme_; }
 
   // Codes positions from the next one up to `end`. Stops early, returning
   // false, once the bytes settled already reach `limit`: the stream can then
@@ -227,7 +225,6 @@ class ResidualStream {
 
  private:
   const Predictions& rule_;
-  AttributeScheme scheme_;
   ByteWriter head_;
   RangeEncoder enc_;
   std::vector<ResidualModel> models_;
@@ -280,6 +277,7 @@ std::vector<std::uint8_t> encode_continuous(double step, const CodingOrder& orde
   };
   // A trial stops once it is as large as the smallest so far: it cannot be
   // chosen, and the choice (the first smallest) is the same.
+  // Reserved for every scheme: each stream holds a reference to its rule.
   std::vector<Predictions> rules;
   rules.reserve(4);
   std::optional<ResidualStream> chosen;

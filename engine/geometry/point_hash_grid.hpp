@@ -156,7 +156,7 @@ class PointHashGrid {
   UntouchedVector<std::uint32_t> starts_;
   UntouchedVector<std::uint32_t> order_;  // point indices in cell order
   UntouchedVector<double> owned_;         // points given in parts
-  std::span<const double> xyz_;                                    // the points, input order
+  std::span<const double> xyz_;           // the points, input order
 };
 
 template <class Visit>
