@@ -27,16 +27,10 @@
 
 namespace sspc::engine {
 
-// 12 bytes, not 16: three per point, and a tile's coding order is most of
-// the memory its attribute decoding first touches (each new page costs the
-// decode its clearing).
-#pragma pack(push, 4)
 struct Predictor {
   std::uint32_t position = 0;           // in coding order, before the predicted point's
   std::uint64_t squared_distance = 0;   // in lattice cells squared
 };
-#pragma pack(pop)
-static_assert(sizeof(Predictor) == 12);
 
 // What the weighted prediction of the continuous schemes
 // (attribute_coder.hpp) needs of a point's predictors, the same doubles for
