@@ -411,10 +411,46 @@ void AttributeTable::append_all(const AttributeTable& from) {
   size_ += from.size_;
 }
 
+namespace {
+
+// column[k] becomes what column[order[k]] was, through `scratch`. Width by
+// width so that each value is one load and one store.
+template <std::size_t W>
+void gather_values(std::vector<std::uint8_t>& column, std::span<const std::uint32_t> order,
+                   std::vector<std::uint8_t>& scratch) {
+  scratch.resize(column.size());
+  const std::uint8_t* from = column.data();
+  std::uint8_t* to = scratch.data();
+  for (std::size_t k = 0; k < order.size(); ++k) std::memcpy(to + W * k, from + W * std::size_t{order[k]}, W);
+  std::memcpy(column.data(), scratch.data(), column.size());
+}
+
+}  // namespace
+
 void AttributeTable::reorder(std::span<const std::uint32_t> order) {
   if (order.size() != size_) throw Error(ErrorCode::Internal, "attribute table: reordering with a wrong count");
-  for (std::size_t f = 0; f < fields_.size(); ++f)
-    if (!folded_[f]) order_in_place(std::span<std::uint8_t>(columns_[f]), widths_[f], order);
+  // Each column is gathered through one scratch column rather than walked
+  // cycle by cycle where it lies (order_in_place): a cycle's steps are a
+  // chain of cache misses, one column after another, while a gather's reads
+  // do not wait on each other. The scratch is at most one column, a small
+  // part of the tile's coordinates.
+  std::vector<bool> seen(size_, false);
+  for (const std::uint32_t from : order) {
+    if (from >= size_ || seen[from])
+      throw Error(ErrorCode::Internal, "attribute table: reordering by an order that is not a permutation");
+    seen[from] = true;
+  }
+  std::vector<std::uint8_t> scratch;
+  for (std::size_t f = 0; f < fields_.size(); ++f) {
+    if (folded_[f]) continue;
+    switch (widths_[f]) {
+      case 1: gather_values<1>(columns_[f], order, scratch); break;
+      case 2: gather_values<2>(columns_[f], order, scratch); break;
+      case 4: gather_values<4>(columns_[f], order, scratch); break;
+      case 8: gather_values<8>(columns_[f], order, scratch); break;
+      default: order_in_place(std::span<std::uint8_t>(columns_[f]), widths_[f], order); break;
+    }
+  }
 }
 
 bool AttributeTable::values_before(std::size_t a, std::size_t b) const {

@@ -9,7 +9,7 @@
 #include <utility>
 
 #include "engine/geometry/nearest_point_grid.hpp"
-#include "engine/geometry/nearest_points.hpp"
+#include "engine/geometry/partial_kd_tree.hpp"
 #include "engine/geometry/morton.hpp"
 #include "error/error.hpp"
 
@@ -86,34 +86,38 @@ SortedCloud morton_sorted(std::span<const double> xyz) {
 }
 
 // Per point of `queries` (by original index), the original index of its
-// nearest point of `points`.
+// nearest point of `points`: the answer of a k-d tree over `points`
+// (PointKdTree::knn_search with k = 1), on which the bytes rest.
 // Queries in pieces of fixed size: each answer depends on its query and the
-// tree alone, so the result is the same however the pieces run. A grid
+// cloud alone, so the result is the same however the pieces run. A grid
 // answers where one point is strictly nearest, which is then the tree's
-// answer too; the k-d tree, built at the first query the grid leaves, takes
-// the rest, equal distances above all, so that the point chosen among
-// equals stays the tree's (and the bytes with it). On autzen the grid
-// answers all but a few hundred of 213,000 queries.
+// answer too. The queries it leaves (equal distances above all: on autzen
+// about ten of 220,000) go afterwards, one by one, to a tree built only
+// where they search, which chooses among equals as the whole tree does
+// (engine/geometry/partial_kd_tree.hpp).
 std::vector<std::uint32_t> nearest_of_each(const SortedCloud& points, const SortedCloud& queries,
                                            const PieceRunner& run) {
   constexpr std::size_t kPieceQueries = 16384;
   const NearestPointGrid grid(points.xyz);
-  LazyKdTree tree(points.xyz);
   std::vector<std::uint32_t> nearest(queries.original.size());
   const ItemPieces pieces{nearest.size(), kPieceQueries};
+  std::vector<std::vector<std::uint32_t>> unsettled(pieces.count());  // per piece, positions in `queries`
   run_pieces(run, pieces.count(), [&](std::size_t p) {
     for (std::size_t k = pieces.begin(p); k < pieces.end(p); ++k) {
-      const double* query = &queries.xyz[3 * k];
-      std::optional<std::uint32_t> index = grid.sole_nearest(query);
-      if (!index) {
-        std::uint32_t i = 0;
-        double squared_distance = 0;
-        tree.tree().knn_search(query, 1, &i, &squared_distance);
-        index = i;
-      }
-      nearest[queries.original[k]] = points.original[*index];
+      const std::optional<std::uint32_t> index = grid.sole_nearest(&queries.xyz[3 * k]);
+      if (index)
+        nearest[queries.original[k]] = points.original[*index];
+      else
+        unsettled[p].push_back(static_cast<std::uint32_t>(k));
     }
   });
+  std::optional<PartialKdTree> tree;
+  for (const std::vector<std::uint32_t>& left : unsettled) {
+    for (const std::uint32_t k : left) {
+      if (!tree) tree.emplace(points.xyz);
+      nearest[queries.original[k]] = points.original[tree->nearest(&queries.xyz[3 * std::size_t{k}])];
+    }
+  }
   return nearest;
 }
 

@@ -1,6 +1,7 @@
 add_library(sspc_engine_geometry STATIC
   kd_tree.cpp
   nearest_point_grid.cpp
+  partial_kd_tree.cpp
   point_hash_grid.cpp
   radius_index.cpp
   nearest_points.cpp

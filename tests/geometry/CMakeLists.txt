@@ -2,6 +2,7 @@ sspc_add_test(sspc_geometry_tests
   SOURCES
     kd_tree_test.cpp
     nearest_point_grid_test.cpp
+    partial_kd_tree_test.cpp
     point_hash_grid_test.cpp
     radius_index_test.cpp
     nearest_points_test.cpp
