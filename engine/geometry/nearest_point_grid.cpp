@@ -24,9 +24,6 @@ constexpr std::size_t kMaxRing = 3;
 constexpr std::size_t kFarthestRing = 16;
 // Columns of up to this many points are read whole.
 constexpr std::uint32_t kWholeColumn = 8;
-// Rows of three columns next to the query's of up to this many points are
-// read whole (see sole_nearest).
-constexpr std::uint32_t kWholeRow = 12;
 
 double squared(double v) { return v * v; }
 
@@ -84,25 +81,23 @@ NearestPointGrid::NearestPointGrid(std::span<const double> xyz) {
   }
 }
 
-void NearestPointGrid::visit(std::uint32_t k, const double* query, Best& best) const {
-  // The k-d tree's sum, in its order and form (nanoflann's L2_Simple_Adaptor).
-  const double dx = query[0] - x_[k], dy = query[1] - y_[k], dz = query[2] - z_[k];
-  double d = 0;
-  d += dx * dx;
-  d += dy * dy;
-  d += dz * dz;
-  if (d < best.distance) {
-    best = {d, k, 1};
-  } else if (d == best.distance) {
-    ++best.holders;
-  }
-}
-
 void NearestPointGrid::scan_column(std::size_t column, const double* query, Best& best) const {
   const std::uint32_t begin = column_start_[column], end = column_start_[column + 1];
   if (begin == end) return;
   const double qz = query[2];
-  const auto visit = [&](std::uint32_t k) { NearestPointGrid::visit(k, query, best); };
+  const auto visit = [&](std::uint32_t k) {
+    // The k-d tree's sum, in its order and form (nanoflann's L2_Simple_Adaptor).
+    const double dx = query[0] - x_[k], dy = query[1] - y_[k], dz = query[2] - z_[k];
+    double d = 0;
+    d += dx * dx;
+    d += dy * dy;
+    d += dz * dz;
+    if (d < best.distance) {
+      best = {d, k, 1};
+    } else if (d == best.distance) {
+      ++best.holders;
+    }
+  };
   // A short column is read whole: its search would cost more.
   if (end - begin <= kWholeColumn) {
     for (std::uint32_t k = begin; k < end; ++k) visit(k);
@@ -125,55 +120,6 @@ double NearestPointGrid::axis_gap(int axis, std::size_t c, double q) const {
   return squared(std::max(g - slack_, 0.0));
 }
 
-bool NearestPointGrid::scan_block(const std::size_t q[2], const double* query, Best& best) const {
-  const std::size_t x0 = q[0] > 0 ? q[0] - 1 : 0, x1 = std::min(q[0] + 1, nx_ - 1);
-  const std::size_t y0 = q[1] > 0 ? q[1] - 1 : 0, y1 = std::min(q[1] + 1, ny_ - 1);
-  for (std::size_t cy = y0; cy <= y1; ++cy)
-    if (column_start_[cy * nx_ + x1 + 1] - column_start_[cy * nx_ + x0] > kWholeRow) return false;
-  for (std::size_t cy = y0; cy <= y1; ++cy) {
-    const std::uint32_t end = column_start_[cy * nx_ + x1 + 1];
-    for (std::uint32_t k = column_start_[cy * nx_ + x0]; k < end; ++k) visit(k, query, best);
-  }
-  return true;
-}
-
-void NearestPointGrid::scan_ring(std::size_t ring, const std::size_t q[2], const double* query, Best& best,
-                                 const double* gap_x, const double* gap_y) const {
-  const std::size_t gx0 = q[0] >= kMaxRing ? q[0] - kMaxRing : 0, gx1 = std::min(q[0] + kMaxRing, nx_ - 1);
-  const std::size_t gy0 = q[1] >= kMaxRing ? q[1] - kMaxRing : 0, gy1 = std::min(q[1] + kMaxRing, ny_ - 1);
-  const auto gap = [&](std::size_t cx, std::size_t cy) {
-    if (cx < gx0 || cx > gx1 || cy < gy0 || cy > gy1) return axis_gap(0, cx, query[0]) + axis_gap(1, cy, query[1]);
-    return gap_x[cx - gx0] + gap_y[cy - gy0];
-  };
-  // The columns at Chebyshev distance `ring` from the query's.
-  const std::size_t x0 = q[0] >= ring ? q[0] - ring : 0, x1 = std::min(q[0] + ring, nx_ - 1);
-  const std::size_t y0 = q[1] >= ring ? q[1] - ring : 0, y1 = std::min(q[1] + ring, ny_ - 1);
-  for (std::size_t cy = y0; cy <= y1; ++cy) {
-    const bool edge_row = cy + ring == q[1] || cy == q[1] + ring;
-    for (std::size_t cx = x0; cx <= x1; ++cx) {
-      if (!edge_row && cx + ring != q[0] && cx != q[0] + ring) continue;  // scanned in an inner ring
-      if (gap(cx, cy) > best.distance) continue;
-      scan_column(cy * nx_ + cx, query, best);
-    }
-  }
-}
-
-bool NearestPointGrid::settled_within(std::size_t ring, const std::size_t q[2], const double* query,
-                                      const Best& best) const {
-  if (best.holders == 0) return false;
-  // Every column not yet scanned lies beyond this ring: the nearest of
-  // them is as far as the ring's outer border, less the slack (none
-  // beyond the grid's edges: infinitely far).
-  double margin = std::numeric_limits<double>::infinity();
-  if (q[0] >= ring + 1) margin = std::min(margin, query[0] - (lo_[0] + static_cast<double>(q[0] - ring) * cell_));
-  if (q[0] + ring + 1 < nx_) margin = std::min(margin, lo_[0] + static_cast<double>(q[0] + ring + 1) * cell_ - query[0]);
-  if (q[1] >= ring + 1) margin = std::min(margin, query[1] - (lo_[1] + static_cast<double>(q[1] - ring) * cell_));
-  if (q[1] + ring + 1 < ny_) margin = std::min(margin, lo_[1] + static_cast<double>(q[1] + ring + 1) * cell_ - query[1]);
-  margin -= slack_;
-  return margin == std::numeric_limits<double>::infinity() ||
-         (margin > 0 && best.distance < margin * margin * (1 - 1e-9));
-}
-
 std::optional<std::uint32_t> NearestPointGrid::sole_nearest(const double* query) const {
   if (original_.empty()) return std::nullopt;
   std::size_t q[2];
@@ -182,18 +128,6 @@ std::optional<std::uint32_t> NearestPointGrid::sole_nearest(const double* query)
     const double f = std::floor((query[a] - lo_[a]) / cell_);
     q[a] = f <= 0 ? 0 : static_cast<std::size_t>(std::min(f, static_cast<double>(count[a] - 1)));
   }
-  Best best{std::numeric_limits<double>::infinity(), 0, 0};
-  // The ring that reaches the grid's farthest edge from the query's column:
-  // no column lies beyond it.
-  const std::size_t edge_ring = std::max({q[0], nx_ - 1 - q[0], q[1], ny_ - 1 - q[1]});
-  // Most queries settle within ring 1: its nine columns are read whole
-  // where they hold few points, a row of three at a time (a row's columns
-  // hold consecutive points), with no gaps worked out. What a scan finds
-  // (the least distance and how many points hold it) does not depend on
-  // the order of reading, and every point that could be as near is read.
-  const bool block_read = scan_block(q, query, best);
-  if (block_read && (edge_ring <= 1 || settled_within(1, q, query, best)))
-    return best.holders == 1 ? std::optional<std::uint32_t>(original_[best.slot]) : std::nullopt;
   // The squared x and y gaps from the query to the columns within
   // kMaxRing of its own, each axis once.
   double gap_x[2 * kMaxRing + 1], gap_y[2 * kMaxRing + 1];
@@ -201,13 +135,40 @@ std::optional<std::uint32_t> NearestPointGrid::sole_nearest(const double* query)
   const std::size_t gy0 = q[1] >= kMaxRing ? q[1] - kMaxRing : 0, gy1 = std::min(q[1] + kMaxRing, ny_ - 1);
   for (std::size_t c = gx0; c <= gx1; ++c) gap_x[c - gx0] = axis_gap(0, c, query[0]);
   for (std::size_t c = gy0; c <= gy1; ++c) gap_y[c - gy0] = axis_gap(1, c, query[1]);
-  // Without the block, the query's own column first: its points bound the
-  // others' scans. A grid of one column is read then.
-  if (!block_read) scan_column(q[1] * nx_ + q[0], query, best);
+  Best best{std::numeric_limits<double>::infinity(), 0, 0};
+  // The query's own column first: its points bound the others' scans.
+  scan_column(q[1] * nx_ + q[0], query, best);
+  const auto gap = [&](std::size_t cx, std::size_t cy) {
+    if (cx < gx0 || cx > gx1 || cy < gy0 || cy > gy1) return axis_gap(0, cx, query[0]) + axis_gap(1, cy, query[1]);
+    return gap_x[cx - gx0] + gap_y[cy - gy0];
+  };
+  // The ring that reaches the grid's farthest edge from the query's column:
+  // no column lies beyond it. A grid of one column is read already.
+  const std::size_t edge_ring = std::max({q[0], nx_ - 1 - q[0], q[1], ny_ - 1 - q[1]});
   bool settled = edge_ring == 0;
-  for (std::size_t ring = block_read ? 2 : 1; ring <= std::min(edge_ring, kFarthestRing) && !settled; ++ring) {
-    scan_ring(ring, q, query, best, gap_x, gap_y);
-    settled = settled_within(ring, q, query, best);
+  for (std::size_t ring = 1; ring <= std::min(edge_ring, kFarthestRing) && !settled; ++ring) {
+    // The columns at Chebyshev distance `ring` from the query's.
+    const std::size_t x0 = q[0] >= ring ? q[0] - ring : 0, x1 = std::min(q[0] + ring, nx_ - 1);
+    const std::size_t y0 = q[1] >= ring ? q[1] - ring : 0, y1 = std::min(q[1] + ring, ny_ - 1);
+    for (std::size_t cy = y0; cy <= y1; ++cy) {
+      const bool edge_row = cy + ring == q[1] || cy == q[1] + ring;
+      for (std::size_t cx = x0; cx <= x1; ++cx) {
+        if (!edge_row && cx + ring != q[0] && cx != q[0] + ring) continue;  // scanned in an inner ring
+        if (gap(cx, cy) > best.distance) continue;
+        scan_column(cy * nx_ + cx, query, best);
+      }
+    }
+    // Every column not yet scanned lies beyond this ring: the nearest of
+    // them is as far as the ring's outer border, less the slack (none
+    // beyond the grid's edges: infinitely far).
+    double margin = std::numeric_limits<double>::infinity();
+    if (q[0] >= ring + 1) margin = std::min(margin, query[0] - (lo_[0] + static_cast<double>(q[0] - ring) * cell_));
+    if (q[0] + ring + 1 < nx_) margin = std::min(margin, lo_[0] + static_cast<double>(q[0] + ring + 1) * cell_ - query[0]);
+    if (q[1] >= ring + 1) margin = std::min(margin, query[1] - (lo_[1] + static_cast<double>(q[1] - ring) * cell_));
+    if (q[1] + ring + 1 < ny_) margin = std::min(margin, lo_[1] + static_cast<double>(q[1] + ring + 1) * cell_ - query[1]);
+    margin -= slack_;
+    settled = best.holders > 0 && (margin == std::numeric_limits<double>::infinity() ||
+                                   (margin > 0 && best.distance < margin * margin * (1 - 1e-9)));
   }
   if (!settled || best.holders != 1) return std::nullopt;
   return original_[best.slot];

@@ -39,18 +39,7 @@ class NearestPointGrid {
     std::uint32_t slot;
     std::uint32_t holders;
   };
-  void visit(std::uint32_t slot, const double* query, Best& best) const;
   void scan_column(std::size_t column, const double* query, Best& best) const;
-  // The nine columns of ring 1 and the query's own (q: its column), read
-  // whole; false, with nothing read, when a row of them holds many points.
-  bool scan_block(const std::size_t q[2], const double* query, Best& best) const;
-  // The columns at Chebyshev distance `ring` from q that may hold a point
-  // as near as `best`; gap_x, gap_y: the axis gaps of the columns within
-  // kMaxRing of q on each axis (fewer at the grid's edges).
-  void scan_ring(std::size_t ring, const std::size_t q[2], const double* query, Best& best, const double* gap_x,
-                 const double* gap_y) const;
-  // Whether no column beyond `ring` can hold a point as near as the best.
-  bool settled_within(std::size_t ring, const std::size_t q[2], const double* query, const Best& best) const;
   // The squared distance along x (axis 0) or y from coordinate q to the
   // columns of index c on that axis, a lower bound (rounded down a little)
   // for every point in them.
