@@ -12,8 +12,9 @@
 //
 // decoded_xyz: 3*D doubles, input_xyz: 3*N doubles (own points then halo,
 // or any order); values are per input point, in that order. Built once per
-// tile; the queries run on a grid, and on k-d trees where the grid cannot
-// tell (engine/geometry/nearest_point_grid.hpp). Neither cloud needs to
+// tile; the queries run on a grid, and where the grid cannot tell on a k-d
+// tree split only where those searches go (engine/geometry/nearest_point_grid.hpp,
+// partial_kd_tree.hpp). Neither cloud needs to
 // outlive the transfer.
 #include <cstddef>
 #include <cstdint>
