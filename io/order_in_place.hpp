@@ -16,6 +16,42 @@
 
 namespace sspc::io {
 
+namespace detail {
+
+// The cycle walk, for records of `width` values; Width, when not 0, is that
+// width known at compile time, so a record's copy is a few moves inline
+// rather than a call (a tile's coordinates, three doubles a record, are
+// reordered so).
+template <std::size_t Width, class T>
+void walk_cycles(std::span<T> values, std::size_t width, std::span<const std::uint32_t> order) {
+  const std::size_t n = order.size();
+  const std::size_t w = Width != 0 ? Width : width;
+  const auto copy_record = [&](const T* from, T* to) {
+    if constexpr (Width != 0)
+      for (std::size_t k = 0; k < Width; ++k) to[k] = from[k];
+    else
+      std::copy_n(from, w, to);
+  };
+  std::vector<bool> placed(n, false);
+  std::vector<T> held(w);
+  for (std::size_t start = 0; start < n; ++start) {
+    if (placed[start]) continue;
+    copy_record(&values[start * w], held.data());
+    std::size_t at = start;
+    for (;;) {
+      placed[at] = true;
+      const std::size_t from = order[at];
+      if (from == start) break;
+      if (from >= n || placed[from]) throw Error(ErrorCode::Internal, "reordering by an order that is not a permutation");
+      copy_record(&values[from * w], &values[at * w]);
+      at = from;
+    }
+    copy_record(held.data(), &values[at * w]);
+  }
+}
+
+}  // namespace detail
+
 // `values` holds order.size() records of `width` values each; `order` must
 // be a permutation of [0, order.size()) (Internal otherwise, with `values`
 // partly moved).
@@ -25,22 +61,9 @@ void order_in_place(std::span<T> values, std::size_t width, std::span<const std:
   if (values.size() != n * width)
     throw Error(ErrorCode::Internal, "reordering " + std::to_string(values.size()) + " values as " +
                                          std::to_string(n) + " records of " + std::to_string(width));
-  std::vector<bool> placed(n, false);
-  std::vector<T> held(width);
-  for (std::size_t start = 0; start < n; ++start) {
-    if (placed[start]) continue;
-    std::copy_n(&values[start * width], width, held.begin());
-    std::size_t at = start;
-    for (;;) {
-      placed[at] = true;
-      const std::size_t from = order[at];
-      if (from == start) break;
-      if (from >= n || placed[from]) throw Error(ErrorCode::Internal, "reordering by an order that is not a permutation");
-      std::copy_n(&values[from * width], width, &values[at * width]);
-      at = from;
-    }
-    std::copy_n(held.begin(), width, &values[at * width]);
-  }
+  if (width == 3) return detail::walk_cycles<3>(values, width, order);
+  if (width == 1) return detail::walk_cycles<1>(values, width, order);
+  detail::walk_cycles<0>(values, width, order);
 }
 
 }  // namespace sspc::io

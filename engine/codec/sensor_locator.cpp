@@ -75,28 +75,60 @@ struct ScanStep {
 };
 
 // The two nearest points within kNeighbourReach of a sampled point, by
-// distance and then index, looked for first within kFirstReach on a grid
-// of cells that size: when two lie that near they are the nearest within
-// the whole reach too. A grid of the whole reach's cells read every point
-// of a ring's dense stretch near the sensor for each query (two thirds of
-// the locator's time on KITTI); it is built only for the points that need
-// it.
+// distance and then index, looked for first within smaller reaches on grids
+// of cells that size: when two lie within a smaller reach they are the
+// nearest within the whole reach too, whichever reach it was. A grid of the
+// whole reach's cells read every point of a ring's dense stretch near the
+// sensor for each query (two thirds of the locator's time on KITTI), and a
+// grid of kFirstReach every point of a frame smaller than that (an object
+// scan in metres: a tenth of the merged bunny's encode); the first reach
+// follows the points' own spacing where that is finer. Each grid is built
+// only for the points that need it.
 class NearestTwo {
  public:
-  explicit NearestTwo(std::span<const double> xyz) : xyz_(xyz), near_grid_(xyz, kFirstReach) {}
+  explicit NearestTwo(std::span<const double> xyz) : xyz_(xyz) {
+    const double spaced = spacing_reach(xyz);
+    if (spaced < kFirstReach) reaches_.push_back(spaced);
+    reaches_.push_back(kFirstReach);
+    reaches_.push_back(kNeighbourReach);
+    grids_.resize(reaches_.size());
+  }
 
   const std::vector<Neighbour>& of(const double* p) {
-    if (near_grid_.nearest_within(p, kFirstReach, 2, found_) >= 2) return found_;
-    if (!far_grid_) far_grid_.emplace(xyz_, kNeighbourReach);
-    far_grid_->nearest_within(p, kNeighbourReach, 2, found_);
+    for (std::size_t r = 0; r < reaches_.size(); ++r) {
+      if (!grids_[r]) grids_[r].emplace(xyz_, reaches_[r]);
+      const bool whole_reach = r + 1 == reaches_.size();
+      if (grids_[r]->nearest_within(p, reaches_[r], 2, found_) >= 2 || whole_reach) break;
+    }
     return found_;
   }
 
  private:
   static constexpr double kFirstReach = kNeighbourReach / 8;
+  // A reach that holds a few of the points' neighbours: n points over a
+  // surface as wide as their box lie about side / sqrt(n) apart. Only the
+  // cost depends on it; 0 or NaN (one point, a degenerate box) leaves
+  // kFirstReach first.
+  static double spacing_reach(std::span<const double> xyz) {
+    constexpr double kSpacings = 4;
+    const std::size_t n = xyz.size() / 3;
+    if (n < 2) return kFirstReach;
+    double side = 0;
+    for (int a = 0; a < 3; ++a) {
+      double lo = xyz[a], hi = xyz[a];
+      for (std::size_t i = 0; i < n; ++i) {
+        lo = std::min(lo, xyz[3 * i + a]);
+        hi = std::max(hi, xyz[3 * i + a]);
+      }
+      side = std::max(side, hi - lo);
+    }
+    const double reach = kSpacings * side / std::sqrt(static_cast<double>(n));
+    return reach > 0 ? reach : kFirstReach;
+  }
+
   std::span<const double> xyz_;
-  PointHashGrid near_grid_;
-  std::optional<PointHashGrid> far_grid_;
+  std::vector<double> reaches_;  // ascending, the whole reach last
+  std::vector<std::optional<PointHashGrid>> grids_;
   std::vector<Neighbour> found_;
 };
 

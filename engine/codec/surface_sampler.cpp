@@ -60,8 +60,8 @@ bool SurfaceSampler::project(std::size_t c, const Eigen::Vector3d& q,
   return true;
 }
 
-bool SurfaceSampler::owns(std::size_t s, const Eigen::Vector3d& q,
-                          std::vector<Projection>* blend) const {
+bool SurfaceSampler::owns(std::size_t s, const Eigen::Vector3d& q, std::vector<Projection>* blend,
+                          std::uint32_t& last_owner) const {
   const double own_sq = (q - patches_[s].frame.origin).squaredNorm();
   const double r_sq = radius_ * radius_;
   const std::uint32_t first = candidate_offsets_[s], last = candidate_offsets_[s + 1];
@@ -75,12 +75,22 @@ bool SurfaceSampler::owns(std::size_t s, const Eigen::Vector3d& q,
     return dc < own_sq || (dc == own_sq && candidates_[k] < s);
   };
   // Ownership first: most lattice points of a patch are some nearer
-  // patch's, and blending them would be wasted.
+  // patch's, and blending them would be wasted. s loses q when any nearer
+  // competitor within R projects there: the answer is the same in any
+  // order of asking (a projection changes nothing), so the one that took
+  // the point before is asked first.
   Projection p;
-  for (std::uint32_t k = first; k < last; ++k) {
+  const auto takes = [&](std::uint32_t k) {
     const double dc = squared_distance(k);
-    if (dc <= r_sq && nearer(k, dc) && project(candidates_[k], q, p)) return false;
-  }
+    return dc <= r_sq && nearer(k, dc) && project(candidates_[k], q, p);
+  };
+  const bool hinted = last_owner >= first && last_owner < last;
+  if (hinted && takes(last_owner)) return false;
+  for (std::uint32_t k = first; k < last; ++k)
+    if (!(hinted && k == last_owner) && takes(k)) {
+      last_owner = k;
+      return false;
+    }
   if (!blend) return true;
   for (std::uint32_t k = first; k < last; ++k) {
     const double dc = squared_distance(k);
@@ -136,10 +146,11 @@ void SurfaceSampler::walk(std::size_t s, double spacing, const std::array<double
   }
 }
 
-bool SurfaceSampler::consolidate(std::size_t s, double u, double v, const Eigen::Vector3d& q,
-                                 std::vector<Projection>& blend, Eigen::Vector3d& out) const {
+bool SurfaceSampler::consolidate(std::size_t s, double u, double v, const Eigen::Vector3d& q, WalkState& state,
+                                 Eigen::Vector3d& out) const {
+  std::vector<Projection>& blend = state.blend;
   blend.clear();
-  if (!owns(s, q, &blend)) return false;
+  if (!owns(s, q, &blend, state.last_owner)) return false;
   double wsum = rim_weight(u * u + v * v, radius_);
   Eigen::Vector3d sum = wsum * q;
   for (const Projection& p : blend) {
@@ -152,10 +163,10 @@ bool SurfaceSampler::consolidate(std::size_t s, double u, double v, const Eigen:
 
 void SurfaceSampler::sample(std::size_t s, double spacing, std::vector<double>& xyz,
                             const std::array<double, 2>& shift, std::vector<std::uint32_t>* lattice_index) const {
-  std::vector<Projection> blend;
+  WalkState state;
   Eigen::Vector3d out;
   walk(s, spacing, shift, [&](std::uint32_t k, double u, double v, const Eigen::Vector3d& q) {
-    if (!consolidate(s, u, v, q, blend, out)) return;
+    if (!consolidate(s, u, v, q, state, out)) return;
     xyz.insert(xyz.end(), {out.x(), out.y(), out.z()});
     if (lattice_index) lattice_index->push_back(k);
   });
@@ -190,7 +201,7 @@ void SurfaceSampler::resample(std::size_t s, double spacing, const std::array<do
     xyz.insert(xyz.end(), p, p + 3);
     if (lattice_index) lattice_index->push_back(k);
   };
-  std::vector<Projection> blend;
+  WalkState state;
   Eigen::Vector3d out;
   walk(s, spacing, shift, [&](std::uint32_t k, double u, double v, const Eigen::Vector3d& q) {
     if (!near_gone(q)) {
@@ -198,14 +209,15 @@ void SurfaceSampler::resample(std::size_t s, double spacing, const std::array<do
       if (next < earlier.lattice_index.size() && earlier.lattice_index[next] == k) append(&earlier.xyz[3 * next], k);
       return;
     }
-    if (consolidate(s, u, v, q, blend, out)) append(out.data(), k);
+    if (consolidate(s, u, v, q, state, out)) append(out.data(), k);
   });
 }
 
 double SurfaceSampler::owned_area(std::size_t s, double lattice_step) const {
   std::size_t count = 0;
+  std::uint32_t last_owner = kNoCompetitor;
   walk(s, lattice_step, {0, 0}, [&](std::uint32_t, double, double, const Eigen::Vector3d& q) {
-    count += owns(s, q, nullptr);
+    count += owns(s, q, nullptr, last_owner);
   });
   return static_cast<double>(count) * lattice_step * lattice_step;
 }

@@ -93,11 +93,22 @@ class SurfaceSampler {
   // patch's support calls emit(lattice index, u, v, surface point).
   template <class Emit>
   void walk(std::size_t s, double spacing, const std::array<double, 2>& shift, Emit&& emit) const;
+  // What one walk over a patch's lattice carries from point to point: the
+  // blend's scratch, and the competitor (its position among s's) that took
+  // the last point away from s, which the next point, a lattice step off,
+  // mostly loses to as well.
+  static constexpr std::uint32_t kNoCompetitor = ~std::uint32_t{0};
+  struct WalkState {
+    std::vector<Projection> blend;
+    std::uint32_t last_owner = kNoCompetitor;
+  };
   // The consolidated point of patch s at its surface point q (tangent
-  // coordinates u, v), when s owns q; blend: scratch.
-  bool consolidate(std::size_t s, double u, double v, const Eigen::Vector3d& q,
-                   std::vector<Projection>& blend, Eigen::Vector3d& out) const;
-  bool owns(std::size_t s, const Eigen::Vector3d& q, std::vector<Projection>* blend) const;
+  // coordinates u, v), when s owns q.
+  bool consolidate(std::size_t s, double u, double v, const Eigen::Vector3d& q, WalkState& state,
+                   Eigen::Vector3d& out) const;
+  // Whether s owns q; with blend, the projections of the farther
+  // competitors too. last_owner: where to look first, updated.
+  bool owns(std::size_t s, const Eigen::Vector3d& q, std::vector<Projection>* blend, std::uint32_t& last_owner) const;
   // q: within R of patch c's seed (the caller has checked).
   bool project(std::size_t c, const Eigen::Vector3d& q, Projection& out) const;
 

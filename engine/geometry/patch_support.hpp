@@ -3,6 +3,7 @@
 // of kSectors angular sectors, quantized upward to kLevels steps of R/kLevels.
 // A few bits per seed clip borders and large holes; per-bin occupancy masks
 // would cost far more and mostly encode sampling noise.
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>
@@ -16,10 +17,31 @@ struct PatchSupport {
   std::array<std::uint8_t, kSectors> extent{};  // 0 .. kLevels
 
   static int sector_of(double u, double v) {
+    // Sectors are octants: away from the axes and diagonals (by a millionth
+    // of a radian, against the angle's rounding error of about 1e-15 cells)
+    // the signs and the larger of |u|, |v| tell the octant that the angle
+    // below falls in, without its atan2. Points on or near a boundary (and
+    // NaNs) take the angle.
+    if (const int octant = clear_octant(u, v); octant >= 0) return octant;
     double phi = std::atan2(v, u);
     if (phi < 0) phi += 2 * std::numbers::pi;
     const int s = static_cast<int>(phi * kSectors / (2 * std::numbers::pi));
     return s >= kSectors ? kSectors - 1 : s;
+  }
+
+  // The octant of (u, v), numbered as the angle's sectors are, when the
+  // point lies clear of every octant boundary; -1 otherwise.
+  static int clear_octant(double u, double v) {
+    static_assert(kSectors == 8, "sectors are octants");
+    constexpr double kClearance = 1e-6;  // relative to the larger of |u|, |v|
+    const double a = std::abs(u), b = std::abs(v);
+    const double larger = std::max(a, b), margin = kClearance * larger;
+    if (!(std::min(a, b) > margin && std::abs(a - b) > margin)) return -1;
+    const bool steep = b > a;  // nearer the v axis than the u axis
+    if (u > 0 && v > 0) return steep ? 1 : 0;
+    if (u < 0 && v > 0) return steep ? 2 : 3;
+    if (u < 0 && v < 0) return steep ? 5 : 4;
+    return steep ? 6 : 7;
   }
 
   bool full() const {

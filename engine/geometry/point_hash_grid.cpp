@@ -44,31 +44,43 @@ std::vector<PointHashGrid::BuildPiece> PointHashGrid::build_pieces(std::span<con
 
 PointHashGrid::PointHashGrid(std::span<const double> xyz, double radius, const PieceRunner& run,
                              std::pmr::memory_resource* memory)
-    : slots_(memory), starts_(memory), order_(memory), owned_(memory) {
+    : slots_(memory), starts_(memory), order_(memory), by_cell_(memory) {
   build(std::span<const std::span<const double>>(&xyz, 1), radius, run);
   xyz_ = xyz.subspan(0, 3 * size());
 }
 
 PointHashGrid::PointHashGrid(std::span<const std::span<const double>> parts, double radius, const PieceRunner& run,
                              std::pmr::memory_resource* memory)
-    : slots_(memory), starts_(memory), order_(memory), owned_(memory) {
-  const std::vector<BuildPiece> pieces = build(parts, radius, run);
-  owned_.resize(3 * size());
-  run_pieces(run, pieces.size(), [&](std::size_t p) {
-    std::copy_n(pieces[p].xyz, 3 * pieces[p].count, &owned_[3 * pieces[p].first]);
+    : slots_(memory), starts_(memory), order_(memory), by_cell_(memory) {
+  const Placement placed = build(parts, radius, run);
+  by_cell_.resize(3 * size());
+  run_pieces(run, placed.pieces.size(), [&](std::size_t p) {
+    const BuildPiece& piece = placed.pieces[p];
+    for (std::size_t j = 0; j < piece.count; ++j)
+      std::copy_n(piece.xyz + 3 * j, 3, &by_cell_[3 * placed.position[piece.first + j]]);
   });
-  xyz_ = owned_;
 }
 
-std::vector<PointHashGrid::BuildPiece> PointHashGrid::build(std::span<const std::span<const double>> parts,
-                                                            double radius, const PieceRunner& run) {
+void PointHashGrid::copy_points(std::span<double> out) const {
+  if (out.size() != 3 * size()) throw Error(ErrorCode::Internal, "PointHashGrid: copying points to a wrong size");
+  if (by_cell_.empty()) {
+    std::copy(xyz_.begin(), xyz_.end(), out.begin());
+    return;
+  }
+  for (std::size_t k = 0; k < order_.size(); ++k)
+    std::copy_n(&by_cell_[3 * k], 3, &out[3 * static_cast<std::size_t>(order_[k])]);
+}
+
+PointHashGrid::Placement PointHashGrid::build(std::span<const std::span<const double>> parts, double radius,
+                                              const PieceRunner& run) {
   if (!(radius > 0) || !std::isfinite(radius))
     throw Error(ErrorCode::Internal, "PointHashGrid needs a positive, finite radius");
   std::size_t n = 0;
   for (const std::span<const double> part : parts) n += part.size() / 3;
   if (n > std::numeric_limits<std::uint32_t>::max())
     throw Error(ErrorCode::LimitExceeded, "PointHashGrid: more than 2^32 points");
-  const std::vector<BuildPiece> pieces = build_pieces(parts);
+  Placement placed{build_pieces(parts), UntouchedVector<std::uint64_t>(n, order_.get_allocator().resource())};
+  const std::vector<BuildPiece>& pieces = placed.pieces;
   const auto over_pieces = [&](auto&& body) {
     run_pieces(run, pieces.size(), [&](std::size_t p) { body(pieces[p]); });
   };
@@ -81,9 +93,9 @@ std::vector<PointHashGrid::BuildPiece> PointHashGrid::build(std::span<const std:
   for (int a = 0; a < 3; ++a) cells_[a] = n > 0 ? static_cast<std::int64_t>((max[a] - min_[a]) / cell_) + 1 : 0;
 
   // Each point's block key, then its cell's number (block and cell in the
-  // block): all the placing below needs.
+  // block), then its position in cell order: all the placing below needs.
   std::pmr::memory_resource* const memory = order_.get_allocator().resource();
-  UntouchedVector<std::uint64_t> key_then_cell(n, memory);
+  UntouchedVector<std::uint64_t>& key_then_cell = placed.position;
   UntouchedVector<std::uint8_t> local(n, memory);
   over_pieces([&](const BuildPiece& piece) {
     for (std::size_t j = 0; j < piece.count; ++j) {
@@ -113,8 +125,12 @@ std::vector<PointHashGrid::BuildPiece> PointHashGrid::build(std::span<const std:
   UntouchedVector<std::uint32_t>& next = counts;
   std::copy(starts_.begin(), starts_.end() - 1, next.begin());
   order_.resize(n);
-  for (std::size_t i = 0; i < n; ++i) order_[next[key_then_cell[i]]++] = static_cast<std::uint32_t>(i);
-  return pieces;
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::uint32_t at = next[key_then_cell[i]]++;
+    order_[at] = static_cast<std::uint32_t>(i);
+    key_then_cell[i] = at;
+  }
+  return placed;
 }
 
 void PointHashGrid::find_bounds(std::span<const BuildPiece> pieces, const PieceRunner& run, double max[3]) {

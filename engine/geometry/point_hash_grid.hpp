@@ -41,7 +41,10 @@ class PointHashGrid {
   PointHashGrid(std::span<const double> xyz, double radius, const PieceRunner& run = {},
                 std::pmr::memory_resource* memory = std::pmr::get_default_resource());
   // The points of all parts, numbered part after part, copied (the parts
-  // may go once the grid is built).
+  // may go once the grid is built). The copy is kept in cell order, so a
+  // query reads the points of a cell where they lie together instead of
+  // one at a time through the index (the encoder's surface checks, a
+  // nearest-point query per input point).
   PointHashGrid(std::span<const std::span<const double>> parts, double radius, const PieceRunner& run = {},
                 std::pmr::memory_resource* memory = std::pmr::get_default_resource());
 
@@ -49,7 +52,11 @@ class PointHashGrid {
   // Every point's index once, cell by cell: an order of queries that reads
   // nearby memory from one query to the next.
   std::span<const std::uint32_t> cell_order() const { return order_; }
-  // The points as the grid numbers them (its own copy for a grid over parts).
+  // The points as the grid numbers them, 3 * size() doubles: for a grid
+  // over one span that span; a grid over parts holds them in cell order
+  // only, and copies them out in its numbering here.
+  void copy_points(std::span<double> out) const;
+  // The span the grid was built over; empty for a grid over parts.
   std::span<const double> points() const { return xyz_; }
   // Cells that hold a point.
   std::size_t occupied_cells() const;
@@ -122,8 +129,14 @@ class PointHashGrid {
     std::size_t count;
   };
   static std::vector<BuildPiece> build_pieces(std::span<const std::span<const double>> parts);
-  // Everything but the points' storage; returns the pieces it cut.
-  std::vector<BuildPiece> build(std::span<const std::span<const double>> parts, double radius, const PieceRunner& run);
+  // What a build leaves for the points' storage: the pieces it cut, and
+  // per point (numbered over all parts) its position in cell order.
+  struct Placement {
+    std::vector<BuildPiece> pieces;
+    UntouchedVector<std::uint64_t> position;
+  };
+  // Everything but the points' storage.
+  Placement build(std::span<const std::span<const double>> parts, double radius, const PieceRunner& run);
   // Sets min_ and max from every point.
   void find_bounds(std::span<const BuildPiece> pieces, const PieceRunner& run, double max[3]);
   // The block of key, or kNoBlock.
@@ -141,7 +154,7 @@ class PointHashGrid {
   std::uint32_t insert(std::uint64_t key);
   // Of the k-th point in cell order.
   double squared_distance(std::uint32_t k, const double* q) const {
-    const double* p = &xyz_[3 * static_cast<std::size_t>(order_[k])];
+    const double* p = by_cell_.empty() ? &xyz_[3 * static_cast<std::size_t>(order_[k])] : &by_cell_[3 * std::size_t{k}];
     const double dx = q[0] - p[0], dy = q[1] - p[1], dz = q[2] - p[2];
     return dx * dx + dy * dy + dz * dz;  // the order PointKdTree sums in
   }
@@ -155,8 +168,8 @@ class PointHashGrid {
   // entry at the end.
   UntouchedVector<std::uint32_t> starts_;
   UntouchedVector<std::uint32_t> order_;  // point indices in cell order
-  UntouchedVector<double> owned_;         // points given in parts
-  std::span<const double> xyz_;           // the points, input order
+  UntouchedVector<double> by_cell_;       // points given in parts, in cell order
+  std::span<const double> xyz_;           // the points given in one span
 };
 
 template <class Visit>

@@ -16,8 +16,14 @@ RadiusIndex::RadiusIndex(std::span<const std::span<const double>> parts, double 
 
 void RadiusIndex::choose_structure() {
   const double occupied = static_cast<double>(grid_.occupied_cells());
-  if (static_cast<double>(grid_.size()) > kCrowdedCellPoints * occupied)
-    tree_ = std::make_unique<PointKdTree>(grid_.points());
+  if (!(static_cast<double>(grid_.size()) > kCrowdedCellPoints * occupied)) return;
+  std::span<const double> points = grid_.points();
+  if (points.size() != 3 * grid_.size()) {
+    tree_points_.resize(3 * grid_.size());
+    grid_.copy_points(tree_points_);
+    points = tree_points_;
+  }
+  tree_ = std::make_unique<PointKdTree>(points);
 }
 
 bool RadiusIndex::any_within(const double* query, double radius) const {

@@ -59,7 +59,10 @@ class RadiusIndex {
   void choose_structure();
 
   PointHashGrid grid_;
-  std::unique_ptr<PointKdTree> tree_;  // over grid_.points(), when crowded
+  // The points in the grid's numbering for the tree, when the grid holds
+  // them in its cell order only (built over parts).
+  std::vector<double> tree_points_;
+  std::unique_ptr<PointKdTree> tree_;  // when crowded
 };
 
 }  // namespace sspc::engine

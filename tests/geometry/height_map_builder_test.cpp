@@ -226,3 +226,37 @@ TEST_CASE("PatchSupport maps angles to sectors and extents", "[geometry][height_
   CHECK(s.contains(0.49, 0, 1.0));
   CHECK_FALSE(s.contains(0.51, 0, 1.0));
 }
+
+TEST_CASE("a point's sector is the one its angle falls in, on and near every boundary", "[geometry][height_map]") {
+  // sector_of tells most octants from signs and |u| against |v|; it must
+  // give what the angle gives everywhere, boundaries and their ulps included.
+  const auto by_angle = [](double u, double v) {
+    double phi = std::atan2(v, u);
+    if (phi < 0) phi += 2 * std::numbers::pi;
+    const int s = static_cast<int>(phi * PatchSupport::kSectors / (2 * std::numbers::pi));
+    return s >= PatchSupport::kSectors ? PatchSupport::kSectors - 1 : s;
+  };
+  CloudRng rng(61);
+  std::size_t checked = 0, mismatched = 0;
+  const auto check = [&](double u, double v) {
+    ++checked;
+    mismatched += PatchSupport::sector_of(u, v) != by_angle(u, v);
+  };
+  for (int k = 0; k < 200000; ++k) check(rng.uniform(-1, 1), rng.uniform(-1, 1));
+  for (int boundary = 0; boundary < 8; ++boundary) {
+    const double angle = boundary * std::numbers::pi / 4;
+    for (const double scale : {1e-3, 0.37, 1.0, 250.0})
+      for (const double off : {0.0, 1e-16, -1e-16, 1e-12, -1e-12, 1e-7, -1e-7, 2e-6, -2e-6, 1e-4, -1e-4}) {
+        const double u = scale * std::cos(angle + off), v = scale * std::sin(angle + off);
+        check(u, v);
+        check(std::nextafter(u, 2 * u + 1), v);
+        check(u, std::nextafter(v, -2 * v - 1));
+      }
+  }
+  for (const double a : {0.5, 3.0}) {
+    for (const double u : {a, -a, 0.0})
+      for (const double v : {a, -a, 0.0}) check(u, v);  // axes, diagonals and the centre exactly
+  }
+  CHECK(checked > 200000);
+  CHECK(mismatched == 0);
+}

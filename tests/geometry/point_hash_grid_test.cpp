@@ -161,6 +161,25 @@ TEST_CASE("a hash grid over parts numbers their points part after part", "[geome
   require_same_answers(in_parts, whole, xyz, 29, 5);
 }
 
+TEST_CASE("a hash grid copies its points out in its own numbering", "[geometry][hash_grid]") {
+  // A grid over parts holds its points in cell order only; the copy must
+  // put each back where the parts numbered it, as a grid over one span does.
+  CloudRng rng(26);
+  const std::vector<double> xyz = sspc::test::uniform_box(30000, 1.0, rng);
+  const std::span<const double> all(xyz);
+  const std::vector<std::span<const double>> parts = {all.subspan(0, 3 * 17), all.subspan(3 * 17)};
+  const PointHashGrid in_parts(parts, 0.02);
+  const PointHashGrid whole(xyz, 0.02);
+  CHECK(in_parts.points().empty());
+  for (const PointHashGrid* grid : {&in_parts, &whole}) {
+    std::vector<double> copy(xyz.size(), -1.0);
+    grid->copy_points(copy);
+    CHECK(copy == xyz);
+  }
+  std::vector<double> short_copy(xyz.size() - 3);
+  CHECK_THROWS_AS(in_parts.copy_points(short_copy), sspc::Error);
+}
+
 TEST_CASE("a hash grid over parts keeps its own copy of them", "[geometry][hash_grid]") {
   // The encoder frees the sampled surface's parts once their grid is built:
   // overwriting them afterwards must change no answer, even for one part.
