@@ -181,18 +181,30 @@ PointHashGrid::Slot* PointHashGrid::probe(std::uint64_t key) {
   return &slots_[h];
 }
 
-bool PointHashGrid::cell_range(const double* query, double radius, std::int64_t lo[3],
-                               std::int64_t hi[3]) const {
+bool PointHashGrid::cell_range(const double* query, double radius, QueryCells& cells) const {
   if (size() == 0 || !(radius >= 0)) return false;
   // A point exactly `radius` away must not fall to a cell the rounding of
-  // these sums left out: the range is padded, at worst by one more cell.
-  const double reach = radius + 1e-9 * cell_;
+  // these sums left out: the range is padded by a millionth of a cell, far
+  // above the few ulps of a cell count (2^21 at most) the offsets round by;
+  // a wider range only reads a cell more. The offset is divided once per
+  // axis, and the truncations below are floors where they are taken (the
+  // values are not negative), which spares the floors' calls.
+  constexpr double kRangeSlack = 1e-6;
+  const double reach = radius / cell_ + kRangeSlack;
+  cells.inside = true;
   for (int a = 0; a < 3; ++a) {
-    const double from = std::floor((query[a] - min_[a] - reach) / cell_);
-    const double to = std::floor((query[a] - min_[a] + reach) / cell_);
-    if (!(to >= 0) || !(from < static_cast<double>(cells_[a]))) return false;  // NaN too
-    lo[a] = static_cast<std::int64_t>(std::max(from, 0.0));
-    hi[a] = static_cast<std::int64_t>(std::min(to, static_cast<double>(cells_[a] - 1)));
+    const double at = (query[a] - min_[a]) / cell_;
+    const double last = static_cast<double>(cells_[a] - 1);
+    const double from = at - reach, to = at + reach;
+    if (!(to >= 0) || !(from < last + 1)) return false;  // NaN too
+    cells.at[a] = at;
+    cells.lo[a] = from > 0 ? static_cast<std::int64_t>(from) : 0;
+    cells.hi[a] = to < last ? static_cast<std::int64_t>(to) : cells_[a] - 1;
+    // Far off for a wide radius: then at may not fit a cell number.
+    const bool in_range = at >= 0 && at < last + 1;
+    const std::int64_t h = in_range ? static_cast<std::int64_t>(at) : 0;
+    cells.inside = cells.inside && in_range && h >= cells.lo[a] && h <= cells.hi[a];
+    cells.home[a] = h;
   }
   return true;
 }
@@ -234,8 +246,10 @@ PointHashGrid::Span PointHashGrid::cell_points(const std::int64_t cell[3], Block
 }
 
 bool PointHashGrid::any_within(const double* query, double radius) const {
-  std::int64_t lo[3], hi[3];
-  if (!cell_range(query, radius, lo, hi)) return false;
+  QueryCells cells;
+  if (!cell_range(query, radius, cells)) return false;
+  const std::int64_t* lo = cells.lo;
+  const std::int64_t* hi = cells.hi;
   const double r_sq = radius * radius;
   const auto hit_among = [&](Span s) {
     for (std::uint32_t k = s.begin; k < s.end; ++k)
@@ -247,13 +261,8 @@ bool PointHashGrid::any_within(const double* query, double radius) const {
   const auto hit_in = [&](const std::int64_t c[3]) { return hit_among(cell_points(c, last)); };
   // The query's own cell first: on a surface sampled finer than the
   // radius, it nearly always answers.
-  std::int64_t home[3];
-  bool inside = true;
-  for (int a = 0; a < 3; ++a) {
-    const double h = std::floor((query[a] - min_[a]) / cell_);  // far off for a wide radius
-    inside = inside && h >= static_cast<double>(lo[a]) && h <= static_cast<double>(hi[a]);
-    home[a] = inside ? static_cast<std::int64_t>(h) : 0;
-  }
+  const bool inside = cells.inside;
+  const std::int64_t* home = cells.home;
   if (inside && hit_in(home)) return true;
   std::int64_t c[3];
   for (c[2] = lo[2]; c[2] <= hi[2]; ++c[2])
@@ -301,8 +310,10 @@ double PointHashGrid::cell_distance_bound(const double at[3], const std::int64_t
 }
 
 std::optional<Neighbour> PointHashGrid::nearest_one(const double* query, double radius) const {
-  std::int64_t lo[3], hi[3];
-  if (!cell_range(query, radius, lo, hi)) return std::nullopt;
+  QueryCells cells;
+  if (!cell_range(query, radius, cells)) return std::nullopt;
+  const std::int64_t* lo = cells.lo;
+  const std::int64_t* hi = cells.hi;
   const double r_sq = radius * radius;
   // (squared distance, index) ordered as nearest_within orders them.
   Neighbour best{0, std::numeric_limits<double>::infinity()};
@@ -325,15 +336,8 @@ std::optional<Neighbour> PointHashGrid::nearest_one(const double* query, double 
     // The query's own cell first: on a surface sampled finer than the
     // radius it holds the nearest point, and most other cells then lie
     // too far to be read.
-    double at[3];  // the query in cell units
-    std::int64_t home[3];
-    bool inside = true;
-    for (int a = 0; a < 3; ++a) {
-      at[a] = (query[a] - min_[a]) / cell_;
-      const double h = std::floor(at[a]);
-      inside = inside && h >= static_cast<double>(lo[a]) && h <= static_cast<double>(hi[a]);
-      home[a] = inside ? static_cast<std::int64_t>(h) : 0;
-    }
+    const bool inside = cells.inside;
+    const std::int64_t* home = cells.home;
     if (inside) sweep(cell_points(home, last));
     std::int64_t c[3];
     for (c[2] = lo[2]; c[2] <= hi[2]; ++c[2])
@@ -341,7 +345,7 @@ std::optional<Neighbour> PointHashGrid::nearest_one(const double* query, double 
         for (c[0] = lo[0]; c[0] <= hi[0]; ++c[0]) {
           if (inside && c[0] == home[0] && c[1] == home[1] && c[2] == home[2]) continue;
           // Strictly farther than the best: no point there is nearer or as near.
-          if (found && cell_distance_bound(at, c) > best.squared_distance) continue;
+          if (found && cell_distance_bound(cells.at, c) > best.squared_distance) continue;
           sweep(cell_points(c, last));
         }
   }

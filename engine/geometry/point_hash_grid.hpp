@@ -106,9 +106,17 @@ class PointHashGrid {
     std::uint32_t begin = 0, end = 0;
   };
 
-  // Cells [lo, hi] per axis that may hold a point within radius; false
-  // when none may (NaN queries too).
-  bool cell_range(const double* query, double radius, std::int64_t lo[3], std::int64_t hi[3]) const;
+  // Where a query falls: its offset from min_ in cells, the cells [lo, hi]
+  // per axis that may hold a point within its radius, and its own cell when
+  // that lies among them.
+  struct QueryCells {
+    double at[3];
+    std::int64_t lo[3], hi[3];
+    std::int64_t home[3];
+    bool inside;  // home is set
+  };
+  // False when no cell may hold a point within radius (NaN queries too).
+  bool cell_range(const double* query, double radius, QueryCells& cells) const;
   // Whether reading the cells [lo, hi] would cost more than reading every point.
   bool wider_than_grid(const std::int64_t lo[3], const std::int64_t hi[3]) const;
   // Calls visit(k, squared distance) for the k-th point in cell order of
@@ -174,8 +182,10 @@ class PointHashGrid {
 
 template <class Visit>
 void PointHashGrid::visit_within(const double* query, double radius, Visit&& visit) const {
-  std::int64_t lo[3], hi[3];
-  if (!cell_range(query, radius, lo, hi)) return;
+  QueryCells cells;
+  if (!cell_range(query, radius, cells)) return;
+  const std::int64_t* lo = cells.lo;
+  const std::int64_t* hi = cells.hi;
   const double r_sq = radius * radius;
   const auto sweep = [&](std::uint32_t begin, std::uint32_t end) {
     for (std::uint32_t k = begin; k < end; ++k) {
