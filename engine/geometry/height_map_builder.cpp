@@ -135,8 +135,10 @@ void HeightMapBuilder::build(std::span<const Eigen::Vector3d> local,
     const double rho = std::sqrt(u * u + v * v);
     if (rho > least_reach) {
       const int sector = PatchSupport::sector_of(u, v);
+      // The least reach moves only when this sector held it.
+      const bool held_least = reach[sector] == least_reach;
       reach[sector] = std::max(reach[sector], rho);
-      least_reach = *std::min_element(reach.begin(), reach.end());
+      if (held_least) least_reach = *std::min_element(reach.begin(), reach.end());
     }
     const double res = residuals_current ? residual[i] : local[i].z() - evaluate(quad, u * inv_r, v * inv_r);
     const double x = (u + r) / step, y = (v + r) / step;
