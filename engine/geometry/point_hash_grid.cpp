@@ -44,31 +44,43 @@ std::vector<PointHashGrid::BuildPiece> PointHashGrid::build_pieces(std::span<con
 
 PointHashGrid::PointHashGrid(std::span<const double> xyz, double radius, const PieceRunner& run,
                              std::pmr::memory_resource* memory)
-    : slots_(memory), starts_(memory), order_(memory), owned_(memory) {
+    : slots_(memory), starts_(memory), order_(memory), by_cell_(memory) {
   build(std::span<const std::span<const double>>(&xyz, 1), radius, run);
   xyz_ = xyz.subspan(0, 3 * size());
 }
 
 PointHashGrid::PointHashGrid(std::span<const std::span<const double>> parts, double radius, const PieceRunner& run,
                              std::pmr::memory_resource* memory)
-    : slots_(memory), starts_(memory), order_(memory), owned_(memory) {
-  const std::vector<BuildPiece> pieces = build(parts, radius, run);
-  owned_.resize(3 * size());
-  run_pieces(run, pieces.size(), [&](std::size_t p) {
-    std::copy_n(pieces[p].xyz, 3 * pieces[p].count, &owned_[3 * pieces[p].first]);
+    : slots_(memory), starts_(memory), order_(memory), by_cell_(memory) {
+  const Placement placed = build(parts, radius, run);
+  by_cell_.resize(3 * size());
+  run_pieces(run, placed.pieces.size(), [&](std::size_t p) {
+    const BuildPiece& piece = placed.pieces[p];
+    for (std::size_t j = 0; j < piece.count; ++j)
+      std::copy_n(piece.xyz + 3 * j, 3, &by_cell_[3 * placed.position[piece.first + j]]);
   });
-  xyz_ = owned_;
 }
 
-std::vector<PointHashGrid::BuildPiece> PointHashGrid::build(std::span<const std::span<const double>> parts,
-                                                            double radius, const PieceRunner& run) {
+void PointHashGrid::copy_points(std::span<double> out) const {
+  if (out.size() != 3 * size()) throw Error(ErrorCode::Internal, "PointHashGrid: copying points to a wrong size");
+  if (by_cell_.empty()) {
+    std::copy(xyz_.begin(), xyz_.end(), out.begin());
+    return;
+  }
+  for (std::size_t k = 0; k < order_.size(); ++k)
+    std::copy_n(&by_cell_[3 * k], 3, &out[3 * static_cast<std::size_t>(order_[k])]);
+}
+
+PointHashGrid::Placement PointHashGrid::build(std::span<const std::span<const double>> parts, double radius,
+                                              const PieceRunner& run) {
   if (!(radius > 0) || !std::isfinite(radius))
     throw Error(ErrorCode::Internal, "PointHashGrid needs a positive, finite radius");
   std::size_t n = 0;
   for (const std::span<const double> part : parts) n += part.size() / 3;
   if (n > std::numeric_limits<std::uint32_t>::max())
     throw Error(ErrorCode::LimitExceeded, "PointHashGrid: more than 2^32 points");
-  const std::vector<BuildPiece> pieces = build_pieces(parts);
+  Placement placed{build_pieces(parts), UntouchedVector<std::uint64_t>(n, order_.get_allocator().resource())};
+  const std::vector<BuildPiece>& pieces = placed.pieces;
   const auto over_pieces = [&](auto&& body) {
     run_pieces(run, pieces.size(), [&](std::size_t p) { body(pieces[p]); });
   };
@@ -81,9 +93,9 @@ std::vector<PointHashGrid::BuildPiece> PointHashGrid::build(std::span<const std:
   for (int a = 0; a < 3; ++a) cells_[a] = n > 0 ? static_cast<std::int64_t>((max[a] - min_[a]) / cell_) + 1 : 0;
 
   // Each point's block key, then its cell's number (block and cell in the
-  // block): all the placing below needs.
+  // block), then its position in cell order: all the placing below needs.
   std::pmr::memory_resource* const memory = order_.get_allocator().resource();
-  UntouchedVector<std::uint64_t> key_then_cell(n, memory);
+  UntouchedVector<std::uint64_t>& key_then_cell = placed.position;
   UntouchedVector<std::uint8_t> local(n, memory);
   over_pieces([&](const BuildPiece& piece) {
     for (std::size_t j = 0; j < piece.count; ++j) {
@@ -113,8 +125,12 @@ std::vector<PointHashGrid::BuildPiece> PointHashGrid::build(std::span<const std:
   UntouchedVector<std::uint32_t>& next = counts;
   std::copy(starts_.begin(), starts_.end() - 1, next.begin());
   order_.resize(n);
-  for (std::size_t i = 0; i < n; ++i) order_[next[key_then_cell[i]]++] = static_cast<std::uint32_t>(i);
-  return pieces;
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::uint32_t at = next[key_then_cell[i]]++;
+    order_[at] = static_cast<std::uint32_t>(i);
+    key_then_cell[i] = at;
+  }
+  return placed;
 }
 
 void PointHashGrid::find_bounds(std::span<const BuildPiece> pieces, const PieceRunner& run, double max[3]) {
@@ -165,18 +181,30 @@ PointHashGrid::Slot* PointHashGrid::probe(std::uint64_t key) {
   return &slots_[h];
 }
 
-bool PointHashGrid::cell_range(const double* query, double radius, std::int64_t lo[3],
-                               std::int64_t hi[3]) const {
+bool PointHashGrid::cell_range(const double* query, double radius, QueryCells& cells) const {
   if (size() == 0 || !(radius >= 0)) return false;
   // A point exactly `radius` away must not fall to a cell the rounding of
-  // these sums left out: the range is padded, at worst by one more cell.
-  const double reach = radius + 1e-9 * cell_;
+  // these sums left out: the range is padded by a millionth of a cell, far
+  // above the few ulps of a cell count (2^21 at most) the offsets round by;
+  // a wider range only reads a cell more. The offset is divided once per
+  // axis, and the truncations below are floors where they are taken (the
+  // values are not negative), which spares the floors' calls.
+  constexpr double kRangeSlack = 1e-6;
+  const double reach = radius / cell_ + kRangeSlack;
+  cells.inside = true;
   for (int a = 0; a < 3; ++a) {
-    const double from = std::floor((query[a] - min_[a] - reach) / cell_);
-    const double to = std::floor((query[a] - min_[a] + reach) / cell_);
-    if (!(to >= 0) || !(from < static_cast<double>(cells_[a]))) return false;  // NaN too
-    lo[a] = static_cast<std::int64_t>(std::max(from, 0.0));
-    hi[a] = static_cast<std::int64_t>(std::min(to, static_cast<double>(cells_[a] - 1)));
+    const double at = (query[a] - min_[a]) / cell_;
+    const double last = static_cast<double>(cells_[a] - 1);
+    const double from = at - reach, to = at + reach;
+    if (!(to >= 0) || !(from < last + 1)) return false;  // NaN too
+    cells.at[a] = at;
+    cells.lo[a] = from > 0 ? static_cast<std::int64_t>(from) : 0;
+    cells.hi[a] = to < last ? static_cast<std::int64_t>(to) : cells_[a] - 1;
+    // Far off for a wide radius: then at may not fit a cell number.
+    const bool in_range = at >= 0 && at < last + 1;
+    const std::int64_t h = in_range ? static_cast<std::int64_t>(at) : 0;
+    cells.inside = cells.inside && in_range && h >= cells.lo[a] && h <= cells.hi[a];
+    cells.home[a] = h;
   }
   return true;
 }
@@ -218,8 +246,10 @@ PointHashGrid::Span PointHashGrid::cell_points(const std::int64_t cell[3], Block
 }
 
 bool PointHashGrid::any_within(const double* query, double radius) const {
-  std::int64_t lo[3], hi[3];
-  if (!cell_range(query, radius, lo, hi)) return false;
+  QueryCells cells;
+  if (!cell_range(query, radius, cells)) return false;
+  const std::int64_t* lo = cells.lo;
+  const std::int64_t* hi = cells.hi;
   const double r_sq = radius * radius;
   const auto hit_among = [&](Span s) {
     for (std::uint32_t k = s.begin; k < s.end; ++k)
@@ -231,13 +261,8 @@ bool PointHashGrid::any_within(const double* query, double radius) const {
   const auto hit_in = [&](const std::int64_t c[3]) { return hit_among(cell_points(c, last)); };
   // The query's own cell first: on a surface sampled finer than the
   // radius, it nearly always answers.
-  std::int64_t home[3];
-  bool inside = true;
-  for (int a = 0; a < 3; ++a) {
-    const double h = std::floor((query[a] - min_[a]) / cell_);  // far off for a wide radius
-    inside = inside && h >= static_cast<double>(lo[a]) && h <= static_cast<double>(hi[a]);
-    home[a] = inside ? static_cast<std::int64_t>(h) : 0;
-  }
+  const bool inside = cells.inside;
+  const std::int64_t* home = cells.home;
   if (inside && hit_in(home)) return true;
   std::int64_t c[3];
   for (c[2] = lo[2]; c[2] <= hi[2]; ++c[2])
@@ -285,8 +310,10 @@ double PointHashGrid::cell_distance_bound(const double at[3], const std::int64_t
 }
 
 std::optional<Neighbour> PointHashGrid::nearest_one(const double* query, double radius) const {
-  std::int64_t lo[3], hi[3];
-  if (!cell_range(query, radius, lo, hi)) return std::nullopt;
+  QueryCells cells;
+  if (!cell_range(query, radius, cells)) return std::nullopt;
+  const std::int64_t* lo = cells.lo;
+  const std::int64_t* hi = cells.hi;
   const double r_sq = radius * radius;
   // (squared distance, index) ordered as nearest_within orders them.
   Neighbour best{0, std::numeric_limits<double>::infinity()};
@@ -309,15 +336,8 @@ std::optional<Neighbour> PointHashGrid::nearest_one(const double* query, double 
     // The query's own cell first: on a surface sampled finer than the
     // radius it holds the nearest point, and most other cells then lie
     // too far to be read.
-    double at[3];  // the query in cell units
-    std::int64_t home[3];
-    bool inside = true;
-    for (int a = 0; a < 3; ++a) {
-      at[a] = (query[a] - min_[a]) / cell_;
-      const double h = std::floor(at[a]);
-      inside = inside && h >= static_cast<double>(lo[a]) && h <= static_cast<double>(hi[a]);
-      home[a] = inside ? static_cast<std::int64_t>(h) : 0;
-    }
+    const bool inside = cells.inside;
+    const std::int64_t* home = cells.home;
     if (inside) sweep(cell_points(home, last));
     std::int64_t c[3];
     for (c[2] = lo[2]; c[2] <= hi[2]; ++c[2])
@@ -325,7 +345,7 @@ std::optional<Neighbour> PointHashGrid::nearest_one(const double* query, double 
         for (c[0] = lo[0]; c[0] <= hi[0]; ++c[0]) {
           if (inside && c[0] == home[0] && c[1] == home[1] && c[2] == home[2]) continue;
           // Strictly farther than the best: no point there is nearer or as near.
-          if (found && cell_distance_bound(at, c) > best.squared_distance) continue;
+          if (found && cell_distance_bound(cells.at, c) > best.squared_distance) continue;
           sweep(cell_points(c, last));
         }
   }
