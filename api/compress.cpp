@@ -22,6 +22,7 @@ streaming::CompressOptions compress_options(const CompressSettings& s) {
   o.codec.bins = s.bins;
   o.codec.atoms = s.atoms;
   o.codec.sparsity = s.sparsity;
+  o.codec.dictionary_bits = s.dictionary_bits;
   o.codec.min_neighbors = s.min_neighbors;
   o.flat_radius = s.flat_radius;
   o.surface_radius = s.surface_radius;

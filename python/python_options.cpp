@@ -70,6 +70,7 @@ CompressSettings compress_settings(const py::dict& options) {
   r.read("bins", s.bins);
   r.read("atoms", s.atoms);
   r.read("sparsity", s.sparsity);
+  r.read("dictionary_bits", s.dictionary_bits);
   r.read("min_neighbors", s.min_neighbors);
   r.read("flat_radius", s.flat_radius);
   r.read("grow_dictionary", s.grow_dictionary);

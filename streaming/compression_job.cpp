@@ -232,6 +232,7 @@ std::unique_ptr<PreparedCompression> prepare_compression(const CompressOptions& 
     });
     // The stored atom count is what the decoder checks the blob against.
     params.atoms = static_cast<int>(dictionary.atoms.cols());
+    params.dictionary_bits = dictionary.bits;
     params.sparsity = std::min(params.sparsity, params.atoms);
     if (const std::optional<double> bound = kept_instead_of_patches(*job, options, params)) {
       report.notes.push_back(kept_instead_note(*job, options, *bound));

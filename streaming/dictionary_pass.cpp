@@ -6,6 +6,7 @@
 #include <tbb/parallel_for.h>
 
 #include "engine/codec/analytic_atoms.hpp"
+#include "engine/codec/dictionary_precision.hpp"
 #include "engine/dictionary/ksvd.hpp"
 #include "engine/geometry/height_map_misfit.hpp"
 #include "engine/geometry/spacing_estimator.hpp"
@@ -263,16 +264,24 @@ engine::EncodedDictionary DictionaryPass::learn(const engine::CodecParameters& p
   ksvd.max_atoms = atom_count;
   ksvd.grow_target_rms = params.omp_error;
   Eigen::MatrixXd atoms;
+  int bits = params.dictionary_bits;
   if (signals.cols() > 0) {
     // The sparse coding of the training patches, piece by piece, on the
     // arena's threads.
     engine::KsvdResult result = engine::learn_dictionary(signals, ksvd, &initial, parallel_pieces());
     atoms = std::move(result.dictionary);
     rms = result.rms;
+    if (atoms.cols() > 0 && !options_.codec.dictionary_bits)
+      bits = engine::choose_dictionary_bits({.atoms = atoms,
+                                             .codes = result.codes,
+                                             .bins = params.bins,
+                                             .patches = std::max(expected_patches, static_cast<double>(signals.cols())),
+                                             .coefficient_step = params.coefficient_step,
+                                             .target_error = params.target_error});
   }
   // Too few patches to learn from: the analytic atoms alone.
   if (atoms.cols() == 0) atoms = initial;
-  return engine::encode_dictionary(atoms, params.bins, params.dictionary_bits);
+  return engine::encode_dictionary(atoms, params.bins, bits);
 }
 
 }  // namespace sspc::streaming

@@ -57,13 +57,13 @@ constexpr std::size_t kBoxProbePoints = std::size_t{1} << 16;
 struct CompressArgs {
   streaming::CompressOptions job;
   double error = 0, radius = 0, max_error = 0;
-  int atoms = 0, sparsity = 0, min_neighbors = 0;
+  int atoms = 0, sparsity = 0, min_neighbors = 0, dictionary_bits = 0;
   std::vector<std::string> inputs;  // files, directories, @lists, "-"
   std::string output;               // -o as typed; empty: derived from the input
   std::string memory, tile_points, attributes, attribute_steps, columns;
   std::vector<double> bbox;
   bool force = false, quiet = false, progress = false, to_stdout = false;
-  CLI::Option *error_opt, *radius_opt, *atoms_opt, *sparsity_opt, *min_opt, *max_error_opt;
+  CLI::Option *error_opt, *radius_opt, *atoms_opt, *sparsity_opt, *min_opt, *max_error_opt, *dictionary_bits_opt;
 };
 
 // Whether any input point lies in the crop box. Reads until the first one
@@ -88,6 +88,7 @@ void apply_options(CompressArgs& a) {
   if (*a.max_error_opt) a.job.codec.max_error = a.max_error;
   if (*a.atoms_opt) a.job.codec.atoms = a.atoms;
   if (*a.sparsity_opt) a.job.codec.sparsity = a.sparsity;
+  if (*a.dictionary_bits_opt) a.job.codec.dictionary_bits = a.dictionary_bits;
   if (*a.min_opt) a.job.codec.min_neighbors = a.min_neighbors;
   if (!a.memory.empty()) a.job.memory_budget = parse_byte_size(a.memory);
   if (!a.tile_points.empty()) a.job.tile_points = parse_point_count(a.tile_points, kMaxTilePoints);
@@ -312,6 +313,9 @@ CommandRunner add_compress_command(CLI::App& app) {
   sub->add_option("--bins", a->job.codec.bins, "Radial bins per patch side (default 16)");
   a->atoms_opt = sub->add_option("--atoms", a->atoms, "Dictionary atoms (default 12 to 32, by the cloud's patch count)");
   a->sparsity_opt = sub->add_option("--sparsity", a->sparsity, "Most atoms per patch (default 8, or --atoms when fewer)");
+  a->dictionary_bits_opt = sub->add_option("--dictionary-bits", a->dictionary_bits,
+      "Precision of the stored atoms' samples, 2..16 (default: 3 to 8, where the bytes it saves outweigh "
+      "the error it adds)")->check(CLI::Range(2, 16));
   a->min_opt = sub->add_option("--min-neighbors", a->min_neighbors,
       "Fewest points within R for a seed (default bins^2/16)");
   sub->add_option("--training-patches", a->job.training_patches,
@@ -336,6 +340,7 @@ CommandRunner add_compress_command(CLI::App& app) {
       ->excludes(a->radius_opt)
       ->excludes(a->atoms_opt)
       ->excludes(a->sparsity_opt)
+      ->excludes(a->dictionary_bits_opt)
       ->excludes(a->min_opt);
   sub->add_option("--attributes", a->attributes,
                   "Attributes to keep: all (default), none, or names such as intensity,rgb,classification");

@@ -207,6 +207,7 @@ int run_info(const InfoArgs& a) {
     out
         .add_integer("bins", p.bins)
         .add_integer("atoms", p.atoms)
+        .add_integer("dictionary_bits", p.dictionary_bits)
         .add_integer("sparsity", p.sparsity)
         .add_number("error", p.target_error)
         .add_number("seed_step", p.seed_step)
@@ -268,9 +269,9 @@ int run_info(const InfoArgs& a) {
     std::printf("  tiles %zu, every input point kept once, within %.6g of itself, on a lattice of %.6g\n",
                 reader.tile_count(), p.direct_error, p.direct_step);
   else
-    std::printf("  tiles %zu, seeds %llu, R %.6g, bins %d, atoms %d, sparsity %d, error %.6g\n",
+    std::printf("  tiles %zu, seeds %llu, R %.6g, bins %d, atoms %d of %d-bit samples, sparsity %d, error %.6g\n",
               reader.tile_count(), static_cast<unsigned long long>(b.seeds), p.radius, p.bins, p.atoms,
-              p.sparsity, p.target_error);
+              p.dictionary_bits, p.sparsity, p.target_error);
   if (!b.tile_radius.empty()) {
     const auto [least, most] = std::minmax_element(b.tile_radius.begin(), b.tile_radius.end());
     if (*least != *most) std::printf("  tile radii %.6g to %.6g, by their density\n", *least, *most);

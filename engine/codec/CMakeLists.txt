@@ -4,6 +4,7 @@ add_library(sspc_engine STATIC
   patch_extractor.cpp
   coefficient_quantizer.cpp
   dictionary_codec.cpp
+  dictionary_precision.cpp
   tile_streams.cpp
   tile_header.cpp
   normal_predictor.cpp

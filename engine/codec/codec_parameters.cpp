@@ -107,6 +107,10 @@ CodecParameters derive_parameters(const SpacingEstimate& spacing,
   p.atoms = options.atoms ? *options.atoms : kDefaultAtoms;
   // A dictionary smaller than the default sparsity is used whole.
   p.sparsity = options.sparsity ? *options.sparsity : std::min(kDefaultSparsity, p.atoms);
+  if (options.dictionary_bits) {
+    require(*options.dictionary_bits >= 2 && *options.dictionary_bits <= 16, "--dictionary-bits must be within 2..16");
+    p.dictionary_bits = *options.dictionary_bits;
+  }
   p.target_error = options.error ? *options.error : measured_noise(spacing, p.radius);
   p.omp_error = kOmpErrorShare * p.target_error;
   p.coefficient_step = kCoefficientStepShare * p.target_error * std::sqrt(samples);

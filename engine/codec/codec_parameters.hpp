@@ -84,6 +84,8 @@ struct CodecOptions {
   int bins = 16;
   std::optional<int> atoms;
   std::optional<int> sparsity;
+  // Unset: the dictionary pass chooses it (engine/codec/dictionary_precision.hpp).
+  std::optional<int> dictionary_bits;
   std::optional<double> error;
   std::optional<int> min_neighbors;
   std::optional<double> max_error;  // a bound on every input point's error

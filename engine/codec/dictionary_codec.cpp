@@ -46,6 +46,7 @@ EncodedDictionary encode_dictionary(const Eigen::MatrixXd& atoms, int bins, int 
   RangeEncoder enc;
   std::array<SignedIntModel, 4> models{};
   EncodedDictionary out;
+  out.bits = bits;
   out.atoms.resize(k, atoms.cols());
   std::vector<std::int64_t> q(k);
   for (Eigen::Index c = 0; c < atoms.cols(); ++c) {

@@ -14,6 +14,7 @@ namespace sspc::engine {
 struct EncodedDictionary {
   std::vector<std::uint8_t> bytes;
   Eigen::MatrixXd atoms;  // k by d, what the decoder will rebuild
+  int bits = 0;           // precision of one atom sample (the parameters' dictionary bits)
 };
 
 // atoms: k by d with k = bins^2; bits: precision of one atom sample.

@@ -21,6 +21,7 @@ struct CompressSettings {
   int bins = 16;
   std::optional<int> atoms;
   std::optional<int> sparsity;
+  std::optional<int> dictionary_bits;  // atom sample precision, 2..16 (default: chosen, 3..7)
   std::optional<int> min_neighbors;
   bool flat_radius = false;
   bool surface_radius = false;  // one-tile files: R as wide as the surface allows at the error

@@ -7,9 +7,12 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "engine/codec/codec_parameters.hpp"
+#include "engine/codec/dictionary_precision.hpp"
 #include "engine/metrics/cloud_metrics.hpp"
 #include "io/container_reader.hpp"
 #include "streaming/compressor.hpp"
@@ -269,4 +272,33 @@ TEST_CASE("tile borders have no gap, doubled layer or seam", "[streaming][tiled]
   INFO("D2 near borders: untiled " << m_whole.d2_rmse << ", tiled " << m_tiled.d2_rmse);
   CHECK(m_tiled.d2_rmse <= 1.1 * m_whole.d2_rmse);
   CHECK(m_tiled.ref_to_test.hausdorff_trimmed <= 1.5 * m_whole.ref_to_test.hausdorff_trimmed);
+}
+
+// The stored atoms' precision is the dictionary pass's choice unless given;
+// the decoder reads it from the parameters either way.
+TEST_CASE("the dictionary's precision is chosen unless given, and the file decodes either way",
+          "[streaming][tiled]") {
+  const TiledFixture f;
+  for (const std::optional<int> bits : {std::optional<int>{}, std::optional<int>{5}}) {
+    CompressOptions o;
+    o.inputs = {f.input};
+    o.output = f.dir.file("precision.sspc");
+    std::filesystem::remove(o.output);
+    o.temp_dir = f.temp;
+    o.codec.error = kSigma;
+    o.codec.dictionary_bits = bits;
+    const CompressionReport r = sspc::streaming::compress_file(o);
+    CAPTURE(bits.value_or(0), r.params.dictionary_bits);
+    if (bits)
+      CHECK(r.params.dictionary_bits == *bits);
+    else
+      CHECK((r.params.dictionary_bits >= sspc::engine::kFewestDictionaryBits &&
+             r.params.dictionary_bits <= sspc::engine::kMostDictionaryBits));
+    const auto reader = sspc::io::ContainerReader::open_file(o.output);
+    const auto stored = reader.parameters();
+    CHECK(sspc::engine::parse_parameters({stored.begin(), stored.end()}).dictionary_bits == r.params.dictionary_bits);
+    const auto m = sspc::engine::compare_clouds(f.cloud.noisy, f.decode("precision.sspc"));
+    CAPTURE(m.d2_rmse);
+    CHECK(m.d2_rmse <= r.params.direct_error);
+  }
 }
