@@ -56,7 +56,8 @@ int choose_dictionary_bits(const DictionaryPrecisionInput& in) {
     const double added_per_patch = mean_added_error(stored.atoms - in.atoms, in.codes);
     const double added_rms = std::sqrt(added_per_patch / static_cast<double>(k));
     if (bits < kMostDictionaryBits && added_rms > kMostAddedErrorShare * in.target_error) break;
-    const double cost = kRefitShare * in.patches * added_per_patch + lambda * 8.0 * static_cast<double>(stored.bytes.size());
+    const double blob_bits = 8.0 * static_cast<double>(stored.bytes.size());
+    const double cost = kRefitShare * in.patches * added_per_patch + lambda * blob_bits;
     if (cost < best_cost) {
       best_cost = cost;
       best = bits;

@@ -27,8 +27,8 @@ struct DictionaryPrecisionInput {
 };
 
 // The bits in [kFewestDictionaryBits, kMostDictionaryBits] that minimise
-// patches * (error the stored atoms add to a patch, squared) plus
-// lambda * (blob bits), lambda the slope of the coefficient quantizer's
+// a quarter of patches * (error the stored atoms add to a patch, squared,
+// the codes held fixed) plus lambda * (blob bits), lambda the slope of the coefficient quantizer's
 // distortion-rate curve, 2 ln 2 * step^2 / 12 per bit. Ties go to more bits.
 // Coarser precisions stop where the atoms would add more than half of E to
 // a patch's RMS error.
