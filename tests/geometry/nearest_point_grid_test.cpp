@@ -12,7 +12,7 @@
 
 #include "engine/geometry/kd_tree.hpp"
 #include "engine/geometry/nearest_point_grid.hpp"
-#include "tests/geometry/test_cloud.hpp"
+#include "tests/geometry/nearest_test_support.hpp"
 
 namespace {
 
@@ -34,48 +34,23 @@ Answers check_against_tree(const std::vector<double>& points, const std::vector<
   Answers a;
   for (std::size_t q = 0; q < queries.size() / 3; ++q) {
     INFO("query " << q << " at " << queries[3 * q] << " " << queries[3 * q + 1] << " " << queries[3 * q + 2]);
-    std::uint32_t two[2];
-    double two_distances[2];
-    const std::size_t found = reference.knn_search(&queries[3 * q], 2, two, two_distances);
-    const bool tie = found == 2 && two_distances[1] == two_distances[0];
-    a.tied += tie;
+    const sspc::test::TreeNearest expected = sspc::test::tree_nearest(reference, &queries[3 * q]);
+    a.tied += expected.tied;
     const std::optional<std::uint32_t> got = grid.sole_nearest(&queries[3 * q]);
     if (!got) continue;
     ++a.answered;
-    REQUIRE_FALSE(tie);
-    REQUIRE(*got == two[0]);
+    REQUIRE_FALSE(expected.tied);
+    REQUIRE(*got == expected.index);
   }
   return a;
-}
-
-std::vector<double> scattered(std::size_t n, CloudRng& rng) {
-  std::vector<double> xyz;
-  for (std::size_t k = 0; k < n; ++k) xyz.insert(xyz.end(), {rng.uniform(-50, 50), rng.uniform(-50, 50), rng.uniform(0, 5)});
-  return xyz;
-}
-
-// Points on a grid of unit steps, each written 1 to 4 times, in random
-// order: equal distances everywhere.
-std::vector<double> duplicated_grid(std::size_t side, CloudRng& rng) {
-  std::vector<double> cells;
-  for (std::size_t x = 0; x < side; ++x)
-    for (std::size_t y = 0; y < side; ++y)
-      for (std::uint64_t c = 0, copies = 1 + rng.below(4); c < copies; ++c)
-        cells.insert(cells.end(), {double(x), double(y), double((x + y) % 3)});
-  // A shuffle, so copies of one cell lie apart in the index order.
-  for (std::size_t i = cells.size() / 3; i > 1; --i) {
-    const std::size_t j = rng.below(i);
-    for (int a = 0; a < 3; ++a) std::swap(cells[3 * (i - 1) + a], cells[3 * j + a]);
-  }
-  return cells;
 }
 
 }  // namespace
 
 TEST_CASE("nearest-point grid: the k-d tree's nearest point on a scattered cloud", "[geometry][kdtree]") {
   CloudRng rng(11);
-  const std::vector<double> points = scattered(20000, rng);
-  const Answers a = check_against_tree(points, scattered(20000, rng));
+  const std::vector<double> points = sspc::test::scattered_points(20000, rng);
+  const Answers a = check_against_tree(points, sspc::test::scattered_points(20000, rng));
   CHECK(a.answered > 19000);  // the grid answers nearly all
   CHECK(check_against_tree(points, points).answered == 20000);  // each point itself, at distance 0
   // Queries far outside the cloud's extent, on every side.
@@ -86,7 +61,7 @@ TEST_CASE("nearest-point grid: the k-d tree's nearest point on a scattered cloud
 
 TEST_CASE("nearest-point grid: no answer where points share the nearest distance", "[geometry][kdtree]") {
   CloudRng rng(12);
-  const std::vector<double> points = duplicated_grid(120, rng);
+  const std::vector<double> points = sspc::test::copies_on_lattice(120, 1, rng);
   // Queries on the grid (copies tie at 0), halfway between grid points
   // and anywhere.
   std::vector<double> queries = points;

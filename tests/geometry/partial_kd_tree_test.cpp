@@ -12,7 +12,7 @@
 #include "engine/geometry/kd_tree.hpp"
 #include "engine/geometry/partial_kd_tree.hpp"
 #include "error/error.hpp"
-#include "tests/geometry/test_cloud.hpp"
+#include "tests/geometry/nearest_test_support.hpp"
 
 namespace {
 
@@ -31,31 +31,11 @@ Agreement check_against_tree(const std::vector<double>& points, const std::vecto
   Agreement a;
   for (std::size_t q = 0; q < queries.size() / 3; ++q) {
     INFO("query " << q << " at " << queries[3 * q] << " " << queries[3 * q + 1] << " " << queries[3 * q + 2]);
-    std::uint32_t two[2];
-    double two_distances[2];
-    const std::size_t found = whole.knn_search(&queries[3 * q], 2, two, two_distances);
-    a.tied += found == 2 && two_distances[0] == two_distances[1];
-    REQUIRE(partial.nearest(&queries[3 * q]) == two[0]);
+    const sspc::test::TreeNearest expected = sspc::test::tree_nearest(whole, &queries[3 * q]);
+    a.tied += expected.tied;
+    REQUIRE(partial.nearest(&queries[3 * q]) == expected.index);
   }
   return a;
-}
-
-void shuffle(std::vector<double>& xyz, CloudRng& rng) {
-  for (std::size_t i = xyz.size() / 3; i > 1; --i) {
-    const std::size_t j = rng.below(i);
-    for (int a = 0; a < 3; ++a) std::swap(xyz[3 * (i - 1) + a], xyz[3 * j + a]);
-  }
-}
-
-// A lattice of unit steps, each point written 1 to 4 times, shuffled.
-std::vector<double> copies_on_lattice(std::size_t side, CloudRng& rng) {
-  std::vector<double> xyz;
-  for (std::size_t x = 0; x < side; ++x)
-    for (std::size_t y = 0; y < side; ++y)
-      for (std::uint64_t c = 0, copies = 1 + rng.below(4); c < copies; ++c)
-        xyz.insert(xyz.end(), {double(x), double(y), double((x * 7 + y) % 3)});
-  shuffle(xyz, rng);
-  return xyz;
 }
 
 // Queries on lattice points, on halves and quarters between them, and
@@ -79,7 +59,7 @@ TEST_CASE("partial k-d tree: the whole tree's choice among equally near copies",
   CloudRng rng(5);
   for (const std::size_t side : {3, 20, 70}) {
     INFO("lattice side " << side);
-    const std::vector<double> points = copies_on_lattice(side, rng);
+    const std::vector<double> points = sspc::test::copies_on_lattice(side, 7, rng);
     const Agreement a = check_against_tree(points, lattice_queries(side, 3000, rng));
     CHECK(a.tied > 1000);  // the case it exists for
   }
@@ -87,9 +67,7 @@ TEST_CASE("partial k-d tree: the whole tree's choice among equally near copies",
 
 TEST_CASE("partial k-d tree: scattered points, the cloud's own points and far queries", "[geometry][kdtree]") {
   CloudRng rng(17);
-  std::vector<double> points;
-  for (int k = 0; k < 30000; ++k)
-    points.insert(points.end(), {rng.uniform(-50, 50), rng.uniform(-50, 50), rng.uniform(0, 5)});
+  const std::vector<double> points = sspc::test::scattered_points(30000, rng);
   std::vector<double> queries(points.begin(), points.begin() + 3 * 2000);
   for (int k = 0; k < 2000; ++k)
     queries.insert(queries.end(), {rng.uniform(-60, 60), rng.uniform(-60, 60), rng.uniform(-2, 7)});

@@ -39,14 +39,20 @@ struct TiledFixture {
     std::filesystem::create_directory(temp);
   }
 
-  CompressionReport compress(const std::string& out, std::uint64_t tile_points, int threads = 2) const {
+  // The input coded at its noise into dir/out, buckets in temp.
+  CompressOptions options(const std::string& out) const {
     CompressOptions o;
     o.inputs = {input};
     o.output = dir.file(out);
     o.temp_dir = temp;
+    o.codec.error = kSigma;
+    return o;
+  }
+
+  CompressionReport compress(const std::string& out, std::uint64_t tile_points, int threads = 2) const {
+    CompressOptions o = options(out);
     o.threads = threads;
     o.tile_points = tile_points;
-    o.codec.error = kSigma;
     return sspc::streaming::compress_file(o);
   }
 
@@ -180,12 +186,8 @@ TEST_CASE("a failure after bucketing leaves no temporary file and no output", "[
 TEST_CASE("a dictionary smaller than the analytic atoms starts from its share of them", "[streaming][tiled]") {
   const TiledFixture f;
   for (const int atoms : {1, 4}) {
-    CompressOptions o;
-    o.inputs = {f.input};
-    o.output = f.dir.file("small-dictionary.sspc");
+    CompressOptions o = f.options("small-dictionary.sspc");
     std::filesystem::remove(o.output);
-    o.temp_dir = f.temp;
-    o.codec.error = kSigma;
     o.codec.atoms = atoms;
     o.codec.sparsity = 1;
     const CompressionReport r = sspc::streaming::compress_file(o);
@@ -280,12 +282,8 @@ TEST_CASE("the dictionary's precision is chosen unless given, and the file decod
           "[streaming][tiled]") {
   const TiledFixture f;
   for (const std::optional<int> bits : {std::optional<int>{}, std::optional<int>{5}}) {
-    CompressOptions o;
-    o.inputs = {f.input};
-    o.output = f.dir.file("precision.sspc");
+    CompressOptions o = f.options("precision.sspc");
     std::filesystem::remove(o.output);
-    o.temp_dir = f.temp;
-    o.codec.error = kSigma;
     o.codec.dictionary_bits = bits;
     const CompressionReport r = sspc::streaming::compress_file(o);
     CAPTURE(bits.value_or(0), r.params.dictionary_bits);
