@@ -15,21 +15,44 @@ double rim_weight(double rho_sq, double radius) {
   return std::sqrt(std::max(0.0, 1 - rho_sq / (radius * radius)));
 }
 
+// Relative to the values compared: far above their rounding, far below
+// the share of a tolerance any point comes that near to.
+constexpr double kBoundSlack = 1e-9;
+
 double polar_angle(double u, double v) {
   const double phi = std::atan2(v, u);
   return phi < 0 ? phi + 2 * std::numbers::pi : phi;
 }
 }  // namespace
 
+// contains_polar() holds a point within the least sector extent whatever
+// its angle and none beyond the largest (the extent between sector
+// centres is a mean of two, rounded).
+SurfaceSampler::SupportReach SurfaceSampler::support_reach(const PatchSupport& support, double radius) {
+  if (support.full()) return {radius, radius};
+  const auto [least, most] = std::minmax_element(support.extent.begin(), support.extent.end());
+  const double unit = radius / PatchSupport::kLevels;
+  return {*least * unit * (1 - kBoundSlack), *most * unit * (1 + kBoundSlack)};
+}
+
 SurfaceSampler::SurfaceSampler(std::span<const DecodedPatch> patches,
                                const RadialGrid& grid, double sheet_tolerance)
     : patches_(patches),
       grid_(grid),
       radius_(grid.radius()),
-      tolerance_(sheet_tolerance) {
+      tolerance_(sheet_tolerance),
+      bounds_(grid) {
   origins_.resize(3 * patches.size());
   for (std::size_t s = 0; s < patches.size(); ++s)
     for (int a = 0; a < 3; ++a) origins_[3 * s + a] = patches[s].frame.origin[a];
+  const int bands = grid.band_count();
+  bands_.resize(patches.size() * static_cast<std::size_t>(bands));
+  reach_.resize(patches.size());
+  for (std::size_t s = 0; s < patches.size(); ++s) {
+    if (!patches[s].emits) continue;  // never projected onto
+    bounds_.bands(patches[s].heights, std::span(bands_).subspan(s * bands, bands));
+    reach_[s] = support_reach(patches[s].support, radius_);
+  }
   const PointKdTree tree(origins_);
   std::vector<std::pair<std::uint32_t, double>> found;
   candidate_offsets_.assign(1, 0);
@@ -45,23 +68,64 @@ SurfaceSampler::SurfaceSampler(std::span<const DecodedPatch> patches,
   }
 }
 
-bool SurfaceSampler::project(std::size_t c, const Eigen::Vector3d& q,
-                             Projection& out) const {
+SurfaceSampler::InFrame SurfaceSampler::in_frame(std::size_t c, const Eigen::Vector3d& q) const {
+  const LocalFrame& frame = patches_[c].frame;
+  InFrame at;
+  at.d = q - frame.origin;
+  at.u = at.d.dot(frame.t1);
+  at.v = at.d.dot(frame.t2);
+  at.rho = std::sqrt(at.u * at.u + at.v * at.v);
+  return at;
+}
+
+bool SurfaceSampler::project(std::size_t c, const InFrame& at, Projection& out) const {
   const DecodedPatch& patch = patches_[c];
-  const Eigen::Vector3d d = q - patch.frame.origin;
-  const double u = d.dot(patch.frame.t1), v = d.dot(patch.frame.t2);
-  const double rho = std::sqrt(u * u + v * v);
+  const double u = at.u, v = at.v, rho = at.rho;
   const double phi = polar_angle(u, v);
   if (!patch.support.contains_polar(rho, phi, radius_)) return false;
   const double h = grid_.interpolate_polar(patch.heights, rho, phi);
-  if (std::abs(h - d.dot(patch.frame.n)) > tolerance_) return false;
+  if (std::abs(h - at.d.dot(patch.frame.n)) > tolerance_) return false;
   out.position = patch.frame.to_global(u, v, h);
   out.weight = rim_weight(u * u + v * v, radius_);
   return true;
 }
 
-bool SurfaceSampler::owns(std::size_t s, const Eigen::Vector3d& q, std::vector<Projection>* blend,
-                          std::uint32_t& last_owner) const {
+SurfaceSampler::Verdict SurfaceSampler::height_verdict(const HeightBounds::Range& range, double offset) const {
+  // The margin is far above what the interpolation and the difference round
+  // by (ulps of these values); infinite bounds decide nothing.
+  const double margin = kBoundSlack * (std::abs(range.lo) + std::abs(range.hi) + std::abs(offset) + tolerance_);
+  if (range.hi < offset - tolerance_ - margin || range.lo > offset + tolerance_ + margin) return Verdict::Off;
+  if (range.lo >= offset - tolerance_ + margin && range.hi <= offset + tolerance_ - margin) return Verdict::On;
+  return Verdict::Unsure;
+}
+
+SurfaceSampler::Verdict SurfaceSampler::verdict(std::size_t c, const InFrame& at) const {
+  if (at.rho > radius_) return Verdict::Off;  // as contains_polar() has it
+  const int band = grid_.band_of(at.rho);
+  if (band < 0) return Verdict::Unsure;
+  const HeightBounds::Range& wide = bands_[c * static_cast<std::size_t>(grid_.band_count()) + band];
+  const double offset = at.d.dot(patches_[c].frame.n);
+  Verdict height = height_verdict(wide, offset);
+  // The centre disc is a small share; a band's rings with a height that is
+  // not finite have infinite bounds.
+  if (height == Verdict::Unsure && band > 0 && std::isfinite(wide.hi - wide.lo))
+    height = height_verdict(bounds_.near(patches_[c].heights, band, at.u, at.v), offset);
+  if (height != Verdict::On) return height;
+  const SupportReach& reach = reach_[c];
+  if (at.rho <= reach.inner) return Verdict::On;
+  if (at.rho > reach.outer) return Verdict::Off;
+  return Verdict::Unsure;
+}
+
+bool SurfaceSampler::lands_on(std::size_t c, const Eigen::Vector3d& q) const {
+  const InFrame at = in_frame(c, q);
+  const Verdict v = verdict(c, at);
+  if (v != Verdict::Unsure) return v == Verdict::On;
+  Projection p;
+  return project(c, at, p);
+}
+
+bool SurfaceSampler::owns(std::size_t s, const Eigen::Vector3d& q, bool with_blend, WalkState& state) const {
   const double own_sq = (q - patches_[s].frame.origin).squaredNorm();
   const double r_sq = radius_ * radius_;
   const std::uint32_t first = candidate_offsets_[s], last = candidate_offsets_[s + 1];
@@ -79,22 +143,30 @@ bool SurfaceSampler::owns(std::size_t s, const Eigen::Vector3d& q, std::vector<P
   // competitor within R projects there: the answer is the same in any
   // order of asking (a projection changes nothing), so the one that took
   // the point before is asked first.
-  Projection p;
-  const auto takes = [&](std::uint32_t k) {
-    const double dc = squared_distance(k);
-    return dc <= r_sq && nearer(k, dc) && project(candidates_[k], q, p);
-  };
+  std::uint32_t& last_owner = state.last_owner;
   const bool hinted = last_owner >= first && last_owner < last;
-  if (hinted && takes(last_owner)) return false;
-  for (std::uint32_t k = first; k < last; ++k)
-    if (!(hinted && k == last_owner) && takes(k)) {
+  if (hinted) {
+    const double dc = squared_distance(last_owner);
+    if (dc <= r_sq && nearer(last_owner, dc) && lands_on(candidates_[last_owner], q)) return false;
+  }
+  // Past the hint every competitor's distance is read, by both loops.
+  std::vector<double>& dist = state.distances;
+  dist.resize(last - first);
+  for (std::uint32_t k = first; k < last; ++k) dist[k - first] = squared_distance(k);
+  for (std::uint32_t k = first; k < last; ++k) {
+    const double dc = dist[k - first];
+    if (!(hinted && k == last_owner) && dc <= r_sq && nearer(k, dc) && lands_on(candidates_[k], q)) {
       last_owner = k;
       return false;
     }
-  if (!blend) return true;
+  }
+  if (!with_blend) return true;
+  // The blend needs each height itself.
+  Projection p;
   for (std::uint32_t k = first; k < last; ++k) {
-    const double dc = squared_distance(k);
-    if (dc <= r_sq && !nearer(k, dc) && project(candidates_[k], q, p)) blend->push_back(p);
+    const double dc = dist[k - first];
+    if (dc <= r_sq && !nearer(k, dc) && project(candidates_[k], in_frame(candidates_[k], q), p))
+      state.blend.push_back(p);
   }
   return true;
 }
@@ -150,7 +222,7 @@ bool SurfaceSampler::consolidate(std::size_t s, double u, double v, const Eigen:
                                  Eigen::Vector3d& out) const {
   std::vector<Projection>& blend = state.blend;
   blend.clear();
-  if (!owns(s, q, &blend, state.last_owner)) return false;
+  if (!owns(s, q, true, state)) return false;
   double wsum = rim_weight(u * u + v * v, radius_);
   Eigen::Vector3d sum = wsum * q;
   for (const Projection& p : blend) {
@@ -215,9 +287,9 @@ void SurfaceSampler::resample(std::size_t s, double spacing, const std::array<do
 
 double SurfaceSampler::owned_area(std::size_t s, double lattice_step) const {
   std::size_t count = 0;
-  std::uint32_t last_owner = kNoCompetitor;
+  WalkState state;
   walk(s, lattice_step, {0, 0}, [&](std::uint32_t, double, double, const Eigen::Vector3d& q) {
-    count += owns(s, q, nullptr, last_owner);
+    count += owns(s, q, false, state);
   });
   return static_cast<double>(count) * lattice_step * lattice_step;
 }

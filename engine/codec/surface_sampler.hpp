@@ -11,6 +11,7 @@
 #include <span>
 #include <vector>
 
+#include "engine/geometry/height_bounds.hpp"
 #include "engine/geometry/kd_tree.hpp"
 #include "engine/geometry/local_frame.hpp"
 #include "engine/geometry/patch_support.hpp"
@@ -101,16 +102,39 @@ class SurfaceSampler {
   struct WalkState {
     std::vector<Projection> blend;
     std::uint32_t last_owner = kNoCompetitor;
+    std::vector<double> distances;  // from q to each of s's competitors' seeds, squared
   };
   // The consolidated point of patch s at its surface point q (tangent
   // coordinates u, v), when s owns q.
   bool consolidate(std::size_t s, double u, double v, const Eigen::Vector3d& q, WalkState& state,
                    Eigen::Vector3d& out) const;
-  // Whether s owns q; with blend, the projections of the farther
-  // competitors too. last_owner: where to look first, updated.
-  bool owns(std::size_t s, const Eigen::Vector3d& q, std::vector<Projection>* blend, std::uint32_t& last_owner) const;
-  // q: within R of patch c's seed (the caller has checked).
-  bool project(std::size_t c, const Eigen::Vector3d& q, Projection& out) const;
+  // Whether s owns q; with_blend, state.blend holds the projections of the
+  // farther competitors too. state.last_owner: where to look first, updated.
+  bool owns(std::size_t s, const Eigen::Vector3d& q, bool with_blend, WalkState& state) const;
+  // q in patch c's frame: its offset from the seed, tangent coordinates
+  // and their radius, as project() computes them.
+  struct InFrame {
+    Eigen::Vector3d d;
+    double u, v, rho;
+  };
+  InFrame in_frame(std::size_t c, const Eigen::Vector3d& q) const;
+  // at: of a q within R of patch c's seed (the caller has checked).
+  bool project(std::size_t c, const InFrame& at, Projection& out) const;
+  // What project() answers, told by patch c's height bounds and support
+  // reach where they decide it by a margin, and by project() elsewhere: an
+  // ownership test needs only the answer.
+  bool lands_on(std::size_t c, const Eigen::Vector3d& q) const;
+  enum class Verdict : unsigned char { Off, On, Unsure };
+  Verdict verdict(std::size_t c, const InFrame& at) const;
+  // Whether a height within `range` lies within the sheet tolerance of
+  // `offset`: On when all of it surely does, Off when none.
+  Verdict height_verdict(const HeightBounds::Range& range, double offset) const;
+  // Where patch c's support surely holds a point (rho <= inner) and
+  // surely does not (rho > outer), whatever its angle.
+  struct SupportReach {
+    double inner, outer;
+  };
+  static SupportReach support_reach(const PatchSupport& support, double radius);
 
   std::span<const DecodedPatch> patches_;
   const RadialGrid& grid_;
@@ -121,6 +145,9 @@ class SurfaceSampler {
   std::vector<std::uint32_t> candidate_offsets_;  // CSR over candidates_
   std::vector<std::uint32_t> candidates_;         // patches within 2R
   std::vector<double> candidate_origins_;         // their seeds, 3 per candidate
+  HeightBounds bounds_;
+  std::vector<HeightBounds::Range> bands_;  // grid_.band_count() per patch
+  std::vector<SupportReach> reach_;         // per patch
 };
 
 }  // namespace sspc::engine

@@ -12,6 +12,7 @@ add_library(sspc_engine_geometry STATIC
   canonical_order.cpp
   local_frame.cpp
   radial_grid.cpp
+  height_bounds.cpp
   height_map_builder.cpp
 )
 add_library(sspc::engine_geometry ALIAS sspc_engine_geometry)

@@ -90,6 +90,7 @@ PointHashGrid::Placement PointHashGrid::build(std::span<const std::span<const do
   // than the few more points a wider cell holds.
   cell_ = 2 * radius;
   for (int a = 0; a < 3 && n > 0; ++a) cell_ = std::max(cell_, (max[a] - min_[a]) / (kAxisCells - 2));
+  per_cell_ = 1 / cell_;
   for (int a = 0; a < 3; ++a) cells_[a] = n > 0 ? static_cast<std::int64_t>((max[a] - min_[a]) / cell_) + 1 : 0;
 
   // Each point's block key, then its cell's number (block and cell in the
@@ -185,15 +186,16 @@ bool PointHashGrid::cell_range(const double* query, double radius, QueryCells& c
   if (size() == 0 || !(radius >= 0)) return false;
   // A point exactly `radius` away must not fall to a cell the rounding of
   // these sums left out: the range is padded by a millionth of a cell, far
-  // above the few ulps of a cell count (2^21 at most) the offsets round by;
-  // a wider range only reads a cell more. The offset is divided once per
-  // axis, and the truncations below are floors where they are taken (the
-  // values are not negative), which spares the floors' calls.
+  // above the few ulps of a cell count (2^21 at most) the offsets round by
+  // (multiplied by the cell's inverse here, where a point's cell divides;
+  // that rounds by an ulp more); a wider range only reads a cell more. The
+  // truncations below are floors where they are taken (the values are not
+  // negative), which spares the floors' calls.
   constexpr double kRangeSlack = 1e-6;
-  const double reach = radius / cell_ + kRangeSlack;
+  const double reach = radius * per_cell_ + kRangeSlack;
   cells.inside = true;
   for (int a = 0; a < 3; ++a) {
-    const double at = (query[a] - min_[a]) / cell_;
+    const double at = (query[a] - min_[a]) * per_cell_;
     const double last = static_cast<double>(cells_[a] - 1);
     const double from = at - reach, to = at + reach;
     if (!(to >= 0) || !(from < last + 1)) return false;  // NaN too
@@ -287,26 +289,20 @@ std::size_t PointHashGrid::nearest_within(const double* query, double radius, st
   return within;
 }
 
-double PointHashGrid::cell_distance_bound(const double at[3], const std::int64_t cell[3]) const {
+double PointHashGrid::axis_gap(double at, std::int64_t cell, int axis) const {
   // A point's cell is its coordinate's offset from min_ over cell_,
   // truncated (and clamped into the last cell): in exact arithmetic it lies
-  // in [c, c + 1) cells, or beyond the last one. The division rounds by a
+  // in [c, c + 1) cells, or beyond the last one. The offsets round by a
   // few ulps of the cell count (2^21 at most), far below the slack taken
-  // off each gap; the sum is shrunk again for the rounding of a point's
-  // own squared distance.
+  // off each gap.
   constexpr double kCellSlack = 1e-6;
-  double sum = 0;
-  for (int a = 0; a < 3; ++a) {
-    const double t = at[a];
-    double gap = 0;
-    if (t < static_cast<double>(cell[a]))
-      gap = static_cast<double>(cell[a]) - t;
-    else if (t > static_cast<double>(cell[a] + 1) && cell[a] + 1 < cells_[a])
-      gap = t - static_cast<double>(cell[a] + 1);
-    gap = std::max(0.0, gap - kCellSlack) * cell_;
-    sum += gap * gap;
-  }
-  return sum * (1 - 1e-9);
+  double gap = 0;
+  if (at < static_cast<double>(cell))
+    gap = static_cast<double>(cell) - at;
+  else if (at > static_cast<double>(cell + 1) && cell + 1 < cells_[axis])
+    gap = at - static_cast<double>(cell + 1);
+  gap = std::max(0.0, gap - kCellSlack) * cell_;
+  return gap * gap;
 }
 
 std::optional<Neighbour> PointHashGrid::nearest_one(const double* query, double radius) const {
@@ -314,19 +310,24 @@ std::optional<Neighbour> PointHashGrid::nearest_one(const double* query, double 
   if (!cell_range(query, radius, cells)) return std::nullopt;
   const std::int64_t* lo = cells.lo;
   const std::int64_t* hi = cells.hi;
-  const double r_sq = radius * radius;
-  // (squared distance, index) ordered as nearest_within orders them.
-  Neighbour best{0, std::numeric_limits<double>::infinity()};
+  // The best so far as its position in cell order and squared distance,
+  // starting from the radius itself: a point at r_sq is within (inclusive)
+  // until one is found. Of equally near points the one of smallest index,
+  // as nearest_within orders them; the index is read only for such ties,
+  // and for the answer.
+  double best_sq = radius * radius;
+  std::uint32_t best_at = 0;
   bool found = false;
+  // Selects rather than branches: which point is nearest is a coin toss
+  // from one to the next.
   const auto sweep = [&](Span span) {
     for (std::uint32_t k = span.begin; k < span.end; ++k) {
       const double d = squared_distance(k, query);
-      if (!(d <= r_sq)) continue;
-      const std::uint32_t index = order_[k];
-      if (!found || d < best.squared_distance || (d == best.squared_distance && index < best.index)) {
-        best = {index, d};
-        found = true;
-      }
+      const bool tie = d == best_sq && (!found || order_[k] < order_[best_at]);
+      const bool take = d < best_sq || tie;
+      best_at = take ? k : best_at;
+      best_sq = take ? d : best_sq;
+      found = found || take;
     }
   };
   if (wider_than_grid(lo, hi)) {
@@ -339,18 +340,26 @@ std::optional<Neighbour> PointHashGrid::nearest_one(const double* query, double 
     const bool inside = cells.inside;
     const std::int64_t* home = cells.home;
     if (inside) sweep(cell_points(home, last));
+    // A cell strictly farther than the best (or than the radius, before
+    // one is found) holds no point nearer or as near. The bound is the
+    // axes' gaps summed, shrunk for the rounding of a point's own squared
+    // distance.
+    constexpr double kSumShrink = 1 - 1e-9;
     std::int64_t c[3];
-    for (c[2] = lo[2]; c[2] <= hi[2]; ++c[2])
-      for (c[1] = lo[1]; c[1] <= hi[1]; ++c[1])
+    for (c[2] = lo[2]; c[2] <= hi[2]; ++c[2]) {
+      const double gz = axis_gap(cells.at[2], c[2], 2);
+      for (c[1] = lo[1]; c[1] <= hi[1]; ++c[1]) {
+        const double gyz = gz + axis_gap(cells.at[1], c[1], 1);
         for (c[0] = lo[0]; c[0] <= hi[0]; ++c[0]) {
           if (inside && c[0] == home[0] && c[1] == home[1] && c[2] == home[2]) continue;
-          // Strictly farther than the best: no point there is nearer or as near.
-          if (found && cell_distance_bound(cells.at, c) > best.squared_distance) continue;
+          if ((gyz + axis_gap(cells.at[0], c[0], 0)) * kSumShrink > best_sq) continue;
           sweep(cell_points(c, last));
         }
+      }
+    }
   }
   if (!found) return std::nullopt;
-  return best;
+  return Neighbour{order_[best_at], best_sq};
 }
 
 std::size_t PointHashGrid::occupied_cells() const {

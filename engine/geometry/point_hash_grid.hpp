@@ -123,10 +123,10 @@ class PointHashGrid {
   // every point within radius.
   template <class Visit>
   void visit_within(const double* query, double radius, Visit&& visit) const;
-  // A lower bound of the squared distance from a query at `at` (its offset
-  // from min_ over cell_, per axis) to any point the grid put in `cell`
-  // (every cell coordinate's rounding allowed for).
-  double cell_distance_bound(const double at[3], const std::int64_t cell[3]) const;
+  // Along one axis, a lower bound of the squared distance from a query at
+  // `at` (its offset from min_ over cell_) to any point the grid put in
+  // cell number `cell` (every cell coordinate's rounding allowed for).
+  double axis_gap(double at, std::int64_t cell, int axis) const;
   CellAddress address(const std::int64_t cell[3]) const;
   // Of a point (whose cell is clamped into the grid).
   CellAddress address_of(const double* p) const;
@@ -168,6 +168,7 @@ class PointHashGrid {
   }
 
   double cell_ = 1;
+  double per_cell_ = 1;  // 1 / cell_, for the queries' cell ranges
   double min_[3] = {0, 0, 0};
   std::int64_t cells_[3] = {0, 0, 0};  // per axis
   UntouchedVector<Slot> slots_;        // open addressing, power-of-two size

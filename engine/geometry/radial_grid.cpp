@@ -6,7 +6,7 @@
 
 namespace sspc::engine {
 
-RadialGrid::RadialGrid(int bins, double radius) : bins_(bins), radius_(radius) {
+RadialGrid::RadialGrid(int bins, double radius) : bins_(bins), radius_(radius), rings_per_radius_(bins / radius) {
   weights_.resize(static_cast<std::size_t>(bins) * bins);
   for (int i = 0; i < bins; ++i) {
     // Area of ring i is proportional to r_i; mean over rings of (1+2i)/B is 1.

@@ -48,9 +48,27 @@ class RadialGrid {
   Stencil stencil(double rho, double phi) const;
   double apply(std::span<const float> heights, const Stencil& s) const;
 
+  // Which rings a stencil at rho reads, as stencil() tells it: band 0 the
+  // centre disc, band i0 + 1 the interval from ring i0 to i0 + 1, band
+  // bins() beyond the outer ring. -1 for a NaN, and where rho lies within
+  // a hair (1e-9 of a ring step) of a band's edge: the band is found by a
+  // multiplication where stencil() divides, which may round the other way
+  // there.
+  int band_count() const { return bins_ + 1; }
+  int band_of(double rho) const {
+    constexpr double kEdge = 1e-9;
+    const double x = rho * rings_per_radius_ - 0.5;
+    if (!(x < bins_ - 1 - kEdge)) return x > bins_ - 1 + kEdge ? bins_ : -1;  // NaN too
+    if (x < kEdge) return x < -kEdge ? 0 : -1;
+    const int i0 = static_cast<int>(x);
+    const double f = x - i0;
+    return f > kEdge && f < 1 - kEdge ? i0 + 1 : -1;
+  }
+
  private:
   int bins_;
   double radius_;
+  double rings_per_radius_;  // bins_ / radius_
   std::vector<double> weights_;
   std::vector<double> positions_;  // u, v per sample
 };

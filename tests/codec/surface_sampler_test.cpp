@@ -103,6 +103,28 @@ TEST_CASE("a patch on another sheet neither competes nor blends", "[codec][sampl
   }
 }
 
+TEST_CASE("a competitor takes the points up to the sheet tolerance, inclusive, and none past it",
+          "[codec][sampler]") {
+  // Patch 1's seed is nearer to half of patch 0's disc and its sheet lies
+  // `offset` above: within the tolerance it takes that half, past it none.
+  // Near the tolerance the height bounds cannot tell, and the projection
+  // itself answers.
+  const double radius = 1.0, h = 0.05, tolerance = 0.125;
+  const RadialGrid grid(16, radius);
+  for (const double scale : {0.5, 1 - 1e-6, 1 - 1e-12, 1.0, 1 + 1e-12, 1 + 1e-6, 2.0}) {
+    const double offset = tolerance * scale;
+    INFO("offset " << offset);
+    const std::vector<DecodedPatch> patches{flat_patch(grid, {0, 0, 0}), flat_patch(grid, {0.5, 0, offset})};
+    const SurfaceSampler sampler(patches, grid, tolerance);
+    std::vector<double> xyz;
+    sampler.sample(0, h, xyz);
+    const std::vector<DecodedPatch> alone{patches[0]};
+    const std::size_t expected = offset <= tolerance ? owned_lattice_points(patches, 0, radius, h)
+                                                     : owned_lattice_points(alone, 0, radius, h);
+    CHECK(xyz.size() / 3 == expected);
+  }
+}
+
 TEST_CASE("overlapping tilted predictions are blended between the sheets", "[codec][sampler]") {
   // Patch 1 sits 0.05 above patch 0 (within the tolerance): points patch 0
   // owns in the overlap move up toward patch 1's surface, never past it.

@@ -14,5 +14,6 @@ sspc_add_test(sspc_geometry_tests
     height_map_misfit_test.cpp
     local_frame_test.cpp
     radial_grid_test.cpp
+    height_bounds_test.cpp
     height_map_builder_test.cpp
   LIBS sspc::engine_geometry)
