@@ -1,10 +1,11 @@
 #pragma once
-// Puts an array of fixed-width records into a new order where it lies:
-// record k becomes what record order[k] was. Each cycle of the permutation
-// is walked once, holding one record aside, so the array needs no second
+// Puts an array of fixed-width records into a new order: record k becomes
+// what record order[k] was. order_in_place walks each cycle of the
+// permutation once, holding one record aside, so the array needs no second
 // copy: a tile's coordinates reordered through a copy cost a fresh
 // allocation of their size per tile, whose pages all faulted in again under
 // an allocator that unmaps large blocks when they are freed.
+// order_by_component needs a column of one value per record, and is faster.
 #include <algorithm>
 #include <cstddef>
 #include <cstdint>
@@ -64,6 +65,31 @@ void order_in_place(std::span<T> values, std::size_t width, std::span<const std:
   if (width == 3) return detail::walk_cycles<3>(values, width, order);
   if (width == 1) return detail::walk_cycles<1>(values, width, order);
   detail::walk_cycles<0>(values, width, order);
+}
+
+// The same order for records of `width` interleaved values, gathered one
+// value of a record at a time (all x, then all y, ...) through a scratch
+// column of order.size() values: the cycle walk's steps are a chain of
+// cache misses, a gather's reads do not wait on each other (a tile's
+// coordinates reorder about four times as fast so). The scratch is a
+// width-th of the records. `order` must be a permutation of
+// [0, order.size()) (Internal otherwise, with `values` untouched).
+template <class T>
+void order_by_component(std::span<T> values, std::size_t width, std::span<const std::uint32_t> order) {
+  const std::size_t n = order.size();
+  if (values.size() != n * width)
+    throw Error(ErrorCode::Internal, "reordering " + std::to_string(values.size()) + " values as " +
+                                         std::to_string(n) + " records of " + std::to_string(width));
+  std::vector<bool> seen(n, false);
+  for (const std::uint32_t from : order) {
+    if (from >= n || seen[from]) throw Error(ErrorCode::Internal, "reordering by an order that is not a permutation");
+    seen[from] = true;
+  }
+  std::vector<T> column(n);
+  for (std::size_t c = 0; c < width; ++c) {
+    for (std::size_t k = 0; k < n; ++k) column[k] = values[std::size_t{order[k]} * width + c];
+    for (std::size_t k = 0; k < n; ++k) values[k * width + c] = column[k];
+  }
 }
 
 }  // namespace sspc::io

@@ -35,10 +35,11 @@ struct PointBlock {
   }
   // Point k becomes what point order[k] was, with its normal and
   // attributes; `order` must be a permutation of [0, size()).
-  // Reordered where they lie (io/order_in_place.hpp).
+  // Reordered a coordinate at a time, with a scratch column of a third of
+  // their size (io/order_in_place.hpp).
   void reorder(std::span<const std::uint32_t> order) {
-    order_in_place(std::span<double>(xyz), 3, order);
-    if (has_normals()) order_in_place(std::span<float>(normals), 3, order);
+    order_by_component(std::span<double>(xyz), 3, order);
+    if (has_normals()) order_by_component(std::span<float>(normals), 3, order);
     if (attributes.has_fields()) attributes.reorder(order);
   }
   // Drops the points, keeps the attribute fields.

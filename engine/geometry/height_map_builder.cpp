@@ -56,6 +56,27 @@ double evaluate(const Quadric& c, double u, double v) {
   return c.dot(monomials(u, v));
 }
 
+// Whether no |residual| exceeds max(8 m, least_limit), m the median (the
+// n/2-th smallest, 0-based), decided without finding m where it can be: a
+// largest |residual| x within least_limit keeps all, and so does one with
+// no more than n/2 of them below x/8 (then m >= x/8). False when unsure
+// (a NaN among them, or x/8 not exact).
+bool keeps_all(const std::vector<double>& residual, double least_limit) {
+  double largest = 0;
+  bool nan = false;
+  for (const double e : residual) {
+    largest = std::max(largest, std::abs(e));
+    nan = nan || std::isnan(e);
+  }
+  if (nan) return false;
+  if (largest <= least_limit) return true;
+  const double eighth = largest * 0.125;
+  if (eighth * 8 != largest) return false;
+  std::size_t below = 0;
+  for (const double e : residual) below += std::abs(e) < eighth;
+  return below <= residual.size() / 2;
+}
+
 // Nodes of the residual lattice per side.
 constexpr int kLatticeNodes = kLatticeCellsPerRadius * 2 + 1;
 
@@ -99,22 +120,27 @@ void HeightMapBuilder::build(std::span<const Eigen::Vector3d> local,
   if (n >= 8) {
     for (std::size_t i = 0; i < n; ++i)
       residual[i] = local[i].z() - evaluate(quad, local[i].x() * inv_r, local[i].y() * inv_r);
-    std::vector<double> sorted(n);
-    for (std::size_t i = 0; i < n; ++i) sorted[i] = std::abs(residual[i]);
-    auto mid = sorted.begin() + sorted.size() / 2;
-    std::nth_element(sorted.begin(), mid, sorted.end());
-    const double limit = std::max(8.0 * *mid, 1e-3 * r);
-    bool rejected_any = false;
-    for (std::size_t i = 0; i < n; ++i) {
-      keep[i] = std::abs(residual[i]) <= limit;
-      rejected_any = rejected_any || !keep[i];
-    }
-    // With every point kept the fit would sum the same terms again and
-    // come out the same: most patches of a clean surface keep all.
-    if (rejected_any)
-      quad = fit_quadric(local, weight, keep, inv_r);
-    else
+    // Points off the quadric by more than 8 median residuals (and 1e-3 R)
+    // are outliers. With every point kept the fit would sum the same terms
+    // again and come out the same: most patches of a clean surface keep all.
+    if (keeps_all(residual, 1e-3 * r)) {
       residuals_current = true;
+    } else {
+      std::vector<double> sorted(n);
+      for (std::size_t i = 0; i < n; ++i) sorted[i] = std::abs(residual[i]);
+      auto mid = sorted.begin() + sorted.size() / 2;
+      std::nth_element(sorted.begin(), mid, sorted.end());
+      const double limit = std::max(8.0 * *mid, 1e-3 * r);
+      bool rejected_any = false;
+      for (std::size_t i = 0; i < n; ++i) {
+        keep[i] = std::abs(residual[i]) <= limit;
+        rejected_any = rejected_any || !keep[i];
+      }
+      if (rejected_any)
+        quad = fit_quadric(local, weight, keep, inv_r);
+      else
+        residuals_current = true;
+    }
   }
 
   // Residual detail on a (b+1) x (b+1) lattice over [-R, R]^2, tent splat.

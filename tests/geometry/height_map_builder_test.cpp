@@ -131,6 +131,32 @@ TEST_CASE("points off the sheet are rejected", "[geometry][height_map]") {
   CHECK(bin_errors(g, out, flat).max < 1e-6);
 }
 
+TEST_CASE("a point stays within eight median residuals of the sheet and goes past them", "[geometry][height_map]") {
+  // A flat sheet whose points alternate a above and below it (every
+  // residual near a, the median a), and one point at a multiple of a.
+  CloudRng rng(66);
+  const double r = 1.0, a = 0.01;
+  const RadialGrid g(16, r);
+  auto flat = [](double, double) { return 0.0; };
+  auto sheet = sspc::test::local_height_field(r, r / 30, flat, 0.0, rng);
+  for (std::size_t i = 0; i < sheet.size(); ++i) sheet[i].z() = i % 2 ? a : -a;
+  const int n = static_cast<int>(sheet.size());
+  for (const double multiple : {7.8, 8.2}) {
+    INFO("outlier at " << multiple << " a");
+    auto local = sheet;
+    local.emplace_back(0.1, 0.2, multiple * a);
+    PatchSamples out;
+    HeightMapBuilder(g).build(local, out);
+    CHECK(out.inliers == (multiple < 8 ? n + 1 : n));
+  }
+  // Residuals all within 1e-3 R keep every point, whatever their median.
+  auto fine = sheet;
+  for (std::size_t i = 0; i < fine.size(); ++i) fine[i].z() = i % 7 == 0 ? 4e-4 : 1e-6;
+  PatchSamples out;
+  HeightMapBuilder(g).build(fine, out);
+  CHECK(out.inliers == n);
+}
+
 TEST_CASE("a full disc has full support in every sector", "[geometry][height_map]") {
   CloudRng rng(66);
   const RadialGrid g(16, 1.0);

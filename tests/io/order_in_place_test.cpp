@@ -48,6 +48,25 @@ TEST_CASE("order_in_place gives what a copy in the order gives", "[order_in_plac
   }
 }
 
+TEST_CASE("order_by_component gives what a copy in the order gives", "[order_in_place]") {
+  for (std::size_t width : {1u, 3u, 8u}) {
+    for (std::size_t n : {0u, 1u, 2u, 7u, 1000u}) {
+      std::vector<float> values(n * width);
+      for (std::size_t i = 0; i < values.size(); ++i) values[i] = 0.25f * static_cast<float>(i);
+      const std::vector<std::uint32_t> order = shuffled(n, static_cast<unsigned>(3 * n + width));
+      const std::vector<float> expected = copied_in_order(values, width, order);
+      sspc::io::order_by_component(std::span<float>(values), width, order);
+      CHECK(values == expected);
+    }
+  }
+  std::vector<int> values{1, 2, 3, 4};
+  CHECK_THROWS_AS(sspc::io::order_by_component(std::span<int>(values), 1, std::vector<std::uint32_t>{1, 2, 1, 3}),
+                  sspc::Error);
+  CHECK(values == std::vector<int>{1, 2, 3, 4});  // untouched
+  CHECK_THROWS_AS(sspc::io::order_by_component(std::span<int>(values), 1, std::vector<std::uint32_t>{1, 7, 0, 2}),
+                  sspc::Error);
+}
+
 TEST_CASE("order_in_place handles the identity, one swap and one long cycle", "[order_in_place]") {
   std::vector<int> values{10, 11, 12, 13, 14};
   order_in_place(std::span<int>(values), 1, std::vector<std::uint32_t>{0, 1, 2, 3, 4});
