@@ -78,18 +78,20 @@ LocalFrame PatchExtractor::frame_for(const Eigen::Vector3d& centre,
   return frame;
 }
 
-SeedPatch PatchExtractor::build(const SeedCell& cell) const {
+SeedPatch PatchExtractor::build(const SeedCell& cell, Scratch& scratch) const {
   SeedPatch patch;
   patch.cell = cell;
   const Eigen::Vector3d centre = seed_position(cell, params_.seed_step, origin_);
-  std::vector<std::uint32_t> neighbors;
+  std::vector<std::uint32_t>& neighbors = scratch.neighbors;
+  neighbors.clear();
   grid_.for_each_within(centre.data(), params_.radius, [&](std::uint32_t j) { neighbors.push_back(j); });
   std::sort(neighbors.begin(), neighbors.end());  // order-independent sums
   patch.frame = frame_for(centre, neighbors, patch.frame_code);
-  std::vector<Eigen::Vector3d> local(neighbors.size());
+  std::vector<Eigen::Vector3d>& local = scratch.local;
+  local.resize(neighbors.size());
   for (std::size_t k = 0; k < neighbors.size(); ++k)
     local[k] = patch.frame.to_local(Eigen::Vector3d(&xyz_[3 * std::size_t{neighbors[k]}]));
-  builder_.build(local, patch.samples);
+  builder_.build(local, patch.samples, scratch.heights);
   return patch;
 }
 

@@ -38,7 +38,18 @@ class PatchExtractor {
   std::vector<SeedCell> select_seeds(std::size_t candidates);
   std::size_t uncovered_points() const { return uncovered_; }
 
-  SeedPatch build(const SeedCell& cell) const;
+  // What build() works in, kept by a caller that builds patch after patch
+  // (HeightMapBuilder::Scratch says why).
+  struct Scratch {
+    std::vector<std::uint32_t> neighbors;
+    std::vector<Eigen::Vector3d> local;
+    HeightMapBuilder::Scratch heights;
+  };
+  SeedPatch build(const SeedCell& cell, Scratch& scratch) const;
+  SeedPatch build(const SeedCell& cell) const {
+    Scratch scratch;
+    return build(cell, scratch);
+  }
 
   std::span<const double> points() const { return xyz_; }
   const PointHashGrid& grid() const { return grid_; }

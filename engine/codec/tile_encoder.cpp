@@ -177,8 +177,9 @@ std::size_t TileEncoder::select_seeds() {
 }
 
 void TileEncoder::build_patches(std::size_t begin, std::size_t end) {
+  PatchExtractor::Scratch scratch;
   for (std::size_t i = begin; i < end; ++i) {
-    patches_[i] = extractor_.build(cells_[i]);
+    patches_[i] = extractor_.build(cells_[i], scratch);
     SeedRecord& r = records_[i];
     r.cell = cells_[i];
     r.frame = patches_[i].frame_code;
@@ -187,12 +188,11 @@ void TileEncoder::build_patches(std::size_t begin, std::size_t end) {
   }
 }
 
-Eigen::VectorXd TileEncoder::weighted_heights(std::size_t i) const {
+void TileEncoder::weighted_heights(std::size_t i, Eigen::VectorXd& y) const {
   const RadialGrid& grid = extractor_.radial_grid();
-  Eigen::VectorXd y(grid.samples());
+  y.resize(grid.samples());
   const auto& h = patches_[i].samples.heights;
   for (int s = 0; s < grid.samples(); ++s) y(s) = grid.weight(s) * h[s];
-  return y;
 }
 
 std::vector<std::size_t> TileEncoder::training_patches(std::size_t max_count) const {
@@ -208,7 +208,11 @@ std::vector<std::size_t> TileEncoder::training_patches(std::size_t max_count) co
 
 void TileEncoder::fill_training_signals(std::span<const std::size_t> chosen, std::size_t begin,
                                         std::size_t end, Eigen::MatrixXd& y) const {
-  for (std::size_t k = begin; k < end; ++k) y.col(static_cast<Eigen::Index>(k)) = weighted_heights(chosen[k]);
+  Eigen::VectorXd heights;
+  for (std::size_t k = begin; k < end; ++k) {
+    weighted_heights(chosen[k], heights);
+    y.col(static_cast<Eigen::Index>(k)) = heights;
+  }
 }
 
 Eigen::Index TileEncoder::signal_length() const { return extractor_.radial_grid().samples(); }
@@ -221,9 +225,10 @@ void TileEncoder::code_patches(const BatchOmp& omp, std::size_t begin, std::size
   options.target_residual_sq = k * params_.omp_error * params_.omp_error;
   OmpWorkspace workspace;
   SparseCode code;
+  Eigen::VectorXd y;
   for (std::size_t i = begin; i < end; ++i) {
     if (records_[i].empty) continue;
-    const Eigen::VectorXd y = weighted_heights(i);
+    weighted_heights(i, y);
     omp.encode(y, options, code, workspace);
     QuantizedCode q = quantizer.quantize(code);
     if (q.atoms.size() < code.atoms.size() && !q.atoms.empty()) {

@@ -118,7 +118,8 @@ class TileEncoder {
   EncodedTile finish(const PieceRunner& run = {}, bool keep_direct = false);
 
   // Heights of patch i in the weighted domain (what the dictionary codes).
-  Eigen::VectorXd weighted_heights(std::size_t i) const;
+  // Into y, which a caller reuses from patch to patch.
+  void weighted_heights(std::size_t i, Eigen::VectorXd& y) const;
 
  private:
   // The lattice cell of each point coded directly, in point order.

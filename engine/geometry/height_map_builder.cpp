@@ -102,20 +102,27 @@ HeightMapBuilder::HeightMapBuilder(const RadialGrid& grid) : grid_(grid) {
   }
 }
 
-void HeightMapBuilder::build(std::span<const Eigen::Vector3d> local,
-                             PatchSamples& out) const {
+void HeightMapBuilder::build(std::span<const Eigen::Vector3d> local, PatchSamples& out) const {
+  Scratch scratch;
+  build(local, out, scratch);
+}
+
+void HeightMapBuilder::build(std::span<const Eigen::Vector3d> local, PatchSamples& out, Scratch& scratch) const {
   const double r = grid_.radius();
   const double inv_r = 1.0 / r;
   const std::size_t n = local.size();
-  std::vector<double> weight(n);
-  std::vector<char> keep(n, 1);
+  std::vector<double>& weight = scratch.weight;
+  weight.resize(n);
+  std::vector<char>& keep = scratch.keep;
+  keep.assign(n, 1);
   for (std::size_t i = 0; i < n; ++i) {
     const double rho2 = (local[i].x() * local[i].x() + local[i].y() * local[i].y()) * inv_r * inv_r;
     weight[i] = std::max(0.05, 1 - rho2);  // the seed's own sheet dominates
   }
   Quadric quad = fit_quadric(local, weight, keep, inv_r);
   // Signed, off the quadric in use, while residuals_current.
-  std::vector<double> residual(n);
+  std::vector<double>& residual = scratch.residual;
+  residual.resize(n);
   bool residuals_current = false;
   if (n >= 8) {
     for (std::size_t i = 0; i < n; ++i)
@@ -126,7 +133,8 @@ void HeightMapBuilder::build(std::span<const Eigen::Vector3d> local,
     if (keeps_all(residual, 1e-3 * r)) {
       residuals_current = true;
     } else {
-      std::vector<double> sorted(n);
+      std::vector<double>& sorted = scratch.sorted;
+      sorted.resize(n);
       for (std::size_t i = 0; i < n; ++i) sorted[i] = std::abs(residual[i]);
       auto mid = sorted.begin() + sorted.size() / 2;
       std::nth_element(sorted.begin(), mid, sorted.end());
@@ -146,8 +154,10 @@ void HeightMapBuilder::build(std::span<const Eigen::Vector3d> local,
   // Residual detail on a (b+1) x (b+1) lattice over [-R, R]^2, tent splat.
   const int g = kLatticeNodes;
   const double step = r / kLatticeCellsPerRadius;
-  std::vector<double> sum(static_cast<std::size_t>(g) * g, 0.0);
-  std::vector<double> mass(sum.size(), 0.0);
+  std::vector<double>& sum = scratch.sum;
+  sum.assign(static_cast<std::size_t>(g) * g, 0.0);
+  std::vector<double>& mass = scratch.mass;
+  mass.assign(sum.size(), 0.0);
   int inliers = 0;
   std::array<double, PatchSupport::kSectors> reach{};
   double least_reach = 0;  // of reach

@@ -25,7 +25,15 @@ struct PatchSamples {
 class HeightMapBuilder {
  public:
   explicit HeightMapBuilder(const RadialGrid& grid);
+  // What build() works in, kept by a caller that builds patch after patch
+  // so that a patch costs no allocation (under one heap arena, threads
+  // that allocate wait on each other).
+  struct Scratch {
+    std::vector<double> weight, residual, sorted, sum, mass;
+    std::vector<char> keep;
+  };
   // local: (u, v, h) of every neighbour within the patch radius.
+  void build(std::span<const Eigen::Vector3d> local, PatchSamples& out, Scratch& scratch) const;
   void build(std::span<const Eigen::Vector3d> local, PatchSamples& out) const;
 
  private:

@@ -54,10 +54,16 @@ PointHashGrid::PointHashGrid(std::span<const std::span<const double>> parts, dou
     : slots_(memory), starts_(memory), order_(memory), by_cell_(memory) {
   const Placement placed = build(parts, radius, run);
   by_cell_.resize(3 * size());
+  // Three moves a point, not a call to memmove each.
   run_pieces(run, placed.pieces.size(), [&](std::size_t p) {
     const BuildPiece& piece = placed.pieces[p];
-    for (std::size_t j = 0; j < piece.count; ++j)
-      std::copy_n(piece.xyz + 3 * j, 3, &by_cell_[3 * placed.position[piece.first + j]]);
+    for (std::size_t j = 0; j < piece.count; ++j) {
+      double* to = &by_cell_[3 * placed.position[piece.first + j]];
+      const double* from = piece.xyz + 3 * j;
+      to[0] = from[0];
+      to[1] = from[1];
+      to[2] = from[2];
+    }
   });
 }
 
