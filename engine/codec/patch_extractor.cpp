@@ -84,7 +84,7 @@ SeedPatch PatchExtractor::build(const SeedCell& cell, Scratch& scratch) const {
   const Eigen::Vector3d centre = seed_position(cell, params_.seed_step, origin_);
   std::vector<std::uint32_t>& neighbors = scratch.neighbors;
   neighbors.clear();
-  grid_.for_each_within(centre.data(), params_.radius, [&](std::uint32_t j) { neighbors.push_back(j); });
+  grid_.gather_within(centre.data(), params_.radius, neighbors);
   std::sort(neighbors.begin(), neighbors.end());  // order-independent sums
   patch.frame = frame_for(centre, neighbors, patch.frame_code);
   std::vector<Eigen::Vector3d>& local = scratch.local;

@@ -43,7 +43,7 @@ double misfit_at(std::span<const double> xyz, const PointHashGrid& grid, const R
                  const HeightMapBuilder& builder, std::size_t i, double noise, Scratch& s) {
   const double radius = radial.radius();
   s.within.clear();
-  grid.for_each_within(&xyz[3 * i], radius, [&](std::uint32_t j) { s.within.push_back(j); });
+  grid.gather_within(&xyz[3 * i], radius, s.within);
   if (s.within.size() < kFewestNeighbours) return -1;
   keep_at_stride(s.within, kMostNeighbours, s.fitted);
   const std::size_t kept = s.fitted.size();

@@ -280,6 +280,28 @@ bool PointHashGrid::any_within(const double* query, double radius) const {
   return false;
 }
 
+void PointHashGrid::gather_within(const double* query, double radius, std::vector<std::uint32_t>& out) const {
+  QueryCells cells;
+  if (!cell_range(query, radius, cells)) return;
+  const double r_sq = radius * radius;
+  // Every point of a cell is written, and kept by advancing past it.
+  const auto sweep = [&](Span span) {
+    std::size_t kept = out.size();
+    out.resize(kept + (span.end - span.begin));
+    for (std::uint32_t k = span.begin; k < span.end; ++k) {
+      out[kept] = order_[k];
+      kept += squared_distance(k, query) <= r_sq;
+    }
+    out.resize(kept);
+  };
+  if (wider_than_grid(cells.lo, cells.hi)) return sweep({0, static_cast<std::uint32_t>(size())});
+  std::int64_t c[3];
+  BlockLookup last;
+  for (c[2] = cells.lo[2]; c[2] <= cells.hi[2]; ++c[2])
+    for (c[1] = cells.lo[1]; c[1] <= cells.hi[1]; ++c[1])
+      for (c[0] = cells.lo[0]; c[0] <= cells.hi[0]; ++c[0]) sweep(cell_points(c, last));
+}
+
 std::size_t PointHashGrid::nearest_within(const double* query, double radius, std::size_t k,
                                           std::vector<Neighbour>& out) const {
   out.clear();

@@ -68,6 +68,11 @@ class PointHashGrid {
   // particular order.
   template <class Visit>
   void for_each_within(const double* query, double radius, Visit&& visit) const;
+  // Appends to `out` the index of every point within `radius` (inclusive),
+  // in for_each_within's order: what a visit that collects them gives,
+  // written without a branch per point (a point of the cells read is
+  // within the radius about a time in four, at random).
+  void gather_within(const double* query, double radius, std::vector<std::uint32_t>& out) const;
   // The k nearest points within `radius` (inclusive), by squared distance,
   // equal ones by index, replace the contents of `out`; returns how many
   // points lie within the radius, k or not.

@@ -51,7 +51,7 @@ SeedSelection SeedSelector::select(std::span<const double> xyz, const PointHashG
   for (std::uint32_t i : visiting_order(candidates)) {
     if (result.covered[i] || rejected[i]) continue;
     neighbors.clear();
-    grid.for_each_within(&xyz[3 * std::size_t{i}], radius_, [&](std::uint32_t j) { neighbors.push_back(j); });
+    grid.gather_within(&xyz[3 * std::size_t{i}], radius_, neighbors);
     if (neighbors.size() < static_cast<std::size_t>(min_neighbors_)) {
       rejected[i] = 1;
       continue;

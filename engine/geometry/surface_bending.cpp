@@ -26,7 +26,7 @@ struct Scratch {
 double bending_at(std::span<const double> xyz, const PointHashGrid& grid, std::size_t i, double radius,
                   double noise, Scratch& s) {
   s.within.clear();
-  grid.for_each_within(&xyz[3 * i], radius, [&](std::uint32_t j) { s.within.push_back(j); });
+  grid.gather_within(&xyz[3 * i], radius, s.within);
   if (s.within.size() < kFewestNeighbours) return -1;
   // A stride over the whole disc, not its nearest points: the bending is
   // that of the radius asked.

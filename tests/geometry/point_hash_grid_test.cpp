@@ -1,4 +1,4 @@
-// PointHashGrid against brute force: any_within, for_each_within,
+// PointHashGrid against brute force: any_within, for_each_within (and gather_within),
 // nearest_within and nearest_one over random clouds with exact duplicates, queries on
 // lattice points exactly one radius apart (cell borders), queries outside
 // the cloud and wider than the cells, an empty grid, NaN queries, a cloud
@@ -79,6 +79,11 @@ std::size_t check_queries(const PointHashGrid& grid, const std::vector<double>& 
     const double* q = &queries[k];
     const std::vector<std::uint32_t> expected = brute_within(xyz, q, radius);
     REQUIRE(grid_within(grid, q, radius) == expected);
+    // gather_within appends, in for_each_within's order.
+    std::vector<std::uint32_t> visited{7}, gathered{7};
+    grid.for_each_within(q, radius, [&](std::uint32_t i) { visited.push_back(i); });
+    grid.gather_within(q, radius, gathered);
+    REQUIRE(gathered == visited);
     REQUIRE(grid.any_within(q, radius) == !expected.empty());
     for (std::size_t count : {1, 6}) check_nearest(grid, xyz, q, radius, count);
     total += expected.size();
