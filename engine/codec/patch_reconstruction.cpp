@@ -7,6 +7,7 @@
 
 #include "engine/codec/patch_extractor.hpp"
 #include "engine/geometry/local_frame.hpp"
+#include "error/error.hpp"
 
 namespace sspc::engine {
 
@@ -39,6 +40,7 @@ PatchReconstruction::PatchReconstruction(const CodecParameters& params,
       patches_(records.size()) {}
 
 void PatchReconstruction::rebuild_patches(std::size_t begin, std::size_t end) {
+  if (sampler_) throw Error(ErrorCode::Internal, "patches rebuilt after their sampling was prepared");
   const FrameQuantizer quantizer(params_.normal_bits, params_.angle_bits);
   for (std::size_t i = begin; i < end; ++i) {
     const SeedRecord& r = records_[i];
@@ -83,7 +85,9 @@ double lattice_step(const SeedRecord& r, double radius, const OutputSampling& sa
 }
 
 void PatchReconstruction::prepare_sampling() {
-  sampler_ = std::make_unique<SurfaceSampler>(patches_, grid_, sheet_tolerance(params_));
+  // Silencing leaves the patches as they were but for which emit.
+  sampler_ = sampler_ ? std::make_unique<SurfaceSampler>(*sampler_, patches_)
+                      : std::make_unique<SurfaceSampler>(patches_, grid_, sheet_tolerance(params_));
   if (sampling_.kind == OutputSampling::Kind::Uniform) {
     for (std::uint64_t k = 0; k < kShiftsPerAxis * kShiftsPerAxis; ++k)
       sampler_->add_lattice(sampling_.value, shift_of(k));

@@ -49,8 +49,10 @@ class PatchReconstruction {
                       const OutputSampling& sampling = OutputSampling::stored());
 
   std::size_t seed_count() const { return records_.size(); }
+  // Before the first prepare_sampling() (Internal after it).
   void rebuild_patches(std::size_t begin, std::size_t end);
-  // After every patch is rebuilt.
+  // After every patch is rebuilt; again after silencing patches, when the
+  // sampler before knows their neighbourhoods and bounds already.
   void prepare_sampling();
   // Appends the points of seed i (interleaved xyz) that lie in the tile's
   // region; with lattice_index, the lattice point of each too.

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <numbers>
 
+#include "error/error.hpp"
+
 namespace sspc::engine {
 
 namespace {
@@ -45,25 +47,61 @@ SurfaceSampler::SurfaceSampler(std::span<const DecodedPatch> patches,
   origins_.resize(3 * patches.size());
   for (std::size_t s = 0; s < patches.size(); ++s)
     for (int a = 0; a < 3; ++a) origins_[3 * s + a] = patches[s].frame.origin[a];
-  const int bands = grid.band_count();
-  bands_.resize(patches.size() * static_cast<std::size_t>(bands));
-  reach_.resize(patches.size());
-  for (std::size_t s = 0; s < patches.size(); ++s) {
-    if (!patches[s].emits) continue;  // never projected onto
-    bounds_.bands(patches[s].heights, std::span(bands_).subspan(s * bands, bands));
-    reach_[s] = support_reach(patches[s].support, radius_);
-  }
   const PointKdTree tree(origins_);
   std::vector<std::pair<std::uint32_t, double>> found;
-  candidate_offsets_.assign(1, 0);
+  near_offsets_.assign(1, 0);
   for (std::size_t s = 0; s < patches.size(); ++s) {
     tree.radius_search(&origins_[3 * s], 2 * radius_, found);
     std::sort(found.begin(), found.end());
     for (const auto& [c, d] : found)
-      if (c != s && patches[c].emits) {
-        candidates_.push_back(c);
-        candidate_origins_.insert(candidate_origins_.end(), &origins_[3 * c], &origins_[3 * c] + 3);
-      }
+      if (c != s) near_.push_back(c);
+    near_offsets_.push_back(static_cast<std::uint32_t>(near_.size()));
+  }
+  bands_.resize(patches.size() * static_cast<std::size_t>(grid.band_count()));
+  reach_.resize(patches.size());
+  bounded_.assign(patches.size(), 0);
+  bound_emitting();
+  choose_candidates();
+}
+
+SurfaceSampler::SurfaceSampler(const SurfaceSampler& earlier, std::span<const DecodedPatch> patches)
+    : patches_(patches),
+      grid_(earlier.grid_),
+      radius_(earlier.radius_),
+      tolerance_(earlier.tolerance_),
+      lattices_(earlier.lattices_),
+      origins_(earlier.origins_),
+      near_offsets_(earlier.near_offsets_),
+      near_(earlier.near_),
+      bounds_(earlier.grid_),
+      bands_(earlier.bands_),
+      reach_(earlier.reach_),
+      bounded_(earlier.bounded_) {
+  if (patches.size() != earlier.patches_.size())
+    throw Error(ErrorCode::Internal, "SurfaceSampler: the earlier sampler was over other patches");
+  bound_emitting();
+  choose_candidates();
+}
+
+void SurfaceSampler::bound_emitting() {
+  const std::size_t bands = static_cast<std::size_t>(grid_.band_count());
+  for (std::size_t s = 0; s < patches_.size(); ++s) {
+    if (!patches_[s].emits || bounded_[s]) continue;  // never projected onto, or done
+    bounds_.bands(patches_[s].heights, std::span(bands_).subspan(s * bands, bands));
+    reach_[s] = support_reach(patches_[s].support, radius_);
+    bounded_[s] = 1;
+  }
+}
+
+void SurfaceSampler::choose_candidates() {
+  candidate_offsets_.assign(1, 0);
+  for (std::size_t s = 0; s < patches_.size(); ++s) {
+    for (std::uint32_t k = near_offsets_[s]; k < near_offsets_[s + 1]; ++k) {
+      const std::uint32_t c = near_[k];
+      if (!patches_[c].emits) continue;
+      candidates_.push_back(c);
+      candidate_origins_.insert(candidate_origins_.end(), &origins_[3 * c], &origins_[3 * c] + 3);
+    }
     candidate_offsets_.push_back(static_cast<std::uint32_t>(candidates_.size()));
   }
 }

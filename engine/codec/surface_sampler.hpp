@@ -36,6 +36,11 @@ class SurfaceSampler {
   // other side) and that patch neither competes for them nor blends them.
   SurfaceSampler(std::span<const DecodedPatch> patches, const RadialGrid& grid,
                  double sheet_tolerance);
+  // A sampler over the patches `earlier` was made over, with the same
+  // seeds, frames, heights and supports, of which some may have stopped
+  // emitting (or started) since: the seeds' neighbourhoods, the height
+  // bounds and the lattices are earlier's, not found again.
+  SurfaceSampler(const SurfaceSampler& earlier, std::span<const DecodedPatch> patches);
 
   std::size_t patch_count() const { return patches_.size(); }
   // The patches whose surface may reach patch s's points: those that emit
@@ -142,12 +147,20 @@ class SurfaceSampler {
   double tolerance_;
   std::vector<Lattice> lattices_;
   std::vector<double> origins_;
+  // Height bounds and support reach of each emitting patch not yet bounded.
+  void bound_emitting();
+  // The competitors: of the patches within 2R, those that emit.
+  void choose_candidates();
+
+  std::vector<std::uint32_t> near_offsets_;       // CSR over near_
+  std::vector<std::uint32_t> near_;               // every patch within 2R, by index
   std::vector<std::uint32_t> candidate_offsets_;  // CSR over candidates_
-  std::vector<std::uint32_t> candidates_;         // patches within 2R
+  std::vector<std::uint32_t> candidates_;         // those of them that emit
   std::vector<double> candidate_origins_;         // their seeds, 3 per candidate
   HeightBounds bounds_;
   std::vector<HeightBounds::Range> bands_;  // grid_.band_count() per patch
   std::vector<SupportReach> reach_;         // per patch
+  std::vector<std::uint8_t> bounded_;       // per patch: its bands and reach are set
 };
 
 }  // namespace sspc::engine

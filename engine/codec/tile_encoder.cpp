@@ -1,6 +1,7 @@
 #include "engine/codec/tile_encoder.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cstdio>
 #include <cmath>
 #include <limits>
@@ -21,16 +22,32 @@ namespace sspc::engine {
 
 namespace {
 
-// Tangent-plane area of a support, in units of R^2.
+// Tangent-plane area of a support, in units of R^2, summed over kAreaSteps
+// angles: the extent at each (extent_at of its cosine and sine), taken from
+// the sector centres around it, which the angles alone decide and are
+// found once.
+constexpr int kAreaSteps = 64;
+
+std::array<PatchSupport::Between, kAreaSteps> area_angles() {
+  std::array<PatchSupport::Between, kAreaSteps> angles;
+  for (int k = 0; k < kAreaSteps; ++k) {
+    const double phi = (k + 0.5) * 2 * std::numbers::pi / kAreaSteps;
+    // extent_at's angle of (cos phi, sin phi), to the bit.
+    double at = std::atan2(std::sin(phi), std::cos(phi));
+    if (at < 0) at += 2 * std::numbers::pi;
+    angles[k] = PatchSupport::centres_around(at);
+  }
+  return angles;
+}
+
 double support_area(const PatchSupport& support) {
-  constexpr int kSteps = 64;
+  static const std::array<PatchSupport::Between, kAreaSteps> angles = area_angles();
   double sum = 0;
-  for (int k = 0; k < kSteps; ++k) {
-    const double phi = (k + 0.5) * 2 * std::numbers::pi / kSteps;
-    const double e = support.extent_at(std::cos(phi), std::sin(phi));
+  for (const PatchSupport::Between& b : angles) {
+    const double e = support.extent_between(b);
     sum += 0.5 * e * e;
   }
-  return sum * 2 * std::numbers::pi / kSteps;
+  return sum * 2 * std::numbers::pi / kAreaSteps;
 }
 
 constexpr int kMinPointsForSurface = 3;

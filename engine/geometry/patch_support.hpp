@@ -58,13 +58,26 @@ struct PatchSupport {
   }
 
   // The same for phi in [0, 2 pi).
-  double extent_at_angle(double phi) const {
+  double extent_at_angle(double phi) const { return extent_between(centres_around(phi)); }
+
+  // The two sector centres either side of an angle, and its share of the
+  // way from the first to the second: extent_at_angle in two halves, for a
+  // caller that asks the same angles of many supports.
+  struct Between {
+    int s0 = 0, s1 = 0;
+    double f = 0;
+  };
+  static Between centres_around(double phi) {
     const double x = phi * kSectors / (2 * std::numbers::pi) - 0.5;
     const double fl = std::floor(x);
-    const double f = x - fl;
-    const int s0 = (static_cast<int>(fl) + kSectors) % kSectors;
-    const int s1 = (s0 + 1) % kSectors;
-    return ((1 - f) * extent[s0] + f * extent[s1]) / kLevels;
+    Between b;
+    b.f = x - fl;
+    b.s0 = (static_cast<int>(fl) + kSectors) % kSectors;
+    b.s1 = (b.s0 + 1) % kSectors;
+    return b;
+  }
+  double extent_between(const Between& b) const {
+    return ((1 - b.f) * extent[b.s0] + b.f * extent[b.s1]) / kLevels;
   }
 
   // rho, phi: polar coordinates of the point, phi in [0, 2 pi).

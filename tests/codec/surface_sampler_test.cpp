@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "engine/codec/surface_sampler.hpp"
+#include "error/error.hpp"
 #include "tests/codec/codec_test_support.hpp"
 
 namespace {
@@ -193,6 +194,31 @@ std::vector<std::uint32_t> silenced_among(const SurfaceSampler& sampler, std::si
 }
 
 }  // namespace
+
+TEST_CASE("a sampler made from an earlier one samples as one made afresh, to the bit", "[codec][sampler]") {
+  const double radius = 1.0, h = 0.1, tolerance = 0.125;
+  const RadialGrid grid(16, radius);
+  std::vector<DecodedPatch> patches = uneven_patches(grid, 21);
+  // One patch starts silent and emits later: it has no bounds until then.
+  patches[5].emits = false;
+  const SurfaceSampler first(patches, grid, tolerance);
+  sspc::test::CloudRng rng(22);
+  for (DecodedPatch& p : patches) p.emits = !rng.coin(0.2);
+  patches[5].emits = true;
+  const SurfaceSampler fresh(patches, grid, tolerance);
+  const SurfaceSampler derived(first, patches);
+  const Sampled a = sample_all(fresh, h), b = sample_all(derived, h);
+  for (std::size_t s = 0; s < patches.size(); ++s) {
+    INFO("patch " << s);
+    REQUIRE(std::vector<std::uint32_t>(derived.competitors(s).begin(), derived.competitors(s).end()) ==
+            std::vector<std::uint32_t>(fresh.competitors(s).begin(), fresh.competitors(s).end()));
+    REQUIRE(a.xyz[s] == b.xyz[s]);
+    REQUIRE(a.lattice[s] == b.lattice[s]);
+  }
+  CHECK(!a.xyz[5].empty());
+  const std::vector<DecodedPatch> fewer(patches.begin(), patches.end() - 1);
+  CHECK_THROWS_AS(SurfaceSampler(first, fewer), sspc::Error);
+}
 
 TEST_CASE("resampling after patches are silenced gives the full rebuild's points to the bit", "[codec][sampler]") {
   const double radius = 1.0, h = 0.1, tolerance = 0.125;
