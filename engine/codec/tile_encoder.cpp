@@ -314,8 +314,9 @@ void TileEncoder::judge_patch(std::size_t i, std::span<const double> points) {
   // The count stops once it decides: past most_far, or too few points left
   // to pass it.
   std::size_t far = 0;
+  RadiusIndex::QueryCache cache;  // a patch's points lie a lattice step apart
   for (std::size_t k = 0; k < n; ++k) {
-    far += !input_index_->any_within(&points[3 * k], params_.direct_error);
+    far += !input_index_->any_within(&points[3 * k], params_.direct_error, cache);
     if (static_cast<double>(far) > most_far || static_cast<double>(far + (n - k - 1)) <= most_far) break;
   }
   if (static_cast<double>(far) > most_far) {
@@ -381,9 +382,10 @@ void TileEncoder::find_nearest_surface(std::size_t begin, std::size_t end) {
   if (!surface_index_ || nearest_surface_.empty()) return;
   const std::span<const double> xyz = extractor_.points();
   const double covered = kCoverageMargin * params_.direct_error;
+  RadiusIndex::QueryCache cache;  // the points walked in cell order
   for (std::size_t k = begin; k < end; ++k) {
     const std::size_t i = own_in_cell_order_[k];
-    const std::optional<Neighbour> nearest = surface_index_->nearest_within(&xyz[3 * i], covered);
+    const std::optional<Neighbour> nearest = surface_index_->nearest_within(&xyz[3 * i], covered, cache);
     nearest_surface_[i] = nearest ? nearest->index : kNoSurfacePoint;
     well_covered_[i] = nearest && surely_within(nearest->squared_distance, covered);
   }
@@ -416,6 +418,7 @@ void TileEncoder::find_direct_points(std::size_t begin, std::size_t end) {
   if (params_.direct_step <= 0) return;
   const std::span<const double> xyz = extractor_.points();
   const double covered = kCoverageMargin * params_.direct_error;
+  RadiusIndex::QueryCache cache;  // the points walked in cell order
   for (std::size_t k = begin; k < end; ++k) {
     const std::size_t i = own_in_cell_order_[k];
     const double* p = &xyz[3 * i];
@@ -427,7 +430,7 @@ void TileEncoder::find_direct_points(std::size_t begin, std::size_t end) {
           nearest ? std::sqrt(nearest->squared_distance) : std::numeric_limits<double>::infinity();
     }
     if (!stays_covered_.empty() && stays_covered_[i]) continue;
-    if (surface_index_->any_within(p, covered)) continue;
+    if (surface_index_->any_within(p, covered, cache)) continue;
     if (params_.error_bound || keep_every_miss_) {
       direct_[i] = 1;
       continue;

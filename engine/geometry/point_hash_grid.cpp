@@ -253,7 +253,33 @@ PointHashGrid::Span PointHashGrid::cell_points(const std::int64_t cell[3], Block
   return {starts_[k], starts_[k + 1]};
 }
 
+void PointHashGrid::rehome(const QueryCells& cells, QueryCache& cache) {
+  if (!cells.inside) return;
+  if (cache.set && cache.home[0] == cells.home[0] && cache.home[1] == cells.home[1] && cache.home[2] == cells.home[2])
+    return;
+  for (int a = 0; a < 3; ++a) cache.home[a] = cells.home[a];
+  cache.set = true;
+  cache.known = 0;
+}
+
+PointHashGrid::Span PointHashGrid::cell_points(const std::int64_t cell[3], BlockLookup& last, QueryCache& cache) const {
+  const std::int64_t dx = cell[0] - cache.home[0] + 1, dy = cell[1] - cache.home[1] + 1,
+                     dz = cell[2] - cache.home[2] + 1;
+  if (!cache.set || dx < 0 || dx > 2 || dy < 0 || dy > 2 || dz < 0 || dz > 2) return cell_points(cell, last);
+  const int at = static_cast<int>(dx + 3 * dy + 9 * dz);
+  if (!(cache.known >> at & 1)) {
+    cache.spans[at] = cell_points(cell, last);
+    cache.known |= std::uint32_t{1} << at;
+  }
+  return cache.spans[at];
+}
+
 bool PointHashGrid::any_within(const double* query, double radius) const {
+  QueryCache cache;
+  return any_within(query, radius, cache);
+}
+
+bool PointHashGrid::any_within(const double* query, double radius, QueryCache& cache) const {
   QueryCells cells;
   if (!cell_range(query, radius, cells)) return false;
   const std::int64_t* lo = cells.lo;
@@ -266,7 +292,8 @@ bool PointHashGrid::any_within(const double* query, double radius) const {
   };
   if (wider_than_grid(lo, hi)) return hit_among({0, static_cast<std::uint32_t>(size())});
   BlockLookup last;
-  const auto hit_in = [&](const std::int64_t c[3]) { return hit_among(cell_points(c, last)); };
+  rehome(cells, cache);
+  const auto hit_in = [&](const std::int64_t c[3]) { return hit_among(cell_points(c, last, cache)); };
   // The query's own cell first: on a surface sampled finer than the
   // radius, it nearly always answers.
   const bool inside = cells.inside;
@@ -334,6 +361,11 @@ double PointHashGrid::axis_gap(double at, std::int64_t cell, int axis) const {
 }
 
 std::optional<Neighbour> PointHashGrid::nearest_one(const double* query, double radius) const {
+  QueryCache cache;
+  return nearest_one(query, radius, cache);
+}
+
+std::optional<Neighbour> PointHashGrid::nearest_one(const double* query, double radius, QueryCache& cache) const {
   QueryCells cells;
   if (!cell_range(query, radius, cells)) return std::nullopt;
   const std::int64_t* lo = cells.lo;
@@ -367,7 +399,8 @@ std::optional<Neighbour> PointHashGrid::nearest_one(const double* query, double 
     // too far to be read.
     const bool inside = cells.inside;
     const std::int64_t* home = cells.home;
-    if (inside) sweep(cell_points(home, last));
+    rehome(cells, cache);
+    if (inside) sweep(cell_points(home, last, cache));
     // A cell strictly farther than the best (or than the radius, before
     // one is found) holds no point nearer or as near. The bound is the
     // axes' gaps summed, shrunk for the rounding of a point's own squared
@@ -381,7 +414,7 @@ std::optional<Neighbour> PointHashGrid::nearest_one(const double* query, double 
         for (c[0] = lo[0]; c[0] <= hi[0]; ++c[0]) {
           if (inside && c[0] == home[0] && c[1] == home[1] && c[2] == home[2]) continue;
           if ((gyz + axis_gap(cells.at[0], c[0], 0)) * kSumShrink > best_sq) continue;
-          sweep(cell_points(c, last));
+          sweep(cell_points(c, last, cache));
         }
       }
     }

@@ -62,8 +62,29 @@ class PointHashGrid {
   std::size_t occupied_cells() const;
   double cell_side() const { return cell_; }
 
+  // Position [begin, end) in cell order of a cell's points.
+  struct Span {
+    std::uint32_t begin = 0, end = 0;
+  };
+  // What a run of queries near one another shares: the cells around the
+  // last query's own cell, each looked up once for the run (queries walked
+  // in cell order mostly stay in one cell for several in a row). A cache
+  // belongs to one grid and one thread; answers do not depend on it.
+  class QueryCache {
+   public:
+    QueryCache() = default;
+
+   private:
+    friend class PointHashGrid;
+    std::int64_t home[3] = {0, 0, 0};
+    bool set = false;
+    std::uint32_t known = 0;  // of the 27 cells around home, bit by bit
+    Span spans[27];
+  };
+
   // Whether any point lies within `radius` (inclusive) of `query`.
   bool any_within(const double* query, double radius) const;
+  bool any_within(const double* query, double radius, QueryCache& cache) const;
   // Calls visit(index) for every point within `radius` (inclusive), in no
   // particular order.
   template <class Visit>
@@ -83,6 +104,7 @@ class PointHashGrid {
   // gathering every point within reach (cells that cannot hold a point as
   // near as the nearest so far are not read). nullopt when none lies within.
   std::optional<Neighbour> nearest_one(const double* query, double radius) const;
+  std::optional<Neighbour> nearest_one(const double* query, double radius, QueryCache& cache) const;
   // How many points lie within `radius` (inclusive) of `query`, and of
   // them how many at squared distance 0 (the query's own copies): what a
   // count of nearest_within's answer needs, without sorting it.
@@ -105,10 +127,6 @@ class PointHashGrid {
   struct CellAddress {
     std::uint64_t block_key;
     std::uint32_t local;  // in the block
-  };
-  // Positions [begin, end) in cell order of a cell's points.
-  struct Span {
-    std::uint32_t begin = 0, end = 0;
   };
 
   // Where a query falls: its offset from min_ in cells, the cells [lo, hi]
@@ -161,6 +179,11 @@ class PointHashGrid {
     std::uint32_t block = kNoBlock;
   };
   Span cell_points(const std::int64_t cell[3], BlockLookup& last) const;
+  // The same through a cache whose home is the query's own cell (home:
+  // whether the query has one).
+  Span cell_points(const std::int64_t cell[3], BlockLookup& last, QueryCache& cache) const;
+  // Makes cells.home the cache's home, forgetting the cells of another.
+  static void rehome(const QueryCells& cells, QueryCache& cache);
   // The slot of key, or the empty one where it goes (the table must have room).
   Slot* probe(std::uint64_t key);
   // The block of key, numbered in order of first sight when new.

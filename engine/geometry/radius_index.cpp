@@ -26,17 +26,17 @@ void RadiusIndex::choose_structure() {
   tree_ = std::make_unique<PointKdTree>(points);
 }
 
-bool RadiusIndex::any_within(const double* query, double radius) const {
-  return tree_ ? tree_->any_within(query, radius) : grid_.any_within(query, radius);
+bool RadiusIndex::any_within(const double* query, double radius, QueryCache& cache) const {
+  return tree_ ? tree_->any_within(query, radius) : grid_.any_within(query, radius, cache);
 }
 
-std::optional<Neighbour> RadiusIndex::nearest_within(const double* query, double radius) const {
+std::optional<Neighbour> RadiusIndex::nearest_within(const double* query, double radius, QueryCache& cache) const {
   if (tree_) {
     const auto found = tree_->nearest_within(query, radius);
     if (!found) return std::nullopt;
     return Neighbour{found->first, found->second};
   }
-  return grid_.nearest_one(query, radius);
+  return grid_.nearest_one(query, radius, cache);
 }
 
 }  // namespace sspc::engine

@@ -49,11 +49,23 @@ class RadiusIndex {
   // Whether the k-d tree answers (the grid's cells are crowded).
   bool uses_tree() const { return tree_ != nullptr; }
 
+  // For a run of queries near one another (PointHashGrid::QueryCache); the
+  // tree needs none.
+  using QueryCache = PointHashGrid::QueryCache;
+
   // Whether any point lies within `radius` (inclusive) of `query`.
-  bool any_within(const double* query, double radius) const;
+  bool any_within(const double* query, double radius, QueryCache& cache) const;
+  bool any_within(const double* query, double radius) const {
+    QueryCache cache;
+    return any_within(query, radius, cache);
+  }
   // The nearest point within `radius` (inclusive), of equally near ones the
   // one of smallest index.
-  std::optional<Neighbour> nearest_within(const double* query, double radius) const;
+  std::optional<Neighbour> nearest_within(const double* query, double radius, QueryCache& cache) const;
+  std::optional<Neighbour> nearest_within(const double* query, double radius) const {
+    QueryCache cache;
+    return nearest_within(query, radius, cache);
+  }
 
  private:
   void choose_structure();

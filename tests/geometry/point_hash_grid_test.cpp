@@ -75,9 +75,23 @@ void check_nearest(const PointHashGrid& grid, const std::vector<double>& xyz, co
 std::size_t check_queries(const PointHashGrid& grid, const std::vector<double>& xyz,
                           const std::vector<double>& queries, double radius) {
   std::size_t total = 0;
+  // One cache over the whole run of queries, as the encoder keeps one over
+  // a range of points: the answers are those without it.
+  PointHashGrid::QueryCache cache;
   for (std::size_t k = 0; k + 2 < queries.size(); k += 3) {
     const double* q = &queries[k];
     const std::vector<std::uint32_t> expected = brute_within(xyz, q, radius);
+    REQUIRE(grid.any_within(q, radius, cache) == !expected.empty());
+    const std::optional<sspc::engine::Neighbour> one = grid.nearest_one(q, radius, cache);
+    REQUIRE(one.has_value() == !expected.empty());
+    if (one) REQUIRE(one->index == brute_nearest(xyz, q, radius, 1)[0]);
+    // A query next to it mostly shares its cell, and the cache's cells.
+    const double next[3] = {q[0] + 0.01 * radius, q[1] - 0.02 * radius, q[2] + 0.015 * radius};
+    const std::vector<std::uint32_t> near_next = brute_nearest(xyz, next, radius, 1);
+    const std::optional<sspc::engine::Neighbour> one_next = grid.nearest_one(next, radius, cache);
+    REQUIRE(one_next.has_value() == !near_next.empty());
+    if (one_next) REQUIRE(one_next->index == near_next[0]);
+    REQUIRE(grid.any_within(next, radius, cache) == !near_next.empty());
     REQUIRE(grid_within(grid, q, radius) == expected);
     // gather_within appends, in for_each_within's order.
     std::vector<std::uint32_t> visited{7}, gathered{7};
