@@ -20,40 +20,99 @@ Quadric monomials(double u, double v) {
   return m;
 }
 
-// Weighted least squares h ~ quadric(u/R, v/R) over the points with keep[i].
-Quadric fit_quadric(std::span<const Eigen::Vector3d> local,
-                    const std::vector<double>& weight,
-                    const std::vector<char>& keep, double inv_r) {
+using Pair = Eigen::Vector2d;
+
+// Two monomials of a point, m[2k] and m[2k + 1], as one pair.
+Pair pair_of(const Quadric& m, int k) { return m.segment<2>(2 * k); }
+
+// The sums of the normal equations over the points with keep[i], in two
+// sweeps whose sums fit the registers: rows 0 to 3 and the right-hand side,
+// then rows 4 and 5. Row r's lower triangle is summed two columns a pair,
+// pairs 0 .. r / 2 (the odd column of its last pair past the triangle,
+// unused); every sum takes its terms (w m_r) m_c in the points' order, as
+// a sum of scalars one at a time does (the pair's lanes are two scalars).
+struct NormalSums {
+  Pair row[6][3];
+  Pair rhs[3];
+};
+
+NormalSums normal_sums(std::span<const Eigen::Vector3d> local, std::span<const Quadric> monomial,
+                       const std::vector<double>& weight, const std::vector<char>& keep) {
+  NormalSums s;
+  for (auto& row : s.row)
+    for (Pair& p : row) p.setZero();
+  for (Pair& p : s.rhs) p.setZero();
+  Pair r0 = Pair::Zero(), r1 = Pair::Zero(), r20 = Pair::Zero(), r21 = Pair::Zero(), r30 = Pair::Zero(),
+       r31 = Pair::Zero(), b0 = Pair::Zero(), b1 = Pair::Zero(), b2 = Pair::Zero();
+  for (std::size_t i = 0; i < local.size(); ++i) {
+    if (!keep[i]) continue;
+    const Quadric& m = monomial[i];
+    const double w = weight[i], wz = weight[i] * local[i].z();
+    const Pair m01 = pair_of(m, 0), m23 = pair_of(m, 1), m45 = pair_of(m, 2);
+    r0 += (w * m[0]) * m01;
+    r1 += (w * m[1]) * m01;
+    r20 += (w * m[2]) * m01;
+    r21 += (w * m[2]) * m23;
+    r30 += (w * m[3]) * m01;
+    r31 += (w * m[3]) * m23;
+    b0 += wz * m01;
+    b1 += wz * m23;
+    b2 += wz * m45;
+  }
+  Pair r40 = Pair::Zero(), r41 = Pair::Zero(), r42 = Pair::Zero(), r50 = Pair::Zero(), r51 = Pair::Zero(),
+       r52 = Pair::Zero();
+  for (std::size_t i = 0; i < local.size(); ++i) {
+    if (!keep[i]) continue;
+    const Quadric& m = monomial[i];
+    const double w = weight[i];
+    const Pair m01 = pair_of(m, 0), m23 = pair_of(m, 1), m45 = pair_of(m, 2);
+    r40 += (w * m[4]) * m01;
+    r41 += (w * m[4]) * m23;
+    r42 += (w * m[4]) * m45;
+    r50 += (w * m[5]) * m01;
+    r51 += (w * m[5]) * m23;
+    r52 += (w * m[5]) * m45;
+  }
+  s.row[0][0] = r0;
+  s.row[1][0] = r1;
+  s.row[2][0] = r20;
+  s.row[2][1] = r21;
+  s.row[3][0] = r30;
+  s.row[3][1] = r31;
+  s.row[4][0] = r40;
+  s.row[4][1] = r41;
+  s.row[4][2] = r42;
+  s.row[5][0] = r50;
+  s.row[5][1] = r51;
+  s.row[5][2] = r52;
+  s.rhs[0] = b0;
+  s.rhs[1] = b1;
+  s.rhs[2] = b2;
+  return s;
+}
+
+// Weighted least squares h ~ quadric(u/R, v/R) over the points with keep[i]
+// (monomial[i]: point i's at (u, v) / R).
+Quadric fit_quadric(std::span<const Eigen::Vector3d> local, std::span<const Quadric> monomial,
+                    const std::vector<double>& weight, const std::vector<char>& keep) {
   // The normal matrix is symmetric: only its lower triangle is summed, each
   // term (w m_r) m_c as the full outer product sums it, and mirrored once at
   // the end, so the fit is the same to the bit at 21 of 36 products a point.
-  Eigen::Matrix<double, 6, 6> a = Eigen::Matrix<double, 6, 6>::Zero();
-  Quadric b = Quadric::Zero();
-  int count = 0;
-  for (std::size_t i = 0; i < local.size(); ++i) {
-    if (!keep[i]) continue;
-    const Quadric m = monomials(local[i].x() * inv_r, local[i].y() * inv_r);
-    const double w = weight[i], wz = weight[i] * local[i].z();
-    for (int r = 0; r < 6; ++r) {
-      const double wm = w * m[r];
-      for (int c = 0; c <= r; ++c) a(r, c) += wm * m[c];
-      b[r] += wz * m[r];
-    }
-    ++count;
-  }
+  const NormalSums sums = normal_sums(local, monomial, weight, keep);
+  const auto count = std::count(keep.begin(), keep.begin() + static_cast<std::ptrdiff_t>(local.size()), 1);
   Quadric c = Quadric::Zero();
   if (count == 0) return c;
-  for (int r = 0; r < 6; ++r)
-    for (int c = r + 1; c < 6; ++c) a(r, c) = a(c, r);
+  Eigen::Matrix<double, 6, 6> a;
+  Quadric b;
+  for (int r = 0; r < 6; ++r) {
+    for (int col = 0; col <= r; ++col) a(r, col) = a(col, r) = sums.row[r][col / 2][col % 2];
+    b[r] = sums.rhs[r / 2][r % 2];
+  }
   // Too few points for curvature: fit a plane, or a constant.
   const int terms = count >= 12 ? 6 : (count >= 4 ? 3 : 1);
   a.diagonal().array() += 1e-9 * (a.trace() + 1e-30);
   c.head(terms) = a.topLeftCorner(terms, terms).ldlt().solve(b.head(terms));
   return c;
-}
-
-double evaluate(const Quadric& c, double u, double v) {
-  return c.dot(monomials(u, v));
 }
 
 // Whether no |residual| exceeds max(8 m, least_limit), m the median (the
@@ -119,14 +178,19 @@ void HeightMapBuilder::build(std::span<const Eigen::Vector3d> local, PatchSample
     const double rho2 = (local[i].x() * local[i].x() + local[i].y() * local[i].y()) * inv_r * inv_r;
     weight[i] = std::max(0.05, 1 - rho2);  // the seed's own sheet dominates
   }
-  Quadric quad = fit_quadric(local, weight, keep, inv_r);
+  // Each point's monomials, once, for the fits and the quadric's value
+  // there (the residuals): loading as pairs monomials just stored one by
+  // one would wait for the stores at each point.
+  std::vector<Quadric>& monomial = scratch.monomials;
+  monomial.resize(n);
+  for (std::size_t i = 0; i < n; ++i) monomial[i] = monomials(local[i].x() * inv_r, local[i].y() * inv_r);
+  Quadric quad = fit_quadric(local, monomial, weight, keep);
   // Signed, off the quadric in use, while residuals_current.
   std::vector<double>& residual = scratch.residual;
   residual.resize(n);
   bool residuals_current = false;
   if (n >= 8) {
-    for (std::size_t i = 0; i < n; ++i)
-      residual[i] = local[i].z() - evaluate(quad, local[i].x() * inv_r, local[i].y() * inv_r);
+    for (std::size_t i = 0; i < n; ++i) residual[i] = local[i].z() - quad.dot(monomial[i]);
     // Points off the quadric by more than 8 median residuals (and 1e-3 R)
     // are outliers. With every point kept the fit would sum the same terms
     // again and come out the same: most patches of a clean surface keep all.
@@ -145,7 +209,7 @@ void HeightMapBuilder::build(std::span<const Eigen::Vector3d> local, PatchSample
         rejected_any = rejected_any || !keep[i];
       }
       if (rejected_any)
-        quad = fit_quadric(local, weight, keep, inv_r);
+        quad = fit_quadric(local, monomial, weight, keep);
       else
         residuals_current = true;
     }
@@ -176,7 +240,7 @@ void HeightMapBuilder::build(std::span<const Eigen::Vector3d> local, PatchSample
       reach[sector] = std::max(reach[sector], rho);
       if (held_least) least_reach = *std::min_element(reach.begin(), reach.end());
     }
-    const double res = residuals_current ? residual[i] : local[i].z() - evaluate(quad, u * inv_r, v * inv_r);
+    const double res = residuals_current ? residual[i] : local[i].z() - quad.dot(monomial[i]);
     const double x = (u + r) / step, y = (v + r) / step;
     const int x0 = std::clamp(static_cast<int>(x), 0, g - 2);
     const int y0 = std::clamp(static_cast<int>(y), 0, g - 2);

@@ -31,6 +31,7 @@ class HeightMapBuilder {
   struct Scratch {
     std::vector<double> weight, residual, sorted, sum, mass;
     std::vector<char> keep;
+    std::vector<Eigen::Matrix<double, 6, 1>> monomials;  // of each point's (u, v) / R
   };
   // local: (u, v, h) of every neighbour within the patch radius.
   void build(std::span<const Eigen::Vector3d> local, PatchSamples& out, Scratch& scratch) const;
