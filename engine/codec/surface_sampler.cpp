@@ -174,7 +174,7 @@ bool SurfaceSampler::owns(std::size_t s, const Eigen::Vector3d& q, bool with_ble
     return (q - Eigen::Vector3d(o[0], o[1], o[2])).squaredNorm();
   };
   const auto nearer = [&](std::uint32_t k, double dc) {
-    return dc < own_sq || (dc == own_sq && candidates_[k] < s);
+    return (dc < own_sq) | ((dc == own_sq) & (candidates_[k] < s));
   };
   // Ownership first: most lattice points of a patch are some nearer
   // patch's, and blending them would be wasted. s loses q when any nearer
@@ -187,13 +187,26 @@ bool SurfaceSampler::owns(std::size_t s, const Eigen::Vector3d& q, bool with_ble
     const double dc = squared_distance(last_owner);
     if (dc <= r_sq && nearer(last_owner, dc) && lands_on(candidates_[last_owner], q)) return false;
   }
-  // Past the hint every competitor's distance is read, by both loops.
-  std::vector<double>& dist = state.distances;
-  dist.resize(last - first);
-  for (std::uint32_t k = first; k < last; ++k) dist[k - first] = squared_distance(k);
+  // Past the hint the competitors within R are sorted, in their order,
+  // into the nearer (which may take q) and the others (which may blend it),
+  // without a branch each: whether a seed is near is a coin toss from one
+  // competitor to the next.
+  std::vector<std::uint32_t>& closer = state.closer;
+  std::vector<std::uint32_t>& farther = state.farther;
+  closer.resize(last - first);
+  farther.resize(last - first);
+  std::size_t closer_count = 0, farther_count = 0;
   for (std::uint32_t k = first; k < last; ++k) {
-    const double dc = dist[k - first];
-    if (!(hinted && k == last_owner) && dc <= r_sq && nearer(k, dc) && lands_on(candidates_[k], q)) {
+    const double dc = squared_distance(k);
+    const bool within = dc <= r_sq, near = nearer(k, dc);
+    closer[closer_count] = k;
+    closer_count += within & near;
+    farther[farther_count] = k;
+    farther_count += within & !near;
+  }
+  for (std::size_t j = 0; j < closer_count; ++j) {
+    const std::uint32_t k = closer[j];
+    if (!(hinted && k == last_owner) && lands_on(candidates_[k], q)) {
       last_owner = k;
       return false;
     }
@@ -201,10 +214,9 @@ bool SurfaceSampler::owns(std::size_t s, const Eigen::Vector3d& q, bool with_ble
   if (!with_blend) return true;
   // The blend needs each height itself.
   Projection p;
-  for (std::uint32_t k = first; k < last; ++k) {
-    const double dc = dist[k - first];
-    if (dc <= r_sq && !nearer(k, dc) && project(candidates_[k], in_frame(candidates_[k], q), p))
-      state.blend.push_back(p);
+  for (std::size_t j = 0; j < farther_count; ++j) {
+    const std::uint32_t c = candidates_[farther[j]];
+    if (project(c, in_frame(c, q), p)) state.blend.push_back(p);
   }
   return true;
 }

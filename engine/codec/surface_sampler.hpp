@@ -107,7 +107,7 @@ class SurfaceSampler {
   struct WalkState {
     std::vector<Projection> blend;
     std::uint32_t last_owner = kNoCompetitor;
-    std::vector<double> distances;  // from q to each of s's competitors' seeds, squared
+    std::vector<std::uint32_t> closer, farther;  // s's competitors within R of q, by their seeds
   };
   // The consolidated point of patch s at its surface point q (tangent
   // coordinates u, v), when s owns q.
