@@ -262,16 +262,26 @@ void PointHashGrid::rehome(const QueryCells& cells, QueryCache& cache) {
   cache.known = 0;
 }
 
-PointHashGrid::Span PointHashGrid::cell_points(const std::int64_t cell[3], BlockLookup& last, QueryCache& cache) const {
-  const std::int64_t dx = cell[0] - cache.home[0] + 1, dy = cell[1] - cache.home[1] + 1,
-                     dz = cell[2] - cache.home[2] + 1;
-  if (!cache.set || dx < 0 || dx > 2 || dy < 0 || dy > 2 || dz < 0 || dz > 2) return cell_points(cell, last);
-  const int at = static_cast<int>(dx + 3 * dy + 9 * dz);
-  if (!(cache.known >> at & 1)) {
-    cache.spans[at] = cell_points(cell, last);
+PointHashGrid::Span PointHashGrid::remember(const std::int64_t cell[3], BlockLookup& last, QueryCache& cache,
+                                             int at) const {
+  const Span span = cell_points(cell, last);
+  if (at >= 0) {
+    cache.spans[at] = span;
     cache.known |= std::uint32_t{1} << at;
   }
-  return cache.spans[at];
+  return span;
+}
+
+// Kept small (the lookup itself apart, in remember) so that the queries
+// take it in line.
+inline PointHashGrid::Span PointHashGrid::cell_points(const std::int64_t cell[3], BlockLookup& last,
+                                                      QueryCache& cache) const {
+  const std::int64_t dx = cell[0] - cache.home[0] + 1, dy = cell[1] - cache.home[1] + 1,
+                     dz = cell[2] - cache.home[2] + 1;
+  const bool near = cache.set && dx >= 0 && dx <= 2 && dy >= 0 && dy <= 2 && dz >= 0 && dz <= 2;
+  const int at = near ? static_cast<int>(dx + 3 * dy + 9 * dz) : -1;
+  if (near && (cache.known >> at & 1)) return cache.spans[at];
+  return remember(cell, last, cache, at);
 }
 
 bool PointHashGrid::any_within(const double* query, double radius) const {
@@ -406,6 +416,34 @@ std::optional<Neighbour> PointHashGrid::nearest_one(const double* query, double 
     // axes' gaps summed, shrunk for the rounding of a point's own squared
     // distance.
     constexpr double kSumShrink = 1 - 1e-9;
+    // Within two cells an axis (a radius under half a cell: the encoder's
+    // checks), the cells are the query's own with some axes moved to the
+    // one neighbour in range, whose bounds are those axes' gaps summed.
+    if (inside && hi[0] - lo[0] <= 1 && hi[1] - lo[1] <= 1 && hi[2] - lo[2] <= 1) {
+      std::int64_t side[3];
+      double gap[3] = {0, 0, 0};
+      int axes = 0;  // bit a: axis a has a neighbour in range
+      for (int a = 0; a < 3; ++a) {
+        side[a] = lo[a] < home[a] ? lo[a] : hi[a];
+        if (side[a] == home[a]) continue;
+        gap[a] = axis_gap(cells.at[a], side[a], a);
+        axes |= 1 << a;
+      }
+      for (int moved = 1; moved < 8; ++moved) {
+        if ((moved & axes) != moved) continue;
+        double bound = 0;
+        std::int64_t c[3] = {home[0], home[1], home[2]};
+        for (int a = 0; a < 3; ++a)
+          if (moved >> a & 1) {
+            bound += gap[a];
+            c[a] = side[a];
+          }
+        if (bound * kSumShrink > best_sq) continue;
+        sweep(cell_points(c, last, cache));
+      }
+      if (!found) return std::nullopt;
+      return Neighbour{order_[best_at], best_sq};
+    }
     std::int64_t c[3];
     for (c[2] = lo[2]; c[2] <= hi[2]; ++c[2]) {
       const double gz = axis_gap(cells.at[2], c[2], 2);

@@ -184,6 +184,8 @@ class PointHashGrid {
   Span cell_points(const std::int64_t cell[3], BlockLookup& last, QueryCache& cache) const;
   // Makes cells.home the cache's home, forgetting the cells of another.
   static void rehome(const QueryCells& cells, QueryCache& cache);
+  // A cell looked up and kept in the cache at `at` (-1: not kept).
+  Span remember(const std::int64_t cell[3], BlockLookup& last, QueryCache& cache, int at) const;
   // The slot of key, or the empty one where it goes (the table must have room).
   Slot* probe(std::uint64_t key);
   // The block of key, numbered in order of first sight when new.
