@@ -83,9 +83,7 @@ SeedPatch PatchExtractor::build(const SeedCell& cell, Scratch& scratch) const {
   patch.cell = cell;
   const Eigen::Vector3d centre = seed_position(cell, params_.seed_step, origin_);
   std::vector<std::uint32_t>& neighbors = scratch.neighbors;
-  neighbors.clear();
-  grid_.gather_within(centre.data(), params_.radius, neighbors);
-  std::sort(neighbors.begin(), neighbors.end());  // order-independent sums
+  grid_.gather_within_in_order(centre.data(), params_.radius, neighbors, scratch.merge);  // order-independent sums
   patch.frame = frame_for(centre, neighbors, patch.frame_code);
   std::vector<Eigen::Vector3d>& local = scratch.local;
   local.resize(neighbors.size());

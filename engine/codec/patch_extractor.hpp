@@ -41,7 +41,7 @@ class PatchExtractor {
   // What build() works in, kept by a caller that builds patch after patch
   // (HeightMapBuilder::Scratch says why).
   struct Scratch {
-    std::vector<std::uint32_t> neighbors;
+    std::vector<std::uint32_t> neighbors, merge;
     std::vector<Eigen::Vector3d> local;
     HeightMapBuilder::Scratch heights;
   };

@@ -318,6 +318,11 @@ bool PointHashGrid::any_within(const double* query, double radius, QueryCache& c
 }
 
 void PointHashGrid::gather_within(const double* query, double radius, std::vector<std::uint32_t>& out) const {
+  gather_within(query, radius, out, nullptr);
+}
+
+void PointHashGrid::gather_within(const double* query, double radius, std::vector<std::uint32_t>& out,
+                                  std::vector<std::size_t>* run_ends) const {
   QueryCells cells;
   if (!cell_range(query, radius, cells)) return;
   const double r_sq = radius * radius;
@@ -336,7 +341,37 @@ void PointHashGrid::gather_within(const double* query, double radius, std::vecto
   BlockLookup last;
   for (c[2] = cells.lo[2]; c[2] <= cells.hi[2]; ++c[2])
     for (c[1] = cells.lo[1]; c[1] <= cells.hi[1]; ++c[1])
-      for (c[0] = cells.lo[0]; c[0] <= cells.hi[0]; ++c[0]) sweep(cell_points(c, last));
+      for (c[0] = cells.lo[0]; c[0] <= cells.hi[0]; ++c[0]) {
+        sweep(cell_points(c, last));
+        if (run_ends) run_ends->push_back(out.size());
+      }
+}
+
+void PointHashGrid::gather_within_in_order(const double* query, double radius, std::vector<std::uint32_t>& out,
+                                           std::vector<std::uint32_t>& scratch) const {
+  out.clear();
+  std::vector<std::size_t> ends;
+  gather_within(query, radius, out, &ends);
+  if (ends.empty()) {  // every point read in one sweep (a radius wider than the grid)
+    std::sort(out.begin(), out.end());
+    return;
+  }
+  // Merged pairwise, run after run, between out and the scratch.
+  ends.erase(std::unique(ends.begin(), ends.end()), ends.end());  // empty cells
+  scratch.resize(out.size());
+  while (ends.size() > 1) {
+    std::size_t begin = 0, merged = 0;
+    for (std::size_t r = 0; r < ends.size(); r += 2) {
+      const std::size_t middle = ends[r], end = r + 1 < ends.size() ? ends[r + 1] : middle;
+      std::merge(out.begin() + static_cast<std::ptrdiff_t>(begin), out.begin() + static_cast<std::ptrdiff_t>(middle),
+                 out.begin() + static_cast<std::ptrdiff_t>(middle), out.begin() + static_cast<std::ptrdiff_t>(end),
+                 scratch.begin() + static_cast<std::ptrdiff_t>(begin));
+      ends[merged++] = end;
+      begin = end;
+    }
+    ends.resize(merged);
+    out.swap(scratch);
+  }
 }
 
 std::size_t PointHashGrid::nearest_within(const double* query, double radius, std::size_t k,

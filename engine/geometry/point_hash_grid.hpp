@@ -94,6 +94,11 @@ class PointHashGrid {
   // written without a branch per point (a point of the cells read is
   // within the radius about a time in four, at random).
   void gather_within(const double* query, double radius, std::vector<std::uint32_t>& out) const;
+  // The same points in increasing index order, replacing the contents of
+  // `out` (scratch: the merge's). A cell holds its points in index order,
+  // so the cells' runs are merged, where a sort would cost more.
+  void gather_within_in_order(const double* query, double radius, std::vector<std::uint32_t>& out,
+                              std::vector<std::uint32_t>& scratch) const;
   // The k nearest points within `radius` (inclusive), by squared distance,
   // equal ones by index, replace the contents of `out`; returns how many
   // points lie within the radius, k or not.
@@ -190,6 +195,10 @@ class PointHashGrid {
   Slot* probe(std::uint64_t key);
   // The block of key, numbered in order of first sight when new.
   std::uint32_t insert(std::uint64_t key);
+  // gather_within, and with run_ends, where each cell's points end in out
+  // (none when every point is read in one sweep).
+  void gather_within(const double* query, double radius, std::vector<std::uint32_t>& out,
+                     std::vector<std::size_t>* run_ends) const;
   // Of the k-th point in cell order.
   double squared_distance(std::uint32_t k, const double* q) const {
     const double* p = by_cell_.empty() ? &xyz_[3 * static_cast<std::size_t>(order_[k])] : &by_cell_[3 * std::size_t{k}];

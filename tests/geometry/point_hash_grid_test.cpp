@@ -98,6 +98,9 @@ std::size_t check_queries(const PointHashGrid& grid, const std::vector<double>& 
     grid.for_each_within(q, radius, [&](std::uint32_t i) { visited.push_back(i); });
     grid.gather_within(q, radius, gathered);
     REQUIRE(gathered == visited);
+    std::vector<std::uint32_t> in_order{3, 1}, scratch;
+    grid.gather_within_in_order(q, radius, in_order, scratch);
+    REQUIRE(in_order == expected);  // brute force's, in index order
     REQUIRE(grid.any_within(q, radius) == !expected.empty());
     for (std::size_t count : {1, 6}) check_nearest(grid, xyz, q, radius, count);
     total += expected.size();
