@@ -405,6 +405,11 @@ double PointHashGrid::axis_gap(double at, std::int64_t cell, int axis) const {
   return gap * gap;
 }
 
+bool PointHashGrid::within_two_cells(const QueryCells& cells) {
+  return cells.inside && cells.hi[0] - cells.lo[0] <= 1 && cells.hi[1] - cells.lo[1] <= 1 &&
+         cells.hi[2] - cells.lo[2] <= 1;
+}
+
 std::optional<Neighbour> PointHashGrid::nearest_one(const double* query, double radius) const {
   QueryCache cache;
   return nearest_one(query, radius, cache);
@@ -451,31 +456,11 @@ std::optional<Neighbour> PointHashGrid::nearest_one(const double* query, double 
     // axes' gaps summed, shrunk for the rounding of a point's own squared
     // distance.
     constexpr double kSumShrink = 1 - 1e-9;
-    // Within two cells an axis (a radius under half a cell: the encoder's
-    // checks), the cells are the query's own with some axes moved to the
-    // one neighbour in range, whose bounds are those axes' gaps summed.
-    if (inside && hi[0] - lo[0] <= 1 && hi[1] - lo[1] <= 1 && hi[2] - lo[2] <= 1) {
-      std::int64_t side[3];
-      double gap[3] = {0, 0, 0};
-      int axes = 0;  // bit a: axis a has a neighbour in range
-      for (int a = 0; a < 3; ++a) {
-        side[a] = lo[a] < home[a] ? lo[a] : hi[a];
-        if (side[a] == home[a]) continue;
-        gap[a] = axis_gap(cells.at[a], side[a], a);
-        axes |= 1 << a;
-      }
-      for (int moved = 1; moved < 8; ++moved) {
-        if ((moved & axes) != moved) continue;
-        double bound = 0;
-        std::int64_t c[3] = {home[0], home[1], home[2]};
-        for (int a = 0; a < 3; ++a)
-          if (moved >> a & 1) {
-            bound += gap[a];
-            c[a] = side[a];
-          }
-        if (bound * kSumShrink > best_sq) continue;
+    if (within_two_cells(cells)) {
+      around_home(cells, best_sq, [&](const std::int64_t c[3]) {
         sweep(cell_points(c, last, cache));
-      }
+        return false;
+      });
       if (!found) return std::nullopt;
       return Neighbour{order_[best_at], best_sq};
     }

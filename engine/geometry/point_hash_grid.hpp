@@ -145,6 +145,17 @@ class PointHashGrid {
   };
   // False when no cell may hold a point within radius (NaN queries too).
   bool cell_range(const double* query, double radius, QueryCells& cells) const;
+  // Whether the query has its own cell and at most one more cell an axis
+  // in range (a radius under half a cell: the encoder's checks).
+  static bool within_two_cells(const QueryCells& cells);
+  // For such a query: the cells other than its own are its own with some
+  // axes moved to the neighbour in range, whose bounds are those axes'
+  // gaps summed (shrunk for the rounding of a point's own squared
+  // distance). Calls read(cell) for each whose bound does not exceed
+  // `limit` as it stands when the cell is reached, until read returns true;
+  // returns whether one did.
+  template <class Read>
+  bool around_home(const QueryCells& cells, const double& limit, Read&& read) const;
   // Whether reading the cells [lo, hi] would cost more than reading every point.
   bool wider_than_grid(const std::int64_t lo[3], const std::int64_t hi[3]) const;
   // Calls visit(k, squared distance) for the k-th point in cell order of
@@ -242,6 +253,33 @@ void PointHashGrid::visit_within(const double* query, double radius, Visit&& vis
         const Span s = cell_points(c, last);
         sweep(s.begin, s.end);
       }
+}
+
+template <class Read>
+bool PointHashGrid::around_home(const QueryCells& cells, const double& limit, Read&& read) const {
+  constexpr double kSumShrink = 1 - 1e-9;
+  std::int64_t side[3];
+  double gap[3] = {0, 0, 0};
+  int axes = 0;  // bit a: axis a has a neighbour in range
+  for (int a = 0; a < 3; ++a) {
+    side[a] = cells.lo[a] < cells.home[a] ? cells.lo[a] : cells.hi[a];
+    if (side[a] == cells.home[a]) continue;
+    gap[a] = axis_gap(cells.at[a], side[a], a);
+    axes |= 1 << a;
+  }
+  for (int moved = 1; moved < 8; ++moved) {
+    if ((moved & axes) != moved) continue;
+    double bound = 0;
+    std::int64_t c[3] = {cells.home[0], cells.home[1], cells.home[2]};
+    for (int a = 0; a < 3; ++a)
+      if (moved >> a & 1) {
+        bound += gap[a];
+        c[a] = side[a];
+      }
+    if (bound * kSumShrink > limit) continue;
+    if (read(c)) return true;
+  }
+  return false;
 }
 
 template <class Visit>
