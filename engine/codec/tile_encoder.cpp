@@ -353,6 +353,9 @@ void TileEncoder::set_surface(std::span<const std::span<const double>> parts, co
   // Judging is over: the input's index goes, and the surface lives on only
   // in its own index.
   input_index_.reset();
+  // The surface before the balance goes before its successor is built: two
+  // copies of the surface's points would be resident at once.
+  surface_index_.reset();
   if (params_.direct_step > 0)
     surface_index_ = std::make_unique<RadiusIndex>(parts, params_.direct_error, run, memory_);
   const std::size_t stride = SampledError::kErrorSampleStride;
