@@ -57,8 +57,7 @@ SurfaceSampler::SurfaceSampler(std::span<const DecodedPatch> patches,
       if (c != s) near_.push_back(c);
     near_offsets_.push_back(static_cast<std::uint32_t>(near_.size()));
   }
-  bands_.resize(patches.size() * static_cast<std::size_t>(grid.band_count()));
-  reach_.resize(patches.size());
+  bands_.resize(patches.size() * bounds_stride());
   bounded_.assign(patches.size(), 0);
   bound_emitting();
   choose_candidates();
@@ -75,7 +74,6 @@ SurfaceSampler::SurfaceSampler(const SurfaceSampler& earlier, std::span<const De
       near_(earlier.near_),
       bounds_(earlier.grid_),
       bands_(earlier.bands_),
-      reach_(earlier.reach_),
       bounded_(earlier.bounded_) {
   if (patches.size() != earlier.patches_.size())
     throw Error(ErrorCode::Internal, "SurfaceSampler: the earlier sampler was over other patches");
@@ -84,11 +82,13 @@ SurfaceSampler::SurfaceSampler(const SurfaceSampler& earlier, std::span<const De
 }
 
 void SurfaceSampler::bound_emitting() {
-  const std::size_t bands = static_cast<std::size_t>(grid_.band_count());
+  const std::size_t stride = bounds_stride();
   for (std::size_t s = 0; s < patches_.size(); ++s) {
     if (!patches_[s].emits || bounded_[s]) continue;  // never projected onto, or done
-    bounds_.bands(patches_[s].heights, std::span(bands_).subspan(s * bands, bands));
-    reach_[s] = support_reach(patches_[s].support, radius_);
+    const std::span<HeightBounds::Range> block = std::span(bands_).subspan(s * stride, stride);
+    const SupportReach reach = support_reach(patches_[s].support, radius_);
+    block[0] = {reach.inner, reach.outer};
+    bounds_.bands(patches_[s].heights, block.subspan(1));
     bounded_[s] = 1;
   }
 }
@@ -141,7 +141,8 @@ SurfaceSampler::Verdict SurfaceSampler::verdict(std::size_t c, const InFrame& at
   if (at.rho > radius_) return Verdict::Off;  // as contains_polar() has it
   const int band = grid_.band_of(at.rho);
   if (band < 0) return Verdict::Unsure;
-  const HeightBounds::Range& wide = bands_[c * static_cast<std::size_t>(grid_.band_count()) + band];
+  const HeightBounds::Range* block = &bands_[c * bounds_stride()];
+  const HeightBounds::Range& wide = block[1 + band];
   const double offset = at.d.dot(patches_[c].frame.n);
   Verdict height = height_verdict(wide, offset);
   // The centre disc is a small share; a band's rings with a height that is
@@ -149,9 +150,9 @@ SurfaceSampler::Verdict SurfaceSampler::verdict(std::size_t c, const InFrame& at
   if (height == Verdict::Unsure && band > 0 && std::isfinite(wide.hi - wide.lo))
     height = height_verdict(bounds_.near(patches_[c].heights, band, at.u, at.v), offset);
   if (height != Verdict::On) return height;
-  const SupportReach& reach = reach_[c];
-  if (at.rho <= reach.inner) return Verdict::On;
-  if (at.rho > reach.outer) return Verdict::Off;
+  const HeightBounds::Range& reach = block[0];  // inner, outer
+  if (at.rho <= reach.lo) return Verdict::On;
+  if (at.rho > reach.hi) return Verdict::Off;
   return Verdict::Unsure;
 }
 

@@ -158,9 +158,11 @@ class SurfaceSampler {
   std::vector<std::uint32_t> candidates_;         // those of them that emit
   std::vector<double> candidate_origins_;         // their seeds, 3 per candidate
   HeightBounds bounds_;
-  std::vector<HeightBounds::Range> bands_;  // grid_.band_count() per patch
-  std::vector<SupportReach> reach_;         // per patch
-  std::vector<std::uint8_t> bounded_;       // per patch: its bands and reach are set
+  // Per patch, together (one read of memory for a verdict): its support
+  // reach as a range (inner, outer), then its grid_.band_count() bands.
+  std::size_t bounds_stride() const { return static_cast<std::size_t>(grid_.band_count()) + 1; }
+  std::vector<HeightBounds::Range> bands_;
+  std::vector<std::uint8_t> bounded_;  // per patch: its bands and reach are set
 };
 
 }  // namespace sspc::engine
