@@ -17,7 +17,13 @@ double sheet_tolerance(const CodecParameters& params) {
 
 void heights_from_code(const Eigen::MatrixXd& dictionary, const RadialGrid& grid,
                        const QuantizedCode& code, double step, std::vector<float>& heights) {
-  Eigen::VectorXd y = Eigen::VectorXd::Zero(dictionary.rows());
+  Eigen::VectorXd sum;
+  heights_from_code(dictionary, grid, code, step, heights, sum);
+}
+
+void heights_from_code(const Eigen::MatrixXd& dictionary, const RadialGrid& grid, const QuantizedCode& code,
+                       double step, std::vector<float>& heights, Eigen::VectorXd& y) {
+  y.setZero(dictionary.rows());
   for (std::size_t k = 0; k < code.atoms.size(); ++k)
     y.noalias() += (code.levels[k] * step) * dictionary.col(code.atoms[k]);
   heights.resize(static_cast<std::size_t>(grid.samples()));
@@ -42,6 +48,7 @@ PatchReconstruction::PatchReconstruction(const CodecParameters& params,
 void PatchReconstruction::rebuild_patches(std::size_t begin, std::size_t end) {
   if (sampler_) throw Error(ErrorCode::Internal, "patches rebuilt after their sampling was prepared");
   const FrameQuantizer quantizer(params_.normal_bits, params_.angle_bits);
+  Eigen::VectorXd sum;
   for (std::size_t i = begin; i < end; ++i) {
     const SeedRecord& r = records_[i];
     DecodedPatch& p = patches_[i];
@@ -49,7 +56,7 @@ void PatchReconstruction::rebuild_patches(std::size_t begin, std::size_t end) {
     p.frame.origin = seed_position(r.cell, params_.seed_step, origin_);
     p.support = r.support;
     p.emits = !r.empty;
-    heights_from_code(dictionary_, grid_, r.code, params_.coefficient_step, p.heights);
+    heights_from_code(dictionary_, grid_, r.code, params_.coefficient_step, p.heights, sum);
   }
 }
 

@@ -94,6 +94,9 @@ class PatchReconstruction {
 // Decoded heights (unweighted) of a quantized code over the dictionary.
 void heights_from_code(const Eigen::MatrixXd& dictionary, const RadialGrid& grid,
                        const QuantizedCode& code, double step, std::vector<float>& heights);
+// The same, summing in `sum`, which a caller reuses from patch to patch.
+void heights_from_code(const Eigen::MatrixXd& dictionary, const RadialGrid& grid, const QuantizedCode& code,
+                       double step, std::vector<float>& heights, Eigen::VectorXd& sum);
 
 // How far a point may sit off a patch's surface and still be on it.
 double sheet_tolerance(const CodecParameters& params);
