@@ -314,7 +314,7 @@ CommandRunner add_compress_command(CLI::App& app) {
   a->atoms_opt = sub->add_option("--atoms", a->atoms, "Dictionary atoms (default 12 to 32, by the cloud's patch count)");
   a->sparsity_opt = sub->add_option("--sparsity", a->sparsity, "Most atoms per patch (default 8, or --atoms when fewer)");
   a->dictionary_bits_opt = sub->add_option("--dictionary-bits", a->dictionary_bits,
-      "Precision of the stored atoms' samples, 2..16 (default: 3 to 8, where the bytes it saves outweigh "
+      "Precision of the stored atoms' samples, 2..16 (default: 3 to 7, where the bytes it saves outweigh "
       "the error it adds)")->check(CLI::Range(2, 16));
   a->min_opt = sub->add_option("--min-neighbors", a->min_neighbors,
       "Fewest points within R for a seed (default bins^2/16)");
