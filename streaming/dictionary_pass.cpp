@@ -6,8 +6,7 @@
 #include <tbb/parallel_for.h>
 
 #include "engine/codec/analytic_atoms.hpp"
-#include "engine/codec/dictionary_precision.hpp"
-#include "engine/dictionary/ksvd.hpp"
+#include "engine/codec/dictionary_size.hpp"
 #include "engine/geometry/height_map_misfit.hpp"
 #include "engine/geometry/spacing_estimator.hpp"
 #include "error/error.hpp"
@@ -250,38 +249,46 @@ engine::EncodedDictionary DictionaryPass::learn(const engine::CodecParameters& p
                                              : 0;
   sample_seeds_ = sample_seeds;
   expected_patches_ = expected_patches;
-  const int atom_count = options_.codec.atoms ? params.atoms : engine::default_atom_count(expected_patches);
+  const int most_atoms = options_.codec.atoms ? params.atoms : engine::default_atom_count(expected_patches);
   // The analytic atoms come lowest degree first; a dictionary smaller than
   // their number starts from its share of them.
   const Eigen::MatrixXd analytic = engine::analytic_atoms(grid);
-  const Eigen::MatrixXd initial = analytic.leftCols(std::min<Eigen::Index>(analytic.cols(), atom_count));
-  engine::KsvdOptions ksvd;
-  ksvd.atoms = atom_count;
-  ksvd.sparsity = params.sparsity;
-  ksvd.iterations = options_.iterations;
-  ksvd.target_rms = params.omp_error;
-  ksvd.grow = options_.grow;
-  ksvd.max_atoms = atom_count;
-  ksvd.grow_target_rms = params.omp_error;
-  Eigen::MatrixXd atoms;
-  int bits = params.dictionary_bits;
-  if (signals.cols() > 0) {
-    // The sparse coding of the training patches, piece by piece, on the
-    // arena's threads.
-    engine::KsvdResult result = engine::learn_dictionary(signals, ksvd, &initial, parallel_pieces());
-    atoms = std::move(result.dictionary);
-    rms = result.rms;
-    if (atoms.cols() > 0 && !options_.codec.dictionary_bits)
-      bits = engine::choose_dictionary_bits({.atoms = atoms,
-                                             .codes = result.codes,
-                                             .bins = params.bins,
-                                             .patches = std::max(expected_patches, static_cast<double>(signals.cols())),
-                                             .coefficient_step = params.coefficient_step,
-                                             .target_error = params.target_error});
-  }
   // Too few patches to learn from: the analytic atoms alone.
-  if (atoms.cols() == 0) atoms = initial;
-  return engine::encode_dictionary(atoms, params.bins, bits);
+  if (signals.cols() == 0)
+    return engine::encode_dictionary(analytic.leftCols(std::min<Eigen::Index>(analytic.cols(), most_atoms)),
+                                     params.bins, params.dictionary_bits);
+  // Unless given, the count is the file's choice up to the default's where
+  // R grows with the error (past twice the noise) and the default is its
+  // least: there the patches fall with the error and the dictionary is a
+  // fixed cost. At the density's R the patches are as many as it gives,
+  // and where the default is larger they are many: the training error
+  // misjudges there what fewer atoms cost the direct layer and D2 (the
+  // generated city of bench/clouds-split.txt took 8 atoms at its default,
+  // for 1.6 % more bytes and 0.37 dB less; a generated 5 M city at 16 times
+  // its noise 12 of its 22, for 3.8 % more bytes and 0.13 dB more). A given
+  // sparsity is never cut by a smaller dictionary.
+  const bool chosen = !options_.codec.atoms && params.radius_growth.factor > 1 && most_atoms <= engine::kDefaultAtoms;
+  const std::vector<int> counts =
+      chosen ? engine::atom_count_candidates(most_atoms, options_.codec.sparsity.value_or(1))
+             : std::vector<int>{most_atoms};
+  // The sparse coding of the training patches, piece by piece, on the
+  // arena's threads.
+  engine::SizedDictionary sized = engine::learn_sized_dictionary(
+      {.signals = signals,
+       .analytic = analytic,
+       .bins = params.bins,
+       .patches = std::max(expected_patches, static_cast<double>(signals.cols())),
+       .coefficient_step = params.coefficient_step,
+       .dead_zone = params.dead_zone,
+       .omp_error = params.omp_error,
+       .target_error = params.target_error,
+       .sparsity = params.sparsity,
+       .dictionary_bits = options_.codec.dictionary_bits,
+       .iterations = options_.iterations,
+       .grow = options_.grow},
+      counts, parallel_pieces());
+  rms = sized.rms;
+  return std::move(sized.stored);
 }
 
 }  // namespace sspc::streaming

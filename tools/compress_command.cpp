@@ -311,7 +311,8 @@ CommandRunner add_compress_command(CLI::App& app) {
       "Guarantee: every input point within this distance of the output (points the patches miss "
       "are coded directly)");
   sub->add_option("--bins", a->job.codec.bins, "Radial bins per patch side (default 16)");
-  a->atoms_opt = sub->add_option("--atoms", a->atoms, "Dictionary atoms (default 12 to 32, by the cloud's patch count)");
+  a->atoms_opt = sub->add_option("--atoms", a->atoms, "Dictionary atoms (default: up to 12, or to 32 by the cloud's patch count; 4 to 12 where the bytes fewer "
+      "save outweigh the error they add)");
   a->sparsity_opt = sub->add_option("--sparsity", a->sparsity, "Most atoms per patch (default 8, or --atoms when fewer)");
   a->dictionary_bits_opt = sub->add_option("--dictionary-bits", a->dictionary_bits,
       "Precision of the stored atoms' samples, 2..16 (default: 3 to 8, where the bytes it saves outweigh "

@@ -5,6 +5,7 @@ add_library(sspc_engine STATIC
   coefficient_quantizer.cpp
   dictionary_codec.cpp
   dictionary_precision.cpp
+  dictionary_size.cpp
   tile_streams.cpp
   tile_header.cpp
   normal_predictor.cpp

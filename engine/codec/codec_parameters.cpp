@@ -103,7 +103,7 @@ CodecParameters derive_parameters(const SpacingEstimate& spacing,
                                           : std::max(4, static_cast<int>(samples / 16));
   p.seed_step = p.radius * kSeedStepPerRadius;
   // The fewest atoms default_atom_count gives; the dictionary pass sets
-  // the count for the cloud's size unless --atoms did.
+  // the count for the cloud's size and patches unless --atoms did.
   p.atoms = options.atoms ? *options.atoms : kDefaultAtoms;
   // A dictionary smaller than the default sparsity is used whole.
   p.sparsity = options.sparsity ? *options.sparsity : std::min(kDefaultSparsity, p.atoms);

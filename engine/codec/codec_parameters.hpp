@@ -116,8 +116,10 @@ double error_stopping_radius_growth(const SpacingEstimate& spacing, int bins);
 double most_radius_growth();
 double noise_multiple_stopping_radius_growth();
 
-// The dictionary size for a cloud expected to hold `expected_patches`
+// The largest dictionary for a cloud expected to hold `expected_patches`
 // patches: 12 up to 12,000 patches, one more per thousand, 32 from 32,000.
+// Unless --atoms is given, the dictionary pass may take fewer
+// (engine/codec/dictionary_size.hpp).
 int default_atom_count(double expected_patches);
 
 // The parameters of a tile whose patch radius is R * 2^(radius_scale / 2).

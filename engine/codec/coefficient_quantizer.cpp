@@ -30,4 +30,16 @@ SparseCode CoefficientQuantizer::dequantize(const QuantizedCode& q) const {
   return code;
 }
 
+QuantizedCode quantized_patch_code(const BatchOmp& omp, const Eigen::Ref<const Eigen::VectorXd>& y,
+                                   const OmpOptions& options, const CoefficientQuantizer& quantizer,
+                                   SparseCode& code, OmpWorkspace& workspace) {
+  omp.encode(y, options, code, workspace);
+  QuantizedCode q = quantizer.quantize(code);
+  if (q.atoms.size() < code.atoms.size() && !q.atoms.empty()) {
+    omp.encode_with_support(y, q.atoms, code, workspace);
+    q = quantizer.quantize(code);
+  }
+  return q;
+}
+
 }  // namespace sspc::engine

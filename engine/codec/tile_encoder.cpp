@@ -223,15 +223,7 @@ void TileEncoder::code_patches(const BatchOmp& omp, std::size_t begin, std::size
   SparseCode code;
   for (std::size_t i = begin; i < end; ++i) {
     if (records_[i].empty) continue;
-    const Eigen::VectorXd y = weighted_heights(i);
-    omp.encode(y, options, code, workspace);
-    QuantizedCode q = quantizer.quantize(code);
-    if (q.atoms.size() < code.atoms.size() && !q.atoms.empty()) {
-      // Atoms the dead zone removed: the survivors take up their share.
-      omp.encode_with_support(y, q.atoms, code, workspace);
-      q = quantizer.quantize(code);
-    }
-    records_[i].code = std::move(q);
+    records_[i].code = quantized_patch_code(omp, weighted_heights(i), options, quantizer, code, workspace);
   }
 }
 

@@ -210,6 +210,17 @@ void code_all(std::span<SeedRecord> records, const CodecParameters& params,
 
 }  // namespace
 
+std::size_t coefficient_stream_bytes(std::span<const QuantizedCode> codes, int atoms) {
+  RangeEncoder encoder;
+  Coder c{&encoder, nullptr};
+  CoefficientModels models(atoms);
+  for (const QuantizedCode& code : codes) {
+    QuantizedCode q = code;
+    models.code(c, q);
+  }
+  return encoder.finish().size();
+}
+
 int tile_stream_count(const CodecParameters& params) {
   return params.direct_step > 0 ? kTileStreamCount : kTileStreamCount - 1;
 }

@@ -115,6 +115,10 @@ struct EncodedTile {
 EncodedTile encode_tile_streams(const TileContent& content, const CodecParameters& params,
                                 const PieceRunner& run = {});
 
+// The bytes of a coefficient stream of these codes, in this order, over a
+// dictionary of `atoms` atoms: what a file would spend on them.
+std::size_t coefficient_stream_bytes(std::span<const QuantizedCode> codes, int atoms);
+
 // Throws Corrupted / Truncated / LimitExceeded naming `context` and the stream.
 TileContent decode_tile_streams(std::span<const std::uint8_t> payload, const CodecParameters& params,
                                 const std::string& context);

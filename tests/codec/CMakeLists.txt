@@ -3,6 +3,7 @@ sspc_add_test(sspc_codec_tests
     tile_streams_test.cpp
     dictionary_codec_test.cpp
     dictionary_precision_test.cpp
+    dictionary_size_test.cpp
     coefficient_quantizer_test.cpp
     codec_parameters_test.cpp
     radius_growth_test.cpp

@@ -13,6 +13,7 @@
 
 #include "engine/codec/codec_parameters.hpp"
 #include "engine/codec/dictionary_precision.hpp"
+#include "engine/codec/dictionary_size.hpp"
 #include "engine/metrics/cloud_metrics.hpp"
 #include "io/container_reader.hpp"
 #include "streaming/compressor.hpp"
@@ -299,4 +300,39 @@ TEST_CASE("the dictionary's precision is chosen unless given, and the file decod
     CAPTURE(m.d2_rmse);
     CHECK(m.d2_rmse <= r.params.direct_error);
   }
+}
+
+// The atom count is the dictionary pass's choice unless given: a given
+// count is stored whatever the error; otherwise the default's at the
+// noise, where R is the density's, and one of the counts tried, fewer, at
+// a large error.
+TEST_CASE("the atom count is chosen unless given, and the file decodes either way", "[streaming][tiled]") {
+  const TiledFixture f;
+  std::vector<int> chosen;
+  for (const double error : {kSigma, 32 * kSigma})
+    for (const std::optional<int> atoms : {std::optional<int>{}, std::optional<int>{10}}) {
+      CompressOptions o = f.options("atoms.sspc");
+      std::filesystem::remove(o.output);
+      o.codec.error = error;
+      o.codec.atoms = atoms;
+      const CompressionReport r = sspc::streaming::compress_file(o);
+      CAPTURE(error, atoms.value_or(0), r.params.atoms);
+      const std::vector<int> tried = sspc::engine::atom_count_candidates(sspc::engine::kDefaultAtoms, 1);
+      if (atoms)
+        CHECK(r.params.atoms == *atoms);
+      else {
+        CHECK(std::find(tried.begin(), tried.end(), r.params.atoms) != tried.end());
+        chosen.push_back(r.params.atoms);
+      }
+      const auto reader = sspc::io::ContainerReader::open_file(o.output);
+      const auto stored = reader.parameters();
+      CHECK(sspc::engine::parse_parameters({stored.begin(), stored.end()}).atoms == r.params.atoms);
+      const auto m = sspc::engine::compare_clouds(f.cloud.noisy, f.decode("atoms.sspc"));
+      CAPTURE(m.d2_rmse);
+      CHECK(m.d2_rmse <= r.params.direct_error);
+    }
+  CAPTURE(chosen);
+  REQUIRE(chosen.size() == 2);
+  CHECK(chosen[0] == sspc::engine::kDefaultAtoms);
+  CHECK(chosen[1] < chosen[0]);
 }
