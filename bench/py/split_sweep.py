@@ -5,6 +5,7 @@ defaults on both halves.
   split_sweep.py run --sspc BIN --out rows.csv [--half tuning|checking] [--only a,b]
   split_sweep.py report BEFORE.csv AFTER.csv
   split_sweep.py peers ROWS.csv [ROWS.csv ...] [--peers peers.csv]
+  split_sweep.py targets ROWS.csv [ROWS.csv ...] [--peers peers.csv]
 
 `run` measures, per cloud, the default, --error 4x and 8x the noise the
 default measured (the range near the noise floor), --error 16x, 32x and 64x
@@ -16,7 +17,12 @@ point count over the input's at every setting.
 `peers` prints, per cloud of the rows that peers.csv has G-PCC trisoup rows
 for, the lowest D2 PSNR sspc and trisoup reach and sspc's BD-rate on D2
 against G-PCC trisoup and octree over the range they share (rows of several
-files are pooled: a sweep and a run of extra settings)."""
+files are pooled: a sweep and a run of extra settings).
+`targets` prints, per cloud that peers.csv has, sspc's BD-rate against each
+peer the rate targets name: D2 against G-PCC octree near the noise floor and
+over the whole sweep, D2 against G-PCC trisoup and Draco, and D1 against
+G-PCC octree (over the range each pair shares; "—" with the reason where
+they share none)."""
 import argparse
 import csv
 import json
@@ -150,13 +156,48 @@ def report(args):
               f"{ratios(b)} → {ratios(a)} |")
 
 
-def read_peer_curves(path):
+def read_peer_curves(path, metric="d2_psnr"):
     curves = {}
     with open(path, encoding="utf-8") as f:
         for r in csv.DictReader(f):
             curves.setdefault(r["cloud"], {}).setdefault(r["codec"], []).append(
-                (float(r["bpp"]), float(r["d2_psnr"])))
+                (float(r["bpp"]), float(r[metric])))
     return curves
+
+
+def pooled_rows(paths):
+    rows = {}
+    for path in paths:
+        for key, cloud_rows in load(path).items():
+            rows.setdefault(key[1], {}).update({r["setting"]: r for r in cloud_rows})
+    return rows
+
+
+def sspc_curve(rows, metric, near_floor=False):
+    return [(8 * float(r["bytes"]) / int(r["points_in"]), float(r[metric])) for r in rows.values()
+            if not near_floor or r["setting"] in NEAR_FLOOR]
+
+
+def bd_cell(ours, theirs):
+    if not theirs:
+        return "no rows"
+    result = bdrate.bd_rate(ours, theirs)
+    return percent(result) if result.percent is not None else f"— ({result.reason})"
+
+
+def targets(args):
+    rows = pooled_rows(args.rows)
+    d2, d1 = read_peer_curves(args.peers), read_peer_curves(args.peers, "d1_psnr")
+    print("| cloud | D2 vs G-PCC octree, near floor | D2 vs G-PCC octree, whole sweep | D2 vs G-PCC trisoup | "
+          "D2 vs Draco | D1 vs G-PCC octree |")
+    print("|---|---:|---:|---:|---:|---:|")
+    for cloud in sorted(c for c in rows if c in d2):
+        cells = [bd_cell(sspc_curve(rows[cloud], "d2_psnr", True), d2[cloud].get("gpcc_octree")),
+                 bd_cell(sspc_curve(rows[cloud], "d2_psnr"), d2[cloud].get("gpcc_octree")),
+                 bd_cell(sspc_curve(rows[cloud], "d2_psnr"), d2[cloud].get("gpcc_trisoup")),
+                 bd_cell(sspc_curve(rows[cloud], "d2_psnr"), d2[cloud].get("draco")),
+                 bd_cell(sspc_curve(rows[cloud], "d1_psnr"), d1[cloud].get("gpcc_octree"))]
+        print(f"| {cloud} | " + " | ".join(cells) + " |")
 
 
 def peers(args):
@@ -198,8 +239,11 @@ def main():
     q = sub.add_parser("peers")
     q.add_argument("rows", nargs="+")
     q.add_argument("--peers", default=os.path.join(SOURCE, "..", "shared", "peers", "peers.csv"))
+    t = sub.add_parser("targets")
+    t.add_argument("rows", nargs="+")
+    t.add_argument("--peers", default=os.path.join(SOURCE, "..", "shared", "peers", "peers.csv"))
     args = parser.parse_args()
-    {"run": sweep, "report": report, "peers": peers}[args.command](args)
+    {"run": sweep, "report": report, "peers": peers, "targets": targets}[args.command](args)
 
 
 if __name__ == "__main__":
