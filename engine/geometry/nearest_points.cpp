@@ -32,7 +32,7 @@ NearestPoints::NearestPoints(std::span<const double> xyz, const PointHashGrid& g
     : grid_(grid),
       own_tree_(std::make_unique<LazyKdTree>(xyz)),
       tree_(*own_tree_),
-      budget_(static_cast<double>(grid.size())) {}
+      budget_(tree_budget(grid)) {}
 
 NearestPoints::NearestPoints(const PointHashGrid& grid, LazyKdTree& tree, double budget)
     : grid_(grid), tree_(tree), budget_(budget) {}
@@ -40,9 +40,8 @@ NearestPoints::NearestPoints(const PointHashGrid& grid, LazyKdTree& tree, double
 std::size_t NearestPoints::search(const double* query, std::size_t k, std::uint32_t* indices,
                                   double* squared_distances) {
   if (k == 0) return 0;
-  // Once the grid's searches have cost as much as reading every point, a
-  // tree would have cost less: about as much as reading each point a few
-  // times.
+  // Once the grid's searches have cost the budget, a tree would have cost
+  // less.
   const bool grid_pays = !use_tree_ && grid_cost_ <= budget_;
   // With k points within a reach, the k nearest are all within it.
   for (double reach = kFirstReach; grid_pays && reach <= kLastReach && grid_.size() >= k; reach *= kReachGrowth) {

@@ -35,8 +35,16 @@ class LazyKdTree {
 
 class NearestPoints {
  public:
+  // What the grid's searches may cost, in points read, before a tree
+  // would have cost less: a tree's build costs about as much as reading
+  // every point a few dozen times (the merged bunny scan's, 362,272 points:
+  // 42 ms of CPU, a tenth of its encode), so the grid answers until it has
+  // read them all 16 times. One point far from the rest, whose search
+  // reads every point once, then no longer decides.
+  static double tree_budget(const PointHashGrid& grid) { return 16.0 * static_cast<double>(grid.size()); }
+
   // xyz: the grid's points, 3*N doubles; both must outlive this. The grid
-  // answers until its searches have cost as much as reading every point.
+  // answers until its searches have cost tree_budget(grid).
   NearestPoints(std::span<const double> xyz, const PointHashGrid& grid);
   // The same over a shared tree, the grid answering until its searches have
   // cost `budget` points read.

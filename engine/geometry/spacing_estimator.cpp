@@ -139,10 +139,10 @@ SpacingSamples sample_spacing(std::span<const double> xyz, const PointHashGrid& 
   std::vector<SpacingSamples> parts(pieces.count());
   LazyKdTree tree(xyz);
   run_pieces(run, pieces.count(), [&](std::size_t p) {
-    // The tree pays once one piece's searches have cost as much as reading
-    // every point: a share of that for each would build it for a cloud
-    // whose grid answers a few pieces slowly, and it costs several grids.
-    NearestPoints nearest(grid, tree, static_cast<double>(grid.size()));
+    // The tree pays once one piece's searches have cost the budget: a
+    // share of it for each would build it for a cloud whose grid answers a
+    // few pieces slowly, and it costs several grids.
+    NearestPoints nearest(grid, tree, NearestPoints::tree_budget(grid));
     const NearestSearch search = [&](const double* q, std::size_t k, std::uint32_t* indices, double* d_sq) {
       return nearest.search(q, k, indices, d_sq);
     };

@@ -77,6 +77,25 @@ TEST_CASE("a point far from the rest makes the tree, and the answers stay exact"
   CHECK(nearest.built_tree());
 }
 
+TEST_CASE("one point a few hundred cells' reach from the rest is answered by the grid", "[geometry][nearest]") {
+  // Its search reads about 40,000 cells, more than the cloud's 22,000
+  // points, and less than the tree would cost.
+  CloudRng rng(34);
+  std::vector<double> xyz = sheet(20000, rng);
+  xyz.insert(xyz.end(), {1.5, 0.5, 0.0});  // 0.5 from the sheet: within 16 cells of 0.04
+  const PointHashGrid grid(xyz, 0.02);
+  NearestPoints nearest(xyz, grid);
+  const std::size_t far = xyz.size() / 3 - 1;
+  std::vector<std::uint32_t> got(6);
+  std::vector<double> got_sq(6);
+  REQUIRE(nearest.search(&xyz[3 * far], 6, got.data(), got_sq.data()) == 6);
+  CHECK(got[0] == far);
+  CHECK(got_sq[1] >= 0.25);
+  CHECK_FALSE(nearest.built_tree());
+  check_against_tree(nearest, xyz, 17, 100);
+  CHECK_FALSE(nearest.built_tree());
+}
+
 TEST_CASE("equal distances come in index order from the grid", "[geometry][nearest]") {
   // A lattice of step 1: a point's 6 face neighbours are all 1 away.
   std::vector<double> xyz;
