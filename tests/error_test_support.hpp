@@ -1,7 +1,8 @@
 #pragma once
 // Shared by every test that checks a refusal: sspc::ErrorCode printed by
-// its name in Catch's messages, and an assertion that a call throws
-// sspc::Error with a given code and a message naming what failed.
+// its name in Catch's messages, the code a call throws, and an assertion
+// that a call throws sspc::Error with a given code and a message naming
+// what failed.
 #include <catch2/catch.hpp>
 #include <string>
 #include <string_view>
@@ -16,6 +17,20 @@ struct StringMaker<sspc::ErrorCode> {
 }  // namespace Catch
 
 namespace sspc::test {
+
+// Runs action; returns the code of the sspc::Error it throws (its message
+// kept for the report of a later failure). When it throws nothing the test
+// fails; other exceptions propagate and fail it too.
+inline ErrorCode code_of(auto&& action) {
+  try {
+    action();
+  } catch (const Error& e) {
+    UNSCOPED_INFO("message: " << e.what());
+    return e.code();
+  }
+  FAIL("no sspc::Error was thrown");
+  return ErrorCode::Internal;
+}
 
 // Runs f and requires that it throws sspc::Error with `code` and a message
 // containing `fragment`.

@@ -222,21 +222,21 @@ TEST_CASE("progress reaches every stage, and a callback returning false cancels 
 
 TEST_CASE("errors come as sspc::Error with the cause's code", "[api]") {
   ScratchDir dir("api-errors");
-  CHECK(error_code_of([&] { Container c(dir.file("missing.sspc")); }) == ErrorCode::Io);
+  CHECK(code_of([&] { Container c(dir.file("missing.sspc")); }) == ErrorCode::Io);
   write_file(dir.file("junk.sspc"), std::string(4096, 'x'));
-  CHECK(error_code_of([&] { Container c(dir.file("junk.sspc")); }) == ErrorCode::Corrupted);
+  CHECK(code_of([&] { Container c(dir.file("junk.sspc")); }) == ErrorCode::Corrupted);
   const std::vector<std::uint8_t> junk(300, 7);
-  CHECK(error_code_of([&] { decompress(std::span<const std::uint8_t>(junk)); }) == ErrorCode::Corrupted);
+  CHECK(code_of([&] { decompress(std::span<const std::uint8_t>(junk)); }) == ErrorCode::Corrupted);
 
   compress(sample().view(), dir.file("a.sspc"), small_tiles());
   const Container c(dir.file("a.sspc"));
-  CHECK(error_code_of([&] { c.decode_tiles({c.tiles().size()}); }) == ErrorCode::InvalidArgument);
+  CHECK(code_of([&] { c.decode_tiles({c.tiles().size()}); }) == ErrorCode::InvalidArgument);
   DecodeRequest missing;
   missing.attributes = std::vector<std::string>{"red"};
-  CHECK(error_code_of([&] { c.decode(missing); }) == ErrorCode::InvalidArgument);
+  CHECK(code_of([&] { c.decode(missing); }) == ErrorCode::InvalidArgument);
   PointsView bad = sample().view();
   bad.attributes.push_back(bad.attributes[0]);  // the same name twice
-  CHECK(error_code_of([&] { compress(bad); }) == ErrorCode::InvalidArgument);
+  CHECK(code_of([&] { compress(bad); }) == ErrorCode::InvalidArgument);
 }
 
 }  // namespace sspc::test

@@ -9,7 +9,7 @@
 #include "engine/attributes/attribute_coder.hpp"
 #include "error/error.hpp"
 #include "tests/attributes/attribute_test_support.hpp"
-#include "tests/coding/error_code_of.hpp"
+#include "tests/error_test_support.hpp"
 
 using sspc::ErrorCode;
 using sspc::engine::AttributeCoding;

@@ -10,7 +10,7 @@
 #include "engine/attributes/attribute_coder.hpp"
 #include "engine/attributes/coding_order.hpp"
 #include "error/error.hpp"
-#include "tests/coding/error_code_of.hpp"
+#include "tests/error_test_support.hpp"
 
 using sspc::engine::AttributeCoding;
 using sspc::engine::AttributeKind;

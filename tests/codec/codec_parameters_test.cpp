@@ -45,7 +45,7 @@ CodecParameters without_spacing(CodecParameters p) {
 }
 
 ErrorCode parse_code(const std::vector<std::uint8_t>& bytes) {
-  return sspc::test::error_code_of([&] { parse_parameters(bytes); });
+  return sspc::test::code_of([&] { parse_parameters(bytes); });
 }
 
 }  // namespace
@@ -171,12 +171,12 @@ TEST_CASE("derived parameters fill the direct points and store the input's spaci
   // A mode this build does not know.
   std::vector<std::uint8_t> unknown_mode = spp5;
   unknown_mode.back() = 3;
-  CHECK(sspc::test::error_code_of([&] { parse_parameters(unknown_mode); }) == sspc::ErrorCode::VersionUnsupported);
+  CHECK(sspc::test::code_of([&] { parse_parameters(unknown_mode); }) == sspc::ErrorCode::VersionUnsupported);
   // A spacing that is not positive and finite, or a blob that ends early, is corrupt.
   for (const double bad : {0.0, -1.0, std::numeric_limits<double>::infinity(), std::nan("")}) {
     std::vector<std::uint8_t> b = bytes;
     std::memcpy(b.data() + spp5.size(), &bad, 8);
-    CHECK(sspc::test::error_code_of([&] { parse_parameters(b); }) == sspc::ErrorCode::Corrupted);
+    CHECK(sspc::test::code_of([&] { parse_parameters(b); }) == sspc::ErrorCode::Corrupted);
   }
   std::vector<std::uint8_t> short_blob(bytes.begin(), bytes.end() - 1);
   CHECK_THROWS_AS(parse_parameters(short_blob), sspc::Error);
@@ -190,11 +190,11 @@ TEST_CASE("derived parameters fill the direct points and store the input's spaci
   }
   std::vector<std::uint8_t> bad_rule = bytes;
   bad_rule[spp5.size() + 8] = 3;
-  CHECK(sspc::test::error_code_of([&] { parse_parameters(bad_rule); }) == sspc::ErrorCode::Corrupted);
+  CHECK(sspc::test::code_of([&] { parse_parameters(bad_rule); }) == sspc::ErrorCode::Corrupted);
   std::vector<std::uint8_t> bad_factor = bytes;
   const double half = 0.5;
   std::memcpy(bad_factor.data() + spp5.size() + 9, &half, 8);
-  CHECK(sspc::test::error_code_of([&] { parse_parameters(bad_factor); }) == sspc::ErrorCode::Corrupted);
+  CHECK(sspc::test::code_of([&] { parse_parameters(bad_factor); }) == sspc::ErrorCode::Corrupted);
   // Filled direct points need a direct layer with sweeps, and resampled points.
   CodecParameters kept = p;
   kept.kept_points = true;
@@ -240,7 +240,7 @@ TEST_CASE("a tile's radius scale goes toward its own density in half octaves, wi
   CHECK(scaled.radius == 2 * R);
   CHECK(scaled.seed_step == p.seed_step);
   CHECK(scaled.target_error == p.target_error);
-  CHECK(sspc::test::error_code_of([&] { sspc::engine::tile_parameters(p, -3); }) ==
+  CHECK(sspc::test::code_of([&] { sspc::engine::tile_parameters(p, -3); }) ==
         ErrorCode::InvalidArgument);  // R / 2^1.5 is below the seed step R / 2
 }
 
@@ -253,7 +253,7 @@ TEST_CASE("a noise-free cloud still gets a positive error target", "[codec][para
 
 TEST_CASE("unusable options are invalid arguments", "[codec][parameters]") {
   auto code = [](const SpacingEstimate& s, const CodecOptions& o) {
-    return sspc::test::error_code_of([&] { derive_parameters(s, o); });
+    return sspc::test::code_of([&] { derive_parameters(s, o); });
   };
   const SpacingEstimate s = grid_spacing();
   CodecOptions o;
@@ -302,7 +302,7 @@ TEST_CASE("validate_parameters names each out-of-range field", "[codec][paramete
     CodecParameters p = good;
     breakers[k](p);
     INFO("breaker " << k);
-    CHECK(sspc::test::error_code_of([&] { validate_parameters(p); }) == ErrorCode::InvalidArgument);
+    CHECK(sspc::test::code_of([&] { validate_parameters(p); }) == ErrorCode::InvalidArgument);
   }
 }
 

@@ -106,21 +106,6 @@ inline std::vector<double> read_ply_points(const std::string& path) {
   return io::read_all(*reader).xyz;
 }
 
-// Runs f; returns the code of the sspc::Error it throws. When it throws
-// nothing the test fails and Internal is returned; other exceptions
-// propagate and fail the test too.
-template <class F>
-ErrorCode error_code_of(F&& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    UNSCOPED_INFO("message: " << e.what());
-    return e.code();
-  }
-  FAIL_CHECK("no sspc::Error was thrown");
-  return ErrorCode::Internal;
-}
-
 // A generated surface sample, with and without its noise.
 struct NoisyCloud {
   std::vector<double> clean;  // points on the surface

@@ -89,7 +89,7 @@ TEST_CASE("the analytic atoms survive the dictionary codec", "[codec][dictionary
 TEST_CASE("a blob with more atoms than allowed is rejected", "[codec][dictionary_codec]") {
   CloudRng rng(83);
   const EncodedDictionary enc = encode_dictionary(smooth_atoms(8, 10, rng), 8, 7);
-  CHECK(sspc::test::error_code_of([&] { decode_dictionary(enc.bytes, 8, 7, 9); }) ==
+  CHECK(sspc::test::code_of([&] { decode_dictionary(enc.bytes, 8, 7, 9); }) ==
         ErrorCode::LimitExceeded);
 }
 
@@ -97,7 +97,7 @@ TEST_CASE("damaged dictionary blobs raise decoding errors", "[codec][dictionary_
   CloudRng rng(84);
   const EncodedDictionary enc = encode_dictionary(smooth_atoms(8, 6, rng), 8, 7);
   auto code = [&](const std::vector<std::uint8_t>& bytes) {
-    return sspc::test::error_code_of([&] { decode_dictionary(bytes, 8, 7, 64); });
+    return sspc::test::code_of([&] { decode_dictionary(bytes, 8, 7, 64); });
   };
   CHECK(code({}) == ErrorCode::Truncated);
   CHECK(code({0x00}) == ErrorCode::Corrupted);  // zero atoms
@@ -123,7 +123,7 @@ TEST_CASE("damaged dictionary blobs raise decoding errors", "[codec][dictionary_
   CHECK(decoded * 20 < enc.bytes.size());
   // Decoded with the wrong geometry, the content cannot match the length.
   const ErrorCode wrong_bins =
-      sspc::test::error_code_of([&] { decode_dictionary(enc.bytes, 16, 7, 64); });
+      sspc::test::code_of([&] { decode_dictionary(enc.bytes, 16, 7, 64); });
   CHECK((wrong_bins == ErrorCode::Truncated || wrong_bins == ErrorCode::Corrupted));
 }
 

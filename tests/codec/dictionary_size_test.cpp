@@ -176,16 +176,16 @@ TEST_CASE("inconsistent training sets and counts are refused", "[codec][dictiona
   const Eigen::MatrixXd signals = smooth_patches(20, 0.002, 16);
   const std::vector<int> counts{4, 6};
   const Eigen::MatrixXd short_rows = signals.topRows(100);
-  CHECK(sspc::test::error_code_of([&] { learn_sized_dictionary(input_for(short_rows, 20, 0.05), counts); }) ==
+  CHECK(sspc::test::code_of([&] { learn_sized_dictionary(input_for(short_rows, 20, 0.05), counts); }) ==
         ErrorCode::InvalidArgument);
   const Eigen::MatrixXd none(grid().samples(), 0);
-  CHECK(sspc::test::error_code_of([&] { learn_sized_dictionary(input_for(none, 20, 0.05), counts); }) ==
+  CHECK(sspc::test::code_of([&] { learn_sized_dictionary(input_for(none, 20, 0.05), counts); }) ==
         ErrorCode::InvalidArgument);
   const std::vector<int> empty, descending{6, 4}, zero{0, 4};
   for (const auto* bad : {&empty, &descending, &zero})
-    CHECK(sspc::test::error_code_of([&] { learn_sized_dictionary(input_for(signals, 20, 0.05), *bad); }) ==
+    CHECK(sspc::test::code_of([&] { learn_sized_dictionary(input_for(signals, 20, 0.05), *bad); }) ==
           ErrorCode::InvalidArgument);
   const auto misfit = sspc::engine::encode_dictionary(analytic().topRows(64), 8, 7);
-  CHECK(sspc::test::error_code_of([&] { sspc::engine::dictionary_cost(input_for(signals, 20, 0.05), misfit); }) ==
+  CHECK(sspc::test::code_of([&] { sspc::engine::dictionary_cost(input_for(signals, 20, 0.05), misfit); }) ==
         ErrorCode::InvalidArgument);
 }

@@ -90,7 +90,7 @@ TEST_CASE("the direct head carries the filled count only where the parameters sa
   CodecParameters plain = p;
   plain.direct_point_fill = false;
   sspc::engine::ByteWriter w;
-  CHECK(sspc::test::error_code_of([&] {
+  CHECK(sspc::test::code_of([&] {
           sspc::engine::write_direct_head(w, DirectHead{9, DirectForm::Cells, 9, {{1, 1, 1}, 5}, 3}, plain);
         }) == sspc::ErrorCode::Internal);
 }

@@ -43,7 +43,7 @@ ErrorCode head_error(const std::vector<std::uint64_t>& varints, const CodecParam
   ByteWriter w;
   for (const std::uint64_t v : varints) w.write_varint(v);
   const std::vector<std::uint8_t> bytes = w.take();
-  return sspc::test::error_code_of([&] {
+  return sspc::test::code_of([&] {
     ByteReader r(bytes, "test head");
     sspc::engine::read_direct_head(r, p);
   });

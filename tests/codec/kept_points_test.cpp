@@ -128,7 +128,7 @@ TEST_CASE("cut or damaged kept payloads are refused, never decoded past their co
     const auto bytes = sspc::engine::encode_kept_points(p, h, xyz, order).streams;
     for (std::size_t cut = 0; cut < bytes.size(); ++cut) {
       const std::vector<std::uint8_t> part(bytes.begin(), bytes.begin() + static_cast<std::ptrdiff_t>(cut));
-      const ErrorCode e = sspc::test::error_code_of([&] { sspc::engine::decode_kept_points(part, "cut"); });
+      const ErrorCode e = sspc::test::code_of([&] { sspc::engine::decode_kept_points(part, "cut"); });
       INFO("cut at " << cut);
       // A size past what is left is LimitExceeded, as in every payload head.
       CHECK((e == ErrorCode::Truncated || e == ErrorCode::Corrupted || e == ErrorCode::LimitExceeded));
@@ -151,7 +151,7 @@ TEST_CASE("cut or damaged kept payloads are refused, never decoded past their co
 
 TEST_CASE("an unknown point order is refused", "[codec][kept]") {
   const std::vector<std::uint8_t> bytes{3, 2, 0, 0, 0, 0};
-  CHECK(sspc::test::error_code_of([&] { sspc::engine::decode_kept_points(bytes, "t"); }) == ErrorCode::Corrupted);
+  CHECK(sspc::test::code_of([&] { sspc::engine::decode_kept_points(bytes, "t"); }) == ErrorCode::Corrupted);
 }
 
 TEST_CASE("kept-point parameters round-trip as SPP5; an unknown point mode is refused", "[codec][kept]") {
@@ -163,7 +163,7 @@ TEST_CASE("kept-point parameters round-trip as SPP5; an unknown point mode is re
   CHECK(back.kept_points);
   CHECK(back.direct_step == p.direct_step);
   bytes.back() = 3;  // mode 2 is resampled points with filled direct points
-  CHECK(sspc::test::error_code_of([&] { sspc::engine::parse_parameters(bytes); }) == ErrorCode::VersionUnsupported);
+  CHECK(sspc::test::code_of([&] { sspc::engine::parse_parameters(bytes); }) == ErrorCode::VersionUnsupported);
   CodecParameters unbound = p;
   unbound.error_bound = false;
   CHECK_THROWS_AS(sspc::engine::validate_parameters(unbound), sspc::Error);

@@ -264,7 +264,7 @@ TEST_CASE("a tilted sweep whose tilt is out of bounds, zero or not finite is cor
   enc.encode_raw_bits(std::bit_cast<std::uint64_t>(1e300), 64);
   const std::vector<std::uint8_t> bytes = enc.finish();
   RangeDecoder dec(bytes, "test sweep");
-  CHECK(sspc::test::error_code_of([&] { decode_sensor_sweep(dec, 1, 0.01, true); }) == ErrorCode::Corrupted);
+  CHECK(sspc::test::code_of([&] { decode_sensor_sweep(dec, 1, 0.01, true); }) == ErrorCode::Corrupted);
 }
 
 TEST_CASE("a subset's sweep codes the same bytes as its points copied out", "[codec][sensor_sweep]") {

@@ -233,11 +233,11 @@ TEST_CASE("decoded tile points lie on the coded surface", "[codec][tile]") {
 TEST_CASE("a dictionary of the wrong shape is refused", "[codec][tile]") {
   const Encoded e = encode(bowl());
   const Eigen::MatrixXd fewer = e.dictionary.leftCols(e.dictionary.cols() - 1);
-  CHECK(sspc::test::error_code_of([&] {
+  CHECK(sspc::test::code_of([&] {
           TileDecoder(e.params, fewer, e.payload, "t");
         }) == sspc::ErrorCode::Corrupted);
   const Eigen::MatrixXd shorter = e.dictionary.topRows(e.dictionary.rows() - 1);
-  CHECK(sspc::test::error_code_of([&] {
+  CHECK(sspc::test::code_of([&] {
           TileDecoder(e.params, shorter, e.payload, "t");
         }) == sspc::ErrorCode::Corrupted);
 }
@@ -272,7 +272,7 @@ TEST_CASE("a payload asking for more points than a tile may hold is refused", "[
   const sspc::engine::RadialGrid grid(p.bins, p.radius);
   Eigen::MatrixXd dictionary = Eigen::MatrixXd::Zero(grid.samples(), p.atoms);
   dictionary.topRows(1).setOnes();
-  CHECK(sspc::test::error_code_of([&] {
+  CHECK(sspc::test::code_of([&] {
           TileDecoder decoder(p, dictionary, payload, "dense tile");
         }) == sspc::ErrorCode::LimitExceeded);
   // 4000 of them stay within the limit.

@@ -45,20 +45,20 @@ TEST_CASE("tile heads of both layouts round-trip; version 4 adds one byte", "[co
 TEST_CASE("tile heads refuse scales out of range and layouts that cannot hold them", "[codec][tile_header]") {
   TileHeader h = kHeader;
   h.radius_scale = 1;
-  CHECK(sspc::test::error_code_of([&] { written(h, TileHeaderLayout::Fixed); }) == ErrorCode::InvalidArgument);
+  CHECK(sspc::test::code_of([&] { written(h, TileHeaderLayout::Fixed); }) == ErrorCode::InvalidArgument);
   h.radius_scale = 7;
-  CHECK(sspc::test::error_code_of([&] { written(h, TileHeaderLayout::WithRadiusScale); }) ==
+  CHECK(sspc::test::code_of([&] { written(h, TileHeaderLayout::WithRadiusScale); }) ==
         ErrorCode::InvalidArgument);
   auto bytes = written(kHeader, TileHeaderLayout::WithRadiusScale);
   for (std::uint8_t bad : {std::uint8_t{7}, std::uint8_t{0xF9}, std::uint8_t{0x80}, std::uint8_t{0x7F}}) {
     bytes.back() = bad;
-    CHECK(sspc::test::error_code_of([&] { read_back(bytes, TileHeaderLayout::WithRadiusScale); }) ==
+    CHECK(sspc::test::code_of([&] { read_back(bytes, TileHeaderLayout::WithRadiusScale); }) ==
           ErrorCode::Corrupted);
   }
   bytes.pop_back();
-  CHECK(sspc::test::error_code_of([&] { read_back(bytes, TileHeaderLayout::WithRadiusScale); }) ==
+  CHECK(sspc::test::code_of([&] { read_back(bytes, TileHeaderLayout::WithRadiusScale); }) ==
         ErrorCode::Truncated);
-  CHECK(sspc::test::error_code_of([&] {
+  CHECK(sspc::test::code_of([&] {
           sspc::engine::tile_streams_part(bytes, TileHeaderLayout::WithRadiusScale, "tile 3");
         }) == ErrorCode::Truncated);
   CHECK(sspc::engine::tile_streams_part(bytes, TileHeaderLayout::Fixed, "tile 3").empty());

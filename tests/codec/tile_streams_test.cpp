@@ -267,14 +267,14 @@ TEST_CASE("a byte after the last stream is rejected as corrupted", "[codec][tile
   const CodecParameters p = sspc::test::test_parameters();
   auto payload = encode_tile_streams(content(sspc::test::random_records(10, p, rng)), p).payload;
   payload.push_back(0);
-  CHECK(sspc::test::error_code_of([&] { decode_tile_streams(payload, p, "t"); }) ==
+  CHECK(sspc::test::code_of([&] { decode_tile_streams(payload, p, "t"); }) ==
         ErrorCode::Corrupted);
 }
 
 TEST_CASE("declared counts and sizes are checked before use", "[codec][tile_streams]") {
   const CodecParameters p = sspc::test::test_parameters();
   auto code = [&](const std::vector<std::uint8_t>& bytes) {
-    return sspc::test::error_code_of([&] { decode_tile_streams(bytes, p, "t"); });
+    return sspc::test::code_of([&] { decode_tile_streams(bytes, p, "t"); });
   };
   CHECK(code({}) == ErrorCode::Truncated);
   // More seeds than a tile may hold.
@@ -301,7 +301,7 @@ TEST_CASE("declared counts and sizes are checked before use", "[codec][tile_stre
 
 TEST_CASE("stream sizes are read from the head alone", "[codec][tile_streams]") {
   const CodecParameters p = sspc::test::test_parameters();
-  CHECK(sspc::test::error_code_of([&] { sspc::engine::tile_stream_head({}, p, "t"); }) ==
+  CHECK(sspc::test::code_of([&] { sspc::engine::tile_stream_head({}, p, "t"); }) ==
         ErrorCode::Truncated);
   const auto bytes = head(7, {1, 2, 3, 4, 5, 6}, {9, 100, 200, 300, 5});
   const auto h = sspc::engine::tile_stream_head(bytes, p, "t");

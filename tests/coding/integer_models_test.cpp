@@ -6,7 +6,7 @@
 
 #include "engine/coding/integer_models.hpp"
 #include "error/error.hpp"
-#include "error_code_of.hpp"
+#include "tests/error_test_support.hpp"
 #include "test_random.hpp"
 
 using sspc::Error;

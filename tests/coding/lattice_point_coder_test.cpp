@@ -8,7 +8,7 @@
 #include "engine/coding/lattice_point_coder.hpp"
 #include "engine/geometry/morton.hpp"
 #include "error/error.hpp"
-#include "error_code_of.hpp"
+#include "tests/error_test_support.hpp"
 #include "test_random.hpp"
 
 using sspc::Error;

@@ -6,6 +6,7 @@
 
 #include "engine/coding/range_coder.hpp"
 #include "error/error.hpp"
+#include "tests/error_test_support.hpp"
 #include "test_random.hpp"
 
 using sspc::Error;
@@ -327,14 +328,7 @@ TEST_CASE("raw bits round-trip at every width", "[range_coder]") {
 
 TEST_CASE("raw bits that do not fit are InvalidArgument", "[range_coder]") {
   RangeEncoder enc;
-  auto code_of = [](auto&& f) {
-    try {
-      f();
-    } catch (const Error& e) {
-      return e.code();
-    }
-    return ErrorCode::Internal;
-  };
+  using sspc::test::code_of;
   CHECK(code_of([&] { enc.encode_raw_bits(4, 2); }) == ErrorCode::InvalidArgument);
   CHECK(code_of([&] { enc.encode_raw_bits(0, 65); }) == ErrorCode::InvalidArgument);
   CHECK(code_of([&] { enc.encode_raw_bits(0, -1); }) == ErrorCode::InvalidArgument);

@@ -6,6 +6,7 @@
 #include "error/error.hpp"
 #include "tests/backwards_runner.hpp"
 #include "tests/dictionary/dictionary_test_support.hpp"
+#include "tests/error_test_support.hpp"
 
 namespace {
 
@@ -14,15 +15,7 @@ using sspc::engine::SparseCode;
 using sspc::engine::Xoshiro256;
 namespace t = sspc::engine::testing;
 
-ErrorCode code_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const sspc::Error& e) {
-    return e.code();
-  }
-  FAIL("no sspc::Error thrown");
-  return ErrorCode::Internal;
-}
+using sspc::test::code_of;
 
 // Random codes with 1..max_support distinct atoms and values in [-1, 1).
 std::vector<SparseCode> random_codes(Eigen::Index n, int d, int max_support, Xoshiro256& rng) {

@@ -8,6 +8,7 @@
 #include "engine/dictionary/batch_omp.hpp"
 #include "error/error.hpp"
 #include "tests/dictionary/dictionary_test_support.hpp"
+#include "tests/error_test_support.hpp"
 
 namespace {
 
@@ -18,15 +19,7 @@ using sspc::engine::SparseCode;
 using sspc::engine::Xoshiro256;
 namespace t = sspc::engine::testing;
 
-ErrorCode code_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const sspc::Error& e) {
-    return e.code();
-  }
-  FAIL("no sspc::Error thrown");
-  return ErrorCode::Internal;
-}
+using sspc::test::code_of;
 
 // Textbook OMP with explicit residual vectors and a QR refit at each step.
 std::vector<int> naive_omp_support(const Eigen::MatrixXd& dictionary, const Eigen::VectorXd& y,

@@ -10,6 +10,7 @@
 #include "error/error.hpp"
 #include "tests/backwards_runner.hpp"
 #include "tests/dictionary/dictionary_test_support.hpp"
+#include "tests/error_test_support.hpp"
 
 namespace {
 
@@ -20,15 +21,7 @@ using sspc::engine::SparseCode;
 using sspc::engine::Xoshiro256;
 namespace t = sspc::engine::testing;
 
-ErrorCode code_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const sspc::Error& e) {
-    return e.code();
-  }
-  FAIL("no sspc::Error thrown");
-  return ErrorCode::Internal;
-}
+using sspc::test::code_of;
 
 // Bit-identical dictionaries, histories and codes.
 void check_same_result(const KsvdResult& a, const KsvdResult& b) {

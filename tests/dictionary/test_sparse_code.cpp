@@ -3,6 +3,7 @@
 #include "engine/dictionary/sparse_code.hpp"
 #include "error/error.hpp"
 #include "tests/dictionary/dictionary_test_support.hpp"
+#include "tests/error_test_support.hpp"
 
 namespace {
 
@@ -11,15 +12,7 @@ using sspc::engine::SparseCode;
 using sspc::engine::Xoshiro256;
 namespace t = sspc::engine::testing;
 
-ErrorCode code_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const sspc::Error& e) {
-    return e.code();
-  }
-  FAIL("no sspc::Error thrown");
-  return ErrorCode::Internal;
-}
+using sspc::test::code_of;
 
 }  // namespace
 

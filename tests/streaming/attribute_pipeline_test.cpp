@@ -139,7 +139,7 @@ TEST_CASE("attributes: a decode without them reads none of their bytes", "[strea
   const PointBlock without = f.decode("b.sspc", none);
   CHECK(!without.attributes.has_fields());
   CHECK(without.xyz == with.xyz);
-  CHECK(sspc::test::error_code_of([&] { f.decode("b.sspc"); }) == sspc::ErrorCode::ChecksumMismatch);
+  CHECK(sspc::test::code_of([&] { f.decode("b.sspc"); }) == sspc::ErrorCode::ChecksumMismatch);
   DecompressOptions intensity;
   intensity.attributes = std::vector<std::string>{"intensity"};
   const PointBlock one = f.decode("a.sspc", intensity);

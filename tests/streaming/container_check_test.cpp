@@ -81,7 +81,7 @@ TEST_CASE("skip-corrupt decodes every undamaged tile", "[streaming][verify]") {
   f.save(damaged, "damaged.sspc");
   const std::string bad = f.dir.file("damaged.sspc");
 
-  CHECK(sspc::test::error_code_of([&] { decoded_points(bad, f.dir.file("a.ply")); }) ==
+  CHECK(sspc::test::code_of([&] { decoded_points(bad, f.dir.file("a.ply")); }) ==
         sspc::ErrorCode::ChecksumMismatch);
   DecompressOptions skip;
   skip.skip_corrupt = true;

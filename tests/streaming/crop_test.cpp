@@ -133,7 +133,7 @@ TEST_CASE("a crop box that is empty on an axis is refused", "[streaming][crop]")
   sspc::test::ScratchDir dir("crop-empty");
   c.output = dir.file("x.sspc");
   c.crop = sspc::io::RegionBox{0, 0, 0, -1, 1, 1};
-  CHECK(sspc::test::error_code_of([&] { sspc::streaming::compress_file(c); }) == sspc::ErrorCode::InvalidArgument);
+  CHECK(sspc::test::code_of([&] { sspc::streaming::compress_file(c); }) == sspc::ErrorCode::InvalidArgument);
 }
 
 }  // namespace

@@ -138,7 +138,7 @@ TEST_CASE("kept points keep their bound over tiles kilometres wide", "[streaming
 
 TEST_CASE("kept points of a file with no coordinate step need a bound", "[streaming][kept]") {
   const KeptFixture f;
-  CHECK(sspc::test::error_code_of([&] { f.compress("none.sspc", std::nullopt); }) == sspc::ErrorCode::InvalidArgument);
+  CHECK(sspc::test::code_of([&] { f.compress("none.sspc", std::nullopt); }) == sspc::ErrorCode::InvalidArgument);
   CHECK(!std::filesystem::exists(f.dir.file("none.sspc")));
 }
 

@@ -28,7 +28,7 @@ namespace {
 
 using sspc::ErrorCode;
 using sspc::io::SourceMetadata;
-using sspc::test::error_code_of;
+using sspc::test::code_of;
 
 SourceMetadata las_frame(double scale, const std::array<double, 3>& offset, const std::string& wkt) {
   sspc::io::LasFrame las;
@@ -166,7 +166,7 @@ TEST_CASE("files that disagree are refused, scales merge to the finest", "[strea
   SECTION("another coordinate system") {
     const SourceMetadata other = las_frame(0.001, {0, 0, 0}, "PROJCS[\"elsewhere\"]");
     write_points(dir.file("b.las"), east, &other);
-    CHECK(error_code_of([&] { sspc::io::MultiFileReader({dir.file("a.las"), dir.file("b.las")}, {}); }) ==
+    CHECK(code_of([&] { sspc::io::MultiFileReader({dir.file("a.las"), dir.file("b.las")}, {}); }) ==
           ErrorCode::InvalidArgument);
   }
   SECTION("a coarser scale and another offset") {
@@ -204,14 +204,14 @@ TEST_CASE("files that disagree are refused, scales merge to the finest", "[strea
   SECTION("normals in one file only") {
     write_points(dir.file("a.ply"), west, nullptr, true);
     write_points(dir.file("b.ply"), east, nullptr, false);
-    CHECK(error_code_of([&] { sspc::io::MultiFileReader({dir.file("a.ply"), dir.file("b.ply")}, {}); }) ==
+    CHECK(code_of([&] { sspc::io::MultiFileReader({dir.file("a.ply"), dir.file("b.ply")}, {}); }) ==
           ErrorCode::InvalidArgument);
   }
   SECTION("a file given twice, a directory without point files") {
     std::filesystem::create_directories(dir.file("empty"));
-    CHECK(error_code_of([&] { sspc::io::expand_point_inputs({dir.file("a.las"), dir.file("empty/../a.las")}); }) ==
+    CHECK(code_of([&] { sspc::io::expand_point_inputs({dir.file("a.las"), dir.file("empty/../a.las")}); }) ==
           ErrorCode::InvalidArgument);
-    CHECK(error_code_of([&] { sspc::io::expand_point_inputs({dir.file("empty")}); }) == ErrorCode::InvalidArgument);
+    CHECK(code_of([&] { sspc::io::expand_point_inputs({dir.file("empty")}); }) == ErrorCode::InvalidArgument);
   }
 }
 
@@ -229,8 +229,8 @@ TEST_CASE("source metadata version 2 lists the sources; version 1 still reads", 
   std::vector<std::uint8_t> empty_list = v1;
   empty_list[0] = 2;
   empty_list.insert(empty_list.end(), {0, 0, 0, 0});
-  CHECK(error_code_of([&] { sspc::io::parse_source_metadata(empty_list, "blob"); }) == ErrorCode::Corrupted);
+  CHECK(code_of([&] { sspc::io::parse_source_metadata(empty_list, "blob"); }) == ErrorCode::Corrupted);
   std::vector<std::uint8_t> cut = bytes;
   cut.pop_back();
-  CHECK(error_code_of([&] { sspc::io::parse_source_metadata(cut, "blob"); }) == ErrorCode::Truncated);
+  CHECK(code_of([&] { sspc::io::parse_source_metadata(cut, "blob"); }) == ErrorCode::Truncated);
 }

@@ -169,7 +169,7 @@ std::vector<TileIndexEntry> scanned_with_lost(const SalvageFixture& f, std::vect
   for (std::size_t t = 0; t < reader.tile_count(); ++t) {
     tiles.push_back(reader.tile(t));
     if (!reader.lost_reason(t).empty())
-      CHECK(sspc::test::error_code_of([&] { reader.read_tile_payload(t); }) == sspc::ErrorCode::Corrupted);
+      CHECK(sspc::test::code_of([&] { reader.read_tile_payload(t); }) == sspc::ErrorCode::Corrupted);
   }
   return tiles;
 }
@@ -210,7 +210,7 @@ void check_cuts_between_and_after_frames(const SalvageFixture& f) {
       // Nothing to salvage: refused, nothing written.
       o.input = cut;
       o.output = f.dir.file("none.ply");
-      CHECK(sspc::test::error_code_of([&] { sspc::streaming::decompress_file(o); }) == sspc::ErrorCode::Corrupted);
+      CHECK(sspc::test::code_of([&] { sspc::streaming::decompress_file(o); }) == sspc::ErrorCode::Corrupted);
       CHECK_FALSE(std::filesystem::exists(o.output));
       continue;
     }
@@ -297,7 +297,7 @@ TEST_CASE("salvage: a damaged footer or index loses no tile and the run still fa
 
     // Without skip-corrupt nothing is salvaged, and verify fails naming what it recovered.
     DecompressOptions strict;
-    const sspc::ErrorCode refused = sspc::test::error_code_of([&] { f.decode(bad, strict); });
+    const sspc::ErrorCode refused = sspc::test::code_of([&] { f.decode(bad, strict); });
     CHECK((refused == sspc::ErrorCode::Corrupted || refused == sspc::ErrorCode::ChecksumMismatch));
     const auto check = sspc::streaming::check_container(bad);
     CHECK_FALSE(check.passed());

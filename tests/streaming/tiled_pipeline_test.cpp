@@ -228,7 +228,7 @@ TEST_CASE("queries name what is wrong with them", "[streaming][tiled]") {
   f.compress("tiled.sspc", 6000);
   DecompressOptions o;
   o.tiles = std::vector<std::size_t>{9999};
-  CHECK(sspc::test::error_code_of([&] { f.decode("tiled.sspc", o); }) == sspc::ErrorCode::InvalidArgument);
+  CHECK(sspc::test::code_of([&] { f.decode("tiled.sspc", o); }) == sspc::ErrorCode::InvalidArgument);
   CHECK_FALSE(std::filesystem::exists(f.dir.file("decoded.ply")));
 }
 
