@@ -285,7 +285,8 @@ engine::EncodedDictionary DictionaryPass::learn(const engine::CodecParameters& p
        .sparsity = params.sparsity,
        .dictionary_bits = options_.codec.dictionary_bits,
        .iterations = options_.iterations,
-       .grow = options_.grow},
+       .grow = options_.grow,
+       .radius_growth = params.radius_growth.factor},
       counts, parallel_pieces());
   rms = sized.rms;
   return std::move(sized.stored);

@@ -1,6 +1,7 @@
 #include "engine/codec/dictionary_size.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 #include <numbers>
 
@@ -36,17 +37,33 @@ constexpr Eigen::Index kPricedPatches = 1024;
 // two and a half times the sweeps' time.
 constexpr int kPricingSweeps = 2;
 
-// The patches' error weighs four times the quantizer's price of it: the
-// training error of a smaller dictionary understates what the file's D2
-// loses. Weights of 1, 2 and 3 gained more (-5.3, -5.1, -4.5 %) but lost
-// near the noise floor on a bunny scan (+0.9 to +1.4 %); 4 lost on none;
-// 5 and 6 gained less (-4.2, -3.8 %).
+// Near the noise the patches' error weighs four times the quantizer's
+// price of it: there the training error of a smaller dictionary understates
+// what the file's D2 loses. Weights of 1, 2 and 3 gained more (-5.3, -5.1,
+// -4.5 %) but lost near the noise floor on a bunny scan (+0.9 to +1.4 %);
+// 4 lost on none; 5 and 6 gained less (-4.2, -3.8 %).
 constexpr double kErrorWeight = 4;
+
+// Where R has grown it is the other way round: the smaller count, learned
+// in full on all the training patches, and the file's wider and fewer
+// patches lose much less D2 than its error on the priced patches says
+// (autzen at 16 times its noise: 4 atoms 2,116 bytes at 59.58 dB, 6 atoms
+// 2,307 at 59.51, where weight 4 took 8). Past R's doubling (8 times the
+// noise) the weight falls as growth^-2.5: -1.2 % on top of weight 4, no
+// cloud worse on D2 or D1. As growth^-2 (1 / E) -1.1 %, as growth^-3
+// -1.2 % (KITTI +0.2 %), as growth^-1 -0.2 %; as growth^-2 from R's growth
+// by 1.4 or 1.7, -1.1 to -1.2 % but +0.9 % near the floor on bun000, from
+// 2.8 -0.7 %. Pricing instead the points a candidate's misfit would send
+// to the direct layer (its training samples past the direct distance, at
+// 4 to 64 bits a point, the error at weight 1 to 3) took more atoms, not
+// fewer: +0.0 to +2.8 % against weight 4 alone.
+constexpr double kFullWeightGrowth = 2;
+constexpr double kWeightFall = 2.5;
 
 void check(const DictionarySizeInput& in) {
   if (in.signals.cols() < 1 || in.signals.rows() != Eigen::Index{in.bins} * in.bins ||
       in.analytic.rows() != in.signals.rows() || !(in.coefficient_step > 0) || !(in.patches >= 0) ||
-      !(in.target_error > 0) || in.sparsity < 1)
+      !(in.target_error > 0) || in.sparsity < 1 || !(in.radius_growth >= 1))
     throw Error(ErrorCode::InvalidArgument, "dictionary size: inconsistent training set");
 }
 
@@ -62,7 +79,8 @@ DictionarySizeInput over_patches(const DictionarySizeInput& in, const Eigen::Mat
           .sparsity = in.sparsity,
           .dictionary_bits = in.dictionary_bits,
           .iterations = in.iterations,
-          .grow = in.grow};
+          .grow = in.grow,
+          .radius_growth = in.radius_growth};
 }
 
 double lambda_of(double step) { return 2 * std::numbers::ln2 * step * step / 12; }
@@ -124,6 +142,11 @@ Eigen::MatrixXd priced_patches(const Eigen::MatrixXd& signals) {
 
 }  // namespace
 
+double error_weight(double radius_growth) {
+  const double over = radius_growth / kFullWeightGrowth;
+  return over > 1 ? kErrorWeight * std::pow(over, -kWeightFall) : kErrorWeight;
+}
+
 std::vector<int> atom_count_candidates(int most, int fewest) {
   std::vector<int> counts;
   for (const int c : kSmallerCounts)
@@ -164,7 +187,8 @@ DictionaryCost dictionary_cost(const DictionarySizeInput& in, const EncodedDicti
   const double lambda = lambda_of(in.coefficient_step);
   // The training patches stand for the file's, and are all of a small one.
   const double patches = std::max(in.patches, static_cast<double>(n));
-  cost.total = patches * (kErrorWeight * cost.distortion + lambda * cost.coefficient_bits) + lambda * cost.blob_bits;
+  cost.total = patches * (error_weight(in.radius_growth) * cost.distortion + lambda * cost.coefficient_bits) +
+               lambda * cost.blob_bits;
   return cost;
 }
 

@@ -35,12 +35,14 @@ struct DictionarySizeInput {
   std::optional<int> dictionary_bits;  // given: every candidate's precision
   int iterations = 0;               // K-SVD sweeps
   bool grow = false;                // K-SVD's growth (up to each candidate's count)
+  double radius_growth = 1;         // R over the density's radius, from the error (RadiusGrowth::factor)
 };
 
 // A candidate's estimated cost of the whole file's patches, in squared
-// weighted-height units: patches * (4 * mean squared error of a training
+// weighted-height units: patches * (w * mean squared error of a training
 // patch coded over the stored atoms + lambda * its coefficient bits) +
-// lambda * the blob's bits, lambda = 2 ln 2 * step^2 / 12 per bit.
+// lambda * the blob's bits, lambda = 2 ln 2 * step^2 / 12 per bit, the
+// error's weight w = error_weight(radius_growth).
 struct DictionaryCost {
   double distortion = 0;        // per patch
   double coefficient_bits = 0;  // per patch
@@ -52,6 +54,11 @@ struct SizedDictionary {
   EncodedDictionary stored;
   double rms = 0;  // RMS residual of the training patches over the learned atoms
 };
+
+// The weight of the training patches' error in a candidate's cost where R
+// has grown by `radius_growth`: 4 up to R's doubling (8 times the noise),
+// then falling as radius_growth^-2.5.
+double error_weight(double radius_growth);
 
 // The counts tried for a file whose default is `most`, ascending: those of
 // 4, 6, 8 and 12 below `most` and not below `fewest`, then `most`.

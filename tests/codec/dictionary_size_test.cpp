@@ -70,7 +70,8 @@ DictionarySizeInput input_for(const Eigen::MatrixXd& signals, double patches, do
           .sparsity = 8,
           .dictionary_bits = std::nullopt,
           .iterations = 5,
-          .grow = false};
+          .grow = false,
+          .radius_growth = 1};
 }
 
 int chosen_count(const DictionarySizeInput& in) {
@@ -107,6 +108,32 @@ TEST_CASE("more patches never choose fewer atoms", "[codec][dictionary_size]") {
   CAPTURE(by_size);
   CHECK(std::is_sorted(by_size.begin(), by_size.end()));
   CHECK(by_size.front() < by_size.back());
+}
+
+TEST_CASE("the error weighs four times its price up to R's doubling, then less as growth^-2.5",
+          "[codec][dictionary_size]") {
+  using sspc::engine::error_weight;
+  CHECK(error_weight(1) == 4);
+  CHECK(error_weight(1.5) == 4);
+  CHECK(error_weight(2) == 4);
+  CHECK(error_weight(4) == Approx(4 / std::pow(2, 2.5)));
+  CHECK(error_weight(8) == Approx(4 / std::pow(4, 2.5)));
+  for (double g = 1; g < 8; g *= 1.1) CHECK(error_weight(g * 1.1) <= error_weight(g));
+}
+
+TEST_CASE("the same patches take the same count up to R's doubling, and fewer atoms as R grows past it",
+          "[codec][dictionary_size]") {
+  const Eigen::MatrixXd signals = smooth_patches(300, 0.002, 17);
+  std::vector<int> by_growth;
+  for (const double growth : {1.0, 2.0, 4.0, 8.0}) {
+    DictionarySizeInput in = input_for(signals, 300, 0.05);
+    in.radius_growth = growth;
+    by_growth.push_back(chosen_count(in));
+  }
+  CAPTURE(by_growth);
+  CHECK(by_growth[0] == by_growth[1]);
+  CHECK(by_growth[2] < by_growth[1]);
+  CHECK(by_growth[3] <= by_growth[2]);
 }
 
 TEST_CASE("one count is learned as the K-SVD and the precision rule alone learn it", "[codec][dictionary_size]") {
@@ -170,6 +197,13 @@ TEST_CASE("a candidate's cost is its error, its coefficients' bits and its blob'
   CHECK(large.distortion == small.distortion);
   CHECK(large.coefficient_bits == small.coefficient_bits);
   CHECK(large.total == Approx(1e6 * (4 * large.distortion + lambda * large.coefficient_bits) + lambda * large.blob_bits));
+  // R grown fourfold: the error at a 2^2.5th of that weight.
+  DictionarySizeInput wide = input_for(signals, 100, error);
+  wide.radius_growth = 4;
+  const auto grown = sspc::engine::dictionary_cost(wide, stored);
+  CHECK(grown.distortion == small.distortion);
+  CHECK(grown.total == Approx(100 * (4 / std::pow(2, 2.5) * grown.distortion + lambda * grown.coefficient_bits) +
+                              lambda * grown.blob_bits));
 }
 
 TEST_CASE("inconsistent training sets and counts are refused", "[codec][dictionary_size]") {
@@ -185,6 +219,9 @@ TEST_CASE("inconsistent training sets and counts are refused", "[codec][dictiona
   for (const auto* bad : {&empty, &descending, &zero})
     CHECK(sspc::test::error_code_of([&] { learn_sized_dictionary(input_for(signals, 20, 0.05), *bad); }) ==
           ErrorCode::InvalidArgument);
+  DictionarySizeInput shrunk = input_for(signals, 20, 0.05);
+  shrunk.radius_growth = 0.5;
+  CHECK(sspc::test::error_code_of([&] { learn_sized_dictionary(shrunk, counts); }) == ErrorCode::InvalidArgument);
   const auto misfit = sspc::engine::encode_dictionary(analytic().topRows(64), 8, 7);
   CHECK(sspc::test::error_code_of([&] { sspc::engine::dictionary_cost(input_for(signals, 20, 0.05), misfit); }) ==
         ErrorCode::InvalidArgument);
