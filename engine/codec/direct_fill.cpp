@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cstdint>
 
 #include "engine/codec/direct_lattice.hpp"
 #include "engine/geometry/point_hash_grid.hpp"
@@ -23,20 +24,6 @@ constexpr double kFirstShare = 0.25;
 // more points (measured as above: nearer the input than an even share).
 constexpr std::size_t kMostCounted = 26;
 
-// The neighbours of coded point i, as offsets from it.
-std::vector<std::array<double, 3>> neighbours_of(std::span<const double> coded, std::size_t i,
-                                                 const PointHashGrid& grid, double reach,
-                                                 std::vector<Neighbour>& near) {
-  const double* p = &coded[3 * i];
-  grid.nearest_within(p, reach, kNeighbours + 1, near);
-  std::vector<std::array<double, 3>> toward;
-  for (const Neighbour& q : near) {
-    if (q.squared_distance == 0 || toward.size() == kNeighbours) continue;  // itself, or a copy
-    const double* o = &coded[3 * std::size_t{q.index}];
-    toward.push_back({o[0] - p[0], o[1] - p[1], o[2] - p[2]});
-  }
-  return toward;
-}
 }  // namespace
 
 void fill_direct_points(std::span<const double> coded, std::size_t filled, double step, const TileHeader& header,
@@ -48,16 +35,21 @@ void fill_direct_points(std::span<const double> coded, std::size_t filled, doubl
   std::vector<Neighbour> near;
   // Each point takes a share of the added points by the coded neighbours
   // within reach of it; one with none gives no direction to follow, and
-  // takes none while any other has some.
+  // takes none while any other has some. Its neighbours (the nearest that
+  // are not copies of it) come from the same visit, for the points below.
   std::vector<std::size_t> weight(n);
+  std::vector<std::uint32_t> neighbours, neighbour_ends(n);
   std::size_t total = 0;
   for (std::size_t i = 0; i < n; ++i) {
     // Of the kMostCounted + 1 nearest within reach (the point itself and
-    // its copies first, at distance 0), those that are not copies: counted,
-    // not sorted out.
-    const PointHashGrid::WithinCount c = grid.count_within(&coded[3 * i], reach);
+    // its copies first, at distance 0), those that are not copies.
+    const PointHashGrid::WithinCount c = grid.nearest_counted(&coded[3 * i], reach, kNeighbours + 1, near);
     weight[i] = std::min(c.within, kMostCounted + 1) - std::min(c.coincident, kMostCounted + 1);
     total += weight[i];
+    const std::size_t first = neighbours.size();
+    for (const Neighbour& q : near)
+      if (q.squared_distance != 0 && neighbours.size() - first < kNeighbours) neighbours.push_back(q.index);
+    neighbour_ends[i] = static_cast<std::uint32_t>(neighbours.size());
   }
   if (total == 0) {
     std::fill(weight.begin(), weight.end(), 1);
@@ -70,7 +62,12 @@ void fill_direct_points(std::span<const double> coded, std::size_t filled, doubl
     before += weight[i];
     if (extra == 0) continue;
     const double* p = &coded[3 * i];
-    std::vector<std::array<double, 3>> toward = neighbours_of(coded, i, grid, reach, near);
+    // The neighbours, as offsets from it.
+    std::vector<std::array<double, 3>> toward;
+    for (std::uint32_t k = i > 0 ? neighbour_ends[i - 1] : 0; k < neighbour_ends[i]; ++k) {
+      const double* o = &coded[3 * std::size_t{neighbours[k]}];
+      toward.push_back({o[0] - p[0], o[1] - p[1], o[2] - p[2]});
+    }
     // The added points start from the centroid of the point and its
     // neighbours: nearer the input's structure than any one of them.
     double centre[3] = {p[0], p[1], p[2]};

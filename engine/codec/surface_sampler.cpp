@@ -164,7 +164,30 @@ bool SurfaceSampler::lands_on(std::size_t c, const Eigen::Vector3d& q) const {
   return project(c, at, p);
 }
 
-bool SurfaceSampler::owns(std::size_t s, const Eigen::Vector3d& q, bool with_blend, WalkState& state) const {
+void SurfaceSampler::competitors_near_row(std::size_t s, double v, WalkState& state) const {
+  // A point of the row lies at (u, v, h) in s's frame with |u| within the
+  // disc's chord at v, so its squared distance to a seed at (wu, wv, wn) is
+  // at least (|wu| less the half chord)² + (v - wv)², whatever h. A
+  // competitor this bound puts beyond R (by a margin far above the frames'
+  // and coordinates' rounding) is one owns() would find beyond R at every
+  // point of the row; the others keep their order.
+  constexpr double kRowSlack = 1e-4;
+  const LocalFrame& frame = patches_[s].frame;
+  const double half_chord = std::sqrt(std::max(0.0, radius_ * radius_ - v * v)) * (1 + kRowSlack);
+  const double limit = radius_ * radius_ * (1 + kRowSlack);
+  state.row.clear();
+  for (std::uint32_t k = candidate_offsets_[s]; k < candidate_offsets_[s + 1]; ++k) {
+    const double* o = &candidate_origins_[3 * static_cast<std::size_t>(k)];
+    const Eigen::Vector3d w = Eigen::Vector3d(o[0], o[1], o[2]) - frame.origin;
+    const double du = std::max(0.0, std::abs(w.dot(frame.t1)) - half_chord);
+    const double dv = v - w.dot(frame.t2);
+    if (du * du + dv * dv <= limit) state.row.push_back(k);
+  }
+  state.row_v = v;
+  state.row_known = true;
+}
+
+bool SurfaceSampler::owns(std::size_t s, const Eigen::Vector3d& q, double v, bool with_blend, WalkState& state) const {
   const double own_sq = (q - patches_[s].frame.origin).squaredNorm();
   const double r_sq = radius_ * radius_;
   const std::uint32_t first = candidate_offsets_[s], last = candidate_offsets_[s + 1];
@@ -192,12 +215,13 @@ bool SurfaceSampler::owns(std::size_t s, const Eigen::Vector3d& q, bool with_ble
   // into the nearer (which may take q) and the others (which may blend it),
   // without a branch each: whether a seed is near is a coin toss from one
   // competitor to the next.
+  if (!state.row_known || state.row_v != v) competitors_near_row(s, v, state);
   std::vector<std::uint32_t>& closer = state.closer;
   std::vector<std::uint32_t>& farther = state.farther;
-  closer.resize(last - first);
-  farther.resize(last - first);
+  closer.resize(state.row.size());
+  farther.resize(state.row.size());
   std::size_t closer_count = 0, farther_count = 0;
-  for (std::uint32_t k = first; k < last; ++k) {
+  for (const std::uint32_t k : state.row) {
     const double dc = squared_distance(k);
     const bool within = dc <= r_sq, near = nearer(k, dc);
     closer[closer_count] = k;
@@ -273,7 +297,7 @@ bool SurfaceSampler::consolidate(std::size_t s, double u, double v, const Eigen:
                                  Eigen::Vector3d& out) const {
   std::vector<Projection>& blend = state.blend;
   blend.clear();
-  if (!owns(s, q, true, state)) return false;
+  if (!owns(s, q, v, true, state)) return false;
   double wsum = rim_weight(u * u + v * v, radius_);
   Eigen::Vector3d sum = wsum * q;
   for (const Projection& p : blend) {
@@ -339,8 +363,8 @@ void SurfaceSampler::resample(std::size_t s, double spacing, const std::array<do
 double SurfaceSampler::owned_area(std::size_t s, double lattice_step) const {
   std::size_t count = 0;
   WalkState state;
-  walk(s, lattice_step, {0, 0}, [&](std::uint32_t, double, double, const Eigen::Vector3d& q) {
-    count += owns(s, q, false, state);
+  walk(s, lattice_step, {0, 0}, [&](std::uint32_t, double, double v, const Eigen::Vector3d& q) {
+    count += owns(s, q, v, false, state);
   });
   return static_cast<double>(count) * lattice_step * lattice_step;
 }

@@ -108,14 +108,22 @@ class SurfaceSampler {
     std::vector<Projection> blend;
     std::uint32_t last_owner = kNoCompetitor;
     std::vector<std::uint32_t> closer, farther;  // s's competitors within R of q, by their seeds
+    // The competitors (their positions among s's) whose seeds may lie
+    // within R of a point of the lattice row at tangent coordinate row_v.
+    std::vector<std::uint32_t> row;
+    double row_v = 0;
+    bool row_known = false;
   };
+  // Sets state.row for the row of patch s's lattice at v.
+  void competitors_near_row(std::size_t s, double v, WalkState& state) const;
   // The consolidated point of patch s at its surface point q (tangent
   // coordinates u, v), when s owns q.
   bool consolidate(std::size_t s, double u, double v, const Eigen::Vector3d& q, WalkState& state,
                    Eigen::Vector3d& out) const;
-  // Whether s owns q; with_blend, state.blend holds the projections of the
-  // farther competitors too. state.last_owner: where to look first, updated.
-  bool owns(std::size_t s, const Eigen::Vector3d& q, bool with_blend, WalkState& state) const;
+  // Whether s owns q, the surface point of its lattice row at v; with_blend,
+  // state.blend holds the projections of the farther competitors too.
+  // state.last_owner: where to look first, updated.
+  bool owns(std::size_t s, const Eigen::Vector3d& q, double v, bool with_blend, WalkState& state) const;
   // q in patch c's frame: its offset from the seed, tangent coordinates
   // and their radius, as project() computes them.
   struct InFrame {

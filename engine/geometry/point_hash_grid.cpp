@@ -376,17 +376,59 @@ void PointHashGrid::gather_within_in_order(const double* query, double radius, s
 
 std::size_t PointHashGrid::nearest_within(const double* query, double radius, std::size_t k,
                                           std::vector<Neighbour>& out) const {
-  out.clear();
-  visit_within(query, radius, [&](std::uint32_t at, double d) { out.push_back({order_[at], d}); });
+  return nearest_counted(query, radius, k, out).within;
+}
+
+PointHashGrid::WithinCount PointHashGrid::nearest_counted(const double* query, double radius, std::size_t k,
+                                                          std::vector<Neighbour>& out) const {
+  // Every point of the cells read is written and kept when within, without
+  // a branch each (about one in four is, at random), by its position in
+  // cell order until the sweep is done.
+  WithinCount c;
+  std::size_t within = 0;
+  const double r_sq = radius * radius;
+  const auto sweep = [&](Span span) {
+    if (out.size() < within + (span.end - span.begin)) out.resize(2 * (within + (span.end - span.begin)));
+    for (std::uint32_t at = span.begin; at < span.end; ++at) {
+      const double d = squared_distance(at, query);
+      out[within] = {at, d};
+      within += d <= r_sq;
+      c.coincident += d == 0;
+    }
+  };
+  QueryCells cells;
+  if (cell_range(query, radius, cells)) {
+    if (wider_than_grid(cells.lo, cells.hi)) {
+      sweep({0, static_cast<std::uint32_t>(size())});
+    } else {
+      // A cell whose gaps to the query (summed over the axes, shrunk for
+      // the rounding of a point's own squared distance) exceed the radius
+      // holds no point within it.
+      constexpr double kSumShrink = 1 - 1e-9;
+      std::int64_t cell[3];
+      BlockLookup last;
+      for (cell[2] = cells.lo[2]; cell[2] <= cells.hi[2]; ++cell[2]) {
+        const double gz = axis_gap(cells.at[2], cell[2], 2);
+        for (cell[1] = cells.lo[1]; cell[1] <= cells.hi[1]; ++cell[1]) {
+          const double gyz = gz + axis_gap(cells.at[1], cell[1], 1);
+          if (gyz * kSumShrink > r_sq) continue;
+          for (cell[0] = cells.lo[0]; cell[0] <= cells.hi[0]; ++cell[0])
+            if ((gyz + axis_gap(cells.at[0], cell[0], 0)) * kSumShrink <= r_sq) sweep(cell_points(cell, last));
+        }
+      }
+    }
+  }
+  out.resize(within);
+  for (Neighbour& q : out) q.index = order_[q.index];
   const auto nearer = [](const Neighbour& a, const Neighbour& b) {
     return a.squared_distance < b.squared_distance ||
            (a.squared_distance == b.squared_distance && a.index < b.index);
   };
-  const std::size_t within = out.size();
-  const auto kept = out.begin() + static_cast<std::ptrdiff_t>(std::min(k, within));
+  c.within = out.size();
+  const auto kept = out.begin() + static_cast<std::ptrdiff_t>(std::min(k, c.within));
   std::partial_sort(out.begin(), kept, out.end(), nearer);
   out.erase(kept, out.end());
-  return within;
+  return c;
 }
 
 double PointHashGrid::axis_gap(double at, std::int64_t cell, int axis) const {
@@ -485,15 +527,6 @@ std::size_t PointHashGrid::occupied_cells() const {
   std::size_t occupied = 0;
   for (std::size_t k = 0; k + 1 < starts_.size(); ++k) occupied += starts_[k + 1] > starts_[k];
   return occupied;
-}
-
-PointHashGrid::WithinCount PointHashGrid::count_within(const double* query, double radius) const {
-  WithinCount c;
-  visit_within(query, radius, [&](std::uint32_t, double d) {
-    ++c.within;
-    c.coincident += d == 0;
-  });
-  return c;
 }
 
 }  // namespace sspc::engine

@@ -111,13 +111,13 @@ class PointHashGrid {
   std::optional<Neighbour> nearest_one(const double* query, double radius) const;
   std::optional<Neighbour> nearest_one(const double* query, double radius, QueryCache& cache) const;
   // How many points lie within `radius` (inclusive) of `query`, and of
-  // them how many at squared distance 0 (the query's own copies): what a
-  // count of nearest_within's answer needs, without sorting it.
+  // them how many at squared distance 0 (the query's own copies).
   struct WithinCount {
     std::size_t within = 0;
     std::size_t coincident = 0;
   };
-  WithinCount count_within(const double* query, double radius) const;
+  // nearest_within's answer, and that count, from one visit of the cells.
+  WithinCount nearest_counted(const double* query, double radius, std::size_t k, std::vector<Neighbour>& out) const;
 
  private:
   static constexpr int kBlockBits = 2;  // 4 cells per block and axis

@@ -1,5 +1,5 @@
 // PointHashGrid against brute force: any_within, for_each_within (and gather_within),
-// nearest_within and nearest_one over random clouds with exact duplicates, queries on
+// nearest_within, nearest_counted and nearest_one over random clouds with exact duplicates, queries on
 // lattice points exactly one radius apart (cell borders), queries outside
 // the cloud and wider than the cells, an empty grid, NaN queries, a cloud
 // far from the origin, and a cloud so wide that its cells must widen to fit
@@ -61,6 +61,19 @@ void check_nearest(const PointHashGrid& grid, const std::vector<double>& xyz, co
   for (std::size_t j = 0; j < expected.size(); ++j) {
     REQUIRE(found[j].index == expected[j]);
     REQUIRE(found[j].squared_distance == squared_distance(xyz, expected[j], q));
+  }
+  // nearest_counted gives the same neighbours, with how many lie within
+  // and how many on the query itself (its copies).
+  std::vector<sspc::engine::Neighbour> counted{{5, 1.0}};
+  const PointHashGrid::WithinCount c = grid.nearest_counted(q, radius, count, counted);
+  const std::vector<std::uint32_t> within = brute_within(xyz, q, radius);
+  REQUIRE(c.within == within.size());
+  REQUIRE(c.coincident == static_cast<std::size_t>(std::count_if(
+                              within.begin(), within.end(), [&](std::uint32_t i) { return squared_distance(xyz, i, q) == 0; })));
+  REQUIRE(counted.size() == found.size());
+  for (std::size_t j = 0; j < found.size(); ++j) {
+    REQUIRE(counted[j].index == found[j].index);
+    REQUIRE(counted[j].squared_distance == found[j].squared_distance);
   }
   // nearest_one, which skips the cells too far to matter, agrees.
   const std::optional<sspc::engine::Neighbour> one = grid.nearest_one(q, radius);
