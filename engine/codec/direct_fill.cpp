@@ -57,13 +57,13 @@ void fill_direct_points(std::span<const double> coded, std::size_t filled, doubl
   }
   out.reserve(out.size() + 3 * filled);
   std::size_t before = 0;  // weight of the points before i
+  std::vector<std::array<double, 3>> toward;  // a point's neighbours, as offsets from it
   for (std::size_t i = 0; i < n; ++i) {
     const std::size_t extra = (before + weight[i]) * filled / total - before * filled / total;
     before += weight[i];
     if (extra == 0) continue;
     const double* p = &coded[3 * i];
-    // The neighbours, as offsets from it.
-    std::vector<std::array<double, 3>> toward;
+    toward.clear();
     for (std::uint32_t k = i > 0 ? neighbour_ends[i - 1] : 0; k < neighbour_ends[i]; ++k) {
       const double* o = &coded[3 * std::size_t{neighbours[k]}];
       toward.push_back({o[0] - p[0], o[1] - p[1], o[2] - p[2]});
