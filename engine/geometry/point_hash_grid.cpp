@@ -401,21 +401,9 @@ PointHashGrid::WithinCount PointHashGrid::nearest_counted(const double* query, d
     if (wider_than_grid(cells.lo, cells.hi)) {
       sweep({0, static_cast<std::uint32_t>(size())});
     } else {
-      // A cell whose gaps to the query (summed over the axes, shrunk for
-      // the rounding of a point's own squared distance) exceed the radius
-      // holds no point within it.
-      constexpr double kSumShrink = 1 - 1e-9;
-      std::int64_t cell[3];
+      // A cell whose bound exceeds the radius holds no point within it.
       BlockLookup last;
-      for (cell[2] = cells.lo[2]; cell[2] <= cells.hi[2]; ++cell[2]) {
-        const double gz = axis_gap(cells.at[2], cell[2], 2);
-        for (cell[1] = cells.lo[1]; cell[1] <= cells.hi[1]; ++cell[1]) {
-          const double gyz = gz + axis_gap(cells.at[1], cell[1], 1);
-          if (gyz * kSumShrink > r_sq) continue;
-          for (cell[0] = cells.lo[0]; cell[0] <= cells.hi[0]; ++cell[0])
-            if ((gyz + axis_gap(cells.at[0], cell[0], 0)) * kSumShrink <= r_sq) sweep(cell_points(cell, last));
-        }
-      }
+      cells_within(cells, r_sq, false, [&](const std::int64_t cell[3]) { sweep(cell_points(cell, last)); });
     }
   }
   out.resize(within);
@@ -460,8 +448,6 @@ std::optional<Neighbour> PointHashGrid::nearest_one(const double* query, double 
 std::optional<Neighbour> PointHashGrid::nearest_one(const double* query, double radius, QueryCache& cache) const {
   QueryCells cells;
   if (!cell_range(query, radius, cells)) return std::nullopt;
-  const std::int64_t* lo = cells.lo;
-  const std::int64_t* hi = cells.hi;
   // The best so far as its position in cell order and squared distance,
   // starting from the radius itself: a point at r_sq is within (inclusive)
   // until one is found. Of equally near points the one of smallest index,
@@ -482,42 +468,25 @@ std::optional<Neighbour> PointHashGrid::nearest_one(const double* query, double 
       found = found || take;
     }
   };
-  if (wider_than_grid(lo, hi)) {
+  if (wider_than_grid(cells.lo, cells.hi)) {
     sweep({0, static_cast<std::uint32_t>(size())});
   } else {
     BlockLookup last;
     // The query's own cell first: on a surface sampled finer than the
     // radius it holds the nearest point, and most other cells then lie
     // too far to be read.
-    const bool inside = cells.inside;
-    const std::int64_t* home = cells.home;
     rehome(cells, cache);
-    if (inside) sweep(cell_points(home, last, cache));
+    if (cells.inside) sweep(cell_points(cells.home, last, cache));
     // A cell strictly farther than the best (or than the radius, before
-    // one is found) holds no point nearer or as near. The bound is the
-    // axes' gaps summed, shrunk for the rounding of a point's own squared
-    // distance.
-    constexpr double kSumShrink = 1 - 1e-9;
-    if (within_two_cells(cells)) {
-      around_home(cells, best_sq, [&](const std::int64_t c[3]) {
-        sweep(cell_points(c, last, cache));
-        return false;
-      });
-      if (!found) return std::nullopt;
-      return Neighbour{order_[best_at], best_sq};
-    }
-    std::int64_t c[3];
-    for (c[2] = lo[2]; c[2] <= hi[2]; ++c[2]) {
-      const double gz = axis_gap(cells.at[2], c[2], 2);
-      for (c[1] = lo[1]; c[1] <= hi[1]; ++c[1]) {
-        const double gyz = gz + axis_gap(cells.at[1], c[1], 1);
-        for (c[0] = lo[0]; c[0] <= hi[0]; ++c[0]) {
-          if (inside && c[0] == home[0] && c[1] == home[1] && c[2] == home[2]) continue;
-          if ((gyz + axis_gap(cells.at[0], c[0], 0)) * kSumShrink > best_sq) continue;
-          sweep(cell_points(c, last, cache));
-        }
-      }
-    }
+    // one is found) holds no point nearer or as near.
+    const auto read = [&](const std::int64_t c[3]) {
+      sweep(cell_points(c, last, cache));
+      return false;
+    };
+    if (within_two_cells(cells))
+      around_home(cells, best_sq, read);
+    else
+      cells_within(cells, best_sq, cells.inside, read);
   }
   if (!found) return std::nullopt;
   return Neighbour{order_[best_at], best_sq};

@@ -124,6 +124,11 @@ class PointHashGrid {
   static constexpr int kBlockCells = 1 << (3 * kBlockBits);
   static constexpr std::uint64_t kEmpty = ~std::uint64_t{0};
   static constexpr std::uint32_t kNoBlock = ~std::uint32_t{0};
+  // A cell's bound, the axes' gaps summed, is shrunk by this before it is
+  // compared with a squared distance: the rounding of a point's own
+  // squared distance could otherwise put a point within where its cell's
+  // bound is not.
+  static constexpr double kGapSumShrink = 1 - 1e-9;
   struct Slot {
     std::uint64_t key = kEmpty;  // of a block
     std::uint32_t block = 0;
@@ -156,6 +161,11 @@ class PointHashGrid {
   // returns whether one did.
   template <class Read>
   bool around_home(const QueryCells& cells, const double& limit, Read&& read) const;
+  // Calls read(cell) for every cell of [lo, hi] (in z, y, x order) whose
+  // bound does not exceed `limit` as it stands when the cell is reached,
+  // but the query's own cell when `skip_home`.
+  template <class Read>
+  void cells_within(const QueryCells& cells, const double& limit, bool skip_home, Read&& read) const;
   // Whether reading the cells [lo, hi] would cost more than reading every point.
   bool wider_than_grid(const std::int64_t lo[3], const std::int64_t hi[3]) const;
   // Calls visit(k, squared distance) for the k-th point in cell order of
@@ -257,7 +267,6 @@ void PointHashGrid::visit_within(const double* query, double radius, Visit&& vis
 
 template <class Read>
 bool PointHashGrid::around_home(const QueryCells& cells, const double& limit, Read&& read) const {
-  constexpr double kSumShrink = 1 - 1e-9;
   std::int64_t side[3];
   double gap[3] = {0, 0, 0};
   int axes = 0;  // bit a: axis a has a neighbour in range
@@ -276,10 +285,28 @@ bool PointHashGrid::around_home(const QueryCells& cells, const double& limit, Re
         bound += gap[a];
         c[a] = side[a];
       }
-    if (bound * kSumShrink > limit) continue;
+    if (bound * kGapSumShrink > limit) continue;
     if (read(c)) return true;
   }
   return false;
+}
+
+template <class Read>
+void PointHashGrid::cells_within(const QueryCells& cells, const double& limit, bool skip_home, Read&& read) const {
+  std::int64_t c[3];
+  for (c[2] = cells.lo[2]; c[2] <= cells.hi[2]; ++c[2]) {
+    const double gz = axis_gap(cells.at[2], c[2], 2);
+    for (c[1] = cells.lo[1]; c[1] <= cells.hi[1]; ++c[1]) {
+      // A row's cells are no nearer than the row.
+      const double gyz = gz + axis_gap(cells.at[1], c[1], 1);
+      if (gyz * kGapSumShrink > limit) continue;
+      for (c[0] = cells.lo[0]; c[0] <= cells.hi[0]; ++c[0]) {
+        if (skip_home && c[0] == cells.home[0] && c[1] == cells.home[1] && c[2] == cells.home[2]) continue;
+        if ((gyz + axis_gap(cells.at[0], c[0], 0)) * kGapSumShrink > limit) continue;
+        read(c);
+      }
+    }
+  }
 }
 
 template <class Visit>
