@@ -67,22 +67,6 @@ void check(const DictionarySizeInput& in) {
     throw Error(ErrorCode::InvalidArgument, "dictionary size: inconsistent training set");
 }
 
-DictionarySizeInput over_patches(const DictionarySizeInput& in, const Eigen::MatrixXd& signals) {
-  return {.signals = signals,
-          .analytic = in.analytic,
-          .bins = in.bins,
-          .patches = in.patches,
-          .coefficient_step = in.coefficient_step,
-          .dead_zone = in.dead_zone,
-          .omp_error = in.omp_error,
-          .target_error = in.target_error,
-          .sparsity = in.sparsity,
-          .dictionary_bits = in.dictionary_bits,
-          .iterations = in.iterations,
-          .grow = in.grow,
-          .radius_growth = in.radius_growth};
-}
-
 double lambda_of(double step) { return 2 * std::numbers::ln2 * step * step / 12; }
 
 KsvdOptions ksvd_options(const DictionarySizeInput& in, int atoms, int iterations) {
@@ -140,32 +124,19 @@ Eigen::MatrixXd priced_patches(const Eigen::MatrixXd& signals) {
   return priced;
 }
 
-}  // namespace
-
-double error_weight(double radius_growth) {
-  const double over = radius_growth / kFullWeightGrowth;
-  return over > 1 ? kErrorWeight * std::pow(over, -kWeightFall) : kErrorWeight;
-}
-
-std::vector<int> atom_count_candidates(int most, int fewest) {
-  std::vector<int> counts;
-  for (const int c : kSmallerCounts)
-    if (c >= fewest && c < most) counts.push_back(c);
-  counts.push_back(most);
-  return counts;
-}
-
-DictionaryCost dictionary_cost(const DictionarySizeInput& in, const EncodedDictionary& stored, const PieceRunner& run) {
-  check(in);
-  if (stored.atoms.rows() != in.signals.rows() || stored.atoms.cols() < 1)
+// dictionary_cost over `signals`, columns of in.signals (the priced ones),
+// in.signals standing for them in every other respect.
+DictionaryCost cost_over(const DictionarySizeInput& in, const Eigen::MatrixXd& signals, const EncodedDictionary& stored,
+                         const PieceRunner& run) {
+  if (stored.atoms.rows() != signals.rows() || stored.atoms.cols() < 1 || signals.cols() < 1)
     throw Error(ErrorCode::InvalidArgument, "dictionary size: the stored atoms do not fit the patches");
   const BatchOmp omp(stored.atoms);
   const CoefficientQuantizer quantizer(in.coefficient_step, in.dead_zone);
-  const auto samples = static_cast<double>(in.signals.rows());
+  const auto samples = static_cast<double>(signals.rows());
   OmpOptions options;
   options.max_atoms = std::min<int>(in.sparsity, static_cast<int>(stored.atoms.cols()));
   options.target_residual_sq = samples * in.omp_error * in.omp_error;
-  const auto n = static_cast<std::size_t>(in.signals.cols());
+  const auto n = static_cast<std::size_t>(signals.cols());
   std::vector<QuantizedCode> codes(n);
   std::vector<double> error_sq(n);
   const ItemPieces pieces{n, kPatchesPerPiece};
@@ -173,7 +144,7 @@ DictionaryCost dictionary_cost(const DictionarySizeInput& in, const EncodedDicti
     OmpWorkspace workspace;
     SparseCode code;
     for (std::size_t i = pieces.begin(p); i < pieces.end(p); ++i) {
-      const auto y = in.signals.col(static_cast<Eigen::Index>(i));
+      const auto y = signals.col(static_cast<Eigen::Index>(i));
       codes[i] = quantized_patch_code(omp, y, options, quantizer, code, workspace);
       error_sq[i] = residual_norm_sq(stored.atoms, quantizer.dequantize(codes[i]), y);
     }
@@ -192,6 +163,26 @@ DictionaryCost dictionary_cost(const DictionarySizeInput& in, const EncodedDicti
   return cost;
 }
 
+}  // namespace
+
+double error_weight(double radius_growth) {
+  const double over = radius_growth / kFullWeightGrowth;
+  return over > 1 ? kErrorWeight * std::pow(over, -kWeightFall) : kErrorWeight;
+}
+
+std::vector<int> atom_count_candidates(int most, int fewest) {
+  std::vector<int> counts;
+  for (const int c : kSmallerCounts)
+    if (c >= fewest && c < most) counts.push_back(c);
+  counts.push_back(most);
+  return counts;
+}
+
+DictionaryCost dictionary_cost(const DictionarySizeInput& in, const EncodedDictionary& stored, const PieceRunner& run) {
+  check(in);
+  return cost_over(in, in.signals, stored, run);
+}
+
 SizedDictionary learn_sized_dictionary(const DictionarySizeInput& in, std::span<const int> counts,
                                        const PieceRunner& run) {
   check(in);
@@ -206,14 +197,13 @@ SizedDictionary learn_sized_dictionary(const DictionarySizeInput& in, std::span<
   // chosen is learned in full. Larger counts are priced first: a tie keeps
   // more atoms.
   const Eigen::MatrixXd priced = priced_patches(in.signals);
-  const DictionarySizeInput priced_input = over_patches(in, priced);
   const std::vector<Eigen::Index> by_energy = atoms_by_energy(learned.codes, learned.dictionary.cols());
   int best = most;
-  double best_cost = dictionary_cost(priced_input, full, run).total;
+  double best_cost = cost_over(in, priced, full, run).total;
   for (auto atoms = counts.rbegin() + 1; atoms != counts.rend(); ++atoms) {
     const Eigen::MatrixXd pruned = pruned_atoms(learned.dictionary, by_energy, *atoms);
     const KsvdResult quick = learn_dictionary(priced, ksvd_options(in, *atoms, kPricingSweeps), &pruned, run);
-    const double cost = dictionary_cost(priced_input, stored_at_chosen_bits(in, quick.dictionary, quick.codes), run).total;
+    const double cost = cost_over(in, priced, stored_at_chosen_bits(in, quick.dictionary, quick.codes), run).total;
     if (cost < best_cost) {
       best_cost = cost;
       best = *atoms;
