@@ -141,7 +141,8 @@ void TileEncoding::prepare(const engine::CodecParameters& params, int radius_sca
   header_.radius_scale = radius_scale;
   const engine::PointHashGrid& grid = grid_near(params_.radius);
   encoder_ = std::make_unique<engine::TileEncoder>(
-      params_, engine::TileInput{points_.points.xyz, grid, points_.points.normals, header_, points_.own, memory_});
+      params_, engine::TileInput{points_.points.xyz, grid, points_.points.normals, header_, points_.own, memory_,
+                                 given_order_});
   const std::size_t seeds = encoder_->select_seeds();
   for_seed_chunks(seeds, [&](std::size_t, std::size_t b, std::size_t e) { encoder_->build_patches(b, e); });
 }

@@ -15,6 +15,7 @@ add_library(sspc_engine STATIC
   direct_lattice.cpp
   sensor_sweep.cpp
   sensor_locator.cpp
+  cell_sequence.cpp
   direct_stream.cpp
   density_balance.cpp
   direct_fill.cpp

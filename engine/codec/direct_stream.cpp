@@ -6,6 +6,7 @@
 #include <optional>
 #include <string>
 
+#include "engine/codec/cell_sequence.hpp"
 #include "engine/codec/sensor_sweep.hpp"
 #include "error/error.hpp"
 
@@ -113,6 +114,27 @@ void try_sensor(Candidate& best, const RangeEncoder& enc, const DirectPoints& po
     if (c && c->bytes < best.bytes) best = std::move(*c);
 }
 
+// Form 5: the first cell's offset in the window, L raw bits an axis, then
+// each later cell from the one before.
+void encode_in_sequence(RangeEncoder& enc, std::span<const DirectCell> cells, const DirectWindow& window) {
+  std::vector<DirectCell> in_window(cells.size());
+  for (std::size_t i = 0; i < cells.size(); ++i)
+    for (int a = 0; a < 3; ++a) in_window[i][a] = cells[i][a] - window.offset[a];
+  for (int a = 0; a < 3; ++a)
+    if (window.depth > 0) enc.encode_raw_bits(in_window[0][a], window.depth);
+  encode_cell_steps(enc, in_window);
+}
+
+std::vector<DirectCell> decode_in_sequence(RangeDecoder& dec, std::size_t count, const DirectWindow& window) {
+  DirectCell first{};
+  for (int a = 0; a < 3; ++a)
+    if (window.depth > 0) first[a] = dec.decode_raw_bits(window.depth);
+  std::vector<DirectCell> cells = decode_cell_steps(dec, first, count, (std::uint64_t{1} << window.depth) - 1);
+  for (DirectCell& c : cells)
+    for (int a = 0; a < 3; ++a) c[a] += window.offset[a];
+  return cells;
+}
+
 }  // namespace
 
 const char* direct_form_name(DirectForm form) {
@@ -122,6 +144,7 @@ const char* direct_form_name(DirectForm form) {
     case DirectForm::Split: return "cells and sweeps";
     case DirectForm::TiltedSweeps: return "sweeps of a tilted sensor";
     case DirectForm::TiltedSplit: return "cells and sweeps of a tilted sensor";
+    case DirectForm::Sequence: return "cells in the input's order";
   }
   return "unknown";
 }
@@ -151,7 +174,7 @@ DirectHead read_direct_head(ByteReader& r, const CodecParameters& params) {
   if (params.direct_point_fill)
     head.filled = r.read_count(kMaxDirectPointsPerTile - head.count, "direct filled point count");
   if (params.direct_sweeps) {
-    const std::uint64_t form = r.read_count(4, "direct form");
+    const std::uint64_t form = r.read_count(static_cast<std::uint64_t>(DirectForm::Sequence), "direct form");
     head.form = static_cast<DirectForm>(form);
     if (is_swept_only(head.form)) head.cells = 0;
     if (is_split(head.form)) {
@@ -174,6 +197,14 @@ DirectHead encode_direct_stream(RangeEncoder& enc, const DirectPoints& points, c
     throw Error(ErrorCode::Internal, "tile encoder: direct points span too wide a window");
   encode_window_cells(best.enc, points.cells, best.head.window);
   best.bytes = stream_size(best.enc);
+  if (params.direct_sweeps && points.in_input_order.size() == points.cells.size() &&
+      points.cells.size() >= kMinSequenceCells) {
+    Candidate sequence{enc, best.head, 0};
+    sequence.head.form = DirectForm::Sequence;
+    encode_in_sequence(sequence.enc, points.in_input_order, sequence.head.window);
+    sequence.bytes = stream_size(sequence.enc);
+    if (sequence.bytes < best.bytes) best = std::move(sequence);
+  }
   const std::size_t count = points.xyz.size() / 3;
   if (params.direct_sweeps && count > 0 && count <= kMaxDirectPointsPerTile) {
     const std::size_t cell_bytes = best.bytes;
@@ -190,7 +221,8 @@ DirectHead encode_direct_stream(RangeEncoder& enc, const DirectPoints& points, c
 
 DecodedDirect decode_direct_stream(RangeDecoder& dec, const DirectHead& head, const CodecParameters& params) {
   DecodedDirect out;
-  out.cells = decode_window_cells(dec, head.cells, head.window);
+  out.cells = head.form == DirectForm::Sequence ? decode_in_sequence(dec, head.cells, head.window)
+                                                : decode_window_cells(dec, head.cells, head.window);
   if (head.swept() > 0) out.swept = decode_sensor_sweep(dec, head.swept(), params.direct_step, is_tilted(head.form));
   return out;
 }

@@ -26,12 +26,26 @@ namespace sspc::engine {
 inline constexpr std::array<double, 3> kSensorOrigin = {0, 0, 0};
 
 // Forms 3 and 4 are 1 and 2 around a tilted sensor: the sweep body carries
-// the tilt, and a reader from before them refuses the form.
-enum class DirectForm : std::uint8_t { Cells = 0, Sweeps = 1, Split = 2, TiltedSweeps = 3, TiltedSplit = 4 };
+// the tilt. Form 5 codes the cells of form 0 in the input's order, each from
+// the one before (cell_sequence.hpp): a scanner's order, which a range scan
+// keeps, puts the next cell a steady step on. A reader from before a form
+// refuses it.
+enum class DirectForm : std::uint8_t {
+  Cells = 0,
+  Sweeps = 1,
+  Split = 2,
+  TiltedSweeps = 3,
+  TiltedSplit = 4,
+  Sequence = 5
+};
 const char* direct_form_name(DirectForm form);
 inline bool is_split(DirectForm f) { return f == DirectForm::Split || f == DirectForm::TiltedSplit; }
 inline bool is_tilted(DirectForm f) { return f == DirectForm::TiltedSweeps || f == DirectForm::TiltedSplit; }
 inline bool is_swept_only(DirectForm f) { return f == DirectForm::Sweeps || f == DirectForm::TiltedSweeps; }
+
+// Fewer cells than this are not tried in the input's order (form 5): the
+// lattice coder's tree holds them in a few bytes either way.
+inline constexpr std::size_t kMinSequenceCells = 64;
 
 // The direct part of a payload head.
 struct DirectHead {
@@ -54,6 +68,8 @@ DirectHead read_direct_head(ByteReader& r, const CodecParameters& params);
 // for a sweep, the points themselves with the cell of each.
 struct DirectPoints {
   std::span<const DirectCell> cells;
+  // The same cells in the input's order (empty: not tried as form 5).
+  std::span<const DirectCell> in_input_order;
   std::span<const double> xyz;
   std::span<const DirectCell> point_cells;
   std::size_t input_points = 0;  // the tile's input points these stand for
@@ -67,7 +83,7 @@ DirectHead encode_direct_stream(RangeEncoder& enc, const DirectPoints& points, c
                                 const PieceRunner& run = {});
 
 struct DecodedDirect {
-  std::vector<DirectCell> cells;  // ascending Morton order of the window
+  std::vector<DirectCell> cells;  // ascending Morton order of the window; form 5: the coded order
   std::vector<double> swept;      // x, y, z, in coded order
 };
 DecodedDirect decode_direct_stream(RangeDecoder& dec, const DirectHead& head, const CodecParameters& params);

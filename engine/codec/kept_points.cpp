@@ -2,13 +2,12 @@
 
 #include <algorithm>
 #include <array>
-#include <bit>
 #include <numeric>
 
+#include "engine/codec/cell_sequence.hpp"
 #include "engine/coding/byte_stream.hpp"
 #include "engine/coding/integer_models.hpp"
 #include "engine/coding/range_coder.hpp"
-#include "engine/coding/residual_model.hpp"
 #include "error/error.hpp"
 
 namespace sspc::engine {
@@ -107,99 +106,13 @@ void encode_in_lattice_order(const std::vector<DirectCell>& cells, ByteWriter& w
   out.repeat_bytes = repeat_bytes.size();
 }
 
-// Cells in input order, each from the one before: along x and y, the step
-// from the previous cell less the median of the last five steps; along z,
-// below. Contexts: the
-// width of the axis's last step; for y also that of x's residual, and for z
-// that of x's and y's together (a scanner's steps move together).
-class SequenceModels {
- public:
-  static constexpr int kStepClasses = 11;
-  static constexpr int kCrossClasses[3] = {5, 7, 9};
-
-  // The predicted step along x or y: the median of the last kSteps (the
-  // last one while fewer were seen).
-  std::int64_t prediction(int axis) const {
-    const auto& s = steps_[axis];
-    if (seen_ < kSteps) return seen_ == 0 ? 0 : s[(seen_ - 1) % kSteps];
-    std::array<std::int64_t, kSteps> sorted = s;
-    std::nth_element(sorted.begin(), sorted.begin() + kSteps / 2, sorted.end());
-    return sorted[kSteps / 2];
-  }
-  // The predicted z step, once x and y are known: to the z of the nearest
-  // in x-y of the last kRecent cells (the most recent of equals), which lies
-  // on the same surface more often than the cell just before.
-  std::int64_t z_prediction(std::int64_t x, std::int64_t y) const {
-    const std::size_t count = std::min(seen_ + 1, kRecent);
-    std::size_t best = seen_ % kRecent;
-    std::uint64_t best_d = UINT64_MAX;
-    for (std::size_t back = 0; back < count; ++back) {
-      const std::size_t slot = (seen_ + kRecent - back) % kRecent;
-      const std::uint64_t dx = static_cast<std::uint64_t>(x - recent_[slot][0]);
-      const std::uint64_t dy = static_cast<std::uint64_t>(y - recent_[slot][1]);
-      const std::uint64_t d = dx * dx + dy * dy;  // wraps only for steps past 2^32, harmlessly
-      if (d < best_d) {
-        best_d = d;
-        best = slot;
-      }
-    }
-    return recent_[best][2] - recent_[seen_ % kRecent][2];
-  }
-  // The predicted step along `axis`, x and y of the point being known.
-  std::int64_t predicted(int axis, std::uint64_t x, std::uint64_t y) const {
-    return axis < 2 ? prediction(axis) : z_prediction(static_cast<std::int64_t>(x), static_cast<std::int64_t>(y));
-  }
-  void start(const DirectCell& first) {
-    for (int a = 0; a < 3; ++a) recent_[0][a] = static_cast<std::int64_t>(first[a]);
-  }
-  // The model for `axis` at a point whose earlier axes had these residuals.
-  ResidualModel& model(int axis, const std::array<std::int64_t, 3>& residuals) {
-    const std::int64_t last = seen_ == 0 ? 0 : steps_[axis][(seen_ - 1) % kSteps];
-    const int step_class = std::min(width(last), kStepClasses - 1);
-    int cross = std::min(width(last_x_residual_), kCrossClasses[0] - 1);
-    if (axis == 1) cross = std::min(width(residuals[0]), kCrossClasses[1] - 1);
-    if (axis == 2) cross = std::min(width(residuals[0]) + width(residuals[1]), kCrossClasses[2] - 1);
-    return models_[axis][static_cast<std::size_t>(step_class * kCrossClasses[axis] + cross)];
-  }
-  void record(const std::array<std::int64_t, 3>& step, std::int64_t x_residual) {
-    last_x_residual_ = x_residual;
-    const std::size_t last = seen_ % kRecent;
-    for (int a = 0; a < 3; ++a) steps_[a][seen_ % kSteps] = step[a];
-    ++seen_;
-    for (int a = 0; a < 3; ++a) recent_[seen_ % kRecent][a] = recent_[last][a] + step[a];
-  }
-
- private:
-  static int width(std::int64_t v) { return std::bit_width(static_cast<std::uint64_t>(v < 0 ? -v : v)); }
-
-  static constexpr std::size_t kSteps = 5;
-  static constexpr std::size_t kRecent = 4;
-  std::array<std::array<std::int64_t, kSteps>, 3> steps_{};  // per axis, the last at (seen_ - 1) % kSteps
-  std::array<std::array<std::int64_t, 3>, kRecent> recent_{};  // cells, the last at seen_ % kRecent
-  std::size_t seen_ = 0;
-  std::int64_t last_x_residual_ = 0;
-  std::array<std::vector<ResidualModel>, 3> models_{std::vector<ResidualModel>(kStepClasses * kCrossClasses[0]),
-                                                    std::vector<ResidualModel>(kStepClasses * kCrossClasses[1]),
-                                                    std::vector<ResidualModel>(kStepClasses * kCrossClasses[2])};
-};
-
 void encode_in_sequence(const std::vector<DirectCell>& cells, ByteWriter& w, KeptPoints& out) {
   const std::size_t n = cells.size();
   out.order.resize(n);
   std::iota(out.order.begin(), out.order.end(), 0u);
   for (int a = 0; a < 3; ++a) w.write_varint(cells[0][a]);
   RangeEncoder coder;
-  SequenceModels models;
-  models.start(cells[0]);
-  for (std::size_t i = 1; i < n; ++i) {
-    std::array<std::int64_t, 3> step{}, residual{};
-    for (int a = 0; a < 3; ++a) {
-      step[a] = static_cast<std::int64_t>(cells[i][a]) - static_cast<std::int64_t>(cells[i - 1][a]);
-      residual[a] = step[a] - models.predicted(a, cells[i][0], cells[i][1]);
-      models.model(a, residual).encode(coder, residual[a]);
-    }
-    models.record(step, residual[0]);
-  }
+  encode_cell_steps(coder, cells);
   const std::vector<std::uint8_t> bytes = coder.finish();
   w.write_varint(bytes.size());
   w.write_bytes(bytes);
@@ -315,29 +228,7 @@ std::vector<DirectCell> decode_in_sequence(const KeptLayout& layout, std::span<c
                                            const std::string& context) {
   const std::size_t n = layout.head.points;
   RangeDecoder decoder(bytes, context + ": kept sequence stream");
-  SequenceModels models;
-  models.start(layout.first);
-  std::vector<DirectCell> out;
-  out.reserve(n);
-  out.push_back(layout.first);
-  constexpr auto kLargest = static_cast<std::int64_t>(kMaxDirectCell);
-  for (std::size_t i = 1; i < n; ++i) {
-    if (i % 4096 == 0 && decoder.overrun()) decoder.fail("stream ends early");
-    std::array<std::int64_t, 3> step{}, residual{};
-    DirectCell cell{};
-    for (int a = 0; a < 3; ++a) {
-      residual[a] = models.model(a, residual).decode(decoder);
-      // Every step and prediction lies within +-2^52: a residual past 2^54
-      // cannot come from an encoder, and refusing it keeps the sums exact.
-      if (residual[a] > 4 * kLargest || residual[a] < -4 * kLargest) decoder.fail("cell step out of range");
-      step[a] = models.predicted(a, cell[0], cell[1]) + residual[a];
-      const std::int64_t c = static_cast<std::int64_t>(out.back()[a]) + step[a];
-      if (c < 0 || c > kLargest) decoder.fail("cell out of range at point " + std::to_string(i));
-      cell[a] = static_cast<std::uint64_t>(c);
-    }
-    models.record(step, residual[0]);
-    out.push_back(cell);
-  }
+  std::vector<DirectCell> out = decode_cell_steps(decoder, layout.first, n, kMaxDirectCell);
   if (!decoder.at_exact_end()) decoder.fail("stream length does not match its content");
   return out;
 }

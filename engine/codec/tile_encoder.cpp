@@ -184,6 +184,8 @@ TileEncoder::TileEncoder(const CodecParameters& params, const TileInput& input)
       header_(input.header),
       own_points_(std::min(input.own_points, input.grid.size())),
       memory_(input.memory),
+      input_order_(input.input_order.size() == input.xyz.size() / 3 ? input.input_order
+                                                                     : std::span<const std::uint32_t>{}),
       extractor_(input.xyz, input.grid, input.normals, params, input.header.origin) {}
 
 std::size_t TileEncoder::select_seeds() {
@@ -256,6 +258,27 @@ std::vector<DirectCell> TileEncoder::direct_point_cells() const {
   const DirectLattice lattice(header_, params_.direct_step);
   for (std::size_t i = 0; i < direct_.size(); ++i)
     if (direct_[i]) cells.push_back(lattice.cell_of(&extractor_.points()[3 * i]));
+  return cells;
+}
+
+std::vector<DirectCell> TileEncoder::direct_cells_in_input_order(const std::vector<DirectCell>& point_cells,
+                                                                 std::size_t count) const {
+  if (input_order_.empty() || count == 0) return {};
+  // (cell, input place) of every direct point; the first of each cell's.
+  std::vector<std::pair<DirectCell, std::uint32_t>> placed;
+  placed.reserve(point_cells.size());
+  std::size_t k = 0;
+  for (std::size_t i = 0; i < direct_.size(); ++i)
+    if (direct_[i]) placed.emplace_back(point_cells[k++], input_order_[i]);
+  std::sort(placed.begin(), placed.end());
+  std::vector<std::pair<std::uint32_t, DirectCell>> firsts;
+  firsts.reserve(count);
+  for (std::size_t j = 0; j < placed.size(); ++j)
+    if (j == 0 || placed[j].first != placed[j - 1].first) firsts.emplace_back(placed[j].second, placed[j].first);
+  if (firsts.size() != count) return {};
+  std::sort(firsts.begin(), firsts.end());
+  std::vector<DirectCell> cells(count);
+  for (std::size_t j = 0; j < count; ++j) cells[j] = firsts[j].second;
   return cells;
 }
 
@@ -472,6 +495,8 @@ EncodedTile TileEncoder::finish(const PieceRunner& run, bool keep_direct) {
   TileContent content = TileContent::of({}, direct_cells(point_cells));
   // A scatter left out as outliers stands for nothing.
   if (!content.direct.empty()) content.direct_input_points = point_cells.size();
+  if (params_.direct_sweeps && content.direct.size() >= kMinSequenceCells)
+    content.direct_in_input_order = direct_cells_in_input_order(point_cells, content.direct.size());
   // Too few cells (or none kept) leave nothing a sweep could win. Sweeps
   // are tried around the file's origin in the tile that holds it (a frame
   // in its sensor's own coordinates), and around wherever the tile's points
@@ -493,7 +518,9 @@ EncodedTile TileEncoder::finish(const PieceRunner& run, bool keep_direct) {
   // decoder reads them back in.
   if (keep_direct && tile.direct_cells_only) {
     tile.direct.emplace();
-    stored_direct_points(header_, params_.direct_step, content.direct, {}, tile.direct_filled, *tile.direct);
+    stored_direct_points(header_, params_.direct_step,
+                         tile.direct_in_input_order ? content.direct_in_input_order : content.direct, {},
+                         tile.direct_filled, *tile.direct);
   }
   ByteWriter w;
   write_tile_header(w, header_, tile_header_layout(params_));

@@ -48,6 +48,9 @@ struct TileInput {
   // Where the encoder's large arrays (its point indexes) come from; it must
   // outlive the encoder.
   std::pmr::memory_resource* memory = std::pmr::get_default_resource();
+  // Empty, or per point its place in the input: the direct cells are then
+  // tried in that order too (direct form 5).
+  std::span<const std::uint32_t> input_order;
 };
 
 class TileEncoder {
@@ -127,6 +130,10 @@ class TileEncoder {
   // Those cells in canonical order, once each (none for a scatter too wide
   // to be anything but outliers).
   std::vector<DirectCell> direct_cells(std::vector<DirectCell> point_cells) const;
+  // Of `count` canonical cells, the same in the input's order, each where
+  // its first input point lies; empty without the input's order.
+  std::vector<DirectCell> direct_cells_in_input_order(const std::vector<DirectCell>& point_cells,
+                                                      std::size_t count) const;
   // The points coded directly, in point order, for a sensor-sweep trial.
   std::vector<double> direct_positions() const;
   // How many of the points no seed covers would lie within R of a point,
@@ -137,6 +144,7 @@ class TileEncoder {
   TileHeader header_;
   std::size_t own_points_;
   std::pmr::memory_resource* memory_;
+  std::span<const std::uint32_t> input_order_;  // per point, or empty
   PatchExtractor extractor_;
   std::vector<SeedCell> cells_;
   std::vector<SeedPatch> patches_;

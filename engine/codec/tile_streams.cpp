@@ -254,8 +254,8 @@ EncodedTile encode_tile_streams(const TileContent& content, const CodecParameter
     else
       direct = encode_direct_stream(
           encoders[static_cast<int>(TileStream::Direct)],
-          {content.direct, content.direct_xyz, content.direct_point_cells, content.direct_input_points,
-           content.sensors},
+          {content.direct, content.direct_in_input_order, content.direct_xyz, content.direct_point_cells,
+           content.direct_input_points, content.sensors},
           params, run);
   });
   ByteWriter w;
@@ -266,6 +266,7 @@ EncodedTile encode_tile_streams(const TileContent& content, const CodecParameter
   tile.direct_points = direct.count;
   tile.swept_points = direct.swept();
   tile.direct_cells_only = direct.swept() == 0 && direct.cells == content.direct.size();
+  tile.direct_in_input_order = direct.form == DirectForm::Sequence;
   tile.direct_filled = direct.filled;
   std::array<std::vector<std::uint8_t>, kTileStreamCount> bytes;
   for (int s = 0; s < streams; ++s) {

@@ -32,7 +32,12 @@ constexpr std::uint64_t kMaxSeedsPerTile = 1u << 20;
 // What a tile payload holds after its header.
 struct TileContent {
   std::vector<SeedRecord> records;
-  std::vector<DirectCell> direct;  // canonical order in their window (direct_lattice.hpp)
+  // Encoding: canonical order in their window (direct_lattice.hpp);
+  // decoding: the stream's order (canonical, or the input's for form 5).
+  std::vector<DirectCell> direct;
+  // Encoding: the same cells in the input's order, each where its first
+  // input point lies, tried as direct form 5 (empty: not tried).
+  std::vector<DirectCell> direct_in_input_order;
   // x, y, z of direct points themselves. Encoding: the points the cells came
   // from (with the cell of each), which may go as a sensor's sweeps instead
   // when the parameters allow it and that is smaller (direct_stream.hpp);
@@ -107,6 +112,8 @@ struct EncodedTile {
   // Set by encode_tile_streams: the direct stream codes its cells alone, and
   // the decoder adds this many filled points beside them.
   bool direct_cells_only = false;
+  // Those cells decode in the input's order (direct form 5), not canonical.
+  bool direct_in_input_order = false;
   std::size_t direct_filled = 0;
 };
 

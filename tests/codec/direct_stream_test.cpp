@@ -58,7 +58,8 @@ TEST_CASE("the direct head round-trips in every form", "[codec][direct_stream]")
   const DirectHead split{70, DirectForm::Split, 20, {{1, 2, 3}, 7}};
   const DirectHead tilted_sweeps{70, DirectForm::TiltedSweeps, 0, {}};
   const DirectHead tilted_split{70, DirectForm::TiltedSplit, 20, {{1, 2, 3}, 7}};
-  for (const DirectHead& h : {cells, sweeps, split, tilted_sweeps, tilted_split}) {
+  const DirectHead sequence{90, DirectForm::Sequence, 90, {{4, 5, 6}, 8}};
+  for (const DirectHead& h : {cells, sweeps, split, tilted_sweeps, tilted_split, sequence}) {
     INFO(sspc::engine::direct_form_name(h.form));
     const DirectHead back = round_trip(h, v5);
     CHECK(back.count == h.count);
@@ -82,7 +83,7 @@ TEST_CASE("the direct head round-trips in every form", "[codec][direct_stream]")
 
 TEST_CASE("a direct head with an unknown form or an impossible split is refused", "[codec][direct_stream]") {
   const CodecParameters v5 = parameters(true);
-  CHECK(head_error({5, 5}, v5) == ErrorCode::LimitExceeded);     // no form 5
+  CHECK(head_error({5, 6}, v5) == ErrorCode::LimitExceeded);     // no form 6
   CHECK(head_error({5, 2, 0}, v5) == ErrorCode::Corrupted);      // a split without cells
   CHECK(head_error({5, 4, 0}, v5) == ErrorCode::Corrupted);      // a tilted split without cells
   CHECK(head_error({5, 2, 5}, v5) == ErrorCode::LimitExceeded);  // a split without sweeps
@@ -136,4 +137,95 @@ TEST_CASE("the canonical order is the cells sorted by window code, each once", "
   expected.erase(std::unique(expected.begin(), expected.end()), expected.end());
   sspc::engine::canonical_order(cells, window);
   CHECK(cells == expected);
+}
+
+namespace {
+
+// A range scan's cells in its own order: rows of a relief, each row a
+// steady step on from the one before, some cells twice in a row.
+std::vector<sspc::engine::DirectCell> scan_rows(int rows, int columns) {
+  std::vector<sspc::engine::DirectCell> cells;
+  for (int y = 0; y < rows; ++y)
+    for (int x = 0; x < columns; ++x) {
+      const auto z = static_cast<std::uint64_t>(500 + (x * x + 3 * y) / 40);
+      cells.push_back({static_cast<std::uint64_t>(1000 + 2 * x), static_cast<std::uint64_t>(2000 + 3 * y), z});
+    }
+  return cells;
+}
+
+struct Coded {
+  DirectHead head;
+  std::vector<std::uint8_t> bytes;
+};
+
+Coded code_direct(const std::vector<sspc::engine::DirectCell>& canonical,
+                  const std::vector<sspc::engine::DirectCell>& in_order, const CodecParameters& p) {
+  sspc::engine::RangeEncoder enc;
+  sspc::engine::DirectPoints points;
+  points.cells = canonical;
+  points.in_input_order = in_order;
+  points.input_points = canonical.size();
+  Coded c;
+  c.head = sspc::engine::encode_direct_stream(enc, points, p);
+  c.bytes = enc.finish();
+  return c;
+}
+
+}  // namespace
+
+TEST_CASE("cells in a scanner's order go in that order (form 5), and decode in it", "[codec][direct_stream]") {
+  const CodecParameters p = parameters(true);
+  const std::vector<sspc::engine::DirectCell> in_order = scan_rows(40, 120);
+  std::vector<sspc::engine::DirectCell> canonical = in_order;
+  const sspc::engine::DirectWindow window = sspc::engine::window_of(canonical);
+  sspc::engine::canonical_order(canonical, window);
+  REQUIRE(canonical.size() == in_order.size());
+
+  const Coded lattice = code_direct(canonical, {}, p);
+  const Coded sequence = code_direct(canonical, in_order, p);
+  CHECK(lattice.head.form == DirectForm::Cells);
+  REQUIRE(sequence.head.form == DirectForm::Sequence);
+  CHECK(sequence.bytes.size() < lattice.bytes.size() / 2);
+  CHECK(sequence.head.window.offset == window.offset);
+  CHECK(sequence.head.window.depth == window.depth);
+
+  sspc::engine::RangeDecoder dec(sequence.bytes, "test sequence");
+  const sspc::engine::DecodedDirect out = sspc::engine::decode_direct_stream(dec, sequence.head, p);
+  CHECK(dec.at_exact_end());
+  CHECK(out.cells == in_order);
+  CHECK(out.swept.empty());
+
+  // Shuffled, the order carries nothing: the lattice's tree is smaller.
+  std::vector<sspc::engine::DirectCell> shuffled = in_order;
+  sspc::test::CloudRng rng(5);
+  for (std::size_t i = shuffled.size() - 1; i > 0; --i) std::swap(shuffled[i], shuffled[rng.below(i + 1)]);
+  const Coded scattered = code_direct(canonical, shuffled, p);
+  CHECK(scattered.head.form == DirectForm::Cells);
+  CHECK(scattered.bytes == lattice.bytes);
+  // Before version 5 there is no form to name it by.
+  CHECK(code_direct(canonical, in_order, parameters(false)).head.form == DirectForm::Cells);
+}
+
+TEST_CASE("a form 5 stream whose cells leave their window is refused", "[codec][direct_stream]") {
+  const CodecParameters p = parameters(true);
+  const std::vector<sspc::engine::DirectCell> in_order = scan_rows(20, 100);
+  std::vector<sspc::engine::DirectCell> canonical = in_order;
+  sspc::engine::canonical_order(canonical, sspc::engine::window_of(canonical));
+  const Coded sequence = code_direct(canonical, in_order, p);
+  REQUIRE(sequence.head.form == DirectForm::Sequence);
+  // The same bytes read against a window one level shallower: the first
+  // cell's bits shift, and the cells walk out of it.
+  DirectHead narrow = sequence.head;
+  narrow.window.depth -= 1;
+  CHECK(sspc::test::code_of([&] {
+          sspc::engine::RangeDecoder dec(sequence.bytes, "test sequence");
+          sspc::engine::decode_direct_stream(dec, narrow, p);
+        }) == ErrorCode::Corrupted);
+  // Cut short, it says so.
+  const std::vector<std::uint8_t> cut(sequence.bytes.begin(), sequence.bytes.begin() + sequence.bytes.size() / 3);
+  CHECK(sspc::test::code_of([&] {
+          sspc::engine::RangeDecoder dec(cut, "test sequence");
+          sspc::engine::decode_direct_stream(dec, sequence.head, p);
+          if (!dec.at_exact_end()) dec.fail("stream length does not match its content");
+        }) == ErrorCode::Corrupted);
 }

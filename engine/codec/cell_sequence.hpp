@@ -1,0 +1,32 @@
+#pragma once
+// Lattice cells in a given order, each coded from the one before: a
+// scanner's order, where the next point lies a steady step on. Used by kept
+// points in sequence and by the direct stream's sequence form
+// (docs/format.md, "Kept points" and "Tile payload").
+//
+// For every cell after the first and every axis: its step from the cell
+// before less a prediction (x and y: the median of the last five steps, or
+// the last while fewer were seen; z: toward the nearest in x-y of the last
+// four cells), through a ResidualModel of context (s, c): s = min(bit width
+// of the axis's last step, 10); c = min(w(last x residual), 4) for x,
+// min(w(r_x), 6) for y, min(w(r_x) + w(r_y), 8) for z, w the bit width of
+// |residual| coded before at that point.
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "engine/codec/direct_lattice.hpp"
+#include "engine/coding/range_coder.hpp"
+
+namespace sspc::engine {
+
+// Codes cells[1..] into `coder`; the caller places cells[0].
+void encode_cell_steps(RangeEncoder& coder, std::span<const DirectCell> cells);
+
+// The `count` cells from `first` on (first included), each axis of each
+// within [0, largest] (<= kMaxDirectCell); a step past that, or a stream
+// that ends early, fails through `decoder`.
+std::vector<DirectCell> decode_cell_steps(RangeDecoder& decoder, const DirectCell& first, std::size_t count,
+                                          std::uint64_t largest);
+
+}  // namespace sspc::engine
