@@ -50,7 +50,7 @@ struct TileInput {
   std::pmr::memory_resource* memory = std::pmr::get_default_resource();
   // Empty, or per point its place in the input: the direct cells are then
   // tried in that order too (direct form 5).
-  std::span<const std::uint32_t> input_order;
+  std::span<const std::uint32_t> input_order = {};
 };
 
 class TileEncoder {
