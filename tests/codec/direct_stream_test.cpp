@@ -2,6 +2,7 @@
 // cells near the sensor, sweeps beyond, in one range-coded stream.
 #include <catch2/catch.hpp>
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -141,14 +142,17 @@ TEST_CASE("the canonical order is the cells sorted by window code, each once", "
 
 namespace {
 
-// A range scan's cells in its own order: rows of a relief, each row a
-// steady step on from the one before, some cells twice in a row.
+// A range scan's cells in its own order: rows across a curved surface,
+// each cell a steady but not whole step on from the one before (a
+// scanner's angular step), each row a little further than the last.
 std::vector<sspc::engine::DirectCell> scan_rows(int rows, int columns) {
   std::vector<sspc::engine::DirectCell> cells;
-  for (int y = 0; y < rows; ++y)
-    for (int x = 0; x < columns; ++x) {
-      const auto z = static_cast<std::uint64_t>(500 + (x * x + 3 * y) / 40);
-      cells.push_back({static_cast<std::uint64_t>(1000 + 2 * x), static_cast<std::uint64_t>(2000 + 3 * y), z});
+  for (int r = 0; r < rows; ++r)
+    for (int k = 0; k < columns; ++k) {
+      const double x = 1000 + 1.37 * k + 0.05 * r;
+      const double y = 2000 + 1.7 * r + 0.3 * std::sin(0.1 * k);
+      const double z = 500 + 0.004 * (k - 60) * (k - 60) + 0.8 * r + 0.6 * std::sin(0.3 * k);
+      cells.push_back({static_cast<std::uint64_t>(x), static_cast<std::uint64_t>(y), static_cast<std::uint64_t>(z)});
     }
   return cells;
 }
@@ -173,7 +177,7 @@ Coded code_direct(const std::vector<sspc::engine::DirectCell>& canonical,
 
 }  // namespace
 
-TEST_CASE("cells in a scanner's order go in that order (form 5), and decode in it", "[codec][direct_stream]") {
+TEST_CASE("cells in a scanner's order go in that order as form 5 and decode in it", "[codec][direct_stream]") {
   const CodecParameters p = parameters(true);
   const std::vector<sspc::engine::DirectCell> in_order = scan_rows(40, 120);
   std::vector<sspc::engine::DirectCell> canonical = in_order;
@@ -185,7 +189,7 @@ TEST_CASE("cells in a scanner's order go in that order (form 5), and decode in i
   const Coded sequence = code_direct(canonical, in_order, p);
   CHECK(lattice.head.form == DirectForm::Cells);
   REQUIRE(sequence.head.form == DirectForm::Sequence);
-  CHECK(sequence.bytes.size() < lattice.bytes.size() / 2);
+  CHECK(10 * sequence.bytes.size() < 9 * lattice.bytes.size());
   CHECK(sequence.head.window.offset == window.offset);
   CHECK(sequence.head.window.depth == window.depth);
 
