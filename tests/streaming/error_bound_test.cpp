@@ -163,3 +163,41 @@ TEST_CASE("without a bound sparse pairs of scan lines are kept", "[streaming][er
   const std::vector<double> lines(input.begin() + static_cast<std::ptrdiff_t>(relief_values), input.end());
   CHECK(sspc::test::farthest_from(lines, run.decoded) <= run.direct_error);
 }
+
+// A range scan at scanner precision: rows of a relief in the scanner's
+// order, with its steady steps. Under a fine bound nearly every point goes
+// directly, and its cells go in that order (direct form 5), smaller than
+// the same points shuffled, which the lattice codes; the bound holds
+// either way, and the bytes are the same on any thread count.
+TEST_CASE("with a fine --max-error a range scan's direct cells follow its order", "[streaming][error_bound]") {
+  sspc::test::ScratchDir dir("error-bound-scan");
+  std::vector<double> scan;
+  for (int j = 0; j < 120; ++j)
+    for (int i = 0; i < 120; ++i) {
+      const double x = 1.03 * i + 0.2 * std::sin(0.05 * j), y = 0.97 * j + 0.1 * std::sin(0.07 * i);
+      scan.insert(scan.end(), {x, y, sspc::test::relief_height(x, y)});
+    }
+  std::vector<double> shuffled = scan;
+  sspc::test::CloudRng rng(406);
+  for (std::size_t i = shuffled.size() / 3 - 1; i > 0; --i) {
+    const std::size_t k = rng.below(i + 1);
+    for (int a = 0; a < 3; ++a) std::swap(shuffled[3 * i + a], shuffled[3 * k + a]);
+  }
+  const double bound = 0.01;
+  std::vector<std::size_t> sizes;
+  for (const std::vector<double>* input : {&scan, &shuffled}) {
+    sspc::test::write_ply(dir.file("in.ply"), *input);
+    std::vector<std::uint8_t> first;
+    for (int threads : {1, 2}) {
+      const BoundedRun run = bounded_round_trip(dir, bound, 1u << 20, threads);
+      INFO("shuffled " << (input == &shuffled) << ", threads " << threads);
+      CHECK(run.report.direct_points > input->size() / 3 / 2);
+      if (first.empty()) first = run.bytes;
+      CHECK(run.bytes == first);
+      CHECK(sspc::streaming::check_container(dir.file("out.sspc")).passed());
+      CHECK(sspc::test::farthest_from(*input, run.decoded) <= bound);
+    }
+    sizes.push_back(first.size());
+  }
+  CHECK(10 * sizes[0] < 9 * sizes[1]);
+}
