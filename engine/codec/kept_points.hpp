@@ -16,12 +16,8 @@
 //   in turn, lattice point coder, count C, depth L); the repeats stream
 //   (empty when the cells number N);
 //   sequence: 3 varints, the first cell; varint, the size of the sequence
-//   stream; the stream: for every later point and axis, its step from the
-//   point before less the median of the last three steps (fewer: the last
-//   one, or 0), through the ResidualModel of context (s, c): s = min(bit
-//   width of the axis's last step, 10); c = 0 for x, min(w(r_x), 6) for y,
-//   min(w(r_x) + w(r_y), 8) for z, w the bit width of |residual| coded
-//   before at that point.
+//   stream; the stream: every later point from the one before, as
+//   cell_sequence.hpp codes cells.
 #include <cstdint>
 #include <span>
 #include <string>
