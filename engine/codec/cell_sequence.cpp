@@ -4,6 +4,7 @@
 #include <array>
 #include <bit>
 #include <string>
+#include <utility>
 
 #include "engine/coding/residual_model.hpp"
 
@@ -87,6 +88,20 @@ class SequenceModels {
 };
 
 }  // namespace
+
+std::vector<DirectCell> cells_in_order(std::span<const DirectCell> cells, std::span<const std::uint32_t> places) {
+  std::vector<std::pair<DirectCell, std::uint32_t>> placed;
+  placed.reserve(cells.size());
+  for (std::size_t i = 0; i < cells.size() && i < places.size(); ++i) placed.emplace_back(cells[i], places[i]);
+  std::sort(placed.begin(), placed.end());
+  std::vector<std::pair<std::uint32_t, DirectCell>> firsts;
+  for (std::size_t j = 0; j < placed.size(); ++j)
+    if (j == 0 || placed[j].first != placed[j - 1].first) firsts.emplace_back(placed[j].second, placed[j].first);
+  std::sort(firsts.begin(), firsts.end());
+  std::vector<DirectCell> out(firsts.size());
+  for (std::size_t j = 0; j < firsts.size(); ++j) out[j] = firsts[j].second;
+  return out;
+}
 
 void encode_cell_steps(RangeEncoder& coder, std::span<const DirectCell> cells) {
   if (cells.empty()) return;

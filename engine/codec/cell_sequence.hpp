@@ -20,6 +20,10 @@
 
 namespace sspc::engine {
 
+// The distinct cells of `cells` (one per point), each once, in the order of
+// the least of its points' `places` (e.g. their places in the input).
+std::vector<DirectCell> cells_in_order(std::span<const DirectCell> cells, std::span<const std::uint32_t> places);
+
 // Codes cells[1..] into `coder`; the caller places cells[0].
 void encode_cell_steps(RangeEncoder& coder, std::span<const DirectCell> cells);
 

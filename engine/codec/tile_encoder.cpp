@@ -8,6 +8,7 @@
 #include <numbers>
 #include <optional>
 
+#include "engine/codec/cell_sequence.hpp"
 #include "engine/codec/coefficient_quantizer.hpp"
 #include "engine/codec/density_balance.hpp"
 #include "engine/codec/tile_decoder.hpp"
@@ -263,22 +264,13 @@ std::vector<DirectCell> TileEncoder::direct_point_cells() const {
 
 std::vector<DirectCell> TileEncoder::direct_cells_in_input_order(const std::vector<DirectCell>& point_cells,
                                                                  std::size_t count) const {
-  if (input_order_.empty() || count == 0) return {};
-  // (cell, input place) of every direct point; the first of each cell's.
-  std::vector<std::pair<DirectCell, std::uint32_t>> placed;
-  placed.reserve(point_cells.size());
-  std::size_t k = 0;
+  if (input_order_.empty()) return {};
+  std::vector<std::uint32_t> places;
+  places.reserve(point_cells.size());
   for (std::size_t i = 0; i < direct_.size(); ++i)
-    if (direct_[i]) placed.emplace_back(point_cells[k++], input_order_[i]);
-  std::sort(placed.begin(), placed.end());
-  std::vector<std::pair<std::uint32_t, DirectCell>> firsts;
-  firsts.reserve(count);
-  for (std::size_t j = 0; j < placed.size(); ++j)
-    if (j == 0 || placed[j].first != placed[j - 1].first) firsts.emplace_back(placed[j].second, placed[j].first);
-  if (firsts.size() != count) return {};
-  std::sort(firsts.begin(), firsts.end());
-  std::vector<DirectCell> cells(count);
-  for (std::size_t j = 0; j < count; ++j) cells[j] = firsts[j].second;
+    if (direct_[i]) places.push_back(input_order_[i]);
+  std::vector<DirectCell> cells = cells_in_order(point_cells, places);
+  if (cells.size() != count) cells.clear();
   return cells;
 }
 

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "engine/codec/cell_sequence.hpp"
 #include "engine/codec/direct_lattice.hpp"
 #include "engine/codec/direct_stream.hpp"
 #include "engine/codec/sensor_sweep.hpp"
@@ -232,4 +233,14 @@ TEST_CASE("a form 5 stream whose cells leave their window is refused", "[codec][
           sspc::engine::decode_direct_stream(dec, sequence.head, p);
           if (!dec.at_exact_end()) dec.fail("stream length does not match its content");
         }) == ErrorCode::Corrupted);
+}
+
+TEST_CASE("cells in order: each distinct cell once, where its first point lies", "[codec][direct_stream]") {
+  using sspc::engine::DirectCell;
+  const std::vector<DirectCell> cells = {{5, 5, 5}, {1, 2, 3}, {5, 5, 5}, {9, 0, 0}, {1, 2, 3}};
+  // The points' places: the second point came first, the fourth last.
+  const std::vector<std::uint32_t> places = {3, 0, 1, 9, 2};
+  const std::vector<DirectCell> expected = {{1, 2, 3}, {5, 5, 5}, {9, 0, 0}};
+  CHECK(sspc::engine::cells_in_order(cells, places) == expected);
+  CHECK(sspc::engine::cells_in_order({}, {}).empty());
 }
