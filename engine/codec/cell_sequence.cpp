@@ -21,6 +21,8 @@ class SequenceModels {
   static constexpr int kStepClasses = 11;
   static constexpr int kCrossClasses[3] = {5, 7, 9};
 
+  explicit SequenceModels(ZPrediction z) : z_(z) {}
+
   // The predicted step along x or y: the median of the last kSteps (the
   // last one while fewer were seen).
   std::int64_t prediction(int axis) const {
@@ -30,10 +32,13 @@ class SequenceModels {
     std::nth_element(sorted.begin(), sorted.begin() + kSteps / 2, sorted.end());
     return sorted[kSteps / 2];
   }
-  // The predicted z step, once x and y are known: to the z of the nearest
-  // in x-y of the last kRecent cells (the most recent of equals), which lies
-  // on the same surface more often than the cell just before.
+  // The predicted z step, once x and y are known (ZPrediction).
   std::int64_t z_prediction(std::int64_t x, std::int64_t y) const {
+    if (z_ == ZPrediction::Adaptive && median_error_ < nearest_error_) return prediction(2);
+    return nearest_z_step(x, y);
+  }
+  // The step to the z of the nearest in x-y of the last kRecent cells.
+  std::int64_t nearest_z_step(std::int64_t x, std::int64_t y) const {
     const std::size_t count = std::min(seen_ + 1, kRecent);
     std::size_t best = seen_ % kRecent;
     std::uint64_t best_d = UINT64_MAX;
@@ -68,6 +73,14 @@ class SequenceModels {
   void record(const std::array<std::int64_t, 3>& step, std::int64_t x_residual) {
     last_x_residual_ = x_residual;
     const std::size_t last = seen_ % kRecent;
+    if (z_ == ZPrediction::Adaptive) {
+      const auto miss = [](std::int64_t e) { return e < 0 ? -e : e; };
+      // Each predictor's misses, decayed by an eighth a point; saturating,
+      // so no cell's step can overflow them.
+      const std::int64_t nearest = nearest_z_step(recent_[last][0] + step[0], recent_[last][1] + step[1]);
+      nearest_error_ = decayed(nearest_error_, miss(step[2] - nearest));
+      median_error_ = decayed(median_error_, miss(step[2] - prediction(2)));
+    }
     for (int a = 0; a < 3; ++a) steps_[a][seen_ % kSteps] = step[a];
     ++seen_;
     for (int a = 0; a < 3; ++a) recent_[seen_ % kRecent][a] = recent_[last][a] + step[a];
@@ -75,11 +88,17 @@ class SequenceModels {
 
  private:
   static int width(std::int64_t v) { return std::bit_width(static_cast<std::uint64_t>(v < 0 ? -v : v)); }
+  static std::int64_t decayed(std::int64_t sum, std::int64_t miss) {
+    constexpr std::int64_t kCap = std::int64_t{1} << 60;
+    return std::min(sum - sum / 8 + std::min(miss, kCap), kCap);
+  }
 
   static constexpr std::size_t kSteps = 5;
   static constexpr std::size_t kRecent = 4;
   std::array<std::array<std::int64_t, kSteps>, 3> steps_{};  // per axis, the last at (seen_ - 1) % kSteps
   std::array<std::array<std::int64_t, 3>, kRecent> recent_{};  // cells, the last at seen_ % kRecent
+  ZPrediction z_;
+  std::int64_t nearest_error_ = 0, median_error_ = 0;  // Adaptive only
   std::size_t seen_ = 0;
   std::int64_t last_x_residual_ = 0;
   std::array<std::vector<ResidualModel>, 3> models_{std::vector<ResidualModel>(kStepClasses * kCrossClasses[0]),
@@ -103,9 +122,9 @@ std::vector<DirectCell> cells_in_order(std::span<const DirectCell> cells, std::s
   return out;
 }
 
-void encode_cell_steps(RangeEncoder& coder, std::span<const DirectCell> cells) {
+void encode_cell_steps(RangeEncoder& coder, std::span<const DirectCell> cells, ZPrediction z) {
   if (cells.empty()) return;
-  SequenceModels models;
+  SequenceModels models(z);
   models.start(cells[0]);
   for (std::size_t i = 1; i < cells.size(); ++i) {
     std::array<std::int64_t, 3> step{}, residual{};
@@ -119,10 +138,10 @@ void encode_cell_steps(RangeEncoder& coder, std::span<const DirectCell> cells) {
 }
 
 std::vector<DirectCell> decode_cell_steps(RangeDecoder& decoder, const DirectCell& first, std::size_t count,
-                                          std::uint64_t largest) {
+                                          std::uint64_t largest, ZPrediction z) {
   std::vector<DirectCell> out;
   if (count == 0) return out;
-  SequenceModels models;
+  SequenceModels models(z);
   models.start(first);
   out.reserve(count);
   out.push_back(first);

@@ -122,14 +122,15 @@ void encode_in_sequence(RangeEncoder& enc, std::span<const DirectCell> cells, co
     for (int a = 0; a < 3; ++a) in_window[i][a] = cells[i][a] - window.offset[a];
   for (int a = 0; a < 3; ++a)
     if (window.depth > 0) enc.encode_raw_bits(in_window[0][a], window.depth);
-  encode_cell_steps(enc, in_window);
+  encode_cell_steps(enc, in_window, ZPrediction::Adaptive);
 }
 
 std::vector<DirectCell> decode_in_sequence(RangeDecoder& dec, std::size_t count, const DirectWindow& window) {
   DirectCell first{};
   for (int a = 0; a < 3; ++a)
     if (window.depth > 0) first[a] = dec.decode_raw_bits(window.depth);
-  std::vector<DirectCell> cells = decode_cell_steps(dec, first, count, (std::uint64_t{1} << window.depth) - 1);
+  std::vector<DirectCell> cells = decode_cell_steps(dec, first, count, (std::uint64_t{1} << window.depth) - 1,
+                                                 ZPrediction::Adaptive);
   for (DirectCell& c : cells)
     for (int a = 0; a < 3; ++a) c[a] += window.offset[a];
   return cells;

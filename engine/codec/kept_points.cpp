@@ -13,6 +13,10 @@
 namespace sspc::engine {
 namespace {
 
+// The payload's order field: lattice, or a sequence and how its z steps are
+// predicted (1, before the adaptive prediction, reads as it was written).
+enum class OrderField : std::uint64_t { Lattice = 0, NearestSequence = 1, AdaptiveSequence = 2 };
+
 // Copies of a cell beyond the first, coded per cell in the cells' order:
 // a "repeated" bit, then the copies beyond the second. Both in the context
 // of whether the cell before was repeated: duplicates and the returns of one
@@ -112,7 +116,7 @@ void encode_in_sequence(const std::vector<DirectCell>& cells, ByteWriter& w, Kep
   std::iota(out.order.begin(), out.order.end(), 0u);
   for (int a = 0; a < 3; ++a) w.write_varint(cells[0][a]);
   RangeEncoder coder;
-  encode_cell_steps(coder, cells);
+  encode_cell_steps(coder, cells, ZPrediction::Adaptive);
   const std::vector<std::uint8_t> bytes = coder.finish();
   w.write_varint(bytes.size());
   w.write_bytes(bytes);
@@ -134,7 +138,8 @@ KeptPoints encode_kept_points(const CodecParameters& params, const TileHeader& h
     out.streams = w.take();
     return out;
   }
-  w.write_varint(static_cast<std::uint64_t>(order));
+  w.write_varint(static_cast<std::uint64_t>(order == KeptOrder::Lattice ? OrderField::Lattice
+                                                                        : OrderField::AdaptiveSequence));
   const DirectLattice lattice(header, params.direct_step);
   std::vector<DirectCell> cells(n);
   for (std::size_t i = 0; i < n; ++i) cells[i] = lattice.cell_of(&xyz[3 * i]);
@@ -157,6 +162,7 @@ struct KeptLayout {
   KeptHead head;
   std::vector<KeptWindow> windows;  // in lattice order
   DirectCell first{};               // in sequence
+  ZPrediction z = ZPrediction::Adaptive;  // in sequence
 };
 
 void read_windows(ByteReader& r, KeptLayout& l, const std::string& context) {
@@ -181,9 +187,10 @@ KeptLayout read_layout(ByteReader& r, const std::string& context, std::uint64_t 
   l.head.points = r.read_count(kMaxDirectPointsPerTile, "point count");
   if (l.head.points == 0) return l;
   const std::uint64_t order = r.read_varint();
-  if (order > static_cast<std::uint64_t>(KeptOrder::Sequence))
+  if (order > static_cast<std::uint64_t>(OrderField::AdaptiveSequence))
     throw Error(ErrorCode::Corrupted, context + ": kept points: unknown point order " + std::to_string(order));
-  l.head.order = static_cast<KeptOrder>(order);
+  l.head.order = order == static_cast<std::uint64_t>(OrderField::Lattice) ? KeptOrder::Lattice : KeptOrder::Sequence;
+  l.z = order == static_cast<std::uint64_t>(OrderField::NearestSequence) ? ZPrediction::Nearest : ZPrediction::Adaptive;
   if (l.head.order == KeptOrder::Lattice) {
     read_windows(r, l, context);
     l.head.cell_bytes = r.read_count(max_stream, "cells stream size");
@@ -228,7 +235,7 @@ std::vector<DirectCell> decode_in_sequence(const KeptLayout& layout, std::span<c
                                            const std::string& context) {
   const std::size_t n = layout.head.points;
   RangeDecoder decoder(bytes, context + ": kept sequence stream");
-  std::vector<DirectCell> out = decode_cell_steps(decoder, layout.first, n, kMaxDirectCell);
+  std::vector<DirectCell> out = decode_cell_steps(decoder, layout.first, n, kMaxDirectCell, layout.z);
   if (!decoder.at_exact_end()) decoder.fail("stream length does not match its content");
   return out;
 }

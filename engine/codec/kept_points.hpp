@@ -7,7 +7,8 @@
 //
 // The payload after the tile header (docs/format.md, "Kept points"):
 //   varint N, the points (<= 2^24); when N > 0, varint, the order (0 lattice,
-//   1 sequence), then
+//   1 sequence with z predicted by the nearest, 2 sequence with adaptive z,
+//   as cell_sequence.hpp names them; 2 is written), then
 //   lattice: varint W, the windows (1..N): the occupied blocks of 2^21 cells
 //   a side, in ascending (z, y, x) order of their block; per window, varint
 //   C (its distinct cells, >= 1, all windows' together at most N), 3
@@ -17,7 +18,7 @@
 //   (empty when the cells number N);
 //   sequence: 3 varints, the first cell; varint, the size of the sequence
 //   stream; the stream: every later point from the one before, as
-//   cell_sequence.hpp codes cells.
+//   cell_sequence.hpp codes cells (ZPrediction by the order field).
 #include <cstdint>
 #include <span>
 #include <string>
