@@ -10,10 +10,13 @@
 #include <random>
 #include <vector>
 
+#include "engine/codec/cell_sequence.hpp"
 #include "engine/codec/codec_parameters.hpp"
 #include "engine/codec/direct_lattice.hpp"
 #include "engine/codec/kept_points.hpp"
 #include "engine/codec/tile_streams.hpp"
+#include "engine/coding/byte_stream.hpp"
+#include "engine/coding/range_coder.hpp"
 #include "error/error.hpp"
 #include "tests/codec/codec_test_support.hpp"
 
@@ -150,7 +153,7 @@ TEST_CASE("cut or damaged kept payloads are refused, never decoded past their co
 }
 
 TEST_CASE("an unknown point order is refused", "[codec][kept]") {
-  const std::vector<std::uint8_t> bytes{3, 2, 0, 0, 0, 0};
+  const std::vector<std::uint8_t> bytes{3, 3, 0, 0, 0, 0};
   CHECK(sspc::test::code_of([&] { sspc::engine::decode_kept_points(bytes, "t"); }) == ErrorCode::Corrupted);
 }
 
@@ -171,4 +174,43 @@ TEST_CASE("kept-point parameters round-trip as SPP5; an unknown point mode is re
   CodecParameters resampled = p;
   resampled.kept_points = false;
   CHECK(sspc::engine::serialize_parameters(resampled)[3] == 0x34);
+}
+
+// A sequence of order 1, written before the z prediction adapted: its
+// stream predicts z by the nearest recent cell alone, and reads so still.
+TEST_CASE("a kept sequence of order 1 decodes with the nearest cell's z", "[codec][kept]") {
+  const CodecParameters p = kept_parameters(0.5);
+  const TileHeader h = region(100);
+  const std::vector<double> xyz = walk(600, 100, 9);
+  std::vector<std::uint32_t> input_order(600);
+  for (std::uint32_t i = 0; i < input_order.size(); ++i) input_order[i] = i;
+  const std::vector<DirectCell> cells = cells_of(p, h, xyz, input_order);
+  sspc::engine::RangeEncoder coder;
+  sspc::engine::encode_cell_steps(coder, cells, sspc::engine::ZPrediction::Nearest);
+  const std::vector<std::uint8_t> stream = coder.finish();
+  sspc::engine::ByteWriter w;
+  w.write_varint(cells.size());
+  w.write_varint(1);
+  for (int a = 0; a < 3; ++a) w.write_varint(cells[0][a]);
+  w.write_varint(stream.size());
+  w.write_bytes(stream);
+  const std::vector<std::uint8_t> old_payload = w.take();
+  const sspc::engine::DecodedKeptPoints decoded = sspc::engine::decode_kept_points(old_payload, "order 1");
+  CHECK(decoded.order == KeptOrder::Sequence);
+  CHECK(decoded.cells == cells);
+  // Read as order 2, the same stream is other cells, or refused: the order
+  // field decides how it decodes.
+  std::vector<std::uint8_t> as_order_2 = old_payload;
+  as_order_2[2] = 2;  // after the varint 600 (two bytes)
+  bool differs = true;
+  try {
+    differs = sspc::engine::decode_kept_points(as_order_2, "order 2").cells != cells;
+  } catch (const sspc::Error&) {
+  }
+  CHECK(differs);
+  // Today's encoder writes order 2 for the same points, and decodes them alike.
+  const auto kept = sspc::engine::encode_kept_points(p, h, xyz, KeptOrder::Sequence);
+  REQUIRE(kept.streams.size() > 2);
+  CHECK(kept.streams[2] == 2);
+  CHECK(sspc::engine::decode_kept_points(kept.streams, "order 2").cells == cells);
 }
