@@ -2,12 +2,14 @@
 // payloads for the harness's fixed container, each a different shape of
 // tile. Rerun it when the tile format changes:
 //   build/tests/codec/tile_corpus_writer tests/fuzz/corpus/tile_decoder
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <string>
 #include <vector>
 
+#include "engine/codec/cell_sequence.hpp"
 #include "engine/codec/direct_lattice.hpp"
 #include "engine/codec/sensor_sweep.hpp"
 #include "tests/fuzz/tile_decoder_harness.hpp"
@@ -68,6 +70,34 @@ TileContent swept_content(int lasers, int columns, double noise, std::uint64_t s
   return content;
 }
 
+// A range scan's rows about the middle of `header`'s region, in their
+// order, as the tile's direct cells: the payload codes them in that order
+// (direct form 5).
+TileContent scanned_content(const sspc::engine::TileHeader& header) {
+  const sspc::fuzz::Container& c = sspc::fuzz::container();
+  const sspc::engine::DirectLattice lattice(header, c.params.direct_step);
+  std::vector<sspc::engine::DirectCell> cells;
+  std::vector<std::uint32_t> places;
+  // In steps of the lattice: a steady but not whole step along each row,
+  // over a curved surface.
+  const double s = c.params.direct_step;
+  for (int row = 0; row < 40; ++row)
+    for (int k = 0; k < 120; ++k) {
+      double p[3];
+      for (int a = 0; a < 3; ++a) p[a] = 0.5 * (header.region_min[a] + header.region_max[a]);
+      p[0] += s * (1.37 * (k - 60) + 0.05 * row);
+      p[1] += s * (1.7 * (row - 20) + 0.3 * std::sin(0.1 * k));
+      p[2] += s * (0.004 * (k - 60) * (k - 60) + 0.8 * (row - 20) + 0.6 * std::sin(0.3 * k));
+      cells.push_back(lattice.cell_of(p));
+      places.push_back(static_cast<std::uint32_t>(places.size()));
+    }
+  TileContent content;
+  content.direct_in_input_order = sspc::engine::cells_in_order(cells, places);
+  content.direct = content.direct_in_input_order;
+  sspc::engine::canonical_order(content.direct, sspc::engine::window_of(content.direct));
+  return content;
+}
+
 // A tile's payload with its region emptied along x.
 std::vector<std::uint8_t> with_empty_region(std::vector<std::uint8_t> payload) {
   constexpr std::size_t kRegionMinX = 24, kRegionMaxX = 48;
@@ -113,6 +143,18 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "tile_corpus_writer: the sensor's frames did not go as sweeps and as a split (%zu of %zu, %zu of %zu swept)\n", swept_tile.swept_points, swept_tile.direct_points, split_tile.swept_points, split_tile.direct_points);
     return 1;
   }
+  // The sheet is a few dozen lattice steps across: the scan's region is wider.
+  sspc::engine::TileHeader wide = frame;
+  for (int a = 0; a < 3; ++a) {
+    wide.region_min[a] = -kFrameReach / 2;
+    wide.region_max[a] = kFrameReach / 2;
+  }
+  const TileContent scanned = scanned_content(wide);
+  if (!sspc::engine::encode_tile_streams(scanned, c.params).direct_in_input_order) {
+    std::fprintf(stderr, "tile_corpus_writer: the scanned rows did not go in their order\n");
+    return 1;
+  }
+  write(dir, "valid-direct-in-order.tile", payload_of(scanned, wide));
   write(dir, "valid-swept.tile", payload_of(swept, frame));
   write(dir, "valid-split.tile", payload_of(split, frame));
   write(dir, "valid-tilted-swept.tile", payload_of(tilted, frame));
