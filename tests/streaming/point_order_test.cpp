@@ -2,6 +2,9 @@
 // points: a tile codes its points in their canonical order, attributes
 // with them; a shuffled file and a file cut in three compress as the file
 // does (pass 1's probe, a hash sample, is tested in tile_bucketer_test).
+// The one exception is a tile whose direct cells code smaller in the
+// input's order (direct form 5), which a scanner's rows under a fine
+// --max-error give (error_bound_test); these scenes have none.
 #include <catch2/catch.hpp>
 
 #include <algorithm>
