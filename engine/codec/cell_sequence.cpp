@@ -106,27 +106,53 @@ class SequenceModels {
                                                     std::vector<ResidualModel>(kStepClasses * kCrossClasses[2])};
 };
 
+// How many cells go between looks at the budget.
+constexpr std::size_t kBudgetCheck = 1024;
+
 }  // namespace
 
-std::vector<DirectCell> cells_in_order(std::span<const DirectCell> cells, std::span<const std::uint32_t> places) {
-  std::vector<std::pair<DirectCell, std::uint32_t>> placed;
-  placed.reserve(cells.size());
-  for (std::size_t i = 0; i < cells.size() && i < places.size(); ++i) placed.emplace_back(cells[i], places[i]);
-  std::sort(placed.begin(), placed.end());
-  std::vector<std::pair<std::uint32_t, DirectCell>> firsts;
-  for (std::size_t j = 0; j < placed.size(); ++j)
-    if (j == 0 || placed[j].first != placed[j - 1].first) firsts.emplace_back(placed[j].second, placed[j].first);
-  std::sort(firsts.begin(), firsts.end());
-  std::vector<DirectCell> out(firsts.size());
-  for (std::size_t j = 0; j < firsts.size(); ++j) out[j] = firsts[j].second;
+std::vector<DirectCell> cells_in_order(std::span<const DirectCell> point_cells, std::span<const std::uint32_t> places,
+                                       std::span<const DirectCell> canonical, const DirectWindow& window) {
+  const std::size_t n = std::min(point_cells.size(), places.size());
+  if (n == 0 || canonical.empty()) return {};
+  // The points in place order, through a table as long as the places reach.
+  constexpr std::uint32_t kNone = UINT32_MAX;
+  const std::uint32_t last_place = *std::max_element(places.begin(), places.begin() + static_cast<std::ptrdiff_t>(n));
+  std::vector<std::uint32_t> at_place(std::size_t{last_place} + 1, kNone);
+  for (std::size_t j = 0; j < n; ++j) at_place[places[j]] = static_cast<std::uint32_t>(j);
+  std::vector<std::uint32_t> in_order;
+  in_order.reserve(n);
+  for (const std::uint32_t j : at_place)
+    if (j != kNone) in_order.push_back(j);
+  if (in_order.size() != n) return {};  // places repeat
+  // Each point's window code and rank in place order; per distinct code
+  // (ascending, as `canonical` is), the first rank.
+  struct Key {
+    std::uint64_t code;
+    std::uint32_t rank;
+    bool operator<(const Key& o) const { return code != o.code ? code < o.code : rank < o.rank; }
+  };
+  std::vector<Key> keys(n);
+  for (std::size_t t = 0; t < n; ++t) keys[t] = {window_code(point_cells[in_order[t]], window), static_cast<std::uint32_t>(t)};
+  std::sort(keys.begin(), keys.end());
+  std::vector<std::uint32_t> cell_at_rank(n, kNone);  // canonical index of the cell first met at a rank
+  std::size_t distinct = 0;
+  for (std::size_t k = 0; k < n; ++k)
+    if (k == 0 || keys[k].code != keys[k - 1].code) cell_at_rank[keys[k].rank] = static_cast<std::uint32_t>(distinct++);
+  if (distinct != canonical.size()) return {};
+  std::vector<DirectCell> out;
+  out.reserve(distinct);
+  for (const std::uint32_t u : cell_at_rank)
+    if (u != kNone) out.push_back(canonical[u]);
   return out;
 }
 
-void encode_cell_steps(RangeEncoder& coder, std::span<const DirectCell> cells, ZPrediction z) {
-  if (cells.empty()) return;
+bool encode_cell_steps(RangeEncoder& coder, std::span<const DirectCell> cells, ZPrediction z, std::size_t budget) {
+  if (cells.empty()) return true;
   SequenceModels models(z);
   models.start(cells[0]);
   for (std::size_t i = 1; i < cells.size(); ++i) {
+    if (i % kBudgetCheck == 0 && coder.emitted_bytes() > budget) return false;
     std::array<std::int64_t, 3> step{}, residual{};
     for (int a = 0; a < 3; ++a) {
       step[a] = static_cast<std::int64_t>(cells[i][a]) - static_cast<std::int64_t>(cells[i - 1][a]);
@@ -135,6 +161,7 @@ void encode_cell_steps(RangeEncoder& coder, std::span<const DirectCell> cells, Z
     }
     models.record(step, residual[0]);
   }
+  return coder.emitted_bytes() <= budget;
 }
 
 std::vector<DirectCell> decode_cell_steps(RangeDecoder& decoder, const DirectCell& first, std::size_t count,

@@ -11,6 +11,7 @@
 // step, 10); c = min(w(last x residual), 4) for x, min(w(r_x), 6) for y,
 // min(w(r_x) + w(r_y), 8) for z, w the bit width of |residual| coded before
 // at that point.
+#include <cstddef>
 #include <cstdint>
 #include <span>
 #include <vector>
@@ -31,12 +32,18 @@ namespace sspc::engine {
 // airborne scan the same (docs/results.md).
 enum class ZPrediction : std::uint8_t { Nearest = 0, Adaptive = 1 };
 
-// The distinct cells of `cells` (one per point), each once, in the order of
-// the least of its points' `places` (e.g. their places in the input).
-std::vector<DirectCell> cells_in_order(std::span<const DirectCell> cells, std::span<const std::uint32_t> places);
+// Of a tile's direct points, given their cells (one per point) and their
+// distinct places in the input: the distinct cells, each once, in the order
+// of its first point. `canonical` holds the same cells in the canonical
+// order of `window` (direct_lattice.hpp). None when places repeat.
+std::vector<DirectCell> cells_in_order(std::span<const DirectCell> point_cells, std::span<const std::uint32_t> places,
+                                       std::span<const DirectCell> canonical, const DirectWindow& window);
 
-// Codes cells[1..] into `coder`; the caller places cells[0].
-void encode_cell_steps(RangeEncoder& coder, std::span<const DirectCell> cells, ZPrediction z);
+// Codes cells[1..] into `coder`; the caller places cells[0]. Stops, and
+// returns false, once the coder has emitted more than `budget` bytes (a
+// trial that can no longer come in under another form's size).
+bool encode_cell_steps(RangeEncoder& coder, std::span<const DirectCell> cells, ZPrediction z,
+                       std::size_t budget = SIZE_MAX);
 
 // The `count` cells from `first` on (first included), each axis of each
 // within [0, largest] (<= kMaxDirectCell); a step past that, or a stream

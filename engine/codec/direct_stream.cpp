@@ -115,14 +115,14 @@ void try_sensor(Candidate& best, const RangeEncoder& enc, const DirectPoints& po
 }
 
 // Form 5: the first cell's offset in the window, L raw bits an axis, then
-// each later cell from the one before.
-void encode_in_sequence(RangeEncoder& enc, std::span<const DirectCell> cells, const DirectWindow& window) {
-  std::vector<DirectCell> in_window(cells.size());
-  for (std::size_t i = 0; i < cells.size(); ++i)
-    for (int a = 0; a < 3; ++a) in_window[i][a] = cells[i][a] - window.offset[a];
+// each later cell from the one before (steps, which the window's offset
+// leaves alone).
+// False once it has emitted more than `budget` bytes.
+bool encode_in_sequence(RangeEncoder& enc, std::span<const DirectCell> cells, const DirectWindow& window,
+                        std::size_t budget) {
   for (int a = 0; a < 3; ++a)
-    if (window.depth > 0) enc.encode_raw_bits(in_window[0][a], window.depth);
-  encode_cell_steps(enc, in_window, ZPrediction::Adaptive);
+    if (window.depth > 0) enc.encode_raw_bits(cells[0][a] - window.offset[a], window.depth);
+  return encode_cell_steps(enc, cells, ZPrediction::Adaptive, budget);
 }
 
 std::vector<DirectCell> decode_in_sequence(RangeDecoder& dec, std::size_t count, const DirectWindow& window) {
@@ -200,11 +200,13 @@ DirectHead encode_direct_stream(RangeEncoder& enc, const DirectPoints& points, c
   best.bytes = stream_size(best.enc);
   if (params.direct_sweeps && points.in_input_order.size() == points.cells.size() &&
       points.cells.size() >= kMinSequenceCells) {
+    // Bytes only grow: a trial past the cells' size is over.
     Candidate sequence{enc, best.head, 0};
     sequence.head.form = DirectForm::Sequence;
-    encode_in_sequence(sequence.enc, points.in_input_order, sequence.head.window);
-    sequence.bytes = stream_size(sequence.enc);
-    if (sequence.bytes < best.bytes) best = std::move(sequence);
+    if (encode_in_sequence(sequence.enc, points.in_input_order, sequence.head.window, best.bytes)) {
+      sequence.bytes = stream_size(sequence.enc);
+      if (sequence.bytes < best.bytes) best = std::move(sequence);
+    }
   }
   const std::size_t count = points.xyz.size() / 3;
   if (params.direct_sweeps && count > 0 && count <= kMaxDirectPointsPerTile) {

@@ -263,15 +263,13 @@ std::vector<DirectCell> TileEncoder::direct_point_cells() const {
 }
 
 std::vector<DirectCell> TileEncoder::direct_cells_in_input_order(const std::vector<DirectCell>& point_cells,
-                                                                 std::size_t count) const {
+                                                                 const std::vector<DirectCell>& canonical) const {
   if (input_order_.empty()) return {};
   std::vector<std::uint32_t> places;
   places.reserve(point_cells.size());
   for (std::size_t i = 0; i < direct_.size(); ++i)
     if (direct_[i]) places.push_back(input_order_[i]);
-  std::vector<DirectCell> cells = cells_in_order(point_cells, places);
-  if (cells.size() != count) cells.clear();
-  return cells;
+  return cells_in_order(point_cells, places, canonical, window_of(canonical));
 }
 
 std::vector<DirectCell> TileEncoder::direct_cells(std::vector<DirectCell> cells) const {
@@ -487,8 +485,12 @@ EncodedTile TileEncoder::finish(const PieceRunner& run, bool keep_direct) {
   TileContent content = TileContent::of({}, direct_cells(point_cells));
   // A scatter left out as outliers stands for nothing.
   if (!content.direct.empty()) content.direct_input_points = point_cells.size();
-  if (params_.direct_sweeps && content.direct.size() >= kMinSequenceCells)
-    content.direct_in_input_order = direct_cells_in_input_order(point_cells, content.direct.size());
+  // The input's order is tried only where most of the tile's points go
+  // directly: between direct points that patches' points separate, it
+  // carries little (the city's misses at the default, 8 % of its points,
+  // never code smaller so).
+  if (params_.direct_sweeps && content.direct.size() >= kMinSequenceCells && 2 * point_cells.size() >= own_points_)
+    content.direct_in_input_order = direct_cells_in_input_order(point_cells, content.direct);
   // Too few cells (or none kept) leave nothing a sweep could win. Sweeps
   // are tried around the file's origin in the tile that holds it (a frame
   // in its sensor's own coordinates), and around wherever the tile's points

@@ -130,10 +130,11 @@ class TileEncoder {
   // Those cells in canonical order, once each (none for a scatter too wide
   // to be anything but outliers).
   std::vector<DirectCell> direct_cells(std::vector<DirectCell> point_cells) const;
-  // Of `count` canonical cells, the same in the input's order, each where
-  // its first input point lies; empty without the input's order.
+  // The canonical cells in the input's order, each where its first input
+  // point lies; empty without the input's order, or where it would not pay
+  // (cells_in_order).
   std::vector<DirectCell> direct_cells_in_input_order(const std::vector<DirectCell>& point_cells,
-                                                      std::size_t count) const;
+                                                      const std::vector<DirectCell>& canonical) const;
   // The points coded directly, in point order, for a sensor-sweep trial.
   std::vector<double> direct_positions() const;
   // How many of the points no seed covers would lie within R of a point,

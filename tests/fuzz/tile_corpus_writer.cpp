@@ -92,9 +92,10 @@ TileContent scanned_content(const sspc::engine::TileHeader& header) {
       places.push_back(static_cast<std::uint32_t>(places.size()));
     }
   TileContent content;
-  content.direct_in_input_order = sspc::engine::cells_in_order(cells, places);
-  content.direct = content.direct_in_input_order;
-  sspc::engine::canonical_order(content.direct, sspc::engine::window_of(content.direct));
+  content.direct = cells;
+  const sspc::engine::DirectWindow window = sspc::engine::window_of(content.direct);
+  sspc::engine::canonical_order(content.direct, window);
+  content.direct_in_input_order = sspc::engine::cells_in_order(cells, places, content.direct, window);
   return content;
 }
 
