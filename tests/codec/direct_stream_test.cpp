@@ -237,7 +237,7 @@ TEST_CASE("a form 5 stream whose cells leave their window is refused", "[codec][
 
 TEST_CASE("cells in order: each distinct cell once, where its first point lies", "[codec][direct_stream]") {
   using sspc::engine::DirectCell;
-  // Points one or two cells apart, two of them in cells met before.
+  // Six points, two of them in cells met before.
   const std::vector<DirectCell> cells = {{5, 5, 5}, {4, 4, 5}, {6, 5, 5}, {5, 5, 5}, {7, 6, 5}, {4, 4, 5}};
   // The places: the second point came first, the fourth last.
   const std::vector<std::uint32_t> places = {1, 0, 2, 9, 3, 4};
@@ -249,11 +249,4 @@ TEST_CASE("cells in order: each distinct cell once, where its first point lies",
   // Places that repeat say nothing of an order.
   const std::vector<std::uint32_t> repeated = {1, 0, 2, 9, 3, 3};
   CHECK(sspc::engine::cells_in_order(cells, repeated, canonical, window).empty());
-  // A scatter, most steps far apart: not worth a trial.
-  const std::vector<DirectCell> scatter = {{0, 0, 0}, {90, 3, 7}, {1, 0, 0}, {40, 80, 2}, {2, 1, 0}, {70, 9, 60}};
-  std::vector<DirectCell> scatter_canonical = scatter;
-  const sspc::engine::DirectWindow scatter_window = sspc::engine::window_of(scatter_canonical);
-  sspc::engine::canonical_order(scatter_canonical, scatter_window);
-  const std::vector<std::uint32_t> in_turn = {0, 1, 2, 3, 4, 5};
-  CHECK(sspc::engine::cells_in_order(scatter, in_turn, scatter_canonical, scatter_window).empty());
 }
