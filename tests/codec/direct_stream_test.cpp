@@ -250,3 +250,15 @@ TEST_CASE("cells in order: each distinct cell once, where its first point lies",
   const std::vector<std::uint32_t> repeated = {1, 0, 2, 9, 3, 3};
   CHECK(sspc::engine::cells_in_order(cells, repeated, canonical, window).empty());
 }
+
+TEST_CASE("a sequence trial stops once past its budget", "[codec][direct_stream]") {
+  const std::vector<sspc::engine::DirectCell> cells = scan_rows(40, 120);
+  sspc::engine::RangeEncoder whole;
+  REQUIRE(sspc::engine::encode_cell_steps(whole, cells, sspc::engine::ZPrediction::Adaptive));
+  const std::size_t size = whole.finish().size();
+  sspc::engine::RangeEncoder cut;
+  CHECK_FALSE(sspc::engine::encode_cell_steps(cut, cells, sspc::engine::ZPrediction::Adaptive, size / 2));
+  CHECK(cut.emitted_bytes() < size);
+  sspc::engine::RangeEncoder enough;
+  CHECK(sspc::engine::encode_cell_steps(enough, cells, sspc::engine::ZPrediction::Adaptive, size));
+}
