@@ -8,6 +8,7 @@
 #include <numbers>
 #include <optional>
 
+#include "engine/codec/cell_sequence.hpp"
 #include "engine/codec/coefficient_quantizer.hpp"
 #include "engine/codec/density_balance.hpp"
 #include "engine/codec/tile_decoder.hpp"
@@ -184,6 +185,8 @@ TileEncoder::TileEncoder(const CodecParameters& params, const TileInput& input)
       header_(input.header),
       own_points_(std::min(input.own_points, input.grid.size())),
       memory_(input.memory),
+      input_order_(input.input_order.size() == input.xyz.size() / 3 ? input.input_order
+                                                                     : std::span<const std::uint32_t>{}),
       extractor_(input.xyz, input.grid, input.normals, params, input.header.origin) {}
 
 std::size_t TileEncoder::select_seeds() {
@@ -257,6 +260,16 @@ std::vector<DirectCell> TileEncoder::direct_point_cells() const {
   for (std::size_t i = 0; i < direct_.size(); ++i)
     if (direct_[i]) cells.push_back(lattice.cell_of(&extractor_.points()[3 * i]));
   return cells;
+}
+
+std::vector<DirectCell> TileEncoder::direct_cells_in_input_order(const std::vector<DirectCell>& point_cells,
+                                                                 const std::vector<DirectCell>& canonical) const {
+  if (input_order_.empty()) return {};
+  std::vector<std::uint32_t> places;
+  places.reserve(point_cells.size());
+  for (std::size_t i = 0; i < direct_.size(); ++i)
+    if (direct_[i]) places.push_back(input_order_[i]);
+  return cells_in_order(point_cells, places, canonical, window_of(canonical));
 }
 
 std::vector<DirectCell> TileEncoder::direct_cells(std::vector<DirectCell> cells) const {
@@ -472,6 +485,12 @@ EncodedTile TileEncoder::finish(const PieceRunner& run, bool keep_direct) {
   TileContent content = TileContent::of({}, direct_cells(point_cells));
   // A scatter left out as outliers stands for nothing.
   if (!content.direct.empty()) content.direct_input_points = point_cells.size();
+  // The input's order is tried only where most of the tile's points go
+  // directly: between direct points that patches' points separate, it
+  // carries little (the city's misses at the default, 8 % of its points,
+  // never code smaller so).
+  if (params_.direct_sweeps && content.direct.size() >= kMinSequenceCells && 2 * point_cells.size() >= own_points_)
+    content.direct_in_input_order = direct_cells_in_input_order(point_cells, content.direct);
   // Too few cells (or none kept) leave nothing a sweep could win. Sweeps
   // are tried around the file's origin in the tile that holds it (a frame
   // in its sensor's own coordinates), and around wherever the tile's points
@@ -493,7 +512,9 @@ EncodedTile TileEncoder::finish(const PieceRunner& run, bool keep_direct) {
   // decoder reads them back in.
   if (keep_direct && tile.direct_cells_only) {
     tile.direct.emplace();
-    stored_direct_points(header_, params_.direct_step, content.direct, {}, tile.direct_filled, *tile.direct);
+    stored_direct_points(header_, params_.direct_step,
+                         tile.direct_in_input_order ? content.direct_in_input_order : content.direct, {},
+                         tile.direct_filled, *tile.direct);
   }
   ByteWriter w;
   write_tile_header(w, header_, tile_header_layout(params_));
