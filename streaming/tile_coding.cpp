@@ -7,6 +7,7 @@
 #include "io/byte_order.hpp"
 #include "streaming/job_journal.hpp"
 #include "streaming/kept_tiles.hpp"
+#include "streaming/seed_chunks.hpp"
 #include "streaming/tile_attributes.hpp"
 #include "streaming/tile_reading.hpp"
 
@@ -173,7 +174,7 @@ std::vector<std::uint8_t> TileCoder::code_attributes(engine::EncodedTile& encode
   } else {
     // Sweeps: their points as the decoder makes them.
     const engine::TileDecoder decoder(context_.params, omp_.dictionary(), encoded.payload, label_ + ": own tile");
-    if (decoder.direct_point_count() > 0) decoder.direct_points(decoded);
+    if (decoder.direct_point_count() > 0) decoder.direct_points(decoded, parallel_pieces());
   }
   return encode_tile_attributes(context_.attributes, decoded, input, own);
 }

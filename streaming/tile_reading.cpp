@@ -79,7 +79,7 @@ std::vector<std::vector<double>> decode_tile_points(engine::TileDecoder& decoder
   for_seed_chunks(n, [&](std::size_t c, std::size_t b, std::size_t e) {
     for (std::size_t i = b; i < e; ++i) decoder.sample(i, parts[c]);
   });
-  if (decoder.direct_point_count() > 0) decoder.direct_points(parts.emplace_back());
+  if (decoder.direct_point_count() > 0) decoder.direct_points(parts.emplace_back(), parallel_pieces());
   return parts;
 }
 

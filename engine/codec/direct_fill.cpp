@@ -23,34 +23,42 @@ constexpr double kFirstShare = 0.25;
 // at most: the cells of a dense part have more of them about, and held
 // more points (measured as above: nearer the input than an even share).
 constexpr std::size_t kMostCounted = 26;
+// Points a piece of the neighbour visits holds: fixed, so the pieces are
+// the data's alone.
+constexpr std::size_t kPiecePoints = 4096;
 
 }  // namespace
 
 void fill_direct_points(std::span<const double> coded, std::size_t filled, double step, const TileHeader& header,
-                        std::vector<double>& out) {
+                        std::vector<double>& out, const PieceRunner& run) {
   const std::size_t n = coded.size() / 3;
   if (n == 0 || filled == 0 || !(step > 0)) return;
   const double reach = kNeighbourReach * step;
-  const PointHashGrid grid(coded, reach);
-  std::vector<Neighbour> near;
+  const PointHashGrid grid(coded, reach, run);
   // Each point takes a share of the added points by the coded neighbours
   // within reach of it; one with none gives no direction to follow, and
   // takes none while any other has some. Its neighbours (the nearest that
   // are not copies of it) come from the same visit, for the points below.
+  // Each point's answer is its own, so the visits run in pieces.
   std::vector<std::size_t> weight(n);
-  std::vector<std::uint32_t> neighbours, neighbour_ends(n);
+  std::vector<std::uint32_t> neighbours(kNeighbours * n);
+  std::vector<std::uint8_t> neighbour_count(n);
+  const ItemPieces pieces{n, kPiecePoints};
+  run_pieces(run, pieces.count(), [&](std::size_t p) {
+    std::vector<Neighbour> near;
+    for (std::size_t i = pieces.begin(p); i < pieces.end(p); ++i) {
+      // Of the kMostCounted + 1 nearest within reach (the point itself and
+      // its copies first, at distance 0), those that are not copies.
+      const PointHashGrid::WithinCount c = grid.nearest_counted(&coded[3 * i], reach, kNeighbours + 1, near);
+      weight[i] = std::min(c.within, kMostCounted + 1) - std::min(c.coincident, kMostCounted + 1);
+      std::size_t k = 0;
+      for (const Neighbour& q : near)
+        if (q.squared_distance != 0 && k < kNeighbours) neighbours[kNeighbours * i + k++] = q.index;
+      neighbour_count[i] = static_cast<std::uint8_t>(k);
+    }
+  });
   std::size_t total = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    // Of the kMostCounted + 1 nearest within reach (the point itself and
-    // its copies first, at distance 0), those that are not copies.
-    const PointHashGrid::WithinCount c = grid.nearest_counted(&coded[3 * i], reach, kNeighbours + 1, near);
-    weight[i] = std::min(c.within, kMostCounted + 1) - std::min(c.coincident, kMostCounted + 1);
-    total += weight[i];
-    const std::size_t first = neighbours.size();
-    for (const Neighbour& q : near)
-      if (q.squared_distance != 0 && neighbours.size() - first < kNeighbours) neighbours.push_back(q.index);
-    neighbour_ends[i] = static_cast<std::uint32_t>(neighbours.size());
-  }
+  for (const std::size_t w : weight) total += w;
   if (total == 0) {
     std::fill(weight.begin(), weight.end(), 1);
     total = n;
@@ -64,7 +72,7 @@ void fill_direct_points(std::span<const double> coded, std::size_t filled, doubl
     if (extra == 0) continue;
     const double* p = &coded[3 * i];
     toward.clear();
-    for (std::uint32_t k = i > 0 ? neighbour_ends[i - 1] : 0; k < neighbour_ends[i]; ++k) {
+    for (std::size_t k = kNeighbours * i; k < kNeighbours * i + neighbour_count[i]; ++k) {
       const double* o = &coded[3 * std::size_t{neighbours[k]}];
       toward.push_back({o[0] - p[0], o[1] - p[1], o[2] - p[2]});
     }

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "engine/codec/tile_header.hpp"
+#include "engine/piece_runner.hpp"
 
 namespace sspc::engine {
 
@@ -23,7 +24,9 @@ namespace sspc::engine {
 // go a quarter of the way toward each in turn (an eighth on the next round,
 // a twelfth on the one after, ...), or a quarter step along +x, −x, +y, −y,
 // +z, −z where it has none; each is clamped into the region.
+// run: how the neighbour visits run, at once or in turn (the points are
+// the same).
 void fill_direct_points(std::span<const double> coded, std::size_t filled, double step, const TileHeader& header,
-                        std::vector<double>& out);
+                        std::vector<double>& out, const PieceRunner& run = {});
 
 }  // namespace sspc::engine

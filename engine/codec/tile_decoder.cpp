@@ -89,22 +89,23 @@ void coded_direct_points(const TileHeader& header, double direct_step, std::span
 
 // Then the filled ones beside those from xyz[first].
 void filled_direct_points(const TileHeader& header, double direct_step, std::size_t first, std::size_t filled,
-                          std::vector<double>& xyz) {
+                          std::vector<double>& xyz, const PieceRunner& run) {
   if (filled == 0) return;
   const std::vector<double> coded_xyz(xyz.begin() + static_cast<std::ptrdiff_t>(first), xyz.end());
-  fill_direct_points(coded_xyz, filled, direct_step, header, xyz);
+  fill_direct_points(coded_xyz, filled, direct_step, header, xyz, run);
 }
 
 }  // namespace
 
 void stored_direct_points(const TileHeader& header, double direct_step, std::span<const DirectCell> cells,
-                          std::span<const double> direct_xyz, std::size_t filled, std::vector<double>& xyz) {
+                          std::span<const double> direct_xyz, std::size_t filled, std::vector<double>& xyz,
+                          const PieceRunner& run) {
   const std::size_t first = xyz.size();
   coded_direct_points(header, direct_step, cells, direct_xyz, xyz);
-  filled_direct_points(header, direct_step, first, filled, xyz);
+  filled_direct_points(header, direct_step, first, filled, xyz, run);
 }
 
-void TileDecoder::direct_points(std::vector<double>& xyz) const {
+void TileDecoder::direct_points(std::vector<double>& xyz, const PieceRunner& run) const {
   const std::size_t first = xyz.size();
   coded_direct_points(header_, params_.direct_step, content_.direct, content_.direct_xyz, xyz);
   // The filled points lie within a step of a coded one, so a coarser
@@ -114,7 +115,7 @@ void TileDecoder::direct_points(std::vector<double>& xyz) const {
   const std::size_t coded = xyz.size() / 3 - first / 3;
   const bool coarser = (sampling_.kind == OutputSampling::Kind::Uniform && sampling_.value >= params_.direct_step) ||
                        (sampling_.kind == OutputSampling::Kind::Scaled && sampling_.value > 1);
-  if (!coarser) filled_direct_points(header_, params_.direct_step, first, content_.direct_filled, xyz);
+  if (!coarser) filled_direct_points(header_, params_.direct_step, first, content_.direct_filled, xyz, run);
   if (sampling_.kind == OutputSampling::Kind::Uniform) thin_on_lattice(xyz, first / 3, sampling_.value);
   if (sampling_.kind == OutputSampling::Kind::Scaled && coarser && coded > 0) {
     const double stood_for = static_cast<double>(coded + content_.direct_filled) / static_cast<double>(coded);

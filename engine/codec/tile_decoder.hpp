@@ -14,6 +14,7 @@
 #include "engine/codec/patch_reconstruction.hpp"
 #include "engine/codec/tile_header.hpp"
 #include "engine/codec/tile_streams.hpp"
+#include "engine/piece_runner.hpp"
 
 namespace sspc::engine {
 
@@ -22,8 +23,10 @@ namespace sspc::engine {
 // clamped into the region, then `filled` points beside them
 // (direct_fill.hpp). What TileDecoder::direct_points makes, and what an
 // encoder makes of the cells it coded without decoding them.
+// run: how the filled points' neighbour visits run (the points are the same).
 void stored_direct_points(const TileHeader& header, double direct_step, std::span<const DirectCell> cells,
-                          std::span<const double> direct_xyz, std::size_t filled, std::vector<double>& xyz);
+                          std::span<const double> direct_xyz, std::size_t filled, std::vector<double>& xyz,
+                          const PieceRunner& run = {});
 
 class TileDecoder {
  public:
@@ -47,7 +50,7 @@ class TileDecoder {
   // Appends the directly coded points, then the points the direct stream
   // stands for beyond them (direct_fill.hpp), all inside the region; at a
   // requested density, those of them the thinning keeps.
-  void direct_points(std::vector<double>& xyz) const;
+  void direct_points(std::vector<double>& xyz, const PieceRunner& run = {}) const;
   std::size_t direct_point_count() const { return content_.direct_count(); }
   std::size_t filled_point_count() const { return content_.direct_filled; }
   // Kept points in their input order (their attribute streams say their

@@ -514,7 +514,7 @@ EncodedTile TileEncoder::finish(const PieceRunner& run, bool keep_direct) {
     tile.direct.emplace();
     stored_direct_points(header_, params_.direct_step,
                          tile.direct_in_input_order ? content.direct_in_input_order : content.direct, {},
-                         tile.direct_filled, *tile.direct);
+                         tile.direct_filled, *tile.direct, run);
   }
   ByteWriter w;
   write_tile_header(w, header_, tile_header_layout(params_));

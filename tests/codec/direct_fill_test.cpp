@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <functional>
+#include <thread>
 #include <vector>
 
 #include "engine/codec/direct_fill.hpp"
@@ -107,5 +109,34 @@ TEST_CASE("tile streams state the input points their cells stand for", "[codec][
     const TileContent back = sspc::engine::decode_tile_streams(tile.payload, p, "test tile");
     CHECK(back.direct == cells);
     CHECK(back.direct_filled == (fill ? 1000 - cells.size() : 0));
+  }
+}
+
+TEST_CASE("filled points are the same however the neighbour visits run", "[codec][direct_fill]") {
+  const double step = 0.1;
+  const sspc::engine::TileHeader header = sspc::test::boundless_tile({0, 0, 0});
+  // A patchy sheet of cell centres, several pieces of visits long.
+  std::vector<double> coded;
+  sspc::test::CloudRng rng(31);
+  for (int j = 0; j < 120; ++j)
+    for (int i = 0; i < 120; ++i)
+      if (rng.below(3) != 0) coded.insert(coded.end(), {0.05 + step * i, 0.05 + step * j, 0.05 + step * (i % 7 == 0)});
+  REQUIRE(coded.size() / 3 > 3 * 4096);
+  std::vector<double> in_turn;
+  sspc::engine::fill_direct_points(coded, 5000, step, header, in_turn);
+  REQUIRE(in_turn.size() == 3 * 5000);
+  // Pieces backwards, then each on a thread of its own.
+  const sspc::engine::PieceRunner backwards = [](std::size_t n, const std::function<void(std::size_t)>& body) {
+    for (std::size_t p = n; p-- > 0;) body(p);
+  };
+  const sspc::engine::PieceRunner threads = [](std::size_t n, const std::function<void(std::size_t)>& body) {
+    std::vector<std::thread> pool;
+    for (std::size_t p = 0; p < n; ++p) pool.emplace_back(body, p);
+    for (std::thread& t : pool) t.join();
+  };
+  for (const sspc::engine::PieceRunner& run : {backwards, threads}) {
+    std::vector<double> out;
+    sspc::engine::fill_direct_points(coded, 5000, step, header, out, run);
+    CHECK(out == in_turn);
   }
 }
