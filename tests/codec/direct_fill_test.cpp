@@ -118,8 +118,8 @@ TEST_CASE("filled points are the same however the neighbour visits run", "[codec
   // A patchy sheet of cell centres, several pieces of visits long.
   std::vector<double> coded;
   sspc::test::CloudRng rng(31);
-  for (int j = 0; j < 120; ++j)
-    for (int i = 0; i < 120; ++i)
+  for (int j = 0; j < 160; ++j)
+    for (int i = 0; i < 160; ++i)
       if (rng.below(3) != 0) coded.insert(coded.end(), {0.05 + step * i, 0.05 + step * j, 0.05 + step * (i % 7 == 0)});
   REQUIRE(coded.size() / 3 > 3 * 4096);
   std::vector<double> in_turn;
