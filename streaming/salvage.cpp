@@ -1,11 +1,13 @@
 #include "streaming/salvage.hpp"
 
+#include <string>
 #include <vector>
 
 #include "engine/codec/tile_decoder.hpp"
 #include "engine/codec/tile_streams.hpp"
 #include "error/error.hpp"
 #include "io/attribute_blob.hpp"
+#include "io/container_format.hpp"
 #include "io/frame_scanner.hpp"
 
 namespace sspc::streaming {
@@ -109,6 +111,20 @@ struct ScannedTiles {
   }
 };
 
+// A frame numbered past the tiles the bytes since the last one taken could
+// hold (each frame at least its header) carries a damaged number: taken,
+// it would mark millions of tiles lost from a few bytes.
+void check_numbered_within(const io::ScannedFrame& frame, const ScannedTiles& tiles, std::uint64_t frames_begin) {
+  const std::uint64_t gap_start =
+      tiles.entries.empty() ? frames_begin : tiles.entries.back().offset + tiles.entries.back().size;
+  const std::uint64_t gap = frame.offset > gap_start ? frame.offset - gap_start : 0;
+  const std::uint64_t most = tiles.entries.size() + gap / io::kTileFrameHeaderSize;
+  if (frame.tile > most)
+    throw Error(ErrorCode::Corrupted, "byte offset " + std::to_string(frame.offset) + ": the frame here carries tile number " +
+                                          std::to_string(frame.tile) + ", more tiles than the " + std::to_string(gap) +
+                                          " bytes before it could hold");
+}
+
 }  // namespace
 
 SalvageReport salvage_tiles(io::ContainerReader& reader, const DecodingContext& context) {
@@ -127,6 +143,7 @@ SalvageReport salvage_tiles(io::ContainerReader& reader, const DecodingContext& 
     std::optional<io::ScannedFrame> frame = scanner.next();
     if (frame) {
       try {
+        check_numbered_within(*frame, tiles, report.frames_begin);
         const io::TileIndexEntry e = accepted_entry(*frame, context, stored, reader.name());
         if (!damage.empty()) tiles.lose(frame->tile, damage_at, frame->offset, damage, reader.header(), report);
         damage.clear();

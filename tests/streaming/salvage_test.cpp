@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "io/byte_source.hpp"
+#include "io/container_format.hpp"
 #include "io/container_reader.hpp"
 #include "io/point_format.hpp"
 #include "io/point_writer.hpp"
@@ -416,6 +417,27 @@ TEST_CASE("salvage: the scan goes on past a damaged frame to the tiles after it"
       check_damage_before_the_cut(f, {3, 4}, magic);
     }
   }
+}
+
+// Found by fuzz_salvage: a frame past damage whose own number is damaged
+// (here 1000, a few hundred bytes on) was taken, and every number below it
+// became a lost tile; from a 7 KB file, millions of them.
+TEST_CASE("salvage: a frame numbered past what the bytes before it could hold is damage", "[streaming][salvage]") {
+  const SalvageFixture f("salvage-numbered", false);
+  REQUIRE(f.frames.size() == kTiles);
+  std::vector<std::uint8_t> b = f.cut(f.frames_end());
+  b[damage_offset(f, 1, true)] ^= 0x5a;  // frame 1's magic: the scan resyncs
+  const std::uint64_t number_at = f.frames[2].offset + 4;
+  REQUIRE(f.frames[2].offset - f.frames[1].offset < 1000 * sspc::io::kTileFrameHeaderSize);
+  const std::uint32_t wrong = 1000;
+  for (int k = 0; k < 4; ++k) b[number_at + k] = static_cast<std::uint8_t>(wrong >> (8 * k));
+  sspc::streaming::SalvageReport report;
+  const std::vector<TileIndexEntry> tiles = scanned_with_lost(f, b, report);
+  CHECK(tiles.size() == kTiles);
+  CHECK(report.tiles == kTiles - 2);
+  REQUIRE(report.lost.size() == 1);
+  CHECK(report.lost.front().first == 1);
+  CHECK(report.lost.front().last == 2);
 }
 
 TEST_CASE("salvage: the fuzz seeds, damaged files all, each give back tiles and account for every one",
