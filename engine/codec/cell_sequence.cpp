@@ -125,8 +125,8 @@ std::vector<DirectCell> cells_in_order(std::span<const DirectCell> point_cells, 
   for (const std::uint32_t j : at_place)
     if (j != kNone) in_order.push_back(j);
   if (in_order.size() != n) return {};  // places repeat
-  // Each point's window code and rank in place order; per distinct code
-  // (ascending, as `canonical` is), the first rank.
+  // Each point's window code and rank in place order; per distinct code,
+  // the first rank, which places that cell.
   struct Key {
     std::uint64_t code;
     std::uint32_t rank;
@@ -135,15 +135,18 @@ std::vector<DirectCell> cells_in_order(std::span<const DirectCell> point_cells, 
   std::vector<Key> keys(n);
   for (std::size_t t = 0; t < n; ++t) keys[t] = {window_code(point_cells[in_order[t]], window), static_cast<std::uint32_t>(t)};
   std::sort(keys.begin(), keys.end());
-  std::vector<std::uint32_t> cell_at_rank(n, kNone);  // canonical index of the cell first met at a rank
+  std::vector<std::uint8_t> first_at_rank(n, 0);  // a cell is met first at this rank
   std::size_t distinct = 0;
   for (std::size_t k = 0; k < n; ++k)
-    if (k == 0 || keys[k].code != keys[k - 1].code) cell_at_rank[keys[k].rank] = static_cast<std::uint32_t>(distinct++);
+    if (k == 0 || keys[k].code != keys[k - 1].code) {
+      first_at_rank[keys[k].rank] = 1;
+      ++distinct;
+    }
   if (distinct != canonical.size()) return {};
   std::vector<DirectCell> out;
   out.reserve(distinct);
-  for (const std::uint32_t u : cell_at_rank)
-    if (u != kNone) out.push_back(canonical[u]);
+  for (std::size_t t = 0; t < n; ++t)
+    if (first_at_rank[t]) out.push_back(point_cells[in_order[t]]);
   return out;
 }
 

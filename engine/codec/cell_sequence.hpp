@@ -34,9 +34,9 @@ enum class ZPrediction : std::uint8_t { Nearest = 0, Adaptive = 1 };
 
 // Of a tile's direct points, given their cells (one per point) and their
 // distinct places in the input: the distinct cells, each once, in the order
-// of its first point. `canonical` holds the same cells in the canonical
-// order of `window` (direct_lattice.hpp). None when places repeat, or when
-// the points' cells are not canonical's.
+// of its first point. `canonical`: the same cells in the canonical order of
+// `window` (direct_lattice.hpp), which the result must number. None when
+// places repeat, or when the points hold another count of cells.
 std::vector<DirectCell> cells_in_order(std::span<const DirectCell> point_cells, std::span<const std::uint32_t> places,
                                        std::span<const DirectCell> canonical, const DirectWindow& window);
 

@@ -131,8 +131,8 @@ class TileEncoder {
   // to be anything but outliers).
   std::vector<DirectCell> direct_cells(std::vector<DirectCell> point_cells) const;
   // The canonical cells in the input's order, each where its first input
-  // point lies; empty without the input's order, or where it would not pay
-  // (cells_in_order).
+  // point lies; empty without the input's order (finish() decides where it
+  // is tried).
   std::vector<DirectCell> direct_cells_in_input_order(const std::vector<DirectCell>& point_cells,
                                                       const std::vector<DirectCell>& canonical) const;
   // The points coded directly, in point order, for a sensor-sweep trial.
