@@ -103,8 +103,23 @@ ContainerWriter::ContainerWriter(std::string path, const ContainerHeader& header
                                  std::span<const std::uint8_t> dictionary,
                                  std::span<const std::uint8_t> metadata,
                                  std::span<const std::uint8_t> attributes)
-    : file_(std::move(path)), attributes_(!attributes.empty()) {
+    : file_(std::move(path)) {
+  write_head(header, parameters, dictionary, metadata, attributes);
+}
+
+ContainerWriter::ContainerWriter(std::string path) : file_(std::move(path)) {}
+
+void ContainerWriter::write_head(const ContainerHeader& header, std::span<const std::uint8_t> parameters,
+                                 std::span<const std::uint8_t> dictionary, std::span<const std::uint8_t> metadata,
+                                 std::span<const std::uint8_t> attributes) {
+  if (has_head_) throw Error(ErrorCode::Internal, file_.target() + ": the container's head is written already");
   file_.write(encode_container_head(file_.target(), header, parameters, dictionary, metadata, attributes));
+  attributes_ = !attributes.empty();
+  has_head_ = true;
+}
+
+void ContainerWriter::require_head(const char* what) const {
+  if (!has_head_) throw Error(ErrorCode::Internal, file_.target() + ": " + what + " before the container's head");
 }
 
 ContainerWriter::~ContainerWriter() = default;
@@ -116,6 +131,7 @@ std::uint32_t ContainerWriter::append_tile(std::span<const std::uint8_t> payload
                                            std::uint32_t seed_count,
                                            std::uint32_t direct_count,
                                            std::span<const std::uint8_t> attribute_section) {
+  require_head("a tile");
   // encode_tile_frame refuses numbers past kMaxTileCount, far below 2^32.
   const auto number = static_cast<std::uint32_t>(index_.size());
   std::vector<std::uint8_t> frame;
@@ -129,6 +145,7 @@ std::uint32_t ContainerWriter::append_tile(std::span<const std::uint8_t> payload
 
 void ContainerWriter::commit() {
   if (file_.committed()) return;
+  require_head("the index");
   file_.write(encode_container_tail(index_, file_.bytes_written()));
   file_.commit();
 }

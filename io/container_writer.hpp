@@ -1,6 +1,7 @@
 #pragma once
-// Streams a .sspc container: the header and the blobs at construction,
-// each tile frame as it is appended, the tile index and the footer at
+// Streams a .sspc container: the header and the blobs at construction (or
+// once they are known, the file opened before), each tile frame as it is
+// appended, the tile index and the footer at
 // commit(). The file is written under a temporary name and renamed onto
 // `path` by commit(); without it nothing is left behind.
 #include <array>
@@ -59,6 +60,14 @@ class ContainerWriter {
                   std::span<const std::uint8_t> dictionary,
                   std::span<const std::uint8_t> metadata = {},
                   std::span<const std::uint8_t> attributes = {});
+  // Opens the file (throwing as above when it cannot be written) without
+  // its head, for a writer whose blobs wait on the first tile; write_head
+  // must come before append_tile and commit (Internal otherwise).
+  explicit ContainerWriter(std::string path);
+  void write_head(const ContainerHeader& header, std::span<const std::uint8_t> parameters,
+                  std::span<const std::uint8_t> dictionary, std::span<const std::uint8_t> metadata = {},
+                  std::span<const std::uint8_t> attributes = {});
+  bool has_head() const { return has_head_; }
   ~ContainerWriter();
   ContainerWriter(const ContainerWriter&) = delete;
   ContainerWriter& operator=(const ContainerWriter&) = delete;
@@ -87,6 +96,9 @@ class ContainerWriter {
   AtomicFile file_;
   std::vector<TileIndexEntry> index_;
   bool attributes_ = false;  // version 6
+  bool has_head_ = false;
+
+  void require_head(const char* what) const;
 };
 
 }  // namespace sspc::io

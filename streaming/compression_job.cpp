@@ -275,6 +275,22 @@ std::unique_ptr<PreparedCompression> prepare_compression(const CompressOptions& 
   return job;
 }
 
+bool dictionary_waits_for_tiles(const PreparedCompression& job) {
+  return job.tiles.size() == 1 && !job.context.params.kept_points;
+}
+
+void leave_out_dictionary(PreparedCompression& job) {
+  engine::CodecParameters& params = job.context.params;
+  params.atoms = 1;
+  params.sparsity = 1;
+  engine::EncodedDictionary dictionary = unused_dictionary(params);
+  job.context.atoms = dictionary.atoms;
+  job.parameters = engine::serialize_parameters(params);
+  job.dictionary = std::move(dictionary.bytes);
+  job.report.params = params;
+  job.report.dictionary_bytes = job.dictionary.size();
+}
+
 TileLoader bucket_loader(PreparedCompression& job) {
   // Without a dictionary pass, a cloud held in memory is handed over here.
   if (job.sample) return [&job](std::size_t tile) { return load_tile(job.buckets, tile); };

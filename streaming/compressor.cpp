@@ -18,8 +18,14 @@ CompressionReport compress_file(const CompressOptions& options) {
   tbb::task_arena arena = worker_arena(plan.threads);
   const std::unique_ptr<PreparedCompression> job = prepare_compression(options, plan, arena);
   CompressionReport report = job->report;
-  io::ContainerWriter writer(options.output, job->header, job->parameters, job->dictionary, job->metadata,
-                             job->attribute_blob);
+  // The head goes first in the file; for one tile it waits for that tile,
+  // which decides whether the file needs its dictionary. The file is open
+  // from the start, so an output that cannot be written stops the job here.
+  io::ContainerWriter writer(options.output);
+  const auto write_head = [&] {
+    writer.write_head(job->header, job->parameters, job->dictionary, job->metadata, job->attribute_blob);
+  };
+  if (!dictionary_waits_for_tiles(*job)) write_head();
   std::optional<JobJournal> journal;
   if (options.resume) {
     journal.emplace(options.output, job->journal_key, 0);
@@ -33,6 +39,14 @@ CompressionReport compress_file(const CompressOptions& options) {
   arena.execute([&] {
     report.resumed_tiles = code_tiles(coder, job->tiles, plan.tokens, journal ? &*journal : nullptr,
                [&](std::size_t, const FinishedTile& f) {
+                 if (!writer.has_head()) {
+                   if (f.seeds == 0) {
+                     leave_out_dictionary(*job);
+                     report.params = job->report.params;
+                     report.dictionary_bytes = job->report.dictionary_bytes;
+                   }
+                   write_head();
+                 }
                  writer.append_tile(f.payload, f.region_min, f.region_max, f.own_points,
                                     static_cast<std::uint32_t>(f.seeds), static_cast<std::uint32_t>(f.direct_points),
                                     f.attribute_section);
@@ -43,6 +57,7 @@ CompressionReport compress_file(const CompressOptions& options) {
                    options.progress(progress_of("coding", writer.tile_count(), total, points_done, report.points_in));
                });
   });
+  if (!writer.has_head()) write_head();
   writer.commit();
   // The output is complete: what the journal held is in it.
   if (journal) {

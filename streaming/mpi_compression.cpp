@@ -437,6 +437,26 @@ CompressionReport compress_file_mpi(const CompressOptions& options, const MpiSes
   report.coding.points = gather_on_rank_0<std::uint64_t>(coded.points_done, MPI_UINT64_T, rank, session.size());
   report.coding.seconds = gather_on_rank_0<double>(coded.seconds, MPI_DOUBLE, rank, session.size());
 
+  // A job of one tile leaves out the dictionary when that tile codes no
+  // patch, as in one process (streaming/compressor.cpp): the same bytes.
+  if (shared.tiles.size() == 1 && !shared.context.params.kept_points) {
+    std::uint64_t seeds = report.seeds, all_seeds = 0;
+    MPI_Allreduce(&seeds, &all_seeds, 1, MPI_UINT64_T, MPI_SUM, MPI_COMM_WORLD);
+    if (all_seeds == 0) {
+      std::uint64_t head_size = 0;
+      if (rank == 0) {
+        leave_out_dictionary(*job);
+        report.params = job->report.params;
+        report.dictionary_bytes = job->report.dictionary_bytes;
+        head = io::encode_container_head(options.output, job->header, job->parameters, job->dictionary,
+                                         job->metadata, job->attribute_blob);
+        head_size = head.size();
+      }
+      MPI_Bcast(&head_size, 1, MPI_UINT64_T, 0, MPI_COMM_WORLD);
+      shared.head_size = head_size;
+    }
+  }
+
   // Offsets: the ranks' frames follow each other in rank order.
   std::uint64_t my_bytes = frames.bytes.size(), before = 0, total = 0;
   MPI_Exscan(&my_bytes, &before, 1, MPI_UINT64_T, MPI_SUM, MPI_COMM_WORLD);

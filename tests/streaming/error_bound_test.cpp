@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "engine/codec/codec_parameters.hpp"
 #include "io/container_reader.hpp"
 #include "streaming/compressor.hpp"
 #include "streaming/container_check.hpp"
@@ -200,4 +201,38 @@ TEST_CASE("with a fine --max-error a range scan's direct cells follow its order"
     sizes.push_back(first.size());
   }
   CHECK(10 * sizes[0] < 9 * sizes[1]);
+}
+
+// Under a bound far below the noise every point goes directly and no tile
+// codes a patch: a file of one tile then carries one zero atom, not the
+// dictionary learnt before coding, which no tile would read. Under a loose
+// bound the patches use the learnt one.
+TEST_CASE("a one-tile file whose tile codes no patch carries no learnt dictionary", "[streaming][error_bound]") {
+  sspc::test::ScratchDir dir("error-bound-no-patches");
+  const std::vector<double> input = sspc::test::make_relief(150, 0.05, 407).noisy;
+  sspc::test::write_ply(dir.file("in.ply"), input);
+  std::vector<std::uint64_t> seeds;
+  for (double bound : {0.005, 0.5}) {
+    const BoundedRun run = bounded_round_trip(dir, bound, 1u << 20, 1);
+    INFO("bound " << bound << ", seeds " << run.report.seeds);
+    REQUIRE(run.report.tiles == 1);
+    seeds.push_back(run.report.seeds);
+    const auto reader = sspc::io::ContainerReader::open_file(dir.file("out.sspc"));
+    const auto stored = reader.parameters();
+    const int atoms = sspc::engine::parse_parameters({stored.begin(), stored.end()}).atoms;
+    CHECK(atoms == run.report.params.atoms);
+    CHECK(reader.dictionary().size() == run.report.dictionary_bytes);
+    if (run.report.seeds == 0) {
+      CHECK(atoms == 1);
+      CHECK(reader.dictionary().size() < 16);
+    } else {
+      CHECK(atoms > 1);
+      CHECK(reader.dictionary().size() > 100);
+    }
+    CHECK(sspc::streaming::check_container(dir.file("out.sspc")).passed());
+    CHECK(sspc::test::farthest_from(input, run.decoded) <= bound);
+  }
+  REQUIRE(seeds.size() == 2);
+  CHECK(seeds[0] == 0);
+  CHECK(seeds[1] > 0);
 }
