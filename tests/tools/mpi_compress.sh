@@ -219,6 +219,14 @@ echo "ok: ranks that see different inputs: exit $status, $(grep -o 'the input di
 ranks 3 "$sspc" compress "$work/small.ply" -o "$work/small-np3.sspc" -T 1 -q || fail "-np 3, one tile: exit $?"
 cmp "$work/small-one.sspc" "$work/small-np3.sspc" && echo "ok: -np 3 on one tile: the same bytes" ||
   fail "-np 3, one tile: output differs"
+# Under a bound far below the city's noise its one tile codes no patch, and
+# the file carries one zero atom, not the learnt dictionary: so do the ranks'.
+"$sspc" compress "$work/small.ply" -o "$work/bare-one.sspc" --max-error 0.001 -T 1 -q || fail "compress, no patches: exit $?"
+ranks 2 "$sspc" compress "$work/small.ply" -o "$work/bare-np2.sspc" --max-error 0.001 -T 1 -q ||
+  fail "-np 2, one tile without patches: exit $?"
+cmp "$work/bare-one.sspc" "$work/bare-np2.sspc" &&
+  echo "ok: -np 2 on one tile without patches: the same bytes ($("$sspc" info "$work/bare-one.sspc" | grep -o 'atoms [0-9]*'))" ||
+  fail "-np 2, one tile without patches: output differs"
 
 # decompress --split on 3 ranks: the rank files in order hold a whole decode's points.
 "$sspc" decompress "$work/one.sspc" -o "$work/whole.ply" -q || fail "decompress: exit $?"
