@@ -268,6 +268,10 @@ int run_info(const InfoArgs& a) {
   if (p.kept_points)
     std::printf("  tiles %zu, every input point kept once, within %.6g of itself, on a lattice of %.6g\n",
                 reader.tile_count(), p.direct_error, p.direct_step);
+  else if (b.seeds == 0)
+    // The dictionary of such a file is one zero atom that no tile reads.
+    std::printf("  tiles %zu, no patches (the points are coded directly), R %.6g, error %.6g\n", reader.tile_count(),
+                p.radius, p.target_error);
   else
     std::printf("  tiles %zu, seeds %llu, R %.6g, bins %d, atoms %d of %d-bit samples, sparsity %d, error %.6g\n",
               reader.tile_count(), static_cast<unsigned long long>(b.seeds), p.radius, p.bins, p.atoms,
@@ -280,9 +284,10 @@ int run_info(const InfoArgs& a) {
     std::printf("  input spacing %.6g (median nearest-neighbour distance, the unit of decompress --spacing)\n",
                 p.input_spacing);
   if (p.direct_step > 0 && !p.kept_points)
-    std::printf("  coded directly %llu points (%.2f %% of the input, %s %.6g), the rest by patches\n",
+    std::printf("  coded directly %llu points (%.2f %% of the input, %s %.6g)%s\n",
                 static_cast<unsigned long long>(b.direct_points), 100 * direct_share,
-                p.error_bound ? "every input point within" : "where patches miss by over", p.direct_error);
+                p.error_bound ? "every input point within" : "where patches miss by over", p.direct_error,
+                b.seeds > 0 ? ", the rest by patches" : "");
   if (b.swept_points > 0)
     std::printf("  of them %llu as a spinning sensor's sweeps, the rest as lattice cells\n",
                 static_cast<unsigned long long>(b.swept_points));

@@ -39,6 +39,12 @@ grep -q '"direct_form":"sweeps"' "$work/out" || { echo "FAIL: info --tiles shows
 expect 0 "the bound holds on the sweeps" "$sspc" verify "$work/l.sspc" --reference "$work/lidar.ply"
 expect 0 "info on a bound" "$sspc" info "$work/l.sspc" --json
 grep -q '"error_moving_direct_points":null' "$work/out" || { echo "FAIL: info has --error moving a bound's direct points"; failures=$((failures + 1)); }
+# At 2 cm the frame's one tile codes no patch: its file holds one zero atom, and info says so.
+grep -q '"seeds":0' "$work/out" && grep -q '"atoms":1' "$work/out" ||
+  { echo "FAIL: a frame coded only directly kept a learnt dictionary: $(cat "$work/out")"; failures=$((failures + 1)); }
+expect 0 "info on it as text" "$sspc" info "$work/l.sspc"
+grep -q 'no patches (the points are coded directly)' "$work/out" ||
+  { echo "FAIL: info does not say that the frame has no patches"; failures=$((failures + 1)); }
 expect 0 "compress the frame at its defaults" "$sspc" compress "$work/lidar.ply" -o "$work/ld.sspc"
 grep -q 'rate floor: not reached: a larger --error still widens R' "$work/err" || { echo "FAIL: compress does not say a larger --error still widens the default R"; failures=$((failures + 1)); }
 expect 0 "info on it" "$sspc" info "$work/ld.sspc"
