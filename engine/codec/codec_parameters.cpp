@@ -122,6 +122,10 @@ CodecParameters derive_parameters(const SpacingEstimate& spacing,
   p.direct_sweeps = true;
   p.direct_point_fill = true;
   p.input_spacing = std::isfinite(spacing.median_nn_distance) ? spacing.median_nn_distance : 0;
+  // An occupancy tree over the seed cells, where it is smaller than their
+  // Morton gaps: 18 % fewer seed bytes on a 5 M point city scene, 3 to 7 %
+  // on the object and street scans (docs/results.md).
+  p.seed_cells_by_lattice = p.input_spacing > 0;
   validate_parameters(p);
   return p;
 }
@@ -192,6 +196,8 @@ void validate_parameters(const CodecParameters& p) {
   require(std::isfinite(p.input_spacing) && p.input_spacing >= 0 &&
               (p.input_spacing == 0 || p.kept_points || p.direct_point_fill),
           "the input's spacing must be finite and >= 0, and stored only with a point mode");
+  require(!p.seed_cells_by_lattice || (p.direct_point_fill && p.input_spacing > 0),
+          "seed cells by the lattice coder go with resampled points and the input's spacing");
 }
 
 }  // namespace sspc::engine
@@ -204,7 +210,10 @@ constexpr std::uint32_t kParametersTagV2 = 0x32505053;  // "SPP2": tiles of one 
 constexpr std::uint32_t kParametersTagV3 = 0x33505053;  // "SPP3": direct points as cells only
 constexpr std::uint32_t kParametersTagV4 = 0x34505053;  // "SPP4": resampled points
 constexpr std::uint32_t kParametersTagV5 = 0x35505053;  // "SPP5": a point mode follows
-constexpr std::uint32_t kParametersTag = 0x36505053;    // "SPP6": then the input's spacing
+constexpr std::uint32_t kParametersTagV6 = 0x36505053;  // "SPP6": then the input's spacing
+constexpr std::uint32_t kParametersTag = 0x37505053;    // "SPP7": seed cells by the lattice coder
+// "SPP" and a digit: a later blob, which this build does not know.
+constexpr std::uint32_t kParametersTagFamily = 0x00505053;
 // The point modes of an "SPP5" blob.
 constexpr std::uint64_t kKeptPointsMode = 1;
 constexpr std::uint64_t kFilledDirectMode = 2;  // resampled, direct points filled to the input's count
@@ -245,7 +254,7 @@ bool stores_spacing(const CodecParameters& p) {
 }
 
 std::uint32_t parameters_tag(const CodecParameters& p) {
-  if (stores_spacing(p)) return kParametersTag;
+  if (stores_spacing(p)) return p.seed_cells_by_lattice ? kParametersTag : kParametersTagV6;
   if (p.kept_points || p.direct_point_fill) return kParametersTagV5;
   if (p.direct_sweeps) return kParametersTagV4;
   return p.tile_radius_scales ? kParametersTagV3 : kParametersTagV2;
@@ -300,11 +309,17 @@ int default_atom_count(double expected_patches) {
 CodecParameters parse_parameters(const std::vector<std::uint8_t>& bytes) {
   ByteReader r(bytes, "parameters blob");
   const std::uint32_t tag = r.read_u32();
-  if (tag != kParametersTag && tag != kParametersTagV5 && tag != kParametersTagV4 && tag != kParametersTagV3 && tag != kParametersTagV2 &&
-      tag != kParametersTagV1)
+  if (tag != kParametersTag && tag != kParametersTagV6 && tag != kParametersTagV5 && tag != kParametersTagV4 &&
+      tag != kParametersTagV3 && tag != kParametersTagV2 && tag != kParametersTagV1) {
+    const std::uint32_t digit = tag >> 24;
+    if ((tag & 0x00FFFFFF) == kParametersTagFamily && digit > '7' && digit <= '9')
+      throw Error(ErrorCode::VersionUnsupported, std::string("parameters blob: tag \"SPP") + static_cast<char>(digit) +
+                                                     "\", from a later version of sspc");
     throw Error(ErrorCode::Corrupted, "parameters blob: unknown tag");
+  }
   CodecParameters p;
-  const bool point_mode = tag == kParametersTag || tag == kParametersTagV5;
+  const bool spacing = tag == kParametersTag || tag == kParametersTagV6;
+  const bool point_mode = spacing || tag == kParametersTagV5;
   p.tile_radius_scales = point_mode || tag == kParametersTagV4 || tag == kParametersTagV3;
   p.direct_sweeps = point_mode || tag == kParametersTagV4;
   auto small = [&](const char* what) {
@@ -338,7 +353,8 @@ CodecParameters parse_parameters(const std::vector<std::uint8_t>& bytes) {
     p.kept_points = mode == kKeptPointsMode;
     p.direct_point_fill = mode == kFilledDirectMode;
   }
-  if (tag == kParametersTag) {
+  if (spacing) {
+    p.seed_cells_by_lattice = tag == kParametersTag;
     p.input_spacing = r.read_f64();
     if (!(p.input_spacing > 0))
       throw Error(ErrorCode::Corrupted, "parameters blob: the input's spacing must be positive");

@@ -76,6 +76,11 @@ struct CodecParameters {
   // and kept points).
   double input_spacing = 0;
   RadiusGrowth radius_growth;  // stored with the input's spacing ("SPP6")
+  // Whether the tiles code their seed cells with the lattice point coder
+  // (engine/coding/lattice_point_coder.hpp: an occupancy tree or Morton
+  // gaps, the smaller), not as Morton gaps alone (parameters "SPP7", which
+  // has the fields of "SPP6"; needs the input's spacing stored).
+  bool seed_cells_by_lattice = false;
 };
 
 // What the user may set; unset values follow from the data.

@@ -12,6 +12,7 @@
 #include "engine/coding/byte_stream.hpp"
 #include "engine/coding/gap_model.hpp"
 #include "engine/coding/integer_models.hpp"
+#include "engine/coding/lattice_point_coder.hpp"
 #include "engine/coding/range_coder.hpp"
 #include "engine/geometry/morton.hpp"
 #include "error/error.hpp"
@@ -150,6 +151,52 @@ void code_stream(std::span<SeedRecord> records, Step&& step, RangeEncoder* enc,
   run_stream(c, records, step);
 }
 
+// The seed cells as Morton gaps, each from the one before (parameters
+// before "SPP7").
+void code_seed_gaps(std::span<SeedRecord> records, RangeEncoder* enc, RangeDecoder* dec) {
+  GapModel gaps;
+  std::uint64_t prev = 0;
+  bool first = true;
+  code_stream(records, [&](Coder& c, SeedRecord& r) {
+    if (c.enc) {
+      const std::uint64_t m = morton_code(r.cell);
+      gaps.encode(*c.enc, first ? m : m - prev - 1);
+      prev = m;
+    } else {
+      const std::uint64_t gap = gaps.decode(*c.dec, "seed");
+      const std::uint64_t m = first ? gap : prev + 1 + gap;
+      if ((!first && m <= prev) || (m >> 63) != 0) c.fail("seed order overflows");
+      r.cell = cell_of(m);
+      prev = m;
+    }
+    first = false;
+  }, enc, dec);
+}
+
+// The seed cells as one set of the 2^21 cube ("SPP7"): the lattice point
+// coder's mode bit, then its occupancy tree or Morton gaps. It gives the
+// cells in ascending Morton order, which is the records' order, so the
+// other streams keep theirs.
+void code_seed_lattice(std::span<SeedRecord> records, RangeEncoder* enc, RangeDecoder* dec) {
+  if (records.empty()) return;
+  if (enc) {
+    std::vector<LatticeCell> cells(records.size());
+    for (std::size_t i = 0; i < records.size(); ++i)
+      for (int a = 0; a < 3; ++a) {
+        const std::int32_t v = records[i].cell[a];
+        if (v < 0 || static_cast<std::uint32_t>(v) > kMaxLatticeCoordinate)
+          throw Error(ErrorCode::Internal, "tile encoder: a seed cell outside [0, 2^21)");
+        cells[i][a] = static_cast<std::uint32_t>(v);
+      }
+    encode_lattice_points(*enc, cells, kMaxLatticeDepth);
+    return;
+  }
+  const std::vector<LatticeCell> cells = decode_lattice_points(*dec, records.size(), kMaxLatticeDepth);
+  if (dec->overrun()) dec->fail("stream ends early");
+  for (std::size_t i = 0; i < records.size(); ++i)
+    for (int a = 0; a < 3; ++a) records[i].cell[a] = static_cast<std::int32_t>(cells[i][a]);
+}
+
 // Decoding runs the streams in order: frames are predicted from the decoded
 // seeds. Encoding only reads the records, so `run` may run its streams at
 // once, each on its own coder.
@@ -160,23 +207,10 @@ void code_all(std::span<SeedRecord> records, const CodecParameters& params,
   auto d = [&](TileStream s) { return dec[static_cast<int>(s)]; };
   const std::array<std::function<void()>, 5> streams = {
       [&] {
-        GapModel gaps;
-        std::uint64_t prev = 0;
-        bool first = true;
-        code_stream(records, [&](Coder& c, SeedRecord& r) {
-          if (c.enc) {
-            const std::uint64_t m = morton_code(r.cell);
-            gaps.encode(*c.enc, first ? m : m - prev - 1);
-            prev = m;
-          } else {
-            const std::uint64_t gap = gaps.decode(*c.dec, "seed");
-            const std::uint64_t m = first ? gap : prev + 1 + gap;
-            if ((!first && m <= prev) || (m >> 63) != 0) c.fail("seed order overflows");
-            r.cell = cell_of(m);
-            prev = m;
-          }
-          first = false;
-        }, e(TileStream::Seeds), d(TileStream::Seeds));
+        if (params.seed_cells_by_lattice)
+          code_seed_lattice(records, e(TileStream::Seeds), d(TileStream::Seeds));
+        else
+          code_seed_gaps(records, e(TileStream::Seeds), d(TileStream::Seeds));
         // Checked on both sides: an encoder must never write a tile its decoder refuses.
         if (find_crowded_seed(records, min_seed_separation_cells(params.radius, params.seed_step)))
           Coder{e(TileStream::Seeds), d(TileStream::Seeds)}.fail("two seeds are closer than the radius allows");
