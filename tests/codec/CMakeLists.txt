@@ -1,6 +1,7 @@
 sspc_add_test(sspc_codec_tests
   SOURCES
     tile_streams_test.cpp
+    seed_lattice_test.cpp
     dictionary_codec_test.cpp
     dictionary_precision_test.cpp
     dictionary_size_test.cpp

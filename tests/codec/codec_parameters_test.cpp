@@ -142,19 +142,31 @@ TEST_CASE("version 3 and 4 parameters blobs give tiles of one radius, and no swe
   CHECK(identical(parse_parameters(bytes), v3));
   CHECK(serialize_parameters(v3) == bytes);
 
-  bytes[3] = 0x37;  // no such blob
-  CHECK_THROWS_AS(parse_parameters(bytes), sspc::Error);
+  bytes[3] = 0x38;  // a blob of a later version
+  CHECK(parse_code(bytes) == sspc::ErrorCode::VersionUnsupported);
+  bytes[3] = 0x41;  // no such blob
+  CHECK(parse_code(bytes) == sspc::ErrorCode::Corrupted);
 }
 
-TEST_CASE("derived parameters fill the direct points and store the input's spacing, as an SPP6 blob",
+TEST_CASE("derived parameters fill the direct points, store the input's spacing and code seeds as a lattice, as an SPP7 blob",
           "[codec][parameters]") {
-  const CodecParameters p = derive_parameters(grid_spacing(), CodecOptions{});
-  REQUIRE(p.direct_point_fill);
-  REQUIRE_FALSE(p.kept_points);
-  CHECK(p.input_spacing == grid_spacing().median_nn_distance);
+  const CodecParameters derived = derive_parameters(grid_spacing(), CodecOptions{});
+  REQUIRE(derived.direct_point_fill);
+  REQUIRE_FALSE(derived.kept_points);
+  CHECK(derived.input_spacing == grid_spacing().median_nn_distance);
+  CHECK(derived.seed_cells_by_lattice);
+  const auto spp7 = serialize_parameters(derived);
+  CHECK(spp7[3] == 0x37);  // "SPP7"
+  CHECK(identical(parse_parameters(spp7), derived));
+  // "SPP6" has the same fields: only the tag tells how the seeds go.
+  CodecParameters p = derived;
+  p.seed_cells_by_lattice = false;
   auto bytes = serialize_parameters(p);
   CHECK(bytes[3] == 0x36);  // "SPP6"
+  CHECK(std::equal(bytes.begin() + 4, bytes.end(), spp7.begin() + 4, spp7.end()));
   CHECK(identical(parse_parameters(bytes), p));
+  // Seeds as a lattice go with the spacing (and so with a point mode).
+  CHECK_THROWS_AS(sspc::engine::validate_parameters(without_spacing(derived)), sspc::Error);
   // The "SPP5" fields first, the point mode last of them; then the spacing
   // and the radius growth.
   const std::vector<std::uint8_t> spp5 = serialize_parameters(without_spacing(p));

@@ -22,7 +22,8 @@ inline bool identical(const engine::CodecParameters& a, const engine::CodecParam
          a.kept_points == b.kept_points && a.direct_point_fill == b.direct_point_fill &&
          same_bits(a.input_spacing, b.input_spacing) && same_bits(a.radius_growth.factor, b.radius_growth.factor) &&
          a.radius_growth.stop_known == b.radius_growth.stop_known &&
-         same_bits(a.radius_growth.stop_error, b.radius_growth.stop_error);
+         same_bits(a.radius_growth.stop_error, b.radius_growth.stop_error) &&
+         a.seed_cells_by_lattice == b.seed_cells_by_lattice;
 }
 
 // A regular scan 0.01 apart with 0.0007 of noise.

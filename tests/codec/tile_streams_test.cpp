@@ -2,6 +2,7 @@
 // are cut, flipped, padded or declare impossible counts, which must raise
 // sspc::Error with a decoding code and nothing worse.
 #include <catch2/catch.hpp>
+#include <algorithm>
 #include <cstdint>
 #include <cstdlib>
 #include <set>
@@ -13,6 +14,7 @@
 #include "engine/geometry/point_hash_grid.hpp"
 #include "tests/backwards_runner.hpp"
 #include "tests/codec/codec_test_support.hpp"
+#include "tests/codec/tile_streams_test_support.hpp"
 
 namespace {
 
@@ -26,82 +28,13 @@ using sspc::engine::DirectCell;
 using sspc::engine::SeedRecord;
 using sspc::engine::TileContent;
 using sspc::test::CloudRng;
-
-TileContent content(std::vector<SeedRecord> records, std::vector<DirectCell> direct = {}) {
-  return TileContent::of(std::move(records), std::move(direct));
-}
-
-void require_round_trip(const TileContent& in, const CodecParameters& p) {
-  const EncodedTile tile = encode_tile_streams(in, p);
-  const TileContent back = decode_tile_streams(tile.payload, p, "test tile");
-  REQUIRE(back.records.size() == in.records.size());
-  for (std::size_t i = 0; i < in.records.size(); ++i) {
-    INFO("record " << i);
-    REQUIRE(sspc::test::same_record(back.records[i], in.records[i]));
-  }
-  CHECK(back.direct == in.direct);
-  CHECK(tile.direct_points == in.direct.size());
-  // The head lists the counts and the stream sizes the encoder reported.
-  const auto head = sspc::engine::tile_stream_head(tile.payload, p, "test tile");
-  CHECK(head.seeds == in.records.size());
-  CHECK(head.direct.count == in.direct.size());
-  std::size_t total = 0;
-  for (int s = 0; s < sspc::engine::kTileStreamCount; ++s) {
-    CHECK(head.sizes[s] == tile.stream_bytes[s]);
-    total += head.sizes[s];
-  }
-  CHECK(total < tile.payload.size());
-}
-
-void require_round_trip(const std::vector<SeedRecord>& records, const CodecParameters& p) {
-  require_round_trip(content(records), p);
-}
-
-// Every field of a decoded record is within the range its stream codes.
-void require_in_range(const std::vector<SeedRecord>& records, const CodecParameters& p) {
-  for (const SeedRecord& r : records) {
-    REQUIRE(r.frame.normal_u < (1u << p.normal_bits));
-    REQUIRE(r.frame.normal_v < (1u << p.normal_bits));
-    REQUIRE(r.frame.angle < (1u << p.angle_bits));
-    for (auto e : r.support.extent) REQUIRE(e <= sspc::engine::PatchSupport::kLevels);
-    REQUIRE(r.code.atoms.size() == r.code.levels.size());
-    for (std::size_t k = 0; k < r.code.atoms.size(); ++k) {
-      REQUIRE(r.code.atoms[k] < p.atoms);
-      if (k > 0) REQUIRE(r.code.atoms[k - 1] < r.code.atoms[k]);
-      REQUIRE(r.code.levels[k] != 0);
-      REQUIRE(std::abs(r.code.levels[k]) <= (1 << 24));
-    }
-    if (!r.empty) {
-      REQUIRE(r.density_level >= sspc::engine::kMinDensityLevel);
-      REQUIRE(r.density_level <= sspc::engine::kMaxDensityLevel);
-    }
-  }
-}
-
-bool morton_ascending(const std::vector<SeedRecord>& records) {
-  for (std::size_t i = 1; i < records.size(); ++i)
-    if (sspc::engine::morton_code(records[i - 1].cell) >= sspc::engine::morton_code(records[i].cell))
-      return false;
-  return true;
-}
-
-bool decoding_code(ErrorCode c) {
-  return c == ErrorCode::Truncated || c == ErrorCode::Corrupted || c == ErrorCode::LimitExceeded;
-}
-
-// Decodes a damaged payload: returns true when it decoded, false when it
-// threw a decoding error; any other exception fails the test.
-bool decodes(const std::vector<std::uint8_t>& payload, const CodecParameters& p) {
-  try {
-    require_in_range(decode_tile_streams(payload, p, "damaged tile").records, p);
-    return true;
-  } catch (const Error& e) {
-    INFO("message: " << e.what());
-    REQUIRE(decoding_code(e.code()));
-    REQUIRE(std::string(e.what()).find("damaged tile") != std::string::npos);
-    return false;
-  }
-}
+using sspc::test::content;
+using sspc::test::require_round_trip;
+using sspc::test::require_in_range;
+using sspc::test::morton_ascending;
+using sspc::test::decoding_code;
+using sspc::test::decodes;
+using sspc::test::coarse_step_parameters;
 
 // A payload head with no direct points: seed count, direct count, sizes.
 std::vector<std::uint8_t> head(std::uint64_t seeds, std::vector<std::uint64_t> sizes,
@@ -122,12 +55,6 @@ TEST_CASE("random records round-trip exactly", "[codec][tile_streams]") {
     require_round_trip(sspc::test::random_records(n, p, rng), p);
 }
 
-// Seeds one cell apart are only possible when the seed step is the radius.
-CodecParameters coarse_step_parameters() {
-  CodecParameters p = sspc::test::test_parameters();
-  p.seed_step = p.radius;
-  return p;
-}
 
 TEST_CASE("dense neighbouring cells round-trip exactly", "[codec][tile_streams]") {
   // The smallest gaps between Morton codes.

@@ -156,9 +156,10 @@ for ((i = 0; i < flips; i++)); do
   draw; mask=$(( drawn % 255 + 1 ))
   part=$(part_of "$at")
   flip "$at" "$mask"
-  # Damage to the index leaves every frame whole: a salvage gives them all.
+  # Damage to the index or the footer leaves every frame whole: a salvage
+  # gives them all (as the footer's own loop below expects).
   salvaged=""
-  [ "$part" = index ] && salvaged="$work/ref/first-$tiles.ply"
+  [ "$part" = index ] || [ "$part" = footer ] && salvaged="$work/ref/first-$tiles.ply"
   check "flip $i: byte $at ^ $mask" "$part" "$work/case/bad.sspc" "$salvaged"
   count_part "${part%% *}"
 done
