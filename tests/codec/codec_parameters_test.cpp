@@ -33,6 +33,7 @@ CodecParameters unfilled(CodecParameters p) {
   p.direct_point_fill = false;
   p.input_spacing = 0;
   p.radius_growth = {};
+  p.seed_cells_by_lattice = false;
   return p;
 }
 
@@ -41,6 +42,7 @@ CodecParameters unfilled(CodecParameters p) {
 CodecParameters without_spacing(CodecParameters p) {
   p.input_spacing = 0;
   p.radius_growth = {};
+  p.seed_cells_by_lattice = false;
   return p;
 }
 
@@ -166,7 +168,9 @@ TEST_CASE("derived parameters fill the direct points, store the input's spacing 
   CHECK(std::equal(bytes.begin() + 4, bytes.end(), spp7.begin() + 4, spp7.end()));
   CHECK(identical(parse_parameters(bytes), p));
   // Seeds as a lattice go with the spacing (and so with a point mode).
-  CHECK_THROWS_AS(sspc::engine::validate_parameters(without_spacing(derived)), sspc::Error);
+  CodecParameters no_spacing = without_spacing(derived);
+  no_spacing.seed_cells_by_lattice = true;
+  CHECK_THROWS_AS(sspc::engine::validate_parameters(no_spacing), sspc::Error);
   // The "SPP5" fields first, the point mode last of them; then the spacing
   // and the radius growth.
   const std::vector<std::uint8_t> spp5 = serialize_parameters(without_spacing(p));
