@@ -25,11 +25,13 @@ sspc::engine::TileHeader sheet_header() {
 }
 
 // The streams of `content` behind `header` (the sheet's own by default).
-std::vector<std::uint8_t> payload_of(const TileContent& content, const sspc::engine::TileHeader& header = sheet_header()) {
-  const sspc::fuzz::Container& c = sspc::fuzz::container();
+std::vector<std::uint8_t> payload_of(const TileContent& content, const sspc::engine::TileHeader& header = sheet_header(),
+                                     bool seed_cells_by_lattice = false) {
+  sspc::engine::CodecParameters params = sspc::fuzz::container().params;
+  params.seed_cells_by_lattice = seed_cells_by_lattice;
   sspc::engine::ByteWriter w;
-  sspc::engine::write_tile_header(w, header, sspc::engine::tile_header_layout(c.params));
-  w.write_bytes(sspc::engine::encode_tile_streams(content, c.params).payload);
+  sspc::engine::write_tile_header(w, header, sspc::engine::tile_header_layout(params));
+  w.write_bytes(sspc::engine::encode_tile_streams(content, params).payload);
   return w.take();
 }
 
@@ -131,6 +133,9 @@ int main(int argc, char** argv) {
   for (const auto& r : sheet.records)
     if (!r.support.full()) partial.records.push_back(r);
   write(dir, "valid-partial-supports.tile", payload_of(partial));
+  // The sheet's seeds as parameters "SPP7" code them (the harness reads a
+  // payload both ways; this one is valid only that way).
+  write(dir, "lattice-valid-sheet.tile", payload_of(sheet, sheet_header(), true));
   const TileContent swept = swept_content(8, 400, 0.01, 1, 0.0223);
   const TileContent split = swept_content(64, 1000, 0.02, 3, 0.1);
   const auto swept_tile = sspc::engine::encode_tile_streams(swept, c.params);

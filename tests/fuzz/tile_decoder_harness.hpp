@@ -128,9 +128,13 @@ inline double lattice_points(const std::vector<sspc::engine::SeedRecord>& record
 }
 
 // Throws sspc::Error for a refused payload, std::logic_error for a broken
-// invariant (which the fuzzer turns into a crash).
-inline void decode_and_sample(std::span<const std::uint8_t> payload) {
-  const Container& c = container();
+// invariant (which the fuzzer turns into a crash). seed_cells_by_lattice:
+// the seeds stream read as parameters "SPP7" have it, the lattice point
+// coder's, rather than as the container's Morton gaps.
+inline void decode_and_sample(std::span<const std::uint8_t> payload, bool seed_cells_by_lattice = false) {
+  const Container& container_ = container();
+  Container c{container_.params, container_.dictionary, container_.origin, {}};
+  c.params.seed_cells_by_lattice = seed_cells_by_lattice;
   const auto streams = sspc::engine::tile_streams_part(payload, sspc::engine::tile_header_layout(c.params), "fuzz");
   sspc::engine::ByteReader head(streams, "fuzz");
   if (head.read_varint() > kMaxFuzzSeeds) return;
