@@ -196,8 +196,6 @@ void validate_parameters(const CodecParameters& p) {
   require(std::isfinite(p.input_spacing) && p.input_spacing >= 0 &&
               (p.input_spacing == 0 || p.kept_points || p.direct_point_fill),
           "the input's spacing must be finite and >= 0, and stored only with a point mode");
-  require(!p.seed_cells_by_lattice || (p.direct_point_fill && p.input_spacing > 0),
-          "seed cells by the lattice coder go with resampled points and the input's spacing");
 }
 
 }  // namespace sspc::engine
@@ -262,6 +260,10 @@ std::uint32_t parameters_tag(const CodecParameters& p) {
 }
 
 std::vector<std::uint8_t> serialize_parameters(const CodecParameters& p) {
+  // Only "SPP7" says how the seeds go, and it has the fields of "SPP6".
+  if (p.seed_cells_by_lattice && !stores_spacing(p))
+    throw Error(ErrorCode::InvalidArgument,
+                "parameters: seed cells by the lattice coder are stored with the input's spacing only");
   ByteWriter w;
   w.write_u32(parameters_tag(p));
   w.write_f64(p.radius);

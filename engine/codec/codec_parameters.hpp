@@ -79,7 +79,7 @@ struct CodecParameters {
   // Whether the tiles code their seed cells with the lattice point coder
   // (engine/coding/lattice_point_coder.hpp: an occupancy tree or Morton
   // gaps, the smaller), not as Morton gaps alone (parameters "SPP7", which
-  // has the fields of "SPP6"; needs the input's spacing stored).
+  // has the fields of "SPP6": written only with the input's spacing).
   bool seed_cells_by_lattice = false;
 };
 

@@ -170,7 +170,7 @@ TEST_CASE("derived parameters fill the direct points, store the input's spacing 
   // Seeds as a lattice go with the spacing (and so with a point mode).
   CodecParameters no_spacing = without_spacing(derived);
   no_spacing.seed_cells_by_lattice = true;
-  CHECK_THROWS_AS(sspc::engine::validate_parameters(no_spacing), sspc::Error);
+  CHECK(sspc::test::code_of([&] { serialize_parameters(no_spacing); }) == sspc::ErrorCode::InvalidArgument);
   // The "SPP5" fields first, the point mode last of them; then the spacing
   // and the radius growth.
   const std::vector<std::uint8_t> spp5 = serialize_parameters(without_spacing(p));
