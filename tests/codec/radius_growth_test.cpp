@@ -100,6 +100,7 @@ TEST_CASE("the parameters carry the radius growth and the error from which R gro
   CHECK(stored.radius_growth.factor == d.radius_growth.factor);
   CodecParameters older = d;
   older.input_spacing = 0;
+  older.seed_cells_by_lattice = false;  // as before "SPP7"
   CHECK_FALSE(parse_parameters(serialize_parameters(older)).radius_growth.stop_known);
 }
 
