@@ -279,7 +279,7 @@ bool dictionary_waits_for_tiles(const PreparedCompression& job) {
   return job.tiles.size() == 1 && !job.context.params.kept_points;
 }
 
-void leave_out_dictionary(PreparedCompression& job) {
+void leave_out_dictionary(PreparedCompression& job, CompressionReport& report) {
   engine::CodecParameters& params = job.context.params;
   params.atoms = 1;
   params.sparsity = 1;
@@ -287,8 +287,10 @@ void leave_out_dictionary(PreparedCompression& job) {
   job.context.atoms = dictionary.atoms;
   job.parameters = engine::serialize_parameters(params);
   job.dictionary = std::move(dictionary.bytes);
-  job.report.params = params;
-  job.report.dictionary_bytes = job.dictionary.size();
+  for (CompressionReport* r : {&job.report, &report}) {
+    r->params = params;
+    r->dictionary_bytes = job.dictionary.size();
+  }
 }
 
 TileLoader bucket_loader(PreparedCompression& job) {

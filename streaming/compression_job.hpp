@@ -57,17 +57,18 @@ std::unique_ptr<PreparedCompression> prepare_compression(const CompressOptions& 
 // Loads tiles from the job's buckets (the one in-memory tile handed over).
 TileLoader bucket_loader(PreparedCompression& job);
 
-// Whether the dictionary may be left out once the tiles are coded: a job
-// of one tile (the decision then waits for that tile alone) that codes
-// patches. A job of many tiles writes its dictionary before its first tile.
+// Whether the file's head waits for its tiles, which may then leave the
+// dictionary out: a job of one tile (the decision waits for that tile
+// alone), kept points aside (their dictionary is one zero atom already). A
+// job of many tiles writes its head before its first tile.
 bool dictionary_waits_for_tiles(const PreparedCompression& job);
 
 // For a file whose tiles code no patch (every point direct, as under a
 // tight --max-error): the parameters of one zero atom and its dictionary,
 // which no tile reads, in place of the learnt one (on a 40 K-point range
-// scan, 876 bytes of 20,743). The tiles' bytes do not depend on the atoms
-// when they have no seeds.
-void leave_out_dictionary(PreparedCompression& job);
+// scan, 876 bytes of 20,743), in the job and in `report`. The tiles' bytes
+// do not depend on the atoms when they have no seeds.
+void leave_out_dictionary(PreparedCompression& job, CompressionReport& report);
 
 // Adds a finished tile's counts to the report.
 void count_tile(CompressionReport& report, const FinishedTile& tile);

@@ -40,11 +40,7 @@ CompressionReport compress_file(const CompressOptions& options) {
     report.resumed_tiles = code_tiles(coder, job->tiles, plan.tokens, journal ? &*journal : nullptr,
                [&](std::size_t, const FinishedTile& f) {
                  if (!writer.has_head()) {
-                   if (f.seeds == 0) {
-                     leave_out_dictionary(*job);
-                     report.params = job->report.params;
-                     report.dictionary_bytes = job->report.dictionary_bytes;
-                   }
+                   if (f.seeds == 0) leave_out_dictionary(*job, report);
                    write_head();
                  }
                  writer.append_tile(f.payload, f.region_min, f.region_max, f.own_points,

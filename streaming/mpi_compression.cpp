@@ -439,19 +439,20 @@ CompressionReport compress_file_mpi(const CompressOptions& options, const MpiSes
 
   // A job of one tile leaves out the dictionary when that tile codes no
   // patch, as in one process (streaming/compressor.cpp): the same bytes.
+  // The condition is dictionary_waits_for_tiles's, from what every rank
+  // holds (only rank 0 has the job).
   if (shared.tiles.size() == 1 && !shared.context.params.kept_points) {
     std::uint64_t seeds = report.seeds, all_seeds = 0;
     MPI_Allreduce(&seeds, &all_seeds, 1, MPI_UINT64_T, MPI_SUM, MPI_COMM_WORLD);
     if (all_seeds == 0) {
       std::uint64_t head_size = 0;
-      if (rank == 0) {
-        leave_out_dictionary(*job);
-        report.params = job->report.params;
-        report.dictionary_bytes = job->report.dictionary_bytes;
+      session.agree([&] {
+        if (rank != 0) return;
+        leave_out_dictionary(*job, report);
         head = io::encode_container_head(options.output, job->header, job->parameters, job->dictionary,
                                          job->metadata, job->attribute_blob);
         head_size = head.size();
-      }
+      });
       MPI_Bcast(&head_size, 1, MPI_UINT64_T, 0, MPI_COMM_WORLD);
       shared.head_size = head_size;
     }
