@@ -19,8 +19,9 @@ namespace sspc::engine {
 double min_seed_separation_cells(double radius, double seed_step);
 
 // The index of a record that lies closer than `min_cells` to an earlier
-// one, or nothing when all are far enough apart. Linear in the records:
-// buckets small enough to hold one valid seed each.
+// one (the first such), or nothing when all are far enough apart. Linear
+// in the records: buckets of about min_cells, which a valid tile fills with
+// a few seeds at most.
 std::optional<std::size_t> find_crowded_seed(std::span<const SeedRecord> records, double min_cells);
 
 }  // namespace sspc::engine
