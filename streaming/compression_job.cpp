@@ -275,8 +275,8 @@ std::unique_ptr<PreparedCompression> prepare_compression(const CompressOptions& 
   return job;
 }
 
-bool dictionary_waits_for_tiles(const PreparedCompression& job) {
-  return job.tiles.size() == 1 && !job.context.params.kept_points;
+bool dictionary_waits_for_tiles(std::size_t tiles, const engine::CodecParameters& params) {
+  return tiles == 1 && !params.kept_points;
 }
 
 void leave_out_dictionary(PreparedCompression& job, CompressionReport& report) {

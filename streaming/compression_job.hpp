@@ -4,6 +4,7 @@
 // header and blobs and the list of tiles to code. One process prepares a
 // job; the processes that code its tiles need only its TileCodingContext
 // and the bucket files (streaming/mpi_compression.hpp).
+#include <cstddef>
 #include <cstdint>
 #include <memory>
 #include <optional>
@@ -11,6 +12,7 @@
 
 #include <tbb/task_arena.h>
 
+#include "engine/codec/codec_parameters.hpp"
 #include "io/container_format.hpp"
 #include "streaming/compressor.hpp"
 #include "streaming/dictionary_pass.hpp"
@@ -61,7 +63,8 @@ TileLoader bucket_loader(PreparedCompression& job);
 // dictionary out: a job of one tile (the decision waits for that tile
 // alone), kept points aside (their dictionary is one zero atom already). A
 // job of many tiles writes its head before its first tile.
-bool dictionary_waits_for_tiles(const PreparedCompression& job);
+// From the tile count and the parameters, which every rank of an MPI job holds.
+bool dictionary_waits_for_tiles(std::size_t tiles, const engine::CodecParameters& params);
 
 // For a file whose tiles code no patch (every point direct, as under a
 // tight --max-error): the parameters of one zero atom and its dictionary,

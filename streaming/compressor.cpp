@@ -25,7 +25,7 @@ CompressionReport compress_file(const CompressOptions& options) {
   const auto write_head = [&] {
     writer.write_head(job->header, job->parameters, job->dictionary, job->metadata, job->attribute_blob);
   };
-  if (!dictionary_waits_for_tiles(*job)) write_head();
+  if (!dictionary_waits_for_tiles(job->tiles.size(), job->context.params)) write_head();
   std::optional<JobJournal> journal;
   if (options.resume) {
     journal.emplace(options.output, job->journal_key, 0);

@@ -439,9 +439,7 @@ CompressionReport compress_file_mpi(const CompressOptions& options, const MpiSes
 
   // A job of one tile leaves out the dictionary when that tile codes no
   // patch, as in one process (streaming/compressor.cpp): the same bytes.
-  // The condition is dictionary_waits_for_tiles's, from what every rank
-  // holds (only rank 0 has the job).
-  if (shared.tiles.size() == 1 && !shared.context.params.kept_points) {
+  if (dictionary_waits_for_tiles(shared.tiles.size(), shared.context.params)) {
     std::uint64_t seeds = report.seeds, all_seeds = 0;
     MPI_Allreduce(&seeds, &all_seeds, 1, MPI_UINT64_T, MPI_SUM, MPI_COMM_WORLD);
     if (all_seeds == 0) {

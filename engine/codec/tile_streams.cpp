@@ -180,14 +180,10 @@ void code_seed_gaps(std::span<SeedRecord> records, RangeEncoder* enc, RangeDecod
 void code_seed_lattice(std::span<SeedRecord> records, RangeEncoder* enc, RangeDecoder* dec) {
   if (records.empty()) return;
   if (enc) {
+    // A negative axis wraps past 2^21, which the coder refuses as outside its cube.
     std::vector<LatticeCell> cells(records.size());
     for (std::size_t i = 0; i < records.size(); ++i)
-      for (int a = 0; a < 3; ++a) {
-        const std::int32_t v = records[i].cell[a];
-        if (v < 0 || static_cast<std::uint32_t>(v) > kMaxLatticeCoordinate)
-          throw Error(ErrorCode::Internal, "tile encoder: a seed cell outside [0, 2^21)");
-        cells[i][a] = static_cast<std::uint32_t>(v);
-      }
+      for (int a = 0; a < 3; ++a) cells[i][a] = static_cast<std::uint32_t>(records[i].cell[a]);
     encode_lattice_points(*enc, cells, kMaxLatticeDepth);
     return;
   }

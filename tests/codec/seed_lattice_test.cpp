@@ -73,15 +73,13 @@ TEST_CASE("seed cells as a lattice round-trip, and a surface's seeds cost less t
   const std::vector<SeedRecord> plane = seeds_on_a_plane(tree, rng);
   require_round_trip(plane, tree);
   const auto seeds = static_cast<int>(sspc::engine::TileStream::Seeds);
-  const std::size_t as_tree = encode_tile_streams(content(plane), tree).stream_bytes[seeds];
-  const std::size_t as_gaps = encode_tile_streams(content(plane), gaps).stream_bytes[seeds];
-  CAPTURE(as_tree, as_gaps);
-  CHECK(10 * as_tree < 9 * as_gaps);
+  const auto as_tree = encode_tile_streams(content(plane), tree).stream_bytes;
+  const auto as_gaps = encode_tile_streams(content(plane), gaps).stream_bytes;
+  CAPTURE(as_tree[seeds], as_gaps[seeds]);
+  CHECK(10 * as_tree[seeds] < 9 * as_gaps[seeds]);
   // The other streams do not change with how the seeds go.
   for (int s = 0; s < sspc::engine::kTileStreamCount; ++s)
-    if (s != seeds)
-      CHECK(encode_tile_streams(content(plane), tree).stream_bytes[s] ==
-            encode_tile_streams(content(plane), gaps).stream_bytes[s]);
+    if (s != seeds) CHECK(as_tree[s] == as_gaps[s]);
 }
 
 TEST_CASE("damaged seed lattices throw a decoding error or decode in Morton order", "[codec][tile_streams]") {

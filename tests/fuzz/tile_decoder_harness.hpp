@@ -133,15 +133,15 @@ inline double lattice_points(const std::vector<sspc::engine::SeedRecord>& record
 // the seeds stream read as parameters "SPP7" have it, the lattice point
 // coder's, rather than as the container's Morton gaps.
 inline void decode_and_sample(std::span<const std::uint8_t> payload, bool seed_cells_by_lattice = false) {
-  const Container& container_ = container();
-  Container c{container_.params, container_.dictionary, container_.origin, {}};
-  c.params.seed_cells_by_lattice = seed_cells_by_lattice;
-  const auto streams = sspc::engine::tile_streams_part(payload, sspc::engine::tile_header_layout(c.params), "fuzz");
+  const Container& c = container();
+  sspc::engine::CodecParameters params = c.params;
+  params.seed_cells_by_lattice = seed_cells_by_lattice;
+  const auto streams = sspc::engine::tile_streams_part(payload, sspc::engine::tile_header_layout(params), "fuzz");
   sspc::engine::ByteReader head(streams, "fuzz");
   if (head.read_varint() > kMaxFuzzSeeds) return;
-  const auto content = sspc::engine::decode_tile_streams(streams, c.params, "fuzz");
+  const auto content = sspc::engine::decode_tile_streams(streams, params, "fuzz");
   const auto& records = content.records;
-  sspc::engine::TileDecoder decoder(c.params, c.dictionary, payload, "fuzz");
+  sspc::engine::TileDecoder decoder(params, c.dictionary, payload, "fuzz");
   if (decoder.seed_count() != records.size()) throw std::logic_error("seed counts disagree");
   if (decoder.direct_point_count() != content.direct_count()) throw std::logic_error("direct counts disagree");
   const std::size_t n = decoder.seed_count();
