@@ -311,11 +311,12 @@ void AttributeTable::set_column(std::size_t field, std::span<const double> value
 void AttributeTable::fill(std::size_t field, double value) {
   if (size_ == 0) return;
   if (folded_[field]) unfold(field, size_);
-  // One value stored, then its bytes repeated.
+  // One value stored, then copied in runs that double: a copy per value
+  // took 0.2 ms a column of 110,000 points, all a constant stream's decode.
   std::uint8_t* p = columns_[field].data();
-  const std::size_t w = widths_[field];
+  const std::size_t bytes = size_ * widths_[field];
   store_scalar(fields_[field].type, p, value);
-  for (std::size_t i = 1; i < size_; ++i) std::memcpy(p + i * w, p, w);
+  for (std::size_t done = widths_[field]; done < bytes; done *= 2) std::memcpy(p + done, p, std::min(done, bytes - done));
 }
 
 double AttributeTable::get(std::size_t field, std::size_t point) const {

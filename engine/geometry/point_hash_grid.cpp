@@ -413,9 +413,21 @@ PointHashGrid::WithinCount PointHashGrid::nearest_counted(const double* query, d
            (a.squared_distance == b.squared_distance && a.index < b.index);
   };
   c.within = out.size();
-  const auto kept = out.begin() + static_cast<std::ptrdiff_t>(std::min(k, c.within));
-  std::partial_sort(out.begin(), kept, out.end(), nearer);
-  out.erase(kept, out.end());
+  // The k nearest by insertion into the sorted first k: a handful kept of
+  // a few dozen, where a heap's selection branched on every comparison.
+  const std::size_t kept = std::min(k, c.within);
+  if (kept == 0) out.clear();
+  for (std::size_t j = 1; kept > 0 && j < out.size(); ++j) {
+    if (j >= kept && !nearer(out[j], out[kept - 1])) continue;
+    const Neighbour q = out[j];
+    std::size_t at = std::min(j, kept - 1);
+    while (at > 0 && nearer(q, out[at - 1])) {
+      out[at] = out[at - 1];
+      --at;
+    }
+    out[at] = q;
+  }
+  out.resize(kept);
   return c;
 }
 

@@ -115,7 +115,7 @@ std::size_t check_queries(const PointHashGrid& grid, const std::vector<double>& 
     grid.gather_within_in_order(q, radius, in_order, scratch);
     REQUIRE(in_order == expected);  // brute force's, in index order
     REQUIRE(grid.any_within(q, radius) == !expected.empty());
-    for (std::size_t count : {1, 6}) check_nearest(grid, xyz, q, radius, count);
+    for (std::size_t count : {0, 1, 6, 40}) check_nearest(grid, xyz, q, radius, count);
     total += expected.size();
   }
   return total;

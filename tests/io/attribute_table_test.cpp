@@ -117,4 +117,21 @@ TEST_CASE("attribute table: whole-column reads and writes see through a fold", "
   CHECK(t.column_values(1, 5) == std::vector<double>{7, 7, 7, 7, 7});
 }
 
+TEST_CASE("attribute table: fill writes every point of every width", "[io][attributes]") {
+  // Sizes around the doubling copies' runs: one point, an odd count, and
+  // one past a power of two.
+  for (const std::size_t points : {std::size_t{1}, std::size_t{3}, std::size_t{1025}}) {
+    AttributeTable t({make_attribute_field("classification", ScalarType::U8),
+                      make_attribute_field("intensity", ScalarType::U16),
+                      make_attribute_field("gps_time", ScalarType::F64)});
+    t.resize(points);
+    t.fill(0, 5.0);
+    t.fill(1, 65535.0);
+    t.fill(2, 123456789.25);
+    CHECK(t.column_values(0, points) == std::vector<double>(points, 5.0));
+    CHECK(t.column_values(1, points) == std::vector<double>(points, 65535.0));
+    CHECK(t.column_values(2, points) == std::vector<double>(points, 123456789.25));
+  }
+}
+
 }  // namespace sspc::io
