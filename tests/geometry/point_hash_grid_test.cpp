@@ -75,12 +75,14 @@ void check_nearest(const PointHashGrid& grid, const std::vector<double>& xyz, co
     REQUIRE(counted[j].index == found[j].index);
     REQUIRE(counted[j].squared_distance == found[j].squared_distance);
   }
-  // nearest_one, which skips the cells too far to matter, agrees.
+  // nearest_one, which skips the cells too far to matter, agrees with the
+  // nearest of all.
+  const std::vector<std::uint32_t> nearest = brute_nearest(xyz, q, radius, 1);
   const std::optional<sspc::engine::Neighbour> one = grid.nearest_one(q, radius);
-  REQUIRE(one.has_value() == !expected.empty());
+  REQUIRE(one.has_value() == !nearest.empty());
   if (one) {
-    REQUIRE(one->index == expected[0]);
-    REQUIRE(one->squared_distance == squared_distance(xyz, expected[0], q));
+    REQUIRE(one->index == nearest[0]);
+    REQUIRE(one->squared_distance == squared_distance(xyz, nearest[0], q));
   }
 }
 
