@@ -256,7 +256,7 @@ engine::EncodedDictionary DictionaryPass::learn(const engine::CodecParameters& p
   // Too few patches to learn from: the analytic atoms alone.
   if (signals.cols() == 0)
     return engine::encode_dictionary(analytic.leftCols(std::min<Eigen::Index>(analytic.cols(), most_atoms)),
-                                     params.bins, params.dictionary_bits);
+                                     params.bins, params.dictionary_bits, engine::dictionary_layout(params));
   // Unless given, the count is the file's choice up to the default's where
   // R grows with the error (past twice the noise) and the default is its
   // least: there the patches fall with the error and the dictionary is a
@@ -286,7 +286,8 @@ engine::EncodedDictionary DictionaryPass::learn(const engine::CodecParameters& p
        .dictionary_bits = options_.codec.dictionary_bits,
        .iterations = options_.iterations,
        .grow = options_.grow,
-       .radius_growth = params.radius_growth.factor},
+       .radius_growth = params.radius_growth.factor,
+       .layout = engine::dictionary_layout(params)},
       counts, parallel_pieces());
   rms = sized.rms;
   return std::move(sized.stored);

@@ -83,7 +83,7 @@ engine::CodecParameters kept_parameters(const KeptLattice& lattice) {
 
 engine::EncodedDictionary unused_dictionary(const engine::CodecParameters& params) {
   return engine::encode_dictionary(Eigen::MatrixXd::Zero(params.bins * params.bins, 1), params.bins,
-                                   params.dictionary_bits);
+                                   params.dictionary_bits, engine::dictionary_layout(params));
 }
 
 CloudFrame kept_frame(const KeptLattice& lattice, const std::array<double, 3>& bbox_min,

@@ -21,7 +21,8 @@ DecodingContext decoding_context(const io::ContainerReader& reader) {
     throw Error(ErrorCode::Corrupted, reader.name() + ": parameters blob of another format version than " +
                                           std::to_string(reader.version()));
   c.dictionary =
-      engine::decode_dictionary(reader.dictionary(), c.params.bins, c.params.dictionary_bits, c.params.atoms);
+      engine::decode_dictionary(reader.dictionary(), c.params.bins, c.params.dictionary_bits, c.params.atoms,
+                                engine::dictionary_layout(c.params));
   if (c.dictionary.cols() != c.params.atoms)
     throw Error(ErrorCode::Corrupted, reader.name() + ": dictionary holds " +
                                           std::to_string(c.dictionary.cols()) + " atoms, parameters say " +

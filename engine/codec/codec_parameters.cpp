@@ -126,6 +126,7 @@ CodecParameters derive_parameters(const SpacingEstimate& spacing,
   // Morton gaps: 18 % fewer seed bytes on a 5 M point city scene, 3 to 7 %
   // on the object and street scans (docs/results.md).
   p.seed_cells_by_lattice = p.input_spacing > 0;
+  p.dictionary_fits = p.seed_cells_by_lattice;
   validate_parameters(p);
   return p;
 }
@@ -209,7 +210,8 @@ constexpr std::uint32_t kParametersTagV3 = 0x33505053;  // "SPP3": direct points
 constexpr std::uint32_t kParametersTagV4 = 0x34505053;  // "SPP4": resampled points
 constexpr std::uint32_t kParametersTagV5 = 0x35505053;  // "SPP5": a point mode follows
 constexpr std::uint32_t kParametersTagV6 = 0x36505053;  // "SPP6": then the input's spacing
-constexpr std::uint32_t kParametersTag = 0x37505053;    // "SPP7": seed cells by the lattice coder
+constexpr std::uint32_t kParametersTagV7 = 0x37505053;  // "SPP7": seed cells by the lattice coder
+constexpr std::uint32_t kParametersTag = 0x38505053;    // "SPP8": atoms as fits of the analytic ones
 // "SPP" and a digit: a later blob, which this build does not know.
 constexpr std::uint32_t kParametersTagFamily = 0x00505053;
 // The point modes of an "SPP5" blob.
@@ -252,7 +254,8 @@ bool stores_spacing(const CodecParameters& p) {
 }
 
 std::uint32_t parameters_tag(const CodecParameters& p) {
-  if (stores_spacing(p)) return p.seed_cells_by_lattice ? kParametersTag : kParametersTagV6;
+  if (stores_spacing(p))
+    return p.dictionary_fits ? kParametersTag : p.seed_cells_by_lattice ? kParametersTagV7 : kParametersTagV6;
   if (p.kept_points || p.direct_point_fill) return kParametersTagV5;
   if (p.direct_sweeps) return kParametersTagV4;
   return p.tile_radius_scales ? kParametersTagV3 : kParametersTagV2;
@@ -264,6 +267,10 @@ std::vector<std::uint8_t> serialize_parameters(const CodecParameters& p) {
   if (p.seed_cells_by_lattice && !stores_spacing(p))
     throw Error(ErrorCode::InvalidArgument,
                 "parameters: seed cells by the lattice coder are stored with the input's spacing only");
+  // And only "SPP8" says the atoms may go as fits, with the fields of "SPP7".
+  if (p.dictionary_fits && !p.seed_cells_by_lattice)
+    throw Error(ErrorCode::InvalidArgument,
+                "parameters: atoms as fits are stored with seed cells by the lattice coder only");
   ByteWriter w;
   w.write_u32(parameters_tag(p));
   w.write_f64(p.radius);
@@ -311,16 +318,16 @@ int default_atom_count(double expected_patches) {
 CodecParameters parse_parameters(const std::vector<std::uint8_t>& bytes) {
   ByteReader r(bytes, "parameters blob");
   const std::uint32_t tag = r.read_u32();
-  if (tag != kParametersTag && tag != kParametersTagV6 && tag != kParametersTagV5 && tag != kParametersTagV4 &&
-      tag != kParametersTagV3 && tag != kParametersTagV2 && tag != kParametersTagV1) {
+  if (tag != kParametersTag && tag != kParametersTagV7 && tag != kParametersTagV6 && tag != kParametersTagV5 &&
+      tag != kParametersTagV4 && tag != kParametersTagV3 && tag != kParametersTagV2 && tag != kParametersTagV1) {
     const std::uint32_t digit = tag >> 24;
-    if ((tag & 0x00FFFFFF) == kParametersTagFamily && digit > '7' && digit <= '9')
+    if ((tag & 0x00FFFFFF) == kParametersTagFamily && digit > '8' && digit <= '9')
       throw Error(ErrorCode::VersionUnsupported, std::string("parameters blob: tag \"SPP") + static_cast<char>(digit) +
                                                      "\", from a later version of sspc");
     throw Error(ErrorCode::Corrupted, "parameters blob: unknown tag");
   }
   CodecParameters p;
-  const bool spacing = tag == kParametersTag || tag == kParametersTagV6;
+  const bool spacing = tag == kParametersTag || tag == kParametersTagV7 || tag == kParametersTagV6;
   const bool point_mode = spacing || tag == kParametersTagV5;
   p.tile_radius_scales = point_mode || tag == kParametersTagV4 || tag == kParametersTagV3;
   p.direct_sweeps = point_mode || tag == kParametersTagV4;
@@ -356,7 +363,8 @@ CodecParameters parse_parameters(const std::vector<std::uint8_t>& bytes) {
     p.direct_point_fill = mode == kFilledDirectMode;
   }
   if (spacing) {
-    p.seed_cells_by_lattice = tag == kParametersTag;
+    p.seed_cells_by_lattice = tag == kParametersTag || tag == kParametersTagV7;
+    p.dictionary_fits = tag == kParametersTag;
     p.input_spacing = r.read_f64();
     if (!(p.input_spacing > 0))
       throw Error(ErrorCode::Corrupted, "parameters blob: the input's spacing must be positive");

@@ -81,6 +81,11 @@ struct CodecParameters {
   // gaps, the smaller), not as Morton gaps alone (parameters "SPP7", which
   // has the fields of "SPP6": written only with the input's spacing).
   bool seed_cells_by_lattice = false;
+  // Whether the dictionary blob may code an atom as its fit of the analytic
+  // atoms plus residuals (engine/codec/dictionary_codec.hpp, layout
+  // WithFits; parameters "SPP8", which has the fields of "SPP7": written
+  // only with seed cells by the lattice coder).
+  bool dictionary_fits = false;
 };
 
 // What the user may set; unset values follow from the data.

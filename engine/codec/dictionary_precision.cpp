@@ -50,7 +50,7 @@ int choose_dictionary_bits(const DictionaryPrecisionInput& in) {
   int best = kMostDictionaryBits;
   double best_cost = std::numeric_limits<double>::infinity();
   for (int bits = kMostDictionaryBits; bits >= kFewestDictionaryBits; --bits) {
-    const EncodedDictionary stored = encode_dictionary(in.atoms, in.bins, bits);
+    const EncodedDictionary stored = encode_dictionary(in.atoms, in.bins, bits, in.layout);
     // The codes held fixed: the encoder refits over the stored atoms, so
     // this is an upper bound on the error they add.
     const double added_per_patch = mean_added_error(stored.atoms - in.atoms, in.codes);

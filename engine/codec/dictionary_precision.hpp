@@ -10,6 +10,7 @@
 
 #include <Eigen/Core>
 
+#include "engine/codec/dictionary_codec.hpp"
 #include "engine/dictionary/sparse_code.hpp"
 
 namespace sspc::engine {
@@ -24,6 +25,7 @@ struct DictionaryPrecisionInput {
   double patches = 0;                  // patches the whole file is expected to code
   double coefficient_step = 0;         // the codec's step of coefficient levels
   double target_error = 0;             // E, the accuracy asked for
+  DictionaryLayout layout = DictionaryLayout::Planar;  // of the blob whose bits are priced
 };
 
 // The bits in [kFewestDictionaryBits, kMostDictionaryBits] that minimise

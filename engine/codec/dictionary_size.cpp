@@ -89,8 +89,9 @@ EncodedDictionary stored_at_chosen_bits(const DictionarySizeInput& in, const Eig
                                                                 .bins = in.bins,
                                                                 .patches = in.patches,
                                                                 .coefficient_step = in.coefficient_step,
-                                                                .target_error = in.target_error});
-  return encode_dictionary(atoms, in.bins, bits);
+                                                                .target_error = in.target_error,
+                                                                .layout = in.layout});
+  return encode_dictionary(atoms, in.bins, bits, in.layout);
 }
 
 // Atoms by the energy of their coefficients over the codes, most first,

@@ -36,6 +36,7 @@ struct DictionarySizeInput {
   int iterations = 0;               // K-SVD sweeps
   bool grow = false;                // K-SVD's growth (up to each candidate's count)
   double radius_growth = 1;         // R over the density's radius, from the error (RadiusGrowth::factor)
+  DictionaryLayout layout = DictionaryLayout::Planar;  // of the blob each candidate is priced and stored in
 };
 
 // A candidate's estimated cost of the whole file's patches, in squared

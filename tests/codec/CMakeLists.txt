@@ -3,6 +3,7 @@ sspc_add_test(sspc_codec_tests
     tile_streams_test.cpp
     seed_lattice_test.cpp
     dictionary_codec_test.cpp
+    dictionary_fits_test.cpp
     dictionary_precision_test.cpp
     dictionary_size_test.cpp
     coefficient_quantizer_test.cpp

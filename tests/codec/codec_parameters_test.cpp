@@ -34,6 +34,7 @@ CodecParameters unfilled(CodecParameters p) {
   p.input_spacing = 0;
   p.radius_growth = {};
   p.seed_cells_by_lattice = false;
+  p.dictionary_fits = false;
   return p;
 }
 
@@ -43,6 +44,7 @@ CodecParameters without_spacing(CodecParameters p) {
   p.input_spacing = 0;
   p.radius_growth = {};
   p.seed_cells_by_lattice = false;
+  p.dictionary_fits = false;
   return p;
 }
 
@@ -144,24 +146,36 @@ TEST_CASE("version 3 and 4 parameters blobs give tiles of one radius, and no swe
   CHECK(identical(parse_parameters(bytes), v3));
   CHECK(serialize_parameters(v3) == bytes);
 
-  bytes[3] = 0x38;  // a blob of a later version
+  bytes[3] = 0x39;  // a blob of a later version
   CHECK(parse_code(bytes) == sspc::ErrorCode::VersionUnsupported);
   bytes[3] = 0x41;  // no such blob
   CHECK(parse_code(bytes) == sspc::ErrorCode::Corrupted);
 }
 
-TEST_CASE("derived parameters fill the direct points, store the input's spacing and code seeds as a lattice, as an SPP7 blob",
+TEST_CASE("derived parameters fill the direct points, store the input's spacing, code seeds as a lattice and atoms as fits, as an SPP8 blob",
           "[codec][parameters]") {
   const CodecParameters derived = derive_parameters(grid_spacing(), CodecOptions{});
   REQUIRE(derived.direct_point_fill);
   REQUIRE_FALSE(derived.kept_points);
   CHECK(derived.input_spacing == grid_spacing().median_nn_distance);
   CHECK(derived.seed_cells_by_lattice);
-  const auto spp7 = serialize_parameters(derived);
+  CHECK(derived.dictionary_fits);
+  const auto spp8 = serialize_parameters(derived);
+  CHECK(spp8[3] == 0x38);  // "SPP8"
+  CHECK(identical(parse_parameters(spp8), derived));
+  // "SPP7" has the same fields: only the tag tells how the atoms go.
+  CodecParameters lattice_only = derived;
+  lattice_only.dictionary_fits = false;
+  const auto spp7 = serialize_parameters(lattice_only);
   CHECK(spp7[3] == 0x37);  // "SPP7"
-  CHECK(identical(parse_parameters(spp7), derived));
-  // "SPP6" has the same fields: only the tag tells how the seeds go.
-  CodecParameters p = derived;
+  CHECK(std::equal(spp7.begin() + 4, spp7.end(), spp8.begin() + 4, spp8.end()));
+  CHECK(identical(parse_parameters(spp7), lattice_only));
+  // Atoms as fits go with seeds as a lattice.
+  CodecParameters fits_only = derived;
+  fits_only.seed_cells_by_lattice = false;
+  CHECK(sspc::test::code_of([&] { serialize_parameters(fits_only); }) == sspc::ErrorCode::InvalidArgument);
+  // "SPP6" has the same fields too: only the tag tells how the seeds go.
+  CodecParameters p = lattice_only;
   p.seed_cells_by_lattice = false;
   auto bytes = serialize_parameters(p);
   CHECK(bytes[3] == 0x36);  // "SPP6"

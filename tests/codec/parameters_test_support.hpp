@@ -23,7 +23,7 @@ inline bool identical(const engine::CodecParameters& a, const engine::CodecParam
          same_bits(a.input_spacing, b.input_spacing) && same_bits(a.radius_growth.factor, b.radius_growth.factor) &&
          a.radius_growth.stop_known == b.radius_growth.stop_known &&
          same_bits(a.radius_growth.stop_error, b.radius_growth.stop_error) &&
-         a.seed_cells_by_lattice == b.seed_cells_by_lattice;
+         a.seed_cells_by_lattice == b.seed_cells_by_lattice && a.dictionary_fits == b.dictionary_fits;
 }
 
 // A regular scan 0.01 apart with 0.0007 of noise.

@@ -101,6 +101,7 @@ TEST_CASE("the parameters carry the radius growth and the error from which R gro
   CodecParameters older = d;
   older.input_spacing = 0;
   older.seed_cells_by_lattice = false;  // as before "SPP7"
+  older.dictionary_fits = false;
   CHECK_FALSE(parse_parameters(serialize_parameters(older)).radius_growth.stop_known);
 }
 

@@ -62,6 +62,8 @@ endforeach()
 sspc_add_fuzzer(fuzz_tile_decoder sspc::engine)
 # One attribute stream against a fixed small cloud, as both kinds.
 sspc_add_fuzzer(fuzz_attribute_decoder sspc::engine_attributes)
+# A dictionary blob in either layout.
+sspc_add_fuzzer(fuzz_dictionary_decoder sspc::engine)
 # One tile of kept points, after its tile header.
 sspc_add_fuzzer(fuzz_kept_points sspc::engine)
 # A damaged container salvaged by scanning its frames: the two streaming

@@ -14,4 +14,5 @@ set(SSPC_FUZZ_TARGETS
   fuzz_laz_layered:fuzz_laz_layered
   fuzz_kept_points:fuzz_kept_points
   fuzz_salvage:fuzz_salvage
+  fuzz_dictionary_decoder:fuzz_dictionary_decoder
 )

@@ -83,6 +83,7 @@ inline Container build_container() {
   c.params.angle_bits = 3;
   c.params.direct_point_fill = false;  // the corpus's payload heads have no filled count
   c.params.seed_cells_by_lattice = false;  // nor "SPP7" seeds (decode_and_sample reads both)
+  c.params.dictionary_fits = false;        // nor "SPP8" atoms: the dictionary below is planar
   const sspc::engine::RadialGrid grid(c.params.bins, c.params.radius);
   const auto encoded = sspc::engine::encode_dictionary(sspc::engine::analytic_atoms(grid), c.params.bins,
                                                        c.params.dictionary_bits);

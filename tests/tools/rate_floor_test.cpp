@@ -112,6 +112,7 @@ TEST_CASE("info rate floor: a given radius is a floor at any error, a file's par
   CodecParameters older = at_error(16);
   older.input_spacing = 0;
   older.seed_cells_by_lattice = false;  // as before "SPP7"
+  older.dictionary_fits = false;
   const CodecParameters parsed = engine::parse_parameters(engine::serialize_parameters(older));
   const ErrorReach u = error_reach(parsed, b);
   CHECK(u.radius == RadiusReach::Unknown);
