@@ -6,6 +6,7 @@
 #include "engine/codec/codec_parameters.hpp"
 #include "io/attribute_blob.hpp"
 #include "io/container_reader.hpp"
+#include "streaming/tile_reading.hpp"
 
 namespace sspc {
 
@@ -18,8 +19,7 @@ ContainerInfo info_of(const io::ContainerReader& reader) {
   info.input_points = reader.header().input_point_count;
   info.bbox = api::box_of(reader.header().bbox_min, reader.header().bbox_max);
   info.tiles = reader.tile_count();
-  const engine::CodecParameters params = engine::parse_parameters(
-      std::vector<std::uint8_t>(reader.parameters().begin(), reader.parameters().end()));
+  const engine::CodecParameters params = streaming::file_parameters(reader);
   info.radius = params.radius;
   info.target_error = params.target_error;
   if (params.input_spacing > 0) info.input_spacing = params.input_spacing;

@@ -11,10 +11,17 @@
 
 namespace sspc::streaming {
 
+engine::CodecParameters file_parameters(const io::ContainerReader& reader) {
+  try {
+    return engine::parse_parameters(std::vector<std::uint8_t>(reader.parameters().begin(), reader.parameters().end()));
+  } catch (const Error& e) {
+    throw Error(e.code(), reader.name() + ": " + e.what());
+  }
+}
+
 DecodingContext decoding_context(const io::ContainerReader& reader) {
   DecodingContext c;
-  const std::vector<std::uint8_t> parameter_bytes(reader.parameters().begin(), reader.parameters().end());
-  c.params = engine::parse_parameters(parameter_bytes);
+  c.params = file_parameters(reader);
   // Version 4 tiles carry a radius scale and version 5 ones may hold sensor
   // sweeps; only the parameters say so.
   if ((reader.version() >= 4) != c.params.tile_radius_scales || (reader.version() >= 5) != c.params.direct_sweeps)

@@ -19,6 +19,10 @@ struct DecodingContext {
   Eigen::MatrixXd dictionary;
 };
 
+// The file's codec parameters; the parser's error (Corrupted, or
+// VersionUnsupported for a later blob) naming the file.
+engine::CodecParameters file_parameters(const io::ContainerReader& reader);
+
 // Throws Corrupted (or the parser's code) naming the file when the
 // parameters or the dictionary are unusable or disagree on the atom count.
 DecodingContext decoding_context(const io::ContainerReader& reader);

@@ -11,6 +11,7 @@
 #include "engine/codec/tile_streams.hpp"
 #include "io/container_format.hpp"
 #include "io/container_reader.hpp"
+#include "streaming/tile_reading.hpp"
 #include "tools/command.hpp"
 #include "tools/json_writer.hpp"
 #include "tools/rate_floor.hpp"
@@ -148,8 +149,7 @@ CodedBytes coded_bytes(const ByteBudget& b, std::uint64_t file_bytes) {
 
 int run_info(const InfoArgs& a) {
   const io::ContainerReader reader = io::ContainerReader::open_file(a.path);
-  const std::vector<std::uint8_t> pbytes(reader.parameters().begin(), reader.parameters().end());
-  const engine::CodecParameters p = engine::parse_parameters(pbytes);
+  const engine::CodecParameters p = streaming::file_parameters(reader);
   const ByteBudget b = measure(reader, p);
   // The input files and their points (none listed by files before the
   // source list existed).
