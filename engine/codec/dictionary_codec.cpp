@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdlib>
 #include <string>
 
 #include "engine/codec/analytic_atoms.hpp"
@@ -93,15 +94,20 @@ void encode_planar(RangeEncoder& enc, BlobModels& m, const Samples& q, int bins)
       m.planar[ring_context(i)].encode(enc, q[i * bins + j] - predict(q, bins, i, j));
 }
 
-void encode_fitted(RangeEncoder& enc, BlobModels& m, const Samples& q, const Eigen::MatrixXd& basis, int bins) {
+// False, coding nothing, where a residual would pass the samples' own range
+// (a fit of terms held at their bound): the planar way is then the one.
+bool encode_fitted(RangeEncoder& enc, BlobModels& m, const Samples& q, const Eigen::MatrixXd& basis, int bins) {
   const std::vector<std::int64_t> terms = fit_terms(basis, q);
-  for (std::size_t k = 0; k < terms.size(); ++k) m.term[k].encode(enc, terms[k]);
   const Samples prediction = fit_prediction(basis, terms);
+  for (std::size_t s = 0; s < q.size(); ++s)
+    if (std::abs(q[s] - prediction[s]) > 2 * kMaxSample) return false;
+  for (std::size_t k = 0; k < terms.size(); ++k) m.term[k].encode(enc, terms[k]);
   for (int i = 0; i < bins; ++i)
     for (int j = 0; j < bins; ++j) {
       const int s = i * bins + j;
       m.residual[ring_context(i)].encode(enc, q[s] - prediction[s]);
     }
+  return true;
 }
 
 // The atom's samples coded the shorter way, the mode bit first: each way
@@ -112,8 +118,8 @@ void encode_either(RangeEncoder& enc, BlobModels& m, const Samples& q, const Eig
   planar_enc.encode(false, planar_m.fitted);
   encode_planar(planar_enc, planar_m, q, bins);
   fitted_enc.encode(true, fitted_m.fitted);
-  encode_fitted(fitted_enc, fitted_m, q, basis, bins);
-  const bool fitted = RangeEncoder(fitted_enc).finish().size() < RangeEncoder(planar_enc).finish().size();
+  const bool fitted = encode_fitted(fitted_enc, fitted_m, q, basis, bins) &&
+                      RangeEncoder(fitted_enc).finish().size() < RangeEncoder(planar_enc).finish().size();
   enc = fitted ? std::move(fitted_enc) : std::move(planar_enc);
   m = fitted ? fitted_m : planar_m;
 }

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "engine/codec/codec_parameters.hpp"
+#include "engine/codec/dictionary_codec.hpp"
 #include "engine/codec/direct_lattice.hpp"
 #include "engine/codec/patch_extractor.hpp"
 #include "engine/codec/seed_record.hpp"
@@ -28,6 +29,22 @@
 #include "tests/geometry/test_cloud.hpp"
 
 namespace sspc::test {
+
+// A damaged dictionary blob either fails with a decoding error or decodes
+// to columns of unit (or zero) norm: never anything else.
+inline void check_damaged_dictionary(const std::vector<std::uint8_t>& damaged, int bins, int bits,
+                                     engine::DictionaryLayout layout) {
+  try {
+    const Eigen::MatrixXd d = engine::decode_dictionary(damaged, bins, bits, 64, layout);
+    for (Eigen::Index c = 0; c < d.cols(); ++c) {
+      const double n = d.col(c).norm();
+      CHECK((n == 0 || std::abs(n - 1) < 1e-12));
+    }
+  } catch (const Error& e) {
+    const ErrorCode c = e.code();
+    CHECK((c == ErrorCode::Truncated || c == ErrorCode::Corrupted || c == ErrorCode::LimitExceeded));
+  }
+}
 
 // A tile header whose region holds every point a test cloud can produce.
 inline engine::TileHeader boundless_tile(const std::array<double, 3>& origin) {

@@ -134,16 +134,7 @@ TEST_CASE("bit flips in a dictionary blob never crash", "[codec][dictionary_code
     for (int bit = 0; bit < 8; ++bit) {
       auto damaged = enc.bytes;
       damaged[byte] ^= static_cast<std::uint8_t>(1u << bit);
-      try {
-        const Eigen::MatrixXd d = decode_dictionary(damaged, 8, 7, 64);
-        // A blob that decodes still holds unit (or zero) columns.
-        for (Eigen::Index c = 0; c < d.cols(); ++c) {
-          const double n = d.col(c).norm();
-          CHECK((n == 0 || std::abs(n - 1) < 1e-12));
-        }
-      } catch (const sspc::Error& e) {
-        const ErrorCode c = e.code();
-        CHECK((c == ErrorCode::Truncated || c == ErrorCode::Corrupted || c == ErrorCode::LimitExceeded));
-      }
+      // A blob that decodes still holds unit (or zero) columns.
+      sspc::test::check_damaged_dictionary(damaged, 8, 7, sspc::engine::DictionaryLayout::Planar);
     }
 }

@@ -94,17 +94,8 @@ TEST_CASE("a planar blob read as fitted, or the other way, does not pass", "[cod
 TEST_CASE("bit flips and cuts in a fitted blob never crash", "[codec][dictionary_codec]") {
   CloudRng rng(94);
   const EncodedDictionary enc = encode_dictionary(mixed_atoms(8, 4, 0.9, rng), 8, 7, DictionaryLayout::WithFits);
-  const auto check_damaged = [&](const std::vector<std::uint8_t>& damaged) {
-    try {
-      const Eigen::MatrixXd d = decode_dictionary(damaged, 8, 7, 64, DictionaryLayout::WithFits);
-      for (Eigen::Index c = 0; c < d.cols(); ++c) {
-        const double n = d.col(c).norm();
-        CHECK((n == 0 || std::abs(n - 1) < 1e-12));
-      }
-    } catch (const sspc::Error& e) {
-      const ErrorCode c = e.code();
-      CHECK((c == ErrorCode::Truncated || c == ErrorCode::Corrupted || c == ErrorCode::LimitExceeded));
-    }
+  const auto check_damaged = [](const std::vector<std::uint8_t>& damaged) {
+    sspc::test::check_damaged_dictionary(damaged, 8, 7, DictionaryLayout::WithFits);
   };
   for (std::size_t byte = 0; byte < enc.bytes.size(); ++byte)
     for (int bit = 0; bit < 8; ++bit) {
