@@ -5,6 +5,7 @@
 #include <array>
 #include <cmath>
 #include <cstdlib>
+#include <optional>
 #include <string>
 
 #include "engine/codec/analytic_atoms.hpp"
@@ -74,11 +75,20 @@ Samples fit_prediction(const Eigen::MatrixXd& basis, std::span<const std::int64_
   return out;
 }
 
+// The encoder's fit: the basis and its normal equations, factored once a
+// blob rather than once an atom.
+struct FitSolver {
+  explicit FitSolver(int bins) : basis(fit_basis(bins)), normal((basis.transpose() * basis).eval()) {}
+  Eigen::MatrixXd basis;
+  Eigen::LDLT<Eigen::MatrixXd> normal;
+};
+
 // The least-squares terms of q on the basis, rounded and held within bounds.
-std::vector<std::int64_t> fit_terms(const Eigen::MatrixXd& basis, const Samples& q) {
+std::vector<std::int64_t> fit_terms(const FitSolver& fit, const Samples& q) {
+  const Eigen::MatrixXd& basis = fit.basis;
   Eigen::VectorXd y(static_cast<Eigen::Index>(q.size()));
   for (std::size_t s = 0; s < q.size(); ++s) y[static_cast<Eigen::Index>(s)] = static_cast<double>(q[s]);
-  const Eigen::VectorXd c = (basis.transpose() * basis).ldlt().solve(basis.transpose() * y);
+  const Eigen::VectorXd c = fit.normal.solve(basis.transpose() * y);
   std::vector<std::int64_t> terms(static_cast<std::size_t>(basis.cols()));
   for (Eigen::Index k = 0; k < c.size(); ++k) {
     const double t = std::isfinite(c[k]) ? std::round(c[k]) : 0.0;
@@ -96,9 +106,9 @@ void encode_planar(RangeEncoder& enc, BlobModels& m, const Samples& q, int bins)
 
 // False, coding nothing, where a residual would pass the samples' own range
 // (a fit of terms held at their bound): the planar way is then the one.
-bool encode_fitted(RangeEncoder& enc, BlobModels& m, const Samples& q, const Eigen::MatrixXd& basis, int bins) {
-  const std::vector<std::int64_t> terms = fit_terms(basis, q);
-  const Samples prediction = fit_prediction(basis, terms);
+bool encode_fitted(RangeEncoder& enc, BlobModels& m, const Samples& q, const FitSolver& fit, int bins) {
+  const std::vector<std::int64_t> terms = fit_terms(fit, q);
+  const Samples prediction = fit_prediction(fit.basis, terms);
   for (std::size_t s = 0; s < q.size(); ++s)
     if (std::abs(q[s] - prediction[s]) > 2 * kMaxSample) return false;
   for (std::size_t k = 0; k < terms.size(); ++k) m.term[k].encode(enc, terms[k]);
@@ -112,32 +122,32 @@ bool encode_fitted(RangeEncoder& enc, BlobModels& m, const Samples& q, const Eig
 
 // The atom's samples coded the shorter way, the mode bit first: each way
 // from the same state, and the one that leaves the shorter stream kept.
-void encode_either(RangeEncoder& enc, BlobModels& m, const Samples& q, const Eigen::MatrixXd& basis, int bins) {
+void encode_either(RangeEncoder& enc, BlobModels& m, const Samples& q, const FitSolver& fit, int bins) {
   RangeEncoder planar_enc = enc, fitted_enc = enc;
   BlobModels planar_m = m, fitted_m = m;
   planar_enc.encode(false, planar_m.fitted);
   encode_planar(planar_enc, planar_m, q, bins);
   fitted_enc.encode(true, fitted_m.fitted);
-  const bool fitted = encode_fitted(fitted_enc, fitted_m, q, basis, bins) &&
+  const bool fitted = encode_fitted(fitted_enc, fitted_m, q, fit, bins) &&
                       RangeEncoder(fitted_enc).finish().size() < RangeEncoder(planar_enc).finish().size();
   enc = fitted ? std::move(fitted_enc) : std::move(planar_enc);
   m = fitted ? fitted_m : planar_m;
 }
 
-// The range-coded samples of every atom: planar, or each the shorter way
-// (`greedy`), or planar behind a mode bit each. Choosing atom by atom can
-// leave the models of later atoms worse off, so the encoder keeps the
-// greedy choice only where it beats planar throughout.
-std::vector<std::uint8_t> code_samples(const std::vector<Samples>& atoms, int bins, DictionaryLayout layout,
+// The range-coded samples of every atom: planar without a fit (the planar
+// layout), each the shorter way with one, or planar behind a mode bit each
+// (`greedy` false). Choosing atom by atom can leave the models of later
+// atoms worse off, so the encoder keeps the greedy choice only where it
+// beats planar throughout.
+std::vector<std::uint8_t> code_samples(const std::vector<Samples>& atoms, int bins, const FitSolver* fit,
                                        bool greedy) {
-  const Eigen::MatrixXd basis = layout == DictionaryLayout::WithFits ? fit_basis(bins) : Eigen::MatrixXd();
   RangeEncoder enc;
   BlobModels models;
   for (const Samples& q : atoms) {
-    if (layout == DictionaryLayout::Planar) {
+    if (!fit) {
       encode_planar(enc, models, q, bins);
     } else if (greedy) {
-      encode_either(enc, models, q, basis, bins);
+      encode_either(enc, models, q, *fit, bins);
     } else {
       enc.encode(false, models.fitted);
       encode_planar(enc, models, q, bins);
@@ -162,9 +172,11 @@ EncodedDictionary encode_dictionary(const Eigen::MatrixXd& atoms, int bins, int 
       out.atoms(s, c) = static_cast<double>(q[static_cast<std::size_t>(c)][s]) / scale;
     }
   normalise_columns(out.atoms);
-  std::vector<std::uint8_t> samples = code_samples(q, bins, layout, true);
-  if (layout == DictionaryLayout::WithFits) {
-    std::vector<std::uint8_t> planar = code_samples(q, bins, layout, false);
+  std::optional<FitSolver> fit;
+  if (layout == DictionaryLayout::WithFits) fit.emplace(bins);
+  std::vector<std::uint8_t> samples = code_samples(q, bins, fit ? &*fit : nullptr, true);
+  if (fit) {
+    std::vector<std::uint8_t> planar = code_samples(q, bins, &*fit, false);
     if (planar.size() <= samples.size()) samples.swap(planar);
   }
   ByteWriter w;

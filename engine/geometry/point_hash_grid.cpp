@@ -417,7 +417,7 @@ PointHashGrid::WithinCount PointHashGrid::nearest_counted(const double* query, d
   // a few dozen, where a heap's selection branched on every comparison.
   const std::size_t kept = std::min(k, c.within);
   if (kept == 0) out.clear();
-  for (std::size_t j = 1; kept > 0 && j < out.size(); ++j) {
+  for (std::size_t j = 1; j < out.size(); ++j) {
     if (j >= kept && !nearer(out[j], out[kept - 1])) continue;
     const Neighbour q = out[j];
     std::size_t at = std::min(j, kept - 1);
