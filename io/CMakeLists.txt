@@ -45,4 +45,4 @@ add_library(sspc::io ALIAS sspc_io)
 target_include_directories(sspc_io PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(sspc_io
   PUBLIC sspc::error sspc::laz
-  PRIVATE PkgConfig::XXHASH PNG::PNG sspc_warnings)
+  PRIVATE PkgConfig::XXHASH PNG::PNG TBB::tbb sspc_warnings)

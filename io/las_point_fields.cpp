@@ -171,16 +171,40 @@ std::vector<std::uint8_t> las_extra_bytes_descriptors(const std::vector<Attribut
   return out;
 }
 
-void read_las_slots(const std::vector<LasFieldSlot>& slots, const std::uint8_t* record,
-                    AttributeTable& table, std::size_t row) {
+namespace {
+
+// Values of W bytes, one a record, gathered into a column.
+template <std::size_t W>
+void gather_values(const std::uint8_t* records, std::size_t stride, std::size_t count, std::uint8_t* column) {
+  for (std::size_t row = 0; row < count; ++row) std::memcpy(column + row * W, records + row * stride, W);
+}
+
+void gather_column(std::size_t width, const std::uint8_t* records, std::size_t stride, std::size_t count,
+                   std::uint8_t* column) {
+  switch (width) {
+    case 1: gather_values<1>(records, stride, count, column); break;
+    case 2: gather_values<2>(records, stride, count, column); break;
+    case 4: gather_values<4>(records, stride, count, column); break;
+    case 8: gather_values<8>(records, stride, count, column); break;
+    default:
+      for (std::size_t row = 0; row < count; ++row) std::memcpy(column + row * width, records + row * stride, width);
+  }
+}
+
+}  // namespace
+
+void read_las_slots(const std::vector<LasFieldSlot>& slots, const std::uint8_t* records, std::size_t stride,
+                    std::size_t count, AttributeTable& table) {
+  if (count == 0) return;
   for (std::size_t i = 0; i < slots.size(); ++i) {
     const LasFieldSlot& s = slots[i];
+    std::uint8_t* column = table.column(i).data();
     if (s.bits != 0) {
-      const unsigned v = (record[s.offset] >> s.shift) & ((1u << s.bits) - 1);
-      table.column(i)[row] = static_cast<std::uint8_t>(v);
+      const unsigned mask = (1u << s.bits) - 1;
+      for (std::size_t row = 0; row < count; ++row)
+        column[row] = static_cast<std::uint8_t>((records[row * stride + s.offset] >> s.shift) & mask);
     } else {
-      const std::size_t w = scalar_size(s.field.type);
-      std::memcpy(table.column(i).data() + row * w, record + s.offset, w);
+      gather_column(scalar_size(s.field.type), records + s.offset, stride, count, column);
     }
   }
 }
@@ -199,14 +223,15 @@ void note_misfit(std::optional<LasSlotMisfit>& first, std::size_t row, const Las
 // Slot `s` of every record from `values` (one per row), converted to the
 // slot's type; the first misfit goes to `first`. An integer field's value
 // is whole already (`whole`), unless converted on the way.
-void write_slot_values(const LasFieldSlot& s, std::span<const double> values, bool whole, std::uint8_t* records,
-                       std::size_t stride, std::optional<LasSlotMisfit>& first) {
+void write_slot_values(const LasFieldSlot& s, std::span<const double> values, bool whole, std::size_t begin,
+                       std::uint8_t* records, std::size_t stride, std::optional<LasSlotMisfit>& first) {
   const double hi = s.bits != 0 ? static_cast<double>((1u << s.bits) - 1) : scalar_max(s.field.type);
   const double lo = s.bits != 0 ? 0.0 : scalar_min(s.field.type);
   const bool rounds = is_integer(s.field.type) && !whole;
   const auto mask = static_cast<std::uint8_t>(((1u << s.bits) - 1) << s.shift);
-  for (std::size_t row = 0; row < values.size(); ++row) {
-    const double v = values[row];
+  for (std::size_t k = 0; k < values.size(); ++k) {
+    const std::size_t row = begin + k;
+    const double v = values[k];
     const double r = rounds ? std::nearbyint(v) : v;
     if (!(r >= lo && r <= hi)) {
       note_misfit(first, row, s, v, lo, hi);
@@ -221,12 +246,49 @@ void write_slot_values(const LasFieldSlot& s, std::span<const double> values, bo
   }
 }
 
+// A bit field from a column of bytes, as decoders and readers give them:
+// no detour through doubles.
+void write_byte_bits(const LasFieldSlot& s, const std::uint8_t* column, std::size_t begin, std::size_t end,
+                     std::uint8_t* records, std::size_t stride, std::optional<LasSlotMisfit>& first) {
+  const unsigned hi = (1u << s.bits) - 1;
+  const auto mask = static_cast<std::uint8_t>(hi << s.shift);
+  for (std::size_t row = begin; row < end; ++row) {
+    const unsigned v = column[row];
+    if (v > hi) {
+      note_misfit(first, row, s, v, 0, hi);
+      return;
+    }
+    std::uint8_t* at = records + row * stride + s.offset;
+    *at = static_cast<std::uint8_t>((*at & ~mask) | (v << s.shift));
+  }
+}
+
+// A whole field of the column's own type, W bytes a value; a width known
+// here copies as a move, not a call per record.
+template <std::size_t W>
+void copy_values(const std::uint8_t* column, std::size_t count, std::uint8_t* records, std::size_t stride) {
+  for (std::size_t row = 0; row < count; ++row) std::memcpy(records + row * stride, column + row * W, W);
+}
+
+void copy_column(std::size_t width, const std::uint8_t* column, std::size_t count, std::uint8_t* records,
+                 std::size_t stride) {
+  switch (width) {
+    case 1: copy_values<1>(column, count, records, stride); break;
+    case 2: copy_values<2>(column, count, records, stride); break;
+    case 4: copy_values<4>(column, count, records, stride); break;
+    case 8: copy_values<8>(column, count, records, stride); break;
+    default:
+      for (std::size_t row = 0; row < count; ++row) std::memcpy(records + row * stride, column + row * width, width);
+  }
+}
+
 }  // namespace
 
 std::optional<LasSlotMisfit> write_las_slots(const std::vector<LasFieldSlot>& slots, const std::vector<int>& source,
-                                             const AttributeTable& table, std::size_t count, std::uint8_t* records,
-                                             std::size_t stride) {
+                                             const AttributeTable& table, std::size_t begin, std::size_t end,
+                                             std::uint8_t* records, std::size_t stride) {
   std::optional<LasSlotMisfit> first;
+  if (begin >= end) return first;
   for (std::size_t i = 0; i < slots.size(); ++i) {
     if (source[i] < 0) continue;
     const LasFieldSlot& s = slots[i];
@@ -234,11 +296,14 @@ std::optional<LasSlotMisfit> write_las_slots(const std::vector<LasFieldSlot>& sl
     const AttributeField& from = table.fields()[f];
     if (s.bits == 0 && from.type == s.field.type) {
       const std::size_t w = scalar_size(s.field.type);
-      const std::uint8_t* column = table.column(f).data();
-      for (std::size_t row = 0; row < count; ++row) std::memcpy(records + row * stride + s.offset, column + row * w, w);
+      copy_column(w, table.column(f).data() + begin * w, end - begin, records + begin * stride + s.offset, stride);
       continue;
     }
-    std::vector<double> values = table.column_values(f, count);
+    if (s.bits != 0 && from.type == ScalarType::U8 && !table.folded_value(f)) {
+      write_byte_bits(s, table.column(f).data(), begin, end, records, stride, first);
+      continue;
+    }
+    std::vector<double> values = table.column_values(f, begin, end - begin);
     bool whole = is_integer(from.type);
     // LAS 1.0-1.3 scan angles are whole degrees, 1.4's steps of 0.006°.
     // The types first: the name is compared only where they differ so.
@@ -250,7 +315,7 @@ std::optional<LasSlotMisfit> write_las_slots(const std::vector<LasFieldSlot>& sl
       for (double& v : values) v *= 0.006;
       whole = false;
     }
-    write_slot_values(s, values, whole, records, stride, first);
+    write_slot_values(s, values, whole, begin, records, stride, first);
   }
   return first;
 }

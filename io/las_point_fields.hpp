@@ -66,13 +66,14 @@ std::vector<LasFieldSlot> las_extra_slots(std::span<const std::uint8_t> descript
 // in order).
 std::vector<std::uint8_t> las_extra_bytes_descriptors(const std::vector<AttributeField>& fields);
 
-// Reads the slots' values of one record into row `row` of `table`, whose
-// field i is slot i.
-void read_las_slots(const std::vector<LasFieldSlot>& slots, const std::uint8_t* record,
-                    AttributeTable& table, std::size_t row);
+// Reads the slots' values of records [0, count) (`stride` bytes apart from
+// `records`) into rows [0, count) of `table`, whose field i is slot i, slot
+// by slot.
+void read_las_slots(const std::vector<LasFieldSlot>& slots, const std::uint8_t* records, std::size_t stride,
+                    std::size_t count, AttributeTable& table);
 
-// Writes into records [0, count) (`stride` bytes apart from `records`) the
-// values of rows [0, count) of `table`, field by field: slot i takes field
+// Writes into records [begin, end) (`stride` bytes apart from `records`,
+// record 0's) the values of rows [begin, end) of `table`, field by field: slot i takes field
 // source[i] of the table, or nothing when source[i] < 0 (the record keeps
 // what it holds there). One pass over each column, its type looked at once,
 // rather than every field of every record in turn: on a decoded LAS scan
@@ -86,7 +87,7 @@ struct LasSlotMisfit {
   std::string message;   // "<field> <value> does not fit its LAS field (lo..hi)"
 };
 std::optional<LasSlotMisfit> write_las_slots(const std::vector<LasFieldSlot>& slots, const std::vector<int>& source,
-                                             const AttributeTable& table, std::size_t count, std::uint8_t* records,
-                                             std::size_t stride);
+                                             const AttributeTable& table, std::size_t begin, std::size_t end,
+                                             std::uint8_t* records, std::size_t stride);
 
 }  // namespace sspc::io

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
+#include <utility>
 
 #include "error/error.hpp"
 #include "io/byte_cursor.hpp"
@@ -330,13 +332,25 @@ class LasPointReader final : public CountedPointReader {
         const auto q = load_le<std::int32_t>(record + 4 * a);
         xyz[3 * i + a] = static_cast<double>(q) * scale[a] + offset[a];
       }
-      read_las_slots(slots_, record, attributes, i);
-      for (std::size_t f : float_fields_) {
-        const double v = attributes.get(f, i);
-        if (!std::isfinite(v)) check_value(slots_[f].field, v, in_.name() + ": point " + std::to_string(first + i));
-      }
     }
+    read_las_slots(slots_, buffer_.data(), stride, n, attributes);
+    check_finite(attributes, first, n);
     return n;
+  }
+
+  // The first point, in file order, whose floating-point field is not finite
+  // is an error (the field first among several at that point).
+  void check_finite(const AttributeTable& attributes, std::uint64_t first, std::size_t n) const {
+    std::optional<std::pair<std::size_t, std::size_t>> bad;  // (point, field)
+    for (std::size_t f : float_fields_) {
+      const std::size_t limit = bad ? bad->first : n;
+      const std::vector<double> values = attributes.column_values(f, limit);
+      const auto at = std::find_if(values.begin(), values.end(), [](double v) { return !std::isfinite(v); });
+      if (at != values.end()) bad = std::pair{static_cast<std::size_t>(at - values.begin()), f};
+    }
+    if (bad)
+      check_value(slots_[bad->second].field, attributes.get(bad->second, bad->first),
+                  in_.name() + ": point " + std::to_string(first + bad->first));
   }
 
   LasHeader header_;

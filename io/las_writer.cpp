@@ -3,6 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
+
+#include <tbb/parallel_for.h>
 
 #include "error/error.hpp"
 #include "io/byte_cursor.hpp"
@@ -254,47 +257,73 @@ void LasWriter::write(const PointBlock& block) {
   written_ += n;
 }
 
-void LasWriter::quantize(const PointBlock& block) {
+namespace {
+
+// Records formatted per piece of this many rows, the pieces side by side:
+// a decoded tile with its attributes comes as one block of every point.
+constexpr std::size_t kPieceRows = 16384;
+
+}  // namespace
+
+LasWriter::RecordPiece LasWriter::format_records(const PointBlock& block, std::size_t begin, std::size_t end) {
   const LasFrame& f = header_.frame;
   const std::size_t stride = header_.record_length;
-  buffer_.assign(block.size() * stride, 0);
+  RecordPiece piece;
   const std::uint8_t returns = return_one_of_one(f.point_format);
-  for (std::size_t i = 0; i < block.size(); ++i) buffer_[i * stride + kLasReturnByte] = returns;
+  for (std::size_t i = begin; i < end; ++i) buffer_[i * stride + kLasReturnByte] = returns;
   // The attributes field by field; a value that does not fit is reported
   // after the coordinates of the points before it, as point by point.
   const std::optional<LasSlotMisfit> misfit =
-      write_las_slots(slots_, slot_source_, block.attributes, block.size(), buffer_.data(), stride);
-  const std::size_t checked = misfit ? misfit->row + 1 : block.size();
-  for (std::size_t i = 0; i < checked; ++i) {
+      write_las_slots(slots_, slot_source_, block.attributes, begin, end, buffer_.data(), stride);
+  const std::size_t checked = misfit ? misfit->row + 1 : end;
+  for (std::size_t i = begin; i < checked; ++i) {
     std::uint8_t* record = buffer_.data() + i * stride;
     for (int a = 0; a < 3; ++a) {
       const double x = block.xyz[3 * i + a];
       const double q = std::round((x - f.offset[a]) / f.scale[a]);
       const auto where = [&] {
-        return path() + ": point " + std::to_string(written_ + i) + " axis " +
-               std::to_string(a) + ": ";
+        return path() + ": point " + std::to_string(written_ + i) + " axis " + std::to_string(a) + ": ";
       };
       if (!std::isfinite(x)) {
-        throw Error(ErrorCode::InvalidArgument,
-                    where() + "LAS cannot store a non-finite coordinate");
+        piece.problem = Error(ErrorCode::InvalidArgument, where() + "LAS cannot store a non-finite coordinate");
+        return piece;
       }
-      if (!(q >= std::numeric_limits<std::int32_t>::min() &&
-            q <= std::numeric_limits<std::int32_t>::max())) {
-        throw Error(ErrorCode::LimitExceeded,
-                    where() + std::to_string(x) + " does not fit a LAS int32 at scale " +
-                        std::to_string(f.scale[a]) + " and offset " +
-                        std::to_string(f.offset[a]));
+      if (!(q >= std::numeric_limits<std::int32_t>::min() && q <= std::numeric_limits<std::int32_t>::max())) {
+        piece.problem = Error(ErrorCode::LimitExceeded, where() + std::to_string(x) +
+                                                            " does not fit a LAS int32 at scale " +
+                                                            std::to_string(f.scale[a]) + " and offset " +
+                                                            std::to_string(f.offset[a]));
+        return piece;
       }
       store_le<std::int32_t>(record + 4 * a, static_cast<std::int32_t>(q));
       const double stored = q * f.scale[a] + f.offset[a];
-      header_.min[a] = written_ + i == 0 ? stored : std::min(header_.min[a], stored);
-      header_.max[a] = written_ + i == 0 ? stored : std::max(header_.max[a], stored);
+      piece.min[a] = std::min(piece.min[a], stored);
+      piece.max[a] = std::max(piece.max[a], stored);
     }
   }
-  if (misfit) {
-    throw Error(ErrorCode::LimitExceeded,
-                path() + ": point " + std::to_string(written_ + misfit->row) + ": " + misfit->message);
-  }
+  if (misfit)
+    piece.problem = Error(ErrorCode::LimitExceeded,
+                          path() + ": point " + std::to_string(written_ + misfit->row) + ": " + misfit->message);
+  return piece;
+}
+
+void LasWriter::quantize(const PointBlock& block) {
+  const std::size_t n = block.size();
+  buffer_.assign(n * header_.record_length, 0);
+  std::vector<RecordPiece> pieces((n + kPieceRows - 1) / kPieceRows);
+  tbb::parallel_for(std::size_t{0}, pieces.size(), [&](std::size_t p) {
+    pieces[p] = format_records(block, p * kPieceRows, std::min(n, (p + 1) * kPieceRows));
+  });
+  // The first point that cannot be written is the one reported, as when
+  // point after point.
+  for (const RecordPiece& piece : pieces)
+    if (piece.problem) throw *piece.problem;
+  for (std::size_t p = 0; p < pieces.size(); ++p)
+    for (int a = 0; a < 3; ++a) {
+      const bool first = written_ == 0 && p == 0;
+      header_.min[a] = first ? pieces[p].min[a] : std::min(header_.min[a], pieces[p].min[a]);
+      header_.max[a] = first ? pieces[p].max[a] : std::max(header_.max[a], pieces[p].max[a]);
+    }
   count_returns(block);
 }
 

@@ -24,10 +24,12 @@
 #include <array>
 #include <memory>
 #include <cstdint>
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "error/error.hpp"
 #include "io/atomic_file.hpp"
 #include "io/las_format.hpp"
 #include "io/las_point_fields.hpp"
@@ -71,6 +73,17 @@ class LasWriter final : public PointWriter {
   void choose_frame(const PointBlock& first);
   void write_preamble();
   void quantize(const PointBlock& block);
+  // Rows [begin, end) of `block` into their records in buffer_ (sized
+  // already): the bounds of their stored coordinates, or the error of the
+  // first of them that cannot be written. Pieces run side by side.
+  struct RecordPiece {
+    std::array<double, 3> min{std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity(),
+                              std::numeric_limits<double>::infinity()};
+    std::array<double, 3> max{-std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity(),
+                              -std::numeric_limits<double>::infinity()};
+    std::optional<Error> problem;
+  };
+  RecordPiece format_records(const PointBlock& block, std::size_t begin, std::size_t end);
   // The points of each return number, into by_return_.
   void count_returns(const PointBlock& block);
   void lay_out_fields(const std::vector<AttributeField>& attributes);

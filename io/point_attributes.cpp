@@ -264,15 +264,20 @@ void load_column(const std::uint8_t* p, std::span<double> values) {
 }  // namespace
 
 std::vector<double> AttributeTable::column_values(std::size_t field, std::size_t count) const {
-  if (count > size_)
-    throw Error(ErrorCode::Internal, "attribute table: " + std::to_string(count) + " values of a column of " +
-                                         std::to_string(size_) + " points");
+  return column_values(field, 0, count);
+}
+
+std::vector<double> AttributeTable::column_values(std::size_t field, std::size_t first, std::size_t count) const {
+  if (first > size_ || count > size_ - first)
+    throw Error(ErrorCode::Internal, "attribute table: values " + std::to_string(first) + ".." +
+                                         std::to_string(first + count) + " of a column of " + std::to_string(size_) +
+                                         " points");
   std::vector<double> values(count);
   if (folded_[field]) {
     std::fill(values.begin(), values.end(), get(field, 0));
     return values;
   }
-  const std::uint8_t* p = columns_[field].data();
+  const std::uint8_t* p = columns_[field].data() + first * widths_[field];
   switch (fields_[field].type) {
     case ScalarType::U8: load_column<std::uint8_t>(p, values); break;
     case ScalarType::I8: load_column<std::int8_t>(p, values); break;
@@ -317,6 +322,34 @@ void AttributeTable::fill(std::size_t field, double value) {
   const std::size_t bytes = size_ * widths_[field];
   store_scalar(fields_[field].type, p, value);
   for (std::size_t done = widths_[field]; done < bytes; done *= 2) std::memcpy(p + done, p, std::min(done, bytes - done));
+}
+
+namespace {
+template <class T>
+double largest_of(const std::uint8_t* p, std::size_t count) {
+  double largest = 0;
+  for (std::size_t i = 0; i < count; ++i) largest = std::max(largest, std::fabs(static_cast<double>(load_le<T>(p + i * sizeof(T)))));
+  return largest;
+}
+}  // namespace
+
+double AttributeTable::largest_magnitude(std::size_t field) const {
+  if (size_ == 0) return 0;
+  const std::uint8_t* p = columns_[field].data();
+  if (folded_[field]) return std::fabs(get(field, 0));
+  switch (fields_[field].type) {
+    case ScalarType::U8: return largest_of<std::uint8_t>(p, size_);
+    case ScalarType::I8: return largest_of<std::int8_t>(p, size_);
+    case ScalarType::U16: return largest_of<std::uint16_t>(p, size_);
+    case ScalarType::I16: return largest_of<std::int16_t>(p, size_);
+    case ScalarType::U32: return largest_of<std::uint32_t>(p, size_);
+    case ScalarType::I32: return largest_of<std::int32_t>(p, size_);
+    case ScalarType::U64: return largest_of<std::uint64_t>(p, size_);
+    case ScalarType::I64: return largest_of<std::int64_t>(p, size_);
+    case ScalarType::F32: return largest_of<float>(p, size_);
+    case ScalarType::F64: return largest_of<double>(p, size_);
+  }
+  return 0;
 }
 
 double AttributeTable::get(std::size_t field, std::size_t point) const {

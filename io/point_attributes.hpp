@@ -87,6 +87,10 @@ class AttributeTable {
   // get() of the first `count` points (at most size(); Internal otherwise),
   // the field's type looked at once.
   std::vector<double> column_values(std::size_t field, std::size_t count) const;
+  // get() of points [first, first + count) (within size(); Internal otherwise).
+  std::vector<double> column_values(std::size_t field, std::size_t first, std::size_t count) const;
+  // The largest |get()| of a field over all points (0 for none).
+  double largest_magnitude(std::size_t field) const;
   // Stores `value` converted to the field's type: rounded to nearest for
   // integers, which must already be in range (check_value).
   void set(std::size_t field, std::size_t point, double value);

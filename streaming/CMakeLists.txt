@@ -10,6 +10,7 @@ add_library(sspc_streaming STATIC
   dictionary_pass.cpp
   resource_plan.cpp
   tile_attributes.cpp
+  priority_jobs.cpp
   kept_tiles.cpp
   tile_encoding.cpp
   tile_reading.cpp

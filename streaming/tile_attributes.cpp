@@ -13,6 +13,7 @@
 #include "engine/attributes/attribute_transfer.hpp"
 #include "engine/attributes/coding_order.hpp"
 #include "error/error.hpp"
+#include "streaming/priority_jobs.hpp"
 #include "streaming/seed_chunks.hpp"
 
 namespace sspc::streaming {
@@ -397,18 +398,34 @@ void decode_tile_attributes(const std::vector<io::StoredAttribute>& stored, cons
     if (roles.green && a == *roles.green) kept_values[a] = std::move(values);
     done[a] = 1;
   };
-  tbb::parallel_for(std::size_t{0}, stored.size(), [&](std::size_t a) {
-    if (needed[a] && !roles.follows_green[a]) decode(a);
-  });
   // Worked out once for red and blue, when one of them needs a coding order.
   bool shared_reference = false;
   for (std::size_t a = 0; a < stored.size(); ++a)
     shared_reference = shared_reference ||
                        (needed[a] && roles.follows_green[a] && !uniform[a] && stream_orders[a] == StreamOrder::Spatial);
-  if (shared_reference && done[*roles.green])
-    green_residuals = engine::reference_residuals(orders->spatial, {codings[*roles.green], kept_values[*roles.green]});
-  tbb::parallel_for(std::size_t{0}, stored.size(), [&](std::size_t a) {
-    if (needed[a] && roles.follows_green[a]) decode(a);
+  // Green first, ending with red and blue's reference, which it then
+  // releases; the others by their bytes, most first (a stream's time goes
+  // with its points and its bytes).
+  PriorityJobs jobs;
+  jobs.releases.resize(stored.size());
+  for (std::size_t a = 0; a < stored.size(); ++a) {
+    if (!needed[a]) continue;
+    if (roles.follows_green[a])
+      jobs.releases[*roles.green].push_back(a);
+    else
+      jobs.ready.push_back(a);
+  }
+  const auto rank = [&](std::size_t a) {
+    return std::pair{!(roles.green && a == *roles.green), uniform[a] ? 0 : payloads[a].size()};
+  };
+  std::stable_sort(jobs.ready.begin(), jobs.ready.end(), [&](std::size_t a, std::size_t b) {
+    const auto ra = rank(a), rb = rank(b);
+    return ra.first != rb.first ? ra.first < rb.first : ra.second > rb.second;
+  });
+  run_priority_jobs(jobs, [&](std::size_t a) {
+    decode(a);
+    if (shared_reference && roles.green && a == *roles.green)
+      green_residuals = engine::reference_residuals(orders->spatial, {codings[a], kept_values[a]});
   });
   // A job that fails elsewhere cancels the loops above, which then skip
   // what they had not begun: say so rather than read what was not made.

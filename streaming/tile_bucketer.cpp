@@ -131,9 +131,7 @@ void find_bounds(const io::PointBlock& block, BlockBounds& b) {
     }
   }
   b.peaks.assign(block.attributes.field_count(), 0.0);
-  for (std::size_t f = 0; f < b.peaks.size(); ++f)
-    for (std::size_t i = 0; i < block.attributes.size(); ++i)
-      b.peaks[f] = std::max(b.peaks[f], std::abs(block.attributes.get(f, i)));
+  for (std::size_t f = 0; f < b.peaks.size(); ++f) b.peaks[f] = block.attributes.largest_magnitude(f);
 }
 
 void offer_to_probe(const io::PointBlock& block, const BlockBounds& b, CoordinateSample& probe) {

@@ -28,9 +28,12 @@ struct LatticePoint {
   std::uint32_t cell[3];
 };
 
+// Points of the order's loops that run in pieces.
+constexpr std::size_t kPiecePoints = 16384;
+
 // The lattice cell of each point: (x - min) scaled so the largest side spans
 // 2^21 - 1 cells, rounded down, clamped (NaN to 0).
-std::vector<LatticePoint> lattice_points(std::span<const double> xyz) {
+std::vector<LatticePoint> lattice_points(std::span<const double> xyz, const PieceRunner& run) {
   const std::size_t n = xyz.size() / 3;
   double lo[3], hi[3];
   for (int a = 0; a < 3; ++a) {
@@ -52,15 +55,18 @@ std::vector<LatticePoint> lattice_points(std::span<const double> xyz) {
   const double max_cell = static_cast<double>(kMortonMaxCell);
   const double scale = side > 0 && std::isfinite(side) ? max_cell / side : 0.0;
   std::vector<LatticePoint> cells(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    for (int a = 0; a < 3; ++a) {
-      // Rounded down by the conversion, which truncates: the same as
-      // std::floor at and above 0, where it is used, and far shorter where
-      // the build targets plain x86-64. Written so that NaN fails the test.
-      const double c = (xyz[3 * i + a] - lo[a]) * scale;
-      cells[i].cell[a] = c >= 0 ? static_cast<std::uint32_t>(std::min(c, max_cell)) : 0u;
+  const ItemPieces pieces{n, kPiecePoints};
+  run_pieces(run, pieces.count(), [&](std::size_t p) {
+    for (std::size_t i = pieces.begin(p); i < pieces.end(p); ++i) {
+      for (int a = 0; a < 3; ++a) {
+        // Rounded down by the conversion, which truncates: the same as
+        // std::floor at and above 0, where it is used, and far shorter where
+        // the build targets plain x86-64. Written so that NaN fails the test.
+        const double c = (xyz[3 * i + a] - lo[a]) * scale;
+        cells[i].cell[a] = c >= 0 ? static_cast<std::uint32_t>(std::min(c, max_cell)) : 0u;
+      }
     }
-  }
+  });
   return cells;
 }
 
@@ -74,15 +80,19 @@ struct OrderedLattice {
   std::vector<double> x, y, z;
 };
 
-OrderedLattice ordered_lattice(const std::vector<LatticePoint>& cells, std::span<const std::uint32_t> order) {
+OrderedLattice ordered_lattice(const std::vector<LatticePoint>& cells, std::span<const std::uint32_t> order,
+                               const PieceRunner& run) {
   OrderedLattice lattice{std::vector<double>(order.size()), std::vector<double>(order.size()),
                          std::vector<double>(order.size())};
-  for (std::size_t i = 0; i < order.size(); ++i) {
-    const LatticePoint& c = cells[order[i]];
-    lattice.x[i] = static_cast<double>(c.cell[0]);
-    lattice.y[i] = static_cast<double>(c.cell[1]);
-    lattice.z[i] = static_cast<double>(c.cell[2]);
-  }
+  const ItemPieces pieces{order.size(), kPiecePoints};
+  run_pieces(run, pieces.count(), [&](std::size_t p) {
+    for (std::size_t i = pieces.begin(p); i < pieces.end(p); ++i) {
+      const LatticePoint& c = cells[order[i]];
+      lattice.x[i] = static_cast<double>(c.cell[0]);
+      lattice.y[i] = static_cast<double>(c.cell[1]);
+      lattice.z[i] = static_cast<double>(c.cell[2]);
+    }
+  });
   return lattice;
 }
 
@@ -250,10 +260,22 @@ std::array<double, 3> three_nearest(const OrderedLattice& lattice, std::size_t i
   return three_smallest(keys, window_keys(lattice, i, window, keys));
 }
 
+// The weights of predictors at these squared distances, nearest first.
+PredictorWeights weights_of(std::span<const std::uint64_t> distances) {
+  PredictorWeights w;
+  for (std::size_t k = 0; k < distances.size(); ++k) {
+    const double weight = predictor_weight(distances[k]);
+    if (k > 0) w.inverse_distance[k - 1] = weight;
+    w.total += weight;
+  }
+  if (!distances.empty()) w.inverse_total = 1.0 / w.total;
+  return w;
+}
+
 // The predictors of points [begin, end) in coding order: up to
 // kMaxNeighbours of the kWindow points before each.
 void search_predictors(const OrderedLattice& lattice, std::size_t begin, std::size_t end, Predictor* predictors,
-                       std::uint8_t* counts) {
+                       std::uint8_t* counts, PredictorWeights* weights) {
   constexpr std::size_t kMaxNeighbours = CodingOrder::kMaxNeighbours;
   constexpr std::size_t kWindow = CodingOrder::kWindow;
   static_assert(kMaxNeighbours == 3);
@@ -271,11 +293,14 @@ void search_predictors(const OrderedLattice& lattice, std::size_t begin, std::si
     // A key is a whole number under 2^52, so its integer holds the distance
     // above its eight bits of age (std::floor takes a long sequence where
     // the build targets plain x86-64).
+    std::uint64_t distances[kMaxNeighbours];
     for (std::size_t s = 0; s < count; ++s) {
       const auto key = static_cast<std::uint64_t>(smallest[s]);
-      best[s] = {static_cast<std::uint32_t>(i - (key & (kAgeSlotCount - 1))), key >> kAgeBits};
+      best[s] = {static_cast<std::uint32_t>(i - (key & (kAgeSlotCount - 1)))};
+      distances[s] = key >> kAgeBits;
     }
     counts[i] = static_cast<std::uint8_t>(count);
+    weights[i] = weights_of({distances, count});
   }
 }
 
@@ -316,40 +341,30 @@ CodingOrder::CodingOrder(std::span<const double> xyz, const PieceRunner& run) {
   // predictors take their room: a tile's peak memory is paid in page faults.
   OrderedLattice ordered;
   {
-    const std::vector<LatticePoint> cells = lattice_points(xyz);
+    const std::vector<LatticePoint> cells = lattice_points(xyz, run);
     std::vector<KeyedPoint> keyed(n);
-    for (std::size_t i = 0; i < n; ++i) {
-      const LatticePoint& c = cells[i];
-      keyed[i] = {morton_encode(c.cell[0], c.cell[1], c.cell[2]), static_cast<std::uint32_t>(i)};
-    }
+    const ItemPieces pieces{n, kPiecePoints};
+    run_pieces(run, pieces.count(), [&](std::size_t p) {
+      for (std::size_t i = pieces.begin(p); i < pieces.end(p); ++i) {
+        const LatticePoint& c = cells[i];
+        keyed[i] = {morton_encode(c.cell[0], c.cell[1], c.cell[2]), static_cast<std::uint32_t>(i)};
+      }
+    });
     sort_by_code(keyed);
     order_.resize(n);
     for (std::size_t i = 0; i < n; ++i) order_[i] = keyed[i].second;
     std::vector<KeyedPoint>().swap(keyed);
-    ordered = ordered_lattice(cells, order_);
+    ordered = ordered_lattice(cells, order_, run);
   }
   predictor_count_.assign(n, 0);
   predictors_.assign(kMaxNeighbours * n, Predictor{});
+  weights_.assign(n, PredictorWeights{});
   // Each point's search reads the ordered points only: pieces are independent.
-  constexpr std::size_t kPiecePoints = 16384;
   const ItemPieces pieces{n, kPiecePoints};
   run_pieces(run, pieces.count(), [&](std::size_t p) {
-    search_predictors(ordered, pieces.begin(p), pieces.end(p), predictors_.data(), predictor_count_.data());
+    search_predictors(ordered, pieces.begin(p), pieces.end(p), predictors_.data(), predictor_count_.data(),
+                      weights_.data());
   });
-  // The weights take the lattice's room, as much as it held.
-  ordered = OrderedLattice{};
-  weigh_predictors();
-}
-
-void CodingOrder::weigh_predictors() {
-  weights_.assign(order_.size(), PredictorWeights{});
-  for (std::size_t p = 0; p < order_.size(); ++p) {
-    PredictorWeights& w = weights_[p];
-    const std::span<const Predictor> preds = predictors(p);
-    for (std::size_t k = 1; k < preds.size(); ++k)
-      w.inverse_distance[k - 1] = 1.0 / static_cast<double>(std::max<std::uint64_t>(preds[k].squared_distance, 1));
-    if (!preds.empty()) w.inverse_total = 1.0 / total_weight(preds);
-  }
 }
 
 CodingOrder CodingOrder::in_sequence(std::size_t n) {
@@ -360,13 +375,14 @@ CodingOrder CodingOrder::in_sequence(std::size_t n) {
   for (std::size_t i = 0; i < n; ++i) c.order_[i] = static_cast<std::uint32_t>(i);
   c.predictor_count_.assign(n, 0);
   c.predictors_.assign(kMaxNeighbours * n, Predictor{});
+  c.weights_.assign(n, PredictorWeights{});
+  constexpr std::uint64_t kDistances[kMaxNeighbours] = {1, 4, 9};
   for (std::size_t i = 1; i < n; ++i) {
     const std::size_t count = std::min(i, kMaxNeighbours);
-    for (std::size_t k = 0; k < count; ++k)
-      c.predictors_[kMaxNeighbours * i + k] = {static_cast<std::uint32_t>(i - 1 - k), (k + 1) * (k + 1)};
+    for (std::size_t k = 0; k < count; ++k) c.predictors_[kMaxNeighbours * i + k] = {static_cast<std::uint32_t>(i - 1 - k)};
     c.predictor_count_[i] = static_cast<std::uint8_t>(count);
+    c.weights_[i] = weights_of({kDistances, count});
   }
-  c.weigh_predictors();
   return c;
 }
 

@@ -27,28 +27,28 @@
 
 namespace sspc::engine {
 
+// 4 bytes: a tile's every stream reads each point's predictors again, and
+// its distance lives on only in the weights.
 struct Predictor {
-  std::uint32_t position = 0;           // in coding order, before the predicted point's
-  std::uint64_t squared_distance = 0;   // in lattice cells squared
+  std::uint32_t position = 0;  // in coding order, before the predicted point's
 };
 
 // What the weighted prediction of the continuous schemes
 // (attribute_coder.hpp) needs of a point's predictors, the same doubles for
 // every attribute of a tile, so its order computes them once: the weights
-// 1 / max(1, squared distance) of the second and third predictors (0 past
-// the count; the nearest one's offset from itself is 0, so its weight
-// never multiplies one) and 1 over the sum of all the weights, added
-// nearest first. 24 bytes a point: memory first touched costs page faults.
+// 1 / max(1, squared lattice distance) of the second and third predictors
+// (0 past the count; the nearest one's offset from itself is 0, so its
+// weight never multiplies one), the sum of all the weights, added nearest
+// first, and 1 over that sum (0 for a point without predictors).
 struct PredictorWeights {
   double inverse_distance[2] = {0, 0};
+  double total = 0;
   double inverse_total = 0;
 };
 
-// The sum of the predictors' weights, nearest first.
-inline double total_weight(std::span<const Predictor> preds) {
-  double total = 0;
-  for (const Predictor& k : preds) total += 1.0 / static_cast<double>(std::max<std::uint64_t>(k.squared_distance, 1));
-  return total;
+// The weight of a predictor at `squared_distance` lattice cells squared.
+inline double predictor_weight(std::uint64_t squared_distance) {
+  return 1.0 / static_cast<double>(std::max<std::uint64_t>(squared_distance, 1));
 }
 
 class CodingOrder {
@@ -89,7 +89,6 @@ class CodingOrder {
   std::vector<Predictor> predictors_;  // kMaxNeighbours per position
   std::vector<PredictorWeights> weights_;
 
-  void weigh_predictors();
 };
 
 }  // namespace sspc::engine

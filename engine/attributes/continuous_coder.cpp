@@ -66,7 +66,7 @@ inline std::int64_t weighted_mean(std::span<const Predictor> preds, const Predic
   const auto whole = static_cast<double>(static_cast<std::int64_t>(mean));
   const double from_half = std::fabs(std::fabs(mean - whole) - 0.5);
   if (from_half > 0x1p-40 * (std::fabs(mean) + 1)) return base + rounded(mean);
-  return base + rounded(sum / total_weight(preds));
+  return base + rounded(sum / w.total);
 }
 
 // The weighted prediction of position p from the values of earlier

@@ -14,10 +14,11 @@ namespace {
 // Points per column on a flat cloud: few enough that the nine columns are
 // a short scan, enough that the nearest point is mostly among them.
 constexpr double kPointsPerColumn = 2;
-// Rings of columns around the query's whose gaps are worked out ahead: a
-// point farther from its nearest is rare (outliers, the sparse far field of
-// a street scan).
-constexpr std::size_t kMaxRing = 3;
+// Rings of columns around the query's whose gaps are worked out ahead, the
+// rest's when read: on autzen all but 67 of 220,000 queries settle within
+// the first ring, and working out three rings ahead took a tenth of the
+// transfer's queries.
+constexpr std::size_t kMaxRing = 1;
 // Rings read before the caller is left to its tree: up to 33 x 33 columns.
 // An outlier of an aerial scan mostly settles within them; the tree, whose
 // build the grid saves wherever no point ties, is quicker for one farther.

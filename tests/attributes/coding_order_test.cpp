@@ -52,11 +52,20 @@ void check_predictors_against_scan(const std::vector<double>& xyz) {
     std::sort(window.begin(), window.end());
     const auto preds = order.predictors(p);
     REQUIRE(preds.size() == std::min(window.size(), CodingOrder::kMaxNeighbours));
+    // The weights of the predictors' distances, added nearest first.
+    const sspc::engine::PredictorWeights& w = order.weights(p);
+    double total = 0;
     for (std::size_t k = 0; k < preds.size(); ++k) {
       INFO("position " << p << ", predictor " << k);
       REQUIRE(preds[k].position == p - window[k].second);
-      REQUIRE(preds[k].squared_distance == window[k].first);
+      const double weight = sspc::engine::predictor_weight(window[k].first);
+      if (k > 0) REQUIRE(w.inverse_distance[k - 1] == weight);
+      total += weight;
     }
+    for (std::size_t k = std::max<std::size_t>(preds.size(), 1); k < CodingOrder::kMaxNeighbours; ++k)
+      REQUIRE(w.inverse_distance[k - 1] == 0);
+    REQUIRE(w.total == total);
+    REQUIRE(w.inverse_total == (preds.empty() ? 0.0 : 1.0 / total));
   }
 }
 
@@ -76,8 +85,10 @@ TEST_CASE("coding order is a permutation with earlier, nearest predictors", "[at
     for (std::size_t k = 0; k < preds.size(); ++k) {
       REQUIRE(preds[k].position < p);
       REQUIRE(p - preds[k].position <= CodingOrder::kWindow);
-      if (k > 0) REQUIRE(preds[k - 1].squared_distance <= preds[k].squared_distance);
     }
+    // Nearest first: the second's weight is at least the third's (the
+    // window's scan above checks each weight exactly).
+    if (preds.size() == 3) REQUIRE(order.weights(p).inverse_distance[0] >= order.weights(p).inverse_distance[1]);
     // No point of the window outside the predictors is strictly nearer in
     // real space by more than the lattice's rounding allows.
     const double worst = std::sqrt(sspc::test::squared_distance(cloud.xyz, order.point(p), cloud.xyz,
@@ -101,8 +112,10 @@ TEST_CASE("coding order depends only on the positions", "[attributes][order]") {
     REQUIRE(pa.size() == pb.size());
     for (std::size_t k = 0; k < pa.size(); ++k) {
       REQUIRE(pa[k].position == pb[k].position);
-      REQUIRE(pa[k].squared_distance == pb[k].squared_distance);
     }
+    REQUIRE(a.weights(p).total == b.weights(p).total);
+    REQUIRE(a.weights(p).inverse_distance[0] == b.weights(p).inverse_distance[0]);
+    REQUIRE(a.weights(p).inverse_distance[1] == b.weights(p).inverse_distance[1]);
   }
 }
 
@@ -161,20 +174,20 @@ TEST_CASE("coding order is the lattice's Morton order, equal codes by point inde
 }
 
 TEST_CASE("coding order weights are the inverse squared distances of the predictors", "[attributes][order]") {
-  const auto cloud = sspc::test::generated_cloud(2000, 9);
-  for (const CodingOrder& order : {CodingOrder(cloud.xyz), CodingOrder::in_sequence(50)}) {
-    for (std::size_t p = 0; p < order.size(); ++p) {
-      const auto preds = order.predictors(p);
-      const sspc::engine::PredictorWeights& w = order.weights(p);
-      double weight[3] = {0, 0, 0}, total = 0;
-      for (std::size_t k = 0; k < preds.size(); ++k) {
-        weight[k] = 1.0 / static_cast<double>(std::max<std::uint64_t>(preds[k].squared_distance, 1));
-        total += weight[k];
-      }
-      REQUIRE(w.inverse_distance[0] == weight[1]);
-      REQUIRE(w.inverse_distance[1] == weight[2]);
-      REQUIRE(w.inverse_total == (preds.empty() ? 0.0 : 1.0 / total));
-      REQUIRE(sspc::engine::total_weight(preds) == total);
-    }
+  // A spatial order's are checked against the window's scan above; points
+  // in their own order lie at squared distances 1, 4 and 9 of theirs.
+  const CodingOrder order = CodingOrder::in_sequence(50);
+  CHECK(order.weights(0).total == 0);
+  CHECK(order.weights(0).inverse_total == 0);
+  for (std::size_t p = 1; p < order.size(); ++p) {
+    const auto preds = order.predictors(p);
+    const sspc::engine::PredictorWeights& w = order.weights(p);
+    REQUIRE(preds.size() == std::min<std::size_t>(p, 3));
+    double weight[3] = {0, 0, 0}, total = 0;
+    for (std::size_t k = 0; k < preds.size(); ++k) total += weight[k] = 1.0 / static_cast<double>((k + 1) * (k + 1));
+    REQUIRE(w.inverse_distance[0] == weight[1]);
+    REQUIRE(w.inverse_distance[1] == weight[2]);
+    REQUIRE(w.total == total);
+    REQUIRE(w.inverse_total == 1.0 / total);
   }
 }

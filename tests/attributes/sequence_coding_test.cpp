@@ -45,7 +45,7 @@ TEST_CASE("the sequence order predicts each point from the three before it", "[a
   REQUIRE(order.predictors(4).size() == 3);
   CHECK(order.predictors(4)[0].position == 3);
   CHECK(order.predictors(4)[2].position == 1);
-  CHECK(order.predictors(4)[2].squared_distance == 9);
+  CHECK(order.weights(4).inverse_distance[1] == 1.0 / 9);
 }
 
 TEST_CASE("GPS time in scan order takes the recurring scheme and comes back exactly", "[attributes][coder]") {

@@ -8,9 +8,12 @@
 
 #include "error/error.hpp"
 #include "io/point_attributes.hpp"
+#include "tests/io/io_test_support.hpp"
 
 namespace sspc::io {
 namespace {
+
+using test::require_error;
 
 AttributeTable two_fields() {
   return AttributeTable({make_attribute_field("classification", ScalarType::U8),
@@ -132,6 +135,27 @@ TEST_CASE("attribute table: fill writes every point of every width", "[io][attri
     CHECK(t.column_values(1, points) == std::vector<double>(points, 65535.0));
     CHECK(t.column_values(2, points) == std::vector<double>(points, 123456789.25));
   }
+}
+
+TEST_CASE("attribute table: values of a range and the largest magnitude, folded or not", "[io][attributes]") {
+  AttributeTable t({make_attribute_field("scan_angle", ScalarType::I8),
+                    make_attribute_field("gps_time", ScalarType::F64)});
+  t.resize(6);
+  t.set_column(0, std::vector<double>{3, -90, 4, 1, 0, 2});
+  t.set_column(1, std::vector<double>{1.5, 2.5, -7.25, 0, 1, 2});
+  CHECK(t.column_values(0, 1, 3) == std::vector<double>{-90, 4, 1});
+  CHECK(t.column_values(1, 5, 1) == std::vector<double>{2});
+  CHECK(t.column_values(1, 6, 0).empty());
+  CHECK(t.largest_magnitude(0) == 90.0);
+  CHECK(t.largest_magnitude(1) == 7.25);
+  require_error([&] { (void)t.column_values(0, 4, 3); }, ErrorCode::Internal, "values 4..7");
+  AttributeTable folded = two_fields();
+  folded.fold_repeats();
+  for (int i = 0; i < 3; ++i) folded.append_row(row(3, 40).data());
+  CHECK(folded.column_values(0, 1, 2) == std::vector<double>{3, 3});
+  CHECK(folded.largest_magnitude(0) == 3.0);
+  CHECK(AttributeTable(std::vector<AttributeField>{make_attribute_field("intensity", ScalarType::U16)})
+            .largest_magnitude(0) == 0.0);
 }
 
 }  // namespace sspc::io

@@ -78,10 +78,10 @@ TEST_CASE("las fields: every standard field of formats 0-10 comes back from its 
     for (std::size_t i = 0; i < source.size(); ++i) source[i] = static_cast<int>(i);
     const std::size_t stride = kLasRecordLength[format];
     std::vector<std::uint8_t> records(b.size() * stride, 0);
-    REQUIRE_FALSE(write_las_slots(slots, source, b.attributes, b.size(), records.data(), stride));
+    REQUIRE_FALSE(write_las_slots(slots, source, b.attributes, 0, b.size(), records.data(), stride));
     AttributeTable back(fields);
     back.resize(b.size());
-    for (std::size_t i = 0; i < b.size(); ++i) read_las_slots(slots, records.data() + i * stride, back, i);
+    read_las_slots(slots, records.data(), stride, b.size(), back);
     for (std::size_t f = 0; f < fields.size(); ++f) CHECK(std::ranges::equal(back.column(f), b.attributes.column(f)));
   }
 }
@@ -169,6 +169,38 @@ TEST_CASE("las writer: of several values that do not fit, the first point's is n
   b.xyz[3 * 2 + 1] = 0;
   b.xyz[3 * 3] = 0;
   CHECK_THAT(refused(b, "d.las"), Catch::Matchers::Contains("point 4: return_number 9"));
+}
+
+TEST_CASE("las writer: a block of many pieces is written and refused as point after point", "[io][las][attributes]") {
+  // The records of a block are formatted in pieces of 16,384 points side by
+  // side: the bounds and the first refused point are those of one pass.
+  TempDir dir("las-attribute-pieces");
+  const std::vector<AttributeField> fields{make_attribute_field("classification", ScalarType::U8)};
+  const auto write = [&](const PointBlock& b, const std::string& name) {
+    PointWriterOptions options;
+    options.attributes = fields;
+    auto writer = open_point_writer(dir.file(name), options);
+    writer->write(b);
+    writer->commit();
+  };
+  PointBlock b = attributed_points(fields, 50000);
+  write(b, "whole.las");
+  const LasHeader h = decode_las_header(read_bytes(dir.file("whole.las")), "whole.las");
+  CHECK(h.point_count == 50000);
+  CHECK(h.min[0] == Approx(100.0));
+  CHECK(h.max[0] == Approx(100.0 + 49999));
+  CHECK(h.max[2] == Approx(10.0 + 0.25 * 49999));
+  auto back = open_point_reader(dir.file("whole.las"));
+  PointBlock read;
+  REQUIRE(back->read(read, 50000) == 50000);
+  const auto cls = read.attributes.find("classification");
+  REQUIRE(cls);
+  for (std::size_t i = 0; i < read.size(); i += 997) REQUIRE(read.attributes.get(*cls, i) == b.attributes.get(0, i));
+  b.attributes.set(0, 40000, 40);  // in the third piece
+  b.xyz[3 * 45000] = std::numeric_limits<double>::quiet_NaN();
+  require_error([&] { write(b, "a.las"); }, ErrorCode::LimitExceeded, "point 40000: classification 40");
+  b.xyz[3 * 20000 + 2] = std::numeric_limits<double>::infinity();  // in the second piece
+  require_error([&] { write(b, "b.las"); }, ErrorCode::InvalidArgument, "point 20000 axis 2");
 }
 
 TEST_CASE("las reader: a GPS time that is not a number is refused", "[io][las][attributes]") {

@@ -18,6 +18,7 @@ sspc_add_test(sspc_streaming_tests
     rank_parts_test.cpp
     low_rate_test.cpp
     large_block_cache_test.cpp
+    priority_jobs_test.cpp
   LIBS sspc::streaming sspc::engine_metrics)
 target_compile_definitions(sspc_streaming_tests PRIVATE
   SSPC_GOLDEN_DIR="${PROJECT_SOURCE_DIR}/tests/data/golden")
