@@ -100,7 +100,15 @@ struct WantedAttributes {
 io::PointBlock attributed_block(const io::ContainerReader& reader, std::size_t t, engine::TileDecoder& decoder,
                                 const WantedAttributes& attributes) {
   io::PointBlock all;
-  for (const auto& part : decode_tile_points(decoder)) all.xyz.insert(all.xyz.end(), part.begin(), part.end());
+  std::vector<std::vector<double>> parts = decode_tile_points(decoder);
+  std::size_t coordinates = 0;
+  for (const auto& part : parts) coordinates += part.size();
+  // Room for all at once, each part freed once copied: no copies of copies.
+  all.xyz.reserve(coordinates);
+  for (auto& part : parts) {
+    all.xyz.insert(all.xyz.end(), part.begin(), part.end());
+    std::vector<double>().swap(part);
+  }
   all.set_attribute_fields(attributes.fields);
   decode_tile_attributes(attributes.stored, attributes.wanted, reader.read_tile_attribute_section(t), all.xyz,
                          all.attributes, reader.name() + ": tile " + std::to_string(t), decoder.in_input_order());
