@@ -7,7 +7,7 @@
 #include <functional>
 #include <optional>
 
-#include <tbb/parallel_for.h>
+#include <tbb/parallel_invoke.h>
 
 #include "engine/attributes/attribute_coder.hpp"
 #include "engine/attributes/attribute_transfer.hpp"
@@ -179,14 +179,43 @@ std::vector<std::uint8_t> encode_stream(const engine::AttributeCoding& coding, c
   return best;
 }
 
-// One stream per attribute on the decoded points.
-std::vector<std::uint8_t> code_section(const std::vector<io::StoredAttribute>& stored,
-                                       std::span<const double> decoded_xyz, const ValuesOf& values_of,
-                                       bool in_sequence = false) {
+// A section of an empty stream per attribute, for a tile of no points.
+std::vector<std::uint8_t> empty_section(const std::vector<io::StoredAttribute>& stored) {
   std::vector<io::CodedAttributeStream> streams(stored.size());
   for (std::size_t a = 0; a < stored.size(); ++a) streams[a].attribute = a;
-  if (decoded_xyz.empty()) return io::encode_attribute_section(streams);
-  const TileOrders orders = tile_orders(decoded_xyz, in_sequence);
+  return io::encode_attribute_section(streams);
+}
+
+// Green first, then the continuous attributes and the categorical ones,
+// each kind in the file's order; red and blue wait for green, which then
+// releases them. A continuous stream takes the longer (its trials code
+// four schemes), a constant one almost no time.
+PriorityJobs coding_jobs(const std::vector<io::StoredAttribute>& stored, const ColourRoles& roles,
+                         const std::vector<bool>& constant) {
+  PriorityJobs jobs;
+  jobs.releases.resize(stored.size());
+  const auto rank = [&](std::size_t a) {
+    if (roles.green && a == *roles.green) return 0;
+    if (constant[a]) return 3;
+    return stored[a].field.kind == io::AttributeKind::Continuous ? 1 : 2;
+  };
+  for (std::size_t a = 0; a < stored.size(); ++a) {
+    if (roles.follows_green[a])
+      jobs.releases[*roles.green].push_back(a);
+    else
+      jobs.ready.push_back(a);
+  }
+  std::stable_sort(jobs.ready.begin(), jobs.ready.end(), [&](std::size_t a, std::size_t b) { return rank(a) < rank(b); });
+  return jobs;
+}
+
+// One stream per attribute on the decoded points, in `orders` (built from
+// them). `constant`: per attribute, whether every decoded point holds one
+// value (what the jobs' order knows of their cost).
+std::vector<std::uint8_t> code_section(const std::vector<io::StoredAttribute>& stored, const TileOrders& orders,
+                                       const ValuesOf& values_of, const std::vector<bool>& constant) {
+  std::vector<io::CodedAttributeStream> streams(stored.size());
+  for (std::size_t a = 0; a < stored.size(); ++a) streams[a].attribute = a;
   const ColourRoles roles = colour_roles(stored);
   std::vector<std::vector<double>> given(stored.size());
   std::vector<engine::AttributeCoding> codings(stored.size());
@@ -206,13 +235,10 @@ std::vector<std::uint8_t> code_section(const std::vector<io::StoredAttribute>& s
     if (!(roles.green && a == *roles.green)) std::vector<double>().swap(given[a]);
   };
   // Green first: red and blue are predicted from it.
-  tbb::parallel_for(std::size_t{0}, stored.size(), [&](std::size_t a) {
-    if (!roles.follows_green[a]) code(a);
-  });
-  if (roles.green && !streams[*roles.green].bytes.empty())
-    green_residuals = engine::reference_residuals(orders.spatial, {codings[*roles.green], given[*roles.green]});
-  tbb::parallel_for(std::size_t{0}, stored.size(), [&](std::size_t a) {
-    if (roles.follows_green[a]) code(a);
+  run_priority_jobs(coding_jobs(stored, roles, constant), [&](std::size_t a) {
+    code(a);
+    if (roles.green && a == *roles.green)
+      green_residuals = engine::reference_residuals(orders.spatial, {codings[a], given[a]});
   });
   for (std::size_t a = 0; a < stored.size(); ++a)
     if (streams[a].bytes.empty()) throw Error(ErrorCode::Internal, "tile attributes: coding was cancelled");
@@ -278,16 +304,24 @@ std::vector<std::uint8_t> encode_tile_attributes(const std::vector<io::StoredAtt
                                                  std::span<const double> decoded_xyz, const io::PointBlock& input,
                                                  std::size_t own) {
   check_fields(stored, input, own);
-  if (decoded_xyz.empty()) return code_section(stored, decoded_xyz, {});
+  if (decoded_xyz.empty()) return empty_section(stored);
   // A value every input point shares is every decoded point's (LAS files
   // carry many such fields): no transfer to make, and none to build when
   // every attribute of the tile is so.
   const std::vector<std::optional<double>> shared = shared_values(input, own);
+  std::vector<bool> constant(stored.size());
+  for (std::size_t a = 0; a < stored.size(); ++a) constant[a] = shared[a].has_value();
+  // The transfer and the coding order read the points alone: side by side.
   std::optional<engine::AttributeTransfer> transfer;
-  if (std::any_of(shared.begin(), shared.end(), [](const auto& v) { return !v; }))
-    transfer.emplace(decoded_xyz, std::span<const double>(input.xyz).first(3 * own), parallel_pieces());
+  std::optional<TileOrders> orders;
+  tbb::parallel_invoke(
+      [&] {
+        if (std::any_of(shared.begin(), shared.end(), [](const auto& v) { return !v; }))
+          transfer.emplace(decoded_xyz, std::span<const double>(input.xyz).first(3 * own), parallel_pieces());
+      },
+      [&] { orders.emplace(tile_orders(decoded_xyz, false)); });
   const std::size_t decoded_count = decoded_xyz.size() / 3;
-  return code_section(stored, decoded_xyz, [&](std::size_t a) {
+  return code_section(stored, *orders, [&](std::size_t a) {
     TileValues v;
     if (shared[a]) {
       v.values.assign(decoded_count, *shared[a]);
@@ -301,7 +335,7 @@ std::vector<std::uint8_t> encode_tile_attributes(const std::vector<io::StoredAtt
       v.values = transfer->continuous(values);
     }
     return v;
-  });
+  }, constant);
 }
 
 std::vector<std::uint8_t> encode_kept_attributes(const std::vector<io::StoredAttribute>& stored,
@@ -310,13 +344,14 @@ std::vector<std::uint8_t> encode_kept_attributes(const std::vector<io::StoredAtt
   check_fields(stored, input, order.size());
   if (decoded_xyz.size() != 3 * order.size())
     throw Error(ErrorCode::Internal, "tile attributes: a kept tile decodes to other points than its own");
-  return code_section(stored, decoded_xyz, [&](std::size_t a) {
+  if (decoded_xyz.empty()) return empty_section(stored);
+  return code_section(stored, tile_orders(decoded_xyz, in_sequence), [&](std::size_t a) {
     TileValues v;
     v.values.resize(order.size());
     for (std::size_t i = 0; i < order.size(); ++i) v.values[i] = input.attributes.get(a, order[i]);
     if (stored[a].field.kind == io::AttributeKind::Continuous) v.exponent = exact_exponent(stored[a], v.values);
     return v;
-  }, in_sequence);
+  }, std::vector<bool>(stored.size(), false));
 }
 
 void decode_tile_attributes(const std::vector<io::StoredAttribute>& stored, const std::vector<std::size_t>& wanted,
