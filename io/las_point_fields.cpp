@@ -173,21 +173,24 @@ std::vector<std::uint8_t> las_extra_bytes_descriptors(const std::vector<Attribut
 
 namespace {
 
-// Values of W bytes, one a record, gathered into a column.
+// `count` values of `width` bytes from `from` (`from_stride` bytes apart)
+// to `to` (`to_stride` bytes apart): a column into records or back. A
+// width known here copies as a move, not a call per value.
 template <std::size_t W>
-void gather_values(const std::uint8_t* records, std::size_t stride, std::size_t count, std::uint8_t* column) {
-  for (std::size_t row = 0; row < count; ++row) std::memcpy(column + row * W, records + row * stride, W);
+void copy_values(const std::uint8_t* from, std::size_t from_stride, std::uint8_t* to, std::size_t to_stride,
+                 std::size_t count) {
+  for (std::size_t k = 0; k < count; ++k) std::memcpy(to + k * to_stride, from + k * from_stride, W);
 }
 
-void gather_column(std::size_t width, const std::uint8_t* records, std::size_t stride, std::size_t count,
-                   std::uint8_t* column) {
+void copy_strided(std::size_t width, const std::uint8_t* from, std::size_t from_stride, std::uint8_t* to,
+                  std::size_t to_stride, std::size_t count) {
   switch (width) {
-    case 1: gather_values<1>(records, stride, count, column); break;
-    case 2: gather_values<2>(records, stride, count, column); break;
-    case 4: gather_values<4>(records, stride, count, column); break;
-    case 8: gather_values<8>(records, stride, count, column); break;
+    case 1: copy_values<1>(from, from_stride, to, to_stride, count); break;
+    case 2: copy_values<2>(from, from_stride, to, to_stride, count); break;
+    case 4: copy_values<4>(from, from_stride, to, to_stride, count); break;
+    case 8: copy_values<8>(from, from_stride, to, to_stride, count); break;
     default:
-      for (std::size_t row = 0; row < count; ++row) std::memcpy(column + row * width, records + row * stride, width);
+      for (std::size_t k = 0; k < count; ++k) std::memcpy(to + k * to_stride, from + k * from_stride, width);
   }
 }
 
@@ -204,7 +207,8 @@ void read_las_slots(const std::vector<LasFieldSlot>& slots, const std::uint8_t* 
       for (std::size_t row = 0; row < count; ++row)
         column[row] = static_cast<std::uint8_t>((records[row * stride + s.offset] >> s.shift) & mask);
     } else {
-      gather_column(scalar_size(s.field.type), records + s.offset, stride, count, column);
+      const std::size_t w = scalar_size(s.field.type);
+      copy_strided(w, records + s.offset, stride, column, w, count);
     }
   }
 }
@@ -263,25 +267,6 @@ void write_byte_bits(const LasFieldSlot& s, const std::uint8_t* column, std::siz
   }
 }
 
-// A whole field of the column's own type, W bytes a value; a width known
-// here copies as a move, not a call per record.
-template <std::size_t W>
-void copy_values(const std::uint8_t* column, std::size_t count, std::uint8_t* records, std::size_t stride) {
-  for (std::size_t row = 0; row < count; ++row) std::memcpy(records + row * stride, column + row * W, W);
-}
-
-void copy_column(std::size_t width, const std::uint8_t* column, std::size_t count, std::uint8_t* records,
-                 std::size_t stride) {
-  switch (width) {
-    case 1: copy_values<1>(column, count, records, stride); break;
-    case 2: copy_values<2>(column, count, records, stride); break;
-    case 4: copy_values<4>(column, count, records, stride); break;
-    case 8: copy_values<8>(column, count, records, stride); break;
-    default:
-      for (std::size_t row = 0; row < count; ++row) std::memcpy(records + row * stride, column + row * width, width);
-  }
-}
-
 }  // namespace
 
 std::optional<LasSlotMisfit> write_las_slots(const std::vector<LasFieldSlot>& slots, const std::vector<int>& source,
@@ -296,7 +281,7 @@ std::optional<LasSlotMisfit> write_las_slots(const std::vector<LasFieldSlot>& sl
     const AttributeField& from = table.fields()[f];
     if (s.bits == 0 && from.type == s.field.type) {
       const std::size_t w = scalar_size(s.field.type);
-      copy_column(w, table.column(f).data() + begin * w, end - begin, records + begin * stride + s.offset, stride);
+      copy_strided(w, table.column(f).data() + begin * w, w, records + begin * stride + s.offset, stride, end - begin);
       continue;
     }
     if (s.bits != 0 && from.type == ScalarType::U8 && !table.folded_value(f)) {
