@@ -242,6 +242,25 @@ void store_scalar(ScalarType type, std::uint8_t* p, double value) {
 }
 
 namespace {
+// f called with a zero of the C++ type a field of `type` holds: a column's
+// loop instantiated per type, the type looked at once.
+template <class F>
+decltype(auto) with_scalar_type(ScalarType type, F&& f) {
+  switch (type) {
+    case ScalarType::U8: return f(std::uint8_t{});
+    case ScalarType::I8: return f(std::int8_t{});
+    case ScalarType::U16: return f(std::uint16_t{});
+    case ScalarType::I16: return f(std::int16_t{});
+    case ScalarType::U32: return f(std::uint32_t{});
+    case ScalarType::I32: return f(std::int32_t{});
+    case ScalarType::U64: return f(std::uint64_t{});
+    case ScalarType::I64: return f(std::int64_t{});
+    case ScalarType::F32: return f(float{});
+    case ScalarType::F64: break;
+  }
+  return f(double{});
+}
+
 // store_scalar over a whole column, the type chosen once.
 template <class T>
 void store_column(std::uint8_t* p, std::span<const double> values) {
@@ -278,18 +297,7 @@ std::vector<double> AttributeTable::column_values(std::size_t field, std::size_t
     return values;
   }
   const std::uint8_t* p = columns_[field].data() + first * widths_[field];
-  switch (fields_[field].type) {
-    case ScalarType::U8: load_column<std::uint8_t>(p, values); break;
-    case ScalarType::I8: load_column<std::int8_t>(p, values); break;
-    case ScalarType::U16: load_column<std::uint16_t>(p, values); break;
-    case ScalarType::I16: load_column<std::int16_t>(p, values); break;
-    case ScalarType::U32: load_column<std::uint32_t>(p, values); break;
-    case ScalarType::I32: load_column<std::int32_t>(p, values); break;
-    case ScalarType::U64: load_column<std::uint64_t>(p, values); break;
-    case ScalarType::I64: load_column<std::int64_t>(p, values); break;
-    case ScalarType::F32: load_column<float>(p, values); break;
-    case ScalarType::F64: load_column<double>(p, values); break;
-  }
+  with_scalar_type(fields_[field].type, [&](auto zero) { load_column<decltype(zero)>(p, values); });
   return values;
 }
 
@@ -299,18 +307,7 @@ void AttributeTable::set_column(std::size_t field, std::span<const double> value
                                          std::to_string(size_) + " points");
   if (folded_[field]) unfold(field, size_);
   std::uint8_t* p = columns_[field].data();
-  switch (fields_[field].type) {
-    case ScalarType::U8: store_column<std::uint8_t>(p, values); break;
-    case ScalarType::I8: store_column<std::int8_t>(p, values); break;
-    case ScalarType::U16: store_column<std::uint16_t>(p, values); break;
-    case ScalarType::I16: store_column<std::int16_t>(p, values); break;
-    case ScalarType::U32: store_column<std::uint32_t>(p, values); break;
-    case ScalarType::I32: store_column<std::int32_t>(p, values); break;
-    case ScalarType::U64: store_column<std::uint64_t>(p, values); break;
-    case ScalarType::I64: store_column<std::int64_t>(p, values); break;
-    case ScalarType::F32: store_column<float>(p, values); break;
-    case ScalarType::F64: store_column<double>(p, values); break;
-  }
+  with_scalar_type(fields_[field].type, [&](auto zero) { store_column<decltype(zero)>(p, values); });
 }
 
 void AttributeTable::fill(std::size_t field, double value) {
@@ -337,19 +334,7 @@ double AttributeTable::largest_magnitude(std::size_t field) const {
   if (size_ == 0) return 0;
   const std::uint8_t* p = columns_[field].data();
   if (folded_[field]) return std::fabs(get(field, 0));
-  switch (fields_[field].type) {
-    case ScalarType::U8: return largest_of<std::uint8_t>(p, size_);
-    case ScalarType::I8: return largest_of<std::int8_t>(p, size_);
-    case ScalarType::U16: return largest_of<std::uint16_t>(p, size_);
-    case ScalarType::I16: return largest_of<std::int16_t>(p, size_);
-    case ScalarType::U32: return largest_of<std::uint32_t>(p, size_);
-    case ScalarType::I32: return largest_of<std::int32_t>(p, size_);
-    case ScalarType::U64: return largest_of<std::uint64_t>(p, size_);
-    case ScalarType::I64: return largest_of<std::int64_t>(p, size_);
-    case ScalarType::F32: return largest_of<float>(p, size_);
-    case ScalarType::F64: return largest_of<double>(p, size_);
-  }
-  return 0;
+  return with_scalar_type(fields_[field].type, [&](auto zero) { return largest_of<decltype(zero)>(p, size_); });
 }
 
 double AttributeTable::get(std::size_t field, std::size_t point) const {
