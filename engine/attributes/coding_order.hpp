@@ -88,7 +88,6 @@ class CodingOrder {
   std::vector<std::uint8_t> predictor_count_;
   std::vector<Predictor> predictors_;  // kMaxNeighbours per position
   std::vector<PredictorWeights> weights_;
-
 };
 
 }  // namespace sspc::engine

@@ -51,8 +51,15 @@ void normalise_columns(Eigen::MatrixXd& d) {
 }
 
 // The analytic atoms of a grid of unit radius: they are in units of R, and
-// both sides build them from the same numbers.
-Eigen::MatrixXd fit_basis(int bins) { return analytic_atoms(RadialGrid(bins, 1.0)); }
+// both sides build them from the same numbers. The blob's models hold the
+// terms of at most kMostFitTerms of them.
+Eigen::MatrixXd fit_basis(int bins) {
+  Eigen::MatrixXd basis = analytic_atoms(RadialGrid(bins, 1.0));
+  if (basis.cols() > kMostFitTerms)
+    throw Error(ErrorCode::Internal, "dictionary blob: " + std::to_string(basis.cols()) + " analytic atoms to fit, over " +
+                                         std::to_string(kMostFitTerms));
+  return basis;
+}
 
 // What every atom of one blob shares: the planar predictor's models, the
 // mode's, and the fits' (their terms, their residuals).

@@ -16,8 +16,8 @@ namespace {
 constexpr double kPointsPerColumn = 2;
 // Rings of columns around the query's whose gaps are worked out ahead, the
 // rest's when read: on autzen all but 67 of 220,000 queries settle within
-// the first ring, and working out three rings ahead took a tenth of the
-// transfer's queries.
+// the first ring, and working out three rings ahead took about 1 ms of the
+// transfer's 15 ms of queries.
 constexpr std::size_t kMaxRing = 1;
 // Rings read before the caller is left to its tree: up to 33 x 33 columns.
 // An outlier of an aerial scan mostly settles within them; the tree, whose
